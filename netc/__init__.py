@@ -1,0 +1,73 @@
+"""netc: compile SPICE netlists of linear circuits into models.
+
+    >>> import netc
+    >>> ckt = netc.parse('''rc low-pass
+    ... V1 1 0 AC 1
+    ... R1 1 2 1k
+    ... C1 2 0 1u
+    ... ''')
+    >>> model = netc.compile(ckt, outputs=["v(2)"])
+    >>> model.states, model.A
+    (('v_C1',), array([[-1000.]]))
+
+Conventions, stated once for the whole package (DESIGN.md has the full
+contract): SPICE (ngspice) semantics; ground is node ``0``; ``i(X)`` flows
+from X's first node through X to its second; AC phase in degrees; states
+are capacitor voltages ``v_C1`` = v(n+) - v(n-) and inductor currents
+``i_L1`` in netlist order; inputs are the independent sources in netlist
+order; polynomials are in descending powers of s with monic denominators.
+"""
+
+from netlist.diagnostics import CircuitError, Diagnostic, LimitError, NetcError, NetlistError, Span
+from netlist.limits import Limits
+
+from .api import (
+    ac,
+    compile,
+    descriptor,
+    impedance,
+    load,
+    operating_point,
+    parse,
+    transfer_functions,
+    transient,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "__version__",
+    "load",
+    "parse",
+    "compile",
+    "descriptor",
+    "transfer_functions",
+    "impedance",
+    "operating_point",
+    "ac",
+    "transient",
+    "NetcError",
+    "NetlistError",
+    "LimitError",
+    "CircuitError",
+    "Diagnostic",
+    "Span",
+    "Limits",
+    "StateSpace",
+    "TransferFunction",
+]
+
+_LAZY = {
+    "StateSpace": ("compiler.model", "StateSpace"),
+    "TransferFunction": ("compiler.transfer", "TransferFunction"),
+}
+
+
+def __getattr__(name):
+    """Model classes load numpy and scipy: import them only when asked for."""
+    if name in _LAZY:
+        import importlib
+
+        module, attribute = _LAZY[name]
+        return getattr(importlib.import_module(module), attribute)
+    raise AttributeError(f"module 'netc' has no attribute {name!r}")

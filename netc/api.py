@@ -1,0 +1,142 @@
+"""The public functions of ``import netc``: each is one call into netlist, compiler or solvers."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from os import PathLike
+
+from netlist.circuit import AcSweep, Circuit, Transient
+from netlist.diagnostics import CircuitError
+from netlist.limits import Limits
+
+__all__ = [
+    "load",
+    "parse",
+    "compile",
+    "descriptor",
+    "transfer_functions",
+    "impedance",
+    "operating_point",
+    "ac",
+    "transient",
+]
+
+
+def load(path: str | PathLike, *, limits: Limits = Limits(), sandbox: str | PathLike | None = None) -> Circuit:
+    """Read and flatten the netlist at ``path``.
+
+    Parameters
+    ----------
+    path : the netlist file; ``.include`` paths are relative to it
+    limits : resource limits (see ``netc.Limits``)
+    sandbox : when given, ``.include``/``.lib`` may read only files inside this folder
+
+    Raises
+    ------
+    NetlistError
+        With positioned diagnostics when the netlist is malformed or unsupported.
+    """
+    from netlist.frontend import load as _load
+
+    return _load(path, limits=limits, sandbox=sandbox)
+
+
+def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(), sandbox: str | PathLike | None = None) -> Circuit:
+    """Read and flatten netlist ``text``; ``filename`` names it in diagnostics."""
+    from netlist.frontend import parse as _parse
+
+    return _parse(text, filename=filename, limits=limits, sandbox=sandbox)
+
+
+def descriptor(circuit: Circuit, outputs: Sequence[str] | None = None):
+    """The sparse MNA descriptor (E, A, B, C, F, D) of ``circuit``; see ``compiler.Descriptor``."""
+    from compiler import build_descriptor
+
+    return build_descriptor(circuit, outputs=outputs)
+
+
+def compile(circuit: Circuit, outputs: Sequence[str] | None = None):
+    """The state-space model of ``circuit`` (``compiler.StateSpace``).
+
+    ``outputs`` are signals (``v(n)``, ``v(a,b)``, ``i(X)``); by default the
+    netlist's ``.print``/``.probe``/``.save`` signals, else every node voltage.
+    """
+    from compiler import compile_model
+
+    return compile_model(circuit, outputs=outputs)
+
+
+def transfer_functions(circuit: Circuit, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None):
+    """One ``TransferFunction`` per (input, output) pair, inputs outermost."""
+    from compiler import transfer_functions as _transfer_functions
+
+    return _transfer_functions(circuit, inputs=inputs, outputs=outputs)
+
+
+def impedance(circuit: Circuit, node: str, node2: str = "0"):
+    """The driving-point impedance Z(s) between ``node`` and ``node2`` with every source zeroed."""
+    from compiler import impedance as _impedance
+
+    return _impedance(circuit, node, node2)
+
+
+def operating_point(circuit: Circuit) -> dict[str, float]:
+    """Every node voltage and branch current at the DC operating point, by signal name."""
+    from compiler import all_signals, build_descriptor
+    from solvers import operating_point as _operating_point
+
+    return _operating_point(build_descriptor(circuit, outputs=all_signals(circuit)))
+
+
+def ac(circuit: Circuit, freqs=None, outputs: Sequence[str] | None = None):
+    """Complex responses by signal at ``freqs`` [Hz] (default: the netlist's ``.ac`` sweep).
+
+    Returns ``(freqs, {signal: complex ndarray})``.
+    """
+    from compiler import build_descriptor
+    from solvers import ac as _ac
+    from solvers import sweep_frequencies
+
+    if freqs is None:
+        sweep = circuit.analysis(AcSweep)
+        if sweep is None:
+            raise CircuitError.at(None, "the netlist has no .ac line", "give the frequencies, e.g. --sweep \"dec 20 1 1e6\"")
+        freqs = sweep_frequencies(sweep.variation, sweep.points, sweep.fstart, sweep.fstop)
+    return _ac(build_descriptor(circuit, outputs=outputs), freqs)
+
+
+def transient(
+    circuit: Circuit,
+    *,
+    tstep: float | None = None,
+    tstop: float | None = None,
+    tstart: float | None = None,
+    tmax: float | None = None,
+    uic: bool | None = None,
+    outputs: Sequence[str] | None = None,
+):
+    """Time responses on the ``tstep`` grid (default: the netlist's ``.tran`` line).
+
+    Returns ``(time, {signal: ndarray})``.
+    """
+    from solvers import transient as _transient
+
+    card = circuit.analysis(Transient)
+    if card is None and (tstep is None or tstop is None):
+        raise CircuitError.at(None, "the netlist has no .tran line", "give --tstep and --tstop")
+    tstep = tstep if tstep is not None else card.tstep
+    tstop = tstop if tstop is not None else card.tstop
+    tstart = tstart if tstart is not None else (card.tstart if card else 0.0)
+    tmax = tmax if tmax is not None else (card.tmax if card else None)
+    uic = uic if uic is not None else (card.uic if card else False)
+    model = _transient_model(circuit, outputs)
+    return _transient(model, tstep=tstep, tstop=tstop, tstart=tstart, tmax=tmax, uic=uic)
+
+
+def _transient_model(circuit: Circuit, outputs):
+    """A state-space model for circuits small enough for matrix exponentials, else the descriptor."""
+    from compiler import build_descriptor, compile_model, is_small
+
+    if is_small(circuit):
+        return compile_model(circuit, outputs=outputs)
+    return build_descriptor(circuit, outputs=outputs)

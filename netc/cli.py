@@ -1,0 +1,129 @@
+"""The ``netc`` command: a thin shell over the library, one module per command.
+
+Each module in ``netc.commands`` defines ``SUMMARY``, ``EXAMPLES``,
+``add_arguments(parser)`` and ``run(args, out) -> int`` (text for standard
+output goes to ``out``, which is written only when the command succeeds,
+unless the module sets ``OUTPUT_ON_FAILURE``); this module builds
+the parser, prints diagnostics to standard error and maps errors to the exit
+codes of DESIGN.md (0 done, 1 netlist or circuit rejected, 2 misuse).
+Heavy imports (numpy, scipy) happen inside ``run``, so ``--help`` stays fast.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import io
+import os
+import sys
+import traceback
+
+__all__ = ["main", "COMMANDS"]
+
+#: command name -> module in netc.commands, in the order ``--help`` lists them
+COMMANDS = {
+    "check": "check",
+    "compile": "compile",
+    "tf": "tf",
+    "impedance": "impedance",
+    "op": "op",
+    "ac": "ac",
+    "tran": "tran",
+    "discretize": "discretize",
+    "ode": "ode",
+    "realize": "realize",
+    "batch": "batch",
+}
+
+EPILOG = """\
+examples:
+  netc check samples/rc_lowpass.cir
+  netc compile samples/rlc_series.cir --format json
+  netc tf samples/rlc_series.cir --output "v(3)"
+  netc ac samples/rc_lowpass.cir --sweep "dec 20 1 1e6"
+  cat samples/rc_lowpass.cir | netc op -
+
+exit status: 0 done, 1 the netlist or circuit was rejected, 2 command-line misuse
+"""
+
+
+def _available_commands():
+    for name, module in COMMANDS.items():
+        try:
+            yield name, importlib.import_module(f"netc.commands.{module}")
+        except ModuleNotFoundError as exc:
+            if exc.name != f"netc.commands.{module}":
+                raise
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from netc import __version__
+
+    parser = argparse.ArgumentParser(
+        prog="netc",
+        description="Compile SPICE netlists of linear circuits into state-space models, "
+        "transfer functions and responses.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--version", action="version", version=f"netc {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for name, module in _available_commands():
+        command = sub.add_parser(
+            name,
+            help=module.SUMMARY,
+            description=module.SUMMARY,
+            epilog="examples:\n" + "\n".join(f"  {line}" for line in module.EXAMPLES),
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+        module.add_arguments(command)
+        command.set_defaults(_module=module)
+    return parser
+
+
+def print_diagnostics(diagnostics, stream=None) -> None:
+    """Write diagnostics to standard error, one ``FILE:LINE:COL: severity: ...`` each."""
+    stream = stream or sys.stderr
+    for diagnostic in diagnostics:
+        print(diagnostic.format(), file=stream)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    out = io.StringIO()
+    try:
+        status = args._module.run(args, out)
+    except KeyboardInterrupt:
+        print("netc: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+    except Exception as exc:  # noqa: BLE001 - the CLI never shows a traceback for bad input
+        from netlist.diagnostics import NetcError
+
+        if isinstance(exc, NetcError):
+            print_diagnostics(exc.diagnostics)
+            return 1
+        if isinstance(exc, UsageError):
+            parser.exit(2, f"netc {args.command}: error: {exc}\n")
+        print(f"netc: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        if os.environ.get("NETC_DEBUG"):
+            traceback.print_exc()
+        else:
+            print("    (set NETC_DEBUG=1 to see the traceback, and please report it)", file=sys.stderr)
+        return 1
+    if status == 0 or getattr(args._module, "OUTPUT_ON_FAILURE", False):
+        sys.stdout.write(out.getvalue())
+        sys.stdout.flush()
+    return status
+
+
+class UsageError(Exception):
+    """Command-line misuse found after parsing (exit status 2)."""
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

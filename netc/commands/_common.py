@@ -1,0 +1,75 @@
+"""What every command shares: the netlist argument, ``--format``, loading and JSON output."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+
+__all__ = [
+    "add_netlist_argument",
+    "add_format_argument",
+    "add_output_argument",
+    "load_circuit",
+    "write_json",
+    "report_warnings",
+]
+
+
+def add_netlist_argument(parser) -> None:
+    parser.add_argument("netlist", metavar="FILE", help="netlist path, or - for standard input")
+
+
+def add_format_argument(parser, choices=("text", "json")) -> None:
+    parser.add_argument(
+        "--format",
+        choices=choices,
+        default="text",
+        help="text for people (the default), json for programs",
+    )
+
+
+def add_output_argument(parser) -> None:
+    parser.add_argument(
+        "--output",
+        action="append",
+        metavar="SIG",
+        help='a signal: v(NODE), v(NODE1,NODE2) or i(ELEMENT); repeat for more '
+        "(default: the netlist's .print/.probe/.save, else every node voltage)",
+    )
+
+
+def report_warnings(diagnostics) -> None:
+    """Print warnings to standard error."""
+    from netc.cli import print_diagnostics
+
+    print_diagnostics([d for d in diagnostics if d.severity != "error"])
+
+
+def load_circuit(args, **options):
+    """Read the netlist named by ``args.netlist`` (``-`` for standard input); warnings go to stderr."""
+    import netc
+
+    if args.netlist == "-":
+        circuit = netc.parse(sys.stdin.read(), filename="<stdin>", **options)
+    else:
+        circuit = netc.load(args.netlist, **options)
+    report_warnings(circuit.diagnostics)
+    return circuit
+
+
+def _finite(value):
+    """JSON has no NaN or infinity: write them as null."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v) for v in value]
+    return value
+
+
+def write_json(data, out) -> None:
+    """Write ``data`` as indented, strict JSON followed by a newline."""
+    json.dump(_finite(data), out, indent=2, allow_nan=False)
+    out.write("\n")

@@ -1,0 +1,132 @@
+"""The flattened circuit: elements in netlist order, nodes, analyses and requested outputs."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Union
+
+from .diagnostics import Diagnostic, Span
+from .elements import Element
+from .signals import Signal
+
+__all__ = [
+    "GROUND",
+    "Transient",
+    "AcSweep",
+    "DcSweep",
+    "OperatingPoint",
+    "Analysis",
+    "InitialCondition",
+    "Circuit",
+]
+
+GROUND = "0"
+
+
+@dataclass(frozen=True)
+class Transient:
+    """``.tran tstep tstop [tstart [tmax]] [uic]``; times in s."""
+
+    tstep: float
+    tstop: float
+    tstart: float = 0.0
+    tmax: float | None = None
+    uic: bool = False
+    span: Span | None = field(default=None, compare=False, repr=False)
+
+
+@dataclass(frozen=True)
+class AcSweep:
+    """``.ac dec|oct|lin points fstart fstop``; frequencies in Hz.
+
+    ``points`` is per decade (dec), per octave (oct) or in all (lin).
+    """
+
+    variation: str
+    points: int
+    fstart: float
+    fstop: float
+    span: Span | None = field(default=None, compare=False, repr=False)
+
+
+@dataclass(frozen=True)
+class DcSweep:
+    """``.dc src start stop step``: a swept independent source."""
+
+    source: str
+    start: float
+    stop: float
+    step: float
+    span: Span | None = field(default=None, compare=False, repr=False)
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """``.op``."""
+
+    span: Span | None = field(default=None, compare=False, repr=False)
+
+
+Analysis = Union[Transient, AcSweep, DcSweep, OperatingPoint]
+
+
+@dataclass(frozen=True)
+class InitialCondition:
+    """``.ic v(node)=value``: a node voltage at t = 0 [V]."""
+
+    node: str
+    voltage: float
+    span: Span | None = field(default=None, compare=False, repr=False)
+
+
+@dataclass(frozen=True)
+class Circuit:
+    """A flattened netlist, ready to compile.
+
+    ``elements`` are in netlist order with hierarchical names (``X1.R1``);
+    ``nodes`` are the non-ground nodes in order of first appearance, each in
+    the spelling it first had (names compare case-insensitively);
+    ``diagnostics`` holds the warnings the front end gave.
+    """
+
+    title: str
+    elements: tuple[Element, ...]
+    nodes: tuple[str, ...]
+    analyses: tuple[Analysis, ...] = ()
+    outputs: tuple[Signal, ...] = ()
+    initial_conditions: tuple[InitialCondition, ...] = ()
+    options: tuple[tuple[str, object], ...] = ()
+    instances: tuple[str, ...] = ()
+    diagnostics: tuple[Diagnostic, ...] = ()
+    file: str = "<string>"
+
+    @cached_property
+    def _by_name(self) -> dict[str, Element]:
+        return {e.name.lower(): e for e in self.elements}
+
+    @cached_property
+    def _node_spelling(self) -> dict[str, str]:
+        spelling = {n.lower(): n for n in self.nodes}
+        spelling.update({GROUND: GROUND, "gnd": GROUND})
+        return spelling
+
+    def element(self, name: str) -> Element:
+        """The element called ``name`` (any case); KeyError when there is none."""
+        return self._by_name[name.lower()]
+
+    def has_element(self, name: str) -> bool:
+        return name.lower() in self._by_name
+
+    def node(self, name: str) -> str:
+        """The circuit's spelling of node ``name`` (any case); KeyError when there is none."""
+        return self._node_spelling[name.lower()]
+
+    def analysis(self, kind: type) -> Analysis | None:
+        """The last analysis card of the given class, or None."""
+        found = [a for a in self.analyses if isinstance(a, kind)]
+        return found[-1] if found else None
+
+    @property
+    def warnings(self) -> tuple[Diagnostic, ...]:
+        return tuple(d for d in self.diagnostics if d.severity == "warning")

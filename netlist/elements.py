@@ -1,0 +1,240 @@
+"""Typed circuit elements: one frozen dataclass per card kind, values in SI units.
+
+Every class quotes its card. Node names are strings (ground is ``"0"``);
+names compare case-insensitively elsewhere but keep the user's spelling here.
+Elements are data only: how each one enters the equations lives in
+``compiler.stamps``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import ClassVar, Union
+
+from .diagnostics import Span
+from .waveforms import Waveform
+
+__all__ = [
+    "Element",
+    "Resistor",
+    "Capacitor",
+    "Inductor",
+    "MutualInductance",
+    "VoltageSource",
+    "CurrentSource",
+    "VCVS",
+    "VCCS",
+    "CCCS",
+    "CCVS",
+    "OpAmp",
+    "SubcircuitCall",
+    "IndependentSource",
+    "ELEMENT_CLASSES",
+]
+
+
+@dataclass(frozen=True)
+class Element:
+    """Base of every element: its name and where its card is."""
+
+    name: str
+    span: Span | None = field(default=None, compare=False, kw_only=True, repr=False)
+
+    kind: ClassVar[str] = "element"
+    value_field: ClassVar[str | None] = None
+
+    @property
+    def nodes(self) -> tuple[str, ...]:
+        """The nodes the element connects, in card order."""
+        raise NotImplementedError
+
+    @property
+    def value(self) -> float | None:
+        """The element's defining number in SI (resistance, capacitance, gain, DC value...)."""
+        return getattr(self, self.value_field) if self.value_field else None
+
+
+@dataclass(frozen=True)
+class _TwoTerminal(Element):
+    n_pos: str
+    n_neg: str
+
+    @property
+    def nodes(self) -> tuple[str, ...]:
+        return (self.n_pos, self.n_neg)
+
+
+@dataclass(frozen=True)
+class Resistor(_TwoTerminal):
+    """``Rname n+ n- resistance`` [ohm]."""
+
+    resistance: float
+    kind: ClassVar[str] = "resistor"
+    value_field: ClassVar[str] = "resistance"
+
+
+@dataclass(frozen=True)
+class Capacitor(_TwoTerminal):
+    """``Cname n+ n- capacitance [IC=v0]`` [F]; ``ic`` is v(n+) - v(n-) at t = 0 [V]."""
+
+    capacitance: float
+    ic: float | None = None
+    kind: ClassVar[str] = "capacitor"
+    value_field: ClassVar[str] = "capacitance"
+
+
+@dataclass(frozen=True)
+class Inductor(_TwoTerminal):
+    """``Lname n+ n- inductance [IC=i0]`` [H]; ``ic`` is the current n+ -> n- at t = 0 [A]."""
+
+    inductance: float
+    ic: float | None = None
+    kind: ClassVar[str] = "inductor"
+    value_field: ClassVar[str] = "inductance"
+
+
+@dataclass(frozen=True)
+class MutualInductance(Element):
+    """``Kname L1 L2 k``: coupling factor k between two inductors, M = k sqrt(L1 L2)."""
+
+    inductor1: str
+    inductor2: str
+    coupling: float
+    kind: ClassVar[str] = "mutual"
+    value_field: ClassVar[str] = "coupling"
+
+    @property
+    def nodes(self) -> tuple[str, ...]:
+        return ()
+
+
+@dataclass(frozen=True)
+class _Source(_TwoTerminal):
+    dc: float = 0.0
+    ac_magnitude: float = 0.0
+    ac_phase: float = 0.0
+    waveform: Waveform | None = None
+    value_field: ClassVar[str] = "dc"
+
+
+@dataclass(frozen=True)
+class VoltageSource(_Source):
+    """``Vname n+ n- [DC] v [AC mag [phase]] [PULSE(...)|SIN(...)|EXP(...)|PWL(...)]``.
+
+    v(n+) - v(n-) = the source value [V]; ``ac_phase`` in degrees. Its current
+    i(V) flows from n+ through the source to n- (SPICE's sign).
+    """
+
+    kind: ClassVar[str] = "vsource"
+
+
+@dataclass(frozen=True)
+class CurrentSource(_Source):
+    """``Iname n+ n- [DC] i [AC mag [phase]] [waveform]``: pushes i [A] from n+ through itself to n-."""
+
+    kind: ClassVar[str] = "isource"
+
+
+IndependentSource = Union[VoltageSource, CurrentSource]
+
+
+@dataclass(frozen=True)
+class VCVS(_TwoTerminal):
+    """``Ename n+ n- nc+ nc- gain``: v(n+, n-) = gain * v(nc+, nc-)."""
+
+    nc_pos: str
+    nc_neg: str
+    gain: float
+    kind: ClassVar[str] = "vcvs"
+    value_field: ClassVar[str] = "gain"
+
+    @property
+    def nodes(self) -> tuple[str, ...]:
+        return (self.n_pos, self.n_neg, self.nc_pos, self.nc_neg)
+
+
+@dataclass(frozen=True)
+class VCCS(_TwoTerminal):
+    """``Gname n+ n- nc+ nc- gm``: current gm * v(nc+, nc-) [A] from n+ through G to n-."""
+
+    nc_pos: str
+    nc_neg: str
+    transconductance: float
+    kind: ClassVar[str] = "vccs"
+    value_field: ClassVar[str] = "transconductance"
+
+    @property
+    def nodes(self) -> tuple[str, ...]:
+        return (self.n_pos, self.n_neg, self.nc_pos, self.nc_neg)
+
+
+@dataclass(frozen=True)
+class CCCS(_TwoTerminal):
+    """``Fname n+ n- vcontrol gain``: current gain * i(vcontrol) from n+ through F to n-."""
+
+    control: str
+    gain: float
+    kind: ClassVar[str] = "cccs"
+    value_field: ClassVar[str] = "gain"
+
+
+@dataclass(frozen=True)
+class CCVS(_TwoTerminal):
+    """``Hname n+ n- vcontrol r``: v(n+, n-) = r * i(vcontrol) [V]; r in ohm."""
+
+    control: str
+    transresistance: float
+    kind: ClassVar[str] = "ccvs"
+    value_field: ClassVar[str] = "transresistance"
+
+
+@dataclass(frozen=True)
+class OpAmp(_TwoTerminal):
+    """``Ename out+ out- opamp in+ in- [A0]`` (netc extension).
+
+    Ideal (a nullor: v(in+) = v(in-), no input current, any output current)
+    when ``gain`` is None; otherwise v(out+, out-) = gain * v(in+, in-).
+    """
+
+    in_pos: str
+    in_neg: str
+    gain: float | None = None
+    kind: ClassVar[str] = "opamp"
+    value_field: ClassVar[str] = "gain"
+
+    @property
+    def nodes(self) -> tuple[str, ...]:
+        return (self.n_pos, self.n_neg, self.in_pos, self.in_neg)
+
+
+@dataclass(frozen=True)
+class SubcircuitCall(Element):
+    """``Xname n1 n2 ... subckt [params: a=1 ...]``: an instance before flattening.
+
+    ``params`` holds the instance's parameter expressions as (name, text)
+    pairs; they are evaluated when the hierarchy is flattened.
+    """
+
+    pins: tuple[str, ...]
+    subckt: str
+    params: tuple[tuple[str, object], ...] = ()
+    kind: ClassVar[str] = "subckt"
+
+    @property
+    def nodes(self) -> tuple[str, ...]:
+        return self.pins
+
+
+ELEMENT_CLASSES: tuple[type[Element], ...] = (
+    Resistor,
+    Capacitor,
+    Inductor,
+    MutualInductance,
+    VoltageSource,
+    CurrentSource,
+    VCVS,
+    VCCS,
+    CCCS,
+    CCVS,
+    OpAmp,
+)
