@@ -60,6 +60,9 @@ class StateSpace:
     sources : the source elements behind ``inputs`` (for responses)
     title : the netlist's title
     notes : remarks about the model worth showing to its reader
+    descriptor : the MNA ``Descriptor`` the model was reduced from, or None
+    state_map : (n, N) sparse matrix giving the physical states from the MNA
+        unknowns, z = state_map @ x (so x~ = z - input_shift u), or None
     """
 
     def __init__(
@@ -79,6 +82,8 @@ class StateSpace:
         sources: tuple[IndependentSource, ...] = (),
         title: str = "",
         notes=(),
+        descriptor=None,
+        state_map=None,
     ):
         self.states = tuple(states)
         self.inputs = tuple(inputs)
@@ -95,6 +100,8 @@ class StateSpace:
         self.sources = tuple(sources)
         self.title = title
         self.notes = tuple(notes)
+        self.descriptor = descriptor
+        self.state_map = state_map
 
     @property
     def shape(self) -> tuple[int, int, int]:
