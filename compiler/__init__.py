@@ -1,0 +1,26 @@
+"""Compiler: Circuit -> models (MNA descriptor, state space, transfer and impedance functions).
+
+The MNA unknowns are the non-ground node voltages, then the currents of
+inductors, voltage sources, E, H and op-amp outputs, in netlist order. The
+state-space model's states are the independent capacitor voltages and
+inductor currents in netlist order (see ``compile_model``).
+"""
+
+from .compile import DENSE_LIMIT, compile_model, is_small, reduce_circuit
+from .descriptor import Descriptor
+from .mna import build_descriptor
+from .model import Elimination, StateSpace
+from .outputs import all_signals, resolve_outputs
+
+__all__ = [
+    "DENSE_LIMIT",
+    "compile_model",
+    "is_small",
+    "reduce_circuit",
+    "Descriptor",
+    "build_descriptor",
+    "Elimination",
+    "StateSpace",
+    "all_signals",
+    "resolve_outputs",
+]

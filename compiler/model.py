@@ -60,6 +60,7 @@ class StateSpace:
     sources : the source elements behind ``inputs`` (for responses)
     title : the netlist's title
     notes : remarks about the model worth showing to its reader
+    diagnostics : warnings the compilation gave (``netlist.Diagnostic``)
     descriptor : the MNA ``Descriptor`` the model was reduced from, or None
     state_map : (n, N) sparse matrix giving the physical states from the MNA
         unknowns, z = state_map @ x (so x~ = z - input_shift u), or None
@@ -82,6 +83,7 @@ class StateSpace:
         sources: tuple[IndependentSource, ...] = (),
         title: str = "",
         notes=(),
+        diagnostics=(),
         descriptor=None,
         state_map=None,
     ):
@@ -100,6 +102,7 @@ class StateSpace:
         self.sources = tuple(sources)
         self.title = title
         self.notes = tuple(notes)
+        self.diagnostics = tuple(diagnostics)
         self.descriptor = descriptor
         self.state_map = state_map
 

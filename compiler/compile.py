@@ -1,0 +1,173 @@
+"""Circuit -> StateSpace: the MNA descriptor reduced to capacitor-voltage and inductor-current states."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from netlist.circuit import Circuit
+from netlist.diagnostics import CircuitError, error
+from netlist.signals import Signal
+
+from .candidates import Candidates, find_candidates
+from .derivatives import ShiftedModel, remove_input_derivatives
+from .descriptor import Descriptor
+from .explain import explain_eliminations
+from .initial import initial_state
+from .mna import assemble_mna
+from .model import StateSpace
+from .reduction import Realization, reduce_dense
+
+__all__ = ["compile_model", "reduce_circuit", "ReducedCircuit", "is_small", "DENSE_LIMIT"]
+
+#: MNA size up to which the dense general reduction is used
+DENSE_LIMIT = 2000
+
+
+def is_small(circuit: Circuit, *, limit: int = DENSE_LIMIT) -> bool:
+    """True when the circuit's MNA system is small enough for dense methods."""
+    from .unknowns import Unknowns
+
+    return Unknowns(circuit).size <= limit
+
+
+@dataclass(frozen=True, eq=False)
+class ReducedCircuit:
+    """Everything the reduction learned: the descriptor, the candidates, the
+    realization with input derivatives, and the model after the change of state."""
+
+    circuit: Circuit
+    descriptor: Descriptor
+    candidates: Candidates
+    realization: Realization
+    shifted: ShiftedModel
+
+    @property
+    def states(self) -> tuple[str, ...]:
+        return tuple(self.candidates.names[i] for i in self.realization.selected)
+
+
+def _rate(descriptor: Descriptor, A: np.ndarray) -> float:
+    """A typical rate of the circuit [1/s]: the largest |eigenvalue| scale, else the pencil's."""
+    if A.size and (norm := np.linalg.norm(A, 2)) > 0:
+        return float(norm)
+    e, a = sp.linalg.norm(descriptor.E), sp.linalg.norm(descriptor.A)
+    return float(a / e) if e > 0 else 1.0
+
+
+def reduce_circuit(circuit: Circuit, outputs: Sequence[str | Signal] | None = None) -> ReducedCircuit:
+    """Reduce ``circuit`` to state equations, keeping input-derivative terms (see ``ReducedCircuit``)."""
+    descriptor, index = assemble_mna(circuit, outputs)
+    candidates = find_candidates(circuit, index)
+    dense = [m.toarray() for m in (descriptor.E, descriptor.A, descriptor.B, candidates.P, descriptor.C, descriptor.F, descriptor.D)]
+    realization = reduce_dense(*dense)
+    try:
+        shifted = remove_input_derivatives(realization, _rate(descriptor, realization.A))
+    except ValueError:
+        raise CircuitError.at(
+            None,
+            "the state equations need second derivatives of the inputs",
+            "use `netc tf` or `netc compile --form descriptor` for this circuit",
+        ) from None
+    return ReducedCircuit(circuit, descriptor, candidates, realization, shifted)
+
+
+def _reject_derivative_outputs(reduced: ReducedCircuit) -> None:
+    """Refuse outputs that need input derivatives, naming each and what works instead."""
+    found = reduced.shifted.derivative_outputs()
+    if not found:
+        return
+    descriptor = reduced.descriptor
+    problems = []
+    for row, terms in sorted(found.items()):
+        signal = descriptor.outputs[row]
+        needs = ", ".join(
+            ("d" if k == 1 else f"d^{k}") + f"{descriptor.inputs[j]}/dt" + ("" if k == 1 else f"^{k}") for j, k in terms
+        )
+        problems.append(
+            error(
+                None,
+                f"the output {signal} depends on {needs}: a capacitor straight across a source (or in a loop of "
+                "capacitors with it) carries C dV/dt, an inductor in series with a current source has L dI/dt; "
+                "(A, B, C, D) cannot express that",
+                f"ask `netc tf` for its transfer function (it is improper), export `--form descriptor`, "
+                f"or choose another output (e.g. a node voltage)",
+            )
+        )
+    raise CircuitError(*problems)
+
+
+def _definitions(reduced: ReducedCircuit) -> tuple[str, ...]:
+    definitions = [reduced.candidates.definitions[i] for i in reduced.realization.selected]
+    shift = reduced.shifted.shift
+    if shift is None:
+        return tuple(definitions)
+    inputs = reduced.descriptor.inputs
+    for i, row in enumerate(shift):
+        terms = "".join(f" {'-' if g > 0 else '+'} {abs(g):.6g} {inputs[j]}" for j, g in enumerate(row) if g != 0)
+        if terms:
+            definitions[i] += f"{terms} (shifted: the model state is the physical one minus input terms)"
+    return tuple(definitions)
+
+
+def compile_model(circuit: Circuit, outputs: Sequence[str | Signal] | None = None) -> StateSpace:
+    """The state-space model of ``circuit``: states are the independent capacitor
+    voltages and inductor currents, in netlist order.
+
+    Parameters
+    ----------
+    circuit : a flattened circuit
+    outputs : signals (``v(n)``, ``v(a,b)``, ``i(X)``); default: the netlist's
+        ``.print``/``.probe``/``.save`` signals, else every node voltage
+
+    Returns
+    -------
+    StateSpace
+        With ``eliminated`` saying which capacitors and inductors are not states
+        and why, ``x0`` from ``IC=``/``.ic``, and ``input_shift`` when a source
+        in a capacitor loop or inductor cutset required a change of state.
+
+    Raises
+    ------
+    CircuitError
+        When an output needs input derivatives (it names them and what works
+        instead), or the circuit has no unique solution.
+
+    References
+    ----------
+    P. R. Bryant, "The order of complexity of electrical networks", 1959.
+    """
+    reduced = reduce_circuit(circuit, outputs)
+    _reject_derivative_outputs(reduced)
+    real, shifted, candidates, descriptor = reduced.realization, reduced.shifted, reduced.candidates, reduced.descriptor
+    eliminated = explain_eliminations(circuit, candidates, real.selected, real.K, real.J, descriptor.inputs)
+    x0, warnings = initial_state(circuit, candidates, real.selected, real.K, real.J[0], descriptor.dc_inputs())
+    notes = []
+    if shifted.shift is not None:
+        notes.append(
+            "a source sits in a capacitor loop or an inductor cutset: the states are shifted, "
+            "x~ = x - input_shift u, to remove the input derivative from x' = A x + B u + B1 u'; "
+            "a transient starts from x~(0) = x0 - input_shift u(0)"
+        )
+    return StateSpace(
+        shifted.A,
+        shifted.B,
+        shifted.C,
+        shifted.D[0],
+        states=reduced.states,
+        inputs=descriptor.inputs,
+        outputs=descriptor.outputs,
+        x0=x0,
+        eliminated=eliminated,
+        definitions=_definitions(reduced),
+        input_shift=shifted.shift,
+        sources=descriptor.sources,
+        title=circuit.title,
+        notes=notes,
+        diagnostics=warnings,
+        descriptor=descriptor,
+        state_map=sp.csr_array(candidates.P[list(real.selected)]),
+    )

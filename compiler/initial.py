@@ -1,0 +1,72 @@
+"""The initial state x0 from ``IC=`` and ``.ic``, made consistent with capacitor loops and inductor cutsets."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from netlist import elements as el
+from netlist.circuit import GROUND, Circuit
+from netlist.diagnostics import Diagnostic, warning
+
+from .candidates import Candidates, state_name
+
+__all__ = ["initial_conditions", "initial_state"]
+
+
+def initial_conditions(circuit: Circuit, candidates: Candidates) -> dict[int, float]:
+    """Candidate index -> its initial value: the element's ``IC=``, else for a
+    capacitor the difference of its nodes' ``.ic`` voltages (ground is 0)."""
+    node_ic = {GROUND: 0.0}
+    node_ic.update({ic.node.lower(): ic.voltage for ic in circuit.initial_conditions})
+    values = {}
+    for i, e in enumerate(candidates.elements):
+        if e.ic is not None:
+            values[i] = e.ic
+        elif isinstance(e, el.Capacitor) and e.n_pos.lower() in node_ic and e.n_neg.lower() in node_ic:
+            values[i] = node_ic[e.n_pos.lower()] - node_ic[e.n_neg.lower()]
+    return values
+
+
+def initial_state(
+    circuit: Circuit,
+    candidates: Candidates,
+    selected: Sequence[int],
+    K: np.ndarray,
+    J0: np.ndarray,
+    u0: np.ndarray,
+    *,
+    rtol: float = 1e-9,
+) -> tuple[np.ndarray, tuple[Diagnostic, ...]]:
+    """The physical initial state z0 and any warning about inconsistent initial conditions.
+
+    Each candidate obeys q = K z + J0 u. When the given values contradict
+    that (two parallel capacitors with different ``IC=``), z0 minimizes the
+    capacitance- and inductance-weighted misfit, which is charge (flux)
+    conservation, and among such states stays closest to the values given
+    for the states themselves.
+    """
+    given = initial_conditions(circuit, candidates)
+    z0 = np.array([given.get(i, 0.0) for i in selected], dtype=float)
+    others = [i for i in given if i not in set(selected)]
+    if not others:
+        return z0, ()
+    targets = np.array([given[i] for i in others]) - J0[others] @ u0
+    predicted = K[others] @ z0
+    if np.allclose(predicted, targets, rtol=rtol, atol=1e-12):
+        return z0, ()
+    rows = sorted(given)
+    weights = np.sqrt(np.abs([candidates.elements[i].value for i in rows]))
+    system = K[rows] * weights[:, None]
+    misfit = (np.array([given[i] for i in rows]) - J0[rows] @ u0 - K[rows] @ z0) * weights
+    delta = np.linalg.lstsq(system, misfit, rcond=None)[0]
+    z0 = z0 + delta
+    names = ", ".join(candidates.elements[i].name for i in rows)
+    values = ", ".join(f"{state_name(candidates.elements[i])}(0) = {z:.6g}" for i, z in zip(selected, z0))
+    span = candidates.elements[others[0]].span
+    message = (
+        f"the initial conditions of {names} contradict each other (they are tied by a capacitor loop "
+        f"or an inductor cutset); projected onto a consistent state by charge/flux conservation: {values}"
+    )
+    return z0, (warning(span, message, "give IC= only to the capacitors and inductors that are states"),)

@@ -1,0 +1,96 @@
+"""Assemble the sparse MNA descriptor of a circuit from the element stamps."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import scipy.sparse as sp
+
+from netlist import elements as el
+from netlist.circuit import Circuit
+from netlist.diagnostics import CircuitError, error
+from netlist.signals import Signal
+
+from .descriptor import Descriptor
+from .outputs import output_matrices, resolve_outputs
+from .stamps import Stamp, stamp_all
+from .unknowns import Unknowns
+
+__all__ = ["build_descriptor", "assemble_mna", "assemble"]
+
+
+def _check_values(circuit: Circuit) -> None:
+    """Reject the values no linear model can hold (a zero resistance)."""
+    problems = [
+        error(e.span, f"{e.name} has zero resistance", f"use a 0 V voltage source for a short: V{e.name} {e.n_pos} {e.n_neg} 0")
+        for e in circuit.elements
+        if isinstance(e, el.Resistor) and e.resistance == 0
+    ]
+    problems += [
+        error(e.span, f"{e.name} has a non-finite value")
+        for e in circuit.elements
+        if e.value is not None and not np.isfinite(e.value)
+    ]
+    if problems:
+        raise CircuitError(*problems)
+
+
+def assemble(triplets: list, shape: tuple[int, int]) -> sp.csr_array:
+    """Sum COO triplets into a CSR array, dropping ground rows and columns (index < 0)."""
+    if not triplets:
+        return sp.csr_array(shape, dtype=float)
+    rows = np.concatenate([t[0] for t in triplets])
+    cols = np.concatenate([t[1] for t in triplets])
+    vals = np.concatenate([t[2] for t in triplets])
+    keep = (rows >= 0) & (cols >= 0)
+    matrix = sp.coo_array((vals[keep], (rows[keep], cols[keep])), shape=shape).tocsr()
+    matrix.sum_duplicates()
+    return matrix
+
+
+def build_descriptor(circuit: Circuit, outputs: Sequence[str | Signal] | None = None) -> Descriptor:
+    """The sparse descriptor  E x' = A x + B u,  y = C x + F x' + D u  of ``circuit``.
+
+    Parameters
+    ----------
+    circuit : a flattened circuit (``netc.load`` / ``netc.parse``)
+    outputs : signals ``v(n)``, ``v(a,b)``, ``i(X)``; default: the netlist's
+        ``.print``/``.probe``/``.save`` signals, else every node voltage
+
+    Raises
+    ------
+    CircuitError
+        For an unknown output signal or a value no linear model can hold.
+
+    References
+    ----------
+    C.-W. Ho, A. E. Ruehli, P. A. Brennan, "The modified nodal approach to
+    network analysis", IEEE Trans. Circuits Syst. 22(6), 1975.
+    """
+    return assemble_mna(circuit, outputs)[0]
+
+
+def assemble_mna(circuit: Circuit, outputs: Sequence[str | Signal] | None) -> tuple[Descriptor, Unknowns]:
+    """The descriptor of ``circuit`` and the numbering of its unknowns."""
+    _check_values(circuit)
+    index = Unknowns(circuit)
+    signals = resolve_outputs(circuit, outputs)
+    stamp: Stamp = stamp_all(index, circuit.elements)
+    n, m = index.size, len(index.sources)
+    G = assemble(stamp.G, (n, n))
+    C, F, D = output_matrices(signals, index)
+    descriptor = Descriptor(
+        E=assemble(stamp.C, (n, n)),
+        A=sp.csr_array(-G),
+        B=assemble(stamp.b, (n, m)),
+        C=C,
+        F=F,
+        D=D,
+        unknowns=index.names,
+        inputs=index.inputs,
+        outputs=tuple(str(s) for s in signals),
+        sources=index.sources,
+        title=circuit.title,
+    )
+    return descriptor, index

@@ -1,0 +1,83 @@
+"""The numbering of MNA unknowns and inputs for one circuit."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from netlist import elements as el
+from netlist.circuit import GROUND, Circuit
+
+__all__ = ["Unknowns", "GROUND_INDEX", "BRANCH_KINDS"]
+
+#: the index ground maps to; stamps drop entries in its row or column
+GROUND_INDEX = -1
+
+#: element classes whose current is an MNA unknown
+BRANCH_KINDS = (el.Inductor, el.VoltageSource, el.VCVS, el.CCVS, el.OpAmp)
+
+
+class Unknowns:
+    """Indices of the unknowns x and inputs u of a circuit's MNA equations.
+
+    x holds the non-ground node voltages in the circuit's node order, then
+    the currents of inductors, voltage sources, E, H and op-amp outputs in
+    netlist order. u holds the independent sources in netlist order.
+    """
+
+    def __init__(self, circuit: Circuit):
+        self.circuit = circuit
+        self._node = {node.lower(): i for i, node in enumerate(circuit.nodes)}
+        self._node[GROUND] = GROUND_INDEX
+        self._node["gnd"] = GROUND_INDEX
+        n = len(circuit.nodes)
+        branch_elements = [e for e in circuit.elements if isinstance(e, BRANCH_KINDS)]
+        self._branch = {e.name.lower(): n + j for j, e in enumerate(branch_elements)}
+        self.sources: tuple[el.IndependentSource, ...] = tuple(
+            e for e in circuit.elements if isinstance(e, (el.VoltageSource, el.CurrentSource))
+        )
+        self._input = {e.name.lower(): j for j, e in enumerate(self.sources)}
+        self.names: tuple[str, ...] = tuple(f"v({node})" for node in circuit.nodes) + tuple(
+            f"i({e.name})" for e in branch_elements
+        )
+
+    @property
+    def size(self) -> int:
+        return len(self.names)
+
+    @property
+    def node_count(self) -> int:
+        return len(self.circuit.nodes)
+
+    @property
+    def inputs(self) -> tuple[str, ...]:
+        return tuple(s.name for s in self.sources)
+
+    def node(self, name: str) -> int:
+        """Index of node ``name`` (GROUND_INDEX for ground); KeyError when there is none."""
+        return self._node[name.lower()]
+
+    def branch(self, name: str) -> int:
+        """Index of the current unknown of element ``name``; KeyError when it has none."""
+        return self._branch[name.lower()]
+
+    def has_branch(self, name: str) -> bool:
+        return name.lower() in self._branch
+
+    def input(self, name: str) -> int:
+        """Column of source ``name`` in B; KeyError when it is not a source."""
+        return self._input[name.lower()]
+
+    def nodes(self, elements: Sequence[el.Element], attribute: str) -> np.ndarray:
+        """Indices of the node each element names in ``attribute`` (e.g. ``"n_pos"``)."""
+        lookup = self._node
+        return np.fromiter((lookup[getattr(e, attribute).lower()] for e in elements), dtype=np.int64, count=len(elements))
+
+    def branches(self, elements: Sequence[el.Element]) -> np.ndarray:
+        lookup = self._branch
+        return np.fromiter((lookup[e.name.lower()] for e in elements), dtype=np.int64, count=len(elements))
+
+    def inputs_of(self, elements: Sequence[el.Element]) -> np.ndarray:
+        lookup = self._input
+        return np.fromiter((lookup[e.name.lower()] for e in elements), dtype=np.int64, count=len(elements))
