@@ -8,9 +8,11 @@ inductor currents in netlist order (see ``compile_model``).
 
 from .compile import DENSE_LIMIT, compile_model, is_small, reduce_circuit
 from .descriptor import Descriptor
+from .functions import admittance, impedance, transfer_functions, transfer_impedance
 from .mna import build_descriptor
 from .model import Elimination, StateSpace
 from .outputs import all_signals, resolve_outputs
+from .transfer import TransferFunction
 
 __all__ = [
     "DENSE_LIMIT",
@@ -18,6 +20,11 @@ __all__ = [
     "is_small",
     "reduce_circuit",
     "Descriptor",
+    "admittance",
+    "impedance",
+    "transfer_functions",
+    "transfer_impedance",
+    "TransferFunction",
     "build_descriptor",
     "Elimination",
     "StateSpace",

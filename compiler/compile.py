@@ -19,6 +19,7 @@ from .explain import explain_eliminations
 from .initial import initial_state
 from .mna import assemble_mna
 from .model import StateSpace
+from .normal_tree import topological_states
 from .reduction import Realization, reduce_dense
 
 __all__ = ["compile_model", "reduce_circuit", "ReducedCircuit", "is_small", "DENSE_LIMIT"]
@@ -51,11 +52,10 @@ class ReducedCircuit:
 
 
 def _rate(descriptor: Descriptor, A: np.ndarray) -> float:
-    """A typical rate of the circuit [1/s]: the largest |eigenvalue| scale, else the pencil's."""
-    if A.size and (norm := np.linalg.norm(A, 2)) > 0:
-        return float(norm)
+    """A typical rate of the circuit [1/s]: the larger of ||A|| and the MNA pencil's ||A|| / ||E||."""
     e, a = sp.linalg.norm(descriptor.E), sp.linalg.norm(descriptor.A)
-    return float(a / e) if e > 0 else 1.0
+    pencil = float(a / e) if e > 0 else 1.0
+    return max(float(np.linalg.norm(A, 2)) if A.size else 0.0, pencil)
 
 
 def reduce_circuit(circuit: Circuit, outputs: Sequence[str | Signal] | None = None) -> ReducedCircuit:
@@ -63,7 +63,7 @@ def reduce_circuit(circuit: Circuit, outputs: Sequence[str | Signal] | None = No
     descriptor, index = assemble_mna(circuit, outputs)
     candidates = find_candidates(circuit, index)
     dense = [m.toarray() for m in (descriptor.E, descriptor.A, descriptor.B, candidates.P, descriptor.C, descriptor.F, descriptor.D)]
-    realization = reduce_dense(*dense)
+    realization = reduce_dense(*dense, eligible=topological_states(circuit, candidates))
     try:
         shifted = remove_input_derivatives(realization, _rate(descriptor, realization.A))
     except ValueError:

@@ -21,27 +21,9 @@ from netlist.circuit import Circuit
 
 from .candidates import Candidates, state_name
 from .model import Elimination
+from .normal_tree import current_branches, voltage_branches
 
 __all__ = ["explain_eliminations"]
-
-
-def _voltage_branches(element: el.Element):
-    """The (name, a, b) branches of ``element`` that fix a voltage."""
-    if isinstance(element, (el.VoltageSource, el.VCVS, el.CCVS)):
-        yield element.name, element.n_pos, element.n_neg
-    elif isinstance(element, el.OpAmp):
-        if element.gain is None:
-            yield f"the input of {element.name}", element.in_pos, element.in_neg
-        else:
-            yield element.name, element.n_pos, element.n_neg
-
-
-def _current_branches(element: el.Element):
-    """The (name, a, b) branches of ``element`` that fix a current (zero included)."""
-    if isinstance(element, (el.CurrentSource, el.CCCS, el.VCCS)):
-        yield element.name, element.n_pos, element.n_neg
-    if isinstance(element, el.OpAmp):
-        yield f"the input of {element.name}", element.in_pos, element.in_neg
 
 
 def _key(node: str) -> str:
@@ -69,7 +51,7 @@ def _cutset_finder(circuit: Circuit):
     current = {}
     merged = nx.Graph()
     for element in circuit.elements:
-        branches = list(_current_branches(element))
+        branches = list(current_branches(element))
         if isinstance(element, el.Inductor):
             branches = [(element.name, element.n_pos, element.n_neg)]
         for name, a, b in branches:
@@ -139,7 +121,7 @@ def explain_eliminations(
         if isinstance(e, el.Capacitor):
             voltage_graph.add_edge(_key(e.n_pos), _key(e.n_neg), key=e.name)
     for element in circuit.elements:
-        for name, a, b in _voltage_branches(element):
+        for name, a, b in voltage_branches(element):
             voltage_graph.add_edge(_key(a), _key(b), key=name)
     cutset = _cutset_finder(circuit)
     reasons = {}

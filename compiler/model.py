@@ -141,6 +141,30 @@ class StateSpace:
             data["input_shift"] = (shift.toarray() if sp.issparse(shift) else shift).tolist()
         return data
 
+    def to_scipy(self):
+        """A ``scipy.signal.StateSpace`` (dense) with the same matrices; scipy keeps no names."""
+        import scipy.signal
+
+        return scipy.signal.StateSpace(*self.dense())
+
+    def to_control(self):
+        """A python-control ``StateSpace`` with the state, input and output names.
+
+        python-control refuses ``.`` in names; it is written ``:`` (see
+        ``compiler.exporters.names``).
+        """
+        import control
+
+        from .exporters.names import control_name
+
+        return control.ss(
+            *self.dense(),
+            states=[control_name(s) for s in self.states],
+            inputs=[control_name(s) for s in self.inputs],
+            outputs=[control_name(s) for s in self.outputs],
+            name=control_name(self.title) if self.title else None,
+        )
+
     def __repr__(self) -> str:
         n, m, p = self.shape
         return f"<StateSpace {self.title!r}: {n} states, {m} inputs, {p} outputs>"

@@ -113,18 +113,29 @@ def reduce_pencil(E, A, B, *, rtol):
         W, s2, Zt = la.svd(G2)
         if _rank(s2, rtol) < G2.shape[0]:
             raise _singular("the algebraic equations are dependent")
-        null = Zt[G2.shape[0]:].T
+        null = _denoise(Zt[G2.shape[0]:].T)
         solve = _particular_solver(G2, W, s2, Zt, Zt_kernel=la.null_space(F1, rcond=rtol), rtol=rtol)
         particular = [solve(h) for h in H2]
         order = len(H) + 1
         H1, particular, Xp = _pad(H1, order), _pad(particular, order), _pad(X, order)
-        H = [H1[k] - G1 @ particular[k] + (F1 @ particular[k - 1] if k else 0) for k in range(order)]
-        X = [Xp[k] - V @ particular[k] for k in range(order)]
-        E, A, V = F1 @ null, G1 @ null, V @ null
+        H = [
+            _combine((H1[k],), (-G1, particular[k]), *([(F1, particular[k - 1])] if k else []))
+            for k in range(order)
+        ]
+        X = [_combine((Xp[k],), (-V, particular[k])) for k in range(order)]
+        E, A, V = _combine((F1, null)), _combine((G1, null)), _combine((V, null))
     if E.shape[0] == 0:
         return V, X, np.zeros((0, 0)), [h[:0] for h in H]
-    lu = la.lu_factor(E)
-    return V, X, la.lu_solve(lu, A), [la.lu_solve(lu, h) for h in H]
+    inverse = la.inv(E)
+    return V, X, _combine((inverse, A)), [_combine((inverse, h)) for h in H]
+
+
+def _denoise(basis: np.ndarray, *, rtol: float = 1e-14) -> np.ndarray:
+    """An orthonormal basis with its rounding-level entries set to zero, so that
+    structural zeros (a current fixed by a source) stay exactly zero downstream."""
+    basis = basis.copy()
+    basis[np.abs(basis) <= rtol] = 0.0
+    return basis
 
 
 def _particular_solver(G2, W, s2, Zt, *, Zt_kernel, rtol):
@@ -156,31 +167,39 @@ def _particular_solver(G2, W, s2, Zt, *, Zt_kernel, rtol):
     return solve
 
 
-def select_states(T: np.ndarray, *, rtol: float) -> tuple[int, ...]:
-    """Greedily pick, in order, the rows of T that are independent of the rows picked before."""
+def select_states(T: np.ndarray, scale: np.ndarray, eligible: np.ndarray, *, rtol: float) -> tuple[int, ...]:
+    """Greedily pick, in order, the eligible rows of T independent of the rows picked before.
+
+    A row counts as independent when its component outside the span of the
+    picked rows exceeds ``rtol`` times ``scale`` (the size of the candidate's
+    own row in P): rounding noise in a row that is really zero never passes.
+    """
     basis: list[np.ndarray] = []
     chosen = []
     for i, row in enumerate(T):
-        norm = np.linalg.norm(row)
-        if norm == 0 or len(basis) == T.shape[1]:
+        if not eligible[i] or len(basis) == T.shape[1]:
             continue
-        residual = row / norm
+        residual = row.copy()
         for _ in range(2):  # twice is enough (Kahan's re-orthogonalization)
             for b in basis:
                 residual = residual - (b @ residual) * b
-        if np.linalg.norm(residual) > rtol:
-            basis.append(residual / np.linalg.norm(residual))
+        norm = np.linalg.norm(residual)
+        if norm > rtol * scale[i]:
+            basis.append(residual / norm)
             chosen.append(i)
     return tuple(chosen)
 
 
-def reduce_dense(E, A, B, P, C, F, D, *, rtol: float = 1e-10, select_rtol: float = 1e-8) -> Realization:
+def reduce_dense(
+    E, A, B, P, C, F, D, *, eligible=None, rtol: float = 1e-10, select_rtol: float = 1e-8
+) -> Realization:
     """State equations of a descriptor in the candidate states q = P x.
 
     Parameters
     ----------
     E, A : (N, N) arrays;  B : (N, m);  P : (q, N) candidates;
     C, F : (p, N), D : (p, m) outputs  y = C x + F x' + D u
+    eligible : (q,) bool, the candidates topology allows as states (default all)
     rtol : relative tolerance of the rank decisions (after equilibration)
     select_rtol : how independent a candidate must be to become a state
     """
@@ -191,33 +210,46 @@ def reduce_dense(E, A, B, P, C, F, D, *, rtol: float = 1e-10, select_rtol: float
     V, X, Az, Bz = reduce_pencil(Es, As, Bs, rtol=rtol)
     n = Az.shape[0]
     T = Ps @ V
-    selected = select_states(T, rtol=select_rtol)
+    eligible = np.ones(len(P), bool) if eligible is None else np.asarray(eligible, bool)
+    selected = select_states(T, np.linalg.norm(Ps, axis=1), eligible, rtol=select_rtol)
     if len(selected) != n:
         raise _singular(f"{n} independent dynamic modes but {len(selected)} independent capacitor/inductor states")
     Ts = T[list(selected)]
-    lu = la.lu_factor(Ts) if n else None
-
-    def right_solve(M):  # M Ts^-1
-        return la.lu_solve(lu, M.T, trans=1).T if n else np.zeros((M.shape[0], 0))
-
+    Tinv = la.inv(Ts) if n else np.zeros((0, 0))
     order = len(Bz)
-    Z = [Ps[list(selected)] @ Xk for Xk in X]  # z = Ts zeta + sum Z_k u^(k)
-    Ar = right_solve(Ts @ Az)
-    B_out = [Ts @ Bz[k] - Ar @ Z[k] + (Z[k - 1] if k else 0) for k in range(order)]
+    Z = [_combine((Ps[list(selected)], Xk)) for Xk in X]  # z = Ts zeta + sum Z_k u^(k)
+    Vz = _combine((V, Tinv))  # x = Vz z + sum Xz_k u^(k)
+    VAz = _combine((V, Az, Tinv))  # x' = VAz z + sum_k (V Bz_k - VAz Z_k) u^(k) + sum_k X_k u^(k+1)
+    Ar = _combine((Ts, Az, Tinv))
+    B_out = [_combine((Ts, Bz[k]), (-Ar, Z[k]), *([(Z[k - 1],)] if k else [])) for k in range(order)]
     B_out.append(Z[order - 1])
-    Vz = right_solve(V)  # x = Vz z + sum Xz_k u^(k)
-    Xz = [X[k] - Vz @ Z[k] for k in range(order)]
-    # x' = V Az Ts^-1 z + sum_k (V Bz_k - V Az Ts^-1 Z_k) u^(k) + sum_k X_k u^(k+1)
-    VAz = V @ right_solve(Az) if n else np.zeros((V.shape[0], 0))
-    Cr = Cs @ Vz + Fs @ VAz
+    Xz = [_combine((X[k],), (-Vz, Z[k])) for k in range(order)]
+    Cr = _combine((Cs, Vz), (Fs, VAz))
     D_out = [
-        Cs @ Xz[k] + Fs @ (V @ Bz[k] - VAz @ Z[k]) + (Fs @ X[k - 1] if k else 0) + (D if k == 0 else 0)
+        _combine((Cs, Xz[k]), (Fs, V, Bz[k]), (-Fs, VAz, Z[k]), *([(Fs, X[k - 1])] if k else [(D,)]))
         for k in range(order)
     ]
-    D_out.append(Fs @ X[order - 1])
-    K = Ps @ Vz
-    J = [Ps @ Xz[k] for k in range(order)]
+    D_out.append(_combine((Fs, X[order - 1])))
+    K = _combine((Ps, Vz))
+    J = [_combine((Ps, Xz[k])) for k in range(order)]
     return Realization(selected, Ar, _trim(B_out), Cr, _trim(D_out), K, _trim(J))
+
+
+def _combine(*terms: tuple[np.ndarray, ...], rtol: float = 1e-12) -> np.ndarray:
+    """The sum of the matrix products in ``terms``, with cancellation noise set to zero.
+
+    An entry is kept only when it exceeds ``rtol`` times the same sum taken
+    over absolute values: what exact cancellation (a balanced bridge, a
+    state the input cannot reach) leaves behind is rounding, not signal.
+    """
+    value = sum(np.linalg.multi_dot(t) if len(t) > 2 else (t[0] @ t[1] if len(t) == 2 else t[0]) for t in terms)
+    bound = sum(
+        np.linalg.multi_dot([np.abs(f) for f in t]) if len(t) > 2 else (np.abs(t[0]) @ np.abs(t[1]) if len(t) == 2 else np.abs(t[0]))
+        for t in terms
+    )
+    value = np.array(value, dtype=float)
+    value[np.abs(value) <= rtol * bound] = 0.0
+    return value
 
 
 def _trim(terms: list[np.ndarray]) -> tuple[np.ndarray, ...]:

@@ -1,0 +1,142 @@
+"""Transfer functions of a circuit for every (input, output) pair, and impedances between nodes."""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+
+import numpy as np
+import scipy.linalg as la
+
+from netlist import elements as el
+from netlist.circuit import GROUND, Circuit
+from netlist.diagnostics import CircuitError
+from netlist.signals import Signal
+
+from .compile import reduce_circuit
+from .outputs import _closest
+from .siso import siso_transfer
+from .transfer import TransferFunction
+
+__all__ = ["transfer_functions", "impedance", "admittance", "transfer_impedance"]
+
+
+def _input_columns(circuit: Circuit, names: tuple[str, ...], inputs: Sequence[str] | None) -> list[int]:
+    if not names:
+        raise CircuitError.at(
+            None,
+            "the circuit has no independent sources, so it has no transfer functions",
+            "add a source (e.g. V1 in 0 AC 1), or ask for an impedance: netc impedance FILE NODE",
+        )
+    if inputs is None:
+        return list(range(len(names)))
+    lookup = {name.lower(): j for j, name in enumerate(names)}
+    columns = []
+    for name in inputs:
+        if name.lower() not in lookup:
+            raise CircuitError.at(None, f"{name!r} is not an independent source of the circuit", _closest(name, names))
+        columns.append(lookup[name.lower()])
+    return columns
+
+
+def transfer_functions(
+    circuit: Circuit, inputs: Sequence[str] | None = None, outputs: Sequence[str | Signal] | None = None
+) -> list[TransferFunction]:
+    """H(s) from each input to each output, inputs outermost, exact and minimal.
+
+    Parameters
+    ----------
+    circuit : a flattened circuit
+    inputs : independent source names (default: all, in netlist order)
+    outputs : signals (default: the netlist's ``.print``/``.probe``, else every node voltage)
+
+    Outputs that ``compile`` must refuse because they need input derivatives
+    (a capacitor current driven by a voltage source) have improper transfer
+    functions here, their polynomial part kept.
+
+    Examples
+    --------
+    >>> import netc
+    >>> ckt = netc.parse("rc\\nV1 1 0 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n")
+    >>> [h.den.tolist() for h in netc.transfer_functions(ckt, outputs=["v(2)"])]
+    [[1.0, 1000.0]]
+    """
+    reduced = reduce_circuit(circuit, outputs)
+    model, descriptor = reduced.shifted, reduced.descriptor
+    columns = _input_columns(circuit, descriptor.inputs, inputs)
+    modes = la.eigvals(model.A) if model.A.size else np.zeros(0, complex)
+    return [
+        siso_transfer(
+            model.A,
+            model.B[:, j],
+            model.C[i],
+            [Dk[i, j] for Dk in model.D],
+            input=descriptor.inputs[j],
+            output=descriptor.outputs[i],
+            modes=modes,
+        )
+        for j in columns
+        for i in range(len(descriptor.outputs))
+    ]
+
+
+def _node(circuit: Circuit, name: str) -> str:
+    try:
+        return circuit.node(name)
+    except KeyError:
+        raise CircuitError.at(None, f"there is no node {name!r}", _closest(name, circuit.nodes)) from None
+
+
+def _test_source_name(circuit: Circuit) -> str:
+    name = "Itest"
+    while circuit.has_element(name):
+        name += "_"
+    return name
+
+
+def transfer_impedance(circuit: Circuit, port_in: tuple[str, str], port_out: tuple[str, str]) -> TransferFunction:
+    """V(port_out) / I(port_in) with every independent source zeroed (V short, I open).
+
+    The test current enters the circuit at ``port_in[0]`` and leaves at ``port_in[1]``.
+    """
+    a, b = (_node(circuit, n) for n in port_in)
+    c, d = (_node(circuit, n) for n in port_out)
+    if a == b:
+        raise CircuitError.at(None, f"the port {a}-{b} is one node; give two different nodes")
+    name = _test_source_name(circuit)
+    probe = el.CurrentSource(name, b, a, ac_magnitude=1.0)
+    zeroed = tuple(
+        dataclasses.replace(e, dc=0.0, ac_magnitude=0.0, waveform=None)
+        if isinstance(e, (el.VoltageSource, el.CurrentSource))
+        else e
+        for e in circuit.elements
+    )
+    probed = dataclasses.replace(circuit, elements=zeroed + (probe,), outputs=())
+    signal = f"v({c},{d})" if d != GROUND else f"v({c})"
+    (tf,) = transfer_functions(probed, inputs=[name], outputs=[signal])
+    tf.input = f"I({a},{b})"
+    tf.output = f"V({c},{d})"
+    return tf
+
+
+def impedance(circuit: Circuit, node: str, node2: str = GROUND) -> TransferFunction:
+    """The driving-point impedance Z(s) between ``node`` and ``node2``, every source zeroed.
+
+    Examples
+    --------
+    >>> import netc
+    >>> ckt = netc.parse("rl\\nR1 1 0 2\\nL1 1 0 1\\n")
+    >>> z = netc.impedance(ckt, "1")
+    >>> z.num.tolist(), z.den.tolist()
+    ([2.0, 0.0], [1.0, 2.0])
+    """
+    return transfer_impedance(circuit, (node, node2), (node, node2))
+
+
+def admittance(circuit: Circuit, node: str, node2: str = GROUND) -> TransferFunction:
+    """Y(s) = 1 / Z(s) between ``node`` and ``node2``."""
+    z = impedance(circuit, node, node2)
+    if z.gain == 0:
+        raise CircuitError.at(None, f"the impedance between {node} and {node2} is zero (a short): no admittance")
+    y = TransferFunction(z.poles, z.zeros, 1.0 / z.gain, input=z.output, output=z.input)
+    return y

@@ -1,0 +1,93 @@
+"""One transfer function from one input column and one output row of a state-space model."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import scipy.linalg as la
+
+from .minimal import minimal_realization
+from .transfer import TransferFunction
+from .zeros import improper_zeros
+
+__all__ = ["siso_transfer", "evaluate"]
+
+
+def evaluate(A, b, c, d: Sequence[float], s: complex) -> complex:
+    """c (sI - A)^-1 b + d[0] + d[1] s + ... at one complex s."""
+    value = complex(sum(dk * s**k for k, dk in enumerate(d)))
+    if A.shape[0]:
+        value += complex(c @ la.solve(s * np.eye(A.shape[0]) - A, b.astype(complex)))
+    return value
+
+
+def _probe_points(scale: float) -> list[complex]:
+    return [scale * w for w in (0.731 + 1.137j, 1.913 + 0.419j, 0.217 + 2.71j, 3.3 + 3.1j)]
+
+
+def _away(points: list[complex], roots: np.ndarray) -> complex:
+    """The point farthest, relatively, from every root."""
+    if roots.size == 0:
+        return points[0]
+    return max(points, key=lambda s: np.min(np.abs(s - roots)) / abs(s))
+
+
+def _cancel(zeros: np.ndarray, poles: np.ndarray, scale: float, rtol: float) -> tuple[np.ndarray, np.ndarray]:
+    """Remove pole-zero pairs that coincide within ``rtol`` (relative, floored at the circuit's scale)."""
+    zeros, poles = list(zeros), list(poles)
+    for z in list(zeros):
+        if not poles:
+            break
+        distances = [abs(z - p) for p in poles]
+        k = int(np.argmin(distances))
+        if distances[k] <= rtol * max(abs(z), abs(poles[k])) + 1e-12 * scale:
+            zeros.remove(z)
+            poles.pop(k)
+    return np.array(zeros, complex), np.array(poles, complex)
+
+
+def siso_transfer(
+    A: np.ndarray,
+    b: np.ndarray,
+    c: np.ndarray,
+    d: Sequence[float],
+    *,
+    input: str = "",
+    output: str = "",
+    modes=None,
+    rtol: float = 1e-10,
+    cancel_rtol: float = 1e-7,
+) -> TransferFunction:
+    """H(s) = c (sI - A)^-1 b + d[0] + d[1] s + ..., exact and minimal.
+
+    Parameters
+    ----------
+    A : (n, n);  b : (n,);  c : (n,);  d : feedthrough coefficients of s^0, s^1, ...
+    input, output : names carried by the result
+    modes : the eigenvalues of the whole model, for asymptotic stability
+    rtol : rank tolerance of the minimal realization and zero deflation
+    cancel_rtol : how close a zero and a pole must be to cancel
+    """
+    A, b, c = np.asarray(A, float), np.asarray(b, float).ravel(), np.asarray(c, float).ravel()
+    d = [float(x) for x in d] or [0.0]
+    while len(d) > 1 and d[-1] == 0:
+        d.pop()
+    Am, bm, cm = minimal_realization(A, b[:, None], c[None, :], rtol=rtol)
+    bm, cm = bm.ravel(), cm.ravel()
+    poles = la.eigvals(Am) if Am.size else np.zeros(0, complex)
+    scale = max(np.abs(poles).max(initial=0.0), np.linalg.norm(A) if A.size else 0.0, 1e-300)
+    if not poles.size and not any(d):
+        return TransferFunction([], [], 0.0, input=input, output=output, modes=modes)
+    probe = scale if poles.size else 1.0
+    reference = abs(evaluate(Am, bm, cm, d, _probe_points(probe)[0]))
+    shift = next(  # a real shift a with H(-a) clearly nonzero: dividing by (s + a)^K moves no zero
+        (w for w in (1.37 * probe, 2.91 * probe, 0.53 * probe) if abs(evaluate(Am, bm, cm, d, -w)) > 1e-6 * reference),
+        1.37 * probe,
+    )
+    zeros = improper_zeros(Am, bm, cm, d, shift=shift, rtol=rtol)
+    zeros, poles = _cancel(zeros, poles, scale, cancel_rtol)
+    s = _away(_probe_points(probe), np.concatenate([zeros, poles]))
+    shape = np.prod(s - zeros) / np.prod(s - poles)
+    gain = evaluate(A, b, c, d, s) / shape
+    return TransferFunction(zeros, poles, float(gain.real), input=input, output=output, modes=modes)

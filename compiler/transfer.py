@@ -1,0 +1,234 @@
+"""Transfer functions H(s) = gain * prod(s - z) / prod(s - p): poles, zeros, gain and what they say.
+
+Poles are the eigenvalues of a minimal realization, zeros come from the
+orthogonal deflation of the system pencil (``compiler.zeros``), and the gain
+from one evaluation of the exact model: never from polynomial coefficients
+of ss2tf, which invent zeros and lose accuracy. Polynomials are in
+descending powers of s with a monic denominator.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["TransferFunction", "group_roots"]
+
+
+def _snap(roots: np.ndarray, tol: float) -> np.ndarray:
+    """Real roots made exactly real and complex roots paired with their exact conjugates."""
+    roots = np.asarray(roots, dtype=complex).ravel()
+    scale = np.maximum(np.abs(roots), 1.0)
+    real = np.abs(roots.imag) <= tol * scale
+    out = list(roots[real].real.astype(complex))
+    upper = sorted(roots[~real & (roots.imag > 0)], key=lambda r: (r.real, r.imag))
+    out += [r for z in upper for r in (z, np.conj(z))]
+    if len(out) != roots.size:  # unpaired complex roots: keep them as they are
+        return np.sort_complex(roots)
+    return np.sort_complex(np.array(out, dtype=complex))
+
+
+def group_roots(roots: np.ndarray, *, rtol: float = 1e-5) -> list[tuple[complex, int]]:
+    """Roots with their multiplicities.
+
+    A cluster of roots closer than ``rtol`` relative (a multiple root that
+    rounding split: a double root moves by ~1e-8, a triple one by ~6e-6) is
+    replaced by its mean, which is accurate even when its members are not.
+    """
+    roots = np.asarray(roots, dtype=complex)
+    floor = 1e-12 * (np.abs(roots).max() if roots.size else 0.0)
+    remaining = list(roots)
+    groups = []
+    while remaining:
+        root = remaining.pop(0)
+        cluster = [root] + [r for r in remaining if abs(r - root) <= rtol * max(abs(root), abs(r)) + floor]
+        for r in cluster[1:]:
+            remaining.remove(r)
+        groups.append((complex(np.mean(cluster)), len(cluster)))
+    return groups
+
+
+def _tidy(roots: np.ndarray) -> np.ndarray:
+    expanded = [r for r, k in group_roots(roots) for _ in range(k)]
+    return _snap(np.array(expanded, dtype=complex), 1e-9)
+
+
+def _fmt(x: float) -> str:
+    text = f"{x:.10g}"
+    return "0" if text in ("-0", "0") else text
+
+
+def _poly_text(coefficients: np.ndarray, var: str = "s") -> str:
+    degree = len(coefficients) - 1
+    terms = []
+    for k, c in enumerate(coefficients):
+        power = degree - k
+        if c == 0:
+            continue
+        mag = abs(c)
+        body = "" if (mag == 1 and power) else _fmt(mag)
+        if power:
+            body += ("" if not body else " ") + var + (f"^{power}" if power > 1 else "")
+        terms.append(("-" if c < 0 else "+", body))
+    if not terms:
+        return "0"
+    text = ("-" if terms[0][0] == "-" else "") + terms[0][1]
+    return text + "".join(f" {sign} {body}" for sign, body in terms[1:])
+
+
+def _factor_text(root: complex) -> str:
+    if abs(root.imag) == 0:
+        if root.real == 0:
+            return "s"
+        return f"(s {'+' if root.real < 0 else '-'} {_fmt(abs(root.real))})"
+    return f"(s - ({_fmt(root.real)} {'+' if root.imag > 0 else '-'} {_fmt(abs(root.imag))}j))"
+
+
+class TransferFunction:
+    """H(s) = gain * prod(s - zeros) / prod(s - poles), for one input and one output.
+
+    Parameters
+    ----------
+    zeros, poles : finite zeros and poles (complex, conjugate pairs)
+    gain : the leading coefficient of the numerator (the denominator is monic)
+    input, output : the names of the input source and output signal
+    modes : eigenvalues of the whole model (hidden modes included), for the
+        asymptotic stability of the system; defaults to the poles
+
+    Attributes
+    ----------
+    num, den : coefficients in descending powers of s (den monic)
+    """
+
+    def __init__(self, zeros, poles, gain: float, *, input: str = "", output: str = "", modes=None):
+        self.zeros = _tidy(np.asarray(zeros, dtype=complex))
+        self.poles = _tidy(np.asarray(poles, dtype=complex))
+        self.gain = float(gain)
+        self.input = input
+        self.output = output
+        self.modes = self.poles if modes is None else _tidy(np.asarray(modes, dtype=complex))
+        if self.gain == 0:
+            self.zeros = np.zeros(0, complex)
+
+    @property
+    def num(self) -> np.ndarray:
+        return (self.gain * np.real(np.poly(self.zeros)) if self.zeros.size else np.array([self.gain])) + 0.0
+
+    @property
+    def den(self) -> np.ndarray:
+        return (np.real(np.poly(self.poles)) if self.poles.size else np.array([1.0])) + 0.0
+
+    def __call__(self, s):
+        """H evaluated at complex s (scalar or array)."""
+        s = np.asarray(s, dtype=complex)
+        value = np.full(s.shape, self.gain, dtype=complex)
+        for z in self.zeros:
+            value = value * (s - z)
+        for p in self.poles:
+            value = value / (s - p)
+        return value
+
+    @property
+    def relative_degree(self) -> int:
+        """Number of poles minus number of zeros (negative when H is improper)."""
+        return self.poles.size - self.zeros.size if self.gain else 0
+
+    @property
+    def is_proper(self) -> bool:
+        return self.relative_degree >= 0
+
+    @property
+    def dc_gain(self) -> float | None:
+        """H(0), or None when H has a pole at s = 0 (an integrator)."""
+        if np.any(self.poles == 0):
+            return None
+        return float(np.real(self(0.0)))
+
+    def stability(self) -> dict[str, object]:
+        """Asymptotic stability of the modes and BIBO stability of H, as the lecture notes define them.
+
+        Asymptotic: ``"stable"`` when every mode has Re < 0, ``"marginally stable"``
+        when the ones on the imaginary axis are simple, ``"unstable"`` otherwise.
+        BIBO: H proper and every pole with Re < 0.
+        """
+        tol = 1e-9
+        groups = group_roots(self.modes)
+        on_axis = [(r, k) for r, k in groups if abs(r.real) <= tol * max(abs(r), 1.0)]
+        right = [r for r, _ in groups if r.real > tol * max(abs(r), 1.0)]
+        if right or any(k > 1 for _, k in on_axis):
+            asymptotic = "unstable"
+        elif on_axis:
+            asymptotic = "marginally stable"
+        else:
+            asymptotic = "stable"
+        bibo = self.is_proper and all(p.real < -tol * max(abs(p), 1.0) for p in self.poles)
+        return {"asymptotic": asymptotic, "bibo": bool(bibo), "imaginary_axis": [(r, k) for r, k in on_axis]}
+
+    def natural_modes(self) -> list[str]:
+        """The natural modes of H: t^k e^(p t), or e^(s t) cos/sin(w t) for complex pairs."""
+        modes = []
+        for root, multiplicity in group_roots(self.poles):
+            if root.imag < 0:
+                continue
+            for k in range(multiplicity):
+                tk = "" if k == 0 else ("t " if k == 1 else f"t^{k} ")
+                if root.imag == 0:
+                    modes.append(f"{tk}exp({_fmt(root.real)} t)" if root.real else (tk.strip() or "1"))
+                else:
+                    envelope = f"exp({_fmt(root.real)} t) " if root.real else ""
+                    w = _fmt(root.imag)
+                    modes.append(f"{tk}{envelope}cos({w} t)")
+                    modes.append(f"{tk}{envelope}sin({w} t)")
+        return modes
+
+    def second_order(self) -> dict[str, float] | None:
+        """tau for a first-order H, (wn, zeta) for a second-order one; None otherwise."""
+        den = self.den
+        if den.size == 2 and den[1] != 0:
+            return {"time_constant": float(1.0 / den[1])}
+        if den.size == 3 and den[2] > 0:
+            wn = float(np.sqrt(den[2]))
+            return {"natural_frequency": wn, "damping_ratio": float(den[1] / (2.0 * wn))}
+        return None
+
+    def text(self) -> str:
+        """H(s) as a fraction of polynomials and in factored form, for a report."""
+        name = f"H(s) = {self.output}/{self.input}" if self.input else "H(s)"
+        fraction = f"({_poly_text(self.num)}) / ({_poly_text(self.den)})"
+        factored = _fmt(self.gain) + "".join(" " + _factor_text(z) for z in self.zeros)
+        if self.poles.size:
+            factored += " / (" + " ".join(_factor_text(p) for p in self.poles) + ")"
+        return f"{name}\n  = {fraction}\n  = {factored}"
+
+    def to_json(self) -> dict:
+        """The ``tf`` JSON entry of DESIGN.md."""
+        pairs = lambda roots: [[float(r.real) + 0.0, float(r.imag) + 0.0] for r in roots]  # noqa: E731
+        return {
+            "input": self.input,
+            "output": self.output,
+            "num": self.num.tolist(),
+            "den": self.den.tolist(),
+            "zeros": pairs(self.zeros),
+            "poles": pairs(self.poles),
+            "gain": self.gain,
+        }
+
+    def to_scipy(self):
+        """A ``scipy.signal.ZerosPolesGain``; scipy cannot hold an improper H, so that raises ValueError."""
+        import scipy.signal
+
+        if not self.is_proper:
+            raise ValueError(f"{self.output}/{self.input} is improper; scipy.signal LTI systems must be proper")
+        return scipy.signal.ZerosPolesGain(self.zeros, self.poles, self.gain)
+
+    def to_control(self):
+        """A python-control ``TransferFunction`` with the input and output names."""
+        import control
+
+        from .exporters.names import control_name
+
+        return control.tf(
+            self.num, self.den, inputs=[control_name(self.input or "u")], outputs=[control_name(self.output or "y")]
+        )
+
+    def __repr__(self) -> str:
+        return f"<TransferFunction {self.output}/{self.input}: {self.zeros.size} zeros, {self.poles.size} poles, gain {self.gain:.6g}>"

@@ -1,0 +1,85 @@
+"""Transmission zeros of a single-input single-output system, by orthogonal deflation.
+
+For y = c x + d u with d = 0, a Householder reflection puts the output on
+the last state; holding y at zero removes that state and makes its
+derivative the new output, so the zeros are unchanged and the order drops
+by one. When the feedthrough is nonzero the zeros are the eigenvalues of
+A - b c / d. Each step is orthogonal, so infinite zeros are deflated
+exactly instead of appearing as huge finite eigenvalues of a pencil. This
+is the single-input single-output case of Emami-Naeini and Van Dooren's
+reduction of the system pencil. An improper H(s) = Hp(s) + sum d_k s^k is
+first divided by (s + a)^K, which moves no zero.
+
+References
+----------
+A. Emami-Naeini, P. Van Dooren, "Computation of zeros of linear
+multivariable systems", Automatica 18(4), 1982.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import scipy.linalg as la
+
+__all__ = ["siso_zeros", "improper_zeros"]
+
+
+def _householder_to_last(c: np.ndarray) -> np.ndarray:
+    """An orthogonal, symmetric Q with c Q = [0, ..., 0, |c|]."""
+    n = c.size
+    target = np.zeros(n)
+    target[-1] = np.linalg.norm(c)
+    v = c - target
+    norm = np.linalg.norm(v)
+    if norm == 0:
+        return np.eye(n)
+    v /= norm
+    return np.eye(n) - 2.0 * np.outer(v, v)
+
+
+def siso_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: float, *, rtol: float = 1e-10) -> np.ndarray:
+    """The finite zeros of c (sI - A)^-1 b + d (a minimal realization is expected).
+
+    Returns an empty array when the function has no finite zeros (or is zero).
+    """
+    A, b, c = np.array(A, float), np.array(b, float).ravel(), np.array(c, float).ravel()
+    scale_a = max(np.linalg.norm(A), 1e-300) if A.size else 1.0
+    while True:
+        n = A.shape[0]
+        scale_b, scale_c = np.linalg.norm(b), np.linalg.norm(c)
+        if abs(d) > rtol * (abs(d) + scale_b * scale_c / scale_a):
+            return la.eigvals(A - np.outer(b, c) / d) if n else np.zeros(0, complex)
+        if n == 0 or scale_c == 0 or scale_b == 0:
+            return np.zeros(0, complex)
+        Q = _householder_to_last(c)
+        A, b = Q @ A @ Q, Q @ b
+        d = b[-1] if abs(b[-1]) > rtol * scale_b else 0.0
+        A, b, c = A[:-1, :-1], b[:-1], A[-1, :-1]
+
+
+def improper_zeros(
+    A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequence[float], *, shift: float, rtol: float = 1e-10
+) -> np.ndarray:
+    """The finite zeros of c (sI - A)^-1 b + d[0] + d[1] s + ... + d[K] s^K.
+
+    H is divided by (s + shift)^K, realized with a chain of K states that
+    also provides s^k/(s + shift)^K; ``shift`` must not be a zero of H.
+    """
+    K = len(d) - 1
+    if K == 0:
+        return siso_zeros(A, b, c, d[0], rtol=rtol)
+    n = A.shape[0]
+    alpha = np.poly(np.full(K, -shift))[1:][::-1]  # (s + a)^K = s^K + alpha[K-1] s^(K-1) + ... + alpha[0]
+    chain = np.zeros((K, K))
+    chain[:-1, 1:] = np.eye(K - 1)
+    chain[-1] = -alpha
+    AG = np.zeros((n + K, n + K))
+    AG[:n, :n] = A
+    AG[:n, n] = np.ravel(b)
+    AG[n:, n:] = chain
+    bG = np.zeros(n + K)
+    bG[-1] = 1.0
+    cG = np.concatenate([np.ravel(c), np.asarray(d[:K], float) - d[K] * alpha])
+    return siso_zeros(AG, bG, cG, d[K], rtol=rtol)
