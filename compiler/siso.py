@@ -87,6 +87,8 @@ def siso_transfer(
     )
     zeros = improper_zeros(Am, bm, cm, d, shift=shift, rtol=rtol)
     zeros, poles = _cancel(zeros, poles, scale, cancel_rtol)
+    zeros[np.abs(zeros) <= 1e-12 * scale] = 0.0  # a zero at the origin, up to rounding
+    poles[np.abs(poles) <= 1e-12 * scale] = 0.0
     s = _away(_probe_points(probe), np.concatenate([zeros, poles]))
     shape = np.prod(s - zeros) / np.prod(s - poles)
     gain = evaluate(A, b, c, d, s) / shape

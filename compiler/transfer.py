@@ -17,7 +17,8 @@ __all__ = ["TransferFunction", "group_roots"]
 def _snap(roots: np.ndarray, tol: float) -> np.ndarray:
     """Real roots made exactly real and complex roots paired with their exact conjugates."""
     roots = np.asarray(roots, dtype=complex).ravel()
-    scale = np.maximum(np.abs(roots), 1.0)
+    scale = np.abs(roots)
+    roots = np.where(np.abs(roots.real) <= tol * scale, 1j * roots.imag, roots)  # on the imaginary axis
     real = np.abs(roots.imag) <= tol * scale
     out = list(roots[real].real.astype(complex))
     upper = sorted(roots[~real & (roots.imag > 0)], key=lambda r: (r.real, r.imag))
