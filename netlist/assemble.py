@@ -1,0 +1,146 @@
+"""The top-level directives to the `Circuit`'s analyses, outputs, initial conditions and options.
+
+Values are evaluated with the top-level parameters; node and element names
+are checked against the flattened circuit and written in its spelling.
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+from .circuit import AcSweep, DcSweep, InitialCondition, OperatingPoint, Transient
+from .diagnostics import Diagnostic, NetlistError, warning
+from .elements import CurrentSource, Element, MutualInductance, VoltageSource
+from .params import Scope
+from .records import AcCard, DcCard, IcCard, OpCard, OptionsCard, OutputsCard, TempCard, TitleCard, TranCard
+from .signals import Signal
+
+__all__ = ["assemble_directives"]
+
+
+class _Assembler:
+    def __init__(self, elements: list[Element], spelling: dict[str, str], scope: Scope, diagnostics: list[Diagnostic]):
+        self.elements = elements
+        self.spelling = spelling
+        self.scope = scope
+        self.diagnostics = diagnostics
+        self.title: str | None = None
+        self.analyses: list = []
+        self.outputs: list[Signal] = []
+        self.initial: list[InitialCondition] = []
+        self.options: list[tuple[str, object]] = []
+
+    @cached_property
+    def by_name(self) -> dict[str, Element]:
+        return {e.name.lower(): e for e in self.elements}
+
+    def value(self, value, what: str) -> float:
+        return self.scope.value(value, what)
+
+    def node(self, name: str) -> str | None:
+        key = name.lower()
+        return "0" if key in ("0", "gnd") else self.spelling.get(key)
+
+    def tran(self, card: TranCard) -> None:
+        values = [self.value(v, ".tran: ") for v in card.values]
+        tstep, tstop, tstart, tmax = (values + [0.0, None])[:4]
+        problems = [
+            (tstep <= 0, f"the time step must be positive, not {tstep:g}"),
+            (tstop <= 0, f"the stop time must be positive, not {tstop:g}"),
+            (tstart < 0, f"the start time must not be negative, not {tstart:g}"),
+            (tstart >= tstop > 0, f"the start time {tstart:g} s is not before the stop time {tstop:g} s"),
+            (tmax is not None and tmax < 0, f"the largest step must be positive, not {tmax}"),
+        ]
+        for bad, message in problems:
+            if bad:
+                raise NetlistError.at(card.span, f".tran: {message}")
+        self.analyses.append(Transient(tstep, tstop, tstart, tmax or None, card.uic, card.span))
+
+    def ac(self, card: AcCard) -> None:
+        points = self.value(card.points, ".ac: ")
+        fstart, fstop = self.value(card.fstart, ".ac: "), self.value(card.fstop, ".ac: ")
+        if points != int(points) or points < 1:
+            raise NetlistError.at(card.span, f".ac: the number of points must be a whole number of at least 1, not {points:g}")
+        if card.variation != "lin" and fstart <= 0:
+            raise NetlistError.at(card.span, f".ac {card.variation}: the start frequency must be positive, not {fstart:g}")
+        if fstart < 0 or fstop < fstart:
+            raise NetlistError.at(card.span, f".ac: the sweep {fstart:g} Hz to {fstop:g} Hz goes backwards or below 0")
+        self.analyses.append(AcSweep(card.variation, int(points), fstart, fstop, card.span))
+
+    def dc(self, card: DcCard) -> None:
+        source = self.by_name.get(card.source.lower())
+        if not isinstance(source, (VoltageSource, CurrentSource)):
+            raise NetlistError.at(card.span, f".dc: {card.source!r} is not an independent source",
+                                  "netc sweeps V and I sources")  # fmt: skip
+        start, stop, step = (self.value(v, ".dc: ") for v in (card.start, card.stop, card.step))
+        if step == 0 or (stop - start) * step < 0:
+            raise NetlistError.at(card.span, f".dc: the step {step:g} does not lead from {start:g} to {stop:g}")
+        self.analyses.append(DcSweep(source.name, start, stop, step, card.span))
+
+    def ic(self, card: IcCard) -> None:
+        for written, value, span in card.items:
+            node = self.node(written)
+            if node is None or node == "0":
+                why = "is ground" if node == "0" else "is not connected to any element"
+                self.diagnostics.append(warning(span, f".ic: node {written!r} {why}; ignored"))
+                continue
+            self.initial.append(InitialCondition(node, self.value(value, ".ic: "), span))
+
+    def outputs_card(self, card: OutputsCard) -> None:
+        for kind, a, b, span in card.signals:
+            if kind == "i":
+                element = self.by_name.get(a.lower())
+                if element is None or isinstance(element, MutualInductance):
+                    raise NetlistError.at(span, f"i({a}): no element {a!r} with a current", "write i(ELEMENT) with a two-terminal element")
+                signal = Signal("i", element.name, None, span)
+            else:
+                nodes = [self.node(n) for n in (a, b) if n is not None]
+                for written, node in zip((a, b), nodes):
+                    if node is None:
+                        raise NetlistError.at(span, f"v({a}{',' + b if b else ''}): no node {written!r} in the circuit")
+                signal = Signal("v", nodes[0], nodes[1] if len(nodes) > 1 else None, span)
+            if signal not in self.outputs:
+                self.outputs.append(signal)
+
+    def add(self, record) -> None:
+        if isinstance(record, TitleCard):
+            self.title = record.text
+        elif isinstance(record, TranCard):
+            self.tran(record)
+        elif isinstance(record, AcCard):
+            self.ac(record)
+        elif isinstance(record, DcCard):
+            self.dc(record)
+        elif isinstance(record, OpCard):
+            self.analyses.append(OperatingPoint(record.span))
+        elif isinstance(record, IcCard):
+            self.ic(record)
+        elif isinstance(record, OutputsCard):
+            self.outputs_card(record)
+        elif isinstance(record, OptionsCard):
+            self.options.extend((name, self.value(value, ".options: ") if not isinstance(value, (str, bool)) else value)
+                                for name, value, _ in record.options)  # fmt: skip
+        elif isinstance(record, TempCard):
+            self.options.extend(("temp", self.value(v, ".temp: ")) for v in record.values[:1])
+
+
+def assemble_directives(directives: list, elements: list[Element], spelling: dict[str, str], scope: Scope,
+                        diagnostics: list[Diagnostic]) -> dict:  # fmt: skip
+    """The Circuit fields the top-level directives give: title, analyses, outputs, initial conditions, options.
+
+    Errors are appended to ``diagnostics`` at the card; the title is None
+    when no ``.title`` card replaces the first line.
+    """
+    assembler = _Assembler(elements, spelling, scope, diagnostics)
+    for record in directives:
+        try:
+            assembler.add(record)
+        except NetlistError as exc:
+            diagnostics.extend(exc.diagnostics)
+    return {
+        "title": assembler.title,
+        "analyses": tuple(assembler.analyses),
+        "outputs": tuple(assembler.outputs),
+        "initial_conditions": tuple(assembler.initial),
+        "options": tuple(assembler.options),
+    }

@@ -1,0 +1,288 @@
+"""A small, safe interpreter for the expressions in ``{...}`` and ``'...'`` values.
+
+Expressions are parsed with their own grammar (``expressions.lark``) into a
+tree of tuples and evaluated by walking it: there is no Python ``eval``, no
+attribute access, and no names but parameters, the constants ``pi`` and
+``e`` and the functions of `FUNCTIONS`. Numbers follow ngspice's numparam
+reading (see `netlist.values`). Every failure is a `NetlistError` at the
+position of the offending part: syntax, unknown names and functions, wrong
+argument counts, division by zero, overflow, domain errors, and results that
+are not finite.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import cache
+
+from lark import Lark, Token, Transformer_NonRecursive, v_args
+from lark.exceptions import LarkError, VisitError
+
+from .diagnostics import Diagnostic, LimitError, NetlistError, Span, warning
+from .lark_errors import expression_syntax_error
+from .limits import Limits
+from .values import read_expression_number
+
+__all__ = ["Expression", "parse_expression", "evaluate", "FUNCTIONS", "CONSTANTS"]
+
+Locate = Callable[[int], Span]
+
+
+def _int(x: float) -> float:
+    return float(math.trunc(x))
+
+
+#: name -> (function, smallest and largest argument count; None = no limit)
+FUNCTIONS: dict[str, tuple[Callable[..., float], int, int | None]] = {
+    "sqrt": (math.sqrt, 1, 1),
+    "exp": (math.exp, 1, 1),
+    "log": (math.log, 1, 1),
+    "ln": (math.log, 1, 1),
+    "log10": (math.log10, 1, 1),
+    "sin": (math.sin, 1, 1),
+    "cos": (math.cos, 1, 1),
+    "tan": (math.tan, 1, 1),
+    "asin": (math.asin, 1, 1),
+    "acos": (math.acos, 1, 1),
+    "atan": (math.atan, 1, 1),
+    "atan2": (math.atan2, 2, 2),
+    "sinh": (math.sinh, 1, 1),
+    "cosh": (math.cosh, 1, 1),
+    "tanh": (math.tanh, 1, 1),
+    "abs": (abs, 1, 1),
+    "min": (min, 1, None),
+    "max": (max, 1, None),
+    "pow": (math.pow, 2, 2),
+    "floor": (lambda x: float(math.floor(x)), 1, 1),
+    "ceil": (lambda x: float(math.ceil(x)), 1, 1),
+    "int": (_int, 1, 1),
+}
+CONSTANTS = {"pi": math.pi, "e": math.e}
+
+_BINARY = {
+    "add": lambda a, b: a + b,
+    "sub": lambda a, b: a - b,
+    "mul": lambda a, b: a * b,
+    "div": lambda a, b: a / b,
+    "mod": math.fmod,
+    "pow": math.pow,
+}
+_SYMBOL = {"add": "+", "sub": "-", "mul": "*", "div": "/", "mod": "%", "pow": "^"}
+
+
+@dataclass(frozen=True)
+class Expression:
+    """A parsed expression.
+
+    ``tree`` is made of tuples: ``("num", value)``, ``("name", lower_name,
+    offset)``, ``("neg", x)``, ``(op, a, b, offset)`` for the binary
+    operators, ``("call", name, args, offset)``; offsets count characters
+    from the start of ``text``, which ``locate`` turns into source positions.
+    """
+
+    text: str
+    tree: tuple
+    locate: Locate = field(compare=False, repr=False)
+    warnings: tuple[Diagnostic, ...] = field(default=(), compare=False, repr=False)
+
+    @property
+    def span(self) -> Span:
+        return self.locate(0)
+
+    def names(self) -> set[str]:
+        """The parameter names (lower case) the expression reads."""
+        found, stack = set(), [self.tree]
+        while stack:
+            node = stack.pop()
+            if node[0] == "name":
+                found.add(node[1])
+            elif node[0] == "call":
+                stack.extend(node[2])
+            elif node[0] != "num":
+                stack.extend(part for part in node[1:] if isinstance(part, tuple))
+        return found
+
+
+@cache
+def _parser() -> Lark:
+    return Lark.open("expressions.lark", rel_to=__file__, parser="lalr", propagate_positions=True)
+
+
+class _Problem(Exception):
+    """A message at an offset of the expression text, raised while building the tree."""
+
+    def __init__(self, offset: int, message: str):
+        super().__init__(message)
+        self.offset = offset
+        self.message = message
+
+
+@v_args(meta=True)
+class _TreeBuilder(Transformer_NonRecursive):
+    def __init__(self):
+        super().__init__()
+        self.notes: list[tuple[int, str, str]] = []
+
+    def number(self, meta, children):
+        token: Token = children[0]
+        number = read_expression_number(str(token))
+        if isinstance(number, str):
+            raise _Problem(token.start_pos, number)
+        if number.scale == "m" and number.rest.lower().startswith("il"):
+            self.notes.append(
+                (token.start_pos, f"'{token}' inside an expression is {number.value:g}: ngspice's "
+                 "numparam has no MIL, it reads m (milli)", "write 25.4u for one mil"))  # fmt: skip
+        return ("num", number.value)
+
+    def name(self, meta, children):
+        return ("name", str(children[0]).lower(), children[0].start_pos)
+
+    def call(self, meta, children):
+        token, *args = children
+        args = tuple(a for a in args if a is not None)
+        name = str(token).lower()
+        if name not in FUNCTIONS:
+            raise _Problem(token.start_pos, f"unknown function {str(token)!r}")
+        _, least, most = FUNCTIONS[name]
+        if len(args) < least or (most is not None and len(args) > most):
+            wanted = f"{least}" if least == most else f"at least {least}"
+            raise _Problem(token.start_pos, f"{name}() takes {wanted} argument{'s' * (wanted != '1')}, not {len(args)}")
+        return ("call", name, args, token.start_pos)
+
+    def neg(self, meta, children):
+        return ("neg", children[-1])
+
+    def _binary(op):  # noqa: N805 - builds the methods below
+        def method(self, meta, children):
+            return (op, children[0], children[-1], meta.start_pos)
+
+        return method
+
+    add = _binary("add")
+    sub = _binary("sub")
+    mul = _binary("mul")
+    div = _binary("div")
+    mod = _binary("mod")
+    pow = _binary("pow")
+
+
+def _depth(tree: tuple) -> int:
+    deepest, stack = 0, [(tree, 1)]
+    while stack:
+        node, level = stack.pop()
+        deepest = max(deepest, level)
+        children = node[2] if node[0] == "call" else node[1:]
+        stack.extend((c, level + 1) for c in children if isinstance(c, tuple))
+    return deepest
+
+
+def _nesting(text: str) -> int:
+    depth = deepest = 0
+    for char in text:
+        if char == "(":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif char == ")":
+            depth -= 1
+    return deepest
+
+
+def parse_expression(text: str, locate: Locate, *, limits: Limits = Limits(), what: str = "") -> Expression:
+    """Parse ``text`` (without its braces or quotes) into an `Expression`.
+
+    Parameters
+    ----------
+    text : the expression
+    locate : maps an offset in ``text`` to its source position
+    limits : ``max_expression_length`` and ``max_expression_depth`` apply
+    what : names the card in messages (``"R1: "``)
+
+    Raises
+    ------
+    NetlistError
+        At the position of the first syntax error, unknown function or bad number.
+    LimitError
+        When the expression is too long or too deeply nested.
+    """
+    if len(text) > limits.max_expression_length:
+        raise LimitError.at(locate(0), f"{what}expression longer than {limits.max_expression_length} characters")
+    if not text.strip():
+        raise NetlistError.at(locate(0), f"{what}empty expression", "write a value between the braces")
+    if _nesting(text) > limits.max_expression_depth:
+        raise LimitError.at(locate(0), f"{what}expression nested deeper than {limits.max_expression_depth} levels")
+    try:
+        parsed = _parser().parse(text)
+    except LarkError as exc:
+        raise expression_syntax_error(exc, text, locate, what) from None
+    builder = _TreeBuilder()
+    try:
+        tree = builder.transform(parsed)
+    except VisitError as exc:
+        problem = exc.orig_exc
+        if not isinstance(problem, _Problem):
+            raise problem from None
+        raise NetlistError.at(locate(problem.offset), f"{what}{problem.message}") from None
+    if _depth(tree) > limits.max_expression_depth:
+        raise LimitError.at(locate(0), f"{what}expression nested deeper than {limits.max_expression_depth} levels")
+    notes = tuple(warning(locate(offset), f"{what}{message}", hint) for offset, message, hint in builder.notes)
+    return Expression(text, tree, locate, notes)
+
+
+def evaluate(expression: Expression, lookup: Callable[[str], float | None], *, what: str = "") -> float:
+    """The value of ``expression``; ``lookup(name)`` gives a parameter's value or None.
+
+    Raises
+    ------
+    NetlistError
+        At the offending part: an undefined name, division by zero, overflow,
+        a domain error, or a result that is not a finite number.
+    """
+    locate = expression.locate
+
+    def fail(offset: int, message: str, hint: str | None = None):
+        raise NetlistError.at(locate(offset), f"{what}{message} in {{{expression.text}}}", hint)
+
+    def walk(node: tuple) -> float:
+        kind = node[0]
+        if kind == "num":
+            return node[1]
+        if kind == "name":
+            value = lookup(node[1])
+            if value is None:
+                value = CONSTANTS.get(node[1])
+            if value is None:
+                fail(node[2], f"undefined parameter {node[1]!r}", "define it with .param or as a subcircuit parameter")
+            return value
+        if kind == "neg":
+            return -walk(node[1])
+        if kind == "call":
+            args = [walk(a) for a in node[2]]
+            try:
+                return float(FUNCTIONS[node[1]][0](*args))
+            except (ValueError, OverflowError, ZeroDivisionError) as exc:
+                fail(node[3], f"{node[1]}({', '.join(f'{a:g}' for a in args)}) is undefined ({_reason(exc)})")
+        a, b = walk(node[1]), walk(node[2])
+        try:
+            result = _BINARY[kind](a, b)
+        except ZeroDivisionError:
+            fail(node[3], "division by zero")
+        except (ValueError, OverflowError) as exc:
+            fail(node[3], f"{a:g} {_SYMBOL[kind]} {b:g} is undefined ({_reason(exc)})")
+        if not math.isfinite(result):
+            fail(node[3], f"{a:g} {_SYMBOL[kind]} {b:g} overflows")
+        return result
+
+    value = walk(expression.tree)
+    if not math.isfinite(value):
+        fail(0, "the result is not a finite number")
+    return value
+
+
+def _reason(exc: Exception) -> str:
+    if isinstance(exc, OverflowError):
+        return "overflow"
+    if isinstance(exc, ZeroDivisionError):
+        return "division by zero"
+    return "domain error"

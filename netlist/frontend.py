@@ -1,0 +1,138 @@
+"""``parse`` and ``load``: netlist text to a flattened, checked `Circuit`.
+
+The stages, each in its own module: `netlist.preprocess` (lines to cards),
+`netlist.includes`, `netlist.syntax` (grammar, Transformer, values and
+expressions), `netlist.hierarchy` and `netlist.subcircuits` (definitions,
+parameters, flattening), `netlist.references`, `netlist.assemble` (analyses
+and outputs) and `netlist.topology`. Each stage gathers every error it
+finds; the first stage with errors stops the run with all of them (and the
+warnings so far) in one `NetlistError`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+
+from .assemble import assemble_directives
+from .circuit import Circuit
+from .diagnostics import Diagnostic, LimitError, NetlistError, error
+from .fastpath import fast_element
+from .files import FileProblem, read_text
+from .hierarchy import build_hierarchy
+from .includes import expand_includes
+from .limits import Limits
+from .preprocess import split_cards
+from .records import ElementCard
+from .references import check_references
+from .subcircuits import check_hierarchy, flatten
+from .syntax import parse_card
+from .topology import check_topology
+
+__all__ = ["parse", "load"]
+
+
+def _stop_on_errors(diagnostics: list[Diagnostic], cls: type[NetlistError] = NetlistError) -> None:
+    if any(d.severity == "error" for d in diagnostics):
+        raise cls(*diagnostics)
+
+
+def _records(cards, diagnostics: list[Diagnostic], limits: Limits) -> list:
+    records = []
+    elements = 0
+    limited = False
+    for card in cards:
+        try:
+            record = fast_element(card) or parse_card(card, diagnostics, limits=limits)
+        except LimitError as exc:
+            diagnostics.extend(exc.diagnostics)
+            limited = True
+            continue
+        except NetlistError as exc:
+            diagnostics.extend(exc.diagnostics)
+            continue
+        if record is None:
+            continue
+        if type(record) is ElementCard:
+            elements += 1
+            if elements > limits.max_elements:
+                raise LimitError(*diagnostics, error(card.span, f"more than {limits.max_elements} elements"))
+        records.append(record)
+    _stop_on_errors(diagnostics, LimitError if limited else NetlistError)
+    return records
+
+
+def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
+          sandbox: str | os.PathLike | None = None) -> Circuit:  # fmt: skip
+    """Read, flatten and check netlist ``text``.
+
+    Parameters
+    ----------
+    text : the netlist; its first line is the title
+    filename : names the text in diagnostics; relative ``.include`` paths are
+        relative to its folder (to the working folder for ``"<string>"``)
+    limits : resource limits
+    sandbox : when given, ``.include`` and ``.lib`` read only files inside this folder
+
+    Returns
+    -------
+    Circuit
+        With the warnings in ``circuit.diagnostics``.
+
+    Raises
+    ------
+    NetlistError
+        With every positioned error found (and the warnings so far).
+    LimitError
+        When the input exceeds a limit.
+
+    Examples
+    --------
+    >>> ckt = parse("rc low-pass\\nV1 in 0 AC 1\\nR1 in out 1k\\nC1 out 0 1u\\n.ac dec 10 1 1meg\\n")
+    >>> [e.name for e in ckt.elements], ckt.nodes, ckt.element("R1").resistance
+    (['V1', 'R1', 'C1'], ('in', 'out'), 1000.0)
+    """
+    diagnostics: list[Diagnostic] = []
+    title, cards = split_cards(text, filename, diagnostics, limits=limits)
+    cards = expand_includes(cards, filename, diagnostics, lambda c, d: parse_card(c, d, limits=limits),
+                            limits=limits, sandbox=sandbox)  # fmt: skip
+    _stop_on_errors(diagnostics)
+    records = _records(cards, diagnostics, limits)
+    top, directives, global_nodes = build_hierarchy(records, diagnostics)
+    _stop_on_errors(diagnostics)
+    targets, _ = check_hierarchy(top, diagnostics, limits=limits)
+    _stop_on_errors(diagnostics)
+    elements, spelling, instances, scope = flatten(top, targets, global_nodes, diagnostics, limits=limits)
+    _stop_on_errors(diagnostics)
+    elements = check_references(elements, diagnostics)
+    fields = assemble_directives(directives, elements, spelling, scope, diagnostics)
+    nodes = tuple(spelled for spelled in spelling.values() if spelled != "0")
+    circuit = Circuit(
+        title=fields.pop("title") or title or "",
+        elements=tuple(elements),
+        nodes=nodes,
+        instances=tuple(instances),
+        file=filename,
+        **fields,
+    )
+    _stop_on_errors(diagnostics)
+    diagnostics.extend(check_topology(circuit))
+    _stop_on_errors(diagnostics)
+    return dataclasses.replace(circuit, diagnostics=tuple(diagnostics)) if diagnostics else circuit
+
+
+def load(path: str | os.PathLike, *, limits: Limits = Limits(), sandbox: str | os.PathLike | None = None) -> Circuit:
+    """Read, flatten and check the netlist file at ``path`` (see `parse`).
+
+    Raises
+    ------
+    NetlistError
+        When the file cannot be read (it is missing, not a regular file, or
+        too large), or with every positioned error found in it.
+    """
+    name = os.fspath(path)
+    try:
+        text = read_text(name, max_bytes=limits.max_file_bytes)
+    except FileProblem as problem:
+        raise NetlistError.at(None, str(problem)) from None
+    return parse(text, filename=name, limits=limits, sandbox=sandbox)

@@ -1,0 +1,172 @@
+"""``.include`` and ``.lib``: splice other files' cards in, relative to the including file.
+
+``.include FILE`` takes a whole file; ``.lib FILE SECTION`` takes the cards
+between ``.lib SECTION`` and ``.endl`` in FILE. A ``.lib SECTION ... .endl``
+block met anywhere else is a library definition and is skipped. Cycles are
+reported at the card that would close them, depth is bounded by
+``Limits.max_include_depth``, and with a ``sandbox`` folder no file outside it
+is read.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+
+from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error
+from .files import FileProblem, inside, read_text
+from .limits import Limits
+from .preprocess import Card, split_cards
+from .records import IncludeCard, LibCard
+
+__all__ = ["expand_includes"]
+
+ParseCard = Callable[[Card, list], object]
+
+
+def _word(card: Card) -> str:
+    return card.text.split(None, 1)[0].lower() if card.text[0] == "." else ""
+
+
+class _Expander:
+    def __init__(self, diagnostics: list[Diagnostic], limits: Limits, sandbox, parse: ParseCard):
+        self.diagnostics = diagnostics
+        self.limits = limits
+        self.sandbox = None if sandbox is None else os.fspath(sandbox)
+        self.parse = parse
+
+    def _record(self, card: Card):
+        try:
+            return self.parse(card, self.diagnostics)
+        except NetlistError as exc:
+            self.diagnostics.extend(exc.diagnostics)
+            return None
+
+    def _resolve(self, written: str, file: str, span: Span) -> str | None:
+        path = os.path.expanduser(written)
+        if not os.path.isabs(path):
+            folder = os.path.dirname(file) if not file.startswith("<") else ""
+            path = os.path.normpath(os.path.join(folder, path))
+        if self.sandbox is not None and not inside(path, self.sandbox):
+            self.diagnostics.append(error(span, f"{written!r} is outside the sandbox folder {self.sandbox!r}; not read"))
+            return None
+        return path
+
+    def _read(self, path: str, span: Span, stack: tuple) -> list[Card] | None:
+        if len(stack) > self.limits.max_include_depth:
+            raise LimitError(*self.diagnostics, error(span, f"includes nested deeper than {self.limits.max_include_depth} files"))
+        try:
+            text = read_text(path, max_bytes=self.limits.max_file_bytes)
+        except FileProblem as problem:
+            self.diagnostics.append(error(span, str(problem)))
+            return None
+        _, cards = split_cards(text, path, self.diagnostics, limits=self.limits, has_title=False)
+        return cards
+
+    def _loops(self, key: tuple, span: Span, stack: tuple) -> bool:
+        if key not in (entry[0] for entry in stack):
+            return False
+        chain = " -> ".join(os.path.basename(entry[0][0]) for entry in stack) + f" -> {os.path.basename(key[0])}"
+        self.diagnostics.append(error(span, f"this include would loop: {chain}", "remove one of the includes"))
+        return True
+
+    def expand(self, cards: list[Card], file: str, stack: tuple, out: list[Card]) -> None:
+        """Append ``cards`` to ``out``, with the files they include spliced in."""
+        skipping: Card | None = None
+        for card in cards:
+            word = _word(card)
+            if skipping is not None:
+                if word == ".endl":
+                    skipping = None
+                continue
+            if word in (".include", ".inc"):
+                record = self._record(card)
+                if isinstance(record, IncludeCard):
+                    self._include(record, file, stack, out, section=None)
+            elif word == ".lib":
+                record = self._record(card)
+                if isinstance(record, LibCard) and record.section is None:
+                    skipping = card
+                elif isinstance(record, LibCard):
+                    self._include(record, file, stack, out, section=record.section)
+            elif word == ".endl":
+                self.diagnostics.append(error(card.span, ".endl without .lib"))
+            else:
+                out.append(card)
+        if skipping is not None:
+            self.diagnostics.append(error(
+                skipping.span, f"library section {skipping.text.split()[1]!r} has no .endl",
+                "to include a library section write .lib FILE SECTION",
+            ))  # fmt: skip
+
+    def _include(self, record, file: str, stack: tuple, out: list[Card], *, section: str | None) -> None:
+        path = self._resolve(record.path, file, record.span)
+        if path is None:
+            return
+        key = (os.path.realpath(path), section.lower() if section else None)
+        if self._loops(key, record.span, stack):
+            return
+        cards = self._read(path, record.span, stack)
+        if cards is None:
+            return
+        if section is not None:
+            cards = self._section(cards, section, path, record.span)
+        self.expand(cards, path, (*stack, (key, record.span)), out)
+
+    def _section(self, cards: list[Card], section: str, path: str, span: Span) -> list[Card]:
+        found: list[Card] | None = None
+        names = []
+        collecting = False
+        for card in cards:
+            word = _word(card)
+            if word == ".lib" and not collecting:
+                record = self._record(card)
+                if isinstance(record, LibCard) and record.section is None:
+                    names.append(record.path)
+                    collecting = record.path.lower() == section.lower() and found is None
+                    if collecting:
+                        found = []
+                    continue
+            if word == ".endl" and collecting:
+                collecting = False
+                continue
+            if collecting:
+                found.append(card)
+        if found is None:
+            listed = ", ".join(names) if names else "none"
+            self.diagnostics.append(error(span, f"no section {section!r} in {path} (sections: {listed})"))
+            return []
+        return found
+
+
+def expand_includes(
+    cards: list[Card],
+    file: str,
+    diagnostics: list[Diagnostic],
+    parse: ParseCard,
+    *,
+    limits: Limits = Limits(),
+    sandbox: str | os.PathLike | None = None,
+) -> list[Card]:
+    """``cards`` with every ``.include`` and ``.lib`` replaced by the cards it names.
+
+    Parameters
+    ----------
+    cards : the cards of ``file``
+    file : the netlist's file name (``"<string>"`` or ``"<stdin>"`` for text:
+        relative includes are then relative to the working folder)
+    diagnostics : errors (unreadable files, cycles, sandbox refusals) and
+        warnings are appended here
+    parse : reads one card into its record (`netlist.syntax.parse_card`)
+    limits : ``max_include_depth`` and ``max_file_bytes`` apply
+    sandbox : when given, files outside this folder are refused
+
+    Raises
+    ------
+    LimitError
+        When includes nest deeper than ``limits.max_include_depth``.
+    """
+    out: list[Card] = []
+    root = os.path.realpath(file) if not file.startswith("<") else file
+    _Expander(diagnostics, limits, sandbox, parse).expand(cards, file, (((root, None), None),), out)
+    return out

@@ -1,0 +1,198 @@
+"""The one place where lark's exceptions become positioned `NetlistError`s in user terms.
+
+A card that does not parse gets a message naming the card and what was
+expected where, e.g. ``R1: expected a value after the two nodes``; lexical
+problems (a ``{`` or quote never closed) are named as such.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from lark import Token, Tree
+from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken, VisitError
+
+from .diagnostics import NetlistError, Span
+
+__all__ = ["card_syntax_error", "expression_syntax_error", "unwrap"]
+
+#: what follows the first word of each card kind, in order (the fixed part only)
+_FIELDS = {
+    "RNAME": ("node", "node", "value"),
+    "CNAME": ("node", "node", "value"),
+    "LNAME": ("node", "node", "value"),
+    "KNAME": ("inductor name", "inductor name", "coupling factor"),
+    "ENAME": ("node", "node", "node", "node", "gain"),
+    "GNAME": ("node", "node", "node", "node", "transconductance"),
+    "FNAME": ("node", "node", "controlling voltage source", "gain"),
+    "HNAME": ("node", "node", "controlling voltage source", "transresistance"),
+    "VNAME": ("node", "node"),
+    "INAME": ("node", "node"),
+    "XNAME": ("node", "subcircuit name"),
+    "TRAN_CMD": ("time step", "stop time"),
+    "AC_CMD": ("sweep type (dec, oct or lin)", "number of points", "start frequency", "stop frequency"),
+    "DC_CMD": ("source name", "start value", "stop value", "step"),
+    "INCLUDE_CMD": ("file name",),
+    "LIB_CMD": ("file name",),
+    "SUBCKT_CMD": ("subcircuit name",),
+    "PARAM_CMD": ("name=value",),
+    "IC_CMD": ("v(node)=value",),
+    "TEMP_CMD": ("temperature",),
+    "GLOBAL_CMD": ("node",),
+}
+_OPAMP_FIELDS = ("node", "node", "'opamp'", "node", "node")
+_NUMBERS = {1: "one", 2: "two", 3: "three", 4: "four"}
+_TERMINALS = {
+    "VALUE": "a value", "BRACED": "a value", "QUOTED": "a value", "NAME": "a name",
+    "STRING": "a file name", "TEXT": "text", "$END": "the end of the card",
+    "LPAR": "'('", "RPAR": "')'", "COMMA": "','", "EQUAL": "'='", "PARAMS": "'params:'",
+}  # fmt: skip
+
+
+def unwrap(exc: VisitError) -> BaseException:
+    """The exception a Transformer method raised, out of lark's ``VisitError``."""
+    return exc.orig_exc
+
+
+def _plural(word: str, count: int) -> str:
+    return f"{_NUMBERS.get(count, count)} {word}s" if count > 1 else f"a {word}" if word[0] not in "aeiou'" else f"an {word}"
+
+
+def _needed(fields: tuple[str, ...]) -> str:
+    """``("node", "node", "value")`` -> ``"two nodes and a value"``."""
+    groups: list[list] = []
+    for field in fields:
+        if groups and groups[-1][0] == field:
+            groups[-1][1] += 1
+        else:
+            groups.append([field, 1])
+    parts = [field if field.startswith("'") else _plural(field, count) for field, count in groups]
+    return parts[0] if len(parts) == 1 else ", ".join(parts[:-1]) + " and " + parts[-1]
+
+
+def _read(fields: tuple[str, ...], head: str) -> str:
+    """What was read before a missing field: ``"the two nodes"``, ``"the value"``, ``"the name"``."""
+    if not fields:
+        return head
+    last = fields[-1]
+    count = 0
+    for field in reversed(fields):
+        if field != last:
+            break
+        count += 1
+    if last.startswith("'"):
+        return last
+    if count == 1:
+        return f"the first {last}" if len(fields) == 1 and last in ("node", "inductor name") else f"the {last}"
+    return f"the {_NUMBERS.get(count, count)} {last}s"
+
+
+def _got(token: Token, text: str) -> str:
+    if token.type == "$END":
+        return ""
+    word = str(token).split()[0] if str(token).split() else str(token)
+    return f", got {word[:30]!r}"
+
+
+def _lexical(text: str, offset: int) -> str | None:
+    """A message for an unclosed brace or quote starting at ``offset``, else None."""
+    char = text[offset : offset + 1]
+    if char == "{":
+        close, opening = text.find("}", offset), text.find("{", offset + 1)
+        if close < 0:
+            return "'{' is never closed"
+        if 0 <= opening < close:
+            return "braces cannot be nested inside an expression"
+    if char == "'" and text.find("'", offset + 1) < 0:
+        return "quote ' is never closed"
+    if char == '"' and text.find('"', offset + 1) < 0:
+        return 'quote " is never closed'
+    if char == "}":
+        return "'}' without a matching '{'"
+    return None
+
+
+def card_syntax_error(exc: UnexpectedInput, text: str, locate: Callable[[int], Span], head: str) -> NetlistError:
+    """Turn a lark parse error on card ``text`` into a positioned `NetlistError`.
+
+    ``head`` names the card (its element name or directive), ``locate``
+    maps an offset of ``text`` to its source position.
+    """
+    offset = len(text) if getattr(exc, "token", None) is not None and exc.token.type == "$END" else exc.pos_in_stream
+    offset = len(text) if offset is None else offset
+    problem = _lexical(text, offset)
+    if problem:
+        return NetlistError.at(locate(offset), f"{head}: {problem}")
+    unclosed = _unclosed_parenthesis(text)
+    if unclosed is not None and offset >= len(text):
+        return NetlistError.at(locate(unclosed), f"{head}: '(' is never closed")
+    if isinstance(exc, UnexpectedCharacters):
+        return NetlistError.at(locate(offset), f"{head}: unexpected character {text[offset]!r}")
+    token = exc.token if isinstance(exc, UnexpectedToken) else Token("$END", "")
+    stack = _stack(exc)
+    kind = stack[0].type if stack and isinstance(stack[0], Token) else None
+    fields = _FIELDS.get(kind, ())
+    if kind == "ENAME" and any(isinstance(s, Token) and s.type == "OPAMP" for s in stack):
+        fields = _OPAMP_FIELDS
+    done = len(stack) - 1
+    first = "the name" if kind and kind.endswith("NAME") else head
+    if kind in _FIELDS and _fixed_prefix(stack[1:]):
+        if 0 <= done < len(fields):
+            message = f"{head}: expected {_needed(fields[done:])} after {_read(fields[:done], first)}{_got(token, text)}"
+            return NetlistError.at(locate(offset), message)
+        if done == len(fields) and token.type != "$END" and kind in ("RNAME", "CNAME", "LNAME"):
+            message = f"{head}: unexpected {str(token).split()[0][:30]!r} after the value"
+            return NetlistError.at(locate(offset), message, "only name=value parameters (IC=) may follow")
+    if stack and isinstance(stack[-1], Token) and stack[-1].type == "EQUAL" and len(stack) > 1:
+        return NetlistError.at(locate(offset), f"{head}: expected a value after '{stack[-2]}='{_got(token, text)}")
+    expected = sorted({_TERMINALS.get(name, f"'{name.lower()}'") for name in getattr(exc, "expected", ()) or ()})
+    hint = f"expected {' or '.join(expected)}" if expected else None
+    if token.type == "$END":
+        return NetlistError.at(locate(offset), f"{head}: the card ends too early", hint)
+    return NetlistError.at(locate(offset), f"{head}: unexpected {str(token).split()[0][:30]!r}", hint)
+
+
+def _unclosed_parenthesis(text: str) -> int | None:
+    """The offset of the first '(' that is never closed, or None."""
+    opened: list[int] = []
+    for offset, char in enumerate(text):
+        if char == "(":
+            opened.append(offset)
+        elif char == ")" and opened:
+            opened.pop()
+    return opened[0] if opened else None
+
+
+def _stack(exc: UnexpectedInput) -> list:
+    parser = getattr(exc, "interactive_parser", None)
+    state = getattr(parser, "parser_state", None) or getattr(exc, "state", None)
+    return list(getattr(state, "value_stack", ()) or ())
+
+
+def _fixed_prefix(items: list) -> bool:
+    """Whether the parsed items are plain fields (nodes, names, values), not optional parts."""
+    allowed = {"node", "name", "value", "NAME", "VALUE", "OPAMP", "BRACED", "QUOTED"}
+    return all((item.data if isinstance(item, Tree) else item.type) in allowed for item in items)
+
+
+def expression_syntax_error(exc: UnexpectedInput, text: str, locate: Callable[[int], Span], what: str) -> NetlistError:
+    """Turn a lark parse error in expression ``text`` into a positioned `NetlistError`."""
+    token = getattr(exc, "token", None)
+    at_end = token is not None and token.type == "$END"
+    offset = len(text.rstrip()) if at_end or exc.pos_in_stream is None else exc.pos_in_stream
+    shown = f"{{{text}}}"
+    if isinstance(exc, UnexpectedCharacters):
+        message = f"unexpected character {text[offset]!r} in {shown}"
+    elif at_end and _unclosed_parenthesis(text) is not None:
+        offset = _unclosed_parenthesis(text)
+        message = f"'(' is never closed in {shown}"
+    elif at_end:
+        last = text.rstrip()[-1:] or "the start"
+        message = f"incomplete expression {shown}: expected an operand after {last!r}"
+    elif token.type == "RPAR" and text[:offset].count("(") <= text[:offset].count(")"):
+        message = f"')' without a matching '(' in {shown}"
+    elif token.type in ("NUMBER", "NAME", "LPAR"):
+        message = f"missing operator before {str(token)!r} in {shown}"
+    else:
+        message = f"unexpected {str(token)!r} in {shown}"
+    return NetlistError.at(locate(offset), f"{what}{message}")

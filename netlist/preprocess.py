@@ -1,0 +1,203 @@
+"""Lines to logical cards: comments, ``+`` continuations, ``.control`` blocks, ``.end``.
+
+Each `Card` keeps its source map: the file, line and column where it starts
+and, when ``+`` lines were joined, where each joined piece came from, so that
+any character of the card text maps back to its file position.
+"""
+
+from __future__ import annotations
+
+import re
+from bisect import bisect_right
+
+from .diagnostics import Diagnostic, LimitError, Span, error, warning
+from .limits import Limits
+
+__all__ = ["Card", "split_cards", "looks_like_card"]
+
+_DOLLAR_COMMENT = re.compile(r"\$(?=\s|$)")
+_SLASH_COMMENT = re.compile(r"(?:^|(?<=\s))//")
+_ELEMENT_LIKE = re.compile(r"[rclkvieghfx]\S*\s+\S+\s+\S+", re.IGNORECASE)
+_DIRECTIVE_LIKE = re.compile(r"\.(tran|ac|dc|op|param|subckt|include|inc|lib|print|probe|save|ic|options?)\b", re.I)
+
+
+class Card:
+    """One logical card: its text (continuations joined by one space) and its source map.
+
+    Attributes
+    ----------
+    text : the card, comments and ``+`` markers removed, without surrounding spaces
+    file, line, column : where the card's first character is (1-based)
+    pieces : for joined cards, ``(offset, line, column)`` of each continuation's
+        first character, where offset counts from the start of ``text``
+    """
+
+    __slots__ = ("text", "file", "line", "column", "pieces")
+
+    def __init__(self, text: str, file: str, line: int, column: int, pieces: tuple = ()):
+        self.text = text
+        self.file = file
+        self.line = line
+        self.column = column
+        self.pieces = pieces
+
+    @property
+    def span(self) -> Span:
+        return Span(self.file, self.line, self.column)
+
+    def span_at(self, offset: int) -> Span:
+        """The source position of character ``offset`` of the text (the end of the card when past it)."""
+        if self.pieces and offset >= self.pieces[0][0]:
+            index = bisect_right([p[0] for p in self.pieces], offset) - 1
+            start, line, column = self.pieces[index]
+            return Span(self.file, line, column + offset - start)
+        return Span(self.file, self.line, self.column + offset)
+
+    def __repr__(self) -> str:
+        return f"Card({self.text!r} at {self.span})"
+
+
+def looks_like_card(line: str) -> bool:
+    """Whether a title line reads like an element card or a directive (SPICE would swallow it)."""
+    return bool(_ELEMENT_LIKE.match(line) or _DIRECTIVE_LIKE.match(line))
+
+
+def _strip_comment(line: str) -> str:
+    """The line without its end-of-line comment (``;``, ``$`` before a space or at the start, ``//``)."""
+    cut = len(line)
+    if ";" in line:
+        cut = line.index(";")
+    if "$" in line:
+        match = _DOLLAR_COMMENT.search(line, 0, cut)
+        if line.lstrip().startswith("$"):
+            cut = min(cut, line.index("$"))
+        elif match:
+            cut = match.start()
+    if "//" in line:
+        match = _SLASH_COMMENT.search(line, 0, cut)
+        if match:
+            cut = match.start()
+    return line[:cut]
+
+
+def _clean(line: str) -> str:
+    """Tabs and any other white space become plain spaces (one for one, so columns stay)."""
+    return "".join(" " if c.isspace() else c for c in line)
+
+
+def split_cards(
+    text: str,
+    file: str,
+    diagnostics: list[Diagnostic],
+    *,
+    limits: Limits = Limits(),
+    has_title: bool = True,
+) -> tuple[str | None, list[Card]]:
+    """Split netlist ``text`` into its title and its cards.
+
+    Parameters
+    ----------
+    text : the whole file
+    file : its name, for positions
+    diagnostics : warnings and errors are appended here
+    limits : ``max_line_length`` and ``max_card_length`` apply
+    has_title : True for the netlist itself, whose first line is the title;
+        False for included files
+
+    Returns
+    -------
+    (title, cards) ; the title is None when ``has_title`` is False.
+
+    Raises
+    ------
+    LimitError
+        When a line or a card is longer than the limits allow.
+    """
+    if text.startswith("\ufeff"):
+        text = text[1:]
+    lines = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
+    title = None
+    start = 0
+    if has_title:
+        title = _clean(lines[0]).strip()
+        start = 1
+        if looks_like_card(title):
+            diagnostics.append(warning(
+                Span(file, 1, 1),
+                f"the first line is the title, so {title[:40]!r} is not read as a card",
+                "SPICE always takes the first line as the title; add a title line above it",
+            ))  # fmt: skip
+    cards: list[Card] = []
+    control: Span | None = None
+    max_line = limits.max_line_length
+    for number in range(start, len(lines)):
+        line = lines[number]
+        if len(line) > max_line:
+            raise LimitError(*diagnostics, error(Span(file, number + 1, 1), f"line longer than {max_line} characters"))
+        if not line.isascii() or not line.isprintable():
+            line = _clean(line)
+        stripped = line.lstrip()
+        if not stripped or stripped[0] == "*":
+            continue
+        if ";" in stripped or "$" in stripped or "/" in stripped:
+            stripped = _strip_comment(stripped)
+        stripped = stripped.rstrip()
+        if not stripped:
+            continue
+        column = len(line) - len(line.lstrip()) + 1
+        first = stripped[0]
+        if first == ".":
+            word = stripped.split(None, 1)[0].lower()
+            if control is not None:
+                if word == ".endc":
+                    control = None
+                continue
+            if word == ".control":
+                control = Span(file, number + 1, column)
+                diagnostics.append(warning(control, ".control ... .endc block skipped: netc runs no ngspice scripts"))
+                continue
+            if word == ".endc":
+                diagnostics.append(error(Span(file, number + 1, column), ".endc without .control"))
+                continue
+            if word == ".end":
+                _after_end(lines, number + 1, file, diagnostics)
+                break
+        elif control is not None:
+            continue
+        elif first == "+":
+            if not cards:
+                diagnostics.append(error(Span(file, number + 1, column), "continuation line '+' with no card to continue"))
+                continue
+            _continue(cards[-1], stripped, number + 1, column)
+            if len(cards[-1].text) > limits.max_card_length:
+                message = f"card longer than {limits.max_card_length} characters"
+                raise LimitError(*diagnostics, error(cards[-1].span, message))
+            continue
+        cards.append(Card(stripped, file, number + 1, column))
+    if control is not None:
+        diagnostics.append(error(control, ".control without .endc"))
+    return title, cards
+
+
+def _continue(card: Card, stripped: str, line: int, column: int) -> None:
+    rest = stripped[1:]
+    lead = len(rest) - len(rest.lstrip())
+    rest = rest.strip()
+    if not rest:
+        return
+    offset = len(card.text) + 1
+    card.text = f"{card.text} {rest}"
+    card.pieces = (*card.pieces, (offset, line, column + 1 + lead))
+
+
+def _after_end(lines: list[str], number: int, file: str, diagnostics: list[Diagnostic]) -> None:
+    for index in range(number, len(lines)):
+        stripped = _strip_comment(_clean(lines[index])).strip()
+        if stripped and not stripped.startswith("*"):
+            column = len(lines[index]) - len(lines[index].lstrip()) + 1
+            diagnostics.append(warning(
+                Span(file, index + 1, column),
+                "text after .end is ignored",
+                "ngspice 39 would go on reading it; move it above .end or delete it",
+            ))  # fmt: skip
+            return

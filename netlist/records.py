@@ -1,0 +1,177 @@
+"""What one parsed card says, before parameters are evaluated and subcircuits expanded.
+
+A value here is a float (a number read from the card) or an `Expression`
+still to be evaluated in the scope where the card is instantiated.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple, Union
+
+from .diagnostics import Span
+from .elements import Element
+from .expressions import Expression
+
+__all__ = [
+    "Value",
+    "ElementCard",
+    "WaveformCard",
+    "ParamDef",
+    "ParamCard",
+    "SubcktCard",
+    "EndsCard",
+    "IncludeCard",
+    "LibCard",
+    "EndlCard",
+    "IcCard",
+    "TranCard",
+    "AcCard",
+    "DcCard",
+    "OpCard",
+    "OutputsCard",
+    "OptionsCard",
+    "TempCard",
+    "GlobalCard",
+    "TitleCard",
+    "Record",
+]
+
+Value = Union[float, Expression]
+
+
+class WaveformCard(NamedTuple):
+    """``PULSE(...)``, ``SIN(...)``, ``EXP(...)`` or ``PWL(...)`` with unevaluated arguments."""
+
+    cls: type
+    args: tuple[Value, ...]
+    named: tuple[tuple[str, Value], ...]
+    span: Span
+
+
+class ElementCard(NamedTuple):
+    """An element card: class, name, nodes (in the class's field order) and other fields.
+
+    ``refs`` name other elements (F/H controls, K inductors); they are
+    resolved in the scope of the instance that holds the card. For an ``X``
+    card ``cls`` is `SubcircuitCall`, ``nodes`` are its pins and ``fields``
+    holds ``subckt`` (the name) and ``params`` (a tuple of `ParamDef`).
+    """
+
+    cls: type[Element]
+    name: str
+    nodes: tuple[str, ...]
+    fields: tuple[tuple[str, object], ...]
+    refs: tuple[tuple[str, str], ...]
+    span: Span
+
+
+class ParamDef(NamedTuple):
+    """``name=value`` on a ``.param``, ``.subckt`` or ``X`` card."""
+
+    name: str
+    value: Expression
+    span: Span
+
+
+class ParamCard(NamedTuple):
+    params: tuple[ParamDef, ...]
+    span: Span
+
+
+class SubcktCard(NamedTuple):
+    """``.subckt name pins... [params: a=1 ...]``."""
+
+    name: str
+    pins: tuple[str, ...]
+    params: tuple[ParamDef, ...]
+    span: Span
+
+
+class EndsCard(NamedTuple):
+    name: str | None
+    span: Span
+
+
+class IncludeCard(NamedTuple):
+    path: str
+    span: Span
+
+
+class LibCard(NamedTuple):
+    """``.lib file section`` (a reference) or ``.lib section`` (in a library: where it starts)."""
+
+    path: str
+    section: str | None
+    span: Span
+
+
+class EndlCard(NamedTuple):
+    name: str | None
+    span: Span
+
+
+class IcCard(NamedTuple):
+    """``.ic v(n)=x ...``: (node, value, span) triples."""
+
+    items: tuple[tuple[str, Value, Span], ...]
+    span: Span
+
+
+class TranCard(NamedTuple):
+    values: tuple[Value, ...]
+    uic: bool
+    span: Span
+
+
+class AcCard(NamedTuple):
+    variation: str
+    points: Value
+    fstart: Value
+    fstop: Value
+    span: Span
+
+
+class DcCard(NamedTuple):
+    source: str
+    start: Value
+    stop: Value
+    step: Value
+    nested: bool
+    span: Span
+
+
+class OpCard(NamedTuple):
+    span: Span
+
+
+class OutputsCard(NamedTuple):
+    """``.print``/``.probe``/``.save``: (kind, a, b, span) signals kept in card order."""
+
+    signals: tuple[tuple[str, str, str | None, Span], ...]
+    span: Span
+
+
+class OptionsCard(NamedTuple):
+    options: tuple[tuple[str, object, Span], ...]
+    span: Span
+
+
+class TempCard(NamedTuple):
+    values: tuple[Value, ...]
+    span: Span
+
+
+class GlobalCard(NamedTuple):
+    nodes: tuple[str, ...]
+    span: Span
+
+
+class TitleCard(NamedTuple):
+    text: str
+    span: Span
+
+
+Record = Union[
+    ElementCard, ParamCard, SubcktCard, EndsCard, IncludeCard, LibCard, EndlCard, IcCard, TranCard,
+    AcCard, DcCard, OpCard, OutputsCard, OptionsCard, TempCard, GlobalCard, TitleCard,
+]  # fmt: skip

@@ -1,0 +1,240 @@
+"""Subcircuit expansion: check the hierarchy, count it, then flatten it into elements.
+
+Names follow DESIGN.md: the element ``R1`` of instance ``X1`` is ``X1.R1``,
+its local node ``mid`` is ``X1.mid``, nested instances give ``X1.Xa.R1``;
+ground (``0``, ``gnd``) and ``.global`` nodes keep their names. Element
+references (F/H controls, K inductors) are prefixed the same way.
+
+Before anything is expanded, the number of elements each definition yields
+is computed bottom-up, so a hierarchy that would expand past
+``Limits.max_elements`` (10 levels of 10 instances, say) is refused at once.
+"""
+
+from __future__ import annotations
+
+import math
+
+from .diagnostics import Diagnostic, LimitError, NetlistError, error
+from .elements import CurrentSource, Element, SubcircuitCall, VoltageSource
+from .hierarchy import GROUND_NAMES, Definition
+from .limits import Limits
+from .params import Scope
+from .records import ElementCard, WaveformCard
+from .waveforms import PiecewiseLinear, Sine
+
+__all__ = ["check_hierarchy", "flatten", "initial_value"]
+
+_MAX_ERRORS = 100
+
+
+def _check_call(card: ElementCard, target: Definition, diagnostics: list[Diagnostic]) -> bool:
+    fields = dict(card.fields)
+    if len(card.nodes) != len(target.pins):
+        diagnostics.append(error(card.span, f"{card.name}: subcircuit {target.name!r} has {len(target.pins)} pins "
+                                 f"({' '.join(target.pins) or 'none'}) but the card connects {len(card.nodes)}"))  # fmt: skip
+        return False
+    for param in fields["params"]:
+        if param.name not in target.defaults:
+            known = ", ".join(sorted(target.defaults)) or "none"
+            diagnostics.append(error(param.span, f"{card.name}: subcircuit {target.name!r} has no parameter {param.name!r}",
+                                     f"its parameters: {known}"))  # fmt: skip
+            return False
+    return True
+
+
+def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: Limits = Limits()):
+    """Resolve every ``X`` card and count what the hierarchy expands to, without expanding it.
+
+    Errors (undefined subcircuits, pin-count and parameter mismatches,
+    recursion) are appended to ``diagnostics`` at the offending card.
+
+    Returns
+    -------
+    (targets, count) : the definition each valid ``X`` card instantiates,
+        keyed by ``id(card)``, and the number of elements after expansion
+
+    Raises
+    ------
+    LimitError
+        When the expansion would exceed ``limits.max_elements`` elements or
+        nest deeper than ``limits.max_subckt_depth`` instances.
+    """
+    targets: dict[int, Definition] = {}
+    counts: dict[int, tuple[int, int]] = {}
+
+    def visit(level: Definition, chain: list[tuple[Definition, ElementCard]]) -> tuple[int, int]:
+        if id(level) in counts:
+            return counts[id(level)]
+        if len(chain) > limits.max_subckt_depth:
+            raise LimitError(*diagnostics, error(chain[-1][1].span, f"subcircuit instances nest deeper than {limits.max_subckt_depth} levels"))
+        count = depth = 0
+        for card in level.body:
+            if card.cls is not SubcircuitCall:
+                count += 1
+                continue
+            name = dict(card.fields)["subckt"]
+            target = level.find(name)
+            if target is None:
+                diagnostics.append(error(card.span, f"{card.name}: undefined subcircuit {name!r}", "define it with .subckt ... .ends or .include its file"))
+                continue
+            levels = [d for d, _ in chain] + [level]
+            if target in levels:
+                loop = " -> ".join(d.name for d in levels[levels.index(target) :] + [target])
+                diagnostics.append(error(card.span, f"{card.name}: subcircuit {target.name!r} contains itself ({loop})",
+                                         "a subcircuit cannot instantiate itself, directly or through others"))  # fmt: skip
+                continue
+            if not _check_call(card, target, diagnostics):
+                continue
+            targets[id(card)] = target
+            inner, inner_depth = visit(target, [*chain, (level, card)])
+            count += inner
+            depth = max(depth, inner_depth + 1)
+            if count > limits.max_elements:
+                raise LimitError(*diagnostics, error(card.span, f"{card.name}: the circuit would expand to more than "
+                                                     f"{limits.max_elements} elements (this instance alone adds {inner})",
+                                                     "raise Limits.max_elements if the circuit is really this large"))  # fmt: skip
+        counts[id(level)] = (count, depth)
+        return count, depth
+
+    count, _ = visit(top, [])
+    if count > limits.max_elements:
+        raise LimitError(*diagnostics, error(None, f"the circuit has {count} elements, more than the limit of {limits.max_elements}"))
+    return targets, count
+
+
+def initial_value(waveform) -> float:
+    """The waveform's value at t = 0, which ngspice uses as the DC value when the card gives none."""
+    if isinstance(waveform, Sine):
+        return waveform.vo + waveform.va * math.sin(math.radians(waveform.phase or 0.0))
+    if isinstance(waveform, PiecewiseLinear):
+        return waveform.values[0]
+    return waveform.v1
+
+
+class _Flattener:
+    def __init__(self, targets, global_nodes, diagnostics, limits):
+        self.targets = targets
+        self.global_nodes = global_nodes
+        self.diagnostics = diagnostics
+        self.limits = limits
+        self.spelling: dict[str, str] = {}
+        self.spelled: dict[str, str] = {}
+        self.elements: list[Element] = []
+        self.instances: list[str] = []
+        self.failed: set = set()
+
+    def fail(self, exc: NetlistError) -> None:
+        spans = {d.span for d in exc.diagnostics}
+        if spans <= self.failed:
+            return
+        self.failed |= spans
+        self.diagnostics.extend(exc.diagnostics)
+        if len(self.failed) > _MAX_ERRORS:
+            raise NetlistError(*self.diagnostics, error(None, f"more than {_MAX_ERRORS} errors; stopping"))
+
+    def canon(self, name: str) -> str:
+        """The circuit's spelling of node ``name``: the first one met, ``0`` for ground."""
+        found = self.spelled.get(name)
+        if found is None:
+            key = name.lower()
+            found = self.spelling.get(key)
+            if found is None:
+                found = "0" if key in GROUND_NAMES else name
+                self.spelling[key] = found
+            self.spelled[name] = found
+        return found
+
+    def waveform(self, card: WaveformCard, scope: Scope, what: str):
+        args = [scope.value(a, what) for a in card.args]
+        if card.cls is not PiecewiseLinear:
+            return card.cls(*args)
+        named = {key: scope.value(value, what) for key, value in card.named}
+        times = tuple(args[0::2])
+        for before, after in zip(times, times[1:]):
+            if after < before:
+                raise NetlistError.at(card.span, f"{what}PWL times must not decrease ({after:g} s comes after {before:g} s)")
+        return PiecewiseLinear(times, tuple(args[1::2]), named.get("r"), named.get("td", 0.0))
+
+    def element(self, card: ElementCard, scope: Scope, prefix: str, local) -> None:
+        cls, name, nodes, fields, refs, span = card
+        what = f"{prefix}{name}: "
+        try:
+            values = {}
+            for key, value in fields:
+                if type(value) is float:
+                    values[key] = value
+                elif key == "waveform":
+                    values[key] = self.waveform(value, scope, what)
+                else:
+                    values[key] = scope.value(value, what)
+            for key, ref in refs:
+                values[key] = prefix + ref
+            if "waveform" in values and "dc" not in values and cls in (VoltageSource, CurrentSource):
+                values["dc"] = initial_value(values["waveform"])
+        except NetlistError as exc:
+            self.fail(exc)
+            return
+        canon = self.canon
+        names = [canon(n) for n in nodes] if local is None else [canon(local(n)) for n in nodes]
+        self.elements.append(cls(prefix + name, *names, span=span, **values))
+
+    def expand(self, level: Definition, scope: Scope, prefix: str, local) -> None:
+        spelled, canon, elements = self.spelled, self.canon, self.elements
+        for card in level.body:
+            cls, name, nodes, fields, refs, span = card
+            if local is None and not refs and len(fields) == 1:
+                key, value = fields[0]
+                if type(value) is float and key == cls.value_field:
+                    # the common top-level card: one number, in its class's value field, which follows the nodes
+                    elements.append(cls(name, *[spelled.get(n) or canon(n) for n in nodes], value, span=span))
+                    continue
+            if cls is not SubcircuitCall:
+                self.element(card, scope, prefix, local)
+                continue
+            target = self.targets.get(id(card))
+            if target is None:
+                continue
+            name = prefix + card.name
+            try:
+                overrides = {p.name: scope.value(p.value, f"{name}: ") for p in dict(card.fields)["params"]}
+                inner = Scope({**target.params, **overrides}, scope, limits=self.limits, what=f"{name}: ")
+            except NetlistError as exc:
+                self.fail(exc)
+                continue
+            self.instances.append(name)
+            outer = (lambda n: n) if local is None else local
+            pins = {pin.lower(): outer(node) for pin, node in zip(target.pins, card.nodes)}
+            self.expand(target, inner, f"{name}.", self._local(pins, f"{name}."))
+
+    def _local(self, pins: dict[str, str], prefix: str):
+        global_nodes = self.global_nodes
+
+        def local(node: str) -> str:
+            key = node.lower()
+            if key in pins:
+                return pins[key]
+            return node if key in global_nodes else prefix + node
+
+        return local
+
+
+def flatten(top: Definition, targets: dict[int, Definition], global_nodes: frozenset[str],
+            diagnostics: list[Diagnostic], *, limits: Limits = Limits()):  # fmt: skip
+    """Expand the hierarchy into elements with hierarchical names.
+
+    Returns
+    -------
+    (elements, spelling, instances, scope) : the elements in netlist order;
+        the nodes in order of first appearance, lower-case name -> the
+        circuit's spelling (the first one met, ``0`` for ground); the
+        hierarchical instance names; and the top-level parameter scope.
+        Errors met on the way are appended to ``diagnostics``.
+    """
+    flattener = _Flattener(targets, global_nodes, diagnostics, limits)
+    try:
+        scope = Scope(top.params, None, limits=limits)
+    except NetlistError as exc:
+        diagnostics.extend(exc.diagnostics)
+        return [], {}, [], Scope({})
+    flattener.expand(top, scope, "", None)
+    return flattener.elements, flattener.spelling, flattener.instances, scope

@@ -1,0 +1,132 @@
+"""One card to one record: what kind of card it is, then the grammar and the Transformer.
+
+The card's first word decides: element letters netc compiles go to
+``spice.lark``; non-linear,
+behavioural and distributed devices are refused naming the element;
+directives are parsed, ignored with a warning (``.model``, ``.meas``...),
+or refused (``.func``, ``.if``, unknown ones, as ngspice refuses them).
+"""
+
+from __future__ import annotations
+
+import re
+from functools import cache
+
+from lark import Lark
+from lark.exceptions import UnexpectedInput, VisitError
+
+from .diagnostics import Diagnostic, NetlistError, warning
+from .lark_errors import card_syntax_error, unwrap
+from .limits import Limits
+from .preprocess import Card
+from .records import Record
+from .transformer import CardTransformer
+
+__all__ = ["grammar", "parse_card", "PARSED_DIRECTIVES", "IGNORED_DIRECTIVES", "REFUSED_DIRECTIVES"]
+
+_REFUSED_DEVICES = {
+    "a": "XSPICE code models are not supported",
+    "b": "behavioural sources are non-linear; netc compiles linear circuits",
+    "d": "diodes are non-linear; netc compiles linear circuits",
+    "j": "JFETs are non-linear; netc compiles linear circuits",
+    "m": "MOSFETs are non-linear; netc compiles linear circuits",
+    "n": "numerical (OSDI/GSS) devices are not supported",
+    "o": "lossy transmission lines are distributed; netc compiles lumped linear circuits",
+    "p": "coupled transmission lines are distributed; netc compiles lumped linear circuits",
+    "q": "bipolar transistors are non-linear; netc compiles linear circuits",
+    "s": "voltage-controlled switches are non-linear; netc compiles linear circuits",
+    "t": "transmission lines are distributed; netc compiles lumped linear circuits",
+    "u": "uniform RC lines are distributed; netc compiles lumped linear circuits",
+    "w": "current-controlled switches are non-linear; netc compiles linear circuits",
+    "y": "lossy transmission lines are distributed; netc compiles lumped linear circuits",
+    "z": "MESFETs are non-linear; netc compiles linear circuits",
+}
+_BEHAVIOURAL = {"poly", "value", "table", "laplace", "freq", "vol", "cur", "and", "or", "nand", "nor", "ch"}
+_WORDS = re.compile(r"[^\s=(),{}'\"]+")
+
+PARSED_DIRECTIVES = frozenset(
+    ".title .param .params .subckt .ends .include .inc .lib .endl .ic .tran .ac .dc .op "
+    ".print .probe .save .options .option .opt .temp .global".split()
+)
+IGNORED_DIRECTIVES = {
+    ".model": "ignored: .model cards serve non-linear devices, which netc does not compile",
+    ".nodeset": "ignored: a linear circuit has one operating point, no guess is needed",
+    ".meas": "ignored: netc does not run .meas measurements",
+    ".measure": "ignored: netc does not run .meas measurements",
+    ".plot": "ignored: netc does not plot from the netlist; use .print or --output",
+    ".four": "ignored: netc does not run Fourier analyses",
+    ".fourier": "ignored: netc does not run Fourier analyses",
+    ".noise": "ignored: netc does not run noise analyses",
+    ".disto": "ignored: netc does not run distortion analyses",
+    ".sens": "ignored: netc does not run sensitivity analyses",
+    ".tf": "ignored: use netc tf for transfer functions",
+    ".pz": "ignored: use netc tf for poles and zeros",
+    ".width": "ignored: output width does not apply",
+    ".csparam": "ignored: .csparam passes values to ngspice scripts, which netc does not run",
+}
+REFUSED_DIRECTIVES = {
+    ".func": ".func user functions are not supported; write the expression out in braces",
+    ".if": "conditional netlists (.if/.else/.endif) are not supported",
+    ".elseif": "conditional netlists (.if/.else/.endif) are not supported",
+    ".else": "conditional netlists (.if/.else/.endif) are not supported",
+    ".endif": "conditional netlists (.if/.else/.endif) are not supported",
+}
+
+
+@cache
+def grammar() -> Lark:
+    """The card parser, built once from ``spice.lark`` (lark caches the tables on disk)."""
+    return Lark.open("spice.lark", rel_to=__file__, parser="lalr", propagate_positions=True, cache=True)
+
+
+def _refusal(card: Card) -> str | None:
+    """Why this card cannot be compiled, or None."""
+    head = card.text.split(None, 1)[0]
+    letter = head[0].lower()
+    if letter in _REFUSED_DEVICES:
+        return f"{head}: {_REFUSED_DEVICES[letter]}"
+    if letter in "egfh":
+        words = _WORDS.findall(card.text)
+        keyword = next((w.lower() for w in words[3:4] if w.lower() in _BEHAVIOURAL), None)
+        keyword = keyword or ("value" if re.search(r"\b(value|vol|cur)\s*=", card.text, re.I) else None)
+        if keyword:
+            return f"{head}: {keyword.upper()} sources are behavioural; netc compiles linear circuits"
+    if letter in "rclkvieghfx.":
+        return None
+    return f"{head}: unknown element letter {head[0]!r}"
+
+
+def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Limits()) -> Record | None:
+    """The record of ``card`` read with the grammar, or None for a directive ignored with a warning.
+
+    (`netlist.fastpath.fast_element` reads the plainest element cards faster;
+    the front end tries it first.)
+
+    Raises
+    ------
+    NetlistError
+        At the card or the offending token when it is unsupported or malformed.
+    """
+    text = card.text
+    head = text.split(None, 1)[0]
+    if head[0] == ".":
+        word = head.lower()
+        if word in IGNORED_DIRECTIVES:
+            diagnostics.append(warning(card.span, f"{word} {IGNORED_DIRECTIVES[word]}"))
+            return None
+        if word in REFUSED_DIRECTIVES:
+            raise NetlistError.at(card.span, REFUSED_DIRECTIVES[word])
+        if word not in PARSED_DIRECTIVES:
+            raise NetlistError.at(card.span, f"unknown directive {head}", "ngspice refuses it too; check the spelling")
+    else:
+        refusal = _refusal(card)
+        if refusal:
+            raise NetlistError.at(card.span, refusal)
+    try:
+        tree = grammar().parse(text)
+    except UnexpectedInput as exc:
+        raise card_syntax_error(exc, text, card.span_at, head) from None
+    try:
+        return CardTransformer(card, diagnostics, limits).transform(tree)
+    except VisitError as exc:
+        raise unwrap(exc) from None

@@ -1,0 +1,292 @@
+"""The circuit as a graph, and the checks its topology must pass before any matrix exists.
+
+Every element is one or two branches. Each branch has a role:
+
+============  ============================================================
+``passive``   R, C, L
+``voltage``   V, the outputs of E and H, the output of a finite-gain op-amp
+``current``   I, the outputs of F and G
+``sense``     the control ports of E and G and the inputs of a finite-gain
+              op-amp: they read a voltage and carry no current
+``nullator``  the inputs of an ideal op-amp: no voltage and no current
+``norator``   the output of an ideal op-amp: any voltage, any current
+============  ============================================================
+
+A loop made only of branches that fix a voltage (``voltage``, ``nullator``)
+over-determines it; a cutset made only of branches that fix a current
+(``current``, ``sense``, ``nullator``) leaves the voltages beyond it
+undefined. Both are decided exactly, with union-find over the node names;
+networkx finds the loop to name when there is one.
+
+References: L. O. Chua and P.-M. Lin, *Computer-Aided Analysis of
+Electronic Circuits*, Prentice-Hall, 1975, ch. 2 and 4.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+from .circuit import GROUND, Circuit
+from .diagnostics import Diagnostic, error, warning
+from .elements import CCCS, CCVS, VCCS, VCVS, Capacitor, CurrentSource, Element, Inductor, MutualInductance, OpAmp
+from .elements import Resistor, VoltageSource
+
+__all__ = ["build_graph", "check_topology", "dc_floating_nodes", "branches"]
+
+_VOLTAGE_DEFINED = frozenset({"voltage", "nullator"})
+_CURRENT_DEFINED = frozenset({"current", "sense", "nullator"})
+_CONDUCTING = frozenset({"passive", "voltage", "norator"})
+_SHOWN_NODES = 8
+_SINGLE_BRANCH = {
+    Resistor: "passive", Capacitor: "passive", Inductor: "passive", VoltageSource: "voltage",
+    CCVS: "voltage", CurrentSource: "current", CCCS: "current",
+}  # fmt: skip
+
+
+def branches(element: Element) -> list[tuple[str, str, str]]:
+    """The branches of ``element`` as ``(node, node, role)``; K has none."""
+    if isinstance(element, OpAmp):
+        if element.gain is None:
+            return [(element.n_pos, element.n_neg, "norator"), (element.in_pos, element.in_neg, "nullator")]
+        return [(element.n_pos, element.n_neg, "voltage"), (element.in_pos, element.in_neg, "sense")]
+    if isinstance(element, (VoltageSource, CCVS)):
+        return [(element.n_pos, element.n_neg, "voltage")]
+    if isinstance(element, (CurrentSource, CCCS)):
+        return [(element.n_pos, element.n_neg, "current")]
+    if isinstance(element, VCVS):
+        return [(element.n_pos, element.n_neg, "voltage"), (element.nc_pos, element.nc_neg, "sense")]
+    if isinstance(element, VCCS):
+        return [(element.n_pos, element.n_neg, "current"), (element.nc_pos, element.nc_neg, "sense")]
+    if isinstance(element, MutualInductance):
+        return []
+    return [(element.n_pos, element.n_neg, "passive")]
+
+
+def build_graph(circuit: Circuit):
+    """The circuit as a ``networkx.MultiGraph`` whose edges are keyed by element name.
+
+    Nodes are the circuit's node names and ``"0"``; each element's main
+    branch is an edge ``(n+, n-, key=name)`` with attributes ``element`` and
+    ``role`` (see the module docstring). The sensing ports of E, G and
+    op-amps are edges keyed ``"NAME:in"``; K has no edge.
+
+    Examples
+    --------
+    >>> from netlist.frontend import parse
+    >>> g = build_graph(parse("rc\\nV1 1 0 1\\nR1 1 2 1k\\nC1 2 0 1u\\n"))
+    >>> sorted(g.edges(keys=True))
+    [('0', '1', 'V1'), ('0', '2', 'C1'), ('1', '2', 'R1')]
+    """
+    import networkx as nx
+
+    graph = nx.MultiGraph()
+    graph.add_node(GROUND)
+    graph.add_nodes_from(circuit.nodes)
+    for element in circuit.elements:
+        for index, (a, b, role) in enumerate(branches(element)):
+            key = element.name if index == 0 else f"{element.name}:in"
+            graph.add_edge(a, b, key=key, element=element, role=role)
+    return graph
+
+
+class _Sets:
+    """Union-find over node names."""
+
+    __slots__ = ("parent",)
+
+    def __init__(self, parent: dict[str, str] | None = None):
+        self.parent = dict(parent) if parent else {}
+
+    def find(self, node: str) -> str:
+        parent = self.parent
+        root = parent.setdefault(node, node)
+        while root != parent[root]:
+            parent[root] = parent[parent[root]]
+            root = parent[root]
+        return root
+
+    def union(self, a: str, b: str) -> bool:
+        """Join the sets of a and b; False when they were already one."""
+        ra, rb = self.find(a), self.find(b)
+        if ra == rb:
+            return False
+        self.parent[ra] = rb
+        return True
+
+
+def _label(element: Element, role: str) -> str:
+    if role == "nullator":
+        return f"the inputs of {element.name}"
+    if role == "sense":
+        return f"the sensing input of {element.name}"
+    return element.name
+
+
+def _names(labels: list[str]) -> str:
+    labels = list(dict.fromkeys(labels))
+    return labels[0] if len(labels) == 1 else ", ".join(labels[:-1]) + " and " + labels[-1]
+
+
+def _nodes(nodes: list[str], singular: str, plural: str) -> str:
+    """``node 5 is`` / ``nodes 5, 6 are``, with long lists shortened."""
+    shown = ", ".join(nodes[:_SHOWN_NODES]) + (f" and {len(nodes) - _SHOWN_NODES} more" if len(nodes) > _SHOWN_NODES else "")
+    return f"node {shown} {singular}" if len(nodes) == 1 else f"nodes {shown} {plural}"
+
+
+def _voltage_loops(items, diagnostics: list[Diagnostic]) -> None:
+    sets, added = _Sets(), []
+    for element, a, b, role in items:
+        if role not in _VOLTAGE_DEFINED:
+            continue
+        if a == b:
+            if role == "nullator":
+                diagnostics.append(error(element.span, f"{element.name}: both inputs of the ideal op-amp are node {a!r}, so its output is undefined"))
+            else:
+                diagnostics.append(error(element.span, f"{element.name} is shorted onto itself: both its nodes are {a!r}",
+                                         "a voltage source needs two different nodes"))  # fmt: skip
+            continue
+        if not sets.union(a, b):
+            loop = _loop(added, a, b) + [(element, role)]
+            labels = [_label(e, r) for e, r in loop]
+            if all(isinstance(e, VoltageSource) for e, _ in loop):
+                message = f"{_names(labels)} form a loop of voltage sources; remove one or add a series resistance"
+            else:
+                message = (f"{_names(labels)} form a loop of branches that each fix a voltage (sources, controlled-source "
+                           "outputs, ideal op-amp inputs); remove one or add a series resistance")  # fmt: skip
+            diagnostics.append(error(element.span, message))
+        added.append((element, a, b, role))
+
+
+def _loop(added, a: str, b: str) -> list[tuple[Element, str]]:
+    """The voltage-defined branches on a path from a to b (networkx, on the small voltage graph)."""
+    import networkx as nx
+
+    graph = nx.MultiGraph()
+    for element, x, y, role in added:
+        graph.add_edge(x, y, key=element.name, element=element, role=role)
+    path = nx.shortest_path(graph, a, b)
+    found = []
+    for u, v in zip(path, path[1:]):
+        data = next(iter(graph[u][v].values()))
+        found.append((data["element"], data["role"]))
+    return found
+
+
+def _items(elements) -> list[tuple[Element, str, str, str]]:
+    """Every branch as ``(element, node, node, role)``, in netlist order."""
+    items = []
+    append = items.append
+    single = _SINGLE_BRANCH
+    for element in elements:
+        role = single.get(type(element))
+        if role is not None:
+            append((element, element.n_pos, element.n_neg, role))
+        else:
+            items.extend((element, a, b, r) for a, b, r in branches(element))
+    return items
+
+
+def check_topology(circuit: Circuit) -> list[Diagnostic]:
+    """Errors and warnings about the circuit's graph, each at the card of an element involved.
+
+    Checked: there are elements and a ground node; every part is connected
+    to ground; no loop of voltage-defined branches (including a source
+    shorted onto itself); no cutset of current-defined branches; nodes with a
+    single connection (a warning).
+    """
+    elements = circuit.elements
+    if not elements:
+        return [error(None, "the netlist has no elements")]
+    items = _items(elements)
+    if not any(a == GROUND or b == GROUND for _, a, b, _ in items):
+        return [error(elements[0].span, "no element connects to ground (node 0)", "SPICE circuits need a node 0 (or gnd)")]
+    diagnostics: list[Diagnostic] = []
+    _voltage_loops(items, diagnostics)
+    joined = _Sets()
+    joins = 0
+    others = []
+    for item in items:
+        if item[3] in _CONDUCTING:
+            joins += joined.union(item[1], item[2])
+        else:
+            others.append(item)
+            joined.find(item[1])
+            joined.find(item[2])
+    if len(joined.parent) - joins > 1:
+        _cut_off(circuit, items, joined, others, diagnostics)
+    diagnostics.extend(_dangling(items))
+    return diagnostics
+
+
+def _cut_off(circuit: Circuit, items, joined: _Sets, others, diagnostics: list[Diagnostic]) -> None:
+    """Report the node groups that only current-defined branches reach, and the parts cut off from ground."""
+    whole = _Sets(joined.parent)
+    for _, a, b, _ in others:
+        whole.union(a, b)
+    ground, ground_group = whole.find(GROUND), joined.find(GROUND)
+    groups: dict[str, list[str]] = {}
+    for node in circuit.nodes:
+        groups.setdefault(joined.find(node), []).append(node)
+    cut_by: dict[str, list[tuple[Element, str]]] = {}
+    for element, a, b, role in others:
+        for root in {joined.find(a), joined.find(b)}:
+            cut_by.setdefault(root, []).append((element, role))
+    floating: dict[str, list[str]] = {}
+    for root, nodes in groups.items():
+        if root == ground_group:
+            continue
+        if whole.find(root) != ground:
+            floating.setdefault(whole.find(root), []).extend(nodes)
+            continue
+        boundary = cut_by[root]
+        labels = _names([_label(e, r) for e, r in boundary])
+        diagnostics.append(error(boundary[0][0].span,
+            f"{_nodes(nodes, 'connects', 'connect')} to the rest of the circuit only through {labels}, which fix "
+            "currents, so the voltage there is undefined", "add a resistance from there to ground"))  # fmt: skip
+    for root, nodes in floating.items():
+        element = next(e for e, a, b, _ in items if whole.find(a) == root)
+        diagnostics.append(error(element.span, f"{_nodes(nodes, 'is', 'are')} not connected to ground",
+                                 "connect this part of the circuit to node 0"))  # fmt: skip
+
+
+def _dangling(items) -> list[Diagnostic]:
+    counts = Counter([item[1] for item in items] + [item[2] for item in items])
+    lonely = {node for node, count in counts.items() if count == 1 and node != GROUND}
+    found = []
+    for element, a, b, role in items:
+        for node in (a, b) if lonely else ():
+            if node in lonely:
+                found.append(warning(element.span, f"node {node!r} has only one connection ({element.name})",
+                                     "a dangling node carries no current; check the node names"))  # fmt: skip
+        if a == b and role not in _VOLTAGE_DEFINED and not isinstance(element, OpAmp):
+            found.append(warning(element.span, f"{element.name} has both terminals on node {a!r}; it has no effect"))
+    return found
+
+
+def dc_floating_nodes(circuit: Circuit) -> list[list[str]]:
+    """Groups of nodes with no DC path to ground, in order of first appearance.
+
+    At DC capacitors, current sources (I, F, G), sensing ports and ideal
+    op-amp inputs are open; R, L, V, E and H outputs and op-amp outputs
+    conduct. The solvers use this to explain a singular operating point.
+
+    Examples
+    --------
+    >>> from netlist.frontend import parse
+    >>> dc_floating_nodes(parse("t\\nV1 1 0 1\\nC1 1 2 1u\\nC2 2 3 1u\\nR1 3 0 1k\\nC3 1 4 1u\\nC4 4 0 1u\\n"))
+    [['4']]
+    """
+    sets = _Sets()
+    for element in circuit.elements:
+        if isinstance(element, Capacitor):
+            continue
+        for a, b, role in branches(element):
+            if role in ("passive", "voltage", "norator"):
+                sets.union(a, b)
+    ground = sets.find(GROUND)
+    groups: dict[str, list[str]] = {}
+    for node in circuit.nodes:
+        root = sets.find(node)
+        if root != ground:
+            groups.setdefault(root, []).append(node)
+    return list(groups.values())

@@ -1,0 +1,352 @@
+"""Parse trees of ``spice.lark`` to records: one method per card kind.
+
+Values on element and analysis cards are read the way ngspice reads card
+values (`netlist.values.read_number`), with warnings for the classic traps;
+values of ``.param``, ``.subckt`` and ``X`` parameters are expressions, as in
+ngspice's numparam. Positions come from the tokens through the card's
+source map.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+from lark import Token, Transformer, v_args
+
+from .diagnostics import Diagnostic, NetlistError, warning
+from .elements import CCCS, CCVS, VCCS, VCVS, Capacitor, CurrentSource, Inductor, MutualInductance, OpAmp
+from .elements import Resistor, SubcircuitCall, VoltageSource
+from .expressions import Expression, parse_expression
+from .limits import Limits
+from .options import KNOWN_OPTIONS
+from .preprocess import Card
+from .records import (
+    AcCard, DcCard, ElementCard, EndlCard, EndsCard, GlobalCard, IcCard, IncludeCard, LibCard,
+    OpCard, OptionsCard, OutputsCard, ParamCard, ParamDef, SubcktCard, TempCard, TitleCard,
+    TranCard, Value, WaveformCard,
+)  # fmt: skip
+from .values import read_number, value_warnings
+from .waveforms import Exponential, PiecewiseLinear, Pulse, Sine
+
+__all__ = ["CardTransformer", "card_value"]
+
+_IDENTIFIER = re.compile(r"[a-zA-Z_][a-zA-Z0-9_]*")
+#: waveform -> (class, fewest and most positional arguments)
+_WAVEFORMS = {"pulse": (Pulse, 2, 8), "sin": (Sine, 2, 6), "exp": (Exponential, 2, 6), "pwl": (PiecewiseLinear, 2, None)}
+_OUTPUT_KINDS = {"v", "i"}
+_FIELD_OF = {"dc": "dc", "ac": "ac_magnitude", "wave": "waveform"}
+_ANALYSES = {"tran", "ac", "dc", "op", "noise", "disto", "tf", "sens", "pz"}
+
+
+def card_value(token: Token, card: Card, quantity: str | None, head: str, diagnostics: list[Diagnostic],
+               limits: Limits) -> Value:  # fmt: skip
+    """Read a value token of a card: a number, an expression, or a parameter's name.
+
+    Warnings about traps go to ``diagnostics``.
+
+    Raises
+    ------
+    NetlistError
+        At the token when it is not a value.
+    """
+    text = str(token)
+    if token.type == "VALUE":
+        number = read_number(text)
+        span = card.span_at(token.start_pos)
+        if number is None:
+            raise NetlistError.at(span, f"{head}: cannot read {text!r} as a value",
+                                  "ngspice splits a word at + and -; write an expression in braces, e.g. {1k-2}")
+        if not math.isfinite(number.value):
+            raise NetlistError.at(span, f"{head}: {text!r} is out of range")
+        for message, hint in value_warnings(number, text, quantity):
+            diagnostics.append(warning(span, f"{head}: {message}", hint))
+        return number.value
+    if token.type in ("BRACED", "QUOTED"):
+        return _expression(text[1:-1], token.start_pos + 1, card, head, diagnostics, limits)
+    if not _IDENTIFIER.fullmatch(text):
+        raise NetlistError.at(card.span_at(token.start_pos), f"{head}: {text!r} is neither a value nor a parameter name",
+                              f"write an expression in braces: {{{text}}}")
+    return _expression(text, token.start_pos, card, head, diagnostics, limits)
+
+
+def _expression(text: str, offset: int, card: Card, head: str, diagnostics: list[Diagnostic], limits: Limits):
+    expression = parse_expression(text, lambda k: card.span_at(offset + k), limits=limits, what=f"{head}: ")
+    diagnostics.extend(expression.warnings)
+    return expression
+
+
+def _unquote(text: str) -> str:
+    return text[1:-1] if len(text) >= 2 and text[0] == text[-1] and text[0] in "'\"" else text
+
+
+@v_args(meta=True)
+class CardTransformer(Transformer):
+    """Build the record of one card; warnings go to ``diagnostics``.
+
+    Call ``CardTransformer(card, diagnostics, limits).transform(tree)``.
+    """
+
+    def __init__(self, card: Card, diagnostics: list[Diagnostic], limits: Limits):
+        super().__init__()
+        self.card = card
+        self.diagnostics = diagnostics
+        self.limits = limits
+        self.head = card.text.split(None, 1)[0]
+
+    # ---- helpers -------------------------------------------------------
+    def _span(self, token: Token):
+        return self.card.span_at(token.start_pos)
+
+    def _value(self, token: Token, quantity: str | None) -> Value:
+        return card_value(token, self.card, quantity, self.head, self.diagnostics, self.limits)
+
+    def _param_value(self, token: Token) -> Expression:
+        """A parameter value is an expression, with or without braces (ngspice numparam)."""
+        text = str(token)
+        if token.type in ("BRACED", "QUOTED"):
+            return _expression(text[1:-1], token.start_pos + 1, self.card, self.head, self.diagnostics, self.limits)
+        return _expression(text, token.start_pos, self.card, self.head, self.diagnostics, self.limits)
+
+    def _fail(self, token: Token, message: str, hint: str | None = None):
+        raise NetlistError.at(self._span(token), f"{self.head}: {message}", hint)
+
+    def _element(self, meta, cls, name, nodes, fields=(), refs=()):
+        return ElementCard(cls, str(name), tuple(nodes), tuple(fields), tuple(refs), self.card.span)
+
+    # ---- small rules -----------------------------------------------------
+    def node(self, meta, children):
+        return str(children[0])
+
+    name = node
+
+    def path(self, meta, children):
+        return _unquote(str(children[0]))
+
+    def value(self, meta, children):
+        return children[0]
+
+    def instance_param(self, meta, children):
+        return (children[0], children[1])
+
+    def param_def(self, meta, children):
+        name, token = children
+        return ParamDef(str(name).lower(), self._param_value(token), self._span(name))
+
+    def parameters(self, meta, children):
+        return tuple(c for c in children if isinstance(c, ParamDef))
+
+    def waveform_kind(self, meta, children):
+        return children[0]
+
+    def wave_arg(self, meta, children):
+        return tuple(children) if len(children) == 2 else children[0]
+
+    def option_value(self, meta, children):
+        return children[0]
+
+    # ---- elements --------------------------------------------------------
+    def _two_terminal(self, meta, children, cls, quantity, field, ic_quantity=None):
+        name, n1, n2, token, *params = children
+        fields = [(field, self._value(token, quantity))]
+        for key, value in params:
+            if key.lower() == "ic" and ic_quantity:
+                fields.append(("ic", self._value(value, ic_quantity)))
+            else:
+                self._fail(key, f"parameter {str(key)!r} is not supported", "netc reads the value and, on C and L, IC=")
+        return self._element(meta, cls, name, (n1, n2), fields)
+
+    def resistor(self, meta, children):
+        return self._two_terminal(meta, children, Resistor, "resistance", "resistance")
+
+    def capacitor(self, meta, children):
+        return self._two_terminal(meta, children, Capacitor, "capacitance", "capacitance", "voltage")
+
+    def inductor(self, meta, children):
+        return self._two_terminal(meta, children, Inductor, "inductance", "inductance", "current")
+
+    def mutual(self, meta, children):
+        name, l1, l2, token = children
+        fields = [("coupling", self._value(token, "ratio"))]
+        return self._element(meta, MutualInductance, name, (), fields, (("inductor1", l1), ("inductor2", l2)))
+
+    def _source(self, meta, children, cls, quantity):
+        name, n1, n2, *parts = children
+        fields: dict[str, object] = {}
+        for part in parts:
+            if isinstance(part, Token):
+                part = ("dc", part, part)
+            kind, where = part[0], part[-1]
+            if _FIELD_OF[kind] in fields:
+                self.diagnostics.append(warning(self._span(where), f"{self.head}: {kind.upper()} given twice; the last one counts"))
+            if kind == "dc":
+                fields["dc"] = self._value(part[1], quantity)
+            elif kind == "ac":
+                magnitude, phase = part[1], part[2]
+                fields["ac_magnitude"] = 1.0 if magnitude is None else self._value(magnitude, quantity)
+                fields["ac_phase"] = 0.0 if phase is None else self._value(phase, None)
+            else:
+                fields["waveform"] = part[1]
+        return self._element(meta, cls, name, (n1, n2), fields.items())
+
+    def vsource(self, meta, children):
+        return self._source(meta, children, VoltageSource, "voltage")
+
+    def isource(self, meta, children):
+        return self._source(meta, children, CurrentSource, "current")
+
+    def dc_part(self, meta, children):
+        return ("dc", children[-1], children[0])
+
+    def ac_part(self, meta, children):
+        keyword, *values = children
+        values = [v for v in values if isinstance(v, Token) and v.type != "EQUAL"]
+        return ("ac", values[0] if values else None, values[1] if len(values) > 1 else None, keyword)
+
+    def waveform(self, meta, children):
+        keyword, *args = children
+        kind = str(keyword).lower()
+        if kind not in _WAVEFORMS:
+            self._fail(keyword, f"{kind.upper()} sources are not supported", "use PULSE, SIN, EXP or PWL")
+        cls, least, most = _WAVEFORMS[kind]
+        positional = [self._value(a, None) for a in args if isinstance(a, Token)]
+        named = [(str(k).lower(), self._value(v, "time")) for k, v in (a for a in args if isinstance(a, tuple))]
+        if len(positional) < least or (most is not None and len(positional) > most):
+            wanted = f"{least} to {most}" if most else f"at least {least}"
+            self._fail(keyword, f"{kind.upper()} takes {wanted} values, not {len(positional)}")
+        if kind == "pwl":
+            if len(positional) % 2:
+                self._fail(keyword, "PWL needs time-value pairs, and the last time has no value")
+            for key, _ in named:
+                if key not in ("r", "td"):
+                    self._fail(keyword, f"PWL has no parameter {key!r}", "PWL takes r= and td=")
+        elif named:
+            self._fail(keyword, f"{kind.upper()} takes no name=value parameters")
+        return ("wave", WaveformCard(cls, tuple(positional), tuple(named), self._span(keyword)), keyword)
+
+    def vcvs(self, meta, children):
+        name, *nodes, token = children
+        return self._element(meta, VCVS, name, nodes, [("gain", self._value(token, "ratio"))])
+
+    def opamp(self, meta, children):
+        name, out_p, out_n, _keyword, in_p, in_n, *gain = children
+        fields = [("gain", self._value(gain[0], "ratio"))] if gain else []
+        return self._element(meta, OpAmp, name, (out_p, out_n, in_p, in_n), fields)
+
+    def vccs(self, meta, children):
+        name, *nodes, token = children
+        return self._element(meta, VCCS, name, nodes, [("transconductance", self._value(token, "conductance"))])
+
+    def cccs(self, meta, children):
+        name, n1, n2, control, token = children
+        return self._element(meta, CCCS, name, (n1, n2), [("gain", self._value(token, "ratio"))], [("control", control)])
+
+    def ccvs(self, meta, children):
+        name, n1, n2, control, token = children
+        fields = [("transresistance", self._value(token, "resistance"))]
+        return self._element(meta, CCVS, name, (n1, n2), fields, [("control", control)])
+
+    def instance(self, meta, children):
+        name, *rest = children
+        params = rest.pop() if rest and isinstance(rest[-1], tuple) else ()
+        if len(rest) < 2:
+            self._fail(name, "expected the pins and then the subcircuit name", "write Xname node1 node2 ... subckt")
+        return self._element(meta, SubcircuitCall, name, rest[:-1], [("subckt", rest[-1]), ("params", params)])
+
+    # ---- directives ------------------------------------------------------
+    def title(self, meta, children):
+        return TitleCard(str(children[1]) if len(children) > 1 else "", self.card.span)
+
+    def param(self, meta, children):
+        return ParamCard(tuple(children[1:]), self.card.span)
+
+    def subckt(self, meta, children):
+        _, name, *rest = children
+        params = rest.pop() if rest and isinstance(rest[-1], tuple) else ()
+        return SubcktCard(name, tuple(rest), params, self.card.span)
+
+    def ends(self, meta, children):
+        return EndsCard(children[1] if len(children) > 1 else None, self.card.span)
+
+    def include(self, meta, children):
+        return IncludeCard(children[1], self.card.span)
+
+    def lib(self, meta, children):
+        return LibCard(children[1], children[2] if len(children) > 2 else None, self.card.span)
+
+    def endl(self, meta, children):
+        return EndlCard(children[1] if len(children) > 1 else None, self.card.span)
+
+    def ic_item(self, meta, children):
+        kind, node, token = children
+        if str(kind).lower() != "v":
+            self._fail(kind, f"expected v(node)=value, not {str(kind)}(...)")
+        return (node, self._value(token, "voltage"), self._span(kind))
+
+    def ic(self, meta, children):
+        return IcCard(tuple(children[1:]), self.card.span)
+
+    def tran(self, meta, children):
+        _, *values = children
+        uic = bool(values) and values[-1].type == "UIC"
+        if uic:
+            values.pop()
+        return TranCard(tuple(self._value(v, "time") for v in values), uic, self.card.span)
+
+    def ac(self, meta, children):
+        _, variation, points, fstart, fstop = children
+        if str(variation).lower() not in ("dec", "oct", "lin"):
+            self._fail(variation, f"unknown sweep type {str(variation)!r}", "write dec, oct or lin")
+        return AcCard(str(variation).lower(), self._value(points, None), self._value(fstart, "frequency"),
+                      self._value(fstop, "frequency"), self.card.span)  # fmt: skip
+
+    def dc(self, meta, children):
+        _, source, start, stop, step, *nested = children
+        if nested:
+            self.diagnostics.append(warning(self.card.span, f".dc: only the first sweep ({source}) is used; the nested sweep of {nested[0]} is ignored"))
+        values = [self._value(v, None) for v in (start, stop, step)]
+        return DcCard(source, *values, bool(nested), self.card.span)
+
+    def op(self, meta, children):
+        return OpCard(self.card.span)
+
+    def signal(self, meta, children):
+        kind, *nodes = children
+        return (str(kind).lower(), nodes[0], nodes[1] if len(nodes) > 1 else None, self._span(kind))
+
+    def word(self, meta, children):
+        return ("word", str(children[0]), None, self._span(children[0]))
+
+    def outputs(self, meta, children):
+        kept = []
+        for kind, a, b, span in children[1:]:
+            if kind in _OUTPUT_KINDS and not (kind == "i" and b is not None):
+                kept.append((kind, a, b, span))
+            elif kind == "word" and a.lower() in _ANALYSES:
+                continue
+            else:
+                shown = a if kind == "word" else f"{kind}({a}{',' + b if b else ''})"
+                self.diagnostics.append(warning(span, f"{self.head}: {shown} ignored: netc outputs are v(...) and i(...)"))
+        return OutputsCard(tuple(kept), self.card.span)
+
+    def option(self, meta, children):
+        key = str(children[0]).lower()
+        if key not in KNOWN_OPTIONS:
+            self.diagnostics.append(warning(self._span(children[0]), f"{self.head}: unknown option {key!r} ignored"))
+        if len(children) == 1:
+            return (key, True, self._span(children[0]))
+        token = children[1]
+        value = str(token) if token.type == "NAME" else self._value(token, None)
+        return (key, value, self._span(children[0]))
+
+    def options(self, meta, children):
+        return OptionsCard(tuple(children[1:]), self.card.span)
+
+    def temp(self, meta, children):
+        return TempCard(tuple(self._value(v, None) for v in children[1:]), self.card.span)
+
+    def global_nodes(self, meta, children):
+        return GlobalCard(tuple(children[1:]), self.card.span)
+
+    def start(self, meta, children):
+        return children[0]
