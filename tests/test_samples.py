@@ -301,23 +301,29 @@ def _multiplicity(roots, tol=1e-9):
     return [sum(abs(r - q) <= tol * max(1.0, abs(r)) for q in roots) for r in roots]
 
 
-def assert_roots(actual, expected, what):
-    """Multisets of complex roots, nearest-match; then their monic polynomials, scaled."""
+def assert_roots(actual, expected, what, scale=None):
+    """Multisets of complex roots, nearest-match; then their monic polynomials, scaled.
+
+    ``scale`` is the problem's frequency scale (default: the largest expected root, at least 1):
+    a simple root r must be within ATOL * scale + RTOL * |r|, an m-fold one within
+    (1e-14)^(1/m) * max(|r|, scale), which is what floating point allows a multiple root.
+    """
     actual = np.atleast_1d(np.asarray(actual, dtype=complex))
     expected = np.asarray(expected, dtype=complex)
     assert actual.size == expected.size, (
         f"{what}: {actual.size} roots {np.sort_complex(actual)}, expected {expected.size}: {expected}")
     if expected.size == 0:
         return
+    scale = max(1.0, float(np.max(np.abs(expected))), scale or 0.0)
     left = list(actual)
     for r, m in sorted(zip(expected, _multiplicity(expected)), key=lambda t: -t[1]):
         k = int(np.argmin([abs(r - a) for a in left]))
-        tol = ATOL + RTOL * abs(r) if m == 1 else (1e-14) ** (1.0 / m) * max(abs(r), 1.0)
+        tol = ATOL * scale + RTOL * abs(r) if m == 1 else (1e-14) ** (1.0 / m) * max(abs(r), scale)
         assert abs(left[k] - r) <= tol, (
             f"{what}: no root near {r} (nearest {left[k]}, |diff| {abs(left[k] - r):.3g} > {tol:.3g}); "
             f"got {np.sort_complex(actual)}")
         left.pop(k)
-    rho = max(1.0, float(np.max(np.abs(expected))))
+    rho = scale
     pa = np.real_if_close(np.poly(actual / rho), tol=1e6)
     pe = np.real_if_close(np.poly(expected / rho), tol=1e6)
     np.testing.assert_allclose(pa, pe, rtol=RTOL, atol=ATOL, err_msg=f"{what}: polynomial of the roots")
@@ -432,7 +438,7 @@ def check(sample: Sample, exp: Expectation):
         assert_rational(tf.num, tf.den, v, where)
         for key in ("poles", "zeros"):
             if key in v:
-                assert_roots(getattr(tf, key), v[key], f"{where}: {key}")
+                assert_roots(getattr(tf, key), v[key], f"{where}: {key}", scale=_rho(v["num"], v["den"]))
     elif kind == "impedance":
         import netc
 
