@@ -43,6 +43,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import dense_mna
+from ._builder import Part, UnionFind, build, round3, value_range
 
 if TYPE_CHECKING:
     from hypothesis.strategies import SearchStrategy
@@ -61,39 +62,6 @@ __all__ = [
 KINDS = ("R", "C", "L", "K", "E", "F", "G", "H", "V", "I")
 DEGENERATE = ("cap_loop", "cap_across_source", "series_inductors", "inductor_cutset")
 _TITLE = "random linear circuit for netc tests"
-
-
-@dataclass(frozen=True)
-class Part:
-    """One element of a generated circuit, with its card's fields.
-
-    ``nodes`` is ``(n+, n-)`` (empty for K). ``value`` is the resistance [Ohm],
-    capacitance [F], inductance [H], coupling k, DC value [V or A], voltage
-    gain, transconductance [S], current gain or transresistance [Ohm].
-    ``control`` holds the controlling nodes (E, G), the controlling V source
-    (F, H) or the coupled inductors (K); ``ac`` is a source's AC magnitude and
-    ``pulse`` its ``PULSE(v1 v2 td tr tf pw per)`` parameters.
-    """
-
-    name: str
-    kind: str
-    nodes: tuple[str, ...]
-    value: float
-    control: tuple[str, ...] = ()
-    ac: float = 0.0
-    pulse: tuple[float, ...] | None = None
-
-    @property
-    def card(self) -> str:
-        """The element's netlist card."""
-        fields = [self.name, *self.nodes]
-        if self.kind == "K":
-            return " ".join([*fields, *self.control, repr(self.value)])
-        if self.kind in "VI":
-            fields += ["DC", repr(self.value)] + (["AC", repr(self.ac)] if self.ac else [])
-            pulse = self.pulse and "PULSE(" + " ".join(map(repr, self.pulse)) + ")"
-            return " ".join(fields + ([pulse] if pulse else []))
-        return " ".join([*fields, *self.control, repr(self.value)])
 
 
 @dataclass(frozen=True)
@@ -139,34 +107,9 @@ class RandomCircuit:
         return [f"v({n})" for n in self.nodes] + [f"i({p.name})" for p in self.parts if p.kind != "K"]
 
 
-class _UnionFind:
-    """Connected components of the nodes, one branch at a time."""
-
-    def __init__(self) -> None:
-        self._parent: dict[str, str] = {}
-
-    def _find(self, node: str) -> str:
-        root = self._parent.setdefault(node, node)
-        while root != self._parent[root]:
-            root = self._parent[root]
-        self._parent[node] = root
-        return root
-
-    def union(self, a: str, b: str) -> bool:
-        """Join two nodes; False when they were connected already (the branch closes a loop)."""
-        root_a, root_b = self._find(a), self._find(b)
-        self._parent[root_a] = root_b
-        return root_a != root_b
-
-    def connected(self, a: str, b: str) -> bool:
-        return self._find(a) == self._find(b)
-
-
-def _rank(edges: Sequence[tuple[str, str]], nodes: Sequence[str] = ()) -> int:
+def _rank(edges: Sequence[tuple[str, ...]]) -> int:
     """Rank of the incidence matrix of ``edges``: the branches of a spanning forest."""
-    forest = _UnionFind()
-    for node in nodes:
-        forest.connected(node, node)
+    forest = UnionFind()
     return sum(forest.union(a, b) for a, b in edges)
 
 
@@ -193,220 +136,10 @@ def _time_scale(poles: np.ndarray) -> float:
     return float(np.max(-1.0 / poles.real)) if poles.size else 1e-3
 
 
-def _value_range(kind: str, extreme: bool) -> tuple[float, float]:
-    """Log-uniform range of R [Ohm], C [F] and L [H]; ``extreme`` mixes pF with MOhm."""
-    realistic = {"R": (1e2, 1e5), "C": (1e-9, 1e-6), "L": (1e-5, 1e-2)}
-    wide = {"R": (1.0, 1e7), "C": (1e-12, 1e-5), "L": (1e-9, 1.0)}
-    return (wide if extreme else realistic)[kind]
-
-
-def _round(value: float) -> float:
-    """Three significant digits, so that the card and the part hold the same number."""
-    return float(f"{value:.3g}")
-
-
-class _Builder:
-    """Adds parts while keeping the union-finds that rule out forbidden loops."""
-
-    def __init__(self, rng: np.random.Generator, n_nodes: int, kinds: Collection[str], extreme: bool) -> None:
-        self.rng, self.kinds, self.extreme = rng, kinds, extreme
-        self.main = ("0", *(str(i) for i in range(1, n_nodes + 1)))
-        self.parts: list[Part] = []
-        self.counts: Counter[str] = Counter()
-        self.cv, self.vl = _UnionFind(), _UnionFind()
-        low, high = _value_range("R", extreme)
-        self.r_typ = float(np.sqrt(low * high))
-
-    # -- primitives --
-    def add(
-        self,
-        kind: str,
-        nodes: tuple[str, ...],
-        value: float,
-        *,
-        prefix: str = "",
-        control: tuple[str, ...] = (),
-        ac: float = 0.0,
-    ) -> Part:
-        self.counts[prefix or kind] += 1
-        part = Part(f"{prefix or kind}{self.counts[prefix or kind]}", kind, nodes, value, control, ac)
-        self.parts.append(part)
-        if kind in "CVEH":
-            self.cv.union(*nodes)
-        if kind in "LVEH":
-            self.vl.union(*nodes)
-        return part
-
-    def node(self) -> str:
-        self.counts["node"] += 1
-        return f"n{self.counts['node']}"
-
-    def pair(self) -> tuple[str, str]:
-        a, b = self.rng.choice(len(self.main), 2, replace=False)
-        return self.main[a], self.main[b]
-
-    def sample(self, kind: str) -> float:
-        low, high = _value_range(kind, self.extreme)
-        return _round(low * (high / low) ** self.rng.random())
-
-    def signed(self, low: float, high: float) -> float:
-        return _round(self.rng.choice((-1.0, 1.0)) * self.rng.uniform(low, high))
-
-    def free_pair(self, *finds: _UnionFind) -> tuple[str, str]:
-        """Two nodes no branch tracked by ``finds`` joins yet: a random pair, else one through a new R."""
-        p, q = self.pair()
-        if any(find.connected(p, q) for find in finds):
-            inner = self.node()
-            self.add("R", (p, inner), self.sample("R"))
-            p = inner
-        return p, q
-
-    # -- skeleton --
-    def resistor_tree(self) -> None:
-        placed = ["0"]
-        for index in self.rng.permutation(np.arange(1, len(self.main))):
-            ends = [self.main[index], placed[self.rng.integers(len(placed))]]
-            self.add("R", tuple(self.rng.permutation(ends).tolist()), self.sample("R"))
-            placed.append(self.main[index])
-
-    def input_source(self) -> Part:
-        node = self.main[self.rng.integers(1, len(self.main))]
-        if "V" in self.kinds:
-            return self.add("V", (node, "0"), 0.0, ac=1.0)
-        return self.add("I", ("0", node), 0.0, ac=1.0)
-
-    # -- one element of each kind --
-    def resistor(self) -> None:
-        self.add("R", self.pair(), self.sample("R"))
-
-    def capacitor(self) -> None:
-        self.add("C", self.free_pair(self.cv), self.sample("C"))
-
-    def inductor(self) -> None:
-        self.add("L", self.free_pair(self.vl), self.sample("L"))
-
-    def voltage_source(self) -> None:
-        self.add("V", self.free_pair(self.cv, self.vl), self.signed(0.1, 1.0))
-
-    def current_source(self) -> None:
-        self.add("I", self.pair(), _round(self.signed(0.1, 1.0) / self.r_typ))
-
-    def vcvs(self) -> None:
-        p, q = self.pair()
-        inner = self.node()
-        self.add("E", (inner, q), self.signed(0.1, 0.9), control=self.pair())
-        self.add("R", (p, inner), self.sample("R"))
-
-    def ccvs(self) -> None:
-        control = self.control_source()
-        p, q = self.pair()
-        inner = self.node()
-        self.add("H", (inner, q), _round(self.signed(0.1, 0.9) * self.r_typ), control=(control,))
-        self.add("R", (p, inner), self.sample("R"))
-
-    def vccs(self) -> None:
-        self.add("G", self.pair(), _round(self.signed(0.05, 0.5) / self.r_typ), control=self.pair())
-
-    def cccs(self) -> None:
-        control = self.control_source()
-        self.add("F", self.pair(), self.signed(0.1, 0.9), control=(control,))
-
-    def control_source(self) -> str:
-        """An existing V source, or a new 0 V sense source in series with a new R, C or L."""
-        sources = [p.name for p in self.parts if p.kind == "V"]
-        if sources and self.rng.random() < 0.5:
-            return str(self.rng.choice(sources))
-        kind = str(self.rng.choice(["R", *(k for k in "CL" if k in self.kinds)]))
-        p, q = self.pair()
-        if (kind == "C" and self.cv.connected(p, q)) or (kind == "L" and self.vl.connected(p, q)):
-            kind = "R"
-        inner = self.node()
-        sense = self.add("V", (p, inner), 0.0, prefix="VS")
-        self.add(kind, (inner, q), self.sample(kind))
-        return sense.name
-
-    def couplings(self, perfect: bool) -> None:
-        """K on random disjoint pairs of inductors (at least one pair)."""
-        inductors = [p.name for p in self.parts if p.kind == "L"]
-        shuffled = [inductors[i] for i in self.rng.permutation(len(inductors))]
-        pairs = list(zip(shuffled[0::2], shuffled[1::2]))
-        for index, pair in enumerate(pairs[: self.rng.integers(1, len(pairs) + 1)] if pairs else []):
-            k = 1.0 if perfect and index == 0 else self.signed(0.1, 0.9)
-            self.add("K", (), k, control=pair)
-
-    # -- degenerate structures --
-    def cap_loop(self) -> None:
-        a, b, c = (self.main[i] for i in self.rng.choice(len(self.main), 3, replace=False))
-        for ends in ((a, b), (b, c), (c, a)):
-            self.add("C", ends, self.sample("C"))
-
-    def series_inductors(self) -> None:
-        p, q = self.free_pair(self.vl)
-        inner = self.node()
-        self.add("L", (p, inner), self.sample("L"))
-        self.add("L", (inner, q), self.sample("L"))
-
-    def inductor_cutset(self) -> None:
-        """An inductor star (three inductors meeting at a node of their own) and I in series with L."""
-        centre = self.node()
-        for _ in range(3):
-            q = self.main[self.rng.integers(len(self.main))]
-            if self.vl.connected(centre, q):
-                inner = self.node()
-                self.add("R", (q, inner), self.sample("R"))
-                q = inner
-            self.add("L", (centre, q), self.sample("L"))
-        p, q = self.pair()
-        inner = self.node()
-        self.add("I", (p, inner), _round(self.signed(0.1, 1.0) / self.r_typ))
-        self.add("L", (inner, q), self.sample("L"))
-
-
-_PLACERS = {
-    "R": _Builder.resistor,
-    "C": _Builder.capacitor,
-    "L": _Builder.inductor,
-    "V": _Builder.voltage_source,
-    "I": _Builder.current_source,
-    "E": _Builder.vcvs,
-    "F": _Builder.cccs,
-    "G": _Builder.vccs,
-    "H": _Builder.ccvs,
-}
-
-
-def _build(
-    rng: np.random.Generator,
-    n_nodes: int,
-    kinds: Collection[str],
-    degenerate: Collection[str],
-    perfect_coupling: bool,
-    extreme: bool,
-    n_elements: int | None,
-) -> list[Part]:
-    builder = _Builder(rng, n_nodes, kinds, extreme)
-    builder.resistor_tree()
-    source = builder.input_source()
-    if "cap_across_source" in degenerate:
-        builder.add("C", source.nodes, builder.sample("C"))
-    for name in ("cap_loop", "series_inductors", "inductor_cutset"):
-        if name in degenerate:
-            getattr(builder, name)()
-    required = [k for k in kinds if k != "K"] + (["L"] if "K" in kinds else [])
-    count = max(len(required), rng.integers(n_nodes, 2 * n_nodes + 1) if n_elements is None else n_elements)
-    placeable = [k for k in kinds if k != "K"]
-    draws = required + [str(k) for k in rng.choice(placeable, count - len(required))]
-    for index in rng.permutation(len(draws)):
-        _PLACERS[draws[index]](builder)
-    if "K" in kinds:
-        builder.couplings(perfect_coupling)
-    return builder.parts
-
-
 def _check_options(n_nodes: int, kinds: Collection[str], degenerate: Collection[str]) -> None:
     unknown = set(kinds) - set(KINDS) or set(degenerate) - set(DEGENERATE)
     if unknown:
-        raise ValueError(f"unknown kinds or degenerate structures {sorted(unknown)}: use {KINDS} and {DEGENERATE}")
+        raise ValueError(f"unknown {sorted(unknown)}: kinds are {KINDS}, degenerate structures {DEGENERATE}")
     if not {"V", "I"} & set(kinds):
         raise ValueError("kinds need V or I: the circuit needs an input source")
     if "K" in kinds and "L" not in kinds:
@@ -419,8 +152,8 @@ def _check_options(n_nodes: int, kinds: Collection[str], degenerate: Collection[
 
 def _with_pulse(parts: list[Part], source: str, time_scale: float, r_typ: float) -> list[Part]:
     """The input source with a single pulse: rise at T/10, T/20 edges, 2T wide (T the time scale)."""
-    high = 1.0 if source.startswith("V") else _round(1.0 / r_typ)
-    times = [_round(time_scale * f) for f in (0.1, 0.05, 0.05, 2.0, 10.0)]
+    high = 1.0 if source.startswith("V") else round3(1.0 / r_typ)
+    times = [round3(time_scale * f) for f in (0.1, 0.05, 0.05, 2.0, 10.0)]
     return [replace(p, pulse=(0.0, high, *times)) if p.name == source else p for p in parts]
 
 
@@ -483,7 +216,7 @@ def generate(
     rng = np.random.default_rng(rng)
     _check_options(n_nodes, kinds, degenerate)
     for _ in range(attempts):
-        parts = _build(rng, n_nodes, kinds, degenerate, perfect_coupling, extreme, n_elements)
+        parts = build(rng, n_nodes, kinds, degenerate, perfect_coupling, extreme, n_elements)
         try:
             natural = dense_mna.poles(parts)
         except np.linalg.LinAlgError:
@@ -498,7 +231,7 @@ def _circuit(
 ) -> RandomCircuit:
     source = next(p.name for p in parts if p.ac)
     if pulse:
-        low, high = _value_range("R", extreme)
+        low, high = value_range("R", extreme)
         parts = _with_pulse(parts, source, _time_scale(natural), float(np.sqrt(low * high)))
     count = Counter(p.kind for p in parts)
     return RandomCircuit(

@@ -24,7 +24,7 @@ import numpy as np
 import scipy.linalg
 
 if TYPE_CHECKING:
-    from .circuits import Part
+    from ._builder import Part
 
 __all__ = ["Pencil", "pencil", "poles", "ac_response"]
 
