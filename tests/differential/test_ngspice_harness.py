@@ -124,7 +124,8 @@ C1 2 0 1u
     decay = np.exp(-time / 1e-3)
     np.testing.assert_allclose(out["v(2)"], decay, rtol=0, atol=1e-5)
     np.testing.assert_allclose(out["i(R1)"], decay / 1e3, rtol=0, atol=1e-8)
-    np.testing.assert_allclose(out["i(C1)"], -decay / 1e3, rtol=0, atol=1e-8)  # the .ic reached the split node
+    # the .ic reached the split node of C1's sense source
+    np.testing.assert_allclose(out["i(C1)"], -decay / 1e3, rtol=0, atol=1e-8)
 
 
 @_ngspice

@@ -117,7 +117,7 @@ def to_ngspice(netlist_text: str) -> str:
 
     Examples
     --------
-    >>> print(to_ngspice("amp\\nE1 out 0 opamp 0 in\\nE2 o2 0 opamp in 0 1e5\\n.end"))
+    >>> print(to_ngspice("amp\\nE1 out 0 opamp 0 in\\nE2 o2 0 opamp in 0 1e5\\n.end"), end="")
     amp
     E1 out 0 0 in 1e9
     E2 o2 0 in 0 1e5

@@ -66,8 +66,7 @@ class NgspiceError(RuntimeError):
     """ngspice failed, timed out, or did not produce what was asked; carries its output."""
 
     def __init__(self, message: str, *, stdout: str = "", stderr: str = "") -> None:
-        details = "\n".join(part for part in (message, stderr.strip() and f"ngspice stderr:\n{stderr.strip()}") if part)
-        super().__init__(details)
+        super().__init__(f"{message}\nngspice stderr:\n{stderr.strip()}" if stderr.strip() else message)
         self.stdout = stdout
         self.stderr = stderr
 
@@ -184,13 +183,14 @@ def _simulate(
         plots, stderr = _run([title, *cards, *control, ".end"], raw, timeout=timeout, cwd=cwd)
     if len(plots) != len(analyses) or any(plot.name.lower() != plot_name.lower() for plot in plots):
         found = [plot.name for plot in plots]
-        raise NgspiceError(f"expected {len(analyses)} plot(s) {plot_name!r}, ngspice wrote {found}", stderr=stderr)
+        message = f"expected {len(analyses)} plot(s) {plot_name!r}, ngspice wrote {found}"
+        raise NgspiceError(message, stderr=stderr)
     return plots, probes
 
 
 def _values(plot: _Plot, probes: dict[str, Probe]) -> dict[str, np.ndarray]:
     """Each signal's vector in a plot (ground and missing terms of a difference read as zero)."""
-    return {signal: _vector(plot, probe.plus) - _vector(plot, probe.minus) for signal, probe in probes.items()}
+    return {signal: _vector(plot, p.plus) - _vector(plot, p.minus) for signal, p in probes.items()}
 
 
 def _vector(plot: _Plot, name: str | None) -> np.ndarray:
@@ -238,7 +238,9 @@ def run_op(
     ValueError
         For a signal that cannot be read or names no element.
     """
-    plots, probes = _simulate(netlist_text, signals, ["op"], plot_name="Operating Point", timeout=timeout, cwd=cwd)
+    plots, probes = _simulate(
+        netlist_text, signals, ["op"], plot_name="Operating Point", timeout=timeout, cwd=cwd
+    )
     return {signal: float(value[0]) for signal, value in _values(plots[0], probes).items()}
 
 
@@ -283,7 +285,9 @@ def run_ac(
         commands = [f"ac {kind.lower()} {int(points)} {_number(fstart)} {_number(fstop)}"]
     else:
         commands = [f"ac lin 1 {_number(f)} {_number(f)}" for f in np.asarray(sweep, dtype=float)]
-    plots, probes = _simulate(netlist_text, signals, commands, plot_name="AC Analysis", timeout=timeout, cwd=cwd)
+    plots, probes = _simulate(
+        netlist_text, signals, commands, plot_name="AC Analysis", timeout=timeout, cwd=cwd
+    )
     freqs = np.concatenate([plot.scale.real for plot in plots])
     values = [_values(plot, probes) for plot in plots]
     return freqs, {signal: np.concatenate([v[signal] for v in values]) for signal in probes}
@@ -342,7 +346,7 @@ def run_tran(
     tmax: float | None = None,
     uic: bool = False,
     *,
-    reltol: float = 1e-6,
+    reltol: float = 1e-5,
     abstol: float = 1e-12,
     vntol: float = 1e-9,
     method: str = "gear",
@@ -355,15 +359,16 @@ def run_tran(
     ngspice's first saved point after a ``tstart`` is not ``tstart`` itself), and its
     accepted time points (PULSE and PWL corners among them, as ngspice breaks there)
     are interpolated linearly onto :func:`tran_grid` here; ngspice's ``linearize`` is
-    not used. The defaults are a tight run (gear, reltol 1e-6, ``tmax = tstep / 100``).
+    not used. The defaults are a tight run (gear, reltol 1e-5, ``tmax = tstep / 100``).
     On 40 generated circuits (PULSE input, 500 points over five slowest time
     constants) it stays within 4e-5 of full scale of a run three times finer
     with reltol 1e-7; ``tmax = tstep / 10`` strays up to 2.4e-3 (gear's damping
-    of lightly damped modes) and ngspice's defaults up to 2.7e-2. Tolerances
-    much tighter than these (reltol 1e-9, or a smaller ``trtol``) can make
-    ngspice abort with "Timestep too small" at PULSE corners. ``tstep`` is also
-    what ngspice takes for a PULSE's omitted rise and fall times, so pass the
-    netlist's own ``tstep``.
+    of lightly damped modes) and ngspice's defaults up to 2.7e-2. The step
+    bound, not reltol, sets the accuracy: reltol 1e-6 gives the same numbers
+    but makes ngspice abort ("Timestep too small") at PULSE corners on 4 of 60
+    generated circuits with a capacitor straight across the pulsed source, as
+    do reltol 1e-9 and a smaller ``trtol``. ``tstep`` is also what ngspice takes
+    for a PULSE's omitted rise and fall times, so pass the netlist's own ``tstep``.
 
     Parameters
     ----------
@@ -393,7 +398,8 @@ def run_tran(
     if method not in ("gear", "trap"):
         raise ValueError(f"method {method!r}: use 'gear' or 'trap'")
     tmax = tstep / 100 if tmax is None else tmax
-    options = f"option reltol={_number(reltol)} abstol={_number(abstol)} vntol={_number(vntol)} method={method}"
+    tolerances = f"reltol={_number(reltol)} abstol={_number(abstol)} vntol={_number(vntol)}"
+    options = f"option {tolerances} method={method}"
     command = f"tran {_number(tstep)} {_number(tstop)} 0 {_number(tmax)}" + (" uic" if uic else "")
     plots, probes = _simulate(
         netlist_text,
