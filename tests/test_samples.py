@@ -14,6 +14,8 @@ machine-readable lines, one per line, JSON after the colon::
                                                netc.transfer_functions(ckt, inputs=[V1], outputs=[v(2)])[0]
     * expect impedance 1 0: {"num": [...], "den": [...]}        netc.impedance(ckt, "1", "0")
     * expect op: {"v(2)": 0.5, "i(V1)": -0.5}  netc.operating_point(ckt)
+    * expect rejected: ["i(C1)"]              netc.compile(ckt, outputs=[sig]) raises netc.NetcError
+                                               (the output needs an input's derivative)
     * expect c2d zoh 1.0: {"F": [[...]], "G": [[...]]}
                                                the compiled (A, B) discretized (scipy.signal.cont2discrete)
     * expect c2d-tf V1 v(2) tustin 1.0: {"num": [...], "den": [...]}
@@ -180,6 +182,7 @@ KINDS = {
     "tf": (("SOURCE", "SIGNAL"), _rational),
     "impedance": (("NODE1", "NODE2"), lambda v: _object(v, ("num", "den")) and _rational(v)),
     "op": ((), _op),
+    "rejected": ((), _strings),
     "c2d": (("METHOD", "TS"), _ss_discrete),
     "c2d-tf": (("SOURCE", "SIGNAL", "METHOD", "TS"), _rational),
 }
@@ -452,6 +455,13 @@ def check(sample: Sample, exp: Expectation):
         for sig, val in v.items():
             np.testing.assert_allclose(float(lookup(op, sig)), val, rtol=RTOL, atol=ATOL * scale,
                                        err_msg=f"{where}: {sig}")
+    elif kind == "rejected":
+        import netc
+
+        for sig in v:
+            with pytest.raises(netc.NetcError) as info:
+                netc.compile(circuit(path), outputs=[sig])
+            assert sig.lower() in str(info.value).lower(), f"{where}: the error does not name {sig}: {info.value}"
     elif kind == "c2d":
         import scipy.signal as signal
 

@@ -154,6 +154,14 @@ def check_mna_functions(sample, net):
             got = {sig: float(np.real(mna.signal(z.astype(complex), 0.0, sig) @ np.ones(z.shape[1]))) for sig in e.value}
             ok = all(abs(got[k] - v) <= 1e-9 * max(1, abs(v)) for k, v in e.value.items())
             report(ok, sample.name, "op vs MNA DC solve", "" if ok else f"{got} vs {e.value}")
+        elif e.kind == "rejected":
+            rho = scale_of(sample)
+            for sig in e.value:
+                src = [x.name for x in net.sources]
+                growth = [abs(mini.transfer(net, u, sig, 1e7 * rho * 1j)) / abs(mini.transfer(net, u, sig, 1e6 * rho * 1j))
+                          if abs(mini.transfer(net, u, sig, 1e6 * rho * 1j)) > 0 else 0.0 for u in src]
+                report(any(abs(g - 10) < 0.01 for g in growth), sample.name, f"rejected {sig}: |H| grows like s (needs u')",
+                       f"|H(10^7 j rho)|/|H(10^6 j rho)| = {np.round(growth, 4)}")
         elif e.kind == "poles":
             w = mini.natural_frequencies(net)
             want = np.asarray(e.value, dtype=complex)

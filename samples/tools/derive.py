@@ -425,6 +425,7 @@ sample(
          ("V1", "i(C1)"): Rn(2, 10**6) * s,
          ("V1", "i(V1)"): -(Rn(2, 10**6) * s + Rn(1, 10**6) * s / (1 + s / 1000))},
     op={"v(1)": 1, "v(2)": 1, "i(V1)": 0},
+    rejected=["i(C1)", "i(V1)"],
 )
 sample(
     "degenerate_parallel_capacitors",
@@ -458,6 +459,7 @@ sample(
     tfs={("I1", "v(2)"): 10**6 / (s + 1000), ("I1", "v(1)"): Zcs},
     imps={("1", "0"): Zcs},
     op={"v(1)": 1, "v(2)": 1, "i(L1)": Rn(1, 1000)},
+    rejected=["v(1)"],
 )
 Zser = 3 + s + 2 / s
 sample(
@@ -466,6 +468,7 @@ sample(
     A=M([[0]]), B=M([[2]]), C=M([[1]]), D=M([[0]]), eliminated=["L1"],
     tfs={("I1", "v(3)"): 2 / s, ("I1", "v(1)"): Zser},
     imps={("1", "0"): Zser, ("2", "0"): s + 2 / s},
+    rejected=["v(1)", "v(2)"],
 )
 sample(
     "degenerate_capacitive_divider",
@@ -604,6 +607,8 @@ def expect_lines(d):
         out.append(f"* expect impedance {n1} {n2}: {j({'num': [f(c) for c in num], 'den': [f(c) for c in den]})}")
     if "op" in d:
         out.append(f"* expect op: {j({k: f(x) for k, x in d['op'].items()})}")
+    if "rejected" in d:
+        out.append(f"* expect rejected: {j(d['rejected'])}")
     for method, Ts, F, G in d.get("c2d", []):
         out.append(f"* expect c2d {method} {float(Ts)!r}: {j({'F': mat(F), 'G': mat(G)})}")
     for src, sig, method, Ts, Gz in d.get("c2d_tf", []):
