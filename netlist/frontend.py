@@ -16,7 +16,7 @@ import os
 
 from .assemble import assemble_directives
 from .circuit import Circuit
-from .diagnostics import Diagnostic, LimitError, NetlistError, error
+from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
 from .fastpath import fast_element
 from .files import FileProblem, read_text
 from .hierarchy import build_hierarchy
@@ -26,7 +26,7 @@ from .preprocess import split_cards
 from .records import ElementCard
 from .references import check_references
 from .subcircuits import check_hierarchy, flatten
-from .syntax import parse_card
+from .syntax import parse_card, reads_as_card
 from .topology import check_topology
 
 __all__ = ["parse", "load"]
@@ -94,6 +94,9 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
     """
     diagnostics: list[Diagnostic] = []
     title, cards = split_cards(text, filename, diagnostics, limits=limits)
+    if reads_as_card(title):
+        diagnostics.append(warning(Span(filename, 1, 1), f"the first line is the title, so {title[:40]!r} is not read as a card",
+                                   "SPICE always takes the first line as the title; add a title line above it"))  # fmt: skip
     cards = expand_includes(cards, filename, diagnostics, lambda c, d: parse_card(c, d, limits=limits),
                             limits=limits, sandbox=sandbox)  # fmt: skip
     _stop_on_errors(diagnostics)

@@ -13,12 +13,10 @@ from bisect import bisect_right
 from .diagnostics import Diagnostic, LimitError, Span, error, warning
 from .limits import Limits
 
-__all__ = ["Card", "split_cards", "looks_like_card"]
+__all__ = ["Card", "split_cards"]
 
 _DOLLAR_COMMENT = re.compile(r"\$(?=\s|$)")
 _SLASH_COMMENT = re.compile(r"(?:^|(?<=\s))//")
-_ELEMENT_LIKE = re.compile(r"[rclkvieghfx]\S*\s+\S+\s+\S+", re.IGNORECASE)
-_DIRECTIVE_LIKE = re.compile(r"\.(tran|ac|dc|op|param|subckt|include|inc|lib|print|probe|save|ic|options?)\b", re.I)
 
 
 class Card:
@@ -55,11 +53,6 @@ class Card:
 
     def __repr__(self) -> str:
         return f"Card({self.text!r} at {self.span})"
-
-
-def looks_like_card(line: str) -> bool:
-    """Whether a title line reads like an element card or a directive (SPICE would swallow it)."""
-    return bool(_ELEMENT_LIKE.match(line) or _DIRECTIVE_LIKE.match(line))
 
 
 def _strip_comment(line: str) -> str:
@@ -121,12 +114,6 @@ def split_cards(
     if has_title:
         title = _clean(lines[0]).strip()
         start = 1
-        if looks_like_card(title):
-            diagnostics.append(warning(
-                Span(file, 1, 1),
-                f"the first line is the title, so {title[:40]!r} is not read as a card",
-                "SPICE always takes the first line as the title; add a title line above it",
-            ))  # fmt: skip
     cards: list[Card] = []
     control: Span | None = None
     max_line = limits.max_line_length

@@ -124,6 +124,9 @@ class _Flattener:
         self.failed: set = set()
 
     def fail(self, exc: NetlistError) -> None:
+        """Note the error once per card (a subcircuit's cards repeat in every instance); limits stop at once."""
+        if isinstance(exc, LimitError):
+            raise LimitError(*self.diagnostics, *exc.diagnostics)
         spans = {d.span for d in exc.diagnostics}
         if spans <= self.failed:
             return
@@ -234,7 +237,7 @@ def flatten(top: Definition, targets: dict[int, Definition], global_nodes: froze
     try:
         scope = Scope(top.params, None, limits=limits)
     except NetlistError as exc:
-        diagnostics.extend(exc.diagnostics)
+        flattener.fail(exc)
         return [], {}, [], Scope({})
     flattener.expand(top, scope, "", None)
     return flattener.elements, flattener.spelling, flattener.instances, scope

@@ -16,13 +16,14 @@ from lark import Lark
 from lark.exceptions import UnexpectedInput, VisitError
 
 from .diagnostics import Diagnostic, NetlistError, warning
+from .fastpath import fast_element
 from .lark_errors import card_syntax_error, unwrap
 from .limits import Limits
 from .preprocess import Card
 from .records import Record
 from .transformer import CardTransformer
 
-__all__ = ["grammar", "parse_card", "PARSED_DIRECTIVES", "IGNORED_DIRECTIVES", "REFUSED_DIRECTIVES"]
+__all__ = ["grammar", "parse_card", "reads_as_card", "PARSED_DIRECTIVES", "IGNORED_DIRECTIVES", "REFUSED_DIRECTIVES"]
 
 _REFUSED_DEVICES = {
     "a": "XSPICE code models are not supported",
@@ -90,7 +91,8 @@ def _refusal(card: Card) -> str | None:
         keyword = next((w.lower() for w in words[3:4] if w.lower() in _BEHAVIOURAL), None)
         keyword = keyword or ("value" if re.search(r"\b(value|vol|cur)\s*=", card.text, re.I) else None)
         if keyword:
-            return f"{head}: {keyword.upper()} sources are behavioural; netc compiles linear circuits"
+            shown = keyword.upper() + ("=" if keyword in ("value", "vol", "cur") else "")
+            return f"{head}: {shown} sources are behavioural; netc compiles linear circuits"
     if letter in "rclkvieghfx.":
         return None
     return f"{head}: unknown element letter {head[0]!r}"
@@ -130,3 +132,26 @@ def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Li
         return CardTransformer(card, diagnostics, limits).transform(tree)
     except VisitError as exc:
         raise unwrap(exc) from None
+
+
+def reads_as_card(line: str) -> bool:
+    """Whether ``line`` would be a valid element card or directive (used on the title line).
+
+    Only lines whose first word is a directive or an element name with a
+    digit (``R1``, ``Vin2``) are tried with the grammar, so ordinary titles
+    ("Critically damped RLC") cost nothing.
+    """
+    words = line.split()
+    if not words:
+        return False
+    card = Card(line, "<title>", 1, 1)
+    if fast_element(card) is not None:
+        return True
+    head = words[0].lower()
+    if head not in PARSED_DIRECTIVES and not re.fullmatch(r"[rclkvieghfx]\S*\d\S*", head):
+        return False
+    try:
+        grammar().parse(line)
+    except UnexpectedInput:
+        return False
+    return True

@@ -239,10 +239,11 @@ def _cut_off(circuit: Circuit, items, joined: _Sets, others, diagnostics: list[D
             floating.setdefault(whole.find(root), []).extend(nodes)
             continue
         boundary = cut_by[root]
-        labels = _names([_label(e, r) for e, r in boundary])
+        labels = [_label(e, r) for e, r in boundary]
+        which = "which fixes its current" if len(set(labels)) == 1 else "which fix their currents"
         diagnostics.append(error(boundary[0][0].span,
-            f"{_nodes(nodes, 'connects', 'connect')} to the rest of the circuit only through {labels}, which fix "
-            "currents, so the voltage there is undefined", "add a resistance from there to ground"))  # fmt: skip
+            f"{_nodes(nodes, 'reaches', 'reach')} the rest of the circuit only through {_names(labels)}, {which}: "
+            "the voltage there is undefined", "add a resistance from there to ground"))  # fmt: skip
     for root, nodes in floating.items():
         element = next(e for e, a, b, _ in items if whole.find(a) == root)
         diagnostics.append(error(element.span, f"{_nodes(nodes, 'is', 'are')} not connected to ground",
@@ -250,11 +251,16 @@ def _cut_off(circuit: Circuit, items, joined: _Sets, others, diagnostics: list[D
 
 
 def _dangling(items) -> list[Diagnostic]:
+    """Warnings for R, C or L ends that nothing else touches, and for elements shorted onto one node.
+
+    (A node only a source output reaches is a fine place to read a voltage;
+    one only a current or sensing branch reaches is a cutset error already.)
+    """
     counts = Counter([item[1] for item in items] + [item[2] for item in items])
     lonely = {node for node, count in counts.items() if count == 1 and node != GROUND}
     found = []
     for element, a, b, role in items:
-        for node in (a, b) if lonely else ():
+        for node in (a, b) if lonely and role == "passive" else ():
             if node in lonely:
                 found.append(warning(element.span, f"node {node!r} has only one connection ({element.name})",
                                      "a dangling node carries no current; check the node names"))  # fmt: skip

@@ -38,8 +38,8 @@ _SCALES = {
 }  # fmt: skip
 _MIL = 25.4e-6
 
-_CARD_NUMBER = re.compile(
-    r"(?P<sign>[+-]?)(?P<mant>\d+\.?\d*|\.\d+)(?:[eEdD](?P<exp>[+-]?\d+))?(?P<rest>.*)",
+_CARD_NUMBER = re.compile(  # a Fortran exponent takes no sign: ngspice splits 1d-3 at the sign
+    r"(?P<sign>[+-]?)(?P<mant>\d+\.?\d*|\.\d+)(?:[eE](?P<exp>[+-]?\d+)|[dD](?P<dexp>\d+))?(?P<rest>.*)",
     re.DOTALL,
 )
 _EXPR_NUMBER = re.compile(
@@ -109,8 +109,8 @@ def _compose(mant: str, exp: str | None, scale: str, sign: str = "") -> tuple[fl
 def read_number(text: str) -> Number | None:
     """Read a card value the way ngspice does, or None when ``text`` is not one.
 
-    ``+`` or ``-`` after the number (``1k-2``) make it unreadable: ngspice
-    splits such a word into two numbers.
+    ``+`` or ``-`` after the number (``1k-2``, ``1d-3``) make it unreadable:
+    ngspice splits such a word into two numbers.
 
     Examples
     --------
@@ -122,7 +122,7 @@ def read_number(text: str) -> Number | None:
         return None
     scale, rest = _split_scale(match["rest"], mil=True)
     try:
-        value, mantissa = _compose(match["mant"], match["exp"], scale, match["sign"])
+        value, mantissa = _compose(match["mant"], match["exp"] or match["dexp"], scale, match["sign"])
     except OverflowError:  # pragma: no cover - float() saturates to inf instead
         return None
     return Number(value, mantissa, scale, rest)
