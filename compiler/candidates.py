@@ -9,6 +9,7 @@ equations is  E = P^T M P.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -52,11 +53,11 @@ class Candidates:
     M: sp.csr_array
     zero_valued: tuple[el.Capacitor | el.Inductor, ...]
 
-    @property
+    @cached_property
     def names(self) -> tuple[str, ...]:
         return tuple(state_name(e) for e in self.elements)
 
-    @property
+    @cached_property
     def definitions(self) -> tuple[str, ...]:
         return tuple(_definition(e) for e in self.elements)
 

@@ -20,12 +20,19 @@ from .initial import initial_state
 from .mna import assemble_mna
 from .model import StateSpace
 from .normal_tree import topological_states
+from .btf import StructurallySingular
 from .reduction import Realization, reduce_dense
+from .relations import Unsupported
+from .sparse_reduction import SparseRealization, reduce_sparse
 
-__all__ = ["compile_model", "reduce_circuit", "ReducedCircuit", "is_small", "DENSE_LIMIT"]
+__all__ = ["compile_model", "reduce_circuit", "ReducedCircuit", "is_small", "DENSE_LIMIT", "SMALL"]
 
-#: MNA size up to which the dense general reduction is used
+#: MNA size up to which the dense general reduction may be used
 DENSE_LIMIT = 2000
+#: MNA size up to which the dense reduction is always used (it also sees parameter coincidences)
+SMALL = 300
+#: states beyond which the model's matrices stay sparse
+SPARSE_STATES = 1000
 
 
 def is_small(circuit: Circuit, *, limit: int = DENSE_LIMIT) -> bool:
@@ -43,7 +50,7 @@ class ReducedCircuit:
     circuit: Circuit
     descriptor: Descriptor
     candidates: Candidates
-    realization: Realization
+    realization: Realization | SparseRealization
     shifted: ShiftedModel
 
     @property
@@ -58,12 +65,39 @@ def _rate(descriptor: Descriptor, A: np.ndarray) -> float:
     return max(float(np.linalg.norm(A, 2)) if A.size else 0.0, pencil)
 
 
-def reduce_circuit(circuit: Circuit, outputs: Sequence[str | Signal] | None = None) -> ReducedCircuit:
-    """Reduce ``circuit`` to state equations, keeping input-derivative terms (see ``ReducedCircuit``)."""
+def reduce_circuit(
+    circuit: Circuit,
+    outputs: Sequence[str | Signal] | None = None,
+    *,
+    method: str = "auto",
+    dense_limit: int = DENSE_LIMIT,
+    small: int = SMALL,
+) -> ReducedCircuit:
+    """Reduce ``circuit`` to state equations, keeping input-derivative terms (see ``ReducedCircuit``).
+
+    ``method`` is ``"dense"`` (the general reduction, any circuit up to a few
+    thousand unknowns), ``"sparse"`` (linear-time, for large circuits whose
+    loops and cutsets go through independent sources only) or ``"auto"``:
+    dense up to ``small`` unknowns, else sparse, falling back to dense up to
+    ``dense_limit`` unknowns.
+    """
     descriptor, index = assemble_mna(circuit, outputs)
     candidates = find_candidates(circuit, index)
+    keep = topological_states(circuit, candidates, index)
+    use_dense = method == "dense" or (method == "auto" and descriptor.size <= small)
+    if not use_dense:
+        try:
+            realization, shifted = reduce_sparse(circuit, descriptor, index, candidates, keep)
+            return ReducedCircuit(circuit, descriptor, candidates, realization, shifted)
+        except (Unsupported, StructurallySingular) as exc:
+            if method == "sparse" or descriptor.size > dense_limit:
+                raise CircuitError.at(
+                    None,
+                    f"this circuit ({descriptor.size} unknowns) has no sparse state-space reduction: {exc}",
+                    "export the sparse descriptor instead: netc compile FILE --form descriptor",
+                ) from None
     dense = [m.toarray() for m in (descriptor.E, descriptor.A, descriptor.B, candidates.P, descriptor.C, descriptor.F, descriptor.D)]
-    realization = reduce_dense(*dense, eligible=topological_states(circuit, candidates))
+    realization = reduce_dense(*dense, eligible=keep)
     try:
         shifted = remove_input_derivatives(realization, _rate(descriptor, realization.A))
     except ValueError:
@@ -113,7 +147,15 @@ def _definitions(reduced: ReducedCircuit) -> tuple[str, ...]:
     return tuple(definitions)
 
 
-def compile_model(circuit: Circuit, outputs: Sequence[str | Signal] | None = None) -> StateSpace:
+def _storage(*matrices):
+    """Dense arrays for models of up to SPARSE_STATES states, sparse beyond."""
+    n = matrices[0].shape[0]
+    if n > SPARSE_STATES:
+        return tuple(sp.csr_array(m) for m in matrices)
+    return tuple(m.toarray() if sp.issparse(m) else np.asarray(m) for m in matrices)
+
+
+def compile_model(circuit: Circuit, outputs: Sequence[str | Signal] | None = None, *, method: str = "auto") -> StateSpace:
     """The state-space model of ``circuit``: states are the independent capacitor
     voltages and inductor currents, in netlist order.
 
@@ -122,6 +164,7 @@ def compile_model(circuit: Circuit, outputs: Sequence[str | Signal] | None = Non
     circuit : a flattened circuit
     outputs : signals (``v(n)``, ``v(a,b)``, ``i(X)``); default: the netlist's
         ``.print``/``.probe``/``.save`` signals, else every node voltage
+    method : ``"auto"``, ``"dense"`` or ``"sparse"`` (see ``reduce_circuit``)
 
     Returns
     -------
@@ -140,7 +183,7 @@ def compile_model(circuit: Circuit, outputs: Sequence[str | Signal] | None = Non
     ----------
     P. R. Bryant, "The order of complexity of electrical networks", 1959.
     """
-    reduced = reduce_circuit(circuit, outputs)
+    reduced = reduce_circuit(circuit, outputs, method=method)
     _reject_derivative_outputs(reduced)
     real, shifted, candidates, descriptor = reduced.realization, reduced.shifted, reduced.candidates, reduced.descriptor
     eliminated = explain_eliminations(circuit, candidates, real.selected, real.K, real.J, descriptor.inputs)
@@ -152,18 +195,19 @@ def compile_model(circuit: Circuit, outputs: Sequence[str | Signal] | None = Non
             "x~ = x - input_shift u, to remove the input derivative from x' = A x + B u + B1 u'; "
             "a transient starts from x~(0) = x0 - input_shift u(0)"
         )
+    A, B, C, D = _storage(shifted.A, shifted.B, shifted.C, shifted.D[0])
     return StateSpace(
-        shifted.A,
-        shifted.B,
-        shifted.C,
-        shifted.D[0],
+        A,
+        B,
+        C,
+        D,
         states=reduced.states,
         inputs=descriptor.inputs,
         outputs=descriptor.outputs,
         x0=x0,
         eliminated=eliminated,
         definitions=_definitions(reduced),
-        input_shift=shifted.shift,
+        input_shift=_storage(shifted.shift)[0] if shifted.shift is not None else None,
         sources=descriptor.sources,
         title=circuit.title,
         notes=notes,

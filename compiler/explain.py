@@ -15,6 +15,7 @@ from collections.abc import Sequence
 
 import networkx as nx
 import numpy as np
+import scipy.sparse as sp
 
 from netlist import elements as el
 from netlist.circuit import Circuit
@@ -88,6 +89,10 @@ def _perfect_coupling(circuit: Circuit, element: el.Inductor) -> list[str]:
     ]
 
 
+def _dense_row(matrix, i: int) -> np.ndarray:
+    return matrix[[i]].toarray().ravel() if sp.issparse(matrix) else np.asarray(matrix[i])
+
+
 def _numeric_reason(
     element, row: np.ndarray, inputs: Sequence[np.ndarray], states: Sequence[str], input_names: Sequence[str], circuit: Circuit
 ) -> str:
@@ -114,6 +119,8 @@ def explain_eliminations(
 ) -> tuple[Elimination, ...]:
     """One ``Elimination`` for every capacitor or inductor that is not a state, in netlist order."""
     chosen = set(selected)
+    if len(chosen) == len(candidates) and not candidates.zero_valued:
+        return ()
     states = [state_name(candidates.elements[i]) for i in selected]
     voltage_graph = nx.MultiGraph()
     for i in selected:
@@ -137,7 +144,7 @@ def explain_eliminations(
             names = cutset(e)
             structural = f"in a cutset with {', '.join(names)}" if names else None
         reasons[e.name] = structural or _numeric_reason(
-            e, K[i], [Jk[i] for Jk in J], states, input_names, circuit
+            e, _dense_row(K, i), [_dense_row(Jk, i) for Jk in J], states, input_names, circuit
         )
     order = [e.name for e in circuit.elements if e.name in reasons]
     return tuple(Elimination(name, reasons[name]) for name in order)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+import scipy.sparse as sp
 
 from netlist import elements as el
 from netlist.circuit import GROUND, Circuit
@@ -29,6 +30,11 @@ def initial_conditions(circuit: Circuit, candidates: Candidates) -> dict[int, fl
     return values
 
 
+def _dense_rows(matrix, rows: list[int]) -> np.ndarray:
+    block = matrix[rows]
+    return block.toarray() if sp.issparse(block) else np.asarray(block)
+
+
 def initial_state(
     circuit: Circuit,
     candidates: Candidates,
@@ -49,22 +55,20 @@ def initial_state(
     """
     given = initial_conditions(circuit, candidates)
     z0 = np.array([given.get(i, 0.0) for i in selected], dtype=float)
-    others = [i for i in given if i not in set(selected)]
-    if not others:
-        return z0, ()
-    targets = np.array([given[i] for i in others]) - J0[others] @ u0
-    predicted = K[others] @ z0
-    if np.allclose(predicted, targets, rtol=rtol, atol=1e-12):
+    if set(given) <= set(selected):
         return z0, ()
     rows = sorted(given)
-    weights = np.sqrt(np.abs([candidates.elements[i].value for i in rows]))
-    system = K[rows] * weights[:, None]
-    misfit = (np.array([given[i] for i in rows]) - J0[rows] @ u0 - K[rows] @ z0) * weights
-    delta = np.linalg.lstsq(system, misfit, rcond=None)[0]
-    z0 = z0 + delta
-    names = ", ".join(candidates.elements[i].name for i in rows)
+    values = np.array([given[i] for i in rows])
+    K, J0 = _dense_rows(K, rows), _dense_rows(J0, rows)
+    misfit = values - J0 @ u0 - K @ z0
+    if np.allclose(misfit, 0.0, atol=1e-12 + rtol * np.abs(values).max()):
+        return z0, ()
+    elements = [candidates.elements[i] for i in rows]
+    weights = np.sqrt(np.abs([e.value for e in elements]))
+    z0 = z0 + np.linalg.lstsq(K * weights[:, None], misfit * weights, rcond=None)[0]
+    span = next(e.span for i, e in zip(rows, elements) if i not in set(selected))
+    names = ", ".join(e.name for e in elements)
     values = ", ".join(f"{state_name(candidates.elements[i])}(0) = {z:.6g}" for i, z in zip(selected, z0))
-    span = candidates.elements[others[0]].span
     message = (
         f"the initial conditions of {names} contradict each other (they are tied by a capacitor loop "
         f"or an inductor cutset); projected onto a consistent state by charge/flux conservation: {values}"

@@ -20,12 +20,14 @@ analysis", Proc. IEEE 53(7), 1965.
 from __future__ import annotations
 
 import numpy as np
-from networkx.utils import UnionFind
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
 
 from netlist import elements as el
 from netlist.circuit import Circuit
 
 from .candidates import Candidates
+from .unknowns import Unknowns
 
 __all__ = ["voltage_branches", "current_branches", "topological_states"]
 
@@ -49,35 +51,54 @@ def current_branches(element: el.Element):
         yield f"the input of {element.name}", element.in_pos, element.in_neg
 
 
-def _conducting(element: el.Element):
-    """The branches contracted when looking for inductor cutsets: all but inductors and current-defined ones."""
-    if isinstance(element, (el.Inductor, el.CurrentSource, el.CCCS, el.VCCS, el.MutualInductance)):
-        return
-    yield element.n_pos.lower(), element.n_neg.lower()
+def _conducting(element: el.Element) -> bool:
+    """True for the branches contracted when looking for inductor cutsets:
+    all but inductors and current-defined ones."""
+    return not isinstance(element, (el.Inductor, el.CurrentSource, el.CCCS, el.VCCS, el.MutualInductance))
 
 
-def topological_states(circuit: Circuit, candidates: Candidates) -> np.ndarray:
+class _Forest:
+    """Union-find over node indices, seeded with the connected components of fixed branches."""
+
+    def __init__(self, size: int, a: np.ndarray, b: np.ndarray):
+        graph = sp.coo_array((np.ones(a.size), (a, b)), shape=(size, size))
+        labels = connected_components(graph, directed=False)[1]
+        first = np.unique(labels, return_index=True)[1]  # one node per component is its root
+        self.parent = first[labels].tolist()
+
+    def find(self, i: int) -> int:
+        parent = self.parent
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]  # path halving
+            i = parent[i]
+        return i
+
+    def join(self, a: int, b: int) -> bool:
+        """Join the sets of a and b; False when they were joined already (a loop)."""
+        ra, rb = self.find(a), self.find(b)
+        if ra == rb:
+            return False
+        self.parent[ra] = rb
+        return True
+
+
+def _ends(index: Unknowns, pairs: list[tuple[str, str]]) -> tuple[np.ndarray, np.ndarray]:
+    """Node indices of branch ends, ground mapped to the last index."""
+    ends = index.node_array([node for pair in pairs for node in pair]).reshape(-1, 2)
+    ends[ends < 0] = index.node_count
+    return ends[:, 0], ends[:, 1]
+
+
+def topological_states(circuit: Circuit, candidates: Candidates, index: Unknowns) -> np.ndarray:
     """(q,) bool: the candidates the normal tree keeps as states."""
+    size = index.node_count + 1
+    voltage = _Forest(size, *_ends(index, [(a, b) for e in circuit.elements for _, a, b in voltage_branches(e)]))
+    merged = _Forest(size, *_ends(index, [(e.n_pos, e.n_neg) for e in circuit.elements if _conducting(e)]))
+    a, b = _ends(index, [(e.n_pos, e.n_neg) for e in candidates.elements])
+    is_capacitor = np.fromiter((isinstance(e, el.Capacitor) for e in candidates.elements), bool, len(candidates))
     keep = np.ones(len(candidates), dtype=bool)
-    voltage = UnionFind()
-    for element in circuit.elements:
-        for _, a, b in voltage_branches(element):
-            voltage.union(a.lower(), b.lower())
-    merged = UnionFind()
-    for element in circuit.elements:
-        for a, b in _conducting(element):
-            merged.union(a, b)
-    inductors = []
-    for i, e in enumerate(candidates.elements):
-        a, b = e.n_pos.lower(), e.n_neg.lower()
-        if isinstance(e, el.Capacitor):
-            keep[i] = voltage[a] != voltage[b]
-            voltage.union(a, b)
-        else:
-            inductors.append(i)
-    for i in reversed(inductors):
-        e = candidates.elements[i]
-        a, b = merged[e.n_pos.lower()], merged[e.n_neg.lower()]
-        keep[i] = a == b
-        merged.union(a, b)
+    for i in np.flatnonzero(is_capacitor).tolist():
+        keep[i] = voltage.join(a[i], b[i])
+    for i in np.flatnonzero(~is_capacitor)[::-1].tolist():
+        keep[i] = not merged.join(a[i], b[i])
     return keep

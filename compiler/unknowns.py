@@ -29,8 +29,8 @@ class Unknowns:
     def __init__(self, circuit: Circuit):
         self.circuit = circuit
         self._node = {node.lower(): i for i, node in enumerate(circuit.nodes)}
-        self._node[GROUND] = GROUND_INDEX
-        self._node["gnd"] = GROUND_INDEX
+        self._node.update({node: i for i, node in enumerate(circuit.nodes)})  # the circuit's own spelling
+        self._node.update({GROUND: GROUND_INDEX, "gnd": GROUND_INDEX, "GND": GROUND_INDEX})
         n = len(circuit.nodes)
         branch_elements = [e for e in circuit.elements if isinstance(e, BRANCH_KINDS)]
         self._branch = {e.name.lower(): n + j for j, e in enumerate(branch_elements)}
@@ -71,8 +71,15 @@ class Unknowns:
 
     def nodes(self, elements: Sequence[el.Element], attribute: str) -> np.ndarray:
         """Indices of the node each element names in ``attribute`` (e.g. ``"n_pos"``)."""
+        return self.node_array([getattr(e, attribute) for e in elements])
+
+    def node_array(self, names: Sequence[str]) -> np.ndarray:
+        """Indices of the named nodes (GROUND_INDEX for ground)."""
         lookup = self._node
-        return np.fromiter((lookup[getattr(e, attribute).lower()] for e in elements), dtype=np.int64, count=len(elements))
+        try:
+            return np.fromiter((lookup[name] for name in names), dtype=np.int64, count=len(names))
+        except KeyError:
+            return np.fromiter((lookup[name.lower()] for name in names), dtype=np.int64, count=len(names))
 
     def branches(self, elements: Sequence[el.Element]) -> np.ndarray:
         lookup = self._branch

@@ -1,0 +1,128 @@
+"""The sparse reduction for large circuits: state equations without a dense matrix anywhere.
+
+With the states z and the inputs u (and u') known, the MNA equations are
+linear in the unknowns x and the candidate derivatives w = q':
+
+    A x - P^T M w = -B u         (MNA rows, E x' = P^T M P x')
+    P_s x         = z            (a state is its capacitor voltage or inductor current)
+    w_e - K_e w_s = J_e u'       (eliminated candidates follow their loop or cutset)
+
+The square sparse system is solved for the sparse right-hand sides by block
+triangular back-substitution (``compiler.btf``): its fill is the coupling
+the circuit really has, so a ladder's A stays tridiagonal-like and costs
+linear time. Loops or cutsets through controlled sources, op-amps and
+perfect coupling are left to the dense reduction.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from netlist import elements as el
+from netlist.circuit import Circuit
+from netlist.signals import parse_signal
+
+from .btf import solve_block_triangular
+from .candidates import Candidates
+from .derivatives import ShiftedModel
+from .descriptor import Descriptor
+from .relations import topological_relations
+from .unknowns import Unknowns
+
+__all__ = ["SparseRealization", "reduce_sparse"]
+
+
+@dataclass(frozen=True, eq=False)
+class SparseRealization:
+    """The parts of a reduction the compiler reports: the states and q = K z + J[0] u."""
+
+    selected: tuple[int, ...]
+    K: sp.csr_array
+    J: tuple[sp.csr_array, ...]
+
+
+def _capacitor_currents(descriptor: Descriptor, circuit: Circuit, candidates: Candidates) -> sp.csr_array:
+    """F_w with F x' = F_w w: an output i(C) is C times its candidate's derivative."""
+    position = {e.name.lower(): i for i, e in enumerate(candidates.elements)}
+    rows, cols, vals = [], [], []
+    for r, text in enumerate(descriptor.outputs):
+        signal = parse_signal(text)
+        if signal.kind == "i" and signal.a.lower() in position:
+            element = circuit.element(signal.a)
+            if isinstance(element, el.Capacitor):
+                rows.append(r), cols.append(position[signal.a.lower()]), vals.append(element.capacitance)
+    return sp.csr_array((vals, (rows, cols)), shape=(len(descriptor.outputs), len(candidates)))
+
+
+def _pow2(values: np.ndarray) -> np.ndarray:
+    values = np.where(values > 0, values, 1.0)
+    return np.exp2(-np.round(np.log2(values)))
+
+
+def _equilibrate(K: sp.csr_array, passes: int = 3) -> tuple[np.ndarray, np.ndarray]:
+    """Power-of-two row and column scalings bringing the largest entry of each row and column near 1."""
+    rows, cols = np.ones(K.shape[0]), np.ones(K.shape[1])
+    magnitude = abs(K).tocsr()
+    for _ in range(passes):
+        scaled = sp.csr_array(sp.diags_array(rows) @ magnitude @ sp.diags_array(cols))
+        rows *= _pow2(scaled.max(axis=1).toarray().ravel())
+        scaled = sp.csr_array(sp.diags_array(rows) @ magnitude @ sp.diags_array(cols))
+        cols *= _pow2(scaled.max(axis=0).toarray().ravel())
+    return rows, cols
+
+
+def reduce_sparse(
+    circuit: Circuit, descriptor: Descriptor, index: Unknowns, candidates: Candidates, keep: np.ndarray
+) -> tuple[SparseRealization, ShiftedModel]:
+    """State equations in the kept candidates, all matrices sparse.
+
+    Raises
+    ------
+    relations.Unsupported, btf.StructurallySingular
+        When the circuit needs the dense reduction.
+    """
+    Kc, Jc = topological_relations(circuit, candidates, keep, index)
+    N, q, m = descriptor.size, len(candidates), len(descriptor.inputs)
+    kept = np.flatnonzero(keep)
+    dropped = np.flatnonzero(~keep)
+    ns, ne = kept.size, dropped.size
+    P, M = candidates.P, candidates.M
+    eye_q = sp.eye_array(q, format="csr")
+    w_relation = sp.csr_array(eye_q[dropped] - Kc[dropped] @ eye_q[kept])
+    system = sp.block_array(
+        [
+            [descriptor.A, -(P.T @ M)],
+            [P[kept], None],
+            [None, w_relation],
+        ],
+        format="csr",
+    )
+    rhs = sp.block_array(
+        [
+            [sp.csr_array((N, ns)), -descriptor.B, sp.csr_array((N, m))],
+            [sp.eye_array(ns, format="csr"), sp.csr_array((ns, m)), sp.csr_array((ns, m))],
+            [sp.csr_array((ne, ns)), sp.csr_array((ne, m)), Jc[dropped]],
+        ],
+        format="csr",
+    )
+    rows, cols = _equilibrate(system)
+    scaled = sp.csr_array(sp.diags_array(rows) @ system @ sp.diags_array(cols))
+    solution = sp.diags_array(cols) @ solve_block_triangular(scaled, sp.csr_array(sp.diags_array(rows) @ rhs))
+    solution = sp.csr_array(solution)
+    X, W = solution[:N], solution[N:]
+    Ws = W[kept]
+    z, u, du = slice(0, ns), slice(ns, ns + m), slice(ns + m, ns + 2 * m)
+    Y = sp.csr_array(descriptor.C @ X + _capacitor_currents(descriptor, circuit, candidates) @ W)
+    A, B0, B1 = Ws[:, z], Ws[:, u], Ws[:, du]
+    C, D0, D1 = Y[:, z], sp.csr_array(Y[:, u] + descriptor.D), Y[:, du]
+    B1.eliminate_zeros()
+    D1.eliminate_zeros()
+    shift = B1 if B1.nnz else None
+    B = sp.csr_array(B0 + A @ B1) if shift is not None else B0
+    D = sp.csr_array(D0 + C @ B1) if shift is not None else D0
+    terms = (D, D1) if D1.nnz else (D,)
+    realization = SparseRealization(tuple(int(i) for i in kept), Kc, (Jc,))
+    return realization, ShiftedModel(sp.csr_array(A), sp.csr_array(B), sp.csr_array(C), terms, shift)
