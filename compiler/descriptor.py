@@ -57,6 +57,27 @@ class Descriptor:
         """Each source's DC value, the vector u of the operating point."""
         return np.array([s.dc for s in self.sources], dtype=float)
 
+    def to_json(self) -> dict:
+        """Names and each matrix as sparse triplets: {"shape", "rows", "cols", "values"}."""
+
+        def triplets(matrix):
+            coo = matrix.tocoo()
+            return {
+                "shape": list(matrix.shape),
+                "rows": coo.row.tolist(),
+                "cols": coo.col.tolist(),
+                "values": coo.data.tolist(),
+            }
+
+        data = {
+            "title": self.title,
+            "unknowns": list(self.unknowns),
+            "inputs": list(self.inputs),
+            "outputs": list(self.outputs),
+        }
+        data.update({name: triplets(getattr(self, name)) for name in "EABCFD"})
+        return data
+
     def ac_inputs(self) -> np.ndarray:
         """Each source's AC phasor, magnitude * exp(j phase[deg])."""
         return np.array(

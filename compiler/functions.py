@@ -116,6 +116,7 @@ def transfer_impedance(circuit: Circuit, port_in: tuple[str, str], port_out: tup
     (tf,) = transfer_functions(probed, inputs=[name], outputs=[signal])
     tf.input = f"I({a},{b})"
     tf.output = f"V({c},{d})"
+    tf.symbol = "Z"
     return tf
 
 
@@ -138,5 +139,4 @@ def admittance(circuit: Circuit, node: str, node2: str = GROUND) -> TransferFunc
     z = impedance(circuit, node, node2)
     if z.gain == 0:
         raise CircuitError.at(None, f"the impedance between {node} and {node2} is zero (a short): no admittance")
-    y = TransferFunction(z.poles, z.zeros, 1.0 / z.gain, input=z.output, output=z.input)
-    return y
+    return TransferFunction(z.poles, z.zeros, 1.0 / z.gain, input=z.output, output=z.input, symbol="Y")

@@ -165,6 +165,23 @@ class StateSpace:
             name=control_name(self.title) if self.title else None,
         )
 
+    def dual(self) -> "StateSpace":
+        """The dual model (A^T, C^T, B^T, D^T): inputs and outputs swap roles."""
+        from .realization import dual
+
+        return dual(self)
+
+    def minimal(self, *, rtol: float = 1e-10) -> "StateSpace":
+        """The controllable and observable part (Kalman decomposition), with the same transfer function."""
+        from .kalman import minimal_model
+
+        return minimal_model(self, rtol=rtol)
+
+    def _repr_latex_(self) -> str:
+        from .exporters.latex import model_latex
+
+        return model_latex(self)
+
     def __repr__(self) -> str:
         n, m, p = self.shape
         return f"<StateSpace {self.title!r}: {n} states, {m} inputs, {p} outputs>"

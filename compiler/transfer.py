@@ -65,8 +65,9 @@ def _poly_text(coefficients: np.ndarray, var: str = "s") -> str:
         power = degree - k
         if c == 0:
             continue
-        mag = abs(c)
-        body = "" if (mag == 1 and power) else _fmt(mag)
+        body = _fmt(abs(c))
+        if body == "1" and power:
+            body = ""
         if power:
             body += ("" if not body else " ") + var + (f"^{power}" if power > 1 else "")
         terms.append(("-" if c < 0 else "+", body))
@@ -76,12 +77,24 @@ def _poly_text(coefficients: np.ndarray, var: str = "s") -> str:
     return text + "".join(f" {sign} {body}" for sign, body in terms[1:])
 
 
-def _factor_text(root: complex) -> str:
-    if abs(root.imag) == 0:
-        if root.real == 0:
-            return "s"
-        return f"(s {'+' if root.real < 0 else '-'} {_fmt(abs(root.real))})"
-    return f"(s - ({_fmt(root.real)} {'+' if root.imag > 0 else '-'} {_fmt(abs(root.imag))}j))"
+def _rate(value: float) -> str:
+    """``-2 t``, ``-t``, ``3 t``: the exponent of a mode."""
+    text = _fmt(value)
+    return {"1": "t", "-1": "-t"}.get(text, f"{text} t")
+
+
+def _factors_text(roots: np.ndarray) -> str:
+    """Real roots as (s + a), complex pairs as real quadratics (s^2 + b s + c), powers for multiplicities."""
+    parts = []
+    for root, multiplicity in group_roots(roots):
+        if root.imag < 0:
+            continue
+        if root.imag == 0:
+            body = "s" if root.real == 0 else f"(s {'+' if root.real < 0 else '-'} {_fmt(abs(root.real))})"
+        else:
+            body = "(" + _poly_text(np.array([1.0, -2.0 * root.real, abs(root) ** 2])) + ")"
+        parts.append(body + (f"^{multiplicity}" if multiplicity > 1 else ""))
+    return " ".join(parts)
 
 
 class TransferFunction:
@@ -94,18 +107,20 @@ class TransferFunction:
     input, output : the names of the input source and output signal
     modes : eigenvalues of the whole model (hidden modes included), for the
         asymptotic stability of the system; defaults to the poles
+    symbol : the letter shown for the function (H, Z for an impedance, Y for an admittance)
 
     Attributes
     ----------
     num, den : coefficients in descending powers of s (den monic)
     """
 
-    def __init__(self, zeros, poles, gain: float, *, input: str = "", output: str = "", modes=None):
+    def __init__(self, zeros, poles, gain: float, *, input: str = "", output: str = "", modes=None, symbol: str = "H"):
         self.zeros = _tidy(np.asarray(zeros, dtype=complex))
         self.poles = _tidy(np.asarray(poles, dtype=complex))
         self.gain = float(gain)
         self.input = input
         self.output = output
+        self.symbol = symbol
         self.modes = self.poles if modes is None else _tidy(np.asarray(modes, dtype=complex))
         if self.gain == 0:
             self.zeros = np.zeros(0, complex)
@@ -173,9 +188,9 @@ class TransferFunction:
             for k in range(multiplicity):
                 tk = "" if k == 0 else ("t " if k == 1 else f"t^{k} ")
                 if root.imag == 0:
-                    modes.append(f"{tk}exp({_fmt(root.real)} t)" if root.real else (tk.strip() or "1"))
+                    modes.append(f"{tk}exp({_rate(root.real)})" if root.real else (tk.strip() or "1"))
                 else:
-                    envelope = f"exp({_fmt(root.real)} t) " if root.real else ""
+                    envelope = f"exp({_rate(root.real)}) " if root.real else ""
                     w = _fmt(root.imag)
                     modes.append(f"{tk}{envelope}cos({w} t)")
                     modes.append(f"{tk}{envelope}sin({w} t)")
@@ -193,11 +208,11 @@ class TransferFunction:
 
     def text(self) -> str:
         """H(s) as a fraction of polynomials and in factored form, for a report."""
-        name = f"H(s) = {self.output}/{self.input}" if self.input else "H(s)"
+        name = f"{self.symbol}(s) = {self.output}/{self.input}" if self.input else f"{self.symbol}(s)"
         fraction = f"({_poly_text(self.num)}) / ({_poly_text(self.den)})"
-        factored = _fmt(self.gain) + "".join(" " + _factor_text(z) for z in self.zeros)
+        factored = _fmt(self.gain) + (" " + _factors_text(self.zeros) if self.zeros.size else "")
         if self.poles.size:
-            factored += " / (" + " ".join(_factor_text(p) for p in self.poles) + ")"
+            factored += f" / ({_factors_text(self.poles)})"
         return f"{name}\n  = {fraction}\n  = {factored}"
 
     def to_json(self) -> dict:
@@ -230,6 +245,11 @@ class TransferFunction:
         return control.tf(
             self.num, self.den, inputs=[control_name(self.input or "u")], outputs=[control_name(self.output or "y")]
         )
+
+    def _repr_latex_(self) -> str:
+        from .exporters.latex import transfer_latex
+
+        return transfer_latex(self)
 
     def __repr__(self) -> str:
         return f"<TransferFunction {self.output}/{self.input}: {self.zeros.size} zeros, {self.poles.size} poles, gain {self.gain:.6g}>"

@@ -1,0 +1,52 @@
+"""``netc impedance FILE NODE [NODE2]``: the impedance seen between two nodes, every source zeroed."""
+
+from __future__ import annotations
+
+from netc.commands._common import add_format_argument, add_netlist_argument, load_circuit, write_json
+
+__all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
+
+SUMMARY = "impedance Z(s) (or admittance) between NODE and NODE2 (default ground), independent sources zeroed"
+EXAMPLES = [
+    "netc impedance samples/degenerate_current_driven_series_rlc.cir 1",
+    "netc impedance samples/course_parallel_rlc.cir 1 0 --admittance",
+    "netc impedance samples/s0_ex6_3c_rc_cr_ladder.cir 1 --sense 3 --format json",
+]
+
+
+def add_arguments(parser) -> None:
+    add_netlist_argument(parser)
+    parser.add_argument("node", metavar="NODE")
+    parser.add_argument("node2", metavar="NODE2", nargs="?", default="0")
+    parser.add_argument("--admittance", action="store_true", help="give Y(s) = 1/Z(s)")
+    parser.add_argument(
+        "--sense",
+        nargs="+",
+        metavar="NODE",
+        help="a transfer impedance: the voltage between these nodes (second default 0) per current into NODE",
+    )
+    add_format_argument(parser)
+
+
+def run(args, out) -> int:
+    from compiler import admittance, impedance, transfer_impedance
+    from netc.cli import UsageError
+    from netc.text import transfer_text
+
+    circuit = load_circuit(args)
+    if args.sense:
+        if args.admittance or len(args.sense) > 2:
+            raise UsageError("--sense takes one or two nodes and does not combine with --admittance")
+        sense = (args.sense + ["0"])[:2]
+        z = transfer_impedance(circuit, (args.node, args.node2), tuple(sense))
+    elif args.admittance:
+        z = admittance(circuit, args.node, args.node2)
+    else:
+        z = impedance(circuit, args.node, args.node2)
+    if args.format == "json":
+        data = z.to_json()
+        data = {"from": args.node, "to": args.node2, **{k: data[k] for k in ("num", "den", "zeros", "poles", "gain")}}
+        write_json(data, out)
+    else:
+        out.write(transfer_text(z))
+    return 0

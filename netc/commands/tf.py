@@ -1,0 +1,34 @@
+"""``netc tf FILE``: transfer functions H(s) for every (input, output) pair."""
+
+from __future__ import annotations
+
+from netc.commands._common import add_format_argument, add_netlist_argument, add_output_argument, load_circuit, write_json
+
+__all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
+
+SUMMARY = "transfer functions H(s): fraction, factored form, poles, zeros, DC gain, stability"
+EXAMPLES = [
+    "netc tf samples/course_series_rlc_ic_vc.cir",
+    'netc tf samples/opamp_sallen_key_lowpass.cir --input V1 --output "v(out)"',
+    "netc tf samples/course_critically_damped_rlc.cir --format json",
+]
+
+
+def add_arguments(parser) -> None:
+    add_netlist_argument(parser)
+    parser.add_argument("--input", action="append", metavar="SRC", help="an independent source (default: all); repeat for more")
+    add_output_argument(parser)
+    add_format_argument(parser)
+
+
+def run(args, out) -> int:
+    import netc
+    from netc.text import transfer_text
+
+    circuit = load_circuit(args)
+    functions = netc.transfer_functions(circuit, inputs=args.input, outputs=args.output)
+    if args.format == "json":
+        write_json({"transfer_functions": [h.to_json() for h in functions]}, out)
+    else:
+        out.write("\n".join(transfer_text(h) for h in functions))
+    return 0
