@@ -58,8 +58,9 @@ def transfer_functions(
     --------
     >>> import netc
     >>> ckt = netc.parse("rc\\nV1 1 0 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n")
-    >>> [h.den.tolist() for h in netc.transfer_functions(ckt, outputs=["v(2)"])]
-    [[1.0, 1000.0]]
+    >>> (h,) = netc.transfer_functions(ckt, outputs=["v(2)"])
+    >>> h.num.round(9).tolist(), h.den.round(9).tolist()
+    ([1000.0], [1.0, 1000.0])
     """
     reduced = reduce_circuit(circuit, outputs)
     model, descriptor = reduced.shifted, reduced.descriptor
@@ -128,7 +129,7 @@ def impedance(circuit: Circuit, node: str, node2: str = GROUND) -> TransferFunct
     >>> import netc
     >>> ckt = netc.parse("rl\\nR1 1 0 2\\nL1 1 0 1\\n")
     >>> z = netc.impedance(ckt, "1")
-    >>> z.num.tolist(), z.den.tolist()
+    >>> z.num.round(12).tolist(), z.den.round(12).tolist()
     ([2.0, 0.0], [1.0, 2.0])
     """
     return transfer_impedance(circuit, (node, node2), (node, node2))

@@ -74,7 +74,9 @@ def siso_transfer(
     while len(d) > 1 and d[-1] == 0:
         d.pop()
     Am, bm, cm = minimal_realization(A, b[:, None], c[None, :], rtol=rtol)
-    bm, cm = bm.ravel(), cm.ravel()
+    if Am.shape[0] == A.shape[0]:  # already minimal: keep the exact matrices
+        Am, bm, cm = A, b, c
+    bm, cm = np.ravel(bm), np.ravel(cm)
     poles = la.eigvals(Am) if Am.size else np.zeros(0, complex)
     scale = max(np.abs(poles).max(initial=0.0), np.linalg.norm(A) if A.size else 0.0, 1e-300)
     if not poles.size and not any(d):

@@ -17,6 +17,10 @@ EXAMPLES = [
 ]
 
 
+#: what --help lists (kept light: the registry itself imports numpy); a test checks it matches
+FORMATS_HELP = "text (the default, for people), json, npz, mat, matlab, modelica, latex, spice"
+
+
 def _formats() -> list[str]:
     from compiler.exporters import EXPORTERS
 
@@ -30,7 +34,7 @@ def add_arguments(parser) -> None:
         "--format",
         default="text",
         metavar="FORMAT",
-        help="text (the default, for people), json, or an export format: " + ", ".join(_formats()[1:]),
+        help=FORMATS_HELP,
     )
     parser.add_argument(
         "--form",
