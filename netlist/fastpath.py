@@ -1,8 +1,9 @@
 """A shortcut for the plainest element cards, so that huge flat netlists parse fast.
 
 ``R1 1 2 1k``, ``E1 1 0 2 3 10``, ``K1 L1 L2 0.9``, ``V1 1 0 5``: a card of
-white-space separated words, none of the characters ``= ( ) , { } ' "``, the
-fixed number of words of its kind and a clean number as its last word has
+white-space separated words, none of the characters ``= ( ) , { } ' "`` and
+neither ``opamp`` nor ``params:``, the fixed number of words of its kind and a
+clean number as its last word has
 one reading in ``spice.lark``, and this module builds the same record the
 grammar and `netlist.transformer` build, about twenty times faster than
 lark. Anything else (and any value that deserves a warning) returns None
@@ -26,6 +27,8 @@ _SPECIAL = re.compile(r"[=(),{}'\"]")
 #: a number with at most one of an exponent or a scale factor, and nothing after it
 _CLEAN = re.compile(r"([+-]?(?:\d+\.?\d*|\.\d+))(?:[eE]([+-]?\d+)|(meg|[tgkmunpf]))?", re.IGNORECASE)
 _SCALE = {"t": "e12", "g": "e9", "meg": "e6", "k": "e3", "m": "e-3", "u": "e-6", "n": "e-9", "p": "e-12", "f": "e-15"}
+#: words the grammar keeps for itself: a card naming a node so takes the grammar (and its error)
+_RESERVED = {"opamp", "params:"}
 #: scale factors whose reading may be a trap for a quantity (netlist.values warns about them)
 _TRAPS = {("m", "resistance"), ("f", "capacitance")}
 #: first letter -> (words on the card, class, value field, quantity of the value)
@@ -67,9 +70,9 @@ def fast_element(card: Card) -> ElementCard | None:
         value = float(number[1] + _SCALE[scale])
     if not math.isfinite(value):
         return None
-    fields = ((field, value),)
-    if count == 6 and words[3].lower() == "opamp":
+    if any(w.lower() in _RESERVED for w in words):
         return None
+    fields = ((field, value),)
     if count == 5:
         return ElementCard(cls, words[0], (words[1], words[2]), fields, (("control", words[3]),), card.span)
     if cls is MutualInductance:

@@ -38,7 +38,7 @@ def read_text(path: str, *, max_bytes: int) -> str:
         raise FileProblem(f"{path} is a folder, not a netlist file") from None
     except OSError as exc:
         raise FileProblem(f"cannot open {path}: {exc.strerror}") from None
-    with os.fdopen(descriptor, "rb") as handle:
+    try:
         info = os.fstat(descriptor)
         if stat.S_ISDIR(info.st_mode):
             raise FileProblem(f"{path} is a folder, not a netlist file")
@@ -46,6 +46,11 @@ def read_text(path: str, *, max_bytes: int) -> str:
             raise FileProblem(f"{path} is not a regular file (a device, FIFO or socket); netc reads only files")
         if info.st_size > max_bytes:
             raise FileProblem(f"{path} is larger than {max_bytes} bytes")
+        handle = os.fdopen(descriptor, "rb")
+    except BaseException:
+        os.close(descriptor)
+        raise
+    with handle:
         try:
             data = handle.read(max_bytes + 1)
         except OSError as exc:

@@ -146,7 +146,8 @@ def _voltage_loops(items, diagnostics: list[Diagnostic]) -> None:
                                          "a voltage source needs two different nodes"))  # fmt: skip
             continue
         if not sets.union(a, b):
-            loop = _loop(added, a, b) + [(element, role)]
+            order = {id(e): k for k, (e, _, _, _) in enumerate(added)}
+            loop = sorted(_loop(added, a, b), key=lambda member: order[id(member[0])]) + [(element, role)]
             labels = [_label(e, r) for e, r in loop]
             if all(isinstance(e, VoltageSource) for e, _ in loop):
                 message = f"{_names(labels)} form a loop of voltage sources; remove one or add a series resistance"

@@ -59,10 +59,15 @@ def _analysis(analysis) -> dict:
 
 
 def _card(analysis) -> str:
+    """The analysis as a card: ``.tran 1e-06 0.001``, ``.ac dec 10 1 1e+06``."""
     data = _analysis(analysis)
     kind = data.pop("type")
-    words = [f"{v:g}" if isinstance(v, float) else str(v) for k, v in data.items() if v is not None and v is not False]
-    return " ".join([f".{kind}", *words]).replace(" True", " uic")
+    if kind == "tran":
+        words = [data["tstep"], data["tstop"]] + ([data["tstart"]] if data["tstart"] or data["tmax"] else [])
+        words += ([data["tmax"]] if data["tmax"] else []) + (["uic"] if data["uic"] else [])
+    else:
+        words = list(data.values())
+    return " ".join([f".{kind}", *(f"{w:g}" if isinstance(w, float) else str(w) for w in words)])
 
 
 def _listed(names) -> str:
