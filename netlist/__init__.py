@@ -1,10 +1,32 @@
-"""Netlist front end: SPICE text to a typed, flattened ``Circuit``.
+r"""Netlist front end: SPICE text to a typed, flattened ``Circuit``.
 
 Conventions (ngspice dialect): the first line is the title; names are
 case-insensitive; ``*`` starts a comment line, ``;``, ``$ `` and ``//`` end-of-line
 comments, ``+`` continues a card. Values take the scale factors
 T G MEG K M(milli) MIL U N P F, ignore trailing letters, and may be
 expressions in ``{}`` or ``'...'``. Ground is ``0`` (``gnd`` is an alias).
+
+Read a netlist with `parse` (text) or `load` (a file); both return a flat
+`Circuit` whose ``diagnostics`` hold the warnings, or raise `NetlistError`
+(`LimitError` for hostile sizes) with every positioned error found.
+`build_graph` gives the circuit as a networkx MultiGraph keyed by element
+name and `dc_floating_nodes` the node groups with no DC path to ground.
+
+Where ngspice 39 and the classic SPICE books differ, netc follows ngspice
+(checked against ``ngspice -b``; the tests record the commands): ``1a`` is 1
+(no atto), ``.param`` takes the last definition of a name everywhere in its
+scope, subcircuits see their caller's parameters, ``4k7`` is 4000 and
+``{4k7}`` an error. Unknown directives are errors, as in ngspice;
+directives that request analyses netc does not run (``.meas``, ``.four``,
+``.noise``...) and ``.model`` are ignored with a warning; ``.func`` and
+``.if`` are errors, since ignoring them would change the circuit unseen.
+
+Examples
+--------
+>>> import netlist
+>>> ckt = netlist.parse("divider\nV1 in 0 10\nR1 in out 1k\nR2 out 0 1k\n")
+>>> [(e.name, e.nodes, e.value) for e in ckt.elements]
+[('V1', ('in', '0'), 10.0), ('R1', ('in', 'out'), 1000.0), ('R2', ('out', '0'), 1000.0)]
 """
 
 from .circuit import (
@@ -29,6 +51,10 @@ from .limits import Limits
 from .signals import Signal, parse_signal
 
 __all__ = [
+    "parse",
+    "load",
+    "build_graph",
+    "dc_floating_nodes",
     "GROUND",
     "AcSweep",
     "Analysis",
@@ -47,3 +73,20 @@ __all__ = [
     "Signal",
     "parse_signal",
 ]
+
+_LAZY = {
+    "parse": ("netlist.frontend", "parse"),
+    "load": ("netlist.frontend", "load"),
+    "build_graph": ("netlist.topology", "build_graph"),
+    "dc_floating_nodes": ("netlist.topology", "dc_floating_nodes"),
+}
+
+
+def __getattr__(name):
+    """The front end loads lark: import it when first asked for, not with the data types."""
+    if name in _LAZY:
+        import importlib
+
+        module, attribute = _LAZY[name]
+        return getattr(importlib.import_module(module), attribute)
+    raise AttributeError(f"module 'netlist' has no attribute {name!r}")

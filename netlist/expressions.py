@@ -18,10 +18,10 @@ from dataclasses import dataclass, field
 from functools import cache
 
 from lark import Lark, Token, Transformer_NonRecursive, v_args
-from lark.exceptions import LarkError, VisitError
+from lark.exceptions import UnexpectedInput, VisitError
 
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, warning
-from .lark_errors import expression_syntax_error
+from .lark_errors import expression_syntax_error, unwrap
 from .limits import Limits
 from .values import read_expression_number
 
@@ -214,13 +214,13 @@ def parse_expression(text: str, locate: Locate, *, limits: Limits = Limits(), wh
         raise LimitError.at(locate(0), f"{what}expression nested deeper than {limits.max_expression_depth} levels")
     try:
         parsed = _parser().parse(text)
-    except LarkError as exc:
+    except UnexpectedInput as exc:
         raise expression_syntax_error(exc, text, locate, what) from None
     builder = _TreeBuilder()
     try:
         tree = builder.transform(parsed)
     except VisitError as exc:
-        problem = exc.orig_exc
+        problem = unwrap(exc)
         if not isinstance(problem, _Problem):
             raise problem from None
         raise NetlistError.at(locate(problem.offset), f"{what}{problem.message}") from None

@@ -23,12 +23,14 @@ from .records import ElementCard
 
 __all__ = ["fast_element"]
 
-_SPECIAL = re.compile(r"[=(),{}'\"]")
-#: a number with at most one of an exponent or a scale factor, and nothing after it
-_CLEAN = re.compile(r"([+-]?(?:\d+\.?\d*|\.\d+))(?:[eE]([+-]?\d+)|(meg|[tgkmunpf]))?", re.IGNORECASE)
+#: a plain card: the name, two to four words, then a number with at most one of an
+#: exponent or a scale factor (words end at spaces and at = ( ) , { } ' ")
+_CARD = re.compile(
+    r"([rclvieghfk][^\s=(),{}'\"]*)((?: +[^\s=(),{}'\"]+){2,4})"  # name, words
+    r" +(([+-]?(?:\d+\.?\d*|\.\d+))(?:[eE][+-]?\d+|(meg|[tgkmunpf]))?)",  # number: mantissa, scale
+    re.IGNORECASE,
+)
 _SCALE = {"t": "e12", "g": "e9", "meg": "e6", "k": "e3", "m": "e-3", "u": "e-6", "n": "e-9", "p": "e-12", "f": "e-15"}
-#: words the grammar keeps for itself: a card naming a node so takes the grammar (and its error)
-_RESERVED = {"opamp", "params:"}
 #: scale factors whose reading may be a trap for a quantity (netlist.values warns about them)
 _TRAPS = {("m", "resistance"), ("f", "capacitance")}
 #: first letter -> (words on the card, class, value field, quantity of the value)
@@ -48,33 +50,29 @@ _KINDS = {
 
 def fast_element(card: Card) -> ElementCard | None:
     """The record of a plain element card, or None when the card needs the grammar."""
-    text = card.text
-    if _SPECIAL.search(text):
+    match = _CARD.fullmatch(card.text)
+    if match is None:
         return None
-    words = text.split()
-    kind = _KINDS.get(words[0][0].lower())
-    if kind is None or len(words) != kind[0]:
+    head, body, number, mantissa, scale = match.groups()
+    count, cls, field, quantity = _KINDS[head[0].lower()]
+    words = body.split()
+    if len(words) != count - 2:
         return None
-    count, cls, field, quantity = kind
-    word = words[-1]
-    number = _CLEAN.fullmatch(word)
-    if number is None:
-        return None
-    scale = number[3]
     if scale is None:
-        value = float(word)
+        value = float(number)
     else:
         scale = scale.lower()
         if (scale, quantity) in _TRAPS:
             return None
-        value = float(number[1] + _SCALE[scale])
+        value = float(mantissa + _SCALE[scale])
     if not math.isfinite(value):
         return None
-    if any(w.lower() in _RESERVED for w in words):
+    low = body.lower()
+    if "opamp" in low and "opamp" in low.split() or "params:" in low:
         return None
     fields = ((field, value),)
     if count == 5:
-        return ElementCard(cls, words[0], (words[1], words[2]), fields, (("control", words[3]),), card.span)
+        return ElementCard(cls, head, (words[0], words[1]), fields, (("control", words[2]),), card.span)
     if cls is MutualInductance:
-        return ElementCard(cls, words[0], (), fields, (("inductor1", words[1]), ("inductor2", words[2])), card.span)
-    return ElementCard(cls, words[0], tuple(words[1:-1]), fields, (), card.span)
+        return ElementCard(cls, head, (), fields, (("inductor1", words[0]), ("inductor2", words[1])), card.span)
+    return ElementCard(cls, head, tuple(words), fields, (), card.span)

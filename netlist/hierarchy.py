@@ -52,12 +52,6 @@ class Definition:
             level = level.parent
         return None
 
-    def path(self) -> str:
-        names, level = [], self
-        while level is not None and level.name:
-            names.append(level.name)
-            level = level.parent
-        return "/".join(reversed(names))
 
 
 def _add_params(level: Definition, params: tuple[ParamDef, ...], diagnostics: list[Diagnostic]) -> None:

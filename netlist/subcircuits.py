@@ -189,7 +189,11 @@ class _Flattener:
                 key, value = fields[0]
                 if type(value) is float and key == cls.value_field:
                     # the common top-level card: one number, in its class's value field, which follows the nodes
-                    elements.append(cls(name, *[spelled.get(n) or canon(n) for n in nodes], value, span=span))
+                    if len(nodes) == 2:
+                        a, b = nodes
+                        elements.append(cls(name, spelled.get(a) or canon(a), spelled.get(b) or canon(b), value, span=span))
+                    else:
+                        elements.append(cls(name, *[spelled.get(n) or canon(n) for n in nodes], value, span=span))
                     continue
             if cls is not SubcircuitCall:
                 self.element(card, scope, prefix, local)

@@ -113,6 +113,22 @@ class _Sets:
         self.parent[ra] = rb
         return True
 
+    def union_all(self, pairs) -> int:
+        """Join each pair's sets (`union` with `find` inlined, for big circuits); the number of joins made."""
+        parent = self.parent
+        joins = 0
+        for a, b in pairs:
+            ra = parent.setdefault(a, a)
+            while ra != parent[ra]:
+                parent[ra] = ra = parent[parent[ra]]
+            rb = parent.setdefault(b, b)
+            while rb != parent[rb]:
+                parent[rb] = rb = parent[parent[rb]]
+            if ra != rb:
+                parent[ra] = rb
+                joins += 1
+        return joins
+
 
 def _label(element: Element, role: str) -> str:
     if role == "nullator":
@@ -204,15 +220,11 @@ def check_topology(circuit: Circuit) -> list[Diagnostic]:
     diagnostics: list[Diagnostic] = []
     _voltage_loops(items, diagnostics)
     joined = _Sets()
-    joins = 0
-    others = []
-    for item in items:
-        if item[3] in _CONDUCTING:
-            joins += joined.union(item[1], item[2])
-        else:
-            others.append(item)
-            joined.find(item[1])
-            joined.find(item[2])
+    joins = joined.union_all([(a, b) for _, a, b, role in items if role in _CONDUCTING])
+    others = [item for item in items if item[3] not in _CONDUCTING]
+    for _, a, b, _ in others:
+        joined.find(a)
+        joined.find(b)
     if len(joined.parent) - joins > 1:
         _cut_off(circuit, items, joined, others, diagnostics)
     diagnostics.extend(_dangling(items))
@@ -281,7 +293,7 @@ def dc_floating_nodes(circuit: Circuit) -> list[list[str]]:
     --------
     >>> from netlist.frontend import parse
     >>> dc_floating_nodes(parse("t\\nV1 1 0 1\\nC1 1 2 1u\\nC2 2 3 1u\\nR1 3 0 1k\\nC3 1 4 1u\\nC4 4 0 1u\\n"))
-    [['4']]
+    [['2'], ['4']]
     """
     sets = _Sets()
     for element in circuit.elements:

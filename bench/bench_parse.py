@@ -1,0 +1,101 @@
+"""How long the netlist front end takes on big flat netlists (prints figures, asserts nothing).
+
+    python bench/bench_parse.py                 # 10^5 and 10^6 elements
+    python bench/bench_parse.py --sizes 100000  # just one size
+
+For each size an RC ladder (one source, then R and C cards alternating, an
+``.ac`` and a ``.tran`` line) is written to a temporary folder and read in a
+fresh process, the way a user meets it:
+``python -c "import netc; netc.load(PATH)"`` and ``netc check PATH``. Wall
+time and the child's CPU time are printed (best of the repeats), with the
+machine's load average, since other work on the machine inflates wall time.
+
+Then, in this process, the cost per card of the two ways a card is read:
+`netlist.fastpath` (plain cards) and the lark grammar with its Transformer
+(every other card); the grammar's cost per card is what would make a
+flat netlist of plain cards slow without the fast path.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def write_ladder(path: str, elements: int) -> None:
+    """An RC ladder of ``elements`` elements: V1, then R and C cards alternating."""
+    with open(path, "w", encoding="utf-8") as handle:
+        handle.write(f"RC ladder of {elements} elements\nV1 n0 0 DC 0 AC 1\n")
+        for k in range((elements - 1) // 2):
+            handle.write(f"R{k} n{k} n{k + 1} 1k\nC{k} n{k + 1} 0 1n\n")
+        if (elements - 1) % 2:
+            handle.write("Rend n0 0 1meg\n")
+        handle.write(".ac dec 10 1 1meg\n.tran 1u 1m\n.end\n")
+
+
+def timed_process(command: list[str], repeats: int) -> tuple[float, float]:
+    """Best wall time and best CPU time (user + system) of ``command`` over ``repeats`` runs [s]."""
+    walls, cpus = [], []
+    env = {**os.environ, "PYTHONPATH": ROOT + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    for _ in range(repeats):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        start = time.perf_counter()
+        subprocess.run(command, check=True, stdout=subprocess.DEVNULL, cwd=ROOT, env=env)
+        walls.append(time.perf_counter() - start)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return min(walls), min(cpus)
+
+
+def per_card_costs(count: int = 2000) -> tuple[float, float]:
+    """Microseconds per card through the fast path and through the grammar and Transformer."""
+    sys.path.insert(0, ROOT)
+    from netlist.fastpath import fast_element
+    from netlist.preprocess import Card
+    from netlist.syntax import grammar, parse_card
+
+    grammar()  # built (or loaded from lark's cache) before timing
+    cards = [Card(f"R{k} n{k} n{k + 1} 1k", "bench.cir", k + 2, 1) for k in range(count)]
+    start = time.process_time()
+    for card in cards:
+        fast_element(card)
+    fast = (time.process_time() - start) / count * 1e6
+    diagnostics: list = []
+    start = time.process_time()
+    for card in cards:
+        parse_card(card, diagnostics)
+    slow = (time.process_time() - start) / count * 1e6
+    return fast, slow
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--sizes", type=int, nargs="+", default=[100_000, 1_000_000])
+    parser.add_argument("--repeats", type=int, default=3, help="runs per measurement for sizes up to 10^5")
+    args = parser.parse_args()
+    print(f"python {sys.version.split()[0]}, {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f}")
+    with tempfile.TemporaryDirectory() as folder:
+        for size in args.sizes:
+            path = os.path.join(folder, f"ladder_{size}.cir")
+            write_ladder(path, size)
+            repeats = args.repeats if size <= 100_000 else 1
+            load = timed_process([sys.executable, "-c", f"import netc; netc.load({path!r})"], repeats)
+            check = timed_process([sys.executable, "-m", "netc.cli", "check", path], repeats)
+            megabytes = os.path.getsize(path) / 2**20
+            print(f"{size:>9} elements ({megabytes:.1f} MB): netc.load {load[0]:6.2f} s wall, {load[1]:6.2f} s CPU;"
+                  f"  netc check {check[0]:6.2f} s wall, {check[1]:6.2f} s CPU")  # fmt: skip
+    fast, slow = per_card_costs()
+    print(f"per card: fast path {fast:.1f} us, grammar + Transformer {slow:.1f} us (x{slow / fast:.0f});"
+          f" 10^5 cards through the grammar alone would take {slow * 1e5 / 1e6:.1f} s")  # fmt: skip
+    print(f"load average now {os.getloadavg()[0]:.2f}")
+
+
+if __name__ == "__main__":
+    main()
