@@ -31,6 +31,8 @@ from .topology import check_topology
 
 __all__ = ["parse", "load"]
 
+_MAX_ERRORS = 100
+
 
 def _stop_on_errors(diagnostics: list[Diagnostic], cls: type[NetlistError] = NetlistError) -> None:
     if any(d.severity == "error" for d in diagnostics):
@@ -39,7 +41,7 @@ def _stop_on_errors(diagnostics: list[Diagnostic], cls: type[NetlistError] = Net
 
 def _records(cards, diagnostics: list[Diagnostic], limits: Limits) -> list:
     records = []
-    elements = 0
+    elements = failures = 0
     limited = False
     for card in cards:
         try:
@@ -50,6 +52,9 @@ def _records(cards, diagnostics: list[Diagnostic], limits: Limits) -> list:
             continue
         except NetlistError as exc:
             diagnostics.extend(exc.diagnostics)
+            failures += 1
+            if failures >= _MAX_ERRORS:
+                raise NetlistError(*diagnostics, error(card.span, f"{_MAX_ERRORS} cards with errors; stopping here")) from None
             continue
         if record is None:
             continue

@@ -60,13 +60,19 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
         nest deeper than ``limits.max_subckt_depth`` instances.
     """
     targets: dict[int, Definition] = {}
-    counts: dict[int, tuple[int, int]] = {}
+    counts: dict[int, tuple[int, int]] = {}  # id(definition) -> (elements, instance levels below it)
+
+    def too_deep(chain) -> LimitError:
+        message = f"subcircuit instances nest deeper than {limits.max_subckt_depth} levels"
+        return LimitError(*diagnostics, error(chain[-1][1].span, message))
 
     def visit(level: Definition, chain: list[tuple[Definition, ElementCard]]) -> tuple[int, int]:
         if id(level) in counts:
+            if len(chain) + counts[id(level)][1] > limits.max_subckt_depth:
+                raise too_deep(chain)
             return counts[id(level)]
         if len(chain) > limits.max_subckt_depth:
-            raise LimitError(*diagnostics, error(chain[-1][1].span, f"subcircuit instances nest deeper than {limits.max_subckt_depth} levels"))
+            raise too_deep(chain)
         count = depth = 0
         for card in level.body:
             if card.cls is not SubcircuitCall:

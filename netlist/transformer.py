@@ -111,7 +111,7 @@ class CardTransformer(Transformer):
     def _fail(self, token: Token, message: str, hint: str | None = None):
         raise NetlistError.at(self._span(token), f"{self.head}: {message}", hint)
 
-    def _element(self, meta, cls, name, nodes, fields=(), refs=()):
+    def _element(self, cls, name, nodes, fields=(), refs=()):
         return ElementCard(cls, str(name), tuple(nodes), tuple(fields), tuple(refs), self.card.span)
 
     # ---- small rules -----------------------------------------------------
@@ -146,7 +146,7 @@ class CardTransformer(Transformer):
         return children[0]
 
     # ---- elements --------------------------------------------------------
-    def _two_terminal(self, meta, children, cls, quantity, field, ic_quantity=None):
+    def _two_terminal(self, children, cls, quantity, field, ic_quantity=None):
         name, n1, n2, token, *params = children
         fields = [(field, self._value(token, quantity))]
         for key, value in params:
@@ -154,23 +154,23 @@ class CardTransformer(Transformer):
                 fields.append(("ic", self._value(value, ic_quantity)))
             else:
                 self._fail(key, f"parameter {str(key)!r} is not supported", "netc reads the value and, on C and L, IC=")
-        return self._element(meta, cls, name, (n1, n2), fields)
+        return self._element(cls, name, (n1, n2), fields)
 
     def resistor(self, meta, children):
-        return self._two_terminal(meta, children, Resistor, "resistance", "resistance")
+        return self._two_terminal(children, Resistor, "resistance", "resistance")
 
     def capacitor(self, meta, children):
-        return self._two_terminal(meta, children, Capacitor, "capacitance", "capacitance", "voltage")
+        return self._two_terminal(children, Capacitor, "capacitance", "capacitance", "voltage")
 
     def inductor(self, meta, children):
-        return self._two_terminal(meta, children, Inductor, "inductance", "inductance", "current")
+        return self._two_terminal(children, Inductor, "inductance", "inductance", "current")
 
     def mutual(self, meta, children):
         name, l1, l2, token = children
         fields = [("coupling", self._value(token, "ratio"))]
-        return self._element(meta, MutualInductance, name, (), fields, (("inductor1", l1), ("inductor2", l2)))
+        return self._element(MutualInductance, name, (), fields, (("inductor1", l1), ("inductor2", l2)))
 
-    def _source(self, meta, children, cls, quantity):
+    def _source(self, children, cls, quantity):
         name, n1, n2, *parts = children
         fields: dict[str, object] = {}
         for part in parts:
@@ -187,13 +187,13 @@ class CardTransformer(Transformer):
                 fields["ac_phase"] = 0.0 if phase is None else self._value(phase, None)
             else:
                 fields["waveform"] = part[1]
-        return self._element(meta, cls, name, (n1, n2), fields.items())
+        return self._element(cls, name, (n1, n2), fields.items())
 
     def vsource(self, meta, children):
-        return self._source(meta, children, VoltageSource, "voltage")
+        return self._source(children, VoltageSource, "voltage")
 
     def isource(self, meta, children):
-        return self._source(meta, children, CurrentSource, "current")
+        return self._source(children, CurrentSource, "current")
 
     def dc_part(self, meta, children):
         return ("dc", children[-1], children[0])
@@ -226,32 +226,32 @@ class CardTransformer(Transformer):
 
     def vcvs(self, meta, children):
         name, *nodes, token = children
-        return self._element(meta, VCVS, name, nodes, [("gain", self._value(token, "ratio"))])
+        return self._element(VCVS, name, nodes, [("gain", self._value(token, "ratio"))])
 
     def opamp(self, meta, children):
         name, out_p, out_n, _keyword, in_p, in_n, *gain = children
         fields = [("gain", self._value(gain[0], "ratio"))] if gain else []
-        return self._element(meta, OpAmp, name, (out_p, out_n, in_p, in_n), fields)
+        return self._element(OpAmp, name, (out_p, out_n, in_p, in_n), fields)
 
     def vccs(self, meta, children):
         name, *nodes, token = children
-        return self._element(meta, VCCS, name, nodes, [("transconductance", self._value(token, "conductance"))])
+        return self._element(VCCS, name, nodes, [("transconductance", self._value(token, "conductance"))])
 
     def cccs(self, meta, children):
         name, n1, n2, control, token = children
-        return self._element(meta, CCCS, name, (n1, n2), [("gain", self._value(token, "ratio"))], [("control", control)])
+        return self._element(CCCS, name, (n1, n2), [("gain", self._value(token, "ratio"))], [("control", control)])
 
     def ccvs(self, meta, children):
         name, n1, n2, control, token = children
         fields = [("transresistance", self._value(token, "resistance"))]
-        return self._element(meta, CCVS, name, (n1, n2), fields, [("control", control)])
+        return self._element(CCVS, name, (n1, n2), fields, [("control", control)])
 
     def instance(self, meta, children):
         name, *rest = children
         params = rest.pop() if rest and isinstance(rest[-1], tuple) else ()
         if len(rest) < 2:
             self._fail(name, "expected the pins and then the subcircuit name", "write Xname node1 node2 ... subckt")
-        return self._element(meta, SubcircuitCall, name, rest[:-1], [("subckt", rest[-1]), ("params", params)])
+        return self._element(SubcircuitCall, name, rest[:-1], [("subckt", rest[-1]), ("params", params)])
 
     # ---- directives ------------------------------------------------------
     def title(self, meta, children):

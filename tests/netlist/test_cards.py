@@ -6,7 +6,7 @@ import pytest
 
 import netc
 from netlist.elements import (
-    CCCS, CCVS, VCCS, VCVS, Capacitor, CurrentSource, Inductor, MutualInductance, OpAmp, Resistor, VoltageSource,
+    CCCS, CCVS, VCCS, VCVS, Capacitor, CurrentSource, Inductor, MutualInductance, OpAmp, Resistor,
 )  # fmt: skip
 from netlist.waveforms import Exponential, PiecewiseLinear, Pulse, Sine
 

@@ -207,3 +207,11 @@ def test_instances_expand_many_times():
     ckt = netc.parse(text)
     # first appearances: V1 (n0), X0.R1 (n0, X0.m), X0.C1 (X0.m, n1)
     assert len(ckt.elements) == 402 and ckt.nodes[:3] == ("n0", "X0.m", "n1")
+
+
+def test_deep_nesting_is_caught_through_an_already_counted_subcircuit():
+    defs = "\n".join(f".subckt s{k} a\nX1 a s{k + 1}\n.ends" for k in range(40)) + "\n.subckt s40 a\nR1 a 0 1\n.ends"
+    # s20 is counted first, at depth 1; then s0 reaches it 20 levels down
+    with pytest.raises(LimitError):
+        netc.parse("t\n" + defs + "\nV1 1 0 1\nX1 1 s20\nX2 1 s0\n", limits=Limits(max_subckt_depth=30))
+    assert len(netc.parse("t\n" + defs + "\nV1 1 0 1\nX1 1 s20\nX2 1 s0\n").elements) == 3
