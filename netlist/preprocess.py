@@ -15,8 +15,7 @@ from .limits import Limits
 
 __all__ = ["Card", "split_cards"]
 
-_DOLLAR_COMMENT = re.compile(r"\$(?=\s|$)")
-_SLASH_COMMENT = re.compile(r"(?:^|(?<=\s))//")
+_DOLLAR_COMMENT = re.compile(r"(?:^|(?<=\s))\$")
 
 
 class Card:
@@ -56,18 +55,18 @@ class Card:
 
 
 def _strip_comment(line: str) -> str:
-    """The line without its end-of-line comment (``;``, ``$`` before a space or at the start, ``//``)."""
+    """The line without its end-of-line comment, as ngspice 39 cuts it.
+
+    ``;`` and ``//`` anywhere, ``$`` at the start or after white space
+    (``1k$ x`` keeps its ``$``; ``2k $x`` is 2k): checked with ``ngspice -b``.
+    """
     cut = len(line)
     if ";" in line:
         cut = line.index(";")
+    if "//" in line:
+        cut = min(cut, line.index("//"))
     if "$" in line:
         match = _DOLLAR_COMMENT.search(line, 0, cut)
-        if line.lstrip().startswith("$"):
-            cut = min(cut, line.index("$"))
-        elif match:
-            cut = match.start()
-    if "//" in line:
-        match = _SLASH_COMMENT.search(line, 0, cut)
         if match:
             cut = match.start()
     return line[:cut]

@@ -56,7 +56,7 @@ def card_value(token: Token, card: Card, quantity: str | None, head: str, diagno
         span = card.span_at(token.start_pos)
         if number is None:
             raise NetlistError.at(span, f"{head}: cannot read {text!r} as a value",
-                                  "ngspice splits a word at + and -; write an expression in braces, e.g. {1k-2}")
+                                  f"ngspice does not read it as one number; for an expression write {{{text}}}")
         if not math.isfinite(number.value):
             raise NetlistError.at(span, f"{head}: {text!r} is out of range")
         for message, hint in value_warnings(number, text, quantity):

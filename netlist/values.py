@@ -110,7 +110,8 @@ def read_number(text: str) -> Number | None:
     """Read a card value the way ngspice does, or None when ``text`` is not one.
 
     ``+`` or ``-`` after the number (``1k-2``, ``1d-3``) make it unreadable:
-    ngspice splits such a word into two numbers.
+    ngspice splits such a word into two numbers; and ngspice refuses
+    operators (``9k*x``).
 
     Examples
     --------
@@ -118,7 +119,7 @@ def read_number(text: str) -> Number | None:
     (4000.0, 1000.0, 1e-05)
     """
     match = _CARD_NUMBER.fullmatch(text)
-    if match is None or "+" in match["rest"] or "-" in match["rest"]:
+    if match is None or any(c in match["rest"] for c in "+-*/^%"):
         return None
     scale, rest = _split_scale(match["rest"], mil=True)
     try:

@@ -41,18 +41,23 @@ def test_ordinary_titles_are_not_warned(title):
     assert netc.parse(title + "\n" + RC).warnings == ()
 
 
+# What ngspice 39 keeps of each line: `ngspice -b` on "c / LINE / V1 1 0 1" with
+# `op` and `print @r1[resistance]` (1k$ x: "can't find model 'x'", so the $ stays).
 @pytest.mark.parametrize(
     "line, kept",
     [
         ("R1 1 2 1k ; a comment", "R1 1 2 1k"),
-        ("R1 1 2 1k;comment", "R1 1 2 1k"),
-        ("R1 1 2 1k $ a comment", "R1 1 2 1k"),
-        ("R1 1 2 1k // a comment", "R1 1 2 1k"),
-        (".include models//x.lib", ".include models//x.lib"),
+        ("R1 1 2 5k;x", "R1 1 2 5k"),
+        ("R1 1 2 7k $ x", "R1 1 2 7k"),
+        ("R1 1 2 2k $x", "R1 1 2 2k"),
+        ("R1 1 2 1k$ x", "R1 1 2 1k$ x"),
+        ("R1 1 2 4k //x", "R1 1 2 4k"),
+        ("R1 1 2 3k//x", "R1 1 2 3k"),
+        ("R1 1 2 9k*x", "R1 1 2 9k*x"),
         ("R1 1 2 1k\t  ", "R1 1 2 1k"),
     ],
 )
-def test_end_of_line_comments_are_removed(line, kept):
+def test_end_of_line_comments_are_removed_as_ngspice_does(line, kept):
     assert cards("t\n" + line)[1] == [kept]
 
 

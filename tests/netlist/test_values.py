@@ -56,7 +56,7 @@ def test_card_value_is_what_ngspice_reads(text, value):
     assert read_number(text).value == pytest.approx(value, rel=1e-12)
 
 
-@pytest.mark.parametrize("text", ["1k-2", "1-2", "1k+2", "1D-3", "1d+3", "abc", "", "k1", "e3"])
+@pytest.mark.parametrize("text", ["1k-2", "1-2", "1k+2", "1D-3", "1d+3", "9k*x", "1k/2", "abc", "", "k1", "e3"])
 def test_words_ngspice_splits_or_cannot_read_are_not_numbers(text):
     # ngspice reads "1k-2" as two numbers, giving the resistor -2 ("1D-3": -3, "1d+3": 3;
     # `print @r1[resistance]` after `op`): netc refuses the word instead
