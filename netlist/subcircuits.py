@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 
-from .diagnostics import Diagnostic, LimitError, NetlistError, error
+from .diagnostics import Diagnostic, LimitError, NetlistError, error, warning
 from .elements import CurrentSource, Element, SubcircuitCall, VoltageSource
 from .hierarchy import GROUND_NAMES, Definition
 from .limits import Limits
@@ -36,9 +36,8 @@ def _check_call(card: ElementCard, target: Definition, diagnostics: list[Diagnos
     for param in fields["params"]:
         if param.name not in target.defaults:
             known = ", ".join(sorted(target.defaults)) or "none"
-            diagnostics.append(error(param.span, f"{card.name}: subcircuit {target.name!r} has no parameter {param.name!r}",
-                                     f"its parameters: {known}"))  # fmt: skip
-            return False
+            diagnostics.append(warning(param.span, f"{card.name}: subcircuit {target.name!r} has no parameter "
+                                       f"{param.name!r}; ignored, as ngspice ignores it", f"its parameters: {known}"))  # fmt: skip
     return True
 
 
@@ -209,7 +208,8 @@ class _Flattener:
                 continue
             name = prefix + card.name
             try:
-                overrides = {p.name: scope.value(p.value, f"{name}: ") for p in dict(card.fields)["params"]}
+                overrides = {p.name: scope.value(p.value, f"{name}: ") for p in dict(card.fields)["params"]
+                             if p.name in target.defaults}  # fmt: skip
                 inner = Scope({**target.params, **overrides}, scope, limits=self.limits, what=f"{name}: ")
             except NetlistError as exc:
                 self.fail(exc)

@@ -134,9 +134,13 @@ def test_undefined_subcircuit_is_an_error_at_the_instance():
     assert line == 4 and message == "X1: undefined subcircuit 'nothing'"
 
 
-def test_unknown_instance_parameter_is_an_error_at_it():
-    [(line, column, message)] = error("t\n.subckt s a params: r=1\nR1 a 0 {r}\n.ends\nV1 1 0 1\nX1 1 s q=2\n")
-    assert (line, column) == (6, 8) and message == "X1: subcircuit 's' has no parameter 'q'"
+def test_unknown_instance_parameter_is_ignored_as_ngspice_does_with_a_warning():
+    # ngspice 39 builds r.x1.r1 = 1 for this deck, silently
+    ckt = netc.parse("t\n.subckt s a params: r=1\nR1 a 0 {r}\n.ends\nV1 1 0 1\nX1 1 s q=2\n")
+    assert ckt.element("X1.R1").resistance == 1.0
+    [warning] = ckt.warnings
+    assert (warning.span.line, warning.span.column) == (6, 8)
+    assert warning.message.startswith("X1: subcircuit 's' has no parameter 'q'; ignored")
 
 
 def test_undefined_parameter_inside_a_subcircuit_is_reported_once_at_the_card():
