@@ -5,6 +5,13 @@ orthonormal bases (Varga's staircase), never from the powers A^k B of the
 controllability matrix, whose columns lose rank information in floating
 point. Observability is the dual.
 
+Rank decisions: the first block keeps the directions of B whose singular
+values exceed ``rtol * ||B||_F``; each later block keeps the directions of
+A Q_k (orthogonalized against the basis so far) whose singular values exceed
+``rtol * max(||A||_F, ||B||_F)``. ``Staircase`` records both thresholds and
+the margin (smallest kept and largest dropped singular value), so a report
+can say how clear each decision was.
+
 References
 ----------
 A. Varga, "Computation of irreducible generalized state-space
@@ -14,17 +21,91 @@ eigenstructure problem in linear system theory", IEEE TAC 26(1), 1981.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.linalg as la
 
-__all__ = ["controllable_basis", "observable_basis", "minimal_realization", "balance"]
+__all__ = [
+    "Staircase",
+    "staircase",
+    "controllable_basis",
+    "observable_basis",
+    "minimal_realization",
+    "minimal_projection",
+    "balance",
+]
 
 
-def _range_basis(M: np.ndarray, threshold: float) -> np.ndarray:
+@dataclass(frozen=True, eq=False)
+class Staircase:
+    """The orthogonal staircase of (A, B): an orthonormal basis of the controllable subspace.
+
+    Attributes
+    ----------
+    basis : (n, r) orthonormal columns, block after block
+    blocks : the size of each block (they sum to r)
+    input_tolerance : the absolute threshold for the directions of B, ``rtol * ||B||_F``
+    tolerance : the absolute threshold for the later blocks, ``rtol * max(||A||_F, ||B||_F)``
+    smallest_kept : the smallest singular value that was kept (inf when none was)
+    largest_dropped : the largest singular value that was dropped (0 when none was)
+    """
+
+    basis: np.ndarray
+    blocks: tuple[int, ...]
+    input_tolerance: float
+    tolerance: float
+    smallest_kept: float
+    largest_dropped: float
+
+    @property
+    def rank(self) -> int:
+        return self.basis.shape[1]
+
+
+def _split(M: np.ndarray, threshold: float) -> tuple[np.ndarray, np.ndarray]:
+    """(range basis, singular values) of M, keeping singular values above ``threshold``."""
     if M.size == 0:
-        return np.zeros((M.shape[0], 0))
+        return np.zeros((M.shape[0], 0)), np.zeros(0)
     U, s, _ = la.svd(M, full_matrices=False)
-    return U[:, : int(np.count_nonzero(s > threshold))]
+    return U[:, : int(np.count_nonzero(s > threshold))], s
+
+
+def staircase(A: np.ndarray, B: np.ndarray, *, rtol: float = 1e-10) -> Staircase:
+    """The controllable staircase of (A, B) with its rank decisions (see the module docstring)."""
+    A, B = np.asarray(A, float), np.asarray(B, float)
+    n = A.shape[0]
+    scale_b = float(np.linalg.norm(B)) if B.size else 0.0
+    scale_a = float(np.linalg.norm(A)) if A.size else 0.0
+    first, later = rtol * scale_b, rtol * max(scale_a, scale_b)
+    if n == 0 or scale_b == 0:
+        return Staircase(np.zeros((n, 0)), (), first, later, np.inf, 0.0)
+    kept, dropped = [], []
+
+    def record(values: np.ndarray, threshold: float) -> None:
+        kept.extend(values[values > threshold])
+        dropped.extend(values[values <= threshold])
+
+    basis, values = _split(B, first)
+    record(values, first)
+    block, blocks = basis, [basis.shape[1]]
+    while block.shape[1] and basis.shape[1] < n:
+        W = A @ block
+        for _ in range(2):
+            W = W - basis @ (basis.T @ W)
+        block, values = _split(W, later)
+        record(values, later)
+        if block.shape[1]:
+            basis = np.hstack([basis, block])
+            blocks.append(block.shape[1])
+    return Staircase(
+        basis,
+        tuple(b for b in blocks if b),
+        first,
+        later,
+        float(min(kept)) if kept else np.inf,
+        float(max(dropped)) if dropped else 0.0,
+    )
 
 
 def controllable_basis(A: np.ndarray, B: np.ndarray, *, rtol: float = 1e-10) -> np.ndarray:
@@ -32,20 +113,7 @@ def controllable_basis(A: np.ndarray, B: np.ndarray, *, rtol: float = 1e-10) -> 
 
     A direction counts when it is above ``rtol`` times the scale of A and B.
     """
-    n = A.shape[0]
-    scale_b = np.linalg.norm(B) if B.size else 0.0
-    scale_a = np.linalg.norm(A) if A.size else 0.0
-    if n == 0 or scale_b == 0:
-        return np.zeros((n, 0))
-    basis = _range_basis(B, rtol * scale_b)
-    block = basis
-    while block.shape[1] and basis.shape[1] < n:
-        W = A @ block
-        for _ in range(2):
-            W = W - basis @ (basis.T @ W)
-        block = _range_basis(W, rtol * max(scale_a, scale_b))
-        basis = np.hstack([basis, block])
-    return basis
+    return staircase(A, B, rtol=rtol).basis
 
 
 def observable_basis(A: np.ndarray, C: np.ndarray, *, rtol: float = 1e-10) -> np.ndarray:
@@ -55,10 +123,27 @@ def observable_basis(A: np.ndarray, C: np.ndarray, *, rtol: float = 1e-10) -> np
 
 def balance(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A diagonal similarity (powers of two) that balances A, applied to (A, B, C)."""
+    Ab, B, C, _ = _balance(A, B, C)
+    return Ab, B, C
+
+
+def _balance(A, B, C):
+    """(S^-1 A S, S^-1 B, C S, diag S) with S a diagonal of powers of two."""
     if A.shape[0] == 0:
-        return A, B, C
+        return A, B, C, np.ones(0)
     Ab, (scale, _) = la.matrix_balance(A, permute=False, separate=True)
-    return Ab, B / scale[:, None], C * scale[None, :]
+    return Ab, B / scale[:, None], C * scale[None, :], scale
+
+
+def _minimal(A, B, C, rtol):
+    A, B, C = np.asarray(A, float), np.asarray(B, float), np.asarray(C, float)
+    Ab, Bb, Cb, scale = _balance(A, B, C)
+    Qc = controllable_basis(Ab, Bb, rtol=rtol)
+    A1, B1, C1 = Qc.T @ Ab @ Qc, Qc.T @ Bb, Cb @ Qc
+    Qo = observable_basis(A1, C1, rtol=rtol)
+    Q = Qc @ Qo
+    V, W = scale[:, None] * Q, Q / scale[:, None]
+    return Qo.T @ A1 @ Qo, Qo.T @ B1, C1 @ Qo, V, W
 
 
 def minimal_realization(A, B, C, *, rtol: float = 1e-10):
@@ -66,8 +151,15 @@ def minimal_realization(A, B, C, *, rtol: float = 1e-10):
 
     Returns ``(Am, Bm, Cm)``; the transfer function C (sI - A)^-1 B is unchanged.
     """
-    A, B, C = balance(np.asarray(A, float), np.asarray(B, float), np.asarray(C, float))
-    Qc = controllable_basis(A, B, rtol=rtol)
-    A, B, C = Qc.T @ A @ Qc, Qc.T @ B, C @ Qc
-    Qo = observable_basis(A, C, rtol=rtol)
-    return Qo.T @ A @ Qo, Qo.T @ B, C @ Qo
+    Am, Bm, Cm, _, _ = _minimal(A, B, C, rtol)
+    return Am, Bm, Cm
+
+
+def minimal_projection(A, B, C, *, rtol: float = 1e-10):
+    """The minimal realization with the maps to and from the original states.
+
+    Returns ``(Am, Bm, Cm, V, W)`` with ``W.T @ V = I``: the minimal state is
+    ``q = W.T @ x``, and ``Am = W.T A V``, ``Bm = W.T B``, ``Cm = C V``
+    (V and W are orthonormal up to the diagonal balancing of A).
+    """
+    return _minimal(A, B, C, rtol)

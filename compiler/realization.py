@@ -1,0 +1,498 @@
+"""Canonical realizations of a transfer function, the dual of a model, and similarity transforms.
+
+A SISO transfer function H(s) = N(s)/D(s) with D monic of degree n is
+written H = d + N̄(s)/D(s), where d = b_n (0 unless H is biproper) and
+N̄ = N - d D has degree < n; a_k and b̄_k are the coefficients of s^k in D
+and N̄. The forms (states ``q1 ... qn``; seed 001, properties 2-4, and seed
+000, section 6.6 and exercise 6.4):
+
+``controllable``
+    companion matrix with -a_0 ... -a_{n-1} in the last row, b = [0 ... 0 1]^T,
+    c = [b̄_0 ... b̄_{n-1}], d. With Q(D) xi = x, q_k = xi^(k-1).
+``observable``
+    its dual: A = [[0 ... -a_0], [1 ... -a_1], ...], b = [b̄_0 ... b̄_{n-1}]^T,
+    c = [0 ... 0 1], d.
+``modal`` / ``jordan``
+    one state per real pole p (A = p, b = its residue, c = 1); a real 2x2 block
+    [[s, -w], [w, s]] per complex pair s ± jw with b = [Re r, Im r]^T and
+    c = [2, 0], r the residue at s + jw; a pole of multiplicity m gets a lower
+    Jordan block (1 below the diagonal, or I2 below 2x2 blocks) with
+    c = [0 ... 0 1] and b = [r_m, ..., r_1]^T, r_j the coefficient of
+    (s - p)^-j in the partial fractions. Both names give the same realization:
+    it is diagonal (in real blocks) when the poles are simple.
+
+The polynomials are realized as given: common factors of N and D stay
+(the realization is then not minimal; ``StateSpace.minimal`` removes them).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import scipy.sparse as sp
+
+from netlist.diagnostics import CircuitError
+
+from .minimal import staircase
+from .model import StateSpace
+from .transfer import group_roots
+
+__all__ = [
+    "FORMS",
+    "NotSimilarError",
+    "coefficients",
+    "polynomial",
+    "controllable_form",
+    "observable_form",
+    "jordan_form",
+    "modal_form",
+    "canonical_form",
+    "dual",
+    "similarity",
+]
+
+#: the canonical forms of a transfer function
+FORMS = ("controllable", "observable", "modal", "jordan")
+
+
+class NotSimilarError(CircuitError):
+    """Two models are not similar (or no unique similarity transform relates them)."""
+
+
+def _fmt(x: float) -> str:
+    text = f"{x:.10g}"
+    return "0" if text in ("-0", "0") else text
+
+
+def _complex_text(z: complex) -> str:
+    if z.imag == 0:
+        return _fmt(z.real)
+    return f"{_fmt(z.real)} {'+' if z.imag > 0 else '-'} {_fmt(abs(z.imag))}j"
+
+
+def coefficients(num: Sequence[float], den: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
+    """(num, den) as float arrays in descending powers, den monic, leading zeros dropped.
+
+    Raises
+    ------
+    CircuitError
+        When the denominator is zero or the function is improper (it has no
+        (A, B, C, D) realization).
+    """
+    num = np.trim_zeros(np.atleast_1d(np.asarray(num, dtype=float)), "f")
+    den = np.trim_zeros(np.atleast_1d(np.asarray(den, dtype=float)), "f")
+    if den.size == 0:
+        raise CircuitError.at(None, "the denominator is zero", "give the coefficients in descending powers, e.g. 1 2 1")
+    if not np.all(np.isfinite(num)) or not np.all(np.isfinite(den)):
+        raise CircuitError.at(None, "the coefficients must be finite numbers")
+    if num.size > den.size:
+        raise CircuitError.at(
+            None,
+            f"the transfer function is improper (numerator degree {num.size - 1} > denominator degree {den.size - 1}): "
+            "no state-space model (A, B, C, D) realizes it",
+            "its differential equation still exists: netc ode",
+        )
+    lead = den[0]
+    num = num / lead if num.size else np.zeros(1)
+    return num + 0.0, den / lead + 0.0
+
+
+def polynomial(roots, gain: float = 1.0, *, rtol: float = 1e-12) -> np.ndarray:
+    """gain * prod(s - r) in descending powers, real, with rounding noise set to zero.
+
+    A coefficient is noise when it is below ``rtol`` times the same
+    coefficient of prod(s + |r|), which bounds it.
+    """
+    roots = np.asarray(roots, dtype=complex)
+    coefficients_ = gain * np.real(np.poly(roots)) if roots.size else np.array([float(gain)])
+    bound = abs(gain) * np.real(np.poly(-np.abs(roots))) if roots.size else np.array([abs(gain)])
+    coefficients_[np.abs(coefficients_) <= rtol * bound] = 0.0
+    return coefficients_ + 0.0
+
+
+def _direct(num: np.ndarray, den: np.ndarray) -> tuple[float, np.ndarray]:
+    """(d, b̄ in ascending powers, length n): H = d + N̄/D."""
+    n = den.size - 1
+    padded = np.concatenate([np.zeros(n + 1 - num.size), num])
+    d = float(padded[0])
+    nbar = padded[1:] - d * den[1:]
+    return d, nbar[::-1].copy()
+
+
+def _model(A, b, c, d, *, form, input, output, title, definitions, notes=()) -> StateSpace:
+    n = A.shape[0]
+    return StateSpace(
+        A,
+        np.reshape(b, (n, 1)),
+        np.reshape(c, (1, n)),
+        [[d]],
+        states=[f"q{k + 1}" for k in range(n)],
+        inputs=[input],
+        outputs=[output],
+        definitions=definitions,
+        title=title,
+        notes=(f"{form} canonical form",) + tuple(notes),
+    )
+
+
+def _companion(den: np.ndarray) -> np.ndarray:
+    n = den.size - 1
+    A = np.zeros((n, n))
+    A[np.arange(n - 1), np.arange(1, n)] = 1.0
+    if n:
+        A[-1] = -den[1:][::-1]
+    return A
+
+
+def controllable_form(num, den, *, input: str = "x", output: str = "y", title: str = "") -> StateSpace:
+    """The controllable (companion) canonical form of num/den (seed 001, properties 2-4).
+
+    Examples
+    --------
+    Seed 001, example 1.10: (p^2 + 2p - 1)/(p^3 + 2p^2 + 3p + 4).
+
+    >>> m = controllable_form([1, 2, -1], [1, 2, 3, 4])
+    >>> m.A.tolist(), m.B.ravel().tolist(), m.C.tolist(), m.D.tolist()
+    ([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-4.0, -3.0, -2.0]], [0.0, 0.0, 1.0], [[-1.0, 2.0, 1.0]], [[0.0]])
+    """
+    num, den = coefficients(num, den)
+    n = den.size - 1
+    d, nbar = _direct(num, den)
+    b = np.zeros(n)
+    if n:
+        b[-1] = 1.0
+    definitions = [f"q1 = xi, where Q(D) xi = {input}"] if n else []
+    definitions += [f"q{k + 1} = d/dt q{k}" for k in range(1, n)]
+    return _model(
+        _companion(den), b, nbar, d, form="controllable", input=input, output=output, title=title,
+        definitions=definitions,
+    )
+
+
+def observable_form(num, den, *, input: str = "x", output: str = "y", title: str = "") -> StateSpace:
+    """The observable canonical form of num/den, the dual of the controllable one (seed 000, exercise 6.4 a).
+
+    Examples
+    --------
+    Seed 000, exercise 6.4 (a): (s^2 - 2)/(s^2 + 2s + 1).
+
+    >>> m = observable_form([1, 0, -2], [1, 2, 1])
+    >>> m.A.tolist(), m.B.ravel().tolist(), m.C.tolist(), m.D.tolist()
+    ([[0.0, -1.0], [1.0, -2.0]], [-3.0, -2.0], [[0.0, 1.0]], [[1.0]])
+    """
+    num, den = coefficients(num, den)
+    n = den.size - 1
+    d, nbar = _direct(num, den)
+    c = np.zeros(n)
+    if n:
+        c[-1] = 1.0
+    a = den[1:][::-1]
+    definitions = []
+    if n:
+        last = f"q{n}"
+        definitions = [
+            f"q{k} = d/dt q{k + 1} + {_fmt(a[k])} {last} - {_fmt(nbar[k])} {input}" for k in range(1, n)
+        ] + [f"{last} = {output} - {_fmt(d)} {input}"]
+    return _model(
+        _companion(den).T, nbar, c, d, form="observable", input=input, output=output, title=title,
+        definitions=definitions,
+    )
+
+
+def _taylor(coefficients_: np.ndarray, point: complex, count: int) -> np.ndarray:
+    """The first ``count`` Taylor coefficients of a polynomial (descending) at ``point``, ascending."""
+    poly = np.asarray(coefficients_, dtype=complex)
+    out = np.zeros(count, dtype=complex)
+    for k in range(count):
+        if poly.size == 0:
+            break
+        quotient = np.zeros(max(poly.size - 1, 0), dtype=complex)
+        acc = 0j
+        for i, c in enumerate(poly):  # synthetic division by (s - point)
+            acc = acc * point + c
+            if i < poly.size - 1:
+                quotient[i] = acc
+        out[k] = acc
+        poly = quotient
+    return out
+
+
+def _divide_series(series: np.ndarray, a: complex) -> np.ndarray:
+    """series(t) / (a + t), truncated to the same length."""
+    out = np.zeros_like(series)
+    for k in range(series.size):
+        out[k] = (series[k] - (out[k - 1] if k else 0.0)) / a
+    return out
+
+
+def _pole_groups(den: np.ndarray, poles) -> list[tuple[complex, int]]:
+    """(pole, multiplicity) with real poles exactly real and complex ones as exact conjugate pairs."""
+    values = np.roots(den) if poles is None else np.asarray(poles, dtype=complex)
+    groups = []
+    for value, k in group_roots(values):
+        scale = max(abs(value), 1e-300)
+        if abs(value.imag) <= 1e-9 * scale:
+            value = complex(value.real, 0.0)
+        groups.append((value, k))
+    upper = [(v, k) for v, k in groups if v.imag > 0]
+    lower = sorted(((v, k) for v, k in groups if v.imag < 0), key=lambda g: (g[0].real, -g[0].imag))
+    if len(upper) != len(lower) or any(k != kl for (_, k), (_, kl) in zip(sorted(upper, key=lambda g: (g[0].real, g[0].imag)), lower)):
+        raise CircuitError.at(None, "the poles do not come in conjugate pairs: the coefficients are not real")
+    real = sorted((g for g in groups if g[0].imag == 0), key=lambda g: g[0].real)
+    upper = sorted(upper, key=lambda g: (g[0].real, g[0].imag))
+    return real + upper
+
+
+def _residues(nbar_descending: np.ndarray, groups, pole: complex, multiplicity: int) -> np.ndarray:
+    """r_1 ... r_m: the coefficients of (s - pole)^-j in the partial fractions of N̄/D."""
+    series = _taylor(nbar_descending, pole, multiplicity)
+    for other, k in groups:
+        for value in ([other] if other.imag == 0 else [other, np.conj(other)]):
+            if value == pole:
+                continue
+            for _ in range(k):
+                series = _divide_series(series, pole - value)
+    return series[::-1]  # r_j = series[m - j]
+
+
+def jordan_form(num, den, *, poles=None, input: str = "x", output: str = "y", title: str = "", form: str = "jordan") -> StateSpace:
+    """The modal (Jordan) form of num/den: real poles, real 2x2 blocks, lower Jordan blocks (module docstring).
+
+    ``poles`` may give the roots of ``den`` when they are known more
+    accurately than ``numpy.roots`` finds them (from a model's eigenvalues);
+    roots closer than 1e-5 (relative) are one multiple pole.
+
+    Examples
+    --------
+    Seed 000, exercise 6.4 (b): (s^2 - 2)/(s + 1)^2 = 1 - 2/(s + 1) - 1/(s + 1)^2, so
+    with A = [[-1, 0], [1, -1]] and c = [0, 1], b = [r_2, r_1] = [-1, -2] (the
+    notes print [-3, -2]).
+
+    >>> m = jordan_form([1, 0, -2], [1, 2, 1])
+    >>> m.A.tolist(), m.B.ravel().tolist(), m.C.tolist(), m.D.tolist()
+    ([[-1.0, 0.0], [1.0, -1.0]], [-1.0, -2.0], [[0.0, 1.0]], [[1.0]])
+    """
+    num, den = coefficients(num, den)
+    n = den.size - 1
+    d, nbar = _direct(num, den)
+    nbar_descending = nbar[::-1]
+    groups = _pole_groups(den, poles) if n else []
+    A = np.zeros((n, n))
+    b, c = np.zeros(n), np.zeros(n)
+    definitions, repeated = [], []
+    i = 0
+    for pole, m in groups:
+        r = _residues(nbar_descending, groups, pole, m)  # r[j - 1] = r_j
+        if m > 1:
+            repeated.append(f"{_complex_text(pole)}{' (and its conjugate)' if pole.imag else ''} x{m}")
+        if pole.imag == 0:
+            for k in range(m):
+                A[i + k, i + k] = pole.real
+                if k:
+                    A[i + k, i + k - 1] = 1.0
+                b[i + k] = r[m - k - 1].real
+            c[i + m - 1] = 1.0
+            chain = " -> ".join(f"q{i + k + 1}" for k in range(m))
+            mode = f"e^({_fmt(pole.real)} t)"
+            definitions += [f"q{i + k + 1}: mode {mode} of the pole {_fmt(pole.real)}" + (f", Jordan chain {chain}" if m > 1 else "") for k in range(m)]
+            i += m
+        else:
+            sigma, omega = pole.real, pole.imag
+            block = np.array([[sigma, -omega], [omega, sigma]])
+            for k in range(m):
+                j = i + 2 * k
+                A[j : j + 2, j : j + 2] = block
+                if k:
+                    A[j : j + 2, j - 2 : j] = np.eye(2)
+                rk = r[m - k - 1]
+                b[j : j + 2] = rk.real, rk.imag
+            c[i + 2 * m - 2] = 2.0
+            for k in range(m):
+                j = i + 2 * k + 1
+                definitions += [
+                    f"q{j}: real part of the mode of the poles {_fmt(sigma)} ± {_fmt(omega)}j",
+                    f"q{j + 1}: imaginary part of the mode of the poles {_fmt(sigma)} ± {_fmt(omega)}j",
+                ]
+            i += 2 * m
+    notes = [f"repeated poles {', '.join(repeated)}: lower Jordan blocks, c = [0 ... 0 1] on each"] if repeated else []
+    return _model(A, b, c, d, form=form, input=input, output=output, title=title, definitions=definitions, notes=notes)
+
+
+def modal_form(num, den, *, poles=None, input: str = "x", output: str = "y", title: str = "") -> StateSpace:
+    """The modal form of num/den (seed 000, section 6.6 d): ``jordan_form`` under its other name.
+
+    Examples
+    --------
+    Seed 002, example 1.5: (s + 1)/((s + 2)(s^2 + 2s + 5)); the residues are -1/5 at
+    -2 and 1/10 - j/5 at -1 + 2j.
+
+    >>> m = modal_form([1, 1], np.polymul([1, 2], [1, 2, 5]))
+    >>> np.round(m.A, 12).tolist(), np.round(m.B.ravel(), 12).tolist(), m.C.tolist()
+    ([[-2.0, 0.0, 0.0], [0.0, -1.0, -2.0], [0.0, 2.0, -1.0]], [-0.2, 0.1, -0.2], [[1.0, 2.0, 0.0]])
+    """
+    return jordan_form(num, den, poles=poles, input=input, output=output, title=title, form="modal")
+
+
+def canonical_form(num, den, form: str, *, poles=None, input: str = "x", output: str = "y", title: str = "") -> StateSpace:
+    """The realization of num/den in ``form`` (one of ``FORMS``)."""
+    if form == "controllable":
+        return controllable_form(num, den, input=input, output=output, title=title)
+    if form == "observable":
+        return observable_form(num, den, input=input, output=output, title=title)
+    if form in ("modal", "jordan"):
+        return jordan_form(num, den, poles=poles, input=input, output=output, title=title, form=form)
+    raise ValueError(f"unknown form {form!r}; choose from {', '.join(FORMS)}")
+
+
+def _dual_name(name: str) -> str:
+    return name[:-1] if name.endswith("'") else name + "'"
+
+
+def dual(model: StateSpace) -> StateSpace:
+    """The dual (transposed) model (A^T, C^T, B^T, D^T) (seed 000, 6.6 e; seed 001, property 6).
+
+    Its inputs are named after the model's outputs and its outputs after the
+    model's inputs; its transfer matrix is the transpose of the model's, so a
+    SISO model and its dual have the same H(s). The states are named with a
+    prime (``v_C1'``), which the dual of a dual removes, so
+    ``dual(dual(m))`` has the matrices and names of ``m``; the dual has no
+    physical initial state (x0 = 0).
+
+    Examples
+    --------
+    Seed 001, example 1.13: the dual of the companion form with c = [-1, -1], d = 1.
+
+    >>> m = controllable_form([1, 1, 0], [1, 2, 1])
+    >>> m.C.tolist()
+    [[-1.0, -1.0]]
+    >>> md = dual(m)
+    >>> md.A.tolist(), md.B.ravel().tolist(), md.C.tolist(), md.states
+    ([[0.0, -1.0], [1.0, -2.0]], [-1.0, -1.0], [[0.0, 1.0]], ("q1'", "q2'"))
+    """
+    A, B, C, D = model.A.T, model.C.T, model.B.T, model.D.T
+    if sp.issparse(A):
+        A, B, C, D = (sp.csr_array(M) for M in (A, B, C, D))
+    title = model.title[len("dual of ") :] if model.title.startswith("dual of ") else (f"dual of {model.title}" if model.title else "")
+    return StateSpace(
+        A,
+        B,
+        C,
+        D,
+        states=[_dual_name(s) for s in model.states],
+        inputs=model.outputs,
+        outputs=model.inputs,
+        definitions=[f"{_dual_name(s)}: state of the dual, paired with {s}" for s in model.states],
+        title=title,
+        notes=("the dual (A^T, C^T, B^T, D^T): its transfer matrix is the transpose of the model's",),
+    )
+
+
+def _dense(model: StateSpace):
+    return tuple(np.asarray(M, dtype=float) for M in model.dense())
+
+
+def _replay(Aa, Ba, Ab, Bb, stair) -> np.ndarray:
+    """T with T Q = V, V grown from (Aa, Ba) with the staircase coefficients of (Ab, Bb)."""
+    Q = stair.basis
+    H = Q.T @ Ab @ Q
+    edges = np.cumsum((0,) + stair.blocks)
+    first = Q[:, : edges[1]].T @ Bb
+    V = [Ba @ np.linalg.pinv(first)]
+    for j in range(len(stair.blocks) - 1):
+        cols = slice(edges[j], edges[j + 1])
+        W = Aa @ V[j]
+        for i in range(j + 1):
+            W = W - V[i] @ H[edges[i] : edges[i + 1], cols]
+        V.append(W @ np.linalg.pinv(H[edges[j + 1] : edges[j + 2], cols]))
+    return np.hstack(V) @ Q.T
+
+
+def similarity(model_a: StateSpace, model_b: StateSpace, *, rtol: float = 1e-8) -> np.ndarray:
+    """The similarity transform T between two realizations: T^-1 A T = A', T^-1 B = B', C T = C', D = D'.
+
+    ``model_a`` is (A, B, C, D) and ``model_b`` is (A', B', C', D'); the
+    states are related by x_a = T x_b (seed 000, 6.6 f; seed 001, property 7).
+    T is unique when ``model_b`` is controllable or observable. It is found
+    without powers of A: the orthogonal staircase of (A', B') gives
+    block-Hessenberg coefficients, and the same recurrence run on (A, B)
+    gives T Q = V column block by column block (the observability dual when
+    (A', B') is not controllable). Then T is checked: each equation must hold
+    to ``rtol`` relative to the sizes of its terms.
+
+    Raises
+    ------
+    NotSimilarError
+        When the models are not similar (different sizes, D, controllability
+        ranks, or a T that fails the checks, with the failing equation and by
+        how much), or when neither controllability nor observability makes T unique.
+
+    Examples
+    --------
+    Seed 000, exercise 6.4: the observable and the Jordan forms of (s^2 - 2)/(s^2 + 2s + 1).
+
+    >>> a, b = observable_form([1, 0, -2], [1, 2, 1]), jordan_form([1, 0, -2], [1, 2, 1])
+    >>> T = similarity(a, b)
+    >>> np.allclose(np.linalg.solve(T, a.A @ T), b.A), np.allclose(a.C @ T, b.C)
+    (True, True)
+    """
+    Aa, Ba, Ca, Da = _dense(model_a)
+    Ab, Bb, Cb, Db = _dense(model_b)
+    if model_a.shape != model_b.shape:
+        raise NotSimilarError.at(
+            None, f"the models have different sizes (states, inputs, outputs): {model_a.shape} and {model_b.shape}"
+        )
+    if not np.allclose(Da, Db, rtol=rtol, atol=rtol * max(np.abs(Da).max(initial=0.0), 1e-300)):
+        raise NotSimilarError.at(None, "the models have different direct terms D: no change of state changes D")
+    n = Aa.shape[0]
+    if n == 0:
+        return np.zeros((0, 0))
+    sa, sb = staircase(Aa, Ba), staircase(Ab, Bb)
+    if sa.rank != sb.rank:
+        raise NotSimilarError.at(
+            None, f"the controllable subspaces have different dimensions ({sa.rank} and {sb.rank}): not similar"
+        )
+    oa, ob = staircase(Aa.T, Ca.T), staircase(Ab.T, Cb.T)
+    if oa.rank != ob.rank:
+        raise NotSimilarError.at(
+            None, f"the observable parts have different dimensions ({oa.rank} and {ob.rank}): not similar"
+        )
+    if sb.rank == n:
+        T = _replay(Aa, Ba, Ab, Bb, sb)
+    elif ob.rank == n:
+        S = _replay(Aa.T, Ca.T, Ab.T, Cb.T, ob)  # S = T^-T maps the duals
+        T = _inverse(S).T
+    else:
+        raise NotSimilarError.at(
+            None,
+            f"the models are neither controllable nor observable (ranks {sb.rank} and {ob.rank} of {n}): "
+            "a similarity transform, if there is one, is not unique",
+            "compare their minimal realizations: model.minimal()",
+        )
+    _check(T, Aa, Ba, Ca, Ab, Bb, Cb, rtol)
+    return T
+
+
+def _inverse(S: np.ndarray) -> np.ndarray:
+    if not np.all(np.isfinite(S)) or np.linalg.cond(S) > 1e12:
+        raise NotSimilarError.at(None, "no invertible T maps one model onto the other: not similar")
+    return np.linalg.inv(S)
+
+
+def _check(T, Aa, Ba, Ca, Ab, Bb, Cb, rtol) -> None:
+    norm = np.linalg.norm
+    if not np.all(np.isfinite(T)) or np.linalg.cond(T) > 1e12:
+        raise NotSimilarError.at(None, "no invertible T maps one model onto the other: not similar")
+    t = norm(T)
+    checks = (
+        ("T^-1 A T = A'", norm(Aa @ T - T @ Ab), (norm(Aa) + norm(Ab)) * t),
+        ("T^-1 B = B'", norm(T @ Bb - Ba), norm(Ba) + t * norm(Bb)),
+        ("C T = C'", norm(Ca @ T - Cb), norm(Ca) * t + norm(Cb)),
+    )
+    for name, residual, size in checks:
+        if residual > rtol * max(size, 1e-300):
+            raise NotSimilarError.at(
+                None,
+                f"the models are not similar: the best T leaves {name} wrong by {residual / max(size, 1e-300):.3g} "
+                f"(relative; tolerance {rtol:g})",
+            )
