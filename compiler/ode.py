@@ -1,0 +1,387 @@
+"""The input-output differential equation Q(D) y = P(D) x of one output and one input, with y's initial values.
+
+With D = d/dt, Q monic of degree r and the input zero before t = 0 (seed 000,
+section 6.4; seed 001, property 5), the equation
+
+    y^(r) + q_1 y^(r-1) + ... + q_r y = p_0 x^(k) + ... + p_k x
+
+holds for t > 0 together with y(0-), y'(0-), ..., y^(r-1)(0-). Before t = 0
+the input and its derivatives vanish, so the output is the free response of
+the model state, y = C x~, and y^(j)(0-) = C A^j x(0-): the direct terms D
+(and the derivative terms D1 u' of an improper output) contribute nothing,
+and a shifted state x~ = z - G u equals the physical one z at 0-, which is
+the ``IC=``/``.ic`` state x0.
+
+Which Q: the transfer function H = P/Q in lowest terms when the initial
+state excites nothing the output shows beyond H's poles; otherwise the
+least common denominator of H and of the free response C (sI - A)^-1 x0,
+which keeps (as a factor shared by P and Q) the hidden modes the initial
+state excites and the output shows. Both are the characteristic polynomial
+of the minimal realization of (A, [b x0], c). With no input at all, Q is the
+characteristic polynomial of the observable part, the homogeneous equation
+every free response of y obeys (seed 001, example 1.6). Every natural
+frequency of the model not in Q is reported as cancelled, with why
+(uncontrollable or unobservable) and which capacitors and inductors carry it.
+
+Improper outputs (a capacitor's current fed by a voltage source, the
+voltage of an inductor in series with a current source) have no (A, B, C, D)
+model, but they do have a differential equation: P has a higher degree than
+Q (i(C1) = C dV1/dt is ``Q = [1], P = [C, 0]``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as la
+import scipy.sparse as sp
+
+from netlist.circuit import Circuit
+from netlist.diagnostics import CircuitError
+
+from .compile import reduce_circuit
+from .initial import initial_state
+from .kalman import HiddenMode, energy_scales, kalman
+from .minimal import minimal_realization
+from .model import StateSpace
+from .outputs import _closest, resolve_outputs
+from .realization import polynomial
+from .siso import siso_transfer
+from .transfer import TransferFunction, _poly_text, group_roots
+
+__all__ = ["DifferentialEquation", "differential_equation", "circuit_ode", "select"]
+
+
+def _fmt(x: float) -> str:
+    text = f"{x:.10g}"
+    return "0" if text in ("-0", "0") else text
+
+
+def _derivative(name: str, k: int) -> str:
+    return name if k == 0 else name + ("'" * k if k <= 3 else f"^({k})")
+
+
+def _sum_text(coefficients: np.ndarray, name: str) -> str:
+    """``y'' + 3 y' + 2 y``: a polynomial in D applied to ``name``."""
+    degree = coefficients.size - 1
+    terms = []
+    for i, c in enumerate(coefficients):
+        if c == 0:
+            continue
+        body = ("" if _fmt(abs(c)) == "1" else _fmt(abs(c)) + " ") + _derivative(name, degree - i)
+        terms.append(("-" if c < 0 else "+", body))
+    if not terms:
+        return "0"
+    return ("-" if terms[0][0] == "-" else "") + terms[0][1] + "".join(f" {s} {b}" for s, b in terms[1:])
+
+
+def _applied(coefficients: np.ndarray, name: str) -> str:
+    """``(D^2 + 3 D + 2) y``, ``2 x``, ``0.5 D x``: Q(D) or P(D) in front of a signal."""
+    text = _poly_text(coefficients, "D")
+    if text == "0":
+        return "0"
+    if text == "1":
+        return name
+    if text == "-1":
+        return "-" + name
+    return f"({text}) {name}" if np.count_nonzero(coefficients) > 1 else f"{text} {name}"
+
+
+def _factor_text(root: complex, multiplicity: int) -> str:
+    if root.imag == 0:
+        body = "D" if root.real == 0 else f"(D {'+' if root.real < 0 else '-'} {_fmt(abs(root.real))})"
+    else:
+        body = "(" + _poly_text(np.array([1.0, -2.0 * root.real, abs(root) ** 2]), "D") + ")"
+    return body + (f"^{multiplicity}" if multiplicity > 1 else "")
+
+
+def _pairs(roots: np.ndarray) -> list[list[float]]:
+    return [[float(r.real) + 0.0, float(r.imag) + 0.0] for r in roots]
+
+
+@dataclass(frozen=True, eq=False)
+class DifferentialEquation:
+    """Q(D) y = P(D) x for one output y and one input x, with y's values at 0- (module docstring).
+
+    Attributes
+    ----------
+    q : Q's coefficients, descending powers of D, q[0] = 1
+    p : P's coefficients, descending (``[0.0]`` when y does not depend on x or there is no input)
+    y0 : y(0-), y'(0-), ..., y^(r-1)(0-), r = len(q) - 1
+    input, output : the names of x and y (``input`` is "" when the model has no input)
+    order : the number of states of the model the equation comes from
+    full_q, full_p : the equation of the whole model, Q = det(D I - A), before any cancellation
+    cancelled : natural frequencies of the model that are not in Q (``HiddenMode``)
+    shared : (root, multiplicity) of factors common to P and Q that stay because
+        the initial state excites them and the output shows them
+    x0 : the model state at 0- the initial values come from, by state name
+    title : the circuit's title
+    diagnostics : warnings (inconsistent initial conditions)
+    """
+
+    q: np.ndarray
+    p: np.ndarray
+    y0: np.ndarray
+    input: str
+    output: str
+    order: int
+    full_q: np.ndarray
+    full_p: np.ndarray
+    cancelled: tuple[HiddenMode, ...]
+    shared: tuple[tuple[complex, int], ...]
+    x0: dict
+    title: str = ""
+    diagnostics: tuple = ()
+
+    @property
+    def degree(self) -> int:
+        """r, the order of the differential equation."""
+        return self.q.size - 1
+
+    @property
+    def improper(self) -> bool:
+        """True when P has a higher degree than Q (the output needs derivatives of the input)."""
+        return bool(np.trim_zeros(self.p, "f").size > self.q.size)
+
+    def transfer_function(self) -> TransferFunction:
+        """H(s) = P(s)/Q(s) in lowest terms."""
+        zeros = np.roots(self.p) if np.trim_zeros(self.p, "f").size > 1 else np.zeros(0)
+        lead = np.trim_zeros(self.p, "f")
+        gain = float(lead[0]) if lead.size else 0.0
+        return TransferFunction(zeros, np.roots(self.q), gain, input=self.input, output=self.output)
+
+    def text(self) -> str:
+        """The equation as the notes write it, its initial values and what was cancelled."""
+        x = "x"
+        lines = [self.title] if self.title else []
+        legend = f"y = {self.output}" + (f", x = {self.input}" if self.input else " (no input)") + ", D = d/dt"
+        lines.append(legend)
+        lines.append(f"  {_applied(self.q, 'y')} = {_applied(self.p, 'x') if self.input else '0'}")
+        rhs_sum = _sum_text(self.p, "x") if self.input else "0"
+        lines.append(f"  {_sum_text(self.q, 'y')} = {rhs_sum}")
+        if self.degree:
+            values = ", ".join(f"{_derivative('y', k)}(0-) = {_fmt(v)}" for k, v in enumerate(self.y0))
+            source = "x = 0 for t < 0; " if self.input else ""
+            lines.append(f"initial values ({source}the state at 0- from IC=): {values}")
+        if self.improper:
+            lines.append("improper: y needs derivatives of x (P has a higher degree than Q); (A, B, C, D) cannot express it")
+        if self.degree < self.order:
+            removed = ", ".join(m.text() for m in self.cancelled) or "none"
+            lines.append(f"order {self.degree} < {self.order} states: cancelled {removed}")
+            lines.append(f"  before cancelling: {_applied(self.full_q, 'y')} = {_applied(self.full_p, x) if self.input else '0'}")
+        else:
+            plural = "s" if self.order != 1 else ""
+            lines.append(f"order {self.degree} = the model's {self.order} state{plural}" + ("" if self.shared else ": nothing cancels"))
+        for root, k in self.shared:
+            lines.append(
+                f"kept: {_factor_text(root, k)} divides both P and Q, and H(s) = P/Q cancels it (the input cannot "
+                "excite that mode); the initial state does and y shows it, so with these initial values the "
+                "equation needs it"
+            )
+        return "\n".join(lines) + "\n"
+
+    def to_json(self) -> dict:
+        """``{"q", "p", "initial": {"y0"}}`` plus the names, the full equation and what was cancelled."""
+        return {
+            "title": self.title,
+            "input": self.input,
+            "output": self.output,
+            "q": self.q.tolist(),
+            "p": self.p.tolist(),
+            "initial": {"y0": self.y0.tolist(), "x0": dict(self.x0)},
+            "order": self.degree,
+            "states": self.order,
+            "improper": self.improper,
+            "full": {"q": self.full_q.tolist(), "p": self.full_p.tolist()},
+            "cancelled": [m.to_json() for m in self.cancelled],
+            "shared": [{"root": _pairs(np.array([r]))[0], "multiplicity": k} for r, k in self.shared],
+        }
+
+
+def _upper(groups):
+    return [(complex(r.real, 0.0) if abs(r.imag) <= 1e-9 * max(abs(r), 1e-300) else r, k) for r, k in groups]
+
+
+def _remove(roots: np.ndarray, removed: np.ndarray, scale: float) -> np.ndarray:
+    """The multiset ``roots`` without the members nearest to each of ``removed``."""
+    remaining = list(np.asarray(roots, dtype=complex))
+    for r in np.asarray(removed, dtype=complex):
+        if not remaining:
+            break
+        k = int(np.argmin([abs(r - x) for x in remaining]))
+        if abs(r - remaining[k]) <= 1e-4 * max(abs(r), scale * 1e-8) + 1e-12 * scale:
+            remaining.pop(k)
+    return np.array(remaining, dtype=complex)
+
+
+def _eigenvalues(M: np.ndarray) -> np.ndarray:
+    if M.shape[0] == 0:
+        return np.zeros(0, complex)
+    values = la.eigvals(M)
+    expanded = [v for v, k in _upper(group_roots(values)) for v in [v] * k]
+    return np.array(expanded, dtype=complex)
+
+
+def differential_equation(
+    A,
+    b,
+    c,
+    d: Sequence[float] = (0.0,),
+    x0=None,
+    *,
+    input: str = "x",
+    output: str = "y",
+    states: Sequence[str] | None = None,
+    scales=None,
+    rtol: float = 1e-10,
+    title: str = "",
+) -> DifferentialEquation:
+    """Q(D) y = P(D) x of  x' = A x + b u,  y = c x + d[0] u + d[1] u' + ...,  state x0 at 0-.
+
+    Parameters
+    ----------
+    A : (n, n);  b : (n,), or None for a model without input;  c : (n,)
+    d : direct terms of u, u', ... (more than one: an improper output)
+    x0 : the state at 0- (zeros when omitted)
+    input, output : the names of x and y
+    states : the state names (``v_C1``...), to say which elements carry cancelled modes
+    scales : sqrt(C) or sqrt(L) per state for energy-weighted locations (``kalman.energy_scales``)
+    rtol : rank tolerance of the staircases
+
+    Examples
+    --------
+    Seed 001, example 1.12: A = [[0, 1], [-1, -2]], b = [0, 1], c = [0, -2], d = 1
+    give (p^2 + 2p + 1) y = (p^2 + 1) x.
+
+    >>> e = differential_equation([[0, 1], [-1, -2]], [0, 1], [0, -2], [1])
+    >>> np.round(e.q, 12).tolist(), np.round(e.p, 12).tolist()
+    ([1.0, 2.0, 1.0], [1.0, 0.0, 1.0])
+    """
+    A = np.atleast_2d(np.asarray(A, dtype=float)).reshape(np.shape(A) if np.size(A) else (0, 0))
+    n = A.shape[0]
+    c = np.asarray(c, dtype=float).reshape(n)
+    x0 = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float).reshape(n)
+    names = list(states) if states is not None else [f"x{k + 1}" for k in range(n)]
+    has_input = b is not None
+    b = np.zeros(n) if b is None else np.asarray(b, dtype=float).reshape(n)
+    d = [float(v) for v in d] or [0.0]
+    if has_input:
+        h = siso_transfer(A, b, c, d, input=input, output=output, rtol=rtol)
+        excite = np.column_stack([b, x0])
+    else:
+        h = TransferFunction([], [], 0.0, input="", output=output)
+        excite = np.eye(n)
+    Am, _, _ = minimal_realization(A, excite, c[None, :], rtol=rtol)
+    q_roots = _eigenvalues(Am)
+    all_roots = _eigenvalues(A)
+    scale = max(np.abs(all_roots).max(initial=0.0), 1.0 if not n else 1e-300)
+    extra = _remove(q_roots, h.poles, scale)  # Q / den(H): the shared factors
+    if extra.size + h.poles.size != q_roots.size:  # H has a pole Q lacks: trust H
+        q_roots = np.concatenate([h.poles, extra])
+    q = polynomial(q_roots)
+    p = polynomial(np.concatenate([h.zeros, extra]), h.gain) if has_input and h.gain else np.zeros(1)
+    full_extra = _remove(all_roots, h.poles, scale)
+    full_q = polynomial(all_roots)
+    full_p = polynomial(np.concatenate([h.zeros, full_extra]), h.gain) if has_input and h.gain else np.zeros(1)
+    y0, v = np.zeros(q.size - 1), x0.copy()
+    for k in range(q.size - 1):
+        y0[k] = c @ v
+        v = A @ v
+    model = StateSpace(A, b[:, None], c[None, :], [[d[0]]], states=names, inputs=[input or "x"], outputs=[output])
+    decomposition = kalman(model, rtol=rtol, scales=scales)
+    lost = _remove(all_roots, q_roots, scale)
+    cancelled = tuple(
+        m for m in decomposition.hidden if lost.size and np.min(np.abs(lost - m.value)) <= 1e-4 * max(abs(m.value), scale * 1e-8) + 1e-12 * scale
+    )
+    shared = tuple((r, k) for r, k in _upper(group_roots(extra)) if r.imag >= 0) if has_input else ()
+    return DifferentialEquation(
+        q=q,
+        p=p,
+        y0=y0 + 0.0,
+        input=input if has_input else "",
+        output=output,
+        order=n,
+        full_q=full_q,
+        full_p=full_p,
+        cancelled=cancelled,
+        shared=shared,
+        x0=dict(zip(names, x0.tolist())),
+        title=title,
+    )
+
+
+def select(names: Sequence[str], wanted: str | None, what: str, option: str) -> int:
+    """The index of ``wanted`` in ``names`` (case-insensitive); the only one when ``wanted`` is None."""
+    if wanted is None:
+        if len(names) == 1:
+            return 0
+        raise CircuitError.at(
+            None,
+            f"the circuit has {len(names)} {what}s ({', '.join(names) or 'none'}): choose one",
+            f"give {option}" + (f", e.g. {option.split('=')[0]}={names[0]}" if names else ""),
+        )
+    lookup = {name.lower(): k for k, name in enumerate(names)}
+    if wanted.lower() not in lookup:
+        raise CircuitError.at(None, f"{wanted!r} is not an {what} of the circuit", _closest(wanted, list(names)))
+    return lookup[wanted.lower()]
+
+
+def circuit_ode(circuit: Circuit, input: str | None = None, output: str | None = None, *, rtol: float = 1e-10) -> DifferentialEquation:
+    """Q(D) y = P(D) x from the source ``input`` to the signal ``output`` of ``circuit``.
+
+    Parameters
+    ----------
+    circuit : a flattened circuit
+    input : an independent source (default: the only one; none for a circuit without sources)
+    output : a signal (default: the only signal of the netlist's ``.print``/``.probe``,
+        else the only node voltage)
+    rtol : rank tolerance of the staircases
+
+    Raises
+    ------
+    CircuitError
+        When the choice of input or output is ambiguous or unknown.
+
+    Examples
+    --------
+    >>> import netc
+    >>> e = circuit_ode(netc.load("samples/course_series_rlc_ic_vc.cir"))
+    >>> print(e.text())
+    Series RLC with an initial capacitor voltage, output = capacitor voltage
+    y = v(3), x = V1, D = d/dt
+      (D^2 + 3 D + 2) y = 2 x
+      y'' + 3 y' + 2 y = 2 x
+    initial values (x = 0 for t < 0; the state at 0- from IC=): y(0-) = 2, y'(0-) = 0
+    order 2 = the model's 2 states: nothing cancels
+    <BLANKLINE>
+    """
+    if output is None:
+        signals = [str(s) for s in resolve_outputs(circuit, None)]
+        output = signals[select(signals, None, "output signal", "--output SIG (output=)")]
+    reduced = reduce_circuit(circuit, [output])
+    descriptor, shifted, real = reduced.descriptor, reduced.shifted, reduced.realization
+    column = select(descriptor.inputs, input, "independent source", "--input SRC (input=)") if (descriptor.inputs or input) else None
+    dense = lambda M: M.toarray() if sp.issparse(M) else np.asarray(M)  # noqa: E731
+    A = dense(shifted.A)
+    x0, warnings = initial_state(circuit, reduced.candidates, real.selected, real.K, real.J[0], descriptor.dc_inputs())
+    states = reduced.states
+    b = None if column is None else dense(shifted.B)[:, column]
+    d = [0.0] if column is None else [float(dense(Dk)[0, column]) for Dk in shifted.D]
+    equation = differential_equation(
+        A,
+        b,
+        dense(shifted.C)[0],
+        d,
+        x0,
+        input="" if column is None else descriptor.inputs[column],
+        output=descriptor.outputs[0],
+        states=states,
+        scales=energy_scales(circuit, states),
+        rtol=rtol,
+        title=circuit.title,
+    )
+    if warnings:
+        equation = DifferentialEquation(**{**equation.__dict__, "diagnostics": tuple(warnings)})
+    return equation
