@@ -21,6 +21,7 @@ from .mna import assemble_mna
 from .model import StateSpace
 from .normal_tree import topological_states
 from .btf import StructurallySingular
+from .conditioning import check_finite, condition_warnings, degeneracy_warnings, zero_value_warnings
 from .reduction import Realization, reduce_dense
 from .relations import Unsupported
 from .sparse_reduction import SparseRealization, reduce_sparse
@@ -52,6 +53,7 @@ class ReducedCircuit:
     candidates: Candidates
     realization: Realization | SparseRealization
     shifted: ShiftedModel
+    diagnostics: tuple = ()
 
     @property
     def states(self) -> tuple[str, ...]:
@@ -88,7 +90,8 @@ def reduce_circuit(
     if not use_dense:
         try:
             realization, shifted = reduce_sparse(circuit, descriptor, index, candidates, keep)
-            return ReducedCircuit(circuit, descriptor, candidates, realization, shifted)
+            check_finite("state-space model", shifted.A, shifted.B, shifted.C, *shifted.D)
+            return ReducedCircuit(circuit, descriptor, candidates, realization, shifted, zero_value_warnings(circuit))
         except (Unsupported, StructurallySingular) as exc:
             if method == "sparse" or descriptor.size > dense_limit:
                 raise CircuitError.at(
@@ -97,16 +100,24 @@ def reduce_circuit(
                     "export the sparse descriptor instead: netc compile FILE --form descriptor",
                 ) from None
     dense = [m.toarray() for m in (descriptor.E, descriptor.A, descriptor.B, candidates.P, descriptor.C, descriptor.F, descriptor.D)]
+    check_finite("circuit equations", *dense)
     realization = reduce_dense(*dense, eligible=keep)
+    rate = _rate(descriptor, realization.A)
     try:
-        shifted = remove_input_derivatives(realization, _rate(descriptor, realization.A))
+        shifted = remove_input_derivatives(realization, rate)
     except ValueError:
         raise CircuitError.at(
             None,
             "the state equations need second derivatives of the inputs",
             "use `netc tf` or `netc compile --form descriptor` for this circuit",
         ) from None
-    return ReducedCircuit(circuit, descriptor, candidates, realization, shifted)
+    check_finite("state-space model", shifted.A, shifted.B, shifted.C, *shifted.D)
+    warnings = (
+        zero_value_warnings(circuit)
+        + degeneracy_warnings(realization.margin)
+        + condition_warnings(circuit, descriptor, rate)
+    )
+    return ReducedCircuit(circuit, descriptor, candidates, realization, shifted, warnings)
 
 
 def _reject_derivative_outputs(reduced: ReducedCircuit) -> None:
@@ -211,7 +222,7 @@ def compile_model(circuit: Circuit, outputs: Sequence[str | Signal] | None = Non
         sources=descriptor.sources,
         title=circuit.title,
         notes=notes,
-        diagnostics=warnings,
+        diagnostics=reduced.diagnostics + warnings,
         descriptor=descriptor,
         state_map=sp.csr_array(candidates.P[list(real.selected)]),
     )

@@ -7,6 +7,7 @@ from collections.abc import Sequence
 
 import numpy as np
 import scipy.linalg as la
+import scipy.sparse as sp
 
 from netlist import elements as el
 from netlist.circuit import GROUND, Circuit
@@ -64,9 +65,12 @@ def transfer_functions(
     """
     reduced = reduce_circuit(circuit, outputs)
     model, descriptor = reduced.shifted, reduced.descriptor
+    if sp.issparse(model.A):
+        model = dataclasses.replace(model, A=model.A.toarray(), B=model.B.toarray(), C=model.C.toarray(),
+                                    D=tuple(d.toarray() for d in model.D))
     columns = _input_columns(circuit, descriptor.inputs, inputs)
     modes = la.eigvals(model.A) if model.A.size else np.zeros(0, complex)
-    return [
+    functions = [
         siso_transfer(
             model.A,
             model.B[:, j],
@@ -79,6 +83,9 @@ def transfer_functions(
         for j in columns
         for i in range(len(descriptor.outputs))
     ]
+    for h in functions:
+        h.diagnostics = reduced.diagnostics
+    return functions
 
 
 def _node(circuit: Circuit, name: str) -> str:

@@ -42,7 +42,10 @@ class Realization:
         z' = A z + sum_k B[k] u^(k),    y = C z + sum_k D[k] u^(k),
         q  = K z + sum_k J[k] u^(k)     for every candidate q (states included).
 
-    ``selected`` indexes the candidates that are states.
+    ``selected`` indexes the candidates that are states. ``margin`` is the
+    largest singular value a rank decision treated as zero, relative to the
+    largest kept: near the rank tolerance it means parameters sit close to a
+    degeneracy (a coupling k just below 1) and were taken as degenerate.
     """
 
     selected: tuple[int, ...]
@@ -52,6 +55,7 @@ class Realization:
     D: tuple[np.ndarray, ...]
     K: np.ndarray
     J: tuple[np.ndarray, ...]
+    margin: float = 0.0
 
 
 def _pow2(values: np.ndarray) -> np.ndarray:
@@ -95,9 +99,11 @@ def _singular(message: str) -> CircuitError:
 def reduce_pencil(E, A, B, *, rtol):
     """Restrict  E x' = A x + B u  to the coordinates zeta of its finite dynamics.
 
-    Returns ``(V, X, Az, Bz)`` with  x = V zeta + sum_k X[k] u^(k)  and
-    zeta' = Az zeta + sum_k Bz[k] u^(k).
+    Returns ``(V, X, Az, Bz, margin)`` with  x = V zeta + sum_k X[k] u^(k),
+    zeta' = Az zeta + sum_k Bz[k] u^(k), and the relative size of the largest
+    singular value treated as zero.
     """
+    margin = 0.0
     size = A.shape[0]
     V = np.eye(size)
     X = [np.zeros_like(B)]
@@ -107,6 +113,8 @@ def reduce_pencil(E, A, B, *, rtol):
         rank = _rank(s, rtol)
         if rank == E.shape[1]:
             break
+        if rank:
+            margin = max(margin, s[rank] / s[0])
         U1, U2 = U[:, :rank], U[:, rank:]
         F1, G1, G2 = U1.T @ E, U1.T @ A, U2.T @ A
         H1, H2 = [U1.T @ h for h in H], [U2.T @ h for h in H]
@@ -125,9 +133,9 @@ def reduce_pencil(E, A, B, *, rtol):
         X = [_combine((Xp[k],), (-V, particular[k])) for k in range(order)]
         E, A, V = _combine((F1, null)), _combine((G1, null)), _combine((V, null))
     if E.shape[0] == 0:
-        return V, X, np.zeros((0, 0)), [h[:0] for h in H]
+        return V, X, np.zeros((0, 0)), [h[:0] for h in H], margin
     inverse = la.inv(E)
-    return V, X, _combine((inverse, A)), [_combine((inverse, h)) for h in H]
+    return V, X, _combine((inverse, A)), [_combine((inverse, h)) for h in H], margin
 
 
 def _denoise(basis: np.ndarray, *, rtol: float = 1e-14) -> np.ndarray:
@@ -207,7 +215,7 @@ def reduce_dense(
     rows, cols = equilibrate(E, A)
     Es, As, Bs = E * rows[:, None] * cols, A * rows[:, None] * cols, B * rows[:, None]
     Ps, Cs, Fs = P * cols, C * cols, F * cols
-    V, X, Az, Bz = reduce_pencil(Es, As, Bs, rtol=rtol)
+    V, X, Az, Bz, margin = reduce_pencil(Es, As, Bs, rtol=rtol)
     n = Az.shape[0]
     T = Ps @ V
     eligible = np.ones(len(P), bool) if eligible is None else np.asarray(eligible, bool)
@@ -232,7 +240,7 @@ def reduce_dense(
     D_out.append(_combine((Fs, X[order - 1])))
     K = _combine((Ps, Vz))
     J = [_combine((Ps, Xz[k])) for k in range(order)]
-    return Realization(selected, Ar, _trim(B_out), Cr, _trim(D_out), K, _trim(J))
+    return Realization(selected, Ar, _trim(B_out), Cr, _trim(D_out), K, _trim(J), margin)
 
 
 def _combine(*terms: tuple[np.ndarray, ...], rtol: float = 1e-12) -> np.ndarray:

@@ -121,6 +121,7 @@ class TransferFunction:
         self.input = input
         self.output = output
         self.symbol = symbol
+        self.diagnostics: tuple = ()  # warnings from the compilation behind the function
         self.modes = self.poles if modes is None else _tidy(np.asarray(modes, dtype=complex))
         if self.gain == 0:
             self.zeros = np.zeros(0, complex)
@@ -212,7 +213,8 @@ class TransferFunction:
         fraction = f"({_poly_text(self.num)}) / ({_poly_text(self.den)})"
         factored = _fmt(self.gain) + (" " + _factors_text(self.zeros) if self.zeros.size else "")
         if self.poles.size:
-            factored += f" / ({_factors_text(self.poles)})"
+            below = _factors_text(self.poles)
+            factored += f" / {below}" if below.count("(") == 1 and below.startswith("(") and below.endswith(")") else f" / ({below})"
         return f"{name}\n  = {fraction}\n  = {factored}"
 
     def to_json(self) -> dict:

@@ -1,9 +1,24 @@
 """Exporters: a compiled model in the formats other tools read.
 
-``EXPORTERS`` maps a ``--format`` name to ``(function, binary)``: the function
-takes a ``StateSpace`` and returns text (``binary`` False) or bytes. Each
-exporter imports its optional dependency inside the function, and maps
-names a target refuses at the boundary (``compiler.exporters.names``).
+``EXPORTERS`` maps a ``netc compile --format`` name to ``(function, binary)``:
+the function takes a ``StateSpace`` and returns text (``binary`` False) or
+bytes. ``DESCRIPTOR_EXPORTERS`` does the same for the MNA ``Descriptor``
+(``--form descriptor``). Each exporter imports its optional dependency inside
+the function and maps names a target refuses at the boundary
+(``compiler.exporters.names``). Formats that are not a model's:
+``spice.circuit_spice(circuit)``, the flattened netlist, and
+``responses.responses_csv(x, responses, x_name)``, AC and transient responses.
+
+=========  =============================================  =======
+format     what                                           module
+=========  =============================================  =======
+json       DESIGN.md's ``compile`` shape                  (model.to_json)
+npz        NumPy arrays, ``allow_pickle=False``           npz
+mat        MATLAB/Octave struct (scipy.io)                mat
+matlab     ``.m`` script: ``ss(...)`` / ``dss(...)``      matlab
+modelica   ``Modelica.Blocks.Continuous.StateSpace``      modelica
+latex      state equations and matrices                   latex
+=========  =============================================  =======
 """
 
 from __future__ import annotations
@@ -11,20 +26,47 @@ from __future__ import annotations
 import json
 from collections.abc import Callable
 
-__all__ = ["EXPORTERS", "export"]
+from .latex import model_latex
+from .mat import model_mat
+from .matlab import descriptor_matlab, model_matlab
+from .modelica import model_modelica
+from .npz import model_npz
+
+__all__ = ["EXPORTERS", "DESCRIPTOR_EXPORTERS", "export", "export_descriptor"]
 
 
 def _json(model) -> str:
     return json.dumps(model.to_json(), indent=2) + "\n"
 
 
-#: format name -> (exporter, writes bytes)
+def _descriptor_json(descriptor) -> str:
+    return json.dumps(descriptor.to_json(), indent=2) + "\n"
+
+
+#: format name -> (exporter of a StateSpace, writes bytes)
 EXPORTERS: dict[str, tuple[Callable, bool]] = {
     "json": (_json, False),
+    "npz": (model_npz, True),
+    "mat": (model_mat, True),
+    "matlab": (model_matlab, False),
+    "modelica": (model_modelica, False),
+    "latex": (model_latex, False),
+}
+
+#: format name -> (exporter of a Descriptor, writes bytes)
+DESCRIPTOR_EXPORTERS: dict[str, tuple[Callable, bool]] = {
+    "json": (_descriptor_json, False),
+    "matlab": (descriptor_matlab, False),
 }
 
 
 def export(model, fmt: str):
-    """``model`` in format ``fmt``: a str, or bytes for binary formats."""
+    """``model`` (a ``StateSpace``) in format ``fmt``: a str, or bytes for binary formats."""
     function, _ = EXPORTERS[fmt]
     return function(model)
+
+
+def export_descriptor(descriptor, fmt: str):
+    """``descriptor`` (a ``Descriptor``) in format ``fmt`` of ``DESCRIPTOR_EXPORTERS``."""
+    function, _ = DESCRIPTOR_EXPORTERS[fmt]
+    return function(descriptor)

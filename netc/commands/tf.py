@@ -2,7 +2,14 @@
 
 from __future__ import annotations
 
-from netc.commands._common import add_format_argument, add_netlist_argument, add_output_argument, load_circuit, write_json
+from netc.commands._common import (
+    add_format_argument,
+    add_netlist_argument,
+    add_output_argument,
+    load_circuit,
+    report_warnings,
+    write_json,
+)
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 
@@ -27,6 +34,8 @@ def run(args, out) -> int:
 
     circuit = load_circuit(args)
     functions = netc.transfer_functions(circuit, inputs=args.input, outputs=args.output)
+    if functions:
+        report_warnings(functions[0].diagnostics)
     if args.format == "json":
         write_json({"transfer_functions": [h.to_json() for h in functions]}, out)
     else:

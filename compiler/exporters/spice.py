@@ -1,0 +1,232 @@
+"""The ``spice`` export: a flattened circuit written back as a netlist that ngspice and netc read.
+
+Element values are SI numbers written exactly (``compiler.exporters.numbers``);
+element names follow ``compiler.exporters.names.spice_element_name``
+(``X1.R1`` -> ``R.X1.R1``, as ngspice spells a flattened instance), node names
+are unchanged. netc's ``opamp`` card is not SPICE: an op-amp with a gain A0
+becomes the VCVS ``Ename out+ out- in+ in- A0``, which is the same element, and
+an ideal op-amp (a nullor) becomes three cards that are exactly a nullor::
+
+    F.E1.out out+ out- V.E1.in 1   norator: any output current, i(E1) = i(F.E1.out)
+    V.E1.in in+ in- DC 0           nullator: v(in+) = v(in-) ...
+    F.E1.in in- in+ V.E1.in 1      ... with no net input current
+
+(so a model compiled from the export has one more input, ``V.E1.in``, of value 0).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from netlist.circuit import AcSweep, Circuit, DcSweep, OperatingPoint, Transient
+from netlist.waveforms import Exponential, PiecewiseLinear, Pulse, Sine
+
+from .names import spice_element_name
+from .numbers import exact
+
+__all__ = ["circuit_spice"]
+
+#: element kind -> the letter its SPICE card starts with
+_LETTERS = {
+    "resistor": "R",
+    "capacitor": "C",
+    "inductor": "L",
+    "mutual": "K",
+    "vsource": "V",
+    "isource": "I",
+    "vcvs": "E",
+    "vccs": "G",
+    "cccs": "F",
+    "ccvs": "H",
+    "opamp": "E",
+}
+
+
+class _Names:
+    """SPICE names of the circuit's elements, for cards that refer to other elements."""
+
+    def __init__(self, circuit: Circuit):
+        self.circuit = circuit
+
+    def of(self, element) -> str:
+        return spice_element_name(element.name, _LETTERS[element.kind])
+
+    def ref(self, name: str) -> str:
+        """The SPICE name of the element called ``name``; an ideal op-amp's current is its norator's."""
+        element = self.circuit.element(name)
+        if element.kind == "opamp" and element.gain is None:
+            return f"F.{element.name}.out"
+        return self.of(element)
+
+
+def _ic(value: float | None) -> str:
+    return "" if value is None else f" IC={exact(value)}"
+
+
+def _passive(field: str) -> Callable:
+    def card(element, names: _Names) -> list[str]:
+        ic = _ic(element.ic) if hasattr(element, "ic") else ""
+        return [f"{names.of(element)} {element.n_pos} {element.n_neg} {exact(getattr(element, field))}{ic}"]
+
+    return card
+
+
+def _arguments(values) -> str:
+    """Positional waveform values, the omitted trailing ones left out (ngspice fills in its defaults)."""
+    values = list(values)
+    while values and values[-1] is None:
+        values.pop()
+    if any(v is None for v in values):
+        raise ValueError("a waveform value omitted before a given one cannot be written positionally")
+    return " ".join(exact(v) for v in values)
+
+
+def _waveform(waveform) -> str:
+    if isinstance(waveform, Pulse):
+        fields = (waveform.v1, waveform.v2, waveform.td, waveform.tr, waveform.tf, waveform.pw, waveform.per, waveform.np)
+        return f"PULSE({_arguments(fields)})"
+    if isinstance(waveform, Sine):
+        fields = (waveform.vo, waveform.va, waveform.freq, waveform.td, waveform.theta, waveform.phase)
+        return f"SIN({_arguments(fields)})"
+    if isinstance(waveform, Exponential):
+        fields = (waveform.v1, waveform.v2, waveform.td1, waveform.tau1, waveform.td2, waveform.tau2)
+        return f"EXP({_arguments(fields)})"
+    if isinstance(waveform, PiecewiseLinear):
+        pairs = " ".join(f"{exact(t)} {exact(v)}" for t, v in zip(waveform.times, waveform.values))
+        repeat = "" if waveform.repeat is None else f" r={exact(waveform.repeat)}"
+        delay = "" if waveform.delay == 0 else f" td={exact(waveform.delay)}"
+        return f"PWL({pairs}{repeat}{delay})"
+    raise ValueError(f"cannot write the waveform {waveform!r}")
+
+
+def _source(element, names: _Names) -> list[str]:
+    card = f"{names.of(element)} {element.n_pos} {element.n_neg} DC {exact(element.dc)}"
+    if element.ac_magnitude or element.ac_phase:
+        card += f" AC {exact(element.ac_magnitude)} {exact(element.ac_phase)}"
+    if element.waveform is not None:
+        card += " " + _waveform(element.waveform)
+    return [card]
+
+
+def _controlled(field: str) -> Callable:
+    def card(element, names: _Names) -> list[str]:
+        nodes = f"{element.n_pos} {element.n_neg} {element.nc_pos} {element.nc_neg}"
+        return [f"{names.of(element)} {nodes} {exact(getattr(element, field))}"]
+
+    return card
+
+
+def _current_controlled(field: str) -> Callable:
+    def card(element, names: _Names) -> list[str]:
+        control = names.ref(element.control)
+        return [f"{names.of(element)} {element.n_pos} {element.n_neg} {control} {exact(getattr(element, field))}"]
+
+    return card
+
+
+def _mutual(element, names: _Names) -> list[str]:
+    inductors = f"{names.ref(element.inductor1)} {names.ref(element.inductor2)}"
+    return [f"{names.of(element)} {inductors} {exact(element.coupling)}"]
+
+
+def _opamp(element, names: _Names) -> list[str]:
+    out, inputs = f"{element.n_pos} {element.n_neg}", f"{element.in_pos} {element.in_neg}"
+    if element.gain is not None:
+        return [f"{names.of(element)} {out} {inputs} {exact(element.gain)}"]
+    sense = f"V.{element.name}.in"
+    return [
+        f"* {element.name}: ideal op-amp (a nullor), output nodes {out}, input nodes {inputs}",
+        f"F.{element.name}.out {out} {sense} 1",
+        f"{sense} {inputs} DC 0",
+        f"F.{element.name}.in {element.in_neg} {element.in_pos} {sense} 1",
+    ]
+
+
+#: element kind -> its cards
+_CARDS: dict[str, Callable] = {
+    "resistor": _passive("resistance"),
+    "capacitor": _passive("capacitance"),
+    "inductor": _passive("inductance"),
+    "mutual": _mutual,
+    "vsource": _source,
+    "isource": _source,
+    "vcvs": _controlled("gain"),
+    "vccs": _controlled("transconductance"),
+    "cccs": _current_controlled("gain"),
+    "ccvs": _current_controlled("transresistance"),
+    "opamp": _opamp,
+}
+
+
+def _analysis(analysis, names: _Names) -> str:
+    if isinstance(analysis, Transient):
+        times = [analysis.tstep, analysis.tstop]
+        if analysis.tstart or analysis.tmax is not None:
+            times.append(analysis.tstart)
+        if analysis.tmax is not None:
+            times.append(analysis.tmax)
+        return ".tran " + " ".join(exact(t) for t in times) + (" uic" if analysis.uic else "")
+    if isinstance(analysis, AcSweep):
+        return f".ac {analysis.variation} {analysis.points} {exact(analysis.fstart)} {exact(analysis.fstop)}"
+    if isinstance(analysis, DcSweep):
+        source = names.ref(analysis.source)
+        return f".dc {source} {exact(analysis.start)} {exact(analysis.stop)} {exact(analysis.step)}"
+    if isinstance(analysis, OperatingPoint):
+        return ".op"
+    raise ValueError(f"cannot write the analysis {analysis!r}")
+
+
+def _signal(signal, names: _Names) -> str:
+    if signal.kind == "i":
+        return f"i({names.ref(signal.a)})"
+    return str(signal)
+
+
+def _option(name: str, value) -> str:
+    if value is True:
+        return name
+    return f"{name}={exact(value) if isinstance(value, (int, float)) else value}"
+
+
+def circuit_spice(circuit: Circuit) -> str:
+    """The flattened ``circuit`` as an ngspice netlist that netc reads back to the same circuit.
+
+    Cards, in order: the title; every element in netlist order with its SI
+    value (``IC=`` kept; sources with ``DC``, ``AC mag phase`` and their
+    waveform); ``.ic``; ``.options``; the analyses; the outputs as one
+    ``.probe`` line and, for each of ``.tran``, ``.ac`` and ``.dc``, a
+    ``.print`` line of the same signals; ``.end``.
+
+    Parameters
+    ----------
+    circuit : netlist.Circuit
+        A flattened circuit (``netc.load`` or ``netc.parse``).
+
+    Returns
+    -------
+    str
+        The netlist text.
+
+    Raises
+    ------
+    ValueError
+        For a waveform whose omitted value comes before a given one (the
+        front end never makes one).
+    """
+    names = _Names(circuit)
+    lines = [circuit.title or "netc export", "* flattened by netc: SI values; hierarchical names X1.R1 written R.X1.R1"]
+    for element in circuit.elements:
+        lines += _CARDS[element.kind](element, names)
+    if circuit.initial_conditions:
+        lines.append(".ic " + " ".join(f"v({ic.node})={exact(ic.voltage)}" for ic in circuit.initial_conditions))
+    if circuit.options:
+        lines.append(".options " + " ".join(_option(name, value) for name, value in circuit.options))
+    lines += [_analysis(analysis, names) for analysis in circuit.analyses]
+    if circuit.outputs:
+        signals = " ".join(_signal(signal, names) for signal in circuit.outputs)
+        lines.append(f".probe {signals}")
+        kinds = {Transient: "tran", AcSweep: "ac", DcSweep: "dc"}
+        printed = [kind for cls, kind in kinds.items() if circuit.analysis(cls) is not None]
+        lines += [f".print {kind} {signals}" for kind in printed]
+    lines.append(".end")
+    return "\n".join(lines) + "\n"
