@@ -71,8 +71,9 @@ def fast_element(card: Card) -> ElementCard | None:
     if "opamp" in low and "opamp" in low.split() or "params:" in low:
         return None
     fields = ((field, value),)
+    where = (card.file, card.line, card.column)
     if count == 5:
-        return ElementCard(cls, head, (words[0], words[1]), fields, (("control", words[2]),), card.span)
+        return ElementCard(cls.kind, head, (words[0], words[1]), fields, (("control", words[2]),), where)
     if cls is MutualInductance:
-        return ElementCard(cls, head, (), fields, (("inductor1", words[0]), ("inductor2", words[1])), card.span)
-    return ElementCard(cls, head, tuple(words), fields, (), card.span)
+        return ElementCard(cls.kind, head, (), fields, (("inductor1", words[0]), ("inductor2", words[1])), where)
+    return ElementCard(cls.kind, head, tuple(words), fields, (), where)

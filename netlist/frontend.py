@@ -106,11 +106,14 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
                             limits=limits, sandbox=sandbox)  # fmt: skip
     _stop_on_errors(diagnostics)
     records = _records(cards, diagnostics, limits)
+    del cards  # each stage lets go of the last one's objects: fewer for the garbage collector to walk
     top, directives, global_nodes = build_hierarchy(records, diagnostics)
+    del records
     _stop_on_errors(diagnostics)
     targets, _ = check_hierarchy(top, diagnostics, limits=limits)
     _stop_on_errors(diagnostics)
     elements, spelling, instances, scope = flatten(top, targets, global_nodes, diagnostics, limits=limits)
+    del top, targets
     _stop_on_errors(diagnostics)
     elements = check_references(elements, diagnostics)
     fields = assemble_directives(directives, elements, spelling, scope, diagnostics)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 from bisect import bisect_right
+from typing import NamedTuple
 
 from .diagnostics import Diagnostic, LimitError, Span, error, warning
 from .limits import Limits
@@ -18,8 +19,11 @@ __all__ = ["Card", "split_cards"]
 _DOLLAR_COMMENT = re.compile(r"(?:^|(?<=\s))\$")
 
 
-class Card:
+class Card(NamedTuple):
     """One logical card: its text (continuations joined by one space) and its source map.
+
+    A tuple of strings and numbers, which the garbage collector stops
+    tracking: a big netlist makes a million of these.
 
     Attributes
     ----------
@@ -29,14 +33,11 @@ class Card:
         first character, where offset counts from the start of ``text``
     """
 
-    __slots__ = ("text", "file", "line", "column", "pieces")
-
-    def __init__(self, text: str, file: str, line: int, column: int, pieces: tuple = ()):
-        self.text = text
-        self.file = file
-        self.line = line
-        self.column = column
-        self.pieces = pieces
+    text: str
+    file: str
+    line: int
+    column: int
+    pieces: tuple = ()
 
     @property
     def span(self) -> Span:
@@ -154,7 +155,7 @@ def split_cards(
             if not cards:
                 diagnostics.append(error(Span(file, number + 1, column), "continuation line '+' with no card to continue"))
                 continue
-            _continue(cards[-1], stripped, number + 1, column)
+            cards[-1] = _continue(cards[-1], stripped, number + 1, column)
             if len(cards[-1].text) > limits.max_card_length:
                 message = f"card longer than {limits.max_card_length} characters"
                 raise LimitError(*diagnostics, error(cards[-1].span, message))
@@ -165,15 +166,15 @@ def split_cards(
     return title, cards
 
 
-def _continue(card: Card, stripped: str, line: int, column: int) -> None:
+def _continue(card: Card, stripped: str, line: int, column: int) -> Card:
+    """``card`` with the continuation line ``stripped`` (which starts with ``+``) joined on."""
     rest = stripped[1:]
     lead = len(rest) - len(rest.lstrip())
     rest = rest.strip()
     if not rest:
-        return
+        return card
     offset = len(card.text) + 1
-    card.text = f"{card.text} {rest}"
-    card.pieces = (*card.pieces, (offset, line, column + 1 + lead))
+    return card._replace(text=f"{card.text} {rest}", pieces=(*card.pieces, (offset, line, column + 1 + lead)))
 
 
 def _after_end(lines: list[str], number: int, file: str, diagnostics: list[Diagnostic]) -> None:

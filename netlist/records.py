@@ -9,11 +9,12 @@ from __future__ import annotations
 from typing import NamedTuple, Union
 
 from .diagnostics import Span
-from .elements import Element
+from .elements import ELEMENT_CLASSES, Element, SubcircuitCall
 from .expressions import Expression
 
 __all__ = [
     "Value",
+    "ELEMENT_KINDS",
     "ElementCard",
     "WaveformCard",
     "ParamDef",
@@ -37,6 +38,8 @@ __all__ = [
 ]
 
 Value = Union[float, Expression]
+#: element kind -> class
+ELEMENT_KINDS: dict[str, type[Element]] = {cls.kind: cls for cls in (*ELEMENT_CLASSES, SubcircuitCall)}
 
 
 class WaveformCard(NamedTuple):
@@ -49,20 +52,32 @@ class WaveformCard(NamedTuple):
 
 
 class ElementCard(NamedTuple):
-    """An element card: class, name, nodes (in the class's field order) and other fields.
+    """An element card: kind, name, nodes (in the class's field order) and other fields.
 
     ``refs`` name other elements (F/H controls, K inductors); they are
     resolved in the scope of the instance that holds the card. For an ``X``
-    card ``cls`` is `SubcircuitCall`, ``nodes`` are its pins and ``fields``
+    card the kind is ``"subckt"``, ``nodes`` are its pins and ``fields``
     holds ``subckt`` (the name) and ``params`` (a tuple of `ParamDef`).
+    ``where`` is ``(file, line, column)``: with only strings and numbers
+    inside, the garbage collector stops tracking the record, which matters
+    for a million of them.
     """
 
-    cls: type[Element]
+    kind: str
     name: str
     nodes: tuple[str, ...]
     fields: tuple[tuple[str, object], ...]
     refs: tuple[tuple[str, str], ...]
-    span: Span
+    where: tuple[str, int, int]
+
+    @property
+    def cls(self) -> type[Element]:
+        """The element class the card builds."""
+        return ELEMENT_KINDS[self.kind]
+
+    @property
+    def span(self) -> Span:
+        return Span(*self.where)
 
 
 class ParamDef(NamedTuple):

@@ -14,12 +14,12 @@ from __future__ import annotations
 
 import math
 
-from .diagnostics import Diagnostic, LimitError, NetlistError, error, warning
+from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
 from .elements import CurrentSource, Element, SubcircuitCall, VoltageSource
 from .hierarchy import GROUND_NAMES, Definition
 from .limits import Limits
 from .params import Scope
-from .records import ElementCard, WaveformCard
+from .records import ELEMENT_KINDS, ElementCard, WaveformCard
 from .waveforms import PiecewiseLinear, Sine
 
 __all__ = ["check_hierarchy", "flatten", "initial_value"]
@@ -164,7 +164,8 @@ class _Flattener:
         return PiecewiseLinear(times, tuple(args[1::2]), named.get("r"), named.get("td", 0.0))
 
     def element(self, card: ElementCard, scope: Scope, prefix: str, local) -> None:
-        cls, name, nodes, fields, refs, span = card
+        _, name, nodes, fields, refs, where = card
+        cls, span = card.cls, Span(*where)
         what = f"{prefix}{name}: "
         try:
             values = {}
@@ -187,12 +188,14 @@ class _Flattener:
         self.elements.append(cls(prefix + name, *names, span=span, **values))
 
     def expand(self, level: Definition, scope: Scope, prefix: str, local) -> None:
-        spelled, canon, elements = self.spelled, self.canon, self.elements
+        spelled, canon, elements, classes = self.spelled, self.canon, self.elements, ELEMENT_KINDS
         for card in level.body:
-            cls, name, nodes, fields, refs, span = card
+            kind, name, nodes, fields, refs, where = card
+            cls = classes[kind]
             if local is None and not refs and len(fields) == 1:
                 key, value = fields[0]
                 if type(value) is float and key == cls.value_field:
+                    span = Span(*where)
                     # the common top-level card: one number, in its class's value field, which follows the nodes
                     if len(nodes) == 2:
                         a, b = nodes

@@ -149,11 +149,12 @@ def _nodes(nodes: list[str], singular: str, plural: str) -> str:
     return f"node {shown} {singular}" if len(nodes) == 1 else f"nodes {shown} {plural}"
 
 
-def _voltage_loops(items, diagnostics: list[Diagnostic]) -> None:
+def _voltage_loops(elements, items, diagnostics: list[Diagnostic]) -> None:
     sets, added = _Sets(), []
-    for element, a, b, role in items:
+    for index, a, b, role in items:
         if role not in _VOLTAGE_DEFINED:
             continue
+        element = elements[index]
         if a == b:
             if role == "nullator":
                 diagnostics.append(error(element.span, f"{element.name}: both inputs of the ideal op-amp are node {a!r}, so its output is undefined"))
@@ -189,17 +190,20 @@ def _loop(added, a: str, b: str) -> list[tuple[Element, str]]:
     return found
 
 
-def _items(elements) -> list[tuple[Element, str, str, str]]:
-    """Every branch as ``(element, node, node, role)``, in netlist order."""
+def _items(elements) -> list[tuple[int, str, str, str]]:
+    """Every branch as ``(index of its element, node, node, role)``, in netlist order.
+
+    (Indices rather than elements keep the tuples out of the garbage collector's sight.)
+    """
     items = []
     append = items.append
     single = _SINGLE_BRANCH
-    for element in elements:
+    for index, element in enumerate(elements):
         role = single.get(type(element))
         if role is not None:
-            append((element, element.n_pos, element.n_neg, role))
+            append((index, element.n_pos, element.n_neg, role))
         else:
-            items.extend((element, a, b, r) for a, b, r in branches(element))
+            items.extend((index, a, b, r) for a, b, r in branches(element))
     return items
 
 
@@ -218,7 +222,7 @@ def check_topology(circuit: Circuit) -> list[Diagnostic]:
     if not any(a == GROUND or b == GROUND for _, a, b, _ in items):
         return [error(elements[0].span, "no element connects to ground (node 0)", "SPICE circuits need a node 0 (or gnd)")]
     diagnostics: list[Diagnostic] = []
-    _voltage_loops(items, diagnostics)
+    _voltage_loops(elements, items, diagnostics)
     joined = _Sets()
     joins = joined.union_all([(a, b) for _, a, b, role in items if role in _CONDUCTING])
     others = [item for item in items if item[3] not in _CONDUCTING]
@@ -227,7 +231,7 @@ def check_topology(circuit: Circuit) -> list[Diagnostic]:
         joined.find(b)
     if len(joined.parent) - joins > 1:
         _cut_off(circuit, items, joined, others, diagnostics)
-    diagnostics.extend(_dangling(items))
+    diagnostics.extend(_dangling(elements, items))
     return diagnostics
 
 
@@ -241,9 +245,9 @@ def _cut_off(circuit: Circuit, items, joined: _Sets, others, diagnostics: list[D
     for node in circuit.nodes:
         groups.setdefault(joined.find(node), []).append(node)
     cut_by: dict[str, list[tuple[Element, str]]] = {}
-    for element, a, b, role in others:
+    for index, a, b, role in others:
         for root in {joined.find(a), joined.find(b)}:
-            cut_by.setdefault(root, []).append((element, role))
+            cut_by.setdefault(root, []).append((circuit.elements[index], role))
     floating: dict[str, list[str]] = {}
     for root, nodes in groups.items():
         if root == ground_group:
@@ -258,12 +262,12 @@ def _cut_off(circuit: Circuit, items, joined: _Sets, others, diagnostics: list[D
             f"{_nodes(nodes, 'reaches', 'reach')} the rest of the circuit only through {_names(labels)}, {which}: "
             "the voltage there is undefined", "add a resistance from there to ground"))  # fmt: skip
     for root, nodes in floating.items():
-        element = next(e for e, a, b, _ in items if whole.find(a) == root)
+        element = next(circuit.elements[index] for index, a, _, _ in items if whole.find(a) == root)
         diagnostics.append(error(element.span, f"{_nodes(nodes, 'is', 'are')} not connected to ground",
                                  "connect this part of the circuit to node 0"))  # fmt: skip
 
 
-def _dangling(items) -> list[Diagnostic]:
+def _dangling(elements, items) -> list[Diagnostic]:
     """Warnings for R, C or L ends that nothing else touches, and for elements shorted onto one node.
 
     (A node only a source output reaches is a fine place to read a voltage;
@@ -272,12 +276,15 @@ def _dangling(items) -> list[Diagnostic]:
     counts = Counter([item[1] for item in items] + [item[2] for item in items])
     lonely = {node for node, count in counts.items() if count == 1 and node != GROUND}
     found = []
-    for element, a, b, role in items:
-        for node in (a, b) if lonely and role == "passive" else ():
-            if node in lonely:
+    for index, a, b, role in items if lonely else ():
+        for node in (a, b):
+            if node in lonely and role == "passive":
+                element = elements[index]
                 found.append(warning(element.span, f"node {node!r} has only one connection ({element.name})",
                                      "a dangling node carries no current; check the node names"))  # fmt: skip
-        if a == b and role not in _VOLTAGE_DEFINED and not isinstance(element, OpAmp):
+    for index, a, _, role in [item for item in items if item[1] == item[2]]:
+        element = elements[index]
+        if role not in _VOLTAGE_DEFINED and not isinstance(element, OpAmp):
             found.append(warning(element.span, f"{element.name} has both terminals on node {a!r}; it has no effect"))
     return found
 

@@ -112,7 +112,8 @@ class CardTransformer(Transformer):
         raise NetlistError.at(self._span(token), f"{self.head}: {message}", hint)
 
     def _element(self, cls, name, nodes, fields=(), refs=()):
-        return ElementCard(cls, str(name), tuple(nodes), tuple(fields), tuple(refs), self.card.span)
+        where = (self.card.file, self.card.line, self.card.column)
+        return ElementCard(cls.kind, str(name), tuple(nodes), tuple(fields), tuple(refs), where)
 
     # ---- small rules -----------------------------------------------------
     def node(self, meta, children):
