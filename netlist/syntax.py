@@ -9,6 +9,7 @@ or refused (``.func``, ``.if``, unknown ones, as ngspice refuses them).
 
 from __future__ import annotations
 
+import os
 import re
 from functools import cache
 
@@ -76,8 +77,23 @@ REFUSED_DIRECTIVES = {
 
 @cache
 def grammar() -> Lark:
-    """The card parser, built once from ``spice.lark`` (lark caches the tables on disk)."""
-    return Lark.open("spice.lark", rel_to=__file__, parser="lalr", propagate_positions=True, cache=True)
+    """The card parser, built once per process from ``spice.lark``.
+
+    Building the LALR tables takes most of a second, so lark keeps them in
+    ``__pycache__`` beside this module, as Python keeps bytecode (lark checks
+    the grammar's hash and rebuilds a stale file). Not in the shared temporary
+    folder, where another user could plant the pickle lark would load.
+    """
+    return Lark.open("spice.lark", rel_to=__file__, parser="lalr", propagate_positions=True, cache=_cache_file())
+
+
+def _cache_file() -> str | bool:
+    folder = os.path.join(os.path.dirname(os.path.abspath(__file__)), "__pycache__")
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError:
+        return False
+    return os.path.join(folder, "spice.lark.cache")
 
 
 def _refusal(card: Card) -> str | None:

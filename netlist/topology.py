@@ -302,13 +302,12 @@ def dc_floating_nodes(circuit: Circuit) -> list[list[str]]:
     >>> dc_floating_nodes(parse("t\\nV1 1 0 1\\nC1 1 2 1u\\nC2 2 3 1u\\nR1 3 0 1k\\nC3 1 4 1u\\nC4 4 0 1u\\n"))
     [['2'], ['4']]
     """
+    pairs = [(a, b) for element in circuit.elements if not isinstance(element, Capacitor)
+             for a, b, role in branches(element) if role in _CONDUCTING]  # fmt: skip
     sets = _Sets()
-    for element in circuit.elements:
-        if isinstance(element, Capacitor):
-            continue
-        for a, b, role in branches(element):
-            if role in ("passive", "voltage", "norator"):
-                sets.union(a, b)
+    joins = sets.union_all(pairs)
+    if len(sets.parent) - joins == 1 and len(sets.parent) == len(circuit.nodes) + 1:
+        return []  # one set holding every node and ground
     ground = sets.find(GROUND)
     groups: dict[str, list[str]] = {}
     for node in circuit.nodes:

@@ -11,9 +11,9 @@ __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run", "summary"]
 
 SUMMARY = "check a netlist: diagnostics and a topology report (nodes, elements, instances, analyses)"
 EXAMPLES = [
-    "netc check samples/rc_lowpass.cir",
-    "netc check samples/rc_lowpass.cir --format json",
-    "cat samples/rc_lowpass.cir | netc check -",
+    "netc check samples/course_first_order_step_rc.cir",
+    "netc check samples/opamp_sallen_key_lowpass.cir --format json",
+    "cat samples/course_parallel_rlc.cir | netc check -",
 ]
 
 _KIND_NAMES = {

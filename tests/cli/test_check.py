@@ -137,3 +137,14 @@ def test_hostile_netlists_never_print_a_traceback():
 def test_stdin_positions_name_stdin():
     done = run(["check", "-"], stdin="t\nV1 1 0 1\nR1 1 0\n")
     assert done.stderr.startswith("<stdin>:3:7: error: R1:")
+
+
+SAMPLES = sorted(f for f in os.listdir(os.path.join(ROOT, "samples")) if f.endswith(".cir")) if os.path.isdir(
+    os.path.join(ROOT, "samples")) else []  # fmt: skip
+
+
+@pytest.mark.parametrize("name", SAMPLES)
+def test_every_course_sample_checks_cleanly(name, capsys):
+    assert main(["check", os.path.join(ROOT, "samples", name)]) == 0
+    out, err = capsys.readouterr()
+    assert err == "" and out.startswith("title: ")
