@@ -41,6 +41,8 @@ _FIELDS = {
     "GLOBAL_CMD": ("node",),
 }
 _OPAMP_FIELDS = ("node", "node", "'opamp'", "node", "node")
+_WAVEFORMS = {"PULSE", "SIN", "EXP", "PWL", "SFFM", "AM", "TRNOISE", "TRRANDOM"}
+_KEYWORDS = {"DC", "AC", "UIC"} | _WAVEFORMS
 _NUMBERS = {1: "one", 2: "two", 3: "three", 4: "four"}
 _TERMINALS = {
     "VALUE": "a value", "BRACED": "a value", "QUOTED": "a value", "NAME": "a name",
@@ -145,8 +147,14 @@ def card_syntax_error(exc: UnexpectedInput, text: str, locate: Callable[[int], S
             return NetlistError.at(locate(offset), message, "only name=value parameters (IC=) may follow")
     if stack and isinstance(stack[-1], Token) and stack[-1].type == "EQUAL" and len(stack) > 1:
         return NetlistError.at(locate(offset), f"{head}: expected a value after '{stack[-2]}='{_got(token, text)}")
-    expected = sorted({_TERMINALS.get(name, f"'{name.lower()}'") for name in getattr(exc, "expected", ()) or ()})
-    hint = f"expected {' or '.join(expected)}" if expected else None
+    expected = set(getattr(exc, "expected", ()) or ())
+    last = stack[-1] if len(stack) > 1 else None
+    if expected == {"EQUAL"} and isinstance(last, Token):
+        return NetlistError.at(locate(offset), f"{head}: expected '=' after {str(last)!r}{_got(token, text)}")
+    if "BRACED" in expected and isinstance(last, Token) and last.type in _KEYWORDS:
+        return NetlistError.at(locate(offset), f"{head}: expected a value after {str(last)!r}{_got(token, text)}")
+    words = _expected_words(expected)
+    hint = f"expected {' or '.join(words)}" if words else None
     if token.type == "$END":
         return NetlistError.at(locate(offset), f"{head}: the card ends too early", hint)
     return NetlistError.at(locate(offset), f"{head}: unexpected {str(token).split()[0][:30]!r}", hint)
@@ -161,6 +169,21 @@ def _unclosed_parenthesis(text: str) -> int | None:
         elif char == ")" and opened:
             opened.pop()
     return opened[0] if opened else None
+
+
+def _expected_words(expected: set[str]) -> list[str]:
+    """The terminals lark expected, in user terms: values, keywords, waveforms, the end of the card."""
+    names = set(expected)
+    words = []
+    if "BRACED" in names:
+        words.append("a value")
+        names -= {"BRACED", "QUOTED", "VALUE", "NAME"}
+    if names & _WAVEFORMS:
+        words.append("a waveform (PULSE, SIN, EXP, PWL)")
+        names -= _WAVEFORMS
+    ends = {n for n in names if "END" in n.upper()}
+    words += sorted(_TERMINALS.get(n, f"'{n.lower()}'") for n in names - ends)
+    return words + (["the end of the card"] if ends else [])
 
 
 def _stack(exc: UnexpectedInput) -> list:

@@ -64,6 +64,10 @@ def error_of(card, before=GOOD):
         (".include", 9, ".include: expected a file name after .include"),
         ("R2 1 2 a+1", 8, "R2: 'a+1' is neither a value nor a parameter name"),
         ("R2 1 2 1k tc1=1", 11, "R2: parameter 'tc1' is not supported"),
+        (".param a", 9, ".param: expected '=' after 'a'"),
+        ("V2 1 0 dc", 10, "V2: expected a value after 'dc'"),
+        ("C2 1 0 1u ic", 13, "C2: expected '=' after 'ic'"),
+        (".op 1", 5, ".op: unexpected '1'"),
     ],
 )
 def test_malformed_card_error_says_what_was_expected_where(card, column, message):
