@@ -103,7 +103,8 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
 
     count, _ = visit(top, [])
     if count > limits.max_elements:
-        raise LimitError(*diagnostics, error(None, f"the circuit has {count} elements, more than the limit of {limits.max_elements}"))
+        message = f"the circuit has {count} elements, more than the limit of {limits.max_elements}"
+        raise LimitError(*diagnostics, error(top.body[-1].span, message))
     return targets, count
 
 

@@ -27,7 +27,7 @@ from __future__ import annotations
 from collections import Counter
 
 from .circuit import GROUND, Circuit
-from .diagnostics import Diagnostic, error, warning
+from .diagnostics import Diagnostic, Span, error, warning
 from .elements import CCCS, CCVS, VCCS, VCVS, Capacitor, CurrentSource, Element, Inductor, MutualInductance, OpAmp
 from .elements import Resistor, VoltageSource
 
@@ -217,7 +217,7 @@ def check_topology(circuit: Circuit) -> list[Diagnostic]:
     """
     elements = circuit.elements
     if not elements:
-        return [error(None, "the netlist has no elements")]
+        return [error(Span(circuit.file, 1, 1), "the netlist has no elements", "the first line is the title; cards follow it")]
     items = _items(elements)
     if not any(a == GROUND or b == GROUND for _, a, b, _ in items):
         return [error(elements[0].span, "no element connects to ground (node 0)", "SPICE circuits need a node 0 (or gnd)")]

@@ -148,3 +148,73 @@ def test_every_course_sample_checks_cleanly(name, capsys):
     assert main(["check", os.path.join(ROOT, "samples", name)]) == 0
     out, err = capsys.readouterr()
     assert err == "" and out.startswith("title: ")
+
+
+MALFORMED = {
+    "unknown_element": "t\nV1 1 0 1\nY1 1 0 2\n",
+    "unknown_letter": "t\nV1 1 0 1\n%x 1 0 2\n",
+    "diode": "t\nV1 1 0 1\nD1 1 0 dmod\n",
+    "poly": "t\nV1 1 0 1\nR1 1 0 1\nE1 2 0 poly(1) 1 0 0 1\n",
+    "missing_value": "t\nV1 1 0 1\nR1 1 0\n",
+    "bad_value": "t\nV1 1 0 1\nR1 1 0 abc+1\n",
+    "unbalanced_brace": "t\nV1 1 0 1\nR1 1 0 {1+2\n",
+    "nested_brace": "t\nV1 1 0 1\nR1 1 0 {1+{2}}\n",
+    "unbalanced_paren": "t\nV1 1 0 1\nR1 1 0 {(1+2}\n",
+    "unterminated_quote": "t\nV1 1 0 1\nR1 1 0 '1+2\n",
+    "code_in_expression": "t\nV1 1 0 1\nR1 1 0 {__import__('os').system('ls')}\n",
+    "attribute_access": "t\nV1 1 0 1\nR1 1 0 {pi.real}\n",
+    "unknown_function": "t\nV1 1 0 1\nR1 1 0 {eval(1)}\n",
+    "division_by_zero": "t\nV1 1 0 1\nR1 1 0 {1/0}\n",
+    "undefined_param": "t\nV1 1 0 1\nR1 1 0 {rr}\n",
+    "param_cycle": "t\n.param a={b} b={a}\nV1 1 0 1\nR1 1 0 {a}\n",
+    "undefined_subckt": "t\nV1 1 0 1\nX1 1 0 nothing\n",
+    "pin_mismatch": "t\n.subckt s a b\nR1 a b 1\n.ends\nV1 1 0 1\nX1 1 s\n",
+    "recursive_subckt": "t\n.subckt s a\nX1 a s\n.ends\nV1 1 0 1\nX1 1 s\n",
+    "mutual_recursion": "t\n.subckt a p\nX1 p b\n.ends\n.subckt b p\nX1 p a\n.ends\nV1 1 0 1\nX1 1 a\n",
+    "missing_ends": "t\n.subckt s a\nR1 a 0 1\nV1 1 0 1\n",
+    "stray_ends": "t\nV1 1 0 1\nR1 1 0 1\n.ends\n",
+    "source_loop": "t\nV1 1 0 1\nV2 1 0 2\nR1 1 0 1\n",
+    "shorted_source": "t\nV1 1 1 1\nR1 1 0 1\n",
+    "current_cutset": "t\nI1 0 1 1\nI2 1 2 1\nR1 2 0 1\n",
+    "no_ground": "t\nV1 1 2 1\nR1 1 2 1\n",
+    "floating_part": "t\nV1 1 0 1\nR1 1 0 1\nR2 5 6 1\nR3 6 5 1\n",
+    "duplicate_name": "t\nV1 1 0 1\nR1 1 0 1\nR1 1 0 2\n",
+    "bad_control": "t\nV1 1 0 1\nR1 1 0 1\nF1 2 0 R1 2\nR2 2 0 1\n",
+    "bad_coupling": "t\nV1 1 0 1\nR1 1 2 1\nL1 2 0 1m\nL2 2 0 1m\nK1 L1 L2 2\n",
+    "coupling_to_resistor": "t\nV1 1 0 1\nR1 1 2 1\nL1 2 0 1m\nK1 L1 R1 0.5\n",
+    "unknown_directive": "t\nV1 1 0 1\nR1 1 0 1\n.frobnicate\n",
+    "func": "t\nV1 1 0 1\nR1 1 0 1\n.func f(x) {x}\n",
+    "bad_tran": "t\nV1 1 0 1\nR1 1 0 1\n.tran 0 1m\n",
+    "bad_ac": "t\nV1 1 0 1\nR1 1 0 1\n.ac dec 10 0 1k\n",
+    "unknown_output_node": "t\nV1 1 0 1\nR1 1 0 1\n.print v(7)\n",
+    "include_missing": "t\nV1 1 0 1\nR1 1 0 1\n.include /nonexistent/x.inc\n",
+    "include_device": "t\nV1 1 0 1\nR1 1 0 1\n.include /dev/zero\n",
+    "continuation_first": "t\n+ R1 1 0 1\nV1 1 0 1\n",
+    "empty": "title only\n",
+    "control_unclosed": "t\nV1 1 0 1\nR1 1 0 1\n.control\nrun\n",
+}
+
+
+def _bomb():
+    lines = ["bomb", ".subckt l0 a\nR1 a 0 1\n.ends"]
+    for level in range(1, 11):
+        lines.append(f".subckt l{level} a\n" + "\n".join(f"X{k} a l{level - 1}" for k in range(10)) + "\n.ends")
+    return "\n".join(lines) + "\nV1 1 0 1\nX1 1 l10\n"
+
+
+MALFORMED["subckt_bomb"] = _bomb()
+
+
+@pytest.mark.parametrize("name", sorted(MALFORMED))
+def test_malformed_netlist_exits_1_with_a_positioned_error_and_no_output(name, netlist, capsys):
+    import time
+
+    path = netlist(MALFORMED[name], name=f"{name}.cir")
+    start = time.perf_counter()
+    assert main(["check", path]) == 1
+    assert time.perf_counter() - start < 5
+    out, err = capsys.readouterr()
+    assert out == ""
+    errors = [line for line in err.splitlines() if ": error: " in line]
+    assert errors and all(line.startswith(f"{path}:") for line in errors), err
+    assert "Traceback" not in err and "internal error" not in err

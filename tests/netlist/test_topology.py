@@ -21,8 +21,8 @@ def test_graph_is_a_multigraph_keyed_by_element_name_with_parallel_elements():
     assert graph.edges["3", "0", "E1"]["role"] == "voltage" and graph.edges["2", "0", "E1:in"]["role"] == "sense"
 
 
-def test_empty_netlist_is_an_error():
-    assert errors("* nothing\n") == [(None, "the netlist has no elements")]
+def test_empty_netlist_is_an_error_at_the_top():
+    assert errors("* nothing\n") == [(1, "the netlist has no elements")]
 
 
 def test_circuit_without_ground_is_an_error():
