@@ -137,8 +137,8 @@ def test_directives_netc_does_not_run_are_warned_and_ignored(card):
 def test_a_flood_of_bad_cards_stops_after_a_hundred_errors():
     import time
 
-    start = time.perf_counter()
+    start = time.process_time()  # CPU time: a busy machine must not fail the test
     with pytest.raises(netc.NetlistError) as caught:
         netc.parse("t\n" + "R1 1 {\n" * 20000)
-    assert time.perf_counter() - start < 10
+    assert time.process_time() - start < 10
     assert len(caught.value.errors) == 101 and "stopping" in caught.value.errors[-1].message

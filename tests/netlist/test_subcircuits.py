@@ -164,10 +164,10 @@ def test_exponential_expansion_is_refused_before_expanding():
         calls = "\n".join(f"X{k} a l{level - 1}" for k in range(10))
         levels.append(f".subckt l{level} a\n{calls}\n.ends")
     levels.append("V1 1 0 1\nX1 1 l10\n")
-    start = time.perf_counter()
+    start = time.process_time()  # CPU time: a busy machine must not fail the test
     with pytest.raises(LimitError) as caught:
         netc.parse("\n".join(levels))
-    assert time.perf_counter() - start < 1.0
+    assert time.process_time() - start < 1.0
     assert "more than 5000000 elements" in caught.value.errors[0].message
 
 
