@@ -91,6 +91,15 @@ def model_latex(model) -> str:
     -------
     str
         ``$$\begin{aligned} ... \end{aligned}$$``, for a LaTeX document with amsmath or for Jupyter.
+
+    Examples
+    --------
+    >>> import netc
+    >>> model = netc.compile(netc.parse("rc\nV1 1 0 AC 1\nR1 1 2 1k\nC1 2 0 1u\n.print ac v(2)\n"))
+    >>> print(model_latex(model).splitlines()[2])
+    \dot{\mathbf{x}} &= A\,\mathbf{x} + B\,\mathbf{u} \\
+    >>> print(model_latex(model).splitlines()[4].split(",")[0])
+    \mathbf{x} &= \begin{bmatrix} v_{C1} \end{bmatrix}
     """
     n, m, p = model.shape
     A, B, C, D = (dense(getattr(model, name)) for name in "ABCD")

@@ -43,6 +43,15 @@ def model_mat(model, *, variable: str = "model") -> bytes:
     -------
     bytes
         The file's contents; ``scipy.io.loadmat`` reads them back.
+
+    Examples
+    --------
+    >>> import netc
+    >>> model = netc.compile(netc.parse("rc\\nV1 1 0 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n.print ac v(2)\\n"))
+    >>> import io, scipy.io
+    >>> struct = scipy.io.loadmat(io.BytesIO(model_mat(model)), simplify_cells=True)["model"]
+    >>> struct["StateName"], struct["OutputName"], struct["Title"]
+    ('v_C1', 'v(2)', 'rc')
     """
     import scipy.io
 

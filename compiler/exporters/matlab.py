@@ -11,7 +11,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .names import matlab_string
-from .numbers import dense, exact
+from .numbers import exact
 
 __all__ = ["model_matlab", "descriptor_matlab"]
 
@@ -37,7 +37,9 @@ def _sparse_assignment(name: str, matrix) -> str:
 
 
 def _assignment(name: str, matrix) -> str:
-    return _sparse_assignment(name, matrix) if sp.issparse(matrix) else _dense_assignment(name, np.asarray(matrix, float))
+    if sp.issparse(matrix):
+        return _sparse_assignment(name, matrix)
+    return _dense_assignment(name, np.asarray(matrix, dtype=float))
 
 
 def _cell(names) -> str:
@@ -86,6 +88,17 @@ def model_matlab(model) -> str:
     -------
     str
         The script, to be saved as a ``.m`` file.
+
+    Examples
+    --------
+    >>> import netc
+    >>> model = netc.compile(netc.parse("rc\\nV1 1 0 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n.print ac v(2)\\n"))
+    >>> print("\\n".join(model_matlab(model).splitlines()[-5:]))
+    sys = ss(A, B, C, D, ...
+        'StateName', {'v_C1'}, ...
+        'InputName', {'V1'}, ...
+        'OutputName', {'v(2)'}, ...
+        'Name', 'rc');
     """
     header = _header(
         model.title,

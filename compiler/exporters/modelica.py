@@ -48,6 +48,18 @@ def model_modelica(model, *, name: str | None = None) -> str:
     -------
     str
         The model, to be saved as ``NAME.mo``.
+
+    Examples
+    --------
+    >>> import netc
+    >>> model = netc.compile(netc.parse("rc\\nV1 1 0 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n.print ac v(2)\\n"))
+    >>> print("\\n".join(model_modelica(model).splitlines()[-6:]))
+      Modelica.Blocks.Interfaces.RealInput V1 "V1";
+      Modelica.Blocks.Interfaces.RealOutput v_2 "v(2)";
+    equation
+      connect(V1, plant.u[1]);
+      connect(plant.y[1], v_2);
+    end rc;
     """
     model_name = name or (modelica_identifier(model.title) if model.title.strip() else "netc_model")
     inputs = modelica_identifiers(model.inputs, taken=[_BLOCK, model_name])

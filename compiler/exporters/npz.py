@@ -53,6 +53,15 @@ def model_npz(model) -> bytes:
     -------
     bytes
         The archive, to be written to a ``.npz`` file.
+
+    Examples
+    --------
+    >>> import netc
+    >>> model = netc.compile(netc.parse("rc\\nV1 1 0 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n.print ac v(2)\\n"))
+    >>> import io, numpy as np
+    >>> archive = np.load(io.BytesIO(model_npz(model)), allow_pickle=False)
+    >>> archive["states"], archive["A"].shape, archive["B"].shape
+    (array(['v_C1'], dtype='<U4'), (1, 1), (1, 1))
     """
     arrays: dict[str, np.ndarray] = {}
     for name in "ABCD":

@@ -51,6 +51,14 @@ def responses_csv(x, responses: Mapping[str, np.ndarray], x_name: str, *, comple
     ------
     ValueError
         For an unknown ``complex_as`` or a response whose length is not ``len(x)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> print(responses_csv([1.0, 1e3], {"v(2)": np.array([1 + 0j, 0.5 - 0.5j])}, "freq"), end="")
+    freq,v(2) re,v(2) im
+    1.0,1.0,0.0
+    1000.0,0.5,-0.5
     """
     if complex_as not in COMPLEX_FORMS:
         raise ValueError(f"complex_as={complex_as!r}: use one of {', '.join(COMPLEX_FORMS)}")

@@ -83,8 +83,8 @@ def _arguments(values) -> str:
 
 def _waveform(waveform) -> str:
     if isinstance(waveform, Pulse):
-        fields = (waveform.v1, waveform.v2, waveform.td, waveform.tr, waveform.tf, waveform.pw, waveform.per, waveform.np)
-        return f"PULSE({_arguments(fields)})"
+        fields = (waveform.v1, waveform.v2, waveform.td, waveform.tr, waveform.tf, waveform.pw, waveform.per)
+        return f"PULSE({_arguments((*fields, waveform.np))})"
     if isinstance(waveform, Sine):
         fields = (waveform.vo, waveform.va, waveform.freq, waveform.td, waveform.theta, waveform.phase)
         return f"SIN({_arguments(fields)})"
@@ -212,6 +212,17 @@ def circuit_spice(circuit: Circuit) -> str:
     ValueError
         For a waveform whose omitted value comes before a given one (the
         front end never makes one).
+
+    Examples
+    --------
+    >>> import netc
+    >>> circuit = netc.parse("amp\\nV1 in 0 AC 1\\nX1 in out buf\\n.subckt buf a b\\nR1 a b 1k\\n.ends\\n")
+    >>> print(circuit_spice(circuit), end="")
+    amp
+    * flattened by netc: SI values; hierarchical names X1.R1 written R.X1.R1
+    V1 in 0 DC 0.0 AC 1.0 0.0
+    R.X1.R1 in out 1000.0
+    .end
     """
     names = _Names(circuit)
     lines = [circuit.title or "netc export", "* flattened by netc: SI values; hierarchical names X1.R1 written R.X1.R1"]

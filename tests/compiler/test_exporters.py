@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import doctest
+import importlib
 import io
 import json
 import re
@@ -126,6 +128,12 @@ def test_registry_lists_the_model_formats_and_the_descriptor_ones():
     assert set(DESCRIPTOR_EXPORTERS) == {"json", "matlab"}
 
 
+@pytest.mark.parametrize("module", ["npz", "mat", "matlab", "modelica", "latex", "spice", "responses"])
+def test_docstring_examples_hold(module):
+    result = doctest.testmod(importlib.import_module(f"compiler.exporters.{module}"), optionflags=doctest.ELLIPSIS)
+    assert result.attempted and result.failed == 0
+
+
 # -- names -----------------------------------------------------------------------------
 
 
@@ -164,7 +172,8 @@ def test_matlab_strings_double_their_quotes():
 def test_json_export_reloads_exact_matrices_and_names(hier):
     data = json.loads(export(hier, "json"))
     _assert_same_matrices(hier, data)
-    assert (data["states"], data["inputs"], data["outputs"]) == (list(hier.states), list(hier.inputs), list(hier.outputs))
+    for key in ("states", "inputs", "outputs"):
+        assert data[key] == list(getattr(hier, key))
     assert data["x0"] == hier.x0.tolist()
 
 
@@ -247,9 +256,6 @@ def test_mat_empty_input_cell(free):
 
 
 # -- matlab ----------------------------------------------------------------------------
-
-_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
-
 
 def _read_matlab(text: str) -> dict:
     """The assignments of a netc .m script: dense literals, zeros, sparse from ijv, column vectors, cells."""
@@ -386,9 +392,8 @@ def test_latex_model_has_the_equations_the_typeset_names_and_the_exact_matrices(
     assert r"\mathbf{y} &= C\,\mathbf{x} + D\,\mathbf{u}" in text
     assert r"\begin{bmatrix} v_{X1.C1} \\ v_{X2.C1} \\ i_{L1} \\ i_{L2} \end{bmatrix}" in text
     assert r"v(\mathrm{X1.mid},\mathrm{3})" in text and r"\mathrm{V1}" in text
-    matrices = {
-        m[1]: _read_bmatrix(m[2]) for m in re.finditer(r"\b([ABCD]) &?= \\begin\{bmatrix\} (.*?) \\end\{bmatrix\}", text)
-    }
+    pattern = r"\b([ABCD]) &?= \\begin\{bmatrix\} (.*?) \\end\{bmatrix\}"
+    matrices = {m[1]: _read_bmatrix(m[2]) for m in re.finditer(pattern, text)}
     _assert_same_matrices(hier, matrices)
     assert hier._repr_latex_() == text
 
@@ -415,17 +420,17 @@ def test_latex_without_inputs_leaves_out_the_input_terms(free):
     assert r"\dot{\mathbf{x}} &= A\,\mathbf{x} \\" in text and r"\mathbf{u}" not in text and "B =" not in text
 
 
-def _read_polynomial(text: str) -> list[tuple[float, int]]:
-    """``c\\,s^{k} + ...`` -> [(coefficient, power)]."""
-    terms = []
-    for sign, body in re.findall(r"(^-?|[+-] )([^+-]+(?:e-\d+)?[^+-]*)", text.replace(" - ", " -  ").strip()):
-        body = body.strip()
-        power = 0
-        if body.endswith("s") or "s^" in body:
-            power = int(re.search(r"s\^\{(\d+)\}", body)[1]) if "s^" in body else 1
-            body = body.split(r"\,")[0] if r"\," in body else "1"
-        coefficient = float(body) * (-1.0 if sign.strip() == "-" else 1.0)
-        terms.append((coefficient, power))
+def _read_polynomial(text: str) -> dict[int, float]:
+    """``c\\,s^{k} + ... - c`` -> {power: coefficient}."""
+    first, *rest = re.split(r" ([+-]) ", text)
+    signed = [("-", first[1:]) if first.startswith("-") else ("+", first), *zip(rest[::2], rest[1::2])]
+    terms = {}
+    for sign, body in signed:
+        coefficient, _, variable = body.rpartition(r"\,") if r"\," in body else (body, "", "")
+        if coefficient.startswith("s"):
+            coefficient, variable = "1", coefficient
+        power = int(re.fullmatch(r"s(?:\^\{(\d+)\})?", variable)[1] or 1) if variable else 0
+        terms[power] = float(coefficient) * (-1.0 if sign == "-" else 1.0)
     return terms
 
 
@@ -437,8 +442,7 @@ def test_latex_transfer_function_fraction_carries_the_exact_coefficients():
     fractions = re.findall(r"\\frac\{(.*?)\}\{(.*?)\}(?= =|\n)", text)
     assert fractions[0] == (r"i(\mathrm{R2})", r"\mathrm{V1}")
     numerator, denominator = fractions[1]
-    num = dict((p, c) for c, p in _read_polynomial(numerator))
-    den = dict((p, c) for c, p in _read_polynomial(denominator))
+    num, den = _read_polynomial(numerator), _read_polynomial(denominator)
     degree = len(function.num) - 1
     assert num == {degree - k: c for k, c in enumerate(function.num) if c != 0}
     degree = len(function.den) - 1
@@ -544,7 +548,8 @@ def _ngspice_signal(name: str, circuit) -> str:
     element = circuit.element(match[1])
     if element.kind == "opamp" and element.gain is None:
         return f"i(F.{element.name}.out)"
-    return f"i({spice_element_name(element.name, {'resistor': 'R', 'inductor': 'L', 'vsource': 'V', 'capacitor': 'C'}[element.kind])})"
+    letter = {"resistor": "R", "inductor": "L", "vsource": "V", "capacitor": "C"}[element.kind]
+    return f"i({spice_element_name(element.name, letter)})"
 
 
 #: circuits without a DC operating point, which ngspice solves for before any AC analysis (the harness
