@@ -1,0 +1,168 @@
+"""Small-signal AC analysis: (jwE - A) X = B U and Y = (C + jwF) X + D U at each frequency.
+
+U superposes every source's AC phasor (magnitude, phase in degrees), as
+SPICE does. The work is arranged so that each frequency costs little:
+
+1. the purely algebraic unknowns are eliminated once, exactly
+   (``solvers.condense``);
+2. only the unknowns connected to the outputs are kept, ordered
+   breadth-first toward the outputs so the matrix is banded and the
+   outputs come last (``solvers.ordering``);
+3. small systems are solved densely, all frequencies in one batched call;
+   narrow bands by elimination vectorized over all frequencies that stops
+   at the outputs (``solvers.frontal``); anything else, and any frequency
+   where that unpivoted elimination lost accuracy, by a pivoting banded or
+   sparse LU per frequency.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.linalg import lapack
+
+from .condense import Reduced, condense
+from .frontal import eliminate
+from .ordering import Banded, band_of, toward
+from .singular import singular_error, undetermined
+
+__all__ = ["ac"]
+
+#: systems up to this size are solved densely
+_DENSE = 80
+#: the widest window the vectorized elimination takes
+_FRONTAL = 8
+#: the widest half-band given to LAPACK's banded LU; wider goes to SuperLU
+_BANDED = 64
+#: complex entries of one batch of dense matrices
+_BATCH = 4_000_000
+
+
+def ac(desc, freqs) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """The AC response of every output of a descriptor at ``freqs``.
+
+    Parameters
+    ----------
+    desc : compiler.Descriptor
+    freqs : frequencies [Hz], e.g. from :func:`solvers.sweep_frequencies`
+
+    Returns
+    -------
+    freqs : ndarray
+        The frequencies [Hz] (a float copy of the argument, 1-D).
+    responses : dict
+        Output signal -> complex ndarray over ``freqs`` (V or A per unit of
+        the sources' AC phasors).
+
+    Raises
+    ------
+    CircuitError
+        When the equations are singular at some frequency; it names the
+        unknowns left undetermined.
+
+    Examples
+    --------
+    >>> import netc
+    >>> from compiler import build_descriptor
+    >>> ckt = netc.parse("rc\\nV1 1 0 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n")
+    >>> f, y = ac(build_descriptor(ckt, outputs=["v(2)"]), [1000 / (2 * 3.141592653589793)])
+    >>> round(abs(y["v(2)"][0]), 6)
+    0.707107
+    """
+    freqs = np.atleast_1d(np.asarray(freqs, dtype=float)).ravel()
+    s = 2j * np.pi * freqs
+    U = desc.ac_inputs()
+    reduced = condense(desc)
+    direct = reduced.D @ U if U.size else np.zeros(len(desc.outputs), dtype=complex)
+    Y = np.repeat(np.asarray(direct, dtype=complex)[:, None], freqs.size, axis=1)
+    targets = np.unique(np.concatenate([sp.csr_array(reduced.C).indices, sp.csr_array(reduced.F).indices]))
+    if targets.size and freqs.size:
+        order = toward(targets, reduced.E, reduced.A)
+        rhs = (reduced.B @ U)[order] if U.size else np.zeros(order.size, dtype=complex)
+        Y += _response(reduced, order, rhs.astype(complex), s, targets.size)
+    return freqs, {name: Y[i].copy() for i, name in enumerate(desc.outputs)}
+
+
+def _response(reduced: Reduced, order: np.ndarray, rhs: np.ndarray, s: np.ndarray, wanted: int) -> np.ndarray:
+    """(C + sF) X over the unknowns in ``order`` (outputs last), one column per frequency."""
+    C = sp.csr_array(reduced.C)[:, order]
+    F = sp.csr_array(reduced.F)[:, order]
+    n = order.size
+    if n <= _DENSE:
+        X = _dense(reduced, order, rhs, s)
+        return C @ X + (F @ X) * s
+    band = band_of(order, reduced.E, reduced.A)
+    width = max(band.half + 1, wanted)
+    if width > _FRONTAL:
+        X = _pivoted(reduced, order, band, rhs, s, np.arange(s.size))
+        return C @ X + (F @ X) * s
+    last, suspect = eliminate(band, rhs, s, width=width)
+    tail = slice(n - last.shape[0], n)
+    Y = C[:, tail] @ last + (F[:, tail] @ last) * s
+    redo = np.flatnonzero(suspect)
+    if redo.size:
+        X = _pivoted(reduced, order, band, rhs, s, redo)
+        Y[:, redo] = C @ X + (F @ X) * s[redo]
+    return Y
+
+
+def _dense(reduced: Reduced, order: np.ndarray, rhs: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Batched dense solves; X has one column per frequency."""
+    E = sp.csr_array(reduced.E)[order][:, order].toarray()
+    A = sp.csr_array(reduced.A)[order][:, order].toarray()
+    n = order.size
+    X = np.empty((n, s.size), dtype=complex)
+    step = max(1, _BATCH // max(n * n, 1))
+    for k0 in range(0, s.size, step):
+        sk = s[k0 : k0 + step]
+        M = sk[:, None, None] * E[None] - A[None]
+        try:
+            X[:, k0 : k0 + step] = np.linalg.solve(M, np.broadcast_to(rhs, (sk.size, n))[:, :, None])[:, :, 0].T
+        except np.linalg.LinAlgError:
+            X[:, k0 : k0 + step] = _pivoted(reduced, order, None, rhs, sk, np.arange(sk.size))
+    return X
+
+
+def _pivoted(reduced: Reduced, order, band: Banded | None, rhs, s, which) -> np.ndarray:
+    """Full solutions at the frequencies ``s[which]`` by a pivoting LU per frequency."""
+    X = np.empty((order.size, len(which)), dtype=complex)
+    E = sp.csr_array(reduced.E)[order][:, order]
+    A = sp.csr_array(reduced.A)[order][:, order]
+    if band is not None and band.half <= _BANDED:
+        ab_E, ab_A = _lapack_band(band)
+        b = band.half
+        for column, k in enumerate(which):
+            _, _, x, info = lapack.zgbsv(b, b, s[k] * ab_E - ab_A, rhs)
+            if info != 0:
+                raise _singular(reduced, order, s[k] * E - A)
+            X[:, column] = x
+        return X
+    for column, k in enumerate(which):
+        M = sp.csc_array(s[k] * E - A)
+        try:
+            X[:, column] = spla.splu(M).solve(rhs)
+        except RuntimeError:
+            raise _singular(reduced, order, M) from None
+    return X
+
+
+def _lapack_band(band: Banded) -> tuple[np.ndarray, np.ndarray]:
+    """E and A in LAPACK's band layout for ?gbsv (kl = ku = b, with b rows of room for fill)."""
+    b, n = band.half, band.size
+    stores = []
+    for store in (band.E, band.A):
+        ab = np.zeros((3 * b + 1, n))
+        for d in range(-b, b + 1):
+            # entry (i, i + d) goes to ab[2b - d, i + d]
+            if d >= 0:
+                ab[2 * b - d, d:] = store[b + d, : n - d]
+            else:
+                ab[2 * b - d, : n + d] = store[b + d, -d:]
+        stores.append(ab)
+    return stores[0], stores[1]
+
+
+def _singular(reduced: Reduced, order, matrix):
+    names = [reduced.names[i] for i in order]
+    return singular_error(names, undetermined(sp.csr_array(matrix)))

@@ -1,0 +1,103 @@
+"""Which unknowns a singular DC system leaves undetermined, and the error that names them."""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.sparse.csgraph import connected_components
+
+from netlist.diagnostics import CircuitError, error
+
+__all__ = ["equilibrate", "undetermined", "singular_error", "SINGULAR_PIVOT"]
+
+#: a pivot below this, in a matrix whose rows and columns are scaled to unit
+#: largest entry, means the matrix is singular to working precision
+SINGULAR_PIVOT = 1e-13
+
+#: components up to this size get a dense SVD; larger ones inverse iteration
+_DENSE_LIMIT = 400
+
+
+def equilibrate(matrix: sp.csr_array) -> tuple[sp.csc_array, np.ndarray, np.ndarray]:
+    """Row and column scalings r, c with every row and column of diag(r) M diag(c) of largest entry 1.
+
+    An all-zero row or column keeps scale 1 (and stays zero).
+    """
+    magnitude = abs(sp.csr_array(matrix))
+    rows = magnitude.max(axis=1).toarray().ravel()
+    r = np.divide(1.0, rows, out=np.ones_like(rows), where=rows > 0)
+    cols = (sp.diags_array(r) @ magnitude).max(axis=0).toarray().ravel()
+    c = np.divide(1.0, cols, out=np.ones_like(cols), where=cols > 0)
+    scaled = sp.diags_array(r) @ matrix @ sp.diags_array(c)
+    return sp.csc_array(scaled), r, c
+
+
+def undetermined(matrix: sp.csr_array) -> list[np.ndarray]:
+    """Groups of unknowns a singular square matrix leaves free, one group per singular block.
+
+    The pattern of the matrix splits into connected components (its blocks
+    after a symmetric permutation); each singular block's null vector marks
+    the unknowns it leaves undetermined: a node with no DC path to ground,
+    a loop of inductors and voltage sources.
+
+    Returns
+    -------
+    list of ndarray
+        Indices of the undetermined unknowns of each singular block.
+    """
+    scaled, _, _ = equilibrate(matrix)
+    pattern = (abs(scaled) + abs(scaled.T)).tocsr()
+    count, labels = connected_components(pattern, directed=False)
+    groups = []
+    for component in range(count):
+        members = np.flatnonzero(labels == component)
+        block = scaled[members][:, members]
+        vector = _null_vector(block)
+        if vector is not None:
+            weight = np.abs(vector)
+            groups.append(members[weight > 1e-6 * weight.max()])
+    return groups
+
+
+def _null_vector(block: sp.csc_array) -> np.ndarray | None:
+    """A null vector of a scaled block when it is singular, else None."""
+    n = block.shape[0]
+    if n <= _DENSE_LIMIT:
+        _, sigma, vt = np.linalg.svd(block.toarray())
+        return vt[-1] if sigma[-1] <= SINGULAR_PIVOT * max(sigma[0], 1e-300) else None
+    try:
+        lu = spla.splu(sp.csc_array(block))
+        if np.min(np.abs(lu.U.diagonal())) > SINGULAR_PIVOT:
+            return None
+    except RuntimeError:
+        pass
+    shifted = spla.splu(sp.csc_array(block + 1e-9 * sp.eye_array(n)))
+    vector = np.random.default_rng(0).standard_normal(n)
+    for _ in range(3):
+        vector = shifted.solve(vector)
+        vector /= np.linalg.norm(vector)
+    return vector
+
+
+def singular_error(unknowns, groups: list[np.ndarray]) -> CircuitError:
+    """The error naming, for each undetermined group, its floating nodes or undetermined currents."""
+    diagnostics = []
+    for group in groups or [np.arange(len(unknowns))]:
+        names = [unknowns[i] for i in group]
+        nodes = [n[2:-1] for n in names if n.lower().startswith("v(")]
+        currents = [n[2:-1] for n in names if n.lower().startswith("i(")]
+        if nodes:
+            listed = ", ".join(nodes)
+            plural = "s" if len(nodes) > 1 else ""
+            message = f"node{plural} {listed} ha{'ve' if plural else 's'} no DC path to ground (the DC equations are singular)"
+            hint = f"add a resistor to ground, e.g. R_leak {nodes[0]} 0 1G"
+        else:
+            listed = ", ".join(currents)
+            message = (
+                f"the DC current{'s' if len(currents) > 1 else ''} of {listed} "
+                "cannot be determined: a loop of inductors and voltage sources is a short circuit at DC"
+            )
+            hint = f"add a small resistance in series with {currents[0]}, e.g. 1m"
+        diagnostics.append(error(None, message, hint))
+    return CircuitError(*diagnostics)

@@ -1,0 +1,72 @@
+"""AC analysis against closed forms and against a direct sparse solve, on every solver path."""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from netlist.diagnostics import CircuitError
+from solvers import ac, sweep_frequencies
+from tests.solvers.handmade import Network, rlc_ladder
+
+
+def direct(desc, freqs):
+    """(jwE - A) X = B U solved by SuperLU at each frequency: the reference."""
+    rows = []
+    for f in freqs:
+        s = 2j * np.pi * f
+        x = spla.spsolve(sp.csc_array(s * desc.E - desc.A), desc.B @ desc.ac_inputs())
+        rows.append(desc.C @ x + s * (desc.F @ x) + desc.D @ desc.ac_inputs())
+    return np.array(rows).T
+
+
+def test_rc_lowpass_is_1_over_1_plus_jwRC_and_source_current_follows_spice_sign():
+    net = Network().V("V1", "1", "0", ac=1.0).R("1", "2", 1e3).C("2", "0", 1e-6)
+    freqs = np.array([0.0, 1e3 / (2 * np.pi), 1e5])
+    _, y = ac(net.descriptor(["v(2)", "i(V1)"]), freqs)
+    h = 1 / (1 + 2j * np.pi * freqs * 1e-3)
+    np.testing.assert_allclose(y["v(2)"], h, rtol=1e-12)
+    np.testing.assert_allclose(y["i(V1)"], -(1 - h) / 1e3, rtol=1e-12)
+
+
+def test_phases_in_degrees_superpose():
+    # two current sources into 1 ohm: 1 A at 0 deg and 1 A at 90 deg -> 1 + j
+    net = Network().I("I1", "0", "1", ac=1.0).R("1", "0", 1.0)
+    net.I("I2", "0", "1")
+    desc = net.descriptor(["v(1)"])
+    sources = (desc.sources[0], type(desc.sources[1])("I2", "0", "1", ac_magnitude=1.0, ac_phase=90.0))
+    desc = type(desc)(**{**desc.__dict__, "sources": sources})
+    _, y = ac(desc, [1.0])
+    np.testing.assert_allclose(y["v(1)"], [1 + 1j], atol=1e-15)
+
+
+def test_series_rlc_resonance_peaks_at_1_over_2pi_sqrt_LC():
+    net = Network().V("V1", "1", "0", ac=1.0).R("1", "2", 10.0).L("L1", "2", "3", 1e-3).C("3", "0", 1e-6)
+    f0 = 1 / (2 * np.pi * np.sqrt(1e-3 * 1e-6))
+    _, y = ac(net.descriptor(["i(L1)"]), [f0])
+    np.testing.assert_allclose(y["i(L1)"], [0.1], rtol=1e-9)
+
+
+@pytest.mark.parametrize("sections", [3, 30, 400])
+def test_ladders_agree_with_a_direct_solve_on_the_dense_and_banded_paths(sections):
+    desc = rlc_ladder(sections).descriptor([f"v(n{sections})", "v(n1)", "i(L0)"])
+    freqs = sweep_frequencies("dec", 10, 1e3, 1e8)
+    _, y = ac(desc, freqs)
+    reference = direct(desc, freqs)
+    for row, name in enumerate(desc.outputs):
+        np.testing.assert_allclose(y[name], reference[row], rtol=1e-8, atol=1e-12 * np.abs(reference[row]).max())
+
+
+def test_the_tridiagonal_path_for_one_far_output_agrees_with_a_direct_solve():
+    desc = rlc_ladder(2000).descriptor(["v(n2000)"])
+    freqs = sweep_frequencies("dec", 5, 1e3, 1e8)
+    _, y = ac(desc, freqs)
+    reference = direct(desc, freqs)[0]
+    np.testing.assert_allclose(y["v(n2000)"], reference, rtol=1e-8, atol=1e-12 * np.abs(reference).max())
+
+
+def test_a_node_fed_only_by_a_current_source_is_named():
+    net = Network().V("V1", "1", "0", ac=1.0).R("1", "0", 1.0).I("I1", "0", "2", ac=1.0).I("I2", "2", "0")
+    with pytest.raises(CircuitError) as caught:
+        ac(net.descriptor(["v(2)"]), [1e3])
+    assert "node 2" in caught.value.diagnostics[0].message
