@@ -223,6 +223,7 @@ def compile_model(circuit: Circuit, outputs: Sequence[str | Signal] | None = Non
         title=circuit.title,
         notes=notes,
         diagnostics=reduced.diagnostics + warnings,
+        circuit=circuit,
         descriptor=descriptor,
         state_map=sp.csr_array(candidates.P[list(real.selected)]),
     )

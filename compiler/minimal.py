@@ -71,12 +71,19 @@ def _split(M: np.ndarray, threshold: float) -> tuple[np.ndarray, np.ndarray]:
     return U[:, : int(np.count_nonzero(s > threshold))], s
 
 
-def staircase(A: np.ndarray, B: np.ndarray, *, rtol: float = 1e-10) -> Staircase:
-    """The controllable staircase of (A, B) with its rank decisions (see the module docstring)."""
+def staircase(A: np.ndarray, B: np.ndarray, *, rtol: float = 1e-10, scale: tuple[float, float] | None = None) -> Staircase:
+    """The controllable staircase of (A, B) with its rank decisions (see the module docstring).
+
+    ``scale`` = (||A||, ||B||) of the model that (A, B) was projected from:
+    the thresholds then use the larger of those and the norms of (A, B), so
+    a direction that is rounding noise of the original model stays noise.
+    """
     A, B = np.asarray(A, float), np.asarray(B, float)
     n = A.shape[0]
     scale_b = float(np.linalg.norm(B)) if B.size else 0.0
     scale_a = float(np.linalg.norm(A)) if A.size else 0.0
+    if scale is not None and scale_b > 0:
+        scale_a, scale_b = max(scale_a, scale[0]), max(scale_b, scale[1])
     first, later = rtol * scale_b, rtol * max(scale_a, scale_b)
     if n == 0 or scale_b == 0:
         return Staircase(np.zeros((n, 0)), (), first, later, np.inf, 0.0)
@@ -140,7 +147,8 @@ def _minimal(A, B, C, rtol):
     Ab, Bb, Cb, scale = _balance(A, B, C)
     Qc = controllable_basis(Ab, Bb, rtol=rtol)
     A1, B1, C1 = Qc.T @ Ab @ Qc, Qc.T @ Bb, Cb @ Qc
-    Qo = observable_basis(A1, C1, rtol=rtol)
+    norms = (float(np.linalg.norm(Ab)) if Ab.size else 0.0, float(np.linalg.norm(Cb)) if Cb.size else 0.0)
+    Qo = staircase(A1.T, C1.T, rtol=rtol, scale=norms).basis  # C's noise in the controllable part stays noise
     Q = Qc @ Qo
     V, W = scale[:, None] * Q, Q / scale[:, None]
     return Qo.T @ A1 @ Qo, Qo.T @ B1, C1 @ Qo, V, W

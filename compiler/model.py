@@ -61,6 +61,7 @@ class StateSpace:
     title : the netlist's title
     notes : remarks about the model worth showing to its reader
     diagnostics : warnings the compilation gave (``netlist.Diagnostic``)
+    circuit : the flattened ``netlist.Circuit`` the model was compiled from, or None
     descriptor : the MNA ``Descriptor`` the model was reduced from, or None
     state_map : (n, N) sparse matrix giving the physical states from the MNA
         unknowns, z = state_map @ x (so x~ = z - input_shift u), or None
@@ -84,6 +85,7 @@ class StateSpace:
         title: str = "",
         notes=(),
         diagnostics=(),
+        circuit=None,
         descriptor=None,
         state_map=None,
     ):
@@ -103,6 +105,7 @@ class StateSpace:
         self.title = title
         self.notes = tuple(notes)
         self.diagnostics = tuple(diagnostics)
+        self.circuit = circuit
         self.descriptor = descriptor
         self.state_map = state_map
 

@@ -36,7 +36,6 @@ from netlist.diagnostics import CircuitError
 
 from .minimal import staircase
 from .model import StateSpace
-from .transfer import group_roots
 
 __all__ = [
     "FORMS",
@@ -50,6 +49,7 @@ __all__ = [
     "canonical_form",
     "dual",
     "similarity",
+    "transfer_coefficients",
 ]
 
 #: the canonical forms of a transfer function
@@ -69,6 +69,14 @@ def _complex_text(z: complex) -> str:
     if z.imag == 0:
         return _fmt(z.real)
     return f"{_fmt(z.real)} {'+' if z.imag > 0 else '-'} {_fmt(abs(z.imag))}j"
+
+
+def _term(value: float, name: str) -> str:
+    """`` + 2 q2``, `` - 3 x``, or nothing for a zero coefficient."""
+    if value == 0:
+        return ""
+    magnitude = "" if _fmt(abs(value)) == "1" else _fmt(abs(value)) + " "
+    return f" {'-' if value < 0 else '+'} {magnitude}{name}"
 
 
 def coefficients(num: Sequence[float], den: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
@@ -109,6 +117,48 @@ def polynomial(roots, gain: float = 1.0, *, rtol: float = 1e-12) -> np.ndarray:
     bound = abs(gain) * np.real(np.poly(-np.abs(roots))) if roots.size else np.array([abs(gain)])
     coefficients_[np.abs(coefficients_) <= rtol * bound] = 0.0
     return coefficients_ + 0.0
+
+
+def transfer_coefficients(A, b, c, d: float = 0.0, *, rtol: float = 1e-10) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(num, den, poles) of c (sI - A)^-1 b + d in lowest terms, from a minimal realization.
+
+    den = prod(s - p) over the eigenvalues p of the minimal (balanced,
+    orthogonal-staircase) realization; N̄ = den * (c (sI - A)^-1 b) is
+    interpolated at r points rho e^(j theta_k) evenly spaced on a circle
+    whose radius rho is the size of the poles, where the interpolation is a
+    discrete Fourier transform and so perfectly conditioned; num = d den + N̄.
+    No zeros are computed and no evaluation point lies far out where a
+    rounding-level d would dominate.
+    """
+    from .minimal import minimal_realization
+
+    A = np.asarray(A, dtype=float)
+    n = A.shape[0]
+    b, c = np.asarray(b, dtype=float).reshape(n, 1), np.asarray(c, dtype=float).reshape(1, n)
+    Am, bm, cm = minimal_realization(A, b, c, rtol=rtol)
+    r = Am.shape[0]
+    poles = np.linalg.eigvals(Am) if r else np.zeros(0, complex)
+    den = polynomial(poles)
+    if r == 0:
+        return np.array([float(d)]), den, poles
+    sizes = np.abs(poles)[np.abs(poles) > 0]
+    rho = float(np.exp(np.mean(np.log(sizes)))) if sizes.size else 1.0
+    ring = 2 * np.pi * np.arange(r) / r
+
+    def clearance(theta: float) -> float:
+        return float(np.min(np.abs(rho * np.exp(1j * (theta + ring))[:, None] - poles[None, :])))
+
+    theta = max(np.linspace(0.0, 2 * np.pi / r, 7, endpoint=False) + 0.1, key=clearance)
+    w = np.exp(1j * (theta + ring))
+    eye = np.eye(r)
+    values = np.array(
+        [np.prod(rho * wk - poles) * (cm @ np.linalg.solve(rho * wk * eye - Am, bm.astype(complex))).item() for wk in w]
+    )
+    # values[k] = sum_j beta_j rho^j w_k^j  =>  beta_j rho^j = mean_k values[k] w_k^-j
+    scaled = np.array([np.mean(values * w ** (-j)) for j in range(r)])
+    nbar = (scaled / rho ** np.arange(r)).real[::-1]  # descending, degree r - 1
+    num = float(d) * den + np.concatenate([[0.0], nbar])
+    return num + 0.0, den, poles
 
 
 def _direct(num: np.ndarray, den: np.ndarray) -> tuple[float, np.ndarray]:
@@ -192,8 +242,8 @@ def observable_form(num, den, *, input: str = "x", output: str = "y", title: str
     if n:
         last = f"q{n}"
         definitions = [
-            f"q{k} = d/dt q{k + 1} + {_fmt(a[k])} {last} - {_fmt(nbar[k])} {input}" for k in range(1, n)
-        ] + [f"{last} = {output} - {_fmt(d)} {input}"]
+            f"q{k} = d/dt q{k + 1}{_term(a[k], last)}{_term(-nbar[k], input)}" for k in range(1, n)
+        ] + [f"{last} = {output}{_term(-d, input)}"]
     return _model(
         _companion(den).T, nbar, c, d, form="observable", input=input, output=output, title=title,
         definitions=definitions,
@@ -226,21 +276,71 @@ def _divide_series(series: np.ndarray, a: complex) -> np.ndarray:
     return out
 
 
+def _clusters(values: np.ndarray, rtol: float) -> list[np.ndarray]:
+    """Single-linkage clusters of ``values``: members closer than ``rtol`` (relative) are joined."""
+    floor = 1e-12 * max(np.abs(values).max(initial=0.0), 1e-300)
+    parent = list(range(values.size))
+
+    def root(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i in range(values.size):
+        for j in range(i + 1, values.size):
+            if abs(values[i] - values[j]) <= rtol * max(abs(values[i]), abs(values[j])) + floor:
+                parent[root(i)] = root(j)
+    groups: dict[int, list[complex]] = {}
+    for i in range(values.size):
+        groups.setdefault(root(i), []).append(values[i])
+    return [np.array(g, dtype=complex) for g in groups.values()]
+
+
+def _is_multiple(den: np.ndarray, point: complex, multiplicity: int, *, rtol: float = 1e-10) -> bool:
+    """True when den and its first multiplicity - 1 derivatives vanish at ``point`` to rounding.
+
+    Each Taylor coefficient is compared with the same coefficient of the
+    polynomial with |coefficients| at |point|, which bounds its rounding.
+    """
+    taylor = _taylor(den, point, multiplicity)
+    bound = _taylor(np.abs(den), abs(point), multiplicity).real
+    return bool(np.all(np.abs(taylor) <= rtol * np.maximum(bound, 1e-300)))
+
+
+def _multiplicities(den: np.ndarray, values: np.ndarray, rtol: float = 1e-2) -> list[tuple[complex, int]]:
+    """Roots with multiplicities: a cluster is one multiple root when den says so, else it splits finer."""
+    out = []
+    for members in _clusters(values, rtol):
+        if members.size == 1:
+            out.append((complex(members[0]), 1))
+        elif _is_multiple(den, complex(np.mean(members)), members.size):
+            out.append((complex(np.mean(members)), members.size))
+        elif rtol > 1e-9:
+            out += _multiplicities(den, members, rtol / 10)
+        else:
+            out += [(complex(v), 1) for v in members]
+    return out
+
+
 def _pole_groups(den: np.ndarray, poles) -> list[tuple[complex, int]]:
-    """(pole, multiplicity) with real poles exactly real and complex ones as exact conjugate pairs."""
+    """(pole, multiplicity) with real poles exactly real and complex ones as exact conjugate pairs.
+
+    Rounding splits a root of multiplicity m by about eps^(1/m) (1e-5 for a
+    triple root), so nearby roots are first gathered loosely and kept as one
+    multiple root only when den and its derivatives vanish there.
+    """
     values = np.roots(den) if poles is None else np.asarray(poles, dtype=complex)
     groups = []
-    for value, k in group_roots(values):
-        scale = max(abs(value), 1e-300)
-        if abs(value.imag) <= 1e-9 * scale:
+    for value, k in _multiplicities(den, values):
+        if abs(value.imag) <= 1e-9 * max(abs(value), 1e-300):
             value = complex(value.real, 0.0)
         groups.append((value, k))
-    upper = [(v, k) for v, k in groups if v.imag > 0]
+    upper = sorted(((v, k) for v, k in groups if v.imag > 0), key=lambda g: (g[0].real, g[0].imag))
     lower = sorted(((v, k) for v, k in groups if v.imag < 0), key=lambda g: (g[0].real, -g[0].imag))
-    if len(upper) != len(lower) or any(k != kl for (_, k), (_, kl) in zip(sorted(upper, key=lambda g: (g[0].real, g[0].imag)), lower)):
+    if len(upper) != len(lower) or any(k != kl for (_, k), (_, kl) in zip(upper, lower)):
         raise CircuitError.at(None, "the poles do not come in conjugate pairs: the coefficients are not real")
     real = sorted((g for g in groups if g[0].imag == 0), key=lambda g: g[0].real)
-    upper = sorted(upper, key=lambda g: (g[0].real, g[0].imag))
     return real + upper
 
 
@@ -260,8 +360,10 @@ def jordan_form(num, den, *, poles=None, input: str = "x", output: str = "y", ti
     """The modal (Jordan) form of num/den: real poles, real 2x2 blocks, lower Jordan blocks (module docstring).
 
     ``poles`` may give the roots of ``den`` when they are known more
-    accurately than ``numpy.roots`` finds them (from a model's eigenvalues);
-    roots closer than 1e-5 (relative) are one multiple pole.
+    accurately than ``numpy.roots`` finds them (from a model's eigenvalues).
+    Nearby roots are one multiple pole when den and its derivatives vanish at
+    their mean to 1e-10 relative (``_is_multiple``): rounding splits a triple
+    root by about 1e-5.
 
     Examples
     --------
@@ -293,9 +395,11 @@ def jordan_form(num, den, *, poles=None, input: str = "x", output: str = "y", ti
                     A[i + k, i + k - 1] = 1.0
                 b[i + k] = r[m - k - 1].real
             c[i + m - 1] = 1.0
-            chain = " -> ".join(f"q{i + k + 1}" for k in range(m))
-            mode = f"e^({_fmt(pole.real)} t)"
-            definitions += [f"q{i + k + 1}: mode {mode} of the pole {_fmt(pole.real)}" + (f", Jordan chain {chain}" if m > 1 else "") for k in range(m)]
+            label = f"the pole {_fmt(pole.real)}"
+            if m > 1:
+                definitions += [f"q{i + k + 1}: Jordan chain of {label} (x{m}), link {k + 1} of {m}" for k in range(m)]
+            else:
+                definitions.append(f"q{i + 1}: the mode e^({_fmt(pole.real)} t) of {label}")
             i += m
         else:
             sigma, omega = pole.real, pole.imag
@@ -308,12 +412,11 @@ def jordan_form(num, den, *, poles=None, input: str = "x", output: str = "y", ti
                 rk = r[m - k - 1]
                 b[j : j + 2] = rk.real, rk.imag
             c[i + 2 * m - 2] = 2.0
+            label = f"the poles {_fmt(sigma)} ± {_fmt(omega)}j" + (f" (x{m})" if m > 1 else "")
             for k in range(m):
                 j = i + 2 * k + 1
-                definitions += [
-                    f"q{j}: real part of the mode of the poles {_fmt(sigma)} ± {_fmt(omega)}j",
-                    f"q{j + 1}: imaginary part of the mode of the poles {_fmt(sigma)} ± {_fmt(omega)}j",
-                ]
+                link = f", link {k + 1} of {m}" if m > 1 else ""
+                definitions += [f"q{j}: real part of the mode of {label}{link}", f"q{j + 1}: imaginary part{link}"]
             i += 2 * m
     notes = [f"repeated poles {', '.join(repeated)}: lower Jordan blocks, c = [0 ... 0 1] on each"] if repeated else []
     return _model(A, b, c, d, form=form, input=input, output=output, title=title, definitions=definitions, notes=notes)

@@ -138,12 +138,13 @@ def reduce_pencil(E, A, B, *, rtol):
     return V, X, _combine((inverse, A)), [_combine((inverse, h)) for h in H], margin
 
 
-def _denoise(basis: np.ndarray, *, rtol: float = 1e-14) -> np.ndarray:
-    """An orthonormal basis with its rounding-level entries set to zero, so that
-    structural zeros (a current fixed by a source) stay exactly zero downstream."""
-    basis = basis.copy()
-    basis[np.abs(basis) <= rtol] = 0.0
-    return basis
+def _denoise(matrix: np.ndarray, *, rtol: float = 1e-14) -> np.ndarray:
+    """``matrix`` (a basis or a pseudo-inverse from an SVD) with its rounding-level entries,
+    relative to its largest, set to zero: structural zeros (a current fixed by a source, a
+    node the constraint does not touch) then stay exactly zero downstream."""
+    matrix = matrix.copy()
+    matrix[np.abs(matrix) <= rtol * np.abs(matrix).max(initial=0.0)] = 0.0
+    return matrix
 
 
 def _particular_solver(G2, W, s2, Zt, *, Zt_kernel, rtol):
@@ -155,7 +156,7 @@ def _particular_solver(G2, W, s2, Zt, *, Zt_kernel, rtol):
     the rank tolerance are dropped so that structural zeros stay exact.
     """
     r = G2.shape[0]
-    general = (Zt[:r].T / s2) @ W.T
+    general = _denoise((Zt[:r].T / s2) @ W.T)
     Y = G2 @ Zt_kernel
     if Y.size:
         Wy, sy, Zy = la.svd(Y, full_matrices=False)
@@ -163,7 +164,7 @@ def _particular_solver(G2, W, s2, Zt, *, Zt_kernel, rtol):
         Wy, sy, Zy = Wy[:, :ry], sy[:ry], Zy[:ry]
     else:
         Wy, sy, Zy = np.zeros((r, 0)), np.zeros(0), np.zeros((0, 0))
-    inside = Zt_kernel @ ((Zy.T / sy) @ Wy.T) if sy.size else np.zeros((G2.shape[1], r))
+    inside = _denoise(Zt_kernel @ ((Zy.T / sy) @ Wy.T)) if sy.size else np.zeros((G2.shape[1], r))
 
     def solve(h):
         reached = Wy @ (Wy.T @ h)

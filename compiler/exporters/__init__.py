@@ -31,12 +31,19 @@ from .mat import model_mat
 from .matlab import descriptor_matlab, model_matlab
 from .modelica import model_modelica
 from .npz import model_npz
+from .spice import circuit_spice
 
 __all__ = ["EXPORTERS", "DESCRIPTOR_EXPORTERS", "export", "export_descriptor"]
 
 
 def _json(model) -> str:
     return json.dumps(model.to_json(), indent=2) + "\n"
+
+
+def _spice(model) -> str:
+    if model.circuit is None:
+        raise ValueError("this model was not compiled from a circuit, so it has no netlist to write")
+    return circuit_spice(model.circuit)
 
 
 def _descriptor_json(descriptor) -> str:
@@ -51,6 +58,7 @@ EXPORTERS: dict[str, tuple[Callable, bool]] = {
     "matlab": (model_matlab, False),
     "modelica": (model_modelica, False),
     "latex": (model_latex, False),
+    "spice": (_spice, False),
 }
 
 #: format name -> (exporter of a Descriptor, writes bytes)

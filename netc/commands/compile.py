@@ -71,13 +71,15 @@ def run(args, out) -> int:
 
     circuit = load_circuit(args)
     if args.form == "descriptor":
+        from compiler.exporters import DESCRIPTOR_EXPORTERS, export_descriptor
+
         descriptor = netc.descriptor(circuit, outputs=args.output)
-        if args.format == "json":
-            write_json(descriptor.to_json(), out)
-        elif args.format == "text":
+        if args.format == "text":
             out.write(descriptor_text(descriptor))
+        elif args.format in DESCRIPTOR_EXPORTERS:
+            _write(export_descriptor(descriptor, args.format), args, out)
         else:
-            raise UsageError("--form descriptor is written as text or json")
+            raise UsageError(f"--form descriptor is written as text, {', '.join(DESCRIPTOR_EXPORTERS)}")
         return 0
     model = netc.compile(circuit, outputs=args.output)
     report_warnings(model.diagnostics)
