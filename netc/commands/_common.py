@@ -10,6 +10,8 @@ __all__ = [
     "add_netlist_argument",
     "add_format_argument",
     "add_output_argument",
+    "add_plot_argument",
+    "plot",
     "load_circuit",
     "write_json",
     "report_warnings",
@@ -37,6 +39,22 @@ def add_output_argument(parser) -> None:
         help='a signal: v(NODE), v(NODE1,NODE2) or i(ELEMENT); repeat for more '
         "(default: the netlist's .print/.probe/.save, else every node voltage)",
     )
+
+
+def add_plot_argument(parser, what: str) -> None:
+    parser.add_argument("--plot", metavar="FILE", help=f"also draw {what} into FILE (.png or .svg; needs matplotlib)")
+
+
+def plot(function, *args, title=None) -> None:
+    """Draw with one of ``netc.plots``; a bad file name or a missing matplotlib is misuse (exit 2)."""
+    from netc.cli import UsageError
+
+    try:
+        function(*args, title=title)
+    except ModuleNotFoundError as exc:
+        raise UsageError(f"--plot needs matplotlib: pip install 'netc[plot]' ({exc})") from None
+    except (ValueError, OSError) as exc:
+        raise UsageError(f"--plot: {exc}") from None
 
 
 def report_warnings(diagnostics) -> None:

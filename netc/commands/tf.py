@@ -6,7 +6,9 @@ from netc.commands._common import (
     add_format_argument,
     add_netlist_argument,
     add_output_argument,
+    add_plot_argument,
     load_circuit,
+    plot,
     report_warnings,
     write_json,
 )
@@ -18,6 +20,7 @@ EXAMPLES = [
     "netc tf samples/course_series_rlc_ic_vc.cir",
     'netc tf samples/opamp_sallen_key_lowpass.cir --input V1 --output "v(out)"',
     "netc tf samples/course_critically_damped_rlc.cir --format json",
+    "netc tf samples/opamp_mfb_bandpass.cir --plot poles.png",
 ]
 
 
@@ -26,6 +29,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--input", action="append", metavar="SRC", help="an independent source (default: all); repeat for more")
     add_output_argument(parser)
     add_format_argument(parser)
+    add_plot_argument(parser, "a pole-zero map")
 
 
 def run(args, out) -> int:
@@ -36,6 +40,10 @@ def run(args, out) -> int:
     functions = netc.transfer_functions(circuit, inputs=args.input, outputs=args.output)
     if functions:
         report_warnings(functions[0].diagnostics)
+    if args.plot:
+        from netc.plots import pole_zero_map
+
+        plot(pole_zero_map, functions, args.plot, title=circuit.title)
     if args.format == "json":
         write_json({"transfer_functions": [h.to_json() for h in functions]}, out)
     else:
