@@ -46,6 +46,7 @@ _KINDS = {
     "h": (5, CCVS, "transresistance", "resistance"),
     "k": (4, MutualInductance, "coupling", "ratio"),
 }
+_KINDS.update({letter.upper(): kind for letter, kind in _KINDS.items()})
 
 
 def fast_element(card: Card) -> ElementCard | None:
@@ -54,7 +55,7 @@ def fast_element(card: Card) -> ElementCard | None:
     if match is None:
         return None
     head, body, number, mantissa, scale = match.groups()
-    count, cls, field, quantity = _KINDS[head[0].lower()]
+    count, cls, field, quantity = _KINDS[head[0]]
     words = body.split()
     if len(words) != count - 2:
         return None
@@ -71,7 +72,7 @@ def fast_element(card: Card) -> ElementCard | None:
     if "opamp" in low and "opamp" in low.split() or "params:" in low:
         return None
     fields = ((field, value),)
-    where = (card.file, card.line, card.column)
+    where = card[1:4]  # file, line, column
     if count == 5:
         return ElementCard(cls.kind, head, (words[0], words[1]), fields, (("control", words[2]),), where)
     if cls is MutualInductance:

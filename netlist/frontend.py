@@ -40,30 +40,29 @@ def _stop_on_errors(diagnostics: list[Diagnostic], cls: type[NetlistError] = Net
 
 
 def _records(cards, diagnostics: list[Diagnostic], limits: Limits) -> list:
-    records = []
-    elements = failures = 0
+    """The record of every card: `fast_element` where it answers, the grammar elsewhere."""
+    records = [fast_element(card) for card in cards]
+    failures = 0
     limited = False
-    for card in cards:
+    for index in [k for k, record in enumerate(records) if record is None]:
+        card = cards[index]
         try:
-            record = fast_element(card) or parse_card(card, diagnostics, limits=limits)
+            records[index] = parse_card(card, diagnostics, limits=limits)
         except LimitError as exc:
             diagnostics.extend(exc.diagnostics)
             limited = True
-            continue
         except NetlistError as exc:
             diagnostics.extend(exc.diagnostics)
             failures += 1
             if failures >= _MAX_ERRORS:
                 raise NetlistError(*diagnostics, error(card.span, f"{_MAX_ERRORS} cards with errors; stopping here")) from None
-            continue
-        if record is None:
-            continue
-        if type(record) is ElementCard:
-            elements += 1
-            if elements > limits.max_elements:
-                raise LimitError(*diagnostics, error(card.span, f"more than {limits.max_elements} elements"))
-        records.append(record)
     _stop_on_errors(diagnostics, LimitError if limited else NetlistError)
+    records = [record for record in records if record is not None]
+    if len(records) > limits.max_elements:
+        elements = [k for k, record in enumerate(records) if type(record) is ElementCard]
+        if len(elements) > limits.max_elements:
+            extra = records[elements[limits.max_elements]]
+            raise LimitError(*diagnostics, error(extra.span, f"more than {limits.max_elements} elements"))
     return records
 
 

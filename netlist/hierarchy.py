@@ -78,7 +78,7 @@ def build_hierarchy(records: list[Record], diagnostics: list[Diagnostic]):
     global_nodes = set(GROUND_NAMES)
     for record in records:
         level = stack[-1]
-        if isinstance(record, ElementCard):
+        if type(record) is ElementCard:
             level.body.append(record)
         elif isinstance(record, ParamCard):
             _add_params(level, record.params, diagnostics)

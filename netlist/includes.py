@@ -22,6 +22,7 @@ from .records import IncludeCard, LibCard
 __all__ = ["expand_includes"]
 
 ParseCard = Callable[[Card, list], object]
+_SPLICED = {".include", ".inc", ".lib", ".endl"}
 
 
 def _word(card: Card) -> str:
@@ -166,6 +167,8 @@ def expand_includes(
     LimitError
         When includes nest deeper than ``limits.max_include_depth``.
     """
+    if not any(card.text[0] == "." and _word(card) in _SPLICED for card in cards):
+        return cards
     out: list[Card] = []
     root = os.path.realpath(file) if not file.startswith("<") else file
     _Expander(diagnostics, limits, sandbox, parse).expand(cards, file, (((root, None), None),), out)

@@ -121,7 +121,7 @@ def split_cards(
         line = lines[number]
         if len(line) > max_line:
             raise LimitError(*diagnostics, error(Span(file, number + 1, 1), f"line longer than {max_line} characters"))
-        if not line.isascii() or not line.isprintable():
+        if not line.isprintable():  # tabs, control characters, any white space but ' '
             line = _clean(line)
         stripped = line.lstrip()
         if not stripped or stripped[0] == "*":

@@ -14,6 +14,7 @@ from .elements import CCCS, CCVS, Element, Inductor, MutualInductance, VoltageSo
 
 __all__ = ["check_references"]
 
+_REFERRING = {CCCS, CCVS, MutualInductance}
 _KIND_NAMES = {
     "resistor": "a resistor", "capacitor": "a capacitor", "inductor": "an inductor", "mutual": "a coupling",
     "vsource": "a voltage source", "isource": "a current source", "vcvs": "an E source", "vccs": "a G source",
@@ -36,16 +37,18 @@ def check_references(elements: list[Element], diagnostics: list[Diagnostic]) -> 
     F or H whose control is not a voltage source, a K that does not couple
     two different inductors or whose coupling factor exceeds 1 in size.
     """
-    by_name: dict[str, Element] = {}
+    names = [element.name.lower() for element in elements]
+    by_name: dict[str, Element] = dict(zip(reversed(names), reversed(elements)))  # the first of a name wins
     seen: set = set()
-    for element in elements:
-        key = element.name.lower()
-        first = by_name.setdefault(key, element)
-        if first is not element:
-            _report(diagnostics, seen, element, f"{element.name}: the name is already used (at {first.span})",
-                    "element names must be unique, in any case")  # fmt: skip
+    if len(by_name) != len(elements):
+        for key, element in zip(names, elements):
+            first = by_name[key]
+            if first is not element:
+                _report(diagnostics, seen, element, f"{element.name}: the name is already used (at {first.span})",
+                        "element names must be unique, in any case")  # fmt: skip
     result = elements
-    for index, element in enumerate(elements):
+    for index in [k for k, element in enumerate(elements) if type(element) in _REFERRING]:
+        element = elements[index]
         if isinstance(element, (CCCS, CCVS)):
             target = by_name.get(element.control.lower())
             if not isinstance(target, VoltageSource):

@@ -74,7 +74,7 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
             raise too_deep(chain)
         count = depth = 0
         for card in level.body:
-            if card.cls is not SubcircuitCall:
+            if card.kind != "subckt":
                 count += 1
                 continue
             name = dict(card.fields)["subckt"]
