@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import gc
 from collections import Counter
 
 from netc.commands._common import add_format_argument, add_netlist_argument, load_circuit, write_json
@@ -100,6 +101,18 @@ def summary(circuit) -> str:
 
 
 def run(args, out) -> int:
+    # A big netlist makes millions of objects that all live on; the garbage
+    # collector's default thresholds walk them again and again. The command
+    # (not the library) collects less often while it runs.
+    previous = gc.get_threshold()
+    gc.set_threshold(100_000, 20, 20)
+    try:
+        return _report(args, out)
+    finally:
+        gc.set_threshold(*previous)
+
+
+def _report(args, out) -> int:
     circuit = load_circuit(args)
     if args.format == "json":
         write_json(
