@@ -125,7 +125,6 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
         file=filename,
         **fields,
     )
-    _stop_on_errors(diagnostics)
     diagnostics.extend(check_topology(circuit))
     _stop_on_errors(diagnostics)
     return dataclasses.replace(circuit, diagnostics=tuple(diagnostics)) if diagnostics else circuit

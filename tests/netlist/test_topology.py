@@ -135,3 +135,8 @@ def test_long_node_lists_are_shortened():
     chain = "".join(f"R{k} n{k} n{k + 1} 1\n" for k in range(20))
     [(_, message)] = errors("V1 1 0 1\nR0 1 0 1\n" + chain.replace("R0 ", "Ra "))
     assert message.startswith("nodes n0, n1, n2") and "and 13 more" in message
+
+
+def test_reference_and_topology_errors_are_reported_together():
+    found = errors("V1 1 0 1\nV2 1 0 2\nR1 1 0 1\nF1 2 0 R1 2\nR2 2 0 1\n")
+    assert [line for line, _ in found] == [5, 3]
