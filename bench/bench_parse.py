@@ -14,6 +14,13 @@ Then, in this process, the cost per card of the two ways a card is read:
 `netlist.fastpath` (plain cards) and the lark grammar with its Transformer
 (every other card); the grammar's cost per card is what would make a
 flat netlist of plain cards slow without the fast path.
+
+Why a fast path: measured while designing the front end on this machine,
+lark (LALR, contextual lexer) takes about 85 us per card parsed one card at
+a time and about 100 us per card (69 us without positions) when the whole
+file is one parse with a file-level rule: either way a 10^5-card netlist
+costs 8 to 10 s in lark alone. Per-card parsing was kept (errors stay
+per card, several per run) and plain cards skip lark.
 """
 
 from __future__ import annotations
