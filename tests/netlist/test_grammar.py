@@ -134,11 +134,13 @@ def test_directives_netc_does_not_run_are_warned_and_ignored(card):
     assert (warning.span.line, warning.span.column) == (4, 1) and "ignored" in warning.message
 
 
-def test_a_flood_of_bad_cards_stops_after_a_hundred_errors():
-    import time
+def test_a_flood_of_bad_cards_stops_after_a_hundred_errors(monkeypatch):
+    import netlist.frontend
 
-    start = time.process_time()  # CPU time: a busy machine must not fail the test
+    parsed = []
+    real = netlist.frontend.parse_card
+    monkeypatch.setattr(netlist.frontend, "parse_card", lambda *a, **k: parsed.append(1) or real(*a, **k))
     with pytest.raises(netc.NetlistError) as caught:
         netc.parse("t\n" + "R1 1 {\n" * 20000)
-    assert time.process_time() - start < 10
     assert len(caught.value.errors) == 101 and "stopping" in caught.value.errors[-1].message
+    assert len(parsed) <= 101  # it stops reading, it does not grind through all 20000 cards

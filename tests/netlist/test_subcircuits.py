@@ -1,6 +1,5 @@
 """Subcircuits: hierarchical names, parameters with ngspice's scoping, and every way a hierarchy can be wrong."""
 
-import time
 
 import pytest
 
@@ -158,16 +157,20 @@ def test_subcircuit_instantiating_itself_is_an_error():
     assert line == 4 and "(a -> a)" in message
 
 
-def test_exponential_expansion_is_refused_before_expanding():
+def test_exponential_expansion_is_refused_before_expanding(monkeypatch):
+    import netlist.frontend
+
+    def never(*args, **kwargs):
+        raise AssertionError("the hierarchy was expanded")
+
+    monkeypatch.setattr(netlist.frontend, "flatten", never)  # the count must stop it before flattening
     levels = ["t", ".subckt l0 a\nR1 a 0 1\n.ends"]
     for level in range(1, 11):
         calls = "\n".join(f"X{k} a l{level - 1}" for k in range(10))
         levels.append(f".subckt l{level} a\n{calls}\n.ends")
     levels.append("V1 1 0 1\nX1 1 l10\n")
-    start = time.process_time()  # CPU time: a busy machine must not fail the test
     with pytest.raises(LimitError) as caught:
         netc.parse("\n".join(levels))
-    assert time.process_time() - start < 1.0
     assert "more than 5000000 elements" in caught.value.errors[0].message
 
 
