@@ -94,7 +94,15 @@ def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     # A command builds many small objects and frees them at exit: collecting
     # rarely saves about a third of the time on large netlists.
+    thresholds = gc.get_threshold()
     gc.set_threshold(200_000, 50, 100)
+    try:
+        return _main(argv)
+    finally:
+        gc.set_threshold(*thresholds)
+
+
+def _main(argv: list[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     out = io.StringIO()
