@@ -20,6 +20,11 @@ __all__ = [
 
 def add_netlist_argument(parser) -> None:
     parser.add_argument("netlist", metavar="FILE", help="netlist path, or - for standard input")
+    parser.add_argument(
+        "--sandbox",
+        metavar="DIR",
+        help=".include and .lib may read only files inside DIR (refused at the include card otherwise)",
+    )
 
 
 def add_format_argument(parser, choices=("text", "json")) -> None:
@@ -68,6 +73,7 @@ def load_circuit(args, **options):
     """Read the netlist named by ``args.netlist`` (``-`` for standard input); warnings go to stderr."""
     import netc
 
+    options.setdefault("sandbox", getattr(args, "sandbox", None))
     if args.netlist == "-":
         circuit = netc.parse(sys.stdin.read(), filename="<stdin>", **options)
     else:
