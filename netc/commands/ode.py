@@ -1,0 +1,39 @@
+"""``netc ode FILE``: the differential equation Q(D) y = P(D) x of one output and one input, with y's values at 0-."""
+
+from __future__ import annotations
+
+from netc.commands._common import add_format_argument, add_netlist_argument, load_circuit, report_warnings, write_json
+
+__all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
+
+SUMMARY = "the input-output differential equation Q(D) y = P(D) x, its initial values y(0-), y'(0-), ... and cancellations"
+EXAMPLES = [
+    "netc ode samples/course_series_rlc_ic_vc.cir",
+    "netc ode samples/course_series_rlc_ic_current.cir --format json",
+    'netc ode samples/s1_ex1_11_rrlc_cancellation.cir --input V1 --output "i(R2)"',
+    'netc ode samples/degenerate_cap_across_source.cir --output "i(C1)"   # improper: deg P > deg Q',
+]
+
+
+def add_arguments(parser) -> None:
+    add_netlist_argument(parser)
+    parser.add_argument("--input", metavar="SRC", help="the independent source x (default: the only one)")
+    parser.add_argument(
+        "--output",
+        metavar="SIG",
+        help="the signal y: v(NODE), v(NODE1,NODE2) or i(ELEMENT) (default: the only .print/.probe signal)",
+    )
+    add_format_argument(parser)
+
+
+def run(args, out) -> int:
+    from netc.realize_api import ode
+
+    circuit = load_circuit(args)
+    equation = ode(circuit, input=args.input, output=args.output)
+    report_warnings(equation.diagnostics)
+    if args.format == "json":
+        write_json(equation.to_json(), out)
+    else:
+        out.write(equation.text())
+    return 0
