@@ -19,10 +19,16 @@ Conventions, stated once for the package:
 
 from .ac import ac
 from .dc import operating_point
+from .responses import decompose, impulse_response, step_response
 from .sweep import sweep_frequencies
+from .transient import transient
 
 __all__ = [
     "sweep_frequencies",
     "operating_point",
     "ac",
+    "transient",
+    "step_response",
+    "impulse_response",
+    "decompose",
 ]

@@ -24,7 +24,7 @@ from scipy.linalg import lapack
 
 from .condense import Reduced, condense
 from .frontal import eliminate
-from .ordering import Banded, band_of, toward
+from .ordering import Ordered, lapack_band, permuted, toward
 from .singular import singular_error, undetermined
 
 __all__ = ["ac"]
@@ -67,7 +67,7 @@ def ac(desc, freqs) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     >>> from compiler import build_descriptor
     >>> ckt = netc.parse("rc\\nV1 1 0 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n")
     >>> f, y = ac(build_descriptor(ckt, outputs=["v(2)"]), [1000 / (2 * 3.141592653589793)])
-    >>> round(abs(y["v(2)"][0]), 6)
+    >>> print(f"{abs(y['v(2)'][0]):.6f}")
     0.707107
     """
     freqs = np.atleast_1d(np.asarray(freqs, dtype=float)).ravel()
@@ -89,28 +89,27 @@ def _response(reduced: Reduced, order: np.ndarray, rhs: np.ndarray, s: np.ndarra
     C = sp.csr_array(reduced.C)[:, order]
     F = sp.csr_array(reduced.F)[:, order]
     n = order.size
+    pencil = permuted(order, reduced.E, reduced.A)
     if n <= _DENSE:
-        X = _dense(reduced, order, rhs, s)
+        X = _dense(reduced, order, pencil, rhs, s)
         return C @ X + (F @ X) * s
-    band = band_of(order, reduced.E, reduced.A)
-    width = max(band.half + 1, wanted)
+    width = max(pencil.half + 1, wanted)
     if width > _FRONTAL:
-        X = _pivoted(reduced, order, band, rhs, s, np.arange(s.size))
+        X = _pivoted(reduced, order, pencil, rhs, s, np.arange(s.size))
         return C @ X + (F @ X) * s
-    last, suspect = eliminate(band, rhs, s, width=width)
+    last, suspect = eliminate(pencil.banded(), rhs, s, width=width)
     tail = slice(n - last.shape[0], n)
     Y = C[:, tail] @ last + (F[:, tail] @ last) * s
     redo = np.flatnonzero(suspect)
     if redo.size:
-        X = _pivoted(reduced, order, band, rhs, s, redo)
+        X = _pivoted(reduced, order, pencil, rhs, s, redo)
         Y[:, redo] = C @ X + (F @ X) * s[redo]
     return Y
 
 
-def _dense(reduced: Reduced, order: np.ndarray, rhs: np.ndarray, s: np.ndarray) -> np.ndarray:
+def _dense(reduced: Reduced, order: np.ndarray, pencil: Ordered, rhs: np.ndarray, s: np.ndarray) -> np.ndarray:
     """Batched dense solves; X has one column per frequency."""
-    E = sp.csr_array(reduced.E)[order][:, order].toarray()
-    A = sp.csr_array(reduced.A)[order][:, order].toarray()
+    E, A = pencil.E.toarray(), pencil.A.toarray()
     n = order.size
     X = np.empty((n, s.size), dtype=complex)
     step = max(1, _BATCH // max(n * n, 1))
@@ -120,18 +119,18 @@ def _dense(reduced: Reduced, order: np.ndarray, rhs: np.ndarray, s: np.ndarray) 
         try:
             X[:, k0 : k0 + step] = np.linalg.solve(M, np.broadcast_to(rhs, (sk.size, n))[:, :, None])[:, :, 0].T
         except np.linalg.LinAlgError:
-            X[:, k0 : k0 + step] = _pivoted(reduced, order, None, rhs, sk, np.arange(sk.size))
+            X[:, k0 : k0 + step] = _pivoted(reduced, order, pencil, rhs, sk, np.arange(sk.size))
     return X
 
 
-def _pivoted(reduced: Reduced, order, band: Banded | None, rhs, s, which) -> np.ndarray:
+def _pivoted(reduced: Reduced, order, pencil: Ordered, rhs, s, which) -> np.ndarray:
     """Full solutions at the frequencies ``s[which]`` by a pivoting LU per frequency."""
     X = np.empty((order.size, len(which)), dtype=complex)
-    E = sp.csr_array(reduced.E)[order][:, order]
-    A = sp.csr_array(reduced.A)[order][:, order]
-    if band is not None and band.half <= _BANDED:
-        ab_E, ab_A = _lapack_band(band)
+    E, A = pencil.E, pencil.A
+    if pencil.half <= _BANDED:
+        band = pencil.banded()
         b = band.half
+        ab_E, ab_A = lapack_band(band.E, b), lapack_band(band.A, b)
         for column, k in enumerate(which):
             _, _, x, info = lapack.zgbsv(b, b, s[k] * ab_E - ab_A, rhs)
             if info != 0:
@@ -145,22 +144,6 @@ def _pivoted(reduced: Reduced, order, band: Banded | None, rhs, s, which) -> np.
         except RuntimeError:
             raise _singular(reduced, order, M) from None
     return X
-
-
-def _lapack_band(band: Banded) -> tuple[np.ndarray, np.ndarray]:
-    """E and A in LAPACK's band layout for ?gbsv (kl = ku = b, with b rows of room for fill)."""
-    b, n = band.half, band.size
-    stores = []
-    for store in (band.E, band.A):
-        ab = np.zeros((3 * b + 1, n))
-        for d in range(-b, b + 1):
-            # entry (i, i + d) goes to ab[2b - d, i + d]
-            if d >= 0:
-                ab[2 * b - d, d:] = store[b + d, : n - d]
-            else:
-                ab[2 * b - d, : n + d] = store[b + d, -d:]
-        stores.append(ab)
-    return stores[0], stores[1]
 
 
 def _singular(reduced: Reduced, order, matrix):

@@ -20,7 +20,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import breadth_first_order
 
-__all__ = ["Banded", "toward", "band_of"]
+__all__ = ["Banded", "Ordered", "toward", "permuted", "lapack_band"]
 
 
 def _pattern(*matrices) -> sp.csr_array:
@@ -68,16 +68,49 @@ class Banded:
         return self.E.shape[1]
 
 
-def band_of(order: np.ndarray, E, A) -> Banded:
-    """The half-bandwidth b and diagonal storage of E and A permuted by ``order``."""
-    E = sp.csr_array(E)[order][:, order].tocoo()
-    A = sp.csr_array(A)[order][:, order].tocoo()
-    offsets = np.concatenate([E.col - E.row, A.col - A.row])
-    half = int(np.abs(offsets).max()) if offsets.size else 0
-    n = order.size
-    stores = []
+@dataclass(frozen=True, eq=False)
+class Ordered:
+    """E and A with rows and columns permuted by an ordering, and their half-bandwidth."""
+
+    E: sp.csr_array
+    A: sp.csr_array
+    half: int
+
+    @property
+    def size(self) -> int:
+        return self.A.shape[0]
+
+    def banded(self) -> Banded:
+        """The diagonal storage (2b + 1 rows): meant for narrow bands only."""
+        n, half = self.size, self.half
+        stores = []
+        for m in (self.E, self.A):
+            m = m.tocoo()
+            store = np.zeros((2 * half + 1, n))
+            np.add.at(store, (half + m.col - m.row, m.row), m.data)
+            stores.append(store)
+        return Banded(stores[0], stores[1], half)
+
+
+def lapack_band(store: np.ndarray, half: int) -> np.ndarray:
+    """Diagonal storage -> LAPACK's ?gbtrf layout (kl = ku = b, with b more rows for fill-in)."""
+    b, n = half, store.shape[1]
+    ab = np.zeros((3 * b + 1, n), dtype=store.dtype)
+    for d in range(-b, b + 1):  # entry (i, i + d) goes to ab[2b - d, i + d]
+        if d >= 0:
+            ab[2 * b - d, d:] = store[b + d, : n - d]
+        else:
+            ab[2 * b - d, : n + d] = store[b + d, -d:]
+    return ab
+
+
+def permuted(order: np.ndarray, E, A) -> Ordered:
+    """E and A restricted to and permuted by ``order``, with their half-bandwidth."""
+    E = sp.csr_array(sp.csr_array(E)[order][:, order])
+    A = sp.csr_array(sp.csr_array(A)[order][:, order])
+    half = 0
     for m in (E, A):
-        store = np.zeros((2 * half + 1, n))
-        np.add.at(store, (half + m.col - m.row, m.row), m.data)
-        stores.append(store)
-    return Banded(stores[0], stores[1], half)
+        m = m.tocoo()
+        if m.nnz:
+            half = max(half, int(np.abs(m.col - m.row).max()))
+    return Ordered(E, A, half)

@@ -287,6 +287,7 @@ class SourceSignals:
 
     def __init__(self, waves):
         self.waves = tuple(waves)
+        self._smooth = [k for k, w in enumerate(self.waves) if not w.linear]
 
     @classmethod
     def from_sources(cls, sources, *, tstep: float, tstop: float) -> "SourceSignals":
@@ -325,6 +326,16 @@ class SourceSignals:
         if every.size > 1:
             every = every[np.concatenate([[True], np.diff(every) > 1e-12 * tstop])]
         return every
+
+    def inside(self, t: float, a: float, b: float, p0: np.ndarray, p1: np.ndarray) -> np.ndarray:
+        """u(t) for a <= t <= b, an interval free of corners whose end limits are p0, p1.
+
+        Piecewise-linear inputs are interpolated; smooth ones evaluated.
+        """
+        u = p0 + (p1 - p0) * ((t - a) / (b - a))
+        for k in self._smooth:
+            u[k] = self.waves[k].values(np.array([t]))[0]
+        return u
 
     def hermite(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """End values and slopes of each input on open intervals (a, b) free of corners.

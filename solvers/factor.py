@@ -1,0 +1,76 @@
+"""LU factorizations of E - c A for time stepping, chosen by the band of the ordered pencil."""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.linalg import lapack
+
+from .ordering import Ordered, lapack_band
+
+__all__ = ["Factorizations"]
+
+#: the widest half-band given to LAPACK's banded LU; wider goes to SuperLU
+_BANDED = 64
+
+
+class Factorizations:
+    """The factors of M(c) = E - c A for the step coefficients c in use, least recently used dropped.
+
+    Parameters
+    ----------
+    pencil : E and A in a band-reducing order
+    keep : how many factorizations to hold at once
+
+    Raises
+    ------
+    ZeroDivisionError
+        From :meth:`solver` when M(c) is singular.
+    """
+
+    def __init__(self, pencil: Ordered, *, keep: int = 8):
+        self.pencil = pencil
+        self.keep = keep
+        self._cache: OrderedDict = OrderedDict()
+        self.band = pencil.banded() if pencil.half <= _BANDED else None
+
+    def solver(self, c: float):
+        """A function b -> M(c)^-1 b (float vectors in the pencil's order)."""
+        key = float(f"{c:.12e}")
+        if key in self._cache:
+            self._cache.move_to_end(key)
+            return self._cache[key]
+        solve = self._factor(c)
+        self._cache[key] = solve
+        if len(self._cache) > self.keep:
+            self._cache.popitem(last=False)
+        return solve
+
+    def _factor(self, c: float):
+        band = self.band
+        if band is None:
+            try:
+                lu = spla.splu(sp.csc_array(self.pencil.E - c * self.pencil.A))
+            except RuntimeError as exc:
+                raise ZeroDivisionError("singular step matrix") from exc
+            return lu.solve
+        store = band.E - c * band.A
+        b = band.half
+        if b == 0:
+            d = store[0]
+            if np.any(d == 0):
+                raise ZeroDivisionError("singular step matrix")
+            return lambda rhs: rhs / d
+        if b == 1:
+            dl, d, du, du2, ipiv, info = lapack.dgttrf(store[0, 1:], store[1], store[2, :-1])
+            if info != 0:
+                raise ZeroDivisionError("singular step matrix")
+            return lambda rhs: lapack.dgttrs(dl, d, du, du2, ipiv, rhs)[0]
+        if b <= _BANDED:
+            lu, piv, info = lapack.dgbtrf(lapack_band(store, b), b, b)
+            if info != 0:
+                raise ZeroDivisionError("singular step matrix")
+            return lambda rhs: lapack.dgbtrs(lu, b, b, rhs, piv)[0]

@@ -1,0 +1,242 @@
+"""Transient analysis (``.tran``): exact holds for state-space models, the trapezoidal rule for sparse pencils."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from compiler.descriptor import Descriptor
+from netlist.diagnostics import CircuitError
+
+from .condense import condense
+from .dc import dc_solve
+from .hold import HoldMatrices, propagate
+from .implicit import tr_bdf2
+from .ordering import permuted, toward
+from .timegrid import output_grid, stops
+from .waveforms import SourceSignals
+
+__all__ = ["transient", "simulate", "shift_matrix"]
+
+#: a dense A with a larger condition number has no usable DC operating point
+_SINGULAR = 1e14
+
+
+def transient(
+    model,
+    *,
+    tstep: float,
+    tstop: float,
+    tstart: float = 0.0,
+    tmax: float | None = None,
+    uic: bool = False,
+    node_ic: Mapping[str, float] | None = None,
+    rtol: float = 1e-4,
+) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """The time response of every output of a model, on the ``tstep`` grid.
+
+    Parameters
+    ----------
+    model : compiler.StateSpace or compiler.Descriptor
+        A dense state-space model is integrated exactly: first-order hold
+        over every interval between breakpoints for DC, PULSE and PWL inputs,
+        a cubic Hermite hold on sub-intervals that follow SIN and EXP inputs
+        to 1e-9 of their amplitude. A descriptor (or a sparse state-space
+        model) is integrated by the trapezoidal rule with local error control
+        (``solvers.implicit``).
+    tstep, tstop, tstart : the output grid [s] (see ``solvers.timegrid.output_grid``:
+        tstart, tstart + tstep, ..., and tstop); the integration starts at t = 0
+    tmax : largest internal step of TR-BDF2 [s]; default
+        min(tstep, (tstop - tstart) / 50), as ngspice. The exact hold has no
+        step error and ignores it.
+    uic : start from the model's initial state (``IC=``/``.ic``, the
+        ``x0`` of a StateSpace; a descriptor starts from zero) instead of the
+        DC operating point
+    node_ic : node -> voltage [V] from ``.ic``: without ``uic`` these nodes are
+        held at those voltages while the initial operating point is solved,
+        then released (ngspice's semantics); ignored with ``uic`` (their
+        effect on the states is already in ``x0``)
+    rtol : local error tolerance of TR-BDF2, relative to each unknown's
+        largest magnitude
+
+    Returns
+    -------
+    time : ndarray
+        The output grid [s].
+    responses : dict
+        Output signal -> ndarray over ``time`` [V or A].
+
+    Raises
+    ------
+    CircuitError
+        For an impossible grid, a singular DC operating point (naming the
+        floating nodes) or a step that shrinks without bound.
+
+    Notes
+    -----
+    Without ``uic`` the sources take their values at t = 0 (their transient
+    functions, not their DC values) and the initial state is the DC solution
+    there; with a state-space model whose voltage sources close capacitor
+    loops, the model's state is x~ = z - input_shift u and x~(0) = x0 -
+    input_shift u(0).
+
+    Examples
+    --------
+    >>> import netc
+    >>> ckt = netc.parse("rc\\nV1 1 0 PULSE(0 1 0 1n 1n 1 2)\\nR1 1 2 1k\\nC1 2 0 1u\\n")
+    >>> t, y = transient(netc.compile(ckt, outputs=["v(2)"]), tstep=1e-3, tstop=2e-3)
+    >>> print(" ".join(f"{v:.4f}" for v in y["v(2)"]))
+    0.0000 0.6321 0.8647
+    """
+    grid = output_grid(tstep, tstop, tstart)
+    tmax = min(tstep, (tstop - tstart) / 50) if tmax is None else float(tmax)
+    if not tmax > 0:
+        raise CircuitError.at(None, f"the largest transient step must be positive, not {tmax:g} s")
+    signals = SourceSignals.from_sources(model.sources, tstep=tstep, tstop=tstop)
+    u0 = signals.values(np.zeros(1))[:, 0]
+    if _is_dense(model):
+        x0 = model.x0 - shift_matrix(model) @ u0 if uic else _state_space_dc(model, u0, node_ic)
+        return grid, simulate(model, signals, x0, grid)
+    desc = _pencil_of(model)
+    held = _held(desc, node_ic)
+    if uic:
+        x0 = _uic_unknowns(model, desc, held, u0)
+    else:
+        x0 = dc_solve(desc, u0, held=held)
+    outputs = _trapezoidal(desc, signals, x0, grid, tmax=tmax, consistent=not uic, rtol=rtol)
+    return grid, dict(zip(desc.outputs, outputs))
+
+
+def simulate(model, signals: SourceSignals, x0: np.ndarray, grid: np.ndarray) -> dict[str, np.ndarray]:
+    """The outputs of a dense state-space model from state ``x0`` at t = 0, reported on ``grid``."""
+    times, reported, _ = stops(grid, signals.corners(grid[-1]))
+    A, B, C, D = model.dense()
+    states = propagate(HoldMatrices(A, B), signals, np.asarray(x0, dtype=float), times)[:, reported]
+    Y = C @ states
+    if signals.size:
+        Y = Y + D @ signals.values(grid)
+    return {name: Y[i].copy() for i, name in enumerate(model.outputs)}
+
+
+def _is_dense(model) -> bool:
+    return hasattr(model, "states") and not sp.issparse(model.A)
+
+
+def shift_matrix(model) -> np.ndarray:
+    n, m, _ = model.shape
+    if model.input_shift is None:
+        return np.zeros((n, m))
+    shift = model.input_shift
+    return shift.toarray() if sp.issparse(shift) else np.asarray(shift)
+
+
+def _state_space_dc(model, u0: np.ndarray, node_ic) -> np.ndarray:
+    """x~ at the DC operating point: 0 = A x~ + B u0, or through the descriptor when nodes are held."""
+    A, B, _, _ = model.dense()
+    if A.size == 0:
+        return np.zeros(0)
+    if node_ic or np.linalg.cond(A) > _SINGULAR:
+        if model.descriptor is None or model.state_map is None:
+            raise CircuitError.at(
+                None,
+                "this state-space model has no DC operating point (its A matrix is singular)",
+                "start from the initial conditions with uic",
+            )
+        x = dc_solve(model.descriptor, u0, held=_held(model.descriptor, node_ic))
+        return model.state_map @ x - shift_matrix(model) @ u0
+    return np.linalg.solve(A, -(B @ u0))
+
+
+def _pencil_of(model) -> Descriptor:
+    """A descriptor as it is, or a sparse state-space model as the descriptor E = I, F = 0."""
+    if not hasattr(model, "states"):
+        return model
+    n, m, p = model.shape
+    return Descriptor(
+        E=sp.eye_array(n, format="csr"),
+        A=sp.csr_array(model.A),
+        B=sp.csr_array(model.B),
+        C=sp.csr_array(model.C),
+        F=sp.csr_array((p, n)),
+        D=sp.csr_array(model.D),
+        unknowns=tuple(model.states),
+        inputs=tuple(model.inputs),
+        outputs=tuple(model.outputs),
+        sources=tuple(model.sources),
+        title=model.title,
+    )
+
+
+def _held(desc, node_ic) -> dict[int, float]:
+    """Unknown index -> voltage for the nodes of ``node_ic``."""
+    if not node_ic:
+        return {}
+    index = {name.lower(): i for i, name in enumerate(desc.unknowns)}
+    held = {}
+    for node, volts in node_ic.items():
+        key = f"v({node})".lower()
+        if key in index:
+            held[index[key]] = float(volts)
+    return held
+
+
+def _uic_unknowns(model, desc, held, u0) -> np.ndarray:
+    """The unknowns at t = 0 with ``uic``: a sparse state-space model's x0, else zero but the held nodes."""
+    if hasattr(model, "states"):
+        return model.x0 - shift_matrix(model) @ u0
+    x = np.zeros(desc.size)
+    for i, volts in held.items():
+        x[i] = volts
+    return x
+
+
+def _trapezoidal(desc, signals, x0, grid, *, tmax, consistent, rtol) -> list[np.ndarray]:
+    reduced = condense(desc)
+    x0 = np.asarray(x0, dtype=float)[reduced.kept]
+    targets = np.unique(np.concatenate([reduced.C.indices, reduced.F.indices]))
+    p = len(desc.outputs)
+    if targets.size == 0:
+        Y = np.zeros((p, grid.size))
+        if signals.size:
+            Y += reduced.D @ signals.values(grid)
+        return list(Y)
+    order = toward(targets, reduced.E, reduced.A)
+    pencil = permuted(order, reduced.E, reduced.A)
+    times, reported, _ = stops(grid, signals.corners(grid[-1]))
+    kinds = np.array([0 if reduced.names[i].lower().startswith("v(") else 1 for i in order])
+    B = sp.csr_array(reduced.B[order])
+    Y = tr_bdf2(
+        pencil,
+        B,
+        (sp.csr_array(reduced.C[:, order]), sp.csr_array(reduced.F[:, order]), sp.csr_array(reduced.D)),
+        signals,
+        x0[order],
+        times,
+        reported,
+        kinds=kinds,
+        reference=_reference(pencil, B, signals, times),
+        tmax=tmax,
+        consistent=consistent,
+        rtol=rtol,
+    )
+    return list(Y)
+
+
+def _reference(pencil, B, signals: SourceSignals, times: np.ndarray) -> np.ndarray:
+    """|x| of the DC solution at each input's largest magnitude: the circuit's scale.
+
+    Zero where that DC solution does not exist (a node with no DC path).
+    """
+    if not signals.size:
+        return np.zeros(pencil.size)
+    largest = np.abs(signals.values(times)).max(axis=1)
+    try:
+        x = spla.spsolve(sp.csc_array(pencil.A), -(B @ largest))
+    except RuntimeError:
+        return np.zeros(pencil.size)
+    if not np.all(np.isfinite(x)):
+        return np.zeros(pencil.size)
+    return np.abs(x)

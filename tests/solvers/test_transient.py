@@ -1,0 +1,143 @@
+"""Transient responses against closed forms: the exact hold, TR-BDF2, grids, initial states."""
+
+import math
+
+import numpy as np
+import pytest
+
+import netc
+from netlist.diagnostics import CircuitError
+from netlist.elements import VoltageSource
+from netlist.waveforms import PiecewiseLinear, Pulse, Sine
+from solvers.timegrid import output_grid
+from solvers.transient import transient
+from tests.solvers.handmade import Network, rlc_ladder, state_space
+
+
+def test_grid_is_tstart_plus_k_tstep_with_tstop_appended_like_ngspice_interp():
+    # ngspice .options interp, .tran 0.3m 1m: 0 0.3m 0.6m 0.9m 1m
+    np.testing.assert_allclose(output_grid(0.3e-3, 1e-3), [0, 0.3e-3, 0.6e-3, 0.9e-3, 1e-3])
+    np.testing.assert_allclose(output_grid(1e-3, 3e-3, 1e-3), [1e-3, 2e-3, 3e-3])
+    grid = output_grid(0.1, 1.0)  # 10 steps of a float 0.1 land on 1.0, not 0.99999...
+    assert grid.size == 11 and grid[-1] == 1.0
+
+
+@pytest.mark.parametrize("args", [(0, 1), (1e-3, 0), (1e-3, 1e-3, 1e-3), (1e-12, 1e3)])
+def test_impossible_grids_are_circuit_errors(args):
+    with pytest.raises(CircuitError):
+        output_grid(*args)
+
+
+def rc(waveform, *, ic=None):
+    text = f"rc\nV1 1 0 {waveform}\nR1 1 2 1k\nC1 2 0 1u{'' if ic is None else f' IC={ic}'}\n"
+    return netc.parse(text)
+
+
+def test_rc_step_is_one_minus_exp_on_the_exact_path():
+    # a 1 ns edge into tau = 1 ms; the exact response to the ramp-then-hold, written out
+    t, y = transient(netc.compile(rc("PULSE(0 1 0 1n 1n 1 2)"), outputs=["v(2)"]), tstep=1e-4, tstop=5e-3)
+    tau, tr = 1e-3, 1e-9
+    expected = 1 - tau / tr * np.exp(-t / tau) * math.expm1(tr / tau)
+    expected[0] = 0.0
+    np.testing.assert_allclose(y["v(2)"], expected, atol=1e-12)
+
+
+def test_rc_ramp_response_is_exact_between_the_corners():
+    # PWL ramp 0 -> 1 V over 2 ms: v = t/T - (tau/T)(1 - e^{-t/tau}) for t < T
+    t, y = transient(netc.compile(rc("PWL(0 0 2m 1)"), outputs=["v(2)"]), tstep=0.1e-3, tstop=2e-3)
+    expected = t / 2e-3 - (1e-3 / 2e-3) * (1 - np.exp(-t / 1e-3))
+    np.testing.assert_allclose(y["v(2)"], expected, atol=1e-14)
+
+
+def test_series_rlc_with_an_initial_capacitor_voltage_rings_down_as_the_closed_form():
+    # v_C(t) = V0 e^{-a t} (cos wd t + a/wd sin wd t), a = R/2L, wd = sqrt(1/LC - a^2)
+    R, L, C, V0 = 20.0, 10e-3, 1e-6, 5.0
+    ckt = netc.parse(f"rlc\nR1 1 2 {R}\nL1 2 3 {L}\nC1 3 0 {C} IC={V0}\nR2 1 0 1e-9\n")
+    t, y = transient(netc.compile(ckt, outputs=["v(3)"]), tstep=1e-5, tstop=2e-3, uic=True)
+    a = R / (2 * L)
+    wd = math.sqrt(1 / (L * C) - a * a)
+    expected = V0 * np.exp(-a * t) * (np.cos(wd * t) + a / wd * np.sin(wd * t))
+    np.testing.assert_allclose(y["v(3)"], expected, atol=1e-9 * V0)
+
+
+def test_without_uic_the_capacitor_ic_is_ignored_and_the_run_starts_from_the_operating_point():
+    t, y = transient(netc.compile(rc("2", ic=1.0), outputs=["v(2)"]), tstep=1e-3, tstop=2e-3)
+    np.testing.assert_allclose(y["v(2)"], 2.0)
+    t, y = transient(netc.compile(rc("2", ic=1.0), outputs=["v(2)"]), tstep=1e-3, tstop=2e-3, uic=True)
+    np.testing.assert_allclose(y["v(2)"], 2 - np.exp(-t / 1e-3), atol=1e-12)
+
+
+def test_the_initial_operating_point_takes_the_waveform_at_t0_not_the_dc_value():
+    # ngspice: with PULSE(1 2 ...), the transient starts from v = 1 even though DC says 5
+    t, y = transient(netc.compile(rc("DC 5 PULSE(1 2 1 1m 1m 1 2)"), outputs=["v(2)"]), tstep=1e-3, tstop=3e-3)
+    np.testing.assert_allclose(y["v(2)"], 1.0, atol=1e-12)
+
+
+def test_node_ic_holds_the_node_for_the_initial_operating_point_only():
+    # .ic v(2)=0.5 without uic: the OP holds v(2) at 0.5, then the capacitor charges to 1 from there
+    ckt = rc("1")
+    t, y = transient(netc.compile(ckt, outputs=["v(2)"]), tstep=1e-3, tstop=3e-3, node_ic={"2": 0.5})
+    np.testing.assert_allclose(y["v(2)"], 1 - 0.5 * np.exp(-t / 1e-3), atol=1e-12)
+
+
+def test_sine_input_through_an_rc_follows_the_closed_form_to_1e_9():
+    # v' = (u - v)/tau, u = sin(w t): v = (sin wt - w tau cos wt + w tau e^{-t/tau}) / (1 + (w tau)^2)
+    t, y = transient(netc.compile(rc("SIN(0 1 500)"), outputs=["v(2)"]), tstep=2e-5, tstop=6e-3)
+    w, tau = 2 * math.pi * 500, 1e-3
+    expected = (np.sin(w * t) - w * tau * np.cos(w * t) + w * tau * np.exp(-t / tau)) / (1 + (w * tau) ** 2)
+    np.testing.assert_allclose(y["v(2)"], expected, atol=1e-9)
+
+
+def test_second_order_step_response_of_the_notes_example():
+    # y'' + 3y' + 2y = u (seed 002, example 2.3): y = 1/2 - e^{-t} + e^{-2t}/2
+    source = VoltageSource("u", "in", "0", waveform=Pulse(0, 1, 0, 1e-12, 1e-12, 1e3, 2e3))
+    model = state_space([[0, 1], [-2, -3]], [[0], [1]], [[1, 0]], [[0]], sources=(source,))
+    t, y = transient(model, tstep=0.05, tstop=8.0)
+    np.testing.assert_allclose(y["y1"], 0.5 - np.exp(-t) + 0.5 * np.exp(-2 * t), atol=1e-10)
+
+
+def test_tstart_drops_the_early_points_but_integrates_from_zero():
+    t, y = transient(netc.compile(rc("PULSE(0 1 0 1n 1n 1 2)"), outputs=["v(2)"]), tstep=1e-3, tstop=3e-3, tstart=2e-3)
+    np.testing.assert_allclose(t, [2e-3, 3e-3])
+    np.testing.assert_allclose(y["v(2)"], 1 - np.exp(-t / 1e-3), atol=1e-6)
+
+
+@pytest.mark.parametrize(
+    "waveform",
+    [Pulse(0, 1, 1e-6, 1e-6, 1e-6, 5e-6, 20e-6), Sine(0, 1, 2e5), PiecewiseLinear((0, 2e-6, 6e-6), (0, 1, -0.5))],
+    ids=["pulse", "sine", "pwl"],
+)
+def test_tr_bdf2_on_a_ten_section_ladder_is_within_2e_3_of_full_scale_of_the_exact_hold(waveform):
+    net = rlc_ladder(10, waveform=waveform)
+    desc = net.descriptor(["v(n10)", "v(n3)"])
+    model = netc_free_state_space(desc)
+    t, exact = transient(model, tstep=1e-7, tstop=30e-6)
+    t, stepped = transient(desc, tstep=1e-7, tstop=30e-6)
+    for k, name in enumerate(desc.outputs):
+        reference = exact[f"y{k + 1}"]
+        assert np.abs(stepped[name] - reference).max() <= 2e-3 * np.abs(reference).max()
+
+
+def netc_free_state_space(desc):
+    """The ladder's exact state-space model: condense the descriptor, then E^-1 (dense; E is diagonal)."""
+    from solvers.condense import condense
+
+    r = condense(desc)
+    inverse = np.linalg.inv(r.E.toarray())
+    return state_space(inverse @ r.A.toarray(), inverse @ r.B.toarray(), r.C.toarray(), r.D.toarray(), sources=desc.sources)
+
+
+def test_a_descriptor_with_a_jump_restarts_with_backward_euler_and_stays_consistent():
+    # a PWL step from 0 to 1 at 1 ms into an RC: v = 1 - e^{-(t - 1m)/tau} after the step
+    net = Network().V("V1", "1", "0", waveform=PiecewiseLinear((0, 1e-3, 1e-3, 9e-3), (0, 0, 1, 1))).R("1", "2", 1e3)
+    net.C("2", "0", 1e-6)
+    t, y = transient(net.descriptor(["v(2)", "v(1)"]), tstep=1e-4, tstop=5e-3)
+    expected = np.where(t > 1e-3, 1 - np.exp(-(t - 1e-3) / 1e-3), 0.0)
+    np.testing.assert_allclose(y["v(2)"], expected, atol=2e-3)
+    np.testing.assert_allclose(y["v(1)"], np.where(t > 1e-3, 1.0, 0.0), atol=1e-12)
+
+
+def test_floating_nodes_stop_the_initial_operating_point_with_their_names():
+    net = Network().V("V1", "1", "0", 1.0).C("1", "2", 1e-6).C("2", "0", 1e-6)
+    with pytest.raises(CircuitError, match="node 2"):
+        transient(net.descriptor(["v(2)"]), tstep=1e-4, tstop=1e-3)
