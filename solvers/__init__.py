@@ -19,6 +19,9 @@ Conventions, stated once for the package:
 
 from .ac import ac
 from .dc import operating_point
+from .difference import difference_equation
+from .discrete_tf import discretize_tf
+from .discretize import METHODS, DiscreteStateSpace, discretize
 from .responses import decompose, impulse_response, step_response
 from .sweep import sweep_frequencies
 from .transient import transient
@@ -31,4 +34,9 @@ __all__ = [
     "step_response",
     "impulse_response",
     "decompose",
+    "discretize",
+    "discretize_tf",
+    "difference_equation",
+    "DiscreteStateSpace",
+    "METHODS",
 ]
