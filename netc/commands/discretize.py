@@ -1,0 +1,90 @@
+"""``netc discretize FILE --ts T --method M``: a discrete-time model or transfer function and its difference equation."""
+
+from __future__ import annotations
+
+from netc.commands._common import add_format_argument, add_netlist_argument, add_output_argument, load_circuit, write_json
+
+__all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
+
+SUMMARY = "discretize: zoh, foh, tustin/bilinear, forward/backward Euler, matched, impulse invariance"
+EXAMPLES = [
+    "netc discretize samples/course_first_order_step_rc.cir --ts 1m --method zoh",
+    'netc discretize samples/opamp_sallen_key_lowpass.cir --ts 10u --method tustin --input V1 --output "v(out)"',
+    'netc discretize samples/opamp_sallen_key_lowpass.cir --ts 10u --method tustin --prewarp 6283 --input V1 --output "v(out)"',
+]
+
+_METHODS = ("zoh", "foh", "tustin", "bilinear", "forward_euler", "backward_euler", "matched", "impulse")
+
+
+def add_arguments(parser) -> None:
+    add_netlist_argument(parser)
+    parser.add_argument("--ts", metavar="T", required=True, help="sample time [s], SPICE suffixes allowed")
+    parser.add_argument("--method", required=True, choices=_METHODS, help="discretization method")
+    parser.add_argument("--input", metavar="SRC", help="with --output: discretize that one transfer function")
+    add_output_argument(parser)
+    parser.add_argument("--prewarp", metavar="W", help="tustin only: the frequency [rad/s] the map makes exact")
+    add_format_argument(parser)
+
+
+def run(args, out) -> int:
+    from netc import api
+    from netc.cli import UsageError
+    from netc.commands.tran import read_time
+    from netc.text import matrix_text, number
+    from netlist.values import read_number
+    from solvers import difference_equation
+
+    circuit = load_circuit(args)
+    ts = read_time("--ts", args.ts)
+    prewarp = None
+    if args.prewarp is not None:
+        reading = read_number(args.prewarp)
+        if reading is None:
+            raise UsageError(f"--prewarp {args.prewarp!r}: give a frequency in rad/s")
+        prewarp = reading.value
+    if args.input is not None or args.method == "matched":
+        if args.output is not None and len(args.output) != 1:
+            raise UsageError("a transfer function has one output: give --output once")
+        output = args.output[0] if args.output else None
+        h, numd, dend = api.discretize_transfer(circuit, ts, args.method, input=args.input, output=output, prewarp=prewarp)
+        equation = difference_equation(numd, dend, output=h.output, input=h.input)
+        if args.format == "json":
+            write_json(
+                {"ts": ts, "method": args.method, "input": h.input, "output": h.output,
+                 "num": numd.tolist(), "den": dend.tolist(), "difference_equation": equation},
+                out,
+            )
+            return 0
+        out.write(f"H(z) = {_poly(numd)} / {_poly(dend)}    (T = {number(ts)} s, {args.method})\n")
+        out.write(equation + "\n")
+        return 0
+    model = api.discretize(circuit, ts, args.method, outputs=args.output, prewarp=prewarp)
+    if args.format == "json":
+        write_json(model.to_json(), out)
+        return 0
+    out.write(f"x[k+1] = Ad x[k] + Bd u[k],  y[k] = Cd x[k] + Dd u[k]    (T = {number(ts)} s, {model.method})\n")
+    out.write(matrix_text("Ad", model.Ad, model.states, model.states))
+    out.write(matrix_text("Bd", model.Bd, model.states, model.inputs))
+    out.write(matrix_text("Cd", model.Cd, model.outputs, model.states))
+    out.write(matrix_text("Dd", model.Dd, model.outputs, model.inputs))
+    return 0
+
+
+def _poly(coefficients) -> str:
+    """``(a z^2 + b z + c)`` in descending powers of z."""
+    from netc.text import number
+
+    n = len(coefficients) - 1
+    terms = []
+    for k, c in enumerate(coefficients):
+        if c == 0:
+            continue
+        power = n - k
+        z = "" if power == 0 else ("z" if power == 1 else f"z^{power}")
+        magnitude = number(abs(c))
+        body = z if (magnitude == "1" and z) else (f"{magnitude} {z}".strip())
+        terms.append(("- " if c < 0 else "+ ") + body)
+    if not terms:
+        return "0"
+    text = " ".join(terms)
+    return "(" + (text[2:] if text.startswith("+ ") else "-" + text[2:]) + ")"

@@ -1,0 +1,93 @@
+"""``netc tran FILE``: the transient response on the ``tstep`` grid, or a step or impulse response."""
+
+from __future__ import annotations
+
+from netc.commands._common import (
+    add_format_argument,
+    add_netlist_argument,
+    add_output_argument,
+    add_plot_argument,
+    load_circuit,
+    plot,
+    write_json,
+)
+
+__all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run", "read_time"]
+
+SUMMARY = "transient response (.tran), or the response to a unit step or impulse of one source"
+EXAMPLES = [
+    "netc tran samples/course_first_order_step_rc.cir",
+    'netc tran samples/course_series_rlc_ic_vc.cir --output "v(3)" --tstep 10u --tstop 5m --uic',
+    "netc tran samples/opamp_sallen_key_lowpass.cir --step V1 --format csv",
+    "netc tran samples/s0_ex6_1a_cr_highpass.cir --impulse V1 --format json",
+]
+
+
+def add_arguments(parser) -> None:
+    add_netlist_argument(parser)
+    add_output_argument(parser)
+    parser.add_argument("--tstep", metavar="T", help="output step [s], SPICE suffixes allowed (default: the .tran line)")
+    parser.add_argument("--tstop", metavar="T", help="stop time [s] (default: the .tran line)")
+    parser.add_argument("--uic", action="store_true", default=None, help="start from IC=/.ic instead of the operating point")
+    kind = parser.add_mutually_exclusive_group()
+    kind.add_argument("--step", metavar="SRC", help="unit step of source SRC from rest, the others off")
+    kind.add_argument("--impulse", metavar="SRC", help="unit impulse of source SRC; its delta term is reported apart")
+    add_format_argument(parser, choices=("text", "json", "csv"))
+    add_plot_argument(parser, "the responses against time")
+
+
+def read_time(option: str, text: str | None) -> float | None:
+    """A time given on the command line (``1u``, ``2.5m``, ``1e-3``) [s]; UsageError when unreadable."""
+    from netc.cli import UsageError
+    from netlist.values import read_number
+
+    if text is None:
+        return None
+    number = read_number(text)
+    if number is None or not number.value > 0:
+        raise UsageError(f"{option} {text!r}: give a positive time, e.g. 1u or 1e-6")
+    return number.value
+
+
+def run(args, out) -> int:
+    import netc
+    from netc import api
+    from netc.commands.ac import table
+    from netc.text import number
+
+    circuit = load_circuit(args)
+    tstep, tstop = read_time("--tstep", args.tstep), read_time("--tstop", args.tstop)
+    delta = None
+    if args.step:
+        time, responses = api.step_response(circuit, args.step, tstep=tstep, tstop=tstop, outputs=args.output)
+    elif args.impulse:
+        time, responses, delta = api.impulse_response(circuit, args.impulse, tstep=tstep, tstop=tstop, outputs=args.output)
+    else:
+        time, responses = netc.transient(circuit, tstep=tstep, tstop=tstop, uic=args.uic, outputs=args.output)
+    if args.plot:
+        from netc.plots import time_plot
+
+        plot(time_plot, time, responses, args.plot, title=circuit.title)
+    if args.format == "json":
+        data = {"time": time.tolist(), "outputs": {s: y.tolist() for s, y in responses.items()}}
+        if delta is not None:
+            data["delta"] = delta
+        write_json(data, out)
+        return 0
+    if args.format == "csv":
+        import csv
+
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow(["time"] + list(responses))
+        for k, t in enumerate(time):
+            writer.writerow([repr(float(t))] + [repr(float(y[k])) for y in responses.values()])
+        return 0
+    units = {s: "V" if s.lower().startswith("v(") else "A" for s in responses}
+    header = ["time [s]"] + [f"{s} [{units[s]}]" for s in responses]
+    rows = [[number(t)] + [number(y[k]) for y in responses.values()] for k, t in enumerate(time)]
+    out.write(table(header, rows))
+    if delta:
+        terms = [f"{number(w)} delta(t) in {s}" for s, w in delta.items() if w != 0]
+        if terms:
+            out.write("plus " + ", ".join(terms) + "\n")
+    return 0
