@@ -267,7 +267,10 @@ def _grouped(values: np.ndarray) -> list[tuple[complex, int]]:
 
 
 def _scales(model: StateSpace, scales) -> np.ndarray:
+    """The given scales; else the energy scales of the circuit the model was compiled from; else ones."""
     n = model.shape[0]
+    if scales is None and getattr(model, "circuit", None) is not None:
+        scales = energy_scales(model.circuit, model.states)
     if scales is None:
         return np.ones(n)
     scales = np.asarray(scales, dtype=float).reshape(n)
@@ -310,7 +313,9 @@ def controllability(model: StateSpace, *, rtol: float = 1e-10, scales=None) -> C
     model : a state-space model (sparse matrices are made dense)
     rtol : the staircase's relative rank tolerance
     scales : sqrt of the capacitance or inductance of each state, for
-        energy-weighted locations (``energy_scales``); None weighs the states as they are
+        energy-weighted locations; None takes them from the circuit the model
+        was compiled from (``energy_scales``), or weighs the states as they are
+        when there is none; ones weigh them as they are
 
     Examples
     --------
@@ -321,7 +326,7 @@ def controllability(model: StateSpace, *, rtol: float = 1e-10, scales=None) -> C
     >>> model = netc.compile(netc.load("samples/s1_ex1_11_rrlc_cancellation.cir"))
     >>> c = controllability(model)
     >>> c.rank, [m.text() for m in c.modes]
-    (1, ['-2 (uncontrollable; carried by v_C1 50%, i_L1 50%)'])
+    (1, ['-2 (uncontrollable; carried by v_C1 67%, i_L1 33%)'])
     """
     A, B, _, _ = _dense(model)
     return _analyse(A, B, model.states, _scales(model, scales), rtol, "left", Controllability)

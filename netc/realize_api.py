@@ -70,26 +70,24 @@ def _transfer(system, input: str | None, output: str | None):
     import numpy as np
 
     from compiler.model import StateSpace
-    from compiler.realization import polynomial
-    from compiler.siso import siso_transfer
+    from compiler.realization import polynomial, transfer_coefficients
     from compiler.transfer import TransferFunction
 
     if isinstance(system, Circuit):
-        from compiler import transfer_functions
+        from compiler import compile_model
         from compiler.outputs import resolve_outputs
 
         signals = [str(s) for s in resolve_outputs(system, None if output is None else [output])]
         signal = signals[_names(signals, None, "output signal", "--output SIG (output=)")]
-        functions = transfer_functions(system, outputs=[signal])
-        chosen = _names([h.input for h in functions], input, "independent source", "--input SRC (input=)")
-        system, title = functions[chosen], system.title
-    else:
-        title = getattr(system, "title", "")
+        system = compile_model(system, outputs=[signal])
+        output = None
+    title = getattr(system, "title", "")
     if isinstance(system, StateSpace):
         A, B, C, D = (np.asarray(M, dtype=float) for M in system.dense())
-        j = _names(system.inputs, input, "input", "input=")
-        i = _names(system.outputs, output, "output", "output=")
-        system = siso_transfer(A, B[:, j], C[i], [D[i, j]], input=system.inputs[j], output=system.outputs[i])
+        j = _names(system.inputs, input, "independent source" if system.sources else "input", "--input SRC (input=)")
+        i = _names(system.outputs, output, "output", "--output SIG (output=)")
+        num, den, poles = transfer_coefficients(A, B[:, j], C[i], D[i, j])
+        return num, den, poles, system.inputs[j], system.outputs[i], title
     if isinstance(system, TransferFunction):
         if not system.is_proper:
             from compiler.realization import coefficients
@@ -101,44 +99,39 @@ def _transfer(system, input: str | None, output: str | None):
     return num, den, None, input or "x", output or "y", title
 
 
-def _model(system, inputs: Sequence[str] | None, outputs: Sequence[str] | None):
-    """``system`` as a ``StateSpace`` restricted to ``inputs`` and ``outputs``; energy scales for a circuit."""
+def as_model(system, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None):
+    """``system`` as a ``StateSpace`` restricted to ``inputs`` and ``outputs`` (a circuit is compiled)."""
     import numpy as np
 
     from compiler import compile_model
-    from compiler.kalman import energy_scales
     from compiler.model import StateSpace
 
-    scales = None
     if isinstance(system, Circuit):
-        circuit = system
-        system = compile_model(circuit, outputs=outputs)
-        scales = energy_scales(circuit, system.states)
+        system = compile_model(system, outputs=outputs)
         outputs = None
     if not isinstance(system, StateSpace):
         from compiler.realization import controllable_form
 
         num, den, _, i, o, title = _transfer(system, None, None)
-        return controllable_form(num, den, input=i, output=o, title=title), None
+        return controllable_form(num, den, input=i, output=o, title=title)
     if inputs is None and outputs is None:
-        return system, scales
+        return system
     A, B, C, D = (np.asarray(M, dtype=float) for M in system.dense())
     cols = [_names(system.inputs, name, "input", "inputs=") for name in inputs] if inputs is not None else list(range(B.shape[1]))
     rows = [_names(system.outputs, name, "output", "outputs=") for name in outputs] if outputs is not None else list(range(C.shape[0]))
-    return (
-        StateSpace(
-            A,
-            B[:, cols],
-            C[rows],
-            D[np.ix_(rows, cols)],
-            states=system.states,
-            inputs=[system.inputs[j] for j in cols],
-            outputs=[system.outputs[i] for i in rows],
-            x0=system.x0,
-            definitions=system.definitions,
-            title=system.title,
-        ),
-        scales,
+    return StateSpace(
+        A,
+        B[:, cols],
+        C[rows],
+        D[np.ix_(rows, cols)],
+        states=system.states,
+        inputs=[system.inputs[j] for j in cols],
+        outputs=[system.outputs[i] for i in rows],
+        x0=system.x0,
+        definitions=system.definitions,
+        title=system.title,
+        diagnostics=system.diagnostics,
+        circuit=getattr(system, "circuit", None),
     )
 
 
@@ -194,7 +187,7 @@ def realize(system, form: str = "controllable", *, input: str | None = None, out
     from compiler.model import StateSpace
 
     if isinstance(system, (Circuit, StateSpace)):
-        model, _ = _model(system, None if input is None else [input], None if output is None else [output])
+        model = as_model(system, None if input is None else [input], None if output is None else [output])
         return dual(model) if form == "dual" else model.minimal(rtol=rtol)
     num, den, _, i, o, title = _transfer(system, input, output)
     model = controllable_form(num, den, input=i, output=o, title=title)
@@ -240,16 +233,14 @@ def controllability(system, *, inputs: Sequence[str] | None = None, rtol: float 
     """
     from compiler.kalman import controllability as _controllability
 
-    model, scales = _model(system, inputs, None)
-    return _controllability(model, rtol=rtol, scales=scales)
+    return _controllability(as_model(system, inputs, None), rtol=rtol)
 
 
 def observability(system, *, outputs: Sequence[str] | None = None, rtol: float = 1e-10):
     """The observability matrix, its rank and tolerance, and the unobservable modes with their elements."""
     from compiler.kalman import observability as _observability
 
-    model, scales = _model(system, None, outputs)
-    return _observability(model, rtol=rtol, scales=scales)
+    return _observability(as_model(system, None, outputs), rtol=rtol)
 
 
 def kalman(system, *, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None, rtol: float = 1e-10):
@@ -264,5 +255,4 @@ def kalman(system, *, inputs: Sequence[str] | None = None, outputs: Sequence[str
     """
     from compiler.kalman import kalman as _kalman
 
-    model, scales = _model(system, inputs, outputs)
-    return _kalman(model, rtol=rtol, scales=scales)
+    return _kalman(as_model(system, inputs, outputs), rtol=rtol)

@@ -159,7 +159,7 @@ def run(args, out) -> int:
     system = _system(args)
     if args.form == "kalman":
         inputs, outputs = args.input, args.output
-        model, _ = realize_api._model(system, inputs, outputs)
+        model = realize_api.as_model(system, inputs, outputs)
         decomposition = realize_api.kalman(system, inputs=inputs, outputs=outputs)
         report_warnings(model.diagnostics)
         if args.format == "json":
@@ -181,7 +181,7 @@ def run(args, out) -> int:
         model = compile_(system, outputs=args.output)
         report_warnings(model.diagnostics)
         if args.input:
-            model, _ = realize_api._model(model, args.input, None)
+            model = realize_api.as_model(model, args.input, None)
         result = realize_api.realize(model, args.form)
     else:
         result = realize_api.realize(

@@ -122,7 +122,10 @@ def test_isolated_tank_modes_are_hidden_both_ways_and_carried_by_its_l_and_c():
 
 
 def test_plain_coordinates_weigh_the_states_as_they_are():
-    (mode,) = kalman(netc.compile(netc.parse(TANK))).hidden
+    model = netc.compile(netc.parse(TANK))
+    (mode,) = kalman(model).hidden  # the model knows its circuit: energy coordinates
+    assert dict(mode.weights) == pytest.approx({"v_C2": 0.5, "i_L2": 0.5}, rel=1e-9)
+    (mode,) = kalman(model, scales=np.ones(3)).hidden
     assert dict(mode.weights) == pytest.approx({"v_C2": 0.8, "i_L2": 0.2}, rel=1e-9)
 
 
@@ -210,6 +213,7 @@ def hankel_rank(model: StateSpace) -> int:
     """The numerical rank of the block Hankel matrix of the Markov parameters C A^k B (an independent check)."""
     A, B, C, _ = (np.asarray(M, dtype=float) for M in model.dense())
     n = A.shape[0]
+    A = A / max(np.max(np.abs(np.linalg.eigvals(A)), initial=0.0), 1e-300)  # time scaling keeps the rank, bounds A^k
     markov, block = [], B
     for _ in range(2 * n):
         markov.append(C @ block)
