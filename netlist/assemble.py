@@ -6,11 +6,13 @@ are checked against the flattened circuit and written in its spelling.
 
 from __future__ import annotations
 
+import math
 from functools import cached_property
 
 from .circuit import AcSweep, DcSweep, InitialCondition, OperatingPoint, Transient
-from .diagnostics import Diagnostic, NetlistError, warning
+from .diagnostics import Diagnostic, LimitError, NetlistError, warning
 from .elements import CurrentSource, Element, MutualInductance, VoltageSource
+from .limits import Limits
 from .params import Scope
 from .records import AcCard, DcCard, IcCard, OpCard, OptionsCard, OutputsCard, TempCard, TitleCard, TranCard
 from .signals import Signal
@@ -19,7 +21,9 @@ __all__ = ["assemble_directives"]
 
 
 class _Assembler:
-    def __init__(self, elements: list[Element], spelling: dict[str, str], scope: Scope, diagnostics: list[Diagnostic]):
+    def __init__(self, elements: list[Element], spelling: dict[str, str], scope: Scope, diagnostics: list[Diagnostic],
+                 limits: Limits):  # fmt: skip
+        self.limits = limits
         self.elements = elements
         self.spelling = spelling
         self.scope = scope
@@ -54,6 +58,8 @@ class _Assembler:
         for bad, message in problems:
             if bad:
                 raise NetlistError.at(card.span, f".tran: {message}")
+        self.check_points(card, ".tran", (tstop - tstart) / tstep + 1, f"steps of {tstep:g} s from {tstart:g} s to {tstop:g} s",
+                          "give a larger time step")  # fmt: skip
         self.analyses.append(Transient(tstep, tstop, tstart, tmax or None, card.uic, card.span))
 
     def ac(self, card: AcCard) -> None:
@@ -65,6 +71,10 @@ class _Assembler:
             raise NetlistError.at(card.span, f".ac {card.variation}: the start frequency must be positive, not {fstart:g}")
         if fstart < 0 or fstop < fstart:
             raise NetlistError.at(card.span, f".ac: the sweep {fstart:g} Hz to {fstop:g} Hz goes backwards or below 0")
+        octaves = {"dec": math.log10, "oct": math.log2}.get(card.variation)
+        count = points if octaves is None else points * octaves(fstop / fstart) + 1
+        self.check_points(card, ".ac", count, f"frequencies from {fstart:g} Hz to {fstop:g} Hz",
+                          "give fewer points" + {"dec": " per decade", "oct": " per octave"}.get(card.variation, ""))  # fmt: skip
         self.analyses.append(AcSweep(card.variation, int(points), fstart, fstop, card.span))
 
     def dc(self, card: DcCard) -> None:
@@ -75,7 +85,16 @@ class _Assembler:
         start, stop, step = (self.value(v, ".dc: ") for v in (card.start, card.stop, card.step))
         if step == 0 or (stop - start) * step < 0:
             raise NetlistError.at(card.span, f".dc: the step {step:g} does not lead from {start:g} to {stop:g}")
+        self.check_points(card, ".dc", (stop - start) / step + 1, f"values of {source.name} from {start:g} to {stop:g}",
+                          "give a larger step")  # fmt: skip
         self.analyses.append(DcSweep(source.name, start, stop, step, card.span))
+
+    def check_points(self, card, word: str, count: float, what: str, hint: str) -> None:
+        """Refuse an analysis of more than ``limits.max_points`` points before anything is computed."""
+        limit = self.limits.max_points
+        if not count <= limit:  # also when the count overflowed to inf
+            raise LimitError.at(card.span, f"{word}: {count:.3g} {what} are more than {limit} points",
+                                f"{hint}, or raise Limits.max_points")  # fmt: skip
 
     def ic(self, card: IcCard) -> None:
         for written, value, span in card.items:
@@ -125,16 +144,19 @@ class _Assembler:
 
 
 def assemble_directives(directives: list, elements: list[Element], spelling: dict[str, str], scope: Scope,
-                        diagnostics: list[Diagnostic]) -> dict:  # fmt: skip
+                        diagnostics: list[Diagnostic], *, limits: Limits = Limits()) -> dict:  # fmt: skip
     """The Circuit fields the top-level directives give: title, analyses, outputs, initial conditions, options.
 
-    Errors are appended to ``diagnostics`` at the card; the title is None
-    when no ``.title`` card replaces the first line.
+    Errors are appended to ``diagnostics`` at the card (an analysis of more
+    than ``limits.max_points`` points is one); the title is None when no
+    ``.title`` card replaces the first line.
     """
-    assembler = _Assembler(elements, spelling, scope, diagnostics)
+    assembler = _Assembler(elements, spelling, scope, diagnostics, limits)
     for record in directives:
         try:
             assembler.add(record)
+        except LimitError as exc:
+            raise LimitError(*diagnostics, *exc.diagnostics) from None
         except NetlistError as exc:
             diagnostics.extend(exc.diagnostics)
     return {

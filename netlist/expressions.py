@@ -1,18 +1,20 @@
 """A small, safe interpreter for the expressions in ``{...}`` and ``'...'`` values.
 
 Expressions are parsed with their own grammar (``expressions.lark``) into a
-tree of tuples and evaluated by walking it: there is no Python ``eval``, no
+tree of tuples and evaluated by walking it with an explicit stack (deep
+nesting costs no Python recursion): there is no Python ``eval``, no
 attribute access, and no names but parameters, the constants ``pi`` and
 ``e`` and the functions of `FUNCTIONS`. Numbers follow ngspice's numparam
 reading (see `netlist.values`). Every failure is a `NetlistError` at the
 position of the offending part: syntax, unknown names and functions, wrong
 argument counts, division by zero, overflow, domain errors, and results that
-are not finite.
+are not finite; underflow is kept, as ngspice keeps it, with a warning.
 """
 
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
@@ -23,7 +25,7 @@ from lark.exceptions import UnexpectedInput, VisitError
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, warning
 from .lark_errors import expression_syntax_error, unwrap
 from .limits import Limits
-from .values import read_expression_number
+from .values import out_of_range, range_warning, read_expression_number
 
 __all__ = ["Expression", "parse_expression", "evaluate", "FUNCTIONS", "CONSTANTS"]
 
@@ -69,6 +71,9 @@ _BINARY = {
     "mod": math.fmod,
     "pow": math.pow,
 }
+_NOT_FINITE = frozenset({"nan", "inf", "infinity"})
+#: operations that can shrink non-zero numbers to zero by underflow
+_SHRINKING = frozenset({"mul", "div", "pow", "exp"})
 _SYMBOL = {"add": "+", "sub": "-", "mul": "*", "div": "/", "mod": "%", "pow": "^"}
 
 
@@ -130,6 +135,11 @@ class _TreeBuilder(Transformer_NonRecursive):
         number = read_expression_number(str(token))
         if isinstance(number, str):
             raise _Problem(token.start_pos, number)
+        if not math.isfinite(number.value):
+            raise _Problem(token.start_pos, out_of_range(str(token)))
+        problem = range_warning(number, str(token))
+        if problem:
+            self.notes.append((token.start_pos, *problem))
         if number.scale == "m" and number.rest.lower().startswith("il"):
             self.notes.append(
                 (token.start_pos, f"'{token}' inside an expression is {number.value:g}: ngspice's "
@@ -189,6 +199,12 @@ def _nesting(text: str) -> int:
     return deepest
 
 
+def _too_deep(locate: Locate, what: str, limits: Limits) -> LimitError:
+    return LimitError.at(locate(0), f"{what}the expression nests deeper than {limits.max_expression_depth} levels "
+                         "(parentheses, function calls, chained operators)",
+                         "split it into .param definitions, or raise Limits.max_expression_depth")  # fmt: skip
+
+
 def parse_expression(text: str, locate: Locate, *, limits: Limits = Limits(), what: str = "") -> Expression:
     """Parse ``text`` (without its braces or quotes) into an `Expression`.
 
@@ -207,11 +223,12 @@ def parse_expression(text: str, locate: Locate, *, limits: Limits = Limits(), wh
         When the expression is too long or too deeply nested.
     """
     if len(text) > limits.max_expression_length:
-        raise LimitError.at(locate(0), f"{what}expression longer than {limits.max_expression_length} characters")
+        raise LimitError.at(locate(0), f"{what}the expression is longer than {limits.max_expression_length} characters",
+                            "split it into .param definitions, or raise Limits.max_expression_length")  # fmt: skip
     if not text.strip():
         raise NetlistError.at(locate(0), f"{what}empty expression", "write a value between the braces")
     if _nesting(text) > limits.max_expression_depth:
-        raise LimitError.at(locate(0), f"{what}expression nested deeper than {limits.max_expression_depth} levels")
+        raise _too_deep(locate, what, limits)
     try:
         parsed = _parser().parse(text)
     except UnexpectedInput as exc:
@@ -225,13 +242,20 @@ def parse_expression(text: str, locate: Locate, *, limits: Limits = Limits(), wh
             raise problem from None
         raise NetlistError.at(locate(problem.offset), f"{what}{problem.message}") from None
     if _depth(tree) > limits.max_expression_depth:
-        raise LimitError.at(locate(0), f"{what}expression nested deeper than {limits.max_expression_depth} levels")
+        raise _too_deep(locate, what, limits)
     notes = tuple(warning(locate(offset), f"{what}{message}", hint) for offset, message, hint in builder.notes)
     return Expression(text, tree, locate, notes)
 
 
-def evaluate(expression: Expression, lookup: Callable[[str], float | None], *, what: str = "") -> float:
+def evaluate(expression: Expression, lookup: Callable[[str], float | None], *, what: str = "",
+             notes: dict[Span, Diagnostic] | None = None) -> float:  # fmt: skip
     """The value of ``expression``; ``lookup(name)`` gives a parameter's value or None.
+
+    The tree is walked with an explicit stack, so nesting costs no Python
+    recursion. A product, quotient, power or ``exp`` of non-zero numbers that
+    underflows to zero, and any result below the smallest normal double
+    (2.2e-308), is kept, as ngspice keeps it, with a warning in ``notes``
+    (one per source position).
 
     Raises
     ------
@@ -244,40 +268,73 @@ def evaluate(expression: Expression, lookup: Callable[[str], float | None], *, w
     def fail(offset: int, message: str, hint: str | None = None):
         raise NetlistError.at(locate(offset), f"{what}{message} in {{{expression.text}}}", hint)
 
-    def walk(node: tuple) -> float:
+    def note(offset: int, shown: str, result: float) -> None:
+        if notes is not None:
+            span = locate(offset)
+            notes.setdefault(span, warning(span, f"{what}{shown} underflows to {result:g} in {{{expression.text}}}",
+                                           "double precision ends near 1e-308; check the exponent"))  # fmt: skip
+
+    values: list[float] = []
+    stack: list[tuple[tuple, bool]] = [(expression.tree, False)]
+    while stack:
+        node, ready = stack.pop()
         kind = node[0]
         if kind == "num":
-            return node[1]
-        if kind == "name":
+            values.append(node[1])
+        elif kind == "name":
             value = lookup(node[1])
             if value is None:
                 value = CONSTANTS.get(node[1])
+            if value is None and node[1] in _NOT_FINITE:
+                fail(node[2], f"{node[1]!r} is not a value netc accepts", "element values must be finite numbers")
             if value is None:
                 fail(node[2], f"undefined parameter {node[1]!r}", "define it with .param or as a subcircuit parameter")
-            return value
-        if kind == "neg":
-            return -walk(node[1])
-        if kind == "call":
-            args = [walk(a) for a in node[2]]
+            values.append(value)
+        elif not ready:
+            stack.append((node, True))
+            children = node[2] if kind == "call" else node[1:2] if kind == "neg" else node[1:3]
+            stack.extend((child, False) for child in reversed(children))
+        elif kind == "neg":
+            values.append(-values.pop())
+        elif kind == "call":
+            count = len(node[2])
+            args = values[len(values) - count :]
+            del values[len(values) - count :]
+            shown = f"{node[1]}({', '.join(f'{a:g}' for a in args)})"
             try:
-                return float(FUNCTIONS[node[1]][0](*args))
+                result = float(FUNCTIONS[node[1]][0](*args))
             except (ValueError, OverflowError, ZeroDivisionError) as exc:
-                fail(node[3], f"{node[1]}({', '.join(f'{a:g}' for a in args)}) is undefined ({_reason(exc)})")
-        a, b = walk(node[1]), walk(node[2])
-        try:
-            result = _BINARY[kind](a, b)
-        except ZeroDivisionError:
-            fail(node[3], "division by zero")
-        except (ValueError, OverflowError) as exc:
-            fail(node[3], f"{a:g} {_SYMBOL[kind]} {b:g} is undefined ({_reason(exc)})")
-        if not math.isfinite(result):
-            fail(node[3], f"{a:g} {_SYMBOL[kind]} {b:g} overflows")
-        return result
-
-    value = walk(expression.tree)
+                fail(node[3], f"{shown} is undefined ({_reason(exc)})")
+            if not math.isfinite(result):
+                fail(node[3], f"{shown} overflows")
+            if _underflows(node[1], args, result):
+                note(node[3], shown, result)
+            values.append(result)
+        else:
+            b, a = values.pop(), values.pop()
+            shown = f"{a:g} {_SYMBOL[kind]} {b:g}"
+            try:
+                result = _BINARY[kind](a, b)
+            except ZeroDivisionError:
+                fail(node[3], "division by zero")
+            except (ValueError, OverflowError) as exc:
+                fail(node[3], f"{shown} is undefined ({_reason(exc)})")
+            if not math.isfinite(result):
+                fail(node[3], f"{shown} overflows")
+            if _underflows(kind, (a, b), result):
+                note(node[3], shown, result)
+            values.append(result)
+    (value,) = values
     if not math.isfinite(value):
         fail(0, "the result is not a finite number")
     return value
+
+
+def _underflows(operation: str, args, result: float) -> bool:
+    """Whether ``result`` lost its magnitude to underflow: below the normal doubles, or 0 from non-zero numbers."""
+    if result != 0.0:
+        return abs(result) < sys.float_info.min
+    return operation in _SHRINKING and all(a != 0.0 for a in args)
 
 
 def _reason(exc: Exception) -> str:

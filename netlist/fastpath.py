@@ -3,7 +3,7 @@
 ``R1 1 2 1k``, ``E1 1 0 2 3 10``, ``K1 L1 L2 0.9``, ``V1 1 0 5``: a card of
 white-space separated words, none of the characters ``= ( ) , { } ' "`` and
 neither ``opamp`` nor ``params:``, the fixed number of words of its kind and a
-clean number as its last word has
+clean number of a normal size as its last word has
 one reading in ``spice.lark``, and this module builds the same record the
 grammar and `netlist.transformer` build, about twenty times faster than
 lark. Anything else (and any value that deserves a warning) returns None
@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 
 from .elements import CCCS, CCVS, VCCS, VCVS, Capacitor, CurrentSource, Inductor, MutualInductance
 from .elements import Resistor, VoltageSource
@@ -66,8 +67,8 @@ def fast_element(card: Card) -> ElementCard | None:
         if (scale, quantity) in _TRAPS:
             return None
         value = float(mantissa + _SCALE[scale])
-    if not math.isfinite(value):
-        return None
+    if not (math.isfinite(value) and (abs(value) >= sys.float_info.min or not float(mantissa))):
+        return None  # too large, too small (underflow) or subnormal: the grammar path says so
     low = body.lower()
     if "opamp" in low and "opamp" in low.split() or "params:" in low:
         return None

@@ -22,6 +22,7 @@ from .files import FileProblem, read_text
 from .hierarchy import build_hierarchy
 from .includes import expand_includes
 from .limits import Limits
+from .plausibility import negative_value_warnings
 from .preprocess import split_cards
 from .records import ElementCard
 from .references import check_references
@@ -97,12 +98,15 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
     (['V1', 'R1', 'C1'], ('in', 'out'), 1000.0)
     """
     diagnostics: list[Diagnostic] = []
+    if len(text) > limits.max_file_bytes:
+        raise LimitError(error(Span(filename, 1, 1), f"the netlist is larger than {limits.max_file_bytes} bytes",
+                               "raise Limits.max_file_bytes if it really is this large"))  # fmt: skip
     title, cards = split_cards(text, filename, diagnostics, limits=limits)
     if reads_as_card(title):
         diagnostics.append(warning(Span(filename, 1, 1), f"the first line is the title, so {title[:40]!r} is not read as a card",
                                    "SPICE always takes the first line as the title; add a title line above it"))  # fmt: skip
     cards = expand_includes(cards, filename, diagnostics, lambda c, d: parse_card(c, d, limits=limits),
-                            limits=limits, sandbox=sandbox)  # fmt: skip
+                            limits=limits, sandbox=sandbox, size=len(text))  # fmt: skip
     _stop_on_errors(diagnostics)
     records = _records(cards, diagnostics, limits)
     del cards  # each stage lets go of the last one's objects: fewer for the garbage collector to walk
@@ -113,9 +117,12 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
     _stop_on_errors(diagnostics)
     elements, spelling, instances, scope = flatten(top, targets, global_nodes, diagnostics, limits=limits)
     del top, targets
+    diagnostics.extend(scope.take_notes())
     _stop_on_errors(diagnostics)
     elements = check_references(elements, diagnostics)
-    fields = assemble_directives(directives, elements, spelling, scope, diagnostics)
+    diagnostics.extend(negative_value_warnings(elements))
+    fields = assemble_directives(directives, elements, spelling, scope, diagnostics, limits=limits)
+    diagnostics.extend(scope.take_notes())
     nodes = tuple(spelled for spelled in spelling.values() if spelled != "0")
     circuit = Circuit(
         title=fields.pop("title") or title or "",

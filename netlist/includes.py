@@ -5,7 +5,9 @@ between ``.lib SECTION`` and ``.endl`` in FILE. A ``.lib SECTION ... .endl``
 block met anywhere else is a library definition and is skipped. Cycles are
 reported at the card that would close them, depth is bounded by
 ``Limits.max_include_depth``, and with a ``sandbox`` folder no file outside it
-is read.
+is read. Repeated inclusion is bounded too (``Limits.max_includes`` files and
+``Limits.max_total_bytes`` in all), so that ten files that each include the
+next ten times cannot expand into billions of cards.
 """
 
 from __future__ import annotations
@@ -30,11 +32,13 @@ def _word(card: Card) -> str:
 
 
 class _Expander:
-    def __init__(self, diagnostics: list[Diagnostic], limits: Limits, sandbox, parse: ParseCard):
+    def __init__(self, diagnostics: list[Diagnostic], limits: Limits, sandbox, parse: ParseCard, size: int):
         self.diagnostics = diagnostics
         self.limits = limits
         self.sandbox = None if sandbox is None else os.fspath(sandbox)
         self.parse = parse
+        self.files = 0
+        self.size = size
 
     def _record(self, card: Card):
         try:
@@ -48,19 +52,32 @@ class _Expander:
         if not os.path.isabs(path):
             folder = os.path.dirname(file) if not file.startswith("<") else ""
             path = os.path.normpath(os.path.join(folder, path))
-        if self.sandbox is not None and not inside(path, self.sandbox):
-            self.diagnostics.append(error(span, f"{written!r} is outside the sandbox folder {self.sandbox!r}; not read"))
+        if self.sandbox is None:
+            return path
+        if not inside(path, self.sandbox):
+            self.diagnostics.append(error(span, f"{written!r} is outside the sandbox folder {self.sandbox!r}; not read",
+                                          "copy the file into the sandbox folder and include it from there"))  # fmt: skip
             return None
-        return path
+        return os.path.realpath(path)  # read what was checked, not a link swapped in since
 
     def _read(self, path: str, span: Span, stack: tuple) -> list[Card] | None:
-        if len(stack) > self.limits.max_include_depth:
-            raise LimitError(*self.diagnostics, error(span, f"includes nested deeper than {self.limits.max_include_depth} files"))
+        limits = self.limits
+        if len(stack) > limits.max_include_depth:
+            raise LimitError(*self.diagnostics, error(span, f"includes nested deeper than {limits.max_include_depth} files",
+                                                      "check for includes that go round in circles through copies of a file"))  # fmt: skip
+        self.files += 1
+        if self.files > limits.max_includes:
+            raise LimitError(*self.diagnostics, error(span, f"more than {limits.max_includes} files included, repeats counted",
+                                                      "include each file once, or raise Limits.max_includes"))  # fmt: skip
         try:
-            text = read_text(path, max_bytes=self.limits.max_file_bytes)
+            text = read_text(path, max_bytes=limits.max_file_bytes)
         except FileProblem as problem:
             self.diagnostics.append(error(span, str(problem)))
             return None
+        self.size += len(text)
+        if self.size > limits.max_total_bytes:
+            raise LimitError(*self.diagnostics, error(span, f"the netlist and its included files add up to more than "
+                                                      f"{limits.max_total_bytes} bytes", "raise Limits.max_total_bytes"))  # fmt: skip
         _, cards = split_cards(text, path, self.diagnostics, limits=self.limits, has_title=False)
         return cards
 
@@ -148,6 +165,7 @@ def expand_includes(
     *,
     limits: Limits = Limits(),
     sandbox: str | os.PathLike | None = None,
+    size: int = 0,
 ) -> list[Card]:
     """``cards`` with every ``.include`` and ``.lib`` replaced by the cards it names.
 
@@ -159,17 +177,20 @@ def expand_includes(
     diagnostics : errors (unreadable files, cycles, sandbox refusals) and
         warnings are appended here
     parse : reads one card into its record (`netlist.syntax.parse_card`)
-    limits : ``max_include_depth`` and ``max_file_bytes`` apply
+    limits : ``max_include_depth``, ``max_includes``, ``max_file_bytes`` and
+        ``max_total_bytes`` apply
     sandbox : when given, files outside this folder are refused
+    size : the size of ``file`` itself, counted into ``limits.max_total_bytes``
 
     Raises
     ------
     LimitError
-        When includes nest deeper than ``limits.max_include_depth``.
+        When includes nest deeper than ``limits.max_include_depth``, or
+        include more files or more text than the limits allow.
     """
     if not any(card.text[0] == "." and _word(card) in _SPLICED for card in cards):
         return cards
     out: list[Card] = []
     root = os.path.realpath(file) if not file.startswith("<") else file
-    _Expander(diagnostics, limits, sandbox, parse).expand(cards, file, (((root, None), None),), out)
+    _Expander(diagnostics, limits, sandbox, parse, size).expand(cards, file, (((root, None), None),), out)
     return out

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from .diagnostics import LimitError, NetlistError
+from .diagnostics import Diagnostic, LimitError, NetlistError, Span
 from .expressions import Expression, evaluate
 from .limits import Limits
 from .records import ParamDef, Value
@@ -35,6 +35,10 @@ class Scope:
     limits : ``max_param_depth`` bounds chains of parameters referring to parameters
     what : names the place in messages (``"X1: "``)
 
+    Warnings met while evaluating (underflow) gather in ``notes``, shared
+    with the parent scope and keyed by position, so a card repeated in a
+    thousand instances is warned once; `take_notes` collects them.
+
     Raises
     ------
     NetlistError
@@ -43,12 +47,13 @@ class Scope:
         For a chain of references longer than ``limits.max_param_depth``.
     """
 
-    __slots__ = ("parent", "values")
+    __slots__ = ("parent", "values", "notes")
 
     def __init__(self, definitions: Mapping[str, ParamDef | float], parent: Scope | None = None, *,
                  limits: Limits = Limits(), what: str = ""):  # fmt: skip
         self.parent = parent
         self.values: dict[str, float] = {}
+        self.notes: dict[Span, Diagnostic] = parent.notes if parent is not None else {}
         if definitions:
             self._evaluate_all(definitions, limits, what)
 
@@ -66,7 +71,13 @@ class Scope:
         """A card value in this scope: numbers pass through, expressions are evaluated."""
         if type(value) is float:
             return value
-        return evaluate(value, self.lookup, what=what)
+        return evaluate(value, self.lookup, what=what, notes=self.notes)
+
+    def take_notes(self) -> list[Diagnostic]:
+        """The warnings gathered so far by this scope and its relatives, which are then forgotten."""
+        found = list(self.notes.values())
+        self.notes.clear()
+        return found
 
     def _evaluate_all(self, definitions: Mapping[str, ParamDef | float], limits: Limits, what: str) -> None:
         done = self.values
@@ -83,7 +94,7 @@ class Scope:
                 if name is None:
                     finished = path.pop()
                     pending.pop()
-                    done[finished] = evaluate(definitions[finished].value, self.lookup, what=what)
+                    done[finished] = evaluate(definitions[finished].value, self.lookup, what=what, notes=self.notes)
                     continue
                 if name in done:
                     continue

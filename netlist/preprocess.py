@@ -111,16 +111,18 @@ def split_cards(
     lines = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
     title = None
     start = 0
+    max_line = limits.max_line_length
     if has_title:
+        if len(lines[0]) > max_line:
+            raise LimitError(*diagnostics, error(Span(file, 1, 1), *_too_long(max_line, "the title line", "shorten the title")))
         title = _clean(lines[0]).strip()
         start = 1
     cards: list[Card] = []
     control: Span | None = None
-    max_line = limits.max_line_length
     for number in range(start, len(lines)):
         line = lines[number]
         if len(line) > max_line:
-            raise LimitError(*diagnostics, error(Span(file, number + 1, 1), f"line longer than {max_line} characters"))
+            raise LimitError(*diagnostics, error(Span(file, number + 1, 1), *_too_long(max_line, "the line", "break it with '+' continuation lines")))
         if not line.isprintable():  # tabs, control characters, any white space but ' '
             line = _clean(line)
         stripped = line.lstrip()
@@ -157,13 +159,17 @@ def split_cards(
                 continue
             cards[-1] = _continue(cards[-1], stripped, number + 1, column)
             if len(cards[-1].text) > limits.max_card_length:
-                message = f"card longer than {limits.max_card_length} characters"
-                raise LimitError(*diagnostics, error(cards[-1].span, message))
+                message = f"{cards[-1].text.split(None, 1)[0][:40]}: the card with its '+' continuations is longer than {limits.max_card_length} characters"
+                raise LimitError(*diagnostics, error(cards[-1].span, message, "split it into several cards, or raise Limits.max_card_length"))
             continue
         cards.append(Card(stripped, file, number + 1, column))
     if control is not None:
         diagnostics.append(error(control, ".control without .endc"))
     return title, cards
+
+
+def _too_long(limit: int, what: str, fix: str) -> tuple[str, str]:
+    return f"{what} is longer than {limit} characters", f"{fix}, or raise Limits.max_line_length"
 
 
 def _continue(card: Card, stripped: str, line: int, column: int) -> Card:

@@ -5,14 +5,17 @@ its local node ``mid`` is ``X1.mid``, nested instances give ``X1.Xa.R1``;
 ground (``0``, ``gnd``) and ``.global`` nodes keep their names. Element
 references (F/H controls, K inductors) are prefixed the same way.
 
-Before anything is expanded, the number of elements each definition yields
-is computed bottom-up, so a hierarchy that would expand past
-``Limits.max_elements`` (10 levels of 10 instances, say) is refused at once.
+Before anything is expanded, the number of elements, instances and
+parameter evaluations each definition yields is computed bottom-up, so a
+hierarchy that would expand past ``Limits.max_elements``,
+``Limits.max_instances`` or ``Limits.max_param_evaluations`` (10 levels of 10
+instances, say) is refused at once.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
 from .elements import CurrentSource, Element, SubcircuitCall, VoltageSource
@@ -41,6 +44,15 @@ def _check_call(card: ElementCard, target: Definition, diagnostics: list[Diagnos
     return True
 
 
+class _Size(NamedTuple):
+    """What one definition expands to, every instance below it included."""
+
+    elements: int
+    instances: int
+    params: int  # parameter values evaluated
+    depth: int  # instance levels below the definition
+
+
 def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: Limits = Limits()):
     """Resolve every ``X`` card and count what the hierarchy expands to, without expanding it.
 
@@ -55,27 +67,41 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
     Raises
     ------
     LimitError
-        When the expansion would exceed ``limits.max_elements`` elements or
-        nest deeper than ``limits.max_subckt_depth`` instances.
+        When the expansion would exceed ``limits.max_elements`` elements,
+        ``limits.max_instances`` instances or ``limits.max_param_evaluations``
+        parameter values, or nest deeper than ``limits.max_subckt_depth``
+        instances; at the instance that crosses the limit.
     """
     targets: dict[int, Definition] = {}
-    counts: dict[int, tuple[int, int]] = {}  # id(definition) -> (elements, instance levels below it)
+    sizes: dict[int, _Size] = {}  # id(definition) -> its size
 
     def too_deep(chain) -> LimitError:
-        message = f"subcircuit instances nest deeper than {limits.max_subckt_depth} levels"
-        return LimitError(*diagnostics, error(chain[-1][1].span, message))
+        message = f"{chain[-1][1].name}: subcircuit instances nest deeper than {limits.max_subckt_depth} levels"
+        return LimitError(*diagnostics, error(chain[-1][1].span, message, "raise Limits.max_subckt_depth if the nesting is meant"))
 
-    def visit(level: Definition, chain: list[tuple[Definition, ElementCard]]) -> tuple[int, int]:
-        if id(level) in counts:
-            if len(chain) + counts[id(level)][1] > limits.max_subckt_depth:
+    def check(card: ElementCard, total: _Size, inner: _Size) -> None:
+        for field, limit, what in (
+            ("elements", limits.max_elements, "elements"),
+            ("instances", limits.max_instances, "subcircuit instances"),
+            ("params", limits.max_param_evaluations, "parameter evaluations (each instance evaluates its subcircuit's parameters)"),
+        ):  # fmt: skip
+            if getattr(total, field) > limit:
+                raise LimitError(*diagnostics, error(card.span, f"{card.name}: the circuit would expand to more than {limit} "
+                                                     f"{what}; this instance alone adds {getattr(inner, field)}",
+                                                     f"raise Limits.max_{field if field != 'params' else 'param_evaluations'} "
+                                                     "if the circuit is really this large"))  # fmt: skip
+
+    def visit(level: Definition, chain: list[tuple[Definition, ElementCard]]) -> _Size:
+        if id(level) in sizes:
+            if len(chain) + sizes[id(level)].depth > limits.max_subckt_depth:
                 raise too_deep(chain)
-            return counts[id(level)]
+            return sizes[id(level)]
         if len(chain) > limits.max_subckt_depth:
             raise too_deep(chain)
-        count = depth = 0
+        total = _Size(0, 0, len(level.params), 0)
         for card in level.body:
             if card.kind != "subckt":
-                count += 1
+                total = total._replace(elements=total.elements + 1)
                 continue
             name = dict(card.fields)["subckt"]
             target = level.find(name)
@@ -91,21 +117,16 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
             if not _check_call(card, target, diagnostics):
                 continue
             targets[id(card)] = target
-            inner, inner_depth = visit(target, [*chain, (level, card)])
-            count += inner
-            depth = max(depth, inner_depth + 1)
-            if count > limits.max_elements:
-                raise LimitError(*diagnostics, error(card.span, f"{card.name}: the circuit would expand to more than "
-                                                     f"{limits.max_elements} elements (this instance alone adds {inner})",
-                                                     "raise Limits.max_elements if the circuit is really this large"))  # fmt: skip
-        counts[id(level)] = (count, depth)
-        return count, depth
+            inner = visit(target, [*chain, (level, card)])
+            inner = inner._replace(instances=inner.instances + 1)
+            total = _Size(total.elements + inner.elements, total.instances + inner.instances,
+                          total.params + inner.params, max(total.depth, inner.depth + 1))  # fmt: skip
+            check(card, total, inner)
+        sizes[id(level)] = total
+        return total
 
-    count, _ = visit(top, [])
-    if count > limits.max_elements:
-        message = f"the circuit has {count} elements, more than the limit of {limits.max_elements}"
-        raise LimitError(*diagnostics, error(top.body[-1].span, message))
-    return targets, count
+    total = visit(top, [])
+    return targets, total.elements
 
 
 def initial_value(waveform) -> float:

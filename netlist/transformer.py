@@ -26,7 +26,7 @@ from .records import (
     OpCard, OptionsCard, OutputsCard, ParamCard, ParamDef, SubcktCard, TempCard, TitleCard,
     TranCard, Value, WaveformCard,
 )  # fmt: skip
-from .values import read_number, value_warnings
+from .values import out_of_range, read_number, value_warnings
 from .waveforms import Exponential, PiecewiseLinear, Pulse, Sine
 
 __all__ = ["CardTransformer", "card_value"]
@@ -58,7 +58,7 @@ def card_value(token: Token, card: Card, quantity: str | None, head: str, diagno
             raise NetlistError.at(span, f"{head}: cannot read {text!r} as a value",
                                   f"ngspice does not read it as one number; for an expression write {{{text}}}")
         if not math.isfinite(number.value):
-            raise NetlistError.at(span, f"{head}: {text!r} is out of range")
+            raise NetlistError.at(span, f"{head}: {out_of_range(text)}", "check the exponent and the scale factor")
         for message, hint in value_warnings(number, text, quantity):
             diagnostics.append(warning(span, f"{head}: {message}", hint))
         return number.value

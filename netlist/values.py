@@ -17,6 +17,7 @@ probably not what the author meant.
 from __future__ import annotations
 
 import re
+import sys
 from dataclasses import dataclass
 
 __all__ = [
@@ -24,6 +25,8 @@ __all__ = [
     "read_number",
     "read_expression_number",
     "value_warnings",
+    "range_warning",
+    "out_of_range",
     "MICRO_SIGN",
     "OHM_SIGNS",
 ]
@@ -77,12 +80,15 @@ class Number:
     mantissa : the part before the scale factor (sign and exponent applied)
     scale : the scale factor as written, lower case (``""``, ``"k"``, ``"meg"``...)
     rest : the characters after the scale factor, which ngspice ignores
+    underflow : True when non-zero digits read as 0 (``1e-400``): the
+        number is below what double precision holds
     """
 
     value: float
     mantissa: float
     scale: str
     rest: str
+    underflow: bool = False
 
 
 def _split_scale(letters: str, *, mil: bool) -> tuple[str, str]:
@@ -122,11 +128,8 @@ def read_number(text: str) -> Number | None:
     if match is None or any(c in match["rest"] for c in "+-*/^%"):
         return None
     scale, rest = _split_scale(match["rest"], mil=True)
-    try:
-        value, mantissa = _compose(match["mant"], match["exp"] or match["dexp"], scale, match["sign"])
-    except OverflowError:  # pragma: no cover - float() saturates to inf instead
-        return None
-    return Number(value, mantissa, scale, rest)
+    value, mantissa = _compose(match["mant"], match["exp"] or match["dexp"], scale, match["sign"])
+    return Number(value, mantissa, scale, rest, _underflow(value, match["mant"]))
 
 
 def read_expression_number(text: str) -> Number | str:
@@ -150,7 +153,30 @@ def read_expression_number(text: str) -> Number | str:
         )
     scale, rest = _split_scale(rest, mil=False)
     value, mantissa = _compose(match["mant"], match["exp"], scale)
-    return Number(value, mantissa, scale, rest)
+    return Number(value, mantissa, scale, rest, _underflow(value, match["mant"]))
+
+
+def _underflow(value: float, mantissa: str) -> bool:
+    return value == 0.0 and any(c in "123456789" for c in mantissa)
+
+
+def out_of_range(text: str) -> str:
+    """The message for a number too large for double precision (``1e309``, ``1e300meg``)."""
+    return f"'{text}' is too large: double precision ends at 1.8e308"
+
+
+def range_warning(number: Number, text: str) -> tuple[str, str] | None:
+    """A (message, hint) pair when ``number`` is too small for double precision, else None.
+
+    Below 2.2e-308 doubles keep fewer digits (``1e-320``), and below 5e-324
+    none at all: ``1e-400`` reads as 0, as ngspice reads it.
+    """
+    if number.underflow:
+        return f"'{text}' is too small for double precision and reads as 0", "check the exponent and the scale factor"
+    if number.value != 0.0 and abs(number.value) < sys.float_info.min:
+        return (f"'{text}' is below 2.2e-308, where double precision loses digits; it reads as {number.value:g}",
+                "check the exponent and the scale factor")  # fmt: skip
+    return None
 
 
 def value_warnings(number: Number, text: str, quantity: str | None) -> list[tuple[str, str | None]]:
@@ -167,6 +193,9 @@ def value_warnings(number: Number, text: str, quantity: str | None) -> list[tupl
     """
     shown = f"{number.value:g}"
     rest = number.rest
+    problem = range_warning(number, text)
+    if problem:
+        return [problem]
     if "\u03bc" in text:
         return [(f"'{text}' reads as {shown}: ngspice ignores the Greek letter mu", "write u for micro")]
     found = []

@@ -171,7 +171,10 @@ def test_exponential_expansion_is_refused_before_expanding(monkeypatch):
     levels.append("V1 1 0 1\nX1 1 l10\n")
     with pytest.raises(LimitError) as caught:
         netc.parse("\n".join(levels))
-    assert "more than 5000000 elements" in caught.value.errors[0].message
+    [diagnostic] = caught.value.errors
+    # 10**10 elements in 1.1e10 instances: the instance count crosses its limit first, at an X card of l6
+    assert diagnostic.message == "X9: the circuit would expand to more than 1000000 subcircuit instances; this instance alone adds 111111"
+    assert diagnostic.span.line == 75 and "Limits.max_instances" in diagnostic.hint
 
 
 def test_deep_instance_nesting_is_a_limit_error():
