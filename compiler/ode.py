@@ -32,6 +32,7 @@ Q (i(C1) = C dV1/dt is ``Q = [1], P = [C, 0]``).
 from __future__ import annotations
 
 from collections.abc import Sequence
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -47,8 +48,7 @@ from .kalman import HiddenMode, energy_scales, kalman
 from .minimal import minimal_realization
 from .model import StateSpace
 from .outputs import _closest, resolve_outputs
-from .realization import polynomial
-from .siso import siso_transfer
+from .realization import polynomial, transfer_coefficients
 from .transfer import TransferFunction, _poly_text, group_roots
 
 __all__ = ["DifferentialEquation", "differential_equation", "circuit_ode", "select"]
@@ -119,6 +119,7 @@ class DifferentialEquation:
     x0 : the model state at 0- the initial values come from, by state name
     title : the circuit's title
     diagnostics : warnings (inconsistent initial conditions)
+    notes : remarks for the reader (the other sources, zero in this equation)
     """
 
     q: np.ndarray
@@ -134,6 +135,7 @@ class DifferentialEquation:
     x0: dict
     title: str = ""
     diagnostics: tuple = ()
+    notes: tuple[str, ...] = ()
 
     @property
     def degree(self) -> int:
@@ -158,6 +160,7 @@ class DifferentialEquation:
         lines = [self.title] if self.title else []
         legend = f"y = {self.output}" + (f", x = {self.input}" if self.input else " (no input)") + ", D = d/dt"
         lines.append(legend)
+        lines += [f"note: {note}" for note in self.notes]
         lines.append(f"  {_applied(self.q, 'y')} = {_applied(self.p, 'x') if self.input else '0'}")
         rhs_sum = _sum_text(self.p, "x") if self.input else "0"
         lines.append(f"  {_sum_text(self.q, 'y')} = {rhs_sum}")
@@ -268,23 +271,35 @@ def differential_equation(
     b = np.zeros(n) if b is None else np.asarray(b, dtype=float).reshape(n)
     d = [float(v) for v in d] or [0.0]
     if has_input:
-        h = siso_transfer(A, b, c, d, input=input, output=output, rtol=rtol)
+        num, _, poles = transfer_coefficients(A, b, c, d[0], rtol=rtol)
         excite = np.column_stack([b, x0])
     else:
-        h = TransferFunction([], [], 0.0, input="", output=output)
+        num, poles = np.zeros(1), np.zeros(0, complex)
         excite = np.eye(n)
+    derivatives = np.array(d[:0:-1] + [0.0]) if len(d) > 1 else np.zeros(1)  # d_K s^K + ... + d_1 s
     Am, _, _ = minimal_realization(A, excite, c[None, :], rtol=rtol)
     q_roots = _eigenvalues(Am)
     all_roots = _eigenvalues(A)
     scale = max(np.abs(all_roots).max(initial=0.0), 1.0 if not n else 1e-300)
-    extra = _remove(q_roots, h.poles, scale)  # Q / den(H): the shared factors
-    if extra.size + h.poles.size != q_roots.size:  # H has a pole Q lacks: trust H
-        q_roots = np.concatenate([h.poles, extra])
+    extra = _remove(q_roots, poles, scale)  # Q / den(H): the shared factors
+    if extra.size + poles.size != q_roots.size:  # H has a pole Q lacks: trust H
+        q_roots = np.concatenate([poles, extra])
     q = polynomial(q_roots)
-    p = polynomial(np.concatenate([h.zeros, extra]), h.gain) if has_input and h.gain else np.zeros(1)
-    full_extra = _remove(all_roots, h.poles, scale)
+    full_extra = _remove(all_roots, poles, scale)
     full_q = polynomial(all_roots)
-    full_p = polynomial(np.concatenate([h.zeros, full_extra]), h.gain) if has_input and h.gain else np.zeros(1)
+
+    def numerator(shared: np.ndarray, denominator: np.ndarray) -> np.ndarray:
+        """P = (Q / den H) num + Q (d_1 D + d_2 D^2 + ...), without leading zeros."""
+        p = np.polyadd(np.polymul(polynomial(shared), num), np.polymul(denominator, derivatives))
+        bound = np.polyadd(
+            np.polymul(np.real(np.poly(-np.abs(shared))), np.abs(num)), np.polymul(np.abs(denominator), np.abs(derivatives))
+        )
+        p[np.abs(p) <= 1e-12 * bound] = 0.0  # rounding of the products, not a coefficient
+        p = np.trim_zeros(p, "f")
+        return p + 0.0 if p.size else np.zeros(1)
+
+    p = numerator(extra, q)
+    full_p = numerator(full_extra, full_q)
     y0, v = np.zeros(q.size - 1), x0.copy()
     for k in range(q.size - 1):
         y0[k] = c @ v
@@ -334,7 +349,8 @@ def circuit_ode(circuit: Circuit, input: str | None = None, output: str | None =
     Parameters
     ----------
     circuit : a flattened circuit
-    input : an independent source (default: the only one; none for a circuit without sources)
+    input : an independent source (default: the only one; none for a circuit without sources);
+        the other sources are zero in the equation (superposition)
     output : a signal (default: the only signal of the netlist's ``.print``/``.probe``,
         else the only node voltage)
     rtol : rank tolerance of the staircases
@@ -382,6 +398,11 @@ def circuit_ode(circuit: Circuit, input: str | None = None, output: str | None =
         rtol=rtol,
         title=circuit.title,
     )
-    if warnings:
-        equation = DifferentialEquation(**{**equation.__dict__, "diagnostics": tuple(warnings)})
-    return equation
+    others = [name for k, name in enumerate(descriptor.inputs) if k != column]
+    notes = (
+        (f"the other source{'s' if len(others) > 1 else ''} ({', '.join(others)}) "
+         f"{'are' if len(others) > 1 else 'is'} zero in this equation (superposition)",)
+        if others
+        else ()
+    )
+    return dataclasses.replace(equation, diagnostics=tuple(warnings), notes=notes)

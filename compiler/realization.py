@@ -127,6 +127,8 @@ def transfer_coefficients(A, b, c, d: float = 0.0, *, rtol: float = 1e-10) -> tu
     interpolated at r points rho e^(j theta_k) evenly spaced on a circle
     whose radius rho is the size of the poles, where the interpolation is a
     discrete Fourier transform and so perfectly conditioned; num = d den + N̄.
+    A scaled coefficient b̄_j rho^j below 1e-12 of the largest |N̄(s_k)| is the
+    transform's rounding and is set to zero (a zero at the origin stays exact).
     No zeros are computed and no evaluation point lies far out where a
     rounding-level d would dominate.
     """
@@ -156,8 +158,11 @@ def transfer_coefficients(A, b, c, d: float = 0.0, *, rtol: float = 1e-10) -> tu
     )
     # values[k] = sum_j beta_j rho^j w_k^j  =>  beta_j rho^j = mean_k values[k] w_k^-j
     scaled = np.array([np.mean(values * w ** (-j)) for j in range(r)])
+    scaled[np.abs(scaled) <= 1e-12 * np.abs(values).max(initial=0.0)] = 0.0  # the DFT's rounding, not a coefficient
     nbar = (scaled / rho ** np.arange(r)).real[::-1]  # descending, degree r - 1
-    num = float(d) * den + np.concatenate([[0.0], nbar])
+    nbar = np.concatenate([[0.0], nbar])
+    num = float(d) * den + nbar
+    num[np.abs(num) <= 1e-12 * (abs(float(d)) * np.abs(den) + np.abs(nbar))] = 0.0  # d den and N̄ cancelling
     return num + 0.0, den, poles
 
 

@@ -190,5 +190,18 @@ def run(args, out) -> int:
     if args.format == "json":
         write_json({**result.to_json(), "form": args.form}, out)
     else:
-        out.write(model_text(result))
+        out.write(model_text(result) + _check_text(result))
     return 0
+
+
+def _check_text(model) -> str:
+    """The notes' check: C (sI - A)^-1 B + D recomputed from the realization (SISO only)."""
+    if model.shape[1:] != (1, 1):
+        return ""
+    import numpy as np
+
+    from compiler.siso import siso_transfer
+
+    A, B, C, D = (np.asarray(M, dtype=float) for M in model.dense())
+    h = siso_transfer(A, B[:, 0], C[0], [D[0, 0]], input=model.inputs[0], output=model.outputs[0])
+    return "\ncheck, C (sI - A)^-1 B + D in lowest terms:\n" + h.text() + "\n"
