@@ -4,9 +4,17 @@ A maximum transversal puts a structural nonzero on every diagonal entry;
 the strongly connected components of the resulting graph are the
 irreducible diagonal blocks of K's block triangular form (Dulmage–Mendelsohn),
 and X is computed level by level of the block dependency graph, each level
-with one sparse product and one block-diagonal inverse. The fill of X is
-exactly the coupling the circuit has: a ladder's unknowns depend on a few
-neighbours each, so the work is linear in its size.
+with one sparse product and one block-diagonal inverse (blocks of equal size
+inverted together). The fill of X is exactly the coupling the circuit has: a
+ladder's unknowns depend on a few neighbours each, so the work is linear in
+its size.
+
+Alongside X the same recursion carries a bound on what each entry is made
+of (absolute values throughout); entries far below their bound are
+cancellation noise, such as a balanced bridge leaves, and are set to zero.
+
+K should be equilibrated (entries near 1): a diagonal block counts as
+singular when its condition number exceeds ``1 / rtol``.
 
 References
 ----------
@@ -20,7 +28,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components, maximum_bipartite_matching
 
-__all__ = ["solve_block_triangular", "StructurallySingular"]
+__all__ = ["solve_block_triangular", "clean", "StructurallySingular"]
 
 
 class StructurallySingular(ValueError):
@@ -43,40 +51,51 @@ def _levels(graph: sp.csr_array, labels: np.ndarray, count: int, max_depth: int)
     raise StructurallySingular(f"the unknowns depend on each other in chains deeper than {max_depth}")
 
 
-def _block_inverse(K: np.ndarray | sp.csr_array, blocks: list[np.ndarray], max_block: int) -> sp.csr_array:
-    """The block-diagonal inverse of the square matrix K whose diagonal blocks are ``blocks``
-    (index arrays covering 0..n-1), inverted in batches of equal size."""
+def _block_inverse(K: sp.csr_array, labels: np.ndarray, *, max_block: int, rtol: float) -> sp.csr_array:
+    """The inverse of K's block-diagonal part, where ``labels`` (sorted) names each row's block."""
     size = K.shape[0]
-    by_size: dict[int, list[np.ndarray]] = {}
-    for rows in blocks:
-        if rows.size > max_block:
-            raise StructurallySingular(f"{rows.size} unknowns are all coupled to each other")
-        by_size.setdefault(rows.size, []).append(rows)
-    K = sp.csr_array(K)
-    rows_out, cols_out, values_out = [], [], []
-    for s, groups in by_size.items():
-        idx = np.stack(groups)  # (count, s)
-        if s == 1:
-            blocks_s = np.asarray(K[idx[:, 0], idx[:, 0]], dtype=float).reshape(-1, 1, 1)
-        else:
-            blocks_s = np.stack([K[g][:, g].toarray() for g in groups])
+    starts = np.flatnonzero(np.r_[True, labels[1:] != labels[:-1]])
+    sizes = np.diff(np.r_[starts, size])
+    if sizes.max(initial=0) > max_block:
+        raise StructurallySingular(f"{sizes.max()} unknowns are all coupled to each other")
+    block_of = np.repeat(np.arange(starts.size), sizes)  # block number of each row
+    offset = np.arange(size) - starts[block_of]
+    coo = K.tocoo()
+    inside = block_of[coo.row] == block_of[coo.col]
+    rows, cols, vals = coo.row[inside], coo.col[inside], coo.data[inside]
+    out_rows, out_cols, out_vals = [], [], []
+    for s in np.unique(sizes):
+        members = np.flatnonzero(sizes == s)  # blocks of this size
+        slot = np.full(starts.size, -1)
+        slot[members] = np.arange(members.size)
+        blocks = np.zeros((members.size, s, s))
+        mine = slot[block_of[rows]] >= 0
+        blocks[slot[block_of[rows[mine]]], offset[rows[mine]], offset[cols[mine]]] = vals[mine]
         with np.errstate(all="ignore"):
-            regular = np.all(np.isfinite(blocks_s)) and np.all(np.abs(np.linalg.det(blocks_s)) > 0)
-        if not regular:
+            condition = np.abs(blocks[:, 0, 0]) ** -1 if s == 1 else np.linalg.cond(blocks)
+        if not np.all(np.isfinite(condition) & (condition * rtol < 1)):
             raise StructurallySingular("a diagonal block is numerically singular")
-        inverse = np.linalg.inv(blocks_s)
-        rows_out.append(np.repeat(idx, s, axis=1).ravel())
-        cols_out.append(np.tile(idx, (1, s)).ravel())
-        values_out.append(inverse.ravel())
+        inverse = 1.0 / blocks if s == 1 else np.linalg.inv(blocks)
+        first = starts[members][:, None, None]
+        grid = np.arange(s)
+        out_rows.append(np.broadcast_to(first + grid[None, :, None], inverse.shape).ravel())
+        out_cols.append(np.broadcast_to(first + grid[None, None, :], inverse.shape).ravel())
+        out_vals.append(inverse.ravel())
     return sp.csr_array(
-        (np.concatenate(values_out), (np.concatenate(rows_out), np.concatenate(cols_out))), shape=(size, size)
+        (np.concatenate(out_vals), (np.concatenate(out_rows), np.concatenate(out_cols))), shape=(size, size)
     )
 
 
 def solve_block_triangular(
-    K: sp.csr_array, R: sp.csr_array, *, max_depth: int = 500, max_block: int = 2000
-) -> sp.csr_array:
-    """X with K X = R, sparse.
+    K: sp.csr_array,
+    R: sp.csr_array,
+    *,
+    max_depth: int = 500,
+    max_block: int = 2000,
+    rtol: float = 1e-12,
+) -> tuple[sp.csr_array, sp.csr_array]:
+    """X with K X = R, sparse, and the bound on each entry's magnitude; entries
+    below ``rtol`` of their bound are set to zero.
 
     Raises
     ------
@@ -98,21 +117,33 @@ def solve_block_triangular(
     Ko = sp.csr_array(Kp[order][:, order])
     Ro = sp.csr_array(R)[order]
     lo, lab = level[order], labels[order]
-    starts = np.flatnonzero(np.r_[True, np.diff(lo) != 0])
+    starts = np.flatnonzero(np.r_[True, lo[1:] != lo[:-1]])
     stops = np.r_[starts[1:], n]
-    solved: list[sp.csr_array] = []
+    solved, bounds = [], []
     for start, stop in zip(starts, stops):
-        rhs = Ro[start:stop]
+        rhs, rhs_bound = Ro[start:stop], abs(Ro[start:stop])
         if start:
-            rhs = rhs - Ko[start:stop, :start] @ sp.vstack(solved, format="csr")
-        local = lab[start:stop]
-        cuts = np.flatnonzero(np.diff(local)) + 1
-        blocks = np.split(np.arange(stop - start), cuts)
-        solved.append(sp.csr_array(_block_inverse(Ko[start:stop, start:stop], blocks, max_block) @ rhs))
-    Xo = sp.vstack(solved, format="csr") if solved else sp.csr_array((0, R.shape[1]))
+            coupling = Ko[start:stop, :start]
+            rhs = rhs - coupling @ sp.vstack(solved, format="csr")
+            rhs_bound = rhs_bound + abs(coupling) @ sp.vstack(bounds, format="csr")
+        inverse = _block_inverse(Ko[start:stop, start:stop], lab[start:stop], max_block=max_block, rtol=rtol)
+        value, bound = sp.csr_array(inverse @ rhs), sp.csr_array(abs(inverse) @ rhs_bound)
+        solved.append(clean(value, bound, rtol))
+        bounds.append(bound)
+    empty = sp.csr_array((0, R.shape[1]))
+    Xo = sp.vstack(solved, format="csr") if solved else empty
+    Bo = sp.vstack(bounds, format="csr") if bounds else empty
     position = np.empty(n, dtype=np.int64)
     position[order] = np.arange(n)  # row i of Kp sits at position[i] in the level order
-    X = Xo[position]  # rows in Kp's unknown order: unknown match[i] at row i
-    result = np.empty(n, dtype=np.int64)
-    result[match] = np.arange(n)
-    return sp.csr_array(X[result])
+    unknown_row = np.empty(n, dtype=np.int64)
+    unknown_row[match] = np.arange(n)  # unknown j was matched to row unknown_row[j]
+    rows = position[unknown_row]
+    return sp.csr_array(Xo[rows]), sp.csr_array(Bo[rows])
+
+
+def clean(value: sp.csr_array, bound: sp.csr_array, rtol: float = 1e-12) -> sp.csr_array:
+    """``value`` without the entries that are below ``rtol`` times their bound."""
+    value = value.tocoo()
+    limit = np.asarray(bound.tocsr()[value.row, value.col]).ravel()
+    keep = np.abs(value.data) > rtol * limit
+    return sp.csr_array((value.data[keep], (value.row[keep], value.col[keep])), shape=value.shape)

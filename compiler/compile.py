@@ -26,12 +26,10 @@ from .reduction import Realization, reduce_dense
 from .relations import Unsupported
 from .sparse_reduction import SparseRealization, reduce_sparse
 
-__all__ = ["compile_model", "reduce_circuit", "ReducedCircuit", "is_small", "DENSE_LIMIT", "SMALL"]
+__all__ = ["compile_model", "reduce_circuit", "ReducedCircuit", "is_small", "DENSE_LIMIT"]
 
 #: MNA size up to which the dense general reduction may be used
 DENSE_LIMIT = 2000
-#: MNA size up to which the dense reduction is always used (it also sees parameter coincidences)
-SMALL = 300
 #: states beyond which the model's matrices stay sparse
 SPARSE_STATES = 1000
 
@@ -73,24 +71,24 @@ def reduce_circuit(
     *,
     method: str = "auto",
     dense_limit: int = DENSE_LIMIT,
-    small: int = SMALL,
 ) -> ReducedCircuit:
     """Reduce ``circuit`` to state equations, keeping input-derivative terms (see ``ReducedCircuit``).
 
-    ``method`` is ``"dense"`` (the general reduction, any circuit up to a few
-    thousand unknowns), ``"sparse"`` (linear-time, for large circuits whose
-    loops and cutsets go through independent sources only) or ``"auto"``:
-    dense up to ``small`` unknowns, else sparse, falling back to dense up to
-    ``dense_limit`` unknowns.
+    ``method`` is ``"sparse"`` (exact and linear-time, for circuits whose loops
+    and cutsets go through independent sources only and whose states are the
+    normal tree's), ``"dense"`` (the general reduction: controlled sources or
+    op-amps in loops, perfect coupling; up to a few thousand unknowns) or
+    ``"auto"``: sparse, falling back to dense up to ``dense_limit`` unknowns.
     """
     descriptor, index = assemble_mna(circuit, outputs)
     candidates = find_candidates(circuit, index)
     keep = topological_states(circuit, candidates, index)
-    use_dense = method == "dense" or (method == "auto" and descriptor.size <= small)
-    if not use_dense:
+    if method != "dense":
         try:
             realization, shifted = reduce_sparse(circuit, descriptor, index, candidates, keep)
             check_finite("state-space model", shifted.A, shifted.B, shifted.C, *shifted.D)
+            if shifted.A.shape[0] <= SPARSE_STATES:
+                shifted = _dense_model(shifted)
             return ReducedCircuit(circuit, descriptor, candidates, realization, shifted, zero_value_warnings(circuit))
         except (Unsupported, StructurallySingular) as exc:
             if method == "sparse" or descriptor.size > dense_limit:
@@ -156,6 +154,13 @@ def _definitions(reduced: ReducedCircuit) -> tuple[str, ...]:
         if terms:
             definitions[i] += f"{terms} (shifted: the model state is the physical one minus input terms)"
     return tuple(definitions)
+
+
+def _dense_model(model: ShiftedModel) -> ShiftedModel:
+    """The same model with dense arrays (what small models are everywhere else)."""
+    dense = lambda m: m.toarray() if sp.issparse(m) else m  # noqa: E731
+    shift = None if model.shift is None else dense(model.shift)
+    return ShiftedModel(dense(model.A), dense(model.B), dense(model.C), tuple(dense(d) for d in model.D), shift)
 
 
 def _storage(*matrices):

@@ -96,6 +96,34 @@ def _singular(message: str) -> CircuitError:
     )
 
 
+@dataclass(frozen=True, eq=False)
+class _Split:
+    """An equilibrated SVD of M: rank, row compression, a generalized inverse, a null basis.
+
+    Rank decisions are made on diag(r) M diag(c), scaled so that its rows and
+    columns have entries near 1, which makes them independent of units: a 100 pF
+    capacitor's row counts as much as a 1 H inductor's.
+    """
+
+    rank: int
+    margin: float
+    compress: np.ndarray  # (m, m): compress @ M has its last m - rank rows negligible
+    inverse: np.ndarray  # (n, m): M @ inverse @ M = M
+    null: np.ndarray  # (n, n - rank), orthonormal, M @ null = 0
+
+
+def _split(M: np.ndarray, rtol: float) -> _Split:
+    r, c = equilibrate(M, M)
+    U, s, Vt = la.svd(M * r[:, None] * c)
+    k = _rank(s, rtol)
+    margin = s[k] / s[0] if 0 < k < s.size else 0.0
+    inverse = (c[:, None] * Vt[:k].T / s[:k]) @ (U[:, :k].T * r)
+    null = la.orth(c[:, None] * Vt[k:].T) if k < M.shape[1] else np.zeros((M.shape[1], 0))
+    if null.shape[1] != M.shape[1] - k:  # orth dropped a direction: keep the scaled basis itself
+        null = c[:, None] * Vt[k:].T
+    return _Split(k, margin, U.T * r, _denoise(inverse), _denoise(null))
+
+
 def reduce_pencil(E, A, B, *, rtol):
     """Restrict  E x' = A x + B u  to the coordinates zeta of its finite dynamics.
 
@@ -109,21 +137,20 @@ def reduce_pencil(E, A, B, *, rtol):
     X = [np.zeros_like(B)]
     H = [B]
     while E.shape[0]:
-        U, s, _ = la.svd(E)
-        rank = _rank(s, rtol)
+        rows = _split(E, rtol)
+        rank = rows.rank
         if rank == E.shape[1]:
             break
-        if rank:
-            margin = max(margin, s[rank] / s[0])
-        U1, U2 = U[:, :rank], U[:, rank:]
-        F1, G1, G2 = U1.T @ E, U1.T @ A, U2.T @ A
-        H1, H2 = [U1.T @ h for h in H], [U2.T @ h for h in H]
-        W, s2, Zt = la.svd(G2)
-        if _rank(s2, rtol) < G2.shape[0]:
+        margin = max(margin, rows.margin)
+        T1, T2 = rows.compress[:rank], rows.compress[rank:]
+        F1, G1, G2 = _combine((T1, E)), _combine((T1, A)), _combine((T2, A))
+        H1, H2 = [_combine((T1, h)) for h in H], [_combine((T2, h)) for h in H]
+        algebraic = _split(G2, rtol)
+        if algebraic.rank < G2.shape[0]:
             raise _singular("the algebraic equations are dependent")
-        null = _denoise(Zt[G2.shape[0]:].T)
-        solve = _particular_solver(G2, W, s2, Zt, Zt_kernel=la.null_space(F1, rcond=rtol), rtol=rtol)
+        solve = _particular_solver(G2, algebraic.inverse, kernel=_split(F1, rtol).null, rtol=rtol)
         particular = [solve(h) for h in H2]
+        null = algebraic.null
         order = len(H) + 1
         H1, particular, Xp = _pad(H1, order), _pad(particular, order), _pad(X, order)
         H = [
@@ -139,39 +166,37 @@ def reduce_pencil(E, A, B, *, rtol):
 
 
 def _denoise(matrix: np.ndarray, *, rtol: float = 1e-14) -> np.ndarray:
-    """``matrix`` (a basis or a pseudo-inverse from an SVD) with its rounding-level entries,
-    relative to its largest, set to zero: structural zeros (a current fixed by a source, a
-    node the constraint does not touch) then stay exactly zero downstream."""
+    """``matrix`` (a basis or a generalized inverse from an SVD) with its rounding-level entries,
+    relative to the largest in their column, set to zero: structural zeros (a current fixed by
+    a source, a node the constraint does not touch) then stay exactly zero downstream."""
     matrix = matrix.copy()
-    matrix[np.abs(matrix) <= rtol * np.abs(matrix).max(initial=0.0)] = 0.0
+    matrix[np.abs(matrix) <= rtol * np.abs(matrix).max(axis=0, initial=0.0)] = 0.0
     return matrix
 
 
-def _particular_solver(G2, W, s2, Zt, *, Zt_kernel, rtol):
-    """A solver of G2 x = h that keeps x in ker(F1) wherever it can.
+def _particular_solver(G2, general, *, kernel, rtol):
+    """A solver of G2 x = h that keeps x in ker(F1) (spanned by ``kernel``) wherever it can.
 
     A solution inside ker(F1) adds no derivative term; only the part of h that
     G2 cannot reach from ker(F1) needs one, and that part is a genuine input
     derivative (a capacitor loop or inductor cutset with a source). Parts below
     the rank tolerance are dropped so that structural zeros stay exact.
+    ``general`` is a generalized inverse of G2.
     """
     r = G2.shape[0]
-    general = _denoise((Zt[:r].T / s2) @ W.T)
-    Y = G2 @ Zt_kernel
-    if Y.size:
-        Wy, sy, Zy = la.svd(Y, full_matrices=False)
-        ry = _rank(sy, rtol)
-        Wy, sy, Zy = Wy[:, :ry], sy[:ry], Zy[:ry]
+    if kernel.shape[1]:
+        reach = _split(G2 @ kernel, rtol)
+        inside = _denoise(kernel @ reach.inverse)
+        reached = G2 @ inside  # the projector onto what ker(F1) reaches
     else:
-        Wy, sy, Zy = np.zeros((r, 0)), np.zeros(0), np.zeros((0, 0))
-    inside = _denoise(Zt_kernel @ ((Zy.T / sy) @ Wy.T)) if sy.size else np.zeros((G2.shape[1], r))
+        inside = np.zeros((G2.shape[1], r))
+        reached = np.zeros((r, r))
 
     def solve(h):
-        reached = Wy @ (Wy.T @ h)
-        rest = h - reached
+        rest = h - reached @ h
         scale = np.linalg.norm(h, axis=0)
-        rest[:, np.linalg.norm(rest, axis=0) <= rtol * scale] = 0.0
-        return inside @ (h - rest) + general @ rest
+        rest[:, np.linalg.norm(rest, axis=0) <= rtol * np.maximum(scale, 1e-300)] = 0.0
+        return _combine((inside, h - rest), (general, rest))
 
     return solve
 

@@ -4,9 +4,10 @@ A capacitor that closes a loop of voltage sources and state capacitors has
 v = (signed sum of those voltages) around its fundamental loop; an inductor
 in a cutset of current sources and state inductors has i = (signed sum of
 their currents) across its fundamental cutset. The coefficients are +-1,
-read off the normal tree. Loops and cutsets through controlled sources or
-op-amps have no such relation; ``Unsupported`` says so, and the dense
-reduction takes over.
+read off the normal tree; an ideal op-amp's input (a nullator) adds nothing
+to either, having neither voltage nor current. Loops and cutsets through
+controlled sources have no such relation; ``Unsupported`` says so, and the
+dense reduction takes over.
 """
 
 from __future__ import annotations
@@ -38,6 +39,8 @@ def _loop_terms(graph: nx.Graph, element: el.Capacitor):
         data = graph.edges[u, v]
         if data["kind"] is None:
             raise Unsupported(f"{element.name} is in a loop with {data['name']}, a controlled source or op-amp")
+        if data["kind"] == "zero":  # an ideal op-amp's input: no voltage across it
+            continue
         sign = 1.0 if data["plus"] == u else -1.0
         yield data["kind"], data["index"], sign
 
@@ -79,8 +82,10 @@ def topological_relations(
     for element in circuit.elements:
         for name, a, b in voltage_branches(element):
             kind = "u" if isinstance(element, el.VoltageSource) else None
+            if isinstance(element, el.OpAmp) and element.gain is None:
+                kind = "zero"
             graph.add_edge(a.lower(), b.lower(), kind=kind, name=name, plus=a.lower(),
-                           index=index.input(element.name) if kind else -1)
+                           index=index.input(element.name) if kind == "u" else -1)
     merged = UnionFind()
     for element in circuit.elements:
         if not isinstance(element, (el.Inductor, el.CurrentSource, el.CCCS, el.VCCS, el.MutualInductance)):
@@ -98,7 +103,7 @@ def topological_relations(
     for element in circuit.elements:
         if isinstance(element, el.CurrentSource):
             links.append(("u", index.input(element.name), element.n_pos.lower(), element.n_neg.lower()))
-        elif isinstance(element, (el.CCCS, el.VCCS, el.OpAmp)):
+        elif isinstance(element, (el.CCCS, el.VCCS)):  # an op-amp's input carries no current: no term
             links.append((None, element.name, None, None))
     rows = {"z": ([], [], []), "u": ([], [], [])}
     for i, e in enumerate(candidates.elements):

@@ -25,7 +25,7 @@ from netlist import elements as el
 from netlist.circuit import Circuit
 from netlist.signals import parse_signal
 
-from .btf import solve_block_triangular
+from .btf import clean, solve_block_triangular
 from .candidates import Candidates
 from .derivatives import ShiftedModel
 from .descriptor import Descriptor
@@ -110,19 +110,24 @@ def reduce_sparse(
     )
     rows, cols = _equilibrate(system)
     scaled = sp.csr_array(sp.diags_array(rows) @ system @ sp.diags_array(cols))
-    solution = sp.diags_array(cols) @ solve_block_triangular(scaled, sp.csr_array(sp.diags_array(rows) @ rhs))
-    solution = sp.csr_array(solution)
-    X, W = solution[:N], solution[N:]
-    Ws = W[kept]
+    solution, bound = solve_block_triangular(scaled, sp.csr_array(sp.diags_array(rows) @ rhs))
+    unscale = sp.diags_array(cols)
+    solution, bound = sp.csr_array(unscale @ solution), sp.csr_array(unscale @ bound)
+    X, W, Xb, Wb = solution[:N], solution[N:], bound[:N], bound[N:]
     z, u, du = slice(0, ns), slice(ns, ns + m), slice(ns + m, ns + 2 * m)
-    Y = sp.csr_array(descriptor.C @ X + _capacitor_currents(descriptor, circuit, candidates) @ W)
+    F_w = _capacitor_currents(descriptor, circuit, candidates)
+    Y = clean(descriptor.C @ X + F_w @ W, abs(descriptor.C) @ Xb + abs(F_w) @ Wb)
+    Yb = abs(descriptor.C) @ Xb + abs(F_w) @ Wb
+    Ws, Wsb = W[kept], Wb[kept]
     A, B0, B1 = Ws[:, z], Ws[:, u], Ws[:, du]
-    C, D0, D1 = Y[:, z], sp.csr_array(Y[:, u] + descriptor.D), Y[:, du]
-    B1.eliminate_zeros()
-    D1.eliminate_zeros()
+    C, D1 = Y[:, z], Y[:, du]
+    D0 = clean(sp.csr_array(Y[:, u] + descriptor.D), sp.csr_array(Yb[:, u] + abs(descriptor.D)))
     shift = B1 if B1.nnz else None
-    B = sp.csr_array(B0 + A @ B1) if shift is not None else B0
-    D = sp.csr_array(D0 + C @ B1) if shift is not None else D0
+    if shift is not None:
+        B = clean(sp.csr_array(B0 + A @ B1), sp.csr_array(Wsb[:, u] + Wsb[:, z] @ Wsb[:, du]))
+        D = clean(sp.csr_array(D0 + C @ B1), sp.csr_array(Yb[:, u] + abs(descriptor.D) + Yb[:, z] @ Wsb[:, du]))
+    else:
+        B, D = B0, D0
     terms = (D, D1) if D1.nnz else (D,)
     realization = SparseRealization(tuple(int(i) for i in kept), Kc, (Jc,))
     return realization, ShiftedModel(sp.csr_array(A), sp.csr_array(B), sp.csr_array(C), terms, shift)

@@ -32,6 +32,7 @@ from .api import (
     transfer_functions,
     transient,
 )
+from .realize_api import controllability, kalman, observability, ode, realize, similarity
 
 __version__ = "0.1.0"
 
@@ -46,6 +47,12 @@ __all__ = [
     "operating_point",
     "ac",
     "transient",
+    "ode",
+    "realize",
+    "similarity",
+    "controllability",
+    "observability",
+    "kalman",
     "NetcError",
     "NetlistError",
     "LimitError",
@@ -60,6 +67,7 @@ __all__ = [
 _LAZY = {
     "StateSpace": ("compiler.model", "StateSpace"),
     "TransferFunction": ("compiler.transfer", "TransferFunction"),
+    "NotSimilarError": ("compiler.realization", "NotSimilarError"),
 }
 
 
