@@ -331,9 +331,13 @@ def evaluate(expression: Expression, lookup: Callable[[str], float | None], *, w
 
 
 def _underflows(operation: str, args, result: float) -> bool:
-    """Whether ``result`` lost its magnitude to underflow: below the normal doubles, or 0 from non-zero numbers."""
+    """Whether ``result`` lost its magnitude to underflow here: below the normal doubles, or 0 from
+    non-zero numbers, when no argument was already below them (that one was warned about)."""
+    smallest = sys.float_info.min
+    if any(0.0 < abs(a) < smallest for a in args):
+        return False
     if result != 0.0:
-        return abs(result) < sys.float_info.min
+        return abs(result) < smallest
     return operation in _SHRINKING and all(a != 0.0 for a in args)
 
 
