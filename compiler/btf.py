@@ -51,8 +51,9 @@ def _levels(graph: sp.csr_array, labels: np.ndarray, count: int, max_depth: int)
     raise StructurallySingular(f"the unknowns depend on each other in chains deeper than {max_depth}")
 
 
-def _block_inverse(K: sp.csr_array, labels: np.ndarray, *, max_block: int, rtol: float) -> sp.csr_array:
-    """The inverse of K's block-diagonal part, where ``labels`` (sorted) names each row's block."""
+def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
+    """The inverse of K's block-diagonal part, where ``labels`` (sorted) names each row's block;
+    sparse when K is sparse, else a dense array."""
     size = K.shape[0]
     starts = np.flatnonzero(np.r_[True, labels[1:] != labels[:-1]])
     sizes = np.diff(np.r_[starts, size])
@@ -60,7 +61,7 @@ def _block_inverse(K: sp.csr_array, labels: np.ndarray, *, max_block: int, rtol:
         raise StructurallySingular(f"{sizes.max()} unknowns are all coupled to each other")
     block_of = np.repeat(np.arange(starts.size), sizes)  # block number of each row
     offset = np.arange(size) - starts[block_of]
-    coo = K.tocoo()
+    coo = K.tocoo() if sp.issparse(K) else sp.coo_array(K)
     inside = block_of[coo.row] == block_of[coo.col]
     rows, cols, vals = coo.row[inside], coo.col[inside], coo.data[inside]
     out_rows, out_cols, out_vals = [], [], []
@@ -81,21 +82,26 @@ def _block_inverse(K: sp.csr_array, labels: np.ndarray, *, max_block: int, rtol:
         out_rows.append(np.broadcast_to(first + grid[None, :, None], inverse.shape).ravel())
         out_cols.append(np.broadcast_to(first + grid[None, None, :], inverse.shape).ravel())
         out_vals.append(inverse.ravel())
-    return sp.csr_array(
-        (np.concatenate(out_vals), (np.concatenate(out_rows), np.concatenate(out_cols))), shape=(size, size)
-    )
+    triplets = (np.concatenate(out_vals), (np.concatenate(out_rows), np.concatenate(out_cols)))
+    if sp.issparse(K):
+        return sp.csr_array(triplets, shape=(size, size))
+    inverse = np.zeros((size, size))
+    inverse[triplets[1]] = triplets[0]
+    return inverse
 
 
 def solve_block_triangular(
-    K: sp.csr_array,
-    R: sp.csr_array,
+    K,
+    R,
     *,
     max_depth: int = 500,
     max_block: int = 2000,
     rtol: float = 1e-12,
 ) -> tuple[sp.csr_array, sp.csr_array]:
-    """X with K X = R, sparse, and the bound on each entry's magnitude; entries
-    below ``rtol`` of their bound are set to zero.
+    """X with K X = R, and the bound on each entry's magnitude; entries below
+    ``rtol`` of their bound are set to zero. Sparse K and R give sparse results;
+    dense arrays (small systems, where scipy.sparse costs more than it saves)
+    give dense ones, by the same algorithm.
 
     Raises
     ------
@@ -104,18 +110,22 @@ def solve_block_triangular(
         dependency chain is deeper than ``max_depth`` or a block larger than
         ``max_block`` (the answer would be dense: use the descriptor instead).
     """
-    K = sp.csr_array(K)
+    dense = not sp.issparse(K)
     n = K.shape[0]
-    pattern = sp.csr_array((np.ones(K.nnz), K.indices, K.indptr), shape=K.shape)
+    pattern = sp.csr_array(K != 0, dtype=float) if dense else sp.csr_array((np.ones(K.nnz), K.indices, K.indptr), shape=K.shape)
     match = maximum_bipartite_matching(pattern, perm_type="column")
     if np.any(match < 0):
         raise StructurallySingular("the equations have no perfect transversal")
-    Kp = sp.csr_array(K[:, match])  # column i of Kp is unknown match[i]; Kp[i, i] is a structural nonzero
-    count, labels = connected_components(Kp, directed=True, connection="strong")
-    level = _levels(Kp, labels, count, max_depth)[labels]
+    graph = pattern[:, match]  # column i is unknown match[i]; entry (i, i) is a structural nonzero
+    count, labels = connected_components(graph, directed=True, connection="strong")
+    level = _levels(graph, labels, count, max_depth)[labels]
     order = np.lexsort((labels, level))  # rows grouped by level, then by block
-    Ko = sp.csr_array(Kp[order][:, order])
-    Ro = sp.csr_array(R)[order]
+    columns = match[order]
+    if dense:
+        Ko, Ro = K[np.ix_(order, columns)], np.asarray(R)[order]
+    else:
+        Ko, Ro = sp.csr_array(sp.csr_array(K)[order][:, columns]), sp.csr_array(R)[order]
+    stack = (lambda parts: np.vstack(parts)) if dense else (lambda parts: sp.vstack(parts, format="csr"))
     lo, lab = level[order], labels[order]
     starts = np.flatnonzero(np.r_[True, lo[1:] != lo[:-1]])
     stops = np.r_[starts[1:], n]
@@ -124,26 +134,27 @@ def solve_block_triangular(
         rhs, rhs_bound = Ro[start:stop], abs(Ro[start:stop])
         if start:
             coupling = Ko[start:stop, :start]
-            rhs = rhs - coupling @ sp.vstack(solved, format="csr")
-            rhs_bound = rhs_bound + abs(coupling) @ sp.vstack(bounds, format="csr")
+            rhs = rhs - coupling @ stack(solved)
+            rhs_bound = rhs_bound + abs(coupling) @ stack(bounds)
         inverse = _block_inverse(Ko[start:stop, start:stop], lab[start:stop], max_block=max_block, rtol=rtol)
-        value, bound = sp.csr_array(inverse @ rhs), sp.csr_array(abs(inverse) @ rhs_bound)
+        value, bound = inverse @ rhs, abs(inverse) @ rhs_bound
         solved.append(clean(value, bound, rtol))
         bounds.append(bound)
-    empty = sp.csr_array((0, R.shape[1]))
-    Xo = sp.vstack(solved, format="csr") if solved else empty
-    Bo = sp.vstack(bounds, format="csr") if bounds else empty
-    position = np.empty(n, dtype=np.int64)
-    position[order] = np.arange(n)  # row i of Kp sits at position[i] in the level order
-    unknown_row = np.empty(n, dtype=np.int64)
-    unknown_row[match] = np.arange(n)  # unknown j was matched to row unknown_row[j]
-    rows = position[unknown_row]
+    Xo, Bo = (stack(solved), stack(bounds)) if solved else (R[:0], R[:0])
+    rows = np.empty(n, dtype=np.int64)
+    rows[columns] = np.arange(n)  # unknown j is solved in row rows[j] of the level order
+    if dense:
+        return Xo[rows], Bo[rows]
     return sp.csr_array(Xo[rows]), sp.csr_array(Bo[rows])
 
 
-def clean(value: sp.csr_array, bound: sp.csr_array, rtol: float = 1e-12) -> sp.csr_array:
-    """``value`` without the entries that are below ``rtol`` times their bound."""
-    value = value.tocoo()
-    limit = np.asarray(bound.tocsr()[value.row, value.col]).ravel()
+def clean(value, bound, rtol: float = 1e-12):
+    """``value`` without the entries that are below ``rtol`` times their bound (dense or sparse)."""
+    if not sp.issparse(value):
+        value = np.array(value, dtype=float)
+        value[np.abs(value) <= rtol * np.asarray(bound)] = 0.0
+        return value
+    value = sp.csr_array(value).tocoo()
+    limit = np.asarray(sp.csr_array(bound)[value.row, value.col]).ravel()
     keep = np.abs(value.data) > rtol * limit
     return sp.csr_array((value.data[keep], (value.row[keep], value.col[keep])), shape=value.shape)

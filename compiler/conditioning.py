@@ -18,7 +18,7 @@ from netlist.circuit import Circuit
 from netlist.diagnostics import CircuitError, Diagnostic, warning
 
 from .descriptor import Descriptor
-from .reduction import equilibrate
+from .scaling import equilibrate
 
 __all__ = ["condition_warnings", "check_finite", "zero_value_warnings", "degeneracy_warnings"]
 

@@ -32,7 +32,9 @@ import scipy.linalg as la
 
 from netlist.diagnostics import CircuitError
 
-__all__ = ["Realization", "equilibrate", "reduce_dense", "select_states"]
+from .scaling import equilibrate
+
+__all__ = ["Realization", "reduce_dense", "select_states"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,24 +58,6 @@ class Realization:
     K: np.ndarray
     J: tuple[np.ndarray, ...]
     margin: float = 0.0
-
-
-def _pow2(values: np.ndarray) -> np.ndarray:
-    values = np.where(values > 0, values, 1.0)
-    return np.exp2(-np.round(np.log2(values)))
-
-
-def equilibrate(E: np.ndarray, A: np.ndarray, *, passes: int = 4) -> tuple[np.ndarray, np.ndarray]:
-    """Row and column scalings (powers of two) that bring the entries of [E, A] near 1."""
-    n_rows, n_cols = A.shape
-    rows, cols = np.ones(n_rows), np.ones(n_cols)
-    magnitude = np.maximum(np.abs(E), np.abs(A))
-    for _ in range(passes):
-        scaled = magnitude * rows[:, None] * cols[None, :]
-        rows *= _pow2(scaled.max(axis=1, initial=0.0))
-        scaled = magnitude * rows[:, None] * cols[None, :]
-        cols *= _pow2(scaled.max(axis=0, initial=0.0))
-    return rows, cols
 
 
 def _rank(singular_values: np.ndarray, rtol: float) -> int:

@@ -29,6 +29,7 @@ from .btf import clean, solve_block_triangular
 from .candidates import Candidates
 from .derivatives import ShiftedModel
 from .descriptor import Descriptor
+from .scaling import equilibrate_matrix, scale
 from .relations import topological_relations
 from .unknowns import Unknowns
 
@@ -57,27 +58,17 @@ def _capacitor_currents(descriptor: Descriptor, circuit: Circuit, candidates: Ca
     return sp.csr_array((vals, (rows, cols)), shape=(len(descriptor.outputs), len(candidates)))
 
 
-def _pow2(values: np.ndarray) -> np.ndarray:
-    values = np.where(values > 0, values, 1.0)
-    return np.exp2(-np.round(np.log2(values)))
-
-
-def _equilibrate(K: sp.csr_array, passes: int = 3) -> tuple[np.ndarray, np.ndarray]:
-    """Power-of-two row and column scalings bringing the largest entry of each row and column near 1."""
-    rows, cols = np.ones(K.shape[0]), np.ones(K.shape[1])
-    magnitude = abs(K).tocsr()
-    for _ in range(passes):
-        scaled = sp.csr_array(sp.diags_array(rows) @ magnitude @ sp.diags_array(cols))
-        rows *= _pow2(scaled.max(axis=1).toarray().ravel())
-        scaled = sp.csr_array(sp.diags_array(rows) @ magnitude @ sp.diags_array(cols))
-        cols *= _pow2(scaled.max(axis=0).toarray().ravel())
-    return rows, cols
-
-
 def reduce_sparse(
-    circuit: Circuit, descriptor: Descriptor, index: Unknowns, candidates: Candidates, keep: np.ndarray
+    circuit: Circuit,
+    descriptor: Descriptor,
+    index: Unknowns,
+    candidates: Candidates,
+    keep: np.ndarray,
+    *,
+    dense_below: int = 400,
 ) -> tuple[SparseRealization, ShiftedModel]:
-    """State equations in the kept candidates, all matrices sparse.
+    """State equations in the kept candidates: sparse matrices, or dense arrays for
+    systems of fewer than ``dense_below`` unknowns (the same algorithm either way).
 
     Raises
     ------
@@ -108,26 +99,30 @@ def reduce_sparse(
         ],
         format="csr",
     )
-    rows, cols = _equilibrate(system)
-    scaled = sp.csr_array(sp.diags_array(rows) @ system @ sp.diags_array(cols))
-    solution, bound = solve_block_triangular(scaled, sp.csr_array(sp.diags_array(rows) @ rhs))
-    unscale = sp.diags_array(cols)
-    solution, bound = sp.csr_array(unscale @ solution), sp.csr_array(unscale @ bound)
+    C, D, F_w = descriptor.C, descriptor.D, _capacitor_currents(descriptor, circuit, candidates)
+    if system.shape[0] <= dense_below:  # scipy.sparse costs more than it saves on small systems
+        system, rhs, C, D, F_w = (m.toarray() for m in (system, rhs, C, D, F_w))
+    rows, cols = equilibrate_matrix(system)
+    solution, bound = solve_block_triangular(scale(system, rows, cols), scale(rhs, rows, None))
+    solution, bound = scale(solution, cols, None), scale(bound, cols, None)
     X, W, Xb, Wb = solution[:N], solution[N:], bound[:N], bound[N:]
     z, u, du = slice(0, ns), slice(ns, ns + m), slice(ns + m, ns + 2 * m)
-    F_w = _capacitor_currents(descriptor, circuit, candidates)
-    Y = clean(descriptor.C @ X + F_w @ W, abs(descriptor.C) @ Xb + abs(F_w) @ Wb)
-    Yb = abs(descriptor.C) @ Xb + abs(F_w) @ Wb
+    Yb = abs(C) @ Xb + abs(F_w) @ Wb
+    Y = clean(C @ X + F_w @ W, Yb)
     Ws, Wsb = W[kept], Wb[kept]
     A, B0, B1 = Ws[:, z], Ws[:, u], Ws[:, du]
-    C, D1 = Y[:, z], Y[:, du]
-    D0 = clean(sp.csr_array(Y[:, u] + descriptor.D), sp.csr_array(Yb[:, u] + abs(descriptor.D)))
-    shift = B1 if B1.nnz else None
+    Cr, D1 = Y[:, z], Y[:, du]
+    D0 = clean(Y[:, u] + D, Yb[:, u] + abs(D))
+    shift = B1 if _any(B1) else None
     if shift is not None:
-        B = clean(sp.csr_array(B0 + A @ B1), sp.csr_array(Wsb[:, u] + Wsb[:, z] @ Wsb[:, du]))
-        D = clean(sp.csr_array(D0 + C @ B1), sp.csr_array(Yb[:, u] + abs(descriptor.D) + Yb[:, z] @ Wsb[:, du]))
+        B = clean(B0 + A @ B1, Wsb[:, u] + Wsb[:, z] @ Wsb[:, du])
+        D0 = clean(D0 + Cr @ B1, Yb[:, u] + abs(D) + Yb[:, z] @ Wsb[:, du])
     else:
-        B, D = B0, D0
-    terms = (D, D1) if D1.nnz else (D,)
+        B = B0
+    terms = (D0, D1) if _any(D1) else (D0,)
     realization = SparseRealization(tuple(int(i) for i in kept), Kc, (Jc,))
-    return realization, ShiftedModel(sp.csr_array(A), sp.csr_array(B), sp.csr_array(C), terms, shift)
+    return realization, ShiftedModel(A, B, Cr, terms, shift)
+
+
+def _any(matrix) -> bool:
+    return bool(matrix.nnz if sp.issparse(matrix) else np.any(matrix))
