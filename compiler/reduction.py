@@ -82,30 +82,30 @@ def _singular(message: str) -> CircuitError:
 
 @dataclass(frozen=True, eq=False)
 class _Split:
-    """An equilibrated SVD of M: rank, row compression, a generalized inverse, a null basis.
+    """The rank of M, an orthogonal row compression, a generalized inverse and a null basis.
 
-    Rank decisions are made on diag(r) M diag(c), scaled so that its rows and
-    columns have entries near 1, which makes them independent of units: a 100 pF
-    capacitor's row counts as much as a 1 H inductor's.
+    The rank is decided on diag(r) M diag(c), scaled so that its rows and
+    columns have entries near 1, which makes the decision independent of
+    units (a 100 pF capacitor's row counts as much as a 1 H inductor's); the
+    bases come from the SVD of M itself, so every transformation applied to
+    the equations stays orthogonal and no error is amplified.
     """
 
     rank: int
     margin: float
-    compress: np.ndarray  # (m, m): compress @ M has its last m - rank rows negligible
+    compress: np.ndarray  # (m, m) orthogonal: compress @ M has its last m - rank rows negligible
     inverse: np.ndarray  # (n, m): M @ inverse @ M = M
     null: np.ndarray  # (n, n - rank), orthonormal, M @ null = 0
 
 
 def _split(M: np.ndarray, rtol: float) -> _Split:
     r, c = equilibrate(M, M)
-    U, s, Vt = la.svd(M * r[:, None] * c)
-    k = _rank(s, rtol)
-    margin = s[k] / s[0] if 0 < k < s.size else 0.0
-    inverse = (c[:, None] * Vt[:k].T / s[:k]) @ (U[:, :k].T * r)
-    null = la.orth(c[:, None] * Vt[k:].T) if k < M.shape[1] else np.zeros((M.shape[1], 0))
-    if null.shape[1] != M.shape[1] - k:  # orth dropped a direction: keep the scaled basis itself
-        null = c[:, None] * Vt[k:].T
-    return _Split(k, margin, U.T * r, _denoise(inverse), _denoise(null))
+    scaled = la.svdvals(M * r[:, None] * c)
+    k = _rank(scaled, rtol)
+    margin = scaled[k] / scaled[0] if 0 < k < scaled.size else 0.0
+    U, s, Vt = la.svd(M)
+    inverse = (Vt[:k].T / s[:k]) @ U[:, :k].T
+    return _Split(k, margin, U.T, _denoise(inverse), _denoise(Vt[k:].T))
 
 
 def reduce_pencil(E, A, B, *, rtol):

@@ -56,6 +56,8 @@ def _cutset_terms(eliminated_graph: nx.Graph, links, merged: UnionFind, element:
         p, m = merged[plus], merged[minus]
         if (p in side) == (m in side):
             continue
+        if kind is None:
+            raise Unsupported(f"{element.name} is in a cutset with {index}, a controlled current source")
         leaving = 1.0 if p in side else -1.0
         yield kind, index, -own * leaving
 
@@ -104,7 +106,7 @@ def topological_relations(
         if isinstance(element, el.CurrentSource):
             links.append(("u", index.input(element.name), element.n_pos.lower(), element.n_neg.lower()))
         elif isinstance(element, (el.CCCS, el.VCCS)):  # an op-amp's input carries no current: no term
-            links.append((None, element.name, None, None))
+            links.append((None, element.name, element.n_pos.lower(), element.n_neg.lower()))
     rows = {"z": ([], [], []), "u": ([], [], [])}
     for i, e in enumerate(candidates.elements):
         if keep[i]:
@@ -112,8 +114,6 @@ def topological_relations(
         elif isinstance(e, el.Capacitor):
             terms = list(_loop_terms(graph, e))
         else:
-            if any(kind is None for kind, *_ in links):
-                raise Unsupported(f"{e.name} is in a cutset that may pass through a controlled source or op-amp")
             terms = list(_cutset_terms(eliminated_graph, links, merged, e))
         for kind, column, sign in terms:
             r, c, v = rows[kind]
