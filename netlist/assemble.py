@@ -116,7 +116,9 @@ class _Assembler:
                 nodes = [self.node(n) for n in (a, b) if n is not None]
                 for written, node in zip((a, b), nodes):
                     if node is None:
-                        raise NetlistError.at(span, f"v({a}{',' + b if b else ''}): no node {written!r} in the circuit")
+                        known = ", ".join(list(self.spelling.values())[:8]) + (", ..." if len(self.spelling) > 8 else "")
+                        raise NetlistError.at(span, f"v({a}{',' + b if b else ''}): no node {written!r} in the circuit",
+                                              f"its nodes: {known}")  # fmt: skip
                 signal = Signal("v", nodes[0], nodes[1] if len(nodes) > 1 else None, span)
             if signal not in self.outputs:
                 self.outputs.append(signal)

@@ -154,7 +154,7 @@ class _TreeBuilder(Transformer_NonRecursive):
         args = tuple(a for a in args if a is not None)
         name = str(token).lower()
         if name not in FUNCTIONS:
-            raise _Problem(token.start_pos, f"unknown function {str(token)!r}")
+            raise _Problem(token.start_pos, f"unknown function {str(token)!r}; netc knows {', '.join(FUNCTIONS)}")
         _, least, most = FUNCTIONS[name]
         if len(args) < least or (most is not None and len(args) > most):
             wanted = f"{least}" if least == most else f"at least {least}"

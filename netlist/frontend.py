@@ -56,14 +56,16 @@ def _records(cards, diagnostics: list[Diagnostic], limits: Limits) -> list:
             diagnostics.extend(exc.diagnostics)
             failures += 1
             if failures >= _MAX_ERRORS:
-                raise NetlistError(*diagnostics, error(card.span, f"{_MAX_ERRORS} cards with errors; stopping here")) from None
+                raise NetlistError(*diagnostics, error(card.span, f"{_MAX_ERRORS} cards with errors; stopping here",
+                                                       "fix these first")) from None  # fmt: skip
     _stop_on_errors(diagnostics, LimitError if limited else NetlistError)
     records = [record for record in records if record is not None]
     if len(records) > limits.max_elements:
         elements = [k for k, record in enumerate(records) if type(record) is ElementCard]
         if len(elements) > limits.max_elements:
             extra = records[elements[limits.max_elements]]
-            raise LimitError(*diagnostics, error(extra.span, f"more than {limits.max_elements} elements"))
+            raise LimitError(*diagnostics, error(extra.span, f"the netlist has more than {limits.max_elements} elements",
+                                                 "raise Limits.max_elements if the circuit is really this large"))  # fmt: skip
     return records
 
 

@@ -87,7 +87,8 @@ def build_hierarchy(records: list[Record], diagnostics: list[Diagnostic]):
             _add_params(child, record.params, diagnostics)
             previous = level.children.get(record.name.lower())
             if previous is not None:
-                diagnostics.append(error(record.span, f"subcircuit {record.name!r} is defined twice (first at {previous.span})"))
+                diagnostics.append(error(record.span, f"subcircuit {record.name!r} is defined twice (first at {previous.span})",
+                                         "rename one of them, or delete the copy"))  # fmt: skip
             pins = [p.lower() for p in record.pins]
             for pin in {p for p in pins if pins.count(p) > 1}:
                 diagnostics.append(error(record.span, f".subckt {record.name}: pin {pin!r} is listed twice"))
@@ -95,7 +96,7 @@ def build_hierarchy(records: list[Record], diagnostics: list[Diagnostic]):
             stack.append(child)
         elif isinstance(record, EndsCard):
             if len(stack) == 1:
-                diagnostics.append(error(record.span, ".ends without .subckt"))
+                diagnostics.append(error(record.span, ".ends without .subckt", "delete it, or add the .subckt line it closes"))
                 continue
             if record.name is not None and record.name.lower() != level.name.lower():
                 diagnostics.append(error(record.span, f".ends {record.name} closes .subckt {level.name}",
@@ -111,5 +112,5 @@ def build_hierarchy(records: list[Record], diagnostics: list[Diagnostic]):
         else:
             directives.append(record)
     for level in stack[1:]:
-        diagnostics.append(error(level.span, f".subckt {level.name} has no .ends"))
+        diagnostics.append(error(level.span, f".subckt {level.name} has no .ends", f"add .ends {level.name} after its last card"))
     return top, directives, frozenset(global_nodes)

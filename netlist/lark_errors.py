@@ -40,7 +40,7 @@ _FIELDS = {
     "TEMP_CMD": ("temperature",),
     "GLOBAL_CMD": ("node",),
 }
-_OPAMP_FIELDS = ("node", "node", "'opamp'", "node", "node")
+_OPAMP_FIELDS = ("output node", "output node", "'opamp'", "non-inverting input node", "inverting input node")
 _WAVEFORMS = {"PULSE", "SIN", "EXP", "PWL", "SFFM", "AM", "TRNOISE", "TRRANDOM"}
 _KEYWORDS = {"DC", "AC", "UIC"} | _WAVEFORMS
 _NUMBERS = {1: "one", 2: "two", 3: "three", 4: "four"}

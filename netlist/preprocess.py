@@ -146,7 +146,7 @@ def split_cards(
                 diagnostics.append(warning(control, ".control ... .endc block skipped: netc runs no ngspice scripts"))
                 continue
             if word == ".endc":
-                diagnostics.append(error(Span(file, number + 1, column), ".endc without .control"))
+                diagnostics.append(error(Span(file, number + 1, column), ".endc without .control", "delete it"))
                 continue
             if word == ".end":
                 _after_end(lines, number + 1, file, diagnostics)
@@ -155,7 +155,8 @@ def split_cards(
             continue
         elif first == "+":
             if not cards:
-                diagnostics.append(error(Span(file, number + 1, column), "continuation line '+' with no card to continue"))
+                diagnostics.append(error(Span(file, number + 1, column), "continuation line '+' with no card to continue",
+                                         "the first line is the title: cards start on the second line"))  # fmt: skip
                 continue
             cards[-1] = _continue(cards[-1], stripped, number + 1, column)
             if len(cards[-1].text) > limits.max_card_length:
@@ -164,7 +165,7 @@ def split_cards(
             continue
         cards.append(Card(stripped, file, number + 1, column))
     if control is not None:
-        diagnostics.append(error(control, ".control without .endc"))
+        diagnostics.append(error(control, ".control without .endc", "add .endc where the ngspice script ends"))
     return title, cards
 
 

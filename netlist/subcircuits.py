@@ -160,7 +160,8 @@ class _Flattener:
         self.failed |= spans
         self.diagnostics.extend(exc.diagnostics)
         if len(self.failed) > _MAX_ERRORS:
-            raise NetlistError(*self.diagnostics, error(None, f"more than {_MAX_ERRORS} errors; stopping"))
+            last = exc.diagnostics[-1].span
+            raise NetlistError(*self.diagnostics, error(last, f"more than {_MAX_ERRORS} errors; stopping here", "fix these first"))
 
     def canon(self, name: str) -> str:
         """The circuit's spelling of node ``name``: the first one met, ``0`` for ground."""

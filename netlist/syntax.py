@@ -111,7 +111,7 @@ def _refusal(card: Card) -> str | None:
             return f"{head}: {shown} sources are behavioural; netc compiles linear circuits"
     if letter in "rclkvieghfx.":
         return None
-    return f"{head}: unknown element letter {head[0]!r}"
+    return f"{head}: unknown element letter {head[0]!r}; netc compiles R, C, L, K, V, I, E, F, G, H and X cards"
 
 
 def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Limits()) -> Record | None:

@@ -157,7 +157,8 @@ def _voltage_loops(elements, items, diagnostics: list[Diagnostic]) -> None:
         element = elements[index]
         if a == b:
             if role == "nullator":
-                diagnostics.append(error(element.span, f"{element.name}: both inputs of the ideal op-amp are node {a!r}, so its output is undefined"))
+                diagnostics.append(error(element.span, f"{element.name}: both inputs of the ideal op-amp are node {a!r}, so its output is undefined",
+                                         "connect in+ and in- to different nodes"))  # fmt: skip
             else:
                 diagnostics.append(error(element.span, f"{element.name} is shorted onto itself: both its nodes are {a!r}",
                                          "a voltage source needs two different nodes"))  # fmt: skip

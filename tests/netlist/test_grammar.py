@@ -44,7 +44,7 @@ def error_of(card, before=GOOD):
         ("R2 1 2 {a+b", 8, "R2: '{' is never closed"),
         ("R2 1 2 'x", 8, "R2: quote ' is never closed"),
         ("R2 1 2 {a{b}}", 8, "R2: braces cannot be nested inside an expression"),
-        ("E1 1 0 opamp", 13, "E1: expected two nodes after 'opamp'"),
+        ("E1 1 0 opamp", 13, "E1: expected a non-inverting input node and an inverting input node after 'opamp'"),
         ("E1 1 0 2 3", 11, "E1: expected a gain after the four nodes"),
         ("G1 1 0 2", 9, "G1: expected a node and a transconductance after the three nodes"),
         ("F1 1 0 V1", 10, "F1: expected a gain after the controlling voltage source"),
