@@ -101,14 +101,7 @@ def reduce_circuit(
     check_finite("circuit equations", *dense)
     realization = reduce_dense(*dense, eligible=keep)
     rate = _rate(descriptor, realization.A)
-    try:
-        shifted = remove_input_derivatives(realization, rate)
-    except ValueError:
-        raise CircuitError.at(
-            None,
-            "the state equations need second derivatives of the inputs",
-            "use `netc tf` or `netc compile --form descriptor` for this circuit",
-        ) from None
+    shifted = remove_input_derivatives(realization, rate)
     check_finite("state-space model", shifted.A, shifted.B, shifted.C, *shifted.D)
     warnings = (
         zero_value_warnings(circuit)
@@ -116,6 +109,22 @@ def reduce_circuit(
         + condition_warnings(circuit, descriptor, rate)
     )
     return ReducedCircuit(circuit, descriptor, candidates, realization, shifted, warnings)
+
+
+def _reject_derivative_states(reduced: ReducedCircuit) -> None:
+    """Refuse a model whose physical states follow input derivatives (no C x + D u can hold them)."""
+    if not reduced.shifted.higher:
+        return
+    inputs = reduced.descriptor.inputs
+    names = sorted({inputs[j] for g in reduced.shifted.higher for j in np.flatnonzero(np.abs(g).max(axis=0))})
+    raise CircuitError.at(
+        None,
+        f"the capacitor voltages or inductor currents of this circuit follow the derivative of {', '.join(names)} "
+        "(perfectly coupled inductors or controlled sources carrying a capacitor's current), so its state "
+        "equations need second input derivatives",
+        "`netc tf` gives its transfer functions; `netc compile --form descriptor` the MNA model; "
+        "a coupling factor below 1 removes the degeneracy",
+    )
 
 
 def _reject_derivative_outputs(reduced: ReducedCircuit) -> None:
@@ -200,6 +209,7 @@ def compile_model(circuit: Circuit, outputs: Sequence[str | Signal] | None = Non
     P. R. Bryant, "The order of complexity of electrical networks", 1959.
     """
     reduced = reduce_circuit(circuit, outputs, method=method)
+    _reject_derivative_states(reduced)
     _reject_derivative_outputs(reduced)
     real, shifted, candidates, descriptor = reduced.realization, reduced.shifted, reduced.candidates, reduced.descriptor
     eliminated = explain_eliminations(circuit, candidates, real.selected, real.K, real.J, descriptor.inputs)

@@ -21,9 +21,13 @@ __all__ = ["ShiftedModel", "remove_input_derivatives"]
 
 @dataclass(frozen=True, eq=False)
 class ShiftedModel:
-    """x~' = A x~ + B u,  y = C x~ + sum_k D[k] u^(k),  x~ = z - shift u (shift None when zero).
+    """x~' = A x~ + B u,  y = C x~ + sum_k D[k] u^(k),  x~ = z - shift u - sum_k higher[k-1] u^(k).
 
-    ``D[k]`` for k >= 1 are the derivative feedthroughs left in the outputs.
+    ``D[k]`` for k >= 1 are the derivative feedthroughs left in the outputs;
+    ``shift`` is None when zero, ``higher`` is empty unless the physical state
+    itself depends on input derivatives (perfectly coupled inductors carrying
+    a capacitor's current, for instance): then x~ is no physical state, and
+    only the transfer functions are meaningful.
     """
 
     A: np.ndarray
@@ -31,6 +35,7 @@ class ShiftedModel:
     C: np.ndarray
     D: tuple[np.ndarray, ...]
     shift: np.ndarray | None
+    higher: tuple[np.ndarray, ...] = ()
 
     def derivative_outputs(self) -> dict[int, list[tuple[int, int]]]:
         """Output row -> [(input column, derivative order)] of the nonzero u^(k) terms, k >= 1."""
@@ -87,7 +92,8 @@ def remove_input_derivatives(realization: Realization, rate: float, *, rtol: flo
     D = _clean(D, size, rate, rtol=rtol)
     while len(D) > 1 and not D[-1].any():
         D.pop()
-    if any(shifts[k].any() for k in range(2, order + 1)):
-        raise ValueError("second input derivatives in the state equations")
+    higher = list(shifts[2 : order + 1])
+    while higher and not higher[-1].any():
+        higher.pop()
     shift = shifts[1] if shifts[1].any() else None
-    return ShiftedModel(A, B, C, tuple(D), shift)
+    return ShiftedModel(A, B, C, tuple(D), shift, tuple(higher))

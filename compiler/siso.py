@@ -41,7 +41,7 @@ def _cancel(zeros: np.ndarray, poles: np.ndarray, scale: float, rtol: float) -> 
             break
         distances = [abs(z - p) for p in poles]
         k = int(np.argmin(distances))
-        if distances[k] <= rtol * max(abs(z), abs(poles[k])) + 1e-12 * scale:
+        if distances[k] <= rtol * max(abs(z), abs(poles[k])) + 1e-14 * scale:
             zeros.remove(z)
             poles.pop(k)
     return np.array(zeros, complex), np.array(poles, complex)
@@ -57,7 +57,8 @@ def siso_transfer(
     output: str = "",
     modes=None,
     rtol: float = 1e-10,
-    cancel_rtol: float = 1e-7,
+    hidden_rtol: float = 1e-13,
+    cancel_rtol: float = 1e-9,
 ) -> TransferFunction:
     """H(s) = c (sI - A)^-1 b + d[0] + d[1] s + ..., exact and minimal.
 
@@ -66,14 +67,19 @@ def siso_transfer(
     A : (n, n);  b : (n,);  c : (n,);  d : feedthrough coefficients of s^0, s^1, ...
     input, output : names carried by the result
     modes : the eigenvalues of the whole model, for asymptotic stability
-    rtol : rank tolerance of the minimal realization and zero deflation
-    cancel_rtol : how close a zero and a pole must be to cancel
+    rtol : rank tolerance of the zero deflation
+    hidden_rtol : rank tolerance of the minimal realization: only modes the input
+        reaches or the output sees at rounding level are removed there; a mode that
+        is weakly but truly coupled stays, so H keeps its accuracy
+    cancel_rtol : how close (relative) a zero and a pole must be to cancel: removing a pair
+        that far apart changes H by about that much, so it is kept small; exactly hidden
+        modes were already removed by the minimal realization
     """
     A, b, c = np.asarray(A, float), np.asarray(b, float).ravel(), np.asarray(c, float).ravel()
     d = [float(x) for x in d] or [0.0]
     while len(d) > 1 and d[-1] == 0:
         d.pop()
-    Am, bm, cm = minimal_realization(A, b[:, None], c[None, :], rtol=rtol)
+    Am, bm, cm = minimal_realization(A, b[:, None], c[None, :], rtol=hidden_rtol)
     if Am.shape[0] == A.shape[0]:  # already minimal: keep the exact matrices
         Am, bm, cm = A, b, c
     bm, cm = np.ravel(bm), np.ravel(cm)
@@ -89,8 +95,8 @@ def siso_transfer(
     )
     zeros = improper_zeros(Am, bm, cm, d, shift=shift, rtol=rtol)
     zeros, poles = _cancel(zeros, poles, scale, cancel_rtol)
-    zeros[np.abs(zeros) <= 1e-12 * scale] = 0.0  # a zero at the origin, up to rounding
-    poles[np.abs(poles) <= 1e-12 * scale] = 0.0
+    zeros[np.abs(zeros) <= 1e-14 * scale] = 0.0  # a zero at the origin, up to rounding
+    poles[np.abs(poles) <= 1e-14 * scale] = 0.0
     s = _away(_probe_points(probe), np.concatenate([zeros, poles]))
     shape = np.prod(s - zeros) / np.prod(s - poles)
     gain = evaluate(A, b, c, d, s) / shape
