@@ -10,9 +10,10 @@ SPICE does. The work is arranged so that each frequency costs little:
    outputs come last (``solvers.ordering``);
 3. small systems are solved densely, all frequencies in one batched call;
    narrow bands by elimination vectorized over all frequencies that stops
-   at the outputs (``solvers.frontal``); anything else, and any frequency
-   where that unpivoted elimination lost accuracy, by a pivoting banded or
-   sparse LU per frequency.
+   at the outputs (``solvers.frontal``; a chain toward one output, segment
+   by segment: ``solvers.chain``); anything else, and any frequency where
+   that unpivoted elimination lost accuracy, by a pivoting banded or sparse
+   LU per frequency.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ import scipy.sparse.linalg as spla
 from scipy.linalg import lapack
 
 from .condense import Reduced, condense
+from .chain import last_unknown, segments_for
 from .frontal import eliminate
 from .ordering import Ordered, lapack_band, permuted, toward
 from .singular import singular_error, undetermined
@@ -97,7 +99,12 @@ def _response(reduced: Reduced, order: np.ndarray, rhs: np.ndarray, s: np.ndarra
     if width > _FRONTAL:
         X = _pivoted(reduced, order, pencil, rhs, s, np.arange(s.size))
         return C @ X + (F @ X) * s
-    last, suspect = eliminate(pencil.banded(), rhs, s, width=width)
+    segments = segments_for(n, s.size)
+    if pencil.half == 1 and wanted == 1 and segments >= 4:
+        x, suspect = last_unknown(pencil.banded(), rhs, s, segments=segments)
+        last = x[None, :]
+    else:
+        last, suspect = eliminate(pencil.banded(), rhs, s, width=width)
     tail = slice(n - last.shape[0], n)
     Y = C[:, tail] @ last + (F[:, tail] @ last) * s
     redo = np.flatnonzero(suspect)

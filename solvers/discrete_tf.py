@@ -12,7 +12,6 @@ import math
 
 import numpy as np
 import scipy.linalg as sl
-import scipy.signal as signal
 
 from netlist.diagnostics import CircuitError
 
@@ -115,13 +114,26 @@ def _zeros_and_gain(A, B, C, D) -> tuple[np.ndarray, np.ndarray, float]:
     return zeros, poles, float(gain)
 
 
+def _realize(num: np.ndarray, den: np.ndarray):
+    """(A, B, C, D) of num/den (equal lengths, den monic) in controllable canonical form."""
+    n = den.size - 1
+    direct = num[0]
+    rest = num[1:] - direct * den[1:]  # the strictly proper part's numerator, degree n - 1
+    A = np.zeros((n, n))
+    A[0, :] = -den[1:]
+    A[1:, :-1] = np.eye(n - 1)
+    B = np.zeros((n, 1))
+    B[0, 0] = 1.0
+    return A, B, rest.reshape(1, n), np.array([[direct]])
+
+
 def matched_state_space(A, B, C, D, ts: float):
     """(Ad, Bd, Cd, Dd): a controllable canonical realization of the matched discrete transfer function."""
     zeros, poles, gain = _zeros_and_gain(*(np.atleast_2d(np.asarray(m, dtype=float)) for m in (A, B, C, D)))
     num, den = _matched(zeros, poles, gain, ts)
     if den.size == 1:
         return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.array([[num[0]]])
-    return signal.tf2ss(num, den)
+    return _realize(num, den)
 
 
 def discretize_tf(num, den, ts: float, method: str, *, prewarp: float | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -171,6 +183,6 @@ def discretize_tf(num, den, ts: float, method: str, *, prewarp: float | None = N
         return _matched(zeros, poles, num[0] / den[0] if np.any(num) else 0.0, ts)
     if den.size == 1:  # a pure gain K: every method gives K
         return np.array([num[-1] / den[0]]), np.ones(1)
-    A, B, C, D = signal.tf2ss(num, den)
-    Ad, Bd, Cd, Dd = discretize_matrices(A, B, C, D, ts, method)
+    num, den = _normalize(num, den)
+    Ad, Bd, Cd, Dd = discretize_matrices(*_realize(num, den), ts, method)
     return transfer_function(Ad, Bd, Cd, Dd, den=np.real(np.poly(np.exp(poles * ts))))

@@ -25,7 +25,42 @@ from .ordering import Banded
 __all__ = ["eliminate"]
 
 #: pivots checked for cancellation together (memory: chunk x frequencies)
-_CHUNK = 128
+_CHUNK = 64
+
+
+class _Pivots:
+    """Watches the pivots for cancellation, a chunk at a time: |pivot| against the size of its row.
+
+    |pivot| is taken as max(|re|, |im|) (within sqrt 2 of the modulus, and cheap).
+    """
+
+    def __init__(self, band: Banded, s: np.ndarray, cancellation: float):
+        self.rows_E, self.rows_A = np.abs(band.E).sum(axis=0), np.abs(band.A).sum(axis=0)
+        self.magnitude = np.abs(s)
+        self.cancellation = cancellation
+        self.buffer = np.empty((_CHUNK, s.size), dtype=complex)
+        self.worst = np.full(s.size, np.inf)
+        self.start, self.count = 0, 0
+
+    def add(self, pivot: np.ndarray) -> None:
+        self.buffer[self.count] = pivot
+        self.count += 1
+        if self.count == _CHUNK:
+            self.flush()
+
+    def flush(self) -> None:
+        if self.count == 0:
+            return
+        k0, k1 = self.start, self.start + self.count
+        parts = np.abs(self.buffer[: self.count].view(np.float64))
+        size = np.maximum(parts[:, 0::2], parts[:, 1::2])
+        row = self.magnitude[None, :] * self.rows_E[k0:k1, None] + self.rows_A[k0:k1, None]
+        np.minimum(self.worst, (size / np.where(row > 0, row, 1.0)).min(axis=0), out=self.worst)
+        self.start, self.count = k1, 0
+
+    def suspect(self) -> np.ndarray:
+        self.flush()
+        return self.worst < self.cancellation
 
 
 def eliminate(band: Banded, rhs: np.ndarray, s: np.ndarray, *, width: int, cancellation: float = 1e-8):
@@ -50,20 +85,12 @@ def eliminate(band: Banded, rhs: np.ndarray, s: np.ndarray, *, width: int, cance
     w = min(width, n)
     s = np.asarray(s, dtype=complex)
     rhs = np.asarray(rhs, dtype=complex)
-    scale = np.abs(band.E).sum(axis=0), np.abs(band.A).sum(axis=0)
+    pivots = _Pivots(band, s, cancellation)
     if band.half == 1 and w == 2:
-        window, R, pivots = _chain(band, rhs, s)
+        window, R = _chain(band, rhs, s, pivots)
     else:
-        window, R, pivots = _window(band, rhs, s, w)
-    worst = np.full(s.size, np.inf)
-    magnitude = np.abs(s)
-    for k0 in range(0, pivots.shape[0], _CHUNK):
-        block = pivots[k0 : k0 + _CHUNK]
-        k1 = k0 + block.shape[0]
-        size = magnitude[None, :] * scale[0][k0:k1, None] + scale[1][k0:k1, None]
-        ratio = np.abs(block) / np.where(size > 0, size, 1.0)
-        np.minimum(worst, ratio.min(axis=0), out=worst)
-    suspect = worst < cancellation
+        window, R = _window(band, rhs, s, w, pivots)
+    suspect = pivots.suspect()
     try:
         x = np.linalg.solve(window.transpose(2, 0, 1), R.T[:, :, None])[:, :, 0].T
     except np.linalg.LinAlgError:
@@ -79,25 +106,33 @@ def _coefficient(E: float, A: float, s: np.ndarray, out: np.ndarray) -> np.ndarr
     return out
 
 
-def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray):
+def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, pivots: _Pivots):
     """The tridiagonal case: p_k = d_k - (a_k / p_{k-1}) c_{k-1}, y_k = r_k - (a_k / p_{k-1}) y_{k-1}.
 
-    Returns the final 2 x 2 window, its right-hand side and every eliminated pivot.
+    An off-diagonal entry with no E part (the usual case: capacitors to
+    ground and inductors make E diagonal) is a real number at every
+    frequency, and enters as a scalar. Returns the final 2 x 2 window and
+    its right-hand side.
     """
     n, F = band.size, s.size
     (sub_E, diag_E, sup_E), (sub_A, diag_A, sup_A) = (m.tolist() for m in band.E), (m.tolist() for m in band.A)
     terms = rhs.tolist()
     p = _coefficient(diag_E[0], diag_A[0], s, np.empty(F, dtype=complex))
     y = np.full(F, rhs[0])
-    pivots = np.empty((n - 2, F), dtype=complex)
     minus_a, c, factor = (np.empty(F, dtype=complex) for _ in range(3))
+    divide, multiply = np.divide, np.multiply
     for k in range(1, n - 1):
-        pivots[k - 1] = p
-        _coefficient(-sub_E[k], -sub_A[k], s, minus_a)  # -M[k, k-1]
-        _coefficient(sup_E[k - 1], sup_A[k - 1], s, c)  # M[k-1, k]
-        np.divide(minus_a, p, out=factor)
+        pivots.add(p)
+        if sub_E[k] == 0:  # factor = -M[k, k-1] / p
+            divide(sub_A[k], p, out=factor)
+        else:
+            divide(_coefficient(-sub_E[k], -sub_A[k], s, minus_a), p, out=factor)
+        if sup_E[k - 1] == 0:  # c = M[k-1, k] factor
+            multiply(factor, -sup_A[k - 1], out=c)
+        else:
+            _coefficient(sup_E[k - 1], sup_A[k - 1], s, c)
+            c *= factor
         _coefficient(diag_E[k], diag_A[k], s, p)
-        c *= factor
         p += c
         y *= factor
         if terms[k] != 0:
@@ -108,10 +143,10 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray):
     _coefficient(sub_E[n - 1], sub_A[n - 1], s, window[1, 0])
     _coefficient(diag_E[n - 1], diag_A[n - 1], s, window[1, 1])
     R = np.array([y, np.full(F, rhs[n - 1])])
-    return window, R, pivots
+    return window, R
 
 
-def _window(band: Banded, rhs: np.ndarray, s: np.ndarray, w: int):
+def _window(band: Banded, rhs: np.ndarray, s: np.ndarray, w: int, pivots: _Pivots):
     """Any band: a dense w x w window slides down the diagonal (see the module docstring)."""
     n, F, half = band.size, s.size, band.half
     window = np.zeros((w, w, F), dtype=complex)
@@ -120,11 +155,10 @@ def _window(band: Banded, rhs: np.ndarray, s: np.ndarray, w: int):
             if abs(j - i) <= half:
                 _coefficient(band.E[half + j - i, i], band.A[half + j - i, i], s, window[i, j])
     R = np.repeat(rhs[:w, None], F, axis=1)
-    pivots = np.empty((max(n - w, 0), F), dtype=complex)
     factor = np.empty((w - 1, F), dtype=complex)
     update = np.empty((w - 1, w - 1, F), dtype=complex)
     for k in range(n - w):
-        pivots[k] = window[0, 0]
+        pivots.add(window[0, 0])
         np.divide(window[1:, 0], window[0, 0], out=factor)
         np.multiply(factor[:, None, :], window[0, None, 1:, :], out=update)
         window[1:, 1:] -= update
@@ -140,4 +174,4 @@ def _window(band: Banded, rhs: np.ndarray, s: np.ndarray, w: int):
             i = j - w + 1 + t
             _coefficient(band.E[half + w - 1 - t, i], band.A[half + w - 1 - t, i], s, window[t, -1])
         R[-1] = rhs[j]
-    return window, R, pivots
+    return window, R

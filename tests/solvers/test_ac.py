@@ -70,3 +70,22 @@ def test_a_node_fed_only_by_a_current_source_is_named():
     with pytest.raises(CircuitError) as caught:
         ac(net.descriptor(["v(2)"]), [1e3])
     assert "node 2" in caught.value.diagnostics[0].message
+
+
+def test_the_segmented_chain_gives_the_single_sweep_answer():
+    from solvers.chain import last_unknown
+    from solvers.condense import condense
+    from solvers.frontal import eliminate
+    from solvers.ordering import permuted, toward
+
+    desc = rlc_ladder(700).descriptor(["v(n700)"])
+    reduced = condense(desc)
+    order = toward(np.unique(reduced.C.indices), reduced.E, reduced.A)
+    band = permuted(order, reduced.E, reduced.A).banded()
+    rhs = (reduced.B @ desc.ac_inputs())[order].astype(complex)
+    s = 2j * np.pi * sweep_frequencies("dec", 10, 1e3, 1e8)
+    single, _ = eliminate(band, rhs, s, width=2)
+    for segments in (4, 13, 50):
+        x, suspect = last_unknown(band, rhs, s, segments=segments)
+        np.testing.assert_allclose(x, single[-1], rtol=1e-9, atol=1e-12 * np.abs(single[-1]).max())
+        assert not suspect.any()
