@@ -1,0 +1,506 @@
+"""Properties of compiled models of generated circuits, against direct solves of the MNA equations.
+
+For every circuit of :func:`tests.support.circuits.circuits` the compiled
+(A, B, C, D) must reproduce the circuit: C (sI - A)^-1 B + D equals, at random
+complex s, both the solve of netc's own descriptor, (C + sF)(sE - A)^-1 B + D,
+and the solve of the independent dense MNA of :mod:`tests.support.dense_mna`.
+The order must be Bryant's topological formula (``expected_order``), the
+eigenvalues of A the circuit's natural frequencies, the states capacitor
+voltages and inductor currents in netlist order chosen by the normal tree
+(the first element of a loop or cutset stays a state), the transfer functions
+must equal the same MNA solves, be invariant under a reordering of the
+netlist, and have their poles among the eigenvalues of A; the dense and the
+sparse reductions must give the same model wherever both apply.
+
+"Equal to 1e-9 relative to the scale of the response" is made precise by
+:func:`response_scale`: an output y_i is compared with the size of the terms
+that make it up in the MNA solve, |C_i + s F_i| |M^-1| (|M| |x| + |b|) + |D_ij|
+with M = sE - A (the componentwise, Skeel, magnitude: what a 1e-9 relative
+perturbation of every MNA entry could change), and never with less than 1e-2
+of the largest response of its own kind (voltages, currents), so that an
+output that is exactly zero by structure is judged on the circuit's scale.
+
+Random s: |s| log-uniform between the slowest and the fastest natural
+frequency, arg s uniform in (-75, 75) degrees (the open right half-plane,
+away from the poles of the stable generated circuits).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+import scipy.linalg as la
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from hypothesis import Phase, given, settings
+from hypothesis import strategies as st
+
+import netc
+from compiler import compile_model
+from compiler.compile import reduce_circuit
+from tests.support import dense_mna
+from tests.support._builder import UnionFind
+from tests.support.circuits import DEGENERATE, circuits
+
+RTOL = 1e-9
+KINDS_RLC_SOURCES = ("R", "C", "L", "V", "I")
+#: loops and cutsets without a current source in series with an inductor
+NO_SOURCE_CUTSET = ("cap_loop", "cap_across_source", "series_inductors")
+
+#: hypothesis phases for tests expected to fail (BUGS.md): no shrinking, which only costs time there
+NO_SHRINK = (Phase.explicit, Phase.reuse, Phase.generate)
+
+#: random evaluation points: (position of |s| in the pole range, arg s [rad])
+POINTS = st.lists(st.tuples(st.floats(0.0, 1.0), st.floats(-1.3, 1.3)), min_size=3, max_size=3)
+
+
+# ============================================================================ reference machinery
+# (also used by the other modules of tests/compiler)
+
+
+def dense(matrix) -> np.ndarray:
+    return matrix.toarray() if sp.issparse(matrix) else np.asarray(matrix)
+
+
+def model_response(A, B, C, D, s: complex, derivatives: Sequence = ()) -> np.ndarray:
+    """C (sI - A)^-1 B + D + sum_k D_k s^k, (p, m), for dense or sparse matrices."""
+    n = A.shape[0]
+    value = dense(D).astype(complex)
+    for k, Dk in enumerate(derivatives, start=1):
+        value = value + dense(Dk) * s**k
+    if n == 0:
+        return value
+    if sp.issparse(A):
+        X = spla.spsolve(sp.csc_array(s * sp.eye_array(n) - A, dtype=complex), dense(B).astype(complex))
+        X = X.reshape(n, -1)
+    else:
+        X = la.solve(s * np.eye(n) - A, dense(B).astype(complex))
+    return value + dense(C) @ X
+
+
+def state_space_response(model, s: complex) -> np.ndarray:
+    """The compiled model's C (sI - A)^-1 B + D."""
+    return model_response(model.A, model.B, model.C, model.D, s)
+
+
+def descriptor_response(descriptor, s: complex) -> tuple[np.ndarray, np.ndarray]:
+    """(C + sF)(sE - A)^-1 B + D of netc's descriptor, and the componentwise scale of each entry (p, m)."""
+    E, A, B, C, F, D = (dense(getattr(descriptor, k)) for k in "EABCFD")
+    M = s * E - A
+    X = la.solve(M, B.astype(complex))
+    Y = (C + s * F) @ X + D
+    size = np.abs(la.inv(M)) @ (np.abs(M) @ np.abs(X) + np.abs(B))
+    return Y, np.abs(C + s * F) @ size + np.abs(D)
+
+
+def mna_response(parts, s: complex, signals: Sequence[str]) -> np.ndarray:
+    """The independent dense MNA's response of ``signals`` to the AC input at complex s."""
+    # dense_mna evaluates at s = 2 pi j f; a complex "frequency" reaches any s
+    values = dense_mna.ac_response(parts, np.array([s / (2j * np.pi)]), signals)
+    return np.array([values[signal][0] for signal in signals])
+
+
+def response_scale(reference: np.ndarray, magnitude: np.ndarray, signals: Sequence[str], *, floor: float = 1e-2) -> np.ndarray:
+    """The scale each output is judged on (see the module docstring)."""
+    size = np.maximum(np.abs(reference), magnitude)
+    is_voltage = np.array([signal.lower().startswith("v") for signal in signals])
+    scale = size.copy()
+    for mask in (is_voltage, ~is_voltage):
+        if mask.any():
+            scale[mask] = np.maximum(size[mask], floor * size[mask].max())
+    return np.maximum(scale, 1e-300)
+
+
+def unit_response(descriptor, s: complex) -> np.ndarray:
+    """(p, m): the largest response of each output to a unit-size input injected into any MNA row,
+    |C + sF| |M^-1| maxed over the rows, times the size of the input's column of B."""
+    E, A, B, C, F = (dense(getattr(descriptor, k)) for k in "EABCF")
+    reach = (np.abs(C + s * F) @ np.abs(la.inv(s * E - A))).max(axis=1)
+    return reach[:, None] * np.abs(B).max(axis=0, initial=0)[None, :]
+
+
+def column_scales(reference, magnitude, outputs, inputs, unit=None) -> np.ndarray:
+    """response_scale for every input column. A column that is zero by structure (a source that
+    reaches no output) is judged on the scale of the other sources of its kind (V or I) and, when
+    ``unit`` (:func:`unit_response`) is given, on 1e-6 of what a unit injection anywhere would give."""
+    scales = np.column_stack([response_scale(reference[:, j], magnitude[:, j], outputs) for j in range(len(inputs))])
+    size = [np.maximum(np.abs(reference[:, k]), magnitude[:, k]).max(initial=0) for k in range(len(inputs))]
+    for j, source in enumerate(inputs):
+        same = [size[k] for k, other in enumerate(inputs) if other[0].upper() == source[0].upper()]
+        scales[:, j] = np.maximum(scales[:, j], 1e-2 * max(same))
+        if unit is not None:
+            scales[:, j] = np.maximum(scales[:, j], 1e-6 * unit[:, j].max(initial=0))
+    return scales
+
+
+def assert_responses_close(got, reference, scale, signals, *, rtol: float = RTOL, what: str = "") -> None:
+    got, reference = np.asarray(got), np.asarray(reference)
+    error = np.abs(got - reference) / scale
+    bad = np.flatnonzero(~(error <= rtol))
+    if bad.size:
+        lines = [
+            f"{signals[i]}: got {got[i]:.10g}, expected {reference[i]:.10g} (error {error[i]:.2e} of scale {scale[i]:.3g})"
+            for i in bad[:6]
+        ]
+        raise AssertionError(f"{what}: {bad.size} of {len(signals)} outputs differ by more than {rtol:g}:\n  " + "\n  ".join(lines))
+
+
+def natural_frequencies(circuit) -> np.ndarray:
+    """The generated circuit's natural frequencies without the numerically infinite ones that the dense
+    MNA's QZ keeps for perfect coupling (|p| ~ 1e19; no circuit here has a pole above 1e14 rad/s)."""
+    return circuit.poles[np.abs(circuit.poles) < 1e14]
+
+
+def sample_points(poles: np.ndarray, draws) -> list[complex]:
+    """Random s for the module's rule, from hypothesis draws (t, phase)."""
+    poles = poles[(np.abs(poles) > 0) & (np.abs(poles) < 1e14)]
+    magnitudes = np.abs(poles) if poles.size else np.array([1e3])
+    low, high = np.log(magnitudes.min()), np.log(magnitudes.max())
+    return [complex(np.exp(low + t * (high - low)) * np.exp(1j * phase)) for t, phase in draws]
+
+
+def check_against_mna(model, circuit, points, signals, *, rtol: float = RTOL, derivatives: Sequence = ()) -> None:
+    """The model's response to the circuit's AC input equals the descriptor's and the dense MNA's."""
+    j = model.inputs.index(circuit.input)
+    for s in points:
+        got = model_response(model.A, model.B, model.C, model.D, s, derivatives)[:, j]
+        from_descriptor, magnitude = descriptor_response(model.descriptor, s)
+        from_descriptor, magnitude = from_descriptor[:, j], magnitude[:, j]
+        independent = mna_response(circuit.parts, s, signals)
+        scale = response_scale(independent, magnitude, signals)
+        assert_responses_close(from_descriptor, independent, scale, signals, rtol=rtol, what=f"descriptor vs dense MNA at s={s:.4g}")
+        assert_responses_close(got, independent, scale, signals, rtol=rtol, what=f"model vs dense MNA at s={s:.4g}")
+
+
+def permuted_netlist(text: str, seed: int) -> str:
+    """The same circuit with its element cards in another order (title first, .end last)."""
+    lines = [line for line in text.splitlines() if line.strip()]
+    title, body = lines[0], [line for line in lines[1:] if line.strip().lower() != ".end"]
+    order = np.random.default_rng(seed).permutation(len(body))
+    return "\n".join([title, *(body[i] for i in order), ".end", ""])
+
+
+def normal_tree_states(parts) -> list[str]:
+    """The states DESIGN.md prescribes, by an independent greedy normal tree.
+
+    Capacitors in netlist order are states unless they close a loop with the
+    voltage-type branches (V, E, H) and the capacitors kept before them.
+    Inductors: every branch but L and the current-type ones (I, F, G) is
+    contracted; going through the inductors from the last to the first, one
+    that joins two parts belongs to the tree (it is eliminated), so that the
+    first inductors of a cutset stay states (the lexicographically first co-tree).
+    """
+    branches = [p for p in parts if p.kind != "K"]
+    voltage = UnionFind()
+    for p in branches:
+        if p.kind in "VEH":
+            voltage.union(*p.nodes)
+    kept = set()
+    for p in branches:
+        if p.kind == "C" and voltage.union(*p.nodes):
+            kept.add(p.name)
+    merged = UnionFind()
+    for p in branches:
+        if p.kind not in "LIFG":
+            merged.union(*p.nodes)
+    for p in reversed(branches):
+        if p.kind == "L" and not merged.union(*p.nodes):
+            kept.add(p.name)
+    return [("v_" if p.kind == "C" else "i_") + p.name for p in branches if p.name in kept]
+
+
+def _equilibrated_solve(M: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """M^-1 B after power-of-two row and column scaling (M mixes s C and G over many decades)."""
+    rows = np.exp2(-np.round(np.log2(np.maximum(np.abs(M).max(axis=1), 1e-300))))
+    Ms = M * rows[:, None]
+    cols = np.exp2(-np.round(np.log2(np.maximum(np.abs(Ms).max(axis=0), 1e-300))))
+    return cols[:, None] * la.solve(Ms * cols[None, :], B * rows[:, None])
+
+
+def growth(descriptor, poles) -> tuple[set[str], set[str]]:
+    """(improper, unclear) outputs: a response to some input that grows like s from 100 to 1000 times
+    the fastest natural frequency needs that input's derivative; one that neither grows nor stays
+    bounded clearly is left undecided."""
+    E, A, B, C, F, D = (dense(getattr(descriptor, k)) for k in "EABCFD")
+    top = (np.abs(poles).max() if poles.size else 1e3) * 1e2 * np.exp(0.7j)  # higher, the solve loses digits
+    size = []
+    for s in (top, 10 * top):
+        X = _equilibrated_solve(s * E - A, B.astype(complex))
+        size.append(np.abs((C + s * F) @ X + D))
+    ratio = size[1] / np.maximum(size[0], 1e-300)
+    relevant = size[1] > 1e-12 * size[1].max(axis=0, initial=0)[None, :]
+    improper = relevant & (ratio > 8)
+    unclear = relevant & (ratio > 1.5) & (ratio <= 8)
+    names = descriptor.outputs
+    return {names[i] for i in np.flatnonzero(improper.any(axis=1))}, {names[i] for i in np.flatnonzero(unclear.any(axis=1))}
+
+
+# ============================================================================ the model reproduces the circuit
+
+
+@given(circuit=circuits(max_nodes=4), draws=POINTS)
+def test_model_response_equals_the_mna_solve(circuit, draws):
+    model = netc.compile(netc.parse(circuit.text), outputs=circuit.signals)
+    check_against_mna(model, circuit, sample_points(circuit.poles, draws), circuit.signals)
+
+
+#: generated loops and cutsets: without and with a current source in series with an inductor
+STRUCTURES = [
+    pytest.param(NO_SOURCE_CUTSET, id="loops-and-cutsets"),
+    pytest.param(DEGENERATE, id="with-I-in-series-with-L"),
+]
+
+
+@pytest.mark.parametrize("structures", STRUCTURES)
+@settings(phases=NO_SHRINK)
+@given(data=st.data(), draws=POINTS)
+def test_model_with_loops_and_cutsets_equals_the_mna_solve_including_derivative_terms(structures, data, draws):
+    """Capacitor loops, capacitors across sources, series inductors, stars and I in series with L:
+    reduce_circuit's C (sI - A)^-1 B + D0 + s D1 must be the circuit's (improper) response."""
+    circuit = data.draw(circuits(min_nodes=2, max_nodes=3, kinds=KINDS_RLC_SOURCES, degenerate=structures))
+    reduced = reduce_circuit(netc.parse(circuit.text), circuit.signals)
+    model = reduced.shifted
+    view = SimpleNamespace(A=model.A, B=model.B, C=model.C, D=model.D[0], inputs=reduced.descriptor.inputs, descriptor=reduced.descriptor)
+    check_against_mna(view, circuit, sample_points(circuit.poles, draws), circuit.signals, derivatives=model.D[1:])
+
+
+@given(circuit=circuits(min_nodes=2, max_nodes=3, kinds=KINDS_RLC_SOURCES, degenerate=DEGENERATE), draws=POINTS)
+def test_compile_gives_every_proper_output_and_refuses_the_improper_ones_by_name(circuit, draws):
+    """The outputs whose MNA response grows like s far above the poles (an input derivative) are
+    refused, each by name; every other output is given, and reproduces the circuit."""
+    ckt = netc.parse(circuit.text)
+    improper, unclear = growth(netc.descriptor(ckt, outputs=circuit.signals), circuit.poles)
+    proper = [s for s in circuit.signals if s not in improper | unclear]
+    model = netc.compile(ckt, outputs=proper)
+    check_against_mna(model, circuit, sample_points(circuit.poles, draws), proper)
+    for signal in sorted(improper)[:3]:
+        with pytest.raises(netc.NetcError, match=re.escape(signal)):
+            netc.compile(ckt, outputs=[signal])
+
+
+@given(circuit=circuits(max_nodes=4, extreme=True), draws=POINTS)
+def test_model_with_pf_and_megaohm_values_equals_the_mna_solve(circuit, draws):
+    model = netc.compile(netc.parse(circuit.text), outputs=[f"v({n})" for n in circuit.nodes])
+    check_against_mna(model, circuit, sample_points(circuit.poles, draws), [f"v({n})" for n in circuit.nodes])
+
+
+# ============================================================================ order and states
+
+
+@pytest.mark.parametrize("structures", STRUCTURES)
+@settings(phases=NO_SHRINK)
+@given(data=st.data())
+def test_order_is_the_topological_formula(structures, data):
+    circuit = data.draw(circuits(min_nodes=2, max_nodes=5, degenerate=structures))
+    reduced = reduce_circuit(netc.parse(circuit.text), [])
+    assert len(reduced.states) == circuit.expected_order
+
+
+@given(circuit=circuits(max_nodes=5))
+def test_order_of_compiled_model_is_the_topological_formula(circuit):
+    model = netc.compile(netc.parse(circuit.text), outputs=[])
+    assert len(model.states) == circuit.expected_order
+
+
+@given(circuit=circuits(max_nodes=5, perfect_coupling=True), draws=POINTS)
+def test_eigenvalues_of_A_are_the_natural_frequencies_also_with_perfect_coupling(circuit, draws):
+    """The order is the number of finite natural frequencies of the MNA pencil (k = 1 lowers it).
+
+    Where k = 1 ties an inductor current to a capacitor current the candidate states follow an input
+    derivative and their equations need u'' (the flux, not i(L), would be the state): compile may
+    refuse that, saying so, as long as the transfer functions still equal the MNA solve.
+    """
+    ckt = netc.parse(circuit.text)
+    poles = natural_frequencies(circuit)
+    try:
+        model = netc.compile(ckt, outputs=[])
+    except netc.NetcError as refusal:
+        assert "second input derivatives" in str(refusal) and "netc tf" in str(refusal)
+        signals = [f"v({n})" for n in circuit.nodes]
+        functions = netc.transfer_functions(ckt, inputs=[circuit.input], outputs=signals)
+        descriptor = netc.descriptor(ckt, outputs=signals)
+        j = descriptor.inputs.index(circuit.input)
+        for s in sample_points(poles, draws):
+            reference, magnitude = descriptor_response(descriptor, s)
+            scale = response_scale(reference[:, j], magnitude[:, j], signals)
+            assert_responses_close(_transfer_values(functions, s), reference[:, j], scale, signals, what="H with k = 1")
+        return
+    eigenvalues = la.eigvals(dense(model.A)) if model.A.shape[0] else np.zeros(0, complex)
+    assert len(model.states) == poles.size
+    assert len(model.states) < circuit.n_capacitors + circuit.n_inductors  # k = 1 removes one
+    scale = np.abs(poles).max(initial=1.0)
+    for pole in poles:
+        assert np.min(np.abs(eigenvalues - pole)) <= 1e-7 * abs(pole) + 1e-12 * scale, (pole, eigenvalues)
+
+
+@pytest.mark.parametrize("structures", STRUCTURES)
+@settings(phases=NO_SHRINK)
+@given(data=st.data())
+def test_states_are_named_in_netlist_order_as_the_normal_tree_chooses(structures, data):
+    circuit = data.draw(circuits(min_nodes=2, max_nodes=5, degenerate=structures))
+    model = reduce_circuit(netc.parse(circuit.text), [])
+    candidates = [("v_" if p.kind == "C" else "i_") + p.name for p in circuit.parts if p.kind in "CL"]
+    states = list(model.states)
+    assert states == [c for c in candidates if c in states]  # a subsequence: netlist order
+    assert states == normal_tree_states(circuit.parts)
+
+
+@pytest.mark.parametrize("structures", STRUCTURES)
+@settings(phases=NO_SHRINK)
+@given(data=st.data())
+def test_every_capacitor_and_inductor_is_a_state_or_eliminated_with_its_loop_or_cutset(structures, data):
+    circuit = data.draw(circuits(min_nodes=2, max_nodes=4, kinds=KINDS_RLC_SOURCES, degenerate=structures))
+    model = netc.compile(netc.parse(circuit.text), outputs=[])
+    eliminated = [e.element for e in model.eliminated]
+    names = [p.name for p in circuit.parts if p.kind in "CL"]
+    assert sorted(eliminated + [s[2:] for s in model.states]) == sorted(names)
+    assert eliminated == [n for n in names if n in eliminated]  # netlist order
+    for e in model.eliminated:
+        kind = next(p.kind for p in circuit.parts if p.name == e.element)
+        assert e.reason.startswith("in a loop with" if kind == "C" else "in a cutset with"), e
+
+
+# ============================================================================ transfer functions
+
+
+def _transfer_values(functions, s):
+    return np.array([h(s) for h in functions])
+
+
+def tf_signals(circuit) -> list[str]:
+    """The outputs the transfer-function properties use: every node voltage and the current of
+    every element with a branch unknown (L, V, E, H); resistor, C, F and G currents are the same
+    rows of the MNA solve, so checking them too would only cost time."""
+    return [f"v({n})" for n in circuit.nodes] + [f"i({p.name})" for p in circuit.parts if p.kind in "LVEH"]
+
+
+@given(circuit=circuits(max_nodes=4), draws=POINTS)
+def test_transfer_functions_equal_the_mna_solve(circuit, draws):
+    ckt = netc.parse(circuit.text)
+    signals = tf_signals(circuit)
+    functions = netc.transfer_functions(ckt, inputs=[circuit.input], outputs=signals)
+    assert [h.output for h in functions] == signals
+    model = netc.compile(ckt, outputs=signals)
+    j = model.inputs.index(circuit.input)
+    for s in sample_points(circuit.poles, draws):
+        _, magnitude = descriptor_response(model.descriptor, s)
+        reference = mna_response(circuit.parts, s, signals)
+        scale = response_scale(reference, magnitude[:, j], signals)
+        assert_responses_close(_transfer_values(functions, s), reference, scale, signals, what=f"H(s) at s={s:.4g}")
+
+
+@given(circuit=circuits(max_nodes=4), draws=POINTS, seed=st.integers(0, 2**16))
+def test_transfer_functions_do_not_depend_on_the_order_of_the_netlist(circuit, draws, seed):
+    signals = [f"v({n})" for n in circuit.nodes]
+    first = netc.transfer_functions(netc.parse(circuit.text), inputs=[circuit.input], outputs=signals)
+    second = netc.transfer_functions(netc.parse(permuted_netlist(circuit.text, seed)), inputs=[circuit.input], outputs=signals)
+    model = netc.compile(netc.parse(circuit.text), outputs=signals)
+    j = model.inputs.index(circuit.input)
+    for s in sample_points(circuit.poles, draws):
+        _, magnitude = descriptor_response(model.descriptor, s)
+        reference = mna_response(circuit.parts, s, signals)
+        scale = response_scale(reference, magnitude[:, j], signals)
+        assert_responses_close(_transfer_values(second, s), _transfer_values(first, s), scale, signals, what="reordered netlist")
+    for a, b in zip(first, second):
+        assert a.poles.size == b.poles.size and a.zeros.size == b.zeros.size, (a, b)
+
+
+@given(circuit=circuits(max_nodes=4))
+def test_poles_of_transfer_functions_are_eigenvalues_of_A(circuit):
+    ckt = netc.parse(circuit.text)
+    signals = tf_signals(circuit)
+    model = netc.compile(ckt, outputs=signals)
+    eigenvalues = la.eigvals(dense(model.A)) if model.A.shape[0] else np.zeros(0, complex)
+    scale = np.abs(eigenvalues).max(initial=1.0)
+    for h in netc.transfer_functions(ckt, inputs=[circuit.input], outputs=signals):
+        assert h.poles.size <= eigenvalues.size
+        for pole in h.poles:
+            assert np.min(np.abs(eigenvalues - pole)) <= 1e-6 * abs(pole) + 1e-12 * scale, (h, pole)
+
+
+def modal_residues(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """Eigenvalues of A and the residue of c (sI - A)^-1 b at each; None when two are too close to separate."""
+    w, left, right = la.eig(A, left=True, right=True)
+    gaps = np.abs(w[:, None] - w[None, :]) + np.diag(np.full(w.size, np.inf))
+    if w.size > 1 and np.any(gaps.min(axis=1) <= 1e-6 * np.abs(w)):
+        return None
+    residues = (c @ right) * (left.conj().T @ b) / np.einsum("ij,ij->j", left.conj(), right)
+    return w, residues
+
+
+@given(circuit=circuits(max_nodes=4))
+def test_transfer_functions_are_monic_and_minimal(circuit):
+    """Every pole of H is a mode of the circuit that the input excites and the output sees (a residue
+    above 1e-9 of the response's scale), and every such mode is a pole: nothing left to cancel, nothing lost."""
+    ckt = netc.parse(circuit.text)
+    signals = [f"v({n})" for n in circuit.nodes]
+    model = netc.compile(ckt, outputs=signals)
+    j = model.inputs.index(circuit.input)
+    A = dense(model.A)
+    for i, h in enumerate(netc.transfer_functions(ckt, inputs=[circuit.input], outputs=signals)):
+        assert h.den[0] == 1.0
+        modes = modal_residues(A, dense(model.B)[:, j], dense(model.C)[i])
+        if modes is None:
+            continue
+        w, residues = modes
+        size = max(np.abs(state_space_response(model, s)[i, j]) for s in (1j * np.abs(w).min(), 1j * np.abs(w).max()))
+        size = max(size, 1e-2 * np.abs(dense(model.C)[i]).max() * np.abs(dense(model.B)[:, j]).max() / np.abs(w).max())
+        seen = w[np.abs(residues) / np.abs(w) > 1e-9 * size]
+        assert h.poles.size == seen.size, (h.output, h.poles, seen)
+        for pole in h.poles:
+            assert np.min(np.abs(seen - pole)) <= 1e-6 * abs(pole), (h.output, pole, seen)
+
+
+# ============================================================================ dense and sparse reductions
+
+
+def _same_model(first, second, descriptor, points, what):
+    A1, A2 = dense(first.A), dense(second.A)
+    np.testing.assert_allclose(A1, A2, rtol=0, atol=RTOL * max(np.abs(A1).max(initial=0), 1e-300), err_msg=f"{what}: A")
+    shifts = [dense(m.shift) if m.shift is not None else np.zeros(dense(m.B).shape) for m in (first, second)]
+    np.testing.assert_allclose(*shifts, rtol=0, atol=RTOL * max(1.0, np.abs(shifts[0]).max(initial=0)), err_msg=f"{what}: shift")
+    for s in points:
+        y1 = model_response(first.A, first.B, first.C, first.D[0], s, first.D[1:])
+        y2 = model_response(second.A, second.B, second.C, second.D[0], s, second.D[1:])
+        reference, magnitude = descriptor_response(descriptor, s)
+        scales = column_scales(reference, magnitude, descriptor.outputs, descriptor.inputs, unit_response(descriptor, s))
+        for j in range(y1.shape[1]):
+            scale = scales[:, j]
+            assert_responses_close(y2[:, j], y1[:, j], scale, descriptor.outputs, what=f"{what} at s={s:.4g}, input {descriptor.inputs[j]}")
+
+
+@pytest.mark.xfail(strict=True, reason="BUGS.md #7, #8: method='dense' refuses regular circuits, loses digits or is wrong")
+@settings(phases=NO_SHRINK)
+@given(circuit=circuits(max_nodes=5, kinds=KINDS_RLC_SOURCES, degenerate=NO_SOURCE_CUTSET, min_nodes=2), draws=POINTS)
+def test_dense_and_sparse_reductions_give_the_same_model(circuit, draws):
+    ckt = netc.parse(circuit.text)
+    signals = [f"v({n})" for n in circuit.nodes]
+    dense_model = reduce_circuit(ckt, signals, method="dense")
+    sparse_model = reduce_circuit(ckt, signals, method="sparse")
+    assert dense_model.states == sparse_model.states
+    _same_model(dense_model.shifted, sparse_model.shifted, dense_model.descriptor, sample_points(circuit.poles, draws), "dense vs sparse")
+
+
+@given(circuit=circuits(max_nodes=4), draws=POINTS)
+def test_dense_and_sparse_compiled_models_agree_for_controlled_sources(circuit, draws):
+    """With E, F, G, H and K the sparse path applies when no loop or cutset goes through them."""
+    ckt = netc.parse(circuit.text)
+    signals = [f"v({n})" for n in circuit.nodes]
+    first = compile_model(ckt, signals, method="dense")
+    try:
+        second = compile_model(ckt, signals, method="sparse")
+    except netc.NetcError:
+        return  # the sparse path does not apply; it said so
+    assert first.states == second.states
+    assert [e.element for e in first.eliminated] == [e.element for e in second.eliminated]
+    np.testing.assert_allclose(first.x0, second.x0)
+    j = first.inputs.index(circuit.input)
+    for s in sample_points(circuit.poles, draws):
+        _, magnitude = descriptor_response(first.descriptor, s)
+        reference = mna_response(circuit.parts, s, signals)
+        scale = response_scale(reference, magnitude[:, j], signals)
+        assert_responses_close(state_space_response(second, s)[:, j], state_space_response(first, s)[:, j], scale, signals, what="sparse vs dense")
