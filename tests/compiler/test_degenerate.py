@@ -15,7 +15,7 @@ transfer functions against the hand answer.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
@@ -57,7 +57,6 @@ class Case:
     A: list | None = None  # exact state matrices where the hand derivation gives them
     B: list | None = None
     ngspice: bool = True
-    notes: str = ""
 
     @property
     def inputs(self) -> list[str]:
