@@ -30,7 +30,7 @@ class _Assembler:
         self.diagnostics = diagnostics
         self.title: str | None = None
         self.analyses: list = []
-        self.outputs: list[Signal] = []
+        self.outputs: dict[Signal, None] = {}  # in order, each once (a set would lose the order)
         self.initial: list[InitialCondition] = []
         self.options: list[tuple[str, object]] = []
 
@@ -120,8 +120,7 @@ class _Assembler:
                         raise NetlistError.at(span, f"v({a}{',' + b if b else ''}): no node {written!r} in the circuit",
                                               f"its nodes: {known}")  # fmt: skip
                 signal = Signal("v", nodes[0], nodes[1] if len(nodes) > 1 else None, span)
-            if signal not in self.outputs:
-                self.outputs.append(signal)
+            self.outputs.setdefault(signal)
 
     def add(self, record) -> None:
         if isinstance(record, TitleCard):
@@ -164,7 +163,7 @@ def assemble_directives(directives: list, elements: list[Element], spelling: dic
     return {
         "title": assembler.title,
         "analyses": tuple(assembler.analyses),
-        "outputs": tuple(assembler.outputs),
+        "outputs": tuple(assembler.outputs),  # the keys, in order
         "initial_conditions": tuple(assembler.initial),
         "options": tuple(assembler.options),
     }

@@ -23,6 +23,7 @@ from lark import Lark, Token, Transformer_NonRecursive, v_args
 from lark.exceptions import UnexpectedInput, VisitError
 
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, warning
+from .grammars import load_grammar
 from .lark_errors import expression_syntax_error, unwrap
 from .limits import Limits
 from .values import out_of_range, range_warning, read_expression_number
@@ -112,7 +113,7 @@ class Expression:
 
 @cache
 def _parser() -> Lark:
-    return Lark.open("expressions.lark", rel_to=__file__, parser="lalr", propagate_positions=True)
+    return load_grammar("expressions.lark")
 
 
 class _Problem(Exception):

@@ -9,7 +9,6 @@ or refused (``.func``, ``.if``, unknown ones, as ngspice refuses them).
 
 from __future__ import annotations
 
-import os
 import re
 from functools import cache
 
@@ -18,6 +17,7 @@ from lark.exceptions import UnexpectedInput, VisitError
 
 from .diagnostics import Diagnostic, NetlistError, warning
 from .fastpath import fast_element
+from .grammars import load_grammar
 from .lark_errors import card_syntax_error, unwrap
 from .limits import Limits
 from .preprocess import Card
@@ -77,23 +77,8 @@ REFUSED_DIRECTIVES = {
 
 @cache
 def grammar() -> Lark:
-    """The card parser, built once per process from ``spice.lark``.
-
-    Building the LALR tables takes most of a second, so lark keeps them in
-    ``__pycache__`` beside this module, as Python keeps bytecode (lark checks
-    the grammar's hash and rebuilds a stale file). Not in the shared temporary
-    folder, where another user could plant the pickle lark would load.
-    """
-    return Lark.open("spice.lark", rel_to=__file__, parser="lalr", propagate_positions=True, cache=_cache_file())
-
-
-def _cache_file() -> str | bool:
-    folder = os.path.join(os.path.dirname(os.path.abspath(__file__)), "__pycache__")
-    try:
-        os.makedirs(folder, exist_ok=True)
-    except OSError:
-        return False
-    return os.path.join(folder, "spice.lark.cache")
+    """The card parser, built once per process from ``spice.lark`` (see `netlist.grammars`)."""
+    return load_grammar("spice.lark")
 
 
 def _refusal(card: Card) -> str | None:

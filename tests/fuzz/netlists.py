@@ -88,7 +88,7 @@ def valid_netlists(draw) -> str:
                   f"X1 {nodes[-1]} x1out cell params: r={draw(_number(card=False))}", "Rx x1out 0 1k"]  # fmt: skip
     lines += draw(st.lists(st.sampled_from((
         ".op", ".ac dec 10 1 1meg", ".ac lin 5 1k 2k", ".tran 1u 1m", ".tran 1u 1m 0 1u uic",
-        f".dc V1 0 1 0.5", f".print ac v({nodes[-1]})", f".probe v({nodes[0]},{nodes[-1]}) i(V1)",
+        ".dc V1 0 1 0.5", f".print ac v({nodes[-1]})", f".probe v({nodes[0]},{nodes[-1]}) i(V1)",
         ".options reltol=1e-4", ".temp 27", f".ic v({nodes[-1]})=0",
     )), max_size=3, unique=True))  # fmt: skip
     lines.append(draw(st.sampled_from((".end", ".END", ""))))

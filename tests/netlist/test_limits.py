@@ -275,3 +275,12 @@ def test_analysis_with_too_many_points_is_a_limit_error_at_its_card(card, messag
 def test_analyses_within_the_point_limit_are_accepted():
     ckt = netc.parse("t\n" + TAIL + ".ac dec 1000 1 1g\n.tran 1n 1m\n.dc V1 0 1 1u\n")
     assert len(ckt.analyses) == 3
+
+
+def test_a_long_print_list_keeps_its_order_and_each_signal_once():
+    # outputs are kept in a dict: a list's membership test made 20000 signals take minutes
+    nodes = "".join(f"R{k} {k} {k + 1} 1\n" for k in range(1, 100)) + "R0 100 0 1\n"
+    signals = [f"v({a},{b})" for a in range(1, 101) for b in range(1, 101)]
+    pieces = "".join("+ " + " ".join(signals[i : i + 50]) + "\n" for i in range(0, len(signals), 50))
+    ckt = netc.parse("t\nV1 1 0 1\n" + nodes + ".print " + pieces + ".print v(1,1) v(2,2)\n")
+    assert [str(s) for s in ckt.outputs] == signals
