@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 from collections.abc import Sequence
 from os import PathLike
 
 from netlist.circuit import AcSweep, Circuit, Transient
-from netlist.diagnostics import CircuitError
+from netlist.diagnostics import CircuitError, NetcError, Span
 from netlist.limits import Limits
 
 __all__ = [
@@ -20,6 +22,28 @@ __all__ = [
     "ac",
     "transient",
 ]
+
+
+def located(function):
+    """Report every error about a circuit as a whole at the netlist's first line.
+
+    Most errors point at the card they are about; the ones about the whole
+    circuit (no unique solution, an output that needs an input derivative)
+    get ``FILE:1:1``, so that every diagnostic carries a position.
+    """
+
+    @functools.wraps(function)
+    def wrapper(circuit, *args, **kwargs):
+        try:
+            return function(circuit, *args, **kwargs)
+        except NetcError as exc:
+            if all(d.span is not None for d in exc.diagnostics) or not isinstance(circuit, Circuit):
+                raise
+            where = Span(circuit.file, 1, 1)
+            diagnostics = [d if d.span is not None else dataclasses.replace(d, span=where) for d in exc.diagnostics]
+            raise type(exc)(*diagnostics) from None
+
+    return wrapper
 
 
 def load(path: str | PathLike, *, limits: Limits = Limits(), sandbox: str | PathLike | None = None) -> Circuit:
@@ -48,6 +72,7 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(), s
     return _parse(text, filename=filename, limits=limits, sandbox=sandbox)
 
 
+@located
 def descriptor(circuit: Circuit, outputs: Sequence[str] | None = None):
     """The sparse MNA descriptor (E, A, B, C, F, D) of ``circuit``; see ``compiler.Descriptor``."""
     from compiler import build_descriptor
@@ -55,6 +80,7 @@ def descriptor(circuit: Circuit, outputs: Sequence[str] | None = None):
     return build_descriptor(circuit, outputs=outputs)
 
 
+@located
 def compile(circuit: Circuit, outputs: Sequence[str] | None = None):
     """The state-space model of ``circuit`` (``compiler.StateSpace``).
 
@@ -66,6 +92,7 @@ def compile(circuit: Circuit, outputs: Sequence[str] | None = None):
     return compile_model(circuit, outputs=outputs)
 
 
+@located
 def transfer_functions(circuit: Circuit, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None):
     """One ``TransferFunction`` per (input, output) pair, inputs outermost."""
     from compiler import transfer_functions as _transfer_functions
@@ -73,6 +100,7 @@ def transfer_functions(circuit: Circuit, inputs: Sequence[str] | None = None, ou
     return _transfer_functions(circuit, inputs=inputs, outputs=outputs)
 
 
+@located
 def impedance(circuit: Circuit, node: str, node2: str = "0"):
     """The driving-point impedance Z(s) between ``node`` and ``node2`` with every source zeroed."""
     from compiler import impedance as _impedance
@@ -80,6 +108,7 @@ def impedance(circuit: Circuit, node: str, node2: str = "0"):
     return _impedance(circuit, node, node2)
 
 
+@located
 def operating_point(circuit: Circuit) -> dict[str, float]:
     """Every node voltage and branch current at the DC operating point, by signal name."""
     from compiler import all_signals, build_descriptor
@@ -88,6 +117,7 @@ def operating_point(circuit: Circuit) -> dict[str, float]:
     return _operating_point(build_descriptor(circuit, outputs=all_signals(circuit)))
 
 
+@located
 def ac(circuit: Circuit, freqs=None, outputs: Sequence[str] | None = None):
     """Complex responses by signal at ``freqs`` [Hz] (default: the netlist's ``.ac`` sweep).
 
@@ -105,6 +135,7 @@ def ac(circuit: Circuit, freqs=None, outputs: Sequence[str] | None = None):
     return _ac(build_descriptor(circuit, outputs=outputs), freqs)
 
 
+@located
 def transient(
     circuit: Circuit,
     *,
@@ -156,6 +187,7 @@ def _response_grid(circuit: Circuit, tstep: float | None, tstop: float | None) -
     return tstep, tstop
 
 
+@located
 def step_response(
     circuit: Circuit,
     source: str | None = None,
@@ -176,6 +208,7 @@ def step_response(
     return _step_response(compile_model(circuit, outputs=outputs), source=source, tstep=tstep, tstop=tstop)
 
 
+@located
 def impulse_response(
     circuit: Circuit,
     source: str | None = None,
@@ -195,6 +228,7 @@ def impulse_response(
     return _impulse_response(compile_model(circuit, outputs=outputs), source=source, tstep=tstep, tstop=tstop)
 
 
+@located
 def decompose(
     circuit: Circuit,
     *,
@@ -220,6 +254,7 @@ def decompose(
     return _decompose(compile_model(circuit, outputs=outputs), tstep=tstep, tstop=tstop, tstart=tstart)
 
 
+@located
 def discretize(circuit: Circuit, ts: float, method: str, *, outputs: Sequence[str] | None = None, prewarp: float | None = None):
     """The discrete-time model (``solvers.DiscreteStateSpace``) of the compiled circuit, sample time ``ts`` [s]."""
     from compiler import compile_model
