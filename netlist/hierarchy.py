@@ -7,6 +7,7 @@ level. ``.param`` cards belong to the level they are on.
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass, field
 
 from .diagnostics import Diagnostic, Span, error, warning
@@ -89,8 +90,7 @@ def build_hierarchy(records: list[Record], diagnostics: list[Diagnostic]):
             if previous is not None:
                 diagnostics.append(error(record.span, f"subcircuit {record.name!r} is defined twice (first at {previous.span})",
                                          "rename one of them, or delete the copy"))  # fmt: skip
-            pins = [p.lower() for p in record.pins]
-            for pin in {p for p in pins if pins.count(p) > 1}:
+            for pin in [p for p, count in Counter(p.lower() for p in record.pins).items() if count > 1]:
                 diagnostics.append(error(record.span, f".subckt {record.name}: pin {pin!r} is listed twice"))
             level.children[record.name.lower()] = child
             stack.append(child)

@@ -37,6 +37,8 @@ _VOLTAGE_DEFINED = frozenset({"voltage", "nullator"})
 _CURRENT_DEFINED = frozenset({"current", "sense", "nullator"})
 _CONDUCTING = frozenset({"passive", "voltage", "norator"})
 _SHOWN_NODES = 8
+#: loops named one by one; the rest are counted
+_MAX_LOOPS = 100
 _SINGLE_BRANCH = {
     Resistor: "passive", Capacitor: "passive", Inductor: "passive", VoltageSource: "voltage",
     CCVS: "voltage", CurrentSource: "current", CCCS: "current",
@@ -150,7 +152,12 @@ def _nodes(nodes: list[str], singular: str, plural: str) -> str:
 
 
 def _voltage_loops(elements, items, diagnostics: list[Diagnostic]) -> None:
-    sets, added = _Sets(), []
+    """An error for each loop of voltage-defined branches; past `_MAX_LOOPS` one more error counts the rest.
+
+    (Naming a loop walks the graph of the branches met so far, so
+    thousands of parallel sources would cost quadratic time.)
+    """
+    sets, added, loops, last = _Sets(), [], 0, None
     for index, a, b, role in items:
         if role not in _VOLTAGE_DEFINED:
             continue
@@ -164,6 +171,10 @@ def _voltage_loops(elements, items, diagnostics: list[Diagnostic]) -> None:
                                          "a voltage source needs two different nodes"))  # fmt: skip
             continue
         if not sets.union(a, b):
+            loops += 1
+            last = element
+            if loops > _MAX_LOOPS:
+                continue
             order = {id(e): k for k, (e, _, _, _) in enumerate(added)}
             loop = sorted(_loop(added, a, b), key=lambda member: order[id(member[0])]) + [(element, role)]
             labels = [_label(e, r) for e, r in loop]
@@ -174,6 +185,9 @@ def _voltage_loops(elements, items, diagnostics: list[Diagnostic]) -> None:
                            "outputs, ideal op-amp inputs); remove one or add a series resistance")  # fmt: skip
             diagnostics.append(error(element.span, message))
         added.append((element, a, b, role))
+    if loops > _MAX_LOOPS:
+        diagnostics.append(error(last.span, f"... and {loops - _MAX_LOOPS} more loops of voltage-defined branches, "
+                                 f"the last closed by {last.name}", "fix the loops above first"))  # fmt: skip
 
 
 def _loop(added, a: str, b: str) -> list[tuple[Element, str]]:
@@ -262,8 +276,12 @@ def _cut_off(circuit: Circuit, items, joined: _Sets, others, diagnostics: list[D
         diagnostics.append(error(boundary[0][0].span,
             f"{_nodes(nodes, 'reaches', 'reach')} the rest of the circuit only through {_names(labels)}, {which}: "
             "the voltage there is undefined", "add a resistance from there to ground"))  # fmt: skip
+    first: dict[str, int] = {}  # the first element of each floating part, found in one pass
+    if floating:
+        for index, a, _, _ in items:
+            first.setdefault(whole.find(a), index)
     for root, nodes in floating.items():
-        element = next(circuit.elements[index] for index, a, _, _ in items if whole.find(a) == root)
+        element = circuit.elements[first[root]]
         diagnostics.append(error(element.span, f"{_nodes(nodes, 'is', 'are')} not connected to ground",
                                  "connect this part of the circuit to node 0"))  # fmt: skip
 

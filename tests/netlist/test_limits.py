@@ -284,3 +284,21 @@ def test_a_long_print_list_keeps_its_order_and_each_signal_once():
     pieces = "".join("+ " + " ".join(signals[i : i + 50]) + "\n" for i in range(0, len(signals), 50))
     ckt = netc.parse("t\nV1 1 0 1\n" + nodes + ".print " + pieces + ".print v(1,1) v(2,2)\n")
     assert [str(s) for s in ckt.outputs] == signals
+
+
+def test_thousands_of_parallel_sources_name_100_loops_then_count_the_rest():
+    text = "t\nR1 1 0 1\n" + "".join(f"V{k} 1 0 1\n" for k in range(1, 3001))
+    with pytest.raises(NetlistError) as caught:
+        netc.parse(text)
+    errors = caught.value.errors
+    assert len(errors) == 101 and errors[0].message.startswith("V1 and V2 form a loop of voltage sources")
+    assert errors[-1].message == "... and 2899 more loops of voltage-defined branches, the last closed by V3000"
+    assert errors[-1].span.line == 3002
+
+
+def test_each_floating_part_is_reported_at_its_first_element():
+    text = "t\nV1 1 0 1\nR1 1 0 1\n" + "".join(f"R{k} a{k} b{k} 1\n" for k in range(2, 2002))
+    with pytest.raises(NetlistError) as caught:
+        netc.parse(text)
+    floating = [d for d in caught.value.errors if "not connected to ground" in d.message]
+    assert [d.span.line for d in floating] == list(range(4, 2004))
