@@ -40,7 +40,7 @@ class HoldMatrices:
         self._cache: dict = {}
 
     def __call__(self, h: float, order: int) -> tuple[np.ndarray, list[np.ndarray]]:
-        key = (float(f"{h:.13e}"), order)
+        key = (float(f"{h:.9e}"), order)
         if key not in self._cache:
             self._cache[key] = self._compute(h, order)
         return self._cache[key]
@@ -95,7 +95,7 @@ def propagate(
     W = _coefficients(signals, left, right, order) if signals.size else []
     n = x0.size
     drive = np.zeros((n, lengths.size))
-    keys = np.array([float(f"{h:.13e}") for h in lengths])
+    keys = np.array([float(f"{h:.9e}") for h in lengths])
     phis = {}
     for key in np.unique(keys):
         idx = np.flatnonzero(keys == key)

@@ -97,8 +97,8 @@ class _Rules:
                 "some node has no path for current at all; add a leak resistor to ground",
             ) from None
 
-    def tr_bdf2(self, p: _Point, h: float, u_mid: np.ndarray, u_new: np.ndarray) -> tuple[_Point, np.ndarray]:
-        """One step and its local error estimate (in the units of x)."""
+    def tr_bdf2(self, p: _Point, h: float, u_mid: np.ndarray, u_new: np.ndarray):
+        """One step, its local error estimate in charge units, and the solver that maps it to x units."""
         dh = _D * h
         solve = self.solver(dh)
         rhs = p.g * dh
@@ -118,7 +118,20 @@ class _Rules:
         estimate -= g_mid * (_LTE * h / (_GAMMA * (1.0 - _GAMMA)))
         estimate += g * (_LTE * h / (1.0 - _GAMMA))
         xdot = (x - _C1 * x_mid + _C0 * p.x) / dh if self.derivatives else p.xdot
-        return _Point(x, q, g, xdot), solve(estimate)
+        return _Point(x, q, g, xdot), estimate, solve
+
+    def error_ratio(self, estimate: np.ndarray, solve, tolerance: "_Tolerance") -> float:
+        """The error over its tolerance, filtered through (E - d h A)^-1 (Hosea and Shampine).
+
+        With E diagonal the unfiltered estimate, weighed by E, bounds the filtered
+        one (|1 / (1 - d h lambda)| <= 1 for a stable mode), so a step it accepts
+        needs no third solve.
+        """
+        if self._e is not None:
+            screened = tolerance.ratio(estimate, weight=np.abs(self._e))
+            if screened <= 1.0:
+                return screened
+        return tolerance.ratio(solve(estimate))
 
     def euler(self, p: _Point, h: float, u_new: np.ndarray) -> _Point:
         x = self.solver(h)(self.inject(p.q.copy(), h, u_new))
@@ -143,12 +156,14 @@ class _Tolerance:
             if rows.size:
                 self.floor[kind] = max(self.floor[kind], _FULL_SCALE * self.scale[rows].max())
 
-    def ratio(self, error: np.ndarray) -> float:
-        """The largest |error| over its tolerance."""
+    def ratio(self, error: np.ndarray, *, weight: np.ndarray | None = None) -> float:
+        """The largest |error| over its tolerance (each tolerance times ``weight``, when given)."""
         if error.size == 0:
             return 0.0
-        tolerance = self.rtol * np.maximum(self.scale, self.floor[self.kinds]) + 1e-300
-        return float(np.max(np.abs(error) / tolerance))
+        tolerance = self.rtol * np.maximum(self.scale, self.floor[self.kinds])
+        if weight is not None:
+            tolerance *= weight
+        return float(np.max(np.abs(error) / (tolerance + 1e-300)))
 
 
 def _resize(ratio: float) -> int:
@@ -241,8 +256,8 @@ def tr_bdf2(
             if restart:
                 new, restart = rules.euler(point, h, u_new), False
             else:
-                new, error = rules.tr_bdf2(point, h, inputs_at(t + _GAMMA * h, False), u_new)
-                change = _resize(tolerance.ratio(error))
+                new, estimate, solve = rules.tr_bdf2(point, h, inputs_at(t + _GAMMA * h, False), u_new)
+                change = _resize(rules.error_ratio(estimate, solve, tolerance))
                 if change > 0:
                     level = step_level + change
                     continue

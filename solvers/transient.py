@@ -1,4 +1,4 @@
-"""Transient analysis (``.tran``): exact holds for state-space models, the trapezoidal rule for sparse pencils."""
+"""Transient analysis (``.tran``): exact holds for state-space models, TR-BDF2 for sparse pencils."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ import scipy.sparse.linalg as spla
 
 from compiler.descriptor import Descriptor
 from netlist.diagnostics import CircuitError
+from netlist.elements import VoltageSource
 
 from .condense import condense
 from .dc import dc_solve
@@ -45,8 +46,11 @@ def transient(
         over every interval between breakpoints for DC, PULSE and PWL inputs,
         a cubic Hermite hold on sub-intervals that follow SIN and EXP inputs
         to 1e-9 of their amplitude. A descriptor (or a sparse state-space
-        model) is integrated by the trapezoidal rule with local error control
-        (``solvers.implicit``).
+        model) is integrated by TR-BDF2 with local error control
+        (``solvers.implicit``): with the default ``rtol`` its error on a
+        10-section RLC ladder (Q ~ 300) is 4e-4 to 1.4e-3 of full scale for
+        PULSE, SIN and PWL inputs (``tests/solvers/test_transient.py``
+        holds it to 2e-3).
     tstep, tstop, tstart : the output grid [s] (see ``solvers.timegrid.output_grid``:
         tstart, tstart + tstep, ..., and tstop); the integration starts at t = 0
     tmax : largest internal step of TR-BDF2 [s]; default
@@ -106,7 +110,7 @@ def transient(
         x0 = _uic_unknowns(model, desc, held, u0)
     else:
         x0 = dc_solve(desc, u0, held=held)
-    outputs = _trapezoidal(desc, signals, x0, grid, tmax=tmax, consistent=not uic, rtol=rtol)
+    outputs = _stepped(desc, signals, x0, grid, tmax=tmax, consistent=not uic, rtol=rtol)
     return grid, dict(zip(desc.outputs, outputs))
 
 
@@ -193,7 +197,7 @@ def _uic_unknowns(model, desc, held, u0) -> np.ndarray:
     return x
 
 
-def _trapezoidal(desc, signals, x0, grid, *, tmax, consistent, rtol) -> list[np.ndarray]:
+def _stepped(desc, signals, x0, grid, *, tmax, consistent, rtol) -> list[np.ndarray]:
     reduced = condense(desc)
     x0 = np.asarray(x0, dtype=float)[reduced.kept]
     targets = np.unique(np.concatenate([reduced.C.indices, reduced.F.indices]))
@@ -217,7 +221,7 @@ def _trapezoidal(desc, signals, x0, grid, *, tmax, consistent, rtol) -> list[np.
         times,
         reported,
         kinds=kinds,
-        reference=_reference(pencil, B, signals, times),
+        reference=_reference(pencil, B, signals, times, kinds, desc.sources),
         tmax=tmax,
         consistent=consistent,
         rtol=rtol,
@@ -225,18 +229,21 @@ def _trapezoidal(desc, signals, x0, grid, *, tmax, consistent, rtol) -> list[np.
     return list(Y)
 
 
-def _reference(pencil, B, signals: SourceSignals, times: np.ndarray) -> np.ndarray:
-    """|x| of the DC solution at each input's largest magnitude: the circuit's scale.
+def _reference(pencil, B, signals: SourceSignals, times: np.ndarray, kinds: np.ndarray, sources) -> np.ndarray:
+    """The circuit's scale for each unknown: |x| of the DC solution at each input's largest magnitude,
+    and for node voltages (branch currents) at least the largest voltage (current) source.
 
-    Zero where that DC solution does not exist (a node with no DC path).
+    The DC part is left out where that solution does not exist (a node with no DC path).
     """
+    reference = np.zeros(pencil.size)
     if not signals.size:
-        return np.zeros(pencil.size)
+        return reference
     largest = np.abs(signals.values(times)).max(axis=1)
+    voltage = np.array([isinstance(source, VoltageSource) for source in sources], dtype=bool)
+    reference[kinds == 0] = largest[voltage].max(initial=0.0)
+    reference[kinds == 1] = largest[~voltage].max(initial=0.0)
     try:
         x = spla.spsolve(sp.csc_array(pencil.A), -(B @ largest))
     except RuntimeError:
-        return np.zeros(pencil.size)
-    if not np.all(np.isfinite(x)):
-        return np.zeros(pencil.size)
-    return np.abs(x)
+        return reference
+    return np.maximum(reference, np.abs(x)) if np.all(np.isfinite(x)) else reference

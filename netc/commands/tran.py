@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 from netc.commands._common import (
     add_format_argument,
     add_netlist_argument,
@@ -50,6 +52,8 @@ def read_time(option: str, text: str | None) -> float | None:
 
 
 def run(args, out) -> int:
+    # small dense and banded algebra: BLAS threads only contend (set before numpy loads; a user's setting wins)
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     import netc
     from netc import api
     from netc.commands.ac import table

@@ -141,3 +141,45 @@ def test_floating_nodes_stop_the_initial_operating_point_with_their_names():
     net = Network().V("V1", "1", "0", 1.0).C("1", "2", 1e-6).C("2", "0", 1e-6)
     with pytest.raises(CircuitError, match="node 2"):
         transient(net.descriptor(["v(2)"]), tstep=1e-4, tstop=1e-3)
+
+
+@pytest.mark.parametrize(
+    "netlist",
+    [
+        # coupled inductors and a floating capacitor: E is not diagonal
+        "k\nV1 1 0 PULSE(0 1 1u 1u 1u 20u 50u)\nR1 1 2 50\nL1 2 0 100u\nL2 3 0 100u\nK1 L1 L2 0.8\n"
+        "C1 3 4 10n\nR2 4 0 100\nC2 2 4 1n\n",
+        # a resistive mesh with capacitors: a band wider than one
+        "mesh\nV1 a 0 PULSE(0 1 0 1u 1u 5u 20u)\nR1 a b 1k\nR2 b c 1k\nR3 a c 2k\nR4 c d 1k\nR5 b d 3k\n"
+        "C1 b 0 1n\nC2 c 0 2n\nC3 d 0 1n\nC4 b d 500p\nR6 d 0 5k\n",
+    ],
+    ids=["coupled-inductors", "mesh"],
+)
+def test_tr_bdf2_on_general_pencils_agrees_with_the_exact_hold(netlist):
+    from compiler import build_descriptor
+
+    circuit = netc.parse(netlist)
+    outputs = [f"v({n})" for n in circuit.nodes]
+    t, exact = transient(netc.compile(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
+    t, stepped = transient(build_descriptor(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
+    for name in outputs:
+        assert np.abs(stepped[name] - exact[name]).max() <= 2e-3 * np.abs(exact[name]).max(), name
+
+
+def test_the_factorization_backends_agree():
+    import scipy.sparse as sp
+
+    from solvers.factor import Factorizations
+    from solvers.ordering import permuted
+
+    rng = np.random.default_rng(3)
+    n = 200
+    for half in (0, 1, 3, 70):
+        offsets = range(-half, half + 1)
+        A = sp.diags_array([rng.standard_normal(n - abs(k)) for k in offsets], offsets=list(offsets)) - 10 * sp.eye_array(n)
+        E = sp.eye_array(n)
+        pencil = permuted(np.arange(n), E, A)
+        assert pencil.half == half
+        b = rng.standard_normal(n)
+        x = Factorizations(pencil).solver(0.1)(b)
+        np.testing.assert_allclose((E - 0.1 * A) @ x, b, atol=1e-10)
