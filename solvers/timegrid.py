@@ -47,7 +47,7 @@ def output_grid(tstep: float, tstop: float, tstart: float = 0.0) -> np.ndarray:
     return grid
 
 
-def stops(grid: np.ndarray, corners: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def stops(grid: np.ndarray, corners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Every time an integration from t = 0 must land on: 0, the grid and the input corners.
 
     A corner within 1e-9 of the grid spacing from a grid point is moved onto it.
@@ -58,8 +58,6 @@ def stops(grid: np.ndarray, corners: np.ndarray) -> tuple[np.ndarray, np.ndarray
         Sorted, starting at 0.
     reported : ndarray of int
         For each grid point, its index in ``times``.
-    corner : bool ndarray
-        Whether each time is an input corner.
     """
     spacing = np.min(np.diff(grid)) if grid.size > 1 else max(grid[0], 1.0)
     snap = 1e-9 * spacing
@@ -67,13 +65,7 @@ def stops(grid: np.ndarray, corners: np.ndarray) -> tuple[np.ndarray, np.ndarray
     corners = corners[(corners > snap) & (corners < grid[-1] - snap)]
     if corners.size:
         nearest = np.clip(np.searchsorted(grid, corners), 1, grid.size - 1)
-        closest = np.where(corners - grid[nearest - 1] < grid[nearest] - corners, nearest - 1, nearest)
-        on_grid = np.abs(grid[closest] - corners) <= snap
-    else:
-        closest, on_grid = np.empty(0, dtype=np.int64), np.empty(0, dtype=bool)
-    times = np.unique(np.concatenate([[0.0], grid, corners[~on_grid]]))
-    reported = np.searchsorted(times, grid)
-    corner = np.zeros(times.size, dtype=bool)
-    corner[np.searchsorted(times, corners[~on_grid])] = True
-    corner[reported[closest[on_grid]]] = True
-    return times, reported, corner
+        gap = np.minimum(np.abs(corners - grid[nearest - 1]), np.abs(grid[nearest] - corners))
+        corners = corners[gap > snap]
+    times = np.unique(np.concatenate([[0.0], grid, corners]))
+    return times, np.searchsorted(times, grid)

@@ -62,7 +62,9 @@ def transient(
     node_ic : node -> voltage [V] from ``.ic``: without ``uic`` these nodes are
         held at those voltages while the initial operating point is solved,
         then released (ngspice's semantics); ignored with ``uic`` (their
-        effect on the states is already in ``x0``)
+        effect on the states is already in ``x0``). Default: the ``.ic``
+        lines of the circuit a StateSpace was compiled from (a descriptor
+        carries none).
     rtol : local error tolerance of TR-BDF2, relative to each unknown's
         largest magnitude
 
@@ -101,6 +103,8 @@ def transient(
         raise CircuitError.at(None, f"the largest transient step must be positive, not {tmax:g} s")
     signals = SourceSignals.from_sources(model.sources, tstep=tstep, tstop=tstop)
     u0 = signals.values(np.zeros(1))[:, 0]
+    if node_ic is None and getattr(model, "circuit", None) is not None:
+        node_ic = {ic.node: ic.voltage for ic in model.circuit.initial_conditions}
     if _is_dense(model):
         x0 = model.x0 - shift_matrix(model) @ u0 if uic else _state_space_dc(model, u0, node_ic)
         return grid, simulate(model, signals, x0, grid)
@@ -116,7 +120,7 @@ def transient(
 
 def simulate(model, signals: SourceSignals, x0: np.ndarray, grid: np.ndarray) -> dict[str, np.ndarray]:
     """The outputs of a dense state-space model from state ``x0`` at t = 0, reported on ``grid``."""
-    times, reported, _ = stops(grid, signals.corners(grid[-1]))
+    times, reported = stops(grid, signals.corners(grid[-1]))
     A, B, C, D = model.dense()
     states = propagate(HoldMatrices(A, B), signals, np.asarray(x0, dtype=float), times)[:, reported]
     Y = C @ states
@@ -209,7 +213,7 @@ def _stepped(desc, signals, x0, grid, *, tmax, consistent, rtol) -> list[np.ndar
         return list(Y)
     order = toward(targets, reduced.E, reduced.A)
     pencil = permuted(order, reduced.E, reduced.A)
-    times, reported, _ = stops(grid, signals.corners(grid[-1]))
+    times, reported = stops(grid, signals.corners(grid[-1]))
     kinds = np.array([0 if reduced.names[i].lower().startswith("v(") else 1 for i in order])
     B = sp.csr_array(reduced.B[order])
     Y = tr_bdf2(

@@ -183,3 +183,18 @@ def test_the_factorization_backends_agree():
         b = rng.standard_normal(n)
         x = Factorizations(pencil).solver(0.1)(b)
         np.testing.assert_allclose((E - 0.1 * A) @ x, b, atol=1e-10)
+
+
+def test_an_ic_line_without_uic_holds_its_node_during_the_operating_point_like_ngspice():
+    ckt = netc.parse("rc\nV1 1 0 1\nR1 1 2 1k\nC1 2 0 1u\n.ic v(2)=0.25\n")
+    t, y = transient(netc.compile(ckt, outputs=["v(2)"]), tstep=1e-3, tstop=3e-3)
+    np.testing.assert_allclose(y["v(2)"], 1 - 0.75 * np.exp(-t / 1e-3), atol=1e-12)
+
+
+def test_stops_put_corners_near_grid_points_on_them():
+    from solvers.timegrid import stops
+
+    grid = np.array([0.0, 1.0, 2.0])
+    times, reported = stops(grid, np.array([0.5, 1.0 + 1e-12, 1.5, 3.0]))
+    np.testing.assert_array_equal(times, [0.0, 0.5, 1.0, 1.5, 2.0])
+    np.testing.assert_array_equal(times[reported], grid)

@@ -108,3 +108,28 @@ def test_op_agrees_with_ngspice_in_sign_and_value(name):
     reference = ngspice.run_op(text, list(ours))
     for signal, value in ours.items():
         assert value == pytest.approx(reference[signal], rel=1e-9, abs=1e-12), signal
+
+
+IC_CASES = {
+    "ic line held during the operating point": ("rc\nV1 1 0 1\nR1 1 2 1k\nC1 2 0 1u\n.ic v(2)=0.25\n", False),
+    "capacitor IC= ignored without uic": ("rc\nV1 1 0 1\nR1 1 2 1k\nC1 2 0 1u IC=0.5\n", False),
+    "capacitor IC= with uic": ("rc\nV1 1 0 1\nR1 1 2 1k\nC1 2 0 1u IC=0.5\n", True),
+    "series RLC ringing from an initial capacitor voltage": (
+        "rlc\nR1 1 2 20\nL1 2 3 10m\nC1 3 0 1u IC=5\nR2 1 0 1m\n", True,
+    ),
+    "source waveform at t = 0 for the operating point": ("p\nV1 1 0 DC 5 PULSE(1 2 1m 1u 1u 1 2)\nR1 1 2 1k\nC1 2 0 1u\n", False),
+}
+
+
+@pytest.mark.parametrize("name", IC_CASES)
+def test_initial_conditions_follow_ngspice(name):
+    text, uic = IC_CASES[name]
+    circuit = netc.parse(text)
+    signals = [f"v({n})" for n in circuit.nodes]
+    tstep, tstop = 2e-5, 3e-3
+    time, reference = ngspice.run_tran(text, signals, tstep, tstop, uic=uic, tmax=tstep / 100)
+    _, ours = netc.transient(circuit, tstep=tstep, tstop=tstop, uic=uic, outputs=signals)
+    for signal in signals:
+        expected = reference[signal]
+        error = np.abs(ours[signal][: expected.size] - expected).max()
+        assert error <= 2e-3 * max(np.abs(expected).max(), 1e-3), f"{signal}: {error:.2e}"
