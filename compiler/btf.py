@@ -73,7 +73,10 @@ def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
         mine = slot[block_of[rows]] >= 0
         blocks[slot[block_of[rows[mine]]], offset[rows[mine]], offset[cols[mine]]] = vals[mine]
         with np.errstate(all="ignore"):
-            condition = np.abs(blocks[:, 0, 0]) ** -1 if s == 1 else np.linalg.cond(blocks)
+            try:
+                condition = np.abs(blocks[:, 0, 0]) ** -1 if s == 1 else np.linalg.cond(blocks)
+            except np.linalg.LinAlgError:
+                raise StructurallySingular("a diagonal block has no condition number") from None
         if not np.all(np.isfinite(condition) & (condition * rtol < 1)):
             raise StructurallySingular("a diagonal block is numerically singular")
         inverse = 1.0 / blocks if s == 1 else np.linalg.inv(blocks)

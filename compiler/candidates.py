@@ -17,7 +17,7 @@ import scipy.sparse as sp
 from netlist import elements as el
 from netlist.circuit import GROUND, Circuit
 
-from .unknowns import GROUND_INDEX, Unknowns
+from .unknowns import Unknowns
 
 __all__ = ["Candidates", "find_candidates", "state_name"]
 
@@ -65,33 +65,32 @@ class Candidates:
         return len(self.elements)
 
 
-def find_candidates(circuit: Circuit, index: Unknowns) -> Candidates:
-    """The candidate states of ``circuit`` with their P and M matrices."""
+def find_candidates(circuit: Circuit, index: Unknowns, E: sp.csr_array) -> Candidates:
+    """The candidate states of ``circuit`` with their P and M matrices.
+
+    M is read off the stamped dynamic matrix E: the capacitances, and the
+    inductance block (self and mutual) of the inductor branch rows.
+    """
     dynamic = [e for e in circuit.elements if isinstance(e, (el.Capacitor, el.Inductor))]
     chosen = tuple(e for e in dynamic if e.value != 0)
     zero = tuple(e for e in dynamic if e.value == 0)
-    position = {e.name.lower(): i for i, e in enumerate(chosen)}
-    rows, cols, vals = [], [], []
-    for i, e in enumerate(chosen):
-        if isinstance(e, el.Capacitor):
-            for node, sign in ((e.n_pos, 1.0), (e.n_neg, -1.0)):
-                if (column := index.node(node)) != GROUND_INDEX:
-                    rows.append(i), cols.append(column), vals.append(sign)
-        else:
-            rows.append(i), cols.append(index.branch(e.name)), vals.append(1.0)
     q = len(chosen)
-    P = sp.csr_array(sp.coo_array((vals, (rows, cols)), shape=(q, index.size)))
-    m_rows = list(range(q))
-    m_vals = [e.value for e in chosen]
-    m_cols = list(range(q))
-    for k in circuit.elements:
-        if isinstance(k, el.MutualInductance):
-            a, b = position.get(k.inductor1.lower()), position.get(k.inductor2.lower())
-            if a is None or b is None:
-                continue
-            mutual = k.coupling * np.sqrt(chosen[a].value * chosen[b].value)
-            m_rows += [a, b]
-            m_cols += [b, a]
-            m_vals += [mutual, mutual]
-    M = sp.csr_array(sp.coo_array((m_vals, (m_rows, m_cols)), shape=(q, q)))
+    is_capacitor = np.fromiter((isinstance(e, el.Capacitor) for e in chosen), bool, q)
+    caps, coils = np.flatnonzero(is_capacitor), np.flatnonzero(~is_capacitor)
+    cap_elements = [chosen[i] for i in caps]
+    plus, minus = index.nodes(cap_elements, "n_pos"), index.nodes(cap_elements, "n_neg")
+    branches = index.branches([chosen[i] for i in coils])
+    rows = np.concatenate([caps[plus >= 0], caps[minus >= 0], coils])
+    cols = np.concatenate([plus[plus >= 0], minus[minus >= 0], branches])
+    vals = np.concatenate([np.ones((plus >= 0).sum()), -np.ones((minus >= 0).sum()), np.ones(coils.size)])
+    P = sp.csr_array((vals, (rows, cols)), shape=(q, index.size))
+    block = sp.csr_array(E)[branches][:, branches].tocoo()
+    capacitance = np.array([e.capacitance for e in cap_elements], dtype=float)
+    M = sp.csr_array(
+        (
+            np.concatenate([capacitance, block.data]),
+            (np.concatenate([caps, coils[block.row]]), np.concatenate([caps, coils[block.col]])),
+        ),
+        shape=(q, q),
+    )
     return Candidates(chosen, P, M, zero)

@@ -81,8 +81,30 @@ def reduce_circuit(
     ``"auto"``: sparse, falling back to dense up to ``dense_limit`` unknowns.
     """
     descriptor, index = assemble_mna(circuit, outputs)
-    candidates = find_candidates(circuit, index)
+    candidates = find_candidates(circuit, index, descriptor.E)
     keep = topological_states(circuit, candidates, index)
+    try:
+        with np.errstate(over="raise", invalid="raise", divide="raise"):
+            return _reduce(circuit, descriptor, index, candidates, keep, method=method, dense_limit=dense_limit)
+    except (FloatingPointError, ArithmeticError, np.linalg.LinAlgError, ValueError) as exc:
+        raise CircuitError.at(
+            None,
+            f"the circuit equations are numerically intractable ({exc}): {_extremes(circuit)}",
+            "rescale the circuit (for example ohms to kilohms, farads to microfarads) or use less extreme values",
+        ) from None
+
+
+def _extremes(circuit: Circuit) -> str:
+    """The elements with the largest and smallest values, which usually explain a numerical failure."""
+    valued = [e for e in circuit.elements if e.value is not None and e.value != 0 and np.isfinite(e.value)]
+    if not valued:
+        return "no element value stands out"
+    low = min(valued, key=lambda e: abs(e.value))
+    high = max(valued, key=lambda e: abs(e.value))
+    return f"its values span {low.name} = {low.value:.3g} to {high.name} = {high.value:.3g}"
+
+
+def _reduce(circuit, descriptor, index, candidates, keep, *, method: str, dense_limit: int) -> ReducedCircuit:
     if method != "dense":
         try:
             realization, shifted = reduce_sparse(circuit, descriptor, index, candidates, keep)

@@ -52,6 +52,7 @@ def _clean(terms, scale: np.ndarray, rate: float, *, rtol: float) -> list[np.nda
     A u^(k) coefficient is compared with what an exact one would weigh:
     ``scale`` (the entry's size for u itself) times rate^-k.
     """
+    rate = rate if rate > 0 else 1.0
     cleaned = [np.array(terms[0], dtype=float)]
     for k, term in enumerate(terms[1:], start=1):
         term = np.array(term, dtype=float)

@@ -41,7 +41,11 @@ def _input_columns(circuit: Circuit, names: tuple[str, ...], inputs: Sequence[st
 
 
 def transfer_functions(
-    circuit: Circuit, inputs: Sequence[str] | None = None, outputs: Sequence[str | Signal] | None = None
+    circuit: Circuit,
+    inputs: Sequence[str] | None = None,
+    outputs: Sequence[str | Signal] | None = None,
+    *,
+    max_states: int = 3000,
 ) -> list[TransferFunction]:
     """H(s) from each input to each output, inputs outermost, exact and minimal.
 
@@ -50,6 +54,7 @@ def transfer_functions(
     circuit : a flattened circuit
     inputs : independent source names (default: all, in netlist order)
     outputs : signals (default: the netlist's ``.print``/``.probe``, else every node voltage)
+    max_states : models with more states are refused (dense eigenvalues cost n^3)
 
     Outputs that ``compile`` must refuse because they need input derivatives
     (a capacitor current driven by a voltage source) have improper transfer
@@ -65,6 +70,13 @@ def transfer_functions(
     """
     reduced = reduce_circuit(circuit, outputs)
     model, descriptor = reduced.shifted, reduced.descriptor
+    if model.A.shape[0] > max_states:
+        raise CircuitError.at(
+            None,
+            f"transfer functions of a {model.A.shape[0]}-state model are not computed (more than {max_states}): "
+            "their poles need the eigenvalues of a dense matrix of that size",
+            "use `netc ac` for the frequency response, or `netc compile --form descriptor`",
+        )
     if sp.issparse(model.A):
         model = dataclasses.replace(model, A=model.A.toarray(), B=model.B.toarray(), C=model.C.toarray(),
                                     D=tuple(d.toarray() for d in model.D))

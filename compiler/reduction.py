@@ -84,11 +84,11 @@ def _singular(message: str) -> CircuitError:
 class _Split:
     """The rank of M, an orthogonal row compression, a generalized inverse and a null basis.
 
-    The rank is decided on diag(r) M diag(c), scaled so that its rows and
-    columns have entries near 1, which makes the decision independent of
-    units (a 100 pF capacitor's row counts as much as a 1 H inductor's); the
-    bases come from the SVD of M itself, so every transformation applied to
-    the equations stays orthogonal and no error is amplified.
+    For the circuit's own E the rank is decided on diag(r) E diag(c), scaled so
+    that its rows and columns have entries near 1, which makes the decision
+    independent of units (a 100 pF capacitor's row counts as much as a 1 H
+    inductor's). The bases always come from the SVD of M itself, so every
+    transformation applied to the equations stays orthogonal.
     """
 
     rank: int
@@ -98,12 +98,18 @@ class _Split:
     null: np.ndarray  # (n, n - rank), orthonormal, M @ null = 0
 
 
-def _split(M: np.ndarray, rtol: float) -> _Split:
-    r, c = equilibrate(M, M)
-    scaled = la.svdvals(M * r[:, None] * c)
-    k = _rank(scaled, rtol)
-    margin = scaled[k] / scaled[0] if 0 < k < scaled.size else 0.0
+def _split(M: np.ndarray, rtol: float, *, equilibrated: bool = False) -> _Split:
+    """``equilibrated`` decides the rank on the scaled matrix: right for exact data (the
+    circuit's own E), wrong for computed matrices, whose rounding noise scaling would
+    promote to a direction."""
     U, s, Vt = la.svd(M)
+    if equilibrated:
+        r, c = equilibrate(M, M)
+        decided = la.svdvals(M * r[:, None] * c)
+    else:
+        decided = s
+    k = _rank(decided, rtol)
+    margin = decided[k] / decided[0] if 0 < k < decided.size else 0.0
     inverse = (Vt[:k].T / s[:k]) @ U[:, :k].T
     return _Split(k, margin, U.T, _denoise(inverse), _denoise(Vt[k:].T))
 
@@ -120,8 +126,10 @@ def reduce_pencil(E, A, B, *, rtol):
     V = np.eye(size)
     X = [np.zeros_like(B)]
     H = [B]
+    first = True
     while E.shape[0]:
-        rows = _split(E, rtol)
+        rows = _split(E, rtol, equilibrated=first)
+        first = False
         rank = rows.rank
         if rank == E.shape[1]:
             break

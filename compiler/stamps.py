@@ -92,12 +92,13 @@ def inductors(elements: Sequence[el.Inductor], index: Unknowns) -> Stamp:
 
 
 def mutual_inductances(elements: Sequence[el.MutualInductance], index: Unknowns) -> Stamp:
-    """M = k sqrt(L1 L2) between the two inductor rows, both ways."""
+    """M = k sqrt(|L1 L2|) between the two inductor rows, both ways (negative inductances
+    keep a real coupling)."""
     stamp = Stamp()
     l1 = [index.circuit.element(e.inductor1) for e in elements]
     l2 = [index.circuit.element(e.inductor2) for e in elements]
     k1, k2 = index.branches(l1), index.branches(l2)
-    m = _values(elements, "coupling") * np.sqrt(_values(l1, "inductance") * _values(l2, "inductance"))
+    m = _values(elements, "coupling") * np.sqrt(np.abs(_values(l1, "inductance") * _values(l2, "inductance")))
     stamp.add("C", k1, k2, m)
     stamp.add("C", k2, k1, m)
     return stamp

@@ -712,7 +712,6 @@ def test_reduce_circuit_keeps_the_derivative_feedthrough_of_refused_outputs():
 # ============================================================================ cases that expose open bugs
 
 
-@pytest.mark.xfail(strict=True, reason="BUGS.md #7")
 def test_inductor_in_a_cutset_with_a_current_controlled_current_source():
     # Node 2 and n7 meet the rest only through F1 and L4: i(L4) = 0.1 i(VS1) (F1 pushes
     # 0.1 i(VS1) from 1 into 2), so L4 is not a state (cutset F1, L4): order 1, state v_C2.

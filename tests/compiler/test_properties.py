@@ -473,7 +473,7 @@ def _same_model(first, second, descriptor, points, what):
             assert_responses_close(y2[:, j], y1[:, j], scale, descriptor.outputs, what=f"{what} at s={s:.4g}, input {descriptor.inputs[j]}")
 
 
-@pytest.mark.xfail(strict=True, reason="BUGS.md #7, #8: method='dense' refuses regular circuits, loses digits or is wrong")
+@pytest.mark.xfail(strict=True, reason="BUGS.md #10: method='dense' is accurate to ~1e-8 of ||A||, not 1e-9")
 @settings(phases=NO_SHRINK)
 @given(circuit=circuits(max_nodes=5, kinds=KINDS_RLC_SOURCES, degenerate=NO_SOURCE_CUTSET, min_nodes=2), draws=POINTS)
 def test_dense_and_sparse_reductions_give_the_same_model(circuit, draws):

@@ -180,7 +180,6 @@ def test_the_closed_forms_are_right_for_a_small_ladder():
         np.testing.assert_allclose(dense(model.B), closed[1], rtol=1e-12, atol=1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason="BUGS.md #8")
 def test_dense_method_agrees_with_the_mna_solve_on_a_capacitor_loop_circuit():
     # The default (sparse) path is exact here; method="dense" must be too.
     from tests.compiler.test_properties import descriptor_response

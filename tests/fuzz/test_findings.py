@@ -1,8 +1,8 @@
-"""Crashes found by fuzzing in compiler/ and solvers/ code (FINDINGS.md), one strict xfail each.
+"""Crashes found by fuzzing in compiler/ and solvers/ code (FINDINGS.md), kept as regression tests.
 
 Each test states what should happen (a result, or a NetcError explaining
-why there is none); it fails today and passes once the finding is fixed,
-which makes the strict xfail fail and tells to remove the mark. The big ones
+why there is none); an open finding is a strict xfail, which fails once the
+finding is fixed and tells to remove the mark. The big ones
 run in a separate process under an address-space limit and a timeout, so
 that the crash cannot take the machine's memory with it.
 """
@@ -35,17 +35,14 @@ def netc_command(tmp_path, text: str, *args: str, timeout: float = 180.0) -> str
     return check_cli(run.returncode, run.stdout, run.stderr)
 
 
-@pytest.mark.xfail(strict=True, reason="FINDINGS.md #1")
 def test_tiny_resistance_gives_a_model_or_a_circuit_error():
     run_pipeline("tiny resistance\nV1 1 0 1\nR1 1 2 1e-300\nC1 2 0 1n\n")
 
 
-@pytest.mark.xfail(strict=True, reason="FINDINGS.md #4")
 def test_tiny_coupling_gives_a_model_or_a_circuit_error():
     run_pipeline("tiny coupling\nR1 1 0 -1k\nR2 2 0 0.2\nL1 1 3 -1p\nL2 2 3 27\nK1 L1 L2 1e-307\n")
 
 
-@pytest.mark.xfail(strict=True, reason="FINDINGS.md #5")
 def test_extreme_gains_give_a_model_or_a_circuit_error():
     run_pipeline("extreme gains\nV1 1 0 1\nH2 o2 0 V1 1e30\nR2 o2 1 1k\nH4 o4 0 V1 1e-200\nR4 o4 2 1e-300\nC7 2 1 1e300\n")
 
@@ -54,9 +51,8 @@ def ladder(sections: int) -> str:
     return "RC ladder\nV1 1 0 AC 1\n" + "".join(f"R{k} {k} {k + 1} 1k\nC{k} {k + 1} 0 1n\n" for k in range(1, sections + 1))
 
 
-@pytest.mark.xfail(strict=True, reason="FINDINGS.md #2", raises=(AssertionError, subprocess.TimeoutExpired))
-def test_transfer_function_of_a_15000_state_ladder_is_a_result_or_a_circuit_error(tmp_path):
-    assert netc_command(tmp_path, ladder(15000), "tf", "--output", "v(15001)") in ("result", "circuit error")
+def test_transfer_function_of_a_15000_state_ladder_is_a_result_or_an_error(tmp_path):
+    assert netc_command(tmp_path, ladder(15000), "tf", "--output", "v(15001)") in ("result", "positioned error")
 
 
 @pytest.mark.xfail(strict=True, reason="FINDINGS.md #3", raises=(AssertionError, subprocess.TimeoutExpired))
