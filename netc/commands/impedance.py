@@ -31,6 +31,7 @@ def add_arguments(parser) -> None:
 def run(args, out) -> int:
     from compiler import admittance, impedance, transfer_impedance
     from netc.cli import UsageError
+    from netc.results import impedance_json
     from netc.text import transfer_text
 
     circuit = load_circuit(args)
@@ -44,9 +45,7 @@ def run(args, out) -> int:
     else:
         z = impedance(circuit, args.node, args.node2)
     if args.format == "json":
-        data = z.to_json()
-        data = {"from": args.node, "to": args.node2, **{k: data[k] for k in ("num", "den", "zeros", "poles", "gain")}}
-        write_json(data, out)
+        write_json(impedance_json(z, args.node, args.node2), out)
     else:
         out.write(transfer_text(z))
     return 0

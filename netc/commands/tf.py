@@ -34,6 +34,7 @@ def add_arguments(parser) -> None:
 
 def run(args, out) -> int:
     import netc
+    from netc.results import tf_json
     from netc.text import transfer_text
 
     circuit = load_circuit(args)
@@ -45,7 +46,7 @@ def run(args, out) -> int:
 
         plot(pole_zero_map, functions, args.plot, title=circuit.title)
     if args.format == "json":
-        write_json({"transfer_functions": [h.to_json() for h in functions]}, out)
+        write_json(tf_json(functions), out)
     else:
         out.write("\n".join(transfer_text(h) for h in functions))
     return 0

@@ -1,0 +1,97 @@
+"""Results in the JSON shapes of DESIGN.md, one function per analysis, shared by the CLI and ``netc batch``.
+
+Each ``*_json`` function shapes what the library returned; ``ANALYSES`` maps
+an analysis name to the library call plus its shaping, so a batch run and
+the single commands can never disagree on a shape.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+
+__all__ = [
+    "compile_json",
+    "tf_json",
+    "impedance_json",
+    "op_json",
+    "ac_json",
+    "tran_json",
+    "ANALYSES",
+]
+
+
+def compile_json(model) -> dict:
+    """``{"title", "states", "inputs", "outputs", "A", "B", "C", "D", "x0", "eliminated", ...}``."""
+    return model.to_json()
+
+
+def tf_json(functions) -> dict:
+    """``{"transfer_functions": [{"input", "output", "num", "den", "zeros", "poles", "gain"}, ...]}``."""
+    return {"transfer_functions": [h.to_json() for h in functions]}
+
+
+def impedance_json(z, node: str, node2: str) -> dict:
+    """``{"from", "to", "num", "den", "zeros", "poles", "gain"}``."""
+    data = z.to_json()
+    return {"from": node, "to": node2, **{k: data[k] for k in ("num", "den", "zeros", "poles", "gain")}}
+
+
+def op_json(values: Mapping[str, float]) -> dict:
+    """``{"v(1)": float, ..., "i(V1)": float, ...}``."""
+    return {name: float(value) for name, value in values.items()}
+
+
+def ac_json(freqs, responses: Mapping) -> dict:
+    """``{"freq": [...], "outputs": {SIG: {"re": [...], "im": [...]}}}``; frequencies in Hz."""
+    return {
+        "freq": [float(f) for f in freqs],
+        "outputs": {s: {"re": y.real.tolist(), "im": y.imag.tolist()} for s, y in responses.items()},
+    }
+
+
+def tran_json(time, responses: Mapping, delta: Mapping | None = None) -> dict:
+    """``{"time": [...], "outputs": {SIG: [...]}}`` (plus ``"delta"``: impulse weights, when there are any)."""
+    data = {"time": [float(t) for t in time], "outputs": {s: y.tolist() for s, y in responses.items()}}
+    if delta is not None:
+        data["delta"] = dict(delta)
+    return data
+
+
+def _compile(circuit) -> dict:
+    import netc
+
+    return compile_json(netc.compile(circuit))
+
+
+def _tf(circuit) -> dict:
+    import netc
+
+    return tf_json(netc.transfer_functions(circuit))
+
+
+def _op(circuit) -> dict:
+    import netc
+
+    return op_json(netc.operating_point(circuit))
+
+
+def _ac(circuit) -> dict:
+    import netc
+
+    return ac_json(*netc.ac(circuit))
+
+
+def _tran(circuit) -> dict:
+    import netc
+
+    return tran_json(*netc.transient(circuit))
+
+
+#: analysis name -> circuit -> its JSON (the netlist's own .ac / .tran lines for ac and tran)
+ANALYSES: dict[str, Callable] = {
+    "compile": _compile,
+    "tf": _tf,
+    "op": _op,
+    "ac": _ac,
+    "tran": _tran,
+}
