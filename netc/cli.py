@@ -38,11 +38,11 @@ COMMANDS = {
 
 EPILOG = """\
 examples:
-  netc check samples/rc_lowpass.cir
-  netc compile samples/rlc_series.cir --format json
-  netc tf samples/rlc_series.cir --output "v(3)"
-  netc ac samples/rc_lowpass.cir --sweep "dec 20 1 1e6"
-  cat samples/rc_lowpass.cir | netc op -
+  netc check samples/course_first_order_step_rc.cir
+  netc compile samples/course_series_rlc_ic_vc.cir --format json
+  netc tf samples/course_series_rlc_ic_vc.cir --output "v(3)"
+  netc ac samples/course_first_order_step_rc.cir --sweep "dec 20 1 1e6"
+  cat samples/course_first_order_step_rc.cir | netc op -
 
 exit status: 0 done, 1 the netlist or circuit was rejected, 2 command-line misuse
 """
