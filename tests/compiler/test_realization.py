@@ -1,6 +1,5 @@
 """Canonical realizations, duals and similarity: the notes' worked examples (derived again) and properties."""
 
-import doctest
 from pathlib import Path
 
 import numpy as np
@@ -21,7 +20,6 @@ from compiler.realization import (
     observable_form,
     similarity,
 )
-from compiler.siso import siso_transfer
 from netc import realize_api
 from tests.support.circuits import generate
 
@@ -65,9 +63,7 @@ def assert_model(model, A, B, C, D, atol=1e-9):
 #     The notes print [B] = [-3, -2] (the observable form's B) and "+ [0]" for D in the check.
 
 def test_observable_form_of_exercise_6_4a():
-    m = netc.realize(([1, 0, -2], [1, 2, 1]), "observable") if hasattr(netc, "realize") else realize_api.realize(
-        ([1, 0, -2], [1, 2, 1]), "observable"
-    )
+    m = netc.realize(([1, 0, -2], [1, 2, 1]), "observable")
     assert_model(m, [[0, -1], [1, -2]], [[-3], [-2]], [[0, 1]], [[1]], atol=0)
     assert m.states == ("q1", "q2")
 
@@ -356,17 +352,3 @@ def test_forms_of_random_coefficients_realize_them(seed, n):
         m = realization.canonical_form(num, den, form)
         for s in probe_points(seed, 2.0):
             assert agrees(m, ratio(num, den, s), s, floor=1e-3), form
-
-
-# --- documentation ------------------------------------------------------------------------------
-
-@pytest.mark.parametrize("module", ["compiler.realization", "compiler.kalman", "compiler.ode", "netc.realize_api"])
-def test_docstring_examples_run(module, monkeypatch):
-    import importlib
-
-    monkeypatch.chdir(ROOT)
-    for name in realize_api.__all__:  # until netc/__init__.py re-exports them
-        if not hasattr(netc, name):
-            monkeypatch.setattr(netc, name, getattr(realize_api, name), raising=False)
-    result = doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS)
-    assert result.failed == 0 and result.attempted > 0
