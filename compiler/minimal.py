@@ -93,18 +93,24 @@ def staircase(A: np.ndarray, B: np.ndarray, *, rtol: float = 1e-10, scale: tuple
         kept.extend(values[values > threshold])
         dropped.extend(values[values <= threshold])
 
-    basis, values = _split(B, first)
+    block, values = _split(B, first)
     record(values, first)
-    block, blocks = basis, [basis.shape[1]]
-    while block.shape[1] and basis.shape[1] < n:
+    space = np.empty((n, n))  # the basis grows in place, block after block
+    r = block.shape[1]
+    space[:, :r] = block
+    blocks = [r]
+    while block.shape[1] and r < n:
         W = A @ block
+        basis = space[:, :r]
         for _ in range(2):
             W = W - basis @ (basis.T @ W)
         block, values = _split(W, later)
         record(values, later)
         if block.shape[1]:
-            basis = np.hstack([basis, block])
+            space[:, r : r + block.shape[1]] = block
+            r += block.shape[1]
             blocks.append(block.shape[1])
+    basis = space[:, :r].copy()
     return Staircase(
         basis,
         tuple(b for b in blocks if b),

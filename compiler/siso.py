@@ -33,6 +33,26 @@ def _away(points: list[complex], roots: np.ndarray) -> complex:
     return max(points, key=lambda s: np.min(np.abs(s - roots)) / abs(s))
 
 
+def _gain_point(A, b, c, d, roots: np.ndarray, probe: float) -> tuple[complex, complex]:
+    """A point where H is well away from its roots and not lost to under- or overflow, and H there.
+
+    Points are tried at the scale of the fastest root and at the geometric mean
+    of the roots' scales (a high-order low-pass is 1e-300 at its fastest pole).
+    """
+    magnitudes = np.abs(roots[roots != 0])
+    scales = [probe]
+    if magnitudes.size:
+        scales = [probe, float(np.exp(np.mean(np.log(magnitudes)))), float(magnitudes.min())]
+    best = None
+    for scale in scales:
+        s = _away(_probe_points(scale), roots)
+        value = evaluate(A, b, c, d, s)
+        if np.isfinite(value) and value != 0:
+            return s, value
+        best = best or (s, value)
+    return best
+
+
 def _cancel(zeros: np.ndarray, poles: np.ndarray, scale: float, rtol: float) -> tuple[np.ndarray, np.ndarray]:
     """Remove pole-zero pairs that coincide within ``rtol`` (relative, floored at the circuit's scale)."""
     zeros, poles = list(zeros), list(poles)
@@ -83,7 +103,10 @@ def siso_transfer(
     if Am.shape[0] == A.shape[0]:  # already minimal: keep the exact matrices
         Am, bm, cm = A, b, c
     bm, cm = np.ravel(bm), np.ravel(cm)
-    poles = la.eigvals(Am) if Am.size else np.zeros(0, complex)
+    if Am is A and modes is not None:  # already minimal: its poles are the model's modes
+        poles = np.asarray(modes, dtype=complex)
+    else:
+        poles = la.eigvals(Am) if Am.size else np.zeros(0, complex)
     scale = max(np.abs(poles).max(initial=0.0), np.linalg.norm(A) if A.size else 0.0, 1e-300)
     if not poles.size and not any(d):
         return TransferFunction([], [], 0.0, input=input, output=output, modes=modes)
@@ -97,7 +120,10 @@ def siso_transfer(
     zeros, poles = _cancel(zeros, poles, scale, cancel_rtol)
     zeros[np.abs(zeros) <= 1e-14 * scale] = 0.0  # a zero at the origin, up to rounding
     poles[np.abs(poles) <= 1e-14 * scale] = 0.0
-    s = _away(_probe_points(probe), np.concatenate([zeros, poles]))
-    shape = np.prod(s - zeros) / np.prod(s - poles)
-    gain = evaluate(A, b, c, d, s) / shape
-    return TransferFunction(zeros, poles, float(gain.real), input=input, output=output, modes=modes)
+    s, value = _gain_point(A, b, c, d, np.concatenate([zeros, poles]), probe)
+    if value == 0:
+        return TransferFunction([], [], 0.0, input=input, output=output, modes=modes)
+    # in logarithms: a 500th-order product of (s - p) overflows long before the gain does
+    log_gain = np.log(value) - np.sum(np.log(s - zeros)) + np.sum(np.log(s - poles))
+    sign = 1.0 if np.cos(log_gain.imag) >= 0 else -1.0
+    return TransferFunction(zeros, poles, sign, input=input, output=output, modes=modes, log_gain=float(log_gain.real))

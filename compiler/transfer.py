@@ -10,6 +10,8 @@ descending powers of s with a monic denominator.
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
 
 __all__ = ["TransferFunction", "group_roots"]
 
@@ -35,17 +37,18 @@ def group_roots(roots: np.ndarray, *, rtol: float = 1e-5) -> list[tuple[complex,
     rounding split: a double root moves by ~1e-8, a triple one by ~6e-6) is
     replaced by its mean, which is accurate even when its members are not.
     """
-    roots = np.asarray(roots, dtype=complex)
-    floor = 1e-12 * (np.abs(roots).max() if roots.size else 0.0)
-    remaining = list(roots)
-    groups = []
-    while remaining:
-        root = remaining.pop(0)
-        cluster = [root] + [r for r in remaining if abs(r - root) <= rtol * max(abs(root), abs(r)) + floor]
-        for r in cluster[1:]:
-            remaining.remove(r)
-        groups.append((complex(np.mean(cluster)), len(cluster)))
-    return groups
+    roots = np.asarray(roots, dtype=complex).ravel()
+    if roots.size == 0:
+        return []
+    floor = 1e-12 * np.abs(roots).max()
+    size = np.abs(roots)
+    close = np.abs(roots[:, None] - roots[None, :]) <= rtol * np.maximum(size[:, None], size[None, :]) + floor
+    count, labels = connected_components(sp.csr_array(close), directed=False)
+    first = np.unique(labels, return_index=True)[1]  # clusters in the order their first root comes
+    return [
+        (complex(roots[labels == labels[i]].mean()), int(np.count_nonzero(labels == labels[i])))
+        for i in np.sort(first)
+    ]
 
 
 def _tidy(roots: np.ndarray) -> np.ndarray:
@@ -103,7 +106,9 @@ class TransferFunction:
     Parameters
     ----------
     zeros, poles : finite zeros and poles (complex, conjugate pairs)
-    gain : the leading coefficient of the numerator (the denominator is monic)
+    gain : the leading coefficient of the numerator (the denominator is monic); with
+        ``log_gain`` (its natural logarithm's magnitude) only its sign is read, for
+        high-order functions whose gain does not fit a float (it is then inf)
     input, output : the names of the input source and output signal
     modes : eigenvalues of the whole model (hidden modes included), for the
         asymptotic stability of the system; defaults to the poles
@@ -114,9 +119,15 @@ class TransferFunction:
     num, den : coefficients in descending powers of s (den monic)
     """
 
-    def __init__(self, zeros, poles, gain: float, *, input: str = "", output: str = "", modes=None, symbol: str = "H"):
+    def __init__(
+        self, zeros, poles, gain: float, *, input: str = "", output: str = "", modes=None, symbol: str = "H",
+        log_gain: float | None = None,
+    ):  # fmt: skip
         self.zeros = _tidy(np.asarray(zeros, dtype=complex))
         self.poles = _tidy(np.asarray(poles, dtype=complex))
+        if log_gain is not None:  # gain = sign(gain) * exp(log_gain), which may not fit a float
+            gain = np.sign(gain) * np.exp(min(log_gain, 709.0)) if log_gain < 709.0 else np.sign(gain) * np.inf
+        self._log_gain = np.log(abs(gain)) if log_gain is None and gain != 0 else log_gain
         self.gain = float(gain)
         self.input = input
         self.output = output
@@ -135,14 +146,17 @@ class TransferFunction:
         return (np.real(np.poly(self.poles)) if self.poles.size else np.array([1.0])) + 0.0
 
     def __call__(self, s):
-        """H evaluated at complex s (scalar or array)."""
+        """H evaluated at complex s (scalar or array), through logarithms so that high orders cannot overflow."""
         s = np.asarray(s, dtype=complex)
-        value = np.full(s.shape, self.gain, dtype=complex)
-        for z in self.zeros:
-            value = value * (s - z)
-        for p in self.poles:
-            value = value / (s - p)
-        return value
+        if self.gain == 0:
+            return np.zeros(s.shape, dtype=complex)
+        with np.errstate(divide="ignore"):
+            log = np.full(s.shape, self._log_gain + (0j if self.gain > 0 else 1j * np.pi))
+            for z in self.zeros:
+                log = log + np.log(s - z)
+            for p in self.poles:
+                log = log - np.log(s - p)
+        return np.exp(log)
 
     @property
     def relative_degree(self) -> int:

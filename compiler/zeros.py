@@ -26,17 +26,22 @@ import scipy.linalg as la
 __all__ = ["siso_zeros", "improper_zeros"]
 
 
-def _householder_to_last(c: np.ndarray) -> np.ndarray:
-    """An orthogonal, symmetric Q with c Q = [0, ..., 0, |c|]."""
-    n = c.size
-    target = np.zeros(n)
+def _householder_to_last(c: np.ndarray) -> np.ndarray | None:
+    """The unit v of the reflection Q = I - 2 v v^T with c Q = [0, ..., 0, |c|] (None: Q = I)."""
+    target = np.zeros(c.size)
     target[-1] = np.linalg.norm(c)
     v = c - target
     norm = np.linalg.norm(v)
-    if norm == 0:
-        return np.eye(n)
-    v /= norm
-    return np.eye(n) - 2.0 * np.outer(v, v)
+    return None if norm == 0 else v / norm
+
+
+def _reflect(A: np.ndarray, b: np.ndarray, v: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """(Q A Q, Q b) for Q = I - 2 v v^T, in O(n^2) by rank-one updates."""
+    if v is None:
+        return A, b
+    Av, vA = A @ v, v @ A
+    A = A - 2.0 * np.outer(v, vA) - 2.0 * np.outer(Av, v) + 4.0 * (v @ Av) * np.outer(v, v)
+    return A, b - 2.0 * v * (v @ b)
 
 
 def siso_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: float, *, rtol: float = 1e-10) -> np.ndarray:
@@ -53,8 +58,7 @@ def siso_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: float, *, rtol: f
             return la.eigvals(A - np.outer(b, c) / d) if n else np.zeros(0, complex)
         if n == 0 or scale_c == 0 or scale_b == 0:
             return np.zeros(0, complex)
-        Q = _householder_to_last(c)
-        A, b = Q @ A @ Q, Q @ b
+        A, b = _reflect(A, b, _householder_to_last(c))
         d = b[-1] if abs(b[-1]) > rtol * scale_b else 0.0
         A, b, c = A[:-1, :-1], b[:-1], A[-1, :-1]
 

@@ -92,6 +92,10 @@ def print_diagnostics(diagnostics, stream=None) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
+    # netc's dense algebra is small or banded: on a busy machine BLAS threads only contend
+    # with each other (an eigenvalue problem of size 500 ran 20 times slower). A user's setting wins.
+    for variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(variable, "1")
     # A command builds many small objects and frees them at exit: collecting
     # rarely saves about a third of the time on large netlists.
     thresholds = gc.get_threshold()
