@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import os
-
 from netc.commands._common import (
     add_format_argument,
     add_netlist_argument,
@@ -52,8 +50,6 @@ def read_sweep(text: str) -> tuple[str, int, float, float]:
 
 
 def run(args, out) -> int:
-    # small dense and banded algebra: BLAS threads only contend (set before numpy loads; a user's setting wins)
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     import numpy as np
 
     import netc
@@ -72,12 +68,9 @@ def run(args, out) -> int:
         write_json(data, out)
         return 0
     if args.format == "csv":
-        import csv
+        from compiler.exporters.responses import responses_csv
 
-        writer = csv.writer(out, lineterminator="\n")
-        writer.writerow(["freq"] + [f"{part}({s})" for s in responses for part in ("re", "im")])
-        for k, f in enumerate(freqs):
-            writer.writerow([repr(float(f))] + [repr(float(v)) for y in responses.values() for v in (y[k].real, y[k].imag)])
+        out.write(responses_csv(freqs, {s: np.asarray(y, dtype=complex) for s, y in responses.items()}, "freq"))
         return 0
     header = ["freq [Hz]"] + [f"{label}" for s in responses for label in (f"|{s}| [dB]", f"arg {s} [deg]")]
     rows = []

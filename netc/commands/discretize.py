@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import os
-
 from netc.commands._common import add_format_argument, add_netlist_argument, add_output_argument, load_circuit, write_json
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
@@ -29,8 +27,6 @@ def add_arguments(parser) -> None:
 
 
 def run(args, out) -> int:
-    # small dense and banded algebra: BLAS threads only contend (set before numpy loads; a user's setting wins)
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     from netc import api
     from netc.cli import UsageError
     from netc.commands.tran import read_time

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import os
-
 from netc.commands._common import add_format_argument, add_netlist_argument, load_circuit, write_json
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
@@ -21,8 +19,6 @@ def add_arguments(parser) -> None:
 
 
 def run(args, out) -> int:
-    # small dense and banded algebra: BLAS threads only contend (set before numpy loads; a user's setting wins)
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     import netc
     from netc.text import number
 

@@ -70,7 +70,7 @@ def test_ac_text_is_db_and_degrees(capsys):
 def test_ac_csv_has_re_and_im_columns(capsys):
     status, out, _ = run(capsys, "ac", RC, "--sweep", "dec 1 10 1k", "--output", "v(2)", "--format", "csv")
     lines = out.strip().splitlines()
-    assert status == 0 and lines[0] == "freq,re(v(2)),im(v(2))" and len(lines) == 4
+    assert status == 0 and lines[0] == "freq,v(2) re,v(2) im" and len(lines) == 4
 
 
 @pytest.mark.parametrize("sweep", ["dec 10", "log 10 1 10", "dec ten 1 10", "dec 1.5 1 10"])
