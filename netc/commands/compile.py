@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from netc.commands._common import add_netlist_argument, add_output_argument, load_circuit, write_json
+from netc.commands._common import add_netlist_argument, add_output_argument, load_circuit
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 
