@@ -19,16 +19,23 @@ order; polynomials are in descending powers of s with monic denominators.
 """
 
 from netlist.diagnostics import CircuitError, Diagnostic, LimitError, NetcError, NetlistError, Span
+from netlist.lazy import lazy_attributes
 from netlist.limits import Limits
 
+from . import api, realize_api
 from .api import (
     ac,
     compile,
+    decompose,
     descriptor,
+    discretize,
+    discretize_transfer,
     impedance,
+    impulse_response,
     load,
     operating_point,
     parse,
+    step_response,
     transfer_functions,
     transient,
 )
@@ -38,21 +45,8 @@ __version__ = "0.1.0"
 
 __all__ = [
     "__version__",
-    "load",
-    "parse",
-    "compile",
-    "descriptor",
-    "transfer_functions",
-    "impedance",
-    "operating_point",
-    "ac",
-    "transient",
-    "ode",
-    "realize",
-    "similarity",
-    "controllability",
-    "observability",
-    "kalman",
+    *api.__all__,
+    *(name for name in realize_api.__all__ if name != "REALIZATIONS"),
     "NetcError",
     "NetlistError",
     "LimitError",
@@ -71,11 +65,4 @@ _LAZY = {
 }
 
 
-def __getattr__(name):
-    """Model classes load numpy and scipy: import them only when asked for."""
-    if name in _LAZY:
-        import importlib
-
-        module, attribute = _LAZY[name]
-        return getattr(importlib.import_module(module), attribute)
-    raise AttributeError(f"module 'netc' has no attribute {name!r}")
+__getattr__ = lazy_attributes("netc", _LAZY)

@@ -47,6 +47,7 @@ from .diagnostics import (
     NetlistError,
     Span,
 )
+from .lazy import lazy_attributes
 from .limits import Limits
 from .signals import Signal, parse_signal
 
@@ -82,11 +83,4 @@ _LAZY = {
 }
 
 
-def __getattr__(name):
-    """The front end loads lark: import it when first asked for, not with the data types."""
-    if name in _LAZY:
-        import importlib
-
-        module, attribute = _LAZY[name]
-        return getattr(importlib.import_module(module), attribute)
-    raise AttributeError(f"module 'netlist' has no attribute {name!r}")
+__getattr__ = lazy_attributes("netlist", _LAZY)

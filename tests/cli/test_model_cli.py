@@ -79,3 +79,10 @@ def test_help_lists_commands_with_examples_without_importing_scipy():
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert "compile" in result.stdout and "examples:" in result.stdout
     assert result.stdout.strip().endswith("False")
+
+
+def test_the_public_api_resolves_every_name_and_imports_no_numpy_until_used():
+    code = ("import sys, netc\nlight = not {'numpy', 'scipy', 'lark'} & set(sys.modules)\n"
+            "print(light, all(getattr(netc, name) is not None for name in netc.__all__))")  # fmt: skip
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert result.stdout.split() == ["True", "True"]
