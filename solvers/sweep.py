@@ -8,10 +8,12 @@ import numpy as np
 
 from netlist.diagnostics import CircuitError
 
-__all__ = ["sweep_frequencies"]
+__all__ = ["sweep_frequencies", "MAX_POINTS"]
 
 #: ngspice's default ``reltol``, which also sets how far past fstop the last point may fall
 _RELTOL = 1e-3
+#: the most points a sweep may have
+MAX_POINTS = 10_000_000
 
 
 def sweep_frequencies(variation: str, points: int, fstart: float, fstop: float) -> np.ndarray:
@@ -44,8 +46,9 @@ def sweep_frequencies(variation: str, points: int, fstart: float, fstop: float) 
     Raises
     ------
     CircuitError
-        For an unknown variation, fewer than one point, fstop < fstart, or a
-        logarithmic sweep that starts at or below 0 Hz.
+        For an unknown variation, fewer than one point, fstop < fstart, a
+        logarithmic sweep that starts at or below 0 Hz, more than
+        ``MAX_POINTS`` points, or a step too small to advance the frequency.
 
     Examples
     --------
@@ -73,24 +76,38 @@ def sweep_frequencies(variation: str, points: int, fstart: float, fstop: float) 
         steps = math.floor(abs(math.log10(fstop / fstart)) * points)
         if steps == 0:
             return np.unique([fstart, fstop])
+        _check_count(steps + 1)
         delta = math.exp(math.log(fstop / fstart) / steps)
     else:
+        _check_count(math.log2(fstop / fstart) * points + 1)
         delta = math.exp(math.log(2.0) / points)
-    tolerance = delta * fstop * _RELTOL
-    freqs, freq = [], fstart
-    while freq <= fstop + tolerance:
-        freqs.append(freq)
-        freq *= delta
-    return np.array(freqs)
+    if delta == 1.0:
+        raise CircuitError.at(None, f"the AC sweep's step ratio rounds to 1 ({points} points per {kind})",
+                              "ask for fewer points")  # fmt: skip
+    count = math.floor(math.log(fstop * (1 + _RELTOL * delta) / fstart) / math.log(delta)) + 2
+    return _stepped(np.multiply.accumulate, fstart, delta, count, fstop + delta * fstop * _RELTOL)
+
+
+def _check_count(count: float) -> None:
+    if count > MAX_POINTS:
+        raise CircuitError.at(None, f"the AC sweep has {count:.3g} points, more than {MAX_POINTS}",
+                              "ask for fewer points per decade or octave, or a narrower range")  # fmt: skip
+
+
+def _stepped(accumulate, fstart: float, delta: float, count: int, last: float) -> np.ndarray:
+    """fstart, then ``count - 1`` repeated steps by delta (sequential, so bit for bit ngspice's), up to ``last``."""
+    steps = np.full(count, delta)
+    steps[0] = fstart
+    freqs = accumulate(steps)
+    return freqs[: np.searchsorted(freqs, last, side="right")]
 
 
 def _linear(points: int, fstart: float, fstop: float) -> np.ndarray:
     if points == 1 or fstop == fstart:
         return np.array([fstart])
+    _check_count(points)
     delta = (fstop - fstart) / (points - 1)
-    tolerance = delta * _RELTOL
-    freqs, freq = [], fstart
-    while freq <= fstop + tolerance:
-        freqs.append(freq)
-        freq += delta
-    return np.array(freqs)
+    if fstop + delta == fstop:
+        raise CircuitError.at(None, f"the AC sweep's step ({delta:g} Hz) is below the resolution of {fstop:g} Hz",
+                              "ask for fewer points")  # fmt: skip
+    return _stepped(np.add.accumulate, fstart, delta, points + 1, fstop + delta * _RELTOL)

@@ -55,7 +55,6 @@ def test_transfer_function_of_a_15000_state_ladder_is_a_result_or_an_error(tmp_p
     assert netc_command(tmp_path, ladder(15000), "tf", "--output", "v(15001)") in ("result", "positioned error")
 
 
-@pytest.mark.xfail(strict=True, reason="FINDINGS.md #3", raises=(AssertionError, subprocess.TimeoutExpired))
 def test_ac_sweep_of_1e17_points_per_decade_is_refused(tmp_path):
     text = "rc\nV1 1 0 AC 1\nR1 1 2 1k\nC1 2 0 1u\n"
     assert netc_command(tmp_path, text, "ac", "--sweep", "dec 100000000000000000 1 10", timeout=60) != "result"
