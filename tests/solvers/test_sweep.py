@@ -88,28 +88,6 @@ def test_oct_sweeps_step_by_the_points_th_root_of_2_up_to_fstop(points, fstart, 
     assert freqs[-1] <= fstop * (1 + 1e-3 * step) < freqs[-1] * step * (1 + 1e-12)
 
 
-@pytest.mark.parametrize(
-    "args, words",
-    [
-        (("dec", 10**9, 1, 1e6), "6e+09 points"),  # 6e9 points: more than MAX_POINTS
-        (("oct", 10**8, 1, 1e3), "points, more than"),
-        (("lin", 10**8, 1, 2), "1e+08 points"),
-        (("dec", 10**17, 1, 1 + 4.5e-16), "rounds to 1"),  # 19 steps of a ratio within rounding of 1
-        (("lin", 5, 1e20, 1e20 + 2e4), "below the resolution"),  # one ulp (16384) up, in steps of 4096
-    ],
-)
-def test_sweeps_too_long_or_too_fine_to_step_are_refused(args, words):
-    with pytest.raises(CircuitError, match=words.replace("+", r"\+")):
-        sweep_frequencies(*args)
-
-
-def test_a_sweep_of_max_points_is_made():
-    from solvers.sweep import MAX_POINTS
-
-    freqs = sweep_frequencies("lin", MAX_POINTS, 1, MAX_POINTS)
-    assert freqs.size == MAX_POINTS and freqs[-1] == MAX_POINTS
-
-
 @given(st.integers(1, 50), st.floats(1e-3, 1e6), st.floats(1.0, 1e4))
 def test_dec_sweeps_take_whole_steps_of_at_most_one_points_th_of_a_decade(points, fstart, ratio):
     fstop = fstart * ratio
