@@ -53,15 +53,49 @@ def _gain_point(A, b, c, d, roots: np.ndarray, probe: float) -> tuple[complex, c
     return best
 
 
-def _cancel(zeros: np.ndarray, poles: np.ndarray, scale: float, rtol: float) -> tuple[np.ndarray, np.ndarray]:
-    """Remove pole-zero pairs that coincide within ``rtol`` (relative, floored at the circuit's scale)."""
+def _mode_weight(A, b, c, d, vectors, k: int, pole: complex) -> float:
+    """How much of H the mode ``pole`` carries: |r / (s - p)| / |H(s)|, its worst on the jw axis near it.
+
+    ``r`` is its residue from the left and right eigenvectors (``vectors[k]``);
+    a defective or nearly defective mode (no reliable residue) weighs infinity.
+    """
+    left, right = vectors
+    v, w = right[:, k], left[:, k]
+    overlap = abs(np.vdot(w, v))
+    if overlap <= 1e-8 * np.linalg.norm(w) * np.linalg.norm(v):
+        return np.inf
+    residue = (c @ v) * np.vdot(w, b) / np.vdot(w, v)
+    weight = 0.0
+    for s in (1j * abs(pole.imag), 1j * abs(pole)):
+        if s == pole:
+            continue
+        value = abs(evaluate(A, b, c, d, s))
+        weight = max(weight, abs(residue / (s - pole)) / value if value > 0 else np.inf)
+    return weight
+
+
+def _cancel(A, b, c, d, zeros: np.ndarray, poles: np.ndarray, scale: float, rtol: float) -> tuple[np.ndarray, np.ndarray]:
+    """Remove each pole whose mode changes H by at most ``rtol`` (relative), with its nearest zero.
+
+    Candidates are pole-zero pairs within 1e-6 (relative, floored at the
+    circuit's scale); a zero's position is inexact exactly there, so the
+    decision is taken on the mode's residue (`_mode_weight`), not on the
+    distance: a pair that looks cancelled but changes H by more stays.
+    """
     zeros, poles = list(zeros), list(poles)
+    vectors, modes = None, None
     for z in list(zeros):
         if not poles:
             break
         distances = [abs(z - p) for p in poles]
         k = int(np.argmin(distances))
-        if distances[k] <= rtol * max(abs(z), abs(poles[k])) + 1e-14 * scale:
+        if distances[k] > 1e-6 * max(abs(z), abs(poles[k])) + 1e-14 * scale:
+            continue
+        if vectors is None:
+            modes, left, right = la.eig(A, left=True, right=True)
+            vectors = (left, right)
+        mode = int(np.argmin(np.abs(modes - poles[k])))
+        if _mode_weight(A, b, c, d, vectors, mode, poles[k]) <= rtol:
             zeros.remove(z)
             poles.pop(k)
     return np.array(zeros, complex), np.array(poles, complex)
@@ -91,9 +125,9 @@ def siso_transfer(
     hidden_rtol : rank tolerance of the minimal realization: only modes the input
         reaches or the output sees at rounding level are removed there; a mode that
         is weakly but truly coupled stays, so H keeps its accuracy
-    cancel_rtol : how close (relative) a zero and a pole must be to cancel: removing a pair
-        that far apart changes H by about that much, so it is kept small; exactly hidden
-        modes were already removed by the minimal realization
+    cancel_rtol : a pole and the zero next to it cancel when removing the pole's mode
+        changes H by at most this much (relative, on the jw axis); exactly hidden modes
+        were already removed by the minimal realization
     """
     A, b, c = np.asarray(A, float), np.asarray(b, float).ravel(), np.asarray(c, float).ravel()
     d = [float(x) for x in d] or [0.0]
@@ -117,7 +151,7 @@ def siso_transfer(
         1.37 * probe,
     )
     zeros = improper_zeros(Am, bm, cm, d, shift=shift, rtol=rtol)
-    zeros, poles = _cancel(zeros, poles, scale, cancel_rtol)
+    zeros, poles = _cancel(Am, bm, cm, d, zeros, poles, scale, cancel_rtol)
     zeros[np.abs(zeros) <= 1e-14 * scale] = 0.0  # a zero at the origin, up to rounding
     poles[np.abs(poles) <= 1e-14 * scale] = 0.0
     s, value = _gain_point(A, b, c, d, np.concatenate([zeros, poles]), probe)

@@ -308,3 +308,42 @@ def test_weakly_coupled_slow_pole_stays_in_the_transfer_function():
     assert_matches_mna(ckt, "V1", ["v(n3)"], 1e3)
     (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=["v(n3)"])
     assert np.min(np.abs(h.poles + 1000.0)) <= 1e-6 * 1000.0
+
+
+# Found by hypothesis (test_transfer_functions_are_monic_and_minimal): the mode at s = -1016.9 has a
+# zero 1e-9 away (relative) in v(n2)/V1, yet carries 6e-9 of H at DC; a cancellation decided on the
+# computed zero's distance lost it. The decision is now taken on the mode's residue.
+WEAK_MODE = """random linear circuit for netc tests
+R1 2 0 5640.0
+R2 1 2 39200.0
+V1 2 0 DC 0.0 AC 1.0
+E1 n1 2 1 2 0.359
+R3 0 n1 295.0
+R4 2 0 658.0
+H1 n2 1 V1 -1880.0
+R5 2 n2 19400.0
+I1 0 1 DC 0.000212
+L1 0 1 0.000285
+R6 0 n3 935.0
+L2 n3 1 0.0018
+R7 0 n4 690.0
+V2 n4 1 DC 0.764
+VS1 2 n5 DC 0.0
+C1 n5 1 2.6e-09
+F1 0 2 VS1 -0.759
+G1 2 1 1 0 0.000103
+R8 1 n6 1750.0
+C2 n6 0 5.62e-07
+K1 L1 L2 0.711
+.end
+"""
+
+
+def test_a_weakly_coupled_mode_next_to_a_zero_is_not_cancelled():
+    ckt = netc.parse(WEAK_MODE)
+    (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=["v(n2)"])
+    descriptor = netc.descriptor(ckt, outputs=["v(n2)"])
+    assert h.poles.size == 4
+    for s in (0.0, 1j * 1016.9, 1e4j, 1e6j):
+        (want,), _ = descriptor_response(descriptor, s)
+        assert abs(h(s) - want[0]) <= RTOL * abs(want[0]), (s, h(s), want[0])
