@@ -32,6 +32,8 @@ __all__ = ["compile_model", "reduce_circuit", "ReducedCircuit", "is_small", "DEN
 DENSE_LIMIT = 2000
 #: states beyond which the model's matrices stay sparse
 SPARSE_STATES = 1000
+#: where `reduce_circuit` keeps a circuit's last reduction, in the circuit's own ``__dict__`` (as cached_property does)
+_LAST_REDUCTION = "_compiler_last_reduction"
 
 
 def is_small(circuit: Circuit, *, limit: int = DENSE_LIMIT) -> bool:
@@ -46,7 +48,6 @@ class ReducedCircuit:
     """Everything the reduction learned: the descriptor, the candidates, the
     realization with input derivatives, and the model after the change of state."""
 
-    circuit: Circuit
     descriptor: Descriptor
     candidates: Candidates
     realization: Realization | SparseRealization
@@ -79,7 +80,21 @@ def reduce_circuit(
     normal tree's), ``"dense"`` (the general reduction: controlled sources or
     op-amps in loops, perfect coupling; up to a few thousand unknowns) or
     ``"auto"``: sparse, falling back to dense up to ``dense_limit`` unknowns.
+
+    The circuit is immutable, so its last reduction is kept on it: ``compile``
+    then ``tf`` of one circuit with the same arguments reduce it once. Callers
+    must not modify the arrays of the result.
     """
+    key = (None if outputs is None else tuple(outputs), method, dense_limit)
+    last = vars(circuit).get(_LAST_REDUCTION)
+    if last is not None and last[0] == key:
+        return last[1]
+    reduced = _reduce_circuit(circuit, outputs, method=method, dense_limit=dense_limit)
+    vars(circuit)[_LAST_REDUCTION] = (key, reduced)
+    return reduced
+
+
+def _reduce_circuit(circuit: Circuit, outputs, *, method: str, dense_limit: int) -> ReducedCircuit:
     descriptor, index = assemble_mna(circuit, outputs)
     candidates = find_candidates(circuit, index, descriptor.E)
     keep = topological_states(circuit, candidates, index)
@@ -111,7 +126,7 @@ def _reduce(circuit, descriptor, index, candidates, keep, *, method: str, dense_
             check_finite("state-space model", shifted.A, shifted.B, shifted.C, *shifted.D)
             if shifted.A.shape[0] <= SPARSE_STATES:
                 shifted = _dense_model(shifted)
-            return ReducedCircuit(circuit, descriptor, candidates, realization, shifted, zero_value_warnings(circuit))
+            return ReducedCircuit(descriptor, candidates, realization, shifted, zero_value_warnings(circuit))
         except (Unsupported, StructurallySingular) as exc:
             if method == "sparse" or descriptor.size > dense_limit:
                 raise CircuitError.at(
@@ -130,7 +145,7 @@ def _reduce(circuit, descriptor, index, candidates, keep, *, method: str, dense_
         + degeneracy_warnings(realization.margin)
         + condition_warnings(circuit, descriptor, rate)
     )
-    return ReducedCircuit(circuit, descriptor, candidates, realization, shifted, warnings)
+    return ReducedCircuit(descriptor, candidates, realization, shifted, warnings)
 
 
 def _reject_derivative_states(reduced: ReducedCircuit) -> None:
@@ -195,10 +210,11 @@ def _dense_model(model: ShiftedModel) -> ShiftedModel:
 
 
 def _storage(*matrices):
-    """Dense arrays for models of up to SPARSE_STATES states, sparse beyond."""
+    """Dense arrays for models of up to SPARSE_STATES states, sparse copies beyond (the reduction stays cached;
+    StateSpace copies dense arrays itself)."""
     n = matrices[0].shape[0]
     if n > SPARSE_STATES:
-        return tuple(sp.csr_array(m) for m in matrices)
+        return tuple(sp.csr_array(m, copy=True) for m in matrices)
     return tuple(m.toarray() if sp.issparse(m) else np.asarray(m) for m in matrices)
 
 
