@@ -28,6 +28,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components, maximum_bipartite_matching
 
+from .triplets import csr
+
 __all__ = ["solve_block_triangular", "clean", "StructurallySingular"]
 
 
@@ -35,10 +37,10 @@ class StructurallySingular(ValueError):
     """K has no block triangular solve: it is (structurally or numerically) singular, or too coupled."""
 
 
-def _levels(graph: sp.csr_array, labels: np.ndarray, count: int, max_depth: int) -> np.ndarray:
-    """Level of each block: 0 for blocks that depend on no other, else 1 + the deepest dependency."""
-    coo = graph.tocoo()
-    src, dst = labels[coo.row], labels[coo.col]
+def _levels(rows: np.ndarray, cols: np.ndarray, labels: np.ndarray, count: int, max_depth: int) -> np.ndarray:
+    """Level of each block: 0 for blocks that depend on no other, else 1 + the deepest dependency
+    (``rows``, ``cols``: the dependency graph's edges)."""
+    src, dst = labels[rows], labels[cols]
     keep = src != dst
     src, dst = src[keep], dst[keep]
     level = np.zeros(count, dtype=np.int64)
@@ -61,9 +63,14 @@ def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
         raise StructurallySingular(f"{sizes.max()} unknowns are all coupled to each other")
     block_of = np.repeat(np.arange(starts.size), sizes)  # block number of each row
     offset = np.arange(size) - starts[block_of]
-    coo = K.tocoo() if sp.issparse(K) else sp.coo_array(K)
-    inside = block_of[coo.row] == block_of[coo.col]
-    rows, cols, vals = coo.row[inside], coo.col[inside], coo.data[inside]
+    if sp.issparse(K):
+        coo = K.tocoo()
+        rows, cols, vals = coo.row, coo.col, coo.data
+    else:
+        rows, cols = np.nonzero(K)
+        vals = K[rows, cols]
+    inside = block_of[rows] == block_of[cols]
+    rows, cols, vals = rows[inside], cols[inside], vals[inside]
     out_rows, out_cols, out_vals = [], [], []
     for s in np.unique(sizes):
         members = np.flatnonzero(sizes == s)  # blocks of this size
@@ -115,19 +122,25 @@ def solve_block_triangular(
     """
     dense = not sp.issparse(K)
     n = K.shape[0]
-    pattern = sp.csr_array(K != 0, dtype=float) if dense else sp.csr_array((np.ones(K.nnz), K.indices, K.indptr), shape=K.shape)
-    match = maximum_bipartite_matching(pattern, perm_type="column")
+    if dense:
+        rows, cols = np.nonzero(K)
+    else:
+        K = sp.csr_array(K)
+        rows, cols = np.repeat(np.arange(n), np.diff(K.indptr)), K.indices
+    match = maximum_bipartite_matching(csr(np.ones(rows.size), rows, cols, K.shape), perm_type="column")
     if np.any(match < 0):
         raise StructurallySingular("the equations have no perfect transversal")
-    graph = pattern[:, match]  # column i is unknown match[i]; entry (i, i) is a structural nonzero
-    count, labels = connected_components(graph, directed=True, connection="strong")
-    level = _levels(graph, labels, count, max_depth)[labels]
+    unknown = np.empty(n, dtype=np.int64)
+    unknown[match] = np.arange(n)
+    cols = unknown[cols]  # column i is unknown match[i]; entry (i, i) is a structural nonzero
+    count, labels = connected_components(csr(np.ones(rows.size), rows, cols, K.shape), directed=True, connection="strong")
+    level = _levels(rows, cols, labels, count, max_depth)[labels]
     order = np.lexsort((labels, level))  # rows grouped by level, then by block
     columns = match[order]
     if dense:
         Ko, Ro = K[np.ix_(order, columns)], np.asarray(R)[order]
     else:
-        Ko, Ro = sp.csr_array(sp.csr_array(K)[order][:, columns]), sp.csr_array(R)[order]
+        Ko, Ro = sp.csr_array(K[order][:, columns]), sp.csr_array(R)[order]
     stack = (lambda parts: np.vstack(parts)) if dense else (lambda parts: sp.vstack(parts, format="csr"))
     lo, lab = level[order], labels[order]
     starts = np.flatnonzero(np.r_[True, lo[1:] != lo[:-1]])
@@ -144,11 +157,11 @@ def solve_block_triangular(
         solved.append(clean(value, bound, rtol))
         bounds.append(bound)
     Xo, Bo = (stack(solved), stack(bounds)) if solved else (R[:0], R[:0])
-    rows = np.empty(n, dtype=np.int64)
-    rows[columns] = np.arange(n)  # unknown j is solved in row rows[j] of the level order
+    solved_in = np.empty(n, dtype=np.int64)
+    solved_in[columns] = np.arange(n)  # unknown j is solved in row solved_in[j] of the level order
     if dense:
-        return Xo[rows], Bo[rows]
-    return sp.csr_array(Xo[rows]), sp.csr_array(Bo[rows])
+        return Xo[solved_in], Bo[solved_in]
+    return sp.csr_array(Xo[solved_in]), sp.csr_array(Bo[solved_in])
 
 
 def clean(value, bound, rtol: float = 1e-12):

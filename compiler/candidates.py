@@ -17,6 +17,7 @@ import scipy.sparse as sp
 from netlist import elements as el
 from netlist.circuit import GROUND, Circuit
 
+from .triplets import csr
 from .unknowns import Unknowns
 
 __all__ = ["Candidates", "find_candidates", "state_name"]
@@ -83,14 +84,17 @@ def find_candidates(circuit: Circuit, index: Unknowns, E: sp.csr_array) -> Candi
     rows = np.concatenate([caps[plus >= 0], caps[minus >= 0], coils])
     cols = np.concatenate([plus[plus >= 0], minus[minus >= 0], branches])
     vals = np.concatenate([np.ones((plus >= 0).sum()), -np.ones((minus >= 0).sum()), np.ones(coils.size)])
-    P = sp.csr_array((vals, (rows, cols)), shape=(q, index.size))
-    block = sp.csr_array(E)[branches][:, branches].tocoo()
+    P = csr(vals, rows, cols, (q, index.size))
+    E = E.tocsr()
+    coil_of = np.full(index.size, -1)
+    coil_of[branches] = np.arange(coils.size)
+    row, col = np.repeat(np.arange(index.size), np.diff(E.indptr)), E.indices
+    inside = (coil_of[row] >= 0) & (coil_of[col] >= 0)  # the inductance block E[branches][:, branches]
     capacitance = np.array([e.capacitance for e in cap_elements], dtype=float)
-    M = sp.csr_array(
-        (
-            np.concatenate([capacitance, block.data]),
-            (np.concatenate([caps, coils[block.row]]), np.concatenate([caps, coils[block.col]])),
-        ),
-        shape=(q, q),
+    M = csr(
+        np.concatenate([capacitance, E.data[inside]]),
+        np.concatenate([caps, coils[coil_of[row[inside]]]]),
+        np.concatenate([caps, coils[coil_of[col[inside]]]]),
+        (q, q),
     )
     return Candidates(chosen, P, M, zero)

@@ -15,6 +15,7 @@ from netlist.signals import Signal
 from .descriptor import Descriptor
 from .outputs import output_matrices, resolve_outputs
 from .stamps import Stamp, stamp_all
+from .triplets import csr
 from .unknowns import Unknowns
 
 __all__ = ["build_descriptor", "assemble_mna", "assemble"]
@@ -39,14 +40,12 @@ def _check_values(circuit: Circuit) -> None:
 def assemble(triplets: list, shape: tuple[int, int]) -> sp.csr_array:
     """Sum COO triplets into a CSR array, dropping ground rows and columns (index < 0)."""
     if not triplets:
-        return sp.csr_array(shape, dtype=float)
+        return csr([], [], [], shape)
     rows = np.concatenate([t[0] for t in triplets])
     cols = np.concatenate([t[1] for t in triplets])
     vals = np.concatenate([t[2] for t in triplets])
     keep = (rows >= 0) & (cols >= 0)
-    matrix = sp.coo_array((vals[keep], (rows[keep], cols[keep])), shape=shape).tocsr()
-    matrix.sum_duplicates()
-    return matrix
+    return csr(vals[keep], rows[keep], cols[keep], shape)
 
 
 def build_descriptor(circuit: Circuit, outputs: Sequence[str | Signal] | None = None) -> Descriptor:
@@ -78,11 +77,10 @@ def assemble_mna(circuit: Circuit, outputs: Sequence[str | Signal] | None) -> tu
     signals = resolve_outputs(circuit, outputs)
     stamp: Stamp = stamp_all(index, circuit.elements)
     n, m = index.size, len(index.sources)
-    G = assemble(stamp.G, (n, n))
     C, F, D = output_matrices(signals, index)
     descriptor = Descriptor(
         E=assemble(stamp.C, (n, n)),
-        A=sp.csr_array(-G),
+        A=-assemble(stamp.G, (n, n)),
         B=assemble(stamp.b, (n, m)),
         C=C,
         F=F,

@@ -20,13 +20,13 @@ analysis", Proc. IEEE 53(7), 1965.
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
 from netlist import elements as el
 from netlist.circuit import Circuit
 
 from .candidates import Candidates
+from .triplets import csr
 from .unknowns import Unknowns
 
 __all__ = ["voltage_branches", "current_branches", "topological_states"]
@@ -58,11 +58,16 @@ def _conducting(element: el.Element) -> bool:
 
 
 class _Forest:
-    """Union-find over node indices, seeded with the connected components of fixed branches."""
+    """Union-find over node indices, seeded with the connected components of fixed branches
+    (joined one by one when there are at most ``few``, where scipy's checks would cost more)."""
 
-    def __init__(self, size: int, a: np.ndarray, b: np.ndarray):
-        graph = sp.coo_array((np.ones(a.size), (a, b)), shape=(size, size))
-        labels = connected_components(graph, directed=False)[1]
+    def __init__(self, size: int, a: np.ndarray, b: np.ndarray, *, few: int = 256):
+        if a.size <= few:
+            self.parent = list(range(size))
+            for i, j in zip(a.tolist(), b.tolist()):
+                self.join(i, j)
+            return
+        labels = connected_components(csr(np.ones(a.size), a, b, (size, size)), directed=False)[1]
         first = np.unique(labels, return_index=True)[1]  # one node per component is its root
         self.parent = first[labels].tolist()
 

@@ -11,6 +11,7 @@ from netlist.circuit import GROUND, Circuit
 from netlist.diagnostics import CircuitError, NetlistError
 from netlist.signals import Signal, parse_signal
 
+from .triplets import csr
 from .unknowns import GROUND_INDEX, Unknowns
 
 __all__ = ["resolve_outputs", "all_signals", "output_matrices"]
@@ -123,7 +124,4 @@ def output_matrices(signals: Sequence[Signal], index: Unknowns) -> tuple[sp.csr_
                 vals.append(value)
     p, n, m = len(signals), index.size, len(index.sources)
     shapes = {"C": (p, n), "F": (p, n), "D": (p, m)}
-    return tuple(
-        sp.csr_array(sp.coo_array((triplets[k][2], (triplets[k][0], triplets[k][1])), shape=shapes[k]))
-        for k in "CFD"
-    )
+    return tuple(csr(triplets[k][2], triplets[k][0], triplets[k][1], shapes[k]) for k in "CFD")

@@ -22,6 +22,7 @@ from netlist.circuit import Circuit
 
 from .candidates import Candidates
 from .normal_tree import voltage_branches
+from .triplets import csr
 from .unknowns import Unknowns
 
 __all__ = ["Unsupported", "topological_relations"]
@@ -78,7 +79,7 @@ def topological_relations(
             raise Unsupported(f"{k.name} couples perfectly (k = {k.coupling:g})")
     q, ns, m = len(candidates), int(keep.sum()), len(index.sources)
     if ns == q:
-        return sp.eye_array(q, format="csr"), sp.csr_array((q, m))
+        return csr(np.ones(q), np.arange(q), np.arange(q), (q, q)), csr([], [], [], (q, m))
     state_of = {i: s for s, i in enumerate(np.flatnonzero(keep))}
     graph = nx.Graph()
     for element in circuit.elements:
@@ -118,8 +119,6 @@ def topological_relations(
         for kind, column, sign in terms:
             r, c, v = rows[kind]
             r.append(i), c.append(column), v.append(sign)
-    Kc = sp.csr_array((rows["z"][2], (rows["z"][0], rows["z"][1])), shape=(q, ns))
-    Jc = sp.csr_array((rows["u"][2], (rows["u"][0], rows["u"][1])), shape=(q, m))
-    Kc.sum_duplicates()
-    Jc.sum_duplicates()
+    Kc = csr(rows["z"][2], rows["z"][0], rows["z"][1], (q, ns))
+    Jc = csr(rows["u"][2], rows["u"][0], rows["u"][1], (q, m))
     return Kc, Jc

@@ -16,6 +16,7 @@ perfect coupling are left to the dense reduction.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,6 +31,7 @@ from .candidates import Candidates
 from .derivatives import ShiftedModel
 from .descriptor import Descriptor
 from .scaling import equilibrate_matrix, scale
+from .triplets import csr
 from .relations import topological_relations
 from .unknowns import Unknowns
 
@@ -55,7 +57,7 @@ def _capacitor_currents(descriptor: Descriptor, circuit: Circuit, candidates: Ca
             element = circuit.element(signal.a)
             if isinstance(element, el.Capacitor):
                 rows.append(r), cols.append(position[signal.a.lower()]), vals.append(element.capacitance)
-    return sp.csr_array((vals, (rows, cols)), shape=(len(descriptor.outputs), len(candidates)))
+    return csr(vals, rows, cols, (len(descriptor.outputs), len(candidates)))
 
 
 def reduce_sparse(
@@ -80,28 +82,30 @@ def reduce_sparse(
     kept = np.flatnonzero(keep)
     dropped = np.flatnonzero(~keep)
     ns, ne = kept.size, dropped.size
-    P, M = candidates.P, candidates.M
-    eye_q = sp.eye_array(q, format="csr")
-    w_relation = sp.csr_array(eye_q[dropped] - Kc[dropped] @ eye_q[kept])
-    system = sp.block_array(
+    realization = SparseRealization(tuple(int(i) for i in kept), Kc, (Jc,))
+    A_mna, B, C, D, P, M = descriptor.A, descriptor.B, descriptor.C, descriptor.D, candidates.P, candidates.M
+    F_w = _capacitor_currents(descriptor, circuit, candidates)
+    if N + q <= dense_below:  # scipy.sparse costs more than it saves on small systems
+        A_mna, B, C, D, P, M, Kc, Jc, F_w = (x.toarray() for x in (A_mna, B, C, D, P, M, Kc, Jc, F_w))
+        eye, zeros, block = np.eye, np.zeros, np.block
+    else:
+        eye, zeros = functools.partial(sp.eye_array, format="csr"), sp.csr_array
+        block = functools.partial(sp.block_array, format="csr")
+    eye_q = eye(q)
+    system = block(
         [
-            [descriptor.A, -(P.T @ M)],
-            [P[kept], None],
-            [None, w_relation],
-        ],
-        format="csr",
+            [A_mna, -(P.T @ M)],
+            [P[kept], zeros((ns, q))],
+            [zeros((ne, N)), eye_q[dropped] - Kc[dropped] @ eye_q[kept]],
+        ]
     )
-    rhs = sp.block_array(
+    rhs = block(
         [
-            [sp.csr_array((N, ns)), -descriptor.B, sp.csr_array((N, m))],
-            [sp.eye_array(ns, format="csr"), sp.csr_array((ns, m)), sp.csr_array((ns, m))],
-            [sp.csr_array((ne, ns)), sp.csr_array((ne, m)), Jc[dropped]],
-        ],
-        format="csr",
+            [zeros((N, ns)), -B, zeros((N, m))],
+            [eye(ns), zeros((ns, m)), zeros((ns, m))],
+            [zeros((ne, ns)), zeros((ne, m)), Jc[dropped]],
+        ]
     )
-    C, D, F_w = descriptor.C, descriptor.D, _capacitor_currents(descriptor, circuit, candidates)
-    if system.shape[0] <= dense_below:  # scipy.sparse costs more than it saves on small systems
-        system, rhs, C, D, F_w = (m.toarray() for m in (system, rhs, C, D, F_w))
     rows, cols = equilibrate_matrix(system)
     solution, bound = solve_block_triangular(scale(system, rows, cols), scale(rhs, rows, None))
     solution, bound = scale(solution, cols, None), scale(bound, cols, None)
@@ -120,7 +124,6 @@ def reduce_sparse(
     else:
         B = B0
     terms = (D0, D1) if _any(D1) else (D0,)
-    realization = SparseRealization(tuple(int(i) for i in kept), Kc, (Jc,))
     return realization, ShiftedModel(A, B, Cr, terms, shift)
 
 

@@ -10,8 +10,6 @@ descending powers of s with a monic denominator.
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
-from scipy.sparse.csgraph import connected_components
 
 __all__ = ["TransferFunction", "group_roots"]
 
@@ -43,12 +41,14 @@ def group_roots(roots: np.ndarray, *, rtol: float = 1e-5) -> list[tuple[complex,
     floor = 1e-12 * np.abs(roots).max()
     size = np.abs(roots)
     close = np.abs(roots[:, None] - roots[None, :]) <= rtol * np.maximum(size[:, None], size[None, :]) + floor
-    count, labels = connected_components(sp.csr_array(close), directed=False)
-    first = np.unique(labels, return_index=True)[1]  # clusters in the order their first root comes
-    return [
-        (complex(roots[labels == labels[i]].mean()), int(np.count_nonzero(labels == labels[i])))
-        for i in np.sort(first)
-    ]
+    labels = np.arange(roots.size)  # each root ends labelled with the first root of its cluster
+    while True:
+        spread = np.where(close, labels[None, :], roots.size).min(axis=1)
+        spread = spread[spread]  # a label is a root of the same cluster: jump to its label
+        if np.array_equal(spread, labels):
+            break
+        labels = spread
+    return [(complex(roots[labels == i].mean()), int(np.count_nonzero(labels == i))) for i in np.unique(labels)]
 
 
 def _tidy(roots: np.ndarray) -> np.ndarray:
