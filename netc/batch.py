@@ -25,6 +25,7 @@ summary row's ``"failed"``). `run_batch` ties it together and writes
 from __future__ import annotations
 
 import collections
+import contextlib
 import csv
 import dataclasses
 import glob
@@ -369,6 +370,11 @@ def write_atomic(path: str, text: str) -> None:
         raise
 
 
+def _write_result(path: str, text: str) -> None:
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    write_atomic(path, text)
+
+
 def _umask() -> int:
     mask = os.umask(0o022)
     os.umask(mask)
@@ -456,6 +462,10 @@ class LocalPool:
         self._workers: list[_Worker] = []
 
     def __enter__(self) -> LocalPool:
+        if self._context.get_start_method() == "forkserver":
+            from multiprocessing import forkserver
+
+            forkserver.ensure_running()  # the server imports the pipeline while the caller prepares the work
         return self
 
     def __exit__(self, *exc_info) -> None:
@@ -544,8 +554,10 @@ def run_on_dask(address: str, jobs: Sequence[tuple[Task, dict]], analyses: Seque
     """Analyse every ``(task, fingerprint)`` on the Dask cluster whose scheduler is at ``address``.
 
     Netlists go in chunks of up to ``chunk`` (at least four chunks a worker
-    thread); a chunk whose worker died is split into single netlists, and a
-    single netlist whose worker died gets an error result. Workers read the
+    thread); a chunk whose worker died is split into single netlists. A
+    worker's death also fails the work queued on it, so a single netlist
+    whose worker died runs once more, alone on the cluster, after the rest:
+    when that worker dies too, the netlist gets an error result. Workers read the
     netlists from the same paths as this process (a shared file system);
     results come back here to be written.
 
@@ -574,22 +586,28 @@ def run_on_dask(address: str, jobs: Sequence[tuple[Task, dict]], analyses: Seque
             part = list(jobs[start:start + size])
             futures[client.submit(_analyse_chunk, part, tuple(analyses), pure=False)] = part
         queue = as_completed(list(futures), loop=client.loop)
+        suspects = []
         for future in queue:
             part = futures.pop(future)
             try:
                 outcomes = future.result()
-            except Exception as exc:  # noqa: BLE001 - KilledWorker, a lost connection: the netlists decide
+            except Exception:  # noqa: BLE001 - KilledWorker, a lost connection: the netlists decide
                 if len(part) > 1:
                     for job in part:
                         single = client.submit(_analyse_chunk, [job], tuple(analyses), pure=False)
                         futures[single] = [job]
                         queue.add(single)
                 else:
-                    task, stamp = part[0]
-                    deliver(_lost(task, analyses, stamp, f"died on the Dask cluster ({type(exc).__name__}: {exc})"))
+                    suspects.append(part[0])
                 continue
             for outcome in outcomes:
                 deliver(outcome)
+        for task, stamp in suspects:
+            try:
+                (outcome,) = client.submit(_analyse_chunk, [(task, stamp)], tuple(analyses), pure=False).result()
+            except Exception as exc:  # noqa: BLE001
+                outcome = _lost(task, analyses, stamp, f"died on the Dask cluster ({type(exc).__name__}: {exc})")
+            deliver(outcome)
 
 
 # -- progress --------------------------------------------------------------------------------------
@@ -682,35 +700,43 @@ def run_batch(
     OSError
         When ``out`` or a result cannot be written.
     """
+    from concurrent.futures import ThreadPoolExecutor
+
     from netc import __version__
 
     started = time.perf_counter()
     tasks = discover(paths, out, sandbox=sandbox)
     os.makedirs(out, exist_ok=True)
     _remove_temporaries(out)
-    prints = {task.index: fingerprint(task.source) for task in tasks}
-    rows: dict[int, dict] = {}
-    if resume:
-        for task in tasks:
-            row = _reuse(task, out, analyses, prints[task.index], __version__)
-            if row is not None:
-                rows[task.index] = row
-    reused = len(rows)
-    todo = [(task, prints[task.index]) for task in tasks if task.index not in rows]
-    bar = Progress(progress, len(todo))
+    with contextlib.ExitStack() as stack:
+        # the workers import netc while this process fingerprints; results are synced to disk by threads
+        pool = None if scheduler else stack.enter_context(LocalPool(jobs or _cpus(), analyses))
+        writer = stack.enter_context(ThreadPoolExecutor(max_workers=4, thread_name_prefix="netc-batch-write"))
+        prints = {task.index: fingerprint(task.source) for task in tasks}
+        rows: dict[int, dict] = {}
+        if resume:
+            for task in tasks:
+                row = _reuse(task, out, analyses, prints[task.index], __version__)
+                if row is not None:
+                    rows[task.index] = row
+        reused = len(rows)
+        todo = [(task, prints[task.index]) for task in tasks if task.index not in rows]
+        bar = Progress(progress, len(todo))
+        writes: collections.deque = collections.deque()
 
-    def deliver(outcome: Outcome) -> None:
-        path = os.path.join(out, outcome.row["output"])
-        os.makedirs(os.path.dirname(path), exist_ok=True)
-        write_atomic(path, outcome.text)
-        rows[outcome.index] = outcome.row
-        bar.advance()
+        def deliver(outcome: Outcome) -> None:
+            while writes and writes[0].done():
+                writes.popleft().result()  # a result that could not be written stops the batch
+            writes.append(writer.submit(_write_result, os.path.join(out, outcome.row["output"]), outcome.text))
+            rows[outcome.index] = outcome.row
+            bar.advance()
 
-    if todo and scheduler:
-        run_on_dask(scheduler, todo, analyses, deliver)
-    elif todo:
-        with LocalPool(jobs or _cpus(), analyses) as pool:
+        if todo and scheduler:
+            run_on_dask(scheduler, todo, analyses, deliver)
+        elif todo:
             pool.run(todo, deliver)
+        for write in writes:
+            write.result()
     bar.close()
     ordered = [{**rows[task.index], "output": os.path.join(out, rows[task.index]["output"])} for task in tasks]
     summary = Summary(ordered, reused, time.perf_counter() - started)
