@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import os
-
 from netc.commands._common import (
     add_format_argument,
     add_netlist_argument,
@@ -52,8 +50,6 @@ def read_time(option: str, text: str | None) -> float | None:
 
 
 def run(args, out) -> int:
-    # small dense and banded algebra: BLAS threads only contend (set before numpy loads; a user's setting wins)
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     import netc
     from netc import api
     from netc.commands.ac import table
@@ -79,12 +75,9 @@ def run(args, out) -> int:
         write_json(data, out)
         return 0
     if args.format == "csv":
-        import csv
+        from compiler.exporters.responses import responses_csv
 
-        writer = csv.writer(out, lineterminator="\n")
-        writer.writerow(["time"] + list(responses))
-        for k, t in enumerate(time):
-            writer.writerow([repr(float(t))] + [repr(float(y[k])) for y in responses.values()])
+        out.write(responses_csv(time, responses, "time"))
         return 0
     units = {s: "V" if s.lower().startswith("v(") else "A" for s in responses}
     header = ["time [s]"] + [f"{s} [{units[s]}]" for s in responses]
