@@ -26,6 +26,12 @@ __all__ = ["eliminate"]
 
 #: pivots checked for cancellation together (memory: chunk x frequencies)
 _CHUNK = 64
+#: the longest run of a chain between rescalings, and the decades of row sizes it may span
+_RUN, _DECADES = 64, 150
+#: a chain's rows share d_k when they have at most this many kinds
+_SHARED = 256
+#: a rescaled theta below this lost its digits to underflow
+_TINY = 1e-280
 
 
 class _Pivots:
@@ -85,12 +91,12 @@ def eliminate(band: Banded, rhs: np.ndarray, s: np.ndarray, *, width: int, cance
     w = min(width, n)
     s = np.asarray(s, dtype=complex)
     rhs = np.asarray(rhs, dtype=complex)
-    pivots = _Pivots(band, s, cancellation)
     if band.half == 1 and w == 2:
-        window, R = _chain(band, rhs, s, pivots)
+        window, R, suspect = _chain(band, rhs, s, cancellation)
     else:
+        pivots = _Pivots(band, s, cancellation)
         window, R = _window(band, rhs, s, w, pivots)
-    suspect = pivots.suspect()
+        suspect = pivots.suspect()
     try:
         x = np.linalg.solve(window.transpose(2, 0, 1), R.T[:, :, None])[:, :, 0].T
     except np.linalg.LinAlgError:
@@ -106,44 +112,103 @@ def _coefficient(E: float, A: float, s: np.ndarray, out: np.ndarray) -> np.ndarr
     return out
 
 
-def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, pivots: _Pivots):
-    """The tridiagonal case: p_k = d_k - (a_k / p_{k-1}) c_{k-1}, y_k = r_k - (a_k / p_{k-1}) y_{k-1}.
+def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
+    """The tridiagonal case, by continuants: no division in the loop.
 
-    An off-diagonal entry with no E part (the usual case: capacitors to
-    ground and inductors make E diagonal) is a real number at every
-    frequency, and enters as a scalar. Returns the final 2 x 2 window and
-    its right-hand side.
+    With d_k, l_k = M[k, k-1] and u_k = M[k, k+1], the pivots of the
+    elimination are p_k = theta_k / theta_(k-1), where theta_(-1) = 1,
+    theta_0 = d_0 and theta_k = d_k theta_(k-1) - l_k u_(k-1) theta_(k-2),
+    and the eliminated right-hand side is y_k = z_k / theta_(k-1), where
+    z_0 = b_0 and z_k = b_k theta_(k-1) - l_k z_(k-1). The rows are run in
+    runs (`_runs`); after each, its pivots are watched in one vectorized
+    pass and theta and z are rescaled together (their ratios stay exact).
+    Rows alike (the same diagonal entries and row sizes: the sections of a
+    uniform ladder) share their d_k and row sizes. Returns the final 2 x 2
+    window, its right-hand side and the suspect frequencies.
     """
     n, F = band.size, s.size
-    (sub_E, diag_E, sup_E), (sub_A, diag_A, sup_A) = (m.tolist() for m in band.E), (m.tolist() for m in band.A)
+    (sub_E, diag_E, sup_E), (sub_A, diag_A, sup_A) = band.E, band.A
+    sizes = np.stack([np.abs(band.E).sum(axis=0), np.abs(band.A).sum(axis=0)])
+    kinds, kind = np.unique(np.stack([diag_E, diag_A, *sizes]), axis=1, return_inverse=True)
+    kind = kind.ravel()
+    shared = kinds.shape[1] <= _SHARED
+    if shared:
+        d_all, limit_all = _entries(kinds[0], kinds[1], s), _limits(kinds[2], kinds[3], s, cancellation)
+    real = not (sub_E[1:].any() or sup_E[:-1].any())
+    theta = np.empty((_RUN + 2, F), dtype=complex)
+    theta[0], theta[1] = 1.0, _coefficient(diag_E[0], diag_A[0], s, np.empty(F, dtype=complex))
+    z = np.full(F, rhs[0], dtype=complex)
     terms = rhs.tolist()
-    p = _coefficient(diag_E[0], diag_A[0], s, np.empty(F, dtype=complex))
-    y = np.full(F, rhs[0])
-    minus_a, c, factor = (np.empty(F, dtype=complex) for _ in range(3))
-    divide, multiply = np.divide, np.multiply
-    for k in range(1, n - 1):
-        pivots.add(p)
-        if sub_E[k] == 0:  # factor = -M[k, k-1] / p
-            divide(sub_A[k], p, out=factor)
+    suspect = np.zeros(F, dtype=bool)
+    product = np.empty(F, dtype=complex)
+    multiply, subtract = np.multiply, np.subtract
+    for k0, k1 in _runs(sizes, s, 1, n - 1):
+        rows = np.arange(k0, k1)
+        if shared:
+            d, which = d_all, kind[rows].tolist()
+            limit = limit_all[kind[rows - 1]]
         else:
-            divide(_coefficient(-sub_E[k], -sub_A[k], s, minus_a), p, out=factor)
-        if sup_E[k - 1] == 0:  # c = M[k-1, k] factor
-            multiply(factor, -sup_A[k - 1], out=c)
+            d, which = _entries(diag_E[rows], diag_A[rows], s), range(rows.size)
+            limit = _limits(sizes[0][rows - 1], sizes[1][rows - 1], s, cancellation)
+        if real:  # l_k u_(k-1) and -l_k are numbers
+            lu, minus_l = (sub_A[rows] * sup_A[rows - 1]).tolist(), sub_A[rows].tolist()
         else:
-            _coefficient(sup_E[k - 1], sup_A[k - 1], s, c)
-            c *= factor
-        _coefficient(diag_E[k], diag_A[k], s, p)
-        p += c
-        y *= factor
-        if terms[k] != 0:
-            y += terms[k]
+            l = _entries(sub_E[rows], sub_A[rows], s)
+            lu, minus_l = l * _entries(sup_E[rows - 1], sup_A[rows - 1], s), -l
+        for j, k in enumerate(rows.tolist()):
+            multiply(d[which[j]], theta[j + 1], out=theta[j + 2])
+            multiply(theta[j], lu[j], out=product)
+            subtract(theta[j + 2], product, out=theta[j + 2])
+            z *= minus_l[j]
+            if terms[k] != 0:
+                z += terms[k] * theta[j + 1]
+        m = rows.size
+        parts = np.abs(theta[: m + 2].view(np.float64))
+        largest = np.maximum(parts[:, 0::2], parts[:, 1::2])  # |theta| within sqrt 2
+        # pivots k0-1 .. k1-2 (p_k = theta_k / theta_(k-1)) against cancellation times their row sizes
+        limit *= largest[:m]
+        suspect |= (largest[1 : m + 1] <= limit).any(axis=0)
+        suspect |= ~(largest[m + 1] > _TINY)
+        theta[:2] = theta[m : m + 2] / largest[m + 1]
+        z /= largest[m + 1]
     window = np.empty((2, 2, F), dtype=complex)
-    window[0, 0] = p
+    with np.errstate(divide="ignore", invalid="ignore"):
+        window[0, 0] = theta[1] / theta[0]
+        y = z / theta[0]
     _coefficient(sup_E[n - 2], sup_A[n - 2], s, window[0, 1])
     _coefficient(sub_E[n - 1], sub_A[n - 1], s, window[1, 0])
     _coefficient(diag_E[n - 1], diag_A[n - 1], s, window[1, 1])
     R = np.array([y, np.full(F, rhs[n - 1])])
-    return window, R
+    return window, R, suspect
+
+
+def _runs(sizes: np.ndarray, s: np.ndarray, start: int, stop: int):
+    """Rows start .. stop-1 in runs of at most `_RUN`, each spanning at most `_DECADES` of row sizes.
+
+    A pivot is at most about its row size, so theta changes by at most about
+    the product of the run's row sizes: bounded, it neither overflows nor
+    underflows before the run ends.
+    """
+    ends = np.abs(s).min(initial=np.inf), np.abs(s).max(initial=0.0)
+    with np.errstate(divide="ignore"):
+        spread = np.max([np.abs(np.log10(sizes[0] * w + sizes[1])) for w in ends], axis=0)
+    total = np.cumsum(np.minimum(spread[start:stop], _DECADES) + 1.0)
+    cuts = np.searchsorted(total, np.arange(_DECADES, total[-1] if total.size else 0, _DECADES)) + start
+    cuts = np.union1d(cuts, np.arange(start, stop, _RUN))
+    bounds = np.append(np.union1d(cuts, [start]), stop)
+    return [(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
+
+
+def _entries(E: np.ndarray, A: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """s E - A for entries E, A (k of each): (k, F) complex."""
+    out = E[:, None] * s[None, :]
+    out.real -= A[:, None]
+    return out
+
+
+def _limits(size_E: np.ndarray, size_A: np.ndarray, s: np.ndarray, cancellation: float) -> np.ndarray:
+    """cancellation * (|s| size_E + size_A): the smallest pivot allowed in rows of these sizes, (k, F)."""
+    return cancellation * (np.abs(s)[None, :] * size_E[:, None] + size_A[:, None])
 
 
 def _window(band: Banded, rhs: np.ndarray, s: np.ndarray, w: int, pivots: _Pivots):

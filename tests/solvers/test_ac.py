@@ -89,3 +89,47 @@ def test_the_segmented_chain_gives_the_single_sweep_answer():
         x, suspect = last_unknown(band, rhs, s, segments=segments)
         np.testing.assert_allclose(x, single[-1], rtol=1e-9, atol=1e-12 * np.abs(single[-1]).max())
         assert not suspect.any()
+
+
+def _tridiagonal(n: int, rng) -> "Banded":
+    from solvers.ordering import Banded
+
+    E, A = rng.uniform(0.5, 2.0, (3, n)), rng.uniform(-2.0, 2.0, (3, n))
+    E[0, 0] = E[2, -1] = A[0, 0] = A[2, -1] = 0.0  # no entries outside the matrix
+    A[1] += 5.0  # diagonally dominant: no cancellation
+    return Banded(E, A, 1)
+
+
+def _dense_solve(band, rhs, s):
+    n = band.size
+    E = sum(np.diag(band.E[1 + d, max(0, -d) : n - max(0, d)], d) for d in (-1, 0, 1))
+    A = sum(np.diag(band.A[1 + d, max(0, -d) : n - max(0, d)], d) for d in (-1, 0, 1))
+    return np.array([np.linalg.solve(sk * E - A, rhs)[-2:] for sk in s]).T
+
+
+@pytest.mark.parametrize("n", [2, 3, 65, 700])
+def test_the_chain_with_every_row_different_and_e_off_diagonal_agrees_with_a_dense_solve(n):
+    from solvers.frontal import eliminate
+
+    rng = np.random.default_rng(n)
+    band = _tridiagonal(n, rng)
+    rhs = rng.standard_normal(n) + 1j * rng.standard_normal(n)
+    s = 2j * np.pi * np.logspace(-1, 2, 7)
+    x, suspect = eliminate(band, rhs, s, width=2)
+    np.testing.assert_allclose(x, _dense_solve(band, rhs, s), rtol=1e-10)
+    assert not suspect.any()
+
+
+def test_the_chain_flags_a_frequency_whose_pivot_vanishes():
+    from solvers.frontal import eliminate
+    from solvers.ordering import Banded
+
+    # rows 0 and 1 of [[s, 1], [1, 2s], ...]: pivot 2s - 1/s is 0 at s = 1/sqrt(2)
+    n = 40
+    E, A = np.zeros((3, n)), np.zeros((3, n))
+    E[1, :2] = [1.0, 2.0]
+    A[1, 2:] = -3.0
+    A[0, 1:], A[2, :-1] = -1.0, -1.0
+    s = np.array([0.5, 1 / np.sqrt(2), 2.0]) + 0j
+    _, suspect = eliminate(Banded(E, A, 1), np.eye(n)[0].astype(complex), s, width=2)
+    assert suspect.tolist() == [False, True, False]
