@@ -4,7 +4,9 @@
 white-space separated words, none of the characters ``= ( ) , { } ' "`` and
 neither ``opamp`` nor ``params:``, the fixed number of words of its kind and a
 clean number of a normal size as its last word has
-one reading in ``spice.lark``, and this module builds the same record the
+one reading in ``spice.lark``; so has an independent source written as a
+course writes it, ``V1 1 0 DC 0 AC 1 [phase]`` (each part optional, in that
+order, clean numbers). This module builds the same record the
 grammar and `netlist.transformer` build, about twenty times faster than
 lark. Anything else (and any value that deserves a warning) returns None
 and takes the grammar; ``tests/netlist/test_fastpath.py`` checks that the
@@ -26,9 +28,10 @@ __all__ = ["fast_element"]
 
 #: a plain card: the name, two to four words, then a number with at most one of an
 #: exponent or a scale factor (words end at spaces and at = ( ) , { } ' ")
+_NUMBER = re.compile(r"(([+-]?(?:\d+\.?\d*|\.\d+))(?:[eE][+-]?\d+|(meg|[tgkmunpf]))?)", re.IGNORECASE)
 _CARD = re.compile(
     r"([rclvieghfk][^\s=(),{}'\"]*)((?: +[^\s=(),{}'\"]+){2,4})"  # name, words
-    r" +(([+-]?(?:\d+\.?\d*|\.\d+))(?:[eE][+-]?\d+|(meg|[tgkmunpf]))?)",  # number: mantissa, scale
+    r" +" + _NUMBER.pattern,  # number: mantissa, scale
     re.IGNORECASE,
 )
 _SCALE = {"t": "e12", "g": "e9", "meg": "e6", "k": "e3", "m": "e-3", "u": "e-6", "n": "e-9", "p": "e-12", "f": "e-15"}
@@ -48,18 +51,12 @@ _KINDS = {
     "k": (4, MutualInductance, "coupling", "ratio"),
 }
 _KINDS.update({letter.upper(): kind for letter, kind in _KINDS.items()})
+#: ``name n+ n- [[DC] value] [AC magnitude [phase]]`` of an independent source, clean words
+_SOURCE = re.compile(r"[vi][^\s=(),{}'\"]*(?: +[^\s=(),{}'\"]+){2,7}", re.IGNORECASE)
 
 
-def fast_element(card: Card) -> ElementCard | None:
-    """The record of a plain element card, or None when the card needs the grammar."""
-    match = _CARD.fullmatch(card.text)
-    if match is None:
-        return None
-    head, body, number, mantissa, scale = match.groups()
-    count, cls, field, quantity = _KINDS[head[0]]
-    words = body.split()
-    if len(words) != count - 2:
-        return None
+def _value(number: str, mantissa: str, scale: str | None, quantity: str | None) -> float | None:
+    """The number's value, or None when it deserves a warning (a scale-factor trap, no normal size)."""
     if scale is None:
         value = float(number)
     else:
@@ -69,8 +66,58 @@ def fast_element(card: Card) -> ElementCard | None:
         value = float(mantissa + _SCALE[scale])
     if not (math.isfinite(value) and (abs(value) >= sys.float_info.min or not float(mantissa))):
         return None  # too large, too small (underflow) or subnormal: the grammar path says so
+    return value
+
+
+def _word_value(word: str, quantity: str | None) -> float | None:
+    match = _NUMBER.fullmatch(word)
+    return None if match is None else _value(*match.groups(), quantity)
+
+
+def _plain(body: str) -> bool:
+    """No word the grammar reads as a keyword of another card shape."""
     low = body.lower()
-    if "opamp" in low and "opamp" in low.split() or "params:" in low:
+    return not ("opamp" in low and "opamp" in low.split() or "params:" in low)
+
+
+def _source(card: Card) -> ElementCard | None:
+    """The record of ``V1 1 0 DC 0 AC 1 [phase]`` (each part optional, in that order), or None."""
+    if _SOURCE.fullmatch(card.text) is None or not _plain(card.text):
+        return None
+    head, n1, n2, *rest = card.text.split()
+    _, cls, _, quantity = _KINDS[head[0]]
+    fields = []
+    if rest and rest[0].lower() != "ac":
+        rest = rest[1:] if rest[0].lower() == "dc" else rest
+        dc = _word_value(rest[0], quantity) if rest else None
+        if dc is None:
+            return None
+        fields.append(("dc", dc))
+        rest = rest[1:]
+    if rest:
+        if rest[0].lower() != "ac" or len(rest) not in (2, 3):
+            return None
+        magnitude, phase = _word_value(rest[1], quantity), _word_value(rest[2], None) if len(rest) == 3 else 0.0
+        if magnitude is None or phase is None:
+            return None
+        fields += [("ac_magnitude", magnitude), ("ac_phase", phase)]
+    if not fields:
+        return None
+    return ElementCard(cls.kind, head, (n1, n2), tuple(fields), (), card[1:4])
+
+
+def fast_element(card: Card) -> ElementCard | None:
+    """The record of a plain element card, or None when the card needs the grammar."""
+    match = _CARD.fullmatch(card.text)
+    if match is None:
+        return _source(card)
+    head, body, number, mantissa, scale = match.groups()
+    count, cls, field, quantity = _KINDS[head[0]]
+    words = body.split()
+    if len(words) != count - 2:
+        return _source(card)
+    value = _value(number, mantissa, scale, quantity)
+    if value is None or not _plain(body):
         return None
     fields = ((field, value),)
     where = card[1:4]  # file, line, column

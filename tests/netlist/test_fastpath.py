@@ -33,6 +33,17 @@ def plain_card(draw):
     return " ".join(words)
 
 
+@st.composite
+def source_card(draw):
+    """``V1 n+ n- [[DC] value] [AC magnitude [phase]]`` and near misses: keywords as nodes, parts missing or extra."""
+    words = [draw(st.sampled_from(["V1", "vin", "I2", "iS"]))] + [draw(node) for _ in range(2)]
+    if draw(st.booleans()):
+        words += [draw(st.sampled_from(["DC", "dc", ""]))] + [draw(value)]
+    if draw(st.booleans()):
+        words += [draw(st.sampled_from(["AC", "ac", "Ac", "DC"]))] + [draw(value) for _ in range(draw(st.integers(0, 3)))]
+    return " ".join(word for word in words if word)
+
+
 def grammar_record(text):
     diagnostics = []
     try:
@@ -42,7 +53,7 @@ def grammar_record(text):
     return record, diagnostics
 
 
-@given(plain_card())
+@given(st.one_of(plain_card(), source_card()))
 def test_fast_path_agrees_with_the_grammar_whenever_it_answers(text):
     fast = fast_element(Card(text, "f.cir", 1, 1))
     if fast is not None:
@@ -53,11 +64,13 @@ def test_fast_path_agrees_with_the_grammar_whenever_it_answers(text):
 
 def test_fast_path_takes_the_common_cards():
     for text in ["R1 1 2 1k", "C1 a 0 10n", "L1 a b 1m", "V1 in 0 5", "I1 0 a 1m", "E1 o 0 a b 10",
-                 "G1 o 0 a b 1m", "F1 o 0 V1 2", "H1 o 0 V1 1k", "K1 L1 L2 0.9", "R2 dc ac 1"]:  # fmt: skip
+                 "G1 o 0 a b 1m", "F1 o 0 V1 2", "H1 o 0 V1 1k", "K1 L1 L2 0.9", "R2 dc ac 1", "V1 1 0 DC 5",
+                 "V1 1 0 DC 0 AC 1", "I1 0 a AC 1m -90", "V2 dc ac 2 ac 1"]:  # fmt: skip
         assert fast_element(Card(text, "f.cir", 1, 1)) == grammar_record(text)[0], text
 
 
 def test_fast_path_steps_aside_for_anything_with_a_warning_or_syntax():
-    for text in ["R1 1 2 10M", "C1 1 0 1F", "R1 1 2 4k7", "R1 1 2 {1k}", "C1 1 0 1u IC=1", "V1 1 0 DC 5",
+    for text in ["R1 1 2 10M", "C1 1 0 1F", "R1 1 2 4k7", "R1 1 2 {1k}", "C1 1 0 1u IC=1", "V1 1 0 AC",
+                 "V1 1 0 DC 0 AC 1 PULSE(0 1 0 1n 1n 1 2)", "V1 1 0 AC 1 DC 0", "V1 1 0 DC 1k7",
                  "E1 1 0 opamp 2 3", "R1 1 2 rval", "R1 1 2 1d3", "R1 1 2 1e999", "X1 a b s", "R1 1 2"]:  # fmt: skip
         assert fast_element(Card(text, "f.cir", 1, 1)) is None, text
