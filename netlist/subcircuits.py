@@ -99,10 +99,11 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
         if len(chain) > limits.max_subckt_depth:
             raise too_deep(chain)
         total = _Size(0, 0, len(level.params), 0)
-        for card in level.body:
-            if card.kind != "subckt":
-                total = total._replace(elements=total.elements + 1)
-                continue
+        calls = [(k, card) for k, card in enumerate(level.body) if card.kind == "subckt"]
+        plain = 0  # element cards (all but the calls) counted so far
+        for done, (k, card) in enumerate(calls):
+            total = total._replace(elements=total.elements + k - done - plain)
+            plain = k - done
             name = dict(card.fields)["subckt"]
             target = level.find(name)
             if target is None:
@@ -122,6 +123,7 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
             total = _Size(total.elements + inner.elements, total.instances + inner.instances,
                           total.params + inner.params, max(total.depth, inner.depth + 1))  # fmt: skip
             check(card, total, inner)
+        total = total._replace(elements=total.elements + len(level.body) - len(calls) - plain)
         sizes[id(level)] = total
         return total
 
