@@ -151,7 +151,9 @@ def _fill(A: sp.csr_array, algebraic: np.ndarray, label: np.ndarray, count: int)
     """For each algebraic block, (kept rows it couples to) x (kept columns it couples to): the entries its elimination may add."""
     n = A.shape[0]
     member = sp.csr_array((np.ones(algebraic.size), (label, algebraic)), shape=(count, n))
-    others = np.setdiff1d(np.arange(n), algebraic)
+    kept = np.ones(n, dtype=bool)
+    kept[algebraic] = False
+    others = np.flatnonzero(kept)
     touch = sp.csr_array(abs(A) > 0, dtype=float)
     into = sp.csr_array((member @ touch)[:, others])  # the kept columns its rows read
     out_of = sp.csr_array((member @ touch.T)[:, others])  # the kept rows that read it
