@@ -21,7 +21,13 @@ __all__ = [
 
 
 def compile_json(model) -> dict:
-    """``{"title", "states", "inputs", "outputs", "A", "B", "C", "D", "x0", "eliminated", ...}``."""
+    """``{"title", "states", "inputs", "outputs", "A", "B", "C", "D", "x0", "eliminated", ...}``.
+
+    Raises CircuitError for a model too large for dense JSON (``compiler.exporters.numbers``).
+    """
+    from compiler.exporters.numbers import check_dense_text
+
+    check_dense_text(model, "json")
     return model.to_json()
 
 

@@ -31,6 +31,7 @@ from .mat import model_mat
 from .matlab import descriptor_matlab, model_matlab
 from .modelica import model_modelica
 from .npz import model_npz
+from .numbers import check_dense_text
 from .spice import circuit_spice
 
 __all__ = ["EXPORTERS", "DESCRIPTOR_EXPORTERS", "export", "export_descriptor"]
@@ -61,6 +62,9 @@ EXPORTERS: dict[str, tuple[Callable, bool]] = {
     "spice": (_spice, False),
 }
 
+#: the formats that write every matrix entry as text (refused beyond ``numbers.DENSE_TEXT_LIMIT``)
+DENSE_TEXT = frozenset({"json", "latex", "modelica"})
+
 #: format name -> (exporter of a Descriptor, writes bytes)
 DESCRIPTOR_EXPORTERS: dict[str, tuple[Callable, bool]] = {
     "json": (_descriptor_json, False),
@@ -71,6 +75,8 @@ DESCRIPTOR_EXPORTERS: dict[str, tuple[Callable, bool]] = {
 def export(model, fmt: str):
     """``model`` (a ``StateSpace``) in format ``fmt``: a str, or bytes for binary formats."""
     function, _ = EXPORTERS[fmt]
+    if fmt in DENSE_TEXT:
+        check_dense_text(model, fmt)
     return function(model)
 
 

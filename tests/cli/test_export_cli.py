@@ -136,3 +136,17 @@ def test_every_sample_exports_in_every_format(tmp_path, capsys, path):
     assert np.array_equal(np.array(data["A"], dtype=float).reshape(model.A.shape), model.dense()[0])
     archive = np.load(tmp_path / "model.npz", allow_pickle=False)
     assert np.array_equal(archive["A"], model.dense()[0]) and tuple(archive["outputs"]) == model.outputs
+
+
+@pytest.mark.parametrize("fmt", ["json", "latex", "modelica"])
+def test_a_model_too_large_for_dense_text_is_refused_with_the_sparse_formats_named(capsys, monkeypatch, fmt):
+    import compiler.exporters.numbers as numbers
+
+    monkeypatch.setattr(numbers, "DENSE_TEXT_LIMIT", 9)  # (states + outputs) * (states + inputs) = 3 * 3 with v(out)
+    status, out, err = run(capsys, "compile", SALLEN_KEY, "--format", fmt, "--output", "v(out)")
+    assert status == 0 and out
+    status, out, err = run(capsys, "compile", SALLEN_KEY, "--format", fmt, "--output", "v(out)", "--output", "v(a)")
+    assert status == 1 and out == ""
+    assert err.startswith(f"{SALLEN_KEY}:1:1: error: the model has 2 states") and "--format npz" in err
+    status, out, err = run(capsys, "compile", SALLEN_KEY, "--format", "npz", "-o", "/dev/null")
+    assert status == 0
