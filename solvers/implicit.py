@@ -1,30 +1,34 @@
-"""TR-BDF2 integration of a sparse pencil E x' = A x + B u with local error control.
+"""ESDIRK integration of a sparse pencil E x' = A x + B u with local error control.
 
-A step of length h is a trapezoidal stage to t + gamma h followed by a
-BDF2 stage to t + h (gamma = 2 - sqrt 2). Both stages solve with the same
-matrix E - d h A (d = gamma / 2), factored once for every step of that
-length; g = E x' = A x + B u is carried between stages, so a step costs
-three solves (two stages and the error estimate) and no product with A.
-The method is second order and L-stable: modes far faster than the step
-are damped, not carried along with a wrong phase as the plain trapezoidal
-rule does, and the BDF2 stage makes the algebraic unknowns consistent at
-every step. After an input jump the first step is backward Euler.
+The method is ESDIRK4(3)6L[2]SA of Kennedy and Carpenter: six stages, the
+first explicit (it reuses the last stage of the previous step), the other
+five implicit, each solving with the same matrix E - gamma h A (gamma =
+1/4), factored once for every step of that length. It is fourth order,
+L-stable and stiffly accurate: modes far faster than the step are damped,
+not carried along with a wrong phase as the trapezoidal rule does, and the
+last stage, which is the new solution, satisfies the algebraic equations.
+g = E x' = A x + B u is carried between stages, so a stage costs one solve
+and no product with A. After an input jump the first step is backward
+Euler. Against TR-BDF2 (second order, two solves a step) it takes 2.7 times
+fewer steps on a 20 000-section RLC ladder, with a third of the error on a
+30-section one (``bench/bench_tran.py``).
 
-The local error is C h (g_n / gamma - g_gamma / (gamma (1 - gamma)) +
-g_{n+1} / (1 - gamma)) with C = (-3 gamma^2 + 4 gamma - 2) / (12 (2 - gamma)),
-mapped back through (E - d h A)^-1 so that damped stiff modes do not count
-(Hosea & Shampine). Each unknown's error must stay within ``rtol`` of the
-largest |x| it has had, and never below 1e-3 of the largest of its kind
-(node voltages, branch currents) nor of its DC reference. Steps are
-L / 2^k for each stretch L between consecutive output points and input
-corners, so a handful of step lengths and factorizations serve a run.
+The local error is h sum_i (b_i - bhat_i) g_i with the embedded third-order
+weights bhat, mapped back through (E - gamma h A)^-1 so that damped stiff
+modes do not count (Hosea & Shampine). Each unknown's error must stay
+within ``rtol`` of the largest |x| it has had, and never below 1e-2 of the
+largest of its kind (node voltages, branch currents) nor of its DC
+reference. Steps are L / 2^k for each stretch L between consecutive output
+points and input corners, so a handful of step lengths and factorizations
+serve a run.
 
 References
 ----------
-R. E. Bank, W. M. Coughran, W. Fichtner, E. H. Grosse, D. J. Rose,
-R. K. Smith, "Transient simulation of silicon devices and circuits",
-IEEE Trans. CAD 4(4), 1985. M. E. Hosea, L. F. Shampine, "Analysis and
-implementation of TR-BDF2", Applied Numerical Mathematics 20, 1996.
+C. A. Kennedy, M. H. Carpenter, "Additive Runge-Kutta schemes for
+convection-diffusion-reaction equations", Applied Numerical Mathematics
+44, 2003 (the implicit part of ARK4(3)6L[2]SA). M. E. Hosea, L. F.
+Shampine, "Analysis and implementation of TR-BDF2", Applied Numerical
+Mathematics 20, 1996 (the filtered error estimate).
 """
 
 from __future__ import annotations
@@ -41,13 +45,28 @@ from .factor import Factorizations
 from .ordering import Ordered
 from .waveforms import SourceSignals
 
-__all__ = ["tr_bdf2"]
+__all__ = ["esdirk"]
 
-_GAMMA = 2.0 - math.sqrt(2.0)
-_D = _GAMMA / 2.0
-_C1 = 1.0 / (_GAMMA * (2.0 - _GAMMA))
-_C0 = (1.0 - _GAMMA) ** 2 / (_GAMMA * (2.0 - _GAMMA))
-_LTE = 2.0 * (-3.0 * _GAMMA**2 + 4.0 * _GAMMA - 2.0) / (12.0 * (2.0 - _GAMMA))
+#: ESDIRK4(3)6L[2]SA of Kennedy and Carpenter: stiffly accurate, L-stable, order 4, embedded order 3
+_A = np.array(
+    [
+        [0, 0, 0, 0, 0, 0],
+        [1 / 4, 1 / 4, 0, 0, 0, 0],
+        [8611 / 62500, -1743 / 31250, 1 / 4, 0, 0, 0],
+        [5012029 / 34652500, -654441 / 2922500, 174375 / 388108, 1 / 4, 0, 0],
+        [15267082809 / 155376265600, -71443401 / 120774400, 730878875 / 902184768, 2285395 / 8070912, 1 / 4, 0],
+        [82889 / 524892, 0, 15625 / 83664, 69875 / 102672, -2260 / 8211, 1 / 4],
+    ]
+)
+_EMBEDDED = np.array(
+    [4586570599 / 29645900160, 0, 178811875 / 945068544, 814220225 / 1159782912, -3700637 / 11593932, 61727 / 225920]
+)
+_ERROR = _A[-1] - _EMBEDDED
+_NODES = _A.sum(axis=1)
+_GAMMA = _A[1, 1]
+_STAGES = _A.shape[0]
+#: the embedded error is O(h^_ORDER)
+_ORDER = 4
 #: levels of halving below a stretch before the step is declared too small
 _MAX_LEVEL = 40
 #: the error estimate may be this fraction of the tolerance after a step is resized
@@ -67,19 +86,19 @@ class _Point:
 
 
 class _Rules:
-    """TR-BDF2 and backward Euler steps of one pencil."""
+    """ESDIRK steps and backward Euler steps of one pencil."""
 
     def __init__(self, pencil: Ordered, B: sp.csr_array, *, derivatives: bool):
         self.factors = Factorizations(pencil)
         rows = np.flatnonzero(np.diff(sp.csr_array(B).indptr))
         self._rows, self._B = rows, sp.csr_array(B)[rows].toarray()
         E = pencil.E.tocoo()
-        self._e = pencil.E.diagonal() if np.all(E.row == E.col) else None
+        self.diagonal = pencil.E.diagonal() if np.all(E.row == E.col) else None
         self._E = pencil.E
         self.derivatives = derivatives
 
     def charge(self, x: np.ndarray) -> np.ndarray:
-        return self._e * x if self._e is not None else self._E @ x
+        return self.diagonal * x if self.diagonal is not None else self._E @ x
 
     def inject(self, v: np.ndarray, scale: float, u: np.ndarray) -> np.ndarray:
         """v += scale B u, in place."""
@@ -97,38 +116,50 @@ class _Rules:
                 "some node has no path for current at all; add a leak resistor to ground",
             ) from None
 
-    def tr_bdf2(self, p: _Point, h: float, u_mid: np.ndarray, u_new: np.ndarray):
-        """One step, its local error estimate in charge units, and the solver that maps it to x units."""
-        dh = _D * h
-        solve = self.solver(dh)
-        rhs = p.g * dh
-        rhs += p.q
-        x_mid = solve(self.inject(rhs, dh, u_mid))
-        q_mid = self.charge(x_mid)
-        g_mid = q_mid - p.q
-        g_mid *= 1.0 / dh
-        g_mid -= p.g
-        w = q_mid * _C1
-        w -= _C0 * p.q
-        x = solve(self.inject(w.copy(), dh, u_new))
-        q = self.charge(x)
-        g = q - w
-        g *= 1.0 / dh
-        estimate = p.g * (_LTE * h / _GAMMA)
-        estimate -= g_mid * (_LTE * h / (_GAMMA * (1.0 - _GAMMA)))
-        estimate += g * (_LTE * h / (1.0 - _GAMMA))
-        xdot = (x - _C1 * x_mid + _C0 * p.x) / dh if self.derivatives else p.xdot
-        return _Point(x, q, g, xdot), estimate, solve
+    def step(self, p: _Point, h: float, inputs: list[np.ndarray]):
+        """One step, its local error estimate in charge units, and the solver that maps it to x units.
+
+        ``inputs`` holds u at t + c_i h for the stages i >= 1.
+        """
+        gh = _GAMMA * h
+        solve = self.solver(gh)
+        G = np.empty((_STAGES, p.x.size))
+        G[0] = p.g
+        X = np.empty_like(G) if self.derivatives else None
+        for i in range(1, _STAGES):
+            rhs = (h * _A[i, :i]) @ G[:i]
+            rhs += p.q
+            self.inject(rhs, gh, inputs[i - 1])
+            x = solve(rhs)
+            q = self.charge(x)
+            g = G[i]
+            np.subtract(q, rhs, out=g)
+            g *= 1.0 / gh
+            self.inject(g, 1.0, inputs[i - 1])
+            if X is not None:
+                X[i] = x
+        estimate = (h * _ERROR) @ G
+        xdot = self._derivative(p, h, X) if X is not None else p.xdot
+        return _Point(x, q, G[-1].copy(), xdot), estimate, solve
+
+    @staticmethod
+    def _derivative(p: _Point, h: float, X: np.ndarray) -> np.ndarray:
+        """x' at the step's end from the stage values: K_i = (X_i - x - h sum_j a_ij K_j) / (gamma h)."""
+        K = np.empty_like(X)
+        K[0] = p.xdot
+        for i in range(1, _STAGES):
+            K[i] = (X[i] - p.x - h * (_A[i, :i] @ K[:i])) / (_GAMMA * h)
+        return K[-1]
 
     def error_ratio(self, estimate: np.ndarray, solve, tolerance: "_Tolerance") -> float:
-        """The error over its tolerance, filtered through (E - d h A)^-1 (Hosea and Shampine).
+        """The error over its tolerance, filtered through (E - gamma h A)^-1 (Hosea and Shampine).
 
         With E diagonal the unfiltered estimate, weighed by E, bounds the filtered
-        one (|1 / (1 - d h lambda)| <= 1 for a stable mode), so a step it accepts
-        needs no third solve.
+        one (|1 / (1 - gamma h lambda)| <= 1 for a stable mode), so a step it accepts
+        needs no extra solve.
         """
-        if self._e is not None:
-            screened = tolerance.ratio(estimate, weight=np.abs(self._e))
+        if self.diagonal is not None:
+            screened = tolerance.ratio(estimate, weighted=True)
             if screened <= 1.0:
                 return screened
         return tolerance.ratio(solve(estimate))
@@ -140,37 +171,44 @@ class _Rules:
 
 
 class _Tolerance:
-    """Per-unknown error tolerances: rtol times each unknown's scale (see the module docstring)."""
+    """Per-unknown error tolerances: rtol times each unknown's scale (see the module docstring).
 
-    def __init__(self, x0: np.ndarray, reference: np.ndarray, kinds: np.ndarray, rtol: float):
+    ``weight``, when given, is the diagonal of E: :meth:`ratio` with ``weighted``
+    measures an error in charge units against the tolerances times |E|.
+    """
+
+    def __init__(self, x0: np.ndarray, reference: np.ndarray, kinds: np.ndarray, rtol: float, *, weight=None):
         self.rtol = rtol
         self.scale = np.maximum(np.abs(x0), 1e-3 * np.abs(reference))
-        self.kinds = kinds
-        self.groups = [np.flatnonzero(kinds == kind) for kind in (0, 1)]
+        self.voltages = kinds == 0
+        self.groups = [np.flatnonzero(self.voltages), np.flatnonzero(~self.voltages)]
         self.floor = np.array([_FULL_SCALE * np.abs(reference[rows]).max(initial=0.0) for rows in self.groups])
+        self.weight = None if weight is None else np.abs(weight)
         self.update(x0)
 
     def update(self, x: np.ndarray) -> None:
         np.maximum(self.scale, np.abs(x), out=self.scale)
         for kind, rows in enumerate(self.groups):
-            if rows.size:
-                self.floor[kind] = max(self.floor[kind], _FULL_SCALE * self.scale[rows].max())
+            self.floor[kind] = max(self.floor[kind], _FULL_SCALE * self.scale[rows].max(initial=0.0))
+        tolerance = np.maximum(self.scale, np.where(self.voltages, self.floor[0], self.floor[1]))
+        tolerance *= self.rtol
+        tolerance += 1e-300
+        self.inverse = 1.0 / tolerance
+        if self.weight is not None:  # rows without charge have no charge error
+            self.weighted = np.divide(self.inverse, self.weight, out=np.zeros_like(tolerance), where=self.weight > 0)
 
-    def ratio(self, error: np.ndarray, *, weight: np.ndarray | None = None) -> float:
-        """The largest |error| over its tolerance (each tolerance times ``weight``, when given)."""
+    def ratio(self, error: np.ndarray, *, weighted: bool = False) -> float:
+        """The largest |error| over its tolerance."""
         if error.size == 0:
             return 0.0
-        tolerance = self.rtol * np.maximum(self.scale, self.floor[self.kinds])
-        if weight is not None:
-            tolerance *= weight
-        return float(np.max(np.abs(error) / (tolerance + 1e-300)))
+        return float(np.max(np.abs(error) * (self.weighted if weighted else self.inverse)))
 
 
 def _resize(ratio: float) -> int:
     """How many halvings (> 0) or doublings (< 0, at most one) a step of this error ratio wants."""
     if ratio > 1.0:
-        return max(1, math.ceil(math.log2((ratio / _SAFETY) ** (1 / 3))))
-    return -1 if _SAFETY * max(ratio, 1e-12) ** (-1 / 3) >= 2.0 else 0
+        return max(1, math.ceil(math.log2((ratio / _SAFETY) ** (1 / _ORDER))))
+    return -1 if _SAFETY * max(ratio, 1e-12) ** (-1 / _ORDER) >= 2.0 else 0
 
 
 def _alignment(position: int) -> int:
@@ -178,7 +216,7 @@ def _alignment(position: int) -> int:
     return 0 if position == 0 else _MAX_LEVEL - (position & -position).bit_length() + 1
 
 
-def tr_bdf2(
+def esdirk(
     pencil: Ordered,
     B: sp.csr_array,
     outputs: tuple[sp.csr_array, sp.csr_array, sp.csr_array],
@@ -220,7 +258,7 @@ def tr_bdf2(
     x = np.asarray(x0, dtype=float).copy()
     u_end = signals.values(times[:1])[:, 0]
     point = _Point(x, rules.charge(x), pencil.A @ x + B @ u_end, np.zeros_like(x))
-    tolerance = _Tolerance(x, reference, kinds, rtol)
+    tolerance = _Tolerance(x, reference, kinds, rtol, weight=rules.diagonal)
     restart = not consistent
     Y = np.empty((C.shape[0], reported.size))
     column = 0
@@ -256,7 +294,8 @@ def tr_bdf2(
             if restart:
                 new, restart = rules.euler(point, h, u_new), False
             else:
-                new, estimate, solve = rules.tr_bdf2(point, h, inputs_at(t + _GAMMA * h, False), u_new)
+                stages = [inputs_at(t + c * h, k == _STAGES - 2 and end == total) for k, c in enumerate(_NODES[1:])]
+                new, estimate, solve = rules.step(point, h, stages)
                 change = _resize(rules.error_ratio(estimate, solve, tolerance))
                 if change > 0:
                     level = step_level + change

@@ -1,4 +1,4 @@
-"""Transient analysis (``.tran``): exact holds for state-space models, TR-BDF2 for sparse pencils."""
+"""Transient analysis (``.tran``): exact holds for state-space models, an L-stable ESDIRK for sparse pencils."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ from collections.abc import Mapping
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from scipy.linalg import lapack
 
 from compiler.descriptor import Descriptor
 from netlist.diagnostics import CircuitError
@@ -15,14 +16,14 @@ from netlist.elements import VoltageSource
 from .condense import condense
 from .dc import dc_solve
 from .hold import HoldMatrices, propagate
-from .implicit import tr_bdf2
+from .implicit import esdirk
 from .ordering import permuted, toward
 from .timegrid import output_grid, stops
 from .waveforms import SourceSignals
 
 __all__ = ["transient", "simulate", "shift_matrix"]
 
-#: a dense A with a larger condition number has no usable DC operating point
+#: a dense A with a larger condition number (1-norm estimate) has no usable DC operating point
 _SINGULAR = 1e14
 
 
@@ -35,7 +36,7 @@ def transient(
     tmax: float | None = None,
     uic: bool = False,
     node_ic: Mapping[str, float] | None = None,
-    rtol: float = 1e-4,
+    rtol: float = 3e-5,
 ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """The time response of every output of a model, on the ``tstep`` grid.
 
@@ -46,14 +47,15 @@ def transient(
         over every interval between breakpoints for DC, PULSE and PWL inputs,
         a cubic Hermite hold on sub-intervals that follow SIN and EXP inputs
         to 1e-9 of their amplitude. A descriptor (or a sparse state-space
-        model) is integrated by TR-BDF2 with local error control
-        (``solvers.implicit``): with the default ``rtol`` its error on a
-        10-section RLC ladder (Q ~ 300) is 4e-4 to 1.4e-3 of full scale for
-        PULSE, SIN and PWL inputs (``tests/solvers/test_transient.py``
-        holds it to 2e-3).
+        model) is integrated by a fourth-order ESDIRK with local error
+        control (``solvers.implicit``): with the default ``rtol`` its error
+        on a 10-section RLC ladder (Q ~ 300) is 8e-4 to 1.3e-3 of full scale
+        for PULSE, SIN and PWL inputs (``tests/solvers/test_transient.py``
+        holds it to 2e-3), and 5e-4 on a 30-section ladder against a tight
+        ngspice run (``bench/bench_tran.py``).
     tstep, tstop, tstart : the output grid [s] (see ``solvers.timegrid.output_grid``:
         tstart, tstart + tstep, ..., and tstop); the integration starts at t = 0
-    tmax : largest internal step of TR-BDF2 [s]; default
+    tmax : largest internal step of the ESDIRK [s]; default
         min(tstep, (tstop - tstart) / 50), as ngspice. The exact hold has no
         step error and ignores it.
     uic : start from the model's initial state (``IC=``/``.ic``, the
@@ -65,7 +67,7 @@ def transient(
         effect on the states is already in ``x0``). Default: the ``.ic``
         lines of the circuit a StateSpace was compiled from (a descriptor
         carries none).
-    rtol : local error tolerance of TR-BDF2, relative to each unknown's
+    rtol : local error tolerance of the ESDIRK, relative to each unknown's
         largest magnitude
 
     Returns
@@ -146,7 +148,9 @@ def _state_space_dc(model, u0: np.ndarray, node_ic) -> np.ndarray:
     A, B, _, _ = model.dense()
     if A.size == 0:
         return np.zeros(0)
-    if node_ic or np.linalg.cond(A) > _SINGULAR:
+    lu, pivots, info = lapack.dgetrf(A)
+    rcond = lapack.dgecon(lu, np.abs(A).sum(axis=0).max(), norm="1")[0] if info == 0 else 0.0
+    if node_ic or not rcond * _SINGULAR > 1.0:
         if model.descriptor is None or model.state_map is None:
             raise CircuitError.at(
                 None,
@@ -155,7 +159,7 @@ def _state_space_dc(model, u0: np.ndarray, node_ic) -> np.ndarray:
             )
         x = dc_solve(model.descriptor, u0, held=_held(model.descriptor, node_ic))
         return model.state_map @ x - shift_matrix(model) @ u0
-    return np.linalg.solve(A, -(B @ u0))
+    return lapack.dgetrs(lu, pivots, -(B @ u0))[0]
 
 
 def _pencil_of(model) -> Descriptor:
@@ -216,7 +220,7 @@ def _stepped(desc, signals, x0, grid, *, tmax, consistent, rtol) -> list[np.ndar
     times, reported = stops(grid, signals.corners(grid[-1]))
     kinds = np.array([0 if reduced.names[i].lower().startswith("v(") else 1 for i in order])
     B = sp.csr_array(reduced.B[order])
-    Y = tr_bdf2(
+    Y = esdirk(
         pencil,
         B,
         (sp.csr_array(reduced.C[:, order]), sp.csr_array(reduced.F[:, order]), sp.csr_array(reduced.D)),

@@ -1,4 +1,4 @@
-"""Transient responses against closed forms: the exact hold, TR-BDF2, grids, initial states."""
+"""Transient responses against closed forms: the exact hold, the ESDIRK stepper, grids, initial states."""
 
 import math
 
@@ -107,7 +107,7 @@ def test_tstart_drops_the_early_points_but_integrates_from_zero():
     [Pulse(0, 1, 1e-6, 1e-6, 1e-6, 5e-6, 20e-6), Sine(0, 1, 2e5), PiecewiseLinear((0, 2e-6, 6e-6), (0, 1, -0.5))],
     ids=["pulse", "sine", "pwl"],
 )
-def test_tr_bdf2_on_a_ten_section_ladder_is_within_2e_3_of_full_scale_of_the_exact_hold(waveform):
+def test_esdirk_on_a_ten_section_ladder_is_within_2e_3_of_full_scale_of_the_exact_hold(waveform):
     net = rlc_ladder(10, waveform=waveform)
     desc = net.descriptor(["v(n10)", "v(n3)"])
     model = netc_free_state_space(desc)
@@ -155,7 +155,7 @@ def test_floating_nodes_stop_the_initial_operating_point_with_their_names():
     ],
     ids=["coupled-inductors", "mesh"],
 )
-def test_tr_bdf2_on_general_pencils_agrees_with_the_exact_hold(netlist):
+def test_esdirk_on_general_pencils_agrees_with_the_exact_hold(netlist):
     from compiler import build_descriptor
 
     circuit = netc.parse(netlist)
@@ -164,6 +164,27 @@ def test_tr_bdf2_on_general_pencils_agrees_with_the_exact_hold(netlist):
     t, stepped = transient(build_descriptor(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
     for name in outputs:
         assert np.abs(stepped[name] - exact[name]).max() <= 2e-3 * np.abs(exact[name]).max(), name
+
+
+def test_the_esdirk_tableau_meets_the_order_conditions():
+    # Butcher's conditions: order 4 for the weights b (the last row of A: stiffly accurate), 3 for bhat
+    from solvers.implicit import _A, _EMBEDDED, _NODES
+
+    c = _NODES
+    Ac = _A @ c
+    conditions = [
+        (lambda b: b.sum(), 1), (lambda b: b @ c, 1 / 2), (lambda b: b @ c**2, 1 / 3), (lambda b: b @ Ac, 1 / 6),
+        (lambda b: b @ c**3, 1 / 4), (lambda b: b @ (c * Ac), 1 / 8), (lambda b: b @ (_A @ c**2), 1 / 12),
+        (lambda b: b @ (_A @ Ac), 1 / 24),
+    ]
+    for condition, value in conditions:
+        assert condition(_A[-1]) == pytest.approx(value, abs=1e-14)
+    for condition, value in conditions[:4]:
+        assert condition(_EMBEDDED) == pytest.approx(value, abs=1e-14)
+    assert _EMBEDDED @ c**3 != pytest.approx(1 / 4)  # a genuinely lower order: the difference estimates the error
+    np.testing.assert_allclose(Ac, c**2 / 2, atol=1e-14)  # stage order 2: every stage is second order
+    z = -1e8  # L-stable: R(z) = 1 + z b (I - z A)^-1 1 -> 0
+    assert abs(1 + z * _A[-1] @ np.linalg.solve(np.eye(6) - z * _A, np.ones(6))) < 1e-6
 
 
 def test_the_factorization_backends_agree():
