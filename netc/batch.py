@@ -36,6 +36,7 @@ import os
 import re
 import signal
 import tempfile
+import threading
 import time
 from collections.abc import Callable, Iterable, Sequence
 
@@ -67,6 +68,7 @@ _GLOB = re.compile(r"[*?[]")
 _INCLUDE = re.compile(r"""^[ \t]*\.(?:include|inc|lib)[ \t]+(?:"([^"]+)"|'([^']+)'|(\S+))""", re.IGNORECASE | re.MULTILINE)
 _TEMPORARY = re.compile(r"^\..+\.json\.[A-Za-z0-9_]+\.tmp$")
 _MAX_INCLUDES = 1000
+_UMASK_LOCK = threading.Lock()
 
 
 class BatchError(Exception):
@@ -376,8 +378,10 @@ def _write_result(path: str, text: str) -> None:
 
 
 def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
+    """The process's umask; reading it means setting it, so writer threads take turns."""
+    with _UMASK_LOCK:
+        mask = os.umask(0o022)
+        os.umask(mask)
     return mask
 
 
