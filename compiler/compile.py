@@ -85,7 +85,8 @@ def reduce_circuit(
     then ``tf`` of one circuit with the same arguments reduce it once. Callers
     must not modify the arrays of the result.
     """
-    key = (None if outputs is None else tuple(outputs), method, dense_limit)
+    outputs = None if outputs is None else tuple(outputs)
+    key = (outputs, method, dense_limit)
     last = vars(circuit).get(_LAST_REDUCTION)
     if last is not None and last[0] == key:
         return last[1]
