@@ -18,6 +18,8 @@ with a pivoting factorization.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .ordering import Banded
@@ -129,9 +131,10 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
     n, F = band.size, s.size
     (sub_E, diag_E, sup_E), (sub_A, diag_A, sup_A) = band.E, band.A
     sizes = np.stack([np.abs(band.E).sum(axis=0), np.abs(band.A).sum(axis=0)])
-    kinds, kind = np.unique(np.stack([diag_E, diag_A, *sizes]), axis=1, return_inverse=True)
-    kind = kind.ravel()
-    shared = kinds.shape[1] <= _SHARED
+    seen: dict[tuple, int] = {}  # (d_k's E and A, the row's sizes) -> its kind
+    kind = np.array([seen.setdefault(key, len(seen)) for key in zip(diag_E.tolist(), diag_A.tolist(), *sizes.tolist())])
+    kinds = np.array(list(seen)).T
+    shared = len(seen) <= _SHARED
     if shared:
         d_all, limit_all = _entries(kinds[0], kinds[1], s), _limits(kinds[2], kinds[3], s, cancellation)
     real = not (sub_E[1:].any() or sup_E[:-1].any())
@@ -155,13 +158,16 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
         else:
             l = _entries(sub_E[rows], sub_A[rows], s)
             lu, minus_l = l * _entries(sup_E[rows - 1], sup_A[rows - 1], s), -l
+        gain = math.prod(minus_l) if real and not any(terms[k0:k1]) else 0.0
+        once = 1e-250 < abs(gain) < 1e250  # z's factors -l_k are numbers: their product, applied once
         for j, k in enumerate(rows.tolist()):
             multiply(d[which[j]], theta[j + 1], out=theta[j + 2])
             multiply(theta[j], lu[j], out=product)
             subtract(theta[j + 2], product, out=theta[j + 2])
-            z *= minus_l[j]
-            if terms[k] != 0:
-                z += terms[k] * theta[j + 1]
+            if not once:
+                z *= minus_l[j]
+                if terms[k] != 0:
+                    z += terms[k] * theta[j + 1]
         m = rows.size
         parts = np.abs(theta[: m + 2].view(np.float64))
         largest = np.maximum(parts[:, 0::2], parts[:, 1::2])  # |theta| within sqrt 2
@@ -170,7 +176,7 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
         suspect |= (largest[1 : m + 1] <= limit).any(axis=0)
         suspect |= ~(largest[m + 1] > _TINY)
         theta[:2] = theta[m : m + 2] / largest[m + 1]
-        z /= largest[m + 1]
+        z *= (gain if once else 1.0) / largest[m + 1]
     window = np.empty((2, 2, F), dtype=complex)
     with np.errstate(divide="ignore", invalid="ignore"):
         window[0, 0] = theta[1] / theta[0]
