@@ -6,18 +6,21 @@ Prints times, accuracies and ratios; asserts nothing. Run:
     python bench/bench_tran.py --quick    # 2 000 sections, 50 stages
 
 Targets (issue 5), whole process, median of ``--repeat`` runs, 1000 output
-points: the RLC ladder (netc's sparse TR-BDF2 path) >= 5x faster than
+points: the RLC ladder (netc's sparse ESDIRK path) >= 5x faster than
 ngspice; the Sallen-Key cascade (a compiled state-space model of two
 states a stage, integrated exactly) >= 20x faster. Accuracy: the same
-TR-BDF2 settings on a 30-section ladder, and the exact path on a 20-stage
+ESDIRK settings on a 30-section ladder, and the exact path on a 20-stage
 cascade, against tight ngspice runs (reltol 1e-6, steps <= tstep/1000),
 as a fraction of full scale (target 2e-3). ngspice runs with its default
-options, keeping only the output vector (``.save``).
+options, keeping only the output vector (``.save``). The load average is
+printed beside the times: other work on the machine slows both programs,
+not always alike.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import tempfile
 from pathlib import Path
@@ -43,7 +46,8 @@ def speed(name: str, text: str, output: str, tran: tuple[float, float], repeat: 
     seconds, peak = netc_run(arguments, repeat=repeat)
     analysis = [f".tran {tstep!r} {tstop!r}", f".save {output}"]
     reference = ngspice.timed(path, analysis, repeat=repeat) if ngspice.available() else float("nan")
-    print(f"  {name:28s} {seconds:8.2f}s {peak:9.0f} {reference:9.2f}s {reference / seconds:8.2f}x")
+    load = " ".join(f"{v:.1f}" for v in os.getloadavg())
+    print(f"  {name:28s} {seconds:8.2f}s {peak:9.0f} {reference:9.2f}s {reference / seconds:8.2f}x   {load}")
 
 
 def accuracy(name: str, model, text: str, output: str, tran: tuple[float, float]) -> None:
@@ -68,7 +72,7 @@ def main() -> None:
 
     sections, stages = (2_000, 50) if args.quick else (20_000, 200)
     print(f"Transient, 1000 points, whole process, median of {args.repeat} (ratio = ngspice time / netc time)")
-    print(f"  {'circuit':28s} {'netc':>9s} {'peak MiB':>9s} {'ngspice':>10s} {'ratio':>9s}")
+    print(f"  {'circuit':28s} {'netc':>9s} {'peak MiB':>9s} {'ngspice':>10s} {'ratio':>9s}   load average (1, 5, 15 min)")
     with tempfile.TemporaryDirectory(prefix="netc-bench-") as folder:
         speed(f"RLC ladder x{sections}", rlc_ladder(sections), f"v(n{sections})", LADDER_TRAN, args.repeat, Path(folder))
         speed(
@@ -79,7 +83,7 @@ def main() -> None:
     print("Accuracy against tight ngspice runs")
     ladder = rlc_ladder(30)
     accuracy(
-        "RLC ladder x30, TR-BDF2 (the large-circuit path)",
+        "RLC ladder x30, ESDIRK (the large-circuit path)",
         build_descriptor(netc.parse(ladder), outputs=["v(n30)"]),
         ladder,
         "v(n30)",

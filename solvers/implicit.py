@@ -123,24 +123,23 @@ class _Rules:
         """
         gh = _GAMMA * h
         solve = self.solver(gh)
-        G = np.empty((_STAGES, p.x.size))
-        G[0] = p.g
-        X = np.empty_like(G) if self.derivatives else None
+        S = np.empty((_STAGES + 1, p.x.size))  # q, then g at each stage
+        S[0], S[1] = p.q, p.g
+        coefficients = np.concatenate([np.ones((_STAGES, 1)), h * _A], axis=1)
+        X = np.empty((_STAGES, p.x.size)) if self.derivatives else None
         for i in range(1, _STAGES):
-            rhs = (h * _A[i, :i]) @ G[:i]
-            rhs += p.q
+            rhs = coefficients[i, : i + 1] @ S[: i + 1]
             self.inject(rhs, gh, inputs[i - 1])
             x = solve(rhs)
-            q = self.charge(x)
-            g = G[i]
-            np.subtract(q, rhs, out=g)
+            g = S[i + 1]
+            np.subtract(self.charge(x), rhs, out=g)
             g *= 1.0 / gh
             self.inject(g, 1.0, inputs[i - 1])
             if X is not None:
                 X[i] = x
-        estimate = (h * _ERROR) @ G
+        estimate = (h * _ERROR) @ S[1:]
         xdot = self._derivative(p, h, X) if X is not None else p.xdot
-        return _Point(x, q, G[-1].copy(), xdot), estimate, solve
+        return _Point(x, self.charge(x), S[-1], xdot), estimate, solve
 
     @staticmethod
     def _derivative(p: _Point, h: float, X: np.ndarray) -> np.ndarray:
