@@ -53,10 +53,9 @@ def _padded(band: Banded, rhs: np.ndarray, total: int):
     return E, A, b
 
 
-def _entry(E: np.ndarray, A: np.ndarray, rows: np.ndarray, s: np.ndarray):
-    """s E - A at the given rows: (S, F) complex, or (S, 1) real when E has no entry there."""
-    e, a = E[rows], A[rows]
-    if not np.any(e):
+def _entry(e: np.ndarray, a: np.ndarray, s: np.ndarray):
+    """s e - a for one entry of each segment: (S, F) complex, or (S, 1) real when e is 0 in every segment."""
+    if not e.any():
         return -a[:, None]
     out = e[:, None] * s[None, :]
     out.real -= a[:, None]
@@ -96,30 +95,34 @@ def last_unknown(band: Banded, rhs: np.ndarray, s: np.ndarray, *, segments: int,
     (sub_E, diag_E, sup_E), (sub_A, diag_A, sup_A) = E, A
     first = np.arange(S) * (L + 1)  # each segment's first interior row
     rows = first.copy()
-    p = np.broadcast_to(_entry(diag_E, diag_A, rows, s), (S, F)).astype(complex)
+    p = np.broadcast_to(_entry(diag_E[rows], diag_A[rows], s), (S, F)).astype(complex)
     y = np.repeat(b[rows][:, None], F, axis=1)
     has_left = first > 0
-    f = np.broadcast_to(_entry(sub_E, sub_A, rows, s), (S, F)) * has_left[:, None]  # M[row, left separator]
-    g = np.broadcast_to(_entry(sup_E, sup_A, np.maximum(rows - 1, 0), s), (S, F)) * has_left[:, None]
+    f = np.broadcast_to(_entry(sub_E[rows], sub_A[rows], s), (S, F)) * has_left[:, None]  # M[row, left separator]
+    left = np.maximum(rows - 1, 0)
+    g = np.broadcast_to(_entry(sup_E[left], sup_A[left], s), (S, F)) * has_left[:, None]
     f, g = f.astype(complex), g.astype(complex)  # M[left separator, row]
     d_left = np.zeros((S, F), dtype=complex)
     y_left = np.zeros((S, F), dtype=complex)
-    ratio = np.empty((S, F), dtype=complex)
+    inverse, minus_l, ratio, term = (np.empty((S, F), dtype=complex) for _ in range(4))
+    # by interior row: [k] holds row k of every segment (sub, diag, sup of E, then of A, then b)
+    sub_e, diag_e, sup_e, sub_a, diag_a, sup_a, sources = (m.reshape(S, L + 1).T for m in (*E, *A, b))
     for k in range(L):
         if k % 8 == 0:
             watch(p, rows)
-        below = rows + 1
-        minus_l = -_entry(sub_E, sub_A, below, s) / p  # -M[r+1, r] / p
-        c = _entry(sup_E, sup_A, rows, s)  # M[r, r+1]
-        np.divide(g, p, out=ratio)  # M'[left, r] / p
-        d_left -= ratio * f
-        y_left -= ratio * y
+        np.divide(1.0, p, out=inverse)
+        np.multiply(inverse, _entry(-sub_e[k + 1], -sub_a[k + 1], s), out=minus_l)  # -M[r+1, r] / p
+        c = _entry(sup_e[k], sup_a[k], s)  # M[r, r+1]
+        np.multiply(g, inverse, out=ratio)  # M'[left, r] / p
+        d_left -= np.multiply(ratio, f, out=term)
+        y_left -= np.multiply(ratio, y, out=term)
         g = -ratio * c
         f *= minus_l
         y *= minus_l
-        y += b[below][:, None]
-        p = _entry(diag_E, diag_A, below, s) + minus_l * c
-        rows = below
+        if sources[k + 1].any():
+            y += sources[k + 1][:, None]
+        p = _entry(diag_e[k + 1], diag_a[k + 1], s) + np.multiply(minus_l, c, out=term)
+        rows = rows + 1
     watch(p, rows)
     # the separators: diagonal p (+ the next segment's correction), sub f, sup g of the next segment
     pivot, value = p[0], y[0]
