@@ -33,7 +33,7 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Element:
     """Base of every element: its name and where its card is."""
 
@@ -54,7 +54,7 @@ class Element:
         return getattr(self, self.value_field) if self.value_field else None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class _TwoTerminal(Element):
     n_pos: str
     n_neg: str
@@ -64,7 +64,7 @@ class _TwoTerminal(Element):
         return (self.n_pos, self.n_neg)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Resistor(_TwoTerminal):
     """``Rname n+ n- resistance`` [ohm]."""
 
@@ -73,7 +73,7 @@ class Resistor(_TwoTerminal):
     value_field: ClassVar[str] = "resistance"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Capacitor(_TwoTerminal):
     """``Cname n+ n- capacitance [IC=v0]`` [F]; ``ic`` is v(n+) - v(n-) at t = 0 [V]."""
 
@@ -83,7 +83,7 @@ class Capacitor(_TwoTerminal):
     value_field: ClassVar[str] = "capacitance"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Inductor(_TwoTerminal):
     """``Lname n+ n- inductance [IC=i0]`` [H]; ``ic`` is the current n+ -> n- at t = 0 [A]."""
 
@@ -93,7 +93,7 @@ class Inductor(_TwoTerminal):
     value_field: ClassVar[str] = "inductance"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class MutualInductance(Element):
     """``Kname L1 L2 k``: coupling factor k between two inductors, M = k sqrt(L1 L2)."""
 
@@ -108,7 +108,7 @@ class MutualInductance(Element):
         return ()
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class _Source(_TwoTerminal):
     dc: float = 0.0
     ac_magnitude: float = 0.0
@@ -117,7 +117,7 @@ class _Source(_TwoTerminal):
     value_field: ClassVar[str] = "dc"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class VoltageSource(_Source):
     """``Vname n+ n- [DC] v [AC mag [phase]] [PULSE(...)|SIN(...)|EXP(...)|PWL(...)]``.
 
@@ -128,7 +128,7 @@ class VoltageSource(_Source):
     kind: ClassVar[str] = "vsource"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class CurrentSource(_Source):
     """``Iname n+ n- [DC] i [AC mag [phase]] [waveform]``: pushes i [A] from n+ through itself to n-."""
 
@@ -138,7 +138,7 @@ class CurrentSource(_Source):
 IndependentSource = Union[VoltageSource, CurrentSource]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class VCVS(_TwoTerminal):
     """``Ename n+ n- nc+ nc- gain``: v(n+, n-) = gain * v(nc+, nc-)."""
 
@@ -153,7 +153,7 @@ class VCVS(_TwoTerminal):
         return (self.n_pos, self.n_neg, self.nc_pos, self.nc_neg)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class VCCS(_TwoTerminal):
     """``Gname n+ n- nc+ nc- gm``: current gm * v(nc+, nc-) [A] from n+ through G to n-."""
 
@@ -168,7 +168,7 @@ class VCCS(_TwoTerminal):
         return (self.n_pos, self.n_neg, self.nc_pos, self.nc_neg)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class CCCS(_TwoTerminal):
     """``Fname n+ n- vcontrol gain``: current gain * i(vcontrol) from n+ through F to n-."""
 
@@ -178,7 +178,7 @@ class CCCS(_TwoTerminal):
     value_field: ClassVar[str] = "gain"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class CCVS(_TwoTerminal):
     """``Hname n+ n- vcontrol r``: v(n+, n-) = r * i(vcontrol) [V]; r in ohm."""
 
@@ -188,7 +188,7 @@ class CCVS(_TwoTerminal):
     value_field: ClassVar[str] = "transresistance"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class OpAmp(_TwoTerminal):
     """``Ename out+ out- opamp in+ in- [A0]`` (netc extension).
 
@@ -207,7 +207,7 @@ class OpAmp(_TwoTerminal):
         return (self.n_pos, self.n_neg, self.in_pos, self.in_neg)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class SubcircuitCall(Element):
     """``Xname n1 n2 ... subckt [params: a=1 ...]``: an instance before flattening.
 
