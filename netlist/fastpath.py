@@ -125,4 +125,5 @@ def fast_element(card: Card) -> ElementCard | None:
         return ElementCard(cls.kind, head, (words[0], words[1]), fields, (("control", words[2]),), where)
     if cls is MutualInductance:
         return ElementCard(cls.kind, head, (), fields, (("inductor1", words[0]), ("inductor2", words[1])), where)
-    return ElementCard(cls.kind, head, tuple(words), fields, (), where)
+    # node names recur on several cards: one string each (less memory, and hashed once)
+    return ElementCard(cls.kind, head, tuple(map(sys.intern, words)), fields, (), where)
