@@ -17,6 +17,7 @@ from compiler.exporters.latex import model_latex
 from compiler.exporters.matlab import model_matlab
 from compiler.exporters.modelica import model_modelica
 from netc.cli import main
+from tests.cli.running import run
 
 ROOT = Path(__file__).resolve().parents[2]
 SAMPLES = ROOT / "samples"
@@ -34,11 +35,6 @@ X2 2 3 rc
 .print ac v(3) i(X2.R1)
 """
 
-
-def run(capsys, *argv):
-    status = main([str(a) for a in argv])
-    captured = capsys.readouterr()
-    return status, captured.out, captured.err
 
 
 def _model(path: Path):

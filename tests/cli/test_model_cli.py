@@ -1,6 +1,5 @@
 """The compile, tf and impedance commands keep DESIGN.md's contract: JSON shapes, exit codes, streams."""
 
-import io
 import json
 import subprocess
 import sys
@@ -9,17 +8,11 @@ from pathlib import Path
 import pytest
 
 from netc.cli import main
+from tests.cli.running import run
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 RLC = str(SAMPLES / "course_series_rlc_ic_vc.cir")
 
-
-def run(capsys, *argv, stdin=None, monkeypatch=None):
-    if stdin is not None:
-        monkeypatch.setattr(sys, "stdin", io.StringIO(stdin))
-    status = main(list(argv))
-    captured = capsys.readouterr()
-    return status, captured.out, captured.err
 
 
 def test_compile_json_has_the_fixed_keys_and_shapes(capsys):

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from netc.cli import main
+from tests.cli.running import run
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 RLC_VC = str(SAMPLES / "course_series_rlc_ic_vc.cir")
@@ -14,11 +15,6 @@ RLC_I = str(SAMPLES / "course_series_rlc_ic_current.cir")
 RRLC = str(SAMPLES / "s1_ex1_11_rrlc.cir")
 CANCELLATION = str(SAMPLES / "s1_ex1_11_rrlc_cancellation.cir")
 
-
-def run(capsys, *argv):
-    status = main(list(argv))
-    captured = capsys.readouterr()
-    return status, captured.out, captured.err
 
 
 def run_json(capsys, *argv):

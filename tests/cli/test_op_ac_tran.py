@@ -1,28 +1,20 @@
 """netc op, ac, tran and discretize keep DESIGN.md's contract: JSON shapes, exit codes, streams, values."""
 
-import io
 import json
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from netc.cli import main
+from tests.cli.running import run
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 RC = str(SAMPLES / "course_first_order_step_rc.cir")  # V1 1 0 ... PULSE, R1 1k, C1 1u: tau = 1 ms
 SALLEN_KEY = str(SAMPLES / "opamp_sallen_key_lowpass.cir")
 HIGHPASS = str(SAMPLES / "s0_ex6_1a_cr_highpass.cir")
 
-
-def run(capsys, *argv, stdin=None, monkeypatch=None):
-    if stdin is not None:
-        monkeypatch.setattr(sys, "stdin", io.StringIO(stdin))
-    status = main(list(argv))
-    captured = capsys.readouterr()
-    return status, captured.out, captured.err
 
 
 def test_op_json_is_a_flat_map_of_signals_with_spice_signs(capsys, monkeypatch):
