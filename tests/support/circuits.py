@@ -246,26 +246,9 @@ def _circuit(
     )
 
 
-def random_circuit(
-    rng: np.random.Generator | int,
-    *,
-    n_nodes: int,
-    kinds: Collection[str] = KINDS,
-    degenerate: Collection[str] = (),
-    perfect_coupling: bool = False,
-    pulse: bool = False,
-    extreme: bool = False,
-) -> str:
+def random_circuit(rng: np.random.Generator | int, **options) -> str:
     """The netlist text of :func:`generate` (same options); use :func:`generate` for the metadata."""
-    return generate(
-        rng,
-        n_nodes=n_nodes,
-        kinds=kinds,
-        degenerate=degenerate,
-        perfect_coupling=perfect_coupling,
-        pulse=pulse,
-        extreme=extreme,
-    ).text
+    return generate(rng, **options).text
 
 
 def circuits(
