@@ -54,7 +54,6 @@ __all__ = [
     "Part",
     "RandomCircuit",
     "generate",
-    "random_circuit",
     "topological_order",
     "circuits",
 ]
@@ -244,11 +243,6 @@ def _circuit(
         expected_order=None if perfect_coupling else topological_order(parts),
         poles=natural,
     )
-
-
-def random_circuit(rng: np.random.Generator | int, **options) -> str:
-    """The netlist text of :func:`generate` (same options); use :func:`generate` for the metadata."""
-    return generate(rng, **options).text
 
 
 def circuits(
