@@ -81,9 +81,10 @@ def reduce_circuit(
     op-amps in loops, perfect coupling; up to a few thousand unknowns) or
     ``"auto"``: sparse, falling back to dense up to ``dense_limit`` unknowns.
 
-    The circuit is immutable, so its last reduction is kept on it: ``compile``
-    then ``tf`` of one circuit with the same arguments reduce it once. Callers
-    must not modify the arrays of the result.
+    The circuit is immutable, so the last reduction of one with a dense model
+    (up to SPARSE_STATES states) is kept on it: ``compile`` then ``tf`` of one
+    circuit with the same arguments reduce it once. Callers must not modify
+    the arrays of the result.
     """
     outputs = None if outputs is None else tuple(outputs)
     key = (outputs, method, dense_limit)
@@ -91,7 +92,8 @@ def reduce_circuit(
     if last is not None and last[0] == key:
         return last[1]
     reduced = _reduce_circuit(circuit, outputs, method=method, dense_limit=dense_limit)
-    vars(circuit)[_LAST_REDUCTION] = (key, reduced)
+    if not sp.issparse(reduced.shifted.A):  # a large circuit's reduction is not worth its memory
+        vars(circuit)[_LAST_REDUCTION] = (key, reduced)
     return reduced
 
 
@@ -211,11 +213,10 @@ def _dense_model(model: ShiftedModel) -> ShiftedModel:
 
 
 def _storage(*matrices):
-    """Dense arrays for models of up to SPARSE_STATES states, sparse copies beyond (the reduction stays cached;
-    StateSpace copies dense arrays itself)."""
+    """Dense arrays for models of up to SPARSE_STATES states, sparse beyond."""
     n = matrices[0].shape[0]
     if n > SPARSE_STATES:
-        return tuple(sp.csr_array(m, copy=True) for m in matrices)
+        return tuple(sp.csr_array(m) for m in matrices)
     return tuple(m.toarray() if sp.issparse(m) else np.asarray(m) for m in matrices)
 
 
