@@ -87,10 +87,14 @@ def last_unknown(band: Banded, rhs: np.ndarray, s: np.ndarray, *, segments: int,
     magnitude = np.abs(s)
     worst = np.full(F, np.inf)
 
+    parts, size = np.empty((S, 2 * F)), np.empty((S, F))
+
     def watch(p: np.ndarray, rows: np.ndarray) -> None:
-        size = magnitude[None, :] * scale_E[rows, None] + scale_A[rows, None]
-        parts = np.abs(p.view(np.float64))
-        np.minimum(worst, (np.maximum(parts[:, 0::2], parts[:, 1::2]) / size).min(axis=0), out=worst)
+        np.multiply(magnitude[None, :], scale_E[rows, None], out=size)
+        np.add(size, scale_A[rows, None], out=size)
+        np.abs(p.view(np.float64), out=parts)
+        largest = np.maximum(parts[:, 0::2], parts[:, 1::2])
+        np.minimum(worst, np.divide(largest, size, out=largest).min(axis=0), out=worst)
 
     (sub_E, diag_E, sup_E), (sub_A, diag_A, sup_A) = E, A
     first = np.arange(S) * (L + 1)  # each segment's first interior row
@@ -108,8 +112,7 @@ def last_unknown(band: Banded, rhs: np.ndarray, s: np.ndarray, *, segments: int,
     # by interior row: [k] holds row k of every segment (sub, diag, sup of E, then of A, then b)
     sub_e, diag_e, sup_e, sub_a, diag_a, sup_a, sources = (m.reshape(S, L + 1).T for m in (*E, *A, b))
     for k in range(L):
-        if k % 8 == 0:
-            watch(p, rows)
+        watch(p, rows)
         np.divide(1.0, p, out=inverse)
         np.multiply(inverse, _entry(-sub_e[k + 1], -sub_a[k + 1], s), out=minus_l)  # -M[r+1, r] / p
         c = _entry(sup_e[k], sup_a[k], s)  # M[r, r+1]

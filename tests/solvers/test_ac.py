@@ -133,3 +133,18 @@ def test_the_chain_flags_a_frequency_whose_pivot_vanishes():
     s = np.array([0.5, 1 / np.sqrt(2), 2.0]) + 0j
     _, suspect = eliminate(Banded(E, A, 1), np.eye(n)[0].astype(complex), s, width=2)
     assert suspect.tolist() == [False, True, False]
+
+
+def test_the_segmented_chain_flags_a_pivot_that_vanishes_inside_a_segment():
+    from solvers.chain import last_unknown
+    from solvers.ordering import Banded
+
+    # 400 rows in 4 segments of 99 interior rows; rows 37, 38 alone read [[s, 1], [1, 2s]]: pivot 2s - 1/s = 0 at s = 1/sqrt(2)
+    n, r = 400, 37
+    E, A = np.zeros((3, n)), np.zeros((3, n))
+    A[1], A[0, 1:], A[2, :-1] = -3.0, -1.0, -1.0
+    E[1, r : r + 2], A[1, r : r + 2] = [1.0, 2.0], 0.0
+    A[0, r], A[2, r - 1] = 0.0, 0.0
+    s = np.array([0.5, 1 / np.sqrt(2), 2.0]) + 0j
+    _, suspect = last_unknown(Banded(E, A, 1), np.eye(n)[0].astype(complex), s, segments=4)
+    assert suspect.tolist() == [False, True, False]
