@@ -25,7 +25,6 @@ summary row's ``"failed"``). `run_batch` ties it together and writes
 from __future__ import annotations
 
 import collections
-import contextlib
 import csv
 import dataclasses
 import glob
@@ -466,10 +465,6 @@ class LocalPool:
         self._workers: list[_Worker] = []
 
     def __enter__(self) -> LocalPool:
-        if self._context.get_start_method() == "forkserver":
-            from multiprocessing import forkserver
-
-            forkserver.ensure_running()  # the server imports the pipeline while the caller prepares the work
         return self
 
     def __exit__(self, *exc_info) -> None:
@@ -712,20 +707,17 @@ def run_batch(
     tasks = discover(paths, out, sandbox=sandbox)
     os.makedirs(out, exist_ok=True)
     _remove_temporaries(out)
-    with contextlib.ExitStack() as stack:
-        # the workers import netc while this process fingerprints; results are synced to disk by threads
-        pool = None if scheduler else stack.enter_context(LocalPool(jobs or _cpus(), analyses))
-        writer = stack.enter_context(ThreadPoolExecutor(max_workers=4, thread_name_prefix="netc-batch-write"))
-        prints = {task.index: fingerprint(task.source) for task in tasks}
-        rows: dict[int, dict] = {}
-        if resume:
-            for task in tasks:
-                row = _reuse(task, out, analyses, prints[task.index], __version__)
-                if row is not None:
-                    rows[task.index] = row
-        reused = len(rows)
-        todo = [(task, prints[task.index]) for task in tasks if task.index not in rows]
-        bar = Progress(progress, len(todo))
+    prints = {task.index: fingerprint(task.source) for task in tasks}
+    rows: dict[int, dict] = {}
+    if resume:
+        for task in tasks:
+            row = _reuse(task, out, analyses, prints[task.index], __version__)
+            if row is not None:
+                rows[task.index] = row
+    reused = len(rows)
+    todo = [(task, prints[task.index]) for task in tasks if task.index not in rows]
+    bar = Progress(progress, len(todo))
+    with ThreadPoolExecutor(max_workers=4, thread_name_prefix="netc-batch-write") as writer:  # fsync off the main thread
         writes: collections.deque = collections.deque()
 
         def deliver(outcome: Outcome) -> None:
@@ -738,7 +730,8 @@ def run_batch(
         if todo and scheduler:
             run_on_dask(scheduler, todo, analyses, deliver)
         elif todo:
-            pool.run(todo, deliver)
+            with LocalPool(jobs or _cpus(), analyses) as pool:
+                pool.run(todo, deliver)
         for write in writes:
             write.result()
     bar.close()
