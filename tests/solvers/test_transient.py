@@ -166,6 +166,21 @@ def test_esdirk_on_general_pencils_agrees_with_the_exact_hold(netlist):
         assert np.abs(stepped[name] - exact[name]).max() <= 2e-3 * np.abs(exact[name]).max(), name
 
 
+def test_esdirk_capacitor_currents_read_through_x_prime_agree_with_the_exact_hold():
+    # i(C) = C v' is y = F x' on a descriptor: the derivative at each step's end comes from the stages
+    from compiler import build_descriptor
+
+    circuit = netc.parse(
+        "rc\nV1 1 0 PULSE(0 1 1u 1u 1u 20u 50u)\nR1 1 2 1k\nC1 2 0 1n\nR2 2 3 500\nC2 3 0 2n\n"
+        "R3 3 4 500\nC3 4 0 1n\nL1 4 5 1m\nR5 5 0 100\n"
+    )
+    outputs = ["i(C1)", "i(C3)", "v(2)"]
+    t, exact = transient(netc.compile(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
+    t, stepped = transient(build_descriptor(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
+    for name in outputs:
+        assert np.abs(stepped[name] - exact[name]).max() <= 2e-3 * np.abs(exact[name]).max(), name
+
+
 def test_the_esdirk_tableau_meets_the_order_conditions():
     # Butcher's conditions: order 4 for the weights b (the last row of A: stiffly accurate), 3 for bhat
     from solvers.implicit import _A, _EMBEDDED, _NODES
