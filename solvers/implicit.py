@@ -10,8 +10,8 @@ last stage, which is the new solution, satisfies the algebraic equations.
 g = E x' = A x + B u is carried between stages, so a stage costs one solve
 and no product with A. After an input jump the first step is backward
 Euler. Against TR-BDF2 (second order, two solves a step) it takes 2.7 times
-fewer steps on a 20 000-section RLC ladder, with a third of the error on a
-30-section one (``bench/bench_tran.py``).
+fewer steps on a 20 000-section RLC ladder (a tenth fewer solves), with a
+third of the error on a 30-section one (``bench/bench_tran.py``).
 
 The local error is h sum_i (b_i - bhat_i) g_i with the embedded third-order
 weights bhat, mapped back through (E - gamma h A)^-1 so that damped stiff
