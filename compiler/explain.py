@@ -12,8 +12,8 @@ sources, op-amps), and the reason names the states and inputs it follows.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
-import networkx as nx
 import numpy as np
 import scipy.sparse as sp
 
@@ -24,6 +24,9 @@ from .candidates import Candidates, state_name
 from .model import Elimination
 from .normal_tree import current_branches, voltage_branches
 
+if TYPE_CHECKING:
+    import networkx as nx
+
 __all__ = ["explain_eliminations"]
 
 
@@ -33,6 +36,8 @@ def _key(node: str) -> str:
 
 def _loop(graph: nx.MultiGraph, a: str, b: str) -> list[str] | None:
     """Element names on a path from a to b, or None when there is none."""
+    import networkx as nx
+
     a, b = _key(a), _key(b)
     if a == b:
         return []
@@ -49,6 +54,8 @@ def _cutset_finder(circuit: Circuit):
     Every other branch is contracted: what is left joins supernodes, and the
     branches at the inductor's smaller supernode end are a cutset.
     """
+    import networkx as nx
+
     current = {}
     merged = nx.Graph()
     for element in circuit.elements:
@@ -117,10 +124,16 @@ def explain_eliminations(
     J: Sequence[np.ndarray],
     input_names: Sequence[str],
 ) -> tuple[Elimination, ...]:
-    """One ``Elimination`` for every capacitor or inductor that is not a state, in netlist order."""
+    """One ``Elimination`` for every capacitor or inductor that is not a state, in netlist order.
+
+    networkx is imported only when something was eliminated: most circuits,
+    and large ladders, keep every candidate and need no graph.
+    """
     chosen = set(selected)
     if len(chosen) == len(candidates) and not candidates.zero_valued:
         return ()
+    import networkx as nx
+
     states = [state_name(candidates.elements[i]) for i in selected]
     voltage_graph = nx.MultiGraph()
     for i in selected:

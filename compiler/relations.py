@@ -12,10 +12,10 @@ dense reduction takes over.
 
 from __future__ import annotations
 
-import networkx as nx
+from typing import TYPE_CHECKING
+
 import numpy as np
 import scipy.sparse as sp
-from networkx.utils import UnionFind
 
 from netlist import elements as el
 from netlist.circuit import Circuit
@@ -24,6 +24,10 @@ from .candidates import Candidates
 from .normal_tree import voltage_branches
 from .triplets import csr
 from .unknowns import Unknowns
+
+if TYPE_CHECKING:
+    import networkx as nx
+    from networkx.utils import UnionFind
 
 __all__ = ["Unsupported", "topological_relations"]
 
@@ -34,6 +38,8 @@ class Unsupported(ValueError):
 
 def _loop_terms(graph: nx.Graph, element: el.Capacitor):
     """(kind, index, sign) terms of v(n+) - v(n-) along the forest path from n+ to n-."""
+    import networkx as nx
+
     a, b = element.n_pos.lower(), element.n_neg.lower()
     path = nx.shortest_path(graph, a, b)
     for u, v in zip(path, path[1:]):
@@ -48,6 +54,8 @@ def _loop_terms(graph: nx.Graph, element: el.Capacitor):
 
 def _cutset_terms(eliminated_graph: nx.Graph, links, merged: UnionFind, element: el.Inductor):
     """(kind, index, sign) terms giving i(element) from the links across its fundamental cutset."""
+    import networkx as nx
+
     a, b = merged[element.n_pos.lower()], merged[element.n_neg.lower()]
     forest = eliminated_graph.copy()
     forest.remove_edge(a, b)
@@ -78,8 +86,11 @@ def topological_relations(
         if isinstance(k, el.MutualInductance) and abs(k.coupling) >= 1.0:
             raise Unsupported(f"{k.name} couples perfectly (k = {k.coupling:g})")
     q, ns, m = len(candidates), int(keep.sum()), len(index.sources)
-    if ns == q:
+    if ns == q:  # every candidate is a state: no graph, so networkx is not even imported
         return csr(np.ones(q), np.arange(q), np.arange(q), (q, q)), csr([], [], [], (q, m))
+    import networkx as nx
+    from networkx.utils import UnionFind
+
     state_of = {i: s for s, i in enumerate(np.flatnonzero(keep))}
     graph = nx.Graph()
     for element in circuit.elements:
