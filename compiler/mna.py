@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from operator import attrgetter
 
 import numpy as np
 import scipy.sparse as sp
@@ -21,16 +22,29 @@ from .unknowns import Unknowns
 __all__ = ["build_descriptor", "assemble_mna", "assemble"]
 
 
-def _check_values(circuit: Circuit) -> None:
-    """Reject the values no linear model can hold (a zero resistance)."""
+def _check_values(index: Unknowns) -> None:
+    """Reject the values no linear model can hold (a zero resistance, a value that is not finite).
+
+    The values are tested as arrays, kind by kind; only when one fails is the
+    netlist scanned for the errors, in netlist order.
+    """
+    suspect = False
+    for kind in index.kinds:
+        if kind.value_field is not None:
+            # None (an ideal op-amp's gain) reads as nan, and the scan below lets it pass
+            values = np.array(list(map(attrgetter(kind.value_field), index.of(kind))), dtype=float)
+            suspect = suspect or not np.isfinite(values).all() or (kind is el.Resistor and not values.all())
+    if not suspect:
+        return
+    elements = index.circuit.elements
     problems = [
         error(e.span, f"{e.name} has zero resistance", f"use a 0 V voltage source for a short: V{e.name} {e.n_pos} {e.n_neg} 0")
-        for e in circuit.elements
+        for e in elements
         if isinstance(e, el.Resistor) and e.resistance == 0
     ]
     problems += [
         error(e.span, f"{e.name} has a non-finite value")
-        for e in circuit.elements
+        for e in elements
         if e.value is not None and not np.isfinite(e.value)
     ]
     if problems:
@@ -72,10 +86,10 @@ def build_descriptor(circuit: Circuit, outputs: Sequence[str | Signal] | None = 
 
 def assemble_mna(circuit: Circuit, outputs: Sequence[str | Signal] | None) -> tuple[Descriptor, Unknowns]:
     """The descriptor of ``circuit`` and the numbering of its unknowns."""
-    _check_values(circuit)
     index = Unknowns(circuit)
+    _check_values(index)
     signals = resolve_outputs(circuit, outputs)
-    stamp: Stamp = stamp_all(index, circuit.elements)
+    stamp: Stamp = stamp_all(index)
     n, m = index.size, len(index.sources)
     C, F, D = output_matrices(signals, index)
     descriptor = Descriptor(

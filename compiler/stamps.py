@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from operator import attrgetter
 
 import numpy as np
 
@@ -64,7 +65,7 @@ class Stamp:
 
 
 def _values(elements: Sequence[el.Element], attribute: str) -> np.ndarray:
-    return np.array([getattr(e, attribute) for e in elements], dtype=float)
+    return np.fromiter(map(attrgetter(attribute), elements), dtype=float, count=len(elements))
 
 
 def resistors(elements: Sequence[el.Resistor], index: Unknowns) -> Stamp:
@@ -203,12 +204,9 @@ STAMPS: dict[type, Callable[[Sequence, Unknowns], Stamp]] = {
 }
 
 
-def stamp_all(index: Unknowns, elements: Sequence[el.Element]) -> Stamp:
-    """The stamps of ``elements``, grouped by kind and dispatched through ``STAMPS``."""
-    groups: dict[type, list] = {}
-    for element in elements:
-        groups.setdefault(type(element), []).append(element)
+def stamp_all(index: Unknowns) -> Stamp:
+    """The stamps of the circuit's elements, grouped by kind and dispatched through ``STAMPS``."""
     total = Stamp()
-    for kind, group in groups.items():
-        total.extend(STAMPS[kind](group, index))
+    for kind in index.kinds:
+        total.extend(STAMPS[kind](index.of(kind), index))
     return total

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from operator import attrgetter
 
 import numpy as np
 
@@ -28,19 +29,37 @@ class Unknowns:
 
     def __init__(self, circuit: Circuit):
         self.circuit = circuit
+        self._positions: dict[type, list[int]] = {}  # element class -> positions in the netlist
+        for position, element in enumerate(circuit.elements):
+            self._positions.setdefault(type(element), []).append(position)
         self._node = {node.lower(): i for i, node in enumerate(circuit.nodes)}
         self._node.update({node: i for i, node in enumerate(circuit.nodes)})  # the circuit's own spelling
         self._node.update({GROUND: GROUND_INDEX, "gnd": GROUND_INDEX, "GND": GROUND_INDEX})
         n = len(circuit.nodes)
-        branch_elements = [e for e in circuit.elements if isinstance(e, BRANCH_KINDS)]
+        branch_elements = self.of(*BRANCH_KINDS)
         self._branch = {e.name.lower(): n + j for j, e in enumerate(branch_elements)}
-        self.sources: tuple[el.IndependentSource, ...] = tuple(
-            e for e in circuit.elements if isinstance(e, (el.VoltageSource, el.CurrentSource))
-        )
+        self.sources: tuple[el.IndependentSource, ...] = tuple(self.of(el.VoltageSource, el.CurrentSource))
         self._input = {e.name.lower(): j for j, e in enumerate(self.sources)}
         self.names: tuple[str, ...] = tuple(f"v({node})" for node in circuit.nodes) + tuple(
             f"i({e.name})" for e in branch_elements
         )
+
+    @property
+    def kinds(self) -> tuple[type, ...]:
+        """The element classes of the circuit, in the order they first appear."""
+        return tuple(self._positions)
+
+    def of(self, *kinds: type) -> list[el.Element]:
+        """The circuit's elements of the given (concrete) classes, in netlist order.
+
+        Found from one pass over the netlist, grouped by class: for a large
+        circuit a scan with ``isinstance`` per element and per question costs more
+        than the rest of the assembly.
+        """
+        groups = [self._positions[kind] for kind in kinds if kind in self._positions]
+        positions = groups[0] if len(groups) == 1 else sorted(p for group in groups for p in group)
+        elements = self.circuit.elements
+        return [elements[p] for p in positions]
 
     @property
     def size(self) -> int:
@@ -71,15 +90,15 @@ class Unknowns:
 
     def nodes(self, elements: Sequence[el.Element], attribute: str) -> np.ndarray:
         """Indices of the node each element names in ``attribute`` (e.g. ``"n_pos"``)."""
-        return self.node_array([getattr(e, attribute) for e in elements])
+        return self.node_array(list(map(attrgetter(attribute), elements)))
 
     def node_array(self, names: Sequence[str]) -> np.ndarray:
         """Indices of the named nodes (GROUND_INDEX for ground)."""
         lookup = self._node
         try:
-            return np.fromiter((lookup[name] for name in names), dtype=np.int64, count=len(names))
+            return np.fromiter(map(lookup.__getitem__, names), dtype=np.int64, count=len(names))
         except KeyError:
-            return np.fromiter((lookup[name.lower()] for name in names), dtype=np.int64, count=len(names))
+            return np.fromiter(map(lookup.__getitem__, map(str.lower, names)), dtype=np.int64, count=len(names))
 
     def branches(self, elements: Sequence[el.Element]) -> np.ndarray:
         lookup = self._branch

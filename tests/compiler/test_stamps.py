@@ -19,7 +19,7 @@ from netlist.circuit import Circuit
 def matrices(elements, nodes):
     circuit = Circuit("stamp", tuple(elements), tuple(nodes))
     index = Unknowns(circuit)
-    stamp = stamp_all(index, circuit.elements)
+    stamp = stamp_all(index)
     n, m = index.size, len(index.sources)
     return (
         assemble(stamp.G, (n, n)).toarray(),
