@@ -16,6 +16,8 @@ reading and setting up the circuit.
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import os
 import statistics
 import subprocess
 import sys
@@ -51,12 +53,19 @@ def whole_process(path: Path, output: str, repeat: int) -> tuple[float, float, i
     return statistics.median(times), memory, int(order)
 
 
-def in_process(function, repeat: int = 50) -> float:
-    """Median wall time [s] of ``function()``."""
+def load() -> str:
+    """The load averages over 1, 5 and 15 minutes, printed beside each timing."""
+    return "load " + " ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def in_process(function, circuit, repeat: int = 50) -> float:
+    """Median wall time [s] of ``function`` on a fresh copy of ``circuit`` each time
+    (a circuit keeps its last reduction: the copy makes every call do the work)."""
     times = []
     for _ in range(repeat):
+        fresh = dataclasses.replace(circuit)
         start = time.perf_counter()
-        function()
+        function(fresh)
         times.append(time.perf_counter() - start)
     return statistics.median(times)
 
@@ -64,13 +73,13 @@ def in_process(function, repeat: int = 50) -> float:
 def course_circuits() -> None:
     import netc
 
-    print("course circuits, in-process (median of 50)")
+    print(f"course circuits, in-process, each from a freshly read circuit (median of 50; {load()})")
     print(f"  {'sample':44s} {'compile':>10s} {'tf':>10s}")
     for path in sorted((ROOT / "samples").glob("*.cir")):
         circuit = netc.load(path)
         try:
-            compile_time = in_process(lambda: netc.compile(circuit))
-            tf_time = in_process(lambda: netc.transfer_functions(circuit)) if circuit.elements else float("nan")
+            compile_time = in_process(netc.compile, circuit)
+            tf_time = in_process(netc.transfer_functions, circuit) if circuit.elements else float("nan")
         except netc.NetcError:
             continue
         print(f"  {path.stem:44s} {compile_time * 1e3:8.2f}ms {tf_time * 1e3:8.2f}ms")
@@ -79,15 +88,13 @@ def course_circuits() -> None:
 def poles_and_zeros(states: int = 500) -> None:
     import netc
 
-    lines = rc_ladder(states).splitlines()
-    circuit = netc.parse("\n".join(lines))
-    start = time.perf_counter()
-    (h,) = netc.transfer_functions(circuit, outputs=[f"v(n{states})"])
-    print(f"\npoles and zeros of a {states}-state RC ladder: {time.perf_counter() - start:.3f} s ({h.poles.size} poles)")
+    circuit = netc.parse(rc_ladder(states))
+    seconds = in_process(lambda c: netc.transfer_functions(c, outputs=[f"v(n{states})"]), circuit, repeat=3)
+    print(f"\npoles and zeros of a {states}-state RC ladder, in-process (median of 3): {seconds:.3f} s ({load()})")
 
 
 def ladders(sizes, repeat: int) -> None:
-    print("\nRC ladders, whole process (median of", repeat, "runs)")
+    print(f"\nRC ladders, whole process (median of {repeat} runs)")
     print(f"  {'sections':>9s} {'netc':>9s} {'peak MiB':>9s} {'ngspice op':>11s} {'ratio':>7s}")
     with tempfile.TemporaryDirectory() as folder:
         for n in sizes:
@@ -95,7 +102,7 @@ def ladders(sizes, repeat: int) -> None:
             path.write_text(rc_ladder(n))
             seconds, memory, order = whole_process(path, f"v(n{n})", repeat)
             reference = ngspice.timed(path, [".op"], repeat=repeat) if ngspice.available() else float("nan")
-            print(f"  {n:9d} {seconds:8.2f}s {memory:9.0f} {reference:10.2f}s {seconds / reference:6.2f}x  ({order} states)")
+            print(f"  {n:9d} {seconds:8.2f}s {memory:9.0f} {reference:10.2f}s {seconds / reference:6.2f}x  ({order} states; {load()})")
 
 
 def main() -> None:
