@@ -64,7 +64,7 @@ class Factorizations:
             if np.any(d == 0):
                 raise ZeroDivisionError("singular step matrix")
             return lambda rhs: rhs / d
-        if b == 1:
+        if b == 1 and band.size >= 3:  # ?gttrf's wrapper refuses n = 2 (its du2 has n - 2 entries)
             dl, d, du, du2, ipiv, info = lapack.dgttrf(store[0, 1:], store[1], store[2, :-1])
             if info != 0:
                 raise ZeroDivisionError("singular step matrix")

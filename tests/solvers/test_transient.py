@@ -221,6 +221,36 @@ def test_the_factorization_backends_agree():
         np.testing.assert_allclose((E - 0.1 * A) @ x, b, atol=1e-10)
 
 
+@pytest.mark.parametrize("n, half", [(1, 0), (2, 0), (2, 1), (3, 1), (3, 2)])
+def test_the_factorization_backends_solve_the_tiniest_pencils(n, half):
+    # LAPACK's ?gttrf wrapper refuses n = 2; every size and band still has to solve
+    import scipy.sparse as sp
+
+    from solvers.factor import Factorizations
+    from solvers.ordering import permuted
+
+    offsets = list(range(-half, half + 1))
+    A = sp.diags_array([np.full(n - abs(k), 1.0 + k) for k in offsets], offsets=offsets) - 10 * sp.eye_array(n)
+    E = sp.eye_array(n)
+    pencil = permuted(np.arange(n), E, A)
+    assert pencil.half == half
+    b = np.arange(1.0, n + 1)
+    x = Factorizations(pencil).solver(0.1)(b)
+    np.testing.assert_allclose((E - 0.1 * A) @ x, b, atol=1e-12)
+
+
+def test_a_two_unknown_tridiagonal_descriptor_agrees_with_the_exact_hold():
+    # two RC sections: after condensing, the pencil is 2 x 2 and tridiagonal (the ?gttrf case that failed)
+    from compiler import build_descriptor
+
+    circuit = netc.parse("rc2\nV1 1 0 PULSE(0 1 1u 1u 1u 20u 50u)\nR1 1 2 1k\nC1 2 0 1n\nR2 2 3 500\nC2 3 0 2n\n")
+    outputs = ["v(3)", "v(2)"]
+    t, exact = transient(netc.compile(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
+    t, stepped = transient(build_descriptor(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
+    for name in outputs:
+        assert np.abs(stepped[name] - exact[name]).max() <= 2e-3 * np.abs(exact[name]).max(), name
+
+
 def test_an_ic_line_without_uic_holds_its_node_during_the_operating_point_like_ngspice():
     ckt = netc.parse("rc\nV1 1 0 1\nR1 1 2 1k\nC1 2 0 1u\n.ic v(2)=0.25\n")
     t, y = transient(netc.compile(ckt, outputs=["v(2)"]), tstep=1e-3, tstop=3e-3)
