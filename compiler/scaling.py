@@ -42,12 +42,25 @@ def scale(matrix, rows, cols):
 
 
 def equilibrate_matrix(K, passes: int = 3) -> tuple[np.ndarray, np.ndarray]:
-    """Row and column scalings (powers of two) for one matrix, dense or sparse."""
+    """Row and column scalings (powers of two) for one matrix, dense or sparse.
+
+    A sparse matrix is scaled on its entries alone (scalings by powers of two
+    are exact, so this is the same as scaling the matrix, without a sparse
+    product per pass).
+    """
     if not sp.issparse(K):
         return equilibrate(K, K, passes=passes)
+    coo = sp.coo_array(K)
+    r, c, magnitude = coo.row, coo.col, np.abs(coo.data)
     rows, cols = np.ones(K.shape[0]), np.ones(K.shape[1])
-    magnitude = abs(K).tocsr()
     for _ in range(passes):
-        rows *= pow2(scale(magnitude, rows, cols).max(axis=1).toarray().ravel())
-        cols *= pow2(scale(magnitude, rows, cols).max(axis=0).toarray().ravel())
+        rows *= pow2(_largest(r, magnitude * rows[r] * cols[c], K.shape[0]))
+        cols *= pow2(_largest(c, magnitude * rows[r] * cols[c], K.shape[1]))
     return rows, cols
+
+
+def _largest(index: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
+    """The largest of the (non-negative) values at each index, 0 where there is none."""
+    largest = np.zeros(size)
+    np.maximum.at(largest, index, values)
+    return largest
