@@ -15,7 +15,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from netlist import elements as el
-from netlist.circuit import GROUND, Circuit
+from netlist.circuit import GROUND
 
 from .triplets import csr
 from .unknowns import Unknowns
@@ -66,17 +66,17 @@ class Candidates:
         return len(self.elements)
 
 
-def find_candidates(circuit: Circuit, index: Unknowns, E: sp.csr_array) -> Candidates:
-    """The candidate states of ``circuit`` with their P and M matrices.
+def find_candidates(index: Unknowns, E: sp.csr_array) -> Candidates:
+    """The candidate states of the circuit of ``index`` with their P and M matrices.
 
     M is read off the stamped dynamic matrix E: the capacitances, and the
     inductance block (self and mutual) of the inductor branch rows.
     """
-    dynamic = [e for e in circuit.elements if isinstance(e, (el.Capacitor, el.Inductor))]
+    dynamic = index.of(el.Capacitor, el.Inductor)
     chosen = tuple(e for e in dynamic if e.value != 0)
-    zero = tuple(e for e in dynamic if e.value == 0)
+    zero = tuple(e for e in dynamic if e.value == 0) if len(chosen) < len(dynamic) else ()
     q = len(chosen)
-    is_capacitor = np.fromiter((isinstance(e, el.Capacitor) for e in chosen), bool, q)
+    is_capacitor = np.fromiter((type(e) is el.Capacitor for e in chosen), bool, q)
     caps, coils = np.flatnonzero(is_capacitor), np.flatnonzero(~is_capacitor)
     cap_elements = [chosen[i] for i in caps]
     plus, minus = index.nodes(cap_elements, "n_pos"), index.nodes(cap_elements, "n_neg")
@@ -90,7 +90,7 @@ def find_candidates(circuit: Circuit, index: Unknowns, E: sp.csr_array) -> Candi
     coil_of[branches] = np.arange(coils.size)
     row, col = np.repeat(np.arange(index.size), np.diff(E.indptr)), E.indices
     inside = (coil_of[row] >= 0) & (coil_of[col] >= 0)  # the inductance block E[branches][:, branches]
-    capacitance = np.array([e.capacitance for e in cap_elements], dtype=float)
+    capacitance = np.fromiter((e.capacitance for e in cap_elements), dtype=float, count=len(cap_elements))
     M = csr(
         np.concatenate([capacitance, E.data[inside]]),
         np.concatenate([caps, coils[coil_of[row[inside]]]]),

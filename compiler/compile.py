@@ -99,8 +99,8 @@ def reduce_circuit(
 
 def _reduce_circuit(circuit: Circuit, outputs, *, method: str, dense_limit: int) -> ReducedCircuit:
     descriptor, index = assemble_mna(circuit, outputs)
-    candidates = find_candidates(circuit, index, descriptor.E)
-    keep = topological_states(circuit, candidates, index)
+    candidates = find_candidates(index, descriptor.E)
+    keep = topological_states(candidates, index)
     try:
         with np.errstate(over="raise", invalid="raise", divide="raise"):
             return _reduce(circuit, descriptor, index, candidates, keep, method=method, dense_limit=dense_limit)
@@ -129,7 +129,7 @@ def _reduce(circuit, descriptor, index, candidates, keep, *, method: str, dense_
             check_finite("state-space model", shifted.A, shifted.B, shifted.C, *shifted.D)
             if shifted.A.shape[0] <= SPARSE_STATES:
                 shifted = _dense_model(shifted)
-            return ReducedCircuit(descriptor, candidates, realization, shifted, zero_value_warnings(circuit))
+            return ReducedCircuit(descriptor, candidates, realization, shifted, zero_value_warnings(candidates))
         except (Unsupported, StructurallySingular) as exc:
             if method == "sparse" or descriptor.size > dense_limit:
                 raise CircuitError.at(
@@ -144,7 +144,7 @@ def _reduce(circuit, descriptor, index, candidates, keep, *, method: str, dense_
     shifted = remove_input_derivatives(realization, rate)
     check_finite("state-space model", shifted.A, shifted.B, shifted.C, *shifted.D)
     warnings = (
-        zero_value_warnings(circuit)
+        zero_value_warnings(candidates)
         + degeneracy_warnings(realization.margin)
         + condition_warnings(circuit, descriptor, rate)
     )

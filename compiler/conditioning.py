@@ -17,6 +17,7 @@ from netlist import elements as el
 from netlist.circuit import Circuit
 from netlist.diagnostics import CircuitError, Diagnostic, warning
 
+from .candidates import Candidates
 from .descriptor import Descriptor
 from .scaling import equilibrate
 
@@ -80,15 +81,14 @@ def degeneracy_warnings(margin: float, *, clear: float = 1e-13) -> tuple[Diagnos
     )
 
 
-def zero_value_warnings(circuit: Circuit) -> tuple[Diagnostic, ...]:
+def zero_value_warnings(candidates: Candidates) -> tuple[Diagnostic, ...]:
     """Say that a zero capacitor is an open and a zero inductor a short."""
-    found = []
-    for e in circuit.elements:
-        if isinstance(e, el.Capacitor) and e.capacitance == 0:
-            found.append(warning(e.span, f"{e.name} has zero capacitance: it is an open circuit and not a state"))
-        elif isinstance(e, el.Inductor) and e.inductance == 0:
-            found.append(warning(e.span, f"{e.name} has zero inductance: it is a short circuit and not a state"))
-    return tuple(found)
+    return tuple(
+        warning(e.span, f"{e.name} has zero capacitance: it is an open circuit and not a state")
+        if isinstance(e, el.Capacitor)
+        else warning(e.span, f"{e.name} has zero inductance: it is a short circuit and not a state")
+        for e in candidates.zero_valued
+    )
 
 
 def check_finite(name: str, *matrices) -> None:

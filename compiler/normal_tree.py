@@ -23,7 +23,6 @@ import numpy as np
 from scipy.sparse.csgraph import connected_components
 
 from netlist import elements as el
-from netlist.circuit import Circuit
 
 from .candidates import Candidates
 from .triplets import csr
@@ -51,10 +50,10 @@ def current_branches(element: el.Element):
         yield f"the input of {element.name}", element.in_pos, element.in_neg
 
 
-def _conducting(element: el.Element) -> bool:
-    """True for the branches contracted when looking for inductor cutsets:
-    all but inductors and current-defined ones."""
-    return not isinstance(element, (el.Inductor, el.CurrentSource, el.CCCS, el.VCCS, el.MutualInductance))
+#: the classes whose branches fix a voltage (see `voltage_branches`)
+_VOLTAGE_KINDS = (el.VoltageSource, el.VCVS, el.CCVS, el.OpAmp)
+#: the classes not contracted when looking for inductor cutsets: inductors and current-defined branches
+_OPEN_KINDS = (el.Inductor, el.CurrentSource, el.CCCS, el.VCCS, el.MutualInductance)
 
 
 class _Forest:
@@ -87,20 +86,24 @@ class _Forest:
         return True
 
 
-def _ends(index: Unknowns, pairs: list[tuple[str, str]]) -> tuple[np.ndarray, np.ndarray]:
+def _ends(index: Unknowns, plus: np.ndarray, minus: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Node indices of branch ends, ground mapped to the last index."""
-    ends = index.node_array([node for pair in pairs for node in pair]).reshape(-1, 2)
-    ends[ends < 0] = index.node_count
-    return ends[:, 0], ends[:, 1]
+    ground = index.node_count
+    return np.where(plus < 0, ground, plus), np.where(minus < 0, ground, minus)
 
 
-def topological_states(circuit: Circuit, candidates: Candidates, index: Unknowns) -> np.ndarray:
+def _terminals(index: Unknowns, elements) -> tuple[np.ndarray, np.ndarray]:
+    return _ends(index, index.nodes(elements, "n_pos"), index.nodes(elements, "n_neg"))
+
+
+def topological_states(candidates: Candidates, index: Unknowns) -> np.ndarray:
     """(q,) bool: the candidates the normal tree keeps as states."""
     size = index.node_count + 1
-    voltage = _Forest(size, *_ends(index, [(a, b) for e in circuit.elements for _, a, b in voltage_branches(e)]))
-    merged = _Forest(size, *_ends(index, [(e.n_pos, e.n_neg) for e in circuit.elements if _conducting(e)]))
-    a, b = _ends(index, [(e.n_pos, e.n_neg) for e in candidates.elements])
-    is_capacitor = np.fromiter((isinstance(e, el.Capacitor) for e in candidates.elements), bool, len(candidates))
+    fixed = [(a, b) for e in index.of(*_VOLTAGE_KINDS) for _, a, b in voltage_branches(e)]
+    voltage = _Forest(size, *_ends(index, index.node_array([a for a, _ in fixed]), index.node_array([b for _, b in fixed])))
+    merged = _Forest(size, *_terminals(index, index.of(*(k for k in index.kinds if k not in _OPEN_KINDS))))
+    a, b = (ends.tolist() for ends in _terminals(index, candidates.elements))
+    is_capacitor = np.fromiter((type(e) is el.Capacitor for e in candidates.elements), bool, len(candidates))
     keep = np.ones(len(candidates), dtype=bool)
     for i in np.flatnonzero(is_capacitor).tolist():
         keep[i] = voltage.join(a[i], b[i])

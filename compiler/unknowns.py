@@ -32,10 +32,10 @@ class Unknowns:
         self._positions: dict[type, list[int]] = {}  # element class -> positions in the netlist
         for position, element in enumerate(circuit.elements):
             self._positions.setdefault(type(element), []).append(position)
-        self._node = {node.lower(): i for i, node in enumerate(circuit.nodes)}
-        self._node.update({node: i for i, node in enumerate(circuit.nodes)})  # the circuit's own spelling
-        self._node.update({GROUND: GROUND_INDEX, "gnd": GROUND_INDEX, "GND": GROUND_INDEX})
         n = len(circuit.nodes)
+        self._node = dict(zip(map(str.lower, circuit.nodes), range(n)))
+        self._node.update(zip(circuit.nodes, range(n)))  # the circuit's own spelling
+        self._node.update({GROUND: GROUND_INDEX, "gnd": GROUND_INDEX, "GND": GROUND_INDEX})
         branch_elements = self.of(*BRANCH_KINDS)
         self._branch = {e.name.lower(): n + j for j, e in enumerate(branch_elements)}
         self.sources: tuple[el.IndependentSource, ...] = tuple(self.of(el.VoltageSource, el.CurrentSource))
