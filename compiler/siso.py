@@ -18,7 +18,7 @@ def evaluate(A, b, c, d: Sequence[float], s: complex) -> complex:
     """c (sI - A)^-1 b + d[0] + d[1] s + ... at one complex s."""
     value = complex(sum(dk * s**k for k, dk in enumerate(d)))
     if A.shape[0]:
-        value += complex(c @ la.solve(s * np.eye(A.shape[0]) - A, b.astype(complex)))
+        value += complex(c @ np.linalg.solve(s * np.eye(A.shape[0]) - A, b.astype(complex)))
     return value
 
 

@@ -38,7 +38,9 @@ class Stamp:
 
     def add(self, matrix: str, rows, cols, values) -> None:
         rows, cols = np.asarray(rows, dtype=np.int64), np.asarray(cols, dtype=np.int64)
-        values = np.broadcast_to(np.asarray(values, dtype=float), rows.shape)
+        values = np.asarray(values, dtype=float)
+        if values.shape != rows.shape:  # a scalar for all (np.full: broadcast_to costs ten times more on small stamps)
+            values = np.full(rows.shape, values)
         getattr(self, matrix).append((rows, cols, values))
 
     def conductance(self, matrix: str, a, b, g) -> None:
