@@ -24,13 +24,13 @@ from .elements import Resistor, VoltageSource
 from .preprocess import Card
 from .records import ElementCard
 
-__all__ = ["fast_element"]
+__all__ = ["fast_element", "fast_elements"]
 
 #: a plain card: the name, two to four words, then a number with at most one of an
 #: exponent or a scale factor (words end at spaces and at = ( ) , { } ' ")
 _NUMBER = re.compile(r"(([+-]?(?:\d+\.?\d*|\.\d+))(?:[eE][+-]?\d+|(meg|[tgkmunpf]))?)", re.IGNORECASE)
-_CARD = re.compile(
-    r"([rclvieghfk][^\s=(),{}'\"]*)((?: +[^\s=(),{}'\"]+){2,4})"  # name, words
+_CARD = re.compile(  # possessive words and as few as will do: no backtracking into a word
+    r"([rclvieghfk][^\s=(),{}'\"]*+)((?: +[^\s=(),{}'\"]++){2,4}?)"  # name, words
     r" +" + _NUMBER.pattern,  # number: mantissa, scale
     re.IGNORECASE,
 )
@@ -108,22 +108,41 @@ def _source(card: Card) -> ElementCard | None:
 
 def fast_element(card: Card) -> ElementCard | None:
     """The record of a plain element card, or None when the card needs the grammar."""
-    match = _CARD.fullmatch(card.text)
-    if match is None:
-        return _source(card)
-    head, body, number, mantissa, scale = match.groups()
-    count, cls, field, quantity = _KINDS[head[0]]
-    words = body.split()
-    if len(words) != count - 2:
-        return _source(card)
-    value = _value(number, mantissa, scale, quantity)
-    if value is None or not _plain(body):
-        return None
-    fields = ((field, value),)
-    where = card[1:4]  # file, line, column
-    if count == 5:
-        return ElementCard(cls.kind, head, (words[0], words[1]), fields, (("control", words[2]),), where)
-    if cls is MutualInductance:
-        return ElementCard(cls.kind, head, (), fields, (("inductor1", words[0]), ("inductor2", words[1])), where)
-    # node names recur on several cards: one string each (less memory, and hashed once)
-    return ElementCard(cls.kind, head, tuple(map(sys.intern, words)), fields, (), where)
+    return fast_elements([card])[0]
+
+
+def fast_elements(cards: list[Card]) -> list[ElementCard | None]:
+    """`fast_element` of every card, in one loop: a value written on many cards (``1k``) is read once."""
+    card_match, kinds, new = _CARD.fullmatch, _KINDS, tuple.__new__
+    intern = sys.intern
+    values: dict[tuple[str, str], float | None] = {}
+    records: list[ElementCard | None] = []
+    append = records.append
+    for card in cards:
+        match = card_match(card.text)
+        if match is None:
+            append(_source(card))
+            continue
+        head, body, number, mantissa, scale = match.groups()
+        count, cls, field, quantity = kinds[head[0]]
+        words = body.split()
+        if len(words) != count - 2:
+            append(_source(card))
+            continue
+        key = (number, quantity)
+        value = values.get(key, key)
+        if value is key:
+            value = values[key] = _value(number, mantissa, scale, quantity)
+        if value is None or ("p" in body or "P" in body) and not _plain(body):  # opamp and params: have a p
+            append(None)
+            continue
+        fields = ((field, value),)
+        where = card[1:4]  # file, line, column
+        if count == 5:
+            refs, nodes = (("control", words[2]),), (words[0], words[1])
+        elif cls is MutualInductance:
+            refs, nodes = (("inductor1", words[0]), ("inductor2", words[1])), ()
+        else:  # node names recur on several cards: one string each (less memory, and hashed once)
+            refs, nodes = (), tuple(map(intern, words))
+        append(new(ElementCard, (cls.kind, head, nodes, fields, refs, where)))
+    return records

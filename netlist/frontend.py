@@ -17,7 +17,7 @@ import os
 from .assemble import assemble_directives
 from .circuit import Circuit
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
-from .fastpath import fast_element
+from .fastpath import fast_elements
 from .files import FileProblem, read_text
 from .hierarchy import build_hierarchy
 from .includes import expand_includes
@@ -41,8 +41,8 @@ def _stop_on_errors(diagnostics: list[Diagnostic], cls: type[NetlistError] = Net
 
 
 def _records(cards, diagnostics: list[Diagnostic], limits: Limits) -> list:
-    """The record of every card: `fast_element` where it answers, the grammar elsewhere."""
-    records = [fast_element(card) for card in cards]
+    """The record of every card: `fast_elements` where it answers, the grammar elsewhere."""
+    records = fast_elements(cards)
     failures = 0
     limited = False
     for index in [k for k, record in enumerate(records) if record is None]:

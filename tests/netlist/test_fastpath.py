@@ -3,7 +3,7 @@
 from hypothesis import given
 from hypothesis import strategies as st
 
-from netlist.fastpath import fast_element
+from netlist.fastpath import fast_element, fast_elements
 from netlist.preprocess import Card
 from netlist.syntax import parse_card
 
@@ -60,6 +60,14 @@ def test_fast_path_agrees_with_the_grammar_whenever_it_answers(text):
         record, diagnostics = grammar_record(text)
         assert record == fast
         assert diagnostics == []
+
+
+@given(st.lists(st.one_of(plain_card(), source_card(), st.sampled_from(["R1 1 2 10m", "C1 1 0 10m", "C2 1 0 1f"])),
+                max_size=8))  # fmt: skip
+def test_a_batch_reads_each_card_as_the_card_alone(texts):
+    """Values read once per batch (``10m`` is a trap on R, not on C) change nothing."""
+    cards = [Card(text, "f.cir", k + 2, 1) for k, text in enumerate(texts)]
+    assert fast_elements(cards) == [fast_element(card) for card in cards]
 
 
 def test_fast_path_takes_the_common_cards():
