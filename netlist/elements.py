@@ -8,7 +8,7 @@ Elements are data only: how each one enters the equations lives in
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import MISSING, dataclass, field, fields
 from typing import ClassVar, Union
 
 from .diagnostics import Span
@@ -30,6 +30,7 @@ __all__ = [
     "SubcircuitCall",
     "IndependentSource",
     "ELEMENT_CLASSES",
+    "two_terminal_builder",
 ]
 
 
@@ -238,3 +239,37 @@ ELEMENT_CLASSES: tuple[type[Element], ...] = (
     CCVS,
     OpAmp,
 )
+
+
+def two_terminal_builder(cls: type[Element]):
+    """``build(name, n_pos, n_neg, value, where)``: ``cls(name, n_pos, n_neg, value, span=Span(*where))``, faster.
+
+    For a class whose value field follows its two nodes, every other field at
+    its default. It sets the slots directly rather than through the frozen
+    dataclass's ``__init__`` (one ``object.__setattr__`` a field), which
+    halves the cost of the million elements and spans of a big flat deck.
+    """
+    fixed = ("name", "n_pos", "n_neg", cls.value_field, "span")
+    defaults = tuple((getattr(cls, f.name).__set__, f.default) for f in fields(cls) if f.name not in fixed)
+    if [f.name for f in fields(cls) if not f.kw_only][:4] != list(fixed[:4]) or any(d is MISSING for _, d in defaults):
+        raise TypeError(f"{cls.__name__} is not built from a name, two nodes and a value")
+    set_name, set_pos, set_neg, set_value, set_span = (getattr(cls, name).__set__ for name in fixed)
+    set_file, set_line, set_column = Span.file.__set__, Span.line.__set__, Span.column.__set__
+    new = object.__new__
+
+    def build(name: str, n_pos: str, n_neg: str, value: float, where: tuple[str, int, int]) -> Element:
+        span = new(Span)
+        set_file(span, where[0])
+        set_line(span, where[1])
+        set_column(span, where[2])
+        element = new(cls)
+        set_name(element, name)
+        set_pos(element, n_pos)
+        set_neg(element, n_neg)
+        set_value(element, value)
+        set_span(element, span)
+        for setter, default in defaults:
+            setter(element, default)
+        return element
+
+    return build

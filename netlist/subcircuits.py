@@ -18,7 +18,8 @@ import math
 from typing import NamedTuple
 
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
-from .elements import CurrentSource, Element, SubcircuitCall, VoltageSource
+from .elements import Capacitor, CurrentSource, Element, Inductor, Resistor, SubcircuitCall, VoltageSource
+from .elements import two_terminal_builder
 from .hierarchy import GROUND_NAMES, Definition
 from .limits import Limits
 from .params import Scope
@@ -28,6 +29,8 @@ from .waveforms import PiecewiseLinear, Sine
 __all__ = ["check_hierarchy", "flatten", "initial_value"]
 
 _MAX_ERRORS = 100
+#: element kind -> its fast constructor, for the kinds with two nodes and a value
+_BUILDERS = {cls.kind: two_terminal_builder(cls) for cls in (Resistor, Capacitor, Inductor, VoltageSource, CurrentSource)}
 
 
 def _check_call(card: ElementCard, target: Definition, diagnostics: list[Diagnostic]) -> bool:
@@ -213,20 +216,20 @@ class _Flattener:
         self.elements.append(cls(prefix + name, *names, span=span, **values))
 
     def expand(self, level: Definition, scope: Scope, prefix: str, local) -> None:
-        spelled, canon, elements, classes = self.spelled, self.canon, self.elements, ELEMENT_KINDS
+        spelled, canon, elements, classes, builders = self.spelled, self.canon, self.elements, ELEMENT_KINDS, _BUILDERS
         for card in level.body:
             kind, name, nodes, fields, refs, where = card
             cls = classes[kind]
             if local is None and not refs and len(fields) == 1:
                 key, value = fields[0]
                 if type(value) is float and key == cls.value_field:
-                    span = Span(*where)
                     # the common top-level card: one number, in its class's value field, which follows the nodes
-                    if len(nodes) == 2:
+                    build = builders.get(kind)
+                    if build is not None:
                         a, b = nodes
-                        elements.append(cls(name, spelled.get(a) or canon(a), spelled.get(b) or canon(b), value, span=span))
+                        elements.append(build(name, spelled.get(a) or canon(a), spelled.get(b) or canon(b), value, where))
                     else:
-                        elements.append(cls(name, *[spelled.get(n) or canon(n) for n in nodes], value, span=span))
+                        elements.append(cls(name, *[spelled.get(n) or canon(n) for n in nodes], value, span=Span(*where)))
                     continue
             if cls is not SubcircuitCall:
                 self.element(card, scope, prefix, local)
