@@ -6,10 +6,10 @@ Prints times, accuracies and ratios; asserts nothing. Run:
     python bench/bench_tran.py --quick    # 2 000 sections, 50 stages
 
 Targets (issue 5), whole process, median of ``--repeat`` runs, 1000 output
-points: the RLC ladder (netc's sparse ESDIRK path) >= 5x faster than
+points: the RLC ladder (netc's sparse Radau IIA path) >= 5x faster than
 ngspice; the Sallen-Key cascade (a compiled state-space model of two
 states a stage, integrated exactly) >= 20x faster. Accuracy: the same
-ESDIRK settings on a 30-section ladder, and the exact path on a 20-stage
+Radau IIA settings on a 30-section ladder, and the exact path on a 20-stage
 cascade, against tight ngspice runs (reltol 1e-6, steps <= tstep/1000),
 as a fraction of full scale (target 2e-3). ngspice runs with its default
 options, keeping only the output vector (``.save``). The load average is
@@ -83,7 +83,7 @@ def main() -> None:
     print("Accuracy against tight ngspice runs")
     ladder = rlc_ladder(30)
     accuracy(
-        "RLC ladder x30, ESDIRK (the large-circuit path)",
+        "RLC ladder x30, Radau IIA (the large-circuit path)",
         build_descriptor(netc.parse(ladder), outputs=["v(n30)"]),
         ladder,
         "v(n30)",

@@ -1,4 +1,4 @@
-"""LU factorizations of E - c A for time stepping, chosen by the band of the ordered pencil."""
+"""LU factorizations of E - c A (c real or complex) for time stepping, chosen by the band of the ordered pencil."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from collections import OrderedDict
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from scipy.linalg import lapack
+from scipy.linalg import get_lapack_funcs
 
 from .ordering import Ordered, lapack_band
 
@@ -37,9 +37,9 @@ class Factorizations:
         self._cache: OrderedDict = OrderedDict()
         self.band = pencil.banded() if pencil.half <= _BANDED else None
 
-    def solver(self, c: float):
-        """A function b -> M(c)^-1 b (float vectors in the pencil's order)."""
-        key = float(f"{c:.12e}")
+    def solver(self, c: complex):
+        """A function b -> M(c)^-1 b (vectors in the pencil's order; complex ones when c is complex)."""
+        key = (float(f"{c.real:.12e}"), float(f"{c.imag:.12e}"))
         if key in self._cache:
             self._cache.move_to_end(key)
             return self._cache[key]
@@ -49,7 +49,8 @@ class Factorizations:
             self._cache.popitem(last=False)
         return solve
 
-    def _factor(self, c: float):
+    def _factor(self, c: complex):
+        c = complex(c) if complex(c).imag else float(complex(c).real)  # a real c keeps M(c) real
         band = self.band
         if band is None:
             try:
@@ -65,12 +66,14 @@ class Factorizations:
                 raise ZeroDivisionError("singular step matrix")
             return lambda rhs: rhs / d
         if b == 1 and band.size >= 3:  # ?gttrf's wrapper refuses n = 2 (its du2 has n - 2 entries)
-            dl, d, du, du2, ipiv, info = lapack.dgttrf(store[0, 1:], store[1], store[2, :-1])
+            gttrf, gttrs = get_lapack_funcs(("gttrf", "gttrs"), (store,))
+            dl, d, du, du2, ipiv, info = gttrf(store[0, 1:], store[1], store[2, :-1])
             if info != 0:
                 raise ZeroDivisionError("singular step matrix")
-            return lambda rhs: lapack.dgttrs(dl, d, du, du2, ipiv, rhs)[0]
+            return lambda rhs: gttrs(dl, d, du, du2, ipiv, rhs)[0]
         if b <= _BANDED:
-            lu, piv, info = lapack.dgbtrf(lapack_band(store, b), b, b)
+            gbtrf, gbtrs = get_lapack_funcs(("gbtrf", "gbtrs"), (store,))
+            lu, piv, info = gbtrf(lapack_band(store, b), b, b)
             if info != 0:
                 raise ZeroDivisionError("singular step matrix")
-            return lambda rhs: lapack.dgbtrs(lu, b, b, rhs, piv)[0]
+            return lambda rhs: gbtrs(lu, b, b, rhs, piv)[0]

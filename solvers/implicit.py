@@ -1,34 +1,38 @@
-"""ESDIRK integration of a sparse pencil E x' = A x + B u with local error control.
+"""Radau IIA integration of a sparse pencil E x' = A x + B u with local error control.
 
-The method is ESDIRK4(3)6L[2]SA of Kennedy and Carpenter: six stages, the
-first explicit (it reuses the last stage of the previous step), the other
-five implicit, each solving with the same matrix E - gamma h A (gamma =
-1/4), factored once for every step of that length. It is fourth order,
-L-stable and stiffly accurate: modes far faster than the step are damped,
-not carried along with a wrong phase as the trapezoidal rule does, and the
-last stage, which is the new solution, satisfies the algebraic equations.
-g = E x' = A x + B u is carried between stages, so a stage costs one solve
-and no product with A. After an input jump the first step is backward
-Euler. Against TR-BDF2 (second order, two solves a step) it takes 2.7 times
-fewer steps on a 20 000-section RLC ladder (a tenth fewer solves), with a
-third of the error on a 30-section one (``bench/bench_tran.py``).
+The method is the three-stage Radau IIA of order 5: L-stable and stiffly
+accurate (modes far faster than the step are damped, not carried along
+with a wrong phase as the trapezoidal rule does, and the last stage, which
+is the new solution, satisfies the algebraic equations). The pencil is
+linear, so the stage equations E (X_i - x) = h sum_j a_ij (A X_j + B u_j)
+are solved exactly, without Newton iterations: with the Butcher matrix's
+inverse diagonalized, a^-1 = T diag(lambda) T^-1 (one real eigenvalue and a
+complex pair), they split into one real solve with E - (h / lambda_1) A and
+one complex solve with E - (h / lambda_2) A, each factored once for every
+step of that length. g = E x' = A x + B u is carried between steps, so a
+step needs no product with A. After an input jump the first step is
+backward Euler. It replaced ESDIRK4(3)6L[2]SA (fourth order, five real
+solves a step): over the first 100 us of a 20 000-section RLC ladder, where
+ringing at the line's cutoff holds the step to nanoseconds, it takes 2015
+steps (4032 solves, half of them complex) against 1826 (9132 solves), and
+its error against the exact hold or a tight ngspice run is a quarter to a
+third of the ESDIRK's on 10- and 30-section ladders, at a ten times looser
+``rtol`` (``bench/bench_tran.py``, ``tests/solvers/test_transient.py``).
 
-The local error is h sum_i (b_i - bhat_i) g_i with the embedded third-order
-weights bhat, mapped back through (E - gamma h A)^-1 so that damped stiff
-modes do not count (Hosea & Shampine). Each unknown's error must stay
-within ``rtol`` of the largest |x| it has had, and never below 1e-2 of the
-largest of its kind (node voltages, branch currents) nor of its DC
-reference. Steps are L / 2^k for each stretch L between consecutive output
-points and input corners, so a handful of step lengths and factorizations
-serve a run.
+The local error is the difference from the embedded third-order solution
+x + h (gamma_0 g(x) + sum_i bhat_i g_i) of Hairer and Wanner, mapped back
+through (E - gamma_0 h A)^-1 (the real factor, gamma_0 = 1 / lambda_1) so
+that damped stiff modes do not count. Each unknown's error must stay within
+``rtol`` of the largest |x| it has had, and never below 1e-2 of the largest
+of its kind (node voltages, branch currents) nor of its DC reference. Steps
+are L / 2^k for each stretch L between consecutive output points and input
+corners, so a handful of step lengths and factorizations serve a run.
 
 References
 ----------
-C. A. Kennedy, M. H. Carpenter, "Additive Runge-Kutta schemes for
-convection-diffusion-reaction equations", Applied Numerical Mathematics
-44, 2003 (the implicit part of ARK4(3)6L[2]SA). M. E. Hosea, L. F.
-Shampine, "Analysis and implementation of TR-BDF2", Applied Numerical
-Mathematics 20, 1996 (the filtered error estimate).
+E. Hairer, G. Wanner, "Solving Ordinary Differential Equations II: Stiff
+and Differential-Algebraic Problems", 2nd ed., Springer, 1996, section
+IV.8 (the transformed stage equations and the embedded error estimate).
 """
 
 from __future__ import annotations
@@ -45,26 +49,43 @@ from .factor import Factorizations
 from .ordering import Ordered
 from .waveforms import SourceSignals
 
-__all__ = ["esdirk"]
+__all__ = ["radau"]
 
-#: ESDIRK4(3)6L[2]SA of Kennedy and Carpenter: stiffly accurate, L-stable, order 4, embedded order 3
+_S6 = math.sqrt(6.0)
+#: Radau IIA, three stages: order 5, stage order 3, L-stable, stiffly accurate
 _A = np.array(
     [
-        [0, 0, 0, 0, 0, 0],
-        [1 / 4, 1 / 4, 0, 0, 0, 0],
-        [8611 / 62500, -1743 / 31250, 1 / 4, 0, 0, 0],
-        [5012029 / 34652500, -654441 / 2922500, 174375 / 388108, 1 / 4, 0, 0],
-        [15267082809 / 155376265600, -71443401 / 120774400, 730878875 / 902184768, 2285395 / 8070912, 1 / 4, 0],
-        [82889 / 524892, 0, 15625 / 83664, 69875 / 102672, -2260 / 8211, 1 / 4],
+        [(88 - 7 * _S6) / 360, (296 - 169 * _S6) / 1800, (-2 + 3 * _S6) / 225],
+        [(296 + 169 * _S6) / 1800, (88 + 7 * _S6) / 360, (-2 - 3 * _S6) / 225],
+        [(16 - _S6) / 36, (16 + _S6) / 36, 1 / 9],
     ]
 )
-_EMBEDDED = np.array(
-    [4586570599 / 29645900160, 0, 178811875 / 945068544, 814220225 / 1159782912, -3700637 / 11593932, 61727 / 225920]
-)
-_ERROR = _A[-1] - _EMBEDDED
 _NODES = _A.sum(axis=1)
-_GAMMA = _A[1, 1]
-_STAGES = _A.shape[0]
+
+
+def _transformation():
+    """a^-1 = T diag(lambda) T^-1: lambda (real, then the complex one with a positive imaginary part), T, T^-1."""
+    values, vectors = np.linalg.eig(np.linalg.inv(_A))
+    real, pair = int(np.argmin(np.abs(values.imag))), int(np.argmax(values.imag))
+    T = np.stack([vectors[:, real].real, vectors[:, pair], vectors[:, pair].conj()], axis=1)
+    return np.array([values[real].real, values[pair]]), T, np.linalg.inv(T)
+
+
+_LAMBDA, _T, _T_INVERSE = _transformation()
+#: the rows of T^-1 for the real stage (real) and the first of the pair; the other's are their conjugates
+_ROWS = (_T_INVERSE[0].real, _T_INVERSE[1])
+#: the embedded solution x + h (gamma_0 g(x) + sum_i bhat_i g_i) is third order (Hairer and Wanner, IV.8)
+_GAMMA0 = 1.0 / _LAMBDA[0].real
+_EMBEDDED = np.linalg.solve(np.vander(_NODES, 3, increasing=True).T, 1.0 / np.arange(1, 4) - [_GAMMA0, 0, 0])
+#: the step's results from the real stage w_1 and the real and imaginary parts of w_2 (w_3 is its conjugate):
+#: rows x(t + h) - x = sum_k T_3k w_k, h x'(t + h) = sum_k T_3k lambda_k w_k and, with e = bhat - b, the part
+#: E^-1 h sum_i e_i g_i of the error h (gamma_0 g(x) + sum_i e_i g_i), g_i = E sum_k T_ik lambda_k w_k / h
+_RESULTS = np.array(
+    [
+        [(v[0] * f[0]).real, 2 * (v[1] * f[1]).real, -2 * (v[1] * f[1]).imag]
+        for v, f in ((_T[-1], (1, 1)), (_T[-1], _LAMBDA), ((_EMBEDDED - _A[-1]) @ _T, _LAMBDA))
+    ]
+)
 #: the embedded error is O(h^_ORDER)
 _ORDER = 4
 #: levels of halving below a stretch before the step is declared too small
@@ -86,16 +107,15 @@ class _Point:
 
 
 class _Rules:
-    """ESDIRK steps and backward Euler steps of one pencil."""
+    """Radau IIA steps and backward Euler steps of one pencil."""
 
-    def __init__(self, pencil: Ordered, B: sp.csr_array, *, derivatives: bool):
-        self.factors = Factorizations(pencil)
+    def __init__(self, pencil: Ordered, B: sp.csr_array):
+        self.factors = Factorizations(pencil, keep=12)  # two factorizations a step length
         rows = np.flatnonzero(np.diff(sp.csr_array(B).indptr))
         self._rows, self._B = rows, sp.csr_array(B)[rows].toarray()
         E = pencil.E.tocoo()
         self.diagonal = pencil.E.diagonal() if np.all(E.row == E.col) else None
         self._E = pencil.E
-        self.derivatives = derivatives
 
     def charge(self, x: np.ndarray) -> np.ndarray:
         return self.diagonal * x if self.diagonal is not None else self._E @ x
@@ -106,7 +126,7 @@ class _Rules:
             v[self._rows] += scale * (self._B @ u)
         return v
 
-    def solver(self, c: float):
+    def solver(self, c: complex):
         try:
             return self.factors.solver(c)
         except ZeroDivisionError:
@@ -116,45 +136,33 @@ class _Rules:
                 "some node has no path for current at all; add a leak resistor to ground",
             ) from None
 
-    def step(self, p: _Point, h: float, inputs: list[np.ndarray]):
+    def step(self, p: _Point, h: float, inputs: np.ndarray):
         """One step, its local error estimate in charge units, and the solver that maps it to x units.
 
-        ``inputs`` holds u at t + c_i h for the stages i >= 1.
+        ``inputs`` holds u at t and at t + c_i h, one column each. The stage
+        right-hand sides are F_i = A x + B u_i = g + B (u_i - u(t)); the
+        transformed stage k solves (E - (h / lambda_k) A) w_k = (h / lambda_k) (T^-1 F)_k.
         """
-        gh = _GAMMA * h
-        solve = self.solver(gh)
-        S = np.empty((_STAGES + 1, p.x.size))  # q, then g at each stage
-        S[0], S[1] = p.q, p.g
-        coefficients = np.concatenate([np.ones((_STAGES, 1)), h * _A], axis=1)
-        X = np.empty((_STAGES, p.x.size)) if self.derivatives else None
-        for i in range(1, _STAGES):
-            rhs = coefficients[i, : i + 1] @ S[: i + 1]
-            self.inject(rhs, gh, inputs[i - 1])
-            x = solve(rhs)
-            g = S[i + 1]
-            np.subtract(self.charge(x), rhs, out=g)
-            g *= 1.0 / gh
-            self.inject(g, 1.0, inputs[i - 1])
-            if X is not None:
-                X[i] = x
-        estimate = (h * _ERROR) @ S[1:]
-        xdot = self._derivative(p, h, X) if X is not None else p.xdot
-        return _Point(x, self.charge(x), S[-1], xdot), estimate, solve
-
-    @staticmethod
-    def _derivative(p: _Point, h: float, X: np.ndarray) -> np.ndarray:
-        """x' at the step's end from the stage values: K_i = (X_i - x - h sum_j a_ij K_j) / (gamma h)."""
-        K = np.empty_like(X)
-        K[0] = p.xdot
-        for i in range(1, _STAGES):
-            K[i] = (X[i] - p.x - h * (_A[i, :i] @ K[:i])) / (_GAMMA * h)
-        return K[-1]
+        moves = inputs[:, 1:] - inputs[:, :1]
+        c_real, c_pair = h / _LAMBDA[0].real, h / _LAMBDA[1]
+        solve_real, solve_pair = self.solver(c_real), self.solver(c_pair)
+        row_real, row_pair = _ROWS
+        W = np.empty((3, p.x.size))
+        W[0] = solve_real(self.inject((c_real * row_real.sum()) * p.g, c_real, moves @ row_real))
+        w_pair = solve_pair(self.inject((c_pair * row_pair.sum()) * p.g, c_pair, moves @ row_pair))
+        W[1], W[2] = w_pair.real, w_pair.imag
+        change, rate, error = _RESULTS @ W
+        x = p.x + change
+        rate *= 1.0 / h
+        estimate = self.charge(error)
+        estimate += (h * _GAMMA0) * p.g
+        return _Point(x, self.charge(x), self.charge(rate), rate), estimate, solve_real
 
     def error_ratio(self, estimate: np.ndarray, solve, tolerance: "_Tolerance") -> float:
-        """The error over its tolerance, filtered through (E - gamma h A)^-1 (Hosea and Shampine).
+        """The error over its tolerance, filtered through (E - gamma_0 h A)^-1 (Hairer and Wanner).
 
         With E diagonal the unfiltered estimate, weighed by E, bounds the filtered
-        one (|1 / (1 - gamma h lambda)| <= 1 for a stable mode), so a step it accepts
+        one (|1 / (1 - gamma_0 h lambda)| <= 1 for a stable mode), so a step it accepts
         needs no extra solve.
         """
         if self.diagonal is not None:
@@ -215,7 +223,7 @@ def _alignment(position: int) -> int:
     return 0 if position == 0 else _MAX_LEVEL - (position & -position).bit_length() + 1
 
 
-def esdirk(
+def radau(
     pencil: Ordered,
     B: sp.csr_array,
     outputs: tuple[sp.csr_array, sp.csr_array, sp.csr_array],
@@ -253,7 +261,7 @@ def esdirk(
         When the step falls below 2^-40 of a stretch, or a step matrix is singular.
     """
     C, F, D = outputs
-    rules = _Rules(pencil, B, derivatives=F.nnz > 0)
+    rules = _Rules(pencil, B)
     x = np.asarray(x0, dtype=float).copy()
     u_end = signals.values(times[:1])[:, 0]
     point = _Point(x, rules.charge(x), pencil.A @ x + B @ u_end, np.zeros_like(x))
@@ -293,8 +301,8 @@ def esdirk(
             if restart:
                 new, restart = rules.euler(point, h, u_new), False
             else:
-                stages = [inputs_at(t + c * h, k == _STAGES - 2 and end == total) for k, c in enumerate(_NODES[1:])]
-                new, estimate, solve = rules.step(point, h, stages)
+                stages = [inputs_at(t + c * h, k == _NODES.size - 1 and end == total) for k, c in enumerate(_NODES)]
+                new, estimate, solve = rules.step(point, h, np.stack([inputs_at(t, False), *stages], axis=1))
                 change = _resize(rules.error_ratio(estimate, solve, tolerance))
                 if change > 0:
                     level = step_level + change

@@ -1,4 +1,4 @@
-"""Transient responses against closed forms: the exact hold, the ESDIRK stepper, grids, initial states."""
+"""Transient responses against closed forms: the exact hold, the Radau IIA stepper, grids, initial states."""
 
 import math
 
@@ -107,7 +107,7 @@ def test_tstart_drops_the_early_points_but_integrates_from_zero():
     [Pulse(0, 1, 1e-6, 1e-6, 1e-6, 5e-6, 20e-6), Sine(0, 1, 2e5), PiecewiseLinear((0, 2e-6, 6e-6), (0, 1, -0.5))],
     ids=["pulse", "sine", "pwl"],
 )
-def test_esdirk_on_a_ten_section_ladder_is_within_2e_3_of_full_scale_of_the_exact_hold(waveform):
+def test_radau_on_a_ten_section_ladder_is_within_2e_3_of_full_scale_of_the_exact_hold(waveform):
     net = rlc_ladder(10, waveform=waveform)
     desc = net.descriptor(["v(n10)", "v(n3)"])
     model = netc_free_state_space(desc)
@@ -155,7 +155,7 @@ def test_floating_nodes_stop_the_initial_operating_point_with_their_names():
     ],
     ids=["coupled-inductors", "mesh"],
 )
-def test_esdirk_on_general_pencils_agrees_with_the_exact_hold(netlist):
+def test_radau_on_general_pencils_agrees_with_the_exact_hold(netlist):
     from compiler import build_descriptor
 
     circuit = netc.parse(netlist)
@@ -166,7 +166,7 @@ def test_esdirk_on_general_pencils_agrees_with_the_exact_hold(netlist):
         assert np.abs(stepped[name] - exact[name]).max() <= 2e-3 * np.abs(exact[name]).max(), name
 
 
-def test_esdirk_capacitor_currents_read_through_x_prime_agree_with_the_exact_hold():
+def test_radau_capacitor_currents_read_through_x_prime_agree_with_the_exact_hold():
     # i(C) = C v' is y = F x' on a descriptor: the derivative at each step's end comes from the stages
     from compiler import build_descriptor
 
@@ -181,25 +181,45 @@ def test_esdirk_capacitor_currents_read_through_x_prime_agree_with_the_exact_hol
         assert np.abs(stepped[name] - exact[name]).max() <= 2e-3 * np.abs(exact[name]).max(), name
 
 
-def test_the_esdirk_tableau_meets_the_order_conditions():
-    # Butcher's conditions: order 4 for the weights b (the last row of A: stiffly accurate), 3 for bhat
-    from solvers.implicit import _A, _EMBEDDED, _NODES
+def test_the_radau_tableau_and_its_transformation_meet_their_conditions():
+    # Radau IIA: b = the last row of A (stiffly accurate) has order 5, the nodes are the Radau points,
+    # and a^-1 = T diag(lambda) T^-1 with the conjugate pair; bhat with gamma_0 has order 3 (Hairer-Wanner IV.8)
+    from solvers.implicit import _A, _EMBEDDED, _GAMMA0, _LAMBDA, _NODES, _T, _T_INVERSE
 
-    c = _NODES
-    Ac = _A @ c
-    conditions = [
-        (lambda b: b.sum(), 1), (lambda b: b @ c, 1 / 2), (lambda b: b @ c**2, 1 / 3), (lambda b: b @ Ac, 1 / 6),
-        (lambda b: b @ c**3, 1 / 4), (lambda b: b @ (c * Ac), 1 / 8), (lambda b: b @ (_A @ c**2), 1 / 12),
-        (lambda b: b @ (_A @ Ac), 1 / 24),
-    ]
-    for condition, value in conditions:
-        assert condition(_A[-1]) == pytest.approx(value, abs=1e-14)
-    for condition, value in conditions[:4]:
-        assert condition(_EMBEDDED) == pytest.approx(value, abs=1e-14)
+    b, c = _A[-1], _NODES
+    for q in range(5):  # the quadrature b is exact to degree 4 ...
+        assert b @ c**q == pytest.approx(1 / (q + 1), abs=1e-14)
+    for q in range(3):  # ... and every stage to degree 2 (stage order 3)
+        np.testing.assert_allclose(_A @ c**q, c ** (q + 1) / (q + 1), atol=1e-14)
+    np.testing.assert_allclose(sorted(c), [(4 - math.sqrt(6)) / 10, (4 + math.sqrt(6)) / 10, 1], atol=1e-15)
+    values = np.array([_LAMBDA[0], _LAMBDA[1], np.conj(_LAMBDA[1])])
+    np.testing.assert_allclose(_T @ np.diag(values) @ _T_INVERSE, np.linalg.inv(_A), atol=1e-12)
+    np.testing.assert_allclose(_T_INVERSE[2], np.conj(_T_INVERSE[1]), atol=1e-14)
+    assert _GAMMA0 == pytest.approx(1 / _LAMBDA[0]) and _LAMBDA[1].imag > 0
+    for q in range(3):
+        assert _GAMMA0 * (q == 0) + _EMBEDDED @ c**q == pytest.approx(1 / (q + 1), abs=1e-14)
     assert _EMBEDDED @ c**3 != pytest.approx(1 / 4)  # a genuinely lower order: the difference estimates the error
-    np.testing.assert_allclose(Ac, c**2 / 2, atol=1e-14)  # stage order 2: every stage is second order
     z = -1e8  # L-stable: R(z) = 1 + z b (I - z A)^-1 1 -> 0
-    assert abs(1 + z * _A[-1] @ np.linalg.solve(np.eye(6) - z * _A, np.ones(6))) < 1e-6
+    assert abs(1 + z * b @ np.linalg.solve(np.eye(3) - z * _A, np.ones(3))) < 1e-6
+
+
+def test_complex_step_coefficients_factor_complex_matrices_on_every_backend():
+    import scipy.sparse as sp
+
+    from solvers.factor import Factorizations
+    from solvers.ordering import permuted
+
+    rng = np.random.default_rng(4)
+    n, c = 100, 0.03 + 0.04j
+    for half in (0, 1, 3, 70):
+        offsets = range(-half, half + 1)
+        A = sp.diags_array([rng.standard_normal(n - abs(k)) for k in offsets], offsets=list(offsets)) - 10 * sp.eye_array(n)
+        pencil = permuted(np.arange(n), sp.eye_array(n), A)
+        factors = Factorizations(pencil)
+        b = rng.standard_normal(n) + 1j * rng.standard_normal(n)
+        x = factors.solver(c)(b)
+        np.testing.assert_allclose((sp.eye_array(n) - c * A) @ x, b, atol=1e-10)
+        assert factors.solver(c.real) is not factors.solver(c)  # the key holds the imaginary part
 
 
 def test_the_factorization_backends_agree():
