@@ -7,7 +7,7 @@ For each size an RC ladder (one source, then R and C cards alternating, an
 ``.ac`` and a ``.tran`` line) is written to a temporary folder and read in a
 fresh process, the way a user meets it:
 ``python -c "import netc; netc.load(PATH)"`` and ``netc check PATH``. Wall
-time and the child's CPU time are printed (best of the repeats), with the
+time and the child's CPU time are printed (medians of the repeats), with the
 machine's load average, since other work on the machine inflates wall time.
 
 Then, in this process, the cost per card of the two ways a card is read:
@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import os
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -48,7 +49,7 @@ def write_ladder(path: str, elements: int) -> None:
 
 
 def timed_process(command: list[str], repeats: int) -> tuple[float, float]:
-    """Best wall time and best CPU time (user + system) of ``command`` over ``repeats`` runs [s]."""
+    """Median wall time and median CPU time (user + system) of ``command`` over ``repeats`` runs [s]."""
     walls, cpus = [], []
     env = {**os.environ, "PYTHONPATH": ROOT + os.pathsep + os.environ.get("PYTHONPATH", "")}
     for _ in range(repeats):
@@ -58,21 +59,20 @@ def timed_process(command: list[str], repeats: int) -> tuple[float, float]:
         walls.append(time.perf_counter() - start)
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
-    return min(walls), min(cpus)
+    return statistics.median(walls), statistics.median(cpus)
 
 
 def per_card_costs(count: int = 2000) -> tuple[float, float]:
     """Microseconds per card through the fast path and through the grammar and Transformer."""
     sys.path.insert(0, ROOT)
-    from netlist.fastpath import fast_element
+    from netlist.fastpath import fast_elements
     from netlist.preprocess import Card
     from netlist.syntax import grammar, parse_card
 
     grammar()  # built (or loaded from lark's cache) before timing
     cards = [Card(f"R{k} n{k} n{k + 1} 1k", "bench.cir", k + 2, 1) for k in range(count)]
     start = time.process_time()
-    for card in cards:
-        fast_element(card)
+    fast_elements(cards)
     fast = (time.process_time() - start) / count * 1e6
     diagnostics: list = []
     start = time.process_time()
@@ -85,16 +85,15 @@ def per_card_costs(count: int = 2000) -> tuple[float, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[100_000, 1_000_000])
-    parser.add_argument("--repeats", type=int, default=3, help="runs per measurement for sizes up to 10^5")
+    parser.add_argument("--repeats", type=int, default=3, help="runs per measurement")
     args = parser.parse_args()
     print(f"python {sys.version.split()[0]}, {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f}")
     with tempfile.TemporaryDirectory() as folder:
         for size in args.sizes:
             path = os.path.join(folder, f"ladder_{size}.cir")
             write_ladder(path, size)
-            repeats = args.repeats if size <= 100_000 else 1
-            load = timed_process([sys.executable, "-c", f"import netc; netc.load({path!r})"], repeats)
-            check = timed_process([sys.executable, "-m", "netc.cli", "check", path], repeats)
+            load = timed_process([sys.executable, "-c", f"import netc; netc.load({path!r})"], args.repeats)
+            check = timed_process([sys.executable, "-m", "netc.cli", "check", path], args.repeats)
             megabytes = os.path.getsize(path) / 2**20
             print(f"{size:>9} elements ({megabytes:.1f} MB): netc.load {load[0]:6.2f} s wall, {load[1]:6.2f} s CPU;"
                   f"  netc check {check[0]:6.2f} s wall, {check[1]:6.2f} s CPU")  # fmt: skip

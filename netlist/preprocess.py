@@ -118,6 +118,7 @@ def split_cards(
         title = _clean(lines[0]).strip()
         start = 1
     cards: list[Card] = []
+    append, new = cards.append, tuple.__new__  # a Card made by tuple.__new__: one Python-level call fewer a card
     control: Span | None = None
     for number in range(start, len(lines)):
         line = lines[number]
@@ -128,12 +129,12 @@ def split_cards(
         stripped = line.lstrip()
         if not stripped or stripped[0] == "*":
             continue
+        column = len(line) - len(stripped) + 1
         if ";" in stripped or "$" in stripped or "/" in stripped:
             stripped = _strip_comment(stripped)
         stripped = stripped.rstrip()
         if not stripped:
             continue
-        column = len(line) - len(line.lstrip()) + 1
         first = stripped[0]
         if first == ".":
             word = stripped.split(None, 1)[0].lower()
@@ -163,7 +164,7 @@ def split_cards(
                 message = f"{cards[-1].text.split(None, 1)[0][:40]}: the card with its '+' continuations is longer than {limits.max_card_length} characters"
                 raise LimitError(*diagnostics, error(cards[-1].span, message, "split it into several cards, or raise Limits.max_card_length"))
             continue
-        cards.append(Card(stripped, file, number + 1, column))
+        append(new(Card, (stripped, file, number + 1, column, ())))
     if control is not None:
         diagnostics.append(error(control, ".control without .endc", "add .endc where the ngspice script ends"))
     return title, cards
