@@ -22,8 +22,9 @@ _DOLLAR_COMMENT = re.compile(r"(?:^|(?<=\s))\$")
 class Card(NamedTuple):
     """One logical card: its text (continuations joined by one space) and its source map.
 
-    A tuple of strings and numbers, which the garbage collector stops
-    tracking: a big netlist makes a million of these.
+    A named tuple, without a ``__dict__``: a big netlist makes a million of
+    these. (The garbage collector still tracks each: CPython stops tracking
+    only exact tuples of untracked items, never a subclass.)
 
     Attributes
     ----------

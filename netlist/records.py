@@ -58,9 +58,10 @@ class ElementCard(NamedTuple):
     resolved in the scope of the instance that holds the card. For an ``X``
     card the kind is ``"subckt"``, ``nodes`` are its pins and ``fields``
     holds ``subckt`` (the name) and ``params`` (a tuple of `ParamDef`).
-    ``where`` is ``(file, line, column)``: with only strings and numbers
-    inside, the garbage collector stops tracking the record, which matters
-    for a million of them.
+    ``where`` is ``(file, line, column)``, an exact tuple of a string and
+    numbers, which the garbage collector stops tracking (a `Span` a card
+    would be a million more tracked objects; the record itself, a named
+    tuple, stays tracked).
     """
 
     kind: str
