@@ -104,9 +104,8 @@ def topological_states(candidates: Candidates, index: Unknowns) -> np.ndarray:
     merged = _Forest(size, *_terminals(index, index.of(*(k for k in index.kinds if k not in _OPEN_KINDS))))
     a, b = (ends.tolist() for ends in _terminals(index, candidates.elements))
     is_capacitor = np.fromiter((type(e) is el.Capacitor for e in candidates.elements), bool, len(candidates))
+    caps, coils = np.flatnonzero(is_capacitor), np.flatnonzero(~is_capacitor)[::-1]
     keep = np.ones(len(candidates), dtype=bool)
-    for i in np.flatnonzero(is_capacitor).tolist():
-        keep[i] = voltage.join(a[i], b[i])
-    for i in np.flatnonzero(~is_capacitor)[::-1].tolist():
-        keep[i] = not merged.join(a[i], b[i])
+    keep[caps] = [voltage.join(a[i], b[i]) for i in caps.tolist()]
+    keep[coils] = [not merged.join(a[i], b[i]) for i in coils.tolist()]
     return keep

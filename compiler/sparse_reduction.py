@@ -49,11 +49,11 @@ class SparseRealization:
 
 def _capacitor_currents(descriptor: Descriptor, circuit: Circuit, candidates: Candidates) -> sp.csr_array:
     """F_w with F x' = F_w w: an output i(C) is C times its candidate's derivative."""
-    position = {e.name.lower(): i for i, e in enumerate(candidates.elements)}
+    currents = [(r, signal) for r, signal in enumerate(map(parse_signal, descriptor.outputs)) if signal.kind == "i"]
+    position = {e.name.lower(): i for i, e in enumerate(candidates.elements)} if currents else {}
     rows, cols, vals = [], [], []
-    for r, text in enumerate(descriptor.outputs):
-        signal = parse_signal(text)
-        if signal.kind == "i" and signal.a.lower() in position:
+    for r, signal in currents:
+        if signal.a.lower() in position:
             element = circuit.element(signal.a)
             if isinstance(element, el.Capacitor):
                 rows.append(r), cols.append(position[signal.a.lower()]), vals.append(element.capacitance)
