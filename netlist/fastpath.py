@@ -112,10 +112,14 @@ def fast_element(card: Card) -> ElementCard | None:
 
 
 def fast_elements(cards: list[Card]) -> list[ElementCard | None]:
-    """`fast_element` of every card, in one loop: a value written on many cards (``1k``) is read once."""
+    """`fast_element` of every card, in one loop.
+
+    A value written on many cards (``1k``) is read once, and its cards share
+    one ``fields`` tuple: two objects fewer a card for the garbage collector.
+    """
     card_match, kinds, new = _CARD.fullmatch, _KINDS, tuple.__new__
     intern = sys.intern
-    values: dict[tuple[str, str], float | None] = {}
+    shared: dict[tuple[str, str, str], tuple | None] = {}  # (number, field, quantity) -> fields, None for the grammar
     records: list[ElementCard | None] = []
     append = records.append
     for card in cards:
@@ -129,14 +133,14 @@ def fast_elements(cards: list[Card]) -> list[ElementCard | None]:
         if len(words) != count - 2:
             append(_source(card))
             continue
-        key = (number, quantity)
-        value = values.get(key, key)
-        if value is key:
-            value = values[key] = _value(number, mantissa, scale, quantity)
-        if value is None or ("p" in body or "P" in body) and not _plain(body):  # opamp and params: have a p
+        key = (number, field, quantity)
+        fields = shared.get(key, key)
+        if fields is key:
+            value = _value(number, mantissa, scale, quantity)
+            fields = shared[key] = None if value is None else ((field, value),)
+        if fields is None or ("p" in body or "P" in body) and not _plain(body):  # opamp and params: have a p
             append(None)
             continue
-        fields = ((field, value),)
         where = card[1:4]  # file, line, column
         if count == 5:
             refs, nodes = (("control", words[2]),), (words[0], words[1])

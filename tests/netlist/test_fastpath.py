@@ -62,10 +62,10 @@ def test_fast_path_agrees_with_the_grammar_whenever_it_answers(text):
         assert diagnostics == []
 
 
-@given(st.lists(st.one_of(plain_card(), source_card(), st.sampled_from(["R1 1 2 10m", "C1 1 0 10m", "C2 1 0 1f"])),
+@given(st.lists(st.one_of(plain_card(), source_card(), st.sampled_from(["R1 1 2 10m", "C1 1 0 10m", "C2 1 0 1f", "H1 o 0 V1 1k", "I1 0 a 1k"])),
                 max_size=8))  # fmt: skip
 def test_a_batch_reads_each_card_as_the_card_alone(texts):
-    """Values read once per batch (``10m`` is a trap on R, not on C) change nothing."""
+    """Values read once per batch (``10m`` is a trap on R, not on C; ``1k`` is a resistance or a transresistance) change nothing."""
     cards = [Card(text, "f.cir", k + 2, 1) for k, text in enumerate(texts)]
     assert fast_elements(cards) == [fast_element(card) for card in cards]
 
