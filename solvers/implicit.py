@@ -12,12 +12,14 @@ one complex solve with E - (h / lambda_2) A, each factored once for every
 step of that length. g = E x' = A x + B u is carried between steps, so a
 step needs no product with A. After an input jump the first step is
 backward Euler. It replaced ESDIRK4(3)6L[2]SA (fourth order, five real
-solves a step): over the first 100 us of a 20 000-section RLC ladder, where
-ringing at the line's cutoff holds the step to nanoseconds, it takes 2015
-steps (4032 solves, half of them complex) against 1826 (9132 solves), and
-its error against the exact hold or a tight ngspice run is a quarter to a
-third of the ESDIRK's on 10- and 30-section ladders, at a ten times looser
-``rtol`` (``bench/bench_tran.py``, ``tests/solvers/test_transient.py``).
+solves a step): on a 20 000-section RLC ladder, where ringing at the line's
+cutoff holds the step to nanoseconds for the first 200 us, it takes 2015
+steps (4032 solves, half of them complex) over the first 100 us against
+1826 (9132 solves), and 3472 (6946) over the whole millisecond against
+3172 (15 862); its error against the exact hold or a tight ngspice run is
+a quarter to a third of the ESDIRK's on 10- and 30-section ladders, at a
+ten times looser ``rtol`` (``bench/bench_tran.py``,
+``tests/solvers/test_transient.py``).
 
 The local error is the difference from the embedded third-order solution
 x + h (gamma_0 g(x) + sum_i bhat_i g_i) of Hairer and Wanner, mapped back
