@@ -54,7 +54,7 @@ def _gain_point(A, b, c, d, roots: np.ndarray, probe: float) -> tuple[complex, c
 
 
 def _mode_weight(A, b, c, d, vectors, k: int, pole: complex) -> float:
-    """How much of H the mode ``pole`` carries: |r / (s - p)| / |H(s)|, its worst on the jw axis near it.
+    """How much of H the mode ``pole`` carries: |r / (s - p)| / |H(s)|, its worst on the jw axis near it (`_near_on_axis`).
 
     ``r`` is its residue from the left and right eigenvectors (``vectors[k]``);
     a defective or nearly defective mode (no reliable residue) weighs infinity.
@@ -66,12 +66,16 @@ def _mode_weight(A, b, c, d, vectors, k: int, pole: complex) -> float:
         return np.inf
     residue = (c @ v) * np.vdot(w, b) / np.vdot(w, v)
     weight = 0.0
-    for s in (1j * abs(pole.imag), 1j * abs(pole)):
-        if s == pole:
-            continue
+    for s in _near_on_axis(pole):
         value = abs(evaluate(A, b, c, d, s))
         weight = max(weight, abs(residue / (s - pole)) / value if value > 0 else np.inf)
-    return weight
+    return weight if residue != 0 else 0.0
+
+
+def _near_on_axis(pole: complex) -> list[complex]:
+    """Where on the jw axis a mode acts most: j|p|, and its resonance j|Im p| for a complex pole."""
+    points = [1j * abs(pole)] if pole != 0 else [1j]
+    return points + [1j * abs(pole.imag)] if pole.imag != 0 and pole.real != 0 else points
 
 
 def _cancel(A, b, c, d, zeros: np.ndarray, poles: np.ndarray, scale: float, rtol: float) -> tuple[np.ndarray, np.ndarray]:

@@ -432,10 +432,22 @@ def modal_residues(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple[np.ndar
     return w, residues
 
 
+def mode_weights(model, i: int, j: int, w: np.ndarray, residues: np.ndarray) -> np.ndarray:
+    """What each mode carries of H_ij: |r / (s - p)| / |H(s)| at its worst of s = j|p| and, for a complex pole, j|Im p|."""
+    weights = np.zeros(w.size)
+    for k, (pole, residue) in enumerate(zip(w, residues)):
+        points = [1j * abs(pole)] + ([1j * abs(pole.imag)] if pole.imag != 0 and pole.real != 0 else [])
+        for s in points if residue != 0 and pole != 0 else ():
+            value = abs(state_space_response(model, s)[i, j])
+            weights[k] = max(weights[k], abs(residue / (s - pole)) / value if value > 0 else np.inf)
+    return weights
+
+
 @given(circuit=circuits(max_nodes=4))
 def test_transfer_functions_are_monic_and_minimal(circuit):
-    """Every pole of H is a mode of the circuit that the input excites and the output sees (a residue
-    above 1e-9 of the response's scale), and every such mode is a pole: nothing left to cancel, nothing lost."""
+    """Every mode that carries more than 1e-7 of H where it acts (on the jw axis near it) is a pole, and
+    every pole is a mode that carries more than 1e-12: nothing significant lost, nothing negligible kept
+    (between the two, the 1e-9 agreement with the MNA equations that other tests check decides)."""
     ckt = netc.parse(circuit.text)
     signals = [f"v({n})" for n in circuit.nodes]
     model = netc.compile(ckt, outputs=signals)
@@ -447,12 +459,12 @@ def test_transfer_functions_are_monic_and_minimal(circuit):
         if modes is None:
             continue
         w, residues = modes
-        size = max(np.abs(state_space_response(model, s)[i, j]) for s in (1j * np.abs(w).min(), 1j * np.abs(w).max()))
-        size = max(size, 1e-2 * np.abs(dense(model.C)[i]).max() * np.abs(dense(model.B)[:, j]).max() / np.abs(w).max())
-        seen = w[np.abs(residues) / np.abs(w) > 1e-9 * size]
-        assert h.poles.size == seen.size, (h.output, h.poles, seen)
+        weights = mode_weights(model, i, j, w, residues)
+        strong, present = w[weights > 1e-7], w[weights > 1e-12]
+        for pole in strong:
+            assert h.poles.size and np.min(np.abs(h.poles - pole)) <= 1e-6 * abs(pole), (h.output, pole, h.poles)
         for pole in h.poles:
-            assert np.min(np.abs(seen - pole)) <= 1e-6 * abs(pole), (h.output, pole, seen)
+            assert np.min(np.abs(present - pole), initial=np.inf) <= 1e-6 * abs(pole), (h.output, pole, present)
 
 
 # ============================================================================ dense and sparse reductions
