@@ -34,7 +34,7 @@ def negative_value_warnings(elements: list[Element]) -> list[Diagnostic]:
     seen = set()
     for element in elements:
         kind = _PASSIVE.get(type(element))
-        if kind is None or element.value >= 0:
+        if kind is None or getattr(element, kind[0]) >= 0:  # the field itself: Element.value is a slower property
             continue
         if element.span is not None and element.span in seen:
             continue
