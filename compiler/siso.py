@@ -65,17 +65,24 @@ def _mode_weight(A, b, c, d, vectors, k: int, pole: complex) -> float:
     if overlap <= 1e-8 * np.linalg.norm(w) * np.linalg.norm(v):
         return np.inf
     residue = (c @ v) * np.vdot(w, b) / np.vdot(w, v)
-    weight = 0.0
+    if residue == 0:
+        return 0.0
+    if pole.real == 0:  # undamped: the mode's response grows without bound near s = p
+        return np.inf
+    weights = []
     for s in _near_on_axis(pole):
-        value = abs(evaluate(A, b, c, d, s))
-        weight = max(weight, abs(residue / (s - pole)) / value if value > 0 else np.inf)
-    return weight if residue != 0 else 0.0
+        try:
+            value = abs(evaluate(A, b, c, d, s))
+        except np.linalg.LinAlgError:  # s is another (undamped) mode of A
+            continue
+        weights.append(abs(residue / (s - pole)) / value if value > 0 else np.inf)
+    return max(weights, default=np.inf)
 
 
 def _near_on_axis(pole: complex) -> list[complex]:
     """Where on the jw axis a mode acts most: j|p|, and its resonance j|Im p| for a complex pole."""
-    points = [1j * abs(pole)] if pole != 0 else [1j]
-    return points + [1j * abs(pole.imag)] if pole.imag != 0 and pole.real != 0 else points
+    points = [1j * abs(pole)]
+    return points + [1j * abs(pole.imag)] if pole.imag != 0 else points
 
 
 def _cancel(A, b, c, d, zeros: np.ndarray, poles: np.ndarray, scale: float, rtol: float) -> tuple[np.ndarray, np.ndarray]:

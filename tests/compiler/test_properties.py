@@ -436,8 +436,10 @@ def mode_weights(model, i: int, j: int, w: np.ndarray, residues: np.ndarray) -> 
     """What each mode carries of H_ij: |r / (s - p)| / |H(s)| at its worst of s = j|p| and, for a complex pole, j|Im p|."""
     weights = np.zeros(w.size)
     for k, (pole, residue) in enumerate(zip(w, residues)):
-        points = [1j * abs(pole)] + ([1j * abs(pole.imag)] if pole.imag != 0 and pole.real != 0 else [])
-        for s in points if residue != 0 and pole != 0 else ():
+        if residue != 0 and pole.real == 0:  # undamped: unbounded near s = p
+            weights[k] = np.inf
+        points = [1j * abs(pole)] + ([1j * abs(pole.imag)] if pole.imag != 0 else [])
+        for s in points if residue != 0 and pole.real != 0 else ():
             value = abs(state_space_response(model, s)[i, j])
             weights[k] = max(weights[k], abs(residue / (s - pole)) / value if value > 0 else np.inf)
     return weights
