@@ -85,6 +85,31 @@ def _near_on_axis(pole: complex) -> list[complex]:
     return points + [1j * abs(pole.imag)] if pole.imag != 0 else points
 
 
+def _hides_only_hidden_modes(A, b, c, d, Am, bm, cm, modes, rtol: float) -> bool:
+    """Whether the minimal realization (Am, bm, cm) answers as (A, b, c) where each removed mode acts.
+
+    On a badly scaled A (time constants decades apart) the staircase can
+    take a slow mode that is weakly but truly coupled for rounding noise;
+    H is then compared at j|p| (and j|Im p|) of every removed mode p.
+    """
+    full = np.asarray(modes, dtype=complex) if modes is not None and len(modes) == A.shape[0] else la.eigvals(A)
+    kept = la.eigvals(Am) if Am.size else np.zeros(0, complex)
+    for pole in full:
+        if kept.size and np.min(np.abs(kept - pole)) <= 1e-6 * abs(pole):
+            continue
+        for s in _near_on_axis(pole) if pole.real != 0 else ():
+            try:
+                x = np.linalg.solve(s * np.eye(A.shape[0]) - A, b.astype(complex))
+                got = evaluate(Am, bm, cm, d, s)
+            except np.linalg.LinAlgError:
+                continue
+            want = complex(c @ x) + complex(sum(dk * s**k for k, dk in enumerate(d)))
+            # rounding of c x is about 1e-16 |c| |x|: an exactly zero response stays zero
+            if abs(got - want) > rtol * abs(want) + 1e-12 * float(np.abs(c) @ np.abs(x)):
+                return False
+    return True
+
+
 def _cancel(A, b, c, d, zeros: np.ndarray, poles: np.ndarray, scale: float, rtol: float) -> tuple[np.ndarray, np.ndarray]:
     """Remove each pole whose mode changes H by at most ``rtol`` (relative), with its nearest zero.
 
@@ -145,9 +170,9 @@ def siso_transfer(
     while len(d) > 1 and d[-1] == 0:
         d.pop()
     Am, bm, cm = minimal_realization(A, b[:, None], c[None, :], rtol=hidden_rtol)
-    if Am.shape[0] == A.shape[0]:  # already minimal: keep the exact matrices
-        Am, bm, cm = A, b, c
     bm, cm = np.ravel(bm), np.ravel(cm)
+    if Am.shape[0] == A.shape[0] or not _hides_only_hidden_modes(A, b, c, d, Am, bm, cm, modes, cancel_rtol):
+        Am, bm, cm = A, b, c  # minimal already, or a removed mode was weak but real: the residues decide
     if Am is A and modes is not None:  # already minimal: its poles are the model's modes
         poles = np.asarray(modes, dtype=complex)
     else:

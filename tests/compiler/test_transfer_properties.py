@@ -347,3 +347,42 @@ def test_a_weakly_coupled_mode_next_to_a_zero_is_not_cancelled():
     for s in (0.0, 1j * 1016.9, 1e4j, 1e6j):
         (want,), _ = descriptor_response(descriptor, s)
         assert abs(h(s) - want[0]) <= RTOL * abs(want[0]), (s, h(s), want[0])
+
+
+# Found by hypothesis: A's time constants span 1e-9 s to 2 ms, and the orthogonal staircase took the
+# slow mode (-442, weakly but truly coupled to v(n6)) for rounding noise; H lost a pole and gained a
+# right-half-plane zero, 38 % off at 100 rad/s. A removed mode is now checked where it acts.
+SLOW_MODE = """random linear circuit for netc tests
+R1 2 0 2070.0
+R2 0 1 12400.0
+V1 1 0 DC 0.0 AC 1.0
+VS1 2 n1 DC 0.0
+C1 n1 1 4.61e-08
+F1 2 0 VS1 0.605
+I1 1 0 DC 0.000308
+R3 0 n2 21600.0
+L1 n2 1 3.84e-05
+H1 n3 0 V1 2200.0
+R4 1 n3 79900.0
+G1 2 1 2 0 8.25e-05
+L2 0 2 4.79e-05
+R5 0 n4 2050.0
+V2 n4 1 DC -0.73
+E1 n5 1 2 1 0.744
+R6 0 n5 733.0
+R7 0 2 398.0
+R8 2 n6 22900.0
+C2 n6 0 9.88e-08
+K1 L1 L2 0.725
+.end
+"""
+
+
+def test_a_slow_mode_the_staircase_misses_is_kept():
+    ckt = netc.parse(SLOW_MODE)
+    (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=["v(n6)"])
+    descriptor = netc.descriptor(ckt, outputs=["v(n6)"])
+    assert h.poles.size == 4 and np.all(h.zeros.real <= 0)
+    for s in (100j, 442j, 1e3j, 1e5j):
+        (want,), _ = descriptor_response(descriptor, s)
+        assert abs(h(s) - want[0]) <= RTOL * abs(want[0]), (s, h(s), want[0])
