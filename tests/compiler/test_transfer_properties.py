@@ -339,16 +339,6 @@ K1 L1 L2 0.711
 """
 
 
-def test_a_weakly_coupled_mode_next_to_a_zero_is_not_cancelled():
-    ckt = netc.parse(WEAK_MODE)
-    (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=["v(n2)"])
-    descriptor = netc.descriptor(ckt, outputs=["v(n2)"])
-    assert h.poles.size == 4
-    for s in (0.0, 1j * 1016.9, 1e4j, 1e6j):
-        (want,), _ = descriptor_response(descriptor, s)
-        assert abs(h(s) - want[0]) <= RTOL * abs(want[0]), (s, h(s), want[0])
-
-
 # Found by hypothesis: A's time constants span 1e-9 s to 2 ms, and the orthogonal staircase took the
 # slow mode (-442, weakly but truly coupled to v(n6)) for rounding noise; H lost a pole and gained a
 # right-half-plane zero, 38 % off at 100 rad/s. A removed mode is now checked where it acts.
@@ -378,11 +368,16 @@ K1 L1 L2 0.725
 """
 
 
-def test_a_slow_mode_the_staircase_misses_is_kept():
-    ckt = netc.parse(SLOW_MODE)
-    (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=["v(n6)"])
-    descriptor = netc.descriptor(ckt, outputs=["v(n6)"])
+@pytest.mark.parametrize(
+    "netlist, output, points",
+    [(WEAK_MODE, "v(n2)", (0.0, 1016.9j, 1e4j, 1e6j)), (SLOW_MODE, "v(n6)", (100j, 442j, 1e3j, 1e5j))],
+    ids=["weak mode next to a zero", "slow mode the staircase misses"],
+)
+def test_weakly_coupled_modes_stay_poles(netlist, output, points):
+    ckt = netc.parse(netlist)
+    (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=[output])
+    descriptor = netc.descriptor(ckt, outputs=[output])
     assert h.poles.size == 4 and np.all(h.zeros.real <= 0)
-    for s in (100j, 442j, 1e3j, 1e5j):
+    for s in points:
         (want,), _ = descriptor_response(descriptor, s)
         assert abs(h(s) - want[0]) <= RTOL * abs(want[0]), (s, h(s), want[0])
