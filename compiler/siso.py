@@ -16,10 +16,16 @@ __all__ = ["siso_transfer", "evaluate"]
 
 def evaluate(A, b, c, d: Sequence[float], s: complex) -> complex:
     """c (sI - A)^-1 b + d[0] + d[1] s + ... at one complex s."""
-    value = complex(sum(dk * s**k for k, dk in enumerate(d)))
+    return _response(A, b, c, d, s)[0]
+
+
+def _response(A, b, c, d: Sequence[float], s: complex) -> tuple[complex, float]:
+    """H(s) as `evaluate` gives it, and |c| |x| with x = (sI - A)^-1 b: the size its rounding is relative to."""
+    value, size = complex(sum(dk * s**k for k, dk in enumerate(d))), 0.0
     if A.shape[0]:
-        value += complex(c @ np.linalg.solve(s * np.eye(A.shape[0]) - A, b.astype(complex)))
-    return value
+        x = np.linalg.solve(s * np.eye(A.shape[0]) - A, b.astype(complex))
+        value, size = value + complex(c @ x), float(np.abs(c) @ np.abs(x))
+    return value, size
 
 
 def _probe_points(scale: float) -> list[complex]:
@@ -53,22 +59,19 @@ def _gain_point(A, b, c, d, roots: np.ndarray, probe: float) -> tuple[complex, c
     return best
 
 
-def _mode_weight(A, b, c, d, vectors, k: int, pole: complex) -> float:
+def _mode_weight(A, b, c, d, pole: complex, v: np.ndarray, w: np.ndarray) -> float:
     """How much of H the mode ``pole`` carries: |r / (s - p)| / |H(s)|, its worst on the jw axis near it (`_near_on_axis`).
 
-    ``r`` is its residue from the left and right eigenvectors (``vectors[k]``);
-    a defective or nearly defective mode (no reliable residue) weighs infinity.
+    ``r`` is its residue from its right and left eigenvectors ``v`` and ``w``;
+    a defective or nearly defective mode (no reliable residue) and an undamped
+    one (unbounded near s = p) weigh infinity.
     """
-    left, right = vectors
-    v, w = right[:, k], left[:, k]
     overlap = abs(np.vdot(w, v))
     if overlap <= 1e-8 * np.linalg.norm(w) * np.linalg.norm(v):
         return np.inf
     residue = (c @ v) * np.vdot(w, b) / np.vdot(w, v)
     if residue == 0:
         return 0.0
-    if pole.real == 0:  # undamped: the mode's response grows without bound near s = p
-        return np.inf
     weights = []
     for s in _near_on_axis(pole):
         try:
@@ -80,32 +83,35 @@ def _mode_weight(A, b, c, d, vectors, k: int, pole: complex) -> float:
 
 
 def _near_on_axis(pole: complex) -> list[complex]:
-    """Where on the jw axis a mode acts most: j|p|, and its resonance j|Im p| for a complex pole."""
+    """Where on the jw axis a mode acts most: j|p|, and its resonance j|Im p| for a complex pole.
+
+    None for an undamped mode (on the axis itself), which acts without bound at s = p.
+    """
+    if pole.real == 0:
+        return []
     points = [1j * abs(pole)]
     return points + [1j * abs(pole.imag)] if pole.imag != 0 else points
 
 
-def _hides_only_hidden_modes(A, b, c, d, Am, bm, cm, modes, rtol: float) -> bool:
-    """Whether the minimal realization (Am, bm, cm) answers as (A, b, c) where each removed mode acts.
+def _removes_only_hidden_modes(A, b, c, d, Am, bm, cm, kept: np.ndarray, modes, rtol: float) -> bool:
+    """Whether the minimal realization (Am, bm, cm), of poles ``kept``, answers as (A, b, c) where each removed mode acts.
 
     On a badly scaled A (time constants decades apart) the staircase can
     take a slow mode that is weakly but truly coupled for rounding noise;
     H is then compared at j|p| (and j|Im p|) of every removed mode p.
     """
     full = np.asarray(modes, dtype=complex) if modes is not None and len(modes) == A.shape[0] else la.eigvals(A)
-    kept = la.eigvals(Am) if Am.size else np.zeros(0, complex)
     for pole in full:
         if kept.size and np.min(np.abs(kept - pole)) <= 1e-6 * abs(pole):
             continue
-        for s in _near_on_axis(pole) if pole.real != 0 else ():
+        for s in _near_on_axis(pole):
             try:
-                x = np.linalg.solve(s * np.eye(A.shape[0]) - A, b.astype(complex))
+                want, size = _response(A, b, c, d, s)
                 got = evaluate(Am, bm, cm, d, s)
             except np.linalg.LinAlgError:
                 continue
-            want = complex(c @ x) + complex(sum(dk * s**k for k, dk in enumerate(d)))
             # rounding of c x is about 1e-16 |c| |x|: an exactly zero response stays zero
-            if abs(got - want) > rtol * abs(want) + 1e-12 * float(np.abs(c) @ np.abs(x)):
+            if abs(got - want) > rtol * abs(want) + 1e-12 * size:
                 return False
     return True
 
@@ -119,7 +125,7 @@ def _cancel(A, b, c, d, zeros: np.ndarray, poles: np.ndarray, scale: float, rtol
     distance: a pair that looks cancelled but changes H by more stays.
     """
     zeros, poles = list(zeros), list(poles)
-    vectors, modes = None, None
+    modes = None
     for z in list(zeros):
         if not poles:
             break
@@ -127,11 +133,10 @@ def _cancel(A, b, c, d, zeros: np.ndarray, poles: np.ndarray, scale: float, rtol
         k = int(np.argmin(distances))
         if distances[k] > 1e-6 * max(abs(z), abs(poles[k])) + 1e-14 * scale:
             continue
-        if vectors is None:
+        if modes is None:
             modes, left, right = la.eig(A, left=True, right=True)
-            vectors = (left, right)
         mode = int(np.argmin(np.abs(modes - poles[k])))
-        if _mode_weight(A, b, c, d, vectors, mode, poles[k]) <= rtol:
+        if _mode_weight(A, b, c, d, poles[k], right[:, mode], left[:, mode]) <= rtol:
             zeros.remove(z)
             poles.pop(k)
     return np.array(zeros, complex), np.array(poles, complex)
@@ -171,12 +176,14 @@ def siso_transfer(
         d.pop()
     Am, bm, cm = minimal_realization(A, b[:, None], c[None, :], rtol=hidden_rtol)
     bm, cm = np.ravel(bm), np.ravel(cm)
-    if Am.shape[0] == A.shape[0] or not _hides_only_hidden_modes(A, b, c, d, Am, bm, cm, modes, cancel_rtol):
-        Am, bm, cm = A, b, c  # minimal already, or a removed mode was weak but real: the residues decide
-    if Am is A and modes is not None:  # already minimal: its poles are the model's modes
-        poles = np.asarray(modes, dtype=complex)
-    else:
+    poles = None
+    if Am.shape[0] < A.shape[0]:
         poles = la.eigvals(Am) if Am.size else np.zeros(0, complex)
+        if not _removes_only_hidden_modes(A, b, c, d, Am, bm, cm, poles, modes, cancel_rtol):
+            poles = None  # a removed mode was weak but real: the residues decide
+    if poles is None:  # minimal already (keep the exact matrices), or kept whole
+        Am, bm, cm = A, b, c
+        poles = np.asarray(modes, dtype=complex) if modes is not None else la.eigvals(A) if A.size else np.zeros(0, complex)
     scale = max(np.abs(poles).max(initial=0.0), np.linalg.norm(A) if A.size else 0.0, 1e-300)
     if not poles.size and not any(d):
         return TransferFunction([], [], 0.0, input=input, output=output, modes=modes)
