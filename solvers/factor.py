@@ -25,6 +25,13 @@ class Factorizations:
     pencil : E and A in a band-reducing order
     keep : how many factorizations to hold at once
 
+    Attributes
+    ----------
+    leading : bool
+        Whether :meth:`solver` can factor a leading block M(c)[:m, :m] alone:
+        true for diagonal and tridiagonal pencils, whose banded storage holds
+        the block as its first m columns.
+
     Raises
     ------
     ZeroDivisionError
@@ -36,36 +43,43 @@ class Factorizations:
         self.keep = keep
         self._cache: OrderedDict = OrderedDict()
         self.band = pencil.banded() if pencil.half <= _BANDED else None
+        self.leading = pencil.half == 0 or (pencil.half == 1 and pencil.size >= 3)
 
-    def solver(self, c: complex):
-        """A function b -> M(c)^-1 b (vectors in the pencil's order; complex ones when c is complex)."""
-        key = (float(f"{c.real:.12e}"), float(f"{c.imag:.12e}"))
+    def solver(self, c: complex, size: int | None = None):
+        """A function b -> M(c)^-1 b (vectors in the pencil's order; complex ones when c is complex).
+
+        With ``size`` (and :attr:`leading`), the matrix is the leading block M(c)[:size, :size].
+        """
+        size = self.pencil.size if size is None else size
+        key = (float(f"{c.real:.12e}"), float(f"{c.imag:.12e}"), size)
         if key in self._cache:
             self._cache.move_to_end(key)
             return self._cache[key]
-        solve = self._factor(c)
+        solve = self._factor(c, size)
         self._cache[key] = solve
         if len(self._cache) > self.keep:
             self._cache.popitem(last=False)
         return solve
 
-    def _factor(self, c: complex):
+    def _factor(self, c: complex, size: int):
         c = complex(c) if complex(c).imag else float(complex(c).real)  # a real c keeps M(c) real
         band = self.band
+        if size != self.pencil.size and not self.leading:
+            raise ValueError(f"a half-band of {self.pencil.half} cannot be factored by leading blocks")
         if band is None:
             try:
                 lu = spla.splu(sp.csc_array(self.pencil.E - c * self.pencil.A))
             except RuntimeError as exc:
                 raise ZeroDivisionError("singular step matrix") from exc
             return lu.solve
-        store = band.E - c * band.A
+        store = band.E[:, :size] - c * band.A[:, :size]
         b = band.half
         if b == 0:
             d = store[0]
             if np.any(d == 0):
                 raise ZeroDivisionError("singular step matrix")
             return lambda rhs: rhs / d
-        if b == 1 and band.size >= 3:  # ?gttrf's wrapper refuses n = 2 (its du2 has n - 2 entries)
+        if b == 1 and size >= 3:  # ?gttrf's wrapper refuses n = 2 (its du2 has n - 2 entries)
             gttrf, gttrs = get_lapack_funcs(("gttrf", "gttrs"), (store,))
             dl, d, du, du2, ipiv, info = gttrf(store[0, 1:], store[1], store[2, :-1])
             if info != 0:

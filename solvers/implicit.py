@@ -12,23 +12,38 @@ one complex solve with E - (h / lambda_2) A, each factored once for every
 step of that length. g = E x' = A x + B u is carried between steps, so a
 step needs no product with A. After an input jump the first step is
 backward Euler. It replaced ESDIRK4(3)6L[2]SA (fourth order, five real
-solves a step): on a 20 000-section RLC ladder, where ringing at the line's
-cutoff holds the step to nanoseconds for the first 200 us, it takes 2015
-steps (4032 solves, half of them complex) over the first 100 us against
-1826 (9132 solves), and 3472 (6946) over the whole millisecond against
-3172 (15 862); its error against the exact hold or a tight ngspice run is
-a quarter to a third of the ESDIRK's on 10- and 30-section ladders, at a
-ten times looser ``rtol`` (``bench/bench_tran.py``,
+solves a step), which took 3172 steps (15 862 solves) where it takes 3472
+(6946, half of them complex) on a 20 000-section RLC ladder over a
+millisecond, with a quarter to a third of the error at a ten times looser
+``rtol`` on 10- and 30-section ladders (``bench/bench_tran.py``,
 ``tests/solvers/test_transient.py``).
+
+Only a prefix of the unknowns is stepped. In the band order a circuit driven
+at one end, a line or a ladder, is exactly zero ahead of its wave, and
+nothing there needs computing: while E is diagonal and the pencil
+tridiagonal (so that its leading blocks factor alone), the factorizations,
+solves and vector work cover the first m unknowns only, m growing with the
+wave. Every solve must leave the last _GUARD of them below _NEGLIGIBLE; the
+solution padded with zeros then solves the whole system to a residual below
+|M| 1e-200, and a step where one does not is redone on a longer prefix.
+Values below _NEGLIGIBLE are flushed to zero after each step anyway: the
+tail of a wave would otherwise sink into subnormal floats, on which
+arithmetic is a hundred times slower (and a forward sweep whose multipliers
+exceed 1/2 carries the smallest subnormal to the end of the vector). On the
+ladder the prefix averages a third of the unknowns, and the millisecond takes
+3.1 s of steps instead of 15.
 
 The local error is the difference from the embedded third-order solution
 x + h (gamma_0 g(x) + sum_i bhat_i g_i) of Hairer and Wanner, mapped back
 through (E - gamma_0 h A)^-1 (the real factor, gamma_0 = 1 / lambda_1) so
 that damped stiff modes do not count. Each unknown's error must stay within
 ``rtol`` of the largest |x| it has had, and never below 1e-2 of the largest
-of its kind (node voltages, branch currents) nor of its DC reference. Steps
-are L / 2^k for each stretch L between consecutive output points and input
-corners, so a handful of step lengths and factorizations serve a run.
+of its kind (node voltages, branch currents) nor of its DC reference; the
+scales are updated at every stop. The wanted step length is one of tmax /
+2^(k/4), and each step is shortened to fit a whole number of them in what is
+left of the stretch to the next stop (output point or input corner): on a
+regular output grid a handful of step lengths, and factorizations, serve a
+run.
 
 References
 ----------
@@ -39,6 +54,7 @@ IV.8 (the transformed stage equations and the embedded error estimate).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -90,37 +106,79 @@ _RESULTS = np.array(
 )
 #: the embedded error is O(h^_ORDER)
 _ORDER = 4
-#: levels of halving below a stretch before the step is declared too small
-_MAX_LEVEL = 40
+#: step lengths are tmax / _QUANTUM^k, shortened to fit a whole number of steps in a stretch
+_QUANTUM = 2.0**0.25
+#: a step shorter than this fraction of its stretch means the step has collapsed
+_SMALLEST = 2.0**-40
 #: the error estimate may be this fraction of the tolerance after a step is resized
 _SAFETY = 0.9
+#: the most a step length may shrink after a rejection and grow after an acceptance
+_SHRINK, _GROW = 0.2, 2.0
+#: after an input jump, the backward Euler step is this fraction of the wanted step
+_RESTART = 1 / 64
 #: an unknown's scale is at least this fraction of the largest of its kind
 _FULL_SCALE = 1e-2
+#: |x| and |E x'| below this are set to zero after each step: a tail decaying ahead of a
+#: wavefront would otherwise sink into subnormal floats, on which arithmetic is 100x slower
+_NEGLIGIBLE = 1e-200
+
+
+#: unknowns at the end of the active prefix that must stay zero; a step that leaves any nonzero is redone longer
+_GUARD = 64
+
+
+def _flushed(v: np.ndarray) -> np.ndarray:
+    """v with its entries below _NEGLIGIBLE in magnitude set to zero, in place."""
+    v[np.abs(v) < _NEGLIGIBLE] = 0.0
+    return v
 
 
 @dataclass(frozen=True)
 class _Point:
-    """The solution at one time: unknowns x, charges q = E x, g = E x', and x'."""
+    """The solution at one time: unknowns x, g = E x', and x', on the active prefix (zero beyond it)."""
 
     x: np.ndarray
-    q: np.ndarray
     g: np.ndarray
     xdot: np.ndarray
 
+    @property
+    def active(self) -> int:
+        return self.x.size
+
+    def prefix(self, m: int) -> "_Point":
+        """The same point on a prefix of m unknowns (cut, or padded with zeros)."""
+        return _Point(*(np.pad(v[:m], (0, max(0, m - v.size))) for v in (self.x, self.g, self.xdot)))
+
 
 class _Rules:
-    """Radau IIA steps and backward Euler steps of one pencil."""
+    """Radau IIA steps and backward Euler steps of one pencil, on a prefix of its unknowns.
+
+    ``spilled`` is set when a solve on a prefix shorter than the pencil leaves a
+    solution that is not negligible among the prefix's last _GUARD unknowns.
+    """
 
     def __init__(self, pencil: Ordered, B: sp.csr_array):
         self.factors = Factorizations(pencil, keep=12)  # two factorizations a step length
+        self.size = pencil.size
         rows = np.flatnonzero(np.diff(sp.csr_array(B).indptr))
         self._rows, self._B = rows, sp.csr_array(B)[rows].toarray()
         E = pencil.E.tocoo()
         self.diagonal = pencil.E.diagonal() if np.all(E.row == E.col) else None
         self._E = pencil.E
+        self.spilled = False
 
     def charge(self, x: np.ndarray) -> np.ndarray:
-        return self.diagonal * x if self.diagonal is not None else self._E @ x
+        return self.diagonal[: x.size] * x if self.diagonal is not None else self._E @ x
+
+    def first_prefix(self, p: _Point) -> int:
+        """How many unknowns to step at first: past the inputs' rows and the last nonzero x and g, and a margin.
+
+        All of them unless E is diagonal and the pencil's leading blocks factor alone.
+        """
+        if not (self.factors.leading and self.diagonal is not None):
+            return self.size
+        end = max(self._rows.max(initial=-1), *(np.flatnonzero(v).max(initial=-1) for v in (p.x, p.g))) + 1
+        return min(self.size, int(end) + 4 * _GUARD)
 
     def inject(self, v: np.ndarray, scale: float, u: np.ndarray) -> np.ndarray:
         """v += scale B u, in place."""
@@ -128,18 +186,22 @@ class _Rules:
             v[self._rows] += scale * (self._B @ u)
         return v
 
-    def solver(self, c: complex):
+    def solve(self, c: complex, rhs: np.ndarray) -> np.ndarray:
+        """(E - c A)^-1 rhs on the prefix that rhs covers."""
         try:
-            return self.factors.solver(c)
+            x = self.factors.solver(c, rhs.size)(rhs)
         except ZeroDivisionError:
             raise CircuitError.at(
                 None,
                 "a transient step matrix E - c A is singular",
                 "some node has no path for current at all; add a leak resistor to ground",
             ) from None
+        if rhs.size < self.size and np.abs(x[-_GUARD:]).max() >= _NEGLIGIBLE:
+            self.spilled = True
+        return x
 
     def step(self, p: _Point, h: float, inputs: np.ndarray):
-        """One step, its local error estimate in charge units, and the solver that maps it to x units.
+        """One step and its local error estimate in charge units.
 
         ``inputs`` holds u at t and at t + c_i h, one column each. The stage
         right-hand sides are F_i = A x + B u_i = g + B (u_i - u(t)); the
@@ -147,20 +209,18 @@ class _Rules:
         """
         moves = inputs[:, 1:] - inputs[:, :1]
         c_real, c_pair = h / _LAMBDA[0].real, h / _LAMBDA[1]
-        solve_real, solve_pair = self.solver(c_real), self.solver(c_pair)
         row_real, row_pair = _ROWS
-        W = np.empty((3, p.x.size))
-        W[0] = solve_real(self.inject((c_real * row_real.sum()) * p.g, c_real, moves @ row_real))
-        w_pair = solve_pair(self.inject((c_pair * row_pair.sum()) * p.g, c_pair, moves @ row_pair))
+        W = np.empty((3, p.active))
+        W[0] = self.solve(c_real, self.inject((c_real * row_real.sum()) * p.g, c_real, moves @ row_real))
+        w_pair = self.solve(c_pair, self.inject((c_pair * row_pair.sum()) * p.g, c_pair, moves @ row_pair))
         W[1], W[2] = w_pair.real, w_pair.imag
-        change, rate, error = _RESULTS @ W
-        x = p.x + change
-        rate *= 1.0 / h
+        change, rate, error = (_RESULTS * [[1.0], [1.0 / h], [1.0]]) @ W
+        change += p.x
         estimate = self.charge(error)
         estimate += (h * _GAMMA0) * p.g
-        return _Point(x, self.charge(x), self.charge(rate), rate), estimate, solve_real
+        return _Point(_flushed(change), _flushed(self.charge(rate)), rate), estimate
 
-    def error_ratio(self, estimate: np.ndarray, solve, tolerance: "_Tolerance") -> float:
+    def error_ratio(self, estimate: np.ndarray, h: float, tolerance: "_Tolerance") -> float:
         """The error over its tolerance, filtered through (E - gamma_0 h A)^-1 (Hairer and Wanner).
 
         With E diagonal the unfiltered estimate, weighed by E, bounds the filtered
@@ -171,12 +231,12 @@ class _Rules:
             screened = tolerance.ratio(estimate, weighted=True)
             if screened <= 1.0:
                 return screened
-        return tolerance.ratio(solve(estimate))
+        return tolerance.ratio(self.solve(_GAMMA0 * h, estimate))
 
     def euler(self, p: _Point, h: float, u_new: np.ndarray) -> _Point:
-        x = self.solver(h)(self.inject(p.q.copy(), h, u_new))
-        q = self.charge(x)
-        return _Point(x, q, (q - p.q) / h, (x - p.x) / h)
+        x = self.solve(h, self.inject(self.charge(p.x), h, u_new))
+        xdot = (x - p.x) / h
+        return _Point(_flushed(x), _flushed(self.charge(xdot)), xdot)
 
 
 class _Tolerance:
@@ -189,40 +249,51 @@ class _Tolerance:
     def __init__(self, x0: np.ndarray, reference: np.ndarray, kinds: np.ndarray, rtol: float, *, weight=None):
         self.rtol = rtol
         self.scale = np.maximum(np.abs(x0), 1e-3 * np.abs(reference))
-        self.voltages = kinds == 0
-        self.groups = [np.flatnonzero(self.voltages), np.flatnonzero(~self.voltages)]
-        self.floor = np.array([_FULL_SCALE * np.abs(reference[rows]).max(initial=0.0) for rows in self.groups])
+        self.kinds = np.array([kinds == 0, kinds != 0], dtype=float)  # 1 where an unknown is of the kind
+        self.floor = _FULL_SCALE * (self.kinds * np.maximum(self.scale, np.abs(reference))).max(axis=1, initial=0.0)
         self.weight = None if weight is None else np.abs(weight)
+        self.inverse, self.weighted = np.empty(x0.size), np.zeros(x0.size)
         self.update(x0)
 
     def update(self, x: np.ndarray) -> None:
-        np.maximum(self.scale, np.abs(x), out=self.scale)
-        for kind, rows in enumerate(self.groups):
-            self.floor[kind] = max(self.floor[kind], _FULL_SCALE * self.scale[rows].max(initial=0.0))
-        tolerance = np.maximum(self.scale, np.where(self.voltages, self.floor[0], self.floor[1]))
+        """Take in x on a leading part of the unknowns (the scales of the others stay as they were)."""
+        m = x.size
+        scale = self.scale[:m]
+        np.maximum(scale, np.abs(x), out=scale)
+        np.maximum(self.floor, _FULL_SCALE * (self.kinds[:, :m] * scale).max(axis=1, initial=0.0), out=self.floor)
+        self.cover(m)
+
+    def cover(self, m: int) -> None:
+        """Compute the tolerances of the first m unknowns from the scales as they are."""
+        tolerance = np.maximum(self.scale[:m], self.floor @ self.kinds[:, :m])
         tolerance *= self.rtol
         tolerance += 1e-300
-        self.inverse = 1.0 / tolerance
+        np.divide(1.0, tolerance, out=self.inverse[:m])
         if self.weight is not None:  # rows without charge have no charge error
-            self.weighted = np.divide(self.inverse, self.weight, out=np.zeros_like(tolerance), where=self.weight > 0)
+            weight = self.weight[:m]
+            np.divide(self.inverse[:m], weight, out=self.weighted[:m], where=weight > 0)
 
     def ratio(self, error: np.ndarray, *, weighted: bool = False) -> float:
-        """The largest |error| over its tolerance."""
+        """The largest |error| over its tolerance (error on a leading part of the unknowns)."""
         if error.size == 0:
             return 0.0
-        return float(np.max(np.abs(error) * (self.weighted if weighted else self.inverse)))
+        return float(np.max(np.abs(error) * (self.weighted if weighted else self.inverse)[: error.size]))
 
 
-def _resize(ratio: float) -> int:
-    """How many halvings (> 0) or doublings (< 0, at most one) a step of this error ratio wants."""
-    if ratio > 1.0:
-        return max(1, math.ceil(math.log2((ratio / _SAFETY) ** (1 / _ORDER))))
-    return -1 if _SAFETY * max(ratio, 1e-12) ** (-1 / _ORDER) >= 2.0 else 0
+def _quantized(h: float, longest: float) -> float:
+    """The longest of the lengths longest / _QUANTUM^k (k >= 0) that is at most h."""
+    k = max(0, math.ceil(math.log(longest / h, _QUANTUM) - 1e-9))
+    return longest * _QUANTUM**-k
 
 
-def _alignment(position: int) -> int:
-    """The coarsest level whose steps start at ``position`` (0 starts them all)."""
-    return 0 if position == 0 else _MAX_LEVEL - (position & -position).bit_length() + 1
+def _resized(h: float, h_wanted: float, ratio: float, longest: float) -> float:
+    """The step length wanted after a step of length h (at most h_wanted) and error ratio ``ratio``.
+
+    A step shortened to end on a stop, and accurate enough, leaves h_wanted as it was.
+    """
+    factor = min(_GROW, max(_SHRINK, _SAFETY * max(ratio, 1e-12) ** (-1 / _ORDER)))
+    proposal = _quantized(h * factor, longest)
+    return proposal if factor < 1.0 else max(h_wanted, proposal)
 
 
 def radau(
@@ -262,59 +333,70 @@ def radau(
     CircuitError
         When the step falls below 2^-40 of a stretch, or a step matrix is singular.
     """
-    C, F, D = outputs
+    C, F, D = (sp.csc_array(m) for m in outputs)
+    n = pencil.size
+
+    @functools.cache
+    def reading(m: int) -> tuple[sp.csc_array, sp.csc_array]:
+        """C and F on a prefix of m unknowns."""
+        return C[:, :m], F[:, :m]
+
     rules = _Rules(pencil, B)
     x = np.asarray(x0, dtype=float).copy()
     u_end = signals.values(times[:1])[:, 0]
-    point = _Point(x, rules.charge(x), pencil.A @ x + B @ u_end, np.zeros_like(x))
+    point = _Point(_flushed(x), _flushed(pencil.A @ x + B @ u_end), np.zeros_like(x))
     tolerance = _Tolerance(x, reference, kinds, rtol, weight=rules.diagonal)
+    point = point.prefix(rules.first_prefix(point))
     restart = not consistent
     Y = np.empty((C.shape[0], reported.size))
     column = 0
     if reported[0] == 0:
         Y[:, 0] = C @ x + D @ u_end
         column = 1
-    h_wanted = min(tmax, times[-1] - times[0]) / 8
-    total = 1 << _MAX_LEVEL  # positions along a stretch are in units of stretch / 2^MAX
+    longest = min(tmax, times[-1] - times[0])
+    h_wanted = _quantized(longest / 8, longest)
 
     for i in range(times.size - 1):
         a, b = times[i], times[i + 1]
         p0, p1, _, _ = signals.hermite(np.array([a]), np.array([b]))
         p0, p1 = p0[:, 0], p1[:, 0]
         if signals.size and np.any(np.abs(p0 - u_end) > 1e-12 * np.maximum(np.abs(p0), 1.0)):
-            point = _Point(point.x, point.q, point.g + B @ (p0 - u_end), point.xdot)  # u jumps at a
+            point = _Point(point.x, point.g + (B @ (p0 - u_end))[: point.active], point.xdot)  # u jumps at a
             restart = True
-        stretch = b - a
-        level_min = max(0, math.ceil(math.log2(stretch / tmax * (1 - 1e-12))))
-        level = max(level_min, math.ceil(math.log2(stretch / h_wanted * (1 - 1e-12))))
 
         def inputs_at(t: float, at_end: bool) -> np.ndarray:
             return p1 if at_end else signals.inside(t, a, b, p0, p1)
 
-        position = 0
-        while position < total:
-            step_level = max(level + (6 if restart else 0), _alignment(position))
-            if step_level > _MAX_LEVEL:
-                raise CircuitError.at(None, f"the transient step fell below {stretch / total:.3g} s at t = {a:.6g} s")
-            h = stretch / (1 << step_level)
-            end = position + (total >> step_level)
-            t = a + stretch * position / total
-            u_new = inputs_at(t + h, end == total)
+        t = a
+        while True:
+            remaining = b - t
+            count = max(1, math.ceil(remaining / (h_wanted * (_RESTART if restart else 1.0)) * (1 - 1e-9)))
+            h, last = remaining / count, count == 1
+            if h < _SMALLEST * (b - a):
+                raise CircuitError.at(None, f"the transient step fell below {h:.3g} s at t = {t:.6g} s")
+            rules.spilled = False
             if restart:
-                new, restart = rules.euler(point, h, u_new), False
+                new, ratio = rules.euler(point, h, inputs_at(t + h, last)), None
             else:
-                stages = [inputs_at(t + c * h, k == _NODES.size - 1 and end == total) for k, c in enumerate(_NODES)]
-                new, estimate, solve = rules.step(point, h, np.stack([inputs_at(t, False), *stages], axis=1))
-                change = _resize(rules.error_ratio(estimate, solve, tolerance))
-                if change > 0:
-                    level = step_level + change
+                stages = [inputs_at(t + c * h, last and k == _NODES.size - 1) for k, c in enumerate(_NODES)]
+                new, estimate = rules.step(point, h, np.stack([inputs_at(t, False), *stages], axis=1))
+                ratio = rules.error_ratio(estimate, h, tolerance)
+            if rules.spilled:  # the same step again, on a longer prefix
+                point = point.prefix(min(n, point.active + max(4 * _GUARD, point.active // 4)))
+                tolerance.cover(point.active)
+                continue
+            if ratio is not None:
+                h_wanted = _resized(h, h_wanted, ratio, longest)
+                if ratio > 1.0:
                     continue
-                level = max(level_min, step_level + change)
-                h_wanted = stretch / (1 << level)
-            point, position = new, end
-            tolerance.update(point.x)
+            point, restart = new, False
+            if last:
+                break
+            t += h
+        tolerance.update(point.x)
         u_end = p1
         if column < reported.size and reported[column] == i + 1:
-            Y[:, column] = C @ point.x + F @ point.xdot + D @ signals.values(np.array([b]))[:, 0]
+            C_m, F_m = reading(point.active)
+            Y[:, column] = C_m @ point.x + F_m @ point.xdot + D @ signals.values(np.array([b]))[:, 0]
             column += 1
     return Y

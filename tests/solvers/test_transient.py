@@ -259,6 +259,69 @@ def test_the_factorization_backends_solve_the_tiniest_pencils(n, half):
     np.testing.assert_allclose((E - 0.1 * A) @ x, b, atol=1e-12)
 
 
+@pytest.mark.parametrize("half", [0, 1])
+def test_leading_blocks_of_diagonal_and_tridiagonal_pencils_factor_alone(half):
+    # a step on a prefix of m unknowns solves the leading block M[:m, :m]; a small diagonal makes ?gttrf interchange rows
+    import scipy.sparse as sp
+
+    from solvers.factor import Factorizations
+    from solvers.ordering import permuted
+
+    rng = np.random.default_rng(5)
+    n, m, c = 60, 23, 0.1
+    offsets = list(range(-half, half + 1))
+    A = sp.diags_array([rng.standard_normal(n - abs(k)) for k in offsets], offsets=offsets)
+    E = sp.diags_array(1e-3 * rng.random(n))
+    factors = Factorizations(permuted(np.arange(n), E, A))
+    assert factors.leading
+    b = rng.standard_normal(m)
+    x = factors.solver(c, m)(b)
+    np.testing.assert_allclose((E - c * A).toarray()[:m, :m] @ x, b, atol=1e-10)
+    wide = permuted(np.arange(n), E, A + sp.diags_array(np.ones(n - 2), offsets=2))
+    with pytest.raises(ValueError, match="leading blocks"):
+        Factorizations(wide).solver(c, m)
+
+
+def _ladder_descriptor():
+    """300 sections driven at one end and read at the other, which the wave reaches in 9.5 us."""
+    return rlc_ladder(300, waveform=Pulse(0, 1, 0, 1e-7, 1e-7, 1, 2)).descriptor(["v(n300)", "i(L299)"])
+
+
+def test_stepping_a_growing_prefix_agrees_with_stepping_every_unknown(monkeypatch):
+    # ahead of the wave the unknowns are zero, and the stepper leaves them out until the wave comes near
+    from solvers import implicit
+    from solvers.condense import condense
+
+    desc, prefixes = _ladder_descriptor(), []
+    step = implicit._Rules.step
+    monkeypatch.setattr(implicit._Rules, "step", lambda self, p, *args: prefixes.append(p.active) or step(self, p, *args))
+    _, prefixed = transient(desc, tstep=1e-7, tstop=2e-5)
+    size = condense(desc).size
+    assert prefixes[0] < size / 2 and prefixes[-1] == size and prefixes == sorted(prefixes)
+    monkeypatch.setattr(implicit._Rules, "first_prefix", lambda self, p: self.size)
+    _, whole = transient(desc, tstep=1e-7, tstop=2e-5)
+    for name in desc.outputs:
+        np.testing.assert_allclose(prefixed[name], whole[name], rtol=0, atol=1e-13 * np.abs(whole[name]).max())
+
+
+def test_no_stepped_state_holds_a_subnormal_float(monkeypatch):
+    # ahead of a wave the exact solution decays below 1e-308, where arithmetic is 100x slower: such tails are flushed
+    from solvers import implicit
+
+    subnormal = []
+    step = implicit._Rules.step
+
+    def recording(self, p, *args):
+        new, estimate = step(self, p, *args)
+        for v in (new.x, new.g):
+            subnormal.append(int(np.count_nonzero((v != 0) & (np.abs(v) < np.finfo(float).tiny))))
+        return new, estimate
+
+    monkeypatch.setattr(implicit._Rules, "step", recording)
+    transient(_ladder_descriptor(), tstep=1e-7, tstop=2e-5)
+    assert len(subnormal) > 100 and max(subnormal) == 0
+
+
 def test_a_two_unknown_tridiagonal_descriptor_agrees_with_the_exact_hold():
     # two RC sections: after condensing, the pencil is 2 x 2 and tridiagonal (the ?gttrf case that failed)
     from compiler import build_descriptor
