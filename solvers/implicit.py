@@ -54,7 +54,6 @@ IV.8 (the transformed stage equations and the embedded error estimate).
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 
@@ -296,6 +295,22 @@ def _resized(h: float, h_wanted: float, ratio: float, longest: float) -> float:
     return proposal if factor < 1.0 else max(h_wanted, proposal)
 
 
+class _Reader:
+    """y = C x + F x' + D u from a point on a prefix, through the columns that C and F read."""
+
+    def __init__(self, C: sp.csr_array, F: sp.csr_array, D: sp.csr_array):
+        self.columns = np.union1d(sp.coo_array(C).col, sp.coo_array(F).col)
+        self.C, self.F = (sp.csc_array(sp.csc_array(M)[:, self.columns]) for M in (C, F))
+        self.D = sp.csr_array(D)
+        self.size = self.D.shape[0]
+
+    def __call__(self, p: _Point, u: np.ndarray) -> np.ndarray:
+        inside = int(np.searchsorted(self.columns, p.active))  # the columns read beyond the prefix see zeros
+        x, xdot = np.zeros(self.columns.size), np.zeros(self.columns.size)
+        x[:inside], xdot[:inside] = p.x[self.columns[:inside]], p.xdot[self.columns[:inside]]
+        return self.C @ x + self.F @ xdot + self.D @ u
+
+
 def radau(
     pencil: Ordered,
     B: sp.csr_array,
@@ -333,14 +348,8 @@ def radau(
     CircuitError
         When the step falls below 2^-40 of a stretch, or a step matrix is singular.
     """
-    C, F, D = (sp.csc_array(m) for m in outputs)
     n = pencil.size
-
-    @functools.cache
-    def reading(m: int) -> tuple[sp.csc_array, sp.csc_array]:
-        """C and F on a prefix of m unknowns."""
-        return C[:, :m], F[:, :m]
-
+    read = _Reader(*outputs)
     rules = _Rules(pencil, B)
     x = np.asarray(x0, dtype=float).copy()
     u_end = signals.values(times[:1])[:, 0]
@@ -348,18 +357,19 @@ def radau(
     tolerance = _Tolerance(x, reference, kinds, rtol, weight=rules.diagonal)
     point = point.prefix(rules.first_prefix(point))
     restart = not consistent
-    Y = np.empty((C.shape[0], reported.size))
+    Y = np.empty((read.size, reported.size))
+    u_reported = signals.values(times[reported])
     column = 0
     if reported[0] == 0:
-        Y[:, 0] = C @ x + D @ u_end
+        Y[:, 0] = read(point, u_reported[:, 0])
         column = 1
     longest = min(tmax, times[-1] - times[0])
     h_wanted = _quantized(longest / 8, longest)
 
+    starts, ends, _, _ = signals.hermite(times[:-1], times[1:])  # the inputs' limits inside each stretch
     for i in range(times.size - 1):
         a, b = times[i], times[i + 1]
-        p0, p1, _, _ = signals.hermite(np.array([a]), np.array([b]))
-        p0, p1 = p0[:, 0], p1[:, 0]
+        p0, p1 = starts[:, i], ends[:, i]
         if signals.size and np.any(np.abs(p0 - u_end) > 1e-12 * np.maximum(np.abs(p0), 1.0)):
             point = _Point(point.x, point.g + (B @ (p0 - u_end))[: point.active], point.xdot)  # u jumps at a
             restart = True
@@ -396,7 +406,6 @@ def radau(
         tolerance.update(point.x)
         u_end = p1
         if column < reported.size and reported[column] == i + 1:
-            C_m, F_m = reading(point.active)
-            Y[:, column] = C_m @ point.x + F_m @ point.xdot + D @ signals.values(np.array([b]))[:, 0]
+            Y[:, column] = read(point, u_reported[:, column])
             column += 1
     return Y
