@@ -20,7 +20,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import breadth_first_order
 
-__all__ = ["Banded", "Ordered", "toward", "permuted", "lapack_band"]
+__all__ = ["Banded", "Ordered", "toward", "outward", "permuted", "lapack_band"]
 
 
 def _pattern(*matrices) -> sp.csr_array:
@@ -53,6 +53,26 @@ def toward(targets: np.ndarray, *matrices) -> np.ndarray:
     graph = sp.block_array([[None, hub], [hub.T, pattern]], format="csr")
     order = breadth_first_order(graph, 0, directed=False, return_predecessors=False)
     return order[1:][::-1] - 1
+
+
+def outward(sources: np.ndarray, order: np.ndarray, *matrices) -> np.ndarray:
+    """The unknowns of ``order`` rearranged breadth-first from ``sources`` (Cuthill–McKee, not reversed).
+
+    A transient stepper that leaves out what the inputs have not reached yet
+    wants them first. Unknowns the sources do not reach follow, in ``order``'s order.
+    """
+    pattern = sp.csr_array(_pattern(*matrices)[order][:, order])
+    position = np.full(matrices[0].shape[0], -1)
+    position[order] = np.arange(order.size)
+    starts = position[np.asarray(sources, dtype=np.int64)]
+    starts = np.unique(starts[starts >= 0])
+    if starts.size == 0:
+        return order
+    hub = sp.csr_array((np.ones(starts.size), (np.zeros(starts.size, dtype=np.int64), starts)), shape=(1, order.size))
+    graph = sp.block_array([[None, hub], [hub.T, pattern]], format="csr")
+    reached = breadth_first_order(graph, 0, directed=False, return_predecessors=False)[1:] - 1
+    rest = np.setdiff1d(np.arange(order.size), reached, assume_unique=True)
+    return order[np.concatenate([reached, rest])]
 
 
 @dataclass(frozen=True, eq=False)

@@ -17,7 +17,7 @@ from .condense import condense
 from .dc import dc_solve
 from .hold import HoldMatrices, propagate
 from .implicit import radau
-from .ordering import permuted, toward
+from .ordering import outward, permuted, toward
 from .timegrid import output_grid, stops
 from .waveforms import SourceSignals
 
@@ -217,6 +217,12 @@ def _stepped(desc, signals, x0, grid, *, tmax, consistent, rtol) -> list[np.ndar
         return list(Y)
     order = toward(targets, reduced.E, reduced.A)
     pencil = permuted(order, reduced.E, reduced.A)
+    # from the inputs outward, if the band is no wider: the stepper then leaves out what the inputs have not reached
+    driven = np.flatnonzero(np.diff(sp.csr_array(reduced.B).indptr))
+    forward = outward(driven, order, reduced.E, reduced.A)
+    candidate = permuted(forward, reduced.E, reduced.A)
+    if candidate.half <= pencil.half:
+        order, pencil = forward, candidate
     times, reported = stops(grid, signals.corners(grid[-1]))
     kinds = np.array([0 if reduced.names[i].lower().startswith("v(") else 1 for i in order])
     B = sp.csr_array(reduced.B[order])

@@ -283,8 +283,21 @@ def test_leading_blocks_of_diagonal_and_tridiagonal_pencils_factor_alone(half):
 
 
 def _ladder_descriptor():
-    """300 sections driven at one end and read at the other, which the wave reaches in 9.5 us."""
-    return rlc_ladder(300, waveform=Pulse(0, 1, 0, 1e-7, 1e-7, 1, 2)).descriptor(["v(n300)", "i(L299)"])
+    """300 sections driven at one end and read near it and at the other, which the wave reaches in 9.5 us."""
+    return rlc_ladder(300, waveform=Pulse(0, 1, 0, 1e-7, 1e-7, 1, 2)).descriptor(["v(n300)", "i(L299)", "v(n10)"])
+
+
+def test_outward_orders_a_chain_from_its_inputs_and_keeps_it_tridiagonal():
+    # a path 0 - 1 - ... - 9 read at 2 and 9, driven at 0: toward() starts in the middle, outward() at the input
+    import scipy.sparse as sp
+
+    from solvers.ordering import outward, permuted, toward
+
+    A = sp.diags_array([np.ones(9), -2 * np.ones(10), np.ones(9)], offsets=[-1, 0, 1])
+    order = toward(np.array([2, 9]), A)
+    assert order[0] == 6
+    np.testing.assert_array_equal(outward(np.array([0]), order, A), np.arange(10))
+    assert permuted(order, sp.eye_array(10), A).half > 1
 
 
 def test_stepping_a_growing_prefix_agrees_with_stepping_every_unknown(monkeypatch):
