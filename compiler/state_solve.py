@@ -1,0 +1,132 @@
+"""The MNA equations solved once the states and the relations of the other candidates are chosen.
+
+With the states z and the inputs u, u', ... known, the MNA equations are
+linear in the unknowns x and the candidate derivatives w = q':
+
+    A x - P^T M w = -B u                     (MNA rows, E x' = P^T M P x')
+    P_s x         = z                        (a state is its capacitor voltage or inductor current)
+    w_e - K_e w_s = sum_k J_e[k] u^(k+1)     (eliminated candidates follow q_e = K_e z + sum_k J_e[k] u^(k))
+
+The square system is solved for its right-hand sides by block triangular
+back-substitution (``compiler.btf``) after power-of-two equilibration, exact
+to rounding: its fill is the coupling the circuit really has, so a ladder's A
+stays tridiagonal-like and costs linear time. Both reductions end here: the
+sparse one with topological relations, the dense one with the relations it
+computed (``compiler.refinement``).
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from netlist import elements as el
+from netlist.circuit import Circuit
+from netlist.signals import parse_signal
+
+from .btf import clean, solve_block_triangular
+from .candidates import Candidates
+from .descriptor import Descriptor
+from .scaling import equilibrate_matrix, scale
+from .triplets import csr
+
+__all__ = ["Solved", "solve_state_equations"]
+
+
+@dataclass(frozen=True, eq=False)
+class Solved:
+    """x, w = q' and y = C x + F x' + D u as matrices over the columns [z, u, u', ..., u^(orders - 1)],
+    each with a bound on its entries' magnitudes (entries far below theirs were cancellation noise
+    and are zero)."""
+
+    X: np.ndarray | sp.csr_array
+    W: np.ndarray | sp.csr_array
+    Y: np.ndarray | sp.csr_array
+    X_bound: np.ndarray | sp.csr_array
+    W_bound: np.ndarray | sp.csr_array
+    Y_bound: np.ndarray | sp.csr_array
+    states: int
+    inputs: int
+    orders: int
+
+    def blocks(self, matrix) -> list:
+        """The columns of ``matrix`` (one of the above, or rows of one) for z, then u, u', ..."""
+        ns, m = self.states, self.inputs
+        return [matrix[:, :ns]] + [matrix[:, ns + k * m : ns + (k + 1) * m] for k in range(self.orders)]
+
+
+def _capacitor_currents(descriptor: Descriptor, circuit: Circuit, candidates: Candidates) -> sp.csr_array:
+    """F_w with F x' = F_w w: an output i(C) is C times its candidate's derivative."""
+    currents = [(r, signal) for r, signal in enumerate(map(parse_signal, descriptor.outputs)) if signal.kind == "i"]
+    position = {e.name.lower(): i for i, e in enumerate(candidates.elements)} if currents else {}
+    rows, cols, vals = [], [], []
+    for r, signal in currents:
+        if signal.a.lower() in position:
+            element = circuit.element(signal.a)
+            if isinstance(element, el.Capacitor):
+                rows.append(r), cols.append(position[signal.a.lower()]), vals.append(element.capacitance)
+    return csr(vals, rows, cols, (len(descriptor.outputs), len(candidates)))
+
+
+def solve_state_equations(
+    circuit: Circuit,
+    descriptor: Descriptor,
+    candidates: Candidates,
+    keep: np.ndarray,
+    K,
+    J,
+    *,
+    dense: bool,
+) -> Solved:
+    """x, w and y for the states ``keep`` (a mask over the candidates) and the relations
+    q = K z + sum_k J[k] u^(k) (K: (q, states), J[k]: (q, inputs), dense or sparse; the states' own
+    rows are not used). ``dense`` solves with numpy arrays (small systems, where scipy.sparse costs
+    more than it saves), else with sparse matrices.
+
+    Raises
+    ------
+    btf.StructurallySingular
+        When the system has no block triangular solve (see ``solve_block_triangular``).
+    """
+    N, q, m = descriptor.size, len(candidates), len(descriptor.inputs)
+    kept, dropped = np.flatnonzero(keep), np.flatnonzero(~keep)
+    ns, ne, p, orders = kept.size, dropped.size, len(descriptor.outputs), len(J) + 1
+    F_w = _capacitor_currents(descriptor, circuit, candidates)
+    matrices = (descriptor.A, descriptor.B, descriptor.C, descriptor.D, candidates.P, candidates.M, F_w, K, *J)
+    if dense:
+        A_mna, B, C, D, P, M, F_w, K, *J = (x.toarray() if sp.issparse(x) else np.asarray(x) for x in matrices)
+        eye, zeros, block = np.eye, np.zeros, np.block
+    else:
+        A_mna, B, C, D, P, M, F_w, K, *J = (sp.csr_array(x) for x in matrices)
+        eye, zeros = functools.partial(sp.eye_array, format="csr"), sp.csr_array
+        block = functools.partial(sp.block_array, format="csr")
+
+    def later(count: int) -> list:  # the columns of u', u'', ... in rows that have none
+        return [zeros((count, m))] * (orders - 1)
+
+    eye_q = eye(q)
+    system = block(
+        [
+            [A_mna, -(P.T @ M)],
+            [P[kept], zeros((ns, q))],
+            [zeros((ne, N)), eye_q[dropped] - K[dropped] @ eye_q[kept]],
+        ]
+    )
+    rhs = block(
+        [
+            [zeros((N, ns)), -B, *later(N)],
+            [eye(ns), zeros((ns, m)), *later(ns)],
+            [zeros((ne, ns)), zeros((ne, m)), *(Jk[dropped] for Jk in J)],
+        ]
+    )
+    rows, cols = equilibrate_matrix(system)
+    solution, bound = solve_block_triangular(scale(system, rows, cols), scale(rhs, rows, None))
+    solution, bound = scale(solution, cols, None), scale(bound, cols, None)
+    X, W, Xb, Wb = solution[:N], solution[N:], bound[:N], bound[N:]
+    feedthrough = block([[zeros((p, ns)), D, *later(p)]])
+    Yb = abs(C) @ Xb + abs(F_w) @ Wb + abs(feedthrough)
+    Y = clean(C @ X + F_w @ W + feedthrough, Yb)
+    return Solved(X, W, Y, Xb, Wb, Yb, ns, m, orders)
