@@ -18,14 +18,15 @@ millisecond, with a quarter to a third of the error at a ten times looser
 ``rtol`` on 10- and 30-section ladders (``bench/bench_tran.py``,
 ``tests/solvers/test_transient.py``).
 
-Only a prefix of the unknowns is stepped. In the band order a circuit driven
-at one end, a line or a ladder, is exactly zero ahead of its wave, and
-nothing there needs computing: while E is diagonal and the pencil
+Only a prefix of the unknowns is stepped. Ordered outward from the inputs,
+a circuit driven at one end, a line or a ladder, is at rest ahead of its
+wave (below 1e-50 a few sections ahead of the front), and nothing there
+needs computing: while E is diagonal and the pencil
 tridiagonal (so that its leading blocks factor alone), the factorizations,
 solves and vector work cover the first m unknowns only, m growing with the
 wave. Every solve must leave the last _GUARD of them below _NEGLIGIBLE; the
 solution padded with zeros then solves the whole system to a residual below
-|M| 1e-200, and a step where one does not is redone on a longer prefix.
+|M| 1e-50, and a step where one does not is redone on a longer prefix.
 Values below _NEGLIGIBLE are flushed to zero after each step anyway: the
 tail of a wave would otherwise sink into subnormal floats, on which
 arithmetic is a hundred times slower (and a forward sweep whose multipliers
@@ -117,9 +118,10 @@ _SHRINK, _GROW = 0.2, 2.0
 _RESTART = 1 / 64
 #: an unknown's scale is at least this fraction of the largest of its kind
 _FULL_SCALE = 1e-2
-#: |x| and |E x'| below this are set to zero after each step: a tail decaying ahead of a
-#: wavefront would otherwise sink into subnormal floats, on which arithmetic is 100x slower
-_NEGLIGIBLE = 1e-200
+#: |x| and |E x'| below this are set to zero after each step, far below any physical voltage,
+#: current or charge (an electron carries 1.6e-19 C): a tail decaying ahead of a wavefront would
+#: otherwise sink into subnormal floats, on which arithmetic is 100x slower
+_NEGLIGIBLE = 1e-50
 
 
 #: unknowns at the end of the active prefix that must stay zero; a step that leaves any nonzero is redone longer
