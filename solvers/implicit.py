@@ -122,9 +122,7 @@ _FULL_SCALE = 1e-2
 #: current or charge (an electron carries 1.6e-19 C): a tail decaying ahead of a wavefront would
 #: otherwise sink into subnormal floats, on which arithmetic is 100x slower
 _NEGLIGIBLE = 1e-50
-
-
-#: unknowns at the end of the active prefix that must stay zero; a step that leaves any nonzero is redone longer
+#: how many of the prefix's last unknowns every solve must leave below _NEGLIGIBLE (else the step is redone)
 _GUARD = 64
 
 
