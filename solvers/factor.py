@@ -29,8 +29,9 @@ class Factorizations:
     ----------
     leading : bool
         Whether :meth:`solver` can factor a leading block M(c)[:m, :m] alone:
-        true for diagonal and tridiagonal pencils, whose banded storage holds
-        the block as its first m columns.
+        true for the banded pencils, whose diagonal storage holds the block in
+        its first m columns (less the entries past column m, which LAPACK's
+        layouts leave out).
 
     Raises
     ------
@@ -43,7 +44,7 @@ class Factorizations:
         self.keep = keep
         self._cache: OrderedDict = OrderedDict()
         self.band = pencil.banded() if pencil.half <= _BANDED else None
-        self.leading = pencil.half == 0 or (pencil.half == 1 and pencil.size >= 3)
+        self.leading = self.band is not None
 
     def solver(self, c: complex, size: int | None = None):
         """A function b -> M(c)^-1 b (vectors in the pencil's order; complex ones when c is complex).

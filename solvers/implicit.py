@@ -21,10 +21,9 @@ millisecond, with a quarter to a third of the error at a ten times looser
 Only a prefix of the unknowns is stepped. Ordered outward from the inputs,
 a circuit driven at one end, a line or a ladder, is at rest ahead of its
 wave (below 1e-50 a few sections ahead of the front), and nothing there
-needs computing: while E is diagonal and the pencil
-tridiagonal (so that its leading blocks factor alone), the factorizations,
-solves and vector work cover the first m unknowns only, m growing with the
-wave. Every solve must leave the last _GUARD of them below _NEGLIGIBLE; the
+needs computing: while E is diagonal and the pencil banded (so that its
+leading blocks factor alone), the factorizations, solves and vector work
+cover the first m unknowns only, m growing with the wave. Every solve must leave the last _GUARD of them below _NEGLIGIBLE; the
 solution padded with zeros then solves the whole system to a residual below
 |M| 1e-50, and a step where one does not is redone on a longer prefix.
 Values below _NEGLIGIBLE are flushed to zero after each step anyway: the

@@ -259,9 +259,9 @@ def test_the_factorization_backends_solve_the_tiniest_pencils(n, half):
     np.testing.assert_allclose((E - 0.1 * A) @ x, b, atol=1e-12)
 
 
-@pytest.mark.parametrize("half", [0, 1])
-def test_leading_blocks_of_diagonal_and_tridiagonal_pencils_factor_alone(half):
-    # a step on a prefix of m unknowns solves the leading block M[:m, :m]; a small diagonal makes ?gttrf interchange rows
+@pytest.mark.parametrize("half", [0, 1, 3])
+def test_leading_blocks_of_banded_pencils_factor_alone(half):
+    # a step on a prefix of m unknowns solves the leading block M[:m, :m]; a small diagonal makes LAPACK interchange rows
     import scipy.sparse as sp
 
     from solvers.factor import Factorizations
@@ -277,14 +277,42 @@ def test_leading_blocks_of_diagonal_and_tridiagonal_pencils_factor_alone(half):
     b = rng.standard_normal(m)
     x = factors.solver(c, m)(b)
     np.testing.assert_allclose((E - c * A).toarray()[:m, :m] @ x, b, atol=1e-10)
-    wide = permuted(np.arange(n), E, A + sp.diags_array(np.ones(n - 2), offsets=2))
+    wide = sp.eye_array(100) + sp.diags_array(np.ones(30), offsets=70)  # a band SuperLU takes
     with pytest.raises(ValueError, match="leading blocks"):
-        Factorizations(wide).solver(c, m)
+        Factorizations(permuted(np.arange(100), sp.eye_array(100), wide)).solver(c, m)
 
 
 def _ladder_descriptor():
     """300 sections driven at one end and read near it and at the other, which the wave reaches in 9.5 us."""
     return rlc_ladder(300, waveform=Pulse(0, 1, 0, 1e-7, 1e-7, 1, 2)).descriptor(["v(n300)", "i(L299)", "v(n10)"])
+
+
+def _coupled_lines_descriptor():
+    """Two LC lines of 150 sections with a resistor between them at every node: a band wider than one."""
+    net = Network().V("V1", "in", "0", 0.0, waveform=Pulse(0, 1, 0, 1e-7, 1e-7, 1, 2)).R("in", "a0", 50.0)
+    net.R("in", "b0", 80.0)
+    for k in range(150):
+        net.L(f"La{k}", f"a{k}", f"a{k + 1}", 1e-6).C(f"a{k + 1}", "0", 1e-9)
+        net.L(f"Lb{k}", f"b{k}", f"b{k + 1}", 1.5e-6).C(f"b{k + 1}", "0", 1e-9).R(f"a{k + 1}", f"b{k + 1}", 500.0)
+    return net.R("a150", "0", 50.0).R("b150", "0", 50.0).descriptor(["v(a150)", "v(b5)"])
+
+
+@pytest.mark.parametrize("make", [_ladder_descriptor, _coupled_lines_descriptor], ids=["ladder", "coupled-lines"])
+def test_stepping_a_growing_prefix_agrees_with_stepping_every_unknown(monkeypatch, make):
+    # ahead of the wave the unknowns are zero, and the stepper leaves them out until the wave comes near
+    from solvers import implicit
+    from solvers.condense import condense
+
+    desc, prefixes = make(), []
+    step = implicit._Rules.step
+    monkeypatch.setattr(implicit._Rules, "step", lambda self, p, *args: prefixes.append(p.active) or step(self, p, *args))
+    _, prefixed = transient(desc, tstep=1e-7, tstop=2e-5)
+    size = condense(desc).size
+    assert prefixes[0] < size / 2 and prefixes[-1] == size and prefixes == sorted(prefixes)
+    monkeypatch.setattr(implicit._Rules, "first_prefix", lambda self, p: self.size)
+    _, whole = transient(desc, tstep=1e-7, tstop=2e-5)
+    for name in desc.outputs:
+        np.testing.assert_allclose(prefixed[name], whole[name], rtol=0, atol=1e-13 * np.abs(whole[name]).max())
 
 
 def test_outward_orders_a_chain_from_its_inputs_and_keeps_it_tridiagonal():
@@ -298,23 +326,6 @@ def test_outward_orders_a_chain_from_its_inputs_and_keeps_it_tridiagonal():
     assert order[0] == 6
     np.testing.assert_array_equal(outward(np.array([0]), order, A), np.arange(10))
     assert permuted(order, sp.eye_array(10), A).half > 1
-
-
-def test_stepping_a_growing_prefix_agrees_with_stepping_every_unknown(monkeypatch):
-    # ahead of the wave the unknowns are zero, and the stepper leaves them out until the wave comes near
-    from solvers import implicit
-    from solvers.condense import condense
-
-    desc, prefixes = _ladder_descriptor(), []
-    step = implicit._Rules.step
-    monkeypatch.setattr(implicit._Rules, "step", lambda self, p, *args: prefixes.append(p.active) or step(self, p, *args))
-    _, prefixed = transient(desc, tstep=1e-7, tstop=2e-5)
-    size = condense(desc).size
-    assert prefixes[0] < size / 2 and prefixes[-1] == size and prefixes == sorted(prefixes)
-    monkeypatch.setattr(implicit._Rules, "first_prefix", lambda self, p: self.size)
-    _, whole = transient(desc, tstep=1e-7, tstop=2e-5)
-    for name in desc.outputs:
-        np.testing.assert_allclose(prefixed[name], whole[name], rtol=0, atol=1e-13 * np.abs(whole[name]).max())
 
 
 def test_no_stepped_state_holds_a_subnormal_float(monkeypatch):
