@@ -21,9 +21,9 @@ millisecond, with a quarter to a third of the error at a ten times looser
 Only a prefix of the unknowns is stepped. Ordered outward from the inputs,
 a circuit driven at one end, a line or a ladder, is at rest ahead of its
 wave (below 1e-50 a few sections ahead of the front), and nothing there
-needs computing: while E is diagonal and the pencil banded (so that its
-leading blocks factor alone), the factorizations, solves and vector work
-cover the first m unknowns only, m growing with the wave. Every solve must leave the last _GUARD of them below _NEGLIGIBLE; the
+needs computing: while the pencil is banded (so that its leading blocks
+factor alone), the factorizations, solves and vector work cover the first m
+unknowns only, m growing with the wave. Every solve must leave the last _GUARD of them below _NEGLIGIBLE; the
 solution padded with zeros then solves the whole system to a residual below
 |M| 1e-50, and a step where one does not is redone on a longer prefix.
 Values below _NEGLIGIBLE are flushed to zero after each step anyway: the
@@ -163,17 +163,24 @@ class _Rules:
         E = pencil.E.tocoo()
         self.diagonal = pencil.E.diagonal() if np.all(E.row == E.col) else None
         self._E = pencil.E
+        self._leading_E: dict[int, sp.csr_array] = {}
         self.spilled = False
 
     def charge(self, x: np.ndarray) -> np.ndarray:
-        return self.diagonal[: x.size] * x if self.diagonal is not None else self._E @ x
+        """E x for x on a prefix (zero beyond it)."""
+        m = x.size
+        if self.diagonal is not None:
+            return self.diagonal[:m] * x
+        if m not in self._leading_E:
+            self._leading_E[m] = sp.csr_array(self._E[:m, :m])
+        return self._leading_E[m] @ x
 
     def first_prefix(self, p: _Point) -> int:
         """How many unknowns to step at first: past the inputs' rows and the last nonzero x and g, and a margin.
 
-        All of them unless E is diagonal and the pencil's leading blocks factor alone.
+        All of them unless the pencil's leading blocks factor alone.
         """
-        if not (self.factors.leading and self.diagonal is not None):
+        if not self.factors.leading:
             return self.size
         end = max(self._rows.max(initial=-1), *(np.flatnonzero(v).max(initial=-1) for v in (p.x, p.g))) + 1
         return min(self.size, int(end) + 4 * _GUARD)

@@ -288,12 +288,13 @@ def _ladder_descriptor():
 
 
 def _coupled_lines_descriptor():
-    """Two LC lines of 150 sections with a resistor between them at every node: a band wider than one."""
+    """Two LC lines of 150 sections, a resistor and a capacitor between them at every node: a wider band, E not diagonal."""
     net = Network().V("V1", "in", "0", 0.0, waveform=Pulse(0, 1, 0, 1e-7, 1e-7, 1, 2)).R("in", "a0", 50.0)
     net.R("in", "b0", 80.0)
     for k in range(150):
         net.L(f"La{k}", f"a{k}", f"a{k + 1}", 1e-6).C(f"a{k + 1}", "0", 1e-9)
         net.L(f"Lb{k}", f"b{k}", f"b{k + 1}", 1.5e-6).C(f"b{k + 1}", "0", 1e-9).R(f"a{k + 1}", f"b{k + 1}", 500.0)
+        net.C(f"a{k + 1}", f"b{k + 1}", 2e-10)
     return net.R("a150", "0", 50.0).R("b150", "0", 50.0).descriptor(["v(a150)", "v(b5)"])
 
 
