@@ -146,7 +146,9 @@ def fast_elements(cards: list[Card]) -> list[ElementCard | None]:
             refs, nodes = (("control", words[2]),), (words[0], words[1])
         elif cls is MutualInductance:
             refs, nodes = (("inductor1", words[0]), ("inductor2", words[1])), ()
-        else:  # node names recur on several cards: one string each (less memory, and hashed once)
+        elif count == 4:  # node names recur on several cards: one string each (less memory, and hashed once)
+            refs, nodes = (), (intern(words[0]), intern(words[1]))  # a third of tuple(map(intern, words))'s time
+        else:
             refs, nodes = (), tuple(map(intern, words))
         append(new(ElementCard, (cls.kind, head, nodes, fields, refs, where)))
     return records
