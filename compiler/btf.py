@@ -53,6 +53,17 @@ def _levels(rows: np.ndarray, cols: np.ndarray, labels: np.ndarray, count: int, 
     raise StructurallySingular(f"the unknowns depend on each other in chains deeper than {max_depth}")
 
 
+def _inverse_magnitude(values: np.ndarray) -> np.ndarray:
+    """1 / |values|, the condition number of 1 x 1 blocks (infinite at zero)."""
+    with np.errstate(all="ignore"):
+        return np.abs(values) ** -1
+
+
+def _check_condition(condition: np.ndarray, rtol: float) -> None:
+    if not np.all(np.isfinite(condition) & (condition * rtol < 1)):
+        raise StructurallySingular("a diagonal block is numerically singular")
+
+
 def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
     """The inverse of K's block-diagonal part, where ``labels`` (sorted) names each row's block;
     sparse when K is sparse, else a dense array."""
@@ -61,6 +72,10 @@ def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
     sizes = np.diff(np.r_[starts, size])
     if sizes.max(initial=0) > max_block:
         raise StructurallySingular(f"{sizes.max()} unknowns are all coupled to each other")
+    if sizes.max(initial=0) == 1:  # every block a single unknown (most levels): the inverse is diagonal
+        diagonal = K.diagonal()
+        _check_condition(_inverse_magnitude(diagonal), rtol)
+        return sp.diags_array(1.0 / diagonal, format="csr") if sp.issparse(K) else np.diag(1.0 / diagonal)
     block_of = np.repeat(np.arange(starts.size), sizes)  # block number of each row
     offset = np.arange(size) - starts[block_of]
     if sp.issparse(K):
@@ -79,13 +94,15 @@ def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
         blocks = np.zeros((members.size, s, s))
         mine = slot[block_of[rows]] >= 0
         blocks[slot[block_of[rows[mine]]], offset[rows[mine]], offset[cols[mine]]] = vals[mine]
-        with np.errstate(all="ignore"):
-            try:
-                condition = np.abs(blocks[:, 0, 0]) ** -1 if s == 1 else np.linalg.cond(blocks)
-            except np.linalg.LinAlgError:
-                raise StructurallySingular("a diagonal block has no condition number") from None
-        if not np.all(np.isfinite(condition) & (condition * rtol < 1)):
-            raise StructurallySingular("a diagonal block is numerically singular")
+        if s == 1:
+            condition = _inverse_magnitude(blocks[:, 0, 0])
+        else:
+            with np.errstate(all="ignore"):
+                try:
+                    condition = np.linalg.cond(blocks)
+                except np.linalg.LinAlgError:
+                    raise StructurallySingular("a diagonal block has no condition number") from None
+        _check_condition(condition, rtol)
         inverse = 1.0 / blocks if s == 1 else np.linalg.inv(blocks)
         first = starts[members][:, None, None]
         grid = np.arange(s)
