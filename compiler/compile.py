@@ -23,6 +23,7 @@ from .normal_tree import topological_states
 from .btf import StructurallySingular
 from .conditioning import check_finite, condition_warnings, degeneracy_warnings, zero_value_warnings
 from .reduction import Realization, reduce_dense
+from .refinement import refine
 from .relations import Unsupported
 from .sparse_reduction import SparseRealization, reduce_sparse
 
@@ -141,6 +142,7 @@ def _reduce(circuit, descriptor, index, candidates, keep, *, method: str, dense_
     check_finite("circuit equations", *dense)
     realization = reduce_dense(*dense, eligible=keep)
     rate = _rate(descriptor, realization.A)
+    realization = refine(circuit, descriptor, candidates, realization, rate)
     shifted = remove_input_derivatives(realization, rate)
     check_finite("state-space model", shifted.A, shifted.B, shifted.C, *shifted.D)
     warnings = (

@@ -34,7 +34,7 @@ from netlist.diagnostics import CircuitError
 
 from .scaling import equilibrate
 
-__all__ = ["Realization", "reduce_dense", "select_states"]
+__all__ = ["Realization", "reduce_dense", "select_states", "trim_orders"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -258,7 +258,7 @@ def reduce_dense(
     D_out.append(_combine((Fs, X[order - 1])))
     K = _combine((Ps, Vz))
     J = [_combine((Ps, Xz[k])) for k in range(order)]
-    return Realization(selected, Ar, _trim(B_out), Cr, _trim(D_out), K, _trim(J), margin)
+    return Realization(selected, Ar, trim_orders(B_out), Cr, trim_orders(D_out), K, trim_orders(J), margin)
 
 
 def _combine(*terms: tuple[np.ndarray, ...], rtol: float = 1e-12) -> np.ndarray:
@@ -278,7 +278,7 @@ def _combine(*terms: tuple[np.ndarray, ...], rtol: float = 1e-12) -> np.ndarray:
     return value
 
 
-def _trim(terms: list[np.ndarray]) -> tuple[np.ndarray, ...]:
+def trim_orders(terms: list[np.ndarray]) -> tuple[np.ndarray, ...]:
     """Drop trailing derivative orders that are exactly zero (keep at least the u term)."""
     terms = [np.asarray(t, dtype=float) for t in terms]
     while len(terms) > 1 and not np.any(terms[-1]):

@@ -487,8 +487,6 @@ def _same_model(first, second, descriptor, points, what):
             assert_responses_close(y2[:, j], y1[:, j], scale, descriptor.outputs, what=f"{what} at s={s:.4g}, input {descriptor.inputs[j]}")
 
 
-@pytest.mark.xfail(strict=True, reason="BUGS.md #10: method='dense' is accurate to ~1e-8 of ||A||, not 1e-9")
-@settings(phases=NO_SHRINK)
 @given(circuit=circuits(max_nodes=5, kinds=KINDS_RLC_SOURCES, degenerate=NO_SOURCE_CUTSET, min_nodes=2), draws=POINTS)
 def test_dense_and_sparse_reductions_give_the_same_model(circuit, draws):
     ckt = netc.parse(circuit.text)
@@ -497,6 +495,47 @@ def test_dense_and_sparse_reductions_give_the_same_model(circuit, draws):
     sparse_model = reduce_circuit(ckt, signals, method="sparse")
     assert dense_model.states == sparse_model.states
     _same_model(dense_model.shifted, sparse_model.shifted, dense_model.descriptor, sample_points(circuit.poles, draws), "dense vs sparse")
+
+
+#: BUGS.md #10: perfect coupling (the dense reduction) with a slow mode at -449 rad/s beside a pair at 3.9e5 rad/s
+PERFECT_COUPLING_SLOW_MODE = """random linear circuit for netc tests
+R1 5 0 2760.0
+R2 4 0 2170.0
+R3 1 5 5260.0
+R4 5 2 1860.0
+R5 3 0 915.0
+V1 1 0 DC 0.0 AC 1.0
+I1 5 1 DC -0.000233
+R6 3 1 9700.0
+G1 2 5 4 1 -0.000102
+VS1 0 n1 DC 0.0
+C1 n1 5 1.78e-07
+F1 3 1 VS1 -0.546
+V2 4 3 DC 0.478
+L1 5 0 2.49e-05
+L2 2 0 0.00533
+R7 5 n2 24800.0
+C2 n2 1 8.98e-08
+E1 n3 1 0 2 -0.763
+R8 0 n3 42200.0
+H1 n4 4 VS1 1920.0
+R9 5 n4 53300.0
+K1 L1 L2 1.0
+.end
+"""
+
+
+def test_dense_reduction_gives_each_natural_frequency_to_1e_9():
+    """The eigenvalues of A are the finite generalized eigenvalues of the MNA pencil (A, E), each to
+    1e-9 relative; the dense reduction's own A had the slow one 1.6e-7 off (BUGS.md #10)."""
+    ckt = netc.parse(PERFECT_COUPLING_SLOW_MODE)
+    descriptor = netc.descriptor(ckt, outputs=[])
+    pencil = la.eigvals(dense(descriptor.A), dense(descriptor.E))
+    poles = pencil[np.isfinite(pencil) & (np.abs(pencil) < 1e14)]
+    eigenvalues = la.eigvals(dense(netc.compile(ckt, outputs=[]).A))
+    assert eigenvalues.size == poles.size == 3
+    for pole in poles:
+        assert np.min(np.abs(eigenvalues - pole)) <= 1e-9 * abs(pole), (pole, eigenvalues)
 
 
 @given(circuit=circuits(max_nodes=4), draws=POINTS)

@@ -1,0 +1,98 @@
+"""The dense reduction's states and relations, with the model from the exact solve of the MNA equations.
+
+The dense reduction (``compiler.reduction``) decides which candidates are
+states and how the others follow them, q = K z + sum_k J[k] u^(k), through
+changes of coordinates that are not orthogonal (T^-1): where time constants
+spread over six decades or more its A is accurate only to about 1e-8 of
+||A||, and its relations carry errors of the same kind, so solving the MNA
+equations with them (``compiler.state_solve``) is not yet exact either.
+But an eliminated candidate's value q_e = P_e x is what the MNA equations
+fix once z and u are given, whatever relations the solve was fed (except
+through the derivative of another eliminated candidate, a current-controlled
+source sensing a capacitor's current: one pass more for each such link).
+Read off the solve, the relations are exact to rounding; solved again with
+them, the MNA equations give the model.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from netlist.circuit import Circuit
+
+from .btf import StructurallySingular, clean
+from .candidates import Candidates
+from .descriptor import Descriptor
+from .reduction import Realization, trim_orders
+from .state_solve import Solved, solve_state_equations
+
+__all__ = ["refine"]
+
+
+def _read(solved: Solved, P: np.ndarray, rate: float, rtol: float) -> tuple[list[np.ndarray], np.ndarray]:
+    """The relations [K, J[0], J[1], ...] of q = P x read off a solve, and the size of each candidate's:
+    the largest bound of its terms, a u^(k) term weighed by rate^k (the scale of d/dt). Derivative
+    terms below ``rtol`` of that size are rounding, and dropped."""
+    bound = np.abs(P) @ solved.X_bound
+    relations, bounds = solved.blocks(clean(P @ solved.X, bound)), solved.blocks(bound)
+    weights = rate ** np.arange(-1, len(relations) - 1).clip(0)  # 1 for K and J[0], then rate, rate^2, ...
+    size = np.max([b.max(axis=1, initial=0.0) * w for b, w in zip(bounds, weights)], axis=0)
+    relations[2:] = [np.where(np.abs(j) * w <= rtol * size[:, None], 0.0, j) for j, w in zip(relations[2:], weights[2:])]
+    return [relations[0], *trim_orders(relations[1:])], size
+
+
+def _change(fed: list[np.ndarray], read: list[np.ndarray], size: np.ndarray, rate: float) -> float:
+    """How far the relations fed to a solve are from those read off it: the largest difference
+    (of a u^(k) term weighed by rate^k) relative to its candidate's size, infinite where that is zero."""
+    count = max(len(fed), len(read))
+    fed, read = ([*terms, *[np.zeros_like(terms[-1])] * (count - len(terms))] for terms in (fed, read))
+    weights = rate ** np.arange(-1, count - 1).clip(0)
+    difference = np.max([np.abs(a - b).max(axis=1, initial=0.0) * w for a, b, w in zip(fed, read, weights)], axis=0)
+    if np.any(difference[size == 0] > 0):
+        return np.inf
+    return float((difference[size > 0] / size[size > 0]).max(initial=0.0))
+
+
+def refine(
+    circuit: Circuit,
+    descriptor: Descriptor,
+    candidates: Candidates,
+    realization: Realization,
+    rate: float,
+    *,
+    rtol: float = 1e-10,
+) -> Realization:
+    """``realization`` with its relations and model from the exact solve; ``rate`` is a typical rate
+    of the circuit [1/s], the scale of d/dt that input-derivative terms are weighed with.
+
+    The first pass solves with the dense reduction's relations, each further one with the
+    relations read off the pass before, until a solve reproduces the relations it was fed to
+    ``rtol`` of their size: its model is the result. When instead they stop coming closer, or the
+    solve finds the equations numerically singular, the eliminated candidates are not fixed by z
+    and u alone: the dense reduction took a near-degeneracy as exact, only its own model is
+    consistent with that, and ``realization`` is returned unchanged.
+    """
+    keep = np.zeros(len(candidates), bool)
+    keep[list(realization.selected)] = True
+    P = candidates.P.toarray()
+    relations, previous = [realization.K, *realization.J], np.inf
+    try:
+        for _ in range(len(candidates) + 1):  # one pass for each link of a chain of eliminated candidates at most
+            solved = solve_state_equations(circuit, descriptor, candidates, keep, relations[0], relations[1:], dense=True)
+            read, size = _read(solved, P, rate, rtol)
+            change = _change(relations, read, size, rate)
+            if change <= rtol:
+                return _realization(solved, realization, relations)
+            if change >= previous:  # (the first change may be infinite: rounding where the solve finds exact zeros)
+                break
+            relations, previous = read, change if np.isfinite(change) else previous
+    except StructurallySingular:
+        pass
+    return realization
+
+
+def _realization(solved: Solved, dense: Realization, relations: list[np.ndarray]) -> Realization:
+    """The realization of the dense reduction's states with the model of ``solved`` and the relations it was fed."""
+    A, *B = solved.blocks(solved.W[list(dense.selected)])
+    C, *D = solved.blocks(solved.Y)
+    return Realization(dense.selected, A, trim_orders(B), C, trim_orders(D), relations[0], trim_orders(relations[1:]), dense.margin)
