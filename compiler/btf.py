@@ -28,7 +28,6 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components, maximum_bipartite_matching
 
-from .triplets import csr
 
 __all__ = ["solve_block_triangular", "clean", "StructurallySingular"]
 
@@ -53,14 +52,10 @@ def _levels(rows: np.ndarray, cols: np.ndarray, labels: np.ndarray, count: int, 
     raise StructurallySingular(f"the unknowns depend on each other in chains deeper than {max_depth}")
 
 
-def _inverse_magnitude(values: np.ndarray) -> np.ndarray:
-    """1 / |values|, the condition number of 1 x 1 blocks (infinite at zero)."""
-    with np.errstate(all="ignore"):
-        return np.abs(values) ** -1
-
-
-def _check_condition(condition: np.ndarray, rtol: float) -> None:
-    if not np.all(np.isfinite(condition) & (condition * rtol < 1)):
+def _check_regular(regular: np.ndarray) -> None:
+    """Raise unless every block is regular: a 1 x 1 block larger than rtol, a larger one with a finite
+    condition number below 1 / rtol."""
+    if not np.all(regular):
         raise StructurallySingular("a diagonal block is numerically singular")
 
 
@@ -68,14 +63,15 @@ def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
     """The inverse of K's block-diagonal part, where ``labels`` (sorted) names each row's block;
     sparse when K is sparse, else a dense array."""
     size = K.shape[0]
-    starts = np.flatnonzero(np.r_[True, labels[1:] != labels[:-1]])
-    sizes = np.diff(np.r_[starts, size])
-    if sizes.max(initial=0) > max_block:
-        raise StructurallySingular(f"{sizes.max()} unknowns are all coupled to each other")
-    if sizes.max(initial=0) == 1:  # every block a single unknown (most levels): the inverse is diagonal
+    new_block = labels[1:] != labels[:-1]
+    if new_block.all():  # every block a single unknown (most levels): the inverse is diagonal
         diagonal = K.diagonal()
-        _check_condition(_inverse_magnitude(diagonal), rtol)
+        _check_regular(np.abs(diagonal) > rtol)
         return sp.diags_array(1.0 / diagonal, format="csr") if sp.issparse(K) else np.diag(1.0 / diagonal)
+    starts = np.concatenate(([0], np.flatnonzero(new_block) + 1))
+    sizes = np.diff(np.append(starts, size))
+    if sizes.max() > max_block:
+        raise StructurallySingular(f"{sizes.max()} unknowns are all coupled to each other")
     block_of = np.repeat(np.arange(starts.size), sizes)  # block number of each row
     offset = np.arange(size) - starts[block_of]
     if sp.issparse(K):
@@ -95,14 +91,14 @@ def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
         mine = slot[block_of[rows]] >= 0
         blocks[slot[block_of[rows[mine]]], offset[rows[mine]], offset[cols[mine]]] = vals[mine]
         if s == 1:
-            condition = _inverse_magnitude(blocks[:, 0, 0])
+            _check_regular(np.abs(blocks[:, 0, 0]) > rtol)
         else:
             with np.errstate(all="ignore"):
                 try:
                     condition = np.linalg.cond(blocks)
                 except np.linalg.LinAlgError:
                     raise StructurallySingular("a diagonal block has no condition number") from None
-        _check_condition(condition, rtol)
+            _check_regular(np.isfinite(condition) & (condition * rtol < 1))
         inverse = 1.0 / blocks if s == 1 else np.linalg.inv(blocks)
         first = starts[members][:, None, None]
         grid = np.arange(s)
@@ -144,13 +140,18 @@ def solve_block_triangular(
     else:
         K = sp.csr_array(K)
         rows, cols = np.repeat(np.arange(n), np.diff(K.indptr)), K.indices
-    match = maximum_bipartite_matching(csr(np.ones(rows.size), rows, cols, K.shape), perm_type="column")
+    indptr, ones = np.searchsorted(rows, np.arange(n + 1)), np.ones(rows.size)  # the rows come sorted
+
+    def pattern(columns):
+        return sp.csr_array((ones, columns, indptr), shape=K.shape)
+
+    match = maximum_bipartite_matching(pattern(cols), perm_type="column")
     if np.any(match < 0):
         raise StructurallySingular("the equations have no perfect transversal")
     unknown = np.empty(n, dtype=np.int64)
     unknown[match] = np.arange(n)
     cols = unknown[cols]  # column i is unknown match[i]; entry (i, i) is a structural nonzero
-    count, labels = connected_components(csr(np.ones(rows.size), rows, cols, K.shape), directed=True, connection="strong")
+    count, labels = connected_components(pattern(cols), directed=True, connection="strong")
     level = _levels(rows, cols, labels, count, max_depth)[labels]
     order = np.lexsort((labels, level))  # rows grouped by level, then by block
     columns = match[order]
@@ -160,8 +161,8 @@ def solve_block_triangular(
         Ko, Ro = sp.csr_array(K[order][:, columns]), sp.csr_array(R)[order]
     stack = (lambda parts: np.vstack(parts)) if dense else (lambda parts: sp.vstack(parts, format="csr"))
     lo, lab = level[order], labels[order]
-    starts = np.flatnonzero(np.r_[True, lo[1:] != lo[:-1]])
-    stops = np.r_[starts[1:], n]
+    starts = np.concatenate(([0], np.flatnonzero(lo[1:] != lo[:-1]) + 1))
+    stops = np.append(starts[1:], n)
     solved, bounds = [], []
     for start, stop in zip(starts, stops):
         rhs, rhs_bound = Ro[start:stop], abs(Ro[start:stop])
