@@ -71,6 +71,11 @@ def _capacitor_currents(descriptor: Descriptor, circuit: Circuit, candidates: Ca
     return csr(vals, rows, cols, (len(descriptor.outputs), len(candidates)))
 
 
+def _dense_block(rows: list[list[np.ndarray]]) -> np.ndarray:
+    """np.block for one level of nesting, without its checks (a quarter of the cost)."""
+    return np.concatenate([np.concatenate(row, axis=1) for row in rows])
+
+
 def solve_state_equations(
     circuit: Circuit,
     descriptor: Descriptor,
@@ -98,7 +103,7 @@ def solve_state_equations(
     matrices = (descriptor.A, descriptor.B, descriptor.C, descriptor.D, candidates.P, candidates.M, F_w, K, *J)
     if dense:
         A_mna, B, C, D, P, M, F_w, K, *J = (x.toarray() if sp.issparse(x) else np.asarray(x) for x in matrices)
-        eye, zeros, block = np.eye, np.zeros, np.block
+        eye, zeros, block = np.eye, np.zeros, _dense_block
     else:
         A_mna, B, C, D, P, M, F_w, K, *J = (sp.csr_array(x) for x in matrices)
         eye, zeros = functools.partial(sp.eye_array, format="csr"), sp.csr_array
