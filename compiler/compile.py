@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -140,9 +141,10 @@ def _reduce(circuit, descriptor, index, candidates, keep, *, method: str, dense_
                 ) from None
     dense = [m.toarray() for m in (descriptor.E, descriptor.A, descriptor.B, candidates.P, descriptor.C, descriptor.F, descriptor.D)]
     check_finite("circuit equations", *dense)
-    realization = reduce_dense(*dense, eligible=keep)
+    reduction = reduce_dense(*dense[:4], eligible=keep)
+    realization = refine(circuit, descriptor, candidates, reduction, functools.partial(_rate, descriptor))
+    realization = realization or reduction.realization(*dense[4:])
     rate = _rate(descriptor, realization.A)
-    realization = refine(circuit, descriptor, candidates, realization, rate)
     shifted = remove_input_derivatives(realization, rate)
     check_finite("state-space model", shifted.A, shifted.B, shifted.C, *shifted.D)
     warnings = (

@@ -9,7 +9,10 @@ exactly as coefficients of u, u', u'', ... Once E is square and invertible
 the remaining coordinates zeta obey an ODE; the physical states are then
 picked greedily, in netlist order, from the candidates that are
 independent over zeta (Bryant's normal-tree order: the element that comes
-first stays a state), and the equations are rewritten in them.
+first stays a state), and every candidate is written in them. The state
+equations follow exactly from these states and relations
+(``compiler.refinement``); rewritten from zeta (``DenseReduction.realization``)
+they are accurate in norm only, the change of coordinates not being orthogonal.
 
 All rank decisions are made after power-of-two row and column
 equilibration of the pencil, so circuits that mix pF and MOhm keep their
@@ -34,7 +37,7 @@ from netlist.diagnostics import CircuitError
 
 from .scaling import equilibrate
 
-__all__ = ["Realization", "reduce_dense", "select_states", "trim_orders"]
+__all__ = ["DenseReduction", "Realization", "reduce_dense", "select_states", "trim_orders"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -216,23 +219,63 @@ def select_states(T: np.ndarray, scale: np.ndarray, eligible: np.ndarray, *, rto
     return tuple(chosen)
 
 
-def reduce_dense(
-    E, A, B, P, C, F, D, *, eligible=None, rtol: float = 1e-10, select_rtol: float = 1e-8
-) -> Realization:
-    """State equations of a descriptor in the candidate states q = P x.
+@dataclass(frozen=True, eq=False)
+class DenseReduction:
+    """The states the dense reduction chose, the relations q = K z + sum_k J[k] u^(k) of every
+    candidate, and the coordinates zeta they came from, which give its own state equations
+    (``realization``): x = V zeta + sum_k X[k] u^(k) in the equilibrated unknowns (x scaled by
+    ``cols``), zeta' = Az zeta + sum_k Bz[k] u^(k), z = Ts zeta + sum_k Z[k] u^(k), and
+    x = Vz z + sum_k Xz[k] u^(k)."""
+
+    selected: tuple[int, ...]
+    K: np.ndarray
+    J: tuple[np.ndarray, ...]
+    margin: float
+    cols: np.ndarray
+    V: np.ndarray
+    X: list[np.ndarray]
+    Az: np.ndarray
+    Bz: list[np.ndarray]
+    Ts: np.ndarray
+    Tinv: np.ndarray
+    Z: list[np.ndarray]
+    Vz: np.ndarray
+    Xz: list[np.ndarray]
+
+    def realization(self, C, F, D) -> Realization:
+        """The state equations in the selected candidates, with outputs y = C x + F x' + D u
+        (C, F: (p, N), D: (p, m))."""
+        Cs, Fs = (np.asarray(M, dtype=float) * self.cols for M in (C, F))
+        D = np.asarray(D, dtype=float)
+        V, X, Az, Bz, Ts, Tinv, Z = self.V, self.X, self.Az, self.Bz, self.Ts, self.Tinv, self.Z
+        Vz, Xz, order = self.Vz, self.Xz, len(Bz)
+        VAz = _combine((V, Az, Tinv))  # x' = VAz z + sum_k (V Bz_k - VAz Z_k) u^(k) + sum_k X_k u^(k+1)
+        Ar = _combine((Ts, Az, Tinv))
+        B_out = [_combine((Ts, Bz[k]), (-Ar, Z[k]), *([(Z[k - 1],)] if k else [])) for k in range(order)]
+        B_out.append(Z[order - 1])
+        Cr = _combine((Cs, Vz), (Fs, VAz))
+        D_out = [
+            _combine((Cs, Xz[k]), (Fs, V, Bz[k]), (-Fs, VAz, Z[k]), *([(Fs, X[k - 1])] if k else [(D,)]))
+            for k in range(order)
+        ]
+        D_out.append(_combine((Fs, X[order - 1])))
+        return Realization(self.selected, Ar, trim_orders(B_out), Cr, trim_orders(D_out), self.K, self.J, self.margin)
+
+
+def reduce_dense(E, A, B, P, *, eligible=None, rtol: float = 1e-10, select_rtol: float = 1e-8) -> DenseReduction:
+    """The states and the relations of the candidates q = P x of a descriptor  E x' = A x + B u.
 
     Parameters
     ----------
-    E, A : (N, N) arrays;  B : (N, m);  P : (q, N) candidates;
-    C, F : (p, N), D : (p, m) outputs  y = C x + F x' + D u
+    E, A : (N, N) arrays;  B : (N, m);  P : (q, N) candidates
     eligible : (q,) bool, the candidates topology allows as states (default all)
     rtol : relative tolerance of the rank decisions (after equilibration)
     select_rtol : how independent a candidate must be to become a state
     """
-    E, A, B, P, C, F, D = (np.asarray(M, dtype=float) for M in (E, A, B, P, C, F, D))
+    E, A, B, P = (np.asarray(M, dtype=float) for M in (E, A, B, P))
     rows, cols = equilibrate(E, A)
     Es, As, Bs = E * rows[:, None] * cols, A * rows[:, None] * cols, B * rows[:, None]
-    Ps, Cs, Fs = P * cols, C * cols, F * cols
+    Ps = P * cols
     V, X, Az, Bz, margin = reduce_pencil(Es, As, Bs, rtol=rtol)
     n = Az.shape[0]
     T = Ps @ V
@@ -242,23 +285,12 @@ def reduce_dense(
         raise _singular(f"{n} independent dynamic modes but {len(selected)} independent capacitor/inductor states")
     Ts = T[list(selected)]
     Tinv = la.inv(Ts) if n else np.zeros((0, 0))
-    order = len(Bz)
     Z = [_combine((Ps[list(selected)], Xk)) for Xk in X]  # z = Ts zeta + sum Z_k u^(k)
     Vz = _combine((V, Tinv))  # x = Vz z + sum Xz_k u^(k)
-    VAz = _combine((V, Az, Tinv))  # x' = VAz z + sum_k (V Bz_k - VAz Z_k) u^(k) + sum_k X_k u^(k+1)
-    Ar = _combine((Ts, Az, Tinv))
-    B_out = [_combine((Ts, Bz[k]), (-Ar, Z[k]), *([(Z[k - 1],)] if k else [])) for k in range(order)]
-    B_out.append(Z[order - 1])
-    Xz = [_combine((X[k],), (-Vz, Z[k])) for k in range(order)]
-    Cr = _combine((Cs, Vz), (Fs, VAz))
-    D_out = [
-        _combine((Cs, Xz[k]), (Fs, V, Bz[k]), (-Fs, VAz, Z[k]), *([(Fs, X[k - 1])] if k else [(D,)]))
-        for k in range(order)
-    ]
-    D_out.append(_combine((Fs, X[order - 1])))
+    Xz = [_combine((X[k],), (-Vz, Z[k])) for k in range(len(Bz))]
     K = _combine((Ps, Vz))
-    J = [_combine((Ps, Xz[k])) for k in range(order)]
-    return Realization(selected, Ar, trim_orders(B_out), Cr, trim_orders(D_out), K, trim_orders(J), margin)
+    J = trim_orders([_combine((Ps, Xk)) for Xk in Xz])
+    return DenseReduction(selected, K, J, margin, cols, V, X, Az, Bz, Ts, Tinv, Z, Vz, Xz)
 
 
 def _combine(*terms: tuple[np.ndarray, ...], rtol: float = 1e-12) -> np.ndarray:

@@ -16,6 +16,8 @@ them, the MNA equations give the model.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from netlist.circuit import Circuit
@@ -23,7 +25,7 @@ from netlist.circuit import Circuit
 from .btf import StructurallySingular, clean
 from .candidates import Candidates
 from .descriptor import Descriptor
-from .reduction import Realization, trim_orders
+from .reduction import DenseReduction, Realization, trim_orders
 from .state_solve import Solved, solve_state_equations
 
 __all__ = ["refine"]
@@ -57,41 +59,43 @@ def refine(
     circuit: Circuit,
     descriptor: Descriptor,
     candidates: Candidates,
-    realization: Realization,
-    rate: float,
+    dense: DenseReduction,
+    rate: Callable[[np.ndarray], float],
     *,
     rtol: float = 1e-10,
-) -> Realization:
-    """``realization`` with its relations and model from the exact solve; ``rate`` is a typical rate
-    of the circuit [1/s], the scale of d/dt that input-derivative terms are weighed with.
+) -> Realization | None:
+    """The state equations in the dense reduction's states, from the exact solve; ``rate(A)`` is a
+    typical rate of the circuit [1/s] with state matrix A, the scale of d/dt that input-derivative
+    terms are weighed with (A from the first solve).
 
     The first pass solves with the dense reduction's relations, each further one with the
     relations read off the pass before, until a solve reproduces the relations it was fed to
     ``rtol`` of their size: its model is the result. When instead they stop coming closer, or the
     solve finds the equations numerically singular, the eliminated candidates are not fixed by z
-    and u alone: the dense reduction took a near-degeneracy as exact, only its own model is
-    consistent with that, and ``realization`` is returned unchanged.
+    and u alone: the dense reduction took a near-degeneracy as exact, only its own model
+    (``DenseReduction.realization``) is consistent with that, and the result is None.
     """
     keep = np.zeros(len(candidates), bool)
-    keep[list(realization.selected)] = True
+    keep[list(dense.selected)] = True
     P = candidates.P.toarray()
-    relations, previous = [realization.K, *realization.J], np.inf
+    relations, previous, scale = [dense.K, *dense.J], np.inf, None
     try:
         for _ in range(len(candidates) + 1):  # one pass for each link of a chain of eliminated candidates at most
             solved = solve_state_equations(circuit, descriptor, candidates, keep, relations[0], relations[1:], dense=True)
-            read, size = _read(solved, P, rate, rtol)
-            change = _change(relations, read, size, rate)
+            scale = scale or rate(solved.blocks(solved.W[list(dense.selected)])[0])
+            read, size = _read(solved, P, scale, rtol)
+            change = _change(relations, read, size, scale)
             if change <= rtol:
-                return _realization(solved, realization, relations)
+                return _realization(solved, dense, relations)
             if change >= previous:  # (the first change may be infinite: rounding where the solve finds exact zeros)
                 break
             relations, previous = read, change if np.isfinite(change) else previous
     except StructurallySingular:
         pass
-    return realization
+    return None
 
 
-def _realization(solved: Solved, dense: Realization, relations: list[np.ndarray]) -> Realization:
+def _realization(solved: Solved, dense: DenseReduction, relations: list[np.ndarray]) -> Realization:
     """The realization of the dense reduction's states with the model of ``solved`` and the relations it was fed."""
     A, *B = solved.blocks(solved.W[list(dense.selected)])
     C, *D = solved.blocks(solved.Y)
