@@ -10,8 +10,9 @@ But an eliminated candidate's value q_e = P_e x is what the MNA equations
 fix once z and u are given, whatever relations the solve was fed (except
 through the derivative of another eliminated candidate, a current-controlled
 source sensing a capacitor's current: one pass more for each such link).
-Read off the solve, the relations are exact to rounding; solved again with
-them, the MNA equations give the model.
+Read off the solve, the relations are exact to rounding; the first solve
+that reproduces the relations it was fed (usually the first or the second)
+gives the model.
 """
 
 from __future__ import annotations
@@ -99,4 +100,5 @@ def _realization(solved: Solved, dense: DenseReduction, relations: list[np.ndarr
     """The realization of the dense reduction's states with the model of ``solved`` and the relations it was fed."""
     A, *B = solved.blocks(solved.W[list(dense.selected)])
     C, *D = solved.blocks(solved.Y)
-    return Realization(dense.selected, A, trim_orders(B), C, trim_orders(D), relations[0], trim_orders(relations[1:]), dense.margin)
+    K, *J = relations
+    return Realization(dense.selected, A, trim_orders(B), C, trim_orders(D), K, trim_orders(J), dense.margin)
