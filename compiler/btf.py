@@ -113,6 +113,27 @@ def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
     return inverse
 
 
+class _Rows:
+    """The rows solved so far, stacked: filled in place for dense arrays, kept as parts and stacked
+    on demand for sparse ones."""
+
+    def __init__(self, dense: bool, shape: tuple[int, int], dtype):
+        self.dense, self.count, self.columns = dense, 0, shape[1]
+        self.rows = np.empty(shape, dtype) if dense else []
+
+    def append(self, rows) -> None:
+        if self.dense:
+            self.rows[self.count : self.count + rows.shape[0]] = rows
+        else:
+            self.rows.append(rows)
+        self.count += rows.shape[0]
+
+    def stacked(self):
+        if self.dense:
+            return self.rows[: self.count]
+        return sp.vstack(self.rows, format="csr") if self.rows else sp.csr_array((0, self.columns))
+
+
 def solve_block_triangular(
     K,
     R,
@@ -159,22 +180,21 @@ def solve_block_triangular(
         Ko, Ro = K[np.ix_(order, columns)], np.asarray(R)[order]
     else:
         Ko, Ro = sp.csr_array(K[order][:, columns]), sp.csr_array(R)[order]
-    stack = (lambda parts: np.vstack(parts)) if dense else (lambda parts: sp.vstack(parts, format="csr"))
     lo, lab = level[order], labels[order]
     starts = np.concatenate(([0], np.flatnonzero(lo[1:] != lo[:-1]) + 1))
     stops = np.append(starts[1:], n)
-    solved, bounds = [], []
+    solved, bounds = _Rows(dense, Ro.shape, np.result_type(Ko, Ro)), _Rows(dense, Ro.shape, float)
     for start, stop in zip(starts, stops):
         rhs, rhs_bound = Ro[start:stop], abs(Ro[start:stop])
         if start:
             coupling = Ko[start:stop, :start]
-            rhs = rhs - coupling @ stack(solved)
-            rhs_bound = rhs_bound + abs(coupling) @ stack(bounds)
+            rhs = rhs - coupling @ solved.stacked()
+            rhs_bound = rhs_bound + abs(coupling) @ bounds.stacked()
         inverse = _block_inverse(Ko[start:stop, start:stop], lab[start:stop], max_block=max_block, rtol=rtol)
         value, bound = inverse @ rhs, abs(inverse) @ rhs_bound
         solved.append(clean(value, bound, rtol))
         bounds.append(bound)
-    Xo, Bo = (stack(solved), stack(bounds)) if solved else (R[:0], R[:0])
+    Xo, Bo = solved.stacked(), bounds.stacked()
     solved_in = np.empty(n, dtype=np.int64)
     solved_in[columns] = np.arange(n)  # unknown j is solved in row solved_in[j] of the level order
     if dense:
