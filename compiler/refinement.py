@@ -10,9 +10,8 @@ But an eliminated candidate's value q_e = P_e x is what the MNA equations
 fix once z and u are given, whatever relations the solve was fed (except
 through the derivative of another eliminated candidate, a current-controlled
 source sensing a capacitor's current: one pass more for each such link).
-Read off the solve, the relations are exact to rounding; the first solve
-that reproduces the relations it was fed (usually the first or the second)
-gives the model.
+Read off the solve, the relations are exact to rounding; the solve that
+reproduces the relations it was fed (usually the second) gives the model.
 """
 
 from __future__ import annotations
@@ -69,28 +68,36 @@ def refine(
     typical rate of the circuit [1/s] with state matrix A, the scale of d/dt that input-derivative
     terms are weighed with (A from the first solve).
 
-    The first pass solves with the dense reduction's relations, each further one with the
-    relations read off the pass before, until a solve reproduces the relations it was fed to
-    ``rtol`` of their size: its model is the result. When instead they stop coming closer, or the
-    solve finds the equations numerically singular, the eliminated candidates are not fixed by z
-    and u alone: the dense reduction took a near-degeneracy as exact, only its own model
-    (``DenseReduction.realization``) is consistent with that, and the result is None.
+    The first pass solves with the dense reduction's relations and only reads the relations off
+    the solve (a model is as sensitive to errors in its relations as to errors in A, so even
+    relations good to 1e-12 do not give A to 1e-9). Each further pass solves with the relations
+    read before, until a solve reproduces them to ``rtol`` of their size: its model is the
+    result. When instead they stop coming closer, or the solve finds the equations numerically
+    singular, the eliminated candidates are not fixed by z and u alone: the dense reduction took
+    a near-degeneracy as exact, only its own model (``DenseReduction.realization``) is consistent
+    with that, and the result is None.
     """
     keep = np.zeros(len(candidates), bool)
     keep[list(dense.selected)] = True
     P = candidates.P.toarray()
-    relations, previous, scale = [dense.K, *dense.J], np.inf, None
+
+    def solve(relations):
+        return solve_state_equations(circuit, descriptor, candidates, keep, relations[0], relations[1:], dense=True)
+
     try:
-        for _ in range(len(candidates) + 1):  # one pass for each link of a chain of eliminated candidates at most
-            solved = solve_state_equations(circuit, descriptor, candidates, keep, relations[0], relations[1:], dense=True)
-            scale = scale or rate(solved.blocks(solved.W[list(dense.selected)])[0])
+        first = solve([dense.K, *dense.J])
+        scale = rate(first.blocks(first.W[list(dense.selected)])[0])
+        relations, _ = _read(first, P, scale, rtol)
+        previous = np.inf
+        for _ in range(len(candidates)):  # one pass for each link of a chain of eliminated candidates at most
+            solved = solve(relations)
             read, size = _read(solved, P, scale, rtol)
             change = _change(relations, read, size, scale)
             if change <= rtol:
                 return _realization(solved, dense, relations)
-            if change >= previous:  # (the first change may be infinite: rounding where the solve finds exact zeros)
+            if change >= previous:
                 break
-            relations, previous = read, change if np.isfinite(change) else previous
+            relations, previous = read, change
     except StructurallySingular:
         pass
     return None
