@@ -497,6 +497,43 @@ def test_dense_and_sparse_reductions_give_the_same_model(circuit, draws):
     _same_model(dense_model.shifted, sparse_model.shifted, dense_model.descriptor, sample_points(circuit.poles, draws), "dense vs sparse")
 
 
+#: drawn by the random profile: A[0, 2] and A[0, 3] (+-1.7e7) nearly cancel, and relations fed to the exact solve
+#: straight from the dense reduction (within 3e-12 of their size) left A[0, 3] 3e-9 of max |A| off (BUGS.md #10)
+CANCELLING_ENTRIES = """random linear circuit for netc tests
+R1 2 0 158.0
+R2 2 3 10100.0
+R3 4 0 307.0
+R4 1 3 3250.0
+V1 2 0 DC 0.0 AC 1.0
+C1 2 0 1.56e-09
+C2 3 1 1.15e-08
+C3 1 4 4.27e-08
+C4 4 3 1.45e-07
+L1 4 n1 4.25e-05
+L2 n1 1 0.00017
+R5 1 n2 5670.0
+L3 n2 4 9.54e-05
+R6 0 n3 712.0
+V2 n3 2 DC -0.737
+R7 1 4 4580.0
+I1 4 3 DC 0.000181
+R8 4 n4 34000.0
+C5 n4 1 3.72e-07
+R9 1 4 1240.0
+.end
+"""
+
+
+def test_dense_and_sparse_reductions_agree_where_entries_of_A_cancel():
+    ckt = netc.parse(CANCELLING_ENTRIES)
+    signals = [f"v({n})" for n in ("1", "2", "3", "4", "n1", "n2", "n3", "n4")]
+    dense_model = reduce_circuit(ckt, signals, method="dense")
+    sparse_model = reduce_circuit(ckt, signals, method="sparse")
+    assert dense_model.states == sparse_model.states
+    points = [complex(1e4 * np.exp(0.5j)), complex(3e6 * np.exp(-1j)), complex(6e7)]
+    _same_model(dense_model.shifted, sparse_model.shifted, dense_model.descriptor, points, "dense vs sparse")
+
+
 #: BUGS.md #10: perfect coupling (the dense reduction) with a slow mode at -449 rad/s beside a pair at 3.9e5 rad/s
 PERFECT_COUPLING_SLOW_MODE = """random linear circuit for netc tests
 R1 5 0 2760.0
