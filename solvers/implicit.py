@@ -30,8 +30,8 @@ Values below _NEGLIGIBLE are flushed to zero after each step anyway: the
 tail of a wave would otherwise sink into subnormal floats, on which
 arithmetic is a hundred times slower (and a forward sweep whose multipliers
 exceed 1/2 carries the smallest subnormal to the end of the vector). On the
-ladder the prefix averages a third of the unknowns, and the millisecond takes
-3.1 s of steps instead of 15.
+20 000-section ladder the prefix averages 29% of the unknowns, and the
+millisecond's 3421 steps take 2.1 to 2.8 s instead of 15.
 
 The local error is the difference from the embedded third-order solution
 x + h (gamma_0 g(x) + sum_i bhat_i g_i) of Hairer and Wanner, mapped back
