@@ -46,13 +46,19 @@ def toward(targets: np.ndarray, *matrices) -> np.ndarray:
     ndarray
         Indices into the unknowns: breadth-first from the targets, reversed.
     """
-    pattern = _pattern(*matrices)
+    return _breadth_first(_pattern(*matrices), targets)[::-1]
+
+
+def _breadth_first(pattern: sp.csr_array, starts: np.ndarray) -> np.ndarray:
+    """The vertices reached from ``starts`` (all at level 0), in breadth-first order.
+
+    A hub vertex joined to every start makes one search serve a set of starts.
+    """
     n = pattern.shape[0]
-    targets = np.unique(np.asarray(targets, dtype=np.int64))
-    hub = sp.csr_array((np.ones(targets.size), (np.zeros(targets.size, dtype=np.int64), targets)), shape=(1, n))
+    starts = np.unique(np.asarray(starts, dtype=np.int64))
+    hub = sp.csr_array((np.ones(starts.size), (np.zeros(starts.size, dtype=np.int64), starts)), shape=(1, n))
     graph = sp.block_array([[None, hub], [hub.T, pattern]], format="csr")
-    order = breadth_first_order(graph, 0, directed=False, return_predecessors=False)
-    return order[1:][::-1] - 1
+    return breadth_first_order(graph, 0, directed=False, return_predecessors=False)[1:] - 1
 
 
 def outward(sources: np.ndarray, order: np.ndarray, *matrices) -> np.ndarray:
@@ -65,12 +71,10 @@ def outward(sources: np.ndarray, order: np.ndarray, *matrices) -> np.ndarray:
     position = np.full(matrices[0].shape[0], -1)
     position[order] = np.arange(order.size)
     starts = position[np.asarray(sources, dtype=np.int64)]
-    starts = np.unique(starts[starts >= 0])
+    starts = starts[starts >= 0]
     if starts.size == 0:
         return order
-    hub = sp.csr_array((np.ones(starts.size), (np.zeros(starts.size, dtype=np.int64), starts)), shape=(1, order.size))
-    graph = sp.block_array([[None, hub], [hub.T, pattern]], format="csr")
-    reached = breadth_first_order(graph, 0, directed=False, return_predecessors=False)[1:] - 1
+    reached = _breadth_first(pattern, starts)
     rest = np.setdiff1d(np.arange(order.size), reached, assume_unique=True)
     return order[np.concatenate([reached, rest])]
 
