@@ -143,6 +143,16 @@ def test_floating_nodes_stop_the_initial_operating_point_with_their_names():
         transient(net.descriptor(["v(2)"]), tstep=1e-4, tstop=1e-3)
 
 
+def assert_stepped_agrees_with_the_exact_hold(circuit, outputs):
+    """The descriptor stepped by Radau IIA against the compiled model's exact hold, to 2e-3 of full scale."""
+    from compiler import build_descriptor
+
+    t, exact = transient(netc.compile(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
+    t, stepped = transient(build_descriptor(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
+    for name in outputs:
+        assert np.abs(stepped[name] - exact[name]).max() <= 2e-3 * np.abs(exact[name]).max(), name
+
+
 @pytest.mark.parametrize(
     "netlist",
     [
@@ -156,29 +166,19 @@ def test_floating_nodes_stop_the_initial_operating_point_with_their_names():
     ids=["coupled-inductors", "mesh"],
 )
 def test_radau_on_general_pencils_agrees_with_the_exact_hold(netlist):
-    from compiler import build_descriptor
-
     circuit = netc.parse(netlist)
     outputs = [f"v({n})" for n in circuit.nodes]
-    t, exact = transient(netc.compile(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
-    t, stepped = transient(build_descriptor(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
-    for name in outputs:
-        assert np.abs(stepped[name] - exact[name]).max() <= 2e-3 * np.abs(exact[name]).max(), name
+    assert_stepped_agrees_with_the_exact_hold(circuit, outputs)
 
 
 def test_radau_capacitor_currents_read_through_x_prime_agree_with_the_exact_hold():
     # i(C) = C v' is y = F x' on a descriptor: the derivative at each step's end comes from the stages
-    from compiler import build_descriptor
-
     circuit = netc.parse(
         "rc\nV1 1 0 PULSE(0 1 1u 1u 1u 20u 50u)\nR1 1 2 1k\nC1 2 0 1n\nR2 2 3 500\nC2 3 0 2n\n"
         "R3 3 4 500\nC3 4 0 1n\nL1 4 5 1m\nR5 5 0 100\n"
     )
     outputs = ["i(C1)", "i(C3)", "v(2)"]
-    t, exact = transient(netc.compile(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
-    t, stepped = transient(build_descriptor(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
-    for name in outputs:
-        assert np.abs(stepped[name] - exact[name]).max() <= 2e-3 * np.abs(exact[name]).max(), name
+    assert_stepped_agrees_with_the_exact_hold(circuit, outputs)
 
 
 def test_the_radau_tableau_and_its_transformation_meet_their_conditions():
@@ -349,14 +349,9 @@ def test_no_stepped_state_holds_a_subnormal_float(monkeypatch):
 
 def test_a_two_unknown_tridiagonal_descriptor_agrees_with_the_exact_hold():
     # two RC sections: after condensing, the pencil is 2 x 2 and tridiagonal (the ?gttrf case that failed)
-    from compiler import build_descriptor
-
     circuit = netc.parse("rc2\nV1 1 0 PULSE(0 1 1u 1u 1u 20u 50u)\nR1 1 2 1k\nC1 2 0 1n\nR2 2 3 500\nC2 3 0 2n\n")
     outputs = ["v(3)", "v(2)"]
-    t, exact = transient(netc.compile(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
-    t, stepped = transient(build_descriptor(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
-    for name in outputs:
-        assert np.abs(stepped[name] - exact[name]).max() <= 2e-3 * np.abs(exact[name]).max(), name
+    assert_stepped_agrees_with_the_exact_hold(circuit, outputs)
 
 
 def test_an_ic_line_without_uic_holds_its_node_during_the_operating_point_like_ngspice():
