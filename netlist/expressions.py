@@ -1,7 +1,7 @@
 """A small, safe interpreter for the expressions in ``{...}`` and ``'...'`` values.
 
-Expressions are parsed with their own grammar (``expressions.lark``) into a
-tree of tuples and evaluated by walking it with an explicit stack (deep
+Expressions are parsed with their own grammar (``expressions.lark``, read by
+`netlist.expression_trees`) into a tree of tuples and evaluated by walking it with an explicit stack (deep
 nesting costs no Python recursion): there is no Python ``eval``, no
 attribute access, and no names but parameters, the constants ``pi`` and
 ``e`` and the functions of `FUNCTIONS`. Numbers follow ngspice's numparam
@@ -18,15 +18,13 @@ import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
-
-from lark import Lark, Token, Transformer_NonRecursive, v_args
-from lark.exceptions import UnexpectedInput, VisitError
+from typing import TYPE_CHECKING
 
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, warning
-from .grammars import load_grammar
-from .lark_errors import expression_syntax_error, unwrap
 from .limits import Limits
-from .values import out_of_range, range_warning, read_expression_number
+
+if TYPE_CHECKING:
+    from lark import Lark
 
 __all__ = ["Expression", "parse_expression", "evaluate", "FUNCTIONS", "CONSTANTS"]
 
@@ -113,70 +111,10 @@ class Expression:
 
 @cache
 def _parser() -> Lark:
+    """The parser of ``expressions.lark``, loaded on the first expression: a netlist without any never imports lark."""
+    from .grammars import load_grammar
+
     return load_grammar("expressions.lark")
-
-
-class _Problem(Exception):
-    """A message at an offset of the expression text, raised while building the tree."""
-
-    def __init__(self, offset: int, message: str):
-        super().__init__(message)
-        self.offset = offset
-        self.message = message
-
-
-@v_args(meta=True)
-class _TreeBuilder(Transformer_NonRecursive):
-    def __init__(self):
-        super().__init__()
-        self.notes: list[tuple[int, str, str]] = []
-
-    def number(self, meta, children):
-        token: Token = children[0]
-        number = read_expression_number(str(token))
-        if isinstance(number, str):
-            raise _Problem(token.start_pos, number)
-        if not math.isfinite(number.value):
-            raise _Problem(token.start_pos, out_of_range(str(token)))
-        problem = range_warning(number, str(token))
-        if problem:
-            self.notes.append((token.start_pos, *problem))
-        if number.scale == "m" and number.rest.lower().startswith("il"):
-            self.notes.append(
-                (token.start_pos, f"'{token}' inside an expression is {number.value:g}: ngspice's "
-                 "numparam has no MIL, it reads m (milli)", "write 25.4u for one mil"))  # fmt: skip
-        return ("num", number.value)
-
-    def name(self, meta, children):
-        return ("name", str(children[0]).lower(), children[0].start_pos)
-
-    def call(self, meta, children):
-        token, *args = children
-        args = tuple(a for a in args if a is not None)
-        name = str(token).lower()
-        if name not in FUNCTIONS:
-            raise _Problem(token.start_pos, f"unknown function {str(token)!r}; netc knows {', '.join(FUNCTIONS)}")
-        _, least, most = FUNCTIONS[name]
-        if len(args) < least or (most is not None and len(args) > most):
-            wanted = f"{least}" if least == most else f"at least {least}"
-            raise _Problem(token.start_pos, f"{name}() takes {wanted} argument{'s' * (wanted != '1')}, not {len(args)}")
-        return ("call", name, args, token.start_pos)
-
-    def neg(self, meta, children):
-        return ("neg", children[-1])
-
-    def _binary(op):  # noqa: N805 - builds the methods below
-        def method(self, meta, children):
-            return (op, children[0], children[-1], meta.start_pos)
-
-        return method
-
-    add = _binary("add")
-    sub = _binary("sub")
-    mul = _binary("mul")
-    div = _binary("div")
-    mod = _binary("mod")
-    pow = _binary("pow")
 
 
 def _depth(tree: tuple) -> int:
@@ -230,21 +168,12 @@ def parse_expression(text: str, locate: Locate, *, limits: Limits = Limits(), wh
         raise NetlistError.at(locate(0), f"{what}empty expression", "write a value between the braces")
     if _nesting(text) > limits.max_expression_depth:
         raise _too_deep(locate, what, limits)
-    try:
-        parsed = _parser().parse(text)
-    except UnexpectedInput as exc:
-        raise expression_syntax_error(exc, text, locate, what) from None
-    builder = _TreeBuilder()
-    try:
-        tree = builder.transform(parsed)
-    except VisitError as exc:
-        problem = unwrap(exc)
-        if not isinstance(problem, _Problem):
-            raise problem from None
-        raise NetlistError.at(locate(problem.offset), f"{what}{problem.message}") from None
+    from .expression_trees import build_tree  # lark, loaded by the first expression (see that module)
+
+    tree, found = build_tree(_parser(), text, locate, what)
     if _depth(tree) > limits.max_expression_depth:
         raise _too_deep(locate, what, limits)
-    notes = tuple(warning(locate(offset), f"{what}{message}", hint) for offset, message, hint in builder.notes)
+    notes = tuple(warning(locate(offset), f"{what}{message}", hint) for offset, message, hint in found)
     return Expression(text, tree, locate, notes)
 
 

@@ -5,24 +5,24 @@ The card's first word decides: element letters netc compiles go to
 behavioural and distributed devices are refused naming the element;
 directives are parsed, ignored with a warning (``.model``, ``.meas``...),
 or refused (``.func``, ``.if``, unknown ones, as ngspice refuses them).
+lark, the grammar and the Transformer are imported on the first card that
+needs them: a netlist that `netlist.fastpath` reads whole never loads them.
 """
 
 from __future__ import annotations
 
 import re
 from functools import cache
-
-from lark import Lark
-from lark.exceptions import UnexpectedInput, VisitError
+from typing import TYPE_CHECKING
 
 from .diagnostics import Diagnostic, NetlistError, warning
 from .fastpath import fast_element
-from .grammars import load_grammar
-from .lark_errors import card_syntax_error, unwrap
 from .limits import Limits
 from .preprocess import Card
 from .records import Record
-from .transformer import CardTransformer
+
+if TYPE_CHECKING:
+    from lark import Lark
 
 __all__ = ["grammar", "parse_card", "reads_as_card", "PARSED_DIRECTIVES", "IGNORED_DIRECTIVES", "REFUSED_DIRECTIVES"]
 
@@ -77,7 +77,12 @@ REFUSED_DIRECTIVES = {
 
 @cache
 def grammar() -> Lark:
-    """The card parser, built once per process from ``spice.lark`` (see `netlist.grammars`)."""
+    """The card parser, built once per process from ``spice.lark`` (see `netlist.grammars`).
+
+    lark is imported here, on first use, not with this module (see the module docstring).
+    """
+    from .grammars import load_grammar
+
     return load_grammar("spice.lark")
 
 
@@ -125,10 +130,20 @@ def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Li
         refusal = _refusal(card)
         if refusal:
             raise NetlistError.at(card.span, refusal)
+    return _read(card, head, diagnostics, limits)
+
+
+def _read(card: Card, head: str, diagnostics: list[Diagnostic], limits: Limits) -> Record:
+    """The grammar's and the Transformer's record of ``card`` (both imported here, on the first card that needs them)."""
+    from lark.exceptions import UnexpectedInput, VisitError
+
+    from .lark_errors import card_syntax_error, unwrap
+    from .transformer import CardTransformer
+
     try:
-        tree = grammar().parse(text)
+        tree = grammar().parse(card.text)
     except UnexpectedInput as exc:
-        raise card_syntax_error(exc, text, card.span_at, head) from None
+        raise card_syntax_error(exc, card.text, card.span_at, head) from None
     try:
         return CardTransformer(card, diagnostics, limits).transform(tree)
     except VisitError as exc:
@@ -151,6 +166,8 @@ def reads_as_card(line: str) -> bool:
     head = words[0].lower()
     if head not in PARSED_DIRECTIVES and not re.fullmatch(r"[rclkvieghfx]\S*\d\S*", head):
         return False
+    from lark.exceptions import UnexpectedInput  # the grammar's, imported with it (see the module docstring)
+
     try:
         grammar().parse(line)
     except UnexpectedInput:
