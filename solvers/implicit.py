@@ -23,12 +23,12 @@ a circuit driven at one end, a line or a ladder, is at rest ahead of its
 wave (below 1e-50 a few sections ahead of the front), and nothing there
 needs computing: while the pencil is banded (so that its leading blocks
 factor alone), the factorizations, solves and vector work cover the first m
-unknowns only, m growing with the wave. Every solve must leave the last _GUARD of them below _NEGLIGIBLE; the
-solution padded with zeros then solves the whole system to a residual below
-|M| 1e-50, and a step where one does not is redone on a longer prefix.
-Values below _NEGLIGIBLE are flushed to zero after each step anyway: the
-tail of a wave would otherwise sink into subnormal floats, on which
-arithmetic is a hundred times slower (and a forward sweep whose multipliers
+unknowns only, m growing with the wave. Every solve must leave the last
+_GUARD of them below NEGLIGIBLE; the solution padded with zeros then solves
+the whole system to a residual below |M| 1e-50, and a step where one does
+not is redone on a longer prefix. Values below NEGLIGIBLE are flushed to
+zero after each step anyway (`solvers.underflow`): the tail of a wave would
+otherwise sink into subnormal floats (and a forward sweep whose multipliers
 exceed 1/2 carries the smallest subnormal to the end of the vector). On the
 20 000-section ladder the prefix averages 29% of the unknowns, and the
 millisecond's 3421 steps take 2.1 to 2.8 s instead of 15.
@@ -64,6 +64,7 @@ from netlist.diagnostics import CircuitError
 
 from .factor import Factorizations
 from .ordering import Ordered
+from .underflow import NEGLIGIBLE, flushed
 from .waveforms import SourceSignals
 
 __all__ = ["radau"]
@@ -117,18 +118,8 @@ _SHRINK, _GROW = 0.2, 2.0
 _RESTART = 1 / 64
 #: an unknown's scale is at least this fraction of the largest of its kind
 _FULL_SCALE = 1e-2
-#: |x| and |E x'| below this are set to zero after each step, far below any physical voltage,
-#: current or charge (an electron carries 1.6e-19 C): a tail decaying ahead of a wavefront would
-#: otherwise sink into subnormal floats, on which arithmetic is 100x slower
-_NEGLIGIBLE = 1e-50
-#: how many of the prefix's last unknowns every solve must leave below _NEGLIGIBLE (else the step is redone)
+#: how many of the prefix's last unknowns every solve must leave below NEGLIGIBLE (else the step is redone)
 _GUARD = 64
-
-
-def _flushed(v: np.ndarray) -> np.ndarray:
-    """v with its entries below _NEGLIGIBLE in magnitude set to zero, in place."""
-    v[np.abs(v) < _NEGLIGIBLE] = 0.0
-    return v
 
 
 @dataclass(frozen=True)
@@ -201,7 +192,7 @@ class _Rules:
                 "a transient step matrix E - c A is singular",
                 "some node has no path for current at all; add a leak resistor to ground",
             ) from None
-        if rhs.size < self.size and np.abs(x[-_GUARD:]).max() >= _NEGLIGIBLE:
+        if rhs.size < self.size and np.abs(x[-_GUARD:]).max() >= NEGLIGIBLE:
             self.spilled = True
         return x
 
@@ -223,7 +214,7 @@ class _Rules:
         change += p.x
         estimate = self.charge(error)
         estimate += (h * _GAMMA0) * p.g
-        return _Point(_flushed(change), _flushed(self.charge(rate)), rate), estimate
+        return _Point(flushed(change), flushed(self.charge(rate)), rate), estimate
 
     def error_ratio(self, estimate: np.ndarray, h: float, tolerance: "_Tolerance") -> float:
         """The error over its tolerance, filtered through (E - gamma_0 h A)^-1 (Hairer and Wanner).
@@ -241,7 +232,7 @@ class _Rules:
     def euler(self, p: _Point, h: float, u_new: np.ndarray) -> _Point:
         x = self.solve(h, self.inject(self.charge(p.x), h, u_new))
         xdot = (x - p.x) / h
-        return _Point(_flushed(x), _flushed(self.charge(xdot)), xdot)
+        return _Point(flushed(x), flushed(self.charge(xdot)), xdot)
 
 
 class _Tolerance:
@@ -359,7 +350,7 @@ def radau(
     rules = _Rules(pencil, B)
     x = np.asarray(x0, dtype=float).copy()
     u_end = signals.values(times[:1])[:, 0]
-    point = _Point(_flushed(x), _flushed(pencil.A @ x + B @ u_end), np.zeros_like(x))
+    point = _Point(flushed(x), flushed(pencil.A @ x + B @ u_end), np.zeros_like(x))
     tolerance = _Tolerance(x, reference, kinds, rtol, weight=rules.diagonal)
     point = point.prefix(rules.first_prefix(point))
     restart = not consistent
