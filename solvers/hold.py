@@ -2,10 +2,10 @@
 
 On an interval of length h write t = t0 + h tau and the input as a
 polynomial u(tau) = sum_k w_k tau^k / k! (degree q <= 3). The state and the
-input's derivatives obey one linear system in tau, so
+input's derivatives u^(k) = w_k / h^k obey one linear system in t, so
 
-    expm(h [[A, B, 0, .., 0], [0, 0, I, .., 0], ..., [0, .., 0]] with the
-    input blocks scaled 1/h)  =  [[Phi, Gamma_0, .., Gamma_q], ...]
+    E(h) = expm(h [[A, B, 0, .., 0], [0, 0, I, .., 0], ..., [0, .., 0]])
+         = [[Phi, G_0, .., G_q], ...],   Gamma_k = G_k / h^k,
 
 gives x(t0 + h) = Phi x(t0) + sum_k Gamma_k w_k exactly (to rounding).
 A first-order hold (q = 1, w_0 = u(a+), w_1 = u(b-) - u(a+)) is exact for
@@ -13,7 +13,9 @@ piecewise-linear inputs (DC, PULSE, PWL) when every breakpoint is an
 interval end; smooth inputs (SIN, EXP) use a cubic Hermite hold (q = 3)
 on sub-intervals short enough for the input to be within ``rtol`` of its
 amplitude. One matrix exponential is computed per distinct interval
-length and order, and kept.
+length and order, and kept; since E(k h) = E(h)^k, a length that is a
+small multiple of the shortest one is a few matrix products instead (a
+pulse's edges and the output grid are often commensurate).
 
 References
 ----------
@@ -26,26 +28,54 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sl
 
+from .underflow import flushed
 from .waveforms import SourceSignals
 
 __all__ = ["HoldMatrices", "propagate"]
 
 
+#: a length this many matrix products or fewer away from a kept power of E is built from it, not by expm
+_PRODUCTS = 6
+
+
+def _key(h: float) -> float:
+    """Lengths equal to 9 digits share their matrices (breakpoint arithmetic leaves rounding dust)."""
+    return float(f"{h:.9e}")
+
+
 class HoldMatrices:
-    """Phi(h) and Gamma_k(h) of x' = A x + B u, by one augmented matrix exponential per (h, q)."""
+    """Phi(h) and Gamma_k(h) of x' = A x + B u, from one augmented exponential E(h) per (h, q)."""
 
     def __init__(self, A: np.ndarray, B: np.ndarray):
         self.A = np.asarray(A, dtype=float)
         self.B = np.asarray(B, dtype=float).reshape(self.A.shape[0], -1)
         self._cache: dict = {}
+        self._powers: dict[int, tuple[float, dict[int, np.ndarray]]] = {}  # q -> (base length, {k: E(base)^k})
 
     def __call__(self, h: float, order: int) -> tuple[np.ndarray, list[np.ndarray]]:
-        key = (float(f"{h:.9e}"), order)
+        key = (_key(h), order)
         if key not in self._cache:
-            self._cache[key] = self._compute(h, order)
+            self._cache[key] = self._blocks(self._exponential(h, order), h, order)
         return self._cache[key]
 
-    def _compute(self, h: float, order: int):
+    def _blocks(self, big: np.ndarray, h: float, order: int):
+        n, m = self.B.shape
+        phi = big[:n, :n]
+        gammas = [big[:n, n + k * m : n + (k + 1) * m] / h**k for k in range(order + 1)]
+        return phi, gammas
+
+    def _exponential(self, h: float, order: int) -> np.ndarray:
+        """E(h): a product of kept powers of E(base) when h is a small multiple of the base, else expm."""
+        if order not in self._powers:
+            self._powers[order] = (h, {1: self._expm(h, order)})
+            return self._powers[order][1][1]
+        base, powers = self._powers[order]
+        k = round(h / base)
+        if k < 1 or _key(h) != _key(k * base) or _products(k, powers) > _PRODUCTS:
+            return self._expm(h, order)
+        return _power(k, powers)
+
+    def _expm(self, h: float, order: int) -> np.ndarray:
         n, m = self.B.shape
         size = n + (order + 1) * m
         M = np.zeros((size, size))
@@ -53,11 +83,27 @@ class HoldMatrices:
         M[:n, n : n + m] = self.B * h
         for k in range(order):
             start = n + k * m
-            M[start : start + m, start + m : start + 2 * m] = np.eye(m)
-        big = sl.expm(M)
-        phi = big[:n, :n]
-        gammas = [big[:n, n + k * m : n + (k + 1) * m] for k in range(order + 1)]
-        return phi, gammas
+            M[start : start + m, start + m : start + 2 * m] = np.eye(m) * h
+        return flushed(sl.expm(M))
+
+
+def _products(k: int, powers: dict[int, np.ndarray]) -> int:
+    """How many matrix products `_power` needs for E^k: the squarings not kept yet, then one per extra bit."""
+    squarings = sum(1 for i in range(1, k.bit_length()) if 2**i not in powers)
+    return 0 if k in powers else squarings + k.bit_count() - 1
+
+
+def _power(k: int, powers: dict[int, np.ndarray]) -> np.ndarray:
+    """E^k by binary powering from the kept powers of E (the squarings and the result are kept)."""
+    if k not in powers:
+        for i in range(1, k.bit_length()):
+            powers.setdefault(2**i, flushed(powers[2 ** (i - 1)] @ powers[2 ** (i - 1)]))
+        bits = [2**i for i in range(k.bit_length()) if k >> i & 1]
+        result = powers[bits[0]]
+        for bit in bits[1:]:
+            result = result @ powers[bit]
+        powers[k] = flushed(result)
+    return powers[k]
 
 
 def _coefficients(signals: SourceSignals, a: np.ndarray, b: np.ndarray, order: int) -> list[np.ndarray]:
@@ -93,24 +139,25 @@ def propagate(
     right = np.where(part == pieces[owner] - 1, b[owner], left + width)
     lengths = right - left
     W = _coefficients(signals, left, right, order) if signals.size else []
-    n = x0.size
-    drive = np.zeros((n, lengths.size))
-    keys = np.array([float(f"{h:.9e}") for h in lengths])
-    phis = {}
-    for key in np.unique(keys):
-        idx = np.flatnonzero(keys == key)
+    # row j: the inputs' part of the state after sub-interval j (rows, so that each step reads contiguous memory)
+    drive = np.zeros((lengths.size, x0.size))
+    lengths_kept, which = np.unique([_key(h) for h in lengths.tolist()], return_inverse=True)  # shortest first
+    phis = []
+    for idx in np.split(np.argsort(which, kind="stable"), np.cumsum(np.bincount(which))[:-1]):
         phi, gammas = hold(float(lengths[idx[0]]), order)
-        phis[key] = phi
+        phis.append(phi)
         for gamma, w in zip(gammas, W):
-            drive[:, idx] += gamma @ w[:, idx]
-    states = np.empty((n, times.size))
-    states[:, 0] = x0
-    x = np.asarray(x0, dtype=float).copy()
-    ends = np.cumsum(pieces)  # sub-interval count at the end of each interval
+            drive[idx] += (gamma @ w[:, idx]).T
+    steps = [phis[u] for u in which.tolist()]
+    states = np.empty((times.size, x0.size))
+    states[0] = x0
+    x = states[0].copy()
     j = 0
-    for i, end in enumerate(ends):
+    for i, end in enumerate(np.cumsum(pieces).tolist()):  # the sub-interval count at the end of interval i
         while j < end:
-            x = phis[keys[j]] @ x + drive[:, j]
+            x = steps[j] @ x
+            x += drive[j]
+            flushed(x)
             j += 1
-        states[:, i + 1] = x
-    return states
+        states[i + 1] = x
+    return states.T

@@ -153,6 +153,47 @@ def assert_stepped_agrees_with_the_exact_hold(circuit, outputs):
         assert np.abs(stepped[name] - exact[name]).max() <= 2e-3 * np.abs(exact[name]).max(), name
 
 
+def _cascade(stages: int) -> tuple[np.ndarray, np.ndarray]:
+    """A, B of ``stages`` first-order lags in cascade (time constant 1 ms): the last one couples to the first
+    through a product of ``stages`` small factors over a short step, far below 1e-308."""
+    A = (np.diag(-np.ones(stages)) + np.diag(np.ones(stages - 1), -1)) * 1e3
+    return A, np.eye(stages, 1)
+
+
+@pytest.mark.parametrize("order", [1, 3])
+def test_hold_matrices_built_from_powers_of_the_shortest_length_equal_their_own_exponentials(order):
+    # E(k h) = E(h)^k: lengths 8, 9 and 10 times the first come from products, not from expm
+    from solvers.hold import HoldMatrices
+
+    A, B = _cascade(40)
+    hold = HoldMatrices(A, B)
+    for h in (1e-5, 8.000000000000021e-05, 9e-5, 1e-4, 3.7e-5):
+        phi, gammas = hold(h, order)
+        phi_alone, gammas_alone = HoldMatrices(A, B)(h, order)
+        for ours, alone in zip([phi, *gammas], [phi_alone, *gammas_alone]):
+            np.testing.assert_allclose(ours, alone, rtol=0, atol=1e-13 * np.abs(alone).max())
+    assert sorted(hold._powers[order][1]) == [1, 2, 4, 8, 9, 10]  # 3.7 h is no multiple: its own expm
+
+
+def test_the_exact_hold_of_a_long_cascade_never_meets_a_subnormal_float():
+    # the first stage couples to the last through ~(t / tau)^200 / 200!: such entries and states are flushed
+    from solvers.hold import HoldMatrices, propagate
+    from solvers.waveforms import SourceSignals
+
+    A, B = _cascade(200)
+    hold = HoldMatrices(A, B)
+    source = VoltageSource("V1", "1", "0", waveform=Pulse(0, 1, 0, 1e-5, 1e-5, 2e-2, 4e-2))
+    signals = SourceSignals.from_sources([source], tstep=1e-4, tstop=1e-2)
+    times = np.union1d(np.linspace(0, 1e-2, 101), [1e-5])
+    states = propagate(hold, signals, np.zeros(200), times)
+
+    def subnormal(v):
+        return int(np.count_nonzero((v != 0) & (np.abs(v) < np.finfo(float).tiny)))
+
+    kept = [m for powers in hold._powers.values() for m in powers[1].values()]
+    assert subnormal(states) == 0 and sum(map(subnormal, kept)) == 0 and states[20, -1] > 0
+
+
 @pytest.mark.parametrize(
     "netlist",
     [
