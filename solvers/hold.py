@@ -114,6 +114,12 @@ def _coefficients(signals: SourceSignals, a: np.ndarray, b: np.ndarray, order: i
     return [p0, m0, 2.0 * (3.0 * (p1 - p0) - 2.0 * m0 - m1), 6.0 * (2.0 * (p0 - p1) + m0 + m1)]
 
 
+def _groups(labels: np.ndarray) -> list[np.ndarray]:
+    """The indices holding each of the labels 0, 1, .., k-1: one array a label, in label order."""
+    order = np.argsort(labels, kind="stable")
+    return np.split(order, np.cumsum(np.bincount(labels))[:-1]) if labels.size else []
+
+
 def propagate(
     hold: HoldMatrices, signals: SourceSignals, x0: np.ndarray, times: np.ndarray, *, rtol: float = 1e-9
 ) -> np.ndarray:
@@ -141,9 +147,9 @@ def propagate(
     W = _coefficients(signals, left, right, order) if signals.size else []
     # row j: the inputs' part of the state after sub-interval j (rows, so that each step reads contiguous memory)
     drive = np.zeros((lengths.size, x0.size))
-    lengths_kept, which = np.unique([_key(h) for h in lengths.tolist()], return_inverse=True)  # shortest first
+    _, which = np.unique([_key(h) for h in lengths.tolist()], return_inverse=True)  # groups, shortest first
     phis = []
-    for idx in np.split(np.argsort(which, kind="stable"), np.cumsum(np.bincount(which))[:-1]):
+    for idx in _groups(which):
         phi, gammas = hold(float(lengths[idx[0]]), order)
         phis.append(phi)
         for gamma, w in zip(gammas, W):
