@@ -1,7 +1,9 @@
 """What one parsed card says, before parameters are evaluated and subcircuits expanded.
 
 A value here is a float (a number read from the card) or an `Expression`
-still to be evaluated in the scope where the card is instantiated.
+still to be evaluated in the scope where the card is instantiated. The
+tables both readers of cards share (`netlist.transformer` and
+`netlist.fastpath`) are here too.
 """
 
 from __future__ import annotations
@@ -11,10 +13,14 @@ from typing import NamedTuple, Union
 from .diagnostics import Span
 from .elements import ELEMENT_CLASSES, Element, SubcircuitCall
 from .expressions import Expression
+from .waveforms import Exponential, PiecewiseLinear, Pulse, Sine
 
 __all__ = [
     "Value",
     "ELEMENT_KINDS",
+    "WAVEFORMS",
+    "AC_SWEEPS",
+    "ANALYSIS_WORDS",
     "ElementCard",
     "WaveformCard",
     "ParamDef",
@@ -40,6 +46,12 @@ __all__ = [
 Value = Union[float, Expression]
 #: element kind -> class
 ELEMENT_KINDS: dict[str, type[Element]] = {cls.kind: cls for cls in (*ELEMENT_CLASSES, SubcircuitCall)}
+#: waveform keyword -> (class, fewest and most positional arguments; None: no limit)
+WAVEFORMS = {"pulse": (Pulse, 2, 8), "sin": (Sine, 2, 6), "exp": (Exponential, 2, 6), "pwl": (PiecewiseLinear, 2, None)}
+#: the sweep types of ``.ac``
+AC_SWEEPS = ("dec", "oct", "lin")
+#: analysis names a ``.print`` card may carry (``.print tran v(3)``), skipped without a warning
+ANALYSIS_WORDS = frozenset({"tran", "ac", "dc", "op", "noise", "disto", "tf", "sens", "pz"})
 
 
 class WaveformCard(NamedTuple):

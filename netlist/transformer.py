@@ -4,7 +4,8 @@ Values on element and analysis cards are read the way ngspice reads card
 values (`netlist.values.read_number`), with warnings for the classic traps;
 values of ``.param``, ``.subckt`` and ``X`` parameters are expressions, as in
 ngspice's numparam. Positions come from the tokens through the card's
-source map.
+source map. `netlist.syntax` imports this module, and lark with it, on the
+first card that `netlist.fastpath` does not read.
 """
 
 from __future__ import annotations
@@ -22,21 +23,17 @@ from .limits import Limits
 from .options import KNOWN_OPTIONS
 from .preprocess import Card
 from .records import (
-    AcCard, DcCard, ElementCard, EndlCard, EndsCard, GlobalCard, IcCard, IncludeCard, LibCard,
+    AC_SWEEPS, ANALYSIS_WORDS, WAVEFORMS, AcCard, DcCard, ElementCard, EndlCard, EndsCard, GlobalCard, IcCard, IncludeCard, LibCard,
     OpCard, OptionsCard, OutputsCard, ParamCard, ParamDef, SubcktCard, TempCard, TitleCard,
     TranCard, Value, WaveformCard,
 )  # fmt: skip
 from .values import out_of_range, read_number, value_warnings
-from .waveforms import Exponential, PiecewiseLinear, Pulse, Sine
 
 __all__ = ["CardTransformer", "card_value"]
 
 _IDENTIFIER = re.compile(r"[a-zA-Z_][a-zA-Z0-9_]*")
-#: waveform -> (class, fewest and most positional arguments)
-_WAVEFORMS = {"pulse": (Pulse, 2, 8), "sin": (Sine, 2, 6), "exp": (Exponential, 2, 6), "pwl": (PiecewiseLinear, 2, None)}
 _OUTPUT_KINDS = {"v", "i"}
 _FIELD_OF = {"dc": "dc", "ac": "ac_magnitude", "wave": "waveform"}
-_ANALYSES = {"tran", "ac", "dc", "op", "noise", "disto", "tf", "sens", "pz"}
 
 
 def card_value(token: Token, card: Card, quantity: str | None, head: str, diagnostics: list[Diagnostic],
@@ -207,9 +204,9 @@ class CardTransformer(Transformer):
     def waveform(self, meta, children):
         keyword, *args = children
         kind = str(keyword).lower()
-        if kind not in _WAVEFORMS:
+        if kind not in WAVEFORMS:
             self._fail(keyword, f"{kind.upper()} sources are not supported", "use PULSE, SIN, EXP or PWL")
-        cls, least, most = _WAVEFORMS[kind]
+        cls, least, most = WAVEFORMS[kind]
         positional = [self._value(a, None) for a in args if isinstance(a, Token)]
         named = [(str(k).lower(), self._value(v, "time")) for k, v in (a for a in args if isinstance(a, tuple))]
         if len(positional) < least or (most is not None and len(positional) > most):
@@ -296,7 +293,7 @@ class CardTransformer(Transformer):
 
     def ac(self, meta, children):
         _, variation, points, fstart, fstop = children
-        if str(variation).lower() not in ("dec", "oct", "lin"):
+        if str(variation).lower() not in AC_SWEEPS:
             self._fail(variation, f"unknown sweep type {str(variation)!r}", "write dec, oct or lin")
         return AcCard(str(variation).lower(), self._value(points, None), self._value(fstart, "frequency"),
                       self._value(fstop, "frequency"), self.card.span)  # fmt: skip
@@ -323,7 +320,7 @@ class CardTransformer(Transformer):
         for kind, a, b, span in children[1:]:
             if kind in _OUTPUT_KINDS and not (kind == "i" and b is not None):
                 kept.append((kind, a, b, span))
-            elif kind == "word" and a.lower() in _ANALYSES:
+            elif kind == "word" and a.lower() in ANALYSIS_WORDS:
                 continue
             else:
                 shown = a if kind == "word" else f"{kind}({a}{',' + b if b else ''})"
