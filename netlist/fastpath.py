@@ -1,16 +1,19 @@
-"""A shortcut for the plainest element cards, so that huge flat netlists parse fast.
+"""A shortcut for the plainest cards, so that huge flat netlists parse fast (and without lark).
 
 ``R1 1 2 1k``, ``E1 1 0 2 3 10``, ``K1 L1 L2 0.9``, ``V1 1 0 5``: a card of
 white-space separated words, none of the characters ``= ( ) , { } ' "`` and
 neither ``opamp`` nor ``params:``, the fixed number of words of its kind and a
 clean number of a normal size as its last word has
 one reading in ``spice.lark``; so has an independent source written as a
-course writes it, ``V1 1 0 DC 0 AC 1 [phase]`` (each part optional, in that
-order, clean numbers). This module builds the same record the
+course writes it, ``V1 1 0 DC 0 AC 1 [phase] [PULSE(0 1 0 1u 1u 1 2)]``
+(each part optional, in that order, clean numbers; the waveform written
+``KIND(a b ...)`` with as many numbers as it takes), and so have
+``.ac dec 10 1 1meg``, ``.tran 1u 1m [tstart [tmax]] [uic]`` and
+``.save v(a) v(a,b) i(V1)``. This module builds the same record the
 grammar and `netlist.transformer` build, about twenty times faster than
-lark. Anything else (and any value that deserves a warning) returns None
-and takes the grammar; ``tests/netlist/test_fastpath.py`` checks that the
-two agree.
+lark, and without importing it. Anything else (and any value that deserves
+a warning) returns None and takes the grammar;
+``tests/netlist/test_fastpath.py`` checks that the two agree.
 """
 
 from __future__ import annotations
@@ -22,7 +25,8 @@ import sys
 from .elements import CCCS, CCVS, VCCS, VCVS, Capacitor, CurrentSource, Inductor, MutualInductance
 from .elements import Resistor, VoltageSource
 from .preprocess import Card
-from .records import ElementCard
+from .records import AC_SWEEPS, ANALYSIS_WORDS, WAVEFORMS, AcCard, ElementCard, OutputsCard, Record, TranCard
+from .records import WaveformCard
 
 __all__ = ["fast_element", "fast_elements"]
 
@@ -53,6 +57,11 @@ _KINDS = {
 _KINDS.update({letter.upper(): kind for letter, kind in _KINDS.items()})
 #: ``name n+ n- [[DC] value] [AC magnitude [phase]]`` of an independent source, clean words
 _SOURCE = re.compile(r"[vi][^\s=(),{}'\"]*(?: +[^\s=(),{}'\"]+){2,7}", re.IGNORECASE)
+#: ``PULSE(0 1 0 1u 1u 1 2)`` at the end of a card: the keyword, then clean words in parentheses
+_WAVEFORM = re.compile(r" +(pulse|sin|exp|pwl)\(([^\s=(),{}'\"]+(?: +[^\s=(),{}'\"]+)*)\)\Z", re.IGNORECASE)
+#: ``v(a)``, ``v(a,b)`` or ``i(V1)`` on an output card: kind, then one or two clean words
+_SIGNAL = re.compile(r"([vi])\(([^\s=(),{}'\"]+)(?:,([^\s=(),{}'\"]+))?\)", re.IGNORECASE)
+_WORD = re.compile(r"\S+")
 
 
 def _value(number: str, mantissa: str, scale: str | None, quantity: str | None) -> float | None:
@@ -74,17 +83,43 @@ def _word_value(word: str, quantity: str | None) -> float | None:
     return None if match is None else _value(*match.groups(), quantity)
 
 
+def _word_values(words: list[str], quantity: str | None) -> tuple[float, ...] | None:
+    """The values of ``words``, or None when one of them needs the grammar."""
+    values = tuple(_word_value(word, quantity) for word in words)
+    return None if None in values else values
+
+
 def _plain(body: str) -> bool:
     """No word the grammar reads as a keyword of another card shape."""
     low = body.lower()
     return not ("opamp" in low and "opamp" in low.split() or "params:" in low)
 
 
-def _source(card: Card) -> ElementCard | None:
-    """The record of ``V1 1 0 DC 0 AC 1 [phase]`` (each part optional, in that order), or None."""
-    if _SOURCE.fullmatch(card.text) is None or not _plain(card.text):
+def _waveform(card: Card, match: re.Match) -> WaveformCard | None:
+    """The record of the waveform `_WAVEFORM` found, or None when its count of values is wrong or one is not clean."""
+    kind, words = match[1].lower(), match[2].split()
+    cls, least, most = WAVEFORMS[kind]
+    if len(words) < least or (most is not None and len(words) > most) or kind == "pwl" and len(words) % 2:
         return None
-    head, n1, n2, *rest = card.text.split()
+    args = _word_values(words, None)
+    return None if args is None else WaveformCard(cls, args, (), card.span_at(match.start(1)))
+
+
+def _source(card: Card) -> ElementCard | None:
+    """The record of ``V1 1 0 DC 0 AC 1 [phase] [PULSE(...)]`` (each part optional, in that order), or None."""
+    text, wave = card.text, None
+    if text[-1] == ")":
+        wave = _WAVEFORM.search(text)
+        if wave is None:
+            return None
+        text = text[: wave.start()]
+    if _SOURCE.fullmatch(text) is None or not _plain(text):
+        return None
+    if wave is not None:
+        wave = _waveform(card, wave)
+        if wave is None:
+            return None
+    head, n1, n2, *rest = text.split()
     _, cls, _, quantity = _KINDS[head[0]]
     fields = []
     if rest and rest[0].lower() != "ac":
@@ -101,17 +136,65 @@ def _source(card: Card) -> ElementCard | None:
         if magnitude is None or phase is None:
             return None
         fields += [("ac_magnitude", magnitude), ("ac_phase", phase)]
+    if wave is not None:
+        fields.append(("waveform", wave))
     if not fields:
         return None
     return ElementCard(cls.kind, head, (n1, n2), tuple(fields), (), card[1:4])
 
 
-def fast_element(card: Card) -> ElementCard | None:
-    """The record of a plain element card, or None when the card needs the grammar."""
+def _ac(card: Card) -> AcCard | None:
+    """The record of ``.ac dec|oct|lin points fstart fstop``, or None."""
+    words = card.text.split()
+    if len(words) != 5 or words[1].lower() not in AC_SWEEPS:
+        return None
+    values = (_word_value(words[2], None), _word_value(words[3], "frequency"), _word_value(words[4], "frequency"))
+    return None if None in values else AcCard(words[1].lower(), *values, card.span)
+
+
+def _tran(card: Card) -> TranCard | None:
+    """The record of ``.tran tstep tstop [tstart [tmax]] [uic]``, or None."""
+    _, *words = card.text.split()
+    uic = bool(words) and words[-1].lower() == "uic"
+    values = _word_values(words[:-1] if uic else words, "time")
+    if values is None or not 2 <= len(values) <= 4:
+        return None
+    return TranCard(values, uic, card.span)
+
+
+def _outputs(card: Card) -> OutputsCard | None:
+    """The record of ``.save``, ``.print`` or ``.probe`` with ``v(a)``, ``v(a,b)``, ``i(V1)`` and analysis names, or None."""
+    signals = []
+    words = _WORD.finditer(card.text)
+    next(words)  # the directive
+    for word in words:
+        match = _SIGNAL.fullmatch(word[0])
+        if match is not None and (match[1] in "vV" or match[3] is None):
+            signals.append((match[1].lower(), match[2], match[3], card.span_at(word.start())))
+        elif match is not None or word[0].lower() not in ANALYSIS_WORDS:
+            return None
+    return OutputsCard(tuple(signals), card.span)
+
+
+#: directive -> its reader
+_DIRECTIVES = {".ac": _ac, ".tran": _tran, ".save": _outputs, ".print": _outputs, ".probe": _outputs}
+
+
+def _other(card: Card) -> Record | None:
+    """The record of a card `_CARD` does not read: a directive or a source with more parts, or None."""
+    text = card.text
+    if text[0] != ".":
+        return _source(card)
+    read = _DIRECTIVES.get(text.split(None, 1)[0].lower())
+    return None if read is None or not _plain(text) else read(card)
+
+
+def fast_element(card: Card) -> Record | None:
+    """The record of a plain card, or None when the card needs the grammar."""
     return fast_elements([card])[0]
 
 
-def fast_elements(cards: list[Card]) -> list[ElementCard | None]:
+def fast_elements(cards: list[Card]) -> list[Record | None]:
     """`fast_element` of every card, in one loop.
 
     A value written on many cards (``1k``) is read once, and its cards share
@@ -120,18 +203,18 @@ def fast_elements(cards: list[Card]) -> list[ElementCard | None]:
     card_match, kinds, new = _CARD.fullmatch, _KINDS, tuple.__new__
     intern = sys.intern
     shared: dict[tuple[str, str, str], tuple | None] = {}  # (number, field, quantity) -> fields, None for the grammar
-    records: list[ElementCard | None] = []
+    records: list[Record | None] = []
     append = records.append
     for card in cards:
         match = card_match(card.text)
         if match is None:
-            append(_source(card))
+            append(_other(card))
             continue
         head, body, number, mantissa, scale = match.groups()
         count, cls, field, quantity = kinds[head[0]]
         words = body.split()
         if len(words) != count - 2:
-            append(_source(card))
+            append(_other(card))
             continue
         key = (number, field, quantity)
         fields = shared.get(key, key)

@@ -1,8 +1,14 @@
 """The fast path for plain cards builds exactly what the grammar builds, or steps aside."""
 
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from netlist.diagnostics import Span
 from netlist.fastpath import fast_element, fast_elements
 from netlist.preprocess import Card
 from netlist.syntax import parse_card
@@ -18,6 +24,7 @@ value = st.one_of(
                      "rval", "x1", "1\u00b5", "{1}"]),  # fmt: skip
     st.text("0123456789.+-eEkKmMuUnNpPfFgGtTdD", min_size=1, max_size=6),
 )
+number = st.one_of(st.sampled_from(["0", "1", "-1", "2.5", "1u", "10m", "1k", "1meg", "1e3", "1e+08", ".5"]), value)
 name = st.builds(lambda letter, rest: letter + rest, st.sampled_from("rRcClLvViIeEgGfFhHkK"),
                  st.text("0123456789abc_", max_size=3))  # fmt: skip
 
@@ -44,6 +51,42 @@ def source_card(draw):
     return " ".join(word for word in words if word)
 
 
+@st.composite
+def waveform_card(draw):
+    """A source ending in ``PULSE(...)`` and near misses: odd spellings, commas, named values, wrong counts, more parts."""
+    words = draw(source_card()).split()[:draw(st.sampled_from([3, 3, 9, 2]))]
+    kind = draw(st.sampled_from(["PULSE", "pulse", "Pulse", "SIN", "sin", "EXP", "Exp", "PWL", "pwl", "SFFM", "am"]))
+    opener = draw(st.sampled_from(["(", "(", "(", " (", "( ", " "]))
+    args = [draw(number) for _ in range(draw(st.one_of(st.integers(2, 6), st.integers(0, 9))))]
+    args += draw(st.sampled_from([[], [], [], ["r=1"], ["td=0", "r=0"], ["x=1"]]))
+    separator = draw(st.sampled_from([" ", " ", "  ", ",", ", "]))
+    closer = "" if opener == " " else draw(st.sampled_from([")", ")", ")", " )", ""]))
+    after = draw(st.sampled_from(["", "", "", " DC 1", " AC 1", " PULSE(0 1)"]))
+    return " ".join(words) + " " + kind + opener + separator.join(args) + closer + after
+
+
+SIGNALS = ["v(out)", "V(n2)", "v(1,0)", "v(a,b)", "i(V1)", "I(vin)", "i(a,b)", "v( a )", "v(a, b)", "v(a", "x(a)",
+           "v(opamp)", "v(dc)", "v(params:)", "v()", "tran", "AC", "dc", "all", "5", "{1}", "'x'", "v(a)(b)"]  # fmt: skip
+
+
+@st.composite
+def directive_card(draw):
+    """``.ac``, ``.tran`` and ``.save``/``.print``/``.probe`` and near misses: spellings, counts, keywords, traps."""
+    kind = draw(st.sampled_from(["ac", "tran", "outputs"]))
+    if kind == "ac":
+        head = draw(st.sampled_from([".ac", ".AC", ".Ac", ".acx", ".ac(", ".dc"]))
+        words = [draw(st.sampled_from(["dec", "DEC", "oct", "lin", "Lin", "log", "1", "dc"]))]
+        words += [draw(number) for _ in range(draw(st.sampled_from([3, 3, 3, 2, 4])))]
+    elif kind == "tran":
+        head = draw(st.sampled_from([".tran", ".TRAN", ".trans", ".tran("]))
+        words = [draw(number) for _ in range(draw(st.integers(0, 5)))]
+        words += draw(st.sampled_from([[], [], ["uic"], ["UIC"], ["uic", "uic"], ["1", "uic"], ["dc"]]))
+    else:
+        head = draw(st.sampled_from([".save", ".print", ".probe", ".SAVE", ".Print", ".plot", ".saves"]))
+        words = draw(st.lists(st.one_of(st.sampled_from(SIGNALS), node.map(lambda n: f"v({n})")), max_size=4))
+    return " ".join([head, *words])
+
+
 def grammar_record(text):
     diagnostics = []
     try:
@@ -53,8 +96,11 @@ def grammar_record(text):
     return record, diagnostics
 
 
-@given(st.one_of(plain_card(), source_card()))
-def test_fast_path_agrees_with_the_grammar_whenever_it_answers(text):
+@pytest.mark.parametrize("cards", [st.one_of(plain_card(), source_card()), waveform_card(), directive_card()],
+                         ids=["elements", "waveforms", "directives"])  # fmt: skip
+@given(data=st.data())
+def test_fast_path_agrees_with_the_grammar_whenever_it_answers(cards, data):
+    text = data.draw(cards)
     fast = fast_element(Card(text, "f.cir", 1, 1))
     if fast is not None:
         record, diagnostics = grammar_record(text)
@@ -62,7 +108,7 @@ def test_fast_path_agrees_with_the_grammar_whenever_it_answers(text):
         assert diagnostics == []
 
 
-@given(st.lists(st.one_of(plain_card(), source_card(), st.sampled_from(["R1 1 2 10m", "C1 1 0 10m", "C2 1 0 1f", "H1 o 0 V1 1k", "I1 0 a 1k"])),
+@given(st.lists(st.one_of(plain_card(), source_card(), waveform_card(), directive_card(), st.sampled_from(["R1 1 2 10m", "C1 1 0 10m", "C2 1 0 1f", "H1 o 0 V1 1k", "I1 0 a 1k"])),
                 max_size=8))  # fmt: skip
 def test_a_batch_reads_each_card_as_the_card_alone(texts):
     """Values read once per batch (``10m`` is a trap on R, not on C; ``1k`` is a resistance or a transresistance) change nothing."""
@@ -77,8 +123,45 @@ def test_fast_path_takes_the_common_cards():
         assert fast_element(Card(text, "f.cir", 1, 1)) == grammar_record(text)[0], text
 
 
+def test_fast_path_takes_the_common_sources_with_a_waveform_and_the_common_directives():
+    for text in ["V1 in 0 DC 0 AC 1 PULSE(0 1 0 1u 1u 1 2)", "V1 in 0 PULSE(0 1 0 10u 10u 20m 40m)", "I1 1 0 SIN(0 1 1k)",
+                 "V1 a 0 exp(0 1 1u 1u 2u 1u)", "V1 a 0 5 PWL(0 0 1m 1 2m 0)", "V1 sin 0 Sin(0 1 1meg 0 0 90)",
+                 ".ac dec 200 1000 1e+08", ".AC lin 10 1 1k", ".tran 1u 1m", ".tran 10m 8 uic", ".tran 1n 1u 0 1n UIC",
+                 ".save v(n2000)", ".print tran v(3) v(a,b) i(V1)", ".probe ac V(out) I(vin)", ".save"]:  # fmt: skip
+        record, diagnostics = grammar_record(text)
+        assert fast_element(Card(text, "f.cir", 1, 1)) == record and diagnostics == [], text
+
+
+def test_the_waveform_and_signal_spans_are_the_grammar_spans_on_a_continued_card():
+    card = Card("V1 in 0 AC 1 PULSE(0 1 0 1u 1u 1 2)", "f.cir", 3, 2, ((13, 4, 3),))
+    assert fast_element(card).fields[-1][1].span == parse_card(card, []).fields[-1][1].span == Span("f.cir", 4, 3)
+    card = Card(".save v(a) v(b)", "f.cir", 3, 1, ((11, 4, 2),))
+    assert [s[3] for s in fast_element(card).signals] == [s[3] for s in parse_card(card, []).signals]
+
+
 def test_fast_path_steps_aside_for_anything_with_a_warning_or_syntax():
     for text in ["R1 1 2 10M", "C1 1 0 1F", "R1 1 2 4k7", "R1 1 2 {1k}", "C1 1 0 1u IC=1", "V1 1 0 AC",
-                 "V1 1 0 DC 0 AC 1 PULSE(0 1 0 1n 1n 1 2)", "V1 1 0 AC 1 DC 0", "V1 1 0 DC 1k7",
-                 "E1 1 0 opamp 2 3", "R1 1 2 rval", "R1 1 2 1d3", "R1 1 2 1e999", "X1 a b s", "R1 1 2"]:  # fmt: skip
+                 "V1 1 0 AC 1 DC 0", "V1 1 0 DC 1k7", "E1 1 0 opamp 2 3", "R1 1 2 rval", "R1 1 2 1d3",
+                 "R1 1 2 1e999", "X1 a b s", "R1 1 2", "V1 1 0 PULSE(0 1 0 1n 1n 1 2 3 4)", "V1 1 0 PWL(0 0 1)",
+                 "V1 1 0 PWL(0 0 1 1 r=0)", "V1 1 0 SIN(0,1,1k)", "V1 1 0 SIN (0 1 1k)", "V1 1 0 SIN 0 1 1k",
+                 "V1 1 0 SFFM(0 1 1k)", "V1 1 0 PULSE(0 1) PULSE(0 2)", "V1 1 0 PULSE(0 {a})", ".ac dec 10 1 1k 1",
+                 ".ac log 10 1 1k", ".tran 1u", ".tran 1u 1m 0 1u 1", ".save v(a) all", ".print i(a,b)", ".save v(a, b)",
+                 ".save v(1", ".ac dec 10 1 1e999"]:  # fmt: skip
         assert fast_element(Card(text, "f.cir", 1, 1)) is None, text
+
+
+def _load(deck: Path) -> str:
+    """What a fresh interpreter prints after loading ``deck``: whether lark was imported, and R1's resistance."""
+    code = "import sys, netc; c = netc.load(sys.argv[1]); print('lark' in sys.modules, c.element('R1').resistance)"
+    run = subprocess.run([sys.executable, "-c", code, str(deck)], capture_output=True, text=True, check=True,
+                         cwd=Path(__file__).parents[2])  # fmt: skip
+    return run.stdout.strip()
+
+
+def test_a_plain_deck_loads_without_lark_and_one_with_an_expression_with_it(tmp_path):
+    deck = tmp_path / "plain.cir"
+    deck.write_text("rc\nV1 in 0 DC 0 AC 1 PULSE(0 1 0 1u 1u 1 2)\nR1 in out 1k\nC1 out 0 1u\n"
+                    ".ac dec 10 1 1meg\n.tran 1u 1m\n.save v(out) i(V1)\n.end\n")  # fmt: skip
+    assert _load(deck) == "False 1000.0"
+    deck.write_text("rc\n.param r=1k\nV1 in 0 SIN(0 1 1k)\nR1 in out {r}\nC1 out 0 1u\n.tran 1u 1m\n")
+    assert _load(deck) == "True 1000.0"
