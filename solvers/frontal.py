@@ -60,8 +60,7 @@ class _Pivots:
         if self.count == 0:
             return
         k0, k1 = self.start, self.start + self.count
-        parts = np.abs(self.buffer[: self.count].view(np.float64))
-        size = np.maximum(parts[:, 0::2], parts[:, 1::2])
+        size = _moduli(self.buffer[: self.count])
         row = self.magnitude[None, :] * self.rows_E[k0:k1, None] + self.rows_A[k0:k1, None]
         np.minimum(self.worst, (size / np.where(row > 0, row, 1.0)).min(axis=0), out=self.worst)
         self.start, self.count = k1, 0
@@ -107,6 +106,13 @@ def eliminate(band: Banded, rhs: np.ndarray, s: np.ndarray, *, width: int, cance
     return x, suspect
 
 
+def _moduli(v: np.ndarray) -> np.ndarray:
+    """max(|re|, |im|) of each entry of complex ``v``: within sqrt 2 of |v|, and cheaper."""
+    parts = v.view(np.float64)
+    size = np.abs(parts[..., 0::2])
+    return np.maximum(size, np.abs(parts[..., 1::2]), out=size)
+
+
 def _coefficient(E: float, A: float, s: np.ndarray, out: np.ndarray) -> np.ndarray:
     """s E - A for one entry, written into ``out`` (length F)."""
     np.multiply(s, E, out=out)
@@ -145,13 +151,16 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
     suspect = np.zeros(F, dtype=bool)
     product = np.empty(F, dtype=complex)
     multiply, subtract = np.multiply, np.subtract
+    t = list(theta)  # its rows as views: a list index is cheaper than theta[j]
+    if shared:
+        d_rows = list(d_all)
     for k0, k1 in _runs(sizes, s, 1, n - 1):
         rows = np.arange(k0, k1)
         if shared:
-            d, which = d_all, kind[rows].tolist()
+            which = kind[rows].tolist()
             limit = limit_all[kind[rows - 1]]
         else:
-            d, which = _entries(diag_E[rows], diag_A[rows], s), range(rows.size)
+            d_rows, which = list(_entries(diag_E[rows], diag_A[rows], s)), range(rows.size)
             limit = _limits(sizes[0][rows - 1], sizes[1][rows - 1], s, cancellation)
         if real:  # l_k u_(k-1) and -l_k are numbers
             lu, minus_l = (sub_A[rows] * sup_A[rows - 1]).tolist(), sub_A[rows].tolist()
@@ -161,16 +170,16 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
         gain = math.prod(minus_l) if real and not any(terms[k0:k1]) else 0.0
         once = 1e-250 < abs(gain) < 1e250  # z's factors -l_k are numbers: their product, applied once
         for j, k in enumerate(rows.tolist()):
-            multiply(d[which[j]], theta[j + 1], out=theta[j + 2])
-            multiply(theta[j], lu[j], out=product)
-            subtract(theta[j + 2], product, out=theta[j + 2])
+            new = t[j + 2]
+            multiply(d_rows[which[j]], t[j + 1], out=new)
+            multiply(t[j], lu[j], out=product)
+            subtract(new, product, out=new)
             if not once:
                 z *= minus_l[j]
                 if terms[k] != 0:
-                    z += terms[k] * theta[j + 1]
+                    z += terms[k] * t[j + 1]
         m = rows.size
-        parts = np.abs(theta[: m + 2].view(np.float64))
-        largest = np.maximum(parts[:, 0::2], parts[:, 1::2])  # |theta| within sqrt 2
+        largest = _moduli(theta[: m + 2])
         # pivots k0-1 .. k1-2 (p_k = theta_k / theta_(k-1)) against cancellation times their row sizes
         limit *= largest[:m]
         suspect |= (largest[1 : m + 1] <= limit).any(axis=0)
