@@ -30,14 +30,10 @@ from .records import WaveformCard
 
 __all__ = ["fast_element", "fast_elements"]
 
-#: a plain card: the name, two to four words, then a number with at most one of an
-#: exponent or a scale factor (words end at spaces and at = ( ) , { } ' ")
+#: a clean number: the mantissa, then at most one of an exponent or a scale factor
 _NUMBER = re.compile(r"(([+-]?(?:\d+\.?\d*|\.\d+))(?:[eE][+-]?\d+|(meg|[tgkmunpf]))?)", re.IGNORECASE)
-_CARD = re.compile(  # possessive words and as few as will do: no backtracking into a word
-    r"([rclvieghfk][^\s=(),{}'\"]*+)((?: +[^\s=(),{}'\"]++){2,4}?)"  # name, words
-    r" +" + _NUMBER.pattern,  # number: mantissa, scale
-    re.IGNORECASE,
-)
+#: the characters that end a word besides spaces: a card holding one is not plain
+_SEPARATOR = re.compile(r"[=(),{}'\"]")
 _SCALE = {"t": "e12", "g": "e9", "meg": "e6", "k": "e3", "m": "e-3", "u": "e-6", "n": "e-9", "p": "e-12", "f": "e-15"}
 #: scale factors whose reading may be a trap for a quantity (netlist.values warns about them)
 _TRAPS = {("m", "resistance"), ("f", "capacitance")}
@@ -181,7 +177,7 @@ _DIRECTIVES = {".ac": _ac, ".tran": _tran, ".save": _outputs, ".print": _outputs
 
 
 def _other(card: Card) -> Record | None:
-    """The record of a card `_CARD` does not read: a directive or a source with more parts, or None."""
+    """The record of a card that is not an element's name, nodes and clean value: a directive or a source with more parts, or None."""
     text = card.text
     if text[0] != ".":
         return _source(card)
@@ -200,38 +196,38 @@ def fast_elements(cards: list[Card]) -> list[Record | None]:
     A value written on many cards (``1k``) is read once, and its cards share
     one ``fields`` tuple: two objects fewer a card for the garbage collector.
     """
-    card_match, kinds, new = _CARD.fullmatch, _KINDS, tuple.__new__
-    intern = sys.intern
+    kinds, new, intern, separator, number = _KINDS, tuple.__new__, sys.intern, _SEPARATOR.search, _NUMBER.fullmatch
     shared: dict[tuple[str, str, str], tuple | None] = {}  # (number, field, quantity) -> fields, None for the grammar
     records: list[Record | None] = []
     append = records.append
     for card in cards:
-        match = card_match(card.text)
-        if match is None:
+        text = card.text
+        words = text.split()
+        kind = kinds.get(text[0])
+        if kind is None or len(words) != kind[0] or separator(text) is not None:
             append(_other(card))
             continue
-        head, body, number, mantissa, scale = match.groups()
-        count, cls, field, quantity = kinds[head[0]]
-        words = body.split()
-        if len(words) != count - 2:
-            append(_other(card))
-            continue
-        key = (number, field, quantity)
+        count, cls, field, quantity = kind
+        key = (words[-1], field, quantity)
         fields = shared.get(key, key)
         if fields is key:
-            value = _value(number, mantissa, scale, quantity)
+            match = number(key[0])
+            value = None if match is None else _value(*match.groups(), quantity)
             fields = shared[key] = None if value is None else ((field, value),)
-        if fields is None or ("p" in body or "P" in body) and not _plain(body):  # opamp and params: have a p
+        if fields is None:
+            append(_other(card))
+            continue
+        if ("p" in text or "P" in text) and not _plain(text):  # opamp and params: have a p
             append(None)
             continue
         where = card[1:4]  # file, line, column
         if count == 5:
-            refs, nodes = (("control", words[2]),), (words[0], words[1])
+            refs, nodes = (("control", words[3]),), (words[1], words[2])
         elif cls is MutualInductance:
-            refs, nodes = (("inductor1", words[0]), ("inductor2", words[1])), ()
+            refs, nodes = (("inductor1", words[1]), ("inductor2", words[2])), ()
         elif count == 4:  # node names recur on several cards: one string each (less memory, and hashed once)
-            refs, nodes = (), (intern(words[0]), intern(words[1]))  # a third of tuple(map(intern, words))'s time
+            refs, nodes = (), (intern(words[1]), intern(words[2]))  # a third of tuple(map(intern, words))'s time
         else:
-            refs, nodes = (), tuple(map(intern, words))
-        append(new(ElementCard, (cls.kind, head, nodes, fields, refs, where)))
+            refs, nodes = (), tuple(map(intern, words[1:-1]))
+        append(new(ElementCard, (cls.kind, words[0], nodes, fields, refs, where)))
     return records
