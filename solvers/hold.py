@@ -28,14 +28,17 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sl
 
-from .underflow import flushed
+from .underflow import NEGLIGIBLE, flushed
 from .waveforms import SourceSignals
 
 __all__ = ["HoldMatrices", "propagate"]
 
 
-#: a length this many matrix products or fewer away from a kept power of E is built from it, not by expm
-_PRODUCTS = 6
+#: lengths up to this multiple of the shortest may come from powers of its exponential
+#: (their rounding grows about linearly with the multiple, as in expm's own squarings)
+_LARGEST_MULTIPLE = 64
+#: ... when this many matrix products or fewer build them (an expm costs about four to eight)
+_PRODUCTS = 4
 
 
 def _key(h: float) -> float:
@@ -44,25 +47,44 @@ def _key(h: float) -> float:
 
 
 class HoldMatrices:
-    """Phi(h) and Gamma_k(h) of x' = A x + B u, from one augmented exponential E(h) per (h, q)."""
+    """Phi(h) and Gamma_k(h) of x' = A x + B u, from one augmented exponential E(h) per (h, q).
+
+    Entries of Phi and of the Gamma_k below `NEGLIGIBLE` (they multiply
+    states and inputs) are set to zero, so that no product meets a subnormal
+    float; a cascade's first stage couples to its last over a short step
+    through a product of many small factors.
+    """
 
     def __init__(self, A: np.ndarray, B: np.ndarray):
         self.A = np.asarray(A, dtype=float)
         self.B = np.asarray(B, dtype=float).reshape(self.A.shape[0], -1)
         self._cache: dict = {}
-        self._powers: dict[int, tuple[float, dict[int, np.ndarray]]] = {}  # q -> (base length, {k: E(base)^k})
+        self._powers: dict[int, tuple[float, dict[int, np.ndarray]]] = {}  # q -> (base length, {k: E(k base)})
 
     def __call__(self, h: float, order: int) -> tuple[np.ndarray, list[np.ndarray]]:
         key = (_key(h), order)
         if key not in self._cache:
-            self._cache[key] = self._blocks(self._exponential(h, order), h, order)
+            self._cache[key] = self._blocks(self._exponential(h, order), h, order) if h > 0 else self._still(order)
         return self._cache[key]
+
+    def _still(self, order: int):
+        """An interval of no length: x stays."""
+        n, m = self.B.shape
+        return np.eye(n), [np.zeros((n, m)) for _ in range(order + 1)]
 
     def _blocks(self, big: np.ndarray, h: float, order: int):
         n, m = self.B.shape
         phi = big[:n, :n]
         gammas = [big[:n, n + k * m : n + (k + 1) * m] / h**k for k in range(order + 1)]
         return phi, gammas
+
+    def _flushed(self, big: np.ndarray, h: float, order: int) -> np.ndarray:
+        """E(h) with the entries of Phi and of each Gamma_k = G_k / h^k below NEGLIGIBLE set to zero, in place."""
+        n, m = self.B.shape
+        flushed(big[:n, :n])
+        for k in range(order + 1):
+            flushed(big[:n, n + k * m : n + (k + 1) * m], NEGLIGIBLE * h**k)
+        return big
 
     def _exponential(self, h: float, order: int) -> np.ndarray:
         """E(h): a product of kept powers of E(base) when h is a small multiple of the base, else expm."""
@@ -71,9 +93,9 @@ class HoldMatrices:
             return self._powers[order][1][1]
         base, powers = self._powers[order]
         k = round(h / base)
-        if k < 1 or _key(h) != _key(k * base) or _products(k, powers) > _PRODUCTS:
+        if not 1 <= k <= _LARGEST_MULTIPLE or _key(h) != _key(k * base) or _products(k, powers) > _PRODUCTS:
             return self._expm(h, order)
-        return _power(k, powers)
+        return self._power(k, base, powers, order)
 
     def _expm(self, h: float, order: int) -> np.ndarray:
         n, m = self.B.shape
@@ -84,26 +106,29 @@ class HoldMatrices:
         for k in range(order):
             start = n + k * m
             M[start : start + m, start + m : start + 2 * m] = np.eye(m) * h
-        return flushed(sl.expm(M))
+        return self._flushed(sl.expm(M), h, order)
+
+    def _power(self, k: int, base: float, powers: dict[int, np.ndarray], order: int) -> np.ndarray:
+        """E(k base) = E(base)^k by binary powering from the kept powers (the new ones are kept too)."""
+        for i in range(1, k.bit_length()):
+            if 2**i not in powers:
+                half = powers[2 ** (i - 1)]
+                powers[2**i] = self._flushed(half @ half, 2**i * base, order)
+        if k not in powers:
+            bits = [2**i for i in range(k.bit_length()) if k >> i & 1]
+            result = powers[bits[0]]
+            for bit in bits[1:]:
+                result = result @ powers[bit]
+            powers[k] = self._flushed(result, k * base, order)
+        return powers[k]
 
 
 def _products(k: int, powers: dict[int, np.ndarray]) -> int:
-    """How many matrix products `_power` needs for E^k: the squarings not kept yet, then one per extra bit."""
+    """How many matrix products `HoldMatrices._power` needs for E^k: the squarings not kept yet, then one per extra bit."""
+    if k in powers:
+        return 0
     squarings = sum(1 for i in range(1, k.bit_length()) if 2**i not in powers)
-    return 0 if k in powers else squarings + k.bit_count() - 1
-
-
-def _power(k: int, powers: dict[int, np.ndarray]) -> np.ndarray:
-    """E^k by binary powering from the kept powers of E (the squarings and the result are kept)."""
-    if k not in powers:
-        for i in range(1, k.bit_length()):
-            powers.setdefault(2**i, flushed(powers[2 ** (i - 1)] @ powers[2 ** (i - 1)]))
-        bits = [2**i for i in range(k.bit_length()) if k >> i & 1]
-        result = powers[bits[0]]
-        for bit in bits[1:]:
-            result = result @ powers[bit]
-        powers[k] = flushed(result)
-    return powers[k]
+    return squarings + (0 if k & (k - 1) == 0 else k.bit_count() - 1)
 
 
 def _coefficients(signals: SourceSignals, a: np.ndarray, b: np.ndarray, order: int) -> list[np.ndarray]:
@@ -163,7 +188,7 @@ def propagate(
         while j < end:
             x = steps[j] @ x
             x += drive[j]
-            flushed(x)
+            flushed(x, NEGLIGIBLE * np.abs(x).max(initial=0.0))  # relative: a linear response scales with its input
             j += 1
         states[i + 1] = x
     return states.T

@@ -3,10 +3,11 @@
 A response decaying far from its source (the tail of a wave ahead of its
 front, the coupling of a cascade's first stage to its last over a short
 step) sinks below 1e-308 into subnormal floats, on which arithmetic is a
-hundred times slower. Values below `NEGLIGIBLE` are far below any
-physical voltage, current or charge (an electron carries 1.6e-19 C), and
-below any entry of a circuit's matrices that could matter, so the solvers
-set them to zero.
+hundred times slower. The solvers set to zero what is below `NEGLIGIBLE`:
+in absolute terms (far below any physical voltage, current or charge; an
+electron carries 1.6e-19 C), or relative to the largest entry of its kind.
+Two numbers above 1e-154 multiply to a normal float, so products of
+flushed values never reach the subnormal range.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ __all__ = ["NEGLIGIBLE", "flushed"]
 NEGLIGIBLE = 1e-50
 
 
-def flushed(v: np.ndarray) -> np.ndarray:
-    """``v`` with its entries below `NEGLIGIBLE` in magnitude set to zero, in place."""
-    v[np.abs(v) < NEGLIGIBLE] = 0.0
+def flushed(v: np.ndarray, below: float = NEGLIGIBLE) -> np.ndarray:
+    """``v`` with its entries below ``below`` in magnitude set to zero, in place."""
+    v[np.abs(v) < below] = 0.0
     return v

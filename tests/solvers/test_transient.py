@@ -175,6 +175,64 @@ def test_hold_matrices_built_from_powers_of_the_shortest_length_equal_their_own_
     assert sorted(hold._powers[order][1]) == [1, 2, 4, 8, 9, 10]  # 3.7 h is no multiple: its own expm
 
 
+def test_hold_powers_cost_the_products_counted_and_no_more():
+    from solvers.hold import HoldMatrices, _products
+
+    class Counted(np.ndarray):
+        products = 0
+
+        def __matmul__(self, other):
+            Counted.products += 1
+            return np.ndarray.__matmul__(self, other)
+
+    A, B = _cascade(5)
+    hold = HoldMatrices(A, B)
+    hold(1e-5, 1)
+    base, powers = hold._powers[1]
+    powers[1] = powers[1].view(Counted)
+    for k in (8, 9, 10, 12, 4, 16):
+        expected, before = _products(k, powers), Counted.products
+        hold(k * base, 1)
+        assert Counted.products - before == expected
+    assert Counted.products == 3 + 1 + 1 + 1 + 0 + 1
+
+
+@pytest.mark.parametrize("h", [1e-13, 1e-10, 1e-6])
+def test_hold_gammas_of_tiny_lengths_keep_their_small_but_real_terms(h):
+    # x' = -x + u: Gamma_k = h sum_j (-h)^j / (j + k + 1)!, about h / (k + 1)!; flushing must look at
+    # Gamma_k, not at G_k = Gamma_k h^k (4e-54 for Gamma_3 at h = 1e-13)
+    from solvers.hold import HoldMatrices
+
+    _, gammas = HoldMatrices(np.array([[-1.0]]), np.array([[1.0]]))(h, 3)
+    expected = [h * sum((-h) ** j / math.factorial(j + k + 1) for j in range(8)) for k in range(4)]
+    np.testing.assert_allclose([g[0, 0] for g in gammas], expected, rtol=1e-6)
+
+
+def test_the_exact_hold_is_linear_in_its_input_however_small():
+    # states are flushed relative to their own size: an input of 1e-52 A gives 1e-52 times the response to 1 A
+    from solvers.hold import HoldMatrices, propagate
+    from solvers.waveforms import SourceSignals
+
+    A, B = _cascade(3)
+    times = np.linspace(0, 1e-2, 11)
+    responses = []
+    for level in (1.0, 1e-52):
+        signals = SourceSignals.from_sources([VoltageSource("V1", "1", "0", waveform=Pulse(0, level, 0, 1e-3, 1e-3, 1, 2))],
+                                             tstep=1e-3, tstop=1e-2)  # fmt: skip
+        responses.append(propagate(HoldMatrices(A, B), signals, np.zeros(3), times))
+    np.testing.assert_allclose(responses[1], 1e-52 * responses[0], rtol=1e-12, atol=0)
+
+
+def test_an_interval_of_no_length_leaves_the_state_as_it_is():
+    from solvers.hold import HoldMatrices, propagate
+    from solvers.waveforms import SourceSignals
+
+    A, B = _cascade(2)
+    signals = SourceSignals.from_sources([VoltageSource("V1", "1", "0", dc=1.0)], tstep=1e-4, tstop=2e-4)
+    states = propagate(HoldMatrices(A, B), signals, np.zeros(2), np.array([0, 1e-4, 1e-4, 2e-4]))
+    assert np.isfinite(states).all() and (states[:, 1] == states[:, 2]).all() and states[0, 3] > states[0, 1] > 0
+
+
 def test_the_exact_hold_of_a_long_cascade_never_meets_a_subnormal_float():
     # the first stage couples to the last through ~(t / tau)^200 / 200!: such entries and states are flushed
     from solvers.hold import HoldMatrices, propagate
