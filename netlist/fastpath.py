@@ -25,15 +25,17 @@ import sys
 from .elements import CCCS, CCVS, VCCS, VCVS, Capacitor, CurrentSource, Inductor, MutualInductance
 from .elements import Resistor, VoltageSource
 from .preprocess import Card
-from .records import AC_SWEEPS, ANALYSIS_WORDS, WAVEFORMS, AcCard, ElementCard, OutputsCard, Record, TranCard
+from .records import AC_SWEEPS, ANALYSIS_WORDS, BEHAVIOURAL_WORDS, WAVEFORMS, AcCard, ElementCard, OutputsCard, Record, TranCard
 from .records import WaveformCard
 
 __all__ = ["fast_element", "fast_elements"]
 
 #: a clean number: the mantissa, then at most one of an exponent or a scale factor
-_NUMBER = re.compile(r"(([+-]?(?:\d+\.?\d*|\.\d+))(?:[eE][+-]?\d+|(meg|[tgkmunpf]))?)", re.IGNORECASE)
-#: the characters that end a word besides spaces: a card holding one is not plain
-_SEPARATOR = re.compile(r"[=(),{}'\"]")
+_NUMBER = re.compile(r"(([+-]?(?:\d+\.?\d*|\.\d+))(?:[eE][+-]?\d+|(meg|[tgkmunpf]))?)", re.IGNORECASE | re.ASCII)
+#: white space other than plain spaces (the front end has made it spaces; other callers may not have)
+_ODD_SPACE = re.compile(r"[^\S ]")
+#: what ends a word besides spaces, or odd white space: a card holding one is not plain
+_SEPARATOR = re.compile(r"[=(),{}'\"]|" + _ODD_SPACE.pattern)
 _SCALE = {"t": "e12", "g": "e9", "meg": "e6", "k": "e3", "m": "e-3", "u": "e-6", "n": "e-9", "p": "e-12", "f": "e-15"}
 #: scale factors whose reading may be a trap for a quantity (netlist.values warns about them)
 _TRAPS = {("m", "resistance"), ("f", "capacitance")}
@@ -52,11 +54,11 @@ _KINDS = {
 }
 _KINDS.update({letter.upper(): kind for letter, kind in _KINDS.items()})
 #: ``name n+ n- [[DC] value] [AC magnitude [phase]]`` of an independent source, clean words
-_SOURCE = re.compile(r"[vi][^\s=(),{}'\"]*(?: +[^\s=(),{}'\"]+){2,7}", re.IGNORECASE)
+_SOURCE = re.compile(r"[vi][^\s=(),{}'\"]*(?: +[^\s=(),{}'\"]+){2,7}", re.IGNORECASE | re.ASCII)
 #: ``PULSE(0 1 0 1u 1u 1 2)`` at the end of a card: the keyword, then clean words in parentheses
-_WAVEFORM = re.compile(r" +(pulse|sin|exp|pwl)\(([^\s=(),{}'\"]+(?: +[^\s=(),{}'\"]+)*)\)\Z", re.IGNORECASE)
+_WAVEFORM = re.compile(r" +(pulse|sin|exp|pwl)\(([^\s=(),{}'\"]+(?: +[^\s=(),{}'\"]+)*)\)\Z", re.IGNORECASE | re.ASCII)
 #: ``v(a)``, ``v(a,b)`` or ``i(V1)`` on an output card: kind, then one or two clean words
-_SIGNAL = re.compile(r"([vi])\(([^\s=(),{}'\"]+)(?:,([^\s=(),{}'\"]+))?\)", re.IGNORECASE)
+_SIGNAL = re.compile(r"([vi])\(([^\s=(),{}'\"]+)(?:,([^\s=(),{}'\"]+))?\)", re.IGNORECASE | re.ASCII)
 _WORD = re.compile(r"\S+")
 
 
@@ -179,6 +181,8 @@ _DIRECTIVES = {".ac": _ac, ".tran": _tran, ".save": _outputs, ".print": _outputs
 def _other(card: Card) -> Record | None:
     """The record of a card that is not an element's name, nodes and clean value: a directive or a source with more parts, or None."""
     text = card.text
+    if _ODD_SPACE.search(text) is not None:
+        return None
     if text[0] != ".":
         return _source(card)
     read = _DIRECTIVES.get(text.split(None, 1)[0].lower())
@@ -218,6 +222,9 @@ def fast_elements(cards: list[Card]) -> list[Record | None]:
             append(_other(card))
             continue
         if ("p" in text or "P" in text) and not _plain(text):  # opamp and params: have a p
+            append(None)
+            continue
+        if count > 4 and words[3].lower() in BEHAVIOURAL_WORDS:  # E1 1 0 poly 2 ...: the grammar refuses it
             append(None)
             continue
         where = card[1:4]  # file, line, column

@@ -21,6 +21,7 @@ __all__ = [
     "WAVEFORMS",
     "AC_SWEEPS",
     "ANALYSIS_WORDS",
+    "BEHAVIOURAL_WORDS",
     "ElementCard",
     "WaveformCard",
     "ParamDef",
@@ -52,6 +53,8 @@ WAVEFORMS = {"pulse": (Pulse, 2, 8), "sin": (Sine, 2, 6), "exp": (Exponential, 2
 AC_SWEEPS = ("dec", "oct", "lin")
 #: analysis names a ``.print`` card may carry (``.print tran v(3)``), skipped without a warning
 ANALYSIS_WORDS = frozenset({"tran", "ac", "dc", "op", "noise", "disto", "tf", "sens", "pz"})
+#: words that make an E, G, F or H card behavioural when they come fourth (``E1 1 0 poly 2 ...``)
+BEHAVIOURAL_WORDS = frozenset({"poly", "value", "table", "laplace", "freq", "vol", "cur", "and", "or", "nand", "nor", "ch"})
 
 
 class WaveformCard(NamedTuple):

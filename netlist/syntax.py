@@ -19,7 +19,7 @@ from .diagnostics import Diagnostic, NetlistError, warning
 from .fastpath import fast_element
 from .limits import Limits
 from .preprocess import Card
-from .records import Record
+from .records import BEHAVIOURAL_WORDS, Record
 
 if TYPE_CHECKING:
     from lark import Lark
@@ -43,7 +43,6 @@ _REFUSED_DEVICES = {
     "y": "lossy transmission lines are distributed; netc compiles lumped linear circuits",
     "z": "MESFETs are non-linear; netc compiles linear circuits",
 }
-_BEHAVIOURAL = {"poly", "value", "table", "laplace", "freq", "vol", "cur", "and", "or", "nand", "nor", "ch"}
 _WORDS = re.compile(r"[^\s=(),{}'\"]+")
 
 PARSED_DIRECTIVES = frozenset(
@@ -94,7 +93,7 @@ def _refusal(card: Card) -> str | None:
         return f"{head}: {_REFUSED_DEVICES[letter]}"
     if letter in "egfh":
         words = _WORDS.findall(card.text)
-        keyword = next((w.lower() for w in words[3:4] if w.lower() in _BEHAVIOURAL), None)
+        keyword = next((w.lower() for w in words[3:4] if w.lower() in BEHAVIOURAL_WORDS), None)
         keyword = keyword or ("value" if re.search(r"\b(value|vol|cur)\s*=", card.text, re.I) else None)
         if keyword:
             shown = keyword.upper() + ("=" if keyword in ("value", "vol", "cur") else "")

@@ -13,7 +13,7 @@ from netlist.fastpath import fast_element, fast_elements
 from netlist.preprocess import Card
 from netlist.syntax import parse_card
 
-KEYWORDS = ["dc", "AC", "opamp", "OPAMP", "sin", "pulse", "params:", "uic", "pwl", "exp", "am", "sffm"]
+KEYWORDS = ["dc", "AC", "opamp", "OPAMP", "sin", "pulse", "params:", "uic", "pwl", "exp", "am", "sffm", "poly", "and", "Table"]
 node = st.one_of(
     st.sampled_from(["0", "1", "in", "out", "gnd", "10k", "-1", "+a", ".x", "n.1", "a:b", "@", "X1.m"] + KEYWORDS),
     st.text("abcxyz0123456789_.+-:", min_size=1, max_size=5),
@@ -147,6 +147,14 @@ def test_fast_path_steps_aside_for_anything_with_a_warning_or_syntax():
                  "V1 1 0 SFFM(0 1 1k)", "V1 1 0 PULSE(0 1) PULSE(0 2)", "V1 1 0 PULSE(0 {a})", ".ac dec 10 1 1k 1",
                  ".ac log 10 1 1k", ".tran 1u", ".tran 1u 1m 0 1u 1", ".save v(a) all", ".print i(a,b)", ".save v(a, b)",
                  ".save v(1", ".ac dec 10 1 1e999"]:  # fmt: skip
+        assert fast_element(Card(text, "f.cir", 1, 1)) is None, text
+
+
+def test_fast_path_steps_aside_for_behavioural_keywords_unicode_case_folds_and_odd_spaces():
+    # the grammar refuses E1 1 0 poly 2 3; re.IGNORECASE alone would read the long s and the dotless i as s and i
+    for text in ["E1 1 0 poly 2 3", "G1 1 0 and 2 3", "F1 1 0 poly 2", "H1 1 0 value 2", "V1 a b \u017fin(0 1 1k)",
+                 "V1 a b PUL\u017fE(0 1)", "V1 a b s\u0131n(0 1 1k)", ".save \u0131(V1)", "\u01311 a b 1",
+                 "R1\u00a0a b 1k", ".tran\u00a01u 1m", "R1 a b \u0663"]:  # fmt: skip
         assert fast_element(Card(text, "f.cir", 1, 1)) is None, text
 
 
