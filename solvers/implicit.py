@@ -23,13 +23,16 @@ a circuit driven at one end, a line or a ladder, is at rest ahead of its
 wave (below 1e-50 a few sections ahead of the front), and nothing there
 needs computing: while the pencil is banded (so that its leading blocks
 factor alone), the factorizations, solves and vector work cover the first m
-unknowns only, m growing with the wave. Every solve must leave the last
-_GUARD of them below NEGLIGIBLE; the solution padded with zeros then solves
-the whole system to a residual below |M| 1e-50, and a step where one does
-not is redone on a longer prefix. Values below NEGLIGIBLE are flushed to
-zero after each step anyway (`solvers.underflow`): the tail of a wave would
-otherwise sink into subnormal floats (and a forward sweep whose multipliers
-exceed 1/2 carries the smallest subnormal to the end of the vector). On the
+unknowns only, m growing with the wave. Negligible here means below
+NEGLIGIBLE (1e-50) times the run's scale, the largest |x| of the initial
+state and of the DC reference, so that a response still scales with its
+inputs. Every solve must leave the last _GUARD of the prefix negligible; the
+solution padded with zeros then solves the whole system to a residual below
+|M| 1e-50 of that scale, and a step where one does not is redone on a longer
+prefix. Negligible values are flushed to zero after each step anyway
+(`solvers.underflow`): the tail of a wave would otherwise sink into
+subnormal floats (and a forward sweep whose multipliers exceed 1/2 carries
+the smallest subnormal to the end of the vector). On the
 20 000-section ladder the prefix averages 29% of the unknowns, and the
 millisecond's 3421 steps take 2.1 to 2.8 s instead of 15.
 
@@ -118,7 +121,7 @@ _SHRINK, _GROW = 0.2, 2.0
 _RESTART = 1 / 64
 #: an unknown's scale is at least this fraction of the largest of its kind
 _FULL_SCALE = 1e-2
-#: how many of the prefix's last unknowns every solve must leave below NEGLIGIBLE (else the step is redone)
+#: how many of the prefix's last unknowns every solve must leave negligible (else the step is redone)
 _GUARD = 64
 
 
@@ -143,10 +146,12 @@ class _Rules:
     """Radau IIA steps and backward Euler steps of one pencil, on a prefix of its unknowns.
 
     ``spilled`` is set when a solve on a prefix shorter than the pencil leaves a
-    solution that is not negligible among the prefix's last _GUARD unknowns.
+    solution that is not negligible among the prefix's last _GUARD unknowns;
+    ``negligible`` is the level below which values count as zero.
     """
 
-    def __init__(self, pencil: Ordered, B: sp.csr_array):
+    def __init__(self, pencil: Ordered, B: sp.csr_array, negligible: float):
+        self.negligible = negligible
         self.factors = Factorizations(pencil, keep=12)  # two factorizations a step length
         self.size = pencil.size
         rows = np.flatnonzero(np.diff(sp.csr_array(B).indptr))
@@ -192,7 +197,7 @@ class _Rules:
                 "a transient step matrix E - c A is singular",
                 "some node has no path for current at all; add a leak resistor to ground",
             ) from None
-        if rhs.size < self.size and np.abs(x[-_GUARD:]).max() >= NEGLIGIBLE:
+        if rhs.size < self.size and np.abs(x[-_GUARD:]).max() >= self.negligible:
             self.spilled = True
         return x
 
@@ -214,7 +219,7 @@ class _Rules:
         change += p.x
         estimate = self.charge(error)
         estimate += (h * _GAMMA0) * p.g
-        return _Point(flushed(change), flushed(self.charge(rate)), rate), estimate
+        return _Point(self.flushed(change), self.flushed(self.charge(rate)), rate), estimate
 
     def error_ratio(self, estimate: np.ndarray, h: float, tolerance: "_Tolerance") -> float:
         """The error over its tolerance, filtered through (E - gamma_0 h A)^-1 (Hairer and Wanner).
@@ -232,7 +237,10 @@ class _Rules:
     def euler(self, p: _Point, h: float, u_new: np.ndarray) -> _Point:
         x = self.solve(h, self.inject(self.charge(p.x), h, u_new))
         xdot = (x - p.x) / h
-        return _Point(flushed(x), flushed(self.charge(xdot)), xdot)
+        return _Point(self.flushed(x), self.flushed(self.charge(xdot)), xdot)
+
+    def flushed(self, v: np.ndarray) -> np.ndarray:
+        return flushed(v, self.negligible)
 
 
 class _Tolerance:
@@ -347,10 +355,11 @@ def radau(
     """
     n = pencil.size
     read = _Reader(*outputs)
-    rules = _Rules(pencil, B)
     x = np.asarray(x0, dtype=float).copy()
+    scale = max(np.abs(x).max(initial=0.0), np.abs(reference).max(initial=0.0))
+    rules = _Rules(pencil, B, NEGLIGIBLE * scale if scale > 0 else NEGLIGIBLE)
     u_end = signals.values(times[:1])[:, 0]
-    point = _Point(flushed(x), flushed(pencil.A @ x + B @ u_end), np.zeros_like(x))
+    point = _Point(rules.flushed(x), rules.flushed(pencil.A @ x + B @ u_end), np.zeros_like(x))
     tolerance = _Tolerance(x, reference, kinds, rtol, weight=rules.diagonal)
     point = point.prefix(rules.first_prefix(point))
     restart = not consistent
@@ -364,10 +373,11 @@ def radau(
     h_wanted = _quantized(longest / 8, longest)
 
     starts, ends, _, _ = signals.hermite(times[:-1], times[1:])  # the inputs' limits inside each stretch
+    jump = 1e-12 * np.abs(np.concatenate([starts, ends], axis=1)).max(axis=1, initial=0.0)  # smaller is no jump
     for i in range(times.size - 1):
         a, b = times[i], times[i + 1]
         p0, p1 = starts[:, i], ends[:, i]
-        if signals.size and np.any(np.abs(p0 - u_end) > 1e-12 * np.maximum(np.abs(p0), 1.0)):
+        if signals.size and np.any(np.abs(p0 - u_end) > jump):
             point = _Point(point.x, point.g + (B @ (p0 - u_end))[: point.active], point.xdot)  # u jumps at a
             restart = True
 

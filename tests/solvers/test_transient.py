@@ -386,6 +386,18 @@ def _ladder_descriptor():
     return rlc_ladder(300, waveform=Pulse(0, 1, 0, 1e-7, 1e-7, 1, 2)).descriptor(["v(n300)", "i(L299)", "v(n10)"])
 
 
+def test_radau_is_linear_in_its_inputs_however_small():
+    # negligible values and input jumps are judged against the run's own scale: 1e-52 V in gives 1e-52 times the response
+    outputs = ["v(n300)", "i(L299)", "v(n10)"]
+    responses = []
+    for level in (1.0, 1e-52):
+        descriptor = rlc_ladder(300, waveform=Pulse(0, level, 0, 1e-7, 1e-7, 1, 2)).descriptor(outputs)
+        responses.append(transient(descriptor, tstep=1e-7, tstop=1.2e-5)[1])
+    for name in outputs:
+        assert np.abs(responses[0][name]).max() > 1e-3
+        np.testing.assert_allclose(responses[1][name], 1e-52 * responses[0][name], rtol=1e-9, atol=0)
+
+
 def _coupled_lines_descriptor():
     """Two LC lines of 150 sections, a resistor and a capacitor between them at every node: a wider band, E not diagonal."""
     net = Network().V("V1", "in", "0", 0.0, waveform=Pulse(0, 1, 0, 1e-7, 1e-7, 1, 2)).R("in", "a0", 50.0)
