@@ -1,8 +1,9 @@
 """A shortcut for the plainest cards, so that huge flat netlists parse fast (and without lark).
 
 ``R1 1 2 1k``, ``E1 1 0 2 3 10``, ``K1 L1 L2 0.9``, ``V1 1 0 5``: a card of
-white-space separated words, none of the characters ``= ( ) , { } ' "`` and
-neither ``opamp`` nor ``params:``, the fixed number of words of its kind and a
+white-space separated words, none of the characters ``= ( ) , { } ' "``,
+neither ``opamp`` nor ``params:`` nor a behavioural keyword as an E, G, F or
+H card's fourth word, the fixed number of words of its kind and a
 clean number of a normal size as its last word has
 one reading in ``spice.lark``; so has an independent source written as a
 course writes it, ``V1 1 0 DC 0 AC 1 [phase] [PULSE(0 1 0 1u 1u 1 2)]``

@@ -66,7 +66,7 @@ import scipy.sparse as sp
 from netlist.diagnostics import CircuitError
 
 from .factor import Factorizations
-from .ordering import Ordered
+from .ordering import Ordered, driven
 from .underflow import NEGLIGIBLE, flushed
 from .waveforms import SourceSignals
 
@@ -154,7 +154,7 @@ class _Rules:
         self.negligible = negligible
         self.factors = Factorizations(pencil, keep=12)  # two factorizations a step length
         self.size = pencil.size
-        rows = np.flatnonzero(np.diff(sp.csr_array(B).indptr))
+        rows = driven(B)
         self._rows, self._B = rows, sp.csr_array(B)[rows].toarray()
         E = pencil.E.tocoo()
         self.diagonal = pencil.E.diagonal() if np.all(E.row == E.col) else None

@@ -20,7 +20,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import breadth_first_order
 
-__all__ = ["Banded", "Ordered", "toward", "outward", "permuted", "lapack_band"]
+__all__ = ["Banded", "Ordered", "toward", "outward", "driven", "permuted", "lapack_band"]
 
 
 def _pattern(*matrices) -> sp.csr_array:
@@ -59,6 +59,11 @@ def _breadth_first(pattern: sp.csr_array, starts: np.ndarray) -> np.ndarray:
     hub = sp.csr_array((np.ones(starts.size), (np.zeros(starts.size, dtype=np.int64), starts)), shape=(1, n))
     graph = sp.block_array([[None, hub], [hub.T, pattern]], format="csr")
     return breadth_first_order(graph, 0, directed=False, return_predecessors=False)[1:] - 1
+
+
+def driven(B) -> np.ndarray:
+    """The rows of input matrix ``B`` with an entry: the unknowns the inputs drive directly."""
+    return np.flatnonzero(np.diff(sp.csr_array(B).indptr))
 
 
 def outward(sources: np.ndarray, order: np.ndarray, *matrices) -> np.ndarray:

@@ -17,7 +17,7 @@ from .condense import condense
 from .dc import dc_solve
 from .hold import HoldMatrices, propagate
 from .implicit import radau
-from .ordering import outward, permuted, toward
+from .ordering import driven, outward, permuted, toward
 from .timegrid import output_grid, stops
 from .waveforms import SourceSignals
 
@@ -219,8 +219,7 @@ def _stepped(desc, signals, x0, grid, *, tmax, consistent, rtol) -> list[np.ndar
     order = toward(targets, reduced.E, reduced.A)
     pencil = permuted(order, reduced.E, reduced.A)
     # from the inputs outward, if the band is no wider: the stepper then leaves out what the inputs have not reached
-    driven = np.flatnonzero(np.diff(sp.csr_array(reduced.B).indptr))
-    forward = outward(driven, order, reduced.E, reduced.A)
+    forward = outward(driven(reduced.B), order, reduced.E, reduced.A)
     candidate = permuted(forward, reduced.E, reduced.A)
     if candidate.half <= pencil.half:
         order, pencil = forward, candidate
