@@ -70,7 +70,7 @@ def measured(command: list[str], *, repeat: int, timeout: float = float("inf"), 
 
 def netc_run(arguments: list[str], *, repeat: int) -> tuple[float, float]:
     """``measured`` for ``netc ARGUMENTS``."""
-    return measured([sys.executable, "-m", "netc.cli", *arguments], repeat=repeat, cwd=ROOT)
+    return measured([sys.executable, "-m", "netc", *arguments], repeat=repeat, cwd=ROOT)
 
 
 def ngspice_run(path: Path, *, repeat: int, timeout: float = float("inf")) -> tuple[float, float]:
@@ -89,7 +89,7 @@ def accuracy(text: str, output: str, sweep: tuple[str, int, float, float]) -> fl
     peak (further down, a long ladder's response underflows).
     """
     import netc
-    from solvers import sweep_frequencies
+    from netc.solvers import sweep_frequencies
 
     if not ngspice.available():
         return float("nan")

@@ -90,7 +90,7 @@ def check(out: Path, expected: dict[str, str]) -> list[str]:
 def netc_batch(arguments: list[str], *, kill_after: float | None = None) -> tuple[float, int, str]:
     """Run ``netc batch ARGUMENTS`` as a fresh process: wall time [s], exit status (-9 when killed), stdout."""
     start = time.perf_counter()
-    child = subprocess.Popen([sys.executable, "-m", "netc.cli", "batch", *arguments], stdout=subprocess.PIPE,
+    child = subprocess.Popen([sys.executable, "-m", "netc", "batch", *arguments], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True, cwd=ROOT)  # fmt: skip
     try:
         out, err = child.communicate(timeout=kill_after)

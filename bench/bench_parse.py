@@ -11,7 +11,7 @@ time and the child's CPU time are printed (medians of the repeats), with the
 machine's load average, since other work on the machine inflates wall time.
 
 Then, in this process, the cost per card of the two ways a card is read:
-`netlist.fastpath` (plain cards) and the lark grammar with its Transformer
+`netc.netlist.fastpath` (plain cards) and the lark grammar with its Transformer
 (every other card); the grammar's cost per card is what would make a
 flat netlist of plain cards slow without the fast path.
 
@@ -65,9 +65,9 @@ def timed_process(command: list[str], repeats: int) -> tuple[float, float]:
 def per_card_costs(count: int = 2000) -> tuple[float, float]:
     """Microseconds per card through the fast path and through the grammar and Transformer."""
     sys.path.insert(0, ROOT)
-    from netlist.fastpath import fast_elements
-    from netlist.preprocess import Card
-    from netlist.syntax import grammar, parse_card
+    from netc.netlist.fastpath import fast_elements
+    from netc.netlist.preprocess import Card
+    from netc.netlist.syntax import grammar, parse_card
 
     grammar()  # built (or loaded from lark's cache) before timing
     cards = [Card(f"R{k} n{k} n{k + 1} 1k", "bench.cir", k + 2, 1) for k in range(count)]
@@ -93,7 +93,7 @@ def main() -> None:
             path = os.path.join(folder, f"ladder_{size}.cir")
             write_ladder(path, size)
             load = timed_process([sys.executable, "-c", f"import netc; netc.load({path!r})"], args.repeats)
-            check = timed_process([sys.executable, "-m", "netc.cli", "check", path], args.repeats)
+            check = timed_process([sys.executable, "-m", "netc", "check", path], args.repeats)
             megabytes = os.path.getsize(path) / 2**20
             print(f"{size:>9} elements ({megabytes:.1f} MB): netc.load {load[0]:6.2f} s wall, {load[1]:6.2f} s CPU;"
                   f"  netc check {check[0]:6.2f} s wall, {check[1]:6.2f} s CPU")  # fmt: skip

@@ -52,7 +52,7 @@ def speed(name: str, text: str, output: str, tran: tuple[float, float], repeat: 
 
 def accuracy(name: str, model, text: str, output: str, tran: tuple[float, float]) -> None:
     """Max |netc - tight ngspice| over full scale, on ngspice's grid."""
-    from solvers import transient
+    from netc.solvers import transient
 
     tstep, tstop = tran
     time, reference = ngspice.run_tran(text, [output], tstep, tstop, tmax=tstep / 1000)
@@ -68,7 +68,7 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
     import netc
-    from compiler import build_descriptor
+    from netc.compiler import build_descriptor
 
     sections, stages = (2_000, 50) if args.quick else (20_000, 200)
     print(f"Transient, 1000 points, whole process, median of {args.repeat} (ratio = ngspice time / netc time)")

@@ -81,7 +81,7 @@ def through_cli(args) -> int:
         path.write_text(text, encoding="utf-8")
         started = time.perf_counter()
         try:
-            run = subprocess.run([sys.executable, "-m", "netc.cli", "compile", str(path)], capture_output=True, text=True,
+            run = subprocess.run([sys.executable, "-m", "netc", "compile", str(path)], capture_output=True, text=True,
                                  timeout=args.timeout, stdin=subprocess.DEVNULL, cwd=ROOT)  # fmt: skip
         except subprocess.TimeoutExpired:
             by_status["timeout"] += 1
@@ -114,7 +114,7 @@ def with_atheris(args, rest: list[str]) -> int:
         return 2
     with atheris.instrument_imports():
         import netc
-        from netlist.diagnostics import NetlistError
+        from netc.netlist.diagnostics import NetlistError
 
     def one_input(data: bytes) -> None:
         try:

@@ -7,12 +7,12 @@ inductor currents in netlist order (see ``compile_model``).
 """
 
 from .compile import DENSE_LIMIT, compile_model, is_small, reduce_circuit
-from .descriptor import Descriptor
+from netc.compiler.mna.descriptor import Descriptor
 from .functions import admittance, impedance, transfer_functions, transfer_impedance
-from .mna import build_descriptor
-from .model import Elimination, StateSpace
-from .outputs import all_signals, resolve_outputs
-from .transfer import TransferFunction
+from netc.compiler.mna.assemble import build_descriptor
+from netc.compiler.lti.model import Elimination, StateSpace
+from netc.compiler.mna.outputs import all_signals, resolve_outputs
+from netc.compiler.lti.transfer import TransferFunction
 
 __all__ = [
     "DENSE_LIMIT",

@@ -9,24 +9,24 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from netlist.circuit import Circuit
-from netlist.diagnostics import CircuitError, error
-from netlist.signals import Signal
+from netc.netlist.circuit import Circuit
+from netc.netlist.diagnostics import CircuitError, error
+from netc.netlist.signals import Signal
 
-from .candidates import Candidates, find_candidates
-from .derivatives import ShiftedModel, remove_input_derivatives
-from .descriptor import Descriptor
-from .explain import explain_eliminations
-from .initial import initial_state
-from .mna import assemble_mna
-from .model import StateSpace
-from .normal_tree import topological_states
-from .btf import StructurallySingular
-from .conditioning import check_finite, condition_warnings, degeneracy_warnings, zero_value_warnings
-from .reduction import Realization, reduce_dense
-from .refinement import refine
-from .relations import Unsupported
-from .sparse_reduction import SparseRealization, reduce_sparse
+from netc.compiler.states.candidates import Candidates, find_candidates
+from netc.compiler.states.derivatives import ShiftedModel, remove_input_derivatives
+from netc.compiler.mna.descriptor import Descriptor
+from netc.compiler.states.explain import explain_eliminations
+from netc.compiler.states.initial import initial_state
+from netc.compiler.mna.assemble import assemble_mna
+from netc.compiler.lti.model import StateSpace
+from netc.compiler.states.normal_tree import topological_states
+from netc.compiler.states.btf import StructurallySingular
+from netc.compiler.states.conditioning import check_finite, condition_warnings, degeneracy_warnings, zero_value_warnings
+from netc.compiler.states.reduction import Realization, reduce_dense
+from netc.compiler.states.refinement import refine
+from netc.compiler.states.relations import Unsupported
+from netc.compiler.states.sparse_reduction import SparseRealization, reduce_sparse
 
 __all__ = ["compile_model", "reduce_circuit", "ReducedCircuit", "is_small", "DENSE_LIMIT"]
 
@@ -40,7 +40,7 @@ _LAST_REDUCTION = "_compiler_last_reduction"
 
 def is_small(circuit: Circuit, *, limit: int = DENSE_LIMIT) -> bool:
     """True when the circuit's MNA system is small enough for dense methods."""
-    from .unknowns import Unknowns
+    from netc.compiler.mna.unknowns import Unknowns
 
     return Unknowns(circuit).size <= limit
 

@@ -9,15 +9,15 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 
-from netlist import elements as el
-from netlist.circuit import GROUND, Circuit
-from netlist.diagnostics import CircuitError
-from netlist.signals import Signal
+from netc.netlist import elements as el
+from netc.netlist.circuit import GROUND, Circuit
+from netc.netlist.diagnostics import CircuitError
+from netc.netlist.signals import Signal
 
 from .compile import reduce_circuit
-from .outputs import _closest
-from .siso import siso_transfer
-from .transfer import TransferFunction
+from netc.compiler.mna.outputs import _closest
+from netc.compiler.lti.siso import siso_transfer
+from netc.compiler.lti.transfer import TransferFunction
 
 __all__ = ["transfer_functions", "impedance", "admittance", "transfer_impedance"]
 

@@ -18,9 +18,9 @@ are capacitor voltages ``v_C1`` = v(n+) - v(n-) and inductor currents
 order; polynomials are in descending powers of s with monic denominators.
 """
 
-from netlist.diagnostics import CircuitError, Diagnostic, LimitError, NetcError, NetlistError, Span
-from netlist.lazy import lazy_attributes
-from netlist.limits import Limits
+from netc.netlist.diagnostics import CircuitError, Diagnostic, LimitError, NetcError, NetlistError, Span
+from netc.netlist.lazy import lazy_attributes
+from netc.netlist.limits import Limits
 
 from . import api, realize_api
 from .api import (
@@ -59,9 +59,9 @@ __all__ = [
 ]
 
 _LAZY = {
-    "StateSpace": ("compiler.model", "StateSpace"),
-    "TransferFunction": ("compiler.transfer", "TransferFunction"),
-    "NotSimilarError": ("compiler.realization", "NotSimilarError"),
+    "StateSpace": ("netc.compiler.lti.model", "StateSpace"),
+    "TransferFunction": ("netc.compiler.lti.transfer", "TransferFunction"),
+    "NotSimilarError": ("netc.compiler.lti.realization", "NotSimilarError"),
 }
 
 

@@ -7,9 +7,9 @@ import functools
 from collections.abc import Sequence
 from os import PathLike
 
-from netlist.circuit import AcSweep, Circuit, Transient
-from netlist.diagnostics import CircuitError, NetcError, Span
-from netlist.limits import Limits
+from netc.netlist.circuit import AcSweep, Circuit, Transient
+from netc.netlist.diagnostics import CircuitError, NetcError, Span
+from netc.netlist.limits import Limits
 
 __all__ = [
     "load",
@@ -60,14 +60,14 @@ def load(path: str | PathLike, *, limits: Limits = Limits(), sandbox: str | Path
     NetlistError
         With positioned diagnostics when the netlist is malformed or unsupported.
     """
-    from netlist.frontend import load as _load
+    from netc.netlist.frontend import load as _load
 
     return _load(path, limits=limits, sandbox=sandbox)
 
 
 def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(), sandbox: str | PathLike | None = None) -> Circuit:
     """Read and flatten netlist ``text``; ``filename`` names it in diagnostics."""
-    from netlist.frontend import parse as _parse
+    from netc.netlist.frontend import parse as _parse
 
     return _parse(text, filename=filename, limits=limits, sandbox=sandbox)
 
@@ -75,7 +75,7 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(), s
 @located
 def descriptor(circuit: Circuit, outputs: Sequence[str] | None = None):
     """The sparse MNA descriptor (E, A, B, C, F, D) of ``circuit``; see ``compiler.Descriptor``."""
-    from compiler import build_descriptor
+    from netc.compiler import build_descriptor
 
     return build_descriptor(circuit, outputs=outputs)
 
@@ -87,7 +87,7 @@ def compile(circuit: Circuit, outputs: Sequence[str] | None = None):
     ``outputs`` are signals (``v(n)``, ``v(a,b)``, ``i(X)``); by default the
     netlist's ``.print``/``.probe``/``.save`` signals, else every node voltage.
     """
-    from compiler import compile_model
+    from netc.compiler import compile_model
 
     return compile_model(circuit, outputs=outputs)
 
@@ -95,7 +95,7 @@ def compile(circuit: Circuit, outputs: Sequence[str] | None = None):
 @located
 def transfer_functions(circuit: Circuit, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None):
     """One ``TransferFunction`` per (input, output) pair, inputs outermost."""
-    from compiler import transfer_functions as _transfer_functions
+    from netc.compiler import transfer_functions as _transfer_functions
 
     return _transfer_functions(circuit, inputs=inputs, outputs=outputs)
 
@@ -103,7 +103,7 @@ def transfer_functions(circuit: Circuit, inputs: Sequence[str] | None = None, ou
 @located
 def impedance(circuit: Circuit, node: str, node2: str = "0"):
     """The driving-point impedance Z(s) between ``node`` and ``node2`` with every source zeroed."""
-    from compiler import impedance as _impedance
+    from netc.compiler import impedance as _impedance
 
     return _impedance(circuit, node, node2)
 
@@ -111,8 +111,8 @@ def impedance(circuit: Circuit, node: str, node2: str = "0"):
 @located
 def operating_point(circuit: Circuit) -> dict[str, float]:
     """Every node voltage and branch current at the DC operating point, by signal name."""
-    from compiler import all_signals, build_descriptor
-    from solvers import operating_point as _operating_point
+    from netc.compiler import all_signals, build_descriptor
+    from netc.solvers import operating_point as _operating_point
 
     return _operating_point(build_descriptor(circuit, outputs=all_signals(circuit)))
 
@@ -123,9 +123,9 @@ def ac(circuit: Circuit, freqs=None, outputs: Sequence[str] | None = None):
 
     Returns ``(freqs, {signal: complex ndarray})``.
     """
-    from compiler import build_descriptor
-    from solvers import ac as _ac
-    from solvers import sweep_frequencies
+    from netc.compiler import build_descriptor
+    from netc.solvers import ac as _ac
+    from netc.solvers import sweep_frequencies
 
     if freqs is None:
         sweep = circuit.analysis(AcSweep)
@@ -150,7 +150,7 @@ def transient(
 
     Returns ``(time, {signal: ndarray})``.
     """
-    from solvers import transient as _transient
+    from netc.solvers import transient as _transient
 
     card = circuit.analysis(Transient)
     if card is None and (tstep is None or tstop is None):
@@ -166,7 +166,7 @@ def transient(
 
 def _transient_model(circuit: Circuit, outputs):
     """A state-space model for circuits small enough for matrix exponentials, else the descriptor."""
-    from compiler import build_descriptor, compile_model, is_small
+    from netc.compiler import build_descriptor, compile_model, is_small
 
     if is_small(circuit):
         return compile_model(circuit, outputs=outputs)
@@ -201,8 +201,8 @@ def step_response(
     The grid is ``tstep``/``tstop``, else the ``.tran`` line, else 7 of the
     slowest time constants. Returns ``(time, {signal: ndarray})``.
     """
-    from compiler import compile_model
-    from solvers import step_response as _step_response
+    from netc.compiler import compile_model
+    from netc.solvers import step_response as _step_response
 
     tstep, tstop = _response_grid(circuit, tstep, tstop)
     return _step_response(compile_model(circuit, outputs=outputs), source=source, tstep=tstep, tstop=tstop)
@@ -221,8 +221,8 @@ def impulse_response(
 
     The delta term D delta(t) is returned as its weight D, not as a spike.
     """
-    from compiler import compile_model
-    from solvers import impulse_response as _impulse_response
+    from netc.compiler import compile_model
+    from netc.solvers import impulse_response as _impulse_response
 
     tstep, tstop = _response_grid(circuit, tstep, tstop)
     return _impulse_response(compile_model(circuit, outputs=outputs), source=source, tstep=tstep, tstop=tstop)
@@ -242,8 +242,8 @@ def decompose(
     Returns ``(time, zero_input, zero_state)``, each part ``{signal: ndarray}``;
     their sum is the ``uic`` transient.
     """
-    from compiler import compile_model
-    from solvers import decompose as _decompose
+    from netc.compiler import compile_model
+    from netc.solvers import decompose as _decompose
 
     card = circuit.analysis(Transient)
     if card is None and (tstep is None or tstop is None):
@@ -256,9 +256,9 @@ def decompose(
 
 @located
 def discretize(circuit: Circuit, ts: float, method: str, *, outputs: Sequence[str] | None = None, prewarp: float | None = None):
-    """The discrete-time model (``solvers.DiscreteStateSpace``) of the compiled circuit, sample time ``ts`` [s]."""
-    from compiler import compile_model
-    from solvers import discretize as _discretize
+    """The discrete-time model (``netc.compiler.lti.discretize.DiscreteStateSpace``) of the compiled circuit, sample time ``ts`` [s]."""
+    from netc.compiler import compile_model
+    from netc.compiler.lti.discretize import discretize as _discretize
 
     return _discretize(compile_model(circuit, outputs=outputs), ts, method, prewarp=prewarp)
 
@@ -276,7 +276,7 @@ def discretize_transfer(
 
     ``input``/``output`` default to the only source and the only output.
     """
-    from solvers import discretize_tf
+    from netc.compiler.lti.discrete_tf import discretize_tf
 
     functions = transfer_functions(circuit, inputs=None if input is None else [input], outputs=None if output is None else [output])
     if len(functions) != 1:

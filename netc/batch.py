@@ -286,7 +286,7 @@ def _row(document: dict, output: str) -> dict:
 
 
 def _finish(task: Task, document: dict, analyses: Sequence[str], stamp: dict, start: float) -> Outcome:
-    from netc import __version__
+    from . import __version__
     from netc.commands._common import write_json
 
     document["diagnostics"] = _relocated(document["diagnostics"], task)
@@ -312,7 +312,7 @@ def analyse(task: Task, analyses: Sequence[str], stamp: dict) -> Outcome:
     ``stamp`` is the netlist's `fingerprint`, stored with the result.
     """
     import netc
-    from netc.results import ANALYSES
+    from .results import ANALYSES
 
     start = time.perf_counter()
     document: dict = {"netlist": task.netlist, "status": "error", "diagnostics": []}
@@ -403,7 +403,7 @@ def _summary_csv(rows: list[dict]) -> str:
 # -- the local pool ----------------------------------------------------------------------------
 
 
-_PIPELINE = ("netc", "netc.api", "netc.results", "netlist.frontend", "compiler", "solvers")
+_PIPELINE = ("netc", "netc.api", "netc.results", "netc.netlist.frontend", "netc.compiler", "netc.solvers")
 _READY = "ready"
 
 
@@ -701,7 +701,7 @@ def run_batch(
     """
     from concurrent.futures import ThreadPoolExecutor
 
-    from netc import __version__
+    from . import __version__
 
     started = time.perf_counter()
     tasks = discover(paths, out, sandbox=sandbox)

@@ -58,7 +58,7 @@ def _available_commands():
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from netc import __version__
+    from . import __version__
 
     parser = argparse.ArgumentParser(
         prog="netc",
@@ -118,7 +118,7 @@ def _main(argv: list[str] | None) -> int:
     except BrokenPipeError:
         return 0
     except Exception as exc:  # noqa: BLE001 - the CLI never shows a traceback for bad input
-        from netlist.diagnostics import NetcError
+        from netc.netlist.diagnostics import NetcError
 
         if isinstance(exc, NetcError):
             print_diagnostics(exc.diagnostics)
@@ -139,7 +139,3 @@ def _main(argv: list[str] | None) -> int:
 
 class UsageError(Exception):
     """Command-line misuse found after parsing (exit status 2)."""
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -3,14 +3,14 @@
 A *system* here is a ``Circuit`` (compiled first, with ``outputs``), a
 ``StateSpace``, a ``TransferFunction``, or a pair ``(num, den)`` of
 coefficient sequences in descending powers of s. Each function is one call
-into ``compiler.ode``, ``compiler.realization`` or ``compiler.kalman``.
+into ``netc.compiler.lti.ode``, ``netc.compiler.lti.realization`` or ``netc.compiler.lti.kalman``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
-from netlist.circuit import Circuit
+from netc.netlist.circuit import Circuit
 
 __all__ = ["ode", "realize", "similarity", "controllability", "observability", "kalman", "REALIZATIONS"]
 
@@ -31,7 +31,7 @@ def ode(circuit: Circuit, input: str | None = None, output: str | None = None, *
 
     Returns
     -------
-    compiler.ode.DifferentialEquation
+    netc.compiler.lti.ode.DifferentialEquation
         ``q`` (monic) and ``p`` in descending powers of D = d/dt, ``y0`` =
         [y(0-), y'(0-), ...] from the circuit's ``IC=``, and what cancelled.
         Improper outputs (a capacitor's current fed by a source) are allowed:
@@ -54,13 +54,13 @@ def ode(circuit: Circuit, input: str | None = None, output: str | None = None, *
     >>> [np.round(v, 12).tolist() for v in (e.q, e.p, e.y0)]
     [[1.0, 3.0, 2.0], [1.0, 0.0], [0.0, -2.0]]
     """
-    from compiler.ode import circuit_ode
+    from netc.compiler.lti.ode import circuit_ode
 
     return circuit_ode(circuit, input=input, output=output, rtol=rtol)
 
 
 def _names(names: Sequence[str], wanted: str | None, what: str, option: str) -> int:
-    from compiler.ode import select
+    from netc.compiler.lti.ode import select
 
     return select(names, wanted, what, option)
 
@@ -69,13 +69,13 @@ def _transfer(system, input: str | None, output: str | None):
     """(num, den, poles or None, input name, output name, title) of one SISO function of ``system``."""
     import numpy as np
 
-    from compiler.model import StateSpace
-    from compiler.realization import polynomial, transfer_coefficients
-    from compiler.transfer import TransferFunction
+    from netc.compiler.lti.model import StateSpace
+    from netc.compiler.lti.realization import polynomial, transfer_coefficients
+    from netc.compiler.lti.transfer import TransferFunction
 
     if isinstance(system, Circuit):
-        from compiler import compile_model
-        from compiler.outputs import resolve_outputs
+        from netc.compiler import compile_model
+        from netc.compiler.mna.outputs import resolve_outputs
 
         signals = [str(s) for s in resolve_outputs(system, None if output is None else [output])]
         signal = signals[_names(signals, None, "output signal", "--output SIG (output=)")]
@@ -90,7 +90,7 @@ def _transfer(system, input: str | None, output: str | None):
         return num, den, poles, system.inputs[j], system.outputs[i], title
     if isinstance(system, TransferFunction):
         if not system.is_proper:
-            from compiler.realization import coefficients
+            from netc.compiler.lti.realization import coefficients
 
             coefficients(system.num, system.den)  # raises: improper
         num = polynomial(system.zeros, system.gain) if system.gain else np.zeros(1)
@@ -103,14 +103,14 @@ def as_model(system, inputs: Sequence[str] | None = None, outputs: Sequence[str]
     """``system`` as a ``StateSpace`` restricted to ``inputs`` and ``outputs`` (a circuit is compiled)."""
     import numpy as np
 
-    from compiler import compile_model
-    from compiler.model import StateSpace
+    from netc.compiler import compile_model
+    from netc.compiler.lti.model import StateSpace
 
     if isinstance(system, Circuit):
         system = compile_model(system, outputs=outputs)
         outputs = None
     if not isinstance(system, StateSpace):
-        from compiler.realization import controllable_form
+        from netc.compiler.lti.realization import controllable_form
 
         num, den, _, i, o, title = _transfer(system, None, None)
         return controllable_form(num, den, input=i, output=o, title=title)
@@ -139,7 +139,7 @@ def realize(system, form: str = "controllable", *, input: str | None = None, out
     """A realization of ``system`` in ``form`` (one of ``REALIZATIONS``), as a ``StateSpace``.
 
     The canonical forms (``controllable``, ``observable``, ``modal``,
-    ``jordan``; see ``compiler.realization``) realize one transfer function,
+    ``jordan``; see ``netc.compiler.lti.realization``) realize one transfer function,
     from ``input`` to ``output``, with states ``q1 ... qn``. A circuit's or a
     model's function is in lowest terms, so its forms are minimal (the hidden
     modes are reported by ``netc.kalman``); a ``(num, den)`` pair is realized
@@ -177,14 +177,14 @@ def realize(system, form: str = "controllable", *, input: str | None = None, out
     >>> [np.round(M, 12).tolist() for M in (m.A, m.B, m.C, m.D)]
     [[[-1.0]], [[1.0]], [[-1.0]], [[1.0]]]
     """
-    from compiler.realization import FORMS, canonical_form, controllable_form, dual
+    from netc.compiler.lti.realization import FORMS, canonical_form, controllable_form, dual
 
     if form not in REALIZATIONS:
         raise ValueError(f"unknown form {form!r}; choose from {', '.join(REALIZATIONS)}")
     if form in FORMS:
         num, den, poles, i, o, title = _transfer(system, input, output)
         return canonical_form(num, den, form, poles=poles, input=i, output=o, title=title)
-    from compiler.model import StateSpace
+    from netc.compiler.lti.model import StateSpace
 
     if isinstance(system, (Circuit, StateSpace)):
         model = as_model(system, None if input is None else [input], None if output is None else [output])
@@ -198,7 +198,7 @@ def realize(system, form: str = "controllable", *, input: str | None = None, out
 
 
 def similarity(model_a, model_b, *, rtol: float = 1e-8):
-    """T with T^-1 A T = A', T^-1 B = B', C T = C' (x_a = T x_b); see ``compiler.realization.similarity``.
+    """T with T^-1 A T = A', T^-1 B = B', C T = C' (x_a = T x_b); see ``netc.compiler.lti.realization.similarity``.
 
     Raises
     ------
@@ -216,7 +216,7 @@ def similarity(model_a, model_b, *, rtol: float = 1e-8):
     >>> bool(np.allclose(np.linalg.solve(T, a.A @ T), b.A) and np.allclose(np.linalg.solve(T, a.B), b.B))
     True
     """
-    from compiler.realization import similarity as _similarity
+    from netc.compiler.lti.realization import similarity as _similarity
 
     return _similarity(model_a, model_b, rtol=rtol)
 
@@ -231,14 +231,14 @@ def controllability(system, *, inputs: Sequence[str] | None = None, rtol: float 
     >>> c.rank, [(m.value.real, m.elements) for m in c.modes]
     (1, [(-2.0, ('C1', 'L1'))])
     """
-    from compiler.kalman import controllability as _controllability
+    from netc.compiler.lti.kalman import controllability as _controllability
 
     return _controllability(as_model(system, inputs, None), rtol=rtol)
 
 
 def observability(system, *, outputs: Sequence[str] | None = None, rtol: float = 1e-10):
     """The observability matrix, its rank and tolerance, and the unobservable modes with their elements."""
-    from compiler.kalman import observability as _observability
+    from netc.compiler.lti.kalman import observability as _observability
 
     return _observability(as_model(system, None, outputs), rtol=rtol)
 
@@ -253,6 +253,6 @@ def kalman(system, *, inputs: Sequence[str] | None = None, outputs: Sequence[str
     >>> [m.text() for m in k.hidden], k.minimal.shape
     (['-2 (uncontrollable; carried by v_C1 67%, i_L1 33%)'], (1, 1, 1))
     """
-    from compiler.kalman import kalman as _kalman
+    from netc.compiler.lti.kalman import kalman as _kalman
 
     return _kalman(as_model(system, inputs, outputs), rtol=rtol)

@@ -23,9 +23,9 @@ __all__ = [
 def compile_json(model) -> dict:
     """``{"title", "states", "inputs", "outputs", "A", "B", "C", "D", "x0", "eliminated", ...}``.
 
-    Raises CircuitError for a model too large for dense JSON (``compiler.exporters.numbers``).
+    Raises CircuitError for a model too large for dense JSON (``netc.compiler.exporters.numbers``).
     """
-    from compiler.exporters.numbers import check_dense_text
+    from netc.compiler.exporters.numbers import check_dense_text
 
     check_dense_text(model, "json")
     return model.to_json()

@@ -96,7 +96,7 @@ def descriptor_text(descriptor) -> str:
 
 def transfer_text(tf) -> str:
     """H(s) as a fraction and in factored form, then what the course asks next."""
-    from compiler.transfer import group_roots
+    from netc.compiler.lti.transfer import group_roots
 
     lines = [tf.text()]
     dc = tf.dc_gain

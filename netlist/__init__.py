@@ -23,7 +23,7 @@ directives that request analyses netc does not run (``.meas``, ``.four``,
 
 Examples
 --------
->>> import netlist
+>>> from netc import netlist
 >>> ckt = netlist.parse("divider\nV1 in 0 10\nR1 in out 1k\nR2 out 0 1k\n")
 >>> [(e.name, e.nodes, e.value) for e in ckt.elements]
 [('V1', ('in', '0'), 10.0), ('R1', ('in', 'out'), 1000.0), ('R2', ('out', '0'), 1000.0)]
@@ -76,10 +76,10 @@ __all__ = [
 ]
 
 _LAZY = {
-    "parse": ("netlist.frontend", "parse"),
-    "load": ("netlist.frontend", "load"),
-    "build_graph": ("netlist.topology", "build_graph"),
-    "dc_floating_nodes": ("netlist.topology", "dc_floating_nodes"),
+    "parse": ("netc.netlist.frontend", "parse"),
+    "load": ("netc.netlist.frontend", "load"),
+    "build_graph": ("netc.netlist.topology", "build_graph"),
+    "dc_floating_nodes": ("netc.netlist.topology", "dc_floating_nodes"),
 }
 
 

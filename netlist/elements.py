@@ -3,7 +3,7 @@
 Every class quotes its card. Node names are strings (ground is ``"0"``);
 names compare case-insensitively elsewhere but keep the user's spelling here.
 Elements are data only: how each one enters the equations lives in
-``compiler.stamps``.
+``netc.compiler.mna.stamps``.
 """
 
 from __future__ import annotations

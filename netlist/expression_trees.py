@@ -1,6 +1,6 @@
-"""The lark side of `netlist.expressions`: expression text to its tree of tuples.
+"""The lark side of `netc.netlist.expressions`: expression text to its tree of tuples.
 
-`netlist.expressions.parse_expression` imports this module, and loads the
+`netc.netlist.expressions.parse_expression` imports this module, and loads the
 parser of ``expressions.lark``, on the first expression it reads: a netlist
 without expressions never imports lark, whose import costs a good part of a
 small run's start-up.

@@ -1,11 +1,11 @@
 """A small, safe interpreter for the expressions in ``{...}`` and ``'...'`` values.
 
 Expressions are parsed with their own grammar (``expressions.lark``, read by
-`netlist.expression_trees`) into a tree of tuples and evaluated by walking it with an explicit stack (deep
+`netc.netlist.expression_trees`) into a tree of tuples and evaluated by walking it with an explicit stack (deep
 nesting costs no Python recursion): there is no Python ``eval``, no
 attribute access, and no names but parameters, the constants ``pi`` and
 ``e`` and the functions of `FUNCTIONS`. Numbers follow ngspice's numparam
-reading (see `netlist.values`). Every failure is a `NetlistError` at the
+reading (see `netc.netlist.values`). Every failure is a `NetlistError` at the
 position of the offending part: syntax, unknown names and functions, wrong
 argument counts, division by zero, overflow, domain errors, and results that
 are not finite; underflow is kept, as ngspice keeps it, with a warning.

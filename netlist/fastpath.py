@@ -11,7 +11,7 @@ course writes it, ``V1 1 0 DC 0 AC 1 [phase] [PULSE(0 1 0 1u 1u 1 2)]``
 ``KIND(a b ...)`` with as many numbers as it takes), and so have
 ``.ac dec 10 1 1meg``, ``.tran 1u 1m [tstart [tmax]] [uic]`` and
 ``.save v(a) v(a,b) i(V1)``. This module builds the same record the
-grammar and `netlist.transformer` build, about twenty times faster than
+grammar and `netc.netlist.transformer` build, about twenty times faster than
 lark, and without importing it. Anything else (and any value that deserves
 a warning) returns None and takes the grammar;
 ``tests/netlist/test_fastpath.py`` checks that the two agree.
@@ -38,7 +38,7 @@ _ODD_SPACE = re.compile(r"[^\S ]")
 #: what ends a word besides spaces, or odd white space: a card holding one is not plain
 _SEPARATOR = re.compile(r"[=(),{}'\"]|" + _ODD_SPACE.pattern)
 _SCALE = {"t": "e12", "g": "e9", "meg": "e6", "k": "e3", "m": "e-3", "u": "e-6", "n": "e-9", "p": "e-12", "f": "e-15"}
-#: scale factors whose reading may be a trap for a quantity (netlist.values warns about them)
+#: scale factors whose reading may be a trap for a quantity (netc.netlist.values warns about them)
 _TRAPS = {("m", "resistance"), ("f", "capacitance")}
 #: first letter -> (words on the card, class, value field, quantity of the value)
 _KINDS = {

@@ -1,10 +1,10 @@
 """``parse`` and ``load``: netlist text to a flattened, checked `Circuit`.
 
-The stages, each in its own module: `netlist.preprocess` (lines to cards),
-`netlist.includes`, `netlist.syntax` (grammar, Transformer, values and
-expressions), `netlist.hierarchy` and `netlist.subcircuits` (definitions,
-parameters, flattening), `netlist.references`, `netlist.assemble` (analyses
-and outputs) and `netlist.topology`. Each stage gathers every error it
+The stages, each in its own module: `netc.netlist.preprocess` (lines to cards),
+`netc.netlist.includes`, `netc.netlist.syntax` (grammar, Transformer, values and
+expressions), `netc.netlist.hierarchy` and `netc.netlist.subcircuits` (definitions,
+parameters, flattening), `netc.netlist.references`, `netc.netlist.assemble` (analyses
+and outputs) and `netc.netlist.topology`. Each stage gathers every error it
 finds; the first stage with errors stops the run with all of them (and the
 warnings so far) in one `NetlistError`.
 """

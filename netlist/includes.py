@@ -176,7 +176,7 @@ def expand_includes(
         relative includes are then relative to the working folder)
     diagnostics : errors (unreadable files, cycles, sandbox refusals) and
         warnings are appended here
-    parse : reads one card into its record (`netlist.syntax.parse_card`)
+    parse : reads one card into its record (`netc.netlist.syntax.parse_card`)
     limits : ``max_include_depth``, ``max_includes``, ``max_file_bytes`` and
         ``max_total_bytes`` apply
     sandbox : when given, files outside this folder are refused

@@ -2,8 +2,8 @@
 
 A value here is a float (a number read from the card) or an `Expression`
 still to be evaluated in the scope where the card is instantiated. The
-tables both readers of cards share (`netlist.transformer` and
-`netlist.fastpath`) are here too.
+tables both readers of cards share (`netc.netlist.transformer` and
+`netc.netlist.fastpath`) are here too.
 """
 
 from __future__ import annotations

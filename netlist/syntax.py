@@ -6,7 +6,7 @@ behavioural and distributed devices are refused naming the element;
 directives are parsed, ignored with a warning (``.model``, ``.meas``...),
 or refused (``.func``, ``.if``, unknown ones, as ngspice refuses them).
 lark, the grammar and the Transformer are imported on the first card that
-needs them: a netlist that `netlist.fastpath` reads whole never loads them.
+needs them: a netlist that `netc.netlist.fastpath` reads whole never loads them.
 """
 
 from __future__ import annotations
@@ -76,7 +76,7 @@ REFUSED_DIRECTIVES = {
 
 @cache
 def grammar() -> Lark:
-    """The card parser, built once per process from ``spice.lark`` (see `netlist.grammars`).
+    """The card parser, built once per process from ``spice.lark`` (see `netc.netlist.grammars`).
 
     lark is imported here, on first use, not with this module (see the module docstring).
     """
@@ -106,7 +106,7 @@ def _refusal(card: Card) -> str | None:
 def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Limits()) -> Record | None:
     """The record of ``card`` read with the grammar, or None for a directive ignored with a warning.
 
-    (`netlist.fastpath.fast_element` reads the plainest element cards faster;
+    (`netc.netlist.fastpath.fast_element` reads the plainest element cards faster;
     the front end tries it first.)
 
     Raises

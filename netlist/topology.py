@@ -74,7 +74,7 @@ def build_graph(circuit: Circuit):
 
     Examples
     --------
-    >>> from netlist.frontend import parse
+    >>> from netc.netlist.frontend import parse
     >>> g = build_graph(parse("rc\\nV1 1 0 1\\nR1 1 2 1k\\nC1 2 0 1u\\n"))
     >>> sorted(g.edges(keys=True))
     [('0', '1', 'V1'), ('0', '2', 'C1'), ('1', '2', 'R1')]
@@ -317,7 +317,7 @@ def dc_floating_nodes(circuit: Circuit) -> list[list[str]]:
 
     Examples
     --------
-    >>> from netlist.frontend import parse
+    >>> from netc.netlist.frontend import parse
     >>> dc_floating_nodes(parse("t\\nV1 1 0 1\\nC1 1 2 1u\\nC2 2 3 1u\\nR1 3 0 1k\\nC3 1 4 1u\\nC4 4 0 1u\\n"))
     [['2'], ['4']]
     """

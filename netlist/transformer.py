@@ -1,11 +1,11 @@
 """Parse trees of ``spice.lark`` to records: one method per card kind.
 
 Values on element and analysis cards are read the way ngspice reads card
-values (`netlist.values.read_number`), with warnings for the classic traps;
+values (`netc.netlist.values.read_number`), with warnings for the classic traps;
 values of ``.param``, ``.subckt`` and ``X`` parameters are expressions, as in
 ngspice's numparam. Positions come from the tokens through the card's
-source map. `netlist.syntax` imports this module, and lark with it, on the
-first card that `netlist.fastpath` does not read.
+source map. `netc.netlist.syntax` imports this module, and lark with it, on the
+first card that `netc.netlist.fastpath` does not read.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Transient waveforms of independent sources, as the card gives them.
 
 A parameter the card omits is ``None``: ngspice's defaults depend on the
-``.tran`` step and stop time, so ``solvers.waveforms`` fills them in when
+``.tran`` step and stop time, so ``netc.solvers.waveforms`` fills them in when
 the waveform is evaluated.
 """
 

@@ -1,4 +1,4 @@
-"""Responses of compiled models: DC operating point, AC sweeps, transients and discretization.
+"""Responses of compiled models: DC operating point, AC sweeps and transients.
 
 Conventions, stated once for the package:
 
@@ -12,16 +12,13 @@ Conventions, stated once for the package:
 - SPICE (ngspice) semantics: AC inputs superpose every source's
   ``AC mag phase`` (phase in degrees); ``.op`` and the transient's initial
   state take capacitors open and inductors shorted; omitted waveform
-  parameters take ngspice's defaults (``solvers.waveforms``); transient
+  parameters take ngspice's defaults (``netc.solvers.waveforms``); transient
   output is on the grid tstart, tstart + tstep, ..., with tstop appended
-  when the grid does not land on it (``solvers.timegrid``).
+  when the grid does not land on it (``netc.solvers.timegrid``).
 """
 
 from .ac import ac
 from .dc import operating_point
-from .difference import difference_equation
-from .discrete_tf import discretize_tf
-from .discretize import METHODS, DiscreteStateSpace, discretize
 from .responses import decompose, impulse_response, step_response
 from .sweep import sweep_frequencies
 from .transient import transient
@@ -34,9 +31,4 @@ __all__ = [
     "step_response",
     "impulse_response",
     "decompose",
-    "discretize",
-    "discretize_tf",
-    "difference_equation",
-    "DiscreteStateSpace",
-    "METHODS",
 ]

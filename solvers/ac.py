@@ -4,14 +4,14 @@ U superposes every source's AC phasor (magnitude, phase in degrees), as
 SPICE does. The work is arranged so that each frequency costs little:
 
 1. the purely algebraic unknowns are eliminated once, exactly
-   (``solvers.condense``);
+   (``netc.solvers.condense``);
 2. only the unknowns connected to the outputs are kept, ordered
    breadth-first toward the outputs so the matrix is banded and the
-   outputs come last (``solvers.ordering``);
+   outputs come last (``netc.solvers.ordering``);
 3. small systems are solved densely, all frequencies in one batched call;
    narrow bands by elimination vectorized over all frequencies that stops
-   at the outputs (``solvers.frontal``; a chain toward one output, segment
-   by segment: ``solvers.chain``); anything else, and any frequency where
+   at the outputs (``netc.solvers.frontal``; a chain toward one output, segment
+   by segment: ``netc.solvers.chain``); anything else, and any frequency where
    that unpivoted elimination lost accuracy, by a pivoting banded or sparse
    LU per frequency.
 """
@@ -66,7 +66,7 @@ def ac(desc, freqs) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     Examples
     --------
     >>> import netc
-    >>> from compiler import build_descriptor
+    >>> from netc.compiler import build_descriptor
     >>> ckt = netc.parse("rc\\nV1 1 0 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n")
     >>> f, y = ac(build_descriptor(ckt, outputs=["v(2)"]), [1000 / (2 * 3.141592653589793)])
     >>> print(f"{abs(y['v(2)'][0]):.6f}")

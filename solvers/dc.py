@@ -97,7 +97,7 @@ def operating_point(desc) -> dict[str, float]:
     Examples
     --------
     >>> import netc
-    >>> from compiler import build_descriptor
+    >>> from netc.compiler import build_descriptor
     >>> ckt = netc.parse("divider\\nV1 1 0 10\\nR1 1 2 1k\\nR2 2 0 1k\\n")
     >>> operating_point(build_descriptor(ckt, outputs=["v(2)", "i(V1)"]))
     {'v(2)': 5.0, 'i(V1)': -0.005}

@@ -4,7 +4,7 @@ Gaussian elimination runs down the band pivot by pivot, every frequency at
 once: a dense window of the w unknowns the current pivot couples to slides
 along the diagonal, each step eliminating the window's first unknown and
 bringing in the next row and column of the band. The targets of the
-ordering (``solvers.ordering.toward``) come last, so when the window
+ordering (``netc.solvers.ordering.toward``) come last, so when the window
 reaches the end it holds them and a w x w solve per frequency finishes:
 no back substitution and no storage of the factors, O(n w^2) work per
 frequency and O(w^2) memory. A tridiagonal band (a chain of sections) takes

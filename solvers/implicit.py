@@ -30,7 +30,7 @@ inputs. Every solve must leave the last _GUARD of the prefix negligible; the
 solution padded with zeros then solves the whole system to a residual below
 |M| 1e-50 of that scale, and a step where one does not is redone on a longer
 prefix. Negligible values are flushed to zero after each step anyway
-(`solvers.underflow`): the tail of a wave would otherwise sink into
+(`netc.solvers.underflow`): the tail of a wave would otherwise sink into
 subnormal floats (and a forward sweep whose multipliers exceed 1/2 carries
 the smallest subnormal to the end of the vector). On the
 20 000-section ladder the prefix averages 29% of the unknowns, and the
@@ -63,7 +63,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from netlist.diagnostics import CircuitError
+from netc.netlist.diagnostics import CircuitError
 
 from .factor import Factorizations
 from .ordering import Ordered, driven
@@ -341,7 +341,7 @@ def radau(
     signals : the inputs
     x0 : initial unknowns at times[0]
     times, reported : the stops (every output time and input corner) and the indices reported
-        (see ``solvers.timegrid.stops``)
+        (see ``netc.solvers.timegrid.stops``)
     kinds : per unknown, 0 for a node voltage and 1 for a branch current
     reference : typical |x| of each unknown (its DC value at the inputs' largest values)
     tmax : largest step [s]

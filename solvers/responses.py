@@ -18,7 +18,7 @@ import math
 import numpy as np
 import scipy.sparse as sp
 
-from netlist.diagnostics import CircuitError
+from netc.netlist.diagnostics import CircuitError
 
 from .timegrid import output_grid
 from .transient import shift_matrix, simulate

@@ -7,7 +7,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.sparse.csgraph import connected_components
 
-from netlist.diagnostics import CircuitError, error
+from netc.netlist.diagnostics import CircuitError, error
 
 __all__ = ["equilibrate", "undetermined", "singular_error", "SINGULAR_PIVOT"]
 

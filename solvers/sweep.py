@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from netlist.diagnostics import CircuitError
+from netc.netlist.diagnostics import CircuitError
 
 __all__ = ["sweep_frequencies", "MAX_POINTS"]
 

@@ -9,9 +9,9 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.linalg import lapack
 
-from compiler.descriptor import Descriptor
-from netlist.diagnostics import CircuitError
-from netlist.elements import VoltageSource
+from netc.compiler.mna.descriptor import Descriptor
+from netc.netlist.diagnostics import CircuitError
+from netc.netlist.elements import VoltageSource
 
 from .condense import condense
 from .dc import dc_solve
@@ -48,13 +48,13 @@ def transient(
         a cubic Hermite hold on sub-intervals that follow SIN and EXP inputs
         to 1e-9 of their amplitude. A descriptor (or a sparse state-space
         model) is integrated by the fifth-order Radau IIA with local error
-        control (``solvers.implicit``): with the default ``rtol`` its error
+        control (``netc.solvers.implicit``): with the default ``rtol`` its error
         on a 10-section RLC ladder (Q ~ 300) is 8e-5 to 4.9e-4 of full scale
         for PULSE, SIN and PWL inputs (``tests/solvers/test_transient.py``
         holds it to 2e-3), 1.9e-4 on a 30-section ladder against a tight
         ngspice run (``bench/bench_tran.py``), and at most 1.2e-4 at four
         nodes of a 20 000-section ladder against an ``rtol=1e-7`` run.
-    tstep, tstop, tstart : the output grid [s] (see ``solvers.timegrid.output_grid``:
+    tstep, tstop, tstart : the output grid [s] (see ``netc.solvers.timegrid.output_grid``:
         tstart, tstart + tstep, ..., and tstop); the integration starts at t = 0
     tmax : largest internal step of the Radau IIA [s]; default
         min(tstep, (tstop - tstart) / 50), as ngspice. The exact hold has no

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from netlist.diagnostics import CircuitError
-from netlist.waveforms import Exponential, PiecewiseLinear, Pulse, Sine
+from netc.netlist.diagnostics import CircuitError
+from netc.netlist.waveforms import Exponential, PiecewiseLinear, Pulse, Sine
 
 __all__ = ["Constant", "PulseWave", "SineWave", "ExpWave", "PwlWave", "resolve", "SourceSignals"]
 

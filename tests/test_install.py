@@ -49,10 +49,29 @@ def test_installed_netc_reports_its_version(installed, tmp_path):
 
 
 def test_installed_package_is_not_the_work_tree(installed, tmp_path):
-    code = "import netc, netlist; print(netc.__file__); print(netlist.__file__)"
+    code = "import netc, netc.netlist, netc.compiler, netc.solvers as s; print(netc.__file__); print(s.__file__)"
     result = subprocess.run([installed / "python", "-c", code], capture_output=True, text=True, cwd=tmp_path, check=True)
     for line in result.stdout.split():
         assert "site-packages" in line and not line.startswith(str(ROOT))
+
+
+def test_the_distribution_installs_one_top_level_package(installed):
+    site = next((installed.parent / "lib").glob("python*/site-packages"))
+    record = next(site.glob("netc-*.dist-info")) / "RECORD"
+    tops = {line.split(",")[0].split("/")[0] for line in record.read_text().splitlines()}
+    assert {top for top in tops if not top.endswith((".dist-info", ".pth"))} - {"..", "__pycache__"} == {"netc"}
+
+
+def test_modules_of_the_users_own_named_like_the_stages_do_not_disturb_netc(installed, tmp_path):
+    for name in ("compiler", "netlist", "solvers"):
+        (tmp_path / f"{name}.py").write_text("raise ImportError('a module of the user was imported')\n")
+    sample = ROOT / "samples" / "course_series_rlc_ic_vc.cir"
+    code = f"import netc; print(netc.compile(netc.load({str(sample)!r})).states)"
+    result = subprocess.run([installed / "python", "-c", code], capture_output=True, text=True, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "('v_C1', 'i_L1')"
+    run = subprocess.run([installed / "python", "-m", "netc", "tf", str(sample)], capture_output=True, text=True, cwd=tmp_path)
+    assert run.returncode == 0 and "poles: -2, -1" in run.stdout, run.stderr
 
 
 def test_at_least_fifteen_samples():

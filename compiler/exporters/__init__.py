@@ -5,7 +5,7 @@ the function takes a ``StateSpace`` and returns text (``binary`` False) or
 bytes. ``DESCRIPTOR_EXPORTERS`` does the same for the MNA ``Descriptor``
 (``--form descriptor``). Each exporter imports its optional dependency inside
 the function and maps names a target refuses at the boundary
-(``compiler.exporters.names``). Formats that are not a model's:
+(``netc.compiler.exporters.names``). Formats that are not a model's:
 ``spice.circuit_spice(circuit)``, the flattened netlist, and
 ``responses.responses_csv(x, responses, x_name)``, AC and transient responses.
 

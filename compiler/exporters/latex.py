@@ -3,7 +3,7 @@ r"""The ``latex`` export: state equations and matrices, and transfer functions, 
 Output is display math, ``$$ ... $$`` around an ``aligned`` block (amsmath;
 Jupyter renders it through ``_repr_latex_``). Matrices are ``bmatrix`` up to
 ten columns (amsmath's default limit) and ``\left[\begin{array}...`` beyond.
-Numbers are written exactly (``compiler.exporters.numbers.exact``). Names are
+Numbers are written exactly (``netc.compiler.exporters.numbers.exact``). Names are
 typeset: states ``v_C1`` -> ``v_{C1}``, ``i_X1.L1`` -> ``i_{X1.L1}``; signals
 ``v(out)`` -> ``v(\mathrm{out})``, ``v(a,b)`` -> ``v(\mathrm{a},\mathrm{b})``;
 inputs ``V1`` -> ``\mathrm{V1}``; TeX's special characters escaped.
@@ -15,7 +15,7 @@ import re
 
 import numpy as np
 
-from ..transfer import group_roots
+from netc.compiler.lti.transfer import group_roots
 from .numbers import dense, exact
 
 __all__ = ["model_latex", "transfer_latex", "name_latex"]

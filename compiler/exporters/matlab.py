@@ -1,8 +1,8 @@
 """The ``matlab`` export: a ``.m`` script that builds the model with ``ss`` (or ``dss`` for a descriptor).
 
-Every number is written exactly (``compiler.exporters.numbers.exact``), so
+Every number is written exactly (``netc.compiler.exporters.numbers.exact``), so
 MATLAB and Octave read back the same float64 matrices. Names are kept as
-they are (``compiler.exporters.names``).
+they are (``netc.compiler.exporters.names``).
 """
 
 from __future__ import annotations

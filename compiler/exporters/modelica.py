@@ -34,7 +34,7 @@ def model_modelica(model, *, name: str | None = None) -> str:
     ``plant`` is a ``Modelica.Blocks.Continuous.StateSpace`` with A, B, C, D
     written exactly and ``x_start`` = x0 (``initType = InitialState``). Each
     input becomes a ``RealInput`` and each output a ``RealOutput`` connector
-    named by :func:`compiler.exporters.names.modelica_identifiers`
+    named by :func:`netc.compiler.exporters.names.modelica_identifiers`
     (``v(out)`` -> ``v_out``), with netc's name as its description string;
     a comment lists the states in order with what they are.
 

@@ -26,7 +26,7 @@ SPICE          :func:`spice_element_name`: an element whose flattened name
                does not start with its kind letter gets the letter and a
                ``.`` in front, ngspice's own spelling of a flattened instance:
                ``X1.R1`` -> ``R.X1.R1``; node names are unchanged
-LaTeX          typeset, not mapped (``compiler.exporters.latex``): ``v_C1``
+LaTeX          typeset, not mapped (``netc.compiler.exporters.latex``): ``v_C1``
                -> ``v_{C1}``
 =============  ==============================================================
 """

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from netlist.diagnostics import CircuitError, Span, error
+from netc.netlist.diagnostics import CircuitError, Span, error
 
 __all__ = ["exact", "dense", "DENSE_TEXT_LIMIT", "check_dense_text"]
 

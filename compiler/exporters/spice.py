@@ -1,7 +1,7 @@
 """The ``spice`` export: a flattened circuit written back as a netlist that ngspice and netc read.
 
-Element values are SI numbers written exactly (``compiler.exporters.numbers``);
-element names follow ``compiler.exporters.names.spice_element_name``
+Element values are SI numbers written exactly (``netc.compiler.exporters.numbers``);
+element names follow ``netc.compiler.exporters.names.spice_element_name``
 (``X1.R1`` -> ``R.X1.R1``, as ngspice spells a flattened instance), node names
 are unchanged. netc's ``opamp`` card is not SPICE: an op-amp with a gain A0
 becomes the VCVS ``Ename out+ out- in+ in- A0``, which is the same element, and
@@ -18,8 +18,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from netlist.circuit import AcSweep, Circuit, DcSweep, OperatingPoint, Transient
-from netlist.waveforms import Exponential, PiecewiseLinear, Pulse, Sine
+from netc.netlist.circuit import AcSweep, Circuit, DcSweep, OperatingPoint, Transient
+from netc.netlist.waveforms import Exponential, PiecewiseLinear, Pulse, Sine
 
 from .names import spice_element_name
 from .numbers import exact

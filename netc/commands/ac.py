@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from netc.commands._common import (
+from ._common import (
     add_format_argument,
     add_netlist_argument,
     add_output_argument,
@@ -38,7 +38,7 @@ def add_arguments(parser) -> None:
 def read_sweep(text: str) -> tuple[str, int, float, float]:
     """``"dec 20 1 1meg"`` -> ("dec", 20, 1.0, 1e6); SPICE scale factors allowed. UsageError otherwise."""
     from netc.cli import UsageError
-    from netlist.values import read_number
+    from netc.netlist.values import read_number
 
     words = text.split()
     if len(words) != 4 or words[0].lower() not in ("dec", "oct", "lin"):
@@ -54,7 +54,7 @@ def run(args, out) -> int:
 
     import netc
     from netc.text import number
-    from solvers import sweep_frequencies
+    from netc.solvers import sweep_frequencies
 
     circuit = load_circuit(args)
     freqs = sweep_frequencies(*read_sweep(args.sweep)) if args.sweep else None
@@ -68,7 +68,7 @@ def run(args, out) -> int:
         write_json(data, out)
         return 0
     if args.format == "csv":
-        from compiler.exporters.responses import responses_csv
+        from netc.compiler.exporters.responses import responses_csv
 
         out.write(responses_csv(freqs, {s: np.asarray(y, dtype=complex) for s, y in responses.items()}, "freq"))
         return 0

@@ -6,7 +6,7 @@ import dataclasses
 import gc
 from collections import Counter
 
-from netc.commands._common import add_format_argument, add_netlist_argument, load_circuit, write_json
+from ._common import add_format_argument, add_netlist_argument, load_circuit, write_json
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run", "summary"]
 
@@ -79,7 +79,7 @@ def _listed(names) -> str:
 
 def summary(circuit) -> str:
     """The text report of ``circuit``'s topology."""
-    from netlist.topology import dc_floating_nodes
+    from netc.netlist.topology import dc_floating_nodes
 
     counts = Counter(e.kind for e in circuit.elements)
     kinds = ", ".join(f"{n} {_KIND_NAMES[k][n != 1]}" for k, n in counts.items())

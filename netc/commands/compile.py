@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from netc.commands._common import add_netlist_argument, add_output_argument, load_circuit
+from ._common import add_netlist_argument, add_output_argument, load_circuit
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 
@@ -22,7 +22,7 @@ FORMATS_HELP = "text (the default, for people), json, npz, mat, matlab, modelica
 
 
 def _formats() -> list[str]:
-    from compiler.exporters import EXPORTERS
+    from netc.compiler.exporters import EXPORTERS
 
     return ["text", *EXPORTERS]
 
@@ -66,12 +66,12 @@ def run(args, out) -> int:
     if args.format not in _formats():
         raise UsageError(f"unknown --format {args.format!r}; choose from {', '.join(_formats())}")
     import netc
-    from netc.commands._common import report_warnings
+    from ._common import report_warnings
     from netc.text import descriptor_text, model_text
 
     circuit = load_circuit(args)
     if args.form == "descriptor":
-        from compiler.exporters import DESCRIPTOR_EXPORTERS, export_descriptor
+        from netc.compiler.exporters import DESCRIPTOR_EXPORTERS, export_descriptor
 
         descriptor = netc.descriptor(circuit, outputs=args.output)
         if args.format == "text":
@@ -86,7 +86,7 @@ def run(args, out) -> int:
     if args.format == "text":
         _write(model_text(model), args, out)
     else:
-        from compiler.exporters import export
+        from netc.compiler.exporters import export
 
         _write(export(model, args.format), args, out)
     return 0

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from netc.commands._common import add_format_argument, add_netlist_argument, add_output_argument, load_circuit, write_json
+from ._common import add_format_argument, add_netlist_argument, add_output_argument, load_circuit, write_json
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 
@@ -29,10 +29,10 @@ def add_arguments(parser) -> None:
 def run(args, out) -> int:
     from netc import api
     from netc.cli import UsageError
-    from netc.commands.tran import read_time
+    from .tran import read_time
     from netc.text import matrix_text, number
-    from netlist.values import read_number
-    from solvers import difference_equation
+    from netc.netlist.values import read_number
+    from netc.compiler.lti.difference import difference_equation
 
     circuit = load_circuit(args)
     ts = read_time("--ts", args.ts)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from netc.commands._common import add_format_argument, add_netlist_argument, load_circuit, write_json
+from ._common import add_format_argument, add_netlist_argument, load_circuit, write_json
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 
@@ -29,7 +29,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args, out) -> int:
-    from compiler import admittance, impedance, transfer_impedance
+    from netc.compiler import admittance, impedance, transfer_impedance
     from netc.cli import UsageError
     from netc.results import impedance_json
     from netc.text import transfer_text

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from netc.commands._common import add_format_argument, add_netlist_argument, load_circuit, report_warnings, write_json
+from ._common import add_format_argument, add_netlist_argument, load_circuit, report_warnings, write_json
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 

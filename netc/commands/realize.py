@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 
-from netc.commands._common import add_format_argument, load_circuit, report_warnings, write_json
+from ._common import add_format_argument, load_circuit, report_warnings, write_json
 
 __all__ = ["SUMMARY", "EXAMPLES", "FORMS", "add_arguments", "run", "parse_coefficients"]
 
@@ -151,7 +151,7 @@ def kalman_text(model, decomposition) -> str:
 
 
 def run(args, out) -> int:
-    from netlist.circuit import Circuit
+    from netc.netlist.circuit import Circuit
 
     from netc import realize_api
     from netc.text import model_text
@@ -200,7 +200,7 @@ def _check_text(model) -> str:
         return ""
     import numpy as np
 
-    from compiler.siso import siso_transfer
+    from netc.compiler.lti.siso import siso_transfer
 
     A, B, C, D = (np.asarray(M, dtype=float) for M in model.dense())
     h = siso_transfer(A, B[:, 0], C[0], [D[0, 0]], input=model.inputs[0], output=model.outputs[0])

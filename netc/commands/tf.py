@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from netc.commands._common import (
+from ._common import (
     add_format_argument,
     add_netlist_argument,
     add_output_argument,

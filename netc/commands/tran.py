@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from netc.commands._common import (
+from ._common import (
     add_format_argument,
     add_netlist_argument,
     add_output_argument,
@@ -39,7 +39,7 @@ def add_arguments(parser) -> None:
 def read_time(option: str, text: str | None) -> float | None:
     """A time given on the command line (``1u``, ``2.5m``, ``1e-3``) [s]; UsageError when unreadable."""
     from netc.cli import UsageError
-    from netlist.values import read_number
+    from netc.netlist.values import read_number
 
     if text is None:
         return None
@@ -52,7 +52,7 @@ def read_time(option: str, text: str | None) -> float | None:
 def run(args, out) -> int:
     import netc
     from netc import api
-    from netc.commands.ac import table
+    from .ac import table
     from netc.text import number
 
     circuit = load_circuit(args)
@@ -75,7 +75,7 @@ def run(args, out) -> int:
         write_json(data, out)
         return 0
     if args.format == "csv":
-        from compiler.exporters.responses import responses_csv
+        from netc.compiler.exporters.responses import responses_csv
 
         out.write(responses_csv(time, responses, "time"))
         return 0

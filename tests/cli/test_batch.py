@@ -93,7 +93,7 @@ def analyses_of(document: dict) -> dict:
 
 
 def netc_batch(*arguments: str, env: dict | None = None, **options) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "netc.cli", "batch", *arguments], capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-m", "netc", "batch", *arguments], capture_output=True, text=True,
                           env={**os.environ, **(env or {})}, timeout=120, **options)  # fmt: skip
 
 
@@ -155,7 +155,7 @@ def test_a_killed_run_leaves_only_whole_results_and_resume_redoes_the_rest(tmp_p
         (root / f"lab{k % 5}").mkdir(parents=True, exist_ok=True)
         shutil.copyfile(SAMPLES / "course_series_rlc_ic_vc.cir", root / f"lab{k % 5}" / f"{k:03d}.cir")
     out = tmp_path / "out"
-    child = subprocess.Popen([sys.executable, "-m", "netc.cli", "batch", str(root), "--out", str(out), "--jobs", "2"],
+    child = subprocess.Popen([sys.executable, "-m", "netc", "batch", str(root), "--out", str(out), "--jobs", "2"],
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)  # fmt: skip
     try:
         deadline = time.monotonic() + 60

@@ -116,7 +116,7 @@ def test_dc_floating_nodes_are_reported(netlist, capsys):
 
 
 def run(args, stdin=None):
-    return subprocess.run([sys.executable, "-m", "netc.cli", *args], input=stdin, capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-m", "netc", *args], input=stdin, capture_output=True, text=True,
                           cwd=ROOT, timeout=60, env={**os.environ, "PYTHONPATH": ROOT})  # fmt: skip
 
 

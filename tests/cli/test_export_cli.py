@@ -13,9 +13,9 @@ import pytest
 import scipy.io
 
 import netc
-from compiler.exporters.latex import model_latex
-from compiler.exporters.matlab import model_matlab
-from compiler.exporters.modelica import model_modelica
+from netc.compiler.exporters.latex import model_latex
+from netc.compiler.exporters.matlab import model_matlab
+from netc.compiler.exporters.modelica import model_modelica
 from netc.cli import main
 from tests.cli.running import run
 
@@ -89,7 +89,7 @@ def test_text_format_to_a_file(tmp_path, capsys):
 
 
 def test_binary_format_goes_to_a_pipe(tmp_path):
-    command = [sys.executable, "-m", "netc.cli", "compile", str(SALLEN_KEY), "--format", "npz"]
+    command = [sys.executable, "-m", "netc", "compile", str(SALLEN_KEY), "--format", "npz"]
     result = subprocess.run(command, capture_output=True, check=True, cwd=ROOT)
     archive = np.load(io.BytesIO(result.stdout), allow_pickle=False)
     assert tuple(archive["states"]) == ("v_C1", "v_C2")
@@ -136,7 +136,7 @@ def test_every_sample_exports_in_every_format(tmp_path, capsys, path):
 
 @pytest.mark.parametrize("fmt", ["json", "latex", "modelica"])
 def test_a_model_too_large_for_dense_text_is_refused_with_the_sparse_formats_named(capsys, monkeypatch, fmt):
-    import compiler.exporters.numbers as numbers
+    import netc.compiler.exporters.numbers as numbers
 
     monkeypatch.setattr(numbers, "DENSE_TEXT_LIMIT", 9)  # (states + outputs) * (states + inputs) = 3 * 3 with v(out)
     status, out, err = run(capsys, "compile", SALLEN_KEY, "--format", fmt, "--output", "v(out)")

@@ -60,7 +60,7 @@ def test_readme_command_prints_what_the_readme_shows(command, expected, workdir)
     argv = shlex.split(command)
     assert argv[0] == "netc"
     run = subprocess.run(
-        [sys.executable, "-m", "netc.cli", *argv[1:]],
+        [sys.executable, "-m", "netc", *argv[1:]],
         cwd=workdir,
         capture_output=True,
         text=True,

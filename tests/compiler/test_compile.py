@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import netc
-from netlist.diagnostics import CircuitError
+from netc.netlist.diagnostics import CircuitError
 
 SERIES_RLC = """series RLC
 V1 1 0 DC 1
@@ -115,7 +115,7 @@ def test_zero_resistance_is_an_error_at_the_card():
 
 
 def test_sparse_and_dense_reductions_agree_on_a_ladder():
-    from compiler import compile_model
+    from netc.compiler import compile_model
 
     lines = ["ladder", "V1 n0 0 AC 1"]
     for k in range(1, 41):

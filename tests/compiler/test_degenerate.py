@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 import netc
-from compiler.compile import reduce_circuit
+from netc.compiler.compile import reduce_circuit
 from tests.compiler.test_properties import (
     assert_responses_close,
     column_scales,

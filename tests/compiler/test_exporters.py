@@ -23,12 +23,12 @@ import scipy.io
 import scipy.sparse as sp
 
 import netc
-from compiler.exporters import DESCRIPTOR_EXPORTERS, EXPORTERS, export, export_descriptor
-from compiler.exporters.latex import model_latex, name_latex, transfer_latex
-from compiler.exporters.mat import model_mat
-from compiler.exporters.matlab import descriptor_matlab, model_matlab
-from compiler.exporters.modelica import model_modelica
-from compiler.exporters.names import (
+from netc.compiler.exporters import DESCRIPTOR_EXPORTERS, EXPORTERS, export, export_descriptor
+from netc.compiler.exporters.latex import model_latex, name_latex, transfer_latex
+from netc.compiler.exporters.mat import model_mat
+from netc.compiler.exporters.matlab import descriptor_matlab, model_matlab
+from netc.compiler.exporters.modelica import model_modelica
+from netc.compiler.exporters.names import (
     control_name,
     from_control_name,
     matlab_string,
@@ -36,9 +36,9 @@ from compiler.exporters.names import (
     modelica_identifiers,
     spice_element_name,
 )
-from compiler.exporters.npz import model_npz
-from compiler.exporters.responses import responses_csv
-from compiler.exporters.spice import circuit_spice
+from netc.compiler.exporters.npz import model_npz
+from netc.compiler.exporters.responses import responses_csv
+from netc.compiler.exporters.spice import circuit_spice
 from tests.support import ngspice
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
@@ -130,7 +130,7 @@ def test_registry_lists_the_model_formats_and_the_descriptor_ones():
 
 @pytest.mark.parametrize("module", ["npz", "mat", "matlab", "modelica", "latex", "spice", "responses"])
 def test_docstring_examples_hold(module):
-    result = doctest.testmod(importlib.import_module(f"compiler.exporters.{module}"), optionflags=doctest.ELLIPSIS)
+    result = doctest.testmod(importlib.import_module(f"netc.compiler.exporters.{module}"), optionflags=doctest.ELLIPSIS)
     assert result.attempted and result.failed == 0
 
 

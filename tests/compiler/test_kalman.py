@@ -8,9 +8,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import netc
-from compiler.kalman import controllability, kalman, minimal_model, observability
-from compiler.model import StateSpace
-from compiler.realization import controllable_form, dual, observable_form
+from netc.compiler.lti.kalman import controllability, kalman, minimal_model, observability
+from netc.compiler.lti.model import StateSpace
+from netc.compiler.lti.realization import controllable_form, dual, observable_form
 from netc import realize_api
 from tests.support.circuits import generate
 

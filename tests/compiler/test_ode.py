@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import netc
-from compiler.ode import differential_equation
+from netc.compiler.lti.ode import differential_equation
 from netc import realize_api
 from tests.compiler.test_kalman import kalman_form
 

@@ -40,8 +40,8 @@ from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
 import netc
-from compiler import compile_model
-from compiler.compile import reduce_circuit
+from netc.compiler import compile_model
+from netc.compiler.compile import reduce_circuit
 from tests.support import dense_mna
 from tests.support._builder import UnionFind
 from tests.support.circuits import DEGENERATE, circuits

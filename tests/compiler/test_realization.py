@@ -8,9 +8,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import netc
-from compiler import realization
-from compiler.model import StateSpace
-from compiler.realization import (
+from netc.compiler.lti import realization
+from netc.compiler.lti.model import StateSpace
+from netc.compiler.lti.realization import (
     FORMS,
     NotSimilarError,
     controllable_form,

@@ -22,7 +22,7 @@ import pytest
 import scipy.sparse as sp
 
 import netc
-from compiler import compile_model
+from netc.compiler import compile_model
 from tests.compiler.test_properties import dense, model_response
 
 R, C, L, RL = 1e3, 1e-6, 1e-3, 1e3

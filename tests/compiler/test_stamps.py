@@ -2,18 +2,18 @@
 
 Each circuit below puts one element of interest between nodes 1 and 2 (and
 3, 4 for control ports); the expected matrices are written out by hand in
-the unknown order of ``compiler.unknowns`` (node voltages, then branch
+the unknown order of ``netc.compiler.mna.unknowns`` (node voltages, then branch
 currents in netlist order).
 """
 
 import numpy as np
 import pytest
 
-from compiler.stamps import STAMPS, stamp_all
-from compiler.mna import assemble
-from compiler.unknowns import Unknowns
-from netlist import elements as el
-from netlist.circuit import Circuit
+from netc.compiler.mna.stamps import STAMPS, stamp_all
+from netc.compiler.mna.assemble import assemble
+from netc.compiler.mna.unknowns import Unknowns
+from netc.netlist import elements as el
+from netc.netlist.circuit import Circuit
 
 
 def matrices(elements, nodes):

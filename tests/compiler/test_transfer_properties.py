@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import netc
-from compiler import admittance, transfer_impedance
+from netc.compiler import admittance, transfer_impedance
 from tests.compiler.test_properties import (
     assert_responses_close,
     dense,

@@ -16,7 +16,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import netc
-from netlist.diagnostics import CircuitError, Diagnostic, NetcError, NetlistError
+from netc.netlist.diagnostics import CircuitError, Diagnostic, NetcError, NetlistError
 
 __all__ = ["Hang", "Outcome", "deadline", "run_pipeline", "check_diagnostics", "check_cli", "source_lines"]
 

@@ -36,6 +36,6 @@ def test_mutated_netlists_through_the_installed_command_print_no_traceback(tmp_p
     for k, (name, plan, text) in enumerate(mutated_samples(SUBPROCESSES, seed=SEED + 1)):
         path = tmp_path / f"p{k}_{name}"
         path.write_text(text, encoding="utf-8")
-        run = subprocess.run([sys.executable, "-m", "netc.cli", "compile", str(path)], capture_output=True, text=True,
+        run = subprocess.run([sys.executable, "-m", "netc", "compile", str(path)], capture_output=True, text=True,
                              timeout=60, stdin=subprocess.DEVNULL)  # fmt: skip
         check_cli(run.returncode, run.stdout, run.stderr)

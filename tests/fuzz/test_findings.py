@@ -30,7 +30,7 @@ def netc_command(tmp_path, text: str, *args: str, timeout: float = 180.0) -> str
     """Run ``netc ARGS FILE`` on ``text`` in a child process with bounded memory; check it ended as DESIGN.md says."""
     path = tmp_path / "finding.cir"
     path.write_text(text)
-    run = subprocess.run([sys.executable, "-m", "netc.cli", args[0], str(path), *args[1:]], capture_output=True,
+    run = subprocess.run([sys.executable, "-m", "netc", args[0], str(path), *args[1:]], capture_output=True,
                          text=True, timeout=timeout, stdin=subprocess.DEVNULL, preexec_fn=_limit_memory)  # fmt: skip
     return check_cli(run.returncode, run.stdout, run.stderr)
 
@@ -61,9 +61,9 @@ def test_ac_sweep_of_1e17_points_per_decade_is_refused(tmp_path):
 
 
 def test_the_dense_path_refuses_a_big_circuit_the_sparse_path_cannot_reduce(monkeypatch):
-    import compiler.compile
+    from netc.compiler import compile as compile_module
 
-    monkeypatch.setattr(compiler.compile, "reduce_dense", lambda *a, **k: pytest.fail("the dense reduction was tried"))
+    monkeypatch.setattr(compile_module, "reduce_dense", lambda *a, **k: pytest.fail("the dense reduction was tried"))
     # 2500 sections, each a capacitor across the series resistor: capacitor loops through ground everywhere
     cards = "".join(f"R{k} {k} {k + 1} 1k\nC{k} {k + 1} 0 1n\nCa{k} {k} {k + 1} 1n\n" for k in range(1, 2500))
     circuit = netc.parse("capacitor loops\nV1 1 0 AC 1\n" + cards)

@@ -5,10 +5,10 @@ import math
 import pytest
 
 import netc
-from netlist.elements import (
+from netc.netlist.elements import (
     CCCS, CCVS, VCCS, VCVS, Capacitor, CurrentSource, Inductor, MutualInductance, OpAmp, Resistor,
 )  # fmt: skip
-from netlist.waveforms import Exponential, PiecewiseLinear, Pulse, Sine
+from netc.netlist.waveforms import Exponential, PiecewiseLinear, Pulse, Sine
 
 from .ngspice_probe import device_values, needs_ngspice
 

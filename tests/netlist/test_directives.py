@@ -3,10 +3,10 @@
 import pytest
 
 import netc
-from netlist.circuit import AcSweep, DcSweep, InitialCondition, OperatingPoint, Transient
-from netlist.diagnostics import LimitError
-from netlist.limits import Limits
-from netlist.signals import Signal
+from netc.netlist.circuit import AcSweep, DcSweep, InitialCondition, OperatingPoint, Transient
+from netc.netlist.diagnostics import LimitError
+from netc.netlist.limits import Limits
+from netc.netlist.signals import Signal
 
 from .ngspice_probe import device_values, needs_ngspice
 

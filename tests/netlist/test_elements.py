@@ -4,9 +4,9 @@ import dataclasses
 
 import pytest
 
-from netlist.diagnostics import Span
-from netlist.elements import CCCS, VCVS, Capacitor, CurrentSource, Inductor, MutualInductance, Resistor, VoltageSource
-from netlist.elements import two_terminal_builder
+from netc.netlist.diagnostics import Span
+from netc.netlist.elements import CCCS, VCVS, Capacitor, CurrentSource, Inductor, MutualInductance, Resistor, VoltageSource
+from netc.netlist.elements import two_terminal_builder
 
 
 @pytest.mark.parametrize("cls", [Resistor, Capacitor, Inductor, VoltageSource, CurrentSource])

@@ -17,7 +17,7 @@ import pytest
 
 import netc
 from netc.cli import main
-from netlist.diagnostics import LimitError, NetlistError
+from netc.netlist.diagnostics import LimitError, NetlistError
 
 TAIL = "V1 1 0 1\nR1 1 0 1k\n"
 

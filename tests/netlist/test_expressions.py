@@ -5,9 +5,9 @@ import math
 import pytest
 
 import netc
-from netlist.diagnostics import LimitError, NetlistError, Span
-from netlist.expressions import evaluate, parse_expression
-from netlist.limits import Limits
+from netc.netlist.diagnostics import LimitError, NetlistError, Span
+from netc.netlist.expressions import evaluate, parse_expression
+from netc.netlist.limits import Limits
 
 from .ngspice_probe import device_values, needs_ngspice
 

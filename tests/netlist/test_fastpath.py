@@ -8,10 +8,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from netlist.diagnostics import Span
-from netlist.fastpath import fast_element, fast_elements
-from netlist.preprocess import Card
-from netlist.syntax import parse_card
+from netc.netlist.diagnostics import Span
+from netc.netlist.fastpath import fast_element, fast_elements
+from netc.netlist.preprocess import Card
+from netc.netlist.syntax import parse_card
 
 KEYWORDS = ["dc", "AC", "opamp", "OPAMP", "sin", "pulse", "params:", "uic", "pwl", "exp", "am", "sffm", "poly", "and", "Table"]
 node = st.one_of(

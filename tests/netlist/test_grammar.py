@@ -4,7 +4,7 @@ import pytest
 from lark import Lark
 
 import netc
-from netlist import syntax
+from netc.netlist import syntax
 
 GOOD = "V1 1 0 1\nR1 1 0 1k\n"
 
@@ -20,7 +20,7 @@ def test_grammar_is_built_once():
 
 def test_expression_grammar_builds_with_lark_strict_mode():
     pytest.importorskip("interegular")
-    from netlist import expressions
+    from netc.netlist import expressions
 
     Lark.open("expressions.lark", rel_to=expressions.__file__, parser="lalr", strict=True)
 
@@ -135,11 +135,11 @@ def test_directives_netc_does_not_run_are_warned_and_ignored(card):
 
 
 def test_a_flood_of_bad_cards_stops_after_a_hundred_errors(monkeypatch):
-    import netlist.frontend
+    from netc.netlist import frontend
 
     parsed = []
-    real = netlist.frontend.parse_card
-    monkeypatch.setattr(netlist.frontend, "parse_card", lambda *a, **k: parsed.append(1) or real(*a, **k))
+    real = frontend.parse_card
+    monkeypatch.setattr(frontend, "parse_card", lambda *a, **k: parsed.append(1) or real(*a, **k))
     with pytest.raises(netc.NetlistError) as caught:
         netc.parse("t\n" + "R1 1 {\n" * 20000)
     assert len(caught.value.errors) == 101 and "stopping" in caught.value.errors[-1].message

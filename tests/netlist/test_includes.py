@@ -6,8 +6,8 @@ import threading
 import pytest
 
 import netc
-from netlist.diagnostics import LimitError
-from netlist.limits import Limits
+from netc.netlist.diagnostics import LimitError
+from netc.netlist.limits import Limits
 
 MAIN_TAIL = "V1 1 0 1\nR1 1 0 1k\n"
 

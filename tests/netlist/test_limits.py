@@ -11,10 +11,9 @@ import dataclasses
 import pytest
 
 import netc
-import netlist.frontend
-import netlist.includes
-from netlist.diagnostics import LimitError, NetlistError
-from netlist.limits import Limits
+from netc.netlist import frontend, includes
+from netc.netlist.diagnostics import LimitError, NetlistError
+from netc.netlist.limits import Limits
 
 TAIL = "V1 1 0 1\nR1 1 0 1k\n"
 
@@ -51,7 +50,7 @@ def test_defaults_let_the_course_samples_and_a_long_flat_netlist_through():
 
 
 def test_text_larger_than_the_file_limit_is_refused_before_it_is_split(monkeypatch):
-    monkeypatch.setattr(netlist.frontend, "split_cards", never)
+    monkeypatch.setattr(frontend, "split_cards", never)
     line, column, message, hint = limit_error("t\n" + TAIL * 100, max_file_bytes=1000)
     assert (line, column) == (1, 1) and "larger than 1000 bytes" in message and "max_file_bytes" in hint
 
@@ -96,8 +95,8 @@ def include_tree(folder, fanout: int, levels: int):
 def test_include_bomb_stops_at_the_include_limit_without_reading_on(tmp_path, monkeypatch):
     top = include_tree(tmp_path, fanout=10, levels=8)  # 10**8 inclusions if nothing stopped it
     reads = []
-    real = netlist.includes.read_text
-    monkeypatch.setattr(netlist.includes, "read_text", lambda *a, **k: reads.append(a[0]) or real(*a, **k))
+    real = includes.read_text
+    monkeypatch.setattr(includes, "read_text", lambda *a, **k: reads.append(a[0]) or real(*a, **k))
     main = tmp_path / "main.cir"
     main.write_text(f"t\n{TAIL}.include {top.name}\n")
     with pytest.raises(LimitError) as caught:
@@ -158,9 +157,9 @@ def test_long_expression_is_a_limit_error_at_its_first_character():
 
 
 def test_deep_expression_is_a_limit_error_before_it_is_parsed(monkeypatch):
-    import netlist.expressions
+    from netc.netlist import expressions
 
-    monkeypatch.setattr(netlist.expressions, "_parser", never)  # parentheses are counted first
+    monkeypatch.setattr(expressions, "_parser", never)  # parentheses are counted first
     line, column, message, _ = limit_error("t\n" + TAIL + "R2 1 0 {" + "(" * 50 + "1" + ")" * 50 + "}\n",
                                            max_expression_depth=40)  # fmt: skip
     assert (line, column) == (4, 9) and "nests deeper than 40 levels" in message
@@ -208,7 +207,7 @@ def bomb(levels: int, leaf: str, *, fanout: int = 10, params: str = "") -> str:
 
 
 def test_element_bomb_is_refused_before_expanding(monkeypatch):
-    monkeypatch.setattr(netlist.frontend, "flatten", never)
+    monkeypatch.setattr(frontend, "flatten", never)
     line, column, message, hint = limit_error(bomb(12, "R1 a 0 1\nR2 a 0 1\n"), max_elements=10**6, max_instances=10**9)
     # an s6 instance holds 2 * 10**6 elements and each of its X cards adds 200000: X5 passes 10**6;
     # s6 starts at line 2 + 4 + 5 * 12 = 66, its X5 is line 72
@@ -217,7 +216,7 @@ def test_element_bomb_is_refused_before_expanding(monkeypatch):
 
 
 def test_instance_bomb_of_empty_subcircuits_is_refused_before_expanding(monkeypatch):
-    monkeypatch.setattr(netlist.frontend, "flatten", never)
+    monkeypatch.setattr(frontend, "flatten", never)
     line, column, message, hint = limit_error(bomb(12, ""), max_instances=1000)
     # each X card of s3 adds 1 + 110 instances: X9 passes 1000; s3 starts at line 4 + 2 * 12 = 28, its X9 is line 38
     assert message == "X9: the circuit would expand to more than 1000 subcircuit instances; this instance alone adds 111"
@@ -225,7 +224,7 @@ def test_instance_bomb_of_empty_subcircuits_is_refused_before_expanding(monkeypa
 
 
 def test_parameter_bomb_is_refused_before_expanding(monkeypatch):
-    monkeypatch.setattr(netlist.frontend, "flatten", never)
+    monkeypatch.setattr(frontend, "flatten", never)
     params = " params: " + " ".join(f"q{k}=1" for k in range(100))
     line, _, message, hint = limit_error(bomb(4, "R1 a 0 {q1}\n", params=params), max_param_evaluations=100_000)
     # an s3 instance evaluates 1000 s0 instances * 100 parameters; the X1 of s4 (line 5 + 3 * 12 + 2) passes 100000

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 import netc
-from netlist.diagnostics import NetlistError
+from netc.netlist.diagnostics import NetlistError
 from tests.fuzz.corpus import mutated_samples
 from tests.fuzz.oracle import run_pipeline
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import netc
-from netlist.diagnostics import NetlistError
+from netc.netlist.diagnostics import NetlistError
 from tests.support import ngspice
 
 TAIL = "V1 1 0 DC 1 AC 1\n"

@@ -3,9 +3,9 @@
 import pytest
 
 import netc
-from netlist.diagnostics import LimitError
-from netlist.limits import Limits
-from netlist.preprocess import split_cards
+from netc.netlist.diagnostics import LimitError
+from netc.netlist.limits import Limits
+from netc.netlist.preprocess import split_cards
 
 RC = "V1 1 0 1\nR1 1 2 1k\nC1 2 0 1u\n"
 

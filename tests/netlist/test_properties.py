@@ -5,7 +5,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import netc
-from netlist.diagnostics import NetlistError
+from netc.netlist.diagnostics import NetlistError
 
 SCALES = {"": 0, "t": 12, "g": 9, "meg": 6, "k": 3, "m": -3, "u": -6, "n": -9, "p": -12, "f": -15}
 mantissa = st.builds(lambda whole, frac: f"{whole}.{frac}" if frac else str(whole),

@@ -4,8 +4,8 @@
 import pytest
 
 import netc
-from netlist.diagnostics import LimitError
-from netlist.limits import Limits
+from netc.netlist.diagnostics import LimitError
+from netc.netlist.limits import Limits
 
 from .ngspice_probe import device_values, needs_ngspice
 
@@ -158,12 +158,12 @@ def test_subcircuit_instantiating_itself_is_an_error():
 
 
 def test_exponential_expansion_is_refused_before_expanding(monkeypatch):
-    import netlist.frontend
+    from netc.netlist import frontend
 
     def never(*args, **kwargs):
         raise AssertionError("the hierarchy was expanded")
 
-    monkeypatch.setattr(netlist.frontend, "flatten", never)  # the count must stop it before flattening
+    monkeypatch.setattr(frontend, "flatten", never)  # the count must stop it before flattening
     levels = ["t", ".subckt l0 a\nR1 a 0 1\n.ends"]
     for level in range(1, 11):
         calls = "\n".join(f"X{k} a l{level - 1}" for k in range(10))

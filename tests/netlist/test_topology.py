@@ -3,7 +3,7 @@
 import pytest
 
 import netc
-from netlist.topology import build_graph, dc_floating_nodes
+from netc.netlist.topology import build_graph, dc_floating_nodes
 
 
 def errors(body):

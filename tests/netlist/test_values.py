@@ -5,7 +5,7 @@ import math
 import pytest
 
 import netc
-from netlist.values import read_expression_number, read_number
+from netc.netlist.values import read_expression_number, read_number
 
 from .ngspice_probe import device_values, needs_ngspice
 

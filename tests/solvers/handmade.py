@@ -12,9 +12,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from compiler.descriptor import Descriptor
-from compiler.model import StateSpace
-from netlist.elements import CurrentSource, VoltageSource
+from netc.compiler.mna.descriptor import Descriptor
+from netc.compiler.lti.model import StateSpace
+from netc.netlist.elements import CurrentSource, VoltageSource
 
 __all__ = ["Network", "rlc_ladder", "state_space"]
 

@@ -5,8 +5,8 @@ import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from netlist.diagnostics import CircuitError
-from solvers import ac, sweep_frequencies
+from netc.netlist.diagnostics import CircuitError
+from netc.solvers import ac, sweep_frequencies
 from tests.solvers.handmade import Network, rlc_ladder
 
 
@@ -73,10 +73,10 @@ def test_a_node_fed_only_by_a_current_source_is_named():
 
 
 def test_the_segmented_chain_gives_the_single_sweep_answer():
-    from solvers.chain import last_unknown
-    from solvers.condense import condense
-    from solvers.frontal import eliminate
-    from solvers.ordering import permuted, toward
+    from netc.solvers.chain import last_unknown
+    from netc.solvers.condense import condense
+    from netc.solvers.frontal import eliminate
+    from netc.solvers.ordering import permuted, toward
 
     desc = rlc_ladder(700).descriptor(["v(n700)"])
     reduced = condense(desc)
@@ -92,7 +92,7 @@ def test_the_segmented_chain_gives_the_single_sweep_answer():
 
 
 def _tridiagonal(n: int, rng) -> "Banded":
-    from solvers.ordering import Banded
+    from netc.solvers.ordering import Banded
 
     E, A = rng.uniform(0.5, 2.0, (3, n)), rng.uniform(-2.0, 2.0, (3, n))
     E[0, 0] = E[2, -1] = A[0, 0] = A[2, -1] = 0.0  # no entries outside the matrix
@@ -109,7 +109,7 @@ def _dense_solve(band, rhs, s):
 
 @pytest.mark.parametrize("n", [2, 3, 65, 700])
 def test_the_chain_with_every_row_different_and_e_off_diagonal_agrees_with_a_dense_solve(n):
-    from solvers.frontal import eliminate
+    from netc.solvers.frontal import eliminate
 
     rng = np.random.default_rng(n)
     band = _tridiagonal(n, rng)
@@ -121,8 +121,8 @@ def test_the_chain_with_every_row_different_and_e_off_diagonal_agrees_with_a_den
 
 
 def test_the_chain_flags_a_frequency_whose_pivot_vanishes():
-    from solvers.frontal import eliminate
-    from solvers.ordering import Banded
+    from netc.solvers.frontal import eliminate
+    from netc.solvers.ordering import Banded
 
     # rows 0 and 1 of [[s, 1], [1, 2s], ...]: pivot 2s - 1/s is 0 at s = 1/sqrt(2)
     n = 40
@@ -136,8 +136,8 @@ def test_the_chain_flags_a_frequency_whose_pivot_vanishes():
 
 
 def test_the_segmented_chain_flags_a_pivot_that_vanishes_inside_a_segment():
-    from solvers.chain import last_unknown
-    from solvers.ordering import Banded
+    from netc.solvers.chain import last_unknown
+    from netc.solvers.ordering import Banded
 
     # 400 rows in 4 segments of 99 interior rows; rows 37, 38 alone read [[s, 1], [1, 2s]]: pivot 2s - 1/s = 0 at s = 1/sqrt(2)
     n, r = 400, 37

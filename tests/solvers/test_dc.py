@@ -2,9 +2,9 @@
 
 import pytest
 
-from netlist.diagnostics import CircuitError
-from netlist.waveforms import Pulse, Sine
-from solvers import operating_point
+from netc.netlist.diagnostics import CircuitError
+from netc.netlist.waveforms import Pulse, Sine
+from netc.solvers import operating_point
 from tests.solvers.handmade import Network
 
 

@@ -7,12 +7,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from compiler.model import StateSpace
-from netlist.diagnostics import CircuitError
-from solvers.difference import difference_equation
-from solvers.discrete_tf import discretize_tf, transfer_function
-from solvers.discretize import discretize
-from solvers.responses import step_response
+from netc.compiler.lti.model import StateSpace
+from netc.netlist.diagnostics import CircuitError
+from netc.compiler.lti.difference import difference_equation
+from netc.compiler.lti.discrete_tf import discretize_tf, transfer_function
+from netc.compiler.lti.discretize import discretize
+from netc.solvers.responses import step_response
 
 LEAD = ([10.0, 5.0], [1.0, 0.1])  # G(s) = 10 (s + 0.5) / (s + 0.1), seed 002 example 2.2
 

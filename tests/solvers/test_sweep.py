@@ -5,8 +5,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from netlist.diagnostics import CircuitError
-from solvers import sweep_frequencies
+from netc.netlist.diagnostics import CircuitError
+from netc.solvers import sweep_frequencies
 
 
 def test_dec_10_from_1_to_1k_has_31_points_with_both_ends():
@@ -72,7 +72,7 @@ def test_sweeps_too_long_or_too_fine_to_step_are_refused(args, words):
 
 
 def test_a_sweep_of_max_points_is_made():
-    from solvers.sweep import MAX_POINTS
+    from netc.solvers.sweep import MAX_POINTS
 
     freqs = sweep_frequencies("lin", MAX_POINTS, 1, MAX_POINTS)
     assert freqs.size == MAX_POINTS and freqs[-1] == MAX_POINTS

@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 import netc
-from netlist.diagnostics import CircuitError
-from netlist.elements import VoltageSource
-from netlist.waveforms import PiecewiseLinear, Pulse, Sine
-from solvers.timegrid import output_grid
-from solvers.transient import transient
+from netc.netlist.diagnostics import CircuitError
+from netc.netlist.elements import VoltageSource
+from netc.netlist.waveforms import PiecewiseLinear, Pulse, Sine
+from netc.solvers.timegrid import output_grid
+from netc.solvers.transient import transient
 from tests.solvers.handmade import Network, rlc_ladder, state_space
 
 
@@ -120,7 +120,7 @@ def test_radau_on_a_ten_section_ladder_is_within_2e_3_of_full_scale_of_the_exact
 
 def netc_free_state_space(desc):
     """The ladder's exact state-space model: condense the descriptor, then E^-1 (dense; E is diagonal)."""
-    from solvers.condense import condense
+    from netc.solvers.condense import condense
 
     r = condense(desc)
     inverse = np.linalg.inv(r.E.toarray())
@@ -145,7 +145,7 @@ def test_floating_nodes_stop_the_initial_operating_point_with_their_names():
 
 def assert_stepped_agrees_with_the_exact_hold(circuit, outputs):
     """The descriptor stepped by Radau IIA against the compiled model's exact hold, to 2e-3 of full scale."""
-    from compiler import build_descriptor
+    from netc.compiler import build_descriptor
 
     t, exact = transient(netc.compile(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
     t, stepped = transient(build_descriptor(circuit, outputs=outputs), tstep=2e-7, tstop=4e-5)
@@ -163,7 +163,7 @@ def _cascade(stages: int) -> tuple[np.ndarray, np.ndarray]:
 @pytest.mark.parametrize("order", [1, 3])
 def test_hold_matrices_built_from_powers_of_the_shortest_length_equal_their_own_exponentials(order):
     # E(k h) = E(h)^k: lengths 8, 9 and 10 times the first come from products, not from expm
-    from solvers.hold import HoldMatrices
+    from netc.solvers.hold import HoldMatrices
 
     A, B = _cascade(40)
     hold = HoldMatrices(A, B)
@@ -176,7 +176,7 @@ def test_hold_matrices_built_from_powers_of_the_shortest_length_equal_their_own_
 
 
 def test_hold_powers_cost_the_products_counted_and_no_more():
-    from solvers.hold import HoldMatrices, _products
+    from netc.solvers.hold import HoldMatrices, _products
 
     class Counted(np.ndarray):
         products = 0
@@ -201,7 +201,7 @@ def test_hold_powers_cost_the_products_counted_and_no_more():
 def test_hold_gammas_of_tiny_lengths_keep_their_small_but_real_terms(h):
     # x' = -x + u: Gamma_k = h sum_j (-h)^j / (j + k + 1)!, about h / (k + 1)!; flushing must look at
     # Gamma_k, not at G_k = Gamma_k h^k (4e-54 for Gamma_3 at h = 1e-13)
-    from solvers.hold import HoldMatrices
+    from netc.solvers.hold import HoldMatrices
 
     _, gammas = HoldMatrices(np.array([[-1.0]]), np.array([[1.0]]))(h, 3)
     expected = [h * sum((-h) ** j / math.factorial(j + k + 1) for j in range(8)) for k in range(4)]
@@ -210,8 +210,8 @@ def test_hold_gammas_of_tiny_lengths_keep_their_small_but_real_terms(h):
 
 def test_the_exact_hold_is_linear_in_its_input_however_small():
     # states are flushed relative to their own size: an input of 1e-52 A gives 1e-52 times the response to 1 A
-    from solvers.hold import HoldMatrices, propagate
-    from solvers.waveforms import SourceSignals
+    from netc.solvers.hold import HoldMatrices, propagate
+    from netc.solvers.waveforms import SourceSignals
 
     A, B = _cascade(3)
     times = np.linspace(0, 1e-2, 11)
@@ -224,8 +224,8 @@ def test_the_exact_hold_is_linear_in_its_input_however_small():
 
 
 def test_an_interval_of_no_length_leaves_the_state_as_it_is():
-    from solvers.hold import HoldMatrices, propagate
-    from solvers.waveforms import SourceSignals
+    from netc.solvers.hold import HoldMatrices, propagate
+    from netc.solvers.waveforms import SourceSignals
 
     A, B = _cascade(2)
     signals = SourceSignals.from_sources([VoltageSource("V1", "1", "0", dc=1.0)], tstep=1e-4, tstop=2e-4)
@@ -235,8 +235,8 @@ def test_an_interval_of_no_length_leaves_the_state_as_it_is():
 
 def test_the_exact_hold_of_a_long_cascade_never_meets_a_subnormal_float():
     # the first stage couples to the last through ~(t / tau)^200 / 200!: such entries and states are flushed
-    from solvers.hold import HoldMatrices, propagate
-    from solvers.waveforms import SourceSignals
+    from netc.solvers.hold import HoldMatrices, propagate
+    from netc.solvers.waveforms import SourceSignals
 
     A, B = _cascade(200)
     hold = HoldMatrices(A, B)
@@ -283,7 +283,7 @@ def test_radau_capacitor_currents_read_through_x_prime_agree_with_the_exact_hold
 def test_the_radau_tableau_and_its_transformation_meet_their_conditions():
     # Radau IIA: b = the last row of A (stiffly accurate) has order 5, the nodes are the Radau points,
     # and a^-1 = T diag(lambda) T^-1 with the conjugate pair; bhat with gamma_0 has order 3 (Hairer-Wanner IV.8)
-    from solvers.implicit import _A, _EMBEDDED, _GAMMA0, _LAMBDA, _NODES, _T, _T_INVERSE
+    from netc.solvers.implicit import _A, _EMBEDDED, _GAMMA0, _LAMBDA, _NODES, _T, _T_INVERSE
 
     b, c = _A[-1], _NODES
     for q in range(5):  # the quadrature b is exact to degree 4 ...
@@ -305,8 +305,8 @@ def test_the_radau_tableau_and_its_transformation_meet_their_conditions():
 def test_complex_step_coefficients_factor_complex_matrices_on_every_backend():
     import scipy.sparse as sp
 
-    from solvers.factor import Factorizations
-    from solvers.ordering import permuted
+    from netc.solvers.factor import Factorizations
+    from netc.solvers.ordering import permuted
 
     rng = np.random.default_rng(4)
     n, c = 100, 0.03 + 0.04j
@@ -324,8 +324,8 @@ def test_complex_step_coefficients_factor_complex_matrices_on_every_backend():
 def test_the_factorization_backends_agree():
     import scipy.sparse as sp
 
-    from solvers.factor import Factorizations
-    from solvers.ordering import permuted
+    from netc.solvers.factor import Factorizations
+    from netc.solvers.ordering import permuted
 
     rng = np.random.default_rng(3)
     n = 200
@@ -345,8 +345,8 @@ def test_the_factorization_backends_solve_the_tiniest_pencils(n, half):
     # LAPACK's ?gttrf wrapper refuses n = 2; every size and band still has to solve
     import scipy.sparse as sp
 
-    from solvers.factor import Factorizations
-    from solvers.ordering import permuted
+    from netc.solvers.factor import Factorizations
+    from netc.solvers.ordering import permuted
 
     offsets = list(range(-half, half + 1))
     A = sp.diags_array([np.full(n - abs(k), 1.0 + k) for k in offsets], offsets=offsets) - 10 * sp.eye_array(n)
@@ -363,8 +363,8 @@ def test_leading_blocks_of_banded_pencils_factor_alone(half):
     # a step on a prefix of m unknowns solves the leading block M[:m, :m]; a small diagonal makes LAPACK interchange rows
     import scipy.sparse as sp
 
-    from solvers.factor import Factorizations
-    from solvers.ordering import permuted
+    from netc.solvers.factor import Factorizations
+    from netc.solvers.ordering import permuted
 
     rng = np.random.default_rng(5)
     n, m, c = 60, 23, 0.1
@@ -412,8 +412,8 @@ def _coupled_lines_descriptor():
 @pytest.mark.parametrize("make", [_ladder_descriptor, _coupled_lines_descriptor], ids=["ladder", "coupled-lines"])
 def test_stepping_a_growing_prefix_agrees_with_stepping_every_unknown(monkeypatch, make):
     # ahead of the wave the unknowns are zero, and the stepper leaves them out until the wave comes near
-    from solvers import implicit
-    from solvers.condense import condense
+    from netc.solvers import implicit
+    from netc.solvers.condense import condense
 
     desc, prefixes = make(), []
     step = implicit._Rules.step
@@ -431,7 +431,7 @@ def test_outward_orders_a_chain_from_its_inputs_and_keeps_it_tridiagonal():
     # a path 0 - 1 - ... - 9 read at 2 and 9, driven at 0: toward() starts in the middle, outward() at the input
     import scipy.sparse as sp
 
-    from solvers.ordering import outward, permuted, toward
+    from netc.solvers.ordering import outward, permuted, toward
 
     A = sp.diags_array([np.ones(9), -2 * np.ones(10), np.ones(9)], offsets=[-1, 0, 1])
     order = toward(np.array([2, 9]), A)
@@ -442,7 +442,7 @@ def test_outward_orders_a_chain_from_its_inputs_and_keeps_it_tridiagonal():
 
 def test_no_stepped_state_holds_a_subnormal_float(monkeypatch):
     # ahead of a wave the exact solution decays below 1e-308, where arithmetic is 100x slower: such tails are flushed
-    from solvers import implicit
+    from netc.solvers import implicit
 
     subnormal = []
     step = implicit._Rules.step
@@ -472,7 +472,7 @@ def test_an_ic_line_without_uic_holds_its_node_during_the_operating_point_like_n
 
 
 def test_stops_put_corners_near_grid_points_on_them():
-    from solvers.timegrid import stops
+    from netc.solvers.timegrid import stops
 
     grid = np.array([0.0, 1.0, 2.0])
     times, reported = stops(grid, np.array([0.5, 1.0 + 1e-12, 1.5, 3.0]))

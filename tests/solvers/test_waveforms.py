@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from netlist.diagnostics import CircuitError
-from netlist.elements import CurrentSource, VoltageSource
-from netlist.waveforms import Exponential, PiecewiseLinear, Pulse, Sine
-from solvers.waveforms import PulseWave, SourceSignals, resolve
+from netc.netlist.diagnostics import CircuitError
+from netc.netlist.elements import CurrentSource, VoltageSource
+from netc.netlist.waveforms import Exponential, PiecewiseLinear, Pulse, Sine
+from netc.solvers.waveforms import PulseWave, SourceSignals, resolve
 
 
 def wave(waveform, dc=0.0, *, tstep=1e-4, tstop=1e-3):

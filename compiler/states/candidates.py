@@ -14,11 +14,11 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
-from netlist import elements as el
-from netlist.circuit import GROUND
+from netc.netlist import elements as el
+from netc.netlist.circuit import GROUND
 
-from .triplets import csr
-from .unknowns import Unknowns
+from netc.compiler.mna.triplets import csr
+from netc.compiler.mna.unknowns import Unknowns
 
 __all__ = ["Candidates", "find_candidates", "state_name"]
 

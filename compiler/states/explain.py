@@ -17,11 +17,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 import scipy.sparse as sp
 
-from netlist import elements as el
-from netlist.circuit import Circuit
+from netc.netlist import elements as el
+from netc.netlist.circuit import Circuit
 
 from .candidates import Candidates, state_name
-from .model import Elimination
+from netc.compiler.lti.model import Elimination
 from .normal_tree import current_branches, voltage_branches
 
 if TYPE_CHECKING:

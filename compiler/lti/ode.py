@@ -39,15 +39,15 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 
-from netlist.circuit import Circuit
-from netlist.diagnostics import CircuitError
+from netc.netlist.circuit import Circuit
+from netc.netlist.diagnostics import CircuitError
 
-from .compile import reduce_circuit
-from .initial import initial_state
+from netc.compiler.compile import reduce_circuit
+from netc.compiler.states.initial import initial_state
 from .kalman import HiddenMode, energy_scales, kalman
 from .minimal import minimal_realization
 from .model import StateSpace
-from .outputs import _closest, resolve_outputs
+from netc.compiler.mna.outputs import _closest, resolve_outputs
 from .realization import polynomial, transfer_coefficients
 from .transfer import TransferFunction, _poly_text, group_roots
 

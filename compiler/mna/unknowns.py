@@ -7,8 +7,8 @@ from operator import attrgetter
 
 import numpy as np
 
-from netlist import elements as el
-from netlist.circuit import GROUND, Circuit
+from netc.netlist import elements as el
+from netc.netlist.circuit import GROUND, Circuit
 
 __all__ = ["Unknowns", "GROUND_INDEX", "BRANCH_KINDS"]
 

@@ -1,6 +1,6 @@
 """Controllability, observability, the hidden modes of a model and where they live, minimal realizations.
 
-Rank decisions come from the orthogonal staircase of ``compiler.minimal``
+Rank decisions come from the orthogonal staircase of ``netc.compiler.lti.minimal``
 on the model balanced by a diagonal similarity (powers of two), never from
 the rank of [B AB ... A^(n-1) B], whose columns lose small directions in
 floating point; that matrix is kept for display. The modes the input cannot
@@ -177,7 +177,7 @@ class Controllability(_Subspace):
     ----------
     rank : the dimension of the controllable subspace (orthogonal staircase)
     rtol, tolerance : the relative tolerance and the absolute threshold it
-        gave on the balanced model's singular values (``compiler.minimal``)
+        gave on the balanced model's singular values (``netc.compiler.lti.minimal``)
     margin : (smallest kept, largest dropped) singular value of the staircase
     basis : (n, rank) orthonormal basis of the controllable subspace
     modes : the uncontrollable modes, located (``HiddenMode``)
@@ -339,7 +339,7 @@ def observability(model: StateSpace, *, rtol: float = 1e-10, scales=None) -> Obs
     --------
     Seed 001, example 1.13: the companion form with c = [-1, -1] hides the mode -1 from y.
 
-    >>> from compiler.realization import controllable_form
+    >>> from netc.compiler.lti.realization import controllable_form
     >>> o = observability(controllable_form([1, 1, 0], [1, 2, 1]))
     >>> o.rank, o.matrix.tolist(), [m.text() for m in o.modes]
     (1, [[-1.0, -1.0], [1.0, 1.0]], ['-1 (unobservable; carried by q1 50%, q2 50%)'])
@@ -473,7 +473,7 @@ def minimal_model(model: StateSpace, *, rtol: float = 1e-10) -> StateSpace:
     A model that is already minimal comes back unchanged (its states keep
     their physical meaning). Otherwise the r minimal states are ``q1 ... qr``,
     q = W^T x for the model's state x (``definitions`` spell each out), found by
-    two orthogonal staircases on the balanced model (``compiler.minimal``);
+    two orthogonal staircases on the balanced model (``netc.compiler.lti.minimal``);
     ``x0`` is the model's initial state projected the same way, so the free
     response of the hidden modes is gone from it.
 
@@ -481,7 +481,7 @@ def minimal_model(model: StateSpace, *, rtol: float = 1e-10) -> StateSpace:
     --------
     Seed 001, example 1.13: p(p + 1)/(p + 1)^2 reduces to p/(p + 1).
 
-    >>> from compiler.realization import controllable_form
+    >>> from netc.compiler.lti.realization import controllable_form
     >>> m = controllable_form([1, 1, 0], [1, 2, 1]).minimal()
     >>> m.shape, np.round(m.A, 12).tolist(), round((m.C @ m.B).item(), 12), m.D.tolist()
     ((1, 1, 1), [[-1.0]], -1.0, [[1.0]])

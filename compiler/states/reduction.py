@@ -11,7 +11,7 @@ picked greedily, in netlist order, from the candidates that are
 independent over zeta (Bryant's normal-tree order: the element that comes
 first stays a state), and every candidate is written in them. The state
 equations follow exactly from these states and relations
-(``compiler.refinement``); rewritten from zeta (``DenseReduction.realization``)
+(``netc.compiler.states.refinement``); rewritten from zeta (``DenseReduction.realization``)
 they are accurate in norm only, the change of coordinates not being orthogonal.
 
 All rank decisions are made after power-of-two row and column
@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as la
 
-from netlist.diagnostics import CircuitError
+from netc.netlist.diagnostics import CircuitError
 
 from .scaling import equilibrate
 

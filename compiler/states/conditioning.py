@@ -13,12 +13,12 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as la
 
-from netlist import elements as el
-from netlist.circuit import Circuit
-from netlist.diagnostics import CircuitError, Diagnostic, warning
+from netc.netlist import elements as el
+from netc.netlist.circuit import Circuit
+from netc.netlist.diagnostics import CircuitError, Diagnostic, warning
 
 from .candidates import Candidates
-from .descriptor import Descriptor
+from netc.compiler.mna.descriptor import Descriptor
 from .scaling import equilibrate
 
 __all__ = ["condition_warnings", "check_finite", "zero_value_warnings", "degeneracy_warnings"]

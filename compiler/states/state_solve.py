@@ -8,11 +8,11 @@ linear in the unknowns x and the candidate derivatives w = q':
     w_e - K_e w_s = sum_k J_e[k] u^(k+1)     (eliminated candidates follow q_e = K_e z + sum_k J_e[k] u^(k))
 
 The square system is solved for its right-hand sides by block triangular
-back-substitution (``compiler.btf``) after power-of-two equilibration, exact
+back-substitution (``netc.compiler.states.btf``) after power-of-two equilibration, exact
 to rounding: its fill is the coupling the circuit really has, so a ladder's A
 stays tridiagonal-like and costs linear time. Both reductions end here: the
 sparse one with topological relations, the dense one with the relations it
-computed (``compiler.refinement``).
+computed (``netc.compiler.states.refinement``).
 """
 
 from __future__ import annotations
@@ -23,15 +23,15 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from netlist import elements as el
-from netlist.circuit import Circuit
-from netlist.signals import parse_signal
+from netc.netlist import elements as el
+from netc.netlist.circuit import Circuit
+from netc.netlist.signals import parse_signal
 
 from .btf import clean, solve_block_triangular
 from .candidates import Candidates
-from .descriptor import Descriptor
+from netc.compiler.mna.descriptor import Descriptor
 from .scaling import equilibrate_matrix, scale
-from .triplets import csr
+from netc.compiler.mna.triplets import csr
 
 __all__ = ["Solved", "solve_state_equations"]
 

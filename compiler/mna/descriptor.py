@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from netlist.elements import IndependentSource
+from netc.netlist.elements import IndependentSource
 
 __all__ = ["Descriptor"]
 

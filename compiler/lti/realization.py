@@ -32,7 +32,7 @@ from collections.abc import Sequence
 import numpy as np
 import scipy.sparse as sp
 
-from netlist.diagnostics import CircuitError
+from netc.netlist.diagnostics import CircuitError
 
 from .minimal import staircase
 from .model import StateSpace

@@ -3,7 +3,7 @@
 Polynomials are in descending powers (of s, then of z); results have a
 monic denominator and a numerator of the same length (leading zeros kept,
 so that ``num[0]`` is the coefficient of u[k] in the difference equation).
-See ``solvers.discretize`` for the methods and their conventions.
+See ``netc.compiler.lti.discretize`` for the methods and their conventions.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import math
 import numpy as np
 import scipy.linalg as sl
 
-from netlist.diagnostics import CircuitError
+from netc.netlist.diagnostics import CircuitError
 
 from .discretize import discretize_matrices, resolve_method
 
@@ -81,7 +81,7 @@ def _power(poly, k: int) -> np.ndarray:
 
 
 def _matched(zeros, poles, gain: float, ts: float) -> tuple[np.ndarray, np.ndarray]:
-    """The matched pole-zero map of K prod(s - z)/prod(s - p) (see ``solvers.discretize``)."""
+    """The matched pole-zero map of K prod(s - z)/prod(s - p) (see ``netc.compiler.lti.discretize``)."""
     zeros, poles = np.asarray(zeros, dtype=complex), np.asarray(poles, dtype=complex)
     if zeros.size > poles.size:
         raise CircuitError.at(None, "an improper transfer function (more zeros than poles) has no discrete equivalent")
@@ -143,7 +143,7 @@ def discretize_tf(num, den, ts: float, method: str, *, prewarp: float | None = N
     ----------
     num, den : coefficients in descending powers of s
     ts : sample time T [s]
-    method : see ``solvers.discretize.METHODS``
+    method : see ``netc.compiler.lti.discretize.METHODS``
     prewarp : for ``tustin``, the frequency [rad/s] made exact
 
     Returns
@@ -154,7 +154,7 @@ def discretize_tf(num, den, ts: float, method: str, *, prewarp: float | None = N
     Raises
     ------
     CircuitError
-        For an improper G(s), or as ``solvers.discretize.discretize``.
+        For an improper G(s), or as ``netc.compiler.lti.discretize.discretize``.
 
     Examples
     --------

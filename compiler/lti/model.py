@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from netlist.elements import IndependentSource
+from netc.netlist.elements import IndependentSource
 
 __all__ = ["Elimination", "StateSpace"]
 
@@ -154,11 +154,11 @@ class StateSpace:
         """A python-control ``StateSpace`` with the state, input and output names.
 
         python-control refuses ``.`` in names; it is written ``:`` (see
-        ``compiler.exporters.names``).
+        ``netc.compiler.exporters.names``).
         """
         import control
 
-        from .exporters.names import control_name
+        from netc.compiler.exporters.names import control_name
 
         return control.ss(
             *self.dense(),
@@ -181,7 +181,7 @@ class StateSpace:
         return minimal_model(self, rtol=rtol)
 
     def _repr_latex_(self) -> str:
-        from .exporters.latex import model_latex
+        from netc.compiler.exporters.latex import model_latex
 
         return model_latex(self)
 

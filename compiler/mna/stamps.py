@@ -4,7 +4,7 @@ Each function takes the elements of one kind (in netlist order) and the
 ``Unknowns`` index, and returns their ``Stamp``: COO triplets of the
 textbook MNA matrices in ``G x + C x' = b u`` form (Ho, Ruehli & Brennan
 1975). Rows and columns are unknown indices; ground (index -1) entries are
-dropped when the triplets are assembled. ``compiler.mna`` turns the
+dropped when the triplets are assembled. ``netc.compiler.mna.assemble`` turns the
 triplets into sparse matrices once, as ``E = C``, ``A = -G``, ``B = b``.
 
 Sign conventions (DESIGN.md): KCL rows sum the currents *leaving* a node; a
@@ -21,7 +21,7 @@ from operator import attrgetter
 
 import numpy as np
 
-from netlist import elements as el
+from netc.netlist import elements as el
 
 from .unknowns import Unknowns
 

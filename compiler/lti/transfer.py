@@ -1,7 +1,7 @@
 """Transfer functions H(s) = gain * prod(s - z) / prod(s - p): poles, zeros, gain and what they say.
 
 Poles are the eigenvalues of a minimal realization, zeros come from the
-orthogonal deflation of the system pencil (``compiler.zeros``), and the gain
+orthogonal deflation of the system pencil (``netc.compiler.lti.zeros``), and the gain
 from one evaluation of the exact model: never from polynomial coefficients
 of ss2tf, which invent zeros and lose accuracy. Polynomials are in
 descending powers of s with a monic denominator.
@@ -256,14 +256,14 @@ class TransferFunction:
         """A python-control ``TransferFunction`` with the input and output names."""
         import control
 
-        from .exporters.names import control_name
+        from netc.compiler.exporters.names import control_name
 
         return control.tf(
             self.num, self.den, inputs=[control_name(self.input or "u")], outputs=[control_name(self.output or "y")]
         )
 
     def _repr_latex_(self) -> str:
-        from .exporters.latex import transfer_latex
+        from netc.compiler.exporters.latex import transfer_latex
 
         return transfer_latex(self)
 

@@ -17,13 +17,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 import scipy.sparse as sp
 
-from netlist import elements as el
-from netlist.circuit import Circuit
+from netc.netlist import elements as el
+from netc.netlist.circuit import Circuit
 
 from .candidates import Candidates
 from .normal_tree import voltage_branches
-from .triplets import csr
-from .unknowns import Unknowns
+from netc.compiler.mna.triplets import csr
+from netc.compiler.mna.unknowns import Unknowns
 
 if TYPE_CHECKING:
     import networkx as nx

@@ -41,7 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sl
 
-from netlist.diagnostics import CircuitError
+from netc.netlist.diagnostics import CircuitError
 
 __all__ = ["DiscreteStateSpace", "METHODS", "discretize", "discretize_matrices", "resolve_method"]
 
@@ -162,7 +162,7 @@ def discretize(model, ts: float, method: str, *, prewarp: float | None = None) -
     --------
     The notes' example 2.3, y'' + 3y' + 2y = u at T = 1 s:
 
-    >>> from compiler.model import StateSpace
+    >>> from netc.compiler.lti.model import StateSpace
     >>> m = StateSpace([[0, 1], [-2, -3]], [[0], [1]], [[1, 0]], [[0]],
     ...                states=["x1", "x2"], inputs=["u"], outputs=["y"])
     >>> d = discretize(m, 1.0, "zoh")

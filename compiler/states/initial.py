@@ -7,9 +7,9 @@ from collections.abc import Sequence
 import numpy as np
 import scipy.sparse as sp
 
-from netlist import elements as el
-from netlist.circuit import GROUND, Circuit
-from netlist.diagnostics import Diagnostic, warning
+from netc.netlist import elements as el
+from netc.netlist.circuit import GROUND, Circuit
+from netc.netlist.diagnostics import Diagnostic, warning
 
 from .candidates import Candidates, state_name
 

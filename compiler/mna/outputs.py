@@ -6,10 +6,10 @@ from collections.abc import Sequence
 
 import scipy.sparse as sp
 
-from netlist import elements as el
-from netlist.circuit import GROUND, Circuit
-from netlist.diagnostics import CircuitError, NetlistError
-from netlist.signals import Signal, parse_signal
+from netc.netlist import elements as el
+from netc.netlist.circuit import GROUND, Circuit
+from netc.netlist.diagnostics import CircuitError, NetlistError
+from netc.netlist.signals import Signal, parse_signal
 
 from .triplets import csr
 from .unknowns import GROUND_INDEX, Unknowns

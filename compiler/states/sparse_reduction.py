@@ -1,8 +1,8 @@
 """The sparse reduction for large circuits: state equations without a dense matrix anywhere.
 
 The states are the normal tree's and the eliminated candidates follow their
-fundamental loops and cutsets (``compiler.relations``, coefficients +-1);
-with them the MNA equations are solved by ``compiler.state_solve``, whose
+fundamental loops and cutsets (``netc.compiler.states.relations``, coefficients +-1);
+with them the MNA equations are solved by ``netc.compiler.states.state_solve``, whose
 block triangular solve keeps a ladder's A tridiagonal-like and costs linear
 time. Loops or cutsets through controlled sources, op-amps and perfect
 coupling are left to the dense reduction.
@@ -15,15 +15,15 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from netlist.circuit import Circuit
+from netc.netlist.circuit import Circuit
 
 from .btf import clean
 from .candidates import Candidates
 from .derivatives import ShiftedModel
-from .descriptor import Descriptor
+from netc.compiler.mna.descriptor import Descriptor
 from .relations import topological_relations
 from .state_solve import solve_state_equations
-from .unknowns import Unknowns
+from netc.compiler.mna.unknowns import Unknowns
 
 __all__ = ["SparseRealization", "reduce_sparse"]
 

@@ -8,10 +8,10 @@ from operator import attrgetter
 import numpy as np
 import scipy.sparse as sp
 
-from netlist import elements as el
-from netlist.circuit import Circuit
-from netlist.diagnostics import CircuitError, error
-from netlist.signals import Signal
+from netc.netlist import elements as el
+from netc.netlist.circuit import Circuit
+from netc.netlist.diagnostics import CircuitError, error
+from netc.netlist.signals import Signal
 
 from .descriptor import Descriptor
 from .outputs import output_matrices, resolve_outputs

@@ -22,11 +22,11 @@ from __future__ import annotations
 import numpy as np
 from scipy.sparse.csgraph import connected_components
 
-from netlist import elements as el
+from netc.netlist import elements as el
 
 from .candidates import Candidates
-from .triplets import csr
-from .unknowns import Unknowns
+from netc.compiler.mna.triplets import csr
+from netc.compiler.mna.unknowns import Unknowns
 
 __all__ = ["voltage_branches", "current_branches", "topological_states"]
 

@@ -1,11 +1,11 @@
 """The dense reduction's states and relations, with the model from the exact solve of the MNA equations.
 
-The dense reduction (``compiler.reduction``) decides which candidates are
+The dense reduction (``netc.compiler.states.reduction``) decides which candidates are
 states and how the others follow them, q = K z + sum_k J[k] u^(k), through
 changes of coordinates that are not orthogonal (T^-1): where time constants
 spread over six decades or more its A is accurate only to about 1e-8 of
 ||A||, and its relations carry errors of the same kind, so solving the MNA
-equations with them (``compiler.state_solve``) is not yet exact either.
+equations with them (``netc.compiler.states.state_solve``) is not yet exact either.
 But an eliminated candidate's value q_e = P_e x is what the MNA equations
 fix once z and u are given, whatever relations the solve was fed (except
 through the derivative of another eliminated candidate, a current-controlled
@@ -20,11 +20,11 @@ from collections.abc import Callable
 
 import numpy as np
 
-from netlist.circuit import Circuit
+from netc.netlist.circuit import Circuit
 
 from .btf import StructurallySingular, clean
 from .candidates import Candidates
-from .descriptor import Descriptor
+from netc.compiler.mna.descriptor import Descriptor
 from .reduction import DenseReduction, Realization, trim_orders
 from .state_solve import Solved, solve_state_equations
 
