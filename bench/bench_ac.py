@@ -49,7 +49,9 @@ def measured(command: list[str], *, repeat: int, timeout: float = float("inf"), 
     times, peak = [], 0.0
     for _ in range(repeat):
         start = time.perf_counter()
-        child = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL, **popen)
+        child = subprocess.Popen(
+            command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL, **popen
+        )
         while True:  # wait4 gives the child's own peak RSS; polled, so that a timeout can stop it
             pid, status, usage = os.wait4(child.pid, os.WNOHANG)
             if pid:
@@ -108,7 +110,9 @@ def main() -> None:
     sections = 2_000 if args.quick else 20_000
     sweep = ("dec", 200, 1e3, 1e8)  # 1001 points
     error = accuracy(rlc_ladder(200), "v(n200)", sweep)
-    print(f"accuracy: 200 sections, {sweep[1]} points a decade: largest relative difference from ngspice {error:.1e} (within 240 dB of the peak)")
+    print(
+        f"accuracy: 200 sections, {sweep[1]} points a decade: largest relative difference from ngspice {error:.1e} (within 240 dB of the peak)"
+    )
     output = f"v(n{sections})"
     card = f".ac {sweep[0]} {sweep[1]} {sweep[2]:g} {sweep[3]:g}"
     with tempfile.TemporaryDirectory(prefix="netc-bench-") as folder:
@@ -118,7 +122,9 @@ def main() -> None:
         seconds, peak = netc_run(["ac", str(path), "--format", "csv"], repeat=args.repeat)
         reference, reference_peak = ngspice_run(path, repeat=args.repeat)
     print(f"RLC ladder AC, whole process, median of {args.repeat} (ratio = ngspice time / netc time)")
-    print(f"  {'sections':>9s} {'analysis':>22s} {'netc':>8s} {'MiB':>5s} {'ngspice':>8s} {'MiB':>5s} {'ratio':>7s} {'load':>9s}")
+    print(
+        f"  {'sections':>9s} {'analysis':>22s} {'netc':>8s} {'MiB':>5s} {'ngspice':>8s} {'MiB':>5s} {'ratio':>7s} {'load':>9s}"
+    )
     print(f"  {sections:9d} {card:>22s} {seconds:7.2f}s {peak:5.0f} {reference:7.2f}s {reference_peak:5.0f} "
           f"{reference / seconds:6.2f}x {before:>4s}-{load():>4s}")  # fmt: skip
 

@@ -104,7 +104,7 @@ def netc_batch(arguments: list[str], *, kill_after: float | None = None) -> tupl
 
 
 def _load() -> str:
-    return "load %.1f" % os.getloadavg()[0]
+    return f"load {os.getloadavg()[0]:.1f}"
 
 
 def _partial(out: Path) -> tuple[int, int]:

@@ -46,7 +46,9 @@ def whole_process(path: Path, output: str, repeat: int) -> tuple[float, float, i
     times, memory, order = [], 0.0, 0
     for _ in range(repeat):
         start = time.perf_counter()
-        result = subprocess.run([sys.executable, "-c", CHILD, str(path), output], capture_output=True, text=True, check=True)
+        result = subprocess.run(
+            [sys.executable, "-c", CHILD, str(path), output], capture_output=True, text=True, check=True
+        )
         times.append(time.perf_counter() - start)
         _, rss, order = result.stdout.split()
         memory = max(memory, float(rss))
@@ -102,7 +104,9 @@ def ladders(sizes, repeat: int) -> None:
             path.write_text(rc_ladder(n))
             seconds, memory, order = whole_process(path, f"v(n{n})", repeat)
             reference = ngspice.timed(path, [".op"], repeat=repeat) if ngspice.available() else float("nan")
-            print(f"  {n:9d} {seconds:8.2f}s {memory:9.0f} {reference:10.2f}s {seconds / reference:6.2f}x  ({order} states; {load()})")
+            print(
+                f"  {n:9d} {seconds:8.2f}s {memory:9.0f} {reference:10.2f}s {seconds / reference:6.2f}x  ({order} states; {load()})"
+            )
 
 
 def main() -> None:

@@ -62,7 +62,9 @@ def main() -> None:
         print(f"accuracy: {text.splitlines()[0]}, {CARD}: largest relative difference from ngspice "
               f"{accuracy(text, output, SWEEP):.1e}")  # fmt: skip
     print(f"netc ac at {CARD}, whole process: median of {args.repeat} for netc, of {args.ngspice_repeat} for ngspice")
-    print(f"  {'':>4s} {'sections':>9s} {'netc':>9s} {'MiB':>6s} {'ngspice':>9s} {'MiB':>6s} {'ratio':>8s} {'load':>9s}")
+    print(
+        f"  {'':>4s} {'sections':>9s} {'netc':>9s} {'MiB':>6s} {'ngspice':>9s} {'MiB':>6s} {'ratio':>8s} {'load':>9s}"
+    )
     with tempfile.TemporaryDirectory(prefix="netc-scale-") as folder:
         case("rlc", rlc_ladder(rlc, analyses=_analyses(rlc)), rlc, Path(folder), args)
         case("rc", rc_ladder(rc, analyses=_analyses(rc)), rc, Path(folder), args)

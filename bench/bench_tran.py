@@ -42,7 +42,18 @@ def speed(name: str, text: str, output: str, tran: tuple[float, float], repeat: 
     path = folder / f"{name}.cir"
     path.write_text(text)
     tstep, tstop = tran
-    arguments = ["tran", str(path), "--output", output, "--tstep", repr(tstep), "--tstop", repr(tstop), "--format", "csv"]
+    arguments = [
+        "tran",
+        str(path),
+        "--output",
+        output,
+        "--tstep",
+        repr(tstep),
+        "--tstop",
+        repr(tstop),
+        "--format",
+        "csv",
+    ]
     seconds, peak = netc_run(arguments, repeat=repeat)
     analysis = [f".tran {tstep!r} {tstop!r}", f".save {output}"]
     reference = ngspice.timed(path, analysis, repeat=repeat) if ngspice.available() else float("nan")
@@ -72,11 +83,20 @@ def main() -> None:
 
     sections, stages = (2_000, 50) if args.quick else (20_000, 200)
     print(f"Transient, 1000 points, whole process, median of {args.repeat} (ratio = ngspice time / netc time)")
-    print(f"  {'circuit':28s} {'netc':>9s} {'peak MiB':>9s} {'ngspice':>10s} {'ratio':>9s}   load average (1, 5, 15 min)")
+    print(
+        f"  {'circuit':28s} {'netc':>9s} {'peak MiB':>9s} {'ngspice':>10s} {'ratio':>9s}   load average (1, 5, 15 min)"
+    )
     with tempfile.TemporaryDirectory(prefix="netc-bench-") as folder:
-        speed(f"RLC ladder x{sections}", rlc_ladder(sections), f"v(n{sections})", LADDER_TRAN, args.repeat, Path(folder))
         speed(
-            f"Sallen-Key x{stages}", sallen_key_cascade(stages), f"v(o{stages - 1})", SALLEN_KEY_TRAN, args.repeat, Path(folder)
+            f"RLC ladder x{sections}", rlc_ladder(sections), f"v(n{sections})", LADDER_TRAN, args.repeat, Path(folder)
+        )
+        speed(
+            f"Sallen-Key x{stages}",
+            sallen_key_cascade(stages),
+            f"v(o{stages - 1})",
+            SALLEN_KEY_TRAN,
+            args.repeat,
+            Path(folder),
         )
     if not ngspice.available():
         return

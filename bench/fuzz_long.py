@@ -60,7 +60,9 @@ def in_process(args) -> int:
         except Exception as exc:  # noqa: BLE001 - every other exception is what we are looking for
             outcomes["CRASH" if not isinstance(exc, AssertionError) else "BAD DIAGNOSTIC"] += 1
             failures += 1
-            print(f"{type(exc).__name__}: {exc!s:.120}\n    {_save(args.save, number, name, plan, text, traceback.format_exc())}")
+            print(
+                f"{type(exc).__name__}: {exc!s:.120}\n    {_save(args.save, number, name, plan, text, traceback.format_exc())}"
+            )
     elapsed = time.perf_counter() - started
     print(f"\n{args.count} mutations (seed {args.seed}) in {elapsed:.1f} s: furthest stage reached and how it ended")
     for key, count in sorted(outcomes.items(), key=lambda item: -item[1]):

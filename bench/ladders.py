@@ -31,7 +31,7 @@ def rlc_ladder(
     sections: int,
     *,
     r: float = 0.1,
-    l: float = 1e-6,
+    l: float = 1e-6,  # noqa: E741 - inductance per section, as the card writes it
     c: float = 1e-9,
     source_resistance: float = 50.0,
     load: float = 50.0,

@@ -6,13 +6,14 @@ state-space model's states are the independent capacitor voltages and
 inductor currents in netlist order (see ``compile_model``).
 """
 
-from .compile import DENSE_LIMIT, compile_model, is_small, reduce_circuit
-from netc.compiler.mna.descriptor import Descriptor
-from .functions import admittance, impedance, transfer_functions, transfer_impedance
-from netc.compiler.mna.assemble import build_descriptor
 from netc.compiler.lti.model import Elimination, StateSpace
-from netc.compiler.mna.outputs import all_signals, resolve_outputs
 from netc.compiler.lti.transfer import TransferFunction
+from netc.compiler.mna.assemble import build_descriptor
+from netc.compiler.mna.descriptor import Descriptor
+from netc.compiler.mna.outputs import all_signals, resolve_outputs
+
+from .compile import DENSE_LIMIT, compile_model, is_small, reduce_circuit
+from .functions import admittance, impedance, transfer_functions, transfer_impedance
 
 __all__ = [
     "DENSE_LIMIT",

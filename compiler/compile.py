@@ -9,24 +9,23 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from netc.netlist.circuit import Circuit
-from netc.netlist.diagnostics import CircuitError, error
-from netc.netlist.signals import Signal
-
-from netc.compiler.states.candidates import Candidates, find_candidates
-from netc.compiler.states.derivatives import ShiftedModel, remove_input_derivatives
+from netc.compiler.lti.model import StateSpace
+from netc.compiler.mna.assemble import assemble_mna
 from netc.compiler.mna.descriptor import Descriptor
+from netc.compiler.states.btf import StructurallySingular
+from netc.compiler.states.candidates import Candidates, find_candidates
+from netc.compiler.states.conditioning import check_finite, condition_warnings, degeneracy_warnings, zero_value_warnings
+from netc.compiler.states.derivatives import ShiftedModel, remove_input_derivatives
 from netc.compiler.states.explain import explain_eliminations
 from netc.compiler.states.initial import initial_state
-from netc.compiler.mna.assemble import assemble_mna
-from netc.compiler.lti.model import StateSpace
 from netc.compiler.states.normal_tree import topological_states
-from netc.compiler.states.btf import StructurallySingular
-from netc.compiler.states.conditioning import check_finite, condition_warnings, degeneracy_warnings, zero_value_warnings
 from netc.compiler.states.reduction import Realization, reduce_dense
 from netc.compiler.states.refinement import refine
 from netc.compiler.states.relations import Unsupported
 from netc.compiler.states.sparse_reduction import SparseRealization, reduce_sparse
+from netc.netlist.circuit import Circuit
+from netc.netlist.diagnostics import CircuitError, error
+from netc.netlist.signals import Signal
 
 __all__ = ["compile_model", "reduce_circuit", "ReducedCircuit", "is_small", "DENSE_LIMIT"]
 
@@ -139,7 +138,10 @@ def _reduce(circuit, descriptor, index, candidates, keep, *, method: str, dense_
                     f"this circuit ({descriptor.size} unknowns) has no sparse state-space reduction: {exc}",
                     "export the sparse descriptor instead: netc compile FILE --form descriptor",
                 ) from None
-    dense = [m.toarray() for m in (descriptor.E, descriptor.A, descriptor.B, candidates.P, descriptor.C, descriptor.F, descriptor.D)]
+    dense = [
+        m.toarray()
+        for m in (descriptor.E, descriptor.A, descriptor.B, candidates.P, descriptor.C, descriptor.F, descriptor.D)
+    ]
     check_finite("circuit equations", *dense)
     reduction = reduce_dense(*dense[:4], eligible=keep)
     realization = refine(circuit, descriptor, candidates, reduction, functools.partial(_rate, descriptor))
@@ -189,8 +191,8 @@ def _reject_derivative_outputs(reduced: ReducedCircuit) -> None:
                 f"the output {signal} depends on {needs}: a capacitor straight across a source (or in a loop of "
                 "capacitors with it) carries C dV/dt, an inductor in series with a current source has L dI/dt; "
                 "(A, B, C, D) cannot express that",
-                f"ask `netc tf` for its transfer function (it is improper), export `--form descriptor`, "
-                f"or choose another output (e.g. a node voltage)",
+                "ask `netc tf` for its transfer function (it is improper), export `--form descriptor`, "
+                "or choose another output (e.g. a node voltage)",
             )
         )
     raise CircuitError(*problems)
@@ -224,7 +226,9 @@ def _storage(*matrices):
     return tuple(m.toarray() if sp.issparse(m) else np.asarray(m) for m in matrices)
 
 
-def compile_model(circuit: Circuit, outputs: Sequence[str | Signal] | None = None, *, method: str = "auto") -> StateSpace:
+def compile_model(
+    circuit: Circuit, outputs: Sequence[str | Signal] | None = None, *, method: str = "auto"
+) -> StateSpace:
     """The state-space model of ``circuit``: states are the independent capacitor
     voltages and inductor currents, in netlist order.
 

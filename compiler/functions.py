@@ -9,15 +9,15 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 
+from netc.compiler.lti.siso import siso_transfer
+from netc.compiler.lti.transfer import TransferFunction
+from netc.compiler.mna.outputs import _closest
 from netc.netlist import elements as el
 from netc.netlist.circuit import GROUND, Circuit
 from netc.netlist.diagnostics import CircuitError
 from netc.netlist.signals import Signal
 
 from .compile import reduce_circuit
-from netc.compiler.mna.outputs import _closest
-from netc.compiler.lti.siso import siso_transfer
-from netc.compiler.lti.transfer import TransferFunction
 
 __all__ = ["transfer_functions", "impedance", "admittance", "transfer_impedance"]
 
@@ -78,8 +78,9 @@ def transfer_functions(
             "use `netc ac` for the frequency response, or `netc compile --form descriptor`",
         )
     if sp.issparse(model.A):
-        model = dataclasses.replace(model, A=model.A.toarray(), B=model.B.toarray(), C=model.C.toarray(),
-                                    D=tuple(d.toarray() for d in model.D))
+        model = dataclasses.replace(
+            model, A=model.A.toarray(), B=model.B.toarray(), C=model.C.toarray(), D=tuple(d.toarray() for d in model.D)
+        )
     columns = _input_columns(circuit, descriptor.inputs, inputs)
     modes = la.eigvals(model.A) if model.A.size else np.zeros(0, complex)
     functions = [

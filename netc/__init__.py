@@ -22,7 +22,7 @@ from netc.netlist.diagnostics import CircuitError, Diagnostic, LimitError, NetcE
 from netc.netlist.lazy import lazy_attributes
 from netc.netlist.limits import Limits
 
-from . import api, realize_api
+from . import api, realize_api  # noqa: F401 - the submodules, as attributes of the package
 from .api import (
     ac,
     compile,
@@ -45,8 +45,26 @@ __version__ = "0.1.0"
 
 __all__ = [
     "__version__",
-    *api.__all__,
-    *(name for name in realize_api.__all__ if name != "REALIZATIONS"),
+    "load",
+    "parse",
+    "compile",
+    "descriptor",
+    "transfer_functions",
+    "impedance",
+    "operating_point",
+    "ac",
+    "transient",
+    "step_response",
+    "impulse_response",
+    "decompose",
+    "discretize",
+    "discretize_transfer",
+    "ode",
+    "realize",
+    "similarity",
+    "controllability",
+    "observability",
+    "kalman",
     "NetcError",
     "NetlistError",
     "LimitError",

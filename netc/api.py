@@ -65,7 +65,9 @@ def load(path: str | PathLike, *, limits: Limits = Limits(), sandbox: str | Path
     return _load(path, limits=limits, sandbox=sandbox)
 
 
-def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(), sandbox: str | PathLike | None = None) -> Circuit:
+def parse(
+    text: str, filename: str = "<string>", *, limits: Limits = Limits(), sandbox: str | PathLike | None = None
+) -> Circuit:
     """Read and flatten netlist ``text``; ``filename`` names it in diagnostics."""
     from netc.netlist.frontend import parse as _parse
 
@@ -130,7 +132,9 @@ def ac(circuit: Circuit, freqs=None, outputs: Sequence[str] | None = None):
     if freqs is None:
         sweep = circuit.analysis(AcSweep)
         if sweep is None:
-            raise CircuitError.at(None, "the netlist has no .ac line", "give the frequencies, e.g. --sweep \"dec 20 1 1e6\"")
+            raise CircuitError.at(
+                None, "the netlist has no .ac line", 'give the frequencies, e.g. --sweep "dec 20 1 1e6"'
+            )
         freqs = sweep_frequencies(sweep.variation, sweep.points, sweep.fstart, sweep.fstop)
     return _ac(build_descriptor(circuit, outputs=outputs), freqs)
 
@@ -255,7 +259,9 @@ def decompose(
 
 
 @located
-def discretize(circuit: Circuit, ts: float, method: str, *, outputs: Sequence[str] | None = None, prewarp: float | None = None):
+def discretize(
+    circuit: Circuit, ts: float, method: str, *, outputs: Sequence[str] | None = None, prewarp: float | None = None
+):
     """The discrete-time model (``netc.compiler.lti.discretize.DiscreteStateSpace``) of the compiled circuit, sample time ``ts`` [s]."""
     from netc.compiler import compile_model
     from netc.compiler.lti.discretize import discretize as _discretize
@@ -278,10 +284,14 @@ def discretize_transfer(
     """
     from netc.compiler.lti.discrete_tf import discretize_tf
 
-    functions = transfer_functions(circuit, inputs=None if input is None else [input], outputs=None if output is None else [output])
+    functions = transfer_functions(
+        circuit, inputs=None if input is None else [input], outputs=None if output is None else [output]
+    )
     if len(functions) != 1:
         pairs = ", ".join(f"{h.input} -> {h.output}" for h in functions)
-        raise CircuitError.at(None, f"{len(functions)} transfer functions ({pairs}): choose one", "give --input and --output")
+        raise CircuitError.at(
+            None, f"{len(functions)} transfer functions ({pairs}): choose one", "give --input and --output"
+        )
     h = functions[0]
     numd, dend = discretize_tf(h.num, h.den, ts, method, prewarp=prewarp)
     return h, numd, dend

@@ -64,7 +64,9 @@ DEFAULT_ANALYSES = ("compile", "tf")
 COLUMNS = ("netlist", "status", "output", "error", "seconds", "failed")
 
 _GLOB = re.compile(r"[*?[]")
-_INCLUDE = re.compile(r"""^[ \t]*\.(?:include|inc|lib)[ \t]+(?:"([^"]+)"|'([^']+)'|(\S+))""", re.IGNORECASE | re.MULTILINE)
+_INCLUDE = re.compile(
+    r"""^[ \t]*\.(?:include|inc|lib)[ \t]+(?:"([^"]+)"|'([^']+)'|(\S+))""", re.IGNORECASE | re.MULTILINE
+)
 _TEMPORARY = re.compile(r"^\..+\.json\.[A-Za-z0-9_]+\.tmp$")
 _MAX_INCLUDES = 1000
 _UMASK_LOCK = threading.Lock()
@@ -137,7 +139,9 @@ def _is_netlist(name: str) -> bool:
 def _walk(folder: str, skip: str) -> Iterable[str]:
     """Netlists under ``folder``, sorted, hidden folders and the folder ``skip`` left out."""
     for top, folders, files in os.walk(folder):
-        folders[:] = sorted(f for f in folders if not f.startswith(".") and os.path.realpath(os.path.join(top, f)) != skip)
+        folders[:] = sorted(
+            f for f in folders if not f.startswith(".") and os.path.realpath(os.path.join(top, f)) != skip
+        )
         yield from (os.path.join(top, f) for f in sorted(files) if _is_netlist(f))
 
 
@@ -286,8 +290,9 @@ def _row(document: dict, output: str) -> dict:
 
 
 def _finish(task: Task, document: dict, analyses: Sequence[str], stamp: dict, start: float) -> Outcome:
-    from . import __version__
     from netc.commands._common import write_json
+
+    from . import __version__
 
     document["diagnostics"] = _relocated(document["diagnostics"], task)
     for name in analyses:
@@ -299,7 +304,11 @@ def _finish(task: Task, document: dict, analyses: Sequence[str], stamp: dict, st
     try:
         write_json(document, text)
     except (TypeError, ValueError) as exc:  # a result JSON cannot hold: report it, keep the batch going
-        failure = {"netlist": task.netlist, "status": "error", "diagnostics": [_internal(task, "writing the result", exc)]}
+        failure = {
+            "netlist": task.netlist,
+            "status": "error",
+            "diagnostics": [_internal(task, "writing the result", exc)],
+        }
         return _finish(task, failure, analyses, stamp, start)
     return Outcome(task.index, _row(document, task.output), text.getvalue())
 
@@ -312,6 +321,7 @@ def analyse(task: Task, analyses: Sequence[str], stamp: dict) -> Outcome:
     ``stamp`` is the netlist's `fingerprint`, stored with the result.
     """
     import netc
+
     from .results import ANALYSES
 
     start = time.perf_counter()
@@ -534,7 +544,9 @@ class LocalPool:
         self._workers.remove(worker)
         worker.connection.close()
         if not worker.ready:
-            raise ChildProcessError(f"a batch worker died while starting (exit status {code}); run one netlist with `netc compile` to see why")
+            raise ChildProcessError(
+                f"a batch worker died while starting (exit status {code}); run one netlist with `netc compile` to see why"
+            )
         why = f"was killed by {signal.Signals(-code).name}" if code < 0 else f"exited with status {code}"
         if worker.inflight:
             task, stamp = worker.inflight.popleft()
@@ -582,7 +594,7 @@ def run_on_dask(address: str, jobs: Sequence[tuple[Task, dict]], analyses: Seque
         size = max(1, min(chunk, len(jobs) // (4 * threads)))
         futures = {}
         for start in range(0, len(jobs), size):
-            part = list(jobs[start:start + size])
+            part = list(jobs[start : start + size])
             futures[client.submit(_analyse_chunk, part, tuple(analyses), pure=False)] = part
         queue = as_completed(list(futures), loop=client.loop)
         suspects = []
@@ -717,7 +729,9 @@ def run_batch(
     reused = len(rows)
     todo = [(task, prints[task.index]) for task in tasks if task.index not in rows]
     bar = Progress(progress, len(todo))
-    with ThreadPoolExecutor(max_workers=4, thread_name_prefix="netc-batch-write") as writer:  # fsync off the main thread
+    with ThreadPoolExecutor(
+        max_workers=4, thread_name_prefix="netc-batch-write"
+    ) as writer:  # fsync off the main thread
         writes: collections.deque = collections.deque()
 
         def deliver(outcome: Outcome) -> None:

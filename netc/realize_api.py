@@ -117,8 +117,16 @@ def as_model(system, inputs: Sequence[str] | None = None, outputs: Sequence[str]
     if inputs is None and outputs is None:
         return system
     A, B, C, D = (np.asarray(M, dtype=float) for M in system.dense())
-    cols = [_names(system.inputs, name, "input", "inputs=") for name in inputs] if inputs is not None else list(range(B.shape[1]))
-    rows = [_names(system.outputs, name, "output", "outputs=") for name in outputs] if outputs is not None else list(range(C.shape[0]))
+    cols = (
+        [_names(system.inputs, name, "input", "inputs=") for name in inputs]
+        if inputs is not None
+        else list(range(B.shape[1]))
+    )
+    rows = (
+        [_names(system.outputs, name, "output", "outputs=") for name in outputs]
+        if outputs is not None
+        else list(range(C.shape[0]))
+    )
     return StateSpace(
         A,
         B[:, cols],
@@ -135,7 +143,9 @@ def as_model(system, inputs: Sequence[str] | None = None, outputs: Sequence[str]
     )
 
 
-def realize(system, form: str = "controllable", *, input: str | None = None, output: str | None = None, rtol: float = 1e-10):
+def realize(
+    system, form: str = "controllable", *, input: str | None = None, output: str | None = None, rtol: float = 1e-10
+):
     """A realization of ``system`` in ``form`` (one of ``REALIZATIONS``), as a ``StateSpace``.
 
     The canonical forms (``controllable``, ``observable``, ``modal``,

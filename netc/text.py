@@ -85,7 +85,11 @@ def model_text(model) -> str:
 def descriptor_text(descriptor) -> str:
     """A summary of the sparse MNA descriptor."""
     lines = [f"{descriptor.title}" if descriptor.title else "", "E x' = A x + B u,  y = C x + F x' + D u"]
-    lines.append(f"unknowns ({descriptor.size}): " + ", ".join(descriptor.unknowns[:20]) + (" ..." if descriptor.size > 20 else ""))
+    lines.append(
+        f"unknowns ({descriptor.size}): "
+        + ", ".join(descriptor.unknowns[:20])
+        + (" ..." if descriptor.size > 20 else "")
+    )
     lines.append(f"inputs ({len(descriptor.inputs)}): " + ", ".join(descriptor.inputs))
     lines.append(f"outputs ({len(descriptor.outputs)}): " + ", ".join(descriptor.outputs))
     for name in "EABCFD":
@@ -104,7 +108,11 @@ def transfer_text(tf) -> str:
     for label, roots in (("zeros", tf.zeros), ("poles", tf.poles)):
         groups = group_roots(roots)
         shown = ", ".join(
-            (f"{number(r.real)}" if r.imag == 0 else f"{number(r.real)} {'+' if r.imag > 0 else '-'} {number(abs(r.imag))}j")
+            (
+                f"{number(r.real)}"
+                if r.imag == 0
+                else f"{number(r.real)} {'+' if r.imag > 0 else '-'} {number(abs(r.imag))}j"
+            )
             + (f" (x{k})" if k > 1 else "")
             for r, k in groups
         )
@@ -112,7 +120,9 @@ def transfer_text(tf) -> str:
     modes = tf.natural_modes()
     lines.append(f"  natural modes: {', '.join(modes) if modes else 'none'}")
     stability = tf.stability()
-    lines.append(f"  stability: {stability['asymptotic']} (asymptotic); BIBO {'stable' if stability['bibo'] else 'unstable'}")
+    lines.append(
+        f"  stability: {stability['asymptotic']} (asymptotic); BIBO {'stable' if stability['bibo'] else 'unstable'}"
+    )
     if not tf.is_proper:
         lines.append("  improper: more zeros than poles, so not BIBO stable")
     order = tf.second_order()

@@ -66,9 +66,13 @@ class _Assembler:
         points = self.value(card.points, ".ac: ")
         fstart, fstop = self.value(card.fstart, ".ac: "), self.value(card.fstop, ".ac: ")
         if points != int(points) or points < 1:
-            raise NetlistError.at(card.span, f".ac: the number of points must be a whole number of at least 1, not {points:g}")
+            raise NetlistError.at(
+                card.span, f".ac: the number of points must be a whole number of at least 1, not {points:g}"
+            )
         if card.variation != "lin" and fstart <= 0:
-            raise NetlistError.at(card.span, f".ac {card.variation}: the start frequency must be positive, not {fstart:g}")
+            raise NetlistError.at(
+                card.span, f".ac {card.variation}: the start frequency must be positive, not {fstart:g}"
+            )
         if fstart < 0 or fstop < fstart:
             raise NetlistError.at(card.span, f".ac: the sweep {fstart:g} Hz to {fstop:g} Hz goes backwards or below 0")
         octaves = {"dec": math.log10, "oct": math.log2}.get(card.variation)
@@ -110,13 +114,17 @@ class _Assembler:
             if kind == "i":
                 element = self.by_name.get(a.lower())
                 if element is None or isinstance(element, MutualInductance):
-                    raise NetlistError.at(span, f"i({a}): no element {a!r} with a current", "write i(ELEMENT) with a two-terminal element")
+                    raise NetlistError.at(
+                        span, f"i({a}): no element {a!r} with a current", "write i(ELEMENT) with a two-terminal element"
+                    )
                 signal = Signal("i", element.name, None, span)
             else:
                 nodes = [self.node(n) for n in (a, b) if n is not None]
                 for written, node in zip((a, b), nodes):
                     if node is None:
-                        known = ", ".join(list(self.spelling.values())[:8]) + (", ..." if len(self.spelling) > 8 else "")
+                        known = ", ".join(list(self.spelling.values())[:8]) + (
+                            ", ..." if len(self.spelling) > 8 else ""
+                        )
                         raise NetlistError.at(span, f"v({a}{',' + b if b else ''}): no node {written!r} in the circuit",
                                               f"its nodes: {known}")  # fmt: skip
                 signal = Signal("v", nodes[0], nodes[1] if len(nodes) > 1 else None, span)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Union
 
 from .diagnostics import Diagnostic, Span
 from .elements import Element
@@ -68,7 +67,7 @@ class OperatingPoint:
     span: Span | None = field(default=None, compare=False, repr=False)
 
 
-Analysis = Union[Transient, AcSweep, DcSweep, OperatingPoint]
+Analysis = Transient | AcSweep | DcSweep | OperatingPoint
 
 
 @dataclass(frozen=True)

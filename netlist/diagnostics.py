@@ -81,7 +81,7 @@ class NetcError(Exception):
         super().__init__(self.__str__())
 
     @classmethod
-    def at(cls, span: Span | None, message: str, hint: str | None = None) -> "NetcError":
+    def at(cls, span: Span | None, message: str, hint: str | None = None) -> NetcError:
         """The error of one positioned message."""
         return cls(error(span, message, hint))
 

@@ -9,7 +9,7 @@ Elements are data only: how each one enters the equations lives in
 from __future__ import annotations
 
 from dataclasses import MISSING, dataclass, field, fields
-from typing import ClassVar, Union
+from typing import ClassVar
 
 from .diagnostics import Span
 from .waveforms import Waveform
@@ -136,7 +136,7 @@ class CurrentSource(_Source):
     kind: ClassVar[str] = "isource"
 
 
-IndependentSource = Union[VoltageSource, CurrentSource]
+IndependentSource = VoltageSource | CurrentSource
 
 
 @dataclass(frozen=True, slots=True)

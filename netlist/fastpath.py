@@ -23,11 +23,31 @@ import math
 import re
 import sys
 
-from .elements import CCCS, CCVS, VCCS, VCVS, Capacitor, CurrentSource, Inductor, MutualInductance
-from .elements import Resistor, VoltageSource
+from .elements import (
+    CCCS,
+    CCVS,
+    VCCS,
+    VCVS,
+    Capacitor,
+    CurrentSource,
+    Inductor,
+    MutualInductance,
+    Resistor,
+    VoltageSource,
+)
 from .preprocess import Card
-from .records import AC_SWEEPS, ANALYSIS_WORDS, BEHAVIOURAL_WORDS, WAVEFORMS, AcCard, ElementCard, OutputsCard, Record, TranCard
-from .records import WaveformCard
+from .records import (
+    AC_SWEEPS,
+    ANALYSIS_WORDS,
+    BEHAVIOURAL_WORDS,
+    WAVEFORMS,
+    AcCard,
+    ElementCard,
+    OutputsCard,
+    Record,
+    TranCard,
+    WaveformCard,
+)
 
 __all__ = ["fast_element", "fast_elements"]
 

@@ -54,7 +54,6 @@ class Definition:
         return None
 
 
-
 def _add_params(level: Definition, params: tuple[ParamDef, ...], diagnostics: list[Diagnostic]) -> None:
     for param in params:
         if param.name in level.params and param.name not in level.defaults:
@@ -84,7 +83,9 @@ def build_hierarchy(records: list[Record], diagnostics: list[Diagnostic]):
         elif isinstance(record, ParamCard):
             _add_params(level, record.params, diagnostics)
         elif isinstance(record, SubcktCard):
-            child = Definition(record.name, record.pins, record.span, level, defaults=frozenset(p.name for p in record.params))
+            child = Definition(
+                record.name, record.pins, record.span, level, defaults=frozenset(p.name for p in record.params)
+            )
             _add_params(child, record.params, diagnostics)
             previous = level.children.get(record.name.lower())
             if previous is not None:
@@ -96,7 +97,9 @@ def build_hierarchy(records: list[Record], diagnostics: list[Diagnostic]):
             stack.append(child)
         elif isinstance(record, EndsCard):
             if len(stack) == 1:
-                diagnostics.append(error(record.span, ".ends without .subckt", "delete it, or add the .subckt line it closes"))
+                diagnostics.append(
+                    error(record.span, ".ends without .subckt", "delete it, or add the .subckt line it closes")
+                )
                 continue
             if record.name is not None and record.name.lower() != level.name.lower():
                 diagnostics.append(error(record.span, f".ends {record.name} closes .subckt {level.name}",
@@ -112,5 +115,7 @@ def build_hierarchy(records: list[Record], diagnostics: list[Diagnostic]):
         else:
             directives.append(record)
     for level in stack[1:]:
-        diagnostics.append(error(level.span, f".subckt {level.name} has no .ends", f"add .ends {level.name} after its last card"))
+        diagnostics.append(
+            error(level.span, f".subckt {level.name} has no .ends", f"add .ends {level.name} after its last card")
+        )
     return top, directives, frozenset(global_nodes)

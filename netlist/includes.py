@@ -108,7 +108,9 @@ class _Expander:
                 elif isinstance(record, LibCard):
                     self._include(record, file, stack, out, section=record.section)
             elif word == ".endl":
-                self.diagnostics.append(error(card.span, ".endl without .lib", "a library section starts with .lib NAME"))
+                self.diagnostics.append(
+                    error(card.span, ".endl without .lib", "a library section starts with .lib NAME")
+                )
             else:
                 out.append(card)
         if skipping is not None:

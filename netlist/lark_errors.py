@@ -57,7 +57,13 @@ def unwrap(exc: VisitError) -> BaseException:
 
 
 def _plural(word: str, count: int) -> str:
-    return f"{_NUMBERS.get(count, count)} {word}s" if count > 1 else f"a {word}" if word[0] not in "aeiou'" else f"an {word}"
+    return (
+        f"{_NUMBERS.get(count, count)} {word}s"
+        if count > 1
+        else f"a {word}"
+        if word[0] not in "aeiou'"
+        else f"an {word}"
+    )
 
 
 def _needed(fields: tuple[str, ...]) -> str:
@@ -140,7 +146,9 @@ def card_syntax_error(exc: UnexpectedInput, text: str, locate: Callable[[int], S
     first = "the name" if kind and kind.endswith("NAME") else head
     if kind in _FIELDS and _fixed_prefix(stack[1:]):
         if 0 <= done < len(fields):
-            message = f"{head}: expected {_needed(fields[done:])} after {_read(fields[:done], first)}{_got(token, text)}"
+            message = (
+                f"{head}: expected {_needed(fields[done:])} after {_read(fields[:done], first)}{_got(token, text)}"
+            )
             return NetlistError.at(locate(offset), message)
         if done == len(fields) and token.type != "$END" and kind in ("RNAME", "CNAME", "LNAME"):
             message = f"{head}: unexpected {str(token).split()[0][:30]!r} after the value"

@@ -99,12 +99,14 @@ class Scope:
                 if name in done:
                     continue
                 if name in path:
-                    cycle = " -> ".join(path[path.index(name):] + [name])
+                    cycle = " -> ".join(path[path.index(name) :] + [name])
                     raise NetlistError.at(definitions[name].span, f"{what}parameters refer to each other in a cycle: {cycle}",
                                           "give one of them a value that does not depend on the others")  # fmt: skip
                 if len(path) >= limits.max_param_depth:
-                    raise LimitError.at(definitions[name].span,
-                                        f"{what}parameters refer to parameters more than {limits.max_param_depth} deep")
+                    raise LimitError.at(
+                        definitions[name].span,
+                        f"{what}parameters refer to parameters more than {limits.max_param_depth} deep",
+                    )
                 path.append(name)
                 pending.append(iter(sorted(_local_names(definitions[name].value, definitions))))
 

@@ -115,7 +115,9 @@ def split_cards(
     max_line = limits.max_line_length
     if has_title:
         if len(lines[0]) > max_line:
-            raise LimitError(*diagnostics, error(Span(file, 1, 1), *_too_long(max_line, "the title line", "shorten the title")))
+            raise LimitError(
+                *diagnostics, error(Span(file, 1, 1), *_too_long(max_line, "the title line", "shorten the title"))
+            )
         title = _clean(lines[0]).strip()
         start = 1
     cards: list[Card] = []
@@ -124,7 +126,12 @@ def split_cards(
     for number in range(start, len(lines)):
         line = lines[number]
         if len(line) > max_line:
-            raise LimitError(*diagnostics, error(Span(file, number + 1, 1), *_too_long(max_line, "the line", "break it with '+' continuation lines")))
+            raise LimitError(
+                *diagnostics,
+                error(
+                    Span(file, number + 1, 1), *_too_long(max_line, "the line", "break it with '+' continuation lines")
+                ),
+            )
         if not line.isprintable():  # tabs, control characters, any white space but ' '
             line = _clean(line)
         stripped = line.lstrip()
@@ -163,7 +170,10 @@ def split_cards(
             cards[-1] = _continue(cards[-1], stripped, number + 1, column)
             if len(cards[-1].text) > limits.max_card_length:
                 message = f"{cards[-1].text.split(None, 1)[0][:40]}: the card with its '+' continuations is longer than {limits.max_card_length} characters"
-                raise LimitError(*diagnostics, error(cards[-1].span, message, "split it into several cards, or raise Limits.max_card_length"))
+                raise LimitError(
+                    *diagnostics,
+                    error(cards[-1].span, message, "split it into several cards, or raise Limits.max_card_length"),
+                )
             continue
         append(new(Card, (stripped, file, number + 1, column, ())))
     if control is not None:

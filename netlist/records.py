@@ -8,7 +8,7 @@ tables both readers of cards share (`netc.netlist.transformer` and
 
 from __future__ import annotations
 
-from typing import NamedTuple, Union
+from typing import NamedTuple
 
 from .diagnostics import Span
 from .elements import ELEMENT_CLASSES, Element, SubcircuitCall
@@ -44,7 +44,7 @@ __all__ = [
     "Record",
 ]
 
-Value = Union[float, Expression]
+Value = float | Expression
 #: element kind -> class
 ELEMENT_KINDS: dict[str, type[Element]] = {cls.kind: cls for cls in (*ELEMENT_CLASSES, SubcircuitCall)}
 #: waveform keyword -> (class, fewest and most positional arguments; None: no limit)
@@ -54,7 +54,9 @@ AC_SWEEPS = ("dec", "oct", "lin")
 #: analysis names a ``.print`` card may carry (``.print tran v(3)``), skipped without a warning
 ANALYSIS_WORDS = frozenset({"tran", "ac", "dc", "op", "noise", "disto", "tf", "sens", "pz"})
 #: words that make an E, G, F or H card behavioural when they come fourth (``E1 1 0 poly 2 ...``)
-BEHAVIOURAL_WORDS = frozenset({"poly", "value", "table", "laplace", "freq", "vol", "cur", "and", "or", "nand", "nor", "ch"})
+BEHAVIOURAL_WORDS = frozenset(
+    {"poly", "value", "table", "laplace", "freq", "vol", "cur", "and", "or", "nand", "nor", "ch"}
+)
 
 
 class WaveformCard(NamedTuple):
@@ -202,7 +204,22 @@ class TitleCard(NamedTuple):
     span: Span
 
 
-Record = Union[
-    ElementCard, ParamCard, SubcktCard, EndsCard, IncludeCard, LibCard, EndlCard, IcCard, TranCard,
-    AcCard, DcCard, OpCard, OutputsCard, OptionsCard, TempCard, GlobalCard, TitleCard,
-]  # fmt: skip
+Record = (
+    ElementCard
+    | ParamCard
+    | SubcktCard
+    | EndsCard
+    | IncludeCard
+    | LibCard
+    | EndlCard
+    | IcCard
+    | TranCard
+    | AcCard
+    | DcCard
+    | OpCard
+    | OutputsCard
+    | OptionsCard
+    | TempCard
+    | GlobalCard
+    | TitleCard
+)

@@ -61,7 +61,9 @@ def check_references(elements: list[Element], diagnostics: list[Diagnostic]) -> 
             targets = [by_name.get(element.inductor1.lower()), by_name.get(element.inductor2.lower())]
             for written, target in zip((element.inductor1, element.inductor2), targets):
                 if not isinstance(target, Inductor):
-                    what = f"is {_KIND_NAMES.get(target.kind, target.kind)}" if target is not None else "names no element"
+                    what = (
+                        f"is {_KIND_NAMES.get(target.kind, target.kind)}" if target is not None else "names no element"
+                    )
                     _report(diagnostics, seen, element, f"{element.name}: {written!r} {what}; K couples two inductors")
             if all(isinstance(t, Inductor) for t in targets):
                 if targets[0] is targets[1]:

@@ -9,9 +9,7 @@ from .diagnostics import NetlistError, Span
 
 __all__ = ["Signal", "parse_signal"]
 
-_SIGNAL = re.compile(
-    r"^\s*(?P<kind>[vViI])\s*\(\s*(?P<a>[^,()\s]+)\s*(?:,\s*(?P<b>[^,()\s]+)\s*)?\)\s*$"
-)
+_SIGNAL = re.compile(r"^\s*(?P<kind>[vViI])\s*\(\s*(?P<a>[^,()\s]+)\s*(?:,\s*(?P<b>[^,()\s]+)\s*)?\)\s*$")
 
 
 @dataclass(frozen=True)

@@ -18,8 +18,16 @@ import math
 from typing import NamedTuple
 
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
-from .elements import Capacitor, CurrentSource, Element, Inductor, Resistor, SubcircuitCall, VoltageSource
-from .elements import two_terminal_builder
+from .elements import (
+    Capacitor,
+    CurrentSource,
+    Element,
+    Inductor,
+    Resistor,
+    SubcircuitCall,
+    VoltageSource,
+    two_terminal_builder,
+)
 from .hierarchy import GROUND_NAMES, Definition
 from .limits import Limits
 from .params import Scope
@@ -30,7 +38,9 @@ __all__ = ["check_hierarchy", "flatten", "initial_value"]
 
 _MAX_ERRORS = 100
 #: element kind -> its fast constructor, for the kinds with two nodes and a value
-_BUILDERS = {cls.kind: two_terminal_builder(cls) for cls in (Resistor, Capacitor, Inductor, VoltageSource, CurrentSource)}
+_BUILDERS = {
+    cls.kind: two_terminal_builder(cls) for cls in (Resistor, Capacitor, Inductor, VoltageSource, CurrentSource)
+}
 
 
 def _check_call(card: ElementCard, target: Definition, diagnostics: list[Diagnostic]) -> bool:
@@ -80,7 +90,9 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
 
     def too_deep(chain) -> LimitError:
         message = f"{chain[-1][1].name}: subcircuit instances nest deeper than {limits.max_subckt_depth} levels"
-        return LimitError(*diagnostics, error(chain[-1][1].span, message, "raise Limits.max_subckt_depth if the nesting is meant"))
+        return LimitError(
+            *diagnostics, error(chain[-1][1].span, message, "raise Limits.max_subckt_depth if the nesting is meant")
+        )
 
     def check(card: ElementCard, total: _Size, inner: _Size) -> None:
         for field, limit, what in (
@@ -110,7 +122,13 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
             name = dict(card.fields)["subckt"]
             target = level.find(name)
             if target is None:
-                diagnostics.append(error(card.span, f"{card.name}: undefined subcircuit {name!r}", "define it with .subckt ... .ends or .include its file"))
+                diagnostics.append(
+                    error(
+                        card.span,
+                        f"{card.name}: undefined subcircuit {name!r}",
+                        "define it with .subckt ... .ends or .include its file",
+                    )
+                )
                 continue
             levels = [d for d, _ in chain] + [level]
             if target in levels:
@@ -166,7 +184,9 @@ class _Flattener:
         self.diagnostics.extend(exc.diagnostics)
         if len(self.failed) > _MAX_ERRORS:
             last = exc.diagnostics[-1].span
-            raise NetlistError(*self.diagnostics, error(last, f"more than {_MAX_ERRORS} errors; stopping here", "fix these first"))
+            raise NetlistError(
+                *self.diagnostics, error(last, f"more than {_MAX_ERRORS} errors; stopping here", "fix these first")
+            )
 
     def canon(self, name: str) -> str:
         """The circuit's spelling of node ``name``: the first one met, ``0`` for ground."""
@@ -188,7 +208,9 @@ class _Flattener:
         times = tuple(args[0::2])
         for before, after in zip(times, times[1:]):
             if after < before:
-                raise NetlistError.at(card.span, f"{what}PWL times must not decrease ({after:g} s comes after {before:g} s)")
+                raise NetlistError.at(
+                    card.span, f"{what}PWL times must not decrease ({after:g} s comes after {before:g} s)"
+                )
         return PiecewiseLinear(times, tuple(args[1::2]), named.get("r"), named.get("td", 0.0))
 
     def element(self, card: ElementCard, scope: Scope, prefix: str, local) -> None:
@@ -227,9 +249,13 @@ class _Flattener:
                     build = builders.get(kind)
                     if build is not None:
                         a, b = nodes
-                        elements.append(build(name, spelled.get(a) or canon(a), spelled.get(b) or canon(b), value, where))
+                        elements.append(
+                            build(name, spelled.get(a) or canon(a), spelled.get(b) or canon(b), value, where)
+                        )
                     else:
-                        elements.append(cls(name, *[spelled.get(n) or canon(n) for n in nodes], value, span=Span(*where)))
+                        elements.append(
+                            cls(name, *[spelled.get(n) or canon(n) for n in nodes], value, span=Span(*where))
+                        )
                     continue
             if cls is not SubcircuitCall:
                 self.element(card, scope, prefix, local)

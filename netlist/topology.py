@@ -28,8 +28,20 @@ from collections import Counter
 
 from .circuit import GROUND, Circuit
 from .diagnostics import Diagnostic, Span, error, warning
-from .elements import CCCS, CCVS, VCCS, VCVS, Capacitor, CurrentSource, Element, Inductor, MutualInductance, OpAmp
-from .elements import Resistor, VoltageSource
+from .elements import (
+    CCCS,
+    CCVS,
+    VCCS,
+    VCVS,
+    Capacitor,
+    CurrentSource,
+    Element,
+    Inductor,
+    MutualInductance,
+    OpAmp,
+    Resistor,
+    VoltageSource,
+)
 
 __all__ = ["build_graph", "check_topology", "dc_floating_nodes", "branches"]
 
@@ -147,7 +159,9 @@ def _names(labels: list[str]) -> str:
 
 def _nodes(nodes: list[str], singular: str, plural: str) -> str:
     """``node 5 is`` / ``nodes 5, 6 are``, with long lists shortened."""
-    shown = ", ".join(nodes[:_SHOWN_NODES]) + (f" and {len(nodes) - _SHOWN_NODES} more" if len(nodes) > _SHOWN_NODES else "")
+    shown = ", ".join(nodes[:_SHOWN_NODES]) + (
+        f" and {len(nodes) - _SHOWN_NODES} more" if len(nodes) > _SHOWN_NODES else ""
+    )
     return f"node {shown} {singular}" if len(nodes) == 1 else f"nodes {shown} {plural}"
 
 
@@ -232,10 +246,16 @@ def check_topology(circuit: Circuit) -> list[Diagnostic]:
     """
     elements = circuit.elements
     if not elements:
-        return [error(Span(circuit.file, 1, 1), "the netlist has no elements", "the first line is the title; cards follow it")]
+        return [
+            error(
+                Span(circuit.file, 1, 1), "the netlist has no elements", "the first line is the title; cards follow it"
+            )
+        ]
     items = _items(elements)
     if not any(a == GROUND or b == GROUND for _, a, b, _ in items):
-        return [error(elements[0].span, "no element connects to ground (node 0)", "SPICE circuits need a node 0 (or gnd)")]
+        return [
+            error(elements[0].span, "no element connects to ground (node 0)", "SPICE circuits need a node 0 (or gnd)")
+        ]
     diagnostics: list[Diagnostic] = []
     _voltage_loops(elements, items, diagnostics)
     joined = _Sets()

@@ -16,16 +16,48 @@ import re
 from lark import Token, Transformer, v_args
 
 from .diagnostics import Diagnostic, NetlistError, warning
-from .elements import CCCS, CCVS, VCCS, VCVS, Capacitor, CurrentSource, Inductor, MutualInductance, OpAmp
-from .elements import Resistor, SubcircuitCall, VoltageSource
+from .elements import (
+    CCCS,
+    CCVS,
+    VCCS,
+    VCVS,
+    Capacitor,
+    CurrentSource,
+    Inductor,
+    MutualInductance,
+    OpAmp,
+    Resistor,
+    SubcircuitCall,
+    VoltageSource,
+)
 from .expressions import Expression, parse_expression
 from .limits import Limits
 from .options import KNOWN_OPTIONS
 from .preprocess import Card
 from .records import (
-    AC_SWEEPS, ANALYSIS_WORDS, WAVEFORMS, AcCard, DcCard, ElementCard, EndlCard, EndsCard, GlobalCard, IcCard, IncludeCard, LibCard,
-    OpCard, OptionsCard, OutputsCard, ParamCard, ParamDef, SubcktCard, TempCard, TitleCard,
-    TranCard, Value, WaveformCard,
+    AC_SWEEPS,
+    ANALYSIS_WORDS,
+    WAVEFORMS,
+    AcCard,
+    DcCard,
+    ElementCard,
+    EndlCard,
+    EndsCard,
+    GlobalCard,
+    IcCard,
+    IncludeCard,
+    LibCard,
+    OpCard,
+    OptionsCard,
+    OutputsCard,
+    ParamCard,
+    ParamDef,
+    SubcktCard,
+    TempCard,
+    TitleCard,
+    TranCard,
+    Value,
+    WaveformCard,
 )  # fmt: skip
 from .values import out_of_range, read_number, value_warnings
 
@@ -52,8 +84,11 @@ def card_value(token: Token, card: Card, quantity: str | None, head: str, diagno
         number = read_number(text)
         span = card.span_at(token.start_pos)
         if number is None:
-            raise NetlistError.at(span, f"{head}: cannot read {text!r} as a value",
-                                  f"ngspice does not read it as one number; for an expression write {{{text}}}")
+            raise NetlistError.at(
+                span,
+                f"{head}: cannot read {text!r} as a value",
+                f"ngspice does not read it as one number; for an expression write {{{text}}}",
+            )
         if not math.isfinite(number.value):
             raise NetlistError.at(span, f"{head}: {out_of_range(text)}", "check the exponent and the scale factor")
         for message, hint in value_warnings(number, text, quantity):
@@ -62,8 +97,11 @@ def card_value(token: Token, card: Card, quantity: str | None, head: str, diagno
     if token.type in ("BRACED", "QUOTED"):
         return _expression(text[1:-1], token.start_pos + 1, card, head, diagnostics, limits)
     if not _IDENTIFIER.fullmatch(text):
-        raise NetlistError.at(card.span_at(token.start_pos), f"{head}: {text!r} is neither a value nor a parameter name",
-                              f"write an expression in braces: {{{text}}}")
+        raise NetlistError.at(
+            card.span_at(token.start_pos),
+            f"{head}: {text!r} is neither a value nor a parameter name",
+            f"write an expression in braces: {{{text}}}",
+        )
     return _expression(text, token.start_pos, card, head, diagnostics, limits)
 
 
@@ -176,7 +214,9 @@ class CardTransformer(Transformer):
                 part = ("dc", part, part)
             kind, where = part[0], part[-1]
             if _FIELD_OF[kind] in fields:
-                self.diagnostics.append(warning(self._span(where), f"{self.head}: {kind.upper()} given twice; the last one counts"))
+                self.diagnostics.append(
+                    warning(self._span(where), f"{self.head}: {kind.upper()} given twice; the last one counts")
+                )
             if kind == "dc":
                 fields["dc"] = self._value(part[1], quantity)
             elif kind == "ac":
@@ -301,7 +341,12 @@ class CardTransformer(Transformer):
     def dc(self, meta, children):
         _, source, start, stop, step, *nested = children
         if nested:
-            self.diagnostics.append(warning(self.card.span, f".dc: only the first sweep ({source}) is used; the nested sweep of {nested[0]} is ignored"))
+            self.diagnostics.append(
+                warning(
+                    self.card.span,
+                    f".dc: only the first sweep ({source}) is used; the nested sweep of {nested[0]} is ignored",
+                )
+            )
         values = [self._value(v, None) for v in (start, stop, step)]
         return DcCard(source, *values, bool(nested), self.card.span)
 
@@ -324,7 +369,9 @@ class CardTransformer(Transformer):
                 continue
             else:
                 shown = a if kind == "word" else f"{kind}({a}{',' + b if b else ''})"
-                self.diagnostics.append(warning(span, f"{self.head}: {shown} ignored: netc outputs are v(...) and i(...)"))
+                self.diagnostics.append(
+                    warning(span, f"{self.head}: {shown} ignored: netc outputs are v(...) and i(...)")
+                )
         return OutputsCard(tuple(kept), self.card.span)
 
     def option(self, meta, children):

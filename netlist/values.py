@@ -147,10 +147,7 @@ def read_expression_number(text: str) -> Number | str:
         return f"cannot read the number {text!r}"
     rest = match["rest"]
     if any(c.isdigit() for c in rest):
-        return (
-            f"cannot read {text!r} inside an expression (ngspice rejects digits after letters);"
-            f" {_digits_hint(text)}"
-        )
+        return f"cannot read {text!r} inside an expression (ngspice rejects digits after letters); {_digits_hint(text)}"
     scale, rest = _split_scale(rest, mil=False)
     value, mantissa = _compose(match["mant"], match["exp"], scale)
     return Number(value, mantissa, scale, rest, _underflow(value, match["mant"]))

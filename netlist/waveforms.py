@@ -8,7 +8,6 @@ the waveform is evaluated.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Union
 
 __all__ = ["Pulse", "Sine", "Exponential", "PiecewiseLinear", "Waveform"]
 
@@ -65,4 +64,4 @@ class PiecewiseLinear:
     delay: float = 0.0
 
 
-Waveform = Union[Pulse, Sine, Exponential, PiecewiseLinear]
+Waveform = Pulse | Sine | Exponential | PiecewiseLinear

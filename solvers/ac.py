@@ -23,8 +23,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.linalg import lapack
 
-from .condense import Reduced, condense
 from .chain import last_unknown, segments_for
+from .condense import Reduced, condense
 from .frontal import eliminate
 from .ordering import Ordered, lapack_band, permuted, toward
 from .singular import singular_error, undetermined

@@ -165,8 +165,8 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
         if real:  # l_k u_(k-1) and -l_k are numbers
             lu, minus_l = (sub_A[rows] * sup_A[rows - 1]).tolist(), sub_A[rows].tolist()
         else:
-            l = _entries(sub_E[rows], sub_A[rows], s)
-            lu, minus_l = l * _entries(sup_E[rows - 1], sup_A[rows - 1], s), -l
+            low = _entries(sub_E[rows], sub_A[rows], s)
+            lu, minus_l = low * _entries(sup_E[rows - 1], sup_A[rows - 1], s), -low
         gain = math.prod(minus_l) if real and not any(terms[k0:k1]) else 0.0
         once = 1e-250 < abs(gain) < 1e250  # z's factors -l_k are numbers: their product, applied once
         for j, k in enumerate(rows.tolist()):

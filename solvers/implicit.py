@@ -137,7 +137,7 @@ class _Point:
     def active(self) -> int:
         return self.x.size
 
-    def prefix(self, m: int) -> "_Point":
+    def prefix(self, m: int) -> _Point:
         """The same point on a prefix of m unknowns (cut, or padded with zeros)."""
         return _Point(*(np.pad(v[:m], (0, max(0, m - v.size))) for v in (self.x, self.g, self.xdot)))
 
@@ -221,7 +221,7 @@ class _Rules:
         estimate += (h * _GAMMA0) * p.g
         return _Point(self.flushed(change), self.flushed(self.charge(rate)), rate), estimate
 
-    def error_ratio(self, estimate: np.ndarray, h: float, tolerance: "_Tolerance") -> float:
+    def error_ratio(self, estimate: np.ndarray, h: float, tolerance: _Tolerance) -> float:
         """The error over its tolerance, filtered through (E - gamma_0 h A)^-1 (Hairer and Wanner).
 
         With E diagonal the unfiltered estimate, weighed by E, bounds the filtered
@@ -381,7 +381,7 @@ def radau(
             point = _Point(point.x, point.g + (B @ (p0 - u_end))[: point.active], point.xdot)  # u jumps at a
             restart = True
 
-        def inputs_at(t: float, at_end: bool) -> np.ndarray:
+        def inputs_at(t: float, at_end: bool, *, a=a, b=b, p0=p0, p1=p1) -> np.ndarray:
             return p1 if at_end else signals.inside(t, a, b, p0, p1)
 
         t = a

@@ -32,7 +32,9 @@ def _input_index(model, source: str | None) -> int:
     if source is None:
         if len(names) != 1:
             listed = ", ".join(model.inputs) or "none"
-            raise CircuitError.at(None, f"the model has {len(names)} inputs ({listed}): say which one", "give a source name")
+            raise CircuitError.at(
+                None, f"the model has {len(names)} inputs ({listed}): say which one", "give a source name"
+            )
         return 0
     if source.lower() not in names:
         raise CircuitError.at(None, f"no source named {source!r} among the inputs ({', '.join(model.inputs)})")

@@ -290,12 +290,12 @@ class SourceSignals:
         self._smooth = [k for k, w in enumerate(self.waves) if not w.linear]
 
     @classmethod
-    def from_sources(cls, sources, *, tstep: float, tstop: float) -> "SourceSignals":
+    def from_sources(cls, sources, *, tstep: float, tstop: float) -> SourceSignals:
         """The inputs of a model's sources under ``.tran tstep tstop``."""
         return cls(resolve(s, tstep=tstep, tstop=tstop) for s in sources)
 
     @classmethod
-    def constant(cls, levels) -> "SourceSignals":
+    def constant(cls, levels) -> SourceSignals:
         """Inputs held at ``levels`` for all t >= 0 (a step from zero at t = 0)."""
         return cls(Constant(float(v)) for v in levels)
 

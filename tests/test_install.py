@@ -50,7 +50,9 @@ def test_installed_netc_reports_its_version(installed, tmp_path):
 
 def test_installed_package_is_not_the_work_tree(installed, tmp_path):
     code = "import netc, netc.netlist, netc.compiler, netc.solvers as s; print(netc.__file__); print(s.__file__)"
-    result = subprocess.run([installed / "python", "-c", code], capture_output=True, text=True, cwd=tmp_path, check=True)
+    result = subprocess.run(
+        [installed / "python", "-c", code], capture_output=True, text=True, cwd=tmp_path, check=True
+    )
     for line in result.stdout.split():
         assert "site-packages" in line and not line.startswith(str(ROOT))
 
@@ -70,7 +72,9 @@ def test_modules_of_the_users_own_named_like_the_stages_do_not_disturb_netc(inst
     result = subprocess.run([installed / "python", "-c", code], capture_output=True, text=True, cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "('v_C1', 'i_L1')"
-    run = subprocess.run([installed / "python", "-m", "netc", "tf", str(sample)], capture_output=True, text=True, cwd=tmp_path)
+    run = subprocess.run(
+        [installed / "python", "-m", "netc", "tf", str(sample)], capture_output=True, text=True, cwd=tmp_path
+    )
     assert run.returncode == 0 and "poles: -2, -1" in run.stdout, run.stderr
 
 

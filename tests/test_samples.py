@@ -55,6 +55,7 @@ RTOL, ATOL = 1e-9, 1e-12
 
 # ============================================================================ the expect-line parser
 
+
 class ExpectationError(ValueError):
     """A malformed ``* expect`` line; the message says where and why."""
 
@@ -242,8 +243,9 @@ def parse_expectations(text: str, path: Path | str = "<string>") -> list[Expecta
             continue
         key = (exp.kind, exp.args)
         if key in seen:
-            raise ExpectationError(f"{path}:{number}: repeated expectation '{exp.id}' (first on line {seen[key]})"
-                                   f"\n    {line.strip()}")
+            raise ExpectationError(
+                f"{path}:{number}: repeated expectation '{exp.id}' (first on line {seen[key]})\n    {line.strip()}"
+            )
         seen[key] = number
         found.append(exp)
     return found
@@ -284,6 +286,7 @@ SAMPLES = [parse_sample(p) for p in sample_paths()]
 
 # ============================================================================ comparison helpers
 
+
 def _dense(x):
     if hasattr(x, "toarray"):
         x = x.toarray()
@@ -314,7 +317,8 @@ def assert_roots(actual, expected, what, scale=None):
     actual = np.atleast_1d(np.asarray(actual, dtype=complex))
     expected = np.asarray(expected, dtype=complex)
     assert actual.size == expected.size, (
-        f"{what}: {actual.size} roots {np.sort_complex(actual)}, expected {expected.size}: {expected}")
+        f"{what}: {actual.size} roots {np.sort_complex(actual)}, expected {expected.size}: {expected}"
+    )
     if expected.size == 0:
         return
     scale = max(1.0, float(np.max(np.abs(expected))), scale or 0.0)
@@ -324,7 +328,8 @@ def assert_roots(actual, expected, what, scale=None):
         tol = ATOL * scale + RTOL * abs(r) if m == 1 else (1e-14) ** (1.0 / m) * max(abs(r), scale)
         assert abs(left[k] - r) <= tol, (
             f"{what}: no root near {r} (nearest {left[k]}, |diff| {abs(left[k] - r):.3g} > {tol:.3g}); "
-            f"got {np.sort_complex(actual)}")
+            f"got {np.sort_complex(actual)}"
+        )
         left.pop(k)
     rho = scale
     pa = np.real_if_close(np.poly(actual / rho), tol=1e6)
@@ -382,8 +387,9 @@ def discretize_tf(num, den, ts, method):
         return k * nz, dz
     import scipy.signal as signal
 
-    scipy_method = {"zoh": "zoh", "tustin": "bilinear", "forward_euler": "euler",
-                    "backward_euler": "backward_diff"}[method]
+    scipy_method = {"zoh": "zoh", "tustin": "bilinear", "forward_euler": "euler", "backward_euler": "backward_diff"}[
+        method
+    ]
     bz, az, _ = signal.cont2discrete((num, den), ts, method=scipy_method)
     bz, az = _strip(np.ravel(bz)), _strip(np.ravel(az))
     return bz / az[0], az / az[0]
@@ -391,21 +397,22 @@ def discretize_tf(num, den, ts, method):
 
 # ============================================================================ netc, once per sample
 
-@functools.lru_cache(maxsize=None)
+
+@functools.cache
 def circuit(path):
     import netc
 
     return netc.load(str(path))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def model(path):
     import netc
 
     return netc.compile(circuit(path))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def transfer(path, source, signal):
     import netc
 
@@ -453,8 +460,9 @@ def check(sample: Sample, exp: Expectation):
         op = netc.operating_point(circuit(path))
         scale = max(1.0, max(abs(x) for x in v.values()))
         for sig, val in v.items():
-            np.testing.assert_allclose(float(lookup(op, sig)), val, rtol=RTOL, atol=ATOL * scale,
-                                       err_msg=f"{where}: {sig}")
+            np.testing.assert_allclose(
+                float(lookup(op, sig)), val, rtol=RTOL, atol=ATOL * scale, err_msg=f"{where}: {sig}"
+            )
     elif kind == "rejected":
         import netc
 
@@ -491,6 +499,7 @@ def _cases():
 
 # ============================================================================ the tests
 
+
 @pytest.mark.parametrize("sample, exp", list(_cases()))
 def test_expectation(sample, exp):
     """One expect line of one sample against netc."""
@@ -515,7 +524,8 @@ def test_sample_is_documented(sample):
         if not _EXPECT.match(line):
             header.append(line)
     assert len(header) >= 2 and any(len(h.strip("* ")) > 10 for h in header), (
-        f"{sample.name}: needs a header comment right after the title (what it is, where it comes from)")
+        f"{sample.name}: needs a header comment right after the title (what it is, where it comes from)"
+    )
     assert any("source" in h.lower() for h in header), f"{sample.name}: the header must say where it comes from"
     assert sample.error is not None or sample.expectations, f"{sample.name}: no '* expect' line"
 
@@ -576,8 +586,11 @@ def test_expectations_agree_with_each_other(sample):
         scale = _rho(exp.value["num"], exp.value["den"])
         for _ in range(3):
             s = scale * complex(rng.uniform(-1, 1), rng.uniform(0.2, 1.5))
-            h_ss = (mats["C"] @ np.linalg.solve(s * np.eye(n) - mats["A"], mats["B"]) + mats["D"])[i, j] if n \
+            h_ss = (
+                (mats["C"] @ np.linalg.solve(s * np.eye(n) - mats["A"], mats["B"]) + mats["D"])[i, j]
+                if n
                 else mats["D"][i, j]
+            )
             h_tf = np.polyval(exp.value["num"], s) / np.polyval(exp.value["den"], s)
             assert abs(h_ss - h_tf) <= 1e-9 * max(abs(h_tf), 1e-300) + 1e-12, f"{exp.id} at s={s}: {h_ss} vs {h_tf}"
         for key, poly in (("poles", "den"), ("zeros", "num")):
@@ -604,30 +617,41 @@ R1 1 2 1k
 
 def test_parser_reads_every_kind():
     found = parse_expectations(GOOD, "good.cir")
-    assert [e.id for e in found] == ["states", "A", "B", "tf-V1-v(1,2)", "impedance-1-0", "op",
-                                     "c2d-zoh-1.0", "c2d-tf-V1-v(2)-matched-0.5"]
+    assert [e.id for e in found] == [
+        "states",
+        "A",
+        "B",
+        "tf-V1-v(1,2)",
+        "impedance-1-0",
+        "op",
+        "c2d-zoh-1.0",
+        "c2d-tf-V1-v(2)-matched-0.5",
+    ]
     assert found[0].value == ["v_C1", "i_L1"] and found[0].line == 3
     assert found[3].value["poles"] == [-1 + 0j, -2 + 0j]
     assert found[6].args == ("zoh", 1.0)
     assert found[2].value == [[], []]
 
 
-@pytest.mark.parametrize("line, why", [
-    ('* expect A [[1]]', "expected '* expect KIND [ARGS]: JSON'"),
-    ('* expect Q: [1]', "unknown kind 'Q'"),
-    ('* expect A: [[1, 2], [3]]', "different lengths"),
-    ('* expect A: [[1, 2], [3, x]]', "invalid JSON"),
-    ('* expect states: ["v_C1", 3]', "list of strings"),
-    ('* expect tf V1: {"num": [1], "den": [1, 1]}', "takes 2 argument(s)"),
-    ('* expect tf V1 v(2): {"num": [1]}', "missing key(s) ['den']"),
-    ('* expect tf V1 v(2): {"num": [1], "den": [2, 1]}', "monic"),
-    ('* expect tf V1 v(2): {"num": [1], "den": [1, 1], "gain": 1}', "unknown key(s) ['gain']"),
-    ('* expect poles: [[-1, 0, 0]]', "[re, im] pair"),
-    ('* expect x0: [0, NaN]', "not a finite number"),
-    ('* expect c2d zoh -1: {"F": [[1]], "G": [[1]]}', "positive number"),
-    ('* expect c2d-tf V1 v(2) heun 1: {"num": [1], "den": [1]}', "unknown discretization method"),
-    ('* expect op:', "nothing after the colon"),
-])
+@pytest.mark.parametrize(
+    "line, why",
+    [
+        ("* expect A [[1]]", "expected '* expect KIND [ARGS]: JSON'"),
+        ("* expect Q: [1]", "unknown kind 'Q'"),
+        ("* expect A: [[1, 2], [3]]", "different lengths"),
+        ("* expect A: [[1, 2], [3, x]]", "invalid JSON"),
+        ('* expect states: ["v_C1", 3]', "list of strings"),
+        ('* expect tf V1: {"num": [1], "den": [1, 1]}', "takes 2 argument(s)"),
+        ('* expect tf V1 v(2): {"num": [1]}', "missing key(s) ['den']"),
+        ('* expect tf V1 v(2): {"num": [1], "den": [2, 1]}', "monic"),
+        ('* expect tf V1 v(2): {"num": [1], "den": [1, 1], "gain": 1}', "unknown key(s) ['gain']"),
+        ("* expect poles: [[-1, 0, 0]]", "[re, im] pair"),
+        ("* expect x0: [0, NaN]", "not a finite number"),
+        ('* expect c2d zoh -1: {"F": [[1]], "G": [[1]]}', "positive number"),
+        ('* expect c2d-tf V1 v(2) heun 1: {"num": [1], "den": [1]}', "unknown discretization method"),
+        ("* expect op:", "nothing after the colon"),
+    ],
+)
 def test_parser_reports_malformed_lines(line, why):
     with pytest.raises(ExpectationError) as info:
         parse_expectations(f"title\n* header\n{line}\n", "bad.cir")
@@ -650,7 +674,7 @@ def test_a_malformed_sample_fails_its_own_case_only(tmp_path):
 
 
 def test_comparison_helpers():
-    assert_roots([-1 + 1e-8, -1 - 1e-8], [-1, -1], "double root")          # eps^(1/2) is allowed
+    assert_roots([-1 + 1e-8, -1 - 1e-8], [-1, -1], "double root")  # eps^(1/2) is allowed
     with pytest.raises(AssertionError):
         assert_roots([-1.0, -2.0 + 1e-6], [-1, -2], "simple roots are exact")
     assert_rational([1e-17, 1000.0, 1e-13], [1.0, 3000.0, 1e6], {"num": [1000.0, 0.0], "den": [1.0, 3000.0, 1e6]}, "x")

@@ -16,6 +16,7 @@ import re
 import numpy as np
 
 from netc.compiler.lti.transfer import group_roots
+
 from .numbers import dense, exact
 
 __all__ = ["model_latex", "transfer_latex", "name_latex"]
@@ -72,7 +73,7 @@ def _display(lines: list[str]) -> str:
 def _line(pairs: list[tuple[str, str]]) -> str:
     r"""``lhs &= rhs,\quad lhs = rhs ...``: one line of the aligned block, aligned at its first ``=``."""
     (lhs, rhs), *rest = pairs
-    return f"{lhs} &= {rhs}" + "".join(rf",\quad {l} = {r}" for l, r in rest)
+    return f"{lhs} &= {rhs}" + "".join(rf",\quad {left} = {right}" for left, right in rest)
 
 
 def model_latex(model) -> str:

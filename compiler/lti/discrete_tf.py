@@ -169,7 +169,9 @@ def discretize_tf(num, den, ts: float, method: str, *, prewarp: float | None = N
     if not np.any(den):
         raise CircuitError.at(None, "the denominator of a transfer function cannot be zero")
     if num.size > den.size:
-        raise CircuitError.at(None, "an improper transfer function (numerator of higher degree) has no discrete equivalent")
+        raise CircuitError.at(
+            None, "an improper transfer function (numerator of higher degree) has no discrete equivalent"
+        )
     if method == "tustin":
         alpha = 2.0 / ts if prewarp is None else prewarp / math.tan(prewarp * ts / 2.0)
         return _substitute(num, den, np.array([alpha, -alpha]), np.array([1.0, 1.0]))

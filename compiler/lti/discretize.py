@@ -189,6 +189,13 @@ def discretize(model, ts: float, method: str, *, prewarp: float | None = None) -
         Ad, Bd, Cd, Dd = discretize_matrices(A, B, C, D, ts, method, prewarp=prewarp)
         states = tuple(model.states)
     return DiscreteStateSpace(
-        np.asarray(Ad), np.asarray(Bd), np.asarray(Cd), np.asarray(Dd),
-        float(ts), states, tuple(model.inputs), tuple(model.outputs), method,
+        np.asarray(Ad),
+        np.asarray(Bd),
+        np.asarray(Cd),
+        np.asarray(Dd),
+        float(ts),
+        states,
+        tuple(model.inputs),
+        tuple(model.outputs),
+        method,
     )

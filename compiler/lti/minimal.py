@@ -71,7 +71,9 @@ def _split(M: np.ndarray, threshold: float) -> tuple[np.ndarray, np.ndarray]:
     return U[:, : int(np.count_nonzero(s > threshold))], s
 
 
-def staircase(A: np.ndarray, B: np.ndarray, *, rtol: float = 1e-10, scale: tuple[float, float] | None = None) -> Staircase:
+def staircase(
+    A: np.ndarray, B: np.ndarray, *, rtol: float = 1e-10, scale: tuple[float, float] | None = None
+) -> Staircase:
     """The controllable staircase of (A, B) with its rank decisions (see the module docstring).
 
     ``scale`` = (||A||, ||B||) of the model that (A, B) was projected from:

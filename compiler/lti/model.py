@@ -168,13 +168,13 @@ class StateSpace:
             name=control_name(self.title) if self.title else None,
         )
 
-    def dual(self) -> "StateSpace":
+    def dual(self) -> StateSpace:
         """The dual model (A^T, C^T, B^T, D^T): inputs and outputs swap roles."""
         from .realization import dual
 
         return dual(self)
 
-    def minimal(self, *, rtol: float = 1e-10) -> "StateSpace":
+    def minimal(self, *, rtol: float = 1e-10) -> StateSpace:
         """The controllable and observable part (Kalman decomposition), with the same transfer function."""
         from .kalman import minimal_model
 

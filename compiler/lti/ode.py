@@ -31,23 +31,23 @@ Q (i(C1) = C dV1/dt is ``Q = [1], P = [C, 0]``).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 
+from netc.compiler.compile import reduce_circuit
+from netc.compiler.mna.outputs import _closest, resolve_outputs
+from netc.compiler.states.initial import initial_state
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError
 
-from netc.compiler.compile import reduce_circuit
-from netc.compiler.states.initial import initial_state
 from .kalman import HiddenMode, energy_scales, kalman
 from .minimal import minimal_realization
 from .model import StateSpace
-from netc.compiler.mna.outputs import _closest, resolve_outputs
 from .realization import polynomial, transfer_coefficients
 from .transfer import TransferFunction, _poly_text, group_roots
 
@@ -169,14 +169,21 @@ class DifferentialEquation:
             source = "x = 0 for t < 0; " if self.input else ""
             lines.append(f"initial values ({source}the state at 0- from IC=): {values}")
         if self.improper:
-            lines.append("improper: y needs derivatives of x (P has a higher degree than Q); (A, B, C, D) cannot express it")
+            lines.append(
+                "improper: y needs derivatives of x (P has a higher degree than Q); (A, B, C, D) cannot express it"
+            )
         if self.degree < self.order:
             removed = ", ".join(m.text() for m in self.cancelled) or "none"
             lines.append(f"order {self.degree} < {self.order} states: cancelled {removed}")
-            lines.append(f"  before cancelling: {_applied(self.full_q, 'y')} = {_applied(self.full_p, x) if self.input else '0'}")
+            lines.append(
+                f"  before cancelling: {_applied(self.full_q, 'y')} = {_applied(self.full_p, x) if self.input else '0'}"
+            )
         else:
             plural = "s" if self.order != 1 else ""
-            lines.append(f"order {self.degree} = the model's {self.order} state{plural}" + ("" if self.shared else ": nothing cancels"))
+            lines.append(
+                f"order {self.degree} = the model's {self.order} state{plural}"
+                + ("" if self.shared else ": nothing cancels")
+            )
         for root, k in self.shared:
             lines.append(
                 f"kept: {_factor_text(root, k)} divides both P and Q, and H(s) = P/Q cancels it (the input cannot "
@@ -292,7 +299,8 @@ def differential_equation(
         """P = (Q / den H) num + Q (d_1 D + d_2 D^2 + ...), without leading zeros."""
         p = np.polyadd(np.polymul(polynomial(shared), num), np.polymul(denominator, derivatives))
         bound = np.polyadd(
-            np.polymul(np.real(np.poly(-np.abs(shared))), np.abs(num)), np.polymul(np.abs(denominator), np.abs(derivatives))
+            np.polymul(np.real(np.poly(-np.abs(shared))), np.abs(num)),
+            np.polymul(np.abs(denominator), np.abs(derivatives)),
         )
         p[np.abs(p) <= 1e-12 * bound] = 0.0  # rounding of the products, not a coefficient
         p = np.trim_zeros(p, "f")
@@ -308,7 +316,9 @@ def differential_equation(
     decomposition = kalman(model, rtol=rtol, scales=scales)
     lost = _remove(all_roots, q_roots, scale)
     cancelled = tuple(
-        m for m in decomposition.hidden if lost.size and np.min(np.abs(lost - m.value)) <= 1e-4 * max(abs(m.value), scale * 1e-8) + 1e-12 * scale
+        m
+        for m in decomposition.hidden
+        if lost.size and np.min(np.abs(lost - m.value)) <= 1e-4 * max(abs(m.value), scale * 1e-8) + 1e-12 * scale
     )
     shared = tuple((r, k) for r, k in _upper(group_roots(extra)) if r.imag >= 0) if has_input else ()
     return DifferentialEquation(
@@ -343,7 +353,9 @@ def select(names: Sequence[str], wanted: str | None, what: str, option: str) -> 
     return lookup[wanted.lower()]
 
 
-def circuit_ode(circuit: Circuit, input: str | None = None, output: str | None = None, *, rtol: float = 1e-10) -> DifferentialEquation:
+def circuit_ode(
+    circuit: Circuit, input: str | None = None, output: str | None = None, *, rtol: float = 1e-10
+) -> DifferentialEquation:
     """Q(D) y = P(D) x from the source ``input`` to the signal ``output`` of ``circuit``.
 
     Parameters
@@ -378,7 +390,11 @@ def circuit_ode(circuit: Circuit, input: str | None = None, output: str | None =
         output = signals[select(signals, None, "output signal", "--output SIG (output=)")]
     reduced = reduce_circuit(circuit, [output])
     descriptor, shifted, real = reduced.descriptor, reduced.shifted, reduced.realization
-    column = select(descriptor.inputs, input, "independent source", "--input SRC (input=)") if (descriptor.inputs or input) else None
+    column = (
+        select(descriptor.inputs, input, "independent source", "--input SRC (input=)")
+        if (descriptor.inputs or input)
+        else None
+    )
     dense = lambda M: M.toarray() if sp.issparse(M) else np.asarray(M)  # noqa: E731
     A = dense(shifted.A)
     x0, warnings = initial_state(circuit, reduced.candidates, real.selected, real.K, real.J[0], descriptor.dc_inputs())
@@ -400,8 +416,10 @@ def circuit_ode(circuit: Circuit, input: str | None = None, output: str | None =
     )
     others = [name for k, name in enumerate(descriptor.inputs) if k != column]
     notes = (
-        (f"the other source{'s' if len(others) > 1 else ''} ({', '.join(others)}) "
-         f"{'are' if len(others) > 1 else 'is'} zero in this equation (superposition)",)
+        (
+            f"the other source{'s' if len(others) > 1 else ''} ({', '.join(others)}) "
+            f"{'are' if len(others) > 1 else 'is'} zero in this equation (superposition)",
+        )
         if others
         else ()
     )

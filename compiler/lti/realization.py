@@ -220,7 +220,14 @@ def controllable_form(num, den, *, input: str = "x", output: str = "y", title: s
     definitions = [f"q1 = xi, where Q(D) xi = {input}"] if n else []
     definitions += [f"q{k + 1} = d/dt q{k}" for k in range(1, n)]
     return _model(
-        _companion(den), b, nbar, d, form="controllable", input=input, output=output, title=title,
+        _companion(den),
+        b,
+        nbar,
+        d,
+        form="controllable",
+        input=input,
+        output=output,
+        title=title,
         definitions=definitions,
     )
 
@@ -246,11 +253,18 @@ def observable_form(num, den, *, input: str = "x", output: str = "y", title: str
     definitions = []
     if n:
         last = f"q{n}"
-        definitions = [
-            f"q{k} = d/dt q{k + 1}{_term(a[k], last)}{_term(-nbar[k], input)}" for k in range(1, n)
-        ] + [f"{last} = {output}{_term(-d, input)}"]
+        definitions = [f"q{k} = d/dt q{k + 1}{_term(a[k], last)}{_term(-nbar[k], input)}" for k in range(1, n)] + [
+            f"{last} = {output}{_term(-d, input)}"
+        ]
     return _model(
-        _companion(den).T, nbar, c, d, form="observable", input=input, output=output, title=title,
+        _companion(den).T,
+        nbar,
+        c,
+        d,
+        form="observable",
+        input=input,
+        output=output,
+        title=title,
         definitions=definitions,
     )
 
@@ -353,7 +367,7 @@ def _residues(nbar_descending: np.ndarray, groups, pole: complex, multiplicity: 
     """r_1 ... r_m: the coefficients of (s - pole)^-j in the partial fractions of N̄/D."""
     series = _taylor(nbar_descending, pole, multiplicity)
     for other, k in groups:
-        for value in ([other] if other.imag == 0 else [other, np.conj(other)]):
+        for value in [other] if other.imag == 0 else [other, np.conj(other)]:
             if value == pole:
                 continue
             for _ in range(k):
@@ -361,7 +375,9 @@ def _residues(nbar_descending: np.ndarray, groups, pole: complex, multiplicity: 
     return series[::-1]  # r_j = series[m - j]
 
 
-def jordan_form(num, den, *, poles=None, input: str = "x", output: str = "y", title: str = "", form: str = "jordan") -> StateSpace:
+def jordan_form(
+    num, den, *, poles=None, input: str = "x", output: str = "y", title: str = "", form: str = "jordan"
+) -> StateSpace:
     """The modal (Jordan) form of num/den: real poles, real 2x2 blocks, lower Jordan blocks (module docstring).
 
     ``poles`` may give the roots of ``den`` when they are known more
@@ -442,7 +458,9 @@ def modal_form(num, den, *, poles=None, input: str = "x", output: str = "y", tit
     return jordan_form(num, den, poles=poles, input=input, output=output, title=title, form="modal")
 
 
-def canonical_form(num, den, form: str, *, poles=None, input: str = "x", output: str = "y", title: str = "") -> StateSpace:
+def canonical_form(
+    num, den, form: str, *, poles=None, input: str = "x", output: str = "y", title: str = ""
+) -> StateSpace:
     """The realization of num/den in ``form`` (one of ``FORMS``)."""
     if form == "controllable":
         return controllable_form(num, den, input=input, output=output, title=title)
@@ -481,7 +499,11 @@ def dual(model: StateSpace) -> StateSpace:
     A, B, C, D = model.A.T, model.C.T, model.B.T, model.D.T
     if sp.issparse(A):
         A, B, C, D = (sp.csr_array(M) for M in (A, B, C, D))
-    title = model.title[len("dual of ") :] if model.title.startswith("dual of ") else (f"dual of {model.title}" if model.title else "")
+    title = (
+        model.title[len("dual of ") :]
+        if model.title.startswith("dual of ")
+        else (f"dual of {model.title}" if model.title else "")
+    )
     return StateSpace(
         A,
         B,

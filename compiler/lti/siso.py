@@ -116,7 +116,9 @@ def _removes_only_hidden_modes(A, b, c, d, Am, bm, cm, kept: np.ndarray, modes, 
     return True
 
 
-def _cancel(A, b, c, d, zeros: np.ndarray, poles: np.ndarray, scale: float, rtol: float) -> tuple[np.ndarray, np.ndarray]:
+def _cancel(
+    A, b, c, d, zeros: np.ndarray, poles: np.ndarray, scale: float, rtol: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Remove each pole whose mode changes H by at most ``rtol`` (relative), with its nearest zero.
 
     Candidates are pole-zero pairs within 1e-6 (relative, floored at the
@@ -183,7 +185,9 @@ def siso_transfer(
             poles = None  # a removed mode was weak but real: the residues decide
     if poles is None:  # minimal already (keep the exact matrices), or kept whole
         Am, bm, cm = A, b, c
-        poles = np.asarray(modes, dtype=complex) if modes is not None else la.eigvals(A) if A.size else np.zeros(0, complex)
+        poles = (
+            np.asarray(modes, dtype=complex) if modes is not None else la.eigvals(A) if A.size else np.zeros(0, complex)
+        )
     scale = max(np.abs(poles).max(initial=0.0), np.linalg.norm(A) if A.size else 0.0, 1e-300)
     if not poles.size and not any(d):
         return TransferFunction([], [], 0.0, input=input, output=output, modes=modes)

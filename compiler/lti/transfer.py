@@ -228,7 +228,11 @@ class TransferFunction:
         factored = _fmt(self.gain) + (" " + _factors_text(self.zeros) if self.zeros.size else "")
         if self.poles.size:
             below = _factors_text(self.poles)
-            factored += f" / {below}" if below.count("(") == 1 and below.startswith("(") and below.endswith(")") else f" / ({below})"
+            factored += (
+                f" / {below}"
+                if below.count("(") == 1 and below.startswith("(") and below.endswith(")")
+                else f" / ({below})"
+            )
         return f"{name}\n  = {fraction}\n  = {factored}"
 
     def to_json(self) -> dict:

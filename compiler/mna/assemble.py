@@ -38,7 +38,11 @@ def _check_values(index: Unknowns) -> None:
         return
     elements = index.circuit.elements
     problems = [
-        error(e.span, f"{e.name} has zero resistance", f"use a 0 V voltage source for a short: V{e.name} {e.n_pos} {e.n_neg} 0")
+        error(
+            e.span,
+            f"{e.name} has zero resistance",
+            f"use a 0 V voltage source for a short: V{e.name} {e.n_pos} {e.n_neg} 0",
+        )
         for e in elements
         if isinstance(e, el.Resistor) and e.resistance == 0
     ]

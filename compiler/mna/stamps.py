@@ -60,7 +60,7 @@ class Stamp:
         self.add("G", branch, a, sign)
         self.add("G", branch, b, -np.asarray(sign))
 
-    def extend(self, other: "Stamp") -> None:
+    def extend(self, other: Stamp) -> None:
         self.G += other.G
         self.C += other.C
         self.b += other.b
@@ -73,14 +73,18 @@ def _values(elements: Sequence[el.Element], attribute: str) -> np.ndarray:
 def resistors(elements: Sequence[el.Resistor], index: Unknowns) -> Stamp:
     """Conductance 1/R between n+ and n-."""
     stamp = Stamp()
-    stamp.conductance("G", index.nodes(elements, "n_pos"), index.nodes(elements, "n_neg"), 1.0 / _values(elements, "resistance"))
+    stamp.conductance(
+        "G", index.nodes(elements, "n_pos"), index.nodes(elements, "n_neg"), 1.0 / _values(elements, "resistance")
+    )
     return stamp
 
 
 def capacitors(elements: Sequence[el.Capacitor], index: Unknowns) -> Stamp:
     """Capacitance C between n+ and n- in the dynamic matrix."""
     stamp = Stamp()
-    stamp.conductance("C", index.nodes(elements, "n_pos"), index.nodes(elements, "n_neg"), _values(elements, "capacitance"))
+    stamp.conductance(
+        "C", index.nodes(elements, "n_pos"), index.nodes(elements, "n_neg"), _values(elements, "capacitance")
+    )
     return stamp
 
 

@@ -28,7 +28,6 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components, maximum_bipartite_matching
 
-
 __all__ = ["solve_block_triangular", "clean", "StructurallySingular"]
 
 

@@ -14,11 +14,10 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
-from netc.netlist import elements as el
-from netc.netlist.circuit import GROUND
-
 from netc.compiler.mna.triplets import csr
 from netc.compiler.mna.unknowns import Unknowns
+from netc.netlist import elements as el
+from netc.netlist.circuit import GROUND
 
 __all__ = ["Candidates", "find_candidates", "state_name"]
 

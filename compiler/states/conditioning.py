@@ -13,12 +13,12 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as la
 
+from netc.compiler.mna.descriptor import Descriptor
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError, Diagnostic, warning
 
 from .candidates import Candidates
-from netc.compiler.mna.descriptor import Descriptor
 from .scaling import equilibrate
 
 __all__ = ["condition_warnings", "check_finite", "zero_value_warnings", "degeneracy_warnings"]
@@ -38,7 +38,9 @@ def _suspects(circuit: Circuit, unknowns: list[str]) -> list[str]:
     return found
 
 
-def condition_warnings(circuit: Circuit, descriptor: Descriptor, rate: float, *, limit: int = 2000) -> tuple[Diagnostic, ...]:
+def condition_warnings(
+    circuit: Circuit, descriptor: Descriptor, rate: float, *, limit: int = 2000
+) -> tuple[Diagnostic, ...]:
     """A warning when the equations at s = j*rate are ill-conditioned, naming the suspicious elements."""
     if not 0 < descriptor.size <= limit:
         return ()
@@ -62,7 +64,9 @@ def condition_warnings(circuit: Circuit, descriptor: Descriptor, rate: float, *,
             f"the circuit equations are ill-conditioned (condition number ~{condition:.1e}): results may "
             f"have lost about {digits} of 16 digits; the weak part involves {', '.join(names[:6])}",
             f"check the values of {', '.join(suspects[:8])}: a nearly floating node, a nearly perfect "
-            "coupling or values many orders of magnitude apart" if suspects else None,
+            "coupling or values many orders of magnitude apart"
+            if suspects
+            else None,
         ),
     )
 

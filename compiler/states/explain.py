@@ -17,11 +17,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 import scipy.sparse as sp
 
+from netc.compiler.lti.model import Elimination
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
 
 from .candidates import Candidates, state_name
-from netc.compiler.lti.model import Elimination
 from .normal_tree import current_branches, voltage_branches
 
 if TYPE_CHECKING:
@@ -101,7 +101,12 @@ def _dense_row(matrix, i: int) -> np.ndarray:
 
 
 def _numeric_reason(
-    element, row: np.ndarray, inputs: Sequence[np.ndarray], states: Sequence[str], input_names: Sequence[str], circuit: Circuit
+    element,
+    row: np.ndarray,
+    inputs: Sequence[np.ndarray],
+    states: Sequence[str],
+    input_names: Sequence[str],
+    circuit: Circuit,
 ) -> str:
     quantity = "voltage" if isinstance(element, el.Capacitor) else "current"
     scale = max(np.abs(row).max(initial=0.0), 1e-300)
@@ -146,7 +151,9 @@ def explain_eliminations(
     cutset = _cutset_finder(circuit)
     reasons = {}
     for e in candidates.zero_valued:
-        reasons[e.name] = "zero capacitance: an open circuit" if isinstance(e, el.Capacitor) else "zero inductance: a short circuit"
+        reasons[e.name] = (
+            "zero capacitance: an open circuit" if isinstance(e, el.Capacitor) else "zero inductance: a short circuit"
+        )
     for i, e in enumerate(candidates.elements):
         if i in chosen:
             continue

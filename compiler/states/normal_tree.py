@@ -22,11 +22,11 @@ from __future__ import annotations
 import numpy as np
 from scipy.sparse.csgraph import connected_components
 
+from netc.compiler.mna.triplets import csr
+from netc.compiler.mna.unknowns import Unknowns
 from netc.netlist import elements as el
 
 from .candidates import Candidates
-from netc.compiler.mna.triplets import csr
-from netc.compiler.mna.unknowns import Unknowns
 
 __all__ = ["voltage_branches", "current_branches", "topological_states"]
 
@@ -100,7 +100,9 @@ def topological_states(candidates: Candidates, index: Unknowns) -> np.ndarray:
     """(q,) bool: the candidates the normal tree keeps as states."""
     size = index.node_count + 1
     fixed = [(a, b) for e in index.of(*_VOLTAGE_KINDS) for _, a, b in voltage_branches(e)]
-    voltage = _Forest(size, *_ends(index, index.node_array([a for a, _ in fixed]), index.node_array([b for _, b in fixed])))
+    voltage = _Forest(
+        size, *_ends(index, index.node_array([a for a, _ in fixed]), index.node_array([b for _, b in fixed]))
+    )
     merged = _Forest(size, *_terminals(index, index.of(*(k for k in index.kinds if k not in _OPEN_KINDS))))
     a, b = (ends.tolist() for ends in _terminals(index, candidates.elements))
     is_capacitor = np.fromiter((type(e) is el.Capacitor for e in candidates.elements), bool, len(candidates))

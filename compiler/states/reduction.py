@@ -148,10 +148,7 @@ def reduce_pencil(E, A, B, *, rtol):
         null = algebraic.null
         order = len(H) + 1
         H1, particular, Xp = _pad(H1, order), _pad(particular, order), _pad(X, order)
-        H = [
-            _combine((H1[k],), (-G1, particular[k]), *([(F1, particular[k - 1])] if k else []))
-            for k in range(order)
-        ]
+        H = [_combine((H1[k],), (-G1, particular[k]), *([(F1, particular[k - 1])] if k else [])) for k in range(order)]
         X = [_combine((Xp[k],), (-V, particular[k])) for k in range(order)]
         E, A, V = _combine((F1, null)), _combine((G1, null)), _combine((V, null))
     if E.shape[0] == 0:
@@ -302,7 +299,9 @@ def _combine(*terms: tuple[np.ndarray, ...], rtol: float = 1e-12) -> np.ndarray:
     """
     value = sum(np.linalg.multi_dot(t) if len(t) > 2 else (t[0] @ t[1] if len(t) == 2 else t[0]) for t in terms)
     bound = sum(
-        np.linalg.multi_dot([np.abs(f) for f in t]) if len(t) > 2 else (np.abs(t[0]) @ np.abs(t[1]) if len(t) == 2 else np.abs(t[0]))
+        np.linalg.multi_dot([np.abs(f) for f in t])
+        if len(t) > 2
+        else (np.abs(t[0]) @ np.abs(t[1]) if len(t) == 2 else np.abs(t[0]))
         for t in terms
     )
     value = np.array(value, dtype=float)

@@ -20,11 +20,11 @@ from collections.abc import Callable
 
 import numpy as np
 
+from netc.compiler.mna.descriptor import Descriptor
 from netc.netlist.circuit import Circuit
 
 from .btf import StructurallySingular, clean
 from .candidates import Candidates
-from netc.compiler.mna.descriptor import Descriptor
 from .reduction import DenseReduction, Realization, trim_orders
 from .state_solve import Solved, solve_state_equations
 
@@ -39,7 +39,9 @@ def _read(solved: Solved, P: np.ndarray, rate: float, rtol: float) -> tuple[list
     relations, bounds = solved.blocks(clean(P @ solved.X, bound)), solved.blocks(bound)
     weights = rate ** np.arange(-1, len(relations) - 1).clip(0)  # 1 for K and J[0], then rate, rate^2, ...
     size = np.max([b.max(axis=1, initial=0.0) * w for b, w in zip(bounds, weights)], axis=0)
-    relations[2:] = [np.where(np.abs(j) * w <= rtol * size[:, None], 0.0, j) for j, w in zip(relations[2:], weights[2:])]
+    relations[2:] = [
+        np.where(np.abs(j) * w <= rtol * size[:, None], 0.0, j) for j, w in zip(relations[2:], weights[2:])
+    ]
     return [relations[0], *trim_orders(relations[1:])], size
 
 

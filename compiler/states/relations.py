@@ -17,13 +17,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 import scipy.sparse as sp
 
+from netc.compiler.mna.triplets import csr
+from netc.compiler.mna.unknowns import Unknowns
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
 
 from .candidates import Candidates
 from .normal_tree import voltage_branches
-from netc.compiler.mna.triplets import csr
-from netc.compiler.mna.unknowns import Unknowns
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -98,8 +98,14 @@ def topological_relations(
             kind = "u" if isinstance(element, el.VoltageSource) else None
             if isinstance(element, el.OpAmp) and element.gain is None:
                 kind = "zero"
-            graph.add_edge(a.lower(), b.lower(), kind=kind, name=name, plus=a.lower(),
-                           index=index.input(element.name) if kind == "u" else -1)
+            graph.add_edge(
+                a.lower(),
+                b.lower(),
+                kind=kind,
+                name=name,
+                plus=a.lower(),
+                index=index.input(element.name) if kind == "u" else -1,
+            )
     merged = UnionFind()
     for element in circuit.elements:
         if not isinstance(element, (el.Inductor, el.CurrentSource, el.CCCS, el.VCCS, el.MutualInductance)):
@@ -108,7 +114,9 @@ def topological_relations(
     links = []
     for i, e in enumerate(candidates.elements):
         if isinstance(e, el.Capacitor) and keep[i]:
-            graph.add_edge(e.n_pos.lower(), e.n_neg.lower(), kind="z", name=e.name, plus=e.n_pos.lower(), index=state_of[i])
+            graph.add_edge(
+                e.n_pos.lower(), e.n_neg.lower(), kind="z", name=e.name, plus=e.n_pos.lower(), index=state_of[i]
+            )
         elif isinstance(e, el.Inductor):
             if keep[i]:
                 links.append(("z", state_of[i], e.n_pos.lower(), e.n_neg.lower()))

@@ -15,15 +15,15 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from netc.compiler.mna.descriptor import Descriptor
+from netc.compiler.mna.unknowns import Unknowns
 from netc.netlist.circuit import Circuit
 
 from .btf import clean
 from .candidates import Candidates
 from .derivatives import ShiftedModel
-from netc.compiler.mna.descriptor import Descriptor
 from .relations import topological_relations
 from .state_solve import solve_state_equations
-from netc.compiler.mna.unknowns import Unknowns
 
 __all__ = ["SparseRealization", "reduce_sparse"]
 

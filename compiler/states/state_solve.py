@@ -23,15 +23,15 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from netc.compiler.mna.descriptor import Descriptor
+from netc.compiler.mna.triplets import csr
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
 from netc.netlist.signals import parse_signal
 
 from .btf import clean, solve_block_triangular
 from .candidates import Candidates
-from netc.compiler.mna.descriptor import Descriptor
 from .scaling import equilibrate_matrix, scale
-from netc.compiler.mna.triplets import csr
 
 __all__ = ["Solved", "solve_state_equations"]
 

@@ -41,7 +41,7 @@ def add_output_argument(parser) -> None:
         "--output",
         action="append",
         metavar="SIG",
-        help='a signal: v(NODE), v(NODE1,NODE2) or i(ELEMENT); repeat for more '
+        help="a signal: v(NODE), v(NODE1,NODE2) or i(ELEMENT); repeat for more "
         "(default: the netlist's .print/.probe/.save, else every node voltage)",
     )
 

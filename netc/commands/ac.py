@@ -16,9 +16,9 @@ __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run", "read_sweep", "table"]
 
 SUMMARY = "AC sweep: every output's response (dB and degrees, or re/im) to the sources' AC phasors"
 EXAMPLES = [
-    "netc ac samples/course_first_order_step_rc.cir --sweep \"dec 10 1 1e5\"",
+    'netc ac samples/course_first_order_step_rc.cir --sweep "dec 10 1 1e5"',
     'netc ac samples/opamp_sallen_key_lowpass.cir --output "v(out)" --format csv',
-    "netc ac samples/opamp_mfb_bandpass.cir --sweep \"lin 101 100 10k\" --plot bode.png",
+    'netc ac samples/opamp_mfb_bandpass.cir --sweep "lin 101 100 10k" --plot bode.png',
 ]
 
 
@@ -28,7 +28,7 @@ def add_arguments(parser) -> None:
     parser.add_argument(
         "--sweep",
         metavar='"KIND POINTS FSTART FSTOP"',
-        help='dec|oct|lin, points (per decade, per octave or in all), start and stop [Hz], '
+        help="dec|oct|lin, points (per decade, per octave or in all), start and stop [Hz], "
         'e.g. "dec 20 1 1e6" (default: the netlist\'s .ac line)',
     )
     add_format_argument(parser, choices=("text", "json", "csv"))
@@ -53,8 +53,8 @@ def run(args, out) -> int:
     import numpy as np
 
     import netc
-    from netc.text import number
     from netc.solvers import sweep_frequencies
+    from netc.text import number
 
     circuit = load_circuit(args)
     freqs = sweep_frequencies(*read_sweep(args.sweep)) if args.sweep else None
@@ -64,7 +64,10 @@ def run(args, out) -> int:
 
         plot(bode, freqs, responses, args.plot, title=circuit.title)
     if args.format == "json":
-        data = {"freq": freqs.tolist(), "outputs": {s: {"re": y.real.tolist(), "im": y.imag.tolist()} for s, y in responses.items()}}
+        data = {
+            "freq": freqs.tolist(),
+            "outputs": {s: {"re": y.real.tolist(), "im": y.imag.tolist()} for s, y in responses.items()},
+        }
         write_json(data, out)
         return 0
     if args.format == "csv":

@@ -91,10 +91,14 @@ def summary(circuit) -> str:
     if circuit.instances:
         lines.append(f"subcircuit instances ({len(circuit.instances)}): {_listed(circuit.instances)}")
     lines.append("analyses: " + ("; ".join(_card(a) for a in circuit.analyses) or "none"))
-    lines.append("outputs: " + (", ".join(str(s) for s in circuit.outputs) or "every node voltage (no .print/.probe/.save)"))
+    lines.append(
+        "outputs: " + (", ".join(str(s) for s in circuit.outputs) or "every node voltage (no .print/.probe/.save)")
+    )
     floating = dc_floating_nodes(circuit)
     if floating:
-        lines.append(f"no DC path to ground (the operating point is undefined): {'; '.join(_listed(g) for g in floating)}")
+        lines.append(
+            f"no DC path to ground (the operating point is undefined): {'; '.join(_listed(g) for g in floating)}"
+        )
     warnings = len(circuit.warnings)
     lines.append(f"{warnings} warning{'s' * (warnings != 1)}, no errors")
     return "\n".join(lines) + "\n"

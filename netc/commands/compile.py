@@ -66,8 +66,9 @@ def run(args, out) -> int:
     if args.format not in _formats():
         raise UsageError(f"unknown --format {args.format!r}; choose from {', '.join(_formats())}")
     import netc
-    from ._common import report_warnings
     from netc.text import descriptor_text, model_text
+
+    from ._common import report_warnings
 
     circuit = load_circuit(args)
     if args.form == "descriptor":

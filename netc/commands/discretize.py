@@ -29,10 +29,11 @@ def add_arguments(parser) -> None:
 def run(args, out) -> int:
     from netc import api
     from netc.cli import UsageError
-    from .tran import read_time
-    from netc.text import matrix_text, number
-    from netc.netlist.values import read_number
     from netc.compiler.lti.difference import difference_equation
+    from netc.netlist.values import read_number
+    from netc.text import matrix_text, number
+
+    from .tran import read_time
 
     circuit = load_circuit(args)
     ts = read_time("--ts", args.ts)
@@ -46,12 +47,21 @@ def run(args, out) -> int:
         if args.output is not None and len(args.output) != 1:
             raise UsageError("a transfer function has one output: give --output once")
         output = args.output[0] if args.output else None
-        h, numd, dend = api.discretize_transfer(circuit, ts, args.method, input=args.input, output=output, prewarp=prewarp)
+        h, numd, dend = api.discretize_transfer(
+            circuit, ts, args.method, input=args.input, output=output, prewarp=prewarp
+        )
         equation = difference_equation(numd, dend, output=h.output, input=h.input)
         if args.format == "json":
             write_json(
-                {"ts": ts, "method": args.method, "input": h.input, "output": h.output,
-                 "num": numd.tolist(), "den": dend.tolist(), "difference_equation": equation},
+                {
+                    "ts": ts,
+                    "method": args.method,
+                    "input": h.input,
+                    "output": h.output,
+                    "num": numd.tolist(),
+                    "den": dend.tolist(),
+                    "difference_equation": equation,
+                },
                 out,
             )
             return 0

@@ -6,7 +6,9 @@ from ._common import add_format_argument, add_netlist_argument, load_circuit, re
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 
-SUMMARY = "the input-output differential equation Q(D) y = P(D) x, its initial values y(0-), y'(0-), ... and cancellations"
+SUMMARY = (
+    "the input-output differential equation Q(D) y = P(D) x, its initial values y(0-), y'(0-), ... and cancellations"
+)
 EXAMPLES = [
     "netc ode samples/course_series_rlc_ic_vc.cir",
     "netc ode samples/course_series_rlc_ic_current.cir --format json",

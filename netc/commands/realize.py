@@ -26,7 +26,9 @@ _SHOWN = 12
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("netlist", metavar="FILE", nargs="?", help="netlist path, or - for standard input (or give --tf)")
+    parser.add_argument(
+        "netlist", metavar="FILE", nargs="?", help="netlist path, or - for standard input (or give --tf)"
+    )
     parser.add_argument(
         "--tf",
         nargs=2,
@@ -40,7 +42,12 @@ def add_arguments(parser) -> None:
         help="controllable (the default), observable, modal, jordan, dual, minimal, "
         "or kalman (ranks, hidden modes and the elements carrying them, minimal model)",
     )
-    parser.add_argument("--input", action="append", metavar="SRC", help="an independent source (default: the only one; all for dual, minimal, kalman)")
+    parser.add_argument(
+        "--input",
+        action="append",
+        metavar="SRC",
+        help="an independent source (default: the only one; all for dual, minimal, kalman)",
+    )
     parser.add_argument(
         "--output",
         action="append",
@@ -58,7 +65,7 @@ def parse_coefficients(text: str, what: str) -> list[float]:
     try:
         values = [float(w) for w in words]
     except ValueError:
-        raise UsageError(f"--tf {what}: {text!r} is not a list of numbers (e.g. \"1 0 -2\")") from None
+        raise UsageError(f'--tf {what}: {text!r} is not a list of numbers (e.g. "1 0 -2")') from None
     if not values:
         raise UsageError(f"--tf {what} is empty")
     return values
@@ -151,9 +158,8 @@ def kalman_text(model, decomposition) -> str:
 
 
 def run(args, out) -> int:
-    from netc.netlist.circuit import Circuit
-
     from netc import realize_api
+    from netc.netlist.circuit import Circuit
     from netc.text import model_text
 
     system = _system(args)

@@ -26,7 +26,9 @@ EXAMPLES = [
 
 def add_arguments(parser) -> None:
     add_netlist_argument(parser)
-    parser.add_argument("--input", action="append", metavar="SRC", help="an independent source (default: all); repeat for more")
+    parser.add_argument(
+        "--input", action="append", metavar="SRC", help="an independent source (default: all); repeat for more"
+    )
     add_output_argument(parser)
     add_format_argument(parser)
     add_plot_argument(parser, "a pole-zero map")

@@ -26,9 +26,13 @@ EXAMPLES = [
 def add_arguments(parser) -> None:
     add_netlist_argument(parser)
     add_output_argument(parser)
-    parser.add_argument("--tstep", metavar="T", help="output step [s], SPICE suffixes allowed (default: the .tran line)")
+    parser.add_argument(
+        "--tstep", metavar="T", help="output step [s], SPICE suffixes allowed (default: the .tran line)"
+    )
     parser.add_argument("--tstop", metavar="T", help="stop time [s] (default: the .tran line)")
-    parser.add_argument("--uic", action="store_true", default=None, help="start from IC=/.ic instead of the operating point")
+    parser.add_argument(
+        "--uic", action="store_true", default=None, help="start from IC=/.ic instead of the operating point"
+    )
     kind = parser.add_mutually_exclusive_group()
     kind.add_argument("--step", metavar="SRC", help="unit step of source SRC from rest, the others off")
     kind.add_argument("--impulse", metavar="SRC", help="unit impulse of source SRC; its delta term is reported apart")
@@ -52,8 +56,9 @@ def read_time(option: str, text: str | None) -> float | None:
 def run(args, out) -> int:
     import netc
     from netc import api
-    from .ac import table
     from netc.text import number
+
+    from .ac import table
 
     circuit = load_circuit(args)
     tstep, tstop = read_time("--tstep", args.tstep), read_time("--tstop", args.tstop)
@@ -61,7 +66,9 @@ def run(args, out) -> int:
     if args.step:
         time, responses = api.step_response(circuit, args.step, tstep=tstep, tstop=tstop, outputs=args.output)
     elif args.impulse:
-        time, responses, delta = api.impulse_response(circuit, args.impulse, tstep=tstep, tstop=tstop, outputs=args.output)
+        time, responses, delta = api.impulse_response(
+            circuit, args.impulse, tstep=tstep, tstop=tstop, outputs=args.output
+        )
     else:
         time, responses = netc.transient(circuit, tstep=tstep, tstop=tstop, uic=args.uic, outputs=args.output)
     if args.plot:

@@ -107,11 +107,17 @@ def matrices(sample):
 
 # ----------------------------------------------------------------------------- 1. realization vs MNA
 
+
 def check_realization(sample, net):
     if sample.get("A") is None:
         return
     M = matrices(sample)
-    states, outputs, n, m = sample.get("states"), sample.get("outputs"), len(sample.get("states")), len(sample.get("inputs"))
+    states, outputs, n, m = (
+        sample.get("states"),
+        sample.get("outputs"),
+        len(sample.get("states")),
+        len(sample.get("inputs")),
+    )
     assert [e.name for e in net.sources] == sample.get("inputs"), "inputs are the sources in netlist order"
     extra = [("C" if st.startswith("v_") else "L", st.split("_", 1)[1]) for st in states]
     mna = mini.MNA(net, extra=extra)
@@ -127,8 +133,12 @@ def check_realization(sample, net):
     const = all(close(K, Ks[0], 1e-9, 1e-12 * Bscale) for K in Ks)
     b_ok = close(Ks[0][:, :m], M["B"], 1e-9, 1e-12 * Bscale)
     rank = np.linalg.matrix_rank(Ks[0][:, m:]) if n else 0
-    report(const and b_ok and rank == n, sample.name, "A,B vs MNA",
-           f"(sI-A)T(s) constant={const}, =B {b_ok}, injection rank {rank}/{n}")
+    report(
+        const and b_ok and rank == n,
+        sample.name,
+        "A,B vs MNA",
+        f"(sI-A)T(s) constant={const}, =B {b_ok}, injection rank {rank}/{n}",
+    )
     Dscale = max(mags)
     const = all(close(L, Ls[0], 1e-9, 1e-12 * Dscale) for L in Ls)
     d_ok = close(Ls[0][:, :m], M["D"], 1e-9, 1e-12 * Dscale)
@@ -141,27 +151,45 @@ def check_mna_functions(sample, net):
             pts = test_points(sample)
             got = [mini.transfer(net, e.args[0], e.args[1], s) for s in pts]
             want = [H(e.value, s) for s in pts]
-            report(close(got, want, 1e-9, 1e-13), sample.name, f"tf {e.args[0]} {e.args[1]} vs MNA",
-                   f"max rel err {relerr(got, want):.1e}")
+            report(
+                close(got, want, 1e-9, 1e-13),
+                sample.name,
+                f"tf {e.args[0]} {e.args[1]} vs MNA",
+                f"max rel err {relerr(got, want):.1e}",
+            )
         elif e.kind == "impedance":
             pts = test_points(sample)
             got = [mini.impedance(net, e.args[0], e.args[1], s) for s in pts]
             want = [H(e.value, s) for s in pts]
-            report(close(got, want, 1e-9, 1e-13), sample.name, f"impedance {' '.join(e.args)} vs MNA",
-                   f"max rel err {relerr(got, want):.1e}")
+            report(
+                close(got, want, 1e-9, 1e-13),
+                sample.name,
+                f"impedance {' '.join(e.args)} vs MNA",
+                f"max rel err {relerr(got, want):.1e}",
+            )
         elif e.kind == "op":
             mna, z = mini.operating_point(net)
-            got = {sig: float(np.real(mna.signal(z.astype(complex), 0.0, sig) @ np.ones(z.shape[1]))) for sig in e.value}
+            got = {
+                sig: float(np.real(mna.signal(z.astype(complex), 0.0, sig) @ np.ones(z.shape[1]))) for sig in e.value
+            }
             ok = all(abs(got[k] - v) <= 1e-9 * max(1, abs(v)) for k, v in e.value.items())
             report(ok, sample.name, "op vs MNA DC solve", "" if ok else f"{got} vs {e.value}")
         elif e.kind == "rejected":
             rho = scale_of(sample)
             for sig in e.value:
                 src = [x.name for x in net.sources]
-                growth = [abs(mini.transfer(net, u, sig, 1e7 * rho * 1j)) / abs(mini.transfer(net, u, sig, 1e6 * rho * 1j))
-                          if abs(mini.transfer(net, u, sig, 1e6 * rho * 1j)) > 0 else 0.0 for u in src]
-                report(any(abs(g - 10) < 0.01 for g in growth), sample.name, f"rejected {sig}: |H| grows like s (needs u')",
-                       f"|H(10^7 j rho)|/|H(10^6 j rho)| = {np.round(growth, 4)}")
+                growth = [
+                    abs(mini.transfer(net, u, sig, 1e7 * rho * 1j)) / abs(mini.transfer(net, u, sig, 1e6 * rho * 1j))
+                    if abs(mini.transfer(net, u, sig, 1e6 * rho * 1j)) > 0
+                    else 0.0
+                    for u in src
+                ]
+                report(
+                    any(abs(g - 10) < 0.01 for g in growth),
+                    sample.name,
+                    f"rejected {sig}: |H| grows like s (needs u')",
+                    f"|H(10^7 j rho)|/|H(10^6 j rho)| = {np.round(growth, 4)}",
+                )
         elif e.kind == "poles":
             w = mini.natural_frequencies(net)
             want = np.asarray(e.value, dtype=complex)
@@ -176,6 +204,7 @@ def check_mna_functions(sample, net):
 
 
 # ----------------------------------------------------------------------------- 3. ngspice
+
 
 def ng_vectors(signals):
     """The ngspice vectors needed for each signal, and how to combine them."""
@@ -236,12 +265,18 @@ def check_ngspice(sample, net):
                 vecs = all_node_vectors(net) + [f"i({x.name})" for x in net.elements if x.kind in ("V", "L")]
                 got, want = [], []
                 for f in freqs:
-                    data = run_vectors(net, f"ac lin 1 {float(f):.17g} {float(f):.17g}", vecs, work, ac_source=src, rshunt=rshunt)
+                    data = run_vectors(
+                        net, f"ac lin 1 {float(f):.17g} {float(f):.17g}", vecs, work, ac_source=src, rshunt=rshunt
+                    )
                     assert abs(data["scale"][0] - f) <= 1e-9 * f, "ngspice ran another frequency"
                     got.append(complex(np.atleast_1d(signal_from_ng(net, data, sig, f))[0]))
                     want.append(H(e.value, 2j * np.pi * f))
-                report(close(got, want, 1e-6, 1e-12), sample.name, f"tf {src} {sig} vs ngspice AC",
-                       f"max rel err {relerr(got, want):.1e}")
+                report(
+                    close(got, want, 1e-6, 1e-12),
+                    sample.name,
+                    f"tf {src} {sig} vs ngspice AC",
+                    f"max rel err {relerr(got, want):.1e}",
+                )
             elif e.kind == "impedance":
                 n1, n2 = e.args
                 zero = mini.Netlist(net.title, [x for x in net.elements if x.kind != "I"])
@@ -251,15 +286,25 @@ def check_ngspice(sample, net):
                 zero.elements.append(mini.Element("Itest", "I", (n2, n1), dc=0.0, ac=1.0))
                 got, want = [], []
                 for f in freqs:
-                    data = run_vectors(zero, f"ac lin 1 {float(f):.17g} {float(f):.17g}", all_node_vectors(zero), work,
-                                       ac_source="Itest", rshunt=rshunt)
+                    data = run_vectors(
+                        zero,
+                        f"ac lin 1 {float(f):.17g} {float(f):.17g}",
+                        all_node_vectors(zero),
+                        work,
+                        ac_source="Itest",
+                        rshunt=rshunt,
+                    )
                     assert abs(data["scale"][0] - f) <= 1e-9 * f, "ngspice ran another frequency"
                     v1 = data[f"v({n1})"] if n1 != "0" else 0
                     v2 = data[f"v({n2})"] if n2 != "0" else 0
                     got.append(complex(np.atleast_1d(v1 - v2)[0]))
                     want.append(H(e.value, 2j * np.pi * f))
-                report(close(got, want, 1e-6, 1e-12), sample.name, f"impedance {n1} {n2} vs ngspice AC",
-                       f"max rel err {relerr(got, want):.1e}")
+                report(
+                    close(got, want, 1e-6, 1e-12),
+                    sample.name,
+                    f"impedance {n1} {n2} vs ngspice AC",
+                    f"max rel err {relerr(got, want):.1e}",
+                )
             elif e.kind == "op":
                 vecs = all_node_vectors(net) + [f"i({x.name})" for x in net.elements if x.kind in ("V", "L")]
                 data = run_vectors(net, "op", vecs, work, rshunt=rshunt)
@@ -299,35 +344,61 @@ def expm_response(sample):
 def check_tran(samples, nets):
     by_name = {s.name: s for s in samples}
     cases = list(CLOSED_FORMS)
-    cases.append(("s1_ex1_6_lightning_surge", "v(3)", None, 100e-6, 2e-9, expm_response(by_name["s1_ex1_6_lightning_surge"])))
-    cases.append(("s1_ex1_6_lightning_surge_unit", "v(3)", None, 20.0, 1e-3, expm_response(by_name["s1_ex1_6_lightning_surge_unit"])))
+    cases.append(
+        ("s1_ex1_6_lightning_surge", "v(3)", None, 100e-6, 2e-9, expm_response(by_name["s1_ex1_6_lightning_surge"]))
+    )
+    cases.append(
+        (
+            "s1_ex1_6_lightning_surge_unit",
+            "v(3)",
+            None,
+            20.0,
+            1e-3,
+            expm_response(by_name["s1_ex1_6_lightning_surge_unit"]),
+        )
+    )
     with tempfile.TemporaryDirectory() as work:
         for name, sig, step, tstop, tmax, y in cases:
             net = nets[name]
             waves = {}
             if step:
                 waves[step] = f"PULSE(0 1 0 {tmax * 1e-3:.17g} {tmax * 1e-3:.17g} {10 * tstop:.17g} {20 * tstop:.17g})"
-                net.get(step).dc = 0.0   # the step starts from 0 (the last use of this netlist)
+                net.get(step).dc = 0.0  # the step starts from 0 (the last use of this netlist)
             outfile = os.path.join(work, "tran.txt")
-            vecs = sorted(set([f"v({n})" for n in net.nodes] + [f"i({x.name})".lower() for x in net.elements if x.kind in ("V", "L")]))
-            control = (f"option reltol=1e-7 abstol=1e-14 vntol=1e-12 chgtol=1e-18 method=gear maxord=2\n"
-                       f"tran {tmax:.17g} {tstop:.17g} 0 {tmax:.17g}" + (" uic" if step is None else "") +
-                       f"\nwrdata {outfile} " + " ".join(vecs))
+            vecs = sorted(
+                set(
+                    [f"v({n})" for n in net.nodes]
+                    + [f"i({x.name})".lower() for x in net.elements if x.kind in ("V", "L")]
+                )
+            )
+            control = (
+                f"option reltol=1e-7 abstol=1e-14 vntol=1e-12 chgtol=1e-18 method=gear maxord=2\n"
+                f"tran {tmax:.17g} {tstop:.17g} 0 {tmax:.17g}"
+                + (" uic" if step is None else "")
+                + f"\nwrdata {outfile} "
+                + " ".join(vecs)
+            )
             deck = mini.ngspice_deck(net, control=control, waveforms=waves)
             mini.run_ngspice(deck, work)
             data = mini.read_wrdata(outfile, vecs)
             t = data["scale"]
             if sig.lower().startswith("v("):
-                got = data[sig.lower()] if "," not in sig else data[f"v({sig[2:-1].split(',')[0]})"] - data[f"v({sig[2:-1].split(',')[1]})"]
+                got = (
+                    data[sig.lower()]
+                    if "," not in sig
+                    else data[f"v({sig[2:-1].split(',')[0]})"] - data[f"v({sig[2:-1].split(',')[1]})"]
+                )
             else:
                 got = data[sig.lower()]
-            if step:   # the closed forms hold from t = 0+, after the 1e-3 tmax rise of the step
+            if step:  # the closed forms hold from t = 0+, after the 1e-3 tmax rise of the step
                 keep = t >= 3e-3 * tmax
                 t, got = t[keep], got[keep]
             want = y(t)
             fs = max(np.max(np.abs(want)), 1e-300)
             err = float(np.max(np.abs(got - want)) / fs)
-            report(err < 2e-3, name, f"tran {sig} vs closed form", f"max error {err:.1e} of full scale ({t.size} points)")
+            report(
+                err < 2e-3, name, f"tran {sig} vs closed form", f"max error {err:.1e} of full scale ({t.size} points)"
+            )
 
 
 # ----------------------------------------------------------------------------- 4. c2d and the notes' numbers
@@ -346,28 +417,42 @@ def check_c2d(sample):
     for e in sample.expectations:
         if e.kind == "c2d":
             import scipy.signal as signal
+
             M = matrices(sample)
             F, G, _, _, _ = signal.cont2discrete((M["A"], M["B"], M["C"], M["D"]), e.args[1], method=e.args[0])
             ok = close(F, e.value["F"], 1e-12, 1e-14) and close(G, e.value["G"], 1e-12, 1e-14)
             report(ok, sample.name, f"c2d {e.args[0]} {e.args[1]} hand formula vs scipy", "")
             notes_F = np.array([[0.6004, 0.2325], [-0.4651, -0.0972]])
             notes_G = np.array([[0.1998], [0.2325]])
-            report(close(F, notes_F, 0, 6e-5) and close(G, notes_G, 0, 6e-5), sample.name,
-                   "c2d zoh vs the notes' printed F, H (4 decimals)", "")
+            report(
+                close(F, notes_F, 0, 6e-5) and close(G, notes_G, 0, 6e-5),
+                sample.name,
+                "c2d zoh vs the notes' printed F, H (4 decimals)",
+                "",
+            )
         elif e.kind == "c2d-tf":
             src, sig, method, ts = e.args
             cont = next(x.value for x in sample.expectations if x.kind == "tf" and x.args == (src, sig))
             bz, az = T.discretize_tf(cont["num"], cont["den"], ts, method)
             ok = close(az, e.value["den"], 1e-12, 1e-14) and close(bz, e.value["num"], 1e-12, 1e-14)
-            report(ok, sample.name, f"c2d-tf {method} Ts={ts} hand vs numeric", f"num {np.round(bz, 6)} den {np.round(az, 6)}")
+            report(
+                ok,
+                sample.name,
+                f"c2d-tf {method} Ts={ts} hand vs numeric",
+                f"num {np.round(bz, 6)} den {np.round(az, 6)}",
+            )
             if (method, ts) in NOTES_PRINTED:
                 (a, b0, b1), label = NOTES_PRINTED[(method, ts)]
                 mine = (-e.value["den"][1], e.value["num"][0], e.value["num"][1])
-                agree = all(abs(x - y) <= 0.6 * 10 ** -(len(repr(y).split(".")[1]) if "." in repr(y) else 0)
-                            for x, y in zip(mine, (a, b0, b1)))
-                print(f"  note {sample.name:40s} {method} Ts={ts}: derived a={mine[0]:.6f} b0={mine[1]:.6f} "
-                      f"b1={mine[2]:.6f}; the notes' {label}: {a}, {b0}, {b1} -> "
-                      f"{'agrees' if agree else 'DIFFERS'}")
+                agree = all(
+                    abs(x - y) <= 0.6 * 10 ** -(len(repr(y).split(".")[1]) if "." in repr(y) else 0)
+                    for x, y in zip(mine, (a, b0, b1))
+                )
+                print(
+                    f"  note {sample.name:40s} {method} Ts={ts}: derived a={mine[0]:.6f} b0={mine[1]:.6f} "
+                    f"b1={mine[2]:.6f}; the notes' {label}: {a}, {b0}, {b1} -> "
+                    f"{'agrees' if agree else 'DIFFERS'}"
+                )
 
 
 def main():

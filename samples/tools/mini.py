@@ -19,8 +19,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-_SUFFIX = [("meg", 1e6), ("mil", 25.4e-6), ("t", 1e12), ("g", 1e9), ("k", 1e3), ("m", 1e-3),
-           ("u", 1e-6), ("n", 1e-9), ("p", 1e-12), ("f", 1e-15)]
+_SUFFIX = [
+    ("meg", 1e6),
+    ("mil", 25.4e-6),
+    ("t", 1e12),
+    ("g", 1e9),
+    ("k", 1e3),
+    ("m", 1e-3),
+    ("u", 1e-6),
+    ("n", 1e-9),
+    ("p", 1e-12),
+    ("f", 1e-15),
+]
 
 
 def value(text: str) -> float:
@@ -43,13 +53,13 @@ def value(text: str) -> float:
 @dataclass
 class Element:
     name: str
-    kind: str           # R C L K V I E G H OPAMP
+    kind: str  # R C L K V I E G H OPAMP
     nodes: tuple
     value: float | None = None
     ic: float | None = None
     dc: float = 0.0
     ac: float = 0.0
-    ctrl: tuple = ()    # E/G: controlling nodes; H: controlling source; K: inductors
+    ctrl: tuple = ()  # E/G: controlling nodes; H: controlling source; K: inductors
     line: str = ""
 
 
@@ -57,7 +67,7 @@ class Element:
 class Netlist:
     title: str
     elements: list
-    cards: list = field(default_factory=list)    # dot cards, verbatim
+    cards: list = field(default_factory=list)  # dot cards, verbatim
     comments: list = field(default_factory=list)
 
     def get(self, name):
@@ -92,13 +102,16 @@ def _source_values(tokens):
     while i < len(toks):
         t = toks[i].lower()
         if t == "dc":
-            dc = value(toks[i + 1]); i += 2
+            dc = value(toks[i + 1])
+            i += 2
         elif t == "ac":
-            ac = value(toks[i + 1]); i += 2
+            ac = value(toks[i + 1])
+            i += 2
             if i < len(toks) and re.match(r"^[0-9.+-]", toks[i]):
-                i += 1   # AC phase
+                i += 1  # AC phase
         else:
-            dc = value(toks[i]); i += 1
+            dc = value(toks[i])
+            i += 1
     return dc, ac
 
 
@@ -183,7 +196,10 @@ class MNA:
                 M[r, c] += v
 
         def stamp_g(M, a, b, g):
-            add(M, a, a, g); add(M, b, b, g); add(M, a, b, -g); add(M, b, a, -g)
+            add(M, a, a, g)
+            add(M, b, b, g)
+            add(M, a, b, -g)
+            add(M, b, a, -g)
 
         inductance = {e.name.lower(): e.value for e in net.elements if e.kind == "L"}
         col = {s.name.lower(): k for k, s in enumerate(self.sources)}
@@ -197,19 +213,23 @@ class MNA:
                 r = self.bidx[e.name.lower()]
                 a, b = ni(e.nodes[0]), ni(e.nodes[1])
                 # KCL: branch current leaves node a, enters node b
-                add(G, a, r, 1.0); add(G, b, r, -1.0)
+                add(G, a, r, 1.0)
+                add(G, b, r, -1.0)
                 if k == "OPAMP" and e.value is None:
                     # nullor: the output current is free; the row says v(in+) = v(in-)
-                    add(G, r, ni(e.ctrl[0]), 1.0); add(G, r, ni(e.ctrl[1]), -1.0)
+                    add(G, r, ni(e.ctrl[0]), 1.0)
+                    add(G, r, ni(e.ctrl[1]), -1.0)
                     continue
-                add(G, r, a, 1.0); add(G, r, b, -1.0)
+                add(G, r, a, 1.0)
+                add(G, r, b, -1.0)
                 if k == "V":
                     if e.name.lower() in col:
                         B[r, col[e.name.lower()]] = 1.0
                 elif k == "L":
                     Cm[r, r] -= e.value
                 elif k in ("E", "OPAMP"):
-                    add(G, r, ni(e.ctrl[0]), -e.value); add(G, r, ni(e.ctrl[1]), e.value)
+                    add(G, r, ni(e.ctrl[0]), -e.value)
+                    add(G, r, ni(e.ctrl[1]), e.value)
                 elif k == "H":
                     G[r, self.bidx[e.ctrl[0].lower()]] -= e.value
             elif k == "I":
@@ -223,8 +243,10 @@ class MNA:
             elif k == "G":
                 a, b = ni(e.nodes[0]), ni(e.nodes[1])
                 cp, cn = ni(e.ctrl[0]), ni(e.ctrl[1])
-                add(G, a, cp, e.value); add(G, a, cn, -e.value)
-                add(G, b, cp, -e.value); add(G, b, cn, e.value)
+                add(G, a, cp, e.value)
+                add(G, a, cn, -e.value)
+                add(G, b, cp, -e.value)
+                add(G, b, cn, e.value)
         for e in net.elements:
             if e.kind == "K":
                 l1, l2 = (x.lower() for x in e.ctrl)
@@ -312,12 +334,14 @@ def operating_point(net):
 
 def natural_frequencies(net):
     import scipy.linalg as sla
+
     mna = MNA(net, zero_sources=True)
     w = sla.eigvals(mna.G, -mna.Cm)
     return np.sort_complex(w[np.isfinite(w) & (np.abs(w) < 1e13)])
 
 
 # --------------------------------------------------------------------------- ngspice
+
 
 def ngspice_deck(net: Netlist, ac_source=None, control="", opamp_gain=1e9, rshunt=None, waveforms=None):
     out = [net.title]
@@ -350,6 +374,7 @@ def ngspice_deck(net: Netlist, ac_source=None, control="", opamp_gain=1e9, rshun
 def run_ngspice(deck: str, workdir: str):
     import os
     import subprocess
+
     path = os.path.join(workdir, "deck.cir")
     with open(path, "w") as f:
         f.write(deck)

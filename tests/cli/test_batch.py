@@ -282,7 +282,9 @@ def test_dask_local_cluster_gives_the_same_results_and_isolates_a_dying_worker(t
     for name, value in dying_workers.items():
         monkeypatch.setenv(name, value)  # the worker processes start with it
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
-        with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster:
             summary = run_batch([str(work)], str(tmp_path / "out"), scheduler=cluster.scheduler_address)
     found = results(tmp_path / "out")
     died = found.pop("lab2/deep/die.cir")

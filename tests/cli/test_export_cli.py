@@ -13,10 +13,10 @@ import pytest
 import scipy.io
 
 import netc
+from netc.cli import main
 from netc.compiler.exporters.latex import model_latex
 from netc.compiler.exporters.matlab import model_matlab
 from netc.compiler.exporters.modelica import model_modelica
-from netc.cli import main
 from tests.cli.running import run
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -34,7 +34,6 @@ X1 1 2 rc
 X2 2 3 rc
 .print ac v(3) i(X2.R1)
 """
-
 
 
 def _model(path: Path):

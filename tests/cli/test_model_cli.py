@@ -14,7 +14,6 @@ SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 RLC = str(SAMPLES / "course_series_rlc_ic_vc.cir")
 
 
-
 def test_compile_json_has_the_fixed_keys_and_shapes(capsys):
     status, out, _ = run(capsys, "compile", RLC, "--format", "json")
     data = json.loads(out)
@@ -45,12 +44,19 @@ def test_standard_input_is_read_for_a_dash(capsys, monkeypatch):
     text = "rc\nV1 1 0 AC 1\nR1 1 2 1k\nC1 2 0 1u\n"
     status, out, _ = run(capsys, "tf", "-", "--output", "v(2)", "--format", "json", stdin=text, monkeypatch=monkeypatch)
     (h,) = json.loads(out)["transfer_functions"]
-    assert status == 0 and h["den"] == pytest.approx([1.0, 1000.0], rel=1e-12) and h["input"] == "V1" and h["output"] == "v(2)"
+    assert (
+        status == 0
+        and h["den"] == pytest.approx([1.0, 1000.0], rel=1e-12)
+        and h["input"] == "V1"
+        and h["output"] == "v(2)"
+    )
     assert set(h) >= {"input", "output", "num", "den", "zeros", "poles", "gain"}
 
 
 def test_impedance_json_names_its_nodes(capsys):
-    status, out, _ = run(capsys, "impedance", str(SAMPLES / "degenerate_current_driven_series_rlc.cir"), "1", "--format", "json")
+    status, out, _ = run(
+        capsys, "impedance", str(SAMPLES / "degenerate_current_driven_series_rlc.cir"), "1", "--format", "json"
+    )
     data = json.loads(out)
     assert status == 0 and data["from"] == "1" and data["to"] == "0"
     assert data["num"] == pytest.approx([1.0, 3.0, 2.0]) and data["den"] == pytest.approx([1.0, 0.0])

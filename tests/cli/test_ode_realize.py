@@ -16,7 +16,6 @@ RRLC = str(SAMPLES / "s1_ex1_11_rrlc.cir")
 CANCELLATION = str(SAMPLES / "s1_ex1_11_rrlc_cancellation.cir")
 
 
-
 def run_json(capsys, *argv):
     status, out, err = run(capsys, *argv, "--format", "json")
     assert status == 0, err
@@ -33,10 +32,13 @@ def misuse(capsys, *argv) -> str:
 
 def assert_model(data, A, B, C, D):
     for key, want in zip("ABCD", (A, B, C, D)):
-        np.testing.assert_allclose(np.array(data[key], dtype=float), np.array(want, dtype=float), atol=1e-9, rtol=0, err_msg=key)
+        np.testing.assert_allclose(
+            np.array(data[key], dtype=float), np.array(want, dtype=float), atol=1e-9, rtol=0, err_msg=key
+        )
 
 
 # --- netc ode -------------------------------------------------------------------------------------
+
 
 def test_ode_json_of_the_capacitor_voltage(capsys):
     data = run_json(capsys, "ode", RLC_VC)
@@ -77,6 +79,7 @@ def test_ode_of_an_unknown_output_is_rejected(capsys):
 
 
 # --- netc realize --------------------------------------------------------------------------------
+
 
 def test_observable_form_of_exercise_6_4(capsys):
     data = run_json(capsys, "realize", "--tf", "1 0 -2", "1 2 1", "--form", "observable")

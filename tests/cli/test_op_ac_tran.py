@@ -16,7 +16,6 @@ SALLEN_KEY = str(SAMPLES / "opamp_sallen_key_lowpass.cir")
 HIGHPASS = str(SAMPLES / "s0_ex6_1a_cr_highpass.cir")
 
 
-
 def test_op_json_is_a_flat_map_of_signals_with_spice_signs(capsys, monkeypatch):
     text = "divider\nV1 1 0 10\nR1 1 2 1k\nR2 2 0 1k\n"
     status, out, _ = run(capsys, "op", "-", "--format", "json", stdin=text, monkeypatch=monkeypatch)

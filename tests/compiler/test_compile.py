@@ -119,7 +119,7 @@ def test_sparse_and_dense_reductions_agree_on_a_ladder():
 
     lines = ["ladder", "V1 n0 0 AC 1"]
     for k in range(1, 41):
-        lines += [f"R{k} n{k-1} m{k} 1k", f"L{k} m{k} n{k} 1m", f"C{k} n{k} 0 1n"]
+        lines += [f"R{k} n{k - 1} m{k} 1k", f"L{k} m{k} n{k} 1m", f"C{k} n{k} 0 1n"]
     circuit = netc.parse("\n".join(lines))
     dense = compile_model(circuit, outputs=["v(n40)"], method="dense")
     sparse = compile_model(circuit, outputs=["v(n40)"], method="sparse")
@@ -133,6 +133,6 @@ def test_huge_models_stay_sparse():
 
     lines = ["rc ladder", "V1 n0 0 AC 1"]
     for k in range(1, 1501):
-        lines += [f"R{k} n{k-1} n{k} 1k", f"C{k} n{k} 0 1n"]
+        lines += [f"R{k} n{k - 1} n{k} 1k", f"C{k} n{k} 0 1n"]
     model = netc.compile(netc.parse("\n".join(lines)), outputs=["v(n1500)"])
     assert sp.issparse(model.A) and model.A.nnz == 3 * 1500 - 2

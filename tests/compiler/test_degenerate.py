@@ -202,7 +202,7 @@ R2 3 0 1k
 """,
         states=("i_L1", "i_L2"),
         eliminated={"L3": ("cutset", "L1", "L2")},
-        H={("V1", f"v({n})"): (lambda k: lambda s: _star(s)[k])(k) for k, n in enumerate(("2", "3", "4"))},
+        H={("V1", f"v({n})"): (lambda k: lambda s: _star(s)[k])(k) for k, n in enumerate(("2", "3", "4"))},  # noqa: B023
         scale=3e5,
     ),
     Case(
@@ -429,7 +429,11 @@ R3 3 0 10k
 """,
         states=(),
         eliminated={"C1": ("V1",)},
-        H={("V1", "v(3)"): lambda s: -2.0 + 0 * s, ("V1", "i(C1)"): lambda s: -2e-6 * s, ("V1", "i(R2)"): lambda s: 1e-3 + 0 * s},
+        H={
+            ("V1", "v(3)"): lambda s: -2.0 + 0 * s,
+            ("V1", "i(C1)"): lambda s: -2e-6 * s,
+            ("V1", "i(R2)"): lambda s: 1e-3 + 0 * s,
+        },
         rejected=("i(C1)",),
         scale=1e3,
     ),
@@ -527,11 +531,15 @@ def test_model_matches_the_hand_answer_and_the_mna_solve(case):
         scales = column_scales(reference, magnitude, model.outputs, model.inputs)
         for j, source in enumerate(model.inputs):
             scale = scales[:, j]
-            assert_responses_close(got[:, j], reference[:, j], scale, model.outputs, what=f"model vs MNA, {source}, s={s:.4g}")
+            assert_responses_close(
+                got[:, j], reference[:, j], scale, model.outputs, what=f"model vs MNA, {source}, s={s:.4g}"
+            )
             if source not in case.inputs:
                 continue  # a 0 V sense source: an input of the model, not of the hand answer
             hand = np.array([case.H.get((source, out), lambda s: 0.0)(s) for out in model.outputs])
-            assert_responses_close(got[:, j], hand, scale, model.outputs, what=f"model vs hand answer, {source}, s={s:.4g}")
+            assert_responses_close(
+                got[:, j], hand, scale, model.outputs, what=f"model vs hand answer, {source}, s={s:.4g}"
+            )
 
 
 @pytest.mark.parametrize("case", CASES, ids=_ids(CASES))
@@ -583,7 +591,9 @@ def test_model_matches_ngspice_ac(case):
             scale = column_scales(reference, magnitude, model.outputs, model.inputs)[:, j]
             if "opamp" in case.netlist:  # ngspice's gain of 1e9 leaves 1e-9 of the output at a virtual ground
                 scale = np.maximum(scale, 1e-2 * max(abs(ref[n][k]) for n in nodes))
-            assert_responses_close(got, expected, scale, model.outputs, rtol=1e-6, what=f"model vs ngspice, {source} at {f:.4g} Hz")
+            assert_responses_close(
+                got, expected, scale, model.outputs, rtol=1e-6, what=f"model vs ngspice, {source} at {f:.4g} Hz"
+            )
 
 
 # ============================================================================ initial conditions
@@ -731,7 +741,9 @@ F1 2 1 VS1 -0.1
     assert model.states == ("v_C2",)
     assert [(e.element, "F1" in e.reason) for e in model.eliminated] == [("L4", True)]
     for s in _points(1100.0):
-        np.testing.assert_allclose(state_space_response(model, s)[:, 0], [1e7 / (s + 1100), 100 / (s + 1100)], rtol=RTOL)
+        np.testing.assert_allclose(
+            state_space_response(model, s)[:, 0], [1e7 / (s + 1100), 100 / (s + 1100)], rtol=RTOL
+        )
 
 
 def test_perfectly_coupled_coils_with_a_capacitor_across_one_are_refused_with_a_reason_and_tf_answers():

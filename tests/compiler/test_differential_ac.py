@@ -16,7 +16,12 @@ import numpy as np
 import pytest
 
 import netc
-from tests.compiler.test_properties import assert_responses_close, descriptor_response, response_scale, state_space_response
+from tests.compiler.test_properties import (
+    assert_responses_close,
+    descriptor_response,
+    response_scale,
+    state_space_response,
+)
 from tests.support import ngspice
 from tests.support.circuits import generate
 

@@ -257,6 +257,7 @@ def test_mat_empty_input_cell(free):
 
 # -- matlab ----------------------------------------------------------------------------
 
+
 def _read_matlab(text: str) -> dict:
     """The assignments of a netc .m script: dense literals, zeros, sparse from ijv, column vectors, cells."""
     values: dict = {}

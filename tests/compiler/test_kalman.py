@@ -8,10 +8,10 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import netc
+from netc import realize_api
 from netc.compiler.lti.kalman import controllability, kalman, minimal_model, observability
 from netc.compiler.lti.model import StateSpace
 from netc.compiler.lti.realization import controllable_form, dual, observable_form
-from netc import realize_api
 from tests.support.circuits import generate
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
@@ -50,6 +50,7 @@ def H(model, s):
 # uncontrollable, (v_C - i_L)' = -2 (v_C - i_L) whatever V1 does. In energy coordinates
 # (sqrt(C) v_C, sqrt(L) i_L) with C = 0.5, L = 1 the covector is w / sqrt(C, L) = [sqrt 2, -1]:
 # shares 2/3 (C1) and 1/3 (L1). C = [-0.5, 0], CA = [1.5, -1]: observable.
+
 
 def test_rrlc_cancellation_has_an_uncontrollable_mode_at_minus_2_on_c1_and_l1():
     circuit = netc.load(SAMPLES / "s1_ex1_11_rrlc_cancellation.cir")
@@ -95,6 +96,7 @@ def test_the_tolerance_and_the_margin_are_reported():
 # C1 into node 2 and returning from node 3 splits equally through R1 and R3 into node 1, so
 # i(V1) does not see it: from i(V1) the mode is also unobservable; v(2) sees it.
 
+
 def test_balanced_bridge_capacitor_is_uncontrollable_and_seen_only_by_the_bridge_voltages():
     circuit = netc.parse(BRIDGE)
     seen = realize_api.kalman(circuit, outputs=["v(2)"])
@@ -110,6 +112,7 @@ def test_balanced_bridge_capacitor_is_uncontrollable_and_seen_only_by_the_bridge
 # L2 = 2, C2 = 0.5: w0 = 1/sqrt(L C) = 1 rad/s, modes ±j, neither excited by V1 nor seen in v(2).
 # In energy coordinates a lossless tank rotates, so the energy is shared equally: 50% C2, 50% L2
 # (in plain coordinates v_C2 = 2 i_L2 in amplitude, which would read 80% / 20%).
+
 
 def test_isolated_tank_modes_are_hidden_both_ways_and_carried_by_its_l_and_c():
     k = realize_api.kalman(netc.parse(TANK))
@@ -133,6 +136,7 @@ def test_plain_coordinates_weigh_the_states_as_they_are():
 #
 # c = [-1, -1], A = [[0, 1], [-1, -2]]: cA = [1, 1] = -c, so [c; cA] has rank 1 and the mode -1
 # is unobservable (right null vector of [A + I; c]: v = [1, -1]); the dual is controllable no more.
+
 
 def test_example_1_13_controllable_form_hides_minus_1_from_the_output():
     m = controllable_form([1, 1, 0], [1, 2, 1])
@@ -180,6 +184,7 @@ def test_models_without_inputs_are_uncontrollable_everywhere():
 
 # --- properties ---------------------------------------------------------------------------------
 
+
 def kalman_form(seed: int, sizes: tuple[int, int, int, int], m: int = 1, p: int = 1) -> StateSpace:
     """A random model built in Kalman's form with parts of the given sizes, then hidden by a random T.
 
@@ -196,7 +201,9 @@ def kalman_form(seed: int, sizes: tuple[int, int, int, int], m: int = 1, p: int 
     for block in (ia, ib, ic, id_):
         if block.size:
             sub = A[np.ix_(block, block)]
-            A[np.ix_(block, block)] = sub - (np.max(np.abs(np.linalg.eigvals(sub))) + 0.3 + rng.uniform(0, 1)) * np.eye(block.size)
+            A[np.ix_(block, block)] = sub - (np.max(np.abs(np.linalg.eigvals(sub))) + 0.3 + rng.uniform(0, 1)) * np.eye(
+                block.size
+            )
     B = rng.normal(size=(n, m))
     B[np.concatenate([ic, id_]).astype(int)] = 0.0
     C = rng.normal(size=(p, n))
@@ -204,8 +211,13 @@ def kalman_form(seed: int, sizes: tuple[int, int, int, int], m: int = 1, p: int 
     T = np.eye(n) + 0.3 * rng.normal(size=(n, n))
     Ti = np.linalg.inv(T)
     return StateSpace(
-        Ti @ A @ T, Ti @ B, C @ T, rng.normal(size=(p, m)),
-        states=[f"x{k}" for k in range(n)], inputs=[f"u{k}" for k in range(m)], outputs=[f"y{k}" for k in range(p)],
+        Ti @ A @ T,
+        Ti @ B,
+        C @ T,
+        rng.normal(size=(p, m)),
+        states=[f"x{k}" for k in range(n)],
+        inputs=[f"u{k}" for k in range(m)],
+        outputs=[f"y{k}" for k in range(p)],
     )
 
 
@@ -220,11 +232,15 @@ def hankel_rank(model: StateSpace) -> int:
         block = A @ block
     hankel = np.block([[markov[i + j] for j in range(n)] for i in range(n)])
     s = np.linalg.svd(hankel, compute_uv=False)
-    scale = max(s[0] if s.size else 0.0, np.linalg.norm(C) * np.linalg.norm(B))  # noise of exact zeros is ~1e-16 of this
+    scale = max(
+        s[0] if s.size else 0.0, np.linalg.norm(C) * np.linalg.norm(B)
+    )  # noise of exact zeros is ~1e-16 of this
     return int(np.count_nonzero(s > 1e-9 * scale))
 
 
-sizes = st.tuples(st.integers(0, 3), st.integers(0, 2), st.integers(0, 2), st.integers(0, 2)).filter(lambda t: sum(t) > 0)
+sizes = st.tuples(st.integers(0, 3), st.integers(0, 2), st.integers(0, 2), st.integers(0, 2)).filter(
+    lambda t: sum(t) > 0
+)
 
 
 @given(seed=st.integers(0, 2**32 - 1), parts=sizes, m=st.integers(1, 2), p=st.integers(1, 2))

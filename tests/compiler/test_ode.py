@@ -10,8 +10,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import netc
-from netc.compiler.lti.ode import differential_equation
 from netc import realize_api
+from netc.compiler.lti.ode import differential_equation
 from tests.compiler.test_kalman import kalman_form
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
@@ -38,6 +38,7 @@ def close(values, expected, atol=1e-9):
 #   i(0-) = 0 and, x being 0 before 0, i'(0-) = (x - R i - v_C)/L = (0 - 0 - 2)/1 = -2.
 # Check: zero-input v_C = 4 e^-t - 2 e^-2t has v(0) = 2, v'(0) = -4 + 4 = 0; i = C v' = -2 e^-t + 2 e^-2t
 # has i(0) = 0, i'(0) = 2 - 4 = -2.
+
 
 def test_series_rlc_capacitor_voltage_equation_and_initial_values():
     e = realize_api.ode(netc.load(SAMPLES / "course_series_rlc_ic_vc.cir"))
@@ -83,6 +84,7 @@ def test_text_is_written_as_the_notes_write_it():
 # (D + 1) y = 0.5 D x after cancelling (D + 2), the mode that V1 cannot excite (left eigenvector
 # [1, -1] of A = [[-3, 2], [-1, 0]]; see tests/compiler/test_kalman.py).
 
+
 def test_rrlc_equation_is_the_notes_one():
     e = realize_api.ode(netc.load(SAMPLES / "s1_ex1_11_rrlc.cir"))
     close(e.q, [1, 6, 4])
@@ -125,6 +127,7 @@ def test_an_initial_state_on_the_minimal_part_still_cancels():
 
 
 # --- improper outputs, shifted states, no input ------------------------------------------------------
+
 
 def test_an_improper_output_has_a_numerator_of_higher_degree():
     # C1 = 2 uF straight across V1: i(C1) = C1 dV1/dt, so y = 2e-6 D x; the RC branch's mode -1000
@@ -179,6 +182,7 @@ def test_json_has_the_fixed_keys():
 # A = [[0, 1], [-1, -2]], b = [0, 1], c = [0, -2], d = 1: (pI - A)^-1 = [[p + 2, 1], [-1, p]]/(p + 1)^2,
 # c (pI - A)^-1 b = -2p/(p + 1)^2, so (p^2 + 2p + 1) y = (p^2 + 1) x.
 
+
 def test_example_1_12_equation_from_its_state_equations():
     e = differential_equation([[0, 1], [-1, -2]], [0, 1], [0, -2], [1])
     close(e.q, [1, 2, 1])
@@ -197,6 +201,7 @@ def test_example_1_13_common_factor_cancels():
 
 # --- properties -----------------------------------------------------------------------------------------
 
+
 def free_response(e, t: float) -> float:
     """y(t) of Q(D) y = 0 from y0: the companion system of q."""
     r = e.degree
@@ -208,7 +213,10 @@ def free_response(e, t: float) -> float:
     return float((la.expm(M * t) @ e.y0)[0])
 
 
-@given(seed=st.integers(0, 2**32 - 1), parts=st.tuples(st.integers(1, 3), st.integers(0, 2), st.integers(0, 2), st.integers(0, 1)))
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    parts=st.tuples(st.integers(1, 3), st.integers(0, 2), st.integers(0, 2), st.integers(0, 1)),
+)
 def test_the_equation_reproduces_the_free_and_the_forced_response(seed, parts):
     model = kalman_form(seed, parts)
     A, B, C, D = (np.asarray(M, dtype=float) for M in model.dense())
@@ -218,9 +226,13 @@ def test_the_equation_reproduces_the_free_and_the_forced_response(seed, parts):
     assert e.degree == a + c  # the input excites a modes, the initial state also the c observable hidden ones
     assert len(e.shared) >= 1 if c else e.shared == ()
     for t in (0.0, 0.3, 1.1):
-        assert free_response(e, t) == pytest.approx(C[0] @ la.expm(A * t) @ x0, abs=1e-8 * np.linalg.norm(C) * np.linalg.norm(x0))
+        assert free_response(e, t) == pytest.approx(
+            C[0] @ la.expm(A * t) @ x0, abs=1e-8 * np.linalg.norm(C) * np.linalg.norm(x0)
+        )
     for s in (0.5 + 1j, 2.0, -0.2 + 3j):
         h = C[0] @ np.linalg.solve(s * np.eye(A.shape[0]) - A, B[:, 0]) + D[0, 0]
         assert np.polyval(e.p, s) / np.polyval(e.q, s) == pytest.approx(h, rel=1e-8)
     relaxed = differential_equation(A, B[:, 0], C[0], [D[0, 0]])
-    assert relaxed.degree == a and sum(m.multiplicity * (2 if m.value.imag else 1) for m in relaxed.cancelled) == b + c + d
+    assert (
+        relaxed.degree == a and sum(m.multiplicity * (2 if m.value.imag else 1) for m in relaxed.cancelled) == b + c + d
+    )

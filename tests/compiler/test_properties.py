@@ -104,7 +104,9 @@ def mna_response(parts, s: complex, signals: Sequence[str]) -> np.ndarray:
     return np.array([values[signal][0] for signal in signals])
 
 
-def response_scale(reference: np.ndarray, magnitude: np.ndarray, signals: Sequence[str], *, floor: float = 1e-2) -> np.ndarray:
+def response_scale(
+    reference: np.ndarray, magnitude: np.ndarray, signals: Sequence[str], *, floor: float = 1e-2
+) -> np.ndarray:
     """The scale each output is judged on (see the module docstring)."""
     size = np.maximum(np.abs(reference), magnitude)
     is_voltage = np.array([signal.lower().startswith("v") for signal in signals])
@@ -146,7 +148,9 @@ def assert_responses_close(got, reference, scale, signals, *, rtol: float = RTOL
             f"{signals[i]}: got {got[i]:.10g}, expected {reference[i]:.10g} (error {error[i]:.2e} of scale {scale[i]:.3g})"
             for i in bad[:6]
         ]
-        raise AssertionError(f"{what}: {bad.size} of {len(signals)} outputs differ by more than {rtol:g}:\n  " + "\n  ".join(lines))
+        raise AssertionError(
+            f"{what}: {bad.size} of {len(signals)} outputs differ by more than {rtol:g}:\n  " + "\n  ".join(lines)
+        )
 
 
 def natural_frequencies(circuit) -> np.ndarray:
@@ -172,7 +176,9 @@ def check_against_mna(model, circuit, points, signals, *, rtol: float = RTOL, de
         from_descriptor, magnitude = from_descriptor[:, j], magnitude[:, j]
         independent = mna_response(circuit.parts, s, signals)
         scale = response_scale(independent, magnitude, signals)
-        assert_responses_close(from_descriptor, independent, scale, signals, rtol=rtol, what=f"descriptor vs dense MNA at s={s:.4g}")
+        assert_responses_close(
+            from_descriptor, independent, scale, signals, rtol=rtol, what=f"descriptor vs dense MNA at s={s:.4g}"
+        )
         assert_responses_close(got, independent, scale, signals, rtol=rtol, what=f"model vs dense MNA at s={s:.4g}")
 
 
@@ -236,7 +242,9 @@ def growth(descriptor, poles) -> tuple[set[str], set[str]]:
     improper = relevant & (ratio > 8)
     unclear = relevant & (ratio > 1.5) & (ratio <= 8)
     names = descriptor.outputs
-    return {names[i] for i in np.flatnonzero(improper.any(axis=1))}, {names[i] for i in np.flatnonzero(unclear.any(axis=1))}
+    return {names[i] for i in np.flatnonzero(improper.any(axis=1))}, {
+        names[i] for i in np.flatnonzero(unclear.any(axis=1))
+    }
 
 
 # ============================================================================ the model reproduces the circuit
@@ -264,7 +272,9 @@ def test_model_with_loops_and_cutsets_equals_the_mna_solve_including_derivative_
     circuit = data.draw(circuits(min_nodes=2, max_nodes=3, kinds=KINDS_RLC_SOURCES, degenerate=structures))
     reduced = reduce_circuit(netc.parse(circuit.text), circuit.signals)
     model = reduced.shifted
-    view = SimpleNamespace(A=model.A, B=model.B, C=model.C, D=model.D[0], inputs=reduced.descriptor.inputs, descriptor=reduced.descriptor)
+    view = SimpleNamespace(
+        A=model.A, B=model.B, C=model.C, D=model.D[0], inputs=reduced.descriptor.inputs, descriptor=reduced.descriptor
+    )
     check_against_mna(view, circuit, sample_points(circuit.poles, draws), circuit.signals, derivatives=model.D[1:])
 
 
@@ -397,14 +407,18 @@ def test_transfer_functions_equal_the_mna_solve(circuit, draws):
 def test_transfer_functions_do_not_depend_on_the_order_of_the_netlist(circuit, draws, seed):
     signals = [f"v({n})" for n in circuit.nodes]
     first = netc.transfer_functions(netc.parse(circuit.text), inputs=[circuit.input], outputs=signals)
-    second = netc.transfer_functions(netc.parse(permuted_netlist(circuit.text, seed)), inputs=[circuit.input], outputs=signals)
+    second = netc.transfer_functions(
+        netc.parse(permuted_netlist(circuit.text, seed)), inputs=[circuit.input], outputs=signals
+    )
     model = netc.compile(netc.parse(circuit.text), outputs=signals)
     j = model.inputs.index(circuit.input)
     for s in sample_points(circuit.poles, draws):
         _, magnitude = descriptor_response(model.descriptor, s)
         reference = mna_response(circuit.parts, s, signals)
         scale = response_scale(reference, magnitude[:, j], signals)
-        assert_responses_close(_transfer_values(second, s), _transfer_values(first, s), scale, signals, what="reordered netlist")
+        assert_responses_close(
+            _transfer_values(second, s), _transfer_values(first, s), scale, signals, what="reordered netlist"
+        )
     for a, b in zip(first, second):
         assert a.poles.size == b.poles.size and a.zeros.size == b.zeros.size, (a, b)
 
@@ -476,15 +490,21 @@ def _same_model(first, second, descriptor, points, what):
     A1, A2 = dense(first.A), dense(second.A)
     np.testing.assert_allclose(A1, A2, rtol=0, atol=RTOL * max(np.abs(A1).max(initial=0), 1e-300), err_msg=f"{what}: A")
     shifts = [dense(m.shift) if m.shift is not None else np.zeros(dense(m.B).shape) for m in (first, second)]
-    np.testing.assert_allclose(*shifts, rtol=0, atol=RTOL * max(1.0, np.abs(shifts[0]).max(initial=0)), err_msg=f"{what}: shift")
+    np.testing.assert_allclose(
+        *shifts, rtol=0, atol=RTOL * max(1.0, np.abs(shifts[0]).max(initial=0)), err_msg=f"{what}: shift"
+    )
     for s in points:
         y1 = model_response(first.A, first.B, first.C, first.D[0], s, first.D[1:])
         y2 = model_response(second.A, second.B, second.C, second.D[0], s, second.D[1:])
         reference, magnitude = descriptor_response(descriptor, s)
-        scales = column_scales(reference, magnitude, descriptor.outputs, descriptor.inputs, unit_response(descriptor, s))
+        scales = column_scales(
+            reference, magnitude, descriptor.outputs, descriptor.inputs, unit_response(descriptor, s)
+        )
         for j in range(y1.shape[1]):
             scale = scales[:, j]
-            assert_responses_close(y2[:, j], y1[:, j], scale, descriptor.outputs, what=f"{what} at s={s:.4g}, input {descriptor.inputs[j]}")
+            assert_responses_close(
+                y2[:, j], y1[:, j], scale, descriptor.outputs, what=f"{what} at s={s:.4g}, input {descriptor.inputs[j]}"
+            )
 
 
 @given(circuit=circuits(max_nodes=5, kinds=KINDS_RLC_SOURCES, degenerate=NO_SOURCE_CUTSET, min_nodes=2), draws=POINTS)
@@ -494,7 +514,13 @@ def test_dense_and_sparse_reductions_give_the_same_model(circuit, draws):
     dense_model = reduce_circuit(ckt, signals, method="dense")
     sparse_model = reduce_circuit(ckt, signals, method="sparse")
     assert dense_model.states == sparse_model.states
-    _same_model(dense_model.shifted, sparse_model.shifted, dense_model.descriptor, sample_points(circuit.poles, draws), "dense vs sparse")
+    _same_model(
+        dense_model.shifted,
+        sparse_model.shifted,
+        dense_model.descriptor,
+        sample_points(circuit.poles, draws),
+        "dense vs sparse",
+    )
 
 
 #: drawn by the random profile: A[0, 2] and A[0, 3] (+-1.7e7) nearly cancel, and relations fed to the exact solve
@@ -593,4 +619,10 @@ def test_dense_and_sparse_compiled_models_agree_for_controlled_sources(circuit, 
         _, magnitude = descriptor_response(first.descriptor, s)
         reference = mna_response(circuit.parts, s, signals)
         scale = response_scale(reference, magnitude[:, j], signals)
-        assert_responses_close(state_space_response(second, s)[:, j], state_space_response(first, s)[:, j], scale, signals, what="sparse vs dense")
+        assert_responses_close(
+            state_space_response(second, s)[:, j],
+            state_space_response(first, s)[:, j],
+            scale,
+            signals,
+            what="sparse vs dense",
+        )

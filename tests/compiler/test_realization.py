@@ -8,6 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import netc
+from netc import realize_api
 from netc.compiler.lti import realization
 from netc.compiler.lti.model import StateSpace
 from netc.compiler.lti.realization import (
@@ -20,7 +21,6 @@ from netc.compiler.lti.realization import (
     observable_form,
     similarity,
 )
-from netc import realize_api
 from tests.support.circuits import generate
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -62,6 +62,7 @@ def assert_model(model, A, B, C, D, atol=1e-9):
 #     C = [0, 1], C (sI - A)^-1 = [1/(s+1)^2, 1/(s+1)], hence B = [r2, r1] = [-1, -2].
 #     The notes print [B] = [-3, -2] (the observable form's B) and "+ [0]" for D in the check.
 
+
 def test_observable_form_of_exercise_6_4a():
     m = netc.realize(([1, 0, -2], [1, 2, 1]), "observable")
     assert_model(m, [[0, -1], [1, -2]], [[-3], [-2]], [[0, 1]], [[1]], atol=0)
@@ -88,6 +89,7 @@ def test_similarity_of_exercise_6_4_forms_is_the_hand_derived_T():
 # Strictly proper: d = 0, c = [b0 b1 b2] = [-1, 2, 1], the last row of A is -[a0 a1 a2] = [-4, -3, -2].
 # Check: with xi'' ' = -4 xi - 3 xi' - 2 xi'' + x, y = -xi + 2 xi' + xi'' = N(p) xi and D(p) xi = x.
 
+
 def test_controllable_form_of_example_1_10():
     m = controllable_form([1, 2, -1], [1, 2, 3, 4])
     assert_model(m, [[0, 1, 0], [0, 0, 1], [-4, -3, -2]], [[0], [0], [1]], [[-1, 2, 1]], [[0]], atol=0)
@@ -106,6 +108,7 @@ def test_observable_form_is_the_transpose_of_the_controllable_one():
 # R2 = 2, C = 0.25, L = 1: D = p^2 + 6p + 4, N = 0.5 p (p + 4) = 0.5 p^2 + 2p. beta2 = 1/R2 = 0.5,
 # N̄ = N - 0.5 D = -p - 2 = -p/(R2^2 C) - 1/(R2 L C). Companion form:
 # A = [[0, 1], [-1/LC, -(1/R1C + 1/R2C)]] = [[0, 1], [-4, -6]], c = [-1/(R2 LC), -1/(R2^2 C)] = [-2, -1], d = 0.5.
+
 
 def test_companion_form_of_the_rrlc_circuit_keeps_its_direct_term():
     m = realize_api.realize(netc.load(SAMPLES / "s1_ex1_11_rrlc.cir"), "controllable")
@@ -130,8 +133,11 @@ def test_every_form_of_the_rrlc_circuit_has_its_transfer_function():
 #   A' = [[0, -1], [1, -2]], b' = [-1, -1], c' = [0, 1], as printed. Both realize
 #   (p^2 + 2p + 1) y = p (p + 1) x; the common factor (p + 1) makes them non-minimal.
 
+
 def test_example_1_12_model_is_its_own_companion_form():
-    model = StateSpace([[0, 1], [-1, -2]], [[0], [1]], [[0, -2]], [[1]], states=["v1", "v2"], inputs=["x"], outputs=["y"])
+    model = StateSpace(
+        [[0, 1], [-1, -2]], [[0], [1]], [[0, -2]], [[1]], states=["v1", "v2"], inputs=["x"], outputs=["y"]
+    )
     m = realize_api.realize(model, "controllable")
     assert_model(m, [[0, 1], [-1, -2]], [[0], [1]], [[0, -2]], [[1]], atol=1e-9)
 
@@ -160,6 +166,7 @@ def test_non_minimal_function_reduces_to_p_over_p_plus_1():
 # [[s, -w], [w, s]] = [[-1, -2], [2, -1]], b = [Re r, Im r] = [0.1, -0.2] and c = [2, 0]:
 # 2 [(s + 1) 0.1 - 2 (-0.2)]/((s + 1)^2 + 4) = (0.2 s + 1)/(s^2 + 2s + 5), and
 # -1/5/(s + 2) + (0.2 s + 1)/(s^2 + 2s + 5) = (s + 1)/((s + 2)(s^2 + 2s + 5)).
+
 
 def test_modal_form_of_example_1_5_has_the_derived_residues():
     den = np.polymul([1, 2], [1, 2, 5])
@@ -201,6 +208,7 @@ def test_leading_coefficient_of_den_is_divided_out():
 
 # --- duals and similarity -----------------------------------------------------------------------
 
+
 def test_dual_of_a_circuit_model_swaps_inputs_and_outputs_and_keeps_siso_h():
     model = netc.compile(netc.load(SAMPLES / "course_series_rlc_ic_vc.cir"))
     d = model.dual()
@@ -239,6 +247,7 @@ def test_similarity_of_the_rrlc_circuit_onto_its_companion_form():
 
 
 # --- properties ---------------------------------------------------------------------------------
+
 
 def random_model(seed: int, n: int, m: int = 1, p: int = 1) -> StateSpace:
     """A random stable (A, B, C, D): a Gaussian A shifted left of its spectral radius."""

@@ -9,8 +9,8 @@ currents in netlist order).
 import numpy as np
 import pytest
 
-from netc.compiler.mna.stamps import STAMPS, stamp_all
 from netc.compiler.mna.assemble import assemble
+from netc.compiler.mna.stamps import STAMPS, stamp_all
 from netc.compiler.mna.unknowns import Unknowns
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit

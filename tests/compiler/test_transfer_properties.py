@@ -261,7 +261,9 @@ def test_pf_and_megaohm_side_by_side_keep_1e9_agreement():
 def test_compiler_keeps_both_states_of_a_fast_rc_and_a_slow_rl_section():
     # Two first-order sections from V1: R1 C1 = 100 ps, L1/R2 = 1 ms.
     # v(2)/V1 = 1/(1 + s R1 C1) = 1e10/(s + 1e10); v(3)/V1 = s L1/(R2 + s L1) = s/(s + 1000).
-    ckt = netc.parse("fast RC and slow RL from one source\nV1 1 0 AC 1\nR1 1 2 1\nC1 2 0 100p\nR2 1 3 1k\nL1 3 0 1\n.end\n")
+    ckt = netc.parse(
+        "fast RC and slow RL from one source\nV1 1 0 AC 1\nR1 1 2 1\nC1 2 0 100p\nR2 1 3 1k\nL1 3 0 1\n.end\n"
+    )
     model = netc.compile(ckt, outputs=["v(2)", "v(3)"])
     assert model.states == ("v_C1", "i_L1") and model.eliminated == ()
     np.testing.assert_allclose(dense(model.A), [[-1e10, 0.0], [0.0, -1e3]], rtol=RTOL)

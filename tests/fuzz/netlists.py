@@ -73,7 +73,9 @@ def valid_netlists(draw) -> str:
         elif kind == "G":
             lines.append(f"G{count} {a} {b} {draw(st.sampled_from(nodes))} 0 {draw(_number(low=-6, high=-3))}")
         elif kind == "I":
-            wave = draw(st.sampled_from(("", " AC 1", " SIN(0 1m 1k)", " PULSE(0 1m 0 1u 1u 1m 2m)", " PWL(0 0 1m 1m)")))
+            wave = draw(
+                st.sampled_from(("", " AC 1", " SIN(0 1m 1k)", " PULSE(0 1m 0 1u 1u 1m 2m)", " PWL(0 0 1m 1m)"))
+            )
             lines.append(f"I{count} {a} {b} DC {draw(_number(low=-6, high=-3))}{wave}")
         elif kind in "EH":  # drives its own node through a resistor
             out = f"o{count}"
@@ -111,7 +113,9 @@ def _unknown_letter(lines, k, draw):
 
 def _bad_value(lines, k, draw):
     words = lines[k].split()
-    words[-1] = draw(st.sampled_from(("1k-2", "{1+}", "{(1}", "'1", "{", "}", "1e309", "{undefined_p}", "{1/0}", "k1", "=")))
+    words[-1] = draw(
+        st.sampled_from(("1k-2", "{1+}", "{(1}", "'1", "{", "}", "1e309", "{undefined_p}", "{1/0}", "k1", "="))
+    )
     lines[k] = " ".join(words)
 
 

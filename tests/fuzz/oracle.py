@@ -83,7 +83,9 @@ def check_diagnostics(diagnostics, text: str, filename: str) -> None:
         assert span.file and span.line >= 1 and span.column >= 1, f"bad position: {diagnostic.format()}"
         if span.file == filename:
             assert span.line <= len(lines), f"line past the end of the text: {diagnostic.format()}"
-            assert span.column <= len(lines[span.line - 1]) + 1, f"column past the end of its line: {diagnostic.format()}"
+            assert span.column <= len(lines[span.line - 1]) + 1, (
+                f"column past the end of its line: {diagnostic.format()}"
+            )
 
 
 def run_pipeline(text: str, *, filename: str = "fuzz.cir", analyses: bool = False, timeout: float = 10.0,
@@ -125,7 +127,9 @@ def run_pipeline(text: str, *, filename: str = "fuzz.cir", analyses: bool = Fals
                 calls[stage]()
                 outcome.stages[stage] = "ok"
             except CircuitError as exc:
-                assert exc.errors and all(d.message.strip() for d in exc.errors), f"{stage}: CircuitError without a message"
+                assert exc.errors and all(d.message.strip() for d in exc.errors), (
+                    f"{stage}: CircuitError without a message"
+                )
                 outcome.stages[stage] = "circuit error"
             except NetcError as exc:
                 check_diagnostics(exc.errors, text, filename)

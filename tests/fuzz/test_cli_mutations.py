@@ -33,7 +33,7 @@ def test_300_mutated_netlists_exit_0_or_1_with_a_positioned_error(tmp_path, caps
 
 
 def test_mutated_netlists_through_the_installed_command_print_no_traceback(tmp_path):
-    for k, (name, plan, text) in enumerate(mutated_samples(SUBPROCESSES, seed=SEED + 1)):
+    for k, (name, _plan, text) in enumerate(mutated_samples(SUBPROCESSES, seed=SEED + 1)):
         path = tmp_path / f"p{k}_{name}"
         path.write_text(text, encoding="utf-8")
         run = subprocess.run([sys.executable, "-m", "netc", "compile", str(path)], capture_output=True, text=True,

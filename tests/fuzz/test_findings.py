@@ -44,11 +44,15 @@ def test_tiny_coupling_gives_a_model_or_a_circuit_error():
 
 
 def test_extreme_gains_give_a_model_or_a_circuit_error():
-    run_pipeline("extreme gains\nV1 1 0 1\nH2 o2 0 V1 1e30\nR2 o2 1 1k\nH4 o4 0 V1 1e-200\nR4 o4 2 1e-300\nC7 2 1 1e300\n")
+    run_pipeline(
+        "extreme gains\nV1 1 0 1\nH2 o2 0 V1 1e30\nR2 o2 1 1k\nH4 o4 0 V1 1e-200\nR4 o4 2 1e-300\nC7 2 1 1e300\n"
+    )
 
 
 def ladder(sections: int) -> str:
-    return "RC ladder\nV1 1 0 AC 1\n" + "".join(f"R{k} {k} {k + 1} 1k\nC{k} {k + 1} 0 1n\n" for k in range(1, sections + 1))
+    return "RC ladder\nV1 1 0 AC 1\n" + "".join(
+        f"R{k} {k} {k + 1} 1k\nC{k} {k + 1} 0 1n\n" for k in range(1, sections + 1)
+    )
 
 
 def test_transfer_function_of_a_15000_state_ladder_is_a_result_or_an_error(tmp_path):

@@ -6,7 +6,16 @@ import pytest
 
 import netc
 from netc.netlist.elements import (
-    CCCS, CCVS, VCCS, VCVS, Capacitor, CurrentSource, Inductor, MutualInductance, OpAmp, Resistor,
+    CCCS,
+    CCVS,
+    VCCS,
+    VCVS,
+    Capacitor,
+    CurrentSource,
+    Inductor,
+    MutualInductance,
+    OpAmp,
+    Resistor,
 )  # fmt: skip
 from netc.netlist.waveforms import Exponential, PiecewiseLinear, Pulse, Sine
 
@@ -128,7 +137,12 @@ def test_pwl_times_must_not_decrease():
 
 def test_current_source_pushes_from_its_first_node():
     found = element("I1 0 a 1m AC 1")
-    assert isinstance(found, CurrentSource) and (found.n_pos, found.n_neg, found.dc, found.ac_magnitude) == ("0", "a", 1e-3, 1.0)
+    assert isinstance(found, CurrentSource) and (found.n_pos, found.n_neg, found.dc, found.ac_magnitude) == (
+        "0",
+        "a",
+        1e-3,
+        1.0,
+    )
 
 
 def test_waveform_parameters_may_be_expressions():

@@ -150,7 +150,13 @@ def test_analysis_values_may_use_parameters():
 
 def test_print_probe_and_save_keep_v_and_i_signals_in_order_without_repeats():
     ckt = parse(".print tran v(out) v(in,out) i(V1)\n.probe V(OUT) i(r1)\n.save v(in)")
-    assert ckt.outputs == (Signal("v", "out"), Signal("v", "in", "out"), Signal("i", "V1"), Signal("i", "R1"), Signal("v", "in"))
+    assert ckt.outputs == (
+        Signal("v", "out"),
+        Signal("v", "in", "out"),
+        Signal("i", "V1"),
+        Signal("i", "R1"),
+        Signal("v", "in"),
+    )
 
 
 def test_print_ground_and_gnd_read_as_node_zero():

@@ -5,8 +5,17 @@ import dataclasses
 import pytest
 
 from netc.netlist.diagnostics import Span
-from netc.netlist.elements import CCCS, VCVS, Capacitor, CurrentSource, Inductor, MutualInductance, Resistor, VoltageSource
-from netc.netlist.elements import two_terminal_builder
+from netc.netlist.elements import (
+    CCCS,
+    VCVS,
+    Capacitor,
+    CurrentSource,
+    Inductor,
+    MutualInductance,
+    Resistor,
+    VoltageSource,
+    two_terminal_builder,
+)
 
 
 @pytest.mark.parametrize("cls", [Resistor, Capacitor, Inductor, VoltageSource, CurrentSource])

@@ -33,8 +33,8 @@ ESCAPES = [
     "(1).__class__",
     "a.b.c",
     "open('SENTINEL', 'w')",
-    "eval('open(\"SENTINEL\", \"w\")')",
-    "exec('open(\"SENTINEL\", \"w\")')",
+    'eval(\'open("SENTINEL", "w")\')',
+    'exec(\'open("SENTINEL", "w")\')',
     "compile('1', 'x', 'eval')",
     "getattr(1, 'real')",
     "globals()",
@@ -44,7 +44,7 @@ ESCAPES = [
     "[open('SENTINEL', 'w') for x in (1,)]",
     "sum(x for x in (1, 2))",
     "{x: 1 for x in (1,)}",
-    "f'{open(\"SENTINEL\", \"w\")}'",
+    'f\'{open("SENTINEL", "w")}\'',
     "'{0.__class__}'.format(1)",
     "'%s' % 1",
     "1 if 1 else 0",
@@ -119,7 +119,12 @@ def test_huge_exponents_are_floating_point_and_finish():
 
 
 def test_deep_nesting_is_a_limit_error_not_a_crash():
-    for expression in ("(" * 5000 + "1" + ")" * 5000, "-" * 5000 + "1", "1" + "^1" * 3000, "sqrt(" * 2000 + "1" + ")" * 2000):
+    for expression in (
+        "(" * 5000 + "1" + ")" * 5000,
+        "-" * 5000 + "1",
+        "1" + "^1" * 3000,
+        "sqrt(" * 2000 + "1" + ")" * 2000,
+    ):
         with pytest.raises(LimitError) as caught:
             netc.parse("t\n" + TAIL + "R2 1 0 {" + expression + "}\n")
         assert caught.value.errors[0].span.line == 4

@@ -111,7 +111,7 @@ def test_arithmetic_failures_are_netlist_errors(text, message):
         ("sqrt(1,2)", 1, "sqrt() takes 1 argument, not 2"),
         ("a.b", 2, "unexpected character '.'"),
         ("x[0]", 2, "unexpected character '['"),
-        ("__import__('os')", 12, "unexpected character \"'\""),
+        ("__import__('os')", 12, 'unexpected character "\'"'),
         ("4k7", 1, "write 4.7k"),
     ],
 )

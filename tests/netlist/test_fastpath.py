@@ -13,15 +13,62 @@ from netc.netlist.fastpath import fast_element, fast_elements
 from netc.netlist.preprocess import Card
 from netc.netlist.syntax import parse_card
 
-KEYWORDS = ["dc", "AC", "opamp", "OPAMP", "sin", "pulse", "params:", "uic", "pwl", "exp", "am", "sffm", "poly", "and", "Table"]
+KEYWORDS = [
+    "dc",
+    "AC",
+    "opamp",
+    "OPAMP",
+    "sin",
+    "pulse",
+    "params:",
+    "uic",
+    "pwl",
+    "exp",
+    "am",
+    "sffm",
+    "poly",
+    "and",
+    "Table",
+]
 node = st.one_of(
     st.sampled_from(["0", "1", "in", "out", "gnd", "10k", "-1", "+a", ".x", "n.1", "a:b", "@", "X1.m"] + KEYWORDS),
     st.text("abcxyz0123456789_.+-:", min_size=1, max_size=5),
 )
 value = st.one_of(
-    st.sampled_from(["1", "1k", "2.2K", "1meg", "1MEG", "10m", "1f", "3u", "4n", "5p", "1t", "7g", "1e3", "-2e-3",
-                     ".5", "5.", "+2", "1e", "1d3", "1D-3", "4k7", "1kOhm", "10uF", "1mil", "1e999", "1k-2",
-                     "rval", "x1", "1\u00b5", "{1}"]),  # fmt: skip
+    st.sampled_from(
+        [
+            "1",
+            "1k",
+            "2.2K",
+            "1meg",
+            "1MEG",
+            "10m",
+            "1f",
+            "3u",
+            "4n",
+            "5p",
+            "1t",
+            "7g",
+            "1e3",
+            "-2e-3",
+            ".5",
+            "5.",
+            "+2",
+            "1e",
+            "1d3",
+            "1D-3",
+            "4k7",
+            "1kOhm",
+            "10uF",
+            "1mil",
+            "1e999",
+            "1k-2",
+            "rval",
+            "x1",
+            "1\u00b5",
+            "{1}",
+        ]
+    ),  # fmt: skip
     st.text("0123456789.+-eEkKmMuUnNpPfFgGtTdD", min_size=1, max_size=6),
 )
 number = st.one_of(st.sampled_from(["0", "1", "-1", "2.5", "1u", "10m", "1k", "1meg", "1e3", "1e+08", ".5"]), value)
@@ -47,14 +94,16 @@ def source_card(draw):
     if draw(st.booleans()):
         words += [draw(st.sampled_from(["DC", "dc", ""]))] + [draw(value)]
     if draw(st.booleans()):
-        words += [draw(st.sampled_from(["AC", "ac", "Ac", "DC"]))] + [draw(value) for _ in range(draw(st.integers(0, 3)))]
+        words += [draw(st.sampled_from(["AC", "ac", "Ac", "DC"]))] + [
+            draw(value) for _ in range(draw(st.integers(0, 3)))
+        ]
     return " ".join(word for word in words if word)
 
 
 @st.composite
 def waveform_card(draw):
     """A source ending in ``PULSE(...)`` and near misses: odd spellings, commas, named values, wrong counts, more parts."""
-    words = draw(source_card()).split()[:draw(st.sampled_from([3, 3, 9, 2]))]
+    words = draw(source_card()).split()[: draw(st.sampled_from([3, 3, 9, 2]))]
     kind = draw(st.sampled_from(["PULSE", "pulse", "Pulse", "SIN", "sin", "EXP", "Exp", "PWL", "pwl", "SFFM", "am"]))
     opener = draw(st.sampled_from(["(", "(", "(", " (", "( ", " "]))
     args = [draw(number) for _ in range(draw(st.one_of(st.integers(2, 6), st.integers(0, 9))))]

@@ -37,7 +37,7 @@ def test_include_is_relative_to_the_including_file(tmp_path):
 def test_inc_abbreviation_and_quoted_paths_with_spaces(tmp_path):
     write(tmp_path / "my parts.cir", "R2 1 0 2k\n")
     write(tmp_path / "other.cir", "R3 1 0 3k\n")
-    main = write(tmp_path / "main.cir", 't\n' + MAIN_TAIL + '.inc "my parts.cir"\n.INCLUDE \'other.cir\'\n')
+    main = write(tmp_path / "main.cir", "t\n" + MAIN_TAIL + ".inc \"my parts.cir\"\n.INCLUDE 'other.cir'\n")
     assert [e.name for e in netc.load(main).elements][-2:] == ["R2", "R3"]
 
 
@@ -154,7 +154,12 @@ def test_sandbox_refuses_includes_that_resolve_outside_it(tmp_path):
     write(tmp_path / "secret.inc", "R2 1 0 1\n")
     write(inside / "ok.inc", "R3 1 0 1\n")
     os.symlink(tmp_path / "secret.inc", inside / "link.inc")
-    main = write(inside / "main.cir", "t\n" + MAIN_TAIL + f".include ok.inc\n.include ../secret.inc\n.include {tmp_path / 'secret.inc'}\n.include link.inc\n")
+    main = write(
+        inside / "main.cir",
+        "t\n"
+        + MAIN_TAIL
+        + f".include ok.inc\n.include ../secret.inc\n.include {tmp_path / 'secret.inc'}\n.include link.inc\n",
+    )
     found = errors(main, sandbox=inside)
     assert [d.span.line for d in found] == [5, 6, 7]
     assert all("outside the sandbox" in d.message for d in found)

@@ -152,7 +152,9 @@ def test_include_cycle_is_an_error_not_a_limit(tmp_path):
 
 
 def test_long_expression_is_a_limit_error_at_its_first_character():
-    line, column, message, hint = limit_error("t\n" + TAIL + "R2 1 0 {" + "1+" * 600 + "1}\n", max_expression_length=1000)
+    line, column, message, hint = limit_error(
+        "t\n" + TAIL + "R2 1 0 {" + "1+" * 600 + "1}\n", max_expression_length=1000
+    )
     assert (line, column) == (4, 9) and "longer than 1000 characters" in message and message.startswith("R2: ")
 
 
@@ -219,7 +221,9 @@ def test_instance_bomb_of_empty_subcircuits_is_refused_before_expanding(monkeypa
     monkeypatch.setattr(frontend, "flatten", never)
     line, column, message, hint = limit_error(bomb(12, ""), max_instances=1000)
     # each X card of s3 adds 1 + 110 instances: X9 passes 1000; s3 starts at line 4 + 2 * 12 = 28, its X9 is line 38
-    assert message == "X9: the circuit would expand to more than 1000 subcircuit instances; this instance alone adds 111"
+    assert (
+        message == "X9: the circuit would expand to more than 1000 subcircuit instances; this instance alone adds 111"
+    )
     assert (line, column) == (38, 1) and "max_instances" in hint
 
 
@@ -260,7 +264,10 @@ def test_deep_subcircuit_nesting_is_a_limit_error_at_an_instance():
     "card, message",
     [
         (".ac dec 100000000 1 1meg", ".ac: 6e+08 frequencies from 1 Hz to 1e+06 Hz are more than 1000000 points"),
-        (".ac oct 1e8 1 1k", ".ac: 9.97e+08 frequencies from 1 Hz to 1000 Hz are more than 1000000 points"),  # log2(1000) = 9.97
+        (
+            ".ac oct 1e8 1 1k",
+            ".ac: 9.97e+08 frequencies from 1 Hz to 1000 Hz are more than 1000000 points",
+        ),  # log2(1000) = 9.97
         (".ac lin 2000000 1 1meg", ".ac: 2e+06 frequencies from 1 Hz to 1e+06 Hz are more than 1000000 points"),
         (".dc V1 0 1 1e-9", ".dc: 1e+09 values of V1 from 0 to 1 are more than 1000000 points"),
         (".tran 1f 1", ".tran: 1e+15 steps of 1e-15 s from 0 s to 1 s are more than 1000000 points"),

@@ -31,8 +31,20 @@ MISTAKES = [
     (".foo", 4, 1, "unknown directive .foo", "check the spelling"),
     ("R2 1 0 1k\nR2 1 0 2k", 5, 1, "R2: the name is already used (at <string>:4:1)", "unique"),
     ("R2 1 0 {1k", 4, 8, "R2: '{' is never closed", None),
-    ("E3 3 0 opamp 1 1", 4, 1, "E3: both inputs of the ideal op-amp are node '1', so its output is undefined", "different nodes"),
-    ("I2 2 0 1m", 4, 1, "node 2 reaches the rest of the circuit only through I2", "add a resistance from there to ground"),
+    (
+        "E3 3 0 opamp 1 1",
+        4,
+        1,
+        "E3: both inputs of the ideal op-amp are node '1', so its output is undefined",
+        "different nodes",
+    ),
+    (
+        "I2 2 0 1m",
+        4,
+        1,
+        "node 2 reaches the rest of the circuit only through I2",
+        "add a resistance from there to ground",
+    ),
 ]
 
 

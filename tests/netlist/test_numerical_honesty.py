@@ -72,8 +72,18 @@ def test_overflow_is_an_error_at_the_value_or_the_operation(value, column, messa
     "value, column, read, message",
     [
         ("1e-400", 8, 0.0, "C2: '1e-400' is too small for double precision and reads as 0"),
-        ("1e-305p", 8, 1e-317, "C2: '1e-305p' is below 2.2e-308, where double precision loses digits; it reads as 1e-317"),
-        ("1e-320", 8, 1e-320, "C2: '1e-320' is below 2.2e-308, where double precision loses digits; it reads as 9.99989e-321"),
+        (
+            "1e-305p",
+            8,
+            1e-317,
+            "C2: '1e-305p' is below 2.2e-308, where double precision loses digits; it reads as 1e-317",
+        ),
+        (
+            "1e-320",
+            8,
+            1e-320,
+            "C2: '1e-320' is below 2.2e-308, where double precision loses digits; it reads as 9.99989e-321",
+        ),
         ("{1e-400}", 9, 0.0, "C2: '1e-400' is too small for double precision and reads as 0"),
         ("{1e-200*1e-200}", 9, 0.0, "C2: 1e-200 * 1e-200 underflows to 0 in {1e-200*1e-200}"),
         ("{1e-300/1e10}", 9, 1e-310, "C2: 1e-300 / 1e+10 underflows to 1e-310 in {1e-300/1e10}"),

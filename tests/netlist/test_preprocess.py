@@ -61,7 +61,9 @@ def test_end_of_line_comments_are_removed_as_ngspice_does(line, kept):
     assert cards("t\n" + line)[1] == [kept]
 
 
-@pytest.mark.parametrize("line", ["* star comment", "$ dollar comment", "   $dollar too", "// slashes", "; semicolon", "", "   "])
+@pytest.mark.parametrize(
+    "line", ["* star comment", "$ dollar comment", "   $dollar too", "// slashes", "; semicolon", "", "   "]
+)
 def test_comment_and_blank_lines_are_skipped(line):
     assert cards("t\n" + line + "\nR1 1 2 3")[1] == ["R1 1 2 3"]
 

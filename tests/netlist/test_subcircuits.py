@@ -1,6 +1,5 @@
 """Subcircuits: hierarchical names, parameters with ngspice's scoping, and every way a hierarchy can be wrong."""
 
-
 import pytest
 
 import netc
@@ -173,7 +172,10 @@ def test_exponential_expansion_is_refused_before_expanding(monkeypatch):
         netc.parse("\n".join(levels))
     [diagnostic] = caught.value.errors
     # 10**10 elements in 1.1e10 instances: the instance count crosses its limit first, at an X card of l6
-    assert diagnostic.message == "X9: the circuit would expand to more than 1000000 subcircuit instances; this instance alone adds 111111"
+    assert (
+        diagnostic.message
+        == "X9: the circuit would expand to more than 1000000 subcircuit instances; this instance alone adds 111111"
+    )
     assert diagnostic.span.line == 75 and "Limits.max_instances" in diagnostic.hint
 
 
@@ -211,9 +213,11 @@ def test_duplicate_element_names_inside_a_subcircuit_are_reported_once():
 
 
 def test_instances_expand_many_times():
-    text = "t\n.subckt rc a b\nR1 a m 1k\nC1 m b 1n\n.ends\nV1 n0 0 1\n" + "".join(
-        f"X{k} n{k} n{k + 1} rc\n" for k in range(200)
-    ) + "R9 n200 0 1\n"
+    text = (
+        "t\n.subckt rc a b\nR1 a m 1k\nC1 m b 1n\n.ends\nV1 n0 0 1\n"
+        + "".join(f"X{k} n{k} n{k + 1} rc\n" for k in range(200))
+        + "R9 n200 0 1\n"
+    )
     ckt = netc.parse(text)
     # first appearances: V1 (n0), X0.R1 (n0, X0.m), X0.C1 (X0.m, n1)
     assert len(ckt.elements) == 402 and ckt.nodes[:3] == ("n0", "X0.m", "n1")

@@ -13,9 +13,21 @@ def errors(body):
 
 
 def test_graph_is_a_multigraph_keyed_by_element_name_with_parallel_elements():
-    ckt = netc.parse("t\nV1 1 0 1\nR1 1 2 1k\nR2 1 2 2k\nC1 2 0 1u\nE1 3 0 2 0 2\nR3 3 0 1\nK1 L1 L2 0.5\nL1 2 0 1m\nL2 3 0 1m\n")
+    ckt = netc.parse(
+        "t\nV1 1 0 1\nR1 1 2 1k\nR2 1 2 2k\nC1 2 0 1u\nE1 3 0 2 0 2\nR3 3 0 1\nK1 L1 L2 0.5\nL1 2 0 1m\nL2 3 0 1m\n"
+    )
     graph = build_graph(ckt)
-    assert sorted(key for _, _, key in graph.edges(keys=True)) == ["C1", "E1", "E1:in", "L1", "L2", "R1", "R2", "R3", "V1"]
+    assert sorted(key for _, _, key in graph.edges(keys=True)) == [
+        "C1",
+        "E1",
+        "E1:in",
+        "L1",
+        "L2",
+        "R1",
+        "R2",
+        "R3",
+        "V1",
+    ]
     assert graph.number_of_edges("1", "2") == 2
     assert graph.edges["1", "2", "R2"]["element"].resistance == 2000.0
     assert graph.edges["3", "0", "E1"]["role"] == "voltage" and graph.edges["2", "0", "E1:in"]["role"] == "sense"
@@ -35,7 +47,9 @@ def test_part_not_connected_to_ground_is_an_error_naming_its_nodes():
 
 
 def test_parallel_voltage_sources_form_a_loop():
-    assert errors("V1 1 0 1\nV2 1 0 2\nR1 1 0 1\n") == [(3, "V1 and V2 form a loop of voltage sources; remove one or add a series resistance")]
+    assert errors("V1 1 0 1\nV2 1 0 2\nR1 1 0 1\n") == [
+        (3, "V1 and V2 form a loop of voltage sources; remove one or add a series resistance")
+    ]
 
 
 def test_loop_through_several_voltage_defined_branches_names_them_all():
@@ -65,7 +79,9 @@ def test_current_sources_in_series_cut_a_node_off():
 
 def test_node_reached_only_through_a_sensing_input_is_cut_off():
     [(line, message)] = errors("V1 1 0 1\nR1 1 0 1\nE1 2 0 5 0 10\nR2 2 0 1\n")
-    assert line == 4 and message.startswith("node 5 reaches the rest of the circuit only through the sensing input of E1")
+    assert line == 4 and message.startswith(
+        "node 5 reaches the rest of the circuit only through the sensing input of E1"
+    )
 
 
 def test_current_source_into_a_capacitor_is_topologically_fine():
@@ -99,7 +115,9 @@ def test_element_on_one_node_is_warned():
 )
 def test_current_controlled_source_must_sense_a_voltage_source(card, message):
     found = errors(f"V1 1 0 1\nR1 1 0 1\nI9 0 2 1\n{card}\nR2 2 0 1\n")
-    assert (5, message) in [(line, m.split(";")[0]) for line, m in found] or any(m.startswith(message) for _, m in found)
+    assert (5, message) in [(line, m.split(";")[0]) for line, m in found] or any(
+        m.startswith(message) for _, m in found
+    )
 
 
 @pytest.mark.parametrize(

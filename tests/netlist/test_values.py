@@ -190,7 +190,10 @@ def test_a_value_too_large_for_a_float_is_an_error():
     with pytest.raises(netc.NetlistError) as caught:
         netc.parse("t\nV1 1 0 1\nR1 1 0 1e999\n")
     [diagnostic] = caught.value.errors
-    assert (diagnostic.span.line, diagnostic.span.column) == (3, 8) and "too large: double precision ends at 1.8e308" in diagnostic.message
+    assert (diagnostic.span.line, diagnostic.span.column) == (
+        3,
+        8,
+    ) and "too large: double precision ends at 1.8e308" in diagnostic.message
 
 
 def test_a_signed_word_is_an_error_at_the_value():

@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from netc.compiler.mna.descriptor import Descriptor
 from netc.compiler.lti.model import StateSpace
+from netc.compiler.mna.descriptor import Descriptor
 from netc.netlist.elements import CurrentSource, VoltageSource
 
 __all__ = ["Network", "rlc_ladder", "state_space"]
@@ -46,28 +46,28 @@ class Network:
         for r, c, v in ((i, i, value), (j, j, value), (i, j, -value), (j, i, -value)):
             kind.append((r, c, v))
 
-    def R(self, a: str, b: str, ohms: float) -> "Network":
+    def R(self, a: str, b: str, ohms: float) -> Network:
         self._pair(self._g, a, b, 1.0 / ohms)
         return self
 
-    def C(self, a: str, b: str, farads: float) -> "Network":
+    def C(self, a: str, b: str, farads: float) -> Network:
         self._pair(self._c, a, b, farads)
         return self
 
-    def G(self, a: str, b: str, ca: str, cb: str, siemens: float) -> "Network":
+    def G(self, a: str, b: str, ca: str, cb: str, siemens: float) -> Network:
         i, j, k, m = (self.node(n) for n in (a, b, ca, cb))
         for r, c, v in ((i, k, siemens), (i, m, -siemens), (j, k, -siemens), (j, m, siemens)):
             self._g.append((r, c, v))
         return self
 
-    def L(self, name: str, a: str, b: str, henries: float) -> "Network":
+    def L(self, name: str, a: str, b: str, henries: float) -> Network:
         i, j = self.node(a), self.node(b)
         k = self._branch(name)
         self._g += [(i, k, 1.0), (j, k, -1.0), (k, i, 1.0), (k, j, -1.0)]
         self._c.append((k, k, -henries))
         return self
 
-    def V(self, name: str, a: str, b: str, dc: float = 0.0, *, ac: float = 0.0, waveform=None) -> "Network":
+    def V(self, name: str, a: str, b: str, dc: float = 0.0, *, ac: float = 0.0, waveform=None) -> Network:
         i, j = self.node(a), self.node(b)
         k = self._branch(name)
         self._g += [(i, k, 1.0), (j, k, -1.0), (k, i, 1.0), (k, j, -1.0)]
@@ -75,14 +75,14 @@ class Network:
         self.sources.append(VoltageSource(name, a, b, dc=dc, ac_magnitude=ac, waveform=waveform))
         return self
 
-    def I(self, name: str, a: str, b: str, dc: float = 0.0, *, ac: float = 0.0, waveform=None) -> "Network":
+    def I(self, name: str, a: str, b: str, dc: float = 0.0, *, ac: float = 0.0, waveform=None) -> Network:  # noqa: E743 - the card letter
         i, j = self.node(a), self.node(b)
         column = len(self.sources)
         self._b += [(i, column, -1.0), (j, column, 1.0)]
         self.sources.append(CurrentSource(name, a, b, dc=dc, ac_magnitude=ac, waveform=waveform))
         return self
 
-    def E(self, name: str, a: str, b: str, ca: str, cb: str, gain: float) -> "Network":
+    def E(self, name: str, a: str, b: str, ca: str, cb: str, gain: float) -> Network:
         i, j, k_, m = (self.node(n) for n in (a, b, ca, cb))
         k = self._branch(name)
         self._g += [(i, k, 1.0), (j, k, -1.0), (k, i, 1.0), (k, j, -1.0), (k, k_, -gain), (k, m, gain)]
@@ -132,8 +132,16 @@ class Network:
         )
 
 
-def rlc_ladder(sections: int, *, r: float = 0.1, l: float = 1e-6, c: float = 1e-9, rs: float = 50.0, rl: float = 50.0,
-               waveform=None) -> Network:
+def rlc_ladder(
+    sections: int,
+    *,
+    r: float = 0.1,
+    l: float = 1e-6,  # noqa: E741 - inductance per section, as the card writes it
+    c: float = 1e-9,
+    rs: float = 50.0,
+    rl: float = 50.0,
+    waveform=None,
+) -> Network:
     """V1 -- Rs -- (L, R in series, C to ground) x sections -- RL to ground; output node ``n{sections}``."""
     net = Network().V("V1", "in", "0", 0.0, ac=1.0, waveform=waveform).R("in", "n0", rs)
     for k in range(sections):
@@ -148,7 +156,10 @@ def state_space(A, B, C, D, *, x0=None, sources=None, input_shift=None) -> State
     if sources is None:
         sources = tuple(VoltageSource(f"u{j + 1}", f"in{j + 1}", "0") for j in range(m))
     return StateSpace(
-        A, B, C, D,
+        A,
+        B,
+        C,
+        D,
         states=[f"x{i + 1}" for i in range(n)],
         inputs=[s.name for s in sources],
         outputs=[f"y{i + 1}" for i in range(p)],

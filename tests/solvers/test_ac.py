@@ -91,7 +91,7 @@ def test_the_segmented_chain_gives_the_single_sweep_answer():
         assert not suspect.any()
 
 
-def _tridiagonal(n: int, rng) -> "Banded":
+def _tridiagonal(n: int, rng):
     from netc.solvers.ordering import Banded
 
     E, A = rng.uniform(0.5, 2.0, (3, n)), rng.uniform(-2.0, 2.0, (3, n))

@@ -27,8 +27,12 @@ def test_capacitor_is_open_and_current_source_pushes_into_its_second_node():
 def test_vcvs_gain_and_vccs_sign():
     # E1 3 0 2 0 10 ; G1 0 4 2 0 1m pushes 1 mS * v(2) from ground into node 4 through 1k
     net = (
-        Network().V("V1", "2", "0", 0.5).E("E1", "3", "0", "2", "0", 10).R("3", "0", 1e3)
-        .G("0", "4", "2", "0", 1e-3).R("4", "0", 1e3)
+        Network()
+        .V("V1", "2", "0", 0.5)
+        .E("E1", "3", "0", "2", "0", 10)
+        .R("3", "0", 1e3)
+        .G("0", "4", "2", "0", 1e-3)
+        .R("4", "0", 1e3)
     )
     op = operating_point(net.descriptor(["v(3)", "v(4)"]))
     assert op["v(3)"] == pytest.approx(5.0)

@@ -7,11 +7,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from netc.compiler.lti.model import StateSpace
-from netc.netlist.diagnostics import CircuitError
 from netc.compiler.lti.difference import difference_equation
 from netc.compiler.lti.discrete_tf import discretize_tf, transfer_function
 from netc.compiler.lti.discretize import discretize
+from netc.compiler.lti.model import StateSpace
+from netc.netlist.diagnostics import CircuitError
 from netc.solvers.responses import step_response
 
 LEAD = ([10.0, 5.0], [1.0, 0.1])  # G(s) = 10 (s + 0.5) / (s + 0.1), seed 002 example 2.2
@@ -157,7 +157,9 @@ def test_tustin_of_a_stable_model_is_stable(model, T):
     assert np.abs(np.linalg.eigvals(d.Ad)).max() < 1.0
 
 
-@given(stable_models(), st.floats(0.01, 2.0), st.sampled_from(["zoh", "foh", "tustin", "forward_euler", "backward_euler"]))
+@given(
+    stable_models(), st.floats(0.01, 2.0), st.sampled_from(["zoh", "foh", "tustin", "forward_euler", "backward_euler"])
+)
 @settings(max_examples=30)
 def test_state_space_and_transfer_function_paths_agree(model, T, method):
     d = discretize(model, T, method)

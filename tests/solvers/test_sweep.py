@@ -48,9 +48,7 @@ def test_lin_2_gives_both_ends():
     np.testing.assert_array_equal(sweep_frequencies("lin", 2, 10, 20), [10, 20])
 
 
-@pytest.mark.parametrize(
-    "args", [("dec", 10, 0, 1e3), ("log", 10, 1, 10), ("dec", 0, 1, 10), ("lin", 5, 20, 10)]
-)
+@pytest.mark.parametrize("args", [("dec", 10, 0, 1e3), ("log", 10, 1, 10), ("dec", 0, 1, 10), ("lin", 5, 20, 10)])
 def test_impossible_sweeps_are_circuit_errors(args):
     with pytest.raises(CircuitError):
         sweep_frequencies(*args)

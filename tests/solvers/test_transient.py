@@ -124,7 +124,9 @@ def netc_free_state_space(desc):
 
     r = condense(desc)
     inverse = np.linalg.inv(r.E.toarray())
-    return state_space(inverse @ r.A.toarray(), inverse @ r.B.toarray(), r.C.toarray(), r.D.toarray(), sources=desc.sources)
+    return state_space(
+        inverse @ r.A.toarray(), inverse @ r.B.toarray(), r.C.toarray(), r.D.toarray(), sources=desc.sources
+    )
 
 
 def test_a_descriptor_with_a_jump_restarts_with_backward_euler_and_stays_consistent():
@@ -312,7 +314,9 @@ def test_complex_step_coefficients_factor_complex_matrices_on_every_backend():
     n, c = 100, 0.03 + 0.04j
     for half in (0, 1, 3, 70):
         offsets = range(-half, half + 1)
-        A = sp.diags_array([rng.standard_normal(n - abs(k)) for k in offsets], offsets=list(offsets)) - 10 * sp.eye_array(n)
+        A = sp.diags_array(
+            [rng.standard_normal(n - abs(k)) for k in offsets], offsets=list(offsets)
+        ) - 10 * sp.eye_array(n)
         pencil = permuted(np.arange(n), sp.eye_array(n), A)
         factors = Factorizations(pencil)
         b = rng.standard_normal(n) + 1j * rng.standard_normal(n)
@@ -331,7 +335,9 @@ def test_the_factorization_backends_agree():
     n = 200
     for half in (0, 1, 3, 70):
         offsets = range(-half, half + 1)
-        A = sp.diags_array([rng.standard_normal(n - abs(k)) for k in offsets], offsets=list(offsets)) - 10 * sp.eye_array(n)
+        A = sp.diags_array(
+            [rng.standard_normal(n - abs(k)) for k in offsets], offsets=list(offsets)
+        ) - 10 * sp.eye_array(n)
         E = sp.eye_array(n)
         pencil = permuted(np.arange(n), E, A)
         assert pencil.half == half
@@ -417,7 +423,9 @@ def test_stepping_a_growing_prefix_agrees_with_stepping_every_unknown(monkeypatc
 
     desc, prefixes = make(), []
     step = implicit._Rules.step
-    monkeypatch.setattr(implicit._Rules, "step", lambda self, p, *args: prefixes.append(p.active) or step(self, p, *args))
+    monkeypatch.setattr(
+        implicit._Rules, "step", lambda self, p, *args: prefixes.append(p.active) or step(self, p, *args)
+    )
     _, prefixed = transient(desc, tstep=1e-7, tstop=2e-5)
     size = condense(desc).size
     assert prefixes[0] < size / 2 and prefixes[-1] == size and prefixes == sorted(prefixes)

@@ -115,9 +115,13 @@ IC_CASES = {
     "capacitor IC= ignored without uic": ("rc\nV1 1 0 1\nR1 1 2 1k\nC1 2 0 1u IC=0.5\n", False),
     "capacitor IC= with uic": ("rc\nV1 1 0 1\nR1 1 2 1k\nC1 2 0 1u IC=0.5\n", True),
     "series RLC ringing from an initial capacitor voltage": (
-        "rlc\nR1 1 2 20\nL1 2 3 10m\nC1 3 0 1u IC=5\nR2 1 0 1m\n", True,
+        "rlc\nR1 1 2 20\nL1 2 3 10m\nC1 3 0 1u IC=5\nR2 1 0 1m\n",
+        True,
     ),
-    "source waveform at t = 0 for the operating point": ("p\nV1 1 0 DC 5 PULSE(1 2 1m 1u 1u 1 2)\nR1 1 2 1k\nC1 2 0 1u\n", False),
+    "source waveform at t = 0 for the operating point": (
+        "p\nV1 1 0 DC 5 PULSE(1 2 1m 1u 1u 1 2)\nR1 1 2 1k\nC1 2 0 1u\n",
+        False,
+    ),
 }
 
 

@@ -48,7 +48,6 @@ class Part:
         return " ".join([*fields, *self.control, repr(self.value)])
 
 
-
 class UnionFind:
     """Connected components of the nodes, one branch at a time."""
 

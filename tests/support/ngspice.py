@@ -238,9 +238,7 @@ def run_op(
     ValueError
         For a signal that cannot be read or names no element.
     """
-    plots, probes = _simulate(
-        netlist_text, signals, ["op"], plot_name="Operating Point", timeout=timeout, cwd=cwd
-    )
+    plots, probes = _simulate(netlist_text, signals, ["op"], plot_name="Operating Point", timeout=timeout, cwd=cwd)
     return {signal: float(value[0]) for signal, value in _values(plots[0], probes).items()}
 
 
@@ -285,9 +283,7 @@ def run_ac(
         commands = [f"ac {kind.lower()} {int(points)} {_number(fstart)} {_number(fstop)}"]
     else:
         commands = [f"ac lin 1 {_number(f)} {_number(f)}" for f in np.asarray(sweep, dtype=float)]
-    plots, probes = _simulate(
-        netlist_text, signals, commands, plot_name="AC Analysis", timeout=timeout, cwd=cwd
-    )
+    plots, probes = _simulate(netlist_text, signals, commands, plot_name="AC Analysis", timeout=timeout, cwd=cwd)
     freqs = np.concatenate([plot.scale.real for plot in plots])
     values = [_values(plot, probes) for plot in plots]
     return freqs, {signal: np.concatenate([v[signal] for v in values]) for signal in probes}
