@@ -5,8 +5,12 @@ Each module in ``netc.commands`` defines ``SUMMARY``, ``EXAMPLES``,
 output goes to ``out``, which is written only when the command succeeds,
 unless the module sets ``OUTPUT_ON_FAILURE``); this module builds
 the parser, prints diagnostics to standard error and maps errors to the exit
-codes of DESIGN.md (0 done, 1 netlist or circuit rejected, 2 misuse).
-Heavy imports (numpy, scipy) happen inside ``run``, so ``--help`` stays fast.
+codes of DESIGN.md (0 done, 1 netlist or circuit rejected, 2 misuse; see
+`netc.console`, which the commands import instead of this module). A reader
+that stops reading early (``netc ... | head``) is not an error: the rest of
+the output is dropped and the status stays. Heavy imports (numpy, scipy)
+happen inside ``run``, so ``--help`` stays fast. ``netc`` and ``python -m
+netc`` both call `main`.
 """
 
 from __future__ import annotations
@@ -19,7 +23,9 @@ import os
 import sys
 import traceback
 
-__all__ = ["main", "COMMANDS"]
+from .console import DONE, INTERRUPTED, MISUSE, REJECTED, UsageError, print_diagnostics
+
+__all__ = ["main", "build_parser", "COMMANDS"]
 
 #: command name -> module in netc.commands, in the order ``--help`` lists them
 COMMANDS = {
@@ -79,15 +85,8 @@ def build_parser() -> argparse.ArgumentParser:
             formatter_class=argparse.RawDescriptionHelpFormatter,
         )
         module.add_arguments(command)
-        command.set_defaults(_module=module)
+        command.set_defaults(_module=module, _parser=command)
     return parser
-
-
-def print_diagnostics(diagnostics, stream=None) -> None:
-    """Write diagnostics to standard error, one ``FILE:LINE:COL: severity: ...`` each."""
-    stream = stream or sys.stderr
-    for diagnostic in diagnostics:
-        print(diagnostic.format(), file=stream)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -108,34 +107,47 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv: list[str] | None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:  # said by the command's own parser, with its usage line, like every other misuse of it
+        args._parser.error(f"unrecognized arguments: {' '.join(unknown)}")
     out = io.StringIO()
     try:
         status = args._module.run(args, out)
     except KeyboardInterrupt:
         print("netc: interrupted", file=sys.stderr)
-        return 130
+        return INTERRUPTED
     except BrokenPipeError:
-        return 0
+        _drop_standard_output()
+        return DONE
     except Exception as exc:  # noqa: BLE001 - the CLI never shows a traceback for bad input
         from netc.netlist.diagnostics import NetcError
 
         if isinstance(exc, NetcError):
             print_diagnostics(exc.diagnostics)
-            return 1
+            return REJECTED
         if isinstance(exc, UsageError):
-            parser.exit(2, f"netc {args.command}: error: {exc}\n")
+            parser.exit(MISUSE, f"netc {args.command}: error: {exc}\n")
         print(f"netc: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
         if os.environ.get("NETC_DEBUG"):
             traceback.print_exc()
         else:
             print("    (set NETC_DEBUG=1 to see the traceback, and please report it)", file=sys.stderr)
-        return 1
-    if status == 0 or getattr(args._module, "OUTPUT_ON_FAILURE", False):
-        sys.stdout.write(out.getvalue())
-        sys.stdout.flush()
+        return REJECTED
+    if status == DONE or getattr(args._module, "OUTPUT_ON_FAILURE", False):
+        try:
+            sys.stdout.write(out.getvalue())
+            sys.stdout.flush()
+        except BrokenPipeError:
+            _drop_standard_output()
     return status
 
 
-class UsageError(Exception):
-    """Command-line misuse found after parsing (exit status 2)."""
+def _drop_standard_output() -> None:
+    """The reader of standard output has gone: send what is still buffered nowhere, so exit does not fail on it."""
+    try:
+        descriptor = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # not a real file (a test's capture): nothing is buffered for exit
+        return
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, descriptor)
+    os.close(devnull)

@@ -6,6 +6,8 @@ import json
 import math
 import sys
 
+from netc.console import UsageError, print_diagnostics
+
 __all__ = [
     "add_netlist_argument",
     "add_format_argument",
@@ -52,8 +54,6 @@ def add_plot_argument(parser, what: str) -> None:
 
 def plot(function, *args, title=None) -> None:
     """Draw with one of ``netc.plots``; a bad file name or a missing matplotlib is misuse (exit 2)."""
-    from netc.cli import UsageError
-
     try:
         function(*args, title=title)
     except ModuleNotFoundError as exc:
@@ -64,8 +64,6 @@ def plot(function, *args, title=None) -> None:
 
 def report_warnings(diagnostics) -> None:
     """Print warnings to standard error."""
-    from netc.cli import print_diagnostics
-
     print_diagnostics([d for d in diagnostics if d.severity != "error"])
 
 

@@ -37,7 +37,7 @@ def add_arguments(parser) -> None:
 
 def read_sweep(text: str) -> tuple[str, int, float, float]:
     """``"dec 20 1 1meg"`` -> ("dec", 20, 1.0, 1e6); SPICE scale factors allowed. UsageError otherwise."""
-    from netc.cli import UsageError
+    from netc.console import UsageError
     from netc.netlist.values import read_number
 
     words = text.split()

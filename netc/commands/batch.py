@@ -5,6 +5,8 @@ from __future__ import annotations
 import os
 import sys
 
+from netc.console import UsageError
+
 __all__ = ["SUMMARY", "EXAMPLES", "OUTPUT_ON_FAILURE", "add_arguments", "run"]
 
 SUMMARY = "analyse folders of netlists in parallel: DIR/<path>.json for each, DIR/summary.json and .csv; resumable"
@@ -63,7 +65,6 @@ def add_arguments(parser) -> None:
 
 
 def _analyses(text: str) -> tuple[str, ...]:
-    from netc.cli import UsageError
     from netc.results import ANALYSES
 
     names = tuple(name.strip().lower() for name in text.split(",") if name.strip())
@@ -74,7 +75,6 @@ def _analyses(text: str) -> tuple[str, ...]:
 
 
 def run(args, out) -> int:
-    from netc.cli import UsageError
 
     analyses = _analyses(args.analyses)
     if args.jobs is not None and args.jobs < 1:

@@ -46,7 +46,7 @@ def add_arguments(parser) -> None:
 
 
 def _write(data, args, out) -> None:
-    from netc.cli import UsageError
+    from netc.console import UsageError
 
     if args.path:
         mode = "wb" if isinstance(data, bytes) else "w"
@@ -61,7 +61,7 @@ def _write(data, args, out) -> None:
 
 
 def run(args, out) -> int:
-    from netc.cli import UsageError
+    from netc.console import UsageError
 
     if args.format not in _formats():
         raise UsageError(f"unknown --format {args.format!r}; choose from {', '.join(_formats())}")

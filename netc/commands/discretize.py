@@ -28,8 +28,8 @@ def add_arguments(parser) -> None:
 
 def run(args, out) -> int:
     from netc import api
-    from netc.cli import UsageError
     from netc.compiler.lti.difference import difference_equation
+    from netc.console import UsageError
     from netc.netlist.values import read_number
     from netc.text import matrix_text, number
 

@@ -59,7 +59,7 @@ def add_arguments(parser) -> None:
 
 def parse_coefficients(text: str, what: str) -> list[float]:
     """``"1 0 -2"``, ``"1, 0, -2"`` or ``"[1, 0, -2]"`` -> [1.0, 0.0, -2.0]; UsageError otherwise."""
-    from netc.cli import UsageError
+    from netc.console import UsageError
 
     words = [w for w in re.split(r"[\s,;\[\]()]+", text) if w]
     try:
@@ -72,7 +72,7 @@ def parse_coefficients(text: str, what: str) -> list[float]:
 
 
 def _system(args):
-    from netc.cli import UsageError
+    from netc.console import UsageError
 
     if (args.netlist is None) == (args.tf is None):
         raise UsageError("give a netlist FILE or --tf NUM DEN (one of them)")
@@ -84,7 +84,7 @@ def _system(args):
 
 
 def _single(values, option: str):
-    from netc.cli import UsageError
+    from netc.console import UsageError
 
     if values and len(values) > 1:
         raise UsageError(f"canonical forms realize one transfer function: give one {option}")

@@ -42,7 +42,7 @@ def add_arguments(parser) -> None:
 
 def read_time(option: str, text: str | None) -> float | None:
     """A time given on the command line (``1u``, ``2.5m``, ``1e-3``) [s]; UsageError when unreadable."""
-    from netc.cli import UsageError
+    from netc.console import UsageError
     from netc.netlist.values import read_number
 
     if text is None:
