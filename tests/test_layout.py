@@ -91,7 +91,7 @@ def test_the_stages_import_only_earlier_stages():
     assert backward == []
 
 
-@pytest.mark.xfail(strict=True, reason="being split: netc.batch, lti.kalman, lti.realization")
+@pytest.mark.xfail(strict=True, reason="being split: lti.kalman, lti.realization")
 def test_no_module_is_over_500_lines():
     long = {name: n for name, path in _modules().items() if (n := len(path.read_text().splitlines())) > LONGEST_MODULE}
     assert long == {}
