@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -17,6 +18,8 @@ __all__ = [
     "OperatingPoint",
     "Analysis",
     "InitialCondition",
+    "SourceFile",
+    "text_sha256",
     "Circuit",
 ]
 
@@ -79,6 +82,29 @@ class InitialCondition:
     span: Span | None = field(default=None, compare=False, repr=False)
 
 
+def text_sha256(text: str) -> str:
+    """The SHA-256 (hex) of ``text`` encoded as UTF-8: what `SourceFile.sha256` holds for a file of that text."""
+    return hashlib.sha256(text.encode("utf-8", "surrogatepass")).hexdigest()
+
+
+@dataclass(frozen=True)
+class SourceFile:
+    """A file the front end read for a circuit, or tried to: what the circuit depends on.
+
+    ``path`` names it as the front end resolved it: the netlist as given, an
+    included file by its name joined to the folder of the file including it
+    (a link in that name is followed when it is read, so re-pointing the link
+    changes what is read); ``section`` is the ``.lib`` section taken from it
+    (None for the netlist and for ``.include``); ``sha256`` is `text_sha256` of
+    its text as read, None when it could not be read or lay outside the
+    sandbox, so that its appearing later counts as a change too.
+    """
+
+    path: str
+    sha256: str | None
+    section: str | None = None
+
+
 @dataclass(frozen=True)
 class Circuit:
     """A flattened netlist, ready to compile.
@@ -86,7 +112,9 @@ class Circuit:
     ``elements`` are in netlist order with hierarchical names (``X1.R1``);
     ``nodes`` are the non-ground nodes in order of first appearance, each in
     the spelling it first had (names compare case-insensitively);
-    ``diagnostics`` holds the warnings the front end gave.
+    ``diagnostics`` holds the warnings the front end gave; ``files`` every
+    file it read, in the order read, the netlist first (each once per
+    section), which decide the circuit with the options it was read with.
     """
 
     title: str
@@ -99,6 +127,7 @@ class Circuit:
     instances: tuple[str, ...] = ()
     diagnostics: tuple[Diagnostic, ...] = ()
     file: str = "<string>"
+    files: tuple[SourceFile, ...] = field(default=(), compare=False, repr=False)
 
     @cached_property
     def _by_name(self) -> dict[str, Element]:

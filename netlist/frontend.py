@@ -15,7 +15,7 @@ import dataclasses
 import os
 
 from .assemble import assemble_directives
-from .circuit import Circuit
+from .circuit import Circuit, SourceFile, text_sha256
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
 from .fastpath import fast_elements
 from .files import FileProblem, read_text
@@ -70,7 +70,7 @@ def _records(cards, diagnostics: list[Diagnostic], limits: Limits) -> list:
 
 
 def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
-          sandbox: str | os.PathLike | None = None) -> Circuit:  # fmt: skip
+          sandbox: str | os.PathLike | None = None, files: list[SourceFile] | None = None) -> Circuit:  # fmt: skip
     """Read, flatten and check netlist ``text``.
 
     Parameters
@@ -80,11 +80,14 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
         relative to its folder (to the working folder for ``"<string>"``)
     limits : resource limits
     sandbox : when given, ``.include`` and ``.lib`` read only files inside this folder
+    files : when given, each file read is appended to it as it is read (``text``
+        itself first, as ``filename``): what ``circuit.files`` holds, for a caller
+        that must know what the outcome depended on also when it is an error
 
     Returns
     -------
     Circuit
-        With the warnings in ``circuit.diagnostics``.
+        With the warnings in ``circuit.diagnostics`` and the files read in ``circuit.files``.
 
     Raises
     ------
@@ -100,15 +103,19 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
     (['V1', 'R1', 'C1'], ('in', 'out'), 1000.0)
     """
     diagnostics: list[Diagnostic] = []
+    read = [] if files is None else files
+    first = len(read)
     if len(text) > limits.max_file_bytes:
+        read.append(SourceFile(filename, None))  # refused unread, as `load` refuses a file this large
         raise LimitError(error(Span(filename, 1, 1), f"the netlist is larger than {limits.max_file_bytes} bytes",
                                "raise Limits.max_file_bytes if it really is this large"))  # fmt: skip
+    read.append(SourceFile(filename, text_sha256(text)))
     title, cards = split_cards(text, filename, diagnostics, limits=limits)
     if reads_as_card(title):
         diagnostics.append(warning(Span(filename, 1, 1), f"the first line is the title, so {title[:40]!r} is not read as a card",
                                    "SPICE always takes the first line as the title; add a title line above it"))  # fmt: skip
     cards = expand_includes(cards, filename, diagnostics, lambda c, d: parse_card(c, d, limits=limits),
-                            limits=limits, sandbox=sandbox, size=len(text))  # fmt: skip
+                            limits=limits, sandbox=sandbox, size=len(text), files=read)  # fmt: skip
     _stop_on_errors(diagnostics)
     records = _records(cards, diagnostics, limits)
     del cards  # each stage lets go of the last one's objects: fewer for the garbage collector to walk
@@ -132,6 +139,7 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
         nodes=nodes,
         instances=tuple(instances),
         file=filename,
+        files=tuple(read[first:]),
         **fields,
     )
     diagnostics.extend(check_topology(circuit))
@@ -139,8 +147,9 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
     return dataclasses.replace(circuit, diagnostics=tuple(diagnostics)) if diagnostics else circuit
 
 
-def load(path: str | os.PathLike, *, limits: Limits = Limits(), sandbox: str | os.PathLike | None = None) -> Circuit:
-    """Read, flatten and check the netlist file at ``path`` (see `parse`).
+def load(path: str | os.PathLike, *, limits: Limits = Limits(), sandbox: str | os.PathLike | None = None,
+         files: list[SourceFile] | None = None) -> Circuit:  # fmt: skip
+    """Read, flatten and check the netlist file at ``path`` (see `parse`; ``files`` gets the netlist first).
 
     Raises
     ------
@@ -152,5 +161,7 @@ def load(path: str | os.PathLike, *, limits: Limits = Limits(), sandbox: str | o
     try:
         text = read_text(name, max_bytes=limits.max_file_bytes)
     except FileProblem as problem:
+        if files is not None:
+            files.append(SourceFile(name, None))
         raise NetlistError.at(None, str(problem)) from None
-    return parse(text, filename=name, limits=limits, sandbox=sandbox)
+    return parse(text, filename=name, limits=limits, sandbox=sandbox, files=files)

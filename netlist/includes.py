@@ -7,21 +7,24 @@ reported at the card that would close them, depth is bounded by
 ``Limits.max_include_depth``, and with a ``sandbox`` folder no file outside it
 is read. Repeated inclusion is bounded too (``Limits.max_includes`` files and
 ``Limits.max_total_bytes`` in all), so that ten files that each include the
-next ten times cannot expand into billions of cards.
+next ten times cannot expand into billions of cards. Each file read, or
+refused, is recorded as a `SourceFile` (`unchanged` tells whether they all
+still read the same), so that a caller knows what a circuit depends on.
 """
 
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
+from .circuit import SourceFile, text_sha256
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error
 from .files import FileProblem, inside, read_text
 from .limits import Limits
 from .preprocess import Card, split_cards
 from .records import IncludeCard, LibCard
 
-__all__ = ["expand_includes"]
+__all__ = ["expand_includes", "unchanged"]
 
 ParseCard = Callable[[Card, list], object]
 _SPLICED = {".include", ".inc", ".lib", ".endl"}
@@ -32,13 +35,22 @@ def _word(card: Card) -> str:
 
 
 class _Expander:
-    def __init__(self, diagnostics: list[Diagnostic], limits: Limits, sandbox, parse: ParseCard, size: int):
+    def __init__(self, diagnostics: list[Diagnostic], limits: Limits, sandbox, parse: ParseCard, size: int,
+                 files: list[SourceFile]):  # fmt: skip
         self.diagnostics = diagnostics
         self.limits = limits
         self.sandbox = None if sandbox is None else os.fspath(sandbox)
         self.parse = parse
         self.files = 0
         self.size = size
+        self.read = files
+        self.recorded = {(f.path, f.section) for f in files}
+
+    def _note(self, path: str, text: str | None, section: str | None) -> None:
+        """Record a file read (``text``) or refused (None), once per section."""
+        if (path, section) not in self.recorded:
+            self.recorded.add((path, section))
+            self.read.append(SourceFile(path, None if text is None else text_sha256(text), section))
 
     def _record(self, card: Card):
         try:
@@ -47,20 +59,21 @@ class _Expander:
             self.diagnostics.extend(exc.diagnostics)
             return None
 
-    def _resolve(self, written: str, file: str, span: Span) -> str | None:
+    def _resolve(self, written: str, file: str, span: Span) -> tuple[str, str | None]:
+        """The file ``written`` names, and the path to read it at (None when the sandbox refuses it)."""
         path = os.path.expanduser(written)
         if not os.path.isabs(path):
             folder = os.path.dirname(file) if not file.startswith("<") else ""
             path = os.path.normpath(os.path.join(folder, path))
         if self.sandbox is None:
-            return path
+            return path, path
         if not inside(path, self.sandbox):
             self.diagnostics.append(error(span, f"{written!r} is outside the sandbox folder {self.sandbox!r}; not read",
                                           "copy the file into the sandbox folder and include it from there"))  # fmt: skip
-            return None
-        return os.path.realpath(path)  # read what was checked, not a link swapped in since
+            return path, None
+        return path, os.path.realpath(path)  # read what was checked, not a link swapped in since
 
-    def _read(self, path: str, span: Span, stack: tuple) -> list[Card] | None:
+    def _read(self, path: str, span: Span, stack: tuple, named: str, section: str | None) -> list[Card] | None:
         limits = self.limits
         if len(stack) > limits.max_include_depth:
             raise LimitError(*self.diagnostics, error(span, f"includes nested deeper than {limits.max_include_depth} files",
@@ -73,7 +86,9 @@ class _Expander:
             text = read_text(path, max_bytes=limits.max_file_bytes)
         except FileProblem as problem:
             self.diagnostics.append(error(span, str(problem)))
+            self._note(named, None, section)
             return None
+        self._note(named, text, section)
         self.size += len(text)
         if self.size > limits.max_total_bytes:
             raise LimitError(*self.diagnostics, error(span, f"the netlist and its included files add up to more than "
@@ -120,13 +135,14 @@ class _Expander:
             ))  # fmt: skip
 
     def _include(self, record, file: str, stack: tuple, out: list[Card], *, section: str | None) -> None:
-        path = self._resolve(record.path, file, record.span)
+        named, path = self._resolve(record.path, file, record.span)
         if path is None:
+            self._note(named, None, section)
             return
         key = (os.path.realpath(path), section.lower() if section else None)
         if self._loops(key, record.span, stack):
             return
-        cards = self._read(path, record.span, stack)
+        cards = self._read(path, record.span, stack, named, section)
         if cards is None:
             return
         if section is not None:
@@ -168,6 +184,7 @@ def expand_includes(
     limits: Limits = Limits(),
     sandbox: str | os.PathLike | None = None,
     size: int = 0,
+    files: list[SourceFile] | None = None,
 ) -> list[Card]:
     """``cards`` with every ``.include`` and ``.lib`` replaced by the cards it names.
 
@@ -183,6 +200,9 @@ def expand_includes(
         ``max_total_bytes`` apply
     sandbox : when given, files outside this folder are refused
     size : the size of ``file`` itself, counted into ``limits.max_total_bytes``
+    files : each file read (or refused by the sandbox) is appended here as a
+        `SourceFile`, in the order read, once per section, also when a limit
+        then stops the expansion
 
     Raises
     ------
@@ -194,5 +214,30 @@ def expand_includes(
         return cards
     out: list[Card] = []
     root = os.path.realpath(file) if not file.startswith("<") else file
-    _Expander(diagnostics, limits, sandbox, parse, size).expand(cards, file, (((root, None), None),), out)
+    expander = _Expander(diagnostics, limits, sandbox, parse, size, [] if files is None else files)
+    expander.expand(cards, file, (((root, None), None),), out)
     return out
+
+
+def _sha256_now(path: str, sandbox: str | None, limits: Limits) -> str | None:
+    """`SourceFile.sha256` of ``path`` read now: None when it cannot be read or lies outside ``sandbox``."""
+    if sandbox is not None and not inside(path, sandbox):
+        return None
+    try:
+        return text_sha256(read_text(path, max_bytes=limits.max_file_bytes))
+    except FileProblem:
+        return None
+
+
+def unchanged(files: Sequence[SourceFile], *, sandbox: str | os.PathLike | None = None,
+              limits: Limits = Limits()) -> bool:  # fmt: skip
+    """Whether each of ``files`` (a circuit's `Circuit.files`, the netlist first) still reads as it did.
+
+    Each is read again as the front end reads it: the included files subject
+    to ``sandbox``, the netlist itself not. When every digest is the same,
+    reading the netlist again with the same ``sandbox`` and ``limits`` reads
+    the same text from the same files, so gives the same circuit or the same
+    errors.
+    """
+    jail = None if sandbox is None else os.fspath(sandbox)
+    return all(_sha256_now(f.path, jail if k else None, limits) == f.sha256 for k, f in enumerate(files))
