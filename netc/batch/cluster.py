@@ -10,9 +10,9 @@ from .tasks import BatchError, Outcome, Task
 __all__ = ["run_on_dask"]
 
 
-def run_on_dask(address: str, jobs: Sequence[tuple[Task, dict]], analyses: Sequence[str],
+def run_on_dask(address: str, tasks: Sequence[Task], analyses: Sequence[str],
                 deliver: Callable[[Outcome], None], *, chunk: int = 16) -> None:  # fmt: skip
-    """Analyse every ``(task, fingerprint)`` on the Dask cluster whose scheduler is at ``address``.
+    """Analyse every task on the Dask cluster whose scheduler is at ``address``.
 
     Netlists go in chunks of up to ``chunk`` (at least four chunks a worker
     thread); a chunk whose worker died is split into single netlists. A
@@ -41,10 +41,10 @@ def run_on_dask(address: str, jobs: Sequence[tuple[Task, dict]], analyses: Seque
         except TimeoutError:
             raise BatchError(f"the Dask scheduler at {address} has no workers") from None
         threads = sum(client.nthreads().values())
-        size = max(1, min(chunk, len(jobs) // (4 * threads)))
+        size = max(1, min(chunk, len(tasks) // (4 * threads)))
         futures = {}
-        for start in range(0, len(jobs), size):
-            part = list(jobs[start : start + size])
+        for start in range(0, len(tasks), size):
+            part = list(tasks[start : start + size])
             futures[client.submit(analyse_chunk, part, tuple(analyses), pure=False)] = part
         queue = as_completed(list(futures), loop=client.loop)
         suspects = []
@@ -54,18 +54,18 @@ def run_on_dask(address: str, jobs: Sequence[tuple[Task, dict]], analyses: Seque
                 outcomes = future.result()
             except Exception:  # noqa: BLE001 - KilledWorker, a lost connection: the netlists decide
                 if len(part) > 1:
-                    for job in part:
-                        single = client.submit(analyse_chunk, [job], tuple(analyses), pure=False)
-                        futures[single] = [job]
+                    for task in part:
+                        single = client.submit(analyse_chunk, [task], tuple(analyses), pure=False)
+                        futures[single] = [task]
                         queue.add(single)
                 else:
                     suspects.append(part[0])
                 continue
             for outcome in outcomes:
                 deliver(outcome)
-        for task, stamp in suspects:
+        for task in suspects:
             try:
-                (outcome,) = client.submit(analyse_chunk, [(task, stamp)], tuple(analyses), pure=False).result()
+                (outcome,) = client.submit(analyse_chunk, [task], tuple(analyses), pure=False).result()
             except Exception as exc:  # noqa: BLE001
-                outcome = lost(task, analyses, stamp, f"died on the Dask cluster ({type(exc).__name__}: {exc})")
+                outcome = lost(task, analyses, f"died on the Dask cluster ({type(exc).__name__}: {exc})")
             deliver(outcome)

@@ -5,7 +5,11 @@ The document is JSON::
     {"netlist": PATH, "status": "ok" | "error", "diagnostics": [...],
      "compile": {...}, "tf": {...} | {"error": [...]}, ...,
      "seconds": float, "analyses": [...], "sandbox": DIR | null,
-     "source": {"sha256": str, "includes": {PATH: str | null}}, "netc": VERSION}
+     "files": [{"path": str, "section": str | null, "sha256": str | null}] | null,
+     "netc": VERSION}
+
+``"files"`` is what the front end read, the netlist first (see
+`netc.batch.fingerprints`); null when the worker died.
 
 Status rule: ``"error"`` when the netlist cannot be read or is rejected
 (``"diagnostics"`` says why), when every requested analysis failed, or
@@ -21,6 +25,9 @@ import os
 import time
 from collections.abc import Iterable, Sequence
 
+from netc.netlist.circuit import SourceFile
+
+from .fingerprints import fingerprint
 from .summary import row
 from .tasks import Outcome, Task
 
@@ -49,7 +56,8 @@ def _relocated(diagnostics: Iterable[dict], task: Task) -> list[dict]:
     return result
 
 
-def _finish(task: Task, document: dict, analyses: Sequence[str], stamp: dict, start: float) -> Outcome:
+def _finish(task: Task, document: dict, analyses: Sequence[str], files: Sequence[SourceFile] | None,
+            start: float) -> Outcome:  # fmt: skip
     from netc import __version__
     from netc.commands._common import write_json
 
@@ -58,7 +66,7 @@ def _finish(task: Task, document: dict, analyses: Sequence[str], stamp: dict, st
         if set(document.get(name) or ()) == {"error"}:
             document[name] = {"error": _relocated(document[name]["error"], task)}
     document["seconds"] = round(time.perf_counter() - start, 6)
-    document.update(analyses=list(analyses), sandbox=task.sandbox, source=stamp, netc=__version__)
+    document.update(analyses=list(analyses), sandbox=task.sandbox, files=fingerprint(files), netc=__version__)
     text = io.StringIO()
     try:
         write_json(document, text)
@@ -68,25 +76,27 @@ def _finish(task: Task, document: dict, analyses: Sequence[str], stamp: dict, st
             "status": "error",
             "diagnostics": [_internal(task, "writing the result", exc)],
         }
-        return _finish(task, failure, analyses, stamp, start)
+        return _finish(task, failure, analyses, files, start)
     return Outcome(task.index, row(document, task.output), text.getvalue())
 
 
-def analyse(task: Task, analyses: Sequence[str], stamp: dict) -> Outcome:
+def analyse(task: Task, analyses: Sequence[str]) -> Outcome:
     """Load ``task``'s netlist and run each of ``analyses`` (names in ``netc.results.ANALYSES``).
 
     Never raises for a bad netlist or a failing analysis: their diagnostics
-    go into the result document (see the module docstring for the status).
-    ``stamp`` is the netlist's `fingerprint`, stored with the result.
+    go into the result document (see the module docstring for the status),
+    with the files the front end read, also when it rejected the netlist.
     """
-    import netc
+    from netc.netlist.diagnostics import NetcError
+    from netc.netlist.frontend import load
     from netc.results import ANALYSES
 
     start = time.perf_counter()
     document: dict = {"netlist": task.netlist, "status": "error", "diagnostics": []}
+    files: list[SourceFile] = []
     try:
-        circuit = netc.load(task.source, sandbox=task.sandbox)
-    except netc.NetcError as exc:
+        circuit = load(task.source, sandbox=task.sandbox, files=files)
+    except NetcError as exc:
         document["diagnostics"] = [d.to_json() for d in exc.diagnostics]
     except Exception as exc:  # noqa: BLE001 - a bug in netc must not stop the batch
         document["diagnostics"] = [_internal(task, "load", exc)]
@@ -95,22 +105,22 @@ def analyse(task: Task, analyses: Sequence[str], stamp: dict) -> Outcome:
         for name in analyses:
             try:
                 document[name] = ANALYSES[name](circuit)
-            except netc.NetcError as exc:
+            except NetcError as exc:
                 document[name] = {"error": [d.to_json() for d in exc.diagnostics]}
             except Exception as exc:  # noqa: BLE001
                 document[name] = {"error": [_internal(task, name, exc)]}
         if any(set(document[name]) != {"error"} for name in analyses):
             document["status"] = "ok"
-    return _finish(task, document, analyses, stamp, start)
+    return _finish(task, document, analyses, files, start)
 
 
-def lost(task: Task, analyses: Sequence[str], stamp: dict, why: str) -> Outcome:
-    """The outcome of a netlist whose worker died under it."""
+def lost(task: Task, analyses: Sequence[str], why: str) -> Outcome:
+    """The outcome of a netlist whose worker died under it: an error, with no files (``--resume`` redoes it)."""
     document = {"netlist": task.netlist, "status": "error",
                 "diagnostics": [_diagnostic(task, f"the process analysing this netlist {why}",
                                             "the netlist may need more memory or time than the worker had")]}  # fmt: skip
-    return _finish(task, document, analyses, stamp, time.perf_counter())
+    return _finish(task, document, analyses, None, time.perf_counter())
 
 
-def analyse_chunk(jobs: list[tuple[Task, dict]], analyses: Sequence[str]) -> list[Outcome]:
-    return [analyse(task, analyses, stamp) for task, stamp in jobs]
+def analyse_chunk(tasks: Sequence[Task], analyses: Sequence[str]) -> list[Outcome]:
+    return [analyse(task, analyses) for task in tasks]

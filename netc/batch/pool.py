@@ -17,7 +17,7 @@ _READY = "ready"
 
 
 def _serve(connection, analyses: tuple[str, ...]) -> None:
-    """A worker: import the pipeline once, then analyse each ``(task, fingerprint)`` received until None or EOF."""
+    """A worker: import the pipeline once, then analyse each task received until None or EOF."""
     import gc
     import importlib
 
@@ -28,11 +28,10 @@ def _serve(connection, analyses: tuple[str, ...]) -> None:
     connection.send(_READY)
     while True:
         try:
-            job = connection.recv()
-            if job is None:
+            task = connection.recv()
+            if task is None:
                 return
-            task, stamp = job
-            connection.send(analyse(task, analyses, stamp))
+            connection.send(analyse(task, analyses))
         except (EOFError, OSError):  # the parent is gone
             return
 
@@ -92,11 +91,11 @@ class LocalPool:
                 worker.process.join()
         self._workers.clear()
 
-    def run(self, jobs: Sequence[tuple[Task, dict]], deliver: Callable[[Outcome], None]) -> None:
-        """Analyse every ``(task, fingerprint)``; ``deliver`` gets each outcome as it arrives, in any order."""
+    def run(self, tasks: Sequence[Task], deliver: Callable[[Outcome], None]) -> None:
+        """Analyse every task; ``deliver`` gets each outcome as it arrives, in any order."""
         from multiprocessing.connection import wait
 
-        pending = collections.deque(jobs)
+        pending = collections.deque(tasks)
         while len(self._workers) < min(self._jobs, len(pending)):
             self._start()
         for worker in self._workers:
@@ -116,9 +115,9 @@ class LocalPool:
 
     def _fill(self, worker: _Worker, pending: collections.deque) -> None:
         while pending and len(worker.inflight) < self._depth:
-            job = pending.popleft()
-            worker.connection.send(job)
-            worker.inflight.append(job)
+            task = pending.popleft()
+            worker.connection.send(task)
+            worker.inflight.append(task)
 
     def _collect(self, worker: _Worker, pending: collections.deque, deliver: Callable[[Outcome], None]) -> None:
         try:
@@ -148,8 +147,7 @@ class LocalPool:
             )
         why = f"was killed by {signal.Signals(-code).name}" if code < 0 else f"exited with status {code}"
         if worker.inflight:
-            task, stamp = worker.inflight.popleft()
-            deliver(lost(task, self._analyses, stamp, why))
+            deliver(lost(worker.inflight.popleft(), self._analyses, why))
             pending.extendleft(reversed(worker.inflight))
         if pending:
             self._start()

@@ -10,7 +10,7 @@ from collections.abc import Sequence
 
 from .cluster import run_on_dask
 from .discovery import discover
-from .fingerprints import fingerprint, is_current
+from .fingerprints import is_current
 from .pool import LocalPool
 from .progress import Progress
 from .summary import Summary, row, summary_csv
@@ -23,12 +23,12 @@ __all__ = ["DEFAULT_ANALYSES", "run_batch"]
 DEFAULT_ANALYSES = ("compile", "tf")
 
 
-def _reuse(task: Task, out: str, analyses: Sequence[str], stamp: dict, version: str) -> dict | None:
+def _reuse(task: Task, out: str, analyses: Sequence[str], version: str) -> dict | None:
     """The row of ``task``'s stored result when it still answers this run."""
     try:
         with open(os.path.join(out, task.output), encoding="utf-8") as stream:
             document = json.load(stream)
-        return row(document, task.output) if is_current(document, task, analyses, stamp, version) else None
+        return row(document, task.output) if is_current(document, task, analyses, version) else None
     except (OSError, ValueError, KeyError, TypeError):
         return None
 
@@ -60,7 +60,8 @@ def run_batch(
     analyses : names in ``netc.results.ANALYSES``, in the order they run
     jobs : local worker processes (default: the CPUs this process may use)
     scheduler : a Dask scheduler address (``tcp://HOST:PORT``); then the cluster's workers run the netlists
-    resume : keep each stored result whose netlist, includes, analyses, sandbox and netc version are unchanged
+    resume : keep each stored result that is current (`netc.batch.fingerprints.is_current`: the same analyses,
+        sandbox and netc, and every file the front end read for it unchanged)
     progress : a stream for the progress bar, drawn only if it is a terminal
 
     Returns
@@ -83,15 +84,14 @@ def run_batch(
     tasks = discover(paths, out, sandbox=sandbox)
     os.makedirs(out, exist_ok=True)
     remove_temporaries(out)
-    prints = {task.index: fingerprint(task.source) for task in tasks}
     rows: dict[int, dict] = {}
     if resume:
         for task in tasks:
-            stored = _reuse(task, out, analyses, prints[task.index], __version__)
+            stored = _reuse(task, out, analyses, __version__)
             if stored is not None:
                 rows[task.index] = stored
     reused = len(rows)
-    todo = [(task, prints[task.index]) for task in tasks if task.index not in rows]
+    todo = [task for task in tasks if task.index not in rows]
     bar = Progress(progress, len(todo))
     with ThreadPoolExecutor(
         max_workers=4, thread_name_prefix="netc-batch-write"

@@ -7,6 +7,7 @@ nothing had happened.
 """
 
 import csv
+import hashlib
 import io
 import json
 import os
@@ -291,3 +292,119 @@ def test_dask_local_cluster_gives_the_same_results_and_isolates_a_dying_worker(t
     assert (summary.ok, summary.error) == (6, 2)
     assert died["status"] == "error" and "died on the Dask cluster" in died["diagnostics"][0]["message"]
     assert {name: analyses_of(document) for name, document in found.items()} == reference
+
+
+LIBRARY = "* models, one section per corner\n.lib typ\n{typ}.endl typ\n.lib slow\nR1 1 2 10k\nC1 2 0 1u\n.endl slow\n"
+RC_PARTS = "R1 1 2 1k\nC1 2 0 1u\n"  # 1/(R C) = 1000/s
+
+
+def _library_tree(root: Path) -> dict[str, Path]:
+    """Netlists that take section typ of a library, each naming it another way; -> the file that holds typ's cards.
+
+    The front end reads every one of them; an include scanner that decodes Latin-1,
+    reads line by line or resolves a link's includes beside the link misses the last three.
+    """
+    (root / "shared").mkdir(parents=True)
+    (root / "lab").mkdir()
+    cards = {
+        "plain.cir": ".lib models.lib typ",
+        "utf8.cir": '.lib "modelos_básicos.lib" typ',
+        "continued.cir": ".lib\n+ models_too.lib typ",
+        "linked.cir": ".lib linked.lib typ",
+    }
+    for name, card in cards.items():
+        (root / "lab" / name).write_text(
+            f"rc from a library\nV1 1 0 DC 0 AC 1\n{card}\n.print ac v(2)\n", encoding="utf-8"
+        )
+    (root / "lab/unrelated.cir").write_text(f"rc\nV1 1 0 DC 0 AC 1\n{RC_PARTS}")
+    for name in ("models.lib", "modelos_básicos.lib", "models_too.lib"):
+        (root / "lab" / name).write_text(LIBRARY.format(typ=RC_PARTS), encoding="utf-8")
+    (root / "shared/linked.lib").write_text(LIBRARY.format(typ=".include typ_parts.inc\n"))  # beside the link's target
+    (root / "shared/typ_parts.inc").write_text(RC_PARTS)
+    (root / "lab/linked.lib").symlink_to(root / "shared/linked.lib")
+    return {
+        "plain.cir": root / "lab/models.lib",
+        "utf8.cir": root / "lab/modelos_básicos.lib",
+        "continued.cir": root / "lab/models_too.lib",
+        "linked.cir": root / "shared/typ_parts.inc",
+    }
+
+
+def test_resume_redoes_a_netlist_whose_library_section_changed_however_the_library_is_named(tmp_path):
+    # regression: batch fingerprinted with an include scanner of its own, which missed these changes
+    root, out = tmp_path / "course", tmp_path / "out"
+    holders = _library_tree(root)
+    run_batch([str(root)], str(out), jobs=2)
+    first = {name: document["compile"]["A"] for name, document in results(out).items()}
+    assert first == {f"lab/{name}": [[-1000.0]] for name in [*holders, "unrelated.cir"]}  # 1/(R C), R = 1k, C = 1u
+    for holder in holders.values():
+        holder.write_text(holder.read_text(encoding="utf-8").replace("R1 1 2 1k", "R1 1 2 2k"), encoding="utf-8")
+    summary = run_batch([str(root)], str(out), jobs=2, resume=True)
+    after = {name: document["compile"]["A"] for name, document in results(out).items()}
+    assert after == {**{f"lab/{name}": [[-500.0]] for name in holders}, "lab/unrelated.cir": [[-1000.0]]}  # R = 2k
+    assert summary.reused == 1
+
+
+def _sha256(path: Path) -> str:
+    """SHA-256 of a UTF-8 file's bytes: the digest of the text the front end reads from it."""
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def test_a_result_lists_the_files_the_front_end_read_for_it_also_when_it_is_an_error(tmp_path):
+    lab, out = tmp_path / "lab", tmp_path / "out"
+    lab.mkdir()
+    (lab / "models.lib").write_text(LIBRARY.format(typ=".include parts.inc\n"))
+    (lab / "parts.inc").write_text(RC_PARTS)
+    (tmp_path / "outside.inc").write_text(RC_PARTS)
+    netlists = {
+        "main.cir": ".lib models.lib typ",
+        "missing.cir": ".include nowhere.inc",
+        "refused.cir": ".include ../outside.inc",  # the sandbox is lab/, the folder named
+        "broken.cir": "R2 1 0",
+    }
+    for name, card in netlists.items():
+        (lab / name).write_text(f"rc\nV1 1 0 DC 0 AC 1\n{card}\n")
+    run_batch([str(lab)], str(out), jobs=2)
+    found = results(out)
+    real = os.path.realpath(lab)
+    netlist = lambda name: {"path": os.path.join(real, name), "section": None, "sha256": _sha256(lab / name)}  # noqa: E731
+    assert {name: document["files"] for name, document in found.items()} == {
+        "main.cir": [netlist("main.cir"),
+                     {"path": os.path.join(real, "models.lib"), "section": "typ", "sha256": _sha256(lab / "models.lib")},
+                     {"path": os.path.join(real, "parts.inc"), "section": None, "sha256": _sha256(lab / "parts.inc")}],
+        "missing.cir": [netlist("missing.cir"), {"path": os.path.join(real, "nowhere.inc"), "section": None, "sha256": None}],
+        "refused.cir": [netlist("refused.cir"),
+                        {"path": os.path.join(os.path.realpath(tmp_path), "outside.inc"), "section": None, "sha256": None}],
+        "broken.cir": [netlist("broken.cir")],
+    }  # fmt: skip
+    assert {name: document["status"] for name, document in found.items()} == {
+        "main.cir": "ok", "missing.cir": "error", "refused.cir": "error", "broken.cir": "error"}  # fmt: skip
+
+
+def test_resume_keeps_a_failed_include_until_the_file_appears(tmp_path):
+    lab, out = tmp_path / "lab", tmp_path / "out"
+    lab.mkdir()
+    (lab / "main.cir").write_text("rc\nV1 1 0 DC 0 AC 1\n.include parts.inc\n")
+    (lab / "broken.cir").write_text("rc\nV1 1 0 DC 0 AC 1\n.include broken.inc\n")
+    (lab / "broken.inc").write_text("R1 1 2\nC1 2 0 1u\n")  # a resistor without a value
+    assert (run_batch([str(lab)], str(out), jobs=2).ok, results(out)["main.cir"]["status"]) == (0, "error")
+    assert run_batch([str(lab)], str(out), jobs=2, resume=True).reused == 2  # nothing changed: both errors stand
+    (lab / "parts.inc").write_text(RC_PARTS)
+    (lab / "broken.inc").write_text(RC_PARTS)
+    summary = run_batch([str(lab)], str(out), jobs=2, resume=True)
+    assert (summary.reused, summary.ok) == (0, 2)
+    rate = 1 / (1e3 * 1e-6)  # 1/(R C), R = 1k, C = 1u
+    assert {name: document["compile"]["A"] for name, document in results(out).items()} == {
+        "main.cir": [[-rate]], "broken.cir": [[-rate]]}  # fmt: skip
+
+
+def test_resume_redoes_a_netlist_whose_worker_died(tmp_path, dying_workers):
+    lab, out = tmp_path / "lab", tmp_path / "out"
+    lab.mkdir()
+    (lab / "die.cir").write_text(DYING)
+    shutil.copyfile(SAMPLES / "course_first_order_step_rc.cir", lab / "rc.cir")
+    netc_batch(str(lab), "--out", str(out), "--jobs", "2", env=dying_workers)
+    died = results(out)["die.cir"]
+    assert died["status"] == "error" and died["files"] is None  # what it read died with the worker
+    summary = run_batch([str(lab)], str(out), jobs=2, resume=True)  # this time nothing kills the worker
+    assert summary.reused == 1 and results(out)["die.cir"]["compile"]["A"] == [[-1000.0]]  # 1/(R C), R = 1k, C = 1u
