@@ -48,7 +48,8 @@ def add_arguments(parser) -> None:
     parser.add_argument(
         "--resume",
         action="store_true",
-        help="keep the results whose netlist and included files are unchanged; redo the rest and rewrite the summary",
+        help="keep the results whose netlist and the files it read (.include, .lib) are unchanged; redo the rest "
+        "(and any whose worker died) and rewrite the summary",
     )
     parser.add_argument(
         "--scheduler",
@@ -59,9 +60,9 @@ def add_arguments(parser) -> None:
     sandbox.add_argument(
         "--sandbox",
         metavar="DIR",
-        help=".include may read only inside DIR (default: inside the folder each PATH names, or a file's own folder)",
+        help=".include and .lib may read only inside DIR (default: inside the folder each PATH names, or a file's own folder)",
     )
-    sandbox.add_argument("--no-sandbox", action="store_true", help=".include may read any file")
+    sandbox.add_argument("--no-sandbox", action="store_true", help=".include and .lib may read any file")
 
 
 def _analyses(text: str) -> tuple[str, ...]:
@@ -75,7 +76,6 @@ def _analyses(text: str) -> tuple[str, ...]:
 
 
 def run(args, out) -> int:
-
     analyses = _analyses(args.analyses)
     if args.jobs is not None and args.jobs < 1:
         raise UsageError("--jobs must be at least 1")
