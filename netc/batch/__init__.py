@@ -4,10 +4,11 @@ One module per job:
 
 - `netc.batch.discovery`: which netlists a run names (`discover`), each a `Task`
   with its own result path;
-- `netc.batch.fingerprints`: what decides that a stored result is current, so
-  that ``--resume`` redoes only what changed;
-- `netc.batch.job`: the work on one netlist in a worker (`analyse`): ``netc.load``,
-  then each analysis of ``netc.results.ANALYSES``, into a JSON result document;
+- `netc.batch.fingerprints`: what decides that a stored result is current (the
+  files the front end read for it), so that ``--resume`` redoes only what changed;
+- `netc.batch.job`: the work on one netlist in a worker (`analyse`): load it,
+  keeping what the front end read, then run each analysis of
+  ``netc.results.ANALYSES``, into a JSON result document;
 - `netc.batch.pool` and `netc.batch.cluster`: where the work runs, worker processes
   on this machine (`LocalPool`) or a Dask cluster (`run_on_dask`), both robust to a
   worker dying under a netlist;

@@ -1,6 +1,6 @@
 """What decides that a stored result is current: the files the front end read for it, and that they read the same now.
 
-A worker keeps what ``netc.load`` read for its netlist (`Circuit.files`:
+A worker keeps what the front end read for its netlist (`Circuit.files`:
 the netlist, then every ``.include`` and ``.lib`` file in the order read,
 with the section taken and the SHA-256 of the text, None for a file that
 could not be read or that the sandbox refused), also when the netlist is
