@@ -144,7 +144,7 @@ def test_every_command_has_examples_of_itself_in_its_help():
 def _runnable(line: str) -> bool:
     """Examples that need only the samples: no placeholder files or folders, no cluster, no redirection."""
     words = shlex.split(line.split("#")[0])
-    named = [w for w in words if w.endswith((".cir", "/")) or w.startswith(("labs", "'labs"))]
+    named = [w for w in words if w.endswith((".cir", "/")) or w.startswith("labs")]
     return ">" not in words and "--scheduler" not in words and all(w.startswith("samples/") for w in named)
 
 
