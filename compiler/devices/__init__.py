@@ -1,0 +1,61 @@
+"""Semiconductor devices with ngspice 39's equations, evaluated for many instances at once.
+
+This package is the device physics of netc's non-linear circuits, with no
+dependency on the netlist or the MNA code. A front end resolves each
+``.model`` card (:func:`~netc.compiler.devices.models.resolve_model`), a
+device module builds the temperature-adjusted parameters of all instances of
+its kind (``build``), and a Newton solver or an MNA linearizer calls, once
+per iteration and kind, ``limit`` (ngspice's step limiting, from the previous
+iterate) and ``evaluate`` (currents, charges and their exact derivatives),
+starting from ``initial`` (ngspice's first guess).
+
+Conventions
+-----------
+Branches
+    Each kind's ``TOPOLOGY`` names its node roles, its control branches,
+    its current branches and its charge branches (:mod:`.evaluation`). A
+    branch's voltage is ``v(plus) - v(minus)``; its current flows from
+    ``plus`` through the device to ``minus``; its charge sits at ``plus``.
+    Control voltages are passed as an array of shape (N, K), one row per
+    instance and one column per control branch.
+Signs
+    Currents, charges and voltages in an ``Evaluation`` are physical: a
+    p-type device's currents have the opposite sign of its n-type twin's.
+    ``Evaluation.vectors`` hold ngspice 39's ``.op`` device vectors
+    (``@d1[id]``, ...) with ngspice's own signs, documented per kind.
+Internal nodes
+    A series resistance puts an internal node between a terminal and the
+    intrinsic device, named after the instance: ``D1#a`` (diode anode). Its
+    role in a topology is ``"#a"``; the device's ``internal`` masks say which
+    instances have it (a zero resistance makes it the terminal itself). The
+    series resistances are linear resistors, given as conductances.
+States
+    Each charge branch with capacitance is a state named after the device:
+    ``v_D1`` (a kind with one charge branch) or ``v_<device>.<branch>``.
+Scaling and temperature
+    Instance AREA scales saturation currents, capacitances and series
+    conductances, and the multiplier M (parallel devices) scales everything
+    but GMIN, as ngspice does. Temperatures are in kelvin inside, degrees
+    Celsius on cards (``.temp``, ``TNOM``); ngspice's default temperature
+    laws are applied (:mod:`.temperature`), and a temperature coefficient
+    netc does not model is an error away from TNOM.
+GMIN
+    ngspice's GMIN (default 1e-12 S) across each junction is part of the
+    device (the ``gmin`` keyword of ``evaluate``), so netc's currents are
+    ngspice's to the last digits; gmin stepping varies it.
+"""
+
+from .evaluation import Branch, Evaluation, Topology, node_matrix
+from .parameters import Issue, ModelParameters, Parameter, ParameterTable, Support
+
+__all__ = [
+    "Branch",
+    "Evaluation",
+    "Topology",
+    "node_matrix",
+    "Issue",
+    "ModelParameters",
+    "Parameter",
+    "ParameterTable",
+    "Support",
+]
