@@ -9,6 +9,11 @@ per iteration and kind, ``limit`` (ngspice's step limiting, from the previous
 iterate) and ``evaluate`` (currents, charges and their exact derivatives),
 starting from ``initial`` (ngspice's first guess).
 
+Kinds
+-----
+``diode``
+    Junction diode, ngspice level 1.
+
 Conventions
 -----------
 Branches
@@ -46,6 +51,7 @@ GMIN
 """
 
 from .evaluation import Branch, Evaluation, Topology, node_matrix
+from .models import MODEL_TYPES, ModelType, resolve_model
 from .parameters import Issue, ModelParameters, Parameter, ParameterTable, Support
 
 __all__ = [
@@ -53,6 +59,9 @@ __all__ = [
     "Evaluation",
     "Topology",
     "node_matrix",
+    "MODEL_TYPES",
+    "ModelType",
+    "resolve_model",
     "Issue",
     "ModelParameters",
     "Parameter",

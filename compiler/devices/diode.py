@@ -1,0 +1,332 @@
+"""Junction diode, ngspice's level 1: ``Dname a k model [area] [m=...]``.
+
+One control voltage, the junction's ``v(#a) - v(k)`` (``#a`` is the internal
+anode ``D1#a`` when RS is not zero, else the anode). The current from ``#a``
+to ``k`` is the junction exponential with SPICE's reverse tail, or the
+breakdown exponential below ``-BV``, plus ngspice's GMIN in parallel; the
+charge is the FC-linearised depletion charge plus ``TT`` times the diffusion
+current. AREA scales IS, CJO and 1/RS; M (parallel devices) scales those and
+IBV.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .evaluation import Branch, Evaluation, Topology
+from .junction import critical_voltage, depletion_charge, junction_current, pnjlim
+from .parameters import Issue, ModelParameters, Parameter, ParameterTable
+from .parameters import Support as S
+from .temperature import junction_at, saturation_current_at, thermal_voltage
+
+__all__ = ["TABLE", "TOPOLOGY", "Diodes", "derive", "build", "evaluate", "limit", "initial"]
+
+_SIDEWALL = "sidewall junction, used only with JSW or CJP"
+_TLEVC = "used only with TLEVC=1"
+_SOA = "safe-operating-area check only"
+_LEVEL3 = "level 3 geometry only"
+_HEAT = "self-heating, used only with the instance flag THERMAL"
+_TUNNEL = "tunnelling current, used only with JTUN or JTUNSW"
+
+TABLE = ParameterTable(
+    "D",
+    "diode",
+    (
+        Parameter("IS", 1e-14, "A", "saturation current", ("JS",)),
+        Parameter("JSW", 0.0, "A", "sidewall saturation current", support=S.UNSUPPORTED, note="sidewall current"),
+        Parameter("TNOM", 27.0, "°C", "parameter measurement temperature", ("TREF",)),
+        Parameter("RS", 0.0, "Ω", "ohmic series resistance"),
+        Parameter("TRS", 0.0, "1/K", "RS linear temperature coefficient", ("TRS1",), S.TEMPERATURE),
+        Parameter("TRS2", 0.0, "1/K²", "RS quadratic temperature coefficient", support=S.TEMPERATURE),
+        Parameter("N", 1.0, "", "emission coefficient"),
+        Parameter("NS", 1.0, "", "sidewall emission coefficient", support=S.IGNORED, note=_SIDEWALL),
+        Parameter("TT", 0.0, "s", "transit time"),
+        Parameter("TTT1", 0.0, "1/K", "TT linear temperature coefficient", support=S.TEMPERATURE),
+        Parameter("TTT2", 0.0, "1/K²", "TT quadratic temperature coefficient", support=S.TEMPERATURE),
+        Parameter("CJO", 0.0, "F", "zero-bias junction capacitance", ("CJ0", "CJ")),
+        Parameter("VJ", 1.0, "V", "junction potential", ("PB",)),
+        Parameter("M", 0.5, "", "grading coefficient", ("MJ",)),
+        Parameter("TM1", 0.0, "1/K", "M linear temperature coefficient", support=S.TEMPERATURE),
+        Parameter("TM2", 0.0, "1/K²", "M quadratic temperature coefficient", support=S.TEMPERATURE),
+        Parameter(
+            "CJP", 0.0, "F", "sidewall junction capacitance", ("CJSW",), S.UNSUPPORTED, note="sidewall capacitance"
+        ),
+        Parameter("PHP", 1.0, "V", "sidewall junction potential", support=S.IGNORED, note=_SIDEWALL),
+        Parameter("MJSW", 0.33, "", "sidewall grading coefficient", support=S.IGNORED, note=_SIDEWALL),
+        Parameter("IKF", 0.0, "A", "forward knee current", ("IK",), S.UNSUPPORTED, note="high-injection knee"),
+        Parameter("IKR", 0.0, "A", "reverse knee current", support=S.UNSUPPORTED, note="high-injection knee"),
+        Parameter("NBV", 1.0, "", "breakdown emission coefficient (default N)"),
+        Parameter("AREA", 1.0, "", "default area factor of the instances"),
+        Parameter("PJ", 0.0, "", "default perimeter factor of the instances", support=S.IGNORED, note=_SIDEWALL),
+        Parameter("TLEV", 0.0, "", "temperature equation selector", support=S.UNSUPPORTED, note="only TLEV=0"),
+        Parameter(
+            "TLEVC", 0.0, "", "capacitance temperature equation selector", support=S.UNSUPPORTED, note="only TLEVC=0"
+        ),
+        Parameter("EG", 1.11, "eV", "activation energy"),
+        Parameter("XTI", 3.0, "", "saturation current temperature exponent"),
+        Parameter("CTA", 0.0, "1/K", "area capacitance temperature coefficient", ("CTC",), S.IGNORED, note=_TLEVC),
+        Parameter("CTP", 0.0, "1/K", "perimeter capacitance temperature coefficient", support=S.IGNORED, note=_TLEVC),
+        Parameter(
+            "TPB", 0.0, "V/K", "area junction potential temperature coefficient", ("TVJ",), S.IGNORED, note=_TLEVC
+        ),
+        Parameter("TPHP", 0.0, "V/K", "perimeter potential temperature coefficient", support=S.IGNORED, note=_TLEVC),
+        Parameter("JTUN", 0.0, "A", "tunnelling saturation current", support=S.UNSUPPORTED, note="tunnelling current"),
+        Parameter(
+            "JTUNSW",
+            0.0,
+            "A",
+            "sidewall tunnelling saturation current",
+            support=S.UNSUPPORTED,
+            note="tunnelling current",
+        ),
+        Parameter("NTUN", 30.0, "", "tunnelling emission coefficient", support=S.IGNORED, note=_TUNNEL),
+        Parameter("XTITUN", 3.0, "", "tunnelling current temperature exponent", support=S.IGNORED, note=_TUNNEL),
+        Parameter("KEG", 1.0, "", "EG correction factor for tunnelling", support=S.IGNORED, note=_TUNNEL),
+        Parameter("KF", 0.0, "", "flicker noise coefficient", support=S.IGNORED, note="noise only"),
+        Parameter("AF", 1.0, "", "flicker noise exponent", support=S.IGNORED, note="noise only"),
+        Parameter("FC", 0.5, "", "forward-bias depletion capacitance coefficient"),
+        Parameter("FCS", 0.5, "", "sidewall forward-bias capacitance coefficient", support=S.IGNORED, note=_SIDEWALL),
+        Parameter("BV", 0.0, "V", "reverse breakdown voltage (no breakdown when not given)"),
+        Parameter("IBV", 1e-3, "A", "current at the breakdown voltage", ("IB",)),
+        Parameter("TCV", 0.0, "V/K", "BV temperature coefficient", support=S.TEMPERATURE),
+        Parameter(
+            "ISR",
+            1e-14,
+            "A",
+            "recombination saturation current",
+            support=S.UNSUPPORTED,
+            inert=0.0,
+            note="recombination current",
+        ),
+        Parameter("NR", 1.0, "", "recombination emission coefficient", support=S.IGNORED, note="used only with ISR"),
+        *(
+            Parameter(name, 1e99, unit, meaning, support=S.IGNORED, note=_SOA)
+            for name, unit, meaning in (
+                ("FV_MAX", "V", "maximum forward voltage"),
+                ("BV_MAX", "V", "maximum reverse voltage"),
+                ("ID_MAX", "A", "maximum current"),
+                ("TE_MAX", "°C", "maximum temperature"),
+                ("PD_MAX", "W", "maximum power dissipation"),
+            )
+        ),
+        Parameter("RTH0", 0.0, "K/W", "self-heating thermal resistance", support=S.IGNORED, note=_HEAT),
+        Parameter("CTH0", 1e-5, "J/K", "self-heating thermal capacitance", support=S.IGNORED, note=_HEAT),
+        *(
+            Parameter(name, default, "m", meaning, support=S.IGNORED, note=_LEVEL3)
+            for name, default, meaning in (
+                ("LM", 0.0, "length of the metal capacitor"),
+                ("LP", 0.0, "length of the polysilicon capacitor"),
+                ("WM", 0.0, "width of the metal capacitor"),
+                ("WP", 0.0, "width of the polysilicon capacitor"),
+                ("XOM", 1e-6, "metal-to-bulk oxide thickness"),
+                ("XOI", 1e-6, "polysilicon-to-bulk oxide thickness"),
+                ("XM", 0.0, "metal masking and etching bias"),
+                ("XP", 0.0, "polysilicon masking and etching bias"),
+            )
+        ),
+    ),
+)
+
+#: the junction between the internal anode and the cathode
+TOPOLOGY = Topology(
+    nodes=("a", "k", "#a"),
+    controls=(Branch("d", "#a", "k"),),
+    currents=(Branch("d", "#a", "k"),),
+    charges=(Branch("d", "#a", "k"),),
+)
+
+_EPSMIN = 1e-28  # ngspice's floor of IS
+_GRADING_MAX = 0.9  # ngspice's limit of the temperature-adjusted grading coefficient
+
+
+def derive(values: dict[str, float], given: frozenset[str], polarity: int, *, tnom: float, temp: float) -> list[Issue]:
+    """ngspice's derived defaults and checks, in place: NBV defaults to N; IS is floored at 1e-28;
+    warnings where ngspice limits M or VJ."""
+    issues = []
+    values["IS"] = max(values["IS"], _EPSMIN)
+    if "NBV" not in given:
+        values["NBV"] = values["N"]
+    if not values["FC"] < 1:
+        issues.append(
+            Issue("FC", "error", f"diode FC={values['FC']:g} must be below 1", "typical values are 0.5 or less")
+        )
+        return issues
+    if values["M"] > _GRADING_MAX:
+        issues.append(
+            Issue("M", "warning", f"diode grading coefficient M={values['M']:g} is limited to 0.9 (as ngspice does)")
+        )
+    if values["M"] < 1 and values["FC"] * values["VJ"] > 1:
+        message = (
+            f"diode junction potential VJ={values['VJ']:g} is limited to 1/FC={1 / values['FC']:g} (as ngspice does)"
+        )
+        issues.append(Issue("VJ", "warning", message))
+    return issues
+
+
+@dataclass(frozen=True)
+class Diodes:
+    """N diode instances at their temperature: ngspice's ``DIOtemp`` results, one array entry each.
+
+    Build with :func:`build`. Currents, charges and conductances include the
+    instance's area and multiplier.
+    """
+
+    saturation: np.ndarray  #: IS at temperature, times area and M [A]
+    vte: np.ndarray  #: N kT/q [V]
+    vte_breakdown: np.ndarray  #: NBV kT/q [V]
+    breakdown: np.ndarray  #: breakdown voltage matched to IBV, +inf without BV [V]
+    vcrit: np.ndarray  #: pnjlim's critical voltage [V]
+    capacitance: np.ndarray  #: zero-bias depletion capacitance [F]
+    potential: np.ndarray  #: junction potential [V]
+    grading: np.ndarray  #: grading coefficient
+    depletion: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]  #: depcap, f1, f2, f3
+    transit_time: np.ndarray  #: [s]
+    series_conductance: np.ndarray  #: 1/RS times area and M, 0 without RS [S]
+
+    @property
+    def internal(self) -> dict[str, np.ndarray]:
+        """Which instances have the internal anode ``#a`` (RS not zero)."""
+        return {"#a": self.series_conductance != 0}
+
+    def __len__(self) -> int:
+        return len(self.saturation)
+
+
+def build(models: Sequence[ModelParameters], *, area=None, m=1.0, reltol: float = 1e-3) -> Diodes:
+    """The temperature-adjusted, scaled parameters of one diode per model.
+
+    Parameters
+    ----------
+    models : sequence of ModelParameters
+        One per instance (the same object may repeat), of kind ``D``.
+    area : float or array_like, optional
+        Instance area factors; default each model's AREA.
+    m : float or array_like
+        Instance multipliers (parallel devices).
+    reltol : float
+        ngspice's RELTOL, which stops its iteration that matches BV to IBV.
+    """
+    p = _stack(models)
+    n = len(models)
+    area = p["AREA"] if area is None else np.broadcast_to(np.asarray(area, dtype=float), (n,))
+    m = np.broadcast_to(np.asarray(m, dtype=float), (n,))
+    temp, tnom = p["temp"], p["tnom"]
+    dt = temp - tnom
+    vt = thermal_voltage(temp)
+    vte = p["N"] * vt
+    grading = np.minimum(p["M"] * (1 + p["TM1"] * dt + p["TM2"] * dt * dt), _GRADING_MAX)
+    potential, capacitance = junction_at(p["VJ"], p["CJO"] * area * m, grading, tnom=tnom, temp=temp)
+    saturation = m * area * saturation_current_at(p["IS"], p["N"], p["EG"], p["XTI"], tnom=tnom, temp=temp)
+    xfc = np.log(1 - p["FC"])
+    f1 = potential * (1 - np.exp((1 - grading) * xfc)) / (1 - grading)
+    vcrit = critical_voltage(vte, saturation)
+    potential = np.where(p["FC"] * potential > 1.0, 1.0 / p["FC"], potential)
+    depletion = (p["FC"] * potential, f1, np.exp((1 + grading) * xfc), 1 - p["FC"] * (1 + grading))
+    breakdown = _breakdown(p, m, saturation, vt, dt, reltol)
+    with np.errstate(divide="ignore"):
+        conductance = np.where(p["RS"] != 0, m * area / p["RS"] / (1 + p["TRS"] * dt + p["TRS2"] * dt * dt), 0.0)
+    return Diodes(
+        saturation=saturation,
+        vte=vte,
+        vte_breakdown=p["NBV"] * vt,
+        breakdown=breakdown,
+        vcrit=vcrit,
+        capacitance=capacitance,
+        potential=potential,
+        grading=grading,
+        depletion=depletion,
+        transit_time=p["TT"] * (1 + p["TTT1"] * dt + p["TTT2"] * dt * dt),
+        series_conductance=conductance,
+    )
+
+
+def _stack(models: Sequence[ModelParameters]) -> dict[str, np.ndarray]:
+    if any(model.kind != "D" for model in models):
+        raise ValueError("diode.build takes diode models (kind D)")
+    p = {name: np.array([model.values[name] for model in models], dtype=float) for name in TABLE.defaults()}
+    p["temp"] = np.array([model.temp for model in models], dtype=float)
+    p["tnom"] = np.array([model.tnom for model in models], dtype=float)
+    p["bv_given"] = np.array(["BV" in model.given for model in models], dtype=bool)
+    return p
+
+
+def _breakdown(p, m, saturation, vt, dt, reltol) -> np.ndarray:
+    """ngspice's breakdown voltage: BV shifted so the breakdown current at -BV is IBV (25 fixed-point steps at most)."""
+    bv = p["BV"] - p["TCV"] * dt
+    cbv = m * p["IBV"]
+    nvt = p["NBV"] * vt
+    floor = saturation * bv / vt
+    matched = cbv < floor
+    cbv = np.where(matched, floor, cbv)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        xbv = np.where(matched, bv, bv - nvt * np.log(1 + cbv / saturation))
+        active = p["bv_given"] & ~matched
+        for _ in range(25):
+            if not active.any():
+                break
+            candidate = bv - nvt * np.log(cbv / saturation + 1 - xbv / vt)
+            xbv = np.where(active, candidate, xbv)
+            current = saturation * (np.exp((bv - xbv) / nvt) - 1 + xbv / vt)
+            active &= ~(np.abs(current - cbv) <= reltol * cbv)
+    return np.where(p["bv_given"], xbv, np.inf)
+
+
+def evaluate(diodes: Diodes, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
+    """Current, charge and their derivatives at junction voltages ``v`` of shape (N, 1) [V].
+
+    ngspice's ``.op`` vectors: ``id`` (the current, GMIN's included), ``gd``
+    (its conductance) and ``cd`` (the capacitance: depletion plus TT times
+    ``gd``; the diffusion charge is TT times ``id``, GMIN's part included, as
+    ngspice 39 has it).
+    """
+    vd = np.asarray(v, dtype=float)[:, 0]
+    d = diodes
+    current, conductance = junction_current(vd, d.saturation, d.vte)
+    in_breakdown = vd < -d.breakdown
+    with np.errstate(over="ignore", invalid="ignore"):
+        evrev = np.exp(np.where(in_breakdown, -(d.breakdown + vd), 0.0) / d.vte_breakdown)
+    current = np.where(in_breakdown, -d.saturation * evrev, current)
+    conductance = np.where(in_breakdown, d.saturation * evrev / d.vte_breakdown, conductance)
+    charge, capacitance = depletion_charge(vd, d.capacitance, d.potential, d.grading, *d.depletion)
+    total = current + gmin * vd
+    gd = conductance + gmin
+    charge = charge + d.transit_time * total
+    capacitance = capacitance + d.transit_time * gd
+    return Evaluation(
+        current=total[:, None],
+        conductance=gd[:, None, None],
+        charge=charge[:, None],
+        capacitance=capacitance[:, None, None],
+        small_signal=gd[:, None, None],
+        vectors={"id": total, "gd": gd, "cd": capacitance},
+    )
+
+
+def limit(diodes: Diodes, v_new: np.ndarray, v_old: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """ngspice's junction limiting of a Newton step from ``v_old`` to ``v_new`` (both (N, 1)).
+
+    Near and below ``-BV`` the breakdown exponential is limited, mirrored.
+
+    Returns
+    -------
+    v : ndarray, shape (N, 1)
+        The voltages to evaluate at.
+    limited : ndarray of bool, shape (N,)
+        Where the step was changed (ngspice does not accept the iteration then).
+    """
+    d = diodes
+    new, old = np.asarray(v_new, dtype=float)[:, 0], np.asarray(v_old, dtype=float)[:, 0]
+    mirrored = new < np.minimum(0.0, -d.breakdown + 10 * d.vte_breakdown)
+    bv = np.where(np.isfinite(d.breakdown), d.breakdown, 0.0)
+    limited_breakdown, hit_breakdown = pnjlim(-(new + bv), -(old + bv), d.vte_breakdown, d.vcrit)
+    limited_forward, hit_forward = pnjlim(new, old, d.vte, d.vcrit)
+    v = np.where(mirrored, -(limited_breakdown + bv), limited_forward)
+    return v[:, None], np.where(mirrored, hit_breakdown, hit_forward)
+
+
+def initial(diodes: Diodes) -> np.ndarray:
+    """ngspice's first Newton guess, (N, 1): every junction at its critical voltage."""
+    return diodes.vcrit[:, None].copy()

@@ -1,0 +1,95 @@
+"""Model cards -> parameter sets: names, aliases, issues by name, levels, polarity and derived defaults."""
+
+from __future__ import annotations
+
+import pytest
+
+from netc.compiler.devices.models import MODEL_TYPES, resolve_model
+from netc.compiler.devices.parameters import Parameter, ParameterTable, Support
+from netc.compiler.devices.temperature import KELVIN
+
+
+def _issues(card):
+    return {(issue.name, issue.severity) for issue in card.issues}
+
+
+def test_names_are_case_insensitive_and_aliases_reach_the_canonical_name():
+    card = resolve_model("d", {"is": 3e-15, "Cj0": 2e-12, "PB": 0.8, "mj": 0.4})
+    assert (card["IS"], card["CJO"], card["VJ"], card["M"]) == (3e-15, 2e-12, 0.8, 0.4)
+    assert card.given == {"IS", "CJO", "VJ", "M"}
+    assert card.issues == ()
+
+
+def test_an_unknown_parameter_is_a_warning_that_names_it():
+    card = resolve_model("D", {"IS": 1e-14, "Bogus": 1.0})
+    (issue,) = card.issues
+    assert (issue.name, issue.severity) == ("Bogus", "warning")
+    assert "BOGUS" in issue.message and "ignored" in issue.message
+
+
+def test_a_parameter_given_twice_under_two_names_warns_and_the_last_counts():
+    card = resolve_model("D", {"CJO": 1e-12, "CJ": 3e-12})
+    assert card["CJO"] == 3e-12
+    assert _issues(card) == {("CJ", "warning")}
+
+
+def test_an_ignored_parameter_warns_and_an_unsupported_one_is_an_error():
+    card = resolve_model("D", {"KF": 1e-16, "IKF": 0.1})
+    assert _issues(card) == {("KF", "warning"), ("IKF", "error")}
+    (error,) = card.errors
+    assert "IKF" in error.message and "IKF" in error.hint
+
+
+def test_an_unsupported_parameter_at_its_inert_value_is_accepted():
+    assert resolve_model("D", {"IKF": 0.0, "JSW": 0, "ISR": 0.0}).issues == ()
+    assert _issues(resolve_model("D", {"ISR": 1e-14})) == {("ISR", "error")}  # ngspice adds it once given
+
+
+def test_temperature_coefficients_matter_only_away_from_tnom():
+    assert resolve_model("D", {"TRS": 1e-3, "TT": 1e-9, "TTT1": 1e-3}).issues == ()
+    hot = resolve_model("D", {"TRS": 1e-3, "TTT1": 0.0}, temp=60.0)
+    assert _issues(hot) == {("TRS", "error")}
+    assert resolve_model("D", {"TRS": 1e-3, "TNOM": 60.0}, temp=60.0).issues == ()
+
+
+def test_temperatures_are_kept_in_kelvin_and_tnom_defaults_to_the_circuits():
+    card = resolve_model("D", {}, temp=85.0, tnom=25.0)
+    assert card.temp == pytest.approx(85.0 + KELVIN) and card.tnom == pytest.approx(25.0 + KELVIN)
+    assert card["TNOM"] == pytest.approx(25.0)
+    assert resolve_model("D", {"TREF": 50.0}).tnom == pytest.approx(50.0 + KELVIN)
+
+
+def test_an_unsupported_level_is_one_error_that_names_it():
+    card = resolve_model("D", {"LEVEL": 3, "XOM": 1e-6, "Bogus": 1})
+    (issue,) = card.issues
+    assert issue.severity == "error" and "LEVEL=3" in issue.message and card.level == 3
+    assert resolve_model("D", {"level": 1}).issues == ()
+
+
+def test_the_model_type_sets_kind_and_polarity():
+    assert (MODEL_TYPES["D"].kind, MODEL_TYPES["D"].polarity) == ("D", 1)
+    with pytest.raises(ValueError, match="unknown model type"):
+        resolve_model("XYZ", {})
+
+
+def test_diode_derived_defaults():
+    # NBV follows N unless given (ngspice 39's showmod prints nbv = n)
+    assert resolve_model("D", {"N": 1.7})["NBV"] == 1.7
+    assert resolve_model("D", {"N": 1.7, "NBV": 1.2})["NBV"] == 1.2
+    assert resolve_model("D", {"IS": 0.0})["IS"] == 1e-28  # ngspice's floor
+    assert _issues(resolve_model("D", {"M": 0.95})) == {("M", "warning")}
+    assert _issues(resolve_model("D", {"VJ": 3.0})) == {("VJ", "warning")}
+    assert _issues(resolve_model("D", {"FC": 1.0})) == {("FC", "error")}
+
+
+def test_a_table_refuses_a_name_listed_twice():
+    with pytest.raises(ValueError, match="listed twice"):
+        ParameterTable("D", "diode", (Parameter("A", 0.0, "", "a"), Parameter("B", 0.0, "", "b", ("a",))))
+
+
+def test_every_table_row_is_complete():
+    for model_type in MODEL_TYPES.values():
+        for parameter in model_type.table:
+            assert parameter.name == parameter.name.upper() and parameter.meaning
+            if parameter.support in (Support.IGNORED, Support.UNSUPPORTED):
+                assert parameter.note, parameter.name

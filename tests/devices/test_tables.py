@@ -1,0 +1,55 @@
+"""The parameter tables against ngspice 39: every name and alias is one ngspice accepts, every default is showmod's."""
+
+from __future__ import annotations
+
+import pytest
+
+from netc.compiler.devices.models import MODEL_TYPES
+from tests.devices.reference import parse_showmod, unrecognized
+from tests.support import ngspice
+
+needs_ngspice = pytest.mark.skipif(not ngspice.available(), reason="ngspice is not installed")
+
+#: model type -> an instance card using model ``mm`` with its nodes held by sources
+INSTANCES = {
+    "D": ["va a 0 0.6", "d1 a 0 mm"],
+}
+
+
+def _card(model_type: str, names) -> str:
+    return f".model mm {model_type} " + " ".join(f"{name}={value!r}" for name, value in names)
+
+
+@pytest.mark.ngspice
+@needs_ngspice
+@pytest.mark.parametrize("model_type", sorted(INSTANCES))
+def test_every_name_and_alias_is_one_ngspice_accepts(model_type):
+    table = MODEL_TYPES[model_type].table
+    canonical = [(p.name, p.default) for p in table]
+    aliases = [(alias, p.default) for p in table for alias in p.aliases]
+    assert unrecognized([*INSTANCES[model_type], _card(model_type, canonical)]) == set()
+    assert unrecognized([*INSTANCES[model_type], _card(model_type, aliases)]) == set()
+
+
+@pytest.mark.ngspice
+@needs_ngspice
+@pytest.mark.parametrize("model_type", sorted(INSTANCES))
+def test_every_default_is_what_showmod_prints(model_type):
+    table = MODEL_TYPES[model_type].table
+    shown = parse_showmod([*INSTANCES[model_type], f".model mm {model_type}"], INSTANCES[model_type][-1].split()[0])
+    compared = 0
+    for parameter in table:
+        printed = shown.get(parameter.name.lower())
+        if printed is None or not _is_number(printed):
+            continue
+        assert float(printed) == pytest.approx(parameter.default, rel=1e-5), parameter.name
+        compared += 1
+    assert compared >= 0.8 * len(table.parameters)
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
