@@ -13,6 +13,9 @@ Kinds
 -----
 ``diode``
     Junction diode, ngspice level 1.
+``bjt``
+    Bipolar transistor, Gummel-Poon as ngspice's level 1 (its equations in
+    ``gummel_poon``, its table in ``bjt_parameters``).
 
 Conventions
 -----------
@@ -30,13 +33,23 @@ Signs
     (``@d1[id]``, ...) with ngspice's own signs, documented per kind.
 Internal nodes
     A series resistance puts an internal node between a terminal and the
-    intrinsic device, named after the instance: ``D1#a`` (diode anode). Its
-    role in a topology is ``"#a"``; the device's ``internal`` masks say which
+    intrinsic device, named after the instance: ``D1#a`` (diode anode),
+    ``Q1#b``, ``Q1#c``, ``Q1#e`` (BJT base, collector, emitter). Its role in a
+    topology is ``"#a"``, ``"#b"``, ...; the device's ``internal`` masks say which
     instances have it (a zero resistance makes it the terminal itself). The
-    series resistances are linear resistors, given as conductances.
+    series resistances are linear resistors, given as conductances, except
+    the BJT's base resistance, which depends on the bias and is one of its
+    branches.
 States
     Each charge branch with capacitance is a state named after the device:
-    ``v_D1`` (a kind with one charge branch) or ``v_<device>.<branch>``.
+    ``v_D1`` (a kind with one charge branch) or ``v_<device>.<branch>``:
+    ``v_Q1.be``, ``v_Q1.bc``, ``v_Q1.cs``, and the additions ``v_Q1.bx`` (the
+    part 1 - XCJC of CJC, outside the base resistance) and ``v_Q1.bs`` (the
+    substrate junction of a lateral BJT, at its base).
+Small-signal model
+    ``Evaluation.small_signal`` is the linearisation ngspice's ``.ac`` uses:
+    the exact Jacobian, except that ngspice stamps the BJT's base resistance
+    as the plain conductance ``gx`` at the operating point.
 Scaling and temperature
     Instance AREA scales saturation currents, capacitances and series
     conductances, and the multiplier M (parallel devices) scales everything

@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
-from . import diode
+from . import bjt_parameters, diode
 from .parameters import Issue, ModelParameters, ParameterTable
 from .temperature import KELVIN
 
@@ -49,9 +49,12 @@ class ModelType:
 
 
 _DIODE_LEVELS = {3: "the geometry diode (level 3)"}
+_BJT_LEVELS = {4: "VBIC", 6: "Mextram", 8: "HICUM level 2", 9: "VBIC"}
 
 MODEL_TYPES: dict[str, ModelType] = {
     "D": ModelType("D", 1, diode.TABLE, diode.derive, _DIODE_LEVELS),
+    "NPN": ModelType("Q", 1, bjt_parameters.TABLE, bjt_parameters.derive, _BJT_LEVELS),
+    "PNP": ModelType("Q", -1, bjt_parameters.TABLE, bjt_parameters.derive, _BJT_LEVELS),
 }
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["derivative", "compare"]
+__all__ = ["derivative", "jacobian_column", "compare"]
 
 
 def derivative(f, x: np.ndarray, step: np.ndarray | float) -> np.ndarray:
@@ -12,6 +12,21 @@ def derivative(f, x: np.ndarray, step: np.ndarray | float) -> np.ndarray:
     h = np.broadcast_to(np.asarray(step, dtype=float), np.shape(x))
     weights = ((1, 3 / 4), (2, -3 / 20), (3, 1 / 60))
     return sum(w * (f(x + k * h) - f(x - k * h)) for k, w in weights) / h
+
+
+def jacobian_column(evaluate, v: np.ndarray, column: int, step: float) -> tuple[np.ndarray, np.ndarray]:
+    """d current / d v[:, column] and d charge / d v[:, column] of an ``Evaluation``-returning function,
+    by the sixth-order central difference: arrays of shape (N, branches)."""
+    weights = ((1, 3 / 4), (2, -3 / 20), (3, 1 / 60))
+    current = charge = 0.0
+    for k, w in weights:
+        plus, minus = v.copy(), v.copy()
+        plus[:, column] += k * step
+        minus[:, column] -= k * step
+        up, down = evaluate(plus), evaluate(minus)
+        current = current + w * (up.current - down.current)
+        charge = charge + w * (up.charge - down.charge)
+    return current / step, charge / step
 
 
 def compare(worst: dict, key: tuple[str, str, str], got, ref, *, rtol: float, atol: float) -> None:

@@ -93,3 +93,27 @@ def test_every_table_row_is_complete():
             assert parameter.name == parameter.name.upper() and parameter.meaning
             if parameter.support in (Support.IGNORED, Support.UNSUPPORTED):
                 assert parameter.note, parameter.name
+
+
+def test_bjt_derived_defaults():
+    npn, pnp = resolve_model("NPN", {"RB": 10.0}), resolve_model("pnp", {})
+    assert (npn.polarity, pnp.polarity, npn.kind) == (1, -1, "Q")
+    assert (npn["SUBS"], pnp["SUBS"]) == (1, -1)  # vertical NPN, lateral PNP
+    assert resolve_model("PNP", {"SUBS": 1})["SUBS"] == 1
+    assert npn["RBM"] == 10.0 and resolve_model("NPN", {"RB": 10.0, "RBM": 2.0})["RBM"] == 2.0
+    # SPICE2's rule: a leakage current above 1e-4 is a multiple of IS
+    legacy = resolve_model("NPN", {"IS": 2e-16, "ISE": 3.0, "ISC": 5e-5})
+    assert legacy["ISE"] == pytest.approx(6e-16) and legacy["ISC"] == 5e-5
+    assert _issues(resolve_model("NPN", {"FC": 1.0})) == {("FC", "warning")}
+    assert resolve_model("NPN", {"FC": 1.0})["FC"] == 0.9999
+    assert resolve_model("NPN", {"NKF": 2.0})["NKF"] == 1.0
+
+
+def test_bjt_unsupported_parameters():
+    assert _issues(resolve_model("NPN", {"PTF": 30.0})) == {("PTF", "error")}
+    assert resolve_model("NPN", {"PTF": 0.0}).issues == ()
+    # quasi-saturation starts once RCO is given, whatever its value
+    assert _issues(resolve_model("NPN", {"RCO": 0.01})) == {("RCO", "error")}
+    assert _issues(resolve_model("NPN", {"VO": 5.0})) == {("VO", "warning")}
+    assert _issues(resolve_model("NPN", {"TBF1": 1e-3}, temp=50.0)) == {("TBF1", "error")}
+    assert resolve_model("NPN", {"LEVEL": 4}).errors[0].message.startswith("BJT LEVEL=4 (VBIC)")

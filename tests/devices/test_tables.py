@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from netc.compiler.devices.models import MODEL_TYPES
+from netc.compiler.devices.models import MODEL_TYPES, resolve_model
 from tests.devices.reference import parse_showmod, unrecognized
 from tests.support import ngspice
 
@@ -13,6 +13,8 @@ needs_ngspice = pytest.mark.skipif(not ngspice.available(), reason="ngspice is n
 #: model type -> an instance card using model ``mm`` with its nodes held by sources
 INSTANCES = {
     "D": ["va a 0 0.6", "d1 a 0 mm"],
+    "NPN": ["vc c 0 2", "vb b 0 0.6", "q1 c b 0 0 mm"],
+    "PNP": ["vc c 0 -2", "vb b 0 -0.6", "q1 c b 0 0 mm"],
 }
 
 
@@ -35,14 +37,16 @@ def test_every_name_and_alias_is_one_ngspice_accepts(model_type):
 @needs_ngspice
 @pytest.mark.parametrize("model_type", sorted(INSTANCES))
 def test_every_default_is_what_showmod_prints(model_type):
+    """The values a card without parameters resolves to (derived defaults included) are ngspice's."""
     table = MODEL_TYPES[model_type].table
+    resolved = resolve_model(model_type, {})
     shown = parse_showmod([*INSTANCES[model_type], f".model mm {model_type}"], INSTANCES[model_type][-1].split()[0])
     compared = 0
     for parameter in table:
         printed = shown.get(parameter.name.lower())
         if printed is None or not _is_number(printed):
             continue
-        assert float(printed) == pytest.approx(parameter.default, rel=1e-5), parameter.name
+        assert float(printed) == pytest.approx(resolved[parameter.name], rel=1e-5), parameter.name
         compared += 1
     assert compared >= 0.8 * len(table.parameters)
 

@@ -1,0 +1,350 @@
+"""Bipolar transistor, ngspice's level 1 (Gummel-Poon): ``Qname c b e [s] model [area] [m=...]``.
+
+Controls (columns of the voltage array): ``be`` = v(#b, #e), ``bc`` = v(#b, #c),
+``bx`` = v(b, #c) (the part 1 - XCJC of CJC outside the base resistance),
+``bb`` = v(b, #b) (across the base resistance), ``cs`` = v(#c, s) and ``bs`` =
+v(#b, s): the substrate junction sits at the collector of a vertical device
+(SUBS=1, NPN's default) and at the base of a lateral one (SUBS=-1, PNP's).
+``#c``, ``#b``, ``#e`` are the internal nodes ``Q1#c``, ``Q1#b``, ``Q1#e`` of RC,
+RB and RE; RC and RE are linear (``collector_conductance``,
+``emitter_conductance``), RB is part of the device since it depends on the
+bias.
+
+Currents: ``ce`` (from #c to #e: ngspice's ``ic``), ``be`` (from #b to #e:
+``ib``), ``bb`` (through the base resistance), and the substrate diode on
+``cs`` or ``bs``. Charges: ``be`` (depletion and diffusion; it depends on vbc
+too, ngspice's ``geqcb``), ``bc``, ``bx``, and the substrate's on ``cs`` or
+``bs``; their states are ``v_Q1.be``, ``v_Q1.bc``, ``v_Q1.bx``, ``v_Q1.cs``,
+``v_Q1.bs``.
+
+``.op`` vectors, as ngspice 39 reports them: ``ic`` and ``ib`` are the
+physical currents into the internal collector and base, except that
+ngspice subtracts a lateral device's substrate diode current from ``ib``
+(and adds a vertical one's to ``ie``) in n-type terms, whatever the
+polarity; ``vbe``, ``vbc`` are normalised to NPN (``type * v``); ``gm``,
+``gpi``, ``gmu``, ``go``, ``gx``, ``cpi``, ``cmu``, ``cbx``, ``csub``, ``cexbc`` (the B-E
+transcapacitance dqbe/dvbc, which ngspice files under that name at
+``.op``) and the charges ``qbe``, ``qbc``, ``qbx``, ``qsub`` are normalised; all
+include M.
+
+Scaling is ngspice 39's, quirks included: AREA scales IS, ISE, 1/IKF, 1/IKR,
+ITF, CJE and the resistances; AREAB (default AREA) scales ISC and CJC, and
+also the B-C saturation current, which without IBE and IBC is the
+area-scaled IS, so it grows as AREA times AREAB; AREAC (default AREA) scales
+CJS.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import gummel_poon
+from .bjt_parameters import LATERAL, TABLE
+from .evaluation import Branch, Evaluation, Topology
+from .junction import E, critical_voltage, pnjlim
+from .parameters import ModelParameters
+from .temperature import junction_at, saturation_current_at, thermal_voltage
+
+__all__ = ["TOPOLOGY", "Bjts", "build", "evaluate", "limit", "initial"]
+
+TOPOLOGY = Topology(
+    nodes=("c", "b", "e", "s", "#c", "#b", "#e"),
+    controls=(
+        Branch("be", "#b", "#e"),
+        Branch("bc", "#b", "#c"),
+        Branch("bx", "b", "#c"),
+        Branch("bb", "b", "#b"),
+        Branch("cs", "#c", "s"),
+        Branch("bs", "#b", "s"),
+    ),
+    currents=(
+        Branch("ce", "#c", "#e"),
+        Branch("be", "#b", "#e"),
+        Branch("bb", "b", "#b"),
+        Branch("cs", "#c", "s"),
+        Branch("bs", "#b", "s"),
+    ),
+    charges=(
+        Branch("be", "#b", "#e"),
+        Branch("bc", "#b", "#c"),
+        Branch("bx", "b", "#c"),
+        Branch("cs", "#c", "s"),
+        Branch("bs", "#b", "s"),
+    ),
+)
+BE, BC, BX, BB, CS, BS = range(6)  # control columns
+_MAX_EXP_ARG = 709.0  # ngspice's clamp of the substrate diode's exponent
+
+
+@dataclass(frozen=True)
+class Bjts:
+    """N BJT instances at their temperature: ngspice's ``BJTtemp`` results, per unit multiplier."""
+
+    polarity: np.ndarray  #: +1 NPN, -1 PNP
+    lateral: np.ndarray  #: substrate junction at the base (SUBS=-1)
+    m: np.ndarray  #: multiplier
+    vt: np.ndarray  #: kT/q [V]
+    nf: np.ndarray
+    nr: np.ndarray
+    ne: np.ndarray
+    nc: np.ndarray
+    ns: np.ndarray
+    be_saturation: np.ndarray  #: [A]
+    bc_saturation: np.ndarray  #: [A]
+    be_leakage: np.ndarray  #: ISE [A]
+    bc_leakage: np.ndarray  #: ISC [A]
+    sub_saturation: np.ndarray  #: ISS [A], 0 without
+    bf: np.ndarray
+    br: np.ndarray
+    inv_vaf: np.ndarray  #: [1/V]
+    inv_var: np.ndarray  #: [1/V]
+    inv_ikf: np.ndarray  #: [1/A]
+    inv_ikr: np.ndarray  #: [1/A]
+    nkf: np.ndarray
+    nkf_given: np.ndarray
+    rb: np.ndarray  #: [Ω]
+    rbm: np.ndarray  #: [Ω]
+    irb: np.ndarray  #: [A]
+    collector_conductance: np.ndarray  #: 1/RC [S], 0 without RC
+    emitter_conductance: np.ndarray  #: 1/RE [S], 0 without RE
+    tf: np.ndarray  #: [s]
+    tr: np.ndarray  #: [s]
+    xtf: np.ndarray
+    inv_vtf: np.ndarray  #: ngspice's 1/(1.44 VTF) [1/V]
+    itf: np.ndarray  #: [A]
+    cje: np.ndarray  #: [F]
+    vje: np.ndarray  #: [V]
+    mje: np.ndarray
+    be_depletion: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+    cjc: np.ndarray  #: [F], all of it (XCJC splits it)
+    vjc: np.ndarray  #: [V]
+    mjc: np.ndarray
+    xcjc: np.ndarray
+    bc_depletion: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+    cjs: np.ndarray  #: [F]
+    vjs: np.ndarray  #: [V]
+    mjs: np.ndarray
+    vcrit: np.ndarray  #: [V]
+    sub_vcrit: np.ndarray  #: [V]
+
+    @property
+    def internal(self) -> dict[str, np.ndarray]:
+        """Which instances have each internal node (its resistance is not zero)."""
+        return {"#c": self.collector_conductance != 0, "#b": self.rb != 0, "#e": self.emitter_conductance != 0}
+
+    def __len__(self) -> int:
+        return len(self.polarity)
+
+
+def build(models: Sequence[ModelParameters], *, area=1.0, areab=None, areac=None, m=1.0) -> Bjts:
+    """The temperature-adjusted, scaled parameters of one BJT per model (``bjttemp.c``).
+
+    Parameters
+    ----------
+    models : sequence of ModelParameters
+        One per instance, of kind ``Q``.
+    area, areab, areac : float or array_like
+        Emitter, base and collector area factors (AREAB and AREAC default to AREA).
+    m : float or array_like
+        Multipliers (parallel devices).
+    """
+    if any(model.kind != "Q" for model in models):
+        raise ValueError("bjt.build takes BJT models (kind Q)")
+    n = len(models)
+    p = {name: np.array([model.values[name] for model in models], dtype=float) for name in TABLE.defaults()}
+    given = {name: np.array([name in model.given for model in models]) for name in ("VAF", "VAR", "IKF", "IKR", "ISS")}
+    both = np.array([{"IBE", "IBC"} <= model.given for model in models])
+    nkf_given = np.array(["NKF" in model.given for model in models])
+    shape = lambda value, default: np.broadcast_to(np.asarray(default if value is None else value, float), (n,))
+    area = shape(area, 1.0)
+    areab, areac = shape(areab, area), shape(areac, area)
+    temp = np.array([model.temp for model in models])
+    tnom = np.array([model.tnom for model in models])
+    lateral = p["SUBS"] == LATERAL
+    dt = temp - tnom
+    poly = lambda name, stem: p[name] * (1 + p[f"T{stem}1"] * dt + p[f"T{stem}2"] * dt * dt)
+    inverse = lambda name, stem, scale: np.where(
+        given[name] & (p[name] != 0), 1 / np.where(p[name] != 0, poly(name, stem), 1.0) / scale, 0.0
+    )
+    vt = thermal_voltage(temp)
+    nf, nr = poly("NF", "NF"), poly("NR", "NR")
+    mje, mjc, mjs = (np.minimum(poly(g, g), 0.999) for g in ("MJE", "MJC", "MJS"))
+    base_area = np.where(lateral, areac, areab)  # where the B-C junction's area comes from
+    saturation = area * saturation_current_at(p["IS"], 1.0, p["EG"], p["XTI"], tnom=tnom, temp=temp)
+    be_saturation = np.where(
+        both, area * saturation_current_at(p["IBE"], p["NF"], p["EG"], p["XTI"], tnom=tnom, temp=temp), saturation
+    )
+    bc_saturation = base_area * np.where(
+        both, saturation_current_at(p["IBC"], p["NR"], p["EG"], p["XTI"], tnom=tnom, temp=temp), saturation
+    )
+    # ngspice scales ISS with the last factor its temperature code computed: IS's, or IBC's when IBE and IBC are given
+    iss_factor = np.where(
+        both,
+        saturation_current_at(1.0, p["NR"], p["EG"], p["XTI"], tnom=tnom, temp=temp),
+        saturation_current_at(1.0, 1.0, p["EG"], p["XTI"], tnom=tnom, temp=temp),
+    )
+    iss_area = np.where(both, np.where(lateral, areab, areac), area)
+    sub_saturation = np.where(given["ISS"], p["ISS"] * iss_factor * iss_area, 0.0)
+    bfactor = np.exp(np.log(temp / tnom) * p["XTB"])
+    tbf_given = np.array([bool({"TBF1", "TBF2"} & model.given) for model in models])
+    tbr_given = np.array([bool({"TBR1", "TBR2"} & model.given) for model in models])
+    bf = np.where(tbf_given, poly("BF", "BF"), p["BF"] * bfactor)
+    br = np.where(tbr_given, poly("BR", "BR"), p["BR"] * bfactor)
+    be_leakage = area * saturation_current_at(p["ISE"], p["NE"], p["EG"], p["XTI"], tnom=tnom, temp=temp) / bfactor
+    bc_leakage = base_area * saturation_current_at(p["ISC"], p["NC"], p["EG"], p["XTI"], tnom=tnom, temp=temp) / bfactor
+    vje, cje = junction_at(p["VJE"], p["CJE"], mje, tnom=tnom, temp=temp)
+    vjc, cjc = junction_at(p["VJC"], p["CJC"], mjc, tnom=tnom, temp=temp)
+    vjs, cjs = junction_at(p["VJS"], p["CJS"], mjs, tnom=tnom, temp=temp)
+    xfc = np.log(1 - p["FC"])
+    depletion = lambda pot, grading: (
+        p["FC"] * pot,
+        pot * (1 - np.exp((1 - grading) * xfc)) / (1 - grading),
+        np.exp((1 + grading) * xfc),
+        1 - p["FC"] * (1 + grading),
+    )
+    with np.errstate(divide="ignore"):
+        resistance = lambda name, stem: np.where(p[name] != 0, area / poly(name, stem), 0.0)
+        collector, emitter = resistance("RC", "RC"), resistance("RE", "RE")
+        sub_vcrit = np.where(given["ISS"], critical_voltage(vt, sub_saturation), 50.0)
+    return Bjts(
+        polarity=np.array([model.polarity for model in models], dtype=float),
+        lateral=lateral,
+        m=np.broadcast_to(np.asarray(m, dtype=float), (n,)).copy(),
+        vt=vt,
+        nf=nf,
+        nr=nr,
+        ne=poly("NE", "NE"),
+        nc=poly("NC", "NC"),
+        ns=poly("NS", "NS"),
+        be_saturation=be_saturation,
+        bc_saturation=bc_saturation,
+        be_leakage=be_leakage,
+        bc_leakage=bc_leakage,
+        sub_saturation=sub_saturation,
+        bf=bf,
+        br=br,
+        inv_vaf=inverse("VAF", "VAF", 1.0),
+        inv_var=inverse("VAR", "VAR", 1.0),
+        inv_ikf=inverse("IKF", "IKF", area),
+        inv_ikr=inverse("IKR", "IKR", area),
+        nkf=p["NKF"],
+        nkf_given=nkf_given,
+        rb=poly("RB", "RB") / area,
+        rbm=poly("RBM", "RM") / area,
+        irb=poly("IRB", "IRB") * area,
+        collector_conductance=collector,
+        emitter_conductance=emitter,
+        tf=poly("TF", "TF"),
+        tr=poly("TR", "TR"),
+        xtf=p["XTF"],
+        inv_vtf=np.where(p["VTF"] != 0, 1 / np.where(p["VTF"] != 0, p["VTF"] * 1.44, 1.0), 0.0),
+        itf=poly("ITF", "ITF") * area,
+        cje=cje * area,
+        vje=vje,
+        mje=mje,
+        be_depletion=depletion(vje, mje),
+        cjc=cjc * base_area,
+        vjc=vjc,
+        mjc=mjc,
+        xcjc=p["XCJC"],
+        bc_depletion=depletion(vjc, mjc),
+        cjs=cjs * np.where(lateral, areab, areac),
+        vjs=vjs,
+        mjs=mjs,
+        vcrit=critical_voltage(vt, saturation),
+        sub_vcrit=sub_vcrit,
+    )
+
+
+def evaluate(q: Bjts, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
+    """Currents, charges and their derivatives at control voltages ``v`` of shape (N, 6) [V].
+
+    Columns of ``v``: ``be``, ``bc``, ``bx``, ``bb``, ``cs``, ``bs`` (:data:`TOPOLOGY`); a
+    vertical device ignores ``bs`` and a lateral one ``cs``.
+    """
+    v = np.asarray(v, dtype=float)
+    t, m = q.polarity, q.m
+    vbe, vbc, vbx, vbb = t * v[:, BE], t * v[:, BC], t * v[:, BX], v[:, BB]
+    ttype = t * np.where(q.lateral, -1.0, 1.0)
+    vsub = -ttype * np.where(q.lateral, v[:, BS], v[:, CS])
+    dc = gummel_poon.currents(q, vbe, vbc, gmin=gmin)
+    gx, dgx_dve, dgx_dvc = gummel_poon.base_resistance(q, dc)
+    cdsub, gdsub = _substrate_diode(q, vsub, gmin)
+    qbe, capbe, geqcb, qbc, capbc, qbx, capbx, qsub, capsub = gummel_poon.charges(q, dc, vbe, vbc, vbx, vsub)
+    n = len(q)
+    sub = np.where(q.lateral, BS, CS)  # the substrate branch's column, in controls and in currents + 1
+    rows = np.arange(n)
+    current = np.zeros((n, 5))
+    current[:, 0], current[:, 1], current[:, 2] = t * m * dc.cc, t * m * dc.cb, m * gx * vbb
+    current[rows, sub - 1] = -ttype * m * cdsub
+    conductance = np.zeros((n, 5, 6))
+    conductance[:, 0, BE], conductance[:, 0, BC] = m * (dc.gm + dc.go), -m * (dc.go + dc.gmu)
+    conductance[:, 1, BE], conductance[:, 1, BC] = m * dc.gpi, m * dc.gmu
+    conductance[:, 2, BB] = m * gx
+    conductance[rows, sub - 1, sub] = m * gdsub
+    small_signal = conductance.copy()
+    conductance[:, 2, BE], conductance[:, 2, BC] = m * vbb * dgx_dve * t, m * vbb * dgx_dvc * t
+    charge = np.zeros((n, 5))
+    charge[:, 0], charge[:, 1], charge[:, 2] = t * m * qbe, t * m * qbc, t * m * qbx
+    charge[rows, sub - 1] = -ttype * m * qsub
+    capacitance = np.zeros((n, 5, 6))
+    capacitance[:, 0, BE], capacitance[:, 0, BC] = m * capbe, m * geqcb
+    capacitance[:, 1, BC], capacitance[:, 2, BX] = m * capbc, m * capbx
+    capacitance[rows, sub - 1, sub] = m * capsub
+    vectors = {
+        "ic": t * m * dc.cc,
+        "ib": t * m * (dc.cb - np.where(q.lateral, cdsub, 0.0)),
+        "ie": t * m * (-dc.cc - dc.cb + np.where(q.lateral, 0.0, cdsub)),
+        "vbe": vbe,
+        "vbc": vbc,
+        **{name: m * value for name, value in (("gm", dc.gm), ("gpi", dc.gpi), ("gmu", dc.gmu), ("go", dc.go))},
+        **{name: m * value for name, value in (("gx", gx), ("cexbc", geqcb), ("cpi", capbe), ("cmu", capbc))},
+        **{name: m * value for name, value in (("cbx", capbx), ("csub", capsub), ("qbe", qbe), ("qbc", qbc))},
+        **{name: m * value for name, value in (("qbx", qbx), ("qsub", qsub))},
+    }
+    return Evaluation(current, conductance, charge, capacitance, small_signal, vectors)
+
+
+def _substrate_diode(q: Bjts, vsub: np.ndarray, gmin: float) -> tuple[np.ndarray, np.ndarray]:
+    """ngspice's substrate diode (ISS, NS) plus GMIN; GMIN alone without ISS."""
+    vts = q.vt * q.ns
+    reverse = vsub <= -3 * vts
+    safe = np.where(reverse, vsub, -1.0)
+    arg = (3 * vts / (safe * E)) ** 3
+    ev = np.exp(np.minimum(_MAX_EXP_ARG, np.where(reverse, 0.0, vsub) / vts))
+    current = np.where(reverse, -q.sub_saturation * (1 + arg), q.sub_saturation * (ev - 1))
+    conductance = np.where(reverse, q.sub_saturation * 3 * arg / safe, q.sub_saturation * ev / vts)
+    return current + gmin * vsub, conductance + gmin
+
+
+def limit(q: Bjts, v_new: np.ndarray, v_old: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """ngspice's limiting of a Newton step (both arrays (N, 6)): pnjlim on vbe, vbc and the substrate junction.
+
+    ``bx`` and ``bb`` pass unchanged (ngspice reads them from the new iterate).
+
+    Returns
+    -------
+    v : ndarray, shape (N, 6)
+    limited : ndarray of bool, shape (N,)
+        Where a junction's step was changed.
+    """
+    new, old = np.array(v_new, dtype=float), np.asarray(v_old, dtype=float)
+    t = q.polarity
+    ttype = t * np.where(q.lateral, -1.0, 1.0)
+    vbe, hit_be = pnjlim(t * new[:, BE], t * old[:, BE], q.vt, q.vcrit)
+    vbc, hit_bc = pnjlim(t * new[:, BC], t * old[:, BC], q.vt, q.vcrit)
+    sub = np.where(q.lateral, BS, CS)
+    rows = np.arange(len(q))
+    vsub, hit_sub = pnjlim(-ttype * new[rows, sub], -ttype * old[rows, sub], q.vt, q.sub_vcrit)
+    new[:, BE], new[:, BC], new[rows, sub] = t * vbe, t * vbc, -ttype * vsub
+    return new, hit_be | hit_bc | hit_sub
+
+
+def initial(q: Bjts) -> np.ndarray:
+    """ngspice's first Newton guess, (N, 6): vbe at its critical voltage, everything else at 0."""
+    v = np.zeros((len(q), 6))
+    v[:, BE] = q.polarity * q.vcrit
+    return v
