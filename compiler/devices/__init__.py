@@ -16,6 +16,9 @@ Kinds
 ``bjt``
     Bipolar transistor, Gummel-Poon as ngspice's level 1 (its equations in
     ``gummel_poon``, its table in ``bjt_parameters``).
+``mos1``
+    MOSFET level 1, Shichman-Hodges with Meyer's gate capacitances
+    (``meyer``; its table and derived defaults in ``mos1_parameters``).
 
 Conventions
 -----------
@@ -34,7 +37,8 @@ Signs
 Internal nodes
     A series resistance puts an internal node between a terminal and the
     intrinsic device, named after the instance: ``D1#a`` (diode anode),
-    ``Q1#b``, ``Q1#c``, ``Q1#e`` (BJT base, collector, emitter). Its role in a
+    ``Q1#b``, ``Q1#c``, ``Q1#e`` (BJT base, collector, emitter), ``M1#d``,
+    ``M1#s`` (MOSFET drain, source). Its role in a
     topology is ``"#a"``, ``"#b"``, ...; the device's ``internal`` masks say which
     instances have it (a zero resistance makes it the terminal itself). The
     series resistances are linear resistors, given as conductances, except
@@ -45,11 +49,13 @@ States
     ``v_D1`` (a kind with one charge branch) or ``v_<device>.<branch>``:
     ``v_Q1.be``, ``v_Q1.bc``, ``v_Q1.cs``, and the additions ``v_Q1.bx`` (the
     part 1 - XCJC of CJC, outside the base resistance) and ``v_Q1.bs`` (the
-    substrate junction of a lateral BJT, at its base).
+    substrate junction of a lateral BJT, at its base); ``v_M1.gs``,
+    ``v_M1.gd``, ``v_M1.gb``, ``v_M1.bd``, ``v_M1.bs``.
 Small-signal model
     ``Evaluation.small_signal`` is the linearisation ngspice's ``.ac`` uses:
     the exact Jacobian, except that ngspice stamps the BJT's base resistance
-    as the plain conductance ``gx`` at the operating point.
+    as the plain conductance ``gx`` at the operating point, and that its
+    MOSFET ``gmbs`` for a forward-biased bulk uses the linearised body term.
 Scaling and temperature
     Instance AREA scales saturation currents, capacitances and series
     conductances, and the multiplier M (parallel devices) scales everything

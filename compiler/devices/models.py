@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
-from . import bjt_parameters, diode
+from . import bjt_parameters, diode, mos1_parameters
 from .parameters import Issue, ModelParameters, ParameterTable
 from .temperature import KELVIN
 
@@ -49,12 +49,29 @@ class ModelType:
 
 
 _DIODE_LEVELS = {3: "the geometry diode (level 3)"}
-_BJT_LEVELS = {4: "VBIC", 6: "Mextram", 8: "HICUM level 2", 9: "VBIC"}
+_BJT_LEVELS = {4: "VBIC", 6: "Mextram", 7: "HICUM level 0", 8: "HICUM level 2", 9: "VBIC"}
+_MOS_LEVELS = {
+    2: "Grove-Frohman (level 2)",
+    3: "the empirical level 3",
+    4: "BSIM1",
+    5: "BSIM2",
+    6: "Sakurai-Newton (level 6)",
+    8: "BSIM3",
+    9: "MOS9",
+    10: "BSIMSOI",
+    14: "BSIM4",
+    44: "EKV",
+    49: "BSIM3",
+    54: "BSIM4",
+    57: "BSIMSOI",
+}
 
 MODEL_TYPES: dict[str, ModelType] = {
     "D": ModelType("D", 1, diode.TABLE, diode.derive, _DIODE_LEVELS),
     "NPN": ModelType("Q", 1, bjt_parameters.TABLE, bjt_parameters.derive, _BJT_LEVELS),
     "PNP": ModelType("Q", -1, bjt_parameters.TABLE, bjt_parameters.derive, _BJT_LEVELS),
+    "NMOS": ModelType("M", 1, mos1_parameters.TABLE, mos1_parameters.derive, _MOS_LEVELS),
+    "PMOS": ModelType("M", -1, mos1_parameters.TABLE, mos1_parameters.derive, _MOS_LEVELS),
 }
 
 

@@ -6,7 +6,7 @@ Newton solve and the instances do not interact. One ``op`` evaluates them
 all (a fresh analysis per point would not do: ngspice 39 multiplies a
 diode's area by its M again at every new analysis), and ``write`` appends
 the asked device vectors (``@q7[gm]``, ...) to a binary rawfile, read back
-as exact doubles.
+as exact doubles. Many points are split into decks of 64, run side by side.
 
 The device's own junction voltages are among the vectors to read
 (``@d1[vd]``, ``@q1[vbe]``, ...): ngspice evaluates the device at those (its
@@ -21,6 +21,7 @@ import re
 import subprocess
 import tempfile
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -29,6 +30,7 @@ __all__ = ["run_points", "parse_showmod", "unrecognized"]
 
 _FAILURE = re.compile(r"^\s*error|singular matrix|aborted|no convergence|unrecognized parameter", re.I | re.M)
 _CHUNK = 40  # vectors per write command
+_POINTS_PER_DECK = 64  # ngspice looks each @device[vector] up by a linear search: small decks, run side by side
 
 
 def run_points(
@@ -65,6 +67,15 @@ def run_points(
         Vector name -> ndarray of shape (P,).
     """
     points = np.atleast_2d(np.asarray(points, dtype=float))
+    chunks = [points[i : i + _POINTS_PER_DECK] for i in range(0, len(points), _POINTS_PER_DECK)]
+    with ThreadPoolExecutor(max_workers=min(len(chunks), os.cpu_count() or 1)) as pool:
+        parts = list(
+            pool.map(lambda chunk: _run_deck(element, terminals, chunk, vectors, models, options, timeout), chunks)
+        )
+    return {vector: np.concatenate([part[vector] for part in parts]) for vector in vectors}
+
+
+def _run_deck(element, terminals, points, vectors, models, options, timeout) -> dict[str, np.ndarray]:
     cards, names = [], []
     for row, values in enumerate(points, start=1):
         nodes = {terminal: f"{terminal}_{row}" for terminal in terminals}

@@ -9,6 +9,7 @@ import pytest
 from netc.compiler.devices import bjt, gummel_poon
 from netc.compiler.devices.evaluation import node_matrix
 from netc.compiler.devices.models import resolve_model
+from tests.devices import newton
 from tests.devices.numeric import compare, jacobian_column
 from tests.devices.reference import run_points
 from tests.support import ngspice
@@ -205,51 +206,11 @@ def test_a_newton_solve_on_this_api_reaches_ngspices_operating_point():
     kind, model, _, _ = CARDS["2n2222-like"]
     q = bjt.build([resolve_model(kind, model)])
     nodes = bjt.TOPOLOGY.nodes  # c b e s #c #b #e; e and s grounded
-    unknowns = [nodes.index(name) for name in ("c", "b", "#c", "#b", "#e")]
-    currents = _incidence(bjt.TOPOLOGY.currents, nodes)  # nodes x branches
-    controls = _incidence(bjt.TOPOLOGY.controls, nodes).T  # controls x nodes
-    linear, source = _stage(q, nodes)
-    x0, volts = bjt.initial(q), np.zeros(len(nodes))
-    for _ in range(200):
-        ev = bjt.evaluate(q, x0)
-        g = ev.conductance[0]
-        # the device linearised at its (limited) controls x0: i(x) = i0 + g (x - x0)
-        jacobian = currents @ g @ controls + linear
-        constant = currents @ (ev.current[0] - g @ x0[0])
-        new = np.zeros(len(nodes))
-        new[unknowns] = np.linalg.solve(jacobian[np.ix_(unknowns, unknowns)], (source - constant)[unknowns])
-        x0, limited = bjt.limit(q, (controls @ new)[None, :], x0)
-        converged = np.abs(new - volts).max() < 1e-13 and not limited[0]
-        volts = new
-        if converged:
-            break
-    assert converged
+    resistors = [("c", "#c", q.collector_conductance[0]), ("e", "#e", q.emitter_conductance[0])]
+    linear, source = newton.conductance_matrix(nodes, resistors, [("c", 1e-3, 5.0), ("b", 1e-5, 5.0)])
+    volts = newton.solve(bjt, q, ["c", "b", "#c", "#b", "#e"], linear, source)
     deck = ["vcc vcc 0 5", "rc vcc c 1k", "rb vcc b 100k", "q1 c b 0 0 qm"]
     deck += [f".model qm {kind} " + " ".join(f"{k}={v!r}" for k, v in model.items()), f".options {TIGHT}"]
     ref = ngspice.run_op("stage\n" + "\n".join(deck) + "\n.end\n", ["v(c)", "v(b)"])
     assert volts[nodes.index("c")] == pytest.approx(ref["v(c)"], rel=1e-8)
     assert volts[nodes.index("b")] == pytest.approx(ref["v(b)"], rel=1e-8)
-
-
-def _incidence(branches, nodes) -> np.ndarray:
-    """Nodes x branches: +1 at a branch's plus node, -1 at its minus node."""
-    matrix = np.zeros((len(nodes), len(branches)))
-    for column, branch in enumerate(branches):
-        matrix[nodes.index(branch.plus), column] += 1
-        matrix[nodes.index(branch.minus), column] -= 1
-    return matrix
-
-
-def _stage(q: bjt.Bjts, nodes) -> tuple[np.ndarray, np.ndarray]:
-    """The stage's resistors and the device's RC and RE: a conductance matrix and the currents from 5 V."""
-    g, source = np.zeros((len(nodes), len(nodes))), np.zeros(len(nodes))
-    for node, conductance in (("c", 1e-3), ("b", 1e-5)):
-        g[nodes.index(node), nodes.index(node)] += conductance
-        source[nodes.index(node)] += 5.0 * conductance
-    for a, b, conductance in (("c", "#c", q.collector_conductance[0]), ("e", "#e", q.emitter_conductance[0])):
-        i, j = nodes.index(a), nodes.index(b)
-        g[i, i] += conductance
-        g[j, j] += conductance
-        g[i, j] -= conductance
-        g[j, i] -= conductance
-    return g, source

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
 from netc.compiler.devices.models import MODEL_TYPES, resolve_model
@@ -117,3 +119,28 @@ def test_bjt_unsupported_parameters():
     assert _issues(resolve_model("NPN", {"VO": 5.0})) == {("VO", "warning")}
     assert _issues(resolve_model("NPN", {"TBF1": 1e-3}, temp=50.0)) == {("TBF1", "error")}
     assert resolve_model("NPN", {"LEVEL": 4}).errors[0].message.startswith("BJT LEVEL=4 (VBIC)")
+
+
+def test_mosfet_derived_defaults():
+    plain = resolve_model("NMOS", {"VTO": 0.7})
+    assert (plain.kind, plain["KP"], plain["U0"]) == ("M", 2e-5, 0.0)  # without TOX nothing is derived
+    # KP = U0 Cox with Cox = 3.9 eps0 / TOX, U0 600 cm²/Vs by default (1e-4 m²/cm²)
+    cox = 3.9 * 8.854214871e-12 / 20e-9
+    assert resolve_model("NMOS", {"TOX": 20e-9})["KP"] == pytest.approx(600 * cox * 1e-4, rel=1e-15)
+    assert resolve_model("NMOS", {"TOX": 20e-9, "U0": 450})["KP"] == pytest.approx(450 * cox * 1e-4, rel=1e-15)
+    assert resolve_model("NMOS", {"TOX": 20e-9, "KP": 1e-4})["KP"] == 1e-4
+    # PHI = 2 vt ln(NSUB/ni), GAMMA = sqrt(2 eps_si q NSUB)/Cox at TNOM
+    card = resolve_model("NMOS", {"TOX": 20e-9, "NSUB": 1e16})
+    vt = 1.38064852e-23 / 1.6021766208e-19 * 300.15
+    assert card["PHI"] == pytest.approx(2 * vt * math.log(1e22 / 1.45e16), rel=1e-13)
+    gamma = math.sqrt(2 * 11.7 * 8.854214871e-12 * 1.6021766208e-19 * 1e22) / cox
+    assert card["GAMMA"] == pytest.approx(gamma, rel=1e-13) and card["TPG"] == 1.0
+    assert resolve_model("NMOS", {"TOX": 20e-9, "NSUB": 1e16, "PHI": 0.8})["PHI"] == 0.8
+    assert _issues(resolve_model("NMOS", {"TOX": 20e-9, "NSUB": 1e9})) == {("NSUB", "error")}
+    assert _issues(resolve_model("NMOS", {"PHI": -0.1})) == {("PHI", "error")}
+
+
+def test_a_bsim_level_is_an_error_naming_the_model():
+    (issue,) = resolve_model("NMOS", {"LEVEL": 8, "TOXE": 3e-9, "VTH0": 0.4}).issues
+    assert issue.severity == "error" and "BSIM3" in issue.message
+    assert "LEVEL=54" in resolve_model("pmos", {"level": 54}).errors[0].message

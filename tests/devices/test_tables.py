@@ -15,6 +15,8 @@ INSTANCES = {
     "D": ["va a 0 0.6", "d1 a 0 mm"],
     "NPN": ["vc c 0 2", "vb b 0 0.6", "q1 c b 0 0 mm"],
     "PNP": ["vc c 0 -2", "vb b 0 -0.6", "q1 c b 0 0 mm"],
+    "NMOS": ["vd d 0 2", "vg g 0 1", "m1 d g 0 0 mm"],
+    "PMOS": ["vd d 0 -2", "vg g 0 -1", "m1 d g 0 0 mm"],
 }
 
 
