@@ -19,6 +19,8 @@ Kinds
 ``mos1``
     MOSFET level 1, Shichman-Hodges with Meyer's gate capacitances
     (``meyer``; its table and derived defaults in ``mos1_parameters``).
+``jfet``
+    Junction FET level 1, with the Sydney University doping-tail parameter B.
 
 Conventions
 -----------
@@ -38,7 +40,8 @@ Internal nodes
     A series resistance puts an internal node between a terminal and the
     intrinsic device, named after the instance: ``D1#a`` (diode anode),
     ``Q1#b``, ``Q1#c``, ``Q1#e`` (BJT base, collector, emitter), ``M1#d``,
-    ``M1#s`` (MOSFET drain, source). Its role in a
+    ``M1#s`` (MOSFET drain, source), and the addition ``J1#d``, ``J1#s``
+    (JFET drain, source). Its role in a
     topology is ``"#a"``, ``"#b"``, ...; the device's ``internal`` masks say which
     instances have it (a zero resistance makes it the terminal itself). The
     series resistances are linear resistors, given as conductances, except
@@ -50,7 +53,7 @@ States
     ``v_Q1.be``, ``v_Q1.bc``, ``v_Q1.cs``, and the additions ``v_Q1.bx`` (the
     part 1 - XCJC of CJC, outside the base resistance) and ``v_Q1.bs`` (the
     substrate junction of a lateral BJT, at its base); ``v_M1.gs``,
-    ``v_M1.gd``, ``v_M1.gb``, ``v_M1.bd``, ``v_M1.bs``.
+    ``v_M1.gd``, ``v_M1.gb``, ``v_M1.bd``, ``v_M1.bs``; ``v_J1.gs``, ``v_J1.gd``.
 Small-signal model
     ``Evaluation.small_signal`` is the linearisation ngspice's ``.ac`` uses:
     the exact Jacobian, except that ngspice stamps the BJT's base resistance
@@ -63,6 +66,10 @@ Scaling and temperature
     Celsius on cards (``.temp``, ``TNOM``); ngspice's default temperature
     laws are applied (:mod:`.temperature`), and a temperature coefficient
     netc does not model is an error away from TNOM.
+Runaway voltages
+    Where a junction's exponential overflows (some 18 V forward) the results
+    are inf or nan, without warnings, as ngspice's would be; ``limit`` keeps
+    Newton iterates away from them.
 GMIN
     ngspice's GMIN (default 1e-12 S) across each junction is part of the
     device (the ``gmin`` keyword of ``evaluate``), so netc's currents are

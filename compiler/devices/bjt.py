@@ -265,6 +265,11 @@ def evaluate(q: Bjts, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
     Columns of ``v``: ``be``, ``bc``, ``bx``, ``bb``, ``cs``, ``bs`` (:data:`TOPOLOGY`); a
     vertical device ignores ``bs`` and a lateral one ``cs``.
     """
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # runaway voltages: inf, quietly
+        return _evaluate(q, v, gmin)
+
+
+def _evaluate(q: Bjts, v: np.ndarray, gmin: float) -> Evaluation:
     v = np.asarray(v, dtype=float)
     t, m = q.polarity, q.m
     vbe, vbc, vbx, vbb = t * v[:, BE], t * v[:, BC], t * v[:, BX], v[:, BB]

@@ -282,6 +282,11 @@ def evaluate(diodes: Diodes, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluatio
     ``gd``; the diffusion charge is TT times ``id``, GMIN's part included, as
     ngspice 39 has it).
     """
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # runaway voltages: inf, quietly
+        return _evaluate(diodes, v, gmin)
+
+
+def _evaluate(diodes: Diodes, v: np.ndarray, gmin: float) -> Evaluation:
     vd = np.asarray(v, dtype=float)[:, 0]
     d = diodes
     current, conductance = junction_current(vd, d.saturation, d.vte)

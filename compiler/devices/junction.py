@@ -34,7 +34,8 @@ def junction_current(v, saturation, vte):
 
     ``Is (exp(v/vte) - 1)`` for ``v >= -3 vte``; below, the reverse tail
     ``-Is (1 + (3 vte / (v e))^3)``, which meets it with the same value and
-    slope at ``v = -3 vte`` and tends to ``-Is``.
+    slope at ``v = -3 vte`` and tends to ``-Is``. Far forward the exponential
+    overflows to inf, as in ngspice; a zero ``Is`` gives zero at any voltage.
 
     Parameters
     ----------
@@ -47,13 +48,14 @@ def junction_current(v, saturation, vte):
     """
     v = np.asarray(v, dtype=float)
     forward = v >= -3 * vte
-    with np.errstate(over="ignore"):
+    present = saturation != 0  # a junction without saturation current carries none, at any voltage
+    with np.errstate(over="ignore", invalid="ignore"):
         ev = np.exp(np.where(forward, v, 0.0) / vte)
-    safe = np.where(forward, -1.0, v)
-    arg = (3 * vte / (safe * E)) ** 3
-    current = np.where(forward, saturation * (ev - 1), -saturation * (1 + arg))
-    conductance = np.where(forward, saturation * ev / vte, saturation * 3 * arg / safe)
-    return current, conductance
+        safe = np.where(forward, -1.0, v)
+        arg = (3 * vte / (safe * E)) ** 3
+        current = np.where(forward, saturation * (ev - 1), -saturation * (1 + arg))
+        conductance = np.where(forward, saturation * ev / vte, saturation * 3 * arg / safe)
+    return np.where(present, current, 0.0), np.where(present, conductance, 0.0)
 
 
 def depletion_coefficients(potential, grading, fc):

@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
-from . import bjt_parameters, diode, mos1_parameters
+from . import bjt_parameters, diode, jfet, mos1_parameters
 from .parameters import Issue, ModelParameters, ParameterTable
 from .temperature import KELVIN
 
@@ -50,6 +50,7 @@ class ModelType:
 
 _DIODE_LEVELS = {3: "the geometry diode (level 3)"}
 _BJT_LEVELS = {4: "VBIC", 6: "Mextram", 7: "HICUM level 0", 8: "HICUM level 2", 9: "VBIC"}
+_JFET_LEVELS = {2: "Parker-Skellern (level 2)"}
 _MOS_LEVELS = {
     2: "Grove-Frohman (level 2)",
     3: "the empirical level 3",
@@ -72,6 +73,8 @@ MODEL_TYPES: dict[str, ModelType] = {
     "PNP": ModelType("Q", -1, bjt_parameters.TABLE, bjt_parameters.derive, _BJT_LEVELS),
     "NMOS": ModelType("M", 1, mos1_parameters.TABLE, mos1_parameters.derive, _MOS_LEVELS),
     "PMOS": ModelType("M", -1, mos1_parameters.TABLE, mos1_parameters.derive, _MOS_LEVELS),
+    "NJF": ModelType("J", 1, jfet.TABLE, jfet.derive, _JFET_LEVELS),
+    "PJF": ModelType("J", -1, jfet.TABLE, jfet.derive, _JFET_LEVELS),
 }
 
 

@@ -220,6 +220,11 @@ def evaluate(d: Mos1s, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
     ngspice's ``gmbs`` uses the linearised square root of its body-effect
     term where the exact derivative uses its slope.
     """
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # runaway voltages: inf, quietly
+        return _evaluate(d, v, gmin)
+
+
+def _evaluate(d: Mos1s, v: np.ndarray, gmin: float) -> Evaluation:
     v = np.asarray(v, dtype=float)
     t = d.polarity
     vgs, vds, vbs = t * v[:, GS], t * v[:, DS], t * v[:, BS]

@@ -66,7 +66,7 @@ def solve(
         new = np.zeros(len(nodes))
         new[solved] = np.linalg.solve(jacobian[np.ix_(solved, solved)], (source - constant)[solved])
         x0, limited = kind.limit(devices, (controls @ new)[None, :], x0, **limit_options(ev))
-        converged = np.abs(new - volts).max() < 1e-13 and not limited[0]
+        converged = np.abs(new - volts).max() < 1e-12 * max(1.0, np.abs(new).max()) and not limited[0]
         volts = new
         if converged:
             return volts

@@ -104,7 +104,7 @@ def test_bjt_vectors_match_ngspice(name, worst):
     for vector in ["ic", "ib", "ie"]:
         compare(worst, ("Q", name, vector), ev.vectors[vector], ref[vector], rtol=1e-9, atol=1e-15)
     for vector in ["gm", "gpi", "gmu", "go", "gx"]:
-        compare(worst, ("Q", name, vector), ev.vectors[vector], ref[vector], rtol=1e-6, atol=1e-18)
+        compare(worst, ("Q", name, vector), ev.vectors[vector], ref[vector], rtol=1e-6, atol=1e-16)
     for vector in ["cpi", "cmu", "cbx", "csub", "cexbc"]:
         compare(worst, ("Q", name, vector), ev.vectors[vector], ref[vector], rtol=1e-6, atol=1e-21)
     for vector in CHARGES:

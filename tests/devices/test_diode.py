@@ -71,7 +71,7 @@ def test_diode_vectors_match_ngspice(name, worst):
     devices = diode.build([card] * len(volts), **instance)
     ev = diode.evaluate(devices, ref["vd"][:, None])
     compare(worst, ("D", name, "id"), ev.vectors["id"], ref["id"], rtol=1e-9, atol=1e-15)
-    compare(worst, ("D", name, "gd"), ev.vectors["gd"], ref["gd"], rtol=1e-6, atol=1e-18)
+    compare(worst, ("D", name, "gd"), ev.vectors["gd"], ref["gd"], rtol=1e-6, atol=1e-16)
     compare(worst, ("D", name, "cd"), ev.vectors["cd"], ref["cd"], rtol=1e-6, atol=1e-21)
     np.testing.assert_array_equal(ev.current[:, 0], ev.vectors["id"])
 

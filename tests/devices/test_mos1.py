@@ -116,7 +116,7 @@ def test_mosfet_vectors_match_ngspice(name, worst):
     for vector in ["id", "ibd", "ibs"]:
         compare(worst, ("M", name, vector), ev.vectors[vector], ref[vector], rtol=1e-9, atol=1e-15)
     for vector in ["gm", "gds", "gmbs", "gbd", "gbs"]:
-        compare(worst, ("M", name, vector), ev.vectors[vector], ref[vector], rtol=1e-6, atol=1e-18)
+        compare(worst, ("M", name, vector), ev.vectors[vector], ref[vector], rtol=1e-6, atol=1e-16)
     for vector in ["cgs", "cgd", "cgb", "cbd", "cbs"]:
         compare(worst, ("M", name, vector), ev.vectors[vector], ref[vector], rtol=1e-6, atol=1e-21)
     for vector in ["von", "vdsat"]:

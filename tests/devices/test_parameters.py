@@ -144,3 +144,12 @@ def test_a_bsim_level_is_an_error_naming_the_model():
     (issue,) = resolve_model("NMOS", {"LEVEL": 8, "TOXE": 3e-9, "VTH0": 0.4}).issues
     assert issue.severity == "error" and "BSIM3" in issue.message
     assert "LEVEL=54" in resolve_model("pmos", {"level": 54}).errors[0].message
+
+
+def test_jfet_cards():
+    njf, pjf = resolve_model("NJF", {"VTO": -1.5}), resolve_model("pjf", {})
+    assert (njf.kind, njf.polarity, pjf.polarity, njf["VT0"]) == ("J", 1, -1, -1.5)
+    assert _issues(resolve_model("NJF", {"FC": 0.99})) == {("FC", "warning")}
+    assert resolve_model("NJF", {"FC": 0.99})["FC"] == 0.95
+    assert resolve_model("NJF", {"LEVEL": 2}).errors[0].message.startswith("JFET LEVEL=2 (Parker-Skellern")
+    assert _issues(resolve_model("NJF", {"TCV": 2e-3}, temp=50.0)) == {("TCV", "error")}

@@ -17,6 +17,8 @@ INSTANCES = {
     "PNP": ["vc c 0 -2", "vb b 0 -0.6", "q1 c b 0 0 mm"],
     "NMOS": ["vd d 0 2", "vg g 0 1", "m1 d g 0 0 mm"],
     "PMOS": ["vd d 0 -2", "vg g 0 -1", "m1 d g 0 0 mm"],
+    "NJF": ["vd d 0 2", "vg g 0 -1", "j1 d g 0 mm"],
+    "PJF": ["vd d 0 -2", "vg g 0 1", "j1 d g 0 mm"],
 }
 
 
