@@ -42,10 +42,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import gummel_poon
-from .bjt_parameters import LATERAL, TABLE
+from .bjt_parameters import GRADING_MAX, LATERAL, TABLE
 from .evaluation import Branch, Evaluation, Topology
 from .junction import E, critical_voltage, pnjlim
-from .parameters import ModelParameters
+from .parameters import ModelParameters, stack
 from .temperature import junction_at, saturation_current_at, thermal_voltage
 
 __all__ = ["TOPOLOGY", "Bjts", "build", "evaluate", "limit", "initial"]
@@ -151,53 +151,23 @@ def build(models: Sequence[ModelParameters], *, area=1.0, areab=None, areac=None
     m : float or array_like
         Multipliers (parallel devices).
     """
-    if any(model.kind != "Q" for model in models):
-        raise ValueError("bjt.build takes BJT models (kind Q)")
-    n = len(models)
-    p = {name: np.array([model.values[name] for model in models], dtype=float) for name in TABLE.defaults()}
-    given = {name: np.array([name in model.given for model in models]) for name in ("VAF", "VAR", "IKF", "IKR", "ISS")}
-    both = np.array([{"IBE", "IBC"} <= model.given for model in models])
-    nkf_given = np.array(["NKF" in model.given for model in models])
+    p = stack(models, "Q", TABLE)
+    n = len(p)
     shape = lambda value, default: np.broadcast_to(np.asarray(default if value is None else value, float), (n,))
     area = shape(area, 1.0)
     areab, areac = shape(areab, area), shape(areac, area)
-    temp = np.array([model.temp for model in models])
-    tnom = np.array([model.tnom for model in models])
     lateral = p["SUBS"] == LATERAL
-    dt = temp - tnom
+    # the B-C junction's area and the substrate junction's: ngspice swaps them for a lateral device
+    base_area, substrate_area = np.where(lateral, areac, areab), np.where(lateral, areab, areac)
+    dt = p.temp - p.tnom
     poly = lambda name, stem: p[name] * (1 + p[f"T{stem}1"] * dt + p[f"T{stem}2"] * dt * dt)
-    inverse = lambda name, stem, scale: np.where(
-        given[name] & (p[name] != 0), 1 / np.where(p[name] != 0, poly(name, stem), 1.0) / scale, 0.0
-    )
-    vt = thermal_voltage(temp)
-    nf, nr = poly("NF", "NF"), poly("NR", "NR")
-    mje, mjc, mjs = (np.minimum(poly(g, g), 0.999) for g in ("MJE", "MJC", "MJS"))
-    base_area = np.where(lateral, areac, areab)  # where the B-C junction's area comes from
-    saturation = area * saturation_current_at(p["IS"], 1.0, p["EG"], p["XTI"], tnom=tnom, temp=temp)
-    be_saturation = np.where(
-        both, area * saturation_current_at(p["IBE"], p["NF"], p["EG"], p["XTI"], tnom=tnom, temp=temp), saturation
-    )
-    bc_saturation = base_area * np.where(
-        both, saturation_current_at(p["IBC"], p["NR"], p["EG"], p["XTI"], tnom=tnom, temp=temp), saturation
-    )
-    # ngspice scales ISS with the last factor its temperature code computed: IS's, or IBC's when IBE and IBC are given
-    iss_factor = np.where(
-        both,
-        saturation_current_at(1.0, p["NR"], p["EG"], p["XTI"], tnom=tnom, temp=temp),
-        saturation_current_at(1.0, 1.0, p["EG"], p["XTI"], tnom=tnom, temp=temp),
-    )
-    iss_area = np.where(both, np.where(lateral, areab, areac), area)
-    sub_saturation = np.where(given["ISS"], p["ISS"] * iss_factor * iss_area, 0.0)
-    bfactor = np.exp(np.log(temp / tnom) * p["XTB"])
-    tbf_given = np.array([bool({"TBF1", "TBF2"} & model.given) for model in models])
-    tbr_given = np.array([bool({"TBR1", "TBR2"} & model.given) for model in models])
-    bf = np.where(tbf_given, poly("BF", "BF"), p["BF"] * bfactor)
-    br = np.where(tbr_given, poly("BR", "BR"), p["BR"] * bfactor)
-    be_leakage = area * saturation_current_at(p["ISE"], p["NE"], p["EG"], p["XTI"], tnom=tnom, temp=temp) / bfactor
-    bc_leakage = base_area * saturation_current_at(p["ISC"], p["NC"], p["EG"], p["XTI"], tnom=tnom, temp=temp) / bfactor
-    vje, cje = junction_at(p["VJE"], p["CJE"], mje, tnom=tnom, temp=temp)
-    vjc, cjc = junction_at(p["VJC"], p["CJC"], mjc, tnom=tnom, temp=temp)
-    vjs, cjs = junction_at(p["VJS"], p["CJS"], mjs, tnom=tnom, temp=temp)
+    vt = thermal_voltage(p.temp)
+    mje, mjc, mjs = (np.minimum(poly(g, g), GRADING_MAX) for g in ("MJE", "MJC", "MJS"))
+    bfactor = np.exp(np.log(p.temp / p.tnom) * p["XTB"])
+    saturation = _saturation_currents(p, area, base_area, substrate_area, bfactor)
+    vje, cje = junction_at(p["VJE"], p["CJE"], mje, tnom=p.tnom, temp=p.temp)
+    vjc, cjc = junction_at(p["VJC"], p["CJC"], mjc, tnom=p.tnom, temp=p.temp)
+    vjs, cjs = junction_at(p["VJS"], p["CJS"], mjs, tnom=p.tnom, temp=p.temp)
     xfc = np.log(1 - p["FC"])
     depletion = lambda pot, grading: (
         p["FC"] * pot,
@@ -205,38 +175,40 @@ def build(models: Sequence[ModelParameters], *, area=1.0, areab=None, areac=None
         np.exp((1 + grading) * xfc),
         1 - p["FC"] * (1 + grading),
     )
+    # 1/VAF, 1/IKF, ... and 1/RC, 1/RE are 0 where the parameter is (ngspice's "not given or 0")
+    nonzero = lambda name, stem: np.where(p[name] != 0, poly(name, stem), np.inf)
+    inverse = lambda name, stem: np.where(p.given(name), 1 / nonzero(name, stem), 0.0)
+    resistance = lambda name: area / nonzero(name, name)
     with np.errstate(divide="ignore"):
-        resistance = lambda name, stem: np.where(p[name] != 0, area / poly(name, stem), 0.0)
-        collector, emitter = resistance("RC", "RC"), resistance("RE", "RE")
-        sub_vcrit = np.where(given["ISS"], critical_voltage(vt, sub_saturation), 50.0)
+        sub_vcrit = np.where(p.given("ISS"), critical_voltage(vt, saturation["sub"]), 50.0)
     return Bjts(
-        polarity=np.array([model.polarity for model in models], dtype=float),
+        polarity=p.polarity,
         lateral=lateral,
         m=np.broadcast_to(np.asarray(m, dtype=float), (n,)).copy(),
         vt=vt,
-        nf=nf,
-        nr=nr,
+        nf=poly("NF", "NF"),
+        nr=poly("NR", "NR"),
         ne=poly("NE", "NE"),
         nc=poly("NC", "NC"),
         ns=poly("NS", "NS"),
-        be_saturation=be_saturation,
-        bc_saturation=bc_saturation,
-        be_leakage=be_leakage,
-        bc_leakage=bc_leakage,
-        sub_saturation=sub_saturation,
-        bf=bf,
-        br=br,
-        inv_vaf=inverse("VAF", "VAF", 1.0),
-        inv_var=inverse("VAR", "VAR", 1.0),
-        inv_ikf=inverse("IKF", "IKF", area),
-        inv_ikr=inverse("IKR", "IKR", area),
+        be_saturation=saturation["be"],
+        bc_saturation=saturation["bc"],
+        be_leakage=saturation["be_leakage"],
+        bc_leakage=saturation["bc_leakage"],
+        sub_saturation=saturation["sub"],
+        bf=np.where(p.given("TBF1", "TBF2"), poly("BF", "BF"), p["BF"] * bfactor),
+        br=np.where(p.given("TBR1", "TBR2"), poly("BR", "BR"), p["BR"] * bfactor),
+        inv_vaf=inverse("VAF", "VAF"),
+        inv_var=inverse("VAR", "VAR"),
+        inv_ikf=inverse("IKF", "IKF") / area,
+        inv_ikr=inverse("IKR", "IKR") / area,
         nkf=p["NKF"],
-        nkf_given=nkf_given,
+        nkf_given=p.given("NKF"),
         rb=poly("RB", "RB") / area,
         rbm=poly("RBM", "RM") / area,
         irb=poly("IRB", "IRB") * area,
-        collector_conductance=collector,
-        emitter_conductance=emitter,
+        collector_conductance=resistance("RC"),
+        emitter_conductance=resistance("RE"),
         tf=poly("TF", "TF"),
         tr=poly("TR", "TR"),
         xtf=p["XTF"],
@@ -251,12 +223,36 @@ def build(models: Sequence[ModelParameters], *, area=1.0, areab=None, areac=None
         mjc=mjc,
         xcjc=p["XCJC"],
         bc_depletion=depletion(vjc, mjc),
-        cjs=cjs * np.where(lateral, areab, areac),
+        cjs=cjs * substrate_area,
         vjs=vjs,
         mjs=mjs,
-        vcrit=critical_voltage(vt, saturation),
+        vcrit=critical_voltage(vt, saturation["is"]),
         sub_vcrit=sub_vcrit,
     )
+
+
+def _saturation_currents(p, area, base_area, substrate_area, bfactor) -> dict[str, np.ndarray]:
+    """The saturation currents at temperature, scaled as ``bjttemp.c`` scales them.
+
+    IS's B-C share is the area-scaled IS times the base area (ngspice 39's
+    area-squared scaling) unless IBE and IBC replace IS; ISS takes the last
+    temperature factor ngspice computed before it: IS's, or IBC's with IBE and IBC.
+    """
+    at = lambda current, emission: saturation_current_at(current, emission, p["EG"], p["XTI"], tnom=p.tnom, temp=p.temp)
+    both = p.given("IBE") & p.given("IBC")
+    transport = area * at(p["IS"], 1.0)
+    return {
+        "is": transport,
+        "be": np.where(both, area * at(p["IBE"], p["NF"]), transport),
+        "bc": base_area * np.where(both, at(p["IBC"], p["NR"]), transport),
+        "be_leakage": area * at(p["ISE"], p["NE"]) / bfactor,
+        "bc_leakage": base_area * at(p["ISC"], p["NC"]) / bfactor,
+        "sub": np.where(
+            p.given("ISS"),
+            p["ISS"] * np.where(both, at(1.0, p["NR"]) * substrate_area, at(1.0, 1.0) * area),
+            0.0,
+        ),
+    }
 
 
 def evaluate(q: Bjts, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:

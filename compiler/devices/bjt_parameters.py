@@ -5,7 +5,7 @@ from __future__ import annotations
 from .parameters import Issue, Parameter, ParameterTable
 from .parameters import Support as S
 
-__all__ = ["TABLE", "VERTICAL", "LATERAL", "derive"]
+__all__ = ["TABLE", "VERTICAL", "LATERAL", "GRADING_MAX", "derive"]
 
 VERTICAL, LATERAL = 1, -1  #: ngspice's SUBS values: where the substrate junction sits (collector or base)
 
@@ -121,7 +121,7 @@ TABLE = ParameterTable(
     ),
 )
 
-_GRADING_MAX = 0.999  # ngspice's limit of MJE, MJC, MJS (temperature coefficients included)
+GRADING_MAX = 0.999  #: ngspice's limit of MJE, MJC, MJS (temperature coefficients included)
 _FC_MAX = 0.9999
 
 
@@ -153,6 +153,6 @@ def derive(values: dict[str, float], given: frozenset[str], polarity: int, *, tn
     dt = temp - tnom
     for grading in ("MJE", "MJC", "MJS"):
         scaled = values[grading] * (1 + values[f"T{grading}1"] * dt + values[f"T{grading}2"] * dt * dt)
-        if scaled > _GRADING_MAX:
+        if scaled > GRADING_MAX:
             issues.append(Issue(grading, "warning", f"BJT {grading}={scaled:g} is limited to 0.999 (as ngspice does)"))
     return issues

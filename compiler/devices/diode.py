@@ -18,7 +18,7 @@ import numpy as np
 
 from .evaluation import Branch, Evaluation, Topology
 from .junction import critical_voltage, depletion_charge, junction_current, pnjlim
-from .parameters import Issue, ModelParameters, Parameter, ParameterTable
+from .parameters import Issue, ModelParameters, Parameter, ParameterTable, stack
 from .parameters import Support as S
 from .temperature import junction_at, saturation_current_at, thermal_voltage
 
@@ -209,11 +209,11 @@ def build(models: Sequence[ModelParameters], *, area=None, m=1.0, reltol: float 
     reltol : float
         ngspice's RELTOL, which stops its iteration that matches BV to IBV.
     """
-    p = _stack(models)
+    p = stack(models, "D", TABLE)
     n = len(models)
     area = p["AREA"] if area is None else np.broadcast_to(np.asarray(area, dtype=float), (n,))
     m = np.broadcast_to(np.asarray(m, dtype=float), (n,))
-    temp, tnom = p["temp"], p["tnom"]
+    temp, tnom = p.temp, p.tnom
     dt = temp - tnom
     vt = thermal_voltage(temp)
     vte = p["N"] * vt
@@ -243,16 +243,6 @@ def build(models: Sequence[ModelParameters], *, area=None, m=1.0, reltol: float 
     )
 
 
-def _stack(models: Sequence[ModelParameters]) -> dict[str, np.ndarray]:
-    if any(model.kind != "D" for model in models):
-        raise ValueError("diode.build takes diode models (kind D)")
-    p = {name: np.array([model.values[name] for model in models], dtype=float) for name in TABLE.defaults()}
-    p["temp"] = np.array([model.temp for model in models], dtype=float)
-    p["tnom"] = np.array([model.tnom for model in models], dtype=float)
-    p["bv_given"] = np.array(["BV" in model.given for model in models], dtype=bool)
-    return p
-
-
 def _breakdown(p, m, saturation, vt, dt, reltol) -> np.ndarray:
     """ngspice's breakdown voltage: BV shifted so the breakdown current at -BV is IBV (25 fixed-point steps at most)."""
     bv = p["BV"] - p["TCV"] * dt
@@ -263,7 +253,7 @@ def _breakdown(p, m, saturation, vt, dt, reltol) -> np.ndarray:
     cbv = np.where(matched, floor, cbv)
     with np.errstate(invalid="ignore", divide="ignore"):
         xbv = np.where(matched, bv, bv - nvt * np.log(1 + cbv / saturation))
-        active = p["bv_given"] & ~matched
+        active = p.given("BV") & ~matched
         for _ in range(25):
             if not active.any():
                 break
@@ -271,7 +261,7 @@ def _breakdown(p, m, saturation, vt, dt, reltol) -> np.ndarray:
             xbv = np.where(active, candidate, xbv)
             current = saturation * (np.exp((bv - xbv) / nvt) - 1 + xbv / vt)
             active &= ~(np.abs(current - cbv) <= reltol * cbv)
-    return np.where(p["bv_given"], xbv, np.inf)
+    return np.where(p.given("BV"), xbv, np.inf)
 
 
 def evaluate(diodes: Diodes, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:

@@ -22,7 +22,7 @@ import numpy as np
 
 from .evaluation import Branch, Evaluation, Topology
 from .junction import critical_voltage, depletion_charge, fetlim, junction_current, pnjlim
-from .parameters import Issue, ModelParameters, Parameter, ParameterTable
+from .parameters import Issue, ModelParameters, Parameter, ParameterTable, stack
 from .parameters import Support as S
 from .temperature import junction_at, thermal_voltage
 
@@ -107,14 +107,9 @@ class Jfets:
 
 def build(models: Sequence[ModelParameters], *, area=1.0, m=1.0) -> Jfets:
     """The temperature-adjusted, scaled parameters of one JFET per model (``jfettemp.c``)."""
-    if any(model.kind != "J" for model in models):
-        raise ValueError("jfet.build takes JFET models (kind J)")
-    n = len(models)
-    p = {name: np.array([model.values[name] for model in models], dtype=float) for name in TABLE.defaults()}
-    given = lambda name: np.array([name in model.given for model in models])
-    area, m = (np.broadcast_to(np.asarray(x, dtype=float), (n,)) for x in (area, m))
-    temp = np.array([model.temp for model in models])
-    tnom = np.array([model.tnom for model in models])
+    p = stack(models, "J", TABLE)
+    given, temp, tnom = p.given, p.temp, p.tnom
+    area, m = (np.broadcast_to(np.asarray(x, dtype=float), (len(p),)) for x in (area, m))
     vt, ratio1, dt = thermal_voltage(temp), temp / tnom - 1, temp - tnom
     saturation = p["IS"] * np.exp(ratio1 * p["EG"] / vt) * np.where(given("XTI"), (ratio1 + 1) ** p["XTI"], 1.0)
     potential, cgs = junction_at(p["PB"], p["CGS"], 0.5, tnom=tnom, temp=temp)
@@ -127,7 +122,7 @@ def build(models: Sequence[ModelParameters], *, area=1.0, m=1.0) -> Jfets:
         resistance = lambda name: np.where(p[name] != 0, m * area / p[name], 0.0)
         drain, source = resistance("RD"), resistance("RS")
     return Jfets(
-        polarity=np.array([model.polarity for model in models], dtype=float),
+        polarity=p.polarity,
         m=m.copy(),
         vt=vt,
         vto=vto,

@@ -48,15 +48,15 @@ class ModelType:
     levels: Mapping[int, str]
 
 
-_DIODE_LEVELS = {3: "the geometry diode (level 3)"}
+_DIODE_LEVELS = {3: "the geometry diode"}
 _BJT_LEVELS = {4: "VBIC", 6: "Mextram", 7: "HICUM level 0", 8: "HICUM level 2", 9: "VBIC"}
-_JFET_LEVELS = {2: "Parker-Skellern (level 2)"}
+_JFET_LEVELS = {2: "Parker-Skellern"}
 _MOS_LEVELS = {
-    2: "Grove-Frohman (level 2)",
-    3: "the empirical level 3",
+    2: "Grove-Frohman",
+    3: "the empirical MOS3",
     4: "BSIM1",
     5: "BSIM2",
-    6: "Sakurai-Newton (level 6)",
+    6: "Sakurai-Newton",
     8: "BSIM3",
     9: "MOS9",
     10: "BSIMSOI",
@@ -115,7 +115,7 @@ def resolve_model(
     >>> [(issue.name, issue.severity) for issue in card.issues]
     [('KF', 'warning')]
     >>> resolve_model("D", {"level": 3}).errors[0].message
-    'diode LEVEL=3 (the geometry diode (level 3)) is not supported: netc computes level 1'
+    'diode LEVEL=3 (the geometry diode) is not supported: netc computes level 1'
     """
     kind = MODEL_TYPES.get(model_type.upper())
     if kind is None:

@@ -36,7 +36,7 @@ from .evaluation import Branch, Evaluation, Topology
 from .junction import critical_voltage, fetlim, limvds, pnjlim
 from .meyer import half_capacitances
 from .mos1_parameters import TABLE, oxide_capacitance
-from .parameters import ModelParameters
+from .parameters import ModelParameters, stack
 from .temperature import REFTEMP, junction_at, potential_shift, silicon_gap, thermal_voltage
 
 __all__ = ["TOPOLOGY", "Mos1s", "build", "evaluate", "limit", "initial"]
@@ -128,11 +128,8 @@ def build(
     ValueError
         When an effective channel length ``L - 2 LD`` is not positive.
     """
-    if any(model.kind != "M" for model in models):
-        raise ValueError("mos1.build takes MOSFET models (kind M)")
-    n = len(models)
-    p = {name: np.array([model.values[name] for model in models], dtype=float) for name in TABLE.defaults()}
-    given = lambda name: np.array([name in model.given for model in models])
+    p = stack(models, "M", TABLE)
+    n, given, polarity, temp, tnom = len(p), p.given, p.polarity, p.temp, p.tnom
     shape = lambda value: np.broadcast_to(np.asarray(value, dtype=float), (n,))
     w, drawn, m = shape(width), shape(length), shape(m)
     ad, as_, pd, ps, nrd, nrs = map(
@@ -141,9 +138,6 @@ def build(
     leff = drawn - 2 * p["LD"]
     if (leff <= 0).any():
         raise ValueError("a MOSFET's effective channel length L - 2 LD is not positive")
-    polarity = np.array([model.polarity for model in models], dtype=float)
-    temp = np.array([model.temp for model in models])
-    tnom = np.array([model.tnom for model in models])
     vt, ratio = thermal_voltage(temp), temp / tnom
     gap, gap_nom = silicon_gap(temp), silicon_gap(tnom)
     phi = (temp / REFTEMP) * (p["PHI"] - potential_shift(tnom)) / (tnom / REFTEMP) + potential_shift(temp)
@@ -162,7 +156,7 @@ def build(
     zero_bias = lambda c_given, c, area: np.where(c_given, c * m, np.where(given("CJ"), cj * m * area, 0.0))
     sidewall = lambda perimeter: np.where(given("CJSW"), cjsw * perimeter * m, 0.0)
     junction = lambda bottom, side: _bulk_junction(bottom, side, p["FC"], p["MJ"], p["MJSW"], potential)
-    cox = np.array([oxide_capacitance(model.values["TOX"]) if "TOX" in model.given else 0.0 for model in models])
+    cox = np.where(given("TOX") & (p["TOX"] != 0), oxide_capacitance(np.where(p["TOX"] != 0, p["TOX"], 1.0)), 0.0)
     with np.errstate(divide="ignore"):
         conductance = lambda resistance, r_given, squares: np.where(
             r_given,

@@ -56,18 +56,18 @@ TABLE = ParameterTable(
 _NI = 1.45e16  # intrinsic carrier density of silicon [1/m³], as ngspice has it
 
 
-def oxide_capacitance(tox: float) -> float:
-    """Gate oxide capacitance per area [F/m²], 0 without TOX."""
-    return 3.9 * EPS0 / tox if tox != 0 else 0.0
+def oxide_capacitance(tox):
+    """Gate oxide capacitance per area [F/m²] of an oxide ``tox`` [m] thick (ngspice's 3.9 eps0 / TOX)."""
+    return 3.9 * EPS0 / tox
 
 
 def derive(values: dict[str, float], given: frozenset[str], polarity: int, *, tnom: float, temp: float) -> list[Issue]:
     """ngspice's derived defaults, in place: KP from U0 and TOX, PHI, GAMMA and VTO from NSUB."""
     if values["PHI"] <= 0:
         return [Issue("PHI", "error", f"MOSFET PHI={values['PHI']:g} must be positive (ngspice refuses it too)")]
-    cox = oxide_capacitance(values["TOX"]) if "TOX" in given else 0.0
-    if cox == 0:
+    if "TOX" not in given or values["TOX"] == 0:
         return []
+    cox = oxide_capacitance(values["TOX"])
     if "KP" not in given:
         if "U0" not in given:
             values["U0"] = 600.0

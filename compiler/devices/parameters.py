@@ -15,10 +15,12 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
-__all__ = ["Support", "Parameter", "Issue", "ParameterTable", "ModelParameters"]
+import numpy as np
+
+__all__ = ["Support", "Parameter", "Issue", "ParameterTable", "ModelParameters", "Stack", "stack"]
 
 
 class Support(enum.Enum):
@@ -271,3 +273,42 @@ class ModelParameters:
     def errors(self) -> tuple[Issue, ...]:
         """The issues of severity ``error``."""
         return tuple(issue for issue in self.issues if issue.severity == "error")
+
+
+@dataclass(frozen=True)
+class Stack:
+    """The models of N instances side by side: each parameter as an array, one entry per instance.
+
+    What a device's ``build`` starts from, so that its temperature update is
+    one vectorised pass however many models the instances use.
+    """
+
+    values: Mapping[str, np.ndarray]
+    given_names: tuple[frozenset[str], ...]
+    polarity: np.ndarray
+    temp: np.ndarray  #: [K]
+    tnom: np.ndarray  #: [K]
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.values[name]
+
+    def given(self, *names: str) -> np.ndarray:
+        """Per instance, whether its card gave any of ``names``."""
+        return np.array([not given.isdisjoint(names) for given in self.given_names], dtype=bool)
+
+    def __len__(self) -> int:
+        return len(self.polarity)
+
+
+def stack(models: Sequence[ModelParameters], kind: str, table: ParameterTable) -> Stack:
+    """Stack the models of N instances of one kind (ValueError for a model of another kind)."""
+    if any(model.kind != kind for model in models):
+        raise ValueError(f"a {table.device} takes models of kind {kind}")
+    array = lambda values: np.array(list(values), dtype=float)
+    return Stack(
+        values={name: array(model.values[name] for model in models) for name in table.defaults()},
+        given_names=tuple(model.given for model in models),
+        polarity=array(model.polarity for model in models),
+        temp=array(model.temp for model in models),
+        tnom=array(model.tnom for model in models),
+    )

@@ -151,5 +151,5 @@ def test_jfet_cards():
     assert (njf.kind, njf.polarity, pjf.polarity, njf["VT0"]) == ("J", 1, -1, -1.5)
     assert _issues(resolve_model("NJF", {"FC": 0.99})) == {("FC", "warning")}
     assert resolve_model("NJF", {"FC": 0.99})["FC"] == 0.95
-    assert resolve_model("NJF", {"LEVEL": 2}).errors[0].message.startswith("JFET LEVEL=2 (Parker-Skellern")
+    assert resolve_model("NJF", {"LEVEL": 2}).errors[0].message.startswith("JFET LEVEL=2 (Parker-Skellern)")
     assert _issues(resolve_model("NJF", {"TCV": 2e-3}, temp=50.0)) == {("TCV", "error")}
