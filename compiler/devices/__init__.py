@@ -29,6 +29,9 @@ Branches
     its current branches and its charge branches (:mod:`.evaluation`). A
     branch's voltage is ``v(plus) - v(minus)``; its current flows from
     ``plus`` through the device to ``minus``; its charge sits at ``plus``.
+    The current into each terminal (internal nodes included) is
+    :func:`~.evaluation.terminal_currents`, and the matrices an MNA stamp
+    adds at the instance's nodes are :func:`~.evaluation.node_matrix`.
     Control voltages are passed as an array of shape (N, K), one row per
     instance and one column per control branch.
 Signs
@@ -76,7 +79,7 @@ GMIN
     ngspice's to the last digits; gmin stepping varies it.
 """
 
-from .evaluation import Branch, Evaluation, Topology, node_matrix
+from .evaluation import Branch, Evaluation, Topology, node_matrix, terminal_currents
 from .models import MODEL_TYPES, ModelType, resolve_model
 from .parameters import Issue, ModelParameters, Parameter, ParameterTable, Support
 
@@ -85,6 +88,7 @@ __all__ = [
     "Evaluation",
     "Topology",
     "node_matrix",
+    "terminal_currents",
     "MODEL_TYPES",
     "ModelType",
     "resolve_model",

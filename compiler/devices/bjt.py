@@ -79,7 +79,7 @@ BE, BC, BX, BB, CS, BS = range(6)  # control columns
 _MAX_EXP_ARG = 709.0  # ngspice's clamp of the substrate diode's exponent
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Bjts:
     """N BJT instances at their temperature: ngspice's ``BJTtemp`` results, per unit multiplier."""
 
@@ -276,7 +276,7 @@ def _evaluate(q: Bjts, v: np.ndarray, gmin: float) -> Evaluation:
     cdsub, gdsub = _substrate_diode(q, vsub, gmin)
     qbe, capbe, geqcb, qbc, capbc, qbx, capbx, qsub, capsub = gummel_poon.charges(q, dc, vbe, vbc, vbx, vsub)
     n = len(q)
-    sub = np.where(q.lateral, BS, CS)  # the substrate branch's column, in controls and in currents + 1
+    sub = np.where(q.lateral, BS, CS)  # the substrate junction's control column; its current's and charge's is sub - 1
     rows = np.arange(n)
     current = np.zeros((n, 5))
     current[:, 0], current[:, 1], current[:, 2] = t * m * dc.cc, t * m * dc.cb, m * gx * vbb

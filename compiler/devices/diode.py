@@ -166,7 +166,7 @@ def derive(values: dict[str, float], given: frozenset[str], polarity: int, *, tn
     return issues
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Diodes:
     """N diode instances at their temperature: ngspice's ``DIOtemp`` results, one array entry each.
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Branch", "Topology", "Evaluation", "node_matrix"]
+__all__ = ["Branch", "Topology", "Evaluation", "terminal_currents", "node_matrix"]
 
 
 @dataclass(frozen=True)
@@ -65,7 +65,7 @@ class Topology:
         return [f"v_{device}.{branch.name}" for branch in self.charges]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Evaluation:
     """N instances of one device kind evaluated at their control voltages.
 
@@ -99,6 +99,15 @@ class Evaluation:
     capacitance: np.ndarray
     small_signal: np.ndarray
     vectors: Mapping[str, np.ndarray]
+
+
+def terminal_currents(topology: Topology, current: np.ndarray) -> np.ndarray:
+    """The (N, n) current into the device at each node of ``topology.nodes``, from ``Evaluation.current``.
+
+    Each branch's current enters at its plus node and leaves at its minus
+    node, so every row sums to zero (Kirchhoff's current law for the device).
+    """
+    return current @ _incidence(topology.nodes, topology.currents).T
 
 
 def node_matrix(topology: Topology, jacobian: np.ndarray, *, charges: bool = False) -> np.ndarray:

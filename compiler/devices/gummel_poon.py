@@ -25,7 +25,7 @@ from .junction import depletion_charge, junction_current
 __all__ = ["Currents", "currents", "base_resistance", "charges"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Currents:
     """The DC part of ngspice's BJT at one bias (per unit multiplier)."""
 

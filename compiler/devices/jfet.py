@@ -75,7 +75,7 @@ def derive(values: dict[str, float], given: frozenset[str], polarity: int, *, tn
     return []
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Jfets:
     """N JFET instances at their temperature: ngspice's ``JFETtemp`` results, area included, per unit M."""
 

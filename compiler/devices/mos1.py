@@ -57,7 +57,7 @@ GS, DS, BS = range(3)  # control columns
 _MAX_EXP_ARG = 709.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Mos1s:
     """N level-1 MOSFETs at their temperature: ngspice's ``MOS1temp`` results, multiplier included."""
 

@@ -275,7 +275,7 @@ class ModelParameters:
         return tuple(issue for issue in self.issues if issue.severity == "error")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Stack:
     """The models of N instances side by side: each parameter as an array, one entry per instance.
 
