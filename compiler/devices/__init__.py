@@ -44,9 +44,9 @@ Internal nodes
     intrinsic device, named after the instance: ``D1#a`` (diode anode),
     ``Q1#b``, ``Q1#c``, ``Q1#e`` (BJT base, collector, emitter), ``M1#d``,
     ``M1#s`` (MOSFET drain, source), and the addition ``J1#d``, ``J1#s``
-    (JFET drain, source). Its role in a
-    topology is ``"#a"``, ``"#b"``, ...; the device's ``internal`` masks say which
-    instances have it (a zero resistance makes it the terminal itself). The
+    (JFET drain, source). Its role in a topology is ``"#a"``, ``"#b"``, ...;
+    the device's ``internal`` masks say which instances have it (a zero
+    resistance makes it the terminal itself). The
     series resistances are linear resistors, given as conductances, except
     the BJT's base resistance, which depends on the bias and is one of its
     branches.
@@ -64,8 +64,9 @@ Small-signal model
     MOSFET ``gmbs`` for a forward-biased bulk uses the linearised body term.
 Scaling and temperature
     Instance AREA scales saturation currents, capacitances and series
-    conductances, and the multiplier M (parallel devices) scales everything
-    but GMIN, as ngspice does. Temperatures are in kelvin inside, degrees
+    conductances, and the multiplier M (parallel devices) scales everything,
+    as ngspice does: GMIN too for the BJT and the JFET, whose ngspice models
+    multiply their whole stamp, but not for the diode and the MOSFET. Temperatures are in kelvin inside, degrees
     Celsius on cards (``.temp``, ``TNOM``); ngspice's default temperature
     laws are applied (:mod:`.temperature`), and a temperature coefficient
     netc does not model is an error away from TNOM.

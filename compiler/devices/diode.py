@@ -6,7 +6,8 @@ to ``k`` is the junction exponential with SPICE's reverse tail, or the
 breakdown exponential below ``-BV``, plus ngspice's GMIN in parallel; the
 charge is the FC-linearised depletion charge plus ``TT`` times the diffusion
 current. AREA scales IS, CJO and 1/RS; M (parallel devices) scales those and
-IBV.
+IBV. (ngspice 39 multiplies a diode's area by M again at each new analysis
+of the same circuit; netc's values are those of the first.)
 """
 
 from __future__ import annotations

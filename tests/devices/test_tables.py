@@ -61,3 +61,26 @@ def _is_number(text: str) -> bool:
     except ValueError:
         return False
     return True
+
+
+#: cards whose resolution derives values: (type, card, the parameters to compare with showmod)
+DERIVED = [
+    ("D", {"N": 1.7}, ["NBV"]),
+    ("NPN", {"RB": 10.0}, ["RBM"]),
+    ("NPN", {"IS": 2e-16, "ISE": 3.0, "ISC": 40.0}, ["ISE", "ISC"]),
+    ("PNP", {"RB": 4.0, "FC": 0.99999, "NKF": 3.0}, ["RBM", "FC", "NKF", "CN", "D"]),
+    ("PMOS", {"TOX": 3e-8, "NSUB": 5e15, "NSS": 2e10, "TPG": -1}, ["KP", "U0", "PHI", "GAMMA", "VTO"]),
+    ("NJF", {"FC": 0.99}, ["FC"]),
+]
+
+
+@pytest.mark.ngspice
+@needs_ngspice
+@pytest.mark.parametrize(("model_type", "card", "names"), DERIVED)
+def test_derived_values_are_what_showmod_prints(model_type, card, names):
+    resolved = resolve_model(model_type, card)
+    shown = parse_showmod(
+        [*INSTANCES[model_type], _card(model_type, card.items())], INSTANCES[model_type][-1].split()[0]
+    )
+    for name in names:
+        assert float(shown[name.lower()]) == pytest.approx(resolved[name], rel=1e-5), name
