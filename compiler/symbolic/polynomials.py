@@ -1,0 +1,130 @@
+"""Expanded coefficients: sums of rational multiples of monomials in the element symbols.
+
+A symbolic transfer function's coefficients can have tens of thousands of
+terms; building SymPy expressions of that size (and printing them) costs
+seconds each. `Terms` keeps them as data, prints them in SymPy's own syntax,
+evaluates them at numbers with numpy, and builds the SymPy expression only
+when it is asked for. Exponents may be negative (after the denominator is
+normalized by a monomial), printed as a quotient.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import cached_property
+
+import numpy as np
+import sympy
+
+from .printing import expression_text
+
+__all__ = ["Variables", "Terms"]
+
+
+@dataclass(frozen=True, eq=False)
+class Variables:
+    """The variables of a family of `Terms`: what each stands for (a symbol, or sqrt of one or of a number)."""
+
+    meanings: tuple[sympy.Expr, ...]
+
+    @cached_property
+    def symbols(self) -> tuple[sympy.Symbol, ...]:
+        """The element symbols the variables are made of."""
+        return tuple(sorted(set().union(*(m.free_symbols for m in self.meanings)), key=lambda x: x.name))
+
+    @cached_property
+    def _powers(self) -> dict[tuple[int, int], str]:
+        return {}
+
+    @cached_property
+    def order(self) -> tuple[int, ...]:
+        """The variables in the order their names sort, the order SymPy writes the factors of a product."""
+        return tuple(sorted(range(len(self.meanings)), key=lambda k: expression_text(self.meanings[k])))
+
+    def power_text(self, variable: int, exponent: int) -> str:
+        """``R1``, ``R1**2``, ``L1**(3/2)``: one variable's positive power as a factor of a product."""
+        key = (variable, exponent)
+        if key not in self._powers:
+            self._powers[key] = self._power_text(variable, exponent)
+        return self._powers[key]
+
+    def _power_text(self, variable: int, exponent: int) -> str:
+        text = expression_text(self.meanings[variable] ** exponent)
+        if any(ch in text for ch in "+-/ ") and not text.startswith("sqrt("):
+            return f"({text})"
+        return text
+
+
+@dataclass(frozen=True, eq=False)
+class Terms:
+    """sum over monomials m of terms[m] * prod(variable_i ** m_i)."""
+
+    variables: Variables
+    terms: dict[tuple[int, ...], int | Fraction]
+
+    def __bool__(self) -> bool:
+        return bool(self.terms)
+
+    def __len__(self) -> int:
+        return len(self.terms)
+
+    def monomial(self) -> tuple[tuple[int, ...], Fraction] | None:
+        """(exponents, coefficient) when the sum is one term, else None."""
+        if len(self.terms) != 1:
+            return None
+        return next(iter(self.terms.items()))
+
+    def divided(self, exponents: tuple[int, ...], coefficient: int) -> Terms:
+        """The sum divided by one monomial."""
+        if coefficient == 1 and not any(exponents):
+            return self
+        coefficient = Fraction(coefficient)
+        return Terms(
+            self.variables,
+            {tuple(a - b for a, b in zip(m, exponents)): c / coefficient for m, c in self.terms.items()},
+        )
+
+    def text(self) -> str:
+        """The sum in SymPy's syntax, terms in a fixed order (higher total degree first)."""
+        if not self.terms:
+            return "0"
+        parts = []
+        order, power = self.variables.order, self.variables.power_text
+        for monomial, coefficient in sorted(self.terms.items(), key=lambda item: (-sum(item[0]), item[0])):
+            upper = [power(i, monomial[i]) for i in order if monomial[i] > 0]
+            lower = [power(i, -monomial[i]) for i in order if monomial[i] < 0]
+            sign = "-" if coefficient < 0 else "+"
+            number = Fraction(abs(coefficient))
+            top = ([str(number.numerator)] if number.numerator != 1 or not upper else []) + upper
+            bottom = ([str(number.denominator)] if number.denominator != 1 else []) + lower
+            body = "*".join(top)
+            if bottom:
+                body += "/" + (bottom[0] if len(bottom) == 1 else "(" + "*".join(bottom) + ")")
+            parts.append((sign, body))
+        text = ("-" if parts[0][0] == "-" else "") + parts[0][1]
+        return text + "".join(f" {sign} {body}" for sign, body in parts[1:])
+
+    def evaluate(self, values: np.ndarray) -> np.ndarray:
+        """The sum at points: ``values`` (k, variables) complex -> (k,) complex."""
+        if not self.terms:
+            return np.zeros(values.shape[0], dtype=complex)
+        exponents = np.array(list(self.terms), dtype=np.int64).reshape(len(self.terms), -1)
+        coefficients = np.array([float(c) for c in self.terms.values()])
+        result = np.zeros(values.shape[0], dtype=complex)
+        for k, point in enumerate(values):
+            logs = exponents @ np.log(point.astype(complex))  # variables are nonzero at a check point
+            result[k] = np.sum(coefficients * np.exp(logs))
+        return result
+
+    @cached_property
+    def expr(self) -> sympy.Expr:
+        """The sum as a SymPy expression."""
+        meanings = self.variables.meanings
+        return sympy.Add(
+            *(
+                sympy.Rational(int(c.numerator), int(c.denominator))
+                * sympy.Mul(*(meanings[i] ** e for i, e in enumerate(m) if e))
+                for m, c in self.terms.items()
+            )
+        )

@@ -1,0 +1,124 @@
+"""A transfer function's numerator and denominator, from the ring of the elimination to what a student reads.
+
+The elimination gives N/D over ZZ[s, g, l, ...] (g = 1/R, l = sqrt(L)).
+Here the common factors are cancelled (polynomial gcd), each conductance
+becomes its resistance by reversing degrees (multiplying N and D by
+R^deg), the terms are collected by powers of s, and both polynomials are
+divided by the denominator's lowest coefficient (its constant term when it
+has one, the time-constant form ``1/(C R s + 1)``). A lowest coefficient of
+one term divides every coefficient term by term; one of several terms
+makes each coefficient a reduced quotient, unless the polynomials are too
+large for that to read better (then N/D stays as it is).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy
+from sympy.polys.domains import ZZ
+from sympy.polys.rings import PolyRing
+
+from .polynomials import Terms, Variables
+from .symbols import SymbolTable
+
+__all__ = ["Quotient", "Coefficients", "to_coefficients"]
+
+#: N and D with more terms than this are not normalized by a lowest coefficient of several terms
+NORMALIZE_LIMIT = 400
+
+
+@dataclass(frozen=True, eq=False)
+class Quotient:
+    """A coefficient A / B with A and B coprime sums of terms."""
+
+    top: Terms
+    bottom: Terms
+
+    def __bool__(self) -> bool:
+        return bool(self.top)
+
+    def __len__(self) -> int:
+        return len(self.top) + len(self.bottom)
+
+    def text(self) -> str:
+        top, bottom = self.top.text(), self.bottom.text()
+        if len(self.top) > 1:
+            top = f"({top})"
+        return f"{top}/({bottom})"
+
+    def evaluate(self, values):
+        return self.top.evaluate(values) / self.bottom.evaluate(values)
+
+    @property
+    def expr(self) -> sympy.Expr:
+        return self.top.expr / self.bottom.expr
+
+    def monomial(self):
+        return None
+
+
+@dataclass(frozen=True, eq=False)
+class Coefficients:
+    """N and D as coefficients in ascending powers of s (``num[k]`` multiplies s**k), and their variables."""
+
+    num: tuple
+    den: tuple
+    variables: Variables
+
+
+def _final_ring(table: SymbolTable) -> tuple[PolyRing, Variables, list[int]]:
+    """The ring of the coefficients (the generators but s, conductances as resistances) and their meanings."""
+    generators = table.ring.symbols[1:]
+    meanings = []
+    for g in generators:
+        meanings.append(table.conductances.get(g, table.meaning[g]))
+    reversed_ = [k for k, g in enumerate(generators) if g in table.conductances]
+    return PolyRing([sympy.Dummy(f"v{k}") for k in range(len(generators))], ZZ), Variables(tuple(meanings)), reversed_
+
+
+def _by_power(poly, degrees: dict[int, int], ring: PolyRing) -> dict[int, object]:
+    """s-power -> its coefficient in ``ring``, conductance exponents e turned into degrees[k] - e."""
+    grouped: dict[int, dict] = {}
+    for monomial, coefficient in poly.terms():
+        rest = list(monomial[1:])
+        for k, d in degrees.items():
+            rest[k] = d - rest[k]
+        grouped.setdefault(monomial[0], {})[tuple(rest)] = coefficient
+    return {k: ring.from_dict(terms) for k, terms in grouped.items()}
+
+
+def _terms(poly, variables: Variables) -> Terms:
+    return Terms(variables, {m: int(c) for m, c in poly.terms()})
+
+
+def to_coefficients(num, den, table: SymbolTable) -> Coefficients:
+    """N/D over the elimination's ring (ZZ[s, ...], D nonzero) as normalized coefficients in powers of s."""
+    num, den = num.cancel(den)
+    ring, variables, reversed_ = _final_ring(table)
+    degrees = {k: max(num.degree(k + 1), den.degree(k + 1), 0) for k in reversed_}
+    top, bottom = _by_power(num, degrees, ring), _by_power(den, degrees, ring)
+    lowest = bottom[min(bottom)]
+    size = sum(len(p) for p in top.values()) + sum(len(p) for p in bottom.values())
+    single = len(lowest) == 1
+
+    def normalized(parts: dict[int, object]) -> tuple:
+        degree = max(parts, default=-1)
+        out = []
+        for k in range(degree + 1):
+            p = parts.get(k, ring.zero)
+            if not p:
+                out.append(Terms(variables, {}))
+            elif single:
+                ((monomial, coefficient),) = lowest.terms()
+                out.append(_terms(p, variables).divided(monomial, int(coefficient)))
+            elif size <= NORMALIZE_LIMIT:
+                a, b = p.cancel(lowest)
+                out.append(
+                    _terms(a, variables) if b == ring.one else Quotient(_terms(a, variables), _terms(b, variables))
+                )
+            else:
+                out.append(_terms(p, variables))
+        return tuple(out)
+
+    return Coefficients(normalized(top), normalized(bottom), variables)

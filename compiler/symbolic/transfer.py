@@ -1,0 +1,268 @@
+"""Symbolic transfer and impedance functions H(s) of a circuit, checked against the numeric ones.
+
+H = c (G + s C)^-1 b + d for every (input, output) pair comes from one
+elimination of the bordered MNA matrix (``elimination``); when the expanded
+polynomials would pass ``budget`` terms, from the nested elimination
+instead (``nested``). Each result is evaluated at the circuit's values and
+random complex s and compared with ``netc.compiler.transfer_functions`` (or
+``impedance``) before it is returned (``check``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from functools import cached_property
+
+import numpy as np
+import sympy
+
+from netc.compiler.functions import _input_columns, _node, transfer_functions, transfer_impedance
+from netc.compiler.mna.outputs import resolve_outputs
+from netc.netlist.circuit import GROUND, Circuit
+from netc.netlist.diagnostics import CircuitError
+
+from .check import check_points, disagreement, element_values, first_mismatch, variable_values
+from .elimination import Singular, TooLarge, bareiss, clear_rows
+from .nested import nested_solve
+from .printing import expression_text
+from .rational import Coefficients, to_coefficients
+from .stamps import SparseRows, add, symbolic_mna
+from .symbols import SymbolTable, s, symbol_table
+
+__all__ = ["SymbolicTransfer", "symbolic_transfer_functions", "symbolic_impedance", "BUDGET"]
+
+#: the most terms an expanded polynomial may reach before the nested form is used
+BUDGET = 20_000
+
+
+def _power_text(k: int) -> str:
+    return "" if k == 0 else ("s" if k == 1 else f"s**{k}")
+
+
+def _polynomial_text(coefficients) -> str:
+    """``C1*R1*s + 1``: a polynomial in s, descending, each coefficient as `Terms.text` writes it."""
+    parts = []
+    for k in range(len(coefficients) - 1, -1, -1):
+        c = coefficients[k]
+        if not c:
+            continue
+        text, power = c.text(), _power_text(k)
+        monomial = c.monomial()
+        if power:
+            if text in ("1", "-1"):
+                text = ("-" if text == "-1" else "") + power
+            elif monomial is not None and "/" not in text:
+                text = f"{text}*{power}"
+            else:
+                text = f"({text})*{power}"
+        elif monomial is None and len(parts):
+            text = text if not text.startswith("-") else text
+        parts.append(text)
+    if not parts:
+        return "0"
+    out = parts[0]
+    for part in parts[1:]:
+        out += f" - {part[1:]}" if part.startswith("-") and not part.startswith("-(") else f" + {part}"
+    return out
+
+
+class SymbolicTransfer:
+    """H(s) in the element symbols: coefficients in powers of s, or a nested expression.
+
+    Attributes
+    ----------
+    input, output : the source and the signal (for an impedance, ``I(a,b)`` and ``V(a,b)``)
+    symbol : ``H``, or ``Z`` for an impedance
+    coefficients : N and D in ascending powers of s (`rational.Coefficients`), None for the nested form
+    nested : H as an unexpanded expression, None for the expanded form
+    symbols : the names of the symbols H contains, in netlist order
+    """
+
+    def __init__(self, *, input: str, output: str, symbols: tuple[str, ...], coefficients: Coefficients | None = None,
+                 nested: sympy.Expr | None = None, symbol: str = "H"):  # fmt: skip
+        self.input, self.output, self.symbol = input, output, symbol
+        self.coefficients, self.nested = coefficients, nested
+        order = {name: k for k, name in enumerate(symbols)}
+        used = {x.name for x in self.expr_symbols()}
+        self.symbols = tuple(sorted(used, key=lambda name: order.get(name, len(order))))
+
+    def expr_symbols(self) -> set[sympy.Symbol]:
+        if self.nested is not None:
+            return self.nested.free_symbols - {s}
+        variables = self.coefficients.variables
+        used = set()
+        for part in (*self.coefficients.num, *self.coefficients.den):
+            for term in [part] if not hasattr(part, "top") else [part.top, part.bottom]:
+                for monomial in term.terms:
+                    used.update(k for k, e in enumerate(monomial) if e)
+        return set().union(*(variables.meanings[k].free_symbols for k in used)) if used else set()
+
+    @property
+    def is_nested(self) -> bool:
+        return self.nested is not None
+
+    @cached_property
+    def expression(self) -> str:
+        """H(s) as a string ``sympy.parse_expr`` reads back (symbols by their names)."""
+        if self.nested is not None:
+            return expression_text(self.nested)
+        num, den = (_polynomial_text(p) for p in (self.coefficients.num, self.coefficients.den))
+        if den == "1":
+            return num
+        wrap = lambda text: text if text.replace("_", "").replace(".", "").isalnum() else f"({text})"  # noqa: E731
+        return f"{wrap(num)}/{wrap(den)}"
+
+    @cached_property
+    def num(self) -> list[sympy.Expr]:
+        """Numerator coefficients in descending powers of s (empty for the nested form)."""
+        return [] if self.coefficients is None else [c.expr for c in reversed(self.coefficients.num)]
+
+    @cached_property
+    def den(self) -> list[sympy.Expr]:
+        """Denominator coefficients in descending powers of s (empty for the nested form)."""
+        return [] if self.coefficients is None else [c.expr for c in reversed(self.coefficients.den)]
+
+    @cached_property
+    def expr(self) -> sympy.Expr:
+        """H(s) as a SymPy expression."""
+        if self.nested is not None:
+            return self.nested
+        polynomial = lambda cs: sympy.Add(*(c * s**k for k, c in enumerate(reversed(cs))))  # noqa: E731
+        return polynomial(self.num) / polynomial(self.den)
+
+    def evaluate(self, values: dict, points: np.ndarray) -> np.ndarray:
+        """H at the complex ``points`` with the symbols set to ``values`` (symbol -> number)."""
+        if self.nested is not None:
+            f = sympy.lambdify([s], self.nested.xreplace({k: sympy.Float(v, 30) for k, v in values.items()}), "mpmath")
+            return np.array([complex(f(complex(p))) for p in points])
+        at = variable_values(self.coefficients.variables.meanings, values, points)
+        powers = lambda cs: sum(c.evaluate(at[:, 1:]) * points**k for k, c in enumerate(cs) if c)  # noqa: E731
+        return powers(self.coefficients.num) / powers(self.coefficients.den)
+
+    def to_json(self) -> dict:
+        """The keys ``--symbolic`` adds to a transfer function's JSON: ``"expression"`` and ``"symbols"``."""
+        return {"expression": self.expression, "symbols": list(self.symbols)}
+
+    def __repr__(self) -> str:
+        return f"<SymbolicTransfer {self.output}/{self.input} = {self.expression[:60]}>"
+
+
+def _solve(rows: SparseRows, size: int, table: SymbolTable, *, budget: int):
+    """(O S^-1 R) entries: ("expanded", (num, den)) over ZZ or ("nested", expr), by (row, column)."""
+    try:
+        cleared, factors = clear_rows(rows, table.ring)
+        results = bareiss(cleared, size, table.ring.one, budget=budget)
+        return {key: ("expanded", (num, den * factors[key[0]])) for key, (num, den) in results.items()}
+    except TooLarge:
+        return {key: ("nested", value) for key, value in nested_solve(rows, size, table).items()}
+
+
+def _functions(table, mna, columns: list[tuple], outputs: list[tuple], *, budget: int, symbol: str = "H"):
+    """A `SymbolicTransfer` per (column, output) pair, columns outermost.
+
+    ``columns`` are (input name, {row: entry}, input index or None); ``outputs`` are
+    (signal name, c, f, d) with y = c x + f x' + d u (``SymbolicMNA.output``).
+    """
+    rows = mna.pencil()
+    size = mna.size
+    for j, (_, column, _) in enumerate(columns):
+        for i, value in column.items():
+            add(rows, i, size + j, value)
+    for k, (_, c, f, _) in enumerate(outputs):
+        for j, v in c.items():
+            add(rows, size + k, j, v)
+        for j, v in f.items():
+            add(rows, size + k, j, table.s * v)
+    try:
+        solved = _solve(rows, size, table, budget=budget)
+    except Singular:
+        raise CircuitError.at(
+            None, "the circuit equations have no unique solution (the MNA matrix is singular)"
+        ) from None
+    functions = []
+    for j, (input_name, _, source) in enumerate(columns):
+        for k, (output_name, _, _, d) in enumerate(outputs):
+            direct = d.get(source, table.field.zero) if source is not None else table.field.zero
+            kind, value = solved.get((size + k, size + j), ("expanded", (table.ring.zero, table.ring.one)))
+            common = {"input": input_name, "output": output_name, "symbols": table.names(), "symbol": symbol}
+            if kind == "nested":
+                h = SymbolicTransfer(nested=value + direct.as_expr().xreplace(table.meaning), **common)
+            else:
+                num, den = value
+                if direct:
+                    num = (num.set_ring(table.field) + direct * den.set_ring(table.field)).set_ring(table.ring)
+                h = SymbolicTransfer(coefficients=to_coefficients(num, den, table), **common)
+            functions.append(h)
+    return functions
+
+
+def _check(functions, numeric, circuit, table) -> None:
+    values = element_values(table, circuit)
+    for h, reference in zip(functions, numeric):
+        points = check_points(np.concatenate([reference.poles, reference.zeros]))
+        found = first_mismatch(lambda p: h.evaluate(values, p), reference, points)  # noqa: B023
+        if found is not None:
+            point, got, expected = found
+            raise disagreement(f"{h.symbol}(s) of {h.output}/{h.input}", f" at s = {complex(point):.6g}", got, expected)
+
+
+def symbolic_transfer_functions(
+    circuit: Circuit,
+    inputs: Sequence[str] | None = None,
+    outputs: Sequence[str] | None = None,
+    *,
+    symbols: Sequence[str] | None = None,
+    budget: int = BUDGET,
+) -> list[SymbolicTransfer]:
+    """H(s) from each input to each output in the element symbols, inputs outermost (as ``transfer_functions``).
+
+    Parameters
+    ----------
+    circuit : a flattened circuit
+    inputs, outputs : as ``netc.compiler.transfer_functions``
+    symbols : the element names kept symbolic (default: every R, L, C, K, controlled-source
+        gain and finite op-amp gain); the other values stay exact numbers
+    budget : the most terms an expanded polynomial may have; beyond, H is given in nested form
+
+    Raises
+    ------
+    CircuitError
+        As ``transfer_functions`` does, for a name that cannot be a symbol, or when
+        the symbolic result disagrees with the numeric one (a bug, reported as such).
+    """
+    numeric = transfer_functions(circuit, inputs=inputs, outputs=outputs)
+    table = symbol_table(circuit, symbols)
+    mna = symbolic_mna(circuit, table)
+    inputs_ = mna.index.inputs
+    chosen = _input_columns(circuit, inputs_, inputs)
+    columns = [(inputs_[j], {i: row[j] for i, row in mna.b.items() if j in row}, j) for j in chosen]
+    outputs_ = [(str(signal), *mna.output(signal)) for signal in resolve_outputs(circuit, outputs)]
+    functions = _functions(table, mna, columns, outputs_, budget=budget)
+    _check(functions, numeric, circuit, table)
+    return functions
+
+
+def symbolic_impedance(
+    circuit: Circuit, node: str, node2: str = GROUND, *, sense: tuple[str, str] | None = None,
+    symbols: Sequence[str] | None = None, budget: int = BUDGET,
+) -> SymbolicTransfer:  # fmt: skip
+    """Z(s) between ``node`` and ``node2`` (or the transfer impedance to ``sense``), every source zeroed.
+
+    The test current enters at ``node`` and leaves at ``node2``, as in ``netc.compiler.impedance``.
+    """
+    a, b = _node(circuit, node), _node(circuit, node2)
+    c, d = (a, b) if sense is None else tuple(_node(circuit, n) for n in sense)
+    reference = transfer_impedance(circuit, (a, b), (c, d))
+    table = symbol_table(circuit, symbols)
+    mna = symbolic_mna(circuit, table)
+    column, out = {}, {}
+    for rows, (p, m) in ((column, (a, b)), (out, (c, d))):
+        for n, sign in ((p, 1), (m, -1)):
+            if n != GROUND:
+                j = mna.index.node(n)
+                rows[j] = rows.get(j, 0) + table.field(sign)
+    columns = [(reference.input, {i: v for i, v in column.items() if v}, None)]
+    (z,) = _functions(table, mna, columns, [(reference.output, {j: v for j, v in out.items() if v}, {}, {})],
+                      budget=budget, symbol="Z")  # fmt: skip
+    _check([z], [reference], circuit, table)
+    return z
