@@ -40,7 +40,8 @@ class Variables:
     @cached_property
     def order(self) -> tuple[int, ...]:
         """The variables in the order their names sort, the order SymPy writes the factors of a product."""
-        return tuple(sorted(range(len(self.meanings)), key=lambda k: expression_text(self.meanings[k])))
+        names = [sorted(x.name for x in m.free_symbols) or [expression_text(m)] for m in self.meanings]
+        return tuple(sorted(range(len(self.meanings)), key=lambda k: names[k]))
 
     def power_text(self, variable: int, exponent: int) -> str:
         """``R1``, ``R1**2``, ``L1**(3/2)``: one variable's positive power as a factor of a product."""
@@ -91,7 +92,9 @@ class Terms:
             return "0"
         parts = []
         order, power = self.variables.order, self.variables.power_text
-        for monomial, coefficient in sorted(self.terms.items(), key=lambda item: (-sum(item[0]), item[0])):
+        rank = {variable: k for k, variable in enumerate(order)}
+        key = lambda item: (-sum(item[0]), sorted((rank[i], -e) for i, e in enumerate(item[0]) if e))  # noqa: E731
+        for monomial, coefficient in sorted(self.terms.items(), key=key):
             upper = [power(i, monomial[i]) for i in order if monomial[i] > 0]
             lower = [power(i, -monomial[i]) for i in order if monomial[i] < 0]
             sign = "-" if coefficient < 0 else "+"

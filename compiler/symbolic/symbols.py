@@ -25,7 +25,7 @@ from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError
 
-__all__ = ["SYMBOLIC_KINDS", "SymbolTable", "exact", "symbol_table", "default_symbols"]
+__all__ = ["SYMBOLIC_KINDS", "SymbolTable", "exact", "symbol_table", "default_symbols", "ideal_opamps"]
 
 #: element class -> the field a symbol stands for
 SYMBOLIC_KINDS: dict[type, str] = {
@@ -50,8 +50,13 @@ def exact(value: float) -> sympy.Rational:
     return sympy.Rational(repr(float(value)))
 
 
+def _degenerate(element: el.Element) -> bool:
+    """A value whose symbol would describe another circuit: zero (an open or a short), or perfect coupling."""
+    return element.value == 0 or (isinstance(element, el.MutualInductance) and abs(element.coupling) == 1)
+
+
 def _can_be_symbol(element: el.Element) -> bool:
-    return type(element) in SYMBOLIC_KINDS and element.value is not None and element.value != 0
+    return type(element) in SYMBOLIC_KINDS and element.value is not None and not _degenerate(element)
 
 
 def default_symbols(circuit: Circuit) -> tuple[str, ...]:
@@ -130,12 +135,16 @@ def _requested(circuit: Circuit, names: Sequence[str] | None) -> dict[str, el.El
                 f"{element.name} is an ideal op-amp: it has no gain to keep symbolic",
                 f"give it a finite gain (E... opamp in+ in- A0) to study A0, or leave {element.name} out",
             )
-        if element.value == 0:
+        if _degenerate(element):
+            why = (
+                "couples perfectly (k = 1: one flux for two inductors)"
+                if element.value
+                else "is 0 (an open or a short)"
+            )
             raise CircuitError.at(
                 element.span,
-                f"{element.name} is 0: kept symbolic it would describe another circuit (a 0 capacitor is an open, "
-                "a 0 inductor a short)",
-                f"give {element.name} its real value, or leave it out of --symbolic",
+                f"{element.name} {why}: kept symbolic it would describe another circuit, with other states",
+                f"leave {element.name} out of --symbolic; its value then stays a number",
             )
         chosen[element.name.lower()] = element
     return chosen
@@ -204,3 +213,27 @@ def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> Symbol
         else:
             values[key] = field(QQ(int(what.p), int(what.q)))
     return SymbolTable(ring, field, symbols, meaning, conductances, values)
+
+
+def ideal_opamps(circuit: Circuit, names: Sequence[str] | None = None) -> Circuit:
+    """``circuit`` with every finite-gain op-amp made ideal: its gain taken to infinity, a nullor.
+
+    Raises
+    ------
+    CircuitError
+        When ``names`` lists one of those op-amps (its gain is no longer a value to keep).
+    """
+    import dataclasses
+
+    finite = {e.name.lower(): e for e in circuit.elements if isinstance(e, el.OpAmp) and e.gain is not None}
+    for name in names or ():
+        if name.lower() in finite:
+            raise CircuitError.at(
+                finite[name.lower()].span,
+                f"--ideal-limit takes the gain of {finite[name.lower()].name} to infinity, so it cannot stay a symbol",
+                "drop --ideal-limit to study the finite gain, or leave the op-amp out of --symbolic",
+            )
+    if not finite:
+        return circuit
+    elements = tuple(dataclasses.replace(e, gain=None) if e.name.lower() in finite else e for e in circuit.elements)
+    return dataclasses.replace(circuit, elements=elements)

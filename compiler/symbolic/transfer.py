@@ -29,7 +29,7 @@ from .rational import Coefficients, to_coefficients
 from .stamps import SparseRows, add, symbolic_mna
 from .symbols import SymbolTable, s, symbol_table
 
-__all__ = ["SymbolicTransfer", "symbolic_transfer_functions", "symbolic_impedance", "BUDGET"]
+__all__ = ["SymbolicValue", "SymbolicTransfer", "solve", "symbolic_transfer_functions", "symbolic_impedance", "BUDGET"]
 
 #: the most terms an expanded polynomial may reach before the nested form is used
 BUDGET = 20_000
@@ -66,48 +66,56 @@ def _polynomial_text(coefficients) -> str:
     return out
 
 
-class SymbolicTransfer:
-    """H(s) in the element symbols: coefficients in powers of s, or a nested expression.
+class SymbolicValue:
+    """A rational function of s in the element symbols: coefficients in powers of s, or a nested expression.
 
     Attributes
     ----------
-    input, output : the source and the signal (for an impedance, ``I(a,b)`` and ``V(a,b)``)
-    symbol : ``H``, or ``Z`` for an impedance
     coefficients : N and D in ascending powers of s (`rational.Coefficients`), None for the nested form
-    nested : H as an unexpanded expression, None for the expanded form
-    symbols : the names of the symbols H contains, in netlist order
+    nested : the value as an unexpanded expression, None for the expanded form
     """
 
-    def __init__(self, *, input: str, output: str, symbols: tuple[str, ...], coefficients: Coefficients | None = None,
-                 nested: sympy.Expr | None = None, symbol: str = "H"):  # fmt: skip
-        self.input, self.output, self.symbol = input, output, symbol
+    def __init__(self, *, coefficients: Coefficients | None = None, nested: sympy.Expr | None = None):
         self.coefficients, self.nested = coefficients, nested
-        order = {name: k for k, name in enumerate(symbols)}
-        used = {x.name for x in self.expr_symbols()}
-        self.symbols = tuple(sorted(used, key=lambda name: order.get(name, len(order))))
 
-    def expr_symbols(self) -> set[sympy.Symbol]:
+    @classmethod
+    def solved(cls, kind: str, value, table: SymbolTable, direct=None) -> SymbolicValue:
+        """The value of one entry `solve` gave (``direct``: a QQ-ring polynomial added to it)."""
+        if kind == "nested":
+            extra = direct.as_expr().xreplace(table.meaning) if direct else 0
+            return cls(nested=value + extra)
+        num, den = value
+        if direct:
+            num = (num.set_ring(table.field) + direct * den.set_ring(table.field)).set_ring(table.ring)
+        return cls(coefficients=to_coefficients(num, den, table))
+
+    def free_symbols(self) -> set[sympy.Symbol]:
+        """The element symbols the value contains."""
         if self.nested is not None:
             return self.nested.free_symbols - {s}
         variables = self.coefficients.variables
         used = set()
         for part in (*self.coefficients.num, *self.coefficients.den):
-            for term in [part] if not hasattr(part, "top") else [part.top, part.bottom]:
+            for term in [part.top, part.bottom] if hasattr(part, "top") else [part]:
                 for monomial in term.terms:
                     used.update(k for k, e in enumerate(monomial) if e)
-        return set().union(*(variables.meanings[k].free_symbols for k in used)) if used else set()
+        return set().union(*(variables.meanings[k].free_symbols for k in used))
 
     @property
     def is_nested(self) -> bool:
         return self.nested is not None
 
+    @property
+    def is_zero(self) -> bool:
+        return self.nested is None and not any(self.coefficients.num)
+
     @cached_property
     def expression(self) -> str:
-        """H(s) as a string ``sympy.parse_expr`` reads back (symbols by their names)."""
+        """The value as a string ``sympy.parse_expr`` reads back (symbols by their names)."""
         if self.nested is not None:
             return expression_text(self.nested)
         num, den = (_polynomial_text(p) for p in (self.coefficients.num, self.coefficients.den))
-        if den == "1":
+        if den == "1" or num == "0":
             return num
         wrap = lambda text: text if text.replace("_", "").replace(".", "").isalnum() else f"({text})"  # noqa: E731
         return f"{wrap(num)}/{wrap(den)}"
@@ -124,14 +132,15 @@ class SymbolicTransfer:
 
     @cached_property
     def expr(self) -> sympy.Expr:
-        """H(s) as a SymPy expression."""
+        """The value as a SymPy expression."""
         if self.nested is not None:
             return self.nested
         polynomial = lambda cs: sympy.Add(*(c * s**k for k, c in enumerate(reversed(cs))))  # noqa: E731
         return polynomial(self.num) / polynomial(self.den)
 
     def evaluate(self, values: dict, points: np.ndarray) -> np.ndarray:
-        """H at the complex ``points`` with the symbols set to ``values`` (symbol -> number)."""
+        """The value at the complex ``points`` (of s) with the symbols set to ``values`` (symbol -> number)."""
+        points = np.asarray(points, dtype=complex)
         if self.nested is not None:
             f = sympy.lambdify([s], self.nested.xreplace({k: sympy.Float(v, 30) for k, v in values.items()}), "mpmath")
             return np.array([complex(f(complex(p))) for p in points])
@@ -139,15 +148,33 @@ class SymbolicTransfer:
         powers = lambda cs: sum(c.evaluate(at[:, 1:]) * points**k for k, c in enumerate(cs) if c)  # noqa: E731
         return powers(self.coefficients.num) / powers(self.coefficients.den)
 
+    def __repr__(self) -> str:
+        return f"<{type(self).__name__} {self.expression[:60]}>"
+
+
+class SymbolicTransfer(SymbolicValue):
+    """H(s) of one (input, output) pair in the element symbols.
+
+    Attributes
+    ----------
+    input, output : the source and the signal (for an impedance, ``I(a,b)`` and ``V(a,b)``)
+    symbol : ``H``, or ``Z`` for an impedance
+    symbols : the names of the symbols H contains, in netlist order
+    """
+
+    def __init__(self, value: SymbolicValue, *, input: str, output: str, symbols: tuple[str, ...], symbol: str = "H"):
+        super().__init__(coefficients=value.coefficients, nested=value.nested)
+        self.input, self.output, self.symbol = input, output, symbol
+        order = {name: k for k, name in enumerate(symbols)}
+        used = {x.name for x in self.free_symbols()}
+        self.symbols = tuple(sorted(used, key=lambda name: order.get(name, len(order))))
+
     def to_json(self) -> dict:
         """The keys ``--symbolic`` adds to a transfer function's JSON: ``"expression"`` and ``"symbols"``."""
         return {"expression": self.expression, "symbols": list(self.symbols)}
 
-    def __repr__(self) -> str:
-        return f"<SymbolicTransfer {self.output}/{self.input} = {self.expression[:60]}>"
 
-
-def _solve(rows: SparseRows, size: int, table: SymbolTable, *, budget: int):
+def solve(rows: SparseRows, size: int, table: SymbolTable, *, budget: int):
     """(O S^-1 R) entries: ("expanded", (num, den)) over ZZ or ("nested", expr), by (row, column)."""
     try:
         cleared, factors = clear_rows(rows, table.ring)
@@ -174,7 +201,7 @@ def _functions(table, mna, columns: list[tuple], outputs: list[tuple], *, budget
         for j, v in f.items():
             add(rows, size + k, j, table.s * v)
     try:
-        solved = _solve(rows, size, table, budget=budget)
+        solved = solve(rows, size, table, budget=budget)
     except Singular:
         raise CircuitError.at(
             None, "the circuit equations have no unique solution (the MNA matrix is singular)"
@@ -184,15 +211,10 @@ def _functions(table, mna, columns: list[tuple], outputs: list[tuple], *, budget
         for k, (output_name, _, _, d) in enumerate(outputs):
             direct = d.get(source, table.field.zero) if source is not None else table.field.zero
             kind, value = solved.get((size + k, size + j), ("expanded", (table.ring.zero, table.ring.one)))
-            common = {"input": input_name, "output": output_name, "symbols": table.names(), "symbol": symbol}
-            if kind == "nested":
-                h = SymbolicTransfer(nested=value + direct.as_expr().xreplace(table.meaning), **common)
-            else:
-                num, den = value
-                if direct:
-                    num = (num.set_ring(table.field) + direct * den.set_ring(table.field)).set_ring(table.ring)
-                h = SymbolicTransfer(coefficients=to_coefficients(num, den, table), **common)
-            functions.append(h)
+            value = SymbolicValue.solved(kind, value, table, direct)
+            functions.append(
+                SymbolicTransfer(value, input=input_name, output=output_name, symbols=table.names(), symbol=symbol)
+            )
     return functions
 
 
