@@ -40,6 +40,7 @@ from .api import (
     transient,
 )
 from .realize_api import controllability, kalman, observability, ode, realize, similarity
+from .symbolic_api import closed_form, symbolic_impedance, symbolic_model, symbolic_ode, symbolic_transfer_functions
 
 __version__ = "0.1.0"
 
@@ -65,6 +66,11 @@ __all__ = [
     "controllability",
     "observability",
     "kalman",
+    "symbolic_transfer_functions",
+    "symbolic_impedance",
+    "symbolic_model",
+    "symbolic_ode",
+    "closed_form",
     "NetcError",
     "NetlistError",
     "LimitError",

@@ -17,7 +17,7 @@ from functools import cache
 import sympy
 from sympy.printing.str import StrPrinter
 
-__all__ = ["symbol_text", "expression_text", "latex"]
+__all__ = ["symbol_text", "expression_text", "latex", "model_latex"]
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
@@ -54,3 +54,13 @@ def expression_text(expr) -> str:
 def latex(expr) -> str:
     """LaTeX of ``expr``, powers of s descending."""
     return sympy.latex(expr)
+
+
+def model_latex(model) -> str:
+    r"""A `SymbolicModel`'s matrices as LaTeX display math (``bmatrix``), one per line."""
+    lines = []
+    for name, rows in model.matrices().items():
+        body = r" \\ ".join(" & ".join(sympy.latex(v.expr) for v in row) for row in rows)
+        label = name if name != "input_shift" else r"G_{\mathrm{shift}}"
+        lines.append(rf"{label} &= \begin{{bmatrix}} {body} \end{{bmatrix}}")
+    return "$$\n\\begin{aligned}\n" + " \\\\\n".join(lines) + "\n\\end{aligned}\n$$\n"

@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 
 from ._common import add_netlist_argument, add_output_argument, load_circuit
+from ._symbolic import add_symbolic_arguments, prepare, write_symbolic_model
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 
@@ -43,6 +44,7 @@ def add_arguments(parser) -> None:
         help="state-space (A, B, C, D) or the sparse MNA descriptor (E, A, B, C, F, D)",
     )
     parser.add_argument("-o", dest="path", metavar="FILE", help="write to FILE (needed for binary formats)")
+    add_symbolic_arguments(parser)
 
 
 def _write(data, args, out) -> None:
@@ -70,7 +72,9 @@ def run(args, out) -> int:
 
     from ._common import report_warnings
 
-    circuit = load_circuit(args)
+    circuit = prepare(args, load_circuit(args))
+    if args.symbolic is not None:
+        return write_symbolic_model(args, circuit, out)
     if args.form == "descriptor":
         from netc.compiler.exporters import DESCRIPTOR_EXPORTERS, export_descriptor
 

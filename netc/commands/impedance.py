@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ._common import add_format_argument, add_netlist_argument, load_circuit, write_json
+from ._symbolic import add_symbolic_arguments, prepare, symbols_of, transfer_extras, transfer_lines
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 
@@ -26,6 +27,7 @@ def add_arguments(parser) -> None:
         help="a transfer impedance: the voltage between these nodes (second default 0) per current into NODE",
     )
     add_format_argument(parser)
+    add_symbolic_arguments(parser)
 
 
 def run(args, out) -> int:
@@ -34,7 +36,9 @@ def run(args, out) -> int:
     from netc.results import impedance_json
     from netc.text import transfer_text
 
-    circuit = load_circuit(args)
+    circuit = prepare(args, load_circuit(args))
+    if args.symbolic is not None and args.admittance:
+        raise UsageError("--symbolic gives Z(s); it does not combine with --admittance")
     if args.sense:
         if args.admittance or len(args.sense) > 2:
             raise UsageError("--sense takes one or two nodes and does not combine with --admittance")
@@ -44,8 +48,16 @@ def run(args, out) -> int:
         z = admittance(circuit, args.node, args.node2)
     else:
         z = impedance(circuit, args.node, args.node2)
+    symbolic = None
+    if args.symbolic is not None:
+        import netc
+
+        sense = (args.sense + ["0"])[:2] if args.sense else None
+        symbolic = netc.symbolic_impedance(circuit, args.node, args.node2, sense=sense, symbols=symbols_of(args))
     if args.format == "json":
-        write_json(impedance_json(z, args.node, args.node2), out)
+        data = impedance_json(z, args.node, args.node2)
+        data.update(transfer_extras(symbolic) if symbolic else {})
+        write_json(data, out)
     else:
-        out.write(transfer_text(z))
+        out.write(transfer_text(z) + ("\n" + transfer_lines(symbolic) if symbolic else ""))
     return 0

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ._common import add_format_argument, add_netlist_argument, load_circuit, report_warnings, write_json
+from ._symbolic import add_symbolic_arguments, prepare, symbols_of
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 
@@ -26,16 +27,22 @@ def add_arguments(parser) -> None:
         help="the signal y: v(NODE), v(NODE1,NODE2) or i(ELEMENT) (default: the only .print/.probe signal)",
     )
     add_format_argument(parser)
+    add_symbolic_arguments(parser)
 
 
 def run(args, out) -> int:
     from netc.realize_api import ode
 
-    circuit = load_circuit(args)
+    circuit = prepare(args, load_circuit(args))
     equation = ode(circuit, input=args.input, output=args.output)
     report_warnings(equation.diagnostics)
+    symbolic = None
+    if args.symbolic is not None:
+        from netc import symbolic_ode
+
+        symbolic = symbolic_ode(circuit, input=args.input, output=args.output, symbols=symbols_of(args))[1]
     if args.format == "json":
-        write_json(equation.to_json(), out)
+        write_json({**equation.to_json(), **({"symbolic": symbolic.to_json()} if symbolic else {})}, out)
     else:
-        out.write(equation.text())
+        out.write(equation.text() + (f"in letters: {symbolic.text()}\n" if symbolic else ""))
     return 0

@@ -12,6 +12,7 @@ from ._common import (
     report_warnings,
     write_json,
 )
+from ._symbolic import add_symbolic_arguments, prepare, symbols_of, transfer_extras, transfer_lines
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 
@@ -32,6 +33,7 @@ def add_arguments(parser) -> None:
     add_output_argument(parser)
     add_format_argument(parser)
     add_plot_argument(parser, "a pole-zero map")
+    add_symbolic_arguments(parser)
 
 
 def run(args, out) -> int:
@@ -39,8 +41,11 @@ def run(args, out) -> int:
     from netc.results import tf_json
     from netc.text import transfer_text
 
-    circuit = load_circuit(args)
+    circuit = prepare(args, load_circuit(args))
     functions = netc.transfer_functions(circuit, inputs=args.input, outputs=args.output)
+    symbolic = None
+    if args.symbolic is not None:
+        symbolic = netc.symbolic_transfer_functions(circuit, args.input, args.output, symbols=symbols_of(args))
     if functions:
         report_warnings(functions[0].diagnostics)
     if args.plot:
@@ -48,7 +53,11 @@ def run(args, out) -> int:
 
         plot(pole_zero_map, functions, args.plot, title=circuit.title)
     if args.format == "json":
-        write_json(tf_json(functions), out)
+        data = tf_json(functions)
+        for entry, h in zip(data["transfer_functions"], symbolic or ()):
+            entry.update(transfer_extras(h))
+        write_json(data, out)
     else:
         out.write("\n".join(transfer_text(h) for h in functions))
+        out.write("".join("\n" + transfer_lines(h) for h in symbolic or ()))
     return 0

@@ -11,6 +11,7 @@ from ._common import (
     plot,
     write_json,
 )
+from ._symbolic import add_closed_form_arguments, closed_form_lines, closed_form_of, prepare
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run", "read_time"]
 
@@ -37,6 +38,7 @@ def add_arguments(parser) -> None:
     kind.add_argument("--step", metavar="SRC", help="unit step of source SRC from rest, the others off")
     kind.add_argument("--impulse", metavar="SRC", help="unit impulse of source SRC; its delta term is reported apart")
     add_format_argument(parser, choices=("text", "json", "csv"))
+    add_closed_form_arguments(parser)
     add_plot_argument(parser, "the responses against time")
 
 
@@ -60,7 +62,7 @@ def run(args, out) -> int:
 
     from .ac import table
 
-    circuit = load_circuit(args)
+    circuit = prepare(args, load_circuit(args))
     tstep, tstop = read_time("--tstep", args.tstep), read_time("--tstop", args.tstop)
     delta = None
     if args.step:
@@ -75,10 +77,13 @@ def run(args, out) -> int:
         from netc.plots import time_plot
 
         plot(time_plot, time, responses, args.plot, title=circuit.title)
+    closed = closed_form_of(args, circuit) if args.closed_form else None
     if args.format == "json":
         data = {"time": time.tolist(), "outputs": {s: y.tolist() for s, y in responses.items()}}
         if delta is not None:
             data["delta"] = delta
+        if closed is not None:
+            data["closed_form"] = closed.to_json()
         write_json(data, out)
         return 0
     if args.format == "csv":
@@ -90,6 +95,8 @@ def run(args, out) -> int:
     header = ["time [s]"] + [f"{s} [{units[s]}]" for s in responses]
     rows = [[number(t)] + [number(y[k]) for y in responses.values()] for k, t in enumerate(time)]
     out.write(table(header, rows))
+    if closed is not None:
+        out.write(closed_form_lines(closed))
     if delta:
         terms = [f"{number(w)} delta(t) in {s}" for s, w in delta.items() if w != 0]
         if terms:
