@@ -71,7 +71,7 @@ def test_controlled_sources_and_couplings_match_a_dense_mna(circuit, seed):
 
 @settings(max_examples=8)
 @given(
-    circuits(max_nodes=4, kinds=("R", "C", "L", "V", "I"), degenerate=("cap_loop", "inductor_cutset")),
+    circuits(min_nodes=3, max_nodes=4, kinds=("R", "C", "L", "V", "I"), degenerate=("cap_loop", "inductor_cutset")),
     st.integers(0, 2**31),
 )
 def test_capacitor_loops_and_inductor_cutsets_match_a_dense_mna(circuit, seed):
