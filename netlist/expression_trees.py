@@ -9,12 +9,13 @@ small run's start-up.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 from lark import Lark, Token, Transformer_NonRecursive, v_args
 from lark.exceptions import UnexpectedInput, VisitError
 
-from .diagnostics import NetlistError
-from .expressions import FUNCTIONS, Locate
+from .diagnostics import NetlistError, Span
+from .functions import FUNCTIONS
 from .lark_errors import expression_syntax_error, unwrap
 from .values import out_of_range, range_warning, read_expression_number
 
@@ -84,7 +85,9 @@ class _TreeBuilder(Transformer_NonRecursive):
     pow = _binary("pow")
 
 
-def build_tree(parser: Lark, text: str, locate: Locate, what: str) -> tuple[tuple, list[tuple[int, str, str]]]:
+def build_tree(
+    parser: Lark, text: str, locate: Callable[[int], Span], what: str
+) -> tuple[tuple, list[tuple[int, str, str]]]:
     """The tree of ``text`` read by ``parser`` (of ``expressions.lark``) and its notes to warn about,
     (offset, message, hint) triples.
 
