@@ -11,7 +11,8 @@ from functools import cached_property
 
 from .circuit import AcSweep, DcSweep, InitialCondition, OperatingPoint, Transient
 from .diagnostics import Diagnostic, LimitError, NetlistError, warning
-from .elements import CurrentSource, Element, MutualInductance, VoltageSource
+from .elements import Element
+from .kinds import KIND_NAMED
 from .limits import Limits
 from .params import Scope
 from .records import AcCard, DcCard, IcCard, OpCard, OptionsCard, OutputsCard, TempCard, TitleCard, TranCard
@@ -83,7 +84,7 @@ class _Assembler:
 
     def dc(self, card: DcCard) -> None:
         source = self.by_name.get(card.source.lower())
-        if not isinstance(source, (VoltageSource, CurrentSource)):
+        if source is None or not KIND_NAMED[source.kind].source:
             raise NetlistError.at(card.span, f".dc: {card.source!r} is not an independent source",
                                   "netc sweeps V and I sources")  # fmt: skip
         start, stop, step = (self.value(v, ".dc: ") for v in (card.start, card.stop, card.step))
@@ -113,7 +114,7 @@ class _Assembler:
         for kind, a, b, span in card.signals:
             if kind == "i":
                 element = self.by_name.get(a.lower())
-                if element is None or isinstance(element, MutualInductance):
+                if element is None or not KIND_NAMED[element.kind].branches:
                     raise NetlistError.at(
                         span, f"i({a}): no element {a!r} with a current", "write i(ELEMENT) with a two-terminal element"
                     )

@@ -2,8 +2,9 @@
 
 Every class quotes its card. Node names are strings (ground is ``"0"``);
 names compare case-insensitively elsewhere but keep the user's spelling here.
-Elements are data only: how each one enters the equations lives in
-``netc.compiler.mna.stamps``.
+Elements are data only: what each kind is (its card, branches and names)
+is written once in `netc.netlist.kinds`, and how it enters the equations
+lives in ``netc.compiler.mna.stamps``.
 """
 
 from __future__ import annotations
@@ -29,7 +30,6 @@ __all__ = [
     "OpAmp",
     "SubcircuitCall",
     "IndependentSource",
-    "ELEMENT_CLASSES",
     "two_terminal_builder",
 ]
 
@@ -207,6 +207,11 @@ class OpAmp(_TwoTerminal):
     def nodes(self) -> tuple[str, ...]:
         return (self.n_pos, self.n_neg, self.in_pos, self.in_neg)
 
+    @property
+    def ideal(self) -> bool:
+        """Whether the op-amp is ideal (a nullor): no gain given."""
+        return self.gain is None
+
 
 @dataclass(frozen=True, slots=True)
 class SubcircuitCall(Element):
@@ -224,21 +229,6 @@ class SubcircuitCall(Element):
     @property
     def nodes(self) -> tuple[str, ...]:
         return self.pins
-
-
-ELEMENT_CLASSES: tuple[type[Element], ...] = (
-    Resistor,
-    Capacitor,
-    Inductor,
-    MutualInductance,
-    VoltageSource,
-    CurrentSource,
-    VCVS,
-    VCCS,
-    CCCS,
-    CCVS,
-    OpAmp,
-)
 
 
 def two_terminal_builder(cls: type[Element]):

@@ -23,18 +23,7 @@ import math
 import re
 import sys
 
-from .elements import (
-    CCCS,
-    CCVS,
-    VCCS,
-    VCVS,
-    Capacitor,
-    CurrentSource,
-    Inductor,
-    MutualInductance,
-    Resistor,
-    VoltageSource,
-)
+from .kinds import KINDS
 from .preprocess import Card
 from .records import (
     AC_SWEEPS,
@@ -60,22 +49,32 @@ _SEPARATOR = re.compile(r"[=(),{}'\"]|" + _ODD_SPACE.pattern)
 _SCALE = {"t": "e12", "g": "e9", "meg": "e6", "k": "e3", "m": "e-3", "u": "e-6", "n": "e-9", "p": "e-12", "f": "e-15"}
 #: scale factors whose reading may be a trap for a quantity (netc.netlist.values warns about them)
 _TRAPS = {("m", "resistance"), ("f", "capacitance")}
-#: first letter -> (words on the card, class, value field, quantity of the value)
-_KINDS = {
-    "r": (4, Resistor, "resistance", "resistance"),
-    "c": (4, Capacitor, "capacitance", "capacitance"),
-    "l": (4, Inductor, "inductance", "inductance"),
-    "v": (4, VoltageSource, "dc", "voltage"),
-    "i": (4, CurrentSource, "dc", "current"),
-    "e": (6, VCVS, "gain", "ratio"),
-    "g": (6, VCCS, "transconductance", "conductance"),
-    "f": (5, CCCS, "gain", "ratio"),
-    "h": (5, CCVS, "transresistance", "resistance"),
-    "k": (4, MutualInductance, "coupling", "ratio"),
-}
-_KINDS.update({letter.upper(): kind for letter, kind in _KINDS.items()})
+
+
+def _layouts() -> dict[str, tuple]:
+    """First letter (either case) -> how its plain card reads, from `netc.netlist.kinds`.
+
+    Each layout is (words on the card, kind, value attribute, quantity of the
+    value, positions of the nodes, (attribute, position) of the references).
+    """
+    layouts: dict[str, tuple] = {}
+    for kind in KINDS:
+        if not kind.plain:
+            continue
+        if kind.letter in layouts:
+            raise ValueError(f"two kinds have plain {kind.letter} cards")
+        value = kind.fields[-1]
+        nodes = tuple(k + 1 for k, f in enumerate(kind.fields) if f.role == "node")
+        refs = tuple((f.attribute, k + 1) for k, f in enumerate(kind.fields) if f.role == "ref")
+        layout = (len(kind.fields) + 1, kind, value.attribute, value.quantity, nodes, refs)
+        layouts[kind.letter] = layouts[kind.letter.lower()] = layout
+    return layouts
+
+
+_KINDS = _layouts()
+_SOURCE_LETTERS = "".join(kind.letter.lower() for kind in KINDS if kind.source)
 #: ``name n+ n- [[DC] value] [AC magnitude [phase]]`` of an independent source, clean words
-_SOURCE = re.compile(r"[vi][^\s=(),{}'\"]*(?: +[^\s=(),{}'\"]+){2,7}", re.IGNORECASE | re.ASCII)
+_SOURCE = re.compile(rf"[{_SOURCE_LETTERS}][^\s=(),{{}}'\"]*(?: +[^\s=(),{{}}'\"]+){{2,7}}", re.IGNORECASE | re.ASCII)
 #: ``PULSE(0 1 0 1u 1u 1 2)`` at the end of a card: the keyword, then clean words in parentheses
 _WAVEFORM = re.compile(r" +(pulse|sin|exp|pwl)\(([^\s=(),{}'\"]+(?: +[^\s=(),{}'\"]+)*)\)\Z", re.IGNORECASE | re.ASCII)
 #: ``v(a)``, ``v(a,b)`` or ``i(V1)`` on an output card: kind, then one or two clean words
@@ -139,7 +138,7 @@ def _source(card: Card) -> ElementCard | None:
         if wave is None:
             return None
     head, n1, n2, *rest = text.split()
-    _, cls, _, quantity = _KINDS[head[0]]
+    _, kind, _, quantity, _, _ = _KINDS[head[0]]
     fields = []
     if rest and rest[0].lower() != "ac":
         rest = rest[1:] if rest[0].lower() == "dc" else rest
@@ -159,7 +158,7 @@ def _source(card: Card) -> ElementCard | None:
         fields.append(("waveform", wave))
     if not fields:
         return None
-    return ElementCard(cls.kind, head, (n1, n2), tuple(fields), (), card[1:4])
+    return ElementCard(kind.name, head, (n1, n2), tuple(fields), (), card[1:4])
 
 
 def _ac(card: Card) -> AcCard | None:
@@ -232,7 +231,7 @@ def fast_elements(cards: list[Card]) -> list[Record | None]:
         if kind is None or len(words) != kind[0] or separator(text) is not None:
             append(_other(card))
             continue
-        count, cls, field, quantity = kind
+        count, spec, field, quantity, node_at, ref_at = kind
         key = (words[-1], field, quantity)
         fields = shared.get(key, key)
         if fields is key:
@@ -245,17 +244,15 @@ def fast_elements(cards: list[Card]) -> list[Record | None]:
         if ("p" in text or "P" in text) and not _plain(text):  # opamp and params: have a p
             append(None)
             continue
-        if count > 4 and words[3].lower() in BEHAVIOURAL_WORDS:  # E1 1 0 poly 2 ...: the grammar refuses it
+        if spec.behavioural and words[3].lower() in BEHAVIOURAL_WORDS:  # E1 1 0 poly 2 ...: the grammar refuses it
             append(None)
             continue
         where = card[1:4]  # file, line, column
-        if count == 5:
-            refs, nodes = (("control", words[3]),), (words[1], words[2])
-        elif cls is MutualInductance:
-            refs, nodes = (("inductor1", words[1]), ("inductor2", words[2])), ()
-        elif count == 4:  # node names recur on several cards: one string each (less memory, and hashed once)
+        # node names recur on several cards: one string each (less memory, and hashed once)
+        if node_at == (1, 2) and not ref_at:
             refs, nodes = (), (intern(words[1]), intern(words[2]))  # a third of tuple(map(intern, words))'s time
         else:
-            refs, nodes = (), tuple(map(intern, words[1:-1]))
-        append(new(ElementCard, (cls.kind, words[0], nodes, fields, refs, where)))
+            refs = tuple((attribute, words[k]) for attribute, k in ref_at)
+            nodes = tuple(intern(words[k]) for k in node_at)
+        append(new(ElementCard, (spec.name, words[0], nodes, fields, refs, where)))
     return records

@@ -13,22 +13,17 @@ from lark import Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken, VisitError
 
 from .diagnostics import NetlistError, Span
+from .kinds import KINDS
 
 __all__ = ["card_syntax_error", "expression_syntax_error", "unwrap"]
 
-#: what follows the first word of each card kind, in order (the fixed part only)
+#: what follows the first word of each card, in order (the fixed part only): element cards by
+#: their kind's fields, the kind without a keyword for a letter two kinds share
 _FIELDS = {
-    "RNAME": ("node", "node", "value"),
-    "CNAME": ("node", "node", "value"),
-    "LNAME": ("node", "node", "value"),
-    "KNAME": ("inductor name", "inductor name", "coupling factor"),
-    "ENAME": ("node", "node", "node", "node", "gain"),
-    "GNAME": ("node", "node", "node", "node", "transconductance"),
-    "FNAME": ("node", "node", "controlling voltage source", "gain"),
-    "HNAME": ("node", "node", "controlling voltage source", "transresistance"),
-    "VNAME": ("node", "node"),
-    "INAME": ("node", "node"),
-    "XNAME": ("node", "subcircuit name"),
+    f"{kind.letter}NAME": tuple(field.what for field in kind.required)
+    for kind in reversed(KINDS)
+    if not any(field.role == "keyword" for field in kind.fields)
+} | {
     "TRAN_CMD": ("time step", "stop time"),
     "AC_CMD": ("sweep type (dec, oct or lin)", "number of points", "start frequency", "stop frequency"),
     "DC_CMD": ("source name", "start value", "stop value", "step"),
@@ -40,7 +35,12 @@ _FIELDS = {
     "TEMP_CMD": ("temperature",),
     "GLOBAL_CMD": ("node",),
 }
-_OPAMP_FIELDS = ("output node", "output node", "'opamp'", "non-inverting input node", "inverting input node")
+#: the fixed part of the cards that carry a keyword (``E1 1 0 opamp 2 3``), by the keyword's terminal
+_KEYWORD_FIELDS = {
+    f"{kind.letter}NAME": tuple(field.what for field in kind.required)
+    for kind in KINDS
+    if any(field.role == "keyword" for field in kind.fields)
+}
 _WAVEFORMS = {"PULSE", "SIN", "EXP", "PWL", "SFFM", "AM", "TRNOISE", "TRRANDOM"}
 _KEYWORDS = {"DC", "AC", "UIC"} | _WAVEFORMS
 _NUMBERS = {1: "one", 2: "two", 3: "three", 4: "four"}
@@ -140,8 +140,8 @@ def card_syntax_error(exc: UnexpectedInput, text: str, locate: Callable[[int], S
     stack = _stack(exc)
     kind = stack[0].type if stack and isinstance(stack[0], Token) else None
     fields = _FIELDS.get(kind, ())
-    if kind == "ENAME" and any(isinstance(s, Token) and s.type == "OPAMP" for s in stack):
-        fields = _OPAMP_FIELDS
+    if kind in _KEYWORD_FIELDS and any(isinstance(s, Token) and s.type == "OPAMP" for s in stack):
+        fields = _KEYWORD_FIELDS[kind]
     done = len(stack) - 1
     first = "the name" if kind and kind.endswith("NAME") else head
     if kind in _FIELDS and _fixed_prefix(stack[1:]):

@@ -10,16 +10,13 @@ instance.
 from __future__ import annotations
 
 from .diagnostics import Diagnostic, warning
-from .elements import Capacitor, Element, Inductor, Resistor
+from .elements import Element
+from .kinds import KINDS
 
 __all__ = ["negative_value_warnings"]
 
-#: element class -> (what its value is, unit, what a negative value does)
-_PASSIVE = {
-    Resistor: ("resistance", "ohm", "it supplies power instead of dissipating it"),
-    Capacitor: ("capacitance", "F", "it usually makes the circuit unstable"),
-    Inductor: ("inductance", "H", "it usually makes the circuit unstable"),
-}
+#: element class -> (what its value is, unit, what a negative value does), for the kinds warned about
+_PASSIVE = {kind.cls: (kind.value, kind.unit, kind.negative) for kind in KINDS if kind.negative}
 
 
 def negative_value_warnings(elements: list[Element]) -> list[Diagnostic]:
@@ -27,6 +24,7 @@ def negative_value_warnings(elements: list[Element]) -> list[Diagnostic]:
 
     Examples
     --------
+    >>> from netc.netlist.elements import Resistor
     >>> [d.message for d in negative_value_warnings([Resistor("R1", "1", "0", -50.0)])]
     ['R1: negative resistance (-50 ohm); accepted, as SPICE accepts it, but it supplies power instead of dissipating it']
     """

@@ -11,8 +11,9 @@ from __future__ import annotations
 from typing import NamedTuple
 
 from .diagnostics import Span
-from .elements import ELEMENT_CLASSES, Element, SubcircuitCall
+from .elements import Element
 from .expressions import Expression
+from .kinds import KINDS
 from .waveforms import Exponential, PiecewiseLinear, Pulse, Sine
 
 __all__ = [
@@ -45,8 +46,8 @@ __all__ = [
 ]
 
 Value = float | Expression
-#: element kind -> class
-ELEMENT_KINDS: dict[str, type[Element]] = {cls.kind: cls for cls in (*ELEMENT_CLASSES, SubcircuitCall)}
+#: element kind -> class (`netc.netlist.kinds` says the rest)
+ELEMENT_KINDS: dict[str, type[Element]] = {kind.name: kind.cls for kind in KINDS}
 #: waveform keyword -> (class, fewest and most positional arguments; None: no limit)
 WAVEFORMS = {"pulse": (Pulse, 2, 8), "sin": (Sine, 2, 6), "exp": (Exponential, 2, 6), "pwl": (PiecewiseLinear, 2, None)}
 #: the sweep types of ``.ac``

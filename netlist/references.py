@@ -10,16 +10,18 @@ from __future__ import annotations
 import dataclasses
 
 from .diagnostics import Diagnostic, error
-from .elements import CCCS, CCVS, Element, Inductor, MutualInductance, VoltageSource
+from .elements import Element, MutualInductance
+from .kinds import KIND_NAMED, KINDS
 
 __all__ = ["check_references"]
 
-_REFERRING = {CCCS, CCVS, MutualInductance}
-_KIND_NAMES = {
-    "resistor": "a resistor", "capacitor": "a capacitor", "inductor": "an inductor", "mutual": "a coupling",
-    "vsource": "a voltage source", "isource": "a current source", "vcvs": "an E source", "vccs": "a G source",
-    "cccs": "an F source", "ccvs": "an H source", "opamp": "an op-amp",
-}  # fmt: skip
+#: the classes whose cards name other elements
+_REFERRING = frozenset(kind.cls for kind in KINDS if kind.refs and not kind.instance)
+
+
+def _is(target: Element) -> str:
+    """``is a resistor``: what ``target`` is, for a message."""
+    return f"is {KIND_NAMED[target.kind].article}"
 
 
 def _report(diagnostics: list[Diagnostic], seen: set, element: Element, message: str, hint: str | None = None) -> None:
@@ -49,29 +51,25 @@ def check_references(elements: list[Element], diagnostics: list[Diagnostic]) -> 
     result = elements
     for index in [k for k, element in enumerate(elements) if type(element) in _REFERRING]:
         element = elements[index]
-        if isinstance(element, (CCCS, CCVS)):
-            target = by_name.get(element.control.lower())
-            if not isinstance(target, VoltageSource):
-                what = f"is {_KIND_NAMES.get(target.kind, target.kind)}" if target is not None else "names no element"
-                _report(diagnostics, seen, element, f"{element.name}: the controlling source {element.control!r} {what}",
-                        "F and H sources sense the current through a voltage source; add a 0 V source in series")  # fmt: skip
-            elif target.name != element.control:
-                result = _replace(result, elements, index, control=target.name)
-        elif isinstance(element, MutualInductance):
-            targets = [by_name.get(element.inductor1.lower()), by_name.get(element.inductor2.lower())]
-            for written, target in zip((element.inductor1, element.inductor2), targets):
-                if not isinstance(target, Inductor):
-                    what = (
-                        f"is {_KIND_NAMES.get(target.kind, target.kind)}" if target is not None else "names no element"
-                    )
-                    _report(diagnostics, seen, element, f"{element.name}: {written!r} {what}; K couples two inductors")
-            if all(isinstance(t, Inductor) for t in targets):
-                if targets[0] is targets[1]:
-                    _report(diagnostics, seen, element, f"{element.name}: couples {targets[0].name} with itself")
-                elif (targets[0].name, targets[1].name) != (element.inductor1, element.inductor2):
-                    result = _replace(result, elements, index, inductor1=targets[0].name, inductor2=targets[1].name)
-            if abs(element.coupling) > 1:
-                _report(diagnostics, seen, element, f"{element.name}: the coupling factor {element.coupling:g} is larger than 1 in size",
+        refs = KIND_NAMED[element.kind].refs
+        written = [getattr(element, field.attribute) for field in refs]
+        targets = [by_name.get(name.lower()) for name in written]
+        for field, name, target in zip(refs, written, targets):
+            if target is None or target.kind != field.target:
+                what = _is(target) if target is not None else "names no element"
+                if isinstance(element, MutualInductance):
+                    _report(diagnostics, seen, element, f"{element.name}: {name!r} {what}; K couples two inductors")
+                else:
+                    _report(diagnostics, seen, element, f"{element.name}: the controlling source {name!r} {what}",
+                            "F and H sources sense the current through a voltage source; add a 0 V source in series")  # fmt: skip
+        if all(t is not None and t.kind == f.target for f, t in zip(refs, targets)):
+            if len(targets) == 2 and targets[0] is targets[1]:
+                _report(diagnostics, seen, element, f"{element.name}: couples {targets[0].name} with itself")
+            elif [t.name for t in targets] != written:
+                spelled = {field.attribute: target.name for field, target in zip(refs, targets)}
+                result = _replace(result, elements, index, **spelled)
+        if isinstance(element, MutualInductance) and abs(element.coupling) > 1:
+            _report(diagnostics, seen, element, f"{element.name}: the coupling factor {element.coupling:g} is larger than 1 in size",
                         "|k| <= 1 for physical coupled inductors")  # fmt: skip
     return result
 

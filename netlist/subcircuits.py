@@ -18,17 +18,9 @@ import math
 from typing import NamedTuple
 
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
-from .elements import (
-    Capacitor,
-    CurrentSource,
-    Element,
-    Inductor,
-    Resistor,
-    SubcircuitCall,
-    VoltageSource,
-    two_terminal_builder,
-)
+from .elements import Element, SubcircuitCall, two_terminal_builder
 from .hierarchy import GROUND_NAMES, Definition
+from .kinds import KIND_OF_CLASS, KINDS
 from .limits import Limits
 from .params import Scope
 from .records import ELEMENT_KINDS, ElementCard, WaveformCard
@@ -38,9 +30,7 @@ __all__ = ["check_hierarchy", "flatten", "initial_value"]
 
 _MAX_ERRORS = 100
 #: element kind -> its fast constructor, for the kinds with two nodes and a value
-_BUILDERS = {
-    cls.kind: two_terminal_builder(cls) for cls in (Resistor, Capacitor, Inductor, VoltageSource, CurrentSource)
-}
+_BUILDERS = {kind.name: two_terminal_builder(kind.cls) for kind in KINDS if kind.two_terminal}
 
 
 def _check_call(card: ElementCard, target: Definition, diagnostics: list[Diagnostic]) -> bool:
@@ -228,7 +218,7 @@ class _Flattener:
                     values[key] = scope.value(value, what)
             for key, ref in refs:
                 values[key] = prefix + ref
-            if "waveform" in values and "dc" not in values and cls in (VoltageSource, CurrentSource):
+            if "waveform" in values and "dc" not in values and KIND_OF_CLASS[cls].source:
                 values["dc"] = initial_value(values["waveform"])
         except NetlistError as exc:
             self.fail(exc)

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 
 from .diagnostics import Diagnostic, NetlistError, warning
 from .fastpath import fast_element
+from .kinds import KINDS, LETTERS, REFUSED_LETTERS
 from .limits import Limits
 from .preprocess import Card
 from .records import BEHAVIOURAL_WORDS, Record
@@ -26,24 +27,13 @@ if TYPE_CHECKING:
 
 __all__ = ["grammar", "parse_card", "reads_as_card", "PARSED_DIRECTIVES", "IGNORED_DIRECTIVES", "REFUSED_DIRECTIVES"]
 
-_REFUSED_DEVICES = {
-    "a": "XSPICE code models are not supported",
-    "b": "behavioural sources are non-linear; netc compiles linear circuits",
-    "d": "diodes are non-linear; netc compiles linear circuits",
-    "j": "JFETs are non-linear; netc compiles linear circuits",
-    "m": "MOSFETs are non-linear; netc compiles linear circuits",
-    "n": "numerical (OSDI/GSS) devices are not supported",
-    "o": "lossy transmission lines are distributed; netc compiles lumped linear circuits",
-    "p": "coupled transmission lines are distributed; netc compiles lumped linear circuits",
-    "q": "bipolar transistors are non-linear; netc compiles linear circuits",
-    "s": "voltage-controlled switches are non-linear; netc compiles linear circuits",
-    "t": "transmission lines are distributed; netc compiles lumped linear circuits",
-    "u": "uniform RC lines are distributed; netc compiles lumped linear circuits",
-    "w": "current-controlled switches are non-linear; netc compiles linear circuits",
-    "y": "lossy transmission lines are distributed; netc compiles lumped linear circuits",
-    "z": "MESFETs are non-linear; netc compiles linear circuits",
-}
 _WORDS = re.compile(r"[^\s=(),{}'\"]+")
+#: the first letters of cards netc reads (any case), and of those that may also write a behavioural source
+_READ = frozenset("".join(LETTERS).lower() + ".")
+_BEHAVIOURAL = frozenset(kind.letter.lower() for kind in KINDS if kind.behavioural)
+#: a first word that may be an element name, tried as a card on the title line
+_NAME_WITH_A_DIGIT = re.compile(rf"[{''.join(LETTERS).lower()}]\S*\d\S*")
+_COMPILED = ", ".join(LETTERS[:-1]) + " and " + LETTERS[-1]
 
 PARSED_DIRECTIVES = frozenset(
     ".title .param .params .subckt .ends .include .inc .lib .endl .ic .tran .ac .dc .op "
@@ -89,18 +79,18 @@ def _refusal(card: Card) -> str | None:
     """Why this card cannot be compiled, or None."""
     head = card.text.split(None, 1)[0]
     letter = head[0].lower()
-    if letter in _REFUSED_DEVICES:
-        return f"{head}: {_REFUSED_DEVICES[letter]}"
-    if letter in "egfh":
+    if letter in REFUSED_LETTERS:
+        return f"{head}: {REFUSED_LETTERS[letter]}"
+    if letter in _BEHAVIOURAL:
         words = _WORDS.findall(card.text)
         keyword = next((w.lower() for w in words[3:4] if w.lower() in BEHAVIOURAL_WORDS), None)
         keyword = keyword or ("value" if re.search(r"\b(value|vol|cur)\s*=", card.text, re.I) else None)
         if keyword:
             shown = keyword.upper() + ("=" if keyword in ("value", "vol", "cur") else "")
             return f"{head}: {shown} sources are behavioural; netc compiles linear circuits"
-    if letter in "rclkvieghfx.":
+    if letter in _READ:
         return None
-    return f"{head}: unknown element letter {head[0]!r}; netc compiles R, C, L, K, V, I, E, F, G, H and X cards"
+    return f"{head}: unknown element letter {head[0]!r}; netc compiles {_COMPILED} cards"
 
 
 def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Limits()) -> Record | None:
@@ -163,7 +153,7 @@ def reads_as_card(line: str) -> bool:
     if fast_element(card) is not None:
         return True
     head = words[0].lower()
-    if head not in PARSED_DIRECTIVES and not re.fullmatch(r"[rclkvieghfx]\S*\d\S*", head):
+    if head not in PARSED_DIRECTIVES and not _NAME_WITH_A_DIGIT.fullmatch(head):
         return False
     from lark.exceptions import UnexpectedInput  # the grammar's, imported with it (see the module docstring)
 

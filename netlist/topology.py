@@ -1,16 +1,8 @@
 """The circuit as a graph, and the checks its topology must pass before any matrix exists.
 
-Every element is one or two branches. Each branch has a role:
-
-============  ============================================================
-``passive``   R, C, L
-``voltage``   V, the outputs of E and H, the output of a finite-gain op-amp
-``current``   I, the outputs of F and G
-``sense``     the control ports of E and G and the inputs of a finite-gain
-              op-amp: they read a voltage and carry no current
-``nullator``  the inputs of an ideal op-amp: no voltage and no current
-``norator``   the output of an ideal op-amp: any voltage, any current
-============  ============================================================
+Every element is zero, one or two branches, each with a role its kind
+gives (``passive``, ``voltage``, ``current``, ``sense``, ``nullator``,
+``norator``: see `netc.netlist.kinds`).
 
 A loop made only of branches that fix a voltage (``voltage``, ``nullator``)
 over-determines it; a cutset made only of branches that fix a current
@@ -28,52 +20,27 @@ from collections import Counter
 
 from .circuit import GROUND, Circuit
 from .diagnostics import Diagnostic, Span, error, warning
-from .elements import (
-    CCCS,
-    CCVS,
-    VCCS,
-    VCVS,
-    Capacitor,
-    CurrentSource,
-    Element,
-    Inductor,
-    MutualInductance,
-    OpAmp,
-    Resistor,
-    VoltageSource,
-)
+from .elements import Element, OpAmp, VoltageSource
+from .kinds import CONDUCTING, KIND_NAMED, KINDS, VOLTAGE_DEFINED
 
 __all__ = ["build_graph", "check_topology", "dc_floating_nodes", "branches"]
 
-_VOLTAGE_DEFINED = frozenset({"voltage", "nullator"})
-_CURRENT_DEFINED = frozenset({"current", "sense", "nullator"})
-_CONDUCTING = frozenset({"passive", "voltage", "norator"})
 _SHOWN_NODES = 8
 #: loops named one by one; the rest are counted
 _MAX_LOOPS = 100
+#: class -> role, for the kinds that are always one branch n+ -> n- of one role (the quick case of `_items`)
 _SINGLE_BRANCH = {
-    Resistor: "passive", Capacitor: "passive", Inductor: "passive", VoltageSource: "voltage",
-    CCVS: "voltage", CurrentSource: "current", CCCS: "current",
-}  # fmt: skip
+    kind.cls: kind.branches[0].role
+    for kind in KINDS
+    if len(kind.branches) == 1
+    and kind.branches[0].unless is None
+    and (kind.branches[0].pos, kind.branches[0].neg) == ("n_pos", "n_neg")
+}
 
 
 def branches(element: Element) -> list[tuple[str, str, str]]:
-    """The branches of ``element`` as ``(node, node, role)``; K has none."""
-    if isinstance(element, OpAmp):
-        if element.gain is None:
-            return [(element.n_pos, element.n_neg, "norator"), (element.in_pos, element.in_neg, "nullator")]
-        return [(element.n_pos, element.n_neg, "voltage"), (element.in_pos, element.in_neg, "sense")]
-    if isinstance(element, (VoltageSource, CCVS)):
-        return [(element.n_pos, element.n_neg, "voltage")]
-    if isinstance(element, (CurrentSource, CCCS)):
-        return [(element.n_pos, element.n_neg, "current")]
-    if isinstance(element, VCVS):
-        return [(element.n_pos, element.n_neg, "voltage"), (element.nc_pos, element.nc_neg, "sense")]
-    if isinstance(element, VCCS):
-        return [(element.n_pos, element.n_neg, "current"), (element.nc_pos, element.nc_neg, "sense")]
-    if isinstance(element, MutualInductance):
-        return []
-    return [(element.n_pos, element.n_neg, "passive")]
+    """The branches of ``element`` as ``(node, node, role)``, from its kind (`netc.netlist.kinds`); K has none."""
+    return KIND_NAMED[element.kind].branches_of(element)
 
 
 def build_graph(circuit: Circuit):
@@ -173,7 +140,7 @@ def _voltage_loops(elements, items, diagnostics: list[Diagnostic]) -> None:
     """
     sets, added, loops, last = _Sets(), [], 0, None
     for index, a, b, role in items:
-        if role not in _VOLTAGE_DEFINED:
+        if role not in VOLTAGE_DEFINED:
             continue
         element = elements[index]
         if a == b:
@@ -259,8 +226,8 @@ def check_topology(circuit: Circuit) -> list[Diagnostic]:
     diagnostics: list[Diagnostic] = []
     _voltage_loops(elements, items, diagnostics)
     joined = _Sets()
-    joins = joined.union_all([(a, b) for _, a, b, role in items if role in _CONDUCTING])
-    others = [item for item in items if item[3] not in _CONDUCTING]
+    joins = joined.union_all([(a, b) for _, a, b, role in items if role in CONDUCTING])
+    others = [item for item in items if item[3] not in CONDUCTING]
     for _, a, b, _ in others:
         joined.find(a)
         joined.find(b)
@@ -323,7 +290,7 @@ def _dangling(elements, items) -> list[Diagnostic]:
                                      "a dangling node carries no current; check the node names"))  # fmt: skip
     for index, a, _, role in [item for item in items if item[1] == item[2]]:
         element = elements[index]
-        if role not in _VOLTAGE_DEFINED and not isinstance(element, OpAmp):
+        if role not in VOLTAGE_DEFINED and not isinstance(element, OpAmp):
             found.append(warning(element.span, f"{element.name} has both terminals on node {a!r}; it has no effect"))
     return found
 
@@ -341,8 +308,8 @@ def dc_floating_nodes(circuit: Circuit) -> list[list[str]]:
     >>> dc_floating_nodes(parse("t\\nV1 1 0 1\\nC1 1 2 1u\\nC2 2 3 1u\\nR1 3 0 1k\\nC3 1 4 1u\\nC4 4 0 1u\\n"))
     [['2'], ['4']]
     """
-    pairs = [(a, b) for element in circuit.elements if not isinstance(element, Capacitor)
-             for a, b, role in branches(element) if role in _CONDUCTING]  # fmt: skip
+    pairs = [(a, b) for element in circuit.elements if KIND_NAMED[element.kind].tree != "C"
+             for a, b, role in branches(element) if role in CONDUCTING]  # fmt: skip
     sets = _Sets()
     joins = sets.union_all(pairs)
     if len(sets.parent) - joins == 1 and len(sets.parent) == len(circuit.nodes) + 1:

@@ -1,5 +1,10 @@
-"""Parse trees of ``spice.lark`` to records: one method per card kind.
+"""Parse trees of ``spice.lark`` to records: element cards by their kind's fields, directives one method each.
 
+An element card's alias in ``spice.lark`` is its kind's name, and its
+record is built from that kind's fields in `netc.netlist.kinds` (nodes,
+references, values with their quantities, ``name=value`` parameters), so a
+new kind needs no method here; independent sources read their DC, AC and
+waveform parts, and ``X`` cards their pins and parameters.
 Values on element and analysis cards are read the way ngspice reads card
 values (`netc.netlist.values.read_number`), with warnings for the classic traps;
 values of ``.param``, ``.subckt`` and ``X`` parameters are expressions, as in
@@ -16,21 +21,8 @@ import re
 from lark import Token, Transformer, v_args
 
 from .diagnostics import Diagnostic, NetlistError, warning
-from .elements import (
-    CCCS,
-    CCVS,
-    VCCS,
-    VCVS,
-    Capacitor,
-    CurrentSource,
-    Inductor,
-    MutualInductance,
-    OpAmp,
-    Resistor,
-    SubcircuitCall,
-    VoltageSource,
-)
 from .expressions import Expression, parse_expression
+from .kinds import KIND_NAMED, ElementKind
 from .limits import Limits
 from .options import KNOWN_OPTIONS
 from .preprocess import Card
@@ -111,6 +103,13 @@ def _expression(text: str, offset: int, card: Card, head: str, diagnostics: list
     return expression
 
 
+def _takes(kind: ElementKind) -> str:
+    """What ``name=value`` parameters a card of ``kind`` takes, for a hint."""
+    if not kind.params:
+        return f"{kind.letter} cards take no name=value parameters"
+    return f"{kind.letter} cards take " + ", ".join(f"{p.name.upper()}=" for p in kind.params)
+
+
 def _unquote(text: str) -> str:
     return text[1:-1] if len(text) >= 2 and text[0] == text[-1] and text[0] in "'\"" else text
 
@@ -146,9 +145,16 @@ class CardTransformer(Transformer):
     def _fail(self, token: Token, message: str, hint: str | None = None):
         raise NetlistError.at(self._span(token), f"{self.head}: {message}", hint)
 
-    def _element(self, cls, name, nodes, fields=(), refs=()):
+    def _element(self, kind: ElementKind, name, nodes, fields=(), refs=()):
         where = (self.card.file, self.card.line, self.card.column)
-        return ElementCard(cls.kind, str(name), tuple(nodes), tuple(fields), tuple(refs), where)
+        return ElementCard(kind.name, str(name), tuple(nodes), tuple(fields), tuple(refs), where)
+
+    def __default__(self, data, children, meta):
+        """An element card without a method of its own is read by its kind's fields (`netc.netlist.kinds`)."""
+        kind = KIND_NAMED.get(data)
+        if kind is None or kind.instance:
+            return super().__default__(data, children, meta)
+        return self._source(kind, children) if kind.source else self._card(kind, children)
 
     # ---- small rules -----------------------------------------------------
     def node(self, meta, children):
@@ -182,56 +188,49 @@ class CardTransformer(Transformer):
         return children[0]
 
     # ---- elements --------------------------------------------------------
-    def _two_terminal(self, children, cls, quantity, field, ic_quantity=None):
-        name, n1, n2, token, *params = children
-        fields = [(field, self._value(token, quantity))]
-        for key, value in params:
-            if key.lower() == "ic" and ic_quantity:
-                fields.append(("ic", self._value(value, ic_quantity)))
-            else:
-                self._fail(key, f"parameter {str(key)!r} is not supported", "netc reads the value and, on C and L, IC=")
-        return self._element(cls, name, (n1, n2), fields)
+    def _card(self, kind: ElementKind, children):
+        """The record of a card laid out as ``kind.fields`` (nodes, references, keywords, values), then ``name=value`` parameters."""
+        name, *rest = children
+        nodes, refs, values = [], [], []
+        given = iter([c for c in rest if not isinstance(c, tuple)])
+        for field in kind.fields:
+            item = next(given, None)
+            if item is None:  # the grammar leaves out only optional fields, at the end
+                break
+            if field.role == "node":
+                nodes.append(item)
+            elif field.role == "ref":
+                refs.append((field.attribute, item))
+            elif field.role == "value":
+                values.append((field.attribute, self._value(item, field.quantity)))
+        for key, value in (c for c in rest if isinstance(c, tuple)):
+            param = next((p for p in kind.params if p.name == key.lower()), None)
+            if param is None:
+                self._fail(key, f"parameter {str(key)!r} is not supported", _takes(kind))
+            values.append((param.attribute, self._value(value, param.quantity)))
+        return self._element(kind, name, nodes, values, refs)
 
-    def resistor(self, meta, children):
-        return self._two_terminal(children, Resistor, "resistance", "resistance")
-
-    def capacitor(self, meta, children):
-        return self._two_terminal(children, Capacitor, "capacitance", "capacitance", "voltage")
-
-    def inductor(self, meta, children):
-        return self._two_terminal(children, Inductor, "inductance", "inductance", "current")
-
-    def mutual(self, meta, children):
-        name, l1, l2, token = children
-        fields = [("coupling", self._value(token, "ratio"))]
-        return self._element(MutualInductance, name, (), fields, (("inductor1", l1), ("inductor2", l2)))
-
-    def _source(self, children, cls, quantity):
+    def _source(self, kind: ElementKind, children):
+        quantity = kind.fields[-1].quantity
         name, n1, n2, *parts = children
         fields: dict[str, object] = {}
         for part in parts:
             if isinstance(part, Token):
                 part = ("dc", part, part)
-            kind, where = part[0], part[-1]
-            if _FIELD_OF[kind] in fields:
+            kind_of_part, where = part[0], part[-1]
+            if _FIELD_OF[kind_of_part] in fields:
                 self.diagnostics.append(
-                    warning(self._span(where), f"{self.head}: {kind.upper()} given twice; the last one counts")
+                    warning(self._span(where), f"{self.head}: {kind_of_part.upper()} given twice; the last one counts")
                 )
-            if kind == "dc":
+            if kind_of_part == "dc":
                 fields["dc"] = self._value(part[1], quantity)
-            elif kind == "ac":
+            elif kind_of_part == "ac":
                 magnitude, phase = part[1], part[2]
                 fields["ac_magnitude"] = 1.0 if magnitude is None else self._value(magnitude, quantity)
                 fields["ac_phase"] = 0.0 if phase is None else self._value(phase, None)
             else:
                 fields["waveform"] = part[1]
-        return self._element(cls, name, (n1, n2), fields.items())
-
-    def vsource(self, meta, children):
-        return self._source(children, VoltageSource, "voltage")
-
-    def isource(self, meta, children):
-        return self._source(children, CurrentSource, "current")
+        return self._element(kind, name, (n1, n2), fields.items())
 
     def dc_part(self, meta, children):
         return ("dc", children[-1], children[0])
@@ -262,34 +261,12 @@ class CardTransformer(Transformer):
             self._fail(keyword, f"{kind.upper()} takes no name=value parameters")
         return ("wave", WaveformCard(cls, tuple(positional), tuple(named), self._span(keyword)), keyword)
 
-    def vcvs(self, meta, children):
-        name, *nodes, token = children
-        return self._element(VCVS, name, nodes, [("gain", self._value(token, "ratio"))])
-
-    def opamp(self, meta, children):
-        name, out_p, out_n, _keyword, in_p, in_n, *gain = children
-        fields = [("gain", self._value(gain[0], "ratio"))] if gain else []
-        return self._element(OpAmp, name, (out_p, out_n, in_p, in_n), fields)
-
-    def vccs(self, meta, children):
-        name, *nodes, token = children
-        return self._element(VCCS, name, nodes, [("transconductance", self._value(token, "conductance"))])
-
-    def cccs(self, meta, children):
-        name, n1, n2, control, token = children
-        return self._element(CCCS, name, (n1, n2), [("gain", self._value(token, "ratio"))], [("control", control)])
-
-    def ccvs(self, meta, children):
-        name, n1, n2, control, token = children
-        fields = [("transresistance", self._value(token, "resistance"))]
-        return self._element(CCVS, name, (n1, n2), fields, [("control", control)])
-
     def instance(self, meta, children):
         name, *rest = children
         params = rest.pop() if rest and isinstance(rest[-1], tuple) else ()
         if len(rest) < 2:
             self._fail(name, "expected the pins and then the subcircuit name", "write Xname node1 node2 ... subckt")
-        return self._element(SubcircuitCall, name, rest[:-1], [("subckt", rest[-1]), ("params", params)])
+        return self._element(KIND_NAMED["subckt"], name, rest[:-1], [("subckt", rest[-1]), ("params", params)])
 
     # ---- directives ------------------------------------------------------
     def title(self, meta, children):

@@ -19,27 +19,13 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from netc.netlist.circuit import AcSweep, Circuit, DcSweep, OperatingPoint, Transient
+from netc.netlist.kinds import KIND_NAMED
 from netc.netlist.waveforms import Exponential, PiecewiseLinear, Pulse, Sine
 
 from .names import spice_element_name
 from .numbers import exact
 
 __all__ = ["circuit_spice"]
-
-#: element kind -> the letter its SPICE card starts with
-_LETTERS = {
-    "resistor": "R",
-    "capacitor": "C",
-    "inductor": "L",
-    "mutual": "K",
-    "vsource": "V",
-    "isource": "I",
-    "vcvs": "E",
-    "vccs": "G",
-    "cccs": "F",
-    "ccvs": "H",
-    "opamp": "E",
-}
 
 
 class _Names:
@@ -49,7 +35,7 @@ class _Names:
         self.circuit = circuit
 
     def of(self, element) -> str:
-        return spice_element_name(element.name, _LETTERS[element.kind])
+        return spice_element_name(element.name, KIND_NAMED[element.kind].letter)
 
     def ref(self, name: str) -> str:
         """The SPICE name of the element called ``name``; an ideal op-amp's current is its norator's."""
@@ -59,16 +45,21 @@ class _Names:
         return self.of(element)
 
 
-def _ic(value: float | None) -> str:
-    return "" if value is None else f" IC={exact(value)}"
-
-
-def _passive(field: str) -> Callable:
-    def card(element, names: _Names) -> list[str]:
-        ic = _ic(element.ic) if hasattr(element, "ic") else ""
-        return [f"{names.of(element)} {element.n_pos} {element.n_neg} {exact(getattr(element, field))}{ic}"]
-
-    return card
+def _card(element, names: _Names) -> list[str]:
+    """The card of ``element`` as its kind lays it out: name, nodes, references and value, then parameters."""
+    kind = KIND_NAMED[element.kind]
+    words = [names.of(element)]
+    for field in kind.fields:
+        value = getattr(element, field.attribute) if field.attribute else None
+        if field.role == "node":
+            words.append(value)
+        elif field.role == "ref":
+            words.append(names.ref(value))
+        elif field.role == "value" and value is not None:
+            words.append(exact(value))
+    words += [f"{p.name.upper()}={exact(getattr(element, p.attribute))}" for p in kind.params
+              if getattr(element, p.attribute) is not None]  # fmt: skip
+    return [" ".join(words)]
 
 
 def _arguments(values) -> str:
@@ -108,27 +99,6 @@ def _source(element, names: _Names) -> list[str]:
     return [card]
 
 
-def _controlled(field: str) -> Callable:
-    def card(element, names: _Names) -> list[str]:
-        nodes = f"{element.n_pos} {element.n_neg} {element.nc_pos} {element.nc_neg}"
-        return [f"{names.of(element)} {nodes} {exact(getattr(element, field))}"]
-
-    return card
-
-
-def _current_controlled(field: str) -> Callable:
-    def card(element, names: _Names) -> list[str]:
-        control = names.ref(element.control)
-        return [f"{names.of(element)} {element.n_pos} {element.n_neg} {control} {exact(getattr(element, field))}"]
-
-    return card
-
-
-def _mutual(element, names: _Names) -> list[str]:
-    inductors = f"{names.ref(element.inductor1)} {names.ref(element.inductor2)}"
-    return [f"{names.of(element)} {inductors} {exact(element.coupling)}"]
-
-
 def _opamp(element, names: _Names) -> list[str]:
     out, inputs = f"{element.n_pos} {element.n_neg}", f"{element.in_pos} {element.in_neg}"
     if element.gain is not None:
@@ -142,20 +112,8 @@ def _opamp(element, names: _Names) -> list[str]:
     ]
 
 
-#: element kind -> its cards
-_CARDS: dict[str, Callable] = {
-    "resistor": _passive("resistance"),
-    "capacitor": _passive("capacitance"),
-    "inductor": _passive("inductance"),
-    "mutual": _mutual,
-    "vsource": _source,
-    "isource": _source,
-    "vcvs": _controlled("gain"),
-    "vccs": _controlled("transconductance"),
-    "cccs": _current_controlled("gain"),
-    "ccvs": _current_controlled("transresistance"),
-    "opamp": _opamp,
-}
+#: the kinds whose cards `_card` does not write as their kind lays them out
+_SPECIAL: dict[str, Callable] = {"vsource": _source, "isource": _source, "opamp": _opamp}
 
 
 def _analysis(analysis, names: _Names) -> str:
@@ -227,7 +185,7 @@ def circuit_spice(circuit: Circuit) -> str:
     names = _Names(circuit)
     lines = [circuit.title or "netc export", "* flattened by netc: SI values; hierarchical names X1.R1 written R.X1.R1"]
     for element in circuit.elements:
-        lines += _CARDS[element.kind](element, names)
+        lines += _SPECIAL.get(element.kind, _card)(element, names)
     if circuit.initial_conditions:
         lines.append(".ic " + " ".join(f"v({ic.node})={exact(ic.voltage)}" for ic in circuit.initial_conditions))
     if circuit.options:

@@ -1,4 +1,4 @@
-"""MNA stamps: one small pure function per element kind, dispatched by ``STAMPS``.
+"""MNA stamps: one small pure function per element kind, dispatched by ``STAMPS`` on the kind's name.
 
 Each function takes the elements of one kind (in netlist order) and the
 ``Unknowns`` index, and returns their ``Stamp``: COO triplets of the
@@ -194,25 +194,25 @@ def opamps(elements: Sequence[el.OpAmp], index: Unknowns) -> Stamp:
     return stamp
 
 
-#: element class -> its stamp function
-STAMPS: dict[type, Callable[[Sequence, Unknowns], Stamp]] = {
-    el.Resistor: resistors,
-    el.Capacitor: capacitors,
-    el.Inductor: inductors,
-    el.MutualInductance: mutual_inductances,
-    el.VoltageSource: voltage_sources,
-    el.CurrentSource: current_sources,
-    el.VCVS: vcvs,
-    el.VCCS: vccs,
-    el.CCCS: cccs,
-    el.CCVS: ccvs,
-    el.OpAmp: opamps,
+#: element kind (a name of ``netc.netlist.kinds.KINDS``) -> its stamp function
+STAMPS: dict[str, Callable[[Sequence, Unknowns], Stamp]] = {
+    "resistor": resistors,
+    "capacitor": capacitors,
+    "inductor": inductors,
+    "mutual": mutual_inductances,
+    "vsource": voltage_sources,
+    "isource": current_sources,
+    "vcvs": vcvs,
+    "vccs": vccs,
+    "cccs": cccs,
+    "ccvs": ccvs,
+    "opamp": opamps,
 }
 
 
 def stamp_all(index: Unknowns) -> Stamp:
     """The stamps of the circuit's elements, grouped by kind and dispatched through ``STAMPS``."""
     total = Stamp()
-    for kind in index.kinds:
-        total.extend(STAMPS[kind](index.of(kind), index))
+    for cls in index.kinds:
+        total.extend(STAMPS[cls.kind](index.of(cls), index))
     return total

@@ -9,14 +9,17 @@ import numpy as np
 
 from netc.netlist import elements as el
 from netc.netlist.circuit import GROUND, Circuit
+from netc.netlist.kinds import KINDS
 
 __all__ = ["Unknowns", "GROUND_INDEX", "BRANCH_KINDS"]
 
 #: the index ground maps to; stamps drop entries in its row or column
 GROUND_INDEX = -1
 
-#: element classes whose current is an MNA unknown
-BRANCH_KINDS = (el.Inductor, el.VoltageSource, el.VCVS, el.CCVS, el.OpAmp)
+#: element classes whose current is an MNA unknown (``current_unknown`` in `netc.netlist.kinds`)
+BRANCH_KINDS = tuple(kind.cls for kind in KINDS if kind.current_unknown)
+#: element classes that are inputs: the independent sources (``source`` in `netc.netlist.kinds`)
+INPUT_KINDS = tuple(kind.cls for kind in KINDS if kind.source)
 
 
 class Unknowns:
@@ -38,7 +41,7 @@ class Unknowns:
         self._node.update({GROUND: GROUND_INDEX, "gnd": GROUND_INDEX, "GND": GROUND_INDEX})
         branch_elements = self.of(*BRANCH_KINDS)
         self._branch = {e.name.lower(): n + j for j, e in enumerate(branch_elements)}
-        self.sources: tuple[el.IndependentSource, ...] = tuple(self.of(el.VoltageSource, el.CurrentSource))
+        self.sources: tuple[el.IndependentSource, ...] = tuple(self.of(*INPUT_KINDS))
         self._input = {e.name.lower(): j for j, e in enumerate(self.sources)}
         self.names: tuple[str, ...] = tuple(f"v({node})" for node in circuit.nodes) + tuple(
             f"i({e.name})" for e in branch_elements

@@ -5,10 +5,10 @@ netlist order; a capacitor that closes a loop of those is not a state. Dually,
 with every branch but inductors and current-defined ones contracted, an
 inductor that the tree needs (inductors are tried latest first, so the first
 in the netlist stays a link) lies in a cutset of inductors and current
-sources and is not a state. Controlled sources and op-amps count by the
-kind of branch they make: E, H and finite-gain op-amp outputs fix a
-voltage; an ideal op-amp's input (a nullator) fixes both a zero voltage and
-a zero current; F and G outputs fix a current.
+sources and is not a state. Every branch counts by its role in
+`netc.netlist.kinds`: E, H and finite-gain op-amp outputs fix a voltage; an
+ideal op-amp's input (a nullator) fixes both a zero voltage and a zero
+current; F and G outputs and control ports fix a current.
 
 References
 ----------
@@ -25,35 +25,38 @@ from scipy.sparse.csgraph import connected_components
 from netc.compiler.mna.triplets import csr
 from netc.compiler.mna.unknowns import Unknowns
 from netc.netlist import elements as el
+from netc.netlist.kinds import CURRENT_DEFINED, KIND_NAMED, KIND_OF_CLASS, KINDS, VOLTAGE_DEFINED, Branch
 
 from .candidates import Candidates
 
 __all__ = ["voltage_branches", "current_branches", "topological_states"]
 
 
+def _label(element: el.Element, branch: Branch) -> str:
+    """A branch's name in explanations: the element's own for its main branch, ``the input of E1`` for another."""
+    return element.name if (branch.pos, branch.neg) == ("n_pos", "n_neg") else f"the input of {element.name}"
+
+
 def voltage_branches(element: el.Element):
     """The (name, a, b) branches of ``element`` that fix a voltage."""
-    if isinstance(element, (el.VoltageSource, el.VCVS, el.CCVS)):
-        yield element.name, element.n_pos, element.n_neg
-    elif isinstance(element, el.OpAmp):
-        if element.gain is None:
-            yield f"the input of {element.name}", element.in_pos, element.in_neg
-        else:
-            yield element.name, element.n_pos, element.n_neg
+    for branch in KIND_NAMED[element.kind].branches:
+        if branch.role_of(element) in VOLTAGE_DEFINED:
+            yield _label(element, branch), getattr(element, branch.pos), getattr(element, branch.neg)
 
 
 def current_branches(element: el.Element):
-    """The (name, a, b) branches of ``element`` that fix a current (zero included)."""
-    if isinstance(element, (el.CurrentSource, el.CCCS, el.VCCS)):
-        yield element.name, element.n_pos, element.n_neg
-    if isinstance(element, el.OpAmp):
-        yield f"the input of {element.name}", element.in_pos, element.in_neg
+    """The (name, a, b) branches of ``element`` that fix a current (zero included), control ports aside."""
+    for branch in KIND_NAMED[element.kind].branches:
+        if not branch.control and branch.role_of(element) in CURRENT_DEFINED:
+            yield _label(element, branch), getattr(element, branch.pos), getattr(element, branch.neg)
 
 
-#: the classes whose branches fix a voltage (see `voltage_branches`)
-_VOLTAGE_KINDS = (el.VoltageSource, el.VCVS, el.CCVS, el.OpAmp)
-#: the classes not contracted when looking for inductor cutsets: inductors and current-defined branches
-_OPEN_KINDS = (el.Inductor, el.CurrentSource, el.CCCS, el.VCCS, el.MutualInductance)
+#: the classes that may have a branch fixing a voltage (see `voltage_branches`)
+_VOLTAGE_KINDS = tuple(
+    kind.cls
+    for kind in KINDS
+    if any(b.role in VOLTAGE_DEFINED or (b.unless and b.unless[1] in VOLTAGE_DEFINED) for b in kind.branches)
+)
 
 
 class _Forest:
@@ -92,8 +95,23 @@ def _ends(index: Unknowns, plus: np.ndarray, minus: np.ndarray) -> tuple[np.ndar
     return np.where(plus < 0, ground, plus), np.where(minus < 0, ground, minus)
 
 
-def _terminals(index: Unknowns, elements) -> tuple[np.ndarray, np.ndarray]:
-    return _ends(index, index.nodes(elements, "n_pos"), index.nodes(elements, "n_neg"))
+def _contracted(index: Unknowns) -> tuple[np.ndarray, np.ndarray]:
+    """Node indices of the branches contracted in the search for inductor cutsets: all but inductors
+    and the branches that fix a current."""
+    plus, minus = [np.zeros(0, dtype=np.int64)], [np.zeros(0, dtype=np.int64)]
+    for cls in index.kinds:
+        kind = KIND_OF_CLASS[cls]
+        if kind.tree == "L":
+            continue
+        elements = index.of(cls)
+        for branch in kind.branches:
+            if branch.unless is not None:
+                chosen = [e for e in elements if branch.role_of(e) not in CURRENT_DEFINED]
+            else:
+                chosen = elements if branch.role not in CURRENT_DEFINED else []
+            plus.append(index.nodes(chosen, branch.pos))
+            minus.append(index.nodes(chosen, branch.neg))
+    return _ends(index, np.concatenate(plus), np.concatenate(minus))
 
 
 def topological_states(candidates: Candidates, index: Unknowns) -> np.ndarray:
@@ -103,9 +121,10 @@ def topological_states(candidates: Candidates, index: Unknowns) -> np.ndarray:
     voltage = _Forest(
         size, *_ends(index, index.node_array([a for a, _ in fixed]), index.node_array([b for _, b in fixed]))
     )
-    merged = _Forest(size, *_terminals(index, index.of(*(k for k in index.kinds if k not in _OPEN_KINDS))))
-    a, b = (ends.tolist() for ends in _terminals(index, candidates.elements))
-    is_capacitor = np.fromiter((type(e) is el.Capacitor for e in candidates.elements), bool, len(candidates))
+    merged = _Forest(size, *_contracted(index))
+    a, b = (ends.tolist() for ends in _ends(index, index.nodes(candidates.elements, "n_pos"),
+                                            index.nodes(candidates.elements, "n_neg")))  # fmt: skip
+    is_capacitor = np.fromiter((KIND_OF_CLASS[type(e)].tree == "C" for e in candidates.elements), bool, len(candidates))
     caps, coils = np.flatnonzero(is_capacitor), np.flatnonzero(~is_capacitor)[::-1]
     keep = np.ones(len(candidates), dtype=bool)
     keep[caps] = [voltage.join(a[i], b[i]) for i in caps.tolist()]

@@ -17,13 +17,6 @@ EXAMPLES = [
     "cat samples/course_parallel_rlc.cir | netc check -",
 ]
 
-_KIND_NAMES = {
-    "resistor": ("resistor", "resistors"), "capacitor": ("capacitor", "capacitors"),
-    "inductor": ("inductor", "inductors"), "mutual": ("coupling", "couplings"),
-    "vsource": ("voltage source", "voltage sources"), "isource": ("current source", "current sources"),
-    "vcvs": ("VCVS (E)", "VCVSs (E)"), "vccs": ("VCCS (G)", "VCCSs (G)"), "cccs": ("CCCS (F)", "CCCSs (F)"),
-    "ccvs": ("CCVS (H)", "CCVSs (H)"), "opamp": ("op-amp", "op-amps"),
-}  # fmt: skip
 _ANALYSIS_NAMES = {"Transient": "tran", "AcSweep": "ac", "DcSweep": "dc", "OperatingPoint": "op"}
 _SHOWN = 20
 
@@ -79,10 +72,11 @@ def _listed(names) -> str:
 
 def summary(circuit) -> str:
     """The text report of ``circuit``'s topology."""
+    from netc.netlist.kinds import KIND_NAMED
     from netc.netlist.topology import dc_floating_nodes
 
     counts = Counter(e.kind for e in circuit.elements)
-    kinds = ", ".join(f"{n} {_KIND_NAMES[k][n != 1]}" for k, n in counts.items())
+    kinds = ", ".join(f"{n} {KIND_NAMED[k].singular if n == 1 else KIND_NAMED[k].plural}" for k, n in counts.items())
     lines = [
         f"title: {circuit.title}",
         f"nodes ({len(circuit.nodes)}): {_listed(circuit.nodes)}",

@@ -14,6 +14,7 @@ from netc.compiler.mna.stamps import STAMPS, stamp_all
 from netc.compiler.mna.unknowns import Unknowns
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
+from netc.netlist.kinds import KINDS
 
 
 def matrices(elements, nodes):
@@ -29,7 +30,7 @@ def matrices(elements, nodes):
 
 
 def test_every_element_kind_has_a_stamp():
-    assert set(STAMPS) == set(el.ELEMENT_CLASSES)
+    assert set(STAMPS) == {kind.name for kind in KINDS if not kind.instance}
 
 
 def test_resistor_is_a_conductance_between_its_nodes():

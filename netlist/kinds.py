@@ -1,0 +1,341 @@
+"""What each element kind is, written once: its card, its fields, its branches and its names.
+
+As ngspice keeps each device in one folder (``src/spicelib/devices/res/``),
+netc keeps what a kind *is* in one `ElementKind` entry of `KINDS`, and every
+stage reads it: the Transformer (`netc.netlist.transformer`) and the fast path
+(`netc.netlist.fastpath`) build records from its fields, parse errors
+(`netc.netlist.lark_errors`) say what its card expects, the checks
+(`netc.netlist.references`, `netc.netlist.plausibility`) and ``netc check``
+name it, topology (`netc.netlist.topology`) and the normal tree
+(``netc.compiler.states.normal_tree``) read its branches, the MNA numbering
+reads whether it adds a branch current, and the stamps
+(``netc.compiler.mna.stamps.STAMPS``) and the SPICE exporter are keyed by
+its name. Adding a kind is its element class, one entry here, one
+alternative in ``spice.lark`` whose alias is the kind's name, and its stamp.
+
+Branch roles
+------------
+Every element is zero, one or two branches, each with a role:
+
+============  ============================================================
+``passive``   R, C, L; a voltage source behind a port impedance
+``voltage``   V, the outputs of E and H, the output of a finite-gain op-amp
+``current``   I, the outputs of F and G
+``sense``     the control ports of E and G and the inputs of a finite-gain
+              op-amp: they read a voltage and carry no current
+``nullator``  the inputs of an ideal op-amp: no voltage and no current
+``norator``   the output of an ideal op-amp: any voltage, any current
+============  ============================================================
+
+A branch *fixes a voltage* (`VOLTAGE_DEFINED`), *fixes a current*
+(`CURRENT_DEFINED`, a zero current included) or neither. Bryant's normal
+tree ranks branches V < C < R < L < I: voltage-defined branches first,
+current-defined ones last, and passive branches by their kind's ``tree``
+class (a norator counts as R: it is neither).
+"""
+
+from __future__ import annotations
+
+from dataclasses import MISSING, dataclass
+from dataclasses import fields as dataclass_fields
+
+from .elements import (
+    CCCS,
+    CCVS,
+    VCCS,
+    VCVS,
+    Capacitor,
+    CurrentSource,
+    Element,
+    Inductor,
+    MutualInductance,
+    OpAmp,
+    Resistor,
+    SubcircuitCall,
+    VoltageSource,
+)
+
+__all__ = [
+    "Field",
+    "Param",
+    "Branch",
+    "ElementKind",
+    "KINDS",
+    "KIND_NAMED",
+    "KIND_OF_CLASS",
+    "LETTERS",
+    "REFUSED_LETTERS",
+    "ROLES",
+    "VOLTAGE_DEFINED",
+    "CURRENT_DEFINED",
+    "CONDUCTING",
+    "kind_of",
+]
+
+#: the branch roles (see the module docstring)
+ROLES = frozenset({"passive", "voltage", "current", "sense", "nullator", "norator"})
+#: roles whose branch fixes the voltage across it
+VOLTAGE_DEFINED = frozenset({"voltage", "nullator"})
+#: roles whose branch fixes the current through it (zero included)
+CURRENT_DEFINED = frozenset({"current", "sense", "nullator"})
+#: roles whose branch joins its nodes for DC (a path for current that does not fix it)
+CONDUCTING = frozenset({"passive", "voltage", "norator"})
+#: the places on a card after the element's name
+_FIELD_ROLES = frozenset({"node", "ref", "value", "keyword"})
+
+
+@dataclass(frozen=True)
+class Field:
+    """One place on a card after the element's name, in card order.
+
+    ``role`` is ``node``, ``ref`` (the name of another element), ``value`` or
+    ``keyword`` (a fixed word such as ``opamp``, which fills no attribute).
+    ``what`` names the place in messages (``"controlling voltage source"``).
+    A value has the ``quantity`` `netc.netlist.values` warns by and may be
+    ``optional``; a reference names the ``target`` kind it must be.
+    """
+
+    attribute: str | None
+    what: str
+    role: str = "node"
+    quantity: str | None = None
+    optional: bool = False
+    target: str | None = None
+
+    def __post_init__(self):
+        if self.role not in _FIELD_ROLES:
+            raise ValueError(f"unknown field role {self.role!r}")
+
+
+@dataclass(frozen=True)
+class Param:
+    """A ``name=value`` parameter a card takes, filling ``attribute`` (``IC=`` on C and L)."""
+
+    name: str
+    attribute: str
+    quantity: str | None = None
+
+
+@dataclass(frozen=True)
+class Branch:
+    """A branch between the nodes in attributes ``pos`` and ``neg``, with its ``role``.
+
+    ``unless`` is ``(flag, role)``: the role the branch has instead when the
+    element's boolean attribute ``flag`` is true (an ideal op-amp's norator
+    and nullator). ``control`` marks a controlled source's control port.
+    """
+
+    pos: str
+    neg: str
+    role: str
+    unless: tuple[str, str] | None = None
+    control: bool = False
+
+    def __post_init__(self):
+        if self.role not in ROLES or (self.unless is not None and self.unless[1] not in ROLES):
+            raise ValueError(f"unknown branch role in {self}")
+
+    def role_of(self, element: Element) -> str:
+        """This branch's role in ``element``."""
+        if self.unless is not None and getattr(element, self.unless[0]):
+            return self.unless[1]
+        return self.role
+
+
+@dataclass(frozen=True)
+class ElementKind:
+    """Everything netc knows about one kind of element.
+
+    Attributes
+    ----------
+    cls : the element class (`netc.netlist.elements`); its ``kind`` is this kind's name
+    letter : the first letter of its cards
+    card : the card, as the docs write it
+    fields : the places after the name, in card order (node fields in the class's field order)
+    params : the ``name=value`` parameters the card takes
+    branches : its branches (see the module docstring)
+    current_unknown : whether its current is an unknown of the MNA equations
+    source : an independent source: an input of the model, with DC, AC and waveform parts
+    instance : a subcircuit call, expanded away when the hierarchy is flattened
+    behavioural : its letter also writes behavioural sources (POLY, VALUE=...), refused by the front end
+    tree : the normal-tree class of its passive branch: ``C``, ``R`` or ``L``
+    article, singular, plural : its names in messages (``a resistor``) and in reports
+    negative : what a negative value does, for a warning at the card (None: no warning)
+    unit : the unit of its value in messages
+    """
+
+    cls: type[Element]
+    letter: str
+    card: str
+    fields: tuple[Field, ...]
+    article: str
+    singular: str
+    plural: str
+    params: tuple[Param, ...] = ()
+    branches: tuple[Branch, ...] = ()
+    current_unknown: bool = False
+    source: bool = False
+    instance: bool = False
+    behavioural: bool = False
+    tree: str = "R"
+    negative: str | None = None
+    unit: str = ""
+
+    @property
+    def name(self) -> str:
+        """The kind's name: the ``kind`` of its elements and records (``"resistor"``)."""
+        return self.cls.kind
+
+    @property
+    def value(self) -> str | None:
+        """The attribute holding the element's defining number (``"resistance"``)."""
+        return self.cls.value_field
+
+    @property
+    def nodes(self) -> tuple[str, ...]:
+        """The attributes of its node fields, in card order."""
+        return tuple(f.attribute for f in self.fields if f.role == "node")
+
+    @property
+    def refs(self) -> tuple[Field, ...]:
+        """Its fields that name other elements."""
+        return tuple(f for f in self.fields if f.role == "ref")
+
+    @property
+    def plain(self) -> bool:
+        """Whether its whole card can be a fixed number of words: the name, then fields ending in the value."""
+        return not self.instance and self.fields[-1].role == "value" and all(f.role != "keyword" for f in self.fields)
+
+    @property
+    def required(self) -> tuple[Field, ...]:
+        """The fields every card of the kind has."""
+        return tuple(f for f in self.fields if not f.optional)
+
+    @property
+    def two_terminal(self) -> bool:
+        """Whether two nodes and the value, every other attribute at its default, make a whole element."""
+        if self.nodes != ("n_pos", "n_neg") or self.refs or self.value is None:
+            return False
+        given = {"name", "span", "n_pos", "n_neg", self.value}
+        return all(f.name in given or f.default is not MISSING for f in dataclass_fields(self.cls))
+
+    def branches_of(self, element: Element) -> list[tuple[str, str, str]]:
+        """The branches of ``element`` as ``(node, node, role)``, in the kind's order."""
+        return [(getattr(element, b.pos), getattr(element, b.neg), b.role_of(element)) for b in self.branches]
+
+
+_N_POS, _N_NEG = Field("n_pos", "node"), Field("n_neg", "node")
+_MAIN = Branch("n_pos", "n_neg", "passive")
+
+KINDS: tuple[ElementKind, ...] = (
+    ElementKind(
+        Resistor, "R", "Rname n+ n- resistance",
+        (_N_POS, _N_NEG, Field("resistance", "value", "value", "resistance")),
+        "a resistor", "resistor", "resistors", branches=(_MAIN,), tree="R",
+        negative="it supplies power instead of dissipating it", unit="ohm",
+    ),
+    ElementKind(
+        Capacitor, "C", "Cname n+ n- capacitance [IC=v0]",
+        (_N_POS, _N_NEG, Field("capacitance", "value", "value", "capacitance")),
+        "a capacitor", "capacitor", "capacitors", params=(Param("ic", "ic", "voltage"),), branches=(_MAIN,),
+        tree="C", negative="it usually makes the circuit unstable", unit="F",
+    ),
+    ElementKind(
+        Inductor, "L", "Lname n+ n- inductance [IC=i0]",
+        (_N_POS, _N_NEG, Field("inductance", "value", "value", "inductance")),
+        "an inductor", "inductor", "inductors", params=(Param("ic", "ic", "current"),), branches=(_MAIN,),
+        current_unknown=True, tree="L", negative="it usually makes the circuit unstable", unit="H",
+    ),
+    ElementKind(
+        MutualInductance, "K", "Kname L1 L2 k",
+        (Field("inductor1", "inductor name", "ref", target="inductor"),
+         Field("inductor2", "inductor name", "ref", target="inductor"),
+         Field("coupling", "coupling factor", "value", "ratio")),
+        "a coupling", "coupling", "couplings",
+    ),
+    ElementKind(
+        VoltageSource, "V", "Vname n+ n- [DC] v [AC mag [phase]] [PULSE|SIN|EXP|PWL(...)]",
+        (_N_POS, _N_NEG, Field("dc", "value", "value", "voltage", optional=True)),
+        "a voltage source", "voltage source", "voltage sources", branches=(Branch("n_pos", "n_neg", "voltage"),),
+        current_unknown=True, source=True, unit="V",
+    ),
+    ElementKind(
+        CurrentSource, "I", "Iname n+ n- [DC] i [AC mag [phase]] [PULSE|SIN|EXP|PWL(...)]",
+        (_N_POS, _N_NEG, Field("dc", "value", "value", "current", optional=True)),
+        "a current source", "current source", "current sources", branches=(Branch("n_pos", "n_neg", "current"),),
+        source=True, unit="A",
+    ),
+    ElementKind(
+        VCVS, "E", "Ename n+ n- nc+ nc- gain",
+        (_N_POS, _N_NEG, Field("nc_pos", "node"), Field("nc_neg", "node"), Field("gain", "gain", "value", "ratio")),
+        "an E source", "VCVS (E)", "VCVSs (E)",
+        branches=(Branch("n_pos", "n_neg", "voltage"), Branch("nc_pos", "nc_neg", "sense", control=True)),
+        current_unknown=True, behavioural=True,
+    ),
+    ElementKind(
+        CCCS, "F", "Fname n+ n- vcontrol gain",
+        (_N_POS, _N_NEG, Field("control", "controlling voltage source", "ref", target="vsource"),
+         Field("gain", "gain", "value", "ratio")),
+        "an F source", "CCCS (F)", "CCCSs (F)", branches=(Branch("n_pos", "n_neg", "current"),), behavioural=True,
+    ),
+    ElementKind(
+        VCCS, "G", "Gname n+ n- nc+ nc- transconductance",
+        (_N_POS, _N_NEG, Field("nc_pos", "node"), Field("nc_neg", "node"),
+         Field("transconductance", "transconductance", "value", "conductance")),
+        "a G source", "VCCS (G)", "VCCSs (G)",
+        branches=(Branch("n_pos", "n_neg", "current"), Branch("nc_pos", "nc_neg", "sense", control=True)),
+        behavioural=True, unit="S",
+    ),
+    ElementKind(
+        CCVS, "H", "Hname n+ n- vcontrol transresistance",
+        (_N_POS, _N_NEG, Field("control", "controlling voltage source", "ref", target="vsource"),
+         Field("transresistance", "transresistance", "value", "resistance")),
+        "an H source", "CCVS (H)", "CCVSs (H)", branches=(Branch("n_pos", "n_neg", "voltage"),),
+        current_unknown=True, behavioural=True, unit="ohm",
+    ),
+    ElementKind(
+        OpAmp, "E", "Ename out+ out- opamp in+ in- [A0]",
+        (Field("n_pos", "output node"), Field("n_neg", "output node"), Field(None, "'opamp'", "keyword"),
+         Field("in_pos", "non-inverting input node"), Field("in_neg", "inverting input node"),
+         Field("gain", "gain", "value", "ratio", optional=True)),
+        "an op-amp", "op-amp", "op-amps",
+        branches=(Branch("n_pos", "n_neg", "voltage", unless=("ideal", "norator")),
+                  Branch("in_pos", "in_neg", "sense", unless=("ideal", "nullator"))),
+        current_unknown=True,
+    ),
+    ElementKind(
+        SubcircuitCall, "X", "Xname n1 n2 ... subckt [params: a=1 ...]",
+        (Field("pins", "node"), Field("subckt", "subcircuit name", "ref")),
+        "a subcircuit instance", "subcircuit instance", "subcircuit instances", instance=True,
+    ),
+)  # fmt: skip
+
+#: kind name -> its entry
+KIND_NAMED: dict[str, ElementKind] = {kind.name: kind for kind in KINDS}
+#: element class -> its entry
+KIND_OF_CLASS: dict[type, ElementKind] = {kind.cls: kind for kind in KINDS}
+#: the card letters of the kinds, in the order of `KINDS`
+LETTERS: tuple[str, ...] = tuple(dict.fromkeys(kind.letter for kind in KINDS))
+#: the letters (lower case) of devices netc does not compile, and why (a new kind takes its letter from here)
+REFUSED_LETTERS = {
+    "a": "XSPICE code models are not supported",
+    "b": "behavioural sources are non-linear; netc compiles linear circuits",
+    "d": "diodes are non-linear; netc compiles linear circuits",
+    "j": "JFETs are non-linear; netc compiles linear circuits",
+    "m": "MOSFETs are non-linear; netc compiles linear circuits",
+    "n": "numerical (OSDI/GSS) devices are not supported",
+    "o": "lossy transmission lines are distributed; netc compiles lumped linear circuits",
+    "p": "coupled transmission lines are distributed; netc compiles lumped linear circuits",
+    "q": "bipolar transistors are non-linear; netc compiles linear circuits",
+    "s": "voltage-controlled switches are non-linear; netc compiles linear circuits",
+    "t": "transmission lines are distributed; netc compiles lumped linear circuits",
+    "u": "uniform RC lines are distributed; netc compiles lumped linear circuits",
+    "w": "current-controlled switches are non-linear; netc compiles linear circuits",
+    "y": "lossy transmission lines are distributed; netc compiles lumped linear circuits",
+    "z": "MESFETs are non-linear; netc compiles linear circuits",
+}
+
+
+def kind_of(element: Element) -> ElementKind:
+    """The entry of ``element``'s kind."""
+    return KIND_NAMED[element.kind]
