@@ -195,6 +195,9 @@ class OpAmp(_TwoTerminal):
 
     Ideal (a nullor: v(in+) = v(in-), no input current, any output current)
     when ``gain`` is None; otherwise v(out+, out-) = gain * v(in+, in-).
+    ``opamp`` is a keyword only here, on an E card: an X card's ``opamp``
+    names a subcircuit, as in ngspice, and an E card beside a subcircuit
+    called ``opamp`` stays this element, with a warning.
     """
 
     in_pos: str

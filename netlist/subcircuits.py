@@ -104,6 +104,7 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
         if len(chain) > limits.max_subckt_depth:
             raise too_deep(chain)
         total = _Size(0, 0, len(level.params), 0)
+        _opamps_beside_a_subcircuit(level, diagnostics)
         calls = [(k, card) for k, card in enumerate(level.body) if card.kind == "subckt"]
         plain = 0  # element cards (all but the calls) counted so far
         for done, (k, card) in enumerate(calls):
@@ -140,6 +141,23 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
 
     total = visit(top, [])
     return targets, total.elements
+
+
+def _opamps_beside_a_subcircuit(level: Definition, diagnostics: list[Diagnostic]) -> None:
+    """A warning at each ``E... opamp ...`` card that sees a subcircuit named ``opamp``.
+
+    The card stays netc's op-amp: an E card never instantiates a subcircuit
+    (in ngspice an X card does), and ngspice has no ``opamp`` keyword at all;
+    but a deck with such a subcircuit probably meant to use it.
+    """
+    target = level.find("opamp")
+    if target is None:
+        return
+    for card in level.body:
+        if card.kind == "opamp":
+            diagnostics.append(warning(card.span, f"{card.name}: this E card is netc's op-amp, not an instance of "
+                                       f"subcircuit {target.name!r} (at {target.span})",
+                                       f"to use the subcircuit write X{card.name[1:]} <pins> {target.name}"))  # fmt: skip
 
 
 def initial_value(waveform) -> float:

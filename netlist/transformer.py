@@ -263,6 +263,7 @@ class CardTransformer(Transformer):
 
     def instance(self, meta, children):
         name, *rest = children
+        rest = [str(child) if isinstance(child, Token) else child for child in rest]  # "opamp" is a word here
         params = rest.pop() if rest and isinstance(rest[-1], tuple) else ()
         if len(rest) < 2:
             self._fail(name, "expected the pins and then the subcircuit name", "write Xname node1 node2 ... subckt")

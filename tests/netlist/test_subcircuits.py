@@ -229,3 +229,48 @@ def test_deep_nesting_is_caught_through_an_already_counted_subcircuit():
     with pytest.raises(LimitError):
         netc.parse("t\n" + defs + "\nV1 1 0 1\nX1 1 s20\nX2 1 s0\n", limits=Limits(max_subckt_depth=30))
     assert len(netc.parse("t\n" + defs + "\nV1 1 0 1\nX1 1 s20\nX2 1 s0\n").elements) == 3
+
+
+# A non-inverting amplifier of gain 1 + R1/R2 = 2 around a subcircuit named opamp (41 of 945 public
+# decks name theirs so). ngspice 39: v(3) = 1.99996 = 2 / (1 + 2/1e5).
+OPAMP_SUBCIRCUIT = """.subckt opamp inp inm out
+E1 out 0 inp inm 1e5
+.ends
+V1 1 0 1
+X1 1 2 3 opamp
+R1 3 2 1k
+R2 2 0 1k
+"""
+
+
+def test_an_x_card_instantiates_a_subcircuit_named_opamp():
+    ckt = netc.parse("t\n" + OPAMP_SUBCIRCUIT)
+    assert [e.name for e in ckt.elements] == ["V1", "X1.E1", "R1", "R2"] and not ckt.warnings
+    assert netc.operating_point(ckt)["v(3)"] == pytest.approx(2 / (1 + 2 / 1e5), rel=1e-9)
+
+
+@needs_ngspice
+@pytest.mark.ngspice
+def test_the_opamp_subcircuit_agrees_with_ngspice():
+    found = device_values(OPAMP_SUBCIRCUIT, ["v(3)"])["v(3)"]
+    assert netc.operating_point(netc.parse("t\n" + OPAMP_SUBCIRCUIT))["v(3)"] == pytest.approx(found, rel=1e-6)
+
+
+def test_an_opamp_word_may_be_a_pin_of_an_x_card():
+    ckt = netc.parse("t\n.subckt s a b\nR1 a b 1k\n.ends\nV1 opamp 0 1\nX1 opamp 0 s\n")
+    assert ckt.element("X1.R1").nodes == ("opamp", "0")
+
+
+def test_an_undefined_subcircuit_named_opamp_is_an_undefined_subcircuit():
+    [(line, column, message)] = error("t\nV1 1 0 1\nR1 1 0 1\nX3 1 0 Opamp\n")
+    assert (line, column, message) == (4, 1, "X3: undefined subcircuit 'Opamp'")
+
+
+def test_an_e_card_beside_a_subcircuit_named_opamp_stays_netcs_op_amp_with_a_warning():
+    ckt = netc.parse("t\n" + OPAMP_SUBCIRCUIT + "E9 5 0 opamp 1 5\nR5 5 0 1k\n")
+    assert type(ckt.element("E9")).__name__ == "OpAmp" and ckt.element("E9").ideal
+    [warning] = ckt.warnings
+    assert (warning.span.line, warning.span.column) == (9, 1)
+    assert (
+        warning.message == "E9: this E card is netc's op-amp, not an instance of subcircuit 'opamp' (at <string>:2:1)"
+    )
