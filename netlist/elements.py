@@ -13,7 +13,7 @@ from dataclasses import MISSING, dataclass, field, fields
 from typing import ClassVar
 
 from .diagnostics import Span
-from .waveforms import Waveform
+from .waveforms import Waveform, initial_value
 
 __all__ = [
     "Element",
@@ -111,11 +111,17 @@ class MutualInductance(Element):
 
 @dataclass(frozen=True, slots=True)
 class _Source(_TwoTerminal):
-    dc: float = 0.0
+    """``dc`` None (the card gives no DC value) becomes the waveform's value at t = 0, or 0 without one."""
+
+    dc: float | None = None
     ac_magnitude: float = 0.0
     ac_phase: float = 0.0
     waveform: Waveform | None = None
     value_field: ClassVar[str] = "dc"
+
+    def __post_init__(self):
+        if self.dc is None:
+            object.__setattr__(self, "dc", 0.0 if self.waveform is None else initial_value(self.waveform))
 
 
 @dataclass(frozen=True, slots=True)
@@ -123,7 +129,9 @@ class VoltageSource(_Source):
     """``Vname n+ n- [DC] v [AC mag [phase]] [PULSE(...)|SIN(...)|EXP(...)|PWL(...)]``.
 
     v(n+) - v(n-) = the source value [V]; ``ac_phase`` in degrees. Its current
-    i(V) flows from n+ through the source to n- (SPICE's sign).
+    i(V) flows from n+ through the source to n- (SPICE's sign). ``dc`` is the
+    value of ``.op``: the card's DC value (``DC 0`` included), or, when the
+    card gives none, the waveform's value at t = 0, as ngspice takes it.
     """
 
     kind: ClassVar[str] = "vsource"

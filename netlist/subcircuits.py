@@ -14,19 +14,18 @@ instances, say) is refused at once.
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
 from .elements import Element, SubcircuitCall, two_terminal_builder
 from .hierarchy import GROUND_NAMES, Definition
-from .kinds import KIND_OF_CLASS, KINDS
+from .kinds import KINDS
 from .limits import Limits
 from .params import Scope
 from .records import ELEMENT_KINDS, ElementCard, WaveformCard
-from .waveforms import PiecewiseLinear, Sine
+from .waveforms import PiecewiseLinear
 
-__all__ = ["check_hierarchy", "flatten", "initial_value"]
+__all__ = ["check_hierarchy", "flatten"]
 
 _MAX_ERRORS = 100
 #: element kind -> its fast constructor, for the kinds with two nodes and a value
@@ -160,15 +159,6 @@ def _opamps_beside_a_subcircuit(level: Definition, diagnostics: list[Diagnostic]
                                        f"to use the subcircuit write X{card.name[1:]} <pins> {target.name}"))  # fmt: skip
 
 
-def initial_value(waveform) -> float:
-    """The waveform's value at t = 0, which ngspice uses as the DC value when the card gives none."""
-    if isinstance(waveform, Sine):
-        return waveform.vo + waveform.va * math.sin(math.radians(waveform.phase or 0.0))
-    if isinstance(waveform, PiecewiseLinear):
-        return waveform.values[0]
-    return waveform.v1
-
-
 class _Flattener:
     def __init__(self, targets, global_nodes, diagnostics, limits):
         self.targets = targets
@@ -236,8 +226,6 @@ class _Flattener:
                     values[key] = scope.value(value, what)
             for key, ref in refs:
                 values[key] = prefix + ref
-            if "waveform" in values and "dc" not in values and KIND_OF_CLASS[cls].source:
-                values["dc"] = initial_value(values["waveform"])
         except NetlistError as exc:
             self.fail(exc)
             return

@@ -7,9 +7,10 @@ the waveform is evaluated.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
-__all__ = ["Pulse", "Sine", "Exponential", "PiecewiseLinear", "Waveform"]
+__all__ = ["Pulse", "Sine", "Exponential", "PiecewiseLinear", "Waveform", "initial_value"]
 
 
 @dataclass(frozen=True)
@@ -65,3 +66,18 @@ class PiecewiseLinear:
 
 
 Waveform = Pulse | Sine | Exponential | PiecewiseLinear
+
+
+def initial_value(waveform: Waveform) -> float:
+    """The waveform's value at t = 0, which ngspice takes as the DC value when the card gives none.
+
+    Examples
+    --------
+    >>> initial_value(Sine(0.5, 1.0, 1e3, 1e-3, 0.0, 90.0)), initial_value(PiecewiseLinear((1e-3, 2e-3), (0.7, 2.0)))
+    (1.5, 0.7)
+    """
+    if isinstance(waveform, Sine):
+        return waveform.vo + waveform.va * math.sin(math.radians(waveform.phase or 0.0))
+    if isinstance(waveform, PiecewiseLinear):
+        return waveform.values[0]
+    return waveform.v1

@@ -9,23 +9,18 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from .singular import SINGULAR_PIVOT, equilibrate, singular_error, undetermined
-from .waveforms import resolve
 
 __all__ = ["operating_point", "dc_inputs", "dc_solve"]
 
 
 def dc_inputs(desc) -> np.ndarray:
-    """The source values of ``.op``: each source's DC value, or its waveform at t = 0 when it has no DC value.
+    """The source values of ``.op``: each source's DC value.
 
-    ngspice uses a source's transient function at t = 0 when the card gives
-    no DC value; a waveform with ``dc == 0`` is read that way here, since the
-    source record does not say whether ``DC 0`` was written.
+    That is the card's DC value, ``DC 0`` included, or, when the card gives
+    none, its waveform's value at t = 0, as ngspice takes it: the front end
+    writes either into the source's ``dc``.
     """
-    values = desc.dc_inputs()
-    for j, source in enumerate(desc.sources):
-        if source.waveform is not None and source.dc == 0:
-            values[j] = resolve(source, tstep=1.0, tstop=1.0).values(np.zeros(1))[0]
-    return values
+    return desc.dc_inputs()
 
 
 def dc_solve(desc, u: np.ndarray, *, held: Mapping[int, float] | None = None) -> np.ndarray:

@@ -67,7 +67,7 @@ class Network:
         self._c.append((k, k, -henries))
         return self
 
-    def V(self, name: str, a: str, b: str, dc: float = 0.0, *, ac: float = 0.0, waveform=None) -> Network:
+    def V(self, name: str, a: str, b: str, dc: float | None = None, *, ac: float = 0.0, waveform=None) -> Network:
         i, j = self.node(a), self.node(b)
         k = self._branch(name)
         self._g += [(i, k, 1.0), (j, k, -1.0), (k, i, 1.0), (k, j, -1.0)]
@@ -75,7 +75,7 @@ class Network:
         self.sources.append(VoltageSource(name, a, b, dc=dc, ac_magnitude=ac, waveform=waveform))
         return self
 
-    def I(self, name: str, a: str, b: str, dc: float = 0.0, *, ac: float = 0.0, waveform=None) -> Network:  # noqa: E743 - the card letter
+    def I(self, name: str, a: str, b: str, dc: float | None = None, *, ac: float = 0.0, waveform=None) -> Network:  # noqa: E743 - the card letter
         i, j = self.node(a), self.node(b)
         column = len(self.sources)
         self._b += [(i, column, -1.0), (j, column, 1.0)]
