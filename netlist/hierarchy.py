@@ -28,8 +28,10 @@ class Definition:
 
     Attributes
     ----------
-    params : this level's parameters (subcircuit defaults, then its .param cards), lower-case names
-    defaults : the names an instance may set (the ``.subckt`` line's parameters)
+    params : this level's parameters (subcircuit defaults, then its .param cards), lower-case names;
+        an instance may set any of them, as in ngspice 39 (which moves a subcircuit's ``.param``
+        cards onto its ``.subckt`` line): its value wins over the ``.param``, which wins over the default
+    defaults : the ``.subckt`` line's parameter names (a ``.param`` may redefine them without a warning)
     body : element and ``X`` cards in order
     children : the definitions nested here, by lower-case name
     """

@@ -33,14 +33,29 @@ _BUILDERS = {kind.name: two_terminal_builder(kind.cls) for kind in KINDS if kind
 
 
 def _check_call(card: ElementCard, target: Definition, diagnostics: list[Diagnostic]) -> bool:
+    """Check an ``X`` card against its subcircuit: the pin count, and the parameters it sets.
+
+    As in ngspice 39, an instance may set any parameter the subcircuit
+    defines, on its ``.subckt`` line or with a ``.param`` inside it; one it
+    does not define is ignored (a warning here); and a subcircuit that
+    defines none refuses instance parameters ("Mismatch: 0 formal but 1
+    actual params").
+    """
     fields = dict(card.fields)
     if len(card.nodes) != len(target.pins):
         diagnostics.append(error(card.span, f"{card.name}: subcircuit {target.name!r} has {len(target.pins)} pins "
                                  f"({' '.join(target.pins) or 'none'}) but the card connects {len(card.nodes)}"))  # fmt: skip
         return False
-    for param in fields["params"]:
-        if param.name not in target.defaults:
-            known = ", ".join(sorted(target.defaults)) or "none"
+    params = fields["params"]
+    if params and not target.params:
+        diagnostics.append(error(params[0].span, f"{card.name}: subcircuit {target.name!r} has no parameters, but the "
+                                 f"card sets {', '.join(repr(p.name) for p in params)}",
+                                 "define them on its .subckt line or with .param inside it (ngspice refuses "
+                                 "this card too)"))  # fmt: skip
+        return False
+    for param in params:
+        if param.name not in target.params:
+            known = ", ".join(sorted(target.params))
             diagnostics.append(warning(param.span, f"{card.name}: subcircuit {target.name!r} has no parameter "
                                        f"{param.name!r}; ignored, as ngspice ignores it", f"its parameters: {known}"))  # fmt: skip
     return True
@@ -262,7 +277,7 @@ class _Flattener:
             name = prefix + card.name
             try:
                 overrides = {p.name: scope.value(p.value, f"{name}: ") for p in dict(card.fields)["params"]
-                             if p.name in target.defaults}  # fmt: skip
+                             if p.name in target.params}  # fmt: skip
                 inner = Scope({**target.params, **overrides}, scope, limits=self.limits, what=f"{name}: ")
             except NetlistError as exc:
                 self.fail(exc)

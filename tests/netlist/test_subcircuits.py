@@ -274,3 +274,73 @@ def test_an_e_card_beside_a_subcircuit_named_opamp_stays_netcs_op_amp_with_a_war
     assert (
         warning.message == "E9: this E card is netc's op-amp, not an instance of subcircuit 'opamp' (at <string>:2:1)"
     )
+
+
+# Which value an instance parameter takes, ngspice 39's rule (the instance's value, then a .param inside the
+# subcircuit, then the .subckt default; dependent .params see the instance's value), checked case by case with
+# `op` and `print @r.x1.r1[resistance] ...` on this deck; NGSPICE_INSTANCE_VALUES holds what it printed.
+INSTANCE_PARAMETERS = """.subckt defined_inside a b
+.param rint=5
+R1 a b {rint}
+.ends
+.subckt default_and_inside a b rint=3
+.param rint=5
+R1 a b {rint}
+.ends
+.subckt dependent a b
+.param rr={rint*2}
+.param rint=5
+R1 a b {rr}
+.ends
+.subckt from_default a b r0=1
+.param rint={r0*5}
+R1 a b {rint}
+.ends
+.subckt after_the_card a b
+R1 a b {rint}
+.param rint=5
+.ends
+V1 1 0 1
+X1 1 0 defined_inside rint = 7
+X2 1 0 default_and_inside rint=7
+X3 1 0 default_and_inside
+X4 1 0 dependent rint=7
+X5 1 0 dependent
+X6 1 0 from_default rint=7
+X7 1 0 from_default r0=2
+X8 1 0 after_the_card rint=7
+X9 1 0 defined_inside foo=7
+"""
+NGSPICE_INSTANCE_VALUES = {
+    "X1.R1": 7.0, "X2.R1": 7.0, "X3.R1": 5.0, "X4.R1": 14.0, "X5.R1": 10.0,
+    "X6.R1": 7.0, "X7.R1": 10.0, "X8.R1": 7.0, "X9.R1": 5.0,
+}  # fmt: skip
+
+
+def test_an_instance_sets_a_parameter_its_subcircuit_defines_with_param():
+    # issue 16, item 5: X1 ... rint=7 was ignored with a warning; ngspice 39 applies it
+    ckt = netc.parse("t\n" + INSTANCE_PARAMETERS)
+    assert {e.name: e.value for e in ckt.elements if e.name != "V1"} == NGSPICE_INSTANCE_VALUES
+    [warning] = ckt.warnings  # only X9's foo, which the subcircuit does not define
+    assert (warning.span.line, warning.span.column) == (32, 23) and "no parameter 'foo'" in warning.message
+
+
+@needs_ngspice
+@pytest.mark.ngspice
+def test_instance_parameters_agree_with_ngspice():
+    queries = {name: f"@r.{name.lower()}[resistance]" for name in NGSPICE_INSTANCE_VALUES}
+    found = device_values(INSTANCE_PARAMETERS, list(queries.values()))
+    assert {name: found[query] for name, query in queries.items()} == NGSPICE_INSTANCE_VALUES
+
+
+def test_the_reproducer_of_issue_16_gives_ngspices_current():
+    # ngspice 39: i(v1) = -0.142857 (1 V over 7 ohm), not netc's former -0.2 (the .param's 5 ohm)
+    ckt = netc.parse("t\nV1 2 0 1\nXr 2 0 subr rint = 7\n.subckt subr a b\n.param rint = 5\nR1 a b {rint}\n.ends\n")
+    assert netc.operating_point(ckt)["i(V1)"] == pytest.approx(-1 / 7, rel=1e-12)
+
+
+def test_instance_parameters_for_a_subcircuit_without_parameters_are_an_error_as_in_ngspice():
+    # ngspice 39: "Mismatch: 0 formal but 1 actual params", a fatal error
+    [(line, column, message)] = error("t\nV1 1 0 1\nX1 1 0 s rint=7\n.subckt s a b\nR1 a b 1\n.ends\n")
+    assert (line, column) == (3, 10)
+    assert message == "X1: subcircuit 's' has no parameters, but the card sets 'rint'"
