@@ -1,5 +1,8 @@
 """Lines to logical cards: comments, ``+`` continuations, ``.control`` blocks, ``.end``.
 
+A ``.control`` block is skipped up to its ``.endc`` or, as ngspice 39 reads
+it, to the end of the file when it has none (``.end`` included).
+
 Each `Card` keeps its source map: the file, line and column where it starts
 and, when ``+`` lines were joined, where each joined piece came from, so that
 any character of the card text maps back to its file position.
@@ -176,8 +179,9 @@ def split_cards(
                 )
             continue
         append(new(Card, (stripped, file, number + 1, column, ())))
-    if control is not None:
-        diagnostics.append(error(control, ".control without .endc", "add .endc where the ngspice script ends"))
+    if control is not None:  # ngspice 39 reads the script to the end of the file ("Missing .endc statement!")
+        diagnostics.append(warning(control, ".control has no .endc: every line after it was skipped, as ngspice "
+                                   "skips them", "add .endc where the ngspice script ends"))  # fmt: skip
     return title, cards
 
 

@@ -106,10 +106,14 @@ def test_control_block_is_skipped_with_a_warning():
     assert warning.span.line == 5 and ".control" in warning.message
 
 
-def test_unclosed_control_block_is_an_error():
-    with pytest.raises(netc.NetlistError) as caught:
-        netc.parse("t\n" + RC + ".control\nrun\n")
-    assert caught.value.errors[0].span.line == 5
+def test_a_control_block_without_endc_runs_to_the_end_of_the_file_with_a_warning():
+    # issue 16, item 8: refused before; ngspice 39 warns "Missing .endc statement!" and skips the rest,
+    # .end and the R9 after it included (pyspice's test_pole_zero.cir and ac-coupled-amplifier.cir end so)
+    ckt = netc.parse("t\n" + RC + ".control\nrun\n.end\nR9 2 0 1k\n")
+    assert not ckt.has_element("R9")
+    skipped, unclosed = ckt.warnings
+    assert (skipped.span.line, skipped.span.column) == (unclosed.span.line, unclosed.span.column) == (5, 1)
+    assert unclosed.message.startswith(".control has no .endc")
 
 
 def test_endc_without_control_is_an_error():
