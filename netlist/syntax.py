@@ -19,6 +19,7 @@ from .diagnostics import Diagnostic, NetlistError, warning
 from .fastpath import fast_element
 from .kinds import KINDS, LETTERS, REFUSED_LETTERS
 from .limits import Limits
+from .nodelists import without_node_parentheses
 from .preprocess import Card
 from .records import BEHAVIOURAL_WORDS, Record
 
@@ -119,6 +120,7 @@ def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Li
         refusal = _refusal(card)
         if refusal:
             raise NetlistError.at(card.span, refusal)
+        card = without_node_parentheses(card)
     return _read(card, head, diagnostics, limits)
 
 
