@@ -191,7 +191,7 @@ MALFORMED = {
     "include_device": "t\nV1 1 0 1\nR1 1 0 1\n.include /dev/zero\n",
     "continuation_first": "t\n+ R1 1 0 1\nV1 1 0 1\n",
     "empty": "title only\n",
-    "control_unclosed": "t\nV1 1 0 1\nR1 1 0 1\n.control\nrun\n",
+    "endc_without_control": "t\nV1 1 0 1\nR1 1 0 1\n.endc\n",  # an unclosed .control runs to the end, as in ngspice
 }
 
 
