@@ -126,6 +126,7 @@ def ac(circuit: Circuit, freqs=None, outputs: Sequence[str] | None = None):
     Returns ``(freqs, {signal: complex ndarray})``.
     """
     from netc.compiler import build_descriptor
+    from netc.netlist.resistors import for_ac
     from netc.solvers import ac as _ac
     from netc.solvers import sweep_frequencies
 
@@ -136,7 +137,7 @@ def ac(circuit: Circuit, freqs=None, outputs: Sequence[str] | None = None):
                 None, "the netlist has no .ac line", 'give the frequencies, e.g. --sweep "dec 20 1 1e6"'
             )
         freqs = sweep_frequencies(sweep.variation, sweep.points, sweep.fstart, sweep.fstop)
-    return _ac(build_descriptor(circuit, outputs=outputs), freqs)
+    return _ac(build_descriptor(for_ac(circuit), outputs=outputs), freqs)  # resistors at their ac= values
 
 
 @located

@@ -67,9 +67,14 @@ class _TwoTerminal(Element):
 
 @dataclass(frozen=True, slots=True)
 class Resistor(_TwoTerminal):
-    """``Rname n+ n- resistance`` [ohm]."""
+    """``Rname n+ n- resistance [ac=...] [m=...] ...`` [ohm]; see `netc.netlist.resistors`.
+
+    ``ac_resistance`` is the resistance of the AC analysis when the card
+    gives one of its own (``ac=``), else None.
+    """
 
     resistance: float
+    ac_resistance: float | None = None
     kind: ClassVar[str] = "resistor"
     value_field: ClassVar[str] = "resistance"
 

@@ -117,7 +117,8 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
     _stop_on_errors(diagnostics)
     targets, _ = check_hierarchy(top, diagnostics, limits=limits)
     _stop_on_errors(diagnostics)
-    elements, spelling, instances, scope = flatten(top, targets, global_nodes, diagnostics, limits=limits)
+    elements, spelling, instances, scope = flatten(top, targets, global_nodes, diagnostics, limits=limits,
+                                                   directives=directives)  # fmt: skip
     del top, targets
     diagnostics.extend(scope.take_notes())
     _stop_on_errors(diagnostics)

@@ -36,6 +36,7 @@ class (a norator counts as R: it is neither).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import MISSING, dataclass
 from dataclasses import fields as dataclass_fields
 
@@ -54,6 +55,7 @@ from .elements import (
     SubcircuitCall,
     VoltageSource,
 )
+from .resistors import resistor_values
 
 __all__ = [
     "Field",
@@ -109,11 +111,16 @@ class Field:
 
 @dataclass(frozen=True)
 class Param:
-    """A ``name=value`` parameter a card takes, filling ``attribute`` (``IC=`` on C and L)."""
+    """A ``name=value`` parameter a card takes, filling ``attribute`` of its record (``IC=`` on C and L).
+
+    A parameter that changes nothing netc computes names why in ``ignored``
+    and is dropped with that warning at its place on the card.
+    """
 
     name: str
-    attribute: str
+    attribute: str | None
     quantity: str | None = None
+    ignored: str | None = None
 
 
 @dataclass(frozen=True)
@@ -159,6 +166,9 @@ class ElementKind:
     instance : a subcircuit call, expanded away when the hierarchy is flattened
     behavioural : its letter also writes behavioural sources (POLY, VALUE=...), refused by the front end
     tree : the normal-tree class of its passive branch: ``C``, ``R`` or ``L``
+    resolve : turns the card's evaluated values into the element's, and warnings, when they are not
+        the same (the resistor's ``m=``, ``scale=`` and temperature coefficients): called with the
+        values, the circuit's `netc.netlist.resistors.Conditions`, a message prefix and the card's span
     article, singular, plural : its names in messages (``a resistor``) and in reports
     negative : what a negative value does, for a warning at the card (None: no warning)
     unit : the unit of its value in messages
@@ -178,6 +188,7 @@ class ElementKind:
     instance: bool = False
     behavioural: bool = False
     tree: str = "R"
+    resolve: Callable[..., tuple[dict, list]] | None = None
     negative: str | None = None
     unit: str = ""
 
@@ -219,6 +230,12 @@ class ElementKind:
         given = {"name", "span", "n_pos", "n_neg", self.value}
         return all(f.name in given or f.default is not MISSING for f in dataclass_fields(self.cls))
 
+    @property
+    def stored(self) -> tuple[Param, ...]:
+        """The parameters the element keeps as attributes of its own (``IC=``; not ``m=``, folded into the value)."""
+        names = {f.name for f in dataclass_fields(self.cls)}
+        return tuple(p for p in self.params if p.attribute in names)
+
     def branches_of(self, element: Element) -> list[tuple[str, str, str]]:
         """The branches of ``element`` as ``(node, node, role)``, in the kind's order."""
         return [(getattr(element, b.pos), getattr(element, b.neg), b.role_of(element)) for b in self.branches]
@@ -229,9 +246,14 @@ _MAIN = Branch("n_pos", "n_neg", "passive")
 
 KINDS: tuple[ElementKind, ...] = (
     ElementKind(
-        Resistor, "R", "Rname n+ n- resistance",
+        Resistor, "R", "Rname n+ n- resistance [ac=r] [m=n] [scale=s] [tc1=a] [tc2=b] [tce=c] [temp=t|dtemp=d]",
         (_N_POS, _N_NEG, Field("resistance", "value", "value", "resistance")),
-        "a resistor", "resistor", "resistors", branches=(_MAIN,), tree="R",
+        "a resistor", "resistor", "resistors",
+        params=(Param("ac", "ac_resistance", "resistance"), Param("m", "m"), Param("scale", "scale"),
+                Param("tc1", "tc1"), Param("tc", "tc1"), Param("tc2", "tc2"), Param("tce", "tce"),
+                Param("temp", "temp"), Param("dtemp", "dtemp"),
+                Param("noisy", None, ignored="noisy= only matters to ngspice's noise analysis, which netc does not run")),
+        branches=(_MAIN,), tree="R", resolve=resistor_values,
         negative="it supplies power instead of dissipating it", unit="ohm",
     ),
     ElementKind(

@@ -154,9 +154,11 @@ def card_syntax_error(exc: UnexpectedInput, text: str, locate: Callable[[int], S
             message = f"{head}: unexpected {str(token).split()[0][:30]!r} after the value"
             return NetlistError.at(locate(offset), message, "only name=value parameters (IC=) may follow")
     if stack and isinstance(stack[-1], Token) and stack[-1].type == "EQUAL" and len(stack) > 1:
-        return NetlistError.at(locate(offset), f"{head}: expected a value after '{stack[-2]}='{_got(token, text)}")
+        return NetlistError.at(
+            locate(offset), f"{head}: expected a value after '{_word(stack[-2])}='{_got(token, text)}"
+        )
     expected = set(getattr(exc, "expected", ()) or ())
-    last = stack[-1] if len(stack) > 1 else None
+    last = _word(stack[-1]) if len(stack) > 1 else None
     if expected == {"EQUAL"} and isinstance(last, Token):
         return NetlistError.at(locate(offset), f"{head}: expected '=' after {str(last)!r}{_got(token, text)}")
     if "BRACED" in expected and isinstance(last, Token) and last.type in _KEYWORDS:
@@ -166,6 +168,13 @@ def card_syntax_error(exc: UnexpectedInput, text: str, locate: Callable[[int], S
     if token.type == "$END":
         return NetlistError.at(locate(offset), f"{head}: the card ends too early", hint)
     return NetlistError.at(locate(offset), f"{head}: unexpected {str(token).split()[0][:30]!r}", hint)
+
+
+def _word(item):
+    """A token on the parser's stack, out of the tree of an inlined rule (``_param_name``) that holds only it."""
+    if isinstance(item, Tree) and len(item.children) == 1 and isinstance(item.children[0], Token):
+        return item.children[0]
+    return item
 
 
 def _unclosed_parenthesis(text: str) -> int | None:

@@ -18,11 +18,13 @@ from typing import NamedTuple
 
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
 from .elements import Element, SubcircuitCall, two_terminal_builder
+from .expressions import Expression
 from .hierarchy import GROUND_NAMES, Definition
-from .kinds import KINDS
+from .kinds import KIND_OF_CLASS, KINDS
 from .limits import Limits
 from .params import Scope
-from .records import ELEMENT_KINDS, ElementCard, WaveformCard
+from .records import ELEMENT_KINDS, ElementCard, OptionsCard, TempCard, WaveformCard
+from .resistors import Conditions
 from .waveforms import PiecewiseLinear
 
 __all__ = ["check_hierarchy", "flatten"]
@@ -175,7 +177,8 @@ def _opamps_beside_a_subcircuit(level: Definition, diagnostics: list[Diagnostic]
 
 
 class _Flattener:
-    def __init__(self, targets, global_nodes, diagnostics, limits):
+    def __init__(self, targets, global_nodes, diagnostics, limits, directives=()):
+        self.directives = directives
         self.targets = targets
         self.global_nodes = global_nodes
         self.diagnostics = diagnostics
@@ -185,6 +188,43 @@ class _Flattener:
         self.elements: list[Element] = []
         self.instances: list[str] = []
         self.failed: set = set()
+        self.warned: set = set()
+        self.scope: Scope | None = None  # the top level's
+        self._conditions: Conditions | None = None
+
+    @property
+    def conditions(self) -> Conditions:
+        """The circuit's temperature and nominal temperature: the last ``.temp`` or ``.options temp=``, ``tnom=``.
+
+        Read on first use (only elements whose values depend on temperature
+        ask); a value that cannot be evaluated is reported by
+        `netc.netlist.assemble`, and 27 degrees C stand in for it here.
+        """
+        if self._conditions is None:
+            temperature = nominal = Conditions().temperature
+            for record in self.directives:
+                settings = [("temp", v) for v in record.values[:1]] if isinstance(record, TempCard) else []
+                if isinstance(record, OptionsCard):
+                    settings = [(name, value) for name, value, _ in record.options if name in ("temp", "tnom")]
+                for name, value in settings:
+                    try:
+                        value = self.scope.value(value, "") if isinstance(value, (float, Expression)) else None
+                    except NetlistError:
+                        value = None
+                    if value is not None and name == "temp":
+                        temperature = value
+                    elif value is not None:
+                        nominal = value
+            self._conditions = Conditions(temperature, nominal)
+        return self._conditions
+
+    def warn(self, found: list[Diagnostic]) -> None:
+        """Note warnings once per card and message (a subcircuit's cards repeat in every instance)."""
+        for diagnostic in found:
+            key = (diagnostic.span, diagnostic.message.split(": ", 1)[-1])
+            if key not in self.warned:
+                self.warned.add(key)
+                self.diagnostics.append(diagnostic)
 
     def fail(self, exc: NetlistError) -> None:
         """Note the error once per card (a subcircuit's cards repeat in every instance); limits stop at once."""
@@ -241,6 +281,10 @@ class _Flattener:
                     values[key] = scope.value(value, what)
             for key, ref in refs:
                 values[key] = prefix + ref
+            resolve = KIND_OF_CLASS[cls].resolve
+            if resolve is not None:
+                values, notes = resolve(values, self.conditions, what, span)
+                self.warn(notes)
         except NetlistError as exc:
             self.fail(exc)
             return
@@ -300,8 +344,12 @@ class _Flattener:
 
 
 def flatten(top: Definition, targets: dict[int, Definition], global_nodes: frozenset[str],
-            diagnostics: list[Diagnostic], *, limits: Limits = Limits()):  # fmt: skip
+            diagnostics: list[Diagnostic], *, limits: Limits = Limits(), directives: list = ()):  # fmt: skip
     """Expand the hierarchy into elements with hierarchical names.
+
+    ``directives`` are the top level's (`build_hierarchy`): their ``.temp``
+    and ``.options temp= tnom=`` set the temperature that temperature
+    coefficients (``tc1=`` on R) are evaluated at.
 
     Returns
     -------
@@ -311,9 +359,9 @@ def flatten(top: Definition, targets: dict[int, Definition], global_nodes: froze
         hierarchical instance names; and the top-level parameter scope.
         Errors met on the way are appended to ``diagnostics``.
     """
-    flattener = _Flattener(targets, global_nodes, diagnostics, limits)
+    flattener = _Flattener(targets, global_nodes, diagnostics, limits, directives)
     try:
-        scope = Scope(top.params, None, limits=limits)
+        scope = flattener.scope = Scope(top.params, None, limits=limits)
     except NetlistError as exc:
         flattener.fail(exc)
         return [], {}, [], Scope({})

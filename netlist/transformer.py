@@ -207,7 +207,11 @@ class CardTransformer(Transformer):
             param = next((p for p in kind.params if p.name == key.lower()), None)
             if param is None:
                 self._fail(key, f"parameter {str(key)!r} is not supported", _takes(kind))
-            values.append((param.attribute, self._value(value, param.quantity)))
+            read = self._value(value, param.quantity)
+            if param.ignored:
+                self.diagnostics.append(warning(self._span(key), f"{self.head}: {param.ignored}; ignored"))
+            else:
+                values.append((param.attribute, read))
         return self._element(kind, name, nodes, values, refs)
 
     def _source(self, kind: ElementKind, children):

@@ -57,7 +57,7 @@ def _card(element, names: _Names) -> list[str]:
             words.append(names.ref(value))
         elif field.role == "value" and value is not None:
             words.append(exact(value))
-    words += [f"{p.name.upper()}={exact(getattr(element, p.attribute))}" for p in kind.params
+    words += [f"{p.name.upper()}={exact(getattr(element, p.attribute))}" for p in kind.stored
               if getattr(element, p.attribute) is not None]  # fmt: skip
     return [" ".join(words)]
 

@@ -26,7 +26,8 @@ def example(kind: ElementKind) -> Element:
 @pytest.mark.parametrize("kind", KINDS, ids=lambda kind: kind.name)
 def test_every_field_names_an_attribute_of_the_class(kind):
     attributes = {field.name for field in dataclasses.fields(kind.cls)}
-    named = [f.attribute for f in kind.fields if f.attribute] + [p.attribute for p in kind.params]
+    named = [f.attribute for f in kind.fields if f.attribute]
+    named += [p.attribute for p in kind.params if kind.resolve is None and not p.ignored]
     named += [name for branch in kind.branches for name in (branch.pos, branch.neg)]
     assert set(named) <= attributes and (kind.value is None or kind.value in attributes)
 
@@ -64,3 +65,12 @@ def test_the_plain_kinds_are_those_a_fixed_number_of_words_reads():
     assert {k.name for k in KINDS if k.plain} == {
         "resistor", "capacitor", "inductor", "mutual", "vsource", "isource", "vcvs", "vccs", "cccs", "ccvs",
     }  # fmt: skip
+
+
+@pytest.mark.parametrize("kind", [k for k in KINDS if k.resolve], ids=lambda kind: kind.name)
+def test_a_kinds_resolve_turns_every_parameter_into_attributes_of_the_class(kind):
+    from netc.netlist.resistors import Conditions
+
+    values = {kind.value: 2.0} | {p.attribute: 1.0 for p in kind.params if p.attribute}
+    found, _ = kind.resolve(values, Conditions(), "X: ", None)
+    assert set(found) <= {field.name for field in dataclasses.fields(kind.cls)}

@@ -1,0 +1,111 @@
+"""ngspice's resistor instance parameters: ``ac=``, ``m=``, ``scale=``, ``tc1=`` (``tc=``), ``tc2=``, ``tce=``, ``temp=``, ``dtemp=``.
+
+``Rname n+ n- R [ac=Rac] [m=M] [scale=S] [tc1=T1] [tc2=T2] [tce=TE] [temp=T | dtemp=D] [noisy=0]``,
+read as ngspice 39 reads it (``restemp.c``; each rule checked with
+``ngspice -b``, the tests record the decks)::
+
+    dT     = (T if temp= is given, else the circuit's temperature + D) - tnom   [degrees C]
+    factor = 1.01 ** (TE dT) when tce= is given, else 1 + T1 dT + T2 dT**2
+    DC resistance = R factor S / M,   AC resistance = Rac factor S / M  (Rac defaults to R)
+
+The circuit's temperature is the last ``.temp`` or ``.options temp=`` (27 by
+default) and tnom the last ``.options tnom=`` (27). ``temp=`` makes ngspice
+ignore ``dtemp=``. The element keeps the two resistances: ``resistance``
+for the operating point, the transient and the models, ``ac_resistance``
+for the AC analysis only (`for_ac`), as ngspice's ``.ac`` uses it; a
+resistance of its own for AC is warned about at the card, since every other
+analysis uses the DC one. ``noisy=`` only matters to a noise analysis and is
+ignored with a warning where it is read.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import NamedTuple
+
+from .diagnostics import Diagnostic, NetlistError, Span, warning
+
+__all__ = ["Conditions", "NOMINAL_TEMPERATURE", "resistor_values", "for_ac"]
+
+#: ngspice's nominal temperature [degrees C]
+NOMINAL_TEMPERATURE = 27.0
+
+
+class Conditions(NamedTuple):
+    """The circuit's temperature and the nominal one (``.temp``, ``.options temp= tnom=``), in degrees C."""
+
+    temperature: float = NOMINAL_TEMPERATURE
+    nominal: float = NOMINAL_TEMPERATURE
+
+
+def resistor_values(
+    values: dict, conditions: Conditions, what: str, span: Span | None
+) -> tuple[dict, list[Diagnostic]]:
+    """The resistor's fields (``resistance``, ``ac_resistance``) from its card's values, and warnings.
+
+    ``values`` holds the evaluated card: ``resistance`` and any of
+    ``ac_resistance``, ``m``, ``scale``, ``tc1``, ``tc2``, ``tce``, ``temp``,
+    ``dtemp``. ``what`` names the element in messages (``"X1.R1: "``).
+
+    Raises
+    ------
+    NetlistError
+        At ``span`` when ``m=`` is not positive or ``scale=`` is zero (no resistance follows).
+
+    Examples
+    --------
+    >>> resistor_values({"resistance": 1e4, "m": 2.0, "scale": 3.0, "tc1": 0.01, "dtemp": 100.0}, Conditions(), "R1: ", None)
+    ({'resistance': 30000.0}, [])
+    """
+    found = dict(values)
+    extras = {key: found.pop(key) for key in ("m", "scale", "tc1", "tc2", "tce", "temp", "dtemp") if key in found}
+    if not extras and "ac_resistance" not in found:
+        return found, []
+    notes = []
+    m, scale = extras.get("m", 1.0), extras.get("scale", 1.0)
+    if not m > 0:
+        raise NetlistError.at(span, f"{what}m={m:g}: the number of resistors in parallel must be positive")
+    if scale == 0:
+        raise NetlistError.at(span, f"{what}scale=0 leaves no resistance", "scale= multiplies the resistance")
+    coefficients = [key for key in ("tc1", "tc2", "tce") if key in extras]
+    if "temp" in extras and "dtemp" in extras:
+        notes.append(warning(span, f"{what}temp= is given, so dtemp= is ignored, as ngspice ignores it"))
+    if not coefficients and ("temp" in extras or "dtemp" in extras):
+        notes.append(warning(span, f"{what}temp= and dtemp= change nothing without tc1=, tc2= or tce=",
+                             "the resistance is the same at every temperature"))  # fmt: skip
+    if "temp" in extras:
+        difference = extras["temp"] - conditions.nominal
+    else:
+        difference = conditions.temperature + extras.get("dtemp", 0.0) - conditions.nominal
+    if "tce" in extras:
+        factor = 1.01 ** (extras["tce"] * difference)
+    else:
+        factor = 1.0 + extras.get("tc1", 0.0) * difference + extras.get("tc2", 0.0) * difference**2
+    scaled = factor * scale / m
+    found["resistance"] *= scaled
+    if "ac_resistance" in found:
+        found["ac_resistance"] *= scaled
+        if found["ac_resistance"] != found["resistance"]:
+            notes.append(warning(span, f"{what}the AC resistance ac= ({found['ac_resistance']:g} ohm) is used by the AC "
+                                 f"analysis only; the operating point, the transient and the models use "
+                                 f"{found['resistance']:g} ohm, as in ngspice"))  # fmt: skip
+        else:
+            del found["ac_resistance"]
+    return found, notes
+
+
+def for_ac(circuit):
+    """``circuit`` as its AC analysis sees it: every resistor at its ``ac=`` resistance.
+
+    The same circuit when no resistor has one of its own.
+    """
+    elements = circuit.elements
+    if not any(getattr(e, "ac_resistance", None) is not None for e in elements):
+        return circuit
+    swapped = tuple(
+        dataclasses.replace(e, resistance=e.ac_resistance, ac_resistance=None)
+        if getattr(e, "ac_resistance", None) is not None
+        else e
+        for e in elements
+    )
+    return dataclasses.replace(circuit, elements=swapped)
