@@ -137,9 +137,21 @@ class VoltageSource(_Source):
     i(V) flows from n+ through the source to n- (SPICE's sign). ``dc`` is the
     value of ``.op``: the card's DC value (``DC 0`` included), or, when the
     card gives none, the waveform's value at t = 0, as ngspice takes it.
+    ``port`` and ``z0`` [ohm] make it an RF port (`is_port`), whose row is
+    v(n+) - v(n-) - z0 i(V) = the source value in every analysis.
     """
 
+    port: float | None = None
+    z0: float = 50.0
     kind: ClassVar[str] = "vsource"
+
+    @property
+    def is_port(self) -> bool:
+        """Whether the source is an RF port (``portnum n [z0 r]``): the source behind a series resistance z0.
+
+        As in ngspice 39, a port number or a z0 that is not positive leaves an ordinary source.
+        """
+        return self.port is not None and self.port > 0 and self.z0 > 0
 
 
 @dataclass(frozen=True, slots=True)

@@ -114,13 +114,18 @@ class Param:
     """A ``name=value`` parameter a card takes, filling ``attribute`` of its record (``IC=`` on C and L).
 
     A parameter that changes nothing netc computes names why in ``ignored``
-    and is dropped with that warning at its place on the card.
+    and is dropped with that warning at its place on the card; one netc
+    cannot represent names why in ``refused``, an error there. A source's
+    keyword parameters (``portnum 1``, `netc.netlist.source_params`) take
+    ``count`` values, fewest and most.
     """
 
     name: str
     attribute: str | None
     quantity: str | None = None
     ignored: str | None = None
+    refused: str | None = None
+    count: tuple[int, int] = (1, 1)
 
 
 @dataclass(frozen=True)
@@ -242,6 +247,16 @@ class ElementKind:
 
 
 _N_POS, _N_NEG = Field("n_pos", "node"), Field("n_neg", "node")
+_DISTORTION = tuple(
+    Param(
+        name,
+        None,
+        count=(0, 2),
+        ignored=f"{name.upper()} only feeds ngspice's distortion analysis, which netc does not run",
+    )
+    for name in ("distof1", "distof2")
+)
+_POWER_WAVE = "an RF port's power wave (pwr, freq, phase) replaces its transient value; netc does not support it"
 _MAIN = Branch("n_pos", "n_neg", "passive")
 
 KINDS: tuple[ElementKind, ...] = (
@@ -276,16 +291,19 @@ KINDS: tuple[ElementKind, ...] = (
         "a coupling", "coupling", "couplings",
     ),
     ElementKind(
-        VoltageSource, "V", "Vname n+ n- [DC] v [AC mag [phase]] [PULSE|SIN|EXP|PWL(...)]",
+        VoltageSource, "V", "Vname n+ n- [DC] v [AC mag [phase]] [PULSE|SIN|EXP|PWL(...)] [portnum n [z0 r]]",
         (_N_POS, _N_NEG, Field("dc", "value", "value", "voltage", optional=True)),
-        "a voltage source", "voltage source", "voltage sources", branches=(Branch("n_pos", "n_neg", "voltage"),),
+        "a voltage source", "voltage source", "voltage sources",
+        params=(*_DISTORTION, Param("portnum", "port"), Param("z0", "z0", "resistance"),
+                *(Param(name, None, refused=_POWER_WAVE) for name in ("pwr", "freq", "phase"))),
+        branches=(Branch("n_pos", "n_neg", "voltage", unless=("is_port", "passive")),),
         current_unknown=True, source=True, unit="V",
     ),
     ElementKind(
         CurrentSource, "I", "Iname n+ n- [DC] i [AC mag [phase]] [PULSE|SIN|EXP|PWL(...)]",
         (_N_POS, _N_NEG, Field("dc", "value", "value", "current", optional=True)),
-        "a current source", "current source", "current sources", branches=(Branch("n_pos", "n_neg", "current"),),
-        source=True, unit="A",
+        "a current source", "current source", "current sources", params=_DISTORTION,
+        branches=(Branch("n_pos", "n_neg", "current"),), source=True, unit="A",
     ),
     ElementKind(
         VCVS, "E", "Ename n+ n- nc+ nc- gain",

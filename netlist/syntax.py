@@ -22,6 +22,7 @@ from .limits import Limits
 from .nodelists import without_node_parentheses
 from .preprocess import Card
 from .records import BEHAVIOURAL_WORDS, Record
+from .source_params import split_source_params
 
 if TYPE_CHECKING:
     from lark import Lark
@@ -55,6 +56,7 @@ IGNORED_DIRECTIVES = {
     ".pz": "ignored: use netc tf for poles and zeros",
     ".width": "ignored: output width does not apply",
     ".csparam": "ignored: .csparam passes values to ngspice scripts, which netc does not run",
+    ".sp": "ignored: netc does not run S-parameter analyses (its ports are sources behind their z0 in every analysis)",
 }
 REFUSED_DIRECTIVES = {
     ".func": ".func user functions are not supported; write the expression out in braces",
@@ -121,10 +123,11 @@ def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Li
         if refusal:
             raise NetlistError.at(card.span, refusal)
         card = without_node_parentheses(card)
-    return _read(card, head, diagnostics, limits)
+    card, extra = split_source_params(card)
+    return _read(card, head, diagnostics, limits, extra)
 
 
-def _read(card: Card, head: str, diagnostics: list[Diagnostic], limits: Limits) -> Record:
+def _read(card: Card, head: str, diagnostics: list[Diagnostic], limits: Limits, extra=()) -> Record:
     """The grammar's and the Transformer's record of ``card`` (both imported here, on the first card that needs them)."""
     from lark.exceptions import UnexpectedInput, VisitError
 
@@ -136,7 +139,7 @@ def _read(card: Card, head: str, diagnostics: list[Diagnostic], limits: Limits) 
     except UnexpectedInput as exc:
         raise card_syntax_error(exc, card.text, card.span_at, head) from None
     try:
-        return CardTransformer(card, diagnostics, limits).transform(tree)
+        return CardTransformer(card, diagnostics, limits, extra).transform(tree)
     except VisitError as exc:
         raise unwrap(exc) from None
 

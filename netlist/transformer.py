@@ -22,7 +22,7 @@ from lark import Token, Transformer, v_args
 
 from .diagnostics import Diagnostic, NetlistError, warning
 from .expressions import Expression, parse_expression
-from .kinds import KIND_NAMED, ElementKind
+from .kinds import KIND_NAMED, ElementKind, Param
 from .limits import Limits
 from .options import KNOWN_OPTIONS
 from .preprocess import Card
@@ -51,6 +51,7 @@ from .records import (
     Value,
     WaveformCard,
 )  # fmt: skip
+from .source_params import Found
 from .values import out_of_range, read_number, value_warnings
 
 __all__ = ["CardTransformer", "card_value"]
@@ -103,6 +104,15 @@ def _expression(text: str, offset: int, card: Card, head: str, diagnostics: list
     return expression
 
 
+def _token_type(text: str) -> str:
+    """The terminal of ``spice.lark`` a word of a card would be."""
+    if text[0] == "{":
+        return "BRACED"
+    if text[0] == "'":
+        return "QUOTED"
+    return "VALUE" if re.match(r"[+-]?\.?\d", text) else "NAME"
+
+
 def _takes(kind: ElementKind) -> str:
     """What ``name=value`` parameters a card of ``kind`` takes, for a hint."""
     if not kind.params:
@@ -118,11 +128,14 @@ def _unquote(text: str) -> str:
 class CardTransformer(Transformer):
     """Build the record of one card; warnings go to ``diagnostics``.
 
-    Call ``CardTransformer(card, diagnostics, limits).transform(tree)``.
+    Call ``CardTransformer(card, diagnostics, limits).transform(tree)``; ``extra``
+    holds a source's keyword parameters, which `netc.netlist.source_params`
+    took out of the card before it was parsed.
     """
 
-    def __init__(self, card: Card, diagnostics: list[Diagnostic], limits: Limits):
+    def __init__(self, card: Card, diagnostics: list[Diagnostic], limits: Limits, extra: tuple[Found, ...] = ()):
         super().__init__()
+        self.extra = extra
         self.card = card
         self.diagnostics = diagnostics
         self.limits = limits
@@ -234,7 +247,30 @@ class CardTransformer(Transformer):
                 fields["ac_phase"] = 0.0 if phase is None else self._value(phase, None)
             else:
                 fields["waveform"] = part[1]
+        for param, offset, values in self.extra:
+            fields.update(self._keyword_param(param, offset, values))
+        if "z0" in fields and "port" not in fields:
+            self.diagnostics.append(warning(self.card.span, f"{self.head}: z0 without portnum makes no port; ignored"))
+            del fields["z0"]
+        port = fields.get("port")
+        if type(port) is float and (port != int(port) or port <= 0):
+            self.diagnostics.append(warning(self.card.span, f"{self.head}: portnum {port:g} is not a port number (a whole "
+                                            "number from 1); an ordinary source, as in ngspice"))  # fmt: skip
+            del fields["port"]
         return self._element(kind, name, (n1, n2), fields.items())
+
+    def _keyword_param(self, param: Param, offset: int, values: tuple[tuple[str, int], ...]) -> dict:
+        """The field a source's keyword parameter sets (`netc.netlist.source_params`), after its warning or error."""
+        span = self.card.span_at(offset)
+        if param.refused:
+            raise NetlistError.at(span, f"{self.head}: {param.refused}")
+        if len(values) < param.count[0]:
+            raise NetlistError.at(span, f"{self.head}: {param.name} needs a value")
+        read = [self._value(Token(_token_type(text), text, start_pos=at), param.quantity) for text, at in values]
+        if param.ignored:
+            self.diagnostics.append(warning(span, f"{self.head}: {param.ignored}; ignored"))
+            return {}
+        return {param.attribute: read[0]}
 
     def dc_part(self, meta, children):
         return ("dc", children[-1], children[0])

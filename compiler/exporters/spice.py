@@ -96,6 +96,8 @@ def _source(element, names: _Names) -> list[str]:
         card += f" AC {exact(element.ac_magnitude)} {exact(element.ac_phase)}"
     if element.waveform is not None:
         card += " " + _waveform(element.waveform)
+    if getattr(element, "port", None) is not None:
+        card += f" portnum {element.port:g} z0 {exact(element.z0)}"
     return [card]
 
 

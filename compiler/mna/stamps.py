@@ -112,12 +112,15 @@ def mutual_inductances(elements: Sequence[el.MutualInductance], index: Unknowns)
 
 
 def voltage_sources(elements: Sequence[el.VoltageSource], index: Unknowns) -> Stamp:
-    """Branch current i(V); row ``v+ - v- = u``."""
+    """Branch current i(V); row ``v+ - v- = u``, or ``v+ - v- - z0 i(V) = u`` for an RF port (behind z0)."""
     stamp = Stamp()
     a, b, k = index.nodes(elements, "n_pos"), index.nodes(elements, "n_neg"), index.branches(elements)
     stamp.incidence(a, b, k)
     stamp.voltage_row(k, a, b)
     stamp.add("b", k, index.inputs_of(elements), 1.0)
+    ports = np.fromiter((e.is_port for e in elements), dtype=bool, count=len(elements))
+    if ports.any():
+        stamp.add("G", k[ports], k[ports], -np.array([e.z0 for e, port in zip(elements, ports) if port]))
     return stamp
 
 

@@ -27,7 +27,7 @@ def example(kind: ElementKind) -> Element:
 def test_every_field_names_an_attribute_of_the_class(kind):
     attributes = {field.name for field in dataclasses.fields(kind.cls)}
     named = [f.attribute for f in kind.fields if f.attribute]
-    named += [p.attribute for p in kind.params if kind.resolve is None and not p.ignored]
+    named += [p.attribute for p in kind.params if kind.resolve is None and not (p.ignored or p.refused)]
     named += [name for branch in kind.branches for name in (branch.pos, branch.neg)]
     assert set(named) <= attributes and (kind.value is None or kind.value in attributes)
 
