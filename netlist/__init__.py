@@ -16,10 +16,15 @@ Where ngspice 39 and the classic SPICE books differ, netc follows ngspice
 (checked against ``ngspice -b``; the tests record the commands): ``1a`` is 1
 (no atto), ``.param`` takes the last definition of a name everywhere in its
 scope, subcircuits see their caller's parameters, ``4k7`` is 4000 and
-``{4k7}`` an error. Unknown directives are errors, as in ngspice;
-directives that request analyses netc does not run (``.meas``, ``.four``,
-``.noise``...) and ``.model`` are ignored with a warning; ``.func`` and
-``.if`` are errors, since ignoring them would change the circuit unseen.
+``{4k7}`` an error; ``.if`` blocks are decided per instance, and the
+``.param`` cards inside them count whatever the condition
+(`netc.netlist.conditionals`); an instance may set a parameter its
+subcircuit defines with ``.param``. Unknown directives are errors, as in
+ngspice; directives that request analyses netc does not run (``.meas``,
+``.four``, ``.noise``, ``.sp``...) and ``.model`` are ignored with a
+warning; ``.func`` is an error, since ignoring it would change the circuit
+unseen. netc's op-amp extension (``E... opamp ...``) is read only on E
+cards: an X card may instantiate a subcircuit named ``opamp``.
 
 Examples
 --------

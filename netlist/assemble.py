@@ -10,6 +10,7 @@ import math
 from functools import cached_property
 
 from .circuit import AcSweep, DcSweep, InitialCondition, OperatingPoint, Transient
+from .conditionals import taken
 from .diagnostics import Diagnostic, LimitError, NetlistError, warning
 from .elements import Element
 from .kinds import KIND_NAMED
@@ -153,16 +154,26 @@ class _Assembler:
             self.options.extend(("temp", self.value(v, ".temp: ")) for v in record.values[:1])
 
 
+def _holds(condition, scope: Scope, diagnostics: list[Diagnostic]) -> bool:
+    """Whether a top-level ``.if`` condition holds; one that cannot be evaluated is an error, and false."""
+    try:
+        return scope.value(condition) != 0
+    except NetlistError as exc:
+        diagnostics.extend(exc.diagnostics)
+        return False
+
+
 def assemble_directives(directives: list, elements: list[Element], spelling: dict[str, str], scope: Scope,
                         diagnostics: list[Diagnostic], *, limits: Limits = Limits()) -> dict:  # fmt: skip
     """The Circuit fields the top-level directives give: title, analyses, outputs, initial conditions, options.
 
     Errors are appended to ``diagnostics`` at the card (an analysis of more
     than ``limits.max_points`` points is one); the title is None when no
-    ``.title`` card replaces the first line.
+    ``.title`` card replaces the first line. A ``.if`` block keeps the
+    directives of the branch its condition (in the top-level parameters) takes.
     """
     assembler = _Assembler(elements, spelling, scope, diagnostics, limits)
-    for record in directives:
+    for record in taken(directives, lambda condition: _holds(condition, scope, diagnostics)):
         try:
             assembler.add(record)
         except LimitError as exc:

@@ -21,6 +21,9 @@ from .values import out_of_range, range_warning, read_expression_number
 
 __all__ = ["build_tree"]
 
+#: comparison operator -> its node (ngspice reads "=" and "<>" as "==" and "!=")
+_COMPARISONS = {"==": "eq", "=": "eq", "!=": "ne", "<>": "ne", "<": "lt", "<=": "le", ">": "gt", ">=": "ge"}
+
 
 class _Problem(Exception):
     """A message at an offset of the expression text, raised while building the tree."""
@@ -71,6 +74,13 @@ class _TreeBuilder(Transformer_NonRecursive):
     def neg(self, meta, children):
         return ("neg", children[-1])
 
+    def not_(self, meta, children):
+        return ("not", children[-1])
+
+    def compare(self, meta, children):
+        a, operator, b = children
+        return (_COMPARISONS[str(operator)], a, b, operator.start_pos)
+
     def _binary(op):  # noqa: N805 - builds the methods below
         def method(self, meta, children):
             return (op, children[0], children[-1], meta.start_pos)
@@ -83,6 +93,8 @@ class _TreeBuilder(Transformer_NonRecursive):
     div = _binary("div")
     mod = _binary("mod")
     pow = _binary("pow")
+    and_ = _binary("and")
+    or_ = _binary("or")
 
 
 def build_tree(

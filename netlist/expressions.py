@@ -33,6 +33,14 @@ Locate = Callable[[int], Span]
 
 
 _BINARY = {
+    "eq": lambda a, b: float(a == b),
+    "ne": lambda a, b: float(a != b),
+    "lt": lambda a, b: float(a < b),
+    "le": lambda a, b: float(a <= b),
+    "gt": lambda a, b: float(a > b),
+    "ge": lambda a, b: float(a >= b),
+    "and": lambda a, b: float(bool(a) and bool(b)),
+    "or": lambda a, b: float(bool(a) or bool(b)),
     "add": lambda a, b: a + b,
     "sub": lambda a, b: a - b,
     "mul": lambda a, b: a * b,
@@ -43,7 +51,8 @@ _BINARY = {
 _NOT_FINITE = frozenset({"nan", "inf", "infinity"})
 #: operations that can shrink non-zero numbers to zero by underflow
 _SHRINKING = frozenset({"mul", "div", "pow", "exp"})
-_SYMBOL = {"add": "+", "sub": "-", "mul": "*", "div": "/", "mod": "%", "pow": "^"}
+_SYMBOL = {"add": "+", "sub": "-", "mul": "*", "div": "/", "mod": "%", "pow": "^", "eq": "==", "ne": "!=",
+           "lt": "<", "le": "<=", "gt": ">", "ge": ">=", "and": "&&", "or": "||"}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -51,7 +60,7 @@ class Expression:
     """A parsed expression.
 
     ``tree`` is made of tuples: ``("num", value)``, ``("name", lower_name,
-    offset)``, ``("neg", x)``, ``(op, a, b, offset)`` for the binary
+    offset)``, ``("neg", x)``, ``("not", x)``, ``(op, a, b, offset)`` for the binary
     operators, ``("call", name, args, offset)``; offsets count characters
     from the start of ``text``, which ``locate`` turns into source positions.
     """
@@ -192,10 +201,12 @@ def evaluate(expression: Expression, lookup: Callable[[str], float | None], *, w
             values.append(value)
         elif not ready:
             stack.append((node, True))
-            children = node[2] if kind == "call" else node[1:2] if kind == "neg" else node[1:3]
+            children = node[2] if kind == "call" else node[1:2] if kind in ("neg", "not") else node[1:3]
             stack.extend((child, False) for child in reversed(children))
         elif kind == "neg":
             values.append(-values.pop())
+        elif kind == "not":
+            values.append(float(not values.pop()))
         elif kind == "call":
             count = len(node[2])
             args = values[len(values) - count :]

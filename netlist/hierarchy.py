@@ -2,7 +2,11 @@
 
 Definitions nest: a ``.subckt`` inside another is local to it, and an ``X``
 card looks its subcircuit up in its own definition, then outwards to the top
-level. ``.param`` cards belong to the level they are on.
+level. ``.param`` cards belong to the level they are on. A ``.if`` ...
+``.endif`` block becomes a `netc.netlist.conditionals.Conditional` among
+its level's cards (and among the top-level directives), decided when the
+level is instantiated; ``.param`` and ``.subckt`` inside it count whatever
+the condition, as in ngspice.
 """
 
 from __future__ import annotations
@@ -10,8 +14,19 @@ from __future__ import annotations
 from collections import Counter
 from dataclasses import dataclass, field
 
+from .conditionals import Conditional
 from .diagnostics import Diagnostic, Span, error, warning
-from .records import ElementCard, EndsCard, GlobalCard, ParamCard, ParamDef, Record, SubcktCard, TitleCard
+from .records import (
+    ConditionCard,
+    ElementCard,
+    EndsCard,
+    GlobalCard,
+    ParamCard,
+    ParamDef,
+    Record,
+    SubcktCard,
+    TitleCard,
+)
 
 __all__ = ["Definition", "build_hierarchy", "GROUND_NAMES"]
 
@@ -32,7 +47,7 @@ class Definition:
         an instance may set any of them, as in ngspice 39 (which moves a subcircuit's ``.param``
         cards onto its ``.subckt`` line): its value wins over the ``.param``, which wins over the default
     defaults : the ``.subckt`` line's parameter names (a ``.param`` may redefine them without a warning)
-    body : element and ``X`` cards in order
+    body : element and ``X`` cards in order, and `Conditional` blocks of them
     children : the definitions nested here, by lower-case name
     """
 
@@ -65,26 +80,81 @@ def _add_params(level: Definition, params: tuple[ParamDef, ...], diagnostics: li
         level.params[param.name] = param
 
 
+class _Block:
+    """An open ``.if`` block: its branches so far, as (condition, cards, directives)."""
+
+    __slots__ = ("card", "branches", "has_else")
+
+    def __init__(self, card: ConditionCard):
+        self.card = card
+        self.branches: list[tuple] = [(card.condition, [], [])]
+        self.has_else = False
+
+
+def _unconditional(record, blocks: list[_Block], diagnostics: list[Diagnostic]) -> None:
+    """A warning for a definition inside an open ``.if`` block, which ngspice reads whatever the condition."""
+    if blocks:
+        word = ".param" if isinstance(record, ParamCard) else ".subckt" if isinstance(record, SubcktCard) else ".global"
+        diagnostics.append(warning(record.span, f"{word} inside .if (at {blocks[-1].card.span}) counts whatever the "
+                                   "condition, as ngspice 39 reads it", "move it out of the .if block"))  # fmt: skip
+
+
+def _where(blocks: list[_Block], body: list, directives: list) -> tuple[list, list]:
+    """Where cards and directives go now: the branch of the innermost open block, else the level's own lists."""
+    return (blocks[-1].branches[-1][1], blocks[-1].branches[-1][2]) if blocks else (body, directives)
+
+
+def _condition(record: ConditionCard, blocks: list[_Block], body: list, directives: list,
+               diagnostics: list[Diagnostic]) -> None:  # fmt: skip
+    """Open, continue or close a block with a ``.if``, ``.elseif``, ``.else`` or ``.endif`` card."""
+    keyword = record.keyword
+    if keyword == ".if":
+        blocks.append(_Block(record))
+        return
+    if not blocks:
+        diagnostics.append(error(record.span, f"{keyword} without .if", "a conditional block starts with .if (...)"))
+        return
+    block = blocks[-1]
+    if keyword == ".endif":
+        blocks.pop()
+        for index, container in enumerate(_where(blocks, body, directives)):
+            branches = tuple((condition, parts[index]) for condition, *parts in block.branches)
+            if any(items for _, items in branches):
+                container.append(Conditional(branches, block.card.span))
+    elif block.has_else:
+        diagnostics.append(error(record.span, f"{keyword} after the .else of the .if at {block.card.span}",
+                                 "the .else branch comes last in its block"))  # fmt: skip
+    else:
+        block.branches.append((record.condition, [], []))
+        block.has_else = keyword == ".else"
+
+
 def build_hierarchy(records: list[Record], diagnostics: list[Diagnostic]):
     """Arrange ``records`` into the top-level `Definition`.
 
     Returns
     -------
     (top, directives, global_nodes) : the top level, the top-level directive
-        records in order (analyses, outputs, options...), and the lower-case
-        names of the nodes that are global (ground and ``.global``)
+        records in order (analyses, outputs, options..., and `Conditional`
+        blocks of them), and the lower-case names of the nodes that are
+        global (ground and ``.global``)
     """
     top = Definition("", (), None)
     stack = [top]
+    opened: list[list[_Block]] = [[]]  # the open .if blocks of each level of the stack, innermost last
     directives: list[Record] = []
     global_nodes = set(GROUND_NAMES)
     for record in records:
-        level = stack[-1]
-        if type(record) is ElementCard:
-            level.body.append(record)
+        level, blocks = stack[-1], opened[-1]
+        if type(record) is ElementCard:  # the common case first
+            (blocks[-1].branches[-1][1] if blocks else level.body).append(record)
+        elif isinstance(record, ConditionCard):
+            _condition(record, blocks, level.body, directives, diagnostics)
         elif isinstance(record, ParamCard):
+            _unconditional(record, blocks, diagnostics)
             _add_params(level, record.params, diagnostics)
         elif isinstance(record, SubcktCard):
+            _unconditional(record, blocks, diagnostics)
             child = Definition(
                 record.name, record.pins, record.span, level, defaults=frozenset(p.name for p in record.params)
             )
@@ -97,6 +167,7 @@ def build_hierarchy(records: list[Record], diagnostics: list[Diagnostic]):
                 diagnostics.append(error(record.span, f".subckt {record.name}: pin {pin!r} is listed twice"))
             level.children[record.name.lower()] = child
             stack.append(child)
+            opened.append([])
         elif isinstance(record, EndsCard):
             if len(stack) == 1:
                 diagnostics.append(
@@ -106,18 +177,25 @@ def build_hierarchy(records: list[Record], diagnostics: list[Diagnostic]):
             if record.name is not None and record.name.lower() != level.name.lower():
                 diagnostics.append(error(record.span, f".ends {record.name} closes .subckt {level.name}",
                                          f"write .ends {level.name}"))  # fmt: skip
+            for block in blocks:
+                diagnostics.append(error(block.card.span, f".if has no .endif before .ends {level.name}",
+                                         "close the block with .endif inside the subcircuit"))  # fmt: skip
             stack.pop()
+            opened.pop()
         elif isinstance(record, GlobalCard):
             if len(stack) > 1:
                 diagnostics.append(error(record.span, f".global inside .subckt {level.name}: put it at the top level"))
+            _unconditional(record, blocks, diagnostics)
             global_nodes.update(node.lower() for node in record.nodes)
         elif len(stack) > 1 and not isinstance(record, TitleCard):
             word = _DIRECTIVE_NAMES.get(type(record).__name__, "directive")
             diagnostics.append(error(record.span, f"{word} inside .subckt {level.name}: put it at the top level"))
         else:
-            directives.append(record)
+            _where(blocks, level.body, directives)[1].append(record)
     for level in stack[1:]:
         diagnostics.append(
             error(level.span, f".subckt {level.name} has no .ends", f"add .ends {level.name} after its last card")
         )
+    for block in (block for blocks in opened for block in blocks):
+        diagnostics.append(error(block.card.span, ".if has no .endif", "close the block with .endif"))
     return top, directives, frozenset(global_nodes)

@@ -42,6 +42,7 @@ __all__ = [
     "TempCard",
     "GlobalCard",
     "TitleCard",
+    "ConditionCard",
     "Record",
 ]
 
@@ -205,6 +206,14 @@ class TitleCard(NamedTuple):
     span: Span
 
 
+class ConditionCard(NamedTuple):
+    """``.if (condition)``, ``.elseif (condition)``, ``.else`` or ``.endif`` (`netc.netlist.conditionals`)."""
+
+    keyword: str
+    condition: Expression | None
+    span: Span
+
+
 Record = (
     ElementCard
     | ParamCard
@@ -223,4 +232,5 @@ Record = (
     | TempCard
     | GlobalCard
     | TitleCard
+    | ConditionCard
 )

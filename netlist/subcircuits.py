@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+from .conditionals import Conditional, every_item, taken
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
 from .elements import Element, SubcircuitCall, two_terminal_builder
 from .expressions import Expression
@@ -119,13 +120,21 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
             return sizes[id(level)]
         if len(chain) > limits.max_subckt_depth:
             raise too_deep(chain)
-        total = _Size(0, 0, len(level.params), 0)
         _opamps_beside_a_subcircuit(level, diagnostics)
-        calls = [(k, card) for k, card in enumerate(level.body) if card.kind == "subckt"]
+        total = sizes[id(level)] = walk(level.body, level, chain, _Size(0, 0, len(level.params), 0))
+        return total
+
+    def walk(items: list, level: Definition, chain: list, total: _Size) -> _Size:
+        """``total`` grown by ``items`` of ``level``: a `Conditional` block by its largest branch."""
+        calls = [(k, item) for k, item in enumerate(items) if type(item) is not ElementCard or item.kind == "subckt"]
         plain = 0  # element cards (all but the calls) counted so far
         for done, (k, card) in enumerate(calls):
             total = total._replace(elements=total.elements + k - done - plain)
             plain = k - done
+            if type(card) is Conditional:
+                grown = [walk(branch, level, chain, total) for _, branch in card.branches]
+                total = _Size(*(max(values) for values in zip(*grown)))
+                continue
             name = dict(card.fields)["subckt"]
             target = level.find(name)
             if target is None:
@@ -151,9 +160,7 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
             total = _Size(total.elements + inner.elements, total.instances + inner.instances,
                           total.params + inner.params, max(total.depth, inner.depth + 1))  # fmt: skip
             check(card, total, inner)
-        total = total._replace(elements=total.elements + len(level.body) - len(calls) - plain)
-        sizes[id(level)] = total
-        return total
+        return total._replace(elements=total.elements + len(items) - len(calls) - plain)
 
     total = visit(top, [])
     return targets, total.elements
@@ -169,7 +176,7 @@ def _opamps_beside_a_subcircuit(level: Definition, diagnostics: list[Diagnostic]
     target = level.find("opamp")
     if target is None:
         return
-    for card in level.body:
+    for card in every_item(level.body):
         if card.kind == "opamp":
             diagnostics.append(warning(card.span, f"{card.name}: this E card is netc's op-amp, not an instance of "
                                        f"subcircuit {target.name!r} (at {target.span})",
@@ -202,7 +209,7 @@ class _Flattener:
         """
         if self._conditions is None:
             temperature = nominal = Conditions().temperature
-            for record in self.directives:
+            for record in taken(self.directives, self.decider(self.scope, "")):
                 settings = [("temp", v) for v in record.values[:1]] if isinstance(record, TempCard) else []
                 if isinstance(record, OptionsCard):
                     settings = [(name, value) for name, value, _ in record.options if name in ("temp", "tnom")]
@@ -292,9 +299,25 @@ class _Flattener:
         names = [canon(n) for n in nodes] if local is None else [canon(local(n)) for n in nodes]
         self.elements.append(cls(prefix + name, *names, span=span, **values))
 
+    def decider(self, scope: Scope, prefix: str):
+        """Whether a ``.if`` condition holds in ``scope``; one that cannot be evaluated is an error, and false."""
+        what = f"{prefix[:-1]}: " if prefix else ""
+
+        def holds(condition) -> bool:
+            try:
+                return scope.value(condition, what) != 0
+            except NetlistError as exc:
+                self.fail(exc)
+                return False
+
+        return holds
+
     def expand(self, level: Definition, scope: Scope, prefix: str, local) -> None:
         spelled, canon, elements, classes, builders = self.spelled, self.canon, self.elements, ELEMENT_KINDS, _BUILDERS
-        for card in level.body:
+        body = level.body
+        if any(type(item) is Conditional for item in body):
+            body = list(taken(body, self.decider(scope, prefix)))
+        for card in body:
             kind, name, nodes, fields, refs, where = card
             cls = classes[kind]
             if local is None and not refs and len(fields) == 1:

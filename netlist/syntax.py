@@ -3,8 +3,9 @@
 The card's first word decides: element letters netc compiles go to
 ``spice.lark``; non-linear,
 behavioural and distributed devices are refused naming the element;
-directives are parsed, ignored with a warning (``.model``, ``.meas``...),
-or refused (``.func``, ``.if``, unknown ones, as ngspice refuses them).
+directives are parsed (conditions by `netc.netlist.conditionals`), ignored
+with a warning (``.model``, ``.meas``...), or refused (``.func``, unknown
+ones, as ngspice refuses them).
 lark, the grammar and the Transformer are imported on the first card that
 needs them: a netlist that `netc.netlist.fastpath` reads whole never loads them.
 """
@@ -15,6 +16,7 @@ import re
 from functools import cache
 from typing import TYPE_CHECKING
 
+from .conditionals import CONDITION_WORDS, read_condition
 from .diagnostics import Diagnostic, NetlistError, warning
 from .fastpath import fast_element
 from .kinds import KINDS, LETTERS, REFUSED_LETTERS
@@ -39,7 +41,7 @@ _COMPILED = ", ".join(LETTERS[:-1]) + " and " + LETTERS[-1]
 
 PARSED_DIRECTIVES = frozenset(
     ".title .param .params .subckt .ends .include .inc .lib .endl .ic .tran .ac .dc .op "
-    ".print .probe .save .options .option .opt .temp .global".split()
+    ".print .probe .save .options .option .opt .temp .global .if .elseif .else .endif".split()
 )
 IGNORED_DIRECTIVES = {
     ".model": "ignored: .model cards serve non-linear devices, which netc does not compile",
@@ -60,10 +62,6 @@ IGNORED_DIRECTIVES = {
 }
 REFUSED_DIRECTIVES = {
     ".func": ".func user functions are not supported; write the expression out in braces",
-    ".if": "conditional netlists (.if/.else/.endif) are not supported",
-    ".elseif": "conditional netlists (.if/.else/.endif) are not supported",
-    ".else": "conditional netlists (.if/.else/.endif) are not supported",
-    ".endif": "conditional netlists (.if/.else/.endif) are not supported",
 }
 
 
@@ -118,6 +116,8 @@ def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Li
             raise NetlistError.at(card.span, REFUSED_DIRECTIVES[word])
         if word not in PARSED_DIRECTIVES:
             raise NetlistError.at(card.span, f"unknown directive {head}", "ngspice refuses it too; check the spelling")
+        if word in CONDITION_WORDS:
+            return read_condition(card, limits=limits)
     else:
         refusal = _refusal(card)
         if refusal:

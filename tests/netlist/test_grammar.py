@@ -120,7 +120,7 @@ def test_unknown_directive_is_an_error_as_in_ngspice():
     assert (line, column) == (4, 1) and message == "unknown directive .foo"
 
 
-@pytest.mark.parametrize("card", [".func f(x) {x*2}", ".if (a > 1)", ".else", ".endif"])
+@pytest.mark.parametrize("card", [".func f(x) {x*2}"])  # .if blocks are read (test_conditionals.py)
 def test_directives_that_would_change_the_circuit_unseen_are_refused(card):
     assert error_of(card)[1] == 1
 
