@@ -54,8 +54,9 @@ _TRAPS = {("m", "resistance"), ("f", "capacitance")}
 def _layouts() -> dict[str, tuple]:
     """First letter (either case) -> how its plain card reads, from `netc.netlist.kinds`.
 
-    Each layout is (words on the card, kind, value attribute, quantity of the
-    value, positions of the nodes, (attribute, position) of the references).
+    Each layout is (words on the card, kind, its name, value attribute,
+    quantity of the value, positions of the nodes, (attribute, position) of
+    the references).
     """
     layouts: dict[str, tuple] = {}
     for kind in KINDS:
@@ -66,7 +67,7 @@ def _layouts() -> dict[str, tuple]:
         value = kind.fields[-1]
         nodes = tuple(k + 1 for k, f in enumerate(kind.fields) if f.role == "node")
         refs = tuple((f.attribute, k + 1) for k, f in enumerate(kind.fields) if f.role == "ref")
-        layout = (len(kind.fields) + 1, kind, value.attribute, value.quantity, nodes, refs)
+        layout = (len(kind.fields) + 1, kind, kind.name, value.attribute, value.quantity, nodes, refs)
         layouts[kind.letter] = layouts[kind.letter.lower()] = layout
     return layouts
 
@@ -138,7 +139,7 @@ def _source(card: Card) -> ElementCard | None:
         if wave is None:
             return None
     head, n1, n2, *rest = text.split()
-    _, kind, _, quantity, _, _ = _KINDS[head[0]]
+    _, _, name, _, quantity, _, _ = _KINDS[head[0]]
     fields = []
     if rest and rest[0].lower() != "ac":
         rest = rest[1:] if rest[0].lower() == "dc" else rest
@@ -158,7 +159,7 @@ def _source(card: Card) -> ElementCard | None:
         fields.append(("waveform", wave))
     if not fields:
         return None
-    return ElementCard(kind.name, head, (n1, n2), tuple(fields), (), card[1:4])
+    return ElementCard(name, head, (n1, n2), tuple(fields), (), card[1:4])
 
 
 def _ac(card: Card) -> AcCard | None:
@@ -231,7 +232,7 @@ def fast_elements(cards: list[Card]) -> list[Record | None]:
         if kind is None or len(words) != kind[0] or separator(text) is not None:
             append(_other(card))
             continue
-        count, spec, field, quantity, node_at, ref_at = kind
+        count, spec, name, field, quantity, node_at, ref_at = kind
         key = (words[-1], field, quantity)
         fields = shared.get(key, key)
         if fields is key:
@@ -254,5 +255,5 @@ def fast_elements(cards: list[Card]) -> list[Record | None]:
         else:
             refs = tuple((attribute, words[k]) for attribute, k in ref_at)
             nodes = tuple(intern(words[k]) for k in node_at)
-        append(new(ElementCard, (spec.name, words[0], nodes, fields, refs, where)))
+        append(new(ElementCard, (name, words[0], nodes, fields, refs, where)))
     return records

@@ -315,7 +315,7 @@ class _Flattener:
     def expand(self, level: Definition, scope: Scope, prefix: str, local) -> None:
         spelled, canon, elements, classes, builders = self.spelled, self.canon, self.elements, ELEMENT_KINDS, _BUILDERS
         body = level.body
-        if any(type(item) is Conditional for item in body):
+        if Conditional in map(type, body):  # (a C-level scan: big flat bodies have none)
             body = list(taken(body, self.decider(scope, prefix)))
         for card in body:
             kind, name, nodes, fields, refs, where = card
