@@ -2,8 +2,9 @@
 
 Every class quotes its card. Node names are strings (ground is ``"0"``);
 names compare case-insensitively elsewhere but keep the user's spelling here.
-Elements are data only: how each one enters the equations lives in
-``netc.compiler.mna.stamps``.
+Elements are data only: what each kind is (its card, branches and names)
+is written once in `netc.netlist.kinds`, and how it enters the equations
+lives in ``netc.compiler.mna.stamps``.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from dataclasses import MISSING, dataclass, field, fields
 from typing import ClassVar
 
 from .diagnostics import Span
-from .waveforms import Waveform
+from .waveforms import Waveform, initial_value
 
 __all__ = [
     "Element",
@@ -29,7 +30,6 @@ __all__ = [
     "OpAmp",
     "SubcircuitCall",
     "IndependentSource",
-    "ELEMENT_CLASSES",
     "two_terminal_builder",
 ]
 
@@ -67,9 +67,14 @@ class _TwoTerminal(Element):
 
 @dataclass(frozen=True, slots=True)
 class Resistor(_TwoTerminal):
-    """``Rname n+ n- resistance`` [ohm]."""
+    """``Rname n+ n- resistance [ac=...] [m=...] ...`` [ohm]; see `netc.netlist.resistors`.
+
+    ``ac_resistance`` is the resistance of the AC analysis when the card
+    gives one of its own (``ac=``), else None.
+    """
 
     resistance: float
+    ac_resistance: float | None = None
     kind: ClassVar[str] = "resistor"
     value_field: ClassVar[str] = "resistance"
 
@@ -111,11 +116,17 @@ class MutualInductance(Element):
 
 @dataclass(frozen=True, slots=True)
 class _Source(_TwoTerminal):
-    dc: float = 0.0
+    """``dc`` None (the card gives no DC value) becomes the waveform's value at t = 0, or 0 without one."""
+
+    dc: float | None = None
     ac_magnitude: float = 0.0
     ac_phase: float = 0.0
     waveform: Waveform | None = None
     value_field: ClassVar[str] = "dc"
+
+    def __post_init__(self):
+        if self.dc is None:
+            object.__setattr__(self, "dc", 0.0 if self.waveform is None else initial_value(self.waveform))
 
 
 @dataclass(frozen=True, slots=True)
@@ -123,10 +134,24 @@ class VoltageSource(_Source):
     """``Vname n+ n- [DC] v [AC mag [phase]] [PULSE(...)|SIN(...)|EXP(...)|PWL(...)]``.
 
     v(n+) - v(n-) = the source value [V]; ``ac_phase`` in degrees. Its current
-    i(V) flows from n+ through the source to n- (SPICE's sign).
+    i(V) flows from n+ through the source to n- (SPICE's sign). ``dc`` is the
+    value of ``.op``: the card's DC value (``DC 0`` included), or, when the
+    card gives none, the waveform's value at t = 0, as ngspice takes it.
+    ``port`` and ``z0`` [ohm] make it an RF port (`is_port`), whose row is
+    v(n+) - v(n-) - z0 i(V) = the source value in every analysis.
     """
 
+    port: float | None = None
+    z0: float = 50.0
     kind: ClassVar[str] = "vsource"
+
+    @property
+    def is_port(self) -> bool:
+        """Whether the source is an RF port (``portnum n [z0 r]``): the source behind a series resistance z0.
+
+        As in ngspice 39, a port number or a z0 that is not positive leaves an ordinary source.
+        """
+        return self.port is not None and self.port > 0 and self.z0 > 0
 
 
 @dataclass(frozen=True, slots=True)
@@ -195,6 +220,9 @@ class OpAmp(_TwoTerminal):
 
     Ideal (a nullor: v(in+) = v(in-), no input current, any output current)
     when ``gain`` is None; otherwise v(out+, out-) = gain * v(in+, in-).
+    ``opamp`` is a keyword only here, on an E card: an X card's ``opamp``
+    names a subcircuit, as in ngspice, and an E card beside a subcircuit
+    called ``opamp`` stays this element, with a warning.
     """
 
     in_pos: str
@@ -206,6 +234,11 @@ class OpAmp(_TwoTerminal):
     @property
     def nodes(self) -> tuple[str, ...]:
         return (self.n_pos, self.n_neg, self.in_pos, self.in_neg)
+
+    @property
+    def ideal(self) -> bool:
+        """Whether the op-amp is ideal (a nullor): no gain given."""
+        return self.gain is None
 
 
 @dataclass(frozen=True, slots=True)
@@ -224,21 +257,6 @@ class SubcircuitCall(Element):
     @property
     def nodes(self) -> tuple[str, ...]:
         return self.pins
-
-
-ELEMENT_CLASSES: tuple[type[Element], ...] = (
-    Resistor,
-    Capacitor,
-    Inductor,
-    MutualInductance,
-    VoltageSource,
-    CurrentSource,
-    VCVS,
-    VCCS,
-    CCCS,
-    CCVS,
-    OpAmp,
-)
 
 
 def two_terminal_builder(cls: type[Element]):

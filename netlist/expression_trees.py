@@ -9,16 +9,20 @@ small run's start-up.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 from lark import Lark, Token, Transformer_NonRecursive, v_args
 from lark.exceptions import UnexpectedInput, VisitError
 
-from .diagnostics import NetlistError
-from .expressions import FUNCTIONS, Locate
+from .diagnostics import NetlistError, Span
+from .functions import FUNCTIONS
 from .lark_errors import expression_syntax_error, unwrap
 from .values import out_of_range, range_warning, read_expression_number
 
 __all__ = ["build_tree"]
+
+#: comparison operator -> its node (ngspice reads "=" and "<>" as "==" and "!=")
+_COMPARISONS = {"==": "eq", "=": "eq", "!=": "ne", "<>": "ne", "<": "lt", "<=": "le", ">": "gt", ">=": "ge"}
 
 
 class _Problem(Exception):
@@ -70,6 +74,13 @@ class _TreeBuilder(Transformer_NonRecursive):
     def neg(self, meta, children):
         return ("neg", children[-1])
 
+    def not_(self, meta, children):
+        return ("not", children[-1])
+
+    def compare(self, meta, children):
+        a, operator, b = children
+        return (_COMPARISONS[str(operator)], a, b, operator.start_pos)
+
     def _binary(op):  # noqa: N805 - builds the methods below
         def method(self, meta, children):
             return (op, children[0], children[-1], meta.start_pos)
@@ -82,9 +93,13 @@ class _TreeBuilder(Transformer_NonRecursive):
     div = _binary("div")
     mod = _binary("mod")
     pow = _binary("pow")
+    and_ = _binary("and")
+    or_ = _binary("or")
 
 
-def build_tree(parser: Lark, text: str, locate: Locate, what: str) -> tuple[tuple, list[tuple[int, str, str]]]:
+def build_tree(
+    parser: Lark, text: str, locate: Callable[[int], Span], what: str
+) -> tuple[tuple, list[tuple[int, str, str]]]:
     """The tree of ``text`` read by ``parser`` (of ``expressions.lark``) and its notes to warn about,
     (offset, message, hint) triples.
 

@@ -21,6 +21,7 @@ from functools import cache
 from typing import TYPE_CHECKING
 
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, warning
+from .functions import CONSTANTS, FUNCTIONS
 from .limits import Limits
 
 if TYPE_CHECKING:
@@ -31,38 +32,15 @@ __all__ = ["Expression", "parse_expression", "evaluate", "FUNCTIONS", "CONSTANTS
 Locate = Callable[[int], Span]
 
 
-def _int(x: float) -> float:
-    return float(math.trunc(x))
-
-
-#: name -> (function, smallest and largest argument count; None = no limit)
-FUNCTIONS: dict[str, tuple[Callable[..., float], int, int | None]] = {
-    "sqrt": (math.sqrt, 1, 1),
-    "exp": (math.exp, 1, 1),
-    "log": (math.log, 1, 1),
-    "ln": (math.log, 1, 1),
-    "log10": (math.log10, 1, 1),
-    "sin": (math.sin, 1, 1),
-    "cos": (math.cos, 1, 1),
-    "tan": (math.tan, 1, 1),
-    "asin": (math.asin, 1, 1),
-    "acos": (math.acos, 1, 1),
-    "atan": (math.atan, 1, 1),
-    "atan2": (math.atan2, 2, 2),
-    "sinh": (math.sinh, 1, 1),
-    "cosh": (math.cosh, 1, 1),
-    "tanh": (math.tanh, 1, 1),
-    "abs": (abs, 1, 1),
-    "min": (min, 1, None),
-    "max": (max, 1, None),
-    "pow": (math.pow, 2, 2),
-    "floor": (lambda x: float(math.floor(x)), 1, 1),
-    "ceil": (lambda x: float(math.ceil(x)), 1, 1),
-    "int": (_int, 1, 1),
-}
-CONSTANTS = {"pi": math.pi, "e": math.e}
-
 _BINARY = {
+    "eq": lambda a, b: float(a == b),
+    "ne": lambda a, b: float(a != b),
+    "lt": lambda a, b: float(a < b),
+    "le": lambda a, b: float(a <= b),
+    "gt": lambda a, b: float(a > b),
+    "ge": lambda a, b: float(a >= b),
+    "and": lambda a, b: float(bool(a) and bool(b)),
+    "or": lambda a, b: float(bool(a) or bool(b)),
     "add": lambda a, b: a + b,
     "sub": lambda a, b: a - b,
     "mul": lambda a, b: a * b,
@@ -73,7 +51,8 @@ _BINARY = {
 _NOT_FINITE = frozenset({"nan", "inf", "infinity"})
 #: operations that can shrink non-zero numbers to zero by underflow
 _SHRINKING = frozenset({"mul", "div", "pow", "exp"})
-_SYMBOL = {"add": "+", "sub": "-", "mul": "*", "div": "/", "mod": "%", "pow": "^"}
+_SYMBOL = {"add": "+", "sub": "-", "mul": "*", "div": "/", "mod": "%", "pow": "^", "eq": "==", "ne": "!=",
+           "lt": "<", "le": "<=", "gt": ">", "ge": ">=", "and": "&&", "or": "||"}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -81,7 +60,7 @@ class Expression:
     """A parsed expression.
 
     ``tree`` is made of tuples: ``("num", value)``, ``("name", lower_name,
-    offset)``, ``("neg", x)``, ``(op, a, b, offset)`` for the binary
+    offset)``, ``("neg", x)``, ``("not", x)``, ``(op, a, b, offset)`` for the binary
     operators, ``("call", name, args, offset)``; offsets count characters
     from the start of ``text``, which ``locate`` turns into source positions.
     """
@@ -222,10 +201,12 @@ def evaluate(expression: Expression, lookup: Callable[[str], float | None], *, w
             values.append(value)
         elif not ready:
             stack.append((node, True))
-            children = node[2] if kind == "call" else node[1:2] if kind == "neg" else node[1:3]
+            children = node[2] if kind == "call" else node[1:2] if kind in ("neg", "not") else node[1:3]
             stack.extend((child, False) for child in reversed(children))
         elif kind == "neg":
             values.append(-values.pop())
+        elif kind == "not":
+            values.append(float(not values.pop()))
         elif kind == "call":
             count = len(node[2])
             args = values[len(values) - count :]

@@ -14,44 +14,51 @@ instances, say) is refused at once.
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
+from .conditionals import Conditional, every_item, taken
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
-from .elements import (
-    Capacitor,
-    CurrentSource,
-    Element,
-    Inductor,
-    Resistor,
-    SubcircuitCall,
-    VoltageSource,
-    two_terminal_builder,
-)
+from .elements import Element, SubcircuitCall, two_terminal_builder
+from .expressions import Expression
 from .hierarchy import GROUND_NAMES, Definition
+from .kinds import KIND_OF_CLASS, KINDS
 from .limits import Limits
 from .params import Scope
-from .records import ELEMENT_KINDS, ElementCard, WaveformCard
-from .waveforms import PiecewiseLinear, Sine
+from .records import ELEMENT_KINDS, ElementCard, OptionsCard, TempCard, WaveformCard
+from .resistors import Conditions
+from .waveforms import PiecewiseLinear
 
-__all__ = ["check_hierarchy", "flatten", "initial_value"]
+__all__ = ["check_hierarchy", "flatten"]
 
 _MAX_ERRORS = 100
 #: element kind -> its fast constructor, for the kinds with two nodes and a value
-_BUILDERS = {
-    cls.kind: two_terminal_builder(cls) for cls in (Resistor, Capacitor, Inductor, VoltageSource, CurrentSource)
-}
+_BUILDERS = {kind.name: two_terminal_builder(kind.cls) for kind in KINDS if kind.two_terminal}
 
 
 def _check_call(card: ElementCard, target: Definition, diagnostics: list[Diagnostic]) -> bool:
+    """Check an ``X`` card against its subcircuit: the pin count, and the parameters it sets.
+
+    As in ngspice 39, an instance may set any parameter the subcircuit
+    defines, on its ``.subckt`` line or with a ``.param`` inside it; one it
+    does not define is ignored (a warning here); and a subcircuit that
+    defines none refuses instance parameters ("Mismatch: 0 formal but 1
+    actual params").
+    """
     fields = dict(card.fields)
     if len(card.nodes) != len(target.pins):
         diagnostics.append(error(card.span, f"{card.name}: subcircuit {target.name!r} has {len(target.pins)} pins "
                                  f"({' '.join(target.pins) or 'none'}) but the card connects {len(card.nodes)}"))  # fmt: skip
         return False
-    for param in fields["params"]:
-        if param.name not in target.defaults:
-            known = ", ".join(sorted(target.defaults)) or "none"
+    params = fields["params"]
+    if params and not target.params:
+        diagnostics.append(error(params[0].span, f"{card.name}: subcircuit {target.name!r} has no parameters, but the "
+                                 f"card sets {', '.join(repr(p.name) for p in params)}",
+                                 "define them on its .subckt line or with .param inside it (ngspice refuses "
+                                 "this card too)"))  # fmt: skip
+        return False
+    for param in params:
+        if param.name not in target.params:
+            known = ", ".join(sorted(target.params))
             diagnostics.append(warning(param.span, f"{card.name}: subcircuit {target.name!r} has no parameter "
                                        f"{param.name!r}; ignored, as ngspice ignores it", f"its parameters: {known}"))  # fmt: skip
     return True
@@ -113,12 +120,21 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
             return sizes[id(level)]
         if len(chain) > limits.max_subckt_depth:
             raise too_deep(chain)
-        total = _Size(0, 0, len(level.params), 0)
-        calls = [(k, card) for k, card in enumerate(level.body) if card.kind == "subckt"]
+        _opamps_beside_a_subcircuit(level, diagnostics)
+        total = sizes[id(level)] = walk(level.body, level, chain, _Size(0, 0, len(level.params), 0))
+        return total
+
+    def walk(items: list, level: Definition, chain: list, total: _Size) -> _Size:
+        """``total`` grown by ``items`` of ``level``: a `Conditional` block by its largest branch."""
+        calls = [(k, item) for k, item in enumerate(items) if type(item) is not ElementCard or item.kind == "subckt"]
         plain = 0  # element cards (all but the calls) counted so far
         for done, (k, card) in enumerate(calls):
             total = total._replace(elements=total.elements + k - done - plain)
             plain = k - done
+            if type(card) is Conditional:
+                grown = [walk(branch, level, chain, total) for _, branch in card.branches]
+                total = _Size(*(max(values) for values in zip(*grown)))
+                continue
             name = dict(card.fields)["subckt"]
             target = level.find(name)
             if target is None:
@@ -144,25 +160,32 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
             total = _Size(total.elements + inner.elements, total.instances + inner.instances,
                           total.params + inner.params, max(total.depth, inner.depth + 1))  # fmt: skip
             check(card, total, inner)
-        total = total._replace(elements=total.elements + len(level.body) - len(calls) - plain)
-        sizes[id(level)] = total
-        return total
+        return total._replace(elements=total.elements + len(items) - len(calls) - plain)
 
     total = visit(top, [])
     return targets, total.elements
 
 
-def initial_value(waveform) -> float:
-    """The waveform's value at t = 0, which ngspice uses as the DC value when the card gives none."""
-    if isinstance(waveform, Sine):
-        return waveform.vo + waveform.va * math.sin(math.radians(waveform.phase or 0.0))
-    if isinstance(waveform, PiecewiseLinear):
-        return waveform.values[0]
-    return waveform.v1
+def _opamps_beside_a_subcircuit(level: Definition, diagnostics: list[Diagnostic]) -> None:
+    """A warning at each ``E... opamp ...`` card that sees a subcircuit named ``opamp``.
+
+    The card stays netc's op-amp: an E card never instantiates a subcircuit
+    (in ngspice an X card does), and ngspice has no ``opamp`` keyword at all;
+    but a deck with such a subcircuit probably meant to use it.
+    """
+    target = level.find("opamp")
+    if target is None:
+        return
+    for card in every_item(level.body):
+        if card.kind == "opamp":
+            diagnostics.append(warning(card.span, f"{card.name}: this E card is netc's op-amp, not an instance of "
+                                       f"subcircuit {target.name!r} (at {target.span})",
+                                       f"to use the subcircuit write X{card.name[1:]} <pins> {target.name}"))  # fmt: skip
 
 
 class _Flattener:
-    def __init__(self, targets, global_nodes, diagnostics, limits):
+    def __init__(self, targets, global_nodes, diagnostics, limits, directives=()):
+        self.directives = directives
         self.targets = targets
         self.global_nodes = global_nodes
         self.diagnostics = diagnostics
@@ -172,6 +195,43 @@ class _Flattener:
         self.elements: list[Element] = []
         self.instances: list[str] = []
         self.failed: set = set()
+        self.warned: set = set()
+        self.scope: Scope | None = None  # the top level's
+        self._conditions: Conditions | None = None
+
+    @property
+    def conditions(self) -> Conditions:
+        """The circuit's temperature and nominal temperature: the last ``.temp`` or ``.options temp=``, ``tnom=``.
+
+        Read on first use (only elements whose values depend on temperature
+        ask); a value that cannot be evaluated is reported by
+        `netc.netlist.assemble`, and 27 degrees C stand in for it here.
+        """
+        if self._conditions is None:
+            temperature = nominal = Conditions().temperature
+            for record in taken(self.directives, self.decider(self.scope, "")):
+                settings = [("temp", v) for v in record.values[:1]] if isinstance(record, TempCard) else []
+                if isinstance(record, OptionsCard):
+                    settings = [(name, value) for name, value, _ in record.options if name in ("temp", "tnom")]
+                for name, value in settings:
+                    try:
+                        value = self.scope.value(value, "") if isinstance(value, (float, Expression)) else None
+                    except NetlistError:
+                        value = None
+                    if value is not None and name == "temp":
+                        temperature = value
+                    elif value is not None:
+                        nominal = value
+            self._conditions = Conditions(temperature, nominal)
+        return self._conditions
+
+    def warn(self, found: list[Diagnostic]) -> None:
+        """Note warnings once per card and message (a subcircuit's cards repeat in every instance)."""
+        for diagnostic in found:
+            key = (diagnostic.span, diagnostic.message.split(": ", 1)[-1])
+            if key not in self.warned:
+                self.warned.add(key)
+                self.diagnostics.append(diagnostic)
 
     def fail(self, exc: NetlistError) -> None:
         """Note the error once per card (a subcircuit's cards repeat in every instance); limits stop at once."""
@@ -228,8 +288,10 @@ class _Flattener:
                     values[key] = scope.value(value, what)
             for key, ref in refs:
                 values[key] = prefix + ref
-            if "waveform" in values and "dc" not in values and cls in (VoltageSource, CurrentSource):
-                values["dc"] = initial_value(values["waveform"])
+            resolve = KIND_OF_CLASS[cls].resolve
+            if resolve is not None:
+                values, notes = resolve(values, self.conditions, what, span)
+                self.warn(notes)
         except NetlistError as exc:
             self.fail(exc)
             return
@@ -237,9 +299,25 @@ class _Flattener:
         names = [canon(n) for n in nodes] if local is None else [canon(local(n)) for n in nodes]
         self.elements.append(cls(prefix + name, *names, span=span, **values))
 
+    def decider(self, scope: Scope, prefix: str):
+        """Whether a ``.if`` condition holds in ``scope``; one that cannot be evaluated is an error, and false."""
+        what = f"{prefix[:-1]}: " if prefix else ""
+
+        def holds(condition) -> bool:
+            try:
+                return scope.value(condition, what) != 0
+            except NetlistError as exc:
+                self.fail(exc)
+                return False
+
+        return holds
+
     def expand(self, level: Definition, scope: Scope, prefix: str, local) -> None:
         spelled, canon, elements, classes, builders = self.spelled, self.canon, self.elements, ELEMENT_KINDS, _BUILDERS
-        for card in level.body:
+        body = level.body
+        if Conditional in map(type, body):  # (a C-level scan: big flat bodies have none)
+            body = list(taken(body, self.decider(scope, prefix)))
+        for card in body:
             kind, name, nodes, fields, refs, where = card
             cls = classes[kind]
             if local is None and not refs and len(fields) == 1:
@@ -266,7 +344,7 @@ class _Flattener:
             name = prefix + card.name
             try:
                 overrides = {p.name: scope.value(p.value, f"{name}: ") for p in dict(card.fields)["params"]
-                             if p.name in target.defaults}  # fmt: skip
+                             if p.name in target.params}  # fmt: skip
                 inner = Scope({**target.params, **overrides}, scope, limits=self.limits, what=f"{name}: ")
             except NetlistError as exc:
                 self.fail(exc)
@@ -289,8 +367,12 @@ class _Flattener:
 
 
 def flatten(top: Definition, targets: dict[int, Definition], global_nodes: frozenset[str],
-            diagnostics: list[Diagnostic], *, limits: Limits = Limits()):  # fmt: skip
+            diagnostics: list[Diagnostic], *, limits: Limits = Limits(), directives: list = ()):  # fmt: skip
     """Expand the hierarchy into elements with hierarchical names.
+
+    ``directives`` are the top level's (`build_hierarchy`): their ``.temp``
+    and ``.options temp= tnom=`` set the temperature that temperature
+    coefficients (``tc1=`` on R) are evaluated at.
 
     Returns
     -------
@@ -300,9 +382,9 @@ def flatten(top: Definition, targets: dict[int, Definition], global_nodes: froze
         hierarchical instance names; and the top-level parameter scope.
         Errors met on the way are appended to ``diagnostics``.
     """
-    flattener = _Flattener(targets, global_nodes, diagnostics, limits)
+    flattener = _Flattener(targets, global_nodes, diagnostics, limits, directives)
     try:
-        scope = Scope(top.params, None, limits=limits)
+        scope = flattener.scope = Scope(top.params, None, limits=limits)
     except NetlistError as exc:
         flattener.fail(exc)
         return [], {}, [], Scope({})

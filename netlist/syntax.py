@@ -3,8 +3,9 @@
 The card's first word decides: element letters netc compiles go to
 ``spice.lark``; non-linear,
 behavioural and distributed devices are refused naming the element;
-directives are parsed, ignored with a warning (``.model``, ``.meas``...),
-or refused (``.func``, ``.if``, unknown ones, as ngspice refuses them).
+directives are parsed (conditions by `netc.netlist.conditionals`), ignored
+with a warning (``.model``, ``.meas``...), or refused (``.func``, unknown
+ones, as ngspice refuses them).
 lark, the grammar and the Transformer are imported on the first card that
 needs them: a netlist that `netc.netlist.fastpath` reads whole never loads them.
 """
@@ -15,39 +16,32 @@ import re
 from functools import cache
 from typing import TYPE_CHECKING
 
+from .conditionals import CONDITION_WORDS, read_condition
 from .diagnostics import Diagnostic, NetlistError, warning
 from .fastpath import fast_element
+from .kinds import KINDS, LETTERS, REFUSED_LETTERS
 from .limits import Limits
+from .nodelists import without_node_parentheses
 from .preprocess import Card
 from .records import BEHAVIOURAL_WORDS, Record
+from .source_params import split_source_params
 
 if TYPE_CHECKING:
     from lark import Lark
 
 __all__ = ["grammar", "parse_card", "reads_as_card", "PARSED_DIRECTIVES", "IGNORED_DIRECTIVES", "REFUSED_DIRECTIVES"]
 
-_REFUSED_DEVICES = {
-    "a": "XSPICE code models are not supported",
-    "b": "behavioural sources are non-linear; netc compiles linear circuits",
-    "d": "diodes are non-linear; netc compiles linear circuits",
-    "j": "JFETs are non-linear; netc compiles linear circuits",
-    "m": "MOSFETs are non-linear; netc compiles linear circuits",
-    "n": "numerical (OSDI/GSS) devices are not supported",
-    "o": "lossy transmission lines are distributed; netc compiles lumped linear circuits",
-    "p": "coupled transmission lines are distributed; netc compiles lumped linear circuits",
-    "q": "bipolar transistors are non-linear; netc compiles linear circuits",
-    "s": "voltage-controlled switches are non-linear; netc compiles linear circuits",
-    "t": "transmission lines are distributed; netc compiles lumped linear circuits",
-    "u": "uniform RC lines are distributed; netc compiles lumped linear circuits",
-    "w": "current-controlled switches are non-linear; netc compiles linear circuits",
-    "y": "lossy transmission lines are distributed; netc compiles lumped linear circuits",
-    "z": "MESFETs are non-linear; netc compiles linear circuits",
-}
 _WORDS = re.compile(r"[^\s=(),{}'\"]+")
+#: the first letters of cards netc reads (any case), and of those that may also write a behavioural source
+_READ = frozenset("".join(LETTERS).lower() + ".")
+_BEHAVIOURAL = frozenset(kind.letter.lower() for kind in KINDS if kind.behavioural)
+#: a first word that may be an element name, tried as a card on the title line
+_NAME_WITH_A_DIGIT = re.compile(rf"[{''.join(LETTERS).lower()}]\S*\d\S*")
+_COMPILED = ", ".join(LETTERS[:-1]) + " and " + LETTERS[-1]
 
 PARSED_DIRECTIVES = frozenset(
     ".title .param .params .subckt .ends .include .inc .lib .endl .ic .tran .ac .dc .op "
-    ".print .probe .save .options .option .opt .temp .global".split()
+    ".print .probe .save .options .option .opt .temp .global .if .elseif .else .endif".split()
 )
 IGNORED_DIRECTIVES = {
     ".model": "ignored: .model cards serve non-linear devices, which netc does not compile",
@@ -64,13 +58,10 @@ IGNORED_DIRECTIVES = {
     ".pz": "ignored: use netc tf for poles and zeros",
     ".width": "ignored: output width does not apply",
     ".csparam": "ignored: .csparam passes values to ngspice scripts, which netc does not run",
+    ".sp": "ignored: netc does not run S-parameter analyses (its ports are sources behind their z0 in every analysis)",
 }
 REFUSED_DIRECTIVES = {
     ".func": ".func user functions are not supported; write the expression out in braces",
-    ".if": "conditional netlists (.if/.else/.endif) are not supported",
-    ".elseif": "conditional netlists (.if/.else/.endif) are not supported",
-    ".else": "conditional netlists (.if/.else/.endif) are not supported",
-    ".endif": "conditional netlists (.if/.else/.endif) are not supported",
 }
 
 
@@ -89,18 +80,18 @@ def _refusal(card: Card) -> str | None:
     """Why this card cannot be compiled, or None."""
     head = card.text.split(None, 1)[0]
     letter = head[0].lower()
-    if letter in _REFUSED_DEVICES:
-        return f"{head}: {_REFUSED_DEVICES[letter]}"
-    if letter in "egfh":
+    if letter in REFUSED_LETTERS:
+        return f"{head}: {REFUSED_LETTERS[letter]}"
+    if letter in _BEHAVIOURAL:
         words = _WORDS.findall(card.text)
         keyword = next((w.lower() for w in words[3:4] if w.lower() in BEHAVIOURAL_WORDS), None)
         keyword = keyword or ("value" if re.search(r"\b(value|vol|cur)\s*=", card.text, re.I) else None)
         if keyword:
             shown = keyword.upper() + ("=" if keyword in ("value", "vol", "cur") else "")
             return f"{head}: {shown} sources are behavioural; netc compiles linear circuits"
-    if letter in "rclkvieghfx.":
+    if letter in _READ:
         return None
-    return f"{head}: unknown element letter {head[0]!r}; netc compiles R, C, L, K, V, I, E, F, G, H and X cards"
+    return f"{head}: unknown element letter {head[0]!r}; netc compiles {_COMPILED} cards"
 
 
 def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Limits()) -> Record | None:
@@ -125,14 +116,18 @@ def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Li
             raise NetlistError.at(card.span, REFUSED_DIRECTIVES[word])
         if word not in PARSED_DIRECTIVES:
             raise NetlistError.at(card.span, f"unknown directive {head}", "ngspice refuses it too; check the spelling")
+        if word in CONDITION_WORDS:
+            return read_condition(card, limits=limits)
     else:
         refusal = _refusal(card)
         if refusal:
             raise NetlistError.at(card.span, refusal)
-    return _read(card, head, diagnostics, limits)
+        card = without_node_parentheses(card)
+    card, extra = split_source_params(card)
+    return _read(card, head, diagnostics, limits, extra)
 
 
-def _read(card: Card, head: str, diagnostics: list[Diagnostic], limits: Limits) -> Record:
+def _read(card: Card, head: str, diagnostics: list[Diagnostic], limits: Limits, extra=()) -> Record:
     """The grammar's and the Transformer's record of ``card`` (both imported here, on the first card that needs them)."""
     from lark.exceptions import UnexpectedInput, VisitError
 
@@ -144,7 +139,7 @@ def _read(card: Card, head: str, diagnostics: list[Diagnostic], limits: Limits) 
     except UnexpectedInput as exc:
         raise card_syntax_error(exc, card.text, card.span_at, head) from None
     try:
-        return CardTransformer(card, diagnostics, limits).transform(tree)
+        return CardTransformer(card, diagnostics, limits, extra).transform(tree)
     except VisitError as exc:
         raise unwrap(exc) from None
 
@@ -163,7 +158,7 @@ def reads_as_card(line: str) -> bool:
     if fast_element(card) is not None:
         return True
     head = words[0].lower()
-    if head not in PARSED_DIRECTIVES and not re.fullmatch(r"[rclkvieghfx]\S*\d\S*", head):
+    if head not in PARSED_DIRECTIVES and not _NAME_WITH_A_DIGIT.fullmatch(head):
         return False
     from lark.exceptions import UnexpectedInput  # the grammar's, imported with it (see the module docstring)
 

@@ -63,7 +63,7 @@ def error_of(card, before=GOOD):
         (".ic x(1)=2", 5, ".ic: expected v(node)=value"),
         (".include", 9, ".include: expected a file name after .include"),
         ("R2 1 2 a+1", 8, "R2: 'a+1' is neither a value nor a parameter name"),
-        ("R2 1 2 1k tc1=1", 11, "R2: parameter 'tc1' is not supported"),
+        ("R2 1 2 1k l=1u", 11, "R2: parameter 'l' is not supported"),
         (".param a", 9, ".param: expected '=' after 'a'"),
         ("V2 1 0 dc", 10, "V2: expected a value after 'dc'"),
         ("C2 1 0 1u ic", 13, "C2: expected '=' after 'ic'"),
@@ -120,7 +120,7 @@ def test_unknown_directive_is_an_error_as_in_ngspice():
     assert (line, column) == (4, 1) and message == "unknown directive .foo"
 
 
-@pytest.mark.parametrize("card", [".func f(x) {x*2}", ".if (a > 1)", ".else", ".endif"])
+@pytest.mark.parametrize("card", [".func f(x) {x*2}"])  # .if blocks are read (test_conditionals.py)
 def test_directives_that_would_change_the_circuit_unseen_are_refused(card):
     assert error_of(card)[1] == 1
 
