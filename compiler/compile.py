@@ -12,6 +12,7 @@ import scipy.sparse as sp
 from netc.compiler.lti.model import StateSpace
 from netc.compiler.mna.assemble import assemble_mna
 from netc.compiler.mna.descriptor import Descriptor
+from netc.compiler.report.terms import signed_sum
 from netc.compiler.states.btf import StructurallySingular
 from netc.compiler.states.candidates import Candidates, find_candidates
 from netc.compiler.states.conditioning import check_finite, condition_warnings, degeneracy_warnings, zero_value_warnings
@@ -204,10 +205,10 @@ def _definitions(reduced: ReducedCircuit) -> tuple[str, ...]:
     if shift is None:
         return tuple(definitions)
     inputs = reduced.descriptor.inputs
-    for i, row in enumerate(shift):
-        terms = "".join(f" {'-' if g > 0 else '+'} {abs(g):.6g} {inputs[j]}" for j, g in enumerate(row) if g != 0)
-        if terms:
-            definitions[i] += f"{terms} (shifted: the model state is the physical one minus input terms)"
+    for i, row in enumerate(shift.toarray() if sp.issparse(shift) else shift):
+        if np.any(row):
+            terms = signed_sum([(1, definitions[i]), *((-g, name) for g, name in zip(row, inputs))])
+            definitions[i] = f"{terms} (shifted: the model state is the physical one minus input terms)"
     return tuple(definitions)
 
 

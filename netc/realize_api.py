@@ -260,7 +260,8 @@ def kalman(system, *, inputs: Sequence[str] | None = None, outputs: Sequence[str
     --------
     >>> import netc
     >>> k = netc.kalman(netc.load("samples/s1_ex1_11_rrlc_cancellation.cir"))
-    >>> [m.text() for m in k.hidden], k.minimal.shape
+    >>> from netc.compiler.report import hidden_mode_text
+    >>> [hidden_mode_text(m) for m in k.hidden], k.minimal.shape
     (['-2 (uncontrollable; carried by v_C1 67%, i_L1 33%)'], (1, 1, 1))
     """
     from netc.compiler.lti.kalman import kalman as _kalman

@@ -62,8 +62,9 @@ EXPORTERS: dict[str, tuple[Callable, bool]] = {
     "spice": (_spice, False),
 }
 
-#: the formats that write every matrix entry as text (refused beyond ``numbers.DENSE_TEXT_LIMIT``)
-DENSE_TEXT = frozenset({"json", "latex", "modelica"})
+#: the formats that write every matrix entry as text (refused beyond ``numbers.DENSE_TEXT_LIMIT``;
+#: latex writes the corners of a large matrix only)
+DENSE_TEXT = frozenset({"json", "modelica"})
 
 #: format name -> (exporter of a Descriptor, writes bytes)
 DESCRIPTOR_EXPORTERS: dict[str, tuple[Callable, bool]] = {

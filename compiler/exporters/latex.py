@@ -2,8 +2,13 @@ r"""The ``latex`` export: state equations and matrices, and transfer functions, 
 
 Output is display math, ``$$ ... $$`` around an ``aligned`` block (amsmath;
 Jupyter renders it through ``_repr_latex_``). Matrices are ``bmatrix`` up to
-ten columns (amsmath's default limit) and ``\left[\begin{array}...`` beyond.
-Numbers are written exactly (``netc.compiler.exporters.numbers.exact``). Names are
+ten columns (amsmath's default limit) and ``\left[\begin{array}...`` beyond;
+past ``SHOWN_STATES`` rows or columns (``netc.compiler.report.model``) a
+matrix shows its first three and last entries with dots and its size as a
+subscript, and the name vectors likewise, so a large model stays readable
+(and small). Numbers follow the reports' precision rule, ten significant
+digits (``netc.compiler.report.terms``): ``50000000`` where the model holds
+``50000000.00000017``, ``10^{-6}`` for ``1e-06``. Names are
 typeset: states ``v_C1`` -> ``v_{C1}``, ``i_X1.L1`` -> ``i_{X1.L1}``; signals
 ``v(out)`` -> ``v(\mathrm{out})``, ``v(a,b)`` -> ``v(\mathrm{a},\mathrm{b})``;
 inputs ``V1`` -> ``\mathrm{V1}``; TeX's special characters escaped.
@@ -13,11 +18,10 @@ from __future__ import annotations
 
 import re
 
-import numpy as np
+from netc.compiler.report.model import SHOWN_STATES
+from netc.compiler.report.terms import LATEX, factor_list, factors, lone_factor, polynomial
 
-from netc.compiler.lti.transfer import group_roots
-
-from .numbers import dense, exact
+from .numbers import dense
 
 __all__ = ["model_latex", "transfer_latex", "name_latex"]
 
@@ -54,16 +58,37 @@ def name_latex(name: str) -> str:
     return rf"\mathrm{{{_escape(name)}}}"
 
 
-def _matrix(matrix: np.ndarray) -> str:
-    rows = [" & ".join(exact(v) for v in row) for row in matrix]
-    body = r" \\ ".join(rows)
-    if matrix.shape[1] <= _BMATRIX_COLUMNS:
-        return rf"\begin{{bmatrix}} {body} \end{{bmatrix}}"
-    return rf"\left[\begin{{array}}{{{'r' * matrix.shape[1]}}} {body} \end{{array}}\right]"
+def _shown(size: int) -> list[int | None]:
+    """The positions written along a dimension: all of them, or past ``SHOWN_STATES`` the first three, a gap (None), the last."""
+    return list(range(size)) if size <= SHOWN_STATES else [0, 1, 2, None, size - 1]
+
+
+def _matrix(matrix) -> str:
+    """A bmatrix (an array past ten columns); a large one as its corners with dots, its size as a subscript."""
+    rows, cols = _shown(matrix.shape[0]), _shown(matrix.shape[1])
+    known = lambda index: [k for k in index if k is not None]  # noqa: E731
+    block = dense(matrix[known(rows)][:, known(cols)])  # only the entries shown: a large A stays sparse
+    where_row = {k: i for i, k in enumerate(known(rows))}
+    where_col = {k: j for j, k in enumerate(known(cols))}
+
+    def cell(r, c) -> str:
+        if r is None:
+            return r"\ddots" if c is None else r"\vdots"
+        return r"\cdots" if c is None else LATEX.number(block[where_row[r], where_col[c]])
+
+    body = r" \\ ".join(" & ".join(cell(r, c) for c in cols) for r in rows)
+    if len(cols) <= _BMATRIX_COLUMNS:
+        text = rf"\begin{{bmatrix}} {body} \end{{bmatrix}}"
+    else:
+        text = rf"\left[\begin{{array}}{{{'r' * len(cols)}}} {body} \end{{array}}\right]"
+    if len(rows) < matrix.shape[0] or len(cols) < matrix.shape[1]:
+        text += rf"_{{{matrix.shape[0]} \times {matrix.shape[1]}}}"
+    return text
 
 
 def _vector(names) -> str:
-    return r"\begin{bmatrix} " + r" \\ ".join(name_latex(n) for n in names) + r" \end{bmatrix}"
+    shown = [r"\vdots" if k is None else name_latex(names[k]) for k in _shown(len(names))]
+    return r"\begin{bmatrix} " + r" \\ ".join(shown) + r" \end{bmatrix}"
 
 
 def _display(lines: list[str]) -> str:
@@ -103,7 +128,7 @@ def model_latex(model) -> str:
     \mathbf{x} &= \begin{bmatrix} v_{C1} \end{bmatrix}
     """
     n, m, p = model.shape
-    A, B, C, D = (dense(getattr(model, name)) for name in "ABCD")
+    A, B, C, D = model.A, model.B, model.C, model.D
     x, u, y = r"\mathbf{x}", r"\mathbf{u}", r"\mathbf{y}"
     equations, vectors, first, second = [], [], [], []
     if n:
@@ -123,44 +148,6 @@ def model_latex(model) -> str:
     return _display([_line(group) for group in groups if group])
 
 
-def _polynomial(coefficients) -> str:
-    """Descending coefficients as ``c_0\\,s^{k} + ... + c_k``; a unit coefficient of a power of s is left out."""
-    degree = len(coefficients) - 1
-    terms = []
-    for k, c in enumerate(coefficients):
-        power = degree - k
-        if c == 0:
-            continue
-        variable = "" if power == 0 else ("s" if power == 1 else f"s^{{{power}}}")
-        body = exact(abs(c))
-        if variable:
-            body = variable if abs(c) == 1 else rf"{body}\,{variable}"
-        terms.append(("-" if c < 0 else "+", body))
-    if not terms:
-        return "0"
-    text = ("-" if terms[0][0] == "-" else "") + terms[0][1]
-    return text + "".join(f" {sign} {body}" for sign, body in terms[1:])
-
-
-def _factors(roots, *, bare: bool = False) -> str:
-    """``(s + a)`` per real root, ``(s^{2} + b\\,s + c)`` per complex pair, powers for multiplicities.
-
-    With ``bare``, a lone factor loses its parentheses (a denominator needs none).
-    """
-    parts = []
-    for root, multiplicity in group_roots(roots):
-        if root.imag < 0:
-            continue
-        if root.imag == 0:
-            factor = "s" if root.real == 0 else f"({_polynomial([1.0, -root.real])})"
-        else:
-            factor = f"({_polynomial([1.0, -2.0 * root.real, root.real**2 + root.imag**2])})"
-        parts.append(factor + (f"^{{{multiplicity}}}" if multiplicity > 1 else ""))
-    if bare and len(parts) == 1 and parts[0].startswith("(") and parts[0].endswith(")"):
-        return parts[0][1:-1]
-    return r"\,".join(parts)
-
-
 def _fraction(numerator: str, denominator: str | None) -> str:
     return numerator if denominator is None else rf"\frac{{{numerator}}}{{{denominator}}}"
 
@@ -169,9 +156,9 @@ def transfer_latex(function) -> str:
     r"""H(s) as LaTeX display math: the ratio it names, a fraction of polynomials, and its factored form.
 
     ``H(s) = \frac{v(\mathrm{out})}{\mathrm{V1}} = \frac{num}{den} = \frac{k\,(s - z)...}{(s - p)...}``,
-    with the coefficients of :attr:`TransferFunction.num` and ``den`` written
-    exactly; real roots factor as ``(s + a)``, complex pairs as real
-    quadratics. The factored form is left out when it reads the same.
+    with the coefficients of :attr:`TransferFunction.num` and ``den`` to ten
+    significant digits; real roots factor as ``(s + a)``, complex pairs as
+    real quadratics. The factored form is left out when it reads the same.
 
     Parameters
     ----------
@@ -187,11 +174,14 @@ def transfer_latex(function) -> str:
     if function.input and function.output:
         parts.append(_fraction(name_latex(function.output), name_latex(function.input)))
     has_poles = bool(function.poles.size)
-    parts.append(_fraction(_polynomial(function.num), _polynomial(function.den) if has_poles else None))
-    factored = exact(function.gain)
+    denominator = polynomial(function.den, "s", LATEX) if has_poles else None
+    parts.append(_fraction(polynomial(function.num, "s", LATEX), denominator))
+    factored = LATEX.number(function.gain)
     if function.zeros.size:
-        factored += r"\," + _factors(function.zeros)
-    factored = _fraction(factored, _factors(function.poles, bare=True) if has_poles else None)
+        factored += r"\," + factors(function.zeros, "s", LATEX)
+    poles = factor_list(function.poles, "s", LATEX)
+    below = poles[0][1:-1] if lone_factor(poles) else LATEX.product.join(poles)
+    factored = _fraction(factored, below if has_poles else None)
     if factored != parts[-1]:
         parts.append(factored)
     return _display([f"{symbol} &= " + " = ".join(parts)])

@@ -34,9 +34,11 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 
+from netc.compiler.report.terms import signed_sum
+
 from .minimal import Staircase, _balance, minimal_projection, staircase
 from .model import StateSpace
-from .transfer import group_roots
+from .roots import group_roots
 
 __all__ = [
     "HiddenMode",
@@ -54,17 +56,6 @@ __all__ = [
 
 #: the share of a mode below which a state is not said to carry it
 SIGNIFICANT = 0.05
-
-
-def _fmt(x: float) -> str:
-    text = f"{x:.6g}"
-    return "0" if text in ("-0", "0") else text
-
-
-def _value_text(z: complex) -> str:
-    if z.imag == 0:
-        return _fmt(z.real)
-    return f"{_fmt(z.real)} ± {_fmt(abs(z.imag))}j"
 
 
 def state_element(state: str) -> str | None:
@@ -123,12 +114,6 @@ class HiddenMode:
     def elements(self) -> tuple[str, ...]:
         """The capacitors and inductors behind ``states`` (states of other models are skipped)."""
         return tuple(e for e in (state_element(s) for s in self.states) if e)
-
-    def text(self) -> str:
-        """``-2 (uncontrollable; carried by v_C1 67%, i_L1 33%)``."""
-        count = f" x{self.multiplicity}" if self.multiplicity > 1 else ""
-        where = ", ".join(f"{s} {100 * w:.0f}%" for s, w in self.weights if s in self.states)
-        return f"{_value_text(self.value)}{count} ({self.kind}" + (f"; carried by {where})" if where else ")")
 
     def to_json(self) -> dict:
         return {
@@ -325,7 +310,8 @@ def controllability(model: StateSpace, *, rtol: float = 1e-10, scales=None) -> C
     >>> import netc
     >>> model = netc.compile(netc.load("samples/s1_ex1_11_rrlc_cancellation.cir"))
     >>> c = controllability(model)
-    >>> c.rank, [m.text() for m in c.modes]
+    >>> from netc.compiler.report import hidden_mode_text
+    >>> c.rank, [hidden_mode_text(m) for m in c.modes]
     (1, ['-2 (uncontrollable; carried by v_C1 67%, i_L1 33%)'])
     """
     A, B, _, _ = _dense(model)
@@ -341,7 +327,8 @@ def observability(model: StateSpace, *, rtol: float = 1e-10, scales=None) -> Obs
 
     >>> from netc.compiler.lti.realization import controllable_form
     >>> o = observability(controllable_form([1, 1, 0], [1, 2, 1]))
-    >>> o.rank, o.matrix.tolist(), [m.text() for m in o.modes]
+    >>> from netc.compiler.report import hidden_mode_text
+    >>> o.rank, o.matrix.tolist(), [hidden_mode_text(m) for m in o.modes]
     (1, [[-1.0, -1.0], [1.0, 1.0]], ['-1 (unobservable; carried by q1 50%, q2 50%)'])
     """
     A, _, C, _ = _dense(model)
@@ -455,16 +442,9 @@ def kalman(model: StateSpace, *, rtol: float = 1e-10, scales=None) -> KalmanDeco
 
 
 def _combination(row: np.ndarray, names: Sequence[str]) -> str:
+    """``0.7071067812 v_C1 - 0.7071067812 i_L1``: the entries of one row of W^T, rounding noise left out."""
     scale = np.abs(row).max(initial=0.0)
-    terms = [(v, s) for v, s in zip(row, names) if abs(v) > 1e-12 * scale]
-    if not terms:
-        return "0"
-    text = ""
-    for k, (v, s) in enumerate(terms):
-        sign = "-" if v < 0 else "+"
-        body = ("" if abs(abs(v) - 1) < 1e-12 else _fmt(abs(v)) + " ") + s
-        text += (("-" if sign == "-" else "") + body) if k == 0 else f" {sign} {body}"
-    return text
+    return signed_sum((0.0 if abs(v) <= 1e-12 * scale else v, name) for v, name in zip(row, names))
 
 
 def minimal_model(model: StateSpace, *, rtol: float = 1e-10) -> StateSpace:

@@ -49,52 +49,10 @@ from .kalman import HiddenMode, energy_scales, kalman
 from .minimal import minimal_realization
 from .model import StateSpace
 from .realization import polynomial, transfer_coefficients
-from .transfer import TransferFunction, _poly_text, group_roots
+from .roots import group_roots
+from .transfer import TransferFunction
 
 __all__ = ["DifferentialEquation", "differential_equation", "circuit_ode", "select"]
-
-
-def _fmt(x: float) -> str:
-    text = f"{x:.10g}"
-    return "0" if text in ("-0", "0") else text
-
-
-def _derivative(name: str, k: int) -> str:
-    return name if k == 0 else name + ("'" * k if k <= 3 else f"^({k})")
-
-
-def _sum_text(coefficients: np.ndarray, name: str) -> str:
-    """``y'' + 3 y' + 2 y``: a polynomial in D applied to ``name``."""
-    degree = coefficients.size - 1
-    terms = []
-    for i, c in enumerate(coefficients):
-        if c == 0:
-            continue
-        body = ("" if _fmt(abs(c)) == "1" else _fmt(abs(c)) + " ") + _derivative(name, degree - i)
-        terms.append(("-" if c < 0 else "+", body))
-    if not terms:
-        return "0"
-    return ("-" if terms[0][0] == "-" else "") + terms[0][1] + "".join(f" {s} {b}" for s, b in terms[1:])
-
-
-def _applied(coefficients: np.ndarray, name: str) -> str:
-    """``(D^2 + 3 D + 2) y``, ``2 x``, ``0.5 D x``: Q(D) or P(D) in front of a signal."""
-    text = _poly_text(coefficients, "D")
-    if text == "0":
-        return "0"
-    if text == "1":
-        return name
-    if text == "-1":
-        return "-" + name
-    return f"({text}) {name}" if np.count_nonzero(coefficients) > 1 else f"{text} {name}"
-
-
-def _factor_text(root: complex, multiplicity: int) -> str:
-    if root.imag == 0:
-        body = "D" if root.real == 0 else f"(D {'+' if root.real < 0 else '-'} {_fmt(abs(root.real))})"
-    else:
-        body = "(" + _poly_text(np.array([1.0, -2.0 * root.real, abs(root) ** 2]), "D") + ")"
-    return body + (f"^{multiplicity}" if multiplicity > 1 else "")
 
 
 def _pairs(roots: np.ndarray) -> list[list[float]]:
@@ -153,44 +111,6 @@ class DifferentialEquation:
         lead = np.trim_zeros(self.p, "f")
         gain = float(lead[0]) if lead.size else 0.0
         return TransferFunction(zeros, np.roots(self.q), gain, input=self.input, output=self.output)
-
-    def text(self) -> str:
-        """The equation as the notes write it, its initial values and what was cancelled."""
-        x = "x"
-        lines = [self.title] if self.title else []
-        legend = f"y = {self.output}" + (f", x = {self.input}" if self.input else " (no input)") + ", D = d/dt"
-        lines.append(legend)
-        lines += [f"note: {note}" for note in self.notes]
-        lines.append(f"  {_applied(self.q, 'y')} = {_applied(self.p, 'x') if self.input else '0'}")
-        rhs_sum = _sum_text(self.p, "x") if self.input else "0"
-        lines.append(f"  {_sum_text(self.q, 'y')} = {rhs_sum}")
-        if self.degree:
-            values = ", ".join(f"{_derivative('y', k)}(0-) = {_fmt(v)}" for k, v in enumerate(self.y0))
-            source = "x = 0 for t < 0; " if self.input else ""
-            lines.append(f"initial values ({source}the state at 0- from IC=): {values}")
-        if self.improper:
-            lines.append(
-                "improper: y needs derivatives of x (P has a higher degree than Q); (A, B, C, D) cannot express it"
-            )
-        if self.degree < self.order:
-            removed = ", ".join(m.text() for m in self.cancelled) or "none"
-            lines.append(f"order {self.degree} < {self.order} states: cancelled {removed}")
-            lines.append(
-                f"  before cancelling: {_applied(self.full_q, 'y')} = {_applied(self.full_p, x) if self.input else '0'}"
-            )
-        else:
-            plural = "s" if self.order != 1 else ""
-            lines.append(
-                f"order {self.degree} = the model's {self.order} state{plural}"
-                + ("" if self.shared else ": nothing cancels")
-            )
-        for root, k in self.shared:
-            lines.append(
-                f"kept: {_factor_text(root, k)} divides both P and Q, and H(s) = P/Q cancels it (the input cannot "
-                "excite that mode); the initial state does and y shows it, so with these initial values the "
-                "equation needs it"
-            )
-        return "\n".join(lines) + "\n"
 
     def to_json(self) -> dict:
         """``{"q", "p", "initial": {"y0"}}`` plus the names, the full equation and what was cancelled."""
@@ -375,8 +295,9 @@ def circuit_ode(
     Examples
     --------
     >>> import netc
+    >>> from netc.compiler.report import ode_text
     >>> e = circuit_ode(netc.load("samples/course_series_rlc_ic_vc.cir"))
-    >>> print(e.text())
+    >>> print(ode_text(e))
     Series RLC with an initial capacitor voltage, output = capacitor voltage
     y = v(3), x = V1, D = d/dt
       (D^2 + 3 D + 2) y = 2 x

@@ -32,6 +32,7 @@ from collections.abc import Sequence
 import numpy as np
 import scipy.sparse as sp
 
+from netc.compiler.report.terms import complex_number, number, signed_sum
 from netc.netlist.diagnostics import CircuitError
 
 from .minimal import staircase
@@ -58,25 +59,6 @@ FORMS = ("controllable", "observable", "modal", "jordan")
 
 class NotSimilarError(CircuitError):
     """Two models are not similar (or no unique similarity transform relates them)."""
-
-
-def _fmt(x: float) -> str:
-    text = f"{x:.10g}"
-    return "0" if text in ("-0", "0") else text
-
-
-def _complex_text(z: complex) -> str:
-    if z.imag == 0:
-        return _fmt(z.real)
-    return f"{_fmt(z.real)} {'+' if z.imag > 0 else '-'} {_fmt(abs(z.imag))}j"
-
-
-def _term(value: float, name: str) -> str:
-    """`` + 2 q2``, `` - 3 x``, or nothing for a zero coefficient."""
-    if value == 0:
-        return ""
-    magnitude = "" if _fmt(abs(value)) == "1" else _fmt(abs(value)) + " "
-    return f" {'-' if value < 0 else '+'} {magnitude}{name}"
 
 
 def coefficients(num: Sequence[float], den: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
@@ -253,9 +235,10 @@ def observable_form(num, den, *, input: str = "x", output: str = "y", title: str
     definitions = []
     if n:
         last = f"q{n}"
-        definitions = [f"q{k} = d/dt q{k + 1}{_term(a[k], last)}{_term(-nbar[k], input)}" for k in range(1, n)] + [
-            f"{last} = {output}{_term(-d, input)}"
+        definitions = [
+            f"q{k} = {signed_sum([(1, f'd/dt q{k + 1}'), (a[k], last), (-nbar[k], input)])}" for k in range(1, n)
         ]
+        definitions.append(f"{last} = {signed_sum([(1, output), (-d, input)])}")
     return _model(
         _companion(den).T,
         nbar,
@@ -408,7 +391,7 @@ def jordan_form(
     for pole, m in groups:
         r = _residues(nbar_descending, groups, pole, m)  # r[j - 1] = r_j
         if m > 1:
-            repeated.append(f"{_complex_text(pole)}{' (and its conjugate)' if pole.imag else ''} x{m}")
+            repeated.append(f"{complex_number(pole)}{' (and its conjugate)' if pole.imag else ''} x{m}")
         if pole.imag == 0:
             for k in range(m):
                 A[i + k, i + k] = pole.real
@@ -416,11 +399,11 @@ def jordan_form(
                     A[i + k, i + k - 1] = 1.0
                 b[i + k] = r[m - k - 1].real
             c[i + m - 1] = 1.0
-            label = f"the pole {_fmt(pole.real)}"
+            label = f"the pole {number(pole.real)}"
             if m > 1:
                 definitions += [f"q{i + k + 1}: Jordan chain of {label} (x{m}), link {k + 1} of {m}" for k in range(m)]
             else:
-                definitions.append(f"q{i + 1}: the mode e^({_fmt(pole.real)} t) of {label}")
+                definitions.append(f"q{i + 1}: the mode e^({number(pole.real)} t) of {label}")
             i += m
         else:
             sigma, omega = pole.real, pole.imag
@@ -433,7 +416,7 @@ def jordan_form(
                 rk = r[m - k - 1]
                 b[j : j + 2] = rk.real, rk.imag
             c[i + 2 * m - 2] = 2.0
-            label = f"the poles {_fmt(sigma)} ± {_fmt(omega)}j" + (f" (x{m})" if m > 1 else "")
+            label = f"the poles {complex_number(pole, conjugates=True)}" + (f" (x{m})" if m > 1 else "")
             for k in range(m):
                 j = i + 2 * k + 1
                 link = f", link {k + 1} of {m}" if m > 1 else ""

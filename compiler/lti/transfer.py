@@ -11,93 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["TransferFunction", "group_roots"]
+from netc.compiler.report.terms import number
 
+from .roots import group_roots, tidy_roots
 
-def _snap(roots: np.ndarray, tol: float) -> np.ndarray:
-    """Real roots made exactly real and complex roots paired with their exact conjugates."""
-    roots = np.asarray(roots, dtype=complex).ravel()
-    scale = np.abs(roots)
-    roots = np.where(np.abs(roots.real) <= tol * scale, 1j * roots.imag, roots)  # on the imaginary axis
-    real = np.abs(roots.imag) <= tol * scale
-    out = list(roots[real].real.astype(complex))
-    upper = sorted(roots[~real & (roots.imag > 0)], key=lambda r: (r.real, r.imag))
-    out += [r for z in upper for r in (z, np.conj(z))]
-    if len(out) != roots.size:  # unpaired complex roots: keep them as they are
-        return np.sort_complex(roots)
-    return np.sort_complex(np.array(out, dtype=complex))
-
-
-def group_roots(roots: np.ndarray, *, rtol: float = 1e-5) -> list[tuple[complex, int]]:
-    """Roots with their multiplicities.
-
-    A cluster of roots closer than ``rtol`` relative (a multiple root that
-    rounding split: a double root moves by ~1e-8, a triple one by ~6e-6) is
-    replaced by its mean, which is accurate even when its members are not.
-    """
-    roots = np.asarray(roots, dtype=complex).ravel()
-    if roots.size == 0:
-        return []
-    floor = 1e-12 * np.abs(roots).max()
-    size = np.abs(roots)
-    close = np.abs(roots[:, None] - roots[None, :]) <= rtol * np.maximum(size[:, None], size[None, :]) + floor
-    labels = np.arange(roots.size)  # each root ends labelled with the first root of its cluster
-    while True:
-        spread = np.where(close, labels[None, :], roots.size).min(axis=1)
-        spread = spread[spread]  # a label is a root of the same cluster: jump to its label
-        if np.array_equal(spread, labels):
-            break
-        labels = spread
-    return [(complex(roots[labels == i].mean()), int(np.count_nonzero(labels == i))) for i in np.unique(labels)]
-
-
-def _tidy(roots: np.ndarray) -> np.ndarray:
-    expanded = [r for r, k in group_roots(roots) for _ in range(k)]
-    return _snap(np.array(expanded, dtype=complex), 1e-9)
-
-
-def _fmt(x: float) -> str:
-    text = f"{x:.10g}"
-    return "0" if text in ("-0", "0") else text
-
-
-def _poly_text(coefficients: np.ndarray, var: str = "s") -> str:
-    degree = len(coefficients) - 1
-    terms = []
-    for k, c in enumerate(coefficients):
-        power = degree - k
-        if c == 0:
-            continue
-        body = _fmt(abs(c))
-        if body == "1" and power:
-            body = ""
-        if power:
-            body += ("" if not body else " ") + var + (f"^{power}" if power > 1 else "")
-        terms.append(("-" if c < 0 else "+", body))
-    if not terms:
-        return "0"
-    text = ("-" if terms[0][0] == "-" else "") + terms[0][1]
-    return text + "".join(f" {sign} {body}" for sign, body in terms[1:])
-
-
-def _rate(value: float) -> str:
-    """``-2 t``, ``-t``, ``3 t``: the exponent of a mode."""
-    text = _fmt(value)
-    return {"1": "t", "-1": "-t"}.get(text, f"{text} t")
-
-
-def _factors_text(roots: np.ndarray) -> str:
-    """Real roots as (s + a), complex pairs as real quadratics (s^2 + b s + c), powers for multiplicities."""
-    parts = []
-    for root, multiplicity in group_roots(roots):
-        if root.imag < 0:
-            continue
-        if root.imag == 0:
-            body = "s" if root.real == 0 else f"(s {'+' if root.real < 0 else '-'} {_fmt(abs(root.real))})"
-        else:
-            body = "(" + _poly_text(np.array([1.0, -2.0 * root.real, abs(root) ** 2])) + ")"
-        parts.append(body + (f"^{multiplicity}" if multiplicity > 1 else ""))
-    return " ".join(parts)
+__all__ = ["TransferFunction"]
 
 
 class TransferFunction:
@@ -123,8 +41,8 @@ class TransferFunction:
         self, zeros, poles, gain: float, *, input: str = "", output: str = "", modes=None, symbol: str = "H",
         log_gain: float | None = None,
     ):  # fmt: skip
-        self.zeros = _tidy(np.asarray(zeros, dtype=complex))
-        self.poles = _tidy(np.asarray(poles, dtype=complex))
+        self.zeros = tidy_roots(np.asarray(zeros, dtype=complex))
+        self.poles = tidy_roots(np.asarray(poles, dtype=complex))
         if log_gain is not None:  # gain = sign(gain) * exp(log_gain), which may not fit a float
             gain = np.sign(gain) * np.exp(min(log_gain, 709.0)) if log_gain < 709.0 else np.sign(gain) * np.inf
         self._log_gain = np.log(abs(gain)) if log_gain is None and gain != 0 else log_gain
@@ -133,7 +51,7 @@ class TransferFunction:
         self.output = output
         self.symbol = symbol
         self.diagnostics: tuple = ()  # warnings from the compilation behind the function
-        self.modes = self.poles if modes is None else _tidy(np.asarray(modes, dtype=complex))
+        self.modes = self.poles if modes is None else tidy_roots(np.asarray(modes, dtype=complex))
         if self.gain == 0:
             self.zeros = np.zeros(0, complex)
 
@@ -194,23 +112,6 @@ class TransferFunction:
         bibo = self.is_proper and all(p.real < -tol * max(abs(p), 1.0) for p in self.poles)
         return {"asymptotic": asymptotic, "bibo": bool(bibo), "imaginary_axis": [(r, k) for r, k in on_axis]}
 
-    def natural_modes(self) -> list[str]:
-        """The natural modes of H: t^k e^(p t), or e^(s t) cos/sin(w t) for complex pairs."""
-        modes = []
-        for root, multiplicity in group_roots(self.poles):
-            if root.imag < 0:
-                continue
-            for k in range(multiplicity):
-                tk = "" if k == 0 else ("t " if k == 1 else f"t^{k} ")
-                if root.imag == 0:
-                    modes.append(f"{tk}exp({_rate(root.real)})" if root.real else (tk.strip() or "1"))
-                else:
-                    envelope = f"exp({_rate(root.real)}) " if root.real else ""
-                    w = _fmt(root.imag)
-                    modes.append(f"{tk}{envelope}cos({w} t)")
-                    modes.append(f"{tk}{envelope}sin({w} t)")
-        return modes
-
     def second_order(self) -> dict[str, float] | None:
         """tau for a first-order H, (wn, zeta) for a second-order one; None otherwise."""
         den = self.den
@@ -220,20 +121,6 @@ class TransferFunction:
             wn = float(np.sqrt(den[2]))
             return {"natural_frequency": wn, "damping_ratio": float(den[1] / (2.0 * wn))}
         return None
-
-    def text(self) -> str:
-        """H(s) as a fraction of polynomials and in factored form, for a report."""
-        name = f"{self.symbol}(s) = {self.output}/{self.input}" if self.input else f"{self.symbol}(s)"
-        fraction = f"({_poly_text(self.num)}) / ({_poly_text(self.den)})"
-        factored = _fmt(self.gain) + (" " + _factors_text(self.zeros) if self.zeros.size else "")
-        if self.poles.size:
-            below = _factors_text(self.poles)
-            factored += (
-                f" / {below}"
-                if below.count("(") == 1 and below.startswith("(") and below.endswith(")")
-                else f" / ({below})"
-            )
-        return f"{name}\n  = {fraction}\n  = {factored}"
 
     def to_json(self) -> dict:
         """The ``tf`` JSON entry of DESIGN.md."""
@@ -272,4 +159,4 @@ class TransferFunction:
         return transfer_latex(self)
 
     def __repr__(self) -> str:
-        return f"<TransferFunction {self.output}/{self.input}: {self.zeros.size} zeros, {self.poles.size} poles, gain {self.gain:.6g}>"
+        return f"<TransferFunction {self.output}/{self.input}: {self.zeros.size} zeros, {self.poles.size} poles, gain {number(self.gain)}>"

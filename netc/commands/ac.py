@@ -53,8 +53,8 @@ def run(args, out) -> int:
     import numpy as np
 
     import netc
+    from netc.compiler.report import number
     from netc.solvers import sweep_frequencies
-    from netc.text import number
 
     circuit = load_circuit(args)
     freqs = sweep_frequencies(*read_sweep(args.sweep)) if args.sweep else None

@@ -66,7 +66,7 @@ def run(args, out) -> int:
     if args.format not in _formats():
         raise UsageError(f"unknown --format {args.format!r}; choose from {', '.join(_formats())}")
     import netc
-    from netc.text import descriptor_text, model_text
+    from netc.compiler.report import descriptor_text, model_text
 
     from ._common import report_warnings
 

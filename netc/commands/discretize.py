@@ -29,9 +29,8 @@ def add_arguments(parser) -> None:
 def run(args, out) -> int:
     from netc import api
     from netc.cli import UsageError
-    from netc.compiler.lti.difference import difference_equation
+    from netc.compiler.report import difference_equation, discrete_model_text, discrete_transfer_text
     from netc.netlist.values import read_number
-    from netc.text import matrix_text, number
 
     from .tran import read_time
 
@@ -65,36 +64,11 @@ def run(args, out) -> int:
                 out,
             )
             return 0
-        out.write(f"H(z) = {_poly(numd)} / {_poly(dend)}    (T = {number(ts)} s, {args.method})\n")
-        out.write(equation + "\n")
+        out.write(discrete_transfer_text(h, numd, dend, ts, args.method))
         return 0
     model = api.discretize(circuit, ts, args.method, outputs=args.output, prewarp=prewarp)
     if args.format == "json":
         write_json(model.to_json(), out)
         return 0
-    out.write(f"x[k+1] = Ad x[k] + Bd u[k],  y[k] = Cd x[k] + Dd u[k]    (T = {number(ts)} s, {model.method})\n")
-    out.write(matrix_text("Ad", model.Ad, model.states, model.states))
-    out.write(matrix_text("Bd", model.Bd, model.states, model.inputs))
-    out.write(matrix_text("Cd", model.Cd, model.outputs, model.states))
-    out.write(matrix_text("Dd", model.Dd, model.outputs, model.inputs))
+    out.write(discrete_model_text(model))
     return 0
-
-
-def _poly(coefficients) -> str:
-    """``(a z^2 + b z + c)`` in descending powers of z."""
-    from netc.text import number
-
-    n = len(coefficients) - 1
-    terms = []
-    for k, c in enumerate(coefficients):
-        if c == 0:
-            continue
-        power = n - k
-        z = "" if power == 0 else ("z" if power == 1 else f"z^{power}")
-        magnitude = number(abs(c))
-        body = z if (magnitude == "1" and z) else (f"{magnitude} {z}".strip())
-        terms.append(("- " if c < 0 else "+ ") + body)
-    if not terms:
-        return "0"
-    text = " ".join(terms)
-    return "(" + (text[2:] if text.startswith("+ ") else "-" + text[2:]) + ")"

@@ -31,8 +31,8 @@ def add_arguments(parser) -> None:
 def run(args, out) -> int:
     from netc.cli import UsageError
     from netc.compiler import admittance, impedance, transfer_impedance
+    from netc.compiler.report import transfer_text
     from netc.results import impedance_json
-    from netc.text import transfer_text
 
     circuit = load_circuit(args)
     if args.sense:

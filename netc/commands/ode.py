@@ -29,6 +29,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args, out) -> int:
+    from netc.compiler.report import ode_text
     from netc.realize_api import ode
 
     circuit = load_circuit(args)
@@ -37,5 +38,5 @@ def run(args, out) -> int:
     if args.format == "json":
         write_json(equation.to_json(), out)
     else:
-        out.write(equation.text())
+        out.write(ode_text(equation))
     return 0

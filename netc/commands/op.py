@@ -20,7 +20,7 @@ def add_arguments(parser) -> None:
 
 def run(args, out) -> int:
     import netc
-    from netc.text import number
+    from netc.compiler.report import number
 
     circuit = load_circuit(args)
     values = netc.operating_point(circuit)

@@ -21,9 +21,6 @@ EXAMPLES = [
 #: the --form choices, in the order --help lists them
 FORMS = ("controllable", "observable", "modal", "jordan", "dual", "minimal", "kalman")
 
-#: models with more states than this show their controllability and observability matrices as sizes only
-_SHOWN = 12
-
 
 def add_arguments(parser) -> None:
     parser.add_argument(
@@ -91,76 +88,10 @@ def _single(values, option: str):
     return values[0] if values else None
 
 
-def _matrix(name: str, matrix, rows, cols) -> str:
-    from netc.text import matrix_text
-
-    if len(rows) > _SHOWN or len(cols) > _SHOWN * max(1, len(cols) // max(len(rows), 1)):
-        return f"{name}: {matrix.shape[0]}x{matrix.shape[1]} (use --format json for its entries)\n"
-    return matrix_text(name, matrix, rows, cols)
-
-
-def _power(k: int) -> str:
-    return "" if k == 0 else ("A " if k == 1 else f"A^{k} ")
-
-
-def _part_text(part, label: str, noun: str, model) -> str:
-    from netc.text import number
-
-    n = part.size
-    kept, dropped = part.margin
-    lines = [
-        f"{label}: rank {part.rank} of {n} (orthogonal staircase on the balanced model, tolerance "
-        f"{number(part.tolerance)} = rtol {number(part.rtol)} x the scale of A and {'B' if noun == 'uncontrollable' else 'C'}; "
-        f"smallest kept {number(kept)}, largest dropped {number(dropped)})\n"
-    ]
-    if noun == "uncontrollable":
-        cols = [f"{_power(k)}{u}" for k in range(n) for u in model.inputs]
-        lines.append(_matrix("  [B AB ... A^(n-1)B]", part.matrix, model.states, cols))
-    else:
-        rows = [f"{y} {_power(k)}".strip() for k in range(n) for y in model.outputs]
-        lines.append(_matrix("  [C; CA; ...; CA^(n-1)]", part.matrix, rows, model.states))
-    modes = "; ".join(m.text() for m in part.modes) or "none"
-    lines.append(f"  {noun} modes: {modes}\n")
-    return "".join(lines)
-
-
-def kalman_text(model, decomposition) -> str:
-    """The ``--form kalman`` report: both subspaces, the four parts, the hidden modes, the minimal model."""
-    from netc.text import model_text
-
-    n = model.shape[0]
-    out = [f"{model.title}\n" if model.title else ""]
-    out.append(f"states ({n}): {', '.join(model.states) or 'none'}\n")
-    out.append(f"inputs: {', '.join(model.inputs) or 'none'}; outputs: {', '.join(model.outputs) or 'none'}\n\n")
-    out.append(_part_text(decomposition.controllability, "controllability", "uncontrollable", model))
-    out.append(_part_text(decomposition.observability, "observability", "unobservable", model))
-    d = decomposition.dimensions
-    out.append(
-        "\nKalman parts: controllable and observable {}, controllable but unobservable {}, "
-        "uncontrollable but observable {}, uncontrollable and unobservable {}\n".format(
-            d["controllable_observable"],
-            d["controllable_unobservable"],
-            d["uncontrollable_observable"],
-            d["uncontrollable_unobservable"],
-        )
-    )
-    if decomposition.hidden:
-        out.append("hidden modes (not in the transfer functions):\n")
-        for mode in decomposition.hidden:
-            elements = f" -> {', '.join(mode.elements)}" if mode.elements else ""
-            out.append(f"  {mode.text()}{elements}\n")
-    else:
-        out.append("hidden modes: none (the model is minimal)\n")
-    minimal = decomposition.minimal
-    out.append(f"\nminimal realization ({minimal.shape[0]} state{'s' if minimal.shape[0] != 1 else ''}):\n")
-    out.append(model_text(minimal).lstrip("\n").split("\n", 1)[1] if minimal.title else model_text(minimal))
-    return "".join(out)
-
-
 def run(args, out) -> int:
     from netc import realize_api
+    from netc.compiler.report import kalman_text, model_text
     from netc.netlist.circuit import Circuit
-    from netc.text import model_text
 
     system = _system(args)
     if args.form == "kalman":
@@ -207,7 +138,8 @@ def _check_text(model) -> str:
     import numpy as np
 
     from netc.compiler.lti.siso import siso_transfer
+    from netc.compiler.report import fraction_text
 
     A, B, C, D = (np.asarray(M, dtype=float) for M in model.dense())
     h = siso_transfer(A, B[:, 0], C[0], [D[0, 0]], input=model.inputs[0], output=model.outputs[0])
-    return "\ncheck, C (sI - A)^-1 B + D in lowest terms:\n" + h.text() + "\n"
+    return "\ncheck, C (sI - A)^-1 B + D in lowest terms:\n" + fraction_text(h) + "\n"

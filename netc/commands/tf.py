@@ -36,8 +36,8 @@ def add_arguments(parser) -> None:
 
 def run(args, out) -> int:
     import netc
+    from netc.compiler.report import transfer_text
     from netc.results import tf_json
-    from netc.text import transfer_text
 
     circuit = load_circuit(args)
     functions = netc.transfer_functions(circuit, inputs=args.input, outputs=args.output)

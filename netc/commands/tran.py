@@ -56,7 +56,7 @@ def read_time(option: str, text: str | None) -> float | None:
 def run(args, out) -> int:
     import netc
     from netc import api
-    from netc.text import number
+    from netc.compiler.report import number
 
     from .ac import table
 

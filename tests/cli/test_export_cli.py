@@ -133,7 +133,7 @@ def test_every_sample_exports_in_every_format(tmp_path, capsys, path):
     assert np.array_equal(archive["A"], model.dense()[0]) and tuple(archive["outputs"]) == model.outputs
 
 
-@pytest.mark.parametrize("fmt", ["json", "latex", "modelica"])
+@pytest.mark.parametrize("fmt", ["json", "modelica"])  # latex writes a large matrix's corners only
 def test_a_model_too_large_for_dense_text_is_refused_with_the_sparse_formats_named(capsys, monkeypatch, fmt):
     import netc.compiler.exporters.numbers as numbers
 

@@ -119,7 +119,8 @@ def test_discretize_zoh_of_the_rc_is_e_to_the_minus_T_over_tau(capsys):
 def test_discretize_a_transfer_function_writes_its_difference_equation(capsys):
     status, out, _ = run(capsys, "discretize", RC, "--ts", "1m", "--method", "zoh", "--input", "V1", "--output", "v(2)")
     assert status == 0
-    assert "v(2)[k] = 0.367879 v(2)[k-1] + 0.632121 V1[k-1]" in out
+    # tau = RC = 1 ms = T: a = e^-1 = 0.3678794412, b = 1 - e^-1 = 0.6321205588 (ten digits, as every report)
+    assert "v(2)[k] = 0.3678794412 v(2)[k-1] + 0.6321205588 V1[k-1]" in out
 
 
 def test_discretize_with_prewarp_only_for_tustin(capsys):

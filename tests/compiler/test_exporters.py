@@ -382,11 +382,24 @@ def test_modelica_without_inputs_writes_empty_matrices(free):
 # -- latex -----------------------------------------------------------------------------
 
 
+def _read_latex_number(text: str) -> float:
+    r"""``-2.5``, ``2.5 \times 10^{-7}``, ``-10^{3}`` -> float."""
+    found = re.fullmatch(r"(-?[0-9.]+)? ?(?:\\times )?(-)?(?:10\^\{(-?\d+)\})?", text.strip())
+    assert found and (found[1] or found[3]), text
+    mantissa = float(found[1]) if found[1] else (-1.0 if found[2] else 1.0)
+    return mantissa * 10.0 ** int(found[3]) if found[3] else mantissa
+
+
 def _read_bmatrix(body: str) -> np.ndarray:
-    return np.array([[float(v) for v in row.split(" & ")] for row in body.split(r" \\ ")])
+    return np.array([[_read_latex_number(v) for v in row.split(" & ")] for row in body.split(r" \\ ")])
 
 
-def test_latex_model_has_the_equations_the_typeset_names_and_the_exact_matrices(hier):
+def _rounded(value: float) -> float:
+    """What a report shows: ten significant digits (netc.compiler.report.terms)."""
+    return float(f"{value:.10g}")
+
+
+def test_latex_model_has_the_equations_the_typeset_names_and_the_rounded_matrices(hier):
     text = model_latex(hier)
     assert text.startswith("$$\n\\begin{aligned}") and text.rstrip().endswith("\\end{aligned}\n$$")
     assert r"\dot{\mathbf{x}} &= A\,\mathbf{x} + B\,\mathbf{u}" in text
@@ -395,8 +408,30 @@ def test_latex_model_has_the_equations_the_typeset_names_and_the_exact_matrices(
     assert r"v(\mathrm{X1.mid},\mathrm{3})" in text and r"\mathrm{V1}" in text
     pattern = r"\b([ABCD]) &?= \\begin\{bmatrix\} (.*?) \\end\{bmatrix\}"
     matrices = {m[1]: _read_bmatrix(m[2]) for m in re.finditer(pattern, text)}
-    _assert_same_matrices(hier, matrices)
+    for name, expected in zip("ABCD", hier.dense()):
+        np.testing.assert_array_equal(matrices[name], np.vectorize(_rounded)(expected), err_msg=name)
     assert hier._repr_latex_() == text
+
+
+def test_latex_writes_powers_of_ten_in_math():
+    # R = 1 ohm, C = 1 pF: A = -1/(RC) = -1e12, B = 1e12 (written 10^{12}, not 1e+12)
+    text = model_latex(netc.compile(netc.parse("rc\nV1 1 0 AC 1\nR1 1 2 1\nC1 2 0 1p\n.print ac v(2)\n")))
+    assert r"A &= \begin{bmatrix} -10^{12} \end{bmatrix},\quad B = \begin{bmatrix} 10^{12} \end{bmatrix}" in text
+
+
+def test_latex_of_a_large_model_shows_its_corners_and_its_size():
+    # a 300-section RC ladder: A is tridiagonal, -2/(RC) on the diagonal but -1/(RC) at the far end
+    n = 300
+    lines = ["ladder", "V1 n0 0 AC 1"] + [f"R{k} n{k - 1} n{k} 1k\nC{k} n{k} 0 1u" for k in range(1, n + 1)]
+    model = netc.compile(netc.parse("\n".join(lines + [f".print ac v(n{n})"])))
+    text = model_latex(model)
+    assert len(text) < 3000  # every entry would be about 560 kB
+    top = r"-2000 & 1000 & 0 & \cdots & 0"
+    bottom = r"0 & 0 & 0 & \cdots & -1000"
+    assert rf"A &= \begin{{bmatrix}} {top} \\ " in text
+    assert rf"\vdots & \vdots & \vdots & \ddots & \vdots \\ {bottom} \end{{bmatrix}}_{{300 \times 300}}" in text
+    assert r"\mathbf{x} &= \begin{bmatrix} v_{C1} \\ v_{C2} \\ v_{C3} \\ \vdots \\ v_{C300} \end{bmatrix}" in text
+    assert model._repr_latex_() == text
 
 
 def test_latex_names_are_typeset_and_escaped():
@@ -435,7 +470,7 @@ def _read_polynomial(text: str) -> dict[int, float]:
     return terms
 
 
-def test_latex_transfer_function_fraction_carries_the_exact_coefficients():
+def test_latex_transfer_function_fraction_carries_the_rounded_coefficients():
     circuit = netc.load(SAMPLES / "s1_ex1_11_rrlc.cir")
     (function,) = netc.transfer_functions(circuit)
     text = transfer_latex(function)
@@ -445,13 +480,22 @@ def test_latex_transfer_function_fraction_carries_the_exact_coefficients():
     numerator, denominator = fractions[1]
     num, den = _read_polynomial(numerator), _read_polynomial(denominator)
     degree = len(function.num) - 1
-    assert num == {degree - k: c for k, c in enumerate(function.num) if c != 0}
+    assert num == {degree - k: _rounded(c) for k, c in enumerate(function.num) if c != 0}
     degree = len(function.den) - 1
-    assert den == {degree - k: c for k, c in enumerate(function.den) if c != 0}
+    assert den == {degree - k: _rounded(c) for k, c in enumerate(function.den) if c != 0}
     # the factored form: gain, the zero at 0 as s, real poles as (s + a)
-    assert repr(function.gain) in fractions[2][0] and r"\,s" in fractions[2][0]
+    assert f"{_rounded(function.gain):.10g}" in fractions[2][0] and r"\,s" in fractions[2][0]
     for pole in function.poles:
-        assert f"(s + {float(-pole.real)!r})" in fractions[2][1]
+        assert f"(s + {-pole.real:.10g})" in fractions[2][1]
+
+
+def test_latex_transfer_function_has_no_float_noise():
+    # R = 10, L = 10 mH, C = 100 uF: H = 1/(LC) / (s^2 + R/L s + 1/(LC)) = 1e6 / (s^2 + 1000 s + 1e6),
+    # which the model computes as 999999.9999999978 / (s^2 + 1000.0000000000001 s + 1e6)
+    (function,) = netc.transfer_functions(netc.load(SAMPLES / "course_second_order_step_rlc.cir"))
+    assert function.num[0] != 1e6 and function.den[1] != 1e3  # the noise the report must not show
+    text = transfer_latex(function)
+    assert r"\frac{1000000}{s^{2} + 1000\,s + 1000000}" in text
 
 
 def test_latex_transfer_function_with_complex_poles_factors_as_a_quadratic():

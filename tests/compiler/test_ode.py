@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 import netc
 from netc import realize_api
 from netc.compiler.lti.ode import differential_equation
+from netc.compiler.report import ode_text
 from tests.compiler.test_kalman import kalman_form
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
@@ -70,7 +71,7 @@ def test_the_free_response_solves_the_equation_from_its_initial_values():
 
 
 def test_text_is_written_as_the_notes_write_it():
-    text = realize_api.ode(netc.load(SAMPLES / "course_series_rlc_ic_current.cir")).text()
+    text = ode_text(realize_api.ode(netc.load(SAMPLES / "course_series_rlc_ic_current.cir")))
     assert "(D^2 + 3 D + 2) y = D x" in text
     assert "y'' + 3 y' + 2 y = x'" in text
     assert "y(0-) = 0, y'(0-) = -2" in text
@@ -99,7 +100,7 @@ def test_rrlc_cancellation_reduces_the_order_and_says_what_cancelled():
     close(e.full_p, [0.5, 1, 0])
     (mode,) = e.cancelled
     assert mode.value == pytest.approx(-2) and mode.kind == "uncontrollable" and mode.elements == ("C1", "L1")
-    assert "order 1 < 2 states: cancelled -2 (uncontrollable" in e.text()
+    assert "order 1 < 2 states: cancelled -2 (uncontrollable" in ode_text(e)
 
 
 def test_an_initial_state_that_excites_the_hidden_mode_keeps_it_in_the_equation():
@@ -111,7 +112,7 @@ def test_an_initial_state_that_excites_the_hidden_mode_keeps_it_in_the_equation(
     close(e.p, [0.5, 1, 0])
     close(e.y0, [-0.5, 1.5])
     assert [r for r, _ in e.shared] == [pytest.approx(-2)] and e.cancelled == ()
-    assert "kept: (D + 2) divides both P and Q" in e.text()
+    assert "kept: (D + 2) divides both P and Q" in ode_text(e)
     model = netc.compile(circuit)
     for t in (0.0, 0.5, 2.0):
         assert free_response(e, t) == pytest.approx(model.C[0] @ la.expm(model.A * t) @ model.x0, abs=1e-12)
@@ -138,7 +139,7 @@ def test_an_improper_output_has_a_numerator_of_higher_degree():
     assert e.improper and e.y0.size == 0
     (mode,) = e.cancelled
     assert mode.value == pytest.approx(-1000) and mode.kind == "unobservable" and mode.elements == ("C2",)
-    assert "improper" in e.text()
+    assert "improper" in ode_text(e)
 
 
 def test_a_shifted_state_starts_from_the_physical_initial_state():
@@ -160,7 +161,7 @@ def test_a_circuit_without_sources_has_the_homogeneous_equation_of_the_notes():
     e = realize_api.ode(netc.load(SAMPLES / "s1_ex1_6_lightning_surge_unit.cir"))
     close(e.q, [1, 2, 3, 1])
     close(e.y0, [0, 0, 1])
-    assert e.input == "" and "= 0" in e.text()
+    assert e.input == "" and "= 0" in ode_text(e)
 
 
 def test_ambiguous_or_unknown_signals_are_refused_with_the_choices():

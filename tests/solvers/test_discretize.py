@@ -7,10 +7,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from netc.compiler.lti.difference import difference_equation
 from netc.compiler.lti.discrete_tf import discretize_tf, transfer_function
 from netc.compiler.lti.discretize import discretize
 from netc.compiler.lti.model import StateSpace
+from netc.compiler.report import difference_equation
 from netc.netlist.diagnostics import CircuitError
 from netc.solvers.responses import step_response
 
@@ -55,10 +55,13 @@ def test_phase_lead_zoh():
 
 
 def test_phase_lead_difference_equations_as_the_notes_write_them():
+    # the notes round to 6 digits (0.904762, 11.9048, 7.14286); reports keep 10.
+    # Tustin: s = 2 (z - 1)/(z + 1) gives (25 z - 15)/(2.1 z - 1.9), divided by 2.1
     text = difference_equation(*discretize_tf(*LEAD, 1.0, "tustin"), output="u", input="e")
-    assert text == "u[k] = 0.904762 u[k-1] + 11.9048 e[k] - 7.14286 e[k-1]"
+    assert text == "u[k] = 0.9047619048 u[k-1] + 11.9047619 e[k] - 7.142857143 e[k-1]"
+    # ZOH: 10 z + 40 - 50 e^-0.1 over z - e^-0.1, e^-0.1 = 0.904837418036
     text = difference_equation(*discretize_tf(*LEAD, 1.0, "zoh"), output="u", input="e")
-    assert text == "u[k] = 0.904837 u[k-1] + 10 e[k] - 5.24187 e[k-1]"
+    assert text == "u[k] = 0.904837418 u[k-1] + 10 e[k] - 5.241870902 e[k-1]"
 
 
 def second_order():
