@@ -70,7 +70,7 @@ def _transfer(system, input: str | None, output: str | None):
     import numpy as np
 
     from netc.compiler.lti.model import StateSpace
-    from netc.compiler.lti.realization import polynomial, transfer_coefficients
+    from netc.compiler.lti.siso import siso_transfer
     from netc.compiler.lti.transfer import TransferFunction
 
     if isinstance(system, Circuit):
@@ -86,15 +86,14 @@ def _transfer(system, input: str | None, output: str | None):
         A, B, C, D = (np.asarray(M, dtype=float) for M in system.dense())
         j = _names(system.inputs, input, "independent source" if system.sources else "input", "--input SRC (input=)")
         i = _names(system.outputs, output, "output", "--output SIG (output=)")
-        num, den, poles = transfer_coefficients(A, B[:, j], C[i], D[i, j])
-        return num, den, poles, system.inputs[j], system.outputs[i], title
+        h = siso_transfer(A, B[:, j], C[i], [D[i, j]])
+        return h.num, h.den, h.poles, system.inputs[j], system.outputs[i], title
     if isinstance(system, TransferFunction):
         if not system.is_proper:
             from netc.compiler.lti.realization import coefficients
 
             coefficients(system.num, system.den)  # raises: improper
-        num = polynomial(system.zeros, system.gain) if system.gain else np.zeros(1)
-        return num, polynomial(system.poles), system.poles, system.input or "x", system.output or "y", title
+        return system.num, system.den, system.poles, system.input or "x", system.output or "y", title
     num, den = system
     return num, den, None, input or "x", output or "y", title
 

@@ -48,8 +48,8 @@ from netc.netlist.diagnostics import CircuitError
 from .kalman import HiddenMode, energy_scales, kalman
 from .minimal import minimal_realization
 from .model import StateSpace
-from .realization import polynomial, transfer_coefficients
-from .roots import group_roots
+from .roots import group_roots, polynomial_from_roots
+from .siso import siso_transfer
 from .transfer import TransferFunction
 
 __all__ = ["DifferentialEquation", "differential_equation", "circuit_ode", "select"]
@@ -198,7 +198,8 @@ def differential_equation(
     b = np.zeros(n) if b is None else np.asarray(b, dtype=float).reshape(n)
     d = [float(v) for v in d] or [0.0]
     if has_input:
-        num, _, poles = transfer_coefficients(A, b, c, d[0], rtol=rtol)
+        h = siso_transfer(A, b, c, [d[0]])
+        num, poles = h.num, h.poles
         excite = np.column_stack([b, x0])
     else:
         num, poles = np.zeros(1), np.zeros(0, complex)
@@ -211,13 +212,13 @@ def differential_equation(
     extra = _remove(q_roots, poles, scale)  # Q / den(H): the shared factors
     if extra.size + poles.size != q_roots.size:  # H has a pole Q lacks: trust H
         q_roots = np.concatenate([poles, extra])
-    q = polynomial(q_roots)
+    q = polynomial_from_roots(q_roots)
     full_extra = _remove(all_roots, poles, scale)
-    full_q = polynomial(all_roots)
+    full_q = polynomial_from_roots(all_roots)
 
     def numerator(shared: np.ndarray, denominator: np.ndarray) -> np.ndarray:
         """P = (Q / den H) num + Q (d_1 D + d_2 D^2 + ...), without leading zeros."""
-        p = np.polyadd(np.polymul(polynomial(shared), num), np.polymul(denominator, derivatives))
+        p = np.polyadd(np.polymul(polynomial_from_roots(shared), num), np.polymul(denominator, derivatives))
         bound = np.polyadd(
             np.polymul(np.real(np.poly(-np.abs(shared))), np.abs(num)),
             np.polymul(np.abs(denominator), np.abs(derivatives)),

@@ -42,7 +42,6 @@ __all__ = [
     "FORMS",
     "NotSimilarError",
     "coefficients",
-    "polynomial",
     "controllable_form",
     "observable_form",
     "jordan_form",
@@ -50,7 +49,6 @@ __all__ = [
     "canonical_form",
     "dual",
     "similarity",
-    "transfer_coefficients",
 ]
 
 #: the canonical forms of a transfer function
@@ -86,66 +84,6 @@ def coefficients(num: Sequence[float], den: Sequence[float]) -> tuple[np.ndarray
     lead = den[0]
     num = num / lead if num.size else np.zeros(1)
     return num + 0.0, den / lead + 0.0
-
-
-def polynomial(roots, gain: float = 1.0, *, rtol: float = 1e-12) -> np.ndarray:
-    """gain * prod(s - r) in descending powers, real, with rounding noise set to zero.
-
-    A coefficient is noise when it is below ``rtol`` times the same
-    coefficient of prod(s + |r|), which bounds it.
-    """
-    roots = np.asarray(roots, dtype=complex)
-    coefficients_ = gain * np.real(np.poly(roots)) if roots.size else np.array([float(gain)])
-    bound = abs(gain) * np.real(np.poly(-np.abs(roots))) if roots.size else np.array([abs(gain)])
-    coefficients_[np.abs(coefficients_) <= rtol * bound] = 0.0
-    return coefficients_ + 0.0
-
-
-def transfer_coefficients(A, b, c, d: float = 0.0, *, rtol: float = 1e-10) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(num, den, poles) of c (sI - A)^-1 b + d in lowest terms, from a minimal realization.
-
-    den = prod(s - p) over the eigenvalues p of the minimal (balanced,
-    orthogonal-staircase) realization; N̄ = den * (c (sI - A)^-1 b) is
-    interpolated at r points rho e^(j theta_k) evenly spaced on a circle
-    whose radius rho is the size of the poles, where the interpolation is a
-    discrete Fourier transform and so perfectly conditioned; num = d den + N̄.
-    A scaled coefficient b̄_j rho^j below 1e-12 of the largest |N̄(s_k)| is the
-    transform's rounding and is set to zero (a zero at the origin stays exact).
-    No zeros are computed and no evaluation point lies far out where a
-    rounding-level d would dominate.
-    """
-    from .minimal import minimal_realization
-
-    A = np.asarray(A, dtype=float)
-    n = A.shape[0]
-    b, c = np.asarray(b, dtype=float).reshape(n, 1), np.asarray(c, dtype=float).reshape(1, n)
-    Am, bm, cm = minimal_realization(A, b, c, rtol=rtol)
-    r = Am.shape[0]
-    poles = np.linalg.eigvals(Am) if r else np.zeros(0, complex)
-    den = polynomial(poles)
-    if r == 0:
-        return np.array([float(d)]), den, poles
-    sizes = np.abs(poles)[np.abs(poles) > 0]
-    rho = float(np.exp(np.mean(np.log(sizes)))) if sizes.size else 1.0
-    ring = 2 * np.pi * np.arange(r) / r
-
-    def clearance(theta: float) -> float:
-        return float(np.min(np.abs(rho * np.exp(1j * (theta + ring))[:, None] - poles[None, :])))
-
-    theta = max(np.linspace(0.0, 2 * np.pi / r, 7, endpoint=False) + 0.1, key=clearance)
-    w = np.exp(1j * (theta + ring))
-    eye = np.eye(r)
-    values = np.array(
-        [np.prod(rho * wk - poles) * (cm @ np.linalg.solve(rho * wk * eye - Am, bm.astype(complex))).item() for wk in w]
-    )
-    # values[k] = sum_j beta_j rho^j w_k^j  =>  beta_j rho^j = mean_k values[k] w_k^-j
-    scaled = np.array([np.mean(values * w ** (-j)) for j in range(r)])
-    scaled[np.abs(scaled) <= 1e-12 * np.abs(values).max(initial=0.0)] = 0.0  # the DFT's rounding, not a coefficient
-    nbar = (scaled / rho ** np.arange(r)).real[::-1]  # descending, degree r - 1
-    nbar = np.concatenate([[0.0], nbar])
-    num = float(d) * den + nbar
-    num[np.abs(num) <= 1e-12 * (abs(float(d)) * np.abs(den) + np.abs(nbar))] = 0.0  # d den and N̄ cancelling
-    return num + 0.0, den, poles
 
 
 def _direct(num: np.ndarray, den: np.ndarray) -> tuple[float, np.ndarray]:

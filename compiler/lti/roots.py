@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["group_roots", "tidy_roots"]
+__all__ = ["group_roots", "tidy_roots", "polynomial_from_roots"]
 
 
 def group_roots(roots, *, rtol: float = 1e-5) -> list[tuple[complex, int]]:
@@ -63,3 +63,22 @@ def tidy_roots(roots) -> np.ndarray:
     """
     expanded = [r for r, k in group_roots(roots) for _ in range(k)]
     return _snap(np.array(expanded, dtype=complex), 1e-9)
+
+
+def polynomial_from_roots(roots, gain: float = 1.0, *, rtol: float = 1e-12) -> np.ndarray:
+    """gain * prod(s - r) in descending powers, real, with rounding noise set to zero.
+
+    A coefficient is noise when it is below ``rtol`` times the same
+    coefficient of prod(s + |r|), which bounds it; the decision is taken on
+    the monic product, so an infinite ``gain`` (a high-order function whose
+    gain overflows) keeps its zero coefficients zero.
+
+    >>> polynomial_from_roots([-1 + 2j, -1 - 2j], 3.0).tolist()
+    [3.0, 6.0, 15.0]
+    """
+    roots = np.asarray(roots, dtype=complex).ravel()
+    if roots.size == 0:
+        return np.array([float(gain)]) + 0.0
+    monic = np.real(np.poly(roots))
+    monic[np.abs(monic) <= rtol * np.real(np.poly(-np.abs(roots)))] = 0.0
+    return gain * monic + 0.0

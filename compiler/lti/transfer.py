@@ -13,7 +13,7 @@ import numpy as np
 
 from netc.compiler.report.terms import number
 
-from .roots import group_roots, tidy_roots
+from .roots import group_roots, polynomial_from_roots, tidy_roots
 
 __all__ = ["TransferFunction"]
 
@@ -34,7 +34,9 @@ class TransferFunction:
 
     Attributes
     ----------
-    num, den : coefficients in descending powers of s (den monic)
+    num, den : coefficients in descending powers of s (den monic), from the roots and the
+        gain (``roots.polynomial_from_roots``); every polynomial netc derives from a
+        model's input-output pair (the ODE, the canonical forms) is these
     """
 
     def __init__(
@@ -57,11 +59,11 @@ class TransferFunction:
 
     @property
     def num(self) -> np.ndarray:
-        return (self.gain * np.real(np.poly(self.zeros)) if self.zeros.size else np.array([self.gain])) + 0.0
+        return polynomial_from_roots(self.zeros, self.gain)
 
     @property
     def den(self) -> np.ndarray:
-        return (np.real(np.poly(self.poles)) if self.poles.size else np.array([1.0])) + 0.0
+        return polynomial_from_roots(self.poles)
 
     def __call__(self, s):
         """H evaluated at complex s (scalar or array), through logarithms so that high orders cannot overflow."""
