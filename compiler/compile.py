@@ -1,4 +1,9 @@
-"""Circuit -> StateSpace: the MNA descriptor reduced to capacitor-voltage and inductor-current states."""
+"""Circuit -> state equations: the MNA descriptor reduced to capacitor-voltage and inductor-current states.
+
+``reduce_circuit`` does the reduction and returns what it learned
+(``ReducedCircuit``); ``netc.compiler.compilation`` holds it for the caller
+and builds the model from it.
+"""
 
 from __future__ import annotations
 
@@ -9,33 +14,27 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from netc.compiler.lti.model import StateSpace
 from netc.compiler.mna.assemble import assemble_mna
 from netc.compiler.mna.descriptor import Descriptor
-from netc.compiler.report.terms import signed_sum
 from netc.compiler.states.btf import StructurallySingular
 from netc.compiler.states.candidates import Candidates, find_candidates
 from netc.compiler.states.conditioning import check_finite, condition_warnings, degeneracy_warnings, zero_value_warnings
 from netc.compiler.states.derivatives import ShiftedModel, remove_input_derivatives
-from netc.compiler.states.explain import explain_eliminations
-from netc.compiler.states.initial import initial_state
 from netc.compiler.states.normal_tree import topological_states
 from netc.compiler.states.reduction import Realization, reduce_dense
 from netc.compiler.states.refinement import refine
 from netc.compiler.states.relations import Unsupported
 from netc.compiler.states.sparse_reduction import SparseRealization, reduce_sparse
 from netc.netlist.circuit import Circuit
-from netc.netlist.diagnostics import CircuitError, error
+from netc.netlist.diagnostics import CircuitError
 from netc.netlist.signals import Signal
 
-__all__ = ["compile_model", "reduce_circuit", "ReducedCircuit", "is_small", "DENSE_LIMIT"]
+__all__ = ["reduce_circuit", "ReducedCircuit", "is_small", "DENSE_LIMIT", "SPARSE_STATES"]
 
 #: MNA size up to which the dense general reduction may be used
 DENSE_LIMIT = 2000
 #: states beyond which the model's matrices stay sparse
 SPARSE_STATES = 1000
-#: where `reduce_circuit` keeps a circuit's last reduction, in the circuit's own ``__dict__`` (as cached_property does)
-_LAST_REDUCTION = "_compiler_last_reduction"
 
 
 def is_small(circuit: Circuit, *, limit: int = DENSE_LIMIT) -> bool:
@@ -83,20 +82,11 @@ def reduce_circuit(
     op-amps in loops, perfect coupling; up to a few thousand unknowns) or
     ``"auto"``: sparse, falling back to dense up to ``dense_limit`` unknowns.
 
-    The circuit is immutable, so the last reduction of one with a dense model
-    (up to SPARSE_STATES states) is kept on it: ``compile`` then ``tf`` of one
-    circuit with the same arguments reduce it once. Callers must not modify
-    the arrays of the result.
+    Each call reduces anew; a caller that asks several questions of one
+    circuit holds its ``netc.compiler.compilation.Compilation`` instead.
+    Callers must not modify the arrays of the result.
     """
-    outputs = None if outputs is None else tuple(outputs)
-    key = (outputs, method, dense_limit)
-    last = vars(circuit).get(_LAST_REDUCTION)
-    if last is not None and last[0] == key:
-        return last[1]
-    reduced = _reduce_circuit(circuit, outputs, method=method, dense_limit=dense_limit)
-    if not sp.issparse(reduced.shifted.A):  # a large circuit's reduction is not worth its memory
-        vars(circuit)[_LAST_REDUCTION] = (key, reduced)
-    return reduced
+    return _reduce_circuit(circuit, None if outputs is None else tuple(outputs), method=method, dense_limit=dense_limit)
 
 
 def _reduce_circuit(circuit: Circuit, outputs, *, method: str, dense_limit: int) -> ReducedCircuit:
@@ -158,136 +148,8 @@ def _reduce(circuit, descriptor, index, candidates, keep, *, method: str, dense_
     return ReducedCircuit(descriptor, candidates, realization, shifted, warnings)
 
 
-def _reject_derivative_states(reduced: ReducedCircuit) -> None:
-    """Refuse a model whose physical states follow input derivatives (no C x + D u can hold them)."""
-    if not reduced.shifted.higher:
-        return
-    inputs = reduced.descriptor.inputs
-    names = sorted({inputs[j] for g in reduced.shifted.higher for j in np.flatnonzero(np.abs(g).max(axis=0))})
-    raise CircuitError.at(
-        None,
-        f"the capacitor voltages or inductor currents of this circuit follow the derivative of {', '.join(names)} "
-        "(perfectly coupled inductors or controlled sources carrying a capacitor's current), so its state "
-        "equations need second input derivatives",
-        "`netc tf` gives its transfer functions; `netc compile --form descriptor` the MNA model; "
-        "a coupling factor below 1 removes the degeneracy",
-    )
-
-
-def _reject_derivative_outputs(reduced: ReducedCircuit) -> None:
-    """Refuse outputs that need input derivatives, naming each and what works instead."""
-    found = reduced.shifted.derivative_outputs()
-    if not found:
-        return
-    descriptor = reduced.descriptor
-    problems = []
-    for row, terms in sorted(found.items()):
-        signal = descriptor.outputs[row]
-        needs = ", ".join(
-            ("d" if k == 1 else f"d^{k}") + f"{descriptor.inputs[j]}/dt" + ("" if k == 1 else f"^{k}") for j, k in terms
-        )
-        problems.append(
-            error(
-                None,
-                f"the output {signal} depends on {needs}: a capacitor straight across a source (or in a loop of "
-                "capacitors with it) carries C dV/dt, an inductor in series with a current source has L dI/dt; "
-                "(A, B, C, D) cannot express that",
-                "ask `netc tf` for its transfer function (it is improper), export `--form descriptor`, "
-                "or choose another output (e.g. a node voltage)",
-            )
-        )
-    raise CircuitError(*problems)
-
-
-def _definitions(reduced: ReducedCircuit) -> tuple[str, ...]:
-    definitions = [reduced.candidates.definitions[i] for i in reduced.realization.selected]
-    shift = reduced.shifted.shift
-    if shift is None:
-        return tuple(definitions)
-    inputs = reduced.descriptor.inputs
-    for i, row in enumerate(shift.toarray() if sp.issparse(shift) else shift):
-        if np.any(row):
-            terms = signed_sum([(1, definitions[i]), *((-g, name) for g, name in zip(row, inputs))])
-            definitions[i] = f"{terms} (shifted: the model state is the physical one minus input terms)"
-    return tuple(definitions)
-
-
 def _dense_model(model: ShiftedModel) -> ShiftedModel:
     """The same model with dense arrays (what small models are everywhere else)."""
     dense = lambda m: m.toarray() if sp.issparse(m) else m  # noqa: E731
     shift = None if model.shift is None else dense(model.shift)
     return ShiftedModel(dense(model.A), dense(model.B), dense(model.C), tuple(dense(d) for d in model.D), shift)
-
-
-def _storage(*matrices):
-    """Dense arrays for models of up to SPARSE_STATES states, sparse beyond."""
-    n = matrices[0].shape[0]
-    if n > SPARSE_STATES:
-        return tuple(sp.csr_array(m) for m in matrices)
-    return tuple(m.toarray() if sp.issparse(m) else np.asarray(m) for m in matrices)
-
-
-def compile_model(
-    circuit: Circuit, outputs: Sequence[str | Signal] | None = None, *, method: str = "auto"
-) -> StateSpace:
-    """The state-space model of ``circuit``: states are the independent capacitor
-    voltages and inductor currents, in netlist order.
-
-    Parameters
-    ----------
-    circuit : a flattened circuit
-    outputs : signals (``v(n)``, ``v(a,b)``, ``i(X)``); default: the netlist's
-        ``.print``/``.probe``/``.save`` signals, else every node voltage
-    method : ``"auto"``, ``"dense"`` or ``"sparse"`` (see ``reduce_circuit``)
-
-    Returns
-    -------
-    StateSpace
-        With ``eliminated`` saying which capacitors and inductors are not states
-        and why, ``x0`` from ``IC=``/``.ic``, and ``input_shift`` when a source
-        in a capacitor loop or inductor cutset required a change of state.
-
-    Raises
-    ------
-    CircuitError
-        When an output needs input derivatives (it names them and what works
-        instead), or the circuit has no unique solution.
-
-    References
-    ----------
-    P. R. Bryant, "The order of complexity of electrical networks", 1959.
-    """
-    reduced = reduce_circuit(circuit, outputs, method=method)
-    _reject_derivative_states(reduced)
-    _reject_derivative_outputs(reduced)
-    real, shifted, candidates, descriptor = reduced.realization, reduced.shifted, reduced.candidates, reduced.descriptor
-    eliminated = explain_eliminations(circuit, candidates, real.selected, real.K, real.J, descriptor.inputs)
-    x0, warnings = initial_state(circuit, candidates, real.selected, real.K, real.J[0], descriptor.dc_inputs())
-    notes = []
-    if shifted.shift is not None:
-        notes.append(
-            "a source sits in a capacitor loop or an inductor cutset: the states are shifted, "
-            "x~ = x - input_shift u, to remove the input derivative from x' = A x + B u + B1 u'; "
-            "a transient starts from x~(0) = x0 - input_shift u(0)"
-        )
-    A, B, C, D = _storage(shifted.A, shifted.B, shifted.C, shifted.D[0])
-    return StateSpace(
-        A,
-        B,
-        C,
-        D,
-        states=reduced.states,
-        inputs=descriptor.inputs,
-        outputs=descriptor.outputs,
-        x0=x0,
-        eliminated=eliminated,
-        definitions=_definitions(reduced),
-        input_shift=_storage(shifted.shift)[0] if shifted.shift is not None else None,
-        sources=descriptor.sources,
-        title=circuit.title,
-        notes=notes,
-        diagnostics=reduced.diagnostics + warnings,
-        circuit=circuit,
-        descriptor=descriptor,
-        state_map=sp.csr_array(candidates.P[list(real.selected)]),
-    )

@@ -9,52 +9,43 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 
-from netc.compiler.lti.siso import siso_transfer
-from netc.compiler.lti.transfer import TransferFunction
-from netc.compiler.mna.outputs import _closest
+from netc.compiler.lti.model import StateSpace
+from netc.compiler.lti.signals import suggestion
+from netc.compiler.lti.siso import model_transfer_functions, siso_transfer
+from netc.compiler.lti.transfer import TransferFunction, TransferFunctions
 from netc.netlist import elements as el
 from netc.netlist.circuit import GROUND, Circuit
 from netc.netlist.diagnostics import CircuitError
 from netc.netlist.signals import Signal
 
-from .compile import reduce_circuit
+from .compilation import CircuitModel, Compilation, compile_circuit
 
 __all__ = ["transfer_functions", "impedance", "admittance", "transfer_impedance"]
 
 
-def _input_columns(circuit: Circuit, names: tuple[str, ...], inputs: Sequence[str] | None) -> list[int]:
-    if not names:
-        raise CircuitError.at(
-            None,
-            "the circuit has no independent sources, so it has no transfer functions",
-            "add a source (e.g. V1 in 0 AC 1), or ask for an impedance: netc impedance FILE NODE",
-        )
-    if inputs is None:
-        return list(range(len(names)))
-    lookup = {name.lower(): j for j, name in enumerate(names)}
-    columns = []
-    for name in inputs:
-        if name.lower() not in lookup:
-            raise CircuitError.at(None, f"{name!r} is not an independent source of the circuit", _closest(name, names))
-        columns.append(lookup[name.lower()])
-    return columns
-
-
 def transfer_functions(
-    circuit: Circuit,
+    subject,
     inputs: Sequence[str] | None = None,
     outputs: Sequence[str | Signal] | None = None,
     *,
     max_states: int = 3000,
-) -> list[TransferFunction]:
+) -> TransferFunctions:
     """H(s) from each input to each output, inputs outermost, exact and minimal.
 
     Parameters
     ----------
-    circuit : a flattened circuit
-    inputs : independent source names (default: all, in netlist order)
-    outputs : signals (default: the netlist's ``.print``/``.probe``, else every node voltage)
+    subject : a flattened circuit, its ``Compilation`` (reused when it answers
+        ``outputs``), or a state-space model (a circuit's, or any other)
+    inputs : independent source names (default: all, in netlist order; a model's own)
+    outputs : signals (default: the netlist's ``.print``/``.probe``, else every
+        node voltage; a compilation's or a model's own)
     max_states : models with more states are refused (dense eigenvalues cost n^3)
+
+    Returns
+    -------
+    TransferFunctions
+        A list of ``TransferFunction`` with the names of its inputs and outputs
+        (``get(input, output)``) and the compilation's warnings (``diagnostics``).
 
     Outputs that ``compile`` must refuse because they need input derivatives
     (a capacitor current driven by a voltage source) have improper transfer
@@ -68,8 +59,13 @@ def transfer_functions(
     >>> h.num.round(9).tolist(), h.den.round(9).tolist()
     ([1000.0], [1.0, 1000.0])
     """
-    reduced = reduce_circuit(circuit, outputs)
-    model, descriptor = reduced.shifted, reduced.descriptor
+    if isinstance(subject, CircuitModel):
+        inputs = subject.inputs if inputs is None else inputs
+        outputs = subject.outputs if outputs is None else outputs
+    elif isinstance(subject, StateSpace):
+        return model_transfer_functions(subject, inputs, outputs)
+    held = compile_circuit(subject, outputs)
+    model = held.reduction.shifted
     if model.A.shape[0] > max_states:
         raise CircuitError.at(
             None,
@@ -81,7 +77,13 @@ def transfer_functions(
         model = dataclasses.replace(
             model, A=model.A.toarray(), B=model.B.toarray(), C=model.C.toarray(), D=tuple(d.toarray() for d in model.D)
         )
-    columns = _input_columns(circuit, descriptor.inputs, inputs)
+    if not held.inputs:
+        raise CircuitError.at(
+            None,
+            "the circuit has no independent sources, so it has no transfer functions",
+            "add a source (e.g. V1 in 0 AC 1), or ask for an impedance: netc impedance FILE NODE",
+        )
+    columns = range(len(held.inputs)) if inputs is None else [held.pick("input", name) for name in inputs]
     modes = la.eigvals(model.A) if model.A.size else np.zeros(0, complex)
     functions = [
         siso_transfer(
@@ -89,23 +91,27 @@ def transfer_functions(
             model.B[:, j],
             model.C[i],
             [Dk[i, j] for Dk in model.D],
-            input=descriptor.inputs[j],
-            output=descriptor.outputs[i],
+            input=held.inputs[j],
+            output=held.outputs[i],
             modes=modes,
         )
         for j in columns
-        for i in range(len(descriptor.outputs))
+        for i in range(len(held.outputs))
     ]
-    for h in functions:
-        h.diagnostics = reduced.diagnostics
-    return functions
+    inputs = [held.inputs[j] for j in columns]
+    return TransferFunctions(functions, inputs=inputs, outputs=held.outputs, diagnostics=held.diagnostics)
+
+
+def _circuit(subject) -> Circuit:
+    """The circuit of a circuit, a compilation or a circuit's model."""
+    return subject.circuit if isinstance(subject, (Compilation, CircuitModel)) else subject
 
 
 def _node(circuit: Circuit, name: str) -> str:
     try:
         return circuit.node(name)
     except KeyError:
-        raise CircuitError.at(None, f"there is no node {name!r}", _closest(name, circuit.nodes)) from None
+        raise CircuitError.at(None, f"there is no node {name!r}", suggestion(name, circuit.nodes)) from None
 
 
 def _test_source_name(circuit: Circuit) -> str:
@@ -115,11 +121,13 @@ def _test_source_name(circuit: Circuit) -> str:
     return name
 
 
-def transfer_impedance(circuit: Circuit, port_in: tuple[str, str], port_out: tuple[str, str]) -> TransferFunction:
+def transfer_impedance(subject, port_in: tuple[str, str], port_out: tuple[str, str]) -> TransferFunction:
     """V(port_out) / I(port_in) with every independent source zeroed (V short, I open).
 
-    The test current enters the circuit at ``port_in[0]`` and leaves at ``port_in[1]``.
+    The test current enters the circuit at ``port_in[0]`` and leaves at
+    ``port_in[1]``; ``subject`` is a circuit (or its compilation).
     """
+    circuit = _circuit(subject)
     a, b = (_node(circuit, n) for n in port_in)
     c, d = (_node(circuit, n) for n in port_out)
     if a == b:
@@ -141,7 +149,7 @@ def transfer_impedance(circuit: Circuit, port_in: tuple[str, str], port_out: tup
     return tf
 
 
-def impedance(circuit: Circuit, node: str, node2: str = GROUND) -> TransferFunction:
+def impedance(subject, node: str, node2: str = GROUND) -> TransferFunction:
     """The driving-point impedance Z(s) between ``node`` and ``node2``, every source zeroed.
 
     Examples
@@ -152,12 +160,12 @@ def impedance(circuit: Circuit, node: str, node2: str = GROUND) -> TransferFunct
     >>> z.num.round(12).tolist(), z.den.round(12).tolist()
     ([2.0, 0.0], [1.0, 2.0])
     """
-    return transfer_impedance(circuit, (node, node2), (node, node2))
+    return transfer_impedance(subject, (node, node2), (node, node2))
 
 
-def admittance(circuit: Circuit, node: str, node2: str = GROUND) -> TransferFunction:
+def admittance(subject, node: str, node2: str = GROUND) -> TransferFunction:
     """Y(s) = 1 / Z(s) between ``node`` and ``node2``."""
-    z = impedance(circuit, node, node2)
+    z = impedance(subject, node, node2)
     if z.gain == 0:
         raise CircuitError.at(None, f"the impedance between {node} and {node2} is zero (a short): no admittance")
     return TransferFunction(z.poles, z.zeros, 1.0 / z.gain, input=z.output, output=z.input, symbol="Y")

@@ -25,6 +25,8 @@ from netc.netlist.limits import Limits
 from . import api, realize_api  # noqa: F401 - the submodules, as attributes of the package
 from .api import (
     ac,
+    admittance,
+    compilation,
     compile,
     decompose,
     descriptor,
@@ -37,6 +39,7 @@ from .api import (
     parse,
     step_response,
     transfer_functions,
+    transfer_impedance,
     transient,
 )
 from .realize_api import controllability, kalman, observability, ode, realize, similarity
@@ -47,10 +50,13 @@ __all__ = [
     "__version__",
     "load",
     "parse",
+    "compilation",
     "compile",
     "descriptor",
     "transfer_functions",
     "impedance",
+    "admittance",
+    "transfer_impedance",
     "operating_point",
     "ac",
     "transient",
@@ -74,12 +80,16 @@ __all__ = [
     "Limits",
     "StateSpace",
     "TransferFunction",
+    "TransferFunctions",
+    "Compilation",
 ]
 
 _LAZY = {
     "StateSpace": ("netc.compiler.lti.model", "StateSpace"),
     "TransferFunction": ("netc.compiler.lti.transfer", "TransferFunction"),
-    "NotSimilarError": ("netc.compiler.lti.realization", "NotSimilarError"),
+    "TransferFunctions": ("netc.compiler.lti.transfer", "TransferFunctions"),
+    "Compilation": ("netc.compiler.compilation", "Compilation"),
+    "NotSimilarError": ("netc.compiler.lti.similarity", "NotSimilarError"),
 }
 
 

@@ -14,14 +14,26 @@ from netc.netlist.limits import Limits
 __all__ = [
     "load",
     "parse",
+    "compilation",
     "compile",
     "descriptor",
     "transfer_functions",
     "impedance",
+    "admittance",
+    "transfer_impedance",
     "operating_point",
     "ac",
     "transient",
 ]
+
+
+def _circuit_of(subject) -> Circuit | None:
+    """The circuit of a circuit, a held compilation or a circuit's model; None for anything else."""
+    if isinstance(subject, Circuit):
+        return subject
+    from netc.compiler import CircuitModel, Compilation
+
+    return subject.circuit if isinstance(subject, (Compilation, CircuitModel)) else None
 
 
 def located(function):
@@ -29,15 +41,18 @@ def located(function):
 
     Most errors point at the card they are about; the ones about the whole
     circuit (no unique solution, an output that needs an input derivative)
-    get ``FILE:1:1``, so that every diagnostic carries a position.
+    get ``FILE:1:1``, so that every diagnostic carries a position. The first
+    argument is a circuit, its compilation or its model (anything else, such
+    as a transfer function, has no netlist: its errors stay as they are).
     """
 
     @functools.wraps(function)
-    def wrapper(circuit, *args, **kwargs):
+    def wrapper(subject, *args, **kwargs):
         try:
-            return function(circuit, *args, **kwargs)
+            return function(subject, *args, **kwargs)
         except NetcError as exc:
-            if all(d.span is not None for d in exc.diagnostics) or not isinstance(circuit, Circuit):
+            circuit = None if all(d.span is not None for d in exc.diagnostics) else _circuit_of(subject)
+            if circuit is None:
                 raise
             where = Span(circuit.file, 1, 1)
             diagnostics = [d if d.span is not None else dataclasses.replace(d, span=where) for d in exc.diagnostics]
@@ -74,54 +89,150 @@ def parse(
     return _parse(text, filename=filename, limits=limits, sandbox=sandbox)
 
 
+def compilation(circuit: Circuit, outputs: Sequence[str] | None = None):
+    """The compilation of ``circuit`` for ``outputs``, to hold and pass to the other functions instead of the circuit.
+
+    ``compile``, ``transfer_functions``, ``ode`` and the rest accept it
+    wherever they accept a circuit, and all start from its one reduction,
+    computed on first use (see ``netc.compiler.Compilation``).
+
+    Examples
+    --------
+    >>> import netc
+    >>> held = netc.compilation(netc.load("samples/course_series_rlc_ic_vc.cir"))
+    >>> model = netc.compile(held)
+    >>> (h,) = netc.transfer_functions(held)
+    >>> model.compilation is held, model.states, h.poles.real.tolist()
+    (True, ('v_C1', 'i_L1'), [-2.0, -1.0])
+    """
+    from netc.compiler import Compilation
+
+    return Compilation(circuit, outputs)
+
+
 @located
-def descriptor(circuit: Circuit, outputs: Sequence[str] | None = None):
-    """The sparse MNA descriptor (E, A, B, C, F, D) of ``circuit``; see ``compiler.Descriptor``."""
+def descriptor(subject, outputs: Sequence[str] | None = None):
+    """The sparse MNA descriptor (E, A, B, C, F, D) of a circuit; see ``compiler.Descriptor``."""
     from netc.compiler import build_descriptor
 
-    return build_descriptor(circuit, outputs=outputs)
+    return build_descriptor(_circuit_of(subject), outputs=outputs)
 
 
 @located
-def compile(circuit: Circuit, outputs: Sequence[str] | None = None):
-    """The state-space model of ``circuit`` (``compiler.StateSpace``).
+def compile(subject, outputs: Sequence[str] | None = None):
+    """The state-space model of a circuit (``compiler.CircuitModel``, a ``StateSpace``).
 
-    ``outputs`` are signals (``v(n)``, ``v(a,b)``, ``i(X)``); by default the
-    netlist's ``.print``/``.probe``/``.save`` signals, else every node voltage.
+    ``subject`` is a circuit or its ``compilation`` (reused when it answers
+    ``outputs``). ``outputs`` are signals (``v(n)``, ``v(a,b)``, ``i(X)``); by
+    default the netlist's ``.print``/``.probe``/``.save`` signals, else every
+    node voltage (a compilation's own).
     """
     from netc.compiler import compile_model
 
-    return compile_model(circuit, outputs=outputs)
+    return compile_model(subject, outputs=outputs)
 
 
 @located
-def transfer_functions(circuit: Circuit, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None):
-    """One ``TransferFunction`` per (input, output) pair, inputs outermost."""
+def transfer_functions(subject, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None):
+    """One ``TransferFunction`` per (input, output) pair, inputs outermost (a ``TransferFunctions`` list).
+
+    ``subject`` is a circuit, its compilation, or a state-space model
+    (``netc.compiler.functions.transfer_functions``).
+    """
     from netc.compiler import transfer_functions as _transfer_functions
 
-    return _transfer_functions(circuit, inputs=inputs, outputs=outputs)
+    return _transfer_functions(subject, inputs=inputs, outputs=outputs)
 
 
 @located
-def impedance(circuit: Circuit, node: str, node2: str = "0"):
-    """The driving-point impedance Z(s) between ``node`` and ``node2`` with every source zeroed."""
+def impedance(subject, node: str, node2: str = "0"):
+    """The driving-point impedance Z(s) between ``node`` and ``node2`` with every source zeroed.
+
+    Voltage sources are shorted and current sources opened; a test current
+    enters at ``node`` and leaves at ``node2``.
+
+    Examples
+    --------
+    R = 2 in parallel with L = 1 H: Z = 2 s/(s + 2).
+
+    >>> import netc
+    >>> z = netc.impedance(netc.parse("rl\\nR1 1 0 2\\nL1 1 0 1\\n"), "1")
+    >>> z.num.round(12).tolist(), z.den.round(12).tolist(), z.symbol
+    ([2.0, 0.0], [1.0, 2.0], 'Z')
+    """
     from netc.compiler import impedance as _impedance
 
-    return _impedance(circuit, node, node2)
+    return _impedance(subject, node, node2)
 
 
 @located
-def operating_point(circuit: Circuit) -> dict[str, float]:
+def admittance(subject, node: str, node2: str = "0"):
+    """The driving-point admittance Y(s) = 1/Z(s) between ``node`` and ``node2``, every source zeroed.
+
+    Raises
+    ------
+    CircuitError
+        When the impedance is zero (the nodes are shorted): no admittance.
+
+    Examples
+    --------
+    R = 2 in parallel with L = 1 H: Y = 1/2 + 1/s = (s + 2)/(2 s).
+
+    >>> import netc
+    >>> y = netc.admittance(netc.parse("rl\\nR1 1 0 2\\nL1 1 0 1\\n"), "1")
+    >>> y.num.round(12).tolist(), y.den.round(12).tolist(), y.symbol
+    ([0.5, 1.0], [1.0, 0.0], 'Y')
+    """
+    from netc.compiler import admittance as _admittance
+
+    return _admittance(subject, node, node2)
+
+
+@located
+def transfer_impedance(subject, port_in: tuple[str, str], port_out: tuple[str, str]):
+    """The transfer impedance V(port_out)/I(port_in), every independent source zeroed.
+
+    A test current enters the circuit at ``port_in[0]`` and leaves it at
+    ``port_in[1]``; the voltage is v(port_out[0]) - v(port_out[1]).
+
+    Examples
+    --------
+    A divider R1 = 1 from node 1 to 2, R2 = 3 from 2 to ground, C = 1 F at node 2:
+    a current into node 1 flows through R1 into R2 || C, so V(2)/I(1) = 3/(3 s + 1).
+
+    >>> import netc
+    >>> ckt = netc.parse("divider\\nR1 1 2 1\\nR2 2 0 3\\nC1 2 0 1\\n")
+    >>> z = netc.transfer_impedance(ckt, ("1", "0"), ("2", "0"))
+    >>> z.num.round(12).tolist(), z.den.round(12).tolist(), z.input, z.output
+    ([1.0], [1.0, 0.333333333333], 'I(1,0)', 'V(2,0)')
+    """
+    from netc.compiler import transfer_impedance as _transfer_impedance
+
+    return _transfer_impedance(subject, tuple(port_in), tuple(port_out))
+
+
+@located
+def operating_point(subject) -> dict[str, float]:
     """Every node voltage and branch current at the DC operating point, by signal name."""
     from netc.compiler import all_signals, build_descriptor
     from netc.solvers import operating_point as _operating_point
 
+    circuit = _circuit_of(subject)
     return _operating_point(build_descriptor(circuit, outputs=all_signals(circuit)))
 
 
 @located
-def ac(circuit: Circuit, freqs=None, outputs: Sequence[str] | None = None):
+def ac(
+    subject,
+    freqs=None,
+    outputs: Sequence[str] | None = None,
+    *,
+    sweep: tuple[str, int, float, float] | None = None,
+):
     """Complex responses by signal at ``freqs`` [Hz] (default: the netlist's ``.ac`` sweep).
+
+    ``sweep`` = (``"dec"``, ``"oct"`` or ``"lin"``, points, fstart, fstop)
+    gives the frequencies as a ``.ac`` line would instead.
 
     Returns ``(freqs, {signal: complex ndarray})``.
     """
@@ -129,19 +240,22 @@ def ac(circuit: Circuit, freqs=None, outputs: Sequence[str] | None = None):
     from netc.solvers import ac as _ac
     from netc.solvers import sweep_frequencies
 
+    circuit = _circuit_of(subject)
+    if freqs is not None and sweep is not None:
+        raise ValueError("give the frequencies or a sweep, not both")
     if freqs is None:
-        sweep = circuit.analysis(AcSweep)
-        if sweep is None:
+        card = circuit.analysis(AcSweep)
+        if sweep is None and card is None:
             raise CircuitError.at(
                 None, "the netlist has no .ac line", 'give the frequencies, e.g. --sweep "dec 20 1 1e6"'
             )
-        freqs = sweep_frequencies(sweep.variation, sweep.points, sweep.fstart, sweep.fstop)
+        freqs = sweep_frequencies(*(sweep or (card.variation, card.points, card.fstart, card.fstop)))
     return _ac(build_descriptor(circuit, outputs=outputs), freqs)
 
 
 @located
 def transient(
-    circuit: Circuit,
+    subject,
     *,
     tstep: float | None = None,
     tstop: float | None = None,
@@ -156,7 +270,7 @@ def transient(
     """
     from netc.solvers import transient as _transient
 
-    card = circuit.analysis(Transient)
+    card = _circuit_of(subject).analysis(Transient)
     if card is None and (tstep is None or tstop is None):
         raise CircuitError.at(None, "the netlist has no .tran line", "give --tstep and --tstop")
     tstep = tstep if tstep is not None else card.tstep
@@ -164,16 +278,17 @@ def transient(
     tstart = tstart if tstart is not None else (card.tstart if card else 0.0)
     tmax = tmax if tmax is not None else (card.tmax if card else None)
     uic = uic if uic is not None else (card.uic if card else False)
-    model = _transient_model(circuit, outputs)
+    model = _transient_model(subject, outputs)
     return _transient(model, tstep=tstep, tstop=tstop, tstart=tstart, tmax=tmax, uic=uic)
 
 
-def _transient_model(circuit: Circuit, outputs):
+def _transient_model(subject, outputs):
     """A state-space model for circuits small enough for matrix exponentials, else the descriptor."""
     from netc.compiler import build_descriptor, compile_model, is_small
 
+    circuit = _circuit_of(subject)
     if is_small(circuit):
-        return compile_model(circuit, outputs=outputs)
+        return compile_model(subject, outputs=outputs)
     return build_descriptor(circuit, outputs=outputs)
 
 
@@ -182,9 +297,9 @@ def _transient_model(circuit: Circuit, outputs):
 __all__ += ["step_response", "impulse_response", "decompose", "discretize", "discretize_transfer"]
 
 
-def _response_grid(circuit: Circuit, tstep: float | None, tstop: float | None) -> tuple[float | None, float | None]:
+def _response_grid(subject, tstep: float | None, tstop: float | None) -> tuple[float | None, float | None]:
     """``tstep``/``tstop`` as given, else the netlist's ``.tran`` line, else None (the model's own horizon)."""
-    card = circuit.analysis(Transient)
+    card = _circuit_of(subject).analysis(Transient)
     if card is not None:
         tstep = card.tstep if tstep is None else tstep
         tstop = card.tstop if tstop is None else tstop
@@ -193,7 +308,7 @@ def _response_grid(circuit: Circuit, tstep: float | None, tstop: float | None) -
 
 @located
 def step_response(
-    circuit: Circuit,
+    subject,
     source: str | None = None,
     *,
     tstep: float | None = None,
@@ -208,13 +323,13 @@ def step_response(
     from netc.compiler import compile_model
     from netc.solvers import step_response as _step_response
 
-    tstep, tstop = _response_grid(circuit, tstep, tstop)
-    return _step_response(compile_model(circuit, outputs=outputs), source=source, tstep=tstep, tstop=tstop)
+    tstep, tstop = _response_grid(subject, tstep, tstop)
+    return _step_response(compile_model(subject, outputs=outputs), source=source, tstep=tstep, tstop=tstop)
 
 
 @located
 def impulse_response(
-    circuit: Circuit,
+    subject,
     source: str | None = None,
     *,
     tstep: float | None = None,
@@ -228,13 +343,13 @@ def impulse_response(
     from netc.compiler import compile_model
     from netc.solvers import impulse_response as _impulse_response
 
-    tstep, tstop = _response_grid(circuit, tstep, tstop)
-    return _impulse_response(compile_model(circuit, outputs=outputs), source=source, tstep=tstep, tstop=tstop)
+    tstep, tstop = _response_grid(subject, tstep, tstop)
+    return _impulse_response(compile_model(subject, outputs=outputs), source=source, tstep=tstep, tstop=tstop)
 
 
 @located
 def decompose(
-    circuit: Circuit,
+    subject,
     *,
     tstep: float | None = None,
     tstop: float | None = None,
@@ -249,28 +364,26 @@ def decompose(
     from netc.compiler import compile_model
     from netc.solvers import decompose as _decompose
 
-    card = circuit.analysis(Transient)
+    card = _circuit_of(subject).analysis(Transient)
     if card is None and (tstep is None or tstop is None):
         raise CircuitError.at(None, "the netlist has no .tran line", "give tstep and tstop")
     tstep = tstep if tstep is not None else card.tstep
     tstop = tstop if tstop is not None else card.tstop
     tstart = tstart if tstart is not None else (card.tstart if card else 0.0)
-    return _decompose(compile_model(circuit, outputs=outputs), tstep=tstep, tstop=tstop, tstart=tstart)
+    return _decompose(compile_model(subject, outputs=outputs), tstep=tstep, tstop=tstop, tstart=tstart)
 
 
 @located
-def discretize(
-    circuit: Circuit, ts: float, method: str, *, outputs: Sequence[str] | None = None, prewarp: float | None = None
-):
-    """The discrete-time model (``netc.compiler.lti.discretize.DiscreteStateSpace``) of the compiled circuit, sample time ``ts`` [s]."""
+def discretize(subject, ts: float, method: str, *, outputs: Sequence[str] | None = None, prewarp: float | None = None):
+    """The discrete-time model (``netc.compiler.lti.discretize.DiscreteStateSpace``) of a circuit, sample time ``ts`` [s]."""
     from netc.compiler import compile_model
     from netc.compiler.lti.discretize import discretize as _discretize
 
-    return _discretize(compile_model(circuit, outputs=outputs), ts, method, prewarp=prewarp)
+    return _discretize(compile_model(subject, outputs=outputs), ts, method, prewarp=prewarp)
 
 
 def discretize_transfer(
-    circuit: Circuit,
+    subject,
     ts: float,
     method: str,
     *,
@@ -285,7 +398,7 @@ def discretize_transfer(
     from netc.compiler.lti.discrete_tf import discretize_tf
 
     functions = transfer_functions(
-        circuit, inputs=None if input is None else [input], outputs=None if output is None else [output]
+        subject, inputs=None if input is None else [input], outputs=None if output is None else [output]
     )
     if len(functions) != 1:
         pairs = ", ".join(f"{h.input} -> {h.output}" for h in functions)

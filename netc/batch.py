@@ -334,9 +334,10 @@ def analyse(task: Task, analyses: Sequence[str], stamp: dict) -> Outcome:
         document["diagnostics"] = [_internal(task, "load", exc)]
     else:
         document["diagnostics"] = [d.to_json() for d in circuit.diagnostics]
+        held = netc.compilation(circuit)  # compile and tf of one netlist reduce it once
         for name in analyses:
             try:
-                document[name] = ANALYSES[name](circuit)
+                document[name] = ANALYSES[name](held)
             except netc.NetcError as exc:
                 document[name] = {"error": [d.to_json() for d in exc.diagnostics]}
             except Exception as exc:  # noqa: BLE001

@@ -12,18 +12,21 @@ from collections.abc import Sequence
 
 from netc.netlist.circuit import Circuit
 
+from .api import located
+
 __all__ = ["ode", "realize", "similarity", "controllability", "observability", "kalman", "REALIZATIONS"]
 
 #: what ``realize`` builds: the canonical forms, then ``dual`` and ``minimal``
 REALIZATIONS = ("controllable", "observable", "modal", "jordan", "dual", "minimal")
 
 
-def ode(circuit: Circuit, input: str | None = None, output: str | None = None, *, rtol: float = 1e-10):
+@located
+def ode(circuit, input: str | None = None, output: str | None = None, *, rtol: float = 1e-10):
     """The differential equation Q(D) y = P(D) x from the source ``input`` to the signal ``output``.
 
     Parameters
     ----------
-    circuit : a flattened circuit (``netc.load``)
+    circuit : a flattened circuit (``netc.load``), or its ``netc.compilation``
     input : an independent source; default the circuit's only one (none: the
         homogeneous equation of a circuit without sources)
     output : a signal (``v(3)``, ``i(L1)``); default the only ``.print``/``.probe`` signal
@@ -54,38 +57,31 @@ def ode(circuit: Circuit, input: str | None = None, output: str | None = None, *
     >>> [np.round(v, 12).tolist() for v in (e.q, e.p, e.y0)]
     [[1.0, 3.0, 2.0], [1.0, 0.0], [0.0, -2.0]]
     """
-    from netc.compiler.lti.ode import circuit_ode
+    from netc.compiler import circuit_ode
 
     return circuit_ode(circuit, input=input, output=output, rtol=rtol)
 
 
-def _names(names: Sequence[str], wanted: str | None, what: str, option: str) -> int:
-    from netc.compiler.lti.ode import select
+def _is_circuit(system) -> bool:
+    from netc.compiler import Compilation
 
-    return select(names, wanted, what, option)
+    return isinstance(system, (Circuit, Compilation))
 
 
 def _transfer(system, input: str | None, output: str | None):
     """(num, den, poles or None, input name, output name, title) of one SISO function of ``system``."""
-    import numpy as np
-
-    from netc.compiler.lti.model import StateSpace
+    from netc.compiler import StateSpace, TransferFunction, compile_circuit, compile_model
     from netc.compiler.lti.siso import siso_transfer
-    from netc.compiler.lti.transfer import TransferFunction
 
-    if isinstance(system, Circuit):
-        from netc.compiler import compile_model
-        from netc.compiler.mna.outputs import resolve_outputs
-
-        signals = [str(s) for s in resolve_outputs(system, None if output is None else [output])]
-        signal = signals[_names(signals, None, "output signal", "--output SIG (output=)")]
-        system = compile_model(system, outputs=[signal])
-        output = None
+    if _is_circuit(system):
+        held = compile_circuit(system, None if output is None else [output])
+        held.pick("output", None, option="--output SIG (output=)")  # the one output, or why not
+        system, output = compile_model(held), None
     title = getattr(system, "title", "")
     if isinstance(system, StateSpace):
-        A, B, C, D = (np.asarray(M, dtype=float) for M in system.dense())
-        j = _names(system.inputs, input, "independent source" if system.sources else "input", "--input SRC (input=)")
-        i = _names(system.outputs, output, "output", "--output SIG (output=)")
+        A, B, C, D = system.dense()
+        j = system.pick("input", input, option="--input SRC (input=)")
+        i = system.pick("output", output, option="--output SIG (output=)")
         h = siso_transfer(A, B[:, j], C[i], [D[i, j]])
         return h.num, h.den, h.poles, system.inputs[j], system.outputs[i], title
     if isinstance(system, TransferFunction):
@@ -100,48 +96,27 @@ def _transfer(system, input: str | None, output: str | None):
 
 def as_model(system, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None):
     """``system`` as a ``StateSpace`` restricted to ``inputs`` and ``outputs`` (a circuit is compiled)."""
-    import numpy as np
+    from netc.compiler import StateSpace, compile_model
 
-    from netc.compiler import compile_model
-    from netc.compiler.lti.model import StateSpace
-
-    if isinstance(system, Circuit):
-        system = compile_model(system, outputs=outputs)
-        outputs = None
+    if _is_circuit(system):
+        model = compile_model(system, outputs=outputs)
+        return model if inputs is None else model.select(inputs)
     if not isinstance(system, StateSpace):
         from netc.compiler.lti.realization import controllable_form
 
         num, den, _, i, o, title = _transfer(system, None, None)
         return controllable_form(num, den, input=i, output=o, title=title)
-    if inputs is None and outputs is None:
-        return system
-    A, B, C, D = (np.asarray(M, dtype=float) for M in system.dense())
-    cols = (
-        [_names(system.inputs, name, "input", "inputs=") for name in inputs]
-        if inputs is not None
-        else list(range(B.shape[1]))
-    )
-    rows = (
-        [_names(system.outputs, name, "output", "outputs=") for name in outputs]
-        if outputs is not None
-        else list(range(C.shape[0]))
-    )
-    return StateSpace(
-        A,
-        B[:, cols],
-        C[rows],
-        D[np.ix_(rows, cols)],
-        states=system.states,
-        inputs=[system.inputs[j] for j in cols],
-        outputs=[system.outputs[i] for i in rows],
-        x0=system.x0,
-        definitions=system.definitions,
-        title=system.title,
-        diagnostics=system.diagnostics,
-        circuit=getattr(system, "circuit", None),
-    )
+    return system if inputs is None and outputs is None else system.select(inputs, outputs)
 
 
+def _scales(model):
+    """The energy scales of a circuit's model (sqrt C, sqrt L per state), for where hidden modes live; else None."""
+    from netc.compiler import CircuitModel
+
+    return model.energy_scales if isinstance(model, CircuitModel) else None
+
+
+@located
 def realize(
     system, form: str = "controllable", *, input: str | None = None, output: str | None = None, rtol: float = 1e-10
 ):
@@ -186,22 +161,21 @@ def realize(
     >>> [np.round(M, 12).tolist() for M in (m.A, m.B, m.C, m.D)]
     [[[-1.0]], [[1.0]], [[-1.0]], [[1.0]]]
     """
-    from netc.compiler.lti.realization import FORMS, canonical_form, controllable_form, dual
+    from netc.compiler import StateSpace
+    from netc.compiler.lti.realization import FORMS, canonical_form, controllable_form
 
     if form not in REALIZATIONS:
         raise ValueError(f"unknown form {form!r}; choose from {', '.join(REALIZATIONS)}")
     if form in FORMS:
         num, den, poles, i, o, title = _transfer(system, input, output)
         return canonical_form(num, den, form, poles=poles, input=i, output=o, title=title)
-    from netc.compiler.lti.model import StateSpace
-
-    if isinstance(system, (Circuit, StateSpace)):
+    if _is_circuit(system) or isinstance(system, StateSpace):
         model = as_model(system, None if input is None else [input], None if output is None else [output])
-        return dual(model) if form == "dual" else model.minimal(rtol=rtol)
+        return model.dual() if form == "dual" else model.minimal(rtol=rtol)
     num, den, _, i, o, title = _transfer(system, input, output)
     model = controllable_form(num, den, input=i, output=o, title=title)
     if form == "dual":
-        return dual(model)
+        return model.dual()
     num, den, poles, i, o, title = _transfer(model.minimal(rtol=rtol), None, None)
     return controllable_form(num, den, input=i, output=o, title=title)
 
@@ -225,11 +199,12 @@ def similarity(model_a, model_b, *, rtol: float = 1e-8):
     >>> bool(np.allclose(np.linalg.solve(T, a.A @ T), b.A) and np.allclose(np.linalg.solve(T, a.B), b.B))
     True
     """
-    from netc.compiler.lti.realization import similarity as _similarity
+    from netc.compiler.lti.similarity import similarity as _similarity
 
     return _similarity(model_a, model_b, rtol=rtol)
 
 
+@located
 def controllability(system, *, inputs: Sequence[str] | None = None, rtol: float = 1e-10):
     """The controllability matrix, its rank and tolerance, and the uncontrollable modes with their elements.
 
@@ -242,16 +217,20 @@ def controllability(system, *, inputs: Sequence[str] | None = None, rtol: float 
     """
     from netc.compiler.lti.kalman import controllability as _controllability
 
-    return _controllability(as_model(system, inputs, None), rtol=rtol)
+    model = as_model(system, inputs, None)
+    return _controllability(model, rtol=rtol, scales=_scales(model))
 
 
+@located
 def observability(system, *, outputs: Sequence[str] | None = None, rtol: float = 1e-10):
     """The observability matrix, its rank and tolerance, and the unobservable modes with their elements."""
     from netc.compiler.lti.kalman import observability as _observability
 
-    return _observability(as_model(system, None, outputs), rtol=rtol)
+    model = as_model(system, None, outputs)
+    return _observability(model, rtol=rtol, scales=_scales(model))
 
 
+@located
 def kalman(system, *, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None, rtol: float = 1e-10):
     """Controllability, observability, the hidden modes (classified, with their elements) and the minimal model.
 
@@ -265,4 +244,5 @@ def kalman(system, *, inputs: Sequence[str] | None = None, outputs: Sequence[str
     """
     from netc.compiler.lti.kalman import kalman as _kalman
 
-    return _kalman(as_model(system, inputs, outputs), rtol=rtol)
+    model = as_model(system, inputs, outputs)
+    return _kalman(model, rtol=rtol, scales=_scales(model))

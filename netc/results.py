@@ -93,7 +93,8 @@ def _tran(circuit) -> dict:
     return tran_json(*netc.transient(circuit))
 
 
-#: analysis name -> circuit -> its JSON (the netlist's own .ac / .tran lines for ac and tran)
+#: analysis name -> circuit (or its held ``netc.compilation``, which they share) -> its JSON
+#: (the netlist's own .ac / .tran lines for ac and tran)
 ANALYSES: dict[str, Callable] = {
     "compile": _compile,
     "tf": _tf,

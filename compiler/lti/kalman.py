@@ -32,11 +32,8 @@ from functools import cached_property
 
 import numpy as np
 import scipy.linalg as la
-import scipy.sparse as sp
 
-from netc.compiler.report.terms import signed_sum
-
-from .minimal import Staircase, _balance, minimal_projection, staircase
+from .minimal import Staircase, _balance, staircase
 from .model import StateSpace
 from .roots import group_roots
 
@@ -51,7 +48,6 @@ __all__ = [
     "minimal_model",
     "hidden_modes",
     "state_element",
-    "energy_scales",
 ]
 
 #: the share of a mode below which a state is not said to carry it
@@ -63,20 +59,6 @@ def state_element(state: str) -> str | None:
     if state.startswith(("v_", "i_")) and len(state) > 2:
         return state[2:]
     return None
-
-
-def energy_scales(circuit, states: Sequence[str]) -> np.ndarray | None:
-    """sqrt(C) or sqrt(L) per state, from the circuit's elements; None if some state has no element."""
-    scales = []
-    for state in states:
-        name = state_element(state)
-        if name is None or not circuit.has_element(name):
-            return None
-        value = getattr(circuit.element(name), "value", None)
-        if not value:
-            return None
-        scales.append(np.sqrt(abs(float(value))))
-    return np.array(scales)
 
 
 @dataclass(frozen=True)
@@ -252,10 +234,8 @@ def _grouped(values: np.ndarray) -> list[tuple[complex, int]]:
 
 
 def _scales(model: StateSpace, scales) -> np.ndarray:
-    """The given scales; else the energy scales of the circuit the model was compiled from; else ones."""
+    """The given scales (ones where a scale is not positive), or ones: the states weighed as they are."""
     n = model.shape[0]
-    if scales is None and getattr(model, "circuit", None) is not None:
-        scales = energy_scales(model.circuit, model.states)
     if scales is None:
         return np.ones(n)
     scales = np.asarray(scales, dtype=float).reshape(n)
@@ -298,9 +278,9 @@ def controllability(model: StateSpace, *, rtol: float = 1e-10, scales=None) -> C
     model : a state-space model (sparse matrices are made dense)
     rtol : the staircase's relative rank tolerance
     scales : sqrt of the capacitance or inductance of each state, for
-        energy-weighted locations; None takes them from the circuit the model
-        was compiled from (``energy_scales``), or weighs the states as they are
-        when there is none; ones weigh them as they are
+        energy-weighted locations (a circuit's model has them as
+        ``energy_scales``; ``netc.controllability`` passes them); None weighs
+        the states as they are
 
     Examples
     --------
@@ -309,7 +289,7 @@ def controllability(model: StateSpace, *, rtol: float = 1e-10, scales=None) -> C
 
     >>> import netc
     >>> model = netc.compile(netc.load("samples/s1_ex1_11_rrlc_cancellation.cir"))
-    >>> c = controllability(model)
+    >>> c = controllability(model, scales=model.energy_scales)
     >>> from netc.compiler.report import hidden_mode_text
     >>> c.rank, [hidden_mode_text(m) for m in c.modes]
     (1, ['-2 (uncontrollable; carried by v_C1 67%, i_L1 33%)'])
@@ -441,58 +421,6 @@ def kalman(model: StateSpace, *, rtol: float = 1e-10, scales=None) -> KalmanDeco
     return KalmanDecomposition(ctrb, obsv, _dimensions(n, ctrb.rank, obsv.rank, Am.shape[0]), tuple(hidden), minimal)
 
 
-def _combination(row: np.ndarray, names: Sequence[str]) -> str:
-    """``0.7071067812 v_C1 - 0.7071067812 i_L1``: the entries of one row of W^T, rounding noise left out."""
-    scale = np.abs(row).max(initial=0.0)
-    return signed_sum((0.0 if abs(v) <= 1e-12 * scale else v, name) for v, name in zip(row, names))
-
-
 def minimal_model(model: StateSpace, *, rtol: float = 1e-10) -> StateSpace:
-    """The controllable and observable part of ``model``, with the same transfer matrix.
-
-    A model that is already minimal comes back unchanged (its states keep
-    their physical meaning). Otherwise the r minimal states are ``q1 ... qr``,
-    q = W^T x for the model's state x (``definitions`` spell each out), found by
-    two orthogonal staircases on the balanced model (``netc.compiler.lti.minimal``);
-    ``x0`` is the model's initial state projected the same way, so the free
-    response of the hidden modes is gone from it.
-
-    Examples
-    --------
-    Seed 001, example 1.13: p(p + 1)/(p + 1)^2 reduces to p/(p + 1).
-
-    >>> from netc.compiler.lti.realization import controllable_form
-    >>> m = controllable_form([1, 1, 0], [1, 2, 1]).minimal()
-    >>> m.shape, np.round(m.A, 12).tolist(), round((m.C @ m.B).item(), 12), m.D.tolist()
-    ((1, 1, 1), [[-1.0]], -1.0, [[1.0]])
-    """
-    A, B, C, D = _dense(model)
-    n = A.shape[0]
-    Am, Bm, Cm, V, W = minimal_projection(A, B, C, rtol=rtol)
-    r = Am.shape[0]
-    if r == n:
-        return model
-    states = [f"q{k + 1}" for k in range(r)]
-    Wt = W.T
-    shift = model.input_shift
-    if shift is not None:
-        shift = Wt @ (shift.toarray() if sp.issparse(shift) else np.asarray(shift))
-    hidden = n - r
-    return StateSpace(
-        Am,
-        Bm,
-        Cm,
-        D,
-        states=states,
-        inputs=model.inputs,
-        outputs=model.outputs,
-        x0=Wt @ model.x0,
-        definitions=[f"{q} = {_combination(row, model.states)}" for q, row in zip(states, Wt)],
-        input_shift=shift,
-        sources=model.sources,
-        title=model.title,
-        notes=(
-            f"minimal realization: {r} of {n} states; {hidden} hidden mode{'s' if hidden != 1 else ''} removed "
-            "(uncontrollable or unobservable)",
-        ),
-    )
+    """The controllable and observable part of ``model``, with the same transfer matrix (``StateSpace.minimal``)."""
+    return model.minimal(rtol=rtol)

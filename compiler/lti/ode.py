@@ -31,28 +31,20 @@ Q (i(C1) = C dV1/dt is ``Q = [1], P = [C, 0]``).
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as la
-import scipy.sparse as sp
 
-from netc.compiler.compile import reduce_circuit
-from netc.compiler.mna.outputs import _closest, resolve_outputs
-from netc.compiler.states.initial import initial_state
-from netc.netlist.circuit import Circuit
-from netc.netlist.diagnostics import CircuitError
-
-from .kalman import HiddenMode, energy_scales, kalman
+from .kalman import HiddenMode, kalman
 from .minimal import minimal_realization
 from .model import StateSpace
 from .roots import group_roots, polynomial_from_roots
 from .siso import siso_transfer
 from .transfer import TransferFunction
 
-__all__ = ["DifferentialEquation", "differential_equation", "circuit_ode", "select"]
+__all__ = ["DifferentialEquation", "differential_equation"]
 
 
 def _pairs(roots: np.ndarray) -> list[list[float]]:
@@ -256,93 +248,3 @@ def differential_equation(
         x0=dict(zip(names, x0.tolist())),
         title=title,
     )
-
-
-def select(names: Sequence[str], wanted: str | None, what: str, option: str) -> int:
-    """The index of ``wanted`` in ``names`` (case-insensitive); the only one when ``wanted`` is None."""
-    if wanted is None:
-        if len(names) == 1:
-            return 0
-        raise CircuitError.at(
-            None,
-            f"the circuit has {len(names)} {what}s ({', '.join(names) or 'none'}): choose one",
-            f"give {option}" + (f", e.g. {option.split('=')[0]}={names[0]}" if names else ""),
-        )
-    lookup = {name.lower(): k for k, name in enumerate(names)}
-    if wanted.lower() not in lookup:
-        raise CircuitError.at(None, f"{wanted!r} is not an {what} of the circuit", _closest(wanted, list(names)))
-    return lookup[wanted.lower()]
-
-
-def circuit_ode(
-    circuit: Circuit, input: str | None = None, output: str | None = None, *, rtol: float = 1e-10
-) -> DifferentialEquation:
-    """Q(D) y = P(D) x from the source ``input`` to the signal ``output`` of ``circuit``.
-
-    Parameters
-    ----------
-    circuit : a flattened circuit
-    input : an independent source (default: the only one; none for a circuit without sources);
-        the other sources are zero in the equation (superposition)
-    output : a signal (default: the only signal of the netlist's ``.print``/``.probe``,
-        else the only node voltage)
-    rtol : rank tolerance of the staircases
-
-    Raises
-    ------
-    CircuitError
-        When the choice of input or output is ambiguous or unknown.
-
-    Examples
-    --------
-    >>> import netc
-    >>> from netc.compiler.report import ode_text
-    >>> e = circuit_ode(netc.load("samples/course_series_rlc_ic_vc.cir"))
-    >>> print(ode_text(e))
-    Series RLC with an initial capacitor voltage, output = capacitor voltage
-    y = v(3), x = V1, D = d/dt
-      (D^2 + 3 D + 2) y = 2 x
-      y'' + 3 y' + 2 y = 2 x
-    initial values (x = 0 for t < 0; the state at 0- from IC=): y(0-) = 2, y'(0-) = 0
-    order 2 = the model's 2 states: nothing cancels
-    <BLANKLINE>
-    """
-    if output is None:
-        signals = [str(s) for s in resolve_outputs(circuit, None)]
-        output = signals[select(signals, None, "output signal", "--output SIG (output=)")]
-    reduced = reduce_circuit(circuit, [output])
-    descriptor, shifted, real = reduced.descriptor, reduced.shifted, reduced.realization
-    column = (
-        select(descriptor.inputs, input, "independent source", "--input SRC (input=)")
-        if (descriptor.inputs or input)
-        else None
-    )
-    dense = lambda M: M.toarray() if sp.issparse(M) else np.asarray(M)  # noqa: E731
-    A = dense(shifted.A)
-    x0, warnings = initial_state(circuit, reduced.candidates, real.selected, real.K, real.J[0], descriptor.dc_inputs())
-    states = reduced.states
-    b = None if column is None else dense(shifted.B)[:, column]
-    d = [0.0] if column is None else [float(dense(Dk)[0, column]) for Dk in shifted.D]
-    equation = differential_equation(
-        A,
-        b,
-        dense(shifted.C)[0],
-        d,
-        x0,
-        input="" if column is None else descriptor.inputs[column],
-        output=descriptor.outputs[0],
-        states=states,
-        scales=energy_scales(circuit, states),
-        rtol=rtol,
-        title=circuit.title,
-    )
-    others = [name for k, name in enumerate(descriptor.inputs) if k != column]
-    notes = (
-        (
-            f"the other source{'s' if len(others) > 1 else ''} ({', '.join(others)}) "
-            f"{'are' if len(others) > 1 else 'is'} zero in this equation (superposition)",
-        )
-        if others
-        else ()
-    )
-    return dataclasses.replace(equation, diagnostics=tuple(warnings), notes=notes)

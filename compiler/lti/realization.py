@@ -1,4 +1,4 @@
-"""Canonical realizations of a transfer function, the dual of a model, and similarity transforms.
+"""Canonical realizations of a transfer function: controllable, observable, modal and Jordan forms.
 
 A SISO transfer function H(s) = N(s)/D(s) with D monic of degree n is
 written H = d + N̄(s)/D(s), where d = b_n (0 unless H is biproper) and
@@ -30,33 +30,24 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-import scipy.sparse as sp
 
 from netc.compiler.report.terms import complex_number, number, signed_sum
 from netc.netlist.diagnostics import CircuitError
 
-from .minimal import staircase
 from .model import StateSpace
 
 __all__ = [
     "FORMS",
-    "NotSimilarError",
     "coefficients",
     "controllable_form",
     "observable_form",
     "jordan_form",
     "modal_form",
     "canonical_form",
-    "dual",
-    "similarity",
 ]
 
 #: the canonical forms of a transfer function
 FORMS = ("controllable", "observable", "modal", "jordan")
-
-
-class NotSimilarError(CircuitError):
-    """Two models are not similar (or no unique similarity transform relates them)."""
 
 
 def coefficients(num: Sequence[float], den: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
@@ -390,160 +381,3 @@ def canonical_form(
     if form in ("modal", "jordan"):
         return jordan_form(num, den, poles=poles, input=input, output=output, title=title, form=form)
     raise ValueError(f"unknown form {form!r}; choose from {', '.join(FORMS)}")
-
-
-def _dual_name(name: str) -> str:
-    return name[:-1] if name.endswith("'") else name + "'"
-
-
-def dual(model: StateSpace) -> StateSpace:
-    """The dual (transposed) model (A^T, C^T, B^T, D^T) (seed 000, 6.6 e; seed 001, property 6).
-
-    Its inputs are named after the model's outputs and its outputs after the
-    model's inputs; its transfer matrix is the transpose of the model's, so a
-    SISO model and its dual have the same H(s). The states are named with a
-    prime (``v_C1'``), which the dual of a dual removes, so
-    ``dual(dual(m))`` has the matrices and names of ``m``; the dual has no
-    physical initial state (x0 = 0).
-
-    Examples
-    --------
-    Seed 001, example 1.13: the dual of the companion form with c = [-1, -1], d = 1.
-
-    >>> m = controllable_form([1, 1, 0], [1, 2, 1])
-    >>> m.C.tolist()
-    [[-1.0, -1.0]]
-    >>> md = dual(m)
-    >>> md.A.tolist(), md.B.ravel().tolist(), md.C.tolist(), md.states
-    ([[0.0, -1.0], [1.0, -2.0]], [-1.0, -1.0], [[0.0, 1.0]], ("q1'", "q2'"))
-    """
-    A, B, C, D = model.A.T, model.C.T, model.B.T, model.D.T
-    if sp.issparse(A):
-        A, B, C, D = (sp.csr_array(M) for M in (A, B, C, D))
-    title = (
-        model.title[len("dual of ") :]
-        if model.title.startswith("dual of ")
-        else (f"dual of {model.title}" if model.title else "")
-    )
-    return StateSpace(
-        A,
-        B,
-        C,
-        D,
-        states=[_dual_name(s) for s in model.states],
-        inputs=model.outputs,
-        outputs=model.inputs,
-        definitions=[f"{_dual_name(s)}: state of the dual, paired with {s}" for s in model.states],
-        title=title,
-        notes=("the dual (A^T, C^T, B^T, D^T): its transfer matrix is the transpose of the model's",),
-    )
-
-
-def _dense(model: StateSpace):
-    return tuple(np.asarray(M, dtype=float) for M in model.dense())
-
-
-def _replay(Aa, Ba, Ab, Bb, stair) -> np.ndarray:
-    """T with T Q = V, V grown from (Aa, Ba) with the staircase coefficients of (Ab, Bb)."""
-    Q = stair.basis
-    H = Q.T @ Ab @ Q
-    edges = np.cumsum((0,) + stair.blocks)
-    first = Q[:, : edges[1]].T @ Bb
-    V = [Ba @ np.linalg.pinv(first)]
-    for j in range(len(stair.blocks) - 1):
-        cols = slice(edges[j], edges[j + 1])
-        W = Aa @ V[j]
-        for i in range(j + 1):
-            W = W - V[i] @ H[edges[i] : edges[i + 1], cols]
-        V.append(W @ np.linalg.pinv(H[edges[j + 1] : edges[j + 2], cols]))
-    return np.hstack(V) @ Q.T
-
-
-def similarity(model_a: StateSpace, model_b: StateSpace, *, rtol: float = 1e-8) -> np.ndarray:
-    """The similarity transform T between two realizations: T^-1 A T = A', T^-1 B = B', C T = C', D = D'.
-
-    ``model_a`` is (A, B, C, D) and ``model_b`` is (A', B', C', D'); the
-    states are related by x_a = T x_b (seed 000, 6.6 f; seed 001, property 7).
-    T is unique when ``model_b`` is controllable or observable. It is found
-    without powers of A: the orthogonal staircase of (A', B') gives
-    block-Hessenberg coefficients, and the same recurrence run on (A, B)
-    gives T Q = V column block by column block (the observability dual when
-    (A', B') is not controllable). Then T is checked: each equation must hold
-    to ``rtol`` relative to the sizes of its terms.
-
-    Raises
-    ------
-    NotSimilarError
-        When the models are not similar (different sizes, D, controllability
-        ranks, or a T that fails the checks, with the failing equation and by
-        how much), or when neither controllability nor observability makes T unique.
-
-    Examples
-    --------
-    Seed 000, exercise 6.4: the observable and the Jordan forms of (s^2 - 2)/(s^2 + 2s + 1).
-
-    >>> a, b = observable_form([1, 0, -2], [1, 2, 1]), jordan_form([1, 0, -2], [1, 2, 1])
-    >>> T = similarity(a, b)
-    >>> np.allclose(np.linalg.solve(T, a.A @ T), b.A), np.allclose(a.C @ T, b.C)
-    (True, True)
-    """
-    Aa, Ba, Ca, Da = _dense(model_a)
-    Ab, Bb, Cb, Db = _dense(model_b)
-    if model_a.shape != model_b.shape:
-        raise NotSimilarError.at(
-            None, f"the models have different sizes (states, inputs, outputs): {model_a.shape} and {model_b.shape}"
-        )
-    if not np.allclose(Da, Db, rtol=rtol, atol=rtol * max(np.abs(Da).max(initial=0.0), 1e-300)):
-        raise NotSimilarError.at(None, "the models have different direct terms D: no change of state changes D")
-    n = Aa.shape[0]
-    if n == 0:
-        return np.zeros((0, 0))
-    sa, sb = staircase(Aa, Ba), staircase(Ab, Bb)
-    if sa.rank != sb.rank:
-        raise NotSimilarError.at(
-            None, f"the controllable subspaces have different dimensions ({sa.rank} and {sb.rank}): not similar"
-        )
-    oa, ob = staircase(Aa.T, Ca.T), staircase(Ab.T, Cb.T)
-    if oa.rank != ob.rank:
-        raise NotSimilarError.at(
-            None, f"the observable parts have different dimensions ({oa.rank} and {ob.rank}): not similar"
-        )
-    if sb.rank == n:
-        T = _replay(Aa, Ba, Ab, Bb, sb)
-    elif ob.rank == n:
-        S = _replay(Aa.T, Ca.T, Ab.T, Cb.T, ob)  # S = T^-T maps the duals
-        T = _inverse(S).T
-    else:
-        raise NotSimilarError.at(
-            None,
-            f"the models are neither controllable nor observable (ranks {sb.rank} and {ob.rank} of {n}): "
-            "a similarity transform, if there is one, is not unique",
-            "compare their minimal realizations: model.minimal()",
-        )
-    _check(T, Aa, Ba, Ca, Ab, Bb, Cb, rtol)
-    return T
-
-
-def _inverse(S: np.ndarray) -> np.ndarray:
-    if not np.all(np.isfinite(S)) or np.linalg.cond(S) > 1e12:
-        raise NotSimilarError.at(None, "no invertible T maps one model onto the other: not similar")
-    return np.linalg.inv(S)
-
-
-def _check(T, Aa, Ba, Ca, Ab, Bb, Cb, rtol) -> None:
-    norm = np.linalg.norm
-    if not np.all(np.isfinite(T)) or np.linalg.cond(T) > 1e12:
-        raise NotSimilarError.at(None, "no invertible T maps one model onto the other: not similar")
-    t = norm(T)
-    checks = (
-        ("T^-1 A T = A'", norm(Aa @ T - T @ Ab), (norm(Aa) + norm(Ab)) * t),
-        ("T^-1 B = B'", norm(T @ Bb - Ba), norm(Ba) + t * norm(Bb)),
-        ("C T = C'", norm(Ca @ T - Cb), norm(Ca) * t + norm(Cb)),
-    )
-    for name, residual, size in checks:
-        if residual > rtol * max(size, 1e-300):
-            raise NotSimilarError.at(
-                None,
-                f"the models are not similar: the best T leaves {name} wrong by {residual / max(size, 1e-300):.3g} "
-                f"(relative; tolerance {rtol:g})",
-            )

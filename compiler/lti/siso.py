@@ -8,10 +8,10 @@ import numpy as np
 import scipy.linalg as la
 
 from .minimal import minimal_realization
-from .transfer import TransferFunction
+from .transfer import TransferFunction, TransferFunctions
 from .zeros import improper_zeros
 
-__all__ = ["siso_transfer", "evaluate"]
+__all__ = ["siso_transfer", "evaluate", "model_transfer_functions"]
 
 
 def evaluate(A, b, c, d: Sequence[float], s: complex) -> complex:
@@ -208,3 +208,31 @@ def siso_transfer(
     log_gain = np.log(value) - np.sum(np.log(s - zeros)) + np.sum(np.log(s - poles))
     sign = 1.0 if np.cos(log_gain.imag) >= 0 else -1.0
     return TransferFunction(zeros, poles, sign, input=input, output=output, modes=modes, log_gain=float(log_gain.real))
+
+
+def model_transfer_functions(model, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None):
+    """The ``TransferFunctions`` of a state-space model, one ``siso_transfer`` per (input, output) pair.
+
+    ``inputs`` and ``outputs`` are names of the model's (default: all).
+
+    Examples
+    --------
+    Seed 001, example 1.13: the companion form of p(p + 1)/(p + 1)^2 is p/(p + 1) in lowest terms.
+
+    >>> from netc.compiler.lti.realization import controllable_form
+    >>> (h,) = model_transfer_functions(controllable_form([1, 1, 0], [1, 2, 1]))
+    >>> h.zeros.tolist(), np.round(h.poles, 12).tolist(), round(h.gain, 12)
+    ([0j], [(-1+0j)], 1.0)
+    """
+    A, B, C, D = (np.asarray(M, dtype=float) for M in model.dense())
+    columns = range(B.shape[1]) if inputs is None else [model.pick("input", name) for name in inputs]
+    rows = range(C.shape[0]) if outputs is None else [model.pick("output", name) for name in outputs]
+    modes = la.eigvals(A) if A.size else np.zeros(0, complex)
+    functions = [
+        siso_transfer(A, B[:, j], C[i], [D[i, j]], input=model.inputs[j], output=model.outputs[i], modes=modes)
+        for j in columns
+        for i in rows
+    ]
+    return TransferFunctions(
+        functions, inputs=[model.inputs[j] for j in columns], outputs=[model.outputs[i] for i in rows]
+    )

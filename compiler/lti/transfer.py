@@ -14,8 +14,9 @@ import numpy as np
 from netc.compiler.report.terms import number
 
 from .roots import group_roots, polynomial_from_roots, tidy_roots
+from .signals import NamedSignals
 
-__all__ = ["TransferFunction"]
+__all__ = ["TransferFunction", "TransferFunctions"]
 
 
 class TransferFunction:
@@ -52,7 +53,6 @@ class TransferFunction:
         self.input = input
         self.output = output
         self.symbol = symbol
-        self.diagnostics: tuple = ()  # warnings from the compilation behind the function
         self.modes = self.poles if modes is None else tidy_roots(np.asarray(modes, dtype=complex))
         if self.gain == 0:
             self.zeros = np.zeros(0, complex)
@@ -162,3 +162,39 @@ class TransferFunction:
 
     def __repr__(self) -> str:
         return f"<TransferFunction {self.output}/{self.input}: {self.zeros.size} zeros, {self.poles.size} poles, gain {number(self.gain)}>"
+
+
+class TransferFunctions(NamedSignals, list):
+    """The transfer functions of a system, one per (input, output) pair, inputs outermost.
+
+    A list of ``TransferFunction`` that knows its signals' names
+    (``inputs``, ``outputs``, ``find_input``... of ``NamedSignals``).
+
+    Parameters
+    ----------
+    functions : the functions, for each input every output in turn
+    inputs, outputs : the names, in that order
+    diagnostics : the warnings of the compilation behind them
+
+    Examples
+    --------
+    >>> hs = TransferFunctions(
+    ...     [TransferFunction([], [-1], 1.0, input="V1", output=y) for y in ("v(1)", "v(2)")],
+    ...     inputs=["V1"],
+    ...     outputs=["v(1)", "v(2)"],
+    ... )
+    >>> len(hs), hs.get("v1", "v(2)").output, hs.find_output("v(3)")
+    (2, 'v(2)', None)
+    """
+
+    def __init__(self, functions=(), *, inputs=(), outputs=(), diagnostics=()):
+        list.__init__(self, functions)
+        self.inputs = tuple(inputs)
+        self.outputs = tuple(outputs)
+        self.diagnostics = tuple(diagnostics)
+        if len(self) != len(self.inputs) * len(self.outputs):
+            raise ValueError(f"{len(self)} functions for {len(self.inputs)} inputs and {len(self.outputs)} outputs")
+
+    def get(self, input: str, output: str) -> TransferFunction:
+        """The function from ``input`` to ``output`` (names, any case); CircuitError for an unknown name."""
+        return self[self.pick("input", input) * len(self.outputs) + self.pick("output", output)]

@@ -88,17 +88,25 @@ def _single(values, option: str):
     return values[0] if values else None
 
 
+def _model(system, args):
+    """The model the report is about: the circuit compiled (its warnings reported), or the companion form of --tf."""
+    import netc
+
+    if args.tf is not None:
+        return netc.realize(system, "controllable")
+    model = netc.compile(system, outputs=args.output)
+    report_warnings(model.diagnostics)
+    return model if args.input is None else model.select(args.input)
+
+
 def run(args, out) -> int:
-    from netc import realize_api
-    from netc.compiler.report import kalman_text, model_text
-    from netc.netlist.circuit import Circuit
+    import netc
+    from netc.compiler.report import fraction_text, kalman_text, model_text
 
     system = _system(args)
     if args.form == "kalman":
-        inputs, outputs = args.input, args.output
-        model = realize_api.as_model(system, inputs, outputs)
-        decomposition = realize_api.kalman(system, inputs=inputs, outputs=outputs)
-        report_warnings(model.diagnostics)
+        model = _model(system, args)
+        decomposition = netc.kalman(model)
         if args.format == "json":
             data = {
                 "title": model.title,
@@ -112,34 +120,17 @@ def run(args, out) -> int:
         else:
             out.write(kalman_text(model, decomposition))
         return 0
-    if args.form in ("dual", "minimal") and isinstance(system, Circuit):
-        from netc import compile as compile_
-
-        model = compile_(system, outputs=args.output)
-        report_warnings(model.diagnostics)
-        if args.input:
-            model = realize_api.as_model(model, args.input, None)
-        result = realize_api.realize(model, args.form)
+    if args.form in ("dual", "minimal") and args.tf is None:
+        result = netc.realize(_model(system, args), args.form)
     else:
-        result = realize_api.realize(
+        result = netc.realize(
             system, args.form, input=_single(args.input, "--input"), output=_single(args.output, "--output")
         )
     if args.format == "json":
         write_json({**result.to_json(), "form": args.form}, out)
-    else:
-        out.write(model_text(result) + _check_text(result))
+        return 0
+    out.write(model_text(result))
+    if result.shape[1:] == (1, 1):  # the notes' check: C (sI - A)^-1 B + D recomputed from the realization
+        (h,) = netc.transfer_functions(result)
+        out.write("\ncheck, C (sI - A)^-1 B + D in lowest terms:\n" + fraction_text(h) + "\n")
     return 0
-
-
-def _check_text(model) -> str:
-    """The notes' check: C (sI - A)^-1 B + D recomputed from the realization (SISO only)."""
-    if model.shape[1:] != (1, 1):
-        return ""
-    import numpy as np
-
-    from netc.compiler.lti.siso import siso_transfer
-    from netc.compiler.report import fraction_text
-
-    A, B, C, D = (np.asarray(M, dtype=float) for M in model.dense())
-    h = siso_transfer(A, B[:, 0], C[0], [D[0, 0]], input=model.inputs[0], output=model.outputs[0])
-    return "\ncheck, C (sI - A)^-1 B + D in lowest terms:\n" + fraction_text(h) + "\n"

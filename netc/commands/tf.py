@@ -41,8 +41,7 @@ def run(args, out) -> int:
 
     circuit = load_circuit(args)
     functions = netc.transfer_functions(circuit, inputs=args.input, outputs=args.output)
-    if functions:
-        report_warnings(functions[0].diagnostics)
+    report_warnings(functions.diagnostics)
     if args.plot:
         from netc.plots import pole_zero_map
 

@@ -31,10 +31,10 @@ import netc.results
 _compile = netc.results.ANALYSES["compile"]
 
 
-def _dying(circuit):
-    if {DIE!r} in circuit.title:
+def _dying(held):
+    if {DIE!r} in held.circuit.title:
         os.kill(os.getpid(), signal.SIGKILL)
-    return _compile(circuit)
+    return _compile(held)
 
 
 netc.results.ANALYSES["compile"] = _dying

@@ -11,7 +11,7 @@ import netc
 from netc import realize_api
 from netc.compiler.lti.kalman import controllability, kalman, minimal_model, observability
 from netc.compiler.lti.model import StateSpace
-from netc.compiler.lti.realization import controllable_form, dual, observable_form
+from netc.compiler.lti.realization import controllable_form, observable_form
 from tests.support.circuits import generate
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
@@ -126,10 +126,12 @@ def test_isolated_tank_modes_are_hidden_both_ways_and_carried_by_its_l_and_c():
 
 def test_plain_coordinates_weigh_the_states_as_they_are():
     model = netc.compile(netc.parse(TANK))
-    (mode,) = kalman(model).hidden  # the model knows its circuit: energy coordinates
+    # the theory reads no circuit: given the model's energy scales (as netc.kalman passes them), energy coordinates
+    (mode,) = kalman(model, scales=model.energy_scales).hidden
     assert dict(mode.weights) == pytest.approx({"v_C2": 0.5, "i_L2": 0.5}, rel=1e-9)
-    (mode,) = kalman(model, scales=np.ones(3)).hidden
-    assert dict(mode.weights) == pytest.approx({"v_C2": 0.8, "i_L2": 0.2}, rel=1e-9)
+    for plain in (kalman(model), kalman(model, scales=np.ones(3))):
+        (mode,) = plain.hidden
+        assert dict(mode.weights) == pytest.approx({"v_C2": 0.8, "i_L2": 0.2}, rel=1e-9)
 
 
 # --- seed 001, example 1.13: the companion form of p(p + 1)/(p + 1)^2 --------------------------
@@ -145,7 +147,7 @@ def test_example_1_13_controllable_form_hides_minus_1_from_the_output():
     assert o.rank == 1 and [md.value for md in o.modes] == [pytest.approx(-1)]
     assert dict(o.modes[0].weights) == pytest.approx({"q1": 0.5, "q2": 0.5})
     assert controllability(m).complete
-    c = controllability(dual(m))
+    c = controllability(m.dual())
     assert c.rank == 1 and c.modes[0].value == pytest.approx(-1)
 
 

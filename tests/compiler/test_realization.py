@@ -11,16 +11,8 @@ import netc
 from netc import realize_api
 from netc.compiler.lti import realization
 from netc.compiler.lti.model import StateSpace
-from netc.compiler.lti.realization import (
-    FORMS,
-    NotSimilarError,
-    controllable_form,
-    dual,
-    jordan_form,
-    modal_form,
-    observable_form,
-    similarity,
-)
+from netc.compiler.lti.realization import FORMS, controllable_form, jordan_form, modal_form, observable_form
+from netc.compiler.lti.similarity import NotSimilarError, similarity
 from tests.support.circuits import generate
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -145,7 +137,7 @@ def test_example_1_12_model_is_its_own_companion_form():
 def test_example_1_13_dual_is_the_printed_one():
     m = controllable_form([1, 1, 0], [1, 2, 1])
     assert_model(m, [[0, 1], [-1, -2]], [[0], [1]], [[-1, -1]], [[1]], atol=0)
-    assert_model(dual(m), [[0, -1], [1, -2]], [[-1], [-1]], [[0, 1]], [[1]], atol=0)
+    assert_model(m.dual(), [[0, -1], [1, -2]], [[-1], [-1]], [[0, 1]], [[1]], atol=0)
 
 
 def test_non_minimal_function_reduces_to_p_over_p_plus_1():
@@ -314,7 +306,7 @@ def test_every_realization_of_a_generated_circuit_has_its_transfer_function(seed
 @given(seed=st.integers(0, 2**32 - 1), n=st.integers(0, 6), m=st.integers(1, 3), p=st.integers(1, 3))
 def test_the_dual_of_the_dual_is_the_model(seed, n, m, p):
     model = random_model(seed, n, m, p)
-    twice = dual(dual(model))
+    twice = model.dual().dual()
     for a, b in zip(matrices(model), matrices(twice)):
         np.testing.assert_array_equal(a, b)
     assert (twice.states, twice.inputs, twice.outputs) == (model.states, model.inputs, model.outputs)

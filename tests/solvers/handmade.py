@@ -149,21 +149,31 @@ def rlc_ladder(
     return net.R(f"n{sections}", "0", rl)
 
 
+class DrivenModel(StateSpace):
+    """A StateSpace with the sources that drive it: what the solvers read of a circuit's model, without a circuit."""
+
+    circuit = descriptor = state_map = None
+
+    def __init__(self, A, B, C, D, *, sources, states, outputs, x0=None, input_shift=None):
+        inputs = [s.name for s in sources]
+        super().__init__(A, B, C, D, states=states, inputs=inputs, outputs=outputs, x0=x0, input_shift=input_shift)
+        self.sources = tuple(sources)
+
+
 def state_space(A, B, C, D, *, x0=None, sources=None, input_shift=None) -> StateSpace:
     """A StateSpace with generic names (x1.., u1.., y1..) and DC sources of value 0 unless given."""
     A, B, C, D = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (A, B, C, D))
     n, m, p = A.shape[0], B.shape[1], C.shape[0]
     if sources is None:
         sources = tuple(VoltageSource(f"u{j + 1}", f"in{j + 1}", "0") for j in range(m))
-    return StateSpace(
+    return DrivenModel(
         A,
         B,
         C,
         D,
+        sources=sources,
         states=[f"x{i + 1}" for i in range(n)],
-        inputs=[s.name for s in sources],
         outputs=[f"y{i + 1}" for i in range(p)],
         x0=x0,
-        sources=tuple(sources),
         input_shift=input_shift,
     )
