@@ -21,7 +21,7 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
-from netc.compiler.lti.kalman import state_element
+from netc.compiler.lti.controllability import state_element
 from netc.compiler.lti.model import StateSpace
 from netc.compiler.lti.signals import NamedSignals
 from netc.compiler.mna.outputs import resolve_outputs

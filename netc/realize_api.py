@@ -1,9 +1,11 @@
 """The input-output view of ``import netc``: differential equations, realizations, similarity, Kalman.
 
-A *system* here is a ``Circuit`` (compiled first, with ``outputs``), a
-``StateSpace``, a ``TransferFunction``, or a pair ``(num, den)`` of
-coefficient sequences in descending powers of s. Each function is one call
-into ``netc.compiler.lti.ode``, ``netc.compiler.lti.realization`` or ``netc.compiler.lti.kalman``.
+A *system* here is a ``Circuit`` or its ``netc.compilation`` (compiled
+first, with ``outputs``), a ``StateSpace``, a ``TransferFunction``, or a pair
+``(num, den)`` of coefficient sequences in descending powers of s. Each
+function is one call into ``netc.compiler`` (``circuit_ode``) or
+``netc.compiler.lti`` (``realization``, ``similarity``, ``controllability``,
+``kalman``).
 """
 
 from __future__ import annotations
@@ -181,7 +183,7 @@ def realize(
 
 
 def similarity(model_a, model_b, *, rtol: float = 1e-8):
-    """T with T^-1 A T = A', T^-1 B = B', C T = C' (x_a = T x_b); see ``netc.compiler.lti.realization.similarity``.
+    """T with T^-1 A T = A', T^-1 B = B', C T = C' (x_a = T x_b); see ``netc.compiler.lti.similarity``.
 
     Raises
     ------
@@ -215,7 +217,7 @@ def controllability(system, *, inputs: Sequence[str] | None = None, rtol: float 
     >>> c.rank, [(m.value.real, m.elements) for m in c.modes]
     (1, [(-2.0, ('C1', 'L1'))])
     """
-    from netc.compiler.lti.kalman import controllability as _controllability
+    from netc.compiler.lti.controllability import controllability as _controllability
 
     model = as_model(system, inputs, None)
     return _controllability(model, rtol=rtol, scales=_scales(model))
@@ -224,7 +226,7 @@ def controllability(system, *, inputs: Sequence[str] | None = None, rtol: float 
 @located
 def observability(system, *, outputs: Sequence[str] | None = None, rtol: float = 1e-10):
     """The observability matrix, its rank and tolerance, and the unobservable modes with their elements."""
-    from netc.compiler.lti.kalman import observability as _observability
+    from netc.compiler.lti.controllability import observability as _observability
 
     model = as_model(system, None, outputs)
     return _observability(model, rtol=rtol, scales=_scales(model))

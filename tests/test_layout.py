@@ -73,8 +73,7 @@ def test_the_graph_sees_every_stage():
 
 @pytest.mark.xfail(
     strict=True,
-    reason="being removed: lti.model-kalman-realization, lti.transfer-exporters.latex, "
-    "netlist.expressions-expression_trees, lti.discretize-discrete_tf",
+    reason="being removed: netlist.expressions-expression_trees",
 )
 def test_the_import_graph_has_no_circles():
     graph = import_graph()
@@ -91,7 +90,7 @@ def test_the_stages_import_only_earlier_stages():
     assert backward == []
 
 
-@pytest.mark.xfail(strict=True, reason="being split: netc.batch, lti.kalman, lti.realization")
+@pytest.mark.xfail(strict=True, reason="being split: netc.batch")
 def test_no_module_is_over_500_lines():
     long = {name: n for name, path in _modules().items() if (n := len(path.read_text().splitlines())) > LONGEST_MODULE}
     assert long == {}

@@ -15,7 +15,7 @@ import scipy.linalg as sl
 
 from netc.netlist.diagnostics import CircuitError
 
-from .discretize import discretize_matrices, resolve_method
+from .sampling import discretize_matrices, resolve_method
 
 __all__ = ["discretize_tf", "matched_state_space", "transfer_function"]
 

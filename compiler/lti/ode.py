@@ -37,7 +37,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as la
 
-from .kalman import HiddenMode, kalman
+from .controllability import HiddenMode
+from .kalman import kalman
 from .minimal import minimal_realization
 from .model import StateSpace
 from .roots import group_roots, polynomial_from_roots

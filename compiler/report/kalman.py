@@ -14,7 +14,7 @@ SHOWN = 12
 def hidden_mode_text(mode) -> str:
     """``-2 (uncontrollable; carried by v_C1 67%, i_L1 33%)``: the value, its multiplicity, how it hides, where.
 
-    >>> from netc.compiler.lti.kalman import HiddenMode
+    >>> from netc.compiler.lti.controllability import HiddenMode
     >>> hidden_mode_text(HiddenMode(-1 + 2j, 2, True, True, (("v_C1", 0.75), ("i_L1", 0.25))))
     '-1 ± 2j x2 (uncontrollable and unobservable; carried by v_C1 75%, i_L1 25%)'
     """

@@ -9,7 +9,8 @@ from hypothesis import strategies as st
 
 import netc
 from netc import realize_api
-from netc.compiler.lti.kalman import controllability, kalman, minimal_model, observability
+from netc.compiler.lti.controllability import controllability, observability
+from netc.compiler.lti.kalman import kalman, minimal_model
 from netc.compiler.lti.model import StateSpace
 from netc.compiler.lti.realization import controllable_form, observable_form
 from tests.support.circuits import generate

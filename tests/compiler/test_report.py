@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from netc.compiler.lti.kalman import HiddenMode
+from netc.compiler.lti.controllability import HiddenMode
 from netc.compiler.lti.model import StateSpace
 from netc.compiler.lti.ode import differential_equation
 from netc.compiler.lti.transfer import TransferFunction
