@@ -382,6 +382,7 @@ def discretize(subject, ts: float, method: str, *, outputs: Sequence[str] | None
     return _discretize(compile_model(subject, outputs=outputs), ts, method, prewarp=prewarp)
 
 
+@located
 def discretize_transfer(
     subject,
     ts: float,

@@ -54,21 +54,17 @@ def run(args, out) -> int:
 
     import netc
     from netc.compiler.report import number
-    from netc.solvers import sweep_frequencies
+    from netc.results import ac_json
 
     circuit = load_circuit(args)
-    freqs = sweep_frequencies(*read_sweep(args.sweep)) if args.sweep else None
-    freqs, responses = netc.ac(circuit, freqs, outputs=args.output)
+    sweep = read_sweep(args.sweep) if args.sweep else None
+    freqs, responses = netc.ac(circuit, outputs=args.output, sweep=sweep)
     if args.plot:
         from netc.plots import bode
 
         plot(bode, freqs, responses, args.plot, title=circuit.title)
     if args.format == "json":
-        data = {
-            "freq": freqs.tolist(),
-            "outputs": {s: {"re": y.real.tolist(), "im": y.imag.tolist()} for s, y in responses.items()},
-        }
-        write_json(data, out)
+        write_json(ac_json(freqs, responses), out)
         return 0
     if args.format == "csv":
         from netc.compiler.exporters.responses import responses_csv

@@ -27,7 +27,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args, out) -> int:
-    from netc import api
+    import netc
     from netc.cli import UsageError
     from netc.compiler.report import difference_equation, discrete_model_text, discrete_transfer_text
     from netc.netlist.values import read_number
@@ -46,7 +46,7 @@ def run(args, out) -> int:
         if args.output is not None and len(args.output) != 1:
             raise UsageError("a transfer function has one output: give --output once")
         output = args.output[0] if args.output else None
-        h, numd, dend = api.discretize_transfer(
+        h, numd, dend = netc.discretize_transfer(
             circuit, ts, args.method, input=args.input, output=output, prewarp=prewarp
         )
         equation = difference_equation(numd, dend, output=h.output, input=h.input)
@@ -66,7 +66,7 @@ def run(args, out) -> int:
             return 0
         out.write(discrete_transfer_text(h, numd, dend, ts, args.method))
         return 0
-    model = api.discretize(circuit, ts, args.method, outputs=args.output, prewarp=prewarp)
+    model = netc.discretize(circuit, ts, args.method, outputs=args.output, prewarp=prewarp)
     if args.format == "json":
         write_json(model.to_json(), out)
         return 0

@@ -29,8 +29,8 @@ def add_arguments(parser) -> None:
 
 
 def run(args, out) -> int:
+    import netc
     from netc.cli import UsageError
-    from netc.compiler import admittance, impedance, transfer_impedance
     from netc.compiler.report import transfer_text
     from netc.results import impedance_json
 
@@ -39,11 +39,11 @@ def run(args, out) -> int:
         if args.admittance or len(args.sense) > 2:
             raise UsageError("--sense takes one or two nodes and does not combine with --admittance")
         sense = (args.sense + ["0"])[:2]
-        z = transfer_impedance(circuit, (args.node, args.node2), tuple(sense))
+        z = netc.transfer_impedance(circuit, (args.node, args.node2), tuple(sense))
     elif args.admittance:
-        z = admittance(circuit, args.node, args.node2)
+        z = netc.admittance(circuit, args.node, args.node2)
     else:
-        z = impedance(circuit, args.node, args.node2)
+        z = netc.impedance(circuit, args.node, args.node2)
     if args.format == "json":
         write_json(impedance_json(z, args.node, args.node2), out)
     else:

@@ -29,11 +29,11 @@ def add_arguments(parser) -> None:
 
 
 def run(args, out) -> int:
+    import netc
     from netc.compiler.report import ode_text
-    from netc.realize_api import ode
 
     circuit = load_circuit(args)
-    equation = ode(circuit, input=args.input, output=args.output)
+    equation = netc.ode(circuit, input=args.input, output=args.output)
     report_warnings(equation.diagnostics)
     if args.format == "json":
         write_json(equation.to_json(), out)

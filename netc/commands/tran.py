@@ -55,8 +55,8 @@ def read_time(option: str, text: str | None) -> float | None:
 
 def run(args, out) -> int:
     import netc
-    from netc import api
     from netc.compiler.report import number
+    from netc.results import tran_json
 
     from .ac import table
 
@@ -64,9 +64,9 @@ def run(args, out) -> int:
     tstep, tstop = read_time("--tstep", args.tstep), read_time("--tstop", args.tstop)
     delta = None
     if args.step:
-        time, responses = api.step_response(circuit, args.step, tstep=tstep, tstop=tstop, outputs=args.output)
+        time, responses = netc.step_response(circuit, args.step, tstep=tstep, tstop=tstop, outputs=args.output)
     elif args.impulse:
-        time, responses, delta = api.impulse_response(
+        time, responses, delta = netc.impulse_response(
             circuit, args.impulse, tstep=tstep, tstop=tstop, outputs=args.output
         )
     else:
@@ -76,10 +76,7 @@ def run(args, out) -> int:
 
         plot(time_plot, time, responses, args.plot, title=circuit.title)
     if args.format == "json":
-        data = {"time": time.tolist(), "outputs": {s: y.tolist() for s, y in responses.items()}}
-        if delta is not None:
-            data["delta"] = delta
-        write_json(data, out)
+        write_json(tran_json(time, responses, delta), out)
         return 0
     if args.format == "csv":
         from netc.compiler.exporters.responses import responses_csv
