@@ -11,11 +11,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.linalg as sl
 
 from netc.netlist.diagnostics import CircuitError
 
 from .sampling import discretize_matrices, resolve_method
+from .siso import siso_transfer
 
 __all__ = ["discretize_tf", "matched_state_space", "transfer_function"]
 
@@ -97,23 +97,6 @@ def _matched(zeros, poles, gain: float, ts: float) -> tuple[np.ndarray, np.ndarr
     return _normalize(gain_d * np.real(np.poly(zd)), np.real(np.poly(pd)))
 
 
-def _zeros_and_gain(A, B, C, D) -> tuple[np.ndarray, np.ndarray, float]:
-    """Finite zeros (Rosenbrock pencil), poles and gain K of a SISO state-space model."""
-    n = A.shape[0]
-    poles = np.linalg.eigvals(A) if n else np.empty(0)
-    pencil = np.block([[A, B], [C, D]])
-    mass = np.zeros_like(pencil)
-    mass[:n, :n] = np.eye(n)
-    alpha, beta = sl.eig(pencil, mass, right=False, homogeneous_eigvals=True)
-    finite = np.abs(beta) > 1e-10 * np.maximum(np.abs(alpha), 1.0)
-    zeros = alpha[finite] / beta[finite]
-    scale = 1.0 + np.abs(np.concatenate([poles, zeros])).max(initial=0.0)
-    s0 = scale * (0.6 + 0.8j)
-    g = D[0, 0] + (C @ np.linalg.solve(s0 * np.eye(n) - A, B))[0, 0] if n else D[0, 0]
-    gain = (g * np.prod(s0 - poles) / np.prod(s0 - zeros)).real
-    return zeros, poles, float(gain)
-
-
 def _realize(num: np.ndarray, den: np.ndarray):
     """(A, B, C, D) of num/den (equal lengths, den monic) in controllable canonical form."""
     n = den.size - 1
@@ -128,9 +111,13 @@ def _realize(num: np.ndarray, den: np.ndarray):
 
 
 def matched_state_space(A, B, C, D, ts: float):
-    """(Ad, Bd, Cd, Dd): a controllable canonical realization of the matched discrete transfer function."""
-    zeros, poles, gain = _zeros_and_gain(*(np.atleast_2d(np.asarray(m, dtype=float)) for m in (A, B, C, D)))
-    num, den = _matched(zeros, poles, gain, ts)
+    """(Ad, Bd, Cd, Dd): a controllable canonical realization of the matched discrete transfer function.
+
+    The poles, zeros and gain mapped are the model's H(s) in lowest terms (``siso_transfer``).
+    """
+    A, B, C, D = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (A, B, C, D))
+    h = siso_transfer(A, B[:, 0], C[0], [D[0, 0]])
+    num, den = _matched(h.zeros, h.poles, h.gain, ts)
     if den.size == 1:
         return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.array([[num[0]]])
     return _realize(num, den)
