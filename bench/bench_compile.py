@@ -62,7 +62,7 @@ def load() -> str:
 
 def in_process(function, circuit, repeat: int = 50) -> float:
     """Median wall time [s] of ``function`` on a fresh copy of ``circuit`` each time
-    (a circuit keeps its last reduction: the copy makes every call do the work)."""
+    (a circuit caches its own lookups: the copy makes every call do all the work)."""
     times = []
     for _ in range(repeat):
         fresh = dataclasses.replace(circuit)

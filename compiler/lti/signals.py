@@ -107,10 +107,12 @@ class NamedSignals:
         if name is None:
             if len(names) == 1:
                 return 0
+            if not names:
+                raise CircuitError.at(None, f"{self.owner} has no {noun}s, so there is none to choose")
             example = f", e.g. {option.split()[0]} {names[0]}" if names and option else ""
             raise CircuitError.at(
                 None,
-                f"{self.owner} has {len(names)} {noun}s ({', '.join(names) or 'none'}): choose one",
+                f"{self.owner} has {len(names)} {noun}s ({', '.join(names)}): choose one",
                 f"give {option}{example}" if option else None,
             )
         found = self._find(kind, name)

@@ -125,6 +125,12 @@ def test_a_missing_signal_is_explained_with_a_did_you_mean_hint():
     (d,) = caught.value.diagnostics
     assert d.message == "the circuit has 2 output signals (v(3), i(L1)): choose one"
     assert d.hint == "give --output SIG (output=), e.g. --output v(3)"
+    # a circuit without sources has none to choose (it said "has 0 inputs (none): choose one")
+    free = netc.compile(netc.parse("free decay\nR1 1 0 1k\nC1 1 0 1u IC=1\n"))
+    with pytest.raises(CircuitError) as caught:
+        free.pick("input", None, option="--input SRC (input=)")
+    (d,) = caught.value.diagnostics
+    assert d.message == "the circuit has no independent sources, so there is none to choose" and d.hint is None
     plain = StateSpace([[-1]], [[1]], [[1]], [[0]], states=["x"], inputs=["u"], outputs=["y"])
     with pytest.raises(CircuitError, match="'w' is not an input of the model"):
         plain.pick("input", "w")
