@@ -71,11 +71,6 @@ def test_the_graph_sees_every_stage():
     assert graph.has_edge("netc.solvers.transient", "netc.solvers.hold")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="being removed: lti.model-kalman-realization, lti.transfer-exporters.latex, "
-    "netlist.expressions-expression_trees, lti.discretize-discrete_tf",
-)
 def test_the_import_graph_has_no_circles():
     graph = import_graph()
     # a package importing its own submodules is not a circle: only module-to-module edges count
@@ -91,7 +86,6 @@ def test_the_stages_import_only_earlier_stages():
     assert backward == []
 
 
-@pytest.mark.xfail(strict=True, reason="being split: lti.kalman, lti.realization")
 def test_no_module_is_over_500_lines():
     long = {name: n for name, path in _modules().items() if (n := len(path.read_text().splitlines())) > LONGEST_MODULE}
     assert long == {}

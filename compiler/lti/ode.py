@@ -31,70 +31,21 @@ Q (i(C1) = C dV1/dt is ``Q = [1], P = [C, 0]``).
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as la
-import scipy.sparse as sp
 
-from netc.compiler.compile import reduce_circuit
-from netc.compiler.mna.outputs import _closest, resolve_outputs
-from netc.compiler.states.initial import initial_state
-from netc.netlist.circuit import Circuit
-from netc.netlist.diagnostics import CircuitError
-
-from .kalman import HiddenMode, energy_scales, kalman
+from .controllability import HiddenMode
+from .kalman import kalman
 from .minimal import minimal_realization
 from .model import StateSpace
-from .realization import polynomial, transfer_coefficients
-from .transfer import TransferFunction, _poly_text, group_roots
+from .roots import group_roots, polynomial_from_roots
+from .siso import siso_transfer
+from .transfer import TransferFunction
 
-__all__ = ["DifferentialEquation", "differential_equation", "circuit_ode", "select"]
-
-
-def _fmt(x: float) -> str:
-    text = f"{x:.10g}"
-    return "0" if text in ("-0", "0") else text
-
-
-def _derivative(name: str, k: int) -> str:
-    return name if k == 0 else name + ("'" * k if k <= 3 else f"^({k})")
-
-
-def _sum_text(coefficients: np.ndarray, name: str) -> str:
-    """``y'' + 3 y' + 2 y``: a polynomial in D applied to ``name``."""
-    degree = coefficients.size - 1
-    terms = []
-    for i, c in enumerate(coefficients):
-        if c == 0:
-            continue
-        body = ("" if _fmt(abs(c)) == "1" else _fmt(abs(c)) + " ") + _derivative(name, degree - i)
-        terms.append(("-" if c < 0 else "+", body))
-    if not terms:
-        return "0"
-    return ("-" if terms[0][0] == "-" else "") + terms[0][1] + "".join(f" {s} {b}" for s, b in terms[1:])
-
-
-def _applied(coefficients: np.ndarray, name: str) -> str:
-    """``(D^2 + 3 D + 2) y``, ``2 x``, ``0.5 D x``: Q(D) or P(D) in front of a signal."""
-    text = _poly_text(coefficients, "D")
-    if text == "0":
-        return "0"
-    if text == "1":
-        return name
-    if text == "-1":
-        return "-" + name
-    return f"({text}) {name}" if np.count_nonzero(coefficients) > 1 else f"{text} {name}"
-
-
-def _factor_text(root: complex, multiplicity: int) -> str:
-    if root.imag == 0:
-        body = "D" if root.real == 0 else f"(D {'+' if root.real < 0 else '-'} {_fmt(abs(root.real))})"
-    else:
-        body = "(" + _poly_text(np.array([1.0, -2.0 * root.real, abs(root) ** 2]), "D") + ")"
-    return body + (f"^{multiplicity}" if multiplicity > 1 else "")
+__all__ = ["DifferentialEquation", "differential_equation"]
 
 
 def _pairs(roots: np.ndarray) -> list[list[float]]:
@@ -153,44 +104,6 @@ class DifferentialEquation:
         lead = np.trim_zeros(self.p, "f")
         gain = float(lead[0]) if lead.size else 0.0
         return TransferFunction(zeros, np.roots(self.q), gain, input=self.input, output=self.output)
-
-    def text(self) -> str:
-        """The equation as the notes write it, its initial values and what was cancelled."""
-        x = "x"
-        lines = [self.title] if self.title else []
-        legend = f"y = {self.output}" + (f", x = {self.input}" if self.input else " (no input)") + ", D = d/dt"
-        lines.append(legend)
-        lines += [f"note: {note}" for note in self.notes]
-        lines.append(f"  {_applied(self.q, 'y')} = {_applied(self.p, 'x') if self.input else '0'}")
-        rhs_sum = _sum_text(self.p, "x") if self.input else "0"
-        lines.append(f"  {_sum_text(self.q, 'y')} = {rhs_sum}")
-        if self.degree:
-            values = ", ".join(f"{_derivative('y', k)}(0-) = {_fmt(v)}" for k, v in enumerate(self.y0))
-            source = "x = 0 for t < 0; " if self.input else ""
-            lines.append(f"initial values ({source}the state at 0- from IC=): {values}")
-        if self.improper:
-            lines.append(
-                "improper: y needs derivatives of x (P has a higher degree than Q); (A, B, C, D) cannot express it"
-            )
-        if self.degree < self.order:
-            removed = ", ".join(m.text() for m in self.cancelled) or "none"
-            lines.append(f"order {self.degree} < {self.order} states: cancelled {removed}")
-            lines.append(
-                f"  before cancelling: {_applied(self.full_q, 'y')} = {_applied(self.full_p, x) if self.input else '0'}"
-            )
-        else:
-            plural = "s" if self.order != 1 else ""
-            lines.append(
-                f"order {self.degree} = the model's {self.order} state{plural}"
-                + ("" if self.shared else ": nothing cancels")
-            )
-        for root, k in self.shared:
-            lines.append(
-                f"kept: {_factor_text(root, k)} divides both P and Q, and H(s) = P/Q cancels it (the input cannot "
-                "excite that mode); the initial state does and y shows it, so with these initial values the "
-                "equation needs it"
-            )
-        return "\n".join(lines) + "\n"
 
     def to_json(self) -> dict:
         """``{"q", "p", "initial": {"y0"}}`` plus the names, the full equation and what was cancelled."""
@@ -278,7 +191,8 @@ def differential_equation(
     b = np.zeros(n) if b is None else np.asarray(b, dtype=float).reshape(n)
     d = [float(v) for v in d] or [0.0]
     if has_input:
-        num, _, poles = transfer_coefficients(A, b, c, d[0], rtol=rtol)
+        h = siso_transfer(A, b, c, [d[0]])
+        num, poles = h.num, h.poles
         excite = np.column_stack([b, x0])
     else:
         num, poles = np.zeros(1), np.zeros(0, complex)
@@ -291,13 +205,13 @@ def differential_equation(
     extra = _remove(q_roots, poles, scale)  # Q / den(H): the shared factors
     if extra.size + poles.size != q_roots.size:  # H has a pole Q lacks: trust H
         q_roots = np.concatenate([poles, extra])
-    q = polynomial(q_roots)
+    q = polynomial_from_roots(q_roots)
     full_extra = _remove(all_roots, poles, scale)
-    full_q = polynomial(all_roots)
+    full_q = polynomial_from_roots(all_roots)
 
     def numerator(shared: np.ndarray, denominator: np.ndarray) -> np.ndarray:
         """P = (Q / den H) num + Q (d_1 D + d_2 D^2 + ...), without leading zeros."""
-        p = np.polyadd(np.polymul(polynomial(shared), num), np.polymul(denominator, derivatives))
+        p = np.polyadd(np.polymul(polynomial_from_roots(shared), num), np.polymul(denominator, derivatives))
         bound = np.polyadd(
             np.polymul(np.real(np.poly(-np.abs(shared))), np.abs(num)),
             np.polymul(np.abs(denominator), np.abs(derivatives)),
@@ -335,92 +249,3 @@ def differential_equation(
         x0=dict(zip(names, x0.tolist())),
         title=title,
     )
-
-
-def select(names: Sequence[str], wanted: str | None, what: str, option: str) -> int:
-    """The index of ``wanted`` in ``names`` (case-insensitive); the only one when ``wanted`` is None."""
-    if wanted is None:
-        if len(names) == 1:
-            return 0
-        raise CircuitError.at(
-            None,
-            f"the circuit has {len(names)} {what}s ({', '.join(names) or 'none'}): choose one",
-            f"give {option}" + (f", e.g. {option.split('=')[0]}={names[0]}" if names else ""),
-        )
-    lookup = {name.lower(): k for k, name in enumerate(names)}
-    if wanted.lower() not in lookup:
-        raise CircuitError.at(None, f"{wanted!r} is not an {what} of the circuit", _closest(wanted, list(names)))
-    return lookup[wanted.lower()]
-
-
-def circuit_ode(
-    circuit: Circuit, input: str | None = None, output: str | None = None, *, rtol: float = 1e-10
-) -> DifferentialEquation:
-    """Q(D) y = P(D) x from the source ``input`` to the signal ``output`` of ``circuit``.
-
-    Parameters
-    ----------
-    circuit : a flattened circuit
-    input : an independent source (default: the only one; none for a circuit without sources);
-        the other sources are zero in the equation (superposition)
-    output : a signal (default: the only signal of the netlist's ``.print``/``.probe``,
-        else the only node voltage)
-    rtol : rank tolerance of the staircases
-
-    Raises
-    ------
-    CircuitError
-        When the choice of input or output is ambiguous or unknown.
-
-    Examples
-    --------
-    >>> import netc
-    >>> e = circuit_ode(netc.load("samples/course_series_rlc_ic_vc.cir"))
-    >>> print(e.text())
-    Series RLC with an initial capacitor voltage, output = capacitor voltage
-    y = v(3), x = V1, D = d/dt
-      (D^2 + 3 D + 2) y = 2 x
-      y'' + 3 y' + 2 y = 2 x
-    initial values (x = 0 for t < 0; the state at 0- from IC=): y(0-) = 2, y'(0-) = 0
-    order 2 = the model's 2 states: nothing cancels
-    <BLANKLINE>
-    """
-    if output is None:
-        signals = [str(s) for s in resolve_outputs(circuit, None)]
-        output = signals[select(signals, None, "output signal", "--output SIG (output=)")]
-    reduced = reduce_circuit(circuit, [output])
-    descriptor, shifted, real = reduced.descriptor, reduced.shifted, reduced.realization
-    column = (
-        select(descriptor.inputs, input, "independent source", "--input SRC (input=)")
-        if (descriptor.inputs or input)
-        else None
-    )
-    dense = lambda M: M.toarray() if sp.issparse(M) else np.asarray(M)  # noqa: E731
-    A = dense(shifted.A)
-    x0, warnings = initial_state(circuit, reduced.candidates, real.selected, real.K, real.J[0], descriptor.dc_inputs())
-    states = reduced.states
-    b = None if column is None else dense(shifted.B)[:, column]
-    d = [0.0] if column is None else [float(dense(Dk)[0, column]) for Dk in shifted.D]
-    equation = differential_equation(
-        A,
-        b,
-        dense(shifted.C)[0],
-        d,
-        x0,
-        input="" if column is None else descriptor.inputs[column],
-        output=descriptor.outputs[0],
-        states=states,
-        scales=energy_scales(circuit, states),
-        rtol=rtol,
-        title=circuit.title,
-    )
-    others = [name for k, name in enumerate(descriptor.inputs) if k != column]
-    notes = (
-        (
-            f"the other source{'s' if len(others) > 1 else ''} ({', '.join(others)}) "
-            f"{'are' if len(others) > 1 else 'is'} zero in this equation (superposition)",
-        )
-        if others
-        else ()
-    )
-    return dataclasses.replace(equation, diagnostics=tuple(warnings), notes=notes)

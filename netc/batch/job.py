@@ -87,6 +87,7 @@ def analyse(task: Task, analyses: Sequence[str]) -> Outcome:
     go into the result document (see the module docstring for the status),
     with the files the front end read, also when it rejected the netlist.
     """
+    from netc import compilation
     from netc.netlist.diagnostics import NetcError
     from netc.netlist.frontend import load
     from netc.results import ANALYSES
@@ -102,9 +103,10 @@ def analyse(task: Task, analyses: Sequence[str]) -> Outcome:
         document["diagnostics"] = [_internal(task, "load", exc)]
     else:
         document["diagnostics"] = [d.to_json() for d in circuit.diagnostics]
+        held = compilation(circuit)  # compile and tf of one netlist reduce it once
         for name in analyses:
             try:
-                document[name] = ANALYSES[name](circuit)
+                document[name] = ANALYSES[name](held)
             except NetcError as exc:
                 document[name] = {"error": [d.to_json() for d in exc.diagnostics]}
             except Exception as exc:  # noqa: BLE001

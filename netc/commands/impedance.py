@@ -31,10 +31,10 @@ def add_arguments(parser) -> None:
 
 
 def run(args, out) -> int:
-    from netc.compiler import admittance, impedance, transfer_impedance
+    import netc
+    from netc.compiler.report import transfer_text
     from netc.console import UsageError
     from netc.results import impedance_json
-    from netc.text import transfer_text
 
     circuit = prepare(args, load_circuit(args))
     if args.symbolic is not None and args.admittance:
@@ -43,15 +43,13 @@ def run(args, out) -> int:
         if args.admittance or len(args.sense) > 2:
             raise UsageError("--sense takes one or two nodes and does not combine with --admittance")
         sense = (args.sense + ["0"])[:2]
-        z = transfer_impedance(circuit, (args.node, args.node2), tuple(sense))
+        z = netc.transfer_impedance(circuit, (args.node, args.node2), tuple(sense))
     elif args.admittance:
-        z = admittance(circuit, args.node, args.node2)
+        z = netc.admittance(circuit, args.node, args.node2)
     else:
-        z = impedance(circuit, args.node, args.node2)
+        z = netc.impedance(circuit, args.node, args.node2)
     symbolic = None
     if args.symbolic is not None:
-        import netc
-
         sense = (args.sense + ["0"])[:2] if args.sense else None
         symbolic = netc.symbolic_impedance(circuit, args.node, args.node2, sense=sense, symbols=symbols_of(args))
     if args.format == "json":

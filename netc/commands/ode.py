@@ -31,18 +31,17 @@ def add_arguments(parser) -> None:
 
 
 def run(args, out) -> int:
-    from netc.realize_api import ode
+    import netc
+    from netc.compiler.report import ode_text
 
     circuit = prepare(args, load_circuit(args))
-    equation = ode(circuit, input=args.input, output=args.output)
+    equation = netc.ode(circuit, input=args.input, output=args.output)
     report_warnings(equation.diagnostics)
     symbolic = None
     if args.symbolic is not None:
-        from netc import symbolic_ode
-
-        symbolic = symbolic_ode(circuit, input=args.input, output=args.output, symbols=symbols_of(args))[1]
+        symbolic = netc.symbolic_ode(circuit, input=args.input, output=args.output, symbols=symbols_of(args))[1]
     if args.format == "json":
         write_json({**equation.to_json(), **({"symbolic": symbolic.to_json()} if symbolic else {})}, out)
     else:
-        out.write(equation.text() + (f"in letters: {symbolic.text()}\n" if symbolic else ""))
+        out.write(ode_text(equation) + (f"in letters: {symbolic.text()}\n" if symbolic else ""))
     return 0

@@ -21,9 +21,6 @@ EXAMPLES = [
 #: the --form choices, in the order --help lists them
 FORMS = ("controllable", "observable", "modal", "jordan", "dual", "minimal", "kalman")
 
-#: models with more states than this show their controllability and observability matrices as sizes only
-_SHOWN = 12
-
 
 def add_arguments(parser) -> None:
     parser.add_argument(
@@ -91,83 +88,25 @@ def _single(values, option: str):
     return values[0] if values else None
 
 
-def _matrix(name: str, matrix, rows, cols) -> str:
-    from netc.text import matrix_text
+def _model(system, args):
+    """The model the report is about: the circuit compiled (its warnings reported), or the companion form of --tf."""
+    import netc
 
-    if len(rows) > _SHOWN or len(cols) > _SHOWN * max(1, len(cols) // max(len(rows), 1)):
-        return f"{name}: {matrix.shape[0]}x{matrix.shape[1]} (use --format json for its entries)\n"
-    return matrix_text(name, matrix, rows, cols)
-
-
-def _power(k: int) -> str:
-    return "" if k == 0 else ("A " if k == 1 else f"A^{k} ")
-
-
-def _part_text(part, label: str, noun: str, model) -> str:
-    from netc.text import number
-
-    n = part.size
-    kept, dropped = part.margin
-    lines = [
-        f"{label}: rank {part.rank} of {n} (orthogonal staircase on the balanced model, tolerance "
-        f"{number(part.tolerance)} = rtol {number(part.rtol)} x the scale of A and {'B' if noun == 'uncontrollable' else 'C'}; "
-        f"smallest kept {number(kept)}, largest dropped {number(dropped)})\n"
-    ]
-    if noun == "uncontrollable":
-        cols = [f"{_power(k)}{u}" for k in range(n) for u in model.inputs]
-        lines.append(_matrix("  [B AB ... A^(n-1)B]", part.matrix, model.states, cols))
-    else:
-        rows = [f"{y} {_power(k)}".strip() for k in range(n) for y in model.outputs]
-        lines.append(_matrix("  [C; CA; ...; CA^(n-1)]", part.matrix, rows, model.states))
-    modes = "; ".join(m.text() for m in part.modes) or "none"
-    lines.append(f"  {noun} modes: {modes}\n")
-    return "".join(lines)
-
-
-def kalman_text(model, decomposition) -> str:
-    """The ``--form kalman`` report: both subspaces, the four parts, the hidden modes, the minimal model."""
-    from netc.text import model_text
-
-    n = model.shape[0]
-    out = [f"{model.title}\n" if model.title else ""]
-    out.append(f"states ({n}): {', '.join(model.states) or 'none'}\n")
-    out.append(f"inputs: {', '.join(model.inputs) or 'none'}; outputs: {', '.join(model.outputs) or 'none'}\n\n")
-    out.append(_part_text(decomposition.controllability, "controllability", "uncontrollable", model))
-    out.append(_part_text(decomposition.observability, "observability", "unobservable", model))
-    d = decomposition.dimensions
-    out.append(
-        "\nKalman parts: controllable and observable {}, controllable but unobservable {}, "
-        "uncontrollable but observable {}, uncontrollable and unobservable {}\n".format(
-            d["controllable_observable"],
-            d["controllable_unobservable"],
-            d["uncontrollable_observable"],
-            d["uncontrollable_unobservable"],
-        )
-    )
-    if decomposition.hidden:
-        out.append("hidden modes (not in the transfer functions):\n")
-        for mode in decomposition.hidden:
-            elements = f" -> {', '.join(mode.elements)}" if mode.elements else ""
-            out.append(f"  {mode.text()}{elements}\n")
-    else:
-        out.append("hidden modes: none (the model is minimal)\n")
-    minimal = decomposition.minimal
-    out.append(f"\nminimal realization ({minimal.shape[0]} state{'s' if minimal.shape[0] != 1 else ''}):\n")
-    out.append(model_text(minimal).lstrip("\n").split("\n", 1)[1] if minimal.title else model_text(minimal))
-    return "".join(out)
+    if args.tf is not None:
+        return netc.realize(system, "controllable")
+    model = netc.compile(system, outputs=args.output)
+    report_warnings(model.diagnostics)
+    return model if args.input is None else model.select(args.input)
 
 
 def run(args, out) -> int:
-    from netc import realize_api
-    from netc.netlist.circuit import Circuit
-    from netc.text import model_text
+    import netc
+    from netc.compiler.report import fraction_text, kalman_text, model_text
 
     system = _system(args)
     if args.form == "kalman":
-        inputs, outputs = args.input, args.output
-        model = realize_api.as_model(system, inputs, outputs)
-        decomposition = realize_api.kalman(system, inputs=inputs, outputs=outputs)
-        report_warnings(model.diagnostics)
+        model = _model(system, args)
+        decomposition = netc.kalman(model)
         if args.format == "json":
             data = {
                 "title": model.title,
@@ -181,33 +120,17 @@ def run(args, out) -> int:
         else:
             out.write(kalman_text(model, decomposition))
         return 0
-    if args.form in ("dual", "minimal") and isinstance(system, Circuit):
-        from netc import compile as compile_
-
-        model = compile_(system, outputs=args.output)
-        report_warnings(model.diagnostics)
-        if args.input:
-            model = realize_api.as_model(model, args.input, None)
-        result = realize_api.realize(model, args.form)
+    if args.form in ("dual", "minimal") and args.tf is None:
+        result = netc.realize(_model(system, args), args.form)
     else:
-        result = realize_api.realize(
+        result = netc.realize(
             system, args.form, input=_single(args.input, "--input"), output=_single(args.output, "--output")
         )
     if args.format == "json":
         write_json({**result.to_json(), "form": args.form}, out)
-    else:
-        out.write(model_text(result) + _check_text(result))
+        return 0
+    out.write(model_text(result))
+    if result.shape[1:] == (1, 1):  # the notes' check: C (sI - A)^-1 B + D recomputed from the realization
+        (h,) = netc.transfer_functions(result)
+        out.write("\ncheck, C (sI - A)^-1 B + D in lowest terms:\n" + fraction_text(h) + "\n")
     return 0
-
-
-def _check_text(model) -> str:
-    """The notes' check: C (sI - A)^-1 B + D recomputed from the realization (SISO only)."""
-    if model.shape[1:] != (1, 1):
-        return ""
-    import numpy as np
-
-    from netc.compiler.lti.siso import siso_transfer
-
-    A, B, C, D = (np.asarray(M, dtype=float) for M in model.dense())
-    h = siso_transfer(A, B[:, 0], C[0], [D[0, 0]], input=model.inputs[0], output=model.outputs[0])
-    return "\ncheck, C (sI - A)^-1 B + D in lowest terms:\n" + h.text() + "\n"

@@ -38,16 +38,15 @@ def add_arguments(parser) -> None:
 
 def run(args, out) -> int:
     import netc
+    from netc.compiler.report import transfer_text
     from netc.results import tf_json
-    from netc.text import transfer_text
 
     circuit = prepare(args, load_circuit(args))
     functions = netc.transfer_functions(circuit, inputs=args.input, outputs=args.output)
     symbolic = None
     if args.symbolic is not None:
         symbolic = netc.symbolic_transfer_functions(circuit, args.input, args.output, symbols=symbols_of(args))
-    if functions:
-        report_warnings(functions[0].diagnostics)
+    report_warnings(functions.diagnostics)
     if args.plot:
         from netc.plots import pole_zero_map
 

@@ -57,8 +57,8 @@ def read_time(option: str, text: str | None) -> float | None:
 
 def run(args, out) -> int:
     import netc
-    from netc import api
-    from netc.text import number
+    from netc.compiler.report import number
+    from netc.results import tran_json
 
     from .ac import table
 
@@ -66,9 +66,9 @@ def run(args, out) -> int:
     tstep, tstop = read_time("--tstep", args.tstep), read_time("--tstop", args.tstop)
     delta = None
     if args.step:
-        time, responses = api.step_response(circuit, args.step, tstep=tstep, tstop=tstop, outputs=args.output)
+        time, responses = netc.step_response(circuit, args.step, tstep=tstep, tstop=tstop, outputs=args.output)
     elif args.impulse:
-        time, responses, delta = api.impulse_response(
+        time, responses, delta = netc.impulse_response(
             circuit, args.impulse, tstep=tstep, tstop=tstop, outputs=args.output
         )
     else:
@@ -79,9 +79,7 @@ def run(args, out) -> int:
         plot(time_plot, time, responses, args.plot, title=circuit.title)
     closed = closed_form_of(args, circuit) if args.closed_form else None
     if args.format == "json":
-        data = {"time": time.tolist(), "outputs": {s: y.tolist() for s, y in responses.items()}}
-        if delta is not None:
-            data["delta"] = delta
+        data = tran_json(time, responses, delta)
         if closed is not None:
             data["closed_form"] = closed.to_json()
         write_json(data, out)
