@@ -1,11 +1,18 @@
 """The MNA equations solved once the states and the relations of the other candidates are chosen.
 
 With the states z and the inputs u, u', ... known, the MNA equations are
-linear in the unknowns x and the candidate derivatives w = q':
+linear in the unknowns x and the state derivatives w_s = z':
 
-    A x - P^T M w = -B u                     (MNA rows, E x' = P^T M P x')
-    P_s x         = z                        (a state is its capacitor voltage or inductor current)
-    w_e - K_e w_s = sum_k J_e[k] u^(k+1)     (eliminated candidates follow q_e = K_e z + sum_k J_e[k] u^(k))
+    A x - P^T M T w_s = -B u + sum_k P^T M J[k] u^(k+1)    (MNA rows, E x' = P^T M P x')
+    P_s x             = z                                  (a state is its capacitor voltage or inductor current)
+
+where every candidate follows q = T z + sum_k J[k] u^(k) (T: the relations K with the
+states' own rows the identity), so that its derivative w = q' = T w_s + sum_k J[k] u^(k+1)
+is substituted before the solve. The columns of P^T M T are charges (capacitances
+summed around the loops, inductances across the cutsets), which equilibration brings
+near 1 whatever the units; the relation rows  w_e - K_e w_s = ...  that were solved
+alongside instead carried bare +-1 next to picofarads, and turned a capacitor in
+parallel with another into a diagonal block of condition 1e12.
 
 The square system is solved for its right-hand sides by block triangular
 back-substitution (``netc.compiler.states.btf``) after power-of-two equilibration, exact
@@ -97,8 +104,8 @@ def solve_state_equations(
         When the system has no block triangular solve (see ``solve_block_triangular``).
     """
     N, q, m = descriptor.size, len(candidates), len(descriptor.inputs)
-    kept, dropped = np.flatnonzero(keep), np.flatnonzero(~keep)
-    ns, ne, p, orders = kept.size, dropped.size, len(descriptor.outputs), len(J) + 1
+    kept = np.flatnonzero(keep)
+    ns, p, orders = kept.size, len(descriptor.outputs), len(J) + 1
     F_w = _capacitor_currents(descriptor, circuit, candidates)
     matrices = (descriptor.A, descriptor.B, descriptor.C, descriptor.D, candidates.P, candidates.M, F_w, K, *J)
     if dense:
@@ -108,29 +115,32 @@ def solve_state_equations(
         A_mna, B, C, D, P, M, F_w, K, *J = (sp.csr_array(x) for x in matrices)
         eye, zeros = functools.partial(sp.eye_array, format="csr"), sp.csr_array
         block = functools.partial(sp.block_array, format="csr")
+    eliminated = (~np.asarray(keep, bool)).astype(float)
+
+    def only_eliminated(matrix):  # the rows of the eliminated candidates, the others zero
+        return matrix * eliminated[:, None] if dense else sp.diags_array(eliminated) @ matrix
 
     def later(count: int) -> list:  # the columns of u', u'', ... in rows that have none
         return [zeros((count, m))] * (orders - 1)
 
-    eye_q = eye(q)
-    system = block(
-        [
-            [A_mna, -(P.T @ M)],
-            [P[kept], zeros((ns, q))],
-            [zeros((ne, N)), eye_q[dropped] - K[dropped] @ eye_q[kept]],
-        ]
-    )
+    T = eye(q)[:, kept] + only_eliminated(K)  # q = T z + sum_k J[k] u^(k), the states' rows exact
+    J = [only_eliminated(Jk) for Jk in J]
+    charge = P.T @ M  # (N, q): the MNA rows' dynamic part is charge @ w
+    coupling = clean(charge @ T, abs(charge) @ abs(T))
+    system = block([[A_mna, -coupling], [P[kept], zeros((ns, ns))]])
     rhs = block(
         [
-            [zeros((N, ns)), -B, *later(N)],
+            [zeros((N, ns)), -B, *(charge @ Jk for Jk in J)],
             [eye(ns), zeros((ns, m)), *later(ns)],
-            [zeros((ne, ns)), zeros((ne, m)), *(Jk[dropped] for Jk in J)],
         ]
     )
     rows, cols = equilibrate_matrix(system)
     solution, bound = solve_block_triangular(scale(system, rows, cols), scale(rhs, rows, None))
     solution, bound = scale(solution, cols, None), scale(bound, cols, None)
-    X, W, Xb, Wb = solution[:N], solution[N:], bound[:N], bound[N:]
+    X, Xb = solution[:N], bound[:N]
+    inputs = block([[zeros((q, ns + m)), *J]])  # w = T w_s + sum_k J[k] u^(k+1)
+    Wb = abs(T) @ bound[N:] + abs(inputs)
+    W = clean(T @ solution[N:] + inputs, Wb)
     feedthrough = block([[zeros((p, ns)), D, *later(p)]])
     Yb = abs(C) @ Xb + abs(F_w) @ Wb + abs(feedthrough)
     Y = clean(C @ X + F_w @ W + feedthrough, Yb)

@@ -37,11 +37,18 @@ def rc_ladder(n: int, *, bridged: bool = False) -> str:
     return "\n".join([*lines, ".end", ""])
 
 
-def rlc_ladder(n: int) -> str:
+#: an on-chip line, the sections of the course benchmark caizj__Tree_l7.sp: 0.3 Ohm, 2 nH, 0.5 pF, 1 pF load
+ON_CHIP = {"r": 0.3, "l": 2e-9, "c": 0.5e-12, "load": 1e3, "extra": 1e-12}
+
+
+def rlc_ladder(n: int, *, r: float = R / 100, l: float = L, c: float = C, load: float = RL, extra=None) -> str:  # noqa: E741
+    """``extra``: a capacitor Cx of that value in parallel with the last one (a loop of two capacitors)."""
     lines = [f"rlc ladder of {n}", "V1 n0 0 DC 0 AC 1"]
     for k in range(1, n + 1):
-        lines += [f"R{k} n{k - 1} m{k} {R / 100:g}", f"L{k} m{k} n{k} {L:g}", f"C{k} n{k} 0 {C:g}"]
-    lines.append(f"RL n{n} 0 {RL:g}")
+        lines += [f"R{k} n{k - 1} m{k} {r:g}", f"L{k} m{k} n{k} {l:g}", f"C{k} n{k} 0 {c:g}"]
+    lines.append(f"RL n{n} 0 {load:g}")
+    if extra is not None:
+        lines.append(f"Cx n{n} 0 {extra:g}")
     return "\n".join([*lines, ".end", ""])
 
 
@@ -55,24 +62,33 @@ def rc_closed_form(n: int) -> tuple[sp.csr_array, np.ndarray]:
     return A, B
 
 
-def rlc_closed_form(n: int) -> tuple[sp.csr_array, np.ndarray]:
-    r = R / 100
+def rlc_closed_form(
+    n: int,
+    *,
+    r: float = R / 100,
+    l: float = L,  # noqa: E741 - the inductance per section, as the card writes it
+    c: float = C,
+    load: float = RL,
+    extra=None,
+) -> tuple[sp.csr_array, np.ndarray]:
+    """``extra`` (Cx parallel to C_n) adds to the last node's capacitance: C_n v_n' = ... becomes (C + Cx) v_n'."""
     rows, cols, vals = [], [], []
     for k in range(n):
         i, v = 2 * k, 2 * k + 1  # i_L(k+1), v_C(k+1)
+        node = c + (extra or 0.0) if k == n - 1 else c
         rows += [i, i]
         cols += [i, v]
-        vals += [-r / L, -1.0 / L]
+        vals += [-r / l, -1.0 / l]
         if k:
-            rows.append(i), cols.append(v - 2), vals.append(1.0 / L)  # + v_(k-1)/L
-        rows.append(v), cols.append(i), vals.append(1.0 / C)
+            rows.append(i), cols.append(v - 2), vals.append(1.0 / l)  # + v_(k-1)/L
+        rows.append(v), cols.append(i), vals.append(1.0 / node)
         if k < n - 1:
-            rows.append(v), cols.append(i + 2), vals.append(-1.0 / C)
+            rows.append(v), cols.append(i + 2), vals.append(-1.0 / node)
         else:
-            rows.append(v), cols.append(v), vals.append(-1.0 / (RL * C))
+            rows.append(v), cols.append(v), vals.append(-1.0 / (load * node))
     A = sp.csr_array((vals, (rows, cols)), shape=(2 * n, 2 * n))
     B = np.zeros((2 * n, 1))
-    B[0, 0] = 1.0 / L
+    B[0, 0] = 1.0 / l
     return A, B
 
 
@@ -130,6 +146,32 @@ def test_ten_thousand_section_ladder_compiles_without_a_dense_matrix():
     assert np.isfinite(response).all() and abs(response[0, 0]) <= 1.0 + 1e-9
 
 
+@pytest.mark.parametrize("n", [1, 1000])
+def test_a_picofarad_capacitor_in_parallel_with_the_last_one_keeps_the_ladder_sparse_and_exact(n):
+    # issue 16 item 7: the loop Cx || C_n was refused by the exact solve ("a diagonal block is numerically
+    # singular": its relation row held 1 next to picofarads) and the ladder fell to the dense reduction
+    model = compile_model(netc.parse(rlc_ladder(n, **ON_CHIP)), outputs=[f"v(n{n})"], method="sparse")
+    assert model.states == tuple(name for k in range(1, n + 1) for name in (f"i_L{k}", f"v_C{k}"))
+    assert [(e.element, e.reason) for e in model.eliminated] == [("Cx", f"in a loop with C{n}")]
+    A, B = rlc_closed_form(n, **ON_CHIP)
+    assert_sparse_equal(model.A, A)
+    np.testing.assert_allclose(dense(model.B), B, rtol=1e-12, atol=0)
+
+
+def test_ten_thousand_sections_with_a_parallel_capacitor_compile_sparse_in_linear_memory():
+    n = 10_000
+    ckt = netc.parse(rlc_ladder(n, **ON_CHIP))
+    tracemalloc.start()
+    try:
+        model = netc.compile(ckt, outputs=[f"v(n{n})"])
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert model.shape == (2 * n, 1, 1) and sp.issparse(model.A)
+    assert peak < 200e6, f"peak {peak / 1e6:.0f} MB: a dense {2 * n} x {2 * n} array is 3.2 GB"
+    assert_sparse_equal(model.A, rlc_closed_form(n, **ON_CHIP)[0])
+
+
 def test_large_bridged_ladder_keeps_its_input_shift_sparse():
     n = 2000
     model = compile_model(netc.parse(rc_ladder(n, bridged=True)), outputs=[f"v(n{n})"], method="sparse")
@@ -148,6 +190,11 @@ def test_rc_ladder_sparse_equals_dense(n):
 @pytest.mark.parametrize("n", [1, 25])
 def test_rlc_ladder_sparse_equals_dense(n):
     _same(rlc_ladder(n), [f"v(n{n})", "i(L1)", f"v(m{n})", "i(RL)"])
+
+
+@pytest.mark.parametrize("n", [1, 12])
+def test_on_chip_ladder_with_a_parallel_capacitor_sparse_equals_dense(n):
+    _same(rlc_ladder(n, **ON_CHIP), [f"v(n{n})", "i(L1)", "i(Cx)", "i(RL)"])
 
 
 @pytest.mark.parametrize("n", [1, 20])
