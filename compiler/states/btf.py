@@ -14,7 +14,8 @@ of (absolute values throughout); entries far below their bound are
 cancellation noise, such as a balanced bridge leaves, and are set to zero.
 
 K should be equilibrated (entries near 1): a diagonal block counts as
-singular when its condition number exceeds ``1 / rtol``.
+singular when its condition number (in the 1-norm, from the inverse the
+solve needs anyway) exceeds ``1 / rtol``.
 
 References
 ----------
@@ -58,6 +59,11 @@ def _check_regular(regular: np.ndarray) -> None:
         raise StructurallySingular("a diagonal block is numerically singular")
 
 
+def _norm1(blocks: np.ndarray) -> np.ndarray:
+    """The 1-norm (largest column sum of magnitudes) of each of a stack of square blocks."""
+    return np.abs(blocks).sum(axis=-2).max(axis=-1)
+
+
 def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
     """The inverse of K's block-diagonal part, where ``labels`` (sorted) names each row's block;
     sparse when K is sparse, else a dense array."""
@@ -91,14 +97,15 @@ def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
         blocks[slot[block_of[rows[mine]]], offset[rows[mine]], offset[cols[mine]]] = vals[mine]
         if s == 1:
             _check_regular(np.abs(blocks[:, 0, 0]) > rtol)
+            inverse = 1.0 / blocks
         else:
             with np.errstate(all="ignore"):
                 try:
-                    condition = np.linalg.cond(blocks)
+                    inverse = np.linalg.inv(blocks)
                 except np.linalg.LinAlgError:
-                    raise StructurallySingular("a diagonal block has no condition number") from None
+                    raise StructurallySingular("a diagonal block is numerically singular") from None
+                condition = _norm1(blocks) * _norm1(inverse)  # from the inverse at hand: no SVD of a large block
             _check_regular(np.isfinite(condition) & (condition * rtol < 1))
-        inverse = 1.0 / blocks if s == 1 else np.linalg.inv(blocks)
         first = starts[members][:, None, None]
         grid = np.arange(s)
         out_rows.append(np.broadcast_to(first + grid[None, :, None], inverse.shape).ravel())
@@ -138,7 +145,7 @@ def solve_block_triangular(
     R,
     *,
     max_depth: int = 500,
-    max_block: int = 2000,
+    max_block: int = 4000,
     rtol: float = 1e-12,
 ) -> tuple[sp.csr_array, sp.csr_array]:
     """X with K X = R, and the bound on each entry's magnitude; entries below
@@ -207,7 +214,8 @@ def clean(value, bound, rtol: float = 1e-12):
         value = np.array(value, dtype=float)
         value[np.abs(value) <= rtol * np.asarray(bound)] = 0.0
         return value
-    value = sp.csr_array(value).tocoo()
-    limit = np.asarray(sp.csr_array(bound)[value.row, value.col]).ravel()
-    keep = np.abs(value.data) > rtol * limit
-    return sp.csr_array((value.data[keep], (value.row[keep], value.col[keep])), shape=value.shape)
+    value = sp.csr_array(value)
+    keep = (abs(value) - rtol * sp.csr_array(bound)) > 0  # one merge of the two patterns: linear in their entries
+    cleaned = sp.csr_array(value.multiply(keep))
+    cleaned.eliminate_zeros()
+    return cleaned

@@ -20,6 +20,7 @@ import tracemalloc
 import numpy as np
 import pytest
 import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 import netc
 from netc.compiler import compile_model
@@ -170,6 +171,25 @@ def test_ten_thousand_sections_with_a_parallel_capacitor_compile_sparse_in_linea
     assert model.shape == (2 * n, 1, 1) and sp.issparse(model.A)
     assert peak < 200e6, f"peak {peak / 1e6:.0f} MB: a dense {2 * n} x {2 * n} array is 3.2 GB"
     assert_sparse_equal(model.A, rlc_closed_form(n, **ON_CHIP)[0])
+
+
+def test_a_ring_that_couples_every_node_voltage_stays_on_the_exact_path():
+    # caizj__bus32seg16.sp closes its lines into a ring: its capacitors fix only differences of node
+    # voltages, the ring's resistors their common level, so node voltages and capacitor currents form one
+    # diagonal block of 2 n - 1 unknowns (here 2099, beyond the 2000 the solve used to allow)
+    n = 1050
+    lines = [f"ring of {n}", "I1 0 p1 DC 0 AC 1", "R0 p1 0 1k"]
+    lines += [f"R{k} p{k} p{k % n + 1} 100" for k in range(1, n + 1)]
+    lines += [f"C{k} p{k} p{k + 1} 1n" for k in range(1, n)]
+    model = compile_model(netc.parse("\n".join([*lines, ".end", ""])), outputs=[f"v(p{n // 2})"], method="sparse")
+    assert model.states == tuple(f"v_C{k}" for k in range(1, n))
+    A, B, C, D = (dense(m) for m in (model.A, model.B, model.C, model.D))  # A is dense: every state couples
+    E, G, b, c = (model.descriptor.E, model.descriptor.A, model.descriptor.B, model.descriptor.C)
+    for s in (2e3j, 1e5 + 3e5j):
+        x = spla.spsolve(sp.csc_array(s * E - G, dtype=complex), b.toarray().astype(complex).ravel())
+        reference = (c @ x)[0]
+        got = (C @ np.linalg.solve(s * np.eye(n - 1) - A, B) + D)[0, 0]
+        assert abs(got - reference) <= 1e-9 * abs(reference), s
 
 
 def test_large_bridged_ladder_keeps_its_input_shift_sparse():
