@@ -46,8 +46,10 @@ def transient(
         A dense state-space model is integrated exactly: first-order hold
         over every interval between breakpoints for DC, PULSE and PWL inputs,
         a cubic Hermite hold on sub-intervals that follow SIN and EXP inputs
-        to 1e-9 of their amplitude. A descriptor (or a sparse state-space
-        model) is integrated by the fifth-order Radau IIA with local error
+        to 1e-9 of their amplitude; one without states (no capacitor or
+        inductor) responds algebraically, y = D u at each output time. A
+        descriptor (or a sparse state-space model) is integrated by the
+        fifth-order Radau IIA with local error
         control (``netc.solvers.implicit``): with the default ``rtol`` its error
         on a 10-section RLC ladder (Q ~ 300) is 8e-5 to 4.9e-4 of full scale
         for PULSE, SIN and PWL inputs (``tests/solvers/test_transient.py``
@@ -123,10 +125,13 @@ def transient(
 
 def simulate(model, signals: SourceSignals, x0: np.ndarray, grid: np.ndarray) -> dict[str, np.ndarray]:
     """The outputs of a dense state-space model from state ``x0`` at t = 0, reported on ``grid``."""
-    times, reported = stops(grid, signals.corners(grid[-1]))
     A, B, C, D = model.dense()
-    states = propagate(HoldMatrices(A, B), signals, np.asarray(x0, dtype=float), times)[:, reported]
-    Y = C @ states
+    if A.shape[0]:
+        times, reported = stops(grid, signals.corners(grid[-1]))
+        states = propagate(HoldMatrices(A, B), signals, np.asarray(x0, dtype=float), times)[:, reported]
+        Y = C @ states
+    else:  # a memoryless circuit: its response is the algebraic one, y = D u, at each output time
+        Y = np.zeros((C.shape[0], grid.size))
     if signals.size:
         Y = Y + D @ signals.values(grid)
     return {name: Y[i].copy() for i, name in enumerate(model.outputs)}

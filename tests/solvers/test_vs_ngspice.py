@@ -137,3 +137,28 @@ def test_initial_conditions_follow_ngspice(name):
         expected = reference[signal]
         error = np.abs(ours[signal][: expected.size] - expected).max()
         assert error <= 2e-3 * max(np.abs(expected).max(), 1e-3), f"{signal}: {error:.2e}"
+
+
+MEMORYLESS = {
+    "the issue's divider": ("memoryless\nV1 1 0 1\nR1 1 0 10k\n", ["v(1)", "i(V1)", "i(R1)"], 1e-9, 6e-9),
+    "pulse and sine sources": (
+        "memoryless, two sources\nV1 1 0 PULSE(0 2 1n 1n 1n 2n 10n)\nR1 1 2 10k\nR2 2 0 30k\n"
+        "I1 0 2 SIN(0 1u 100meg)\nE1 3 0 2 0 -2\nR3 3 0 1k\n",
+        ["v(2)", "v(3)", "i(R1)", "i(E1)"],
+        1e-10,
+        2e-8,
+    ),
+}
+
+
+@pytest.mark.parametrize("name", MEMORYLESS)
+def test_transient_of_a_circuit_without_states_is_its_algebraic_response_as_ngspice_gives_it(name):
+    # issue 16 item 3: no capacitor or inductor, so no state: this ended in "cannot reshape array of size 0"
+    text, signals, tstep, tstop = MEMORYLESS[name]
+    time, reference = ngspice.run_tran(text, signals, tstep, tstop)
+    ours_time, ours = netc.transient(netc.parse(text), tstep=tstep, tstop=tstop, outputs=signals)
+    np.testing.assert_allclose(ours_time, time, rtol=1e-12, atol=1e-15 * tstop)
+    for signal in signals:
+        # ngspice's points are interpolated linearly onto the grid: exact for the pulse, 1e-6 for the sine
+        full_scale = np.abs(reference[signal]).max()
+        np.testing.assert_allclose(ours[signal], reference[signal], rtol=0, atol=1e-5 * full_scale, err_msg=signal)
