@@ -1,0 +1,146 @@
+"""Units do not decide anything: scaled circuits give the models the scaling predicts, over twelve decades of k.
+
+Impedance scaling by k (R, L and H by k; C and G by 1/k; E, F, K and the sources as they are)
+multiplies every voltage by k for a given current and leaves every ratio of like quantities alone:
+
+    H_k(s) = k^([output is a voltage] - [input is a voltage source]) H(s),
+
+so a transfer function from a voltage source to a node voltage is unchanged, from a current source
+to a node voltage (an impedance) is k times larger, from a voltage source to a current 1/k times.
+The poles do not move.
+
+Time scaling by k (L and C by k; everything else as it is) stretches time: every d/dt picks up a
+1/k, so  H_k(s) = H(k s),  the poles move to p / k, the DC gains stay, and a u^(j) coefficient of an
+improper output is k^j times larger.
+
+Both must hold for the compiled models to 1e-9 of the response's scale (as in ``test_properties``),
+and every decision (which candidates are states, which outputs need input derivatives) must be the
+same, for k from 1e-6 to 1e6 on random circuits with physical values (ohms to megohms, pF to uF, nH to H),
+capacitor loops, inductor cutsets and controlled sources. k is drawn off the powers of two, whose
+scalings are exact in floating point and would hide the rounding of a scaled value.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import scipy.linalg as la
+from hypothesis import given
+from hypothesis import strategies as st
+
+import netc
+from netc.compiler.compile import reduce_circuit
+from tests.compiler.test_properties import (
+    POINTS,
+    RTOL,
+    assert_responses_close,
+    column_scales,
+    dense,
+    descriptor_response,
+    model_response,
+    sample_points,
+    unit_response,
+)
+from tests.support.circuits import DEGENERATE, KINDS, circuits
+
+#: how each kind's value scales with the impedance (power of k) and with time (power of k)
+IMPEDANCE = {"R": 1, "L": 1, "H": 1, "C": -1, "G": -1}
+TIME = {"L": 1, "C": 1}
+
+#: random circuits with everything: controlled sources, couplings, capacitor loops, inductor cutsets
+EVERYTHING = circuits(min_nodes=2, max_nodes=4, kinds=KINDS, degenerate=DEGENERATE, extreme=True)
+
+#: k = 10^e for e in [-6, 6], never a power of two
+SCALES = st.floats(-6.0, 6.0).map(lambda e: 10.0**e).filter(lambda k: abs(np.log2(k) - round(np.log2(k))) > 1e-3)
+
+
+def scaled(circuit, k: float, powers: dict[str, int]) -> str:
+    """The circuit's netlist with each element's value times k to the power its kind has in ``powers``."""
+    parts = [
+        dataclasses.replace(p, value=p.value * k ** powers[p.kind]) if p.kind in powers else p for p in circuit.parts
+    ]
+    return "\n".join([circuit.text.splitlines()[0], *(p.card for p in parts), ".end", ""])
+
+
+def _response(reduced, s: complex) -> tuple[np.ndarray, np.ndarray]:
+    """The model's C (sI - A)^-1 B + sum_k D_k s^k, and the rounding floor of that representation:
+    eps (|C R| |A| |R B| + |C R| |B| + |C| |R B| + sum_k |D_k| |s|^k), R = (sI - A)^-1, what rounding
+    each entry of (A, B, C, D) once can change. A model whose states are shifted by an input
+    (x~ = z - B1 u) can have a large B = B0 + A B1 whose terms cancel in the response: then even the
+    exact model rounded to doubles is that far off, and no reduction can do better."""
+    model = reduced.shifted
+    value = model_response(model.A, model.B, model.C, model.D[0], s, model.D[1:])
+    A, B, C = dense(model.A), dense(model.B), dense(model.C)
+    floor = sum(np.abs(dense(Dk)) * abs(s) ** k for k, Dk in enumerate(model.D))
+    if A.shape[0]:
+        R = la.inv(s * np.eye(A.shape[0]) - A)
+        CR, RB = np.abs(C @ R), np.abs(R @ B)
+        floor = floor + CR @ np.abs(A) @ RB + CR @ np.abs(B) + np.abs(C) @ RB
+    return value, np.finfo(float).eps * floor
+
+
+def _decisions(reduced) -> tuple:
+    """What the reduction decided: the states, and the outputs that need which input derivatives."""
+    return reduced.states, reduced.shifted.derivative_outputs()
+
+
+def _check_scaled(circuit, k: float, draws, *, factors: np.ndarray, s_scale: float) -> None:
+    """The scaled circuit's model at s / s_scale, divided by ``factors`` (outputs x inputs), equals the
+    original's model and the original's MNA solve at s."""
+    signals = circuit.signals
+    original = reduce_circuit(netc.parse(circuit.text), signals)
+    powers = IMPEDANCE if s_scale == 1.0 else TIME
+    other = reduce_circuit(netc.parse(scaled(circuit, k, powers)), signals)
+    assert _decisions(other) == _decisions(original), f"k = {k:.6g}"
+    descriptor = original.descriptor
+    for s in sample_points(circuit.poles, draws):
+        reference, magnitude = descriptor_response(descriptor, s)
+        scales = column_scales(
+            reference, magnitude, descriptor.outputs, descriptor.inputs, unit_response(descriptor, s)
+        )
+        ours, our_floor = _response(original, s)
+        theirs, their_floor = (m / factors for m in _response(other, s / s_scale))
+        for j, source in enumerate(descriptor.inputs):
+            what = f"k = {k:.6g}, s = {s:.4g}, input {source}"
+            for name, got, floor in (("original", ours, our_floor), ("scaled", theirs, their_floor)):
+                # judged on RTOL of the response's scale, widened by the model's own rounding floor
+                scale = scales[:, j] + floor[:, j] / RTOL
+                assert_responses_close(got[:, j], reference[:, j], scale, signals, what=f"{name}, {what}")
+
+
+@given(circuit=EVERYTHING, k=SCALES, draws=POINTS)
+def test_impedance_scaling_scales_each_transfer_function_as_predicted(circuit, k, draws):
+    outputs = np.array([signal.startswith("v") for signal in circuit.signals], dtype=float)
+    inputs = np.array([p.kind == "V" for p in circuit.parts if p.kind in "VI"], dtype=float)
+    factors = k ** (outputs[:, None] - inputs[None, :])
+    _check_scaled(circuit, k, draws, factors=factors, s_scale=1.0)
+
+
+@given(circuit=EVERYTHING, k=SCALES, draws=POINTS)
+def test_time_scaling_evaluates_each_transfer_function_at_k_s(circuit, k, draws):
+    count = sum(1 for p in circuit.parts if p.kind in "VI")
+    _check_scaled(circuit, k, draws, factors=np.ones((len(circuit.signals), count)), s_scale=k)
+
+
+@given(circuit=circuits(min_nodes=2, max_nodes=4, kinds=KINDS, degenerate=DEGENERATE, extreme=True), k=SCALES)
+def test_time_scaling_divides_the_poles_by_k_and_keeps_the_dc_gains(circuit, k):
+    signals = [f"v({n})" for n in circuit.nodes]
+    original = reduce_circuit(netc.parse(circuit.text), signals)
+    other = reduce_circuit(netc.parse(scaled(circuit, k, TIME)), signals)
+    A, Ak = dense(original.shifted.A), dense(other.shifted.A)
+    if A.shape[0] == 0:
+        assert Ak.shape[0] == 0
+        return
+    poles, moved = la.eigvals(A), la.eigvals(Ak) * k
+    size = np.abs(poles).max()
+    for pole in poles:  # each pole has its image; rounding moves a pole by ~1e-13 of the largest
+        assert np.min(np.abs(moved - pole)) <= 1e-7 * abs(pole) + 1e-12 * size, (pole, moved)
+    (gain, floor), (gain_k, floor_k) = _response(original, 0.0), _response(other, 0.0)
+    # a DC gain is judged on the size of the terms it is made of (|C A^-1| |B| + |D|), as 1e-9 of each,
+    # widened by the rounding floors of the two models (an exact zero behind capacitors is only as
+    # exact as the entries of A let it be)
+    B, C, D = (dense(m) for m in (original.shifted.B, original.shifted.C, original.shifted.D[0]))
+    size = np.abs(C) @ np.abs(la.solve(A, B)) + np.abs(D)
+    tolerance = RTOL * np.maximum(size, 1e-2 * size.max(initial=0)) + floor + floor_k
+    assert np.all(np.abs(gain_k - gain) <= tolerance), (gain, gain_k)
