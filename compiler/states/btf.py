@@ -13,9 +13,14 @@ Alongside X the same recursion carries a bound on what each entry is made
 of (absolute values throughout); entries far below their bound are
 cancellation noise, such as a balanced bridge leaves, and are set to zero.
 
-K should be equilibrated (entries near 1): a diagonal block counts as
-singular when its condition number (in the 1-norm, from the inverse the
-solve needs anyway) exceeds ``1 / rtol``.
+A single unknown's pivot counts as singular only when it is zero: a
+triangular solve is backward stable whatever the pivots' sizes, and the
+entries of the systems solved here are element values or sums cleaned of
+cancellation noise. A larger block counts as singular when its condition
+number (in the 1-norm, from the inverse the solve needs anyway), after the
+block's own rows and columns are equilibrated, exceeds ``1 / rtol``: so the
+decision does not depend on the units the circuit is written in. K should
+still be equilibrated (entries near 1), for the cleaning of the results.
 
 References
 ----------
@@ -25,9 +30,13 @@ block triangularization of a matrix", ACM TOMS 4(2), 1978.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components, maximum_bipartite_matching
+
+from .scaling import pow2
 
 __all__ = ["solve_block_triangular", "clean", "StructurallySingular"]
 
@@ -53,8 +62,8 @@ def _levels(rows: np.ndarray, cols: np.ndarray, labels: np.ndarray, count: int, 
 
 
 def _check_regular(regular: np.ndarray) -> None:
-    """Raise unless every block is regular: a 1 x 1 block larger than rtol, a larger one with a finite
-    condition number below 1 / rtol."""
+    """Raise unless every block is regular: a 1 x 1 block nonzero, a larger one with a finite condition
+    number below 1 / rtol once equilibrated."""
     if not np.all(regular):
         raise StructurallySingular("a diagonal block is numerically singular")
 
@@ -64,6 +73,20 @@ def _norm1(blocks: np.ndarray) -> np.ndarray:
     return np.abs(blocks).sum(axis=-2).max(axis=-1)
 
 
+def _equilibrate_blocks(blocks: np.ndarray, *, passes: int = 3) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column scalings (powers of two) of each of a stack of square blocks, on its own entries.
+
+    A block is singular or not whatever the scaling of the whole system, which equilibration
+    fixes only up to a family of equally balanced scalings; its own rows and columns decide.
+    """
+    magnitude = np.abs(blocks)
+    rows, cols = np.ones(blocks.shape[:2]), np.ones(blocks.shape[:2])
+    for _ in range(passes):
+        rows *= pow2((magnitude * rows[:, :, None] * cols[:, None, :]).max(axis=2))
+        cols *= pow2((magnitude * rows[:, :, None] * cols[:, None, :]).max(axis=1))
+    return rows, cols
+
+
 def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
     """The inverse of K's block-diagonal part, where ``labels`` (sorted) names each row's block;
     sparse when K is sparse, else a dense array."""
@@ -71,7 +94,7 @@ def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
     new_block = labels[1:] != labels[:-1]
     if new_block.all():  # every block a single unknown (most levels): the inverse is diagonal
         diagonal = K.diagonal()
-        _check_regular(np.abs(diagonal) > rtol)
+        _check_regular(diagonal != 0)
         return sp.diags_array(1.0 / diagonal, format="csr") if sp.issparse(K) else np.diag(1.0 / diagonal)
     starts = np.concatenate(([0], np.flatnonzero(new_block) + 1))
     sizes = np.diff(np.append(starts, size))
@@ -96,16 +119,19 @@ def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
         mine = slot[block_of[rows]] >= 0
         blocks[slot[block_of[rows[mine]]], offset[rows[mine]], offset[cols[mine]]] = vals[mine]
         if s == 1:
-            _check_regular(np.abs(blocks[:, 0, 0]) > rtol)
+            _check_regular(blocks[:, 0, 0] != 0)
             inverse = 1.0 / blocks
         else:
+            r, c = _equilibrate_blocks(blocks)
+            scaled = blocks * r[:, :, None] * c[:, None, :]
             with np.errstate(all="ignore"):
                 try:
-                    inverse = np.linalg.inv(blocks)
+                    inverse = np.linalg.inv(scaled)
                 except np.linalg.LinAlgError:
                     raise StructurallySingular("a diagonal block is numerically singular") from None
-                condition = _norm1(blocks) * _norm1(inverse)  # from the inverse at hand: no SVD of a large block
+                condition = _norm1(scaled) * _norm1(inverse)  # from the inverse at hand: no SVD of a large block
             _check_regular(np.isfinite(condition) & (condition * rtol < 1))
+            inverse = inverse * c[:, :, None] * r[:, None, :]  # B^-1 = diag(c) (diag(r) B diag(c))^-1 diag(r)
         first = starts[members][:, None, None]
         grid = np.arange(s)
         out_rows.append(np.broadcast_to(first + grid[None, :, None], inverse.shape).ravel())
@@ -140,26 +166,42 @@ class _Rows:
         return sp.vstack(self.rows, format="csr") if self.rows else sp.csr_array((0, self.columns))
 
 
-def solve_block_triangular(
-    K,
-    R,
-    *,
-    max_depth: int = 500,
-    max_block: int = 4000,
-    rtol: float = 1e-12,
-) -> tuple[sp.csr_array, sp.csr_array]:
-    """X with K X = R, and the bound on each entry's magnitude; entries below
-    ``rtol`` of their bound are set to zero. Sparse K and R give sparse results;
-    dense arrays (small systems, where scipy.sparse costs more than it saves)
-    give dense ones, by the same algorithm.
+@dataclass(frozen=True, eq=False)
+class _Levels:
+    """K in block triangular form: its rows in level order, and for each level its coupling to the
+    rows before it and the inverse of its diagonal blocks."""
 
-    Raises
-    ------
-    StructurallySingular
-        When K has no perfect transversal or a singular diagonal block, when the
-        dependency chain is deeper than ``max_depth`` or a block larger than
-        ``max_block`` (the answer would be dense: use the descriptor instead).
-    """
+    dense: bool
+    order: np.ndarray  # the rows of K in level order
+    columns: np.ndarray  # the unknown each of those rows solves for
+    spans: list[tuple[int, int]]
+    couplings: list
+    inverses: list
+
+    def solve(self, R, *, rtol: float, cleaned: bool = True):
+        """X and its bound for the right-hand sides R, level by level (entries below ``rtol`` of
+        their bound set to zero at each level when ``cleaned``)."""
+        n = self.order.size
+        Ro = np.asarray(R)[self.order] if self.dense else sp.csr_array(R)[self.order]
+        solved, bounds = _Rows(self.dense, Ro.shape, Ro.dtype), _Rows(self.dense, Ro.shape, float)
+        for (start, stop), coupling, inverse in zip(self.spans, self.couplings, self.inverses):
+            rhs, rhs_bound = Ro[start:stop], abs(Ro[start:stop])
+            if start:
+                rhs = rhs - coupling @ solved.stacked()
+                rhs_bound = rhs_bound + abs(coupling) @ bounds.stacked()
+            value, bound = inverse @ rhs, abs(inverse) @ rhs_bound
+            solved.append(clean(value, bound, rtol) if cleaned else value)
+            bounds.append(bound)
+        solved_in = np.empty(n, dtype=np.int64)
+        solved_in[self.columns] = np.arange(n)  # unknown j is solved in row solved_in[j] of the level order
+        Xo, Bo = solved.stacked(), bounds.stacked()
+        if self.dense:
+            return Xo[solved_in], Bo[solved_in]
+        return sp.csr_array(Xo[solved_in]), sp.csr_array(Bo[solved_in])
+
+
+def _factor(K, *, max_depth: int, max_block: int, rtol: float) -> _Levels:
+    """The block triangular form of K (see ``solve_block_triangular``)."""
     dense = not sp.issparse(K)
     n = K.shape[0]
     if dense:
@@ -182,30 +224,73 @@ def solve_block_triangular(
     level = _levels(rows, cols, labels, count, max_depth)[labels]
     order = np.lexsort((labels, level))  # rows grouped by level, then by block
     columns = match[order]
-    if dense:
-        Ko, Ro = K[np.ix_(order, columns)], np.asarray(R)[order]
-    else:
-        Ko, Ro = sp.csr_array(K[order][:, columns]), sp.csr_array(R)[order]
+    Ko = K[np.ix_(order, columns)] if dense else sp.csr_array(K[order][:, columns])
     lo, lab = level[order], labels[order]
     starts = np.concatenate(([0], np.flatnonzero(lo[1:] != lo[:-1]) + 1))
-    stops = np.append(starts[1:], n)
-    solved, bounds = _Rows(dense, Ro.shape, np.result_type(Ko, Ro)), _Rows(dense, Ro.shape, float)
-    for start, stop in zip(starts, stops):
-        rhs, rhs_bound = Ro[start:stop], abs(Ro[start:stop])
-        if start:
-            coupling = Ko[start:stop, :start]
-            rhs = rhs - coupling @ solved.stacked()
-            rhs_bound = rhs_bound + abs(coupling) @ bounds.stacked()
-        inverse = _block_inverse(Ko[start:stop, start:stop], lab[start:stop], max_block=max_block, rtol=rtol)
-        value, bound = inverse @ rhs, abs(inverse) @ rhs_bound
-        solved.append(clean(value, bound, rtol))
-        bounds.append(bound)
-    Xo, Bo = solved.stacked(), bounds.stacked()
-    solved_in = np.empty(n, dtype=np.int64)
-    solved_in[columns] = np.arange(n)  # unknown j is solved in row solved_in[j] of the level order
-    if dense:
-        return Xo[solved_in], Bo[solved_in]
-    return sp.csr_array(Xo[solved_in]), sp.csr_array(Bo[solved_in])
+    spans = list(zip(starts.tolist(), np.append(starts[1:], n).tolist()))
+    couplings = [Ko[start:stop, :start] if start else None for start, stop in spans]
+    inverses = [
+        _block_inverse(Ko[start:stop, start:stop], lab[start:stop], max_block=max_block, rtol=rtol)
+        for start, stop in spans
+    ]
+    return _Levels(dense, order, columns, spans, couplings, inverses)
+
+
+def _residual(K, X, R):
+    """R - K X in extended precision (np.longdouble: 64 significant bits on x86), rounded to doubles."""
+    wide = np.longdouble
+    if sp.issparse(K):
+        residual = sp.csr_array(R).astype(wide) - sp.csr_array(K).astype(wide) @ sp.csr_array(X).astype(wide)
+        return sp.csr_array(residual).astype(float)
+    return (np.asarray(R, dtype=wide) - np.asarray(K, dtype=wide) @ np.asarray(X, dtype=wide)).astype(float)
+
+
+def _within(delta, bound):
+    """``delta`` where ``bound`` has an entry, zero elsewhere (a structural zero of X stays one)."""
+    if sp.issparse(delta):
+        return sp.csr_array(delta.multiply(sp.csr_array(bound) != 0))
+    return np.where(np.asarray(bound) != 0, delta, 0.0)
+
+
+def solve_block_triangular(
+    K,
+    R,
+    *,
+    max_depth: int = 500,
+    max_block: int = 4000,
+    rtol: float = 1e-12,
+    refinements: int = 3,
+) -> tuple[sp.csr_array, sp.csr_array]:
+    """X with K X = R, and the bound on each entry's magnitude; entries below
+    ``rtol`` of their bound are set to zero. Sparse K and R give sparse results;
+    dense arrays (small systems, where scipy.sparse costs more than it saves)
+    give dense ones, by the same algorithm.
+
+    The back-substitution is backward stable, but K need not be well conditioned
+    where X is not sensitive to the circuit: coupled coils of very different sizes
+    lose six digits of an entry of A that 1e-15 changes of the element values move
+    by 1e-15. Up to ``refinements`` steps of iterative refinement, each with the
+    residual computed in extended precision, bring X to working accuracy; they stop
+    as soon as a correction is below rounding of its bound.
+
+    Raises
+    ------
+    StructurallySingular
+        When K has no perfect transversal or a singular diagonal block, when the
+        dependency chain is deeper than ``max_depth`` or a block larger than
+        ``max_block`` (the answer would be dense: use the descriptor instead).
+    """
+    levels = _factor(K, max_depth=max_depth, max_block=max_block, rtol=rtol)
+    X, bound = levels.solve(R, rtol=rtol)
+    eps = np.finfo(float).eps
+    for _ in range(refinements):
+        delta, _ = levels.solve(_residual(K, X, R), rtol=rtol, cleaned=False)
+        delta = _within(delta, bound)
+        X = X + delta
+        change = abs(delta) - eps * bound
+        if (change.max(initial=0.0) if not sp.issparse(change) else change.data.max(initial=0.0)) <= 0:
+            break
+    return clean(X, bound, rtol), bound
 
 
 def clean(value, bound, rtol: float = 1e-12):
