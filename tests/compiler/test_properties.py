@@ -77,9 +77,21 @@ def model_response(A, B, C, D, s: complex, derivatives: Sequence = ()) -> np.nda
     if sp.issparse(A):
         X = spla.spsolve(sp.csc_array(s * sp.eye_array(n) - A, dtype=complex), dense(B).astype(complex))
         X = X.reshape(n, -1)
-    else:
-        X = la.solve(s * np.eye(n) - A, dense(B).astype(complex))
+    else:  # scaled first: the entries of sI - A span many decades, and a plain solve loses digits to that
+        X = _refined_solve(s * np.eye(n) - A, dense(B).astype(complex))
     return value + dense(C) @ X
+
+
+def _refined_solve(M: np.ndarray, B: np.ndarray, *, steps: int = 2) -> np.ndarray:
+    """M^-1 B by an equilibrated solve refined with residuals in extended precision: the model's own
+    response, which a solve in doubles can miss by far more than the model's rounding where the
+    response cancels (a large B of a shifted model)."""
+    X = _equilibrated_solve(M, B)
+    wide = np.clongdouble
+    for _ in range(steps):
+        residual = np.asarray(B, dtype=wide) - np.asarray(M, dtype=wide) @ np.asarray(X, dtype=wide)
+        X = X + _equilibrated_solve(M, residual.astype(complex))
+    return X
 
 
 def state_space_response(model, s: complex) -> np.ndarray:

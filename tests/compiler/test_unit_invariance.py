@@ -137,10 +137,15 @@ def test_time_scaling_divides_the_poles_by_k_and_keeps_the_dc_gains(circuit, k):
     for pole in poles:  # each pole has its image; rounding moves a pole by ~1e-13 of the largest
         assert np.min(np.abs(moved - pole)) <= 1e-7 * abs(pole) + 1e-12 * size, (pole, moved)
     (gain, floor), (gain_k, floor_k) = _response(original, 0.0), _response(other, 0.0)
-    # a DC gain is judged on the size of the terms it is made of (|C A^-1| |B| + |D|), as 1e-9 of each,
-    # widened by the rounding floors of the two models (an exact zero behind capacitors is only as
-    # exact as the entries of A let it be)
+    # a DC gain is judged on the size of the terms it is made of (|C A^-1| |B| + |D|), as 1e-9 of each and
+    # never on less than 1e-2 of the largest of its input's column, nor 1e-4 of the largest for a source
+    # of its kind (a column that is zero by structure: as ``column_scales`` does), widened by the rounding
+    # floors of the two models (an exact zero behind capacitors is only as exact as A's entries let it be)
     B, C, D = (dense(m) for m in (original.shifted.B, original.shifted.C, original.shifted.D[0]))
     size = np.abs(C) @ np.abs(la.solve(A, B)) + np.abs(D)
-    tolerance = RTOL * np.maximum(size, 1e-2 * size.max(initial=0)) + floor + floor_k
+    columns = size.max(axis=0, initial=0)
+    kind = np.array([name[0].upper() for name in original.descriptor.inputs])
+    for letter in set(kind):
+        columns[kind == letter] = np.maximum(columns[kind == letter], 1e-2 * columns[kind == letter].max())
+    tolerance = RTOL * np.maximum(size, 1e-2 * columns[None, :]) + floor + floor_k
     assert np.all(np.abs(gain_k - gain) <= tolerance), (gain, gain_k)
