@@ -22,6 +22,7 @@ from netc.compiler.states.normal_tree import topological_states
 from netc.compiler.states.reduction import Realization, reduce_dense
 from netc.compiler.states.refinement import refine
 from netc.compiler.states.relations import Unsupported
+from netc.compiler.states.resolution import resolution_warnings
 from netc.compiler.states.sparse_reduction import SparseRealization, reduce_sparse
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError, error
@@ -130,7 +131,8 @@ def _reduce(circuit, descriptor, index, candidates, keep, *, method: str, dense_
             check_finite("state-space model", shifted.A, shifted.B, shifted.C, *shifted.D)
             if shifted.A.shape[0] <= SPARSE_STATES:
                 shifted = _dense_model(shifted)
-            return ReducedCircuit(descriptor, candidates, realization, shifted, zero_value_warnings(candidates))
+            warnings = zero_value_warnings(candidates) + resolution_warnings(descriptor, shifted)
+            return ReducedCircuit(descriptor, candidates, realization, shifted, warnings)
         except (Unsupported, StructurallySingular) as exc:
             if method == "sparse" or descriptor.size > dense_limit:
                 raise CircuitError.at(
@@ -153,6 +155,7 @@ def _reduce(circuit, descriptor, index, candidates, keep, *, method: str, dense_
         zero_value_warnings(candidates)
         + degeneracy_warnings(realization.margin)
         + condition_warnings(circuit, descriptor, rate)
+        + resolution_warnings(descriptor, shifted)
     )
     return ReducedCircuit(descriptor, candidates, realization, shifted, warnings)
 

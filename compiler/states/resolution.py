@@ -1,0 +1,129 @@
+"""What a state-space model's doubles can resolve: DC gains below the rounding floor of its entries.
+
+An output that is zero at DC by the circuit's structure (a node reached
+through capacitors only, behind capacitor loops) keeps that zero in the MNA
+equations exactly, whatever the element values. In (A, B, C, D) over
+capacitor voltages it survives only as a cancellation among A's entries, so
+rounding each entry once moves the DC gain by up to
+
+    eps (|C A^-1| |A| |A^-1 B| + |C A^-1| |B| + |C| |A^-1 B| + |D|),
+
+which, with time constants spread over eight decades, can exceed the
+output's response near the slowest natural frequency by far: the exactly
+rounded model itself is that far off, and no reduction can do better. The
+warning names each such output, the floor, what the MNA equations give, and
+``netc ac``, which solves the circuit itself.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as la
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from netc.compiler.mna.descriptor import Descriptor
+from netc.netlist.diagnostics import Diagnostic, warning
+
+from .derivatives import ShiftedModel
+
+__all__ = ["dc_floor", "resolution_warnings"]
+
+
+def _refined_solve(M: np.ndarray, B: np.ndarray, *, steps: int = 2) -> np.ndarray:
+    """M^-1 B with residuals in extended precision: the model's own value, not the solve's rounding
+    (which, where the answer cancels, can exceed the floor by a hundred times)."""
+    x = np.linalg.solve(M, B)
+    wide = np.longdouble
+    for _ in range(steps):
+        residual = (np.asarray(B, dtype=wide) - np.asarray(M, dtype=wide) @ np.asarray(x, dtype=wide)).astype(float)
+        x = x + np.linalg.solve(M, residual)
+    return x
+
+
+def dc_floor(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The DC gain D - C A^-1 B of a model with a regular A, and the first-order bound on how far
+    rounding each entry of (A, B, C, D) once moves it (both outputs x inputs)."""
+    inverse = np.linalg.inv(A)
+    left, right = np.abs(C @ inverse), np.abs(inverse @ B)
+    gain = D - C @ _refined_solve(A, B)
+    floor = left @ np.abs(A) @ right + left @ np.abs(B) + np.abs(C) @ right + np.abs(D)
+    return gain, np.finfo(float).eps * floor
+
+
+def _circuit_dc(descriptor: Descriptor) -> np.ndarray | None:
+    """The DC gains of the MNA equations (outputs x inputs), None where they are singular at s = 0."""
+    try:
+        with np.errstate(all="ignore"):
+            x = spla.splu(sp.csc_array(descriptor.A)).solve(-descriptor.B.toarray())
+    except RuntimeError:
+        return None
+    gains = descriptor.C @ x + descriptor.D.toarray()
+    return gains if np.all(np.isfinite(gains)) else None
+
+
+def _one_percent_frequency(A, B, C, D, floor: np.ndarray, top: float, *, steps: int = 48) -> np.ndarray:
+    """For each output x input, about the angular frequency [rad/s] below ``top`` under which the
+    response falls below 100 times the DC rounding floor (log bisection; the floor varies little
+    below the slowest mode)."""
+    n = A.shape[0]
+    low, high = np.full(floor.shape, np.log(top) - 40.0), np.full(floor.shape, np.log(top))
+    for _ in range(steps):
+        middle = (low + high) / 2
+        for w in np.unique(middle):
+            at = middle == w
+            size = np.abs(C @ np.linalg.solve(1j * np.exp(w) * np.eye(n) - A, B) + D)
+            below = at & (size < 100 * floor)
+            low, high = np.where(below, middle, low), np.where(at & ~below, middle, high)
+    return np.exp(high)
+
+
+def resolution_warnings(
+    descriptor: Descriptor, model: ShiftedModel, *, significant: float = 1e-6, limit: int = 300
+) -> tuple[Diagnostic, ...]:
+    """One warning naming the outputs whose DC gain the model cannot resolve (it is below 100 times
+    the rounding floor) where that floor is ``significant``: above that fraction of the output's
+    response at the slowest natural frequency, so that the model is off by 1 % somewhere within
+    about four decades below it. Models with more than ``limit`` states, or a pole at 0, are not
+    examined (their eigenvalues would cost more than the reduction)."""
+    n = model.A.shape[0]
+    if not 0 < n <= limit or model.B.shape[1] == 0 or model.C.shape[0] == 0:
+        return ()
+    A = model.A.toarray() if sp.issparse(model.A) else np.asarray(model.A)
+    B, C, D = (m.toarray() if sp.issparse(m) else np.asarray(m) for m in (model.B, model.C, model.D[0]))
+    with np.errstate(all="ignore"):
+        modes = np.abs(la.eigvals(A))
+        if modes.min() <= 1e-12 * modes.max():  # a pole at s = 0: no DC gain to speak of
+            return ()
+        try:
+            gain, floor = dc_floor(A, B, C, D)
+            s = modes.min() * np.exp(0.25j * np.pi)  # at the slowest natural frequency, off the axes
+            slow = np.abs(C @ np.linalg.solve(s * np.eye(n) - A, B) + D)
+        except np.linalg.LinAlgError:  # singular to working precision: the same as a pole at 0
+            return ()
+        weak = np.isfinite(floor) & (np.abs(gain) < 100 * floor) & (floor > significant * slow)
+        if not weak.any():
+            return ()
+        worst = np.argsort(-(floor / np.maximum(slow, 1e-300))[weak], kind="stable")
+        rows, cols = (index[worst] for index in np.nonzero(weak))
+        shown = np.zeros_like(weak)
+        shown[rows[:4], cols[:4]] = True
+        edge = _one_percent_frequency(A, B, C, D, np.where(shown, floor, 0.0), modes.min())
+    circuit = _circuit_dc(descriptor)
+    pairs = []
+    for i, j in zip(rows[:4], cols[:4]):
+        exact = f", the MNA equations' {circuit[i, j]:.2g}" if circuit is not None else ""
+        pairs.append(
+            f"{descriptor.outputs[i]} from {descriptor.inputs[j]} (the model's {gain[i, j]:.2g} +- {floor[i, j]:.1g}"
+            f"{exact}; off by more than 1 % below about {edge[i, j] / (2 * np.pi):.2g} Hz)"
+        )
+    more = f"; and {rows.size - 4} more" if rows.size > 4 else ""
+    return (
+        warning(
+            None,
+            f"the state-space model cannot resolve the DC gain of {'; '.join(pairs)}{more}: rounding its entries once "
+            "moves that gain by the amount after +-, and capacitor-voltage states in double precision hold "
+            "an exact zero at s = 0 no better when time constants are many decades apart",
+            "`netc ac` solves the circuit itself and keeps such zeros exactly; the other outputs are unaffected",
+        ),
+    )
