@@ -189,7 +189,7 @@ class _Levels:
             if start:
                 rhs = rhs - coupling @ solved.stacked()
                 rhs_bound = rhs_bound + abs(coupling) @ bounds.stacked()
-            value, bound = inverse @ rhs, abs(inverse) @ rhs_bound
+            value, bound = _product(inverse, rhs), _product(abs(inverse), rhs_bound)
             solved.append(clean(value, bound, rtol) if cleaned else value)
             bounds.append(bound)
         solved_in = np.empty(n, dtype=np.int64)
@@ -198,6 +198,14 @@ class _Levels:
         if self.dense:
             return Xo[solved_in], Bo[solved_in]
         return sp.csr_array(Xo[solved_in]), sp.csr_array(Bo[solved_in])
+
+
+def _product(inverse, rhs, *, dense_above: float = 0.1):
+    """inverse @ rhs; a sparse inverse that is mostly full (a large coupled block) is applied as
+    dense arrays, where BLAS is a hundred times faster than a sparse product."""
+    if not sp.issparse(inverse) or inverse.nnz <= dense_above * inverse.shape[0] * inverse.shape[1]:
+        return inverse @ rhs
+    return sp.csr_array(inverse.toarray() @ (rhs.toarray() if sp.issparse(rhs) else rhs))
 
 
 def _factor(K, *, max_depth: int, max_block: int, rtol: float) -> _Levels:
