@@ -7,8 +7,8 @@ them (``relations``). The reduction is sparse and linear-time where the
 structure allows (``sparse_reduction``, with ``state_solve`` and ``btf``) and
 dense otherwise (``reduction``, ``refinement``); ``derivatives`` removes input
 derivatives by a change of state, ``initial`` gives x0, ``explain`` says why an
-element is not a state and ``conditioning`` how far the equations can be
-trusted.
+element is not a state, ``conditioning`` how far the equations can be trusted
+and ``resolution`` which DC gains the model's doubles cannot resolve.
 
 References
 ----------

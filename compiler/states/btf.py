@@ -274,12 +274,13 @@ def solve_block_triangular(
     dense arrays (small systems, where scipy.sparse costs more than it saves)
     give dense ones, by the same algorithm.
 
-    The back-substitution is backward stable, but K need not be well conditioned
-    where X is not sensitive to the circuit: coupled coils of very different sizes
-    lose six digits of an entry of A that 1e-15 changes of the element values move
-    by 1e-15. Up to ``refinements`` steps of iterative refinement, each with the
-    residual computed in extended precision, bring X to working accuracy; they stop
-    as soon as a correction is below rounding of its bound.
+    The back-substitution is backward stable, but K can be worse conditioned than
+    X is sensitive to the circuit (coupled coils of very different sizes): X is
+    then accurate only to K's condition. Up to ``refinements`` steps of iterative
+    refinement, each with the residual computed in extended precision (np.longdouble;
+    where that is no wider than a double, the steps still help the backward error),
+    bring X to working accuracy; they stop as soon as a correction is below the
+    rounding of its bound.
 
     Raises
     ------

@@ -10,9 +10,9 @@ where every candidate follows q = T z + sum_k J[k] u^(k) (T: the relations K wit
 states' own rows the identity), so that its derivative w = q' = T w_s + sum_k J[k] u^(k+1)
 is substituted before the solve. The columns of P^T M T are charges (capacitances
 summed around the loops, inductances across the cutsets), which equilibration brings
-near 1 whatever the units; the relation rows  w_e - K_e w_s = ...  that were solved
-alongside instead carried bare +-1 next to picofarads, and turned a capacitor in
-parallel with another into a diagonal block of condition 1e12.
+near 1 whatever the units; the relation rows  w_e - K_e w_s = ...  solved alongside
+would put a bare +-1 next to picofarads, and make a capacitor in parallel with
+another a diagonal block of condition ~1/C.
 
 The square system is solved for its right-hand sides by block triangular
 back-substitution (``netc.compiler.states.btf``) after power-of-two equilibration, exact
