@@ -1,4 +1,4 @@
-"""Test configuration: hypothesis profiles, the random profile's seed, and the corpus marker.
+"""Test configuration: one BLAS thread, hypothesis profiles, the random profile's seed, the corpus marker.
 
 The default profile is derandomized and keeps no example database, whatever
 the environment: every run of ``python -m pytest`` draws the same examples, so
@@ -7,8 +7,9 @@ once is replayed from a saved database for ever after.
 
 The random profiles explore instead: ``HYPOTHESIS_PROFILE=random python -m
 pytest -m "not slow"`` draws new examples on every run, from a seed chosen
-here (or given with ``--hypothesis-seed``) and printed in the header and the
-summary, so that a failure is replayed by running again with that seed.
+here (or given with ``--hypothesis-seed``) and printed when the session
+starts and again in its summary, so that a failure is replayed by running
+again with that seed.
 ``dev`` is the same profile under its older name, and ``long`` draws 2000
 examples per test for the fuzzers. docs/testing.md describes both commands.
 """
@@ -18,8 +19,14 @@ from __future__ import annotations
 import os
 import random
 
-import pytest
-from hypothesis import HealthCheck, settings
+# One BLAS thread, as the netc command sets for itself: netc's dense algebra is small, and on a
+# busy machine BLAS threads contend (a corpus deck compiled 3 times slower with two). numpy is not
+# imported yet when pytest loads this file, so the setting holds for the whole session.
+for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")
+
+import pytest  # noqa: E402
+from hypothesis import HealthCheck, settings  # noqa: E402
 
 #: the profile used when ``HYPOTHESIS_PROFILE`` is not set
 DEFAULT_PROFILE = "deterministic"
@@ -74,10 +81,16 @@ def _replay_line(config: pytest.Config) -> str:
     )
 
 
-def pytest_report_header(config: pytest.Config) -> str:
+def pytest_report_header(config: pytest.Config) -> str | None:
     if _is_random():
-        return _replay_line(config)
+        return None  # pytest_sessionstart prints the seed, even under -q
     return f"hypothesis profile {settings.get_current_profile_name()!r} (derandomized, no example database)"
+
+
+def pytest_sessionstart(session: pytest.Session) -> None:
+    reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+    if _is_random() and reporter is not None:
+        reporter.write_line(_replay_line(session.config))
 
 
 def pytest_terminal_summary(terminalreporter, exitstatus: int, config: pytest.Config) -> None:

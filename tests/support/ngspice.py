@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._deck import IDEAL_OPAMP_GAIN, Probe, prepare_deck, to_ngspice
+from ._deck import _DROPPED_CARDS, IDEAL_OPAMP_GAIN, Probe, _keyword, _logical_cards, prepare_deck, to_ngspice
 
 __all__ = [
     "IDEAL_OPAMP_GAIN",
@@ -446,3 +446,111 @@ def _timed_run(command: list[str], *, timeout: float, cwd: Path, home: Path) -> 
     seconds = time.perf_counter() - start
     _check(result)
     return seconds
+
+
+# -- whole decks -----------------------------------------------------------------------
+
+__all__ += ["DeckRun", "deck_cards", "run_deck"]
+
+#: ngspice's analysis cards that :func:`prepare_deck` keeps but a whole-deck run must not run
+_MORE_ANALYSES = frozenset({".sp", ".pss"})
+
+
+def deck_cards(netlist_text: str, *, keep: Sequence[str] = ()) -> tuple[str, list[str]]:
+    """The title and circuit cards of an ngspice deck as written, for :func:`run_deck`.
+
+    ``+`` continuations are joined to their cards; control blocks, analyses,
+    outputs and everything from ``.end`` on are dropped, except the first card
+    of each dot card named in ``keep`` (such as ``".ac"``). Nothing is
+    rewritten: netc's op-amp extension is not ngspice's dialect.
+
+    Examples
+    --------
+    >>> deck_cards("rc\\nR1 1 0 1k\\n+ tc1=0\\n.ac dec 1 1 10\\n.tran 1 2\\n.end", keep=[".ac"])
+    ('rc', ['R1 1 0 1k tc1=0', '.ac dec 1 1 10'])
+    """
+    title, cards = _logical_cards(netlist_text)
+    kept, seen, in_control = [], set(), False
+    for card in cards:
+        keyword = _keyword(card)
+        if keyword == ".end":
+            break
+        if keyword in (".control", ".endc"):
+            in_control = keyword == ".control"
+        elif in_control or ((keyword in _DROPPED_CARDS or keyword in _MORE_ANALYSES) and keyword not in keep):
+            continue
+        elif keyword in keep and keyword in seen:
+            continue
+        else:
+            seen.add(keyword)
+            kept.append(card)
+    return title, kept
+
+
+@dataclass(frozen=True)
+class DeckRun:
+    """What one ngspice run of a whole deck produced: its plots in order, what it printed, its exit status.
+
+    ``plots`` holds ``(plot name, {vector name: values})`` pairs, vector names
+    lower case as the rawfile has them (``v(n)``, ``i(v1)``, ``i(v.x1.v2)``).
+    """
+
+    plots: tuple[tuple[str, dict[str, np.ndarray]], ...]
+    stdout: str
+    stderr: str
+    returncode: int
+
+    @property
+    def failure(self) -> str | None:
+        """The first line that says ngspice failed (or its exit status), None when it did not."""
+        for line in self.stderr.splitlines():
+            if _FAILURE.search(line):
+                return line.strip()
+        return None if self.returncode == 0 else f"ngspice exited with status {self.returncode}"
+
+
+def run_deck(
+    title: str,
+    cards: Sequence[str],
+    analyses: Sequence[str],
+    *,
+    setup: Sequence[str] = (),
+    timeout: float = 120.0,
+    cwd: Path | None = None,
+) -> DeckRun:
+    """Run circuit cards as they are, then a control block; never raise for ngspice's own errors.
+
+    Unlike :func:`run_op` and its siblings this neither rewrites the cards nor
+    decides what counts as success: the caller reads :attr:`DeckRun.failure`,
+    the plots and ngspice's output (``setup`` may be ``listing e``, which prints
+    the flattened circuit on standard output). Every analysis command is
+    followed by a ``write`` of all its vectors, so a run that fails part of
+    the way keeps the plots written before.
+
+    Parameters
+    ----------
+    title : str
+        The deck's first line.
+    cards : sequence of str
+        Circuit cards, without a control block or ``.end`` (dot cards such as
+        ``.ac`` may stay: an analysis command ``run`` runs them).
+    analyses : sequence of str
+        Control commands that each make one plot (``op``, ``run``, ``ac dec 10 1 1k``).
+    setup : sequence of str
+        Control commands run first, with no plot of their own.
+    timeout, cwd
+        As for :func:`run_op`.
+
+    Raises
+    ------
+    NgspiceError
+        Only when ngspice did not finish within ``timeout``.
+    """
+    with tempfile.TemporaryDirectory(prefix="netc-ngspice-") as tmp:
+        raw, path = Path(tmp) / "out.raw", Path(tmp) / "deck.cir"
+        writes = [line for analysis in analyses for line in (analysis, f"write {raw}")]
+        control = [".control", "set filetype=binary", "set appendwrite", *setup, *writes, "quit", ".endc"]
+        path.write_text("\n".join([title, *cards, *control, ".end"]) + "\n")
+        result = _execute([_EXECUTABLE, "-b", str(path)], timeout=timeout, cwd=cwd or Path(tmp), home=Path(tmp))
+        plots = _read_rawfile(raw.read_bytes()) if raw.exists() else []
+    return DeckRun(tuple((p.name, p.vectors) for p in plots), result.stdout, result.stderr, result.returncode)

@@ -1,0 +1,80 @@
+"""Every deck of the public corpus meets the contract of tests/corpus/check.py against ngspice 39.
+
+A linear deck compiles and agrees with ngspice (op, AC, the model's frequency
+response and DC gain); any other deck is refused with a ``FILE:LINE:COL:``
+message; none crashes or takes more than a minute. The corpus is found as
+tests/corpus/decks.py says (``../shared/corpus``); without it, or without
+ngspice, every test here is skipped. The selected decks are checked once per
+session, in parallel, when the first test asks; each test asserts one deck.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from tests.support import ngspice
+
+from .check import DeckReport, violations
+from .decks import corpus_folder, deck_paths
+from .parallel import check_all
+from .table import details, line
+
+#: decks that break the contract today, each with the fault in netc that breaks it (being fixed
+#: elsewhere). They are xfail(strict=False): delete a deck's line when the fix for it lands.
+KNOWN_FAULTS = {
+    "caizj__Tree_l7.sp": "slow reduction of capacitor loops: compile takes more than 60 s (1589 elements)",
+    "caizj__bus32seg16.sp": "slow reduction of capacitor loops: compile takes more than 60 s (19677 elements)",
+    "ddd__starzyk2_lin.sp": "a subcircuit named opamp is read as netc's op-amp extension",
+    "ddd__topamp.sp": "a subcircuit named opamp is read as netc's op-amp extension",
+    "ddd__u741m2.sp": "uA741: the model's spurious DC gain (low-frequency error about 2e-9 of the peak)",
+    "ddd__ua741.sp": "uA741: the model's spurious DC gain (low-frequency error about 2e-9 of the peak)",
+    "ngspice__Tschebyschef-LP.cir": "V source with portnum (an S-parameter port) is refused",
+    "ngspice__sp2.cir": "V source with portnum (an S-parameter port) is refused",
+    "ngspice__ac-resistance.cir": "resistor ac= (a different AC resistance) is refused",
+    "ngspice__res_array.cir": "resistor ac= (a different AC resistance) is refused",
+    "ngspice__res_partition.cir": "resistor ac= (a different AC resistance) is refused",
+    "ngspice__temper-res-1.cir": "resistor tc1= is refused",
+    "ngspice__resdiv.cir": "resistor noisy= is refused",
+    "ngspice__lowpass.cir": "V source with DISTOF1/DISTOF2 is refused",
+    "ngspice__if-elseif.cir": ".if/.elseif/.else/.endif is refused",
+    "pyspice__test_pole_zero.cir": ".control without .endc is refused",
+    "pyspice__small-signal-amplifier.cir": "E1 (out 0) (in 0): parenthesised node pairs are refused",
+    "ngspice__positive-definite-1.cir": "coupled inductors with |k| > 1 (a non-positive-definite inductance matrix) are refused",
+    "ngspice__positive-definite-2.cir": "coupled inductors with |k| > 1 (a non-positive-definite inductance matrix) are refused",
+    "ngspice__alterparam.sp": "an instance parameter does not override the subcircuit's own .param of that name",
+}
+
+pytestmark = [pytest.mark.corpus, pytest.mark.ngspice]
+
+DECKS = [path.name for path in deck_paths()] if ngspice.available() else []
+_ABSENT = "ngspice is not installed" if not ngspice.available() else "no corpus (../shared/corpus)"
+
+
+def _param(deck: str):
+    marks = [pytest.mark.xfail(strict=False, reason=KNOWN_FAULTS[deck])] if deck in KNOWN_FAULTS else []
+    return pytest.param(deck, marks=marks, id=deck)
+
+
+@pytest.fixture(scope="session")
+def corpus_reports(request) -> dict[str, DeckReport]:
+    """The reports of every deck whose test this session runs, checked in parallel."""
+    selected = {
+        item.callspec.params["deck"]
+        for item in request.session.items
+        if getattr(item, "originalname", "") == "test_deck_meets_the_contract" and hasattr(item, "callspec")
+    }
+    folder = corpus_folder()
+    return {report.deck: report for report in check_all([folder / deck for deck in sorted(selected)])}
+
+
+@pytest.mark.parametrize(
+    "deck", [_param(deck) for deck in DECKS] or [pytest.param(None, marks=pytest.mark.skip(reason=_ABSENT))]
+)
+def test_deck_meets_the_contract(deck, corpus_reports):
+    report = corpus_reports[deck]
+    assert not violations(report), "\n".join([line(report), *details(report)])
+
+
+@pytest.mark.skipif(not DECKS, reason=_ABSENT)
+def test_every_known_fault_names_a_deck_of_the_corpus():
+    assert sorted(set(KNOWN_FAULTS) - set(DECKS)) == []
