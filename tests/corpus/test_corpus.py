@@ -22,12 +22,12 @@ from .table import details, line
 #: decks that break the contract today, each with the fault in netc that breaks it (being fixed
 #: elsewhere). They are xfail(strict=False): delete a deck's line when the fix for it lands.
 KNOWN_FAULTS = {
-    "caizj__Tree_l7.sp": "slow reduction of capacitor loops: compile takes more than 60 s (1589 elements)",
-    "caizj__bus32seg16.sp": "slow reduction of capacitor loops: compile takes more than 60 s (19677 elements)",
+    "caizj__Tree_l7.sp": "slow capacitor-loop deck: the sparse reduction meets a numerically singular block and the dense fallback's SVDs take minutes",
+    "caizj__bus32seg16.sp": "slow capacitor-loop deck: the couplings join 11251 unknowns in one block and the dense fallback takes minutes",
     "ddd__starzyk2_lin.sp": "a subcircuit named opamp is read as netc's op-amp extension",
     "ddd__topamp.sp": "a subcircuit named opamp is read as netc's op-amp extension",
-    "ddd__u741m2.sp": "uA741: the model's spurious DC gain (low-frequency error about 2e-9 of the peak)",
-    "ddd__ua741.sp": "uA741: the model's spurious DC gain (low-frequency error about 2e-9 of the peak)",
+    "ddd__u741m2.sp": "uA741: the dense reduction leaves a spurious DC gain, H(0) = 1.5e-11 to v(13), which has none",
+    "ddd__ua741.sp": "uA741: the dense reduction leaves a spurious DC gain, H(0) = -2.2e-11 to v(13), which has none",
     "ngspice__Tschebyschef-LP.cir": "V source with portnum (an S-parameter port) is refused",
     "ngspice__sp2.cir": "V source with portnum (an S-parameter port) is refused",
     "ngspice__ac-resistance.cir": "resistor ac= (a different AC resistance) is refused",
