@@ -63,10 +63,6 @@ class NetcRun:
     def seconds(self) -> float:
         return sum(stage.seconds for stage in self.stages.values())
 
-    def first_failure(self) -> tuple[str, Stage] | None:
-        """The first stage that did not succeed, with its name."""
-        return next(((name, s) for name, s in self.stages.items() if s.status != OK), None)
-
 
 def run_netc(
     path: Path,
