@@ -22,7 +22,7 @@ from .table import details, line
 #: decks that break the contract today, each with the fault in netc that breaks it (being fixed
 #: elsewhere). They are xfail(strict=False): delete a deck's line when the fix for it lands.
 KNOWN_FAULTS = {
-    "caizj__Tree_l7.sp": "slow capacitor-loop deck: the sparse reduction meets a numerically singular block and the dense fallback's SVDs take minutes",
+    "caizj__Tree_l7.sp": "slow capacitor-loop deck: the sparse reduction meets a numerically singular block and the dense fallback's SVDs take 30 s or more (over 60 s in all on a busy machine)",
     "caizj__bus32seg16.sp": "slow capacitor-loop deck: the couplings join 11251 unknowns in one block and the dense fallback takes minutes",
     "ddd__starzyk2_lin.sp": "a subcircuit named opamp is read as netc's op-amp extension",
     "ddd__topamp.sp": "a subcircuit named opamp is read as netc's op-amp extension",
