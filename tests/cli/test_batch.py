@@ -23,6 +23,12 @@ import pytest
 from netc.batch import Progress, run_batch
 from netc.cli import main
 
+
+def close_to(value: float):
+    """``value`` to the last bits: 1/(R C) from R = 1k, C = 1u in doubles (1e-6 is inexact) may round either way."""
+    return pytest.approx(value, rel=4 * sys.float_info.epsilon)
+
+
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 DIE = "KILL-THIS-WORKER"
 SITECUSTOMIZE = f"""\
@@ -131,8 +137,10 @@ def test_every_netlist_gets_its_result_file_with_its_own_extension_kept(tree, tm
     assert (summary.ok, summary.error) == (6, 1)
     rc = found["lab1/rc.cir"]
     assert rc["netlist"] == os.path.join(str(root), "lab1", "rc.cir")
-    assert rc["compile"]["A"] == [[-1000.0]] and rc["compile"]["states"] == ["v_C1"]  # 1/(R C) with R = 1k, C = 1u
-    assert rc["tf"]["transfer_functions"][0]["poles"] == [[-1000.0, 0.0]]
+    assert rc["compile"]["A"] == [[close_to(-1000.0)]] and rc["compile"]["states"] == [
+        "v_C1"
+    ]  # 1/(R C) with R = 1k, C = 1u
+    assert rc["tf"]["transfer_functions"][0]["poles"] == [[close_to(-1000.0), 0.0]]
     broken = found["lab3/broken.cir"]
     assert "compile" not in broken and broken["diagnostics"][0]["severity"] == "error"
     assert broken["diagnostics"][0]["line"] == 3  # the card without a value, positioned
@@ -190,7 +198,7 @@ def test_resume_redoes_what_is_missing_or_changed_including_an_included_file(tre
     summary = run_batch([str(work)], str(out), jobs=2, resume=True)
     after = results(out)
     assert summary.reused == len(expected) - 3
-    assert after["lab3/main.cir"]["compile"]["A"] == [[-500.0]]  # 1/(R C) with R now 2k
+    assert after["lab3/main.cir"]["compile"]["A"] == [[close_to(-500.0)]]  # 1/(R C) with R now 2k
     assert after["lab1/rlc.cir"]["compile"]["A"] == [[0.0, 2.0], [-1.0, -4.0]]  # -R/L with R now 4
     assert after["lab2/a.sp"] == before["lab2/a.sp"] | {"seconds": after["lab2/a.sp"]["seconds"]}
     for name in set(expected) - {"lab3/main.cir", "lab1/rlc.cir", "lab2/a.sp"}:
@@ -336,12 +344,17 @@ def test_resume_redoes_a_netlist_whose_library_section_changed_however_the_libra
     holders = _library_tree(root)
     run_batch([str(root)], str(out), jobs=2)
     first = {name: document["compile"]["A"] for name, document in results(out).items()}
-    assert first == {f"lab/{name}": [[-1000.0]] for name in [*holders, "unrelated.cir"]}  # 1/(R C), R = 1k, C = 1u
+    assert first == {
+        f"lab/{name}": [[close_to(-1000.0)]] for name in [*holders, "unrelated.cir"]
+    }  # 1/(R C), R = 1k, C = 1u
     for holder in holders.values():
         holder.write_text(holder.read_text(encoding="utf-8").replace("R1 1 2 1k", "R1 1 2 2k"), encoding="utf-8")
     summary = run_batch([str(root)], str(out), jobs=2, resume=True)
     after = {name: document["compile"]["A"] for name, document in results(out).items()}
-    assert after == {**{f"lab/{name}": [[-500.0]] for name in holders}, "lab/unrelated.cir": [[-1000.0]]}  # R = 2k
+    assert after == {
+        **{f"lab/{name}": [[close_to(-500.0)]] for name in holders},
+        "lab/unrelated.cir": [[close_to(-1000.0)]],
+    }  # R = 2k
     assert summary.reused == 1
 
 
@@ -395,7 +408,7 @@ def test_resume_keeps_a_failed_include_until_the_file_appears(tmp_path):
     assert (summary.reused, summary.ok) == (0, 2)
     rate = 1 / (1e3 * 1e-6)  # 1/(R C), R = 1k, C = 1u
     assert {name: document["compile"]["A"] for name, document in results(out).items()} == {
-        "main.cir": [[-rate]], "broken.cir": [[-rate]]}  # fmt: skip
+        "main.cir": [[close_to(-rate)]], "broken.cir": [[close_to(-rate)]]}  # fmt: skip
 
 
 def test_resume_redoes_a_netlist_whose_worker_died(tmp_path, dying_workers):
@@ -407,4 +420,6 @@ def test_resume_redoes_a_netlist_whose_worker_died(tmp_path, dying_workers):
     died = results(out)["die.cir"]
     assert died["status"] == "error" and died["files"] is None  # what it read died with the worker
     summary = run_batch([str(lab)], str(out), jobs=2, resume=True)  # this time nothing kills the worker
-    assert summary.reused == 1 and results(out)["die.cir"]["compile"]["A"] == [[-1000.0]]  # 1/(R C), R = 1k, C = 1u
+    assert summary.reused == 1 and results(out)["die.cir"]["compile"]["A"] == [
+        [close_to(-1000.0)]
+    ]  # 1/(R C), R = 1k, C = 1u

@@ -22,10 +22,6 @@ from .table import details, line
 #: decks that break the contract today, each with the fault in netc that breaks it (being fixed
 #: elsewhere). They are xfail(strict=False): delete a deck's line when the fix for it lands.
 KNOWN_FAULTS = {
-    "caizj__Tree_l7.sp": "slow capacitor-loop deck: the sparse reduction meets a numerically singular block and the dense fallback's SVDs take 30 s or more (over 60 s in all on a busy machine)",
-    "caizj__bus32seg16.sp": "slow capacitor-loop deck: the couplings join 11251 unknowns in one block and the dense fallback takes minutes",
-    "ddd__starzyk2_lin.sp": "a subcircuit named opamp is read as netc's op-amp extension",
-    "ddd__topamp.sp": "a subcircuit named opamp is read as netc's op-amp extension",
     "ddd__u741m2.sp": "uA741: the dense reduction leaves a spurious DC gain, H(0) = 1.5e-11 to v(13), which has none",
     "ddd__ua741.sp": "uA741: the dense reduction leaves a spurious DC gain, H(0) = -2.2e-11 to v(13), which has none",
     "ngspice__Tschebyschef-LP.cir": "V source with portnum (an S-parameter port) is refused",
@@ -34,14 +30,8 @@ KNOWN_FAULTS = {
     "ngspice__res_array.cir": "resistor ac= (a different AC resistance) is refused",
     "ngspice__res_partition.cir": "resistor ac= (a different AC resistance) is refused",
     "ngspice__temper-res-1.cir": "resistor tc1= is refused",
-    "ngspice__resdiv.cir": "resistor noisy= is refused",
-    "ngspice__lowpass.cir": "V source with DISTOF1/DISTOF2 is refused",
-    "ngspice__if-elseif.cir": ".if/.elseif/.else/.endif is refused",
-    "pyspice__test_pole_zero.cir": ".control without .endc is refused",
-    "pyspice__small-signal-amplifier.cir": "E1 (out 0) (in 0): parenthesised node pairs are refused",
     "ngspice__positive-definite-1.cir": "coupled inductors with |k| > 1 (a non-positive-definite inductance matrix) are refused",
     "ngspice__positive-definite-2.cir": "coupled inductors with |k| > 1 (a non-positive-definite inductance matrix) are refused",
-    "ngspice__alterparam.sp": "an instance parameter does not override the subcircuit's own .param of that name",
 }
 
 pytestmark = [pytest.mark.corpus, pytest.mark.ngspice]

@@ -68,8 +68,9 @@ def test_the_dense_path_refuses_a_big_circuit_the_sparse_path_cannot_reduce(monk
     from netc.compiler import compile as compile_module
 
     monkeypatch.setattr(compile_module, "reduce_dense", lambda *a, **k: pytest.fail("the dense reduction was tried"))
-    # 2500 sections, each a capacitor across the series resistor: capacitor loops through ground everywhere
-    cards = "".join(f"R{k} {k} {k + 1} 1k\nC{k} {k + 1} 0 1n\nCa{k} {k} {k + 1} 1n\n" for k in range(1, 2500))
+    # 4500 sections, each a capacitor across the series resistor: capacitor loops through ground everywhere,
+    # one coupled block larger than the sparse reduction's largest (4000 unknowns)
+    cards = "".join(f"R{k} {k} {k + 1} 1k\nC{k} {k + 1} 0 1n\nCa{k} {k} {k + 1} 1n\n" for k in range(1, 4500))
     circuit = netc.parse("capacitor loops\nV1 1 0 AC 1\n" + cards)
     with pytest.raises(netc.CircuitError) as caught:
         netc.compile(circuit)
