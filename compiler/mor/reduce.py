@@ -1,0 +1,329 @@
+"""Reduce a circuit's model to a few states: choose the method, measure the error, pick the order."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from netc.compiler.compile import compile_model
+from netc.compiler.mna.assemble import build_descriptor
+from netc.compiler.mna.descriptor import Descriptor
+from netc.netlist import elements as el
+from netc.netlist.circuit import Circuit
+from netc.netlist.diagnostics import CircuitError, Span, warning
+
+from .accuracy import Accuracy, accuracy
+from .balanced import BALANCED_LIMIT, Unstable, balance
+from .grid import FrequencyGrid, frequency_grid
+from .model import reduced_state_space
+from .passivity import passivity
+from .pencil import ShiftedPencil, factor
+from .prima import Prima, expansion_points, prima
+from .projection import DenseStateSpace
+from .reference import FullResponse, full_response
+from .response import frequency_response, modes
+from .result import Reduction
+from .system import MnaSystem, mna_system
+
+__all__ = ["reduce_order", "METHODS", "GRID_ORDER", "TOL_ORDER"]
+
+#: what ``method`` may be
+METHODS = ("auto", "prima", "balanced")
+#: PRIMA builds at least this many basis vectors, so that the grid comes from poles close to the full model's
+GRID_ORDER = 40
+#: the largest PRIMA order a tolerance is searched up to
+TOL_ORDER = 200
+
+
+@dataclass(frozen=True)
+class _Request:
+    order: int | None
+    tol: float | None
+    band: tuple[float, float] | None
+
+
+@dataclass(frozen=True, eq=False)
+class _Measure:
+    """The full model's response on a grid, and the error of reduced models against it."""
+
+    system: MnaSystem
+    grid: FrequencyGrid
+    full: FullResponse
+
+    def __call__(self, model: DenseStateSpace) -> Accuracy:
+        reduced = frequency_response(model.A, model.B, model.C, model.D, 1j * self.grid.omega)
+        return accuracy(self.full.H, reduced, self.grid.freq, self.system.inputs, self.system.outputs)
+
+
+def _check_request(order, tol, method: str, band) -> _Request:
+    if (order is None) == (tol is None):
+        raise ValueError("give either order= or tol= (one of them)")
+    if order is not None and (isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 1):
+        raise ValueError(f"order must be a positive integer, not {order!r}")
+    if tol is not None and not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
+        raise ValueError(f"tol must be a positive number (relative to the peak |H|), not {tol!r}")
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r}; choose from {', '.join(METHODS)}")
+    if band is not None:
+        f1, f2 = (float(f) for f in band)
+        if not (math.isfinite(f1) and math.isfinite(f2) and 0 <= f1 < f2):
+            raise ValueError(f"band must be two frequencies 0 <= F1 < F2 [Hz], not {tuple(band)!r}")
+        band = (f1, f2)
+    return _Request(None if order is None else int(order), None if tol is None else float(tol), band)
+
+
+def _dynamic_elements(circuit: Circuit) -> int:
+    """Capacitors and inductors: an upper bound on the full model's order."""
+    return sum(isinstance(e, (el.Capacitor, el.Inductor)) for e in circuit.elements)
+
+
+def _choose(method: str, system: MnaSystem, circuit: Circuit) -> tuple[str, str]:
+    """The method to use and why."""
+    size = _dynamic_elements(circuit)
+    if method == "prima":
+        return "prima", "asked for"
+    if method == "balanced":
+        return (
+            ("balanced", "asked for")
+            if size <= BALANCED_LIMIT
+            else (
+                "prima+balanced",
+                f"asked for balanced truncation; with up to {size} states (more than {BALANCED_LIMIT}) "
+                "a PRIMA model is balanced instead of the full one",
+            )
+        )
+    if system.structure is None:
+        return "prima", "auto: an RLC circuit, so PRIMA, whose congruence keeps the reduced model passive"
+    if size <= BALANCED_LIMIT:
+        return "balanced", (
+            f"auto: not an RLC circuit ({system.structure}) and small (at most {size} states), "
+            "so balanced truncation, with its error bound"
+        )
+    return "prima+balanced", (
+        f"auto: not an RLC circuit ({system.structure}) and large (up to {size} states), "
+        "so PRIMA first, then balanced truncation of the PRIMA model"
+    )
+
+
+def _smallest_order(error_of: Callable[[int], float], high: int, tol: float) -> int:
+    """The smallest order in 1..high whose error is <= tol: doubling, then bisection (``high`` if none)."""
+    cache: dict[int, float] = {}
+    error = lambda q: cache[q] if q in cache else cache.setdefault(q, error_of(q))  # noqa: E731
+    if high < 1:
+        return high
+    failed, q = 0, 1
+    while q < high and error(q) > tol:
+        failed, q = q, min(2 * q, high)
+    if error(q) > tol:
+        return q
+    while q - failed > 1:
+        middle = (failed + q) // 2
+        failed, q = (failed, middle) if error(middle) <= tol else (middle, q)
+    return q
+
+
+def _grid(model: DenseStateSpace, request: _Request, dc: ShiftedPencil | None) -> FrequencyGrid:
+    poles, residues = modes(model.A, model.B, model.C)
+    return frequency_grid(poles, residues, band=request.band, dc=dc is not None)
+
+
+def _measure(system: MnaSystem, model: DenseStateSpace, request: _Request, dc: ShiftedPencil | None) -> _Measure:
+    grid = _grid(model, request, dc)
+    return _Measure(system, grid, full_response(system, grid.omega, dc=dc))
+
+
+def _prima_basis(system: MnaSystem, request: _Request, dc: ShiftedPencil | None, columns: int) -> Prima:
+    points = expansion_points(system, band=request.band, dc=dc)
+    pencils = {0.0: dc} if dc is not None else {}
+    return prima(system, columns, points=points, pencils=pencils)
+
+
+def _prima_order(basis: Prima, measure: _Measure, tol: float) -> int:
+    """The smallest PRIMA order whose error is at most ``tol``."""
+    return _smallest_order(lambda q: measure(basis.model(q)).relative, basis.size, tol)
+
+
+def _finish(
+    circuit: Circuit,
+    system: MnaSystem,
+    request: _Request,
+    measure: _Measure,
+    model: DenseStateSpace,
+    *,
+    method: str,
+    reason: str,
+    **details,
+) -> Reduction:
+    """The reduction's result: the model with its names, its error, its passivity."""
+    found = measure(model)
+    checked = passivity(
+        model,
+        structure=system.structure,
+        port_signs=system.port_signs,
+        omega=measure.grid.omega,
+        preserved=method == "prima",
+    )
+    diagnostics = list(details.pop("diagnostics", ()))
+    if request.tol is not None and found.relative > request.tol:
+        diagnostics.append(
+            warning(
+                Span(circuit.file, 1, 1),
+                f"the tolerance {request.tol:g} was not met: the reduced model of order {model.order} "
+                f"is off by {found.relative:.3g} of the peak",
+                "the largest order was tried; give --order, another --method, or a --band to measure on",
+            )
+        )
+    state_space = reduced_state_space(
+        circuit, system, model, method=method, hankel=details.get("hankel"), diagnostics=diagnostics
+    )
+    return Reduction(
+        state_space,
+        method,
+        reason,
+        found,
+        measure.grid,
+        measure.full.method,
+        checked,
+        system.size,
+        tol=request.tol,
+        **details,
+    )
+
+
+def _reduce_prima(circuit, system, request, dc, reason: str) -> Reduction:
+    columns = TOL_ORDER if request.tol is not None else max(2 * request.order, GRID_ORDER)
+    basis = _prima_basis(system, request, dc, columns)
+    biggest = basis.model(basis.size)
+    measure = _measure(system, biggest, request, dc)
+    model = basis.model(request.order if request.order is not None else _prima_order(basis, measure, request.tol))
+    exact = basis.exhausted and model.order >= biggest.order
+    return _finish(
+        circuit,
+        system,
+        request,
+        measure,
+        model,
+        method="prima",
+        reason=reason,
+        expansion_points=basis.points,
+        exact=exact,
+    )
+
+
+def _balance(circuit, system, request, measure, inner: DenseStateSpace, *, method, reason, **details) -> Reduction:
+    """Balanced truncation of ``inner`` (the compiled model, or a PRIMA model) to the order asked or needed."""
+    truncation = balance(inner)
+    exact = details.pop("exact", True)
+    if request.order is not None:
+        order = min(request.order, truncation.rank)
+    else:
+        order = _smallest_order(lambda q: measure(truncation.model(q)).relative, truncation.rank, request.tol)
+    model = truncation.model(order)
+    return _finish(
+        circuit,
+        system,
+        request,
+        measure,
+        model,
+        method=method,
+        reason=reason,
+        error_bound=truncation.bound(model.order),
+        hankel=truncation.hankel,
+        exact=exact and model.order == truncation.rank,
+        **details,
+    )
+
+
+def _reduce_balanced(circuit, system, request, dc, reason: str) -> Reduction:
+    compiled = compile_model(circuit, outputs=list(system.outputs))
+    if compiled.shape[0] > BALANCED_LIMIT or compiled.is_sparse:
+        return _reduce_two_step(circuit, system, request, dc, reason)
+    A, B, C, D = compiled.dense()
+    columns = [compiled.inputs.index(name) for name in system.inputs]
+    inner = DenseStateSpace(A, B[:, columns], C, D[:, columns])
+    measure = _measure(system, inner, request, dc)
+    return _balance(
+        circuit,
+        system,
+        request,
+        measure,
+        inner,
+        method="balanced",
+        reason=reason,
+        full_states=compiled.shape[0],
+        diagnostics=compiled.diagnostics,
+    )
+
+
+def _reduce_two_step(circuit, system, request, dc, reason: str) -> Reduction:
+    basis = _prima_basis(
+        system, request, dc, TOL_ORDER if request.tol is not None else max(3 * request.order, GRID_ORDER)
+    )
+    biggest = basis.model(basis.size)
+    measure = _measure(system, biggest, request, dc)
+    if request.order is not None:
+        inner_order = min(basis.size, BALANCED_LIMIT, max(3 * request.order, request.order + 30))
+    else:
+        inner_order = _prima_order(basis, measure, request.tol / 10)
+    inner = basis.model(inner_order)
+    return _balance(
+        circuit,
+        system,
+        request,
+        measure,
+        inner,
+        method="prima+balanced",
+        reason=reason,
+        expansion_points=basis.points,
+        intermediate=inner.order,
+        exact=basis.exhausted and inner.order >= biggest.order,
+    )
+
+
+def reduce_order(
+    circuit: Circuit,
+    *,
+    order: int | None = None,
+    tol: float | None = None,
+    method: str = "auto",
+    band: tuple[float, float] | None = None,
+    inputs: Sequence[str] | None = None,
+    outputs: Sequence[str] | None = None,
+    descriptor: Descriptor | None = None,
+) -> Reduction:
+    """A reduced model of ``circuit`` with ``order`` states, or the fewest that meet ``tol``.
+
+    See ``netc.compiler.mor`` for the methods, the grid, the error and the
+    names. ``descriptor`` is the circuit's MNA descriptor for ``outputs``, when
+    the caller has it.
+
+    Raises
+    ------
+    ValueError
+        For a malformed request (both or neither of order and tol, a bad band).
+    CircuitError
+        For an unknown input or output, a circuit without sources, or balanced
+        truncation asked of a model that is not asymptotically stable.
+    """
+    request = _check_request(order, tol, method, band)
+    descriptor = descriptor if descriptor is not None else build_descriptor(circuit, outputs)
+    system = mna_system(circuit, descriptor, inputs)
+    dc = factor(system.E, system.A, 0.0)
+    chosen, reason = _choose(method, system, circuit)
+    if chosen != "prima":
+        try:
+            if chosen == "balanced":
+                return _reduce_balanced(circuit, system, request, dc, reason)
+            return _reduce_two_step(circuit, system, request, dc, reason)
+        except Unstable as exc:
+            if method == "balanced":
+                raise CircuitError.at(
+                    None,
+                    f"balanced truncation needs an asymptotically stable model: {exc}",
+                    "use --method prima (it needs no stability), or remove the pole (a DC path, some loss)",
+                ) from None
+            reason = f"auto: balanced truncation needs a stable model ({exc}), so PRIMA"
+    return _reduce_prima(circuit, system, request, dc, reason)

@@ -1,0 +1,174 @@
+"""The full model's frequency response on a grid, ``H(s) = (C + s F)(s E - A)^-1 B + D``, with checked solves."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from .banded import banded_pencil
+from .krylov import BlockArnoldi
+from .pencil import ShiftedPencil, factor
+from .system import MnaSystem
+
+__all__ = ["FullResponse", "full_response", "DENSE_UNKNOWNS", "DIRECT_UNKNOWNS", "BACKWARD"]
+
+#: systems up to this many unknowns are solved densely, every frequency in one batch
+DENSE_UNKNOWNS = 150
+#: up to this many (and narrow bands of any size), by an LU at each frequency; beyond, by shifted block GMRES
+DIRECT_UNKNOWNS = 1000
+#: the normwise backward error every iterative solution must reach (within 100 eps of a direct solver's)
+BACKWARD = 1e-14
+
+
+@dataclass(frozen=True)
+class FullResponse:
+    """``H`` (points, outputs, inputs) at the grid's ``s = j omega``, how it was solved, and its backward error.
+
+    ``backward`` is the largest normwise backward error
+    ``||B - (s E - A) X|| / (||s E - A|| ||X|| + ||B||)`` of the iterative
+    solutions (0 when every point was solved by LU).
+    """
+
+    H: np.ndarray
+    method: str
+    backward: float
+
+
+def _outputs(system: MnaSystem, s: complex, X: np.ndarray) -> np.ndarray:
+    Y = system.C @ X + system.D
+    if system.F.nnz:
+        Y = Y + s * (system.F @ X)
+    return Y
+
+
+def _dense(system: MnaSystem, s: np.ndarray) -> np.ndarray:
+    E, A = system.E.toarray(), system.A.toarray()
+    H = np.empty((s.size, *system.D.shape), dtype=complex)
+    C, F = system.C.toarray(), system.F.toarray()
+    for k, point in enumerate(s):
+        try:
+            X = np.linalg.solve(point * E - A, system.B)
+            H[k] = C @ X + point * (F @ X) + system.D
+        except np.linalg.LinAlgError:  # a pole on the grid
+            H[k] = np.inf
+    return H
+
+
+def _direct(system: MnaSystem, s: complex) -> np.ndarray:
+    try:
+        pencil = ShiftedPencil(system.E, system.A, s)
+    except RuntimeError:  # singular: a pole on the grid
+        return np.full(system.D.shape, np.inf, dtype=complex)
+    return _outputs(system, s, pencil.solve(system.B.astype(complex)))
+
+
+def _groups(omega: np.ndarray) -> list[np.ndarray]:
+    """Indices of the positive frequencies, a decade at most per group."""
+    positive = np.flatnonzero(omega > 0)
+    groups, start = [], 0
+    for k in range(1, positive.size + 1):
+        if k == positive.size or omega[positive[k]] > 10 * omega[positive[start]]:
+            groups.append(positive[start:k])
+            start = k
+    return groups
+
+
+def _backward(system: MnaSystem, s: complex, X: np.ndarray, norms: tuple[float, float, float]) -> float:
+    """The normwise backward error of X as a solution of (s E - A) X = B."""
+    e, a, b = norms
+    residual = system.B - (s * (system.E @ X) - system.A @ X)
+    return float(np.linalg.norm(residual, 1) / ((abs(s) * e + a) * np.linalg.norm(X, 1) + b))
+
+
+def _shifted(system: MnaSystem, omega: np.ndarray, H: np.ndarray) -> tuple[float, list[int]]:
+    """Shifted block GMRES, one real-shift LU per decade of the grid; the frequencies it could not settle."""
+    N, m = system.B.shape
+    most = int(min(N, 40 * m + 200, max(20, 30_000_000 // max(N, 1))))
+    norms = (spla.norm(system.E, 1), spla.norm(system.A, 1), float(np.linalg.norm(system.B, 1)))
+    worst, failed = 0.0, []
+    for group in _groups(omega):
+        sigma = math.sqrt(omega[group[0]] * omega[group[-1]])
+        pencil = factor(system.E, system.A, sigma) or factor(system.E, system.A, 1.3 * sigma)
+        if pencil is None:
+            failed += list(group)
+            continue
+        process = BlockArnoldi(pencil, system.E, system.B)
+        columns, pending = 8 * m, list(group)
+        while pending:
+            basis = process.extend(columns).basis()
+            k, a = basis.H.shape
+            rhs = basis.R.astype(complex)
+            last = basis.exhausted or columns >= most
+            for i in list(pending):
+                s = 1j * omega[i]
+                # (sigma E - A)^-1 (s E - A) V[:, :a] = V (I + (s - sigma) H): least squares on the small matrix
+                Y = np.linalg.lstsq(np.eye(k, a) + (s - sigma) * basis.H, rhs, rcond=None)[0]
+                X = basis.V[:, :a] @ Y
+                error = _backward(system, s, X, norms)
+                if error <= BACKWARD or last:
+                    pending.remove(i)
+                    if error <= BACKWARD:
+                        worst = max(worst, error)
+                        H[i] = _outputs(system, s, X)
+                    else:
+                        failed.append(i)
+            if last:
+                break
+            columns = min(2 * columns, most)
+    return worst, failed
+
+
+def full_response(system: MnaSystem, omega: np.ndarray, *, dc: ShiftedPencil | None = None) -> FullResponse:
+    """The full model's response at ``s = j omega`` [rad/s].
+
+    Small systems are solved densely; narrow bands (a ladder, once in
+    Cuthill-McKee order) by LAPACK's banded LU, and mid-sized systems by a
+    sparse LU, at each frequency; large ones by shifted block GMRES: for each
+    decade of the grid one real-shift LU of ``sigma E - A`` serves every
+    frequency in it, since ``(sigma E - A)^-1 (s E - A) = I + (s - sigma) T``
+    shares the Krylov space of T = (sigma E - A)^-1 E for every s. Each of
+    those solutions is kept only when its normwise backward error in the
+    original equations is at most ``BACKWARD``; the others are solved by LU.
+    ``dc`` is the pencil factored at 0, when the caller has it. A frequency
+    on a pole gives an infinite response.
+
+    References
+    ----------
+    A. Frommer and U. Glassner, "Restarted GMRES for shifted linear systems",
+    SIAM J. Sci. Comput. 19(1), 1998.
+    """
+    omega = np.asarray(omega, dtype=float)
+    s = 1j * omega
+    p, m = system.D.shape
+    if system.size <= DENSE_UNKNOWNS:
+        return FullResponse(_dense(system, s), "dense solves of the MNA equations", 0.0)
+    H = np.zeros((omega.size, p, m), dtype=complex)
+    zero = np.flatnonzero(omega == 0)
+    if zero.size:
+        H[zero] = _outputs(system, 0.0, dc.solve(system.B)) if dc is not None else _direct(system, 0.0)
+    positive = np.flatnonzero(omega > 0)
+    band = banded_pencil(system.E, system.A)
+    if band is not None:
+        for i in positive:
+            try:
+                H[i] = _outputs(system, s[i], band.solve(s[i], system.B.astype(complex)))
+            except np.linalg.LinAlgError:
+                H[i] = np.inf
+        return FullResponse(H, f"a banded LU (half-band {max(band.lower, band.upper)}) at each frequency", 0.0)
+    if system.size <= DIRECT_UNKNOWNS:
+        for i in positive:
+            H[i] = _direct(system, s[i])
+        return FullResponse(H, "a sparse LU of the MNA equations at each frequency", 0.0)
+    worst, failed = _shifted(system, omega, H)
+    for i in failed:
+        H[i] = _direct(system, s[i])
+    method = (
+        "shifted block GMRES on one real-shift sparse LU per decade, each solution kept at a backward error "
+        f"of at most {worst:.1e}"
+    )
+    if failed:
+        method += f" ({len(failed)} frequencies by sparse LU instead)"
+    return FullResponse(H, method, worst)
