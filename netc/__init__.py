@@ -22,7 +22,7 @@ from netc.netlist.diagnostics import CircuitError, Diagnostic, LimitError, NetcE
 from netc.netlist.lazy import lazy_attributes
 from netc.netlist.limits import Limits
 
-from . import api, realize_api  # noqa: F401 - the submodules, as attributes of the package
+from . import api, realize_api, reduce_api  # noqa: F401 - the submodules, as attributes of the package
 from .api import (
     ac,
     compile,
@@ -40,6 +40,7 @@ from .api import (
     transient,
 )
 from .realize_api import controllability, kalman, observability, ode, realize, similarity
+from .reduce_api import reduce
 from .symbolic_api import closed_form, symbolic_impedance, symbolic_model, symbolic_ode, symbolic_transfer_functions
 
 __version__ = "0.1.0"
@@ -66,6 +67,7 @@ __all__ = [
     "controllability",
     "observability",
     "kalman",
+    "reduce",
     "symbolic_transfer_functions",
     "symbolic_impedance",
     "symbolic_model",

@@ -39,6 +39,7 @@ COMMANDS = {
     "discretize": "discretize",
     "ode": "ode",
     "realize": "realize",
+    "reduce": "reduce",
     "batch": "batch",
 }
 
