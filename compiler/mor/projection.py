@@ -10,6 +10,8 @@ __all__ = ["DenseStateSpace", "to_state_space", "NotStateSpace", "ALGEBRAIC"]
 
 #: eigenvalues of Er below this fraction of the largest are algebraic directions (no dynamics)
 ALGEBRAIC = 1e-12
+#: derivative outputs smaller than this (relative) on the algebraic directions are their roundoff: sqrt(ALGEBRAIC) x 10
+_NO_ENERGY = 1e-5
 
 
 class NotStateSpace(ValueError):
@@ -74,11 +76,13 @@ def to_state_space(
         A12 = U1.T @ Ar @ U2
         A11, B1 = A11 - A12 @ S1, B1 - A12 @ Su
         C2, F2, P2 = Cr @ U2, Fr @ U2, Br.T @ U2
+        if np.abs(F2).max(initial=0.0) <= _NO_ENERGY * np.abs(Fr).max(initial=0.0):
+            # a capacitor current F x' reads E x' (F's rows are in E's range), and E is ~0 on these directions
+            F2 = np.zeros_like(F2)
+        elif np.abs(F2 @ Su).max(initial=0.0) > 0:
+            raise NotStateSpace("an output of the reduced model depends on the derivative of an input")
         C1, D, F1 = C1 - C2 @ S1, D - C2 @ Su, F1 - F2 @ S1
         port_C, port_D = port_C - P2 @ S1, -P2 @ Su
-        derivative = np.abs(F2 @ Su).max(initial=0.0)
-        if derivative > 1e-8 * np.abs(F2).max(initial=0.0) * np.abs(Su).max(initial=0.0):
-            raise NotStateSpace("an output of the reduced model depends on the derivative of an input")
     # y = C1 w1 + F1 w1' + D u with diag(e) w1' = A11 w1 + B1 u; then x = diag(e)^(1/2) w1
     inverse = 1.0 / e[dynamic]
     C1, D = C1 + F1 @ (inverse[:, None] * A11), D + F1 @ (inverse[:, None] * B1)

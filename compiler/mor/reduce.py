@@ -22,7 +22,7 @@ from .model import reduced_state_space
 from .passivity import passivity
 from .pencil import ShiftedPencil, factor
 from .prima import Prima, expansion_points, prima
-from .projection import DenseStateSpace
+from .projection import DenseStateSpace, NotStateSpace
 from .reference import FullResponse, full_response
 from .response import frequency_response, modes
 from .result import Reduction
@@ -313,6 +313,17 @@ def reduce_order(
     system = mna_system(circuit, descriptor, inputs)
     dc = factor(system.E, system.A, 0.0)
     chosen, reason = _choose(method, system, circuit)
+    try:
+        return _reduce(circuit, system, request, dc, method, chosen, reason)
+    except NotStateSpace as exc:
+        raise CircuitError.at(
+            None,
+            f"the reduced model has no state-space form: {exc}",
+            "ask for node voltages rather than capacitor currents, or try --method balanced",
+        ) from None
+
+
+def _reduce(circuit, system, request, dc, method: str, chosen: str, reason: str) -> Reduction:
     if chosen != "prima":
         try:
             if chosen == "balanced":

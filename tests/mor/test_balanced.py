@@ -1,0 +1,85 @@
+"""Balanced truncation: its bound holds, its Hankel singular values are the system's, unstable models are refused.
+
+The responses compared against the bound come from the textbook dense MNA
+(:mod:`tests.support.dense_mna`) on a grid of the test's own, finer than the
+reduction's; the Hankel singular values from sqrt(eig(P Q)) with P and Q
+solved here by scipy.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.linalg as la
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import netc
+from netc.compiler.mor.response import frequency_response
+from tests.mor.netlists import rc_ladder
+from tests.support import dense_mna
+from tests.support.circuits import circuits
+
+#: the bound is attained (truncating one state of a circuit without inductors misses by exactly 2 sigma_n at DC),
+#: so only the roundoff of the Lyapunov solves is allowed
+ROUNDOFF = 1e-6
+
+
+@settings(max_examples=30)
+@given(circuit=circuits(min_nodes=2, max_nodes=6, kinds=("R", "C", "L", "K", "E", "G", "V")), drop=st.integers(1, 4))
+def test_the_error_is_within_twice_the_discarded_hankel_singular_values(circuit, drop):
+    output = f"v({circuit.nodes[-1]})"
+    n = circuit.expected_order
+    order = max(1, n - drop)
+    reduction = netc.reduce(
+        netc.parse(circuit.text), order=order, method="balanced", inputs=[circuit.input], outputs=[output]
+    )
+    assert reduction.method == "balanced" and reduction.model.shape[0] <= order
+    w = np.concatenate([[0.0], np.geomspace(1e-4, 1e4, 600) / circuit.time_scale])
+    full = dense_mna.ac_response(circuit.parts, w / (2 * np.pi), [output])[output]
+    A, B, C, D = reduction.model.dense()
+    reduced = frequency_response(A, B, C, D, 1j * w)[:, 0, 0]
+    bound = reduction.error_bound
+    assert np.abs(full - reduced).max() <= bound * (1 + ROUNDOFF) + 1e-12 * np.abs(full).max()
+    assert reduction.accuracy.absolute <= bound * (1 + ROUNDOFF) + 1e-12 * np.abs(full).max()
+
+
+def test_the_hankel_singular_values_are_those_of_the_compiled_model_and_the_truncation_is_balanced():
+    circuit = netc.parse(rc_ladder(12))
+    reduction = netc.reduce(circuit, order=4, method="balanced")
+    A, B, C, _ = netc.compile(circuit, outputs=["v(n12)"]).dense()
+    P = la.solve_continuous_lyapunov(A, -B @ B.T)
+    Q = la.solve_continuous_lyapunov(A.T, -C.T @ C)
+    expected = np.sort(np.sqrt(np.abs(np.linalg.eigvals(P @ Q))))[::-1]
+    # eig(P Q) loses the values below ~1e-7 of the largest to roundoff: compare those above 1e-4 of it
+    leading = expected > 1e-4 * expected[0]
+    np.testing.assert_allclose(reduction.hankel[leading], expected[leading], rtol=1e-6)
+    assert reduction.error_bound == pytest.approx(2 * reduction.hankel[4:].sum(), rel=1e-12)
+    assert reduction.full_states == 12
+    # a truncated balanced model is balanced: both of its Gramians are diag(sigma_1 .. sigma_4)
+    Ar, Br, Cr, _ = reduction.model.dense()
+    sigma = np.diag(reduction.hankel[:4])
+    np.testing.assert_allclose(la.solve_continuous_lyapunov(Ar, -Br @ Br.T), sigma, atol=1e-9 * sigma[0, 0])
+    np.testing.assert_allclose(la.solve_continuous_lyapunov(Ar.T, -Cr.T @ Cr), sigma, atol=1e-9 * sigma[0, 0])
+
+
+def test_a_first_order_circuit_has_one_hankel_singular_value_half_its_dc_gain():
+    # H(s) = a / (s + a) as x' = -a x + a u, y = x: P = a^2 / (2a) = a / 2, Q = 1 / (2a), sigma = sqrt(P Q) = 1/2
+    circuit = netc.parse("rc\nV1 1 0 AC 1\nR1 1 2 1k\nC1 2 0 1u\n.save v(2)\n.end\n")
+    reduction = netc.reduce(circuit, order=1, method="balanced")
+    np.testing.assert_allclose(reduction.hankel, [0.5], rtol=1e-12)
+    assert reduction.exact and reduction.error < 1e-12
+
+
+def test_balanced_truncation_refuses_a_model_with_a_pole_at_the_origin(tmp_path):
+    # C1 is charged by a current source with no resistive path: an integrator, a pole at s = 0
+    path = tmp_path / "integrator.cir"
+    path.write_text("integrator\nI1 0 1 AC 1\nC1 1 0 1u\nR1 1 2 1k\nC2 2 0 1u\n.save v(2)\n.end\n")
+    with pytest.raises(netc.CircuitError) as caught:
+        netc.reduce(netc.load(path), order=1, method="balanced")
+    (diagnostic,) = caught.value.diagnostics
+    assert diagnostic.span.file == str(path) and diagnostic.span.line == 1
+    assert "asymptotically stable" in diagnostic.message and "--method prima" in diagnostic.hint
+    # auto goes to PRIMA and says why
+    reduction = netc.reduce(netc.load(path), order=1)
+    assert reduction.method == "prima"
