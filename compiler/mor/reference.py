@@ -57,12 +57,25 @@ def _dense(system: MnaSystem, s: np.ndarray) -> np.ndarray:
     return H
 
 
+def _refined(system: MnaSystem, s: complex, solve) -> np.ndarray:
+    """``(s E - A)^-1 B`` by ``solve``, then one step of iterative refinement.
+
+    The step recovers the digits a long ladder's conditioning takes (at DC a
+    10^4-section RC ladder's matrix has a condition number near 1e11, and the
+    far end's voltage loses about 1e-10 of the peak without it).
+    """
+    B = system.B.astype(complex) if s != 0 else system.B
+    X = solve(B)
+    residual = B - (s * (system.E @ X) - system.A @ X) if s != 0 else B + system.A @ X
+    return X + solve(residual)
+
+
 def _direct(system: MnaSystem, s: complex) -> np.ndarray:
     try:
         pencil = ShiftedPencil(system.E, system.A, s)
     except RuntimeError:  # singular: a pole on the grid
         return np.full(system.D.shape, np.inf, dtype=complex)
-    return _outputs(system, s, pencil.solve(system.B.astype(complex)))
+    return _outputs(system, s, _refined(system, s, pencil.solve))
 
 
 def _groups(omega: np.ndarray) -> list[np.ndarray]:
@@ -126,7 +139,7 @@ def full_response(system: MnaSystem, omega: np.ndarray, *, dc: ShiftedPencil | N
 
     Small systems are solved densely; narrow bands (a ladder, once in
     Cuthill-McKee order) by LAPACK's banded LU, and mid-sized systems by a
-    sparse LU, at each frequency; large ones by shifted block GMRES: for each
+    sparse LU, at each frequency, each with a step of iterative refinement; large ones by shifted block GMRES: for each
     decade of the grid one real-shift LU of ``sigma E - A`` serves every
     frequency in it, since ``(sigma E - A)^-1 (s E - A) = I + (s - sigma) T``
     shares the Krylov space of T = (sigma E - A)^-1 E for every s. Each of
@@ -148,13 +161,13 @@ def full_response(system: MnaSystem, omega: np.ndarray, *, dc: ShiftedPencil | N
     H = np.zeros((omega.size, p, m), dtype=complex)
     zero = np.flatnonzero(omega == 0)
     if zero.size:
-        H[zero] = _outputs(system, 0.0, dc.solve(system.B)) if dc is not None else _direct(system, 0.0)
+        H[zero] = _outputs(system, 0.0, _refined(system, 0.0, dc.solve)) if dc is not None else _direct(system, 0.0)
     positive = np.flatnonzero(omega > 0)
     band = banded_pencil(system.E, system.A)
     if band is not None:
         for i in positive:
             try:
-                H[i] = _outputs(system, s[i], band.solve(s[i], system.B.astype(complex)))
+                H[i] = _outputs(system, s[i], _refined(system, s[i], lambda rhs, p=s[i]: band.solve(p, rhs)))
             except np.linalg.LinAlgError:
                 H[i] = np.inf
         return FullResponse(H, f"a banded LU (half-band {max(band.lower, band.upper)}) at each frequency", 0.0)

@@ -71,3 +71,12 @@ def test_a_pole_on_the_grid_gives_an_infinite_response(sections):
     text = rc_ladder(sections, source="I1 0 n0 AC 1\nC0 n0 0 1n")
     found = full_response(_system(text), np.array([0.0, 1e3]))
     assert np.isinf(found.H[0]).all() and np.isfinite(found.H[1]).all()
+
+
+def test_refinement_recovers_the_far_end_of_a_long_ladder():
+    # without the refinement step the banded LU lost 1.7e-10 of the peak here (a condition number near 1e11)
+    system = _system(rc_ladder(10_000))
+    f = np.array([0.0, 1e-4, 3.9e-4, 4e-3])
+    found = full_response(system, 2 * np.pi * f)
+    assert "banded" in found.method
+    np.testing.assert_allclose(found.H[:, 0, 0], ladder_response(10_000, f), rtol=0, atol=1e-12)
