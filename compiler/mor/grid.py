@@ -19,6 +19,8 @@ SPAN = 100.0
 _AROUND = (-2.0, -1.0, -0.5, -0.25, 0.0, 0.25, 0.5, 1.0, 2.0)
 #: at most this many resonances get points of their own (the most dominant)
 _RESONANCES = 40
+#: a pole whose peak is below this fraction of the dominant one's does not set the grid's low end
+_VISIBLE = 1e-8
 
 
 @dataclass(frozen=True)
@@ -59,6 +61,13 @@ class FrequencyGrid:
         return data
 
 
+def _visible(poles: np.ndarray, residues: np.ndarray) -> np.ndarray:
+    """The poles whose peak |residue| / |Re p| is not negligible next to the largest (a hidden or spurious one is)."""
+    damping = np.maximum(np.abs(poles.real), 1e-12 * np.abs(poles))
+    peaks = np.divide(residues, damping, out=np.zeros_like(residues), where=damping > 0)
+    return peaks > _VISIBLE * peaks.max(initial=0.0)
+
+
 def _resonance_points(poles: np.ndarray, residues: np.ndarray, low: float, high: float) -> tuple[np.ndarray, int]:
     """Points around each lightly damped pole narrower than the log spacing, most dominant first."""
     step = 10 ** (1 / PER_DECADE) - 1
@@ -80,7 +89,7 @@ def frequency_grid(
 ) -> FrequencyGrid:
     """The grid: DC, then PER_DECADE log-spaced points per decade, plus points around resonances.
 
-    Without ``band`` it runs from a tenth of the smallest pole (at least
+    Without ``band`` it runs from a tenth of the smallest visible pole (at least
     three decades below its top) to SPAN x the dominant pole (the one with the
     largest |residue| / |Re p|). With ``band = (f1, f2)`` [Hz] it covers that
     band (from f2 / 1000 when f1 is 0). Lightly damped poles narrower than the
@@ -97,7 +106,7 @@ def frequency_grid(
         low = 2 * math.pi * f1 if f1 > 0 else high / 1e3
         dc = dc and f1 == 0
     else:
-        magnitudes = np.abs(poles[np.abs(poles) > 0])
+        magnitudes = np.abs(poles[(np.abs(poles) > 0) & _visible(poles, residues)])
         if dominant is None or magnitudes.size == 0:  # no dynamics worth a grid: a static model
             high = 1.0 if magnitudes.size == 0 else float(magnitudes.max())
         else:
