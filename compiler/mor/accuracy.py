@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -14,7 +14,10 @@ _NEGLIGIBLE_PEAK = 1e-12
 
 @dataclass(frozen=True)
 class PairError:
-    """One input/output pair: the largest |H - Hr| on the grid, that over the peak |H|, and where [Hz]."""
+    """One input/output pair: the largest |H - Hr| on the grid, that over ``scale`` (its peak |H|), and where [Hz].
+
+    ``bound`` is an a-priori bound on max |H - Hr| over all frequencies, when the method gives one.
+    """
 
     input: str
     output: str
@@ -22,9 +25,11 @@ class PairError:
     relative: float
     peak: float
     freq: float
+    scale: float
+    bound: float | None = None
 
     def to_json(self) -> dict:
-        return {
+        data = {
             "input": self.input,
             "output": self.output,
             "absolute": self.absolute,
@@ -32,6 +37,9 @@ class PairError:
             "peak": self.peak,
             "freq": self.freq,
         }
+        if self.bound is not None:
+            data["bound"] = self.bound
+        return data
 
 
 @dataclass(frozen=True)
@@ -51,6 +59,18 @@ class Accuracy:
     @property
     def worst(self) -> PairError | None:
         return max(self.pairs, key=lambda e: e.relative, default=None)
+
+    def bounded(self, bounds: np.ndarray) -> Accuracy:
+        """The same errors with the a-priori bound of each pair, ``bounds`` (outputs, inputs)."""
+        ordered = np.asarray(bounds, dtype=float).T.ravel()  # the pairs run over outputs within each input
+        return Accuracy(tuple(replace(e, bound=float(b)) for e, b in zip(self.pairs, ordered)))
+
+    @property
+    def bound(self) -> float | None:
+        """The largest bound over the pairs, relative to each pair's scale (compare with ``relative``)."""
+        if any(e.bound is None for e in self.pairs) or not self.pairs:
+            return None
+        return max(e.bound / e.scale if e.scale > 0 else (0.0 if e.bound == 0 else float("inf")) for e in self.pairs)
 
 
 def accuracy(
@@ -77,5 +97,6 @@ def accuracy(
             scale = peak if peak > _NEGLIGIBLE_PEAK * top else top
             absolute = float(column[k]) if column.size else 0.0
             relative = absolute / scale if scale > 0 else (0.0 if absolute == 0 else float("inf"))
-            pairs.append(PairError(source, signal, absolute, relative, peak, float(freq[k]) if freq.size else 0.0))
+            at = float(freq[k]) if freq.size else 0.0
+            pairs.append(PairError(source, signal, absolute, relative, peak, at, scale))
     return Accuracy(tuple(pairs))

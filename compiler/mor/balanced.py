@@ -9,7 +9,7 @@ import scipy.linalg as la
 
 from .projection import DenseStateSpace
 
-__all__ = ["BalancedTruncation", "balance", "Unstable", "BALANCED_LIMIT"]
+__all__ = ["BalancedTruncation", "balance", "pair_scales", "Unstable", "BALANCED_LIMIT"]
 
 #: models with more states than this are not balanced densely (two Lyapunov solves cost O(n^3))
 BALANCED_LIMIT = 500
@@ -36,12 +36,16 @@ def _factor(gramian: np.ndarray) -> np.ndarray:
 class BalancedTruncation:
     """The square-root balancing of (A, B, C, D): Hankel singular values and the projections.
 
-    ``model(r)`` is the truncated model of order r and ``bound(r)`` its
-    guaranteed error: for every frequency, the largest singular value of
-    H(jw) - Hr(jw) is at most 2 x the sum of the discarded Hankel singular
-    values (counted with multiplicity, so the bound is safe even where they
-    repeat). States of the truncated model are balanced coordinates: the
-    reachability and observability Gramians are both diag(sigma).
+    The system balanced is the scaled one, ``diag(1/r) C`` and ``B diag(1/s)``
+    (``output_scale`` r, ``input_scale`` s), so that pairs of different units
+    weigh alike. ``model(k)`` is the truncated model of order k (in the
+    original units) and ``bound(k)`` its guaranteed error in scaled units: for
+    every frequency, the largest singular value of the scaled H(jw) - Hr(jw)
+    is at most 2 x the sum of the discarded Hankel singular values (counted
+    with multiplicity, so the bound is safe even where they repeat); so
+    |H_ij - Hr_ij| <= r_i s_j bound(k) (``pair_bounds``). States of the
+    truncated model are balanced coordinates: the reachability and
+    observability Gramians of the scaled model are both diag(sigma).
 
     References
     ----------
@@ -56,6 +60,8 @@ class BalancedTruncation:
     hankel: np.ndarray
     left: np.ndarray
     right: np.ndarray
+    input_scale: np.ndarray
+    output_scale: np.ndarray
 
     @property
     def rank(self) -> int:
@@ -66,6 +72,10 @@ class BalancedTruncation:
     def bound(self, order: int) -> float:
         """2 x the sum of the Hankel singular values beyond ``order``."""
         return float(2.0 * self.hankel[order:].sum())
+
+    def pair_bounds(self, order: int) -> np.ndarray:
+        """(p, m): the bound on max |H_ij(jw) - Hr_ij(jw)| of each pair, in its own units."""
+        return self.bound(order) * np.outer(self.output_scale, self.input_scale)
 
     def model(self, order: int) -> DenseStateSpace:
         """The balanced model truncated to ``order`` states (at most ``rank``)."""
@@ -78,8 +88,27 @@ class BalancedTruncation:
         return DenseStateSpace(W.T @ s.A @ T, W.T @ s.B, s.C @ T, s.D, port_C, s.port_D)
 
 
-def balance(system: DenseStateSpace) -> BalancedTruncation:
-    """The balancing of a stable ``system`` by the square-root method.
+def pair_scales(peaks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Output and input scales r, s with r_i s_j close to ``peaks`` (p, m): a least-squares fit of the logarithms.
+
+    Pairs with no response (a peak below 1e-12 of the largest: roundoff) do not
+    count; an output or input without any gets 1.
+    """
+    p, m = peaks.shape
+    rows, cols = np.nonzero(peaks > 1e-12 * peaks.max(initial=0.0))
+    if rows.size == 0:
+        return np.ones(p), np.ones(m)
+    design = np.zeros((rows.size, p + m))
+    design[np.arange(rows.size), rows] = 1.0
+    design[np.arange(rows.size), p + cols] = 1.0
+    logs = np.linalg.lstsq(design, np.log(peaks[rows, cols]), rcond=None)[0]
+    return np.exp(logs[:p]), np.exp(logs[p:])
+
+
+def balance(
+    system: DenseStateSpace, *, input_scale: np.ndarray | None = None, output_scale: np.ndarray | None = None
+) -> BalancedTruncation:
+    """The balancing of a stable ``system`` (inputs and outputs scaled as given) by the square-root method.
 
     Raises
     ------
@@ -88,15 +117,20 @@ def balance(system: DenseStateSpace) -> BalancedTruncation:
         or on the imaginary axis has infinite Gramians).
     """
     A, B, C = system.A, system.B, system.C
-    n = A.shape[0]
+    n, m, p = A.shape[0], B.shape[1], C.shape[0]
+    s = np.ones(m) if input_scale is None else np.asarray(input_scale, dtype=float)
+    r = np.ones(p) if output_scale is None else np.asarray(output_scale, dtype=float)
     if n == 0:
-        return BalancedTruncation(system, np.zeros(0), np.zeros((0, 0)), np.zeros((0, 0)))
+        return BalancedTruncation(system, np.zeros(0), np.zeros((0, 0)), np.zeros((0, 0)), s, r)
     poles = np.linalg.eigvals(A)
     worst = poles[np.argmax(poles.real)]
     if worst.real >= -1e-12 * np.abs(poles).max():
         raise Unstable(complex(worst))
-    P = la.solve_continuous_lyapunov(A, -B @ B.T)
-    Q = la.solve_continuous_lyapunov(A.T, -C.T @ C)
+    Bs, Cs = B / s[None, :], C / r[:, None]
+    P = la.solve_continuous_lyapunov(A, -Bs @ Bs.T)
+    Q = la.solve_continuous_lyapunov(A.T, -Cs.T @ Cs)
     Lp, Lq = _factor(P), _factor(Q)
+    if min(Lp.shape[1], Lq.shape[1]) == 0:  # nothing reaches the outputs
+        return BalancedTruncation(system, np.zeros(0), np.zeros((n, 0)), np.zeros((n, 0)), s, r)
     U, hankel, Vt = np.linalg.svd(Lq.T @ Lp, full_matrices=False)
-    return BalancedTruncation(system, hankel, Lq @ U, Lp @ Vt.T)
+    return BalancedTruncation(system, hankel, Lq @ U, Lp @ Vt.T, s, r)

@@ -16,7 +16,7 @@ from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError, Span, warning
 
 from .accuracy import Accuracy, accuracy
-from .balanced import BALANCED_LIMIT, Unstable, balance
+from .balanced import BALANCED_LIMIT, Unstable, balance, pair_scales
 from .grid import FrequencyGrid, frequency_grid
 from .model import reduced_state_space
 from .passivity import passivity
@@ -159,6 +159,9 @@ def _finish(
 ) -> Reduction:
     """The reduction's result: the model with its names, its error, its passivity."""
     found = measure(model)
+    bounds = details.pop("bounds", None)
+    if bounds is not None:
+        found = found.bounded(bounds)
     checked = passivity(
         model,
         structure=system.structure,
@@ -214,8 +217,17 @@ def _reduce_prima(circuit, system, request, dc, reason: str) -> Reduction:
 
 
 def _balance(circuit, system, request, measure, inner: DenseStateSpace, *, method, reason, **details) -> Reduction:
-    """Balanced truncation of ``inner`` (the compiled model, or a PRIMA model) to the order asked or needed."""
-    truncation = balance(inner)
+    """Balanced truncation of ``inner`` (the compiled model, or a PRIMA model) to the order asked or needed.
+
+    With several inputs or outputs, each is scaled by its share of the peaks
+    (``balanced.pair_scales``), so that a pair measured in ohms does not
+    outweigh one in volts per volt.
+    """
+    scales = {}
+    if len(system.inputs) * len(system.outputs) > 1:
+        peaks = np.abs(measure.full.H[np.all(np.isfinite(measure.full.H), axis=(1, 2))]).max(axis=0, initial=0.0)
+        scales["output_scale"], scales["input_scale"] = pair_scales(peaks)
+    truncation = balance(inner, **scales)
     exact = details.pop("exact", True)
     if request.order is not None:
         order = min(request.order, truncation.rank)
@@ -230,7 +242,7 @@ def _balance(circuit, system, request, measure, inner: DenseStateSpace, *, metho
         model,
         method=method,
         reason=reason,
-        error_bound=truncation.bound(model.order),
+        bounds=truncation.pair_bounds(model.order),
         hankel=truncation.hankel,
         exact=exact and model.order == truncation.rank,
         **details,
@@ -267,7 +279,7 @@ def _reduce_two_step(circuit, system, request, dc, reason: str) -> Reduction:
     if request.order is not None:
         inner_order = min(basis.size, BALANCED_LIMIT, max(3 * request.order, request.order + 30))
     else:
-        inner_order = _prima_order(basis, measure, request.tol / 10)
+        inner_order = _prima_order(basis, measure, request.tol / 100)
     inner = basis.model(inner_order)
     return _balance(
         circuit,

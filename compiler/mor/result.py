@@ -31,8 +31,11 @@ class Reduction:
     full_unknowns : the MNA unknowns of the full model
     full_states : the full state-space model's order, when it was compiled
     tol : the tolerance asked for (relative to each pair's peak), or None
-    error_bound : balanced truncation's a-priori bound on max |H - Hr| (absolute), or None;
-        for ``prima+balanced`` it bounds the balanced step only (from the PRIMA model)
+    error_bound, error_bound_relative : balanced truncation's a-priori bound on
+        max |H - Hr| over all frequencies, the largest over the pairs (absolute: 2 x the
+        discarded Hankel singular values for one input and one output), and relative
+        to each pair's peak (compare with ``error``); None for PRIMA. Each pair's own
+        is in ``accuracy``. For ``prima+balanced`` they bound the balanced step only
     hankel : the Hankel singular values, for balanced truncation
     expansion_points : PRIMA's expansion points [rad/s]
     intermediate : the order of the PRIMA model that ``prima+balanced`` balanced, or None
@@ -50,7 +53,6 @@ class Reduction:
     full_unknowns: int
     full_states: int | None = None
     tol: float | None = None
-    error_bound: float | None = None
     hankel: np.ndarray | None = None
     expansion_points: tuple[float, ...] = ()
     intermediate: int | None = None
@@ -64,6 +66,15 @@ class Reduction:
     def error(self) -> float:
         """The largest relative error over the pairs: max |H - Hr| / peak |H| on the grid."""
         return self.accuracy.relative
+
+    @property
+    def error_bound(self) -> float | None:
+        bounds = [e.bound for e in self.accuracy.pairs]
+        return None if not bounds or None in bounds else max(bounds)
+
+    @property
+    def error_bound_relative(self) -> float | None:
+        return self.accuracy.bound
 
     @property
     def tol_met(self) -> bool | None:
@@ -91,6 +102,7 @@ class Reduction:
             data.update({"tol": self.tol, "tol_met": self.tol_met})
         if self.error_bound is not None:
             data["error_bound"] = self.error_bound
+            data["error_bound_relative"] = self.error_bound_relative
         if self.hankel is not None:
             data["hankel_singular_values"] = self.hankel.tolist()
         if self.expansion_points:

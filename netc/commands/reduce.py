@@ -104,8 +104,9 @@ def summary_text(reduction) -> str:
     span = ("DC and " if grid["dc"] else "") + f"{grid['fmin']:.4g} to {grid['fmax']:.4g} Hz"
     lines.append(f"error on {grid['points']} frequencies, {span}:")
     for e in reduction.accuracy.pairs:
+        bound = "" if e.bound is None else f" (bound {e.bound:.3g})"
         lines.append(
-            f"  {e.input} -> {e.output}: max |H - Hr| = {e.absolute:.3g}, {e.relative:.3g} of its peak "
+            f"  {e.input} -> {e.output}: max |H - Hr| = {e.absolute:.3g}{bound}, {e.relative:.3g} of its peak "
             f"{e.peak:.4g}, at {e.freq:.4g} Hz"
         )
     lines.append(f"error: {reduction.error:.3g} (relative to the peak)")
@@ -114,7 +115,8 @@ def summary_text(reduction) -> str:
     if reduction.error_bound is not None:
         which = " of the balanced step" if reduction.method == "prima+balanced" else ""
         lines.append(
-            f"a-priori bound{which}: max |H - Hr| <= {reduction.error_bound:.3g} (2 x the discarded Hankel singular values)"
+            f"a-priori bound{which}: error <= {reduction.error_bound_relative:.3g}, max |H - Hr| <= "
+            f"{reduction.error_bound:.3g} (2 x the discarded Hankel singular values)"
         )
     lines.append(f"passivity: {reduction.passivity.statement}")
     lines.append(f"full response: {reduction.reference}")

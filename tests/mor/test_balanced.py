@@ -15,6 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import netc
+from netc.compiler.mor.balanced import pair_scales
 from netc.compiler.mor.response import frequency_response
 from tests.mor.netlists import rc_ladder
 from tests.support import dense_mna
@@ -83,3 +84,36 @@ def test_balanced_truncation_refuses_a_model_with_a_pole_at_the_origin(tmp_path)
     # auto goes to PRIMA and says why
     reduction = netc.reduce(netc.load(path), order=1)
     assert reduction.method == "prima"
+
+
+def test_scales_fit_the_peaks_of_every_pair():
+    r, s = pair_scales(np.array([[1.0, 1e3], [1e-2, 10.0]]))  # exactly r_i s_j for r = (1, 1e-2), s = (1, 1e3)
+    np.testing.assert_allclose(np.outer(r, s), [[1.0, 1e3], [1e-2, 10.0]], rtol=1e-12)
+    r, s = pair_scales(np.array([[2.0, 0.0], [0.0, 0.0]]))  # pairs without response do not count
+    assert r[0] * s[0] == pytest.approx(2.0) and r[1] == 1.0 and s[1] == 1.0
+
+
+def _descriptor_response(circuit, inputs, outputs, w):
+    """H(jw) by dense solves of the MNA descriptor: (C + s F)(s E - A)^-1 B + D, columns for ``inputs``."""
+    d = netc.descriptor(circuit, outputs=outputs)
+    columns = [d.inputs.index(name) for name in inputs]
+    E, A, B, C, F, D = (m.toarray() for m in (d.E, d.A, d.B, d.C, d.F, d.D))
+    B, D = B[:, columns], D[:, columns]
+    return np.array([(C + 1j * x * F) @ np.linalg.solve(1j * x * E - A, B) + D for x in w])
+
+
+@settings(max_examples=20)
+@given(circuit=circuits(min_nodes=3, max_nodes=6, kinds=("R", "C", "L", "V", "I")), drop=st.integers(1, 3))
+def test_each_pair_of_a_model_with_several_inputs_and_outputs_is_within_its_bound(circuit, drop):
+    ckt = netc.parse(circuit.text)
+    outputs = [f"v({circuit.nodes[0]})", f"v({circuit.nodes[-1]})", "i(R1)"]
+    reduction = netc.reduce(ckt, order=max(1, circuit.expected_order - drop), method="balanced", outputs=outputs)
+    inputs = reduction.model.inputs
+    assert len(inputs) >= 2
+    w = np.concatenate([[0.0], np.geomspace(1e-4, 1e4, 300) / circuit.time_scale])
+    full = _descriptor_response(ckt, inputs, outputs, w)
+    A, B, C, D = reduction.model.dense()
+    difference = np.abs(full - frequency_response(A, B, C, D, 1j * w)).max(axis=0)
+    bounds = np.array([[e.bound for e in reduction.accuracy.pairs if e.input == u] for u in inputs]).T
+    assert np.all(difference <= bounds * (1 + ROUNDOFF) + 1e-9 * np.abs(full).max(axis=0) + 1e-15 * np.abs(full).max())
+    assert reduction.error <= reduction.error_bound_relative * (1 + ROUNDOFF) + 1e-9
