@@ -12,7 +12,7 @@ import scipy.io
 import netc
 from netc.commands.reduce import FORMATS
 from tests.cli.running import run
-from tests.mor.netlists import ladder_response, rc_ladder
+from tests.mor.netlists import ladder_response, rc_ladder, rlc_line
 
 ROOT = Path(__file__).resolve().parents[2]
 RC_CR = ROOT / "samples" / "s0_ex6_3c_rc_cr_ladder.cir"
@@ -160,3 +160,12 @@ def test_the_api_refuses_malformed_requests():
             netc.reduce(circuit, **kwargs)
     with pytest.raises(ValueError, match="band"):
         netc.reduce(circuit, order=1, band=(5.0, 1.0))
+
+
+def test_a_tolerance_out_of_reach_is_a_warning_and_says_so_in_json(capsys, tmp_path):
+    path = tmp_path / "line.cir"
+    path.write_text(rlc_line(400))
+    status, out, err = run(capsys, "reduce", path, "--tol", "1e-9", "--format", "json")
+    data = json.loads(out)
+    assert status == 0 and data["tol_met"] is False and data["error"] > 1e-9
+    assert f"{path}:1:1: warning: the tolerance 1e-09 was not met" in err

@@ -143,3 +143,30 @@ def test_an_rlc_line_stays_passive_and_stable_whatever_the_outputs():
     assert reduction.passivity.passive and reduction.passivity.certified
     A = reduction.model.A
     assert np.linalg.eigvalsh(A + A.T).max() <= 1e-9 * np.abs(A).max()  # dissipative with storage |z|^2 / 2
+
+
+def test_a_voltage_source_port_is_positive_real_as_the_current_it_delivers():
+    # the ladder's input admittance: the source delivers -i(V1), so -H is positive real
+    reduction = netc.reduce(netc.parse(rc_ladder(300)), order=6, outputs=["i(V1)"])
+    assert reduction.passivity.passive and reduction.passivity.positive_real is not None
+    A, B, C, D = reduction.model.dense()
+    Y = -frequency_response(A, B, C, D, 1j * np.geomspace(1e2, 1e9, 300))[:, 0, 0]
+    assert Y.real.min() >= -1e-9 * np.abs(Y).max()
+
+
+def test_a_singular_dc_matrix_expands_at_the_circuits_rate_and_leaves_dc_off_the_grid():
+    # I1 charges C0 with no resistive path to ground: a pole at s = 0, so no expansion (or grid point) there
+    text = rc_ladder(50, source="I1 0 n0 AC 1\nC0 n0 0 1n")
+    reduction = netc.reduce(netc.parse(text), order=10, method="prima")
+    (s0,) = reduction.expansion_points
+    assert s0 == pytest.approx(2 / (1e3 * 1e-9), rel=0.5)  # a node's G / C: 2 / RC inside the ladder
+    assert reduction.grid.omega.min() > 0
+    assert np.isfinite(reduction.error)
+
+
+def test_a_band_spreads_real_expansion_points_across_it():
+    reduction = netc.reduce(netc.parse(rlc_line(100)), order=40, band=(0.0, 1e6))
+    points = reduction.expansion_points
+    assert points[0] == 0.0 and points[-1] == pytest.approx(2 * np.pi * 1e6)
+    np.testing.assert_allclose(points[1:], 2 * np.pi * np.geomspace(1e4, 1e6, len(points) - 1))
+    assert reduction.grid.freq.max() == pytest.approx(1e6) and reduction.grid.freq[0] == 0.0
