@@ -106,7 +106,9 @@ def frequency_grid(
         low = 2 * math.pi * f1 if f1 > 0 else high / 1e3
         dc = dc and f1 == 0
     else:
-        magnitudes = np.abs(poles[(np.abs(poles) > 0) & _visible(poles, residues)])
+        # a pole at the origin (an integrator; in a reduced model, within roundoff of it) has no tenth to start at
+        away = np.abs(poles) > 1e-12 * np.abs(poles).max(initial=0.0)
+        magnitudes = np.abs(poles[away][_visible(poles[away], residues[away])])
         if dominant is None or magnitudes.size == 0:  # no dynamics worth a grid: a static model
             high = 1.0 if magnitudes.size == 0 else float(magnitudes.max())
         else:

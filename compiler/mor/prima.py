@@ -15,10 +15,12 @@ from .pencil import ShiftedPencil, factor
 from .projection import ALGEBRAIC, DenseStateSpace, to_state_space
 from .system import MnaSystem
 
-__all__ = ["Prima", "prima", "expansion_points", "circuit_rate"]
+__all__ = ["Prima", "prima", "expansion_points", "circuit_rate", "low_shift"]
 
 #: at most this many real expansion points over a band
 _BAND_POINTS = 4
+#: the largest estimated condition number a low expansion point's pencil may have
+LOW_SHIFT_CONDITION = 1e12
 
 
 def circuit_rate(system: MnaSystem) -> float:
@@ -35,19 +37,41 @@ def circuit_rate(system: MnaSystem) -> float:
     return math.sqrt(float((system.A.data**2).sum())) / norm_e if norm_e > 0 else 1.0
 
 
+def low_shift(system: MnaSystem, *, steps: int = 8, condition: float = LOW_SHIFT_CONDITION) -> ShiftedPencil | None:
+    """The lowest real shift, down from the circuit's rate by factors of 100, whose pencil stays well conditioned.
+
+    For a circuit whose DC matrix is singular (a pole at the origin: capacitors
+    charged by a current source with no path to ground): the closer s0 is to
+    0, the better the moments it matches describe the low-frequency response,
+    until the pole at the origin makes the pencil too ill-conditioned to solve
+    (an estimated condition number above ``condition``).
+    """
+    best = None
+    rate = circuit_rate(system)
+    for k in range(steps):
+        pencil = factor(system.E, system.A, rate * 100.0**-k)
+        if pencil is None or pencil.condition() > condition:
+            break
+        best = pencil
+    return best
+
+
 def expansion_points(
-    system: MnaSystem, *, band: tuple[float, float] | None, dc: ShiftedPencil | None
+    system: MnaSystem, *, band: tuple[float, float] | None, dc: ShiftedPencil | None, low: float | None = None
 ) -> tuple[float, ...]:
     """Real expansion points [rad/s].
 
     Without a band: s0 = 0 when the DC matrix is non-singular (``dc`` is its
     factorization), which matches the moments that decide the low-frequency
-    response; else the circuit's typical rate (``circuit_rate``). With
-    ``band = (f1, f2)`` [Hz]: up to four points 2 pi f spread geometrically
-    over it (from f2 / 100 when f1 is 0), plus 0 when f1 is 0 and DC is non-singular.
+    response; else ``low``, the lowest well-conditioned shift (``low_shift``),
+    or the circuit's typical rate (``circuit_rate``). With ``band = (f1, f2)``
+    [Hz]: up to four points 2 pi f spread geometrically over it (from f2 / 100
+    when f1 is 0), plus 0 when f1 is 0 and DC is non-singular.
     """
     if band is None:
-        return (0.0,) if dc is not None else (circuit_rate(system),)
+        if dc is not None:
+            return (0.0,)
+        return (low,) if low is not None else (circuit_rate(system),)
     f1, f2 = band
     low = f1 if f1 > 0 else f2 / 100
     count = 1 if low >= f2 else min(_BAND_POINTS, 1 + math.ceil(math.log10(f2 / low) / 2))

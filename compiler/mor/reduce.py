@@ -21,7 +21,7 @@ from .grid import FrequencyGrid, frequency_grid
 from .model import reduced_state_space
 from .passivity import passivity
 from .pencil import ShiftedPencil, factor
-from .prima import Prima, expansion_points, prima
+from .prima import Prima, expansion_points, low_shift, prima
 from .projection import DenseStateSpace, NotStateSpace
 from .reference import FullResponse, full_response
 from .response import frequency_response, modes
@@ -136,8 +136,14 @@ def _measure(system: MnaSystem, model: DenseStateSpace, request: _Request, dc: S
 
 
 def _prima_basis(system: MnaSystem, request: _Request, dc: ShiftedPencil | None, columns: int) -> Prima:
-    points = expansion_points(system, band=request.band, dc=dc)
     pencils = {0.0: dc} if dc is not None else {}
+    low = None
+    if dc is None and request.band is None:
+        pencil = low_shift(system)
+        if pencil is not None:
+            low = float(pencil.sigma)
+            pencils[low] = pencil
+    points = expansion_points(system, band=request.band, dc=dc, low=low)
     return prima(system, columns, points=points, pencils=pencils)
 
 

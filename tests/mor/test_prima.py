@@ -154,14 +154,17 @@ def test_a_voltage_source_port_is_positive_real_as_the_current_it_delivers():
     assert Y.real.min() >= -1e-9 * np.abs(Y).max()
 
 
-def test_a_singular_dc_matrix_expands_at_the_circuits_rate_and_leaves_dc_off_the_grid():
-    # I1 charges C0 with no resistive path to ground: a pole at s = 0, so no expansion (or grid point) there
-    text = rc_ladder(50, source="I1 0 n0 AC 1\nC0 n0 0 1n")
-    reduction = netc.reduce(netc.parse(text), order=10, method="prima")
+def test_a_singular_dc_matrix_expands_as_low_as_the_pencil_allows_and_leaves_dc_off_the_grid():
+    # I1 charges the ladder with no resistive path to ground: a pole at s = 0, so no expansion (or grid point) there;
+    # expanding at the circuit's rate, 2 / RC, instead of near 0 missed the slow response entirely (error 1.0)
+    text = rc_ladder(2000, source="I1 0 n0 AC 1\nC0 n0 0 1n")
+    reduction = netc.reduce(netc.parse(text), order=20, method="prima")
     (s0,) = reduction.expansion_points
-    assert s0 == pytest.approx(2 / (1e3 * 1e-9), rel=0.5)  # a node's G / C: 2 / RC inside the ladder
+    assert 0 < s0 < 1e-6 * 2 / (1e3 * 1e-9)
     assert reduction.grid.omega.min() > 0
-    assert np.isfinite(reduction.error)
+    # the slowest pole besides the origin: a path of n = 2001 equal capacitors, (2 sin(pi / (2 n)))^2 / RC
+    assert abs(reduction.grid.dominant) == pytest.approx((2 * np.sin(np.pi / 4002)) ** 2 / 1e-6, rel=1e-6)
+    assert reduction.error < 1e-8
 
 
 def test_a_band_spreads_real_expansion_points_across_it():
