@@ -161,11 +161,16 @@ def _finish(
     *,
     method: str,
     reason: str,
-    **details,
+    exact: bool,
+    expansion_points: tuple[float, ...] = (),
+    bounds: np.ndarray | None = None,
+    hankel: np.ndarray | None = None,
+    full_states: int | None = None,
+    intermediate: int | None = None,
+    diagnostics=(),
 ) -> Reduction:
-    """The reduction's result: the model with its names, its error, its passivity."""
+    """The reduction's result: the model with its names, its error (and bounds), its passivity."""
     found = measure(model)
-    bounds = details.pop("bounds", None)
     if bounds is not None:
         found = found.bounded(bounds)
     checked = passivity(
@@ -175,7 +180,7 @@ def _finish(
         omega=measure.grid.omega,
         preserved=method == "prima",
     )
-    diagnostics = list(details.pop("diagnostics", ()))
+    diagnostics = list(diagnostics)
     if request.tol is not None and found.relative > request.tol:
         diagnostics.append(
             warning(
@@ -185,9 +190,7 @@ def _finish(
                 "the largest order was tried; give --order, another --method, or a --band to measure on",
             )
         )
-    state_space = reduced_state_space(
-        circuit, system, model, method=method, hankel=details.get("hankel"), diagnostics=diagnostics
-    )
+    state_space = reduced_state_space(circuit, system, model, method=method, hankel=hankel, diagnostics=diagnostics)
     return Reduction(
         state_space,
         method,
@@ -197,8 +200,12 @@ def _finish(
         measure.full.method,
         checked,
         system.size,
+        full_states=full_states,
         tol=request.tol,
-        **details,
+        hankel=hankel,
+        expansion_points=expansion_points,
+        intermediate=intermediate,
+        exact=exact,
     )
 
 
@@ -222,19 +229,33 @@ def _reduce_prima(circuit, system, request, dc, reason: str) -> Reduction:
     )
 
 
-def _balance(circuit, system, request, measure, inner: DenseStateSpace, *, method, reason, **details) -> Reduction:
+def _balance(
+    circuit,
+    system,
+    request,
+    measure,
+    inner: DenseStateSpace,
+    *,
+    method: str,
+    reason: str,
+    inner_exact: bool = True,
+    expansion_points: tuple[float, ...] = (),
+    full_states: int | None = None,
+    intermediate: int | None = None,
+    diagnostics=(),
+) -> Reduction:
     """Balanced truncation of ``inner`` (the compiled model, or a PRIMA model) to the order asked or needed.
 
     With several inputs or outputs, each is scaled by its share of the peaks
     (``balanced.pair_scales``), so that a pair measured in ohms does not
-    outweigh one in volts per volt.
+    outweigh one in volts per volt. ``inner_exact`` says ``inner`` is the
+    full model's equal.
     """
-    scales = {}
+    output_scale = input_scale = None
     if len(system.inputs) * len(system.outputs) > 1:
         peaks = np.abs(measure.full.H[np.all(np.isfinite(measure.full.H), axis=(1, 2))]).max(axis=0, initial=0.0)
-        scales["output_scale"], scales["input_scale"] = pair_scales(peaks)
-    truncation = balance(inner, **scales)
-    exact = details.pop("exact", True)
+        output_scale, input_scale = pair_scales(peaks)
+    truncation = balance(inner, input_scale=input_scale, output_scale=output_scale)
     if request.order is not None:
         order = min(request.order, truncation.rank)
     else:
@@ -248,10 +269,13 @@ def _balance(circuit, system, request, measure, inner: DenseStateSpace, *, metho
         model,
         method=method,
         reason=reason,
+        exact=inner_exact and model.order == truncation.rank,
+        expansion_points=expansion_points,
         bounds=truncation.pair_bounds(model.order),
         hankel=truncation.hankel,
-        exact=exact and model.order == truncation.rank,
-        **details,
+        full_states=full_states,
+        intermediate=intermediate,
+        diagnostics=diagnostics,
     )
 
 
@@ -297,7 +321,7 @@ def _reduce_two_step(circuit, system, request, dc, reason: str) -> Reduction:
         reason=reason,
         expansion_points=basis.points,
         intermediate=inner.order,
-        exact=basis.exhausted and inner.order >= biggest.order,
+        inner_exact=basis.exhausted and inner.order >= biggest.order,
     )
 
 
