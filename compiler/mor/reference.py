@@ -19,6 +19,8 @@ __all__ = ["FullResponse", "full_response", "DENSE_UNKNOWNS", "DIRECT_UNKNOWNS",
 DENSE_UNKNOWNS = 150
 #: up to this many (and narrow bands of any size), by an LU at each frequency; beyond, by shifted block GMRES
 DIRECT_UNKNOWNS = 1000
+#: each real-shift LU of the shifted solver serves frequencies spanning this ratio (two decades)
+GROUP_SPAN = 100.0
 #: the normwise backward error every iterative solution must reach (within 100 eps of a direct solver's)
 BACKWARD = 1e-14
 
@@ -79,11 +81,11 @@ def _direct(system: MnaSystem, s: complex) -> np.ndarray:
 
 
 def _groups(omega: np.ndarray) -> list[np.ndarray]:
-    """Indices of the positive frequencies, a decade at most per group."""
+    """Indices of the positive frequencies, GROUP_SPAN wide at most per group."""
     positive = np.flatnonzero(omega > 0)
     groups, start = [], 0
     for k in range(1, positive.size + 1):
-        if k == positive.size or omega[positive[k]] > 10 * omega[positive[start]]:
+        if k == positive.size or omega[positive[k]] > GROUP_SPAN * omega[positive[start]]:
             groups.append(positive[start:k])
             start = k
     return groups
@@ -97,7 +99,7 @@ def _backward(system: MnaSystem, s: complex, X: np.ndarray, norms: tuple[float, 
 
 
 def _shifted(system: MnaSystem, omega: np.ndarray, H: np.ndarray) -> tuple[float, list[int]]:
-    """Shifted block GMRES, one real-shift LU per decade of the grid; the frequencies it could not settle."""
+    """Shifted block GMRES, one real-shift LU per two decades of the grid; the frequencies it could not settle."""
     N, m = system.B.shape
     most = int(min(N, 40 * m + 200, max(20, 30_000_000 // max(N, 1))))
     norms = (spla.norm(system.E, 1), spla.norm(system.A, 1), float(np.linalg.norm(system.B, 1)))
@@ -139,12 +141,13 @@ def full_response(system: MnaSystem, omega: np.ndarray, *, dc: ShiftedPencil | N
 
     Small systems are solved densely; narrow bands (a ladder, once in
     Cuthill-McKee order) by LAPACK's banded LU, and mid-sized systems by a
-    sparse LU, at each frequency, each with a step of iterative refinement; large ones by shifted block GMRES: for each
-    decade of the grid one real-shift LU of ``sigma E - A`` serves every
-    frequency in it, since ``(sigma E - A)^-1 (s E - A) = I + (s - sigma) T``
-    shares the Krylov space of T = (sigma E - A)^-1 E for every s. Each of
-    those solutions is kept only when its normwise backward error in the
-    original equations is at most ``BACKWARD``; the others are solved by LU.
+    sparse LU, at each frequency, each with a step of iterative refinement.
+    Large ones by shifted block GMRES: one real-shift LU of ``sigma E - A``
+    serves every frequency within two decades, since
+    ``(sigma E - A)^-1 (s E - A) = I + (s - sigma) T`` shares the Krylov space
+    of T = (sigma E - A)^-1 E for every s. Each of those solutions is kept
+    only when its normwise backward error in the original equations is at
+    most ``BACKWARD``; the others are solved by LU.
     ``dc`` is the pencil factored at 0, when the caller has it. A frequency
     on a pole gives an infinite response.
 
@@ -179,7 +182,7 @@ def full_response(system: MnaSystem, omega: np.ndarray, *, dc: ShiftedPencil | N
     for i in failed:
         H[i] = _direct(system, s[i])
     method = (
-        "shifted block GMRES on one real-shift sparse LU per decade, each solution kept at a backward error "
+        "shifted block GMRES on one real-shift sparse LU per two decades, each solution kept at a backward error "
         f"of at most {worst:.1e}"
     )
     if failed:
