@@ -11,9 +11,11 @@ and the load average; asserts nothing. Run:
     python bench/bench_reduce.py --quick       # the smaller ones only
     python bench/bench_reduce.py --order 20 --repeat 5
 
-The independent check: for a ladder, the product of its sections' chain
-matrices (a closed form); for the others, ngspice's ``ac`` at 13 frequencies
-of netc's grid (when ngspice is installed). The target (issue 22): a 10^4-
+The independent check, max |H - Hr| over the peak |H| again: for a ladder,
+H from the product of its sections' chain matrices (a closed form) at 400
+frequencies and DC; for the others, ngspice's ``ac`` at 12 frequencies
+across netc's grid and one a thousand times below it, for the peak (when
+ngspice is installed). The target (issue 22): a 10^4-
 section ladder and a 100 x 100 mesh to <= 30 states within 1e-4 of the peak
 in <= 5 s.
 """
@@ -87,7 +89,7 @@ def check(kind: str, sections: int, text: str, data: dict) -> str:
         if not ngspice.available():
             return "no ngspice"
         output = data["outputs"][0]
-        freqs = freqs[1:]  # ngspice's ac starts above DC
+        freqs[0] = grid["fmin"] / 1e3  # ngspice's ac starts above DC: near it, for the peak
         try:
             _, responses = ngspice.run_ac(text, [output], freqs, timeout=600)
         except ngspice.NgspiceError as exc:
