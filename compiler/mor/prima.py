@@ -57,25 +57,34 @@ def low_shift(system: MnaSystem, *, steps: int = 8, condition: float = LOW_SHIFT
 
 
 def expansion_points(
-    system: MnaSystem, *, band: tuple[float, float] | None, dc: ShiftedPencil | None, low: float | None = None
-) -> tuple[float, ...]:
-    """Real expansion points [rad/s].
+    system: MnaSystem,
+    *,
+    band: tuple[float, float] | None,
+    dc: ShiftedPencil | None,
+    low: float | None = None,
+    resonant: bool = False,
+) -> tuple[complex, ...]:
+    """Expansion points [rad/s].
 
     Without a band: s0 = 0 when the DC matrix is non-singular (``dc`` is its
     factorization), which matches the moments that decide the low-frequency
     response; else ``low``, the lowest well-conditioned shift (``low_shift``),
     or the circuit's typical rate (``circuit_rate``). With ``band = (f1, f2)``
-    [Hz]: up to four points 2 pi f spread geometrically over it (from f2 / 100
-    when f1 is 0), plus 0 when f1 is 0 and DC is non-singular.
+    [Hz]: up to four points spread geometrically over it (from f2 / 100 when
+    f1 is 0), plus 0 when f1 is 0 and DC is non-singular; the points are
+    2 pi f for a circuit without inductors (its poles are real, and so is its
+    arithmetic), j 2 pi f for a ``resonant`` one, whose lightly damped poles
+    real shifts approximate poorly.
     """
     if band is None:
         if dc is not None:
             return (0.0,)
         return (low,) if low is not None else (circuit_rate(system),)
     f1, f2 = band
-    low = f1 if f1 > 0 else f2 / 100
-    count = 1 if low >= f2 else min(_BAND_POINTS, 1 + math.ceil(math.log10(f2 / low) / 2))
-    points = tuple(float(2 * math.pi * f) for f in np.geomspace(low, f2, count)) if count > 1 else (2 * math.pi * f2,)
+    start = f1 if f1 > 0 else f2 / 100
+    count = 1 if start >= f2 else min(_BAND_POINTS, 1 + math.ceil(math.log10(f2 / start) / 2))
+    freqs = np.geomspace(start, f2, count) if count > 1 else np.array([f2])
+    points = tuple((1j if resonant else 1.0) * 2 * math.pi * float(f) for f in freqs)
     return ((0.0,) if f1 == 0 and dc is not None else ()) + points
 
 
@@ -89,7 +98,9 @@ class Prima:
     congruence keeps ``V^T E V >= 0`` and ``-(V^T A V + V^T A^T V) >= 0``, so
     every such model is passive at its ports ``B^T V z`` and stable (poles in
     the closed left half-plane), whatever the outputs. The first q/m block
-    moments of H at each expansion point equal the full model's.
+    moments of H at each expansion point equal the full model's (and, for a
+    complex point, at its conjugate: the basis holds the real and imaginary
+    parts of its Krylov vectors, so the projection stays real).
 
     References
     ----------
@@ -98,7 +109,7 @@ class Prima:
     """
 
     system: MnaSystem
-    points: tuple[float, ...]
+    points: tuple[complex, ...]
     V: np.ndarray
     exhausted: bool
     Er: np.ndarray
@@ -138,7 +149,7 @@ class Prima:
         return to_state_space(*self.descriptor(columns))
 
 
-def _factor_near(system: MnaSystem, point: float) -> ShiftedPencil:
+def _factor_near(system: MnaSystem, point: complex) -> ShiftedPencil:
     """The pencil factored at ``point``, or a little above it when it is singular there (a real pole)."""
     for attempt in range(4):
         shifted = point * 1.25**attempt if point else point + attempt * circuit_rate(system)
@@ -147,13 +158,15 @@ def _factor_near(system: MnaSystem, point: float) -> ShiftedPencil:
             return pencil
     raise CircuitError.at(
         None,
-        f"the circuit equations are singular at and near the expansion point {point:.6g} rad/s",
+        f"the circuit equations are singular at and near the expansion point {complex(point):.6g} rad/s",
         'give the band of interest, e.g. --band "1k 1meg"',
     )
 
 
-def prima(system: MnaSystem, columns: int, *, points: Sequence[float], pencils: dict[float, ShiftedPencil]) -> Prima:
-    """A PRIMA basis of up to ``columns`` vectors over the expansion ``points`` [rad/s].
+def prima(
+    system: MnaSystem, columns: int, *, points: Sequence[complex], pencils: dict[complex, ShiftedPencil]
+) -> Prima:
+    """A PRIMA basis of up to ``columns`` real vectors over the expansion ``points`` [rad/s].
 
     ``pencils`` holds factorizations already made (by point); each point's
     LU is made once and reused by every Arnoldi step.
@@ -164,8 +177,11 @@ def prima(system: MnaSystem, columns: int, *, points: Sequence[float], pencils: 
     for point in points:
         pencil = pencils.get(point) or _factor_near(system, point)
         pencils[pencil.sigma] = pencil
-        used.append(float(np.real(pencil.sigma)))
-        bases.append(arnoldi(pencil, system.E, system.B, per_point if len(points) > 1 else columns))
+        used.append(pencil.sigma)
+        # a complex vector brings two real directions, its real and imaginary parts
+        vectors = columns if len(points) == 1 else per_point
+        vectors = math.ceil(vectors / 2) + m if np.iscomplexobj(pencil.sigma) else vectors
+        bases.append(arnoldi(pencil, system.E, system.B, vectors))
     merged = merge(bases, m)
     # a space invariant under T holds (s E - A)^-1 B for every s: projecting on it is exact
     exhausted = any(b.exhausted for b in bases) and merged.shape[1] <= columns

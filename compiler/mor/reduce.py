@@ -143,7 +143,8 @@ def _prima_basis(system: MnaSystem, request: _Request, dc: ShiftedPencil | None,
         if pencil is not None:
             low = float(pencil.sigma)
             pencils[low] = pencil
-    points = expansion_points(system, band=request.band, dc=dc, low=low)
+    resonant = bool(system.E.diagonal()[[k for k, name in enumerate(system.unknowns) if name.startswith("i(")]].any())
+    points = expansion_points(system, band=request.band, dc=dc, low=low, resonant=resonant)
     return prima(system, columns, points=points, pencils=pencils)
 
 

@@ -105,11 +105,12 @@ def _shifted(system: MnaSystem, omega: np.ndarray, H: np.ndarray) -> tuple[float
     norms = (spla.norm(system.E, 1), spla.norm(system.A, 1), float(np.linalg.norm(system.B, 1)))
     worst, failed = 0.0, []
     for group in _groups(omega):
-        sigma = math.sqrt(omega[group[0]] * omega[group[-1]])
-        pencil = factor(system.E, system.A, sigma) or factor(system.E, system.A, 1.3 * sigma)
+        centre = math.sqrt(omega[group[0]] * omega[group[-1]])
+        pencil = factor(system.E, system.A, centre) or factor(system.E, system.A, 1.3 * centre)
         if pencil is None:
             failed += list(group)
             continue
+        sigma = float(pencil.sigma)
         process = BlockArnoldi(pencil, system.E, system.B)
         columns, pending = 8 * m, list(group)
         while pending:

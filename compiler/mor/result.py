@@ -37,7 +37,7 @@ class Reduction:
         to each pair's peak (compare with ``error``); None for PRIMA. Each pair's own
         is in ``accuracy``. For ``prima+balanced`` they bound the balanced step only
     hankel : the Hankel singular values, for balanced truncation
-    expansion_points : PRIMA's expansion points [rad/s]
+    expansion_points : PRIMA's expansion points [rad/s] (real, or imaginary over a band of a circuit with inductors)
     intermediate : the order of the PRIMA model that ``prima+balanced`` balanced, or None
     exact : True when the reduced model reproduces the full one (the Krylov space is
         exhausted, or no Hankel singular value was discarded)
@@ -54,7 +54,7 @@ class Reduction:
     full_states: int | None = None
     tol: float | None = None
     hankel: np.ndarray | None = None
-    expansion_points: tuple[float, ...] = ()
+    expansion_points: tuple[complex, ...] = ()
     intermediate: int | None = None
     exact: bool = False
 
@@ -106,7 +106,7 @@ class Reduction:
         if self.hankel is not None:
             data["hankel_singular_values"] = self.hankel.tolist()
         if self.expansion_points:
-            data["expansion_points"] = list(self.expansion_points)
+            data["expansion_points"] = [[complex(p).real, complex(p).imag] for p in self.expansion_points]
         if self.intermediate is not None:
             data["intermediate_order"] = self.intermediate
         return data

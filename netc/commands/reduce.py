@@ -98,7 +98,11 @@ def summary_text(reduction) -> str:
     if reduction.exact:
         lines.append("  the reduced model reproduces the full model (nothing was left out)")
     if reduction.expansion_points:
-        lines.append("  expansion points: " + ", ".join(f"{s:.4g} rad/s" for s in reduction.expansion_points))
+        points = (
+            f"j{p.imag:.4g}" if isinstance(p, complex) and p.imag else f"{p.real:.4g}"
+            for p in map(complex, reduction.expansion_points)
+        )
+        lines.append("  expansion points: " + ", ".join(points) + " rad/s")
     if reduction.intermediate is not None:
         lines.append(f"  balanced a PRIMA model of order {reduction.intermediate}")
     span = ("DC and " if grid["dc"] else "") + f"{grid['fmin']:.4g} to {grid['fmax']:.4g} Hz"

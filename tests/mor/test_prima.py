@@ -167,9 +167,30 @@ def test_a_singular_dc_matrix_expands_as_low_as_the_pencil_allows_and_leaves_dc_
     assert reduction.error < 1e-8
 
 
-def test_a_band_spreads_real_expansion_points_across_it():
-    reduction = netc.reduce(netc.parse(rlc_line(100)), order=40, band=(0.0, 1e6))
-    points = reduction.expansion_points
-    assert points[0] == 0.0 and points[-1] == pytest.approx(2 * np.pi * 1e6)
-    np.testing.assert_allclose(points[1:], 2 * np.pi * np.geomspace(1e4, 1e6, len(points) - 1))
-    assert reduction.grid.freq.max() == pytest.approx(1e6) and reduction.grid.freq[0] == 0.0
+def test_a_band_spreads_expansion_points_across_it_real_for_rc_imaginary_with_inductors():
+    rc = netc.reduce(netc.parse(rc_ladder(100)), order=12, band=(0.0, 1e6))
+    assert rc.expansion_points[0] == 0.0
+    np.testing.assert_allclose(
+        rc.expansion_points[1:], 2 * np.pi * np.geomspace(1e4, 1e6, len(rc.expansion_points) - 1)
+    )
+    assert rc.grid.freq.max() == pytest.approx(1e6) and rc.grid.freq[0] == 0.0
+    rlc = netc.reduce(netc.parse(rlc_line(100)), order=40, band=(0.0, 1e6))
+    points = np.array(rlc.expansion_points[1:], dtype=complex)
+    np.testing.assert_allclose(points, 2j * np.pi * np.geomspace(1e4, 1e6, points.size))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_response_at_an_imaginary_expansion_point_and_its_slope_are_the_full_models(seed):
+    circuit = generate(seed, n_nodes=5, kinds=("R", "C", "L", "V"))
+    w0 = 1 / circuit.time_scale
+    output = f"v({circuit.nodes[-1]})"
+    ckt = netc.parse(circuit.text)
+    system = mna_system(ckt, netc.descriptor(ckt, outputs=[output]), [circuit.input])
+    model = prima(system, 4, points=(1j * w0,), pencils={}).model(4)  # two complex vectors: two moments
+    f = w0 / (2 * np.pi) * np.array([1.0, 1.0 - 1e-4, 1.0 + 1e-4, -1.0])  # -w0: the conjugate point
+    full = dense_mna.ac_response(circuit.parts, f, [output])[output]
+    reduced = frequency_response(model.A, model.B, model.C, model.D, 2j * np.pi * f)[:, 0, 0]
+    scale = np.abs(full).max()
+    assert np.abs(reduced[[0, 3]] - full[[0, 3]]).max() <= 1e-9 * scale  # H at j w0 and -j w0
+    slope = lambda h: (h[2] - h[1]) / (2e-4 * w0)  # noqa: E731 - central difference, error ~ (1e-4)^2
+    assert abs(slope(reduced) - slope(full)) <= 1e-6 * abs(slope(full)) + 1e-9 * scale / w0
