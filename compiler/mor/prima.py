@@ -10,7 +10,7 @@ import numpy as np
 
 from netc.netlist.diagnostics import CircuitError
 
-from .krylov import arnoldi, merge
+from .krylov import BlockArnoldi, KrylovBasis, merge
 from .pencil import ShiftedPencil, factor
 from .projection import ALGEBRAIC, DenseStateSpace, to_state_space
 from .system import MnaSystem
@@ -149,6 +149,13 @@ class Prima:
         return to_state_space(*self.descriptor(columns))
 
 
+def _prefix(process: BlockArnoldi, vectors: int) -> KrylovBasis:
+    """The first ``vectors`` columns of a process's basis (a longer one was built for fewer points)."""
+    basis = process.basis()
+    exhausted = basis.exhausted and vectors >= basis.size
+    return KrylovBasis(basis.V[:, :vectors], basis.R[:vectors], basis.H[:vectors], exhausted, basis.sigma)
+
+
 def _factor_near(system: MnaSystem, point: complex) -> ShiftedPencil:
     """The pencil factored at ``point``, or a little above it when it is singular there (a real pole)."""
     for attempt in range(4):
@@ -164,24 +171,35 @@ def _factor_near(system: MnaSystem, point: complex) -> ShiftedPencil:
 
 
 def prima(
-    system: MnaSystem, columns: int, *, points: Sequence[complex], pencils: dict[complex, ShiftedPencil]
+    system: MnaSystem,
+    columns: int,
+    *,
+    points: Sequence[complex],
+    pencils: dict[complex, ShiftedPencil],
+    processes: dict[complex, BlockArnoldi] | None = None,
 ) -> Prima:
     """A PRIMA basis of up to ``columns`` real vectors over the expansion ``points`` [rad/s].
 
-    ``pencils`` holds factorizations already made (by point); each point's
-    LU is made once and reused by every Arnoldi step.
+    ``pencils`` holds factorizations already made (by point) and ``processes``
+    the Arnoldi processes (by point), which a later call with more points
+    extends instead of starting again; each point's LU is made once and
+    reused by every Arnoldi step.
     """
     m = system.B.shape[1]
+    processes = {} if processes is None else processes
     per_point = math.ceil(columns / len(points)) + m
     bases, used = [], []
     for point in points:
-        pencil = pencils.get(point) or _factor_near(system, point)
-        pencils[pencil.sigma] = pencil
-        used.append(pencil.sigma)
+        if point not in processes:
+            pencil = pencils.get(point) or _factor_near(system, point)
+            pencils[point] = pencil
+            processes[point] = BlockArnoldi(pencil, system.E, system.B)
+        process = processes[point]
+        used.append(process.pencil.sigma)
         # a complex vector brings two real directions, its real and imaginary parts
         vectors = columns if len(points) == 1 else per_point
-        vectors = math.ceil(vectors / 2) + m if np.iscomplexobj(pencil.sigma) else vectors
-        bases.append(arnoldi(pencil, system.E, system.B, vectors))
+        vectors = math.ceil(vectors / 2) + m if np.iscomplexobj(process.pencil.sigma) else vectors
+        bases.append(process.extend(vectors).basis() if vectors > process.size else _prefix(process, vectors))
     merged = merge(bases, m)
     # a space invariant under T holds (s E - A)^-1 B for every s: projecting on it is exact
     exhausted = any(b.exhausted for b in bases) and merged.shape[1] <= columns

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,16 +15,14 @@ from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError, Span, warning
 
-from .accuracy import Accuracy, accuracy
 from .balanced import BALANCED_LIMIT, Unstable, balance, pair_scales
-from .grid import FrequencyGrid, frequency_grid
+from .measure import Measure, measure_on_grid, smallest_order
 from .model import reduced_state_space
+from .multipoint import expansion, refine
 from .passivity import passivity
-from .pencil import ShiftedPencil, factor
-from .prima import Prima, expansion_points, low_shift, prima
+from .pencil import factor
+from .prima import Prima
 from .projection import DenseStateSpace, NotStateSpace
-from .reference import FullResponse, full_response
-from .response import frequency_response, modes
 from .result import Reduction
 from .system import MnaSystem, mna_system
 
@@ -43,19 +41,6 @@ class _Request:
     order: int | None
     tol: float | None
     band: tuple[float, float] | None
-
-
-@dataclass(frozen=True, eq=False)
-class _Measure:
-    """The full model's response on a grid, and the error of reduced models against it."""
-
-    system: MnaSystem
-    grid: FrequencyGrid
-    full: FullResponse
-
-    def __call__(self, model: DenseStateSpace) -> Accuracy:
-        reduced = frequency_response(model.A, model.B, model.C, model.D, 1j * self.grid.omega)
-        return accuracy(self.full.H, reduced, self.grid.freq, self.system.inputs, self.system.outputs)
 
 
 def _check_request(order, tol, method: str, band) -> _Request:
@@ -108,56 +93,11 @@ def _choose(method: str, system: MnaSystem, circuit: Circuit) -> tuple[str, str]
     )
 
 
-def _smallest_order(error_of: Callable[[int], float], high: int, tol: float) -> int:
-    """The smallest order in 1..high whose error is <= tol: doubling, then bisection (``high`` if none)."""
-    cache: dict[int, float] = {}
-    error = lambda q: cache[q] if q in cache else cache.setdefault(q, error_of(q))  # noqa: E731
-    if high < 1:
-        return high
-    failed, q = 0, 1
-    while q < high and error(q) > tol:
-        failed, q = q, min(2 * q, high)
-    if error(q) > tol:
-        return q
-    while q - failed > 1:
-        middle = (failed + q) // 2
-        failed, q = (failed, middle) if error(middle) <= tol else (middle, q)
-    return q
-
-
-def _grid(model: DenseStateSpace, request: _Request, dc: ShiftedPencil | None) -> FrequencyGrid:
-    poles, residues = modes(model.A, model.B, model.C)
-    return frequency_grid(poles, residues, band=request.band, dc=dc is not None)
-
-
-def _measure(system: MnaSystem, model: DenseStateSpace, request: _Request, dc: ShiftedPencil | None) -> _Measure:
-    grid = _grid(model, request, dc)
-    return _Measure(system, grid, full_response(system, grid.omega, dc=dc))
-
-
-def _prima_basis(system: MnaSystem, request: _Request, dc: ShiftedPencil | None, columns: int) -> Prima:
-    pencils = {0.0: dc} if dc is not None else {}
-    low = None
-    if dc is None and request.band is None:
-        pencil = low_shift(system)
-        if pencil is not None:
-            low = float(pencil.sigma)
-            pencils[low] = pencil
-    resonant = bool(system.E.diagonal()[[k for k, name in enumerate(system.unknowns) if name.startswith("i(")]].any())
-    points = expansion_points(system, band=request.band, dc=dc, low=low, resonant=resonant)
-    return prima(system, columns, points=points, pencils=pencils)
-
-
-def _prima_order(basis: Prima, measure: _Measure, tol: float) -> int:
-    """The smallest PRIMA order whose error is at most ``tol``."""
-    return _smallest_order(lambda q: measure(basis.model(q)).relative, basis.size, tol)
-
-
 def _finish(
     circuit: Circuit,
     system: MnaSystem,
     request: _Request,
-    measure: _Measure,
+    measure: Measure,
     model: DenseStateSpace,
     *,
     method: str,
@@ -212,11 +152,15 @@ def _finish(
 
 def _reduce_prima(circuit, system, request, dc, reason: str) -> Reduction:
     columns = TOL_ORDER if request.tol is not None else max(2 * request.order, GRID_ORDER)
-    basis = _prima_basis(system, request, dc, columns)
+    start = expansion(system, columns=columns, band=request.band, dc=dc)
+    basis = start.basis()
     biggest = basis.model(basis.size)
-    measure = _measure(system, biggest, request, dc)
-    model = basis.model(request.order if request.order is not None else _prima_order(basis, measure, request.tol))
-    exact = basis.exhausted and model.order >= biggest.order
+    measure = measure_on_grid(system, biggest, band=request.band, dc=dc)
+    fit = lambda b: b.model(request.order if request.order is not None else _prima_order(b, measure, request.tol))  # noqa: E731
+    if request.band is not None:
+        basis, model = refine(start, measure, fit, tol=request.tol)
+    else:
+        model = fit(basis)
     return _finish(
         circuit,
         system,
@@ -226,8 +170,13 @@ def _reduce_prima(circuit, system, request, dc, reason: str) -> Reduction:
         method="prima",
         reason=reason,
         expansion_points=basis.points,
-        exact=exact,
+        exact=basis.exhausted and model.order >= biggest.order,
     )
+
+
+def _prima_order(basis: Prima, measure: Measure, tol: float) -> int:
+    """The smallest PRIMA order whose error is at most ``tol``."""
+    return smallest_order(lambda q: measure(basis.model(q)).relative, basis.size, tol)
 
 
 def _balance(
@@ -254,13 +203,12 @@ def _balance(
     """
     output_scale = input_scale = None
     if len(system.inputs) * len(system.outputs) > 1:
-        peaks = np.abs(measure.full.H[np.all(np.isfinite(measure.full.H), axis=(1, 2))]).max(axis=0, initial=0.0)
-        output_scale, input_scale = pair_scales(peaks)
+        output_scale, input_scale = pair_scales(measure.peaks)
     truncation = balance(inner, input_scale=input_scale, output_scale=output_scale)
     if request.order is not None:
         order = min(request.order, truncation.rank)
     else:
-        order = _smallest_order(lambda q: measure(truncation.model(q)).relative, truncation.rank, request.tol)
+        order = smallest_order(lambda q: measure(truncation.model(q)).relative, truncation.rank, request.tol)
     model = truncation.model(order)
     return _finish(
         circuit,
@@ -287,7 +235,7 @@ def _reduce_balanced(circuit, system, request, dc, reason: str) -> Reduction:
     A, B, C, D = compiled.dense()
     columns = [compiled.inputs.index(name) for name in system.inputs]
     inner = DenseStateSpace(A, B[:, columns], C, D[:, columns])
-    measure = _measure(system, inner, request, dc)
+    measure = measure_on_grid(system, inner, band=request.band, dc=dc)
     return _balance(
         circuit,
         system,
@@ -302,11 +250,10 @@ def _reduce_balanced(circuit, system, request, dc, reason: str) -> Reduction:
 
 
 def _reduce_two_step(circuit, system, request, dc, reason: str) -> Reduction:
-    basis = _prima_basis(
-        system, request, dc, TOL_ORDER if request.tol is not None else max(3 * request.order, GRID_ORDER)
-    )
+    columns = TOL_ORDER if request.tol is not None else max(3 * request.order, GRID_ORDER)
+    basis = expansion(system, columns=columns, band=request.band, dc=dc).basis()
     biggest = basis.model(basis.size)
-    measure = _measure(system, biggest, request, dc)
+    measure = measure_on_grid(system, biggest, band=request.band, dc=dc)
     if request.order is not None:
         inner_order = min(basis.size, BALANCED_LIMIT, max(3 * request.order, request.order + 30))
     else:

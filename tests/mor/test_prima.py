@@ -14,12 +14,26 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import netc
+from netc.compiler.mor.multipoint import expansion
+from netc.compiler.mor.pencil import factor
 from netc.compiler.mor.prima import prima
 from netc.compiler.mor.response import frequency_response
 from netc.compiler.mor.system import mna_system
 from tests.mor.netlists import ladder_response, rc_ladder, rlc_line
 from tests.support import dense_mna
 from tests.support.circuits import circuits, generate
+
+
+def _splu_response(system, freqs):
+    """(C + sF)(sE - A)^-1 B + D by scipy's sparse LU at each frequency, written out here (one input and output)."""
+    import scipy.sparse.linalg as spla
+
+    out = []
+    for f in freqs:
+        s = 2j * np.pi * f
+        x = spla.splu((s * system.E - system.A).tocsc()).solve(system.B.astype(complex))
+        out.append((system.C @ x + s * (system.F @ x) + system.D)[0, 0])
+    return np.array(out)
 
 
 def _dense_moments(parts, output: str, s0: float, count: int) -> np.ndarray:
@@ -168,15 +182,35 @@ def test_a_singular_dc_matrix_expands_as_low_as_the_pencil_allows_and_leaves_dc_
 
 
 def test_a_band_spreads_expansion_points_across_it_real_for_rc_imaginary_with_inductors():
+    # the first points are 0 and 2 pi f geometrically over the band (j 2 pi f with inductors); the others were
+    # added where the error was largest, so they are grid frequencies in the band
     rc = netc.reduce(netc.parse(rc_ladder(100)), order=12, band=(0.0, 1e6))
-    assert rc.expansion_points[0] == 0.0
-    np.testing.assert_allclose(
-        rc.expansion_points[1:], 2 * np.pi * np.geomspace(1e4, 1e6, len(rc.expansion_points) - 1)
-    )
+    points = np.array(rc.expansion_points, dtype=complex)
+    assert points[0] == 0 and np.all(points.imag == 0)
+    np.testing.assert_allclose(points[1:3].real, 2 * np.pi * np.array([1e4, 1e6]))
+    assert set(np.round(points[3:].real / (2 * np.pi), 6)) <= set(np.round(rc.grid.freq, 6))
     assert rc.grid.freq.max() == pytest.approx(1e6) and rc.grid.freq[0] == 0.0
     rlc = netc.reduce(netc.parse(rlc_line(100)), order=40, band=(0.0, 1e6))
-    points = np.array(rlc.expansion_points[1:], dtype=complex)
-    np.testing.assert_allclose(points, 2j * np.pi * np.geomspace(1e4, 1e6, points.size))
+    points = np.array(rlc.expansion_points, dtype=complex)
+    np.testing.assert_allclose(points[1:3], 2j * np.pi * np.array([1e4, 1e6]))
+    assert np.all(points[3:].real == 0) and np.all(np.abs(points[3:].imag) <= 2 * np.pi * 1e6)
+
+
+def test_points_where_the_error_is_largest_bring_a_line_within_reach():
+    # 300 sections of a lossy LC line over 0-300 kHz: the first points leave its middle unmatched
+    circuit = netc.parse(rlc_line(300))
+    band = (0.0, 3e5)
+    reduction = netc.reduce(circuit, order=40, band=band)
+    system = mna_system(circuit, netc.descriptor(circuit))
+    start = expansion(system, columns=80, band=band, dc=factor(system.E, system.A, 0.0))
+    first = start.basis().model(40)
+    A, B, C, D = reduction.model.dense()
+    f = reduction.grid.freq
+    full = _splu_response(system, f)
+    error = lambda M: np.abs(frequency_response(*M, 2j * np.pi * f)[:, 0, 0] - full).max() / np.abs(full).max()  # noqa: E731
+    assert len(reduction.expansion_points) > len(start.points)
+    assert error((A, B, C, D)) < 0.1 * error((first.A, first.B, first.C, first.D))
+    assert error((A, B, C, D)) == pytest.approx(reduction.error, rel=1e-6)
 
 
 @pytest.mark.parametrize("seed", range(4))
