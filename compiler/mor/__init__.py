@@ -13,7 +13,10 @@ Methods
     ``(s0 E - A)^-1 B`` (one sparse LU per expansion point, reused at every
     step). The first q/m block moments of H at s0 are the full model's
     (q states, m inputs). s0 = 0 when the DC matrix is non-singular, else the
-    circuit's typical rate; with a band, up to four real points over it.
+    lowest real shift whose pencil stays well conditioned. Over a band, a few
+    points spread across it (real for RC circuits, j 2 pi f with inductors,
+    the basis then holding real and imaginary parts), and more where the
+    measured error is largest (``multipoint``).
     *Passivity*: with voltage-source rows negated (``system.MnaSystem``), an
     RLC circuit's pencil has ``E = E^T >= 0`` and ``A + A^T <= 0``, and the
     congruence keeps both, so the reduced model is passive at its ports
@@ -39,10 +42,12 @@ The error
 Measured, not estimated: the full model's response ``(C + sF)(sE - A)^-1 B + D``
 is solved at every point of a grid (``grid``: DC, 20 log-spaced points per
 decade from a tenth of the slowest pole to 100 x the dominant pole or over
-the band, and points across every lightly damped resonance), and for each
-input/output pair the largest |H - Hr| is reported, absolute and relative
-to the pair's peak |H| on the grid. ``error`` is the largest relative one;
-a tolerance picks the smallest order that meets it.
+the band, and points across every lightly damped resonance) by LU solves
+with a step of refinement, or for large meshes by shifted block GMRES held
+to a backward error of 1e-14 (``reference``); for each input/output pair the
+largest |H - Hr| is reported, absolute and relative to the pair's peak |H|
+on the grid. ``error`` is the largest relative one; a tolerance picks the
+smallest order that meets it.
 
 Names
 -----
