@@ -11,6 +11,9 @@ and the load average; asserts nothing. Run:
     python bench/bench_reduce.py --quick       # the smaller ones only
     python bench/bench_reduce.py --order 20 --repeat 5
 
+The RLC line runs twice: from DC to 100 x its dominant pole, and over
+``--band "0 100k"``.
+
 The independent check, max |H - Hr| over the peak |H| again: for a ladder,
 H from the product of its sections' chain matrices (a closed form) at 400
 frequencies and DC; for the others, ngspice's ``ac`` at 12 frequencies
@@ -99,13 +102,13 @@ def check(kind: str, sections: int, text: str, data: dict) -> str:
     return f"{error:.1e} ({'chain matrix' if kind == 'ladder' else 'ngspice'})"
 
 
-def case(name: str, kind: str, sections: int, text: str, folder: Path, args) -> None:
+def case(name: str, kind: str, sections: int, text: str, folder: Path, args, extra: tuple[str, ...] = ()) -> None:
     path, out = folder / f"{name}.cir", folder / f"{name}.json"
     path.write_text(text)
     before = load()
     runs = [
         measured([sys.executable, "-m", "netc", "reduce", str(path), "--order", str(args.order), "--format", "json",
-                  "-o", str(out)], repeat=1, cwd=ROOT)
+                  "-o", str(out), *extra], repeat=1, cwd=ROOT)
         for _ in range(args.repeat)
     ]  # fmt: skip
     times = sorted(t for t, _ in runs)
@@ -147,9 +150,12 @@ def main() -> None:
             )
         for size in meshes:
             case(f"rc_mesh_{size}x{size}", "mesh", size, rc_mesh(size, size), folder, args)
-        case(f"rlc_line_{line}", "line", line, rlc_ladder(line, analyses=[f".save v(n{line})"]), folder, args)
-    print(f"(passive: the reduced model's passivity as netc states it; the RLC line is a lossy LC ladder, "
-          f"{math.sqrt(1e-6 / 1e-9):.1f} Ohm, whose response to 100 x its dominant pole needs far more states)")  # fmt: skip
+        text = rlc_ladder(line, analyses=[f".save v(n{line})"])
+        case(f"rlc_line_{line}", "line", line, text, folder, args)
+        case(f"rlc_line_{line}_100k", "line", line, text, folder, args, ("--band", "0 100k"))
+    print(f"(passive: the reduced model's passivity as netc states it. The RLC line is a lossy LC ladder of "
+          f"{math.sqrt(1e-6 / 1e-9):.1f} Ohm: its response up to 100 x its dominant pole has a resonance every "
+          f"{1 / (2 * line * math.sqrt(1e-6 * 1e-9)) / 1e3:.0f} kHz and needs far more states; _100k is the same line with --band \"0 100k\")")  # fmt: skip
 
 
 if __name__ == "__main__":
