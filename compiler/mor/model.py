@@ -40,7 +40,6 @@ def reduced_state_space(
     *,
     method: str,
     hankel: np.ndarray | None = None,
-    diagnostics=(),
 ) -> StateSpace:
     """``model`` named for ``circuit``: x0 = 0, no circuit or descriptor attached (it is not the circuit's own model)."""
     states = tuple(f"{STATE_PREFIX}{k}" for k in range(1, model.order + 1))
@@ -59,8 +58,6 @@ def reduced_state_space(
         inputs=system.inputs,
         outputs=system.outputs,
         definitions=_definitions(states, method, hankel),
-        sources=system.sources,
         title=system.title,
         notes=notes,
-        diagnostics=tuple(diagnostics),
     )

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from netc.compiler.compile import compile_model
+from netc.compiler.compilation import compile_model
 from netc.compiler.mna.assemble import build_descriptor
 from netc.compiler.mna.descriptor import Descriptor
 from netc.netlist import elements as el
@@ -131,7 +131,7 @@ def _finish(
                 "the largest order was tried; give --order, another --method, or a --band to measure on",
             )
         )
-    state_space = reduced_state_space(circuit, system, model, method=method, hankel=hankel, diagnostics=diagnostics)
+    state_space = reduced_state_space(circuit, system, model, method=method, hankel=hankel)
     return Reduction(
         state_space,
         method,
@@ -147,6 +147,7 @@ def _finish(
         expansion_points=expansion_points,
         intermediate=intermediate,
         exact=exact,
+        diagnostics=tuple(diagnostics),
     )
 
 

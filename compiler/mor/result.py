@@ -41,6 +41,7 @@ class Reduction:
     intermediate : the order of the PRIMA model that ``prima+balanced`` balanced, or None
     exact : True when the reduced model reproduces the full one (the Krylov space is
         exhausted, or no Hankel singular value was discarded)
+    diagnostics : warnings about the circuit's compilation and the reduction (a tolerance not met)
     """
 
     model: StateSpace
@@ -57,6 +58,7 @@ class Reduction:
     expansion_points: tuple[complex, ...] = ()
     intermediate: int | None = None
     exact: bool = False
+    diagnostics: tuple = ()
 
     @property
     def order(self) -> int:

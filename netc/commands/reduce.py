@@ -145,7 +145,7 @@ def run(args, out) -> int:
     import io
 
     import netc
-    from netc.text import model_text
+    from netc.compiler.report import model_text
 
     _check(args)
     band = read_band(args.band) if args.band else None
@@ -159,7 +159,7 @@ def run(args, out) -> int:
         inputs=args.input,
         outputs=args.output,
     )
-    report_warnings(reduction.model.diagnostics)
+    report_warnings(reduction.diagnostics)
     if args.format == "text":
         _write(summary_text(reduction) + model_text(reduction.model), args, out)
     elif args.format == "json":

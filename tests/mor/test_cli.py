@@ -10,6 +10,7 @@ import pytest
 import scipy.io
 
 import netc
+from netc.compiler.report import LATEX
 from netc.commands.reduce import FORMATS
 from tests.cli.running import run
 from tests.mor.netlists import ladder_response, rc_ladder, rlc_line
@@ -87,10 +88,11 @@ def test_every_export_format_carries_the_reduced_model(capsys, ladder, tmp_path,
     elif fmt == "mat":
         struct = scipy.io.loadmat(target)["model"][0, 0]
         np.testing.assert_array_equal(struct["A"], model.A)
-    else:  # matlab, modelica, latex: the names and every entry, written in full
+    else:  # matlab and modelica write every entry in full, LaTeX as the report's renderer rounds it
         text = target.read_text()
         assert "z3" in text and "n400" in text
-        assert all(repr(float(v)) in text for v in np.concatenate([m.ravel() for m in model.dense()]))
+        written = LATEX.number if fmt == "latex" else lambda v: repr(float(v))
+        assert all(written(v) in text for v in np.concatenate([m.ravel() for m in model.dense()]))
 
 
 @pytest.mark.parametrize(
