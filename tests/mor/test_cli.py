@@ -10,8 +10,8 @@ import pytest
 import scipy.io
 
 import netc
-from netc.compiler.report import LATEX
 from netc.commands.reduce import FORMATS
+from netc.compiler.report import LATEX
 from tests.cli.running import run
 from tests.mor.netlists import ladder_response, rc_ladder, rlc_line
 
