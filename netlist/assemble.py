@@ -16,7 +16,18 @@ from .elements import Element
 from .kinds import KIND_NAMED
 from .limits import Limits
 from .params import Scope
-from .records import AcCard, DcCard, IcCard, OpCard, OptionsCard, OutputsCard, TempCard, TitleCard, TranCard
+from .records import (
+    AcCard,
+    DcCard,
+    IcCard,
+    NodesetCard,
+    OpCard,
+    OptionsCard,
+    OutputsCard,
+    TempCard,
+    TitleCard,
+    TranCard,
+)
 from .signals import Signal
 
 __all__ = ["assemble_directives"]
@@ -34,6 +45,7 @@ class _Assembler:
         self.analyses: list = []
         self.outputs: dict[Signal, None] = {}  # in order, each once (a set would lose the order)
         self.initial: list[InitialCondition] = []
+        self.nodesets: list[InitialCondition] = []
         self.options: list[tuple[str, object]] = []
 
     @cached_property
@@ -102,14 +114,15 @@ class _Assembler:
             raise LimitError.at(card.span, f"{word}: {count:.3g} {what} are more than {limit} points",
                                 f"{hint}, or raise Limits.max_points")  # fmt: skip
 
-    def ic(self, card: IcCard) -> None:
+    def ic(self, card: IcCard | NodesetCard) -> None:
+        word, found = (".ic", self.initial) if isinstance(card, IcCard) else (".nodeset", self.nodesets)
         for written, value, span in card.items:
             node = self.node(written)
             if node is None or node == "0":
                 why = "is ground" if node == "0" else "is not connected to any element"
-                self.diagnostics.append(warning(span, f".ic: node {written!r} {why}; ignored"))
+                self.diagnostics.append(warning(span, f"{word}: node {written!r} {why}; ignored"))
                 continue
-            self.initial.append(InitialCondition(node, self.value(value, ".ic: "), span))
+            found.append(InitialCondition(node, self.value(value, f"{word}: "), span))
 
     def outputs_card(self, card: OutputsCard) -> None:
         for kind, a, b, span in card.signals:
@@ -143,7 +156,7 @@ class _Assembler:
             self.dc(record)
         elif isinstance(record, OpCard):
             self.analyses.append(OperatingPoint(record.span))
-        elif isinstance(record, IcCard):
+        elif isinstance(record, (IcCard, NodesetCard)):
             self.ic(record)
         elif isinstance(record, OutputsCard):
             self.outputs_card(record)
@@ -165,7 +178,7 @@ def _holds(condition, scope: Scope, diagnostics: list[Diagnostic]) -> bool:
 
 def assemble_directives(directives: list, elements: list[Element], spelling: dict[str, str], scope: Scope,
                         diagnostics: list[Diagnostic], *, limits: Limits = Limits()) -> dict:  # fmt: skip
-    """The Circuit fields the top-level directives give: title, analyses, outputs, initial conditions, options.
+    """The Circuit fields the top-level directives give: title, analyses, outputs, initial conditions, nodesets, options.
 
     Errors are appended to ``diagnostics`` at the card (an analysis of more
     than ``limits.max_points`` points is one); the title is None when no
@@ -185,5 +198,6 @@ def assemble_directives(directives: list, elements: list[Element], spelling: dic
         "analyses": tuple(assembler.analyses),
         "outputs": tuple(assembler.outputs),  # the keys, in order
         "initial_conditions": tuple(assembler.initial),
+        "nodesets": tuple(assembler.nodesets),
         "options": tuple(assembler.options),
     }

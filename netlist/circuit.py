@@ -8,6 +8,7 @@ from functools import cached_property
 
 from .diagnostics import Diagnostic, Span
 from .elements import Element
+from .models import Model
 from .signals import Signal
 
 __all__ = [
@@ -75,7 +76,7 @@ Analysis = Transient | AcSweep | DcSweep | OperatingPoint
 
 @dataclass(frozen=True)
 class InitialCondition:
-    """``.ic v(node)=value``: a node voltage at t = 0 [V]."""
+    """``.ic v(node)=value``: a node voltage at t = 0 [V]; also a ``.nodeset`` guess of the operating point."""
 
     node: str
     voltage: float
@@ -112,6 +113,9 @@ class Circuit:
     ``elements`` are in netlist order with hierarchical names (``X1.R1``);
     ``nodes`` are the non-ground nodes in order of first appearance, each in
     the spelling it first had (names compare case-insensitively);
+    ``models`` the ``.model`` cards the devices use, evaluated, in order of
+    first use (`model` finds one by name); ``nodesets`` the ``.nodeset``
+    guesses of the operating point;
     ``diagnostics`` holds the warnings the front end gave; ``files`` every
     file it read, in the order read, the netlist first (each once per
     section), which decide the circuit with the options it was read with.
@@ -123,6 +127,8 @@ class Circuit:
     analyses: tuple[Analysis, ...] = ()
     outputs: tuple[Signal, ...] = ()
     initial_conditions: tuple[InitialCondition, ...] = ()
+    nodesets: tuple[InitialCondition, ...] = ()
+    models: tuple[Model, ...] = ()
     options: tuple[tuple[str, object], ...] = ()
     instances: tuple[str, ...] = ()
     diagnostics: tuple[Diagnostic, ...] = ()
@@ -142,6 +148,10 @@ class Circuit:
     def element(self, name: str) -> Element:
         """The element called ``name`` (any case); KeyError when there is none."""
         return self._by_name[name.lower()]
+
+    def model(self, name: str) -> Model:
+        """The model called ``name`` (any case) in the circuit's spelling (``X1.qmod``); KeyError when there is none."""
+        return {m.name.lower(): m for m in self.models}[name.lower()]
 
     def has_element(self, name: str) -> bool:
         return name.lower() in self._by_name

@@ -71,6 +71,20 @@ class _TreeBuilder(Transformer_NonRecursive):
             raise _Problem(token.start_pos, f"{name}() takes {wanted} argument{'s' * (wanted != '1')}, not {len(args)}")
         return ("call", name, args, token.start_pos)
 
+    def probe(self, meta, children):
+        """``v(n)``, ``v(a,b)`` or ``i(X)``: ``("probe", "v" or "i", a, b or None, offset)``."""
+        token: Token = children[0]
+        text = str(token)
+        kind = text[0].lower()
+        names = [part.strip() for part in text[text.index("(") + 1 : -1].split(",")]
+        if kind == "i" and len(names) > 1:
+            raise _Problem(token.start_pos, f"{text} names two nodes; i() reads the current of one element, i(Vx)")
+        return ("probe", kind, names[0], names[1] if len(names) > 1 else None, token.start_pos)
+
+    def ternary(self, meta, children):
+        condition, then, otherwise = children
+        return ("ternary", condition, then, otherwise, meta.start_pos)
+
     def neg(self, meta, children):
         return ("neg", children[-1])
 

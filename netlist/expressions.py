@@ -61,8 +61,11 @@ class Expression:
 
     ``tree`` is made of tuples: ``("num", value)``, ``("name", lower_name,
     offset)``, ``("neg", x)``, ``("not", x)``, ``(op, a, b, offset)`` for the binary
-    operators, ``("call", name, args, offset)``; offsets count characters
-    from the start of ``text``, which ``locate`` turns into source positions.
+    operators, ``("ternary", condition, then, otherwise, offset)``, ``("call",
+    name, args, offset)`` and, for behavioural sources, ``("probe", "v", node,
+    node or None, offset)`` and ``("probe", "i", element, None, offset)``;
+    offsets count characters from the start of ``text``, which ``locate``
+    turns into source positions.
     """
 
     text: str
@@ -83,7 +86,20 @@ class Expression:
                 found.add(node[1])
             elif node[0] == "call":
                 stack.extend(node[2])
-            elif node[0] != "num":
+            elif node[0] not in ("num", "probe"):
+                stack.extend(part for part in node[1:] if isinstance(part, tuple))
+        return found
+
+    def probes(self) -> list[tuple]:
+        """The ``("probe", ...)`` nodes of the tree (``v(n)``, ``v(a,b)``, ``i(X)``), in no particular order."""
+        found, stack = [], [self.tree]
+        while stack:
+            node = stack.pop()
+            if node[0] == "probe":
+                found.append(node)
+            elif node[0] == "call":
+                stack.extend(node[2])
+            elif node[0] not in ("num", "name"):
                 stack.extend(part for part in node[1:] if isinstance(part, tuple))
         return found
 
@@ -101,7 +117,7 @@ def _depth(tree: tuple) -> int:
     while stack:
         node, level = stack.pop()
         deepest = max(deepest, level)
-        children = node[2] if node[0] == "call" else node[1:]
+        children = node[2] if node[0] == "call" else () if node[0] == "probe" else node[1:]
         stack.extend((c, level + 1) for c in children if isinstance(c, tuple))
     return deepest
 
@@ -199,6 +215,16 @@ def evaluate(expression: Expression, lookup: Callable[[str], float | None], *, w
             if value is None:
                 fail(node[2], f"undefined parameter {node[1]!r}", "define it with .param or as a subcircuit parameter")
             values.append(value)
+        elif kind == "probe":
+            quantity = "a node voltage" if node[1] == "v" else "a branch current"
+            probe = f"{node[1]}({node[2]}{',' + node[3] if node[3] else ''})"
+            fail(node[4], f"{probe} reads {quantity}, which only behavioural sources may use",
+                 "B sources, E and G VALUE= and POLY sources read v() and i(); parameters are numbers")  # fmt: skip
+        elif kind == "ternary":
+            if ready:  # the condition's value is on top: evaluate only the branch it takes
+                stack.append((node[2] if values.pop() else node[3], False))
+            else:
+                stack.extend(((node, True), (node[1], False)))
         elif not ready:
             stack.append((node, True))
             children = node[2] if kind == "call" else node[1:2] if kind in ("neg", "not") else node[1:3]

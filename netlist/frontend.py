@@ -15,6 +15,7 @@ import dataclasses
 import os
 
 from .assemble import assemble_directives
+from .behavioural import bind_controls
 from .circuit import Circuit, SourceFile, text_sha256
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
 from .fastpath import fast_elements
@@ -124,12 +125,13 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
     _stop_on_errors(diagnostics)
     targets, _ = check_hierarchy(top, diagnostics, limits=limits)
     _stop_on_errors(diagnostics)
-    elements, spelling, instances, scope = flatten(top, targets, global_nodes, diagnostics, limits=limits,
-                                                   directives=directives)  # fmt: skip
+    elements, spelling, instances, scope, models = flatten(top, targets, global_nodes, diagnostics, limits=limits,
+                                                           directives=directives)  # fmt: skip
     del top, targets
     diagnostics.extend(scope.take_notes())
     _stop_on_errors(diagnostics)
     elements = check_references(elements, diagnostics)
+    elements = bind_controls(elements, spelling, _branch_names(elements), diagnostics)
     diagnostics.extend(negative_value_warnings(elements))
     fields = assemble_directives(directives, elements, spelling, scope, diagnostics, limits=limits)
     diagnostics.extend(scope.take_notes())
@@ -139,6 +141,7 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
         elements=tuple(elements),
         nodes=nodes,
         instances=tuple(instances),
+        models=tuple(models),
         file=filename,
         files=tuple(read[first:]),
         **fields,
@@ -146,6 +149,13 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
     diagnostics.extend(check_topology(circuit))
     _stop_on_errors(diagnostics)
     return dataclasses.replace(circuit, diagnostics=tuple(diagnostics)) if diagnostics else circuit
+
+
+def _branch_names(elements) -> set[str]:
+    """The lower-case names of the elements whose current is an MNA unknown (what ``i(X)`` in an expression reads)."""
+    from .kinds import KIND_NAMED
+
+    return {e.name.lower() for e in elements if KIND_NAMED[e.kind].current_unknown}
 
 
 def load(path: str | os.PathLike, *, limits: Limits = Limits(), sandbox: str | os.PathLike | None = None,

@@ -2,7 +2,13 @@
 
 `netc.netlist.expression_trees` checks calls against `FUNCTIONS` when it
 builds a tree (a name, its argument count); `netc.netlist.expressions`
-evaluates them.
+evaluates them in parameter expressions. The expressions of behavioural
+sources call the same names with ngspice's B-source meanings, and exact
+derivatives (``netc.compiler.nonlinear.behaviour``): there ``pow(a, b)`` and
+``a ** b`` are ``|a| ** b``, ``pwr(a, b)`` is ``sign(a) |a| ** b``, ``u(0)`` is 1/2.
+The step ``u``, the ramp ``uramp``, ``u2``, ``sgn``, ``pwr``, ``nint`` and
+``if(c, a, b)`` (netc's spelling of ``c ? a : b``) are ngspice's B-source
+functions, read in parameter expressions too.
 """
 
 from __future__ import annotations
@@ -15,6 +21,14 @@ __all__ = ["FUNCTIONS", "CONSTANTS"]
 
 def _int(x: float) -> float:
     return float(math.trunc(x))
+
+
+def _step(x: float) -> float:
+    return 0.0 if x < 0 else 1.0 if x > 0 else 0.5
+
+
+def _pwr(a: float, b: float) -> float:
+    return math.copysign(math.pow(abs(a), b), a) if a != 0 else math.pow(0.0, b)
 
 
 #: name -> (function, smallest and largest argument count; None = no limit)
@@ -41,5 +55,12 @@ FUNCTIONS: dict[str, tuple[Callable[..., float], int, int | None]] = {
     "floor": (lambda x: float(math.floor(x)), 1, 1),
     "ceil": (lambda x: float(math.ceil(x)), 1, 1),
     "int": (_int, 1, 1),
+    "nint": (lambda x: float(round(x)), 1, 1),
+    "sgn": (lambda x: float((x > 0) - (x < 0)), 1, 1),
+    "u": (_step, 1, 1),
+    "uramp": (lambda x: max(x, 0.0), 1, 1),
+    "u2": (lambda x: min(max(x, 0.0), 1.0), 1, 1),
+    "pwr": (_pwr, 2, 2),
+    "if": (lambda condition, then, otherwise: then if condition else otherwise, 3, 3),
 }
 CONSTANTS = {"pi": math.pi, "e": math.e}

@@ -6,7 +6,9 @@ level. ``.param`` cards belong to the level they are on. A ``.if`` ...
 ``.endif`` block becomes a `netc.netlist.conditionals.Conditional` among
 its level's cards (and among the top-level directives), decided when the
 level is instantiated; ``.param`` and ``.subckt`` inside it count whatever
-the condition, as in ngspice.
+the condition, as in ngspice. ``.model`` cards belong to the level they are
+on, like ``.param``: a device finds its model in its own subcircuit, then
+outwards to the top level (`Definition.find_model`).
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from .records import (
     ElementCard,
     EndsCard,
     GlobalCard,
+    ModelCard,
     ParamCard,
     ParamDef,
     Record,
@@ -34,6 +37,7 @@ GROUND_NAMES = frozenset({"0", "gnd"})
 _DIRECTIVE_NAMES = {
     "TranCard": ".tran", "AcCard": ".ac", "DcCard": ".dc", "OpCard": ".op", "IcCard": ".ic",
     "OutputsCard": ".print/.probe/.save", "OptionsCard": ".options", "TempCard": ".temp",
+    "NodesetCard": ".nodeset",
 }  # fmt: skip
 
 
@@ -49,6 +53,7 @@ class Definition:
     defaults : the ``.subckt`` line's parameter names (a ``.param`` may redefine them without a warning)
     body : element and ``X`` cards in order, and `Conditional` blocks of them
     children : the definitions nested here, by lower-case name
+    models : the ``.model`` cards of this level, by lower-case name
     """
 
     name: str
@@ -59,6 +64,17 @@ class Definition:
     defaults: frozenset[str] = frozenset()
     body: list[ElementCard] = field(default_factory=list)
     children: dict[str, Definition] = field(default_factory=dict)
+    models: dict[str, ModelCard] = field(default_factory=dict)
+
+    def find_model(self, name: str) -> tuple[Definition, ModelCard] | None:
+        """The ``.model`` card ``name`` as seen from this level, and the level that holds it; None if none."""
+        key = name.lower()
+        level = self
+        while level is not None:
+            if key in level.models:
+                return level, level.models[key]
+            level = level.parent
+        return None
 
     def find(self, name: str) -> Definition | None:
         """The subcircuit ``name`` as seen from this level: local definitions first, then outwards."""
@@ -94,7 +110,8 @@ class _Block:
 def _unconditional(record, blocks: list[_Block], diagnostics: list[Diagnostic]) -> None:
     """A warning for a definition inside an open ``.if`` block, which ngspice reads whatever the condition."""
     if blocks:
-        word = ".param" if isinstance(record, ParamCard) else ".subckt" if isinstance(record, SubcktCard) else ".global"
+        words = {ParamCard: ".param", SubcktCard: ".subckt", ModelCard: ".model"}
+        word = words.get(type(record), ".global")
         diagnostics.append(warning(record.span, f"{word} inside .if (at {blocks[-1].card.span}) counts whatever the "
                                    "condition, as ngspice 39 reads it", "move it out of the .if block"))  # fmt: skip
 
@@ -153,6 +170,13 @@ def build_hierarchy(records: list[Record], diagnostics: list[Diagnostic]):
         elif isinstance(record, ParamCard):
             _unconditional(record, blocks, diagnostics)
             _add_params(level, record.params, diagnostics)
+        elif isinstance(record, ModelCard):
+            _unconditional(record, blocks, diagnostics)
+            previous = level.models.get(record.name.lower())
+            if previous is not None:
+                diagnostics.append(warning(record.span, f".model {record.name} is defined again (first at "
+                                           f"{previous.span}); the last definition counts, as in ngspice"))  # fmt: skip
+            level.models[record.name.lower()] = record
         elif isinstance(record, SubcktCard):
             _unconditional(record, blocks, diagnostics)
             child = Definition(

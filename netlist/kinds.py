@@ -40,6 +40,7 @@ from collections.abc import Callable
 from dataclasses import MISSING, dataclass
 from dataclasses import fields as dataclass_fields
 
+from .behavioural import BehaviouralCurrent, BehaviouralVoltage
 from .elements import (
     CCCS,
     CCVS,
@@ -56,6 +57,7 @@ from .elements import (
     VoltageSource,
 )
 from .resistors import resistor_values
+from .semiconductors import Bjt, Diode, Jfet, Mosfet
 
 __all__ = [
     "Field",
@@ -83,15 +85,17 @@ CURRENT_DEFINED = frozenset({"current", "sense", "nullator"})
 #: roles whose branch joins its nodes for DC (a path for current that does not fix it)
 CONDUCTING = frozenset({"passive", "voltage", "norator"})
 #: the places on a card after the element's name
-_FIELD_ROLES = frozenset({"node", "ref", "value", "keyword"})
+_FIELD_ROLES = frozenset({"node", "ref", "value", "keyword", "model", "expression"})
 
 
 @dataclass(frozen=True)
 class Field:
     """One place on a card after the element's name, in card order.
 
-    ``role`` is ``node``, ``ref`` (the name of another element), ``value`` or
-    ``keyword`` (a fixed word such as ``opamp``, which fills no attribute).
+    ``role`` is ``node``, ``ref`` (the name of another element), ``value``,
+    ``keyword`` (a fixed word such as ``opamp``, which fills no attribute),
+    ``model`` (the name of a ``.model`` card) or ``expression`` (a behavioural
+    source's ``V={...}``).
     ``what`` names the place in messages (``"controlling voltage source"``).
     A value has the ``quantity`` `netc.netlist.values` warns by and may be
     ``optional``; a reference names the ``target`` kind it must be.
@@ -169,7 +173,11 @@ class ElementKind:
     current_unknown : whether its current is an unknown of the MNA equations
     source : an independent source: an input of the model, with DC, AC and waveform parts
     instance : a subcircuit call, expanded away when the hierarchy is flattened
-    behavioural : its letter also writes behavioural sources (POLY, VALUE=...), refused by the front end
+    behavioural : its letter also writes behavioural sources (POLY, VALUE=...), read as the
+        `netc.netlist.behavioural` kinds
+    nonlinear : a device or behavioural source: the operating point needs Newton's method, and the
+        linear models refuse it until they linearize it
+    models : the ``.model`` types its cards take (``NPN``, ``PNP``), upper case
     tree : the normal-tree class of its passive branch: ``C``, ``R`` or ``L``
     resolve : turns the card's evaluated values into the element's, and warnings, when they are not
         the same (the resistor's ``m=``, ``scale=`` and temperature coefficients): called with the
@@ -192,6 +200,8 @@ class ElementKind:
     source: bool = False
     instance: bool = False
     behavioural: bool = False
+    nonlinear: bool = False
+    models: tuple[str, ...] = ()
     tree: str = "R"
     resolve: Callable[..., tuple[dict, list]] | None = None
     negative: str | None = None
@@ -220,7 +230,11 @@ class ElementKind:
     @property
     def plain(self) -> bool:
         """Whether its whole card can be a fixed number of words: the name, then fields ending in the value."""
-        return not self.instance and self.fields[-1].role == "value" and all(f.role != "keyword" for f in self.fields)
+        return (
+            not self.instance
+            and self.fields[-1].role == "value"
+            and all(f.role in ("node", "ref", "value") for f in self.fields)
+        )
 
     @property
     def required(self) -> tuple[Field, ...]:
@@ -258,6 +272,12 @@ _DISTORTION = tuple(
 )
 _POWER_WAVE = "an RF port's power wave (pwr, freq, phase) replaces its transient value; netc does not support it"
 _MAIN = Branch("n_pos", "n_neg", "passive")
+_MODEL = Field("model", "model name", "model")
+_AREA = Field("area", "area", "value", "ratio", optional=True)
+_M = Param("m", "m")
+_OFF = Param("off", "off")
+_TEMPS = (Param("temp", "temp"), Param("dtemp", "dtemp"))
+_EXPRESSION = Field("behaviour", "V={expression} or I={expression}", "expression")
 
 KINDS: tuple[ElementKind, ...] = (
     ElementKind(
@@ -344,6 +364,59 @@ KINDS: tuple[ElementKind, ...] = (
         current_unknown=True,
     ),
     ElementKind(
+        Diode, "D", "Dname n+ n- model [area] [m=M] [off] [ic=Vd] [temp=T|dtemp=D]",
+        (_N_POS, _N_NEG, _MODEL, _AREA), "a diode", "diode", "diodes",
+        params=(Param("area", "area"), _M, _OFF, Param("ic", "ic", "voltage"), *_TEMPS,
+                Param("pj", None, ignored="the perimeter factor PJ scales the sidewall junction (JSW, CJSW), which netc "
+                      "does not model")),
+        branches=(_MAIN,), nonlinear=True, models=("D",),
+    ),
+    ElementKind(
+        Bjt, "Q", "Qname c b e [s] model [area] [areab=A] [areac=A] [m=M] [off] [ic=Vbe,Vce] [temp=T|dtemp=D]",
+        (Field("collector", "collector node"), Field("base", "base node"), Field("emitter", "emitter node"),
+         Field("substrate", "substrate node", optional=True), _MODEL, _AREA),
+        "a bipolar transistor", "BJT", "BJTs",
+        params=(Param("area", "area"), Param("areab", "areab"), Param("areac", "areac"), _M, _OFF,
+                Param("ic", "ic", "voltage", count=(1, 2)), *_TEMPS),
+        branches=(Branch("base", "emitter", "passive"), Branch("base", "collector", "passive"),
+                  Branch("collector", "substrate", "passive")),
+        nonlinear=True, models=("NPN", "PNP"),
+    ),
+    ElementKind(
+        Mosfet, "M", "Mname d g s b model [l=L] [w=W] [ad=A] [as=A] [pd=P] [ps=P] [nrd=N] [nrs=N] [m=M] [off] "
+        "[ic=Vds,Vgs,Vbs] [temp=T|dtemp=D]",
+        (Field("drain", "drain node"), Field("gate", "gate node"), Field("source", "source node"),
+         Field("bulk", "bulk node"), _MODEL),
+        "a MOSFET", "MOSFET", "MOSFETs",
+        params=(Param("l", "length", "length"), Param("w", "width", "length"), Param("ad", "area_drain"),
+                Param("as", "area_source"), Param("pd", "perimeter_drain"), Param("ps", "perimeter_source"),
+                Param("nrd", "squares_drain"), Param("nrs", "squares_source"), _M, _OFF,
+                Param("ic", "ic", "voltage", count=(1, 3)), *_TEMPS),
+        branches=(Branch("drain", "source", "passive"), Branch("bulk", "drain", "passive"),
+                  Branch("bulk", "source", "passive"), Branch("gate", "source", "sense")),
+        nonlinear=True, models=("NMOS", "PMOS"),
+    ),
+    ElementKind(
+        Jfet, "J", "Jname d g s model [area] [m=M] [off] [ic=Vds,Vgs] [temp=T|dtemp=D]",
+        (Field("drain", "drain node"), Field("gate", "gate node"), Field("source", "source node"), _MODEL, _AREA),
+        "a JFET", "JFET", "JFETs",
+        params=(Param("area", "area"), _M, _OFF, Param("ic", "ic", "voltage", count=(1, 2)), *_TEMPS),
+        branches=(Branch("gate", "source", "passive"), Branch("gate", "drain", "passive"),
+                  Branch("drain", "source", "passive")),
+        nonlinear=True, models=("NJF", "PJF"),
+    ),
+    ElementKind(
+        BehaviouralVoltage, "B", "Bname n+ n- V={expression}  (Ename n+ n- VALUE={expression}, E/H POLY(n) ...)",
+        (_N_POS, _N_NEG, _EXPRESSION), "a behavioural voltage source", "behavioural voltage source",
+        "behavioural voltage sources", branches=(Branch("n_pos", "n_neg", "voltage"),), current_unknown=True,
+        nonlinear=True,
+    ),
+    ElementKind(
+        BehaviouralCurrent, "B", "Bname n+ n- I={expression}  (Gname n+ n- VALUE={expression}, G/F POLY(n) ...)",
+        (_N_POS, _N_NEG, _EXPRESSION), "a behavioural current source", "behavioural current source",
+        "behavioural current sources", branches=(Branch("n_pos", "n_neg", "current"),), nonlinear=True,
+    ),
+    ElementKind(
         SubcircuitCall, "X", "Xname n1 n2 ... subckt [params: a=1 ...]",
         (Field("pins", "node"), Field("subckt", "subcircuit name", "ref")),
         "a subcircuit instance", "subcircuit instance", "subcircuit instances", instance=True,
@@ -356,17 +429,12 @@ KIND_NAMED: dict[str, ElementKind] = {kind.name: kind for kind in KINDS}
 KIND_OF_CLASS: dict[type, ElementKind] = {kind.cls: kind for kind in KINDS}
 #: the card letters of the kinds, in the order of `KINDS`
 LETTERS: tuple[str, ...] = tuple(dict.fromkeys(kind.letter for kind in KINDS))
-#: the letters (lower case) of devices netc does not compile, and why (a new kind takes its letter from here)
+#: the letters (lower case) of devices netc does not read, and why (a new kind takes its letter from here)
 REFUSED_LETTERS = {
     "a": "XSPICE code models are not supported",
-    "b": "behavioural sources are non-linear; netc compiles linear circuits",
-    "d": "diodes are non-linear; netc compiles linear circuits",
-    "j": "JFETs are non-linear; netc compiles linear circuits",
-    "m": "MOSFETs are non-linear; netc compiles linear circuits",
     "n": "numerical (OSDI/GSS) devices are not supported",
     "o": "lossy transmission lines are distributed; netc compiles lumped linear circuits",
     "p": "coupled transmission lines are distributed; netc compiles lumped linear circuits",
-    "q": "bipolar transistors are non-linear; netc compiles linear circuits",
     "s": "voltage-controlled switches are non-linear; netc compiles linear circuits",
     "t": "transmission lines are distributed; netc compiles lumped linear circuits",
     "u": "uniform RC lines are distributed; netc compiles lumped linear circuits",

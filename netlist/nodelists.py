@@ -64,6 +64,8 @@ def _node_list_end(text: str, head: int) -> int | None:
         cut = next((k for k, (start, end) in enumerate(words) if text[start:end].lower() == "params:"
                     or text[end : end + 1] == "="), len(words))  # fmt: skip
         return words[cut - 1][1] if cut else None
+    if letter in "efgh" and len(words) > 2 and text[slice(*words[2])].lower() == "poly":
+        return words[1][1]  # E1 (out 0) POLY(2) ...: the output's two nodes; POLY(2) keeps its parentheses
     for keyword, count in _layouts(letter):
         if not count or len(words) < count:
             continue

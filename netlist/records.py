@@ -33,6 +33,8 @@ __all__ = [
     "LibCard",
     "EndlCard",
     "IcCard",
+    "NodesetCard",
+    "ModelCard",
     "TranCard",
     "AcCard",
     "DcCard",
@@ -152,6 +154,28 @@ class IcCard(NamedTuple):
     span: Span
 
 
+class NodesetCard(NamedTuple):
+    """``.nodeset v(n)=x ...``: (node, value, span) triples, the Newton guesses of the operating point."""
+
+    items: tuple[tuple[str, Value, Span], ...]
+    span: Span
+
+
+class ModelCard(NamedTuple):
+    """``.model NAME TYPE(PARAM=value ...)``, with or without the parentheses.
+
+    ``type`` is upper case (``NPN``). Each parameter is (name as written,
+    value, span): the value is a `Value`, or the word itself when it does
+    not read as a number (``mfg=NXP``, ``version=3.3.0``), which the
+    compiler reports if the parameter is one it uses.
+    """
+
+    name: str
+    type: str
+    params: tuple[tuple[str, object, Span], ...]
+    span: Span
+
+
 class TranCard(NamedTuple):
     values: tuple[Value, ...]
     uic: bool
@@ -223,6 +247,8 @@ Record = (
     | LibCard
     | EndlCard
     | IcCard
+    | NodesetCard
+    | ModelCard
     | TranCard
     | AcCard
     | DcCard

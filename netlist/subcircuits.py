@@ -17,12 +17,14 @@ from __future__ import annotations
 from typing import NamedTuple
 
 from .conditionals import Conditional, every_item, taken
+from .devices import BEHAVIOURAL_KINDS, DEVICE_KINDS, build_behavioural, build_device
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
 from .elements import Element, SubcircuitCall, two_terminal_builder
 from .expressions import Expression
 from .hierarchy import GROUND_NAMES, Definition
 from .kinds import KIND_OF_CLASS, KINDS
 from .limits import Limits
+from .models import Model, evaluate_model
 from .params import Scope
 from .records import ELEMENT_KINDS, ElementCard, OptionsCard, TempCard, WaveformCard
 from .resistors import Conditions
@@ -33,6 +35,8 @@ __all__ = ["check_hierarchy", "flatten"]
 _MAX_ERRORS = 100
 #: element kind -> its fast constructor, for the kinds with two nodes and a value
 _BUILDERS = {kind.name: two_terminal_builder(kind.cls) for kind in KINDS if kind.two_terminal}
+#: the kinds `netc.netlist.devices` builds: their cards name models or carry expressions
+_SPECIAL = DEVICE_KINDS | BEHAVIOURAL_KINDS
 
 
 def _check_call(card: ElementCard, target: Definition, diagnostics: list[Diagnostic]) -> bool:
@@ -198,6 +202,8 @@ class _Flattener:
         self.warned: set = set()
         self.scope: Scope | None = None  # the top level's
         self._conditions: Conditions | None = None
+        self.models: dict[str, Model] = {}  # lower-case circuit name -> the model, in order of first use
+        self.path: dict[int, tuple[str, Scope]] = {}  # id(definition) -> (prefix, scope) of its instance being expanded
 
     @property
     def conditions(self) -> Conditions:
@@ -273,6 +279,32 @@ class _Flattener:
                 )
         return PiecewiseLinear(times, tuple(args[1::2]), named.get("r"), named.get("td", 0.0))
 
+    def model(self, level: Definition, name: str) -> tuple[str, str] | None:
+        """The circuit's name and the type of model ``name`` as ``level`` sees it, evaluated on first use; None if none."""
+        found = level.find_model(name)
+        if found is None:
+            return None
+        definition, card = found
+        prefix, scope = self.path[id(definition)]
+        circuit_name = prefix + card.name
+        if circuit_name.lower() not in self.models:
+            self.models[circuit_name.lower()] = evaluate_model(card, circuit_name, scope)
+        return circuit_name, card.type
+
+    def special(self, card: ElementCard, scope: Scope, prefix: str, local, level: Definition) -> None:
+        """A device or behavioural card (`netc.netlist.devices`)."""
+        outer = (lambda n: n) if local is None else local
+        try:
+            if card.kind in DEVICE_KINDS:
+                element = build_device(card, scope, prefix, lambda n: self.canon(outer(n)),
+                                       lambda name: self.model(level, name))  # fmt: skip
+            else:
+                element = build_behavioural(card, scope, prefix, lambda n: self.canon(outer(n)), outer)
+        except NetlistError as exc:
+            self.fail(exc)
+            return
+        self.elements.append(element)
+
     def element(self, card: ElementCard, scope: Scope, prefix: str, local) -> None:
         _, name, nodes, fields, refs, where = card
         cls, span = card.cls, Span(*where)
@@ -314,6 +346,7 @@ class _Flattener:
 
     def expand(self, level: Definition, scope: Scope, prefix: str, local) -> None:
         spelled, canon, elements, classes, builders = self.spelled, self.canon, self.elements, ELEMENT_KINDS, _BUILDERS
+        self.path[id(level)] = (prefix, scope)
         body = level.body
         if Conditional in map(type, body):  # (a C-level scan: big flat bodies have none)
             body = list(taken(body, self.decider(scope, prefix)))
@@ -335,6 +368,9 @@ class _Flattener:
                             cls(name, *[spelled.get(n) or canon(n) for n in nodes], value, span=Span(*where))
                         )
                     continue
+            if kind in _SPECIAL:
+                self.special(card, scope, prefix, local, level)
+                continue
             if cls is not SubcircuitCall:
                 self.element(card, scope, prefix, local)
                 continue
@@ -353,6 +389,7 @@ class _Flattener:
             outer = (lambda n: n) if local is None else local
             pins = {pin.lower(): outer(node) for pin, node in zip(target.pins, card.nodes)}
             self.expand(target, inner, f"{name}.", self._local(pins, f"{name}."))
+            del self.path[id(target)]
 
     def _local(self, pins: dict[str, str], prefix: str):
         global_nodes = self.global_nodes
@@ -376,17 +413,18 @@ def flatten(top: Definition, targets: dict[int, Definition], global_nodes: froze
 
     Returns
     -------
-    (elements, spelling, instances, scope) : the elements in netlist order;
-        the nodes in order of first appearance, lower-case name -> the
+    (elements, spelling, instances, scope, models) : the elements in netlist
+        order; the nodes in order of first appearance, lower-case name -> the
         circuit's spelling (the first one met, ``0`` for ground); the
-        hierarchical instance names; and the top-level parameter scope.
-        Errors met on the way are appended to ``diagnostics``.
+        hierarchical instance names; the top-level parameter scope; and the
+        ``.model`` cards the devices use, evaluated (`netc.netlist.models`),
+        in order of first use. Errors met on the way are appended to ``diagnostics``.
     """
     flattener = _Flattener(targets, global_nodes, diagnostics, limits, directives)
     try:
         scope = flattener.scope = Scope(top.params, None, limits=limits)
     except NetlistError as exc:
         flattener.fail(exc)
-        return [], {}, [], Scope({})
+        return [], {}, [], Scope({}), []
     flattener.expand(top, scope, "", None)
-    return flattener.elements, flattener.spelling, flattener.instances, scope
+    return flattener.elements, flattener.spelling, flattener.instances, scope, list(flattener.models.values())

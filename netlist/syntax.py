@@ -1,11 +1,12 @@
 """One card to one record: what kind of card it is, then the grammar and the Transformer.
 
-The card's first word decides: element letters netc compiles go to
-``spice.lark``; non-linear,
-behavioural and distributed devices are refused naming the element;
-directives are parsed (conditions by `netc.netlist.conditionals`), ignored
-with a warning (``.model``, ``.meas``...), or refused (``.func``, unknown
-ones, as ngspice refuses them).
+The card's first word decides: element letters netc reads go to
+``spice.lark`` (the E, F, G and H behavioural forms POLY, VALUE=, vol= and
+cur= among them); TABLE, LAPLACE and the other behavioural forms, switches
+and distributed devices are refused naming the element; directives are
+parsed (conditions by `netc.netlist.conditionals`), ignored with a warning
+(``.meas``, ``.four``...), or refused (``.func``, unknown ones, as ngspice
+refuses them).
 lark, the grammar and the Transformer are imported on the first card that
 needs them: a netlist that `netc.netlist.fastpath` reads whole never loads them.
 """
@@ -31,21 +32,21 @@ if TYPE_CHECKING:
 
 __all__ = ["grammar", "parse_card", "reads_as_card", "PARSED_DIRECTIVES", "IGNORED_DIRECTIVES", "REFUSED_DIRECTIVES"]
 
+#: the behavioural forms of E, F, G and H cards that netc reads (`netc.netlist.behavioural`)
+_READ_BEHAVIOURAL = frozenset({"poly", "value", "vol", "cur"})
 _WORDS = re.compile(r"[^\s=(),{}'\"]+")
 #: the first letters of cards netc reads (any case), and of those that may also write a behavioural source
 _READ = frozenset("".join(LETTERS).lower() + ".")
 _BEHAVIOURAL = frozenset(kind.letter.lower() for kind in KINDS if kind.behavioural)
 #: a first word that may be an element name, tried as a card on the title line
 _NAME_WITH_A_DIGIT = re.compile(rf"[{''.join(LETTERS).lower()}]\S*\d\S*")
-_COMPILED = ", ".join(LETTERS[:-1]) + " and " + LETTERS[-1]
+_READ_LETTERS = ", ".join(LETTERS[:-1]) + " and " + LETTERS[-1]
 
 PARSED_DIRECTIVES = frozenset(
     ".title .param .params .subckt .ends .include .inc .lib .endl .ic .tran .ac .dc .op "
-    ".print .probe .save .options .option .opt .temp .global .if .elseif .else .endif".split()
+    ".print .probe .save .options .option .opt .temp .global .if .elseif .else .endif .model .nodeset".split()
 )
 IGNORED_DIRECTIVES = {
-    ".model": "ignored: .model cards serve non-linear devices, which netc does not compile",
-    ".nodeset": "ignored: a linear circuit has one operating point, no guess is needed",
     ".meas": "ignored: netc does not run .meas measurements",
     ".measure": "ignored: netc does not run .meas measurements",
     ".plot": "ignored: netc does not plot from the netlist; use .print or --output",
@@ -85,13 +86,11 @@ def _refusal(card: Card) -> str | None:
     if letter in _BEHAVIOURAL:
         words = _WORDS.findall(card.text)
         keyword = next((w.lower() for w in words[3:4] if w.lower() in BEHAVIOURAL_WORDS), None)
-        keyword = keyword or ("value" if re.search(r"\b(value|vol|cur)\s*=", card.text, re.I) else None)
-        if keyword:
-            shown = keyword.upper() + ("=" if keyword in ("value", "vol", "cur") else "")
-            return f"{head}: {shown} sources are behavioural; netc compiles linear circuits"
+        if keyword and keyword not in _READ_BEHAVIOURAL:
+            return f"{head}: {keyword.upper()} sources are not supported; netc reads VALUE=, POLY and B sources"
     if letter in _READ:
         return None
-    return f"{head}: unknown element letter {head[0]!r}; netc compiles {_COMPILED} cards"
+    return f"{head}: unknown element letter {head[0]!r}; netc reads {_READ_LETTERS} cards"
 
 
 def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Limits()) -> Record | None:

@@ -22,6 +22,7 @@ from .circuit import GROUND, Circuit
 from .diagnostics import Diagnostic, Span, error, warning
 from .elements import Element, OpAmp, VoltageSource
 from .kinds import CONDUCTING, KIND_NAMED, KINDS, VOLTAGE_DEFINED
+from .semiconductors import Mosfet
 
 __all__ = ["build_graph", "check_topology", "dc_floating_nodes", "branches"]
 
@@ -114,6 +115,8 @@ class _Sets:
 def _label(element: Element, role: str) -> str:
     if role == "nullator":
         return f"the inputs of {element.name}"
+    if role == "sense" and isinstance(element, Mosfet):
+        return f"the gate of {element.name}"
     if role == "sense":
         return f"the sensing input of {element.name}"
     return element.name
@@ -288,9 +291,16 @@ def _dangling(elements, items) -> list[Diagnostic]:
                 element = elements[index]
                 found.append(warning(element.span, f"node {node!r} has only one connection ({element.name})",
                                      "a dangling node carries no current; check the node names"))  # fmt: skip
-    for index, a, _, role in [item for item in items if item[1] == item[2]]:
+    shorted = [item for item in items if item[1] == item[2]]
+    devices = Counter(index for index, *_ in shorted)
+    for index, a, _, role in shorted:
         element = elements[index]
-        if role not in VOLTAGE_DEFINED and not isinstance(element, OpAmp):
+        if len(KIND_NAMED[element.kind].branches) > 1:  # a device: only when every junction is shorted
+            if devices.pop(index, 0) == len(KIND_NAMED[element.kind].branches):
+                found.append(
+                    warning(element.span, f"{element.name} has every terminal on node {a!r}; it has no effect")
+                )
+        elif role not in VOLTAGE_DEFINED and not isinstance(element, OpAmp):
             found.append(warning(element.span, f"{element.name} has both terminals on node {a!r}; it has no effect"))
     return found
 

@@ -1,5 +1,7 @@
 """Parse trees of ``spice.lark`` to records: element cards by their kind's fields, directives one method each.
 
+(The non-linear cards' methods are in `netc.netlist.nonlinear_cards`.)
+
 An element card's alias in ``spice.lark`` is its kind's name, and its
 record is built from that kind's fields in `netc.netlist.kinds` (nodes,
 references, values with their quantities, ``name=value`` parameters), so a
@@ -18,12 +20,13 @@ from __future__ import annotations
 import math
 import re
 
-from lark import Token, Transformer, v_args
+from lark import Token, v_args
 
 from .diagnostics import Diagnostic, NetlistError, warning
 from .expressions import Expression, parse_expression
 from .kinds import KIND_NAMED, ElementKind, Param
 from .limits import Limits
+from .nonlinear_cards import NonlinearCards
 from .options import KNOWN_OPTIONS
 from .preprocess import Card
 from .records import (
@@ -125,7 +128,7 @@ def _unquote(text: str) -> str:
 
 
 @v_args(meta=True)
-class CardTransformer(Transformer):
+class CardTransformer(NonlinearCards):
     """Build the record of one card; warnings go to ``diagnostics``.
 
     Call ``CardTransformer(card, diagnostics, limits).transform(tree)``; ``extra``

@@ -9,9 +9,10 @@ import numpy as np
 
 from netc.netlist import elements as el
 from netc.netlist.circuit import GROUND, Circuit
-from netc.netlist.kinds import KINDS
+from netc.netlist.diagnostics import CircuitError, error
+from netc.netlist.kinds import KIND_NAMED, KINDS
 
-__all__ = ["Unknowns", "GROUND_INDEX", "BRANCH_KINDS"]
+__all__ = ["Unknowns", "GROUND_INDEX", "BRANCH_KINDS", "refuse_nonlinear"]
 
 #: the index ground maps to; stamps drop entries in its row or column
 GROUND_INDEX = -1
@@ -22,19 +23,45 @@ BRANCH_KINDS = tuple(kind.cls for kind in KINDS if kind.current_unknown)
 INPUT_KINDS = tuple(kind.cls for kind in KINDS if kind.source)
 
 
+def refuse_nonlinear(circuit: Circuit, positions: dict[type, list[int]]) -> None:
+    """One positioned error per non-linear kind in the circuit (at its first element), for the linear models.
+
+    ``positions`` maps each element class to its positions in the netlist.
+    """
+    problems = []
+    for cls, found in positions.items():
+        kind = KIND_NAMED[cls.kind]
+        if kind.nonlinear:
+            element = circuit.elements[found[0]]
+            problems.append(error(element.span, f"{element.name}: {kind.plural} are non-linear: netc op finds the "
+                                  "operating point, but the linear models (compile, tf, impedance, ac, tran, ode, "
+                                  "realize, discretize) need the small-signal model at it, which netc does not build yet",
+                                  "run netc op on this netlist"))  # fmt: skip
+    if problems:
+        raise CircuitError(*problems)
+
+
 class Unknowns:
     """Indices of the unknowns x and inputs u of a circuit's MNA equations.
 
     x holds the non-ground node voltages in the circuit's node order, then
-    the currents of inductors, voltage sources, E, H and op-amp outputs in
-    netlist order. u holds the independent sources in netlist order.
+    the currents of inductors, voltage sources, E, H and op-amp outputs
+    (and behavioural voltage sources) in netlist order. u holds the
+    independent sources in netlist order.
+
+    Every linear model numbers its unknowns here, so a circuit with a
+    non-linear element is refused here with one error per kind, unless
+    ``nonlinear`` says the caller is the non-linear system
+    (``netc.compiler.nonlinear``), which numbers the same unknowns first.
     """
 
-    def __init__(self, circuit: Circuit):
+    def __init__(self, circuit: Circuit, *, nonlinear: bool = False):
         self.circuit = circuit
         self._positions: dict[type, list[int]] = {}  # element class -> positions in the netlist
         for position, element in enumerate(circuit.elements):
             self._positions.setdefault(type(element), []).append(position)
+        if not nonlinear:
+            refuse_nonlinear(circuit, self._positions)
         n = len(circuit.nodes)
         self._node = dict(zip(map(str.lower, circuit.nodes), range(n)))
         self._node.update(zip(circuit.nodes, range(n)))  # the circuit's own spelling

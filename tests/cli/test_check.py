@@ -81,12 +81,12 @@ def test_warnings_go_to_stderr_and_into_the_json(netlist, capsys):
 
 
 def test_rejected_netlist_exits_1_with_positioned_errors_and_nothing_on_stdout(netlist, capsys):
-    path = netlist("t\nV1 1 0 1\nR1 1 0\nD1 1 0 dmod\n")
+    path = netlist("t\nV1 1 0 1\nR1 1 0\nS1 1 0 2 0 smod\n")
     assert main(["check", path]) == 1
     out, err = capsys.readouterr()
     assert out == ""
     assert f"{path}:3:7: error: R1: expected a value after the two nodes" in err
-    assert f"{path}:4:1: error: D1: diodes are non-linear; netc compiles linear circuits" in err
+    assert f"{path}:4:1: error: S1: voltage-controlled switches are non-linear; netc compiles linear circuits" in err
 
 
 def test_json_of_a_rejected_netlist_writes_nothing_on_stdout(netlist, capsys):
@@ -154,7 +154,7 @@ MALFORMED = {
     "unknown_element": "t\nV1 1 0 1\nY1 1 0 2\n",
     "unknown_letter": "t\nV1 1 0 1\n%x 1 0 2\n",
     "diode": "t\nV1 1 0 1\nD1 1 0 dmod\n",
-    "poly": "t\nV1 1 0 1\nR1 1 0 1\nE1 2 0 poly(1) 1 0 0 1\n",
+    "table": "t\nV1 1 0 1\nR1 1 0 1\nE1 2 0 table {v(1)} = (0,0) (1,1)\n",
     "missing_value": "t\nV1 1 0 1\nR1 1 0\n",
     "bad_value": "t\nV1 1 0 1\nR1 1 0 abc+1\n",
     "unbalanced_brace": "t\nV1 1 0 1\nR1 1 0 {1+2\n",

@@ -30,7 +30,9 @@ def matrices(elements, nodes):
 
 
 def test_every_element_kind_has_a_stamp():
-    assert set(STAMPS) == {kind.name for kind in KINDS if not kind.instance}
+    # the linear kinds have a linear stamp; the devices and behavioural sources are refused by the
+    # linear models (netc.compiler.mna.unknowns) until the linearization stamps their small-signal models
+    assert set(STAMPS) == {kind.name for kind in KINDS if not kind.instance and not kind.nonlinear}
 
 
 def test_resistor_is_a_conductance_between_its_nodes():

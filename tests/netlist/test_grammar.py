@@ -79,24 +79,15 @@ def test_malformed_card_error_says_what_was_expected_where(card, column, message
 @pytest.mark.parametrize(
     "card, message",
     [
-        ("D1 1 0 dmod", "D1: diodes are non-linear; netc compiles linear circuits"),
-        ("Q1 1 2 0 npn", "Q1: bipolar transistors are non-linear"),
-        ("M1 1 2 0 0 nmos", "M1: MOSFETs are non-linear"),
-        ("J1 1 2 0 jmod", "J1: JFETs are non-linear"),
         ("Z1 1 2 0 zmod", "Z1: MESFETs are non-linear"),
-        ("B1 1 0 V={v(1)*2}", "B1: behavioural sources are non-linear"),
         ("S1 1 0 2 0 smod", "S1: voltage-controlled switches are non-linear"),
         ("W1 1 0 V1 wmod", "W1: current-controlled switches are non-linear"),
         ("T1 1 0 2 0 Z0=50 TD=1n", "T1: transmission lines are distributed"),
         ("O1 1 0 2 0 lmod", "O1: lossy transmission lines are distributed"),
         ("U1 1 2 0 umod", "U1: uniform RC lines are distributed"),
         ("A1 1 2 amod", "A1: XSPICE code models are not supported"),
-        ("E1 1 0 POLY(1) 2 0 0 1", "E1: POLY sources are behavioural"),
-        ("E1 1 0 value={v(2)*2}", "E1: VALUE= sources are behavioural"),
-        ("G1 1 0 TABLE {v(2)} = (0,0) (1,1)", "G1: TABLE sources are behavioural"),
-        ("E1 1 0 LAPLACE {v(2)} {1/(1+s)}", "E1: LAPLACE sources are behavioural"),
-        ("F1 1 0 POLY(1) V1 0 1", "F1: POLY sources are behavioural"),
-        ("G1 1 0 cur={v(2)}", "G1: CUR= sources are behavioural"),
+        ("G1 1 0 TABLE {v(2)} = (0,0) (1,1)", "G1: TABLE sources are not supported"),
+        ("E1 1 0 LAPLACE {v(2)} {1/(1+s)}", "E1: LAPLACE sources are not supported"),
         ("Y1 1 0 2 0 ymod", "Y1: lossy transmission lines"),
         ("%1 1 0 1", "%1: unknown element letter '%'"),
         ("91 1 0 1", "91: unknown element letter '9'"),
@@ -110,7 +101,7 @@ def test_unsupported_device_is_refused_naming_the_element(card, message):
 
 def test_several_errors_are_reported_together():
     with pytest.raises(netc.NetlistError) as caught:
-        netc.parse("t\nV1 1 0 1\nR1 1 0\nD1 1 0 d\nR2 1 0 {1+}\nR3 1 0 1k\n")
+        netc.parse("t\nV1 1 0 1\nR1 1 0\nS1 1 0 2 0 smod\nR2 1 0 {1+}\nR3 1 0 1k\n")
     assert [d.span.line for d in caught.value.errors] == [3, 4, 5]
 
 
@@ -125,8 +116,8 @@ def test_directives_that_would_change_the_circuit_unseen_are_refused(card):
     assert error_of(card)[1] == 1
 
 
-@pytest.mark.parametrize("card", [".model dmod d is=1e-14", ".meas tran x max v(1)", ".plot tran v(1)",
-                                  ".four 1k v(1)", ".nodeset v(1)=1", ".noise v(1) V1 dec 10 1 1k",
+@pytest.mark.parametrize("card", [".meas tran x max v(1)", ".plot tran v(1)",
+                                  ".four 1k v(1)", ".noise v(1) V1 dec 10 1 1k",
                                   ".tf v(1) V1", ".pz 1 0 1 0 vol pz", ".sens v(1)"])  # fmt: skip
 def test_directives_netc_does_not_run_are_warned_and_ignored(card):
     ckt = netc.parse("t\n" + GOOD + card + "\n")
