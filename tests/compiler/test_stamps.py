@@ -30,9 +30,12 @@ def matrices(elements, nodes):
 
 
 def test_every_element_kind_has_a_stamp():
-    # the linear kinds have a linear stamp; the devices and behavioural sources are refused by the
-    # linear models (netc.compiler.mna.unknowns) until the linearization stamps their small-signal models
+    # the linear kinds have a linear stamp; the devices and behavioural sources have their place in the
+    # non-linear system (netc.compiler.nonlinear), until the linearization stamps their small-signal models
+    from netc.compiler.nonlinear.groups import DEVICE_MODULES
+
     assert set(STAMPS) == {kind.name for kind in KINDS if not kind.instance and not kind.nonlinear}
+    assert {kind.name for kind in KINDS if kind.nonlinear} == set(DEVICE_MODULES) | {"bvoltage", "bcurrent"}
 
 
 def test_resistor_is_a_conductance_between_its_nodes():

@@ -1,0 +1,214 @@
+"""A circuit's non-linear MNA system  F(x) = G x - b(u) + (device currents) + (behavioural sources) = 0.
+
+The unknowns x are the linear MNA's (`netc.compiler.mna.unknowns`: node
+voltages, then the branch currents of L, V, E, H, op-amp outputs and
+behavioural voltage sources, in netlist order), then the internal nodes of
+the devices' series resistances (``Q1#b``, ``D1#a``...; netlist order, each
+device's in its topology's order). The linear part ``G x - b u`` is
+today's stamps (`netc.compiler.mna.stamps`, capacitors open and inductors
+shorted at DC) plus the series resistances; each device kind adds the
+currents into its terminals (a `DeviceGroup`); each behavioural source adds
+its current at its nodes, or ``-f`` in its branch row. `NonlinearSystem`
+gives F, its exact Jacobian and the charges for any x, and the linearized
+system Newton's method solves (`NonlinearSystem.linearized`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from netc.netlist.circuit import Circuit
+from netc.netlist.diagnostics import Diagnostic
+
+from .behaviour import evaluate as evaluate_behaviour
+from .groups import DeviceGroup
+from .options import Options
+from .pattern import Pattern
+
+__all__ = ["NonlinearSystem", "BehaviouralSource"]
+
+
+@dataclass(frozen=True, eq=False)
+class BehaviouralSource:
+    """One behavioural source in the system.
+
+    Attributes
+    ----------
+    element : the netlist element (`netc.netlist.behavioural`)
+    rows : ndarray of int
+        Where its value enters F: ``[n+, n-]`` for a current source (with signs
+        ``[+1, -1]``), ``[branch]`` for a voltage source (sign ``-1``: its row
+        is ``v(n+) - v(n-) - f = 0``).
+    signs : ndarray
+    controls : ndarray of int
+        The unknown of each control of its `Behaviour` (a node voltage or a branch current).
+    """
+
+    element: object
+    rows: np.ndarray
+    signs: np.ndarray
+    controls: np.ndarray
+
+    @property
+    def name(self) -> str:
+        return self.element.name
+
+    def value(self, x: np.ndarray, *, temper: float, gmin: float, time: float = 0.0) -> tuple[float, np.ndarray]:
+        """The expression's value and gradient at the unknowns ``x`` (`netc.compiler.nonlinear.behaviour.evaluate`)."""
+        return evaluate_behaviour(self.element.behaviour.tree, x[self.controls], time=time, temper=temper, gmin=gmin)
+
+
+@dataclass(frozen=True, eq=False)
+class NonlinearSystem:
+    """The equations of a non-linear circuit's operating point, with their structure explicit.
+
+    Attributes
+    ----------
+    circuit : Circuit
+    unknowns : tuple of str
+        The name of each unknown: ``v(node)``, ``i(element)``, ``v(Q1#b)`` (see the module docstring).
+    voltages : ndarray of bool
+        Which unknowns are voltages (tested against VNTOL; the others against ABSTOL).
+    nodes : int
+        The circuit's node count: unknowns ``0 .. nodes - 1`` are its node voltages.
+    internal : tuple of str
+        The internal nodes' names (``Q1#b``), the last unknowns.
+    inputs : tuple of str
+        The independent sources, in netlist order; ``u`` their DC values.
+    u : ndarray
+    conductance : tuple of ndarray
+        The linear part G as (rows, cols, values) triplets (ground dropped).
+    excitation : ndarray, shape (size, len(inputs))
+        b: ``G x = b u`` for the linear circuit.
+    groups : tuple of DeviceGroup
+        Per device kind present: diodes, BJTs, MOSFETs, JFETs.
+    behavioural : tuple of BehaviouralSource
+    nodesets : dict
+        Unknown index -> ``.nodeset`` voltage.
+    options : Options
+    diagnostics : tuple of Diagnostic
+        Warnings about the models.
+    """
+
+    circuit: Circuit
+    unknowns: tuple[str, ...]
+    voltages: np.ndarray
+    nodes: int
+    internal: tuple[str, ...]
+    inputs: tuple[str, ...]
+    u: np.ndarray
+    conductance: tuple[np.ndarray, np.ndarray, np.ndarray]
+    excitation: np.ndarray
+    groups: tuple[DeviceGroup, ...]
+    behavioural: tuple[BehaviouralSource, ...]
+    nodesets: dict[int, float]
+    options: Options
+    diagnostics: tuple[Diagnostic, ...] = field(default=())
+
+    @property
+    def size(self) -> int:
+        return len(self.unknowns)
+
+    @cached_property
+    def pattern(self) -> Pattern:
+        """Every position the Jacobian may fill."""
+        rows, cols = [self.conductance[0]], [self.conductance[1]]
+        for group in self.groups:
+            rows.append(np.repeat(group.nodes, group.nodes.shape[1], axis=1).ravel())
+            cols.append(np.tile(group.nodes, (1, group.nodes.shape[1])).ravel())
+        for source in self.behavioural:
+            rows.append(np.repeat(source.rows, len(source.controls)))
+            cols.append(np.tile(source.controls, len(source.rows)))
+        diagonal = np.flatnonzero(self.voltages)
+        rows.append(diagonal)
+        cols.append(diagonal)
+        return Pattern(self.size, np.concatenate(rows), np.concatenate(cols))
+
+    @cached_property
+    def _linear(self) -> np.ndarray:
+        data = np.zeros(self.pattern.count)
+        self.pattern.add(data, self.pattern.slots(self.conductance[0], self.conductance[1]), self.conductance[2])
+        return data
+
+    @cached_property
+    def _group_slots(self) -> list[np.ndarray]:
+        found = []
+        for group in self.groups:
+            roles = group.nodes.shape[1]
+            found.append(
+                self.pattern.slots(group.nodes[:, :, None].repeat(roles, 2), group.nodes[:, None, :].repeat(roles, 1))
+            )
+        return found
+
+    @cached_property
+    def _behavioural_slots(self) -> list[np.ndarray]:
+        return [self.pattern.slots(s.rows[:, None].repeat(len(s.controls), 1), s.controls[None, :].repeat(len(s.rows), 0))
+                for s in self.behavioural]  # fmt: skip
+
+    @cached_property
+    def _diagonal_slots(self) -> np.ndarray:
+        """The slots of the node rows' diagonal (where GMIN stepping adds its conductance)."""
+        diagonal = np.flatnonzero(self.voltages)
+        return self.pattern.slots(diagonal, diagonal)
+
+    def sources(self, factor: float = 1.0) -> np.ndarray:
+        """b u with every independent source scaled by ``factor`` (ngspice's source stepping)."""
+        return self.excitation @ (self.u * factor)
+
+    def linearized(self, companions, behaviours, *, x: np.ndarray, factor: float = 1.0, diagonal: float = 0.0):
+        """The matrix and right-hand side of one Newton iteration: ``A x_new = rhs``.
+
+        Parameters
+        ----------
+        companions : list of (blocks, currents)
+            Per group, `DeviceGroup.companion` at its (limited) control voltages.
+        behaviours : list of (value, gradient)
+            Per behavioural source, at ``x``.
+        x : ndarray
+            The iterate the behavioural sources were evaluated at.
+        factor : float
+            The source factor.
+        diagonal : float
+            ngspice's ``diagGmin``: a conductance from every node to ground (GMIN stepping).
+        """
+        pattern = self.pattern
+        data = self._linear.copy()
+        rhs = self.sources(factor)
+        for group, slots, (blocks, currents) in zip(self.groups, self._group_slots, companions):
+            pattern.add(data, slots, blocks)
+            valid = group.nodes >= 0
+            rhs -= np.bincount(group.nodes[valid], weights=currents[valid], minlength=self.size)
+        for source, slots, (value, gradient) in zip(self.behavioural, self._behavioural_slots, behaviours):
+            pattern.add(data, slots, np.outer(source.signs, gradient))
+            rhs[source.rows] -= source.signs * (value - gradient @ x[source.controls])
+        if diagonal:
+            pattern.add(data, self._diagonal_slots, np.full(len(self._diagonal_slots), diagonal))
+        return data, rhs
+
+    def evaluations(self, x: np.ndarray, *, gmin: float | None = None):
+        """Every group's `Evaluation` at the exact control voltages of ``x`` (no limiting)."""
+        gmin = self.options.gmin if gmin is None else gmin
+        return [group.evaluate(group.voltages(x), gmin) for group in self.groups]
+
+    def residual_and_jacobian(self, x: np.ndarray, *, factor: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+        """F(x) and the data of its exact Jacobian on `pattern` (at the source factor ``factor``)."""
+        companions = [group.companion(ev, group.voltages(x)) for group, ev in zip(self.groups, self.evaluations(x))]
+        behaviours = [s.value(x, temper=self.options.temp, gmin=self.options.gmin) for s in self.behavioural]
+        data, rhs = self.linearized(companions, behaviours, x=x, factor=factor)
+        jacobian = self.pattern.matrix(data)
+        return jacobian @ x - rhs, data
+
+    def residual(self, x: np.ndarray, *, factor: float = 1.0) -> np.ndarray:
+        """F(x): each row's imbalance (the current leaving a node, or a branch equation's error)."""
+        return self.residual_and_jacobian(x, factor=factor)[0]
+
+    def jacobian(self, x: np.ndarray):
+        """dF/dx at ``x``: a dense array for a small system, else a CSC matrix."""
+        return self.pattern.matrix(self.residual_and_jacobian(x)[1])
+
+    def charges(self, x: np.ndarray) -> list[np.ndarray]:
+        """Per group, the (N, Q) charge on each charge branch at ``x`` [C]."""
+        return [ev.charge for ev in self.evaluations(x)]
