@@ -112,9 +112,20 @@ def impedance(circuit: Circuit, node: str, node2: str = "0"):
 
 @located
 def operating_point(circuit: Circuit) -> dict[str, float]:
-    """Every node voltage and branch current at the DC operating point, by signal name."""
-    from netc.compiler import all_signals, build_descriptor
+    """Every node voltage and branch current at the DC operating point, by signal name.
+
+    A circuit with devices or behavioural sources is solved by Newton's
+    method as ngspice solves it (`netc.solvers.newton`); its mapping adds the
+    internal nodes (``v(Q1#b)``) and ngspice's device vectors (``@q1[ic]``),
+    and carries a report per device (``.devices``) and the warnings about
+    its models (``.diagnostics``).
+    """
+    from netc.compiler.nonlinear import build_system, is_nonlinear
     from netc.solvers import operating_point as _operating_point
+
+    if is_nonlinear(circuit):
+        return _operating_point(build_system(circuit))
+    from netc.compiler import all_signals, build_descriptor
 
     return _operating_point(build_descriptor(circuit, outputs=all_signals(circuit)))
 

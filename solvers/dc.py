@@ -68,15 +68,17 @@ def dc_solve(desc, u: np.ndarray, *, held: Mapping[int, float] | None = None) ->
 
 
 def operating_point(desc) -> dict[str, float]:
-    """The DC operating point of every output of a descriptor.
+    """The DC operating point of every output of a descriptor, or of a non-linear system.
 
     Capacitors are open and inductors short (F x' = 0); each source is at
     its DC value, or its waveform at t = 0 when it has none (see
-    :func:`dc_inputs`).
+    :func:`dc_inputs`). A linear circuit's descriptor is solved directly; a
+    `netc.compiler.nonlinear.NonlinearSystem` goes to Newton's method
+    (`netc.solvers.newton.operating_point`, which says what its mapping holds).
 
     Parameters
     ----------
-    desc : compiler.Descriptor
+    desc : compiler.Descriptor or compiler.nonlinear.NonlinearSystem
 
     Returns
     -------
@@ -97,6 +99,12 @@ def operating_point(desc) -> dict[str, float]:
     >>> operating_point(build_descriptor(ckt, outputs=["v(2)", "i(V1)"]))
     {'v(2)': 5.0, 'i(V1)': -0.005}
     """
+    from netc.compiler.nonlinear.system import NonlinearSystem
+
+    if isinstance(desc, NonlinearSystem):
+        from .newton import operating_point as newton_operating_point
+
+        return newton_operating_point(desc)
     u = dc_inputs(desc)
     x = dc_solve(desc, u)
     y = desc.C @ x + (desc.D @ u if desc.D.shape[1] else 0.0)

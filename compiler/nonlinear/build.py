@@ -71,7 +71,8 @@ def build_system(circuit: Circuit, *, options: Options | None = None) -> Nonline
     for kind in DEVICE_MODULES:
         members = [d for d in devices if d.kind == kind]
         if members:
-            built[kind] = (members, _build(kind, members, [model_of[id(d)] for d in members], options))
+            with np.errstate(divide="ignore", invalid="ignore"):  # a degenerate card (PB = VTO) gives ngspice's inf/nan
+                built[kind] = (members, _build(kind, members, [model_of[id(d)] for d in members], options))
     internal = _internal_nodes(devices, built, index.size)
     size = index.size + len(internal)
     groups = []

@@ -137,7 +137,7 @@ def test_every_command_has_examples_of_itself_in_its_help():
         assert len(mine) >= 2, name
         assert all(re.search(rf"(^|\| )netc {name}( |$)", line) for line in mine), (name, mine)
     for _, line in examples:
-        for sample in re.findall(r"samples/[\w.]+", line):
+        for sample in re.findall(r"samples/[\w./]+", line):
             assert (ROOT / sample).is_file(), line
 
 

@@ -1,0 +1,112 @@
+"""The differential harness: netc's operating point against ngspice 39's, node by node and vector by vector.
+
+`agree` runs both on one deck and asserts what DESIGN.md promises: node
+voltages and branch currents within 1e-6 relative (1e-9 V, 1e-12 A absolute
+near zero), device vectors within 1e-5 relative, against ngspice at tight
+tolerances (``reltol=1e-9 vntol=1e-12 abstol=1e-15``). Where ngspice cannot
+converge that tightly it is run at ``reltol=1e-6`` and the bounds widen
+tenfold (ngspice's own answer is no closer then). `random_deck` draws a network of resistors, sources and
+devices for hypothesis.
+"""
+
+from __future__ import annotations
+
+from hypothesis import strategies as st
+
+import netc
+
+from .reference import TIGHT, NgspiceFailed, operating_point
+
+__all__ = ["agree", "ngspice_vector", "random_deck", "MODELS"]
+
+_MEDIUM = ".options reltol=1e-6 vntol=1e-9 abstol=1e-13"
+
+
+def ngspice_vector(key: str) -> str:
+    """netc's device vector key as ngspice's rawfile names it (they are the same, lower case)."""
+    return key.lower()
+
+
+def agree(text: str, *, voltage: float = 1e-6, vector: float = 1e-5) -> dict:
+    """Assert that netc's and ngspice's operating points of ``text`` agree; return netc's."""
+    ours = netc.operating_point(netc.parse(text))
+    vectors = [ngspice_vector(k) for k in ours if k.startswith("@")]
+    try:
+        theirs, widen = operating_point(text, vectors, options=TIGHT), 1.0
+    except NgspiceFailed:
+        theirs, widen = operating_point(text, vectors, options=_MEDIUM), 10.0
+    compared = 0
+    for key, value in ours.items():
+        reference = theirs.get(ngspice_vector(key))
+        if reference is None:
+            continue
+        if key.startswith("@"):
+            bound = vector * widen * abs(reference) + 1e-18
+        elif key.startswith("v("):
+            bound = widen * (voltage * abs(reference) + 1e-9)
+        else:
+            bound = widen * (voltage * abs(reference) + 1e-12)
+        assert abs(value - reference) <= bound, f"{key}: netc {value!r}, ngspice {reference!r}\n{text}"
+        compared += 1
+    assert compared >= sum(1 for k in ours if k.startswith("v(") and "#" not in k), f"too few signals compared\n{text}"
+    return ours
+
+
+#: model cards the random decks draw from: every kind, both polarities, series resistances and capacitances
+MODELS = {
+    "D": [".model {n} D(IS={is_} RS={rs} N={n_})"],
+    "NPN": [".model {n} NPN(IS={is_} BF={bf} VAF={vaf} RB={rb} RC={rs} RE={re} CJE=1p CJC=0.5p)"],
+    "PNP": [".model {n} PNP(IS={is_} BF={bf} VAF={vaf} RB={rb} RC={rs} RE={re})"],
+    "NMOS": [".model {n} NMOS(LEVEL=1 VTO={vto} KP={kp} LAMBDA={lam} GAMMA={gamma} RD={rs} RS={rs} TOX=10n)"],
+    "PMOS": [".model {n} PMOS(LEVEL=1 VTO=-{vto} KP={kp} LAMBDA={lam} GAMMA={gamma} TOX=10n)"],
+    "NJF": [".model {n} NJF(VTO=-{vto} BETA={beta} LAMBDA={lam} RD={rs} RS={rs})"],
+    "PJF": [".model {n} PJF(VTO={vto} BETA={beta} LAMBDA={lam})"],
+}
+_LETTER = {"D": "D", "NPN": "Q", "PNP": "Q", "NMOS": "M", "PMOS": "M", "NJF": "J", "PJF": "J"}
+_TERMINALS = {"D": 2, "Q": 3, "M": 4, "J": 3}
+
+
+@st.composite
+def random_deck(draw) -> str:
+    """A random network: every node has a resistor to ground, some resistors between nodes, one or two
+    grounded voltage sources behind resistors, and one to four devices of random kinds on random nodes."""
+    count = draw(st.integers(2, 5))
+    nodes = [f"n{k}" for k in range(1, count + 1)]
+    cards = []
+    for k, node in enumerate(nodes):
+        cards.append(f"RG{k} {node} 0 {draw(st.sampled_from(['1k', '4.7k', '22k', '100k']))}")
+    for k in range(draw(st.integers(0, 3))):
+        a, b = draw(st.permutations(nodes))[:2]
+        cards.append(f"RX{k} {a} {b} {draw(st.sampled_from(['220', '1k', '10k']))}")
+    for k in range(draw(st.integers(1, 2))):
+        value = draw(st.sampled_from([-9, -5, -2, -0.7, 0.6, 1.5, 3, 5, 12]))
+        cards += [
+            f"V{k} s{k} 0 {value}",
+            f"RS{k} s{k} {draw(st.sampled_from(nodes))} {draw(st.sampled_from(['100', '1k', '10k']))}",
+        ]
+    models = {}
+    for k in range(draw(st.integers(1, 4))):
+        model_type = draw(st.sampled_from(sorted(MODELS)))
+        letter = _LETTER[model_type]
+        terminals = [draw(st.sampled_from([*nodes, "0"])) for _ in range(_TERMINALS[letter])]
+        if len(set(terminals)) == 1:
+            terminals[0] = nodes[0] if terminals[0] == "0" else "0"
+        name = f"m{model_type.lower()}{len(models)}"
+        models[name] = draw(st.sampled_from(MODELS[model_type])).format(
+            n=name,
+            is_=draw(st.sampled_from(["1e-16", "1e-14", "5e-12"])),
+            rs=draw(st.sampled_from(["0", "1", "20"])),
+            n_=draw(st.sampled_from(["1", "1.5"])),
+            bf=draw(st.sampled_from(["20", "100", "300"])),
+            vaf=draw(st.sampled_from(["20", "100"])),
+            rb=draw(st.sampled_from(["0", "50", "200"])),
+            re=draw(st.sampled_from(["0", "2"])),
+            vto=draw(st.sampled_from(["0.5", "1", "2"])),
+            kp=draw(st.sampled_from(["20u", "100u", "1m"])),
+            lam=draw(st.sampled_from(["0", "0.02"])),
+            gamma=draw(st.sampled_from(["0", "0.5"])),
+            beta=draw(st.sampled_from(["1e-4", "1e-3"])),
+        )
+        geometry = " w=10u l=1u" if letter == "M" else ""
+        cards.append(f"{letter}{k} {' '.join(terminals)} {name}{geometry}")
+    return "random network\n" + "\n".join(cards + list(models.values())) + "\n"

@@ -1,0 +1,89 @@
+"""``netc op`` on non-linear circuits (text with a device table, JSON with ngspice's vectors, warnings and
+errors on stderr), the linear commands' one refusal per device kind, and ``netc batch``."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from tests.cli.running import run
+
+SAMPLES = Path(__file__).resolve().parents[2] / "samples" / "nonlinear"
+CE = SAMPLES / "ce_amplifier.cir"
+
+
+def test_op_text_lists_the_signals_then_each_device(capsys):
+    status, out, err = run(capsys, "op", CE)
+    assert status == 0 and err == ""
+    lines = out.splitlines()
+    assert lines[0].startswith("v(in) ") and any(line.startswith("v(Q1#b) ") for line in lines)
+    block = out.split("devices:\n", 1)[1].splitlines()
+    assert block[0] == "  Q1 (BJT, model qsmall): active"
+    assert block[1].startswith("    currents into the terminals: collector 0.0013065")
+    assert block[2].startswith("    ic = 0.0013065") and "cpi = 3.15447" in block[2] and " F" in block[2]
+
+
+def test_op_json_is_a_flat_map_with_internal_nodes_and_device_vectors(capsys):
+    status, out, _ = run(capsys, "op", CE, "--format", "json")
+    data = json.loads(out)
+    assert status == 0 and all(isinstance(v, float) for v in data.values())
+    assert {"v(c)", "i(VCC)", "v(Q1#c)", "v(Q1#b)", "v(Q1#e)"} <= set(data)
+    vectors = [k for k in data if k.startswith("@")]
+    assert vectors == [f"@q1[{v}]" for v in ("ic", "ib", "gm", "gpi", "gmu", "go", "cpi", "cmu")]
+    assert data["@q1[ic]"] == pytest.approx(0.0013065266344579175, rel=1e-9)
+
+
+def test_model_warnings_go_to_stderr_at_their_parameters(tmp_path, capsys):
+    path = tmp_path / "d.cir"
+    path.write_text("d\nV1 1 0 5\nR1 1 2 1k\nD1 2 0 dm\n.model dm D(IS=1e-14 KF=1e-16 Iave=200m)\n")
+    status, out, err = run(capsys, "op", path)
+    assert status == 0 and out.startswith("v(1)")
+    assert f"{path}:5:22: warning: .model dm: diode parameter KF is ignored (noise only)" in err
+    assert f"{path}:5:31: warning: .model dm: unknown diode parameter IAVE is ignored (as ngspice does)" in err
+
+
+def test_a_model_netc_cannot_reproduce_exits_1_with_the_error_at_its_parameter(tmp_path, capsys):
+    path = tmp_path / "m.cir"
+    path.write_text("m\nV1 1 0 5\nR1 1 2 1k\nM1 2 1 0 0 mm\n.model mm NMOS(LEVEL=49 VERSION=3.3.0)\n")
+    status, out, err = run(capsys, "op", path)
+    assert status == 1 and out == ""
+    assert f"{path}:5:16: error: .model mm: MOSFET LEVEL=49 (BSIM3) is not supported: netc computes level 1" in err
+    assert "Traceback" not in err
+
+
+def test_no_operating_point_exits_1_with_a_positioned_error_and_no_traceback(tmp_path, capsys):
+    path = tmp_path / "n.cir"
+    path.write_text("no solution\nR1 1 0 1k\nB1 0 1 I=1m + 1m*v(1)*v(1)\n")
+    status, out, err = run(capsys, "op", path, "--format", "json")
+    assert status == 1 and out == ""
+    assert f"{path}:3:1: error: the DC operating point did not converge: tried Newton" in err
+    assert "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["compile"], ["tf"], ["impedance", "1"], ["ac", "--sweep", "dec 2 1 10"], ["tran", "--tstep", "1u", "--tstop", "1m"],
+        ["ode", "--output", "v(2)"], ["realize", "--output", "v(2)"], ["discretize", "--ts", "1e-3", "--method", "zoh"],
+    ],
+)  # fmt: skip
+def test_linear_commands_refuse_once_per_device_kind(tmp_path, capsys, argv):
+    path = tmp_path / "k.cir"
+    path.write_text("k\nV1 1 0 5 AC 1\nR1 1 2 1k\nD1 2 0 dm\nD2 2 0 dm\nQ1 2 1 0 qm\nB1 3 0 V=v(2)\nR3 3 0 1\n"
+                    ".model dm D\n.model qm NPN\n")  # fmt: skip
+    command, *rest = argv
+    status, out, err = run(capsys, command, path, *rest)
+    assert status == 1 and out == ""
+    errors = [line for line in err.splitlines() if ": error: " in line]
+    assert [e.split(": error: ")[1].split(":")[0] for e in errors] == ["D1", "Q1", "B1"], err
+    assert f"{path}:4:1: error: D1: diodes are non-linear: netc op finds the operating point" in err
+
+
+def test_batch_op_on_a_non_linear_deck(tmp_path, capsys):
+    folder = tmp_path / "lab"
+    folder.mkdir()
+    (folder / "diode.cir").write_text((SAMPLES / "diode_bias.cir").read_text())
+    status, _, _ = run(capsys, "batch", folder, "--out", tmp_path / "out", "--analyses", "op", "--jobs", "1")
+    result = json.loads((tmp_path / "out" / "diode.cir.json").read_text())
+    assert status == 0 and result["status"] == "ok"
+    assert result["op"]["@d1[id]"] == pytest.approx(0.004264721019443068, rel=1e-12)

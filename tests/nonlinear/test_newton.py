@@ -1,0 +1,173 @@
+"""ngspice's search for the operating point: the homotopies, OFF and .nodeset, hard circuits, and the error
+of one that does not converge (bounded, positioned, naming what did not settle)."""
+
+import time
+
+import numpy as np
+import pytest
+
+import netc
+from tests.support import ngspice
+
+from .decks import DECKS
+from .harness import agree
+
+needs_ngspice = pytest.mark.skipif(not ngspice.available(), reason="ngspice is not installed")
+
+
+def solve(text: str):
+    return netc.operating_point(netc.parse(text))
+
+
+@pytest.mark.parametrize(
+    "options, strategy",
+    [
+        ("itl1=3", "dynamic gmin stepping"),
+        ("itl1=3 gminsteps=4", "gmin stepping"),
+        ("itl1=3 gminsteps=0", "source stepping"),
+        ("itl1=3 gminsteps=0 srcsteps=5", "source stepping"),
+    ],
+)
+@pytest.mark.parametrize("name", ["npn common emitter", "cmos inverter at its switching point", "behavioural sources"])
+def test_each_homotopy_reaches_plain_newtons_answer(name, options, strategy):
+    plain = solve(f"{name}\n{DECKS[name]}\n")
+    stepped = solve(f"{name}\n{DECKS[name]}\n.options {options}\n")
+    assert (plain.strategy, stepped.strategy) == ("Newton", strategy)
+    for key, value in plain.items():
+        assert stepped[key] == pytest.approx(value, rel=1e-11, abs=1e-15), key
+
+
+FLIPFLOP = """bistable flip-flop
+VCC vcc 0 5
+RC1 vcc c1 1k
+RC2 vcc c2 1k
+R1 c1 b2 10k
+R2 c2 b1 10k
+Q1 c1 b1 0 qn {off1}
+Q2 c2 b2 0 qn {off2}
+.model qn NPN(IS=1e-16 BF=100)
+"""
+
+
+@needs_ngspice
+@pytest.mark.parametrize("off1, off2, high", [("off", "", "c1"), ("", "off", "c2")])
+def test_off_picks_the_state_of_a_bistable_circuit_as_in_ngspice(off1, off2, high):
+    ours = agree(FLIPFLOP.format(off1=off1, off2=off2))
+    low = "c2" if high == "c1" else "c1"
+    assert ours[f"v({high})"] > 4 and ours[f"v({low})"] < 0.3
+    assert {d.name: d.region for d in ours.devices}[f"Q{high[-1]}"] == "cut-off"
+
+
+@needs_ngspice
+@pytest.mark.parametrize("node", ["c1", "c2"])
+def test_a_nodeset_picks_the_state_as_in_ngspice(node):
+    ours = agree(FLIPFLOP.format(off1="", off2="") + f".nodeset v({node})=5\n")
+    assert ours[f"v({node})"] > 4
+
+
+SCHMITT = """ecl schmitt trigger at vin = {vin}
+vin 1 0 {vin}
+vee 8 0 -5
+rin 1 2 50
+rc1 0 3 50
+r1 3 5 185
+r2 5 8 760
+rc2 0 6 100
+re 4 8 260
+rth1 7 8 125
+rth2 7 0 85
+q1 3 2 4 qstd off
+q2 6 5 4 qstd
+q3 0 6 7 qstd
+q4 0 6 7 qstd
+.model qstd npn(level=1 is=1.0e-16 bf=50 br=0.1 rb=50 rc=10 tf=0.12ns tr=5ns cje=0.4pf pe=0.8 me=0.4 cjc=0.5pf
++ pc=0.8 mc=0.333 ccs=1pf va=50)
+"""
+
+
+@needs_ngspice
+@pytest.mark.parametrize("vin", [-1.6, -1.45, -1.4, -1.3, -1.2])
+def test_a_schmitt_trigger_with_an_off_transistor_lands_where_ngspice_does(vin):
+    agree(SCHMITT.format(vin=vin))
+
+
+HARD = {
+    "cmos latch at its metastable point": "VDD vdd 0 3.3\nM1 q qb 0 0 nm w=2u l=1u\nM2 q qb vdd vdd pm w=6u l=1u\n"
+    "M3 qb q 0 0 nm w=2u l=1u\nM4 qb q vdd vdd pm w=6u l=1u\n"
+    ".model nm NMOS(LEVEL=1 VTO=0.7 KP=110u LAMBDA=0.04)\n.model pm PMOS(LEVEL=1 VTO=-0.7 KP=37u LAMBDA=0.05)",
+    "hundred diodes in series": "V1 1 0 80\nR1 1 2 10\n"
+    + "".join(f"D{k} {k + 1} {k + 2 if k < 100 else 0} dd\n" for k in range(1, 101))
+    + ".model dd D(IS=1e-14)",
+    "high-gain comparator": "VCC vcc 0 15\nVEE vee 0 -15\nVP inp 0 1m\nQ1 c1 inp e qn\nQ2 c2 0 e qn\nIT e vee 1m\n"
+    "Q3 c1 c1 vcc qp\nQ4 c2 c1 vcc qp\nQ5 out c2 vcc qp\nRL out vee 10k\n"
+    ".model qn NPN(IS=1e-16 BF=200 VAF=100)\n.model qp PNP(IS=1e-16 BF=100 VAF=50)",
+    "self-biased reference with two stable points": "VCC vcc 0 5\nQ1 a a 0 qn\nQ2 b a e qn 8\nRE e 0 1k\n"
+    "M3 a g vcc vcc pm w=10u l=1u\nM4 b g vcc vcc pm w=10u l=1u\nM5 g g b b nm w=1u l=1u\nRG g 0 10meg\n"
+    ".model qn NPN(IS=1e-16 BF=200 VAF=100)\n.model nm NMOS(LEVEL=1 VTO=0.7 KP=110u)\n"
+    ".model pm PMOS(LEVEL=1 VTO=-0.7 KP=40u LAMBDA=0.02)",
+    "twenty stacked diode-connected mosfets": "VDD n0 0 30\n"
+    + "".join(f"M{k} n{k} n{k} n{k + 1} 0 nm w=1u l=1u\n" for k in range(20))
+    + "R1 n20 0 1meg\n.model nm NMOS(LEVEL=1 VTO=1 KP=50u GAMMA=1)",
+    "a kilovolt across a diode": "V1 1 0 1000\nR1 1 2 0.1\nD1 2 0 dd\n.model dd D(IS=1e-18)",
+    "negative resistance": "V1 1 0 0.3\nR1 1 2 100\nB1 2 0 I=1e-3*(5*v(2) - 30*v(2)**2 + 40*v(2)**3)",
+}
+
+
+@needs_ngspice
+@pytest.mark.parametrize("name", sorted(HARD))
+def test_hard_circuits_converge_to_ngspices_answer(name):
+    agree(f"{name}\n{HARD[name]}\n")
+
+
+def test_a_tank_without_a_nodeset_is_not_taken_at_ngspices_false_start():
+    # ngspice 39 accepts v(h) = 3e-17 here (its test passes where the slope of sqrt is infinite); the
+    # balance test does not, and Newton goes on to the equilibrium (Qin/K)^2 = 0.08
+    ours = solve("tank\nIin 0 h {0.13e-2*sqrt(0.08)}\nC1 h 0 6.75e-3\nB1 h 0 I=0.13e-2*sqrt(v(h))\n")
+    assert ours["v(h)"] == pytest.approx(0.08, rel=1e-12)
+
+
+NO_SOLUTION = "no solution\nR1 1 0 1k\nB1 0 1 I=1m + 1m*v(1)*v(1)\n"  # 1/1k v + 1m (1 + v^2) = 0 has no real root
+
+
+def test_a_circuit_without_an_operating_point_fails_with_what_was_tried_in_bounded_time():
+    start = time.perf_counter()
+    with pytest.raises(netc.CircuitError) as caught:
+        solve(NO_SOLUTION)
+    seconds = time.perf_counter() - start
+    [diagnostic, *_] = caught.value.diagnostics
+    assert (diagnostic.span.line, diagnostic.span.column) == (3, 1)  # at B1, the device that did not settle
+    assert diagnostic.message.startswith("the DC operating point did not converge: tried Newton (")
+    assert "dynamic gmin stepping (" in diagnostic.message and "source stepping (" in diagnostic.message
+    assert "v(1)" in diagnostic.hint and "B1" in diagnostic.hint
+    assert seconds < 60
+
+
+def test_the_failure_is_the_same_every_time():
+    messages = set()
+    for _ in range(2):
+        with pytest.raises(netc.CircuitError) as caught:
+            solve(NO_SOLUTION)
+        messages.add(str(caught.value))
+    assert len(messages) == 1
+
+
+def test_a_singular_jacobian_names_what_it_leaves_undetermined():
+    # B1 holds v(x) = v(x): any voltage and any current would do
+    with pytest.raises(netc.CircuitError) as caught:
+        solve("flat\nI1 0 x 1m\nB1 x 0 V=v(x)\nR1 y 0 1k\nV1 y 0 1\n")
+    text = str(caught.value)
+    assert "did not converge" in text and "the Newton matrix is singular" in text and "node x" in text
+    assert caught.value.diagnostics[0].span.line == 3  # at B1
+
+
+def test_a_function_out_of_its_domain_is_named():
+    with pytest.raises(netc.CircuitError) as caught:
+        solve("neg\nI1 h 0 1m\nR1 h 0 1k\nB1 h 0 I=1m*sqrt(v(h))\n.options gminsteps=0 srcsteps=0\n")
+    assert "sqrt(-" in str(caught.value) and "is out of range" in str(caught.value)
+
+
+def test_a_polished_answer_balances_to_the_last_digits():
+    ours = solve("d\nV1 1 0 5\nR1 1 2 1k\nD1 2 0 dm\n.model dm D(IS=1e-14)\n")
+    current = (5 - ours["v(2)"]) / 1e3
+    vt = 1.38064852e-23 * 300.15 / 1.6021766208e-19
+    assert current == pytest.approx(1e-14 * np.expm1(ours["v(2)"] / vt) + 1e-12 * ours["v(2)"], rel=1e-13)

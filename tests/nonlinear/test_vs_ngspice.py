@@ -1,0 +1,38 @@
+"""netc's operating points against ngspice 39's: hand-written decks of every device in every region, and
+random networks of resistors, sources and devices (hypothesis)."""
+
+import pytest
+from hypothesis import given
+
+import netc
+from tests.support import ngspice
+
+from .decks import DECKS
+from .harness import agree, random_deck
+
+pytestmark = [pytest.mark.ngspice, pytest.mark.skipif(not ngspice.available(), reason="ngspice is not installed")]
+
+
+@pytest.mark.parametrize("name", sorted(DECKS))
+def test_the_operating_point_is_ngspices(name):
+    agree(f"{name}\n{DECKS[name]}\n")
+
+
+@given(random_deck())
+def test_random_networks_of_devices_agree_with_ngspice(deck):
+    agree(deck)
+
+
+def test_a_linear_value_expression_gives_the_linear_elements_answer():
+    diode = "V1 1 0 3\nR1 1 2 1k\nD1 2 0 dm\n.model dm D(IS=1e-14)\nR2 3 0 1k\nR3 4 0 2k\n"
+    linear = netc.operating_point(netc.parse(f"t\n{diode}E1 3 0 2 0 2.5\nG1 4 0 2 0 1m\n"))
+    behavioural = netc.operating_point(netc.parse(f"t\n{diode}E1 3 0 value={{2.5*v(2)}}\nG1 4 0 cur={{1m*v(2)}}\n"))
+    for key, value in linear.items():
+        assert behavioural[key] == pytest.approx(value, rel=1e-13, abs=1e-18), key
+
+
+def test_vectors_of_devices_in_subcircuits_carry_ngspices_names():
+    deck = f"sub\n{DECKS['models in subcircuits']}\n.subckt two a\nX9 a c vcc stage\nRL2 c 0 1k\n.ends\nX3 c2 two\n"
+    ours = agree(deck)
+    assert "@q.x1.q1[ic]" in ours and "@q.x3.x9.q1[gm]" in ours
+    assert [d.name for d in ours.devices][:2] == ["X1.Q1", "X2.Q1"]
