@@ -1,7 +1,8 @@
 """The course exercises in ``samples/`` against netc's Python API.
 
-Every ``samples/*.cir`` starts with a header comment and carries its answer as
-machine-readable lines, one per line, JSON after the colon::
+Every ``samples/*.cir`` (and ``samples/nonlinear/*.cir``) starts with a header
+comment and carries its answer as machine-readable lines, one per line, JSON
+after the colon::
 
     * expect states: ["v_C1", "i_L1"]          model.states
     * expect inputs: ["V1"]                    model.inputs
@@ -13,7 +14,8 @@ machine-readable lines, one per line, JSON after the colon::
     * expect tf V1 v(2): {"num": [...], "den": [...], "poles": [[re, im]...], "zeros": [...]}
                                                netc.transfer_functions(ckt, inputs=[V1], outputs=[v(2)])[0]
     * expect impedance 1 0: {"num": [...], "den": [...]}        netc.impedance(ckt, "1", "0")
-    * expect op: {"v(2)": 0.5, "i(V1)": -0.5}  netc.operating_point(ckt)
+    * expect op: {"v(2)": 0.5, "i(V1)": -0.5}  netc.operating_point(ckt) (device vectors such as
+                                               "@q1[ic]" and internal nodes "v(Q1#b)" too)
     * expect rejected: ["i(C1)"]              netc.compile(ckt, outputs=[sig]) raises netc.NetcError
                                                (the output needs an input's derivative)
     * expect c2d zoh 1.0: {"F": [[...]], "G": [[...]]}
@@ -278,7 +280,9 @@ def parse_sample(path: Path) -> Sample:
 
 
 def sample_paths():
-    return sorted(SAMPLES_DIR.glob("*.cir"))
+    """The course samples, then the non-linear ones (``samples/nonlinear/``: only their ``op`` lines, until
+    the linear models take non-linear circuits)."""
+    return sorted(SAMPLES_DIR.glob("*.cir")) + sorted((SAMPLES_DIR / "nonlinear").glob("*.cir"))
 
 
 SAMPLES = [parse_sample(p) for p in sample_paths()]
