@@ -10,7 +10,10 @@ course writes it, ``V1 1 0 DC 0 AC 1 [phase] [PULSE(0 1 0 1u 1u 1 2)]``
 (each part optional, in that order, clean numbers; the waveform written
 ``KIND(a b ...)`` with as many numbers as it takes), and so have
 ``.ac dec 10 1 1meg``, ``.tran 1u 1m [tstart [tmax]] [uic]`` and
-``.save v(a) v(a,b) i(V1)``. This module builds the same record the
+``.save v(a) v(a,b) i(V1)``; and so has a device card of clean words,
+``Q1 c b e qmod 2``, ``M1 d g s b nch w=10u l=1u`` (its nodes, its model, an
+area, OFF, then ``name=value`` parameters of one clean number each). This
+module builds the same record the
 grammar and `netc.netlist.transformer` build, about twenty times faster than
 lark, and without importing it. Anything else (and any value that deserves
 a warning) returns None and takes the grammar;
@@ -33,6 +36,7 @@ from .records import (
     AcCard,
     ElementCard,
     OutputsCard,
+    Positional,
     Record,
     TranCard,
     WaveformCard,
@@ -81,6 +85,10 @@ _WAVEFORM = re.compile(r" +(pulse|sin|exp|pwl)\(([^\s=(),{}'\"]+(?: +[^\s=(),{}'
 #: ``v(a)``, ``v(a,b)`` or ``i(V1)`` on an output card: kind, then one or two clean words
 _SIGNAL = re.compile(r"([vi])\(([^\s=(),{}'\"]+)(?:,([^\s=(),{}'\"]+))?\)", re.IGNORECASE | re.ASCII)
 _WORD = re.compile(r"\S+")
+#: a device's kind by its letter, with the number of nodes every card of it has
+_DEVICES = {kind.letter: (kind, len(kind.required) - 1) for kind in KINDS if kind.models}
+#: a word the grammar reads as a VALUE token (a positional word that is a number)
+_VALUE_WORD = re.compile(r"[+-]?\.?\d")
 
 
 def _value(number: str, mantissa: str, scale: str | None, quantity: str | None) -> float | None:
@@ -195,6 +203,42 @@ def _outputs(card: Card) -> OutputsCard | None:
     return OutputsCard(tuple(signals), card.span)
 
 
+def _device(card: Card) -> ElementCard | None:
+    """The record of a device card of clean words (see the module docstring), or None."""
+    text = card.text
+    kind, count = _DEVICES[text[0].upper()]
+    if any(char in text for char in "(),{}'\"") or not _plain(text):
+        return None
+    words = [(match[0], match.start()) for match in _WORD.finditer(text)]
+    if len(words) < count + 2 or any("=" in word for word, _ in words[: count + 1]):
+        return None
+    positional, params, off = [], [], False
+    for word, at in words[count + 1 :]:
+        if "=" in word:
+            key, _, written = word.partition("=")
+            param = next((p for p in kind.params if p.name == key.lower()), None)
+            if param is None or param.name == "off" or param.ignored or param.count != (1, 1) or not written:
+                return None
+            value = _word_value(written, param.quantity)
+            if value is None:
+                return None
+            params.append((param.attribute, value))
+        elif params or word.lower() == "off" and not positional:
+            return None
+        elif word.lower() == "off":
+            off = True
+        else:
+            value = None
+            if _VALUE_WORD.match(word):
+                value = _word_value(word, "ratio")
+                if value is None:
+                    return None
+            positional.append(Positional((word, value, card.span_at(at))))
+    fields = (("positional", tuple(positional)), *((("off", True),) if off else ()), *params)
+    nodes = tuple(sys.intern(word) for word, _ in words[1 : count + 1])
+    return ElementCard(kind.name, words[0][0], nodes, fields, (), card[1:4])
+
+
 #: directive -> its reader
 _DIRECTIVES = {".ac": _ac, ".tran": _tran, ".save": _outputs, ".print": _outputs, ".probe": _outputs}
 
@@ -204,6 +248,8 @@ def _other(card: Card) -> Record | None:
     text = card.text
     if _ODD_SPACE.search(text) is not None:
         return None
+    if text[0].upper() in _DEVICES:
+        return _device(card)
     if text[0] != ".":
         return _source(card)
     read = _DIRECTIVES.get(text.split(None, 1)[0].lower())

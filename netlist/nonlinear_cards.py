@@ -16,9 +16,9 @@ from lark import Token, Transformer, v_args
 from .diagnostics import NetlistError, warning
 from .expressions import parse_expression
 from .kinds import KIND_NAMED, KINDS
-from .records import ModelCard, NodesetCard
+from .records import ModelCard, NodesetCard, Positional
 
-__all__ = ["NonlinearCards", "MODEL_TYPES", "Positional"]
+__all__ = ["NonlinearCards", "MODEL_TYPES"]
 
 #: every ``.model`` type netc reads, upper case -> the kind whose cards use it
 MODEL_TYPES = {model: kind.name for kind in KINDS for model in kind.models}
@@ -28,12 +28,6 @@ _OTHER_MODELS = {
     "CSW": "current-controlled switch", "URC": "uniform RC line", "LTRA": "lossy transmission line",
     "TRANSLINE": "transmission line", "NMF": "MESFET", "PMF": "MESFET", "VDMOS": "power MOSFET (VDMOS)",
 }  # fmt: skip
-
-
-class Positional(tuple):
-    """A device word after the fixed nodes: ``(text, value or None, span)``; value is its reading as a value."""
-
-    __slots__ = ()
 
 
 def _expression_text(token: Token) -> tuple[str, int]:

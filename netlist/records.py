@@ -24,6 +24,7 @@ __all__ = [
     "ANALYSIS_WORDS",
     "BEHAVIOURAL_WORDS",
     "ElementCard",
+    "Positional",
     "WaveformCard",
     "ParamDef",
     "ParamCard",
@@ -61,6 +62,13 @@ ANALYSIS_WORDS = frozenset({"tran", "ac", "dc", "op", "noise", "disto", "tf", "s
 BEHAVIOURAL_WORDS = frozenset(
     {"poly", "value", "table", "laplace", "freq", "vol", "cur", "and", "or", "nand", "nor", "ch"}
 )
+
+
+class Positional(tuple):
+    """A device card's word after its fixed nodes: ``(text, value or None, span)``, value its reading as a
+    value; which word is the model is decided when the hierarchy is flattened (`netc.netlist.devices`)."""
+
+    __slots__ = ()
 
 
 class WaveformCard(NamedTuple):

@@ -136,6 +136,39 @@ def directive_card(draw):
     return " ".join([head, *words])
 
 
+@st.composite
+def device_card(draw):
+    """``D1 a k model [area] [off] [name=value ...]`` and Q, M, J cards, with near misses: wrong counts, ic lists,
+    parameters they do not take, OFF before the model, braces."""
+    letter = draw(st.sampled_from("DdQqMmJj"))
+    count = {"d": 2, "q": 3, "m": 4, "j": 3}[letter.lower()] + draw(st.sampled_from([0, 0, 0, 1, -1]))
+    words = [letter + draw(st.text("0123456789ab", max_size=2))] + [draw(node) for _ in range(max(count, 0))]
+    words += draw(
+        st.lists(st.one_of(node, value, st.sampled_from(["off", "OFF", "qmod", "{2}"])), min_size=0, max_size=3)
+    )
+    params = ["m=2", "area=3", "w=10u", "l=1u", "as=1p", "ic=0.6,5", "ic=1", "temp=50", "dtemp=-5", "x=1", "pj=2",
+              "m={2}", "off", "w=1F", "l=4k7"]  # fmt: skip
+    words += draw(st.lists(st.sampled_from(params), max_size=3))
+    return " ".join(words)
+
+
+@given(device_card())
+def test_the_device_fast_path_agrees_with_the_grammar_whenever_it_answers(text):
+    fast = fast_element(Card(text, "f.cir", 1, 1))
+    if fast is not None:
+        record, diagnostics = grammar_record(text)
+        assert record == fast
+        assert [p[2] for p in record.fields[0][1]] == [p[2] for p in fast.fields[0][1]]  # the words' spans
+        assert diagnostics == []
+
+
+def test_the_device_fast_path_takes_the_common_cards():
+    for text in ["D1 a k dmod", "D2 a 0 dmod 2 off", "Q1 c b e qn", "Q2 c b e sub qn 2 m=2", "M1 d g s b nch w=10u l=1u",
+                 "M2 d g s b pch l=2u w=20u ad=10p as=10p pd=12u ps=12u m=4", "J1 d g s jn 1.5"]:  # fmt: skip
+        record = fast_element(Card(text, "f.cir", 1, 1))
+        assert record is not None and record == grammar_record(text)[0], text
+
+
 def grammar_record(text):
     diagnostics = []
     try:
