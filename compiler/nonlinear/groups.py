@@ -17,7 +17,7 @@ from types import ModuleType
 
 import numpy as np
 
-from netc.compiler.devices import Evaluation, Topology, bjt, diode, jfet, mos1, node_matrix, terminal_currents
+from netc.compiler.devices import Evaluation, Topology, bjt, diode, jfet, mos1
 
 __all__ = ["DeviceGroup", "DEVICE_MODULES", "SERIES", "incidence"]
 
@@ -99,16 +99,24 @@ class DeviceGroup:
         At the node voltages x the devices draw ``blocks @ x[nodes] + currents``
         from their nodes: the exact currents at ``v``, extended by the
         Jacobian (ngspice's companion model). At ``v`` equal to the controls
-        of x, that is the exact current.
+        of x, that is the exact current. (`netc.compiler.devices.node_matrix`
+        and ``terminal_currents``, with the incidences computed once.)
         """
-        blocks = node_matrix(self.topology, evaluation.conductance)
-        linear = np.einsum("nbk,nk->nb", evaluation.conductance, v)
-        return blocks, terminal_currents(self.topology, evaluation.current - linear)
+        conductance = evaluation.conductance
+        blocks = (self._branches @ conductance) @ self._controls
+        linear = (conductance @ v[:, :, None])[:, :, 0]
+        return blocks, (evaluation.current - linear) @ self._branches.T
 
     def currents(self, evaluation: Evaluation) -> np.ndarray:
-        """The (N, R) current into each instance at each node role [A]."""
-        return terminal_currents(self.topology, evaluation.current)
+        """The (N, R) current into each instance at each node role [A] (`netc.compiler.devices.terminal_currents`)."""
+        return evaluation.current @ self._branches.T
 
     @cached_property
     def _controls(self) -> np.ndarray:
+        """Control branches x node roles: a control voltage is this times the node voltages."""
         return incidence(self.topology, self.topology.controls).T
+
+    @cached_property
+    def _branches(self) -> np.ndarray:
+        """Node roles x current branches: +1 where a branch's current enters the device, -1 where it leaves."""
+        return incidence(self.topology, self.topology.currents)
