@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 
@@ -28,7 +29,17 @@ from .groups import DeviceGroup
 from .options import Options
 from .pattern import Pattern
 
-__all__ = ["NonlinearSystem", "BehaviouralSource"]
+__all__ = ["NonlinearSystem", "BehaviouralSource", "Balance"]
+
+
+class Balance(NamedTuple):
+    """F(x) at a point, its Jacobian's data on the system's pattern, per row the sum of its terms' magnitudes,
+    and the devices' evaluations there."""
+
+    residual: np.ndarray
+    data: np.ndarray
+    scale: np.ndarray
+    evaluations: list
 
 
 @dataclass(frozen=True, eq=False)
@@ -193,13 +204,33 @@ class NonlinearSystem:
         gmin = self.options.gmin if gmin is None else gmin
         return [group.evaluate(group.voltages(x), gmin) for group in self.groups]
 
+    def balance(self, x: np.ndarray, *, factor: float = 1.0, diagonal: float = 0.0) -> Balance:
+        """F(x), its exact Jacobian and the size of each row's terms, from one evaluation of every device.
+
+        ``factor`` scales the independent sources and ``diagonal`` adds GMIN
+        stepping's conductance from every node to ground, as in `linearized`.
+        """
+        evaluations = self.evaluations(x)
+        companions = [group.companion(ev, group.voltages(x)) for group, ev in zip(self.groups, evaluations)]
+        behaviours = [s.value(x, temper=self.options.temp, gmin=self.options.gmin) for s in self.behavioural]
+        data, rhs = self.linearized(companions, behaviours, x=x, factor=factor, diagonal=diagonal)
+        residual = self.pattern.matrix(data) @ x - rhs
+        rows, cols, values = self.conductance
+        scale = np.bincount(rows, weights=np.abs(values * x[cols]), minlength=self.size).astype(float)
+        scale += np.abs(self.sources(factor)) + np.where(self.voltages, np.abs(diagonal * x), 0.0)
+        for group, evaluation in zip(self.groups, evaluations):
+            valid = group.nodes >= 0
+            scale += np.bincount(
+                group.nodes[valid], weights=np.abs(group.currents(evaluation))[valid], minlength=self.size
+            )
+        for source, (value, _) in zip(self.behavioural, behaviours):
+            scale[source.rows] += abs(value)
+        return Balance(residual, data, scale, evaluations)
+
     def residual_and_jacobian(self, x: np.ndarray, *, factor: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
         """F(x) and the data of its exact Jacobian on `pattern` (at the source factor ``factor``)."""
-        companions = [group.companion(ev, group.voltages(x)) for group, ev in zip(self.groups, self.evaluations(x))]
-        behaviours = [s.value(x, temper=self.options.temp, gmin=self.options.gmin) for s in self.behavioural]
-        data, rhs = self.linearized(companions, behaviours, x=x, factor=factor)
-        jacobian = self.pattern.matrix(data)
-        return jacobian @ x - rhs, data
+        found = self.balance(x, factor=factor)
+        return found.residual, found.data
 
     def residual(self, x: np.ndarray, *, factor: float = 1.0) -> np.ndarray:
         """F(x): each row's imbalance (the current leaving a node, or a branch equation's error)."""

@@ -26,9 +26,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from netc.compiler.nonlinear.system import NonlinearSystem
+from netc.compiler.nonlinear.system import Balance, NonlinearSystem
 
-from .balance import imbalance
+from .balance import imbalance, measure
 from .bias import BiasPoint, DeviceBias, bias_point
 from .failure import not_converged
 from .homotopy import search
@@ -62,28 +62,44 @@ def operating_point(system: NonlinearSystem) -> BiasPoint:
     solver = LinearSolver(system.pattern)
     found = search(system, solver=solver)
     if found.converged:
-        x = _polish(system, found.state.x, solver)
-        if imbalance(system, x, relative=_BALANCE) <= 1.0:
-            return bias_point(system, x, strategy=found.attempts[-1].name, iterations=found.iterations)
+        last = found.attempts[-1].last
+        x, balanced, at = _polish(system, found.state.x, solver, last.balance if last is not None else None)
+        if balanced <= 1.0:
+            return bias_point(system, x, at.evaluations, strategy=found.attempts[-1].name, iterations=found.iterations)
         found.attempts[-1].converged = False
         found.attempts[-1].reached += ", but the currents do not balance there"
     raise not_converged(system, found)
 
 
-def _polish(system: NonlinearSystem, x: np.ndarray, solver: LinearSolver) -> np.ndarray:
-    """Plain Newton from ``x`` on the exact equations; the iterate that balances best."""
-    best, best_measure = x, imbalance(system, x, relative=_BALANCE)
-    floor = np.where(system.voltages, 1e-15, 1e-21)
+def _polish(system: NonlinearSystem, x: np.ndarray, solver: LinearSolver, found: Balance | None):
+    """Plain Newton from ``x`` on the exact equations: the iterate that balances best, its imbalance and `Balance`.
+
+    ``found`` is the `Balance` at ``x`` when the search evaluated it. It
+    stops when a step is below 1e-6 of the unknowns' scale (voltages and
+    currents apart: the next would be near 1e-12, Newton converging
+    quadratically), or no longer shrinks: the rounding floor is reached.
+    """
+    try:
+        found = system.balance(x) if found is None else found
+    except (ArithmeticError, ValueError):
+        return x, np.inf, None
+    best, best_measure, best_found = x, measure(system, found, relative=_BALANCE), found
+    sizes = {kind: max(float(np.max(np.abs(x[system.voltages == kind]), initial=0.0)), floor)
+             for kind, floor in ((True, 1e-6), (False, 1e-12))}  # fmt: skip
+    scale = np.where(system.voltages, sizes[True], sizes[False])
+    previous = np.inf
     for _ in range(_POLISH):
-        residual, data = system.residual_and_jacobian(x)
         try:
-            step = solver.solve(data, -residual)
-        except Singular:
+            step = solver.solve(found.data, -found.residual)
+            x = x + step
+            found = system.balance(x)
+        except (Singular, ArithmeticError, ValueError):
             break
-        x = x + step
-        measure = imbalance(system, x, relative=_BALANCE)
-        if measure <= best_measure:
-            best, best_measure = x, measure
-        if np.all(np.abs(step) <= 1e-13 * np.abs(x) + floor):
+        current = measure(system, found, relative=_BALANCE)
+        if current <= best_measure:
+            best, best_measure, best_found = x, current, found
+        size = float(np.max(np.abs(step) / scale))
+        if size <= 1e-6 or size >= previous:
             break
-    return best
+        previous = size
+    return best, best_measure, best_found

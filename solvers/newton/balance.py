@@ -4,14 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from netc.compiler.nonlinear.system import NonlinearSystem
+from netc.compiler.nonlinear.system import Balance, NonlinearSystem
 
-__all__ = ["imbalance"]
+__all__ = ["imbalance", "measure"]
 
 
 def imbalance(system: NonlinearSystem, x: np.ndarray, *, relative: float, factor: float = 1.0,
-              diagonal: float = 0.0) -> float:  # fmt: skip
-    """The largest imbalance of an equation at ``x``, in units of what is accepted (1: just accepted).
+              diagonal: float = 0.0) -> tuple[float, Balance | None]:  # fmt: skip
+    """The largest imbalance of an equation at ``x``, in units of what is accepted (1: just accepted),
+    and the `Balance` it was measured on (None where the equations cannot be evaluated).
 
     Each row's accepted imbalance is ``relative`` times the sum of the
     magnitudes of its terms (linear, source, device and behavioural), plus
@@ -20,23 +21,16 @@ def imbalance(system: NonlinearSystem, x: np.ndarray, *, relative: float, factor
     stepping conductance of the equations being solved.
     """
     try:
-        residual = system.residual(x, factor=factor) + np.where(system.voltages, diagonal * x, 0.0)
+        found = system.balance(x, factor=factor, diagonal=diagonal)
     except (ArithmeticError, ValueError):  # a behavioural function out of its domain
-        return np.inf
-    rows, cols, values = system.conductance
-    scale = np.bincount(rows, weights=np.abs(values * x[cols]), minlength=system.size).astype(float)
-    scale += np.abs(system.sources(factor)) + np.where(system.voltages, np.abs(diagonal * x), 0.0)
-    for group, evaluation in zip(system.groups, system.evaluations(x)):
-        currents = np.abs(group.currents(evaluation))
-        valid = group.nodes >= 0
-        scale += np.bincount(group.nodes[valid], weights=currents[valid], minlength=system.size)
-    for source in system.behavioural:
-        value, _ = source.value(x, temper=system.options.temp, gmin=system.options.gmin)
-        scale[source.rows] += abs(value)
+        return np.inf, None
+    return measure(system, found, relative=relative), found
+
+
+def measure(system: NonlinearSystem, found: Balance, *, relative: float) -> float:
+    """`imbalance` of an already evaluated `Balance`."""
     floor = np.where(system.voltages, system.options.abstol, system.options.vntol)
-    measure = np.abs(residual) / (relative * scale + floor)
-    return (
-        float(np.max(measure))
-        if measure.size and np.all(np.isfinite(measure))
-        else (0.0 if not measure.size else np.inf)
-    )
+    ratio = np.abs(found.residual) / (relative * found.scale + floor)
+    if not ratio.size:
+        return 0.0
+    return float(np.max(ratio)) if np.all(np.isfinite(ratio)) else np.inf

@@ -83,13 +83,14 @@ class BiasPoint(dict):
     iterations: int = 0
 
 
-def bias_point(system: NonlinearSystem, x: np.ndarray, *, strategy: str, iterations: int) -> BiasPoint:
-    """The `BiasPoint` of ``system`` at the solution ``x``."""
+def bias_point(
+    system: NonlinearSystem, x: np.ndarray, evaluations: list, *, strategy: str, iterations: int
+) -> BiasPoint:
+    """The `BiasPoint` of ``system`` at the solution ``x``, where the devices evaluate to ``evaluations``."""
     circuit = system.circuit
     index = {name: k for k, name in enumerate(system.unknowns)}
     node = {n.lower(): k for k, n in enumerate(circuit.nodes)}
     voltage = lambda name: 0.0 if name.lower() in ("0", "gnd") else float(x[node[name.lower()]])
-    evaluations = system.evaluations(x)
     device_current = {}
     reports = {}
     for group, evaluation in zip(system.groups, evaluations):

@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from netc.compiler.nonlinear.behaviour import OutOfRange
-from netc.compiler.nonlinear.system import NonlinearSystem
+from netc.compiler.nonlinear.system import Balance, NonlinearSystem
 
 from .balance import imbalance
 from .linear import LinearSolver, Singular
@@ -73,6 +73,7 @@ class Outcome:
     problem: str = ""
     limited: list[str] = field(default_factory=list)  # devices whose step was limited in the last iteration
     step: np.ndarray | None = None  # the last change of every unknown
+    balance: Balance | None = None  # the equations at the converged iterate, when they were evaluated there
 
 
 class _Nodesets:
@@ -148,14 +149,16 @@ def iterate(system: NonlinearSystem, state: State, *, mode: str, limit: int, sol
             converged = bool(np.all(np.abs(step) <= options.reltol * scale + tolerance))
         if converged:
             converged = _devices_settled(system, state, new, held=mode == INITFIX)
+        balance = None
         if converged and mode == INITFLOAT:  # netc's addition: every equation balances to reltol there
-            converged = imbalance(system, new, relative=options.reltol, factor=factor, diagonal=diagonal) <= 1.0
+            ratio, balance = imbalance(system, new, relative=options.reltol, factor=factor, diagonal=diagonal)
+            converged = ratio <= 1.0
         if mode == INITFLOAT:
             if extra_pass:
                 converged, extra_pass = False, False
             if converged:
                 state.x = new
-                return Outcome(True, iterations, mode)
+                return Outcome(True, iterations, mode, balance=balance if factor == 1 and not diagonal else None)
         elif mode == INITJCT:
             mode = INITFIX
         elif mode == INITFIX:
