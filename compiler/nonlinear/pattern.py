@@ -6,9 +6,7 @@ and control columns, and the diagonal of every node row (where GMIN
 stepping and ``.nodeset`` write). `Pattern` numbers those positions once
 (``slots``), so each Newton iteration adds its values into one flat array
 with ``np.bincount`` and turns it into a matrix without sorting anything:
-a dense array for a small system, a CSC matrix with a fixed column order
-for a large one (whose fill-reducing ordering `netc.solvers.newton`
-computes once and reuses).
+a dense array for a small system, a CSC matrix for a large one.
 """
 
 from __future__ import annotations

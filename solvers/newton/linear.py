@@ -1,11 +1,15 @@
-"""The linear solve of each Newton iteration: dense LAPACK for a small system, SuperLU with a reused ordering for a large one.
+"""The linear solve of each Newton iteration: dense LAPACK for a small system, SuperLU for a large one.
 
-The Jacobian's sparsity pattern never changes (`netc.compiler.nonlinear.pattern`),
-so the fill-reducing column ordering of a large system is computed once, on
-the first matrix (SuperLU's COLAMD), and every later matrix is factored in
-that order (``permc_spec="NATURAL"`` on the permuted columns); SuperLU still
-pivots rows for stability. A matrix that is singular, or whose solution is
-not finite, raises `Singular`.
+Up to `netc.compiler.nonlinear.pattern.DENSE_SIZE` unknowns numpy's dense
+solve is fastest and needs no sparse machinery. Beyond, SuperLU factors the
+matrix in the minimum-degree order of A + A^T (MNA matrices are nearly
+symmetric in structure), computed from the pattern alone at a small
+fraction of the factorization's cost, and pivots on the diagonal unless an
+entry of its column is a thousand times larger: ngspice's PIVREL of 1e-3.
+SuperLU's default (partial pivoting) leaves the diagonal for the largest
+entry and, on the matrices of a circuit with junctions far off, fills the
+factors thirtyfold. A matrix that is singular, or whose solution is not
+finite, raises `Singular`.
 """
 
 from __future__ import annotations
@@ -15,6 +19,8 @@ import numpy as np
 from netc.compiler.nonlinear.pattern import Pattern
 
 __all__ = ["LinearSolver", "Singular"]
+
+_PIVREL = 1e-3  # ngspice's relative pivot threshold
 
 
 class Singular(ArithmeticError):
@@ -26,8 +32,6 @@ class LinearSolver:
 
     def __init__(self, pattern: Pattern):
         self.pattern = pattern
-        self._order: np.ndarray | None = None  # column permutation, found on the first sparse matrix
-        self._permuted = None  # (slots in permuted order, indices, indptr)
 
     def solve(self, data: np.ndarray, rhs: np.ndarray) -> np.ndarray:
         """The solution of the matrix with ``data`` on the pattern times x = ``rhs``."""
@@ -35,47 +39,19 @@ class LinearSolver:
             raise Singular("the Newton matrix is not finite")
         if self.pattern.size == 0:
             return np.zeros(0)
+        matrix = self.pattern.matrix(data)
         if self.pattern.dense:
             try:
-                x = np.linalg.solve(self.pattern.matrix(data), rhs)
+                x = np.linalg.solve(matrix, rhs)
             except np.linalg.LinAlgError:
                 raise Singular("the Newton matrix is singular") from None
         else:
-            x = self._sparse(data, rhs)
+            import scipy.sparse.linalg as spla
+
+            try:
+                x = spla.splu(matrix, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=_PIVREL).solve(rhs)
+            except RuntimeError:
+                raise Singular("the Newton matrix is singular") from None
         if not np.all(np.isfinite(x)):
             raise Singular("the Newton solution is not finite")
         return x
-
-    def _sparse(self, data: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-        import scipy.sparse as sp
-        import scipy.sparse.linalg as spla
-
-        size = self.pattern.size
-        if self._order is None:
-            matrix = self.pattern.matrix(data)
-            try:
-                lu = spla.splu(matrix, permc_spec="COLAMD")
-            except RuntimeError:
-                raise Singular("the Newton matrix is singular") from None
-            self._order = np.argsort(lu.perm_c)  # A Pc = A[:, order]
-            self._prepare(size)
-            return lu.solve(rhs)
-        slots, indices, indptr = self._permuted
-        matrix = sp.csc_matrix((data[slots], indices, indptr), shape=(size, size))
-        try:
-            lu = spla.splu(matrix, permc_spec="NATURAL")
-        except RuntimeError:
-            raise Singular("the Newton matrix is singular") from None
-        solution = lu.solve(rhs)
-        x = np.empty(size)
-        x[self._order] = solution  # column k of the permuted matrix is unknown order[k]
-        return x
-
-    def _prepare(self, size: int) -> None:
-        """The slots of the pattern in the permuted column order, once."""
-        pattern, order = self.pattern, self._order
-        starts, stops = pattern.indptr[order], pattern.indptr[order + 1]
-        slots = np.concatenate([np.arange(a, b) for a, b in zip(starts, stops)]) if size else np.zeros(0, int)
-        counts = stops - starts
-        indptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
-        self._permuted = (slots, pattern.rows[slots], indptr)
