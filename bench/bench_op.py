@@ -1,0 +1,108 @@
+"""The DC operating point of non-linear circuits: netc against ngspice, side by side.
+
+Prints times, the agreement and the load average; asserts nothing. Run:
+
+    python bench/bench_op.py             # the course samples, and a bank of 1000 transistors
+    python bench/bench_op.py --quick     # a bank of 100 transistors
+
+Targets (issue 17): a course transistor circuit's operating point in at most
+20 ms in-process (``netc.parse`` and ``netc.operating_point`` after the
+imports; minimum, median and maximum of ``--repeat`` runs), and the
+operating point of a circuit with 1000 transistors no slower than ngspice's
+``.op``, whole process (start-up, parsing, solving, output), median of
+``--repeat`` runs (`transistor_bank`). Before timing, netc's answer on the
+bank is compared with ngspice's.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from bench.bench_ac import load, netc_run, ngspice_run  # noqa: E402
+from tests.support import ngspice  # noqa: E402
+
+COURSE = ["diode_bias", "ce_amplifier", "differential_pair", "mos_common_source", "cmos_two_stage_opamp",
+          "jfet_source_follower", "tank_level"]  # fmt: skip
+
+
+def transistor_bank(count: int) -> str:
+    """``count`` NPN common-emitter stages, each biased by its own divider, fed by one 12 V supply behind 10 ohm.
+
+    The supply's resistance couples every stage (their equations are one
+    system), and neighbouring collectors are tied by 100 kohm, so the
+    Jacobian is not block diagonal; each stage's gain stays moderate, so
+    plain Newton converges, as in ngspice.
+    """
+    cards = [f"A bank of {count} common-emitter stages on one supply", "VCC vin 0 12", "RS vin vcc 10"]
+    for k in range(1, count + 1):
+        cards += [
+            f"RB1{k} vcc b{k} 47k",
+            f"RB2{k} b{k} 0 10k",
+            f"RC{k} vcc c{k} 4.7k",
+            f"RE{k} e{k} 0 1k",
+            f"Q{k} c{k} b{k} e{k} qn",
+        ]
+        if k > 1:
+            cards.append(f"RX{k} c{k - 1} c{k} 100k")
+    cards += [".model qn NPN(IS=1f BF=120 VAF=60 RB=50 RC=2 RE=0.5 CJE=2p CJC=1p)", ".op", ".end"]
+    return "\n".join(cards) + "\n"
+
+
+def in_process(text: str, *, repeat: int) -> tuple[float, float, float]:
+    """Minimum, median and maximum seconds of ``netc.operating_point(netc.parse(text))``, after one warm-up."""
+    import netc
+
+    netc.operating_point(netc.parse(text))
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        netc.operating_point(netc.parse(text))
+        times.append(time.perf_counter() - start)
+    return min(times), statistics.median(times), max(times)
+
+
+def agreement(text: str) -> float:
+    """The largest difference [V] between netc's and ngspice's node voltages of ``text``."""
+    import netc
+
+    ours = netc.operating_point(netc.parse(text))
+    nodes = [key for key in ours if key.startswith("v(") and "#" not in key]
+    theirs = ngspice.run_op(text, nodes)
+    return max(abs(ours[key] - float(theirs[key])) for key in nodes)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="a bank of 100 transistors")
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    print(f"in-process operating point (min / median / max of {max(args.repeat, 20)}), load {load()}")
+    for name in COURSE:
+        text = (ROOT / "samples" / "nonlinear" / f"{name}.cir").read_text()
+        low, middle, high = in_process(text, repeat=max(args.repeat, 20))
+        print(f"  {name:24s} {1e3 * low:7.2f} / {1e3 * middle:7.2f} / {1e3 * high:7.2f} ms")
+    count = 100 if args.quick else 1000
+    text = transistor_bank(count)
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "bank.cir"
+        path.write_text(text)
+        if ngspice.available():
+            print(f"bank of {count} transistors: largest node difference from ngspice {agreement(text):.2e} V")
+        netc_time, netc_peak = netc_run(["op", str(path)], repeat=args.repeat)
+        spice_time, spice_peak = ngspice_run(path, repeat=args.repeat)
+    print(f"whole process, median of {args.repeat}, load {load()}")
+    print(f"  netc op      {netc_time:7.3f} s  {netc_peak:6.0f} MiB")
+    print(f"  ngspice .op  {spice_time:7.3f} s  {spice_peak:6.0f} MiB")
+    print(f"  ngspice / netc = {spice_time / netc_time:.2f}")
+
+
+if __name__ == "__main__":
+    main()
