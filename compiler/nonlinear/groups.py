@@ -103,9 +103,10 @@ class DeviceGroup:
         and ``terminal_currents``, with the incidences computed once.)
         """
         conductance = evaluation.conductance
-        blocks = (self._branches @ conductance) @ self._controls
-        linear = (conductance @ v[:, :, None])[:, :, 0]
-        return blocks, (evaluation.current - linear) @ self._branches.T
+        with np.errstate(over="ignore", invalid="ignore"):  # a runaway junction: inf, caught by the linear solve
+            blocks = (self._branches @ conductance) @ self._controls
+            linear = (conductance @ v[:, :, None])[:, :, 0]
+            return blocks, (evaluation.current - linear) @ self._branches.T
 
     def currents(self, evaluation: Evaluation) -> np.ndarray:
         """The (N, R) current into each instance at each node role [A] (`netc.compiler.devices.terminal_currents`)."""

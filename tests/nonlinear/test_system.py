@@ -132,3 +132,16 @@ def test_options_are_read_with_ngspices_defaults():
     assert (options.reltol, options.itl1, options.gminsteps, options.temp, options.vntol) == (1e-4, 300, 0, 35.0, 1e-6)
     with pytest.raises(netc.CircuitError, match="itl1=2.5: expected a whole number"):
         build_system(netc.parse("t\nV1 1 0 1\nD1 1 0 dm\n.model dm D\n.options itl1=2.5\n"))
+
+
+def test_a_runaway_junction_linearizes_to_non_finite_values_quietly(system):
+    # Newton's first steps can put 1000 V on a junction: its exp overflows to inf, and inf * 0 in the
+    # companion model is nan; the linear solve refuses that matrix, so no RuntimeWarning may reach the user.
+    import warnings
+
+    group = next(g for g in system.groups if g.kind == "diode")
+    v = np.full_like(group.voltages(np.zeros(system.size)), 1e3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        blocks, currents = group.companion(group.evaluate(v, 1e-12), v)
+    assert not np.all(np.isfinite(blocks)) or not np.all(np.isfinite(currents))
