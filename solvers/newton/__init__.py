@@ -13,7 +13,8 @@ within 1e-6 of the sum of the magnitudes of its terms, plus ABSTOL or
 VNTOL), so an iterate that SPICE's test would pass while a current still
 does not balance (an infinite slope at the start, say) is never reported.
 Otherwise a `CircuitError` says what was tried and what did not settle
-(`netc.solvers.newton.failure`).
+(`netc.solvers.newton.failure`); equations singular whatever the unknowns
+(a loop of voltage sources and inductors) are refused before the search.
 
 References
 ----------
@@ -30,7 +31,7 @@ from netc.compiler.nonlinear.system import Balance, NonlinearSystem
 
 from .balance import imbalance, measure
 from .bias import BiasPoint, DeviceBias, bias_point
-from .failure import not_converged
+from .failure import not_converged, structurally_singular
 from .homotopy import search
 from .linear import LinearSolver, Singular
 
@@ -59,6 +60,9 @@ def operating_point(system: NonlinearSystem) -> BiasPoint:
     >>> round(op["v(2)"], 6), op.devices[0].region
     (0.692888, 'forward')
     """
+    refused = structurally_singular(system)
+    if refused is not None:
+        raise refused
     solver = LinearSolver(system.pattern)
     found = search(system, solver=solver)
     if found.converged:

@@ -9,9 +9,35 @@ from netc.netlist.diagnostics import CircuitError, error
 
 from .homotopy import Search
 
-__all__ = ["not_converged"]
+__all__ = ["not_converged", "structurally_singular"]
 
 _SHOWN = 4
+
+
+def structurally_singular(system: NonlinearSystem) -> CircuitError | None:
+    """The error naming what the equations leave undetermined whatever the unknowns, or None.
+
+    A matrix whose pattern has no full matching is singular for every value
+    of its entries: a loop of voltage sources and inductors, a current that
+    no equation holds. Neither GMIN stepping (which adds to node diagonals,
+    already in the pattern) nor source stepping changes the pattern, so
+    ngspice's search could only fail; the circuit is refused at once, with
+    the error a linear circuit gets (`netc.solvers.singular`).
+    """
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import structural_rank
+
+    pattern = system.pattern
+    ones = sp.csc_matrix((np.ones(pattern.count), pattern.rows, pattern.indptr), shape=(pattern.size,) * 2)
+    if not pattern.size or structural_rank(ones) == pattern.size:
+        return None
+    try:
+        groups = _singular(system, np.zeros(pattern.size))[0]
+    except (ArithmeticError, ValueError):  # a behavioural function out of its domain at zero
+        return None
+    from netc.solvers.singular import singular_error
+
+    return singular_error(system.unknowns, groups) if groups else None
 
 
 def not_converged(system: NonlinearSystem, found: Search) -> CircuitError:

@@ -171,3 +171,13 @@ def test_a_polished_answer_balances_to_the_last_digits():
     current = (5 - ours["v(2)"]) / 1e3
     vt = 1.38064852e-23 * 300.15 / 1.6021766208e-19
     assert current == pytest.approx(1e-14 * np.expm1(ours["v(2)"] / vt) + 1e-12 * ours["v(2)"], rel=1e-13)
+
+
+def test_equations_singular_whatever_the_unknowns_are_refused_before_the_search():
+    # VCC is shorted by L1 and L2 at DC: no Newton iteration, GMIN or source step can determine their
+    # currents, so the error is the one a linear circuit gets, not a list of strategies that failed.
+    with pytest.raises(netc.CircuitError) as caught:
+        solve("short\nVCC vcc 0 10\nL1 vcc c 1m\nL2 c 0 1m\nR1 vcc b 10k\nD1 b 0 dm\n.model dm D\n")
+    text = str(caught.value)
+    assert "a loop of inductors and voltage sources" in text and "VCC" in text and "L1" in text
+    assert "did not converge" not in text
