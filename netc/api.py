@@ -213,11 +213,22 @@ def transfer_impedance(subject, port_in: tuple[str, str], port_out: tuple[str, s
 
 @located
 def operating_point(subject) -> dict[str, float]:
-    """Every node voltage and branch current at the DC operating point, by signal name."""
-    from netc.compiler import all_signals, build_descriptor
+    """Every node voltage and branch current at the DC operating point, by signal name.
+
+    A circuit with devices or behavioural sources is solved by Newton's
+    method as ngspice solves it (`netc.solvers.newton`); its mapping adds the
+    internal nodes (``v(Q1#b)``) and ngspice's device vectors (``@q1[ic]``),
+    and carries a report per device (``.devices``) and the warnings about
+    its models (``.diagnostics``).
+    """
+    from netc.compiler.nonlinear import build_system, is_nonlinear
     from netc.solvers import operating_point as _operating_point
 
     circuit = _circuit_of(subject)
+    if is_nonlinear(circuit):
+        return _operating_point(build_system(circuit))
+    from netc.compiler import all_signals, build_descriptor
+
     return _operating_point(build_descriptor(circuit, outputs=all_signals(circuit)))
 
 

@@ -24,6 +24,7 @@ __all__ = [
     "ANALYSIS_WORDS",
     "BEHAVIOURAL_WORDS",
     "ElementCard",
+    "Positional",
     "WaveformCard",
     "ParamDef",
     "ParamCard",
@@ -33,6 +34,8 @@ __all__ = [
     "LibCard",
     "EndlCard",
     "IcCard",
+    "NodesetCard",
+    "ModelCard",
     "TranCard",
     "AcCard",
     "DcCard",
@@ -59,6 +62,13 @@ ANALYSIS_WORDS = frozenset({"tran", "ac", "dc", "op", "noise", "disto", "tf", "s
 BEHAVIOURAL_WORDS = frozenset(
     {"poly", "value", "table", "laplace", "freq", "vol", "cur", "and", "or", "nand", "nor", "ch"}
 )
+
+
+class Positional(tuple):
+    """A device card's word after its fixed nodes: ``(text, value or None, span)``, value its reading as a
+    value; which word is the model is decided when the hierarchy is flattened (`netc.netlist.devices`)."""
+
+    __slots__ = ()
 
 
 class WaveformCard(NamedTuple):
@@ -152,6 +162,28 @@ class IcCard(NamedTuple):
     span: Span
 
 
+class NodesetCard(NamedTuple):
+    """``.nodeset v(n)=x ...``: (node, value, span) triples, the Newton guesses of the operating point."""
+
+    items: tuple[tuple[str, Value, Span], ...]
+    span: Span
+
+
+class ModelCard(NamedTuple):
+    """``.model NAME TYPE(PARAM=value ...)``, with or without the parentheses.
+
+    ``type`` is upper case (``NPN``). Each parameter is (name as written,
+    value, span): the value is a `Value`, or the word itself when it does
+    not read as a number (``mfg=NXP``, ``version=3.3.0``), which the
+    compiler reports if the parameter is one it uses.
+    """
+
+    name: str
+    type: str
+    params: tuple[tuple[str, object, Span], ...]
+    span: Span
+
+
 class TranCard(NamedTuple):
     values: tuple[Value, ...]
     uic: bool
@@ -223,6 +255,8 @@ Record = (
     | LibCard
     | EndlCard
     | IcCard
+    | NodesetCard
+    | ModelCard
     | TranCard
     | AcCard
     | DcCard
