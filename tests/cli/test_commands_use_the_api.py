@@ -20,7 +20,7 @@ from tests.cli.running import run
 
 ROOT = Path(__file__).resolve().parents[2]
 COMMANDS = ("tf", "impedance", "realize", "ode", "discretize", "compile", "op", "ac", "tran")
-ALLOWED = ("netc.cli", "netc.results", "netc.plots", "netc.commands", "netc.compiler.report", "netc.compiler.exporters")
+ALLOWED = ("netc.console", "netc.results", "netc.plots", "netc.commands", "netc.compiler.report", "netc.compiler.exporters")
 ALLOWED_EXACTLY = ("netc", "netc.netlist.values")
 SAMPLES = ROOT / "samples"
 TWO_OUTPUTS = SAMPLES / "course_parallel_rlc.cir"  # .print v(1) i(L1), one source I1
