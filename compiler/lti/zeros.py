@@ -50,7 +50,8 @@ def siso_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: float, *, rtol: f
     Returns an empty array when the function has no finite zeros (or is zero).
     """
     A, b, c = np.array(A, float), np.array(b, float).ravel(), np.array(c, float).ravel()
-    scale_a = max(np.linalg.norm(A), 1e-300) if A.size else 1.0
+    # the size of A sets what a negligible d is; A = 0 (integrators only) has no size, and any d != 0 counts
+    scale_a = (np.linalg.norm(A) or np.inf) if A.size else 1.0
     while True:
         n = A.shape[0]
         scale_b, scale_c = np.linalg.norm(b), np.linalg.norm(c)

@@ -383,3 +383,18 @@ def test_weakly_coupled_modes_stay_poles(netlist, output, points):
     for s in points:
         (want,), _ = descriptor_response(descriptor, s)
         assert abs(h(s) - want[0]) <= RTOL * abs(want[0]), (s, h(s), want[0])
+
+
+# Regression: with A = 0 (integrators only) the zero deflation took any feedthrough d as negligible (its
+# scale was ||A|| = 1e-300), so c b / s + d lost its zero at -c b / d (an abcd entry of coupled inductors
+# came out 1000/s instead of 0.4 + 1000/s).
+@pytest.mark.parametrize(
+    "d, zeros", [([0.4], [-2500.0]), ([1e-9], [-1e12]), ([0.0, 2.0], [-22.360679775j, 22.360679775j])]
+)
+def test_an_integrator_with_feedthrough_keeps_its_zero(d, zeros):
+    from netc.compiler.lti.siso import siso_transfer
+
+    h = siso_transfer(np.zeros((1, 1)), np.array([1000.0]), np.array([1.0]), d)  # 1000/s + d(s)
+    np.testing.assert_allclose(np.sort_complex(h.zeros), np.sort_complex(np.array(zeros, complex)), rtol=1e-9)
+    s = 3.0j
+    assert h(s) == pytest.approx(1000 / s + sum(dk * s**k for k, dk in enumerate(d)), rel=1e-12)
