@@ -20,7 +20,19 @@ from netc.netlist.signals import Signal
 
 from .compilation import CircuitModel, Compilation, compile_circuit
 
-__all__ = ["transfer_functions", "impedance", "admittance", "transfer_impedance"]
+__all__ = [
+    "transfer_functions",
+    "combined_function",
+    "ac_weights",
+    "ac_response_functions",
+    "no_ac_values",
+    "impedance",
+    "admittance",
+    "transfer_impedance",
+    "zeroed",
+    "probe_name",
+    "voltage",
+]
 
 
 def transfer_functions(
@@ -65,6 +77,30 @@ def transfer_functions(
     elif isinstance(subject, StateSpace):
         return model_transfer_functions(subject, inputs, outputs)
     held = compile_circuit(subject, outputs)
+    model = _dense_reduction(held, max_states)
+    columns = range(len(held.inputs)) if inputs is None else [held.pick("input", name) for name in inputs]
+    functions = [
+        _pair(model, model.B[:, j], model.C[i], [Dk[i, j] for Dk in model.D], held.inputs[j], held.outputs[i])
+        for j in columns
+        for i in range(len(held.outputs))
+    ]
+    inputs = [held.inputs[j] for j in columns]
+    return TransferFunctions(functions, inputs=inputs, outputs=held.outputs, diagnostics=held.diagnostics)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Dense:
+    """A compilation's state equations as dense arrays, with every mode of A."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: tuple[np.ndarray, ...]
+    modes: np.ndarray
+
+
+def _dense_reduction(held: Compilation, max_states: int) -> _Dense:
+    """The reduced model of ``held``, dense; refused past ``max_states`` states or without sources."""
     model = held.reduction.shifted
     if model.A.shape[0] > max_states:
         raise CircuitError.at(
@@ -73,33 +109,119 @@ def transfer_functions(
             "their poles need the eigenvalues of a dense matrix of that size",
             "use `netc ac` for the frequency response, or `netc compile --form descriptor`",
         )
-    if sp.issparse(model.A):
-        model = dataclasses.replace(
-            model, A=model.A.toarray(), B=model.B.toarray(), C=model.C.toarray(), D=tuple(d.toarray() for d in model.D)
-        )
+    dense = lambda m: m.toarray() if sp.issparse(m) else np.asarray(m)  # noqa: E731
     if not held.inputs:
         raise CircuitError.at(
             None,
             "the circuit has no independent sources, so it has no transfer functions",
             "add a source (e.g. V1 in 0 AC 1), or ask for an impedance: netc impedance FILE NODE",
         )
-    columns = range(len(held.inputs)) if inputs is None else [held.pick("input", name) for name in inputs]
-    modes = la.eigvals(model.A) if model.A.size else np.zeros(0, complex)
-    functions = [
-        siso_transfer(
-            model.A,
-            model.B[:, j],
-            model.C[i],
-            [Dk[i, j] for Dk in model.D],
-            input=held.inputs[j],
-            output=held.outputs[i],
-            modes=modes,
+    A = dense(model.A)
+    modes = la.eigvals(A) if A.size else np.zeros(0, complex)
+    return _Dense(A, dense(model.B), dense(model.C), tuple(dense(d) for d in model.D), modes)
+
+
+def _pair(model: _Dense, b, c, d, input: str, output: str) -> TransferFunction:
+    return siso_transfer(model.A, b, c, d, input=input, output=output, modes=model.modes)
+
+
+def combined_function(
+    subject,
+    input_weights: Sequence[float],
+    output_weights: Sequence[float],
+    *,
+    offset: float = 0.0,
+    input: str = "",
+    output: str = "",
+    outputs: Sequence[str | Signal] | None = None,
+    max_states: int = 3000,
+) -> TransferFunction:
+    """One exact SISO function: a weighted sum of the outputs per a weighted sum of the inputs, plus ``offset``.
+
+    H(s) = w_y^T (C (sI - A)^-1 B + D(s)) w_u + offset, from the one reduced
+    model of ``subject`` (its zeros from the Rosenbrock pencil of that
+    combination, not from adding polynomials). Two-port scattering
+    parameters (2 V_k / E_j - 1) and responses to several AC sources at once
+    are such combinations.
+
+    Parameters
+    ----------
+    subject : a circuit or its compilation for ``outputs``
+    input_weights : one weight per input of the compilation, in its order
+    output_weights : one weight per output
+    offset : a constant added to H
+    input, output : the names the result carries
+    """
+    held = compile_circuit(subject, outputs)
+    model = _dense_reduction(held, max_states)
+    u = np.asarray(input_weights, dtype=float)
+    y = np.asarray(output_weights, dtype=float)
+    d = [float(y @ Dk @ u) for Dk in model.D]
+    d[0] += offset
+    return _pair(model, model.B @ u, y @ model.C, d, input, output)
+
+
+def ac_weights(held: Compilation) -> np.ndarray:
+    """Each input's AC phasor (``AC mag phase``) as the real weight of the response to all of them.
+
+    Raises
+    ------
+    CircuitError
+        When no source has an AC value, or a phasor is not real (a phase other
+        than 0 or 180 degrees: the response is then no real function of s).
+    """
+    weights, skewed = [], []
+    for source in held.sources:
+        phasor = source.ac_magnitude * np.exp(1j * np.radians(source.ac_phase))
+        if abs(phasor.imag) > 1e-12 * abs(phasor):
+            skewed.append(f"{source.name} (phase {source.ac_phase:g} deg)")
+        weights.append(phasor.real if abs(phasor.imag) <= 1e-12 * abs(phasor) else 0.0)
+    if skewed:
+        raise CircuitError.at(
+            None,
+            f"the AC response is no real function of s: {', '.join(skewed)} has a phase other than 0 or 180 degrees",
+            "give each source's AC phase as 0 (or 180), or ask `netc tf` for each source's H(s)",
         )
-        for j in columns
+    if not any(weights):
+        raise CircuitError.at(None, *no_ac_values(held.sources))
+    return np.array(weights)
+
+
+def no_ac_values(sources) -> tuple[str, str]:
+    """(message, hint) for a circuit whose sources have no AC value: its AC response is zero everywhere."""
+    names = ", ".join(s.name for s in sources) or "none"
+    example = sources[0].name if sources else "V1"
+    return (
+        f"no source has an AC value ({names}), so every AC response is zero (-inf dB)",
+        f"give the input an AC magnitude on its card, e.g. `{example} in 0 DC 0 AC 1`",
+    )
+
+
+def ac_response_functions(subject, outputs: Sequence[str | Signal] | None = None) -> TransferFunctions:
+    """Each output's AC response as one function of s: R(s) = sum_k U_k H_k(s) over the sources' AC phasors U_k.
+
+    This is what ``netc ac`` sweeps, R(j 2 pi f), as a transfer function with
+    poles and zeros (each U_k must be real: an AC phase of 0 or 180 degrees).
+    Its input is named ``"ac"`` when several sources have an AC value, else
+    after the one source (scaled by its AC magnitude and sign).
+
+    Examples
+    --------
+    >>> import netc
+    >>> ckt = netc.parse("rc\\nV1 1 0 AC 2\\nR1 1 2 1k\\nC1 2 0 1u\\n")
+    >>> (r,) = ac_response_functions(ckt, ["v(2)"])
+    >>> r.input, r.num.round(9).tolist(), r.den.round(9).tolist()
+    ('V1', [2000.0], [1.0, 1000.0])
+    """
+    held = compile_circuit(subject, outputs)
+    weights = ac_weights(held)
+    active = [held.inputs[j] for j in np.flatnonzero(weights)]
+    name = active[0] if len(active) == 1 else "ac"
+    functions = [
+        combined_function(held, weights, np.eye(len(held.outputs))[i], input=name, output=held.outputs[i])
         for i in range(len(held.outputs))
     ]
-    inputs = [held.inputs[j] for j in columns]
-    return TransferFunctions(functions, inputs=inputs, outputs=held.outputs, diagnostics=held.diagnostics)
+    return TransferFunctions(functions, inputs=[name], outputs=held.outputs, diagnostics=held.diagnostics)
 
 
 def _circuit(subject) -> Circuit:
@@ -114,11 +236,32 @@ def _node(circuit: Circuit, name: str) -> str:
         raise CircuitError.at(None, f"there is no node {name!r}", suggestion(name, circuit.nodes)) from None
 
 
-def _test_source_name(circuit: Circuit) -> str:
-    name = "Itest"
-    while circuit.has_element(name):
+def probe_name(circuit: Circuit, base: str, taken: Sequence[str] = ()) -> str:
+    """``base``, with ``_`` appended until no element of ``circuit`` (nor a name in ``taken``) has it."""
+    name, used = base, {t.lower() for t in taken}
+    while circuit.has_element(name) or name.lower() in used:
         name += "_"
     return name
+
+
+def zeroed(circuit: Circuit, *probes: el.Element) -> Circuit:
+    """``circuit`` with every independent source zeroed (V short, I open, an RF port its z0) and ``probes`` added.
+
+    The probes are test sources (or shorts) at a port; the result has no
+    ``.print`` outputs of its own, so its compilation reports what is asked.
+    """
+    quiet = tuple(
+        dataclasses.replace(e, dc=0.0, ac_magnitude=0.0, waveform=None)
+        if isinstance(e, (el.VoltageSource, el.CurrentSource))
+        else e
+        for e in circuit.elements
+    )
+    return dataclasses.replace(circuit, elements=quiet + tuple(probes), outputs=())
+
+
+def voltage(a: str, b: str) -> str:
+    """The signal v(a,b), written v(a) when b is ground."""
+    return f"v({a})" if b == GROUND else f"v({a},{b})"
 
 
 def transfer_impedance(subject, port_in: tuple[str, str], port_out: tuple[str, str]) -> TransferFunction:
@@ -132,17 +275,9 @@ def transfer_impedance(subject, port_in: tuple[str, str], port_out: tuple[str, s
     c, d = (_node(circuit, n) for n in port_out)
     if a == b:
         raise CircuitError.at(None, f"the port {a}-{b} is one node; give two different nodes")
-    name = _test_source_name(circuit)
-    probe = el.CurrentSource(name, b, a, ac_magnitude=1.0)
-    zeroed = tuple(
-        dataclasses.replace(e, dc=0.0, ac_magnitude=0.0, waveform=None)
-        if isinstance(e, (el.VoltageSource, el.CurrentSource))
-        else e
-        for e in circuit.elements
-    )
-    probed = dataclasses.replace(circuit, elements=zeroed + (probe,), outputs=())
-    signal = f"v({c},{d})" if d != GROUND else f"v({c})"
-    (tf,) = transfer_functions(probed, inputs=[name], outputs=[signal])
+    name = probe_name(circuit, "Itest")
+    probed = zeroed(circuit, el.CurrentSource(name, b, a, ac_magnitude=1.0))
+    (tf,) = transfer_functions(probed, inputs=[name], outputs=[voltage(c, d)])
     tf.input = f"I({a},{b})"
     tf.output = f"V({c},{d})"
     tf.symbol = "Z"
