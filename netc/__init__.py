@@ -22,7 +22,7 @@ from netc.netlist.diagnostics import CircuitError, Diagnostic, LimitError, NetcE
 from netc.netlist.lazy import lazy_attributes
 from netc.netlist.limits import Limits
 
-from . import api, realize_api  # noqa: F401 - the submodules, as attributes of the package
+from . import api, course_api, realize_api  # noqa: F401 - the submodules, as attributes of the package
 from .api import (
     ac,
     admittance,
@@ -42,6 +42,7 @@ from .api import (
     transfer_impedance,
     transient,
 )
+from .course_api import ac_response_functions, frequency_metrics, step_metrics, thevenin, twoport
 from .realize_api import controllability, kalman, observability, ode, realize, similarity
 from .symbolic_api import closed_form, symbolic_impedance, symbolic_model, symbolic_ode, symbolic_transfer_functions
 
@@ -66,6 +67,11 @@ __all__ = [
     "decompose",
     "discretize",
     "discretize_transfer",
+    "twoport",
+    "thevenin",
+    "step_metrics",
+    "frequency_metrics",
+    "ac_response_functions",
     "ode",
     "realize",
     "similarity",
