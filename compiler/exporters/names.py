@@ -13,9 +13,13 @@ json, npz,     unchanged
 mat, csv
 MATLAB ``.m``  unchanged inside ``'...'`` char literals (a ``'`` is doubled);
                MATLAB's ``ss`` accepts any name
-python-        every ``.`` is written ``:`` (python-control reserves ``.`` for
-control        ``system.signal``): ``v_X1.C1`` -> ``v_X1:C1``; undone by
-               :func:`from_control_name`
+python-        signals: every ``.`` is written ``:`` (python-control reserves
+control        ``.`` for ``system.signal``): ``v_X1.C1`` -> ``v_X1:C1``;
+               undone by :func:`from_control_name`. The system's name (a
+               model's title, ``v(3)/V1`` for a transfer function):
+               :func:`control_system_name`, every ``.`` written ``․``
+               (U+2024 ONE DOT LEADER, which reads the same), so
+               ``Q = 0.707`` stays ``Q = 0․707``
 Modelica       :func:`modelica_identifier`: each run of characters other than
                letters, digits and ``_`` becomes one ``_``, trailing ``_``
                dropped, ``_`` put before a leading digit and after a reserved
@@ -38,6 +42,7 @@ from collections.abc import Iterable
 
 __all__ = [
     "control_name",
+    "control_system_name",
     "from_control_name",
     "matlab_string",
     "modelica_identifier",
@@ -64,9 +69,22 @@ def control_name(name: str) -> str:
     return name.replace(".", ":")
 
 
+#: what a system name's ``.`` is written as for python-control: U+2024 ONE DOT LEADER, which reads as a full stop
+_DOT_LEADER = "\u2024"
+
+
+def control_system_name(name: str) -> str:
+    """The python-control name of a system called ``name`` (a title): each ``.`` as U+2024, which reads the same.
+
+    >>> control_system_name("Q = 0.707") == "Q = 0\u2024707"
+    True
+    """
+    return name.replace(".", _DOT_LEADER)
+
+
 def from_control_name(name: str) -> str:
-    """The netc name behind a python-control spelling."""
-    return name.replace(":", ".")
+    """The netc name behind a python-control spelling (of a signal or of a system)."""
+    return name.replace(":", ".").replace(_DOT_LEADER, ".")
 
 
 def matlab_string(name: str) -> str:

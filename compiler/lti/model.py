@@ -279,19 +279,20 @@ class StateSpace(NamedSignals):
     def to_control(self):
         """A python-control ``StateSpace`` with the state, input and output names.
 
-        python-control refuses ``.`` in names; it is written ``:`` (see
-        ``netc.compiler.exporters.names``).
+        python-control refuses ``.`` in names: in a signal's name it is written
+        ``:``, in the system's name (the title) as U+2024, which reads the same
+        (``netc.compiler.exporters.names``).
         """
         import control
 
-        from netc.compiler.exporters.names import control_name
+        from netc.compiler.exporters.names import control_name, control_system_name
 
         return control.ss(
             *self.dense(),
             states=[control_name(s) for s in self.states],
             inputs=[control_name(s) for s in self.inputs],
             outputs=[control_name(s) for s in self.outputs],
-            name=control_name(self.title) if self.title else None,
+            name=control_system_name(self.title) if self.title else None,
         )
 
     def _repr_latex_(self) -> str:

@@ -146,13 +146,18 @@ class TransferFunction:
         return scipy.signal.ZerosPolesGain(self.zeros, self.poles, self.gain)
 
     def to_control(self):
-        """A python-control ``TransferFunction`` with the input and output names."""
+        """A python-control ``TransferFunction`` with the input and output names, named ``OUTPUT/INPUT`` (``H``)."""
         import control
 
-        from netc.compiler.exporters.names import control_name
+        from netc.compiler.exporters.names import control_name, control_system_name
 
+        name = f"{self.output}/{self.input}" if self.input and self.output else self.symbol
         return control.tf(
-            self.num, self.den, inputs=[control_name(self.input or "u")], outputs=[control_name(self.output or "y")]
+            self.num,
+            self.den,
+            inputs=[control_name(self.input or "u")],
+            outputs=[control_name(self.output or "y")],
+            name=control_system_name(name),
         )
 
     def _repr_latex_(self) -> str:
