@@ -8,6 +8,9 @@ from .terms import complex_number, factor_list, factors, lone_factor, number, po
 
 __all__ = ["fraction_text", "natural_modes", "transfer_text"]
 
+#: the unit of the value at s = 0 of an impedance (Z) and an admittance (Y)
+_IMMITTANCE_UNITS = {"Z": "ohm", "Y": "S"}
+
 
 def fraction_text(function) -> str:
     """``H(s) = v(3)/V1``, then H as a fraction of polynomials and in factored form, one per line.
@@ -65,7 +68,15 @@ def transfer_text(function) -> str:
     h = function
     lines = [fraction_text(h)]
     dc = h.dc_gain
-    lines.append(f"  DC gain H(0) = {number(dc)}" if dc is not None else "  DC gain: none (a pole at s = 0)")
+    if h.symbol in _IMMITTANCE_UNITS:  # an impedance or admittance has a value at s = 0, not a gain
+        unit = _IMMITTANCE_UNITS[h.symbol]
+        lines.append(
+            f"  {h.symbol}(0) = {number(dc)} {unit}"
+            if dc is not None
+            else f"  {h.symbol}(0): infinite (a pole at s = 0)"
+        )
+    else:
+        lines.append(f"  DC gain H(0) = {number(dc)}" if dc is not None else "  DC gain: none (a pole at s = 0)")
     for label, roots in (("zeros", h.zeros), ("poles", h.poles)):
         shown = ", ".join(complex_number(r) + (f" (x{k})" if k > 1 else "") for r, k in group_roots(roots))
         lines.append(f"  {label}: {shown or 'none'}")
