@@ -1,65 +1,25 @@
-"""Plots of responses and of poles and zeros, written to PNG or SVG files.
-
-matplotlib is the optional extra ``plot`` (``pip install netc[plot]``). The
-figures are built with ``matplotlib.figure.Figure`` and the Agg canvas, not
-pyplot: nothing opens a window, no global figure state is kept, and the
-functions work without a display. Each function returns the ``Figure`` it
-saved, whose axes hold one line per trace (labelled by signal) for tests and
-notebooks.
-"""
+"""Bode plots (with the straight-line asymptotes the course draws) and responses against time."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
-from os import PathLike, fspath
+from collections.abc import Mapping
+from os import PathLike
 
 import numpy as np
 
-__all__ = ["bode", "time_plot", "pole_zero_map", "IMAGE_FORMATS"]
+from ._figure import _unit, figure, image_format, save, time_unit
 
-#: file extension -> matplotlib format
-IMAGE_FORMATS = {".png": "png", ".svg": "svg"}
-
-
-def _image_format(path: str | PathLike) -> str:
-    """The format for ``path``'s extension; ValueError for any other than .png and .svg."""
-    name = fspath(path)
-    extension = name[name.rfind(".") :].lower() if "." in name else ""
-    if extension not in IMAGE_FORMATS:
-        raise ValueError(f"cannot plot to {name!r}: the file name must end in .png or .svg")
-    return IMAGE_FORMATS[extension]
+__all__ = ["bode", "time_plot"]
 
 
-def _figure(rows: int):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    figure = Figure(figsize=(8.0, 3.0 + 2.5 * rows), layout="constrained")
-    FigureCanvasAgg(figure)
-    axes = figure.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
-    for ax in axes:
-        ax.grid(True, which="both", alpha=0.3)
-    return figure, axes
-
-
-def _save(figure, path, fmt: str, title: str | None):
-    if title:
-        figure.suptitle(title)
-    figure.savefig(fspath(path), format=fmt, dpi=120)
-    return figure
-
-
-def _unit(signals) -> str:
-    """``voltage [V]``, ``current [A]``, or both for a mix of v(...) and i(...) signals."""
-    kinds = {str(s)[:1].lower() for s in signals}
-    if kinds == {"v"}:
-        return "voltage [V]"
-    if kinds == {"i"}:
-        return "current [A]"
-    return "value [V or A]"
-
-
-def bode(freqs, responses: Mapping[str, np.ndarray], path: str | PathLike, *, title: str | None = None):
+def bode(
+    freqs,
+    responses: Mapping[str, np.ndarray],
+    path: str | PathLike,
+    *,
+    title: str | None = None,
+    asymptotes: Mapping | None = None,
+):
     """A Bode plot: magnitude [dB] above phase [deg], against frequency [Hz] on a log axis.
 
     Parameters
@@ -68,35 +28,59 @@ def bode(freqs, responses: Mapping[str, np.ndarray], path: str | PathLike, *, ti
     responses : signal name -> complex response over ``freqs`` (one trace each)
     path : the image file; ``.png`` or ``.svg``
     title : the figure's title
+    asymptotes : signal name -> ``TransferFunction`` whose straight-line asymptotes
+        (``netc.compiler.lti.asymptotes``) are drawn dashed beside that signal's trace;
+        the phase asymptote is moved by whole turns onto the unwrapped phase
 
     Returns
     -------
     matplotlib.figure.Figure
-        Its two axes each have one labelled line per signal. The phase is
-        unwrapped along the frequency axis.
+        Its two axes each have one labelled line per signal, and one labelled
+        ``"SIG asymptote"`` per asymptote. The phase is unwrapped along the
+        frequency axis.
 
     Raises
     ------
     ValueError
         For an extension other than .png and .svg.
     """
-    fmt = _image_format(path)
+    fmt = image_format(path)
     freqs = np.asarray(freqs, dtype=float)
-    figure, (magnitude, phase) = _figure(2)
-    for signal, values in responses.items():
+    fig, (magnitude, phase) = figure(2)
+    for k, (signal, values) in enumerate(responses.items()):
+        color = f"C{k % 10}"
         values = np.asarray(values, dtype=complex)
         with np.errstate(divide="ignore"):
-            magnitude.semilogx(freqs, 20.0 * np.log10(np.abs(values)), label=signal)
-        phase.semilogx(freqs, np.degrees(np.unwrap(np.angle(values))), label=signal)
+            magnitude.semilogx(freqs, 20.0 * np.log10(np.abs(values)), color=color, label=signal)
+        unwrapped = np.degrees(np.unwrap(np.angle(values)))
+        phase.semilogx(freqs, unwrapped, color=color, label=signal)
+        if asymptotes and signal in asymptotes:
+            from netc.compiler.lti.asymptotes import bode_asymptotes
+
+            h = asymptotes[signal]
+            lines = _corners(h, freqs)
+            level, angle = bode_asymptotes(h, 2.0 * np.pi * lines)
+            angle = angle + 360.0 * np.round((unwrapped[0] - angle[0]) / 360.0)
+            style = dict(color=color, linestyle="--", linewidth=1.0, label=f"{signal} asymptote")
+            magnitude.semilogx(lines, level, **style)
+            phase.semilogx(lines, angle, **style)
     magnitude.set_ylabel("magnitude [dB]")
     phase.set_ylabel("phase [deg]")
     phase.set_xlabel("frequency [Hz]")
     magnitude.legend(loc="best")
-    return _save(figure, path, fmt, title)
+    return save(fig, path, fmt, title)
+
+
+def _corners(h, freqs: np.ndarray) -> np.ndarray:
+    """The frequencies [Hz] to draw h's asymptotes at: the plot's span, with every corner (and a decade each side)."""
+    roots = np.abs(np.concatenate([h.zeros, h.poles]))
+    corners = roots[roots > 0] / (2.0 * np.pi)
+    points = np.concatenate([np.geomspace(freqs.min(), freqs.max(), 200), corners, corners / 10, corners * 10])
+    return np.unique(points[(points >= freqs.min()) & (points <= freqs.max())])
 
 
 def time_plot(time, responses: Mapping[str, np.ndarray], path: str | PathLike, *, title: str | None = None):
-    """Responses against time [s], one trace per signal, on one axis.
+    """Responses against time, voltages and currents on separate axes, time in the unit that suits it.
 
     Parameters
     ----------
@@ -108,58 +92,30 @@ def time_plot(time, responses: Mapping[str, np.ndarray], path: str | PathLike, *
     Returns
     -------
     matplotlib.figure.Figure
-        Its axis has one labelled line per signal.
+        One axis per kind of signal present (voltages above currents), each
+        with one labelled line per signal; the time axis is in s, ms, µs or ns
+        (``time_unit``: its largest value between 1 and 1000 units), its
+        label saying which.
 
     Raises
     ------
     ValueError
         For an extension other than .png and .svg.
     """
-    fmt = _image_format(path)
-    figure, (ax,) = _figure(1)
+    fmt = image_format(path)
+    groups: dict[str, dict] = {}
     for signal, values in responses.items():
-        ax.plot(np.asarray(time, dtype=float), np.asarray(values, dtype=float), label=signal)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel(_unit(responses))
-    ax.legend(loc="best")
-    return _save(figure, path, fmt, title)
-
-
-def pole_zero_map(functions: Sequence, path: str | PathLike, *, title: str | None = None):
-    """Poles (x) and zeros (o) of transfer functions in the s-plane, one colour per function.
-
-    Parameters
-    ----------
-    functions : ``compiler.TransferFunction`` objects (their ``poles`` and ``zeros``)
-    path : the image file; ``.png`` or ``.svg``
-    title : the figure's title
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        Its axis has, per function, a line of its poles labelled
-        ``"OUTPUT/INPUT poles"`` and, when it has zeros, one of its zeros
-        labelled ``"OUTPUT/INPUT zeros"``; the real and imaginary axes are
-        drawn as unlabelled lines.
-
-    Raises
-    ------
-    ValueError
-        For an extension other than .png and .svg.
-    """
-    fmt = _image_format(path)
-    figure, (ax,) = _figure(1)
-    ax.axhline(0.0, color="0.6", linewidth=0.8)
-    ax.axvline(0.0, color="0.6", linewidth=0.8)
-    for k, function in enumerate(functions):
-        color = f"C{k % 10}"
-        name = f"{function.output}/{function.input}" if function.input else f"{function.symbol}(s)"
-        poles, zeros = np.asarray(function.poles, complex), np.asarray(function.zeros, complex)
-        ax.plot(poles.real, poles.imag, "x", color=color, markersize=9, markeredgewidth=2, label=f"{name} poles")
-        if zeros.size:
-            ax.plot(zeros.real, zeros.imag, "o", color=color, markersize=9, fillstyle="none", markeredgewidth=2,
-                    label=f"{name} zeros")  # fmt: skip
-    ax.set_xlabel("real part σ [1/s]")
-    ax.set_ylabel("imaginary part ω [rad/s]")
-    ax.legend(loc="best")
-    return _save(figure, path, fmt, title)
+        groups.setdefault("i" if str(signal)[:1].lower() == "i" else "v", {})[signal] = values
+    kinds = [kind for kind in ("v", "i") if kind in groups] or ["v"]
+    fig, axes = figure(len(kinds))
+    scale, unit = time_unit(time)
+    shown = np.asarray(time, dtype=float) / scale
+    for ax, kind in zip(axes, kinds):
+        signals = groups.get(kind, {})
+        for signal, values in signals.items():
+            ax.plot(shown, np.asarray(values, dtype=float), label=signal)
+        ax.set_ylabel(_unit(signals) if signals else "voltage [V]")
+        if signals:
+            ax.legend(loc="best")
+    axes[-1].set_xlabel(f"time [{unit}]")
+    return save(fig, path, fmt, title)

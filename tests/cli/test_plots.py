@@ -82,7 +82,9 @@ def test_time_plot_writes_png_and_svg_with_one_trace_per_signal(tmp_path):
     assert (tmp_path / "step.png").read_bytes()[:8] == PNG_MAGIC
     (ax,) = figure.axes
     assert _traces(ax) == ["v(out)", "v(in)"]
-    assert ax.get_xlabel() == "time [s]" and ax.get_ylabel() == "voltage [V]"
+    # 0 to 5 ms is shown in milliseconds (it was "time [s]" with the data in seconds)
+    assert ax.get_xlabel() == "time [ms]" and ax.get_ylabel() == "voltage [V]"
+    np.testing.assert_allclose(ax.get_lines()[0].get_xdata(), time * 1e3)
     time_plot(time, {"i(L1)": time}, tmp_path / "current.svg")
     assert _is_svg(tmp_path / "current.svg")
 
@@ -128,3 +130,79 @@ def test_plotting_needs_no_display_and_no_pyplot(tmp_path):
     env = {"PATH": "/usr/bin:/bin", "MPLBACKEND": "TkAgg", "HOME": str(tmp_path)}  # no DISPLAY
     subprocess.run([sys.executable, "-c", script], check=True, env=env, cwd=Path(__file__).resolve().parents[2])
     assert (tmp_path / "x.png").read_bytes()[:8] == PNG_MAGIC
+
+
+def test_bode_asymptotes_are_the_straight_lines_of_the_notes(tmp_path):
+    from netc.compiler.lti.transfer import TransferFunction
+
+    h = TransferFunction([], [-1000.0], 1000.0)  # 1 / (s/1000 + 1): corner at 1000 rad/s
+    freqs = np.logspace(0, 5, 51)
+    figure = bode(freqs, {"v(2)": h(2j * np.pi * freqs)}, tmp_path / "b.png", asymptotes={"v(2)": h})
+    magnitude, phase = figure.axes
+    (level,) = [line for line in magnitude.get_lines() if line.get_label() == "v(2) asymptote"]
+    (angle,) = [line for line in phase.get_lines() if line.get_label() == "v(2) asymptote"]
+    w = 2 * np.pi * level.get_xdata()
+    np.testing.assert_allclose(level.get_ydata(), np.where(w < 1000, 0.0, -20 * np.log10(w / 1000)), atol=1e-9)
+    # 0 deg below a tenth of the corner, -90 deg above ten times it, a straight line in log w between
+    expected = -90 * np.clip((np.log10(w / 1000) + 1) / 2, 0, 1)
+    np.testing.assert_allclose(angle.get_ydata(), expected, atol=1e-9)
+    assert np.any(np.isclose(w, 1000.0))  # the corner itself is drawn
+
+
+def test_time_plot_puts_volts_and_amperes_on_separate_axes_in_microseconds(tmp_path):
+    time = np.linspace(0.0, 5e-6, 11)
+    figure = time_plot(time, {"v(1)": np.cos(time), "i(L1)": np.sin(time), "v(2)": time}, tmp_path / "t.png")
+    volts, amperes = figure.axes
+    assert _traces(volts) == ["v(1)", "v(2)"] and _traces(amperes) == ["i(L1)"]
+    assert volts.get_ylabel() == "voltage [V]" and amperes.get_ylabel() == "current [A]"
+    assert amperes.get_xlabel() == "time [µs]"
+    np.testing.assert_allclose(amperes.get_lines()[0].get_xdata(), time * 1e6)
+
+
+def test_pole_zero_map_has_equal_axes_and_unclipped_markers(tmp_path):
+    functions = netc.transfer_functions(netc.load(SAMPLES / "opamp_mfb_bandpass.cir"))
+    figure = pole_zero_map(functions, tmp_path / "pz.svg")
+    (ax,) = figure.axes
+    assert ax.get_aspect() == 1.0
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    assert x1 - x0 == pytest.approx(y1 - y0)
+    for line in ax.get_lines():
+        if not line.get_label().startswith("_"):
+            assert line.get_clip_on() is False
+            assert np.all((x0 < line.get_xdata()) & (line.get_xdata() < x1))
+            assert np.all((y0 < line.get_ydata()) & (line.get_ydata() < y1))
+
+
+def test_nyquist_traces_h_of_jw_and_its_mirror_around_minus_one(tmp_path):
+    from netc.compiler.lti.frequency_metrics import frequency_grid
+    from netc.compiler.lti.transfer import TransferFunction
+    from netc.plots import nyquist
+
+    h = TransferFunction([], [-1.0, -2.0], 4.0, input="V1", output="v(2)")
+    figure = nyquist([h], tmp_path / "n.png")
+    (ax,) = figure.axes
+    lines = {line.get_label(): line for line in ax.get_lines()}
+    curve, mirror = lines["v(2)/V1"], lines["v(2)/V1, w < 0"]
+    z = curve.get_xdata() + 1j * curve.get_ydata()
+    w = frequency_grid(np.concatenate([h.poles, h.zeros]))  # the frequencies the plot uses
+    np.testing.assert_allclose(z, 4 / ((1j * w + 1) * (1j * w + 2)), rtol=1e-12)
+    np.testing.assert_allclose(mirror.get_ydata(), -curve.get_ydata())
+    assert list(lines["-1"].get_xdata()) == [-1.0] and ax.get_aspect() == 1.0
+
+
+def test_root_locus_branches_solve_the_characteristic_equation(tmp_path):
+    from netc.compiler.lti.transfer import TransferFunction
+    from netc.plots import root_locus
+
+    h = TransferFunction([], [0.0, -2.0], 1.0, input="V1", output="v(2)")  # 1 + k / (s (s + 2)) = 0
+    figure = root_locus([h], tmp_path / "r.png")
+    (ax,) = figure.axes
+    branches = [line for line in ax.get_lines() if line.get_label() in ("v(2)/V1 locus", "_branch")]
+    assert len(branches) == 2
+    for line in branches:
+        s = line.get_xdata() + 1j * line.get_ydata()
+        k = -(s * s + 2 * s)  # the gain that puts a closed-loop pole at s: real and >= 0 on the locus
+        np.testing.assert_allclose(k.imag, 0.0, atol=1e-9 * np.abs(k).max())
+        assert np.all(k.real >= -1e-9)
+    at_one = [line for line in ax.get_lines() if line.get_label() == "v(2)/V1 at k = 1"][0]
+    np.testing.assert_allclose(at_one.get_xdata(), [-1.0, -1.0], atol=1e-6)  # s^2 + 2 s + 1: a double pole at -1
