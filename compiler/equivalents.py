@@ -170,7 +170,7 @@ def thevenin(
     voc_s = None
     try:
         (voc_s,) = ac_response_functions(circuit, [voltage(a, b)])
-        voc_s.symbol, voc_s.input, voc_s.output = "Voc", "AC sources", f"V({a},{b})"
+        voc_s.symbol, voc_s.input, voc_s.output = "Voc", "", f"V({a},{b})"
     except CircuitError as exc:
         notes.append(f"no Voc(s): {exc.errors[0].message if exc.errors else exc}")
     return Thevenin(a, b, voc, zth, isc, yn, voc_s, tuple(notes))

@@ -29,6 +29,8 @@ __all__ = [
     "impedance",
     "admittance",
     "transfer_impedance",
+    "source_impedance",
+    "why_zero",
     "zeroed",
     "probe_name",
     "voltage",
@@ -296,6 +298,52 @@ def impedance(subject, node: str, node2: str = GROUND) -> TransferFunction:
     ([2.0, 0.0], [1.0, 2.0])
     """
     return transfer_impedance(subject, (node, node2), (node, node2))
+
+
+def source_impedance(subject, source: str) -> TransferFunction:
+    """The impedance the independent source ``source`` sees at its terminals: the circuit without it, its other sources zeroed.
+
+    Z(s) between the source's n+ and n-; a voltage source across a node is
+    what makes ``impedance`` of that node zero, and this is the impedance
+    behind it.
+
+    Examples
+    --------
+    >>> import netc
+    >>> ckt = netc.parse("rc\\nV1 1 0 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n")
+    >>> z = source_impedance(ckt, "V1")
+    >>> z.num.round(6).tolist(), z.den.round(6).tolist(), z.input  # R + 1/(s C)
+    ([1000.0, 1000000.0], [1.0, 0.0], 'I(1,0)')
+    """
+    circuit = _circuit(subject)
+    element = circuit.element(source) if circuit.has_element(source) else None
+    if not isinstance(element, (el.VoltageSource, el.CurrentSource)):
+        raise CircuitError.at(None, f"{source!r} is not an independent source of the circuit")
+    rest = dataclasses.replace(circuit, elements=tuple(e for e in circuit.elements if e is not element))
+    return impedance(rest, element.n_pos, element.n_neg)
+
+
+def why_zero(subject, node: str, node2: str = GROUND) -> tuple:
+    """(span, message, hint) for an impedance that is zero: which sources hold the port (at the first one's card),
+    and what to ask instead."""
+    circuit = _circuit(subject)
+    a, b = _node(circuit, node), _node(circuit, node2)
+    holding = [e for e in circuit.elements if isinstance(e, el.VoltageSource) and {a, b} & set(e.nodes) - {GROUND}]
+    across = [e for e in holding if set(e.nodes) == {a, b}]
+    if across or holding:
+        names = ", ".join(e.name for e in across or holding)
+        return (
+            (across or holding)[0].span,
+            f"Z({a},{b}) = 0: {names} holds the voltage there, and a zeroed voltage source is a short",
+            f"the impedance {(across or holding)[0].name} sees at its terminals: --source {(across or holding)[0].name} "
+            f'(netc.impedance(circuit, source="{(across or holding)[0].name}"))',
+        )
+    return (
+        None,
+        f"Z({a},{b}) = 0: nothing but ideal elements lies between {a} and {b} (a short, or an ideal op-amp or "
+        "controlled voltage source output)",
+        None,
+    )
 
 
 def admittance(subject, node: str, node2: str = GROUND) -> TransferFunction:

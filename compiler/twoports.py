@@ -8,7 +8,9 @@ and its current I_k flows into the circuit at a_k and out at b_k (DESIGN.md).
     abcd: [V1, I1] = T [V2, -I2]
     s:    b = S a,  a_k = (V_k + z0 I_k) / (2 sqrt z0),  b_k = (V_k - z0 I_k) / (2 sqrt z0)
 
-Every independent source of the circuit is zeroed (V short, I open). For z,
+An independent source connected straight across a port (its two nodes) is
+the port's own excitation and is removed (``removed``); every other
+independent source of the circuit is zeroed (V short, I open). For z,
 y, h and g each port gets a test source of its independent variable's kind
 (a current source for an I, a voltage source for a V) and entry (i, j) is
 the transfer function from test source j to the dependent variable of port
@@ -71,6 +73,7 @@ class TwoPort:
     reciprocal : whether the two-port is reciprocal (z12 = z21, y12 = y21,
         h12 = -h21, g12 = -g21, AD - BC = 1, s12 = s21), as rational functions
     passivity : whether it is passive, and how that was decided
+    removed : the sources across a port, taken out as that port's own excitation
     """
 
     params: str
@@ -80,6 +83,7 @@ class TwoPort:
     z0: float | None
     reciprocal: bool
     passivity: Passivity
+    removed: tuple[str, ...] = ()
 
     @property
     def meaning(self) -> str:
@@ -96,6 +100,7 @@ class TwoPort:
         rows = [[_entry_json(f) for f in row] for row in self.matrix]
         data = {"params": self.params, "matrix": rows, "port1": list(self.port1), "port2": list(self.port2)}
         data.update(meaning=self.meaning, reciprocal=self.reciprocal, **self.passivity.to_json())
+        data["removed"] = list(self.removed)
         if self.z0 is not None:
             data["z0"] = self.z0
         return data
@@ -285,6 +290,7 @@ def two_port(
             raise CircuitError.at(None, f"port {k} ({a}, {b}) is one node: give two different nodes")
     if {frozenset(ports[0])} == {frozenset(ports[1])}:
         raise CircuitError.at(None, "the two ports are the same pair of nodes", "give port 2 other nodes")
+    circuit, removed = _without_port_sources(circuit, ports)
     if params in _INDEPENDENT:
         matrix = _immittance(circuit, params, ports)
     elif params == "abcd":
@@ -294,7 +300,21 @@ def two_port(
     matrix = tuple(tuple(row) for row in matrix)
     verdict = structural_passivity(circuit) or _frequency_passivity(circuit, params, ports, matrix)
     return TwoPort(params, ports[0], ports[1], matrix, z0 if params == "s" else None, _reciprocal(params, matrix),
-                   verdict)  # fmt: skip
+                   verdict, removed)  # fmt: skip
+
+
+def _without_port_sources(circuit: Circuit, ports) -> tuple[Circuit, tuple[str, ...]]:
+    """The circuit without the independent sources straight across a port, and their names."""
+    across = {frozenset(port) for port in ports}
+    removed = tuple(
+        e.name
+        for e in circuit.elements
+        if isinstance(e, (el.VoltageSource, el.CurrentSource)) and frozenset(e.nodes) in across
+    )
+    if not removed:
+        return circuit, ()
+    kept = tuple(e for e in circuit.elements if e.name not in removed)
+    return dataclasses.replace(circuit, elements=kept), removed
 
 
 def _frequency_passivity(circuit: Circuit, params: str, ports, matrix) -> Passivity:

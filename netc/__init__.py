@@ -22,29 +22,28 @@ from netc.netlist.diagnostics import CircuitError, Diagnostic, LimitError, NetcE
 from netc.netlist.lazy import lazy_attributes
 from netc.netlist.limits import Limits
 
-from . import api, course_api, realize_api  # noqa: F401 - the submodules, as attributes of the package
+from . import api, course_api, realize_api, responses_api  # noqa: F401 - the submodules, as attributes of the package
 from .api import (
     ac,
     admittance,
     compilation,
     compile,
-    decompose,
     descriptor,
-    discretize,
-    discretize_transfer,
     impedance,
-    impulse_response,
     load,
     operating_point,
     parse,
-    step_response,
+    read_sweep,
     transfer_functions,
     transfer_impedance,
     transient,
 )
+from .arguments import ArgumentError
 from .course_api import ac_response_functions, frequency_metrics, step_metrics, thevenin, twoport
 from .realize_api import controllability, kalman, observability, ode, realize, similarity
+from .responses_api import decompose, discretize, discretize_transfer, impulse_response, step_response
 from .symbolic_api import closed_form, symbolic_impedance, symbolic_model, symbolic_ode, symbolic_transfer_functions
+from .warning import NetcWarning
 
 __version__ = "0.1.0"
 
@@ -61,6 +60,7 @@ __all__ = [
     "transfer_impedance",
     "operating_point",
     "ac",
+    "read_sweep",
     "transient",
     "step_response",
     "impulse_response",
@@ -90,6 +90,8 @@ __all__ = [
     "Diagnostic",
     "Span",
     "Limits",
+    "NetcWarning",
+    "ArgumentError",
     "StateSpace",
     "TransferFunction",
     "TransferFunctions",

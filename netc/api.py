@@ -8,7 +8,7 @@ from collections.abc import Sequence
 from os import PathLike
 
 from netc.netlist.circuit import AcSweep, Circuit, Transient
-from netc.netlist.diagnostics import CircuitError, NetcError, Span
+from netc.netlist.diagnostics import CircuitError, NetcError, Span, error, warning
 from netc.netlist.limits import Limits
 
 __all__ = [
@@ -23,6 +23,7 @@ __all__ = [
     "transfer_impedance",
     "operating_point",
     "ac",
+    "read_sweep",
     "transient",
 ]
 
@@ -37,28 +38,55 @@ def _circuit_of(subject) -> Circuit | None:
 
 
 def located(function):
-    """Report every error about a circuit as a whole at the netlist's first line.
+    """Check the arguments that name parts of the circuit, and report every error about the circuit at its first line.
 
-    Most errors point at the card they are about; the ones about the whole
-    circuit (no unique solution, an output that needs an input derivative)
-    get ``FILE:1:1``, so that every diagnostic carries a position. The first
-    argument is a circuit, its compilation or its model (anything else, such
-    as a transfer function, has no netlist: its errors stay as they are).
+    The arguments named ``outputs``, ``inputs``, ``source``, ``node``,
+    ``port1`` and the like are checked against the circuit first
+    (``netc.arguments.check_arguments``): an error about one is an
+    ``ArgumentError``, about the call, without a position in the netlist.
+    Most other errors point at the card they are about; the ones about the
+    circuit as a whole (no unique solution, an output that needs an input
+    derivative) get ``FILE:1:1``, so that every diagnostic carries a
+    position. The first argument is a circuit, its compilation or its model
+    (anything else, such as a transfer function, has no netlist: its errors
+    stay as they are).
     """
+    from inspect import signature
+
+    parameters = signature(function)
+    first = next(iter(parameters.parameters))
 
     @functools.wraps(function)
     def wrapper(subject, *args, **kwargs):
+        circuit = _circuit_of(subject)
+        if circuit is not None:
+            from .arguments import check_arguments
+
+            try:
+                bound = parameters.bind_partial(subject, *args, **kwargs).arguments
+            except TypeError:  # a wrong call: the function itself says so
+                bound = {}
+            check_arguments(circuit, {name: value for name, value in bound.items() if name != first})
         try:
             return function(subject, *args, **kwargs)
         except NetcError as exc:
-            circuit = None if all(d.span is not None for d in exc.diagnostics) else _circuit_of(subject)
-            if circuit is None:
+            from .arguments import ArgumentError
+
+            if isinstance(exc, ArgumentError) or circuit is None or all(d.span is not None for d in exc.diagnostics):
                 raise
             where = Span(circuit.file, 1, 1)
             diagnostics = [d if d.span is not None else dataclasses.replace(d, span=where) for d in exc.diagnostics]
             raise type(exc)(*diagnostics) from None
 
     return wrapper
+
+
+def _issued(result, diagnostics=None):
+    """``result``, after its warnings (``result.diagnostics`` unless given) are issued as ``NetcWarning``."""
+    from .warning import issue
+
+    issue(result.diagnostics if diagnostics is None else diagnostics)
+    return result
 
 
 def load(path: str | PathLike, *, limits: Limits = Limits(), sandbox: str | PathLike | None = None) -> Circuit:
@@ -77,16 +105,16 @@ def load(path: str | PathLike, *, limits: Limits = Limits(), sandbox: str | Path
     """
     from netc.netlist.frontend import load as _load
 
-    return _load(path, limits=limits, sandbox=sandbox)
+    return _issued(_load(path, limits=limits, sandbox=sandbox))
 
 
 def parse(
     text: str, filename: str = "<string>", *, limits: Limits = Limits(), sandbox: str | PathLike | None = None
 ) -> Circuit:
-    """Read and flatten netlist ``text``; ``filename`` names it in diagnostics."""
+    """Read and flatten netlist ``text``; ``filename`` names it in diagnostics (its warnings issued as ``NetcWarning``)."""
     from netc.netlist.frontend import parse as _parse
 
-    return _parse(text, filename=filename, limits=limits, sandbox=sandbox)
+    return _issued(_parse(text, filename=filename, limits=limits, sandbox=sandbox))
 
 
 def compilation(circuit: Circuit, outputs: Sequence[str] | None = None):
@@ -119,17 +147,41 @@ def descriptor(subject, outputs: Sequence[str] | None = None):
 
 
 @located
-def compile(subject, outputs: Sequence[str] | None = None):
+def compile(subject, outputs: Sequence[str] | None = None, *, inputs: Sequence[str] | None = None):
     """The state-space model of a circuit (``compiler.CircuitModel``, a ``StateSpace``).
 
     ``subject`` is a circuit or its ``compilation`` (reused when it answers
     ``outputs``). ``outputs`` are signals (``v(n)``, ``v(a,b)``, ``i(X)``); by
     default the netlist's ``.print``/``.probe``/``.save`` signals, else every
-    node voltage (a compilation's own).
+    node voltage (a compilation's own). ``inputs`` keeps only those sources as
+    inputs, in the order given: every other independent source is zeroed (a
+    voltage source shorted, a current source opened), as SPICE's small-signal
+    analyses take them; the states are unchanged. Warnings are issued as
+    ``NetcWarning``.
+
+    Examples
+    --------
+    Two sources into one RC node; with V1 alone, V2 is a short to ground.
+
+    >>> import netc
+    >>> ckt = netc.parse("two\\nV1 1 0 1\\nV2 3 0 1\\nR1 1 2 1k\\nR2 3 2 1k\\nC1 2 0 1u\\n.print tran v(2)\\n")
+    >>> model = netc.compile(ckt, inputs=["V1"])
+    >>> model.inputs, model.B.tolist(), model.A.tolist()
+    (('V1',), [[1000.0]], [[-2000.0]])
     """
     from netc.compiler import compile_model
 
-    return compile_model(subject, outputs=outputs)
+    model = compile_model(subject, outputs=outputs)
+    if inputs is not None:
+        kept = [model.inputs[model.pick("input", name)] for name in inputs]
+        zeroed = [name for name in model.inputs if name not in kept]
+        model = model.select(inputs=kept)
+        if zeroed:
+            model.notes = model.notes + (
+                f"inputs chosen: {', '.join(kept)}; the other sources ({', '.join(zeroed)}) are zeroed "
+                "(a voltage source shorted, a current source opened)",
+            )
+    return _issued(model)
 
 
 @located
@@ -141,15 +193,19 @@ def transfer_functions(subject, inputs: Sequence[str] | None = None, outputs: Se
     """
     from netc.compiler import transfer_functions as _transfer_functions
 
-    return _transfer_functions(subject, inputs=inputs, outputs=outputs)
+    return _issued(_transfer_functions(subject, inputs=inputs, outputs=outputs))
 
 
 @located
-def impedance(subject, node: str, node2: str = "0"):
+def impedance(subject, node: str | None = None, node2: str = "0", *, source: str | None = None):
     """The driving-point impedance Z(s) between ``node`` and ``node2`` with every source zeroed.
 
     Voltage sources are shorted and current sources opened; a test current
-    enters at ``node`` and leaves at ``node2``.
+    enters at ``node`` and leaves at ``node2``. With ``source`` (and no
+    ``node``), the impedance the independent source ``source`` sees at its
+    terminals, the source itself removed. A zero impedance (a voltage source
+    holds the node, so zeroed it shorts it) issues a ``NetcWarning`` saying
+    so and naming the source to ask about instead.
 
     Examples
     --------
@@ -161,8 +217,22 @@ def impedance(subject, node: str, node2: str = "0"):
     ([2.0, 0.0], [1.0, 2.0], 'Z')
     """
     from netc.compiler import impedance as _impedance
+    from netc.compiler.functions import source_impedance, why_zero
 
-    return _impedance(subject, node, node2)
+    from .arguments import ArgumentError
+
+    if (node is None) == (source is None):
+        raise ArgumentError(
+            "node", str(node), error(None, "give a node, or a source whose impedance to find, not both")
+        )
+    if source is not None:
+        return source_impedance(subject, source)
+    z = _impedance(subject, node, node2)
+    if z.gain == 0:
+        from .warning import issue
+
+        issue([warning(*why_zero(subject, node, node2))])
+    return z
 
 
 @located
@@ -221,29 +291,82 @@ def operating_point(subject) -> dict[str, float]:
     return _operating_point(build_descriptor(circuit, outputs=all_signals(circuit)))
 
 
+def read_sweep(text: str) -> tuple[str, int, float, float]:
+    """An AC sweep written as on its ``.ac`` card: ``"dec 20 1 1meg"`` -> ``("dec", 20, 1.0, 1e6)``.
+
+    SPICE scale factors are read as on a card.
+
+    Raises
+    ------
+    ArgumentError
+        When the text is not ``dec|oct|lin POINTS FSTART FSTOP`` with a whole number of points.
+
+    Examples
+    --------
+    >>> import netc
+    >>> netc.read_sweep("dec 2 10 1k")
+    ('dec', 2, 10.0, 1000.0)
+    """
+    from netc.netlist.values import read_number
+
+    from .arguments import ArgumentError
+
+    words = str(text).split()
+    if len(words) != 4 or words[0].lower() not in ("dec", "oct", "lin"):
+        raise ArgumentError(
+            "sweep",
+            text,
+            error(None, f"{text!r} is no AC sweep", 'write "dec|oct|lin POINTS FSTART FSTOP", e.g. "dec 20 1 1e6"'),
+        )
+    numbers = [read_number(w) for w in words[1:]]
+    if any(n is None for n in numbers) or numbers[0].value != int(numbers[0].value):
+        raise ArgumentError(
+            "sweep", text, error(None, f"{text!r}: POINTS must be a whole number and FSTART, FSTOP numbers")
+        )
+    return words[0].lower(), int(numbers[0].value), numbers[1].value, numbers[2].value
+
+
 @located
 def ac(
     subject,
     freqs=None,
     outputs: Sequence[str] | None = None,
     *,
-    sweep: tuple[str, int, float, float] | None = None,
+    sweep: tuple[str, int, float, float] | str | None = None,
 ):
     """Complex responses by signal at ``freqs`` [Hz] (default: the netlist's ``.ac`` sweep).
 
-    ``sweep`` = (``"dec"``, ``"oct"`` or ``"lin"``, points, fstart, fstop)
-    gives the frequencies as a ``.ac`` line would instead.
+    ``sweep`` = (``"dec"``, ``"oct"`` or ``"lin"``, points, fstart, fstop), or
+    that written as on a card (``"dec 20 1 1e6"``, also accepted as
+    ``freqs``), gives the frequencies as a ``.ac`` line would instead. When
+    no source has an AC value every response is zero: a ``NetcWarning`` says
+    so, naming the sources.
 
     Returns ``(freqs, {signal: complex ndarray})``.
+
+    Examples
+    --------
+    >>> import netc
+    >>> freqs, responses = netc.ac(netc.parse("rc\\nV1 1 0 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n"), "dec 1 10 1k")
+    >>> freqs.round(9).tolist(), round(float(abs(responses["v(2)"][0])), 6)  # 1/sqrt(1 + (2 pi 10 RC)^2)
+    ([10.0, 100.0, 1000.0], 0.998032)
     """
     from netc.compiler import build_descriptor
+    from netc.compiler.functions import no_ac_values
+    from netc.netlist import elements as el
     from netc.netlist.resistors import for_ac
     from netc.solvers import ac as _ac
     from netc.solvers import sweep_frequencies
 
+    from .arguments import ArgumentError
+
     circuit = _circuit_of(subject)
+    if isinstance(freqs, str):
+        freqs, sweep = None, freqs if sweep is None else sweep
     if freqs is not None and sweep is not None:
-        raise ValueError("give the frequencies or a sweep, not both")
+        raise ArgumentError("sweep", str(sweep), error(None, "give the frequencies or a sweep, not both"))
+    if isinstance(sweep, str):
+        sweep = read_sweep(sweep)
     if freqs is None:
         card = circuit.analysis(AcSweep)
         if sweep is None and card is None:
@@ -251,6 +374,12 @@ def ac(
                 None, "the netlist has no .ac line", 'give the frequencies, e.g. --sweep "dec 20 1 1e6"'
             )
         freqs = sweep_frequencies(*(sweep or (card.variation, card.points, card.fstart, card.fstop)))
+    sources = [e for e in circuit.elements if isinstance(e, (el.VoltageSource, el.CurrentSource))]
+    if sources and not any(e.ac_magnitude for e in sources):
+        message, hint = no_ac_values(sources)
+        from .warning import issue
+
+        issue([warning(sources[0].span, message, hint)])
     return _ac(build_descriptor(for_ac(circuit), outputs=outputs), freqs)  # resistors at their ac= values
 
 
@@ -280,6 +409,8 @@ def transient(
     tmax = tmax if tmax is not None else (card.tmax if card else None)
     uic = uic if uic is not None else (card.uic if card else False)
     model = _transient_model(subject, outputs)
+    if hasattr(model, "diagnostics"):
+        _issued(model)
     return _transient(model, tstep=tstep, tstop=tstop, tstart=tstart, tmax=tmax, uic=uic)
 
 
@@ -291,122 +422,3 @@ def _transient_model(subject, outputs):
     if is_small(circuit):
         return compile_model(subject, outputs=outputs)
     return build_descriptor(circuit, outputs=outputs)
-
-
-# -- responses and discretization (solvers) -----------------------------------------
-
-__all__ += ["step_response", "impulse_response", "decompose", "discretize", "discretize_transfer"]
-
-
-def _response_grid(subject, tstep: float | None, tstop: float | None) -> tuple[float | None, float | None]:
-    """``tstep``/``tstop`` as given, else the netlist's ``.tran`` line, else None (the model's own horizon)."""
-    card = _circuit_of(subject).analysis(Transient)
-    if card is not None:
-        tstep = card.tstep if tstep is None else tstep
-        tstop = card.tstop if tstop is None else tstop
-    return tstep, tstop
-
-
-@located
-def step_response(
-    subject,
-    source: str | None = None,
-    *,
-    tstep: float | None = None,
-    tstop: float | None = None,
-    outputs: Sequence[str] | None = None,
-):
-    """The response to a unit step of ``source`` from rest, every other source off.
-
-    The grid is ``tstep``/``tstop``, else the ``.tran`` line, else 7 of the
-    slowest time constants. Returns ``(time, {signal: ndarray})``.
-    """
-    from netc.compiler import compile_model
-    from netc.solvers import step_response as _step_response
-
-    tstep, tstop = _response_grid(subject, tstep, tstop)
-    return _step_response(compile_model(subject, outputs=outputs), source=source, tstep=tstep, tstop=tstop)
-
-
-@located
-def impulse_response(
-    subject,
-    source: str | None = None,
-    *,
-    tstep: float | None = None,
-    tstop: float | None = None,
-    outputs: Sequence[str] | None = None,
-):
-    """The response to a unit impulse of ``source``: ``(time, {signal: regular part}, {signal: delta weight})``.
-
-    The delta term D delta(t) is returned as its weight D, not as a spike.
-    """
-    from netc.compiler import compile_model
-    from netc.solvers import impulse_response as _impulse_response
-
-    tstep, tstop = _response_grid(subject, tstep, tstop)
-    return _impulse_response(compile_model(subject, outputs=outputs), source=source, tstep=tstep, tstop=tstop)
-
-
-@located
-def decompose(
-    subject,
-    *,
-    tstep: float | None = None,
-    tstop: float | None = None,
-    tstart: float | None = None,
-    outputs: Sequence[str] | None = None,
-):
-    """The zero-input and zero-state parts of the response from ``IC=``/``.ic``.
-
-    Returns ``(time, zero_input, zero_state)``, each part ``{signal: ndarray}``;
-    their sum is the ``uic`` transient.
-    """
-    from netc.compiler import compile_model
-    from netc.solvers import decompose as _decompose
-
-    card = _circuit_of(subject).analysis(Transient)
-    if card is None and (tstep is None or tstop is None):
-        raise CircuitError.at(None, "the netlist has no .tran line", "give tstep and tstop")
-    tstep = tstep if tstep is not None else card.tstep
-    tstop = tstop if tstop is not None else card.tstop
-    tstart = tstart if tstart is not None else (card.tstart if card else 0.0)
-    return _decompose(compile_model(subject, outputs=outputs), tstep=tstep, tstop=tstop, tstart=tstart)
-
-
-@located
-def discretize(subject, ts: float, method: str, *, outputs: Sequence[str] | None = None, prewarp: float | None = None):
-    """The discrete-time model (``netc.compiler.lti.discretize.DiscreteStateSpace``) of a circuit, sample time ``ts`` [s]."""
-    from netc.compiler import compile_model
-    from netc.compiler.lti.discretize import discretize as _discretize
-
-    return _discretize(compile_model(subject, outputs=outputs), ts, method, prewarp=prewarp)
-
-
-@located
-def discretize_transfer(
-    subject,
-    ts: float,
-    method: str,
-    *,
-    input: str | None = None,
-    output: str | None = None,
-    prewarp: float | None = None,
-):
-    """``(transfer_function, numd, dend)``: one input-output transfer function H(s) and its discrete H(z).
-
-    ``input``/``output`` default to the only source and the only output.
-    """
-    from netc.compiler.lti.discrete_tf import discretize_tf
-
-    functions = transfer_functions(
-        subject, inputs=None if input is None else [input], outputs=None if output is None else [output]
-    )
-    if len(functions) != 1:
-        pairs = ", ".join(f"{h.input} -> {h.output}" for h in functions)
-        raise CircuitError.at(
-            None, f"{len(functions)} transfer functions ({pairs}): choose one", "give --input and --output"
-        )
-    h = functions[0]
-    numd, dend = discretize_tf(h.num, h.den, ts, method, prewarp=prewarp)
-    return h, numd, dend

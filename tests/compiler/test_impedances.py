@@ -86,11 +86,14 @@ def test_impedances_take_a_held_compilation(ladder):
     assert netc.impedance(held, "3")(100j) == pytest.approx(nodal_impedances(100j)[1, 1], rel=1e-9)
 
 
-def test_impedance_errors_carry_the_netlist_position(ladder):
-    with pytest.raises(netc.CircuitError) as caught:
+def test_impedance_errors_name_the_argument_at_fault(ladder):
+    # a node the circuit lacks is an error about the call, not the netlist: it names the argument and
+    # carries no position (it was put at FILE:1:1, which the CLI then printed as if the netlist were wrong)
+    with pytest.raises(netc.ArgumentError) as caught:
         netc.transfer_impedance(ladder, ("2", "0"), ("9", "0"))
+    assert isinstance(caught.value, netc.CircuitError)
+    assert (caught.value.argument, caught.value.value) == ("port_out", "9")
     (d,) = caught.value.diagnostics
-    assert d.span is not None and (d.span.line, d.span.column) == (1, 1)
-    assert d.message == "there is no node '9'"
+    assert d.span is None and d.message == "there is no node '9'"
     with pytest.raises(netc.CircuitError, match="is zero .a short.: no admittance"):
         netc.admittance(netc.parse("short\nR1 1 0 1\nV1 1 0 0\n"), "1")
