@@ -22,8 +22,9 @@ import io
 import os
 import sys
 import traceback
+import warnings
 
-from .console import DONE, INTERRUPTED, MISUSE, REJECTED, UsageError, print_diagnostics
+from .console import DONE, INTERRUPTED, MISUSE, REJECTED, UsageError, print_argument_error, print_diagnostics
 
 __all__ = ["main", "build_parser", "COMMANDS"]
 
@@ -33,6 +34,8 @@ COMMANDS = {
     "compile": "compile",
     "tf": "tf",
     "impedance": "impedance",
+    "twoport": "twoport",
+    "thevenin": "thevenin",
     "op": "op",
     "ac": "ac",
     "tran": "tran",
@@ -112,7 +115,11 @@ def _main(argv: list[str] | None) -> int:
         args._parser.error(f"unrecognized arguments: {' '.join(unknown)}")
     out = io.StringIO()
     try:
-        status = args._module.run(args, out)
+        with warnings.catch_warnings():  # the commands print netc's warnings as diagnostics themselves
+            from .warning import NetcWarning
+
+            warnings.simplefilter("ignore", NetcWarning)
+            status = args._module.run(args, out)
     except KeyboardInterrupt:
         print("netc: interrupted", file=sys.stderr)
         return INTERRUPTED
@@ -122,6 +129,11 @@ def _main(argv: list[str] | None) -> int:
     except Exception as exc:  # noqa: BLE001 - the CLI never shows a traceback for bad input
         from netc.netlist.diagnostics import NetcError
 
+        from .arguments import ArgumentError
+
+        if isinstance(exc, ArgumentError):
+            print_argument_error(exc, _given_as(args._parser, args, exc.value))
+            return REJECTED
         if isinstance(exc, NetcError):
             print_diagnostics(exc.diagnostics)
             return REJECTED
@@ -140,6 +152,18 @@ def _main(argv: list[str] | None) -> int:
         except BrokenPipeError:
             _drop_standard_output()
     return status
+
+
+def _given_as(parser, args, value: str) -> str | None:
+    """The option (``--output``) or positional (``NODE``) that was given ``value`` on this command line."""
+    for action in parser._actions:
+        given = getattr(args, action.dest, None)
+        values = given if isinstance(given, (list, tuple)) else [given]
+        if any(v is not None and str(v).lower() == str(value).lower() for v in values):
+            if action.option_strings:
+                return action.option_strings[0]
+            return action.metavar if isinstance(action.metavar, str) else action.dest.upper()
+    return None
 
 
 def _drop_standard_output() -> None:

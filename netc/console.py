@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import sys
 
-__all__ = ["DONE", "REJECTED", "MISUSE", "INTERRUPTED", "UsageError", "print_diagnostics"]
+__all__ = ["DONE", "REJECTED", "MISUSE", "INTERRUPTED", "UsageError", "print_diagnostics", "print_argument_error"]
 
 #: exit status: the command did what was asked
 DONE = 0
@@ -31,3 +31,21 @@ def print_diagnostics(diagnostics, stream=None) -> None:
     stream = stream or sys.stderr
     for diagnostic in diagnostics:
         print(diagnostic.format(), file=stream)
+
+
+def print_argument_error(exc, option: str | None, stream=None) -> None:
+    """An error about a command-line argument, at the argument: ``netc: --output v(9): there is no node '9'``.
+
+    ``exc`` is a ``netc.ArgumentError``; ``option`` the option or positional
+    that was given its value (None when the value came from elsewhere).
+    """
+    stream = stream or sys.stderr
+    value = str(exc.value)
+    for diagnostic in exc.diagnostics:
+        message = diagnostic.message
+        if message.startswith(f"{value}: "):
+            message = message[len(value) + 2 :]
+        where = f"{option} {value}" if option else value
+        print(f"netc: {where}: {message}", file=stream)
+        if diagnostic.hint:
+            print(f"    hint: {diagnostic.hint}", file=stream)

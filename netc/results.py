@@ -16,6 +16,9 @@ __all__ = [
     "op_json",
     "ac_json",
     "tran_json",
+    "twoport_json",
+    "thevenin_json",
+    "metrics_json",
     "ANALYSES",
 ]
 
@@ -61,6 +64,22 @@ def tran_json(time, responses: Mapping, delta: Mapping | None = None) -> dict:
     if delta is not None:
         data["delta"] = dict(delta)
     return data
+
+
+def twoport_json(twoport) -> dict:
+    """``{"params", "matrix": [[F, F], [F, F]], "reciprocal", "passive", ...}``, F as impedance's JSON (+ ``"name"``)."""
+    return twoport.to_json()
+
+
+def thevenin_json(equivalent) -> dict:
+    """``{"voc", "zth": F, "isc", "voc_s": F, "yn": F, "notes", ...}``; an infinite or undefined value is null."""
+    return equivalent.to_json()
+
+
+def metrics_json(metrics: Mapping) -> dict:
+    """The ``"metrics"`` of tran or ac: the metrics object of the one output, or ``{SIG: metrics}`` for several."""
+    shaped = {signal: m.to_json() for signal, m in metrics.items()}
+    return next(iter(shaped.values())) if len(shaped) == 1 else shaped
 
 
 def _compile(circuit) -> dict:

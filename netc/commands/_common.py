@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import sys
+import warnings
 
 from netc.console import UsageError, print_diagnostics
 
@@ -13,10 +15,12 @@ __all__ = [
     "add_format_argument",
     "add_output_argument",
     "add_plot_argument",
+    "output_format",
     "plot",
     "load_circuit",
     "write_json",
     "report_warnings",
+    "warnings_printed",
 ]
 
 
@@ -29,13 +33,22 @@ def add_netlist_argument(parser) -> None:
     )
 
 
-def add_format_argument(parser, choices=("text", "json")) -> None:
+def add_format_argument(parser, choices=("text", "json"), *, plots: bool = False) -> None:
+    """``--format``; with ``plots``, its default is no table at all when ``--plot`` draws one (see `output_format`)."""
     parser.add_argument(
         "--format",
         choices=choices,
-        default="text",
-        help="text for people (the default), json for programs",
+        default=None if plots else "text",
+        help="text for people (the default), json for programs"
+        + (", csv; with --plot nothing is printed unless --format is given" if plots else ""),
     )
+
+
+def output_format(args) -> str | None:
+    """The format to print in: the one asked for, else none beside a ``--plot``, else text."""
+    if args.format is not None:
+        return args.format
+    return None if getattr(args, "plot", None) else "text"
 
 
 def add_output_argument(parser) -> None:
@@ -52,19 +65,37 @@ def add_plot_argument(parser, what: str) -> None:
     parser.add_argument("--plot", metavar="FILE", help=f"also draw {what} into FILE (.png or .svg; needs matplotlib)")
 
 
-def plot(function, *args, title=None) -> None:
-    """Draw with one of ``netc.plots``; a bad file name or a missing matplotlib is misuse (exit 2)."""
+def plot(function, *args, title=None, **options) -> None:
+    """Draw with one of ``netc.plots`` and say on standard error which file it wrote.
+
+    A bad file name or a missing matplotlib is misuse (exit 2).
+    """
     try:
-        function(*args, title=title)
+        function(*args, title=title, **options)
     except ModuleNotFoundError as exc:
         raise UsageError(f"--plot needs matplotlib: pip install 'netc[plot]' ({exc})") from None
     except (ValueError, OSError) as exc:
         raise UsageError(f"--plot: {exc}") from None
+    print(f"netc: wrote {args[-1]}", file=sys.stderr)
 
 
 def report_warnings(diagnostics) -> None:
     """Print warnings to standard error."""
     print_diagnostics([d for d in diagnostics if d.severity != "error"])
+
+
+@contextlib.contextmanager
+def warnings_printed():
+    """Print, as diagnostics, the ``NetcWarning`` the API issues inside the block (for results that carry none)."""
+    import netc
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", netc.NetcWarning)
+        try:
+            yield
+        finally:
+            issued = [w.message.diagnostic for w in caught if isinstance(w.message, netc.NetcWarning)]
+            report_warnings(list(dict.fromkeys(issued)))
 
 
 def load_circuit(args, **options):

@@ -1,4 +1,4 @@
-"""``netc ac FILE``: the AC response at the ``.ac`` sweep's frequencies (or ``--sweep``)."""
+"""``netc ac FILE``: the AC response at the ``.ac`` sweep's frequencies (or ``--sweep``), and its metrics."""
 
 from __future__ import annotations
 
@@ -8,17 +8,21 @@ from ._common import (
     add_output_argument,
     add_plot_argument,
     load_circuit,
+    output_format,
     plot,
+    warnings_printed,
     write_json,
 )
 
-__all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run", "read_sweep", "table"]
+__all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run", "read_sweep", "table", "shown_frequencies"]
 
 SUMMARY = "AC sweep: every output's response (dB and degrees, or re/im) to the sources' AC phasors"
 EXAMPLES = [
     'netc ac samples/course_first_order_step_rc.cir --sweep "dec 10 1 1e5"',
     'netc ac samples/opamp_sallen_key_lowpass.cir --output "v(out)" --format csv',
-    'netc ac samples/opamp_mfb_bandpass.cir --sweep "lin 101 100 10k" --plot bode.png',
+    'netc ac samples/opamp_mfb_bandpass.cir --sweep "lin 101 100 10k" --plot bode.png --asymptotes',
+    "netc ac samples/opamp_mfb_bandpass.cir --metrics",
+    "netc ac samples/s2_ex2_2_lag_controller.cir --metrics --loop",
 ]
 
 
@@ -31,22 +35,41 @@ def add_arguments(parser) -> None:
         help="dec|oct|lin, points (per decade, per octave or in all), start and stop [Hz], "
         'e.g. "dec 20 1 1e6" (default: the netlist\'s .ac line)',
     )
-    add_format_argument(parser, choices=("text", "json", "csv"))
+    parser.add_argument(
+        "--metrics",
+        action="store_true",
+        help="also the -3 dB band and bandwidth, peak, resonance and Q of each output's response, exactly "
+        "(from its transfer function, not the sweep)",
+    )
+    parser.add_argument(
+        "--loop",
+        action="store_true",
+        help="with --metrics, read each response as a loop gain L: gain and phase margins, their crossovers, "
+        "and whether L/(1 + L) is stable",
+    )
+    add_format_argument(parser, choices=("text", "json", "csv"), plots=True)
     add_plot_argument(parser, "a Bode plot")
+    parser.add_argument("--asymptotes", action="store_true", help="with --plot, draw the straight-line asymptotes")
 
 
 def read_sweep(text: str) -> tuple[str, int, float, float]:
-    """``"dec 20 1 1meg"`` -> ("dec", 20, 1.0, 1e6); SPICE scale factors allowed. UsageError otherwise."""
+    """``"dec 20 1 1meg"`` -> ("dec", 20, 1.0, 1e6), read as on an ``.ac`` card; UsageError otherwise."""
+    import netc
     from netc.console import UsageError
-    from netc.netlist.values import read_number
 
-    words = text.split()
-    if len(words) != 4 or words[0].lower() not in ("dec", "oct", "lin"):
-        raise UsageError(f'--sweep {text!r}: write "dec|oct|lin POINTS FSTART FSTOP", e.g. "dec 20 1 1e6"')
-    numbers = [read_number(w) for w in words[1:]]
-    if any(n is None for n in numbers) or numbers[0].value != int(numbers[0].value):
-        raise UsageError(f"--sweep {text!r}: POINTS must be a whole number and FSTART, FSTOP numbers")
-    return words[0].lower(), int(numbers[0].value), numbers[1].value, numbers[2].value
+    try:
+        return netc.read_sweep(text)
+    except netc.ArgumentError as exc:
+        hint = f" ({exc.diagnostics[0].hint})" if exc.diagnostics[0].hint else ""
+        raise UsageError(f"--sweep {exc.message}{hint}") from None
+
+
+def shown_frequencies(freqs):
+    """The frequencies as a person reads them: ``terms.number``'s ten significant digits, so a decade sweep's
+    100.00000000000001 is 100 (JSON keeps the exact frequencies the responses were computed at)."""
+    from netc.compiler.report import number
+
+    return [float(number(f)) for f in freqs]
 
 
 def run(args, out) -> int:
@@ -54,33 +77,53 @@ def run(args, out) -> int:
 
     import netc
     from netc.compiler.report import number
-    from netc.results import ac_json
+    from netc.console import UsageError
+    from netc.results import ac_json, metrics_json
 
+    if args.loop and not args.metrics:
+        raise UsageError("--loop reads the response as a loop gain for --metrics: give --metrics too")
+    if args.asymptotes and not args.plot:
+        raise UsageError("--asymptotes are drawn on the Bode plot: give --plot FILE too")
     circuit = load_circuit(args)
     sweep = read_sweep(args.sweep) if args.sweep else None
-    freqs, responses = netc.ac(circuit, outputs=args.output, sweep=sweep)
+    with warnings_printed():
+        freqs, responses = netc.ac(circuit, outputs=args.output, sweep=sweep)
+    metrics = netc.frequency_metrics(circuit, args.output, loop=args.loop) if args.metrics else None
     if args.plot:
         from netc.plots import bode
 
-        plot(bode, freqs, responses, args.plot, title=circuit.title)
-    if args.format == "json":
-        write_json(ac_json(freqs, responses), out)
+        functions = netc.ac_response_functions(circuit, args.output) if args.asymptotes else ()
+        asymptotes = {h.output: h for h in functions}
+        plot(bode, freqs, responses, args.plot, title=circuit.title, asymptotes=asymptotes or None)
+    fmt = output_format(args)
+    if fmt == "json":
+        data = ac_json(freqs, responses)
+        if metrics is not None:
+            data["metrics"] = metrics_json(metrics)
+        write_json(data, out)
         return 0
-    if args.format == "csv":
+    if fmt == "csv":
         from netc.compiler.exporters.responses import responses_csv
 
-        out.write(responses_csv(freqs, {s: np.asarray(y, dtype=complex) for s, y in responses.items()}, "freq"))
+        shown = shown_frequencies(freqs)
+        out.write(responses_csv(shown, {s: np.asarray(y, dtype=complex) for s, y in responses.items()}, "freq"))
         return 0
-    header = ["freq [Hz]"] + [f"{label}" for s in responses for label in (f"|{s}| [dB]", f"arg {s} [deg]")]
-    rows = []
-    for k, f in enumerate(freqs):
-        row = [number(f)]
-        for y in responses.values():
-            magnitude = abs(y[k])
-            row.append(number(20 * np.log10(magnitude)) if magnitude > 0 else "-inf")
-            row.append(number(np.degrees(np.angle(y[k]))))
-        rows.append(row)
-    out.write(table(header, rows))
+    if fmt == "text":
+        header = ["freq [Hz]"] + [label for s in responses for label in (f"|{s}| [dB]", f"arg {s} [deg]")]
+        phases = {s: np.degrees(np.unwrap(np.angle(np.asarray(y, dtype=complex)))) for s, y in responses.items()}
+        rows = []
+        for k, f in enumerate(freqs):
+            row = [number(f)]
+            for s, y in responses.items():
+                magnitude = abs(y[k])
+                row.append(number(20 * np.log10(magnitude)) if magnitude > 0 else "-inf")
+                row.append(number(phases[s][k]))
+            rows.append(row)
+        out.write(table(header, rows))
+    if metrics is not None:
+        from netc.compiler.report.course import frequency_metrics_text
+
+        out.write("".join(frequency_metrics_text(m) for m in metrics.values()))
     return 0
 
 

@@ -15,7 +15,24 @@ EXAMPLES = [
     'netc compile samples/opamp_sallen_key_lowpass.cir --output "v(out)" --format json',
     "netc compile samples/s0_ex6_3c_rc_cr_ladder.cir --format latex",
     "netc compile big_ladder.cir --form descriptor --format json > descriptor.json",
+    "netc compile samples/course_series_rlc_ic_vc.cir -o rlc.mat",
+    "netc compile samples/opamp_summer.cir --input V1",
 ]
+
+#: the format a file name's extension stands for, when --format is not given
+EXTENSIONS = {
+    ".txt": "text",
+    ".json": "json",
+    ".npz": "npz",
+    ".mat": "mat",
+    ".m": "matlab",
+    ".mo": "modelica",
+    ".tex": "latex",
+    ".cir": "spice",
+    ".sp": "spice",
+    ".spice": "spice",
+    ".net": "spice",
+}
 
 
 #: what --help lists (kept light: the registry itself imports numpy); a test checks it matches
@@ -32,10 +49,17 @@ def add_arguments(parser) -> None:
     add_netlist_argument(parser)
     add_output_argument(parser)
     parser.add_argument(
+        "--input",
+        action="append",
+        metavar="SRC",
+        help="keep only these independent sources as inputs, in this order; repeat for more "
+        "(the others are zeroed: a voltage source shorted, a current source opened)",
+    )
+    parser.add_argument(
         "--format",
-        default="text",
         metavar="FORMAT",
-        help=FORMATS_HELP,
+        help=f"{FORMATS_HELP}; without it, the extension of -o FILE decides "
+        "(.txt .json .npz .mat .m .mo .tex .cir), else text",
     )
     parser.add_argument(
         "--form",
@@ -43,20 +67,46 @@ def add_arguments(parser) -> None:
         default="state-space",
         help="state-space (A, B, C, D) or the sparse MNA descriptor (E, A, B, C, F, D)",
     )
-    parser.add_argument("-o", dest="path", metavar="FILE", help="write to FILE (needed for binary formats)")
+    parser.add_argument(
+        "-o",
+        dest="path",
+        metavar="FILE",
+        help="write to FILE (- for standard output; needed for binary formats on a terminal)",
+    )
     add_symbolic_arguments(parser)
 
 
-def _write(data, args, out) -> None:
+def _format(args) -> str:
+    """--format, else the format the extension of -o FILE stands for, else text."""
     from netc.console import UsageError
 
-    if args.path:
+    if args.format is not None:
+        if args.format not in _formats():
+            raise UsageError(f"unknown --format {args.format!r}; choose from {', '.join(_formats())}")
+        return args.format
+    if args.path is None or args.path == "-":
+        return "text"
+    name = args.path.lower()
+    extension = name[name.rfind(".") :] if "." in name.rpartition("/")[2] else ""
+    if extension not in EXTENSIONS:
+        raise UsageError(
+            f"-o {args.path}: its extension does not say which format to write; give --format "
+            f"({', '.join(_formats())}) or a name ending in {', '.join(EXTENSIONS)}"
+        )
+    return EXTENSIONS[extension]
+
+
+def _write(data, args, fmt: str, out) -> None:
+    """To -o FILE, else to standard output: never binary to a terminal."""
+    from netc.console import UsageError
+
+    if args.path and args.path != "-":
         mode = "wb" if isinstance(data, bytes) else "w"
         with open(args.path, mode) as stream:
             stream.write(data)
     elif isinstance(data, bytes):
         if sys.stdout.isatty():
-            raise UsageError(f"--format {args.format} is binary: give -o FILE")
+            raise UsageError(f"--format {fmt} is binary: give -o FILE, or redirect standard output to a file")
         sys.stdout.buffer.write(data)
     else:
         out.write(data)
@@ -65,8 +115,7 @@ def _write(data, args, out) -> None:
 def run(args, out) -> int:
     from netc.console import UsageError
 
-    if args.format not in _formats():
-        raise UsageError(f"unknown --format {args.format!r}; choose from {', '.join(_formats())}")
+    fmt = args.format = _format(args)  # the symbolic writer reads it from args
     import netc
     from netc.compiler.report import descriptor_text, model_text
 
@@ -78,20 +127,22 @@ def run(args, out) -> int:
     if args.form == "descriptor":
         from netc.compiler.exporters import DESCRIPTOR_EXPORTERS, export_descriptor
 
+        if args.input:
+            raise UsageError("--input chooses the inputs of the state-space model, not of --form descriptor")
         descriptor = netc.descriptor(circuit, outputs=args.output)
-        if args.format == "text":
-            out.write(descriptor_text(descriptor))
-        elif args.format in DESCRIPTOR_EXPORTERS:
-            _write(export_descriptor(descriptor, args.format), args, out)
+        if fmt == "text":
+            _write(descriptor_text(descriptor), args, fmt, out)
+        elif fmt in DESCRIPTOR_EXPORTERS:
+            _write(export_descriptor(descriptor, fmt), args, fmt, out)
         else:
             raise UsageError(f"--form descriptor is written as text, {', '.join(DESCRIPTOR_EXPORTERS)}")
         return 0
-    model = netc.compile(circuit, outputs=args.output)
+    model = netc.compile(circuit, outputs=args.output, inputs=args.input)
     report_warnings(model.diagnostics)
-    if args.format == "text":
-        _write(model_text(model), args, out)
+    if fmt == "text":
+        _write(model_text(model), args, fmt, out)
     else:
         from netc.compiler.exporters import export
 
-        _write(export(model, args.format), args, out)
+        _write(export(model, fmt), args, fmt, out)
     return 0

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ._common import add_format_argument, add_netlist_argument, load_circuit, write_json
+from ._common import add_format_argument, add_netlist_argument, load_circuit, warnings_printed, write_json
 from ._symbolic import add_symbolic_arguments, prepare, symbols_of, transfer_extras, transfer_lines
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
@@ -12,13 +12,19 @@ EXAMPLES = [
     "netc impedance samples/degenerate_current_driven_series_rlc.cir 1",
     "netc impedance samples/course_parallel_rlc.cir 1 0 --admittance",
     "netc impedance samples/s0_ex6_3c_rc_cr_ladder.cir 1 --sense 3 --format json",
+    "netc impedance samples/s0_ex6_3c_rc_cr_ladder.cir --source V1",
 ]
 
 
 def add_arguments(parser) -> None:
     add_netlist_argument(parser)
-    parser.add_argument("node", metavar="NODE")
-    parser.add_argument("node2", metavar="NODE2", nargs="?", default="0")
+    parser.add_argument("node", metavar="NODE", nargs="?", help="the node the test current enters (or give --source)")
+    parser.add_argument("node2", metavar="NODE2", nargs="?", default="0", help="the node it leaves by (default 0)")
+    parser.add_argument(
+        "--source",
+        metavar="SRC",
+        help="instead of NODE: the impedance the independent source SRC sees at its terminals, SRC removed",
+    )
     parser.add_argument("--admittance", action="store_true", help="give Y(s) = 1/Z(s)")
     parser.add_argument(
         "--sense",
@@ -36,7 +42,21 @@ def run(args, out) -> int:
     from netc.console import UsageError
     from netc.results import impedance_json
 
+    if (args.node is None) == (args.source is None):
+        raise UsageError("give NODE [NODE2], or --source SRC for the impedance a source sees (not both)")
+    if args.source is not None and (args.sense or args.admittance or args.symbolic is not None):
+        raise UsageError(
+            "--source gives the impedance a source sees; it does not combine with --sense, --admittance or --symbolic"
+        )
     circuit = prepare(args, load_circuit(args))
+    if args.source is not None:
+        z = netc.impedance(circuit, source=args.source)
+        node, node2 = circuit.element(args.source).nodes  # the source's terminals
+        if args.format == "json":
+            write_json(impedance_json(z, node, node2), out)
+        else:
+            out.write(transfer_text(z))
+        return 0
     if args.symbolic is not None and args.admittance:
         raise UsageError("--symbolic gives Z(s); it does not combine with --admittance")
     if args.sense:
@@ -47,7 +67,8 @@ def run(args, out) -> int:
     elif args.admittance:
         z = netc.admittance(circuit, args.node, args.node2)
     else:
-        z = netc.impedance(circuit, args.node, args.node2)
+        with warnings_printed():
+            z = netc.impedance(circuit, args.node, args.node2)
     symbolic = None
     if args.symbolic is not None:
         sense = (args.sense + ["0"])[:2] if args.sense else None

@@ -22,7 +22,12 @@ EXAMPLES = [
     'netc tf samples/opamp_sallen_key_lowpass.cir --input V1 --output "v(out)"',
     "netc tf samples/course_critically_damped_rlc.cir --format json",
     "netc tf samples/opamp_mfb_bandpass.cir --plot poles.png",
+    "netc tf samples/opamp_mfb_bandpass.cir --plot bode.svg --kind bode --asymptotes",
+    "netc tf samples/s2_ex2_2_lag_controller.cir --plot nyquist.png --kind nyquist",
 ]
+
+#: what --plot --kind draws, by netc.plots function
+KINDS = {"pz": "pole_zero_map", "bode": "bode", "nyquist": "nyquist", "rootlocus": "root_locus"}
 
 
 def add_arguments(parser) -> None:
@@ -32,15 +37,28 @@ def add_arguments(parser) -> None:
     )
     add_output_argument(parser)
     add_format_argument(parser)
-    add_plot_argument(parser, "a pole-zero map")
+    add_plot_argument(parser, "a pole-zero map (or the plot --kind names)")
+    parser.add_argument(
+        "--kind",
+        choices=tuple(KINDS),
+        default="pz",
+        help="with --plot: pz (poles and zeros, the default), bode (of each H), nyquist or rootlocus "
+        "(each H read as a loop gain L: the poles of 1 + k L for k >= 0)",
+    )
+    parser.add_argument("--asymptotes", action="store_true", help="with --kind bode: the straight-line asymptotes too")
     add_symbolic_arguments(parser)
 
 
 def run(args, out) -> int:
     import netc
     from netc.compiler.report import transfer_text
+    from netc.console import UsageError
     from netc.results import tf_json
 
+    if (args.kind != "pz" or args.asymptotes) and not args.plot:
+        raise UsageError("--kind and --asymptotes choose what --plot draws: give --plot FILE too")
+    if args.asymptotes and args.kind != "bode":
+        raise UsageError("--asymptotes are drawn on a Bode plot: give --kind bode")
     circuit = prepare(args, load_circuit(args))
     functions = netc.transfer_functions(circuit, inputs=args.input, outputs=args.output)
     symbolic = None
@@ -48,9 +66,7 @@ def run(args, out) -> int:
         symbolic = netc.symbolic_transfer_functions(circuit, args.input, args.output, symbols=symbols_of(args))
     report_warnings(functions.diagnostics)
     if args.plot:
-        from netc.plots import pole_zero_map
-
-        plot(pole_zero_map, functions, args.plot, title=circuit.title)
+        _plot(args, functions, circuit.title)
     if args.format == "json":
         data = tf_json(functions)
         for entry, h in zip(data["transfer_functions"], symbolic or ()):
@@ -60,3 +76,22 @@ def run(args, out) -> int:
         out.write("\n".join(transfer_text(h) for h in functions))
         out.write("".join("\n" + transfer_lines(h) for h in symbolic or ()))
     return 0
+
+
+def _plot(args, functions, title: str) -> None:
+    """Draw the --kind of plot of the functions; a Bode plot spans two decades beyond their poles and zeros."""
+    import numpy as np
+
+    import netc.plots
+
+    if args.kind != "bode":
+        plot(getattr(netc.plots, KINDS[args.kind]), functions, args.plot, title=title)
+        return
+    roots = np.abs(np.concatenate([np.concatenate([h.poles, h.zeros]) for h in functions]))
+    roots = roots[roots > 0]
+    low, high = (roots.min() / 100, roots.max() * 100) if roots.size else (0.01, 100.0)
+    freqs = np.geomspace(low, high, 401) / (2 * np.pi)
+    names = [f"{h.output}/{h.input}" if len(functions) > 1 else h.output for h in functions]
+    responses = {name: h(2j * np.pi * freqs) for name, h in zip(names, functions)}
+    asymptotes = dict(zip(names, functions)) if args.asymptotes else None
+    plot(netc.plots.bode, freqs, responses, args.plot, title=title, asymptotes=asymptotes)

@@ -8,6 +8,7 @@ from ._common import (
     add_output_argument,
     add_plot_argument,
     load_circuit,
+    output_format,
     plot,
     write_json,
 )
@@ -21,6 +22,7 @@ EXAMPLES = [
     'netc tran samples/course_series_rlc_ic_vc.cir --output "v(3)" --tstep 10u --tstop 5m --uic',
     "netc tran samples/opamp_sallen_key_lowpass.cir --step V1 --format csv",
     "netc tran samples/s0_ex6_1a_cr_highpass.cir --impulse V1 --format json",
+    "netc tran samples/course_second_order_step_rlc.cir --step V1 --metrics",
 ]
 
 
@@ -37,7 +39,13 @@ def add_arguments(parser) -> None:
     kind = parser.add_mutually_exclusive_group()
     kind.add_argument("--step", metavar="SRC", help="unit step of source SRC from rest, the others off")
     kind.add_argument("--impulse", metavar="SRC", help="unit impulse of source SRC; its delta term is reported apart")
-    add_format_argument(parser, choices=("text", "json", "csv"))
+    parser.add_argument(
+        "--metrics",
+        action="store_true",
+        help="with --step: rise time (10-90 %%), overshoot, peak time, 2 %% settling time and final value of each "
+        "output, from the exact response (not the grid)",
+    )
+    add_format_argument(parser, choices=("text", "json", "csv"), plots=True)
     add_closed_form_arguments(parser)
     add_plot_argument(parser, "the responses against time")
 
@@ -58,10 +66,13 @@ def read_time(option: str, text: str | None) -> float | None:
 def run(args, out) -> int:
     import netc
     from netc.compiler.report import number
-    from netc.results import tran_json
+    from netc.console import UsageError
+    from netc.results import metrics_json, tran_json
 
     from .ac import table
 
+    if args.metrics and not args.step:
+        raise UsageError("--metrics are those of a unit step response: give --step SRC too")
     circuit = prepare(args, load_circuit(args))
     tstep, tstop = read_time("--tstep", args.tstep), read_time("--tstop", args.tstop)
     delta = None
@@ -73,26 +84,37 @@ def run(args, out) -> int:
         )
     else:
         time, responses = netc.transient(circuit, tstep=tstep, tstop=tstop, uic=args.uic, outputs=args.output)
+    metrics = netc.step_metrics(circuit, args.step, outputs=args.output) if args.metrics else None
     if args.plot:
         from netc.plots import time_plot
 
         plot(time_plot, time, responses, args.plot, title=circuit.title)
     closed = closed_form_of(args, circuit) if args.closed_form else None
-    if args.format == "json":
+    fmt = output_format(args)
+    if fmt == "json":
         data = tran_json(time, responses, delta)
         if closed is not None:
             data["closed_form"] = closed.to_json()
+        if metrics is not None:
+            data["metrics"] = metrics_json(metrics)
         write_json(data, out)
         return 0
-    if args.format == "csv":
+    if fmt == "csv":
         from netc.compiler.exporters.responses import responses_csv
 
         out.write(responses_csv(time, responses, "time"))
         return 0
-    units = {s: "V" if s.lower().startswith("v(") else "A" for s in responses}
-    header = ["time [s]"] + [f"{s} [{units[s]}]" for s in responses]
-    rows = [[number(t)] + [number(y[k]) for y in responses.values()] for k, t in enumerate(time)]
-    out.write(table(header, rows))
+    if fmt == "text":
+        units = {s: "V" if s.lower().startswith("v(") else "A" for s in responses}
+        header = ["time [s]"] + [f"{s} [{units[s]}]" for s in responses]
+        rows = [[number(t)] + [number(y[k]) for y in responses.values()] for k, t in enumerate(time)]
+        out.write(table(header, rows))
+    if metrics is not None:
+        from netc.compiler.report.course import step_metrics_text
+
+        out.write("".join(step_metrics_text(m) for m in metrics.values()))
+    if fmt != "text":
+        return 0
     if closed is not None:
         out.write(closed_form_lines(closed))
     if delta:

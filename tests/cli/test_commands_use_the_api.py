@@ -19,8 +19,15 @@ import pytest
 from tests.cli.running import run
 
 ROOT = Path(__file__).resolve().parents[2]
-COMMANDS = ("tf", "impedance", "realize", "ode", "discretize", "compile", "op", "ac", "tran")
-ALLOWED = ("netc.console", "netc.results", "netc.plots", "netc.commands", "netc.compiler.report", "netc.compiler.exporters")
+COMMANDS = ("tf", "impedance", "twoport", "thevenin", "realize", "ode", "discretize", "compile", "op", "ac", "tran")
+ALLOWED = (
+    "netc.console",
+    "netc.results",
+    "netc.plots",
+    "netc.commands",
+    "netc.compiler.report",
+    "netc.compiler.exporters",
+)
 ALLOWED_EXACTLY = ("netc", "netc.netlist.values")
 SAMPLES = ROOT / "samples"
 TWO_OUTPUTS = SAMPLES / "course_parallel_rlc.cir"  # .print v(1) i(L1), one source I1
@@ -61,15 +68,20 @@ def test_the_rule_sees_what_it_forbids(tmp_path):
 
 
 # Regression: these errors were printed without FILE:LINE:COL (impedance called the compiler directly,
-# ode and the realize API were not located, discretize's choice of one function neither).
+# ode and the realize API were not located, discretize's choice of one function neither). An error about
+# a command-line argument (a node, a source, a signal that the circuit lacks) is not about the netlist:
+# it points at the argument, not at FILE:1:1.
 
 
-def test_impedance_errors_are_positioned(capsys):
+def test_argument_errors_point_at_the_argument(capsys):
     status, out, err = run(capsys, "impedance", TWO_OUTPUTS, "nonode")
     assert status == 1 and out == ""
-    assert err.startswith(f"{TWO_OUTPUTS}:1:1: error: there is no node 'nonode'")
+    assert err.startswith("netc: NODE nonode: there is no node 'nonode'\n    hint: ")
     status, out, err = run(capsys, "impedance", TWO_OUTPUTS, "1", "--sense", "9")
-    assert status == 1 and err.startswith(f"{TWO_OUTPUTS}:1:1: error: there is no node '9'")
+    assert status == 1 and err.startswith("netc: --sense 9: there is no node '9'")
+    status, out, err = run(capsys, "compile", TWO_OUTPUTS, "--output", "v(9)")
+    assert status == 1 and out == "" and err.startswith("netc: --output v(9): there is no node '9'")
+    assert f"{TWO_OUTPUTS}:1:1" not in err
 
 
 def test_ode_errors_are_positioned_with_a_usable_hint(capsys):
@@ -83,6 +95,6 @@ def test_ode_errors_are_positioned_with_a_usable_hint(capsys):
 
 def test_realize_and_discretize_errors_are_positioned(capsys):
     status, _, err = run(capsys, "realize", TWO_OUTPUTS, "--form", "controllable", "--input", "V9", "--output", "v(1)")
-    assert status == 1 and err.startswith(f"{TWO_OUTPUTS}:1:1: error: 'V9' is not an independent source")
+    assert status == 1 and err.startswith("netc: --input V9: 'V9' is not an independent source")
     status, _, err = run(capsys, "discretize", TWO_OUTPUTS, "--ts", "1m", "--method", "matched")
     assert status == 1 and err.startswith(f"{TWO_OUTPUTS}:1:1: error: 2 transfer functions")

@@ -159,4 +159,9 @@ def test_each_example_in_a_help_runs(line, workdir, monkeypatch, capsys):
     assert argv[0] == "netc"
     status = main(argv[1:])
     captured = capsys.readouterr()
-    assert status == 0 and captured.out, captured.err
+    written = [argv[k + 1] for k, word in enumerate(argv[:-1]) if word in ("-o", "--plot")]
+    assert status == 0, captured.err
+    if written:  # an example that writes a file prints nothing else (unless asked) and says where on stderr
+        assert all((workdir / name).is_file() for name in written)
+    else:
+        assert captured.out, captured.err
