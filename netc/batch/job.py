@@ -23,6 +23,7 @@ from __future__ import annotations
 import io
 import os
 import time
+import warnings
 from collections.abc import Iterable, Sequence
 
 from netc.netlist.circuit import SourceFile
@@ -87,6 +88,14 @@ def analyse(task: Task, analyses: Sequence[str]) -> Outcome:
     go into the result document (see the module docstring for the status),
     with the files the front end read, also when it rejected the netlist.
     """
+    from netc import NetcWarning
+
+    with warnings.catch_warnings():  # the document records every diagnostic; none is also issued
+        warnings.simplefilter("ignore", NetcWarning)
+        return _analyse(task, analyses)
+
+
+def _analyse(task: Task, analyses: Sequence[str]) -> Outcome:
     from netc import compilation
     from netc.netlist.diagnostics import NetcError
     from netc.netlist.frontend import load
