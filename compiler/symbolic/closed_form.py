@@ -22,7 +22,7 @@ import numpy as np
 import scipy.linalg as la
 import sympy
 
-from netc.compiler.compile import compile_model
+from netc.compiler.compilation import compile_model
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError
 

@@ -25,7 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from netc.compiler.compile import compile_model, reduce_circuit
+from netc.compiler.compilation import compile_model
+from netc.compiler.compile import reduce_circuit
 from netc.compiler.mna.outputs import resolve_outputs
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import sympy
 
-from netc.compiler.lti.ode import circuit_ode
+from netc.compiler.circuit_ode import circuit_ode
 
 from .printing import expression_text
 from .transfer import symbolic_transfer_functions

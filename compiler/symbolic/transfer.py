@@ -16,7 +16,7 @@ from functools import cached_property
 import numpy as np
 import sympy
 
-from netc.compiler.functions import _input_columns, _node, transfer_functions, transfer_impedance
+from netc.compiler.functions import _node, transfer_functions, transfer_impedance
 from netc.compiler.mna.outputs import resolve_outputs
 from netc.netlist.circuit import GROUND, Circuit
 from netc.netlist.diagnostics import CircuitError
@@ -256,7 +256,7 @@ def symbolic_transfer_functions(
     table = symbol_table(circuit, symbols)
     mna = symbolic_mna(circuit, table)
     inputs_ = mna.index.inputs
-    chosen = _input_columns(circuit, inputs_, inputs)
+    chosen = [inputs_.index(name) for name in numeric.inputs]  # the numeric call checked the names
     columns = [(inputs_[j], {i: row[j] for i, row in mna.b.items() if j in row}, j) for j in chosen]
     outputs_ = [(str(signal), *mna.output(signal)) for signal in resolve_outputs(circuit, outputs)]
     functions = _functions(table, mna, columns, outputs_, budget=budget)
