@@ -114,7 +114,7 @@ def write_symbolic_model(args, circuit, out) -> int:
 
         out.write(model_latex(model))
         return 0
-    from netc.text import model_text
+    from netc.compiler.report import model_text
 
     lines = [model_text(model.numeric), "in letters:"]
     for name, rows in model.matrices().items():

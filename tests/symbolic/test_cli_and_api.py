@@ -79,6 +79,13 @@ def test_compile_symbolic_matrices_are_parsable_strings(capsys):
     assert A == [[0, 1 / C], [-1 / L, -R / L]]  # the notes' A for the series RLC
 
 
+def test_compile_symbolic_text_gives_the_numbers_then_the_letters(capsys):
+    status, out, err = run(capsys, "compile", SAMPLES / "course_series_rlc_ic_vc.cir", "--symbolic")
+    assert status == 0, err
+    numbers, letters = out.split("in letters:")
+    assert "v_C1" in numbers and "A = [[0, 1/C1], [-1/L1, -R1/L1]]" in letters  # the notes' A for the series RLC
+
+
 def test_coupled_inductor_mutual_is_k_sqrt_l1_l2(capsys):
     status, out, _ = run(capsys, "tf", SAMPLES / "degenerate_coupled_inductors.cir", "--symbolic", "--format", "json")
     (h,) = json.loads(out)["transfer_functions"]
