@@ -10,12 +10,11 @@ import scipy.linalg as la
 import scipy.sparse as sp
 
 from netc.compiler.lti.model import StateSpace
-from netc.compiler.lti.signals import suggestion
 from netc.compiler.lti.siso import model_transfer_functions, siso_transfer
 from netc.compiler.lti.transfer import TransferFunction, TransferFunctions
 from netc.netlist import elements as el
 from netc.netlist.circuit import GROUND, Circuit
-from netc.netlist.diagnostics import CircuitError
+from netc.netlist.diagnostics import CircuitError, suggestion
 from netc.netlist.signals import Signal
 
 from .compilation import CircuitModel, Compilation, compile_circuit

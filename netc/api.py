@@ -166,7 +166,7 @@ def compile(subject, outputs: Sequence[str] | None = None, *, inputs: Sequence[s
     >>> import netc
     >>> ckt = netc.parse("two\\nV1 1 0 1\\nV2 3 0 1\\nR1 1 2 1k\\nR2 3 2 1k\\nC1 2 0 1u\\n.print tran v(2)\\n")
     >>> model = netc.compile(ckt, inputs=["V1"])
-    >>> model.inputs, model.B.tolist(), model.A.tolist()
+    >>> model.inputs, model.B.round(9).tolist(), model.A.round(9).tolist()
     (('V1',), [[1000.0]], [[-2000.0]])
     """
     from netc.compiler import compile_model

@@ -65,7 +65,7 @@ def _check_signal(circuit, argument: str, signal) -> None:
 
 
 def _check_source(circuit, argument: str, name: str) -> None:
-    from netc.compiler.lti.signals import suggestion
+    from netc.netlist.diagnostics import suggestion
 
     sources = _sources(circuit)
     if str(name).lower() not in {s.lower() for s in sources}:
@@ -76,7 +76,7 @@ def _check_source(circuit, argument: str, name: str) -> None:
 
 
 def _check_node(circuit, argument: str, name: str) -> None:
-    from netc.compiler.lti.signals import suggestion
+    from netc.netlist.diagnostics import suggestion
 
     try:
         circuit.node(str(name))

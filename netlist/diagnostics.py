@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import difflib
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 __all__ = [
@@ -13,6 +15,7 @@ __all__ = [
     "CircuitError",
     "error",
     "warning",
+    "suggestion",
 ]
 
 
@@ -103,3 +106,19 @@ class LimitError(NetlistError):
 
 class CircuitError(NetcError):
     """The circuit is well formed but has no unique model or the request has no answer."""
+
+
+def suggestion(name: str, choices: Sequence[str], *, shown: int = 8) -> str:
+    """A did-you-mean hint for ``name`` among ``choices``, else what there is.
+
+    >>> suggestion("v(ot)", ["i(R1)", "v(out)"])
+    'did you mean v(out)?'
+    >>> suggestion("x", ["a", "b"]), suggestion("x", [])
+    ('the circuit has a, b', 'the circuit has none')
+    """
+    choices = list(choices)
+    close = difflib.get_close_matches(name, choices, n=3)
+    if close:
+        return "did you mean " + " or ".join(close) + "?"
+    listed = ", ".join(choices[:shown]) + (", ..." if len(choices) > shown else "")
+    return f"the circuit has {listed}" if choices else "the circuit has none"

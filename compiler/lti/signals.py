@@ -10,28 +10,9 @@ this base, so no caller writes its own lookup.
 
 from __future__ import annotations
 
-import difflib
-from collections.abc import Sequence
+from netc.netlist.diagnostics import CircuitError, suggestion
 
-from netc.netlist.diagnostics import CircuitError
-
-__all__ = ["NamedSignals", "suggestion"]
-
-
-def suggestion(name: str, choices: Sequence[str], *, shown: int = 8) -> str:
-    """A did-you-mean hint for ``name`` among ``choices``, else what there is.
-
-    >>> suggestion("v(ot)", ["i(R1)", "v(out)"])
-    'did you mean v(out)?'
-    >>> suggestion("x", ["a", "b"]), suggestion("x", [])
-    ('the circuit has a, b', 'the circuit has none')
-    """
-    choices = list(choices)
-    close = difflib.get_close_matches(name, choices, n=3)
-    if close:
-        return "did you mean " + " or ".join(close) + "?"
-    listed = ", ".join(choices[:shown]) + (", ..." if len(choices) > shown else "")
-    return f"the circuit has {listed}" if choices else "the circuit has none"
+__all__ = ["NamedSignals"]
 
 
 def _article(noun: str) -> str:

@@ -8,7 +8,7 @@ import scipy.sparse as sp
 
 from netc.netlist import elements as el
 from netc.netlist.circuit import GROUND, Circuit
-from netc.netlist.diagnostics import CircuitError, NetlistError
+from netc.netlist.diagnostics import CircuitError, NetlistError, suggestion
 from netc.netlist.signals import Signal, parse_signal
 
 from .triplets import csr
@@ -17,22 +17,14 @@ from .unknowns import GROUND_INDEX, Unknowns
 __all__ = ["resolve_outputs", "all_signals", "output_matrices"]
 
 
-def _closest(name: str, choices: Sequence[str], limit: int = 8) -> str:
-    import difflib
-
-    close = difflib.get_close_matches(name, list(choices), n=3)
-    if close:
-        return "did you mean " + " or ".join(close) + "?"
-    shown = ", ".join(list(choices)[:limit]) + (", ..." if len(choices) > limit else "")
-    return f"the circuit has {shown}" if choices else "the circuit has none"
-
-
 def _canonical(signal: Signal, circuit: Circuit) -> Signal:
     """The signal with the circuit's spelling of its nodes or element; errors name what is missing."""
     if signal.kind == "i":
         if not circuit.has_element(signal.a):
             names = [e.name for e in circuit.elements if not isinstance(e, el.MutualInductance)]
-            raise CircuitError.at(signal.span, f"{signal}: there is no element {signal.a!r}", _closest(signal.a, names))
+            raise CircuitError.at(
+                signal.span, f"{signal}: there is no element {signal.a!r}", suggestion(signal.a, names)
+            )
         element = circuit.element(signal.a)
         if isinstance(element, el.MutualInductance):
             raise CircuitError.at(
@@ -49,7 +41,7 @@ def _canonical(signal: Signal, circuit: Circuit) -> Signal:
             nodes.append(circuit.node(node))
         except KeyError:
             raise CircuitError.at(
-                signal.span, f"{signal}: there is no node {node!r}", _closest(node, circuit.nodes)
+                signal.span, f"{signal}: there is no node {node!r}", suggestion(node, circuit.nodes)
             ) from None
     if len(nodes) == 2 and nodes[1] == GROUND:
         nodes = nodes[:1]

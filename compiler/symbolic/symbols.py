@@ -20,10 +20,9 @@ import sympy
 from sympy.polys.domains import QQ, ZZ
 from sympy.polys.rings import PolyRing
 
-from netc.compiler.mna.outputs import _closest
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
-from netc.netlist.diagnostics import CircuitError
+from netc.netlist.diagnostics import CircuitError, suggestion
 
 __all__ = ["SYMBOLIC_KINDS", "SymbolTable", "exact", "symbol_table", "default_symbols", "ideal_opamps"]
 
@@ -120,7 +119,7 @@ def _requested(circuit: Circuit, names: Sequence[str] | None) -> dict[str, el.El
     for name in names:
         if not circuit.has_element(name):
             raise CircuitError.at(
-                None, f"--symbolic {name}: there is no element {name!r}", _closest(name, default_symbols(circuit))
+                None, f"--symbolic {name}: there is no element {name!r}", suggestion(name, default_symbols(circuit))
             )
         element = circuit.element(name)
         if type(element) not in SYMBOLIC_KINDS:
