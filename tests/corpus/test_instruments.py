@@ -186,7 +186,7 @@ def test_a_single_node_deck_has_no_copy_named_v_all(tmp_path):
 
 
 def test_a_refusal_keeps_netcs_first_error_and_its_position(tmp_path):
-    path = _deck(tmp_path, "diode\nV1 1 0 1\nD1 1 0 dmod\n.model dmod d\n.end\n")
+    path = _deck(tmp_path, "switch\nV1 1 0 1\nS1 1 0 1 0 smod\n.model smod sw\n.end\n")
     run = run_netc(path, ["v(1)"], np.array([1.0]))
     assert run.circuit is None and list(run.stages) == ["load"]
     stage = run.stages["load"]
