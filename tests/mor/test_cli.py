@@ -120,18 +120,20 @@ def test_order_and_tol_together_are_misuse(capsys, ladder):
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["--order", "2", "--input", "V9"], "'V9' is not an independent source"),
-        (["--order", "2", "--output", "v(nowhere)"], "there is no node 'nowhere'"),
-        (["--order", "2", "--method", "balanced"], None),
+        (["--order", "2", "--input", "V9"], "netc: --input V9: 'V9' is not an independent source"),
+        (["--order", "2", "--output", "v(nowhere)"], "netc: --output v(nowhere): there is no node 'nowhere'"),
+        (["--order", "2", "--method", "balanced"], "{path}:1:1: error: "),
     ],
 )
-def test_circuit_errors_are_positioned(capsys, tmp_path, argv, message):
+def test_circuit_errors_name_the_argument_or_the_file(capsys, tmp_path, argv, message):
     path = tmp_path / "integrator.cir"
     path.write_text("integrator\nI1 0 1 AC 1\nC1 1 0 1u\nR1 1 2 1k\nC2 2 0 1u\n.save v(2)\n.end\n")
     status, out, err = run(capsys, "reduce", path, *argv)
     assert status == 1 and out == ""
-    assert err.startswith(f"{path}:1:1: error: ")
-    assert (message or "asymptotically stable") in err and "Traceback" not in err
+    assert err.startswith(message.format(path=path)), err  # a wrong name is the argument's fault, not the file's
+    assert "Traceback" not in err
+    if argv[-1] == "balanced":
+        assert "asymptotically stable" in err
 
 
 def test_a_netlist_error_keeps_its_position(capsys, tmp_path):
