@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from functools import cached_property
 
+from .analysis_cards import AnalysisCard, assemble_analysis
 from .circuit import AcSweep, DcSweep, InitialCondition, OperatingPoint, Transient
 from .conditionals import taken
 from .diagnostics import Diagnostic, LimitError, NetlistError, warning
@@ -141,6 +142,8 @@ class _Assembler:
             self.ac(record)
         elif isinstance(record, DcCard):
             self.dc(record)
+        elif isinstance(record, AnalysisCard):
+            self.analyses.append(assemble_analysis(record, self))
         elif isinstance(record, OpCard):
             self.analyses.append(OperatingPoint(record.span))
         elif isinstance(record, IcCard):

@@ -70,11 +70,17 @@ class Resistor(_TwoTerminal):
     """``Rname n+ n- resistance [ac=...] [m=...] ...`` [ohm]; see `netc.netlist.resistors`.
 
     ``ac_resistance`` is the resistance of the AC analysis when the card
-    gives one of its own (``ac=``), else None.
+    gives one of its own (``ac=``), else None. ``noisy`` is False for a
+    noiseless resistor (``noisy=0``), None when the card does not say
+    (noisy, as in ngspice); ``noise_temperature`` [degrees C] is
+    the temperature of its thermal noise when ``dtemp=`` moves it from the
+    circuit's, else None.
     """
 
     resistance: float
     ac_resistance: float | None = None
+    noisy: bool | None = None
+    noise_temperature: float | None = None
     kind: ClassVar[str] = "resistor"
     value_field: ClassVar[str] = "resistance"
 

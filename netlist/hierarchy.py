@@ -34,6 +34,7 @@ GROUND_NAMES = frozenset({"0", "gnd"})
 _DIRECTIVE_NAMES = {
     "TranCard": ".tran", "AcCard": ".ac", "DcCard": ".dc", "OpCard": ".op", "IcCard": ".ic",
     "OutputsCard": ".print/.probe/.save", "OptionsCard": ".options", "TempCard": ".temp",
+    "AnalysisCard": ".noise/.sens/.tf/.pz",
 }  # fmt: skip
 
 

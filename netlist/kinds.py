@@ -261,13 +261,13 @@ _MAIN = Branch("n_pos", "n_neg", "passive")
 
 KINDS: tuple[ElementKind, ...] = (
     ElementKind(
-        Resistor, "R", "Rname n+ n- resistance [ac=r] [m=n] [scale=s] [tc1=a] [tc2=b] [tce=c] [temp=t|dtemp=d]",
+        Resistor, "R", "Rname n+ n- resistance [ac=r] [m=n] [scale=s] [tc1=a] [tc2=b] [tce=c] [temp=t|dtemp=d] [noisy=0|1]",
         (_N_POS, _N_NEG, Field("resistance", "value", "value", "resistance")),
         "a resistor", "resistor", "resistors",
         params=(Param("ac", "ac_resistance", "resistance"), Param("m", "m"), Param("scale", "scale"),
                 Param("tc1", "tc1"), Param("tc", "tc1"), Param("tc2", "tc2"), Param("tce", "tce"),
                 Param("temp", "temp"), Param("dtemp", "dtemp"),
-                Param("noisy", None, ignored="noisy= only matters to ngspice's noise analysis, which netc does not run")),
+                Param("noisy", "noisy")),
         branches=(_MAIN,), tree="R", resolve=resistor_values,
         negative="it supplies power instead of dissipating it", unit="ohm",
     ),

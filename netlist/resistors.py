@@ -14,8 +14,13 @@ ignore ``dtemp=``. The element keeps the two resistances: ``resistance``
 for the operating point, the transient and the models, ``ac_resistance``
 for the AC analysis only (`for_ac`), as ngspice's ``.ac`` uses it; a
 resistance of its own for AC is warned about at the card, since every other
-analysis uses the DC one. ``noisy=`` only matters to a noise analysis and is
-ignored with a warning where it is read.
+analysis uses the DC one.
+
+For the noise analysis (ngspice's ``resnoise.c``, checked with ``ngspice -b``)
+``noisy=0`` makes the resistor noiseless (``noisy``), and its thermal noise
+is that of the circuit's temperature plus ``dtemp=`` (``noise_temperature``,
+None when that is the circuit's own): ``temp=`` sets the resistance's
+temperature but not the noise's, as in ngspice.
 """
 
 from __future__ import annotations
@@ -45,7 +50,7 @@ def resistor_values(
 
     ``values`` holds the evaluated card: ``resistance`` and any of
     ``ac_resistance``, ``m``, ``scale``, ``tc1``, ``tc2``, ``tce``, ``temp``,
-    ``dtemp``. ``what`` names the element in messages (``"X1.R1: "``).
+    ``dtemp``, ``noisy``. ``what`` names the element in messages (``"X1.R1: "``).
 
     Raises
     ------
@@ -55,9 +60,13 @@ def resistor_values(
     Examples
     --------
     >>> resistor_values({"resistance": 1e4, "m": 2.0, "scale": 3.0, "tc1": 0.01, "dtemp": 100.0}, Conditions(), "R1: ", None)
-    ({'resistance': 30000.0}, [])
+    ({'resistance': 30000.0, 'noise_temperature': 127.0}, [])
     """
     found = dict(values)
+    if "noisy" in found:
+        found["noisy"] = found["noisy"] != 0
+    if "dtemp" in found and "temp" not in found:
+        found["noise_temperature"] = conditions.temperature + found["dtemp"]
     extras = {key: found.pop(key) for key in ("m", "scale", "tc1", "tc2", "tce", "temp", "dtemp") if key in found}
     if not extras and "ac_resistance" not in found:
         return found, []

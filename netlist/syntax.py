@@ -16,6 +16,7 @@ import re
 from functools import cache
 from typing import TYPE_CHECKING
 
+from .analysis_cards import ANALYSIS_CARD_WORDS, read_analysis_card
 from .conditionals import CONDITION_WORDS, read_condition
 from .diagnostics import Diagnostic, NetlistError, warning
 from .fastpath import fast_element
@@ -40,7 +41,7 @@ _NAME_WITH_A_DIGIT = re.compile(rf"[{''.join(LETTERS).lower()}]\S*\d\S*")
 _COMPILED = ", ".join(LETTERS[:-1]) + " and " + LETTERS[-1]
 
 PARSED_DIRECTIVES = frozenset(
-    ".title .param .params .subckt .ends .include .inc .lib .endl .ic .tran .ac .dc .op "
+    ".title .param .params .subckt .ends .include .inc .lib .endl .ic .tran .ac .dc .op .noise .sens .tf .pz "
     ".print .probe .save .options .option .opt .temp .global .if .elseif .else .endif".split()
 )
 IGNORED_DIRECTIVES = {
@@ -51,11 +52,7 @@ IGNORED_DIRECTIVES = {
     ".plot": "ignored: netc does not plot from the netlist; use .print or --output",
     ".four": "ignored: netc does not run Fourier analyses",
     ".fourier": "ignored: netc does not run Fourier analyses",
-    ".noise": "ignored: netc does not run noise analyses",
     ".disto": "ignored: netc does not run distortion analyses",
-    ".sens": "ignored: netc does not run sensitivity analyses",
-    ".tf": "ignored: use netc tf for transfer functions",
-    ".pz": "ignored: use netc tf for poles and zeros",
     ".width": "ignored: output width does not apply",
     ".csparam": "ignored: .csparam passes values to ngspice scripts, which netc does not run",
     ".sp": "ignored: netc does not run S-parameter analyses (its ports are sources behind their z0 in every analysis)",
@@ -118,6 +115,8 @@ def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Li
             raise NetlistError.at(card.span, f"unknown directive {head}", "ngspice refuses it too; check the spelling")
         if word in CONDITION_WORDS:
             return read_condition(card, limits=limits)
+        if word in ANALYSIS_CARD_WORDS:
+            return read_analysis_card(card)
     else:
         refusal = _refusal(card)
         if refusal:

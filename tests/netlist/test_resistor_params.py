@@ -89,7 +89,6 @@ def test_an_equal_ac_resistance_is_no_ac_resistance():
 @pytest.mark.parametrize(
     "card, column, message",
     [
-        ("R1 1 0 1k noisy=0", 11, "R1: noisy= only matters to ngspice's noise analysis"),
         ("R1 1 0 1k temp=50", 1, "R1: temp= and dtemp= change nothing without tc1=, tc2= or tce="),
         ("R1 1 0 1k tc1=1m temp=50 dtemp=3", 1, "R1: temp= is given, so dtemp= is ignored"),
     ],
@@ -97,6 +96,11 @@ def test_an_equal_ac_resistance_is_no_ac_resistance():
 def test_parameters_that_change_nothing_are_warned_where_they_are(card, column, message):
     [warning] = netc.parse(f"t\nV1 1 0 1\n{card}\n").warnings
     assert (warning.span.line, warning.span.column) == (3, column) and warning.message.startswith(message)
+
+
+def test_noisy_zero_is_read_without_a_warning_for_the_noise_analysis():
+    ckt = netc.parse("t\nV1 1 0 1\nR1 1 0 1k noisy=0\nR2 1 0 1k noisy=1\n")
+    assert not ckt.warnings and ckt.element("R1").noisy is False and ckt.element("R2").noisy is True
 
 
 @pytest.mark.parametrize("card", ["R1 1 0 1k m=0", "R1 1 0 1k m=-2", "R1 1 0 1k scale=0"])
