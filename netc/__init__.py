@@ -23,6 +23,7 @@ from netc.netlist.lazy import lazy_attributes
 from netc.netlist.limits import Limits
 
 from . import api, realize_api  # noqa: F401 - the submodules, as attributes of the package
+from .analyses_api import noise
 from .api import (
     ac,
     admittance,
@@ -61,6 +62,7 @@ __all__ = [
     "operating_point",
     "ac",
     "transient",
+    "noise",
     "step_response",
     "impulse_response",
     "decompose",

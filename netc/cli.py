@@ -36,6 +36,7 @@ COMMANDS = {
     "op": "op",
     "ac": "ac",
     "tran": "tran",
+    "noise": "noise",
     "discretize": "discretize",
     "ode": "ode",
     "realize": "realize",

@@ -1,0 +1,121 @@
+"""``netc.noise``, ``netc.sensitivity`` and ``netc.pole_sensitivity``: the analyses of ``.noise``, ``.sens`` and ``tf --sensitivity``.
+
+Each is one call into the compiler and the solvers; the defaults come from
+the netlist's ``.noise`` and ``.sens`` cards.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from netc.netlist.analysis_cards import NoiseAnalysis
+from netc.netlist.circuit import Circuit
+from netc.netlist.diagnostics import CircuitError
+from netc.netlist.signals import Signal, parse_signal
+
+from .api import _circuit_of, located
+
+__all__ = ["noise", "noise_json", "circuit_temperature"]
+
+
+def circuit_temperature(circuit: Circuit) -> float:
+    """The circuit's temperature [degrees C]: the last ``.temp`` or ``.options temp=``, else 27."""
+    found = [value for name, value in circuit.options if name == "temp" and isinstance(value, float)]
+    return found[-1] if found else 27.0
+
+
+def _signal(output) -> Signal:
+    return output if isinstance(output, Signal) else parse_signal(str(output))
+
+
+@located
+def noise(
+    subject,
+    output: str | None = None,
+    source: str | None = None,
+    *,
+    sweep: tuple[str, int, float, float] | None = None,
+    freqs: Sequence[float] | None = None,
+):
+    """The noise of a voltage output at the ``.noise`` card's frequencies (or ``sweep``, or ``freqs`` [Hz]).
+
+    ``output`` is ``v(out)`` or ``v(out,ref)`` and ``source`` the
+    independent source the input-referred noise refers to; both default to
+    the netlist's ``.noise`` card. The noise models are ngspice's (see
+    `netc.compiler.mna.noise`); resistors take their ``ac=`` resistance in
+    the equations, as in ngspice's AC analysis, and their DC resistance in
+    the thermal noise 4 k T / R.
+
+    Returns
+    -------
+    netc.solvers.noise.NoiseSpectrum
+        ``onoise`` [V/sqrt(Hz)], ``inoise`` [V/sqrt(Hz) or A/sqrt(Hz)],
+        ``contributions`` [V^2/Hz] by element, totals [V rms].
+
+    Raises
+    ------
+    CircuitError
+        Without an output, a source or frequencies, for a current output, or
+        a source that is not one of the circuit's independent sources.
+
+    Examples
+    --------
+    >>> import netc
+    >>> ckt = netc.parse("divider\\nV1 1 0 AC 1\\nR1 1 2 1k\\nR2 2 0 1k\\n.noise v(2) V1 dec 1 1 10\\n")
+    >>> result = netc.noise(ckt)
+    >>> print(f"{result.onoise[0]:.4e} V/rtHz, {result.inoise[0]:.4e} V/rtHz")
+    2.8789e-09 V/rtHz, 5.7578e-09 V/rtHz
+    """
+    from netc.compiler.mna.assemble import assemble_mna
+    from netc.compiler.mna.noise import noise_sources
+    from netc.compiler.mna.unknowns import Unknowns
+    from netc.netlist.resistors import for_ac
+    from netc.solvers.noise import noise as _noise
+    from netc.solvers.noise import noise_frequencies
+
+    circuit = _circuit_of(subject)
+    card = circuit.analysis(NoiseAnalysis)
+    if freqs is not None and sweep is not None:
+        raise ValueError("give the frequencies or a sweep, not both")
+    output = output if output is not None else (card.output if card else None)
+    source = source if source is not None else (card.source if card else None)
+    if output is None or source is None:
+        raise CircuitError.at(None, "the noise analysis needs an output and an input source",
+                              'add a .noise card, or give --output "v(out)" and --input SRC')  # fmt: skip
+    signal = _signal(output)
+    if signal.kind != "v":
+        raise CircuitError.at(signal.span, f"{signal}: the noise output is a voltage, v(out) or v(out,ref)")
+    if not circuit.has_element(source) or circuit.element(source).kind not in ("vsource", "isource"):
+        raise CircuitError.at(None, f"{source!r} is not an independent source of the circuit",
+                              "the input-referred noise refers to a V or I source")  # fmt: skip
+    source = circuit.element(source).name
+    if freqs is None:
+        if sweep is None and card is None:
+            raise CircuitError.at(
+                None, "the netlist has no .noise line", 'give the frequencies, e.g. --sweep "dec 10 1 1e6"'
+            )
+        freqs = noise_frequencies(*(sweep or (card.variation, card.points, card.fstart, card.fstop)))
+    desc, _ = assemble_mna(for_ac(circuit), [signal])
+    # numbered as desc's unknowns; the noise of each resistor is that of its DC resistance
+    sources = noise_sources(Unknowns(circuit), temperature=circuit_temperature(circuit))
+    return _noise(desc, sources, source, freqs)
+
+
+def noise_json(result) -> dict:
+    """``{"freq", "onoise", "inoise", "contributions", "onoise_total", "inoise_total", "contribution_totals"}``.
+
+    Units: ``freq`` Hz; ``onoise`` V/sqrt(Hz); ``inoise`` V/sqrt(Hz) (A/sqrt(Hz)
+    when the input is a current source); ``contributions`` each element's
+    output noise density in V^2/Hz; ``onoise_total`` and ``inoise_total``
+    the integrated noise in V rms (A rms), as ngspice prints them;
+    ``contribution_totals`` each element's integrated output noise in V rms.
+    """
+    return {
+        "freq": result.freq.tolist(),
+        "onoise": result.onoise.tolist(),
+        "inoise": result.inoise.tolist(),
+        "contributions": {name: density.tolist() for name, density in result.contributions.items()},
+        "onoise_total": result.onoise_total,
+        "inoise_total": result.inoise_total,
+        "contribution_totals": dict(result.contribution_totals),
+    }
