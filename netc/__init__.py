@@ -23,7 +23,7 @@ from netc.netlist.lazy import lazy_attributes
 from netc.netlist.limits import Limits
 
 from . import api, realize_api  # noqa: F401 - the submodules, as attributes of the package
-from .analyses_api import noise
+from .analyses_api import dc_transfers, noise, transfer_defaults
 from .api import (
     ac,
     admittance,
@@ -63,6 +63,8 @@ __all__ = [
     "ac",
     "transient",
     "noise",
+    "transfer_defaults",
+    "dc_transfers",
     "step_response",
     "impulse_response",
     "decompose",

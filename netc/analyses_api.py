@@ -7,15 +7,16 @@ the netlist's ``.noise`` and ``.sens`` cards.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import NamedTuple
 
-from netc.netlist.analysis_cards import NoiseAnalysis
+from netc.netlist.analysis_cards import NoiseAnalysis, PoleZeroAnalysis, TransferAnalysis
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError
 from netc.netlist.signals import Signal, parse_signal
 
 from .api import _circuit_of, located
 
-__all__ = ["noise", "noise_json", "circuit_temperature"]
+__all__ = ["noise", "circuit_temperature", "TransferChoice", "transfer_defaults", "dc_transfers"]
 
 
 def circuit_temperature(circuit: Circuit) -> float:
@@ -101,21 +102,67 @@ def noise(
     return _noise(desc, sources, source, freqs)
 
 
-def noise_json(result) -> dict:
-    """``{"freq", "onoise", "inoise", "contributions", "onoise_total", "inoise_total", "contribution_totals"}``.
+class TransferChoice(NamedTuple):
+    """What `transfer_defaults` chose: the circuit, inputs and outputs, and whether a ``.tf``/``.pz`` card is there."""
 
-    Units: ``freq`` Hz; ``onoise`` V/sqrt(Hz); ``inoise`` V/sqrt(Hz) (A/sqrt(Hz)
-    when the input is a current source); ``contributions`` each element's
-    output noise density in V^2/Hz; ``onoise_total`` and ``inoise_total``
-    the integrated noise in V rms (A rms), as ngspice prints them;
-    ``contribution_totals`` each element's integrated output noise in V rms.
+    circuit: Circuit
+    inputs: list[str] | None
+    outputs: list[str] | None
+    card: bool
+
+
+def transfer_defaults(circuit: Circuit, inputs=None, outputs=None) -> TransferChoice:
+    """The circuit, inputs and outputs ``netc tf`` uses: the given ones, else the last ``.tf`` or ``.pz`` card's.
+
+    A ``.pz in+ in- out+ out- vol|cur`` card's input is the voltage (current)
+    source between in+ and in- when the circuit has one; otherwise one is
+    added there, named ``pz_input`` (AC 1, DC 0), as ngspice puts its own
+    excitation across the input nodes: a voltage input shorts them for the
+    poles, a current input leaves them open.
+
+    Returns
+    -------
+    TransferChoice
+        The circuit (with the added source, if any), the input and output lists
+        (None where neither the caller nor a card says), and whether the deck has
+        a ``.tf`` or ``.pz`` card (whose report adds ngspice's `dc_transfers`).
     """
-    return {
-        "freq": result.freq.tolist(),
-        "onoise": result.onoise.tolist(),
-        "inoise": result.inoise.tolist(),
-        "contributions": {name: density.tolist() for name, density in result.contributions.items()},
-        "onoise_total": result.onoise_total,
-        "inoise_total": result.inoise_total,
-        "contribution_totals": dict(result.contribution_totals),
-    }
+    import dataclasses
+
+    from netc.netlist.elements import CurrentSource, VoltageSource
+
+    cards = [a for a in circuit.analyses if isinstance(a, (TransferAnalysis, PoleZeroAnalysis))]
+    if not cards or (inputs is not None and outputs is not None):
+        return TransferChoice(circuit, inputs, outputs, bool(cards))
+    card = cards[-1]
+    if isinstance(card, TransferAnalysis):
+        return TransferChoice(circuit, inputs or [card.source], outputs or [str(card.output)], True)
+    kind = "vsource" if card.input_kind == "vol" else "isource"
+    plus, minus = card.input_nodes
+    across = [
+        e.name
+        for e in circuit.elements
+        if e.kind == kind and {n.lower() for n in e.nodes} == {plus.lower(), minus.lower()}
+    ]
+    if inputs is None and not across:
+        cls = VoltageSource if kind == "vsource" else CurrentSource
+        added = cls("pz_input", plus, minus, dc=0.0, ac_magnitude=1.0, span=card.span)
+        circuit = dataclasses.replace(circuit, elements=(*circuit.elements, added))
+        across = [added.name]
+    return TransferChoice(circuit, inputs or across[:1], outputs or [str(card.output)], True)
+
+
+def dc_transfers(circuit: Circuit, functions) -> list:
+    """ngspice's ``.tf`` quantities (`netc.solvers.dc_transfer.DcTransfer`) for each transfer function's pair.
+
+    The output resistance is None for a current output other than a voltage
+    source's, which ngspice does not define. Resistors take their DC resistance, as ``.tf`` is a DC analysis.
+    """
+    from netc.compiler.mna.assemble import assemble_mna
+    from netc.solvers.dc_transfer import dc_transfer
+
+    if not len(functions):
+        return []
+    outputs = list(dict.fromkeys(h.output for h in functions))
+    desc, index = assemble_mna(circuit, outputs)
+    return [dc_transfer(desc, index, h.input, parse_signal(h.output)) for h in functions]

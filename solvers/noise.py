@@ -71,6 +71,25 @@ class NoiseSpectrum:
     inoise_total: float
     contribution_totals: dict[str, float]
 
+    def to_json(self) -> dict:
+        """``{"freq", "onoise", "inoise", "contributions", "onoise_total", "inoise_total", "contribution_totals"}``.
+
+        Units: ``freq`` Hz; ``onoise`` V/sqrt(Hz); ``inoise`` V/sqrt(Hz)
+        (A/sqrt(Hz) when the input is a current source); ``contributions`` each
+        element's output noise density in V^2/Hz; ``onoise_total`` and
+        ``inoise_total`` the integrated noise in V rms (A rms), as ngspice prints
+        them; ``contribution_totals`` each element's integrated output noise in V rms.
+        """
+        return {
+            "freq": self.freq.tolist(),
+            "onoise": self.onoise.tolist(),
+            "inoise": self.inoise.tolist(),
+            "contributions": {name: density.tolist() for name, density in self.contributions.items()},
+            "onoise_total": self.onoise_total,
+            "inoise_total": self.inoise_total,
+            "contribution_totals": dict(self.contribution_totals),
+        }
+
 
 def noise_frequencies(variation: str, points: int, fstart: float, fstop: float) -> np.ndarray:
     """The frequencies [Hz] of ``.noise ... dec|oct|lin points fstart fstop``, stepped as ngspice 39's ``noisean.c``.

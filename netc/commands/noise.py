@@ -29,7 +29,6 @@ def add_arguments(parser) -> None:
 
 def run(args, out) -> int:
     import netc
-    from netc.analyses_api import noise_json
     from netc.compiler.report import number
 
     from .ac import read_sweep, table
@@ -38,7 +37,7 @@ def run(args, out) -> int:
     sweep = read_sweep(args.sweep) if args.sweep else None
     result = netc.noise(circuit, args.output, args.input, sweep=sweep)
     if args.format == "json":
-        write_json(noise_json(result), out)
+        write_json(result.to_json(), out)
         return 0
     names = list(result.contributions)
     header = ["freq [Hz]", "onoise [V/rtHz]", "inoise [/rtHz]"] + [f"{name} [V^2/Hz]" for name in names]

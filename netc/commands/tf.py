@@ -41,8 +41,9 @@ def run(args, out) -> int:
     from netc.compiler.report import transfer_text
     from netc.results import tf_json
 
-    circuit = prepare(args, load_circuit(args))
-    functions = netc.transfer_functions(circuit, inputs=args.input, outputs=args.output)
+    circuit, inputs, outputs, card = netc.transfer_defaults(prepare(args, load_circuit(args)), args.input, args.output)
+    functions = netc.transfer_functions(circuit, inputs=inputs, outputs=outputs)
+    quantities = netc.dc_transfers(circuit, functions) if card else [None] * len(functions)  # .tf/.pz decks
     symbolic = None
     if args.symbolic is not None:
         symbolic = netc.symbolic_transfer_functions(circuit, args.input, args.output, symbols=symbols_of(args))
@@ -55,8 +56,20 @@ def run(args, out) -> int:
         data = tf_json(functions)
         for entry, h in zip(data["transfer_functions"], symbolic or ()):
             entry.update(transfer_extras(h))
+        for entry, q in zip(data["transfer_functions"], quantities):
+            entry.update(q.to_json() if q else {})
         write_json(data, out)
     else:
-        out.write("\n".join(transfer_text(h) for h in functions))
+        out.write("\n".join(transfer_text(h) + _dc_lines(q) for h, q in zip(functions, quantities)))
         out.write("".join("\n" + transfer_lines(h) for h in symbolic or ()))
     return 0
+
+
+def _dc_lines(quantities) -> str:
+    """ngspice's ``.tf`` report (``transfer_function = ...``) under a function; empty without a ``.tf``/``.pz`` card."""
+    if quantities is None:
+        return ""
+    from netc.compiler.report import number
+
+    lines = [f"{name} = {'undefined' if v is None else number(v)}" for name, v in quantities.ngspice.items()]
+    return "\n  DC (.tf): " + "\n            ".join(lines) + "\n"
