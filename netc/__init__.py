@@ -23,7 +23,7 @@ from netc.netlist.lazy import lazy_attributes
 from netc.netlist.limits import Limits
 
 from . import api, realize_api  # noqa: F401 - the submodules, as attributes of the package
-from .analyses_api import dc_transfers, noise, transfer_defaults
+from .analyses_api import dc_transfers, noise, pole_sensitivity, transfer_defaults
 from .api import (
     ac,
     admittance,
@@ -65,6 +65,7 @@ __all__ = [
     "noise",
     "transfer_defaults",
     "dc_transfers",
+    "pole_sensitivity",
     "step_response",
     "impulse_response",
     "decompose",

@@ -16,7 +16,14 @@ from netc.netlist.signals import Signal, parse_signal
 
 from .api import _circuit_of, located
 
-__all__ = ["noise", "circuit_temperature", "TransferChoice", "transfer_defaults", "dc_transfers"]
+__all__ = [
+    "noise",
+    "circuit_temperature",
+    "TransferChoice",
+    "transfer_defaults",
+    "dc_transfers",
+    "pole_sensitivity",
+]
 
 
 def circuit_temperature(circuit: Circuit) -> float:
@@ -166,3 +173,27 @@ def dc_transfers(circuit: Circuit, functions) -> list:
     outputs = list(dict.fromkeys(h.output for h in functions))
     desc, index = assemble_mna(circuit, outputs)
     return [dc_transfer(desc, index, h.input, parse_signal(h.output)) for h in functions]
+
+
+@located
+def pole_sensitivity(subject, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None):
+    """The sensitivity of every pole, zero and DC gain of each transfer function to every element value.
+
+    ``inputs`` and ``outputs`` choose the functions as for
+    `netc.transfer_functions`. Each entry (`netc.compiler.pole_sensitivity.Sensitivities`)
+    gives d(pole)/d(value) and (value/pole) d(pole)/d(value) per element,
+    ranked by the latter's magnitude; the same for the zeros and the DC gain.
+
+    Examples
+    --------
+    >>> import netc
+    >>> ckt = netc.parse("rc\\nV1 1 0 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n")
+    >>> [s] = netc.pole_sensitivity(ckt, outputs=["v(2)"])
+    >>> print(f"pole {s.poles[0].root.real:.6g}, d/dR1 {s.poles[0].d['R1'].real:.6g} (rad/s)/ohm")
+    pole -1000, d/dR1 1 (rad/s)/ohm
+    """
+    from netc.compiler import transfer_functions
+    from netc.compiler.pole_sensitivity import pole_zero_sensitivities
+
+    circuit = _circuit_of(subject)
+    return pole_zero_sensitivities(circuit, transfer_functions(circuit, inputs=inputs, outputs=outputs))

@@ -34,6 +34,11 @@ def add_arguments(parser) -> None:
     add_format_argument(parser)
     add_plot_argument(parser, "a pole-zero map")
     add_symbolic_arguments(parser)
+    parser.add_argument(
+        "--sensitivity",
+        action="store_true",
+        help="also the sensitivity of every pole, zero and DC gain to every element value, ranked",
+    )
 
 
 def run(args, out) -> int:
@@ -44,6 +49,7 @@ def run(args, out) -> int:
     circuit, inputs, outputs, card = netc.transfer_defaults(prepare(args, load_circuit(args)), args.input, args.output)
     functions = netc.transfer_functions(circuit, inputs=inputs, outputs=outputs)
     quantities = netc.dc_transfers(circuit, functions) if card else [None] * len(functions)  # .tf/.pz decks
+    sensitivities = netc.pole_sensitivity(circuit, inputs, outputs) if args.sensitivity else [None] * len(functions)
     symbolic = None
     if args.symbolic is not None:
         symbolic = netc.symbolic_transfer_functions(circuit, args.input, args.output, symbols=symbols_of(args))
@@ -58,9 +64,15 @@ def run(args, out) -> int:
             entry.update(transfer_extras(h))
         for entry, q in zip(data["transfer_functions"], quantities):
             entry.update(q.to_json() if q else {})
+        for entry, sensitivity in zip(data["transfer_functions"], sensitivities):
+            entry.update({"sensitivities": sensitivity.to_json()} if sensitivity else {})
         write_json(data, out)
     else:
-        out.write("\n".join(transfer_text(h) + _dc_lines(q) for h, q in zip(functions, quantities)))
+        texts = [
+            transfer_text(h) + _dc_lines(q) + _sensitivity_lines(z)
+            for h, q, z in zip(functions, quantities, sensitivities)
+        ]
+        out.write("\n".join(texts))
         out.write("".join("\n" + transfer_lines(h) for h in symbolic or ()))
     return 0
 
@@ -73,3 +85,24 @@ def _dc_lines(quantities) -> str:
 
     lines = [f"{name} = {'undefined' if v is None else number(v)}" for name, v in quantities.ngspice.items()]
     return "\n  DC (.tf): " + "\n            ".join(lines) + "\n"
+
+
+def _sensitivity_lines(sensitivity, *, shown: int = 5) -> str:
+    """The largest normalized sensitivities (value/root) d(root)/d(value) of each pole, zero and the DC gain."""
+    if sensitivity is None:
+        return ""
+    from netc.compiler.report import number
+
+    def shown_number(z) -> str:
+        z = complex(z)
+        return number(z.real) if z.imag == 0 else f"{number(z.real)}{'+' if z.imag > 0 else '-'}{number(abs(z.imag))}j"
+
+    def ranked(normalized) -> str:
+        items = [(name, z) for name, z in normalized.items() if z is not None and abs(z) > 0][:shown]
+        return ", ".join(f"{name} {shown_number(z)}" for name, z in items) or "none"
+
+    lines = ["  sensitivities, (x/p) dp/dx, largest first:"]
+    lines += [f"    pole {shown_number(p.root)}: {ranked(p.normalized)}" for p in sensitivity.poles]
+    lines += [f"    zero {shown_number(z.root)}: {ranked(z.normalized)}" for z in sensitivity.zeros]
+    lines.append(f"    DC gain: {ranked(sensitivity.gain_normalized)}")
+    return "\n".join(lines) + "\n"
