@@ -23,7 +23,7 @@ from netc.netlist.lazy import lazy_attributes
 from netc.netlist.limits import Limits
 
 from . import api, realize_api  # noqa: F401 - the submodules, as attributes of the package
-from .analyses_api import dc_transfers, noise, pole_sensitivity, transfer_defaults
+from .analyses_api import dc_transfers, noise, pole_sensitivity, sensitivity, transfer_defaults
 from .api import (
     ac,
     admittance,
@@ -66,6 +66,7 @@ __all__ = [
     "transfer_defaults",
     "dc_transfers",
     "pole_sensitivity",
+    "sensitivity",
     "step_response",
     "impulse_response",
     "decompose",

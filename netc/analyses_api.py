@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import NamedTuple
 
-from netc.netlist.analysis_cards import NoiseAnalysis, PoleZeroAnalysis, TransferAnalysis
+from netc.netlist.analysis_cards import NoiseAnalysis, PoleZeroAnalysis, SensitivityAnalysis, TransferAnalysis
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError
 from netc.netlist.signals import Signal, parse_signal
@@ -23,6 +23,7 @@ __all__ = [
     "transfer_defaults",
     "dc_transfers",
     "pole_sensitivity",
+    "sensitivity",
 ]
 
 
@@ -197,3 +198,55 @@ def pole_sensitivity(subject, inputs: Sequence[str] | None = None, outputs: Sequ
 
     circuit = _circuit_of(subject)
     return pole_zero_sensitivities(circuit, transfer_functions(circuit, inputs=inputs, outputs=outputs))
+
+
+@located
+def sensitivity(
+    subject,
+    output: str | None = None,
+    *,
+    ac: tuple[str, int, float, float] | None = None,
+    freqs: Sequence[float] | None = None,
+):
+    """``.sens``: d(output)/d(value) for every element, at DC, or over an AC sweep (``ac`` or ``freqs`` [Hz]).
+
+    ``output`` (``v(n)``, ``v(a,b)`` or ``i(X)``) and the AC sweep default to
+    the netlist's ``.sens`` card; without an ``ac`` part the card asks for
+    DC sensitivities. See `netc.solvers.sensitivity` for the keys and units.
+
+    Raises
+    ------
+    CircuitError
+        Without an output, or when the equations are singular.
+
+    Examples
+    --------
+    >>> import netc
+    >>> ckt = netc.parse("div\\nV1 1 0 2\\nR1 1 2 1k\\nR2 2 0 3k\\n.sens v(2)\\n")
+    >>> print(f"{netc.sensitivity(ckt).sensitivities['R1']:.6g} V/ohm")
+    -0.000375 V/ohm
+    """
+    from netc.compiler.mna.assemble import build_descriptor
+    from netc.compiler.mna.parameters import descriptor_derivatives
+    from netc.netlist.resistors import for_ac
+    from netc.solvers import sweep_frequencies
+    from netc.solvers.sensitivity import sensitivities
+
+    circuit = _circuit_of(subject)
+    card = circuit.analysis(SensitivityAnalysis)
+    if ac is not None and freqs is not None:
+        raise ValueError("give the frequencies or a sweep, not both")
+    output = output if output is not None else (card.output if card else None)
+    if output is None:
+        raise CircuitError.at(
+            None, "the sensitivity analysis needs an output", 'add a .sens card, or give --output "v(out)"'
+        )
+    signal = _signal(output)
+    if freqs is None and ac is None and output is (card.output if card else None) and card.ac is not None:
+        ac = card.ac
+    if ac is not None:
+        freqs = sweep_frequencies(*ac)
+    if freqs is not None:
+        circuit = for_ac(circuit)  # resistors at their ac= values, as in the AC analysis
+    derivatives = descriptor_derivatives(circuit, [signal])
+    return sensitivities(build_descriptor(circuit, [signal]), derivatives, freqs=freqs)

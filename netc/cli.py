@@ -37,6 +37,7 @@ COMMANDS = {
     "ac": "ac",
     "tran": "tran",
     "noise": "noise",
+    "sens": "sens",
     "discretize": "discretize",
     "ode": "ode",
     "realize": "realize",
