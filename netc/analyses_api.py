@@ -104,9 +104,11 @@ def noise(
                 None, "the netlist has no .noise line", 'give the frequencies, e.g. --sweep "dec 10 1 1e6"'
             )
         freqs = noise_frequencies(*(sweep or (card.variation, card.points, card.fstart, card.fstop)))
-    desc, _ = assemble_mna(for_ac(circuit), [signal])
-    # numbered as desc's unknowns; the noise of each resistor is that of its DC resistance
-    sources = noise_sources(Unknowns(circuit), temperature=circuit_temperature(circuit))
+    ac_circuit = for_ac(circuit)
+    desc, index = assemble_mna(ac_circuit, [signal])
+    if ac_circuit is not circuit:  # numbered alike; the thermal noise is that of each DC resistance
+        index = Unknowns(circuit)
+    sources = noise_sources(index, temperature=circuit_temperature(circuit))
     return _noise(desc, sources, source, freqs)
 
 

@@ -30,10 +30,13 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from scipy.linalg import lapack
 
 from netc.compiler.mna.descriptor import Descriptor
-from netc.compiler.mna.noise import NoiseSource
+from netc.compiler.mna.noise import NoiseSources
 from netc.netlist.diagnostics import CircuitError
+
+from .ordering import lapack_band, permuted, toward
 
 __all__ = ["NoiseSpectrum", "noise", "noise_frequencies"]
 
@@ -45,6 +48,8 @@ _FLAT = 1e-10
 _LOG_FORM = 1e-10
 #: ngspice's default reltol, which lets the last point pass fstop by a little
 _RELTOL = 1e-3
+#: the widest half-band given to LAPACK's banded LU; wider goes to SuperLU
+_BANDED = 64
 
 
 @dataclass(frozen=True)
@@ -127,7 +132,7 @@ def noise_frequencies(variation: str, points: int, fstart: float, fstop: float) 
     return np.array(freqs)
 
 
-def noise(desc: Descriptor, sources: Sequence[NoiseSource], source: str, freqs) -> NoiseSpectrum:
+def noise(desc: Descriptor, sources: Sequence[NoiseSources], source: str, freqs) -> NoiseSpectrum:
     """The output and input-referred noise of ``desc``'s single output at ``freqs``.
 
     Parameters
@@ -154,35 +159,26 @@ def noise(desc: Descriptor, sources: Sequence[NoiseSource], source: str, freqs) 
     2.8789e-09
     """
     freqs = np.atleast_1d(np.asarray(freqs, dtype=float))
-    c = sp.csr_array(desc.C).toarray()[0]
+    Z = _adjoints(desc, 2j * np.pi * freqs)  # one column per frequency
     b = sp.csc_array(desc.B)[:, [list(desc.inputs).index(source)]].toarray()[:, 0]
-    n = desc.size
-    columns = [np.full(s.rows.size, k) for k, s in enumerate(sources)]
-    patterns = sp.csc_array(
-        (
-            np.concatenate([s.weights for s in sources] or [np.zeros(0)]),
-            (
-                np.concatenate([s.rows for s in sources] or [np.zeros(0, int)]),
-                np.concatenate(columns or [np.zeros(0, int)]),
-            ),
-        ),
-        shape=(n, len(sources)),
-    )
-    transfers = np.empty((len(sources), freqs.size), dtype=complex)
-    gain = np.empty(freqs.size, dtype=complex)
-    for k, z in enumerate(_adjoints(desc, c, 2j * np.pi * freqs)):
-        transfers[:, k] = patterns.T @ z
-        gain[k] = z @ b
-    densities = np.array([s.density(freqs) for s in sources]).reshape(len(sources), freqs.size)
-    generated = np.abs(transfers) ** 2 * densities
+    gain = b @ Z
+    names = [name for group in sources for name in group.elements]
+    if sources:
+        pattern = sp.csc_array(sp.hstack([group.pattern for group in sources]))
+        densities = np.vstack([group.density(freqs) for group in sources])
+        generated = np.abs(pattern.T @ Z) ** 2 * densities
+    else:
+        generated = np.zeros((0, freqs.size))
     output = generated.sum(axis=0)
     gain_squared = np.maximum(np.abs(gain) ** 2, _MIN_GAIN)
-    out_total, in_total = _integrate(freqs, generated, 1.0 / gain_squared)
+    intervals = _intervals(freqs, generated)
+    out_total = intervals.sum(axis=1)
+    in_total = intervals @ (1.0 / gain_squared[1:]) if freqs.size > 1 else out_total
     contributions: dict[str, np.ndarray] = {}
     totals: dict[str, float] = {}
-    for s, density, total in zip(sources, generated, out_total):
-        contributions[s.element] = contributions.get(s.element, 0.0) + density
-        totals[s.element] = totals.get(s.element, 0.0) + total
+    for name, density, total in zip(names, generated, out_total):
+        contributions[name] = contributions[name] + density if name in contributions else density
+        totals[name] = totals.get(name, 0.0) + float(total)
     return NoiseSpectrum(
         freq=freqs,
         onoise=np.sqrt(output),
@@ -195,43 +191,82 @@ def noise(desc: Descriptor, sources: Sequence[NoiseSource], source: str, freqs) 
     )
 
 
-def _adjoints(desc: Descriptor, c: np.ndarray, s: np.ndarray):
-    """z with (s E - A)^T z = c, one frequency at a time."""
-    E, A = sp.csc_array(desc.E, dtype=complex), sp.csc_array(desc.A, dtype=complex)
-    for sk in s:
+def _adjoints(desc: Descriptor, s: np.ndarray) -> np.ndarray:
+    """Z with (s_k E - A)^T Z[:, k] = c for every frequency; c is the output's row of C.
+
+    Only the unknowns connected to the output can carry its adjoint (the
+    others stay zero); ordered toward the output, as the AC analysis orders
+    them (`netc.solvers.ordering`), a ladder's pencil is banded, and LAPACK's
+    banded LU solves each frequency; a wide band goes to SuperLU.
+    """
+    c = sp.csr_array(desc.C).toarray()[0]
+    Z = np.zeros((desc.size, s.size), dtype=complex)
+    targets = np.flatnonzero(c)
+    if not targets.size or not s.size:
+        return Z
+    ET, AT = sp.csr_array(desc.E).T, sp.csr_array(desc.A).T
+    order = toward(targets, ET, AT)
+    pencil = permuted(order, ET, AT)
+    rhs = c[order].astype(complex)
+    if pencil.half == 1:  # a chain: LAPACK's tridiagonal solver (partial pivoting)
+        band = pencil.banded()
+        Zt = np.empty((s.size, order.size), dtype=complex)
+        for k, sk in enumerate(s):
+            diagonals = sk * band.E - band.A
+            _, _, _, z, info = lapack.zgtsv(diagonals[0, 1:], diagonals[1], diagonals[2, :-1], rhs)
+            if info != 0:
+                raise _singular(sk)
+            Zt[k] = z
+        Z[order] = Zt.T
+        return Z
+    if pencil.half <= _BANDED:
+        band = pencil.banded()
+        half = band.half
+        ab_E, ab_A = lapack_band(band.E, half), lapack_band(band.A, half)
+        Zt = np.empty((s.size, order.size), dtype=complex)
+        for k, sk in enumerate(s):
+            _, _, z, info = lapack.zgbsv(half, half, sk * ab_E - ab_A, rhs)
+            if info != 0:
+                raise _singular(sk)
+            Zt[k] = z
+        Z[order] = Zt.T
+        return Z
+    E, A = sp.csc_array(pencil.E, dtype=complex), sp.csc_array(pencil.A, dtype=complex)
+    for k, sk in enumerate(s):
         try:
-            lu = spla.splu(sk * E - A)
+            Z[order, k] = spla.splu(sk * E - A).solve(rhs)
         except RuntimeError:
-            raise CircuitError.at(None, f"the circuit's equations are singular at {sk.imag / (2 * np.pi):g} Hz",
-                                  "check for floating nodes or loops of voltage sources") from None  # fmt: skip
-        yield lu.solve(c.astype(complex), trans="T")
+            raise _singular(sk) from None
+    return Z
 
 
-def _integrate(freqs: np.ndarray, densities: np.ndarray, inverse_gain: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Each generator's output and input-referred noise integrated over the sweep [V^2], as ngspice does."""
+def _singular(s: complex) -> CircuitError:
+    return CircuitError.at(None, f"the circuit's equations are singular at {s.imag / (2 * np.pi):g} Hz",
+                           "check for floating nodes or loops of voltage sources")  # fmt: skip
+
+
+def _intervals(freqs: np.ndarray, densities: np.ndarray) -> np.ndarray:
+    """Each generator's noise integrated over each interval [V^2], as ngspice's ``Nintegrate`` does.
+
+    Between f0 and f1 the density is taken as a f^k through both points
+    (densities floored at 1e-38 for the logarithms, as ngspice floors them):
+    flat (|k| < 1e-10) it is d1 (f1 - f0); for k = -1 (within 1e-10) it is
+    a ln(f1/f0); else a (f1^(k+1) - f0^(k+1))/(k+1) = (d1 f1 - d0 f0)/(k+1).
+    The input-referred integral of ngspice scales each interval by the
+    inverse gain at its upper end, which multiplies this one.
+    """
     if freqs.size < 2:
-        return np.zeros(densities.shape[0]), np.zeros(densities.shape[0])
+        return np.zeros((densities.shape[0], 0))
+    floored = np.maximum(densities, _MIN_LOG)
     log_f = np.log(np.maximum(freqs, _MIN_LOG))
-    log_d = np.log(np.maximum(densities, _MIN_LOG))
-    upper = (slice(None), slice(1, None))
-    lower = (slice(None), slice(None, -1))
-    log_gain = np.log(inverse_gain)[1:]
-    out = _power_law(densities[upper], log_d[upper], log_d[lower], freqs, log_f)
-    referred = _power_law(
-        densities[upper] * inverse_gain[1:], log_d[upper] + log_gain, log_d[lower] + log_gain, freqs, log_f
-    )
-    return out.sum(axis=1), referred.sum(axis=1)
-
-
-def _power_law(density, log_density, log_last, freqs, log_f) -> np.ndarray:
-    """ngspice's ``Nintegrate`` over every interval: a f^k through both ends, integrated from f[i-1] to f[i]."""
-    step = np.diff(freqs)
-    log_step = np.diff(log_f)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        exponent = (log_density - log_last) / log_step
-        a = np.exp(log_density - exponent * log_f[1:])
-        k1 = exponent + 1.0
-        powered = a * (np.exp(k1 * log_f[1:]) - np.exp(k1 * log_f[:-1])) / k1
-        logarithmic = a * log_step
-    curved = np.where(np.abs(k1) < _LOG_FORM, logarithmic, powered)
-    return np.where(np.abs(exponent) < _FLAT, density * step, curved)
+    step, log_step = np.diff(freqs), np.diff(log_f)
+    upper, lower = floored[:, 1:], floored[:, :-1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        exponent = np.log(upper / lower) / log_step
+        curved = (upper * freqs[1:] - lower * freqs[:-1]) / (exponent + 1.0)
+    near_log = np.abs(exponent + 1.0) < _LOG_FORM
+    if near_log.any():
+        rows, cols = np.nonzero(near_log)
+        a = np.exp(np.log(upper[rows, cols]) - exponent[rows, cols] * log_f[cols + 1])
+        curved[rows, cols] = a * log_step[cols]
+    return np.where(np.abs(exponent) < _FLAT, densities[:, 1:] * step, curved)

@@ -2,12 +2,15 @@
 
 A noise source is a current generator between two nodes (or any pattern of
 MNA rows), uncorrelated with every other one, with a one-sided power
-spectral density S(f) [A^2/Hz]. ngspice's models (``resnoise.c``,
+spectral density S(f) [A^2/Hz]; the generators of one element kind come as
+one `NoiseSources`, a column per generator, so that a circuit of 10^4
+resistors costs a few array operations. ngspice's models (``resnoise.c``,
 ``nevalsrc.c``): a resistor R at temperature T has thermal noise 4 k T / R,
 T being the circuit's temperature plus the resistor's ``dtemp=``; a
 resistor with ``noisy=0`` and every ideal source is noiseless. Each element
 kind with noise has one function in `NOISE_MODELS`, so device noise (shot
-noise 2 q |I|, flicker noise KF I^AF / f) plugs in as more entries.
+noise 2 q |I|, flicker noise KF I^AF / f, at the operating point) plugs in
+as more entries: each returns (element names, injection pattern, PSD(f)).
 """
 
 from __future__ import annotations
@@ -16,12 +19,13 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 
 from netc.netlist import elements as el
 
 from .unknowns import GROUND_INDEX, Unknowns
 
-__all__ = ["BOLTZMANN", "KELVIN", "NoiseSource", "NOISE_MODELS", "noise_sources"]
+__all__ = ["BOLTZMANN", "KELVIN", "NoiseSources", "NOISE_MODELS", "noise_sources"]
 
 #: Boltzmann's constant [J/K], ngspice's value
 BOLTZMANN = 1.38064852e-23
@@ -30,48 +34,54 @@ KELVIN = 273.15
 
 
 @dataclass(frozen=True)
-class NoiseSource:
-    """One uncorrelated noise generator.
+class NoiseSources:
+    """Uncorrelated noise generators of one element kind and noise kind, column by column.
 
     Attributes
     ----------
-    element : the element it belongs to (contributions are summed per element)
-    kind : what noise it is (``"thermal"``, ``"shot"``, ``"flicker"``)
-    rows : MNA rows its current enters (ground rows are dropped)
-    weights : the current entering each row per unit of the generator's current
-    density : S(f) [A^2/Hz] of the generator's current, vectorised over frequencies [Hz]
+    elements : the element each generator belongs to (contributions are summed per element)
+    kind : what noise they are (``"thermal"``, ``"shot"``, ``"flicker"``)
+    pattern : (N, k) sparse; column j holds the current each MNA row receives per unit of generator j's
+    density : f [Hz] (1-D) -> (k, f.size) array of each generator's one-sided PSD [A^2/Hz]
     """
 
-    element: str
+    elements: tuple[str, ...]
     kind: str
-    rows: np.ndarray
-    weights: np.ndarray
+    pattern: sp.csc_array
     density: Callable[[np.ndarray], np.ndarray]
 
 
-def _between(a: int, b: int) -> tuple[np.ndarray, np.ndarray]:
-    """Rows and weights of a current leaving node ``a`` and entering node ``b``."""
-    pairs = [(row, weight) for row, weight in ((a, -1.0), (b, 1.0)) if row != GROUND_INDEX]
-    return np.array([p[0] for p in pairs], dtype=np.int64), np.array([p[1] for p in pairs])
+def _between(index: Unknowns, a: np.ndarray, b: np.ndarray) -> sp.csc_array:
+    """Columns of currents leaving nodes ``a`` and entering nodes ``b`` (ground rows dropped)."""
+    k = np.arange(a.size)
+    rows, cols, values = (
+        np.concatenate([a, b]),
+        np.concatenate([k, k]),
+        np.concatenate([-np.ones(a.size), np.ones(b.size)]),
+    )
+    keep = rows != GROUND_INDEX
+    return sp.csc_array((values[keep], (rows[keep], cols[keep])), shape=(index.size, a.size))
 
 
-def _resistor_noise(resistor: el.Resistor, index: Unknowns, temperature: float) -> list[NoiseSource]:
-    if resistor.noisy is False:
+def _resistor_noise(resistors: list[el.Resistor], index: Unknowns, temperature: float) -> list[NoiseSources]:
+    resistors = [r for r in resistors if r.noisy is not False]
+    if not resistors:
         return []
-    celsius = temperature if resistor.noise_temperature is None else resistor.noise_temperature
-    level = 4.0 * BOLTZMANN * (celsius + KELVIN) / abs(resistor.resistance)
-    rows, weights = _between(index.node(resistor.n_pos), index.node(resistor.n_neg))
-    return [NoiseSource(resistor.name, "thermal", rows, weights, lambda f, level=level: np.full(np.shape(f), level))]
+    celsius = np.array([temperature if r.noise_temperature is None else r.noise_temperature for r in resistors])
+    level = 4.0 * BOLTZMANN * (celsius + KELVIN) / np.abs(np.array([r.resistance for r in resistors]))
+    pattern = _between(index, index.nodes(resistors, "n_pos"), index.nodes(resistors, "n_neg"))
+    density = lambda f: np.repeat(level[:, None], np.size(f), axis=1)  # noqa: E731 - white noise
+    return [NoiseSources(tuple(r.name for r in resistors), "thermal", pattern, density)]
 
 
-#: element class -> its noise generators, called with (element, unknowns, circuit temperature [degrees C])
-NOISE_MODELS: dict[type, Callable[[el.Element, Unknowns, float], list[NoiseSource]]] = {
+#: element class -> its noise generators, called with (its elements, unknowns, circuit temperature [degrees C])
+NOISE_MODELS: dict[type, Callable[[list, Unknowns, float], list[NoiseSources]]] = {
     el.Resistor: _resistor_noise,
 }
 
 
-def noise_sources(index: Unknowns, *, temperature: float = 27.0) -> list[NoiseSource]:
-    """Every noise generator of the circuit behind ``index``, in netlist order.
+def noise_sources(index: Unknowns, *, temperature: float = 27.0) -> list[NoiseSources]:
+    """Every noise generator of the circuit behind ``index``, grouped by element kind.
 
     Parameters
     ----------
@@ -82,12 +92,12 @@ def noise_sources(index: Unknowns, *, temperature: float = 27.0) -> list[NoiseSo
     --------
     >>> import netc
     >>> ckt = netc.parse("r\\nI1 0 1 AC 1\\nR1 1 0 1k\\nR2 1 0 1k noisy=0\\n")
-    >>> [(s.element, s.kind, f"{s.density(1.0):.4e}") for s in noise_sources(Unknowns(ckt))]
-    [('R1', 'thermal', '1.6576e-23')]
+    >>> [(g.elements, g.kind, f"{g.density(np.ones(1))[0, 0]:.4e}") for g in noise_sources(Unknowns(ckt))]
+    [(('R1',), 'thermal', '1.6576e-23')]
     """
     found = []
-    for element in index.circuit.elements:
-        model = NOISE_MODELS.get(type(element))
-        if model is not None:
-            found.extend(model(element, index, temperature))
+    for cls, model in NOISE_MODELS.items():
+        elements = index.of(cls)
+        if elements:
+            found.extend(model(elements, index, temperature))
     return found

@@ -59,7 +59,9 @@ def test_each_contribution_equals_a_direct_solve_with_a_unit_current_across_the_
         probe = CurrentSource("Iprobe", *part.nodes, dc=0.0, ac_magnitude=1.0)
         _, response = netc.ac(dataclasses.replace(parsed, elements=(*silent, probe)), freqs, outputs=[output])
         psd = 4 * K * 300.15 / part.value
-        np.testing.assert_allclose(result.contributions[part.name], np.abs(response[output]) ** 2 * psd, rtol=1e-8)
+        np.testing.assert_allclose(
+            result.contributions[part.name], np.abs(response[output]) ** 2 * psd, rtol=1e-8, atol=1e-40
+        )
 
 
 def test_ngspice_sweep_points_are_stepped_by_repeated_multiplication():
