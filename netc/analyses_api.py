@@ -122,20 +122,23 @@ class TransferChoice(NamedTuple):
 
 
 def transfer_defaults(circuit: Circuit, inputs=None, outputs=None) -> TransferChoice:
-    """The circuit, inputs and outputs ``netc tf`` uses: the given ones, else the last ``.tf`` or ``.pz`` card's.
+    """The circuit, inputs and outputs ``netc tf`` uses: the given ones, else those of the ``.tf`` cards, or the last ``.pz``'s.
 
-    A ``.pz in+ in- out+ out- vol|cur`` card's input is the voltage (current)
-    source between in+ and in- when the circuit has one; otherwise one is
-    added there, named ``pz_input`` (AC 1, DC 0), as ngspice puts its own
-    excitation across the input nodes: a voltage input shorts them for the
-    poles, a current input leaves them open.
+    Several ``.tf`` cards give every source and output they name (ngspice runs
+    each card); a ``.pz`` card after them decides alone.
 
-    Returns
-    -------
-    TransferChoice
-        The circuit (with the added source, if any), the input and output lists
-        (None where neither the caller nor a card says), and whether the deck has
-        a ``.tf`` or ``.pz`` card (whose report adds ngspice's `dc_transfers`).
+        A ``.pz in+ in- out+ out- vol|cur`` card's input is the voltage (current)
+        source between in+ and in- when the circuit has one; otherwise one is
+        added there, named ``pz_input`` (AC 1, DC 0), as ngspice puts its own
+        excitation across the input nodes: a voltage input shorts them for the
+        poles, a current input leaves them open.
+
+        Returns
+        -------
+        TransferChoice
+            The circuit (with the added source, if any), the input and output lists
+            (None where neither the caller nor a card says), and whether the deck has
+            a ``.tf`` or ``.pz`` card (whose report adds ngspice's `dc_transfers`).
     """
     import dataclasses
 
@@ -145,8 +148,10 @@ def transfer_defaults(circuit: Circuit, inputs=None, outputs=None) -> TransferCh
     if not cards or (inputs is not None and outputs is not None):
         return TransferChoice(circuit, inputs, outputs, bool(cards))
     card = cards[-1]
-    if isinstance(card, TransferAnalysis):
-        return TransferChoice(circuit, inputs or [card.source], outputs or [str(card.output)], True)
+    if all(isinstance(c, TransferAnalysis) for c in cards):  # each .tf card's pair, as ngspice runs each
+        sources = list(dict.fromkeys(c.source for c in cards))
+        signals = list(dict.fromkeys(str(c.output) for c in cards))
+        return TransferChoice(circuit, inputs or sources, outputs or signals, True)
     kind = "vsource" if card.input_kind == "vol" else "isource"
     plus, minus = card.input_nodes
     across = [

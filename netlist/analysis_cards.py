@@ -133,9 +133,10 @@ def read_analysis_card(card: Card) -> AnalysisCard:
     fewest, most, usage = _ARITY[keyword]
     if not fewest <= len(words) <= most:
         where = words[most].span if len(words) > most else card.span
-        raise NetlistError.at(
-            where, f"{keyword}: {'too many' if len(words) > most else 'too few'} words", f"write {usage}"
-        )
+        hint = f"write {usage}"
+        if keyword == ".pz" and words and _SIGNAL.fullmatch(words[0].text):
+            hint += " (ngspice's form: four nodes; '.pz v(out) src' is another simulator's)"
+        raise NetlistError.at(where, f"{keyword}: {'too many' if len(words) > most else 'too few'} words", hint)
     return AnalysisCard(keyword, words, card.span)
 
 

@@ -55,6 +55,18 @@ def test_pz_card_uses_the_source_across_its_input_or_adds_one():
     np.testing.assert_allclose(h.zeros, [0.0], atol=1e-9)
 
 
+def test_several_tf_cards_give_each_pair_as_ngspice_runs_each():
+    text = "t\n" + "\n".join(LADDER) + "\nI2 0 2 0 ac 1\n.tf v(3) V1\n.tf v(3) I2\n"
+    functions, quantities = _quantities(text)
+    assert [(h.input, h.output) for h in functions] == [("V1", "v(3)"), ("I2", "v(3)")]
+    assert quantities[1].input_resistance == pytest.approx(1 / (1 / 1e3 + 1 / 3e3 + 1 / 6e3), rel=1e-12)
+
+
+def test_another_simulators_pz_form_is_refused_with_a_hint():
+    with pytest.raises(netc.NetlistError, match="another simulator's"):
+        netc.parse("t\nV1 1 0 1\nR1 1 0 1k\n.pz v(1) V1\n")
+
+
 def test_command_line_options_win_over_the_cards(tmp_path, capsys):
     path = tmp_path / "deck.cir"
     path.write_text("t\n" + "\n".join(LADDER) + "\n.tf v(3) V1\n")
