@@ -23,6 +23,7 @@ from netc.netlist.lazy import lazy_attributes
 from netc.netlist.limits import Limits
 
 from . import api, course_api, realize_api, reduce_api, responses_api  # noqa: F401 - the submodules, as attributes of the package
+from .analyses_api import dc_transfers, noise, pole_sensitivity, sensitivity, transfer_defaults
 from .api import (
     ac,
     admittance,
@@ -63,6 +64,11 @@ __all__ = [
     "ac",
     "read_sweep",
     "transient",
+    "noise",
+    "transfer_defaults",
+    "dc_transfers",
+    "pole_sensitivity",
+    "sensitivity",
     "step_response",
     "impulse_response",
     "decompose",

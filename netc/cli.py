@@ -39,6 +39,8 @@ COMMANDS = {
     "op": "op",
     "ac": "ac",
     "tran": "tran",
+    "noise": "noise",
+    "sens": "sens",
     "discretize": "discretize",
     "ode": "ode",
     "realize": "realize",

@@ -38,6 +38,7 @@ _DIRECTIVE_NAMES = {
     "TranCard": ".tran", "AcCard": ".ac", "DcCard": ".dc", "OpCard": ".op", "IcCard": ".ic",
     "OutputsCard": ".print/.probe/.save", "OptionsCard": ".options", "TempCard": ".temp",
     "NodesetCard": ".nodeset",
+    "AnalysisCard": ".noise/.sens/.tf/.pz",
 }  # fmt: skip
 
 
