@@ -9,6 +9,7 @@ from functools import cached_property
 from .diagnostics import Diagnostic, Span
 from .elements import Element
 from .models import Model
+from .parameter_trees import ParameterTrees
 from .signals import Signal
 
 __all__ = [
@@ -118,7 +119,9 @@ class Circuit:
     guesses of the operating point;
     ``diagnostics`` holds the warnings the front end gave; ``files`` every
     file it read, in the order read, the netlist first (each once per
-    section), which decide the circuit with the options it was read with.
+    section), which decide the circuit with the options it was read with;
+    ``parameters`` the expressions behind the top level's numbers
+    (`ParameterTrees`, read by the symbolic answers).
     """
 
     title: str
@@ -134,6 +137,7 @@ class Circuit:
     diagnostics: tuple[Diagnostic, ...] = ()
     file: str = "<string>"
     files: tuple[SourceFile, ...] = field(default=(), compare=False, repr=False)
+    parameters: ParameterTrees = field(default=ParameterTrees(), compare=False, repr=False)
 
     @cached_property
     def _by_name(self) -> dict[str, Element]:

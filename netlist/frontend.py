@@ -125,7 +125,7 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
     _stop_on_errors(diagnostics)
     targets, _ = check_hierarchy(top, diagnostics, limits=limits)
     _stop_on_errors(diagnostics)
-    elements, spelling, instances, scope, models = flatten(top, targets, global_nodes, diagnostics, limits=limits,
+    elements, spelling, instances, scope, models, trees = flatten(top, targets, global_nodes, diagnostics, limits=limits,
                                                            directives=directives)  # fmt: skip
     del top, targets
     diagnostics.extend(scope.take_notes())
@@ -142,6 +142,7 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
         nodes=nodes,
         instances=tuple(instances),
         models=tuple(models),
+        parameters=trees,
         file=filename,
         files=tuple(read[first:]),
         **fields,

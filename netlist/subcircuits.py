@@ -25,6 +25,7 @@ from .hierarchy import GROUND_NAMES, Definition
 from .kinds import KIND_OF_CLASS, KINDS
 from .limits import Limits
 from .models import Model, evaluate_model
+from .parameter_trees import ParameterTrees
 from .params import Scope
 from .records import ELEMENT_KINDS, ElementCard, OptionsCard, TempCard, WaveformCard
 from .resistors import Conditions
@@ -204,6 +205,7 @@ class _Flattener:
         self._conditions: Conditions | None = None
         self.models: dict[str, Model] = {}  # lower-case circuit name -> the model, in order of first use
         self.path: dict[int, tuple[str, Scope]] = {}  # id(definition) -> (prefix, scope) of its instance being expanded
+        self.value_trees: dict[str, dict[str, Expression]] = {}  # top-level element (lower case) -> field -> expression
 
     @property
     def conditions(self) -> Conditions:
@@ -318,6 +320,8 @@ class _Flattener:
                     values[key] = self.waveform(value, scope, what)
                 else:
                     values[key] = scope.value(value, what)
+                    if not prefix and isinstance(value, Expression):
+                        self.value_trees.setdefault(name.lower(), {})[key] = value
             for key, ref in refs:
                 values[key] = prefix + ref
             resolve = KIND_OF_CLASS[cls].resolve
@@ -413,18 +417,22 @@ def flatten(top: Definition, targets: dict[int, Definition], global_nodes: froze
 
     Returns
     -------
-    (elements, spelling, instances, scope, models) : the elements in netlist
+    (elements, spelling, instances, scope, models, trees) : the elements in netlist
         order; the nodes in order of first appearance, lower-case name -> the
         circuit's spelling (the first one met, ``0`` for ground); the
         hierarchical instance names; the top-level parameter scope; and the
         ``.model`` cards the devices use, evaluated (`netc.netlist.models`),
-        in order of first use. Errors met on the way are appended to ``diagnostics``.
+        in order of first use; and the top level's parameter definitions and
+        element values written as expressions (`ParameterTrees`). Errors met on
+        the way are appended to ``diagnostics``.
     """
     flattener = _Flattener(targets, global_nodes, diagnostics, limits, directives)
     try:
         scope = flattener.scope = Scope(top.params, None, limits=limits)
     except NetlistError as exc:
         flattener.fail(exc)
-        return [], {}, [], Scope({}), []
+        return [], {}, [], Scope({}), [], ParameterTrees()
     flattener.expand(top, scope, "", None)
-    return flattener.elements, flattener.spelling, flattener.instances, scope, list(flattener.models.values())
+    trees = ParameterTrees.of(top.params, scope.values, flattener.value_trees)
+    models = list(flattener.models.values())
+    return flattener.elements, flattener.spelling, flattener.instances, scope, models, trees
