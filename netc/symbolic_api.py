@@ -2,8 +2,11 @@
 
 Results are SymPy objects in the element symbols: by default every R, L,
 C, K, controlled-source gain and finite op-amp gain stays a symbol named
-after its element (``symbols=`` lists the ones to keep; every other value
-is an exact number). ``ideal_limit=True`` takes every finite op-amp gain to
+after its element, and a value written as an expression of ``.param``
+parameters (``R1 1 2 {R}``, ``C1 2 0 {tau/R}``) stays that expression of
+the independent parameters it reads, so ``.param R=1k C=1u`` gives ``R``
+and ``C``, not ``R1`` and ``C1`` (``symbols=`` lists the elements and
+parameters to keep; every other value is an exact number). ``ideal_limit=True`` takes every finite op-amp gain to
 infinity first (the op-amp becomes the nullor it tends to). Every result is
 checked against the numeric model of the same circuit before it is
 returned. SymPy is imported only when one of these functions runs.

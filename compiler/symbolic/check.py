@@ -26,8 +26,10 @@ RTOL = 1e-6
 
 
 def element_values(table: SymbolTable, circuit) -> dict[sympy.Symbol, sympy.Rational]:
-    """Each element symbol -> the element's value in the circuit (exact)."""
-    return {symbol: exact(circuit.element(key).value) for key, symbol in table.symbols.items()}
+    """Each element and parameter symbol -> the element's or parameter's value in the circuit (exact)."""
+    values = {symbol: exact(circuit.element(key).value) for key, symbol in table.symbols.items()}
+    values.update({symbol: exact(value) for symbol, value in table.parameters.values()})
+    return values
 
 
 def variable_values(meanings, values: dict, points: np.ndarray) -> np.ndarray:

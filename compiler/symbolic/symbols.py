@@ -13,8 +13,9 @@ fraction-free.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import sympy
 from sympy.polys.domains import QQ, ZZ
@@ -23,6 +24,9 @@ from sympy.polys.rings import PolyRing
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError, suggestion
+
+from .parameters import NotSymbolic, independent, reached, spellings, value_expression
+from .substitution import Substitution
 
 __all__ = ["SYMBOLIC_KINDS", "SymbolTable", "exact", "symbol_table", "default_symbols", "ideal_opamps"]
 
@@ -81,6 +85,10 @@ class SymbolTable:
     symbols : element name (lower case) -> its SymPy symbol, for the elements kept symbolic
     meaning : generator (SymPy symbol of the ring) -> the expression it stands for in the result
     conductances : the generators that are ``1/R`` (written back as ``R`` by reversing degrees)
+    parameters : parameter name (lower case) -> (its symbol, its value), for the parameters kept symbolic
+    order : the names of the symbols, in the order the netlist first uses them
+    substitution : the generators that are rational functions of the parameters, put in after the
+        elimination (`Substitution`; its table is the ring the results are written in), or None
     """
 
     ring: PolyRing
@@ -89,6 +97,9 @@ class SymbolTable:
     meaning: dict[sympy.Symbol, sympy.Expr]
     conductances: dict[sympy.Symbol, sympy.Symbol]
     _values: dict[str, object]
+    parameters: dict[str, tuple[sympy.Symbol, float]] = field(default_factory=dict)
+    order: tuple[str, ...] = ()
+    substitution: Substitution | None = None
 
     @property
     def s(self):
@@ -108,57 +119,123 @@ class SymbolTable:
 
     def names(self) -> tuple[str, ...]:
         """The symbol names, in netlist order."""
-        return tuple(symbol.name for symbol in self.symbols.values())
+        return self.order
 
 
-def _requested(circuit: Circuit, names: Sequence[str] | None) -> dict[str, el.Element]:
-    """Element name (lower case) -> element for the values kept symbolic; errors name what cannot be."""
+def _parameter_symbol(circuit: Circuit, name: str, spelling: dict[str, str]) -> sympy.Symbol:
+    """The symbol of parameter ``name``: positive when its value is, real otherwise."""
+    value = circuit.parameters.values[name]
+    written = spelling.get(name, name)
+    return sympy.Symbol(written, positive=True) if value > 0 else sympy.Symbol(written, real=True)
+
+
+def _parameters_used(circuit: Circuit) -> set[str]:
+    """The parameters the values of the elements that can be symbols read (through definitions too)."""
+    trees = circuit.parameters.elements
+    used: set[str] = set()
+    for element in circuit.elements:
+        expression = trees.get(element.name.lower(), {}).get(element.value_field or "")
+        if expression is not None and _can_be_symbol(element):
+            used |= reached(circuit, expression)
+    return used
+
+
+def _check_element(element: el.Element) -> None:
+    """The error for an element named in --symbolic whose value cannot be a symbol."""
+    if type(element) not in SYMBOLIC_KINDS:
+        raise CircuitError.at(
+            element.span,
+            f"{element.name} is an independent source: it is an input of the model, not a value to keep symbolic",
+            "name resistors, capacitors, inductors, couplings, controlled sources or finite op-amps",
+        )
+    if element.value is None:
+        raise CircuitError.at(
+            element.span,
+            f"{element.name} is an ideal op-amp: it has no gain to keep symbolic",
+            f"give it a finite gain (E... opamp in+ in- A0) to study A0, or leave {element.name} out",
+        )
+    if _degenerate(element):
+        why = "couples perfectly (k = 1: one flux for two inductors)" if element.value else "is 0 (an open or a short)"
+        raise CircuitError.at(
+            element.span,
+            f"{element.name} {why}: kept symbolic it would describe another circuit, with other states",
+            f"leave {element.name} out of --symbolic; its value then stays a number",
+        )
+
+
+def _requested(circuit: Circuit, names: Sequence[str] | None) -> tuple[dict[str, el.Element], list[str]]:
+    """(element name (lower case) -> element kept as its own symbol, the parameters kept symbols).
+
+    A name is a parameter when some element value reads it (a parameter and an
+    element may share a name), else an element. By default every value that
+    can be a symbol is one: written as an expression of parameters, in the
+    independent parameters it reads (``.param R=1k``, not ``.param C={tau/R}``);
+    written as a number, as its element's name.
+    """
+    used = _parameters_used(circuit)
     if names is None:
-        return {e.name.lower(): e for e in circuit.elements if _can_be_symbol(e)}
-    chosen = {}
+        elements = {e.name.lower(): e for e in circuit.elements if _can_be_symbol(e)}
+        return elements, sorted(independent(circuit, used))
+    chosen, parameters = {}, []
     for name in names:
+        if name.lower() in used:
+            parameters.append(name.lower())
+            continue
         if not circuit.has_element(name):
+            known = default_symbols(circuit) + tuple(spellings(circuit).get(p, p) for p in sorted(used))
+            unused = name.lower() in circuit.parameters.definitions
             raise CircuitError.at(
-                None, f"--symbolic {name}: there is no element {name!r}", suggestion(name, default_symbols(circuit))
+                None,
+                f"--symbolic {name}: "
+                + (f"no element value reads the parameter {name!r}" if unused else f"there is no element {name!r}"),
+                "symbols are element names and the parameters element values are written with"
+                if unused
+                else suggestion(name, known),
             )
         element = circuit.element(name)
-        if type(element) not in SYMBOLIC_KINDS:
-            raise CircuitError.at(
-                element.span,
-                f"{element.name} is an independent source: it is an input of the model, not a value to keep symbolic",
-                "name resistors, capacitors, inductors, couplings, controlled sources or finite op-amps",
-            )
-        if element.value is None:
-            raise CircuitError.at(
-                element.span,
-                f"{element.name} is an ideal op-amp: it has no gain to keep symbolic",
-                f"give it a finite gain (E... opamp in+ in- A0) to study A0, or leave {element.name} out",
-            )
-        if _degenerate(element):
-            why = (
-                "couples perfectly (k = 1: one flux for two inductors)"
-                if element.value
-                else "is 0 (an open or a short)"
-            )
-            raise CircuitError.at(
-                element.span,
-                f"{element.name} {why}: kept symbolic it would describe another circuit, with other states",
-                f"leave {element.name} out of --symbolic; its value then stays a number",
-            )
+        _check_element(element)
         chosen[element.name.lower()] = element
-    return chosen
+    return chosen, parameters
+
+
+def _parameter_values(circuit: Circuit, chosen: dict[str, el.Element], parameters: dict[str, sympy.Symbol], *,
+                      explicit: bool) -> dict[str, sympy.Expr]:  # fmt: skip
+    """Element name (lower case) -> its value as an expression of ``parameters``, for the values that read them.
+
+    An element kept as its own symbol keeps it; by default, a value the
+    parameters cannot enter keeps its element's symbol (named, it is an error).
+    """
+    found = {}
+    for element in circuit.elements:
+        key = element.name.lower()
+        if not _can_be_symbol(element) or (explicit and key in chosen):
+            continue
+        try:
+            value = value_expression(circuit, element, parameters)
+        except NotSymbolic as exc:
+            if explicit:
+                raise CircuitError.at(
+                    exc.span, str(exc), f"name {element.name} in --symbolic to keep its value one symbol"
+                ) from None
+            continue
+        if value is not None:
+            found[key] = value
+    return found
 
 
 def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> SymbolTable:
-    """The ring and values of ``circuit`` with the elements ``names`` symbolic (default: `default_symbols`).
+    """The ring and values of ``circuit`` with ``names`` (elements and parameters) symbolic (default: `_requested`).
 
     Raises
     ------
     CircuitError
-        For a name that is no element, or an element that has no value to keep
-        symbolic (a source, an ideal op-amp, a zero value).
+        For a name that is no element or parameter, or an element that has no
+        value to keep symbolic (a source, an ideal op-amp, a zero value).
     """
-    chosen = _requested(circuit, names)
+    chosen, parameter_names = _requested(circuit, names)
+    spelling = spellings(circuit)
+    parameters = {name: _parameter_symbol(circuit, name, spelling) for name in parameter_names}
+    expressions = _parameter_values(circuit, chosen, parameters, explicit=names is not None)
     coupled = {
         name.lower()
         for k in circuit.elements
@@ -169,34 +246,49 @@ def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> Symbol
     meaning: dict[sympy.Symbol, sympy.Expr] = {s: s}
     conductances: dict[sympy.Symbol, sympy.Symbol] = {}
     symbols: dict[str, sympy.Symbol] = {}
+    substituted: dict[sympy.Symbol, sympy.Expr] = {}  # generator -> the rational function of parameters it is
+    order: list[str] = []
     plan: list[tuple[str, str, object]] = []  # (key, how, what): how is "gen" (a generator) or "number"
     for element in circuit.elements:
         key = element.name.lower()
         if type(element) not in SYMBOLIC_KINDS or element.value is None:
             continue
-        symbolic = key in chosen
-        if symbolic:
+        written = expressions.get(key)
+        symbolic = key in chosen or written is not None
+        if written is not None:
+            symbols_read = sorted(written.free_symbols, key=lambda x: x.name)
+            order.extend(x.name for x in symbols_read if x.name not in order)
+            value_of = written
+        elif symbolic:
             symbols[key] = _element_symbol(element)
+            order.append(symbols[key].name)
+            value_of = symbols[key]
         if isinstance(element, el.Resistor):
             if symbolic:
                 g = sympy.Dummy(f"g_{element.name}")
                 generators.append(g)
-                meaning[g] = 1 / symbols[key]
-                conductances[g] = symbols[key]
+                meaning[g] = 1 / value_of
+                if written is not None and written.is_rational_function(*parameters.values()):
+                    substituted[g] = 1 / written
+                else:
+                    conductances[g] = value_of
                 plan.append((key, "gen", g))
             else:
                 plan.append((key, "number", 1 / exact(element.resistance)))
         elif isinstance(element, el.Inductor) and key in coupled:
             root = sympy.Dummy(f"l_{element.name}")
             generators.append(root)
-            meaning[root] = sympy.sqrt(symbols[key]) if symbolic else sympy.sqrt(exact(abs(element.inductance)))
+            meaning[root] = sympy.sqrt(value_of) if symbolic else sympy.sqrt(exact(abs(element.inductance)))
             plan.append(("sqrt:" + key, "gen", root))
             sign = 1 if symbolic or element.inductance > 0 else -1
             plan.append((key, "square", (root, sign)))
         elif symbolic:
-            generators.append(symbols[key])
-            meaning[symbols[key]] = symbols[key]
-            plan.append((key, "gen", symbols[key]))
+            g = symbols[key] if written is None else sympy.Dummy(f"v_{element.name}")
+            generators.append(g)
+            meaning[g] = value_of
+            if written is not None and written.is_rational_function(*parameters.values()):
+                substituted[g] = written
+            plan.append((key, "gen", g))
         else:
             plan.append((key, "number", exact(element.value)))
     ring = PolyRing(generators, ZZ)
@@ -211,7 +303,31 @@ def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> Symbol
             values[key] = sign * field.gens[position[root]] ** 2
         else:
             values[key] = field(QQ(int(what.p), int(what.q)))
-    return SymbolTable(ring, field, symbols, meaning, conductances, values)
+    numbers = {name: (symbol, circuit.parameters.values[name]) for name, symbol in parameters.items()}
+    table = SymbolTable(ring, field, symbols, meaning, conductances, values, numbers, tuple(order))
+    if not substituted:
+        return table
+    return dataclasses.replace(table, substitution=_substitution(table, substituted, list(parameters.values())))
+
+
+def _substitution(table: SymbolTable, substituted: dict, parameters: list[sympy.Symbol]) -> Substitution:
+    """The result ring (s, the generators not substituted, the parameters) and each substituted one's image."""
+    old = table.ring.symbols
+    kept = [g for g in old if g not in substituted]
+    ring = PolyRing([*kept, *parameters], ZZ)
+    field = ring.clone(domain=QQ)
+    meaning = {g: table.meaning[g] for g in kept} | {p: p for p in parameters}
+    conductances = {g: r for g, r in table.conductances.items() if g in kept}
+    result = SymbolTable(ring, field, table.symbols, meaning, conductances, {}, table.parameters, table.order)
+    images = {}
+    for i, g in enumerate(old):
+        if g in substituted:
+            top, bottom = sympy.fraction(sympy.cancel(substituted[g]))
+            a, n = field.from_expr(top).clear_denoms()
+            b, d = field.from_expr(bottom).clear_denoms()
+            images[i] = ((n * b).set_ring(ring), (d * a).set_ring(ring))
+    keep = {i: kept.index(g) for i, g in enumerate(old) if g not in substituted}
+    return Substitution(result, keep, images)
 
 
 def ideal_opamps(circuit: Circuit, names: Sequence[str] | None = None) -> Circuit:
@@ -222,8 +338,6 @@ def ideal_opamps(circuit: Circuit, names: Sequence[str] | None = None) -> Circui
     CircuitError
         When ``names`` lists one of those op-amps (its gain is no longer a value to keep).
     """
-    import dataclasses
-
     finite = {e.name.lower(): e for e in circuit.elements if isinstance(e, el.OpAmp) and e.gain is not None}
     for name in names or ():
         if name.lower() in finite:

@@ -87,6 +87,9 @@ class SymbolicValue:
         num, den = value
         if direct:
             num = (num.set_ring(table.field) + direct * den.set_ring(table.field)).set_ring(table.ring)
+        if table.substitution is not None:  # values written in parameters: put them in
+            num, den = table.substitution.apply(num, den)
+            table = table.substitution.table
         return cls(coefficients=to_coefficients(num, den, table))
 
     def free_symbols(self) -> set[sympy.Symbol]:

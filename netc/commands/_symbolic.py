@@ -1,7 +1,10 @@
 """The ``--symbolic``, ``--ideal-limit`` and ``--closed-form`` options the commands share, and their output.
 
 ``--symbolic`` alone keeps every R, L, C, K, controlled-source gain and
-finite op-amp gain a symbol; ``--symbolic R1 C1`` only those. Each command
+finite op-amp gain a symbol, a value written with ``.param`` parameters in
+the independent parameters it reads (``R`` and ``C`` from ``.param R=1k
+C=1u``, not ``R1`` and ``C1``); ``--symbolic R1 C1`` (or ``R,tau``) keeps only
+those elements and parameters symbols. Each command
 adds the symbolic result to its usual output: JSON keys (``"expression"``
 and ``"symbols"`` per function, the matrices as strings, ``"closed_form"``)
 and text lines after the numeric report. SymPy is imported only when an
@@ -28,8 +31,9 @@ def add_symbolic_arguments(parser, *, limit: bool = True) -> None:
         "--symbolic",
         nargs="*",
         metavar="NAME",
-        help="also give the result in letters: these element names stay symbols "
-        "(none listed: every R, L, C, K, controlled-source gain and finite op-amp gain); needs SymPy",
+        help="also give the result in letters: these element and .param names stay symbols "
+        "(none listed: every R, L, C, K, controlled-source gain and finite op-amp gain, "
+        "values written with parameters in those parameters); needs SymPy",
     )
     if limit:
         parser.add_argument(
@@ -40,8 +44,9 @@ def add_symbolic_arguments(parser, *, limit: bool = True) -> None:
 
 
 def symbols_of(args):
-    """The names ``--symbolic`` lists, None for all of them."""
-    return args.symbolic or None
+    """The names ``--symbolic`` lists (``R1 C1`` or ``R,tau``), None for all of them."""
+    names = [name for word in args.symbolic or () for name in word.split(",") if name]
+    return names or None
 
 
 def _require_sympy() -> None:
