@@ -6,12 +6,16 @@ Each circuit is solved all-symbolic (every R and C a symbol). "process" is a
 fresh interpreter that imports netc (or lcapy), reads the netlist and prints
 H(s); "in-process" is the call alone, after the imports, best of ``--repeat``.
 lcapy is skipped when it is not installed, and a run past ``--lcapy-timeout``
-is reported as such.
+is reported as such. Each circuit's target (issue 20: a 10-section ladder's
+process in 1 s, 20 sections in 10 s, a course circuit's call in 100 ms) is
+printed beside its time, with the process's CPU time (user + system), which
+a busy machine inflates less than the wall-clock time.
 """
 
 from __future__ import annotations
 
 import argparse
+import resource
 import subprocess
 import sys
 import tempfile
@@ -45,8 +49,18 @@ C1 3 0 0.5
 .end
 """
 
+RC_PARAMS = """rc low-pass written with parameters, as a course writes it
+.param R=1k C=1u
+V1 in 0 AC 1
+R1 in out {R}
+C1 out 0 {C}
+.print ac v(out)
+.end
+"""
+
 #: name -> (netlist, input node, output node, lcapy netlist or None when lcapy cannot draw it)
 CIRCUITS = {
+    "RC .param": (RC_PARAMS, "in", "out", "V1 in 0 {v(t)}\nR1 in out R\nC1 out 0 C\n"),
     "series RLC": (SERIES_RLC, "1", "3", "V1 1 0 {v(t)}\nR1 1 2\nL1 2 3\nC1 3 0\n"),
     "Sallen-Key": (
         SALLEN_KEY,
@@ -65,6 +79,13 @@ CIRCUITS = {
     },
 }
 
+#: name -> ("process" or "call", the most seconds issue 20 allows)
+TARGETS = {
+    "RC ladder 10": ("process", 1.0),
+    "RC ladder 20": ("process", 10.0),
+    **{name: ("call", 0.1) for name in ("RC .param", "series RLC", "Sallen-Key")},
+}
+
 NETC_PROCESS = """
 import sys, netc
 (h,) = netc.symbolic_transfer_functions(netc.load(sys.argv[1]))
@@ -81,13 +102,26 @@ print(len(str(h)))
 """
 
 
-def _process(code: str, *args: str, timeout: float) -> float | None:
+def _process(code: str, *args: str, timeout: float) -> tuple[float | None, float]:
+    """(wall-clock seconds or None past ``timeout``, CPU seconds) of a fresh interpreter running ``code``."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     try:
         subprocess.run([sys.executable, "-c", code, *args], check=True, capture_output=True, timeout=timeout)
     except subprocess.TimeoutExpired:
-        return None
-    return time.perf_counter() - start
+        return None, float("nan")
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+
+
+def _target(name: str, process: float | None, call: float) -> str:
+    if name not in TARGETS:
+        return ""
+    kind, limit = TARGETS[name]
+    took = process if kind == "process" else call
+    verdict = "met" if took is not None and took <= limit else "missed"
+    return f"{kind} <= {limit:g} s: {verdict}"
 
 
 def _best(function, repeat: int) -> float:
@@ -115,28 +149,30 @@ def main() -> None:
     except ImportError:
         lcapy = None
     print(
-        f"{'circuit':<14} {'netc process':>13} {'netc call':>11} {'lcapy process':>14} {'lcapy call':>12} {'ratio':>8}"
+        f"{'circuit':<14} {'netc process':>13} {'(cpu)':>8} {'netc call':>11} {'lcapy process':>14} "
+        f"{'lcapy call':>12} {'ratio':>8}  target"
     )
     with tempfile.TemporaryDirectory() as folder:
         for name, (text, source, node, drawing) in CIRCUITS.items():
             deck = Path(folder) / "deck.cir"
             deck.write_text(text)
-            netc_process = _process(NETC_PROCESS, str(deck), timeout=600)
+            netc_process, netc_cpu = _process(NETC_PROCESS, str(deck), timeout=600)
             circuit = netc.parse(text)
             netc_call = _best(lambda: netc.symbolic_transfer_functions(circuit)[0].expression, args.repeat)  # noqa: B023
             lcapy_process = lcapy_call = None
             if lcapy is not None and drawing is not None:
                 sketch = Path(folder) / "lcapy.net"
                 sketch.write_text(drawing)
-                lcapy_process = _process(LCAPY_PROCESS, str(sketch), source, node, timeout=args.lcapy_timeout)
+                lcapy_process, _ = _process(LCAPY_PROCESS, str(sketch), source, node, timeout=args.lcapy_timeout)
                 if lcapy_process is not None:
                     lcapy_call = _best(lambda: str(lcapy.Circuit(drawing).transfer(source, 0, node, 0)), 1)  # noqa: B023
             ratio = "" if lcapy_process is None else f"{lcapy_process / netc_process:7.1f}x"
             timed_out = lcapy is not None and lcapy_process is None
             print(
-                f"{name:<14} {_fmt(netc_process, 600):>13} {netc_call:10.3f}s "
+                f"{name:<14} {_fmt(netc_process, 600):>13} {netc_cpu:7.2f}s {netc_call:10.3f}s "
                 f"{(_fmt(lcapy_process, args.lcapy_timeout) if lcapy is not None else 'absent'):>14} "
-                f"{'' if lcapy_call is None else f'{lcapy_call:10.3f}s':>12} {ratio or ('timeout' if timed_out else ''):>8}",
+                f"{'' if lcapy_call is None else f'{lcapy_call:10.3f}s':>12} {ratio or ('timeout' if timed_out else ''):>8}"
+                f"  {_target(name, netc_process, netc_call)}",
                 flush=True,
             )
 
