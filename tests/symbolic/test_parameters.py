@@ -181,3 +181,24 @@ def test_random_parameter_decks_match_a_dense_mna_at_random_parameter_values(cir
         got = np.array([complex(f(complex(p))) for p in points])
         expected = dense_mna._signal(mna, solution, points, h.output)
         assert np.allclose(got, expected, rtol=1e-9, atol=1e-13), (h.output, h.expression)
+
+
+def test_closed_form_in_parameters_matches_the_transient():
+    # series RLC, R = 3, L = 1, C = 0.5 written as parameters, v_C(0) = 2: the roots are -1 and -2
+    text = (
+        "series rlc\n.param R=3 L=1 tau={R*C} C=0.5\nV1 1 0 DC 0 AC 1\nR1 1 2 {R}\nC1 3 0 {tau/R} IC=2\n"
+        "L1 2 3 {L}\n.tran 10m 8 uic\n.print tran v(3)\n.end\n"
+    )
+    circuit = netc.parse(text)
+    closed = netc.closed_form(circuit, kind="total", symbols=["R", "L", "tau"])
+    t = sympy.Symbol("t", nonnegative=True)
+    expr = closed.responses["v(3)"]
+    assert {x.name for x in expr.free_symbols} == {"R", "L", "tau", "t"}
+    exact = {"R": 3, "L": 1, "tau": sympy.Rational(3, 2)}
+    at = {x: sympy.sympify(exact[x.name]) for x in expr.free_symbols if x.name != "t"}
+    assert sympy.simplify(expr.xreplace(at) - (4 * sympy.exp(-t) - 2 * sympy.exp(-2 * t))) == 0
+    time, responses = netc.transient(circuit, uic=True)
+    f = sympy.lambdify(t, expr.xreplace(at), "mpmath")
+    got = np.array([complex(f(float(k))).real for k in time[::50]])
+    y = responses["v(3)"][::50]
+    assert np.allclose(got, y, rtol=1e-6, atol=1e-6 * np.abs(y).max())
