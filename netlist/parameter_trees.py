@@ -10,15 +10,13 @@ instance, so the values there are numbers.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from types import MappingProxyType
 
 from .expressions import Expression
 
 __all__ = ["ParameterTrees"]
-
-_EMPTY: Mapping = MappingProxyType({})
 
 
 @dataclass(frozen=True)
@@ -33,13 +31,39 @@ class ParameterTrees:
         for the top-level cards whose value was written as an expression
     """
 
-    definitions: Mapping[str, Expression | float] = field(default_factory=lambda: _EMPTY)
-    values: Mapping[str, float] = field(default_factory=lambda: _EMPTY)
-    elements: Mapping[str, Mapping[str, Expression]] = field(default_factory=lambda: _EMPTY)
+    definitions: Mapping[str, Expression | float] = field(default_factory=dict)
+    values: Mapping[str, float] = field(default_factory=dict)
+    elements: Mapping[str, Mapping[str, Expression]] = field(default_factory=dict)
 
     @classmethod
     def of(cls, definitions, values, elements) -> ParameterTrees:
-        """Read-only copies of the three mappings (``definitions`` values may be ``ParamDef``s)."""
-        plain = {name: getattr(d, "value", d) for name, d in definitions.items()}
-        frozen = {name: MappingProxyType(dict(fields)) for name, fields in elements.items()}
-        return cls(MappingProxyType(plain), MappingProxyType(dict(values)), MappingProxyType(frozen))
+        """Copies of the three mappings (``definitions`` values may be ``ParamDef``s), which no one changes.
+
+        Plain dicts, not read-only views, and each expression's ``locate`` a
+        table of its positions, so that a circuit pickles (``netc batch``
+        sends circuits to workers).
+        """
+        plain = {name: _portable(getattr(d, "value", d)) for name, d in definitions.items()}
+        kept = {name: {key: _portable(e) for key, e in fields.items()} for name, fields in elements.items()}
+        return cls(plain, dict(values), kept)
+
+
+class _Positions(dict):
+    """Offset -> Span for the offsets a tree names: a picklable stand-in for ``Expression.locate``."""
+
+    def __call__(self, offset: int):
+        return self.get(offset, self.get(0))
+
+
+def _portable(expression):
+    """``expression`` with ``locate`` a `_Positions` table (a number passes through)."""
+    if not isinstance(expression, Expression):
+        return expression
+    offsets, stack = {0}, [expression.tree]
+    while stack:
+        node = stack.pop()
+        if node[0] != "num" and type(node[-1]) is int:
+            offsets.add(node[-1])
+        parts = node[2] if node[0] == "call" else node[1:]
+        stack.extend(part for part in parts if isinstance(part, tuple))
+    return dataclasses.replace(expression, locate=_Positions({o: expression.locate(o) for o in offsets}))

@@ -202,3 +202,17 @@ def test_closed_form_in_parameters_matches_the_transient():
     got = np.array([complex(f(float(k))).real for k in time[::50]])
     y = responses["v(3)"][::50]
     assert np.allclose(got, y, rtol=1e-6, atol=1e-6 * np.abs(y).max())
+
+
+def test_a_circuit_with_parameter_trees_pickles_and_answers_the_same():
+    import pickle
+
+    text = "rc\n.param R=1k\nV1 in 0 AC 1\nR1 in out {R > 500 ? R : 500}\nC1 out 0 {1m/R}\n.end\n"
+    circuit = pickle.loads(pickle.dumps(netc.parse(text)))  # netc batch sends circuits to its workers
+    with pytest.raises(CircuitError) as caught:
+        netc.symbolic_transfer_functions(circuit, outputs=["v(out)"], symbols=["R"])
+    (diagnostic,) = caught.value.diagnostics
+    assert (diagnostic.span.line, diagnostic.span.column) == (
+        4,
+        12,
+    )  # where the condition starts, in {R > 500 ? R : 500}
