@@ -1,0 +1,219 @@
+"""The linear elements that stand for a non-linear system's Jacobian at a point (see `netc.compiler.linearize`)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from netc.compiler.nonlinear.groups import SERIES
+from netc.compiler.nonlinear.system import NonlinearSystem
+from netc.netlist import elements as el
+from netc.netlist.behavioural import BehaviouralVoltage
+from netc.netlist.circuit import GROUND, Circuit
+from netc.netlist.kinds import KIND_NAMED
+from netc.netlist.signals import Signal
+
+__all__ = ["small_signal_circuit"]
+
+#: a transcapacitance below this fraction of its charge's largest capacitance is rounding, not physics
+_NEGLIGIBLE = 1e-14
+#: the series resistance of a terminal role, by the parameter name of the card
+_SERIES_NAMES = {"a": "rs", "b": "rb", "c": "rc", "e": "re", "d": "rd", "s": "rs"}
+
+
+class _Builder:
+    """The elements and new nodes of a small-signal circuit, collected in order."""
+
+    def __init__(self, system: NonlinearSystem):
+        self.system = system
+        self.elements: list[el.Element] = []
+        self.nodes: list[str] = []
+        first_internal = system.size - len(system.internal)
+        self._names = {k: n for k, n in enumerate(system.circuit.nodes)}
+        self._names.update({first_internal + k: n for k, n in enumerate(system.internal)})
+
+    def node(self, index: int) -> str:
+        """The node name of unknown ``index`` (ground for -1)."""
+        return GROUND if index < 0 else self._names[index]
+
+    def new_node(self, name: str) -> str:
+        self.nodes.append(name)
+        return name
+
+    def add(self, element: el.Element) -> None:
+        self.elements.append(element)
+
+    def vccs(self, name, plus, minus, c_plus, c_minus, value, span) -> None:
+        if value != 0.0 and plus != minus and c_plus != c_minus:
+            self.add(el.VCCS(name, plus, minus, c_plus, c_minus, float(value), span=span))
+
+    def transcapacitance(self, name, plus, minus, c_plus, c_minus, value, span) -> None:
+        """A current ``value d v(c_plus, c_minus)/dt`` from ``plus`` through the device to ``minus``."""
+        if plus == minus or c_plus == c_minus:
+            return
+        copy = self.new_node(f"{name.replace('.', '#', 1)}")
+        self.add(el.VCVS(name, copy, GROUND, c_plus, c_minus, float(np.sign(value)), span=span))
+        self.add(el.Capacitor(f"{name}#c", copy, GROUND, float(abs(value)), span=span))
+        # the VCVS's current i(name) flows copy -> ground through it: it is minus the capacitor's current
+        self.add(el.CCCS(f"{name}#i", plus, minus, name, -float(np.sign(value)), span=span))
+
+
+def small_signal_circuit(system: NonlinearSystem, x: np.ndarray, *, evaluations=None) -> Circuit:
+    """The linear circuit whose MNA equations are ``system``'s linearized at the unknowns ``x``.
+
+    Parameters
+    ----------
+    system : NonlinearSystem
+    x : ndarray
+        The point of the expansion (the operating point's unknowns).
+    evaluations : list of Evaluation, optional
+        ``system.evaluations(x)`` when the caller has them.
+    """
+    circuit = system.circuit
+    build = _Builder(system)
+    spans = {e.name: e.span for e in circuit.elements}
+    for element in circuit.elements:
+        if not KIND_NAMED[element.kind].nonlinear:
+            build.add(_deviation(element, system, x))
+    evaluations = system.evaluations(x) if evaluations is None else evaluations
+    for group, evaluation in zip(system.groups, evaluations):
+        for k, name in enumerate(group.names):
+            _device(build, group, k, name, evaluation, spans.get(name))
+    for source in system.behavioural:
+        _behavioural(build, source, x)
+    outputs = circuit.outputs or tuple(Signal("v", node) for node in circuit.nodes)
+    initial = tuple(
+        dataclasses.replace(ic, voltage=ic.voltage - float(x[system.unknowns.index(f"v({circuit.node(ic.node)})")]))
+        for ic in circuit.initial_conditions
+    )
+    return dataclasses.replace(
+        circuit,
+        elements=tuple(build.elements),
+        nodes=circuit.nodes + tuple(system.internal) + tuple(build.nodes),
+        outputs=outputs,
+        initial_conditions=initial,
+        nodesets=(),
+        models=(),
+    )
+
+
+def _deviation(element: el.Element, system: NonlinearSystem, x: np.ndarray) -> el.Element:
+    """A linear element with its ``IC=`` as a deviation from the operating point."""
+    ic = getattr(element, "ic", None)
+    if ic is None:
+        return element
+    if isinstance(element, el.Capacitor):
+        at = {name: value for name, value in zip(system.unknowns, x)}
+        voltage = lambda n: 0.0 if n.lower() in (GROUND, "gnd") else at[f"v({system.circuit.node(n)})"]
+        return dataclasses.replace(element, ic=ic - (voltage(element.n_pos) - voltage(element.n_neg)))
+    return dataclasses.replace(element, ic=ic - float(x[system.unknowns.index(f"i({element.name})")]))
+
+
+def _device(build: _Builder, group, k: int, name: str, evaluation, span) -> None:
+    """One device's series resistances, conductances, capacitances and transcapacitances."""
+    topology = group.topology
+    roles = topology.nodes
+    node = {role: build.node(int(i)) for role, i in zip(roles, group.nodes[k])}
+    for terminal, inner, attribute in SERIES[group.kind]:
+        g = float(getattr(group.parameters, attribute)[k])
+        if g != 0.0 and node[terminal] != node[inner]:
+            build.add(el.Resistor(f"{name}.{_SERIES_NAMES[terminal]}", node[terminal], node[inner], 1.0 / g, span=span))
+    small = evaluation.small_signal[k]
+    for b, branch in enumerate(topology.currents):
+        for c, control in enumerate(topology.controls):
+            build.vccs(f"{name}.g_{branch.name}_{control.name}", node[branch.plus], node[branch.minus],
+                       node[control.plus], node[control.minus], small[b, c], span)  # fmt: skip
+    states = topology.state_names(name)
+    split = [
+        _own_capacitance(evaluation.capacitance[k, q], topology.controls, b) for q, b in enumerate(topology.charges)
+    ]
+    couplings = []  # (charge, control, value): the transcapacitances
+    for q, (_, rest) in enumerate(split):
+        scale = float(np.max(np.abs(evaluation.capacitance[k, q]), initial=0.0))
+        couplings += [(q, c, rest[c]) for c in range(len(rest)) if abs(rest[c]) > _NEGLIGIBLE * scale]
+    senses = {}  # charge -> the sensing element of its capacitor's current, when a transcapacitance reads it
+    for _, c, _ in couplings:
+        found = _charge_of(topology.charges, topology.controls[c], [own for own, _ in split])
+        if found is not None:
+            senses[found[0]] = f"{states[found[0]][2:]}#i"
+    for q, branch in enumerate(topology.charges):
+        own = split[q][0]
+        plus, minus = node[branch.plus], node[branch.minus]
+        if own == 0.0 or plus == minus:
+            continue
+        if q in senses:  # a 0 V branch in series with the capacitor, whose current is the capacitor's
+            inner = build.new_node(f"{name}#{branch.name}")
+            build.add(el.VCVS(senses[q], inner, minus, GROUND, GROUND, 0.0, span=span))
+            minus = inner
+        build.add(el.Capacitor(states[q][2:], plus, minus, own, span=span))
+    for q, c, value in couplings:
+        branch, control = topology.charges[q], topology.controls[c]
+        plus, minus = node[branch.plus], node[branch.minus]
+        label = f"{name}.{branch.name}.{control.name}"
+        found = _charge_of(topology.charges, control, [own for own, _ in split])
+        if found is not None and plus != minus:
+            # t dv_k/dt = (t / C_k) i(C_k): a CCCS of the capacitor's current
+            p, sign = found
+            build.add(el.CCCS(label, plus, minus, senses[p], sign * float(value) / split[p][0], span=span))
+        else:
+            build.transcapacitance(label, plus, minus, node[control.plus], node[control.minus], value, span)
+
+
+def _charge_of(charges, control, own) -> tuple[int, float] | None:
+    """The charge branch with a capacitor across ``control`` and the sign of its voltage in it, or None."""
+    for p, branch in enumerate(charges):
+        if own[p] != 0.0 and (branch.plus, branch.minus) == (control.plus, control.minus):
+            return p, 1.0
+        if own[p] != 0.0 and (branch.plus, branch.minus) == (control.minus, control.plus):
+            return p, -1.0
+    return None
+
+
+def _own_capacitance(row: np.ndarray, controls, branch) -> tuple[float, np.ndarray]:
+    """A charge's capacitance on its own branch, and its other derivatives by control branch (transcapacitances).
+
+    ``row`` is dq/d(control voltages) of the charge on ``branch``. Where the
+    branch is one of the controls, its entry is the capacitor; otherwise, where
+    the charge's derivative by node voltage lies along the branch (a Meyer
+    gate-drain charge, controlled by v_gs - v_ds), its ratio is; else every
+    derivative is a transcapacitance.
+    """
+    for k, control in enumerate(controls):
+        if (control.plus, control.minus) in ((branch.plus, branch.minus), (branch.minus, branch.plus)):
+            sign = 1.0 if control.plus == branch.plus else -1.0
+            rest = row.copy()
+            rest[k] = 0.0
+            return sign * float(row[k]), rest
+    roles = sorted({role for c in (*controls, branch) for role in (c.plus, c.minus)})
+    incidence = lambda b: np.array([float(r == b.plus) - float(r == b.minus) for r in roles])
+    by_node = row @ np.array([incidence(c) for c in controls])
+    own = incidence(branch)
+    value = float(by_node @ own / (own @ own))
+    if np.allclose(by_node, value * own, rtol=0.0, atol=1e-12 * float(np.max(np.abs(row), initial=0.0))):
+        return value, np.zeros_like(row)
+    return 0.0, row
+
+
+def _behavioural(build: _Builder, source, x: np.ndarray) -> None:
+    """``B1``: the gradient of its expression, summed on node ``B1#f`` by one VCVS or CCVS per control."""
+    system = build.system
+    element = source.element
+    _, gradient = source.value(x, temper=system.options.temp, gmin=system.options.gmin)
+    total = build.new_node(f"{element.name}#f")
+    top = total
+    for j, (control, g) in enumerate(zip(source.controls, gradient)):
+        bottom = build.new_node(f"{element.name}#f{j + 1}") if j < len(gradient) - 1 else GROUND
+        name = f"{element.name}#{j + 1}"
+        unknown = system.unknowns[int(control)]
+        if int(control) < system.nodes:
+            build.add(el.VCVS(name, top, bottom, build.node(int(control)), GROUND, float(g), span=element.span))
+        else:
+            build.add(el.CCVS(name, top, bottom, unknown[2:-1], float(g), span=element.span))
+        top = bottom
+    if not len(gradient):
+        build.add(el.VCVS(f"{element.name}#1", total, GROUND, GROUND, GROUND, 0.0, span=element.span))
+    if isinstance(element, BehaviouralVoltage):
+        build.add(el.VCVS(element.name, element.n_pos, element.n_neg, total, GROUND, 1.0, span=element.span))
+    else:
+        build.add(el.VCCS(element.name, element.n_pos, element.n_neg, total, GROUND, 1.0, span=element.span))
