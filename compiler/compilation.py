@@ -21,10 +21,13 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
+from netc.compiler.linearize import NOTE as LINEARIZED
+from netc.compiler.linearize import Linearization, linearize
 from netc.compiler.lti.controllability import state_element
 from netc.compiler.lti.model import StateSpace
 from netc.compiler.lti.signals import NamedSignals
 from netc.compiler.mna.outputs import resolve_outputs
+from netc.compiler.nonlinear import is_nonlinear
 from netc.compiler.report.terms import signed_sum
 from netc.compiler.states.explain import explain_eliminations
 from netc.compiler.states.initial import initial_state
@@ -70,6 +73,11 @@ class Compilation(NamedSignals):
     input_shift : G of the change of state x~ = z - G u, or None
     state_map : (n, N) sparse matrix of the physical states from the MNA unknowns, z = state_map @ x
     energy_scales : sqrt(C) or sqrt(L) of each state's element, or None
+    linearization : for a circuit with devices or behavioural sources, its
+        small-signal circuit at the DC operating point and that point
+        (`netc.compiler.linearize`); ``circuit`` is then the small-signal
+        circuit, and every signal a deviation from the operating point. None
+        for a linear circuit.
 
     Examples
     --------
@@ -84,8 +92,18 @@ class Compilation(NamedSignals):
     nouns = _CIRCUIT_NOUNS
     owner = "the circuit"
 
-    def __init__(self, circuit: Circuit, outputs: Sequence[str | Signal] | None = None, *, method: str = "auto"):
-        self.circuit = circuit
+    def __init__(
+        self,
+        circuit: Circuit,
+        outputs: Sequence[str | Signal] | None = None,
+        *,
+        method: str = "auto",
+        linearization: Linearization | None = None,
+    ):
+        if linearization is None and is_nonlinear(circuit):
+            linearization = linearize(circuit)
+        self.linearization = linearization
+        self.circuit = circuit if linearization is None else linearization.circuit
         self.requested = None if outputs is None else tuple(outputs)
         self.method = method
 
@@ -188,9 +206,9 @@ def compile_circuit(subject, outputs: Sequence[str | Signal] | None = None, *, m
     if isinstance(subject, CircuitModel):
         subject = subject.compilation
     if isinstance(subject, Compilation):
-        return (
-            subject if subject.answers(outputs, method=method) else Compilation(subject.circuit, outputs, method=method)
-        )
+        if subject.answers(outputs, method=method):
+            return subject
+        return Compilation(subject.circuit, outputs, method=method, linearization=subject.linearization)
     return Compilation(subject, outputs, method=method)
 
 
@@ -267,6 +285,18 @@ class CircuitModel(StateSpace):
     def sources(self) -> tuple:
         held = self.compilation
         return tuple(held.sources[held.pick("input", name)] for name in self.inputs)
+
+    @property
+    def linearization(self) -> Linearization | None:
+        """The small-signal circuit and operating point of a non-linear circuit's model, else None."""
+        return self.compilation.linearization
+
+    def to_json(self) -> dict:
+        """The ``compile`` JSON shape, plus ``"operating_point"`` for a non-linear circuit's small-signal model."""
+        data = super().to_json()
+        if self.linearization is not None:
+            data["operating_point"] = {k: float(v) for k, v in self.linearization.operating_point.items()}
+        return data
 
 
 def _reject_derivative_states(reduced: ReducedCircuit) -> None:
@@ -350,6 +380,8 @@ def compile_model(subject, outputs: Sequence[str | Signal] | None = None, *, met
             "x~ = x - input_shift u, to remove the input derivative from x' = A x + B u + B1 u'; "
             "a transient starts from x~(0) = x0 - input_shift u(0)"
         )
+    if held.linearization is not None:
+        notes.append(LINEARIZED)
     n = shifted.A.shape[0]
     A, B, C, D = (_storage(M, n) for M in (shifted.A, shifted.B, shifted.C, shifted.D[0]))
     return CircuitModel(

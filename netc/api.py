@@ -37,6 +37,25 @@ def _circuit_of(subject) -> Circuit | None:
     return subject.circuit if isinstance(subject, (Compilation, CircuitModel)) else None
 
 
+def _linear_circuit(subject) -> Circuit:
+    """The circuit the linear analyses read: the circuit itself, or a non-linear one's small-signal circuit.
+
+    A held compilation (or its model) gives its own, so the operating point
+    is found once.
+    """
+    from netc.compiler import CircuitModel, Compilation
+
+    if isinstance(subject, (Compilation, CircuitModel)):
+        return subject.circuit
+    from netc.compiler.nonlinear import is_nonlinear
+
+    if is_nonlinear(subject):
+        from netc.compiler.linearize import linearize
+
+        return linearize(subject).circuit
+    return subject
+
+
 def located(function):
     """Check the arguments that name parts of the circuit, and report every error about the circuit at its first line.
 
@@ -143,7 +162,7 @@ def descriptor(subject, outputs: Sequence[str] | None = None):
     """The sparse MNA descriptor (E, A, B, C, F, D) of a circuit; see ``compiler.Descriptor``."""
     from netc.compiler import build_descriptor
 
-    return build_descriptor(_circuit_of(subject), outputs=outputs)
+    return build_descriptor(_linear_circuit(subject), outputs=outputs)
 
 
 @located
@@ -391,7 +410,8 @@ def ac(
         from .warning import issue
 
         issue([warning(sources[0].span, message, hint)])
-    return _ac(build_descriptor(for_ac(circuit), outputs=outputs), freqs)  # resistors at their ac= values
+    linear = _linear_circuit(subject)  # a non-linear circuit's small-signal circuit at its operating point
+    return _ac(build_descriptor(for_ac(linear), outputs=outputs), freqs)  # resistors at their ac= values
 
 
 @located

@@ -55,8 +55,8 @@ class _Builder:
         copy = self.new_node(f"{name.replace('.', '#', 1)}")
         self.add(el.VCVS(name, copy, GROUND, c_plus, c_minus, float(np.sign(value)), span=span))
         self.add(el.Capacitor(f"{name}#c", copy, GROUND, float(abs(value)), span=span))
-        # the VCVS's current i(name) flows copy -> ground through it: it is minus the capacitor's current
-        self.add(el.CCCS(f"{name}#i", plus, minus, name, -float(np.sign(value)), span=span))
+        # the capacitor draws value dv/dt from the copy; the VCVS's current i(name), copy -> ground through it, is minus that
+        self.add(el.CCCS(f"{name}#i", plus, minus, name, -1.0, span=span))
 
 
 def small_signal_circuit(system: NonlinearSystem, x: np.ndarray, *, evaluations=None) -> Circuit:

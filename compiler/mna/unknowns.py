@@ -24,7 +24,11 @@ INPUT_KINDS = tuple(kind.cls for kind in KINDS if kind.source)
 
 
 def refuse_nonlinear(circuit: Circuit, positions: dict[type, list[int]]) -> None:
-    """One positioned error per non-linear kind in the circuit (at its first element), for the linear models.
+    """One positioned error per non-linear kind in the circuit (at its first element), for a linear MNA of it.
+
+    The linear commands never get here with a non-linear circuit: they
+    compile its small-signal circuit (`netc.compiler.linearize`). What asks
+    for the MNA of the non-linear circuit itself (a transient) is refused.
 
     ``positions`` maps each element class to its positions in the netlist.
     """
@@ -33,10 +37,10 @@ def refuse_nonlinear(circuit: Circuit, positions: dict[type, list[int]]) -> None
         kind = KIND_NAMED[cls.kind]
         if kind.nonlinear:
             element = circuit.elements[found[0]]
-            problems.append(error(element.span, f"{element.name}: {kind.plural} are non-linear: netc op finds the "
-                                  "operating point, but the linear models (compile, tf, impedance, ac, tran, ode, "
-                                  "realize, discretize) need the small-signal model at it, which netc does not build yet",
-                                  "run netc op on this netlist"))  # fmt: skip
+            problems.append(error(element.span, f"{element.name}: {kind.plural} are non-linear, and this analysis "
+                                  "needs the circuit's own non-linear equations, which netc does not solve here yet",
+                                  "netc op finds the operating point; compile, tf, impedance, ac, ode, realize, "
+                                  "discretize and batch work on the small-signal model at it"))  # fmt: skip
     if problems:
         raise CircuitError(*problems)
 

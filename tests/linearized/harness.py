@@ -1,0 +1,65 @@
+"""The differential harness of small-signal models: netc's against ngspice 39's ``.ac`` (and ``.pz``).
+
+`compare_ac` runs one deck three ways at the same frequencies: ngspice's
+``ac`` (its own linearization at its own operating point, found at tight
+tolerances), ``netc.ac`` on the circuit, and the compiled model's
+``C (jwI - A)^-1 B + D`` driven by the sources' AC values; it returns the
+worst relative error of each netc answer, measured against the largest
+ngspice response of the signal (a response that passes through zero is
+judged at the scale of the sweep, not at its zero).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import netc
+from tests.support.ngspice import run_ac
+
+__all__ = ["TIGHT", "tight", "compare_ac", "model_response", "ac_inputs"]
+
+TIGHT = ".options reltol=1e-9 vntol=1e-12 abstol=1e-15"
+
+
+def ac_inputs(model) -> np.ndarray:
+    """The phasor of each input of ``model``: its source's ``AC mag phase``."""
+    return np.array([s.ac_magnitude * np.exp(1j * np.deg2rad(s.ac_phase)) for s in model.sources])
+
+
+def model_response(model, freqs) -> dict[str, np.ndarray]:
+    """``C (jwI - A)^-1 B u + D u`` of the model at ``freqs`` [Hz], u the AC phasors, by output."""
+    A, B, C, D = (np.asarray(m.toarray() if hasattr(m, "toarray") else m, dtype=float) for m in model.dense())
+    u = ac_inputs(model)
+    n = A.shape[0]
+    rows = []
+    for f in freqs:
+        x = np.linalg.solve(2j * np.pi * f * np.eye(n) - A, B @ u) if n else np.zeros(0)
+        rows.append(C @ x + D @ u)
+    values = np.array(rows).reshape(len(freqs), len(model.outputs))
+    return {signal: values[:, k] for k, signal in enumerate(model.outputs)}
+
+
+def tight(text: str) -> str:
+    """The deck with ngspice's tolerances tightened (before its ``.end``, where ngspice reads them)."""
+    lines = [line for line in text.splitlines() if line.strip().lower() != ".end"]
+    return "\n".join([*lines, TIGHT, ".end"]) + "\n"
+
+
+def _worst(ours: np.ndarray, theirs: np.ndarray) -> float:
+    scale = float(np.max(np.abs(theirs)))
+    if scale == 0.0:
+        return float(np.max(np.abs(ours)))
+    return float(np.max(np.abs(ours - theirs)) / scale)
+
+
+def compare_ac(text: str, outputs, freqs) -> dict[str, float]:
+    """The worst relative errors ``{"ac": e1, "model": e2}`` of netc against ngspice on ``text`` at ``freqs``."""
+    freqs = np.asarray(freqs, dtype=float)
+    _, theirs = run_ac(tight(text), outputs, list(freqs))
+    circuit = netc.parse(text)
+    _, ours = netc.ac(circuit, freqs, outputs=outputs)
+    model = model_response(netc.compile(circuit, outputs=outputs), freqs)
+    return {
+        "ac": max(_worst(ours[s], theirs[s]) for s in outputs),
+        "model": max(_worst(model[s], theirs[s]) for s in outputs),
+    }
