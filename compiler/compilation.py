@@ -22,12 +22,11 @@ import numpy as np
 import scipy.sparse as sp
 
 from netc.compiler.linearize import NOTE as LINEARIZED
-from netc.compiler.linearize import Linearization, linearize
+from netc.compiler.linearize import Linearization
 from netc.compiler.lti.controllability import state_element
 from netc.compiler.lti.model import StateSpace
 from netc.compiler.lti.signals import NamedSignals
 from netc.compiler.mna.outputs import resolve_outputs
-from netc.compiler.nonlinear import is_nonlinear
 from netc.compiler.report.terms import signed_sum
 from netc.compiler.states.explain import explain_eliminations
 from netc.compiler.states.initial import initial_state
@@ -75,9 +74,9 @@ class Compilation(NamedSignals):
     energy_scales : sqrt(C) or sqrt(L) of each state's element, or None
     linearization : for a circuit with devices or behavioural sources, its
         small-signal circuit at the DC operating point and that point
-        (`netc.compiler.linearize`); ``circuit`` is then the small-signal
-        circuit, and every signal a deviation from the operating point. None
-        for a linear circuit.
+        (`netc.compiler.linearize`, found by `netc.linearize`); ``circuit`` is
+        then the small-signal circuit, and every signal a deviation from the
+        operating point. None for a linear circuit.
 
     Examples
     --------
@@ -100,8 +99,6 @@ class Compilation(NamedSignals):
         method: str = "auto",
         linearization: Linearization | None = None,
     ):
-        if linearization is None and is_nonlinear(circuit):
-            linearization = linearize(circuit)
         self.linearization = linearization
         self.circuit = circuit if linearization is None else linearization.circuit
         self.requested = None if outputs is None else tuple(outputs)

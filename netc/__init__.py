@@ -40,6 +40,7 @@ from .api import (
 )
 from .arguments import ArgumentError
 from .course_api import ac_response_functions, frequency_metrics, step_metrics, thevenin, twoport
+from .linearize_api import linearize
 from .realize_api import controllability, kalman, observability, ode, realize, similarity
 from .reduce_api import reduce
 from .responses_api import decompose, discretize, discretize_transfer, impulse_response, step_response
@@ -60,6 +61,7 @@ __all__ = [
     "admittance",
     "transfer_impedance",
     "operating_point",
+    "linearize",
     "ac",
     "read_sweep",
     "transient",

@@ -37,27 +37,16 @@ def _circuit_of(subject) -> Circuit | None:
     return subject.circuit if isinstance(subject, (Compilation, CircuitModel)) else None
 
 
-def _linear_circuit(subject) -> Circuit:
-    """The circuit the linear analyses read: the circuit itself, or a non-linear one's small-signal circuit.
-
-    A held compilation (or its model) gives its own, so the operating point
-    is found once.
-    """
-    from netc.compiler import CircuitModel, Compilation
-
-    if isinstance(subject, (Compilation, CircuitModel)):
-        return subject.circuit
-    from netc.compiler.nonlinear import is_nonlinear
-
-    if is_nonlinear(subject):
-        from netc.compiler.linearize import linearize
-
-        return linearize(subject).circuit
-    return subject
-
-
-def located(function):
+def located(function=None, *, linearize: bool = True):
     """Check the arguments that name parts of the circuit, and report every error about the circuit at its first line.
+
+    A circuit with devices or behavioural sources given to a linear function
+    (``linearize``, the default) is replaced by the compilation of its
+    small-signal circuit at the DC operating point (`netc.linearize`), so
+    every linear function works on that model, found once per call; the
+    arguments are then checked against the small-signal circuit, whose
+    internal nodes (``Q1#b``) are signals too. ``@located(linearize=False)``
+    marks the functions that solve the non-linear circuit itself.
 
     The arguments named ``outputs``, ``inputs``, ``source``, ``node``,
     ``port1`` and the like are checked against the circuit first
@@ -70,6 +59,8 @@ def located(function):
     (anything else, such as a transfer function, has no netlist: its errors
     stay as they are).
     """
+    if function is None:
+        return functools.partial(located, linearize=linearize)
     from inspect import signature
 
     parameters = signature(function)
@@ -78,6 +69,9 @@ def located(function):
     @functools.wraps(function)
     def wrapper(subject, *args, **kwargs):
         circuit = _circuit_of(subject)
+        if linearize and circuit is not None and isinstance(subject, Circuit):
+            subject = _small_signal(subject)
+            circuit = _circuit_of(subject)
         if circuit is not None:
             from .arguments import check_arguments
 
@@ -98,6 +92,23 @@ def located(function):
             raise type(exc)(*diagnostics) from None
 
     return wrapper
+
+
+def _small_signal(circuit: Circuit):
+    """``circuit`` itself when it is linear, else the held compilation of its small-signal circuit (errors located)."""
+    from netc.compiler.nonlinear import is_nonlinear
+
+    if not is_nonlinear(circuit):
+        return circuit
+    from .linearize_api import held_linearization
+
+    try:
+        return held_linearization(circuit)
+    except NetcError as exc:
+        where = Span(circuit.file, 1, 1)
+        raise type(exc)(
+            *(d if d.span is not None else dataclasses.replace(d, span=where) for d in exc.diagnostics)
+        ) from None
 
 
 def _issued(result, diagnostics=None):
@@ -153,7 +164,13 @@ def compilation(circuit: Circuit, outputs: Sequence[str] | None = None):
     (True, ('v_C1', 'i_L1'), [-2.0, -1.0])
     """
     from netc.compiler import Compilation
+    from netc.compiler.nonlinear import is_nonlinear
 
+    if is_nonlinear(circuit):
+        from .linearize_api import linearize
+
+        held = linearize(circuit)
+        return Compilation(held.circuit, outputs, linearization=held)
     return Compilation(circuit, outputs)
 
 
@@ -162,7 +179,7 @@ def descriptor(subject, outputs: Sequence[str] | None = None):
     """The sparse MNA descriptor (E, A, B, C, F, D) of a circuit; see ``compiler.Descriptor``."""
     from netc.compiler import build_descriptor
 
-    return build_descriptor(_linear_circuit(subject), outputs=outputs)
+    return build_descriptor(_circuit_of(subject), outputs=outputs)
 
 
 @located
@@ -300,7 +317,7 @@ def transfer_impedance(subject, port_in: tuple[str, str], port_out: tuple[str, s
     return _transfer_impedance(subject, tuple(port_in), tuple(port_out))
 
 
-@located
+@located(linearize=False)
 def operating_point(subject) -> dict[str, float]:
     """Every node voltage and branch current at the DC operating point, by signal name.
 
@@ -410,11 +427,10 @@ def ac(
         from .warning import issue
 
         issue([warning(sources[0].span, message, hint)])
-    linear = _linear_circuit(subject)  # a non-linear circuit's small-signal circuit at its operating point
-    return _ac(build_descriptor(for_ac(linear), outputs=outputs), freqs)  # resistors at their ac= values
+    return _ac(build_descriptor(for_ac(circuit), outputs=outputs), freqs)  # resistors at their ac= values
 
 
-@located
+@located(linearize=False)
 def transient(
     subject,
     *,

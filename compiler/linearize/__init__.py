@@ -1,8 +1,9 @@
 """The small-signal model of a non-linear circuit at its operating point, as a linear circuit.
 
-`linearize` finds the DC operating point of a circuit with devices or
-behavioural sources (`netc.solvers.newton`) and writes the first-order
-Taylor expansion of its equations there as an ordinary linear `Circuit`
+`netc.linearize` finds the DC operating point of a circuit with devices or
+behavioural sources (`netc.solvers.newton`), and `linearization_at` writes
+the first-order Taylor expansion of its equations there as an ordinary
+linear `Circuit`
 (`netc.compiler.linearize.small_signal`), so that every linear command,
 exporter and solver reads it unchanged: what ngspice's ``.ac`` does inside,
 made visible.
@@ -44,6 +45,6 @@ What becomes what
 (`netc.compiler.linearize.affine`).
 """
 
-from .linearization import NOTE, Linearization, linearize
+from .linearization import NOTE, Linearization, linearization_at
 
-__all__ = ["Linearization", "linearize", "NOTE"]
+__all__ = ["Linearization", "linearization_at", "NOTE"]
