@@ -63,3 +63,21 @@ def compare_ac(text: str, outputs, freqs) -> dict[str, float]:
         "ac": max(_worst(ours[s], theirs[s]) for s in outputs),
         "model": max(_worst(model[s], theirs[s]) for s in outputs),
     }
+
+
+def ngspice_poles(text: str, source: tuple[str, str], output: tuple[str, str]) -> np.ndarray:
+    """ngspice's ``pz`` poles of the transfer from the source's nodes to the output's (15 digits printed)."""
+    import re
+    import subprocess
+    import tempfile
+    from pathlib import Path
+
+    lines = [line for line in tight(text).splitlines() if line.strip().lower() != ".end"]
+    control = [".control", f"pz {source[0]} {source[1]} {output[0]} {output[1]} vol pol", "set numdgt=15",
+               "print all", ".endc", ".end"]  # fmt: skip
+    with tempfile.TemporaryDirectory(prefix="netc-pz-") as tmp:
+        deck = Path(tmp) / "pz.cir"
+        deck.write_text("\n".join(lines + control) + "\n")
+        found = subprocess.run(["ngspice", "-b", str(deck)], capture_output=True, text=True, timeout=60, cwd=tmp)
+    pairs = re.findall(r"^pole\(\d+\)\s*=\s*(\S+),(\S+)$", found.stdout, re.M)
+    return np.array([complex(float(re_), float(im)) for re_, im in pairs])

@@ -1,0 +1,86 @@
+"""Small-signal models of non-linear circuits against ngspice 39: its ``.ac`` at every frequency, its ``.pz`` poles.
+
+Each deck of `tests.linearized.decks` and each random network is run by
+ngspice's ``ac`` (tight tolerances, so its operating point is the exact one)
+and by netc twice: ``netc.ac`` and the compiled model's
+``C (jwI - A)^-1 B + D``. DESIGN.md asks for 1e-5; the bound asserted is
+1e-7 of the response's scale (measured: 1e-8 at worst, ngspice's own
+operating point at reltol=1e-9; see `harness.compare_ac`). ngspice's ``pz``
+misses the lone pole of a stage with only a diffusion capacitance (the
+"transit time only" deck), and its poles of B sources are not those of its
+own ``.ac`` (-4000 where the conductance of ``1m tanh(3 v(4))`` at the
+operating point gives -3800, which netc's model and ngspice's ``.ac`` agree
+on), so those decks are left out of the pole check.
+"""
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, reject, settings
+from hypothesis import strategies as st
+
+import netc
+from tests.nonlinear.harness import random_deck
+from tests.support import ngspice
+
+from .decks import DECKS
+from .harness import compare_ac, ngspice_poles
+
+pytestmark = [pytest.mark.ngspice, pytest.mark.skipif(not ngspice.available(), reason="ngspice is not installed")]
+
+FREQS = np.logspace(0, 10, 31)
+BOUND = 1e-7
+
+
+@pytest.mark.parametrize("name", sorted(DECKS))
+def test_the_small_signal_response_is_ngspices(name):
+    text, outputs = DECKS[name]
+    errors = compare_ac(f"* {name}\n{text}", outputs, FREQS)
+    assert errors["ac"] <= BOUND and errors["model"] <= BOUND, errors
+
+
+@pytest.mark.parametrize(
+    ("name", "source", "output"),
+    [
+        ("diode with CJO and TT", ("1", "0"), ("2", "0")),
+        ("common emitter with its capacitances", ("in", "0"), ("out", "0")),
+        ("pnp common emitter", ("in", "0"), ("c", "0")),
+        ("differential pair with a mirror tail", ("inp", "0"), ("c2", "0")),
+        ("common source with Meyer capacitances", ("in", "0"), ("d", "0")),
+        ("two-stage op-amp from transistors, open loop", ("inp", "0"), ("out", "0")),
+        ("JFET source follower", ("in", "0"), ("s", "0")),
+        ("p-channel JFET amplifier", ("in", "0"), ("d", "0")),
+        ("non-linear E and G", ("1", "0"), ("4", "0")),
+    ],
+)
+def test_the_models_poles_are_ngspices_pz(name, source, output):
+    text = f"* {name}\n{DECKS[name][0]}"
+    theirs = ngspice_poles(text, source, output)
+    model = netc.compile(netc.parse(text), outputs=[f"v({output[0]})"])
+    ours = np.linalg.eigvals(np.asarray(model.A))
+    assert len(theirs) == len(ours) > 0
+    for pole in theirs:  # ngspice's pz iterates each root to some 1e-6 (measured: 1.5e-6 at worst, the Meyer stage)
+        assert np.min(np.abs(ours - pole)) <= 1e-5 * abs(pole), (pole, ours)
+
+
+@st.composite
+def driven_deck(draw):
+    """A random network of `tests.nonlinear.harness.random_deck`, its first source driven (AC 1) and a
+    capacitor on some of its nodes."""
+    deck = draw(random_deck())
+    lines = deck.splitlines()
+    lines = [line + " AC 1" if line.startswith("V0 ") else line for line in lines]
+    nodes = sorted({word for line in lines if line.startswith("RG") for word in line.split()[1:2]})
+    caps = [f"CX{k} {node} 0 {draw(st.sampled_from(['1p', '100p', '10n']))}"
+            for k, node in enumerate(nodes) if draw(st.booleans())]  # fmt: skip
+    return "\n".join(lines[:1] + caps + lines[1:]) + "\n", [f"v({node})" for node in nodes]
+
+
+@settings(suppress_health_check=[HealthCheck.too_slow])
+@given(driven_deck())
+def test_random_networks_agree_with_ngspices_ac(deck):
+    text, outputs = deck
+    try:
+        errors = compare_ac(text, outputs, FREQS[::5])
+    except ngspice.NgspiceError:  # no operating point at ngspice's tight tolerances: nothing to compare with
+        reject()
+    assert errors["ac"] <= BOUND and errors["model"] <= BOUND, errors
