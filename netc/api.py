@@ -330,6 +330,9 @@ def operating_point(subject) -> dict[str, float]:
     from netc.compiler.nonlinear import build_system, is_nonlinear
     from netc.solvers import operating_point as _operating_point
 
+    held = getattr(subject, "linearization", None)
+    if held is not None:  # a non-linear circuit's compilation: its operating point is found already
+        return held.operating_point
     circuit = _circuit_of(subject)
     if is_nonlinear(circuit):
         return _operating_point(build_system(circuit))
@@ -447,6 +450,9 @@ def transient(
     """
     from netc.solvers import transient as _transient
 
+    held = getattr(subject, "linearization", None)
+    if held is not None:  # the non-linear circuit itself, not its small-signal model
+        subject = held.source
     card = _circuit_of(subject).analysis(Transient)
     if card is None and (tstep is None or tstop is None):
         raise CircuitError.at(None, "the netlist has no .tran line", "give --tstep and --tstop")

@@ -72,16 +72,18 @@ def small_signal_circuit(system: NonlinearSystem, x: np.ndarray, *, evaluations=
     """
     circuit = system.circuit
     build = _Builder(system)
-    spans = {e.name: e.span for e in circuit.elements}
-    for element in circuit.elements:
-        if not KIND_NAMED[element.kind].nonlinear:
-            build.add(_deviation(element, system, x))
     evaluations = system.evaluations(x) if evaluations is None else evaluations
-    for group, evaluation in zip(system.groups, evaluations):
-        for k, name in enumerate(group.names):
-            _device(build, group, k, name, evaluation, spans.get(name))
-    for source in system.behavioural:
-        _behavioural(build, source, x)
+    devices = {name: (group, k, evaluation) for group, evaluation in zip(system.groups, evaluations)
+               for k, name in enumerate(group.names)}  # fmt: skip
+    behavioural = {source.name: source for source in system.behavioural}
+    for element in circuit.elements:  # in netlist order, so that the states are
+        if element.name in devices:
+            group, k, evaluation = devices[element.name]
+            _device(build, group, k, element.name, evaluation, element.span)
+        elif element.name in behavioural:
+            _behavioural(build, behavioural[element.name], x)
+        elif not KIND_NAMED[element.kind].nonlinear:
+            build.add(_deviation(element, system, x))
     outputs = circuit.outputs or tuple(Signal("v", node) for node in circuit.nodes)
     initial = tuple(
         dataclasses.replace(ic, voltage=ic.voltage - float(x[system.unknowns.index(f"v({circuit.node(ic.node)})")]))

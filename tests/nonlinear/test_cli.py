@@ -60,23 +60,15 @@ def test_no_operating_point_exits_1_with_a_positioned_error_and_no_traceback(tmp
     assert "Traceback" not in err
 
 
-@pytest.mark.parametrize(
-    "argv",
-    [
-        ["compile"], ["tf"], ["impedance", "1"], ["ac", "--sweep", "dec 2 1 10"], ["tran", "--tstep", "1u", "--tstop", "1m"],
-        ["ode", "--output", "v(2)"], ["realize", "--output", "v(2)"], ["discretize", "--ts", "1e-3", "--method", "zoh"],
-    ],
-)  # fmt: skip
-def test_linear_commands_refuse_once_per_device_kind(tmp_path, capsys, argv):
+def test_the_transient_refuses_once_per_device_kind(tmp_path, capsys):
     path = tmp_path / "k.cir"
     path.write_text("k\nV1 1 0 5 AC 1\nR1 1 2 1k\nD1 2 0 dm\nD2 2 0 dm\nQ1 2 1 0 qm\nB1 3 0 V=v(2)\nR3 3 0 1\n"
                     ".model dm D\n.model qm NPN\n")  # fmt: skip
-    command, *rest = argv
-    status, out, err = run(capsys, command, path, *rest)
+    status, out, err = run(capsys, "tran", path, "--tstep", "1u", "--tstop", "1m")
     assert status == 1 and out == ""
     errors = [line for line in err.splitlines() if ": error: " in line]
     assert [e.split(": error: ")[1].split(":")[0] for e in errors] == ["D1", "Q1", "B1"], err
-    assert f"{path}:4:1: error: D1: diodes are non-linear: netc op finds the operating point" in err
+    assert f"{path}:4:1: error: D1: diodes are non-linear, and this analysis needs the circuit's own" in err
 
 
 def test_batch_op_on_a_non_linear_deck(tmp_path, capsys):
