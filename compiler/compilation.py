@@ -21,7 +21,7 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
-from netc.compiler.linearize import NOTE as LINEARIZED
+from netc.compiler.linearize.affine import absolute_state, split_drift, teixeira_zak
 from netc.compiler.linearize import Linearization
 from netc.compiler.lti.controllability import state_element
 from netc.compiler.lti.model import StateSpace
@@ -288,11 +288,20 @@ class CircuitModel(StateSpace):
         """The small-signal circuit and operating point of a non-linear circuit's model, else None."""
         return self.compilation.linearization
 
+    #: at a non-equilibrium point (``--at ic``): f(x0, u0), the Teixeira-Zak A and the absolute state x0
+    affine = teixeira_zak_A = state_at = None
+
     def to_json(self) -> dict:
-        """The ``compile`` JSON shape, plus ``"operating_point"`` for a non-linear circuit's small-signal model."""
+        """The ``compile`` JSON shape, plus ``"operating_point"`` for a non-linear circuit's small-signal model
+        (and ``"at"``, ``"state_at"``, ``"affine"``, ``"teixeira_zak"`` at the ``.ic`` state)."""
         data = super().to_json()
         if self.linearization is not None:
             data["operating_point"] = {k: float(v) for k, v in self.linearization.operating_point.items()}
+            data["at"] = self.linearization.at
+        if self.affine is not None:
+            data["state_at"] = self.state_at.tolist()
+            data["affine"] = self.affine.tolist()
+            data["teixeira_zak"] = {"A": self.teixeira_zak_A.tolist(), "B": np.asarray(self.dense()[1]).tolist()}
         return data
 
 
@@ -337,6 +346,17 @@ def _reject_derivative_outputs(reduced: ReducedCircuit) -> None:
     raise CircuitError(*problems)
 
 
+def at_state(model: CircuitModel, linearization) -> CircuitModel:
+    """The Taylor model at a non-equilibrium point without its drift inputs, with its affine term and Teixeira-Zak A."""
+    model, affine = split_drift(model)
+    A, B = (np.asarray(M) for M in model.dense()[:2])
+    x0 = absolute_state(model, linearization.operating_point)
+    u0 = np.array([s.dc for s in model.sources], dtype=float)
+    model.affine, model.state_at = affine, x0
+    model.teixeira_zak_A = teixeira_zak(A, B, affine, x0, u0)
+    return model
+
+
 def compile_model(subject, outputs: Sequence[str | Signal] | None = None, *, method: str = "auto") -> CircuitModel:
     """The state-space model of a circuit: states are the independent capacitor
     voltages and inductor currents, in netlist order.
@@ -378,10 +398,10 @@ def compile_model(subject, outputs: Sequence[str | Signal] | None = None, *, met
             "a transient starts from x~(0) = x0 - input_shift u(0)"
         )
     if held.linearization is not None:
-        notes.append(LINEARIZED)
+        notes.append(held.linearization.note)
     n = shifted.A.shape[0]
     A, B, C, D = (_storage(M, n) for M in (shifted.A, shifted.B, shifted.C, shifted.D[0]))
-    return CircuitModel(
+    model = CircuitModel(
         A,
         B,
         C,
@@ -396,3 +416,6 @@ def compile_model(subject, outputs: Sequence[str | Signal] | None = None, *, met
         notes=notes,
         input_shift=held.input_shift,
     )
+    if held.linearization is not None and held.linearization.at == "ic":
+        model = at_state(model, held.linearization)
+    return model

@@ -147,12 +147,16 @@ def parse(
     return _issued(_parse(text, filename=filename, limits=limits, sandbox=sandbox))
 
 
-def compilation(circuit: Circuit, outputs: Sequence[str] | None = None):
+def compilation(circuit: Circuit, outputs: Sequence[str] | None = None, *, at: str = "op"):
     """The compilation of ``circuit`` for ``outputs``, to hold and pass to the other functions instead of the circuit.
 
     ``compile``, ``transfer_functions``, ``ode`` and the rest accept it
     wherever they accept a circuit, and all start from its one reduction,
-    computed on first use (see ``netc.compiler.Compilation``).
+    computed on first use (see ``netc.compiler.Compilation``). A circuit
+    with devices or behavioural sources is compiled as its small-signal
+    circuit (`netc.linearize`) at the DC operating point, or with
+    ``at="ic"`` at the ``.ic``/``IC=`` state (for ``compile``: the affine
+    term and the Teixeira-Zak model).
 
     Examples
     --------
@@ -169,7 +173,7 @@ def compilation(circuit: Circuit, outputs: Sequence[str] | None = None):
     if is_nonlinear(circuit):
         from .linearize_api import linearize
 
-        held = linearize(circuit)
+        held = linearize(circuit, at=at)
         return Compilation(held.circuit, outputs, linearization=held)
     return Compilation(circuit, outputs)
 

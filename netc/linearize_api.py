@@ -18,7 +18,10 @@ def linearize(circuit: Circuit, *, at: str = "op"):
     Parameters
     ----------
     circuit : a circuit with devices or behavioural sources
-    at : ``"op"``: the DC operating point, where ngspice's ``.ac`` linearizes
+    at : ``"op"``: the DC operating point, where ngspice's ``.ac`` linearizes;
+        ``"ic"``: the state ``.ic``/``IC=`` give (capacitor voltages; the rest
+        of the circuit settled around them), usually no equilibrium
+        (`netc.compiler.linearize.affine`)
 
     Raises
     ------
@@ -41,17 +44,48 @@ def linearize(circuit: Circuit, *, at: str = "op"):
 
     from .arguments import ArgumentError
 
-    if at != "op":
+    if at not in ("op", "ic"):
         from netc.netlist.diagnostics import error
 
-        raise ArgumentError("at", at, error(None, f"at={at!r}: linearize at 'op' (the DC operating point)"))
+        raise ArgumentError("at", at, error(None, f"at={at!r}: linearize at 'op' (the DC operating point) or 'ic'"))
     system = build_system(circuit)
-    return linearization_at(system, operating_point(system), at=at)
+    if at == "op":
+        return linearization_at(system, operating_point(system))
+    held = operating_point(build_system(_held_at_ic(circuit)))
+    return linearization_at(system, {name: held[name] for name in system.unknowns}, at="ic")
 
 
-def held_linearization(circuit: Circuit):
+def _held_at_ic(circuit: Circuit) -> Circuit:
+    """``circuit`` with every ``.ic`` node and every capacitor's ``IC=`` held by a voltage source (``V#ic.<name>``).
+
+    Its DC solution is the point the ``.ic`` state fixes: the capacitors at
+    their initial voltages, everything else settled around them.
+
+    Raises
+    ------
+    CircuitError
+        When the circuit gives no initial state.
+    """
+    import dataclasses
+
+    from netc.netlist import elements as el
+    from netc.netlist.circuit import GROUND
+    from netc.netlist.diagnostics import CircuitError
+
+    held = [el.VoltageSource(f"V#ic.{ic.node}", ic.node, GROUND, dc=ic.voltage, span=ic.span)
+            for ic in circuit.initial_conditions]  # fmt: skip
+    held += [el.VoltageSource(f"V#ic.{e.name}", e.n_pos, e.n_neg, dc=e.ic, span=e.span)
+             for e in circuit.elements if isinstance(e, el.Capacitor) and e.ic is not None]  # fmt: skip
+    if not held:
+        raise CircuitError.at(
+            None, "--at ic: the netlist gives no initial state", "add .ic v(NODE)=VALUE or IC= on a capacitor"
+        )
+    return dataclasses.replace(circuit, elements=circuit.elements + tuple(held), initial_conditions=(), nodesets=())
+
+
+def held_linearization(circuit: Circuit, *, at: str = "op"):
     """A `netc.compiler.Compilation` of ``circuit``'s small-signal circuit, holding its linearization."""
     from netc.compiler import Compilation
 
-    held = linearize(circuit)
+    held = linearize(circuit, at=at)
     return Compilation(held.circuit, linearization=held)

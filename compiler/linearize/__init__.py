@@ -45,6 +45,6 @@ What becomes what
 (`netc.compiler.linearize.affine`).
 """
 
-from .linearization import NOTE, Linearization, linearization_at
+from .linearization import NOTE, NOTE_IC, Linearization, linearization_at
 
-__all__ = ["Linearization", "linearization_at", "NOTE"]
+__all__ = ["Linearization", "linearization_at", "NOTE", "NOTE_IC"]

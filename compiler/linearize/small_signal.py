@@ -14,6 +14,8 @@ from netc.netlist.circuit import GROUND, Circuit
 from netc.netlist.kinds import KIND_NAMED
 from netc.netlist.signals import Signal
 
+from .affine import DRIFT
+
 __all__ = ["small_signal_circuit"]
 
 #: a transcapacitance below this fraction of its charge's largest capacitance is rounding, not physics
@@ -59,7 +61,7 @@ class _Builder:
         self.add(el.CCCS(f"{name}#i", plus, minus, name, -1.0, span=span))
 
 
-def small_signal_circuit(system: NonlinearSystem, x: np.ndarray, *, evaluations=None) -> Circuit:
+def small_signal_circuit(system: NonlinearSystem, x: np.ndarray, *, evaluations=None, drift=None) -> Circuit:
     """The linear circuit whose MNA equations are ``system``'s linearized at the unknowns ``x``.
 
     Parameters
@@ -69,6 +71,10 @@ def small_signal_circuit(system: NonlinearSystem, x: np.ndarray, *, evaluations=
         The point of the expansion (the operating point's unknowns).
     evaluations : list of Evaluation, optional
         ``system.evaluations(x)`` when the caller has them.
+    drift : dict, optional
+        Node -> the current its capacitors take at ``x`` when it is no
+        equilibrium: one current source ``I#drift.<node>`` each
+        (`netc.compiler.linearize.affine`).
     """
     circuit = system.circuit
     build = _Builder(system)
@@ -84,6 +90,8 @@ def small_signal_circuit(system: NonlinearSystem, x: np.ndarray, *, evaluations=
             _behavioural(build, behavioural[element.name], x)
         elif not KIND_NAMED[element.kind].nonlinear:
             build.add(_deviation(element, system, x))
+    for node, current in (drift or {}).items():
+        build.add(el.CurrentSource(f"{DRIFT}{node}", GROUND, node, dc=float(current)))
     outputs = circuit.outputs or tuple(Signal("v", node) for node in circuit.nodes)
     initial = tuple(
         dataclasses.replace(ic, voltage=ic.voltage - float(x[system.unknowns.index(f"v({circuit.node(ic.node)})")]))

@@ -73,7 +73,27 @@ def add_arguments(parser) -> None:
         metavar="FILE",
         help="write to FILE (- for standard output; needed for binary formats on a terminal)",
     )
+    parser.add_argument(
+        "--at",
+        choices=("op", "ic"),
+        default="op",
+        help="a non-linear circuit's point of linearization: op, the DC operating point (default), or ic, "
+        "the .ic/IC= state (the affine term f(x0, u0) and the Teixeira-Zak linear model are reported)",
+    )
     add_symbolic_arguments(parser)
+
+
+def _affine_text(model) -> str:
+    """The affine term, the point and the Teixeira-Zak matrix of a model linearized at the .ic state."""
+    if getattr(model, "affine", None) is None:
+        return ""
+    lines = ["", "at the .ic state x0 (absolute):"]
+    lines += [f"  {name} = {value:.10g}" for name, value in zip(model.states, model.state_at)]
+    lines += ["affine term f(x0, u0) (x' = f(x0, u0) + A (x - x0) + B (u - u0)):"]
+    lines += [f"  d{name}/dt = {value:.10g}" for name, value in zip(model.states, model.affine)]
+    lines += ["Teixeira-Zak linear model x' = A_tz x + B u (exact at x0), A_tz ="]
+    lines += ["  " + "  ".join(f"{v:16.10g}" for v in row) for row in model.teixeira_zak_A]
+    return "\n".join(lines) + "\n"
 
 
 def _format(args) -> str:
@@ -137,10 +157,11 @@ def run(args, out) -> int:
         else:
             raise UsageError(f"--form descriptor is written as text, {', '.join(DESCRIPTOR_EXPORTERS)}")
         return 0
-    model = netc.compile(circuit, outputs=args.output, inputs=args.input)
+    subject = netc.compilation(circuit, at="ic") if args.at == "ic" else circuit
+    model = netc.compile(subject, outputs=args.output, inputs=args.input)
     report_warnings(model.diagnostics)
     if fmt == "text":
-        _write(model_text(model), args, fmt, out)
+        _write(model_text(model) + _affine_text(model), args, fmt, out)
     else:
         from netc.compiler.exporters import export
 
