@@ -21,8 +21,8 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
-from netc.compiler.linearize.affine import absolute_state, split_drift, teixeira_zak
 from netc.compiler.linearize import Linearization
+from netc.compiler.linearize.affine import absolute_state, split_drift, teixeira_zak
 from netc.compiler.lti.controllability import state_element
 from netc.compiler.lti.model import StateSpace
 from netc.compiler.lti.signals import NamedSignals
