@@ -19,6 +19,8 @@ __all__ = [
     "twoport_json",
     "thevenin_json",
     "metrics_json",
+    "linearized_json",
+    "linearized_text",
     "ANALYSES",
 ]
 
@@ -82,6 +84,33 @@ def metrics_json(metrics: Mapping) -> dict:
     return next(iter(shaped.values())) if len(shaped) == 1 else shaped
 
 
+def _note(subject) -> str | None:
+    """The linearization note of a circuit with devices or behavioural sources, or of its held compilation."""
+    held = getattr(subject, "linearization", None)
+    if held is not None:
+        return held.note
+    from netc.compiler.nonlinear import is_nonlinear
+    from netc.netlist.circuit import Circuit
+
+    if not isinstance(subject, Circuit) or not is_nonlinear(subject):
+        return None
+    from netc.compiler.linearize import NOTE
+
+    return NOTE
+
+
+def linearized_json(subject) -> dict:
+    """``{"notes": [the linearization note]}`` for a non-linear circuit's small-signal results, else ``{}``."""
+    note = _note(subject)
+    return {} if note is None else {"notes": [note]}
+
+
+def linearized_text(subject) -> str:
+    """``"note: linearized at the DC operating point..."`` and a newline for a non-linear circuit, else ``""``."""
+    note = _note(subject)
+    return "" if note is None else f"note: {note}\n"
+
+
 def _compile(circuit) -> dict:
     import netc
 
@@ -91,7 +120,7 @@ def _compile(circuit) -> dict:
 def _tf(circuit) -> dict:
     import netc
 
-    return tf_json(netc.transfer_functions(circuit))
+    return tf_json(netc.transfer_functions(circuit)) | linearized_json(circuit)
 
 
 def _op(circuit) -> dict:
@@ -103,7 +132,7 @@ def _op(circuit) -> dict:
 def _ac(circuit) -> dict:
     import netc
 
-    return ac_json(*netc.ac(circuit))
+    return ac_json(*netc.ac(circuit)) | linearized_json(circuit)
 
 
 def _tran(circuit) -> dict:

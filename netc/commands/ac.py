@@ -78,7 +78,7 @@ def run(args, out) -> int:
     import netc
     from netc.compiler.report import number
     from netc.console import UsageError
-    from netc.results import ac_json, metrics_json
+    from netc.results import ac_json, linearized_json, linearized_text, metrics_json
 
     if args.loop and not args.metrics:
         raise UsageError("--loop reads the response as a loop gain for --metrics: give --metrics too")
@@ -97,7 +97,7 @@ def run(args, out) -> int:
         plot(bode, freqs, responses, args.plot, title=circuit.title, asymptotes=asymptotes or None)
     fmt = output_format(args)
     if fmt == "json":
-        data = ac_json(freqs, responses)
+        data = ac_json(freqs, responses) | linearized_json(circuit)
         if metrics is not None:
             data["metrics"] = metrics_json(metrics)
         write_json(data, out)
@@ -119,7 +119,7 @@ def run(args, out) -> int:
                 row.append(number(20 * np.log10(magnitude)) if magnitude > 0 else "-inf")
                 row.append(number(phases[s][k]))
             rows.append(row)
-        out.write(table(header, rows))
+        out.write(linearized_text(circuit) + table(header, rows))
     if metrics is not None:
         from netc.compiler.report.course import frequency_metrics_text
 

@@ -40,7 +40,7 @@ def run(args, out) -> int:
     import netc
     from netc.compiler.report import transfer_text
     from netc.console import UsageError
-    from netc.results import impedance_json
+    from netc.results import impedance_json, linearized_json, linearized_text
 
     if (args.node is None) == (args.source is None):
         raise UsageError("give NODE [NODE2], or --source SRC for the impedance a source sees (not both)")
@@ -53,9 +53,9 @@ def run(args, out) -> int:
         z = netc.impedance(circuit, source=args.source)
         node, node2 = circuit.element(args.source).nodes  # the source's terminals
         if args.format == "json":
-            write_json(impedance_json(z, node, node2), out)
+            write_json(impedance_json(z, node, node2) | linearized_json(circuit), out)
         else:
-            out.write(transfer_text(z))
+            out.write(linearized_text(circuit) + transfer_text(z))
         return 0
     if args.symbolic is not None and args.admittance:
         raise UsageError("--symbolic gives Z(s); it does not combine with --admittance")
@@ -74,9 +74,9 @@ def run(args, out) -> int:
         sense = (args.sense + ["0"])[:2] if args.sense else None
         symbolic = netc.symbolic_impedance(circuit, args.node, args.node2, sense=sense, symbols=symbols_of(args))
     if args.format == "json":
-        data = impedance_json(z, args.node, args.node2)
+        data = impedance_json(z, args.node, args.node2) | linearized_json(circuit)
         data.update(transfer_extras(symbolic) if symbolic else {})
         write_json(data, out)
     else:
-        out.write(transfer_text(z) + ("\n" + transfer_lines(symbolic) if symbolic else ""))
+        out.write(linearized_text(circuit) + transfer_text(z) + ("\n" + transfer_lines(symbolic) if symbolic else ""))
     return 0

@@ -53,7 +53,7 @@ def run(args, out) -> int:
     import netc
     from netc.compiler.report import transfer_text
     from netc.console import UsageError
-    from netc.results import tf_json
+    from netc.results import linearized_json, linearized_text, tf_json
 
     if (args.kind != "pz" or args.asymptotes) and not args.plot:
         raise UsageError("--kind and --asymptotes choose what --plot draws: give --plot FILE too")
@@ -68,12 +68,12 @@ def run(args, out) -> int:
     if args.plot:
         _plot(args, functions, circuit.title)
     if args.format == "json":
-        data = tf_json(functions)
+        data = tf_json(functions) | linearized_json(circuit)
         for entry, h in zip(data["transfer_functions"], symbolic or ()):
             entry.update(transfer_extras(h))
         write_json(data, out)
     else:
-        out.write("\n".join(transfer_text(h) for h in functions))
+        out.write(linearized_text(circuit) + "\n".join(transfer_text(h) for h in functions))
         out.write("".join("\n" + transfer_lines(h) for h in symbolic or ()))
     return 0
 

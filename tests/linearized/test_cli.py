@@ -88,3 +88,21 @@ def test_a_held_compilation_gives_the_non_linear_operating_point():
     assert netc.operating_point(held) == direct
     with pytest.raises(netc.CircuitError, match="D1: diodes are non-linear"):
         netc.transient(held, tstep=1e-9, tstop=1e-7)
+
+
+@pytest.mark.parametrize(
+    "argv", [["tf"], ["impedance", "2"], ["ac", "--sweep", "dec 1 1 10"]]
+)  # fmt: skip
+def test_tf_impedance_and_ac_say_they_are_linearized(deck, capsys, argv):
+    command, *rest = argv
+    assert run(capsys, command, deck, *rest)[0] == 0
+    assert run(capsys, command, deck, *rest)[1].startswith(f"note: {NOTE}\n")
+    status, out, _ = run(capsys, command, deck, *rest, "--format", "json")
+    assert status == 0 and NOTE in json.loads(out)["notes"]
+
+
+def test_a_linear_circuit_carries_no_linearization_note(tmp_path, capsys):
+    path = tmp_path / "rc.cir"
+    path.write_text("rc\nV1 1 0 AC 1\nR1 1 2 1k\nC1 2 0 1u\n")
+    status, out, _ = run(capsys, "tf", path, "--format", "json")
+    assert status == 0 and "notes" not in json.loads(out)
