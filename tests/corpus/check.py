@@ -2,9 +2,15 @@
 
 What is expected of a deck depends on its kind (:mod:`.reference`), in one
 table, :data:`EXPECTED`: a linear deck compiles and agrees with ngspice at the
-operating point, in AC and through its state-space model; any other deck is
-refused with a positioned message. When netc learns to solve non-linear
-circuits, their entry becomes ``AGREE`` and the same comparisons apply.
+operating point, in AC and through its state-space model; a non-linear deck
+either compiles (its small-signal model at the operating point) or is refused
+with a positioned message (a device or a model netc does not have, no
+operating point), and never crashes; an invalid deck is refused with a
+positioned message. A non-linear deck's numbers are not compared here: its
+model is in deviations from the operating point (no DC gain to hold against
+ngspice's op), and ngspice's reference runs at its default reltol; the
+operating points are compared at tight tolerances in tests/nonlinear, the
+small-signal responses in tests/linearized.
 
 What is compared, for a deck that netc loads:
 
@@ -36,6 +42,7 @@ from .reference import INVALID, LINEAR, NONLINEAR, Reference, run_reference
 __all__ = [
     "AGREE",
     "REFUSE",
+    "LINEARIZE",
     "EXPECTED",
     "TOLERANCES",
     "SECONDS",
@@ -47,10 +54,10 @@ __all__ = [
     "violations",
 ]
 
-AGREE, REFUSE = "agree", "refuse"
+AGREE, REFUSE, LINEARIZE = "agree", "refuse", "linearize or refuse"
 
 #: what netc must do with each kind of deck
-EXPECTED = {LINEAR: AGREE, NONLINEAR: REFUSE, INVALID: REFUSE}
+EXPECTED = {LINEAR: AGREE, NONLINEAR: LINEARIZE, INVALID: REFUSE}
 
 #: largest error (see :mod:`.agreement`) each comparison may show
 TOLERANCES = {"op": 1e-9, "ac": 1e-6, "model": 1e-6, "model dc": 1e-6}
@@ -198,6 +205,10 @@ def violations(report: DeckReport) -> list[str]:
         found.append(f"netc took {report.seconds:.0f} s (at most {SECONDS:.0f} s)")
     expected = EXPECTED.get(report.kind)
     if expected is None:  # ngspice's verdict never came: nothing more to hold the deck to
+        return found
+    if expected == LINEARIZE:
+        if report.outcome == REFUSED and not report.positioned:
+            found.append(f"refused without a FILE:LINE:COL position: {report.message}")
         return found
     if expected == REFUSE:
         if report.outcome == COMPILED:

@@ -186,7 +186,7 @@ def test_a_single_node_deck_has_no_copy_named_v_all(tmp_path):
 
 
 def test_a_refusal_keeps_netcs_first_error_and_its_position(tmp_path):
-    path = _deck(tmp_path, "diode\nV1 1 0 1\nD1 1 0 dmod\n.model dmod d\n.end\n")
+    path = _deck(tmp_path, "switch\nV1 1 0 1\nS1 1 0 1 0 smod\n.model smod sw\n.end\n")  # a kind netc refuses
     run = run_netc(path, ["v(1)"], np.array([1.0]))
     assert run.circuit is None and list(run.stages) == ["load"]
     stage = run.stages["load"]
@@ -235,7 +235,7 @@ def test_an_error_past_its_tolerance_breaks_the_contract():
 @pytest.mark.parametrize(
     "report, expected",
     [
-        (_report(NONLINEAR, COMPILED, devices=("diode",)), "netc compiled a deck it should refuse"),
+        (_report(INVALID, COMPILED), "netc compiled a deck it should refuse"),
         (_report(INVALID, REFUSED, message="error: no position"), "refused without a FILE:LINE:COL position"),
         (_report(LINEAR, REFUSED, message="x:1:1: error: no", positioned=True), "netc refused a linear deck"),
         (_report(op_failure="singular matrix"), "netc has an operating point where ngspice has none"),
@@ -246,7 +246,7 @@ def test_an_error_past_its_tolerance_breaks_the_contract():
         (_report(outcome=NOT_CHECKED, message="ngspice did not finish"), "the check itself failed"),
     ],
     ids=[
-        "non-linear compiled",
+        "invalid compiled",
         "unpositioned",
         "linear refused",
         "op where none",
@@ -263,6 +263,12 @@ def test_the_contract_names_each_way_of_breaking_it(report, expected):
 
 def test_refusing_a_deck_of_another_kind_with_a_position_meets_the_contract():
     assert violations(_report(NONLINEAR, REFUSED, message="d.cir:3:1: error: diode", positioned=True)) == []
+
+
+def test_a_non_linear_deck_meets_the_contract_compiled_or_refused_with_a_position():
+    assert violations(_report(NONLINEAR, COMPILED, devices=("diode",))) == []
+    found = violations(_report(NONLINEAR, REFUSED, message="error: no position"))
+    assert found and found[0].startswith("refused without a FILE:LINE:COL position")
 
 
 # -- the parallel runner ---------------------------------------------------------------------
