@@ -99,10 +99,12 @@ def _note(subject) -> str | None:
     return NOTE
 
 
-def linearized_json(subject) -> dict:
-    """``{"notes": [the linearization note]}`` for a non-linear circuit's small-signal results, else ``{}``."""
+def linearized_json(data: dict, subject) -> dict:
+    """``data`` with the linearization note added to its ``"notes"`` when ``subject`` is a non-linear circuit."""
     note = _note(subject)
-    return {} if note is None else {"notes": [note]}
+    if note is not None:
+        data["notes"] = [*data.get("notes", ()), note]
+    return data
 
 
 def linearized_text(subject) -> str:
@@ -120,7 +122,7 @@ def _compile(circuit) -> dict:
 def _tf(circuit) -> dict:
     import netc
 
-    return tf_json(netc.transfer_functions(circuit)) | linearized_json(circuit)
+    return linearized_json(tf_json(netc.transfer_functions(circuit)), circuit)
 
 
 def _op(circuit) -> dict:
@@ -132,7 +134,7 @@ def _op(circuit) -> dict:
 def _ac(circuit) -> dict:
     import netc
 
-    return ac_json(*netc.ac(circuit)) | linearized_json(circuit)
+    return linearized_json(ac_json(*netc.ac(circuit)), circuit)
 
 
 def _tran(circuit) -> dict:

@@ -97,7 +97,7 @@ def run(args, out) -> int:
         plot(bode, freqs, responses, args.plot, title=circuit.title, asymptotes=asymptotes or None)
     fmt = output_format(args)
     if fmt == "json":
-        data = ac_json(freqs, responses) | linearized_json(circuit)
+        data = linearized_json(ac_json(freqs, responses), circuit)
         if metrics is not None:
             data["metrics"] = metrics_json(metrics)
         write_json(data, out)

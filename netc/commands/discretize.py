@@ -31,6 +31,7 @@ def run(args, out) -> int:
     from netc.compiler.report import difference_equation, discrete_model_text, discrete_transfer_text
     from netc.console import UsageError
     from netc.netlist.values import read_number
+    from netc.results import linearized_json, linearized_text
 
     from .tran import read_time
 
@@ -52,23 +53,26 @@ def run(args, out) -> int:
         equation = difference_equation(numd, dend, output=h.output, input=h.input)
         if args.format == "json":
             write_json(
-                {
-                    "ts": ts,
-                    "method": args.method,
-                    "input": h.input,
-                    "output": h.output,
-                    "num": numd.tolist(),
-                    "den": dend.tolist(),
-                    "difference_equation": equation,
-                },
+                linearized_json(
+                    {
+                        "ts": ts,
+                        "method": args.method,
+                        "input": h.input,
+                        "output": h.output,
+                        "num": numd.tolist(),
+                        "den": dend.tolist(),
+                        "difference_equation": equation,
+                    },
+                    circuit,
+                ),
                 out,
             )
             return 0
-        out.write(discrete_transfer_text(h, numd, dend, ts, args.method))
+        out.write(linearized_text(circuit) + discrete_transfer_text(h, numd, dend, ts, args.method))
         return 0
     model = netc.discretize(circuit, ts, args.method, outputs=args.output, prewarp=prewarp)
     if args.format == "json":
-        write_json(model.to_json(), out)
+        write_json(linearized_json(model.to_json(), circuit), out)
         return 0
-    out.write(discrete_model_text(model))
+    out.write(linearized_text(circuit) + discrete_model_text(model))
     return 0

@@ -53,7 +53,7 @@ def run(args, out) -> int:
         z = netc.impedance(circuit, source=args.source)
         node, node2 = circuit.element(args.source).nodes  # the source's terminals
         if args.format == "json":
-            write_json(impedance_json(z, node, node2) | linearized_json(circuit), out)
+            write_json(linearized_json(impedance_json(z, node, node2), circuit), out)
         else:
             out.write(linearized_text(circuit) + transfer_text(z))
         return 0
@@ -74,7 +74,7 @@ def run(args, out) -> int:
         sense = (args.sense + ["0"])[:2] if args.sense else None
         symbolic = netc.symbolic_impedance(circuit, args.node, args.node2, sense=sense, symbols=symbols_of(args))
     if args.format == "json":
-        data = impedance_json(z, args.node, args.node2) | linearized_json(circuit)
+        data = linearized_json(impedance_json(z, args.node, args.node2), circuit)
         data.update(transfer_extras(symbolic) if symbolic else {})
         write_json(data, out)
     else:

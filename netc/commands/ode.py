@@ -33,6 +33,7 @@ def add_arguments(parser) -> None:
 def run(args, out) -> int:
     import netc
     from netc.compiler.report import ode_text
+    from netc.results import linearized_json, linearized_text
 
     circuit = prepare(args, load_circuit(args))
     equation = netc.ode(circuit, input=args.input, output=args.output)
@@ -41,7 +42,10 @@ def run(args, out) -> int:
     if args.symbolic is not None:
         symbolic = netc.symbolic_ode(circuit, input=args.input, output=args.output, symbols=symbols_of(args))[1]
     if args.format == "json":
-        write_json({**equation.to_json(), **({"symbolic": symbolic.to_json()} if symbolic else {})}, out)
+        data = {**equation.to_json(), **({"symbolic": symbolic.to_json()} if symbolic else {})}
+        write_json(linearized_json(data, circuit), out)
     else:
-        out.write(ode_text(equation) + (f"in letters: {symbolic.text()}\n" if symbolic else ""))
+        out.write(
+            linearized_text(circuit) + ode_text(equation) + (f"in letters: {symbolic.text()}\n" if symbolic else "")
+        )
     return 0

@@ -102,6 +102,7 @@ def _model(system, args):
 def run(args, out) -> int:
     import netc
     from netc.compiler.report import fraction_text, kalman_text, model_text
+    from netc.results import linearized_json, linearized_text
 
     system = _system(args)
     if args.form == "kalman":
@@ -127,9 +128,9 @@ def run(args, out) -> int:
             system, args.form, input=_single(args.input, "--input"), output=_single(args.output, "--output")
         )
     if args.format == "json":
-        write_json({**result.to_json(), "form": args.form}, out)
+        write_json(linearized_json({**result.to_json(), "form": args.form}, system), out)
         return 0
-    out.write(model_text(result))
+    out.write(linearized_text(system) + model_text(result))
     if result.shape[1:] == (1, 1):  # the notes' check: C (sI - A)^-1 B + D recomputed from the realization
         (h,) = netc.transfer_functions(result)
         out.write("\ncheck, C (sI - A)^-1 B + D in lowest terms:\n" + fraction_text(h) + "\n")

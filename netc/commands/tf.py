@@ -68,7 +68,7 @@ def run(args, out) -> int:
     if args.plot:
         _plot(args, functions, circuit.title)
     if args.format == "json":
-        data = tf_json(functions) | linearized_json(circuit)
+        data = linearized_json(tf_json(functions), circuit)
         for entry, h in zip(data["transfer_functions"], symbolic or ()):
             entry.update(transfer_extras(h))
         write_json(data, out)

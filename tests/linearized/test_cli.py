@@ -91,9 +91,14 @@ def test_a_held_compilation_gives_the_non_linear_operating_point():
 
 
 @pytest.mark.parametrize(
-    "argv", [["tf"], ["impedance", "2"], ["ac", "--sweep", "dec 1 1 10"]]
+    "argv",
+    [
+        ["tf"], ["impedance", "2"], ["ac", "--sweep", "dec 1 1 10"], ["ode", "--output", "v(3)"],
+        ["realize", "--output", "v(3)"], ["discretize", "--ts", "1e-9", "--method", "zoh"],
+        ["discretize", "--ts", "1e-9", "--method", "tustin", "--input", "V1", "--output", "v(3)"],
+    ],
 )  # fmt: skip
-def test_tf_impedance_and_ac_say_they_are_linearized(deck, capsys, argv):
+def test_the_linear_commands_say_they_are_linearized(deck, capsys, argv):
     command, *rest = argv
     assert run(capsys, command, deck, *rest)[0] == 0
     assert run(capsys, command, deck, *rest)[1].startswith(f"note: {NOTE}\n")
