@@ -21,6 +21,8 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
+from netc.compiler.linearize import Linearization
+from netc.compiler.linearize.affine import absolute_state, split_drift, teixeira_zak
 from netc.compiler.lti.controllability import state_element
 from netc.compiler.lti.model import StateSpace
 from netc.compiler.lti.signals import NamedSignals
@@ -70,6 +72,11 @@ class Compilation(NamedSignals):
     input_shift : G of the change of state x~ = z - G u, or None
     state_map : (n, N) sparse matrix of the physical states from the MNA unknowns, z = state_map @ x
     energy_scales : sqrt(C) or sqrt(L) of each state's element, or None
+    linearization : for a circuit with devices or behavioural sources, its
+        small-signal circuit at the DC operating point and that point
+        (`netc.compiler.linearize`, found by `netc.linearize`); ``circuit`` is
+        then the small-signal circuit, and every signal a deviation from the
+        operating point. None for a linear circuit.
 
     Examples
     --------
@@ -84,8 +91,16 @@ class Compilation(NamedSignals):
     nouns = _CIRCUIT_NOUNS
     owner = "the circuit"
 
-    def __init__(self, circuit: Circuit, outputs: Sequence[str | Signal] | None = None, *, method: str = "auto"):
-        self.circuit = circuit
+    def __init__(
+        self,
+        circuit: Circuit,
+        outputs: Sequence[str | Signal] | None = None,
+        *,
+        method: str = "auto",
+        linearization: Linearization | None = None,
+    ):
+        self.linearization = linearization
+        self.circuit = circuit if linearization is None else linearization.circuit
         self.requested = None if outputs is None else tuple(outputs)
         self.method = method
 
@@ -188,9 +203,9 @@ def compile_circuit(subject, outputs: Sequence[str | Signal] | None = None, *, m
     if isinstance(subject, CircuitModel):
         subject = subject.compilation
     if isinstance(subject, Compilation):
-        return (
-            subject if subject.answers(outputs, method=method) else Compilation(subject.circuit, outputs, method=method)
-        )
+        if subject.answers(outputs, method=method):
+            return subject
+        return Compilation(subject.circuit, outputs, method=method, linearization=subject.linearization)
     return Compilation(subject, outputs, method=method)
 
 
@@ -268,6 +283,27 @@ class CircuitModel(StateSpace):
         held = self.compilation
         return tuple(held.sources[held.pick("input", name)] for name in self.inputs)
 
+    @property
+    def linearization(self) -> Linearization | None:
+        """The small-signal circuit and operating point of a non-linear circuit's model, else None."""
+        return self.compilation.linearization
+
+    #: at a non-equilibrium point (``--at ic``): f(x0, u0), the Teixeira-Zak A and the absolute state x0
+    affine = teixeira_zak_A = state_at = None
+
+    def to_json(self) -> dict:
+        """The ``compile`` JSON shape, plus ``"operating_point"`` for a non-linear circuit's small-signal model
+        (and ``"at"``, ``"state_at"``, ``"affine"``, ``"teixeira_zak"`` at the ``.ic`` state)."""
+        data = super().to_json()
+        if self.linearization is not None:
+            data["operating_point"] = {k: float(v) for k, v in self.linearization.operating_point.items()}
+            data["at"] = self.linearization.at
+        if self.affine is not None:
+            data["state_at"] = self.state_at.tolist()
+            data["affine"] = self.affine.tolist()
+            data["teixeira_zak"] = {"A": self.teixeira_zak_A.tolist(), "B": np.asarray(self.dense()[1]).tolist()}
+        return data
+
 
 def _reject_derivative_states(reduced: ReducedCircuit) -> None:
     """Refuse a model whose physical states follow input derivatives (no C x + D u can hold them)."""
@@ -310,6 +346,17 @@ def _reject_derivative_outputs(reduced: ReducedCircuit) -> None:
     raise CircuitError(*problems)
 
 
+def at_state(model: CircuitModel, linearization) -> CircuitModel:
+    """The Taylor model at a non-equilibrium point without its drift inputs, with its affine term and Teixeira-Zak A."""
+    model, affine = split_drift(model)
+    A, B = (np.asarray(M) for M in model.dense()[:2])
+    x0 = absolute_state(model, linearization.operating_point)
+    u0 = np.array([s.dc for s in model.sources], dtype=float)
+    model.affine, model.state_at = affine, x0
+    model.teixeira_zak_A = teixeira_zak(A, B, affine, x0, u0)
+    return model
+
+
 def compile_model(subject, outputs: Sequence[str | Signal] | None = None, *, method: str = "auto") -> CircuitModel:
     """The state-space model of a circuit: states are the independent capacitor
     voltages and inductor currents, in netlist order.
@@ -350,9 +397,11 @@ def compile_model(subject, outputs: Sequence[str | Signal] | None = None, *, met
             "x~ = x - input_shift u, to remove the input derivative from x' = A x + B u + B1 u'; "
             "a transient starts from x~(0) = x0 - input_shift u(0)"
         )
+    if held.linearization is not None:
+        notes.append(held.linearization.note)
     n = shifted.A.shape[0]
     A, B, C, D = (_storage(M, n) for M in (shifted.A, shifted.B, shifted.C, shifted.D[0]))
-    return CircuitModel(
+    model = CircuitModel(
         A,
         B,
         C,
@@ -367,3 +416,6 @@ def compile_model(subject, outputs: Sequence[str | Signal] | None = None, *, met
         notes=notes,
         input_shift=held.input_shift,
     )
+    if held.linearization is not None and held.linearization.at == "ic":
+        model = at_state(model, held.linearization)
+    return model

@@ -37,8 +37,16 @@ def _circuit_of(subject) -> Circuit | None:
     return subject.circuit if isinstance(subject, (Compilation, CircuitModel)) else None
 
 
-def located(function):
+def located(function=None, *, linearize: bool = True):
     """Check the arguments that name parts of the circuit, and report every error about the circuit at its first line.
+
+    A circuit with devices or behavioural sources given to a linear function
+    (``linearize``, the default) is replaced by the compilation of its
+    small-signal circuit at the DC operating point (`netc.linearize`), so
+    every linear function works on that model, found once per call; the
+    arguments are then checked against the small-signal circuit, whose
+    internal nodes (``Q1#b``) are signals too. ``@located(linearize=False)``
+    marks the functions that solve the non-linear circuit itself.
 
     The arguments named ``outputs``, ``inputs``, ``source``, ``node``,
     ``port1`` and the like are checked against the circuit first
@@ -51,6 +59,8 @@ def located(function):
     (anything else, such as a transfer function, has no netlist: its errors
     stay as they are).
     """
+    if function is None:
+        return functools.partial(located, linearize=linearize)
     from inspect import signature
 
     parameters = signature(function)
@@ -59,6 +69,9 @@ def located(function):
     @functools.wraps(function)
     def wrapper(subject, *args, **kwargs):
         circuit = _circuit_of(subject)
+        if linearize and circuit is not None and isinstance(subject, Circuit):
+            subject = _small_signal(subject)
+            circuit = _circuit_of(subject)
         if circuit is not None:
             from .arguments import check_arguments
 
@@ -79,6 +92,23 @@ def located(function):
             raise type(exc)(*diagnostics) from None
 
     return wrapper
+
+
+def _small_signal(circuit: Circuit):
+    """``circuit`` itself when it is linear, else the held compilation of its small-signal circuit (errors located)."""
+    from netc.compiler.nonlinear import is_nonlinear
+
+    if not is_nonlinear(circuit):
+        return circuit
+    from .linearize_api import held_linearization
+
+    try:
+        return held_linearization(circuit)
+    except NetcError as exc:
+        where = Span(circuit.file, 1, 1)
+        raise type(exc)(
+            *(d if d.span is not None else dataclasses.replace(d, span=where) for d in exc.diagnostics)
+        ) from None
 
 
 def _issued(result, diagnostics=None):
@@ -117,12 +147,16 @@ def parse(
     return _issued(_parse(text, filename=filename, limits=limits, sandbox=sandbox))
 
 
-def compilation(circuit: Circuit, outputs: Sequence[str] | None = None):
+def compilation(circuit: Circuit, outputs: Sequence[str] | None = None, *, at: str = "op"):
     """The compilation of ``circuit`` for ``outputs``, to hold and pass to the other functions instead of the circuit.
 
     ``compile``, ``transfer_functions``, ``ode`` and the rest accept it
     wherever they accept a circuit, and all start from its one reduction,
-    computed on first use (see ``netc.compiler.Compilation``).
+    computed on first use (see ``netc.compiler.Compilation``). A circuit
+    with devices or behavioural sources is compiled as its small-signal
+    circuit (`netc.linearize`) at the DC operating point, or with
+    ``at="ic"`` at the ``.ic``/``IC=`` state (for ``compile``: the affine
+    term and the Teixeira-Zak model).
 
     Examples
     --------
@@ -134,7 +168,13 @@ def compilation(circuit: Circuit, outputs: Sequence[str] | None = None):
     (True, ('v_C1', 'i_L1'), [-2.0, -1.0])
     """
     from netc.compiler import Compilation
+    from netc.compiler.nonlinear import is_nonlinear
 
+    if is_nonlinear(circuit):
+        from .linearize_api import linearize
+
+        held = linearize(circuit, at=at)
+        return Compilation(held.circuit, outputs, linearization=held)
     return Compilation(circuit, outputs)
 
 
@@ -281,7 +321,7 @@ def transfer_impedance(subject, port_in: tuple[str, str], port_out: tuple[str, s
     return _transfer_impedance(subject, tuple(port_in), tuple(port_out))
 
 
-@located
+@located(linearize=False)
 def operating_point(subject) -> dict[str, float]:
     """Every node voltage and branch current at the DC operating point, by signal name.
 
@@ -294,6 +334,9 @@ def operating_point(subject) -> dict[str, float]:
     from netc.compiler.nonlinear import build_system, is_nonlinear
     from netc.solvers import operating_point as _operating_point
 
+    held = getattr(subject, "linearization", None)
+    if held is not None:  # a non-linear circuit's compilation: its operating point is found already
+        return held.operating_point
     circuit = _circuit_of(subject)
     if is_nonlinear(circuit):
         return _operating_point(build_system(circuit))
@@ -394,7 +437,7 @@ def ac(
     return _ac(build_descriptor(for_ac(circuit), outputs=outputs), freqs)  # resistors at their ac= values
 
 
-@located
+@located(linearize=False)
 def transient(
     subject,
     *,
@@ -411,6 +454,9 @@ def transient(
     """
     from netc.solvers import transient as _transient
 
+    held = getattr(subject, "linearization", None)
+    if held is not None:  # the non-linear circuit itself, not its small-signal model
+        subject = held.source
     card = _circuit_of(subject).analysis(Transient)
     if card is None and (tstep is None or tstop is None):
         raise CircuitError.at(None, "the netlist has no .tran line", "give --tstep and --tstop")

@@ -19,6 +19,8 @@ __all__ = [
     "twoport_json",
     "thevenin_json",
     "metrics_json",
+    "linearized_json",
+    "linearized_text",
     "ANALYSES",
 ]
 
@@ -82,6 +84,35 @@ def metrics_json(metrics: Mapping) -> dict:
     return next(iter(shaped.values())) if len(shaped) == 1 else shaped
 
 
+def _note(subject) -> str | None:
+    """The linearization note of a circuit with devices or behavioural sources, or of its held compilation."""
+    held = getattr(subject, "linearization", None)
+    if held is not None:
+        return held.note
+    from netc.compiler.nonlinear import is_nonlinear
+    from netc.netlist.circuit import Circuit
+
+    if not isinstance(subject, Circuit) or not is_nonlinear(subject):
+        return None
+    from netc.compiler.linearize import NOTE
+
+    return NOTE
+
+
+def linearized_json(data: dict, subject) -> dict:
+    """``data`` with the linearization note added to its ``"notes"`` when ``subject`` is a non-linear circuit."""
+    note = _note(subject)
+    if note is not None:
+        data["notes"] = [*data.get("notes", ()), note]
+    return data
+
+
+def linearized_text(subject) -> str:
+    """``"note: linearized at the DC operating point..."`` and a newline for a non-linear circuit, else ``""``."""
+    note = _note(subject)
+    return "" if note is None else f"note: {note}\n"
+
+
 def _compile(circuit) -> dict:
     import netc
 
@@ -91,7 +122,7 @@ def _compile(circuit) -> dict:
 def _tf(circuit) -> dict:
     import netc
 
-    return tf_json(netc.transfer_functions(circuit))
+    return linearized_json(tf_json(netc.transfer_functions(circuit)), circuit)
 
 
 def _op(circuit) -> dict:
@@ -103,7 +134,7 @@ def _op(circuit) -> dict:
 def _ac(circuit) -> dict:
     import netc
 
-    return ac_json(*netc.ac(circuit))
+    return linearized_json(ac_json(*netc.ac(circuit)), circuit)
 
 
 def _tran(circuit) -> dict:

@@ -58,7 +58,7 @@ def run(args, out) -> int:
     import netc
     from netc.compiler.report import transfer_text
     from netc.console import UsageError
-    from netc.results import tf_json
+    from netc.results import linearized_json, linearized_text, tf_json
 
     if (args.kind != "pz" or args.asymptotes) and not args.plot:
         raise UsageError("--kind and --asymptotes choose what --plot draws: give --plot FILE too")
@@ -75,7 +75,7 @@ def run(args, out) -> int:
     if args.plot:
         _plot(args, functions, circuit.title)
     if args.format == "json":
-        data = tf_json(functions)
+        data = linearized_json(tf_json(functions), circuit)
         for entry, h in zip(data["transfer_functions"], symbolic or ()):
             entry.update(transfer_extras(h))
         for entry, q in zip(data["transfer_functions"], quantities):
@@ -88,7 +88,7 @@ def run(args, out) -> int:
             transfer_text(h) + _dc_lines(q) + _sensitivity_lines(z)
             for h, q, z in zip(functions, quantities, sensitivities)
         ]
-        out.write("\n".join(texts))
+        out.write(linearized_text(circuit) + "\n".join(texts))
         out.write("".join("\n" + transfer_lines(h) for h in symbolic or ()))
     return 0
 
