@@ -194,17 +194,32 @@ def _particular_solver(G2, general, *, kernel, rtol):
 
 
 def select_states(T: np.ndarray, scale: np.ndarray, eligible: np.ndarray, *, rtol: float) -> tuple[int, ...]:
-    """Greedily pick, in order, the eligible rows of T independent of the rows picked before.
+    """Greedily pick, in order, the eligible rows of T independent of the rows picked before,
+    then, while the dynamic modes are not all covered, the other rows (in netlist order).
 
     A row counts as independent when its component outside the span of the
     picked rows exceeds ``rtol`` times ``scale`` (the size of the candidate's
     own row in P): rounding noise in a row that is really zero never passes.
+    The topological eligibility is a preference, not a veto: the normal tree
+    counts a controlled source's output as fixing a voltage (or a current),
+    which holds only when its controlling quantity is fixed too. A capacitor
+    across an E source driven by a node that itself moves (the secondary of
+    an ideal transformer built from E and F) closes a loop of such branches
+    yet carries an independent mode, which only the algebra can see.
     """
     basis: list[np.ndarray] = []
-    chosen = []
-    for i, row in enumerate(T):
-        if not eligible[i] or len(basis) == T.shape[1]:
-            continue
+    chosen: list[int] = []
+    for preferred in (True, False):
+        _extend_basis(T, scale, np.flatnonzero(np.asarray(eligible, bool) == preferred), basis, chosen, rtol=rtol)
+    return tuple(sorted(chosen))
+
+
+def _extend_basis(T, scale, rows, basis: list[np.ndarray], chosen: list[int], *, rtol: float) -> None:
+    """Add to ``basis`` (orthonormal) and ``chosen`` each of ``rows`` of T independent of the basis."""
+    for i in rows.tolist():
+        if len(basis) == T.shape[1]:
+            return
+        row = T[i]
         residual = row.copy()
         for _ in range(2):  # twice is enough (Kahan's re-orthogonalization)
             for b in basis:
@@ -213,7 +228,6 @@ def select_states(T: np.ndarray, scale: np.ndarray, eligible: np.ndarray, *, rto
         if norm > rtol * scale[i]:
             basis.append(residual / norm)
             chosen.append(i)
-    return tuple(chosen)
 
 
 @dataclass(frozen=True, eq=False)

@@ -462,6 +462,32 @@ C2 3 0 1u
         scale=1e3,
     ),
     Case(
+        "ideal_transformer_from_e_and_f_with_a_capacitive_load",
+        # 1:2 ideal transformer as textbooks build it: E1 sets v(s2) = 2 v(p), F1 draws 2 i(Vs) from p.
+        # C1 closes a loop with E1 and Vs (both voltage-defined branches), yet E1 follows the moving
+        # node p, so v_C1 is the one state. From the secondary: 2 V1 behind n^2 R1 = 4k, so
+        # v(s)/V1 = 2/(1 + s 4k 1u) = 500/(s + 250); v(p) = v(s)/2; i(R1) = (V1 - v(p))/R1.
+        """ideal transformer with a capacitive load
+V1 in 0 AC 1
+R1 in p 1k
+F1 p 0 Vs 2
+E1 s2 0 p 0 2
+Vs s2 s 0
+C1 s 0 1u
+.end
+""",
+        states=("v_C1",),
+        eliminated={},
+        H={
+            ("V1", "v(s)"): lambda s: 500 / (s + 250),
+            ("V1", "v(p)"): lambda s: 250 / (s + 250),
+            ("V1", "i(R1)"): lambda s: 1e-3 * s / (s + 250),
+        },
+        A=[[-250.0]],
+        B=[[500.0, -250.0]],
+        scale=250.0,
+    ),
+    Case(
         "zero_valued_capacitor_and_inductor",
         # C2 = 0 is an open, L1 = 0 a short (R2 straight at node 2): v(2)/V1 =
         # (R2/(R1 + R2)) / (1 + s C1 R1 R2/(R1 + R2)) = 1000/(s + 2000).
