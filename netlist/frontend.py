@@ -22,6 +22,7 @@ from .fastpath import fast_elements
 from .files import FileProblem, read_text
 from .hierarchy import build_hierarchy
 from .includes import expand_includes
+from .initial_conditions import ignored_ic_warnings
 from .limits import Limits
 from .plausibility import negative_value_warnings
 from .preprocess import split_cards
@@ -147,6 +148,7 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
         **fields,
     )
     diagnostics.extend(check_topology(circuit))
+    diagnostics.extend(ignored_ic_warnings(circuit))
     _stop_on_errors(diagnostics)
     return dataclasses.replace(circuit, diagnostics=tuple(diagnostics)) if diagnostics else circuit
 

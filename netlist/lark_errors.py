@@ -14,6 +14,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedTok
 
 from .diagnostics import NetlistError, Span
 from .kinds import KINDS
+from .values import is_scale_or_unit, read_number
 
 __all__ = ["card_syntax_error", "expression_syntax_error", "unwrap"]
 
@@ -160,6 +161,14 @@ def card_syntax_error(exc: UnexpectedInput, text: str, locate: Callable[[int], S
     expected = set(getattr(exc, "expected", ()) or ())
     last = _word(stack[-1]) if len(stack) > 1 else None
     if expected == {"EQUAL"} and isinstance(last, Token):
+        spaced = _spaced_unit(text, last)
+        if spaced is not None:
+            space, written, joined = spaced
+            return NetlistError.at(
+                locate(space),
+                f"{head}: {written!r} has a space between the value and its unit",
+                f"remove the space: write {joined}",
+            )
         return NetlistError.at(locate(offset), f"{head}: expected '=' after {str(last)!r}{_got(token, text)}")
     if "BRACED" in expected and isinstance(last, Token) and last.type in _KEYWORDS:
         return NetlistError.at(locate(offset), f"{head}: expected a value after {str(last)!r}{_got(token, text)}")
@@ -168,6 +177,20 @@ def card_syntax_error(exc: UnexpectedInput, text: str, locate: Callable[[int], S
     if token.type == "$END":
         return NetlistError.at(locate(offset), f"{head}: the card ends too early", hint)
     return NetlistError.at(locate(offset), f"{head}: unexpected {str(token).split()[0][:30]!r}", hint)
+
+
+def _spaced_unit(text: str, word: Token) -> tuple[int, str, str] | None:
+    """(the offset of the space, the value as written, joined) when ``word`` is a scale factor or a
+    unit (``uF``, ``k``, ``ohm``) parted by blanks from the plain number before it, else None."""
+    start = word.start_pos
+    if start is None or not str(word).isalpha():
+        return None
+    before = text[:start].rstrip()
+    number_text = before.split()[-1] if before.split() else ""
+    number, joined = read_number(number_text), number_text + str(word)
+    if number is None or number.scale or number.rest or not is_scale_or_unit(str(word)):
+        return None
+    return len(before), text[len(before) - len(number_text) : start + len(word)], joined
 
 
 def _word(item):

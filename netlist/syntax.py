@@ -147,18 +147,20 @@ def reads_as_card(line: str) -> bool:
     """Whether ``line`` would be a valid element card or directive (used on the title line).
 
     Only lines whose first word is a directive or an element name with a
-    digit (``R1``, ``Vin2``) are tried with the grammar, so ordinary titles
-    ("Critically damped RLC") cost nothing.
+    digit (``R1``, ``Vin2``) are tried: an ordinary title often reads as a
+    valid card too ("Lab 3 question 2" is an inductor ``Lab`` from node 3 to
+    node ``question``, "RC filter 1k 1u" a resistor ``RC``), but element
+    names in a netlist carry a number, and titles start with a word.
     """
     words = line.split()
     if not words:
         return False
-    card = Card(line, "<title>", 1, 1)
-    if fast_element(card) is not None:
-        return True
     head = words[0].lower()
     if head not in PARSED_DIRECTIVES and not _NAME_WITH_A_DIGIT.fullmatch(head):
         return False
+    card = Card(line, "<title>", 1, 1)
+    if fast_element(card) is not None:
+        return True
     from lark.exceptions import UnexpectedInput  # the grammar's, imported with it (see the module docstring)
 
     try:

@@ -21,6 +21,7 @@ import sys
 from dataclasses import dataclass
 
 __all__ = [
+    "is_scale_or_unit",
     "Number",
     "read_number",
     "read_expression_number",
@@ -206,7 +207,7 @@ def value_warnings(number: Number, text: str, quantity: str | None) -> list[tupl
         return found
     low = rest.lower()
     mantissa = f"{number.mantissa:g}"
-    if number.scale == "m" and number.mantissa >= 1 and (quantity == "resistance" or low in ("ohm", "ohms", "hz")):
+    if _mega_meant(number, text, quantity):
         found.append((f"'{text}' is {shown} (M means milli, not mega)", f"did you mean MEG? write {mantissa}MEG{rest}"))
     elif number.scale == "f" and quantity == "capacitance" and low in ("", "arad", "arads"):
         found.append((f"'{text}' is {shown} F: F means femto, not farad", f"for {mantissa} farad write {mantissa}"))
@@ -219,6 +220,25 @@ def value_warnings(number: Number, text: str, quantity: str | None) -> list[tupl
         else:
             found.append((f"'{rest}' in '{text}' is ignored; the value is {shown}", None))
     return found
+
+
+def is_scale_or_unit(word: str) -> bool:
+    """Whether ``word`` (letters only) is a scale factor, a unit, or a scale factor and a unit (``uF``)."""
+    number = read_number("1" + word)
+    return number is not None and (not number.rest or number.rest.lower() in _ALL_UNITS)
+
+
+def _mega_meant(number: Number, text: str, quantity: str | None) -> bool:
+    """Whether an M (milli) reads as the mega its writer meant: a capital M (``10M``,
+    ``2.2MOhm``, ``5MHz``) on a resistance or before ohm or Hz, at least 1 milli.
+
+    A lowercase m is how milli is written (``10m``, ``10mOhm`` on a current-sense
+    resistor), so it is taken at its word.
+    """
+    scale_at = len(text) - len(number.rest) - 1
+    capital = 0 <= scale_at < len(text) and text[scale_at] == "M"
+    unit = number.rest.lower() in ("ohm", "ohms", "hz")
+    return number.scale == "m" and capital and number.mantissa >= 1 and (quantity == "resistance" or unit)
 
 
 def _digits_hint(text: str) -> str:
