@@ -220,6 +220,9 @@ class OpAmp(_TwoTerminal):
 
     Ideal (a nullor: v(in+) = v(in-), no input current, any output current)
     when ``gain`` is None; otherwise v(out+, out-) = gain * v(in+, in-).
+    ``gbw`` (GBW=, Hz) gives the gain a single pole, A0 / (1 + s A0 / (2 pi GBW)),
+    and ``rout`` (ROUT=, ohm) an output resistance: such an op-amp is read as
+    its macromodel (`netc.netlist.macromodels`).
     ``opamp`` is a keyword only here, on an E card: an X card's ``opamp``
     names a subcircuit, as in ngspice, and an E card beside a subcircuit
     called ``opamp`` stays this element, with a warning.
@@ -228,6 +231,8 @@ class OpAmp(_TwoTerminal):
     in_pos: str
     in_neg: str
     gain: float | None = None
+    gbw: float | None = None
+    rout: float | None = None
     kind: ClassVar[str] = "opamp"
     value_field: ClassVar[str] = "gain"
 

@@ -24,6 +24,7 @@ from .hierarchy import build_hierarchy
 from .includes import expand_includes
 from .initial_conditions import ignored_ic_warnings
 from .limits import Limits
+from .macromodels import expand_macromodels
 from .plausibility import negative_value_warnings
 from .preprocess import split_cards
 from .records import ElementCard
@@ -130,6 +131,11 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
                                                            directives=directives)  # fmt: skip
     del top, targets
     diagnostics.extend(scope.take_notes())
+    _stop_on_errors(diagnostics)
+    try:
+        elements = expand_macromodels(elements, spelling)
+    except NetlistError as exc:
+        diagnostics.extend(exc.diagnostics)
     _stop_on_errors(diagnostics)
     elements = check_references(elements, diagnostics)
     elements = bind_controls(elements, spelling, _branch_names(elements), diagnostics)

@@ -354,11 +354,12 @@ KINDS: tuple[ElementKind, ...] = (
         current_unknown=True, behavioural=True, unit="ohm",
     ),
     ElementKind(
-        OpAmp, "E", "Ename out+ out- opamp in+ in- [A0]",
+        OpAmp, "E", "Ename out+ out- opamp in+ in- [A0 [GBW=F] [ROUT=R]]",
         (Field("n_pos", "output node"), Field("n_neg", "output node"), Field(None, "'opamp'", "keyword"),
          Field("in_pos", "non-inverting input node"), Field("in_neg", "inverting input node"),
          Field("gain", "gain", "value", "ratio", optional=True)),
         "an op-amp", "op-amp", "op-amps",
+        params=(Param("gbw", "gbw", "frequency"), Param("rout", "rout", "resistance")),
         branches=(Branch("n_pos", "n_neg", "voltage", unless=("ideal", "norator")),
                   Branch("in_pos", "in_neg", "sense", unless=("ideal", "nullator"))),
         current_unknown=True,

@@ -1,0 +1,81 @@
+"""Built-in elements read as a few primitive ones: the single-pole op-amp.
+
+``Ename out+ out- opamp in+ in- A0 GBW=F [ROUT=R]`` is an op-amp whose gain
+falls with one pole, A(s) = A0 / (1 + s/wp) with wp = 2 pi GBW / A0 (so that
+|A| crosses 1 near GBW), behind an optional output resistance. It becomes
+the textbook macromodel, every part named after the op-amp::
+
+    E1.Gm  out- -> E1.p   VCCS, gm = A0 S, sensing v(in+, in-)
+    E1.Rp  E1.p - out-    1 ohm
+    E1.Cp  E1.p - out-    A0 / (2 pi GBW) F: the pole's state v_E1.Cp
+    E1     E1.o - out-    VCVS of gain 1 sensing v(E1.p, out-)  (E1.o is out+ without ROUT)
+    E1.Rout E1.o - out+   ROUT
+
+so v(E1.p, out-) = gm Rp v(in+, in-) / (1 + s Rp Cp) = A(s) v(in+, in-) exactly,
+and every analysis (ac, tran, compile, tf) sees the same circuit. The
+output source keeps the op-amp's name, so i(E1) is the output current.
+Rp = 1 ohm keeps the internal values near unity whatever the circuit's
+impedance level; the model is referenced to out-, as the op-amp's output is.
+"""
+
+from __future__ import annotations
+
+import math
+
+from .diagnostics import NetlistError
+from .elements import VCCS, VCVS, Capacitor, Element, OpAmp, Resistor
+
+__all__ = ["expand_macromodels"]
+
+
+def expand_macromodels(elements: list[Element], spelling: dict[str, str]) -> list[Element]:
+    """``elements`` with every op-amp that has GBW= or ROUT= replaced by its macromodel.
+
+    The internal nodes are added to ``spelling`` (lower-case name -> spelling).
+
+    Raises
+    ------
+    NetlistError
+        At the op-amp's card when GBW= or ROUT= is not positive or GBW= is
+        given without a finite gain A0.
+    """
+    if not any(type(e) is OpAmp and (e.gbw is not None or e.rout is not None) for e in elements):
+        return elements
+    expanded: list[Element] = []
+    for element in elements:
+        if type(element) is OpAmp and (element.gbw is not None or element.rout is not None):
+            parts = _single_pole(element)
+            for part in parts:
+                for node in (part.n_pos, part.n_neg):
+                    spelling.setdefault(node.lower(), node)
+            expanded.extend(parts)
+        else:
+            expanded.append(element)
+    return expanded
+
+
+def _single_pole(amp: OpAmp) -> list[Element]:
+    name, span, out_neg = amp.name, amp.span, amp.n_neg
+    if amp.gain is None:
+        raise NetlistError.at(span, f"{name}: GBW= and ROUT= need the op-amp's open-loop gain A0",
+                              f"write the gain before them: {name} {amp.n_pos} {amp.n_neg} opamp {amp.in_pos} "
+                              f"{amp.in_neg} 1e5 ...")  # fmt: skip
+    for key, value in (("GBW", amp.gbw), ("ROUT", amp.rout)):
+        if value is not None and not (value > 0 and math.isfinite(value)):
+            raise NetlistError.at(span, f"{name}: {key}={value:g} must be positive and finite",
+                                  f"leave {key}= out for an op-amp without it")  # fmt: skip
+    output = amp.n_pos if amp.rout is None else f"{name}.o"
+    parts: list[Element] = []
+    if amp.gbw is None:
+        parts.append(VCVS(name, output, out_neg, amp.in_pos, amp.in_neg, amp.gain, span=span))
+    else:
+        pole = f"{name}.p"
+        parts += [
+            VCCS(f"{name}.Gm", out_neg, pole, amp.in_pos, amp.in_neg, amp.gain, span=span),
+            Resistor(f"{name}.Rp", pole, out_neg, 1.0, span=span),
+            Capacitor(f"{name}.Cp", pole, out_neg, amp.gain / (2 * math.pi * amp.gbw), span=span),
+            VCVS(name, output, out_neg, pole, out_neg, 1.0, span=span),
+        ]
+    if amp.rout is not None:
+        parts.append(Resistor(f"{name}.Rout", output, amp.n_pos, amp.rout, span=span))
+    return parts
