@@ -28,6 +28,8 @@ __all__ = [
     "CCCS",
     "CCVS",
     "OpAmp",
+    "IdealTransformer",
+    "Gyrator",
     "SubcircuitCall",
     "IndependentSource",
     "two_terminal_builder",
@@ -244,6 +246,46 @@ class OpAmp(_TwoTerminal):
     def ideal(self) -> bool:
         """Whether the op-amp is ideal (a nullor): no gain given."""
         return self.gain is None
+
+
+@dataclass(frozen=True, slots=True)
+class IdealTransformer(_TwoTerminal):
+    """``Ename p+ p- transformer s+ s- N`` (netc extension): the ideal transformer of turns ratio N.
+
+    v(p+, p-) = N v(s+, s-) and i_s = -N i_p, with each port's current
+    flowing into its first node: no energy stored or lost at any frequency.
+    Read as an E and an F source (`netc.netlist.macromodels`).
+    """
+
+    s_pos: str
+    s_neg: str
+    ratio: float
+    kind: ClassVar[str] = "transformer"
+    value_field: ClassVar[str] = "ratio"
+
+    @property
+    def nodes(self) -> tuple[str, ...]:
+        return (self.n_pos, self.n_neg, self.s_pos, self.s_neg)
+
+
+@dataclass(frozen=True, slots=True)
+class Gyrator(_TwoTerminal):
+    """``Gname 1+ 1- gyrator 2+ 2- R`` (netc extension): the ideal gyrator of gyration resistance R.
+
+    i1 = v2 / R and i2 = -v1 / R (v1 = -R i2, v2 = R i1), each port's current
+    flowing into its first node: a capacitor at port 2 is seen at port 1 as
+    the inductance R^2 C. Read as two G sources (`netc.netlist.macromodels`).
+    """
+
+    p2_pos: str
+    p2_neg: str
+    resistance: float
+    kind: ClassVar[str] = "gyrator"
+    value_field: ClassVar[str] = "resistance"
+
+    @property
+    def nodes(self) -> tuple[str, ...]:
+        return (self.n_pos, self.n_neg, self.p2_pos, self.p2_neg)
 
 
 @dataclass(frozen=True, slots=True)

@@ -2,7 +2,7 @@
 
 ``R1 1 2 1k``, ``E1 1 0 2 3 10``, ``K1 L1 L2 0.9``, ``V1 1 0 5``: a card of
 white-space separated words, none of the characters ``= ( ) , { } ' "``,
-neither ``opamp`` nor ``params:`` nor a behavioural keyword as an E, G, F or
+neither ``opamp``, ``transformer``, ``gyrator`` nor ``params:`` nor a behavioural keyword as an E, G, F or
 H card's fourth word, the fixed number of words of its kind and a
 clean number of a normal size as its last word has
 one reading in ``spice.lark``; so has an independent source written as a
@@ -116,10 +116,18 @@ def _word_values(words: list[str], quantity: str | None) -> tuple[float, ...] | 
     return None if None in values else values
 
 
+#: the card keywords that stay reserved (``E1 1 0 opamp 2 3``, ``E1 1 0 transformer 2 0 10``)
+_KEYWORDS = ("opamp", "transformer", "gyrator")
+#: a letter of each of them and of ``params:``: a card without one needs no closer look
+_KEYWORD_LETTERS = frozenset("pPfFyY")
+
+
 def _plain(body: str) -> bool:
     """No word the grammar reads as a keyword of another card shape."""
     low = body.lower()
-    return not ("opamp" in low and "opamp" in low.split() or "params:" in low)
+    if "params:" in low:
+        return False
+    return not any(word in low and word in low.split() for word in _KEYWORDS)
 
 
 def _waveform(card: Card, match: re.Match) -> WaveformCard | None:
@@ -288,7 +296,7 @@ def fast_elements(cards: list[Card]) -> list[Record | None]:
         if fields is None:
             append(_other(card))
             continue
-        if ("p" in text or "P" in text) and not _plain(text):  # opamp and params: have a p
+        if not _KEYWORD_LETTERS.isdisjoint(text) and not _plain(text):
             append(None)
             continue
         if spec.behavioural and words[3].lower() in BEHAVIOURAL_WORDS:  # E1 1 0 poly 2 ...: the grammar refuses it

@@ -132,13 +132,13 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
     del top, targets
     diagnostics.extend(scope.take_notes())
     _stop_on_errors(diagnostics)
-    try:
-        elements = expand_macromodels(elements, spelling)
-    except NetlistError as exc:
-        diagnostics.extend(exc.diagnostics)
-    _stop_on_errors(diagnostics)
     elements = check_references(elements, diagnostics)
     elements = bind_controls(elements, spelling, _branch_names(elements), diagnostics)
+    try:
+        elements = expand_macromodels(elements, spelling)
+    except NetlistError as exc:  # the elements stay unexpanded: stop with every error found so far
+        diagnostics.extend(exc.diagnostics)
+        _stop_on_errors(diagnostics)
     diagnostics.extend(negative_value_warnings(elements))
     fields = assemble_directives(directives, elements, spelling, scope, diagnostics, limits=limits)
     diagnostics.extend(scope.take_notes())

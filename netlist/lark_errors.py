@@ -38,9 +38,10 @@ _FIELDS = {
 }
 #: the fixed part of the cards that carry a keyword (``E1 1 0 opamp 2 3``), by the keyword's terminal
 _KEYWORD_FIELDS = {
-    f"{kind.letter}NAME": tuple(field.what for field in kind.required)
+    (f"{kind.letter}NAME", keyword.what.strip("'").upper()): tuple(field.what for field in kind.required)
     for kind in KINDS
-    if any(field.role == "keyword" for field in kind.fields)
+    for keyword in kind.fields
+    if keyword.role == "keyword"
 }
 _WAVEFORMS = {"PULSE", "SIN", "EXP", "PWL", "SFFM", "AM", "TRNOISE", "TRRANDOM"}
 _KEYWORDS = {"DC", "AC", "UIC"} | _WAVEFORMS
@@ -141,8 +142,9 @@ def card_syntax_error(exc: UnexpectedInput, text: str, locate: Callable[[int], S
     stack = _stack(exc)
     kind = stack[0].type if stack and isinstance(stack[0], Token) else None
     fields = _FIELDS.get(kind, ())
-    if kind in _KEYWORD_FIELDS and any(isinstance(s, Token) and s.type == "OPAMP" for s in stack):
-        fields = _KEYWORD_FIELDS[kind]
+    keyword = next((s.type for s in stack if isinstance(s, Token) and (kind, s.type) in _KEYWORD_FIELDS), None)
+    if keyword is not None:
+        fields = _KEYWORD_FIELDS[kind, keyword]
     done = len(stack) - 1
     first = "the name" if kind and kind.endswith("NAME") else head
     if kind in _FIELDS and _fixed_prefix(stack[1:]):
@@ -234,7 +236,7 @@ def _stack(exc: UnexpectedInput) -> list:
 
 def _fixed_prefix(items: list) -> bool:
     """Whether the parsed items are plain fields (nodes, names, values), not optional parts."""
-    allowed = {"node", "name", "value", "NAME", "VALUE", "OPAMP", "BRACED", "QUOTED"}
+    allowed = {"node", "name", "value", "NAME", "VALUE", "OPAMP", "TRANSFORMER", "GYRATOR", "BRACED", "QUOTED"}
     return all((item.data if isinstance(item, Tree) else item.type) in allowed for item in items)
 
 

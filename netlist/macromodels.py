@@ -1,4 +1,5 @@
-"""Built-in elements read as a few primitive ones: the single-pole op-amp.
+"""Built-in elements read as a few primitive ones: the single-pole op-amp, the ideal
+transformer and the gyrator.
 
 ``Ename out+ out- opamp in+ in- A0 GBW=F [ROUT=R]`` is an op-amp whose gain
 falls with one pole, A(s) = A0 / (1 + s/wp) with wp = 2 pi GBW / A0 (so that
@@ -16,6 +17,14 @@ and every analysis (ac, tran, compile, tf) sees the same circuit. The
 output source keeps the op-amp's name, so i(E1) is the output current.
 Rp = 1 ohm keeps the internal values near unity whatever the circuit's
 impedance level; the model is referenced to out-, as the op-amp's output is.
+
+``Ename p+ p- transformer s+ s- N`` becomes the textbook pair: the VCVS
+``E1`` (v(p+, p-) = N v(s+, s-)) and the CCCS ``E1.F`` from s- to s+ of gain
+N, driven by i(E1), so that i_s = -N i_p (each port's current flowing into
+its first node). ``Gname 1+ 1- gyrator 2+ 2- R`` becomes two VCCSs: ``G1``
+(i1 = v2 / R) and ``G1.2`` (i2 = -v1 / R). Both keep the element's name on
+the first part, and run after the references are checked: the F source's
+control is the E source itself, a branch current SPICE (and ngspice) keep.
 """
 
 from __future__ import annotations
@@ -23,13 +32,14 @@ from __future__ import annotations
 import math
 
 from .diagnostics import NetlistError
-from .elements import VCCS, VCVS, Capacitor, Element, OpAmp, Resistor
+from .elements import CCCS, VCCS, VCVS, Capacitor, Element, Gyrator, IdealTransformer, OpAmp, Resistor
 
 __all__ = ["expand_macromodels"]
 
 
 def expand_macromodels(elements: list[Element], spelling: dict[str, str]) -> list[Element]:
-    """``elements`` with every op-amp that has GBW= or ROUT= replaced by its macromodel.
+    """``elements`` with every op-amp that has GBW= or ROUT=, ideal transformer and gyrator
+    replaced by its macromodel.
 
     The internal nodes are added to ``spelling`` (lower-case name -> spelling).
 
@@ -37,21 +47,60 @@ def expand_macromodels(elements: list[Element], spelling: dict[str, str]) -> lis
     ------
     NetlistError
         At the op-amp's card when GBW= or ROUT= is not positive or GBW= is
-        given without a finite gain A0.
+        given without a finite gain A0; at a transformer's or gyrator's card
+        when its value is zero or not finite.
     """
-    if not any(type(e) is OpAmp and (e.gbw is not None or e.rout is not None) for e in elements):
+    if not any(_expanded(e) for e in elements):
         return elements
     expanded: list[Element] = []
     for element in elements:
-        if type(element) is OpAmp and (element.gbw is not None or element.rout is not None):
-            parts = _single_pole(element)
-            for part in parts:
-                for node in (part.n_pos, part.n_neg):
-                    spelling.setdefault(node.lower(), node)
-            expanded.extend(parts)
-        else:
+        if not _expanded(element):
             expanded.append(element)
+            continue
+        if type(element) is OpAmp:
+            parts = _single_pole(element)
+        elif type(element) is IdealTransformer:
+            parts = _transformer(element)
+        else:
+            parts = _gyrator(element)
+        for part in parts:
+            for node in (part.n_pos, part.n_neg):
+                spelling.setdefault(node.lower(), node)
+        expanded.extend(parts)
     return expanded
+
+
+def _expanded(element: Element) -> bool:
+    """Whether ``element`` is read as its macromodel."""
+    kind = type(element)
+    return (
+        kind is IdealTransformer
+        or kind is Gyrator
+        or (kind is OpAmp and (element.gbw is not None or element.rout is not None))
+    )
+
+
+def _transformer(xf: IdealTransformer) -> list[Element]:
+    name, span = xf.name, xf.span
+    if not (xf.ratio != 0 and math.isfinite(xf.ratio)):
+        raise NetlistError.at(span, f"{name}: the turns ratio {xf.ratio:g} must be finite and not zero",
+                              "a ratio of 0 shorts the primary and opens the secondary: write those instead")  # fmt: skip
+    return [
+        VCVS(name, xf.n_pos, xf.n_neg, xf.s_pos, xf.s_neg, xf.ratio, span=span),
+        CCCS(f"{name}.F", xf.s_neg, xf.s_pos, name, xf.ratio, span=span),
+    ]
+
+
+def _gyrator(gy: Gyrator) -> list[Element]:
+    name, span = gy.name, gy.span
+    if not (gy.resistance != 0 and math.isfinite(gy.resistance)):
+        raise NetlistError.at(span, f"{name}: the gyration resistance {gy.resistance:g} must be finite and not zero",
+                              "a gyrator of 0 ohm would short both ports together")  # fmt: skip
+    g = 1.0 / gy.resistance
+    return [
+        VCCS(name, gy.n_pos, gy.n_neg, gy.p2_pos, gy.p2_neg, g, span=span),  # draws g v2 into 1+
+        VCCS(f"{name}.2", gy.p2_pos, gy.p2_neg, gy.n_pos, gy.n_neg, -g, span=span),
+    ]
 
 
 def _single_pole(amp: OpAmp) -> list[Element]:
