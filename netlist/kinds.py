@@ -175,6 +175,8 @@ class ElementKind:
     current_unknown : whether its current is an unknown of the MNA equations
     source : an independent source: an input of the model, with DC, AC and waveform parts
     instance : a subcircuit call, expanded away when the hierarchy is flattened
+    expanded : read as primitive elements once the circuit is flat (`netc.netlist.macromodels`):
+        it reaches no stamp
     behavioural : its letter also writes behavioural sources (POLY, VALUE=...), read as the
         `netc.netlist.behavioural` kinds
     nonlinear : a device or behavioural source: the operating point needs Newton's method, and the
@@ -201,6 +203,7 @@ class ElementKind:
     current_unknown: bool = False
     source: bool = False
     instance: bool = False
+    expanded: bool = False
     behavioural: bool = False
     nonlinear: bool = False
     models: tuple[str, ...] = ()
@@ -373,6 +376,7 @@ KINDS: tuple[ElementKind, ...] = (
          Field("ratio", "turns ratio", "value", "ratio")),
         "an ideal transformer", "ideal transformer", "ideal transformers",
         branches=(Branch("n_pos", "n_neg", "voltage"), Branch("s_pos", "s_neg", "current")), current_unknown=True,
+        expanded=True,
     ),
     ElementKind(
         Gyrator, "G", "Gname 1+ 1- gyrator 2+ 2- R",
@@ -381,6 +385,7 @@ KINDS: tuple[ElementKind, ...] = (
          Field("resistance", "gyration resistance", "value", "resistance")),
         "a gyrator", "gyrator", "gyrators",
         branches=(Branch("n_pos", "n_neg", "current"), Branch("p2_pos", "p2_neg", "current")), unit="ohm",
+        expanded=True,
     ),
     ElementKind(
         Diode, "D", "Dname n+ n- model [area] [m=M] [off] [ic=Vd] [temp=T|dtemp=D]",

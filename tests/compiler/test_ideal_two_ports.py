@@ -112,3 +112,12 @@ def test_a_zero_gyrator_is_refused_at_the_card():
         netc.parse(GYRATOR.replace("G1 a 0 gyrator b 0 1k", "G1 a 0 gyrator b 0 0"))
     [d] = raised.value.diagnostics
     assert (d.span.line, d.message) == (4, "G1: the gyration resistance 0 must be finite and not zero")
+
+
+def test_the_two_ports_reach_the_compiler_as_primitive_elements():
+    from netc.netlist.kinds import KIND_NAMED
+
+    for text in (TRANSFORMER, GYRATOR):
+        elements = netc.parse(text).elements
+        assert not any(KIND_NAMED[e.kind].expanded for e in elements)
+    assert [(e.kind, e.name) for e in netc.parse(TRANSFORMER).elements][2:4] == [("vcvs", "E1"), ("cccs", "E1.F")]

@@ -34,7 +34,7 @@ def test_every_element_kind_has_a_stamp():
     # non-linear system (netc.compiler.nonlinear), until the linearization stamps their small-signal models
     from netc.compiler.nonlinear.groups import DEVICE_MODULES
 
-    assert set(STAMPS) == {kind.name for kind in KINDS if not kind.instance and not kind.nonlinear}
+    assert set(STAMPS) == {kind.name for kind in KINDS if not (kind.instance or kind.nonlinear or kind.expanded)}
     assert {kind.name for kind in KINDS if kind.nonlinear} == set(DEVICE_MODULES) | {"bvoltage", "bcurrent"}
 
 
