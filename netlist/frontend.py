@@ -22,7 +22,9 @@ from .fastpath import fast_elements
 from .files import FileProblem, read_text
 from .hierarchy import build_hierarchy
 from .includes import expand_includes
+from .initial_conditions import ignored_ic_warnings
 from .limits import Limits
+from .macromodels import expand_macromodels
 from .plausibility import negative_value_warnings
 from .preprocess import split_cards
 from .records import ElementCard
@@ -132,6 +134,11 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
     _stop_on_errors(diagnostics)
     elements = check_references(elements, diagnostics)
     elements = bind_controls(elements, spelling, _branch_names(elements), diagnostics)
+    try:
+        elements = expand_macromodels(elements, spelling)
+    except NetlistError as exc:  # the elements stay unexpanded: stop with every error found so far
+        diagnostics.extend(exc.diagnostics)
+        _stop_on_errors(diagnostics)
     diagnostics.extend(negative_value_warnings(elements))
     fields = assemble_directives(directives, elements, spelling, scope, diagnostics, limits=limits)
     diagnostics.extend(scope.take_notes())
@@ -148,6 +155,7 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
         **fields,
     )
     diagnostics.extend(check_topology(circuit))
+    diagnostics.extend(ignored_ic_warnings(circuit))
     _stop_on_errors(diagnostics)
     return dataclasses.replace(circuit, diagnostics=tuple(diagnostics)) if diagnostics else circuit
 

@@ -49,6 +49,8 @@ from .elements import (
     Capacitor,
     CurrentSource,
     Element,
+    Gyrator,
+    IdealTransformer,
     Inductor,
     MutualInductance,
     OpAmp,
@@ -173,6 +175,8 @@ class ElementKind:
     current_unknown : whether its current is an unknown of the MNA equations
     source : an independent source: an input of the model, with DC, AC and waveform parts
     instance : a subcircuit call, expanded away when the hierarchy is flattened
+    expanded : read as primitive elements once the circuit is flat (`netc.netlist.macromodels`):
+        it reaches no stamp
     behavioural : its letter also writes behavioural sources (POLY, VALUE=...), read as the
         `netc.netlist.behavioural` kinds
     nonlinear : a device or behavioural source: the operating point needs Newton's method, and the
@@ -199,6 +203,7 @@ class ElementKind:
     current_unknown: bool = False
     source: bool = False
     instance: bool = False
+    expanded: bool = False
     behavioural: bool = False
     nonlinear: bool = False
     models: tuple[str, ...] = ()
@@ -354,14 +359,33 @@ KINDS: tuple[ElementKind, ...] = (
         current_unknown=True, behavioural=True, unit="ohm",
     ),
     ElementKind(
-        OpAmp, "E", "Ename out+ out- opamp in+ in- [A0]",
+        OpAmp, "E", "Ename out+ out- opamp in+ in- [A0 [GBW=F] [ROUT=R]]",
         (Field("n_pos", "output node"), Field("n_neg", "output node"), Field(None, "'opamp'", "keyword"),
          Field("in_pos", "non-inverting input node"), Field("in_neg", "inverting input node"),
          Field("gain", "gain", "value", "ratio", optional=True)),
         "an op-amp", "op-amp", "op-amps",
+        params=(Param("gbw", "gbw", "frequency"), Param("rout", "rout", "resistance")),
         branches=(Branch("n_pos", "n_neg", "voltage", unless=("ideal", "norator")),
                   Branch("in_pos", "in_neg", "sense", unless=("ideal", "nullator"))),
         current_unknown=True,
+    ),
+    ElementKind(
+        IdealTransformer, "E", "Ename p+ p- transformer s+ s- N",
+        (Field("n_pos", "primary node"), Field("n_neg", "primary node"), Field(None, "'transformer'", "keyword"),
+         Field("s_pos", "secondary node"), Field("s_neg", "secondary node"),
+         Field("ratio", "turns ratio", "value", "ratio")),
+        "an ideal transformer", "ideal transformer", "ideal transformers",
+        branches=(Branch("n_pos", "n_neg", "voltage"), Branch("s_pos", "s_neg", "current")), current_unknown=True,
+        expanded=True,
+    ),
+    ElementKind(
+        Gyrator, "G", "Gname 1+ 1- gyrator 2+ 2- R",
+        (Field("n_pos", "port 1 node"), Field("n_neg", "port 1 node"), Field(None, "'gyrator'", "keyword"),
+         Field("p2_pos", "port 2 node"), Field("p2_neg", "port 2 node"),
+         Field("resistance", "gyration resistance", "value", "resistance")),
+        "a gyrator", "gyrator", "gyrators",
+        branches=(Branch("n_pos", "n_neg", "current"), Branch("p2_pos", "p2_neg", "current")), unit="ohm",
+        expanded=True,
     ),
     ElementKind(
         Diode, "D", "Dname n+ n- model [area] [m=M] [off] [ic=Vd] [temp=T|dtemp=D]",
