@@ -43,6 +43,7 @@ from .api import (
     transient,
 )
 from .realize_api import controllability, kalman, observability, ode, realize, similarity
+from .sweeps_api import dc_sweep, deck, sweep_warnings
 from .symbolic_api import closed_form, symbolic_impedance, symbolic_model, symbolic_ode, symbolic_transfer_functions
 
 __version__ = "0.1.0"
@@ -61,6 +62,9 @@ __all__ = [
     "operating_point",
     "ac",
     "transient",
+    "dc_sweep",
+    "deck",
+    "sweep_warnings",
     "step_response",
     "impulse_response",
     "decompose",

@@ -36,6 +36,7 @@ COMMANDS = {
     "op": "op",
     "ac": "ac",
     "tran": "tran",
+    "dc": "dc",
     "discretize": "discretize",
     "ode": "ode",
     "realize": "realize",

@@ -16,6 +16,7 @@ __all__ = [
     "op_json",
     "ac_json",
     "tran_json",
+    "dc_json",
     "ANALYSES",
 ]
 
@@ -60,6 +61,15 @@ def tran_json(time, responses: Mapping, delta: Mapping | None = None) -> dict:
     data = {"time": [float(t) for t in time], "outputs": {s: y.tolist() for s, y in responses.items()}}
     if delta is not None:
         data["delta"] = dict(delta)
+    return data
+
+
+def dc_json(result) -> dict:
+    """``{"sweep": {"name", "values"}, "sweep2"?: {...}, "outputs": {SIG: [...]}}``; two sweeps: SIG -> one list per outer value."""
+    data = {"sweep": {"name": result.sweep.source, "values": result.values.tolist()}}
+    if result.values2 is not None:
+        data["sweep2"] = {"name": result.sweep.sweep2.source, "values": result.values2.tolist()}
+    data["outputs"] = {s: y.tolist() for s, y in result.outputs.items()}
     return data
 
 

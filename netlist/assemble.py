@@ -6,6 +6,7 @@ are checked against the flattened circuit and written in its spelling.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from functools import cached_property
 
@@ -18,6 +19,7 @@ from .limits import Limits
 from .params import Scope
 from .records import AcCard, DcCard, IcCard, OpCard, OptionsCard, OutputsCard, TempCard, TitleCard, TranCard
 from .signals import Signal
+from .sweeps import sweep_count
 
 __all__ = ["assemble_directives"]
 
@@ -84,16 +86,37 @@ class _Assembler:
         self.analyses.append(AcSweep(card.variation, int(points), fstart, fstop, card.span))
 
     def dc(self, card: DcCard) -> None:
-        source = self.by_name.get(card.source.lower())
-        if source is None or not KIND_NAMED[source.kind].source:
-            raise NetlistError.at(card.span, f".dc: {card.source!r} is not an independent source",
-                                  "netc sweeps V and I sources")  # fmt: skip
-        start, stop, step = (self.value(v, ".dc: ") for v in (card.start, card.stop, card.step))
+        inner = self.dc_sweep(card, card.source, card.start, card.stop, card.step)
+        outer = self.dc_sweep(card, *card.nested) if card.nested else None
+        count = sweep_count(inner.start, inner.stop, inner.step) * (
+            sweep_count(outer.start, outer.stop, outer.step) if outer else 1
+        )
+        ranges = [f"{s.source} from {s.start:g} to {s.stop:g}" for s in (inner, outer) if s is not None]
+        self.check_points(card, ".dc", count, "values of " + " and ".join(ranges), "give a larger step")
+        self.analyses.append(dataclasses.replace(inner, sweep2=outer))
+
+    def dc_sweep(self, card: DcCard, name: str, start, stop, step) -> DcSweep:
+        """One sweep of a ``.dc`` card: a V or I source, a resistor, ``TEMP`` or a top-level ``.param`` (netc's extension)."""
+        start, stop, step = (self.value(v, ".dc: ") for v in (start, stop, step))
+        element = self.by_name.get(name.lower())
+        if element is not None and KIND_NAMED[element.kind].source:
+            kind, name = "source", element.name
+        elif element is not None and element.kind == "resistor":
+            kind, name = "resistor", element.name
+            if min(start, stop) <= 0:
+                raise NetlistError.at(
+                    card.span, f".dc: a resistance must be positive; {name} would go to {min(start, stop):g}"
+                )
+        elif name.lower() == "temp":
+            kind, name = "temp", "TEMP"
+        elif self.scope.values.get(name.lower()) is not None:
+            kind = "param"
+        else:
+            raise NetlistError.at(card.span, f".dc: {name!r} is not an independent source, a resistor, TEMP or a .param",
+                                  "ngspice sweeps V and I sources, resistors and TEMP")  # fmt: skip
         if step == 0 or (stop - start) * step < 0:
             raise NetlistError.at(card.span, f".dc: the step {step:g} does not lead from {start:g} to {stop:g}")
-        self.check_points(card, ".dc", (stop - start) / step + 1, f"values of {source.name} from {start:g} to {stop:g}",
-                          "give a larger step")  # fmt: skip
-        self.analyses.append(DcSweep(source.name, start, stop, step, card.span))
+        return DcSweep(name, start, stop, step, card.span, kind)
 
     def check_points(self, card, word: str, count: float, what: str, hint: str) -> None:
         """Refuse an analysis of more than ``limits.max_points`` points before anything is computed."""

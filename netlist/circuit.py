@@ -54,13 +54,23 @@ class AcSweep:
 
 @dataclass(frozen=True)
 class DcSweep:
-    """``.dc src start stop step``: a swept independent source."""
+    """``.dc name start stop step [name2 start2 stop2 step2]``: a swept quantity and its values.
+
+    ``source`` is what is swept, as the circuit spells it: an independent
+    source (its DC value), a resistor (its resistance), ``TEMP`` (the circuit
+    temperature [degrees C]) or a top-level ``.param``; ``kind`` says which
+    (``"source"``, ``"resistor"``, ``"temp"``, ``"param"``). ``sweep2`` is the
+    outer sweep of a nested pair: for each of its values the whole first
+    sweep runs, as in ngspice.
+    """
 
     source: str
     start: float
     stop: float
     step: float
     span: Span | None = field(default=None, compare=False, repr=False)
+    kind: str = "source"
+    sweep2: DcSweep | None = None
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+from collections.abc import Mapping
 
 from .assemble import assemble_directives
 from .circuit import Circuit, SourceFile, text_sha256
@@ -24,13 +25,13 @@ from .includes import expand_includes
 from .limits import Limits
 from .plausibility import negative_value_warnings
 from .preprocess import split_cards
-from .records import ElementCard
+from .records import ElementCard, TempCard
 from .references import check_references
 from .subcircuits import check_hierarchy, flatten
 from .syntax import parse_card, reads_as_card
 from .topology import check_topology
 
-__all__ = ["parse", "load"]
+__all__ = ["parse", "load", "read_records", "build_circuit"]
 
 _MAX_ERRORS = 100
 
@@ -105,6 +106,21 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
     diagnostics: list[Diagnostic] = []
     read = [] if files is None else files
     first = len(read)
+    title, records = read_records(text, filename, diagnostics, limits=limits, sandbox=sandbox, read=read)
+    return build_circuit(title, records, filename, diagnostics, limits=limits, files=tuple(read[first:]))
+
+
+def read_records(text: str, filename: str, diagnostics: list[Diagnostic], *, limits: Limits,
+                 sandbox: str | os.PathLike | None, read: list[SourceFile]) -> tuple[str, list]:  # fmt: skip
+    """The title and the record of every card of ``text``, includes expanded: the part of `parse` done once per text.
+
+    Each file read is appended to ``read``; warnings go to ``diagnostics``.
+
+    Raises
+    ------
+    NetlistError, LimitError
+        As `parse`.
+    """
     if len(text) > limits.max_file_bytes:
         read.append(SourceFile(filename, None))  # refused unread, as `load` refuses a file this large
         raise LimitError(error(Span(filename, 1, 1), f"the netlist is larger than {limits.max_file_bytes} bytes",
@@ -118,9 +134,30 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
                             limits=limits, sandbox=sandbox, size=len(text), files=read)  # fmt: skip
     _stop_on_errors(diagnostics)
     records = _records(cards, diagnostics, limits)
-    del cards  # each stage lets go of the last one's objects: fewer for the garbage collector to walk
+    return title, records
+
+
+def build_circuit(title: str, records: list, filename: str, diagnostics: list[Diagnostic], *, limits: Limits,
+                  files: tuple[SourceFile, ...] = (), params: Mapping[str, float] | None = None,
+                  temperature: float | None = None) -> Circuit:  # fmt: skip
+    """The flattened, checked circuit of ``records`` (`read_records`): the part of `parse` that evaluates numbers.
+
+    ``params`` set top-level parameters (lower or any case) as a ``.param``
+    card of that value would, defining them if the netlist does not;
+    ``temperature`` [degrees C] acts as a last ``.temp`` card. Both serve
+    sweeps that read a netlist once and build it again per point
+    (`netc.netlist.variants`). ``records`` are not changed.
+
+    Raises
+    ------
+    NetlistError
+        With every positioned error found (and the warnings so far).
+    """
     top, directives, global_nodes = build_hierarchy(records, diagnostics)
-    del records
+    if params:
+        top.params.update({name.lower(): float(value) for name, value in params.items()})
+    if temperature is not None:
+        directives = [*directives, TempCard((float(temperature),), Span(filename, 1, 1))]
     _stop_on_errors(diagnostics)
     targets, _ = check_hierarchy(top, diagnostics, limits=limits)
     _stop_on_errors(diagnostics)
@@ -140,7 +177,7 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
         nodes=nodes,
         instances=tuple(instances),
         file=filename,
-        files=tuple(read[first:]),
+        files=files,
         **fields,
     )
     diagnostics.extend(check_topology(circuit))

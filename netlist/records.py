@@ -167,11 +167,13 @@ class AcCard(NamedTuple):
 
 
 class DcCard(NamedTuple):
+    """``.dc name start stop step [name2 start2 stop2 step2]``; ``nested`` is the second sweep's (name, start, stop, step)."""
+
     source: str
     start: Value
     stop: Value
     step: Value
-    nested: bool
+    nested: tuple[str, Value, Value, Value] | None
     span: Span
 
 

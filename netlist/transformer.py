@@ -358,15 +358,9 @@ class CardTransformer(Transformer):
 
     def dc(self, meta, children):
         _, source, start, stop, step, *nested = children
-        if nested:
-            self.diagnostics.append(
-                warning(
-                    self.card.span,
-                    f".dc: only the first sweep ({source}) is used; the nested sweep of {nested[0]} is ignored",
-                )
-            )
         values = [self._value(v, None) for v in (start, stop, step)]
-        return DcCard(source, *values, bool(nested), self.card.span)
+        second = (str(nested[0]), *(self._value(v, None) for v in nested[1:])) if nested else None
+        return DcCard(str(source), *values, second, self.card.span)
 
     def op(self, meta, children):
         return OpCard(self.card.span)

@@ -15,6 +15,7 @@ __all__ = [
     "add_plot_argument",
     "plot",
     "load_circuit",
+    "load_deck",
     "write_json",
     "report_warnings",
 ]
@@ -78,6 +79,19 @@ def load_circuit(args, **options):
         circuit = netc.load(args.netlist, **options)
     report_warnings(circuit.diagnostics)
     return circuit
+
+
+def load_deck(args, **options):
+    """Read the netlist of ``args.netlist`` once as a ``netc.deck``, to build again per sweep point; warnings go to stderr."""
+    import netc
+
+    options.setdefault("sandbox", getattr(args, "sandbox", None))
+    if args.netlist == "-":
+        deck = netc.deck(text=sys.stdin.read(), filename="<stdin>", **options)
+    else:
+        deck = netc.deck(args.netlist, **options)
+    report_warnings(deck.base.diagnostics)
+    return deck
 
 
 def _finite(value):

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ._common import add_format_argument, add_netlist_argument, load_circuit, write_json
+from ._common import add_format_argument, add_netlist_argument, load_circuit, report_warnings, write_json
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 
@@ -23,6 +23,7 @@ def run(args, out) -> int:
     from netc.compiler.report import number
 
     circuit = load_circuit(args)
+    report_warnings(netc.sweep_warnings(circuit))
     values = netc.operating_point(circuit)
     if args.format == "json":
         write_json(values, out)

@@ -123,10 +123,10 @@ def test_dc_sweep_of_a_source():
     assert parse(".dc v1 0 5 0.5").analyses == (DcSweep("V1", 0.0, 5.0, 0.5),)
 
 
-def test_nested_dc_sweep_keeps_the_first_and_warns():
+def test_nested_dc_sweep_keeps_both_the_second_outside():
     ckt = parse("I2 out 0 1m\n.dc V1 0 5 1 I2 0 1m 1u")
-    assert ckt.analyses == (DcSweep("V1", 0.0, 5.0, 1.0),)
-    assert "nested sweep" in ckt.warnings[0].message
+    assert ckt.analyses == (DcSweep("V1", 0.0, 5.0, 1.0, sweep2=DcSweep("I2", 0.0, 1e-3, 1e-6)),)
+    assert not ckt.warnings
 
 
 @pytest.mark.parametrize("card", [".dc R1 0 5 1", ".dc nothing 0 5 1", ".dc V1 0 5 0", ".dc V1 0 5 -1"])
