@@ -43,7 +43,7 @@ from .api import (
     transient,
 )
 from .realize_api import controllability, kalman, observability, ode, realize, similarity
-from .sweeps_api import dc_sweep, deck, sweep_warnings
+from .sweeps_api import ac_steps, dc_sweep, deck, sweep_warnings
 from .symbolic_api import closed_form, symbolic_impedance, symbolic_model, symbolic_ode, symbolic_transfer_functions
 
 __version__ = "0.1.0"
@@ -65,6 +65,7 @@ __all__ = [
     "dc_sweep",
     "deck",
     "sweep_warnings",
+    "ac_steps",
     "step_response",
     "impulse_response",
     "decompose",

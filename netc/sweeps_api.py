@@ -10,7 +10,7 @@ from netc.netlist.circuit import Circuit, DcSweep
 from netc.netlist.diagnostics import CircuitError
 from netc.netlist.limits import Limits
 
-__all__ = ["deck", "dc_sweep", "parse_dc_sweep", "sweep_warnings"]
+__all__ = ["deck", "dc_sweep", "parse_dc_sweep", "sweep_warnings", "ac_steps"]
 
 
 def deck(path: str | os.PathLike | None = None, *, text: str | None = None, filename: str = "<string>",
@@ -121,3 +121,38 @@ def sweep_warnings(circuit: Circuit) -> list:
         return []
     return [warning(sweep.span, f"the netlist asks for a .dc sweep of {sweep.source}; netc op gives the operating "
                     "point at the values as written", "run netc dc for the sweep")]  # fmt: skip
+
+
+def ac_steps(deck, points=None, *, freqs=None, outputs: Sequence[str] | None = None):
+    """The AC response at every step, the MNA structure reused: ``(freqs, [(point, {signal: complex array})])``.
+
+    ``deck`` is a ``netc.deck``; ``points`` are dicts name -> value as
+    ``Deck.at`` takes them (default: every combination of the netlist's
+    ``.step`` cards); ``freqs`` [Hz] default to the netlist's ``.ac`` line.
+    Each step's response equals ``netc.ac`` of the edited netlist to rounding
+    (``netc.solvers.ac_steps``).
+
+    Examples
+    --------
+    >>> import netc
+    >>> d = netc.deck(text="rc\\nV1 1 0 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n.step R1 list 1k 2k\\n")
+    >>> f, steps = netc.ac_steps(d, freqs=[0.0], outputs=["v(2)"])
+    >>> [(point, float(abs(y["v(2)"][0]))) for point, y in steps]
+    [({'R1': 1000.0}, 1.0), ({'R1': 2000.0}, 1.0)]
+    """
+    import numpy as np
+
+    from netc.netlist.circuit import AcSweep
+    from netc.netlist.steps import step_points
+    from netc.solvers import sweep_frequencies
+    from netc.solvers.ac_steps import ac_steps as _ac_steps
+
+    points = step_points(deck.base.steps) if points is None else list(points)
+    if freqs is None:
+        card = deck.base.analysis(AcSweep)
+        if card is None:
+            raise CircuitError.at(None, "the netlist has no .ac line", "give the frequencies")
+        freqs = sweep_frequencies(card.variation, card.points, card.fstart, card.fstop)
+    freqs = np.atleast_1d(np.asarray(freqs, dtype=float))
+    responses = _ac_steps((deck.at(p) for p in points), freqs, outputs)
+    return freqs, list(zip(points, responses))

@@ -19,6 +19,7 @@ from .limits import Limits
 from .params import Scope
 from .records import AcCard, DcCard, IcCard, OpCard, OptionsCard, OutputsCard, TempCard, TitleCard, TranCard
 from .signals import Signal
+from .steps import StepCard
 from .sweeps import sweep_count
 
 __all__ = ["assemble_directives"]
@@ -37,6 +38,7 @@ class _Assembler:
         self.outputs: dict[Signal, None] = {}  # in order, each once (a set would lose the order)
         self.initial: list[InitialCondition] = []
         self.options: list[tuple[str, object]] = []
+        self.steps: list[StepCard] = []
 
     @cached_property
     def by_name(self) -> dict[str, Element]:
@@ -173,6 +175,8 @@ class _Assembler:
         elif isinstance(record, OptionsCard):
             self.options.extend((name, self.value(value, ".options: ") if not isinstance(value, (str, bool)) else value)
                                 for name, value, _ in record.options)  # fmt: skip
+        elif isinstance(record, StepCard):
+            self.steps.append(record)
         elif isinstance(record, TempCard):
             self.options.extend(("temp", self.value(v, ".temp: ")) for v in record.values[:1])
 
@@ -209,4 +213,5 @@ def assemble_directives(directives: list, elements: list[Element], spelling: dic
         "outputs": tuple(assembler.outputs),  # the keys, in order
         "initial_conditions": tuple(assembler.initial),
         "options": tuple(assembler.options),
+        "steps": tuple(assembler.steps),
     }

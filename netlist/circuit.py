@@ -125,6 +125,8 @@ class Circuit:
     ``diagnostics`` holds the warnings the front end gave; ``files`` every
     file it read, in the order read, the netlist first (each once per
     section), which decide the circuit with the options it was read with.
+    ``steps`` holds the ``.step`` cards (`netc.netlist.steps.StepCard`), which
+    a `netc.netlist.variants.Deck` runs.
     """
 
     title: str
@@ -135,6 +137,7 @@ class Circuit:
     initial_conditions: tuple[InitialCondition, ...] = ()
     options: tuple[tuple[str, object], ...] = ()
     instances: tuple[str, ...] = ()
+    steps: tuple = ()
     diagnostics: tuple[Diagnostic, ...] = ()
     file: str = "<string>"
     files: tuple[SourceFile, ...] = field(default=(), compare=False, repr=False)

@@ -25,6 +25,7 @@ from .nodelists import without_node_parentheses
 from .preprocess import Card
 from .records import BEHAVIOURAL_WORDS, Record
 from .source_params import split_source_params
+from .steps import read_step_card
 
 if TYPE_CHECKING:
     from lark import Lark
@@ -41,8 +42,10 @@ _COMPILED = ", ".join(LETTERS[:-1]) + " and " + LETTERS[-1]
 
 PARSED_DIRECTIVES = frozenset(
     ".title .param .params .subckt .ends .include .inc .lib .endl .ic .tran .ac .dc .op "
-    ".print .probe .save .options .option .opt .temp .global .if .elseif .else .endif".split()
+    ".print .probe .save .options .option .opt .temp .global .if .elseif .else .endif .step".split()
 )
+#: directives read by a module of their own rather than by the grammar
+OWN_READERS = {".step": read_step_card}
 IGNORED_DIRECTIVES = {
     ".model": "ignored: .model cards serve non-linear devices, which netc does not compile",
     ".nodeset": "ignored: a linear circuit has one operating point, no guess is needed",
@@ -118,6 +121,8 @@ def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Li
             raise NetlistError.at(card.span, f"unknown directive {head}", "ngspice refuses it too; check the spelling")
         if word in CONDITION_WORDS:
             return read_condition(card, limits=limits)
+        if word in OWN_READERS:
+            return OWN_READERS[word](card)
     else:
         refusal = _refusal(card)
         if refusal:

@@ -8,6 +8,7 @@ exactly the circuit of the netlist edited to give those ``.param`` values.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Mapping
 
@@ -16,8 +17,10 @@ from .diagnostics import Diagnostic, NetlistError
 from .files import FileProblem, read_text
 from .frontend import build_circuit, read_records
 from .limits import Limits
+from .records import ParamCard
+from .steps import StepCard
 
-__all__ = ["Deck"]
+__all__ = ["Deck", "with_element_values"]
 
 
 class Deck:
@@ -36,6 +39,14 @@ class Deck:
                  limits: Limits = Limits(), files: tuple = ()):  # fmt: skip
         self.title, self.records, self.filename = title, records, filename
         self.diagnostics, self.limits, self.files = tuple(diagnostics), limits, files
+        defined = {d.name.lower() for r in records if isinstance(r, ParamCard) for d in r.params}
+        self.defined = frozenset(defined)
+        #: parameters only ``.step`` cards define, at their first values (LTspice needs no ``.param`` for them)
+        self.defaults = {
+            r.name.lower(): r.values[0]
+            for r in records
+            if isinstance(r, StepCard) and r.param and r.name.lower() not in defined
+        }
         self.base = self.circuit()
 
     @classmethod
@@ -76,5 +87,70 @@ class Deck:
         NetlistError
             When the values make the netlist wrong (a value a card refuses).
         """
+        params = {**self.defaults, **{k.lower(): v for k, v in (params or {}).items()}}
         return build_circuit(self.title, self.records, self.filename, list(self.diagnostics), limits=self.limits,
                              files=self.files, params=params, temperature=temperature)  # fmt: skip
+
+    def at(self, point: Mapping[str, float]) -> Circuit:
+        """The circuit at one step: ``temp``, sources (DC value), resistors (resistance) and parameters by name.
+
+        A parameter's name sets the parameter; else a name that is an
+        independent source or a resistor sets that element (its DC value or
+        resistance as computed, temperature coefficients included); ``temp``
+        sets the temperature.
+        """
+        elements = {name: value for name, value in point.items() if self._is_element(name)}
+        temperature = next((v for k, v in point.items() if k.lower() == "temp"), None)
+        params = {k: v for k, v in point.items() if k not in elements and k.lower() != "temp"}
+        circuit = self.circuit(params, temperature=temperature) if params or temperature is not None else self.base
+        return with_element_values(circuit, elements) if elements else circuit
+
+    def _is_element(self, name: str) -> bool:
+        """Whether a step of ``name`` sets an element: a parameter of that name (any case) wins, as LTspice's ``param``."""
+        key = name.lower()
+        return key not in self.defined and key not in self.defaults and _steppable(self.base, name)
+
+    def step_problem(self, name: str) -> str | None:
+        """Why ``name`` cannot be stepped (it names nothing, or an element other than a source or resistor), or None."""
+        key = name.lower()
+        if key == "temp" or key in self.defined or key in self.defaults or _steppable(self.base, name):
+            return None
+        if self.base.has_element(name):
+            return (f"{self.base.element(name).name} is a {self.base.element(name).kind}: netc steps the values of "
+                    "sources and resistors; write its value as a .param and step that")  # fmt: skip
+        return f"{name!r} is no .param, source, resistor or TEMP of the netlist"
+
+    def fixed(self, point: Mapping[str, float]) -> FixedDeck:
+        """This deck with ``point``'s values (as `at` takes them) fixed: a sweep inside a step."""
+        return FixedDeck(self, dict(point))
+
+
+class FixedDeck:
+    """A `Deck` with some values fixed (`Deck.fixed`): ``base`` and ``circuit`` as a deck's, those values in."""
+
+    def __init__(self, deck: Deck, point: dict[str, float]):
+        self.deck, self.point = deck, point
+        self.base = deck.at(point)
+
+    def circuit(self, params: Mapping[str, float] | None = None, *, temperature: float | None = None) -> Circuit:
+        extra = dict(params or {}) | ({} if temperature is None else {"temp": temperature})
+        return self.deck.at({**self.point, **extra})
+
+
+def _steppable(circuit: Circuit, name: str) -> bool:
+    return circuit.has_element(name) and circuit.element(name).kind in ("vsource", "isource", "resistor")
+
+
+def with_element_values(circuit: Circuit, values: Mapping[str, float]) -> Circuit:
+    """``circuit`` with sources at other DC values and resistors at other resistances, by element name (any case)."""
+    wanted = {name.lower(): value for name, value in values.items()}
+    elements = list(circuit.elements)
+    for position, element in enumerate(elements):
+        value = wanted.get(element.name.lower())
+        if value is None:
+            continue
+        if element.kind == "resistor":
+            elements[position] = dataclasses.replace(element, resistance=float(value), ac_resistance=None)
+        else:
+            elements[position] = dataclasses.replace(element, dc=float(value))
+    return dataclasses.replace(circuit, elements=tuple(elements))

@@ -39,6 +39,7 @@ class Restamp:
         self.circuit = circuit
         self.desc, self.index = assemble_mna(circuit, outputs)
         self.outputs = tuple(self.desc.outputs)
+        self._dense = None  # the base's dense (E, A, B), made on first use
         self._coupled = any(isinstance(e, el.MutualInductance) for e in circuit.elements)
 
     def changes(self, circuit: Circuit) -> list[tuple[el.Element, el.Element]] | None:
@@ -85,6 +86,51 @@ class Restamp:
             B=self.desc.B + assemble(new_stamp.b, (n, m)) - assemble(old_stamp.b, (n, m)),
             sources=tuple(sources),
         )
+
+    def dense(self, circuit: Circuit) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple] | None:
+        """Dense (E, A, B) and the sources of ``circuit`` from the base's, changed in place of a copy.
+
+        The changed elements' stamps are added straight into dense copies
+        (small circuits, many points: no sparse arithmetic per point). None
+        when ``circuit`` has another structure or a change only a fresh
+        assembly carries (then use `descriptor`).
+        """
+        pairs = self.changes(circuit)
+        if pairs is None or not all(self._restampable(old, new) for old, new in pairs):
+            return None
+        if self._dense is None:
+            self._dense = (self.desc.E.toarray(), self.desc.A.toarray(), self.desc.B.toarray())
+        E, A, B = (m.copy() for m in self._dense)
+        sources = list(self.desc.sources)
+        for old, new in pairs:
+            if isinstance(new, (el.VoltageSource, el.CurrentSource)):
+                sources[self.index.input(new.name)] = new
+            if isinstance(new, el.CurrentSource) or (isinstance(new, el.VoltageSource) and _same_row(old, new)):
+                continue
+            stamp = STAMPS[new.kind]([old, new], self.index)
+            for target, triplets, scale in ((E, stamp.C, 1.0), (A, stamp.G, -1.0), (B, stamp.b, 1.0)):
+                for rows, cols, values in triplets:
+                    if rows.size != 2:  # not one entry per element: stamp each alone
+                        return self._dense_alone(pairs)
+                    for k, sign in ((0, -scale), (1, scale)):
+                        if rows[k] >= 0 and cols[k] >= 0:
+                            target[rows[k], cols[k]] += sign * values[k]
+        return E, A, B, tuple(sources)
+
+    def _dense_alone(self, pairs) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple]:
+        """`dense` for changes whose stamps do not give one entry per element: each element stamped alone."""
+        E, A, B = (m.copy() for m in self._dense)
+        sources = list(self.desc.sources)
+        for old, new in pairs:
+            if isinstance(new, (el.VoltageSource, el.CurrentSource)):
+                sources[self.index.input(new.name)] = new
+            for element, sign in ((old, -1.0), (new, 1.0)):
+                stamp = STAMPS[new.kind]([element], self.index)
+                for target, triplets, scale in ((E, stamp.C, sign), (A, stamp.G, -sign), (B, stamp.b, sign)):
+                    for rows, cols, values in triplets:
+                        keep = (rows >= 0) & (cols >= 0)
+                        np.add.at(target, (rows[keep], cols[keep]), scale * values[keep])
+        return E, A, B, tuple(sources)
 
     def _restampable(self, old: el.Element, new: el.Element) -> bool:
         """Whether the element's own stamps carry the change (its value is one a linear model holds)."""

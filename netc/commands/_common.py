@@ -72,6 +72,8 @@ def load_circuit(args, **options):
     """Read the netlist named by ``args.netlist`` (``-`` for standard input); warnings go to stderr."""
     import netc
 
+    if getattr(args, "_circuit", None) is not None:  # a step's circuit, built by netc.commands._steps
+        return args._circuit
     options.setdefault("sandbox", getattr(args, "sandbox", None))
     if args.netlist == "-":
         circuit = netc.parse(sys.stdin.read(), filename="<stdin>", **options)
@@ -85,6 +87,8 @@ def load_deck(args, **options):
     """Read the netlist of ``args.netlist`` once as a ``netc.deck``, to build again per sweep point; warnings go to stderr."""
     import netc
 
+    if getattr(args, "_deck", None) is not None:  # read already, by netc.commands._steps
+        return args._deck
     options.setdefault("sandbox", getattr(args, "sandbox", None))
     if args.netlist == "-":
         deck = netc.deck(text=sys.stdin.read(), filename="<stdin>", **options)

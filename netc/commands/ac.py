@@ -11,6 +11,7 @@ from ._common import (
     plot,
     write_json,
 )
+from ._steps import add_step_arguments, stepped
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run", "read_sweep", "table"]
 
@@ -33,6 +34,7 @@ def add_arguments(parser) -> None:
     )
     add_format_argument(parser, choices=("text", "json", "csv"))
     add_plot_argument(parser, "a Bode plot")
+    add_step_arguments(parser)
 
 
 def read_sweep(text: str) -> tuple[str, int, float, float]:
@@ -49,6 +51,7 @@ def read_sweep(text: str) -> tuple[str, int, float, float]:
     return words[0].lower(), int(numbers[0].value), numbers[1].value, numbers[2].value
 
 
+@stepped
 def run(args, out) -> int:
     import numpy as np
 

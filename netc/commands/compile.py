@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 
 from ._common import add_netlist_argument, add_output_argument, load_circuit
+from ._steps import add_step_arguments, stepped
 from ._symbolic import add_symbolic_arguments, prepare, write_symbolic_model
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
@@ -45,6 +46,7 @@ def add_arguments(parser) -> None:
     )
     parser.add_argument("-o", dest="path", metavar="FILE", help="write to FILE (needed for binary formats)")
     add_symbolic_arguments(parser)
+    add_step_arguments(parser)
 
 
 def _write(data, args, out) -> None:
@@ -62,6 +64,7 @@ def _write(data, args, out) -> None:
         out.write(data)
 
 
+@stepped
 def run(args, out) -> int:
     from netc.console import UsageError
 

@@ -11,6 +11,7 @@ from ._common import (
     plot,
     write_json,
 )
+from ._steps import add_step_arguments, stepped
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run", "unit"]
 
@@ -35,6 +36,7 @@ def add_arguments(parser) -> None:
                         help="an outer sweep: the whole --sweep runs at each of its values")  # fmt: skip
     add_format_argument(parser, choices=("text", "json", "csv"))
     add_plot_argument(parser, "the outputs against the swept value")
+    add_step_arguments(parser)
 
 
 def unit(name: str, kind: str) -> str:
@@ -44,6 +46,7 @@ def unit(name: str, kind: str) -> str:
     return {"resistor": "ohm", "temp": "degC"}.get(kind, "")
 
 
+@stepped
 def run(args, out) -> int:
     import netc
     from netc.compiler.report import number

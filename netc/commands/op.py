@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ._common import add_format_argument, add_netlist_argument, load_circuit, report_warnings, write_json
+from ._steps import add_step_arguments, stepped
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 
@@ -16,8 +17,10 @@ EXAMPLES = [
 def add_arguments(parser) -> None:
     add_netlist_argument(parser)
     add_format_argument(parser)
+    add_step_arguments(parser)
 
 
+@stepped
 def run(args, out) -> int:
     import netc
     from netc.compiler.report import number

@@ -12,6 +12,7 @@ from ._common import (
     report_warnings,
     write_json,
 )
+from ._steps import add_step_arguments, stepped
 from ._symbolic import add_symbolic_arguments, prepare, symbols_of, transfer_extras, transfer_lines
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
@@ -34,8 +35,10 @@ def add_arguments(parser) -> None:
     add_format_argument(parser)
     add_plot_argument(parser, "a pole-zero map")
     add_symbolic_arguments(parser)
+    add_step_arguments(parser)
 
 
+@stepped
 def run(args, out) -> int:
     import netc
     from netc.compiler.report import transfer_text

@@ -11,6 +11,7 @@ from ._common import (
     plot,
     write_json,
 )
+from ._steps import add_step_arguments, stepped
 from ._symbolic import add_closed_form_arguments, closed_form_lines, closed_form_of, prepare
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run", "read_time"]
@@ -40,6 +41,7 @@ def add_arguments(parser) -> None:
     add_format_argument(parser, choices=("text", "json", "csv"))
     add_closed_form_arguments(parser)
     add_plot_argument(parser, "the responses against time")
+    add_step_arguments(parser)
 
 
 def read_time(option: str, text: str | None) -> float | None:
@@ -55,6 +57,7 @@ def read_time(option: str, text: str | None) -> float | None:
     return number.value
 
 
+@stepped
 def run(args, out) -> int:
     import netc
     from netc.compiler.report import number
