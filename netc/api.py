@@ -236,6 +236,8 @@ def ac(
 
     Returns ``(freqs, {signal: complex ndarray})``.
     """
+    import numpy as np
+
     from netc.compiler import build_descriptor
     from netc.netlist.resistors import for_ac
     from netc.solvers import ac as _ac
@@ -251,7 +253,15 @@ def ac(
                 None, "the netlist has no .ac line", 'give the frequencies, e.g. --sweep "dec 20 1 1e6"'
             )
         freqs = sweep_frequencies(*(sweep or (card.variation, card.points, card.fstart, card.fstop)))
-    return _ac(build_descriptor(for_ac(circuit), outputs=outputs), freqs)  # resistors at their ac= values
+    from netc.vector_forms import with_forms
+
+    def solve(signals):
+        return _ac(build_descriptor(for_ac(circuit), outputs=signals), freqs)  # resistors at their ac= values
+
+    formed = with_forms(circuit, outputs, lambda signals: solve(signals)[1])
+    if formed is None:
+        return solve(outputs)
+    return np.atleast_1d(np.asarray(freqs, dtype=float)).ravel(), formed  # vector forms (netc.vector_forms)
 
 
 @located
@@ -279,8 +289,20 @@ def transient(
     tstart = tstart if tstart is not None else (card.tstart if card else 0.0)
     tmax = tmax if tmax is not None else (card.tmax if card else None)
     uic = uic if uic is not None else (card.uic if card else False)
-    model = _transient_model(subject, outputs)
-    return _transient(model, tstep=tstep, tstop=tstop, tstart=tstart, tmax=tmax, uic=uic)
+    from netc.vector_forms import with_forms
+
+    runs = []
+
+    def run(signals):
+        runs.append(_transient(_transient_model(subject, signals), tstep=tstep, tstop=tstop, tstart=tstart,
+                               tmax=tmax, uic=uic))  # fmt: skip
+        return runs[-1][1]
+
+    formed = with_forms(_circuit_of(subject), outputs, run)
+    if formed is None:
+        run(outputs)
+        return runs[-1]
+    return (runs[-1][0], formed, *runs[-1][2:])  # vector forms of the responses (netc.vector_forms)
 
 
 def _transient_model(subject, outputs):

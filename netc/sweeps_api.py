@@ -109,7 +109,19 @@ def _dc_sweep(circuit: Circuit, rebuild, sweep, sweep2, outputs):
     if outer is not None and outer.sweep2 is not None:
         raise ValueError("an outer sweep has no sweep of its own")
     inner = DcSweep(inner.source, inner.start, inner.stop, inner.step, inner.span, inner.kind, outer)
-    return _solve(circuit, inner, outputs=outputs, rebuild=rebuild)
+    from netc.vector_forms import with_forms
+
+    results = []
+
+    def solve(signals):
+        results.append(_solve(circuit, inner, outputs=signals, rebuild=rebuild))
+        return results[-1].outputs
+
+    formed = with_forms(circuit, outputs, solve)
+    if formed is None:
+        solve(outputs)
+        return results[-1]
+    return results[-1]._replace(outputs=formed)  # vector forms of the outputs (netc.vector_forms)
 
 
 def sweep_warnings(circuit: Circuit) -> list:

@@ -137,14 +137,15 @@ class _Assembler:
             self.initial.append(InitialCondition(node, self.value(value, ".ic: "), span))
 
     def outputs_card(self, card: OutputsCard) -> None:
-        for kind, a, b, span in card.signals:
+        for written, a, b, span in card.signals:
+            kind, form = written[0], written[1:] or None
             if kind == "i":
                 element = self.by_name.get(a.lower())
                 if element is None or not KIND_NAMED[element.kind].branches:
                     raise NetlistError.at(
                         span, f"i({a}): no element {a!r} with a current", "write i(ELEMENT) with a two-terminal element"
                     )
-                signal = Signal("i", element.name, None, span)
+                signal = Signal("i", element.name, None, span, form)
             else:
                 nodes = [self.node(n) for n in (a, b) if n is not None]
                 for written, node in zip((a, b), nodes):
@@ -154,7 +155,7 @@ class _Assembler:
                         )
                         raise NetlistError.at(span, f"v({a}{',' + b if b else ''}): no node {written!r} in the circuit",
                                               f"its nodes: {known}")  # fmt: skip
-                signal = Signal("v", nodes[0], nodes[1] if len(nodes) > 1 else None, span)
+                signal = Signal("v", nodes[0], nodes[1] if len(nodes) > 1 else None, span, form)
             self.outputs.setdefault(signal)
 
     def add(self, record) -> None:

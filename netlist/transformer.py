@@ -57,7 +57,7 @@ from .values import out_of_range, read_number, value_warnings
 __all__ = ["CardTransformer", "card_value"]
 
 _IDENTIFIER = re.compile(r"[a-zA-Z_][a-zA-Z0-9_]*")
-_OUTPUT_KINDS = {"v", "i"}
+_OUTPUT_KINDS = {letter + form for letter in "vi" for form in ("", "db", "m", "p", "r", "i")}
 _FIELD_OF = {"dc": "dc", "ac": "ac_magnitude", "wave": "waveform"}
 
 
@@ -375,7 +375,7 @@ class CardTransformer(Transformer):
     def outputs(self, meta, children):
         kept = []
         for kind, a, b, span in children[1:]:
-            if kind in _OUTPUT_KINDS and not (kind == "i" and b is not None):
+            if kind in _OUTPUT_KINDS and not (kind[0] == "i" and b is not None):
                 kept.append((kind, a, b, span))
             elif kind == "word" and a.lower() in ANALYSIS_WORDS:
                 continue

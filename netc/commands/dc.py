@@ -47,6 +47,12 @@ def unit(name: str, kind: str) -> str:
 
 
 @stepped
+def _signal_unit(name: str) -> str:
+    """V or A, dB for a ``vdb``/``idb`` form, rad for ``vp``/``ip``."""
+    form = name[1 : name.index("(")].lower()
+    return {"db": "dB", "p": "rad"}.get(form, "V" if name[:1].lower() == "v" else "A")
+
+
 def run(args, out) -> int:
     import netc
     from netc.compiler.report import number
@@ -90,7 +96,7 @@ def run(args, out) -> int:
     from .ac import table
 
     units = ([unit(outer.source, outer.kind)] if outer else []) + [unit(sweep.source, sweep.kind)]
-    units += ["V" if n.lower().startswith("v") else "A" for n in names]
+    units += [_signal_unit(n) for n in names]
     titles = [f"{h} [{u}]" if u else h for h, u in zip(header, units)]
     out.write(table(titles, [[number(v) for v in row] for row in rows]))
     return 0

@@ -163,7 +163,13 @@ def test_print_ground_and_gnd_read_as_node_zero():
     assert parse(".print v(out,gnd)").outputs == (Signal("v", "out", "0"),)
 
 
-@pytest.mark.parametrize("item", ["vdb(out)", "vm(out)", "vp(out)", "all", "@r1[i]"])
+@pytest.mark.parametrize("item, form", [("vdb(out)", "db"), ("vm(out)", "m"), ("VP(out)", "p")])
+def test_vector_forms_are_kept_with_their_form(item, form):
+    ckt = parse(f".print ac {item}")
+    assert ckt.outputs == (Signal("v", "out", None, None, form),) and not ckt.warnings
+
+
+@pytest.mark.parametrize("item", ["all", "@r1[i]", "vx(out)"])
 def test_other_output_forms_are_warned_and_ignored(item):
     ckt = parse(f".print ac {item}")
     assert ckt.outputs == () and "ignored" in ckt.warnings[0].message and ckt.warnings[0].span.column == 11
