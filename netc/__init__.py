@@ -42,6 +42,7 @@ from .api import (
     transfer_impedance,
     transient,
 )
+from .measure_api import measure
 from .realize_api import controllability, kalman, observability, ode, realize, similarity
 from .sweeps_api import ac_steps, dc_sweep, deck, sweep_warnings
 from .symbolic_api import closed_form, symbolic_impedance, symbolic_model, symbolic_ode, symbolic_transfer_functions
@@ -66,6 +67,7 @@ __all__ = [
     "deck",
     "sweep_warnings",
     "ac_steps",
+    "measure",
     "step_response",
     "impulse_response",
     "decompose",

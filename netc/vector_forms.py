@@ -13,7 +13,7 @@ from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
-__all__ = ["with_forms", "take_form"]
+__all__ = ["with_forms", "take_form", "canonical_name"]
 
 
 def take_form(form: str | None, values):
@@ -41,7 +41,6 @@ def with_forms(circuit, outputs: Sequence | None, compute: Callable[[Sequence | 
 
     Returns None when no output has a form: the caller runs ``compute`` as it is.
     """
-    from netc.compiler import resolve_outputs
     from netc.netlist.signals import Signal, parse_signal
 
     requested = (
@@ -49,10 +48,20 @@ def with_forms(circuit, outputs: Sequence | None, compute: Callable[[Sequence | 
     )
     if not any(s.form for s in requested):
         return None
-    named = []
-    for signal in requested:
-        (canonical,) = resolve_outputs(circuit, [signal.base])
-        base = str(canonical)
-        named.append((base if signal.form is None else base.replace("(", f"{signal.form}(", 1), signal.form, base))
+    named = [
+        (canonical_name(circuit, signal), signal.form, canonical_name(circuit, signal.base)) for signal in requested
+    ]
     results = compute(list(dict.fromkeys(base for _, _, base in named)))
     return {name: take_form(form, results[base]) for name, form, base in named}
+
+
+def canonical_name(circuit, signal) -> str:
+    """The result name of ``signal`` (a ``Signal``) in ``circuit``'s spelling, its form kept (``vdb(out)``).
+
+    Raises CircuitError for a signal naming no node or element of the circuit.
+    """
+    from netc.compiler import resolve_outputs
+
+    (canonical,) = resolve_outputs(circuit, [signal.base])
+    base = str(canonical)
+    return base if signal.form is None else base.replace("(", f"{signal.form}(", 1)

@@ -20,8 +20,8 @@ scope, subcircuits see their caller's parameters, ``4k7`` is 4000 and
 ``.param`` cards inside them count whatever the condition
 (`netc.netlist.conditionals`); an instance may set a parameter its
 subcircuit defines with ``.param``. Unknown directives are errors, as in
-ngspice; directives that request analyses netc does not run (``.meas``,
-``.four``, ``.noise``, ``.sp``...) and ``.model`` are ignored with a
+ngspice; directives that request analyses netc does not run (``.four``,
+``.noise``, ``.sp``...) and ``.model`` are ignored with a
 warning; ``.func`` is an error, since ignoring it would change the circuit
 unseen. netc's op-amp extension (``E... opamp ...``) is read only on E
 cards: an X card may instantiate a subcircuit named ``opamp``.

@@ -16,6 +16,7 @@ from .diagnostics import Diagnostic, LimitError, NetlistError, warning
 from .elements import Element
 from .kinds import KIND_NAMED
 from .limits import Limits
+from .measures import MeasureCard
 from .params import Scope
 from .records import AcCard, DcCard, IcCard, OpCard, OptionsCard, OutputsCard, TempCard, TitleCard, TranCard
 from .signals import Signal
@@ -39,6 +40,7 @@ class _Assembler:
         self.initial: list[InitialCondition] = []
         self.options: list[tuple[str, object]] = []
         self.steps: list[StepCard] = []
+        self.measures: list[MeasureCard] = []
 
     @cached_property
     def by_name(self) -> dict[str, Element]:
@@ -176,6 +178,8 @@ class _Assembler:
         elif isinstance(record, OptionsCard):
             self.options.extend((name, self.value(value, ".options: ") if not isinstance(value, (str, bool)) else value)
                                 for name, value, _ in record.options)  # fmt: skip
+        elif isinstance(record, MeasureCard):
+            self.measures.append(record)
         elif isinstance(record, StepCard):
             self.steps.append(record)
         elif isinstance(record, TempCard):
@@ -215,4 +219,5 @@ def assemble_directives(directives: list, elements: list[Element], spelling: dic
         "initial_conditions": tuple(assembler.initial),
         "options": tuple(assembler.options),
         "steps": tuple(assembler.steps),
+        "measures": tuple(assembler.measures),
     }

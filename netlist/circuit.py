@@ -126,7 +126,9 @@ class Circuit:
     file it read, in the order read, the netlist first (each once per
     section), which decide the circuit with the options it was read with.
     ``steps`` holds the ``.step`` cards (`netc.netlist.steps.StepCard`), which
-    a `netc.netlist.variants.Deck` runs.
+    a `netc.netlist.variants.Deck` runs; ``measures`` the ``.meas`` cards
+    (`netc.netlist.measures.MeasureCard`), which the tran, ac and dc results
+    measure.
     """
 
     title: str
@@ -138,6 +140,7 @@ class Circuit:
     options: tuple[tuple[str, object], ...] = ()
     instances: tuple[str, ...] = ()
     steps: tuple = ()
+    measures: tuple = ()
     diagnostics: tuple[Diagnostic, ...] = ()
     file: str = "<string>"
     files: tuple[SourceFile, ...] = field(default=(), compare=False, repr=False)

@@ -4,7 +4,7 @@ The card's first word decides: element letters netc compiles go to
 ``spice.lark``; non-linear,
 behavioural and distributed devices are refused naming the element;
 directives are parsed (conditions by `netc.netlist.conditionals`), ignored
-with a warning (``.model``, ``.meas``...), or refused (``.func``, unknown
+with a warning (``.model``, ``.four``...), or refused (``.func``, unknown
 ones, as ngspice refuses them).
 lark, the grammar and the Transformer are imported on the first card that
 needs them: a netlist that `netc.netlist.fastpath` reads whole never loads them.
@@ -21,6 +21,7 @@ from .diagnostics import Diagnostic, NetlistError, warning
 from .fastpath import fast_element
 from .kinds import KINDS, LETTERS, REFUSED_LETTERS
 from .limits import Limits
+from .measures import read_measure_card
 from .nodelists import without_node_parentheses
 from .preprocess import Card
 from .records import BEHAVIOURAL_WORDS, Record
@@ -42,15 +43,13 @@ _COMPILED = ", ".join(LETTERS[:-1]) + " and " + LETTERS[-1]
 
 PARSED_DIRECTIVES = frozenset(
     ".title .param .params .subckt .ends .include .inc .lib .endl .ic .tran .ac .dc .op "
-    ".print .probe .save .options .option .opt .temp .global .if .elseif .else .endif .step".split()
+    ".print .probe .save .options .option .opt .temp .global .if .elseif .else .endif .step .meas .measure".split()
 )
 #: directives read by a module of their own rather than by the grammar
-OWN_READERS = {".step": read_step_card}
+OWN_READERS = {".step": read_step_card, ".meas": read_measure_card, ".measure": read_measure_card}
 IGNORED_DIRECTIVES = {
     ".model": "ignored: .model cards serve non-linear devices, which netc does not compile",
     ".nodeset": "ignored: a linear circuit has one operating point, no guess is needed",
-    ".meas": "ignored: netc does not run .meas measurements",
-    ".measure": "ignored: netc does not run .meas measurements",
     ".plot": "ignored: netc does not plot from the netlist; use .print or --output",
     ".four": "ignored: netc does not run Fourier analyses",
     ".fourier": "ignored: netc does not run Fourier analyses",

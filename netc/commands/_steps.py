@@ -63,7 +63,10 @@ def stepped(run):
 
 
 def run_steps(run, args, out) -> int:
-    """``run(args, out)`` once, or once per step of the netlist's ``.step`` cards and ``--param`` options."""
+    """``run(args, out)`` once, or once per step of the netlist's ``.step`` cards and ``--param`` options.
+
+    Each run is followed by the netlist's ``.meas`` cards of the command's analysis (`_measured`).
+    """
     from netc.netlist.steps import step_points
 
     if getattr(args, "_circuit", None) is not None:  # a step's run, inside run_steps
@@ -73,7 +76,10 @@ def run_steps(run, args, out) -> int:
     steps = _steps(args, deck)
     if not steps:
         args._circuit = deck.base
-        return run(args, out)
+        buffer = io.StringIO()
+        status = run(args, buffer)
+        out.write(_measured(args, deck, deck.base, buffer.getvalue()) if status == 0 else buffer.getvalue())
+        return status
     if getattr(args, "format", "text") not in ("text", "json"):
         raise UsageError(f"--format {args.format}: stepped runs are written as text or json")
     if getattr(args, "plot", None):
@@ -90,11 +96,61 @@ def run_steps(run, args, out) -> int:
         status = run(args, buffer)
         if status != 0:
             return status
+        written = _measured(args, args._deck, args._circuit, buffer.getvalue())
         if args.format == "json":
-            results.append({"params": dict(point), **json.loads(buffer.getvalue())})
+            results.append({"params": dict(point), **json.loads(written)})
         else:
             named = ", ".join(f"{name}={value:.6g}" for name, value in point.items())
-            out.write(f"{'' if k == 0 else chr(10)}step {k + 1}/{len(points)}: {named}\n{buffer.getvalue()}")
+            out.write(f"{'' if k == 0 else chr(10)}step {k + 1}/{len(points)}: {named}\n{written}")
     if args.format == "json":
         write_json({"steps": results}, out)
     return 0
+
+
+#: command -> the analysis its .meas cards name, and its title in ngspice's report
+_MEASURED = {"tran": ("tran", "Transient Analysis"), "ac": ("ac", "AC Analysis"), "dc": ("dc", "DC Analysis")}
+
+
+def _measured(args, deck, circuit, written: str) -> str:
+    """The command's output with its ``.meas`` results: a ``"measurements"`` key in JSON, ngspice's lines in text."""
+    command = getattr(args, "command", None)
+    if command not in _MEASURED or args.format not in ("text", "json"):
+        return written
+    analysis, title = _MEASURED[command]
+    if not any(card.analysis == analysis for card in circuit.measures):
+        return written
+    if getattr(args, "step", None) or getattr(args, "impulse", None):  # a step or impulse response, not the .tran
+        return written
+    values = _measurements(args, deck, circuit, analysis)
+    if args.format == "json":
+        data = json.loads(written)
+        data["measurements"] = values
+        buffer = io.StringIO()
+        write_json(data, buffer)
+        return buffer.getvalue()
+    lines = [f"{name:<20}=  {value:e}" if value == value else f"{name:<20}=  failed" for name, value in values.items()]
+    return written + f"\n  Measurements for {title}\n\n" + "\n".join(lines) + "\n"
+
+
+def _measurements(args, deck, circuit, analysis: str) -> dict[str, float]:
+    """``netc.measure`` with the command line's own ranges (--tstep/--tstop, --sweep, --sweep2).
+
+    The command has run already, so its options read (SPICE numbers; bad ones were refused by it).
+    """
+    import netc
+
+    if analysis == "tran":
+        return netc.measure(circuit, "tran", tstep=_number(args.tstep), tstop=_number(args.tstop), uic=args.uic or None)
+    if analysis == "ac":
+        sweep = None
+        if args.sweep:
+            kind, points, fstart, fstop = args.sweep.split()
+            sweep = (kind.lower(), int(_number(points)), _number(fstart), _number(fstop))
+        return netc.measure(circuit, "ac", sweep=sweep)
+    return netc.measure(deck, "dc", sweep=args.sweep, sweep2=args.sweep2)
+
+
+def _number(text: str | None) -> float | None:
+    from netc.netlist.values import read_number
+
+    return None if text is None else read_number(text).value

@@ -46,13 +46,13 @@ def unit(name: str, kind: str) -> str:
     return {"resistor": "ohm", "temp": "degC"}.get(kind, "")
 
 
-@stepped
 def _signal_unit(name: str) -> str:
     """V or A, dB for a ``vdb``/``idb`` form, rad for ``vp``/``ip``."""
     form = name[1 : name.index("(")].lower()
     return {"db": "dB", "p": "rad"}.get(form, "V" if name[:1].lower() == "v" else "A")
 
 
+@stepped
 def run(args, out) -> int:
     import netc
     from netc.compiler.report import number

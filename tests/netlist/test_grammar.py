@@ -125,7 +125,7 @@ def test_directives_that_would_change_the_circuit_unseen_are_refused(card):
     assert error_of(card)[1] == 1
 
 
-@pytest.mark.parametrize("card", [".model dmod d is=1e-14", ".meas tran x max v(1)", ".plot tran v(1)",
+@pytest.mark.parametrize("card", [".model dmod d is=1e-14", ".plot tran v(1)",
                                   ".four 1k v(1)", ".nodeset v(1)=1", ".noise v(1) V1 dec 10 1 1k",
                                   ".tf v(1) V1", ".pz 1 0 1 0 vol pz", ".sens v(1)"])  # fmt: skip
 def test_directives_netc_does_not_run_are_warned_and_ignored(card):

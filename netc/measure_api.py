@@ -1,0 +1,64 @@
+"""``.meas`` cards of a netlist measured on its tran, ac or dc results (``netc.measure``)."""
+
+from __future__ import annotations
+
+from netc.api import located
+from netc.netlist.circuit import Circuit
+
+__all__ = ["measure"]
+
+
+def measure(subject, analysis: str, *, tstep: float | None = None, tstop: float | None = None,
+            uic: bool | None = None, sweep=None, sweep2=None) -> dict[str, float]:  # fmt: skip
+    """Every ``.meas`` card of ``analysis`` (``"tran"``, ``"ac"`` or ``"dc"``), by name, in card order.
+
+    ``subject`` is a circuit or a ``netc.deck`` (a dc sweep of TEMP or a
+    parameter needs the deck). The analysis runs as its command would: the
+    netlist's own line unless ``tstep``/``tstop``/``uic`` (tran), ``sweep`` (ac: as
+    ``netc.ac`` takes it; dc: as ``netc.dc_sweep``) or ``sweep2`` say
+    otherwise. A measurement that finds nothing is NaN. A nested dc sweep
+    is measured over its first outer value.
+
+    Examples
+    --------
+    >>> import netc
+    >>> ckt = netc.parse("rc\\nV1 1 0 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n.ac dec 100 10 10k\\n"
+    ...                  ".meas ac f3db WHEN vdb(2)=-3.0103\\n")
+    >>> round(netc.measure(ckt, "ac")["f3db"], 1)  # 1/(2 pi R C)
+    159.2
+    """
+    circuit = subject if isinstance(subject, Circuit) else subject.base
+    return _measure(circuit, subject, analysis, (tstep, tstop, uic), sweep, sweep2)
+
+
+@located
+def _measure(circuit: Circuit, subject, analysis, times, sweep, sweep2) -> dict[str, float]:
+    import numpy as np
+
+    import netc
+    from netc.solvers.measure import measure as _measure_card
+    from netc.vector_forms import canonical_name
+
+    cards = [card for card in circuit.measures if card.analysis == analysis]
+    if not cards:
+        return {}
+    signals = []
+    for card in cards:
+        conditions = [c for c in (card.condition, card.target) if c is not None]
+        signals += [s for s in [card.signal, *(c.signal for c in conditions), *(c.signal2 for c in conditions)] if s]
+    names = {signal: canonical_name(circuit, signal) for signal in signals}
+    wanted = list(dict.fromkeys(names.values()))
+    if analysis == "tran":
+        tstep, tstop, uic = times
+        x, responses = netc.transient(circuit, tstep=tstep, tstop=tstop, uic=uic, outputs=wanted)[:2]
+    elif analysis == "ac":
+        x, responses = netc.ac(circuit, outputs=wanted, sweep=sweep)
+    else:
+        result = netc.dc_sweep(subject, sweep=sweep, sweep2=sweep2, outputs=wanted)
+        x = result.values
+        responses = {k: v[0] if v.ndim == 2 else v for k, v in result.outputs.items()}
+
+    def read(signal):
+        return np.real(np.asarray(responses[names[signal]]))
+
+    return {card.name: _measure_card(card, x, read) for card in cards}
