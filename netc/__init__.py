@@ -44,7 +44,7 @@ from .api import (
 )
 from .measure_api import measure
 from .realize_api import controllability, kalman, observability, ode, realize, similarity
-from .sweeps_api import ac_steps, dc_sweep, deck, sweep_warnings
+from .sweeps_api import ac_steps, dc_sweep, deck, monte_carlo, sweep_warnings
 from .symbolic_api import closed_form, symbolic_impedance, symbolic_model, symbolic_ode, symbolic_transfer_functions
 
 __version__ = "0.1.0"
@@ -68,6 +68,7 @@ __all__ = [
     "sweep_warnings",
     "ac_steps",
     "measure",
+    "monte_carlo",
     "step_response",
     "impulse_response",
     "decompose",

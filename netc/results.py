@@ -17,6 +17,8 @@ __all__ = [
     "ac_json",
     "tran_json",
     "dc_json",
+    "run_statistics",
+    "run_yield",
     "ANALYSES",
 ]
 
@@ -71,6 +73,44 @@ def dc_json(result) -> dict:
         data["sweep2"] = {"name": result.sweep.sweep2.source, "values": result.values2.tolist()}
     data["outputs"] = {s: y.tolist() for s, y in result.outputs.items()}
     return data
+
+
+def run_statistics(runs: list[dict]) -> dict:
+    """Per measurement (or, for op, per signal): ``{"mean", "std", "min", "max", "count"}`` over the runs.
+
+    The measurements of ``"measurements"`` when the runs have them, else every number at
+    the top level of a run's JSON; ``std`` is the sample standard deviation (n - 1);
+    runs where a measurement failed (null) are left out of its figures.
+    """
+    import math
+    import statistics
+
+    def numbers(run: dict) -> dict:
+        source = run.get("measurements", run)
+        return {k: v for k, v in source.items() if isinstance(v, (int, float)) and not isinstance(v, bool)}
+
+    names = list(dict.fromkeys(name for run in runs for name in numbers(run)))
+    figures = {}
+    for name in names:
+        values = [v for run in runs if (v := numbers(run).get(name)) is not None and math.isfinite(v)]
+        figures[name] = {
+            "mean": statistics.fmean(values) if values else None,
+            "std": statistics.stdev(values) if len(values) > 1 else None,
+            "min": min(values, default=None),
+            "max": max(values, default=None),
+            "count": len(values),
+        }
+    return figures
+
+
+def run_yield(runs: list[dict], limits: list[tuple[str, float, float]]) -> float:
+    """The fraction of runs whose every limited measurement (or op signal) lies in its [lo, hi] (a failed one: out)."""
+
+    def passes(run: dict) -> bool:
+        source = run.get("measurements", run)
+        return all(isinstance(v := source.get(name), (int, float)) and lo <= v <= hi for name, lo, hi in limits)
+
+    return sum(map(passes, runs)) / len(runs) if runs else 0.0
 
 
 def _compile(circuit) -> dict:

@@ -10,7 +10,7 @@ from netc.netlist.circuit import Circuit, DcSweep
 from netc.netlist.diagnostics import CircuitError
 from netc.netlist.limits import Limits
 
-__all__ = ["deck", "dc_sweep", "parse_dc_sweep", "sweep_warnings", "ac_steps"]
+__all__ = ["deck", "dc_sweep", "parse_dc_sweep", "sweep_warnings", "ac_steps", "monte_carlo"]
 
 
 def deck(path: str | os.PathLike | None = None, *, text: str | None = None, filename: str = "<string>",
@@ -168,3 +168,22 @@ def ac_steps(deck, points=None, *, freqs=None, outputs: Sequence[str] | None = N
     freqs = np.atleast_1d(np.asarray(freqs, dtype=float))
     responses = _ac_steps((deck.at(p) for p in points), freqs, outputs)
     return freqs, list(zip(points, responses))
+
+
+def monte_carlo(deck, runs: int, *, seed: int):
+    """The circuits of ``runs`` Monte Carlo runs of a ``netc.deck``: ``agauss``, ``gauss``, ``aunif``, ``unif`` drawn anew.
+
+    Run k is ``deck.monte_carlo(k, seed)``: the same seed gives the same runs
+    (``netc.netlist.functions`` says what each function draws).
+
+    Examples
+    --------
+    >>> import netc
+    >>> d = netc.deck(text="mc\\nV1 1 0 1\\nR1 1 2 1k\\nR2 2 0 {agauss(1k, 100, 1)}\\n")
+    >>> first = [c.element("R2").resistance for c in netc.monte_carlo(d, 3, seed=7)]
+    >>> again = [c.element("R2").resistance for c in netc.monte_carlo(d, 3, seed=7)]
+    >>> first == again, len(set(first)), d.base.element("R2").resistance
+    (True, 3, 1000.0)
+    """
+    for run in range(runs):
+        yield deck.monte_carlo(run, seed)

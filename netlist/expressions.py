@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import cache
 from typing import TYPE_CHECKING
@@ -157,8 +157,11 @@ def parse_expression(text: str, locate: Locate, *, limits: Limits = Limits(), wh
 
 
 def evaluate(expression: Expression, lookup: Callable[[str], float | None], *, what: str = "",
-             notes: dict[Span, Diagnostic] | None = None) -> float:  # fmt: skip
+             notes: dict[Span, Diagnostic] | None = None, functions: Mapping | None = None) -> float:  # fmt: skip
     """The value of ``expression``; ``lookup(name)`` gives a parameter's value or None.
+
+    ``functions`` replaces `FUNCTIONS` (a Monte Carlo run's, whose statistical
+    functions draw: `netc.netlist.functions.monte_carlo_functions`).
 
     The tree is walked with an explicit stack, so nesting costs no Python
     recursion. A product, quotient, power or ``exp`` of non-zero numbers that
@@ -213,7 +216,7 @@ def evaluate(expression: Expression, lookup: Callable[[str], float | None], *, w
             del values[len(values) - count :]
             shown = f"{node[1]}({', '.join(f'{a:g}' for a in args)})"
             try:
-                result = float(FUNCTIONS[node[1]][0](*args))
+                result = float((functions or FUNCTIONS)[node[1]][0](*args))
             except (ValueError, OverflowError, ZeroDivisionError) as exc:
                 fail(node[3], f"{shown} is undefined ({_reason(exc)})")
             if not math.isfinite(result):

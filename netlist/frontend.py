@@ -20,6 +20,7 @@ from .circuit import Circuit, SourceFile, text_sha256
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
 from .fastpath import fast_elements
 from .files import FileProblem, read_text
+from .functions import monte_carlo_functions
 from .hierarchy import build_hierarchy
 from .includes import expand_includes
 from .limits import Limits
@@ -139,14 +140,16 @@ def read_records(text: str, filename: str, diagnostics: list[Diagnostic], *, lim
 
 def build_circuit(title: str, records: list, filename: str, diagnostics: list[Diagnostic], *, limits: Limits,
                   files: tuple[SourceFile, ...] = (), params: Mapping[str, float] | None = None,
-                  temperature: float | None = None) -> Circuit:  # fmt: skip
+                  temperature: float | None = None, rng=None) -> Circuit:  # fmt: skip
     """The flattened, checked circuit of ``records`` (`read_records`): the part of `parse` that evaluates numbers.
 
     ``params`` set top-level parameters (lower or any case) as a ``.param``
     card of that value would, defining them if the netlist does not;
     ``temperature`` [degrees C] acts as a last ``.temp`` card. Both serve
     sweeps that read a netlist once and build it again per point
-    (`netc.netlist.variants`). ``records`` are not changed.
+    (`netc.netlist.variants`); with ``rng`` (a ``numpy.random.Generator``),
+    ``agauss`` and the other statistical functions draw from it (a Monte
+    Carlo run; `netc.netlist.functions`). ``records`` are not changed.
 
     Raises
     ------
@@ -161,8 +164,9 @@ def build_circuit(title: str, records: list, filename: str, diagnostics: list[Di
     _stop_on_errors(diagnostics)
     targets, _ = check_hierarchy(top, diagnostics, limits=limits)
     _stop_on_errors(diagnostics)
+    functions = None if rng is None else monte_carlo_functions(rng)
     elements, spelling, instances, scope = flatten(top, targets, global_nodes, diagnostics, limits=limits,
-                                                   directives=directives)  # fmt: skip
+                                                   directives=directives, functions=functions)  # fmt: skip
     del top, targets
     diagnostics.extend(scope.take_notes())
     _stop_on_errors(diagnostics)

@@ -3,6 +3,19 @@
 `netc.netlist.expression_trees` checks calls against `FUNCTIONS` when it
 builds a tree (a name, its argument count); `netc.netlist.expressions`
 evaluates them.
+
+ngspice's statistical functions, with its meaning::
+
+    agauss(nom, abs_var, sigma)  nom + abs_var/sigma * N(0, 1)
+    gauss(nom, rel_var, sigma)   nom + nom * rel_var/sigma * N(0, 1)
+    aunif(nom, abs_var)          nom + U(-abs_var, abs_var)
+    unif(nom, rel_var)           nom + nom * U(-rel_var, rel_var)
+
+In `FUNCTIONS` they give the nominal value: a netlist reads the same every
+time (ngspice draws anew on every run, seeded by the clock). A Monte Carlo
+run evaluates with `monte_carlo_functions` of its own random generator, which
+draws once per evaluation (each element value and each ``.param`` of each
+instance), in netlist order, so one seed gives the same runs.
 """
 
 from __future__ import annotations
@@ -10,7 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-__all__ = ["FUNCTIONS", "CONSTANTS"]
+__all__ = ["FUNCTIONS", "CONSTANTS", "STATISTICAL", "monte_carlo_functions"]
 
 
 def _int(x: float) -> float:
@@ -41,5 +54,30 @@ FUNCTIONS: dict[str, tuple[Callable[..., float], int, int | None]] = {
     "floor": (lambda x: float(math.floor(x)), 1, 1),
     "ceil": (lambda x: float(math.ceil(x)), 1, 1),
     "int": (_int, 1, 1),
+    "agauss": (lambda nom, var, sigma: nom, 3, 3),
+    "gauss": (lambda nom, var, sigma: nom, 3, 3),
+    "aunif": (lambda nom, var: nom, 2, 2),
+    "unif": (lambda nom, var: nom, 2, 2),
 }
+#: the statistical functions, which a Monte Carlo run draws from
+STATISTICAL = ("agauss", "gauss", "aunif", "unif")
+
+
+def monte_carlo_functions(rng) -> dict[str, tuple[Callable[..., float], int, int | None]]:
+    """`FUNCTIONS` with the statistical ones drawing from ``rng`` (a ``numpy.random.Generator``)."""
+
+    def deviation(spread: float, sigma: float) -> float:
+        if sigma == 0:
+            raise ValueError("sigma is zero")
+        return spread / sigma * float(rng.standard_normal())
+
+    return {
+        **FUNCTIONS,
+        "agauss": (lambda nom, var, sigma: nom + deviation(var, sigma), 3, 3),
+        "gauss": (lambda nom, var, sigma: nom + deviation(nom * var, sigma), 3, 3),
+        "aunif": (lambda nom, var: nom + var * float(rng.uniform(-1.0, 1.0)), 2, 2),
+        "unif": (lambda nom, var: nom + nom * var * float(rng.uniform(-1.0, 1.0)), 2, 2),
+    }
+
+
 CONSTANTS = {"pi": math.pi, "e": math.e}

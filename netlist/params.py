@@ -34,6 +34,8 @@ class Scope:
     parent : the scope of the instance that placed this one (None at the top)
     limits : ``max_param_depth`` bounds chains of parameters referring to parameters
     what : names the place in messages (``"X1: "``)
+    functions : the functions expressions call, at the top level (None: `netc.netlist.functions.FUNCTIONS`);
+        a child scope takes its parent's
 
     Warnings met while evaluating (underflow) gather in ``notes``, shared
     with the parent scope and keyed by position, so a card repeated in a
@@ -47,13 +49,15 @@ class Scope:
         For a chain of references longer than ``limits.max_param_depth``.
     """
 
-    __slots__ = ("parent", "values", "notes")
+    __slots__ = ("parent", "values", "notes", "functions")
 
     def __init__(self, definitions: Mapping[str, ParamDef | float], parent: Scope | None = None, *,
-                 limits: Limits = Limits(), what: str = ""):  # fmt: skip
+                 limits: Limits = Limits(), what: str = "", functions: Mapping | None = None):  # fmt: skip
         self.parent = parent
         self.values: dict[str, float] = {}
         self.notes: dict[Span, Diagnostic] = parent.notes if parent is not None else {}
+        #: the functions expressions call (a Monte Carlo run's draw), shared with the parent scope
+        self.functions = parent.functions if parent is not None else functions
         if definitions:
             self._evaluate_all(definitions, limits, what)
 
@@ -71,7 +75,7 @@ class Scope:
         """A card value in this scope: numbers pass through, expressions are evaluated."""
         if type(value) is float:
             return value
-        return evaluate(value, self.lookup, what=what, notes=self.notes)
+        return evaluate(value, self.lookup, what=what, notes=self.notes, functions=self.functions)
 
     def take_notes(self) -> list[Diagnostic]:
         """The warnings gathered so far by this scope and its relatives, which are then forgotten."""
@@ -94,7 +98,8 @@ class Scope:
                 if name is None:
                     finished = path.pop()
                     pending.pop()
-                    done[finished] = evaluate(definitions[finished].value, self.lookup, what=what, notes=self.notes)
+                    done[finished] = evaluate(definitions[finished].value, self.lookup, what=what, notes=self.notes,
+                                              functions=self.functions)  # fmt: skip
                     continue
                 if name in done:
                     continue

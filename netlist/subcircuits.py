@@ -367,12 +367,14 @@ class _Flattener:
 
 
 def flatten(top: Definition, targets: dict[int, Definition], global_nodes: frozenset[str],
-            diagnostics: list[Diagnostic], *, limits: Limits = Limits(), directives: list = ()):  # fmt: skip
+            diagnostics: list[Diagnostic], *, limits: Limits = Limits(), directives: list = (),
+            functions=None):  # fmt: skip
     """Expand the hierarchy into elements with hierarchical names.
 
     ``directives`` are the top level's (`build_hierarchy`): their ``.temp``
     and ``.options temp= tnom=`` set the temperature that temperature
-    coefficients (``tc1=`` on R) are evaluated at.
+    coefficients (``tc1=`` on R) are evaluated at. ``functions`` are what
+    expressions call (a Monte Carlo run's; see `netc.netlist.params.Scope`).
 
     Returns
     -------
@@ -384,7 +386,7 @@ def flatten(top: Definition, targets: dict[int, Definition], global_nodes: froze
     """
     flattener = _Flattener(targets, global_nodes, diagnostics, limits, directives)
     try:
-        scope = flattener.scope = Scope(top.params, None, limits=limits)
+        scope = flattener.scope = Scope(top.params, None, limits=limits, functions=functions)
     except NetlistError as exc:
         flattener.fail(exc)
         return [], {}, [], Scope({})

@@ -75,12 +75,15 @@ class Deck:
             raise NetlistError.at(None, str(problem)) from None
         return cls.parse(text, name, limits=limits, sandbox=sandbox)
 
-    def circuit(self, params: Mapping[str, float] | None = None, *, temperature: float | None = None) -> Circuit:
+    def circuit(self, params: Mapping[str, float] | None = None, *, temperature: float | None = None,
+                rng=None) -> Circuit:  # fmt: skip
         """The circuit with top-level parameters ``params`` (name -> value) and the temperature [degrees C].
 
         Each parameter replaces the netlist's ``.param`` of that name (or is
         defined, when the netlist has none); ``temperature`` replaces
-        ``.temp``. None keeps what the netlist says.
+        ``.temp``. None keeps what the netlist says. With ``rng`` (a
+        ``numpy.random.Generator``) the statistical functions (``agauss``...)
+        draw from it: one Monte Carlo run (`monte_carlo`).
 
         Raises
         ------
@@ -89,20 +92,31 @@ class Deck:
         """
         params = {**self.defaults, **{k.lower(): v for k, v in (params or {}).items()}}
         return build_circuit(self.title, self.records, self.filename, list(self.diagnostics), limits=self.limits,
-                             files=self.files, params=params, temperature=temperature)  # fmt: skip
+                             files=self.files, params=params, temperature=temperature, rng=rng)  # fmt: skip
 
-    def at(self, point: Mapping[str, float]) -> Circuit:
+    def monte_carlo(self, run: int, seed: int, point: Mapping[str, float] | None = None) -> Circuit:
+        """Monte Carlo run ``run`` (0, 1, ...) of seed ``seed``: the same pair gives the same circuit.
+
+        Each run draws from its own stream, ``numpy.random.default_rng([seed, run])``,
+        so a run does not depend on how many came before it. ``point`` fixes values as `at` does.
+        """
+        import numpy as np
+
+        return self.at(point or {}, rng=np.random.default_rng([seed, run]))
+
+    def at(self, point: Mapping[str, float], *, rng=None) -> Circuit:
         """The circuit at one step: ``temp``, sources (DC value), resistors (resistance) and parameters by name.
 
         A parameter's name sets the parameter; else a name that is an
         independent source or a resistor sets that element (its DC value or
         resistance as computed, temperature coefficients included); ``temp``
-        sets the temperature.
+        sets the temperature; ``rng`` as for `circuit`.
         """
         elements = {name: value for name, value in point.items() if self._is_element(name)}
         temperature = next((v for k, v in point.items() if k.lower() == "temp"), None)
         params = {k: v for k, v in point.items() if k not in elements and k.lower() != "temp"}
-        circuit = self.circuit(params, temperature=temperature) if params or temperature is not None else self.base
+        fresh = params or temperature is not None or rng is not None
+        circuit = self.circuit(params, temperature=temperature, rng=rng) if fresh else self.base
         return with_element_values(circuit, elements) if elements else circuit
 
     def _is_element(self, name: str) -> bool:
@@ -132,7 +146,8 @@ class FixedDeck:
         self.deck, self.point = deck, point
         self.base = deck.at(point)
 
-    def circuit(self, params: Mapping[str, float] | None = None, *, temperature: float | None = None) -> Circuit:
+    def circuit(self, params: Mapping[str, float] | None = None, *, temperature: float | None = None,
+                rng=None) -> Circuit:  # fmt: skip
         extra = dict(params or {}) | ({} if temperature is None else {"temp": temperature})
         return self.deck.at({**self.point, **extra})
 

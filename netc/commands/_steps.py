@@ -29,6 +29,14 @@ PARAM_HELP = (
 
 def add_step_arguments(parser) -> None:
     parser.add_argument("--param", action="append", metavar="NAME=VALUES", help=PARAM_HELP)
+    parser.add_argument("--runs", type=int, metavar="N",
+                        help="Monte Carlo: N runs, agauss/gauss/aunif/unif drawing anew in each "
+                        "(without --runs they give their nominal value)")  # fmt: skip
+    parser.add_argument("--seed", type=int, metavar="S",
+                        help="the Monte Carlo seed: the same seed gives the same runs (default: a random one, reported)")  # fmt: skip
+    parser.add_argument("--limit", action="append", metavar="NAME=LO:HI",
+                        help="Monte Carlo yield: a run passes when .meas NAME (or, for op, the signal) lies in "
+                        "[LO, HI]; either bound may be left out (NAME=:1m); repeat for more")  # fmt: skip
 
 
 def _steps(args, deck) -> list:
@@ -74,6 +82,8 @@ def run_steps(run, args, out) -> int:
     deck = load_deck(args)
     args._deck = deck
     steps = _steps(args, deck)
+    if getattr(args, "runs", None) is not None:
+        return _run_monte_carlo(run, args, out, deck, steps)
     if not steps:
         args._circuit = deck.base
         buffer = io.StringIO()
@@ -154,3 +164,74 @@ def _number(text: str | None) -> float | None:
     from netc.netlist.values import read_number
 
     return None if text is None else read_number(text).value
+
+
+def _run_monte_carlo(run, args, out, deck, steps) -> int:
+    """``--runs N [--seed S]``: the command once per run; JSON ``{"runs", "seed", "statistics"}``."""
+    import secrets
+
+    if args.runs < 1:
+        raise UsageError(f"--runs {args.runs}: give at least one run")
+    if steps:
+        raise UsageError("--runs with .step or --param: run the Monte Carlo at one point (drop the steps)")
+    if args.format not in ("text", "json"):
+        raise UsageError(f"--format {args.format}: Monte Carlo runs are written as text or json")
+    if getattr(args, "plot", None):
+        raise UsageError("--plot draws one run; drop --plot with --runs")
+    limits = [_limit(text) for text in args.limit or []]
+    seed = args.seed if args.seed is not None else secrets.randbits(31)
+    results = []
+    for k in range(args.runs):
+        args._circuit = deck.monte_carlo(k, seed)
+        args._deck = _RunDeck(deck, k, seed)
+        buffer = io.StringIO()
+        status = run(args, buffer)
+        if status != 0:
+            return status
+        written = _measured(args, args._deck, args._circuit, buffer.getvalue())
+        if args.format == "json":
+            results.append(json.loads(written))
+        else:
+            out.write(f"{'' if k == 0 else chr(10)}run {k + 1}/{args.runs} (seed {seed})\n{written}")
+    from netc.results import run_yield
+
+    if args.format == "json":
+        from netc.results import run_statistics
+
+        data = {"runs": results, "seed": seed, "statistics": run_statistics(results)}
+        if limits:
+            data["yield"] = run_yield(results, limits)
+        write_json(data, out)
+    elif limits:
+        out.write(f"\nyield: {run_yield(results, limits):.6g} of {args.runs} runs within the limits\n")
+    return 0
+
+
+def _limit(text: str) -> tuple[str, float, float]:
+    """``NAME=LO:HI`` of ``--limit`` -> (name, lo, hi), a missing bound infinite; UsageError otherwise."""
+    import math
+
+    name, equals, bounds = text.partition("=")
+    low, colon, high = bounds.partition(":")
+    try:
+        if not (name.strip() and equals and colon):
+            raise ValueError
+        return name.strip(), _bound(low, -math.inf), _bound(high, math.inf)
+    except (ValueError, AttributeError):
+        raise UsageError(f"--limit {text!r}: write NAME=LO:HI, e.g. vout=0.9:1.1 or delay=:1u") from None
+
+
+def _bound(text: str, default: float) -> float:
+    return default if not text.strip() else _number(text.strip())
+
+
+class _RunDeck:
+    """A deck whose circuits are one Monte Carlo run's (the dc sweep inside a run builds them)."""
+
+    def __init__(self, deck, run: int, seed: int):
+        self.deck, self.run, self.seed = deck, run, seed
+        self.base = deck.monte_carlo(run, seed)
+
+    def circuit(self, params=None, *, temperature=None):
+        extra = dict(params or {}) | ({} if temperature is None else {"temp": temperature})
+        return self.deck.monte_carlo(self.run, self.seed, extra)

@@ -26,7 +26,9 @@ def run(args, out) -> int:
     from netc.compiler.report import number
 
     circuit = load_circuit(args)
-    report_warnings(netc.sweep_warnings(circuit))
+    if not getattr(args, "_sweeps_warned", False):  # once, not once per step or run
+        report_warnings(netc.sweep_warnings(circuit))
+        args._sweeps_warned = True
     values = netc.operating_point(circuit)
     if args.format == "json":
         write_json(values, out)
