@@ -92,12 +92,23 @@ def run_steps(run, args, out) -> int:
         return status
     if getattr(args, "format", "text") not in ("text", "json"):
         raise UsageError(f"--format {args.format}: stepped runs are written as text or json")
-    if getattr(args, "plot", None):
-        raise UsageError("--plot draws one run; give a single --param value, or drop --plot")
+    path = getattr(args, "plot", None)
+    if path and args.command not in _OVERLAID:
+        raise UsageError(f"--plot with steps overlays ac, tran and dc responses, not {args.command}'s")
     try:
         points = step_points(steps)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
+    if path:
+        args.plot = None
+        shown, args.format = args.format, "json"
+        _overlay(args, [_stepped(run, args, deck, points)], path, deck.base.title)
+        args.format = shown
+    return _stepped(run, args, deck, points, out)
+
+
+def _stepped(run, args, deck, points, out=None):
+    """Each step's run: written to ``out`` as text or ``{"steps"}`` JSON, or (``out`` None) its JSON returned."""
     results = []
     for k, point in enumerate(points):
         args._circuit = deck.at(point)
@@ -110,11 +121,47 @@ def run_steps(run, args, out) -> int:
         if args.format == "json":
             results.append({"params": dict(point), **json.loads(written)})
         else:
-            named = ", ".join(f"{name}={value:.6g}" for name, value in point.items())
-            out.write(f"{'' if k == 0 else chr(10)}step {k + 1}/{len(points)}: {named}\n{written}")
+            out.write(f"{'' if k == 0 else chr(10)}step {k + 1}/{len(points)}: {_named(point)}\n{written}")
+    if out is None:
+        return results
     if args.format == "json":
         write_json({"steps": results}, out)
     return 0
+
+
+def _named(point) -> str:
+    return ", ".join(f"{name}={value:.6g}" for name, value in point.items())
+
+
+#: the commands whose --plot overlays the steps
+_OVERLAID = ("ac", "tran", "dc")
+
+
+def _overlay(args, runs, path, title) -> None:
+    """One plot of every step's responses, each trace labelled by its signal and the step's values."""
+    import numpy as np
+
+    from netc import plots
+
+    from ._common import plot
+
+    (results,) = runs
+    if isinstance(results, int):  # a step failed: its diagnostics are printed by the run itself
+        return
+    traces = {}
+    for step in results:
+        for signal, values in step["outputs"].items():
+            label = f"{signal} [{_named(step['params'])}]"
+            traces[label] = np.array(values["re"]) + 1j * np.array(values["im"]) if args.command == "ac" else values
+    if args.command == "ac":
+        plot(plots.bode, np.array(results[0]["freq"]), traces, path, title=title)
+    elif args.command == "tran":
+        plot(plots.time_plot, np.array(results[0]["time"]), traces, path, title=title)
+    else:
+        from netc.sweep_plots import sweep_plot
+
+        sweep = results[0]["sweep"]
+        plot(sweep_plot, np.array(sweep["values"]), traces, path, sweep["name"], title=title)
 
 
 #: command -> the analysis its .meas cards name, and its title in ngspice's report

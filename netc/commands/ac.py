@@ -74,11 +74,16 @@ def run(args, out) -> int:
 
         out.write(responses_csv(freqs, {s: np.asarray(y, dtype=complex) for s, y in responses.items()}, "freq"))
         return 0
-    header = ["freq [Hz]"] + [f"{label}" for s in responses for label in (f"|{s}| [dB]", f"arg {s} [deg]")]
+    formed = {s for s in responses if s[1:2] != "("}  # vector forms (vdb(out), vp(out)...): real, shown as they are
+    labels = {s: (s,) if s in formed else (f"|{s}| [dB]", f"arg {s} [deg]") for s in responses}
+    header = ["freq [Hz]"] + [label for s in responses for label in labels[s]]
     rows = []
     for k, f in enumerate(freqs):
         row = [number(f)]
-        for y in responses.values():
+        for s, y in responses.items():
+            if s in formed:
+                row.append(number(y[k].real))
+                continue
             magnitude = abs(y[k])
             row.append(number(20 * np.log10(magnitude)) if magnitude > 0 else "-inf")
             row.append(number(np.degrees(np.angle(y[k]))))

@@ -143,3 +143,31 @@ def test_ac_steps_default_to_the_step_cards_and_the_ac_line():
     deck = netc.deck(text=RC + ".step param rr list 1k 2k\n")
     freqs, steps = netc.ac_steps(deck, outputs=["v(2)"])
     assert freqs.size == 16 and [p for p, _ in steps] == [{"rr": 1e3}, {"rr": 2e3}]
+
+
+def test_plot_overlays_the_steps_one_trace_per_signal_and_step(capsys, tmp_path, monkeypatch):
+    pytest.importorskip("matplotlib")
+    from netc import plots
+
+    drawn = {}
+
+    def spy(freqs, responses, path, *, title=None):
+        drawn.update(freqs=freqs, responses=responses, path=path)
+        return plots.time_plot(freqs, {k: abs(v) for k, v in responses.items()}, path, title=title)
+
+    monkeypatch.setattr(plots, "bode", spy)
+    path = tmp_path / "rc.cir"
+    path.write_text(RC)
+    status, out, _ = run(capsys, "ac", path, "--param", "rr=1k,2k", "--plot", tmp_path / "bode.png")
+    assert status == 0 and (tmp_path / "bode.png").stat().st_size > 0 and "step 2/2" in out
+    assert list(drawn["responses"]) == ["v(2) [rr=1000]", "v(2) [rr=2000]"]
+    _, alone = netc.ac(netc.parse(RC.replace("rr=1k", "rr=2k")), drawn["freqs"], outputs=["v(2)"])
+    np.testing.assert_array_equal(drawn["responses"]["v(2) [rr=2000]"], alone["v(2)"])
+
+
+def test_plot_with_steps_of_a_command_without_an_overlay_is_misuse(capsys, tmp_path):
+    path = tmp_path / "rc.cir"
+    path.write_text(RC)
+    with pytest.raises(SystemExit) as exited:
+        run(capsys, "tf", path, "--param", "rr=1k,2k", "--plot", tmp_path / "pz.png")
+    assert exited.value.code == 2

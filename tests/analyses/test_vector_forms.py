@@ -68,3 +68,12 @@ def test_forms_of_real_responses_in_tran_and_dc():
     assert result.outputs["vr(2)"].tolist() == [-1.0, 0.0, 1.0] and result.outputs["vi(2)"].tolist() == [0.0] * 3
     time, y = netc.transient(netc.parse(RC), tstep=1e-3, tstop=2e-3, outputs=["vm(2)", "v(2)"])
     assert np.array_equal(y["vm(2)"], np.abs(y["v(2)"]))
+
+
+def test_ac_text_shows_a_vector_form_as_its_value(capsys, tmp_path):
+    path = tmp_path / "rc.cir"
+    path.write_text(RC + f".ac lin 1 {CORNER!r} {CORNER!r}\n")
+    status, out, _ = run(capsys, "ac", path, "--output", "vp(2)", "--output", "v(2)")
+    header, row = out.splitlines()
+    assert header.split() == ["freq", "[Hz]", "vp(2)", "|v(2)|", "[dB]", "arg", "v(2)", "[deg]"]
+    assert float(row.split()[1]) == pytest.approx(-math.pi / 4, rel=1e-9)
