@@ -15,7 +15,7 @@ import json
 
 from netc.console import UsageError
 
-from ._common import load_deck, write_json
+from ._common import load_circuit, load_deck, write_json
 
 __all__ = ["add_step_arguments", "stepped", "run_steps", "PARAM_HELP"]
 
@@ -79,17 +79,17 @@ def run_steps(run, args, out) -> int:
 
     if getattr(args, "_circuit", None) is not None:  # a step's run, inside run_steps
         return run(args, out)
-    deck = load_deck(args)
+    deck = _read(args)
+    if not hasattr(deck, "records"):  # a plain run: the circuit as read, its records let go
+        args._circuit = deck
+        return _once(run, args, out, None, deck)
     args._deck = deck
     steps = _steps(args, deck)
     if getattr(args, "runs", None) is not None:
         return _run_monte_carlo(run, args, out, deck, steps)
     if not steps:
         args._circuit = deck.base
-        buffer = io.StringIO()
-        status = run(args, buffer)
-        out.write(_measured(args, deck, deck.base, buffer.getvalue()) if status == 0 else buffer.getvalue())
-        return status
+        return _once(run, args, out, deck, deck.base)
     if getattr(args, "format", "text") not in ("text", "json"):
         raise UsageError(f"--format {args.format}: stepped runs are written as text or json")
     path = getattr(args, "plot", None)
@@ -105,6 +105,35 @@ def run_steps(run, args, out) -> int:
         _overlay(args, [_stepped(run, args, deck, points)], path, deck.base.title)
         args.format = shown
     return _stepped(run, args, deck, points, out)
+
+
+def _read(args):
+    """The netlist as a deck when steps, runs or a dc sweep may build it again, else as a circuit.
+
+    A file without ``.step`` cards, run without --param or --runs, is read as a
+    circuit alone: a netlist of a million elements need not keep its records.
+    (A netlist that fails to read is read again as a deck, whose ``.step param``
+    cards may define what it uses.)
+    """
+    plain = not getattr(args, "param", None) and getattr(args, "runs", None) is None and args.command != "dc"
+    if not plain or args.netlist == "-":
+        return load_deck(args)
+    import netc
+
+    try:
+        circuit = load_circuit(args)
+    except netc.NetlistError:
+        return load_deck(args)  # a .step param card may define what the netlist uses; else the same errors
+    if not circuit.steps:
+        return circuit
+    return netc.deck(args.netlist, sandbox=getattr(args, "sandbox", None))  # its warnings are printed already
+
+
+def _once(run, args, out, deck, circuit) -> int:
+    buffer = io.StringIO()
+    status = run(args, buffer)
+    out.write(_measured(args, deck, circuit, buffer.getvalue()) if status == 0 else buffer.getvalue())
+    return status
 
 
 def _stepped(run, args, deck, points, out=None):
