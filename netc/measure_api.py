@@ -61,4 +61,21 @@ def _measure(circuit: Circuit, subject, analysis, times, sweep, sweep2) -> dict[
     def read(signal):
         return np.real(np.asarray(responses[names[signal]]))
 
-    return {card.name: _measure_card(card, x, read) for card in cards}
+    results: dict[str, float] = {}
+    for card in cards:
+        results[card.name] = _parameter(card, results) if card.kind == "param" else _measure_card(card, x, read)
+    return results
+
+
+def _parameter(card, results: dict[str, float]) -> float:
+    """A ``PARAM=`` measurement: its expression of the measurements above it (NaN when it cannot be evaluated)."""
+    import math
+
+    from netc.netlist.diagnostics import NetlistError
+    from netc.netlist.expressions import evaluate
+
+    known = {name.lower(): value for name, value in results.items() if not math.isnan(value)}
+    try:
+        return evaluate(card.expression, known.get)
+    except NetlistError:
+        return math.nan

@@ -141,6 +141,13 @@ class _Assembler:
     def outputs_card(self, card: OutputsCard) -> None:
         for written, a, b, span in card.signals:
             kind, form = written[0], written[1:] or None
+            if form is not None and not self.names_something(kind, a, b):
+                # a vector form of nothing: warned and dropped, as before netc read the forms (ngspice goes on too)
+                shown = f"{written}({a}{',' + b if b else ''})"
+                self.diagnostics.append(
+                    warning(span, f"{shown} ignored: the circuit has no such {'element' if kind == 'i' else 'node'}")
+                )
+                continue
             if kind == "i":
                 element = self.by_name.get(a.lower())
                 if element is None or not KIND_NAMED[element.kind].branches:
@@ -159,6 +166,13 @@ class _Assembler:
                                               f"its nodes: {known}")  # fmt: skip
                 signal = Signal("v", nodes[0], nodes[1] if len(nodes) > 1 else None, span, form)
             self.outputs.setdefault(signal)
+
+    def names_something(self, kind: str, a: str, b: str | None) -> bool:
+        """Whether ``i(a)`` names an element with a current, or ``v(a[,b])`` nodes of the circuit."""
+        if kind == "i":
+            element = self.by_name.get(a.lower())
+            return element is not None and bool(KIND_NAMED[element.kind].branches)
+        return all(self.node(n) is not None for n in (a, b) if n is not None)
 
     def add(self, record) -> None:
         if isinstance(record, TitleCard):

@@ -8,6 +8,7 @@
     .meas ... NAME FIND SIG WHEN SIG2=v [...]      .meas ... NAME FIND SIG AT=x
     .meas ... NAME AVG|MIN|MAX|MIN_AT|MAX_AT|PP|RMS|INTEG SIG [TD=t] [FROM=x] [TO=x]
     .meas ... NAME DERIV SIG AT=x | WHEN SIG2=v [...]
+    .meas ... NAME PARAM='expression'   (of the measurements above it and the .param values)
 
 Signals are netc's (``v(n)``, ``i(X)``) or their vector forms (``vdb(n)``...);
 numbers are SPICE numbers. `netc.solvers.measure` evaluates the records.
@@ -64,6 +65,7 @@ class MeasureCard(NamedTuple):
     stop: float | None  # TO=
     td: float
     span: Span
+    expression: object = None  # PARAM=: an `netc.netlist.expressions.Expression`
 
 
 def _words(text: str) -> list[str]:
@@ -135,8 +137,14 @@ def _condition(words: list[str], span: Span, what: str, *, with_val: bool) -> Co
     return Condition(signal, value, signal2, params.get("at"), params.get("td", 0.0), edge, count)
 
 
-def read_measure_card(card: Card) -> MeasureCard:
+_PARAM = re.compile(r"^\S+\s+(\S+)\s+(\S+)\s+param\s*=\s*(['\"{])(.*)['\"}]\s*$", re.I)
+
+
+def read_measure_card(card: Card, diagnostics: list | None = None) -> MeasureCard | None:
     """The `MeasureCard` of a ``.meas``/``.measure`` card.
+
+    A ``PARAM=`` expression netc's expressions cannot read (ngspice's ``?:``)
+    is warned about in ``diagnostics`` and the card dropped (None).
 
     Raises
     ------
@@ -144,6 +152,9 @@ def read_measure_card(card: Card) -> MeasureCard:
         At the card, when it is not one of ngspice's forms (see the module docstring).
     """
     span = Span(card.file, card.line, card.column)
+    param = _PARAM.match(card.text)
+    if param is not None:
+        return _param_card(param, card, span, diagnostics)
     words = _words(card.text)[1:]
     if len(words) < 3 or words[0].lower() not in _ANALYSES:
         raise NetlistError.at(span, ".meas: write .meas tran|ac|dc NAME KIND ...", "e.g. .meas tran tmax MAX v(out)")
@@ -180,3 +191,21 @@ def read_measure_card(card: Card) -> MeasureCard:
     params = _params(rest, span, what)
     return MeasureCard(analysis, name, kind, signal, None, None, None, params.get("from"), params.get("to"),
                        params.get("td", 0.0), span)  # fmt: skip
+
+
+def _param_card(match, card: Card, span: Span, diagnostics: list | None) -> MeasureCard | None:
+    """``.meas ANALYSIS NAME PARAM='expression'``."""
+    from .diagnostics import warning
+    from .expressions import parse_expression
+
+    analysis, name, text = match[1].lower(), match[2], match[4]
+    if analysis not in _ANALYSES:
+        raise NetlistError.at(span, ".meas: write .meas tran|ac|dc NAME PARAM='expression'")
+    try:
+        expression = parse_expression(text, lambda offset: span, what=f".meas {name}: ")
+    except NetlistError as exc:
+        if diagnostics is not None:
+            diagnostics.append(warning(span, f".meas {name} ignored: {exc.diagnostics[0].message}",
+                                       "netc's expressions have no ?: ; write the test as a separate measurement"))  # fmt: skip
+        return None
+    return MeasureCard(analysis, name, "param", None, None, None, None, None, None, 0.0, span, expression)

@@ -46,7 +46,7 @@ PARSED_DIRECTIVES = frozenset(
     ".print .probe .save .options .option .opt .temp .global .if .elseif .else .endif .step .meas .measure".split()
 )
 #: directives read by a module of their own rather than by the grammar
-OWN_READERS = {".step": read_step_card, ".meas": read_measure_card, ".measure": read_measure_card}
+OWN_READERS = {".step": read_step_card}
 IGNORED_DIRECTIVES = {
     ".model": "ignored: .model cards serve non-linear devices, which netc does not compile",
     ".nodeset": "ignored: a linear circuit has one operating point, no guess is needed",
@@ -120,6 +120,8 @@ def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Li
             raise NetlistError.at(card.span, f"unknown directive {head}", "ngspice refuses it too; check the spelling")
         if word in CONDITION_WORDS:
             return read_condition(card, limits=limits)
+        if word in (".meas", ".measure"):
+            return read_measure_card(card, diagnostics)
         if word in OWN_READERS:
             return OWN_READERS[word](card)
     else:

@@ -60,6 +60,7 @@ C1 2 0 1u
 .meas ac m4 PP vr(2)
 .meas ac m5 FIND v(2) WHEN vdb(2)=-3
 .meas ac f3db WHEN vdb(2)=-3.0103
+.meas ac twice param='f3db*2'
 .end
 """
 DC = """meas dc
@@ -150,3 +151,9 @@ def test_each_step_is_measured(capsys, tmp_path):
     # v(2) at V1 = 2.6: (V1/R1 + 1m) R1 R2 / (R1 + R2)
     expected = [(2.6e-3 + 1e-3) * 1e3 * r2 / (1e3 + r2) for r2 in (1e3, 3e3)]
     assert [s["measurements"]["f1"] for s in steps] == pytest.approx(expected, rel=1e-12)
+
+
+def test_a_param_measurement_netc_cannot_read_is_warned_and_dropped():
+    ckt = netc.parse("t\nV1 1 0 AC 1\nR1 1 0 1k\n.meas ac ok param='1+2'\n.meas ac pick param='(1 < 2) ? 1 : 0'\n")
+    assert [card.name for card in ckt.measures] == ["ok"]
+    assert ckt.warnings[0].span.line == 5 and "ignored" in ckt.warnings[0].message

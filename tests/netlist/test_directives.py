@@ -207,3 +207,10 @@ def test_global_nodes_are_not_renamed_inside_subcircuits():
 def test_analyses_outputs_and_options_inside_a_subcircuit_are_errors(card):
     [(line, message)] = errors(f".subckt s a\nR1 a 0 1\n{card}\n.ends\nX1 out s")
     assert line == 7 and "top level" in message
+
+
+def test_a_vector_form_of_a_missing_node_is_warned_and_dropped():
+    # such forms were dropped with every vector form before netc read them; a corpus deck prints one
+    ckt = parse(".print ac vdb(out) vdb(nowhere) im(R99)")
+    assert ckt.outputs == (Signal("v", "out", None, None, "db"),)
+    assert [w.span.column for w in ckt.warnings] == [20, 33] and "no such node" in ckt.warnings[0].message
