@@ -42,9 +42,11 @@ from .api import (
 from .arguments import ArgumentError
 from .course_api import ac_response_functions, frequency_metrics, step_metrics, thevenin, twoport
 from .linearize_api import linearize
+from .measure_api import measure
 from .realize_api import controllability, kalman, observability, ode, realize, similarity
 from .reduce_api import reduce
 from .responses_api import decompose, discretize, discretize_transfer, impulse_response, step_response
+from .sweeps_api import ac_steps, dc_sweep, deck, monte_carlo, sweep_warnings
 from .symbolic_api import closed_form, symbolic_impedance, symbolic_model, symbolic_ode, symbolic_transfer_functions
 from .warning import NetcWarning
 
@@ -71,6 +73,12 @@ __all__ = [
     "dc_transfers",
     "pole_sensitivity",
     "sensitivity",
+    "dc_sweep",
+    "deck",
+    "sweep_warnings",
+    "ac_steps",
+    "measure",
+    "monte_carlo",
     "step_response",
     "impulse_response",
     "decompose",

@@ -405,6 +405,8 @@ def ac(
     >>> freqs.round(9).tolist(), round(float(abs(responses["v(2)"][0])), 6)  # 1/sqrt(1 + (2 pi 10 RC)^2)
     ([10.0, 100.0, 1000.0], 0.998032)
     """
+    import numpy as np
+
     from netc.compiler import build_descriptor
     from netc.compiler.functions import no_ac_values
     from netc.netlist import elements as el
@@ -434,7 +436,15 @@ def ac(
         from .warning import issue
 
         issue([warning(sources[0].span, message, hint)])
-    return _ac(build_descriptor(for_ac(circuit), outputs=outputs), freqs)  # resistors at their ac= values
+    from netc.vector_forms import with_forms
+
+    def solve(signals):
+        return _ac(build_descriptor(for_ac(circuit), outputs=signals), freqs)  # resistors at their ac= values
+
+    formed = with_forms(circuit, outputs, lambda signals: solve(signals)[1])
+    if formed is None:
+        return solve(outputs)
+    return np.atleast_1d(np.asarray(freqs, dtype=float)).ravel(), formed  # vector forms (netc.vector_forms)
 
 
 @located(linearize=False)
@@ -465,10 +475,22 @@ def transient(
     tstart = tstart if tstart is not None else (card.tstart if card else 0.0)
     tmax = tmax if tmax is not None else (card.tmax if card else None)
     uic = uic if uic is not None else (card.uic if card else False)
-    model = _transient_model(subject, outputs)
-    if hasattr(model, "diagnostics"):
-        _issued(model)
-    return _transient(model, tstep=tstep, tstop=tstop, tstart=tstart, tmax=tmax, uic=uic)
+    from netc.vector_forms import with_forms
+
+    runs = []
+
+    def run(signals):
+        model = _transient_model(subject, signals)
+        if hasattr(model, "diagnostics") and not runs:
+            _issued(model)
+        runs.append(_transient(model, tstep=tstep, tstop=tstop, tstart=tstart, tmax=tmax, uic=uic))
+        return runs[-1][1]
+
+    formed = with_forms(_circuit_of(subject), outputs, run)
+    if formed is None:
+        run(outputs)
+        return runs[-1]
+    return (runs[-1][0], formed, *runs[-1][2:])  # vector forms of the responses (netc.vector_forms)
 
 
 def _transient_model(subject, outputs):

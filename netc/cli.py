@@ -39,6 +39,7 @@ COMMANDS = {
     "op": "op",
     "ac": "ac",
     "tran": "tran",
+    "dc": "dc",
     "noise": "noise",
     "sens": "sens",
     "discretize": "discretize",

@@ -6,6 +6,7 @@ are checked against the flattened circuit and written in its spelling.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from functools import cached_property
 
@@ -16,6 +17,7 @@ from .diagnostics import Diagnostic, LimitError, NetlistError, warning
 from .elements import Element
 from .kinds import KIND_NAMED
 from .limits import Limits
+from .measures import MeasureCard
 from .params import Scope
 from .records import (
     AcCard,
@@ -30,6 +32,8 @@ from .records import (
     TranCard,
 )
 from .signals import Signal
+from .steps import StepCard
+from .sweeps import sweep_count
 
 __all__ = ["assemble_directives"]
 
@@ -48,6 +52,8 @@ class _Assembler:
         self.initial: list[InitialCondition] = []
         self.nodesets: list[InitialCondition] = []
         self.options: list[tuple[str, object]] = []
+        self.steps: list[StepCard] = []
+        self.measures: list[MeasureCard] = []
 
     @cached_property
     def by_name(self) -> dict[str, Element]:
@@ -97,16 +103,37 @@ class _Assembler:
         self.analyses.append(AcSweep(card.variation, int(points), fstart, fstop, card.span))
 
     def dc(self, card: DcCard) -> None:
-        source = self.by_name.get(card.source.lower())
-        if source is None or not KIND_NAMED[source.kind].source:
-            raise NetlistError.at(card.span, f".dc: {card.source!r} is not an independent source",
-                                  "netc sweeps V and I sources")  # fmt: skip
-        start, stop, step = (self.value(v, ".dc: ") for v in (card.start, card.stop, card.step))
+        inner = self.dc_sweep(card, card.source, card.start, card.stop, card.step)
+        outer = self.dc_sweep(card, *card.nested) if card.nested else None
+        count = sweep_count(inner.start, inner.stop, inner.step) * (
+            sweep_count(outer.start, outer.stop, outer.step) if outer else 1
+        )
+        ranges = [f"{s.source} from {s.start:g} to {s.stop:g}" for s in (inner, outer) if s is not None]
+        self.check_points(card, ".dc", count, "values of " + " and ".join(ranges), "give a larger step")
+        self.analyses.append(dataclasses.replace(inner, sweep2=outer))
+
+    def dc_sweep(self, card: DcCard, name: str, start, stop, step) -> DcSweep:
+        """One sweep of a ``.dc`` card: a V or I source, a resistor, ``TEMP`` or a top-level ``.param`` (netc's extension)."""
+        start, stop, step = (self.value(v, ".dc: ") for v in (start, stop, step))
+        element = self.by_name.get(name.lower())
+        if element is not None and KIND_NAMED[element.kind].source:
+            kind, name = "source", element.name
+        elif element is not None and element.kind == "resistor":
+            kind, name = "resistor", element.name
+            if min(start, stop) <= 0:
+                raise NetlistError.at(
+                    card.span, f".dc: a resistance must be positive; {name} would go to {min(start, stop):g}"
+                )
+        elif name.lower() == "temp":
+            kind, name = "temp", "TEMP"
+        elif self.scope.values.get(name.lower()) is not None:
+            kind = "param"
+        else:
+            raise NetlistError.at(card.span, f".dc: {name!r} is not an independent source, a resistor, TEMP or a .param",
+                                  "ngspice sweeps V and I sources, resistors and TEMP")  # fmt: skip
         if step == 0 or (stop - start) * step < 0:
             raise NetlistError.at(card.span, f".dc: the step {step:g} does not lead from {start:g} to {stop:g}")
-        self.check_points(card, ".dc", (stop - start) / step + 1, f"values of {source.name} from {start:g} to {stop:g}",
-                          "give a larger step")  # fmt: skip
-        self.analyses.append(DcSweep(source.name, start, stop, step, card.span))
+        return DcSweep(name, start, stop, step, card.span, kind)
 
     def check_points(self, card, word: str, count: float, what: str, hint: str) -> None:
         """Refuse an analysis of more than ``limits.max_points`` points before anything is computed."""
@@ -126,14 +153,22 @@ class _Assembler:
             found.append(InitialCondition(node, self.value(value, f"{word}: "), span))
 
     def outputs_card(self, card: OutputsCard) -> None:
-        for kind, a, b, span in card.signals:
+        for written, a, b, span in card.signals:
+            kind, form = written[0], written[1:] or None
+            if form is not None and not self.names_something(kind, a, b):
+                # a vector form of nothing: warned and dropped, as before netc read the forms (ngspice goes on too)
+                shown = f"{written}({a}{',' + b if b else ''})"
+                self.diagnostics.append(
+                    warning(span, f"{shown} ignored: the circuit has no such {'element' if kind == 'i' else 'node'}")
+                )
+                continue
             if kind == "i":
                 element = self.by_name.get(a.lower())
                 if element is None or not KIND_NAMED[element.kind].branches:
                     raise NetlistError.at(
                         span, f"i({a}): no element {a!r} with a current", "write i(ELEMENT) with a two-terminal element"
                     )
-                signal = Signal("i", element.name, None, span)
+                signal = Signal("i", element.name, None, span, form)
             else:
                 nodes = [self.node(n) for n in (a, b) if n is not None]
                 for written, node in zip((a, b), nodes):
@@ -143,8 +178,15 @@ class _Assembler:
                         )
                         raise NetlistError.at(span, f"v({a}{',' + b if b else ''}): no node {written!r} in the circuit",
                                               f"its nodes: {known}")  # fmt: skip
-                signal = Signal("v", nodes[0], nodes[1] if len(nodes) > 1 else None, span)
+                signal = Signal("v", nodes[0], nodes[1] if len(nodes) > 1 else None, span, form)
             self.outputs.setdefault(signal)
+
+    def names_something(self, kind: str, a: str, b: str | None) -> bool:
+        """Whether ``i(a)`` names an element with a current, or ``v(a[,b])`` nodes of the circuit."""
+        if kind == "i":
+            element = self.by_name.get(a.lower())
+            return element is not None and bool(KIND_NAMED[element.kind].branches)
+        return all(self.node(n) is not None for n in (a, b) if n is not None)
 
     def add(self, record) -> None:
         if isinstance(record, TitleCard):
@@ -166,6 +208,10 @@ class _Assembler:
         elif isinstance(record, OptionsCard):
             self.options.extend((name, self.value(value, ".options: ") if not isinstance(value, (str, bool)) else value)
                                 for name, value, _ in record.options)  # fmt: skip
+        elif isinstance(record, MeasureCard):
+            self.measures.append(record)
+        elif isinstance(record, StepCard):
+            self.steps.append(record)
         elif isinstance(record, TempCard):
             self.options.extend(("temp", self.value(v, ".temp: ")) for v in record.values[:1])
 
@@ -203,4 +249,6 @@ def assemble_directives(directives: list, elements: list[Element], spelling: dic
         "initial_conditions": tuple(assembler.initial),
         "nodesets": tuple(assembler.nodesets),
         "options": tuple(assembler.options),
+        "steps": tuple(assembler.steps),
+        "measures": tuple(assembler.measures),
     }

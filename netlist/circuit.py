@@ -56,13 +56,23 @@ class AcSweep:
 
 @dataclass(frozen=True)
 class DcSweep:
-    """``.dc src start stop step``: a swept independent source."""
+    """``.dc name start stop step [name2 start2 stop2 step2]``: a swept quantity and its values.
+
+    ``source`` is what is swept, as the circuit spells it: an independent
+    source (its DC value), a resistor (its resistance), ``TEMP`` (the circuit
+    temperature [degrees C]) or a top-level ``.param``; ``kind`` says which
+    (``"source"``, ``"resistor"``, ``"temp"``, ``"param"``). ``sweep2`` is the
+    outer sweep of a nested pair: for each of its values the whole first
+    sweep runs, as in ngspice.
+    """
 
     source: str
     start: float
     stop: float
     step: float
     span: Span | None = field(default=None, compare=False, repr=False)
+    kind: str = "source"
+    sweep2: DcSweep | None = None
 
 
 @dataclass(frozen=True)
@@ -121,7 +131,11 @@ class Circuit:
     file it read, in the order read, the netlist first (each once per
     section), which decide the circuit with the options it was read with;
     ``parameters`` the expressions behind the top level's numbers
-    (`ParameterTrees`, read by the symbolic answers).
+    (`ParameterTrees`, read by the symbolic answers);
+    ``steps`` holds the ``.step`` cards (`netc.netlist.steps.StepCard`), which
+    a `netc.netlist.variants.Deck` runs; ``measures`` the ``.meas`` cards
+    (`netc.netlist.measures.MeasureCard`), which the tran, ac and dc results
+    measure.
     """
 
     title: str
@@ -134,6 +148,8 @@ class Circuit:
     models: tuple[Model, ...] = ()
     options: tuple[tuple[str, object], ...] = ()
     instances: tuple[str, ...] = ()
+    steps: tuple = ()
+    measures: tuple = ()
     diagnostics: tuple[Diagnostic, ...] = ()
     file: str = "<string>"
     files: tuple[SourceFile, ...] = field(default=(), compare=False, repr=False)

@@ -5,7 +5,7 @@ The card's first word decides: element letters netc reads go to
 cur= among them); TABLE, LAPLACE and the other behavioural forms, switches
 and distributed devices are refused naming the element; directives are
 parsed (conditions by `netc.netlist.conditionals`), ignored with a warning
-(``.meas``, ``.four``...), or refused (``.func``, unknown ones, as ngspice
+(``.four``, ``.plot``...), or refused (``.func``, unknown ones, as ngspice
 refuses them).
 lark, the grammar and the Transformer are imported on the first card that
 needs them: a netlist that `netc.netlist.fastpath` reads whole never loads them.
@@ -23,10 +23,12 @@ from .diagnostics import Diagnostic, NetlistError, warning
 from .fastpath import fast_element
 from .kinds import KINDS, LETTERS, REFUSED_LETTERS
 from .limits import Limits
+from .measures import read_measure_card
 from .nodelists import without_node_parentheses
 from .preprocess import Card
 from .records import BEHAVIOURAL_WORDS, Record
 from .source_params import split_source_params
+from .steps import read_step_card
 
 if TYPE_CHECKING:
     from lark import Lark
@@ -45,11 +47,11 @@ _READ_LETTERS = ", ".join(LETTERS[:-1]) + " and " + LETTERS[-1]
 
 PARSED_DIRECTIVES = frozenset(
     ".title .param .params .subckt .ends .include .inc .lib .endl .ic .tran .ac .dc .op .noise .sens .tf .pz "
-    ".print .probe .save .options .option .opt .temp .global .if .elseif .else .endif .model .nodeset".split()
+    ".print .probe .save .options .option .opt .temp .global .if .elseif .else .endif .model .nodeset .step .meas .measure".split()
 )
+#: directives read by a module of their own rather than by the grammar
+OWN_READERS = {".step": read_step_card}
 IGNORED_DIRECTIVES = {
-    ".meas": "ignored: netc does not run .meas measurements",
-    ".measure": "ignored: netc does not run .meas measurements",
     ".plot": "ignored: netc does not plot from the netlist; use .print or --output",
     ".four": "ignored: netc does not run Fourier analyses",
     ".fourier": "ignored: netc does not run Fourier analyses",
@@ -116,6 +118,10 @@ def parse_card(card: Card, diagnostics: list[Diagnostic], *, limits: Limits = Li
             return read_condition(card, limits=limits)
         if word in ANALYSIS_CARD_WORDS:
             return read_analysis_card(card)
+        if word in (".meas", ".measure"):
+            return read_measure_card(card, diagnostics)
+        if word in OWN_READERS:
+            return OWN_READERS[word](card)
     else:
         refusal = _refusal(card)
         if refusal:

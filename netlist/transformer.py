@@ -60,7 +60,7 @@ from .values import out_of_range, read_number, value_warnings
 __all__ = ["CardTransformer", "card_value"]
 
 _IDENTIFIER = re.compile(r"[a-zA-Z_][a-zA-Z0-9_]*")
-_OUTPUT_KINDS = {"v", "i"}
+_OUTPUT_KINDS = {letter + form for letter in "vi" for form in ("", "db", "m", "p", "r", "i")}
 _FIELD_OF = {"dc": "dc", "ac": "ac_magnitude", "wave": "waveform"}
 
 
@@ -361,15 +361,9 @@ class CardTransformer(NonlinearCards):
 
     def dc(self, meta, children):
         _, source, start, stop, step, *nested = children
-        if nested:
-            self.diagnostics.append(
-                warning(
-                    self.card.span,
-                    f".dc: only the first sweep ({source}) is used; the nested sweep of {nested[0]} is ignored",
-                )
-            )
         values = [self._value(v, None) for v in (start, stop, step)]
-        return DcCard(source, *values, bool(nested), self.card.span)
+        second = (str(nested[0]), *(self._value(v, None) for v in nested[1:])) if nested else None
+        return DcCard(str(source), *values, second, self.card.span)
 
     def op(self, meta, children):
         return OpCard(self.card.span)
@@ -384,7 +378,7 @@ class CardTransformer(NonlinearCards):
     def outputs(self, meta, children):
         kept = []
         for kind, a, b, span in children[1:]:
-            if kind in _OUTPUT_KINDS and not (kind == "i" and b is not None):
+            if kind in _OUTPUT_KINDS and not (kind[0] == "i" and b is not None):
                 kept.append((kind, a, b, span))
             elif kind == "word" and a.lower() in ANALYSIS_WORDS:
                 continue

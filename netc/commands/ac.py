@@ -13,6 +13,7 @@ from ._common import (
     warnings_printed,
     write_json,
 )
+from ._steps import add_step_arguments, stepped
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run", "read_sweep", "table", "shown_frequencies"]
 
@@ -50,6 +51,7 @@ def add_arguments(parser) -> None:
     add_format_argument(parser, choices=("text", "json", "csv"), plots=True)
     add_plot_argument(parser, "a Bode plot")
     parser.add_argument("--asymptotes", action="store_true", help="with --plot, draw the straight-line asymptotes")
+    add_step_arguments(parser)
 
 
 def read_sweep(text: str) -> tuple[str, int, float, float]:
@@ -72,6 +74,7 @@ def shown_frequencies(freqs):
     return [float(number(f)) for f in freqs]
 
 
+@stepped
 def run(args, out) -> int:
     import numpy as np
 
@@ -109,12 +112,21 @@ def run(args, out) -> int:
         out.write(responses_csv(shown, {s: np.asarray(y, dtype=complex) for s, y in responses.items()}, "freq"))
         return 0
     if fmt == "text":
-        header = ["freq [Hz]"] + [label for s in responses for label in (f"|{s}| [dB]", f"arg {s} [deg]")]
-        phases = {s: np.degrees(np.unwrap(np.angle(np.asarray(y, dtype=complex)))) for s, y in responses.items()}
+        formed = {s for s in responses if s[1:2] != "("}  # vector forms (vdb(out), vp(out)...): real, shown as they are
+        labels = {s: (s,) if s in formed else (f"|{s}| [dB]", f"arg {s} [deg]") for s in responses}
+        header = ["freq [Hz]"] + [label for s in responses for label in labels[s]]
+        phases = {
+            s: np.degrees(np.unwrap(np.angle(np.asarray(y, dtype=complex))))
+            for s, y in responses.items()
+            if s not in formed
+        }
         rows = []
         for k, f in enumerate(freqs):
             row = [number(f)]
             for s, y in responses.items():
+                if s in formed:
+                    row.append(number(y[k].real))
+                    continue
                 magnitude = abs(y[k])
                 row.append(number(20 * np.log10(magnitude)) if magnitude > 0 else "-inf")
                 row.append(number(phases[s][k]))

@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 
 from ._common import add_netlist_argument, add_output_argument, load_circuit
+from ._steps import add_step_arguments, stepped
 from ._symbolic import add_symbolic_arguments, prepare, write_symbolic_model
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
@@ -81,6 +82,7 @@ def add_arguments(parser) -> None:
         "the .ic/IC= state (the affine term f(x0, u0) and the Teixeira-Zak linear model are reported)",
     )
     add_symbolic_arguments(parser)
+    add_step_arguments(parser)
 
 
 def _affine_text(model) -> str:
@@ -132,6 +134,7 @@ def _write(data, args, fmt: str, out) -> None:
         out.write(data)
 
 
+@stepped
 def run(args, out) -> int:
     from netc.console import UsageError
 

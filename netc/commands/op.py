@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ._common import add_format_argument, add_netlist_argument, load_circuit, report_warnings, write_json
+from ._steps import add_step_arguments, stepped
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 
@@ -22,12 +23,17 @@ _KINDS = {"diode": "diode", "bjt": "BJT", "mosfet": "MOSFET", "jfet": "JFET"}
 def add_arguments(parser) -> None:
     add_netlist_argument(parser)
     add_format_argument(parser)
+    add_step_arguments(parser)
 
 
+@stepped
 def run(args, out) -> int:
     import netc
 
     circuit = load_circuit(args)
+    if not getattr(args, "_sweeps_warned", False):  # once, not once per step or run
+        report_warnings(netc.sweep_warnings(circuit))
+        args._sweeps_warned = True
     values = netc.operating_point(circuit)
     report_warnings(getattr(values, "diagnostics", ()))
     if args.format == "json":

@@ -123,10 +123,10 @@ def test_dc_sweep_of_a_source():
     assert parse(".dc v1 0 5 0.5").analyses == (DcSweep("V1", 0.0, 5.0, 0.5),)
 
 
-def test_nested_dc_sweep_keeps_the_first_and_warns():
+def test_nested_dc_sweep_keeps_both_the_second_outside():
     ckt = parse("I2 out 0 1m\n.dc V1 0 5 1 I2 0 1m 1u")
-    assert ckt.analyses == (DcSweep("V1", 0.0, 5.0, 1.0),)
-    assert "nested sweep" in ckt.warnings[0].message
+    assert ckt.analyses == (DcSweep("V1", 0.0, 5.0, 1.0, sweep2=DcSweep("I2", 0.0, 1e-3, 1e-6)),)
+    assert not ckt.warnings
 
 
 @pytest.mark.parametrize("card", [".dc R1 0 5 1", ".dc nothing 0 5 1", ".dc V1 0 5 0", ".dc V1 0 5 -1"])
@@ -163,7 +163,13 @@ def test_print_ground_and_gnd_read_as_node_zero():
     assert parse(".print v(out,gnd)").outputs == (Signal("v", "out", "0"),)
 
 
-@pytest.mark.parametrize("item", ["vdb(out)", "vm(out)", "vp(out)", "all", "@r1[i]"])
+@pytest.mark.parametrize("item, form", [("vdb(out)", "db"), ("vm(out)", "m"), ("VP(out)", "p")])
+def test_vector_forms_are_kept_with_their_form(item, form):
+    ckt = parse(f".print ac {item}")
+    assert ckt.outputs == (Signal("v", "out", None, None, form),) and not ckt.warnings
+
+
+@pytest.mark.parametrize("item", ["all", "@r1[i]", "vx(out)"])
 def test_other_output_forms_are_warned_and_ignored(item):
     ckt = parse(f".print ac {item}")
     assert ckt.outputs == () and "ignored" in ckt.warnings[0].message and ckt.warnings[0].span.column == 11
@@ -201,3 +207,10 @@ def test_global_nodes_are_not_renamed_inside_subcircuits():
 def test_analyses_outputs_and_options_inside_a_subcircuit_are_errors(card):
     [(line, message)] = errors(f".subckt s a\nR1 a 0 1\n{card}\n.ends\nX1 out s")
     assert line == 7 and "top level" in message
+
+
+def test_a_vector_form_of_a_missing_node_is_warned_and_dropped():
+    # such forms were dropped with every vector form before netc read them; a corpus deck prints one
+    ckt = parse(".print ac vdb(out) vdb(nowhere) im(R99)")
+    assert ckt.outputs == (Signal("v", "out", None, None, "db"),)
+    assert [w.span.column for w in ckt.warnings] == [20, 33] and "no such node" in ckt.warnings[0].message

@@ -116,7 +116,7 @@ def test_directives_that_would_change_the_circuit_unseen_are_refused(card):
     assert error_of(card)[1] == 1
 
 
-@pytest.mark.parametrize("card", [".meas tran x max v(1)", ".plot tran v(1)", ".four 1k v(1)"])
+@pytest.mark.parametrize("card", [".plot tran v(1)", ".four 1k v(1)"])
 def test_directives_netc_does_not_run_are_warned_and_ignored(card):
     ckt = netc.parse("t\n" + GOOD + card + "\n")
     [warning] = ckt.warnings
