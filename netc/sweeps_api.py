@@ -94,7 +94,7 @@ def dc_sweep(subject, *, sweep: str | DcSweep | None = None, sweep2: str | DcSwe
     return _dc_sweep(circuit, rebuild, sweep, sweep2, outputs)
 
 
-@located
+@located(linearize=False)
 def _dc_sweep(circuit: Circuit, rebuild, sweep, sweep2, outputs):
     """`dc_sweep` of a circuit, its errors about the whole circuit placed at the netlist's first line."""
     from netc.solvers.dc_sweep import dc_sweep as _solve

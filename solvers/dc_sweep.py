@@ -28,7 +28,7 @@ from netc.netlist.sweeps import linear_values
 from .restamp import Restamp
 from .singular import SINGULAR_PIVOT, equilibrate, singular_error, undetermined
 
-__all__ = ["DcSweepResult", "DcPoints", "dc_sweep", "with_value"]
+__all__ = ["DcSweepResult", "DcPoints", "NonlinearPoints", "dc_points", "dc_sweep", "with_value"]
 
 #: a circuit built again with top-level parameters and a temperature (``netc.netlist.variants.Deck.circuit``)
 Rebuild = Callable[..., Circuit]
@@ -91,6 +91,46 @@ class DcPoints:
         return solve
 
 
+class NonlinearPoints:
+    """The operating point of a circuit with devices or behavioural sources at each point, by Newton's method.
+
+    Each point is solved as ``netc op`` solves it (`netc.solvers.newton`: device
+    limiting, then gmin and source stepping where plain Newton fails), so each
+    value of the sweep agrees with ngspice's operating point there.
+    """
+
+    def __init__(self, circuit: Circuit, outputs: Sequence[str] | None = None):
+        from netc.compiler.mna.outputs import resolve_outputs
+
+        self.signals = resolve_outputs(circuit, outputs)
+        self.outputs = tuple(str(signal) for signal in self.signals)
+
+    def solve(self, circuit: Circuit, *, guess: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The outputs y at ``circuit``'s operating point, and the unknowns' values in the operating point's order."""
+        from netc.compiler.nonlinear import build_system
+
+        from .newton import operating_point
+
+        values = operating_point(build_system(circuit))
+        lookup = {name.lower(): value for name, value in values.items()}
+
+        def voltage(node: str | None) -> float:
+            return 0.0 if node is None or node.lower() in ("0", "gnd") else lookup[f"v({node.lower()})"]
+
+        y = [
+            lookup[f"i({signal.a.lower()})"] if signal.kind == "i" else voltage(signal.a) - voltage(signal.b)
+            for signal in self.signals
+        ]
+        return np.array(y, dtype=float), np.array(list(values.values()), dtype=float)
+
+
+def dc_points(circuit: Circuit, outputs: Sequence[str] | None = None) -> DcPoints | NonlinearPoints:
+    """The solver of ``circuit``'s DC points: one LU shared by the points of a linear circuit, Newton for a non-linear one."""
+    from netc.compiler.nonlinear import is_nonlinear
+
+    return NonlinearPoints(circuit, outputs) if is_nonlinear(circuit) else DcPoints(circuit, outputs)
+
+
 def with_value(circuit: Circuit, sweep: DcSweep, value: float) -> Circuit:
     """``circuit`` with the swept source's DC value or the swept resistance set to ``value``."""
     position = next(k for k, e in enumerate(circuit.elements) if e.name == sweep.source)
@@ -139,14 +179,14 @@ def dc_sweep(circuit: Circuit, sweep: DcSweep, *, outputs: Sequence[str] | None 
         if s is not None and s.kind in ("temp", "param") and rebuild is None:
             raise CircuitError.at(s.span, f".dc {s.source}: sweeping {s.source} needs the netlist to build again",
                                   "pass the netc.Deck of the netlist instead of its circuit")  # fmt: skip
-    points: DcPoints | None = None
+    points: DcPoints | NonlinearPoints | None = None
     rows, guess = [], None
     for value2 in values2 if outer else [None]:
         row = []
         for value in values:
             assigned = [(sweep, value)] + ([(outer, value2)] if outer else [])
             point = _circuit_at(circuit, assigned, rebuild)
-            points = points or DcPoints(point, outputs)
+            points = points or dc_points(point, outputs)
             y, guess = points.solve(point, guess=guess)
             row.append(y)
         rows.append(np.array(row).reshape(len(values), -1))

@@ -151,3 +151,28 @@ def test_the_sweep_values_are_those_of_the_card():
     (sweep,) = netc.parse(DECK + ".dc R1 1k 2k 250\n").analyses
     assert sweep == DcSweep("R1", 1e3, 2e3, 250.0, kind="resistor")
     assert netc.dc_sweep(netc.parse(DECK), sweep=sweep).values.tolist() == [1e3, 1250.0, 1500.0, 1750.0, 2e3]
+
+
+# a diode clamp and an NPN stage: each point is a Newton solve, as ngspice's .dc makes it
+NONLINEAR = """non-linear dc sweep
+V1 1 0 0
+R1 1 2 1k
+D1 2 0 dmod
+R2 1 3 100k
+Q1 4 3 0 qmod
+RC 5 4 2k
+VCC 5 0 5
+.model dmod d is=1e-14 n=1.5 rs=10
+.model qmod npn is=1e-15 bf=120 vaf=60
+.options reltol=1e-9 vntol=1e-12 abstol=1e-15
+"""
+
+
+@needs_ngspice
+def test_a_non_linear_sweep_matches_ngspice_at_every_point():
+    signals = ["v(2)", "v(4)", "i(V1)"]
+    ckt = netc.parse(NONLINEAR + ".dc V1 -1 3 0.25\n")
+    result = netc.dc_sweep(ckt, outputs=signals)
+    _, expected = ngspice.run_dc(NONLINEAR, signals, "V1", -1.0, 3.0, 0.25)
+    for signal in signals:
+        np.testing.assert_allclose(result.outputs[signal], expected[signal], rtol=1e-6, atol=1e-9, err_msg=signal)
