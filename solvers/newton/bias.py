@@ -75,9 +75,13 @@ class DeviceBias:
 
 
 class BiasPoint(dict):
-    """Signal -> value at the operating point (see the module docstring), with ``devices``, ``diagnostics``, ``strategy``."""
+    """Signal -> value at the operating point (see the module docstring), with ``devices``, ``diagnostics``, ``strategy``.
+
+    ``unknowns`` is the solution vector itself, internal nodes included (a transient starts from it).
+    """
 
     devices: tuple[DeviceBias, ...] = ()
+    unknowns: np.ndarray | None = None
     diagnostics: tuple = ()
     strategy: str = ""
     iterations: int = 0
@@ -126,6 +130,7 @@ def bias_point(
     values.diagnostics = system.diagnostics
     values.strategy = strategy
     values.iterations = iterations
+    values.unknowns = x.copy()
     return values
 
 

@@ -1,0 +1,95 @@
+"""The transient of a non-linear circuit: d q(x)/dt + F(x, t) = 0, integrated as ngspice integrates it.
+
+`transient` builds the circuit's non-linear system
+(`netc.compiler.nonlinear`: F with the devices' currents) and its charges
+and fluxes (`netc.solvers.ntran.dynamics`: the linear C matrix once, the
+devices' charges at each evaluation), finds the initial point
+(`netc.solvers.ntran.start`: the operating point at t = 0 with ``.ic``
+held, or ``uic``'s state), integrates with variable steps under ngspice's
+truncation-error control, the trapezoid or BDF2 at second order
+(``.options method=trap|gear``), Newton's method with the devices' step
+limiting at every time point (`netc.solvers.ntran.stepping`), and reports
+the outputs on the ``tstep`` grid (`netc.solvers.ntran.output`).
+
+The Jacobian's pattern is fixed when the system is built: each Newton
+iteration only adds the device stamps to the linear part's entries, and a
+circuit past `netc.compiler.nonlinear.pattern.DENSE_SIZE` unknowns is
+factored sparse (SuperLU), so a large linear part costs what its sparse
+factors cost.
+
+References
+----------
+ngspice 39, ``src/spicelib/analysis/dctran.c``, ``cktterr.c``, ``src/maths/ni/niiter.c``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from netc.compiler.mna.unknowns import Unknowns
+from netc.compiler.nonlinear import build_system
+from netc.netlist.circuit import Circuit
+from netc.netlist.diagnostics import CircuitError
+from netc.solvers.timegrid import output_grid
+from netc.solvers.waveforms import SourceSignals
+
+from .dynamics import Dynamics
+from .options import TranOptions, tran_options_of
+from .output import Sampler
+from .start import initial_point
+from .stepping import Trajectory, integrate
+
+__all__ = ["transient", "simulate", "TranOptions", "Trajectory"]
+
+
+def transient(circuit: Circuit, *, tstep: float, tstop: float, tstart: float = 0.0, tmax: float | None = None,
+              uic: bool = False, outputs: Sequence[str] | None = None) -> tuple[np.ndarray, dict[str, np.ndarray]]:  # fmt: skip
+    """The time response of a non-linear circuit on the ``tstep`` grid, as ``(time, {signal: ndarray})``.
+
+    Parameters
+    ----------
+    circuit : Circuit
+    tstep, tstop, tstart : the output grid [s] (`netc.solvers.timegrid.output_grid`); the run starts at t = 0
+    tmax : the largest step [s]; default min(tstep, (tstop - tstart) / 50), as ngspice
+    uic : start from ``.ic`` and ``IC=`` instead of the operating point
+    outputs : the signals to report (default: the netlist's, else every node voltage)
+
+    Raises
+    ------
+    CircuitError
+        For an impossible grid, an operating point that cannot be found, or
+        a time point Newton's method cannot solve at the smallest step.
+
+    Examples
+    --------
+    >>> import netc
+    >>> ckt = netc.parse("rect\\nV1 1 0 SIN(0 5 1k)\\nD1 1 2 dm\\nR1 2 0 1k\\nC1 2 0 10u\\n.model dm d(is=1e-14)\\n")
+    >>> t, y = transient(ckt, tstep=0.25e-3, tstop=1e-3, outputs=["v(2)"])
+    >>> print(" ".join(f"{v:.2f}" for v in y["v(2)"]))
+    0.00 4.31 4.26 4.22 4.17
+    """
+    grid = output_grid(tstep, tstop, tstart)
+    tmax = min(tstep, (tstop - tstart) / 50) if tmax is None else float(tmax)
+    if not tmax > 0:
+        raise CircuitError.at(None, f"the largest transient step must be positive, not {tmax:g} s")
+    time, responses, _ = simulate(circuit, grid=grid, tstep=tstep, tstop=tstop, tmax=tmax, uic=uic, outputs=outputs)
+    return time, responses
+
+
+def simulate(circuit: Circuit, *, grid: np.ndarray, tstep: float, tstop: float, tmax: float, uic: bool,
+             outputs: Sequence[str] | None = None) -> tuple[np.ndarray, dict[str, np.ndarray], Trajectory]:  # fmt: skip
+    """`transient` on a given grid, with the `Trajectory` of accepted points (for tests and benchmarks)."""
+    system = build_system(circuit)
+    options = tran_options_of(circuit)
+    dynamics = Dynamics(system)
+    sources = Unknowns(circuit, nonlinear=True).sources
+    signals = SourceSignals.from_sources(sources, tstep=tstep, tstop=tstop)
+    sampler = Sampler(system, grid, outputs)
+    start = initial_point(dynamics, signals.values(np.zeros(1))[:, 0], uic=uic)
+    trajectory = integrate(dynamics, signals, start, tstop=tstop, tmax=tmax, tstep=tstep, options=options,
+                           on_step=sampler)  # fmt: skip
+    if grid[0] == 0.0:
+        sampler.x[0] = start.x
+    return grid, sampler.responses(signals), trajectory

@@ -1,0 +1,89 @@
+"""The responses of a non-linear transient on the ``tstep`` grid, from the integrator's own polynomial.
+
+Between two accepted points the unknowns are interpolated by the
+polynomial the step's formula integrated: the parabola through the last
+three points after a second-order step (the points of one smooth stretch,
+no breakpoint between them), the line through the last two after a
+first-order one. The outputs are ``y = C x + F x' + D u`` over the
+unknowns (`netc.compiler.mna.outputs`), ``x'`` the polynomial's slope and
+``u`` the sources' exact values at each output time.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from netc.compiler.mna.outputs import output_matrices, resolve_outputs
+from netc.compiler.mna.unknowns import Unknowns
+from netc.compiler.nonlinear import NonlinearSystem
+from netc.netlist.behavioural import BehaviouralVoltage
+from netc.netlist.diagnostics import CircuitError
+from netc.netlist.kinds import KIND_NAMED
+
+from .stepping import Trajectory
+
+__all__ = ["Sampler"]
+
+
+class Sampler:
+    """Samples the unknowns onto ``grid`` as the trajectory grows, step by step (``on_step``)."""
+
+    def __init__(self, system: NonlinearSystem, grid: np.ndarray, outputs):
+        circuit = system.circuit
+        self.signals = resolve_outputs(circuit, outputs)
+        index = Unknowns(circuit, nonlinear=True)
+        _refuse_device_currents(circuit, self.signals)
+        c, f, d = output_matrices(self.signals, index)
+        pad = system.size - index.size
+        self.c = sp.hstack([c, sp.csr_matrix((c.shape[0], pad))]).tocsr()
+        self.f = sp.hstack([f, sp.csr_matrix((f.shape[0], pad))]).tocsr()
+        self.d = d
+        self.grid = grid
+        self.x = np.zeros((len(grid), system.size))
+        self.slope = np.zeros((len(grid), system.size))
+        self.next = 0
+
+    def __call__(self, trajectory: Trajectory) -> None:
+        times, states = trajectory.times, trajectory.states
+        t1 = times[-1]
+        stop = int(np.searchsorted(self.grid, t1 * (1 + 1e-12) + 1e-300, side="right"))
+        if stop <= self.next:
+            return
+        at = self.grid[self.next : stop]
+        quadratic = trajectory.orders[-1] == 2 and len(times) >= 3 and not trajectory.corners[-2]
+        if quadratic:
+            (ta, tb, tc), (xa, xb, xc) = times[-3:], states[-3:]
+            la = (at - tb) * (at - tc) / ((ta - tb) * (ta - tc))
+            lb = (at - ta) * (at - tc) / ((tb - ta) * (tb - tc))
+            lc = (at - ta) * (at - tb) / ((tc - ta) * (tc - tb))
+            da = (2 * at - tb - tc) / ((ta - tb) * (ta - tc))
+            db = (2 * at - ta - tc) / ((tb - ta) * (tb - tc))
+            dc = (2 * at - ta - tb) / ((tc - ta) * (tc - tb))
+            self.x[self.next : stop] = np.outer(la, xa) + np.outer(lb, xb) + np.outer(lc, xc)
+            self.slope[self.next : stop] = np.outer(da, xa) + np.outer(db, xb) + np.outer(dc, xc)
+        elif len(times) >= 2:
+            (ta, tb), (xa, xb) = times[-2:], states[-2:]
+            w = (at - ta) / (tb - ta)
+            self.x[self.next : stop] = np.outer(1 - w, xa) + np.outer(w, xb)
+            self.slope[self.next : stop] = (xb - xa) / (tb - ta)
+        else:
+            self.x[self.next : stop] = states[-1]
+        self.next = stop
+
+    def responses(self, signals) -> dict[str, np.ndarray]:
+        """Output signal -> its values on the grid; ``signals`` gives the sources there."""
+        u = signals.values(self.grid)
+        y = (self.c @ self.x.T) + (self.f @ self.slope.T) + (self.d @ u)
+        return {str(s): np.asarray(y[k]).ravel() for k, s in enumerate(self.signals)}
+
+
+def _refuse_device_currents(circuit, signals) -> None:
+    """A device's or behavioural current source's current is not an unknown: refuse it by name."""
+    for signal in signals:
+        if signal.kind != "i":
+            continue
+        element = circuit.element(signal.a)
+        if KIND_NAMED[element.kind].nonlinear and not isinstance(element, BehaviouralVoltage):
+            raise CircuitError.at(signal.span, f"{signal}: netc tran does not report the current of {element.name}",
+                                  "ask for a node voltage, or the current of a 0 V source in series")  # fmt: skip

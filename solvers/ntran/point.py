@@ -1,0 +1,119 @@
+"""Newton's method at one time point of a non-linear transient, with the DC solver's device limiting.
+
+At the time ``t`` the equations are ``F(x, t) + dq/dt = 0`` with
+``dq/dt = alpha q(x) + history`` (`netc.solvers.ntran.formulas`). Each
+iteration evaluates every device at controls limited from the ones it was
+last evaluated at (each kind's ``limit``, as the operating point's Newton
+does, `netc.solvers.newton.iteration`), stamps its currents and charges
+linearized there, adds the behavioural sources at ``t``, and solves the
+sparse (or, for a small circuit, dense) linear system. It has converged,
+as ngspice's ``NIiter`` in transient, when it is past its first iteration,
+no device limited its step, every unknown moved by at most ``reltol``
+of its size plus VNTOL or ABSTOL, and every device's currents are
+predicted to within ``reltol`` at the new iterate.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from netc.compiler.nonlinear.behaviour import OutOfRange
+from netc.solvers.newton.linear import LinearSolver, Singular
+
+from .dynamics import Dynamics
+
+__all__ = ["Point", "Failure", "solve_point"]
+
+
+@dataclass
+class Point:
+    """A solved time point: the unknowns, and per device group its controls, evaluation and charges there.
+
+    ``charges`` are per group ``(charge, capacitance)`` (the charge extended to
+    the solution by the linearization Newton solved, so that the charges
+    balance the currents exactly), ``linear`` the linear charges and fluxes.
+    """
+
+    x: np.ndarray
+    controls: list[np.ndarray]
+    evaluations: list
+    charges: list
+    linear: np.ndarray
+
+    def states(self) -> np.ndarray:
+        """Every charge and flux, the linear ones first, as one vector."""
+        return np.concatenate([self.linear] + [charge.ravel() for charge, _ in self.charges])
+
+
+@dataclass
+class Failure:
+    """Why Newton's method did not converge at a time point."""
+
+    reason: str
+    limited: list[str]
+    step: np.ndarray | None
+
+
+def solve_point(dynamics: Dynamics, solver: LinearSolver, start: Point, guess: np.ndarray, *, t: float, u: np.ndarray,
+                alpha: float, history: list[np.ndarray], limit: int) -> Point | Failure:  # fmt: skip
+    """Newton's method from ``guess`` at time ``t``; ``start`` is the last accepted point (limiting, Meyer)."""
+    system = dynamics.system
+    options = system.options
+    tolerance = np.where(system.voltages, options.vntol, options.abstol)
+    offset = system.excitation @ (u - system.u)
+    previous = [(c[0], c[1], v) for c, v in zip(start.charges, start.controls)]
+    last_controls, last_evaluations = list(start.controls), list(start.evaluations)
+    x = guess
+    step, limited = None, []
+    for iteration in range(1, limit + 1):
+        companions, limited, controls, evaluations = [], [], [], []
+        try:
+            for k, group in enumerate(system.groups):
+                v, flags = group.limit(group.voltages(x), last_controls[k], last_evaluations[k])
+                evaluation = group.evaluate(v, options.gmin)
+                controls.append(v)
+                evaluations.append(evaluation)
+                companions.append(group.companion(evaluation, v))
+                limited.extend(name for name, flag in zip(group.names, flags) if flag)
+            behaviours = [s.value(x, temper=options.temp, gmin=options.gmin, time=t) for s in system.behavioural]
+        except OutOfRange as problem:
+            return Failure(str(problem), limited, step)
+        static, rhs = system.linearized(companions, behaviours, x=x)
+        rhs += offset
+        data = np.zeros(dynamics.pattern.count)
+        data[dynamics.static_slots] = static
+        charges = dynamics.device_charges(evaluations, controls, previous)
+        dynamics.stamp(data, rhs, history, charges, controls, alpha)
+        try:
+            new = solver.solve(data, rhs)
+        except Singular as problem:
+            return Failure(str(problem), limited, step)
+        step = new - x
+        converged = iteration > 1 and not limited
+        if converged:
+            scale = np.maximum(np.abs(new), np.abs(x))
+            converged = bool(np.all(np.abs(step) <= options.reltol * scale + tolerance))
+        if converged:
+            converged = _settled(system, evaluations, controls, new)
+        last_controls, last_evaluations = controls, evaluations
+        x = new
+        if converged:
+            extended = []
+            for group, (charge, capacitance), v in zip(system.groups, charges, controls):
+                extended.append((charge + np.einsum("nqk,nk->nq", capacitance, group.voltages(x) - v), capacitance))
+            return Point(x, [g.voltages(x) for g in system.groups], evaluations, extended, dynamics.linear_charges(x))
+    return Failure(f"no convergence in {limit} iterations", limited, step)
+
+
+def _settled(system, evaluations, controls, new: np.ndarray) -> bool:
+    """ngspice's device test: each device's currents, extrapolated to ``new``, changed by at most reltol."""
+    reltol, abstol = system.options.reltol, system.options.abstol
+    for group, evaluation, v in zip(system.groups, evaluations, controls):
+        change = np.einsum("nbk,nk->nb", evaluation.conductance, group.voltages(new) - v)
+        current = evaluation.current
+        bound = reltol * np.maximum(np.abs(current + change), np.abs(current)) + abstol
+        if np.any(np.abs(change) > bound):
+            return False
+    return True

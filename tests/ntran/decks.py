@@ -1,0 +1,102 @@
+"""Non-linear decks under PULSE, SIN and PWL inputs, written for these tests, with their .tran lines.
+
+Each entry is ``name -> (netlist, signals)``; the netlist carries its own
+``.tran tstep tstop`` line (no tmax: the harness sets the reference's).
+"""
+
+from __future__ import annotations
+
+__all__ = ["DECKS", "OSCILLATORS"]
+
+DECKS = {
+    "half_wave_rectifier": (
+        """half-wave rectifier with a smoothing capacitor
+V1 in 0 SIN(0 10 1k)
+D1 in out dr
+C1 out 0 20u
+R1 out 0 2k
+.model dr d(is=2n rs=0.5 n=1.8 cjo=20p)
+.tran 20u 4m
+""",
+        ["v(out)"],
+    ),
+    "bridge_rectifier": (
+        """full-wave bridge into an RC load
+V1 a b SIN(0 12 500)
+R0 b 0 1meg
+D1 a p dr
+D2 b p dr
+D3 n a dr
+D4 n b dr
+C1 p n 47u
+R1 p n 500
+Rg n 0 1k
+.model dr d(is=1e-12 rs=0.2 cjo=5p tt=5n)
+.tran 40u 6m
+""",
+        ["v(p,n)", "v(a)"],
+    ),
+    "diode_clipper": (
+        """clipper: two diodes under a PWL ramp
+V1 in 0 PWL(0 -5 1m 5 2m -5 3m 3)
+R1 in out 1k
+D1 out 1 dc
+V2 1 0 2
+D2 2 out dc
+V3 0 2 1.5
+C1 out 0 10n
+.model dc d(is=1e-14 cjo=2p)
+.tran 10u 3m
+""",
+        ["v(out)"],
+    ),
+    "ce_amplifier": (
+        """common-emitter amplifier, small signal then driven into clipping
+VCC vcc 0 12
+VIN in 0 SIN(0 0.02 1k 0 0 0)
+VIN2 in2 in PWL(0 0 2m 0 2.5m 0.3 5m 0.3)
+C1 in2 b 10u
+R1 vcc b 100k
+R2 b 0 22k
+RC vcc c 4.7k
+RE e 0 1k
+CE e 0 100u
+Q1 c b e qn
+.model qn npn(is=1e-15 bf=150 vaf=80 cje=10p cjc=5p tf=0.3n rb=50)
+.tran 10u 5m
+""",
+        ["v(c)", "v(b)"],
+    ),
+    "cmos_inverter_chain": (
+        """three CMOS inverters under a PULSE
+VDD vdd 0 3.3
+VIN in 0 PULSE(0 3.3 1n 0.5n 0.5n 10n 20n)
+M1 o1 in 0 0 nm W=2u L=1u
+M2 o1 in vdd vdd pm W=4u L=1u
+M3 o2 o1 0 0 nm W=2u L=1u
+M4 o2 o1 vdd vdd pm W=4u L=1u
+M5 o3 o2 0 0 nm W=2u L=1u
+M6 o3 o2 vdd vdd pm W=4u L=1u
+C3 o3 0 20e-15
+.model nm nmos(level=1 vto=0.7 kp=110u gamma=0.4 lambda=0.04 tox=10n cgso=0.3n cgdo=0.3n cj=0.4m cjsw=0.2n)
+.model pm pmos(level=1 vto=-0.8 kp=40u gamma=0.5 lambda=0.05 tox=10n cgso=0.3n cgdo=0.3n cj=0.4m cjsw=0.2n)
+.tran 0.1n 45n
+""",
+        ["v(o1)", "v(o3)"],
+    ),
+    "bsource_saturating_integrator": (
+        """B-source: a tanh transconductor charging an RC, under a PULSE
+V1 in 0 PULSE(-1 1 0.1m 10u 10u 1m 2m)
+R0 in 0 1k
+B1 0 x I=1m*tanh(3*v(in)-v(x))
+C1 x 0 1u
+R1 x 0 2k
+B2 y 0 V=v(x)*v(x)/(1+v(x)*v(x))
+R2 y 0 1k
+.tran 10u 5m
+""",
+        ["v(x)", "v(y)"],
+    ),
+}
+
+OSCILLATORS = {}
