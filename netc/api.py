@@ -407,8 +407,11 @@ def transient(
 ):
     """Time responses on the ``tstep`` grid (default: the netlist's ``.tran`` line).
 
-    Returns ``(time, {signal: ndarray})``.
+    Returns ``(time, {signal: ndarray})``. A circuit with devices or
+    behavioural sources is simulated itself (`netc.solvers.ntran`); a linear
+    one through its model (`netc.solvers.transient`).
     """
+    from netc.compiler.nonlinear import is_nonlinear
     from netc.solvers import transient as _transient
 
     card = _circuit_of(subject).analysis(Transient)
@@ -419,6 +422,11 @@ def transient(
     tstart = tstart if tstart is not None else (card.tstart if card else 0.0)
     tmax = tmax if tmax is not None else (card.tmax if card else None)
     uic = uic if uic is not None else (card.uic if card else False)
+    if is_nonlinear(_circuit_of(subject)):  # devices or behavioural sources: the circuit itself in time
+        from netc.solvers.ntran import transient as _nonlinear
+
+        return _nonlinear(_circuit_of(subject), tstep=tstep, tstop=tstop, tstart=tstart, tmax=tmax, uic=uic,
+                          outputs=outputs)  # fmt: skip
     model = _transient_model(subject, outputs)
     if hasattr(model, "diagnostics"):
         _issued(model)

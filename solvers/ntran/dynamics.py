@@ -108,8 +108,9 @@ class Dynamics:
         """Per group, the (N, Q) charges and (N, Q, K) capacitances at the controls ``controls``.
 
         ``previous`` is, per group, ``(charge, capacitance, controls)`` at the last
-        accepted time point, or None at the first: the Meyer branches are
-        integrated from it.
+        accepted time point (the device's own capacitances there, not their
+        means), or None at the first: the Meyer branches are integrated from
+        it, and their capacitances are the means of both points'.
         """
         found = []
         for k, (group, evaluation, v) in enumerate(zip(self._groups, evaluations, controls)):

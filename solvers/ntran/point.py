@@ -63,7 +63,7 @@ def solve_point(dynamics: Dynamics, solver: LinearSolver, start: Point, guess: n
     options = system.options
     tolerance = np.where(system.voltages, options.vntol, options.abstol)
     offset = system.excitation @ (u - system.u)
-    previous = [(c[0], c[1], v) for c, v in zip(start.charges, start.controls)]
+    previous = [(c[0], e.capacitance, v) for c, e, v in zip(start.charges, start.evaluations, start.controls)]
     last_controls, last_evaluations = list(start.controls), list(start.evaluations)
     x = guess
     step, limited = None, []
