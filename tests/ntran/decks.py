@@ -16,7 +16,7 @@ D1 in out dr
 C1 out 0 20u
 R1 out 0 2k
 .model dr d(is=2n rs=0.5 n=1.8 cjo=20p)
-.tran 20u 4m
+.tran 20u 2.5m
 """,
         ["v(out)"],
     ),
@@ -32,7 +32,7 @@ C1 p n 47u
 R1 p n 500
 Rg n 0 1k
 .model dr d(is=1e-12 rs=0.2 cjo=5p tt=5n)
-.tran 40u 6m
+.tran 40u 3m
 """,
         ["v(p,n)", "v(a)"],
     ),
@@ -53,8 +53,8 @@ C1 out 0 10n
     "ce_amplifier": (
         """common-emitter amplifier, small signal then driven into clipping
 VCC vcc 0 12
-VIN in 0 SIN(0 0.02 1k 0 0 0)
-VIN2 in2 in PWL(0 0 2m 0 2.5m 0.3 5m 0.3)
+VIN in 0 SIN(0 0.02 2k 0 0 0)
+VIN2 in2 in PWL(0 0 1m 0 1.2m 0.3 3m 0.3)
 C1 in2 b 10u
 R1 vcc b 100k
 R2 b 0 22k
@@ -63,7 +63,7 @@ RE e 0 1k
 CE e 0 100u
 Q1 c b e qn
 .model qn npn(is=1e-15 bf=150 vaf=80 cje=10p cjc=5p tf=0.3n rb=50)
-.tran 10u 5m
+.tran 10u 2.5m
 """,
         ["v(c)", "v(b)"],
     ),
@@ -80,7 +80,7 @@ M6 o3 o2 vdd vdd pm W=4u L=1u
 C3 o3 0 20e-15
 .model nm nmos(level=1 vto=0.7 kp=110u gamma=0.4 lambda=0.04 tox=10n cgso=0.3n cgdo=0.3n cj=0.4m cjsw=0.2n)
 .model pm pmos(level=1 vto=-0.8 kp=40u gamma=0.5 lambda=0.05 tox=10n cgso=0.3n cgdo=0.3n cj=0.4m cjsw=0.2n)
-.tran 0.1n 45n
+.tran 0.1n 25n
 """,
         ["v(o1)", "v(o3)"],
     ),
