@@ -6,7 +6,9 @@ From the initial point the loop takes steps of the integration formula
 test on every charge and flux allows at least 0.9 of it, and the next one
 is what the test allows, at most twice as long and at most ``tmax``. A
 step whose Newton iteration does not converge in ITL4 iterations is cut
-to an eighth and retried at the first order; below the smallest step
+to an eighth and retried at the first order; the order rises to 2 after two first-order steps
+past the start or a breakpoint, where the second order's truncation test
+allows a step 5 % longer (ngspice's test); below the smallest step
 (1e-11 tmax, ngspice's ``delmin``) the run stops with an error naming the
 time, the unknowns that moved most and the devices still limited. Every
 source corner is a breakpoint: a step ends on it, the order drops to 1
@@ -113,10 +115,22 @@ def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: 
             order = 1
             gap = breaks[1] - breaks[0] if len(breaks) > 1 else tstop - t
             delta = min(delta, 0.1 * min(h, gap)) if gap > 0 else delta
-        else:
-            order = min(options.maxord, 2)
+        elif order == 1 and options.maxord >= 2 and _settled_history(trajectory):
+            raised = truncation_step(
+                charges, tuple(currents), tuple(steps), method=options.method, order=2,
+                reltol=nl.reltol, abstol=nl.abstol, chgtol=options.chgtol, trtol=options.trtol,
+            )  # fmt: skip
+            if raised > 1.05 * h:
+                order, delta = 2, min(2 * h, raised)
     raise CircuitError.at(None, f"the transient took {MAX_STEPS} steps without reaching tstop = {tstop:g} s",
                           "give a larger tmax, or looser .options reltol")  # fmt: skip
+
+
+def _settled_history(trajectory: Trajectory) -> bool:
+    """Whether the last three points are past the start or the last breakpoint: the second order's
+    truncation estimate needs real history, not the start's padding (after an inconsistent ``uic``
+    start the trapezoid would ring)."""
+    return len(trajectory.corners) >= 4 and not any(trajectory.corners[-3:])
 
 
 def _stuck(system, t: float, delmin: float, failure: Failure) -> CircuitError:

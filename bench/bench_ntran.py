@@ -1,0 +1,89 @@
+"""The non-linear transient: netc against ngspice, side by side in one run.
+
+Prints times and the agreement; asserts nothing. Run:
+
+    python bench/bench_ntran.py            # a 50-stage CMOS inverter chain and a 100-stage diode-RC ladder
+    python bench/bench_ntran.py --quick    # 10 and 20 stages
+
+Target (issue 18): each no slower than ngspice, aiming for twice as fast.
+netc's time is in-process (``netc.parse`` and ``netc.transient`` after the
+imports), ngspice's the whole process (``ngspice -b``, start-up included:
+a few milliseconds), medians of ``--repeat`` runs; both at ngspice's default
+tolerances and method (trap). The agreement is the largest difference of
+the last stage's voltage on the ``tstep`` grid, relative to its full scale.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+import netc  # noqa: E402
+from netc.netlist.values import read_number  # noqa: E402
+from tests.support import ngspice  # noqa: E402
+
+_MODELS = [
+    ".model nch NMOS(LEVEL=1 VTO=0.7 KP=110u GAMMA=0.4 LAMBDA=0.04 TOX=10n CGSO=0.3n CGDO=0.3n CJ=0.4m CJSW=0.2n)",
+    ".model pch PMOS(LEVEL=1 VTO=-0.8 KP=40u GAMMA=0.5 LAMBDA=0.05 TOX=10n CGSO=0.3n CGDO=0.3n CJ=0.4m CJSW=0.2n)",
+]
+
+
+def inverter_chain(stages: int) -> tuple[str, str, str]:
+    """``stages`` CMOS inverters in a chain under one PULSE: (netlist, .tran line, last node)."""
+    cards = [f"A chain of {stages} CMOS inverters", "VDD vdd 0 3.3", "VIN n0 0 PULSE(0 3.3 1n 0.2n 0.2n 5n 10n)"]
+    for k in range(1, stages + 1):
+        cards += [f"MN{k} n{k} n{k - 1} 0 0 nch W=2u L=1u", f"MP{k} n{k} n{k - 1} vdd vdd pch W=5u L=1u",
+                  f"C{k} n{k} 0 5e-15"]  # fmt: skip
+    return "\n".join(cards + _MODELS) + "\n", ".tran 0.05n 30n", f"v(n{stages})"
+
+
+def diode_ladder(stages: int) -> tuple[str, str, str]:
+    """``stages`` sections of series R, shunt C and a shunt diode to ground, under a SIN: (netlist, .tran, last node)."""
+    cards = [f"A {stages}-stage diode-RC ladder", "V1 n0 0 SIN(0 5 1k)"]
+    for k in range(1, stages + 1):
+        cards += [f"R{k} n{k - 1} n{k} 100", f"C{k} n{k} 0 100n", f"D{k} n{k} 0 dm"]
+    cards.append(".model dm D(IS=1e-14 N=1.5 RS=1 CJO=5p)")
+    return "\n".join(cards) + "\n", ".tran 10u 3m", f"v(n{stages})"
+
+
+def netc_seconds(text: str, tran: str, signal: str, *, repeat: int):
+    """Median seconds of netc.parse + netc.transient, and the last run's response."""
+    seconds, response = [], None
+    for _ in range(repeat):
+        start = time.perf_counter()
+        _, response = netc.transient(netc.parse(text + tran + "\n"), outputs=[signal])
+        seconds.append(time.perf_counter() - start)
+    return statistics.median(seconds), response[signal]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="10 inverters and 20 ladder stages")
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    cases = [inverter_chain(10 if args.quick else 50), diode_ladder(20 if args.quick else 100)]
+    print(f"{'circuit':40s} {'netc [s]':>9s} {'ngspice [s]':>12s} {'ratio':>7s} {'max diff / FS':>14s}")
+    for text, tran, signal in cases:
+        ours, y = netc_seconds(text, tran, signal, repeat=args.repeat)
+        step, stop = (read_number(word).value for word in tran.split()[1:3])
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "deck.cir"
+            path.write_text(text + ".end\n")
+            theirs = ngspice.timed(path, [tran], repeat=args.repeat)
+        _, reference = ngspice.run_tran(text, [signal], step, stop, reltol=1e-3, vntol=1e-6, method="trap",
+                                        tmax=min(step, stop / 50))  # fmt: skip
+        diff = float(np.max(np.abs(y - reference[signal])) / np.ptp(reference[signal]))
+        print(f"{text.splitlines()[0]:40s} {ours:9.3f} {theirs:12.3f} {ours / theirs:7.1f} {diff:14.2e}")
+
+
+if __name__ == "__main__":
+    main()

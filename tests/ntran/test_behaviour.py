@@ -1,0 +1,99 @@
+"""The non-linear transient's semantics: closed forms, charge conservation, .ic and uic, breakpoints, errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import netc
+from netc.netlist.diagnostics import CircuitError
+from netc.solvers.ntran import simulate
+from netc.solvers.timegrid import output_grid
+
+TIGHT = ".options reltol=1e-9 abstol=1e-14 vntol=1e-10\n"
+DIODE = ".model dm d(is=1e-14 cjo=10p)\n"
+
+
+def _run(text: str, *, tstep: float, tstop: float, uic: bool = False, outputs=None):
+    circuit = netc.parse(text)
+    grid = output_grid(tstep, tstop)
+    return simulate(circuit, grid=grid, tstep=tstep, tstop=tstop, tmax=tstep, uic=uic, outputs=outputs)
+
+
+@pytest.mark.parametrize("method", ["trap", "gear"])
+def test_reverse_biased_diode_leaves_an_rc_charging_as_its_closed_form(method):
+    """Behind a reverse-biased diode (IS = 1e-14: 1e-14 A) an RC charges as 1 - exp(-t / RC)."""
+    text = (
+        f"rc\nV1 1 0 PULSE(0 1 0 1n 1n 1 2)\nR1 1 2 1k\nC1 2 0 1u\nD1 0 2 dm\n{DIODE}{TIGHT}.options method={method}\n"
+    )
+    time, y, _ = _run(text, tstep=1e-4, tstop=5e-3, outputs=["v(2)"])
+    # the ramp of 1 ns shifts the response by 0.5 ns: exp(-(t - 0.5n) / RC) to 1e-6
+    expected = np.where(time > 0, 1 - np.exp(-(time - 0.5e-9) / 1e-3), 0.0)
+    assert np.max(np.abs(y["v(2)"] - expected)) <= 2e-5
+
+
+def test_charge_is_conserved_on_a_capacitive_loop():
+    """C1 discharges through D1 into C2, nothing else: C1 v(a) + C2 v(b) stays at its start to rounding."""
+    text = f"loop\nC1 a 0 1u IC=5\nD1 a b dm\nC2 b 0 2u IC=0\n{DIODE}"
+    time, y, trajectory = _run(text, tstep=1e-6, tstop=2e-4, uic=True, outputs=["v(a)", "v(b)"])
+    total = 1e-6 * y["v(a)"] + 2e-6 * y["v(b)"]
+    # t = 0 reports the unknowns, zero under uic (ngspice's too): C1's IC= is in its charge only
+    assert np.max(np.abs(total[1:] - 5e-6)) <= 1e-12 * 5e-6 * len(trajectory.times)
+    assert y["v(a)"][-1] - y["v(b)"][-1] < 0.7  # the diode stops conducting near its knee
+
+
+def test_uic_starts_from_ic_and_capacitor_ic():
+    text = f"uic\nR1 a 0 1k\nC1 a 0 1u IC=3\nD1 a 0 dm\nC2 b 0 1u\nR2 b 0 1k\n.ic v(b)=2\n{DIODE}"
+    time, y, _ = _run(text, tstep=1e-5, tstop=1e-4, uic=True, outputs=["v(a)", "v(b)"])
+    assert y["v(b)"][0] == 2.0
+    # C2 = 1 uF discharges through 1 kohm: 2 exp(-t / 1 ms)
+    assert y["v(b)"][-1] == pytest.approx(2 * np.exp(-0.1), rel=1e-3)
+    assert 0.55 < y["v(a)"][1] < 3.0  # C1 starts from its IC=, the diode pulls it down fast
+
+
+def test_ic_is_held_for_the_operating_point_then_released():
+    """Without uic, .ic holds v(2) at 0.2 V in the operating point; then C1 charges towards the diode's drop."""
+    text = f"held\nV1 1 0 5\nR1 1 2 1k\nD1 2 0 dm\nC1 2 0 1u\n.ic v(2)=0.2\n{DIODE}{TIGHT}"
+    time, y, _ = _run(text, tstep=1e-5, tstop=2e-3, outputs=["v(2)"])
+    assert y["v(2)"][0] == pytest.approx(0.2, abs=1e-8)
+    free = netc.operating_point(netc.parse(text.replace(".ic v(2)=0.2\n", "")))["v(2)"]
+    assert y["v(2)"][-1] == pytest.approx(free, abs=1e-6)
+
+
+def test_steps_land_on_every_source_corner():
+    text = f"pwl\nV1 1 0 PWL(0 0 0.37m 1 0.81m -1 1.3m 0)\nR1 1 2 1k\nD1 2 0 dm\n{DIODE}"
+    _, _, trajectory = _run(text, tstep=1e-4, tstop=2e-3)
+    for corner in (0.37e-3, 0.81e-3, 1.3e-3):
+        assert np.min(np.abs(np.array(trajectory.times) - corner)) <= 1e-15
+
+
+def test_a_step_that_cannot_converge_is_an_error_naming_the_time_and_unknowns():
+    text = f"stuck\nV1 1 0 PULSE(0 5 0 1u)\nR1 1 2 1k\nD1 2 0 dm\nC1 2 0 1n\n.options itl4=1\n{DIODE}"
+    with pytest.raises(CircuitError) as found:
+        _run(text, tstep=1e-6, tstop=1e-5)
+    message = str(found.value)
+    assert "does not converge at t = " in message and "v(2)" in message and "hint" in message.lower()
+
+
+def test_an_unknown_method_is_refused():
+    with pytest.raises(CircuitError, match="method=trap and method=gear"):
+        netc.transient(netc.parse(f"m\nV1 1 0 1\nR1 1 2 1k\nD1 2 0 dm\n.options method=euler\n.tran 1u 1m\n{DIODE}"))
+
+
+def test_a_device_current_output_is_refused_by_name():
+    with pytest.raises(CircuitError, match="does not report the current of D1"):
+        netc.transient(netc.parse(f"d\nV1 1 0 1\nR1 1 2 1k\nD1 2 0 dm\n.tran 1u 1m\n{DIODE}"), outputs=["i(D1)"])
+
+
+def test_netc_tran_dispatches_only_non_linear_circuits(monkeypatch):
+    """A linear circuit keeps the linear path: the non-linear one is never entered."""
+    import netc.solvers.ntran as ntran
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the non-linear transient ran on a linear circuit")
+
+    monkeypatch.setattr(ntran, "transient", refuse)
+    time, y = netc.transient(netc.parse("rc\nV1 1 0 1\nR1 1 2 1k\nC1 2 0 1u\n.tran 1m 2m\n"), outputs=["v(2)"])
+    assert y["v(2)"][-1] == pytest.approx(1.0)
+    with pytest.raises(AssertionError, match="non-linear transient ran"):
+        netc.transient(netc.parse(f"d\nV1 1 0 1\nR1 1 2 1k\nD1 2 0 dm\n.tran 1u 1m\n{DIODE}".replace("d\n", "x\n", 1)))
