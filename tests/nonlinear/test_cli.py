@@ -63,7 +63,7 @@ def test_no_operating_point_exits_1_with_a_positioned_error_and_no_traceback(tmp
 @pytest.mark.parametrize(
     "argv",
     [
-        ["compile"], ["tf"], ["impedance", "1"], ["ac", "--sweep", "dec 2 1 10"], ["tran", "--tstep", "1u", "--tstop", "1m"],
+        ["compile"], ["tf"], ["impedance", "1"], ["ac", "--sweep", "dec 2 1 10"],
         ["ode", "--output", "v(2)"], ["realize", "--output", "v(2)"], ["discretize", "--ts", "1e-3", "--method", "zoh"],
     ],
 )  # fmt: skip

@@ -57,7 +57,7 @@ def _reference(f, start, time):
 def test_lotka_volterra_follows_dop853(start, bound):
     """The orbit from (0.1, 0.1) is spiky (prey from 0.1 to 5.5 within a unit of time): its phase error
     reaches 5.7e-4 of full scale at reltol 1e-9, so it is held to 1e-3."""
-    time, y = _run("lotka_volterra.cir", ic={"pred": start[0], "prey": start[1]})
+    time, y = _run("lotka_volterra_orbits.cir", ic={"pred": start[0], "prey": start[1]})
     reference = _reference(_lotka_volterra, list(start), time)
     for k, signal in enumerate(("v(pred)", "v(prey)")):
         assert np.max(np.abs(y[signal] - reference[k])) <= bound * _full_scale(reference[k]), signal
@@ -65,7 +65,7 @@ def test_lotka_volterra_follows_dop853(start, bound):
 
 @pytest.mark.parametrize("method", ["trap", "gear"])
 def test_pendulum_follows_dop853(method):
-    time, y = _run("pendulum_friction.cir", method=method, tran=".tran 0.01 5 uic")
+    time, y = _run("pendulum_friction_swing.cir", method=method, tran=".tran 0.01 5 uic")
     reference = _reference(_pendulum, [np.pi / 3, 0.0], time)
     for k, signal in enumerate(("v(theta)", "v(omega)")):
         assert np.max(np.abs(y[signal] - reference[k])) <= 1e-4 * _full_scale(reference[k]), signal
@@ -73,7 +73,7 @@ def test_pendulum_follows_dop853(method):
 
 def test_pendulum_falls_away_from_the_top():
     """(pi, 0) is a saddle: from 1e-3 beside it the angle leaves, growing as exp(2.6706 t) at first."""
-    time, y = _run("pendulum_friction.cir", ic={"theta": np.pi - 1e-3, "omega": 0.0}, tran=".tran 0.01 1.5 uic")
+    time, y = _run("pendulum_friction_swing.cir", ic={"theta": np.pi - 1e-3, "omega": 0.0}, tran=".tran 0.01 1.5 uic")
     reference = _reference(_pendulum, [np.pi - 1e-3, 0.0], time)
     assert np.max(np.abs(y["v(theta)"] - reference[0])) <= 1e-4 * np.ptp(reference[0])
     assert np.pi - y["v(theta)"][-1] > 1e-2  # it fell back towards the stable equilibrium
@@ -81,13 +81,13 @@ def test_pendulum_falls_away_from_the_top():
 
 def test_lotka_volterra_small_oscillations_have_the_linearized_period():
     """Near the centre (1, 1) the period is 2 pi / sqrt(a c) = 2 pi, to the square of the amplitude (1e-2)."""
-    time, y = _run("lotka_volterra.cir", ic={"pred": 1.01, "prey": 1.0}, tran=".tran 0.01 40 uic")
+    time, y = _run("lotka_volterra_orbits.cir", ic={"pred": 1.01, "prey": 1.0}, tran=".tran 0.01 40 uic")
     assert period(time, y["v(pred)"], level=1.0) == pytest.approx(2 * np.pi, rel=1e-3)
 
 
 def test_lotka_volterra_large_orbit_is_slower():
     """From (0.1, 1) the notes read a period of about 8 (DOP853: the same to 1e-3)."""
-    time, y = _run("lotka_volterra.cir", tran=".tran 0.02 26 uic")
+    time, y = _run("lotka_volterra_orbits.cir", tran=".tran 0.02 26 uic")
     reference = _reference(_lotka_volterra, [0.1, 1.0], time)
     expected = period(time, reference[0], level=1.0)
     assert 7.5 < expected < 8.5
