@@ -20,11 +20,11 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from scipy.linalg import lapack
 
 from .chain import last_unknown, segments_for
 from .condense import Reduced, condense
+from .factor import sparse_lu
 from .frontal import eliminate
 from .ordering import Ordered, lapack_band, permuted, toward
 from .singular import singular_error, undetermined
@@ -147,7 +147,7 @@ def _pivoted(reduced: Reduced, order, pencil: Ordered, rhs, s, which) -> np.ndar
     for column, k in enumerate(which):
         M = sp.csc_array(s[k] * E - A)
         try:
-            X[:, column] = spla.splu(M).solve(rhs)
+            X[:, column] = sparse_lu(M).solve(rhs)
         except RuntimeError:
             raise _singular(reduced, order, M) from None
     return X

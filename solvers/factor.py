@@ -11,10 +11,36 @@ from scipy.linalg import get_lapack_funcs
 
 from .ordering import Ordered, lapack_band
 
-__all__ = ["Factorizations"]
+__all__ = ["Factorizations", "sparse_lu"]
 
-#: the widest half-band given to LAPACK's banded LU; wider goes to SuperLU
+#: the widest half-band whose leading blocks may be stepped alone (``Factorizations.leading``)
 _BANDED = 64
+#: the widest half-band factored by LAPACK's banded LU; wider goes to SuperLU, whose
+#: fill-reducing order keeps the factors of a mesh much smaller than its band
+_NARROW = 8
+#: SuperLU keeps a diagonal pivot at least this fraction of its column's largest entry
+_DIAGONAL_PIVOT = 0.1
+
+
+def sparse_lu(M):
+    """SuperLU's factors of a square sparse M, ordered by minimum degree on the pattern of M + M^T.
+
+    MNA matrices are structurally symmetric but for controlled sources, so
+    the symmetric ordering with diagonal pivots preferred (threshold partial
+    pivoting) keeps the fill near that of a symmetric factorization, much
+    below a column ordering's.
+
+    Raises
+    ------
+    RuntimeError
+        When M is singular (from SuperLU).
+    """
+    return spla.splu(
+        sp.csc_array(M),
+        permc_spec="MMD_AT_PLUS_A",
+        diag_pivot_thresh=_DIAGONAL_PIVOT,
+        options={"SymmetricMode": True},
+    )
 
 
 class Factorizations:
@@ -29,9 +55,11 @@ class Factorizations:
     ----------
     leading : bool
         Whether :meth:`solver` can factor a leading block M(c)[:m, :m] alone:
-        true for the banded pencils, whose diagonal storage holds the block in
-        its first m columns (less the entries past column m, which LAPACK's
-        layouts leave out).
+        true for pencils of half-band at most 64, where only the last 64
+        unknowns of a leading block couple to the unknowns past it (a narrow
+        band's diagonal storage holds the block in its first m columns, less
+        the entries past column m, which LAPACK's layouts leave out; a wider
+        one's block is cut from the sparse matrices).
 
     Raises
     ------
@@ -43,8 +71,8 @@ class Factorizations:
         self.pencil = pencil
         self.keep = keep
         self._cache: OrderedDict = OrderedDict()
-        self.band = pencil.banded() if pencil.half <= _BANDED else None
-        self.leading = self.band is not None
+        self.band = pencil.banded() if pencil.half <= _NARROW else None
+        self.leading = pencil.half <= _BANDED
 
     def solver(self, c: complex, size: int | None = None):
         """A function b -> M(c)^-1 b (vectors in the pencil's order; complex ones when c is complex).
@@ -68,11 +96,13 @@ class Factorizations:
         if size != self.pencil.size and not self.leading:
             raise ValueError(f"a half-band of {self.pencil.half} cannot be factored by leading blocks")
         if band is None:
+            E, A = self.pencil.E, self.pencil.A
+            if size != self.pencil.size:
+                E, A = E[:size, :size], A[:size, :size]
             try:
-                lu = spla.splu(sp.csc_array(self.pencil.E - c * self.pencil.A))
+                return sparse_lu(E - c * A).solve
             except RuntimeError as exc:
                 raise ZeroDivisionError("singular step matrix") from exc
-            return lu.solve
         store = band.E[:, :size] - c * band.A[:, :size]
         b = band.half
         if b == 0:
@@ -86,9 +116,8 @@ class Factorizations:
             if info != 0:
                 raise ZeroDivisionError("singular step matrix")
             return lambda rhs: gttrs(dl, d, du, du2, ipiv, rhs)[0]
-        if b <= _BANDED:
-            gbtrf, gbtrs = get_lapack_funcs(("gbtrf", "gbtrs"), (store,))
-            lu, piv, info = gbtrf(lapack_band(store, b), b, b)
-            if info != 0:
-                raise ZeroDivisionError("singular step matrix")
-            return lambda rhs: gbtrs(lu, b, b, rhs, piv)[0]
+        gbtrf, gbtrs = get_lapack_funcs(("gbtrf", "gbtrs"), (store,))
+        lu, piv, info = gbtrf(lapack_band(store, b), b, b)
+        if info != 0:
+            raise ZeroDivisionError("singular step matrix")
+        return lambda rhs: gbtrs(lu, b, b, rhs, piv)[0]
