@@ -121,6 +121,8 @@ _SHRINK, _GROW = 0.2, 2.0
 _RESTART = 1 / 64
 #: an unknown's scale is at least this fraction of the largest of its kind
 _FULL_SCALE = 1e-2
+#: the inputs' rows of B are kept as a dense array when at least this fraction of them is filled
+_DENSE_INPUTS = 0.25
 #: how many of the prefix's last unknowns every solve must leave negligible (else the step is redone)
 _GUARD = 64
 
@@ -155,7 +157,10 @@ class _Rules:
         self.factors = Factorizations(pencil, keep=12)  # two factorizations a step length
         self.size = pencil.size
         rows = driven(B)
-        self._rows, self._B = rows, sp.csr_array(B)[rows].toarray()
+        driving = sp.csr_array(B)[rows]
+        # dense while small or full; a circuit with many sources (zero-volt ammeters among them) keeps it sparse
+        dense = driving.nnz >= _DENSE_INPUTS * driving.shape[0] * driving.shape[1] or driving.shape[1] <= 4
+        self._rows, self._B = rows, driving.toarray() if dense else driving
         E = pencil.E.tocoo()
         self.diagonal = pencil.E.diagonal() if np.all(E.row == E.col) else None
         self._E = pencil.E

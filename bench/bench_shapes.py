@@ -1,0 +1,260 @@
+"""AC and transient of large linear circuits of several shapes: netc against ngspice, side by side.
+
+Prints, for every case, the wall and CPU times of both programs (whole
+process, median of ``--repeat`` runs), their ratios and the load average;
+then the accuracy of each shape on a smaller instance against ngspice (AC,
+relative, within 240 dB of the peak) and against a tight ngspice run
+(transient, as a fraction of full scale). Asserts nothing. Run:
+
+    python bench/bench_shapes.py                  # the sizes of issue 22
+    python bench/bench_shapes.py --quick          # about ten times smaller
+    python bench/bench_shapes.py --only mesh --repeat 1
+
+The shapes: an RLC line matched at both ends whose wave reaches the far end
+at a tenth of the run (``bench.shapes.busy_line``), square RC meshes driven
+at a corner, Sallen-Key cascades (``bench.ladders``) and sparse random RLC
+networks with controlled sources. The sources differ from case to case
+(PULSE, SIN, PWL, a step at t = 0). Both programs read the same netlist file,
+which holds the analysis line and a ``.save`` of the output; ngspice runs
+with its default options. Targets (issue 22): each ratio >= 10, the
+1000-stage cascade's transient >= 60. The machine's other work slows both
+programs, not always alike: the CPU-time ratio is printed beside the wall
+one (netc may use more than one core for AC, so its CPU time can exceed its
+wall time).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from bench.ladders import sallen_key_cascade  # noqa: E402
+from bench.shapes import busy_line, line_delay, random_network, rc_mesh  # noqa: E402
+from tests.support import ngspice  # noqa: E402
+
+
+@dataclass(frozen=True)
+class Case:
+    """One benchmark: a netlist text builder (size -> text without analyses), its output and its analysis."""
+
+    name: str
+    build: object  # callable: (size, analyses) -> netlist text
+    output: str
+    analysis: (
+        tuple  # ("ac", variation, points, fstart, fstop), ("tran", tstep, tstop) or ("line",): 1000 points, 10 delays
+    )
+    size: int
+    quick: int
+    small: int  # the size the accuracy is measured on
+
+
+def _line(source: str):
+    return lambda n, analyses: busy_line(n, source=source, analyses=analyses)
+
+
+def _mesh(source: str):
+    return lambda n, analyses: rc_mesh(n, source=source, analyses=analyses)
+
+
+def _network(source: str):
+    return lambda n, analyses: random_network(n, source=source, analyses=analyses)
+
+
+def _cascade(pulse: str):
+    return lambda n, analyses: sallen_key_cascade(n, pulse=pulse, analyses=analyses)
+
+
+def _analysis(case: Case, n: int) -> tuple:
+    if case.analysis[0] == "line":
+        stop = 10 * line_delay(n)
+        return ("tran", stop / 1000, stop)
+    return case.analysis
+
+
+def _card(analysis: tuple) -> str:
+    if analysis[0] == "ac":
+        return f".ac {analysis[1]} {analysis[2]} {analysis[3]!r} {analysis[4]!r}"
+    return f".tran {analysis[1]!r} {analysis[2]!r}"
+
+
+def cases(quick: bool) -> list[Case]:
+    """Every case; sizes and output names depend on the size, so outputs are templates on {n} and {last}."""
+    return [
+        Case("line AC", _line("DC 0 AC 1"), "v(n{n})", ("ac", "dec", 200, 1e3, 1e8), 20_000, 2_000, 200),
+        Case("line tran PULSE", _line("DC 0 PULSE(0 1 0 20n 20n 1 2)"), "v(n{n})", ("line",), 20_000, 2_000, 100),
+        Case("mesh AC", _mesh("DC 0 AC 1"), "v(x{last}_{last})", ("ac", "dec", 20, 1e3, 1e8), 100, 30, 10),
+        Case("mesh AC", _mesh("DC 0 AC 1"), "v(x{last}_{last})", ("ac", "dec", 20, 1e3, 1e8), 50, 20, 10),
+        Case(
+            "mesh tran PWL",
+            _mesh("DC 0 PWL(0 0 1n 1 2u 1 2.5u -0.5)"),
+            "v(x{last}_{last})",
+            ("tran", 5e-9, 5e-6),
+            50,
+            20,
+            10,
+        ),  # fmt: skip
+        Case(
+            "mesh tran step",
+            _mesh("DC 0 PULSE(0 1 0 0 0 1 2)"),
+            "v(x{last}_{last})",
+            ("tran", 20e-9, 20e-6),
+            100,
+            30,
+            10,
+        ),
+        Case(
+            "Sallen-Key AC",
+            _cascade("PULSE(0 1 0 10u 10u 20m 40m)"),
+            "v(o{last})",
+            ("ac", "dec", 50, 1.0, 1e5),
+            1000,
+            100,
+            20,
+        ),  # fmt: skip
+        Case(
+            "Sallen-Key tran PULSE",
+            _cascade("PULSE(0 1 0 10u 10u 20m 40m)"),
+            "v(o{last})",
+            ("tran", 1e-4, 0.1),
+            200,
+            50,
+            20,
+        ),  # fmt: skip
+        Case("Sallen-Key tran SIN", _cascade("SIN(0 1 500)"), "v(o{last})", ("tran", 1e-4, 0.1), 1000, 100, 20),
+        Case("network AC", _network("DC 0 AC 1"), "v(k{last})", ("ac", "dec", 20, 1e6, 1e10), 5000, 500, 100),
+        Case("network tran SIN", _network("DC 0 SIN(0 1 100meg)"), "v(k{last})", ("tran", 1e-10, 1e-7), 5000, 500, 100),
+    ]
+
+
+def _output(case: Case, n: int) -> str:
+    return case.output.format(n=n, last=n - 1)
+
+
+def measured(command: list[str], *, repeat: int, timeout: float, **popen) -> tuple[list[float], list[float]]:
+    """Wall and CPU (user + system) times [s] of ``repeat`` runs of ``command`` as a fresh process.
+
+    A run past ``timeout`` [s] is killed and counted as infinitely long.
+    """
+    walls, cpus = [], []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        child = subprocess.Popen(
+            command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL, **popen
+        )
+        while True:
+            pid, status, usage = os.wait4(child.pid, os.WNOHANG)
+            if pid:
+                break
+            if time.perf_counter() - start > timeout:
+                child.kill()
+                os.wait4(child.pid, 0)
+                return walls + [float("inf")], cpus + [float("inf")]
+            time.sleep(0.005)
+        walls.append(time.perf_counter() - start)
+        cpus.append(usage.ru_utime + usage.ru_stime)
+        if os.waitstatus_to_exitcode(status) != 0:
+            raise RuntimeError(f"{' '.join(command)} failed: {child.stderr.read().decode()[-2000:]}")
+    return walls, cpus
+
+
+def _netc_command(case: Case, path: Path, n: int) -> list[str]:
+    analysis = _analysis(case, n)
+    if analysis[0] == "ac":
+        return [sys.executable, "-m", "netc", "ac", str(path), "--format", "csv"]
+    return [sys.executable, "-m", "netc", "tran", str(path), "--output", _output(case, n), "--tstep",
+            repr(analysis[1]), "--tstop", repr(analysis[2]), "--format", "csv"]  # fmt: skip
+
+
+def _range(values: list[float]) -> str:
+    return f"{statistics.median(values):7.2f}s [{min(values):.2f}-{max(values):.2f}]"
+
+
+def speed(case: Case, n: int, folder: Path, args) -> None:
+    analyses = [_card(_analysis(case, n)), f".save {_output(case, n)}"]
+    path = folder / f"{case.name.replace(' ', '_')}_{n}.cir"
+    path.write_text(case.build(n, analyses))
+    before = os.getloadavg()[0]
+    walls, cpus = measured(_netc_command(case, path, n), repeat=args.repeat, timeout=args.timeout, cwd=ROOT)
+    if ngspice.available():
+        env = {**os.environ, "HOME": str(folder)}
+        command = ["ngspice", "-b", "-r", str(path.with_suffix(".raw")), str(path)]
+        ng_walls, ng_cpus = measured(command, repeat=args.repeat, timeout=args.timeout, cwd=folder, env=env)
+    else:
+        ng_walls = ng_cpus = [float("nan")]
+    ratio = statistics.median(ng_walls) / statistics.median(walls)
+    cpu_ratio = statistics.median(ng_cpus) / statistics.median(cpus)
+    ratios = sorted(a / b for a, b in zip(ng_walls, walls))
+    print(f"  {case.name:22s} {n:6d}  netc {_range(walls)}  ngspice {_range(ng_walls)}  ratio {ratio:6.1f}x "
+          f"[{ratios[0]:.1f}-{ratios[-1]:.1f}]  cpu ratio {cpu_ratio:6.1f}x  load {before:.1f}-{os.getloadavg()[0]:.1f}",
+          flush=True)  # fmt: skip
+
+
+def accuracy(case: Case) -> None:
+    """netc against ngspice on the small instance: AC relative error, transient error over full scale."""
+    import netc
+
+    n = case.small
+    output = _output(case, n)
+    analysis = _analysis(case, n)
+    text = case.build(n, [])
+    if analysis[0] == "ac":
+        from netc.solvers import sweep_frequencies
+
+        sweep = analysis[1:]
+        _, reference = ngspice.run_ac(text, [output], sweep)
+        ours = netc.ac(netc.parse(text), sweep_frequencies(*sweep), outputs=[output])[1][output]
+        size = np.abs(reference[output])
+        shown = size >= 1e-12 * size.max()
+        error = float(np.max(np.abs(ours - reference[output])[shown] / size[shown]))
+        print(f"  {case.name:22s} {n:6d}  largest relative difference from ngspice {error:.1e}", flush=True)
+        return
+    from netc.solvers import transient
+
+    tstep, tstop = analysis[1:]
+    _, reference = ngspice.run_tran(text, [output], tstep, tstop, tmax=tstep / 1000)
+    model = netc.compile(netc.parse(text), outputs=[output]) if "Sallen" in case.name else None
+    if model is None:
+        from netc.compiler import build_descriptor
+
+        model = build_descriptor(netc.parse(text), outputs=[output])
+    _, ours = transient(model, tstep=tstep, tstop=tstop)
+    expected = reference[output]
+    error = np.abs(ours[output][: expected.size] - expected).max() / np.abs(expected).max()
+    print(f"  {case.name:22s} {n:6d}  largest difference from a tight ngspice run {error:.1e} of full scale",
+          flush=True)  # fmt: skip
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="circuits about ten times smaller")
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--only", default="", help="run only the cases whose name contains this (case-insensitive)")
+    parser.add_argument("--timeout", type=float, default=1800.0, help="seconds before a run is stopped")
+    parser.add_argument("--no-accuracy", action="store_true", help="skip the accuracy checks")
+    args = parser.parse_args()
+    chosen = [c for c in cases(args.quick) if args.only.lower() in c.name.lower()]
+    print(f"{os.cpu_count()} CPUs; whole process, median of {args.repeat} [range]; ratio = ngspice / netc")
+    with tempfile.TemporaryDirectory(prefix="netc-shapes-") as folder:
+        for case in chosen:
+            speed(case, case.quick if args.quick else case.size, Path(folder), args)
+    if args.no_accuracy or not ngspice.available():
+        return
+    print("Accuracy on smaller instances")
+    for case in chosen:
+        accuracy(case)
+
+
+if __name__ == "__main__":
+    main()
