@@ -13,10 +13,14 @@ SPICE does. The work is arranged so that each frequency costs little:
    at the outputs (``netc.solvers.frontal``; a chain toward one output, segment
    by segment: ``netc.solvers.chain``); anything else, and any frequency where
    that unpivoted elimination lost accuracy, by a pivoting banded or sparse
-   LU per frequency.
+   LU per frequency (the sparse ones on as many threads as there are
+   cores, up to four).
 """
 
 from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import scipy.sparse as sp
@@ -24,7 +28,7 @@ from scipy.linalg import lapack
 
 from .chain import last_unknown, segments_for
 from .condense import Reduced, condense
-from .factor import sparse_lu
+from .factor import NARROW, sparse_lu
 from .frontal import eliminate
 from .ordering import Ordered, lapack_band, permuted, toward
 from .singular import singular_error, undetermined
@@ -35,8 +39,8 @@ __all__ = ["ac"]
 _DENSE = 80
 #: the widest window the vectorized elimination takes
 _FRONTAL = 8
-#: the widest half-band given to LAPACK's banded LU; wider goes to SuperLU
-_BANDED = 64
+#: the most threads factoring frequencies at once (SuperLU releases the GIL while it factors)
+_THREADS = 4
 #: complex entries of one batch of dense matrices
 _BATCH = 4_000_000
 
@@ -134,7 +138,7 @@ def _pivoted(reduced: Reduced, order, pencil: Ordered, rhs, s, which) -> np.ndar
     """Full solutions at the frequencies ``s[which]`` by a pivoting LU per frequency."""
     X = np.empty((order.size, len(which)), dtype=complex)
     E, A = pencil.E, pencil.A
-    if pencil.half <= _BANDED:
+    if pencil.half <= NARROW:
         band = pencil.banded()
         b = band.half
         ab_E, ab_A = lapack_band(band.E, b), lapack_band(band.A, b)
@@ -144,12 +148,22 @@ def _pivoted(reduced: Reduced, order, pencil: Ordered, rhs, s, which) -> np.ndar
                 raise _singular(reduced, order, s[k] * E - A)
             X[:, column] = x
         return X
-    for column, k in enumerate(which):
-        M = sp.csc_array(s[k] * E - A)
+
+    def solution(sk: complex) -> np.ndarray:
+        M = sp.csc_array(sk * E - A)
         try:
-            X[:, column] = sparse_lu(M).solve(rhs)
+            return sparse_lu(M).solve(rhs)
         except RuntimeError:
             raise _singular(reduced, order, M) from None
+
+    threads = min(_THREADS, os.cpu_count() or 1, len(which))
+    if threads > 1:
+        with ThreadPoolExecutor(threads) as pool:
+            columns = list(pool.map(solution, s[which]))
+    else:
+        columns = [solution(sk) for sk in s[which]]
+    for column, x in enumerate(columns):
+        X[:, column] = x
     return X
 
 

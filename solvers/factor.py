@@ -11,13 +11,13 @@ from scipy.linalg import get_lapack_funcs
 
 from .ordering import Ordered, lapack_band
 
-__all__ = ["Factorizations", "sparse_lu"]
+__all__ = ["Factorizations", "sparse_lu", "NARROW"]
 
 #: the widest half-band whose leading blocks may be stepped alone (``Factorizations.leading``)
 _BANDED = 64
 #: the widest half-band factored by LAPACK's banded LU; wider goes to SuperLU, whose
 #: fill-reducing order keeps the factors of a mesh much smaller than its band
-_NARROW = 8
+NARROW = 8
 #: SuperLU keeps a diagonal pivot at least this fraction of its column's largest entry
 _DIAGONAL_PIVOT = 0.1
 
@@ -71,7 +71,7 @@ class Factorizations:
         self.pencil = pencil
         self.keep = keep
         self._cache: OrderedDict = OrderedDict()
-        self.band = pencil.banded() if pencil.half <= _NARROW else None
+        self.band = pencil.banded() if pencil.half <= NARROW else None
         self.leading = pencil.half <= _BANDED
 
     def solver(self, c: complex, size: int | None = None):
