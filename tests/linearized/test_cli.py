@@ -86,8 +86,12 @@ def test_a_held_compilation_gives_the_non_linear_operating_point():
     direct = netc.operating_point(netc.parse(DECK))
     assert 0.5 < direct["v(2)"] < 0.8  # a forward silicon junction, not the small-signal circuit's 0 V
     assert netc.operating_point(held) == direct
-    with pytest.raises(netc.CircuitError, match="D1: diodes are non-linear"):
-        netc.transient(held, tstep=1e-9, tstop=1e-7)
+    # the transient of a held compilation simulates the circuit itself, not its small-signal model
+    time, responses = netc.transient(held, tstep=1e-9, tstop=1e-7)[:2]
+    direct_time, direct_responses = netc.transient(netc.parse(DECK), tstep=1e-9, tstop=1e-7)[:2]
+    assert np.array_equal(time, direct_time) and responses.keys() == direct_responses.keys()
+    assert all(np.array_equal(responses[s], direct_responses[s]) for s in responses)
+    assert 0.5 < responses["v(3)"][-1] < 0.8  # C2 charged to the junction's forward voltage
 
 
 @pytest.mark.parametrize(
