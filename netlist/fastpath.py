@@ -242,6 +242,8 @@ def _device(card: Card) -> ElementCard | None:
                 if value is None:
                     return None
             positional.append(Positional((word, value, card.span_at(at))))
+    if not positional:  # no model name: the grammar's error says so
+        return None
     fields = (("positional", tuple(positional)), *((("off", True),) if off else ()), *params)
     nodes = tuple(sys.intern(word) for word, _ in words[1 : count + 1])
     return ElementCard(kind.name, words[0][0], nodes, fields, (), card[1:4])

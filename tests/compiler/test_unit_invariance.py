@@ -147,5 +147,7 @@ def test_time_scaling_divides_the_poles_by_k_and_keeps_the_dc_gains(circuit, k):
     kind = np.array([name[0].upper() for name in original.descriptor.inputs])
     for letter in set(kind):
         columns[kind == letter] = np.maximum(columns[kind == letter], 1e-2 * columns[kind == letter].max())
-    tolerance = RTOL * np.maximum(size, 1e-2 * columns[None, :]) + floor + floor_k
+    # and never finer than the rounding of the model's largest gain: a column that is zero by structure
+    # came out 6e-33 once time was scaled (random profile, seed 3621782634)
+    tolerance = RTOL * np.maximum(size, 1e-2 * columns[None, :]) + floor + floor_k + 1e-15 * size.max(initial=0)
     assert np.all(np.abs(gain_k - gain) <= tolerance), (gain, gain_k)

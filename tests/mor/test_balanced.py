@@ -115,5 +115,7 @@ def test_each_pair_of_a_model_with_several_inputs_and_outputs_is_within_its_boun
     A, B, C, D = reduction.model.dense()
     difference = np.abs(full - frequency_response(A, B, C, D, 1j * w)).max(axis=0)
     bounds = np.array([[e.bound for e in reduction.accuracy.pairs if e.input == u] for u in inputs]).T
-    assert np.all(difference <= bounds * (1 + ROUNDOFF) + 1e-9 * np.abs(full).max(axis=0) + 1e-15 * np.abs(full).max())
+    # a pair with no transfer (peak 0) is judged on the rounding of the largest pair, 1e-13 of it: 4e-14
+    # against 27.8 came out of the random profile (seed 3621782634)
+    assert np.all(difference <= bounds * (1 + ROUNDOFF) + 1e-9 * np.abs(full).max(axis=0) + 1e-13 * np.abs(full).max())
     assert reduction.error <= reduction.error_bound_relative * (1 + ROUNDOFF) + 1e-9

@@ -5,7 +5,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from netc.netlist.diagnostics import Span
@@ -153,6 +153,7 @@ def device_card(draw):
 
 
 @given(device_card())
+@example("D 0 0 m=2")  # a random-profile finding: no model name, which the grammar refuses
 def test_the_device_fast_path_agrees_with_the_grammar_whenever_it_answers(text):
     fast = fast_element(Card(text, "f.cir", 1, 1))
     if fast is not None:

@@ -2,7 +2,7 @@
 random networks of resistors, sources and devices (hypothesis)."""
 
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 
 import netc
 from tests.support import ngspice
@@ -18,7 +18,19 @@ def test_the_operating_point_is_ngspices(name):
     agree(f"{name}\n{DECKS[name]}\n")
 
 
+#: a random-profile finding: drain, source and bulk tied, where ngspice's id is 0 and netc's 2.7e-18 A
+TIED_MOSFET = """random network
+RG0 n1 0 1k
+RG1 n2 0 1k
+V0 s0 0 -9
+RS0 s0 n1 100
+M0 n1 n2 n1 n1 mnmos0 w=10u l=1u
+.model mnmos0 NMOS(LEVEL=1 VTO=0.5 KP=20u LAMBDA=0 GAMMA=0 RD=1 RS=1 TOX=10n)
+"""
+
+
 @given(random_deck())
+@example(TIED_MOSFET)
 def test_random_networks_of_devices_agree_with_ngspice(deck):
     agree(deck)
 
