@@ -14,7 +14,7 @@ from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError
 from netc.netlist.signals import Signal, parse_signal
 
-from .api import _circuit_of, located
+from .located import circuit_of, located
 
 __all__ = [
     "noise",
@@ -82,7 +82,7 @@ def noise(
     from netc.solvers.noise import noise as _noise
     from netc.solvers.noise import noise_frequencies
 
-    circuit = _circuit_of(subject)
+    circuit = circuit_of(subject)
     card = circuit.analysis(NoiseAnalysis)
     if freqs is not None and sweep is not None:
         raise ValueError("give the frequencies or a sweep, not both")
@@ -203,7 +203,7 @@ def pole_sensitivity(subject, inputs: Sequence[str] | None = None, outputs: Sequ
     from netc.compiler import transfer_functions
     from netc.compiler.pole_sensitivity import pole_zero_sensitivities
 
-    circuit = _circuit_of(subject)
+    circuit = circuit_of(subject)
     return pole_zero_sensitivities(circuit, transfer_functions(circuit, inputs=inputs, outputs=outputs))
 
 
@@ -239,7 +239,7 @@ def sensitivity(
     from netc.solvers import sweep_frequencies
     from netc.solvers.sensitivity import sensitivities
 
-    circuit = _circuit_of(subject)
+    circuit = circuit_of(subject)
     card = circuit.analysis(SensitivityAnalysis)
     if ac is not None and freqs is not None:
         raise ValueError("give the frequencies or a sweep, not both")

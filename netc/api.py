@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-import dataclasses
-import functools
 from collections.abc import Sequence
 from os import PathLike
 
 from netc.netlist.circuit import AcSweep, Circuit, Transient
-from netc.netlist.diagnostics import CircuitError, NetcError, Span, error, warning
+from netc.netlist.diagnostics import CircuitError, error, warning
 from netc.netlist.limits import Limits
+
+from .located import circuit_of, issued, located
 
 __all__ = [
     "load",
@@ -28,97 +28,6 @@ __all__ = [
 ]
 
 
-def _circuit_of(subject) -> Circuit | None:
-    """The circuit of a circuit, a held compilation or a circuit's model; None for anything else."""
-    if isinstance(subject, Circuit):
-        return subject
-    from netc.compiler import CircuitModel, Compilation
-
-    return subject.circuit if isinstance(subject, (Compilation, CircuitModel)) else None
-
-
-def located(function=None, *, linearize: bool = True):
-    """Check the arguments that name parts of the circuit, and report every error about the circuit at its first line.
-
-    A circuit with devices or behavioural sources given to a linear function
-    (``linearize``, the default) is replaced by the compilation of its
-    small-signal circuit at the DC operating point (`netc.linearize`), so
-    every linear function works on that model, found once per call; the
-    arguments are then checked against the small-signal circuit, whose
-    internal nodes (``Q1#b``) are signals too. ``@located(linearize=False)``
-    marks the functions that solve the non-linear circuit itself.
-
-    The arguments named ``outputs``, ``inputs``, ``source``, ``node``,
-    ``port1`` and the like are checked against the circuit first
-    (``netc.arguments.check_arguments``): an error about one is an
-    ``ArgumentError``, about the call, without a position in the netlist.
-    Most other errors point at the card they are about; the ones about the
-    circuit as a whole (no unique solution, an output that needs an input
-    derivative) get ``FILE:1:1``, so that every diagnostic carries a
-    position. The first argument is a circuit, its compilation or its model
-    (anything else, such as a transfer function, has no netlist: its errors
-    stay as they are).
-    """
-    if function is None:
-        return functools.partial(located, linearize=linearize)
-    from inspect import signature
-
-    parameters = signature(function)
-    first = next(iter(parameters.parameters))
-
-    @functools.wraps(function)
-    def wrapper(subject, *args, **kwargs):
-        circuit = _circuit_of(subject)
-        if linearize and circuit is not None and isinstance(subject, Circuit):
-            subject = _small_signal(subject)
-            circuit = _circuit_of(subject)
-        if circuit is not None:
-            from .arguments import check_arguments
-
-            try:
-                bound = parameters.bind_partial(subject, *args, **kwargs).arguments
-            except TypeError:  # a wrong call: the function itself says so
-                bound = {}
-            check_arguments(circuit, {name: value for name, value in bound.items() if name != first})
-        try:
-            return function(subject, *args, **kwargs)
-        except NetcError as exc:
-            from .arguments import ArgumentError
-
-            if isinstance(exc, ArgumentError) or circuit is None or all(d.span is not None for d in exc.diagnostics):
-                raise
-            where = Span(circuit.file, 1, 1)
-            diagnostics = [d if d.span is not None else dataclasses.replace(d, span=where) for d in exc.diagnostics]
-            raise type(exc)(*diagnostics) from None
-
-    return wrapper
-
-
-def _small_signal(circuit: Circuit):
-    """``circuit`` itself when it is linear, else the held compilation of its small-signal circuit (errors located)."""
-    from netc.compiler.nonlinear import is_nonlinear
-
-    if not is_nonlinear(circuit):
-        return circuit
-    from .linearize_api import held_linearization
-
-    try:
-        return held_linearization(circuit)
-    except NetcError as exc:
-        where = Span(circuit.file, 1, 1)
-        raise type(exc)(
-            *(d if d.span is not None else dataclasses.replace(d, span=where) for d in exc.diagnostics)
-        ) from None
-
-
-def _issued(result, diagnostics=None):
-    """``result``, after its warnings (``result.diagnostics`` unless given) are issued as ``NetcWarning``."""
-    from .warning import issue
-
-    issue(result.diagnostics if diagnostics is None else diagnostics)
-    return result
-
-
 def load(path: str | PathLike, *, limits: Limits = Limits(), sandbox: str | PathLike | None = None) -> Circuit:
     """Read and flatten the netlist at ``path``.
 
@@ -135,7 +44,7 @@ def load(path: str | PathLike, *, limits: Limits = Limits(), sandbox: str | Path
     """
     from netc.netlist.frontend import load as _load
 
-    return _issued(_load(path, limits=limits, sandbox=sandbox))
+    return issued(_load(path, limits=limits, sandbox=sandbox))
 
 
 def parse(
@@ -144,7 +53,7 @@ def parse(
     """Read and flatten netlist ``text``; ``filename`` names it in diagnostics (its warnings issued as ``NetcWarning``)."""
     from netc.netlist.frontend import parse as _parse
 
-    return _issued(_parse(text, filename=filename, limits=limits, sandbox=sandbox))
+    return issued(_parse(text, filename=filename, limits=limits, sandbox=sandbox))
 
 
 def compilation(circuit: Circuit, outputs: Sequence[str] | None = None, *, at: str = "op"):
@@ -183,7 +92,7 @@ def descriptor(subject, outputs: Sequence[str] | None = None):
     """The sparse MNA descriptor (E, A, B, C, F, D) of a circuit; see ``compiler.Descriptor``."""
     from netc.compiler import build_descriptor
 
-    return build_descriptor(_circuit_of(subject), outputs=outputs)
+    return build_descriptor(circuit_of(subject), outputs=outputs)
 
 
 @located
@@ -221,7 +130,7 @@ def compile(subject, outputs: Sequence[str] | None = None, *, inputs: Sequence[s
                 f"inputs chosen: {', '.join(kept)}; the other sources ({', '.join(zeroed)}) are zeroed "
                 "(a voltage source shorted, a current source opened)",
             )
-    return _issued(model)
+    return issued(model)
 
 
 @located
@@ -233,7 +142,7 @@ def transfer_functions(subject, inputs: Sequence[str] | None = None, outputs: Se
     """
     from netc.compiler import transfer_functions as _transfer_functions
 
-    return _issued(_transfer_functions(subject, inputs=inputs, outputs=outputs))
+    return issued(_transfer_functions(subject, inputs=inputs, outputs=outputs))
 
 
 @located
@@ -337,7 +246,7 @@ def operating_point(subject) -> dict[str, float]:
     held = getattr(subject, "linearization", None)
     if held is not None:  # a non-linear circuit's compilation: its operating point is found already
         return held.operating_point
-    circuit = _circuit_of(subject)
+    circuit = circuit_of(subject)
     if is_nonlinear(circuit):
         return _operating_point(build_system(circuit))
     from netc.compiler import all_signals, build_descriptor
@@ -416,7 +325,7 @@ def ac(
 
     from .arguments import ArgumentError
 
-    circuit = _circuit_of(subject)
+    circuit = circuit_of(subject)
     if isinstance(freqs, str):
         freqs, sweep = None, freqs if sweep is None else sweep
     if freqs is not None and sweep is not None:
@@ -470,7 +379,7 @@ def transient(
     held = getattr(subject, "linearization", None)
     if held is not None:  # the non-linear circuit itself, not its small-signal model
         subject = held.source
-    card = _circuit_of(subject).analysis(Transient)
+    card = circuit_of(subject).analysis(Transient)
     if card is None and (tstep is None or tstop is None):
         raise CircuitError.at(None, "the netlist has no .tran line", "give --tstep and --tstop")
     tstep = tstep if tstep is not None else card.tstep
@@ -478,10 +387,10 @@ def transient(
     tstart = tstart if tstart is not None else (card.tstart if card else 0.0)
     tmax = tmax if tmax is not None else (card.tmax if card else None)
     uic = uic if uic is not None else (card.uic if card else False)
-    if is_nonlinear(_circuit_of(subject)):  # devices or behavioural sources: the circuit itself in time
+    if is_nonlinear(circuit_of(subject)):  # devices or behavioural sources: the circuit itself in time
         from netc.solvers.ntran import transient as _nonlinear
 
-        return _nonlinear(_circuit_of(subject), tstep=tstep, tstop=tstop, tstart=tstart, tmax=tmax, uic=uic,
+        return _nonlinear(circuit_of(subject), tstep=tstep, tstop=tstop, tstart=tstart, tmax=tmax, uic=uic,
                           outputs=outputs)  # fmt: skip
     from netc.vector_forms import with_forms
 
@@ -490,11 +399,11 @@ def transient(
     def run(signals):
         model = _transient_model(subject, signals)
         if hasattr(model, "diagnostics") and not runs:
-            _issued(model)
+            issued(model)
         runs.append(_transient(model, tstep=tstep, tstop=tstop, tstart=tstart, tmax=tmax, uic=uic))
         return runs[-1][1]
 
-    formed = with_forms(_circuit_of(subject), outputs, run)
+    formed = with_forms(circuit_of(subject), outputs, run)
     if formed is None:
         run(outputs)
         return runs[-1]
@@ -505,7 +414,7 @@ def _transient_model(subject, outputs):
     """A state-space model for circuits small enough for matrix exponentials, else the descriptor."""
     from netc.compiler import build_descriptor, compile_model, is_small
 
-    circuit = _circuit_of(subject)
+    circuit = circuit_of(subject)
     if is_small(circuit):
         return compile_model(subject, outputs=outputs)
     return build_descriptor(circuit, outputs=outputs)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from .api import located
+from .located import located
 
 __all__ = ["twoport", "thevenin", "step_metrics", "frequency_metrics", "ac_response_functions"]
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from netc.api import located
+from netc.located import located
 from netc.netlist.circuit import Circuit
 
 __all__ = ["measure"]

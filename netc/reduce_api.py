@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 from netc.netlist.circuit import Circuit
 
-from .api import located
+from .located import located
 
 __all__ = ["reduce"]
 

@@ -12,14 +12,15 @@ from collections.abc import Sequence
 from netc.netlist.circuit import Transient
 from netc.netlist.diagnostics import CircuitError
 
-from .api import _circuit_of, _issued, located, transfer_functions
+from .api import transfer_functions
+from .located import circuit_of, issued, located
 
 __all__ = ["step_response", "impulse_response", "decompose", "discretize", "discretize_transfer"]
 
 
 def _response_grid(subject, tstep: float | None, tstop: float | None) -> tuple[float | None, float | None]:
     """``tstep``/``tstop`` as given, else the netlist's ``.tran`` line, else None (the model's own horizon)."""
-    card = _circuit_of(subject).analysis(Transient)
+    card = circuit_of(subject).analysis(Transient)
     if card is not None:
         tstep = card.tstep if tstep is None else tstep
         tstop = card.tstop if tstop is None else tstop
@@ -44,7 +45,7 @@ def step_response(
     from netc.solvers import step_response as _step_response
 
     tstep, tstop = _response_grid(subject, tstep, tstop)
-    return _step_response(_issued(compile_model(subject, outputs=outputs)), source=source, tstep=tstep, tstop=tstop)
+    return _step_response(issued(compile_model(subject, outputs=outputs)), source=source, tstep=tstep, tstop=tstop)
 
 
 @located
@@ -64,7 +65,7 @@ def impulse_response(
     from netc.solvers import impulse_response as _impulse_response
 
     tstep, tstop = _response_grid(subject, tstep, tstop)
-    return _impulse_response(_issued(compile_model(subject, outputs=outputs)), source=source, tstep=tstep, tstop=tstop)
+    return _impulse_response(issued(compile_model(subject, outputs=outputs)), source=source, tstep=tstep, tstop=tstop)
 
 
 @located
@@ -84,13 +85,13 @@ def decompose(
     from netc.compiler import compile_model
     from netc.solvers import decompose as _decompose
 
-    card = _circuit_of(subject).analysis(Transient)
+    card = circuit_of(subject).analysis(Transient)
     if card is None and (tstep is None or tstop is None):
         raise CircuitError.at(None, "the netlist has no .tran line", "give tstep and tstop")
     tstep = tstep if tstep is not None else card.tstep
     tstop = tstop if tstop is not None else card.tstop
     tstart = tstart if tstart is not None else (card.tstart if card else 0.0)
-    return _decompose(_issued(compile_model(subject, outputs=outputs)), tstep=tstep, tstop=tstop, tstart=tstart)
+    return _decompose(issued(compile_model(subject, outputs=outputs)), tstep=tstep, tstop=tstop, tstart=tstart)
 
 
 @located
@@ -99,7 +100,7 @@ def discretize(subject, ts: float, method: str, *, outputs: Sequence[str] | None
     from netc.compiler import compile_model
     from netc.compiler.lti.discretize import discretize as _discretize
 
-    return _discretize(_issued(compile_model(subject, outputs=outputs)), ts, method, prewarp=prewarp)
+    return _discretize(issued(compile_model(subject, outputs=outputs)), ts, method, prewarp=prewarp)
 
 
 @located

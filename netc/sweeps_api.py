@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 
-from netc.api import located
+from netc.located import located
 from netc.netlist.circuit import Circuit, DcSweep
 from netc.netlist.diagnostics import CircuitError
 from netc.netlist.limits import Limits

@@ -18,7 +18,7 @@ from collections.abc import Sequence
 
 from netc.netlist.circuit import Circuit
 
-from .api import located
+from .located import located
 
 __all__ = [
     "symbolic_transfer_functions",

@@ -15,7 +15,7 @@ import json
 
 from netc.console import UsageError
 
-from ._common import load_circuit, load_deck, write_json
+from ._common import load_circuit, load_deck, output_format, write_json
 
 __all__ = ["add_step_arguments", "stepped", "run_steps", "PARAM_HELP"]
 
@@ -90,7 +90,7 @@ def run_steps(run, args, out) -> int:
     if not steps:
         args._circuit = deck.base
         return _once(run, args, out, deck, deck.base)
-    if getattr(args, "format", "text") not in ("text", "json"):
+    if (getattr(args, "format", "text") or "text") not in ("text", "json"):
         raise UsageError(f"--format {args.format}: stepped runs are written as text or json")
     path = getattr(args, "plot", None)
     if path and args.command not in _OVERLAID:
@@ -104,6 +104,8 @@ def run_steps(run, args, out) -> int:
         shown, args.format = args.format, "json"
         _overlay(args, [_stepped(run, args, deck, points)], path, deck.base.title)
         args.format = shown
+        if shown is None:  # --plot alone writes the plot and no table, as a run without steps does
+            return 0
     return _stepped(run, args, deck, points, out)
 
 
@@ -147,13 +149,13 @@ def _stepped(run, args, deck, points, out=None):
         if status != 0:
             return status
         written = _measured(args, args._deck, args._circuit, buffer.getvalue())
-        if args.format == "json":
+        if output_format(args) == "json":
             results.append({"params": dict(point), **json.loads(written)})
         else:
             out.write(f"{'' if k == 0 else chr(10)}step {k + 1}/{len(points)}: {_named(point)}\n{written}")
     if out is None:
         return results
-    if args.format == "json":
+    if output_format(args) == "json":
         write_json({"steps": results}, out)
     return 0
 
@@ -187,7 +189,7 @@ def _overlay(args, runs, path, title) -> None:
     elif args.command == "tran":
         plot(plots.time_plot, np.array(results[0]["time"]), traces, path, title=title)
     else:
-        from netc.sweep_plots import sweep_plot
+        from netc.plots import sweep_plot
 
         sweep = results[0]["sweep"]
         plot(sweep_plot, np.array(sweep["values"]), traces, path, sweep["name"], title=title)
@@ -200,7 +202,8 @@ _MEASURED = {"tran": ("tran", "Transient Analysis"), "ac": ("ac", "AC Analysis")
 def _measured(args, deck, circuit, written: str) -> str:
     """The command's output with its ``.meas`` results: a ``"measurements"`` key in JSON, ngspice's lines in text."""
     command = getattr(args, "command", None)
-    if command not in _MEASURED or args.format not in ("text", "json"):
+    fmt = output_format(args) if hasattr(args, "format") else None
+    if command not in _MEASURED or fmt not in ("text", "json"):
         return written
     analysis, title = _MEASURED[command]
     if not any(card.analysis == analysis for card in circuit.measures):
@@ -208,7 +211,7 @@ def _measured(args, deck, circuit, written: str) -> str:
     if getattr(args, "step", None) or getattr(args, "impulse", None):  # a step or impulse response, not the .tran
         return written
     values = _measurements(args, deck, circuit, analysis)
-    if args.format == "json":
+    if fmt == "json":
         data = json.loads(written)
         data["measurements"] = values
         buffer = io.StringIO()
@@ -250,7 +253,7 @@ def _run_monte_carlo(run, args, out, deck, steps) -> int:
         raise UsageError(f"--runs {args.runs}: give at least one run")
     if steps:
         raise UsageError("--runs with .step or --param: run the Monte Carlo at one point (drop the steps)")
-    if args.format not in ("text", "json"):
+    if output_format(args) not in ("text", "json"):
         raise UsageError(f"--format {args.format}: Monte Carlo runs are written as text or json")
     if getattr(args, "plot", None):
         raise UsageError("--plot draws one run; drop --plot with --runs")
@@ -265,13 +268,13 @@ def _run_monte_carlo(run, args, out, deck, steps) -> int:
         if status != 0:
             return status
         written = _measured(args, args._deck, args._circuit, buffer.getvalue())
-        if args.format == "json":
+        if output_format(args) == "json":
             results.append(json.loads(written))
         else:
             out.write(f"{'' if k == 0 else chr(10)}run {k + 1}/{args.runs} (seed {seed})\n{written}")
     from netc.results import run_yield
 
-    if args.format == "json":
+    if output_format(args) == "json":
         from netc.results import run_statistics
 
         data = {"runs": results, "seed": seed, "statistics": run_statistics(results)}

@@ -68,7 +68,7 @@ def run(args, out) -> int:
         raise UsageError(f"--sweep: {exc}") from None
     sweep, outer = result.sweep, result.sweep.sweep2
     if args.plot:
-        from netc.sweep_plots import sweep_plot
+        from netc.plots import sweep_plot
 
         label = f"{sweep.source} [{unit(sweep.source, sweep.kind)}]"
         plot(sweep_plot, result.values, result.outputs, args.plot, label, title=subject.base.title)

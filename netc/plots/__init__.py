@@ -17,11 +17,23 @@ function            what it draws
 ``pole_zero_map``   poles (x) and zeros (o), equal axes, markers unclipped
 ``nyquist``         H(jw) for w from -inf to inf around the point -1
 ``root_locus``      the closed-loop poles of 1 + k L(s) for k >= 0
+``sweep_plot``      outputs against a swept value (.dc, .step), a trace per signal and step
 ==================  ==========================================================
 """
 
 from ._figure import IMAGE_FORMATS, _unit, time_unit
 from .responses import bode, time_plot
 from .splane import nyquist, pole_zero_map, root_locus
+from .sweeps import sweep_plot
 
-__all__ = ["bode", "time_plot", "pole_zero_map", "nyquist", "root_locus", "time_unit", "IMAGE_FORMATS", "_unit"]
+__all__ = [
+    "bode",
+    "time_plot",
+    "sweep_plot",
+    "pole_zero_map",
+    "nyquist",
+    "root_locus",
+    "time_unit",
+    "IMAGE_FORMATS",
+    "_unit",
+]

@@ -154,6 +154,6 @@ def test_each_step_is_measured(capsys, tmp_path):
 
 
 def test_a_param_measurement_netc_cannot_read_is_warned_and_dropped():
-    ckt = netc.parse("t\nV1 1 0 AC 1\nR1 1 0 1k\n.meas ac ok param='1+2'\n.meas ac pick param='(1 < 2) ? 1 : 0'\n")
+    ckt = netc.parse("t\nV1 1 0 AC 1\nR1 1 0 1k\n.meas ac ok param='1+2'\n.meas ac pick param='ddt(2)'\n")
     assert [card.name for card in ckt.measures] == ["ok"]
     assert ckt.warnings[0].span.line == 5 and "ignored" in ckt.warnings[0].message

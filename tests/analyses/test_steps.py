@@ -159,7 +159,9 @@ def test_plot_overlays_the_steps_one_trace_per_signal_and_step(capsys, tmp_path,
     path = tmp_path / "rc.cir"
     path.write_text(RC)
     status, out, _ = run(capsys, "ac", path, "--param", "rr=1k,2k", "--plot", tmp_path / "bode.png")
-    assert status == 0 and (tmp_path / "bode.png").stat().st_size > 0 and "step 2/2" in out
+    assert status == 0 and (tmp_path / "bode.png").stat().st_size > 0 and out == ""  # --plot alone: no table
+    status, out, _ = run(capsys, "ac", path, "--param", "rr=1k,2k", "--plot", tmp_path / "bode.png", "--format", "text")
+    assert status == 0 and "step 2/2" in out
     assert list(drawn["responses"]) == ["v(2) [rr=1000]", "v(2) [rr=2000]"]
     _, alone = netc.ac(netc.parse(RC.replace("rr=1k", "rr=2k")), drawn["freqs"], outputs=["v(2)"])
     np.testing.assert_array_equal(drawn["responses"]["v(2) [rr=2000]"], alone["v(2)"])

@@ -7,7 +7,7 @@ from os import PathLike
 
 import numpy as np
 
-from .plots import _figure, _image_format, _save, _unit
+from ._figure import _unit, figure, image_format, save
 
 __all__ = ["sweep_plot"]
 
@@ -17,8 +17,8 @@ def sweep_plot(x, responses: Mapping[str, np.ndarray], path: str | PathLike, xla
 
     Returns the ``matplotlib.figure.Figure`` (see ``netc.plots``); ValueError for an extension other than .png and .svg.
     """
-    fmt = _image_format(path)
-    figure, (ax,) = _figure(1)
+    fmt = image_format(path)
+    fig, (ax,) = figure(1)
     for signal, values in responses.items():
         values = np.atleast_2d(np.asarray(values, dtype=float))
         for k, row in enumerate(values):
@@ -26,4 +26,4 @@ def sweep_plot(x, responses: Mapping[str, np.ndarray], path: str | PathLike, xla
     ax.set_xlabel(xlabel)
     ax.set_ylabel(_unit(responses))
     ax.legend(loc="best")
-    return _save(figure, path, fmt, title)
+    return save(fig, path, fmt, title)
