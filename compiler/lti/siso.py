@@ -20,11 +20,17 @@ def evaluate(A, b, c, d: Sequence[float], s: complex) -> complex:
 
 
 def _response(A, b, c, d: Sequence[float], s: complex) -> tuple[complex, float]:
-    """H(s) as `evaluate` gives it, and |c| |x| with x = (sI - A)^-1 b: the size its rounding is relative to."""
+    """H(s) as `evaluate` gives it, and the size its rounding is relative to.
+
+    That size is |c| |x| with x = (sI - A)^-1 b, plus |c| times the largest |x|:
+    the solve leaves rounding of the largest entry of x in every entry, so an
+    entry that is zero by structure reads as noise of that size, and c reads it.
+    """
     value, size = complex(sum(dk * s**k for k, dk in enumerate(d))), 0.0
     if A.shape[0]:
         x = np.linalg.solve(s * np.eye(A.shape[0]) - A, b.astype(complex))
-        value, size = value + complex(c @ x), float(np.abs(c) @ np.abs(x))
+        magnitude = np.abs(x)
+        value, size = value + complex(c @ x), float(np.abs(c) @ magnitude + np.abs(c).sum() * magnitude.max())
     return value, size
 
 

@@ -398,3 +398,17 @@ def test_an_integrator_with_feedthrough_keeps_its_zero(d, zeros):
     np.testing.assert_allclose(np.sort_complex(h.zeros), np.sort_complex(np.array(zeros, complex)), rtol=1e-9)
     s = 3.0j
     assert h(s) == pytest.approx(1000 / s + sum(dk * s**k for k, dk in enumerate(d)), rel=1e-12)
+
+
+def test_a_response_that_is_zero_by_structure_is_zero_in_every_netlist_order():
+    # random profile (seed 3621782634): V2 holds node 2, so the loops L1-R5 and L2-R7 (coupled by K1) hang
+    # between a fixed node and ground and v(n2) does not depend on V1: H = 0. In this order the solve left
+    # 8e-17 of rounding in an entry that is zero by structure, and H came out with 3 poles and gain 2e4.
+    text = (
+        "reordered\nR3 2 1 3080.0\nE1 n3 2 3 2 0.44\nV1 3 0 DC 0.0 AC 1.0\nI1 1 2 DC 5.98e-05\nR1 2 0 43700.0\n"
+        "G1 3 2 3 2 7.72e-05\nH1 n1 2 V1 -920.0\nK1 L1 L2 -0.613\nV2 2 0 DC 0.797\nR4 3 n1 214.0\nR8 2 3 7030.0\n"
+        "L2 n4 2 0.000265\nR5 0 n2 5440.0\nR6 0 n3 361.0\nC1 2 1 1.16e-09\nF1 3 1 V2 0.367\nL1 n2 2 1.85e-05\n"
+        "R2 3 2 18100.0\nR7 0 n4 115.0\n.end\n"
+    )
+    (h,) = netc.transfer_functions(netc.parse(text), inputs=["V1"], outputs=["v(n2)"])
+    assert h.gain == 0 and h.poles.size == 0 and h.zeros.size == 0
