@@ -41,9 +41,10 @@ def agree(text: str, *, voltage: float = 1e-6, vector: float = 1e-5) -> dict:
         if reference is None:
             continue
         if key.startswith("@"):
-            # a device current near zero is settled to the tight run's abstol (1e-15 A), no closer: a MOSFET
-            # with drain, source and bulk tied reads 0 in ngspice and 2.7e-18 A in netc (random profile)
-            floor = 1e-15 if key.split("[")[1].startswith("i") else 1e-18
+            # a device current near zero is settled to the tight run's abstol (1e-15 A), no closer, and a
+            # conductance to 1e-15 S (a thousandth of gmin): a MOSFET with drain, source and bulk tied reads
+            # id 0 in ngspice and 2.7e-18 A in netc, a JFET gm -1.8e-18 S against 0 (random profile)
+            floor = 1e-15 if key.split("[")[1][:1] in ("i", "g") else 1e-18
             bound = vector * widen * abs(reference) + floor
         elif key.startswith("v("):
             bound = widen * (voltage * abs(reference) + 1e-9)
