@@ -412,3 +412,17 @@ def test_a_response_that_is_zero_by_structure_is_zero_in_every_netlist_order():
     )
     (h,) = netc.transfer_functions(netc.parse(text), inputs=["V1"], outputs=["v(n2)"])
     assert h.gain == 0 and h.poles.size == 0 and h.zeros.size == 0
+
+
+def test_a_chain_of_transconductance_stages_keeps_its_poles_however_badly_scaled():
+    # each stage is R || L driven by a unit transconductance: v_k = g v_(k-1) R_k s L / (s L + R_k), so
+    # H = R1 R2 R3 R4 s^4 / prod(s + R_k / L); the model's b and c reach 1e32 while A is 1e7..1e9, and
+    # without balancing the rank decisions took H for 7.8e32 s / s (a corpus deck of this shape)
+    R = [2.0e9, 5.0e8, 4.0e7, 3.0e6]
+    cards = ["I1 1 0 AC 1", f"R1 1 0 {R[0]}", "L1 1 0 1"]
+    for k in range(2, 5):
+        cards += [f"G{k} {k} 0 {k - 1} 0 1", f"R{k} {k} 0 {R[k - 1]}", f"L{k} {k} 0 1"]
+    (h,) = netc.transfer_functions(netc.parse("gm chain\n" + "\n".join(cards) + "\n"), outputs=["v(4)"])
+    np.testing.assert_allclose(np.sort(h.poles.real), np.sort([-r for r in R]), rtol=1e-9)
+    assert h.zeros.size == 4 and np.all(h.zeros == 0)
+    assert h.gain == pytest.approx(np.prod(R), rel=1e-9)
