@@ -137,17 +137,30 @@ def observable_basis(A: np.ndarray, C: np.ndarray, *, rtol: float = 1e-10) -> np
 
 
 def balance(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """A diagonal similarity (powers of two) that balances A, applied to (A, B, C)."""
+    """A diagonal similarity (powers of two) that balances [[A, B], [C, 0]], applied to (A, B, C)."""
     Ab, B, C, _ = _balance(A, B, C)
     return Ab, B, C
 
 
 def _balance(A, B, C):
-    """(S^-1 A S, S^-1 B, C S, diag S) with S a diagonal of powers of two."""
-    if A.shape[0] == 0:
+    """(S^-1 A S, S^-1 B, C S, diag S) with S a diagonal of powers of two.
+
+    S balances A together with B and C: a model whose entries span decades (a
+    chain of transconductance stages: 1e7 in A, 1e32 in B and C) then has each
+    state's row and column of one size, so rank decisions are made at each
+    state's own scale. Powers of two change no digit, and H(s) stays as it is.
+    """
+    n = A.shape[0]
+    if n == 0:
         return A, B, C, np.ones(0)
-    Ab, (scale, _) = la.matrix_balance(A, permute=False, separate=True)
-    return Ab, B / scale[:, None], C * scale[None, :], scale
+    size = n + max(B.shape[1], C.shape[0])  # square: [[A, B], [C, 0]] padded with zeros
+    augmented = np.zeros((size, size))
+    augmented[:n, :n], augmented[:n, n : n + B.shape[1]], augmented[n : n + C.shape[0], :n] = A, B, C
+    if not np.all(np.isfinite(augmented)):
+        augmented = A
+    _, (scale, _) = la.matrix_balance(augmented, permute=False, separate=True)
+    scale = scale[:n]
+    return A * (1.0 / scale)[:, None] * scale[None, :], B / scale[:, None], C * scale[None, :], scale
 
 
 def _minimal(A, B, C, rtol):

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 import numpy as np
 import scipy.linalg as la
 
-from .minimal import minimal_realization
+from .minimal import balance, minimal_realization
 from .transfer import TransferFunction, TransferFunctions
 from .zeros import improper_zeros
 
@@ -150,24 +150,6 @@ def _cancel(
     return np.array(zeros, complex), np.array(poles, complex)
 
 
-def _balanced(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(T^-1 A T, T^-1 b, c T) for the diagonal T of powers of two that balances [[A, b], [c, 0]].
-
-    A similarity leaves H(s) as it is, and powers of two change no digit; but a
-    model whose entries span decades (a chain of transconductance stages: 1e7 in
-    A, 1e32 in b and c) has its rank decisions (minimal realization, zeros) made at
-    the scale of its largest entry, where the small ones are rounding. Balanced,
-    each state's row and column are of one size.
-    """
-    n = A.shape[0]
-    if n == 0 or not (np.all(np.isfinite(A)) and np.all(np.isfinite(b)) and np.all(np.isfinite(c))):
-        return A, b, c
-    augmented = np.block([[A, b[:, None]], [c[None, :], np.zeros((1, 1))]])
-    _, (scales, _) = la.matrix_balance(augmented, permute=False, separate=True)
-    t = scales[:n]
-    return A * (1.0 / t)[:, None] * t[None, :], b / t, c * t
-
-
 def siso_transfer(
     A: np.ndarray,
     b: np.ndarray,
@@ -196,7 +178,9 @@ def siso_transfer(
         changes H by at most this much (relative, on the jw axis); exactly hidden modes
         were already removed by the minimal realization
     """
-    A, b, c = _balanced(np.asarray(A, float), np.asarray(b, float).ravel(), np.asarray(c, float).ravel())
+    A, b, c = np.asarray(A, float), np.asarray(b, float).ravel(), np.asarray(c, float).ravel()
+    A, b, c = balance(A, b[:, None], c[None, :])  # exact: H is unchanged, each state at its own scale
+    b, c = b.ravel(), c.ravel()
     d = [float(x) for x in d] or [0.0]
     while len(d) > 1 and d[-1] == 0:
         d.pop()
