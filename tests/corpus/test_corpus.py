@@ -22,7 +22,6 @@ from .table import details, line
 #: decks that break the contract today, each with the fault in netc that breaks it (being fixed
 #: elsewhere). They are xfail(strict=False): delete a deck's line when the fix for it lands.
 KNOWN_FAULTS = {
-    "caizj__bus32seg16.sp": "slow capacitor-loop deck: its couplings join 11251 unknowns; the sparse reduction and AC sweep take 40-60 s, past the one-minute limit on a busy machine",
     "ddd__u741m2.sp": "uA741: the dense reduction leaves a spurious DC gain, H(0) = 1.5e-11 to v(13), which has none",
     "ddd__ua741.sp": "uA741: the dense reduction leaves a spurious DC gain, H(0) = -2.2e-11 to v(13), which has none",
     "ngspice__Tschebyschef-LP.cir": "V source with portnum (an S-parameter port) is refused",
