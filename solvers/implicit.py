@@ -42,7 +42,9 @@ through (E - gamma_0 h A)^-1 (the real factor, gamma_0 = 1 / lambda_1) so
 that damped stiff modes do not count. Each unknown's error must stay within
 ``rtol`` of the largest |x| it has had, and never below 1e-2 of the largest
 of its kind (node voltages, branch currents) nor of its DC reference; the
-scales are updated at every stop. The wanted step length is one of tmax /
+floors of the two kinds are tied through a typical conductance of the
+circuit, so that neither is ever zero while the other is not; the scales
+are updated at every stop. The wanted step length is one of tmax /
 2^(k/4), and each step is shortened to fit a whole number of them in what is
 left of the stretch to the next stop (output point or input corner): on a
 regular output grid a handful of step lengths, and factorizations, serve a
@@ -251,12 +253,25 @@ class _Rules:
 class _Tolerance:
     """Per-unknown error tolerances: rtol times each unknown's scale (see the module docstring).
 
+    The floors of the two kinds are tied through ``conductance``, a typical
+    conductance of the circuit [S] (:func:`_conductance`): a current's floor
+    is at least the voltages' floor times it, and a voltage's at least the
+    currents' over it. Without that tie a kind whose DC reference is zero
+    (the branch currents of a circuit whose sources feed only capacitors and
+    controlled sources) would get no floor at all, and a current that starts
+    from zero would be held to 1e-300 A until the step collapsed. Tied
+    through the circuit's own conductance, the floors scale with its
+    impedance level, as every other scale here does.
+
     ``weight``, when given, is the diagonal of E: :meth:`ratio` with ``weighted``
     measures an error in charge units against the tolerances times |E|.
     """
 
-    def __init__(self, x0: np.ndarray, reference: np.ndarray, kinds: np.ndarray, rtol: float, *, weight=None):
+    def __init__(
+        self, x0: np.ndarray, reference: np.ndarray, kinds: np.ndarray, rtol: float, *, conductance: float, weight=None
+    ):
         self.rtol = rtol
+        self.conductance = conductance
         self.scale = np.maximum(np.abs(x0), 1e-3 * np.abs(reference))
         self.kinds = np.array([kinds == 0, kinds != 0], dtype=float)  # 1 where an unknown is of the kind
         self.floor = _FULL_SCALE * (self.kinds * np.maximum(self.scale, np.abs(reference))).max(axis=1, initial=0.0)
@@ -270,6 +285,9 @@ class _Tolerance:
         scale = self.scale[:m]
         np.maximum(scale, np.abs(x), out=scale)
         np.maximum(self.floor, _FULL_SCALE * (self.kinds[:, :m] * scale).max(axis=1, initial=0.0), out=self.floor)
+        if self.conductance > 0:  # each kind's floor is at least the other's through the circuit's conductance
+            volts, amperes = self.floor
+            self.floor[:] = max(volts, amperes / self.conductance), max(amperes, volts * self.conductance)
         self.cover(m)
 
     def cover(self, m: int) -> None:
@@ -287,6 +305,16 @@ class _Tolerance:
         if error.size == 0:
             return 0.0
         return float(np.max(np.abs(error) * (self.weighted if weighted else self.inverse)[: error.size]))
+
+
+def _conductance(pencil: Ordered, kinds: np.ndarray) -> float:
+    """The median |A_ii| of the node rows that have one [S]: what a node typically conducts to the rest.
+
+    0 when no node row has a diagonal entry (the floors are then left untied).
+    """
+    diagonal = np.abs(pencil.A.diagonal())
+    nodes = diagonal[(kinds == 0) & (diagonal > 0)]
+    return float(np.median(nodes)) if nodes.size else 0.0
 
 
 def _quantized(h: float, longest: float) -> float:
@@ -365,7 +393,7 @@ def radau(
     rules = _Rules(pencil, B, NEGLIGIBLE * scale if scale > 0 else NEGLIGIBLE)
     u_end = signals.values(times[:1])[:, 0]
     point = _Point(rules.flushed(x), rules.flushed(pencil.A @ x + B @ u_end), np.zeros_like(x))
-    tolerance = _Tolerance(x, reference, kinds, rtol, weight=rules.diagonal)
+    tolerance = _Tolerance(x, reference, kinds, rtol, conductance=_conductance(pencil, kinds), weight=rules.diagonal)
     point = point.prefix(rules.first_prefix(point))
     restart = not consistent
     Y = np.empty((read.size, reported.size))

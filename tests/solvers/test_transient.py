@@ -282,6 +282,35 @@ def test_radau_capacitor_currents_read_through_x_prime_agree_with_the_exact_hold
     assert_stepped_agrees_with_the_exact_hold(circuit, outputs)
 
 
+def _sallen_key(stages: int, source: str, impedance: float) -> str:
+    """Unity-gain Sallen-Key stages, each op-amp a VCVS follower of gain 1e5, at an impedance level."""
+    cards = [f"V1 in 0 DC 0 {source}"]
+    previous = "in"
+    for k in range(stages):
+        r, c1, c2 = 10e3 * impedance, 20e-9 / impedance, 10e-9 / impedance
+        cards += [f"Ra{k} {previous} a{k} {r:g}", f"Rb{k} a{k} b{k} {r:g}", f"C1_{k} a{k} o{k} {c1:g}"]
+        cards += [f"C2_{k} b{k} 0 {c2:g}", f"E{k} o{k} 0 b{k} o{k} 1e5"]
+        previous = f"o{k}"
+    return "sallen-key\n" + "\n".join(cards) + "\n"
+
+
+@pytest.mark.parametrize("impedance", [1e-3, 1.0, 1e3])
+@pytest.mark.parametrize("source", ["SIN(0 1 500)", "PULSE(0 1 0 10u 10u 2m 4m)"])
+@pytest.mark.parametrize("stages", [1, 3])
+def test_radau_steps_circuits_whose_currents_have_no_dc_reference(stages, source, impedance):
+    # V1 feeds only capacitors and follower outputs: every branch current is 0 at DC and starts from 0, so
+    # the currents' error floor comes from the voltages' through the circuit's conductance; without it the
+    # step fell below 1e-16 s at t = 0. Agreement with the exact hold must not depend on the impedance level.
+    from netc.compiler import build_descriptor
+
+    circuit = netc.parse(_sallen_key(stages, source, impedance))
+    outputs = [f"v(o{stages - 1})", "i(V1)"]
+    t, exact = transient(netc.compile(circuit, outputs=outputs), tstep=1e-5, tstop=4e-3)
+    t, stepped = transient(build_descriptor(circuit, outputs=outputs), tstep=1e-5, tstop=4e-3)
+    for name in outputs:
+        assert np.abs(stepped[name] - exact[name]).max() <= 2e-3 * np.abs(exact[name]).max(), name
+
+
 def test_the_radau_tableau_and_its_transformation_meet_their_conditions():
     # Radau IIA: b = the last row of A (stiffly accurate) has order 5, the nodes are the Radau points,
     # and a^-1 = T diag(lambda) T^-1 with the conjugate pair; bhat with gamma_0 has order 3 (Hairer-Wanner IV.8)
