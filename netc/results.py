@@ -163,6 +163,24 @@ def run_yield(runs: list[dict], limits: list[tuple[str, float, float]]) -> float
     return sum(map(passes, runs)) / len(runs) if runs else 0.0
 
 
+def _source(held):
+    """The circuit itself behind a held compilation: a non-linear circuit, not its small-signal circuit."""
+    from netc.located import circuit_of
+
+    linearization = getattr(held, "linearization", None)
+    return linearization.source if linearization is not None else circuit_of(held)
+
+
+def _measured(data: dict, held, analysis: str) -> dict:
+    """``data`` with ``"measurements"`` when the netlist has ``.meas`` cards of ``analysis``, as the single command adds."""
+    import netc
+
+    circuit = _source(held)
+    if any(card.analysis == analysis for card in circuit.measures):
+        data["measurements"] = netc.measure(circuit, analysis)
+    return data
+
+
 def _compile(circuit) -> dict:
     import netc
 
@@ -184,21 +202,42 @@ def _op(circuit) -> dict:
 def _ac(circuit) -> dict:
     import netc
 
-    return linearized_json(ac_json(*netc.ac(circuit)), circuit)
+    return _measured(linearized_json(ac_json(*netc.ac(circuit)), circuit), circuit, "ac")
 
 
 def _tran(circuit) -> dict:
     import netc
 
-    return tran_json(*netc.transient(circuit))
+    return _measured(tran_json(*netc.transient(circuit)), circuit, "tran")
+
+
+def _dc(held) -> dict:
+    import netc
+
+    return _measured(dc_json(netc.dc_sweep(_source(held))), held, "dc")
+
+
+def _noise(held) -> dict:
+    import netc
+
+    return netc.noise(_source(held)).to_json()
+
+
+def _sens(held) -> dict:
+    import netc
+
+    return netc.sensitivity(_source(held)).to_json()
 
 
 #: analysis name -> circuit (or its held ``netc.compilation``, which they share) -> its JSON
-#: (the netlist's own .ac / .tran lines for ac and tran)
+#: (the netlist's own .ac, .tran, .dc, .noise and .sens lines; ac, tran and dc add their .meas results)
 ANALYSES: dict[str, Callable] = {
     "compile": _compile,
     "tf": _tf,
     "op": _op,
     "ac": _ac,
     "tran": _tran,
+    "dc": _dc,
+    "noise": _noise,
+    "sens": _sens,
 }

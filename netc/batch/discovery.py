@@ -7,6 +7,7 @@ import os
 import re
 from collections.abc import Iterable, Sequence
 
+from .options import Options
 from .tasks import BatchError, Task
 
 __all__ = ["EXTENSIONS", "discover"]
@@ -55,7 +56,8 @@ def _nothing(path: str) -> str:
     return "nothing matches" if _GLOB.search(path) else "no such file or folder"
 
 
-def discover(paths: Sequence[str], out: str, *, sandbox: bool | str | os.PathLike = True) -> list[Task]:
+def discover(paths: Sequence[str], out: str, *, sandbox: bool | str | os.PathLike = True,
+             options: Options | None = None) -> list[Task]:  # fmt: skip
     """The netlists ``paths`` name, in order, each with its result path under ``out``.
 
     Parameters
@@ -65,6 +67,7 @@ def discover(paths: Sequence[str], out: str, *, sandbox: bool | str | os.PathLik
     out : the output folder (skipped when it lies inside a searched folder)
     sandbox : True: includes may read only inside the folder a PATH names (a file's
         own folder); False: anywhere; a folder: only inside it
+    options : the analysis options every task carries (`netc.batch.options.Options`; None: none)
 
     Raises
     ------
@@ -88,5 +91,5 @@ def discover(paths: Sequence[str], out: str, *, sandbox: bool | str | os.PathLik
             seen.add(source)
             owners[output] = netlist
             jail = os.path.realpath(folder) if sandbox is True else os.path.realpath(sandbox) if sandbox else None
-            tasks.append(Task(len(tasks), netlist, source, output, jail, cwd))
+            tasks.append(Task(len(tasks), netlist, source, output, jail, cwd, options or Options()))
     return tasks

@@ -5,8 +5,8 @@ the netlist, then every ``.include`` and ``.lib`` file in the order read,
 with the section taken and the SHA-256 of the text, None for a file that
 could not be read or that the sandbox refused), also when the netlist is
 rejected, and stores it in the result document as ``"files"``. A result
-is current when it was made by this netc for the same netlist, analyses
-and sandbox, and every one of its files still reads the same
+is current when it was made by this netc for the same netlist, analyses,
+options and sandbox, and every one of its files still reads the same
 (`netc.netlist.includes.unchanged`): then reading the netlist again would
 read the same text from the same files. One reader decides both what a
 circuit is and what it depends on, so ``--resume`` sees every change the
@@ -37,7 +37,7 @@ def fingerprint(files: Sequence[SourceFile] | None) -> list[dict] | None:
 
 
 def is_current(document: dict, task: Task, analyses: Sequence[str], version: str) -> bool:
-    """Whether a stored result answers this run: same netlist, analyses, sandbox and netc, and its files unchanged.
+    """Whether a stored result answers this run: same netlist, analyses, options, sandbox and netc, and its files unchanged.
 
     Raises
     ------
@@ -48,6 +48,7 @@ def is_current(document: dict, task: Task, analyses: Sequence[str], version: str
     same = (
         document.get("netlist") == task.netlist
         and document.get("analyses") == list(analyses)
+        and document.get("options") == task.options.to_json()
         and document.get("sandbox") == task.sandbox
         and document.get("netc") == version
         and isinstance(files, list)

@@ -4,11 +4,13 @@ The document is JSON::
 
     {"netlist": PATH, "status": "ok" | "error", "diagnostics": [...],
      "compile": {...}, "tf": {...} | {"error": [...]}, ...,
-     "seconds": float, "analyses": [...], "sandbox": DIR | null,
+     "seconds": float, "analyses": [...], "options": {...}, "sandbox": DIR | null,
      "files": [{"path": str, "section": str | null, "sha256": str | null}] | null,
      "netc": VERSION}
 
-``"files"`` is what the front end read, the netlist first (see
+``"options"`` are the run's ``--sweep``/``--tstep``/``--tstop``
+(`netc.batch.options.Options.to_json`), which stand in for the netlist's
+own cards; ``"files"`` is what the front end read, the netlist first (see
 `netc.batch.fingerprints`); null when the worker died.
 
 Status rule: ``"error"`` when the netlist cannot be read or is rejected
@@ -67,7 +69,13 @@ def _finish(task: Task, document: dict, analyses: Sequence[str], files: Sequence
         if set(document.get(name) or ()) == {"error"}:
             document[name] = {"error": _relocated(document[name]["error"], task)}
     document["seconds"] = round(time.perf_counter() - start, 6)
-    document.update(analyses=list(analyses), sandbox=task.sandbox, files=fingerprint(files), netc=__version__)
+    document.update(
+        analyses=list(analyses),
+        options=task.options.to_json(),
+        sandbox=task.sandbox,
+        files=fingerprint(files),
+        netc=__version__,
+    )
     text = io.StringIO()
     try:
         write_json(document, text)
@@ -95,8 +103,32 @@ def analyse(task: Task, analyses: Sequence[str]) -> Outcome:
         return _analyse(task, analyses)
 
 
+class _Held:
+    """The held compilation of a circuit that every analysis of one netlist shares, made on first use.
+
+    A non-linear circuit is compiled at its operating point, which can fail
+    (a model netc does not compute, no convergence): the failure is raised by
+    each analysis that asks, as its own error, and the search is not repeated.
+    """
+
+    def __init__(self, circuit):
+        self._circuit, self._held, self._failure = circuit, None, None
+
+    def compilation(self):
+        from netc import compilation
+
+        if self._failure is not None:
+            raise self._failure
+        if self._held is None:
+            try:
+                self._held = compilation(self._circuit)
+            except Exception as exc:
+                self._failure = exc
+                raise
+        return self._held
+
+
 def _analyse(task: Task, analyses: Sequence[str]) -> Outcome:
-    from netc import compilation
     from netc.netlist.diagnostics import NetcError
     from netc.netlist.frontend import load
     from netc.results import ANALYSES
@@ -112,10 +144,10 @@ def _analyse(task: Task, analyses: Sequence[str]) -> Outcome:
         document["diagnostics"] = [_internal(task, "load", exc)]
     else:
         document["diagnostics"] = [d.to_json() for d in circuit.diagnostics]
-        held = compilation(circuit)  # compile and tf of one netlist reduce it once
+        held = _Held(task.options.apply(circuit))
         for name in analyses:
             try:
-                document[name] = ANALYSES[name](held)
+                document[name] = ANALYSES[name](held.compilation())
             except NetcError as exc:
                 document[name] = {"error": [d.to_json() for d in exc.diagnostics]}
             except Exception as exc:  # noqa: BLE001

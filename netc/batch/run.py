@@ -11,8 +11,10 @@ from collections.abc import Sequence
 from .cluster import run_on_dask
 from .discovery import discover
 from .fingerprints import is_current
+from .options import Options
 from .pool import LocalPool
 from .progress import Progress
+from .stale import stale_results
 from .summary import Summary, row, summary_csv
 from .tasks import Outcome, Task
 from .writing import remove_temporaries, write_atomic, write_result
@@ -49,6 +51,7 @@ def run_batch(
     scheduler: str | None = None,
     resume: bool = False,
     sandbox: bool | str | os.PathLike = True,
+    options: Options | None = None,
     progress=None,
 ) -> Summary:
     """Analyse every netlist ``paths`` name; write ``out/<path>.json`` for each, ``summary.json`` and ``summary.csv``.
@@ -61,13 +64,16 @@ def run_batch(
     jobs : local worker processes (default: the CPUs this process may use)
     scheduler : a Dask scheduler address (``tcp://HOST:PORT``); then the cluster's workers run the netlists
     resume : keep each stored result that is current (`netc.batch.fingerprints.is_current`: the same analyses,
-        sandbox and netc, and every file the front end read for it unchanged)
+        options, sandbox and netc, and every file the front end read for it unchanged)
+    options : ``--sweep``/``--tstep``/``--tstop``, cards that stand in for each netlist's own
+        (`netc.batch.options.Options`)
     progress : a stream for the progress bar, drawn only if it is a terminal
 
     Returns
     -------
     Summary
-        In discovery order; the rows' ``output`` paths are joined to ``out``.
+        In discovery order; the rows' ``output`` paths are joined to ``out``; the results of
+        netlists deleted since they were written are listed as stale (`netc.batch.stale`).
 
     Raises
     ------
@@ -81,7 +87,7 @@ def run_batch(
     from netc import __version__
 
     started = time.perf_counter()
-    tasks = discover(paths, out, sandbox=sandbox)
+    tasks = discover(paths, out, sandbox=sandbox, options=options)
     os.makedirs(out, exist_ok=True)
     remove_temporaries(out)
     rows: dict[int, dict] = {}
@@ -93,6 +99,7 @@ def run_batch(
     reused = len(rows)
     todo = [task for task in tasks if task.index not in rows]
     bar = Progress(progress, len(todo))
+    analysing = time.perf_counter()
     with ThreadPoolExecutor(
         max_workers=4, thread_name_prefix="netc-batch-write"
     ) as writer:  # fsync off the main thread
@@ -112,9 +119,11 @@ def run_batch(
                 pool.run(todo, deliver)
         for write in writes:
             write.result()
+    analysing = time.perf_counter() - analysing
     bar.close()
     ordered = [{**rows[task.index], "output": os.path.join(out, rows[task.index]["output"])} for task in tasks]
-    summary = Summary(ordered, reused, time.perf_counter() - started)
+    stale = stale_results(out, [task.output for task in tasks])
+    summary = Summary(ordered, reused, time.perf_counter() - started, analysing, stale)
     write_atomic(os.path.join(out, "summary.json"), json.dumps(summary.to_json(analyses), indent=2) + "\n")
     write_atomic(os.path.join(out, "summary.csv"), summary_csv(ordered))
     return summary

@@ -31,11 +31,29 @@ _CONTROL = re.compile("[\x00-\x1f\x7f-\x9f]")
 
 @dataclasses.dataclass(frozen=True)
 class Summary:
-    """A finished batch: one row per netlist in `COLUMNS`, the counts, and how many results were reused."""
+    """A finished batch: one row per netlist in `COLUMNS`, the counts, and how many results were reused.
+
+    ``seconds`` is the whole run; ``analysing`` the part spent analysing the
+    netlists whose results were not reused (the rate is theirs, `rate`);
+    ``stale`` the results of netlists deleted since they were written
+    (`netc.batch.stale`), which are in no row or count.
+    """
 
     rows: list[dict]
     reused: int
     seconds: float
+    analysing: float = 0.0
+    stale: list[dict] = dataclasses.field(default_factory=list)
+
+    @property
+    def analysed(self) -> int:
+        """The netlists this run analysed (not reused)."""
+        return len(self.rows) - self.reused
+
+    @property
+    def rate(self) -> float | None:
+        """Netlists analysed per second of analysing them; None when none was, or too fast to time."""
+        return self.analysed / self.analysing if self.analysed and self.analysing > 0 else None
 
     @property
     def ok(self) -> int:
@@ -46,9 +64,11 @@ class Summary:
         return len(self.rows) - self.ok
 
     def to_json(self, analyses: Sequence[str]) -> dict:
-        """``summary.json``: counts at the top level, then the rows."""
+        """``summary.json``: counts at the top level (``rate``: netlists analysed per second), the stale results, the rows."""
         return {"ok": self.ok, "error": self.error, "total": len(self.rows), "reused": self.reused,
-                "analyses": list(analyses), "seconds": round(self.seconds, 3), "netlists": self.rows}  # fmt: skip
+                "analyses": list(analyses), "seconds": round(self.seconds, 3),
+                "rate": None if self.rate is None else round(self.rate, 3), "stale": self.stale,
+                "netlists": self.rows}  # fmt: skip
 
 
 def row(document: dict, output: str) -> dict:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import dataclasses
 
+from .options import Options
+
 __all__ = ["BatchError", "Task", "Outcome"]
 
 
@@ -23,6 +25,7 @@ class Task:
     output : its result file, relative to the output folder (``lab1/rc.cir.json``)
     sandbox : absolute folder ``.include`` may read from, or None
     cwd : the working folder of the run, against which diagnostics' paths are written
+    options : the run's ``--sweep``/``--tstep``/``--tstop``, cards that stand in for the netlist's own
     """
 
     index: int
@@ -31,6 +34,7 @@ class Task:
     output: str
     sandbox: str | None
     cwd: str
+    options: Options = Options()
 
 
 @dataclasses.dataclass(frozen=True)

@@ -14,6 +14,7 @@ EXAMPLES = [
     "netc batch labs/ --out results",
     "netc batch 'labs/**/*.cir' --out results --analyses compile,tf,ac --jobs 4",
     "netc batch labs/ --out results --resume",
+    'netc batch labs/ --out results --analyses ac,tran,noise --sweep "dec 20 1 1meg" --tstop 5m',
     "netc batch labs/ --out results --scheduler tcp://10.0.0.5:8786",
 ]
 
@@ -43,8 +44,22 @@ def add_arguments(parser) -> None:
         "--analyses",
         default="compile,tf",
         metavar="LIST",
-        help=f"comma-separated, from {','.join(ANALYSES)} (default: compile,tf); ac and tran use the netlist's .ac and .tran lines",
+        help=f"comma-separated, from {','.join(ANALYSES)} (default: compile,tf); ac, tran, dc, noise and sens use "
+        "the netlist's .ac, .tran, .dc, .noise and .sens lines (ac, tran and dc add their .meas results)",
     )
+    parser.add_argument(
+        "--sweep",
+        metavar='"KIND POINTS FSTART FSTOP"',
+        help='the frequency sweep of ac and noise, e.g. "dec 20 1 1e6", in place of each netlist\'s .ac line '
+        "(and of its .noise line's sweep), so ac also runs on netlists without one",
+    )
+    parser.add_argument(
+        "--tstop",
+        metavar="T",
+        help="the stop time [s] of tran in place of each .tran line's, so tran also runs on netlists without one "
+        "(their time step: --tstep, else TSTOP/1000)",
+    )
+    parser.add_argument("--tstep", metavar="T", help="the time step [s] of tran, in place of each .tran line's")
     parser.add_argument(
         "--resume",
         action="store_true",
@@ -86,6 +101,7 @@ def run(args, out) -> int:
     from netc.batch import BatchError, run_batch
 
     sandbox = False if args.no_sandbox else args.sandbox or True
+    options = _options(args)
     try:
         summary = run_batch(
             args.paths,
@@ -95,6 +111,7 @@ def run(args, out) -> int:
             scheduler=args.scheduler,
             resume=args.resume,
             sandbox=sandbox,
+            options=options,
             progress=sys.stderr,
         )
     except BatchError as exc:
@@ -102,11 +119,30 @@ def run(args, out) -> int:
     except OSError as exc:
         print(f"netc batch: error: {exc}", file=sys.stderr)
         return 1
-    done = len(summary.rows) - summary.reused
-    rate = f", {done / summary.seconds:.0f}/s" if done and summary.seconds > 0 else ""
+    rate = f", {summary.rate:.3g}/s" if summary.rate is not None else ""
     reused = f", {summary.reused} reused" if summary.reused else ""
     out.write(
         f"{len(summary.rows)} netlists: {summary.ok} ok, {summary.error} error{reused} "
         f"in {summary.seconds:.1f} s{rate}; summary in {os.path.join(args.out, 'summary.json')}\n"
     )
+    if summary.stale:
+        print(f"netc batch: warning: {_stale(summary.stale)}", file=sys.stderr)
     return 0 if summary.error == 0 else 1
+
+
+def _stale(stale: list[dict]) -> str:
+    """The warning about the results of deleted netlists: how many, and the first few."""
+    shown = ", ".join(entry["output"] for entry in stale[:3]) + (", ..." if len(stale) > 3 else "")
+    return (f"{len(stale)} stale result{'s' if len(stale) > 1 else ''} of deleted netlists ({shown}): "
+            "left in place, in no count; listed under \"stale\" in the summary")  # fmt: skip
+
+
+def _options(args):
+    """The ``--sweep``/``--tstep``/``--tstop`` of the command line, read as the single commands read them."""
+    from netc.batch.options import Options
+
+    from .ac import read_sweep
+    from .tran import read_time
+
+    sweep = read_sweep(args.sweep) if args.sweep else None
+    return Options(sweep, read_time("--tstep", args.tstep), read_time("--tstop", args.tstop))
