@@ -53,7 +53,10 @@ def noise(
     the netlist's ``.noise`` card. The noise models are ngspice's (see
     `netc.compiler.mna.noise`); resistors take their ``ac=`` resistance in
     the equations, as in ngspice's AC analysis, and their DC resistance in
-    the thermal noise 4 k T / R.
+    the thermal noise 4 k T / R. A circuit with devices is analysed at its
+    DC operating point, with each device's shot, thermal and flicker noise
+    (`netc.compiler.devices.noise`), its series resistances' included, under
+    its name, in the contributions.
 
     Returns
     -------
@@ -108,7 +111,15 @@ def noise(
     desc, index = assemble_mna(ac_circuit, [signal])
     if ac_circuit is not circuit:  # numbered alike; the thermal noise is that of each DC resistance
         index = Unknowns(circuit)
-    sources = noise_sources(index, temperature=circuit_temperature(circuit))
+    temperature = circuit_temperature(circuit)
+    sources = noise_sources(index, temperature=temperature)
+    linearization = getattr(subject, "linearization", None)
+    if linearization is not None:  # the devices' noise at the operating point, their series resistors' theirs
+        from netc.compiler.devices.noise import device_noise, series_resistors
+
+        series = series_resistors(linearization)
+        sources = [kept for group in sources if (kept := group.without(series)) is not None]
+        sources += device_noise(linearization, index, temperature=temperature)
     return _noise(desc, sources, source, freqs)
 
 

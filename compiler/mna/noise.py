@@ -8,14 +8,15 @@ resistors costs a few array operations. ngspice's models (``resnoise.c``,
 ``nevalsrc.c``): a resistor R at temperature T has thermal noise 4 k T / R,
 T being the circuit's temperature plus the resistor's ``dtemp=``; a
 resistor with ``noisy=0`` and every ideal source is noiseless. Each element
-kind with noise has one function in `NOISE_MODELS`, so device noise (shot
-noise 2 q |I|, flicker noise KF I^AF / f, at the operating point) plugs in
-as more entries: each returns (element names, injection pattern, PSD(f)).
+kind with noise has one function in `NOISE_MODELS`: each returns (element
+names, injection pattern, PSD(f)). The devices of a non-linear circuit,
+whose small-signal circuit holds no device, bring theirs from their
+operating point (`netc.compiler.devices.noise`) in the same form.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,7 +26,7 @@ from netc.netlist import elements as el
 
 from .unknowns import GROUND_INDEX, Unknowns
 
-__all__ = ["BOLTZMANN", "KELVIN", "NoiseSources", "NOISE_MODELS", "noise_sources"]
+__all__ = ["BOLTZMANN", "KELVIN", "NoiseSources", "NOISE_MODELS", "between", "noise_sources"]
 
 #: Boltzmann's constant [J/K], ngspice's value
 BOLTZMANN = 1.38064852e-23
@@ -50,8 +51,19 @@ class NoiseSources:
     pattern: sp.csc_array
     density: Callable[[np.ndarray], np.ndarray]
 
+    def without(self, names: Collection[str]) -> NoiseSources | None:
+        """These generators less those of the elements ``names``; None when none is left."""
+        keep = np.array([name not in names for name in self.elements], dtype=bool)
+        if keep.all():
+            return self
+        if not keep.any():
+            return None
+        density = self.density
+        return NoiseSources(tuple(n for n, k in zip(self.elements, keep) if k), self.kind,
+                            sp.csc_array(self.pattern[:, np.flatnonzero(keep)]), lambda f: density(f)[keep])  # fmt: skip
 
-def _between(index: Unknowns, a: np.ndarray, b: np.ndarray) -> sp.csc_array:
+
+def between(index: Unknowns, a: np.ndarray, b: np.ndarray) -> sp.csc_array:
     """Columns of currents leaving nodes ``a`` and entering nodes ``b`` (ground rows dropped)."""
     k = np.arange(a.size)
     rows, cols, values = (
@@ -69,7 +81,7 @@ def _resistor_noise(resistors: list[el.Resistor], index: Unknowns, temperature: 
         return []
     celsius = np.array([temperature if r.noise_temperature is None else r.noise_temperature for r in resistors])
     level = 4.0 * BOLTZMANN * (celsius + KELVIN) / np.abs(np.array([r.resistance for r in resistors]))
-    pattern = _between(index, index.nodes(resistors, "n_pos"), index.nodes(resistors, "n_neg"))
+    pattern = between(index, index.nodes(resistors, "n_pos"), index.nodes(resistors, "n_neg"))
     density = lambda f: np.repeat(level[:, None], np.size(f), axis=1)  # noqa: E731 - white noise
     return [NoiseSources(tuple(r.name for r in resistors), "thermal", pattern, density)]
 
