@@ -17,7 +17,8 @@ def measure(subject, analysis: str, *, tstep: float | None = None, tstop: float 
     netlist's own line unless ``tstep``/``tstop``/``uic`` (tran), ``sweep`` (ac: as
     ``netc.ac`` takes it; dc: as ``netc.dc_sweep``) or ``sweep2`` say
     otherwise. A measurement that finds nothing is NaN. A nested dc sweep
-    is measured over its first outer value.
+    is measured as ngspice 39 measures it: over every outer value, one
+    inner sweep after another (`_swept`).
 
     Examples
     --------
@@ -31,7 +32,7 @@ def measure(subject, analysis: str, *, tstep: float | None = None, tstop: float 
     return _measure(circuit, subject, analysis, (tstep, tstop, uic), sweep, sweep2)
 
 
-@located
+@located(linearize=False)  # each analysis takes the circuit as its command does: tran and dc the non-linear one
 def _measure(circuit: Circuit, subject, analysis, times, sweep, sweep2) -> dict[str, float]:
     import numpy as np
 
@@ -48,6 +49,7 @@ def _measure(circuit: Circuit, subject, analysis, times, sweep, sweep2) -> dict[
         signals += [s for s in [card.signal, *(c.signal for c in conditions), *(c.signal2 for c in conditions)] if s]
     names = {signal: canonical_name(circuit, signal) for signal in signals}
     wanted = list(dict.fromkeys(names.values()))
+    starts = None
     if analysis == "tran":
         tstep, tstop, uic = times
         x, responses = netc.transient(circuit, tstep=tstep, tstop=tstop, uic=uic, outputs=wanted)[:2]
@@ -55,16 +57,37 @@ def _measure(circuit: Circuit, subject, analysis, times, sweep, sweep2) -> dict[
         x, responses = netc.ac(circuit, outputs=wanted, sweep=sweep)
     else:
         result = netc.dc_sweep(subject, sweep=sweep, sweep2=sweep2, outputs=wanted)
-        x = result.values
-        responses = {k: v[0] if v.ndim == 2 else v for k, v in result.outputs.items()}
+        x, responses, starts = _swept(result)
 
     def read(signal):
         return np.real(np.asarray(responses[names[signal]]))
 
     results: dict[str, float] = {}
     for card in cards:
-        results[card.name] = _parameter(card, results) if card.kind == "param" else _measure_card(card, x, read)
+        results[card.name] = (
+            _parameter(card, results) if card.kind == "param" else _measure_card(card, x, read, starts=starts)
+        )
     return results
+
+
+def _swept(result):
+    """The scale, responses and inner sweeps' first samples a dc measurement reads: every outer value in turn.
+
+    ngspice 39 keeps a nested sweep as one vector, the inner sweep run again at
+    each outer value, over a scale that is the inner value (it jumps back at
+    each new outer value), and measures that whole vector: a MAX is the
+    largest over every outer value, a WHEN the first crossing in that order,
+    an INTEG the trapezoids of the whole path, the jumps back included (and
+    crossings counted as `netc.solvers.measure.measure` says of ``starts``).
+    """
+    import numpy as np
+
+    outputs = {k: np.asarray(v) for k, v in result.outputs.items()}
+    if result.values2 is None:
+        return result.values, outputs, [0]
+    inner, repeats = len(result.values), len(result.values2)
+    starts = list(range(0, inner * repeats, inner))
+    return np.tile(result.values, repeats), {k: v.reshape(-1) for k, v in outputs.items()}, starts
 
 
 def _parameter(card, results: dict[str, float]) -> float:

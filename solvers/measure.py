@@ -26,6 +26,7 @@ is NaN, as ngspice reports it failed.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -49,18 +50,26 @@ def _interpolate(x: np.ndarray, y: np.ndarray, at: float) -> float:
     return math.nan
 
 
-def _crossing(x: np.ndarray, y: np.ndarray, condition: Condition, level: np.ndarray) -> float:
+def _crossing(x: np.ndarray, y: np.ndarray, condition: Condition, level: np.ndarray, starts) -> float:
     """The abscissa where ``y`` crosses ``level`` as ``condition`` asks (see the module docstring)."""
-    keep = x >= condition.td
-    x, y, level = x[keep], y[keep], level[keep]
+    if starts is None:
+        keep = x >= condition.td
+        x, y, level = x[keep], y[keep], level[keep]
     if x.size < 3:
         return math.nan
     above = y[1] >= level[1]
     # ngspice counts (without locating) a rise onto the level between the first two samples
     early = above and y[0] <= level[0]
     counts = {"rise": int(early), "fall": 0, "cross": int(early)}
+    again = {int(k) for k in starts or () if k >= 2}
     found = math.nan
     for k in range(2, x.size):
+        if k in again:  # a nested dc sweep begins again: the side is set anew, crossings are counted from zero
+            above = y[k] >= level[k]
+            counts["cross"] = 0
+            if above and y[k - 1] <= level[k - 1]:  # and a rise onto the level from the sweep before is one
+                counts["rise"] = counts["cross"] = 1
+            continue
         if not above and y[k] >= level[k]:
             above, edge = True, "rise"
         elif above and y[k] <= level[k]:
@@ -80,13 +89,13 @@ def _crossing(x: np.ndarray, y: np.ndarray, condition: Condition, level: np.ndar
     return found
 
 
-def _where(condition: Condition, x: np.ndarray, read) -> float:
+def _where(condition: Condition, x: np.ndarray, read, starts) -> float:
     """The abscissa of a TRIG, TARG or WHEN condition."""
     if condition.at is not None:
         return condition.at
     y = read(condition.signal)
     level = read(condition.signal2) if condition.signal2 is not None else np.full(x.size, condition.value)
-    return _crossing(x, y, condition, level)
+    return _crossing(x, y, condition, level, starts)
 
 
 def _integral(x: np.ndarray, y: np.ndarray) -> float:
@@ -136,14 +145,20 @@ def _slope(x: np.ndarray, y: np.ndarray, at: float) -> float:
     return float(slopes[k - 1])
 
 
-def measure(card: MeasureCard, x, read) -> float:
+def measure(card: MeasureCard, x, read, *, starts: Sequence[int] | None = None) -> float:
     """The value of one ``.meas`` card over the scale ``x``; ``read(signal)`` gives a signal's real samples.
 
     Parameters
     ----------
     card : a ``netc.netlist.measures.MeasureCard``
-    x : the scale: time [s], frequency [Hz] or the swept value, increasing
+    x : the scale: time [s], frequency [Hz] or the swept value (increasing, or a nested dc sweep's
+        inner values once per outer value)
     read : signal (a ``Signal``) -> real ndarray over ``x``
+    starts : for a dc sweep, the samples where each inner sweep begins (``[0]`` for one sweep);
+        None for tran and ac. A dc sweep's crossings ignore TD (ngspice keeps the sweep's start
+        there), and each inner sweep after the first sets the side of the level anew and counts
+        its crossings (CROSS) from zero, while RISE and FALL go on counting, as ngspice 39's
+        ``com_measure2.c`` does where the scale returns to its start
 
     Returns
     -------
@@ -153,12 +168,12 @@ def measure(card: MeasureCard, x, read) -> float:
     x = np.asarray(x, dtype=float)
     kind = card.kind
     if kind == "trig":
-        return _where(card.target, x, read) - _where(card.condition, x, read)
+        return _where(card.target, x, read, starts) - _where(card.condition, x, read, starts)
     if kind == "when":
-        return _where(card.condition, x, read)
+        return _where(card.condition, x, read, starts)
     y = read(card.signal)
     if kind in ("find", "deriv"):
-        at = card.at if card.condition is None else _where(card.condition, x, read)
+        at = card.at if card.condition is None else _where(card.condition, x, read, starts)
         if math.isnan(at):
             return math.nan
         return _interpolate(x, y, at) if kind == "find" else _slope(x, y, at)

@@ -78,6 +78,61 @@ I1 0 2 1m
 .end
 """
 
+# a nested sweep is measured over every outer value in turn (ngspice keeps it as one vector whose scale
+# jumps back to the inner start): CROSS counts again in each inner sweep, RISE and FALL go on; a diode
+# makes the path non-linear, and the tight options hold both operating points far below 1e-4
+NESTED = """meas nested dc
+V1 1 0 0
+V2 4 0 0
+R1 1 2 1k
+D1 2 0 dmod
+R2 2 4 2k
+.model dmod D(IS=1e-14)
+.options reltol=1e-9 vntol=1e-12 abstol=1e-15
+.dc V1 0 5 0.25 V2 0 2 0.5
+.meas dc w1 WHEN v(2)=0.6 CROSS=1
+.meas dc w2 WHEN v(2)=0.6 CROSS=2
+.meas dc r3 WHEN v(2)=0.6 RISE=3
+.meas dc r5 WHEN v(2)=0.6 RISE=5
+.meas dc f1 WHEN v(2)=0.6 FALL=1
+.meas dc rl WHEN v(2)=0.6 RISE=LAST
+.meas dc cl WHEN v(2)=0.6 CROSS=LAST
+.meas dc fw FIND i(V1) WHEN v(2)=0.65 RISE=3
+.meas dc tt TRIG v(2) VAL=0.3 RISE=2 TARG v(2) VAL=0.65 RISE=2
+.meas dc top MAX v(2)
+.meas dc mean AVG v(2)
+.meas dc area INTEG v(2)
+.meas dc rms RMS v(2)
+.meas dc win MAX i(V1) FROM=1 TO=4
+.meas dc f2 FIND v(2) AT=2.6
+.end
+"""
+# a sweep from negative values: its crossings there count (TD is no cut-off in dc)
+NEGATIVE = """meas negative dc
+V1 1 0 0
+R1 1 2 1k
+R2 2 0 1k
+.dc V1 -2 2 0.25
+.meas dc w1 WHEN v(2)=-0.5
+.meas dc w2 WHEN v(2)=0.25 CROSS=1
+.end
+"""
+
+
+def test_a_nested_sweep_is_measured_over_every_outer_value():
+    text = "n\nV1 1 0 0\nV2 3 0 0\nR1 1 2 1k\nR2 2 3 1k\n.dc V1 0 1 0.5 V2 0 2 1\n"
+    cards = [".meas dc top MAX v(2)", ".meas dc mean AVG v(2)", ".meas dc up WHEN v(2)=0.9", ".meas dc twice WHEN v(2)=0.9 CROSS=2",
+             ".meas dc at FIND v(2) AT=0.75", ".meas dc area INTEG v(2)"]  # fmt: skip
+    values = netc.measure(netc.parse(text + "\n".join(cards) + "\n"), "dc")
+    # v(2) = (V1 + V2) / 2 over V1 = 0, 0.5, 1 at V2 = 0, then 1, then 2: the largest is (1 + 2) / 2
+    assert values["top"] == pytest.approx(1.5, abs=1e-12)
+    # trapezoids along the whole path, the jumps back from V1 = 1 to 0 included, over the span 1 - 0:
+    # 0.25 + 0.75 + 1.25 (each inner sweep) - 0.5 - 1 (the jumps back at 0.5 and 1 V)
+    assert values["mean"] == pytest.approx(0.75, abs=1e-12) and values["area"] == pytest.approx(0.75, abs=1e-12)
+    assert values["up"] == pytest.approx(0.8, abs=1e-12)  # at V2 = 1: (V1 + 1) / 2 = 0.9
+    assert math.isnan(values["twice"])  # one crossing in each inner sweep: CROSS counts again in each
+    assert values["at"] == pytest.approx(0.375, abs=1e-12)  # the first V1 = 0.75, at V2 = 0
+
 
 def _ngspice_measures(text: str, tmp_path) -> dict[str, float]:
     """Run the deck with ngspice -b and read its 'name = value' measurement lines (failed ones: NaN)."""
@@ -92,7 +147,7 @@ def _ngspice_measures(text: str, tmp_path) -> dict[str, float]:
 
 
 @needs_ngspice
-@pytest.mark.parametrize("text, analysis", [(TRAN, "tran"), (AC, "ac"), (DC, "dc")])
+@pytest.mark.parametrize("text, analysis", [(TRAN, "tran"), (AC, "ac"), (DC, "dc"), (NESTED, "dc"), (NEGATIVE, "dc")])
 def test_measurements_match_ngspice(text, analysis, tmp_path):
     theirs = _ngspice_measures(text, tmp_path)
     ours = netc.measure(netc.parse(text), analysis)
