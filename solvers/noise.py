@@ -163,22 +163,13 @@ def noise(desc: Descriptor, sources: Sequence[NoiseSources], source: str, freqs)
     b = sp.csc_array(desc.B)[:, [list(desc.inputs).index(source)]].toarray()[:, 0]
     gain = b @ Z
     names = [name for group in sources for name in group.elements]
-    if sources:
-        pattern = sp.csc_array(sp.hstack([group.pattern for group in sources]))
-        densities = np.vstack([group.density(freqs) for group in sources])
-        generated = np.abs(pattern.T @ Z) ** 2 * densities
-    else:
-        generated = np.zeros((0, freqs.size))
+    generated = _generated(sources, Z, freqs)
     output = generated.sum(axis=0)
     gain_squared = np.maximum(np.abs(gain) ** 2, _MIN_GAIN)
     intervals = _intervals(freqs, generated)
     out_total = intervals.sum(axis=1)
     in_total = intervals @ (1.0 / gain_squared[1:]) if freqs.size > 1 else out_total
-    contributions: dict[str, np.ndarray] = {}
-    totals: dict[str, float] = {}
-    for name, density, total in zip(names, generated, out_total):
-        contributions[name] = contributions[name] + density if name in contributions else density
-        totals[name] = totals.get(name, 0.0) + float(total)
+    contributions, totals = _by_element(names, generated, out_total)
     return NoiseSpectrum(
         freq=freqs,
         onoise=np.sqrt(output),
@@ -187,8 +178,31 @@ def noise(desc: Descriptor, sources: Sequence[NoiseSources], source: str, freqs)
         gain=gain,
         onoise_total=math.sqrt(out_total.sum()),
         inoise_total=math.sqrt(in_total.sum()),
-        contribution_totals={name: math.sqrt(total) for name, total in totals.items()},
+        contribution_totals=dict(zip(totals, np.sqrt(list(totals.values())).tolist())),
     )
+
+
+def _generated(sources: Sequence[NoiseSources], Z: np.ndarray, freqs: np.ndarray) -> np.ndarray:
+    """Each generator's output noise |z[r] . w|^2 S(f) [V^2/Hz], a row per generator in the order of ``sources``."""
+    rows = []
+    for group in sources:
+        rows.append(np.abs(group.pattern.T @ Z) ** 2 * group.density(freqs))
+    if not rows:
+        return np.zeros((0, freqs.size))
+    return rows[0] if len(rows) == 1 else np.concatenate(rows)
+
+
+def _by_element(names: list[str], generated: np.ndarray, totals: np.ndarray) -> tuple[dict, dict]:
+    """Each element's density (its generators' summed) and its integrated noise [V^2], in the order of ``names``."""
+    order = dict.fromkeys(names)
+    if len(order) == len(names):  # one generator each: the rows as they are
+        return dict(zip(names, generated)), dict(zip(names, totals.tolist()))
+    position = {name: k for k, name in enumerate(order)}
+    rows = np.fromiter((position[name] for name in names), dtype=np.intp, count=len(names))
+    summed = np.zeros((len(order), generated.shape[1]))
+    np.add.at(summed, rows, generated)
+    total = np.bincount(rows, weights=totals, minlength=len(order))
+    return dict(zip(order, summed)), dict(zip(order, total.tolist()))
 
 
 def _adjoints(desc: Descriptor, s: np.ndarray) -> np.ndarray:
@@ -208,24 +222,29 @@ def _adjoints(desc: Descriptor, s: np.ndarray) -> np.ndarray:
     order = toward(targets, ET, AT)
     pencil = permuted(order, ET, AT)
     rhs = c[order].astype(complex)
+    Zt = np.empty((s.size, order.size), dtype=complex)  # each frequency's solution, solved in place
+    Zt[:] = rhs
     if pencil.half == 1:  # a chain: LAPACK's tridiagonal solver (partial pivoting)
         band = pencil.banded()
-        Zt = np.empty((s.size, order.size), dtype=complex)
+        E, A = band.E.astype(complex), band.A.astype(complex)
         for k, sk in enumerate(s):
-            diagonals = sk * band.E - band.A
-            _, _, _, z, info = lapack.zgtsv(diagonals[0, 1:], diagonals[1], diagonals[2, :-1], rhs)
+            diagonals = sk * E
+            diagonals -= A
+            *_, z, info = lapack.zgtsv(diagonals[0, 1:], diagonals[1], diagonals[2, :-1], Zt[k],
+                                       overwrite_dl=True, overwrite_d=True, overwrite_du=True, overwrite_b=True)  # fmt: skip
             if info != 0:
                 raise _singular(sk)
-            Zt[k] = z
+            Zt[k] = z  # a copy only where LAPACK could not work in place
         Z[order] = Zt.T
         return Z
     if pencil.half <= _BANDED:
         band = pencil.banded()
         half = band.half
-        ab_E, ab_A = lapack_band(band.E, half), lapack_band(band.A, half)
-        Zt = np.empty((s.size, order.size), dtype=complex)
+        ab_E, ab_A = lapack_band(band.E, half).astype(complex), lapack_band(band.A, half).astype(complex)
         for k, sk in enumerate(s):
-            _, _, z, info = lapack.zgbsv(half, half, sk * ab_E - ab_A, rhs)
+            ab = sk * ab_E
+            ab -= ab_A
+            *_, z, info = lapack.zgbsv(half, half, ab, Zt[k], overwrite_ab=True, overwrite_b=True)
             if info != 0:
                 raise _singular(sk)
             Zt[k] = z

@@ -87,7 +87,7 @@ class _Group:
     def sources(self, index: Unknowns, plus: str, minus: str, kind: str, density) -> NoiseSources:
         if not callable(density):
             level = np.asarray(density, dtype=float)
-            density = lambda f: np.repeat(level[:, None], np.size(f), axis=1)  # noqa: E731 - white noise
+            density = lambda f: np.broadcast_to(level[:, None], (level.size, np.size(f)))  # noqa: E731 - white noise
         return NoiseSources(tuple(self.names), kind, self.between(index, plus, minus), density)
 
 

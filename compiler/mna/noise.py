@@ -43,7 +43,8 @@ class NoiseSources:
     elements : the element each generator belongs to (contributions are summed per element)
     kind : what noise they are (``"thermal"``, ``"shot"``, ``"flicker"``)
     pattern : (N, k) sparse; column j holds the current each MNA row receives per unit of generator j's
-    density : f [Hz] (1-D) -> (k, f.size) array of each generator's one-sided PSD [A^2/Hz]
+    density : f [Hz] (1-D) -> (k, f.size) array of each generator's one-sided PSD [A^2/Hz] (read only:
+        a white spectrum may be a broadcast view)
     """
 
     elements: tuple[str, ...]
@@ -82,7 +83,7 @@ def _resistor_noise(resistors: list[el.Resistor], index: Unknowns, temperature: 
     celsius = np.array([temperature if r.noise_temperature is None else r.noise_temperature for r in resistors])
     level = 4.0 * BOLTZMANN * (celsius + KELVIN) / np.abs(np.array([r.resistance for r in resistors]))
     pattern = between(index, index.nodes(resistors, "n_pos"), index.nodes(resistors, "n_neg"))
-    density = lambda f: np.repeat(level[:, None], np.size(f), axis=1)  # noqa: E731 - white noise
+    density = lambda f: np.broadcast_to(level[:, None], (level.size, np.size(f)))  # noqa: E731 - white noise
     return [NoiseSources(tuple(r.name for r in resistors), "thermal", pattern, density)]
 
 
