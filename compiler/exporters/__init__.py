@@ -23,9 +23,9 @@ latex      state equations and matrices                   latex
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 
+from .jsontext import json_text
 from .latex import model_latex
 from .mat import model_mat
 from .matlab import descriptor_matlab, model_matlab
@@ -34,11 +34,11 @@ from .npz import model_npz
 from .numbers import check_dense_text
 from .spice import circuit_spice
 
-__all__ = ["EXPORTERS", "DESCRIPTOR_EXPORTERS", "export", "export_descriptor"]
+__all__ = ["EXPORTERS", "DESCRIPTOR_EXPORTERS", "export", "export_descriptor", "json_text"]
 
 
 def _json(model) -> str:
-    return json.dumps(model.to_json(), indent=2) + "\n"
+    return json_text(model.to_json())
 
 
 def _spice(model) -> str:
@@ -48,7 +48,7 @@ def _spice(model) -> str:
 
 
 def _descriptor_json(descriptor) -> str:
-    return json.dumps(descriptor.to_json(), indent=2) + "\n"
+    return json_text(descriptor.to_json())
 
 
 #: format name -> (exporter of a StateSpace, writes bytes)

@@ -8,6 +8,8 @@ import os
 import time
 from collections.abc import Sequence
 
+from netc.compiler.exporters.jsontext import json_text
+
 from .cluster import run_on_dask
 from .discovery import discover
 from .fingerprints import is_current
@@ -124,6 +126,6 @@ def run_batch(
     ordered = [{**rows[task.index], "output": os.path.join(out, rows[task.index]["output"])} for task in tasks]
     stale = stale_results(out, [task.output for task in tasks])
     summary = Summary(ordered, reused, time.perf_counter() - started, analysing, stale)
-    write_atomic(os.path.join(out, "summary.json"), json.dumps(summary.to_json(analyses), indent=2) + "\n")
+    write_atomic(os.path.join(out, "summary.json"), json_text(summary.to_json(analyses)))
     write_atomic(os.path.join(out, "summary.csv"), summary_csv(ordered))
     return summary

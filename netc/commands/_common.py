@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import contextlib
-import json
-import math
 import sys
 import warnings
 
@@ -129,18 +127,8 @@ def load_deck(args, **options):
     return deck
 
 
-def _finite(value):
-    """JSON has no NaN or infinity: write them as null."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_finite(v) for v in value]
-    return value
-
-
 def write_json(data, out) -> None:
-    """Write ``data`` as indented, strict JSON followed by a newline."""
-    json.dump(_finite(data), out, indent=2, allow_nan=False)
-    out.write("\n")
+    """Write ``data`` as indented, strict JSON followed by a newline (``netc.compiler.exporters.json_text``)."""
+    from netc.compiler.exporters.jsontext import json_text
+
+    out.write(json_text(data))
