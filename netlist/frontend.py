@@ -27,7 +27,7 @@ from .includes import expand_includes
 from .initial_conditions import ignored_ic_warnings
 from .limits import Limits
 from .macromodels import expand_macromodels
-from .plausibility import negative_value_warnings
+from .plausibility import coupling_warnings, negative_value_warnings
 from .preprocess import split_cards
 from .records import ElementCard, TempCard
 from .references import check_references
@@ -181,6 +181,7 @@ def build_circuit(title: str, records: list, filename: str, diagnostics: list[Di
         diagnostics.extend(exc.diagnostics)
         _stop_on_errors(diagnostics)
     diagnostics.extend(negative_value_warnings(elements))
+    diagnostics.extend(coupling_warnings(elements))
     fields = assemble_directives(directives, elements, spelling, scope, diagnostics, limits=limits)
     diagnostics.extend(scope.take_notes())
     nodes = tuple(spelled for spelled in spelling.values() if spelled != "0")

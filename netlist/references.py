@@ -37,7 +37,8 @@ def check_references(elements: list[Element], diagnostics: list[Diagnostic]) -> 
 
     Errors go to ``diagnostics``: a name used twice (at the second card), an
     F or H whose control is not a voltage source, a K that does not couple
-    two different inductors or whose coupling factor exceeds 1 in size.
+    two different inductors. Coupling factors are judged with the coils they
+    couple (`netc.netlist.plausibility.coupling_warnings`).
     """
     names = [element.name.lower() for element in elements]
     by_name: dict[str, Element] = dict(zip(reversed(names), reversed(elements)))  # the first of a name wins
@@ -68,9 +69,6 @@ def check_references(elements: list[Element], diagnostics: list[Diagnostic]) -> 
             elif [t.name for t in targets] != written:
                 spelled = {field.attribute: target.name for field, target in zip(refs, targets)}
                 result = _replace(result, elements, index, **spelled)
-        if isinstance(element, MutualInductance) and abs(element.coupling) > 1:
-            _report(diagnostics, seen, element, f"{element.name}: the coupling factor {element.coupling:g} is larger than 1 in size",
-                        "|k| <= 1 for physical coupled inductors")  # fmt: skip
     return result
 
 

@@ -13,7 +13,6 @@ from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError, error
 from netc.netlist.signals import Signal
 
-from .couplings import coupling_errors
 from .descriptor import Descriptor
 from .outputs import output_matrices, resolve_outputs
 from .stamps import Stamp, stamp_all
@@ -24,8 +23,7 @@ __all__ = ["build_descriptor", "assemble_mna", "assemble"]
 
 
 def _check_values(index: Unknowns) -> None:
-    """Reject the values no linear model can hold (a zero resistance, a value that is not finite)
-    and the couplings no passive coils have (``netc.compiler.mna.couplings``).
+    """Reject the values no linear model can hold (a zero resistance, a value that is not finite).
 
     The values are tested as arrays, kind by kind; only when one fails is the
     netlist scanned for the errors, in netlist order.
@@ -37,9 +35,6 @@ def _check_values(index: Unknowns) -> None:
             values = np.array(list(map(attrgetter(kind.value_field), index.of(kind))), dtype=float)
             suspect = suspect or not np.isfinite(values).all() or (kind is el.Resistor and not values.all())
     if not suspect:
-        couplings = coupling_errors(index.of(el.Inductor), index.of(el.MutualInductance))
-        if couplings:
-            raise CircuitError(*couplings)
         return
     elements = index.circuit.elements
     problems = [

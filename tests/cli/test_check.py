@@ -180,7 +180,7 @@ MALFORMED = {
     "floating_part": "t\nV1 1 0 1\nR1 1 0 1\nR2 5 6 1\nR3 6 5 1\n",
     "duplicate_name": "t\nV1 1 0 1\nR1 1 0 1\nR1 1 0 2\n",
     "bad_control": "t\nV1 1 0 1\nR1 1 0 1\nF1 2 0 R1 2\nR2 2 0 1\n",
-    "bad_coupling": "t\nV1 1 0 1\nR1 1 2 1\nL1 2 0 1m\nL2 2 0 1m\nK1 L1 L2 2\n",
+    "coupling_to_itself": "t\nV1 1 0 1\nR1 1 2 1\nL1 2 0 1m\nL2 2 0 1m\nK1 L1 l1 0.5\n",
     "coupling_to_resistor": "t\nV1 1 0 1\nR1 1 2 1\nL1 2 0 1m\nK1 L1 R1 0.5\n",
     "unknown_directive": "t\nV1 1 0 1\nR1 1 0 1\n.frobnicate\n",
     "func": "t\nV1 1 0 1\nR1 1 0 1\n.func f(x) {x}\n",

@@ -30,8 +30,6 @@ KNOWN_FAULTS = {
     "ngspice__res_array.cir": "resistor ac= (a different AC resistance) is refused",
     "ngspice__res_partition.cir": "resistor ac= (a different AC resistance) is refused",
     "ngspice__temper-res-1.cir": "resistor tc1= is refused",
-    "ngspice__positive-definite-1.cir": "coupled inductors with |k| > 1 (a non-positive-definite inductance matrix) are refused",
-    "ngspice__positive-definite-2.cir": "coupled inductors with |k| > 1 (a non-positive-definite inductance matrix) are refused",
 }
 
 pytestmark = [pytest.mark.corpus, pytest.mark.ngspice]

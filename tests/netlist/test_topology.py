@@ -126,12 +126,21 @@ def test_current_controlled_source_must_sense_a_voltage_source(card, message):
         ("K1 L1 R1 0.5", "K1: 'R1' is a resistor; K couples two inductors"),
         ("K1 L1 Lx 0.5", "K1: 'Lx' names no element; K couples two inductors"),
         ("K1 L1 l1 0.5", "K1: couples L1 with itself"),
-        ("K1 L1 L2 1.5", "K1: the coupling factor 1.5 is larger than 1 in size"),
-        ("K1 L1 L2 -1.01", "K1: the coupling factor -1.01 is larger than 1 in size"),
     ],
 )
-def test_coupling_must_join_two_inductors_with_k_at_most_one(card, message):
+def test_coupling_must_join_two_inductors(card, message):
     assert (6, message) in errors(f"V1 1 0 1\nR1 1 0 1\nL1 1 2 1m\nL2 2 0 1m\n{card}\n")
+
+
+@pytest.mark.parametrize("k", ["1.5", "-1.01"])
+def test_coupling_above_one_in_size_is_accepted_as_ngspice_accepts_it_with_a_warning(k):
+    # ngspice 39: "The Inductive System consisting of l1 l2 k1 is not positive definite |k1| > 1", then simulates
+    ckt = netc.parse(f"t\nV1 1 0 1\nR1 1 2 1\nL1 2 0 1m\nL2 3 0 1m\nR2 3 0 1\nK1 L1 L2 {k}\n")
+    [found] = ckt.warnings
+    assert (found.span.line, found.span.column) == (7, 1)
+    assert found.message.startswith(
+        f"K1: the inductance matrix of L1, L2 is not positive definite (|K1| = {k.lstrip('-')} > 1)"
+    )
 
 
 def test_negative_and_unit_coupling_are_accepted():
