@@ -32,6 +32,7 @@ from netc.compiler.states.explain import explain_eliminations
 from netc.compiler.states.initial import initial_state
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError, error
+from netc.netlist.resistors import for_ac
 from netc.netlist.signals import Signal
 
 from .compile import SPARSE_STATES, ReducedCircuit, reduce_circuit
@@ -110,7 +111,8 @@ class Compilation(NamedSignals):
 
     @cached_property
     def reduction(self) -> ReducedCircuit:
-        return reduce_circuit(self.circuit, self.requested, method=self.method)
+        # a small-signal model: each resistor at its ac= resistance, as the AC analysis (netc.netlist.resistors)
+        return reduce_circuit(for_ac(self.circuit), self.requested, method=self.method)
 
     @property
     def descriptor(self):
@@ -399,6 +401,12 @@ def compile_model(subject, outputs: Sequence[str | Signal] | None = None, *, met
         )
     if held.linearization is not None:
         notes.append(held.linearization.note)
+    ac_resistors = [e.name for e in held.circuit.elements if getattr(e, "ac_resistance", None) is not None]
+    if ac_resistors:
+        notes.append(
+            f"a small-signal model: {', '.join(ac_resistors)} at the AC resistance (ac=), as the AC analysis; "
+            "the operating point and the transient use R"
+        )
     n = shifted.A.shape[0]
     A, B, C, D = (_storage(M, n) for M in (shifted.A, shifted.B, shifted.C, shifted.D[0]))
     model = CircuitModel(

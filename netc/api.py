@@ -9,7 +9,7 @@ from netc.netlist.circuit import AcSweep, Circuit, Transient
 from netc.netlist.diagnostics import CircuitError, error, warning
 from netc.netlist.limits import Limits
 
-from .located import circuit_of, issued, located
+from .located import circuit_of, in_time, issued, located
 
 __all__ = [
     "load",
@@ -414,6 +414,7 @@ def _transient_model(subject, outputs):
     """A state-space model for circuits small enough for matrix exponentials, else the descriptor."""
     from netc.compiler import build_descriptor, compile_model, is_small
 
+    subject, outputs = in_time(subject, outputs)  # the transient uses R, not a resistor's ac= value
     circuit = circuit_of(subject)
     if is_small(circuit):
         return compile_model(subject, outputs=outputs)

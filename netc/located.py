@@ -16,7 +16,7 @@ import functools
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import NetcError, Span
 
-__all__ = ["located", "circuit_of", "issued"]
+__all__ = ["located", "circuit_of", "in_time", "issued"]
 
 
 def circuit_of(subject) -> Circuit | None:
@@ -26,6 +26,26 @@ def circuit_of(subject) -> Circuit | None:
     from netc.compiler import CircuitModel, Compilation
 
     return subject.circuit if isinstance(subject, (Compilation, CircuitModel)) else None
+
+
+def in_time(subject, outputs):
+    """``(subject, outputs)`` for a time response: the circuit with every resistor at its DC resistance.
+
+    A compiled model is small-signal (a resistor's ``ac=`` value,
+    `netc.netlist.resistors`), but ngspice's transient uses R: a subject with
+    such resistors is recompiled from `netc.netlist.resistors.for_dc` of its
+    circuit, for its own outputs when none are given. Any other subject, and
+    a non-linear circuit's small-signal compilation, is returned as it is.
+    """
+    from netc.netlist.resistors import for_dc
+
+    circuit = circuit_of(subject)
+    if circuit is None or getattr(subject, "linearization", None) is not None:
+        return subject, outputs
+    dc = for_dc(circuit)
+    if dc is circuit:
+        return subject, outputs
+    return dc, outputs if outputs is not None or isinstance(subject, Circuit) else subject.outputs
 
 
 def located(function=None, *, linearize: bool = True):

@@ -13,7 +13,7 @@ from netc.netlist.circuit import Transient
 from netc.netlist.diagnostics import CircuitError
 
 from .api import transfer_functions
-from .located import circuit_of, issued, located
+from .located import circuit_of, in_time, issued, located
 
 __all__ = ["step_response", "impulse_response", "decompose", "discretize", "discretize_transfer"]
 
@@ -45,6 +45,7 @@ def step_response(
     from netc.solvers import step_response as _step_response
 
     tstep, tstop = _response_grid(subject, tstep, tstop)
+    subject, outputs = in_time(subject, outputs)
     return _step_response(issued(compile_model(subject, outputs=outputs)), source=source, tstep=tstep, tstop=tstop)
 
 
@@ -65,6 +66,7 @@ def impulse_response(
     from netc.solvers import impulse_response as _impulse_response
 
     tstep, tstop = _response_grid(subject, tstep, tstop)
+    subject, outputs = in_time(subject, outputs)
     return _impulse_response(issued(compile_model(subject, outputs=outputs)), source=source, tstep=tstep, tstop=tstop)
 
 
@@ -91,6 +93,7 @@ def decompose(
     tstep = tstep if tstep is not None else card.tstep
     tstop = tstop if tstop is not None else card.tstop
     tstart = tstart if tstart is not None else (card.tstart if card else 0.0)
+    subject, outputs = in_time(subject, outputs)
     return _decompose(issued(compile_model(subject, outputs=outputs)), tstep=tstep, tstop=tstop, tstart=tstart)
 
 

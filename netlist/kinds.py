@@ -256,8 +256,9 @@ class ElementKind:
 
     @property
     def stored(self) -> tuple[Param, ...]:
-        """The parameters the element keeps as attributes of its own (``IC=``; not ``m=``, folded into the value)."""
-        names = {f.name for f in dataclass_fields(self.cls)}
+        """The parameters the element keeps as attributes of its own (``IC=``; not ``m=``, folded into the value,
+        nor a resistor's ``r=``, another spelling of the value)."""
+        names = {f.name for f in dataclass_fields(self.cls)} - {self.value}
         return tuple(p for p in self.params if p.attribute in names)
 
     def branches_of(self, element: Element) -> list[tuple[str, str, str]]:
@@ -286,10 +287,13 @@ _EXPRESSION = Field("behaviour", "V={expression} or I={expression}", "expression
 
 KINDS: tuple[ElementKind, ...] = (
     ElementKind(
-        Resistor, "R", "Rname n+ n- resistance [ac=r] [m=n] [scale=s] [tc1=a] [tc2=b] [tce=c] [temp=t|dtemp=d] [noisy=0|1]",
+        Resistor, "R", "Rname n+ n- [resistance] [model] [l=L] [w=W] [ac=r] [m=n] [scale=s] [tc1=a] [tc2=b] [tce=c] "
+        "[temp=t|dtemp=d] [noisy=0|1]",
         (_N_POS, _N_NEG, Field("resistance", "value", "value", "resistance")),
         "a resistor", "resistor", "resistors",
-        params=(Param("ac", "ac_resistance", "resistance"), Param("m", "m"), Param("scale", "scale"),
+        params=(Param("ac", "ac_resistance", "resistance"), Param("r", "resistance", "resistance"),
+                Param("resistance", "resistance", "resistance"), Param("l", "length", "length"),
+                Param("w", "width", "length"), Param("m", "m"), Param("scale", "scale"),
                 Param("tc1", "tc1"), Param("tc", "tc1"), Param("tc2", "tc2"), Param("tce", "tce"),
                 Param("temp", "temp"), Param("dtemp", "dtemp"),
                 Param("noisy", "noisy")),

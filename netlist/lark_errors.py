@@ -16,7 +16,7 @@ from .diagnostics import NetlistError, Span
 from .kinds import KINDS
 from .values import is_scale_or_unit, read_number
 
-__all__ = ["card_syntax_error", "expression_syntax_error", "unwrap"]
+__all__ = ["card_syntax_error", "expression_syntax_error", "spaced_unit", "unwrap"]
 
 #: what follows the first word of each card, in order (the fixed part only): element cards by
 #: their kind's fields, the kind without a keyword for a letter two kinds share
@@ -163,7 +163,7 @@ def card_syntax_error(exc: UnexpectedInput, text: str, locate: Callable[[int], S
     expected = set(getattr(exc, "expected", ()) or ())
     last = _word(stack[-1]) if len(stack) > 1 else None
     if expected == {"EQUAL"} and isinstance(last, Token):
-        spaced = _spaced_unit(text, last)
+        spaced = spaced_unit(text, last)
         if spaced is not None:
             space, written, joined = spaced
             return NetlistError.at(
@@ -181,7 +181,7 @@ def card_syntax_error(exc: UnexpectedInput, text: str, locate: Callable[[int], S
     return NetlistError.at(locate(offset), f"{head}: unexpected {str(token).split()[0][:30]!r}", hint)
 
 
-def _spaced_unit(text: str, word: Token) -> tuple[int, str, str] | None:
+def spaced_unit(text: str, word: Token) -> tuple[int, str, str] | None:
     """(the offset of the space, the value as written, joined) when ``word`` is a scale factor or a
     unit (``uF``, ``k``, ``ohm``) parted by blanks from the plain number before it, else None."""
     start = word.start_pos

@@ -21,10 +21,10 @@ from .records import ModelCard, NodesetCard, Positional
 __all__ = ["NonlinearCards", "MODEL_TYPES"]
 
 #: every ``.model`` type netc reads, upper case -> the kind whose cards use it
-MODEL_TYPES = {model: kind.name for kind in KINDS for model in kind.models}
+MODEL_TYPES = {model: kind.name for kind in KINDS for model in kind.models} | {"R": "resistor"}
 #: ngspice's other model types, which netc refuses by name
 _OTHER_MODELS = {
-    "R": "resistor", "C": "capacitor", "L": "inductor", "SW": "voltage-controlled switch",
+    "C": "capacitor", "L": "inductor", "SW": "voltage-controlled switch",
     "CSW": "current-controlled switch", "URC": "uniform RC line", "LTRA": "lossy transmission line",
     "TRANSLINE": "transmission line", "NMF": "MESFET", "PMF": "MESFET", "VDMOS": "power MOSFET (VDMOS)",
 }  # fmt: skip

@@ -19,7 +19,7 @@ from typing import NamedTuple
 from .conditionals import Conditional, every_item, taken
 from .devices import BEHAVIOURAL_KINDS, DEVICE_KINDS, build_behavioural, build_device
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
-from .elements import Element, SubcircuitCall, two_terminal_builder
+from .elements import Element, Resistor, SubcircuitCall, two_terminal_builder
 from .expressions import Expression
 from .hierarchy import GROUND_NAMES, Definition
 from .kinds import KIND_OF_CLASS, KINDS
@@ -28,6 +28,7 @@ from .models import Model, evaluate_model
 from .parameter_trees import ParameterTrees
 from .params import Scope
 from .records import ELEMENT_KINDS, ElementCard, OptionsCard, TempCard, WaveformCard
+from .resistor_models import model_defaults
 from .resistors import Conditions
 from .waveforms import PiecewiseLinear
 
@@ -204,6 +205,7 @@ class _Flattener:
         self.scope: Scope | None = None  # the top level's
         self._conditions: Conditions | None = None
         self.models: dict[str, Model] = {}  # lower-case circuit name -> the model, in order of first use
+        self.resistor_models: dict[str, dict] = {}  # the same, for resistor models (parameters by canonical name)
         self.path: dict[int, tuple[str, Scope]] = {}  # id(definition) -> (prefix, scope) of its instance being expanded
         self.value_trees: dict[str, dict[str, Expression]] = {}  # top-level element (lower case) -> field -> expression
 
@@ -307,14 +309,50 @@ class _Flattener:
             return
         self.elements.append(element)
 
-    def element(self, card: ElementCard, scope: Scope, prefix: str, local) -> None:
+    def resistor_model(self, level: Definition, name: str, what: str, span: Span) -> dict | None:
+        """The parameters of resistor model ``name`` as ``level`` sees it (`netc.netlist.resistor_models`),
+        evaluated once per model and instance; None when ``level`` sees no model of that name."""
+        found = level.find_model(name)
+        if found is None:
+            return None
+        definition, card = found
+        if card.type != "R":
+            raise NetlistError.at(span, f"{what}{name!r} is a {card.type} model, not a resistor model (R)")
+        prefix, scope = self.path[id(definition)]
+        key = (prefix + card.name).lower()
+        if key not in self.resistor_models:
+            values, notes = model_defaults(evaluate_model(card, prefix + card.name, scope), what)
+            self.warn(notes)
+            self.resistor_models[key] = values
+        return self.resistor_models[key]
+
+    def _with_model(self, fields, level: Definition, what: str, span: Span) -> list:
+        """A resistor card's fields with its model's parameters in ``model`` (or without a model)."""
+        fields = dict(fields)
+        named = fields.pop("model_or_value", None)
+        if named is not None:  # a bare name: the model's when one is visible, else a parameter's
+            model = self.resistor_model(level, named, what, span)
+            if model is not None:
+                del fields["resistance"]
+                fields["model"] = model
+        elif "model" in fields:
+            model = self.resistor_model(level, fields["model"], what, span)
+            if model is None:
+                raise NetlistError.at(span, f"{what}no .model named {fields['model']!r}",
+                                      f"define it with .model {fields['model']} R (...)")  # fmt: skip
+            fields["model"] = model
+        return list(fields.items())
+
+    def element(self, card: ElementCard, scope: Scope, prefix: str, local, level: Definition) -> None:
         _, name, nodes, fields, refs, where = card
         cls, span = card.cls, Span(*where)
         what = f"{prefix}{name}: "
         try:
+            if cls is Resistor and any(key in ("model", "model_or_value") for key, _ in fields):
+                fields = self._with_model(fields, level, what, span)
             values = {}
             for key, value in fields:
-                if type(value) is float:
+                if type(value) is float or key == "model":
                     values[key] = value
                 elif key == "waveform":
                     values[key] = self.waveform(value, scope, what)
@@ -376,7 +414,7 @@ class _Flattener:
                 self.special(card, scope, prefix, local, level)
                 continue
             if cls is not SubcircuitCall:
-                self.element(card, scope, prefix, local)
+                self.element(card, scope, prefix, local, level)
                 continue
             target = self.targets.get(id(card))
             if target is None:

@@ -25,6 +25,7 @@ from lark import Token, v_args
 from .diagnostics import Diagnostic, NetlistError, warning
 from .expressions import Expression, parse_expression
 from .kinds import KIND_NAMED, ElementKind, Param
+from .lark_errors import spaced_unit
 from .limits import Limits
 from .nonlinear_cards import NonlinearCards
 from .options import KNOWN_OPTIONS
@@ -229,6 +230,40 @@ class CardTransformer(NonlinearCards):
             else:
                 values.append((param.attribute, read))
         return self._element(kind, name, nodes, values, refs)
+
+    def resistor(self, meta, children):
+        """``Rname n+ n- [value] [model] params``: a bare name alone is the model's or a parameter's, decided
+        when the hierarchy is flattened; with two words the name is the model (either order, as ngspice)."""
+        kind = KIND_NAMED["resistor"]
+        name, n1, n2, *rest = children
+        words = [c for c in rest if not isinstance(c, tuple)]
+        fields = []
+        if len(words) == 2:
+            spaced = spaced_unit(self.card.text, words[1])
+            if spaced is not None:  # "4.7 k": a unit, not a model's name (ngspice would look for model k)
+                raise NetlistError.at(self.card.span_at(spaced[0]), f"{self.head}: {spaced[1]!r} has a space between "
+                                      f"the value and its unit", f"remove the space: write {spaced[2]}")  # fmt: skip
+            value, model = words if words[1].type == "NAME" or words[0].type != "NAME" else words[::-1]
+            if model.type != "NAME":
+                self._fail(
+                    model,
+                    f"unexpected {str(model)!r} after the value",
+                    "a model name or name=value parameters may follow",
+                )
+            fields += [("resistance", self._value(value, "resistance")), ("model", str(model))]
+        elif words:
+            fields.append(("resistance", self._value(words[0], "resistance")))
+            if words[0].type == "NAME":
+                fields.append(("model_or_value", str(words[0])))
+        elif not any(str(key).lower() in ("r", "resistance") for key, _ in (c for c in rest if isinstance(c, tuple))):
+            raise NetlistError.at(self.card.span_at(len(self.card.text.rstrip())),
+                                  f"{self.head}: expected a value after the two nodes")  # fmt: skip
+        for key, value in (c for c in rest if isinstance(c, tuple)):
+            param = next((p for p in kind.params if p.name == key.lower()), None)
+            if param is None:
+                self._fail(key, f"parameter {str(key)!r} is not supported", _takes(kind))
+            fields.append((param.attribute, self._value(value, param.quantity)))
+        return self._element(kind, name, (n1, n2), fields)
 
     def _source(self, kind: ElementKind, children):
         quantity = kind.fields[-1].quantity

@@ -25,6 +25,10 @@ __all__ = ["build_descriptor", "assemble_mna", "assemble"]
 def _check_values(index: Unknowns) -> None:
     """Reject the values no linear model can hold (a zero resistance, a value that is not finite).
 
+    An infinite resistance is an open circuit, conductance 0: a semiconductor
+    resistor whose effective width is 0 has one, as in ngspice
+    (`netc.netlist.resistor_models`, which warns at its card).
+
     The values are tested as arrays, kind by kind; only when one fails is the
     netlist scanned for the errors, in netlist order.
     """
@@ -33,7 +37,10 @@ def _check_values(index: Unknowns) -> None:
         if kind.value_field is not None:
             # None (an ideal op-amp's gain) reads as nan, and the scan below lets it pass
             values = np.array(list(map(attrgetter(kind.value_field), index.of(kind))), dtype=float)
-            suspect = suspect or not np.isfinite(values).all() or (kind is el.Resistor and not values.all())
+            if kind is el.Resistor:
+                suspect = suspect or not values.all() or not (np.isfinite(values) | (values == np.inf)).all()
+            else:
+                suspect = suspect or not np.isfinite(values).all()
     if not suspect:
         return
     elements = index.circuit.elements
@@ -49,7 +56,7 @@ def _check_values(index: Unknowns) -> None:
     problems += [
         error(e.span, f"{e.name} has a non-finite value")
         for e in elements
-        if e.value is not None and not np.isfinite(e.value)
+        if e.value is not None and not np.isfinite(e.value) and not (isinstance(e, el.Resistor) and e.value == np.inf)
     ]
     if problems:
         raise CircuitError(*problems)

@@ -31,6 +31,7 @@ from netc.compiler.mna.outputs import resolve_outputs
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError
+from netc.netlist.resistors import for_ac
 
 from .check import disagreement, element_values
 from .elimination import Singular
@@ -229,6 +230,7 @@ def symbolic_model(
     CircuitError
         As ``compile_model`` does, or when a symbolic entry disagrees with the numeric one.
     """
+    circuit = for_ac(circuit)  # the small-signal model, as compile_model's: each resistor at its ac= value
     numeric = compile_model(circuit, outputs)
     reduced = reduce_circuit(circuit, outputs)
     candidates, selected = reduced.candidates, list(reduced.realization.selected)

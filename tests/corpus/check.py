@@ -21,7 +21,10 @@ What is compared, for a deck that netc loads:
   :data:`~.reference.DEFAULT_SWEEP`), every source with an AC value driving.
 - model: the compiled ``StateSpace``'s ``C (jωI - A)^-1 B u + D u`` against
   ngspice's AC (at up to :data:`~.agreement.MODEL_POINTS` of its frequencies),
-  and its DC gain ``D u - C A^-1 B u`` against ngspice's operating point.
+  and its DC gain ``D u - C A^-1 B u`` against ngspice's operating point,
+  except where a resistor has an AC resistance (``ac=``) of its own: the model
+  is small-signal and uses it, as ngspice's AC does, while the operating
+  point uses R, so that model is held against the AC only.
 
 A deck with no AC source (ngspice's AC is zero throughout and no netc source
 has an AC value) has no AC to compare: only its op and its model's DC gain are.
@@ -174,7 +177,9 @@ def _model_errors(run: NetcRun, reference: Reference, driven: bool, notes: list[
         errors["model"] = agreement.response_error(response, want, freqs)
         if len(chosen) < len(reference.freqs):
             notes.append(f"model checked at {len(chosen)} of the {len(reference.freqs)} frequencies")
-    if reference.op and reference.op_failure is None:
+    if any(getattr(e, "ac_resistance", None) is not None for e in run.circuit.elements):
+        notes.append("a resistor has ac=: the small-signal model is held against the AC, not the operating point")
+    elif reference.op and reference.op_failure is None:
         try:
             dc = agreement.model_dc(model, _dc_inputs(run))
         except np.linalg.LinAlgError:

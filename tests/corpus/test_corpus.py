@@ -26,10 +26,6 @@ KNOWN_FAULTS = {
     "ddd__ua741.sp": "uA741: the dense reduction leaves a spurious DC gain, H(0) = -2.2e-11 to v(13), which has none",
     "ngspice__Tschebyschef-LP.cir": "V source with portnum (an S-parameter port) is refused",
     "ngspice__sp2.cir": "V source with portnum (an S-parameter port) is refused",
-    "ngspice__ac-resistance.cir": "resistor ac= (a different AC resistance) is refused",
-    "ngspice__res_array.cir": "resistor ac= (a different AC resistance) is refused",
-    "ngspice__res_partition.cir": "resistor ac= (a different AC resistance) is refused",
-    "ngspice__temper-res-1.cir": "resistor tc1= is refused",
 }
 
 pytestmark = [pytest.mark.corpus, pytest.mark.ngspice]

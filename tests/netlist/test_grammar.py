@@ -63,7 +63,7 @@ def error_of(card, before=GOOD):
         (".ic x(1)=2", 5, ".ic: expected v(node)=value"),
         (".include", 9, ".include: expected a file name after .include"),
         ("R2 1 2 a+1", 8, "R2: 'a+1' is neither a value nor a parameter name"),
-        ("R2 1 2 1k l=1u", 11, "R2: parameter 'l' is not supported"),
+        ("R2 1 2 1k q=1u", 11, "R2: parameter 'q' is not supported"),
         (".param a", 9, ".param: expected '=' after 'a'"),
         ("V2 1 0 dc", 10, "V2: expected a value after 'dc'"),
         ("C2 1 0 1u ic", 13, "C2: expected '=' after 'ic'"),

@@ -62,7 +62,10 @@ def test_ac_resistance_is_the_ac_analysis_resistance_only():
     ckt = netc.parse(AC_DECK)
     assert (ckt.element("R2").resistance, ckt.element("R2").ac_resistance) == (7500.0, 22500.0)
     [warning] = ckt.warnings
-    assert (warning.span.line, warning.span.column) == (4, 1) and "used by the AC analysis only" in warning.message
+    assert (warning.span.line, warning.span.column) == (
+        4,
+        1,
+    ) and "used by the AC and noise analyses and by the small-signal models" in warning.message
     assert netc.operating_point(ckt)["v(2)"] == pytest.approx(7.5 / 12.5, rel=1e-12)
     freqs = np.array([100.0, 1e3, 1e4])
     _, found = netc.ac(ckt, freqs, outputs=["v(2)"])
