@@ -170,7 +170,7 @@ class _Assembler:
                     )
                 signal = Signal("i", element.name, None, span, form)
             else:
-                nodes = [self.node(n) for n in (a, b) if n is not None]
+                nodes = [self.node(n) or self.port_node(n) for n in (a, b) if n is not None]
                 for written, node in zip((a, b), nodes):
                     if node is None:
                         known = ", ".join(list(self.spelling.values())[:8]) + (
@@ -186,7 +186,14 @@ class _Assembler:
         if kind == "i":
             element = self.by_name.get(a.lower())
             return element is not None and bool(KIND_NAMED[element.kind].branches)
-        return all(self.node(n) is not None for n in (a, b) if n is not None)
+        return all(self.node(n) is not None or self.port_node(n) for n in (a, b) if n is not None)
+
+    def port_node(self, name: str) -> str | None:
+        """The spelling of RF port's internal node ``name``, ngspice's ``V1#res``, else None
+        (`netc.netlist.circuit.Circuit.port_source`)."""
+        base, mark, rest = name.lower().rpartition("#")
+        source = self.by_name.get(base) if mark and rest == "res" else None
+        return f"{source.name}#res" if getattr(source, "is_port", False) else None
 
     def add(self, record) -> None:
         if isinstance(record, TitleCard):

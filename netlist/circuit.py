@@ -180,6 +180,20 @@ class Circuit:
         """The circuit's spelling of node ``name`` (any case); KeyError when there is none."""
         return self._node_spelling[name.lower()]
 
+    def port_source(self, node: str):
+        """The RF port whose internal node ``node`` is (ngspice's ``V1#res``, any case), else None.
+
+        ngspice puts a port's source behind its z0 with an internal node between
+        them: v(V1#res) - v(n-) is the source's value. netc's port row holds the
+        same relation without the node (`netc.netlist.elements.VoltageSource`),
+        so the node is a signal, not an unknown.
+        """
+        base, mark, rest = node.lower().rpartition("#")
+        if not mark or rest != "res":
+            return None
+        source = self._by_name.get(base)
+        return source if getattr(source, "is_port", False) else None
+
     def analysis(self, kind: type) -> Analysis | None:
         """The last analysis card of the given class, or None."""
         found = [a for a in self.analyses if isinstance(a, kind)]

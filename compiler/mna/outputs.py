@@ -40,6 +40,10 @@ def _canonical(signal: Signal, circuit: Circuit) -> Signal:
         try:
             nodes.append(circuit.node(node))
         except KeyError:
+            port = circuit.port_source(node)
+            if port is not None:
+                nodes.append(f"{port.name}#res")
+                continue
             raise CircuitError.at(
                 signal.span, f"{signal}: there is no node {node!r}", suggestion(node, circuit.nodes)
             ) from None
@@ -70,8 +74,10 @@ def resolve_outputs(circuit: Circuit, outputs: Sequence[str | Signal] | None) ->
 
 
 def all_signals(circuit: Circuit) -> tuple[Signal, ...]:
-    """Every node voltage, then the current of every two-terminal element, in netlist order."""
-    voltages = tuple(Signal("v", node) for node in circuit.nodes)
+    """Every node voltage (an RF port's internal node among them, as ngspice lists it), then the current of
+    every two-terminal element, in netlist order."""
+    ports = [f"{e.name}#res" for e in circuit.elements if isinstance(e, el.VoltageSource) and e.is_port]
+    voltages = tuple(Signal("v", node) for node in (*circuit.nodes, *ports))
     currents = tuple(Signal("i", e.name) for e in circuit.elements if not isinstance(e, el.MutualInductance))
     return voltages + currents
 
@@ -86,7 +92,13 @@ def _row(signal: Signal, index: Unknowns) -> tuple[list, list, list]:
     """(C entries, F entries, D entries) of one signal, as (column, value) pairs."""
     c, f, d = [], [], []
     if signal.kind == "v":
-        _voltage(c, index, signal.a, signal.b, 1.0)
+        for node, sign in ((signal.a, 1.0), (signal.b, -1.0)):
+            port = None if node is None or "#" not in node else index.circuit.port_source(node)
+            if port is not None:  # v(V1#res) = v(n-) + the source's value (ngspice's internal node)
+                node = port.n_neg
+                d.append((index.input(port.name), sign))
+            if node is not None:
+                _voltage(c, index, node, None, sign)
         return c, f, d
     element = index.circuit.element(signal.a)
     if isinstance(element, el.Resistor):

@@ -24,8 +24,6 @@ from .table import details, line
 KNOWN_FAULTS = {
     "ddd__u741m2.sp": "uA741: the dense reduction leaves a spurious DC gain, H(0) = 1.5e-11 to v(13), which has none",
     "ddd__ua741.sp": "uA741: the dense reduction leaves a spurious DC gain, H(0) = -2.2e-11 to v(13), which has none",
-    "ngspice__Tschebyschef-LP.cir": "V source with portnum (an S-parameter port) is refused",
-    "ngspice__sp2.cir": "V source with portnum (an S-parameter port) is refused",
 }
 
 pytestmark = [pytest.mark.corpus, pytest.mark.ngspice]
