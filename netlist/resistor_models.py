@@ -21,12 +21,7 @@ know is warned about and ignored, as ngspice ignores it.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from .diagnostics import Diagnostic, NetlistError, Span, warning
-
-if TYPE_CHECKING:  # a type only: netc.netlist.models imports the kinds, which import this module
-    from .models import Model
 
 __all__ = ["MODEL_PARAMETERS", "model_defaults", "geometric_resistance"]
 
@@ -42,10 +37,12 @@ MODEL_PARAMETERS = {
 DEFAULT_WIDTH = DEFAULT_LENGTH = 10e-6
 
 
-def model_defaults(model: Model, what: str) -> tuple[dict[str, float], list[Diagnostic]]:
-    """The model's parameters by canonical name, and warnings about the ones netc ignores.
+def model_defaults(model) -> tuple[dict[str, float], list[Diagnostic]]:
+    """The parameters of ``model`` (a `netc.netlist.models.Model` of type R) by canonical name, and
+    warnings about the ones netc ignores.
 
-    ``what`` names the card using it in messages (``"R3: "``).
+    The model's class is not imported here: `netc.netlist.models` imports
+    the kinds, which import this module.
 
     Raises
     ------

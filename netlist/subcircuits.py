@@ -321,7 +321,7 @@ class _Flattener:
         prefix, scope = self.path[id(definition)]
         key = (prefix + card.name).lower()
         if key not in self.resistor_models:
-            values, notes = model_defaults(evaluate_model(card, prefix + card.name, scope), what)
+            values, notes = model_defaults(evaluate_model(card, prefix + card.name, scope))
             self.warn(notes)
             self.resistor_models[key] = values
         return self.resistor_models[key]
