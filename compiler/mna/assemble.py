@@ -13,7 +13,6 @@ from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError, error
 from netc.netlist.signals import Signal
 
-from .couplings import coupling_errors
 from .descriptor import Descriptor
 from .outputs import output_matrices, resolve_outputs
 from .stamps import Stamp, stamp_all
@@ -24,8 +23,11 @@ __all__ = ["build_descriptor", "assemble_mna", "assemble"]
 
 
 def _check_values(index: Unknowns) -> None:
-    """Reject the values no linear model can hold (a zero resistance, a value that is not finite)
-    and the couplings no passive coils have (``netc.compiler.mna.couplings``).
+    """Reject the values no linear model can hold (a zero resistance, a value that is not finite).
+
+    An infinite resistance is an open circuit, conductance 0: a semiconductor
+    resistor whose effective width is 0 has one, as in ngspice
+    (`netc.netlist.resistor_models`, which warns at its card).
 
     The values are tested as arrays, kind by kind; only when one fails is the
     netlist scanned for the errors, in netlist order.
@@ -35,11 +37,11 @@ def _check_values(index: Unknowns) -> None:
         if kind.value_field is not None:
             # None (an ideal op-amp's gain) reads as nan, and the scan below lets it pass
             values = np.array(list(map(attrgetter(kind.value_field), index.of(kind))), dtype=float)
-            suspect = suspect or not np.isfinite(values).all() or (kind is el.Resistor and not values.all())
+            if kind is el.Resistor:
+                suspect = suspect or not values.all() or not (np.isfinite(values) | (values == np.inf)).all()
+            else:
+                suspect = suspect or not np.isfinite(values).all()
     if not suspect:
-        couplings = coupling_errors(index.of(el.Inductor), index.of(el.MutualInductance))
-        if couplings:
-            raise CircuitError(*couplings)
         return
     elements = index.circuit.elements
     problems = [
@@ -54,7 +56,7 @@ def _check_values(index: Unknowns) -> None:
     problems += [
         error(e.span, f"{e.name} has a non-finite value")
         for e in elements
-        if e.value is not None and not np.isfinite(e.value)
+        if e.value is not None and not np.isfinite(e.value) and not (isinstance(e, el.Resistor) and e.value == np.inf)
     ]
     if problems:
         raise CircuitError(*problems)
