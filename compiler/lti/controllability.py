@@ -33,7 +33,7 @@ from functools import cached_property
 import numpy as np
 import scipy.linalg as la
 
-from .minimal import Staircase, _balance, staircase
+from .minimal import _balance, reachable
 from .model import StateSpace
 from .roots import group_roots
 
@@ -131,7 +131,7 @@ class Controllability(_Subspace):
 
     Attributes
     ----------
-    rank : the dimension of the controllable subspace (orthogonal staircase)
+    rank : the dimension of the controllable subspace (orthogonal staircase, hidden modes checked)
     rtol, tolerance : the relative tolerance and the absolute threshold it
         gave on the balanced model's singular values (``netc.compiler.lti.minimal``)
     margin : (smallest kept, largest dropped) singular value of the staircase
@@ -173,8 +173,8 @@ def _complement(Q: np.ndarray) -> np.ndarray:
     return full[:, r:]
 
 
-def _hidden_values(Ab: np.ndarray, stair: Staircase) -> np.ndarray:
-    P = _complement(stair.basis)
+def _hidden_values(Ab: np.ndarray, basis: np.ndarray) -> np.ndarray:
+    P = _complement(basis)
     return la.eigvals(P.T @ Ab @ P) if P.shape[1] else np.zeros(0, complex)
 
 
@@ -236,7 +236,7 @@ def _analyse(A, M, names, scales, rtol, side, cls):
     """side "left": (A, B); side "right": M = C^T and the subspace of the dual (A^T, C^T)."""
     G = A if side == "left" else A.T
     Gb, Mb, _, s = _balance(G, M, np.zeros((0, A.shape[0])))
-    stair = staircase(Gb, Mb, rtol=rtol)
+    stair, reached = reachable(Gb, Mb, rtol=rtol)
     modes = tuple(
         HiddenMode(
             value,
@@ -245,13 +245,13 @@ def _analyse(A, M, names, scales, rtol, side, cls):
             unobservable=side == "right",
             weights=_locate(A, M.T if side == "right" else M, value, k, names, scales, side),
         )
-        for value, k in grouped_modes(_hidden_values(Gb, stair))
+        for value, k in grouped_modes(_hidden_values(Gb, reached))
     )
-    basis = la.orth(s[:, None] * stair.basis) if stair.rank else np.zeros((A.shape[0], 0))
+    basis = la.orth(s[:, None] * reached) if reached.shape[1] else np.zeros((A.shape[0], 0))
     return cls(
         A=G,
         M=M,
-        rank=stair.rank,
+        rank=reached.shape[1],
         rtol=rtol,
         tolerance=stair.tolerance,
         margin=(stair.smallest_kept, stair.largest_dropped),

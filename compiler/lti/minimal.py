@@ -5,12 +5,24 @@ orthonormal bases (Varga's staircase), never from the powers A^k B of the
 controllability matrix, whose columns lose rank information in floating
 point. Observability is the dual.
 
-Rank decisions: the first block keeps the directions of B whose singular
-values exceed ``rtol * ||B||_F``; each later block keeps the directions of
-A Q_k (orthogonalized against the basis so far) whose singular values exceed
-``rtol * max(||A||_F, ||B||_F)``. ``Staircase`` records both thresholds and
-the margin (smallest kept and largest dropped singular value), so a report
-can say how clear each decision was.
+Rank decisions are made on the model balanced by a diagonal similarity of
+powers of two (``balance``), each block at its own scale: the first block
+keeps the directions of B whose singular values exceed ``rtol * ||B||_F``;
+each later block keeps the directions of A Q_k (Q_k orthonormal,
+orthogonalized against the basis so far) whose singular values exceed
+``rtol * ||A||_F``, the size A Q_k has whatever B's units are. So scaling
+states, inputs or outputs by any factor changes no decision. ``Staircase``
+records both thresholds and the margin (smallest kept and largest dropped
+singular value), so a report can say how clear each decision was.
+
+A small kept singular value sigma divides the rounding of its block by
+sigma, and the blocks after it carry that error into directions the input
+does not reach: a mode hidden exactly can then look weakly reachable. When
+a kept value is below ``sqrt(rtol)`` of its scale, the minimal realization
+checks the hidden modes directly: the eigenvalues of the kept part whose
+eigenvectors the input (or output) does not move are ordered to the end of
+a real Schur form, and dropped when B (or C) is zero on their invariant
+subspace to ``rtol`` (`_without_hidden_modes`).
 
 References
 ----------
@@ -29,6 +41,7 @@ import scipy.linalg as la
 __all__ = [
     "Staircase",
     "staircase",
+    "reachable",
     "controllable_basis",
     "observable_basis",
     "minimal_realization",
@@ -46,9 +59,11 @@ class Staircase:
     basis : (n, r) orthonormal columns, block after block
     blocks : the size of each block (they sum to r)
     input_tolerance : the absolute threshold for the directions of B, ``rtol * ||B||_F``
-    tolerance : the absolute threshold for the later blocks, ``rtol * max(||A||_F, ||B||_F)``
+    tolerance : the absolute threshold for the later blocks, ``rtol * ||A||_F``
     smallest_kept : the smallest singular value that was kept (inf when none was)
     largest_dropped : the largest singular value that was dropped (0 when none was)
+    weakest : the smallest kept singular value relative to its block's scale
+        (``||B||_F`` for the first block, ``||A||_F`` after it); 1 when none was kept
     """
 
     basis: np.ndarray
@@ -57,6 +72,7 @@ class Staircase:
     tolerance: float
     smallest_kept: float
     largest_dropped: float
+    weakest: float = 1.0
 
     @property
     def rank(self) -> int:
@@ -86,17 +102,18 @@ def staircase(
     scale_a = float(np.linalg.norm(A)) if A.size else 0.0
     if scale is not None and scale_b > 0:
         scale_a, scale_b = max(scale_a, scale[0]), max(scale_b, scale[1])
-    first, later = rtol * scale_b, rtol * max(scale_a, scale_b)
+    first, later = rtol * scale_b, rtol * scale_a
     if n == 0 or scale_b == 0:
         return Staircase(np.zeros((n, 0)), (), first, later, np.inf, 0.0)
-    kept, dropped = [], []
+    kept, dropped, relative = [], [], [1.0]
 
-    def record(values: np.ndarray, threshold: float) -> None:
+    def record(values: np.ndarray, threshold: float, size: float) -> None:
         kept.extend(values[values > threshold])
         dropped.extend(values[values <= threshold])
+        relative.extend(values[values > threshold] / size)
 
     block, values = _split(B, first)
-    record(values, first)
+    record(values, first, scale_b)
     space = np.empty((n, n))  # the basis grows in place, block after block
     r = block.shape[1]
     space[:, :r] = block
@@ -107,7 +124,7 @@ def staircase(
         for _ in range(2):
             W = W - basis @ (basis.T @ W)
         block, values = _split(W, later)
-        record(values, later)
+        record(values, later, scale_a)
         if block.shape[1]:
             space[:, r : r + block.shape[1]] = block
             r += block.shape[1]
@@ -120,6 +137,7 @@ def staircase(
         later,
         float(min(kept)) if kept else np.inf,
         float(max(dropped)) if dropped else 0.0,
+        float(min(relative)),
     )
 
 
@@ -128,7 +146,7 @@ def controllable_basis(A: np.ndarray, B: np.ndarray, *, rtol: float = 1e-10) -> 
 
     A direction counts when it is above ``rtol`` times the scale of A and B.
     """
-    return staircase(A, B, rtol=rtol).basis
+    return reachable(A, B, rtol=rtol)[1]
 
 
 def observable_basis(A: np.ndarray, C: np.ndarray, *, rtol: float = 1e-10) -> np.ndarray:
@@ -163,24 +181,77 @@ def _balance(A, B, C):
     return A * (1.0 / scale)[:, None] * scale[None, :], B / scale[:, None], C * scale[None, :], scale
 
 
-def _minimal(A, B, C, rtol):
+def _without_hidden_modes(A: np.ndarray, B: np.ndarray, rtol: float) -> np.ndarray | None:
+    """An orthonormal basis of the invariant subspace of A without the modes B does not reach, or None.
+
+    The candidates are the eigenvalues whose left eigenvector w has
+    |w^H B| <= rtol |w| ||B||; a real Schur form ordered with the others
+    first gives A = [[T11, T12], [0, T22]], and the candidates go when the
+    trailing rows of B are zero to ``rtol * ||B||``, checked on the Schur
+    vectors themselves (an eigenvector of a cluster may be inexact, the
+    invariant subspace is not). None when nothing is hidden or the check fails.
+    """
+    n, size = A.shape[0], float(np.linalg.norm(B))
+    if n == 0 or size == 0 or not np.all(np.isfinite(A)):
+        return None
+    values, left = la.eig(A, left=True, right=False)
+    reach = np.linalg.norm(left.conj().T @ B, axis=1) / np.maximum(np.linalg.norm(left, axis=0), 1e-300)
+    hidden = values[reach <= rtol * size]
+    if hidden.size == 0 or hidden.size == n:
+        return None
+    near = 1e-8 * max(float(np.abs(values).max()), 1e-300)
+    try:
+        _, Z, kept = la.schur(
+            A, output="real", sort=lambda re, im: bool(np.min(np.abs(hidden - complex(re, im))) > near)
+        )
+    except (la.LinAlgError, ValueError):
+        return None
+    if kept != n - hidden.size or np.linalg.norm(Z[:, kept:].T @ B) > rtol * size:
+        return None
+    return Z[:, :kept]
+
+
+def reachable(
+    A: np.ndarray, B: np.ndarray, *, rtol: float = 1e-10, scale: tuple[float, float] | None = None
+) -> tuple[Staircase, np.ndarray]:
+    """The staircase of (A, B) and an orthonormal basis of the controllable subspace.
+
+    The basis is the staircase's, and when one of its decisions was close (a
+    kept value below ``sqrt(rtol)`` of its scale) without the modes that B
+    does not reach (`_without_hidden_modes`, see the module docstring).
+    """
+    stair = staircase(A, B, rtol=rtol, scale=scale)
+    Q = stair.basis
+    if stair.weakest < np.sqrt(rtol) and Q.shape[1] > 0:
+        inner = _without_hidden_modes(Q.T @ A @ Q, Q.T @ B, rtol)
+        if inner is not None:
+            Q = Q @ inner
+    return stair, Q
+
+
+def _minimal(A, B, C, rtol, *, balanced=False):
     A, B, C = np.asarray(A, float), np.asarray(B, float), np.asarray(C, float)
-    Ab, Bb, Cb, scale = _balance(A, B, C)
-    Qc = controllable_basis(Ab, Bb, rtol=rtol)
+    if balanced:
+        Ab, Bb, Cb, scale = A, B, C, np.ones(A.shape[0])
+    else:
+        Ab, Bb, Cb, scale = _balance(A, B, C)
+    _, Qc = reachable(Ab, Bb, rtol=rtol)
     A1, B1, C1 = Qc.T @ Ab @ Qc, Qc.T @ Bb, Cb @ Qc
     norms = (float(np.linalg.norm(Ab)) if Ab.size else 0.0, float(np.linalg.norm(Cb)) if Cb.size else 0.0)
-    Qo = staircase(A1.T, C1.T, rtol=rtol, scale=norms).basis  # C's noise in the controllable part stays noise
+    _, Qo = reachable(A1.T, C1.T, rtol=rtol, scale=norms)  # C's noise in the controllable part stays noise
     Q = Qc @ Qo
     V, W = scale[:, None] * Q, Q / scale[:, None]
     return Qo.T @ A1 @ Qo, Qo.T @ B1, C1 @ Qo, V, W
 
 
-def minimal_realization(A, B, C, *, rtol: float = 1e-10):
+def minimal_realization(A, B, C, *, rtol: float = 1e-10, balanced: bool = False):
     """(A, B, C) restricted to its controllable and observable part.
 
     Returns ``(Am, Bm, Cm)``; the transfer function C (sI - A)^-1 B is unchanged.
+    ``balanced=True`` says (A, B, C) is already ``balance``'s output, which is
+    then not balanced again.
     """
-    Am, Bm, Cm, _, _ = _minimal(A, B, C, rtol)
+    Am, Bm, Cm, _, _ = _minimal(A, B, C, rtol, balanced=balanced)
     return Am, Bm, Cm
 
 

@@ -184,7 +184,7 @@ def siso_transfer(
     d = [float(x) for x in d] or [0.0]
     while len(d) > 1 and d[-1] == 0:
         d.pop()
-    Am, bm, cm = minimal_realization(A, b[:, None], c[None, :], rtol=hidden_rtol)
+    Am, bm, cm = minimal_realization(A, b[:, None], c[None, :], rtol=hidden_rtol, balanced=True)
     bm, cm = np.ravel(bm), np.ravel(cm)
     poles = None
     if Am.shape[0] < A.shape[0]:

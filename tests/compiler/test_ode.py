@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scipy.linalg as la
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 import netc
@@ -218,6 +218,9 @@ def free_response(e, t: float) -> float:
     seed=st.integers(0, 2**32 - 1),
     parts=st.tuples(st.integers(1, 3), st.integers(0, 2), st.integers(0, 2), st.integers(0, 1)),
 )
+# random profile: a weakly observable mode (|c v| = 1e-4) 0.04 from a pair: the staircase's fourth value
+# is 4e-6, it divides that block's rounding, and three exactly hidden modes looked observable (degree 7)
+@example(seed=121, parts=(2, 2, 2, 1))
 def test_the_equation_reproduces_the_free_and_the_forced_response(seed, parts):
     model = kalman_form(seed, parts)
     A, B, C, D = (np.asarray(M, dtype=float) for M in model.dense())
