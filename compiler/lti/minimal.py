@@ -144,7 +144,8 @@ def staircase(
 def controllable_basis(A: np.ndarray, B: np.ndarray, *, rtol: float = 1e-10) -> np.ndarray:
     """An orthonormal basis (n, r) of the controllable subspace of (A, B).
 
-    A direction counts when it is above ``rtol`` times the scale of A and B.
+    A direction counts when it is above ``rtol`` times its own block's scale
+    (``||B||`` for the first, ``||A||`` after it), hidden modes checked (``reachable``).
     """
     return reachable(A, B, rtol=rtol)[1]
 
