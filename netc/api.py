@@ -366,12 +366,17 @@ def transient(
     tmax: float | None = None,
     uic: bool | None = None,
     outputs: Sequence[str] | None = None,
+    linearized: bool = False,
 ):
     """Time responses on the ``tstep`` grid (default: the netlist's ``.tran`` line).
 
     Returns ``(time, {signal: ndarray})``. A circuit with devices or
     behavioural sources is simulated itself (`netc.solvers.ntran`); a linear
-    one through its model (`netc.solvers.transient`).
+    one through its model (`netc.solvers.transient`). With ``linearized``
+    (non-linear circuits only) it returns ``(time, responses, linearized)``:
+    ``linearized`` the same signals from the small-signal model at the DC
+    operating point driven by the sources' deviations from their DC values,
+    the operating point added back (`netc.solvers.ntran.linearized`).
     """
     from netc.compiler.nonlinear import is_nonlinear
     from netc.solvers import transient as _transient
@@ -387,11 +392,13 @@ def transient(
     tstart = tstart if tstart is not None else (card.tstart if card else 0.0)
     tmax = tmax if tmax is not None else (card.tmax if card else None)
     uic = uic if uic is not None else (card.uic if card else False)
+    grid = {"tstep": tstep, "tstop": tstop, "tstart": tstart, "tmax": tmax, "uic": uic}
+    if linearized:
+        return _beside_linearization(circuit_of(subject), grid, outputs)
     if is_nonlinear(circuit_of(subject)):  # devices or behavioural sources: the circuit itself in time
         from netc.solvers.ntran import transient as _nonlinear
 
-        return _nonlinear(circuit_of(subject), tstep=tstep, tstop=tstop, tstart=tstart, tmax=tmax, uic=uic,
-                          outputs=outputs)  # fmt: skip
+        return _nonlinear(circuit_of(subject), outputs=outputs, **grid)
     from netc.vector_forms import with_forms
 
     runs = []
@@ -408,6 +415,25 @@ def transient(
         run(outputs)
         return runs[-1]
     return (runs[-1][0], formed, *runs[-1][2:])  # vector forms of the responses (netc.vector_forms)
+
+
+def _beside_linearization(circuit, grid: dict, outputs):
+    """The non-linear transient and the linearized one (deviations added back to the operating point)."""
+    from netc.compiler.nonlinear import is_nonlinear
+    from netc.solvers.ntran import transient as _nonlinear
+    from netc.solvers.ntran.linearized import deviation_circuit, operating_outputs
+
+    from .arguments import ArgumentError
+    from .linearize_api import linearize
+
+    if not is_nonlinear(circuit):
+        message = "the circuit has no devices or behavioural sources: it is its own linearization"
+        raise ArgumentError("linearized", "True", error(None, message))
+    time, responses = _nonlinear(circuit, outputs=outputs, **grid)
+    held = linearize(circuit)
+    at = operating_outputs(held, list(responses))
+    _, deviations = transient(deviation_circuit(held), outputs=list(at), **grid)
+    return time, responses, {signal: at[signal] + deviations[signal] for signal in at}
 
 
 def _transient_model(subject, outputs):

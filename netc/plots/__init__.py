@@ -18,10 +18,13 @@ function            what it draws
 ``nyquist``         H(jw) for w from -inf to inf around the point -1
 ``root_locus``      the closed-loop poles of 1 + k L(s) for k >= 0
 ``sweep_plot``      outputs against a swept value (.dc, .step), a trace per signal and step
+``phase_plot``      trajectories of two signals from several initial states, the
+                    equilibrium marked (``netc tran --phase``)
 ==================  ==========================================================
 """
 
 from ._figure import IMAGE_FORMATS, _unit, time_unit
+from .phase import phase_plot
 from .responses import bode, time_plot
 from .splane import nyquist, pole_zero_map, root_locus
 from .sweeps import sweep_plot
@@ -30,6 +33,7 @@ __all__ = [
     "bode",
     "time_plot",
     "sweep_plot",
+    "phase_plot",
     "pole_zero_map",
     "nyquist",
     "root_locus",

@@ -79,7 +79,8 @@ def _corners(h, freqs: np.ndarray) -> np.ndarray:
     return np.unique(points[(points >= freqs.min()) & (points <= freqs.max())])
 
 
-def time_plot(time, responses: Mapping[str, np.ndarray], path: str | PathLike, *, title: str | None = None):
+def time_plot(time, responses: Mapping[str, np.ndarray], path: str | PathLike, *, title: str | None = None,
+              linearized: Mapping[str, np.ndarray] | None = None):  # fmt: skip
     """Responses against time, voltages and currents on separate axes, time in the unit that suits it.
 
     Parameters
@@ -88,6 +89,9 @@ def time_plot(time, responses: Mapping[str, np.ndarray], path: str | PathLike, *
     responses : signal name -> real response over ``time``
     path : the image file; ``.png`` or ``.svg``
     title : the figure's title
+    linearized : signal name -> the linearized model's response over ``time``
+        (``netc tran --linearized``), drawn dashed in its signal's colour and
+        labelled ``SIG linearized``
 
     Returns
     -------
@@ -113,7 +117,10 @@ def time_plot(time, responses: Mapping[str, np.ndarray], path: str | PathLike, *
     for ax, kind in zip(axes, kinds):
         signals = groups.get(kind, {})
         for signal, values in signals.items():
-            ax.plot(shown, np.asarray(values, dtype=float), label=signal)
+            (line,) = ax.plot(shown, np.asarray(values, dtype=float), label=signal)
+            if linearized is not None and signal in linearized:
+                ax.plot(shown, np.asarray(linearized[signal], dtype=float), linestyle="--",
+                        color=line.get_color(), label=f"{signal} linearized")  # fmt: skip
         ax.set_ylabel(_unit(signals) if signals else "voltage [V]")
         if signals:
             ax.legend(loc="best")
