@@ -99,4 +99,25 @@ R2 y 0 1k
     ),
 }
 
-OSCILLATORS = {}
+#: name -> (netlist, the signal whose period is measured, its crossing level, when the oscillation has settled [s],
+#: the signals whose amplitude is measured)
+OSCILLATORS = {
+    "schmitt_astable": (
+        """relaxation oscillator: a Schmitt trigger (a B-source comparator with a 100 ns pole) charging an RC
+* the comparator switches at v(n) = +-v(out)/2, so the period is 2 R3 C1 ln 3 = 2.2 ms for an ideal one
+B1 x 0 V=5*tanh(50*(v(p)-v(n)))
+R0 x out 100
+C0 out 0 1n
+R1 out p 10k
+R2 p 0 10k
+R3 out n 10k
+C1 n 0 100n
+.ic v(n)=-1
+.tran 10u 10m
+""",
+        "v(n)",
+        0.0,
+        3e-3,
+        ["v(n)", "v(out)"],
+    ),
+}
