@@ -11,12 +11,19 @@ imports), ngspice's the whole process (``ngspice -b``, start-up included:
 a few milliseconds), medians of ``--repeat`` runs; both at ngspice's default
 tolerances and method (trap). The agreement is the largest difference of
 the last stage's voltage on the ``tstep`` grid, relative to its full scale.
+Beside the times, the work each simulator did: time points (accepted and
+rejected) and Newton iterations, ngspice's from its ``rusage`` accounting,
+and each one's time per iteration [µs]: the integrators' step control and
+Newton's method do the same amount of work, so the ratio is the cost of one
+iteration.
 """
 
 from __future__ import annotations
 
 import argparse
+import re
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -65,13 +72,36 @@ def netc_seconds(text: str, tran: str, signal: str, *, repeat: int):
     return statistics.median(seconds), response[signal]
 
 
+def netc_work(text: str, tran: str) -> tuple[int, int]:
+    """netc's time points (accepted and rejected, Newton failures among them) and Newton iterations."""
+    from netc.solvers.ntran import simulate
+    from netc.solvers.timegrid import output_grid
+
+    step, stop = (read_number(word).value for word in tran.split()[1:3])
+    circuit = netc.parse(text + tran + "\n")
+    _, _, trajectory = simulate(circuit, grid=output_grid(step, stop, 0.0), tstep=step, tstop=stop,
+                                tmax=min(step, stop / 50), uic=False)  # fmt: skip
+    points = len(trajectory.times) - 1 + trajectory.rejected + trajectory.failed
+    return points, trajectory.iterations
+
+
+def ngspice_work(text: str, tran: str, folder: Path) -> tuple[int, int]:
+    """ngspice's transient time points and iterations (``rusage all`` after the run)."""
+    path = folder / "acct.cir"
+    path.write_text(text + tran + "\n.control\nrun\nrusage all\n.endc\n.end\n")
+    log = subprocess.run(["ngspice", "-b", str(path)], capture_output=True, text=True, timeout=600).stdout
+    found = [re.search(rf"{label}\s*=\s*(\d+)", log) for label in ("Transient timepoints", "Transient iterations")]
+    return tuple(int(m.group(1)) if m else -1 for m in found)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="10 inverters and 20 ladder stages")
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
     cases = [inverter_chain(10 if args.quick else 50), diode_ladder(20 if args.quick else 100)]
-    print(f"{'circuit':40s} {'netc [s]':>9s} {'ngspice [s]':>12s} {'ratio':>7s} {'max diff / FS':>14s}")
+    print(f"{'circuit':40s} {'netc [s]':>9s} {'ngspice [s]':>12s} {'ratio':>7s} {'max diff / FS':>14s}"
+          f" {'points n/s':>11s} {'iterations n/s':>15s} {'us/iteration n/s':>17s}")  # fmt: skip
     for text, tran, signal in cases:
         ours, y = netc_seconds(text, tran, signal, repeat=args.repeat)
         step, stop = (read_number(word).value for word in tran.split()[1:3])
@@ -79,10 +109,14 @@ def main() -> None:
             path = Path(tmp) / "deck.cir"
             path.write_text(text + ".end\n")
             theirs = ngspice.timed(path, [tran], repeat=args.repeat)
+            their_points, their_iterations = ngspice_work(text, tran, Path(tmp))
         _, reference = ngspice.run_tran(text, [signal], step, stop, reltol=1e-3, vntol=1e-6, method="trap",
                                         tmax=min(step, stop / 50))  # fmt: skip
+        our_points, our_iterations = netc_work(text, tran)
         diff = float(np.max(np.abs(y - reference[signal])) / np.ptp(reference[signal]))
-        print(f"{text.splitlines()[0]:40s} {ours:9.3f} {theirs:12.3f} {ours / theirs:7.1f} {diff:14.2e}")
+        per = f"{1e6 * ours / max(our_iterations, 1):.0f}/{1e6 * theirs / max(their_iterations, 1):.0f}"
+        print(f"{text.splitlines()[0]:40s} {ours:9.3f} {theirs:12.3f} {ours / theirs:7.1f} {diff:14.2e}"
+              f" {our_points:>5d}/{their_points:<5d} {our_iterations:>7d}/{their_iterations:<7d} {per:>17s}")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -80,10 +80,17 @@ class Dynamics:
         base = system.pattern
         self.pattern = Pattern(n, np.concatenate([base.rows, r]), np.concatenate([base.cols, c]))
         self.static_slots = self.pattern.slots(base.rows, base.cols)
-        self._c_slots = self.pattern.slots(r, c)
-        self._c_values = v
+        self._linear_data = np.zeros(self.pattern.count)
+        self._linear_data[self.static_slots] = system.linearized([], [], x=np.zeros(n))[0]
+        self._c_data = np.zeros(self.pattern.count)
+        self.pattern.add(self._c_data, self.pattern.slots(r, c), v)
+        self._behaviour_places = []
+        for source in system.behavioural:
+            slots = self.pattern.slots(source.rows[:, None].repeat(len(source.controls), 1),
+                                       source.controls[None, :].repeat(len(source.rows), 0)).ravel()  # fmt: skip
+            self._behaviour_places.append((slots[slots >= 0], slots >= 0))
         self._groups = []
-        self._group_slots = []
+        self._group_places = []
         for group in system.groups:
             topology = group.topology
             meyer = np.zeros(len(topology.charges), dtype=bool)
@@ -92,8 +99,10 @@ class Dynamics:
                 _GroupCharges(incidence(topology, topology.charges), incidence(topology, topology.controls).T, meyer)
             )
             roles = group.nodes.shape[1]
-            self._group_slots.append(self.pattern.slots(group.nodes[:, :, None].repeat(roles, 2),
-                                                        group.nodes[:, None, :].repeat(roles, 1)))  # fmt: skip
+            slots = self.pattern.slots(group.nodes[:, :, None].repeat(roles, 2),
+                                       group.nodes[:, None, :].repeat(roles, 1)).ravel()  # fmt: skip
+            nodes = group.nodes.ravel()
+            self._group_places.append((slots[slots >= 0], slots >= 0, nodes[nodes >= 0], nodes >= 0))
 
     @property
     def sizes(self) -> list[int]:
@@ -114,8 +123,9 @@ class Dynamics:
         """
         found = []
         for k, (group, evaluation, v) in enumerate(zip(self._groups, evaluations, controls)):
-            charge, capacitance = evaluation.charge.copy(), evaluation.capacitance.copy()
+            charge, capacitance = evaluation.charge, evaluation.capacitance
             if group.meyer.any() and previous is not None:
+                charge, capacitance = charge.copy(), capacitance.copy()
                 q0, c0, v0 = previous[k]
                 mean = 0.5 * (capacitance[:, group.meyer] + c0[:, group.meyer])
                 charge[:, group.meyer] = q0[:, group.meyer] + np.einsum("nqk,nk->nq", mean, v - v0)
@@ -123,32 +133,48 @@ class Dynamics:
             found.append((charge, capacitance))
         return found
 
-    def stamp(self, data: np.ndarray, rhs: np.ndarray, currents: list[np.ndarray], charges: list, controls,
-              alpha: float) -> None:  # fmt: skip
-        """Add the charges' currents, linearized at the device controls, to one Newton system, in place.
+    def base(self, alpha: float, u: np.ndarray, history: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        """What one time point's Newton systems share: the linear part's matrix with ``alpha`` times the
+        linear charges' (``G + alpha C`` on `pattern`), and the sources ``b u`` less the linear charges'
+        history currents (the first part of ``history``)."""
+        rhs = self.system.excitation @ u
+        rhs[self.rows] -= history[0]
+        return self._linear_data + alpha * self._c_data, rhs
+
+    def newton(self, base: tuple[np.ndarray, np.ndarray], companions, behaviours, charges, controls,
+               history: list[np.ndarray], alpha: float, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+        """One Newton system ``A x_new = rhs`` on `pattern`: `base` plus every device's and behavioural
+        source's stamp at its linearization point.
 
         Parameters
         ----------
-        data, rhs : the Newton matrix on `pattern` and right-hand side ``A x = rhs``
-        currents : per part (linear, then each group), the history term of d q/dt:
-            ``dq/dt = alpha q + history``
-        charges : per group, ``(charge, capacitance)`` at ``controls``
+        base : `base` at this time point
+        companions : per group, `netc.compiler.nonlinear.groups.DeviceGroup.companion` at ``controls``
+        behaviours : per behavioural source, its ``(value, gradient)`` at ``x``
+        charges : per group, ``(charge, capacitance)`` at ``controls`` (`device_charges`)
         controls : per group, the (N, K) controls the devices were evaluated at
+        history : per part (linear, then each group), the history term of d q/dt:
+            ``dq/dt = alpha q + history``
         alpha : the integration formula's coefficient of the new charge [1/s]
+        x : the iterate the behavioural sources were evaluated at
         """
-        n = self.system.size
-        self.pattern.add(data, self._c_slots, alpha * self._c_values)
-        rhs[self.rows] -= currents[0]
-        for group, dev, slots, history, (charge, capacitance), v in zip(
-            self._groups, self.system.groups, self._group_slots, currents[1:], charges, controls
+        data, rhs = base[0].copy(), base[1].copy()
+        count, n = self.pattern.count, self.system.size
+        for k, (group, (blocks, currents), (charge, capacitance), v) in enumerate(
+            zip(self._groups, companions, charges, controls)
         ):
-            blocks = alpha * (group.scatter @ capacitance) @ group.controls
-            self.pattern.add(data, slots, blocks)
-            # i = alpha (q(v) + Cap (vc(x) - v)) + history: the constant part goes to the right
-            constant = alpha * (charge - np.einsum("nqk,nk->nq", capacitance, v)) + history.reshape(charge.shape)
-            node_currents = constant @ group.scatter.T
-            valid = dev.nodes >= 0
-            rhs -= np.bincount(dev.nodes[valid], weights=node_currents[valid], minlength=n)
+            slots, inside, nodes, grounded = self._group_places[k]
+            # the charges' current alpha (q(v) + Cap (vc(x) - v)) + history, beside the devices' own currents
+            blocks = blocks + alpha * ((group.scatter @ capacitance) @ group.controls)
+            data += np.bincount(slots, weights=blocks.ravel()[inside], minlength=count)
+            constant = alpha * (charge - np.einsum("nqk,nk->nq", capacitance, v)) + history[k + 1].reshape(charge.shape)
+            node_currents = (currents + constant @ group.scatter.T).ravel()[grounded]
+            rhs -= np.bincount(nodes, weights=node_currents, minlength=n)
+        for source, (slots, inside), (value, gradient) in zip(self.system.behavioural, self._behaviour_places,
+                                                              behaviours):  # fmt: skip
+            data += np.bincount(slots, weights=np.outer(source.signs, gradient).ravel()[inside], minlength=count)
+            rhs[source.rows] -= source.signs * (value - gradient @ x[source.controls])
+        return data, rhs
 
     def node_currents(self, currents: list[np.ndarray]) -> np.ndarray:
         """The charges' currents d q/dt at every row, from each part's state currents."""

@@ -41,6 +41,7 @@ class Point:
     evaluations: list
     charges: list
     linear: np.ndarray
+    iterations: int = 0
 
     def states(self) -> np.ndarray:
         """Every charge and flux, the linear ones first, as one vector."""
@@ -54,6 +55,7 @@ class Failure:
     reason: str
     limited: list[str]
     step: np.ndarray | None
+    iterations: int = 0
 
 
 def solve_point(dynamics: Dynamics, solver: LinearSolver, start: Point, guess: np.ndarray, *, t: float, u: np.ndarray,
@@ -62,16 +64,17 @@ def solve_point(dynamics: Dynamics, solver: LinearSolver, start: Point, guess: n
     system = dynamics.system
     options = system.options
     tolerance = np.where(system.voltages, options.vntol, options.abstol)
-    offset = system.excitation @ (u - system.u)
+    base = dynamics.base(alpha, u, history)
     previous = [(c[0], e.capacitance, v) for c, e, v in zip(start.charges, start.evaluations, start.controls)]
     last_controls, last_evaluations = list(start.controls), list(start.evaluations)
     x = guess
+    at = [group.voltages(x) for group in system.groups]  # the controls at x, unlimited
     step, limited = None, []
     for iteration in range(1, limit + 1):
         companions, limited, controls, evaluations = [], [], [], []
         try:
             for k, group in enumerate(system.groups):
-                v, flags = group.limit(group.voltages(x), last_controls[k], last_evaluations[k])
+                v, flags = group.limit(at[k], last_controls[k], last_evaluations[k])
                 evaluation = group.evaluate(v, options.gmin)
                 controls.append(v)
                 evaluations.append(evaluation)
@@ -79,39 +82,36 @@ def solve_point(dynamics: Dynamics, solver: LinearSolver, start: Point, guess: n
                 limited.extend(name for name, flag in zip(group.names, flags) if flag)
             behaviours = [s.value(x, temper=options.temp, gmin=options.gmin, time=t) for s in system.behavioural]
         except OutOfRange as problem:
-            return Failure(str(problem), limited, step)
-        static, rhs = system.linearized(companions, behaviours, x=x)
-        rhs += offset
-        data = np.zeros(dynamics.pattern.count)
-        data[dynamics.static_slots] = static
+            return Failure(str(problem), limited, step, iteration)
         charges = dynamics.device_charges(evaluations, controls, previous)
-        dynamics.stamp(data, rhs, history, charges, controls, alpha)
+        data, rhs = dynamics.newton(base, companions, behaviours, charges, controls, history, alpha, x)
         try:
             new = solver.solve(data, rhs)
         except Singular as problem:
-            return Failure(str(problem), limited, step)
+            return Failure(str(problem), limited, step, iteration)
         step = new - x
+        at = [group.voltages(new) for group in system.groups]
         converged = iteration > 1 and not limited
         if converged:
             scale = np.maximum(np.abs(new), np.abs(x))
             converged = bool(np.all(np.abs(step) <= options.reltol * scale + tolerance))
         if converged:
-            converged = _settled(system, evaluations, controls, new)
+            converged = _settled(system, evaluations, controls, at)
         last_controls, last_evaluations = controls, evaluations
         x = new
         if converged:
-            extended = []
-            for group, (charge, capacitance), v in zip(system.groups, charges, controls):
-                extended.append((charge + np.einsum("nqk,nk->nq", capacitance, group.voltages(x) - v), capacitance))
-            return Point(x, [g.voltages(x) for g in system.groups], evaluations, extended, dynamics.linear_charges(x))
-    return Failure(f"no convergence in {limit} iterations", limited, step)
+            extended = [(charge + np.einsum("nqk,nk->nq", capacitance, a - v), capacitance)
+                        for (charge, capacitance), v, a in zip(charges, controls, at)]  # fmt: skip
+            return Point(x, at, evaluations, extended, dynamics.linear_charges(x), iteration)
+    return Failure(f"no convergence in {limit} iterations", limited, step, limit)
 
 
-def _settled(system, evaluations, controls, new: np.ndarray) -> bool:
-    """ngspice's device test: each device's currents, extrapolated to ``new``, changed by at most reltol."""
+def _settled(system, evaluations, controls, at: list[np.ndarray]) -> bool:
+    """ngspice's device test: each device's currents, extrapolated to the new controls ``at``, changed by
+    at most reltol."""
     reltol, abstol = system.options.reltol, system.options.abstol
-    for group, evaluation, v in zip(system.groups, evaluations, controls):
-        change = np.einsum("nbk,nk->nb", evaluation.conductance, group.voltages(new) - v)
+    for evaluation, v, a in zip(evaluations, controls, at):
+        change = np.einsum("nbk,nk->nb", evaluation.conductance, a - v)
         current = evaluation.current
         bound = reltol * np.maximum(np.abs(current + change), np.abs(current)) + abstol
         if np.any(np.abs(change) > bound):
