@@ -11,11 +11,15 @@ truncation-error control, the trapezoid or BDF2 at second order
 limiting at every time point (`netc.solvers.ntran.stepping`), and reports
 the outputs on the ``tstep`` grid (`netc.solvers.ntran.output`).
 
-The Jacobian's pattern is fixed when the system is built: each Newton
-iteration only adds the device stamps to the linear part's entries, and a
-circuit past `netc.compiler.nonlinear.pattern.DENSE_SIZE` unknowns is
-factored sparse (SuperLU), so a large linear part costs what its sparse
-factors cost.
+The Jacobian's pattern is fixed when the system is built: the linear part
+and its charges are summed once per time point, each Newton iteration only
+adds the device stamps to them, a small system is solved by one LAPACK call
+(`netc.solvers.ntran.linear`) and a circuit past
+`netc.compiler.nonlinear.pattern.DENSE_SIZE` unknowns is factored sparse
+(SuperLU), so a large linear part costs what its sparse factors cost.
+
+`netc.solvers.ntran.linearized` runs the small-signal model at the
+operating point beside it (``netc tran --linearized``).
 
 References
 ----------

@@ -88,7 +88,7 @@ class Dynamics:
         for source in system.behavioural:
             slots = self.pattern.slots(source.rows[:, None].repeat(len(source.controls), 1),
                                        source.controls[None, :].repeat(len(source.rows), 0)).ravel()  # fmt: skip
-            self._behaviour_places.append((slots[slots >= 0], slots >= 0))
+            self._behaviour_places.append((slots[slots >= 0], slots >= 0))  # the slots off ground, and which
         self._groups = []
         self._group_places = []
         for group in system.groups:
@@ -102,6 +102,7 @@ class Dynamics:
             slots = self.pattern.slots(group.nodes[:, :, None].repeat(roles, 2),
                                        group.nodes[:, None, :].repeat(roles, 1)).ravel()  # fmt: skip
             nodes = group.nodes.ravel()
+            # the stamps' slots and the nodes off ground, and which entries they keep
             self._group_places.append((slots[slots >= 0], slots >= 0, nodes[nodes >= 0], nodes >= 0))
 
     @property
@@ -163,16 +164,16 @@ class Dynamics:
         for k, (group, (blocks, currents), (charge, capacitance), v) in enumerate(
             zip(self._groups, companions, charges, controls)
         ):
-            slots, inside, nodes, grounded = self._group_places[k]
+            slots, kept, nodes, off_ground = self._group_places[k]
             # the charges' current alpha (q(v) + Cap (vc(x) - v)) + history, beside the devices' own currents
             blocks = blocks + alpha * ((group.scatter @ capacitance) @ group.controls)
-            data += np.bincount(slots, weights=blocks.ravel()[inside], minlength=count)
+            data += np.bincount(slots, weights=blocks.ravel()[kept], minlength=count)
             constant = alpha * (charge - np.einsum("nqk,nk->nq", capacitance, v)) + history[k + 1].reshape(charge.shape)
-            node_currents = (currents + constant @ group.scatter.T).ravel()[grounded]
+            node_currents = (currents + constant @ group.scatter.T).ravel()[off_ground]
             rhs -= np.bincount(nodes, weights=node_currents, minlength=n)
-        for source, (slots, inside), (value, gradient) in zip(self.system.behavioural, self._behaviour_places,
+        for source, (slots, kept), (value, gradient) in zip(self.system.behavioural, self._behaviour_places,
                                                               behaviours):  # fmt: skip
-            data += np.bincount(slots, weights=np.outer(source.signs, gradient).ravel()[inside], minlength=count)
+            data += np.bincount(slots, weights=np.outer(source.signs, gradient).ravel()[kept], minlength=count)
             rhs[source.rows] -= source.signs * (value - gradient @ x[source.controls])
         return data, rhs
 
