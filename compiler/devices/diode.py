@@ -3,9 +3,11 @@
 One control voltage, the junction's ``v(#a) - v(k)`` (``#a`` is the internal
 anode ``D1#a`` when RS is not zero, else the anode). The current from ``#a``
 to ``k`` is the junction exponential with SPICE's reverse tail, or the
-breakdown exponential below ``-BV``, plus ngspice's GMIN in parallel; the
-charge is the FC-linearised depletion charge plus ``TT`` times the diffusion
-current. AREA scales IS, CJO and 1/RS; M (parallel devices) scales those and
+breakdown exponential below ``-BV``, divided by ``1 + sqrt(|i| / IK)`` where a
+knee current is given (ngspice's high injection: IKF in forward bias, IKR below
+``-3 N kT/q``), plus ngspice's GMIN in parallel; the charge is the
+FC-linearised depletion charge plus ``TT`` times the diffusion current. AREA
+scales IS, CJO, IKF, IKR and 1/RS; M (parallel devices) scales those and
 IBV. (ngspice 39 multiplies a diode's area by M again at each new analysis
 of the same circuit; netc's values are those of the first.)
 """
@@ -57,8 +59,8 @@ TABLE = ParameterTable(
         ),
         Parameter("PHP", 1.0, "V", "sidewall junction potential", support=S.IGNORED, note=_SIDEWALL),
         Parameter("MJSW", 0.33, "", "sidewall grading coefficient", support=S.IGNORED, note=_SIDEWALL),
-        Parameter("IKF", 0.0, "A", "forward knee current", ("IK",), S.UNSUPPORTED, note="high-injection knee"),
-        Parameter("IKR", 0.0, "A", "reverse knee current", support=S.UNSUPPORTED, note="high-injection knee"),
+        Parameter("IKF", 0.0, "A", "forward knee current (high injection; none when 0)", ("IK",)),
+        Parameter("IKR", 0.0, "A", "reverse knee current (none when 0)"),
         Parameter("NBV", 1.0, "", "breakdown emission coefficient (default N)"),
         Parameter("AREA", 1.0, "", "default area factor of the instances"),
         Parameter("PJ", 0.0, "", "default perimeter factor of the instances", support=S.IGNORED, note=_SIDEWALL),
@@ -186,6 +188,8 @@ class Diodes:
     depletion: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]  #: depcap, f1, f2, f3
     transit_time: np.ndarray  #: [s]
     series_conductance: np.ndarray  #: 1/RS times area and M, 0 without RS [S]
+    knee_forward: np.ndarray  #: IKF times area and M, 0 without it [A]
+    knee_reverse: np.ndarray  #: IKR times area and M, 0 without it [A]
 
     @property
     def internal(self) -> dict[str, np.ndarray]:
@@ -241,6 +245,8 @@ def build(models: Sequence[ModelParameters], *, area=None, m=1.0, reltol: float 
         depletion=depletion,
         transit_time=p["TT"] * (1 + p["TTT1"] * dt + p["TTT2"] * dt * dt),
         series_conductance=conductance,
+        knee_forward=np.maximum(p["IKF"], 0.0) * area * m,
+        knee_reverse=np.maximum(p["IKR"], 0.0) * area * m,
     )
 
 
@@ -286,6 +292,7 @@ def _evaluate(diodes: Diodes, v: np.ndarray, gmin: float) -> Evaluation:
         evrev = np.exp(np.where(in_breakdown, -(d.breakdown + vd), 0.0) / d.vte_breakdown)
     current = np.where(in_breakdown, -d.saturation * evrev, current)
     conductance = np.where(in_breakdown, d.saturation * evrev / d.vte_breakdown, conductance)
+    current, conductance = _high_injection(vd >= -3 * d.vte, current, conductance, d.knee_forward, d.knee_reverse)
     charge, capacitance = depletion_charge(vd, d.capacitance, d.potential, d.grading, *d.depletion)
     total = current + gmin * vd
     gd = conductance + gmin
@@ -298,6 +305,29 @@ def _evaluate(diodes: Diodes, v: np.ndarray, gmin: float) -> Evaluation:
         capacitance=capacitance[:, None, None],
         small_signal=gd[:, None, None],
         vectors={"id": total, "gd": gd, "cd": capacitance},
+    )
+
+
+_KNEE_FLOOR = 1e-18  # ngspice's: currents this small pass the knee unchanged [A]
+
+
+def _high_injection(forward, current, conductance, knee_forward, knee_reverse):
+    """ngspice's high-injection roll-off: ``i / (1 + sqrt(i / IK))``, with IK the knee of the current's side.
+
+    IKF acts in the forward region on currents above 1e-18 A, IKR below it on
+    currents under -1e-18 A (breakdown included); a zero knee leaves the current
+    as it is. With ``s = sqrt(i / IK)`` the conductance is the exact derivative,
+    ``g (1 + s/2) / (1 + s)^2``.
+    """
+    knee = np.where(forward, knee_forward, knee_reverse)
+    rolled = (knee > 0) & np.where(forward, current > _KNEE_FLOOR, current < -_KNEE_FLOOR)
+    if not rolled.any():
+        return current, conductance
+    with np.errstate(invalid="ignore", divide="ignore"):
+        s = np.sqrt(np.where(rolled, np.abs(current) / np.where(rolled, knee, 1.0), 0.0))
+    return (
+        np.where(rolled, current / (1 + s), current),
+        np.where(rolled, conductance * (1 + 0.5 * s) / ((1 + s) * (1 + s)), conductance),
     )
 
 

@@ -36,14 +36,14 @@ def test_a_parameter_given_twice_under_two_names_warns_and_the_last_counts():
 
 
 def test_an_ignored_parameter_warns_and_an_unsupported_one_is_an_error():
-    card = resolve_model("D", {"KF": 1e-16, "IKF": 0.1})
-    assert _issues(card) == {("KF", "warning"), ("IKF", "error")}
+    card = resolve_model("D", {"KF": 1e-16, "JSW": 1e-15})
+    assert _issues(card) == {("KF", "warning"), ("JSW", "error")}
     (error,) = card.errors
-    assert "IKF" in error.message and "IKF" in error.hint
+    assert "JSW" in error.message and "JSW" in error.hint
 
 
 def test_an_unsupported_parameter_at_its_inert_value_is_accepted():
-    assert resolve_model("D", {"IKF": 0.0, "JSW": 0, "ISR": 0.0}).issues == ()
+    assert resolve_model("D", {"JTUN": 0.0, "JSW": 0, "ISR": 0.0}).issues == ()
     assert _issues(resolve_model("D", {"ISR": 1e-14})) == {("ISR", "error")}  # ngspice adds it once given
 
 

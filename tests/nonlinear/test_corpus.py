@@ -34,13 +34,13 @@ SOLVED = {
     "ngspice__rca3040.cir": "the RCA 3040 amplifier: many BJTs",
     "ngspice__schmitt.cir": "a BJT Schmitt trigger",
     "pyspice__ac-coupled-amplifier.cir": "a common-emitter amplifier",
+    "pyspice__diode.cir": "a diode with a high-injection knee (IKF)",
     "pyspice__operational-amplifier-model-2.cir": "an op-amp macro model",
 }
 
 #: decks netc refuses -> words its positioned error must hold
 REFUSED = {
     "ngspice__mosamp.cir": "LEVEL=2",  # Grove-Frohman MOSFETs: netc computes level 1 only
-    "pyspice__diode.cir": "IKF",  # a high-injection knee netc does not model
     "learnng__colpitts_bc548.cir": "a loop of inductors and voltage sources",  # VCC shorted at DC, as in ngspice
 }
 
