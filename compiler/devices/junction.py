@@ -122,8 +122,8 @@ def pnjlim(v_new, v_old, vt, vcrit):
     """
     v_new, v_old = np.broadcast_arrays(np.asarray(v_new, dtype=float), np.asarray(v_old, dtype=float))
     forward = (v_new > vcrit) & (np.abs(v_new - v_old) > vt + vt)
-    arg = (v_new - v_old) / vt
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # a runaway iterate: limited, quietly
+        arg = (v_new - v_old) / vt
         up = v_old + vt * (2 + np.log(np.where(arg > 2, arg - 2, 1.0)))
         down = v_old - vt * (2 + np.log(np.where(arg <= 2, 2 - arg, 1.0)))
         fresh = vt * np.log(np.where(v_new > 0, v_new, 1.0) / vt)

@@ -204,13 +204,16 @@ class NonlinearSystem:
         gmin = self.options.gmin if gmin is None else gmin
         return [group.evaluate(group.voltages(x), gmin) for group in self.groups]
 
-    def balance(self, x: np.ndarray, *, factor: float = 1.0, diagonal: float = 0.0) -> Balance:
+    def balance(
+        self, x: np.ndarray, *, factor: float = 1.0, diagonal: float = 0.0, gmin: float | None = None
+    ) -> Balance:
         """F(x), its exact Jacobian and the size of each row's terms, from one evaluation of every device.
 
         ``factor`` scales the independent sources and ``diagonal`` adds GMIN
-        stepping's conductance from every node to ground, as in `linearized`.
+        stepping's conductance from every node to ground, as in `linearized`;
+        ``gmin`` is the devices' GMIN (default the circuit's).
         """
-        evaluations = self.evaluations(x)
+        evaluations = self.evaluations(x, gmin=gmin)
         companions = [group.companion(ev, group.voltages(x)) for group, ev in zip(self.groups, evaluations)]
         behaviours = [s.value(x, temper=self.options.temp, gmin=self.options.gmin) for s in self.behavioural]
         data, rhs = self.linearized(companions, behaviours, x=x, factor=factor, diagonal=diagonal)

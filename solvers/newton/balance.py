@@ -10,18 +10,18 @@ __all__ = ["imbalance", "measure"]
 
 
 def imbalance(system: NonlinearSystem, x: np.ndarray, *, relative: float, factor: float = 1.0,
-              diagonal: float = 0.0) -> tuple[float, Balance | None]:  # fmt: skip
+              diagonal: float = 0.0, gmin: float | None = None) -> tuple[float, Balance | None]:  # fmt: skip
     """The largest imbalance of an equation at ``x``, in units of what is accepted (1: just accepted),
     and the `Balance` it was measured on (None where the equations cannot be evaluated).
 
     Each row's accepted imbalance is ``relative`` times the sum of the
     magnitudes of its terms (linear, source, device and behavioural), plus
     ABSTOL for a node's current balance or VNTOL for a branch's voltage
-    equation. ``factor`` and ``diagonal`` are the source factor and the GMIN
-    stepping conductance of the equations being solved.
+    equation. ``factor``, ``diagonal`` and ``gmin`` are the source factor, the
+    GMIN stepping conductance and the devices' GMIN of the equations being solved.
     """
     try:
-        found = system.balance(x, factor=factor, diagonal=diagonal)
+        found = system.balance(x, factor=factor, diagonal=diagonal, gmin=gmin)
     except (ArithmeticError, ValueError):  # a behavioural function out of its domain
         return np.inf, None
     return measure(system, found, relative=relative), found

@@ -3,7 +3,8 @@
 Plain Newton runs first (ITL1 iterations). If it fails, GMIN stepping
 (``gminsteps``: 1, ngspice's default, is Gillespie's dynamic stepping from a
 diagonal conductance of 1e-3 S down to GMIN, the step adapted to how fast
-each level converges; more is SPICE3's fixed decades) and then source
+each level converges, and where that fails ngspice 39's "true" stepping, the
+same schedule on the devices' own GMIN; more is SPICE3's fixed decades) and then source
 stepping (``srcsteps``: 1 is Gillespie's adaptive ramp of every independent
 source from 0, starting at 0.1 % with its own GMIN steps at zero supply; more
 is SPICE3's equal steps) take over, each run bounded by ITL2 iterations,
@@ -25,6 +26,7 @@ __all__ = ["Attempt", "Search", "search"]
 
 _GMIN_START = 1e-2  # ngspice's OldGmin: the dynamic stepping starts at 1e-2 / gminfactor
 _GMIN_FACTOR = 10.0  # ngspice's CKTgminFactor
+_FACTOR_FLOOR = 1.00005  # the gmin schedules give up when their factor is this close to 1
 
 
 @dataclass
@@ -70,6 +72,12 @@ def search(system: NonlinearSystem, *, solver: LinearSolver) -> Search:
         found.state = state
         if attempt.converged:
             return found
+        if options.gminsteps == 1:
+            attempt, state = _true_gmin(system, solver)
+            found.attempts.append(attempt)
+            found.state = state
+            if attempt.converged:
+                return found
     if options.srcsteps >= 1:
         method = _gillespie_source if options.srcsteps == 1 else _spice3_source
         attempt, state = method(system, solver)
@@ -79,41 +87,65 @@ def search(system: NonlinearSystem, *, solver: LinearSolver) -> Search:
 
 
 def _dynamic_gmin(system: NonlinearSystem, _: State, __: str, solver: LinearSolver) -> tuple[Attempt, State]:
-    """ngspice's ``dynamic_gmin``: from 1e-3 S to GMIN, faster where the levels converge fast."""
+    """ngspice's ``dynamic_gmin``: a diagonal conductance from 1e-3 S to GMIN, faster where the levels converge fast."""
+    return _gillespie_gmin(system, solver, name="dynamic gmin stepping", junctions=False)
+
+
+def _true_gmin(system: NonlinearSystem, solver: LinearSolver) -> tuple[Attempt, State]:
+    """ngspice's ``new_gmin`` ("true gmin stepping"): the same schedule on the devices' own GMIN.
+
+    The conductance across every junction (and a BJT's or JFET's other
+    GMIN terms) goes from 1e-3 S down to GMIN, with no conductance from the
+    nodes to ground: each level is a circuit of the same devices made leakier,
+    so the iterates follow the devices' own curves down to the answer.
+    """
+    return _gillespie_gmin(system, solver, name="true gmin stepping", junctions=True)
+
+
+def _gillespie_gmin(system: NonlinearSystem, solver: LinearSolver, *, name: str, junctions: bool):
+    """Gillespie's adaptive gmin schedule, on the node diagonal or (``junctions``) on the devices' GMIN.
+
+    From 1e-2 / 10 down to GMIN: after a level converges in at most a quarter
+    of ITL2 iterations the factor grows (up to 10), after more than three
+    quarters it shrinks; a level that fails is retried from the last
+    converged one with a factor's fourth root, until the factor is 1.00005.
+    Then plain Newton at GMIN from where the levels got.
+    """
     options = system.options
     state, mode = State.zero(system), INITJCT
     factor, old, target = _GMIN_FACTOR, _GMIN_START, max(options.gmin, 0.0)
-    diagonal = old / factor
+    level = old / factor
     saved, iterations, success, last = state.copy(), 0, False, None
     while True:
-        last = iterate(system, state, mode=mode, limit=options.itl2, solver=solver, diagonal=diagonal)
+        stepped = {"gmin": level} if junctions else {"diagonal": level}
+        last = iterate(system, state, mode=mode, limit=options.itl2, solver=solver, **stepped)
         iterations += last.iterations
         mode = last.mode
         if last.converged:
             mode = INITFLOAT
-            if diagonal <= target:
+            if level <= target:
                 success = True
                 break
             saved = state.copy()
             if last.iterations <= options.itl2 // 4:
                 factor = min(factor * math.sqrt(factor), _GMIN_FACTOR)
             if last.iterations > 3 * options.itl2 // 4:
-                factor = math.sqrt(factor)
-            old = diagonal
-            if diagonal < factor * target:
-                factor, diagonal = diagonal / target, target
+                factor = max(math.sqrt(factor), _FACTOR_FLOOR)
+            old = level
+            if level < factor * target:
+                factor, level = level / target, target
             else:
-                diagonal /= factor
-        elif factor < 1.00005:
+                level /= factor
+        elif factor < _FACTOR_FLOOR:
             break
         else:
             factor = math.sqrt(math.sqrt(factor))
-            diagonal = old / factor
+            level = old / factor
             state = saved.copy()
-    reached = f"gmin {diagonal:.3g} S" if not success else f"gmin {target:.3g} S"
+    reached = f"gmin {level:.3g} S" if not success else f"gmin {target:.3g} S"
     final = iterate(system, state, mode=mode, limit=options.itl1, solver=solver)
     iterations += final.iterations
-    return Attempt("dynamic gmin stepping", final.converged, reached, iterations, final), state
+    return Attempt(name, final.converged, reached, iterations, final), state
 
 
 def _spice3_gmin(system: NonlinearSystem, state: State, mode: str, solver: LinearSolver) -> tuple[Attempt, State]:

@@ -103,7 +103,7 @@ class _Nodesets:
 
 
 def iterate(system: NonlinearSystem, state: State, *, mode: str, limit: int, solver: LinearSolver,
-            factor: float = 1.0, diagonal: float = 0.0) -> Outcome:  # fmt: skip
+            factor: float = 1.0, diagonal: float = 0.0, gmin: float | None = None) -> Outcome:  # fmt: skip
     """Run Newton's method from ``state`` (updated in place) for at most ``limit`` iterations.
 
     The `Outcome` says the mode the run ended in, which the next run starts
@@ -122,15 +122,18 @@ def iterate(system: NonlinearSystem, state: State, *, mode: str, limit: int, sol
         The independent sources' scale (source stepping).
     diagonal : float
         ngspice's ``diagGmin`` from every node to ground (GMIN stepping).
+    gmin : float, optional
+        The devices' GMIN (true GMIN stepping); default the circuit's.
     """
     options = system.options
+    gmin = options.gmin if gmin is None else gmin
     nodesets = _Nodesets(system) if system.nodesets else None
     tolerance = np.where(system.voltages, options.vntol, options.abstol)
     extra_pass = False
     iterations = 0
     while True:
         try:
-            data, rhs, limited = _load(system, state, mode, factor, diagonal)
+            data, rhs, limited = _load(system, state, mode, factor, diagonal, gmin)
         except OutOfRange as problem:
             return Outcome(False, iterations + 1, mode, f"{problem}")
         if nodesets is not None and mode in (INITJCT, INITFIX):
@@ -151,14 +154,17 @@ def iterate(system: NonlinearSystem, state: State, *, mode: str, limit: int, sol
             converged = _devices_settled(system, state, new, held=mode == INITFIX)
         balance = None
         if converged and mode == INITFLOAT:  # netc's addition: every equation balances to reltol there
-            ratio, balance = imbalance(system, new, relative=options.reltol, factor=factor, diagonal=diagonal)
+            ratio, balance = imbalance(
+                system, new, relative=options.reltol, factor=factor, diagonal=diagonal, gmin=gmin
+            )
             converged = ratio <= 1.0
         if mode == INITFLOAT:
             if extra_pass:
                 converged, extra_pass = False, False
             if converged:
                 state.x = new
-                return Outcome(True, iterations, mode, balance=balance if factor == 1 and not diagonal else None)
+                exact = factor == 1 and not diagonal and gmin == options.gmin
+                return Outcome(True, iterations, mode, balance=balance if exact else None)
         elif mode == INITJCT:
             mode = INITFIX
         elif mode == INITFIX:
@@ -168,9 +174,8 @@ def iterate(system: NonlinearSystem, state: State, *, mode: str, limit: int, sol
         state.x = new
 
 
-def _load(system: NonlinearSystem, state: State, mode: str, factor: float, diagonal: float):
+def _load(system: NonlinearSystem, state: State, mode: str, factor: float, diagonal: float, gmin: float):
     """Evaluate every device at its limited controls and assemble the linear system (ngspice's ``CKTload``)."""
-    gmin = system.options.gmin
     companions, limited = [], []
     for k, group in enumerate(system.groups):
         if mode == INITJCT or state.controls[k] is None:

@@ -78,3 +78,18 @@ DECKS: dict[str, str] = {
     "two stage bjt amplifier with feedback": "VCC vcc 0 15\nR1 vcc b1 100k\nR2 b1 0 22k\nRC1 vcc c1 10k\nRE1 e1 0 2.2k\n"
     "Q1 c1 b1 e1 qn\nQ2 vcc c1 e2 qn\nRE2 e2 0 3.3k\nRF e2 e1 47k" + _BJTS,
 }
+
+
+def chain(stages: int) -> str:
+    """``stages`` DC-coupled common-emitter stages: each collector drives the next base through 47k.
+
+    A high-gain cascade whose bias settles stage by stage: plain Newton and
+    the diagonal gmin stepping fail from 300 stages on, and ngspice 39 converges by stepping the
+    devices' own GMIN (its "true gmin stepping").
+    """
+    cards = [f"A chain of {stages} DC-coupled common-emitter stages", "VCC vcc 0 12", "RIN vcc c0 100k"]
+    for k in range(1, stages + 1):
+        cards += [f"RX{k} c{k - 1} b{k} 47k", f"RB{k} b{k} 0 22k", f"RC{k} vcc c{k} 10k", f"RE{k} e{k} 0 1k",
+                  f"Q{k} c{k} b{k} e{k} qn"]  # fmt: skip
+    cards += [".model qn NPN(IS=1f BF=120 VAF=60 RB=50 RC=2 RE=0.5 CJE=2p CJC=1p)", ".op", ".end"]
+    return "\n".join(cards) + "\n"

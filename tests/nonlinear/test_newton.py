@@ -138,6 +138,7 @@ def test_a_circuit_without_an_operating_point_fails_with_what_was_tried_in_bound
     assert (diagnostic.span.line, diagnostic.span.column) == (3, 1)  # at B1, the device that did not settle
     assert diagnostic.message.startswith("the DC operating point did not converge: tried Newton (")
     assert "dynamic gmin stepping (" in diagnostic.message and "source stepping (" in diagnostic.message
+    assert "true gmin stepping (" in diagnostic.message
     assert "v(1)" in diagnostic.hint and "B1" in diagnostic.hint
     assert seconds < 60
 
