@@ -304,11 +304,18 @@ def stack(models: Sequence[ModelParameters], kind: str, table: ParameterTable) -
     """Stack the models of N instances of one kind (ValueError for a model of another kind)."""
     if any(model.kind != kind for model in models):
         raise ValueError(f"a {table.device} takes models of kind {kind}")
-    array = lambda values: np.array(list(values), dtype=float)
+    position: dict[int, int] = {}  # many instances share a few cards: each distinct card's values are read once
+    distinct = []
+    for model in models:
+        if id(model) not in position:
+            position[id(model)] = len(distinct)
+            distinct.append(model)
+    which = np.array([position[id(model)] for model in models], dtype=np.intp)
+    array = lambda values: np.array(list(values), dtype=float)[which]
     return Stack(
-        values={name: array(model.values[name] for model in models) for name in table.defaults()},
+        values={name: array(model.values[name] for model in distinct) for name in table.defaults()},
         given_names=tuple(model.given for model in models),
-        polarity=array(model.polarity for model in models),
-        temp=array(model.temp for model in models),
-        tnom=array(model.tnom for model in models),
+        polarity=array(model.polarity for model in distinct),
+        temp=array(model.temp for model in distinct),
+        tnom=array(model.tnom for model in distinct),
     )

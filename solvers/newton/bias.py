@@ -97,10 +97,11 @@ def bias_point(
     voltage = lambda name: 0.0 if name.lower() in ("0", "gnd") else float(x[node[name.lower()]])
     device_current = {}
     reports = {}
+    extended = np.append(x, 0.0)  # ground's voltage last, where the node index -1 points
     for group, evaluation in zip(system.groups, evaluations):
         currents, controls = group.currents(evaluation), group.voltages(x)
         for k, name in enumerate(group.names):
-            terminals = _terminal_currents(group, k, currents[k], x)
+            terminals = _terminal_currents(group, k, currents[k], extended)
             reports[name] = (group, k, evaluation, terminals, controls)
             if group.kind == "diode":
                 device_current[name] = terminals["anode"]
@@ -142,10 +143,12 @@ def vector_prefix(name: str) -> str:
     return f"@{lower.rsplit('.', 1)[1][0]}.{lower}"
 
 
-def _terminal_currents(group, k: int, currents: np.ndarray, x: np.ndarray) -> dict:
-    """The current into each terminal of instance ``k``: the device's own there, or its series resistance's."""
+def _terminal_currents(group, k: int, currents: np.ndarray, extended: np.ndarray) -> dict:
+    """The current into each terminal of instance ``k``: the device's own there, or its series resistance's.
+
+    ``extended`` is the solution with ground's 0 V appended.
+    """
     roles = group.topology.nodes
-    extended = np.append(x, 0.0)
     found = {}
     series = {terminal: (inner, attribute) for terminal, inner, attribute in SERIES[group.kind]}
     for role, name in zip(roles, _TERMINAL_NAMES[group.kind]):

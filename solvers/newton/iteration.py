@@ -189,7 +189,7 @@ def _load(system: NonlinearSystem, state: State, mode: str, factor: float, diago
         evaluation = group.evaluate(v, gmin)
         state.controls[k], state.evaluations[k] = v, evaluation
         companions.append(group.companion(evaluation, v))
-        limited.extend(name for name, flag in zip(group.names, flags) if flag)
+        limited.extend(group.names[k] for k in np.flatnonzero(flags))
     behaviours = [source.value(state.x, temper=system.options.temp, gmin=gmin) for source in system.behavioural]
     data, rhs = system.linearized(companions, behaviours, x=state.x, factor=factor, diagonal=diagonal)
     return data, rhs, limited
