@@ -4,6 +4,7 @@ Prints times, the agreement and the load average; asserts nothing. Run:
 
     python bench/bench_op.py             # the course samples, and a bank of 1000 transistors
     python bench/bench_op.py --quick     # a bank of 100 transistors
+    python bench/bench_op.py --chain 300 # also a chain of 300 DC-coupled stages (true gmin stepping)
 
 Targets (issue 17): a course transistor circuit's operating point in at most
 20 ms in-process (``netc.parse`` and ``netc.operating_point`` after the
@@ -27,6 +28,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from bench.bench_ac import load, netc_run, ngspice_run  # noqa: E402
+from tests.nonlinear.decks import chain  # noqa: E402
 from tests.support import ngspice  # noqa: E402
 
 COURSE = ["diode_bias", "ce_amplifier", "differential_pair", "mos_common_source", "cmos_two_stage_opamp",
@@ -83,6 +85,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="a bank of 100 transistors")
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--chain", type=int, default=0, help="also time a chain of this many stages (one run each)")
     args = parser.parse_args()
     print(f"in-process operating point (min / median / max of {max(args.repeat, 20)}), load {load()}")
     for name in COURSE:
@@ -102,6 +105,16 @@ def main() -> None:
     print(f"  netc op      {netc_time:7.3f} s  {netc_peak:6.0f} MiB")
     print(f"  ngspice .op  {spice_time:7.3f} s  {spice_peak:6.0f} MiB")
     print(f"  ngspice / netc = {spice_time / netc_time:.2f}")
+    if args.chain:
+        with tempfile.TemporaryDirectory() as folder:
+            path = Path(folder) / "chain.cir"
+            path.write_text(chain(args.chain))
+            netc_time, _ = netc_run(["op", str(path)], repeat=1)
+            spice_time, _ = ngspice_run(path, repeat=1)
+        print(f"chain of {args.chain} stages, whole process, load {load()}")
+        print(
+            f"  netc op {netc_time:7.3f} s   ngspice .op {spice_time:7.3f} s   ngspice / netc = {spice_time / netc_time:.2f}"
+        )
 
 
 if __name__ == "__main__":
