@@ -20,7 +20,7 @@ from collections import Counter
 
 from .circuit import GROUND, Circuit
 from .diagnostics import Diagnostic, Span, error, warning
-from .elements import Element, OpAmp, VoltageSource
+from .elements import VCCS, Element, OpAmp, VoltageSource
 from .kinds import CONDUCTING, KIND_NAMED, KINDS, VOLTAGE_DEFINED
 from .semiconductors import Mosfet
 
@@ -254,8 +254,9 @@ def _cut_off(circuit: Circuit, items, joined: _Sets, others, diagnostics: list[D
         for root in {joined.find(a), joined.find(b)}:
             cut_by.setdefault(root, []).append((circuit.elements[index], role))
     floating: dict[str, list[str]] = {}
+    defined = _defined_by_transconductance(circuit.elements, joined, ground_group, groups)
     for root, nodes in groups.items():
-        if root == ground_group:
+        if root == ground_group or root in defined:
             continue
         if whole.find(root) != ground:
             floating.setdefault(whole.find(root), []).extend(nodes)
@@ -274,6 +275,68 @@ def _cut_off(circuit: Circuit, items, joined: _Sets, others, diagnostics: list[D
         element = circuit.elements[first[root]]
         diagnostics.append(error(element.span, f"{_nodes(nodes, 'is', 'are')} not connected to ground",
                                  "connect this part of the circuit to node 0"))  # fmt: skip
+
+
+def _defined_by_transconductance(elements, joined: _Sets, ground_group: str, groups: dict[str, list[str]]) -> set[str]:
+    """The cut-off node groups whose voltages VCCSs still define, as the roots of `joined`.
+
+    A group that only current-defined branches reach has one unknown more
+    than conducting branches fix, its level, and one equation, the sum of
+    the currents the boundary branches draw from it (its KCL). A VCCS whose
+    output crosses one group's boundary puts the voltage it senses into that
+    group's KCL, and when its sensing port crosses another group's boundary,
+    that group's level. The gyrator (two VCCSs) fed by a current source at
+    one port is the classic case: the port's level is set by the current
+    the other VCCS draws from the other port. The groups are defined when
+    every level can be paired with its own KCL (a bipartite matching); the
+    grounded group, whose voltages its own equations fix, lends an equation
+    for each it borrows (a VCCS sensing a level into it, another drawing its
+    voltage into a cut-off KCL). The levels the maximum matching leaves
+    unpaired are the ones really undefined.
+    """
+    pool = joined.find(GROUND)
+    roots = [root for root in groups if root != ground_group]
+    crossing: list[tuple[set[str], set[str]]] = []
+    for element in elements:
+        if type(element) is not VCCS or element.transconductance == 0:
+            continue
+        out = _crossed(joined, element.n_pos, element.n_neg, pool)
+        sensed = _crossed(joined, element.nc_pos, element.nc_neg, pool)
+        if out and sensed:
+            crossing.append((out, sensed))
+    if not crossing:
+        return set()
+    import networkx as nx
+
+    graph = nx.Graph()
+    rows = [("kcl", root) for root in roots] + [("lent", k) for k in range(len(roots))]
+    graph.add_nodes_from(rows, bipartite=0)
+    graph.add_nodes_from([("level", root) for root in roots] + [("borrowed", k) for k in range(len(roots))])
+    for k in range(len(roots)):
+        graph.add_edge(("lent", k), ("borrowed", k))  # the loan not taken
+    for out, sensed in crossing:
+        for group in out:
+            for other in sensed:
+                if group != pool and other != pool:
+                    graph.add_edge(("kcl", group), ("level", other))
+                elif group != pool:
+                    graph.add_edges_from((("kcl", group), ("borrowed", k)) for k in range(len(roots)))
+                elif other != pool:
+                    graph.add_edges_from((("lent", k), ("level", other)) for k in range(len(roots)))
+    matching = nx.bipartite.hopcroft_karp_matching(graph, top_nodes=rows)
+    return {root for root in roots if ("level", root) in matching}
+
+
+def _crossed(joined: _Sets, a: str, b: str, pool: str) -> set[str]:
+    """The groups a branch a-b brings in: each cut-off group whose boundary it
+    crosses (a level cancels when both ends are in its group), and the
+    grounded group ``pool`` when an end is one of its nodes other than ground.
+    """
+    ra, rb = joined.find(a), joined.find(b)
+    found = {root for root in (ra, rb) if root != pool} if ra != rb else set()
+    if any(node != GROUND and root == pool for node, root in ((a, ra), (b, rb))):
+        found.add(pool)
+    return found
 
 
 def _dangling(elements, items) -> list[Diagnostic]:
