@@ -250,7 +250,10 @@ def operating_point(subject) -> dict[str, float]:
     if is_nonlinear(circuit):
         return _operating_point(build_system(circuit))
     from netc.compiler import all_signals, build_descriptor
+    from netc.compiler.mna.delays import assemble_delayed, has_lines
 
+    if has_lines(circuit):  # each line's delay is 1 at DC
+        return _operating_point(assemble_delayed(circuit, outputs=all_signals(circuit)).at_dc())
     return _operating_point(build_descriptor(circuit, outputs=all_signals(circuit)))
 
 
@@ -318,10 +321,12 @@ def ac(
 
     from netc.compiler import build_descriptor
     from netc.compiler.functions import no_ac_values
+    from netc.compiler.mna.delays import assemble_delayed, has_lines
     from netc.netlist import elements as el
     from netc.netlist.resistors import for_ac
     from netc.solvers import ac as _ac
     from netc.solvers import sweep_frequencies
+    from netc.solvers.delayed_ac import delayed_ac
 
     from .arguments import ArgumentError
 
@@ -348,6 +353,8 @@ def ac(
     from netc.vector_forms import with_forms
 
     def solve(signals):
+        if has_lines(circuit):  # e^{-sT} exactly, frequency by frequency
+            return delayed_ac(assemble_delayed(for_ac(circuit), outputs=signals), freqs)
         return _ac(build_descriptor(for_ac(circuit), outputs=signals), freqs)  # resistors at their ac= values
 
     formed = with_forms(circuit, outputs, lambda signals: solve(signals)[1])

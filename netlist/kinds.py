@@ -58,6 +58,7 @@ from .elements import (
     SubcircuitCall,
     VoltageSource,
 )
+from .lines import TransmissionLine, line_values
 from .resistors import resistor_values
 from .semiconductors import Bjt, Diode, Jfet, Mosfet
 
@@ -388,6 +389,17 @@ KINDS: tuple[ElementKind, ...] = (
         expanded=True,
     ),
     ElementKind(
+        TransmissionLine, "T", "Tname n1 n2 n3 n4 Z0=z TD=t | F=f [NL=nl] [IC=v1,i1,v2,i2]",
+        (Field("n_pos", "port 1 node"), Field("n_neg", "port 1 node"), Field("p2_pos", "port 2 node"),
+         Field("p2_neg", "port 2 node")),
+        "a transmission line", "transmission line", "transmission lines",
+        params=(Param("z0", "z0", "resistance"), Param("zo", "z0", "resistance"), Param("td", "td", "time"),
+                Param("f", "frequency", "frequency"), Param("nl", "nl"), Param("v1", "v1", "voltage"),
+                Param("i1", "i1", "current"), Param("v2", "v2", "voltage"), Param("i2", "i2", "current")),
+        branches=(Branch("n_pos", "n_neg", "passive"), Branch("p2_pos", "p2_neg", "passive")),
+        current_unknown=True, resolve=line_values, unit="ohm",
+    ),
+    ElementKind(
         Diode, "D", "Dname n+ n- model [area] [m=M] [off] [ic=Vd] [temp=T|dtemp=D]",
         (_N_POS, _N_NEG, _MODEL, _AREA), "a diode", "diode", "diodes",
         params=(Param("area", "area"), _M, _OFF, Param("ic", "ic", "voltage"), *_TEMPS,
@@ -460,7 +472,6 @@ REFUSED_LETTERS = {
     "o": "lossy transmission lines are distributed; netc compiles lumped linear circuits",
     "p": "coupled transmission lines are distributed; netc compiles lumped linear circuits",
     "s": "voltage-controlled switches are non-linear; netc compiles linear circuits",
-    "t": "transmission lines are distributed; netc compiles lumped linear circuits",
     "u": "uniform RC lines are distributed; netc compiles lumped linear circuits",
     "w": "current-controlled switches are non-linear; netc compiles linear circuits",
     "y": "lossy transmission lines are distributed; netc compiles lumped linear circuits",

@@ -230,6 +230,27 @@ class CardTransformer(NonlinearCards):
                 values.append((param.attribute, read))
         return self._element(kind, name, nodes, values, refs)
 
+    def line_item(self, meta, children):
+        return (children[0], tuple(children[1:]))
+
+    def tline(self, meta, children):
+        """A transmission line: its parameters as single values, ``IC=v1,i1,v2,i2`` as V1=, I1=, V2=, I2=."""
+        pairs = []
+        for child in children[1:]:
+            if not isinstance(child, tuple):
+                pairs.append(child)
+                continue
+            key, values = child
+            if str(key).lower() == "ic":
+                if len(values) > 4:
+                    self._fail(values[4], "IC= takes at most four values: v1, i1, v2, i2")
+                pairs += [(Token.new_borrow_pos("NAME", n, key), v) for n, v in zip(("v1", "i1", "v2", "i2"), values)]
+            elif len(values) > 1:
+                self._fail(values[1], f"{str(key).upper()}= takes one value", "only IC= takes a list")
+            else:
+                pairs.append((key, values[0]))
+        return self._card(KIND_NAMED["tline"], [children[0], *pairs])
+
     def _source(self, kind: ElementKind, children):
         quantity = kind.fields[-1].quantity
         name, n1, n2, *parts = children

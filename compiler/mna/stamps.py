@@ -15,7 +15,7 @@ inductance block of ``C`` is symmetric positive definite for |k| < 1.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from operator import attrgetter
 
@@ -197,6 +197,21 @@ def opamps(elements: Sequence[el.OpAmp], index: Unknowns) -> Stamp:
     return stamp
 
 
+def transmission_lines(elements: Sequence, index: Unknowns) -> Stamp:
+    """Refused: a line's delay e^{-sTD} has no finite (E, A, B) model.
+
+    The analyses that keep the delay exact (op, ac, tran) assemble lines
+    through ``netc.compiler.mna.delays``; a state-space model needs each
+    delay replaced by a Pade approximant first (``pade=N``).
+    """
+    from netc.netlist.diagnostics import CircuitError, error
+
+    raise CircuitError(*(error(e.span, f"{e.name}: a transmission line delays by e^(-s TD) (TD = {e.td:g} s), "
+                               "which no finite state-space model holds",
+                               "give --pade N (pade=N in the API) for Pade [N/N] states in place of each delay; "
+                               "netc ac and netc tran keep the delay exact") for e in elements))  # fmt: skip
+
+
 #: element kind (a name of ``netc.netlist.kinds.KINDS``) -> its stamp function
 STAMPS: dict[str, Callable[[Sequence, Unknowns], Stamp]] = {
     "resistor": resistors,
@@ -210,12 +225,13 @@ STAMPS: dict[str, Callable[[Sequence, Unknowns], Stamp]] = {
     "cccs": cccs,
     "ccvs": ccvs,
     "opamp": opamps,
+    "tline": transmission_lines,
 }
 
 
-def stamp_all(index: Unknowns) -> Stamp:
-    """The stamps of the circuit's elements, grouped by kind and dispatched through ``STAMPS``."""
+def stamp_all(index: Unknowns, *, stamps: Mapping[str, Callable[[Sequence, Unknowns], Stamp]] = STAMPS) -> Stamp:
+    """The stamps of the circuit's elements, grouped by kind and dispatched through ``stamps``."""
     total = Stamp()
     for cls in index.kinds:
-        total.extend(STAMPS[cls.kind](index.of(cls), index))
+        total.extend(stamps[cls.kind](index.of(cls), index))
     return total

@@ -11,6 +11,7 @@ from netc.netlist import elements as el
 from netc.netlist.circuit import GROUND, Circuit
 from netc.netlist.diagnostics import CircuitError, error
 from netc.netlist.kinds import KIND_NAMED, KINDS
+from netc.netlist.lines import TransmissionLine
 
 __all__ = ["Unknowns", "GROUND_INDEX", "BRANCH_KINDS", "refuse_nonlinear"]
 
@@ -49,8 +50,9 @@ class Unknowns:
     """Indices of the unknowns x and inputs u of a circuit's MNA equations.
 
     x holds the non-ground node voltages in the circuit's node order, then
-    the currents of inductors, voltage sources, E, H and op-amp outputs
-    (and behavioural voltage sources) in netlist order. u holds the
+    the currents of inductors, voltage sources, E, H and op-amp outputs,
+    transmission lines' port 1 (and behavioural voltage sources) in netlist
+    order, then each transmission line's port-2 current ``i(T1.2)``. u holds the
     independent sources in netlist order.
 
     Every linear model numbers its unknowns here, so a circuit with a
@@ -71,11 +73,13 @@ class Unknowns:
         self._node.update(zip(circuit.nodes, range(n)))  # the circuit's own spelling
         self._node.update({GROUND: GROUND_INDEX, "gnd": GROUND_INDEX, "GND": GROUND_INDEX})
         branch_elements = self.of(*BRANCH_KINDS)
-        self._branch = {e.name.lower(): n + j for j, e in enumerate(branch_elements)}
+        branch_names = [e.name for e in branch_elements]
+        branch_names += [f"{e.name}.2" for e in self.of(TransmissionLine)]  # a line's port-2 current
+        self._branch = {name.lower(): n + j for j, name in enumerate(branch_names)}
         self.sources: tuple[el.IndependentSource, ...] = tuple(self.of(*INPUT_KINDS))
         self._input = {e.name.lower(): j for j, e in enumerate(self.sources)}
         self.names: tuple[str, ...] = tuple(f"v({node})" for node in circuit.nodes) + tuple(
-            f"i({e.name})" for e in branch_elements
+            f"i({name})" for name in branch_names
         )
 
     @property

@@ -82,7 +82,6 @@ def test_malformed_card_error_says_what_was_expected_where(card, column, message
         ("Z1 1 2 0 zmod", "Z1: MESFETs are non-linear"),
         ("S1 1 0 2 0 smod", "S1: voltage-controlled switches are non-linear"),
         ("W1 1 0 V1 wmod", "W1: current-controlled switches are non-linear"),
-        ("T1 1 0 2 0 Z0=50 TD=1n", "T1: transmission lines are distributed"),
         ("O1 1 0 2 0 lmod", "O1: lossy transmission lines are distributed"),
         ("U1 1 2 0 umod", "U1: uniform RC lines are distributed"),
         ("A1 1 2 amod", "A1: XSPICE code models are not supported"),
