@@ -399,11 +399,16 @@ def transient(
 
         return _nonlinear(circuit_of(subject), tstep=tstep, tstop=tstop, tstart=tstart, tmax=tmax, uic=uic,
                           outputs=outputs)  # fmt: skip
+    from netc.compiler.mna.delays import has_lines
     from netc.vector_forms import with_forms
 
     runs = []
 
     def run(signals):
+        if has_lines(circuit_of(subject)):  # the method of characteristics, on the circuit's own equations
+            runs.append(_line_transient(circuit_of(subject), signals, tstep=tstep, tstop=tstop, tstart=tstart,
+                                        tmax=tmax, uic=uic))  # fmt: skip
+            return runs[-1][1]
         model = _transient_model(subject, signals)
         if hasattr(model, "diagnostics") and not runs:
             issued(model)
@@ -415,6 +420,16 @@ def transient(
         run(outputs)
         return runs[-1]
     return (runs[-1][0], formed, *runs[-1][2:])  # vector forms of the responses (netc.vector_forms)
+
+
+def _line_transient(circuit, outputs, **grid):
+    """The transient of a circuit with transmission lines (`netc.solvers.delayed_tran`)."""
+    from netc.compiler.mna.delays import assemble_delayed, line_waves
+    from netc.solvers.delayed_tran import delayed_transient
+
+    delayed = assemble_delayed(circuit, outputs=outputs)
+    node_ic = {ic.node: ic.voltage for ic in circuit.initial_conditions}
+    return delayed_transient(delayed, node_ic=node_ic, line_ic=line_waves(circuit, delayed), **grid)
 
 
 def _transient_model(subject, outputs):

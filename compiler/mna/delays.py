@@ -30,15 +30,26 @@ from .outputs import output_matrices, resolve_outputs
 from .stamps import STAMPS, Stamp, stamp_all
 from .unknowns import Unknowns
 
-__all__ = ["Delay", "Delayed", "assemble_delayed", "has_lines"]
+__all__ = ["Delay", "Delayed", "assemble_delayed", "has_lines", "line_waves"]
 
 
 @dataclass(frozen=True, eq=False)
 class Delay:
-    """The terms ``P x(t - td)`` of the equations (``P`` sparse, N x N)."""
+    """The terms ``P x(t - td)`` of the lines of delay ``td``, with P = ``into @ waves``.
+
+    ``waves`` (2L x N) gives each port's outgoing wave V + Z0 I, the lines'
+    ports in order (port 1, port 2 of each); ``into`` (N x 2L) puts the wave
+    of each port, negated, into the row of the line's other port. A
+    transient keeps the history of the waves alone.
+    """
 
     td: float
-    P: sp.csr_array
+    waves: sp.csr_array
+    into: sp.csr_array
+
+    @property
+    def P(self) -> sp.csr_array:
+        return sp.csr_array(self.into @ self.waves)
 
 
 @dataclass(frozen=True, eq=False)
@@ -92,12 +103,17 @@ def _delays(elements: Sequence[TransmissionLine], index: Unknowns) -> tuple[Dela
     n = index.size
     found = []
     for td in np.unique(tds):
-        at = tds == td
-        stamp = Stamp()
-        for row, a, b, k in ((k1, a2, b2, k2), (k2, a1, b1, k1)):
-            stamp.voltage_row(row[at], a[at], b[at], sign=-1.0)
-            stamp.add("G", row[at], k[at], -z0[at])
-        found.append(Delay(float(td), assemble(stamp.G, (n, n))))
+        at = np.flatnonzero(tds == td)
+        ports = 2 * at.size
+        port1, port2 = np.arange(0, ports, 2), np.arange(1, ports, 2)
+        waves = Stamp()
+        for port, a, b, k in ((port1, a1[at], b1[at], k1[at]), (port2, a2[at], b2[at], k2[at])):
+            waves.voltage_row(port, a, b)
+            waves.add("G", port, k, z0[at])
+        into = Stamp()
+        into.add("G", k1[at], port2, -1.0)
+        into.add("G", k2[at], port1, -1.0)
+        found.append(Delay(float(td), assemble(waves.G, (ports, n)), assemble(into.G, (n, ports))))
     return tuple(found)
 
 
@@ -129,3 +145,16 @@ def assemble_delayed(circuit: Circuit, outputs: Sequence[str | Signal] | None = 
         title=circuit.title,
     )
     return Delayed(descriptor, _delays(index.of(TransmissionLine), index))
+
+
+def line_waves(circuit: Circuit, delayed: Delayed) -> list[np.ndarray]:
+    """The waves V + Z0 I each line's ports send before t = 0 under ``uic``, from the lines' ``IC=``,
+    one array per delay of ``delayed`` (its ports in order)."""
+    lines = [e for e in circuit.elements if type(e) is TransmissionLine]
+    found = []
+    for delay in delayed.delays:
+        waves = []
+        for e in (e for e in lines if e.td == delay.td):
+            waves += [e.v1 + e.z0 * e.i1, e.v2 + e.z0 * e.i2]
+        found.append(np.array(waves, dtype=float))
+    return found
