@@ -96,7 +96,9 @@ def descriptor(subject, outputs: Sequence[str] | None = None):
 
 
 @located
-def compile(subject, outputs: Sequence[str] | None = None, *, inputs: Sequence[str] | None = None):
+def compile(
+    subject, outputs: Sequence[str] | None = None, *, inputs: Sequence[str] | None = None, pade: int | None = None
+):
     """The state-space model of a circuit (``compiler.CircuitModel``, a ``StateSpace``).
 
     ``subject`` is a circuit or its ``compilation`` (reused when it answers
@@ -105,8 +107,10 @@ def compile(subject, outputs: Sequence[str] | None = None, *, inputs: Sequence[s
     node voltage (a compilation's own). ``inputs`` keeps only those sources as
     inputs, in the order given: every other independent source is zeroed (a
     voltage source shorted, a current source opened), as SPICE's small-signal
-    analyses take them; the states are unchanged. Warnings are issued as
-    ``NetcWarning``.
+    analyses take them; the states are unchanged. ``pade=N`` replaces each
+    transmission line's delay by its Pade [N/N] approximant, as states
+    ``v_T1.d1.1`` ... (`netc.netlist.pade`); without it a line is refused.
+    Warnings are issued as ``NetcWarning``.
 
     Examples
     --------
@@ -120,7 +124,7 @@ def compile(subject, outputs: Sequence[str] | None = None, *, inputs: Sequence[s
     """
     from netc.compiler import compile_model
 
-    model = compile_model(subject, outputs=outputs)
+    model = compile_model(with_pade(subject, pade), outputs=outputs)
     if inputs is not None:
         kept = [model.inputs[model.pick("input", name)] for name in inputs]
         zeroed = [name for name in model.inputs if name not in kept]
@@ -134,19 +138,23 @@ def compile(subject, outputs: Sequence[str] | None = None, *, inputs: Sequence[s
 
 
 @located
-def transfer_functions(subject, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None):
+def transfer_functions(
+    subject, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None, *, pade: int | None = None
+):
     """One ``TransferFunction`` per (input, output) pair, inputs outermost (a ``TransferFunctions`` list).
 
     ``subject`` is a circuit, its compilation, or a state-space model
-    (``netc.compiler.functions.transfer_functions``).
+    (``netc.compiler.functions.transfer_functions``); ``pade`` as for `compile`.
     """
     from netc.compiler import transfer_functions as _transfer_functions
 
-    return issued(_transfer_functions(subject, inputs=inputs, outputs=outputs))
+    return issued(_transfer_functions(with_pade(subject, pade), inputs=inputs, outputs=outputs))
 
 
 @located
-def impedance(subject, node: str | None = None, node2: str = "0", *, source: str | None = None):
+def impedance(
+    subject, node: str | None = None, node2: str = "0", *, source: str | None = None, pade: int | None = None
+):
     """The driving-point impedance Z(s) between ``node`` and ``node2`` with every source zeroed.
 
     Voltage sources are shorted and current sources opened; a test current
@@ -154,7 +162,7 @@ def impedance(subject, node: str | None = None, node2: str = "0", *, source: str
     ``node``), the impedance the independent source ``source`` sees at its
     terminals, the source itself removed. A zero impedance (a voltage source
     holds the node, so zeroed it shorts it) issues a ``NetcWarning`` saying
-    so and naming the source to ask about instead.
+    so and naming the source to ask about instead. ``pade`` as for `compile`.
 
     Examples
     --------
@@ -174,6 +182,7 @@ def impedance(subject, node: str | None = None, node2: str = "0", *, source: str
         raise ArgumentError(
             "node", str(node), error(None, "give a node, or a source whose impedance to find, not both")
         )
+    subject = with_pade(subject, pade)
     if source is not None:
         return source_impedance(subject, source)
     z = _impedance(subject, node, node2)
@@ -231,6 +240,24 @@ def transfer_impedance(subject, port_in: tuple[str, str], port_out: tuple[str, s
 
 
 @located(linearize=False)
+def with_pade(subject, pade: int | None):
+    """``subject``, or its circuit with each transmission line's delay replaced by Pade [``pade``/``pade``] states.
+
+    (`netc.netlist.pade`; ``None`` leaves it as it is.)
+    """
+    if pade is None:
+        return subject
+    from netc.netlist.pade import MAX_PADE, PADE_HINT
+    from netc.netlist.pade import with_pade as _with_pade
+
+    from .arguments import ArgumentError
+
+    if isinstance(pade, bool) or not isinstance(pade, int) or not 1 <= pade <= MAX_PADE:
+        raise ArgumentError("pade", str(pade), error(None, f"the Pade order must be an integer from 1 to {MAX_PADE}, "
+                                                     f"not {pade!r}", PADE_HINT))  # fmt: skip
+    return _with_pade(circuit_of(subject), pade)
+
+
 def operating_point(subject) -> dict[str, float]:
     """Every node voltage and branch current at the DC operating point, by signal name.
 

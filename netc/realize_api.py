@@ -23,7 +23,7 @@ REALIZATIONS = ("controllable", "observable", "modal", "jordan", "dual", "minima
 
 
 @located
-def ode(circuit, input: str | None = None, output: str | None = None, *, rtol: float = 1e-10):
+def ode(circuit, input: str | None = None, output: str | None = None, *, rtol: float = 1e-10, pade: int | None = None):
     """The differential equation Q(D) y = P(D) x from the source ``input`` to the signal ``output``.
 
     Parameters
@@ -33,6 +33,7 @@ def ode(circuit, input: str | None = None, output: str | None = None, *, rtol: f
         homogeneous equation of a circuit without sources)
     output : a signal (``v(3)``, ``i(L1)``); default the only ``.print``/``.probe`` signal
     rtol : the rank tolerance of the orthogonal staircases
+    pade : each transmission line's delay as Pade [N/N] states (``netc.compile``)
 
     Returns
     -------
@@ -61,7 +62,9 @@ def ode(circuit, input: str | None = None, output: str | None = None, *, rtol: f
     """
     from netc.compiler import circuit_ode
 
-    return circuit_ode(circuit, input=input, output=output, rtol=rtol)
+    from .api import with_pade
+
+    return circuit_ode(with_pade(circuit, pade), input=input, output=output, rtol=rtol)
 
 
 def _is_circuit(system) -> bool:

@@ -18,6 +18,7 @@ __all__ = [
     "output_format",
     "plot",
     "load_circuit",
+    "add_pade_argument",
     "load_deck",
     "write_json",
     "report_warnings",
@@ -111,7 +112,20 @@ def load_circuit(args, **options):
     else:
         circuit = netc.load(args.netlist, **options)
     report_warnings(circuit.diagnostics)
+    if getattr(args, "pade", None) is not None:
+        circuit = netc.api.with_pade(circuit, args.pade)
     return circuit
+
+
+def add_pade_argument(parser) -> None:
+    """``--pade N``: each transmission line's delay as Pade [N/N] states, for a finite model."""
+    parser.add_argument(
+        "--pade",
+        type=int,
+        metavar="N",
+        help="replace each transmission line's delay e^(-s TD) by its Pade [N/N] approximant, "
+        "2N states per line (v_T1.d1.1 ...), so that a finite model exists",
+    )
 
 
 def load_deck(args, **options):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from ._common import add_netlist_argument, add_output_argument, load_circuit
+from ._common import add_netlist_argument, add_output_argument, add_pade_argument, load_circuit
 from ._steps import add_step_arguments, stepped
 from ._symbolic import add_symbolic_arguments, prepare, write_symbolic_model
 
@@ -48,6 +48,7 @@ def _formats() -> list[str]:
 
 def add_arguments(parser) -> None:
     add_netlist_argument(parser)
+    add_pade_argument(parser)
     add_output_argument(parser)
     parser.add_argument(
         "--input",

@@ -2,7 +2,14 @@
 
 from __future__ import annotations
 
-from ._common import add_format_argument, add_netlist_argument, load_circuit, warnings_printed, write_json
+from ._common import (
+    add_format_argument,
+    add_netlist_argument,
+    add_pade_argument,
+    load_circuit,
+    warnings_printed,
+    write_json,
+)
 from ._symbolic import add_symbolic_arguments, prepare, symbols_of, transfer_extras, transfer_lines
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
@@ -18,6 +25,7 @@ EXAMPLES = [
 
 def add_arguments(parser) -> None:
     add_netlist_argument(parser)
+    add_pade_argument(parser)
     parser.add_argument("node", metavar="NODE", nargs="?", help="the node the test current enters (or give --source)")
     parser.add_argument("node2", metavar="NODE2", nargs="?", default="0", help="the node it leaves by (default 0)")
     parser.add_argument(

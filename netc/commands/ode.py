@@ -2,7 +2,14 @@
 
 from __future__ import annotations
 
-from ._common import add_format_argument, add_netlist_argument, load_circuit, report_warnings, write_json
+from ._common import (
+    add_format_argument,
+    add_netlist_argument,
+    add_pade_argument,
+    load_circuit,
+    report_warnings,
+    write_json,
+)
 from ._symbolic import add_symbolic_arguments, prepare, symbols_of
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
@@ -20,6 +27,7 @@ EXAMPLES = [
 
 def add_arguments(parser) -> None:
     add_netlist_argument(parser)
+    add_pade_argument(parser)
     parser.add_argument("--input", metavar="SRC", help="the independent source x (default: the only one)")
     parser.add_argument(
         "--output",

@@ -6,6 +6,7 @@ from ._common import (
     add_format_argument,
     add_netlist_argument,
     add_output_argument,
+    add_pade_argument,
     add_plot_argument,
     load_circuit,
     plot,
@@ -33,6 +34,7 @@ KINDS = {"pz": "pole_zero_map", "bode": "bode", "nyquist": "nyquist", "rootlocus
 
 def add_arguments(parser) -> None:
     add_netlist_argument(parser)
+    add_pade_argument(parser)
     parser.add_argument(
         "--input", action="append", metavar="SRC", help="an independent source (default: all); repeat for more"
     )
