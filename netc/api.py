@@ -145,9 +145,20 @@ def transfer_functions(
 
     ``subject`` is a circuit, its compilation, or a state-space model
     (``netc.compiler.functions.transfer_functions``); ``pade`` as for `compile`.
+    Without ``pade``, a circuit with transmission lines whose functions are
+    rational functions times a pure delay gets them as
+    ``DelayedTransferFunction`` (``.delay`` [s]: H(s) = G(s) e^{-s delay},
+    `netc.compiler.delayed_transfer`); where a delay does not factor out it
+    is refused, offering ``pade``.
     """
     from netc.compiler import transfer_functions as _transfer_functions
+    from netc.compiler.mna.delays import has_lines
 
+    circuit = circuit_of(subject)
+    if pade is None and circuit is not None and has_lines(circuit):  # G(s) e^(-s T), when the delay factors out
+        from netc.compiler.delayed_transfer import delayed_transfer_functions
+
+        return issued(delayed_transfer_functions(circuit, inputs=inputs, outputs=outputs))
     return issued(_transfer_functions(with_pade(subject, pade), inputs=inputs, outputs=outputs))
 
 

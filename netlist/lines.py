@@ -25,7 +25,7 @@ from typing import ClassVar
 from .diagnostics import Diagnostic, NetlistError, Span
 from .elements import _TwoTerminal
 
-__all__ = ["TransmissionLine", "line_values", "DEFAULT_NL"]
+__all__ = ["TransmissionLine", "line_values", "without_delays", "DEFAULT_NL"]
 
 #: the normalized length NL when the card gives F= alone (ngspice's default: a quarter wave)
 DEFAULT_NL = 0.25
@@ -90,3 +90,25 @@ def line_values(values: dict, conditions, what: str, span: Span | None) -> tuple
             raise NetlistError.at(span, f"{what}F={frequency:g} must be positive and finite")
         found["td"] = (DEFAULT_NL if length is None else length) / frequency
     return found, []
+
+
+def without_delays(circuit):
+    """``circuit`` with every line replaced by its delay-free part: the ideal 1:1 two-port V1 = V2, I1 = -I2.
+
+    A VCVS ``T1`` (so that i(T1) is still port 1's current) and a CCCS
+    ``T1.F`` driven by it, the textbook ideal transformer of ratio 1: what
+    the line is at DC, and the rational part of a transfer function from
+    which the line's delay factors out (``netc.compiler.delayed_transfer``).
+    """
+    import dataclasses
+
+    from .elements import CCCS, VCVS
+
+    elements = []
+    for e in circuit.elements:
+        if type(e) is TransmissionLine:
+            elements += [VCVS(e.name, e.n_pos, e.n_neg, e.p2_pos, e.p2_neg, 1.0, span=e.span),
+                         CCCS(f"{e.name}.F", e.p2_neg, e.p2_pos, e.name, 1.0, span=e.span)]  # fmt: skip
+        else:
+            elements.append(e)
+    return dataclasses.replace(circuit, elements=tuple(elements))

@@ -90,7 +90,7 @@ def run(args, out) -> int:
         write_json(data, out)
     else:
         texts = [
-            transfer_text(h) + _dc_lines(q) + _sensitivity_lines(z)
+            _delayed(transfer_text(h), getattr(h, "delay", 0.0)) + _dc_lines(q) + _sensitivity_lines(z)
             for h, q, z in zip(functions, quantities, sensitivities)
         ]
         out.write(linearized_text(circuit) + "\n".join(texts))
@@ -115,6 +115,16 @@ def _plot(args, functions, title: str) -> None:
     responses = {name: h(2j * np.pi * freqs) for name, h in zip(names, functions)}
     asymptotes = dict(zip(names, functions)) if args.asymptotes else None
     plot(netc.plots.bode, freqs, responses, args.plot, title=title, asymptotes=asymptotes)
+
+
+def _delayed(text: str, delay: float) -> str:
+    """A function that is a rational G(s) times a pure delay, as the notes write it: H(s) = G(s) e^(-s T)."""
+    if not delay:
+        return text
+    from netc.compiler.report import number
+
+    head, fraction, rest = text.split("\n", 2)
+    return f"{head}\n  = G(s) e^(-s T), a pure delay T = {number(delay)} s\nG(s) {fraction.lstrip()}\n{rest}"
 
 
 def _dc_lines(quantities) -> str:
