@@ -76,7 +76,7 @@ def delayed_transfer_functions(
     powers = {}
     for column in columns:
         responses = np.array([_response(delayed, column, s, z) for s, z in samples])  # (samples, outputs)
-        for row, output in enumerate(rational.outputs):
+        for row in range(len(rational.outputs)):
             powers[(column, row)] = _powers(responses[:, row], samples, tds.size)
     for function in rational:
         column, row = desc.inputs.index(function.input), rational.outputs.index(function.output)
@@ -105,7 +105,7 @@ def _samples(tds: np.ndarray) -> list[tuple[complex, np.ndarray]]:
 
 def _response(delayed, column: int, s: complex, z: np.ndarray) -> np.ndarray:
     """Every output's response to input ``column`` at s, with each delay group's e^{-s T} replaced by z."""
-    from netc.solvers.factor import sparse_lu
+    from scipy.sparse.linalg import splu
 
     desc = delayed.descriptor
     M = s * sp.csr_array(desc.E, dtype=complex) - desc.A
@@ -113,7 +113,7 @@ def _response(delayed, column: int, s: complex, z: np.ndarray) -> np.ndarray:
         M = M - zg * d.P
     b = desc.B[:, [column]].toarray().ravel().astype(complex)
     try:
-        x = sparse_lu(sp.csc_array(M)).solve(b)
+        x = splu(sp.csc_array(M)).solve(b)
     except RuntimeError:  # singular at this sample: decide nothing from it
         return np.full(len(desc.outputs), np.nan, dtype=complex)
     return desc.C @ x + s * (desc.F @ x) + desc.D[:, [column]].toarray().ravel()
