@@ -58,6 +58,7 @@ from .elements import (
     SubcircuitCall,
     VoltageSource,
 )
+from .laplace import LaplaceCurrent, LaplaceVoltage
 from .lines import TransmissionLine, line_values
 from .resistors import resistor_values
 from .semiconductors import Bjt, Diode, Jfet, Mosfet
@@ -284,6 +285,8 @@ _M = Param("m", "m")
 _OFF = Param("off", "off")
 _TEMPS = (Param("temp", "temp"), Param("dtemp", "dtemp"))
 _EXPRESSION = Field("behaviour", "V={expression} or I={expression}", "expression")
+_LAPLACE = (_N_POS, _N_NEG, Field(None, "'LAPLACE'", "keyword"), Field("nc_pos", "node"), Field("nc_neg", "node"),
+            Field("transfer", "{H(s)}", "expression"))  # fmt: skip
 
 KINDS: tuple[ElementKind, ...] = (
     ElementKind(
@@ -398,6 +401,18 @@ KINDS: tuple[ElementKind, ...] = (
                 Param("i1", "i1", "current"), Param("v2", "v2", "voltage"), Param("i2", "i2", "current")),
         branches=(Branch("n_pos", "n_neg", "passive"), Branch("p2_pos", "p2_neg", "passive")),
         current_unknown=True, resolve=line_values, unit="ohm",
+    ),
+    ElementKind(
+        LaplaceVoltage, "E", "Ename n+ n- LAPLACE {v(nc+[, nc-])} [=] {H(s)}", _LAPLACE,
+        "a LAPLACE voltage source", "LAPLACE source (E)", "LAPLACE sources (E)",
+        branches=(Branch("n_pos", "n_neg", "voltage"), Branch("nc_pos", "nc_neg", "sense", control=True)),
+        current_unknown=True, expanded=True,
+    ),
+    ElementKind(
+        LaplaceCurrent, "G", "Gname n+ n- LAPLACE {v(nc+[, nc-])} [=] {H(s)}", _LAPLACE,
+        "a LAPLACE current source", "LAPLACE source (G)", "LAPLACE sources (G)",
+        branches=(Branch("n_pos", "n_neg", "current"), Branch("nc_pos", "nc_neg", "sense", control=True)),
+        expanded=True,
     ),
     ElementKind(
         Diode, "D", "Dname n+ n- model [area] [m=M] [off] [ic=Vd] [temp=T|dtemp=D]",

@@ -33,6 +33,7 @@ import math
 
 from .diagnostics import NetlistError
 from .elements import CCCS, VCCS, VCVS, Capacitor, Element, Gyrator, IdealTransformer, OpAmp, Resistor
+from .laplace import LaplaceCurrent, LaplaceVoltage, expand_laplace
 
 __all__ = ["expand_macromodels"]
 
@@ -57,7 +58,9 @@ def expand_macromodels(elements: list[Element], spelling: dict[str, str]) -> lis
         if not _expanded(element):
             expanded.append(element)
             continue
-        if type(element) is OpAmp:
+        if isinstance(element, (LaplaceVoltage, LaplaceCurrent)):
+            parts = expand_laplace(element)
+        elif type(element) is OpAmp:
             parts = _single_pole(element)
         elif type(element) is IdealTransformer:
             parts = _transformer(element)
@@ -76,6 +79,8 @@ def _expanded(element: Element) -> bool:
     return (
         kind is IdealTransformer
         or kind is Gyrator
+        or kind is LaplaceVoltage
+        or kind is LaplaceCurrent
         or (kind is OpAmp and (element.gbw is not None or element.rout is not None))
     )
 

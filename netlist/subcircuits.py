@@ -23,6 +23,7 @@ from .elements import Element, SubcircuitCall, two_terminal_builder
 from .expressions import Expression
 from .hierarchy import GROUND_NAMES, Definition
 from .kinds import KIND_OF_CLASS, KINDS
+from .laplace import rational_of
 from .limits import Limits
 from .models import Model, evaluate_model
 from .parameter_trees import ParameterTrees
@@ -318,6 +319,8 @@ class _Flattener:
                     values[key] = value
                 elif key == "waveform":
                     values[key] = self.waveform(value, scope, what)
+                elif key == "transfer":  # a LAPLACE source's H(s), read in this scope
+                    values[key] = rational_of(value, scope.lookup, what)
                 else:
                     values[key] = scope.value(value, what)
                     if not prefix and isinstance(value, Expression):

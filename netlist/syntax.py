@@ -36,7 +36,7 @@ if TYPE_CHECKING:
 __all__ = ["grammar", "parse_card", "reads_as_card", "PARSED_DIRECTIVES", "IGNORED_DIRECTIVES", "REFUSED_DIRECTIVES"]
 
 #: the behavioural forms of E, F, G and H cards that netc reads (`netc.netlist.behavioural`)
-_READ_BEHAVIOURAL = frozenset({"poly", "value", "vol", "cur"})
+_READ_BEHAVIOURAL = frozenset({"poly", "value", "vol", "cur", "laplace"})
 _WORDS = re.compile(r"[^\s=(),{}'\"]+")
 #: the first letters of cards netc reads (any case), and of those that may also write a behavioural source
 _READ = frozenset("".join(LETTERS).lower() + ".")

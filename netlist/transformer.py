@@ -60,6 +60,8 @@ from .values import out_of_range, read_number, value_warnings
 __all__ = ["CardTransformer", "card_value"]
 
 _IDENTIFIER = re.compile(r"[a-zA-Z_][a-zA-Z0-9_]*")
+#: the input of a LAPLACE source: v(node) or v(node, node)
+_LAPLACE_INPUT = re.compile(r"\s*v\(\s*([^\s,()]+)\s*(?:,\s*([^\s,()]+)\s*)?\)\s*", re.IGNORECASE)
 _OUTPUT_KINDS = {letter + form for letter in "vi" for form in ("", "db", "m", "p", "r", "i")}
 _FIELD_OF = {"dc": "dc", "ac": "ac_magnitude", "wave": "waveform"}
 
@@ -229,6 +231,24 @@ class CardTransformer(NonlinearCards):
             else:
                 values.append((param.attribute, read))
         return self._element(kind, name, nodes, values, refs)
+
+    def laplace_vcvs(self, meta, children):
+        return self._laplace("laplace_vcvs", children)
+
+    def laplace_vccs(self, meta, children):
+        return self._laplace("laplace_vccs", children)
+
+    def _laplace(self, kind: str, children):
+        """``E/G n+ n- LAPLACE {v(a[, b])} [=] {H(s)}``: the control's nodes, and H(s) as an expression of s."""
+        name, n1, n2, keyword, control, transfer = children
+        found = _LAPLACE_INPUT.fullmatch(str(control)[1:-1])
+        if found is None:
+            self._fail(control, "LAPLACE reads one voltage: write {v(node)} or {v(node, node)}",
+                       "for a current, sense it across a 0 V source with an F or H source")  # fmt: skip
+        nc_pos, nc_neg = found.group(1), found.group(2) or "0"
+        expression = _expression(str(transfer)[1:-1], transfer.start_pos + 1, self.card, self.head, self.diagnostics,
+                                 self.limits)  # fmt: skip
+        return self._element(KIND_NAMED[kind], name, (n1, n2, nc_pos, nc_neg), [("transfer", expression)])
 
     def line_item(self, meta, children):
         return (children[0], tuple(children[1:]))

@@ -86,7 +86,6 @@ def test_malformed_card_error_says_what_was_expected_where(card, column, message
         ("U1 1 2 0 umod", "U1: uniform RC lines are distributed"),
         ("A1 1 2 amod", "A1: XSPICE code models are not supported"),
         ("G1 1 0 TABLE {v(2)} = (0,0) (1,1)", "G1: TABLE sources are not supported"),
-        ("E1 1 0 LAPLACE {v(2)} {1/(1+s)}", "E1: LAPLACE sources are not supported"),
         ("Y1 1 0 2 0 ymod", "Y1: lossy transmission lines"),
         ("%1 1 0 1", "%1: unknown element letter '%'"),
         ("91 1 0 1", "91: unknown element letter '9'"),
