@@ -20,6 +20,7 @@ import bisect
 
 import numpy as np
 import scipy.sparse as sp
+from scipy.linalg import lapack
 
 from netc.netlist.diagnostics import CircuitError
 
@@ -33,6 +34,8 @@ __all__ = ["delayed_transient"]
 
 #: delayed corners followed, at most (a corner and its echoes across lines)
 _MAX_CORNERS = 20_000
+#: systems up to this size are stepped with dense matrices (a step then costs microseconds, not sparse overheads)
+_DENSE = 300
 #: steps shorter than this fraction of the largest step are merged into their neighbour
 _MERGE = 1e-6
 
@@ -154,18 +157,24 @@ class _History:
 
 
 def _integrate(desc, delays, x, before, times, u, reported) -> dict[str, np.ndarray]:
-    E, A, B = sp.csr_array(desc.E), sp.csr_array(desc.A), sp.csr_array(desc.B)
+    E, A = sp.csr_array(desc.E), sp.csr_array(desc.A)
     dynamic = np.diff(E.indptr) > 0  # rows with a derivative: trapezoidal; the others implicit
     theta = np.where(dynamic, 0.5, 1.0)
-    Theta, Rest = sp.diags_array(theta), sp.diags_array(1.0 - theta)
+    dense = desc.size <= _DENSE
+    matrix = (lambda m: sp.csr_array(m).toarray()) if dense else sp.csr_array  # noqa: E731
+    step_matrix = E.toarray() if dense else E
+    ThetaA, RestA = matrix(sp.diags_array(theta) @ A), matrix(sp.diags_array(1.0 - theta) @ A)
+    Em = matrix(E)
+    forced = (matrix(desc.B) @ u) if u.shape[0] else np.zeros((desc.size, times.size))  # B u at every time
+    into, waves = [matrix(d.into) for d in delays], [matrix(d.waves) for d in delays]
     histories = [_History(d.td, w) for d, w in zip(delays, before)]
-    C, F, D = sp.csr_array(desc.C), sp.csr_array(desc.F), sp.csr_array(desc.D)
+    C, F = matrix(desc.C), matrix(desc.F)
     Y, Fx = np.empty((C.shape[0], times.size)), np.empty((F.shape[0], times.size))
 
     def forcing(k: int) -> np.ndarray:
-        b = B @ u[:, k] if u.shape[0] else np.zeros(desc.size)
-        for d, h in zip(delays, histories):
-            b = b + d.into @ h.at(times[k])
+        b = forced[:, k]
+        for P, h in zip(into, histories):
+            b = b + P @ h.at(times[k])
         return b
 
     b0 = forcing(0)
@@ -174,24 +183,32 @@ def _integrate(desc, delays, x, before, times, u, reported) -> dict[str, np.ndar
     for k in range(1, times.size):
         step = times[k] - times[k - 1]
         key = float(f"{step:.10g}")  # steps equal to 1e-10 share their factors
-        lu = factors.get(key)
-        if lu is None:
-            M = sp.csc_array(E / step - Theta @ A)
-            try:
-                lu = factors[key] = sparse_lu(M)
-            except RuntimeError:
-                raise singular_error(desc.unknowns, undetermined(sp.csr_array(M))) from None
+        solve = factors.get(key)
+        if solve is None:
+            solve = factors[key] = _factor(step_matrix / step - ThetaA, desc.unknowns)
             if len(factors) > 64:
                 factors.pop(next(iter(factors)))
         b1 = forcing(k)
-        rhs = E @ x / step + theta * b1 + Rest @ (A @ x + b0)
-        x = lu.solve(rhs)
-        for d, h in zip(delays, histories):
-            h.add(times[k], d.waves @ x)
+        x = solve(Em @ x / step + theta * b1 + RestA @ x + (1.0 - theta) * b0)
+        for W, h in zip(waves, histories):
+            h.add(times[k], W @ x)
         b0 = b1
         Y[:, k], Fx[:, k] = C @ x, F @ x
-    if F.nnz:
+    if np.any(Fx):
         Y += np.gradient(Fx, times, axis=1)
     if u.shape[0]:
-        Y += D @ u
+        Y += sp.csr_array(desc.D) @ u
     return {name: Y[i, reported].copy() for i, name in enumerate(desc.outputs)}
+
+
+def _factor(M, unknowns):
+    """A solver of M x = b: LAPACK's LU for a dense M, SuperLU's for a sparse one."""
+    if isinstance(M, np.ndarray):
+        lu, pivots, info = lapack.dgetrf(M)
+        if info != 0:
+            raise singular_error(unknowns, undetermined(sp.csr_array(M)))
+        return lambda b: lapack.dgetrs(lu, pivots, b)[0]
+    try:
+        return sparse_lu(sp.csc_array(M)).solve
+    except RuntimeError:
+        raise singular_error(unknowns, undetermined(sp.csr_array(M))) from None
