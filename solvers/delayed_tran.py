@@ -36,6 +36,8 @@ __all__ = ["delayed_transient"]
 _MAX_CORNERS = 20_000
 #: systems up to this size are stepped with dense matrices (a step then costs microseconds, not sparse overheads)
 _DENSE = 300
+#: the most steps a run takes (each a Python-level step: a million is about half a minute)
+_MAX_STEPS = 1_000_000
 #: steps shorter than this fraction of the largest step are merged into their neighbour
 _MERGE = 1e-6
 
@@ -78,6 +80,10 @@ def delayed_transient(
     if not longest > 0:
         raise CircuitError.at(None, f"the largest transient step must be positive, not {longest:g} s")
     longest = min(longest, shortest)
+    if tstop / longest > _MAX_STEPS:
+        raise CircuitError.at(None, f"a transmission line's delay of {shortest:g} s bounds the step, and "
+                              f"{tstop:g} s would take {tstop / longest:.3g} steps",
+                              "the step is never longer than the shortest delay: shorten the transient (tstop)")  # fmt: skip
     signals = SourceSignals.from_sources(desc.sources, tstep=tstep, tstop=tstop)
     times, reported = _times(grid, signals.corners(tstop), [d.td for d in delays], longest)
     u = signals.values(times) if signals.size else np.zeros((0, times.size))

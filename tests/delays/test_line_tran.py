@@ -86,3 +86,9 @@ def test_no_step_is_longer_than_the_delay():
     deck = "t\nV1 in 0 PWL(0 0 1p 1)\nR1 in a 50\nT1 a 0 b 0 Z0=50 TD=0.3n\nR2 b 0 50\n"
     t, y = netc.transient(netc.parse(deck), tstep=1e-9, tstop=5e-9, outputs=["v(b)"])  # tstep > TD
     np.testing.assert_allclose(y["v(b)"][1:], 0.5, rtol=1e-12)  # arrived at 0.3 ns, before the first output
+
+
+def test_a_delay_too_short_for_the_run_is_refused_not_stepped_forever():
+    deck = "t\nV1 in 0 PWL(0 0 1p 1)\nR1 in a 50\nT1 a 0 b 0 Z0=50 TD=1f\nR2 b 0 50\n"
+    with pytest.raises(netc.CircuitError, match="bounds the step"):
+        netc.transient(netc.parse(deck), tstep=1e-3, tstop=1.0, outputs=["v(b)"])
