@@ -463,11 +463,18 @@ def transient(
 def _line_transient(circuit, outputs, **grid):
     """The transient of a circuit with transmission lines (`netc.solvers.delayed_tran`)."""
     from netc.compiler.mna.delays import assemble_delayed, line_waves
+    from netc.netlist import elements as el
     from netc.solvers.delayed_tran import delayed_transient
 
     delayed = assemble_delayed(circuit, outputs=outputs)
     node_ic = {ic.node: ic.voltage for ic in circuit.initial_conditions}
-    return delayed_transient(delayed, node_ic=node_ic, line_ic=line_waves(circuit, delayed), **grid)
+    unknown_ic = {f"i({e.name})": e.ic for e in circuit.elements if type(e) is el.Inductor and e.ic is not None}
+    for e in circuit.elements:  # a grounded capacitor's IC= is its node's voltage
+        if type(e) is el.Capacitor and e.ic is not None and "0" in (e.n_pos, e.n_neg):
+            node, sign = (e.n_pos, 1.0) if e.n_neg == "0" else (e.n_neg, -1.0)
+            unknown_ic[f"v({node})"] = sign * e.ic
+    return delayed_transient(delayed, node_ic=node_ic, line_ic=line_waves(circuit, delayed), unknown_ic=unknown_ic,
+                             **grid)  # fmt: skip
 
 
 def _transient_model(subject, outputs):

@@ -8,7 +8,7 @@ the waves' history, interpolated linearly at t - T. The integrator is the
 trapezoidal rule on the rows with a derivative and the implicit (backward)
 equation on the algebraic rows, a line's among them — second order on
 index-1 systems, and without the trapezoidal rule's ringing on algebraic
-unknowns. It lands on every output time, on every corner of the sources
+unknowns; under ``uic`` the first step is backward Euler, as ngspice's is. It lands on every output time, on every corner of the sources
 (PULSE, PWL) and on every corner delayed by a sum of the lines' delays,
 where a wave carries it to another port (ngspice's ``tra`` breaks there
 too), so a line between resistors is integrated exactly.
@@ -52,6 +52,7 @@ def delayed_transient(
     uic: bool = False,
     node_ic=None,
     line_ic=None,
+    unknown_ic=None,
 ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """The time response of every output of ``delayed`` (``netc.compiler.mna.delays.Delayed``) on the ``tstep`` grid.
 
@@ -63,6 +64,8 @@ def delayed_transient(
         lines' ``IC=``), one array per delay in ``delayed.delays`` order;
         default zero. Without ``uic`` the waves before t = 0 are those of
         the DC operating point.
+    unknown_ic : for ``uic``, unknown name -> its value at t = 0 (``v(n)`` of a
+        grounded capacitor's ``IC=``, ``i(L1)`` of an inductor's), over ``node_ic``
 
     Returns
     -------
@@ -91,12 +94,16 @@ def delayed_transient(
         x = np.zeros(desc.size)
         for i, volts in _held(desc, node_ic).items():
             x[i] = volts
+        index = {name.lower(): i for i, name in enumerate(desc.unknowns)}
+        for name, value in (unknown_ic or {}).items():
+            if name.lower() in index:
+                x[index[name.lower()]] = value
         before = [np.zeros(d.waves.shape[0]) if line_ic is None else np.asarray(w) for d, w in
                   zip(delays, line_ic or [None] * len(delays))]  # fmt: skip
     else:
         x = dc_solve(delayed.at_dc(), u[:, 0], held=_held(desc, node_ic))
         before = [d.waves @ x for d in delays]
-    return grid, _integrate(desc, delays, x, before, times, u, reported)
+    return grid, _integrate(desc, delays, x, before, times, u, reported, implicit_start=uic)
 
 
 def _held(desc, node_ic) -> dict[int, float]:
@@ -162,7 +169,13 @@ class _History:
         return (1 - r) * self.values[k - 1] + r * self.values[k]
 
 
-def _integrate(desc, delays, x, before, times, u, reported) -> dict[str, np.ndarray]:
+def _integrate(desc, delays, x, before, times, u, reported, *, implicit_start: bool) -> dict[str, np.ndarray]:
+    """The outputs on the reported times, stepping from ``x`` at t = 0.
+
+    With ``implicit_start`` (``uic``: the currents at t = 0 are not the
+    circuit's own) the first step is backward Euler on every row, as
+    ngspice's first step is: the trapezoid would average them in.
+    """
     E, A = sp.csr_array(desc.E), sp.csr_array(desc.A)
     dynamic = np.diff(E.indptr) > 0  # rows with a derivative: trapezoidal; the others implicit
     theta = np.where(dynamic, 0.5, 1.0)
@@ -188,14 +201,17 @@ def _integrate(desc, delays, x, before, times, u, reported) -> dict[str, np.ndar
     factors: dict[float, object] = {}
     for k in range(1, times.size):
         step = times[k] - times[k - 1]
-        key = float(f"{step:.10g}")  # steps equal to 1e-10 share their factors
-        solve = factors.get(key)
-        if solve is None:
-            solve = factors[key] = _factor(step_matrix / step - ThetaA, desc.unknowns)
-            if len(factors) > 64:
-                factors.pop(next(iter(factors)))
         b1 = forcing(k)
-        x = solve(Em @ x / step + theta * b1 + RestA @ x + (1.0 - theta) * b0)
+        if k == 1 and implicit_start:
+            x = _factor(step_matrix / step - matrix(A), desc.unknowns)(Em @ x / step + b1)
+        else:
+            key = float(f"{step:.10g}")  # steps equal to 1e-10 share their factors
+            solve = factors.get(key)
+            if solve is None:
+                solve = factors[key] = _factor(step_matrix / step - ThetaA, desc.unknowns)
+                if len(factors) > 64:
+                    factors.pop(next(iter(factors)))
+            x = solve(Em @ x / step + theta * b1 + RestA @ x + (1.0 - theta) * b0)
         for W, h in zip(waves, histories):
             h.add(times[k], W @ x)
         b0 = b1

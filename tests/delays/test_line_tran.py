@@ -92,3 +92,10 @@ def test_a_delay_too_short_for_the_run_is_refused_not_stepped_forever():
     deck = "t\nV1 in 0 PWL(0 0 1p 1)\nR1 in a 50\nT1 a 0 b 0 Z0=50 TD=1f\nR2 b 0 50\n"
     with pytest.raises(netc.CircuitError, match="bounds the step"):
         netc.transient(netc.parse(deck), tstep=1e-3, tstop=1.0, outputs=["v(b)"])
+
+
+def test_uic_starts_a_capacitor_from_its_ic():
+    """C charged to 1 V discharging into a matched line: v = e^{-t/(Z0 C)} until the far end's echo (none: matched)."""
+    deck = "t\nC1 a 0 10p IC=1\nT1 a 0 b 0 Z0=50 TD=1n\nR2 b 0 50\n"
+    t, y = netc.transient(netc.parse(deck), tstep=0.01e-9, tstop=2e-9, uic=True, outputs=["v(a)"])
+    np.testing.assert_allclose(y["v(a)"], np.exp(-t / (50 * 10e-12)), atol=2e-3)
