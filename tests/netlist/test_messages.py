@@ -20,7 +20,7 @@ MISTAKES = [
         "%1 1 0 1",
         4,
         1,
-        "%1: unknown element letter '%'; netc reads R, C, L, K, V, I, E, F, G, H, D, Q, M, J, B and X cards",
+        "%1: unknown element letter '%'; netc reads R, C, L, K, V, I, E, F, G, H, T, D, Q, M, J, B and X cards",
         None,
     ),
     ("R2 1 0", 4, 7, "R2: expected a value after the two nodes", None),
