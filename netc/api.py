@@ -460,7 +460,7 @@ def transient(
     return (runs[-1][0], formed, *runs[-1][2:])  # vector forms of the responses (netc.vector_forms)
 
 
-def _line_transient(circuit, outputs, **grid):
+def _line_transient(circuit, outputs, *, tstep, tstop, tstart, tmax, uic):
     """The transient of a circuit with transmission lines (`netc.solvers.delayed_tran`)."""
     from netc.compiler.mna.delays import assemble_delayed, line_waves
     from netc.netlist import elements as el
@@ -473,8 +473,8 @@ def _line_transient(circuit, outputs, **grid):
         if type(e) is el.Capacitor and e.ic is not None and "0" in (e.n_pos, e.n_neg):
             node, sign = (e.n_pos, 1.0) if e.n_neg == "0" else (e.n_neg, -1.0)
             unknown_ic[f"v({node})"] = sign * e.ic
-    return delayed_transient(delayed, node_ic=node_ic, line_ic=line_waves(circuit, delayed), unknown_ic=unknown_ic,
-                             **grid)  # fmt: skip
+    return delayed_transient(delayed, tstep=tstep, tstop=tstop, tstart=tstart, tmax=tmax, uic=uic, node_ic=node_ic,
+                             line_ic=line_waves(circuit, delayed), unknown_ic=unknown_ic)  # fmt: skip
 
 
 def _transient_model(subject, outputs):
