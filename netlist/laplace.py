@@ -26,8 +26,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
-import numpy as np
-
 from .diagnostics import NetlistError, Span
 from .elements import VCCS, VCVS, Capacitor, Element, Resistor, _TwoTerminal
 from .lines import TransmissionLine
@@ -67,6 +65,8 @@ class _Rational:
     __slots__ = ("num", "den", "delay")
 
     def __init__(self, num, den=(1.0,), delay: float = 0.0):
+        import numpy as np
+
         self.num, self.den, self.delay = (
             np.atleast_1d(np.asarray(num, float)),
             np.atleast_1d(np.asarray(den, float)),
@@ -75,6 +75,8 @@ class _Rational:
 
     def constant(self) -> float | None:
         """Its value when it is a number (no s, no delay), else None."""
+        import numpy as np
+
         n, d = np.trim_zeros(self.num, "f"), np.trim_zeros(self.den, "f")
         if self.delay == 0 and n.size <= 1 and d.size == 1:
             return float(n[0] / d[0]) if n.size else 0.0
@@ -95,6 +97,8 @@ def rational_of(expression, lookup, what: str) -> tuple[tuple, tuple, float]:
         a delay that does not multiply the whole expression, a denominator
         that is zero, or an improper H (more zeros than poles).
     """
+    import numpy as np
+
     locate = expression.locate
 
     def fail(offset, message, hint=None):
@@ -170,6 +174,8 @@ def rational_of(expression, lookup, what: str) -> tuple[tuple, tuple, float]:
 
 def expand_laplace(source: _Laplace) -> list[Element]:
     """The primitive elements of a LAPLACE source (see the module docstring)."""
+    import numpy as np
+
     name, span = source.name, source.span
     num, den, delay = (np.asarray(source.transfer[0]), np.asarray(source.transfer[1]), source.transfer[2])
     order = den.size - 1

@@ -82,10 +82,11 @@ def test_without_pade_a_model_is_refused_at_the_t_card(capsys):
 
 @pytest.mark.parametrize("command", ["compile", "tf", "ode"])
 def test_the_commands_refuse_a_line_without_pade_and_take_it_with(capsys, tmp_path, command):
+    """(A line mismatched at both ends: tf of a matched one is a pure delay, ``test_delayed_tf``.)"""
     deck = tmp_path / "line.cir"
-    deck.write_text(MATCHED + ".print ac v(b)\n")
+    deck.write_text(MATCHED.replace("R2 b 0 50", "R2 b 0 200").replace("R1 in a 50", "R1 in a 10") + ".print ac v(b)\n")
     status, _, err = run(capsys, command, deck)
-    assert status != 0 and f"{deck}:4:1: error: T1:" in err and "--pade N" in err
+    assert status != 0 and f"{deck}:4:1: error: " in err and "--pade N" in err  # at the T card
     status, out, err = run(capsys, command, deck, "--pade", "3")
     assert status == 0, err
 
