@@ -251,24 +251,6 @@ def transfer_impedance(subject, port_in: tuple[str, str], port_out: tuple[str, s
 
 
 @located(linearize=False)
-def with_pade(subject, pade: int | None):
-    """``subject``, or its circuit with each transmission line's delay replaced by Pade [``pade``/``pade``] states.
-
-    (`netc.netlist.pade`; ``None`` leaves it as it is.)
-    """
-    if pade is None:
-        return subject
-    from netc.netlist.pade import MAX_PADE, PADE_HINT
-    from netc.netlist.pade import with_pade as _with_pade
-
-    from .arguments import ArgumentError
-
-    if isinstance(pade, bool) or not isinstance(pade, int) or not 1 <= pade <= MAX_PADE:
-        raise ArgumentError("pade", str(pade), error(None, f"the Pade order must be an integer from 1 to {MAX_PADE}, "
-                                                     f"not {pade!r}", PADE_HINT))  # fmt: skip
-    return _with_pade(circuit_of(subject), pade)
-
-
 def operating_point(subject) -> dict[str, float]:
     """Every node voltage and branch current at the DC operating point, by signal name.
 
@@ -485,3 +467,21 @@ def _transient_model(subject, outputs):
     if is_small(circuit):
         return compile_model(subject, outputs=outputs)
     return build_descriptor(circuit, outputs=outputs)
+
+
+def with_pade(subject, pade: int | None):
+    """``subject``, or its circuit with each transmission line's delay replaced by Pade [``pade``/``pade``] states.
+
+    (`netc.netlist.pade`; ``None`` leaves it as it is.)
+    """
+    if pade is None:
+        return subject
+    from netc.netlist.pade import MAX_PADE, PADE_HINT
+    from netc.netlist.pade import with_pade as _with_pade
+
+    from .arguments import ArgumentError
+
+    if isinstance(pade, bool) or not isinstance(pade, int) or not 1 <= pade <= MAX_PADE:
+        raise ArgumentError("pade", str(pade), error(None, f"the Pade order must be an integer from 1 to {MAX_PADE}, "
+                                                     f"not {pade!r}", PADE_HINT))  # fmt: skip
+    return _with_pade(circuit_of(subject), pade)
