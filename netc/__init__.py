@@ -37,7 +37,6 @@ from .api import (
     read_sweep,
     transfer_functions,
     transfer_impedance,
-    transient,
 )
 from .arguments import ArgumentError
 from .course_api import ac_response_functions, frequency_metrics, step_metrics, thevenin, twoport
@@ -48,6 +47,7 @@ from .reduce_api import reduce
 from .responses_api import decompose, discretize, discretize_transfer, impulse_response, step_response
 from .sweeps_api import ac_steps, dc_sweep, deck, monte_carlo, sweep_warnings
 from .symbolic_api import closed_form, symbolic_impedance, symbolic_model, symbolic_ode, symbolic_transfer_functions
+from .transient_api import transient
 from .warning import NetcWarning
 
 __version__ = "0.1.0"

@@ -5,11 +5,11 @@ from __future__ import annotations
 from collections.abc import Sequence
 from os import PathLike
 
-from netc.netlist.circuit import AcSweep, Circuit, Transient
+from netc.netlist.circuit import AcSweep, Circuit
 from netc.netlist.diagnostics import CircuitError, error, warning
 from netc.netlist.limits import Limits
 
-from .located import circuit_of, in_time, issued, located
+from .located import circuit_of, issued, located
 
 __all__ = [
     "load",
@@ -24,7 +24,6 @@ __all__ = [
     "operating_point",
     "ac",
     "read_sweep",
-    "transient",
 ]
 
 
@@ -96,7 +95,9 @@ def descriptor(subject, outputs: Sequence[str] | None = None):
 
 
 @located
-def compile(subject, outputs: Sequence[str] | None = None, *, inputs: Sequence[str] | None = None):
+def compile(
+    subject, outputs: Sequence[str] | None = None, *, inputs: Sequence[str] | None = None, pade: int | None = None
+):
     """The state-space model of a circuit (``compiler.CircuitModel``, a ``StateSpace``).
 
     ``subject`` is a circuit or its ``compilation`` (reused when it answers
@@ -105,8 +106,10 @@ def compile(subject, outputs: Sequence[str] | None = None, *, inputs: Sequence[s
     node voltage (a compilation's own). ``inputs`` keeps only those sources as
     inputs, in the order given: every other independent source is zeroed (a
     voltage source shorted, a current source opened), as SPICE's small-signal
-    analyses take them; the states are unchanged. Warnings are issued as
-    ``NetcWarning``.
+    analyses take them; the states are unchanged. ``pade=N`` replaces each
+    transmission line's delay by its Pade [N/N] approximant, as states
+    ``v_T1.d1.1`` ... (`netc.netlist.pade`); without it a line is refused.
+    Warnings are issued as ``NetcWarning``.
 
     Examples
     --------
@@ -120,7 +123,7 @@ def compile(subject, outputs: Sequence[str] | None = None, *, inputs: Sequence[s
     """
     from netc.compiler import compile_model
 
-    model = compile_model(subject, outputs=outputs)
+    model = compile_model(with_pade(subject, pade), outputs=outputs)
     if inputs is not None:
         kept = [model.inputs[model.pick("input", name)] for name in inputs]
         zeroed = [name for name in model.inputs if name not in kept]
@@ -134,19 +137,34 @@ def compile(subject, outputs: Sequence[str] | None = None, *, inputs: Sequence[s
 
 
 @located
-def transfer_functions(subject, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None):
+def transfer_functions(
+    subject, inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None, *, pade: int | None = None
+):
     """One ``TransferFunction`` per (input, output) pair, inputs outermost (a ``TransferFunctions`` list).
 
     ``subject`` is a circuit, its compilation, or a state-space model
-    (``netc.compiler.functions.transfer_functions``).
+    (``netc.compiler.functions.transfer_functions``); ``pade`` as for `compile`.
+    Without ``pade``, a circuit with transmission lines whose functions are
+    rational functions times a pure delay gets them as
+    ``DelayedTransferFunction`` (``.delay`` [s]: H(s) = G(s) e^{-s delay},
+    `netc.compiler.delayed_transfer`); where a delay does not factor out it
+    is refused, offering ``pade``.
     """
     from netc.compiler import transfer_functions as _transfer_functions
+    from netc.compiler.mna.delays import has_lines
 
-    return issued(_transfer_functions(subject, inputs=inputs, outputs=outputs))
+    circuit = circuit_of(subject)
+    if pade is None and circuit is not None and has_lines(circuit):  # G(s) e^(-s T), when the delay factors out
+        from netc.compiler.delayed_transfer import delayed_transfer_functions
+
+        return issued(delayed_transfer_functions(circuit, inputs=inputs, outputs=outputs))
+    return issued(_transfer_functions(with_pade(subject, pade), inputs=inputs, outputs=outputs))
 
 
 @located
-def impedance(subject, node: str | None = None, node2: str = "0", *, source: str | None = None):
+def impedance(
+    subject, node: str | None = None, node2: str = "0", *, source: str | None = None, pade: int | None = None
+):
     """The driving-point impedance Z(s) between ``node`` and ``node2`` with every source zeroed.
 
     Voltage sources are shorted and current sources opened; a test current
@@ -154,7 +172,7 @@ def impedance(subject, node: str | None = None, node2: str = "0", *, source: str
     ``node``), the impedance the independent source ``source`` sees at its
     terminals, the source itself removed. A zero impedance (a voltage source
     holds the node, so zeroed it shorts it) issues a ``NetcWarning`` saying
-    so and naming the source to ask about instead.
+    so and naming the source to ask about instead. ``pade`` as for `compile`.
 
     Examples
     --------
@@ -174,6 +192,7 @@ def impedance(subject, node: str | None = None, node2: str = "0", *, source: str
         raise ArgumentError(
             "node", str(node), error(None, "give a node, or a source whose impedance to find, not both")
         )
+    subject = with_pade(subject, pade)
     if source is not None:
         return source_impedance(subject, source)
     z = _impedance(subject, node, node2)
@@ -250,7 +269,10 @@ def operating_point(subject) -> dict[str, float]:
     if is_nonlinear(circuit):
         return _operating_point(build_system(circuit))
     from netc.compiler import all_signals, build_descriptor
+    from netc.compiler.mna.delays import assemble_delayed, has_lines
 
+    if has_lines(circuit):  # each line's delay is 1 at DC
+        return _operating_point(assemble_delayed(circuit, outputs=all_signals(circuit)).at_dc())
     return _operating_point(build_descriptor(circuit, outputs=all_signals(circuit)))
 
 
@@ -318,10 +340,12 @@ def ac(
 
     from netc.compiler import build_descriptor
     from netc.compiler.functions import no_ac_values
+    from netc.compiler.mna.delays import assemble_delayed, has_lines
     from netc.netlist import elements as el
     from netc.netlist.resistors import for_ac
     from netc.solvers import ac as _ac
     from netc.solvers import sweep_frequencies
+    from netc.solvers.delayed_ac import delayed_ac
 
     from .arguments import ArgumentError
 
@@ -348,6 +372,8 @@ def ac(
     from netc.vector_forms import with_forms
 
     def solve(signals):
+        if has_lines(circuit):  # e^{-sT} exactly, frequency by frequency
+            return delayed_ac(assemble_delayed(for_ac(circuit), outputs=signals), freqs)
         return _ac(build_descriptor(for_ac(circuit), outputs=signals), freqs)  # resistors at their ac= values
 
     formed = with_forms(circuit, outputs, lambda signals: solve(signals)[1])
@@ -356,92 +382,19 @@ def ac(
     return np.atleast_1d(np.asarray(freqs, dtype=float)).ravel(), formed  # vector forms (netc.vector_forms)
 
 
-@located(linearize=False)
-def transient(
-    subject,
-    *,
-    tstep: float | None = None,
-    tstop: float | None = None,
-    tstart: float | None = None,
-    tmax: float | None = None,
-    uic: bool | None = None,
-    outputs: Sequence[str] | None = None,
-    linearized: bool = False,
-):
-    """Time responses on the ``tstep`` grid (default: the netlist's ``.tran`` line).
+def with_pade(subject, pade: int | None):
+    """``subject``, or its circuit with each transmission line's delay replaced by Pade [``pade``/``pade``] states.
 
-    Returns ``(time, {signal: ndarray})``. A circuit with devices or
-    behavioural sources is simulated itself (`netc.solvers.ntran`); a linear
-    one through its model (`netc.solvers.transient`). With ``linearized``
-    (non-linear circuits only) it returns ``(time, responses, linearized)``:
-    ``linearized`` the same signals from the small-signal model at the DC
-    operating point driven by the sources' deviations from their DC values,
-    the operating point added back (`netc.solvers.ntran.linearized`).
+    (`netc.netlist.pade`; ``None`` leaves it as it is.)
     """
-    from netc.compiler.nonlinear import is_nonlinear
-    from netc.solvers import transient as _transient
-
-    held = getattr(subject, "linearization", None)
-    if held is not None:  # the non-linear circuit itself, not its small-signal model
-        subject = held.source
-    card = circuit_of(subject).analysis(Transient)
-    if card is None and (tstep is None or tstop is None):
-        raise CircuitError.at(None, "the netlist has no .tran line", "give --tstep and --tstop")
-    tstep = tstep if tstep is not None else card.tstep
-    tstop = tstop if tstop is not None else card.tstop
-    tstart = tstart if tstart is not None else (card.tstart if card else 0.0)
-    tmax = tmax if tmax is not None else (card.tmax if card else None)
-    uic = uic if uic is not None else (card.uic if card else False)
-    grid = {"tstep": tstep, "tstop": tstop, "tstart": tstart, "tmax": tmax, "uic": uic}
-    if linearized:
-        return _beside_linearization(circuit_of(subject), grid, outputs)
-    if is_nonlinear(circuit_of(subject)):  # devices or behavioural sources: the circuit itself in time
-        from netc.solvers.ntran import transient as _nonlinear
-
-        return _nonlinear(circuit_of(subject), outputs=outputs, **grid)
-    from netc.vector_forms import with_forms
-
-    runs = []
-
-    def run(signals):
-        model = _transient_model(subject, signals)
-        if hasattr(model, "diagnostics") and not runs:
-            issued(model)
-        runs.append(_transient(model, tstep=tstep, tstop=tstop, tstart=tstart, tmax=tmax, uic=uic))
-        return runs[-1][1]
-
-    formed = with_forms(circuit_of(subject), outputs, run)
-    if formed is None:
-        run(outputs)
-        return runs[-1]
-    return (runs[-1][0], formed, *runs[-1][2:])  # vector forms of the responses (netc.vector_forms)
-
-
-def _beside_linearization(circuit, grid: dict, outputs):
-    """The non-linear transient and the linearized one (deviations added back to the operating point)."""
-    from netc.compiler.nonlinear import is_nonlinear
-    from netc.solvers.ntran import transient as _nonlinear
-    from netc.solvers.ntran.linearized import deviation_circuit, operating_outputs
+    if pade is None:
+        return subject
+    from netc.netlist.pade import MAX_PADE, PADE_HINT
+    from netc.netlist.pade import with_pade as _with_pade
 
     from .arguments import ArgumentError
-    from .linearize_api import linearize
 
-    if not is_nonlinear(circuit):
-        message = "the circuit has no devices or behavioural sources: it is its own linearization"
-        raise ArgumentError("linearized", "True", error(None, message))
-    time, responses = _nonlinear(circuit, outputs=outputs, **grid)
-    held = linearize(circuit)
-    at = operating_outputs(held, list(responses))
-    _, deviations = transient(deviation_circuit(held), outputs=list(at), **grid)
-    return time, responses, {signal: at[signal] + deviations[signal] for signal in at}
-
-
-def _transient_model(subject, outputs):
-    """A state-space model for circuits small enough for matrix exponentials, else the descriptor."""
-    from netc.compiler import build_descriptor, compile_model, is_small
-
-    subject, outputs = in_time(subject, outputs)  # the transient uses R, not a resistor's ac= value
-    circuit = circuit_of(subject)
-    if is_small(circuit):
-        return compile_model(subject, outputs=outputs)
-    return build_descriptor(circuit, outputs=outputs)
+    if isinstance(pade, bool) or not isinstance(pade, int) or not 1 <= pade <= MAX_PADE:
+        raise ArgumentError("pade", str(pade), error(None, f"the Pade order must be an integer from 1 to {MAX_PADE}, "
+                                                     f"not {pade!r}", PADE_HINT))  # fmt: skip
+    return _with_pade(circuit_of(subject), pade)
