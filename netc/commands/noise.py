@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ._common import add_format_argument, add_netlist_argument, load_circuit, write_json
+from ._steps import add_step_arguments, stepped
 
 __all__ = ["SUMMARY", "EXAMPLES", "add_arguments", "run"]
 
@@ -25,8 +26,10 @@ def add_arguments(parser) -> None:
         help='dec|oct|lin, points, start and stop [Hz], e.g. "dec 10 1 1e6" (default: the .noise card\'s)',
     )
     add_format_argument(parser)
+    add_step_arguments(parser)
 
 
+@stepped
 def run(args, out) -> int:
     import netc
     from netc.compiler.report import number

@@ -85,6 +85,23 @@ def test_each_step_equals_a_run_of_the_edited_deck_exactly(capsys, tmp_path, com
         assert {k: step[k] for k in alone} == alone
 
 
+@pytest.mark.parametrize("command", ["noise", "sens"])
+def test_noise_and_sens_steps_equal_runs_of_the_edited_deck_exactly(capsys, tmp_path, command):
+    deck = RC + ".noise v(2) V1 dec 5 10 10k\n.sens v(2)\n"
+    path = tmp_path / "rc.cir"
+    path.write_text(deck)
+    stepped = _json(capsys, path, command, "--param", "rr=2k,5k")
+    assert [s["params"] for s in stepped["steps"]] == [{"rr": 2e3}, {"rr": 5e3}]
+    for step, r in zip(stepped["steps"], (2e3, 5e3)):
+        edited = tmp_path / "edited.cir"
+        edited.write_text(deck.replace(".param rr=1k", f".param rr={r!r}"))
+        alone = _json(capsys, edited, command)
+        assert {k: step[k] for k in alone} == alone
+    if command == "noise":  # and the steps differ as the resistor's thermal noise says they must
+        totals = [step["contribution_totals"]["R1"] for step in stepped["steps"]]
+        assert totals[0] != totals[1]
+
+
 def test_step_cards_define_their_parameter_and_nest_first_fastest(capsys, tmp_path):
     path = tmp_path / "rc.cir"
     path.write_text(RC.replace(".param rr=1k", "") + ".step param rr list 1k 2k\n.step temp list 0 50\n")
