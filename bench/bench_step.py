@@ -8,6 +8,7 @@ and is solved by ``netc.ac_steps`` on the restamped MNA equations. Run: ``python
 
 from __future__ import annotations
 
+import os
 import time
 from pathlib import Path
 
@@ -27,10 +28,14 @@ def main() -> None:
     card = deck.base.analyses[0]
     freqs = sweep_frequencies(card.variation, card.points, card.fstart, card.fstop)
     netc.ac_steps(deck, points[:5], freqs=freqs, outputs=["v(out)"])  # warm up
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     _, steps = netc.ac_steps(deck, points, freqs=freqs, outputs=["v(out)"])
-    elapsed = time.perf_counter() - start
-    print(f"bench_step: {len(steps)} .step points x {freqs.size} frequencies: {elapsed:.3f} s (target <= 1 s)")
+    elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
+    load = os.getloadavg()[0]
+    print(
+        f"bench_step: {len(steps)} .step points x {freqs.size} frequencies: {elapsed:.3f} s wall, "
+        f"{cpu:.3f} s CPU, load {load:.1f} (target <= 1 s)"
+    )
 
 
 if __name__ == "__main__":
