@@ -269,15 +269,8 @@ class ElementKind:
 
 
 _N_POS, _N_NEG = Field("n_pos", "node"), Field("n_neg", "node")
-_DISTORTION = tuple(
-    Param(
-        name,
-        None,
-        count=(0, 2),
-        ignored=f"{name.upper()} only feeds ngspice's distortion analysis, which netc does not run",
-    )
-    for name in ("distof1", "distof2")
-)
+_DISTORTION = tuple(Param(name, None, count=(0, 2), ignored=f"{name.upper()} only feeds ngspice's distortion "
+                          "analysis, which netc does not run") for name in ("distof1", "distof2"))  # fmt: skip
 _POWER_WAVE = "an RF port's power wave (pwr, freq, phase) replaces its transient value; netc does not support it"
 _MAIN = Branch("n_pos", "n_neg", "passive")
 _MODEL = Field("model", "model name", "model")
