@@ -228,8 +228,8 @@ def _clusters(values: np.ndarray, rtol: float) -> list[np.ndarray]:
     return [np.array(g, dtype=complex) for g in groups.values()]
 
 
-def _is_multiple(den: np.ndarray, point: complex, multiplicity: int, *, rtol: float = 1e-10) -> bool:
-    """True when den and its first multiplicity - 1 derivatives vanish at ``point`` to rounding.
+def _is_multiple(den: np.ndarray, point: complex, multiplicity: int, *, rtol: float) -> bool:
+    """True when den and its first multiplicity - 1 derivatives vanish at ``point`` to ``rtol``.
 
     Each Taylor coefficient is compared with the same coefficient of the
     polynomial with |coefficients| at |point|, which bounds its rounding.
@@ -239,16 +239,32 @@ def _is_multiple(den: np.ndarray, point: complex, multiplicity: int, *, rtol: fl
     return bool(np.all(np.abs(taylor) <= rtol * np.maximum(bound, 1e-300)))
 
 
-def _multiplicities(den: np.ndarray, values: np.ndarray, rtol: float = 1e-2) -> list[tuple[complex, int]]:
-    """Roots with multiplicities: a cluster is one multiple root when den says so, else it splits finer."""
+def _multiple_rtol(degree: int, poles_given: bool) -> float:
+    """How nearly den must vanish (``_is_multiple``) for nearby roots to be one multiple root.
+
+    Coefficients given alone are the data: a multiple root of them vanishes
+    to the rounding of forming and evaluating them, a few ``degree`` eps
+    (Horner's bound is 2 degree eps), so two distinct roots stay two unless
+    den at their mean is that small. Poles from a model's eigenvalues are
+    split by more than rounding when the model's Jordan chain is far from
+    normal (a chain of gain 100 splits a triple pole to 4e5 eps), so den
+    built from them is held to 1e-10.
+    """
+    return 1e-10 if poles_given else 64 * max(degree, 1) * float(np.finfo(float).eps)
+
+
+def _multiplicities(
+    den: np.ndarray, values: np.ndarray, *, vanish: float, rtol: float = 1e-2
+) -> list[tuple[complex, int]]:
+    """Roots with multiplicities: a cluster is one multiple root if den vanishes there to ``vanish``, else splits finer."""
     out = []
     for members in _clusters(values, rtol):
         if members.size == 1:
             out.append((complex(members[0]), 1))
-        elif _is_multiple(den, complex(np.mean(members)), members.size):
+        elif _is_multiple(den, complex(np.mean(members)), members.size, rtol=vanish):
             out.append((complex(np.mean(members)), members.size))
         elif rtol > 1e-9:
-            out += _multiplicities(den, members, rtol / 10)
+            out += _multiplicities(den, members, vanish=vanish, rtol=rtol / 10)
         else:
             out += [(complex(v), 1) for v in members]
     return out
@@ -263,7 +279,8 @@ def _pole_groups(den: np.ndarray, poles) -> list[tuple[complex, int]]:
     """
     values = np.roots(den) if poles is None else np.asarray(poles, dtype=complex)
     groups = []
-    for value, k in _multiplicities(den, values):
+    vanish = _multiple_rtol(den.size - 1, poles is not None)
+    for value, k in _multiplicities(den, values, vanish=vanish):
         if abs(value.imag) <= 1e-9 * max(abs(value), 1e-300):
             value = complex(value.real, 0.0)
         groups.append((value, k))
@@ -295,8 +312,8 @@ def jordan_form(
     ``poles`` may give the roots of ``den`` when they are known more
     accurately than ``numpy.roots`` finds them (from a model's eigenvalues).
     Nearby roots are one multiple pole when den and its derivatives vanish at
-    their mean to 1e-10 relative (``_is_multiple``): rounding splits a triple
-    root by about 1e-5.
+    their mean to rounding, or to 1e-10 relative when ``poles`` are given
+    (``_multiple_rtol``): rounding splits a triple root by about 1e-5.
 
     Examples
     --------

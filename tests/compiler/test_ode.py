@@ -221,6 +221,9 @@ def free_response(e, t: float) -> float:
 # random profile: a weakly observable mode (|c v| = 1e-4) 0.04 from a pair: the staircase's fourth value
 # is 4e-6, it divides that block's rounding, and three exactly hidden modes looked observable (degree 7)
 @example(seed=121, parts=(2, 2, 2, 1))
+# random profile on an older main: degree 6 for 4 (cond T 7.4, so not the generator); today's minimal
+# realization (every rank decision at its own scale) gets 4
+@example(seed=842993, parts=(2, 1, 2, 1))
 def test_the_equation_reproduces_the_free_and_the_forced_response(seed, parts):
     model = kalman_form(seed, parts)
     A, B, C, D = (np.asarray(M, dtype=float) for M in model.dense())

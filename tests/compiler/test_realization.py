@@ -4,7 +4,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 import netc
@@ -183,6 +183,35 @@ def test_triple_real_pole_gets_one_chain():
     assert_model(m, [[-2, 0, 0], [1, -2, 0], [0, 1, -2]], [[5], [-4], [1]], [[0, 0, 1]], [[0]], atol=1e-6)
 
 
+def test_two_close_distinct_poles_stay_two_modes():
+    # 1/((s + 1)(s + 1 + g)) = (1/g) [1/(s + 1) - 1/(s + 1 + g)], g = 2^-15 (den exact in binary):
+    # den = (s + 1 + g/2)^2 - g^2/4 is g^2/4 at the mean, 5.8e-11 of its |coefficient| bound 4 and 2.6e5
+    # rounding units: two modes of residues -1/g and 1/g, not one double pole.
+    g = 2.0**-15
+    den = [1, 2 + g, 1 + g]
+    m = modal_form([1], den)
+    A, B, C, D = matrices(m)
+    np.testing.assert_allclose(A, [[-1 - g, 0], [0, -1]], rtol=0, atol=1e-12)
+    # a root moves by eps 4 / |den'| = 4 eps / g under rounding, so 1/gap is good to 4 eps / g^2 = 1e-6
+    np.testing.assert_allclose(B.ravel(), [-1 / g, 1 / g], rtol=1e-6)
+    assert C.tolist() == [[1.0, 1.0]] and D.tolist() == [[0.0]]
+    for s in (0.3 + 0.2j, 2.0, -1 + 1j):
+        assert agrees(m, ratio([1], den, s), s)
+
+
+def test_a_models_far_from_normal_triple_pole_is_one_chain():
+    # A = T^-1 J T, J = -2 I with 200 below the diagonal: the eigenvalues split by about
+    # (eps 200^2)^(1/3) 2 = 4e-4 relative, far beyond rounding, yet the model has one chain of -2.
+    J = -2.0 * np.eye(3) + np.diag([200.0, 200.0], -1)
+    T = np.eye(3) + 0.5 * np.random.default_rng(3).normal(size=(3, 3))
+    A = np.linalg.solve(T, J @ T)
+    model = StateSpace(A, np.linalg.solve(T, [[1.0], [0], [0]]), T[2:], [[0.0]], states="abc", inputs="u", outputs="y")
+    m = realize_api.realize(model, "jordan")
+    np.testing.assert_allclose(matrices(m)[0], [[-2, 0, 0], [1, -2, 0], [0, 1, -2]], rtol=0, atol=1e-3)
+    for s in (0.3 + 0.2j, 2.0, -1 + 1j):
+        assert agrees(m, H(model, s), s)
+
+
 def test_improper_function_has_no_realization():
     with pytest.raises(netc.NetcError, match="improper"):
         controllable_form([1, 0, 0], [1, 1])
@@ -342,6 +371,9 @@ def test_similarity_of_an_uncontrollable_observable_model_uses_observability(see
 
 
 @given(seed=st.integers(0, 2**32 - 1), n=st.integers(1, 5))
+# random profile: poles -3.8212 and -3.8178 (distinct to 50 digits, mpmath) vanish at their mean to
+# 9.5e-11 of den's bound; the former 1e-10 test made them a double pole and the modal form missed H
+@example(seed=7103, n=4)
 def test_forms_of_random_coefficients_realize_them(seed, n):
     rng = np.random.default_rng(seed)
     pairs = int(rng.integers(0, n // 2 + 1))
