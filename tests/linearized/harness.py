@@ -27,13 +27,29 @@ def ac_inputs(model) -> np.ndarray:
 
 
 def model_response(model, freqs) -> dict[str, np.ndarray]:
-    """``C (jwI - A)^-1 B u + D u`` of the model at ``freqs`` [Hz], u the AC phasors, by output."""
+    """``C (jwI - A)^-1 B u + D u`` of the model at ``freqs`` [Hz], u the AC phasors, by output.
+
+    Each row of ``jwI - A`` and of ``B u`` is divided by the row's largest
+    entry before the solve (the solution is the same). A state of a tiny
+    capacitance has a row some 1e7 times the others; unscaled, partial
+    pivoting picks that row's small off-diagonal entry over a slow state's
+    diagonal, and the back substitution then takes the slow state as the
+    difference of two numbers 1e11 times larger than it: a 1e-5 error in a
+    model that is exact to 1e-15 (the random network of
+    `test_vs_ngspice.test_random_networks_agree_with_ngspices_ac`'s example,
+    checked in 40-digit arithmetic).
+    """
     A, B, C, D = (np.asarray(m.toarray() if hasattr(m, "toarray") else m, dtype=float) for m in model.dense())
     u = ac_inputs(model)
     n = A.shape[0]
     rows = []
     for f in freqs:
-        x = np.linalg.solve(2j * np.pi * f * np.eye(n) - A, B @ u) if n else np.zeros(0)
+        x = np.zeros(0)
+        if n:
+            matrix, right = 2j * np.pi * f * np.eye(n) - A, (B @ u).astype(complex)
+            scale = np.max(np.abs(matrix), axis=1)
+            scale[scale == 0.0] = 1.0  # a zero row (at f = 0): singular either way
+            x = np.linalg.solve(matrix / scale[:, None], right / scale)
         rows.append(C @ x + D @ u)
     values = np.array(rows).reshape(len(freqs), len(model.outputs))
     return {signal: values[:, k] for k, signal in enumerate(model.outputs)}

@@ -15,7 +15,7 @@ on), so those decks are left out of the pole check.
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, reject, settings
+from hypothesis import HealthCheck, example, given, reject, settings
 from hypothesis import strategies as st
 
 import netc
@@ -75,8 +75,19 @@ def driven_deck(draw):
     return "\n".join(lines[:1] + caps + lines[1:]) + "\n", [f"v({node})" for node in nodes]
 
 
+#: the random profile's example: a 6 fF node (the Meyer capacitances of a MOSFET whose gate is ground) beside a
+#: 10 nF one; the model is exact, and `harness.model_response` must not lose v(n2) (1e-5 of v(n1)) in its solve
+WIDE_SCALES = (
+    "random network\nCX1 n2 0 10n\nRG0 n1 0 1k\nRG1 n2 0 1k\nV0 s0 0 0.6 AC 1\nRS0 s0 n1 100\nV1 s1 0 -9\n"
+    "RS1 s1 n1 1k\nM0 n1 0 n1 n2 mnmos0 w=10u l=1u\nD1 0 n1 md1\nD2 0 n1 md2\n"
+    ".model mnmos0 NMOS(LEVEL=1 VTO=0.5 KP=20u LAMBDA=0 GAMMA=0 RD=0 RS=0 TOX=10n)\n"
+    ".model md1 D(IS=1e-16 RS=0 N=1)\n.model md2 D(IS=1e-16 RS=0 N=1)\n"
+)
+
+
 @settings(suppress_health_check=[HealthCheck.too_slow])
 @given(driven_deck())
+@example((WIDE_SCALES, ["v(n1)", "v(n2)"]))
 def test_random_networks_agree_with_ngspices_ac(deck):
     text, outputs = deck
     try:
