@@ -27,6 +27,10 @@ from .state_solve import solve_state_equations
 
 __all__ = ["SparseRealization", "reduce_sparse"]
 
+#: a u' term below this fraction of its output's u term over the circuit's rate is rounding noise
+#: (the rule ``netc.compiler.states.derivatives`` applies to the dense reduction's terms)
+_DERIVATIVE_RTOL = 1e-9
+
 
 @dataclass(frozen=True, eq=False)
 class SparseRealization:
@@ -62,6 +66,7 @@ def reduce_sparse(
     (A, B0, B1), (A_bound, B0_bound, B1_bound) = solved.blocks(solved.W[kept]), solved.blocks(solved.W_bound[kept])
     (Cr, D0, D1), (C_bound, D0_bound, _) = solved.blocks(solved.Y), solved.blocks(solved.Y_bound)
     shift = B1 if _any(B1) else None
+    D1 = clean(D1, (D0_bound + C_bound @ B1_bound) / _rate(A), rtol=_DERIVATIVE_RTOL) if _any(D1) else D1
     if shift is not None:
         B = clean(B0 + A @ B1, B0_bound + A_bound @ B1_bound)
         D0 = clean(D0 + Cr @ B1, D0_bound + C_bound @ B1_bound)
@@ -69,6 +74,24 @@ def reduce_sparse(
         B = B0
     terms = (D0, D1) if _any(D1) else (D0,)
     return realization, ShiftedModel(A, B, Cr, terms, shift)
+
+
+def _rate(A) -> float:
+    """A rate of the circuit [1/s] that no choice of units changes: the largest sqrt|A_ij A_ji|
+    (|A_ii| on the diagonal; each unchanged when the states are rescaled, as a change of units
+    does; sqrt(1 / LC) for an LC tank), 1 when A has no such entry.
+
+    A u' term's entry is judged against its output's u term over this rate. Its own bound is no
+    judge: a term that cancels to zero inside a block of the solve (two node voltages that move
+    together, seen through their difference) comes out as noise next to an equally tiny bound,
+    on one side of the cleaning threshold or the other depending on the units.
+    """
+    if sp.issparse(A):
+        pairs = abs(sp.csr_array(A).multiply(sp.csr_array(A).T))
+        largest = pairs.max() if pairs.nnz else 0.0
+    else:
+        largest = np.abs(np.asarray(A) * np.asarray(A).T).max(initial=0.0)
+    return float(np.sqrt(largest)) if largest > 0 else 1.0
 
 
 def _any(matrix) -> bool:

@@ -23,10 +23,11 @@ scalings are exact in floating point and would hide the rounding of a scaled val
 from __future__ import annotations
 
 import dataclasses
+from collections import Counter
 
 import numpy as np
 import scipy.linalg as la
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 import netc
@@ -42,7 +43,8 @@ from tests.compiler.test_properties import (
     sample_points,
     unit_response,
 )
-from tests.support.circuits import DEGENERATE, KINDS, circuits
+from tests.support import dense_mna
+from tests.support.circuits import DEGENERATE, KINDS, Part, RandomCircuit, circuits, topological_order
 
 #: how each kind's value scales with the impedance (power of k) and with time (power of k)
 IMPEDANCE = {"R": 1, "L": 1, "H": 1, "C": -1, "G": -1}
@@ -53,6 +55,75 @@ EVERYTHING = circuits(min_nodes=2, max_nodes=4, kinds=KINDS, degenerate=DEGENERA
 
 #: k = 10^e for e in [-6, 6], never a power of two
 SCALES = st.floats(-6.0, 6.0).map(lambda e: 10.0**e).filter(lambda k: abs(np.log2(k) - round(np.log2(k))) > 1e-3)
+
+
+def _from_cards(cards: str) -> RandomCircuit:
+    """The RandomCircuit of a generated netlist's cards (the generator's own card formats)."""
+    parts = []
+    for f in (line.split() for line in cards.strip().splitlines()):
+        name, kind = f[0], f[0][0]
+        if kind == "K":
+            parts.append(Part(name, kind, (), float(f[3]), (f[1], f[2])))
+        elif kind in "VI":
+            parts.append(Part(name, kind, (f[1], f[2]), float(f[4]), (), float(f[6]) if "AC" in f else 0.0))
+        else:
+            control = {"E": 2, "G": 2, "F": 1, "H": 1}.get(kind, 0)
+            parts.append(Part(name, kind, (f[1], f[2]), float(f[-1]), tuple(f[3 : 3 + control])))
+    count = Counter(p.kind for p in parts)
+    return RandomCircuit(
+        text="\n".join(["random linear circuit for netc tests", *(p.card for p in parts), ".end", ""]),
+        parts=tuple(parts),
+        nodes=tuple(dict.fromkeys(n for p in parts for n in p.nodes if n != "0")),
+        input=next(p.name for p in parts if p.ac),
+        n_capacitors=count["C"],
+        n_inductors=count["L"],
+        expected_order=topological_order(parts),
+        poles=dense_mna.poles(parts),
+    )
+
+
+#: the random profile's circuit (seed 3745501000) whose i(VS1) had a u' term of 1.4e-41 (exactly zero:
+#: i(VS1) = -(v_C5 + u_VS1) / R9) in some units and none in others: the sparse reduction judged it only
+#: against its own bound, which a block inverse's cancellation made as tiny as the noise
+SENSE_THROUGH_A_CAPACITOR = _from_cards("""
+R1 0 1 3.02
+R2 0 2 133000.0
+R3 3 0 14400.0
+R4 0 4 8.66
+V1 1 0 DC 0.0 AC 1.0
+C1 1 0 2.57e-08
+C2 1 0 2.51e-06
+C3 0 4 1.11e-11
+C4 4 1 3.38e-12
+L1 3 n1 0.623
+L2 n1 4 9.48e-07
+L3 n2 1 0.00135
+L4 n2 4 1.84e-06
+R5 3 n3 5.37
+L5 n2 n3 4.97e-06
+I1 1 n4 DC -0.000244
+L6 n4 3 1.67e-07
+F1 0 2 V1 -0.102
+E1 n5 2 4 0 -0.205
+R6 1 n5 1050000.0
+L7 3 2 2.03e-07
+R7 1 n6 14200.0
+L8 n6 0 4.96e-06
+R8 2 n7 3.67
+V2 n7 4 DC -0.344
+C5 2 3 9.76e-09
+I2 0 1 DC -0.000121
+VS1 3 n8 DC 0.0
+R9 n8 2 16100.0
+H1 n9 3 VS1 1320.0
+R10 0 n9 2320000.0
+G1 2 4 0 1 0.000129
+R11 4 0 47000.0
+K1 L7 L4 -0.577
+K2 L5 L8 -0.887
+K3 L6 L3 0.62
+""")
+_AT_DC = [(0.0, 0.0)] * 3
 
 
 def scaled(circuit, k: float, powers: dict[str, int]) -> str:
@@ -110,6 +181,7 @@ def _check_scaled(circuit, k: float, draws, *, factors: np.ndarray, s_scale: flo
 
 
 @given(circuit=EVERYTHING, k=SCALES, draws=POINTS)
+@example(circuit=SENSE_THROUGH_A_CAPACITOR, k=10.0, draws=_AT_DC)
 def test_impedance_scaling_scales_each_transfer_function_as_predicted(circuit, k, draws):
     outputs = np.array([signal.startswith("v") for signal in circuit.signals], dtype=float)
     inputs = np.array([p.kind == "V" for p in circuit.parts if p.kind in "VI"], dtype=float)
@@ -118,6 +190,7 @@ def test_impedance_scaling_scales_each_transfer_function_as_predicted(circuit, k
 
 
 @given(circuit=EVERYTHING, k=SCALES, draws=POINTS)
+@example(circuit=SENSE_THROUGH_A_CAPACITOR, k=float(np.sqrt(10.0)), draws=_AT_DC)
 def test_time_scaling_evaluates_each_transfer_function_at_k_s(circuit, k, draws):
     count = sum(1 for p in circuit.parts if p.kind in "VI")
     _check_scaled(circuit, k, draws, factors=np.ones((len(circuit.signals), count)), s_scale=k)
