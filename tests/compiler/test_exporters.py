@@ -581,6 +581,15 @@ def test_spice_export_of_every_sample_compiles_to_the_same_response(path):
         np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-12 * np.abs(expected).max())
 
 
+@pytest.mark.xfail(
+    strict=True,
+    reason="the SPICE export writes a LAPLACE source's realization (capacitors and G sources), whose "
+    "capacitors read back as states v_C.E1.x1 where the original has v_E1.x1",
+)
+def test_spice_export_of_a_laplace_source_compiles_to_the_same_response():
+    test_spice_export_of_every_sample_compiles_to_the_same_response(SAMPLES / "delays" / "laplace_lowpass.cir")
+
+
 def _ac_phasors(model) -> np.ndarray:
     return np.array([src.ac_magnitude * np.exp(1j * np.deg2rad(src.ac_phase)) for src in model.sources])
 
