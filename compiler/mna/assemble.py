@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from operator import attrgetter
 
 import numpy as np
@@ -15,7 +15,7 @@ from netc.netlist.signals import Signal
 
 from .descriptor import Descriptor
 from .outputs import output_matrices, resolve_outputs
-from .stamps import Stamp, stamp_all
+from .stamps import STAMPS, Stamp, stamp_all
 from .triplets import csr
 from .unknowns import Unknowns
 
@@ -95,12 +95,14 @@ def build_descriptor(circuit: Circuit, outputs: Sequence[str | Signal] | None = 
     return assemble_mna(circuit, outputs)[0]
 
 
-def assemble_mna(circuit: Circuit, outputs: Sequence[str | Signal] | None) -> tuple[Descriptor, Unknowns]:
-    """The descriptor of ``circuit`` and the numbering of its unknowns."""
+def assemble_mna(
+    circuit: Circuit, outputs: Sequence[str | Signal] | None, *, stamps: Mapping[str, Callable] = STAMPS
+) -> tuple[Descriptor, Unknowns]:
+    """The descriptor of ``circuit`` and the numbering of its unknowns, each kind stamped by ``stamps``."""
     index = Unknowns(circuit)
     _check_values(index)
     signals = resolve_outputs(circuit, outputs)
-    stamp: Stamp = stamp_all(index)
+    stamp: Stamp = stamp_all(index, stamps=stamps)
     n, m = index.size, len(index.sources)
     C, F, D = output_matrices(signals, index)
     descriptor = Descriptor(

@@ -24,10 +24,9 @@ from netc.netlist.circuit import Circuit
 from netc.netlist.lines import TransmissionLine
 from netc.netlist.signals import Signal
 
-from .assemble import _check_values, assemble
+from .assemble import assemble, assemble_mna
 from .descriptor import Descriptor
-from .outputs import output_matrices, resolve_outputs
-from .stamps import STAMPS, Stamp, stamp_all
+from .stamps import STAMPS, Stamp
 from .unknowns import Unknowns
 
 __all__ = ["Delay", "Delayed", "assemble_delayed", "has_lines", "line_waves"]
@@ -125,25 +124,7 @@ def assemble_delayed(circuit: Circuit, outputs: Sequence[str | Signal] | None = 
     CircuitError
         For an unknown output signal or a value no linear model can hold.
     """
-    index = Unknowns(circuit)
-    _check_values(index)
-    signals = resolve_outputs(circuit, outputs)
-    stamp = stamp_all(index, stamps={**STAMPS, "tline": _delay_free})
-    n, m = index.size, len(index.sources)
-    C, F, D = output_matrices(signals, index)
-    descriptor = Descriptor(
-        E=assemble(stamp.C, (n, n)),
-        A=-assemble(stamp.G, (n, n)),
-        B=assemble(stamp.b, (n, m)),
-        C=C,
-        F=F,
-        D=D,
-        unknowns=index.names,
-        inputs=index.inputs,
-        outputs=tuple(str(s) for s in signals),
-        sources=index.sources,
-        title=circuit.title,
-    )
+    descriptor, index = assemble_mna(circuit, outputs, stamps={**STAMPS, "tline": _delay_free})
     return Delayed(descriptor, _delays(index.of(TransmissionLine), index))
 
 
