@@ -76,9 +76,8 @@ def compilation(circuit: Circuit, outputs: Sequence[str] | None = None, *, at: s
     (True, ('v_C1', 'i_L1'), [-2.0, -1.0])
     """
     from netc.compiler import Compilation
-    from netc.compiler.nonlinear import is_nonlinear
 
-    if is_nonlinear(circuit):
+    if circuit.nonlinear:
         from .linearize_api import linearize
 
         held = linearize(circuit, at=at)
@@ -259,14 +258,15 @@ def operating_point(subject) -> dict[str, float]:
     and carries a report per device (``.devices``) and the warnings about
     its models (``.diagnostics``).
     """
-    from netc.compiler.nonlinear import build_system, is_nonlinear
     from netc.solvers import operating_point as _operating_point
 
     held = getattr(subject, "linearization", None)
     if held is not None:  # a non-linear circuit's compilation: its operating point is found already
         return held.operating_point
     circuit = circuit_of(subject)
-    if is_nonlinear(circuit):
+    if circuit.nonlinear:
+        from netc.compiler.nonlinear import build_system
+
         return _operating_point(build_system(circuit))
     from netc.compiler import all_signals, build_descriptor
     from netc.compiler.mna.delays import assemble_delayed, has_lines

@@ -107,9 +107,8 @@ def located(function=None, *, linearize: bool = True):
 
 def _small_signal(circuit: Circuit):
     """``circuit`` itself when it is linear, else the held compilation of its small-signal circuit (errors located)."""
-    from netc.compiler.nonlinear import is_nonlinear
 
-    if not is_nonlinear(circuit):
+    if not circuit.nonlinear:
         return circuit
     from .linearize_api import held_linearization
 

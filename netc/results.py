@@ -92,10 +92,9 @@ def _note(subject) -> str | None:
     held = getattr(subject, "linearization", None)
     if held is not None:
         return held.note
-    from netc.compiler.nonlinear import is_nonlinear
     from netc.netlist.circuit import Circuit
 
-    if not isinstance(subject, Circuit) or not is_nonlinear(subject):
+    if not isinstance(subject, Circuit) or not subject.nonlinear:
         return None
     from netc.compiler.linearize import NOTE
 

@@ -42,7 +42,6 @@ def transient(
     operating point driven by the sources' deviations from their DC values,
     the operating point added back (`netc.solvers.ntran.linearized`).
     """
-    from netc.compiler.nonlinear import is_nonlinear
     from netc.solvers import transient as _transient
 
     held = getattr(subject, "linearization", None)
@@ -59,7 +58,7 @@ def transient(
     grid = {"tstep": tstep, "tstop": tstop, "tstart": tstart, "tmax": tmax, "uic": uic}
     if linearized:
         return _beside_linearization(circuit_of(subject), grid, outputs)
-    if is_nonlinear(circuit_of(subject)):  # devices or behavioural sources: the circuit itself in time
+    if circuit_of(subject).nonlinear:  # devices or behavioural sources: the circuit itself in time
         from netc.solvers.ntran import transient as _nonlinear
 
         return _nonlinear(circuit_of(subject), outputs=outputs, **grid)
@@ -88,14 +87,13 @@ def transient(
 
 def _beside_linearization(circuit, grid: dict, outputs):
     """The non-linear transient and the linearized one (deviations added back to the operating point)."""
-    from netc.compiler.nonlinear import is_nonlinear
     from netc.solvers.ntran import transient as _nonlinear
     from netc.solvers.ntran.linearized import deviation_circuit, operating_outputs
 
     from .arguments import ArgumentError
     from .linearize_api import linearize
 
-    if not is_nonlinear(circuit):
+    if not circuit.nonlinear:
         message = "the circuit has no devices or behavioural sources: it is its own linearization"
         raise ArgumentError("linearized", "True", error(None, message))
     time, responses = _nonlinear(circuit, outputs=outputs, **grid)

@@ -8,6 +8,7 @@ from functools import cached_property
 
 from .diagnostics import Diagnostic, Span
 from .elements import Element
+from .kinds import KIND_NAMED
 from .models import Model
 from .parameter_trees import ParameterTrees
 from .signals import Signal
@@ -164,6 +165,11 @@ class Circuit:
         spelling = {n.lower(): n for n in self.nodes}
         spelling.update({GROUND: GROUND, "gnd": GROUND})
         return spelling
+
+    @cached_property
+    def nonlinear(self) -> bool:
+        """Whether the circuit has a device or a behavioural source: its operating point needs Newton's method."""
+        return any(KIND_NAMED[e.kind].nonlinear for e in self.elements)
 
     def element(self, name: str) -> Element:
         """The element called ``name`` (any case); KeyError when there is none."""

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Mapping
 
 import numpy as np
@@ -99,9 +100,8 @@ def operating_point(desc) -> dict[str, float]:
     >>> operating_point(build_descriptor(ckt, outputs=["v(2)", "i(V1)"]))
     {'v(2)': 5.0, 'i(V1)': -0.005}
     """
-    from netc.compiler.nonlinear.system import NonlinearSystem
-
-    if isinstance(desc, NonlinearSystem):
+    nonlinear = sys.modules.get("netc.compiler.nonlinear.system")  # loaded wherever a NonlinearSystem exists
+    if nonlinear is not None and isinstance(desc, nonlinear.NonlinearSystem):
         from .newton import operating_point as newton_operating_point
 
         return newton_operating_point(desc)

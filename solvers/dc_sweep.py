@@ -126,9 +126,8 @@ class NonlinearPoints:
 
 def dc_points(circuit: Circuit, outputs: Sequence[str] | None = None) -> DcPoints | NonlinearPoints:
     """The solver of ``circuit``'s DC points: one LU shared by the points of a linear circuit, Newton for a non-linear one."""
-    from netc.compiler.nonlinear import is_nonlinear
 
-    return NonlinearPoints(circuit, outputs) if is_nonlinear(circuit) else DcPoints(circuit, outputs)
+    return NonlinearPoints(circuit, outputs) if circuit.nonlinear else DcPoints(circuit, outputs)
 
 
 def with_value(circuit: Circuit, sweep: DcSweep, value: float) -> Circuit:

@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from netc.compiler.nonlinear import NonlinearSystem
 from netc.netlist.circuit import Circuit
 
 from .small_signal import small_signal_circuit
+
+if TYPE_CHECKING:  # the non-linear system and its devices load only for a circuit that has them
+    from netc.compiler.nonlinear import NonlinearSystem
 
 __all__ = ["Linearization", "linearization_at", "NOTE", "NOTE_IC"]
 

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import dataclasses
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from netc.compiler.nonlinear.groups import SERIES
-from netc.compiler.nonlinear.system import NonlinearSystem
 from netc.netlist import elements as el
 from netc.netlist.behavioural import BehaviouralVoltage
 from netc.netlist.circuit import GROUND, Circuit
@@ -15,6 +14,9 @@ from netc.netlist.kinds import KIND_NAMED
 from netc.netlist.signals import Signal
 
 from .affine import DRIFT
+
+if TYPE_CHECKING:  # the non-linear system and its devices load only for a circuit that has them
+    from netc.compiler.nonlinear.system import NonlinearSystem
 
 __all__ = ["small_signal_circuit"]
 
@@ -125,6 +127,8 @@ def _device(build: _Builder, group, k: int, name: str, evaluation, span) -> None
     topology = group.topology
     roles = topology.nodes
     node = {role: build.node(int(i)) for role, i in zip(roles, group.nodes[k])}
+    from netc.compiler.nonlinear.groups import SERIES  # loaded with the system, so free here
+
     for terminal, inner, attribute in SERIES[group.kind]:
         g = float(getattr(group.parameters, attribute)[k])
         if g != 0.0 and node[terminal] != node[inner]:

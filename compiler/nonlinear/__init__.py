@@ -17,14 +17,13 @@ devices' charges at any x.
 `netc.solvers.newton` finds the operating point, as ngspice does.
 """
 
-from .build import build_system, is_nonlinear
+from .build import build_system
 from .groups import DeviceGroup
 from .options import Options, options_of
 from .system import BehaviouralSource, NonlinearSystem
 
 __all__ = [
     "build_system",
-    "is_nonlinear",
     "DeviceGroup",
     "Options",
     "options_of",

@@ -25,7 +25,7 @@ from .models import resolve_models
 from .options import Options, options_of
 from .system import BehaviouralSource, NonlinearSystem
 
-__all__ = ["build_system", "is_nonlinear", "TERMINALS"]
+__all__ = ["build_system", "TERMINALS"]
 
 #: element kind -> the attributes of its terminals, in the order of its topology's first node roles
 TERMINALS = {
@@ -34,11 +34,6 @@ TERMINALS = {
     "mosfet": ("drain", "gate", "source", "bulk"),
     "jfet": ("drain", "gate", "source"),
 }
-
-
-def is_nonlinear(circuit: Circuit) -> bool:
-    """Whether the circuit has a device or a behavioural source (its operating point needs Newton's method)."""
-    return any(KIND_NAMED[e.kind].nonlinear for e in circuit.elements)
 
 
 def build_system(circuit: Circuit, *, options: Options | None = None) -> NonlinearSystem:

@@ -73,10 +73,9 @@ def phase_portrait(circuit, pair: tuple[str, str], states: list[dict[str, float]
     ``states`` means the deck's own ``.ic`` lines.
     """
     import netc
-    from netc.compiler.nonlinear import is_nonlinear
     from netc.solvers.ntran.linearized import operating_outputs
 
-    if not is_nonlinear(circuit):
+    if not circuit.nonlinear:
         raise UsageError("--phase draws the trajectories of a non-linear circuit: this one has no devices or B sources")
     starts = [(state, with_state(circuit, state)) for state in states] or [
         ({ic.node: ic.voltage for ic in circuit.initial_conditions}, circuit)

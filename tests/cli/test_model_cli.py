@@ -85,3 +85,16 @@ def test_the_public_api_resolves_every_name_and_imports_no_numpy_until_used():
             "print(light, all(getattr(netc, name) is not None for name in netc.__all__))")  # fmt: skip
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert result.stdout.split() == ["True", "True"]
+
+
+def test_a_linear_circuit_is_compiled_and_solved_without_loading_the_compiled_devices():
+    """numba and the device equations cost start-up time that only a circuit with devices needs."""
+    code = (
+        "import sys, netc\n"
+        "c = netc.parse('t\\nV1 1 0 1 AC 1\\nR1 1 2 1k\\nC1 2 0 1u\\n.tran 1u 1m\\n.end\\n')\n"
+        "netc.compile(c); netc.transfer_functions(c); netc.operating_point(c); netc.transient(c)\n"
+        "print(sorted(m for m in sys.modules if m == 'numba' or m.startswith('netc.compiler.devices')))"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "[]"
