@@ -112,13 +112,12 @@ class Terms:
         """The sum at points: ``values`` (k, variables) complex -> (k,) complex."""
         if not self.terms:
             return np.zeros(values.shape[0], dtype=complex)
-        exponents = np.array(list(self.terms), dtype=np.int64).reshape(len(self.terms), -1)
+        exponents = np.array(list(self.terms), dtype=float).reshape(len(self.terms), -1)
         coefficients = np.array([float(c) for c in self.terms.values()])
-        result = np.zeros(values.shape[0], dtype=complex)
-        for k, point in enumerate(values):
-            logs = exponents @ np.log(point.astype(complex))  # variables are nonzero at a check point
-            result[k] = np.sum(coefficients * np.exp(logs))
-        return result
+        logs = np.log(np.asarray(values, dtype=complex))  # variables are nonzero at a check point
+        # each monomial's log at each point; real and imaginary parts apart, as numpy's mixed-type matmul is slow
+        monomials = np.exp(logs.real @ exponents.T + 1j * (logs.imag @ exponents.T))
+        return monomials.real @ coefficients + 1j * (monomials.imag @ coefficients)
 
     @cached_property
     def expr(self) -> sympy.Expr:
