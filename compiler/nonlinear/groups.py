@@ -5,8 +5,10 @@ about, say, every BJT of a circuit: the device module (``build``,
 ``evaluate``, ``limit``, ``initial``, ``TOPOLOGY`` of `netc.compiler.devices`),
 the built parameter arrays, and the unknown index of each node role of each
 instance (``nodes``, -1 for ground; an internal node is the terminal itself
-where its series resistance is zero). Control voltages, terminal currents
-and the Jacobian blocks are computed for all instances at once.
+where its series resistance is zero). Control voltages, terminal currents,
+the stamps of the companion model and ngspice's convergence test are
+computed for all instances at once, the per-iteration ones by the compiled
+loops of `netc.compiler.nonlinear.kernels`.
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ from types import ModuleType
 import numpy as np
 
 from netc.compiler.devices import Evaluation, Topology, bjt, diode, jfet, mos1
+
+from . import kernels
 
 __all__ = ["DeviceGroup", "DEVICE_MODULES", "SERIES", "incidence"]
 
@@ -39,6 +43,12 @@ def incidence(topology: Topology, branches) -> np.ndarray:
         matrix[topology.nodes.index(branch.plus), column] += 1.0
         matrix[topology.nodes.index(branch.minus), column] -= 1.0
     return matrix
+
+
+def _ends(topology: Topology, branches) -> np.ndarray:
+    """(2, len(branches)): the index of each branch's plus and minus node role."""
+    return np.array([[topology.nodes.index(b.plus) for b in branches], [topology.nodes.index(b.minus) for b in branches]],
+                    dtype=np.int64).reshape(2, len(branches))  # fmt: skip
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,8 +90,8 @@ class DeviceGroup:
 
     def voltages(self, x: np.ndarray) -> np.ndarray:
         """The (N, K) control voltages at the unknowns ``x`` (ground at 0)."""
-        extended = np.append(x, 0.0)
-        return extended[self.nodes] @ self._controls.T
+        plus, minus = self._control_ends
+        return kernels.control_voltages(x, self.nodes, plus, minus)
 
     def limit(self, new: np.ndarray, old: np.ndarray, previous: Evaluation | None) -> tuple[np.ndarray, np.ndarray]:
         """ngspice's step limiting from the controls ``old`` (the last ones evaluated) to ``new``."""
@@ -93,29 +103,81 @@ class DeviceGroup:
         """Currents, charges and derivatives at the control voltages ``v``."""
         return self.module.evaluate(self.parameters, v, gmin=gmin)
 
+    def stamp(
+        self, data: np.ndarray, rhs: np.ndarray, slots: np.ndarray, evaluation: Evaluation, v: np.ndarray
+    ) -> None:
+        """Add the companion model at the controls ``v`` into a Newton system ``A x = rhs``, in place.
+
+        ``data`` is A's data on its pattern and ``slots`` (N, R, R) the slot of
+        each pair of an instance's nodes (-1 at ground): the Jacobian blocks go
+        there, the equivalent currents (the exact currents at ``v`` less the
+        Jacobian times ``v``) into ``rhs`` as currents leaving their nodes.
+        """
+        kernels.stamp(data, rhs, slots, self.nodes, evaluation.conductance, evaluation.current, v,
+                      self._current_ends, self._control_ends, 1.0, self._zero_currents)  # fmt: skip
+
+    def stamp_charges(self, data: np.ndarray, rhs: np.ndarray, slots: np.ndarray, charge: np.ndarray,
+                      capacitance: np.ndarray, v: np.ndarray, *, alpha: float, history: np.ndarray) -> None:  # fmt: skip
+        """Add the currents of the charges, ``alpha q + history`` linearized at the controls ``v``, as `stamp`.
+
+        ``charge`` (N, Q) and ``capacitance`` (N, Q, K) are the charges and their
+        derivatives at ``v``, ``history`` the (N, Q) history term of the
+        integration formula (`netc.solvers.ntran.formulas`).
+        """
+        kernels.stamp(data, rhs, slots, self.nodes, capacitance, charge, v, self._charge_ends, self._control_ends,
+                      alpha, history)  # fmt: skip
+
+    def settled(self, evaluation: Evaluation, v: np.ndarray, at: np.ndarray, *, reltol: float, abstol: float,
+                skip: np.ndarray | None = None) -> bool:  # fmt: skip
+        """ngspice's device test: the currents evaluated at the controls ``v``, extrapolated by the Jacobian
+        to the controls ``at``, changed by at most ``reltol`` of the larger plus ``abstol`` (``skip``: the
+        instances not tested)."""
+        skip = self._tested if skip is None else skip
+        return kernels.settled(evaluation.conductance, evaluation.current, v, at, reltol, abstol, skip)
+
     def companion(self, evaluation: Evaluation, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The Jacobian blocks (N, R, R) and the equivalent currents (N, R) of the linearization at ``v``.
 
         At the node voltages x the devices draw ``blocks @ x[nodes] + currents``
         from their nodes: the exact currents at ``v``, extended by the
         Jacobian (ngspice's companion model). At ``v`` equal to the controls
-        of x, that is the exact current. (`netc.compiler.devices.node_matrix`
-        and ``terminal_currents``, with the incidences computed once.)
+        of x, that is the exact current. (`stamp` into the instances' own blocks.)
         """
-        conductance = evaluation.conductance
-        with np.errstate(over="ignore", invalid="ignore"):  # a runaway junction: inf, caught by the linear solve
-            blocks = (self._branches @ conductance) @ self._controls
-            linear = (conductance @ v[:, :, None])[:, :, 0]
-            return blocks, (evaluation.current - linear) @ self._branches.T
+        count, roles = self.nodes.shape
+        blocks, rhs = np.zeros((count, roles, roles)), np.zeros((count, roles))
+        local = np.arange(count * roles).reshape(count, roles)
+        slots = np.arange(count * roles * roles).reshape(count, roles, roles)
+        kernels.stamp(blocks.ravel(), rhs.ravel(), slots, local, evaluation.conductance, evaluation.current, v,
+                      self._current_ends, self._control_ends, 1.0, self._zero_currents)  # fmt: skip
+        return blocks, -rhs
 
     def currents(self, evaluation: Evaluation) -> np.ndarray:
         """The (N, R) current into each instance at each node role [A] (`netc.compiler.devices.terminal_currents`)."""
         return evaluation.current @ self._branches.T
 
     @cached_property
-    def _controls(self) -> np.ndarray:
-        """Control branches x node roles: a control voltage is this times the node voltages."""
-        return incidence(self.topology, self.topology.controls).T
+    def _control_ends(self) -> np.ndarray:
+        """(2, K): the node roles at each control branch's plus and minus ends."""
+        return _ends(self.topology, self.topology.controls)
+
+    @cached_property
+    def _current_ends(self) -> np.ndarray:
+        """(2, B): the node roles at each current branch's ends."""
+        return _ends(self.topology, self.topology.currents)
+
+    @cached_property
+    def _charge_ends(self) -> np.ndarray:
+        """(2, Q): the node roles at each charge branch's ends."""
+        return _ends(self.topology, self.topology.charges)
+
+    @cached_property
+    def _zero_currents(self) -> np.ndarray:
+        return np.zeros((len(self), len(self.topology.currents)))
+
+    @cached_property
+    def _tested(self) -> np.ndarray:
+        """No instance skipped by `settled`."""
+        return np.zeros(len(self), dtype=bool)
 
     @cached_property
     def _branches(self) -> np.ndarray:

@@ -169,13 +169,16 @@ class NonlinearSystem:
         """b u with every independent source scaled by ``factor`` (ngspice's source stepping)."""
         return self.excitation @ (self.u * factor)
 
-    def linearized(self, companions, behaviours, *, x: np.ndarray, factor: float = 1.0, diagonal: float = 0.0):
+    def linearized(self, evaluations, controls, behaviours, *, x: np.ndarray, factor: float = 1.0,
+                   diagonal: float = 0.0):  # fmt: skip
         """The matrix and right-hand side of one Newton iteration: ``A x_new = rhs``.
 
         Parameters
         ----------
-        companions : list of (blocks, currents)
-            Per group, `DeviceGroup.companion` at its (limited) control voltages.
+        evaluations : list of Evaluation
+            Per group, its devices evaluated at ``controls``.
+        controls : list of ndarray
+            Per group, the (N, K) (limited) control voltages: each device's companion model is stamped there.
         behaviours : list of (value, gradient)
             Per behavioural source, at ``x``.
         x : ndarray
@@ -188,10 +191,8 @@ class NonlinearSystem:
         pattern = self.pattern
         data = self._linear.copy()
         rhs = self.sources(factor)
-        for group, slots, (blocks, currents) in zip(self.groups, self._group_slots, companions):
-            pattern.add(data, slots, blocks)
-            valid = group.nodes >= 0
-            rhs -= np.bincount(group.nodes[valid], weights=currents[valid], minlength=self.size)
+        for group, slots, evaluation, v in zip(self.groups, self._group_slots, evaluations, controls):
+            group.stamp(data, rhs, slots, evaluation, v)
         for source, slots, (value, gradient) in zip(self.behavioural, self._behavioural_slots, behaviours):
             pattern.add(data, slots, np.outer(source.signs, gradient))
             rhs[source.rows] -= source.signs * (value - gradient @ x[source.controls])
@@ -213,10 +214,11 @@ class NonlinearSystem:
         stepping's conductance from every node to ground, as in `linearized`;
         ``gmin`` is the devices' GMIN (default the circuit's).
         """
-        evaluations = self.evaluations(x, gmin=gmin)
-        companions = [group.companion(ev, group.voltages(x)) for group, ev in zip(self.groups, evaluations)]
+        gmin = self.options.gmin if gmin is None else gmin
+        controls = [group.voltages(x) for group in self.groups]
+        evaluations = [group.evaluate(v, gmin) for group, v in zip(self.groups, controls)]
         behaviours = [s.value(x, temper=self.options.temp, gmin=self.options.gmin) for s in self.behavioural]
-        data, rhs = self.linearized(companions, behaviours, x=x, factor=factor, diagonal=diagonal)
+        data, rhs = self.linearized(evaluations, controls, behaviours, x=x, factor=factor, diagonal=diagonal)
         residual = self.pattern.matrix(data) @ x - rhs
         rows, cols, values = self.conductance
         scale = np.bincount(rows, weights=np.abs(values * x[cols]), minlength=self.size).astype(float)

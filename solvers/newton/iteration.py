@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from netc.compiler.nonlinear.behaviour import OutOfRange
+from netc.compiler.nonlinear.kernels import small_step
 from netc.compiler.nonlinear.system import Balance, NonlinearSystem
 
 from .balance import imbalance
@@ -148,8 +149,7 @@ def iterate(system: NonlinearSystem, state: State, *, mode: str, limit: int, sol
             return Outcome(False, iterations, mode, "", limited, step)
         converged = not limited and iterations != 1
         if converged:
-            scale = np.maximum(np.abs(new), np.abs(state.x))
-            converged = bool(np.all(np.abs(step) <= options.reltol * scale + tolerance))
+            converged = small_step(new, state.x, options.reltol, tolerance)
         if converged:
             converged = _devices_settled(system, state, new, held=mode == INITFIX)
         balance = None
@@ -176,7 +176,7 @@ def iterate(system: NonlinearSystem, state: State, *, mode: str, limit: int, sol
 
 def _load(system: NonlinearSystem, state: State, mode: str, factor: float, diagonal: float, gmin: float):
     """Evaluate every device at its limited controls and assemble the linear system (ngspice's ``CKTload``)."""
-    companions, limited = [], []
+    limited = []
     for k, group in enumerate(system.groups):
         if mode == INITJCT or state.controls[k] is None:
             v = group.first_guess.copy()
@@ -188,26 +188,23 @@ def _load(system: NonlinearSystem, state: State, mode: str, factor: float, diago
                 flags = flags & ~group.off
         evaluation = group.evaluate(v, gmin)
         state.controls[k], state.evaluations[k] = v, evaluation
-        companions.append(group.companion(evaluation, v))
-        limited.extend(group.names[k] for k in np.flatnonzero(flags))
+        if flags.any():
+            limited.extend(group.names[k] for k in np.flatnonzero(flags))
     behaviours = [source.value(state.x, temper=system.options.temp, gmin=gmin) for source in system.behavioural]
-    data, rhs = system.linearized(companions, behaviours, x=state.x, factor=factor, diagonal=diagonal)
+    data, rhs = system.linearized(state.evaluations, state.controls, behaviours, x=state.x, factor=factor,
+                                  diagonal=diagonal)  # fmt: skip
     return data, rhs, limited
 
 
 def _devices_settled(system: NonlinearSystem, state: State, new: np.ndarray, *, held: bool) -> bool:
-    """ngspice's device test: the predicted change of each device's currents at ``new`` is within reltol.
+    """ngspice's device test at ``new`` (`netc.compiler.nonlinear.groups.DeviceGroup.settled`).
 
     With ``held`` (INITFIX), the OFF devices are held at zero and not tested.
     """
     reltol, abstol = system.options.reltol, system.options.abstol
-    for group, evaluation, v in zip(system.groups, state.evaluations, state.controls):
-        change = np.einsum("nbk,nk->nb", evaluation.conductance, group.voltages(new) - v)
-        current = evaluation.current
-        predicted = current + change
-        unsettled = np.any(np.abs(change) > reltol * np.maximum(np.abs(predicted), np.abs(current)) + abstol, axis=1)
-        if held:
-            unsettled &= ~group.off
-        if unsettled.any():
-            return False
-    return True
+    return all(
+        group.settled(
+            evaluation, v, group.voltages(new), reltol=reltol, abstol=abstol, skip=group.off if held else None
+        )
+        for group, evaluation, v in zip(system.groups, state.evaluations, state.controls)
+    )

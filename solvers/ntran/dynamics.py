@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from netc.compiler.devices import Evaluation
+from netc.compiler.devices.compiled import kernel
 from netc.compiler.mna.stamps import STAMPS, Stamp
 from netc.compiler.mna.unknowns import Unknowns
 from netc.compiler.nonlinear import NonlinearSystem
@@ -37,7 +38,6 @@ class _GroupCharges:
     """Where one device group's charges act: charge branches -> node roles, and its Meyer branches."""
 
     scatter: np.ndarray  # node roles x charge branches (+1 at plus, -1 at minus)
-    controls: np.ndarray  # control branches x node roles
     meyer: np.ndarray  # bool per charge branch
 
 
@@ -76,12 +76,13 @@ class Dynamics:
         n = system.size
         self.capacitance = sp.csr_matrix((v, (r, c)), shape=(n, n))
         self.rows = np.unique(r[v != 0]) if len(r) else np.zeros(0, dtype=np.int64)
-        self._linear_states = self.capacitance[self.rows]
+        states = self.capacitance[self.rows].tocoo()  # linear states x unknowns, row by row
+        self._linear_states = (states.row.astype(np.int64), states.col.astype(np.int64), states.data, len(self.rows))
         base = system.pattern
         self.pattern = Pattern(n, np.concatenate([base.rows, r]), np.concatenate([base.cols, c]))
         self.static_slots = self.pattern.slots(base.rows, base.cols)
         self._linear_data = np.zeros(self.pattern.count)
-        self._linear_data[self.static_slots] = system.linearized([], [], x=np.zeros(n))[0]
+        self._linear_data[self.static_slots] = system.linearized([], [], [], x=np.zeros(n))[0]
         self._c_data = np.zeros(self.pattern.count)
         self.pattern.add(self._c_data, self.pattern.slots(r, c), v)
         self._behaviour_places = []
@@ -90,20 +91,15 @@ class Dynamics:
                                        source.controls[None, :].repeat(len(source.rows), 0)).ravel()  # fmt: skip
             self._behaviour_places.append((slots[slots >= 0], slots >= 0))  # the slots off ground, and which
         self._groups = []
-        self._group_places = []
+        self._group_slots = []  # per group, the (N, R, R) slot of each pair of an instance's nodes (-1: ground)
         for group in system.groups:
             topology = group.topology
             meyer = np.zeros(len(topology.charges), dtype=bool)
             meyer[list(MEYER.get(group.kind, ()))] = True
-            self._groups.append(
-                _GroupCharges(incidence(topology, topology.charges), incidence(topology, topology.controls).T, meyer)
-            )
+            self._groups.append(_GroupCharges(incidence(topology, topology.charges), meyer))
             roles = group.nodes.shape[1]
-            slots = self.pattern.slots(group.nodes[:, :, None].repeat(roles, 2),
-                                       group.nodes[:, None, :].repeat(roles, 1)).ravel()  # fmt: skip
-            nodes = group.nodes.ravel()
-            # the stamps' slots and the nodes off ground, and which entries they keep
-            self._group_places.append((slots[slots >= 0], slots >= 0, nodes[nodes >= 0], nodes >= 0))
+            self._group_slots.append(self.pattern.slots(group.nodes[:, :, None].repeat(roles, 2),
+                                                        group.nodes[:, None, :].repeat(roles, 1)))  # fmt: skip
 
     @property
     def sizes(self) -> list[int]:
@@ -112,7 +108,8 @@ class Dynamics:
 
     def linear_charges(self, x: np.ndarray) -> np.ndarray:
         """The linear charges and fluxes ``(C x)[rows]``."""
-        return self._linear_states @ x
+        rows, cols, values, count = self._linear_states
+        return np.bincount(rows, weights=values * x[cols], minlength=count)
 
     def device_charges(self, evaluations: list[Evaluation], controls: list[np.ndarray], previous) -> list:
         """Per group, the (N, Q) charges and (N, Q, K) capacitances at the controls ``controls``.
@@ -125,12 +122,10 @@ class Dynamics:
         found = []
         for k, (group, evaluation, v) in enumerate(zip(self._groups, evaluations, controls)):
             charge, capacitance = evaluation.charge, evaluation.capacitance
-            if group.meyer.any() and previous is not None:
+            if previous is not None and group.meyer.any():
                 charge, capacitance = charge.copy(), capacitance.copy()
                 q0, c0, v0 = previous[k]
-                mean = 0.5 * (capacitance[:, group.meyer] + c0[:, group.meyer])
-                charge[:, group.meyer] = q0[:, group.meyer] + np.einsum("nqk,nk->nq", mean, v - v0)
-                capacitance[:, group.meyer] = mean
+                _integrate_meyer(charge, capacitance, q0, c0, v, v0, group.meyer)
             found.append((charge, capacitance))
         return found
 
@@ -142,7 +137,7 @@ class Dynamics:
         rhs[self.rows] -= history[0]
         return self._linear_data + alpha * self._c_data, rhs
 
-    def newton(self, base: tuple[np.ndarray, np.ndarray], companions, behaviours, charges, controls,
+    def newton(self, base: tuple[np.ndarray, np.ndarray], evaluations, behaviours, charges, controls,
                history: list[np.ndarray], alpha: float, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
         """One Newton system ``A x_new = rhs`` on `pattern`: `base` plus every device's and behavioural
         source's stamp at its linearization point.
@@ -150,7 +145,7 @@ class Dynamics:
         Parameters
         ----------
         base : `base` at this time point
-        companions : per group, `netc.compiler.nonlinear.groups.DeviceGroup.companion` at ``controls``
+        evaluations : per group, its devices' `Evaluation` at ``controls``
         behaviours : per behavioural source, its ``(value, gradient)`` at ``x``
         charges : per group, ``(charge, capacitance)`` at ``controls`` (`device_charges`)
         controls : per group, the (N, K) controls the devices were evaluated at
@@ -160,20 +155,17 @@ class Dynamics:
         x : the iterate the behavioural sources were evaluated at
         """
         data, rhs = base[0].copy(), base[1].copy()
-        count, n = self.pattern.count, self.system.size
-        for k, (group, (blocks, currents), (charge, capacitance), v) in enumerate(
-            zip(self._groups, companions, charges, controls)
+        for group, slots, evaluation, (charge, capacitance), v, past in zip(
+            self.system.groups, self._group_slots, evaluations, charges, controls, history[1:]
         ):
-            slots, kept, nodes, off_ground = self._group_places[k]
+            group.stamp(data, rhs, slots, evaluation, v)
             # the charges' current alpha (q(v) + Cap (vc(x) - v)) + history, beside the devices' own currents
-            blocks = blocks + alpha * ((group.scatter @ capacitance) @ group.controls)
-            data += np.bincount(slots, weights=blocks.ravel()[kept], minlength=count)
-            constant = alpha * (charge - np.einsum("nqk,nk->nq", capacitance, v)) + history[k + 1].reshape(charge.shape)
-            node_currents = (currents + constant @ group.scatter.T).ravel()[off_ground]
-            rhs -= np.bincount(nodes, weights=node_currents, minlength=n)
+            group.stamp_charges(
+                data, rhs, slots, charge, capacitance, v, alpha=alpha, history=past.reshape(charge.shape)
+            )
         for source, (slots, kept), (value, gradient) in zip(self.system.behavioural, self._behaviour_places,
                                                               behaviours):  # fmt: skip
-            data += np.bincount(slots, weights=np.outer(source.signs, gradient).ravel()[kept], minlength=count)
+            data += np.bincount(slots, weights=np.outer(source.signs, gradient).ravel()[kept], minlength=len(data))
             rhs[source.rows] -= source.signs * (value - gradient @ x[source.controls])
         return data, rhs
 
@@ -187,3 +179,20 @@ class Dynamics:
             valid = dev.nodes >= 0
             total += np.bincount(dev.nodes[valid], weights=node[valid], minlength=n)
         return total
+
+
+@kernel
+def _integrate_meyer(charge, capacitance, q0, c0, v, v0, meyer):
+    """On the Meyer branches, in place: the capacitance becomes the mean of both points' and the charge
+    ``q0`` plus that mean times the controls' change since ``v0``."""
+    count, charges, controls = capacitance.shape
+    for n in range(count):
+        for q in range(charges):
+            if not meyer[q]:
+                continue
+            change = 0.0
+            for k in range(controls):
+                mean = 0.5 * (capacitance[n, q, k] + c0[n, q, k])
+                capacitance[n, q, k] = mean
+                change += mean * (v[n, k] - v0[n, k])
+            charge[n, q] = q0[n, q] + change

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from netc.compiler.nonlinear.behaviour import OutOfRange
+from netc.compiler.nonlinear.kernels import small_step
 from netc.solvers.newton.linear import LinearSolver, Singular
 
 from .dynamics import Dynamics
@@ -71,32 +72,29 @@ def solve_point(dynamics: Dynamics, solver: LinearSolver, start: Point, guess: n
     at = [group.voltages(x) for group in system.groups]  # the controls at x, unlimited
     step, limited = None, []
     for iteration in range(1, limit + 1):
-        companions, limited, controls, evaluations = [], [], [], []
+        limited, controls, evaluations = [], [], []
         try:
             for k, group in enumerate(system.groups):
                 v, flags = group.limit(at[k], last_controls[k], last_evaluations[k])
-                evaluation = group.evaluate(v, options.gmin)
                 controls.append(v)
-                evaluations.append(evaluation)
-                companions.append(group.companion(evaluation, v))
-                limited.extend(name for name, flag in zip(group.names, flags) if flag)
+                evaluations.append(group.evaluate(v, options.gmin))
+                if flags.any():
+                    limited.extend(group.names[i] for i in np.flatnonzero(flags))
             behaviours = [s.value(x, temper=options.temp, gmin=options.gmin, time=t) for s in system.behavioural]
         except OutOfRange as problem:
             return Failure(str(problem), limited, step, iteration)
         charges = dynamics.device_charges(evaluations, controls, previous)
-        data, rhs = dynamics.newton(base, companions, behaviours, charges, controls, history, alpha, x)
+        data, rhs = dynamics.newton(base, evaluations, behaviours, charges, controls, history, alpha, x)
         try:
             new = solver.solve(data, rhs)
         except Singular as problem:
             return Failure(str(problem), limited, step, iteration)
         step = new - x
         at = [group.voltages(new) for group in system.groups]
-        converged = iteration > 1 and not limited
+        converged = iteration > 1 and not limited and small_step(new, x, options.reltol, tolerance)
         if converged:
-            scale = np.maximum(np.abs(new), np.abs(x))
-            converged = bool(np.all(np.abs(step) <= options.reltol * scale + tolerance))
-        if converged:
-            converged = _settled(system, evaluations, controls, at)
+            converged = all(group.settled(evaluation, v, a, reltol=options.reltol, abstol=options.abstol)
+                            for group, evaluation, v, a in zip(system.groups, evaluations, controls, at))  # fmt: skip
         last_controls, last_evaluations = controls, evaluations
         x = new
         if converged:
@@ -104,16 +102,3 @@ def solve_point(dynamics: Dynamics, solver: LinearSolver, start: Point, guess: n
                         for (charge, capacitance), v, a in zip(charges, controls, at)]  # fmt: skip
             return Point(x, at, evaluations, extended, dynamics.linear_charges(x), iteration)
     return Failure(f"no convergence in {limit} iterations", limited, step, limit)
-
-
-def _settled(system, evaluations, controls, at: list[np.ndarray]) -> bool:
-    """ngspice's device test: each device's currents, extrapolated to the new controls ``at``, changed by
-    at most reltol."""
-    reltol, abstol = system.options.reltol, system.options.abstol
-    for evaluation, v, a in zip(evaluations, controls, at):
-        change = np.einsum("nbk,nk->nb", evaluation.conductance, a - v)
-        current = evaluation.current
-        bound = reltol * np.maximum(np.abs(current + change), np.abs(current)) + abstol
-        if np.any(np.abs(change) > bound):
-            return False
-    return True

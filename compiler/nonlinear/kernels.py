@@ -1,0 +1,112 @@
+"""The compiled loops of a Newton iteration outside the devices: control voltages, stamps, convergence tests.
+
+A Newton iteration of a circuit with a few dozen devices does a few
+thousand multiply-adds outside the device equations; written as numpy
+calls on (N, R, R) arrays they cost a microsecond of overhead each, many
+times the arithmetic. These kernels do that arithmetic in one compiled
+loop per device group (`netc.compiler.devices.compiled.kernel`), reading
+the topology as index arrays: for each branch of a kind, the node roles
+at its plus and minus ends.
+
+A branch's entry ``g`` in a matrix of derivatives with respect to the
+control voltages (``conductance`` or ``capacitance``, (N, B, K)) puts
+``+g`` at (plus of branch, plus of control), ``-g`` at (plus, minus) and
+(minus, plus), ``+g`` at (minus, minus): the node stamp
+``incidence(branches) @ g @ incidence(controls).T`` without the zeros.
+Ground (node or slot -1) is skipped. The arithmetic is IEEE's: a runaway
+junction's infinite conductance gives an infinite or NaN stamp, which the
+linear solve refuses.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from netc.compiler.devices.compiled import kernel
+
+__all__ = ["control_voltages", "stamp", "settled", "small_step"]
+
+
+@kernel
+def control_voltages(x, nodes, plus, minus):
+    """The (N, K) control voltages ``x[nodes[:, plus]] - x[nodes[:, minus]]``, ground (-1) at 0 V."""
+    count, controls = nodes.shape[0], plus.shape[0]
+    out = np.empty((count, controls))
+    for n in range(count):
+        for k in range(controls):
+            a, b = nodes[n, plus[k]], nodes[n, minus[k]]
+            out[n, k] = (x[a] if a >= 0 else 0.0) - (x[b] if b >= 0 else 0.0)
+    return out
+
+
+@kernel
+def stamp(data, rhs, slots, nodes, derivative, value, v, rows, columns, scale, extra):
+    """Add one group's linearized branch quantities into a Newton system's ``data`` and ``rhs``, in place.
+
+    The branches carry ``scale * (value + derivative @ (vc - v)) + extra``
+    at the control voltages ``vc`` of the new iterate: ``scale * derivative``
+    goes into the Jacobian's slots and the constant part
+    ``scale * (value - derivative @ v) + extra`` to the right-hand side
+    (with the sign of a current leaving the node).
+
+    Parameters
+    ----------
+    data, rhs : the matrix's data on its pattern and the right-hand side (added to)
+    slots : (N, R, R) int, the slot of each pair of node roles (-1: ground)
+    nodes : (N, R) int, the unknown of each node role (-1: ground)
+    derivative : (N, B, K), value : (N, B), v : (N, K) the controls they were evaluated at
+    rows : (2, B) int, the node roles at each branch's plus and minus ends
+    columns : (2, K) int, the node roles at each control's plus and minus ends
+    scale : float
+    extra : (N, B)
+    """
+    count, branches, controls = derivative.shape
+    for n in range(count):
+        for b in range(branches):
+            p, m = rows[0, b], rows[1, b]
+            constant = value[n, b]
+            for k in range(controls):
+                g = derivative[n, b, k]
+                constant -= g * v[n, k]
+                g *= scale
+                cp, cm = columns[0, k], columns[1, k]
+                _add(data, slots[n, p, cp], g)
+                _add(data, slots[n, p, cm], -g)
+                _add(data, slots[n, m, cp], -g)
+                _add(data, slots[n, m, cm], g)
+            constant = scale * constant + extra[n, b]
+            _add(rhs, nodes[n, p], -constant)
+            _add(rhs, nodes[n, m], constant)
+
+
+@kernel
+def _add(target, slot, value):
+    if slot >= 0:
+        target[slot] += value
+
+
+@kernel
+def settled(conductance, current, v, at, reltol, abstol, skip):
+    """ngspice's device test: whether each branch current extrapolated from ``v`` to ``at`` changed by at
+    most ``reltol`` of the larger of both plus ``abstol``, the instances where ``skip`` is true aside."""
+    count, branches, controls = conductance.shape
+    for n in range(count):
+        if skip[n]:
+            continue
+        for b in range(branches):
+            change = 0.0
+            for k in range(controls):
+                change += conductance[n, b, k] * (at[n, k] - v[n, k])
+            now = current[n, b]
+            if abs(change) > reltol * max(abs(now + change), abs(now)) + abstol:
+                return False
+    return True
+
+
+@kernel
+def small_step(new, old, reltol, tolerance):
+    """Whether every unknown moved by at most ``reltol * max(|new|, |old|) + tolerance``."""
+    for i in range(new.shape[0]):
+        if not abs(new[i] - old[i]) <= reltol * max(abs(new[i]), abs(old[i])) + tolerance[i]:
+            return False
+    return True

@@ -1,0 +1,153 @@
+"""The compiled loops of a Newton iteration against their definitions written with numpy: the device groups'
+control voltages, stamps and convergence test (incidence matrices, `netc.compiler.devices.node_matrix`), the
+dense linear solve (numpy's LAPACK) and the truncation test (a closed form on a parabola)."""
+
+import numpy as np
+import pytest
+
+import netc
+from netc.compiler.devices import node_matrix, terminal_currents
+from netc.compiler.nonlinear import build_system
+from netc.compiler.nonlinear.groups import incidence
+from netc.compiler.nonlinear.pattern import Pattern
+from netc.solvers.newton.linear import LinearSolver, Singular
+from netc.solvers.ntran.formulas import truncation_step
+
+from .test_system import EVERYTHING
+
+
+@pytest.fixture(scope="module")
+def system():
+    return build_system(netc.parse(EVERYTHING))
+
+
+def _random_controls(group, rng):
+    return rng.uniform(-1.0, 1.0, size=(len(group), len(group.topology.controls)))
+
+
+def test_control_voltages_are_the_incidence_of_the_controls_times_the_node_voltages(system):
+    rng = np.random.default_rng(1)
+    x = rng.standard_normal(system.size)
+    for group in system.groups:
+        nodes = np.append(x, 0.0)[group.nodes]  # ground (-1) reads the appended 0
+        expected = nodes @ incidence(group.topology, group.topology.controls)
+        assert np.allclose(group.voltages(x), expected, rtol=1e-15, atol=0), group.kind
+
+
+def test_the_companion_model_is_the_node_matrix_and_the_terminal_currents_less_the_jacobian_times_v(system):
+    rng = np.random.default_rng(2)
+    for group in system.groups:
+        v = _random_controls(group, rng)
+        evaluation = group.evaluate(v, 1e-12)
+        blocks, currents = group.companion(evaluation, v)
+        linear = np.einsum("nbk,nk->nb", evaluation.conductance, v)
+        assert np.allclose(blocks, node_matrix(group.topology, evaluation.conductance), rtol=1e-13, atol=1e-30)
+        expected = terminal_currents(group.topology, evaluation.current - linear)
+        assert np.allclose(currents, expected, rtol=1e-12, atol=1e-24), group.kind
+
+
+def test_the_stamps_add_the_companion_and_the_charges_currents_at_the_slots_of_the_instances_nodes(system):
+    rng = np.random.default_rng(3)
+    pattern = system.pattern
+    alpha = 2.5e9
+    for group in system.groups:
+        roles = group.nodes.shape[1]
+        slots = pattern.slots(group.nodes[:, :, None].repeat(roles, 2), group.nodes[:, None, :].repeat(roles, 1))
+        v = _random_controls(group, rng)
+        evaluation = group.evaluate(v, 1e-12)
+        history = rng.standard_normal(evaluation.charge.shape) * 1e-3
+        data, rhs = np.zeros(pattern.count), np.zeros(system.size)
+        group.stamp(data, rhs, slots, evaluation, v)
+        group.stamp_charges(data, rhs, slots, evaluation.charge, evaluation.capacitance, v, alpha=alpha,
+                            history=history)  # fmt: skip
+        # the definition: node blocks G + alpha Cap, node currents of i - G v and of alpha (q - Cap v) + history
+        topology = group.topology
+        blocks = node_matrix(topology, evaluation.conductance) + alpha * node_matrix(
+            topology, evaluation.capacitance, charges=True
+        )
+        constant = alpha * (evaluation.charge - np.einsum("nqk,nk->nq", evaluation.capacitance, v)) + history
+        currents = terminal_currents(topology, evaluation.current - np.einsum("nbk,nk->nb", evaluation.conductance, v))
+        currents = currents + constant @ incidence(topology, topology.charges).T
+        expected_data, expected_rhs = np.zeros(pattern.count), np.zeros(system.size)
+        inside = slots >= 0
+        np.add.at(expected_data, slots[inside], blocks[inside])
+        np.add.at(expected_rhs, group.nodes[group.nodes >= 0], -currents[group.nodes >= 0])
+        scale = np.abs(blocks).max()
+        assert np.allclose(data, expected_data, rtol=1e-12, atol=1e-14 * scale), group.kind
+        assert np.allclose(rhs, expected_rhs, rtol=1e-12, atol=1e-14 * np.abs(currents).max()), group.kind
+
+
+def test_the_device_test_is_ngspices_bound_on_the_extrapolated_currents_and_skips_the_instances_asked(system):
+    rng = np.random.default_rng(4)
+    reltol, abstol = 1e-3, 1e-12
+    for group in system.groups:
+        v = _random_controls(group, rng)
+        evaluation = group.evaluate(v, 1e-12)
+        for size in (0.0, 1e-9, 1e-6, 1e-3, 1e-1):
+            at = v + size * rng.standard_normal(v.shape)
+            change = np.einsum("nbk,nk->nb", evaluation.conductance, at - v)
+            now = evaluation.current
+            moved = np.any(np.abs(change) > reltol * np.maximum(np.abs(now + change), np.abs(now)) + abstol, axis=1)
+            assert group.settled(evaluation, v, at, reltol=reltol, abstol=abstol) == (not moved.any())
+            assert group.settled(evaluation, v, at, reltol=reltol, abstol=abstol, skip=moved)
+
+
+def _ladder_pattern(n: int, rng) -> Pattern:
+    extra = rng.integers(0, n, size=(2, n // 2))
+    rows = np.concatenate([np.arange(n), np.arange(n - 1), np.arange(1, n), extra[0]])
+    cols = np.concatenate([np.arange(n), np.arange(1, n), np.arange(n - 1), extra[1]])
+    return Pattern(n, rows, cols)
+
+
+@pytest.mark.parametrize("n", [1, 2, 7, 40, 150])
+def test_the_dense_solve_is_lapacks_on_random_circuit_like_matrices(n):
+    rng = np.random.default_rng(n)
+    pattern = _ladder_pattern(n, rng)
+    assert pattern.dense
+    solver = LinearSolver(pattern)
+    diagonal = pattern.rows == pattern.cols
+    for spread in (0.0, 6.0):  # entries of one size, and over six decades (ill-conditioned)
+        data = rng.standard_normal(pattern.count) * 10.0 ** rng.uniform(-spread, 0, pattern.count)
+        data[diagonal] += 4.0 * np.sign(data[diagonal]) * (spread == 0)  # well conditioned at spread 0
+        rhs = rng.standard_normal(n)
+        matrix = pattern.matrix(data)
+        x = solver.solve(data, rhs)
+        # backward stable, as Gaussian elimination with partial pivoting is; and LAPACK's answer when well posed
+        assert np.abs(matrix @ x - rhs).max() <= 1e-12 * (np.abs(matrix) @ np.abs(x) + np.abs(rhs)).max()
+        if spread == 0:
+            assert np.allclose(x, np.linalg.solve(matrix, rhs), rtol=1e-12, atol=1e-14)
+
+
+def test_the_dense_solve_refuses_a_singular_or_non_finite_matrix():
+    pattern = Pattern(3, np.array([0, 1, 2, 0, 1]), np.array([0, 1, 2, 1, 0]))
+    solver = LinearSolver(pattern)
+    data = np.array([1.0, 2.0, 3.0, 4.0, 1.0])  # slots in CSC order: (0,0) (1,0) (0,1) (1,1) (2,2)
+    assert np.allclose(pattern.matrix(data) @ solver.solve(data, np.ones(3)), np.ones(3))
+    for singular in ([1.0, 2.0, 2.0, 4.0, 1.0], [1.0, 2.0, 3.0, 4.0, 0.0]):  # rows 0 and 1 proportional; row 2 empty
+        with pytest.raises(Singular, match="singular"):
+            solver.solve(np.array(singular), np.ones(3))
+    with pytest.raises(Singular, match="not finite"):
+        solver.solve(np.array([1.0, 0.0, 0.0, np.inf, 1.0]), np.ones(3))
+    with pytest.raises(Singular, match="not finite"):
+        solver.solve(np.array([1.0, 0.0, 0.0, 1.0, 1.0]), np.array([1.0, np.nan, 0.0]))
+
+
+@pytest.mark.parametrize("order", [1, 2])
+def test_the_truncation_step_of_a_polynomial_charge_is_its_closed_form(order):
+    # q(t) = a t^3 + b t^2 + c t: the divided difference of order + 1 over the last points is b (order 1, over
+    # t0, t0 - h1, t0 - h1 - h2 the second is b + a (3 t0 - 2 h1 - h2)) and exactly a at order 2.
+    a, b, c = 3.0, -2.0, 1.0
+    q = lambda t: a * t**3 + b * t**2 + c * t
+    t0, steps = 1.0, (0.1, 0.15, 0.2)
+    times = np.array([t0, t0 - steps[0], t0 - steps[0] - steps[1], t0 - sum(steps)])
+    charges = [np.array([q(t)]) for t in times]
+    currents = (np.array([1e-6]), np.array([0.5e-6]))
+    reltol, abstol, chgtol, trtol = 1e-3, 1e-12, 1e-14, 7.0
+    difference = b + a * (3 * t0 - 2 * steps[0] - steps[1]) if order == 1 else a
+    factor = 0.5 if order == 1 else 1 / 12
+    tol = max(abstol + reltol * 1e-6, reltol * max(abs(charges[0][0]), abs(charges[1][0]), chgtol) / steps[0])
+    expected = trtol * tol / max(abstol, factor * abs(difference))
+    expected = np.sqrt(expected) if order == 2 else expected
+    found = truncation_step(charges[: order + 2], currents, steps[: order + 1], method="trap", order=order,
+                            reltol=reltol, abstol=abstol, chgtol=chgtol, trtol=trtol)  # fmt: skip
+    assert found == pytest.approx(expected, rel=1e-10)
