@@ -13,8 +13,8 @@ the outputs on the ``tstep`` grid (`netc.solvers.ntran.output`).
 
 The Jacobian's pattern is fixed when the system is built: the linear part
 and its charges are summed once per time point, each Newton iteration only
-adds the device stamps to them, a small system is solved by one LAPACK call
-(`netc.solvers.ntran.linear`) and a circuit past
+adds the device stamps to them, a small system is solved dense by one
+compiled call (`netc.solvers.newton.linear`) and a circuit past
 `netc.compiler.nonlinear.pattern.DENSE_SIZE` unknowns is factored sparse
 (SuperLU), so a large linear part costs what its sparse factors cost.
 

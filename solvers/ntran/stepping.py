@@ -24,10 +24,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from netc.netlist.diagnostics import CircuitError
+from netc.solvers.newton.linear import LinearSolver
 
 from .dynamics import Dynamics
 from .formulas import coefficients, truncation_step
-from .linear import StepSolver
 from .options import TranOptions
 from .point import Failure, Point, solve_point
 
@@ -55,7 +55,7 @@ def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: 
     """Integrate from ``start`` at t = 0 to ``tstop``; ``on_step(trajectory)`` is called after each accepted step."""
     system = dynamics.system
     nl = system.options
-    solver = StepSolver(dynamics.pattern)
+    solver = LinearSolver(dynamics.pattern)
     breaks = list(signals.corners(tstop)) + [tstop]
     delmin = 1e-11 * tmax
     trajectory = Trajectory([0.0], [start.x], [1], [True])
