@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from netc.compiler.devices.compiled import kernel
+
 __all__ = ["coefficients", "truncation_step"]
 
 #: the error constants of ngspice's CKTterr, by method, at orders 1 and 2
@@ -50,25 +52,40 @@ def truncation_step(
     currents : their currents at the newest two points
     steps : the step sizes between those points, newest first (order + 1 of them)
     """
-    if charges[0].size == 0:
-        return np.inf
+    return _truncation_step(tuple(charges[: order + 2]), currents[0], currents[1], tuple(steps[: order + 1]),
+                            _ERROR[method][order - 1], reltol, abstol, chgtol, trtol)  # fmt: skip
+
+
+@kernel
+def _truncation_step(charges, current, last_current, steps, factor, reltol, abstol, chgtol, trtol):
+    """`truncation_step`, ``factor`` the formula's error constant: per charge, its divided difference
+    over the last points, ngspice's tolerance and the step they allow; the smallest (NaN if any is NaN)."""
+    order = len(steps) - 1
     delta = steps[0]
-    tol = np.maximum(abstol + reltol * np.maximum(np.abs(currents[0]), np.abs(currents[1])),
-                     reltol * np.maximum(np.maximum(np.abs(charges[0]), np.abs(charges[1])), chgtol) / delta)  # fmt: skip
-    diff = [q.copy() for q in charges[: order + 2]]
-    spans = list(steps[: order + 1])
-    j = order
-    while True:
-        for i in range(j + 1):
-            diff[i] = (diff[i] - diff[i + 1]) / spans[i]
-        j -= 1
-        if j < 0:
-            break
-        for i in range(j + 1):
-            spans[i] = spans[i + 1] + steps[i]
-    factor = _ERROR[method][order - 1]
-    with np.errstate(divide="ignore", over="ignore"):
-        limit = trtol * tol / np.maximum(abstol, factor * np.abs(diff[0]))
-    if order == 2:
-        limit = np.sqrt(limit)
-    return float(np.min(limit))
+    diff = np.empty(order + 2)
+    spans = np.empty(order + 1)
+    allowed = np.inf
+    for s in range(charges[0].shape[0]):
+        for i in range(order + 2):
+            diff[i] = charges[i][s]
+        for i in range(order + 1):
+            spans[i] = steps[i]
+        j = order
+        while True:
+            for i in range(j + 1):
+                diff[i] = (diff[i] - diff[i + 1]) / spans[i]
+            j -= 1
+            if j < 0:
+                break
+            for i in range(j + 1):
+                spans[i] = spans[i + 1] + steps[i]
+        by_current = abstol + reltol * max(abs(current[s]), abs(last_current[s]))
+        by_charge = reltol * max(max(abs(charges[0][s]), abs(charges[1][s])), chgtol) / delta
+        error = factor * abs(diff[0])
+        if error != error or current[s] != current[s] or last_current[s] != last_current[s]:
+            return np.nan  # as numpy's minimum over the bounds would
+        limit = trtol * max(by_current, by_charge) / (error if error > abstol else abstol)
+        if order == 2:
+            limit = np.sqrt(limit)
+        allowed = min(allowed, limit)
+    return allowed

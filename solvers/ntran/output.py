@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from netc.compiler.devices.compiled import kernel
 from netc.compiler.mna.outputs import output_matrices, resolve_outputs
 from netc.compiler.mna.unknowns import Unknowns
 from netc.compiler.nonlinear import NonlinearSystem
@@ -53,20 +54,9 @@ class Sampler:
         at = self.grid[self.next : stop]
         quadratic = trajectory.orders[-1] == 2 and len(times) >= 3 and not trajectory.corners[-2]
         if quadratic:
-            (ta, tb, tc), (xa, xb, xc) = times[-3:], states[-3:]
-            la = (at - tb) * (at - tc) / ((ta - tb) * (ta - tc))
-            lb = (at - ta) * (at - tc) / ((tb - ta) * (tb - tc))
-            lc = (at - ta) * (at - tb) / ((tc - ta) * (tc - tb))
-            da = (2 * at - tb - tc) / ((ta - tb) * (ta - tc))
-            db = (2 * at - ta - tc) / ((tb - ta) * (tb - tc))
-            dc = (2 * at - ta - tb) / ((tc - ta) * (tc - tb))
-            self.x[self.next : stop] = np.outer(la, xa) + np.outer(lb, xb) + np.outer(lc, xc)
-            self.slope[self.next : stop] = np.outer(da, xa) + np.outer(db, xb) + np.outer(dc, xc)
+            _parabola(self.x[self.next : stop], self.slope[self.next : stop], at, *times[-3:], *states[-3:])
         elif len(times) >= 2:
-            (ta, tb), (xa, xb) = times[-2:], states[-2:]
-            w = (at - ta) / (tb - ta)
-            self.x[self.next : stop] = np.outer(1 - w, xa) + np.outer(w, xb)
-            self.slope[self.next : stop] = (xb - xa) / (tb - ta)
+            _line(self.x[self.next : stop], self.slope[self.next : stop], at, *times[-2:], *states[-2:])
         else:
             self.x[self.next : stop] = states[-1]
         self.next = stop
@@ -76,6 +66,32 @@ class Sampler:
         u = signals.values(self.grid)
         y = (self.c @ self.x.T) + (self.f @ self.slope.T) + (self.d @ u)
         return {str(s): np.asarray(y[k]).ravel() for k, s in enumerate(self.signals)}
+
+
+@kernel
+def _parabola(x, slope, at, ta, tb, tc, xa, xb, xc):
+    """Rows of ``x`` and ``slope``: the parabola through (ta, xa), (tb, xb), (tc, xc) and its slope at ``at``."""
+    for r in range(at.shape[0]):
+        t = at[r]
+        la = (t - tb) * (t - tc) / ((ta - tb) * (ta - tc))
+        lb = (t - ta) * (t - tc) / ((tb - ta) * (tb - tc))
+        lc = (t - ta) * (t - tb) / ((tc - ta) * (tc - tb))
+        da = (2 * t - tb - tc) / ((ta - tb) * (ta - tc))
+        db = (2 * t - ta - tc) / ((tb - ta) * (tb - tc))
+        dc = (2 * t - ta - tb) / ((tc - ta) * (tc - tb))
+        for i in range(xa.shape[0]):
+            x[r, i] = la * xa[i] + lb * xb[i] + lc * xc[i]
+            slope[r, i] = da * xa[i] + db * xb[i] + dc * xc[i]
+
+
+@kernel
+def _line(x, slope, at, ta, tb, xa, xb):
+    """Rows of ``x`` and ``slope``: the line through (ta, xa), (tb, xb) and its slope at ``at``."""
+    for r in range(at.shape[0]):
+        w = (at[r] - ta) / (tb - ta)
+        for i in range(xa.shape[0]):
+            x[r, i] = (1 - w) * xa[i] + w * xb[i]
+            slope[r, i] = (xb[i] - xa[i]) / (tb - ta)
 
 
 def _refuse_device_currents(circuit, signals) -> None:
