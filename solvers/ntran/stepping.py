@@ -63,7 +63,8 @@ def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: 
     charges = [q0, q0, q0, q0]  # newest first; padded with the start, as ngspice's states
     currents = [np.zeros_like(q0), np.zeros_like(q0)]
     steps = [tmax, tmax, tmax]
-    sizes = np.cumsum(dynamics.sizes)[:-1]
+    ends = np.cumsum([0] + dynamics.sizes)
+    parts = [slice(a, b) for a, b in zip(ends[:-1], ends[1:])]  # each part's states in the vector of all
     point, t, order = start, 0.0, 1
     delta = min(min(tstop / 100, tstep) / 10, tmax, 0.1 * breaks[0])
     for _ in range(MAX_STEPS):
@@ -82,7 +83,7 @@ def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: 
             guess = point.x + (point.x - trajectory.states[-2]) * (h / steps[0])
         u = signals.values(np.array([t + h]))[:, 0]
         found = solve_point(dynamics, solver, point, guess, t=t + h, u=u, alpha=alpha,
-                            history=np.split(history, sizes), limit=options.itl4)  # fmt: skip
+                            history=[history[part] for part in parts], limit=options.itl4)  # fmt: skip
         trajectory.iterations += found.iterations
         if isinstance(found, Failure):
             trajectory.failed += 1
