@@ -7,6 +7,9 @@ transient integration adds the halves at the new and the previous time
 point); at an operating point, and so in ``.op`` and ``.ac``, each
 capacitance is twice the half plus the constant overlap capacitance.
 
+`half_capacitances` is a compiled scalar kernel
+(`netc.compiler.devices.compiled`) that a MOSFET kernel calls per instance.
+
 References
 ----------
 J. E. Meyer, "MOS models and circuit simulation", RCA Review 32, 1971.
@@ -14,48 +17,56 @@ J. E. Meyer, "MOS models and circuit simulation", RCA Review 32, 1971.
 
 from __future__ import annotations
 
-import numpy as np
+from .compiled import kernel
 
 __all__ = ["half_capacitances"]
 
 _MAGIC_VDS = 0.025  # ngspice's floor of vdsat in the Meyer equations [V]
 
 
+@kernel
 def half_capacitances(vgs, vgd, von, vdsat, phi, cox):
-    """Half of Meyer's gate-source, gate-drain and gate-bulk capacitances [F].
+    """Half of Meyer's gate-source, gate-drain and gate-bulk capacitances [F] of one MOSFET.
 
     Parameters
     ----------
-    vgs, vgd : ndarray
+    vgs, vgd : float
         Gate-source and gate-drain voltages [V], n-type terms, source and
         drain in the device's own orientation (swapped when vds < 0).
-    von, vdsat : ndarray
+    von, vdsat : float
         Threshold and saturation voltages at this bias [V].
-    phi : ndarray
+    phi : float
         Surface potential [V].
-    cox : ndarray
+    cox : float
         Gate oxide capacitance of the channel, ``Cox W Leff`` [F].
 
     Returns
     -------
-    capgs, capgd, capgb : ndarray
+    capgs, capgd, capgb : float
+        In accumulation (``vgs - von <= -phi``) all the oxide faces the bulk;
+        through depletion and weak inversion (up to ``vgs - von = 0``) it
+        moves to the channel, which splits it between source and drain in
+        the triode region (``vds < vdsat``) and gives it all to the source
+        in saturation.
     """
     vgst = vgs - von
-    vdsat = np.maximum(vdsat, _MAGIC_VDS)
+    if vdsat < _MAGIC_VDS:
+        vdsat = _MAGIC_VDS
     vds = vgs - vgd
-    vddif = 2.0 * vdsat - vds
-    vddif1 = vdsat - vds
-    vddif2 = vddif * vddif
-    triode = vds < vdsat  # below saturation the charge splits between source and drain
-    with np.errstate(divide="ignore", invalid="ignore"):
-        split_gd = np.where(triode, 1.0 - vdsat * vdsat / vddif2, 0.0)
-        split_gs = np.where(triode, 1.0 - vddif1 * vddif1 / vddif2, 1.0)
-    accumulation = vgst <= -phi
-    depletion = ~accumulation & (vgst <= -phi / 2)
-    weak = ~accumulation & ~depletion & (vgst <= 0)
-    strong = vgst > 0
-    capgb = np.where(accumulation, cox / 2, np.where(depletion | weak, -vgst * cox / (2 * phi), 0.0))
-    weak_gs = vgst * cox / (1.5 * phi) + cox / 3
-    capgs = np.where(weak, weak_gs * split_gs, np.where(strong, cox * split_gs / 3, 0.0))
-    capgd = np.where(weak, weak_gs * split_gd, np.where(strong, cox * split_gd / 3, 0.0))
-    return capgs, capgd, capgb
+    split_gs, split_gd = 1.0, 0.0  # saturated: the channel's charge belongs to the source
+    if vds < vdsat:
+        vddif = 2.0 * vdsat - vds
+        vddif1 = vdsat - vds
+        vddif2 = vddif * vddif
+        split_gd = 1.0 - vdsat * vdsat / vddif2
+        split_gs = 1.0 - vddif1 * vddif1 / vddif2
+    if vgst <= -phi:  # accumulation
+        return 0.0, 0.0, cox / 2
+    if vgst <= -phi / 2:  # depletion
+        return 0.0, 0.0, -vgst * cox / (2 * phi)
+    if vgst <= 0:  # weak inversion
+        weak = vgst * cox / (1.5 * phi) + cox / 3
+        return weak * split_gs, weak * split_gd, -vgst * cox / (2 * phi)
+    if vgst > 0:  # strong inversion
+        return cox * split_gs / 3, cox * split_gd / 3, 0.0
+    return 0.0, 0.0, 0.0  # a NaN bias: no region

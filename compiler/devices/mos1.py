@@ -27,19 +27,22 @@ with the polarity's sign.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
+from .compiled import kernel
 from .evaluation import Branch, Evaluation, Topology
-from .junction import critical_voltage, fetlim, limvds, pnjlim
+from .junction import critical_voltage, fet_step, pn_step, vds_step
 from .meyer import half_capacitances
 from .mos1_parameters import TABLE, oxide_capacitance
 from .parameters import ModelParameters, stack
 from .temperature import REFTEMP, junction_at, potential_shift, silicon_gap, thermal_voltage
 
-__all__ = ["TOPOLOGY", "Mos1s", "build", "evaluate", "limit", "initial"]
+__all__ = ["TOPOLOGY", "Mos1s", "build", "evaluate", "limit", "initial", "channel", "bulk_diode", "bulk_charge", "step"]
 
 TOPOLOGY = Topology(
     nodes=("d", "g", "s", "b", "#d", "#s"),
@@ -55,6 +58,15 @@ TOPOLOGY = Topology(
 )
 GS, DS, BS = range(3)  # control columns
 _MAX_EXP_ARG = 709.0
+#: the columns of `Mos1s.packed`: each junction is five (Cb, Cbsw, f2, f3, f4), the overlaps three (gs, gd, gb)
+_POLARITY, _VT, _BETA, _LAMBDA, _GAMMA, _PHI, _VBI, _DRAIN_IS, _SOURCE_IS = range(9)
+_DRAIN_VCRIT, _SOURCE_VCRIT, _PB, _DEPCAP, _MJ, _MJSW, _OXIDE = range(9, 16)
+_DRAIN_JUNCTION, _SOURCE_JUNCTION, _OVERLAP = 16, 21, 26
+#: the rows the kernel writes the ``.op`` vectors to, by name (``gmb`` is ``gmbs``)
+_VECTORS = ("id", "is", "ib", "ibd", "ibs", "gm", "gds", "gmbs", "gbd", "gbs", "cgs", "cgd", "cgb", "cbd", "cbs",
+            "vgs", "vds", "vbs", "von", "vdsat")  # fmt: skip
+_VECTOR_ROWS = {name: _VECTORS.index(name) for name in _VECTORS[:8]} | {"gmb": 7}
+_VECTOR_ROWS |= {name: _VECTORS.index(name) for name in _VECTORS[8:]}
 
 
 @dataclass(frozen=True, eq=False)
@@ -91,6 +103,16 @@ class Mos1s:
 
     def __len__(self) -> int:
         return len(self.polarity)
+
+    @cached_property
+    def packed(self) -> np.ndarray:
+        """What the kernels read, one contiguous (N, 29) row of floats per instance (the ``_POLARITY``... columns)."""
+        columns = (self.polarity, self.vt, self.beta, self.lam, self.gamma, self.phi, self.vbi,
+                   self.drain_saturation, self.source_saturation, self.drain_vcrit, self.source_vcrit,
+                   self.bulk_potential, self.depcap, self.mj, self.mjsw, self.oxide, *self.drain_junction,
+                   *self.source_junction, *self.overlap)  # fmt: skip
+        n = len(self)
+        return np.ascontiguousarray(np.column_stack([np.broadcast_to(c, (n,)) for c in columns]), dtype=float)
 
 
 def build(
@@ -212,122 +234,18 @@ def evaluate(d: Mos1s, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
 
     ``small_signal`` differs from ``conductance`` in one place: for vbs > 0
     ngspice's ``gmbs`` uses the linearised square root of its body-effect
-    term where the exact derivative uses its slope.
+    term where the exact derivative uses its slope. Runaway voltages give
+    infinite currents, quietly.
     """
-    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # runaway voltages: inf, quietly
-        return _evaluate(d, v, gmin)
-
-
-def _evaluate(d: Mos1s, v: np.ndarray, gmin: float) -> Evaluation:
-    v = np.asarray(v, dtype=float)
-    t = d.polarity
-    vgs, vds, vbs = t * v[:, GS], t * v[:, DS], t * v[:, BS]
-    vbd, vgd, vgb = vbs - vds, vgs - vds, vgs - vbs
-    cbd, gbd = _bulk_diode(vbd, d.drain_saturation, d.vt, gmin)
-    cbs, gbs = _bulk_diode(vbs, d.source_saturation, d.vt, gmin)
-    forward = vds >= 0
-    channel = _channel(d, np.where(forward, vgs, vgd), np.where(forward, vds, -vds), np.where(forward, vbs, vbd))
-    cdrain, gm, gds, gmbs, gmbs_exact, von, vdsat = channel
-    qbd, capbd = _bulk_charge(d, vbd, d.drain_junction)
-    qbs, capbs = _bulk_charge(d, vbs, d.source_junction)
-    half = half_capacitances(np.where(forward, vgs, vgd), np.where(forward, vgd, vgs), von, vdsat, d.phi, d.oxide)
-    capgs = 2 * np.where(forward, half[0], half[1]) + d.overlap[0]
-    capgd = 2 * np.where(forward, half[1], half[0]) + d.overlap[1]
-    capgb = 2 * half[2] + d.overlap[2]
-    n = len(d)
-    mode = np.where(forward, 1.0, -1.0)
-    current = np.column_stack([t * mode * cdrain, t * cbd, t * cbs])
-    conductance, small_signal = np.zeros((n, 3, 3)), np.zeros((n, 3, 3))
-    for jacobian, body in ((conductance, gmbs_exact), (small_signal, gmbs)):
-        # reversed, the channel is -cdrain(vgd, -vds, vbd): d/dvgs = -gm, d/dvbs = -gmbs, d/dvds = gm + gds + gmbs
-        jacobian[:, 0, GS] = np.where(forward, gm, -gm)
-        jacobian[:, 0, DS] = np.where(forward, gds, gm + gds + body)
-        jacobian[:, 0, BS] = np.where(forward, body, -body)
-        jacobian[:, 1, BS], jacobian[:, 1, DS], jacobian[:, 2, BS] = gbd, -gbd, gbs
-    charge = t[:, None] * np.column_stack([capgs * vgs, capgd * vgd, capgb * vgb, qbd, qbs])
-    capacitance = np.zeros((n, 5, 3))
-    capacitance[:, 0, GS] = capgs
-    capacitance[:, 1, GS], capacitance[:, 1, DS] = capgd, -capgd
-    capacitance[:, 2, GS], capacitance[:, 2, BS] = capgb, -capgb
-    capacitance[:, 3, BS], capacitance[:, 3, DS] = capbd, -capbd
-    capacitance[:, 4, BS] = capbs
-    cd = mode * cdrain - cbd
-    vectors = {
-        "id": cd,
-        "is": -cd - (cbd + cbs),
-        "ib": cbd + cbs,
-        "ibd": cbd,
-        "ibs": cbs,
-        "gm": gm,
-        "gds": gds,
-        "gmbs": gmbs,
-        "gmb": gmbs,
-        "gbd": gbd,
-        "gbs": gbs,
-        "cgs": capgs,
-        "cgd": capgd,
-        "cgb": capgb,
-        "cbd": capbd,
-        "cbs": capbs,
-        "vgs": vgs,
-        "vds": vds,
-        "vbs": vbs,
-        "von": t * von,
-        "vdsat": t * vdsat,
-    }
-    return Evaluation(current, conductance, charge, capacitance, small_signal, vectors)
-
-
-def _channel(d: Mos1s, vgs, vds, vbs):
-    """Shichman-Hodges in the device's own orientation (vds >= 0): ngspice's cdrain, gm, gds, gmbs.
-
-    Also returns the exact d cdrain/d vbs (it differs from ngspice's gmbs for
-    vbs > 0), von and vdsat.
-    """
-    sqrt_phi = np.sqrt(d.phi)
-    reverse = vbs <= 0
-    sarg = np.where(
-        reverse, np.sqrt(np.where(reverse, d.phi - vbs, d.phi)), np.maximum(0.0, sqrt_phi - vbs / (sqrt_phi + sqrt_phi))
-    )
-    von = d.vbi * d.polarity + d.gamma * sarg
-    vgst = vgs - von
-    vdsat = np.maximum(vgst, 0.0)
-    positive = sarg > 0
-    arg = np.where(positive, d.gamma / (2 * np.where(positive, sarg, 1.0)), 0.0)
-    slope = np.where(reverse, arg, np.where(positive, d.gamma / (sqrt_phi + sqrt_phi), 0.0))  # -d von / d vbs
-    betap = d.beta * (1 + d.lam * vds)
-    saturated = vgst <= vds
-    cdrain = np.where(saturated, betap * vgst * vgst * 0.5, betap * vds * (vgst - 0.5 * vds))
-    gm = np.where(saturated, betap * vgst, betap * vds)
-    gds = np.where(
-        saturated,
-        d.lam * d.beta * vgst * vgst * 0.5,
-        betap * (vgst - vds) + d.lam * d.beta * vds * (vgst - 0.5 * vds),
-    )
-    on = vgst > 0
-    cdrain, gm, gds = (np.where(on, x, 0.0) for x in (cdrain, gm, gds))
-    return cdrain, gm, gds, gm * arg, gm * slope, von, vdsat
-
-
-def _bulk_diode(v, saturation, vt, gmin):
-    """ngspice's bulk junction diode: exponential above -3 vt, a constant -Is (plus GMIN) below."""
-    reverse = v <= -3 * vt
-    ev = np.exp(np.minimum(_MAX_EXP_ARG, np.where(reverse, 0.0, v) / vt))
-    current = np.where(reverse, gmin * v - saturation, saturation * (ev - 1) + gmin * v)
-    return current, np.where(reverse, gmin, saturation * ev / vt + gmin)
-
-
-def _bulk_charge(d: Mos1s, v, junction):
-    """Bulk junction depletion charge and capacitance: bottom plus sidewall, linearised above FC PB."""
-    bottom, side, f2, f3, f4 = junction
-    below = v < d.depcap
-    arg = 1 - np.where(below, v, 0.0) / d.bulk_potential
-    sarg, sargsw = np.exp(-d.mj * np.log(arg)), np.exp(-d.mjsw * np.log(arg))
-    q_below = d.bulk_potential * (bottom * (1 - arg * sarg) / (1 - d.mj) + side * (1 - arg * sargsw) / (1 - d.mjsw))
-    charge = np.where(below, q_below, f4 + v * (f2 + v * (f3 / 2)))
-    capacitance = np.where(below, bottom * sarg + side * sargsw, f2 + f3 * v)
-    present = (bottom != 0) | (side != 0)
-    return np.where(present, charge, 0.0), np.where(present, capacitance, 0.0)
+    table = d.packed
+    n = len(table)
+    current, charge = np.empty((n, 3)), np.empty((n, 5))
+    conductance, small_signal, capacitance = np.empty((n, 3, 3)), np.empty((n, 3, 3)), np.empty((n, 5, 3))
+    vectors = np.empty((len(_VECTORS), n))
+    _evaluations(table, _per_instance(v, n), float(gmin), current, conductance, small_signal, charge, capacitance,
+                 vectors)  # fmt: skip
+    named = {name: vectors[row] for name, row in _VECTOR_ROWS.items()}
+    return Evaluation(current, conductance, charge, capacitance, small_signal, named)
 
 
 def limit(d: Mos1s, v_new: np.ndarray, v_old: np.ndarray, *, von: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -348,26 +266,176 @@ def limit(d: Mos1s, v_new: np.ndarray, v_old: np.ndarray, *, von: np.ndarray) ->
     limited : ndarray of bool, shape (N,)
         Where a bulk junction's step was changed (ngspice's convergence flag).
     """
-    t = d.polarity
-    vgs, vds, vbs = (t * np.asarray(v_new, dtype=float)[:, k] for k in (GS, DS, BS))
-    vgs_o, vds_o, vbs_o = (t * np.asarray(v_old, dtype=float)[:, k] for k in (GS, DS, BS))
-    von = t * np.asarray(von, dtype=float)
+    table = d.packed
+    n = len(table)
+    v, limited = np.empty((n, 3)), np.empty(n, dtype=np.bool_)
+    threshold = np.ascontiguousarray(np.broadcast_to(np.asarray(von, dtype=float), (n,)))
+    _limits(table, _per_instance(v_new, n), _per_instance(v_old, n), threshold, v, limited)
+    return v, limited
+
+
+def _per_instance(v, n: int) -> np.ndarray:
+    """Control voltages as a contiguous (n, 3) float array (one row broadcasts to every instance)."""
+    v = np.asarray(v, dtype=float)
+    if v.shape != (n, 3):
+        v = np.broadcast_to(v, (n, 3))
+    return np.ascontiguousarray(v)
+
+
+@kernel
+def channel(vgs, vds, vbs, vbi, beta, lam, gamma, phi):
+    """Shichman-Hodges in the device's own orientation (vds >= 0): ngspice's cdrain, gm, gds, gmbs.
+
+    Also returns the exact d cdrain/d vbs (it differs from ngspice's gmbs for
+    vbs > 0, where ngspice linearises the body term's square root), von and
+    vdsat. ``vbi`` is ngspice's tVbi times the polarity.
+    """
+    sqrt_phi = math.sqrt(phi)
+    if vbs <= 0:
+        sarg = math.sqrt(phi - vbs)
+        arg = gamma / (2 * sarg) if sarg > 0 else 0.0
+        slope = arg  # -d von / d vbs
+    else:
+        sarg = sqrt_phi - vbs / (sqrt_phi + sqrt_phi)
+        if sarg < 0:
+            sarg = 0.0
+        arg = gamma / (2 * sarg) if sarg > 0 else 0.0
+        slope = gamma / (sqrt_phi + sqrt_phi) if sarg > 0 else 0.0
+    von = vbi + gamma * sarg
+    vgst = vgs - von
+    vdsat = 0.0 if vgst < 0 else vgst
+    cdrain = gm = gds = 0.0
+    if vgst > 0:
+        betap = beta * (1 + lam * vds)
+        if vgst <= vds:  # saturation
+            cdrain = betap * vgst * vgst * 0.5
+            gm = betap * vgst
+            gds = lam * beta * vgst * vgst * 0.5
+        else:  # triode
+            cdrain = betap * vds * (vgst - 0.5 * vds)
+            gm = betap * vds
+            gds = betap * (vgst - vds) + lam * beta * vds * (vgst - 0.5 * vds)
+    return cdrain, gm, gds, gm * arg, gm * slope, von, vdsat
+
+
+@kernel
+def bulk_diode(v, saturation, vt, gmin):
+    """ngspice's bulk junction diode: current [A] and conductance [S], GMIN included.
+
+    The exponential above ``-3 vt`` (its argument capped at 709, where exp
+    would overflow), a constant ``-Is`` below.
+    """
+    if v <= -3 * vt:
+        return gmin * v - saturation, gmin
+    arg = v / vt
+    if arg > _MAX_EXP_ARG:
+        arg = _MAX_EXP_ARG
+    ev = math.exp(arg)
+    return saturation * (ev - 1) + gmin * v, saturation * ev / vt + gmin
+
+
+@kernel
+def bulk_charge(v, bottom, side, f2, f3, f4, potential, depcap, mj, mjsw):
+    """A bulk junction's depletion charge [C] and capacitance [F]: bottom plus sidewall, linearised above FC PB."""
+    if bottom == 0 and side == 0:
+        return 0.0, 0.0
+    if v < depcap:
+        arg = 1 - v / potential
+        sarg, sargsw = math.exp(-mj * math.log(arg)), math.exp(-mjsw * math.log(arg))
+        charge = potential * (bottom * (1 - arg * sarg) / (1 - mj) + side * (1 - arg * sargsw) / (1 - mjsw))
+        return charge, bottom * sarg + side * sargsw
+    return f4 + v * (f2 + v * (f3 / 2)), f2 + f3 * v
+
+
+@kernel
+def _conductances(jacobian, forward, gm, gds, body, gbd, gbs):
+    """One instance's (3, 3) current Jacobian; ``body`` is the channel's d/d vbs in its own orientation."""
+    if forward:
+        jacobian[0, GS], jacobian[0, DS], jacobian[0, BS] = gm, gds, body
+    else:  # the channel is -cdrain(vgd, -vds, vbd): d/dvgs = -gm, d/dvbs = -gmbs, d/dvds = gm + gds + gmbs
+        jacobian[0, GS], jacobian[0, DS], jacobian[0, BS] = -gm, gm + gds + body, -body
+    jacobian[1, GS], jacobian[1, DS], jacobian[1, BS] = 0.0, -gbd, gbd
+    jacobian[2, GS], jacobian[2, DS], jacobian[2, BS] = 0.0, 0.0, gbs
+
+
+@kernel
+def _evaluations(table, v, gmin, current, conductance, small_signal, charge, capacitance, vectors):
+    """Every instance's currents, charges, Jacobians and ``.op`` vectors, written into the given arrays."""
+    for k in range(table.shape[0]):
+        p = table[k]
+        t = p[_POLARITY]
+        vgs, vds, vbs = t * v[k, GS], t * v[k, DS], t * v[k, BS]
+        vbd, vgd, vgb = vbs - vds, vgs - vds, vgs - vbs
+        cbd, gbd = bulk_diode(vbd, p[_DRAIN_IS], p[_VT], gmin)
+        cbs, gbs = bulk_diode(vbs, p[_SOURCE_IS], p[_VT], gmin)
+        forward = vds >= 0
+        vbi, beta, lam, gamma, phi = t * p[_VBI], p[_BETA], p[_LAMBDA], p[_GAMMA], p[_PHI]
+        if forward:
+            cdrain, gm, gds, gmbs, body, von, vdsat = channel(vgs, vds, vbs, vbi, beta, lam, gamma, phi)
+            hgs, hgd, hgb = half_capacitances(vgs, vgd, von, vdsat, phi, p[_OXIDE])
+        else:  # source and drain exchanged (ngspice's mode -1)
+            cdrain, gm, gds, gmbs, body, von, vdsat = channel(vgd, -vds, vbd, vbi, beta, lam, gamma, phi)
+            hgd, hgs, hgb = half_capacitances(vgd, vgs, von, vdsat, phi, p[_OXIDE])
+        d, s = _DRAIN_JUNCTION, _SOURCE_JUNCTION
+        qbd, capbd = bulk_charge(
+            vbd, p[d], p[d + 1], p[d + 2], p[d + 3], p[d + 4], p[_PB], p[_DEPCAP], p[_MJ], p[_MJSW]
+        )
+        qbs, capbs = bulk_charge(
+            vbs, p[s], p[s + 1], p[s + 2], p[s + 3], p[s + 4], p[_PB], p[_DEPCAP], p[_MJ], p[_MJSW]
+        )
+        capgs = 2 * hgs + p[_OVERLAP]
+        capgd = 2 * hgd + p[_OVERLAP + 1]
+        capgb = 2 * hgb + p[_OVERLAP + 2]
+        mode = 1.0 if forward else -1.0
+        current[k, 0], current[k, 1], current[k, 2] = t * mode * cdrain, t * cbd, t * cbs
+        _conductances(conductance[k], forward, gm, gds, body, gbd, gbs)
+        _conductances(small_signal[k], forward, gm, gds, gmbs, gbd, gbs)
+        charge[k, 0], charge[k, 1], charge[k, 2] = t * (capgs * vgs), t * (capgd * vgd), t * (capgb * vgb)
+        charge[k, 3], charge[k, 4] = t * qbd, t * qbs
+        capacitance[k, :, :] = 0.0
+        capacitance[k, 0, GS] = capgs
+        capacitance[k, 1, GS], capacitance[k, 1, DS] = capgd, -capgd
+        capacitance[k, 2, GS], capacitance[k, 2, BS] = capgb, -capgb
+        capacitance[k, 3, BS], capacitance[k, 3, DS] = capbd, -capbd
+        capacitance[k, 4, BS] = capbs
+        cd = mode * cdrain - cbd
+        for row, value in enumerate(
+            (cd, -cd - (cbd + cbs), cbd + cbs, cbd, cbs, gm, gds, gmbs, gbd, gbs, capgs, capgd, capgb, capbd, capbs,
+             vgs, vds, vbs, t * von, t * vdsat)
+        ):  # fmt: skip
+            vectors[row, k] = value
+
+
+@kernel
+def step(vgs, vds, vbs, vgs_old, vds_old, vbs_old, von, vt, source_vcrit, drain_vcrit):
+    """mos1load's limiting of one n-type instance's step: the voltages to evaluate at, and whether pnjlim limited."""
     vgd, vbd = vgs - vds, vbs - vds
-    # from a forward previous iterate: limit vgs, then vds
-    vgs_f = fetlim(vgs, vgs_o, von)
-    vds_f = limvds(vgs_f - vgd, vds_o)
-    # from a reversed one: limit vgd, then -vds
-    vgd_r = fetlim(vgd, vgs_o - vds_o, von)
-    vds_r = -limvds(-(vgs - vgd_r), -vds_o)
-    was_forward = vds_o >= 0
-    vds = np.where(was_forward, vds_f, vds_r)
-    vgs = np.where(was_forward, vgs_f, vgd_r + vds_r)
-    source_side, hit_source = pnjlim(vbs, vbs_o, d.vt, d.source_vcrit)
-    drain_side, hit_drain = pnjlim(vbd, vbs_o - vds_o, d.vt, d.drain_vcrit)
-    forward = vds >= 0
-    vbs = np.where(forward, source_side, drain_side + vds)
-    limited = np.where(forward, hit_source, hit_drain)
-    return t[:, None] * np.column_stack([vgs, vds, vbs]), limited
+    if vds_old >= 0:  # from a forward iterate: limit vgs, then vds
+        vgs = fet_step(vgs, vgs_old, von)
+        vds = vds_step(vgs - vgd, vds_old)
+    else:  # from a reversed one: limit vgd, then -vds
+        vgd = fet_step(vgd, vgs_old - vds_old, von)
+        vds = -vds_step(-(vgs - vgd), -vds_old)
+        vgs = vgd + vds
+    if vds >= 0:
+        vbs, limited = pn_step(vbs, vbs_old, vt, source_vcrit)
+    else:
+        vbd, limited = pn_step(vbd, vbs_old - vds_old, vt, drain_vcrit)
+        vbs = vbd + vds
+    return vgs, vds, vbs, limited
+
+
+@kernel
+def _limits(table, v_new, v_old, von, v, limited):
+    """`step` for every instance, in and out in the polarity's terms."""
+    for k in range(table.shape[0]):
+        p = table[k]
+        t = p[_POLARITY]
+        vgs, vds, vbs, limited[k] = step(
+            t * v_new[k, GS], t * v_new[k, DS], t * v_new[k, BS], t * v_old[k, GS], t * v_old[k, DS],
+            t * v_old[k, BS], t * von[k], p[_VT], p[_SOURCE_VCRIT], p[_DRAIN_VCRIT],
+        )  # fmt: skip
+        v[k, GS], v[k, DS], v[k, BS] = t * vgs, t * vds, t * vbs
 
 
 def initial(d: Mos1s) -> np.ndarray:
