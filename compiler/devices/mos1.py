@@ -62,11 +62,9 @@ _MAX_EXP_ARG = 709.0
 _POLARITY, _VT, _BETA, _LAMBDA, _GAMMA, _PHI, _VBI, _DRAIN_IS, _SOURCE_IS = range(9)
 _DRAIN_VCRIT, _SOURCE_VCRIT, _PB, _DEPCAP, _MJ, _MJSW, _OXIDE = range(9, 16)
 _DRAIN_JUNCTION, _SOURCE_JUNCTION, _OVERLAP = 16, 21, 26
-#: the rows the kernel writes the ``.op`` vectors to, by name (``gmb`` is ``gmbs``)
-_VECTORS = ("id", "is", "ib", "ibd", "ibs", "gm", "gds", "gmbs", "gbd", "gbs", "cgs", "cgd", "cgb", "cbd", "cbs",
-            "vgs", "vds", "vbs", "von", "vdsat")  # fmt: skip
-_VECTOR_ROWS = {name: _VECTORS.index(name) for name in _VECTORS[:8]} | {"gmb": 7}
-_VECTOR_ROWS |= {name: _VECTORS.index(name) for name in _VECTORS[8:]}
+#: the ``.op`` vectors, in the order of the rows the kernel writes them to
+_VECTORS = ("id", "is", "ib", "ibd", "ibs", "gm", "gds", "gmbs", "gmb", "gbd", "gbs", "cgs", "cgd", "cgb", "cbd",
+            "cbs", "vgs", "vds", "vbs", "von", "vdsat")  # fmt: skip
 
 
 @dataclass(frozen=True, eq=False)
@@ -242,10 +240,9 @@ def evaluate(d: Mos1s, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
     current, charge = np.empty((n, 3)), np.empty((n, 5))
     conductance, small_signal, capacitance = np.empty((n, 3, 3)), np.empty((n, 3, 3)), np.empty((n, 5, 3))
     vectors = np.empty((len(_VECTORS), n))
-    _evaluations(table, _per_instance(v, n), float(gmin), current, conductance, small_signal, charge, capacitance,
+    _evaluations(table, _per_instance(v, (n, 3)), float(gmin), current, conductance, small_signal, charge, capacitance,
                  vectors)  # fmt: skip
-    named = {name: vectors[row] for name, row in _VECTOR_ROWS.items()}
-    return Evaluation(current, conductance, charge, capacitance, small_signal, named)
+    return Evaluation(current, conductance, charge, capacitance, small_signal, dict(zip(_VECTORS, vectors)))
 
 
 def limit(d: Mos1s, v_new: np.ndarray, v_old: np.ndarray, *, von: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -269,17 +266,16 @@ def limit(d: Mos1s, v_new: np.ndarray, v_old: np.ndarray, *, von: np.ndarray) ->
     table = d.packed
     n = len(table)
     v, limited = np.empty((n, 3)), np.empty(n, dtype=np.bool_)
-    threshold = np.ascontiguousarray(np.broadcast_to(np.asarray(von, dtype=float), (n,)))
-    _limits(table, _per_instance(v_new, n), _per_instance(v_old, n), threshold, v, limited)
+    _limits(table, _per_instance(v_new, (n, 3)), _per_instance(v_old, (n, 3)), _per_instance(von, (n,)), v, limited)
     return v, limited
 
 
-def _per_instance(v, n: int) -> np.ndarray:
-    """Control voltages as a contiguous (n, 3) float array (one row broadcasts to every instance)."""
-    v = np.asarray(v, dtype=float)
-    if v.shape != (n, 3):
-        v = np.broadcast_to(v, (n, 3))
-    return np.ascontiguousarray(v)
+def _per_instance(values, shape: tuple[int, ...]) -> np.ndarray:
+    """``values`` as a contiguous float array of ``shape`` (a single row broadcasts to every instance)."""
+    values = np.asarray(values, dtype=float)
+    if values.shape != shape:
+        values = np.broadcast_to(values, shape)
+    return np.ascontiguousarray(values)
 
 
 @kernel
@@ -341,7 +337,8 @@ def bulk_charge(v, bottom, side, f2, f3, f4, potential, depcap, mj, mjsw):
         return 0.0, 0.0
     if v < depcap:
         arg = 1 - v / potential
-        sarg, sargsw = math.exp(-mj * math.log(arg)), math.exp(-mjsw * math.log(arg))
+        log_arg = math.log(arg)
+        sarg, sargsw = math.exp(-mj * log_arg), math.exp(-mjsw * log_arg)
         charge = potential * (bottom * (1 - arg * sarg) / (1 - mj) + side * (1 - arg * sargsw) / (1 - mjsw))
         return charge, bottom * sarg + side * sargsw
     return f4 + v * (f2 + v * (f3 / 2)), f2 + f3 * v
@@ -400,8 +397,8 @@ def _evaluations(table, v, gmin, current, conductance, small_signal, charge, cap
         capacitance[k, 4, BS] = capbs
         cd = mode * cdrain - cbd
         for row, value in enumerate(
-            (cd, -cd - (cbd + cbs), cbd + cbs, cbd, cbs, gm, gds, gmbs, gbd, gbs, capgs, capgd, capgb, capbd, capbs,
-             vgs, vds, vbs, t * von, t * vdsat)
+            (cd, -cd - (cbd + cbs), cbd + cbs, cbd, cbs, gm, gds, gmbs, gmbs, gbd, gbs, capgs, capgd, capgb, capbd,
+             capbs, vgs, vds, vbs, t * von, t * vdsat)
         ):  # fmt: skip
             vectors[row, k] = value
 
