@@ -23,6 +23,12 @@ charges are true charges.
 (also ``gmb``), ``cgs``, ``cgd``, ``cgb`` (overlap included), ``cbd``, ``cbs``,
 ``gbd``, ``gbs``, ``ibd``, ``ibs``, ``vgs``, ``vds``, ``vbs``; ``von`` and ``vdsat``
 with the polarity's sign.
+
+The equations are compiled scalar kernels for one instance
+(`netc.compiler.devices.compiled`): `channel`, `bulk_diode`, `bulk_charge`,
+Meyer's `~netc.compiler.devices.meyer.half_capacitances`, and `step` for
+mos1load's limiting; `evaluate` and `limit` run them over the instances,
+reading the parameters from `Mos1s.packed`.
 """
 
 from __future__ import annotations
