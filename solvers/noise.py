@@ -50,6 +50,8 @@ _LOG_FORM = 1e-10
 _RELTOL = 1e-3
 #: the widest half-band given to LAPACK's banded LU; wider goes to SuperLU
 _BANDED = 64
+#: the densities integrated at once (a block of frequencies times every generator), to stay in cache
+_BLOCK = 1 << 17
 
 
 @dataclass(frozen=True)
@@ -159,104 +161,144 @@ def noise(desc: Descriptor, sources: Sequence[NoiseSources], source: str, freqs)
     2.8789e-09
     """
     freqs = np.atleast_1d(np.asarray(freqs, dtype=float))
-    Z = _adjoints(desc, 2j * np.pi * freqs)  # one column per frequency
-    b = sp.csc_array(desc.B)[:, [list(desc.inputs).index(source)]].toarray()[:, 0]
-    gain = b @ Z
+    adjoint = _adjoints(desc, 2j * np.pi * freqs)
+    gain = adjoint.transfers(sp.csc_array(desc.B)[:, [list(desc.inputs).index(source)]])[:, 0]
     names = [name for group in sources for name in group.elements]
-    generated = _generated(sources, Z, freqs)
-    output = generated.sum(axis=0)
+    generated = _generated(sources, adjoint, freqs)
+    output = generated.sum(axis=1)
     gain_squared = np.maximum(np.abs(gain) ** 2, _MIN_GAIN)
-    intervals = _intervals(freqs, generated)
-    out_total = intervals.sum(axis=1)
-    in_total = intervals @ (1.0 / gain_squared[1:]) if freqs.size > 1 else out_total
-    contributions, totals = _by_element(names, generated, out_total)
+    out_totals, in_total = _integrated(freqs, generated, 1.0 / gain_squared)
+    contributions, totals = _by_element(names, generated, out_totals)
     return NoiseSpectrum(
         freq=freqs,
         onoise=np.sqrt(output),
         inoise=np.sqrt(output / gain_squared),
         contributions=contributions,
         gain=gain,
-        onoise_total=math.sqrt(out_total.sum()),
-        inoise_total=math.sqrt(in_total.sum()),
+        onoise_total=math.sqrt(out_totals.sum()),
+        inoise_total=math.sqrt(in_total),
         contribution_totals=dict(zip(totals, np.sqrt(list(totals.values())).tolist())),
     )
 
 
-def _generated(sources: Sequence[NoiseSources], Z: np.ndarray, freqs: np.ndarray) -> np.ndarray:
-    """Each generator's output noise |z[r] . w|^2 S(f) [V^2/Hz], a row per generator in the order of ``sources``."""
-    rows = []
+@dataclass(frozen=True, eq=False)
+class _Adjoint:
+    """The adjoint solutions: ``Z[k, column[i]]`` is unknown i's at frequency k.
+
+    ``Z`` holds a column per unknown connected to the output and, last, a
+    column of zeros that every other unknown maps to (their adjoint is zero).
+    """
+
+    Z: np.ndarray
+    column: np.ndarray
+
+    def transfers(self, pattern) -> np.ndarray:
+        """The transfer ``z . w`` of each column w of ``pattern`` (N, k) to the output: (frequencies, k), complex.
+
+        Each generator injects into a few rows, so the product is a few
+        gathers of whole columns of Z, one per entry of the busiest column.
+        """
+        pattern = sp.csc_array(pattern)
+        k, nnz = pattern.shape[1], pattern.nnz
+        if not nnz:
+            return np.zeros((self.Z.shape[0], k), dtype=complex)
+        T = np.empty((self.Z.shape[0], k), dtype=complex)
+        first, counts = pattern.indptr[:-1], np.diff(pattern.indptr)
+        zero = self.Z.shape[1] - 1
+        term = np.empty_like(T)
+        for slot in range(int(counts.max())):
+            has = counts > slot
+            entry = np.minimum(first + slot, nnz - 1)
+            rows = np.where(has, self.column[pattern.indices[entry]], zero)
+            gathered = T if slot == 0 else term
+            np.take(self.Z, rows, axis=1, out=gathered, mode="clip")  # "clip": unbuffered; the rows are valid
+            gathered *= np.where(has, pattern.data[entry], 0.0)
+            if slot:
+                T += term
+        return T
+
+
+def _generated(sources: Sequence[NoiseSources], adjoint: _Adjoint, freqs: np.ndarray) -> np.ndarray:
+    """Each generator's output noise |z[r] . w|^2 S(f) [V^2/Hz]: (frequencies, generators), in the order of ``sources``."""
+    count = sum(len(group.elements) for group in sources)
+    generated = np.empty((freqs.size, count))
+    start = 0
     for group in sources:
-        rows.append(np.abs(group.pattern.T @ Z) ** 2 * group.density(freqs))
-    if not rows:
-        return np.zeros((0, freqs.size))
-    return rows[0] if len(rows) == 1 else np.concatenate(rows)
+        k = len(group.elements)
+        T = adjoint.transfers(group.pattern)
+        block = generated[:, start : start + k]
+        np.multiply(T.real, T.real, out=block)
+        block += np.square(T.imag)
+        block *= np.asarray(group.density(freqs)).T
+        start += k
+    return generated
 
 
 def _by_element(names: list[str], generated: np.ndarray, totals: np.ndarray) -> tuple[dict, dict]:
     """Each element's density (its generators' summed) and its integrated noise [V^2], in the order of ``names``."""
     order = dict.fromkeys(names)
-    if len(order) == len(names):  # one generator each: the rows as they are
-        return dict(zip(names, generated)), dict(zip(names, totals.tolist()))
+    if len(order) == len(names):  # one generator each: the columns as they are
+        return dict(zip(names, generated.T)), dict(zip(names, totals.tolist()))
     position = {name: k for k, name in enumerate(order)}
     rows = np.fromiter((position[name] for name in names), dtype=np.intp, count=len(names))
-    summed = np.zeros((len(order), generated.shape[1]))
-    np.add.at(summed, rows, generated)
+    summed = np.zeros((len(order), generated.shape[0]))
+    np.add.at(summed, rows, generated.T)
     total = np.bincount(rows, weights=totals, minlength=len(order))
     return dict(zip(order, summed)), dict(zip(order, total.tolist()))
 
 
-def _adjoints(desc: Descriptor, s: np.ndarray) -> np.ndarray:
-    """Z with (s_k E - A)^T Z[:, k] = c for every frequency; c is the output's row of C.
+def _adjoints(desc: Descriptor, s: np.ndarray) -> _Adjoint:
+    """The solutions z of (s_k E - A)^T z = c at every frequency; c is the output's row of C.
 
     Only the unknowns connected to the output can carry its adjoint (the
     others stay zero); ordered toward the output, as the AC analysis orders
     them (`netc.solvers.ordering`), a ladder's pencil is banded, and LAPACK's
-    banded LU solves each frequency; a wide band goes to SuperLU.
+    banded LU solves each frequency; a wide band goes to SuperLU. Each
+    frequency's solution is a contiguous row of ``Z``, solved in place.
     """
     c = sp.csr_array(desc.C).toarray()[0]
-    Z = np.zeros((desc.size, s.size), dtype=complex)
     targets = np.flatnonzero(c)
     if not targets.size or not s.size:
-        return Z
+        return _Adjoint(np.zeros((s.size, 1), dtype=complex), np.zeros(desc.size, dtype=np.intp))
     ET, AT = sp.csr_array(desc.E).T, sp.csr_array(desc.A).T
     order = toward(targets, ET, AT)
+    column = np.full(desc.size, order.size, dtype=np.intp)
+    column[order] = np.arange(order.size)
     pencil = permuted(order, ET, AT)
-    rhs = c[order].astype(complex)
-    Zt = np.empty((s.size, order.size), dtype=complex)  # each frequency's solution, solved in place
-    Zt[:] = rhs
+    Z = np.zeros((s.size, order.size + 1), dtype=complex)
+    Z[:, :-1] = c[order]
+    solutions = Z[:, :-1]
     if pencil.half == 1:  # a chain: LAPACK's tridiagonal solver (partial pivoting)
         band = pencil.banded()
         E, A = band.E.astype(complex), band.A.astype(complex)
         for k, sk in enumerate(s):
             diagonals = sk * E
             diagonals -= A
-            *_, z, info = lapack.zgtsv(diagonals[0, 1:], diagonals[1], diagonals[2, :-1], Zt[k],
+            *_, z, info = lapack.zgtsv(diagonals[0, 1:], diagonals[1], diagonals[2, :-1], solutions[k],
                                        overwrite_dl=True, overwrite_d=True, overwrite_du=True, overwrite_b=True)  # fmt: skip
             if info != 0:
                 raise _singular(sk)
-            Zt[k] = z  # a copy only where LAPACK could not work in place
-        Z[order] = Zt.T
-        return Z
-    if pencil.half <= _BANDED:
+            solutions[k] = z  # a copy only where LAPACK could not work in place
+    elif pencil.half <= _BANDED:
         band = pencil.banded()
         half = band.half
         ab_E, ab_A = lapack_band(band.E, half).astype(complex), lapack_band(band.A, half).astype(complex)
         for k, sk in enumerate(s):
             ab = sk * ab_E
             ab -= ab_A
-            *_, z, info = lapack.zgbsv(half, half, ab, Zt[k], overwrite_ab=True, overwrite_b=True)
+            *_, z, info = lapack.zgbsv(half, half, ab, solutions[k], overwrite_ab=True, overwrite_b=True)
             if info != 0:
                 raise _singular(sk)
-            Zt[k] = z
-        Z[order] = Zt.T
-        return Z
-    E, A = sp.csc_array(pencil.E, dtype=complex), sp.csc_array(pencil.A, dtype=complex)
-    for k, sk in enumerate(s):
-        try:
-            Z[order, k] = spla.splu(sk * E - A).solve(rhs)
-        except RuntimeError:
-            raise _singular(sk) from None
-    return Z
+            solutions[k] = z
+    else:
+        E, A = sp.csc_array(pencil.E, dtype=complex), sp.csc_array(pencil.A, dtype=complex)
+        rhs = c[order].astype(complex)
+        for k, sk in enumerate(s):
+            try:
+                solutions[k] = spla.splu(sk * E - A).solve(rhs)
+            except RuntimeError:
+                raise _singular(sk) from None
+    return _Adjoint(Z, column)
 
 
 def _singular(s: complex) -> CircuitError:
@@ -264,8 +306,29 @@ def _singular(s: complex) -> CircuitError:
                            "check for floating nodes or loops of voltage sources")  # fmt: skip
 
 
-def _intervals(freqs: np.ndarray, densities: np.ndarray) -> np.ndarray:
-    """Each generator's noise integrated over each interval [V^2], as ngspice's ``Nintegrate`` does.
+def _integrated(freqs: np.ndarray, densities: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, float]:
+    """Each generator's noise integrated over the sweep [V^2], and all of it weighted by ``weights`` at each interval's upper end.
+
+    ``densities`` has a row per frequency and a column per generator. The
+    intervals are taken a block of rows at a time, small enough for the
+    block's temporaries to stay in cache.
+    """
+    count = densities.shape[1]
+    per_generator, weighted = np.zeros(count), 0.0
+    if freqs.size < 2:
+        return per_generator, weighted
+    log_f = np.log(np.maximum(freqs, _MIN_LOG))
+    rows = max(1, _BLOCK // max(count, 1))
+    for i in range(0, freqs.size - 1, rows):
+        upto = min(freqs.size, i + rows + 1)
+        intervals = _intervals(freqs[i:upto], log_f[i:upto], densities[i:upto])
+        per_generator += intervals.sum(axis=0)
+        weighted += float(weights[i + 1 : upto] @ intervals.sum(axis=1))
+    return per_generator, weighted
+
+
+def _intervals(freqs: np.ndarray, log_f: np.ndarray, densities: np.ndarray) -> np.ndarray:
+    """Each generator's noise integrated over each interval [V^2], as ngspice's ``Nintegrate`` does: (intervals, generators).
 
     Between f0 and f1 the density is taken as a f^k through both points
     (densities floored at 1e-38 for the logarithms, as ngspice floors them):
@@ -274,18 +337,22 @@ def _intervals(freqs: np.ndarray, densities: np.ndarray) -> np.ndarray:
     The input-referred integral of ngspice scales each interval by the
     inverse gain at its upper end, which multiplies this one.
     """
-    if freqs.size < 2:
-        return np.zeros((densities.shape[0], 0))
     floored = np.maximum(densities, _MIN_LOG)
-    log_f = np.log(np.maximum(freqs, _MIN_LOG))
-    step, log_step = np.diff(freqs), np.diff(log_f)
-    upper, lower = floored[:, 1:], floored[:, :-1]
+    logs = np.log(floored)
+    log_step = np.diff(log_f)[:, None]
+    exponent = logs[1:] - logs[:-1]
+    exponent /= log_step
+    ratio = exponent + 1.0
+    curved = floored[1:] * freqs[1:, None]
+    curved -= floored[:-1] * freqs[:-1, None]
     with np.errstate(divide="ignore", invalid="ignore"):
-        exponent = np.log(upper / lower) / log_step
-        curved = (upper * freqs[1:] - lower * freqs[:-1]) / (exponent + 1.0)
-    near_log = np.abs(exponent + 1.0) < _LOG_FORM
+        curved /= ratio
+    near_log = np.abs(ratio, out=ratio) < _LOG_FORM
     if near_log.any():
         rows, cols = np.nonzero(near_log)
-        a = np.exp(np.log(upper[rows, cols]) - exponent[rows, cols] * log_f[cols + 1])
-        curved[rows, cols] = a * log_step[cols]
-    return np.where(np.abs(exponent) < _FLAT, densities[:, 1:] * step, curved)
+        a = np.exp(logs[rows + 1, cols] - exponent[rows, cols] * log_f[rows + 1])
+        curved[rows, cols] = a * log_step[rows, 0]
+    flat = np.abs(exponent, out=exponent) < _FLAT
+    if flat.any():
+        np.copyto(curved, densities[1:] * np.diff(freqs)[:, None], where=flat)
+    return curved
