@@ -78,7 +78,7 @@ class NoiseSpectrum:
     inoise_total: float
     contribution_totals: dict[str, float]
 
-    def to_json(self) -> dict:
+    def to_json(self, *, arrays: bool = False) -> dict:
         """``{"freq", "onoise", "inoise", "contributions", "onoise_total", "inoise_total", "contribution_totals"}``.
 
         Units: ``freq`` Hz; ``onoise`` V/sqrt(Hz); ``inoise`` V/sqrt(Hz)
@@ -86,12 +86,15 @@ class NoiseSpectrum:
         element's output noise density in V^2/Hz; ``onoise_total`` and
         ``inoise_total`` the integrated noise in V rms (A rms), as ngspice prints
         them; ``contribution_totals`` each element's integrated output noise in V rms.
+        The spectra are lists, or with ``arrays`` the arrays themselves, for a
+        writer that encodes arrays directly (`netc.compiler.exporters.json_text`).
         """
+        listed = (lambda values: values) if arrays else (lambda values: values.tolist())  # noqa: E731
         return {
-            "freq": self.freq.tolist(),
-            "onoise": self.onoise.tolist(),
-            "inoise": self.inoise.tolist(),
-            "contributions": {name: density.tolist() for name, density in self.contributions.items()},
+            "freq": listed(self.freq),
+            "onoise": listed(self.onoise),
+            "inoise": listed(self.inoise),
+            "contributions": {name: listed(density) for name, density in self.contributions.items()},
             "onoise_total": self.onoise_total,
             "inoise_total": self.inoise_total,
             "contribution_totals": dict(self.contribution_totals),
@@ -237,8 +240,8 @@ def _generated(sources: Sequence[NoiseSources], adjoint: _Adjoint, freqs: np.nda
 def _by_element(names: list[str], generated: np.ndarray, totals: np.ndarray) -> tuple[dict, dict]:
     """Each element's density (its generators' summed) and its integrated noise [V^2], in the order of ``names``."""
     order = dict.fromkeys(names)
-    if len(order) == len(names):  # one generator each: the columns as they are
-        return dict(zip(names, generated.T)), dict(zip(names, totals.tolist()))
+    if len(order) == len(names):  # one generator each: its column, made a contiguous row
+        return dict(zip(names, np.ascontiguousarray(generated.T))), dict(zip(names, totals.tolist()))
     position = {name: k for k, name in enumerate(order)}
     rows = np.fromiter((position[name] for name in names), dtype=np.intp, count=len(names))
     summed = np.zeros((len(order), generated.shape[0]))

@@ -8,12 +8,24 @@ pace. Here objects, and arrays that hold objects or arrays, are laid out by
 two-space indentation, and an array of numbers, strings, booleans and nulls
 is one line encoded by the C encoder. JSON has no NaN or infinity: they are
 written as null, so the text is strict JSON.
+
+A 1-D numpy array of float64, integers or booleans is such an array too; it
+is encoded by orjson when that is installed, whose shortest round-trip
+numbers are as exact as Python's and some twenty times faster to write
+(``1e-5`` where Python writes ``1e-05``: the same number).
 """
 
 from __future__ import annotations
 
 import json
 import math
+
+import numpy as np
+
+try:
+    import orjson
+except ImportError:  # pragma: no cover - orjson is a dependency; the C encoder writes the same numbers
+    orjson = None
 
 __all__ = ["json_text"]
 
@@ -41,6 +53,11 @@ def json_text(value) -> str:
 
 
 def _write(value, level: int, emit) -> None:
+    if isinstance(value, np.ndarray):
+        if orjson is not None and value.ndim == 1 and value.dtype.isnative and value.dtype.kind in "fiub":
+            emit(_array(value))
+            return
+        value = value.tolist()
     if isinstance(value, dict):
         items = [(_key(key), item) for key, item in value.items()]
     elif isinstance(value, (list, tuple)) and any(isinstance(item, _NESTED) for item in value):
@@ -68,6 +85,17 @@ def _plain(value) -> str:
         if isinstance(value, (list, tuple)):
             return _ENCODER.encode([_finite(item) for item in value])
         return _ENCODER.encode(_finite(value))
+
+
+def _array(value: np.ndarray) -> str:
+    """A 1-D array of numbers or booleans on one line, by orjson (NaN and infinities as null).
+
+    Floats are written as float64, as Python writes them (orjson writes a float32 with float32's digits).
+    """
+    if value.dtype.kind == "f" and value.dtype != np.float64:
+        value = value.astype(np.float64)
+    text = orjson.dumps(np.ascontiguousarray(value), option=orjson.OPT_SERIALIZE_NUMPY)
+    return text.replace(b",", b", ").decode()  # the C encoder's separator; numbers hold no comma
 
 
 def _finite(value):

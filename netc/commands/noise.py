@@ -40,7 +40,7 @@ def run(args, out) -> int:
     sweep = read_sweep(args.sweep) if args.sweep else None
     result = netc.noise(circuit, args.output, args.input, sweep=sweep)
     if args.format == "json":
-        write_json(result.to_json(), out)
+        write_json(result.to_json(arrays=True), out)
         return 0
     names = list(result.contributions)
     header = ["freq [Hz]", "onoise [V/rtHz]", "inoise [/rtHz]"] + [f"{name} [V^2/Hz]" for name in names]

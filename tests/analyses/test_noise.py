@@ -98,6 +98,22 @@ def test_netc_noise_json_has_the_contract_keys(tmp_path, capsys):
     assert "onoise_total" in capsys.readouterr().out
 
 
+def test_netc_noise_json_holds_the_analysis_numbers_exactly(tmp_path, capsys):
+    path = tmp_path / "ladder.cir"
+    path.write_text(LADDER + ".noise v(n6) V1 dec 7 1 1meg\n")
+    assert main(["noise", str(path), "--format", "json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    expected = netc.noise(netc.load(path)).to_json()
+    assert data.keys() == expected.keys()
+    for key, value in expected.items():
+        assert data[key] == value, key  # the arrays written as the lists of the API, bit for bit
+
+
+LADDER = "ladder\nV1 n0 0 dc 0 ac 1\n" + "".join(
+    f"R{k} n{k - 1} n{k} {100 * k}\nC{k} n{k} 0 {k}n\nRL{k} n{k} 0 {50 * k}k\n" for k in range(1, 7)
+)
+
+
 # -- against ngspice ---------------------------------------------------------------------
 
 
@@ -148,5 +164,23 @@ def test_spectra_contributions_and_totals_match_ngspice(name):
         assert result.contribution_totals[element] == pytest.approx(
             _total(totals, f"onoise_total_{element.lower()}"), rel=1e-6
         )
+    assert result.onoise_total == pytest.approx(_total(totals, "onoise_total"), rel=1e-6)
+    assert result.inoise_total == pytest.approx(_total(totals, "inoise_total"), rel=1e-6)
+
+
+@pytest.mark.ngspice
+@needs_ngspice
+def test_totals_integrated_a_few_frequencies_at_a_time_match_ngspice(monkeypatch):
+    """The intervals are integrated in blocks of frequencies (``_BLOCK`` densities at once); here 2 or 3 intervals a block."""
+    from netc.solvers import noise as module
+
+    monkeypatch.setattr(module, "_BLOCK", 30)  # 12 generators: 2 intervals (3 rows) a block
+    cards, sweep = LADDER.splitlines()[1:], "dec 7 1 1meg"
+    totals, spectra = _ngspice_noise(cards, f"noise v(n6) V1 {sweep} 1")
+    result = netc.noise(netc.parse(LADDER + f".noise v(n6) V1 {sweep} 1\n"))
+    assert len(result.freq) == 43 and len(result.contributions) == 12
+    np.testing.assert_allclose(result.onoise, spectra["onoise_spectrum"], rtol=1e-6)
+    for element, total in result.contribution_totals.items():
+        assert total == pytest.approx(_total(totals, f"onoise_total_{element.lower()}"), rel=1e-6)
     assert result.onoise_total == pytest.approx(_total(totals, "onoise_total"), rel=1e-6)
     assert result.inoise_total == pytest.approx(_total(totals, "inoise_total"), rel=1e-6)
