@@ -207,9 +207,9 @@ class _Adjoint:
             return np.zeros((self.Z.shape[0], k), dtype=complex)
         T = np.empty((self.Z.shape[0], k), dtype=complex)
         first, counts = pattern.indptr[:-1], np.diff(pattern.indptr)
-        zero = self.Z.shape[1] - 1
-        term = np.empty_like(T)
-        for slot in range(int(counts.max())):
+        zero, slots = self.Z.shape[1] - 1, int(counts.max())
+        term = np.empty_like(T) if slots > 1 else None
+        for slot in range(slots):
             has = counts > slot
             entry = np.minimum(first + slot, nnz - 1)
             rows = np.where(has, self.column[pattern.indices[entry]], zero)

@@ -64,6 +64,30 @@ def test_each_contribution_equals_a_direct_solve_with_a_unit_current_across_the_
         )
 
 
+def test_a_wide_mesh_solved_by_sparse_lu_has_each_contribution_of_a_direct_solve():
+    """A 70 x 70 RC mesh ordered from its far corner is 71 unknowns wide: past the banded solvers, SuperLU's."""
+    m, freqs = 70, np.array([1e3, 1e5])
+    cards = ["mesh", "V1 in 0 ac 1", "Rin in n0_0 100"]
+    for i in range(m):
+        for j in range(m):
+            cards.append(f"C{i}_{j} n{i}_{j} 0 1n")
+            cards += [f"Rv{i}_{j} n{i}_{j} n{i + 1}_{j} {1000 + 7 * i + j}"] if i + 1 < m else []
+            cards += [f"Rh{i}_{j} n{i}_{j} n{i}_{j + 1} {900 + i + 3 * j}"] if j + 1 < m else []
+    parsed, output = netc.parse("\n".join(cards) + "\n"), f"v(n{m - 1}_{m - 1})"
+    result = netc.noise(parsed, output, "V1", freqs=freqs)
+    silent = [dataclasses.replace(e, ac_magnitude=0.0) if e.kind == "vsource" else e for e in parsed.elements]
+    for name, nodes, ohms in (
+        ("Rin", ("in", "n0_0"), 100),
+        ("Rv3_5", ("n3_5", "n4_5"), 1026),
+        ("Rh69_68", ("n69_68", "n69_69"), 1173),
+    ):
+        probe = CurrentSource("Iprobe", *nodes, dc=0.0, ac_magnitude=1.0)
+        _, response = netc.ac(dataclasses.replace(parsed, elements=(*silent, probe)), freqs, outputs=[output])
+        np.testing.assert_allclose(
+            result.contributions[name], np.abs(response[output]) ** 2 * 4 * K * 300.15 / ohms, rtol=1e-8
+        )
+
+
 def test_ngspice_sweep_points_are_stepped_by_repeated_multiplication():
     from netc.solvers.noise import noise_frequencies
 
