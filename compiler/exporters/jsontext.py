@@ -9,10 +9,12 @@ two-space indentation, and an array of numbers, strings, booleans and nulls
 is one line encoded by the C encoder. JSON has no NaN or infinity: they are
 written as null, so the text is strict JSON.
 
-A 1-D numpy array of float64, integers or booleans is such an array too; it
-is encoded by orjson when that is installed, whose shortest round-trip
-numbers are as exact as Python's and some twenty times faster to write
-(``1e-5`` where Python writes ``1e-05``: the same number).
+A 1-D numpy array of floats, integers or booleans is such an array too,
+written as its list would be; it is encoded by orjson when that is
+installed, whose shortest round-trip numbers are Python's numbers, written
+much faster than Python's own repr (some spelled differently: ``2.5e-7``
+where Python writes ``2.5e-07``). The analyses whose output holds millions
+of numbers (``NoiseSpectrum.to_json(arrays=True)``) hand over their arrays.
 """
 
 from __future__ import annotations
