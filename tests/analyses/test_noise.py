@@ -64,6 +64,30 @@ def test_each_contribution_equals_a_direct_solve_with_a_unit_current_across_the_
         )
 
 
+def test_a_wide_mesh_solved_by_sparse_lu_has_each_contribution_of_a_direct_solve():
+    """A 70 x 70 RC mesh ordered from its far corner is 71 unknowns wide: past the banded solvers, SuperLU's."""
+    m, freqs = 70, np.array([1e3, 1e5])
+    cards = ["mesh", "V1 in 0 ac 1", "Rin in n0_0 100"]
+    for i in range(m):
+        for j in range(m):
+            cards.append(f"C{i}_{j} n{i}_{j} 0 1n")
+            cards += [f"Rv{i}_{j} n{i}_{j} n{i + 1}_{j} {1000 + 7 * i + j}"] if i + 1 < m else []
+            cards += [f"Rh{i}_{j} n{i}_{j} n{i}_{j + 1} {900 + i + 3 * j}"] if j + 1 < m else []
+    parsed, output = netc.parse("\n".join(cards) + "\n"), f"v(n{m - 1}_{m - 1})"
+    result = netc.noise(parsed, output, "V1", freqs=freqs)
+    silent = [dataclasses.replace(e, ac_magnitude=0.0) if e.kind == "vsource" else e for e in parsed.elements]
+    for name, nodes, ohms in (
+        ("Rin", ("in", "n0_0"), 100),
+        ("Rv3_5", ("n3_5", "n4_5"), 1026),
+        ("Rh69_68", ("n69_68", "n69_69"), 1173),
+    ):
+        probe = CurrentSource("Iprobe", *nodes, dc=0.0, ac_magnitude=1.0)
+        _, response = netc.ac(dataclasses.replace(parsed, elements=(*silent, probe)), freqs, outputs=[output])
+        np.testing.assert_allclose(
+            result.contributions[name], np.abs(response[output]) ** 2 * 4 * K * 300.15 / ohms, rtol=1e-8
+        )
+
+
 def test_ngspice_sweep_points_are_stepped_by_repeated_multiplication():
     from netc.solvers.noise import noise_frequencies
 
@@ -96,6 +120,22 @@ def test_netc_noise_json_has_the_contract_keys(tmp_path, capsys):
     assert data["onoise_total"] == pytest.approx(total, rel=1e-12)
     assert main(["noise", str(path), "--output", "v(2)", "--input", "V1", "--sweep", "dec 1 10 100"]) == 0
     assert "onoise_total" in capsys.readouterr().out
+
+
+def test_netc_noise_json_holds_the_analysis_numbers_exactly(tmp_path, capsys):
+    path = tmp_path / "ladder.cir"
+    path.write_text(LADDER + ".noise v(n6) V1 dec 7 1 1meg\n")
+    assert main(["noise", str(path), "--format", "json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    expected = netc.noise(netc.load(path)).to_json()
+    assert data.keys() == expected.keys()
+    for key, value in expected.items():
+        assert data[key] == value, key  # the arrays written as the lists of the API, bit for bit
+
+
+LADDER = "ladder\nV1 n0 0 dc 0 ac 1\n" + "".join(
+    f"R{k} n{k - 1} n{k} {100 * k}\nC{k} n{k} 0 {k}n\nRL{k} n{k} 0 {50 * k}k\n" for k in range(1, 7)
+)
 
 
 # -- against ngspice ---------------------------------------------------------------------
@@ -148,5 +188,23 @@ def test_spectra_contributions_and_totals_match_ngspice(name):
         assert result.contribution_totals[element] == pytest.approx(
             _total(totals, f"onoise_total_{element.lower()}"), rel=1e-6
         )
+    assert result.onoise_total == pytest.approx(_total(totals, "onoise_total"), rel=1e-6)
+    assert result.inoise_total == pytest.approx(_total(totals, "inoise_total"), rel=1e-6)
+
+
+@pytest.mark.ngspice
+@needs_ngspice
+def test_totals_integrated_a_few_frequencies_at_a_time_match_ngspice(monkeypatch):
+    """The intervals are integrated in blocks of frequencies (``_BLOCK`` densities at once); here 2 or 3 intervals a block."""
+    from netc.solvers import noise as module
+
+    monkeypatch.setattr(module, "_BLOCK", 30)  # 12 generators: 2 intervals (3 rows) a block
+    cards, sweep = LADDER.splitlines()[1:], "dec 7 1 1meg"
+    totals, spectra = _ngspice_noise(cards, f"noise v(n6) V1 {sweep} 1")
+    result = netc.noise(netc.parse(LADDER + f".noise v(n6) V1 {sweep} 1\n"))
+    assert len(result.freq) == 43 and len(result.contributions) == 12
+    np.testing.assert_allclose(result.onoise, spectra["onoise_spectrum"], rtol=1e-6)
+    for element, total in result.contribution_totals.items():
+        assert total == pytest.approx(_total(totals, f"onoise_total_{element.lower()}"), rel=1e-6)
     assert result.onoise_total == pytest.approx(_total(totals, "onoise_total"), rel=1e-6)
     assert result.inoise_total == pytest.approx(_total(totals, "inoise_total"), rel=1e-6)
