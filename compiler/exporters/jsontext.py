@@ -10,8 +10,8 @@ is one line encoded by the C encoder. JSON has no NaN or infinity: they are
 written as null, so the text is strict JSON.
 
 A 1-D numpy array of floats, integers or booleans is such an array too,
-written as its list would be; it is encoded by orjson when that is
-installed, whose shortest round-trip numbers are Python's numbers, written
+written as its list would be; it is encoded by orjson, whose shortest
+round-trip numbers are Python's numbers, written
 much faster than Python's own repr (some spelled differently: ``2.5e-7``
 where Python writes ``2.5e-07``). The analyses whose output holds millions
 of numbers (``NoiseSpectrum.to_json(arrays=True)``) hand over their arrays.
@@ -23,11 +23,7 @@ import json
 import math
 
 import numpy as np
-
-try:
-    import orjson
-except ImportError:  # pragma: no cover - orjson is a dependency; the C encoder writes the same numbers
-    orjson = None
+import orjson
 
 __all__ = ["json_text"]
 
@@ -56,7 +52,7 @@ def json_text(value) -> str:
 
 def _write(value, level: int, emit) -> None:
     if isinstance(value, np.ndarray):
-        if orjson is not None and value.ndim == 1 and value.dtype.isnative and value.dtype.kind in "fiub":
+        if value.ndim == 1 and value.dtype.isnative and value.dtype.kind in "fiub":
             emit(_array(value))
             return
         value = value.tolist()
