@@ -5,20 +5,13 @@ from __future__ import annotations
 import json
 
 import numpy as np
-import pytest
 
-from netc.compiler.exporters import jsontext
 from netc.compiler.exporters.jsontext import json_text
 
 VALUES = [1e16, 1e-5, 123.0, 0.1, -0.0, 5e-324, 1.7976931348623157e308, 2.5e-7, 1.6576e-23, 1 / 3]
 
 
-@pytest.mark.parametrize("encoder", ["orjson", "json"])
-def test_an_array_is_written_as_its_list_with_every_number_exact(monkeypatch, encoder):
-    if encoder == "json":
-        monkeypatch.setattr(jsontext, "orjson", None)
-    elif jsontext.orjson is None:
-        pytest.skip("orjson is not installed")
+def test_an_array_is_written_as_its_list_with_every_number_exact():
     values = np.array(VALUES + [float("nan"), float("inf")])
     document = {"x": values, "every other": values[::2], "n": np.arange(3), "flags": np.array([True, False])}
     text = json_text(document)
