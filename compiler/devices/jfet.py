@@ -11,22 +11,28 @@ vds < 0 the channel runs with source and drain exchanged.
 ``.op`` vectors, as ngspice 39 reports them, in n-type terms and times M:
 ``id`` (channel current minus the gate-drain diode's), ``gm``, ``gds``, ``ggs``,
 ``ggd``, ``ig``, ``igd``, ``vgs``, ``vgd``.
+
+The equations are written once, for one instance, as compiled scalar
+kernels (`netc.compiler.devices.compiled`) that `evaluate` and `limit` loop
+over the instances; `build` packs the parameters into `Jfets.table` for them.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
+from .compiled import kernel
 from .evaluation import Branch, Evaluation, Topology
-from .junction import critical_voltage, depletion_charge, fetlim, junction_current, pnjlim
+from .junction import critical_voltage, depletion, exponential, fet_step, pn_step
 from .parameters import Issue, ModelParameters, Parameter, ParameterTable, stack
 from .parameters import Support as S
 from .temperature import junction_at, thermal_voltage
 
-__all__ = ["TABLE", "TOPOLOGY", "Jfets", "derive", "build", "evaluate", "limit", "initial"]
+__all__ = ["TABLE", "TOPOLOGY", "VECTORS", "Jfets", "derive", "build", "evaluate", "limit", "initial"]
 
 TABLE = ParameterTable(
     "J",
@@ -64,6 +70,10 @@ TOPOLOGY = Topology(
     charges=(Branch("gs", "g", "#s"), Branch("gd", "g", "#d")),
 )
 GS, GD = range(2)  # control columns
+#: the ``.op`` vectors of `evaluate`, in the rows its kernel fills
+VECTORS = ("id", "gm", "gds", "ggs", "ggd", "ig", "igd", "vgs", "vgd")
+#: the columns of `Jfets.table`
+_POLARITY, _M, _VT, _VTO, _BETA, _LAMBDA, _B, _BFAC, _IS, _VCRIT, _CGS, _CGD, _PB, _DEPCAP, _F1, _F2, _F3 = range(17)
 _FC_MAX = 0.95
 
 
@@ -104,6 +114,17 @@ class Jfets:
     def __len__(self) -> int:
         return len(self.polarity)
 
+    @cached_property
+    def table(self) -> np.ndarray:
+        """The kernels' parameters: one contiguous (N, 17) float row per instance, packed once.
+
+        Columns: polarity, m, vt, vto, beta, lam, b, bfac, saturation, vcrit,
+        cgs, cgd, potential, then the four depletion coefficients.
+        """
+        columns = (self.polarity, self.m, self.vt, self.vto, self.beta, self.lam, self.b, self.bfac, self.saturation)
+        columns += (self.vcrit, self.cgs, self.cgd, self.potential, *self.depletion)
+        return np.ascontiguousarray(np.column_stack(columns), dtype=float)
+
 
 def build(models: Sequence[ModelParameters], *, area=1.0, m=1.0) -> Jfets:
     """The temperature-adjusted, scaled parameters of one JFET per model (``jfettemp.c``)."""
@@ -143,74 +164,82 @@ def build(models: Sequence[ModelParameters], *, area=1.0, m=1.0) -> Jfets:
 
 def evaluate(j: Jfets, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
     """Currents, charges and their derivatives at control voltages ``v`` of shape (N, 2): gs, gd [V]."""
-    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # runaway voltages: inf, quietly
-        return _evaluate(j, v, gmin)
-
-
-def _evaluate(j: Jfets, v: np.ndarray, gmin: float) -> Evaluation:
-    v = np.asarray(v, dtype=float)
-    t, m = j.polarity, j.m
-    vgs, vgd = t * v[:, GS], t * v[:, GD]
-    vds = vgs - vgd
-    cgs, ggs = junction_current(vgs, j.saturation, j.vt)
-    cgd, ggd = junction_current(vgd, j.saturation, j.vt)
-    cgs, ggs, cgd, ggd = cgs + gmin * vgs, ggs + gmin, cgd + gmin * vgd, ggd + gmin
-    forward = vds >= 0
-    # reversed, the channel is -I(vgd, -vds): the same law with source and drain exchanged
-    current, dvg, dvds = _channel(j, np.where(forward, vgs, vgd) - j.vto, np.where(forward, vds, -vds))
-    cdrain = np.where(forward, current, -current)
-    gm = np.where(forward, dvg, -dvg)  # d cdrain / d vgs at fixed vds
-    gds = np.where(forward, dvds, dvds + dvg)  # d cdrain / d vds at fixed vgs
-    qgs, capgs = depletion_charge(vgs, j.cgs, j.potential, 0.5, *j.depletion)
-    qgd, capgd = depletion_charge(vgd, j.cgd, j.potential, 0.5, *j.depletion)
+    v = np.ascontiguousarray(v, dtype=float)
     n = len(j)
-    scale = (t * m)[:, None]
-    conductance = np.zeros((n, 3, 2))
-    conductance[:, 0, GS], conductance[:, 0, GD] = m * (gm + gds), -m * gds
-    conductance[:, 1, GS], conductance[:, 2, GD] = m * ggs, m * ggd
-    capacitance = np.zeros((n, 2, 2))
-    capacitance[:, 0, GS], capacitance[:, 1, GD] = m * capgs, m * capgd
-    cd = cdrain - cgd
-    vectors = {
-        "id": m * cd,
-        "gm": m * gm,
-        "gds": m * gds,
-        "ggs": m * ggs,
-        "ggd": m * ggd,
-        "ig": m * (cgs + cgd),
-        "igd": m * cgd,
-        "vgs": vgs,
-        "vgd": vgd,
-    }
+    current, conductance = np.empty((n, 3)), np.empty((n, 3, 2))
+    charge, capacitance = np.empty((n, 2)), np.empty((n, 2, 2))
+    vectors = np.empty((len(VECTORS), n))
+    _evaluations(v, j.table, gmin, current, conductance, charge, capacitance, vectors)
     return Evaluation(
-        current=scale * np.column_stack([cdrain, cgs, cgd]),
+        current=current,
         conductance=conductance,
-        charge=scale * np.column_stack([qgs, qgd]),
+        charge=charge,
         capacitance=capacitance,
         small_signal=conductance,
-        vectors=vectors,
+        vectors=dict(zip(VECTORS, vectors)),
     )
 
 
-def _channel(j: Jfets, vgst: np.ndarray, vds: np.ndarray):
+@kernel
+def _channel(vgst, vds, beta, lam, b, bfac):
     """The drain current for vds >= 0 (``jfetload.c``'s normal mode) and its partials in vgst and vds."""
-    betap = j.beta * (1 + j.lam * vds)
-    linear = vgst >= vds
-    # linear region
-    apart = 2 * j.b + 3 * j.bfac * (vgst - vds)
-    cpart_lin = vds * (vds * (j.bfac * vds - j.b) + vgst * apart)
-    gm_lin = betap * vds * (apart + 3 * j.bfac * vgst)
-    gds_lin = betap * (vgst - vds) * apart + j.beta * j.lam * cpart_lin
-    # saturation
-    tail = vgst * j.bfac
-    cpart_sat = vgst * vgst * (j.b + tail)
-    gm_sat = betap * vgst * (2 * j.b + 3 * tail)
-    gds_sat = j.lam * j.beta * cpart_sat
-    on = vgst > 0
-    cdrain = np.where(on, betap * np.where(linear, cpart_lin, cpart_sat), 0.0)
-    gm = np.where(on, np.where(linear, gm_lin, gm_sat), 0.0)
-    gds = np.where(on, np.where(linear, gds_lin, gds_sat), 0.0)
-    return cdrain, gm, gds
+    if not vgst > 0:  # cut off (a nan gate voltage too)
+        return 0.0, 0.0, 0.0
+    betap = beta * (1 + lam * vds)
+    if vgst >= vds:  # linear region
+        apart = 2 * b + 3 * bfac * (vgst - vds)
+        cpart = vds * (vds * (bfac * vds - b) + vgst * apart)
+        gm = betap * vds * (apart + 3 * bfac * vgst)
+        return betap * cpart, gm, betap * (vgst - vds) * apart + beta * lam * cpart
+    tail = vgst * bfac  # saturation
+    cpart = vgst * vgst * (b + tail)
+    return betap * cpart, betap * vgst * (2 * b + 3 * tail), lam * beta * cpart
+
+
+@kernel
+def _jfet(vgs, vgd, p, gmin):
+    """One instance in n-type terms, per unit M: the channel, the gate diodes and the gate charges.
+
+    ``p`` is the instance's row of `Jfets.table`. Returns the channel current
+    and its partials in vgs and vds, each gate diode's current and
+    conductance (GMIN included), and each gate junction's charge and
+    capacitance.
+    """
+    vt, saturation = p[_VT], p[_IS]
+    igs, ggs = exponential(vgs, saturation, vt)
+    igd, ggd = exponential(vgd, saturation, vt)
+    igs, ggs, igd, ggd = igs + gmin * vgs, ggs + gmin, igd + gmin * vgd, ggd + gmin
+    vds = vgs - vgd
+    beta, lam, b, bfac = p[_BETA], p[_LAMBDA], p[_B], p[_BFAC]
+    if vds >= 0:
+        cdrain, gm, gds = _channel(vgs - p[_VTO], vds, beta, lam, b, bfac)
+    else:  # reversed, the channel is -I(vgd, -vds): the same law with source and drain exchanged
+        current, dvg, dvds = _channel(vgd - p[_VTO], -vds, beta, lam, b, bfac)
+        cdrain, gm, gds = -current, -dvg, dvds + dvg  # gm at fixed vds, gds at fixed vgs
+    pb, depcap, f1, f2, f3 = p[_PB], p[_DEPCAP], p[_F1], p[_F2], p[_F3]
+    qgs, capgs = depletion(vgs, p[_CGS], pb, 0.5, depcap, f1, f2, f3)
+    qgd, capgd = depletion(vgd, p[_CGD], pb, 0.5, depcap, f1, f2, f3)
+    return cdrain, gm, gds, igs, ggs, igd, ggd, qgs, capgs, qgd, capgd
+
+
+@kernel
+def _evaluations(v, table, gmin, current, conductance, charge, capacitance, vectors):
+    for k in range(table.shape[0]):
+        p = table[k]
+        t, m = p[_POLARITY], p[_M]
+        vgs, vgd = t * v[k, GS], t * v[k, GD]
+        cdrain, gm, gds, igs, ggs, igd, ggd, qgs, capgs, qgd, capgd = _jfet(vgs, vgd, p, gmin)
+        scale = t * m
+        current[k, 0], current[k, 1], current[k, 2] = scale * cdrain, scale * igs, scale * igd
+        conductance[k, 0, GS], conductance[k, 0, GD] = m * (gm + gds), -m * gds
+        conductance[k, 1, GS], conductance[k, 1, GD] = m * ggs, 0.0
+        conductance[k, 2, GS], conductance[k, 2, GD] = 0.0, m * ggd
+        charge[k, 0], charge[k, 1] = scale * qgs, scale * qgd
+        capacitance[k, 0, GS], capacitance[k, 0, GD] = m * capgs, 0.0
+        capacitance[k, 1, GS], capacitance[k, 1, GD] = 0.0, m * capgd
+        vectors[0, k], vectors[1, k], vectors[2, k] = m * (cdrain - igd), m * gm, m * gds
+        vectors[3, k], vectors[4, k], vectors[5, k] = m * ggs, m * ggd, m * (igs + igd)
+        vectors[6, k], vectors[7, k], vectors[8, k] = m * igd, vgs, vgd
 
 
 def limit(j: Jfets, v_new: np.ndarray, v_old: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -222,12 +251,22 @@ def limit(j: Jfets, v_new: np.ndarray, v_old: np.ndarray) -> tuple[np.ndarray, n
     limited : ndarray of bool, shape (N,)
         Where pnjlim changed a step.
     """
-    t = j.polarity
-    new, old = t[:, None] * np.asarray(v_new, dtype=float), t[:, None] * np.asarray(v_old, dtype=float)
-    vgs, hit_gs = pnjlim(new[:, GS], old[:, GS], j.vt, j.vcrit)
-    vgd, hit_gd = pnjlim(new[:, GD], old[:, GD], j.vt, j.vcrit)
-    vgs, vgd = fetlim(vgs, old[:, GS], j.vto), fetlim(vgd, old[:, GD], j.vto)
-    return t[:, None] * np.column_stack([vgs, vgd]), hit_gs | hit_gd
+    v, limited = np.empty((len(j), 2)), np.empty(len(j), dtype=np.bool_)
+    _limits(np.ascontiguousarray(v_new, dtype=float), np.ascontiguousarray(v_old, dtype=float), j.table, v, limited)
+    return v, limited
+
+
+@kernel
+def _limits(v_new, v_old, table, v, limited):
+    for k in range(table.shape[0]):
+        t, vt, vcrit, vto = table[k, _POLARITY], table[k, _VT], table[k, _VCRIT], table[k, _VTO]
+        hit = False
+        for c in range(2):
+            old = t * v_old[k, c]
+            stepped, pn_limited = pn_step(t * v_new[k, c], old, vt, vcrit)
+            v[k, c] = t * fet_step(stepped, old, vto)
+            hit = hit or pn_limited
+        limited[k] = hit
 
 
 def initial(j: Jfets) -> np.ndarray:

@@ -144,3 +144,24 @@ def test_a_newton_solve_on_this_api_reaches_ngspices_operating_point(vgate):
     ref = ngspice.run_op("stage\n" + "\n".join(deck) + "\n.end\n", ["v(d)", "v(s)"])
     assert volts[nodes.index("d")] == pytest.approx(ref["v(d)"], rel=1e-8)
     assert volts[nodes.index("s")] == pytest.approx(ref["v(s)"], rel=1e-8, abs=1e-12)
+
+
+def test_a_mixed_group_evaluates_each_instance_with_its_own_parameters():
+    """NJFs and PJFs of different cards, areas and M in one group: each row as that instance alone."""
+    names = list(CARDS)
+    cards = [_card(name)[0] for name in names]
+    area, m = np.array([2.0, 1.0, 0.5, 3.0, 1.5]), np.array([1.0, 2.0, 3.0, 1.0, 2.0])
+    group = jfet.build(cards, area=area, m=m)
+    rng = np.random.default_rng(11)
+    v, old = rng.uniform(-3, 0.7, (len(cards), 2)), rng.uniform(-3, 0.7, (len(cards), 2))
+    together, (stepped, limited) = jfet.evaluate(group, v), jfet.limit(group, v, old)
+    for k, card in enumerate(cards):
+        alone = jfet.build([card], area=area[k], m=m[k])
+        single = jfet.evaluate(alone, v[k : k + 1])
+        for field in ("current", "conductance", "charge", "capacitance"):
+            np.testing.assert_array_equal(getattr(together, field)[k], getattr(single, field)[0], err_msg=field)
+        for name, vector in single.vectors.items():
+            assert together.vectors[name][k] == vector[0], name
+        v_alone, limited_alone = jfet.limit(alone, v[k : k + 1], old[k : k + 1])
+        np.testing.assert_array_equal(stepped[k], v_alone[0])
+        assert limited[k] == limited_alone[0]
