@@ -1,10 +1,15 @@
 """Behavioural expressions evaluated with their exact derivatives, as ngspice 39's B source evaluates them.
 
-An expression's tree (`netc.netlist.behavioural.Behaviour`) is walked once
-with an explicit stack (deep nesting costs no Python recursion), carrying
-for every node its value and its gradient with respect to the expression's
-controls: forward-mode automatic differentiation, never finite differences.
-A node whose gradient is identically zero carries ``None``.
+An expression's tree (`netc.netlist.behavioural.Behaviour`) is compiled
+once per circuit (`compile_expression`) into a `Program`: a flat list of
+instructions in postfix order, the ternary's branches behind conditional
+jumps, each instruction a function chosen at compile time. Evaluating it
+runs the list over a stack (deep nesting costs no Python recursion, and no
+node kind is looked up again), carrying for every node its value and its
+gradient with respect to the expression's controls: forward-mode automatic
+differentiation, never finite differences. A gradient is a list of floats,
+one per control, and a node whose gradient is identically zero carries
+``None``.
 
 The functions mean what they mean in ngspice's B source (``ptfuncs.c``), and
 their derivatives are ngspice's (``inpptree.c``), kinks included:
@@ -33,11 +38,13 @@ their derivatives are ngspice's (``inpptree.c``), kinks included:
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+import operator
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["OutOfRange", "evaluate"]
+__all__ = ["OutOfRange", "Program", "compile_expression", "evaluate"]
 
 _LOG10E = 1.0 / math.log(10.0)
 _TWO_PI = 2 * math.pi
@@ -59,8 +66,11 @@ def _fudged(b: float, fudge: float) -> float:
 
 
 def _power(a: float, b: float) -> float:
-    with np.errstate(all="ignore"):
-        return float(np.power(abs(a), b))
+    """``|a| ** b`` in IEEE arithmetic: inf where it overflows and for 0 to a negative power, as C's ``pow``."""
+    try:
+        return math.pow(abs(a), b)
+    except (OverflowError, ValueError):  # |a| >= 0, so these are the two cases math.pow refuses
+        return math.inf
 
 
 def _pwr(a: float, b: float) -> float:
@@ -72,92 +82,365 @@ def _step(x: float) -> float:
 
 
 def _scaled(gradient, factor: float):
-    return None if gradient is None else gradient * factor
+    return None if gradient is None else [g * factor for g in gradient]
 
 
 def _combine(ga, fa: float, gb, fb: float):
     """``fa * ga + fb * gb`` where a None gradient is zero."""
     if ga is None:
-        return None if gb is None else gb * fb
+        return None if gb is None else [g * fb for g in gb]
     if gb is None:
-        return ga * fa
-    return ga * fa + gb * fb
+        return [g * fa for g in ga]
+    return [a * fa + b * fb for a, b in zip(ga, gb)]
 
 
-def _unary(name: str, x: float) -> tuple[float, float]:
-    """(value, slope) of a one-argument function at ``x``."""
-    if name == "sqrt":
+# ---- the functions of one argument: name -> x -> (value, slope); a None slope is a fudged division (`_slope`)
+
+
+def _out_of_range(name: str, x: float) -> OutOfRange:
+    return OutOfRange(f"{name}({x:g}) is out of range")
+
+
+def _sqrt(x: float):
+    if x < 0:
+        raise _out_of_range("sqrt", x)
+    return math.sqrt(x), None
+
+
+def _logarithm(name: str):
+    scale = _LOG10E if name == "log10" else 1.0
+
+    def logarithm(x: float):
         if x < 0:
-            raise OutOfRange(f"sqrt({x:g}) is out of range")
-        root = math.sqrt(x)
-        return root, None  # the slope needs the fudge factor (see `evaluate`)
-    if name in ("log", "ln", "log10"):
-        if x < 0:
-            raise OutOfRange(f"{name}({x:g}) is out of range")
-        value = -math.inf if x == 0 else math.log(x) * (_LOG10E if name == "log10" else 1.0)
+            raise _out_of_range(name, x)
+        return (-math.inf if x == 0 else math.log(x) * scale), None
+
+    return logarithm
+
+
+def _exp(x: float):
+    value = math.exp(x) if x < 709.78 else math.inf
+    return value, value
+
+
+def _sin(x: float):
+    r = _modulus(x, _TWO_PI)
+    return math.sin(r), math.cos(r)
+
+
+def _cos(x: float):
+    r = _modulus(x, _TWO_PI)
+    return math.cos(r), -math.sin(r)
+
+
+def _tan(x: float):
+    t = math.tan(_modulus(x, math.pi))
+    return t, 1.0 + t * t
+
+
+def _tanh(x: float):
+    t = math.tanh(x)
+    return t, 1.0 - t * t
+
+
+def _inverse(name: str):
+    """asin, acos, asinh, acosh, atanh with their slopes; outside the domain, `OutOfRange`."""
+    value = getattr(math, name)
+    slope = {
+        "asin": lambda x: 1.0 / math.sqrt(1.0 - x * x),
+        "acos": lambda x: -1.0 / math.sqrt(1.0 - x * x),
+        "asinh": lambda x: 1.0 / math.sqrt(x * x + 1.0),
+        "acosh": lambda x: 1.0 / math.sqrt(x * x - 1.0),
+        "atanh": lambda x: 1.0 / (1.0 - x * x),
+    }[name]
+
+    def inverse(x: float):
+        try:
+            return value(x), slope(x)
+        except (ValueError, ZeroDivisionError):
+            raise _out_of_range(name, x) from None
+
+    return inverse
+
+
+def _sign(x: float) -> float:
+    return float((x > 0) - (x < 0))
+
+
+_UNARY: dict[str, Callable[[float], tuple]] = {
+    "sqrt": _sqrt,
+    **{name: _logarithm(name) for name in ("log", "ln", "log10")},
+    "exp": _exp,
+    "sin": _sin,
+    "cos": _cos,
+    "tan": _tan,
+    "tanh": _tanh,
+    "sinh": lambda x: (math.sinh(x), math.cosh(x)),
+    "cosh": lambda x: (math.cosh(x), math.sinh(x)),
+    "atan": lambda x: (math.atan(x), 1.0 / (1.0 + x * x)),
+    **{name: _inverse(name) for name in ("asin", "acos", "atanh", "asinh", "acosh")},
+    "abs": lambda x: (abs(x), _sign(x)),
+    "sgn": lambda x: (_sign(x), 0.0),
+    "u": lambda x: (_step(x), 0.0),
+    "uramp": lambda x: (max(x, 0.0), _step(x)),
+    "u2": lambda x: (min(max(x, 0.0), 1.0), _step(x) - _step(x - 1.0)),
+    "floor": lambda x: (float(math.floor(x)), 0.0),
+    "ceil": lambda x: (float(math.ceil(x)), 0.0),
+    "int": lambda x: (float(math.trunc(x)), 0.0),
+    "nint": lambda x: (float(round(x)), 0.0),
+}
+
+
+def _slope(name: str, x: float, value: float, fudge: float) -> float:
+    """The slope of sqrt, log or log10: a division, fudged as ngspice divides."""
+    numerator, denominator = (1.0, 2.0 * value) if name == "sqrt" else (_LOG10E if name == "log10" else 1.0, x)
+    return numerator / _fudged(denominator, fudge)
+
+
+def _power_rule(x: float, gx, y: float, gy, fudge: float, *, signed: bool):
+    """``|x| ** y`` (or ``pwr(x, y)`` when ``signed``) and ngspice's derivative of it."""
+    value = _pwr(x, y) if signed else _power(x, y)
+    if gx is None and gy is None:
         return value, None
-    if name == "exp":
-        value = math.exp(x) if x < 709.78 else math.inf
-        return value, value
-    if name == "sin":
-        r = _modulus(x, _TWO_PI)
-        return math.sin(r), math.cos(r)
-    if name == "cos":
-        r = _modulus(x, _TWO_PI)
-        return math.cos(r), -math.sin(r)
-    if name == "tan":
-        t = math.tan(_modulus(x, math.pi))
-        return t, 1.0 + t * t
-    if name == "tanh":
-        t = math.tanh(x)
-        return t, 1.0 - t * t
-    if name == "sinh":
-        return math.sinh(x), math.cosh(x)
-    if name == "cosh":
-        return math.cosh(x), math.sinh(x)
-    if name == "atan":
-        return math.atan(x), 1.0 / (1.0 + x * x)
-    if name in ("asin", "acos", "atanh", "asinh", "acosh"):
-        return _inverse(name, x)
-    if name == "abs":
-        return abs(x), float((x > 0) - (x < 0))
-    if name == "sgn":
-        return float((x > 0) - (x < 0)), 0.0
-    if name == "u":
-        return _step(x), 0.0
-    if name == "uramp":
-        return max(x, 0.0), _step(x)
-    if name == "u2":
-        return min(max(x, 0.0), 1.0), _step(x) - _step(x - 1.0)
-    if name == "floor":
-        return float(math.floor(x)), 0.0
-    if name == "ceil":
-        return float(math.ceil(x)), 0.0
-    if name == "int":
-        return float(math.trunc(x)), 0.0
-    if name == "nint":
-        return float(round(x)), 0.0
-    raise OutOfRange(f"unknown function {name}")  # pragma: no cover - the front end checks the names
+    if gy is None:  # a constant exponent: y * pwr(x, y - 1) dx (signed: y |x|^(y-1) dx)
+        slope = y * (_power(x, y - 1.0) if signed else _pwr(x, y - 1.0))
+        if not math.isfinite(slope):
+            raise OutOfRange(f"the slope of |{x:g}| ** {y:g} is infinite")
+        return value, _scaled(gx, slope)
+    log_base = math.log(abs(x)) if x != 0 else -math.inf
+    if gx is None:
+        return value, _scaled(gy, value * log_base)
+    return value, _combine(gx, value * y / _fudged(x, fudge), gy, value * log_base)
 
 
-def _inverse(name: str, x: float) -> tuple[float, float]:
-    try:
-        if name == "asin":
-            return math.asin(x), 1.0 / math.sqrt(1.0 - x * x)
-        if name == "acos":
-            return math.acos(x), -1.0 / math.sqrt(1.0 - x * x)
-        if name == "asinh":
-            return math.asinh(x), 1.0 / math.sqrt(x * x + 1.0)
-        if name == "acosh":
-            return math.acosh(x), 1.0 / math.sqrt(x * x - 1.0)
-        return math.atanh(x), 1.0 / (1.0 - x * x)
-    except (ValueError, ZeroDivisionError):
-        raise OutOfRange(f"{name}({x:g}) is out of range") from None
+# ---- the instructions: each takes the stack of (value, gradient) pairs, its operand and the environment
+# (control values, their unit gradients, time, temper, division fudge)
+
+
+def _push(stack: list, pair: tuple, env: tuple) -> None:
+    stack.append(pair)
+
+
+def _control(stack: list, k: int, env: tuple) -> None:
+    stack.append((env[0][k], env[1][k]))
+
+
+def _time(stack: list, _, env: tuple) -> None:
+    stack.append((env[2], None))
+
+
+def _temper(stack: list, _, env: tuple) -> None:
+    stack.append((env[3], None))
+
+
+def _negate(stack: list, _, env: tuple) -> None:
+    value, gradient = stack.pop()
+    stack.append((-value, _scaled(gradient, -1.0)))
+
+
+def _not(stack: list, _, env: tuple) -> None:
+    stack.append((float(not stack.pop()[0]), None))
+
+
+def _add(stack: list, _, env: tuple) -> None:
+    (y, gy), (x, gx) = stack.pop(), stack.pop()
+    stack.append((x + y, _combine(gx, 1.0, gy, 1.0)))
+
+
+def _subtract(stack: list, _, env: tuple) -> None:
+    (y, gy), (x, gx) = stack.pop(), stack.pop()
+    stack.append((x - y, _combine(gx, 1.0, gy, -1.0)))
+
+
+def _multiply(stack: list, _, env: tuple) -> None:
+    (y, gy), (x, gx) = stack.pop(), stack.pop()
+    stack.append((x * y, _combine(gx, y, gy, x)))
+
+
+def _divide(stack: list, _, env: tuple) -> None:
+    (y, gy), (x, gx) = stack.pop(), stack.pop()
+    fudge = env[4]
+    value = x / _fudged(y, fudge)
+    if gx is None and gy is None:
+        stack.append((value, None))
+        return
+    square = _fudged(y * y, fudge)  # ngspice: (da b - a db) / b^2, divided with the fudge again
+    stack.append((value, _combine(gx, y / square, gy, -x / square)))
+
+
+def _raise(stack: list, signed: bool, env: tuple) -> None:
+    """``a ** b``, ``pow(a, b)`` (``signed`` False) and ``pwr(a, b)`` (True)."""
+    (y, gy), (x, gx) = stack.pop(), stack.pop()
+    stack.append(_power_rule(x, gx, y, gy, env[4], signed=signed))
+
+
+def _modulo(stack: list, _, env: tuple) -> None:
+    (y, _), (x, gx) = stack.pop(), stack.pop()
+    stack.append((math.fmod(x, y) if y != 0 else math.nan, gx))
+
+
+def _compare(stack: list, test, env: tuple) -> None:
+    y, x = stack.pop()[0], stack.pop()[0]
+    stack.append((float(test(x, y)), None))
+
+
+def _extremum(stack: list, operand: tuple[str, int], env: tuple) -> None:
+    """``min`` or ``max`` of ``count`` arguments, folded left to right with the slope of the one taken."""
+    name, count = operand
+    args = stack[len(stack) - count :]
+    del stack[len(stack) - count :]
+    value, gradient = args[0]
+    for other, other_gradient in args[1:]:
+        takes_first = value - other < 0 if name == "min" else value - other > 0
+        value = min(value, other) if name == "min" else max(value, other)
+        gradient = gradient if takes_first else other_gradient
+    stack.append((value, gradient))
+
+
+def _atan2(stack: list, _, env: tuple) -> None:
+    (x, gx), (y, gy) = stack.pop(), stack.pop()
+    if gx is None and gy is None:
+        stack.append((math.atan2(y, x), None))
+        return
+    square = x * x + y * y
+    stack.append((math.atan2(y, x), _combine(gy, x / square, gx, -y / square)))
+
+
+def _apply(stack: list, name: str, env: tuple) -> None:
+    """A function of one argument (`_UNARY`)."""
+    x, gx = stack.pop()
+    value, slope = _UNARY[name](x)
+    if gx is None:
+        stack.append((value, None))
+        return
+    if slope is None:
+        slope = _slope(name, x, value, env[4])
+    stack.append((value, _scaled(gx, slope)))
+
+
+def _unknown(stack: list, name: str, env: tuple) -> None:  # pragma: no cover - the front end checks the names
+    raise OutOfRange(f"unknown function {name}")
+
+
+def _branch(stack: list, target: int, env: tuple) -> None:  # pragma: no cover - `Program.evaluate` jumps itself
+    """Jump to ``target`` unless the value on top (popped) is true: the ternary's condition."""
+
+
+def _jump(stack: list, target: int, env: tuple) -> None:  # pragma: no cover - `Program.evaluate` jumps itself
+    """Jump to ``target``: the end of the ternary's first branch."""
+
+
+_LEAVES = {"control": _control, "time": _time, "temper": _temper}
+_BINARY = {"add": _add, "sub": _subtract, "mul": _multiply, "div": _divide, "mod": _modulo}
+_COMPARISONS = {"eq": operator.eq, "ne": operator.ne, "lt": operator.lt, "le": operator.le, "gt": operator.gt,
+                "ge": operator.ge, "and": lambda x, y: bool(x) and bool(y), "or": lambda x, y: bool(x) or bool(y)}  # fmt: skip
+
+
+@dataclass(frozen=True, eq=False)
+class Program:
+    """A behavioural expression compiled once (`compile_expression`), evaluated at every Newton iteration.
+
+    Attributes
+    ----------
+    code : tuple of (function, operand)
+        The instructions in postfix order; `_branch` and `_jump` carry the
+        index they jump to.
+    units : tuple of tuple of float
+        The gradient of each control with respect to the controls (the rows of the identity).
+    """
+
+    code: tuple
+    units: tuple
+
+    @property
+    def size(self) -> int:
+        """The number of controls."""
+        return len(self.units)
+
+    def evaluate(self, controls: Sequence[float], *, time: float = 0.0, temper: float = 27.0,
+                 gmin: float = 1e-12) -> tuple[float, np.ndarray]:  # fmt: skip
+        """The value and gradient at ``controls``: parameters, result and errors as :func:`evaluate`'s."""
+        env = (np.asarray(controls, dtype=float).tolist(), self.units, time, temper, gmin * 1e-20)
+        code, stack, pc, end = self.code, [], 0, len(self.code)
+        while pc < end:
+            function, operand = code[pc]
+            pc += 1
+            if function is _branch:
+                if not stack.pop()[0]:
+                    pc = operand
+            elif function is _jump:
+                pc = operand
+            else:
+                function(stack, operand, env)
+        value, gradient = stack.pop()
+        return float(value), (np.zeros(self.size) if gradient is None else np.array(gradient, dtype=float))
+
+
+def compile_expression(tree: tuple, size: int) -> Program:
+    """The `Program` of an expression tree (`netc.netlist.behavioural.Behaviour.tree`) of ``size`` controls.
+
+    The tree is walked once with an explicit stack of steps: a node to
+    expand, an instruction to emit, or a jump whose target is the next
+    instruction. A ternary (or ``if``) becomes its condition, a `_branch` past
+    its first branch, the first branch, a `_jump` past the second, and the
+    second; a function's name is resolved here, once.
+    """
+    code: list[list] = []
+    work: list[tuple[str, object]] = [("node", tree)]
+    while work:
+        step, item = work.pop()
+        if step == "emit":
+            code.append(item)
+        elif step == "target":
+            item[1] = len(code)
+        else:
+            work.extend(reversed(_expand(item)))
+    units = tuple(tuple(1.0 if j == k else 0.0 for j in range(size)) for k in range(size))
+    return Program(tuple((function, operand) for function, operand in code), units)
+
+
+def _expand(node: tuple) -> list[tuple[str, object]]:
+    """The steps of one node, in the order they run."""
+    kind = node[0]
+    if kind == "num":
+        return [("emit", [_push, (node[1], None)])]
+    if kind in _LEAVES:
+        return [("emit", [_LEAVES[kind], node[1] if kind == "control" else None])]
+    if kind == "ternary" or (kind == "call" and node[1] == "if"):
+        condition, first, second = node[1:4] if kind == "ternary" else node[2]
+        branch, jump = [_branch, None], [_jump, None]
+        return [("node", condition), ("emit", branch), ("node", first), ("emit", jump), ("target", branch),
+                ("node", second), ("target", jump)]  # fmt: skip
+    if kind in ("neg", "not"):
+        return [("node", node[1]), ("emit", [_negate if kind == "neg" else _not, None])]
+    if kind == "call":
+        return [*(("node", arg) for arg in node[2]), ("emit", _function(node[1], len(node[2])))]
+    if kind in _BINARY:
+        instruction = [_BINARY[kind], None]
+    elif kind == "pow":
+        instruction = [_raise, False]
+    else:
+        instruction = [_compare, _COMPARISONS[kind]]
+    return [("node", node[1]), ("node", node[2]), ("emit", instruction)]
+
+
+def _function(name: str, count: int) -> list:
+    """The instruction of a call of ``name`` with ``count`` arguments."""
+    if name in ("pow", "pwr"):
+        return [_raise, name == "pwr"]
+    if name in ("min", "max"):
+        return [_extremum, (name, count)]
+    if name == "atan2":
+        return [_atan2, None]
+    return [_apply, name] if name in _UNARY else [_unknown, name]
 
 
 def evaluate(tree: tuple, controls: Sequence[float], *, time: float = 0.0, temper: float = 27.0,
              gmin: float = 1e-12) -> tuple[float, np.ndarray]:  # fmt: skip
     """The value of a behavioural expression and its gradient with respect to its controls.
+
+    Compiles the tree for this one evaluation; a simulation compiles each
+    expression once (`compile_expression`) and evaluates its `Program`.
 
     Parameters
     ----------
@@ -190,117 +473,4 @@ def evaluate(tree: tuple, controls: Sequence[float], *, time: float = 0.0, tempe
     >>> value, gradient.tolist()
     (12.0, [4.0, 3.0])
     """
-    size = len(controls)
-    fudge = gmin * 1e-20
-    identity = np.eye(size)
-    values: list[tuple[float, object]] = []  # (value, gradient or None)
-    stack: list[tuple[tuple, bool]] = [(tree, False)]
-    while stack:
-        node, ready = stack.pop()
-        kind = node[0]
-        if kind == "num":
-            values.append((node[1], None))
-        elif kind == "control":
-            values.append((float(controls[node[1]]), identity[node[1]]))
-        elif kind == "time":
-            values.append((time, None))
-        elif kind == "temper":
-            values.append((temper, None))
-        elif kind == "ternary":
-            if ready:  # the condition is on top: evaluate only the branch it takes
-                condition, _ = values.pop()
-                stack.append((node[2] if condition else node[3], False))
-            else:
-                stack.extend(((node, True), (node[1], False)))
-        elif kind == "call" and node[1] == "if":
-            if ready:
-                condition, _ = values.pop()
-                stack.append((node[2][1] if condition else node[2][2], False))
-            else:
-                stack.extend(((node, True), (node[2][0], False)))
-        elif not ready:
-            stack.append((node, True))
-            children = node[2] if kind == "call" else node[1:2] if kind in ("neg", "not") else node[1:3]
-            stack.extend((child, False) for child in reversed(children))
-        elif kind == "neg":
-            value, gradient = values.pop()
-            values.append((-value, _scaled(gradient, -1.0)))
-        elif kind == "not":
-            value, _ = values.pop()
-            values.append((float(not value), None))
-        elif kind == "call":
-            count = len(node[2])
-            args = values[len(values) - count :]
-            del values[len(values) - count :]
-            values.append(_call(node[1], args, fudge))
-        else:
-            b, a = values.pop(), values.pop()
-            values.append(_binary(kind, a, b, fudge, node))
-    (value, gradient) = values.pop()
-    return float(value), (np.zeros(size) if gradient is None else np.asarray(gradient, dtype=float))
-
-
-def _binary(kind: str, a, b, fudge: float, node: tuple):
-    (x, gx), (y, gy) = a, b
-    if kind == "add":
-        return x + y, _combine(gx, 1.0, gy, 1.0)
-    if kind == "sub":
-        return x - y, _combine(gx, 1.0, gy, -1.0)
-    if kind == "mul":
-        return x * y, _combine(gx, y, gy, x)
-    if kind == "div":
-        value = x / _fudged(y, fudge)
-        if gx is None and gy is None:
-            return value, None
-        square = _fudged(y * y, fudge)  # ngspice: (da b - a db) / b^2, divided with the fudge again
-        return value, _combine(gx, y / square, gy, -x / square)
-    if kind == "pow":
-        return _power_rule(x, gx, y, gy, fudge, signed=False)
-    if kind == "mod":
-        return math.fmod(x, y) if y != 0 else math.nan, gx
-    comparisons = {"eq": x == y, "ne": x != y, "lt": x < y, "le": x <= y, "gt": x > y, "ge": x >= y,
-                   "and": bool(x) and bool(y), "or": bool(x) or bool(y)}  # fmt: skip
-    return float(comparisons[kind]), None
-
-
-def _power_rule(x: float, gx, y: float, gy, fudge: float, *, signed: bool):
-    """``|x| ** y`` (or ``pwr(x, y)`` when ``signed``) and ngspice's derivative of it."""
-    value = _pwr(x, y) if signed else _power(x, y)
-    if gx is None and gy is None:
-        return value, None
-    if gy is None:  # a constant exponent: y * pwr(x, y - 1) dx (signed: y |x|^(y-1) dx)
-        slope = y * (_power(x, y - 1.0) if signed else _pwr(x, y - 1.0))
-        if not math.isfinite(slope):
-            raise OutOfRange(f"the slope of |{x:g}| ** {y:g} is infinite")
-        return value, gx * slope
-    log_base = math.log(abs(x)) if x != 0 else -math.inf
-    if gx is None:
-        return value, gy * (value * log_base)
-    return value, _combine(gx, value * y / _fudged(x, fudge), gy, value * log_base)
-
-
-def _call(name: str, args: list, fudge: float):
-    if name in ("pow", "pwr"):
-        (x, gx), (y, gy) = args
-        return _power_rule(x, gx, y, gy, fudge, signed=name == "pwr")
-    if name in ("min", "max"):
-        value, gradient = args[0]
-        for other, other_gradient in args[1:]:
-            takes_first = value - other < 0 if name == "min" else value - other > 0
-            value = min(value, other) if name == "min" else max(value, other)
-            gradient = gradient if takes_first else other_gradient
-        return value, gradient
-    if name == "atan2":
-        (y, gy), (x, gx) = args
-        square = x * x + y * y
-        if gx is None and gy is None:
-            return math.atan2(y, x), None
-        return math.atan2(y, x), _combine(gy, x / square, gx, -y / square)
-    ((x, gx),) = args
-    value, slope = _unary(name, x)
-    if gx is None:
-        return value, None
-    if slope is None:  # sqrt, log, log10: the slope is a division, fudged as ngspice divides
-        numerator, denominator = (1.0, 2.0 * value) if name == "sqrt" else (_LOG10E if name == "log10" else 1.0, x)
-        slope = numerator / _fudged(denominator, fudge)
-    return value, gx * slope
+    return compile_expression(tree, len(controls)).evaluate(controls, time=time, temper=temper, gmin=gmin)

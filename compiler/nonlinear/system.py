@@ -24,7 +24,7 @@ import numpy as np
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import Diagnostic
 
-from .behaviour import evaluate as evaluate_behaviour
+from .behaviour import Program, compile_expression
 from .groups import DeviceGroup
 from .options import Options
 from .pattern import Pattern
@@ -67,9 +67,14 @@ class BehaviouralSource:
     def name(self) -> str:
         return self.element.name
 
+    @cached_property
+    def program(self) -> Program:
+        """Its expression, compiled once (`netc.compiler.nonlinear.behaviour.compile_expression`)."""
+        return compile_expression(self.element.behaviour.tree, len(self.controls))
+
     def value(self, x: np.ndarray, *, temper: float, gmin: float, time: float = 0.0) -> tuple[float, np.ndarray]:
         """The expression's value and gradient at the unknowns ``x`` (`netc.compiler.nonlinear.behaviour.evaluate`)."""
-        return evaluate_behaviour(self.element.behaviour.tree, x[self.controls], time=time, temper=temper, gmin=gmin)
+        return self.program.evaluate(x[self.controls], time=time, temper=temper, gmin=gmin)
 
 
 @dataclass(frozen=True, eq=False)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import netc
-from netc.compiler.nonlinear.behaviour import OutOfRange, evaluate
+from netc.compiler.nonlinear.behaviour import OutOfRange, compile_expression, evaluate
 
 sympy = pytest.importorskip("sympy")
 
@@ -105,3 +105,30 @@ def test_trig_reduces_its_argument_as_ngspice_does():
     reduced = 1e3 - math.trunc(1e3 / (2 * math.pi)) * 2 * math.pi
     assert value == math.sin(reduced) and gradient["a"] == math.cos(reduced)
     assert np.isclose(value, math.sin(1e3), atol=1e-12)
+
+
+def test_a_program_compiled_once_evaluates_anywhere_with_either_branch():
+    """The jumps of a compiled ternary are fixed at compile time and no state survives an evaluation."""
+    tree, order = tree_of("v(a) > 1 ? v(a)*v(b) : 3*v(b) + 1")
+    program = compile_expression(tree, len(order))
+    for a, b in [(2.0, 5.0), (0.5, 5.0), (2.0, -1.0), (0.5, -1.0)]:
+        values = dict(zip(order, program.evaluate([{"a": a, "b": b}[name] for name in order])[1]))
+        value = program.evaluate([{"a": a, "b": b}[name] for name in order])[0]
+        expected = (a * b, b, a) if a > 1 else (3 * b + 1, 0.0, 3.0)  # value, d/da, d/db
+        assert (value, values.get("a", 0.0), values.get("b", 0.0)) == expected
+
+
+def test_deeply_nested_ternaries_compile_and_run_without_recursion():
+    text = "v(a)"
+    for k in range(300):
+        text = f"(v(a) > {k} ? 1 : {text})"
+    assert value_and_gradient(text, -2.0, 0.0) == (-2.0, {"a": 1.0})
+    assert value_and_gradient(text, 150.5, 0.0) == (1.0, {"a": 0.0})
+
+
+def test_a_power_beyond_the_largest_float_is_inf_not_an_exception():
+    """``|a| ** b`` is C's pow: 2 ** 2000 and 0 ** -1 are inf (with their slopes), as in ngspice."""
+    value, gradient = value_and_gradient("2 ** v(a)", 2000.0, 0.0)
+    assert value == math.inf and gradient["a"] == math.inf  # 2^a ln 2
+    value, gradient = value_and_gradient("0 ** v(b)", 0.0, -1.0)
+    assert value == math.inf and gradient["b"] == -math.inf  # 0^b ln 0
