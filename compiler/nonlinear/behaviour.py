@@ -61,8 +61,11 @@ def _modulus(x: float, limit: float) -> float:
 
 
 def _fudged(b: float, fudge: float) -> float:
-    """ngspice's ``PTdivide`` denominator: moved away from zero by ``fudge``."""
-    return b + fudge if b >= 0 else b - fudge
+    """ngspice's ``PTdivide`` denominator: moved away from zero by ``fudge``; still zero (GMIN 0), an error."""
+    fudged = b + fudge if b >= 0 else b - fudge
+    if fudged == 0:
+        raise OutOfRange("a division by zero (with GMIN = 0 no fudge factor moves it away)")
+    return fudged
 
 
 def _power(a: float, b: float) -> float:
@@ -124,16 +127,22 @@ def _exp(x: float):
 
 
 def _sin(x: float):
+    if math.isinf(x):  # C's sin: nan (math.sin refuses)
+        return math.nan, math.nan
     r = _modulus(x, _TWO_PI)
     return math.sin(r), math.cos(r)
 
 
 def _cos(x: float):
+    if math.isinf(x):
+        return math.nan, math.nan
     r = _modulus(x, _TWO_PI)
     return math.cos(r), -math.sin(r)
 
 
 def _tan(x: float):
+    if math.isinf(x):
+        return math.nan, math.nan
     t = math.tan(_modulus(x, math.pi))
     return t, 1.0 + t * t
 
@@ -163,6 +172,24 @@ def _inverse(name: str):
     return inverse
 
 
+def _hyperbolic(name: str):
+    """sinh or cosh with its slope; beyond the largest float an error, as ngspice reports it."""
+    value, slope = (math.sinh, math.cosh) if name == "sinh" else (math.cosh, math.sinh)
+
+    def hyperbolic(x: float):
+        try:
+            return value(x), slope(x)
+        except OverflowError:
+            raise _out_of_range(name, x) from None
+
+    return hyperbolic
+
+
+def _integral(rounding):
+    """floor, ceil, int or nint, slope 0; inf and nan are their own value (C's, where Python's refuse)."""
+    return lambda x: (float(rounding(x)) if math.isfinite(x) else x, 0.0)
+
+
 def _sign(x: float) -> float:
     return float((x > 0) - (x < 0))
 
@@ -175,8 +202,8 @@ _UNARY: dict[str, Callable[[float], tuple]] = {
     "cos": _cos,
     "tan": _tan,
     "tanh": _tanh,
-    "sinh": lambda x: (math.sinh(x), math.cosh(x)),
-    "cosh": lambda x: (math.cosh(x), math.sinh(x)),
+    "sinh": _hyperbolic("sinh"),
+    "cosh": _hyperbolic("cosh"),
     "atan": lambda x: (math.atan(x), 1.0 / (1.0 + x * x)),
     **{name: _inverse(name) for name in ("asin", "acos", "atanh", "asinh", "acosh")},
     "abs": lambda x: (abs(x), _sign(x)),
@@ -184,10 +211,10 @@ _UNARY: dict[str, Callable[[float], tuple]] = {
     "u": lambda x: (_step(x), 0.0),
     "uramp": lambda x: (max(x, 0.0), _step(x)),
     "u2": lambda x: (min(max(x, 0.0), 1.0), _step(x) - _step(x - 1.0)),
-    "floor": lambda x: (float(math.floor(x)), 0.0),
-    "ceil": lambda x: (float(math.ceil(x)), 0.0),
-    "int": lambda x: (float(math.trunc(x)), 0.0),
-    "nint": lambda x: (float(round(x)), 0.0),
+    "floor": _integral(math.floor),
+    "ceil": _integral(math.ceil),
+    "int": _integral(math.trunc),
+    "nint": _integral(round),  # half to even, as ngspice's nearbyint
 }
 
 
@@ -276,7 +303,7 @@ def _raise(stack: list, signed: bool, env: tuple) -> None:
 
 def _modulo(stack: list, _, env: tuple) -> None:
     (y, _), (x, gx) = stack.pop(), stack.pop()
-    stack.append((math.fmod(x, y) if y != 0 else math.nan, gx))
+    stack.append((math.fmod(x, y) if y != 0 and not math.isinf(x) else math.nan, gx))  # C's fmod(inf, y): nan
 
 
 def _compare(stack: list, test, env: tuple) -> None:
@@ -303,6 +330,8 @@ def _atan2(stack: list, _, env: tuple) -> None:
         stack.append((math.atan2(y, x), None))
         return
     square = x * x + y * y
+    if square == 0:  # the origin (or underflow to it): no direction to take a slope in
+        raise OutOfRange(f"the slope of atan2({y:g}, {x:g}) is undefined")
     stack.append((math.atan2(y, x), _combine(gy, x / square, gx, -y / square)))
 
 

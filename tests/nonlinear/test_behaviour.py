@@ -132,3 +132,54 @@ def test_a_power_beyond_the_largest_float_is_inf_not_an_exception():
     assert value == math.inf and gradient["a"] == math.inf  # 2^a ln 2
     value, gradient = value_and_gradient("0 ** v(b)", 0.0, -1.0)
     assert value == math.inf and gradient["b"] == -math.inf  # 0^b ln 0
+
+
+@pytest.mark.parametrize(
+    "text, a, message",
+    [
+        ("sinh(v(a))", 800.0, "sinh(800) is out of range"),  # ngspice: "800 out of range for sinh"
+        ("cosh(v(a))", -800.0, "cosh(-800) is out of range"),
+        ("atan2(v(a), v(a))", 0.0, "the slope of atan2(0, 0) is undefined"),
+    ],
+)
+def test_overflow_and_undefined_slopes_are_out_of_range_not_python_errors(text, a, message):
+    """Regression: sinh/cosh beyond the largest float raised OverflowError and atan2's slope at the origin
+    ZeroDivisionError, which the Newton solvers do not catch: netc op stopped with an internal error."""
+    tree, order = tree_of(text)
+    with pytest.raises(OutOfRange, match=message.replace("(", r"\(").replace(")", r"\)")):
+        evaluate(tree, [a for _ in order])
+
+
+@pytest.mark.parametrize("function", ["floor", "ceil", "int", "nint"])
+def test_rounding_infinity_is_infinity_not_a_python_error(function):
+    """Regression: floor(inf) and round(inf) raised OverflowError; C's (and so ngspice's) give inf."""
+    assert value_and_gradient(f"{function}(v(a))", math.inf, 0.0) == (math.inf, {"a": 0.0})
+
+
+@pytest.mark.parametrize("text", ["v(a) % 3", "sin(v(a))", "cos(v(a))", "tan(v(a))"])
+def test_modulus_and_trig_of_infinity_are_nan_not_a_python_error(text):
+    """Regression: fmod(inf, 3) and sin(inf) raised ValueError; C's fmod and sin give nan."""
+    value, _ = value_and_gradient(text, -math.inf, 0.0)
+    assert math.isnan(value)
+
+
+def test_an_overflowing_sinh_is_a_positioned_solver_error(tmp_path, capsys):
+    """Regression: `netc op` of a B source sinh(800) ended in an internal error (OverflowError)."""
+    from netc.cli import main
+
+    deck = tmp_path / "sinh.cir"
+    deck.write_text("sinh\nV1 a 0 800\nB1 0 b I={sinh(v(a))}\nR1 b 0 1\n.op\n.end\n")
+    assert main(["op", str(deck)]) == 1
+    message = capsys.readouterr().err
+    assert f"{deck}:2:1: error: the DC operating point did not converge" in message
+    assert "internal error" not in message
+
+
+@pytest.mark.parametrize("text", ["1/v(a)", "sqrt(v(a))", "ln(v(a))"])
+def test_a_division_by_zero_without_gmin_is_out_of_range(text):
+    """Regression: with .options gmin=0 (no fudge factor) these raised ZeroDivisionError at v(a) = 0;
+    ngspice's PTdivide returns HUGE there, which its B source reports as out of range."""
+    tree, _ = tree_of(text)
+    with pytest.raises(OutOfRange, match="division by zero"):
+        evaluate(tree, [0.0], gmin=0.0)
+    assert evaluate(tree, [4.0], gmin=0.0)[0] == {"1/v(a)": 0.25, "sqrt(v(a))": 2.0, "ln(v(a))": math.log(4.0)}[text]
