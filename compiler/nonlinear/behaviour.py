@@ -22,7 +22,11 @@ their derivatives are ngspice's (``inpptree.c``), kinks included:
   ``gmin * 1e-20`` (so ``1/0`` is 1e32, not an error), and so does every
   division inside a derivative (the slope of ``sqrt(x)`` at 0 is 1/(2e-32)).
 * ``sqrt``, ``log``/``ln`` and ``log10`` of a negative number are errors
-  (`OutOfRange`), as in ngspice; ``log(0)`` is -inf.
+  (`OutOfRange`), as in ngspice; ``log(0)`` is -inf. So are ``sinh`` and
+  ``cosh`` beyond the largest float, atan2's slope at the origin, and a
+  division by zero when GMIN is 0 (no fudge factor). Elsewhere the
+  arithmetic is C's: ``exp`` and powers overflow to inf, ``floor(inf)`` is
+  inf, ``sin(inf)`` and ``fmod(inf, y)`` are nan; no other exception escapes.
 * ``abs(x)`` has the slope ``sgn(x)``: 0 at 0; ``u(x)`` (the step, 1/2 at 0),
   ``sgn``, ``floor``, ``ceil``, ``int``, ``nint`` and the comparisons have slope
   0; ``uramp(x)`` has the slope ``u(x)``: 1/2 at 0; ``min(a, b)`` takes the
