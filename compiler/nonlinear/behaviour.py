@@ -59,9 +59,11 @@ class OutOfRange(ValueError):
 
 
 def _modulus(x: float, limit: float) -> float:
-    """ngspice's ``MODULUS``: ``x - (int)(x / limit) * limit``."""
+    """ngspice's ``MODULUS``: ``x - (int)(x / limit) * limit``; nan for an infinite x (C's ``sin(inf)`` is nan)."""
     quotient = x / limit
-    return x - math.trunc(quotient) * limit if math.isfinite(quotient) else x
+    if math.isfinite(quotient):
+        return x - math.trunc(quotient) * limit
+    return x if math.isnan(x) else math.nan
 
 
 def _fudged(b: float, fudge: float) -> float:
@@ -131,22 +133,16 @@ def _exp(x: float):
 
 
 def _sin(x: float):
-    if math.isinf(x):  # C's sin: nan (math.sin refuses)
-        return math.nan, math.nan
     r = _modulus(x, _TWO_PI)
     return math.sin(r), math.cos(r)
 
 
 def _cos(x: float):
-    if math.isinf(x):
-        return math.nan, math.nan
     r = _modulus(x, _TWO_PI)
     return math.cos(r), -math.sin(r)
 
 
 def _tan(x: float):
-    if math.isinf(x):
-        return math.nan, math.nan
     t = math.tan(_modulus(x, math.pi))
     return t, 1.0 + t * t
 
@@ -156,37 +152,16 @@ def _tanh(x: float):
     return t, 1.0 - t * t
 
 
-def _inverse(name: str):
-    """asin, acos, asinh, acosh, atanh with their slopes; outside the domain, `OutOfRange`."""
-    value = getattr(math, name)
-    slope = {
-        "asin": lambda x: 1.0 / math.sqrt(1.0 - x * x),
-        "acos": lambda x: -1.0 / math.sqrt(1.0 - x * x),
-        "asinh": lambda x: 1.0 / math.sqrt(x * x + 1.0),
-        "acosh": lambda x: 1.0 / math.sqrt(x * x - 1.0),
-        "atanh": lambda x: 1.0 / (1.0 - x * x),
-    }[name]
+def _guarded(name: str, value, slope):
+    """``name`` and its slope, where Python refuses the argument (domain, overflow) an `OutOfRange`."""
 
-    def inverse(x: float):
+    def function(x: float):
         try:
             return value(x), slope(x)
-        except (ValueError, ZeroDivisionError):
+        except (ValueError, ZeroDivisionError, OverflowError):
             raise _out_of_range(name, x) from None
 
-    return inverse
-
-
-def _hyperbolic(name: str):
-    """sinh or cosh with its slope; beyond the largest float an error, as ngspice reports it."""
-    value, slope = (math.sinh, math.cosh) if name == "sinh" else (math.cosh, math.sinh)
-
-    def hyperbolic(x: float):
-        try:
-            return value(x), slope(x)
-        except OverflowError:
-            raise _out_of_range(name, x) from None
-
-    return hyperbolic
+    return function
 
 
 def _integral(rounding):
@@ -206,10 +181,14 @@ _UNARY: dict[str, Callable[[float], tuple]] = {
     "cos": _cos,
     "tan": _tan,
     "tanh": _tanh,
-    "sinh": _hyperbolic("sinh"),
-    "cosh": _hyperbolic("cosh"),
+    "sinh": _guarded("sinh", math.sinh, math.cosh),  # beyond the largest float, as ngspice reports it
+    "cosh": _guarded("cosh", math.cosh, math.sinh),
     "atan": lambda x: (math.atan(x), 1.0 / (1.0 + x * x)),
-    **{name: _inverse(name) for name in ("asin", "acos", "atanh", "asinh", "acosh")},
+    "asin": _guarded("asin", math.asin, lambda x: 1.0 / math.sqrt(1.0 - x * x)),
+    "acos": _guarded("acos", math.acos, lambda x: -1.0 / math.sqrt(1.0 - x * x)),
+    "asinh": _guarded("asinh", math.asinh, lambda x: 1.0 / math.sqrt(x * x + 1.0)),
+    "acosh": _guarded("acosh", math.acosh, lambda x: 1.0 / math.sqrt(x * x - 1.0)),
+    "atanh": _guarded("atanh", math.atanh, lambda x: 1.0 / (1.0 - x * x)),
     "abs": lambda x: (abs(x), _sign(x)),
     "sgn": lambda x: (_sign(x), 0.0),
     "u": lambda x: (_step(x), 0.0),
@@ -256,12 +235,9 @@ def _control(stack: list, k: int, env: tuple) -> None:
     stack.append((env[0][k], env[1][k]))
 
 
-def _time(stack: list, _, env: tuple) -> None:
-    stack.append((env[2], None))
-
-
-def _temper(stack: list, _, env: tuple) -> None:
-    stack.append((env[3], None))
+def _read(stack: list, index: int, env: tuple) -> None:
+    """``time`` (``index`` 2) or ``temper`` (3)."""
+    stack.append((env[index], None))
 
 
 def _negate(stack: list, _, env: tuple) -> None:
@@ -363,7 +339,7 @@ def _jump(stack: list, target: int, env: tuple) -> None:  # pragma: no cover - `
     """Jump to ``target``: the end of the ternary's first branch."""
 
 
-_LEAVES = {"control": _control, "time": _time, "temper": _temper}
+_LEAVES = {"control": _control, "time": _read, "temper": _read}
 _BINARY = {"add": _add, "sub": _subtract, "mul": _multiply, "div": _divide, "mod": _modulo}
 _COMPARISONS = {"eq": operator.eq, "ne": operator.ne, "lt": operator.lt, "le": operator.le, "gt": operator.gt,
                 "ge": operator.ge, "and": lambda x, y: bool(x) and bool(y), "or": lambda x, y: bool(x) or bool(y)}  # fmt: skip
@@ -438,7 +414,7 @@ def _expand(node: tuple) -> list[tuple[str, object]]:
     if kind == "num":
         return [("emit", [_push, (node[1], None)])]
     if kind in _LEAVES:
-        return [("emit", [_LEAVES[kind], node[1] if kind == "control" else None])]
+        return [("emit", [_LEAVES[kind], node[1] if kind == "control" else 2 if kind == "time" else 3])]
     if kind == "ternary" or (kind == "call" and node[1] == "if"):
         condition, first, second = node[1:4] if kind == "ternary" else node[2]
         branch, jump = [_branch, None], [_jump, None]
