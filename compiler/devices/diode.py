@@ -14,13 +14,16 @@ of the same circuit; netc's values are those of the first.)
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
+from .compiled import kernel
 from .evaluation import Branch, Evaluation, Topology
-from .junction import critical_voltage, depletion_charge, junction_current, pnjlim
+from .junction import critical_voltage, depletion, exponential, pn_step
 from .parameters import Issue, ModelParameters, Parameter, ParameterTable, stack
 from .parameters import Support as S
 from .temperature import junction_at, saturation_current_at, thermal_voltage
@@ -169,6 +172,13 @@ def derive(values: dict[str, float], given: frozenset[str], polarity: int, *, tn
     return issues
 
 
+#: the columns of `Diodes.table`: its fields, the depletion tuple spelt out
+_COLUMNS = ("saturation", "vte", "vte_breakdown", "breakdown", "vcrit", "capacitance", "potential", "grading",
+            "depcap", "f1", "f2", "f3", "transit_time", "knee_forward", "knee_reverse")  # fmt: skip
+_DEPLETION = ("depcap", "f1", "f2", "f3")
+_IS, _VTE, _VTB, _BV, _VCRIT, _CJ, _VJ, _M, _DEPCAP, _F1, _F2, _F3, _TT, _IKF, _IKR = range(len(_COLUMNS))
+
+
 @dataclass(frozen=True, eq=False)
 class Diodes:
     """N diode instances at their temperature: ngspice's ``DIOtemp`` results, one array entry each.
@@ -190,6 +200,13 @@ class Diodes:
     series_conductance: np.ndarray  #: 1/RS times area and M, 0 without RS [S]
     knee_forward: np.ndarray  #: IKF times area and M, 0 without it [A]
     knee_reverse: np.ndarray  #: IKR times area and M, 0 without it [A]
+
+    @cached_property
+    def table(self) -> np.ndarray:
+        """The parameters the kernels read, one row per instance (columns `_COLUMNS`), packed once."""
+        columns = {name: getattr(self, name) for name in _COLUMNS if name not in _DEPLETION}
+        columns.update(zip(_DEPLETION, self.depletion))
+        return np.ascontiguousarray(np.column_stack([columns[name] for name in _COLUMNS]), dtype=float)
 
     @property
     def internal(self) -> dict[str, np.ndarray]:
@@ -279,25 +296,10 @@ def evaluate(diodes: Diodes, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluatio
     ``gd``; the diffusion charge is TT times ``id``, GMIN's part included, as
     ngspice 39 has it).
     """
-    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # runaway voltages: inf, quietly
-        return _evaluate(diodes, v, gmin)
-
-
-def _evaluate(diodes: Diodes, v: np.ndarray, gmin: float) -> Evaluation:
-    vd = np.asarray(v, dtype=float)[:, 0]
-    d = diodes
-    current, conductance = junction_current(vd, d.saturation, d.vte)
-    in_breakdown = vd < -d.breakdown
-    with np.errstate(over="ignore", invalid="ignore"):
-        evrev = np.exp(np.where(in_breakdown, -(d.breakdown + vd), 0.0) / d.vte_breakdown)
-    current = np.where(in_breakdown, -d.saturation * evrev, current)
-    conductance = np.where(in_breakdown, d.saturation * evrev / d.vte_breakdown, conductance)
-    current, conductance = _high_injection(vd >= -3 * d.vte, current, conductance, d.knee_forward, d.knee_reverse)
-    charge, capacitance = depletion_charge(vd, d.capacitance, d.potential, d.grading, *d.depletion)
-    total = current + gmin * vd
-    gd = conductance + gmin
-    charge = charge + d.transit_time * total
-    capacitance = capacitance + d.transit_time * gd
+    vd = np.ascontiguousarray(np.asarray(v, dtype=float)[:, 0])
+    n = len(vd)
+    total, gd, charge, capacitance = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    _evaluate_all(diodes.table, vd, float(gmin), total, gd, charge, capacitance)
     return Evaluation(
         current=total[:, None],
         conductance=gd[:, None, None],
@@ -311,24 +313,38 @@ def _evaluate(diodes: Diodes, v: np.ndarray, gmin: float) -> Evaluation:
 _KNEE_FLOOR = 1e-18  # ngspice's: currents this small pass the knee unchanged [A]
 
 
-def _high_injection(forward, current, conductance, knee_forward, knee_reverse):
-    """ngspice's high-injection roll-off: ``i / (1 + sqrt(i / IK))``, with IK the knee of the current's side.
+@kernel
+def _evaluate_one(p, vd, gmin):
+    """One diode (its row ``p`` of `Diodes.table`) at ``vd``: current, conductance, charge, capacitance.
 
-    IKF acts in the forward region on currents above 1e-18 A, IKR below it on
-    currents under -1e-18 A (breakdown included); a zero knee leaves the current
-    as it is. With ``s = sqrt(i / IK)`` the conductance is the exact derivative,
-    ``g (1 + s/2) / (1 + s)^2``.
+    The junction exponential with its reverse tail, or below ``-BV`` the
+    breakdown exponential; then ngspice's high-injection roll-off
+    ``i / (1 + sqrt(i / IK))``, IKF in the forward region (``vd >= -3 vte``) on
+    currents above 1e-18 A, IKR below it on currents under -1e-18 A (breakdown
+    included), whose exact derivative is ``g (1 + s/2) / (1 + s)^2`` with
+    ``s = sqrt(i / IK)``; GMIN in parallel; the depletion charge plus TT times
+    the current.
     """
-    knee = np.where(forward, knee_forward, knee_reverse)
-    rolled = (knee > 0) & np.where(forward, current > _KNEE_FLOOR, current < -_KNEE_FLOOR)
-    if not rolled.any():
-        return current, conductance
-    with np.errstate(invalid="ignore", divide="ignore"):
-        s = np.sqrt(np.where(rolled, np.abs(current) / np.where(rolled, knee, 1.0), 0.0))
-    return (
-        np.where(rolled, current / (1 + s), current),
-        np.where(rolled, conductance * (1 + 0.5 * s) / ((1 + s) * (1 + s)), conductance),
-    )
+    current, conductance = exponential(vd, p[_IS], p[_VTE])
+    if vd < -p[_BV]:
+        evrev = math.exp(-(p[_BV] + vd) / p[_VTB])
+        current, conductance = -p[_IS] * evrev, p[_IS] * evrev / p[_VTB]
+    if vd >= -3 * p[_VTE]:
+        knee, rolled = p[_IKF], current > _KNEE_FLOOR
+    else:
+        knee, rolled = p[_IKR], current < -_KNEE_FLOOR
+    if knee > 0 and rolled:
+        s = math.sqrt(abs(current) / knee)
+        current, conductance = current / (1 + s), conductance * (1 + 0.5 * s) / ((1 + s) * (1 + s))
+    charge, capacitance = depletion(vd, p[_CJ], p[_VJ], p[_M], p[_DEPCAP], p[_F1], p[_F2], p[_F3])
+    total, gd = current + gmin * vd, conductance + gmin
+    return total, gd, charge + p[_TT] * total, capacitance + p[_TT] * gd
+
+
+@kernel
+def _evaluate_all(table, vd, gmin, total, gd, charge, capacitance):
+    for k in range(vd.size):
+        total[k], gd[k], charge[k], capacitance[k] = _evaluate_one(table[k], vd[k], gmin)
 
 
 def limit(diodes: Diodes, v_new: np.ndarray, v_old: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -343,14 +359,27 @@ def limit(diodes: Diodes, v_new: np.ndarray, v_old: np.ndarray) -> tuple[np.ndar
     limited : ndarray of bool, shape (N,)
         Where the step was changed (ngspice does not accept the iteration then).
     """
-    d = diodes
-    new, old = np.asarray(v_new, dtype=float)[:, 0], np.asarray(v_old, dtype=float)[:, 0]
-    mirrored = new < np.minimum(0.0, -d.breakdown + 10 * d.vte_breakdown)
-    bv = np.where(np.isfinite(d.breakdown), d.breakdown, 0.0)
-    limited_breakdown, hit_breakdown = pnjlim(-(new + bv), -(old + bv), d.vte_breakdown, d.vcrit)
-    limited_forward, hit_forward = pnjlim(new, old, d.vte, d.vcrit)
-    v = np.where(mirrored, -(limited_breakdown + bv), limited_forward)
-    return v[:, None], np.where(mirrored, hit_breakdown, hit_forward)
+    new = np.ascontiguousarray(np.asarray(v_new, dtype=float)[:, 0])
+    old = np.ascontiguousarray(np.asarray(v_old, dtype=float)[:, 0])
+    v, limited = np.empty(len(new)), np.empty(len(new), dtype=np.bool_)
+    _limit_all(diodes.table, new, old, v, limited)
+    return v[:, None], limited
+
+
+@kernel
+def _limit_one(p, new, old):
+    """`pn_step` on one diode's step, mirrored about ``-BV`` below ``min(0, -BV + 10 NBV vt)``."""
+    if new < min(0.0, -p[_BV] + 10 * p[_VTB]):
+        bv = p[_BV] if math.isfinite(p[_BV]) else 0.0
+        v, limited = pn_step(-(new + bv), -(old + bv), p[_VTB], p[_VCRIT])
+        return -(v + bv), limited
+    return pn_step(new, old, p[_VTE], p[_VCRIT])
+
+
+@kernel
+def _limit_all(table, new, old, v, limited):
+    for k in range(new.size):
+        v[k], limited[k] = _limit_one(table[k], new[k], old[k])
 
 
 def initial(diodes: Diodes) -> np.ndarray:
