@@ -38,13 +38,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from . import gummel_poon
 from .bjt_parameters import GRADING_MAX, LATERAL, TABLE
+from .compiled import kernel
 from .evaluation import Branch, Evaluation, Topology
-from .junction import E, critical_voltage, pnjlim
+from .gummel_poon import Column
+from .junction import critical_voltage, pn_step
 from .parameters import ModelParameters, stack
 from .temperature import junction_at, saturation_current_at, thermal_voltage
 
@@ -76,7 +79,6 @@ TOPOLOGY = Topology(
     ),
 )
 BE, BC, BX, BB, CS, BS = range(6)  # control columns
-_MAX_EXP_ARG = 709.0  # ngspice's clamp of the substrate diode's exponent
 
 
 @dataclass(frozen=True, eq=False)
@@ -129,6 +131,15 @@ class Bjts:
     mjs: np.ndarray
     vcrit: np.ndarray  #: [V]
     sub_vcrit: np.ndarray  #: [V]
+
+    @cached_property
+    def table(self) -> np.ndarray:
+        """The parameters the kernels read, one row per instance (columns `gummel_poon.Column`), packed once."""
+        fields = {name: getattr(self, name) for name in Column.__members__ if hasattr(self, name)}
+        for junction in ("be", "bc"):
+            parts = (f"{junction}_{part}" for part in ("depcap", "f1", "f2", "f3"))
+            fields.update(zip(parts, getattr(self, f"{junction}_depletion")))
+        return np.column_stack([np.asarray(fields[name], dtype=float) for name in Column.__members__])
 
     @property
     def internal(self) -> dict[str, np.ndarray]:
@@ -261,64 +272,71 @@ def evaluate(q: Bjts, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
     Columns of ``v``: ``be``, ``bc``, ``bx``, ``bb``, ``cs``, ``bs`` (:data:`TOPOLOGY`); a
     vertical device ignores ``bs`` and a lateral one ``cs``.
     """
-    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # runaway voltages: inf, quietly
-        return _evaluate(q, v, gmin)
-
-
-def _evaluate(q: Bjts, v: np.ndarray, gmin: float) -> Evaluation:
-    v = np.asarray(v, dtype=float)
-    t, m = q.polarity, q.m
-    vbe, vbc, vbx, vbb = t * v[:, BE], t * v[:, BC], t * v[:, BX], v[:, BB]
-    ttype = t * np.where(q.lateral, -1.0, 1.0)
-    vsub = -ttype * np.where(q.lateral, v[:, BS], v[:, CS])
-    dc = gummel_poon.currents(q, vbe, vbc, gmin=gmin)
-    gx, dgx_dve, dgx_dvc = gummel_poon.base_resistance(q, dc)
-    cdsub, gdsub = _substrate_diode(q, vsub, gmin)
-    qbe, capbe, geqcb, qbc, capbc, qbx, capbx, qsub, capsub = gummel_poon.charges(q, dc, vbe, vbc, vbx, vsub)
+    v = np.ascontiguousarray(v, dtype=float)
     n = len(q)
-    sub = np.where(q.lateral, BS, CS)  # the substrate junction's control column; its current's and charge's is sub - 1
-    rows = np.arange(n)
-    current = np.zeros((n, 5))
-    current[:, 0], current[:, 1], current[:, 2] = t * m * dc.cc, t * m * dc.cb, m * gx * vbb
-    current[rows, sub - 1] = -ttype * m * cdsub
-    conductance = np.zeros((n, 5, 6))
-    conductance[:, 0, BE], conductance[:, 0, BC] = m * (dc.gm + dc.go), -m * (dc.go + dc.gmu)
-    conductance[:, 1, BE], conductance[:, 1, BC] = m * dc.gpi, m * dc.gmu
-    conductance[:, 2, BB] = m * gx
-    conductance[rows, sub - 1, sub] = m * gdsub
-    small_signal = conductance.copy()
-    conductance[:, 2, BE], conductance[:, 2, BC] = m * vbb * dgx_dve * t, m * vbb * dgx_dvc * t
-    charge = np.zeros((n, 5))
-    charge[:, 0], charge[:, 1], charge[:, 2] = t * m * qbe, t * m * qbc, t * m * qbx
-    charge[rows, sub - 1] = -ttype * m * qsub
-    capacitance = np.zeros((n, 5, 6))
-    capacitance[:, 0, BE], capacitance[:, 0, BC] = m * capbe, m * geqcb
-    capacitance[:, 1, BC], capacitance[:, 2, BX] = m * capbc, m * capbx
-    capacitance[rows, sub - 1, sub] = m * capsub
-    vectors = {
-        "ic": t * m * dc.cc,
-        "ib": t * m * (dc.cb - np.where(q.lateral, cdsub, 0.0)),
-        "ie": t * m * (-dc.cc - dc.cb + np.where(q.lateral, 0.0, cdsub)),
-        "vbe": vbe,
-        "vbc": vbc,
-        **{name: m * value for name, value in (("gm", dc.gm), ("gpi", dc.gpi), ("gmu", dc.gmu), ("go", dc.go))},
-        **{name: m * value for name, value in (("gx", gx), ("cexbc", geqcb), ("cpi", capbe), ("cmu", capbc))},
-        **{name: m * value for name, value in (("cbx", capbx), ("csub", capsub), ("qbe", qbe), ("qbc", qbc))},
-        **{name: m * value for name, value in (("qbx", qbx), ("qsub", qsub))},
-    }
-    return Evaluation(current, conductance, charge, capacitance, small_signal, vectors)
+    current, charge = np.zeros((n, 5)), np.zeros((n, 5))
+    conductance, small_signal, capacitance = np.zeros((n, 5, 6)), np.zeros((n, 5, 6)), np.zeros((n, 5, 6))
+    vectors = np.empty((len(_VECTORS), n))
+    _evaluate_all(q.table, v, float(gmin), current, conductance, small_signal, charge, capacitance, vectors)
+    return Evaluation(current, conductance, charge, capacitance, small_signal, dict(zip(_VECTORS, vectors)))
 
 
-def _substrate_diode(q: Bjts, vsub: np.ndarray, gmin: float) -> tuple[np.ndarray, np.ndarray]:
-    """ngspice's substrate diode (ISS, NS) plus GMIN; GMIN alone without ISS."""
-    vts = q.vt * q.ns
-    reverse = vsub <= -3 * vts
-    safe = np.where(reverse, vsub, -1.0)
-    arg = (3 * vts / (safe * E)) ** 3
-    ev = np.exp(np.minimum(_MAX_EXP_ARG, np.where(reverse, 0.0, vsub) / vts))
-    current = np.where(reverse, -q.sub_saturation * (1 + arg), q.sub_saturation * (ev - 1))
-    conductance = np.where(reverse, q.sub_saturation * 3 * arg / safe, q.sub_saturation * ev / vts)
-    return current + gmin * vsub, conductance + gmin
+#: the ``.op`` vectors, in the order `_evaluate_one` writes them
+_VECTORS = ("ic", "ib", "ie", "vbe", "vbc", "gm", "gpi", "gmu", "go", "gx", "cexbc", "cpi", "cmu", "cbx", "csub",
+           "qbe", "qbc", "qbx", "qsub")  # fmt: skip
+
+
+@kernel
+def _evaluate_one(p, v, gmin, current, conductance, small_signal, charge, capacitance, vectors):
+    """One BJT (its row ``p`` of `Bjts.table`) at its controls ``v``: fills its rows of the output arrays.
+
+    The Gummel-Poon kernels work in n-type terms; here the polarity, the
+    multiplier and the substrate junction's place (``cs`` or ``bs``) turn their
+    results into the topology's branches.
+    """
+    t, m, lateral = p[Column.polarity], p[Column.m], p[Column.lateral] != 0
+    vbe, vbc, vbx, vbb = t * v[BE], t * v[BC], t * v[BX], v[BB]
+    ttype = -t if lateral else t
+    sub = BS if lateral else CS  # the substrate junction's control column; its current's and charge's is sub - 1
+    vsub = -ttype * v[sub]
+    cbe, gbe, cbc, gbc, qb, dqbdve, dqbdvc, cc, cb, gm, go, gpi, gmu = gummel_poon.currents(p, vbe, vbc, gmin)
+    gx, dgx_dve, dgx_dvc = gummel_poon.base_resistance(p, cb, qb, dqbdve, dqbdvc, gpi, gmu)
+    cdsub, gdsub = gummel_poon.substrate_diode(p, vsub, gmin)
+    qbe, capbe, geqcb, qbc, capbc, qbx, capbx, qsub, capsub = gummel_poon.charges(
+        p, cbe, gbe, cbc, gbc, qb, dqbdve, dqbdvc, vbe, vbc, vbx, vsub
+    )
+    current[0], current[1], current[2] = t * m * cc, t * m * cb, m * gx * vbb
+    current[sub - 1] = -ttype * m * cdsub
+    for jacobian in (conductance, small_signal):
+        jacobian[0, BE], jacobian[0, BC] = m * (gm + go), -m * (go + gmu)
+        jacobian[1, BE], jacobian[1, BC] = m * gpi, m * gmu
+        jacobian[2, BB] = m * gx
+        jacobian[sub - 1, sub] = m * gdsub
+    conductance[2, BE], conductance[2, BC] = m * vbb * dgx_dve * t, m * vbb * dgx_dvc * t
+    charge[0], charge[1], charge[2] = t * m * qbe, t * m * qbc, t * m * qbx
+    charge[sub - 1] = -ttype * m * qsub
+    capacitance[0, BE], capacitance[0, BC] = m * capbe, m * geqcb
+    capacitance[1, BC], capacitance[2, BX] = m * capbc, m * capbx
+    capacitance[sub - 1, sub] = m * capsub
+    vectors[0], vectors[1] = t * m * cc, t * m * (cb - (cdsub if lateral else 0.0))
+    vectors[2] = t * m * (-cc - cb + (0.0 if lateral else cdsub))
+    vectors[3], vectors[4] = vbe, vbc
+    vectors[5], vectors[6], vectors[7], vectors[8], vectors[9] = m * gm, m * gpi, m * gmu, m * go, m * gx
+    vectors[10], vectors[11], vectors[12], vectors[13], vectors[14] = (
+        m * geqcb,
+        m * capbe,
+        m * capbc,
+        m * capbx,
+        m * capsub,
+    )
+    vectors[15], vectors[16], vectors[17], vectors[18] = m * qbe, m * qbc, m * qbx, m * qsub
+
+
+@kernel
+def _evaluate_all(table, v, gmin, current, conductance, small_signal, charge, capacitance, vectors):
+    for k in range(v.shape[0]):
+        _evaluate_one(table[k], v[k], gmin, current[k], conductance[k], small_signal[k], charge[k], capacitance[k],
+                      vectors[:, k])  # fmt: skip
 
 
 def limit(q: Bjts, v_new: np.ndarray, v_old: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -332,16 +350,29 @@ def limit(q: Bjts, v_new: np.ndarray, v_old: np.ndarray) -> tuple[np.ndarray, np
     limited : ndarray of bool, shape (N,)
         Where a junction's step was changed.
     """
-    new, old = np.array(v_new, dtype=float), np.asarray(v_old, dtype=float)
-    t = q.polarity
-    ttype = t * np.where(q.lateral, -1.0, 1.0)
-    vbe, hit_be = pnjlim(t * new[:, BE], t * old[:, BE], q.vt, q.vcrit)
-    vbc, hit_bc = pnjlim(t * new[:, BC], t * old[:, BC], q.vt, q.vcrit)
-    sub = np.where(q.lateral, BS, CS)
-    rows = np.arange(len(q))
-    vsub, hit_sub = pnjlim(-ttype * new[rows, sub], -ttype * old[rows, sub], q.vt, q.sub_vcrit)
-    new[:, BE], new[:, BC], new[rows, sub] = t * vbe, t * vbc, -ttype * vsub
-    return new, hit_be | hit_bc | hit_sub
+    new, old = np.array(v_new, dtype=float, order="C"), np.ascontiguousarray(v_old, dtype=float)
+    limited = np.empty(len(new), dtype=np.bool_)
+    _limit_all(q.table, new, old, limited)
+    return new, limited
+
+
+@kernel
+def _limit_one(p, new, old):
+    """`pn_step` on one BJT's vbe, vbc and substrate junction, in n-type terms, in place in ``new``."""
+    t, vt = p[Column.polarity], p[Column.vt]
+    ttype = -t if p[Column.lateral] != 0 else t
+    sub = BS if p[Column.lateral] != 0 else CS
+    vbe, hit_be = pn_step(t * new[BE], t * old[BE], vt, p[Column.vcrit])
+    vbc, hit_bc = pn_step(t * new[BC], t * old[BC], vt, p[Column.vcrit])
+    vsub, hit_sub = pn_step(-ttype * new[sub], -ttype * old[sub], vt, p[Column.sub_vcrit])
+    new[BE], new[BC], new[sub] = t * vbe, t * vbc, -ttype * vsub
+    return hit_be or hit_bc or hit_sub
+
+
+@kernel
+def _limit_all(table, new, old, limited):
+    for k in range(new.shape[0]):
+        limited[k] = _limit_one(table[k], new[k], old[k])
 
 
 def initial(q: Bjts) -> np.ndarray:

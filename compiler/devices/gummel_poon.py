@@ -1,12 +1,14 @@
-"""The Gummel-Poon equations of ngspice's level-1 BJT, on n-type-normalised junction voltages.
+"""The Gummel-Poon equations of ngspice's level-1 BJT, for one instance, on n-type-normalised junction voltages.
 
-Pure functions of numpy arrays (one entry per instance), each returning
+Compiled scalar kernels (`netc.compiler.devices.compiled`) that
+:mod:`netc.compiler.devices.bjt` calls once per instance; each returns its
 values with their exact partial derivatives with respect to ``vbe`` and
-``vbc``; :mod:`netc.compiler.devices.bjt` applies polarity, the multiplier
-and the topology. The names follow ngspice's ``bjtload.c``: ``cbe``/``gbe``
-the forward diode, ``cben`` the B-E leakage, ``qb`` the normalised base
-charge, ``cc``/``cb`` the collector and base currents, and the small-signal
-``gm``, ``go``, ``gpi``, ``gmu``, ``gx`` ngspice reports.
+``vbc``, per unit multiplier, and reads the instance's parameters from its
+row ``p`` of the packed table whose columns `Column` names. The names follow
+ngspice's ``bjtload.c``: ``cbe``/``gbe`` the forward diode, ``cben`` the B-E
+leakage, ``qb`` the normalised base charge, ``cc``/``cb`` the collector and
+base currents, and the small-signal ``gm``, ``go``, ``gpi``, ``gmu``, ``gx``
+ngspice reports.
 
 References
 ----------
@@ -16,68 +18,77 @@ transistors", Bell System Technical Journal 49(5), 1970.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import enum
+import math
 
-import numpy as np
+from .compiled import kernel
+from .junction import E, depletion, exponential
 
-from .junction import depletion_charge, junction_current
+__all__ = ["Column", "currents", "base_resistance", "substrate_diode", "charges"]
 
-__all__ = ["Currents", "currents", "base_resistance", "charges"]
-
-
-@dataclass(frozen=True, eq=False)
-class Currents:
-    """The DC part of ngspice's BJT at one bias (per unit multiplier)."""
-
-    cbe: np.ndarray  #: forward diode current IS (exp(vbe/(NF vt)) - 1)
-    gbe: np.ndarray
-    cbc: np.ndarray  #: reverse diode current
-    gbc: np.ndarray
-    qb: np.ndarray  #: normalised base charge
-    dqbdve: np.ndarray
-    dqbdvc: np.ndarray
-    cc: np.ndarray  #: collector current, into the internal collector
-    cb: np.ndarray  #: base current, into the internal base
-    gm: np.ndarray  #: d cc / d vbe - go
-    go: np.ndarray  #: -(d cc / d vbc) - gmu
-    gpi: np.ndarray  #: d cb / d vbe
-    gmu: np.ndarray  #: d cb / d vbc
+#: the columns of a BJT's packed parameter row: `netc.compiler.devices.bjt.Bjts`'s fields, flags as 0/1 and the
+#: depletion tuples spelt out
+Column = enum.IntEnum(
+    "Column",
+    [
+        *("polarity", "lateral", "m", "vt", "nf", "nr", "ne", "nc", "ns"),
+        *("be_saturation", "bc_saturation", "be_leakage", "bc_leakage", "sub_saturation"),
+        *("bf", "br", "inv_vaf", "inv_var", "inv_ikf", "inv_ikr", "nkf", "nkf_given", "rb", "rbm", "irb"),
+        *("tf", "tr", "xtf", "inv_vtf", "itf"),
+        *("cje", "vje", "mje", "be_depcap", "be_f1", "be_f2", "be_f3"),
+        *("cjc", "vjc", "mjc", "xcjc", "bc_depcap", "bc_f1", "bc_f2", "bc_f3"),
+        *("cjs", "vjs", "mjs", "vcrit", "sub_vcrit"),
+    ],
+    start=0,
+)
+C = Column  # the short name of the kernels' many look-ups
+_MAX_EXP_ARG = 709.0  # ngspice's clamp of the substrate diode's exponent
 
 
-def currents(q, vbe: np.ndarray, vbc: np.ndarray, *, gmin: float) -> Currents:
+@kernel
+def currents(p, vbe, vbc, gmin):
     """Transport and leakage currents, base charge, and their derivatives (``bjtload.c``).
 
-    ``q`` is a :class:`~netc.compiler.devices.bjt.Bjts`; GMIN sits across each
-    junction's leakage diode, as in ngspice.
+    Returns ``(cbe, gbe, cbc, gbc, qb, dqbdve, dqbdvc, cc, cb, gm, go, gpi,
+    gmu)``: the forward and reverse diodes, the base charge and its partials,
+    the collector and base currents, and ``gm = d cc / d vbe - go``, ``go =
+    -(d cc / d vbc) - gmu``, ``gpi = d cb / d vbe``, ``gmu = d cb / d vbc``.
+    GMIN sits across each junction's leakage diode, as in ngspice.
     """
-    cbe, gbe = junction_current(vbe, q.be_saturation, q.vt * q.nf)
-    cben, gben = junction_current(vbe, q.be_leakage, q.vt * q.ne)
-    cbc, gbc = junction_current(vbc, q.bc_saturation, q.vt * q.nr)
-    cbcn, gbcn = junction_current(vbc, q.bc_leakage, q.vt * q.nc)
+    vt = p[C.vt]
+    cbe, gbe = exponential(vbe, p[C.be_saturation], vt * p[C.nf])
+    cben, gben = exponential(vbe, p[C.be_leakage], vt * p[C.ne])
+    cbc, gbc = exponential(vbc, p[C.bc_saturation], vt * p[C.nr])
+    cbcn, gbcn = exponential(vbc, p[C.bc_leakage], vt * p[C.nc])
     cben, gben = cben + gmin * vbe, gben + gmin
     cbcn, gbcn = cbcn + gmin * vbc, gbcn + gmin
-    q1 = 1 / (1 - q.inv_vaf * vbc - q.inv_var * vbe)
-    q2 = q.inv_ikf * cbe + q.inv_ikr * cbc
-    arg = np.maximum(0.0, 1 + 4 * q2)
-    nkf = np.where(q.nkf_given, q.nkf, 0.5)
-    safe = np.where(arg != 0, arg, 1.0)
-    sqarg = np.where(arg != 0, np.where(q.nkf_given, safe**nkf, np.sqrt(safe)), 1.0)
-    # d sqarg / d q2 / 2: 1/sqarg for the square root, 2 NKF sqarg/arg for the power
-    half_slope = np.where(q.nkf_given, 2 * sqarg * nkf / safe, 1 / sqarg)
-    rolloff = (q.inv_ikf != 0) | (q.inv_ikr != 0)
-    qb = np.where(rolloff, q1 * (1 + sqarg) / 2, q1)
-    dqbdve = np.where(rolloff, q1 * (qb * q.inv_var + q.inv_ikf * gbe * half_slope), q1 * qb * q.inv_var)
-    dqbdvc = np.where(rolloff, q1 * (qb * q.inv_vaf + q.inv_ikr * gbc * half_slope), q1 * qb * q.inv_vaf)
-    cc = (cbe - cbc) / qb - cbc / q.br - cbcn
-    cb = cbe / q.bf + cben + cbc / q.br + cbcn
+    inv_vaf, inv_var, inv_ikf, inv_ikr = p[C.inv_vaf], p[C.inv_var], p[C.inv_ikf], p[C.inv_ikr]
+    q1 = 1 / (1 - inv_vaf * vbc - inv_var * vbe)
+    if inv_ikf != 0 or inv_ikr != 0:  # high injection: qb = q1 (1 + (1 + 4 q2)^NKF) / 2
+        arg = 1 + 4 * (inv_ikf * cbe + inv_ikr * cbc)
+        if arg < 0:
+            arg = 0.0
+        given = p[C.nkf_given] != 0
+        safe = arg if arg != 0 else 1.0
+        sqarg = 1.0 if arg == 0 else (safe ** p[C.nkf] if given else math.sqrt(safe))
+        # d sqarg / d q2 / 2: 1/sqarg for the square root, 2 NKF sqarg/arg for the power
+        half_slope = 2 * sqarg * p[C.nkf] / safe if given else 1 / sqarg
+        qb = q1 * (1 + sqarg) / 2
+        dqbdve = q1 * (qb * inv_var + inv_ikf * gbe * half_slope)
+        dqbdvc = q1 * (qb * inv_vaf + inv_ikr * gbc * half_slope)
+    else:
+        qb = q1
+        dqbdve, dqbdvc = q1 * qb * inv_var, q1 * qb * inv_vaf
+    bf, br = p[C.bf], p[C.br]
+    cc = (cbe - cbc) / qb - cbc / br - cbcn
+    cb = cbe / bf + cben + cbc / br + cbcn
     go = (gbc + (cbe - cbc) * dqbdvc / qb) / qb
     gm = (gbe - (cbe - cbc) * dqbdve / qb) / qb - go
-    return Currents(
-        cbe, gbe, cbc, gbc, qb, dqbdve, dqbdvc, cc, cb, gm, go, gpi=gbe / q.bf + gben, gmu=gbc / q.br + gbcn
-    )
+    return cbe, gbe, cbc, gbc, qb, dqbdve, dqbdvc, cc, cb, gm, go, gbe / bf + gben, gbc / br + gbcn
 
 
-def base_resistance(q, dc: Currents) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+@kernel
+def base_resistance(p, cb, qb, dqbdve, dqbdvc, gpi, gmu):
     """ngspice's base conductance ``gx`` [S] and its partials with respect to vbe and vbc.
 
     Without IRB the base resistance is ``RBM + (RB - RBM)/qb``; with IRB it
@@ -87,47 +98,62 @@ def base_resistance(q, dc: Currents) -> tuple[np.ndarray, np.ndarray, np.ndarray
     drop the partials); the partials returned here make the Jacobian exact.
     A zero resistance gives ``gx = 0`` (no internal base node).
     """
-    rbpr, rbpi = q.rbm, q.rb - q.rbm
-    with np.errstate(divide="ignore", invalid="ignore"):
-        # without IRB: R = rbpr + rbpi/qb
-        r_plain = rbpr + rbpi / dc.qb
-        dr_plain = -rbpi / dc.qb**2
-        dr_dve_plain, dr_dvc_plain = dr_plain * dc.dqbdve, dr_plain * dc.dqbdvc
-        # with IRB: R = rbpr + 3 rbpi h(z), z = z(a), a = max(cb/IRB, 1e-9)
-        irb = np.where(q.irb != 0, q.irb, 1.0)
-        ratio = dc.cb / irb
-        a = np.maximum(ratio, 1e-9)
-        root = np.sqrt(1 + 14.59025 * a)
-        z = (-1 + root) / 2.4317 / np.sqrt(a)
-        t = np.tan(z)
-        h = (t - z) / z / t / t
-        dz_da = (14.59025 * np.sqrt(a) / (2 * root) - (-1 + root) / (2 * np.sqrt(a))) / (2.4317 * a)
-        dh_dz = _dh_dz(z, t)
-        da = np.where(ratio > 1e-9, 1 / irb, 0.0)
-        slope = 3 * rbpi * dh_dz * dz_da * da
-        r_irb = rbpr + 3 * rbpi * h
-    use_irb = q.irb != 0
-    resistance = np.where(use_irb, r_irb, r_plain)
-    dr_dve = np.where(use_irb, slope * dc.gpi, dr_dve_plain)
-    dr_dvc = np.where(use_irb, slope * dc.gmu, dr_dvc_plain)
-    nonzero = resistance != 0
-    gx = np.where(nonzero, 1 / np.where(nonzero, resistance, 1.0), 0.0)
-    return gx, np.where(nonzero, -gx * gx * dr_dve, 0.0), np.where(nonzero, -gx * gx * dr_dvc, 0.0)
+    rbpr, irb = p[C.rbm], p[C.irb]
+    rbpi = p[C.rb] - rbpr
+    if irb != 0:  # R = rbpr + 3 rbpi h(z), z = z(a), a = max(cb/IRB, 1e-9)
+        ratio = cb / irb
+        a = 1e-9 if ratio < 1e-9 else ratio
+        root = math.sqrt(1 + 14.59025 * a)
+        z = (-1 + root) / 2.4317 / math.sqrt(a)
+        t = math.tan(z)
+        dz_da = (14.59025 * math.sqrt(a) / (2 * root) - (-1 + root) / (2 * math.sqrt(a))) / (2.4317 * a)
+        da = 1 / irb if ratio > 1e-9 else 0.0
+        slope = 3 * rbpi * _dh_dz(z, t) * dz_da * da
+        resistance = rbpr + 3 * rbpi * ((t - z) / z / t / t)
+        dr_dve, dr_dvc = slope * gpi, slope * gmu
+    else:  # R = rbpr + rbpi/qb
+        resistance = rbpr + rbpi / qb
+        dr = -rbpi / qb**2
+        dr_dve, dr_dvc = dr * dqbdve, dr * dqbdvc
+    if resistance == 0:
+        return 0.0, 0.0, 0.0
+    gx = 1 / resistance
+    return gx, -gx * gx * dr_dve, -gx * gx * dr_dvc
 
 
 #: Taylor coefficients of dh/dz, h(z) = (tan z - z) / (z tan² z), in odd powers z, z³, ..., z¹¹
 _DH_SERIES = (-8 / 45, -16 / 315, -16 / 1575, -32 / 18711, -11056 / 42567525, -32 / 868725)
 
 
-def _dh_dz(z: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """dh/dz of the IRB base-resistance factor; its closed form loses z⁻² digits, so a series below z = 0.1."""
-    closed = (t * t * z * t * t - (t - z) * (t * t + 2 * z * t * (1 + t * t))) / (z * z * t**4)
-    z2 = z * z
-    series = z * sum(c * z2**k for k, c in enumerate(_DH_SERIES))
-    return np.where(z < 0.1, series, closed)
+@kernel
+def _dh_dz(z, t):
+    """dh/dz of the IRB base-resistance factor at ``z`` (``t = tan z``); its closed form loses z⁻² digits, so a
+    series below z = 0.1."""
+    if z < 0.1:
+        z2, power, total = z * z, 1.0, 0.0
+        for c in _DH_SERIES:
+            total += c * power
+            power *= z2
+        return z * total
+    return (t * t * z * t * t - (t - z) * (t * t + 2 * z * t * (1 + t * t))) / (z * z * t**4.0)
 
 
-def charges(q, dc: Currents, vbe, vbc, vbx, vsub):
+@kernel
+def substrate_diode(p, vsub, gmin):
+    """ngspice's substrate diode (ISS, NS) plus GMIN, current and conductance; GMIN alone without ISS."""
+    vts, iss = p[C.vt] * p[C.ns], p[C.sub_saturation]
+    if vsub <= -3 * vts:
+        arg = (3 * vts / (vsub * E)) ** 3.0
+        current, conductance = -iss * (1 + arg), iss * 3 * arg / vsub
+    else:
+        x = vsub / vts
+        ev = math.exp(_MAX_EXP_ARG if x > _MAX_EXP_ARG else x)
+        current, conductance = iss * (ev - 1), iss * ev / vts
+    return current + gmin * vsub, conductance + gmin
+
+
+@kernel
+def charges(p, cbe, gbe, cbc, gbc, qb, dqbdve, dqbdvc, vbe, vbc, vbx, vsub):
     """Junction and diffusion charges with their derivatives (``bjtload.c``'s charge storage).
 
     Returns ``(qbe, capbe, geqcb, qbc, capbc, qbx, capbx, qsub, capsub)``:
@@ -136,34 +162,37 @@ def charges(q, dc: Currents, vbe, vbc, vbx, vsub):
     junction voltage. For vbe <= 0 ngspice takes the diffusion charge as
     ``TF cbe``, without the base-charge and XTF factors.
     """
-    active = (q.tf != 0) & (vbe > 0)
-    argtf = np.where(q.inv_vtf != 0, q.xtf * np.exp(np.where(q.xtf != 0, vbc * q.inv_vtf, 0.0)), q.xtf)
-    arg2 = argtf
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ratio = np.where(q.itf != 0, dc.cbe / (dc.cbe + q.itf), 0.0)
-    high = (q.xtf != 0) & (q.itf != 0)
-    argtf = np.where(high, argtf * ratio * ratio, argtf)
-    arg2 = np.where(high, argtf * (3 - ratio - ratio), arg2)
-    arg3 = dc.cbe * argtf * q.inv_vtf
-    cbe_q = np.where(active, dc.cbe * (1 + argtf) / dc.qb, dc.cbe)
-    gbe_q = np.where(active, (dc.gbe * (1 + arg2) - cbe_q * dc.dqbdve) / dc.qb, dc.gbe)
-    geqcb = np.where(active, q.tf * (arg3 - cbe_q * dc.dqbdvc) / dc.qb, 0.0)
-    qbe, capbe = depletion_charge(vbe, q.cje, q.vje, q.mje, *q.be_depletion)
-    qbc, capbc = depletion_charge(vbc, q.cjc * q.xcjc, q.vjc, q.mjc, *q.bc_depletion)
-    qbx, capbx = depletion_charge(vbx, q.cjc * (1 - q.xcjc), q.vjc, q.mjc, *q.bc_depletion)
-    reverse = vsub < 0
-    arg = 1 - np.where(reverse, vsub, 0.0) / q.vjs
-    sarg = np.exp(-q.mjs * np.log(arg))
-    qsub = np.where(
-        reverse, q.vjs * q.cjs * (1 - arg * sarg) / (1 - q.mjs), vsub * q.cjs * (1 + q.mjs * vsub / (2 * q.vjs))
-    )
-    capsub = np.where(reverse, q.cjs * sarg, q.cjs * (1 + q.mjs * vsub / q.vjs))
+    tf, xtf, inv_vtf, itf = p[C.tf], p[C.xtf], p[C.inv_vtf], p[C.itf]
+    if tf != 0 and vbe > 0:
+        argtf = xtf * math.exp(vbc * inv_vtf if xtf != 0 else 0.0) if inv_vtf != 0 else xtf
+        arg2 = argtf
+        if xtf != 0 and itf != 0:
+            ratio = cbe / (cbe + itf)
+            argtf = argtf * ratio * ratio
+            arg2 = argtf * (3 - ratio - ratio)
+        cbe_q = cbe * (1 + argtf) / qb
+        gbe_q = (gbe * (1 + arg2) - cbe_q * dqbdve) / qb
+        geqcb = tf * (cbe * argtf * inv_vtf - cbe_q * dqbdvc) / qb
+    else:
+        cbe_q, gbe_q, geqcb = cbe, gbe, 0.0
+    cjc, vjc, mjc, xcjc = p[C.cjc], p[C.vjc], p[C.mjc], p[C.xcjc]
+    depcap, f1, f2, f3 = p[C.bc_depcap], p[C.bc_f1], p[C.bc_f2], p[C.bc_f3]
+    qbe, capbe = depletion(vbe, p[C.cje], p[C.vje], p[C.mje], p[C.be_depcap], p[C.be_f1], p[C.be_f2], p[C.be_f3])
+    qbc, capbc = depletion(vbc, cjc * xcjc, vjc, mjc, depcap, f1, f2, f3)
+    qbx, capbx = depletion(vbx, cjc * (1 - xcjc), vjc, mjc, depcap, f1, f2, f3)
+    cjs, vjs, mjs = p[C.cjs], p[C.vjs], p[C.mjs]
+    if vsub < 0:
+        arg = 1 - vsub / vjs
+        sarg = math.exp(-mjs * math.log(arg))
+        qsub, capsub = vjs * cjs * (1 - arg * sarg) / (1 - mjs), cjs * sarg
+    else:
+        qsub, capsub = vsub * cjs * (1 + mjs * vsub / (2 * vjs)), cjs * (1 + mjs * vsub / vjs)
     return (
-        q.tf * cbe_q + qbe,
-        q.tf * gbe_q + capbe,
+        tf * cbe_q + qbe,
+        tf * gbe_q + capbe,
         geqcb,
-        q.tr * dc.cbc + qbc,
-        q.tr * dc.gbc + capbc,
+        p[C.tr] * cbc + qbc,
+        p[C.tr] * gbc + capbc,
         qbx,
         capbx,
         qsub,

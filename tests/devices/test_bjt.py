@@ -136,10 +136,11 @@ def _points_inside(q: bjt.Bjts, n: int, seed: int) -> np.ndarray:
     edges_bc = np.array([-3 * q.vt[0] * q.nr[0], -3 * q.vt[0] * q.nc[0], q.bc_depletion[0][0]])
     far = lambda x, edges: np.min(np.abs(x[:, None] - edges[None, :]), axis=1) > 3e-3
     keep = far(v[:, 0], edges_be) & far(v[:, 1], edges_bc) & far(v[:, 2], edges_bc) & far(vsub, np.array([0.0]))
-    if (q.irb != 0).any():  # ngspice's IRB formula loses digits at small cb/IRB: compare where it keeps them
-        keep &= gummel_poon.currents(q, v[:, 0], v[:, 1], gmin=0.0).cb / q.irb > 1e-4
     ttype = np.where(q.lateral[:n], -1.0, 1.0) * t
     controls = np.column_stack([t * v[:, 0], t * v[:, 1], t * v[:, 2], v[:, 3], -ttype * vsub, -ttype * vsub])
+    if (q.irb != 0).any():  # ngspice's IRB formula loses digits at small cb/IRB: compare where it keeps them
+        base_current = bjt.evaluate(q, controls, gmin=0.0).current[:, 1] * t / q.m  # the be branch carries t m cb
+        keep &= base_current / q.irb > 1e-4
     return controls[keep]
 
 
@@ -162,9 +163,8 @@ def test_the_irb_slope_series_meets_its_closed_form():
     z = np.linspace(0.05, 0.2, 31)
     t = np.tan(z)
     closed = (t * t * z * t * t - (t - z) * (t * t + 2 * z * t * (1 + t * t))) / (z * z * t**4)
-    series = gummel_poon._dh_dz(np.full_like(z, 0.05), np.tan(np.full_like(z, 0.05)))
-    assert series[0] == pytest.approx(closed[0], rel=1e-12)
-    np.testing.assert_allclose(gummel_poon._dh_dz(z, t), closed, rtol=1e-9)
+    assert gummel_poon._dh_dz(0.05, np.tan(0.05)) == pytest.approx(closed[0], rel=1e-12)
+    np.testing.assert_allclose([gummel_poon._dh_dz(zk, tk) for zk, tk in zip(z, t)], closed, rtol=1e-9)
 
 
 def test_small_signal_drops_only_the_base_resistance_partials():
