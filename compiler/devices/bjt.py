@@ -272,13 +272,22 @@ def evaluate(q: Bjts, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
     Columns of ``v``: ``be``, ``bc``, ``bx``, ``bb``, ``cs``, ``bs`` (:data:`TOPOLOGY`); a
     vertical device ignores ``bs`` and a lateral one ``cs``.
     """
-    v = np.ascontiguousarray(v, dtype=float)
+    v = _controls(q, v)
     n = len(q)
     current, charge = np.zeros((n, 5)), np.zeros((n, 5))
     conductance, small_signal, capacitance = np.zeros((n, 5, 6)), np.zeros((n, 5, 6)), np.zeros((n, 5, 6))
     vectors = np.empty((len(_VECTORS), n))
     _evaluate_all(q.table, v, float(gmin), current, conductance, small_signal, charge, capacitance, vectors)
     return Evaluation(current, conductance, charge, capacitance, small_signal, dict(zip(_VECTORS, vectors)))
+
+
+def _controls(q: Bjts, v) -> np.ndarray:
+    """The (N, 6) controls ``v`` as the kernels read them, a contiguous float array; another shape raises ValueError
+    (the kernels do not check bounds)."""
+    v = np.ascontiguousarray(v, dtype=float)
+    if v.shape != (len(q), 6):
+        raise ValueError(f"{len(q)} BJTs take controls of shape ({len(q)}, 6), not {v.shape}")
+    return v
 
 
 #: the ``.op`` vectors, in the order `_evaluate_one` writes them
@@ -350,7 +359,7 @@ def limit(q: Bjts, v_new: np.ndarray, v_old: np.ndarray) -> tuple[np.ndarray, np
     limited : ndarray of bool, shape (N,)
         Where a junction's step was changed.
     """
-    new, old = np.array(v_new, dtype=float, order="C"), np.ascontiguousarray(v_old, dtype=float)
+    new, old = _controls(q, v_new).copy(), _controls(q, v_old)
     limited = np.empty(len(new), dtype=np.bool_)
     _limit_all(q.table, new, old, limited)
     return new, limited

@@ -296,7 +296,7 @@ def evaluate(diodes: Diodes, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluatio
     ``gd``; the diffusion charge is TT times ``id``, GMIN's part included, as
     ngspice 39 has it).
     """
-    vd = np.ascontiguousarray(np.asarray(v, dtype=float)[:, 0])
+    vd = _junction_voltages(diodes, v)
     n = len(vd)
     total, gd, charge, capacitance = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     _evaluate_all(diodes.table, vd, float(gmin), total, gd, charge, capacitance)
@@ -308,6 +308,15 @@ def evaluate(diodes: Diodes, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluatio
         small_signal=gd[:, None, None],
         vectors={"id": total, "gd": gd, "cd": capacitance},
     )
+
+
+def _junction_voltages(diodes: Diodes, v) -> np.ndarray:
+    """The (N, 1) voltages ``v`` as the kernels read them, contiguous and 1-D; another shape raises ValueError
+    (the kernels do not check bounds)."""
+    v = np.asarray(v, dtype=float)
+    if v.shape != (len(diodes), 1):
+        raise ValueError(f"{len(diodes)} diodes take voltages of shape ({len(diodes)}, 1), not {v.shape}")
+    return np.ascontiguousarray(v[:, 0])
 
 
 _KNEE_FLOOR = 1e-18  # ngspice's: currents this small pass the knee unchanged [A]
@@ -359,8 +368,7 @@ def limit(diodes: Diodes, v_new: np.ndarray, v_old: np.ndarray) -> tuple[np.ndar
     limited : ndarray of bool, shape (N,)
         Where the step was changed (ngspice does not accept the iteration then).
     """
-    new = np.ascontiguousarray(np.asarray(v_new, dtype=float)[:, 0])
-    old = np.ascontiguousarray(np.asarray(v_old, dtype=float)[:, 0])
+    new, old = _junction_voltages(diodes, v_new), _junction_voltages(diodes, v_old)
     v, limited = np.empty(len(new)), np.empty(len(new), dtype=np.bool_)
     _limit_all(diodes.table, new, old, v, limited)
     return v[:, None], limited

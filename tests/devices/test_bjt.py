@@ -214,3 +214,11 @@ def test_a_newton_solve_on_this_api_reaches_ngspices_operating_point():
     ref = ngspice.run_op("stage\n" + "\n".join(deck) + "\n.end\n", ["v(c)", "v(b)"])
     assert volts[nodes.index("c")] == pytest.approx(ref["v(c)"], rel=1e-8)
     assert volts[nodes.index("b")] == pytest.approx(ref["v(b)"], rel=1e-8)
+
+
+def test_controls_of_another_shape_raise_rather_than_reach_past_the_parameters():
+    q = bjt.build([resolve_model("npn", {})] * 2)
+    with pytest.raises(ValueError, match=r"shape \(2, 6\)"):
+        bjt.evaluate(q, np.zeros((3, 6)))
+    with pytest.raises(ValueError, match=r"shape \(2, 6\)"):
+        bjt.limit(q, np.zeros((2, 6)), np.zeros((2, 5)))

@@ -159,3 +159,11 @@ def test_shapes_names_and_internal_node():
     assert devices.internal["#a"].tolist() == [True, False] and len(devices) == 2
     assert diode.TOPOLOGY.state_names("D1") == ["v_D1"]
     np.testing.assert_allclose(diode.initial(devices)[:, 0], devices.vcrit)
+
+
+def test_voltages_of_another_shape_raise_rather_than_reach_past_the_parameters():
+    devices = diode.build([resolve_model("D", {})] * 2)
+    with pytest.raises(ValueError, match=r"shape \(2, 1\)"):
+        diode.evaluate(devices, np.zeros((3, 1)))
+    with pytest.raises(ValueError, match=r"shape \(2, 1\)"):
+        diode.limit(devices, np.zeros((2, 1)), np.zeros((1, 1)))
