@@ -23,7 +23,6 @@ import scipy.sparse as sp
 
 from netc.compiler.linearize import Linearization
 from netc.compiler.linearize.affine import absolute_state, split_drift, teixeira_zak
-from netc.compiler.lti.controllability import state_element
 from netc.compiler.lti.model import StateSpace
 from netc.compiler.lti.signals import NamedSignals
 from netc.compiler.mna.outputs import resolve_outputs
@@ -170,12 +169,10 @@ class Compilation(NamedSignals):
 
     @cached_property
     def energy_scales(self) -> np.ndarray | None:
+        r = self.reduction
         scales = []
-        for state in self.states:
-            name = state_element(state)
-            value = (
-                getattr(self.circuit.element(name), "value", None) if name and self.circuit.has_element(name) else None
-            )
+        for element in (r.candidates.elements[i] for i in r.realization.selected):
+            value = getattr(element, "value", None) if self.circuit.has_element(element.name) else None
             if not value:
                 return None
             scales.append(np.sqrt(abs(float(value))))

@@ -29,7 +29,9 @@ Modelica       :func:`modelica_identifier`: each run of characters other than
 SPICE          :func:`spice_element_name`: an element whose flattened name
                does not start with its kind letter gets the letter and a
                ``.`` in front, ngspice's own spelling of a flattened instance:
-               ``X1.R1`` -> ``R.X1.R1``; node names are unchanged
+               ``X1.R1`` -> ``R.X1.R1``; node names are unchanged. States read
+               the spelling back (:func:`unflattened_name`), so that the
+               export's states are the original's: ``v_X1.C1``
 LaTeX          typeset, not mapped (``netc.compiler.exporters.latex``): ``v_C1``
                -> ``v_{C1}``
 =============  ==============================================================
@@ -48,6 +50,7 @@ __all__ = [
     "modelica_identifier",
     "modelica_identifiers",
     "spice_element_name",
+    "unflattened_name",
 ]
 
 _MODELICA_INVALID = re.compile(r"[^A-Za-z0-9_]+")
@@ -124,3 +127,18 @@ def modelica_identifiers(names: Iterable[str], *, taken: Iterable[str] = ()) -> 
 def spice_element_name(name: str, letter: str) -> str:
     """The SPICE name of element ``name`` whose card starts with ``letter``: ``X1.R1`` -> ``R.X1.R1``."""
     return name if name[:1].upper() == letter.upper() else f"{letter.upper()}.{name}"
+
+
+def unflattened_name(name: str, letter: str) -> str:
+    """The hierarchical name that ngspice's spelling of a flattened element stands for: ``C.X1.C1`` -> ``X1.C1``.
+
+    The inverse of :func:`spice_element_name` for the names it prefixes: a
+    card ``letter.path`` whose ``path`` is itself hierarchical (an instance's
+    ``X1.C1``, a LAPLACE source's ``E1.x1``). Other names are unchanged
+    (``C1``, ``C.1``, ``Cx.y``).
+
+    >>> unflattened_name("C.E1.x1", "C"), unflattened_name("C.1", "C"), unflattened_name("L.X1.L1", "C")
+    ('E1.x1', 'C.1', 'L.X1.L1')
+    """
+    head, _, path = name.partition(".")
+    return path if head.upper() == letter.upper() and "." in path else name

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from netc.netlist.circuit import AcSweep, Circuit, DcSweep, OperatingPoint, Transient
+from netc.netlist.circuit import GROUND, AcSweep, Circuit, DcSweep, OperatingPoint, Transient
 from netc.netlist.kinds import KIND_NAMED
 from netc.netlist.waveforms import Exponential, PiecewiseLinear, Pulse, Sine
 
@@ -148,6 +148,13 @@ def _option(name: str, value) -> str:
     return f"{name}={exact(value) if isinstance(value, (int, float)) else value}"
 
 
+def _introduced_nodes(circuit: Circuit) -> list[str]:
+    """The nodes (lower case) in the order the written cards introduce them, the order netc reads them back in."""
+    seen = dict.fromkeys(node.lower() for element in circuit.elements for node in element.nodes)
+    seen.pop(GROUND, None)
+    return list(seen)
+
+
 def circuit_spice(circuit: Circuit) -> str:
     """The flattened ``circuit`` as an ngspice netlist that netc reads back to the same circuit.
 
@@ -155,7 +162,11 @@ def circuit_spice(circuit: Circuit) -> str:
     value (``IC=`` kept; sources with ``DC``, ``AC mag phase`` and their
     waveform); ``.ic``; ``.options``; the analyses; the outputs as one
     ``.probe`` line and, for each of ``.tran``, ``.ac`` and ``.dc``, a
-    ``.print`` line of the same signals; ``.end``.
+    ``.print`` line of the same signals; ``.end``. A circuit without outputs
+    whose nodes the cards would introduce in another order (the internal
+    nodes of a LAPLACE source or a macromodel, which the original adds after
+    its cards' nodes) gets every node voltage, in its own order, as its
+    ``.probe`` line: the export's default outputs are the original's.
 
     Parameters
     ----------
@@ -199,5 +210,7 @@ def circuit_spice(circuit: Circuit) -> str:
         kinds = {Transient: "tran", AcSweep: "ac", DcSweep: "dc"}
         printed = [kind for cls, kind in kinds.items() if circuit.analysis(cls) is not None]
         lines += [f".print {kind} {signals}" for kind in printed]
+    elif _introduced_nodes(circuit) != [node.lower() for node in circuit.nodes]:
+        lines.append(".probe " + " ".join(f"v({node})" for node in circuit.nodes))
     lines.append(".end")
     return "\n".join(lines) + "\n"

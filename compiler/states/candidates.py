@@ -8,12 +8,14 @@ equations is  E = P^T M P.
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
 
+from netc.compiler.exporters.names import unflattened_name
 from netc.compiler.mna.triplets import csr
 from netc.compiler.mna.unknowns import Unknowns
 from netc.netlist import elements as el
@@ -23,7 +25,20 @@ __all__ = ["Candidates", "find_candidates", "state_name"]
 
 
 def state_name(element: el.Capacitor | el.Inductor) -> str:
-    """``v_C1`` for a capacitor, ``i_L1`` for an inductor (``v_X1.C1`` inside X1)."""
+    """``v_C1`` for a capacitor, ``i_L1`` for an inductor (``v_X1.C1`` inside X1).
+
+    A card spelled as ngspice spells a flattened element, ``C.X1.C1`` (the
+    spelling of netc's SPICE export, ``netc.compiler.exporters.names``), is
+    named after the element it stands for, ``v_X1.C1``: an exported netlist
+    has the states of the original. (`Candidates.names` keeps the card's own
+    name where that would repeat another state's.)
+    """
+    if isinstance(element, el.Capacitor):
+        return "v_" + unflattened_name(element.name, "C")
+    return "i_" + unflattened_name(element.name, "L")
+
+
+def _own_name(element: el.Capacitor | el.Inductor) -> str:
     return ("v_" if isinstance(element, el.Capacitor) else "i_") + element.name
 
 
@@ -55,7 +70,13 @@ class Candidates:
 
     @cached_property
     def names(self) -> tuple[str, ...]:
-        return tuple(state_name(e) for e in self.elements)
+        """The state name of each candidate (`state_name`), unique: a card ``C.X1.C1`` beside an element
+        ``X1.C1`` keeps its own name, ``v_C.X1.C1``."""
+        names = [state_name(e) for e in self.elements]
+        counts = Counter(name.lower() for name in names)
+        if len(counts) == len(names):
+            return tuple(names)
+        return tuple(n if counts[n.lower()] == 1 else _own_name(e) for n, e in zip(names, self.elements))
 
     @cached_property
     def definitions(self) -> tuple[str, ...]:

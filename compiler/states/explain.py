@@ -21,7 +21,7 @@ from netc.compiler.lti.model import Elimination
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
 
-from .candidates import Candidates, state_name
+from .candidates import Candidates
 from .normal_tree import current_branches, voltage_branches
 
 if TYPE_CHECKING:
@@ -139,7 +139,7 @@ def explain_eliminations(
         return ()
     import networkx as nx
 
-    states = [state_name(candidates.elements[i]) for i in selected]
+    states = [candidates.names[i] for i in selected]
     voltage_graph = nx.MultiGraph()
     for i in selected:
         e = candidates.elements[i]

@@ -11,7 +11,7 @@ from netc.netlist import elements as el
 from netc.netlist.circuit import GROUND, Circuit
 from netc.netlist.diagnostics import Diagnostic, warning
 
-from .candidates import Candidates, state_name
+from .candidates import Candidates
 
 __all__ = ["initial_conditions", "initial_state"]
 
@@ -68,7 +68,7 @@ def initial_state(
     z0 = z0 + np.linalg.lstsq(K * weights[:, None], misfit * weights, rcond=None)[0]
     span = next(e.span for i, e in zip(rows, elements) if i not in set(selected))
     names = ", ".join(e.name for e in elements)
-    values = ", ".join(f"{state_name(candidates.elements[i])}(0) = {z:.6g}" for i, z in zip(selected, z0))
+    values = ", ".join(f"{candidates.names[i]}(0) = {z:.6g}" for i, z in zip(selected, z0))
     message = (
         f"the initial conditions of {names} contradict each other (they are tied by a capacitor loop "
         f"or an inductor cutset); projected onto a consistent state by charge/flux conservation: {values}"

@@ -581,13 +581,55 @@ def test_spice_export_of_every_sample_compiles_to_the_same_response(path):
         np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-12 * np.abs(expected).max())
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the SPICE export writes a LAPLACE source's realization (capacitors and G sources), whose "
-    "capacitors read back as states v_C.E1.x1 where the original has v_E1.x1",
-)
 def test_spice_export_of_a_laplace_source_compiles_to_the_same_response():
+    # regression: the realization's capacitor E1.x1, written C.E1.x1, read back as the state v_C.E1.x1
     test_spice_export_of_every_sample_compiles_to_the_same_response(SAMPLES / "delays" / "laplace_lowpass.cir")
+
+
+#: a single-pole op-amp (its pole capacitor E1.Cp) inside a subcircuit instance (X1.C1)
+MACRO_IN_INSTANCE = """macromodel states inside an instance
+.subckt lag in out
+R1 in out 1k
+C1 out 0 1u
+.ends
+V1 1 0 AC 1
+X1 1 2 lag
+E1 3 0 opamp 2 3 1e5 GBW=1meg
+RL 3 0 10k
+.end
+"""
+
+
+def test_spice_export_keeps_the_states_of_instances_and_macromodels():
+    original = netc.compile(netc.parse(MACRO_IN_INSTANCE))
+    exported = netc.compile(_spice_circuit(MACRO_IN_INSTANCE))
+    assert original.states == exported.states == ("v_X1.C1", "v_E1.Cp")
+    np.testing.assert_array_equal(exported.energy_scales, original.energy_scales)
+    s = 2j * np.pi * 1e3
+    np.testing.assert_allclose(_model_response(exported, s), _model_response(original, s), rtol=1e-12)
+
+
+def test_a_card_spelled_like_a_flattened_element_beside_that_element_keeps_its_own_state_name():
+    text = (
+        "t\nV1 1 0 AC 1\nX1 1 2 lag\nR2 2 3 1k\nC.X1.C1 3 0 1n\nR3 3 4 1k\nC.X2.C1 4 0 1n\n"
+        ".subckt lag a b\nR1 a b 1k\nC1 b 0 1u\n.ends\n"
+    )
+    assert netc.compile(netc.parse(text)).states == ("v_X1.C1", "v_C.X1.C1", "v_X2.C1")
+
+
+@needs_ngspice
+@pytest.mark.ngspice
+def test_spice_export_of_a_laplace_source_runs_in_ngspice_with_the_original_ac_response():
+    # ngspice 39 reads no LAPLACE card, so the export (its realization) is held against netc's ac of the
+    # original and against the closed form H(s) = w0^2 / (s^2 + s w0 / Q + w0^2), f0 = 1 kHz, Q = 2
+    circuit = netc.load(SAMPLES / "delays" / "laplace_lowpass.cir")
+    freqs = np.array([1.0, 37.0, 1e3, 2.2e4, 1e5])
+    _, exported = ngspice.run_ac(circuit_spice(circuit), ["v(out)"], freqs)
+    _, ours = netc.ac(circuit, freqs, outputs=["v(out)"])
+    s, w0, q = 2j * np.pi * freqs, 2 * np.pi * 1e3, 2.0
+    closed_form = w0**2 / (s**2 + s * w0 / q + w0**2)
+    np.testing.assert_allclose(ours["v(out)"], closed_form, rtol=1e-12)
+    np.testing.assert_allclose(exported["v(out)"], ours["v(out)"], rtol=1e-6, atol=1e-9)
 
 
 def _ac_phasors(model) -> np.ndarray:
