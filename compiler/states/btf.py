@@ -10,8 +10,15 @@ ladder's unknowns depend on a few neighbours each, so the work is linear in
 its size.
 
 Alongside X the same recursion carries a bound on what each entry is made
-of (absolute values throughout); entries far below their bound are
-cancellation noise, such as a balanced bridge leaves, and are set to zero.
+of (absolute values throughout): the sum of its terms' magnitudes. An entry
+that exact arithmetic makes zero (a balanced bridge's, a sum of element
+values that cancel) comes out as the rounding of those terms, a few eps of
+its bound once the solve is refined; it is set to zero when it is below
+``noise`` (64 eps) of its bound. The cleaning is for that rounding and
+nothing else: a true entry many decades below its bound is no noise (a
+junction's gmin of 1e-12 S beside a 1-ohm collector resistance leaves an
+entry 5e-13 of its bound, exact to 1e-3 of itself), and any looser rule
+would drop it.
 
 A single unknown's pivot counts as singular only when it is zero: a
 triangular solve is backward stable whatever the pivots' sizes, and the
@@ -178,8 +185,8 @@ class _Levels:
     couplings: list
     inverses: list
 
-    def solve(self, R, *, rtol: float, cleaned: bool = True):
-        """X and its bound for the right-hand sides R, level by level (entries below ``rtol`` of
+    def solve(self, R, *, noise: float, cleaned: bool = True):
+        """X and its bound for the right-hand sides R, level by level (entries below ``noise`` of
         their bound set to zero at each level when ``cleaned``)."""
         n = self.order.size
         Ro = np.asarray(R)[self.order] if self.dense else sp.csr_array(R)[self.order]
@@ -190,7 +197,7 @@ class _Levels:
                 rhs = rhs - coupling @ solved.stacked()
                 rhs_bound = rhs_bound + abs(coupling) @ bounds.stacked()
             value, bound = _product(inverse, rhs), _product(abs(inverse), rhs_bound)
-            solved.append(clean(value, bound, rtol) if cleaned else value)
+            solved.append(clean(value, bound, noise) if cleaned else value)
             bounds.append(bound)
         solved_in = np.empty(n, dtype=np.int64)
         solved_in[self.columns] = np.arange(n)  # unknown j is solved in row solved_in[j] of the level order
@@ -267,12 +274,14 @@ def solve_block_triangular(
     max_depth: int = 500,
     max_block: int = 4000,
     rtol: float = 1e-12,
+    noise: float = 2.0**-46,
     refinements: int = 3,
 ) -> tuple[sp.csr_array, sp.csr_array]:
     """X with K X = R, and the bound on each entry's magnitude; entries below
-    ``rtol`` of their bound are set to zero. Sparse K and R give sparse results;
-    dense arrays (small systems, where scipy.sparse costs more than it saves)
-    give dense ones, by the same algorithm.
+    ``noise`` of their bound are rounding and set to zero (``clean``), and a
+    block whose condition number exceeds ``1 / rtol`` is singular. Sparse K
+    and R give sparse results; dense arrays (small systems, where scipy.sparse
+    costs more than it saves) give dense ones, by the same algorithm.
 
     The back-substitution is backward stable, but K can be worse conditioned than
     X is sensitive to the circuit (coupled coils of very different sizes): X is
@@ -290,20 +299,24 @@ def solve_block_triangular(
         ``max_block`` (the answer would be dense: use the descriptor instead).
     """
     levels = _factor(K, max_depth=max_depth, max_block=max_block, rtol=rtol)
-    X, bound = levels.solve(R, rtol=rtol)
+    X, bound = levels.solve(R, noise=noise)
     eps = np.finfo(float).eps
     for _ in range(refinements):
-        delta, _ = levels.solve(_residual(K, X, R), rtol=rtol, cleaned=False)
+        delta, _ = levels.solve(_residual(K, X, R), noise=noise, cleaned=False)
         delta = _within(delta, bound)
         X = X + delta
         change = abs(delta) - eps * bound
         if (change.max(initial=0.0) if not sp.issparse(change) else change.data.max(initial=0.0)) <= 0:
             break
-    return clean(X, bound, rtol), bound
+    return clean(X, bound, noise), bound
 
 
-def clean(value, bound, rtol: float = 1e-12):
-    """``value`` without the entries that are below ``rtol`` times their bound (dense or sparse)."""
+def clean(value, bound, rtol: float = 2.0**-46):
+    """``value`` without the entries that are below ``rtol`` times their bound (dense or sparse).
+
+    The default, 64 eps, is the rounding of a sum that ``bound`` bounds term by term (see the
+    module docstring): an entry above it is the circuit's, however small next to its terms.
+    """
     if not sp.issparse(value):
         value = np.array(value, dtype=float)
         value[np.abs(value) <= rtol * np.asarray(bound)] = 0.0

@@ -61,7 +61,7 @@ def test_a_numerically_singular_block_is_refused():
 def test_sparse_clean_drops_exactly_the_entries_the_dense_one_drops():
     rng = np.random.default_rng(6)
     bound = np.abs(rng.standard_normal((40, 30))) * (rng.random((40, 30)) < 0.3)
-    value = bound * rng.choice([1.0, -1.0, 1e-13, -1e-11, 0.0], size=bound.shape)
+    value = bound * rng.choice([1.0, -1.0, 1e-15, -1e-13, 0.0], size=bound.shape)  # either side of 64 eps
     expected = clean(value, bound)
     got = clean(sp.csr_array(value), sp.csr_array(bound))
     np.testing.assert_array_equal(got.toarray(), expected)

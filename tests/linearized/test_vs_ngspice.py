@@ -97,15 +97,11 @@ def test_random_networks_agree_with_ngspices_ac(deck):
     assert errors["ac"] <= BOUND and errors["model"] <= BOUND, errors
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="compiler/states/btf.py's solve_block_triangular cleans entries below 1e-12 of their bound as "
-    "cancellation noise; a junction's gmin (1e-12 S) beside RC=1 is exactly that small and is no noise: "
-    "v(n3) loses half its low-frequency real part (3.02e-11 -> 1.51e-11; with rtol=1e-15 the model gives 3.0194e-11)",
-)
 def test_a_gmin_beside_a_one_ohm_collector_resistance_survives_the_reduction():
-    # the random profile's second example (seed 3745501000): the base at -0.89 V, both junctions reverse biased, so
-    # n3 (collector and emitter) hears n1 only through the two gmin conductances of 1e-12 S and the capacitances
+    # regression: the block triangular solve cleaned entries below 1e-12 of their bound, and v(n3) lost half its
+    # low-frequency real part (3.02e-11 -> 1.51e-11). The random profile's second example (seed 3745501000): the
+    # base at -0.89 V, both junctions reverse biased, so n3 (collector and emitter) hears n1 only through the two
+    # gmin conductances of 1e-12 S and the capacitances
     text = (
         "random network\nCX2 n3 0 100p\nRG0 n1 0 1k\nRG2 n3 0 4.7k\nV0 s0 0 -9 AC 1\nRS0 s0 n1 100\n"
         "Q0 n3 n1 n3 mnpn0\nD1 0 n1 md1\n.model mnpn0 NPN(IS=1e-16 BF=20 VAF=20 RB=0 RC=1 RE=0 CJE=1p CJC=0.5p)\n"
