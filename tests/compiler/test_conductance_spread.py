@@ -1,0 +1,208 @@
+"""Conductances twelve decades apart: the compiled model keeps every one of them, against direct MNA solves.
+
+A junction's gmin (1e-12 S) beside a 1-ohm collector resistance is a real
+conductance, not rounding: the reduction may set an entry to zero only where
+exact arithmetic makes it zero. Random circuits of ``tests.support.circuits``
+get conductances multiplied by 1e12 or by 1e-12 (some resistors, the others
+as they are; or every admittance of the circuit, a change of units), and the
+model's C (sI - A)^-1 B + D must equal the independent dense MNA's response
+at random s, each output judged on its own Skeel magnitude (what a 1e-9
+relative perturbation of every MNA entry could change), never below 1e-12
+of the largest response of its kind: an output that hears the source only
+through a 1e-12 S conductance is judged at its own size, not the circuit's.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+import scipy.linalg as la
+from hypothesis import example, given
+from hypothesis import strategies as st
+
+import netc
+from tests.compiler.test_properties import (
+    POINTS,
+    RTOL,
+    _refined_solve,
+    assert_responses_close,
+    dense,
+    descriptor_response,
+    model_response,
+    response_scale,
+    sample_points,
+)
+from tests.compiler.test_unit_invariance import _AT_DC, _from_cards
+from tests.support import dense_mna
+from tests.support.circuits import RandomCircuit, circuits
+
+#: every output judged on at least this fraction of the largest response of its kind
+FLOOR = 1e-12
+#: how far apart the conductances are moved
+SPREAD = 1e12
+
+RLC = circuits(min_nodes=2, max_nodes=4, kinds=("R", "C", "L", "V", "I", "G", "E"))
+
+
+def with_conductances(circuit: RandomCircuit, factors) -> RandomCircuit:
+    """The circuit with the conductance of its k-th resistor times ``factors[k]`` (its resistance divided)."""
+    factors = iter(factors)
+    parts = [dataclasses.replace(p, value=p.value / next(factors)) if p.kind == "R" else p for p in circuit.parts]
+    return _rebuilt(circuit, parts)
+
+
+def with_every_admittance(circuit: RandomCircuit, k: float) -> RandomCircuit:
+    """The circuit with every admittance times k: conductances (1/R, VCCS gains) and capacitances times k,
+    inductances divided by k (a change of units: the poles and the voltage transfer stay)."""
+    scale = {"R": 1 / k, "G": k, "C": k, "L": 1 / k}
+    parts = [dataclasses.replace(p, value=p.value * scale[p.kind]) if p.kind in scale else p for p in circuit.parts]
+    return _rebuilt(circuit, parts)
+
+
+def _rebuilt(circuit: RandomCircuit, parts) -> RandomCircuit:
+    text = "\n".join([circuit.text.splitlines()[0], *(p.card for p in parts), ".end", ""])
+    return dataclasses.replace(circuit, text=text, parts=tuple(parts), poles=dense_mna.poles(parts))
+
+
+def mna_solve(descriptor, s: complex) -> tuple[np.ndarray, np.ndarray]:
+    """(C + sF)(sE - A)^-1 B + D of the MNA descriptor, solved directly and refined in extended precision
+    (a plain solve leaves 1e-17 where a response is exactly zero, which the fine floor would see), and
+    each entry's Skeel magnitude."""
+    E, A, B, C, F, D = (dense(getattr(descriptor, k)) for k in "EABCFD")
+    exact = (C + s * F) @ _refined_solve(s * E - A, B.astype(complex)) + D
+    return exact, descriptor_response(descriptor, s)[1]
+
+
+def check_model(circuit: RandomCircuit, draws) -> None:
+    """The model equals the direct solve of the circuit's MNA descriptor (each output on its own scale;
+    ``test_properties`` holds the descriptor against the independent dense MNA of ``tests.support``,
+    whose plain solve would lose digits here)."""
+    signals = [f"v({node})" for node in circuit.nodes]
+    model = netc.compile(netc.parse(circuit.text), outputs=signals)
+    j = model.inputs.index(circuit.input)
+    for s in sample_points(circuit.poles, draws):
+        got = model_response(model.A, model.B, model.C, model.D, s)[:, j]
+        direct, magnitude = (m[:, j] for m in mna_solve(model.descriptor, s))
+        scale = response_scale(direct, magnitude, signals, floor=FLOOR) + rounding_floor(model, s)[:, j] / RTOL
+        assert_responses_close(got, direct, scale, signals, what=f"model vs direct MNA at s={s:.4g}")
+
+
+def rounding_floor(model, s: complex) -> np.ndarray:
+    """What rounding each entry of the model's (A, B, C, D) once can change in its response at s,
+    eps (|C R| |A| |R B| + |C R| |B| + |C| |R B| + |D|) with R = (sI - A)^-1: an output that is the small
+    difference of a state's term and the input's (1 - v(n1) behind a 1e16-ohm resistor) is resolved
+    only that far by any state-space model in doubles."""
+    A, B, C, D = (dense(m) for m in (model.A, model.B, model.C, model.D))
+    floor = np.abs(D)
+    if A.shape[0]:
+        R = la.inv(s * np.eye(A.shape[0]) - A)
+        CR, RB = np.abs(C @ R), np.abs(R @ B)
+        floor = floor + CR @ np.abs(A) @ RB + CR @ np.abs(B) + np.abs(C) @ RB
+    return np.finfo(float).eps * floor
+
+
+#: the small-signal circuit of `tests.linearized.test_vs_ngspice`'s reverse-biased transistor (its linearization,
+#: values rounded): n3 hears n1 only through the junctions' gmin conductances (1e-12 S) and capacitances, and the
+#: internal collector c sits 1 ohm from n3; n1 is held by a forward-biased diode (3.1 S)
+GMIN_BESIDE_ONE_OHM = """a reverse-biased transistor's small-signal circuit
+V0 s0 0 AC 1
+RS0 s0 n1 100
+RG0 n1 0 1k
+GD n1 0 n1 0 3.1
+RC n3 c 1
+GPI n1 n3 n1 n3 1e-12
+GMU n1 n3 n1 c 1e-12
+GCS c 0 c 0 1e-12
+GO c n3 n1 c -1e-12
+CBE n1 n3 0.77p
+CBC n1 c 0.39p
+CX2 n3 0 100p
+RG2 n3 0 4.7k
+.end
+"""
+
+#: random circuits that every admittance times 1e-12 (a change of units) breaks: the model 8e-5 off (v(3)
+#: comes out exactly 1), the equations judged dependent, v(3) said to need dI1/dt; each is right at 1e-6
+UNITS_AT_TWELVE_DECADES = [
+    _from_cards(cards)
+    for cards in (
+        """
+R1 0 3 11500.0
+R2 3 4 261.0
+R3 2 4 18900.0
+R4 1 3 214.0
+V1 1 0 DC 0.0 AC 1.0
+G1 0 3 4 3 3.02e-05
+R5 2 1 3720.0
+C1 2 0 1.23e-07
+E1 n1 0 2 3 0.844
+R6 3 n1 14700.0
+V2 3 4 DC 0.516
+I1 2 0 DC 0.000233
+L1 1 4 0.000146
+""",
+        """
+R1 1 0 70100.0
+R2 2 0 1860.0
+R3 0 3 1690.0
+V1 3 0 DC 0.0 AC 1.0
+V2 3 1 DC -0.373
+R4 0 2 252.0
+I1 1 3 DC -0.000106
+R5 3 n1 2850.0
+C1 n1 0 8.75e-07
+G1 0 2 3 2 -9.3e-05
+E1 n2 2 3 0 0.513
+R6 0 n2 21400.0
+R7 1 n3 56500.0
+L1 n3 3 1.31e-05
+""",
+        """
+R1 0 3 112.0
+R2 1 0 54700.0
+R3 2 1 15400.0
+V1 2 0 DC 0.0 AC 1.0
+L1 1 0 3.36e-05
+R4 2 n1 4210.0
+C1 n1 0 7.93e-09
+V2 3 1 DC -0.212
+E1 n2 2 1 2 0.592
+R5 0 n2 87600.0
+R6 2 1 8940.0
+I1 2 3 DC -7.02e-05
+G1 1 2 1 3 6.01e-05
+""",
+    )
+]
+
+
+@given(circuit=RLC, sign=st.sampled_from([-1, 1]), moved=st.lists(st.booleans(), min_size=40, max_size=40),
+       draws=POINTS)  # fmt: skip
+def test_resistors_twelve_decades_from_the_others_keep_their_effect(circuit, sign, moved, draws):
+    check_model(with_conductances(circuit, [SPREAD ** (sign * m) for m in moved]), draws)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="rank and derivative decisions and the accuracy still depend on units at twelve decades "
+    "(test_unit_invariance holds them for six); see UNITS_AT_TWELVE_DECADES",
+)
+@given(circuit=RLC, sign=st.sampled_from([-1, 1]), draws=POINTS)
+@example(circuit=UNITS_AT_TWELVE_DECADES[0], sign=-1, draws=_AT_DC)
+@example(circuit=UNITS_AT_TWELVE_DECADES[1], sign=-1, draws=_AT_DC)
+@example(circuit=UNITS_AT_TWELVE_DECADES[2], sign=-1, draws=_AT_DC)
+def test_every_admittance_scaled_by_1e12_or_1e_12_gives_the_mna_solve(circuit, sign, draws):
+    check_model(with_every_admittance(circuit, SPREAD**sign), draws)
+
+
+def test_a_gmin_beside_a_one_ohm_resistance_is_kept():
+    # regression: entries below 1e-12 of their bound were cleaned as rounding; v(n3) at 1 Hz came out 13 % off
+    model = netc.compile(netc.parse(GMIN_BESIDE_ONE_OHM), outputs=["v(n1)", "v(n3)", "v(c)"])
+    for f in (1.0, 1e3, 1e6):
+        s = 2j * np.pi * f
+        reference, magnitude = mna_solve(model.descriptor, s)
+        got = model_response(model.A, model.B, model.C, model.D, s)
+        scale = np.maximum(np.abs(reference[:, 0]), magnitude[:, 0]) + rounding_floor(model, s)[:, 0] / RTOL
+        assert_responses_close(got[:, 0], reference[:, 0], scale, model.outputs, what=f"f = {f:g} Hz")
