@@ -42,9 +42,10 @@ def _own_name(element: el.Capacitor | el.Inductor) -> str:
     return ("v_" if isinstance(element, el.Capacitor) else "i_") + element.name
 
 
-def _definition(element: el.Capacitor | el.Inductor) -> str:
+def _definition(element: el.Capacitor | el.Inductor, name: str) -> str:
+    """What the state ``name`` of ``element`` is, in the circuit's signals."""
     if isinstance(element, el.Inductor):
-        return f"i_{element.name} = i({element.name}), from {element.n_pos} to {element.n_neg}"
+        return f"{name} = i({element.name}), from {element.n_pos} to {element.n_neg}"
     plus, minus = element.n_pos, element.n_neg
     if minus == GROUND:
         voltage = f"v({plus})"
@@ -52,7 +53,7 @@ def _definition(element: el.Capacitor | el.Inductor) -> str:
         voltage = f"-v({minus})"
     else:
         voltage = f"v({plus}) - v({minus})"
-    return f"v_{element.name} = {voltage}"
+    return f"{name} = {voltage}"
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,7 +81,7 @@ class Candidates:
 
     @cached_property
     def definitions(self) -> tuple[str, ...]:
-        return tuple(_definition(e) for e in self.elements)
+        return tuple(_definition(e, name) for e, name in zip(self.elements, self.names))
 
     def __len__(self) -> int:
         return len(self.elements)

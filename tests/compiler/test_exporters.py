@@ -604,6 +604,7 @@ def test_spice_export_keeps_the_states_of_instances_and_macromodels():
     original = netc.compile(netc.parse(MACRO_IN_INSTANCE))
     exported = netc.compile(_spice_circuit(MACRO_IN_INSTANCE))
     assert original.states == exported.states == ("v_X1.C1", "v_E1.Cp")
+    assert exported.definitions[0] == "v_X1.C1 = v(2)"
     np.testing.assert_array_equal(exported.energy_scales, original.energy_scales)
     s = 2j * np.pi * 1e3
     np.testing.assert_allclose(_model_response(exported, s), _model_response(original, s), rtol=1e-12)
