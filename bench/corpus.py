@@ -48,7 +48,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("decks", nargs="*", help="deck names or globs (default: every deck)")
     parser.add_argument("--corpus", type=Path, help="the corpus folder (default: ../shared/corpus)")
     parser.add_argument("--jobs", type=int, default=default_jobs(), help="decks at a time (default: %(default)s)")
-    parser.add_argument("--timeout", type=float, default=SECONDS, help="netc's seconds per deck (default: %(default)s)")
+    parser.add_argument(
+        "--timeout", type=float, default=SECONDS, help="netc's processor seconds per deck (default: %(default)s)"
+    )
     parser.add_argument("--verbose", action="store_true", help="each deck's stages, errors and notes")
     args = parser.parse_args(argv)
     folder = args.corpus or corpus_folder()

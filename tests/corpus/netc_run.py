@@ -39,7 +39,7 @@ class Stage:
     status: str
     message: str = ""
     positioned: bool = False
-    seconds: float = 0.0
+    seconds: float = 0.0  #: the stage's processor time
 
 
 @dataclass
@@ -123,17 +123,17 @@ def _compile(run: NetcRun, outputs: list[str]):
 
 def _stage(run: NetcRun, name: str, action: Callable[[], object]):
     """Run one stage, record how it ended, return its value (None unless it succeeded)."""
-    start = time.perf_counter()
+    start = time.process_time()
     try:
         value = action()
     except netc.NetcError as exc:
         message, positioned = _first_error(exc)
-        run.stages[name] = Stage(REFUSED, message, positioned, time.perf_counter() - start)
+        run.stages[name] = Stage(REFUSED, message, positioned, time.process_time() - start)
         return None
     except Exception as exc:  # noqa: BLE001 - a crash is what this records
-        run.stages[name] = Stage(CRASHED, _crash(exc), False, time.perf_counter() - start)
+        run.stages[name] = Stage(CRASHED, _crash(exc), False, time.process_time() - start)
         return None
-    run.stages[name] = Stage(OK, "", False, time.perf_counter() - start)
+    run.stages[name] = Stage(OK, "", False, time.process_time() - start)
     return value
 
 

@@ -5,6 +5,10 @@ once on a small deck (:func:`_warm_up`), so it starts at once; it runs :func:`~.
 then its report through a pipe. A child that overstays its phase's deadline
 is killed and reported ``timed out`` (netc's stages) or ``not checked``
 (ngspice or the comparison); one that dies without a report is ``crashed``.
+netc's deadline counts the child's CPU time where the system tells it
+(Linux's ``/proc``), so that a machine busy with other work does not time
+out a deck netc handles in time; the wall clock still stops a child that
+waits four times as long without using the processor.
 The largest decks start first, so that the small ones fill in around them.
 """
 
@@ -84,12 +88,29 @@ class _Child:
     kind: str = "?"
     since: float = field(default_factory=time.monotonic)
     netc_since: float | None = None
+    netc_cpu: float | None = None  # the child's CPU seconds when netc's stages began
+
+    def netc_seconds(self, now: float) -> float:
+        """How long netc's stages have run: CPU seconds where they can be read, else wall-clock seconds."""
+        cpu = _cpu_seconds(self.process.pid)
+        if cpu is None or self.netc_cpu is None:
+            return now - self.netc_since
+        return cpu - self.netc_cpu
 
     def overdue(self, now: float, netc_seconds: float) -> bool:
         if self.phase.startswith("netc"):
-            return now - self.netc_since > netc_seconds
+            return self.netc_seconds(now) > netc_seconds or now - self.netc_since > 4 * netc_seconds
         limit = COMPARE_SECONDS if self.phase == "compare" else 2 * NGSPICE_SECONDS + 10
         return now - self.since > limit
+
+
+def _cpu_seconds(pid: int) -> float | None:
+    """The processor time process ``pid`` has used [s], user and system (Linux's /proc), or None."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return None
 
 
 def _work(connection: Connection, path: Path) -> None:
@@ -140,12 +161,13 @@ def check_all(paths: Iterable[Path], *, jobs: int | None = None, netc_seconds: f
                 continue
             child.phase, child.kind, child.since = value[0], value[1] or child.kind, time.monotonic()
             if child.phase.startswith("netc") and child.netc_since is None:
-                child.netc_since = child.since
+                child.netc_since, child.netc_cpu = child.since, _cpu_seconds(child.process.pid)
         now = time.monotonic()
         for connection, child in list(running.items()):
             if child.overdue(now, netc_seconds):
                 in_netc = child.phase.startswith("netc")
-                message = f"still in {child.phase} after {now - (child.netc_since if in_netc else child.since):.0f} s"
+                spent = f"{child.netc_seconds(now):.0f} s" if in_netc else f"{now - child.since:.0f} s"
+                message = f"still in {child.phase} after {spent}"
                 yield _finish(running, connection, TIMED_OUT if in_netc else NOT_CHECKED, message)
 
 

@@ -70,5 +70,5 @@ def summary(reports: Sequence[DeckReport], *, worst: int = 5) -> list[str]:
             lines.append(f"worst {name} errors ({len(ranked)} decks compared):")
             lines += [f"  {r.errors[name]}  {r.deck}" for r in ranked[:worst]]
     slowest = sorted(reports, key=lambda r: r.seconds, reverse=True)[:worst]
-    lines.append("slowest in netc: " + ", ".join(f"{r.deck} {r.seconds:.1f} s" for r in slowest))
+    lines.append("slowest in netc (processor time): " + ", ".join(f"{r.deck} {r.seconds:.1f} s" for r in slowest))
     return lines
