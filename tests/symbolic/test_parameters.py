@@ -8,6 +8,7 @@ MNA solve at random parameter values and random s, to 1e-9.
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -157,6 +158,12 @@ def test_random_parameter_decks_match_a_dense_mna_at_random_parameter_values(cir
     rng = np.random.default_rng(seed)
     text, value_of = _parameterized(circuit, forms)
     signals = [f"v({n})" for n in circuit.nodes[:2]]
+    values_text = " ".join(line for line in text.splitlines() if not line.startswith(".param"))
+    unread = [name for name in names or () if not re.search(rf"\b{name}\b", values_text)]
+    if unread:  # a symbol no element value is written with: refused, by name
+        with pytest.raises(CircuitError, match=f"no element value reads the parameter '{unread[0]}'"):
+            netc.symbolic_transfer_functions(netc.parse(text), inputs=[circuit.input], outputs=signals, symbols=names)
+        return
     functions = netc.symbolic_transfer_functions(
         netc.parse(text), inputs=[circuit.input], outputs=signals, symbols=None if names is None else list(names)
     )
