@@ -93,39 +93,43 @@ def bias_point(
     """The `BiasPoint` of ``system`` at the solution ``x``, where the devices evaluate to ``evaluations``."""
     circuit = system.circuit
     index = {name: k for k, name in enumerate(system.unknowns)}
+    solution = x.tolist()
     node = {n.lower(): k for k, n in enumerate(circuit.nodes)}
-    voltage = lambda name: 0.0 if name.lower() in ("0", "gnd") else float(x[node[name.lower()]])
+    grounded = {**node, "0": len(solution), "gnd": len(solution)}
+    solution.append(0.0)  # ground's voltage last, where 0 and gnd point
+    voltage = lambda name: solution[grounded[name.lower()]]
     device_current = {}
     reports = {}
-    extended = np.append(x, 0.0)  # ground's voltage last, where the node index -1 points
+    extended = np.append(x, 0.0)
     for group, evaluation in zip(system.groups, evaluations):
-        currents, controls = group.currents(evaluation), group.voltages(x)
+        terminals = _terminal_currents(group, group.currents(evaluation), extended)
+        vectors = {key: np.asarray(value, dtype=float).tolist() for key, value in evaluation.vectors.items()}
+        controls = group.voltages(x)[:, 0].tolist()  # a diode's voltage; the others' regions come from vectors
         for k, name in enumerate(group.names):
-            terminals = _terminal_currents(group, k, currents[k], extended)
-            reports[name] = (group, k, evaluation, terminals, controls)
+            vector = {key: value[k] for key, value in vectors.items()}
+            reports[name] = (group, k, vector, terminals[k], _region(group, k, vector, controls[k]))
             if group.kind == "diode":
-                device_current[name] = terminals["anode"]
+                device_current[name] = terminals[k]["anode"]
     behavioural = {
         s.name: s.value(x, temper=system.options.temp, gmin=system.options.gmin)[0] for s in system.behavioural
     }
     values = BiasPoint()
     for n in circuit.nodes:
-        values[f"v({n})"] = float(x[node[n.lower()]])
+        values[f"v({n})"] = solution[node[n.lower()]]
     for element in circuit.elements:
-        current = _current(element, x, index, voltage, device_current, behavioural)
+        current = _current(element, solution, index, voltage, device_current, behavioural)
         if current is not None:
             values[f"i({element.name})"] = current
     for name in system.internal:
-        values[f"v({name})"] = float(x[index[f"v({name})"]])
+        values[f"v({name})"] = solution[index[f"v({name})"]]
     devices = []
     for element in circuit.elements:
         if element.name not in reports:
             continue
-        group, k, evaluation, terminals, controls = reports[element.name]
-        vectors = {key: float(value[k]) for key, value in evaluation.vectors.items()}
+        group, k, vectors, terminals, region = reports[element.name]
+        prefix = vector_prefix(element.name)
         for key in VECTORS[group.kind]:
-            values[f"{vector_prefix(element.name)}[{key}]"] = vectors[key]
-        region = _region(group, k, evaluation, controls)
+            values[f"{prefix}[{key}]"] = vectors[key]
         devices.append(DeviceBias(element.name, group.kind, element.model, region, terminals, vectors))
     values.devices = tuple(devices)
     values.diagnostics = system.diagnostics
@@ -143,33 +147,36 @@ def vector_prefix(name: str) -> str:
     return f"@{lower.rsplit('.', 1)[1][0]}.{lower}"
 
 
-def _terminal_currents(group, k: int, currents: np.ndarray, extended: np.ndarray) -> dict:
-    """The current into each terminal of instance ``k``: the device's own there, or its series resistance's.
+def _terminal_currents(group, currents: np.ndarray, extended: np.ndarray) -> list[dict]:
+    """Per instance, the current into each terminal: the device's own there, or its series resistance's.
 
-    ``extended`` is the solution with ground's 0 V appended.
+    ``currents`` is the group's (N, R) current into each node role, and
+    ``extended`` the solution with ground's 0 V appended (where the node
+    index -1 points). The group's instances are computed together, a column
+    per terminal.
     """
     roles = group.topology.nodes
-    found = {}
     series = {terminal: (inner, attribute) for terminal, inner, attribute in SERIES[group.kind]}
+    columns = {}
     for role, name in zip(roles, _TERMINAL_NAMES[group.kind]):
-        current = currents[roles.index(role)]
+        current = currents[:, roles.index(role)]
         if role in series:
             inner, attribute = series[role]
-            g = getattr(group.parameters, attribute)[k]
-            if g != 0:
-                current = current + g * (
-                    extended[group.nodes[k, roles.index(role)]] - extended[group.nodes[k, roles.index(inner)]]
-                )
-            else:
-                current = current + currents[roles.index(inner)]
-        found[name] = float(current)
-    if group.kind == "bjt" and group.parameters.rb[k] == 0:
-        found["base"] += float(currents[roles.index("#b")])
-    return found
+            g = np.asarray(getattr(group.parameters, attribute), dtype=float)
+            drop = extended[group.nodes[:, roles.index(role)]] - extended[group.nodes[:, roles.index(inner)]]
+            current = np.where(g != 0, current + g * drop, current + currents[:, roles.index(inner)])
+        columns[name] = current
+    if group.kind == "bjt":
+        base = columns["base"]
+        columns["base"] = np.where(group.parameters.rb == 0, base + currents[:, roles.index("#b")], base)
+    lists = {name: column.tolist() for name, column in columns.items()}
+    return [{name: column[k] for name, column in lists.items()} for k in range(len(group.names))]
 
 
-def _current(element, x, index, voltage, device_current, behavioural) -> float | None:
-    """i(X) of a two-terminal element at the operating point, or None when it has none."""
+def _current(element, solution: list, index, voltage, device_current, behavioural) -> float | None:
+    """i(X) of a two-terminal element at the operating point (``solution``: the unknowns), or None when it has none."""
+    if isinstance(element, el.Resistor):  # first: most elements are
+        return (voltage(element.n_pos) - voltage(element.n_neg)) / element.resistance
     if isinstance(element, el.MutualInductance) or (
         len(element.nodes) > 2 and not isinstance(element, (el.VCCS, el.VCVS, el.OpAmp))
     ):
@@ -178,8 +185,6 @@ def _current(element, x, index, voltage, device_current, behavioural) -> float |
         return device_current[element.name]
     if isinstance(element, BehaviouralCurrent):
         return float(behavioural[element.name])
-    if isinstance(element, el.Resistor):
-        return (voltage(element.n_pos) - voltage(element.n_neg)) / element.resistance
     if isinstance(element, el.Capacitor):
         return 0.0
     if isinstance(element, el.CurrentSource):
@@ -187,34 +192,34 @@ def _current(element, x, index, voltage, device_current, behavioural) -> float |
     if isinstance(element, el.VCCS):
         return element.transconductance * (voltage(element.nc_pos) - voltage(element.nc_neg))
     if isinstance(element, el.CCCS):
-        return element.gain * float(x[index[f"i({element.control})"]])
+        return element.gain * solution[index[f"i({element.control})"]]
     key = f"i({element.name})"
-    return float(x[index[key]]) if key in index else None
+    return solution[index[key]] if key in index else None
 
 
-def _region(group, k: int, evaluation, controls: np.ndarray) -> str:
-    """The device's operating region, from its control voltages and ``.op`` vectors (n-type terms)."""
-    v = evaluation.vectors
+def _region(group, k: int, v: dict, control: float) -> str:
+    """Instance ``k``'s operating region, from its ``.op`` vectors ``v`` (name -> value; n-type terms)
+    and its first control voltage ``control`` (a diode's voltage)."""
     if group.kind == "diode":
-        vd = float(controls[k, 0])
+        vd = control
         return "breakdown" if vd < -float(group.parameters.breakdown[k]) else "forward" if vd > 0 else "reverse"
     if group.kind == "bjt":
         # a junction conducts when its voltage is above 10 emission thermal voltages (e^10 times its IS)
         q = group.parameters
-        on_be = float(v["vbe"][k]) > _ON * float(q.nf[k] * q.vt[k])
-        on_bc = float(v["vbc"][k]) > _ON * float(q.nr[k] * q.vt[k])
+        on_be = v["vbe"] > _ON * float(q.nf[k] * q.vt[k])
+        on_bc = v["vbc"] > _ON * float(q.nr[k] * q.vt[k])
         if on_be:
             return "saturation" if on_bc else "active"
         return "reverse active" if on_bc else "cut-off"
     if group.kind == "mosfet":
-        vgs, vds = float(v["vgs"][k]), float(v["vds"][k])
-        von = float(group.parameters.polarity[k] * v["von"][k])
+        vgs, vds = v["vgs"], v["vds"]
+        von = float(group.parameters.polarity[k] * v["von"])
         if vds < 0:  # drain and source exchanged, as ngspice's mode -1
             vgs, vds = vgs - vds, -vds
         if vgs <= von:
             return "cut-off"
         return "triode" if vds < vgs - von else "saturation"
-    vgs, vgd = float(v["vgs"][k]), float(v["vgd"][k])
+    vgs, vgd = v["vgs"], v["vgd"]
     vto = float(group.parameters.vto[k])
     if vgs < vgd:  # drain and source exchanged
         vgs, vgd = vgd, vgs
