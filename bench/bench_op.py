@@ -5,6 +5,7 @@ Prints times, the agreement and the load average; asserts nothing. Run:
     python bench/bench_op.py             # the course samples, and a bank of 1000 transistors
     python bench/bench_op.py --quick     # a bank of 100 transistors
     python bench/bench_op.py --chain 300 # also a chain of 300 DC-coupled stages (true gmin stepping)
+    python bench/bench_op.py --phases    # also what netc's whole process on the bank is made of
 
 Targets (issue 17): a course transistor circuit's operating point in at most
 20 ms in-process (``netc.parse`` and ``netc.operating_point`` after the
@@ -18,7 +19,9 @@ bank is compared with ngspice's.
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -71,6 +74,53 @@ def in_process(text: str, *, repeat: int) -> tuple[float, float, float]:
     return min(times), statistics.median(times), max(times)
 
 
+#: a fresh process's steps of ``netc op FILE``, each timed (processor seconds): what the whole process is made of
+_PHASES = """
+import json, sys, time
+marks, clock = [], time.process_time
+def mark(name):
+    marks.append((name, clock()))
+mark("start")
+import netc, netc.cli
+mark("import netc and its command line")
+import scipy.sparse, scipy.sparse.linalg
+mark("import scipy.sparse")
+import netc.solvers, netc.compiler.nonlinear
+mark("import the solvers and the devices (numba)")
+circuit = netc.load(sys.argv[1])
+mark("parse (lark's grammar loaded for the cards the fast path leaves)")
+from netc.compiler.nonlinear import build_system
+from netc.solvers.newton import operating_point
+system = build_system(circuit)
+mark("build the non-linear system")
+values = operating_point(system)
+mark("operating point (numba's start-up and the kernels from its cache)")
+from netc.commands.op import _text
+_text(values)
+mark("text output")
+operating_point(build_system(circuit))
+mark("again: build and operating point, warm")
+print(json.dumps([(name, after - before) for (_, before), (name, after) in zip(marks, marks[1:])]))
+"""
+
+
+def phases(path: Path) -> list[tuple[str, float]]:
+    """The processor seconds of each step of ``netc op`` on ``path`` in a fresh process (`_PHASES`)."""
+    found = subprocess.run([sys.executable, "-c", _PHASES, str(path)], capture_output=True, text=True, check=True,
+                           cwd=ROOT)  # fmt: skip
+    return json.loads(found.stdout.splitlines()[-1])
+
+
+def startup(*, repeat: int) -> float:
+    """The median wall seconds of a bare ``python -c pass``: the interpreter's own start-up."""
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-c", "pass"], check=True)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
 def agreement(text: str) -> float:
     """The largest difference [V] between netc's and ngspice's node voltages of ``text``."""
     import netc
@@ -86,6 +136,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="a bank of 100 transistors")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--chain", type=int, default=0, help="also time a chain of this many stages (one run each)")
+    parser.add_argument("--phases", action="store_true", help="also what netc's whole process on the bank is made of")
     args = parser.parse_args()
     print(f"in-process operating point (min / median / max of {max(args.repeat, 20)}), load {load()}")
     for name in COURSE:
@@ -101,10 +152,16 @@ def main() -> None:
             print(f"bank of {count} transistors: largest node difference from ngspice {agreement(text):.2e} V")
         netc_time, netc_peak = netc_run(["op", str(path)], repeat=args.repeat)
         spice_time, spice_peak = ngspice_run(path, repeat=args.repeat)
+        steps = phases(path) if args.phases else []
     print(f"whole process, median of {args.repeat}, load {load()}")
     print(f"  netc op      {netc_time:7.3f} s  {netc_peak:6.0f} MiB")
     print(f"  ngspice .op  {spice_time:7.3f} s  {spice_peak:6.0f} MiB")
     print(f"  ngspice / netc = {spice_time / netc_time:.2f}")
+    if steps:
+        print(f"netc op on the bank, step by step in a fresh process (processor time), load {load()}")
+        print(f"  {'python -c pass (the interpreter, wall)':66s} {1e3 * startup(repeat=args.repeat):7.1f} ms")
+        for name, seconds in steps:
+            print(f"  {name:66s} {1e3 * seconds:7.1f} ms")
     if args.chain:
         with tempfile.TemporaryDirectory() as folder:
             path = Path(folder) / "chain.cir"
