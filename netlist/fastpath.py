@@ -12,7 +12,10 @@ course writes it, ``V1 1 0 DC 0 AC 1 [phase] [PULSE(0 1 0 1u 1u 1 2)]``
 ``.ac dec 10 1 1meg``, ``.tran 1u 1m [tstart [tmax]] [uic]`` and
 ``.save v(a) v(a,b) i(V1)``; and so has a device card of clean words,
 ``Q1 c b e qmod 2``, ``M1 d g s b nch w=10u l=1u`` (its nodes, its model, an
-area, OFF, then ``name=value`` parameters of one clean number each). This
+area, OFF, then ``name=value`` parameters of one clean number each); and so
+has a device's model card of clean numbers, ``.model qn NPN(IS=1f BF=120)``
+(its name, a device model type, then ``key=number`` words, in one pair of
+parentheses or none); and so has ``.op`` alone. This
 module builds the same record the
 grammar and `netc.netlist.transformer` build, about twenty times faster than
 lark, and without importing it. Anything else (and any value that deserves
@@ -35,6 +38,8 @@ from .records import (
     WAVEFORMS,
     AcCard,
     ElementCard,
+    ModelCard,
+    OpCard,
     OutputsCard,
     Positional,
     Record,
@@ -249,8 +254,50 @@ def _device(card: Card) -> ElementCard | None:
     return ElementCard(kind.name, words[0][0], nodes, fields, (), card[1:4])
 
 
+#: the device model types (``NPN``...), upper case
+_DEVICE_MODELS = frozenset(model for kind in KINDS for model in kind.models if kind.nonlinear)
+#: an identifier: a model's name or type, a parameter's key
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
+def _model(card: Card) -> ModelCard | None:
+    """The record of ``.model NAME TYPE(key=number ...)`` (the parentheses optional), or None."""
+    text = card.text
+    if any(char in text for char in ",{}'\""):
+        return None
+    opened = text.find("(")
+    if opened >= 0 and (text.count("(") != 1 or text.count(")") != 1 or text[-1] != ")"):
+        return None
+    if opened < 0 and ")" in text:
+        return None
+    head = text[:opened] if opened >= 0 else text
+    words = [(match[0], match.start()) for match in _WORD.finditer(head)]
+    if len(words) < 3 or any(_IDENTIFIER.fullmatch(word) is None for word, _ in words[1:3]):
+        return None
+    (_, _), (name, _), (kind, _) = words[:3]
+    if kind.upper() not in _DEVICE_MODELS or (opened >= 0 and len(words) != 3):
+        return None
+    params = []
+    items = words[3:] if opened < 0 else [(m[0], opened + 1 + m.start()) for m in _WORD.finditer(text[opened + 1 : -1])]
+    for word, at in items:
+        key, equals, written = word.partition("=")
+        if not equals or _IDENTIFIER.fullmatch(key) is None:
+            return None
+        value = _word_value(written, None)
+        if value is None:
+            return None
+        params.append((key, value, card.span_at(at)))
+    return ModelCard(name, kind.upper(), tuple(params), card.span)
+
+
+def _op(card: Card) -> OpCard | None:
+    """The record of ``.op`` with nothing after it, or None (what follows is the grammar's error)."""
+    return OpCard(card.span) if len(card.text.split()) == 1 else None
+
+
 #: directive -> its reader
-_DIRECTIVES = {".ac": _ac, ".tran": _tran, ".save": _outputs, ".print": _outputs, ".probe": _outputs}
+_DIRECTIVES = {".ac": _ac, ".tran": _tran, ".save": _outputs, ".print": _outputs, ".probe": _outputs,
+               ".model": _model, ".op": _op}  # fmt: skip
 
 
 def _other(card: Card) -> Record | None:

@@ -163,6 +163,42 @@ def test_the_device_fast_path_agrees_with_the_grammar_whenever_it_answers(text):
         assert diagnostics == []
 
 
+@st.composite
+def model_card(draw):
+    """``.model NAME TYPE(key=value ...)``, parenthesized or not, with near misses: commas, a second pair of
+    parentheses, braces, words for values, keywords as keys, types netc refuses, a name that is a number."""
+    name = draw(st.sampled_from(["qn", "D1", "1d", "dc", "m.x", "_a"]))
+    kind = draw(st.sampled_from(["NPN", "pnp", "D", "nmos", "PMOS", "njf", "PJF", "R", "C", "sw", "bsim"]))
+    items = draw(st.lists(st.sampled_from(["is=1f", "BF=120", "vaf=60", "ac=3", "v=2", "rb={r}", "mfg=NXP", "n=1.5",
+                                           "cje=2p", "is=1e-400", "tt=1fF", "bv=1meg", "kp = 50u", ",", "is=-1"]),
+                          max_size=4))  # fmt: skip
+    body = " ".join(items)
+    shape = draw(st.sampled_from(["({})", " ({})", "( {} )", " {}", "({}) n=1", "(({}))", "({}"]))
+    return f"{draw(st.sampled_from(['.model', '.MODEL']))} {name} {kind}{shape.format(body)}"
+
+
+@given(model_card())
+@example(".model qn NPN(IS=1f BF=120 VAF=60 RB=50 RC=2 RE=0.5 CJE=2p CJC=1p)")
+def test_the_model_fast_path_agrees_with_the_grammar_whenever_it_answers(text):
+    fast = fast_element(Card(text, "f.cir", 1, 1))
+    if fast is not None:
+        record, diagnostics = grammar_record(text)
+        assert record == fast
+        assert [p[2] for p in record.params] == [p[2] for p in fast.params]  # each parameter's span
+        assert diagnostics == []
+
+
+def test_the_model_and_op_fast_path_takes_the_common_cards_and_steps_aside_for_the_rest():
+    for text in [".op", ".OP", ".model qn NPN(IS=1f BF=120 VAF=60)", ".model d1 D is=1e-14 n=1.5", ".MODEL Dm d (IS=2.5n)",
+                 ".model m nmos( vto=0.7 kp=50u )", ".model j njf(vto=-2 beta=1m lambda=0.01)", ".model d1 D"]:  # fmt: skip
+        record = fast_element(Card(text, "f.cir", 1, 1))
+        assert record is not None and record == grammar_record(text)[0], text
+    for text in [".model x npn(is=1f,bf=100)", ".model d1 D(is=1e-14) n=1", ".model d1 D(is=1e-400)",
+                 ".model r1 R(tc1=1)", ".model d1 D(is={a})", ".model d1 D(is=a)", ".model d1 D(mfg=NXP)",
+                 ".model 1d D(is=1)", ".model d1 D(is=1fF)", ".model s1 SW(vt=1)", ".op 1"]:  # fmt: skip
+        assert fast_element(Card(text, "f.cir", 1, 1)) is None, text
+
+
 def test_the_device_fast_path_takes_the_common_cards():
     for text in ["D1 a k dmod", "D2 a 0 dmod 2 off", "Q1 c b e qn", "Q2 c b e sub qn 2 m=2", "M1 d g s b nch w=10u l=1u",
                  "M2 d g s b pch l=2u w=20u ad=10p as=10p pd=12u ps=12u m=4", "J1 d g s jn 1.5"]:  # fmt: skip
@@ -256,3 +292,10 @@ def test_a_plain_deck_loads_without_lark_and_one_with_an_expression_with_it(tmp_
     assert _load(deck) == "False 1000.0"
     deck.write_text("rc\n.param r=1k\nV1 in 0 SIN(0 1 1k)\nR1 in out {r}\nC1 out 0 1u\n.tran 1u 1m\n")
     assert _load(deck) == "True 1000.0"
+
+
+def test_a_transistor_stage_with_a_plain_model_card_loads_without_lark(tmp_path):
+    deck = tmp_path / "stage.cir"
+    deck.write_text("ce\nVCC vcc 0 12\nR1 vcc c 4.7k\nRB vcc b 470k\nQ1 c b 0 qn\n"
+                    ".model qn NPN(IS=1f BF=120 VAF=60)\n.op\n.end\n")  # fmt: skip
+    assert _load(deck) == "False 4700.0"
