@@ -88,7 +88,7 @@ mark("import scipy.sparse")
 import netc.solvers, netc.compiler.nonlinear
 mark("import the solvers and the devices (numba)")
 circuit = netc.load(sys.argv[1])
-mark("parse (lark's grammar loaded for the cards the fast path leaves)")
+mark("parse (with lark and its grammar if a card needs them)")
 from netc.compiler.nonlinear import build_system
 from netc.solvers.newton import operating_point
 system = build_system(circuit)
