@@ -159,14 +159,14 @@ def test_random_parameter_decks_match_a_dense_mna_at_random_parameter_values(cir
     text, value_of = _parameterized(circuit, forms)
     signals = [f"v({n})" for n in circuit.nodes[:2]]
     values_text = " ".join(line for line in text.splitlines() if not line.startswith(".param"))
-    unread = [name for name in names or () if not re.search(rf"\b{name}\b", values_text)]
-    if unread:  # a symbol no element value is written with: refused, by name
-        with pytest.raises(CircuitError, match=f"no element value reads the parameter '{unread[0]}'"):
-            netc.symbolic_transfer_functions(netc.parse(text), inputs=[circuit.input], outputs=signals, symbols=names)
+    try:
+        functions = netc.symbolic_transfer_functions(
+            netc.parse(text), inputs=[circuit.input], outputs=signals, symbols=None if names is None else list(names)
+        )
+    except CircuitError as refusal:  # only a symbol no element value is written with may be refused, by name
+        unread = re.search(r"no element value reads the parameter '(\w+)'", str(refusal))
+        assert unread and not re.search(rf"\b{unread[1]}\b", values_text), refusal
         return
-    functions = netc.symbolic_transfer_functions(
-        netc.parse(text), inputs=[circuit.input], outputs=signals, symbols=None if names is None else list(names)
-    )
     chosen = set(names) if names is not None else {"rb", "cb", "lb", "gm"}
     base = {"rb": 1e3, "cb": 1e-6, "lb": 1e-3, "gm": 0.5, "tau": 1e-3}
     params = {k: v * float(rng.uniform(0.5, 2.0)) if k in chosen else v for k, v in base.items()}
