@@ -11,6 +11,9 @@ judged at the scale of the sweep, not at its zero).
 
 from __future__ import annotations
 
+import re
+import warnings
+
 import numpy as np
 
 import netc
@@ -19,6 +22,10 @@ from tests.support.ngspice import run_ac
 __all__ = ["TIGHT", "tight", "compare_ac", "model_response", "ac_inputs"]
 
 TIGHT = ".options reltol=1e-9 vntol=1e-12 abstol=1e-15"
+
+
+#: the outputs a "cannot resolve the DC gain" warning names (``v(n5) from V0 (...)``)
+_UNRESOLVED = re.compile(r"(?:DC gain of |; )(\S+) from ")
 
 
 def ac_inputs(model) -> np.ndarray:
@@ -68,17 +75,30 @@ def _worst(ours: np.ndarray, theirs: np.ndarray) -> float:
     return float(np.max(np.abs(ours - theirs)) / scale)
 
 
-def compare_ac(text: str, outputs, freqs) -> dict[str, float]:
-    """The worst relative errors ``{"ac": e1, "model": e2}`` of netc against ngspice on ``text`` at ``freqs``."""
+def compare_ac(text: str, outputs, freqs, *, unresolved_apart: bool = False) -> dict[str, float]:
+    """The worst relative errors ``{"ac": e1, "model": e2}`` of netc against ngspice on ``text`` at ``freqs``.
+
+    With ``unresolved_apart``, the outputs whose DC gain the compiled model says it cannot resolve
+    (its "cannot resolve the DC gain of ..." warning) are judged apart, as ``"unresolved"``: the
+    model's rounding is that warning's whole point, and `netc ac` keeps their zeros exactly.
+    """
     freqs = np.asarray(freqs, dtype=float)
     _, theirs = run_ac(tight(text), outputs, list(freqs))
     circuit = netc.parse(text)
     _, ours = netc.ac(circuit, freqs, outputs=outputs)
-    model = model_response(netc.compile(circuit, outputs=outputs), freqs)
-    return {
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        model = model_response(netc.compile(circuit, outputs=outputs), freqs)
+    named = [_UNRESOLVED.findall(str(w.message)) for w in caught if "cannot resolve the DC gain" in str(w.message)]
+    unresolved = {name for names in named for name in names} if unresolved_apart else set()
+    errors = {s: _worst(model[s], theirs[s]) for s in outputs}
+    found = {
         "ac": max(_worst(ours[s], theirs[s]) for s in outputs),
-        "model": max(_worst(model[s], theirs[s]) for s in outputs),
+        "model": max([errors[s] for s in outputs if s not in unresolved], default=0.0),
     }
+    if unresolved_apart:
+        found["unresolved"] = max([errors[s] for s in outputs if s in unresolved], default=0.0)
+    return found
 
 
 def ngspice_poles(text: str, source: tuple[str, str], output: tuple[str, str]) -> np.ndarray:

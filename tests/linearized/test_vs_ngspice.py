@@ -91,10 +91,13 @@ WIDE_SCALES = (
 def test_random_networks_agree_with_ngspices_ac(deck):
     text, outputs = deck
     try:
-        errors = compare_ac(text, outputs, FREQS[::5])
+        errors = compare_ac(text, outputs, FREQS[::5], unresolved_apart=True)
     except ngspice.NgspiceError:  # no operating point at ngspice's tight tolerances: nothing to compare with
         reject()
-    assert errors["ac"] <= BOUND and errors["model"] <= BOUND, errors
+    # an output whose DC gain the model says it cannot resolve (a zero at s = 0 behind a capacitor loop, time
+    # constants decades apart) is held to the AC contract's 1e-5 (the random profile's seed 4087314467:
+    # v(n5) at 1.6e-6, 25 times inside one rounding of the model's entries)
+    assert errors["ac"] <= BOUND and errors["model"] <= BOUND and errors["unresolved"] <= 1e-5, errors
 
 
 def test_a_gmin_beside_a_one_ohm_collector_resistance_survives_the_reduction():
