@@ -45,7 +45,7 @@ import numpy as np
 from . import gummel_poon
 from .bjt_parameters import GRADING_MAX, LATERAL, TABLE
 from .compiled import kernel
-from .evaluation import Branch, Evaluation, Topology
+from .evaluation import Branch, Evaluation, Topology, Vectors
 from .gummel_poon import Column
 from .junction import critical_voltage, pn_step
 from .parameters import ModelParameters, stack
@@ -278,7 +278,7 @@ def evaluate(q: Bjts, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
     conductance, small_signal, capacitance = np.zeros((n, 5, 6)), np.zeros((n, 5, 6)), np.zeros((n, 5, 6))
     vectors = np.empty((len(_VECTORS), n))
     _evaluate_all(q.table, v, float(gmin), current, conductance, small_signal, charge, capacitance, vectors)
-    return Evaluation(current, conductance, charge, capacitance, small_signal, dict(zip(_VECTORS, vectors)))
+    return Evaluation(current, conductance, charge, capacitance, small_signal, Vectors(_VECTORS, vectors))
 
 
 def _controls(q: Bjts, v) -> np.ndarray:

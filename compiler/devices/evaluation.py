@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Branch", "Topology", "Evaluation", "terminal_currents", "node_matrix"]
+__all__ = ["Branch", "Topology", "Evaluation", "Vectors", "terminal_currents", "node_matrix"]
 
 
 @dataclass(frozen=True)
@@ -99,6 +99,38 @@ class Evaluation:
     capacitance: np.ndarray
     small_signal: np.ndarray
     vectors: Mapping[str, np.ndarray]
+
+
+class Vectors(Mapping):
+    """The ``.op`` vectors of an evaluation: the rows of one (V, N) array, by name.
+
+    A device kernel writes every vector into one array as it evaluates;
+    naming its rows costs nothing until a vector is read, and Newton's
+    method reads at most one of them per iteration.
+
+    Parameters
+    ----------
+    names : tuple of str
+        The name of each row, in row order.
+    rows : ndarray, shape (V, N)
+    """
+
+    __slots__ = ("_names", "_rows")
+
+    def __init__(self, names: tuple[str, ...], rows: np.ndarray):
+        self._names, self._rows = names, rows
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self._rows[self._names.index(name)]
+        except ValueError:
+            raise KeyError(name) from None
+
+    def __iter__(self):
+        return iter(self._names)
+
+    def __len__(self) -> int:
+        return len(self._names)
 
 
 def terminal_currents(topology: Topology, current: np.ndarray) -> np.ndarray:

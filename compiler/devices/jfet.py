@@ -26,7 +26,7 @@ from functools import cached_property
 import numpy as np
 
 from .compiled import kernel
-from .evaluation import Branch, Evaluation, Topology
+from .evaluation import Branch, Evaluation, Topology, Vectors
 from .junction import critical_voltage, depletion, exponential, fet_step, pn_step
 from .parameters import Issue, ModelParameters, Parameter, ParameterTable, stack
 from .parameters import Support as S
@@ -176,7 +176,7 @@ def evaluate(j: Jfets, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
         charge=charge,
         capacitance=capacitance,
         small_signal=conductance,
-        vectors=dict(zip(VECTORS, vectors)),
+        vectors=Vectors(VECTORS, vectors),
     )
 
 

@@ -41,7 +41,7 @@ from functools import cached_property
 import numpy as np
 
 from .compiled import kernel
-from .evaluation import Branch, Evaluation, Topology
+from .evaluation import Branch, Evaluation, Topology, Vectors
 from .junction import critical_voltage, fet_step, pn_step, vds_step
 from .meyer import half_capacitances
 from .mos1_parameters import TABLE, oxide_capacitance
@@ -248,7 +248,7 @@ def evaluate(d: Mos1s, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
     vectors = np.empty((len(_VECTORS), n))
     _evaluations(table, _per_instance(v, (n, 3)), float(gmin), current, conductance, small_signal, charge, capacitance,
                  vectors)  # fmt: skip
-    return Evaluation(current, conductance, charge, capacitance, small_signal, dict(zip(_VECTORS, vectors)))
+    return Evaluation(current, conductance, charge, capacitance, small_signal, Vectors(_VECTORS, vectors))
 
 
 def limit(d: Mos1s, v_new: np.ndarray, v_old: np.ndarray, *, von: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -278,6 +278,13 @@ def limit(d: Mos1s, v_new: np.ndarray, v_old: np.ndarray, *, von: np.ndarray) ->
 
 def _per_instance(values, shape: tuple[int, ...]) -> np.ndarray:
     """``values`` as a contiguous float array of ``shape`` (a single row broadcasts to every instance)."""
+    if (
+        type(values) is np.ndarray
+        and values.dtype == np.float64
+        and values.shape == shape
+        and values.flags.c_contiguous
+    ):
+        return values  # what Newton's method passes: nothing to convert
     values = np.asarray(values, dtype=float)
     if values.shape != shape:
         values = np.broadcast_to(values, shape)
