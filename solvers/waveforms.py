@@ -42,6 +42,10 @@ class Constant:
     def values(self, t: np.ndarray) -> np.ndarray:
         return np.full(np.shape(t), self.value)
 
+    def at(self, t: float) -> float:
+        """The value at the one time ``t`` (`values` without arrays)."""
+        return self.value
+
     def corners(self, tstop: float) -> np.ndarray:
         return np.empty(0)
 
@@ -72,6 +76,21 @@ class PulseWave:
         low = (time <= 0) | (time >= tr + pw + tf) | late
         return np.where(low, self.v1, value)
 
+    def at(self, t: float) -> float:
+        """The value at the one time ``t``: `values`' arithmetic, operation for operation, on one float."""
+        time = t - self.td
+        late = time > self.count * self.per
+        if time > self.per:
+            time = time - self.per * math.floor(time / self.per)
+        tr, pw, tf = self.tr, self.pw, self.tf
+        if time <= 0 or time >= tr + pw + tf or late:
+            return self.v1
+        if time < tr:
+            return self.v1 + (self.v2 - self.v1) * time / tr
+        if time <= tr + pw:
+            return self.v2
+        return self.v2 + (self.v1 - self.v2) * (time - (tr + pw)) / tf
+
     def corners(self, tstop: float) -> np.ndarray:
         shape = np.array([0.0, self.tr, self.tr + self.pw, self.tr + self.pw + self.tf])
         if shape[-1] > self.per:  # the period cuts the pulse short: a jump back to v1
@@ -98,6 +117,15 @@ class SineWave:
         time = np.asarray(t, dtype=float) - self.td
         on = self.vo + self.va * np.sin(self.freq * time * 2.0 * math.pi + self.phase) * np.exp(-time * self.theta)
         return np.where(time <= 0, self.vo + self.va * math.sin(self.phase), on)
+
+    def at(self, t: float) -> float:
+        """The value at the one time ``t``: `values`' arithmetic on one float."""
+        time = t - self.td
+        if time <= 0:
+            return self.vo + self.va * math.sin(self.phase)
+        return self.vo + self.va * math.sin(self.freq * time * 2.0 * math.pi + self.phase) * math.exp(
+            -time * self.theta
+        )
 
     def slopes(self, t: np.ndarray, inside: np.ndarray) -> np.ndarray:
         """d/dt of the piece that contains the times ``inside`` [1/s]."""
@@ -134,6 +162,15 @@ class ExpWave:
         rise = self.v1 + (self.v2 - self.v1) * (1 - np.exp(-(t - self.td1) / self.tau1))
         both = rise + (self.v1 - self.v2) * (1 - np.exp(-(t - self.td2) / self.tau2))
         return np.where(t <= self.td1, self.v1, np.where(t <= self.td2, rise, both))
+
+    def at(self, t: float) -> float:
+        """The value at the one time ``t``: `values`' arithmetic on one float."""
+        if t <= self.td1:
+            return self.v1
+        rise = self.v1 + (self.v2 - self.v1) * (1 - math.exp(-(t - self.td1) / self.tau1))
+        if t <= self.td2:
+            return rise
+        return rise + (self.v1 - self.v2) * (1 - math.exp(-(t - self.td2) / self.tau2))
 
     def slopes(self, t: np.ndarray, inside: np.ndarray) -> np.ndarray:
         t, inside = np.asarray(t, dtype=float), np.asarray(inside, dtype=float)
@@ -180,6 +217,10 @@ class PwlWave:
         if self.restart is None:
             value = np.where(time > end, levels[-1], value)
         return value
+
+    def at(self, t: float) -> float:
+        """The value at the one time ``t``."""
+        return float(self.values(np.array([t]))[0])
 
     def corners(self, tstop: float) -> np.ndarray:
         corners = self.times + self.delay
@@ -312,6 +353,11 @@ class SourceSignals:
         """Point values (ngspice's formulas) at times ``t``: shape (inputs, len(t))."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         return np.array([w.values(t) for w in self.waves]).reshape(self.size, t.size)
+
+    def at(self, t: float) -> np.ndarray:
+        """Every input at the one time ``t``: ``values([t])[:, 0]`` at a fraction of its cost (a transient's
+        time loop asks for one time at a time)."""
+        return np.array([w.at(t) for w in self.waves], dtype=float)
 
     def corners(self, tstop: float) -> np.ndarray:
         """Sorted times in (0, tstop) where some input has a corner or jump [s].

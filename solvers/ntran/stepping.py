@@ -81,7 +81,7 @@ def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: 
         guess = point.x
         if len(trajectory.times) > 1 and not trajectory.corners[-1]:
             guess = point.x + (point.x - trajectory.states[-2]) * (h / steps[0])
-        u = signals.values(np.array([t + h]))[:, 0]
+        u = signals.at(t + h)
         found = solve_point(dynamics, solver, point, guess, t=t + h, u=u, alpha=alpha,
                             history=[history[part] for part in parts], limit=options.itl4)  # fmt: skip
         trajectory.iterations += found.iterations

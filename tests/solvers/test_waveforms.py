@@ -104,3 +104,26 @@ def test_smooth_sources_ask_for_more_pieces_when_the_tolerance_tightens():
     signals = SourceSignals([wave(Sine(0, 1, 1e3))])
     a, b = np.array([0.0]), np.array([1e-3])
     assert signals.substeps(a, b, rtol=1e-9)[0] > signals.substeps(a, b, rtol=1e-5)[0] > 1
+
+
+@pytest.mark.parametrize(
+    "waveform",
+    [
+        Pulse(0, 2, 1e-4, 1e-4, 2e-4, 3e-4, 1e-3),
+        Pulse(0, 1, 0, 1e-5, 1e-5, 1e-4, 2e-4, 2),
+        Pulse(1, -1, 0, 0, 0, 5e-4, 4e-4),  # the period cuts the pulse short
+        Sine(0.5, 2, 3e3, 1e-4, 200, 30),
+        Exponential(0, 1, 1e-4, 1e-4, 4e-4, 2e-4),
+        PiecewiseLinear((0, 1e-4, 1e-4, 3e-4), (0, 1, 2, -1), repeat=1e-4),
+        None,
+    ],
+)
+def test_the_value_at_one_time_is_the_vectorised_value(waveform):
+    # the transient's time loop asks for one time at a time (`at`); it must be `values`, corners included
+    w = wave(waveform, dc=0.75, tstop=5e-3)
+    t = np.concatenate([np.linspace(-1e-4, 5e-3, 2001), w.corners(5e-3)])
+    scalar = np.array([w.at(float(time)) for time in t])
+    np.testing.assert_allclose(scalar, w.values(t), rtol=1e-15, atol=1e-15)
+    signals = SourceSignals([w, wave(Sine(0, 1, 1e3))])
+    np.testing.assert_array_equal(signals.at(2.5e-4), signals.values(np.array([2.5e-4]))[:, 0])
+    assert signals.at(2.5e-4)[1] == pytest.approx(math.sin(2 * math.pi * 0.25))
