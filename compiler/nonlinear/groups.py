@@ -90,7 +90,7 @@ class DeviceGroup:
 
     def voltages(self, x: np.ndarray) -> np.ndarray:
         """The (N, K) control voltages at the unknowns ``x`` (ground at 0)."""
-        plus, minus = self._control_ends
+        plus, minus = self._control_pair
         return kernels.control_voltages(x, self.nodes, plus, minus)
 
     def limit(self, new: np.ndarray, old: np.ndarray, previous: Evaluation | None) -> tuple[np.ndarray, np.ndarray]:
@@ -127,6 +127,14 @@ class DeviceGroup:
         kernels.stamp(data, rhs, slots, self.nodes, capacitance, charge, v, self._charge_ends, self._control_ends,
                       alpha, history)  # fmt: skip
 
+    def stamp_transient(self, data: np.ndarray, rhs: np.ndarray, slots: np.ndarray, evaluation: Evaluation,
+                        charges: tuple[np.ndarray, np.ndarray], v: np.ndarray, *, alpha: float,
+                        history: np.ndarray) -> None:  # fmt: skip
+        """`stamp` and `stamp_charges` (``charges`` is ``(charge, capacitance)``) in one compiled call."""
+        kernels.stamp_transient(data, rhs, slots, self.nodes, evaluation.conductance, evaluation.current, v,
+                                self._current_ends, self._control_ends, self._zero_currents, charges[1], charges[0],
+                                self._charge_ends, alpha, history)  # fmt: skip
+
     def settled(self, evaluation: Evaluation, v: np.ndarray, at: np.ndarray, *, reltol: float, abstol: float,
                 skip: np.ndarray | None = None) -> bool:  # fmt: skip
         """ngspice's device test: the currents evaluated at the controls ``v``, extrapolated by the Jacobian
@@ -159,6 +167,12 @@ class DeviceGroup:
     def _control_ends(self) -> np.ndarray:
         """(2, K): the node roles at each control branch's plus and minus ends."""
         return _ends(self.topology, self.topology.controls)
+
+    @cached_property
+    def _control_pair(self) -> tuple[np.ndarray, np.ndarray]:
+        """`_control_ends`' two rows, contiguous."""
+        plus, minus = self._control_ends
+        return np.ascontiguousarray(plus), np.ascontiguousarray(minus)
 
     @cached_property
     def _current_ends(self) -> np.ndarray:

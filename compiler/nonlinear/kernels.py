@@ -24,7 +24,7 @@ import numpy as np
 
 from netc.compiler.devices.compiled import kernel
 
-__all__ = ["control_voltages", "stamp", "settled", "small_step"]
+__all__ = ["control_voltages", "stamp", "stamp_transient", "settled", "small_step"]
 
 
 @kernel
@@ -77,6 +77,15 @@ def stamp(data, rhs, slots, nodes, derivative, value, v, rows, columns, scale, e
             constant = scale * constant + extra[n, b]
             _add(rhs, nodes[n, p], -constant)
             _add(rhs, nodes[n, m], constant)
+
+
+@kernel
+def stamp_transient(data, rhs, slots, nodes, conductance, current, v, current_ends, columns, extra, capacitance,
+                    charge, charge_ends, alpha, history):  # fmt: skip
+    """`stamp` of a group's currents (scale 1, ``extra`` added) and of its charges' currents
+    (``alpha`` times the charge, ``history`` added) in one call: a transient's Newton iteration."""
+    stamp(data, rhs, slots, nodes, conductance, current, v, current_ends, columns, 1.0, extra)
+    stamp(data, rhs, slots, nodes, capacitance, charge, v, charge_ends, columns, alpha, history)
 
 
 @kernel

@@ -15,6 +15,7 @@ from one time point to the next with the mean of the capacitances at both
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -39,6 +40,7 @@ class _GroupCharges:
 
     scatter: np.ndarray  # node roles x charge branches (+1 at plus, -1 at minus)
     meyer: np.ndarray  # bool per charge branch
+    integrated: bool  # whether any branch is Meyer's
 
 
 class Dynamics:
@@ -96,7 +98,7 @@ class Dynamics:
             topology = group.topology
             meyer = np.zeros(len(topology.charges), dtype=bool)
             meyer[list(MEYER.get(group.kind, ()))] = True
-            self._groups.append(_GroupCharges(incidence(topology, topology.charges), meyer))
+            self._groups.append(_GroupCharges(incidence(topology, topology.charges), meyer, bool(meyer.any())))
             roles = group.nodes.shape[1]
             self._group_slots.append(self.pattern.slots(group.nodes[:, :, None].repeat(roles, 2),
                                                         group.nodes[:, None, :].repeat(roles, 1)))  # fmt: skip
@@ -105,6 +107,12 @@ class Dynamics:
     def sizes(self) -> list[int]:
         """How many states each part contributes: the linear rows, then each group's N x Q charges."""
         return [len(self.rows)] + [len(g) * len(g.topology.charges) for g in self.system.groups]
+
+    @cached_property
+    def tolerance(self) -> np.ndarray:
+        """Each unknown's absolute tolerance of Newton's step: VNTOL for a voltage, ABSTOL for a current."""
+        options = self.system.options
+        return np.where(self.system.voltages, options.vntol, options.abstol)
 
     def linear_charges(self, x: np.ndarray) -> np.ndarray:
         """The linear charges and fluxes ``(C x)[rows]``."""
@@ -122,7 +130,7 @@ class Dynamics:
         found = []
         for k, (group, evaluation, v) in enumerate(zip(self._groups, evaluations, controls)):
             charge, capacitance = evaluation.charge, evaluation.capacitance
-            if previous is not None and group.meyer.any():
+            if previous is not None and group.integrated:
                 charge, capacitance = charge.copy(), capacitance.copy()
                 q0, c0, v0 = previous[k]
                 _integrate_meyer(charge, capacitance, q0, c0, v, v0, group.meyer)
@@ -158,11 +166,9 @@ class Dynamics:
         for group, slots, evaluation, (charge, capacitance), v, past in zip(
             self.system.groups, self._group_slots, evaluations, charges, controls, history[1:]
         ):
-            group.stamp(data, rhs, slots, evaluation, v)
-            # the charges' current alpha (q(v) + Cap (vc(x) - v)) + history, beside the devices' own currents
-            group.stamp_charges(
-                data, rhs, slots, charge, capacitance, v, alpha=alpha, history=past.reshape(charge.shape)
-            )
+            # the devices' own currents, and the charges' current alpha (q(v) + Cap (vc(x) - v)) + history
+            group.stamp_transient(data, rhs, slots, evaluation, (charge, capacitance), v, alpha=alpha,
+                                  history=past.reshape(charge.shape))  # fmt: skip
         for source, (slots, kept), (value, gradient) in zip(self.system.behavioural, self._behaviour_places,
                                                               behaviours):  # fmt: skip
             data += np.bincount(slots, weights=np.outer(source.signs, gradient).ravel()[kept], minlength=len(data))

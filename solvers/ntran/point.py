@@ -64,7 +64,7 @@ def solve_point(dynamics: Dynamics, solver: LinearSolver, start: Point, guess: n
     """Newton's method from ``guess`` at time ``t``; ``start`` is the last accepted point (limiting, Meyer)."""
     system = dynamics.system
     options = system.options
-    tolerance = np.where(system.voltages, options.vntol, options.abstol)
+    tolerance = dynamics.tolerance
     base = dynamics.base(alpha, u, history)
     previous = [(c[0], e.capacitance, v) for c, e, v in zip(start.charges, start.evaluations, start.controls)]
     last_controls, last_evaluations = list(start.controls), list(start.evaluations)
@@ -78,7 +78,7 @@ def solve_point(dynamics: Dynamics, solver: LinearSolver, start: Point, guess: n
                 v, flags = group.limit(at[k], last_controls[k], last_evaluations[k])
                 controls.append(v)
                 evaluations.append(group.evaluate(v, options.gmin))
-                if flags.any():
+                if np.count_nonzero(flags):
                     limited.extend(group.names[i] for i in np.flatnonzero(flags))
             behaviours = [s.value(x, temper=options.temp, gmin=options.gmin, time=t) for s in system.behavioural]
         except OutOfRange as problem:

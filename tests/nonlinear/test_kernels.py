@@ -77,6 +77,28 @@ def test_the_stamps_add_the_companion_and_the_charges_currents_at_the_slots_of_t
         assert np.allclose(rhs, expected_rhs, rtol=1e-12, atol=1e-14 * np.abs(currents).max()), group.kind
 
 
+def test_the_transient_stamp_is_the_companion_stamp_and_the_charges_stamp_in_one_call(system):
+    # one compiled call per group per Newton iteration of a transient, the same additions in the same order
+    rng = np.random.default_rng(5)
+    pattern = system.pattern
+    for group in system.groups:
+        roles = group.nodes.shape[1]
+        slots = pattern.slots(group.nodes[:, :, None].repeat(roles, 2), group.nodes[:, None, :].repeat(roles, 1))
+        v = _random_controls(group, rng)
+        evaluation = group.evaluate(v, 1e-12)
+        history = rng.standard_normal(evaluation.charge.shape) * 1e-3
+        start = rng.standard_normal(pattern.count), rng.standard_normal(system.size)
+        separate = start[0].copy(), start[1].copy()
+        group.stamp(*separate, slots, evaluation, v)
+        group.stamp_charges(*separate, slots, evaluation.charge, evaluation.capacitance, v, alpha=3e9, history=history)
+        fused = start[0].copy(), start[1].copy()
+        group.stamp_transient(*fused, slots, evaluation, (evaluation.charge, evaluation.capacitance), v, alpha=3e9,
+                              history=history)  # fmt: skip
+        np.testing.assert_array_equal(fused[0], separate[0], err_msg=group.kind)
+        np.testing.assert_array_equal(fused[1], separate[1], err_msg=group.kind)
+        assert not np.array_equal(fused[1], start[1])  # it stamped something
+
+
 def test_the_device_test_is_ngspices_bound_on_the_extrapolated_currents_and_skips_the_instances_asked(system):
     rng = np.random.default_rng(4)
     reltol, abstol = 1e-3, 1e-12
