@@ -28,7 +28,7 @@ from netc.compiler.nonlinear.groups import incidence
 from netc.compiler.nonlinear.pattern import Pattern
 from netc.netlist.kinds import KIND_NAMED
 
-__all__ = ["Dynamics", "MEYER"]
+__all__ = ["Dynamics", "MEYER", "extend_charges"]
 
 #: device kind -> its charge branches integrated from capacitances (Meyer's), not charges
 MEYER = {"mosfet": (0, 1, 2)}
@@ -131,9 +131,8 @@ class Dynamics:
         for k, (group, evaluation, v) in enumerate(zip(self._groups, evaluations, controls)):
             charge, capacitance = evaluation.charge, evaluation.capacitance
             if previous is not None and group.integrated:
-                charge, capacitance = charge.copy(), capacitance.copy()
                 q0, c0, v0 = previous[k]
-                _integrate_meyer(charge, capacitance, q0, c0, v, v0, group.meyer)
+                charge, capacitance = _integrate_meyer(charge, capacitance, q0, c0, v, v0, group.meyer)
             found.append((charge, capacitance))
         return found
 
@@ -189,8 +188,9 @@ class Dynamics:
 
 @kernel
 def _integrate_meyer(charge, capacitance, q0, c0, v, v0, meyer):
-    """On the Meyer branches, in place: the capacitance becomes the mean of both points' and the charge
-    ``q0`` plus that mean times the controls' change since ``v0``."""
+    """Copies of ``charge`` and ``capacitance`` where, on the Meyer branches, the capacitance is the mean of both
+    points' and the charge ``q0`` plus that mean times the controls' change since ``v0``."""
+    charge, capacitance = charge.copy(), capacitance.copy()
     count, charges, controls = capacitance.shape
     for n in range(count):
         for q in range(charges):
@@ -202,3 +202,19 @@ def _integrate_meyer(charge, capacitance, q0, c0, v, v0, meyer):
                 capacitance[n, q, k] = mean
                 change += mean * (v[n, k] - v0[n, k])
             charge[n, q] = q0[n, q] + change
+    return charge, capacitance
+
+
+@kernel
+def extend_charges(charge, capacitance, v, at):
+    """The charges ``charge`` at the controls ``v`` extended by their linearization to the controls ``at``:
+    ``charge + capacitance @ (at - v)`` per instance."""
+    extended = charge.copy()
+    count, charges, controls = capacitance.shape
+    for n in range(count):
+        for q in range(charges):
+            total = 0.0
+            for k in range(controls):
+                total += capacitance[n, q, k] * (at[n, k] - v[n, k])
+            extended[n, q] += total
+    return extended

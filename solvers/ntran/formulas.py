@@ -20,7 +20,7 @@ import numpy as np
 
 from netc.compiler.devices.compiled import kernel
 
-__all__ = ["coefficients", "truncation_step"]
+__all__ = ["coefficients", "history", "truncation_step"]
 
 #: the error constants of ngspice's CKTterr, by method, at orders 1 and 2
 _ERROR = {"trap": (0.5, 1.0 / 12.0), "gear": (0.5, 2.0 / 9.0)}
@@ -38,6 +38,17 @@ def coefficients(method: str, order: int, steps: tuple[float, ...]) -> tuple[flo
         return 2.0 / h, np.array([-2.0 / h, 0.0, -1.0])
     rho = h / steps[1]
     return (1 + 2 * rho) / (h * (1 + rho)), np.array([-(1 + rho) / h, rho * rho / (h * (1 + rho)), 0.0])
+
+
+@kernel
+def history(weights, last, before, current):
+    """The history term ``weights[0] q_{n-1} + weights[1] q_{n-2} + weights[2] i_{n-1}`` (`coefficients`),
+    summed in that order, in one pass over the states."""
+    out = np.empty_like(last)
+    w0, w1, w2 = weights[0], weights[1], weights[2]
+    for k in range(last.shape[0]):
+        out[k] = w0 * last[k] + w1 * before[k] + w2 * current[k]
+    return out
 
 
 def truncation_step(

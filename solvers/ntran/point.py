@@ -23,7 +23,7 @@ from netc.compiler.nonlinear.behaviour import OutOfRange
 from netc.compiler.nonlinear.kernels import small_step
 from netc.solvers.newton.linear import LinearSolver, Singular
 
-from .dynamics import Dynamics
+from .dynamics import Dynamics, extend_charges
 
 __all__ = ["Point", "Failure", "solve_point"]
 
@@ -98,7 +98,7 @@ def solve_point(dynamics: Dynamics, solver: LinearSolver, start: Point, guess: n
         last_controls, last_evaluations = controls, evaluations
         x = new
         if converged:
-            extended = [(charge + np.einsum("nqk,nk->nq", capacitance, a - v), capacitance)
+            extended = [(extend_charges(charge, capacitance, v, a), capacitance)
                         for (charge, capacitance), v, a in zip(charges, controls, at)]  # fmt: skip
             return Point(x, at, evaluations, extended, dynamics.linear_charges(x), iteration)
     return Failure(f"no convergence in {limit} iterations", limited, step, limit)

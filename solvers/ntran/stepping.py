@@ -27,7 +27,7 @@ from netc.netlist.diagnostics import CircuitError
 from netc.solvers.newton.linear import LinearSolver
 
 from .dynamics import Dynamics
-from .formulas import coefficients, truncation_step
+from .formulas import coefficients, history, truncation_step
 from .options import TranOptions
 from .point import Failure, Point, solve_point
 
@@ -77,13 +77,13 @@ def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: 
         if corner:
             h = breaks[0] - t
         alpha, weights = coefficients(options.method, order, (h, steps[0]))
-        history = weights[0] * charges[0] + weights[1] * charges[1] + weights[2] * currents[0]
+        past = history(weights, charges[0], charges[1], currents[0])
         guess = point.x
         if len(trajectory.times) > 1 and not trajectory.corners[-1]:
             guess = point.x + (point.x - trajectory.states[-2]) * (h / steps[0])
         u = signals.at(t + h)
         found = solve_point(dynamics, solver, point, guess, t=t + h, u=u, alpha=alpha,
-                            history=[history[part] for part in parts], limit=options.itl4)  # fmt: skip
+                            history=[past[part] for part in parts], limit=options.itl4)  # fmt: skip
         trajectory.iterations += found.iterations
         if isinstance(found, Failure):
             trajectory.failed += 1
@@ -92,7 +92,7 @@ def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: 
                 raise _stuck(system, t + h, delmin, found)
             continue
         q = found.states()
-        i = alpha * q + history
+        i = alpha * q + past
         allowed = truncation_step(
             [q] + charges[: order + 1], (i, currents[0]), (h, *steps)[: order + 1], method=options.method,
             order=order, reltol=nl.reltol, abstol=nl.abstol, chgtol=options.chgtol, trtol=options.trtol,

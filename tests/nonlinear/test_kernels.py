@@ -173,3 +173,20 @@ def test_the_truncation_step_of_a_polynomial_charge_is_its_closed_form(order):
     found = truncation_step(charges[: order + 2], currents, steps[: order + 1], method="trap", order=order,
                             reltol=reltol, abstol=abstol, chgtol=chgtol, trtol=trtol)  # fmt: skip
     assert found == pytest.approx(expected, rel=1e-10)
+
+
+def test_the_history_term_and_the_extended_charges_are_their_numpy_definitions():
+    from netc.solvers.ntran.dynamics import extend_charges
+    from netc.solvers.ntran.formulas import coefficients, history
+
+    rng = np.random.default_rng(6)
+    last, before, current = rng.standard_normal((3, 40)) * 1e-12
+    for method, order in (("trap", 1), ("trap", 2), ("gear", 2)):
+        _, weights = coefficients(method, order, (1e-9, 2e-9))
+        expected = weights[0] * last + weights[1] * before + weights[2] * current
+        np.testing.assert_array_equal(history(weights, last, before, current), expected)
+    charge, capacitance = rng.standard_normal((7, 5)), rng.standard_normal((7, 5, 3))
+    v, at = rng.standard_normal((7, 3)), rng.standard_normal((7, 3))
+    extended = extend_charges(charge, capacitance, v, at)
+    np.testing.assert_allclose(extended, charge + np.einsum("nqk,nk->nq", capacitance, at - v), rtol=1e-14, atol=1e-15)
+    assert not np.shares_memory(extended, charge)
