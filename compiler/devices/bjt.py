@@ -51,7 +51,7 @@ from .junction import critical_voltage, pn_step
 from .parameters import ModelParameters, stack
 from .temperature import junction_at, saturation_current_at, thermal_voltage
 
-__all__ = ["TOPOLOGY", "Bjts", "build", "evaluate", "limit", "initial"]
+__all__ = ["TOPOLOGY", "Bjts", "build", "evaluate", "limit", "limit_and_evaluate", "initial"]
 
 TOPOLOGY = Topology(
     nodes=("c", "b", "e", "s", "#c", "#b", "#e"),
@@ -273,11 +273,28 @@ def evaluate(q: Bjts, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
     vertical device ignores ``bs`` and a lateral one ``cs``.
     """
     v = _controls(q, v)
-    n = len(q)
-    current, charge = np.zeros((n, 5)), np.zeros((n, 5))
-    conductance, small_signal, capacitance = np.zeros((n, 5, 6)), np.zeros((n, 5, 6)), np.zeros((n, 5, 6))
-    vectors = np.empty((len(_VECTORS), n))
-    _evaluate_all(q.table, v, float(gmin), current, conductance, small_signal, charge, capacitance, vectors)
+    outputs = _outputs(len(q))
+    _evaluate_all(q.table, v, float(gmin), *outputs)
+    return _evaluation(outputs)
+
+
+def limit_and_evaluate(q: Bjts, v_new: np.ndarray, v_old: np.ndarray, *,
+                       gmin: float = 1e-12) -> tuple[np.ndarray, np.ndarray, Evaluation]:  # fmt: skip
+    """`limit`, then `evaluate` at the limited voltages, in one compiled call: ``(v, limited, evaluation)``."""
+    new, old = _controls(q, v_new).copy(), _controls(q, v_old)
+    limited, outputs = np.empty(len(new), dtype=np.bool_), _outputs(len(q))
+    _limit_and_evaluate(q.table, new, old, float(gmin), limited, *outputs)
+    return new, limited, _evaluation(outputs)
+
+
+def _outputs(n: int) -> tuple[np.ndarray, ...]:
+    """The arrays `_evaluate_all` fills (zeroed: it writes only the entries that can be non-zero)."""
+    return (np.zeros((n, 5)), np.zeros((n, 5, 6)), np.zeros((n, 5, 6)), np.zeros((n, 5)), np.zeros((n, 5, 6)),
+            np.empty((len(_VECTORS), n)))  # fmt: skip
+
+
+def _evaluation(outputs: tuple[np.ndarray, ...]) -> Evaluation:
+    current, conductance, small_signal, charge, capacitance, vectors = outputs
     return Evaluation(current, conductance, charge, capacitance, small_signal, Vectors(_VECTORS, vectors))
 
 
@@ -382,6 +399,14 @@ def _limit_one(p, new, old):
 def _limit_all(table, new, old, limited):
     for k in range(new.shape[0]):
         limited[k] = _limit_one(table[k], new[k], old[k])
+
+
+@kernel
+def _limit_and_evaluate(table, v, old, gmin, limited, current, conductance, small_signal, charge, capacitance,
+                        vectors):  # fmt: skip
+    """`_limit_all` in place in ``v``, then `_evaluate_all` there."""
+    _limit_all(table, v, old, limited)
+    _evaluate_all(table, v, gmin, current, conductance, small_signal, charge, capacitance, vectors)
 
 
 def initial(q: Bjts) -> np.ndarray:

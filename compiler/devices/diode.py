@@ -28,7 +28,7 @@ from .parameters import Issue, ModelParameters, Parameter, ParameterTable, stack
 from .parameters import Support as S
 from .temperature import junction_at, saturation_current_at, thermal_voltage
 
-__all__ = ["TABLE", "TOPOLOGY", "Diodes", "derive", "build", "evaluate", "limit", "initial"]
+__all__ = ["TABLE", "TOPOLOGY", "Diodes", "derive", "build", "evaluate", "limit", "limit_and_evaluate", "initial"]
 
 _SIDEWALL = "sidewall junction, used only with JSW or CJP"
 _TLEVC = "used only with TLEVC=1"
@@ -297,9 +297,26 @@ def evaluate(diodes: Diodes, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluatio
     ngspice 39 has it).
     """
     vd = _junction_voltages(diodes, v)
-    n = len(vd)
-    total, gd, charge, capacitance = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    _evaluate_all(diodes.table, vd, float(gmin), total, gd, charge, capacitance)
+    outputs = _outputs(len(vd))
+    _evaluate_all(diodes.table, vd, float(gmin), *outputs)
+    return _evaluation(*outputs)
+
+
+def limit_and_evaluate(diodes: Diodes, v_new: np.ndarray, v_old: np.ndarray, *,
+                       gmin: float = 1e-12) -> tuple[np.ndarray, np.ndarray, Evaluation]:  # fmt: skip
+    """`limit`, then `evaluate` at the limited voltages, in one compiled call: ``(v, limited, evaluation)``."""
+    new, old = _junction_voltages(diodes, v_new), _junction_voltages(diodes, v_old)
+    v, limited, outputs = np.empty(len(new)), np.empty(len(new), dtype=np.bool_), _outputs(len(new))
+    _limit_and_evaluate(diodes.table, new, old, float(gmin), v, limited, *outputs)
+    return v[:, None], limited, _evaluation(*outputs)
+
+
+def _outputs(n: int) -> tuple[np.ndarray, ...]:
+    """The arrays `_evaluate_all` fills: current, conductance, charge, capacitance."""
+    return np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+
+
+def _evaluation(total, gd, charge, capacitance) -> Evaluation:
     return Evaluation(
         current=total[:, None],
         conductance=gd[:, None, None],
@@ -388,6 +405,12 @@ def _limit_one(p, new, old):
 def _limit_all(table, new, old, v, limited):
     for k in range(new.size):
         v[k], limited[k] = _limit_one(table[k], new[k], old[k])
+
+
+@kernel
+def _limit_and_evaluate(table, new, old, gmin, v, limited, total, gd, charge, capacitance):
+    _limit_all(table, new, old, v, limited)
+    _evaluate_all(table, v, gmin, total, gd, charge, capacitance)
 
 
 def initial(diodes: Diodes) -> np.ndarray:

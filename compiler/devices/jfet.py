@@ -32,7 +32,18 @@ from .parameters import Issue, ModelParameters, Parameter, ParameterTable, stack
 from .parameters import Support as S
 from .temperature import junction_at, thermal_voltage
 
-__all__ = ["TABLE", "TOPOLOGY", "VECTORS", "Jfets", "derive", "build", "evaluate", "limit", "initial"]
+__all__ = [
+    "TABLE",
+    "TOPOLOGY",
+    "VECTORS",
+    "Jfets",
+    "derive",
+    "build",
+    "evaluate",
+    "limit",
+    "limit_and_evaluate",
+    "initial",
+]
 
 TABLE = ParameterTable(
     "J",
@@ -164,12 +175,26 @@ def build(models: Sequence[ModelParameters], *, area=1.0, m=1.0) -> Jfets:
 
 def evaluate(j: Jfets, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
     """Currents, charges and their derivatives at control voltages ``v`` of shape (N, 2): gs, gd [V]."""
-    v = np.ascontiguousarray(v, dtype=float)
-    n = len(j)
-    current, conductance = np.empty((n, 3)), np.empty((n, 3, 2))
-    charge, capacitance = np.empty((n, 2)), np.empty((n, 2, 2))
-    vectors = np.empty((len(VECTORS), n))
-    _evaluations(v, j.table, gmin, current, conductance, charge, capacitance, vectors)
+    outputs = _outputs(len(j))
+    _evaluations(np.ascontiguousarray(v, dtype=float), j.table, gmin, *outputs)
+    return _evaluation(*outputs)
+
+
+def limit_and_evaluate(j: Jfets, v_new: np.ndarray, v_old: np.ndarray, *,
+                       gmin: float = 1e-12) -> tuple[np.ndarray, np.ndarray, Evaluation]:  # fmt: skip
+    """`limit`, then `evaluate` at the limited voltages, in one compiled call: ``(v, limited, evaluation)``."""
+    v, limited, outputs = np.empty((len(j), 2)), np.empty(len(j), dtype=np.bool_), _outputs(len(j))
+    _limit_and_evaluate(np.ascontiguousarray(v_new, dtype=float), np.ascontiguousarray(v_old, dtype=float), j.table,
+                        float(gmin), v, limited, *outputs)  # fmt: skip
+    return v, limited, _evaluation(*outputs)
+
+
+def _outputs(n: int) -> tuple[np.ndarray, ...]:
+    """The arrays `_evaluations` fills: current, conductance, charge, capacitance, vectors."""
+    return np.empty((n, 3)), np.empty((n, 3, 2)), np.empty((n, 2)), np.empty((n, 2, 2)), np.empty((len(VECTORS), n))
+
+
+def _evaluation(current, conductance, charge, capacitance, vectors) -> Evaluation:
     return Evaluation(
         current=current,
         conductance=conductance,
@@ -267,6 +292,12 @@ def _limits(v_new, v_old, table, v, limited):
             v[k, c] = t * fet_step(stepped, old, vto)
             hit = hit or pn_limited
         limited[k] = hit
+
+
+@kernel
+def _limit_and_evaluate(v_new, v_old, table, gmin, v, limited, current, conductance, charge, capacitance, vectors):
+    _limits(v_new, v_old, table, v, limited)
+    _evaluations(v, table, gmin, current, conductance, charge, capacitance, vectors)
 
 
 def initial(j: Jfets) -> np.ndarray:

@@ -48,7 +48,19 @@ from .mos1_parameters import TABLE, oxide_capacitance
 from .parameters import ModelParameters, stack
 from .temperature import REFTEMP, junction_at, potential_shift, silicon_gap, thermal_voltage
 
-__all__ = ["TOPOLOGY", "Mos1s", "build", "evaluate", "limit", "initial", "channel", "bulk_diode", "bulk_charge", "step"]
+__all__ = [
+    "TOPOLOGY",
+    "Mos1s",
+    "build",
+    "evaluate",
+    "limit",
+    "limit_and_evaluate",
+    "initial",
+    "channel",
+    "bulk_diode",
+    "bulk_charge",
+    "step",
+]
 
 TOPOLOGY = Topology(
     nodes=("d", "g", "s", "b", "#d", "#s"),
@@ -242,12 +254,30 @@ def evaluate(d: Mos1s, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
     infinite currents, quietly.
     """
     table = d.packed
+    outputs = _outputs(len(table))
+    _evaluations(table, _per_instance(v, (len(table), 3)), float(gmin), *outputs)
+    return _evaluation(outputs)
+
+
+def limit_and_evaluate(d: Mos1s, v_new: np.ndarray, v_old: np.ndarray, *, von: np.ndarray,
+                       gmin: float = 1e-12) -> tuple[np.ndarray, np.ndarray, Evaluation]:  # fmt: skip
+    """`limit`, then `evaluate` at the limited voltages, in one compiled call: ``(v, limited, evaluation)``."""
+    table = d.packed
     n = len(table)
-    current, charge = np.empty((n, 3)), np.empty((n, 5))
-    conductance, small_signal, capacitance = np.empty((n, 3, 3)), np.empty((n, 3, 3)), np.empty((n, 5, 3))
-    vectors = np.empty((len(_VECTORS), n))
-    _evaluations(table, _per_instance(v, (n, 3)), float(gmin), current, conductance, small_signal, charge, capacitance,
-                 vectors)  # fmt: skip
+    v, limited, outputs = np.empty((n, 3)), np.empty(n, dtype=np.bool_), _outputs(n)
+    _limit_and_evaluate(table, _per_instance(v_new, (n, 3)), _per_instance(v_old, (n, 3)), _per_instance(von, (n,)),
+                        float(gmin), v, limited, *outputs)  # fmt: skip
+    return v, limited, _evaluation(outputs)
+
+
+def _outputs(n: int) -> tuple[np.ndarray, ...]:
+    """The arrays `_evaluations` fills: current, conductance, small_signal, charge, capacitance, vectors."""
+    return (np.empty((n, 3)), np.empty((n, 3, 3)), np.empty((n, 3, 3)), np.empty((n, 5)), np.empty((n, 5, 3)),
+            np.empty((len(_VECTORS), n)))  # fmt: skip
+
+
+def _evaluation(outputs: tuple[np.ndarray, ...]) -> Evaluation:
+    current, conductance, small_signal, charge, capacitance, vectors = outputs
     return Evaluation(current, conductance, charge, capacitance, small_signal, Vectors(_VECTORS, vectors))
 
 
@@ -446,6 +476,13 @@ def _limits(table, v_new, v_old, von, v, limited):
             t * v_old[k, BS], t * von[k], p[_VT], p[_SOURCE_VCRIT], p[_DRAIN_VCRIT],
         )  # fmt: skip
         v[k, GS], v[k, DS], v[k, BS] = t * vgs, t * vds, t * vbs
+
+
+@kernel
+def _limit_and_evaluate(table, v_new, v_old, von, gmin, v, limited, current, conductance, small_signal, charge,
+                        capacitance, vectors):  # fmt: skip
+    _limits(table, v_new, v_old, von, v, limited)
+    _evaluations(table, v, gmin, current, conductance, small_signal, charge, capacitance, vectors)
 
 
 def initial(d: Mos1s) -> np.ndarray:

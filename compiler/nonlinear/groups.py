@@ -99,6 +99,13 @@ class DeviceGroup:
             return self.module.limit(self.parameters, new, old, von=previous.vectors["von"])
         return self.module.limit(self.parameters, new, old)
 
+    def limit_and_evaluate(self, new: np.ndarray, old: np.ndarray, previous: Evaluation | None,
+                           gmin: float) -> tuple[np.ndarray, np.ndarray, Evaluation]:  # fmt: skip
+        """`limit`, then `evaluate` at the limited controls, in one compiled call: ``(v, limited, evaluation)``."""
+        if self.kind == "mosfet":
+            return self.module.limit_and_evaluate(self.parameters, new, old, von=previous.vectors["von"], gmin=gmin)
+        return self.module.limit_and_evaluate(self.parameters, new, old, gmin=gmin)
+
     def evaluate(self, v: np.ndarray, gmin: float) -> Evaluation:
         """Currents, charges and derivatives at the control voltages ``v``."""
         return self.module.evaluate(self.parameters, v, gmin=gmin)

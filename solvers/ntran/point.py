@@ -75,9 +75,10 @@ def solve_point(dynamics: Dynamics, solver: LinearSolver, start: Point, guess: n
         limited, controls, evaluations = [], [], []
         try:
             for k, group in enumerate(system.groups):
-                v, flags = group.limit(at[k], last_controls[k], last_evaluations[k])
+                v, flags, evaluation = group.limit_and_evaluate(at[k], last_controls[k], last_evaluations[k],
+                                                                options.gmin)  # fmt: skip
                 controls.append(v)
-                evaluations.append(group.evaluate(v, options.gmin))
+                evaluations.append(evaluation)
                 if np.count_nonzero(flags):
                     limited.extend(group.names[i] for i in np.flatnonzero(flags))
             behaviours = [s.value(x, temper=options.temp, gmin=options.gmin, time=t) for s in system.behavioural]

@@ -190,3 +190,22 @@ def test_the_history_term_and_the_extended_charges_are_their_numpy_definitions()
     extended = extend_charges(charge, capacitance, v, at)
     np.testing.assert_allclose(extended, charge + np.einsum("nqk,nk->nq", capacitance, at - v), rtol=1e-14, atol=1e-15)
     assert not np.shares_memory(extended, charge)
+
+
+def test_limiting_and_evaluating_in_one_call_is_limit_then_evaluate(system):
+    # the transient's Newton iteration makes one compiled call per group for both
+    rng = np.random.default_rng(7)
+    for group in system.groups:
+        old = _random_controls(group, rng)
+        previous = group.evaluate(old, 1e-12)
+        new = old + rng.choice([0.01, 3.0], size=old.shape) * rng.standard_normal(old.shape)  # some steps limited
+        v, flags = group.limit(new, old, previous)
+        expected = group.evaluate(v, 1e-12)
+        fused, fused_flags, evaluation = group.limit_and_evaluate(new, old, previous, 1e-12)
+        np.testing.assert_array_equal(fused, v, err_msg=group.kind)
+        np.testing.assert_array_equal(fused_flags, flags, err_msg=group.kind)
+        for name in ("current", "conductance", "charge", "capacitance", "small_signal"):
+            np.testing.assert_array_equal(getattr(evaluation, name), getattr(expected, name), err_msg=group.kind)
+        assert dict(evaluation.vectors).keys() == dict(expected.vectors).keys()
+        for key, value in expected.vectors.items():
+            np.testing.assert_array_equal(evaluation.vectors[key], value, err_msg=f"{group.kind} {key}")
