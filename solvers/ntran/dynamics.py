@@ -15,6 +15,7 @@ from one time point to the next with the mean of the capacitances at both
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -27,7 +28,7 @@ from netc.compiler.nonlinear.groups import incidence
 from netc.compiler.nonlinear.pattern import Pattern
 from netc.netlist.kinds import KIND_NAMED
 
-__all__ = ["Dynamics", "MEYER"]
+__all__ = ["Dynamics", "MEYER", "extend_charges"]
 
 #: device kind -> its charge branches integrated from capacitances (Meyer's), not charges
 MEYER = {"mosfet": (0, 1, 2)}
@@ -39,6 +40,7 @@ class _GroupCharges:
 
     scatter: np.ndarray  # node roles x charge branches (+1 at plus, -1 at minus)
     meyer: np.ndarray  # bool per charge branch
+    integrated: bool  # whether any branch is Meyer's
 
 
 class Dynamics:
@@ -96,7 +98,7 @@ class Dynamics:
             topology = group.topology
             meyer = np.zeros(len(topology.charges), dtype=bool)
             meyer[list(MEYER.get(group.kind, ()))] = True
-            self._groups.append(_GroupCharges(incidence(topology, topology.charges), meyer))
+            self._groups.append(_GroupCharges(incidence(topology, topology.charges), meyer, bool(meyer.any())))
             roles = group.nodes.shape[1]
             self._group_slots.append(self.pattern.slots(group.nodes[:, :, None].repeat(roles, 2),
                                                         group.nodes[:, None, :].repeat(roles, 1)))  # fmt: skip
@@ -105,6 +107,12 @@ class Dynamics:
     def sizes(self) -> list[int]:
         """How many states each part contributes: the linear rows, then each group's N x Q charges."""
         return [len(self.rows)] + [len(g) * len(g.topology.charges) for g in self.system.groups]
+
+    @cached_property
+    def tolerance(self) -> np.ndarray:
+        """Each unknown's absolute tolerance of Newton's step: VNTOL for a voltage, ABSTOL for a current."""
+        options = self.system.options
+        return np.where(self.system.voltages, options.vntol, options.abstol)
 
     def linear_charges(self, x: np.ndarray) -> np.ndarray:
         """The linear charges and fluxes ``(C x)[rows]``."""
@@ -122,10 +130,9 @@ class Dynamics:
         found = []
         for k, (group, evaluation, v) in enumerate(zip(self._groups, evaluations, controls)):
             charge, capacitance = evaluation.charge, evaluation.capacitance
-            if previous is not None and group.meyer.any():
-                charge, capacitance = charge.copy(), capacitance.copy()
+            if previous is not None and group.integrated:
                 q0, c0, v0 = previous[k]
-                _integrate_meyer(charge, capacitance, q0, c0, v, v0, group.meyer)
+                charge, capacitance = _integrate_meyer(charge, capacitance, q0, c0, v, v0, group.meyer)
             found.append((charge, capacitance))
         return found
 
@@ -158,11 +165,9 @@ class Dynamics:
         for group, slots, evaluation, (charge, capacitance), v, past in zip(
             self.system.groups, self._group_slots, evaluations, charges, controls, history[1:]
         ):
-            group.stamp(data, rhs, slots, evaluation, v)
-            # the charges' current alpha (q(v) + Cap (vc(x) - v)) + history, beside the devices' own currents
-            group.stamp_charges(
-                data, rhs, slots, charge, capacitance, v, alpha=alpha, history=past.reshape(charge.shape)
-            )
+            # the devices' own currents, and the charges' current alpha (q(v) + Cap (vc(x) - v)) + history
+            group.stamp_transient(data, rhs, slots, evaluation, (charge, capacitance), v, alpha=alpha,
+                                  history=past.reshape(charge.shape))  # fmt: skip
         for source, (slots, kept), (value, gradient) in zip(self.system.behavioural, self._behaviour_places,
                                                               behaviours):  # fmt: skip
             data += np.bincount(slots, weights=np.outer(source.signs, gradient).ravel()[kept], minlength=len(data))
@@ -183,8 +188,9 @@ class Dynamics:
 
 @kernel
 def _integrate_meyer(charge, capacitance, q0, c0, v, v0, meyer):
-    """On the Meyer branches, in place: the capacitance becomes the mean of both points' and the charge
-    ``q0`` plus that mean times the controls' change since ``v0``."""
+    """Copies of ``charge`` and ``capacitance`` where, on the Meyer branches, the capacitance is the mean of both
+    points' and the charge ``q0`` plus that mean times the controls' change since ``v0``."""
+    charge, capacitance = charge.copy(), capacitance.copy()
     count, charges, controls = capacitance.shape
     for n in range(count):
         for q in range(charges):
@@ -196,3 +202,19 @@ def _integrate_meyer(charge, capacitance, q0, c0, v, v0, meyer):
                 capacitance[n, q, k] = mean
                 change += mean * (v[n, k] - v0[n, k])
             charge[n, q] = q0[n, q] + change
+    return charge, capacitance
+
+
+@kernel
+def extend_charges(charge, capacitance, v, at):
+    """The charges ``charge`` at the controls ``v`` extended by their linearization to the controls ``at``:
+    ``charge + capacitance @ (at - v)`` per instance."""
+    extended = charge.copy()
+    count, charges, controls = capacitance.shape
+    for n in range(count):
+        for q in range(charges):
+            total = 0.0
+            for k in range(controls):
+                total += capacitance[n, q, k] * (at[n, k] - v[n, k])
+            extended[n, q] += total
+    return extended

@@ -23,7 +23,7 @@ from netc.compiler.nonlinear.behaviour import OutOfRange
 from netc.compiler.nonlinear.kernels import small_step
 from netc.solvers.newton.linear import LinearSolver, Singular
 
-from .dynamics import Dynamics
+from .dynamics import Dynamics, extend_charges
 
 __all__ = ["Point", "Failure", "solve_point"]
 
@@ -64,7 +64,7 @@ def solve_point(dynamics: Dynamics, solver: LinearSolver, start: Point, guess: n
     """Newton's method from ``guess`` at time ``t``; ``start`` is the last accepted point (limiting, Meyer)."""
     system = dynamics.system
     options = system.options
-    tolerance = np.where(system.voltages, options.vntol, options.abstol)
+    tolerance = dynamics.tolerance
     base = dynamics.base(alpha, u, history)
     previous = [(c[0], e.capacitance, v) for c, e, v in zip(start.charges, start.evaluations, start.controls)]
     last_controls, last_evaluations = list(start.controls), list(start.evaluations)
@@ -75,10 +75,11 @@ def solve_point(dynamics: Dynamics, solver: LinearSolver, start: Point, guess: n
         limited, controls, evaluations = [], [], []
         try:
             for k, group in enumerate(system.groups):
-                v, flags = group.limit(at[k], last_controls[k], last_evaluations[k])
+                v, flags, evaluation = group.limit_and_evaluate(at[k], last_controls[k], last_evaluations[k],
+                                                                options.gmin)  # fmt: skip
                 controls.append(v)
-                evaluations.append(group.evaluate(v, options.gmin))
-                if flags.any():
+                evaluations.append(evaluation)
+                if np.count_nonzero(flags):
                     limited.extend(group.names[i] for i in np.flatnonzero(flags))
             behaviours = [s.value(x, temper=options.temp, gmin=options.gmin, time=t) for s in system.behavioural]
         except OutOfRange as problem:
@@ -98,7 +99,7 @@ def solve_point(dynamics: Dynamics, solver: LinearSolver, start: Point, guess: n
         last_controls, last_evaluations = controls, evaluations
         x = new
         if converged:
-            extended = [(charge + np.einsum("nqk,nk->nq", capacitance, a - v), capacitance)
+            extended = [(extend_charges(charge, capacitance, v, a), capacitance)
                         for (charge, capacitance), v, a in zip(charges, controls, at)]  # fmt: skip
             return Point(x, at, evaluations, extended, dynamics.linear_charges(x), iteration)
     return Failure(f"no convergence in {limit} iterations", limited, step, limit)

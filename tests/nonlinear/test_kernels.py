@@ -77,6 +77,28 @@ def test_the_stamps_add_the_companion_and_the_charges_currents_at_the_slots_of_t
         assert np.allclose(rhs, expected_rhs, rtol=1e-12, atol=1e-14 * np.abs(currents).max()), group.kind
 
 
+def test_the_transient_stamp_is_the_companion_stamp_and_the_charges_stamp_in_one_call(system):
+    # one compiled call per group per Newton iteration of a transient, the same additions in the same order
+    rng = np.random.default_rng(5)
+    pattern = system.pattern
+    for group in system.groups:
+        roles = group.nodes.shape[1]
+        slots = pattern.slots(group.nodes[:, :, None].repeat(roles, 2), group.nodes[:, None, :].repeat(roles, 1))
+        v = _random_controls(group, rng)
+        evaluation = group.evaluate(v, 1e-12)
+        history = rng.standard_normal(evaluation.charge.shape) * 1e-3
+        start = rng.standard_normal(pattern.count), rng.standard_normal(system.size)
+        separate = start[0].copy(), start[1].copy()
+        group.stamp(*separate, slots, evaluation, v)
+        group.stamp_charges(*separate, slots, evaluation.charge, evaluation.capacitance, v, alpha=3e9, history=history)
+        fused = start[0].copy(), start[1].copy()
+        group.stamp_transient(*fused, slots, evaluation, (evaluation.charge, evaluation.capacitance), v, alpha=3e9,
+                              history=history)  # fmt: skip
+        np.testing.assert_array_equal(fused[0], separate[0], err_msg=group.kind)
+        np.testing.assert_array_equal(fused[1], separate[1], err_msg=group.kind)
+        assert not np.array_equal(fused[1], start[1])  # it stamped something
+
+
 def test_the_device_test_is_ngspices_bound_on_the_extrapolated_currents_and_skips_the_instances_asked(system):
     rng = np.random.default_rng(4)
     reltol, abstol = 1e-3, 1e-12
@@ -151,3 +173,39 @@ def test_the_truncation_step_of_a_polynomial_charge_is_its_closed_form(order):
     found = truncation_step(charges[: order + 2], currents, steps[: order + 1], method="trap", order=order,
                             reltol=reltol, abstol=abstol, chgtol=chgtol, trtol=trtol)  # fmt: skip
     assert found == pytest.approx(expected, rel=1e-10)
+
+
+def test_the_history_term_and_the_extended_charges_are_their_numpy_definitions():
+    from netc.solvers.ntran.dynamics import extend_charges
+    from netc.solvers.ntran.formulas import coefficients, history
+
+    rng = np.random.default_rng(6)
+    last, before, current = rng.standard_normal((3, 40)) * 1e-12
+    for method, order in (("trap", 1), ("trap", 2), ("gear", 2)):
+        _, weights = coefficients(method, order, (1e-9, 2e-9))
+        expected = weights[0] * last + weights[1] * before + weights[2] * current
+        np.testing.assert_array_equal(history(weights, last, before, current), expected)
+    charge, capacitance = rng.standard_normal((7, 5)), rng.standard_normal((7, 5, 3))
+    v, at = rng.standard_normal((7, 3)), rng.standard_normal((7, 3))
+    extended = extend_charges(charge, capacitance, v, at)
+    np.testing.assert_allclose(extended, charge + np.einsum("nqk,nk->nq", capacitance, at - v), rtol=1e-14, atol=1e-15)
+    assert not np.shares_memory(extended, charge)
+
+
+def test_limiting_and_evaluating_in_one_call_is_limit_then_evaluate(system):
+    # the transient's Newton iteration makes one compiled call per group for both
+    rng = np.random.default_rng(7)
+    for group in system.groups:
+        old = _random_controls(group, rng)
+        previous = group.evaluate(old, 1e-12)
+        new = old + rng.choice([0.01, 3.0], size=old.shape) * rng.standard_normal(old.shape)  # some steps limited
+        v, flags = group.limit(new, old, previous)
+        expected = group.evaluate(v, 1e-12)
+        fused, fused_flags, evaluation = group.limit_and_evaluate(new, old, previous, 1e-12)
+        np.testing.assert_array_equal(fused, v, err_msg=group.kind)
+        np.testing.assert_array_equal(fused_flags, flags, err_msg=group.kind)
+        for name in ("current", "conductance", "charge", "capacitance", "small_signal"):
+            np.testing.assert_array_equal(getattr(evaluation, name), getattr(expected, name), err_msg=group.kind)
+        assert dict(evaluation.vectors).keys() == dict(expected.vectors).keys()
+        for key, value in expected.vectors.items():
+            np.testing.assert_array_equal(evaluation.vectors[key], value, err_msg=f"{group.kind} {key}")
