@@ -43,7 +43,7 @@ import netc
 from netc.compiler import compile_model
 from netc.compiler.compile import reduce_circuit
 from tests.support import dense_mna
-from tests.support._builder import UnionFind
+from tests.support._builder import Part, UnionFind
 from tests.support.circuits import DEGENERATE, circuits
 
 RTOL = 1e-9
@@ -99,14 +99,32 @@ def state_space_response(model, s: complex) -> np.ndarray:
     return model_response(model.A, model.B, model.C, model.D, s)
 
 
-def descriptor_response(descriptor, s: complex) -> tuple[np.ndarray, np.ndarray]:
-    """(C + sF)(sE - A)^-1 B + D of netc's descriptor, and the componentwise scale of each entry (p, m)."""
+def descriptor_response(descriptor, s: complex, *, refined: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """(C + sF)(sE - A)^-1 B + D of netc's descriptor, and the componentwise scale of each entry (p, m).
+
+    ``refined`` solves by ``_refined_solve``: sE - A of a circuit mixing 6 nH and 0.6 H at s = 1e13
+    has a condition number of 6e19 as it stands but 1e4 once equilibrated, and the plain solve then
+    misses a response by 2e-4 of itself. The plain solve is the default because it keeps an exact
+    zero exact, where the refined one leaves rounding (1e-34 behind an ideal op-amp), which a check
+    of that output against its own scale alone would count as an error."""
     E, A, B, C, F, D = (dense(getattr(descriptor, k)) for k in "EABCFD")
     M = s * E - A
-    X = la.solve(M, B.astype(complex))
+    X = _refined_solve(M.astype(complex), B.astype(complex)) if refined else la.solve(M, B.astype(complex))
     Y = (C + s * F) @ X + D
     size = np.abs(la.inv(M)) @ (np.abs(M) @ np.abs(X) + np.abs(B))
     return Y, np.abs(C + s * F) @ size + np.abs(D)
+
+
+def test_the_refined_descriptor_reference_is_exact_where_sE_minus_A_needs_equilibrating():
+    """L1 = 6 nH beside L2 = 0.6 H at s = 8.855e12 (random profile, seed 4087314467): v(2) in closed
+    form beside it; unequilibrated, sE - A has a condition number near 1e20."""
+    text = "t\nI1 0 1 DC 0 AC 1\nL1 1 2 6.18e-9\nR3 2 0 1.43\nL2 1 0 0.582\nR1 1 0 114000\n.end\n"
+    descriptor = netc.descriptor(netc.parse(text), outputs=["v(2)"])
+    s = 8.855e12
+    z = 1 / (1 / (s * 6.18e-9 + 1.43) + 1 / (s * 0.582) + 1 / 114000)
+    expected = z * 1.43 / (s * 6.18e-9 + 1.43)
+    got, _ = descriptor_response(descriptor, s, refined=True)
+    assert abs(got[0, 0] - expected) <= 1e-13 * abs(expected), (got[0, 0], expected)
 
 
 def mna_response(parts, s: complex, signals: Sequence[str]) -> np.ndarray:
@@ -320,6 +338,28 @@ def test_order_is_the_topological_formula(structures, data):
     circuit = data.draw(circuits(min_nodes=2, max_nodes=5, degenerate=structures))
     reduced = reduce_circuit(netc.parse(circuit.text), [])
     assert len(reduced.states) == circuit.expected_order
+
+
+def test_a_singular_pencil_is_no_random_circuit_and_netc_refuses_it():
+    """H1 = 1.6 kOhm * i(V1) behind R2 = 1.6 kOhm, across V1 itself: KCL at node 1 reads
+    i(V1) + (v1 - 1600 i(V1)) / 1600 + ... = 0, so i(V1) drops out and det(G + sC) = 0 for
+    every s. The generator must not offer it as well posed (its QZ "poles" are arbitrary),
+    and netc must refuse it, as it does, by saying the solution is not unique."""
+    parts = [
+        Part("V1", "V", ("1", "0"), 0.0, (), 1.0),
+        Part("R1", "R", ("1", "0"), 100.0),
+        Part("C1", "C", ("1", "2"), 1e-9),
+        Part("R3", "R", ("2", "0"), 1000.0),
+        Part("H1", "H", ("n1", "0"), 1600.0, ("V1",)),
+        Part("R2", "R", ("1", "n1"), 1600.0),
+    ]
+    mna = dense_mna.pencil(parts)
+    assert np.linalg.matrix_rank(mna.G + 1e5j * mna.C) == len(mna.unknowns) - 1
+    with pytest.raises(np.linalg.LinAlgError, match="singular pencil"):
+        dense_mna.poles(parts)
+    text = "\n".join(["singular", *(p.card for p in parts), ".end", ""])
+    with pytest.raises(netc.NetcError, match="no unique solution"):
+        reduce_circuit(netc.parse(text), [])
 
 
 @given(circuit=circuits(max_nodes=5))

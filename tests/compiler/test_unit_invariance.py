@@ -166,7 +166,7 @@ def _check_scaled(circuit, k: float, draws, *, factors: np.ndarray, s_scale: flo
     assert _decisions(other) == _decisions(original), f"k = {k:.6g}"
     descriptor = original.descriptor
     for s in sample_points(circuit.poles, draws):
-        reference, magnitude = descriptor_response(descriptor, s)
+        reference, magnitude = descriptor_response(descriptor, s, refined=True)
         scales = column_scales(
             reference, magnitude, descriptor.outputs, descriptor.inputs, unit_response(descriptor, s)
         )

@@ -155,10 +155,18 @@ def poles(parts: Sequence[Part], *, rtol: float = 1e-13) -> np.ndarray:
     ``|beta| ||G||_1 <= rtol |alpha| ||C||_1``. Poles more than about 1e13 times
     faster than the slowest are beyond double precision and may be lost (this
     happens with the extreme pF/MOhm value mixes).
+
+    Raises ``numpy.linalg.LinAlgError`` for a singular pencil, det(G + sC) = 0
+    for every s (an H source whose gain equals its series resistor, across its
+    own controlling source, leaves that source's current free): QZ then gives
+    a pair with alpha and beta both at rounding level, and arbitrary "poles".
     """
     mna = pencil(parts)
     alpha, beta = scipy.linalg.eig(mna.G, -mna.C, right=False, homogeneous_eigvals=True)
-    finite = np.abs(beta) * np.linalg.norm(mna.G, 1) > rtol * np.abs(alpha) * np.linalg.norm(mna.C, 1)
+    g_norm, c_norm = np.linalg.norm(mna.G, 1), np.linalg.norm(mna.C, 1)
+    if np.any((np.abs(alpha) <= rtol * g_norm) & (np.abs(beta) <= rtol * c_norm)):
+        raise np.linalg.LinAlgError("singular pencil: det(G + sC) vanishes for every s")
+    finite = np.abs(beta) * g_norm > rtol * np.abs(alpha) * c_norm
     return np.sort_complex(alpha[finite] / beta[finite])
 
 
