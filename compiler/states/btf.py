@@ -43,7 +43,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components, maximum_bipartite_matching
 
-from .scaling import pow2
+from .scaling import balance, pow2
 
 __all__ = ["solve_block_triangular", "clean", "StructurallySingular"]
 
@@ -84,10 +84,15 @@ def _equilibrate_blocks(blocks: np.ndarray, *, passes: int = 3) -> tuple[np.ndar
     """Row and column scalings (powers of two) of each of a stack of square blocks, on its own entries.
 
     A block is singular or not whatever the scaling of the whole system, which equilibration
-    fixes only up to a family of equally balanced scalings; its own rows and columns decide.
+    fixes only up to a family of equally balanced scalings; its own rows and columns decide,
+    balanced geometrically before their largest entries are brought to 1 (``scaling.balance``).
     """
     magnitude = np.abs(blocks)
-    rows, cols = np.ones(blocks.shape[:2]), np.ones(blocks.shape[:2])
+    count, size = blocks.shape[:2]
+    b, i, j = np.nonzero(magnitude)  # the stack as one block-diagonal matrix, balanced geometrically first
+    rows, cols = (
+        x.reshape(count, size) for x in balance(b * size + i, b * size + j, magnitude[b, i, j], (count * size,) * 2)
+    )
     for _ in range(passes):
         rows *= pow2((magnitude * rows[:, :, None] * cols[:, None, :]).max(axis=2))
         cols *= pow2((magnitude * rows[:, :, None] * cols[:, None, :]).max(axis=1))
@@ -251,9 +256,56 @@ def _factor(K, *, max_depth: int, max_block: int, rtol: float) -> _Levels:
     return _Levels(dense, order, columns, spans, couplings, inverses)
 
 
+def _two_sum(a, b):
+    """a + b as a rounded sum and its exact error (Knuth)."""
+    total = a + b
+    virtual = total - a
+    return total, (a - (total - virtual)) + (b - virtual)
+
+
+def _split(a):
+    """a as a high part of 26 significant bits and the low rest (Dekker)."""
+    scaled = a * 134217729.0  # 2^27 + 1
+    high = scaled - (scaled - a)
+    return high, a - high
+
+
+def _two_product(a, b):
+    """a * b as a rounded product and its exact error (Dekker, without a fused multiply-add)."""
+    product = a * b
+    (a1, a2), (b1, b2) = _split(a), _split(b)
+    return product, a2 * b2 - (((product - a1 * b1) - a2 * b1) - a1 * b2)
+
+
+def _residual_twice_precise(K: np.ndarray, X: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """R - K X for dense real arrays, as accurate as if computed in twice the working precision
+    (Ogita, Rump and Oishi's Dot2), rounded to doubles.
+
+    An extended-precision residual is no more accurate than 2^-64 of |K| |X|: where a solution
+    entry is eight decades below the others in its rows (a small coil's flux beside a large
+    coil's), that floor stalls the refinement at 1e-13 of the entry. The products are taken one
+    nonzero of each row at a time, so the work is that of a sparse product.
+    """
+    rows, cols = np.nonzero(K)
+    rank = np.arange(rows.size) - np.searchsorted(rows, rows)  # the position of each nonzero in its row
+    value, error = np.array(R, dtype=float), np.zeros(R.shape)
+    for t in range(int(rank.max(initial=-1)) + 1):
+        i, j = rows[rank == t], cols[rank == t]
+        product, product_error = _two_product(-K[i, j][:, None], X[j])
+        value[i], sum_error = _two_sum(value[i], product)
+        error[i] += sum_error + product_error
+    return value + error
+
+
 def _residual(K, X, R):
-    """R - K X in extended precision (np.longdouble: 64 significant bits on x86), rounded to doubles."""
+    """R - K X in extended precision (np.longdouble: 64 significant bits on x86), rounded to doubles;
+    dense real arrays in twice the working precision (``_residual_twice_precise``)."""
     wide = np.longdouble
+    if not sp.issparse(K) and all(np.isrealobj(m) for m in (K, X, R)):
+        with np.errstate(over="ignore", invalid="ignore"):
+            residual = _residual_twice_precise(np.asarray(K, float), np.asarray(X, float), np.asarray(R, float))
+        if np.all(np.isfinite(residual)):
+            return residual
     if sp.issparse(K):
         residual = sp.csr_array(R).astype(wide) - sp.csr_array(K).astype(wide) @ sp.csr_array(X).astype(wide)
         return sp.csr_array(residual).astype(float)

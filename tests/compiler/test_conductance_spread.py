@@ -17,7 +17,6 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-import pytest
 import scipy.linalg as la
 from hypothesis import example, given
 from hypothesis import strategies as st
@@ -123,8 +122,9 @@ RG2 n3 0 4.7k
 .end
 """
 
-#: random circuits that every admittance times 1e-12 (a change of units) breaks: the model 8e-5 off (v(3)
-#: comes out exactly 1), the equations judged dependent, v(3) said to need dI1/dt; each is right at 1e-6
+#: random circuits that every admittance times 1e-12 (a change of units) broke: the sparse reduction refused
+#: them, the dense one then gave a model 8e-5 off (v(3) exactly 1), judged the equations dependent, or said
+#: v(3) needs dI1/dt; largest-entry equilibration had left the conductances at 1e-16 beside the sources' +-1
 UNITS_AT_TWELVE_DECADES = [
     _from_cards(cards)
     for cards in (
@@ -184,11 +184,6 @@ def test_resistors_twelve_decades_from_the_others_keep_their_effect(circuit, sig
     check_model(with_conductances(circuit, [SPREAD ** (sign * m) for m in moved]), draws)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="rank and derivative decisions and the accuracy still depend on units at twelve decades "
-    "(test_unit_invariance holds them for six); see UNITS_AT_TWELVE_DECADES",
-)
 @given(circuit=RLC, sign=st.sampled_from([-1, 1]), draws=POINTS)
 @example(circuit=UNITS_AT_TWELVE_DECADES[0], sign=-1, draws=_AT_DC)
 @example(circuit=UNITS_AT_TWELVE_DECADES[1], sign=-1, draws=_AT_DC)
