@@ -7,6 +7,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.sparse.csgraph import connected_components
 
+from netc.compiler.states.scaling import balance
 from netc.netlist.diagnostics import CircuitError, error
 
 __all__ = ["equilibrate", "undetermined", "singular_error", "SINGULAR_PIVOT"]
@@ -20,15 +21,22 @@ _DENSE_LIMIT = 400
 
 
 def equilibrate(matrix: sp.csr_array) -> tuple[sp.csc_array, np.ndarray, np.ndarray]:
-    """Row and column scalings r, c with every row and column of diag(r) M diag(c) of largest entry 1.
+    """Row and column scalings r, c with every row of diag(r) M diag(c) of largest entry 1, and every
+    column of largest entry 1 after that.
 
-    An all-zero row or column keeps scale 1 (and stays zero).
+    The scalings start from a geometric balance (``netc.compiler.states.scaling.balance``), so the
+    pivot test does not depend on units: largest-entry scaling alone leaves a KCL row's
+    conductances of 1e-16 S beside a voltage source's incidence of 1 (every admittance written
+    1e12 times smaller), and its pivots then look singular. An all-zero row or column keeps
+    scale 1 (and stays zero).
     """
-    magnitude = abs(sp.csr_array(matrix))
+    coo = sp.coo_array(matrix)
+    r0, c0 = balance(coo.row, coo.col, np.abs(coo.data), matrix.shape)
+    magnitude = abs(sp.diags_array(r0) @ sp.csr_array(matrix) @ sp.diags_array(c0))
     rows = magnitude.max(axis=1).toarray().ravel()
-    r = np.divide(1.0, rows, out=np.ones_like(rows), where=rows > 0)
-    cols = (sp.diags_array(r) @ magnitude).max(axis=0).toarray().ravel()
-    c = np.divide(1.0, cols, out=np.ones_like(cols), where=cols > 0)
+    r = r0 * np.divide(1.0, rows, out=np.ones_like(rows), where=rows > 0)
+    cols = (sp.diags_array(r) @ abs(sp.csr_array(matrix))).max(axis=0).toarray().ravel() * c0
+    c = c0 * np.divide(1.0, cols, out=np.ones_like(cols), where=cols > 0)
     scaled = sp.diags_array(r) @ matrix @ sp.diags_array(c)
     return sp.csc_array(scaled), r, c
 

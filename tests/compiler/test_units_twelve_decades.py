@@ -11,6 +11,7 @@ voltages 1/k as large), the model must follow the closed form
 
 from __future__ import annotations
 
+import dataclasses
 from fractions import Fraction
 
 import numpy as np
@@ -112,3 +113,20 @@ def test_every_admittance_times_1e_12_changes_the_model_as_the_units_do(which, m
         scale = np.abs(want).max(axis=1, keepdims=True) + np.abs(want).max(axis=0, keepdims=True)
         error = np.abs(got - want) / np.where(scale > 0, scale, 1.0)
         assert error.max(initial=0.0) <= 1e-9, (name, got, want)
+
+
+@pytest.mark.parametrize("which", range(len(UNITS_AT_TWELVE_DECADES)))
+def test_the_operating_point_in_other_units_is_the_same_operating_point(which):
+    # regression: the DC pivots were judged after largest-entry scaling, and the second circuit was refused
+    # as "nodes 2, n2 have no DC path to ground"
+    circuit = UNITS_AT_TWELVE_DECADES[which]
+    sources = [dataclasses.replace(p, value=p.value * K_UNITS) if p.kind == "I" else p for p in circuit.parts]
+    scaled = with_every_admittance(dataclasses.replace(circuit, parts=tuple(sources)), K_UNITS)
+    original, got = (netc.operating_point(netc.parse(c.text)) for c in (circuit, scaled))
+    # closed form: every voltage as it is, every current (sources' included) k times
+    expected = {name: value * (K_UNITS if name.startswith("i(") else 1.0) for name, value in original.items()}
+    for kind in ("v(", "i("):
+        names = [name for name in expected if name.startswith(kind)]
+        size = max(abs(expected[name]) for name in names)
+        for name in names:
+            assert abs(got[name] - expected[name]) <= 1e-12 * size, (name, got[name], expected[name])
