@@ -21,8 +21,8 @@ _DENSE_LIMIT = 400
 
 
 def equilibrate(matrix: sp.csr_array) -> tuple[sp.csc_array, np.ndarray, np.ndarray]:
-    """Row and column scalings r, c with every row of diag(r) M diag(c) of largest entry 1, and every
-    column of largest entry 1 after that.
+    """Row and column scalings r, c with every entry of diag(r) M diag(c) at most 1 and every nonzero
+    column's largest entry 1 (rows are brought to largest entry 1 first, then columns).
 
     The scalings start from a geometric balance (``netc.compiler.states.scaling.balance``), so the
     pivot test does not depend on units: largest-entry scaling alone leaves a KCL row's
