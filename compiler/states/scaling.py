@@ -13,6 +13,9 @@ meet: a KCL row that holds a voltage source's incidence (1) beside
 conductances of 1e-16 S (every admittance written 1e12 times smaller) keeps
 them at 1e-16, and the voltage source's current column, all +-1, never moves;
 the geometric balance scales that current down and those rows up.
+``equilibrate`` (the dense pencil's) still takes largest-entry passes only: the
+dense reduction's rank decisions are tuned to them (a balanced pencil refuses
+the corpus deck ddd__topamp.sp as needing second input derivatives).
 """
 
 from __future__ import annotations
@@ -63,10 +66,9 @@ def _centre(index: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
 
 
 def equilibrate(E: np.ndarray, A: np.ndarray, *, passes: int = 4) -> tuple[np.ndarray, np.ndarray]:
-    """Row and column scalings (powers of two) that bring the entries of [E, A] near 1."""
+    """Row and column scalings (powers of two) that bring the largest entries of [E, A] to about 1."""
     magnitude = np.maximum(np.abs(E), np.abs(A))
-    r, c = np.nonzero(magnitude)
-    rows, cols = balance(r, c, magnitude[r, c], A.shape)
+    rows, cols = np.ones(A.shape[0]), np.ones(A.shape[1])
     for _ in range(passes):
         scaled = magnitude * rows[:, None] * cols[None, :]
         rows *= pow2(scaled.max(axis=1, initial=0.0))
@@ -87,12 +89,10 @@ def scale(matrix, rows, cols):
 def equilibrate_matrix(K, passes: int = 3) -> tuple[np.ndarray, np.ndarray]:
     """Row and column scalings (powers of two) for one matrix, dense or sparse.
 
-    A sparse matrix is scaled on its entries alone (scalings by powers of two
-    are exact, so this is the same as scaling the matrix, without a sparse
-    product per pass).
+    The matrix is scaled on its nonzero entries alone (scalings by powers of
+    two are exact, so this is the same as scaling the matrix, without a
+    product per pass), balanced geometrically first (``balance``).
     """
-    if not sp.issparse(K):
-        return equilibrate(K, K, passes=passes)
     coo = sp.coo_array(K)
     r, c, magnitude = coo.row, coo.col, np.abs(coo.data)
     rows, cols = balance(r, c, magnitude, K.shape)
