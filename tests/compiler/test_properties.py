@@ -356,7 +356,7 @@ def test_a_singular_pencil_is_no_random_circuit_and_netc_refuses_it():
     mna = dense_mna.pencil(parts)
     assert np.linalg.matrix_rank(mna.G + 1e5j * mna.C) == len(mna.unknowns) - 1
     with pytest.raises(np.linalg.LinAlgError, match="singular pencil"):
-        dense_mna.poles(parts)
+        dense_mna.poles(parts, refuse_singular=True)
     text = "\n".join(["singular", *(p.card for p in parts), ".end", ""])
     with pytest.raises(netc.NetcError, match="no unique solution"):
         reduce_circuit(netc.parse(text), [])

@@ -217,7 +217,7 @@ def generate(
     for _ in range(attempts):
         parts = build(rng, n_nodes, kinds, degenerate, perfect_coupling, extreme, n_elements)
         try:
-            natural = dense_mna.poles(parts)
+            natural = dense_mna.poles(parts, refuse_singular=True)
         except np.linalg.LinAlgError:
             continue
         if not stable or np.all(natural.real < 0):

@@ -148,7 +148,7 @@ def pencil(parts: Sequence[Part]) -> Pencil:
     return result
 
 
-def poles(parts: Sequence[Part], *, rtol: float = 1e-13) -> np.ndarray:
+def poles(parts: Sequence[Part], *, rtol: float = 1e-13, refuse_singular: bool = False) -> np.ndarray:
     """The finite natural frequencies [rad/s]: generalized eigenvalues of ``(G, -C)`` by QZ.
 
     An eigenvalue ``alpha / beta`` counts as infinite when
@@ -156,15 +156,17 @@ def poles(parts: Sequence[Part], *, rtol: float = 1e-13) -> np.ndarray:
     faster than the slowest are beyond double precision and may be lost (this
     happens with the extreme pF/MOhm value mixes).
 
-    Raises ``numpy.linalg.LinAlgError`` for a singular pencil, det(G + sC) = 0
-    for every s (an H source whose gain equals its series resistor, across its
-    own controlling source, leaves that source's current free): QZ then gives
-    a pair with alpha and beta both at rounding level, and arbitrary "poles".
+    With ``refuse_singular``, raises ``numpy.linalg.LinAlgError`` for a singular
+    pencil, det(G + sC) = 0 for every s (an H source whose gain equals its series
+    resistor, across its own controlling source, leaves that source's current
+    free): QZ then gives a pair with alpha and beta both at rounding level of the
+    norms, and arbitrary "poles". The test is against the norms, so it is for
+    circuits of ordinary units (the generator's), not for ones scaled by 1e12.
     """
     mna = pencil(parts)
     alpha, beta = scipy.linalg.eig(mna.G, -mna.C, right=False, homogeneous_eigvals=True)
     g_norm, c_norm = np.linalg.norm(mna.G, 1), np.linalg.norm(mna.C, 1)
-    if np.any((np.abs(alpha) <= rtol * g_norm) & (np.abs(beta) <= rtol * c_norm)):
+    if refuse_singular and np.any((np.abs(alpha) <= rtol * g_norm) & (np.abs(beta) <= rtol * c_norm)):
         raise np.linalg.LinAlgError("singular pencil: det(G + sC) vanishes for every s")
     finite = np.abs(beta) * g_norm > rtol * np.abs(alpha) * c_norm
     return np.sort_complex(alpha[finite] / beta[finite])
