@@ -22,7 +22,9 @@ a kept value is below ``sqrt(rtol)`` of its scale, the minimal realization
 checks the hidden modes directly: the eigenvalues of the kept part whose
 eigenvectors the input (or output) does not move are ordered to the end of
 a real Schur form, and dropped when B (or C) is zero on their invariant
-subspace to ``rtol`` (`_without_hidden_modes`).
+subspace to ``rtol`` (`_without_hidden_modes`), and the basis kept is
+refined by Newton steps (``netc.compiler.lti.subspace_refinement``) so the
+weak block's rounding does not reach the next decision.
 
 References
 ----------
@@ -37,6 +39,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as la
+
+from .subspace_refinement import refined_basis
 
 __all__ = [
     "Staircase",
@@ -219,7 +223,10 @@ def reachable(
 
     The basis is the staircase's, and when one of its decisions was close (a
     kept value below ``sqrt(rtol)`` of its scale) without the modes that B
-    does not reach (`_without_hidden_modes`, see the module docstring).
+    does not reach (`_without_hidden_modes`, see the module docstring), then
+    refined to the rounding of A (``refined_basis``): the weak block's error
+    would otherwise reach the next decision (the observable part of the
+    controllable part) as a direction that is not there.
     """
     stair = staircase(A, B, rtol=rtol, scale=scale)
     Q = stair.basis
@@ -227,6 +234,7 @@ def reachable(
         inner = _without_hidden_modes(Q.T @ A @ Q, Q.T @ B, rtol)
         if inner is not None:
             Q = Q @ inner
+        Q = refined_basis(A, B, Q)
     return stair, Q
 
 

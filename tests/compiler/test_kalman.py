@@ -291,11 +291,6 @@ def test_observable_form_with_a_common_factor_is_uncontrollable():
     assert minimal_model(o).shape == (1, 1, 1)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="found by the random profile (seed 3231541948), not fixed: minimal() keeps 3 states where the Hankel "
-    "rank is 1, or its response drifts past 1e-9, on these random block models",
-)
 @pytest.mark.parametrize("parts", [(2, 1, 1, 2), (1, 2, 1, 2)])
 def test_minimal_order_on_the_random_profiles_seed_119(parts):
     test_minimal_order_is_the_rank_of_the_hankel_matrix.hypothesis.inner_test(seed=119, parts=parts, m=1, p=2)
