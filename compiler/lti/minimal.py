@@ -171,15 +171,24 @@ def _balance(A, B, C):
     S balances A together with B and C: a model whose entries span decades (a
     chain of transconductance stages: 1e7 in A, 1e32 in B and C) then has each
     state's row and column of one size, so rank decisions are made at each
-    state's own scale. Powers of two change no digit, and H(s) stays as it is.
+    state's own scale. Each column of B and each row of C enters the balance
+    scaled to ||A||, so the units of the inputs and the outputs (a factor
+    on a column of B or a row of C) change neither S nor any decision made
+    after it. Powers of two change no digit, and H(s) stays as it is.
     """
     n = A.shape[0]
     if n == 0:
         return A, B, C, np.ones(0)
-    size = n + max(B.shape[1], C.shape[0])  # square: [[A, B], [C, 0]] padded with zeros
-    augmented = np.zeros((size, size))
-    augmented[:n, :n], augmented[:n, n : n + B.shape[1]], augmented[n : n + C.shape[0], :n] = A, B, C
-    if not np.all(np.isfinite(augmented)):
+    size_a = float(np.linalg.norm(A))
+    if np.isfinite(size_a) and np.all(np.isfinite(B)) and np.all(np.isfinite(C)):
+        size_a = size_a if size_a > 0 else 1.0
+        columns, rows = np.linalg.norm(B, axis=0), np.linalg.norm(C, axis=1)
+        size = n + max(B.shape[1], C.shape[0])  # square: [[A, B], [C, 0]] padded with zeros
+        augmented = np.zeros((size, size))
+        augmented[:n, :n] = A
+        augmented[:n, n : n + B.shape[1]] = B * (size_a / np.where(columns > 0, columns, 1.0))[None, :]
+        augmented[n : n + C.shape[0], :n] = C * (size_a / np.where(rows > 0, rows, 1.0))[:, None]
+    else:
         augmented = A
     _, (scale, _) = la.matrix_balance(augmented, permute=False, separate=True)
     scale = scale[:n]

@@ -43,17 +43,11 @@ def _compiled(name: str):
     return model, netc.descriptor(circuit, outputs=[output]), order
 
 
-# the chain's MNA matrix is graded (a factor 1e6 a stage): its condition number is huge, yet the
-# solve is accurate entry by entry, which is what the comparison uses
-@pytest.mark.filterwarnings("ignore::scipy.linalg.LinAlgWarning")
-@pytest.mark.parametrize("name", sorted(CASES))
-@given(data=st.data(), inputs=DECADES, outputs=DECADES)
-def test_the_minimal_order_and_response_do_not_depend_on_units(name, data, inputs, outputs):
+def _check(name: str, states: list[int], inputs: int, outputs: int) -> None:
+    """The minimal realization of the model with states, inputs and outputs scaled by these powers of ten."""
     model, descriptor, order = _compiled(name)
     A, B, C, D = (dense(M).astype(float) for M in model.dense())
-    n = A.shape[0]
-    states = np.array(data.draw(st.lists(DECADES, min_size=n, max_size=n)), dtype=float)
-    t = 10.0**states  # x = T x', T = diag(t): A' = T^-1 A T, B' = T^-1 B, C' = C T
+    t = 10.0 ** np.array(states, dtype=float)  # x = T x', T = diag(t): A' = T^-1 A T, B' = T^-1 B, C' = C T
     scaled = StateSpace(
         A * t[None, :] / t[:, None],
         B * 10.0**inputs / t[:, None],
@@ -73,3 +67,22 @@ def test_the_minimal_order_and_response_do_not_depend_on_units(name, data, input
         got = Cm @ np.linalg.solve(s * np.eye(order) - Am, Bm.astype(complex)) + Dm
         factor = 10.0 ** (inputs + outputs)
         assert abs(got[0, 0] - factor * want[0, 0]) <= 1e-8 * factor * max(abs(want[0, 0]), 1e-12 * size[0, 0])
+
+
+# the chain's MNA matrix is graded (a factor 1e6 a stage): its condition number is huge, yet the
+# solve is accurate entry by entry, which is what the comparison uses
+@pytest.mark.filterwarnings("ignore::scipy.linalg.LinAlgWarning")
+@pytest.mark.parametrize("name", sorted(CASES))
+@given(data=st.data(), inputs=DECADES, outputs=DECADES)
+def test_the_minimal_order_and_response_do_not_depend_on_units(name, data, inputs, outputs):
+    n = _compiled(name)[0].shape[0]
+    _check(name, data.draw(st.lists(DECADES, min_size=n, max_size=n)), inputs, outputs)
+
+
+# Found by the random profile: inputs by 1e-13 and outputs by 1e-12 made B ~1e11 and C ~1e-6
+# beside A ~1e6, and balancing [[A, B], [C, 0]] as it was then left the last two stages of the
+# chain coupled by 0.03 (against 1e6 elsewhere): the staircase kept them with a weak block and
+# the response lost six digits (3e-7). B's columns and C's rows now enter the balance at ||A||.
+@pytest.mark.filterwarnings("ignore::scipy.linalg.LinAlgWarning")
+def test_the_gm_chain_with_inputs_and_outputs_in_tiny_units_keeps_its_digits():
+    _check("gm-chain", [-15, -2, -15, 12, 15], inputs=-13, outputs=-12)
