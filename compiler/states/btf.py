@@ -25,9 +25,13 @@ triangular solve is backward stable whatever the pivots' sizes, and the
 entries of the systems solved here are element values or sums cleaned of
 cancellation noise. A larger block counts as singular when its condition
 number (in the 1-norm, from the inverse the solve needs anyway), after the
-block's own rows and columns are equilibrated, exceeds ``1 / rtol``: so the
-decision does not depend on the units the circuit is written in. K should
-still be equilibrated (entries near 1), for the cleaning of the results.
+block's own rows and columns are equilibrated, exceeds ``1 / rtol``, unless
+it stays below ``1 / noise`` and elimination that tracks cancellation meets
+no pivot that is rounding (``netc.compiler.states.pivots``): conductances
+twelve decades apart cancel exactly in the sum of two KCL rows, and such a
+block is regular, its solve refined to working accuracy. So the decision
+does not depend on the units the circuit is written in. K should still be
+equilibrated (entries near 1), for the cleaning of the results.
 
 References
 ----------
@@ -43,6 +47,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components, maximum_bipartite_matching
 
+from .pivots import regular_by_elimination
 from .scaling import balance, pow2
 
 __all__ = ["solve_block_triangular", "clean", "StructurallySingular"]
@@ -99,7 +104,18 @@ def _equilibrate_blocks(blocks: np.ndarray, *, passes: int = 3) -> tuple[np.ndar
     return rows, cols
 
 
-def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
+def _regular(scaled: np.ndarray, condition: np.ndarray, *, rtol: float, noise: float, max_checked: int = 200):
+    """Which of a stack of equilibrated blocks are regular (see the module docstring): a condition number
+    up to ``1 / rtol``, or up to ``1 / noise`` where elimination meets no pivot that is cancellation
+    noise (``pivots.regular_by_elimination``; blocks of up to ``max_checked`` unknowns)."""
+    regular = np.isfinite(condition) & (condition * rtol < 1)
+    doubtful = np.flatnonzero(~regular & np.isfinite(condition) & (condition * noise < 1))
+    if doubtful.size and scaled.shape[1] <= max_checked:
+        regular[doubtful] = [regular_by_elimination(scaled[i], noise=noise) for i in doubtful]
+    return regular
+
+
+def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float, noise: float):
     """The inverse of K's block-diagonal part, where ``labels`` (sorted) names each row's block;
     sparse when K is sparse, else a dense array."""
     size = K.shape[0]
@@ -142,7 +158,7 @@ def _block_inverse(K, labels: np.ndarray, *, max_block: int, rtol: float):
                 except np.linalg.LinAlgError:
                     raise StructurallySingular("a diagonal block is numerically singular") from None
                 condition = _norm1(scaled) * _norm1(inverse)  # from the inverse at hand: no SVD of a large block
-            _check_regular(np.isfinite(condition) & (condition * rtol < 1))
+            _check_regular(_regular(scaled, condition, rtol=rtol, noise=noise))
             inverse = inverse * c[:, :, None] * r[:, None, :]  # B^-1 = diag(c) (diag(r) B diag(c))^-1 diag(r)
         first = starts[members][:, None, None]
         grid = np.arange(s)
@@ -220,7 +236,7 @@ def _product(inverse, rhs, *, dense_above: float = 0.1):
     return sp.csr_array(inverse.toarray() @ (rhs.toarray() if sp.issparse(rhs) else rhs))
 
 
-def _factor(K, *, max_depth: int, max_block: int, rtol: float) -> _Levels:
+def _factor(K, *, max_depth: int, max_block: int, rtol: float, noise: float) -> _Levels:
     """The block triangular form of K (see ``solve_block_triangular``)."""
     dense = not sp.issparse(K)
     n = K.shape[0]
@@ -250,7 +266,7 @@ def _factor(K, *, max_depth: int, max_block: int, rtol: float) -> _Levels:
     spans = list(zip(starts.tolist(), np.append(starts[1:], n).tolist()))
     couplings = [Ko[start:stop, :start] if start else None for start, stop in spans]
     inverses = [
-        _block_inverse(Ko[start:stop, start:stop], lab[start:stop], max_block=max_block, rtol=rtol)
+        _block_inverse(Ko[start:stop, start:stop], lab[start:stop], max_block=max_block, rtol=rtol, noise=noise)
         for start, stop in spans
     ]
     return _Levels(dense, order, columns, spans, couplings, inverses)
@@ -331,7 +347,8 @@ def solve_block_triangular(
 ) -> tuple[sp.csr_array, sp.csr_array]:
     """X with K X = R, and the bound on each entry's magnitude; entries below
     ``noise`` of their bound are rounding and set to zero (``clean``), and a
-    block whose condition number exceeds ``1 / rtol`` is singular. Sparse K
+    block whose condition number exceeds ``1 / rtol`` is singular unless elimination
+    shows it regular (see the module docstring). Sparse K
     and R give sparse results; dense arrays (small systems, where scipy.sparse
     costs more than it saves) give dense ones, by the same algorithm.
 
@@ -350,7 +367,7 @@ def solve_block_triangular(
         dependency chain is deeper than ``max_depth`` or a block larger than
         ``max_block`` (the answer would be dense: use the descriptor instead).
     """
-    levels = _factor(K, max_depth=max_depth, max_block=max_block, rtol=rtol)
+    levels = _factor(K, max_depth=max_depth, max_block=max_block, rtol=rtol, noise=noise)
     X, bound = levels.solve(R, noise=noise)
     eps = np.finfo(float).eps
     for _ in range(refinements):

@@ -17,6 +17,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+import pytest
 import scipy.linalg as la
 from hypothesis import example, given
 from hypothesis import strategies as st
@@ -201,3 +202,42 @@ def test_a_gmin_beside_a_one_ohm_resistance_is_kept():
         got = model_response(model.A, model.B, model.C, model.D, s)
         scale = np.maximum(np.abs(reference[:, 0]), magnitude[:, 0]) + rounding_floor(model, s)[:, 0] / RTOL
         assert_responses_close(got[:, 0], reference[:, 0], scale, model.outputs, what=f"f = {f:g} Hz")
+
+
+#: found by the random profile: R3 and R4 moved to 1e15 ohms leave L1's node 3 held only by them (a supernode
+#: with n2 through E1): every current source and G1 meet L1's cutset, and only 1e-15 S stop it being one
+PETAOHM_CUTSET = _from_cards(
+    """
+R1 1 0 87100.0
+R2 2 0 91800.0
+R3 4 1 1090000000000000.0
+R4 1 3 684000000000000.0
+V1 1 0 DC 0.0 AC 1.0
+R5 2 0 130.0
+L1 2 3 0.00206
+R6 0 n1 8910.0
+C1 n1 1 3.49e-08
+I1 3 1 DC -0.000132
+V2 1 2 DC -0.188
+G1 1 4 2 0 0.000157
+E1 n2 3 0 2 -0.269
+R7 4 n2 330.0
+"""
+)
+
+
+def test_an_inductor_held_only_by_petaohm_resistors_stays_a_state():
+    # regression: the sparse reduction refused the block of nodes 3, 4, n2 (its condition 5e12 after
+    # equilibration, the 1/330 S entries cancelling exactly in the supernode's KCL) and the dense one took
+    # L1 for a cutset: "v(4) depends on dV1/dt, dI1/dt, dV2/dt"
+    check_model(PETAOHM_CUTSET, [(0.0, 0.0), (0.5, 1.0), (1.0, -1.2)])
+    model = netc.compile(netc.parse(PETAOHM_CUTSET.text), outputs=["v(4)"])
+    assert sorted(model.states) == ["i_L1", "v_C1"]
+    # closed form: with the sources off, node 3 (and n2 = v(3) through E1) sees R4 || (R7 + R3) to ground,
+    # so L1's pole is -R/L; C1's is -1/(R6 C1). The MNA stamps node 4's diagonal as 1/330 + 1/R3 in doubles,
+    # which keeps 1/R3 only to eps (1/330) / (1/R3): L1's pole is defined to that share of 1/R
+    r = 1 / (1 / 684e12 + 1 / (1090e12 + 330.0))
+    stamped = np.finfo(float).eps * (1 / 330.0) / (1 / 1090e12) * (r / 1090e12)
+    poles = np.sort(np.linalg.eigvals(dense(model.A)).real)
+    assert poles[0] == pytest.approx(-r / 0.00206, rel=2 * stamped)
+    assert poles[1] == pytest.approx(-1 / (8910.0 * 3.49e-8), rel=1e-12)
