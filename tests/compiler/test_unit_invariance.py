@@ -196,7 +196,68 @@ def test_time_scaling_evaluates_each_transfer_function_at_k_s(circuit, k, draws)
     _check_scaled(circuit, k, draws, factors=np.ones((len(circuit.signals), count)), s_scale=k)
 
 
+def graded_eigvals(A: np.ndarray) -> np.ndarray:
+    """The eigenvalues of A after a diagonal balance of its off-diagonal part (EISPACK's ``balanc``).
+
+    LAPACK's balance counts the diagonal in each row's and column's norm, so a diagonal entry of 2e15
+    declares its row balanced and leaves off-diagonal entries of 1e11 beside others of 1e-2; the QR
+    algorithm then moves a pole of 360 by 2e3 (1e-12 of the largest, not the 1e-15 of a backward-stable
+    eigensolver on a balanced matrix). The diagonal is invariant under a diagonal similarity and has no
+    business in the balance."""
+    _, (scaling, order) = la.matrix_balance(A - np.diag(np.diag(A)), permute=True, separate=True)
+    permuted = A[np.ix_(order, order)]
+    return la.eigvals(permuted / scaling[:, None] * scaling[None, :])
+
+
+#: found by the random profile: poles from 360 to 1.9e15 rad/s, two pairs of coupled coils, an inductor
+#: cutset. The model's A is right (its eigenvalues in 60 digits are the MNA pencil's to 1e-9); LAPACK's
+#: eigenvalues of it put a pole at +3.9e3 where it is -360 (see ``graded_eigvals``)
+POLES_THIRTEEN_DECADES_APART = _from_cards(
+    """
+R1 1 0 504.0
+R2 2 1 1100.0
+V1 1 0 DC 0.0 AC 1.0
+C1 1 0 3.62e-09
+C2 1 0 3.7e-08
+C3 0 2 4.14e-08
+C4 2 1 8.97e-11
+R3 1 n1 4.7
+L1 n1 n2 5.87e-06
+L2 n2 0 3.62e-07
+L3 n3 2 0.221
+L4 n3 0 0.0134
+R4 2 n4 101.0
+L5 n3 n4 6.93e-08
+I1 2 n5 DC -0.000293
+L6 n5 0 0.00639
+R5 1 n6 4540.0
+V2 n6 0 DC -0.304
+R6 2 n7 196.0
+C5 n7 1 8.77e-12
+G1 1 0 1 2 -5.82e-05
+I2 2 1 DC -0.000202
+R7 1 2 574.0
+R8 0 n8 3430000.0
+L7 n8 2 2.81e-09
+VS1 0 n9 DC 0.0
+R9 n9 1 212.0
+F1 0 2 VS1 -0.456
+VS2 2 n10 DC 0.0
+R10 n10 1 8160000.0
+H1 n11 1 VS2 -487.0
+R11 0 n11 35300.0
+R12 1 n12 3900000.0
+L8 n12 2 0.28
+E1 n13 1 2 1 0.728
+R13 0 n13 242000.0
+K1 L4 L1 0.638
+K2 L7 L3 -0.607
+"""
+)
+
+
 @given(circuit=circuits(min_nodes=2, max_nodes=4, kinds=KINDS, degenerate=DEGENERATE, extreme=True), k=SCALES)
+@example(circuit=POLES_THIRTEEN_DECADES_APART, k=10.0**1.5)
 def test_time_scaling_divides_the_poles_by_k_and_keeps_the_dc_gains(circuit, k):
     signals = [f"v({n})" for n in circuit.nodes]
     original = reduce_circuit(netc.parse(circuit.text), signals)
@@ -205,7 +266,7 @@ def test_time_scaling_divides_the_poles_by_k_and_keeps_the_dc_gains(circuit, k):
     if A.shape[0] == 0:
         assert Ak.shape[0] == 0
         return
-    poles, moved = la.eigvals(A), la.eigvals(Ak) * k
+    poles, moved = graded_eigvals(A), graded_eigvals(Ak) * k
     size = np.abs(poles).max()
     for pole in poles:  # each pole has its image; rounding moves a pole by ~1e-13 of the largest
         assert np.min(np.abs(moved - pole)) <= 1e-7 * abs(pole) + 1e-12 * size, (pole, moved)
