@@ -22,7 +22,9 @@ a kept value is below ``sqrt(rtol)`` of its scale, the minimal realization
 checks the hidden modes directly: the eigenvalues of the kept part whose
 eigenvectors the input (or output) does not move are ordered to the end of
 a real Schur form, and dropped when B (or C) is zero on their invariant
-subspace to ``rtol`` (`_without_hidden_modes`).
+subspace to ``rtol`` (`_without_hidden_modes`), and the basis kept is
+refined by Newton steps (``netc.compiler.lti.subspace_refinement``) so the
+weak block's rounding does not reach the next decision.
 
 References
 ----------
@@ -37,6 +39,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as la
+
+from .subspace_refinement import refined_basis
 
 __all__ = [
     "Staircase",
@@ -167,15 +171,24 @@ def _balance(A, B, C):
     S balances A together with B and C: a model whose entries span decades (a
     chain of transconductance stages: 1e7 in A, 1e32 in B and C) then has each
     state's row and column of one size, so rank decisions are made at each
-    state's own scale. Powers of two change no digit, and H(s) stays as it is.
+    state's own scale. Each column of B and each row of C enters the balance
+    scaled to ||A||, so the units of the inputs and the outputs (a factor
+    on a column of B or a row of C) change neither S nor any decision made
+    after it. Powers of two change no digit, and H(s) stays as it is.
     """
     n = A.shape[0]
     if n == 0:
         return A, B, C, np.ones(0)
-    size = n + max(B.shape[1], C.shape[0])  # square: [[A, B], [C, 0]] padded with zeros
-    augmented = np.zeros((size, size))
-    augmented[:n, :n], augmented[:n, n : n + B.shape[1]], augmented[n : n + C.shape[0], :n] = A, B, C
-    if not np.all(np.isfinite(augmented)):
+    size_a = float(np.linalg.norm(A))
+    if np.isfinite(size_a) and np.all(np.isfinite(B)) and np.all(np.isfinite(C)):
+        size_a = size_a if size_a > 0 else 1.0
+        columns, rows = np.linalg.norm(B, axis=0), np.linalg.norm(C, axis=1)
+        size = n + max(B.shape[1], C.shape[0])  # square: [[A, B], [C, 0]] padded with zeros
+        augmented = np.zeros((size, size))
+        augmented[:n, :n] = A
+        augmented[:n, n : n + B.shape[1]] = B * (size_a / np.where(columns > 0, columns, 1.0))[None, :]
+        augmented[n : n + C.shape[0], :n] = C * (size_a / np.where(rows > 0, rows, 1.0))[:, None]
+    else:
         augmented = A
     _, (scale, _) = la.matrix_balance(augmented, permute=False, separate=True)
     scale = scale[:n]
@@ -219,7 +232,10 @@ def reachable(
 
     The basis is the staircase's, and when one of its decisions was close (a
     kept value below ``sqrt(rtol)`` of its scale) without the modes that B
-    does not reach (`_without_hidden_modes`, see the module docstring).
+    does not reach (`_without_hidden_modes`, see the module docstring), then
+    refined to the rounding of A (``refined_basis``): the weak block's error
+    would otherwise reach the next decision (the observable part of the
+    controllable part) as a direction that is not there.
     """
     stair = staircase(A, B, rtol=rtol, scale=scale)
     Q = stair.basis
@@ -227,6 +243,7 @@ def reachable(
         inner = _without_hidden_modes(Q.T @ A @ Q, Q.T @ B, rtol)
         if inner is not None:
             Q = Q @ inner
+        Q = refined_basis(A, B, Q)
     return stair, Q
 
 
