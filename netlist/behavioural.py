@@ -34,6 +34,7 @@ __all__ = [
     "Behaviour",
     "BehaviouralVoltage",
     "BehaviouralCurrent",
+    "BEHAVIOURAL_CLASSES",
     "polynomial",
     "bind_controls",
     "TIME",
@@ -95,6 +96,10 @@ class BehaviouralCurrent(_TwoTerminal):
     kind: ClassVar[str] = "bcurrent"
 
 
+#: the classes whose controls `bind_controls` binds
+BEHAVIOURAL_CLASSES = frozenset({BehaviouralVoltage, BehaviouralCurrent})
+
+
 def polynomial(coefficients: list[float], variables: list[tuple]) -> tuple:
     """The tree of the SPICE2 polynomial with ``coefficients`` p0, p1, ... of the ``variables`` x1, x2, ... (subtrees).
 
@@ -141,7 +146,7 @@ def bind_controls(elements: list[Element], spelling: dict[str, str], branch_name
     by_name = {e.name.lower(): e.name for e in elements}
     result, seen = elements, set()
     for index, element in enumerate(elements):
-        if type(element) not in (BehaviouralVoltage, BehaviouralCurrent):
+        if type(element) not in BEHAVIOURAL_CLASSES:
             continue
         behaviour = element.behaviour
         bound = []

@@ -16,8 +16,9 @@ import os
 from collections.abc import Mapping
 
 from .assemble import assemble_directives
-from .behavioural import bind_controls
+from .behavioural import BEHAVIOURAL_CLASSES, bind_controls
 from .circuit import Circuit, SourceFile, text_sha256
+from .collector import collector_paused
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
 from .fastpath import fast_elements
 from .files import FileProblem, read_text
@@ -110,8 +111,9 @@ def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
     diagnostics: list[Diagnostic] = []
     read = [] if files is None else files
     first = len(read)
-    title, records = read_records(text, filename, diagnostics, limits=limits, sandbox=sandbox, read=read)
-    return build_circuit(title, records, filename, diagnostics, limits=limits, files=tuple(read[first:]))
+    with collector_paused():  # the reading makes no reference cycles (`netc.netlist.collector`)
+        title, records = read_records(text, filename, diagnostics, limits=limits, sandbox=sandbox, read=read)
+        return build_circuit(title, records, filename, diagnostics, limits=limits, files=tuple(read[first:]))
 
 
 def read_records(text: str, filename: str, diagnostics: list[Diagnostic], *, limits: Limits,
@@ -174,7 +176,8 @@ def build_circuit(title: str, records: list, filename: str, diagnostics: list[Di
     diagnostics.extend(scope.take_notes())
     _stop_on_errors(diagnostics)
     elements = check_references(elements, diagnostics)
-    elements = bind_controls(elements, spelling, _branch_names(elements), diagnostics)
+    if not BEHAVIOURAL_CLASSES.isdisjoint(map(type, elements)):  # (a C-level scan: most circuits have none)
+        elements = bind_controls(elements, spelling, _branch_names(elements), diagnostics)
     try:
         elements = expand_macromodels(elements, spelling)
     except NetlistError as exc:  # the elements stay unexpanded: stop with every error found so far

@@ -51,7 +51,7 @@ def expand_macromodels(elements: list[Element], spelling: dict[str, str]) -> lis
         given without a finite gain A0; at a transformer's or gyrator's card
         when its value is zero or not finite.
     """
-    if not any(_expanded(e) for e in elements):
+    if _MAYBE_EXPANDED.isdisjoint(map(type, elements)) or not any(_expanded(e) for e in elements):
         return elements
     expanded: list[Element] = []
     for element in elements:
@@ -71,6 +71,10 @@ def expand_macromodels(elements: list[Element], spelling: dict[str, str]) -> lis
                 spelling.setdefault(node.lower(), node)
         expanded.extend(parts)
     return expanded
+
+
+#: the classes `_expanded` may answer True for (a quick look before the element-by-element one)
+_MAYBE_EXPANDED = frozenset({IdealTransformer, Gyrator, LaplaceVoltage, LaplaceCurrent, OpAmp})
 
 
 def _expanded(element: Element) -> bool:

@@ -74,6 +74,8 @@ def coupling_warnings(elements: Sequence[Element]) -> list[Diagnostic]:
     >>> print(coupling_warnings(coils)[0].message.split(";")[0])
     K1: the inductance matrix of L1, L2 is not positive definite (|K1| = 1.01 > 1)
     """
+    if MutualInductance not in set(map(type, elements)):  # (MutualInductance has no subclasses)
+        return []
     coils = {e.name.lower(): e for e in elements if isinstance(e, Inductor)}
     cards = [
         e
