@@ -7,8 +7,9 @@ For each size an RC ladder (one source, then R and C cards alternating, an
 ``.ac`` and a ``.tran`` line) is written to a temporary folder and read in a
 fresh process, the way a user meets it:
 ``python -c "import netc; netc.load(PATH)"`` and ``netc check PATH``. Wall
-time and the child's CPU time are printed (medians of the repeats), with the
-machine's load average, since other work on the machine inflates wall time.
+time, the child's CPU time and its peak resident memory are printed (medians
+of the repeats), with the machine's load average, since other work on the
+machine inflates wall time.
 
 Then, in this process, the cost per card of the two ways a card is read:
 `netc.netlist.fastpath` (plain cards) and the lark grammar with its Transformer
@@ -27,7 +28,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import resource
 import statistics
 import subprocess
 import sys
@@ -48,18 +48,21 @@ def write_ladder(path: str, elements: int) -> None:
         handle.write(".ac dec 10 1 1meg\n.tran 1u 1m\n.end\n")
 
 
-def timed_process(command: list[str], repeats: int) -> tuple[float, float]:
-    """Median wall time and median CPU time (user + system) of ``command`` over ``repeats`` runs [s]."""
-    walls, cpus = [], []
+def timed_process(command: list[str], repeats: int) -> tuple[float, float, float]:
+    """Median wall time, median CPU time (user + system) [s] and median peak RSS [MiB] of ``command`` over ``repeats`` runs."""
+    walls, cpus, peaks = [], [], []
     env = {**os.environ, "PYTHONPATH": ROOT + os.pathsep + os.environ.get("PYTHONPATH", "")}
     for _ in range(repeats):
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
-        subprocess.run(command, check=True, stdout=subprocess.DEVNULL, cwd=ROOT, env=env)
+        child = subprocess.Popen(command, stdout=subprocess.DEVNULL, cwd=ROOT, env=env)
+        _, status, usage = os.wait4(child.pid, 0)  # this child's own resource use
         walls.append(time.perf_counter() - start)
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
-    return statistics.median(walls), statistics.median(cpus)
+        child.returncode = os.waitstatus_to_exitcode(status)
+        if child.returncode:
+            raise subprocess.CalledProcessError(child.returncode, command)
+        cpus.append(usage.ru_utime + usage.ru_stime)
+        peaks.append(usage.ru_maxrss / 1024)  # KiB on Linux
+    return statistics.median(walls), statistics.median(cpus), statistics.median(peaks)
 
 
 def per_card_costs(count: int = 2000) -> tuple[float, float]:
@@ -95,8 +98,9 @@ def main() -> None:
             load = timed_process([sys.executable, "-c", f"import netc; netc.load({path!r})"], args.repeats)
             check = timed_process([sys.executable, "-m", "netc", "check", path], args.repeats)
             megabytes = os.path.getsize(path) / 2**20
-            print(f"{size:>9} elements ({megabytes:.1f} MB): netc.load {load[0]:6.2f} s wall, {load[1]:6.2f} s CPU;"
-                  f"  netc check {check[0]:6.2f} s wall, {check[1]:6.2f} s CPU")  # fmt: skip
+            print(f"{size:>9} elements ({megabytes:.1f} MB): netc.load {load[0]:6.2f} s wall, {load[1]:6.2f} s CPU, "
+                  f"peak {load[2]:5.0f} MiB;  netc check {check[0]:6.2f} s wall, {check[1]:6.2f} s CPU, "
+                  f"peak {check[2]:5.0f} MiB", flush=True)  # fmt: skip
     fast, slow = per_card_costs()
     print(f"per card: fast path {fast:.1f} us, grammar + Transformer {slow:.1f} us (x{slow / fast:.0f});"
           f" 10^5 cards through the grammar alone would take {slow * 1e5 / 1e6:.1f} s")  # fmt: skip

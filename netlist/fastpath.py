@@ -125,6 +125,9 @@ def _word_values(words: list[str], quantity: str | None) -> tuple[float, ...] | 
 _KEYWORDS = ("opamp", "transformer", "gyrator")
 #: a letter of each of them and of ``params:``: a card without one needs no closer look
 _KEYWORD_LETTERS = frozenset("pPfFyY")
+#: those letters and the separators of `_SEPARATOR`: a printable card (so no odd white space) without any of
+#: them needs no closer look at all
+_CLEAR = _KEYWORD_LETTERS | frozenset("=(),{}'\"")
 
 
 def _plain(body: str) -> bool:
@@ -323,8 +326,12 @@ def fast_elements(cards: list[Card]) -> list[Record | None]:
 
     A value written on many cards (``1k``) is read once, and its cards share
     one ``fields`` tuple: two objects fewer a card for the garbage collector.
+    A card that is printable and holds no character of `_CLEAR` (one quick
+    test) can hold neither a separator nor a keyword; any other takes the
+    regular expressions.
     """
-    kinds, new, intern, separator, number = _KINDS, tuple.__new__, sys.intern, _SEPARATOR.search, _NUMBER.fullmatch
+    kinds, new, intern, separator, number, clear = (_KINDS, tuple.__new__, sys.intern, _SEPARATOR.search,
+                                                    _NUMBER.fullmatch, _CLEAR.isdisjoint)  # fmt: skip
     shared: dict[tuple[str, str, str], tuple | None] = {}  # (number, field, quantity) -> fields, None for the grammar
     records: list[Record | None] = []
     append = records.append
@@ -332,7 +339,11 @@ def fast_elements(cards: list[Card]) -> list[Record | None]:
         text = card.text
         words = text.split()
         kind = kinds.get(text[0])
-        if kind is None or len(words) != kind[0] or separator(text) is not None:
+        if kind is None or len(words) != kind[0]:
+            append(_other(card))
+            continue
+        plain = text.isprintable() and clear(text)
+        if not plain and separator(text) is not None:
             append(_other(card))
             continue
         count, spec, name, field, quantity, node_at, ref_at = kind
@@ -345,7 +356,7 @@ def fast_elements(cards: list[Card]) -> list[Record | None]:
         if fields is None:
             append(_other(card))
             continue
-        if not _KEYWORD_LETTERS.isdisjoint(text) and not _plain(text):
+        if not plain and not _KEYWORD_LETTERS.isdisjoint(text) and not _plain(text):
             append(None)
             continue
         if spec.behavioural and words[3].lower() in BEHAVIOURAL_WORDS:  # E1 1 0 poly 2 ...: the grammar refuses it

@@ -8,6 +8,7 @@ spelling of the element it names.
 from __future__ import annotations
 
 import dataclasses
+from operator import attrgetter
 
 from .diagnostics import Diagnostic, error
 from .elements import Element, MutualInductance
@@ -40,7 +41,7 @@ def check_references(elements: list[Element], diagnostics: list[Diagnostic]) -> 
     two different inductors. Coupling factors are judged with the coils they
     couple (`netc.netlist.plausibility.coupling_warnings`).
     """
-    names = [element.name.lower() for element in elements]
+    names = list(map(str.lower, map(attrgetter("name"), elements)))
     by_name: dict[str, Element] = dict(zip(reversed(names), reversed(elements)))  # the first of a name wins
     seen: set = set()
     if len(by_name) != len(elements):
@@ -50,7 +51,8 @@ def check_references(elements: list[Element], diagnostics: list[Diagnostic]) -> 
                 _report(diagnostics, seen, element, f"{element.name}: the name is already used (at {first.span})",
                         "element names must be unique, in any case")  # fmt: skip
     result = elements
-    for index in [k for k, element in enumerate(elements) if type(element) in _REFERRING]:
+    referring = [] if _REFERRING.isdisjoint(map(type, elements)) else elements  # (a C-level scan first)
+    for index in [k for k, element in enumerate(referring) if type(element) in _REFERRING]:
         element = elements[index]
         refs = KIND_NAMED[element.kind].refs
         written = [getattr(element, field.attribute) for field in refs]

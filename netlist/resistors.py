@@ -131,6 +131,8 @@ def for_ac(circuit):
     The same circuit when no resistor has one of its own.
     """
     elements = circuit.elements
+    if not any(hasattr(cls, "ac_resistance") for cls in set(map(type, elements))):  # (elements are slotted)
+        return circuit
     if not any(getattr(e, "ac_resistance", None) is not None for e in elements):
         return circuit
     swapped = tuple(

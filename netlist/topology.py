@@ -17,6 +17,7 @@ Electronic Circuits*, Prentice-Hall, 1975, ch. 2 and 4.
 from __future__ import annotations
 
 from collections import Counter
+from operator import itemgetter
 
 from .circuit import GROUND, Circuit
 from .diagnostics import Diagnostic, Span, error, warning
@@ -345,7 +346,8 @@ def _dangling(elements, items) -> list[Diagnostic]:
     (A node only a source output reaches is a fine place to read a voltage;
     one only a current or sensing branch reaches is a cutset error already.)
     """
-    counts = Counter([item[1] for item in items] + [item[2] for item in items])
+    counts = Counter(map(itemgetter(1), items))
+    counts.update(map(itemgetter(2), items))
     lonely = {node for node, count in counts.items() if count == 1 and node != GROUND}
     found = []
     for index, a, b, role in items if lonely else ():

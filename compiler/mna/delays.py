@@ -71,7 +71,7 @@ class Delayed:
 
 def has_lines(circuit: Circuit) -> bool:
     """Whether ``circuit`` holds a transmission line."""
-    return any(type(e) is TransmissionLine for e in circuit.elements)
+    return TransmissionLine in map(type, circuit.elements)  # (a C-level scan)
 
 
 def _line_rows(elements: Sequence[TransmissionLine], index: Unknowns):

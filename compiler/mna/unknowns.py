@@ -46,6 +46,21 @@ def refuse_nonlinear(circuit: Circuit, positions: dict[type, list[int]]) -> None
         raise CircuitError(*problems)
 
 
+def _positions(elements: Sequence[el.Element]) -> dict[type, list[int]]:
+    """Each element class (in the order the classes first appear) -> the positions of its elements in ``elements``.
+
+    The classes are numbered once, and each class's positions found with
+    numpy, rather than a dictionary look-up and an append per element.
+    """
+    types = list(map(type, elements))
+    classes = dict.fromkeys(types)
+    if len(classes) <= 1:
+        return {cls: list(range(len(types))) for cls in classes}
+    number = {cls: k for k, cls in enumerate(classes)}
+    codes = np.fromiter(map(number.__getitem__, types), dtype=np.intp, count=len(types))
+    return {cls: np.flatnonzero(codes == k).tolist() for cls, k in number.items()}
+
+
 class Unknowns:
     """Indices of the unknowns x and inputs u of a circuit's MNA equations.
 
@@ -63,9 +78,7 @@ class Unknowns:
 
     def __init__(self, circuit: Circuit, *, nonlinear: bool = False):
         self.circuit = circuit
-        self._positions: dict[type, list[int]] = {}  # element class -> positions in the netlist
-        for position, element in enumerate(circuit.elements):
-            self._positions.setdefault(type(element), []).append(position)
+        self._positions = _positions(circuit.elements)  # element class -> positions in the netlist
         if not nonlinear:
             refuse_nonlinear(circuit, self._positions)
         n = len(circuit.nodes)
