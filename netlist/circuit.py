@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 from dataclasses import dataclass, field
 from functools import cached_property
+from operator import attrgetter
 
 from .diagnostics import Diagnostic, Span
 from .elements import Element
@@ -158,18 +159,18 @@ class Circuit:
 
     @cached_property
     def _by_name(self) -> dict[str, Element]:
-        return {e.name.lower(): e for e in self.elements}
+        return dict(zip(map(str.lower, map(attrgetter("name"), self.elements)), self.elements))
 
     @cached_property
     def _node_spelling(self) -> dict[str, str]:
-        spelling = {n.lower(): n for n in self.nodes}
+        spelling = dict(zip(map(str.lower, self.nodes), self.nodes))
         spelling.update({GROUND: GROUND, "gnd": GROUND})
         return spelling
 
     @cached_property
     def nonlinear(self) -> bool:
         """Whether the circuit has a device or a behavioural source: its operating point needs Newton's method."""
-        return any(KIND_NAMED[e.kind].nonlinear for e in self.elements)
+        return any(KIND_NAMED[cls.kind].nonlinear for cls in set(map(type, self.elements)))  # (kind is per class)
 
     def element(self, name: str) -> Element:
         """The element called ``name`` (any case); KeyError when there is none."""
