@@ -90,7 +90,7 @@ class DeviceGroup:
 
     def voltages(self, x: np.ndarray) -> np.ndarray:
         """The (N, K) control voltages at the unknowns ``x`` (ground at 0)."""
-        plus, minus = self._control_pair
+        plus, minus = self.control_pair
         return kernels.control_voltages(x, self.nodes, plus, minus)
 
     def limit(self, new: np.ndarray, old: np.ndarray, previous: Evaluation | None) -> tuple[np.ndarray, np.ndarray]:
@@ -121,7 +121,7 @@ class DeviceGroup:
         Jacobian times ``v``) into ``rhs`` as currents leaving their nodes.
         """
         kernels.stamp(data, rhs, slots, self.nodes, evaluation.conductance, evaluation.current, v,
-                      self._current_ends, self._control_ends, 1.0, self._zero_currents)  # fmt: skip
+                      self.current_ends, self.control_ends, 1.0, self._zero_currents)  # fmt: skip
 
     def stamp_charges(self, data: np.ndarray, rhs: np.ndarray, slots: np.ndarray, charge: np.ndarray,
                       capacitance: np.ndarray, v: np.ndarray, *, alpha: float, history: np.ndarray) -> None:  # fmt: skip
@@ -131,7 +131,7 @@ class DeviceGroup:
         derivatives at ``v``, ``history`` the (N, Q) history term of the
         integration formula (`netc.solvers.ntran.formulas`).
         """
-        kernels.stamp(data, rhs, slots, self.nodes, capacitance, charge, v, self._charge_ends, self._control_ends,
+        kernels.stamp(data, rhs, slots, self.nodes, capacitance, charge, v, self.charge_ends, self.control_ends,
                       alpha, history)  # fmt: skip
 
     def stamp_transient(self, data: np.ndarray, rhs: np.ndarray, slots: np.ndarray, evaluation: Evaluation,
@@ -139,8 +139,8 @@ class DeviceGroup:
                         history: np.ndarray) -> None:  # fmt: skip
         """`stamp` and `stamp_charges` (``charges`` is ``(charge, capacitance)``) in one compiled call."""
         kernels.stamp_transient(data, rhs, slots, self.nodes, evaluation.conductance, evaluation.current, v,
-                                self._current_ends, self._control_ends, self._zero_currents, charges[1], charges[0],
-                                self._charge_ends, alpha, history)  # fmt: skip
+                                self.current_ends, self.control_ends, self._zero_currents, charges[1], charges[0],
+                                self.charge_ends, alpha, history)  # fmt: skip
 
     def settled(self, evaluation: Evaluation, v: np.ndarray, at: np.ndarray, *, reltol: float, abstol: float,
                 skip: np.ndarray | None = None) -> bool:  # fmt: skip
@@ -163,7 +163,7 @@ class DeviceGroup:
         local = np.arange(count * roles).reshape(count, roles)
         slots = np.arange(count * roles * roles).reshape(count, roles, roles)
         kernels.stamp(blocks.ravel(), rhs.ravel(), slots, local, evaluation.conductance, evaluation.current, v,
-                      self._current_ends, self._control_ends, 1.0, self._zero_currents)  # fmt: skip
+                      self.current_ends, self.control_ends, 1.0, self._zero_currents)  # fmt: skip
         return blocks, -rhs
 
     def currents(self, evaluation: Evaluation) -> np.ndarray:
@@ -171,23 +171,23 @@ class DeviceGroup:
         return evaluation.current @ self._branches.T
 
     @cached_property
-    def _control_ends(self) -> np.ndarray:
+    def control_ends(self) -> np.ndarray:
         """(2, K): the node roles at each control branch's plus and minus ends."""
         return _ends(self.topology, self.topology.controls)
 
     @cached_property
-    def _control_pair(self) -> tuple[np.ndarray, np.ndarray]:
-        """`_control_ends`' two rows, contiguous."""
-        plus, minus = self._control_ends
+    def control_pair(self) -> tuple[np.ndarray, np.ndarray]:
+        """`control_ends`' two rows, contiguous."""
+        plus, minus = self.control_ends
         return np.ascontiguousarray(plus), np.ascontiguousarray(minus)
 
     @cached_property
-    def _current_ends(self) -> np.ndarray:
+    def current_ends(self) -> np.ndarray:
         """(2, B): the node roles at each current branch's ends."""
         return _ends(self.topology, self.topology.currents)
 
     @cached_property
-    def _charge_ends(self) -> np.ndarray:
+    def charge_ends(self) -> np.ndarray:
         """(2, Q): the node roles at each charge branch's ends."""
         return _ends(self.topology, self.topology.charges)
 

@@ -34,12 +34,13 @@ import numpy as np
 from netc.compiler.devices.compiled import kernel
 from netc.compiler.nonlinear.pattern import Pattern
 
-__all__ = ["LinearSolver", "Singular"]
+__all__ = ["LinearSolver", "Singular", "dense_solve", "SOLVED", "PROBLEMS"]
 
 _PIVREL = 1e-3  # ngspice's relative pivot threshold
 _SPARSE = {"diag_pivot_thresh": _PIVREL, "relax": 1, "panel_size": 1}  # SuperLU's options for circuit matrices
-_SOLVED, _NOT_FINITE, _SINGULAR, _NO_SOLUTION = 0, 1, 2, 3  # the dense solve's outcomes
-_PROBLEMS = {
+SOLVED, _NOT_FINITE, _SINGULAR, _NO_SOLUTION = 0, 1, 2, 3  # the dense solve's outcomes
+#: the message of each dense outcome but `SOLVED`
+PROBLEMS = {
     _NOT_FINITE: "the Newton matrix is not finite",
     _SINGULAR: "the Newton matrix is singular",
     _NO_SOLUTION: "the Newton solution is not finite",
@@ -57,24 +58,24 @@ class LinearSolver:
         self.pattern = pattern
         self._order: _Order | None = None
         n = pattern.size if pattern.dense else 0
-        self._places = pattern.rows * n + pattern.cols  # row-major positions of the slots in the dense matrix
-        self._matrix = np.zeros(n * n)
+        self.places = pattern.rows * n + pattern.cols  # row-major positions of the slots in the dense matrix
+        self.scratch = np.zeros(n * n)  # the dense matrix `dense_solve` writes and factors in place
 
     def solve(self, data: np.ndarray, rhs: np.ndarray) -> np.ndarray:
         """The solution of the matrix with ``data`` on the pattern times x = ``rhs``."""
         if self.pattern.dense:
-            x, outcome = _dense_solve(self._matrix, self._places, data, rhs)
-            if outcome != _SOLVED:
-                raise Singular(_PROBLEMS[outcome])
+            x, outcome = dense_solve(self.scratch, self.places, data, rhs)
+            if outcome != SOLVED:
+                raise Singular(PROBLEMS[outcome])
             return x
         if not np.all(np.isfinite(data)) or not np.all(np.isfinite(rhs)):
-            raise Singular(_PROBLEMS[_NOT_FINITE])
+            raise Singular(PROBLEMS[_NOT_FINITE])
         try:
             x = self._sparse(data, rhs)
         except RuntimeError:
-            raise Singular(_PROBLEMS[_SINGULAR]) from None
+            raise Singular(PROBLEMS[_SINGULAR]) from None
         if not np.all(np.isfinite(x)):
-            raise Singular(_PROBLEMS[_NO_SOLUTION])
+            raise Singular(PROBLEMS[_NO_SOLUTION])
         return x
 
     def _sparse(self, data: np.ndarray, rhs: np.ndarray) -> np.ndarray:
@@ -112,9 +113,9 @@ class _Order:
 
 
 @kernel
-def _dense_solve(matrix, places, data, rhs):
+def dense_solve(matrix, places, data, rhs):
     """x with A x = ``rhs``, A the n x n matrix holding ``data`` at the row-major ``places`` (written into
-    the scratch ``matrix``), by Gaussian elimination with partial pivoting; and the outcome (`_SOLVED`...)."""
+    the scratch ``matrix``), by Gaussian elimination with partial pivoting; and the outcome (`SOLVED`...)."""
     n = rhs.shape[0]
     x = rhs.copy()
     for i in range(n):
@@ -151,4 +152,4 @@ def _dense_solve(matrix, places, data, rhs):
     for i in range(n):
         if not np.isfinite(x[i]):
             return x, _NO_SOLUTION
-    return x, _SOLVED
+    return x, SOLVED

@@ -83,8 +83,10 @@ def transient(circuit: Circuit, *, tstep: float, tstop: float, tstart: float = 0
 
 
 def simulate(circuit: Circuit, *, grid: np.ndarray, tstep: float, tstop: float, tmax: float, uic: bool,
-             outputs: Sequence[str] | None = None) -> tuple[np.ndarray, dict[str, np.ndarray], Trajectory]:  # fmt: skip
-    """`transient` on a given grid, with the `Trajectory` of accepted points (for tests and benchmarks)."""
+             outputs: Sequence[str] | None = None, compiled: bool = True,
+             ) -> tuple[np.ndarray, dict[str, np.ndarray], Trajectory]:  # fmt: skip
+    """`transient` on a given grid, with the `Trajectory` of accepted points (for tests and benchmarks);
+    ``compiled=False`` runs Newton's iterations in Python (`netc.solvers.ntran.stepping.integrate`)."""
     system = build_system(circuit)
     options = tran_options_of(circuit)
     dynamics = Dynamics(system)
@@ -93,7 +95,7 @@ def simulate(circuit: Circuit, *, grid: np.ndarray, tstep: float, tstop: float, 
     sampler = Sampler(system, grid, outputs)
     start = initial_point(dynamics, signals.values(np.zeros(1))[:, 0], uic=uic)
     trajectory = integrate(dynamics, signals, start, tstop=tstop, tmax=tmax, tstep=tstep, options=options,
-                           on_step=sampler)  # fmt: skip
+                           on_step=sampler, compiled=compiled)  # fmt: skip
     if grid[0] == 0.0:
         sampler.x[0] = start.x
     return grid, sampler.responses(signals), trajectory

@@ -92,15 +92,15 @@ class Dynamics:
             slots = self.pattern.slots(source.rows[:, None].repeat(len(source.controls), 1),
                                        source.controls[None, :].repeat(len(source.rows), 0)).ravel()  # fmt: skip
             self._behaviour_places.append((slots[slots >= 0], slots >= 0))  # the slots off ground, and which
-        self._groups = []
-        self._group_slots = []  # per group, the (N, R, R) slot of each pair of an instance's nodes (-1: ground)
+        self.charge_groups = []
+        self.group_slots = []  # per group, the (N, R, R) slot of each pair of an instance's nodes (-1: ground)
         for group in system.groups:
             topology = group.topology
             meyer = np.zeros(len(topology.charges), dtype=bool)
             meyer[list(MEYER.get(group.kind, ()))] = True
-            self._groups.append(_GroupCharges(incidence(topology, topology.charges), meyer, bool(meyer.any())))
+            self.charge_groups.append(_GroupCharges(incidence(topology, topology.charges), meyer, bool(meyer.any())))
             roles = group.nodes.shape[1]
-            self._group_slots.append(self.pattern.slots(group.nodes[:, :, None].repeat(roles, 2),
+            self.group_slots.append(self.pattern.slots(group.nodes[:, :, None].repeat(roles, 2),
                                                         group.nodes[:, None, :].repeat(roles, 1)))  # fmt: skip
 
     @property
@@ -128,7 +128,7 @@ class Dynamics:
         it, and their capacitances are the means of both points'.
         """
         found = []
-        for k, (group, evaluation, v) in enumerate(zip(self._groups, evaluations, controls)):
+        for k, (group, evaluation, v) in enumerate(zip(self.charge_groups, evaluations, controls)):
             charge, capacitance = evaluation.charge, evaluation.capacitance
             if previous is not None and group.integrated:
                 q0, c0, v0 = previous[k]
@@ -163,7 +163,7 @@ class Dynamics:
         """
         data, rhs = base[0].copy(), base[1].copy()
         for group, slots, evaluation, (charge, capacitance), v, past in zip(
-            self.system.groups, self._group_slots, evaluations, charges, controls, history[1:]
+            self.system.groups, self.group_slots, evaluations, charges, controls, history[1:]
         ):
             # the devices' own currents, and the charges' current alpha (q(v) + Cap (vc(x) - v)) + history
             group.stamp_transient(data, rhs, slots, evaluation, (charge, capacitance), v, alpha=alpha,
@@ -179,7 +179,7 @@ class Dynamics:
         n = self.system.size
         total = np.zeros(n)
         total[self.rows] += currents[0]
-        for group, dev, current in zip(self._groups, self.system.groups, currents[1:]):
+        for group, dev, current in zip(self.charge_groups, self.system.groups, currents[1:]):
             node = current.reshape(len(dev), -1) @ group.scatter.T
             valid = dev.nodes >= 0
             total += np.bincount(dev.nodes[valid], weights=node[valid], minlength=n)

@@ -20,12 +20,14 @@ by a step count, so it cannot hang.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 
 from netc.netlist.diagnostics import CircuitError
 from netc.solvers.newton.linear import LinearSolver
 
+from .compiled import CompiledNewton
 from .dynamics import Dynamics
 from .formulas import coefficients, history, truncation_step
 from .options import TranOptions
@@ -51,11 +53,20 @@ class Trajectory:
 
 
 def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: float, tstep: float,
-              options: TranOptions, on_step=None) -> Trajectory:  # fmt: skip
-    """Integrate from ``start`` at t = 0 to ``tstop``; ``on_step(trajectory)`` is called after each accepted step."""
+              options: TranOptions, on_step=None, compiled: bool = True) -> Trajectory:  # fmt: skip
+    """Integrate from ``start`` at t = 0 to ``tstop``; ``on_step(trajectory)`` is called after each accepted step.
+
+    With ``compiled`` (the default) each time point's Newton iteration runs in
+    compiled code where it can (`netc.solvers.ntran.compiled`), else in
+    Python (`netc.solvers.ntran.point.solve_point`): the same numbers.
+    """
     system = dynamics.system
     nl = system.options
     solver = LinearSolver(dynamics.pattern)
+    if compiled and CompiledNewton.applies(dynamics):
+        solve = CompiledNewton(dynamics, solver).solve
+    else:
+        solve = partial(solve_point, dynamics, solver)
     breaks = list(signals.corners(tstop)) + [tstop]
     delmin = 1e-11 * tmax
     trajectory = Trajectory([0.0], [start.x], [1], [True])
@@ -82,8 +93,9 @@ def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: 
         if len(trajectory.times) > 1 and not trajectory.corners[-1]:
             guess = point.x + (point.x - trajectory.states[-2]) * (h / steps[0])
         u = signals.at(t + h)
-        found = solve_point(dynamics, solver, point, guess, t=t + h, u=u, alpha=alpha,
-                            history=[past[part] for part in parts], limit=options.itl4)  # fmt: skip
+        found = solve(
+            point, guess, t=t + h, u=u, alpha=alpha, history=[past[part] for part in parts], limit=options.itl4
+        )
         trajectory.iterations += found.iterations
         if isinstance(found, Failure):
             trajectory.failed += 1

@@ -1,0 +1,147 @@
+"""Newton's method at a time point in compiled code: `CompiledNewton`, the fast twin of `solve_point`.
+
+`netc.solvers.ntran.point.solve_point` is the iteration written in
+Python over the compiled pieces; `CompiledNewton.solve` makes the same
+iterations with the same arithmetic in `netc.solvers.ntran.kernels`: for a
+dense system one compiled call per time point, for a sparse one a call to
+load and one to test per iteration around SuperLU's solve. Both return the
+same `Point` or `Failure`, to the last bit. The behavioural sources'
+programs run in Python, so a circuit with one is solved by `solve_point`
+(`CompiledNewton.applies`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from netc.compiler.devices import bjt, diode, jfet, mos1
+from netc.compiler.devices.evaluation import Evaluation
+from netc.solvers.newton.linear import PROBLEMS, SOLVED, LinearSolver, Singular
+
+from . import kernels
+from .dynamics import Dynamics
+from .point import Failure, Point
+
+__all__ = ["CompiledNewton"]
+
+#: element kind -> the number of ``.op`` vectors its kernel writes
+_VECTOR_COUNT = {"diode": 0, "bjt": len(bjt._VECTORS), "mosfet": len(mos1._VECTORS), "jfet": len(jfet.VECTORS)}
+
+
+def _diode_evaluation(current, conductance, small_signal, charge, capacitance, vectors) -> Evaluation:
+    return diode._evaluation(current[:, 0], conductance[:, 0, 0], charge[:, 0], capacitance[:, 0, 0])
+
+
+def _jfet_evaluation(current, conductance, small_signal, charge, capacitance, vectors) -> Evaluation:
+    return jfet._evaluation(current, conductance, charge, capacitance, vectors)
+
+
+def _six(module):
+    return lambda *outputs: module._evaluation(outputs)
+
+
+#: element kind -> the `Evaluation` of its kernel's outputs, as its module's ``evaluate`` returns it
+_EVALUATION = {"diode": _diode_evaluation, "bjt": _six(bjt), "mosfet": _six(mos1), "jfet": _jfet_evaluation}
+
+
+class CompiledNewton:
+    """The compiled Newton iteration of one circuit's time points (the groups' arrays gathered once)."""
+
+    def __init__(self, dynamics: Dynamics, solver: LinearSolver):
+        self.dynamics, self.solver = dynamics, solver
+        system = dynamics.system
+        self._groups = tuple(_group_tuple(group, slots, charges.meyer)
+                             for group, slots, charges in zip(system.groups, dynamics.group_slots,
+                                                              dynamics.charge_groups))  # fmt: skip
+
+    @staticmethod
+    def applies(dynamics: Dynamics) -> bool:
+        """Whether the circuit has devices and no behavioural source (whose programs run in Python)."""
+        return bool(dynamics.system.groups) and not dynamics.system.behavioural
+
+    def solve(self, start: Point, guess: np.ndarray, *, t: float, u: np.ndarray, alpha: float,
+              history: list[np.ndarray], limit: int) -> Point | Failure:  # fmt: skip
+        """`netc.solvers.ntran.point.solve_point`'s iterations: the same `Point` or `Failure`."""
+        dynamics, system = self.dynamics, self.dynamics.system
+        options = system.options
+        base_data, base_rhs = dynamics.base(alpha, u, history)
+        starts, works, outs = [], [], []
+        for group, k in zip(system.groups, range(len(system.groups))):
+            evaluation = start.evaluations[k]
+            v0 = np.ascontiguousarray(start.controls[k], dtype=float)
+            charge = np.ascontiguousarray(start.charges[k][0], dtype=float)
+            c0 = np.ascontiguousarray(evaluation.capacitance, dtype=float)
+            starts.append((v0, charge, c0, np.ascontiguousarray(history[k + 1]).reshape(charge.shape)))
+            von = evaluation.vectors["von"].copy() if group.kind == "mosfet" else np.zeros(len(group))
+            works.append((v0.copy(), von))
+            outs.append(_outputs(group))
+        groups, starts, works, outs = self._groups, tuple(starts), tuple(works), tuple(outs)
+        x = np.ascontiguousarray(guess, dtype=float)
+        gmin, reltol, abstol, tolerance = float(options.gmin), options.reltol, options.abstol, dynamics.tolerance
+        if dynamics.pattern.dense:
+            x, iterations, outcome, step = kernels.newton_dense(
+                groups, starts, works, outs, base_data, base_rhs, self.solver.scratch, self.solver.places, x, gmin,
+                float(alpha), reltol, abstol, tolerance, int(limit),
+            )  # fmt: skip
+            step = step if step.size else None
+            if outcome == SOLVED:
+                return self._point(x, outs, iterations)
+            reason = f"no convergence in {limit} iterations" if outcome == kernels.NOT_CONVERGED else PROBLEMS[outcome]
+            return Failure(reason, self._limited(outs), step, iterations)
+        return self._sparse(groups, starts, works, outs, base_data, base_rhs, x, float(alpha), int(limit))
+
+    def _sparse(self, groups, starts, works, outs, base_data, base_rhs, x, alpha, limit) -> Point | Failure:
+        """The iterations around SuperLU: one compiled `load` and one `settle` each."""
+        options = self.dynamics.system.options
+        gmin, reltol, abstol, tolerance = float(options.gmin), options.reltol, options.abstol, self.dynamics.tolerance
+        kernels.controls_into(groups, outs, x)
+        step = None
+        for iteration in range(1, limit + 1):
+            data, rhs, limited = kernels.load(groups, starts, works, outs, base_data, base_rhs, gmin, alpha)
+            try:
+                new = self.solver.solve(data, rhs)
+            except Singular as problem:
+                return Failure(str(problem), self._limited(outs), step, iteration)
+            step = new - x
+            converged = kernels.settle(groups, works, outs, new, x, iteration > 1 and not limited, reltol, abstol,
+                                       tolerance)  # fmt: skip
+            x = new
+            if converged:
+                kernels.extend_into(outs)
+                return self._point(x, outs, iteration)
+        return Failure(f"no convergence in {limit} iterations", self._limited(outs), step, limit)
+
+    def _point(self, x: np.ndarray, outs, iterations: int) -> Point:
+        system = self.dynamics.system
+        evaluations = [_EVALUATION[group.kind](*out[2:8]) for group, out in zip(system.groups, outs)]
+        return Point(x, [out[8] for out in outs], evaluations, [(out[9], out[10]) for out in outs],
+                     self.dynamics.linear_charges(x), iterations)  # fmt: skip
+
+    def _limited(self, outs) -> list[str]:
+        """The devices whose step the last evaluation limited."""
+        return [group.names[i] for group, out in zip(self.dynamics.system.groups, outs) for i in np.flatnonzero(out[1])]
+
+
+def _group_tuple(group, slots: np.ndarray, meyer: np.ndarray) -> tuple:
+    """A group's static arrays as `netc.solvers.ntran.kernels` reads them (its ``group`` tuple)."""
+    table = group.parameters.packed if group.kind == "mosfet" else group.parameters.table
+    plus, minus = group.control_pair
+    von_row = mos1._VECTORS.index("von") if group.kind == "mosfet" else -1
+    contiguous = np.ascontiguousarray
+    return (
+        kernels.KINDS[group.kind], contiguous(table, dtype=float), contiguous(group.nodes, dtype=np.int64),
+        contiguous(plus, dtype=np.int64), contiguous(minus, dtype=np.int64),
+        contiguous(group.current_ends, dtype=np.int64), contiguous(group.control_ends, dtype=np.int64),
+        contiguous(group.charge_ends, dtype=np.int64), contiguous(slots, dtype=np.int64),
+        contiguous(meyer, dtype=np.bool_), von_row, np.zeros((len(group), len(group.topology.currents))),
+        np.zeros(len(group), dtype=np.bool_),
+    )  # fmt: skip
+
+
+def _outputs(group) -> tuple:
+    """Fresh arrays for a time point's evaluation of ``group`` (its ``out`` tuple)."""
+    n, topology = len(group), group.topology
+    b, q, k = len(topology.currents), len(topology.charges), len(topology.controls)
+    return (np.empty((n, k)), np.empty(n, dtype=np.bool_), np.empty((n, b)), np.empty((n, b, k)),
+            np.empty((n, b, k)), np.empty((n, q)), np.empty((n, q, k)), np.empty((_VECTOR_COUNT[group.kind], n)),
+            np.empty((n, k)), np.empty((n, q)), np.empty((n, q, k)))  # fmt: skip

@@ -1,0 +1,209 @@
+"""A transient time point's Newton iteration as compiled loops: one call per iteration, or one per time point.
+
+An iteration at a time point (`netc.solvers.ntran.point`) limits and
+evaluates every device group, integrates the MOSFETs' Meyer charges, stamps
+currents and charges into the linear part's matrix, solves, and tests
+convergence. Each of those is a compiled kernel already; what made an
+iteration slow was the Python around them, a microsecond per call and
+per array passed. Here the whole iteration is compiled: `load` evaluates
+and stamps every group, `settle` makes the convergence test, and
+`newton_dense` runs the iterations of a dense system, the solve included
+(`netc.solvers.newton.linear.dense_solve`), in one call per time point.
+The device equations are the device modules' own kernels, called from here.
+
+Every group is described by the same tuples, so that numba types the
+groups of any circuit as one homogeneous tuple it can index in a loop:
+
+``group``
+    ``(kind, table, nodes, plus, minus, current_ends, control_ends,
+    charge_ends, slots, meyer, von_row, zero_currents, tested)``: the kind's
+    code (`DIODE`...), its parameter table, the (N, R) unknown of each node
+    role, the control branches' ends as two vectors, the (2, B), (2, K), (2, Q)
+    node roles at each branch's ends, the (N, R, R) Jacobian slots, which
+    charge branches are Meyer's, the row of ``von`` in its vectors (-1
+    for none) and two constant arrays: (N, B) zeros and (N,) False.
+``start``
+    ``(v0, q0, c0, history)``: the controls, charges and device
+    capacitances at the last accepted point (the Meyer branches are
+    integrated from them) and the integration formula's history term (N, Q).
+``work``
+    ``(last_v, last_von)``: the controls and ``von`` of the last evaluation,
+    which the limiting steps from (updated by `settle`).
+``out``
+    ``(v, limited, current, conductance, small_signal, charge, capacitance,
+    vectors, at, q, cap)``: the last evaluation (at the limited controls
+    ``v``), the controls ``at`` of the iterate, and the charges ``q`` and
+    capacitances ``cap`` the iteration stamped (Meyer's integrated ones).
+
+The arithmetic is the Python iteration's, operation for operation, so both
+give the same numbers to the last bit.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from netc.compiler.devices import bjt, diode, jfet, mos1
+from netc.compiler.devices.compiled import kernel
+from netc.compiler.nonlinear.kernels import settled, small_step, stamp_transient
+from netc.solvers.newton.linear import SOLVED, dense_solve
+
+__all__ = ["DIODE", "BJT", "MOSFET", "JFET", "KINDS", "NOT_CONVERGED", "load", "settle", "newton_dense",
+           "controls_into", "extend_into"]  # fmt: skip
+
+DIODE, BJT, MOSFET, JFET = 0, 1, 2, 3
+#: element kind -> its code in a group tuple
+KINDS = {"diode": DIODE, "bjt": BJT, "mosfet": MOSFET, "jfet": JFET}
+#: `newton_dense`'s outcome when the iterations ran out (its other outcomes are `dense_solve`'s)
+NOT_CONVERGED = -1
+
+_diode = diode._limit_and_evaluate
+_bjt = bjt._limit_and_evaluate
+_mos1 = mos1._limit_and_evaluate
+_jfet = jfet._limit_and_evaluate
+
+
+@kernel
+def control_voltages_into(at, x, nodes, plus, minus):
+    """``at[n, k] = x[nodes[n, plus[k]]] - x[nodes[n, minus[k]]]``, ground (-1) at 0 V, in place."""
+    for n in range(nodes.shape[0]):
+        for k in range(plus.shape[0]):
+            a, b = nodes[n, plus[k]], nodes[n, minus[k]]
+            at[n, k] = (x[a] if a >= 0 else 0.0) - (x[b] if b >= 0 else 0.0)
+
+
+@kernel
+def controls_into(groups, outs, x):
+    """Every group's ``at``: its controls at the unknowns ``x``."""
+    for g in range(len(groups)):
+        control_voltages_into(outs[g][8], x, groups[g][2], groups[g][3], groups[g][4])
+
+
+@kernel
+def _evaluate(group, work, out, gmin):
+    """Limit the step from ``work``'s controls to ``out``'s ``at`` and evaluate the group there (its kind's kernel)."""
+    kind, table = group[0], group[1]
+    last_v, last_von = work
+    v, limited, current, conductance, small_signal, charge, capacitance, vectors, at = out[:9]
+    if kind == DIODE:
+        _diode(table, at[:, 0], last_v[:, 0], gmin, v[:, 0], limited, current[:, 0], conductance[:, 0, 0],
+               charge[:, 0], capacitance[:, 0, 0])  # fmt: skip
+    elif kind == BJT:
+        v[:] = at
+        current[:] = 0.0  # the BJT's kernel writes only the entries that can be non-zero
+        conductance[:] = 0.0
+        small_signal[:] = 0.0
+        charge[:] = 0.0
+        capacitance[:] = 0.0
+        _bjt(table, v, last_v, gmin, limited, current, conductance, small_signal, charge, capacitance, vectors)
+    elif kind == MOSFET:
+        _mos1(table, at, last_v, last_von, gmin, v, limited, current, conductance, small_signal, charge,
+              capacitance, vectors)  # fmt: skip
+    else:
+        _jfet(at, last_v, table, gmin, v, limited, current, conductance, charge, capacitance, vectors)
+
+
+@kernel
+def _charges(group, start, out):
+    """``out``'s ``q`` and ``cap``: the evaluation's charges, with the Meyer branches integrated from ``start``
+    (the mean of both points' capacitances times the controls' change, ``netc.solvers.ntran.dynamics``)."""
+    meyer = group[9]
+    v0, q0, c0 = start[0], start[1], start[2]
+    v, charge, capacitance, q, cap = out[0], out[5], out[6], out[9], out[10]
+    count, charges, controls = capacitance.shape
+    for n in range(count):
+        for b in range(charges):
+            if meyer[b]:
+                change = 0.0
+                for k in range(controls):
+                    mean = 0.5 * (capacitance[n, b, k] + c0[n, b, k])
+                    cap[n, b, k] = mean
+                    change += mean * (v[n, k] - v0[n, k])
+                q[n, b] = q0[n, b] + change
+            else:
+                for k in range(controls):
+                    cap[n, b, k] = capacitance[n, b, k]
+                q[n, b] = charge[n, b]
+
+
+@kernel
+def load(groups, starts, works, outs, base_data, base_rhs, gmin, alpha):
+    """One Newton system: every group limited and evaluated at its ``at``, its currents and charges stamped
+    into copies of ``base_data`` and ``base_rhs``; ``(data, rhs, whether any device limited its step)``."""
+    data, rhs = base_data.copy(), base_rhs.copy()
+    limited = False
+    for g in range(len(groups)):
+        group, out = groups[g], outs[g]
+        _evaluate(group, works[g], out, gmin)
+        _charges(group, starts[g], out)
+        nodes, slots = group[2], group[8]
+        v, flags, current, conductance = out[0], out[1], out[2], out[3]
+        stamp_transient(data, rhs, slots, nodes, conductance, current, v, group[5], group[6], group[11], out[10],
+                        out[9], group[7], alpha, starts[g][3])  # fmt: skip
+        for n in range(flags.shape[0]):
+            limited = limited or flags[n]
+    return data, rhs, limited
+
+
+@kernel
+def settle(groups, works, outs, new, x, tested, reltol, abstol, tolerance):
+    """The convergence test of the iterate ``new`` after ``x``, ngspice's: ``tested`` (past the first iteration,
+    no device limited), every unknown's step small, every device's currents predicted to ``reltol``.
+
+    Sets every group's ``at`` to the controls at ``new`` and its ``work`` to the last evaluation's.
+    """
+    controls_into(groups, outs, new)
+    converged = tested and small_step(new, x, reltol, tolerance)
+    for g in range(len(groups)):
+        if not converged:
+            break
+        out = outs[g]
+        converged = settled(out[3], out[2], out[0], out[8], reltol, abstol, groups[g][12])
+    for g in range(len(groups)):
+        last_v, last_von = works[g]
+        out, von_row = outs[g], groups[g][10]
+        last_v[:] = out[0]
+        if von_row >= 0:
+            last_von[:] = out[7][von_row]
+    return converged
+
+
+@kernel
+def extend_into(outs):
+    """Every group's charges ``q`` extended by their linearization from ``v`` to ``at``, in place."""
+    for g in range(len(outs)):
+        v, at, q, cap = outs[g][0], outs[g][8], outs[g][9], outs[g][10]
+        count, charges, controls = cap.shape
+        for n in range(count):
+            for b in range(charges):
+                total = 0.0
+                for k in range(controls):
+                    total += cap[n, b, k] * (at[n, k] - v[n, k])
+                q[n, b] += total
+
+
+@kernel
+def newton_dense(groups, starts, works, outs, base_data, base_rhs, scratch, places, guess, gmin, alpha, reltol,
+                 abstol, tolerance, limit):  # fmt: skip
+    """Newton's method at one time point of a dense system, from ``guess``: `load`, `dense_solve`, `settle`.
+
+    Returns ``(x, iterations, outcome, step)``: the last iterate, the
+    iterations made, `SOLVED` when converged (the charges then extended
+    to ``x``), `NOT_CONVERGED` after ``limit`` iterations or the dense
+    solve's outcome when it failed, and the last step (empty before one).
+    """
+    x = guess.copy()
+    step = np.empty(0)
+    controls_into(groups, outs, x)
+    for iteration in range(1, limit + 1):
+        data, rhs, limited = load(groups, starts, works, outs, base_data, base_rhs, gmin, alpha)
+        new, outcome = dense_solve(scratch, places, data, rhs)
+        if outcome != SOLVED:
+            return x, iteration, outcome, step
+        step = new - x
+        converged = settle(groups, works, outs, new, x, iteration > 1 and not limited, reltol, abstol, tolerance)
+        x = new
+        if converged:
+            extend_into(outs)
+            return x, iteration, SOLVED, step
+    return x, limit, NOT_CONVERGED, step

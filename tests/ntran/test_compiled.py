@@ -1,0 +1,112 @@
+"""The compiled Newton iteration (`netc.solvers.ntran.compiled`) against the Python one (`solve_point`).
+
+Both make the same arithmetic in the same order, so the transients they
+give must agree to the last bits: on random device networks under a PULSE
+(every kind, both polarities, series resistances, Meyer capacitances),
+dense and sparse (past `netc.compiler.nonlinear.pattern.DENSE_SIZE`
+unknowns), with the same accepted points and Newton iterations, and the
+same error where a time point cannot converge.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import netc
+from netc.compiler.nonlinear.pattern import DENSE_SIZE
+from netc.netlist.diagnostics import CircuitError
+from netc.solvers.ntran import simulate
+from netc.solvers.ntran.compiled import CompiledNewton
+from netc.solvers.ntran.dynamics import Dynamics
+from netc.solvers.timegrid import output_grid
+from tests.nonlinear.harness import random_deck
+
+_TOLERANCE = 1e-12  # of full scale: the issue's bound; the arithmetic is the same, so it is met exactly
+
+
+def _runs(text: str, *, tstep: float, tstop: float):
+    """The Python and the compiled iterations' `simulate` of ``text``: ``(responses, trajectory)`` each."""
+    runs = []
+    for compiled in (False, True):
+        circuit = netc.parse(text)
+        _, responses, trajectory = simulate(circuit, grid=output_grid(tstep, tstop, 0.0), tstep=tstep, tstop=tstop,
+                                            tmax=min(tstep, tstop / 50), uic=False, compiled=compiled)  # fmt: skip
+        runs.append((responses, trajectory))
+    return runs
+
+
+def _assert_same(text: str, *, tstep: float, tstop: float) -> None:
+    (python, slow), (compiled, fast) = _runs(text, tstep=tstep, tstop=tstop)
+    assert fast.times == slow.times and fast.iterations == slow.iterations
+    assert (fast.rejected, fast.failed) == (slow.rejected, slow.failed)
+    for signal, y in python.items():
+        scale = max(np.ptp(y), np.max(np.abs(y)), 1e-12)
+        assert np.max(np.abs(compiled[signal] - y)) <= _TOLERANCE * scale, signal
+
+
+def _transient_deck(deck: str, capacitance: str) -> str:
+    """A random DC network made a transient: its first source a PULSE, a capacitor on every node."""
+    lines = deck.splitlines()
+    nodes = sorted({word for line in lines if line.startswith("RG") for word in line.split()[1:2]})
+    source = next(k for k, line in enumerate(lines) if line.startswith("V0 "))
+    value = lines[source].split()[3]
+    lines[source] = f"V0 s0 0 PULSE(0 {value} 0.1u 0.2u 0.3u 1u 2.5u)"
+    lines += [f"CT{k} {node} 0 {capacitance}" for k, node in enumerate(nodes)]
+    return "\n".join(lines) + "\n"
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(deck=random_deck(), capacitance=st.sampled_from(["10p", "1n"]))
+def test_random_device_networks_give_the_same_transient_compiled_and_in_python(deck, capacitance):
+    text = _transient_deck(deck, capacitance)
+    try:
+        _assert_same(text, tstep=0.05e-6, tstop=5e-6)
+    except CircuitError as problem:  # a network neither can integrate: both must say so alike
+        with pytest.raises(CircuitError) as again:
+            _runs(text, tstep=0.05e-6, tstop=5e-6)
+        assert str(again.value) == str(problem)
+
+
+_MODELS = """.model nch NMOS(LEVEL=1 VTO=0.7 KP=110u GAMMA=0.4 LAMBDA=0.04 TOX=10n CGSO=0.3n CGDO=0.3n CJ=0.4m)
+.model pch PMOS(LEVEL=1 VTO=-0.8 KP=40u GAMMA=0.5 LAMBDA=0.05 TOX=10n CGSO=0.3n CGDO=0.3n CJ=0.4m)
+.model dm D(IS=1e-14 N=1.5 RS=1 CJO=5p TT=1n)
+.model qn NPN(IS=1e-15 BF=100 VAF=50 RB=100 RC=5 RE=1 CJE=1p CJC=0.5p TF=0.1n)
+.model jn NJF(VTO=-2 BETA=1e-3 LAMBDA=0.02 CGS=1p CGD=1p)
+"""
+
+
+def _mixed(stages: int) -> str:
+    """A chain of inverters loaded by diodes, a BJT and a JFET on its last stage: every kind in one circuit."""
+    cards = ["mixed", "VDD vdd 0 3.3", "VIN n0 0 PULSE(0 3.3 1n 0.2n 0.2n 5n 10n)"]
+    for k in range(1, stages + 1):
+        cards += [f"MN{k} n{k} n{k - 1} 0 0 nch W=2u L=1u", f"MP{k} n{k} n{k - 1} vdd vdd pch W=5u L=1u",
+                  f"D{k} n{k} d{k} dm", f"RD{k} d{k} 0 10k"]  # fmt: skip
+    cards += [f"Q1 c n{stages} e qn", "RC c vdd 2k", "RE e 0 500", f"J1 vdd n{stages} js jn", "RJ js 0 1k"]
+    return "\n".join(cards) + "\n" + _MODELS
+
+
+@pytest.mark.parametrize("stages", [3, 60])
+def test_every_kind_in_one_circuit_dense_and_sparse(stages):
+    text = _mixed(stages)
+    circuit = netc.parse(text)
+    dynamics = Dynamics(netc.compiler.nonlinear.build_system(circuit))
+    assert CompiledNewton.applies(dynamics) and len(dynamics.system.groups) == 4
+    assert dynamics.pattern.dense == (dynamics.system.size <= DENSE_SIZE) and (stages == 3) == dynamics.pattern.dense
+    _assert_same(text, tstep=0.1e-9, tstop=20e-9)
+
+
+def test_a_point_that_cannot_converge_gives_the_same_error():
+    text = "stuck\nV1 1 0 PULSE(0 5 0 1u)\nR1 1 2 1k\nD1 2 0 dm\nC1 2 0 1n\n.options itl4=1\n" + _MODELS
+    messages = []
+    for compiled in (False, True):
+        with pytest.raises(CircuitError) as found:
+            simulate(netc.parse(text), grid=output_grid(1e-6, 1e-5, 0.0), tstep=1e-6, tstop=1e-5, tmax=1e-6,
+                     uic=False, compiled=compiled)  # fmt: skip
+        messages.append(str(found.value))
+    assert messages[0] == messages[1]
+    assert re.search(r"does not converge at t = \S+ s", messages[1]) and "v(2)" in messages[1]
