@@ -2,12 +2,16 @@
 
 `netc.solvers.ntran.point.solve_point` is the iteration written in
 Python over the compiled pieces; `CompiledNewton.solve` makes the same
-iterations with the same arithmetic in `netc.solvers.ntran.kernels`: for a
-dense system one compiled call per time point, for a sparse one a call to
-load and one to test per iteration around SuperLU's solve. Both return the
-same `Point` or `Failure`, to the last bit. The behavioural sources'
-programs run in Python, so a circuit with one is solved by `solve_point`
-(`CompiledNewton.applies`).
+iterations with the same arithmetic in `netc.solvers.ntran.kernels`, one
+compiled call per time point. A dense system is solved by the same
+Gaussian elimination, so both give the same `Point` or `Failure` to the
+last bit. A sparse one is factored in the fixed pivot order SuperLU finds
+for the run's first matrix (`netc.solvers.newton.refactor`, as ngspice
+refactors), which differs from SuperLU's own factors by rounding; a matrix
+that order cannot pivot sends its time point to the iterations around
+SuperLU (one compiled load and one test per iteration). The behavioural
+sources' programs run in Python, so a circuit with one is solved by
+`solve_point` (`CompiledNewton.applies`).
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import numpy as np
 from netc.compiler.devices import bjt, diode, jfet, mos1
 from netc.compiler.devices.evaluation import Evaluation
 from netc.solvers.newton.linear import PROBLEMS, SOLVED, LinearSolver, Singular
+from netc.solvers.newton.refactor import Refactor
 
 from . import kernels
 from .dynamics import Dynamics
@@ -53,6 +58,9 @@ class CompiledNewton:
         self._groups = tuple(_group_tuple(group, slots, charges.meyer)
                              for group, slots, charges in zip(system.groups, dynamics.group_slots,
                                                               dynamics.charge_groups))  # fmt: skip
+        self._order: Refactor | bool | None = None  # found at the first time point; False: dense, or SuperLU failed
+        empty = np.zeros(0, dtype=np.int64)
+        self._no_order = (empty, empty, empty, empty, empty, empty, np.zeros(0), np.zeros(0))
 
     @staticmethod
     def applies(dynamics: Dynamics) -> bool:
@@ -61,12 +69,37 @@ class CompiledNewton:
 
     def solve(self, start: Point, guess: np.ndarray, *, t: float, u: np.ndarray, alpha: float,
               history: list[np.ndarray], limit: int) -> Point | Failure:  # fmt: skip
-        """`netc.solvers.ntran.point.solve_point`'s iterations: the same `Point` or `Failure`."""
-        dynamics, system = self.dynamics, self.dynamics.system
-        options = system.options
+        """`netc.solvers.ntran.point.solve_point`'s iterations: the same `Point` or `Failure`, to rounding."""
+        dynamics = self.dynamics
+        options = dynamics.system.options
         base_data, base_rhs = dynamics.base(alpha, u, history)
+        x = np.ascontiguousarray(guess, dtype=float)
+        dense = dynamics.pattern.dense
+        if self._order is None:  # a sparse system's pivot order, from its first matrix
+            self._order = not dense and self._first_order(start, history, base_data, base_rhs, x, float(alpha))
+        lu, refactored = (self._order.arrays, True) if self._order else (self._no_order, False)
+        gmin, reltol, abstol, tolerance = float(options.gmin), options.reltol, options.abstol, dynamics.tolerance
+        if refactored or dense:
+            state = self._state(start, history)
+            x, iterations, outcome, step = kernels.newton(
+                self._groups, *state, base_data, base_rhs, lu, refactored, dense, self.solver.scratch,
+                self.solver.places, x, gmin, float(alpha), reltol, abstol, tolerance, int(limit),
+            )  # fmt: skip
+            step = step if step.size else None
+            if outcome == SOLVED:
+                return self._point(x, state[2], iterations)
+            if outcome != kernels.REFACTOR_FAILED:
+                reason = (
+                    f"no convergence in {limit} iterations" if outcome == kernels.NOT_CONVERGED else PROBLEMS[outcome]
+                )
+                return Failure(reason, self._limited(state[2]), step, iterations)
+            x = np.ascontiguousarray(guess, dtype=float)
+        return self._sparse(self._state(start, history), base_data, base_rhs, x, float(alpha), int(limit))
+
+    def _state(self, start: Point, history: list[np.ndarray]) -> tuple[tuple, tuple, tuple]:
+        """The kernels' ``start``, ``work`` and ``out`` tuples of every group at a time point from ``start``."""
         starts, works, outs = [], [], []
-        for group, k in zip(system.groups, range(len(system.groups))):
+        for k, group in enumerate(self.dynamics.system.groups):
             evaluation = start.evaluations[k]
             v0 = np.ascontiguousarray(start.controls[k], dtype=float)
             charge = np.ascontiguousarray(start.charges[k][0], dtype=float)
@@ -75,23 +108,19 @@ class CompiledNewton:
             von = evaluation.vectors["von"].copy() if group.kind == "mosfet" else np.zeros(len(group))
             works.append((v0.copy(), von))
             outs.append(_outputs(group))
-        groups, starts, works, outs = self._groups, tuple(starts), tuple(works), tuple(outs)
-        x = np.ascontiguousarray(guess, dtype=float)
-        gmin, reltol, abstol, tolerance = float(options.gmin), options.reltol, options.abstol, dynamics.tolerance
-        if dynamics.pattern.dense:
-            x, iterations, outcome, step = kernels.newton_dense(
-                groups, starts, works, outs, base_data, base_rhs, self.solver.scratch, self.solver.places, x, gmin,
-                float(alpha), reltol, abstol, tolerance, int(limit),
-            )  # fmt: skip
-            step = step if step.size else None
-            if outcome == SOLVED:
-                return self._point(x, outs, iterations)
-            reason = f"no convergence in {limit} iterations" if outcome == kernels.NOT_CONVERGED else PROBLEMS[outcome]
-            return Failure(reason, self._limited(outs), step, iterations)
-        return self._sparse(groups, starts, works, outs, base_data, base_rhs, x, float(alpha), int(limit))
+        return tuple(starts), tuple(works), tuple(outs)
 
-    def _sparse(self, groups, starts, works, outs, base_data, base_rhs, x, alpha, limit) -> Point | Failure:
+    def _first_order(self, start, history, base_data, base_rhs, x, alpha) -> Refactor | None:
+        """The fixed pivot order SuperLU finds for the first Newton matrix of the run."""
+        starts, works, outs = self._state(start, history)
+        kernels.controls_into(self._groups, outs, x)
+        data, _, _ = kernels.load(self._groups, starts, works, outs, base_data, base_rhs,
+                                  float(self.dynamics.system.options.gmin), alpha)  # fmt: skip
+        return Refactor.ordered(self.dynamics.pattern, data)
+
+    def _sparse(self, state, base_data, base_rhs, x, alpha, limit) -> Point | Failure:
         """The iterations around SuperLU: one compiled `load` and one `settle` each."""
+        groups, (starts, works, outs) = self._groups, state
         options = self.dynamics.system.options
         gmin, reltol, abstol, tolerance = float(options.gmin), options.reltol, options.abstol, self.dynamics.tolerance
         kernels.controls_into(groups, outs, x)

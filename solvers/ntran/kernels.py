@@ -7,8 +7,8 @@ convergence. Each of those is a compiled kernel already; what made an
 iteration slow was the Python around them, a microsecond per call and
 per array passed. Here the whole iteration is compiled: `load` evaluates
 and stamps every group, `settle` makes the convergence test, and
-`newton_dense` runs the iterations of a dense system, the solve included
-(`netc.solvers.newton.linear.dense_solve`), in one call per time point.
+`newton` runs the iterations, the solve included (in a fixed pivot
+order, `netc.solvers.newton.refactor`), in one call per time point.
 The device equations are the device modules' own kernels, called from here.
 
 Every group is described by the same tuples, so that numba types the
@@ -47,15 +47,16 @@ from netc.compiler.devices import bjt, diode, jfet, mos1
 from netc.compiler.devices.compiled import kernel
 from netc.compiler.nonlinear.kernels import settled, small_step, stamp_transient
 from netc.solvers.newton.linear import SOLVED, dense_solve
+from netc.solvers.newton.refactor import factor_solve
 
-__all__ = ["DIODE", "BJT", "MOSFET", "JFET", "KINDS", "NOT_CONVERGED", "load", "settle", "newton_dense",
+__all__ = ["DIODE", "BJT", "MOSFET", "JFET", "KINDS", "NOT_CONVERGED", "REFACTOR_FAILED", "load", "settle", "newton",
            "controls_into", "extend_into"]  # fmt: skip
 
 DIODE, BJT, MOSFET, JFET = 0, 1, 2, 3
 #: element kind -> its code in a group tuple
 KINDS = {"diode": DIODE, "bjt": BJT, "mosfet": MOSFET, "jfet": JFET}
-#: `newton_dense`'s outcome when the iterations ran out (its other outcomes are `dense_solve`'s)
-NOT_CONVERGED = -1
+#: `newton`'s outcomes besides `dense_solve`'s: the iterations ran out, a sparse refactorization failed
+NOT_CONVERGED, REFACTOR_FAILED = -1, -2
 
 _diode = diode._limit_and_evaluate
 _bjt = bjt._limit_and_evaluate
@@ -183,23 +184,35 @@ def extend_into(outs):
 
 
 @kernel
-def newton_dense(groups, starts, works, outs, base_data, base_rhs, scratch, places, guess, gmin, alpha, reltol,
-                 abstol, tolerance, limit):  # fmt: skip
-    """Newton's method at one time point of a dense system, from ``guess``: `load`, `dense_solve`, `settle`.
+def newton(groups, starts, works, outs, base_data, base_rhs, lu, refactored, dense, scratch, places, guess, gmin,
+           alpha, reltol, abstol, tolerance, limit):  # fmt: skip
+    """Newton's method at one time point from ``guess``: `load`, the solve, `settle`, until converged.
+
+    Each matrix is factored in the fixed order ``lu``
+    (`netc.solvers.newton.refactor.factor_solve`) when ``refactored``; where
+    that fails (or without it), a ``dense`` system is solved by
+    `netc.solvers.newton.linear.dense_solve`, while for a sparse one the run
+    stops with `REFACTOR_FAILED` (its caller solves the point with SuperLU).
 
     Returns ``(x, iterations, outcome, step)``: the last iterate, the
     iterations made, `SOLVED` when converged (the charges then extended
-    to ``x``), `NOT_CONVERGED` after ``limit`` iterations or the dense
-    solve's outcome when it failed, and the last step (empty before one).
+    to ``x``), `NOT_CONVERGED` after ``limit`` iterations, `REFACTOR_FAILED`,
+    or the dense solve's outcome when it failed; and the last step (empty before one).
     """
     x = guess.copy()
     step = np.empty(0)
     controls_into(groups, outs, x)
     for iteration in range(1, limit + 1):
         data, rhs, limited = load(groups, starts, works, outs, base_data, base_rhs, gmin, alpha)
-        new, outcome = dense_solve(scratch, places, data, rhs)
-        if outcome != SOLVED:
-            return x, iteration, outcome, step
+        solved = False
+        if refactored:
+            new, solved = factor_solve(lu, data, rhs)
+        if not solved:
+            if not dense:
+                return x, iteration, REFACTOR_FAILED, step
+            new, outcome = dense_solve(scratch, places, data, rhs)
+            if outcome != SOLVED:
+                return x, iteration, outcome, step
         step = new - x
         converged = settle(groups, works, outs, new, x, iteration > 1 and not limited, reltol, abstol, tolerance)
         x = new

@@ -1,0 +1,192 @@
+"""Refactoring in a fixed pivot order: ngspice's way of solving the thousands of Newton matrices of a transient.
+
+Every Newton matrix of a circuit has the same pattern and, from one time
+point to the next, much the same values. ngspice orders and pivots the
+matrix once (Markowitz) and, after that, factors each new matrix in the same
+order without searching for pivots, re-ordering only when a pivot fails.
+`Refactor` does the same: SuperLU orders and pivots the first matrix
+(`netc.solvers.newton.linear`'s options: minimum degree on A + A^T,
+threshold pivoting at ngspice's PIVREL), which gives the row and column
+permutations Pr and Pc with ``Pr A Pc = L U``; the pattern of L and U of
+``Pr A Pc`` eliminated without pivoting is found once (`_symbolic`), and
+each later matrix is factored and solved on it by one compiled call
+(`factor_solve`): per row, the row scattered into a dense work vector, the
+earlier rows subtracted in ascending order (only the entries of the
+pattern), the row gathered back. The work is the factors' entries, not
+n^3 / 3: a circuit whose dense matrix fills completely (a supply node
+touching every stage) costs what its sparse factors cost.
+
+A pivot that comes out zero, not finite, or smaller than PIVREL times the
+largest entry of its row of U (the growth that partial pivoting would
+have avoided) makes `factor_solve` report failure; the caller then solves
+that matrix by the pivoting solver.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from netc.compiler.devices.compiled import kernel
+from netc.compiler.nonlinear.pattern import Pattern
+
+__all__ = ["Refactor", "factor_solve"]
+
+_PIVREL = 1e-3  # ngspice's relative pivot threshold, also SuperLU's ordering's
+_SPARSE = {"diag_pivot_thresh": _PIVREL, "relax": 1, "panel_size": 1}
+
+
+class Refactor:
+    """The fixed pivot order of a pattern's matrices and the pattern of their factors in it.
+
+    Attributes
+    ----------
+    arrays : tuple
+        ``(positions, indptr, cols, diagonal, perm_r, perm_c, lu, work)``,
+        what `factor_solve` reads: each slot's place in the factors' values,
+        the factors' rows (CSR of L and U, each row's columns ascending),
+        each row's diagonal place, both permutations, and scratch.
+    """
+
+    def __init__(self, pattern: Pattern, perm_r: np.ndarray, perm_c: np.ndarray):
+        n = pattern.size
+        perm_r, perm_c = np.asarray(perm_r, dtype=np.int64), np.asarray(perm_c, dtype=np.int64)
+        rows, cols = perm_r[pattern.rows], perm_c[pattern.cols]  # each slot's place in Pr A Pc
+        order = np.argsort(rows * n + cols, kind="stable")
+        indptr = np.searchsorted(rows[order], np.arange(n + 1)).astype(np.int64)
+        lu_indptr, lu_cols, diagonal = _symbolic(n, indptr, np.ascontiguousarray(cols[order]))
+        positions = np.empty(pattern.count, dtype=np.int64)
+        keys = np.arange(n).repeat(np.diff(lu_indptr)) * n + lu_cols  # row-major keys of the factors' entries
+        positions[:] = np.searchsorted(keys, rows * n + cols)
+        self.size = n
+        self.arrays = (positions, lu_indptr, lu_cols, diagonal, perm_r, perm_c, np.zeros(len(lu_cols)), np.zeros(n))
+
+    @classmethod
+    def ordered(cls, pattern: Pattern, data: np.ndarray) -> Refactor | None:
+        """The order SuperLU finds for the matrix with ``data`` on ``pattern``; None if it cannot factor it."""
+        import scipy.sparse as sp
+        import scipy.sparse.linalg as spla
+
+        if not np.all(np.isfinite(data)):
+            return None
+        try:
+            matrix = sp.csc_matrix((data, pattern.rows, pattern.indptr), shape=(pattern.size, pattern.size))
+            factors = spla.splu(matrix, permc_spec="MMD_AT_PLUS_A", **_SPARSE)
+        except RuntimeError:
+            return None
+        return cls(pattern, factors.perm_r, factors.perm_c)
+
+    @property
+    def fill(self) -> int:
+        """The number of entries of L and U."""
+        return len(self.arrays[2])
+
+
+@kernel
+def _symbolic(n, indptr, cols):
+    """The pattern of L + U of the n x n matrix with rows ``cols[indptr[i]:indptr[i + 1]]`` (ascending),
+    eliminated in its own order: ``(indptr, cols, diagonal)``, each row's columns ascending.
+
+    Row i's pattern is its own columns, the diagonal, and the columns right of k
+    of every row k < i in it, taken in ascending k (a sorted linked list merged forward).
+    """
+    after = np.full(n + 1, -1, dtype=np.int64)  # the linked list of a row's columns; its head is n
+    mark = np.full(n, -1, dtype=np.int64)
+    out_indptr = np.zeros(n + 1, dtype=np.int64)
+    out_cols = np.empty(2 * indptr[n] + n, dtype=np.int64)
+    count = 0
+    diagonal = np.zeros(n, dtype=np.int64)
+    for i in range(n):
+        head = n
+        after[head] = -1
+        tail = head
+        inserted = False
+        for p in range(indptr[i], indptr[i + 1]):
+            c = cols[p]
+            if not inserted and c >= i:
+                if c != i:
+                    after[tail], after[i], tail = i, -1, i
+                    mark[i] = i
+                inserted = True
+            if mark[c] != i:
+                after[tail], after[c], tail = c, -1, c
+                mark[c] = i
+        if not inserted:
+            after[tail], after[i], tail = i, -1, i
+            mark[i] = i
+        k = after[head]
+        while k != -1 and k < i:
+            place = k  # merge row k's columns right of k, ascending, after k
+            for q in range(diagonal[k] + 1, out_indptr[k + 1]):
+                j = out_cols[q]
+                if mark[j] == i:
+                    continue
+                while after[place] != -1 and after[place] < j:
+                    place = after[place]
+                after[j] = after[place]
+                after[place] = j
+                mark[j] = i
+                place = j
+            k = after[k]
+        k = after[head]
+        while k != -1:
+            if count == out_cols.shape[0]:
+                grown = np.empty(2 * count, dtype=np.int64)
+                grown[:count] = out_cols
+                out_cols = grown
+            if k == i:
+                diagonal[i] = count
+            out_cols[count] = k
+            count += 1
+            k = after[k]
+        out_indptr[i + 1] = count
+    return out_indptr, out_cols[:count].copy(), diagonal
+
+
+@kernel
+def factor_solve(arrays, data, rhs):
+    """x with A x = ``rhs`` for A holding ``data`` on the pattern, factored in `Refactor`'s fixed order;
+    and whether it could be (False: a pivot failed, or the solution is not finite)."""
+    positions, indptr, cols, diagonal, perm_r, perm_c, lu, work = arrays
+    n = rhs.shape[0]
+    lu[:] = 0.0
+    for slot in range(positions.shape[0]):
+        lu[positions[slot]] = data[slot]
+    for i in range(n):
+        start, end, d = indptr[i], indptr[i + 1], diagonal[i]
+        for p in range(start, end):
+            work[cols[p]] = lu[p]
+        for p in range(start, d):
+            k = cols[p]
+            factor = work[k] / lu[diagonal[k]]
+            work[k] = factor
+            if factor != 0.0:
+                for q in range(diagonal[k] + 1, indptr[k + 1]):
+                    work[cols[q]] -= factor * lu[q]
+        largest = 0.0
+        for p in range(start, end):
+            lu[p] = work[cols[p]]
+            work[cols[p]] = 0.0
+            if p > d:
+                largest = max(largest, abs(lu[p]))
+        pivot = lu[d]
+        if not (np.isfinite(pivot) and abs(pivot) > _PIVREL * largest and pivot != 0.0):
+            return rhs.copy(), False
+    z = np.empty(n)
+    for i in range(n):
+        z[perm_r[i]] = rhs[i]
+    for i in range(n):
+        total = z[i]
+        for p in range(indptr[i], diagonal[i]):
+            total -= lu[p] * z[cols[p]]
+        z[i] = total
+    for i in range(n - 1, -1, -1):
+        total = z[i]
+        for p in range(diagonal[i] + 1, indptr[i + 1]):
+            total -= lu[p] * z[cols[p]]
+        z[i] = total / lu[diagonal[i]]
+    x = np.empty(n)
+    for i in range(n):
+        x[i] = z[perm_c[i]]
+        if not np.isfinite(x[i]):
+            return x, False
+    return x, True
