@@ -11,7 +11,9 @@ imports), ngspice's the whole process (``ngspice -b``, start-up included:
 a few milliseconds), medians of ``--repeat`` runs; both at ngspice's default
 tolerances and method (trap). The agreement is the largest difference of
 the last stage's voltage on the ``tstep`` grid, relative to its full scale.
-Beside the times, the work each simulator did: time points (accepted and
+The first run of a process loads netc's compiled kernels from numba's
+cache (compiled once per installation, on the first run after a change:
+about a minute); the times are of the runs after it. Beside the times, the work each simulator did: time points (accepted and
 rejected) and Newton iterations, ngspice's from its ``rusage`` accounting,
 and each one's time per iteration [µs]: the integrators' step control and
 Newton's method do the same amount of work, so the ratio is the cost of one
@@ -63,13 +65,14 @@ def diode_ladder(stages: int) -> tuple[str, str, str]:
 
 
 def netc_seconds(text: str, tran: str, signal: str, *, repeat: int):
-    """Median seconds of netc.parse + netc.transient, and the last run's response."""
+    """Median seconds of netc.parse + netc.transient after a first run, the last run's response, and the
+    first run's seconds (in a fresh process: loading the compiled kernels)."""
     seconds, response = [], None
-    for _ in range(repeat):
+    for _ in range(repeat + 1):
         start = time.perf_counter()
         _, response = netc.transient(netc.parse(text + tran + "\n"), outputs=[signal])
         seconds.append(time.perf_counter() - start)
-    return statistics.median(seconds), response[signal]
+    return statistics.median(seconds[1:]), response[signal], seconds[0]
 
 
 def netc_work(text: str, tran: str) -> tuple[int, int]:
@@ -101,9 +104,9 @@ def main() -> None:
     args = parser.parse_args()
     cases = [inverter_chain(10 if args.quick else 50), diode_ladder(20 if args.quick else 100)]
     print(f"{'circuit':40s} {'netc [s]':>9s} {'ngspice [s]':>12s} {'ratio':>7s} {'max diff / FS':>14s}"
-          f" {'points n/s':>11s} {'iterations n/s':>15s} {'us/iteration n/s':>17s}")  # fmt: skip
+          f" {'points n/s':>11s} {'iterations n/s':>15s} {'us/iteration n/s':>17s} {'first run [s]':>14s}")  # fmt: skip
     for text, tran, signal in cases:
-        ours, y = netc_seconds(text, tran, signal, repeat=args.repeat)
+        ours, y, first = netc_seconds(text, tran, signal, repeat=args.repeat)
         step, stop = (read_number(word).value for word in tran.split()[1:3])
         with tempfile.TemporaryDirectory() as tmp:
             path = Path(tmp) / "deck.cir"
@@ -116,7 +119,8 @@ def main() -> None:
         diff = float(np.max(np.abs(y - reference[signal])) / np.ptp(reference[signal]))
         per = f"{1e6 * ours / max(our_iterations, 1):.0f}/{1e6 * theirs / max(their_iterations, 1):.0f}"
         print(f"{text.splitlines()[0]:40s} {ours:9.3f} {theirs:12.3f} {ours / theirs:7.1f} {diff:14.2e}"
-              f" {our_points:>5d}/{their_points:<5d} {our_iterations:>7d}/{their_iterations:<7d} {per:>17s}")  # fmt: skip
+              f" {our_points:>5d}/{their_points:<5d} {our_iterations:>7d}/{their_iterations:<7d} {per:>17s}"
+              f" {first:14.3f}")  # fmt: skip
 
 
 if __name__ == "__main__":

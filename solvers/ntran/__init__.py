@@ -13,10 +13,15 @@ the outputs on the ``tstep`` grid (`netc.solvers.ntran.output`).
 
 The Jacobian's pattern is fixed when the system is built: the linear part
 and its charges are summed once per time point, each Newton iteration only
-adds the device stamps to them, a small system is solved dense by one
-compiled call (`netc.solvers.newton.linear`) and a circuit past
-`netc.compiler.nonlinear.pattern.DENSE_SIZE` unknowns is factored sparse
-(SuperLU), so a large linear part costs what its sparse factors cost.
+adds the device stamps to them, a small system is solved dense
+(`netc.solvers.newton.linear`) and a circuit past
+`netc.compiler.nonlinear.pattern.DENSE_SIZE` unknowns is factored sparse,
+in the fixed pivot order SuperLU finds for its first matrix
+(`netc.solvers.newton.refactor`), so a large linear part costs what its
+sparse factors cost. A time point's whole Newton run, devices, stamps,
+solves and convergence test, is one compiled call
+(`netc.solvers.ntran.compiled`); a circuit with behavioural sources runs
+the same iterations in Python (`netc.solvers.ntran.point`).
 
 `netc.solvers.ntran.linearized` runs the small-signal model at the
 operating point beside it (``netc tran --linearized``).

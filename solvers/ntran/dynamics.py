@@ -55,6 +55,10 @@ class Dynamics:
         Where each slot of ``system.pattern`` sits in ``pattern``.
     rows : ndarray of int
         The rows with a linear charge or flux (one linear state each).
+    group_slots : list of ndarray of int
+        Per device group, the (N, R, R) slot in `pattern` of each pair of an instance's nodes (-1: ground).
+    charge_groups : list
+        Per device group, where its charges act and which of its charge branches are Meyer's.
     """
 
     def __init__(self, system: NonlinearSystem):
