@@ -26,6 +26,7 @@ from netc.compiler.mna.unknowns import Unknowns
 from netc.compiler.nonlinear.pattern import DENSE_SIZE
 from netc.netlist.diagnostics import CircuitError
 from netc.solvers.newton.linear import LinearSolver
+from netc.solvers.newton.refactor import Refactor
 from netc.solvers.ntran import simulate
 from netc.solvers.ntran.compiled import CompiledNewton
 from netc.solvers.ntran.dynamics import Dynamics
@@ -111,10 +112,7 @@ def test_every_kind_in_one_dense_circuit_gives_the_same_transient_to_the_last_bi
 
 
 def test_a_sparse_ladder_gives_the_same_transient_to_rounding():
-    cards = ["ladder", "V1 n0 0 SIN(0 5 1k)"]
-    for k in range(1, 81):
-        cards += [f"R{k} n{k - 1} n{k} 100", f"C{k} n{k} 0 100n", f"D{k} n{k} 0 dm"]
-    text = "\n".join(cards) + "\n" + _MODELS
+    text = _ladder(80)
     assert Dynamics(netc.compiler.nonlinear.build_system(netc.parse(text))).system.size > DENSE_SIZE
     _assert_same(text, tstep=10e-6, tstop=2e-3)
 
@@ -151,6 +149,40 @@ def test_every_kind_in_one_sparse_circuit_solves_each_time_point_alike():
         charges = found[0].states()
         assert np.max(np.abs(found[1].states() - charges)) <= 10 * _TOLERANCE * np.max(np.abs(charges))
     assert solved >= 3
+
+
+def _ladder(stages: int) -> str:
+    cards = ["ladder", "V1 n0 0 SIN(0 5 1k)"]
+    for k in range(1, stages + 1):
+        cards += [f"R{k} n{k - 1} n{k} 100", f"C{k} n{k} 0 100n", f"D{k} n{k} 0 dm"]
+    return "\n".join(cards) + "\n" + _MODELS
+
+
+@pytest.mark.parametrize("order", ["none", "unpivotable"])
+def test_a_sparse_point_the_fixed_order_cannot_solve_is_solved_around_superlu(order):
+    """Without an order (SuperLU could not factor the first matrix), or with one whose pivot fails (an order
+    that takes the voltage source's row, zero on its diagonal, first), each point runs the iterations around
+    SuperLU: today's numbers to the last bit."""
+    circuit = netc.parse(_ladder(80))
+    dynamics = Dynamics(netc.compiler.nonlinear.build_system(circuit))
+    assert not dynamics.pattern.dense
+    signals = SourceSignals.from_sources(Unknowns(circuit, nonlinear=True).sources, tstep=10e-6, tstop=2e-3)
+    start = initial_point(dynamics, signals.values(np.zeros(1))[:, 0], uic=False)
+    solver = LinearSolver(dynamics.pattern)
+    compiled = CompiledNewton(dynamics, solver)
+    branch = list(dynamics.system.unknowns).index("i(V1)")
+    first = np.argsort([branch] + [k for k in range(dynamics.system.size) if k != branch])  # i(V1) numbered 0
+    compiled._order = False if order == "none" else Refactor(dynamics.pattern, first, first)
+    q0 = start.states()
+    ends = np.cumsum([0] + dynamics.sizes)
+    for h in (1e-6, 1e-5, 1e-4):
+        alpha, weights = coefficients("trap", 1, (h, h))
+        past = history(weights, q0, q0, np.zeros_like(q0))
+        parts = [past[a:b] for a, b in zip(ends[:-1], ends[1:])]
+        found = [solve(start, start.x, t=h, u=signals.at(h), alpha=alpha, history=parts, limit=50)
+                 for solve in (partial(solve_point, dynamics, solver), compiled.solve)]  # fmt: skip
+        assert isinstance(found[0], Point) and isinstance(found[1], Point)
+        assert found[0].iterations == found[1].iterations and np.array_equal(found[0].x, found[1].x)
 
 
 def test_a_point_that_cannot_converge_gives_the_same_error():
