@@ -4,9 +4,10 @@ Prints times and the agreement; asserts nothing. Run:
 
     python bench/bench_ntran.py            # a 50-stage CMOS inverter chain and a 100-stage diode-RC ladder
     python bench/bench_ntran.py --quick    # 10 and 20 stages
+    python bench/bench_ntran.py --python   # and the Newton iterations in Python, in the same run
 
 Target (issue 18): each no slower than ngspice, aiming for twice as fast.
-netc's time is in-process (``netc.parse`` and ``netc.transient`` after the
+netc's time is in-process (``netc.parse`` and ``netc.transient``'s `simulate` after the
 imports), ngspice's the whole process (``ngspice -b``, start-up included:
 a few milliseconds), medians of ``--repeat`` runs; both at ngspice's default
 tolerances and method (trap). The agreement is the largest difference of
@@ -64,13 +65,20 @@ def diode_ladder(stages: int) -> tuple[str, str, str]:
     return "\n".join(cards) + "\n", ".tran 10u 3m", f"v(n{stages})"
 
 
-def netc_seconds(text: str, tran: str, signal: str, *, repeat: int):
-    """Median seconds of netc.parse + netc.transient after a first run, the last run's response, and the
-    first run's seconds (in a fresh process: loading the compiled kernels)."""
+def netc_seconds(text: str, tran: str, signal: str, *, repeat: int, compiled: bool = True):
+    """Median seconds of netc.parse + the transient after a first run, the last run's response, and the
+    first run's seconds (in a fresh process: loading the compiled kernels); ``compiled=False`` times the
+    Newton iterations in Python (`netc.solvers.ntran.point.solve_point`) instead."""
+    from netc.solvers.ntran import simulate
+    from netc.solvers.timegrid import output_grid
+
+    step, stop = (read_number(word).value for word in tran.split()[1:3])
     seconds, response = [], None
     for _ in range(repeat + 1):
         start = time.perf_counter()
-        _, response = netc.transient(netc.parse(text + tran + "\n"), outputs=[signal])
+        _, response, _ = simulate(netc.parse(text + tran + "\n"), grid=output_grid(step, stop, 0.0), tstep=step,
+                                  tstop=stop, tmax=min(step, stop / 50), uic=False, outputs=[signal],
+                                  compiled=compiled)  # fmt: skip
         seconds.append(time.perf_counter() - start)
     return statistics.median(seconds[1:]), response[signal], seconds[0]
 
@@ -101,6 +109,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="10 inverters and 20 ladder stages")
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--python", action="store_true", help="also time the Newton iterations in Python")
     args = parser.parse_args()
     cases = [inverter_chain(10 if args.quick else 50), diode_ladder(20 if args.quick else 100)]
     print(f"{'circuit':40s} {'netc [s]':>9s} {'ngspice [s]':>12s} {'ratio':>7s} {'max diff / FS':>14s}"
@@ -121,6 +130,9 @@ def main() -> None:
         print(f"{text.splitlines()[0]:40s} {ours:9.3f} {theirs:12.3f} {ours / theirs:7.1f} {diff:14.2e}"
               f" {our_points:>5d}/{their_points:<5d} {our_iterations:>7d}/{their_iterations:<7d} {per:>17s}"
               f" {first:14.3f}")  # fmt: skip
+        if args.python:
+            slow, _, _ = netc_seconds(text, tran, signal, repeat=args.repeat, compiled=False)
+            print(f"{'  the same, Newton in Python':40s} {slow:9.3f} {theirs:12.3f} {slow / theirs:7.1f}")
 
 
 if __name__ == "__main__":
