@@ -76,7 +76,9 @@ class CompiledNewton:
         x = np.ascontiguousarray(guess, dtype=float)
         dense = dynamics.pattern.dense
         if self._order is None:  # a sparse system's pivot order, from its first matrix
-            self._order = not dense and self._first_order(start, history, base_data, base_rhs, x, float(alpha))
+            self._order = (
+                not dense and self._first_order(start, history, base_data, base_rhs, x, float(alpha))
+            ) or False
         lu, refactored = (self._order.arrays, True) if self._order else (self._no_order, False)
         gmin, reltol, abstol, tolerance = float(options.gmin), options.reltol, options.abstol, dynamics.tolerance
         if refactored or dense:

@@ -195,3 +195,13 @@ def test_a_point_that_cannot_converge_gives_the_same_error():
         messages.append(str(found.value))
     assert messages[0] == messages[1]
     assert re.search(r"does not converge at t = \S+ s", messages[1]) and "v(2)" in messages[1]
+
+
+def test_a_first_matrix_superlu_cannot_order_is_ordered_once(monkeypatch):
+    calls = []
+    monkeypatch.setattr(Refactor, "ordered", classmethod(lambda cls, pattern, data: calls.append(1)))
+    text = _ladder(80)
+    (python, _), (compiled, _) = _runs(text, tstep=10e-6, tstop=0.2e-3)
+    assert len(calls) == 1  # then every point is solved around SuperLU, as the Python iteration does
+    for signal, y in python.items():
+        assert np.array_equal(compiled[signal], y)
