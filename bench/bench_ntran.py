@@ -4,14 +4,17 @@ Prints times and the agreement; asserts nothing. Run:
 
     python bench/bench_ntran.py            # a 50-stage CMOS inverter chain and a 100-stage diode-RC ladder
     python bench/bench_ntran.py --quick    # 10 and 20 stages
+    python bench/bench_ntran.py --python   # and the Newton iterations in Python, in the same run
 
 Target (issue 18): each no slower than ngspice, aiming for twice as fast.
-netc's time is in-process (``netc.parse`` and ``netc.transient`` after the
+netc's time is in-process (``netc.parse`` and ``netc.transient``'s `simulate` after the
 imports), ngspice's the whole process (``ngspice -b``, start-up included:
 a few milliseconds), medians of ``--repeat`` runs; both at ngspice's default
 tolerances and method (trap). The agreement is the largest difference of
 the last stage's voltage on the ``tstep`` grid, relative to its full scale.
-Beside the times, the work each simulator did: time points (accepted and
+The first run of a process loads netc's compiled kernels from numba's
+cache (compiled once per installation, on the first run after a change:
+about a minute); the times are of the runs after it. Beside the times, the work each simulator did: time points (accepted and
 rejected) and Newton iterations, ngspice's from its ``rusage`` accounting,
 and each one's time per iteration [µs]: the integrators' step control and
 Newton's method do the same amount of work, so the ratio is the cost of one
@@ -62,14 +65,22 @@ def diode_ladder(stages: int) -> tuple[str, str, str]:
     return "\n".join(cards) + "\n", ".tran 10u 3m", f"v(n{stages})"
 
 
-def netc_seconds(text: str, tran: str, signal: str, *, repeat: int):
-    """Median seconds of netc.parse + netc.transient, and the last run's response."""
+def netc_seconds(text: str, tran: str, signal: str, *, repeat: int, compiled: bool = True):
+    """Median seconds of netc.parse + the transient after a first run, the last run's response, and the
+    first run's seconds (in a fresh process: loading the compiled kernels); ``compiled=False`` times the
+    Newton iterations in Python (`netc.solvers.ntran.point.solve_point`) instead."""
+    from netc.solvers.ntran import simulate
+    from netc.solvers.timegrid import output_grid
+
+    step, stop = (read_number(word).value for word in tran.split()[1:3])
     seconds, response = [], None
-    for _ in range(repeat):
+    for _ in range(repeat + 1):
         start = time.perf_counter()
-        _, response = netc.transient(netc.parse(text + tran + "\n"), outputs=[signal])
+        _, response, _ = simulate(netc.parse(text + tran + "\n"), grid=output_grid(step, stop, 0.0), tstep=step,
+                                  tstop=stop, tmax=min(step, stop / 50), uic=False, outputs=[signal],
+                                  compiled=compiled)  # fmt: skip
         seconds.append(time.perf_counter() - start)
-    return statistics.median(seconds), response[signal]
+    return statistics.median(seconds[1:]), response[signal], seconds[0]
 
 
 def netc_work(text: str, tran: str) -> tuple[int, int]:
@@ -98,12 +109,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="10 inverters and 20 ladder stages")
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--python", action="store_true", help="also time the Newton iterations in Python")
     args = parser.parse_args()
     cases = [inverter_chain(10 if args.quick else 50), diode_ladder(20 if args.quick else 100)]
     print(f"{'circuit':40s} {'netc [s]':>9s} {'ngspice [s]':>12s} {'ratio':>7s} {'max diff / FS':>14s}"
-          f" {'points n/s':>11s} {'iterations n/s':>15s} {'us/iteration n/s':>17s}")  # fmt: skip
+          f" {'points n/s':>11s} {'iterations n/s':>15s} {'us/iteration n/s':>17s} {'first run [s]':>14s}")  # fmt: skip
     for text, tran, signal in cases:
-        ours, y = netc_seconds(text, tran, signal, repeat=args.repeat)
+        ours, y, first = netc_seconds(text, tran, signal, repeat=args.repeat)
         step, stop = (read_number(word).value for word in tran.split()[1:3])
         with tempfile.TemporaryDirectory() as tmp:
             path = Path(tmp) / "deck.cir"
@@ -116,7 +128,11 @@ def main() -> None:
         diff = float(np.max(np.abs(y - reference[signal])) / np.ptp(reference[signal]))
         per = f"{1e6 * ours / max(our_iterations, 1):.0f}/{1e6 * theirs / max(their_iterations, 1):.0f}"
         print(f"{text.splitlines()[0]:40s} {ours:9.3f} {theirs:12.3f} {ours / theirs:7.1f} {diff:14.2e}"
-              f" {our_points:>5d}/{their_points:<5d} {our_iterations:>7d}/{their_iterations:<7d} {per:>17s}")  # fmt: skip
+              f" {our_points:>5d}/{their_points:<5d} {our_iterations:>7d}/{their_iterations:<7d} {per:>17s}"
+              f" {first:14.3f}")  # fmt: skip
+        if args.python:
+            slow, _, _ = netc_seconds(text, tran, signal, repeat=args.repeat, compiled=False)
+            print(f"{'  the same, Newton in Python':40s} {slow:9.3f} {theirs:12.3f} {slow / theirs:7.1f}")
 
 
 if __name__ == "__main__":

@@ -13,10 +13,15 @@ the outputs on the ``tstep`` grid (`netc.solvers.ntran.output`).
 
 The Jacobian's pattern is fixed when the system is built: the linear part
 and its charges are summed once per time point, each Newton iteration only
-adds the device stamps to them, a small system is solved dense by one
-compiled call (`netc.solvers.newton.linear`) and a circuit past
-`netc.compiler.nonlinear.pattern.DENSE_SIZE` unknowns is factored sparse
-(SuperLU), so a large linear part costs what its sparse factors cost.
+adds the device stamps to them, a small system is solved dense
+(`netc.solvers.newton.linear`) and a circuit past
+`netc.compiler.nonlinear.pattern.DENSE_SIZE` unknowns is factored sparse,
+in the fixed pivot order SuperLU finds for its first matrix
+(`netc.solvers.newton.refactor`), so a large linear part costs what its
+sparse factors cost. A time point's whole Newton run, devices, stamps,
+solves and convergence test, is one compiled call
+(`netc.solvers.ntran.compiled`); a circuit with behavioural sources runs
+the same iterations in Python (`netc.solvers.ntran.point`).
 
 `netc.solvers.ntran.linearized` runs the small-signal model at the
 operating point beside it (``netc tran --linearized``).
@@ -83,8 +88,10 @@ def transient(circuit: Circuit, *, tstep: float, tstop: float, tstart: float = 0
 
 
 def simulate(circuit: Circuit, *, grid: np.ndarray, tstep: float, tstop: float, tmax: float, uic: bool,
-             outputs: Sequence[str] | None = None) -> tuple[np.ndarray, dict[str, np.ndarray], Trajectory]:  # fmt: skip
-    """`transient` on a given grid, with the `Trajectory` of accepted points (for tests and benchmarks)."""
+             outputs: Sequence[str] | None = None, compiled: bool = True,
+             ) -> tuple[np.ndarray, dict[str, np.ndarray], Trajectory]:  # fmt: skip
+    """`transient` on a given grid, with the `Trajectory` of accepted points (for tests and benchmarks);
+    ``compiled=False`` runs Newton's iterations in Python (`netc.solvers.ntran.stepping.integrate`)."""
     system = build_system(circuit)
     options = tran_options_of(circuit)
     dynamics = Dynamics(system)
@@ -93,7 +100,7 @@ def simulate(circuit: Circuit, *, grid: np.ndarray, tstep: float, tstop: float, 
     sampler = Sampler(system, grid, outputs)
     start = initial_point(dynamics, signals.values(np.zeros(1))[:, 0], uic=uic)
     trajectory = integrate(dynamics, signals, start, tstop=tstop, tmax=tmax, tstep=tstep, options=options,
-                           on_step=sampler)  # fmt: skip
+                           on_step=sampler, compiled=compiled)  # fmt: skip
     if grid[0] == 0.0:
         sampler.x[0] = start.x
     return grid, sampler.responses(signals), trajectory
