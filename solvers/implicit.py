@@ -44,11 +44,14 @@ that damped stiff modes do not count. Each unknown's error must stay within
 of its kind (node voltages, branch currents) nor of its DC reference; the
 floors of the two kinds are tied through a typical conductance of the
 circuit, so that neither is ever zero while the other is not; the scales
-are updated at every stop. The wanted step length is one of tmax /
-2^(k/4), and each step is shortened to fit a whole number of them in what is
-left of the stretch to the next stop (output point or input corner): on a
-regular output grid a handful of step lengths, and factorizations, serve a
-run.
+are updated at every output time and stop. The wanted step length is one
+of tmax / 2^(k/4), and steps keep it until the next stop (an input corner
+or the end) is less than two of them away, which one or two equal steps
+then reach: a handful of step lengths, and factorizations, serve a run.
+The steps do not stop at the output times: the outputs there are read from
+the step's collocation polynomial (``netc.solvers.collocation``), as
+accurate as the error estimate the steps are chosen by, so a smooth
+response takes the steps its accuracy needs, not one per output point.
 
 References
 ----------
@@ -67,6 +70,7 @@ import scipy.sparse as sp
 
 from netc.netlist.diagnostics import CircuitError
 
+from .collocation import Reader, lagrange_weights, straight_weights
 from .factor import Factorizations
 from .ordering import Ordered, driven
 from .underflow import NEGLIGIBLE, flushed
@@ -109,6 +113,8 @@ _RESULTS = np.array(
         for v, f in ((_T[-1], (1, 1)), (_T[-1], _LAMBDA), ((_EMBEDDED - _A[-1]) @ _T, _LAMBDA))
     ]
 )
+#: the stage increments X_i - x = sum_k T_ik w_k from the real stage and the real and imaginary parts of the pair
+_STAGES = np.array([[v[0].real, 2 * v[1].real, -2 * v[1].imag] for v in _T])
 #: the embedded error is O(h^_ORDER)
 _ORDER = 4
 #: step lengths are tmax / _QUANTUM^k, shortened to fit a whole number of steps in a stretch
@@ -119,8 +125,14 @@ _SMALLEST = 2.0**-40
 _SAFETY = 0.9
 #: the most a step length may shrink after a rejection and grow after an acceptance
 _SHRINK, _GROW = 0.2, 2.0
+#: where a factorization costs many solves (SuperLU's, not a narrow band's), a step length grows
+#: only when it can grow by at least this factor
+_GROW_AT = 1.5
 #: after an input jump, the backward Euler step is this fraction of the wanted step
 _RESTART = 1 / 64
+#: past an input corner (a jump in slope), the wanted step shrinks by this factor: the error estimate,
+#: filtered through (E - gamma_0 h A)^-1, would pass a long first step that leaves the corner's modes unresolved
+_CORNER = 0.1
 #: an unknown's scale is at least this fraction of the largest of its kind
 _FULL_SCALE = 1e-2
 #: the inputs' rows of B are kept as a dense array when at least this fraction of them is filled
@@ -156,7 +168,7 @@ class _Rules:
 
     def __init__(self, pencil: Ordered, B: sp.csr_array, negligible: float):
         self.negligible = negligible
-        self.factors = Factorizations(pencil, keep=12)  # two factorizations a step length
+        self.factors = Factorizations(pencil, keep=24)  # two factorizations a step length
         self.size = pencil.size
         rows = driven(B)
         driving = sp.csr_array(B)[rows]
@@ -226,7 +238,7 @@ class _Rules:
         change += p.x
         estimate = self.charge(error)
         estimate += (h * _GAMMA0) * p.g
-        return _Point(self.flushed(change), self.flushed(self.charge(rate)), rate), estimate
+        return _Point(self.flushed(change), self.flushed(self.charge(rate)), rate), estimate, _STAGES @ W
 
     def error_ratio(self, estimate: np.ndarray, h: float, tolerance: _Tolerance) -> float:
         """The error over its tolerance, filtered through (E - gamma_0 h A)^-1 (Hairer and Wanner).
@@ -323,30 +335,18 @@ def _quantized(h: float, longest: float) -> float:
     return longest * _QUANTUM**-k
 
 
-def _resized(h: float, h_wanted: float, ratio: float, longest: float) -> float:
+def _resized(h: float, h_wanted: float, ratio: float, longest: float, *, grow_at: float) -> float:
     """The step length wanted after a step of length h (at most h_wanted) and error ratio ``ratio``.
 
-    A step shortened to end on a stop, and accurate enough, leaves h_wanted as it was.
+    A step shortened to end on a stop, and accurate enough, leaves h_wanted as it was;
+    so does one that could grow by less than ``grow_at``: every new length costs two
+    factorizations.
     """
     factor = min(_GROW, max(_SHRINK, _SAFETY * max(ratio, 1e-12) ** (-1 / _ORDER)))
     proposal = _quantized(h * factor, longest)
-    return proposal if factor < 1.0 else max(h_wanted, proposal)
-
-
-class _Reader:
-    """y = C x + F x' + D u from a point on a prefix, through the columns that C and F read."""
-
-    def __init__(self, C: sp.csr_array, F: sp.csr_array, D: sp.csr_array):
-        self.columns = np.union1d(sp.coo_array(C).col, sp.coo_array(F).col)
-        self.C, self.F = (sp.csc_array(sp.csc_array(M)[:, self.columns]) for M in (C, F))
-        self.D = sp.csr_array(D)
-        self.size = self.D.shape[0]
-
-    def __call__(self, p: _Point, u: np.ndarray) -> np.ndarray:
-        inside = int(np.searchsorted(self.columns, p.active))  # the columns read beyond the prefix see zeros
-        x, xdot = np.zeros(self.columns.size), np.zeros(self.columns.size)
-        x[:inside], xdot[:inside] = p.x[self.columns[:inside]], p.xdot[self.columns[:inside]]
-        return self.C @ x + self.F @ xdot + self.D @ u
+    if factor < 1.0:
+        return proposal
+    return proposal if proposal >= grow_at * h_wanted else h_wanted
 
 
 def radau(
@@ -356,7 +356,7 @@ def radau(
     signals: SourceSignals,
     x0: np.ndarray,
     times: np.ndarray,
-    reported: np.ndarray,
+    grid: np.ndarray,
     *,
     kinds: np.ndarray,
     reference: np.ndarray,
@@ -364,7 +364,10 @@ def radau(
     consistent: bool,
     rtol: float,
 ) -> np.ndarray:
-    """Outputs y = C x + F x' + D u at ``times[reported]``, one column each.
+    """Outputs y = C x + F x' + D u at the times of ``grid``, one column each.
+
+    The steps land on every one of ``times`` and are read at the grid's
+    times through their collocation polynomials (``netc.solvers.collocation``).
 
     Parameters
     ----------
@@ -373,8 +376,9 @@ def radau(
     outputs : (C, F, D) over the same unknowns
     signals : the inputs
     x0 : initial unknowns at times[0]
-    times, reported : the stops (every output time and input corner) and the indices reported
-        (see ``netc.solvers.timegrid.stops``)
+    times : the stops, from times[0] = 0 to the last output time: the input corners
+        (see ``netc.solvers.timegrid.corner_stops``)
+    grid : the output times, sorted, within [times[0], times[-1]]
     kinds : per unknown, 0 for a node voltage and 1 for a branch current
     reference : typical |x| of each unknown (its DC value at the inputs' largest values)
     tmax : largest step [s]
@@ -387,7 +391,7 @@ def radau(
         When the step falls below 2^-40 of a stretch, or a step matrix is singular.
     """
     n = pencil.size
-    read = _Reader(*outputs)
+    read = Reader(*outputs)
     x = np.asarray(x0, dtype=float).copy()
     scale = max(np.abs(x).max(initial=0.0), np.abs(reference).max(initial=0.0))
     rules = _Rules(pencil, B, NEGLIGIBLE * scale if scale > 0 else NEGLIGIBLE)
@@ -396,13 +400,13 @@ def radau(
     tolerance = _Tolerance(x, reference, kinds, rtol, conductance=_conductance(pencil, kinds), weight=rules.diagonal)
     point = point.prefix(rules.first_prefix(point))
     restart = not consistent
-    Y = np.empty((read.size, reported.size))
-    u_reported = signals.values(times[reported])
-    column = 0
-    if reported[0] == 0:
-        Y[:, 0] = read(point, u_reported[:, 0])
-        column = 1
+    Y = np.empty((read.size, grid.size))
+    u_grid = signals.values(grid)
+    column = int(np.searchsorted(grid, times[0], side="right"))  # the output times at the start read x0
+    for k in range(column):
+        Y[:, k] = read.at(point.x, point.xdot, u_grid[:, k])
     longest = min(tmax, times[-1] - times[0])
+    grow_at = 1.0 if rules.factors.band is not None else _GROW_AT
     h_wanted = _quantized(longest / 8, longest)
 
     starts, ends, _, _ = signals.hermite(times[:-1], times[1:])  # the inputs' limits inside each stretch
@@ -413,39 +417,61 @@ def radau(
         if signals.size and np.any(np.abs(p0 - u_end) > jump):
             point = _Point(point.x, point.g + (B @ (p0 - u_end))[: point.active], point.xdot)  # u jumps at a
             restart = True
+        elif i:  # a corner: the first step past it is short, and the steps grow from there
+            h_wanted = _quantized(_CORNER * h_wanted, longest)
 
         def inputs_at(t: float, at_end: bool, *, a=a, b=b, p0=p0, p1=p1) -> np.ndarray:
             return p1 if at_end else signals.inside(t, a, b, p0, p1)
 
         t = a
         while True:
-            remaining = b - t
-            count = max(1, math.ceil(remaining / (h_wanted * (_RESTART if restart else 1.0)) * (1 - 1e-9)))
-            h, last = remaining / count, count == 1
+            h, last = _fitted(b - t, h_wanted * (_RESTART if restart else 1.0))
             if h < _SMALLEST * (b - a):
                 raise CircuitError.at(None, f"the transient step fell below {h:.3g} s at t = {t:.6g} s")
             rules.spilled = False
             if restart:
                 new, ratio = rules.euler(point, h, inputs_at(t + h, last)), None
+                increments = (new.x - point.x)[None, :]
             else:
                 stages = [inputs_at(t + c * h, last and k == _NODES.size - 1) for k, c in enumerate(_NODES)]
-                new, estimate = rules.step(point, h, np.stack([inputs_at(t, False), *stages], axis=1))
+                new, estimate, increments = rules.step(point, h, np.stack([inputs_at(t, False), *stages], axis=1))
                 ratio = rules.error_ratio(estimate, h, tolerance)
             if rules.spilled:  # the same step again, on a longer prefix
                 point = point.prefix(min(n, point.active + max(4 * _GUARD, point.active // 4)))
                 tolerance.cover(point.active)
                 continue
             if ratio is not None:
-                h_wanted = _resized(h, h_wanted, ratio, longest)
+                h_wanted = _resized(h, h_wanted, ratio, longest, grow_at=grow_at)
                 if ratio > 1.0:
                     continue
+            end = b if last else t + h
+            passed = int(np.searchsorted(grid, end, side="right"))
+            reached = passed > column
+            if reached:  # output times inside the step, or at its end
+                theta = np.clip((grid[column:passed] - t) / h, 0.0, 1.0)
+                weights = straight_weights(theta) if restart else lagrange_weights(_NODES, theta)
+                Y[:, column:passed] = read.along(point.x, increments, h, weights, u_grid[:, column:passed])
+                column = passed
             point, restart = new, False
             if last:
                 break
-            t += h
+            if reached:  # the scales follow the solution at the output times and the stops
+                tolerance.update(point.x)
+            t = end
         tolerance.update(point.x)
         u_end = p1
-        if column < reported.size and reported[column] == i + 1:
-            Y[:, column] = read(point, u_reported[:, column])
-            column += 1
     return Y
+
+
+def _fitted(remaining: float, wanted: float) -> tuple[float, bool]:
+    """The next step's length toward a stop ``remaining`` ahead, and whether it reaches the stop.
+
+    Steps keep the wanted length (one of a few, each factored once) until the
+    stop is less than two of them away; the rest is then split into one or
+    two equal steps.
+    """
+    if remaining <= wanted * (1 + 1e-9):
+        return remaining, True
+    if remaining < 2 * wanted:
+        return remaining / 2, False
+    return wanted, False

@@ -8,7 +8,7 @@ import numpy as np
 
 from netc.netlist.diagnostics import CircuitError
 
-__all__ = ["output_grid", "stops", "MAX_POINTS"]
+__all__ = ["output_grid", "stops", "corner_stops", "MAX_POINTS"]
 
 #: more output points than this is a request no one means
 MAX_POINTS = 10_000_000
@@ -59,13 +59,31 @@ def stops(grid: np.ndarray, corners: np.ndarray) -> tuple[np.ndarray, np.ndarray
     reported : ndarray of int
         For each grid point, its index in ``times``.
     """
+    times = np.unique(np.concatenate([[0.0], grid, _snapped(grid, corners)]))
+    return times, np.searchsorted(times, grid)
+
+
+def corner_stops(grid: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    """The times an integration that reads its outputs between steps must land on: 0, the input
+    corners (moved onto a grid point within 1e-9 of the grid spacing, as in `stops`) and the grid's end.
+
+    Returns
+    -------
+    ndarray
+        Sorted, starting at 0.
+    """
+    return np.unique(np.concatenate([[0.0], _snapped(grid, corners), grid[-1:]]))
+
+
+def _snapped(grid: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    """The corners strictly inside the grid's span, each within 1e-9 of the grid spacing of a grid point moved onto it."""
     spacing = np.min(np.diff(grid)) if grid.size > 1 else max(grid[0], 1.0)
     snap = 1e-9 * spacing
     corners = np.asarray(corners, dtype=float)
     corners = corners[(corners > snap) & (corners < grid[-1] - snap)]
     if corners.size:
         nearest = np.clip(np.searchsorted(grid, corners), 1, grid.size - 1)
-        gap = np.minimum(np.abs(corners - grid[nearest - 1]), np.abs(grid[nearest] - corners))
-        corners = corners[gap > snap]
-    times = np.unique(np.concatenate([[0.0], grid, corners]))
-    return times, np.searchsorted(times, grid)
+        before, after = grid[nearest - 1], grid[nearest]
+        closer = np.where(np.abs(corners - before) <= np.abs(after - corners), before, after)
+        corners = np.where(np.abs(corners - closer) <= snap, closer, corners)
+    return corners

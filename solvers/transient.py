@@ -18,7 +18,7 @@ from .dc import dc_solve
 from .hold import HoldMatrices, propagate
 from .implicit import radau
 from .ordering import driven, outward, permuted, toward
-from .timegrid import output_grid, stops
+from .timegrid import corner_stops, output_grid, stops
 from .waveforms import SourceSignals
 
 __all__ = ["transient", "simulate", "shift_matrix"]
@@ -36,7 +36,7 @@ def transient(
     tmax: float | None = None,
     uic: bool = False,
     node_ic: Mapping[str, float] | None = None,
-    rtol: float = 3e-4,
+    rtol: float = 1e-4,
 ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """The time response of every output of a model, on the ``tstep`` grid.
 
@@ -50,17 +50,22 @@ def transient(
         inductor) responds algebraically, y = D u at each output time. A
         descriptor (or a sparse state-space model) is integrated by the
         fifth-order Radau IIA with local error
-        control (``netc.solvers.implicit``): with the default ``rtol`` its error
-        on a 10-section RLC ladder (Q ~ 300) is 8e-5 to 4.9e-4 of full scale
-        for PULSE, SIN and PWL inputs (``tests/solvers/test_transient.py``
-        holds it to 2e-3), 1.9e-4 on a 30-section ladder against a tight
-        ngspice run (``bench/bench_tran.py``), and at most 1.2e-4 at four
-        nodes of a 20 000-section ladder against an ``rtol=1e-7`` run.
+        control (``netc.solvers.implicit``), its steps chosen by their
+        local error and read at the output times through their collocation
+        polynomials: with the default ``rtol`` its error on RLC ladders
+        (Q ~ 300), RC meshes and random RLC networks with controlled
+        sources, under PULSE, SIN and PWL inputs and steps, stays within 2e-3
+        of full scale of a tight ngspice run (``tests/solvers/test_transient.py``,
+        ``tests/solvers/test_shapes_tran.py``). A lightly damped response
+        accumulates the steps' phase errors, which the default ``rtol`` is
+        chosen to keep there.
     tstep, tstop, tstart : the output grid [s] (see ``netc.solvers.timegrid.output_grid``:
         tstart, tstart + tstep, ..., and tstop); the integration starts at t = 0
     tmax : largest internal step of the Radau IIA [s]; default
-        min(tstep, (tstop - tstart) / 50), as ngspice. The exact hold has no
-        step error and ignores it.
+        (tstop - tstart) / 50. Its steps are chosen by their local error, not
+        by ``tstep``: the outputs between them are read from each step's
+        collocation polynomial (``netc.solvers.collocation``). The exact hold
+        has no step error and ignores it.
     uic : start from the model's initial state (``IC=``/``.ic``, the
         ``x0`` of a StateSpace; a descriptor starts from zero) instead of the
         DC operating point
@@ -103,7 +108,7 @@ def transient(
     0.0000 0.6321 0.8647
     """
     grid = output_grid(tstep, tstop, tstart)
-    tmax = min(tstep, (tstop - tstart) / 50) if tmax is None else float(tmax)
+    tmax = (tstop - tstart) / 50 if tmax is None else float(tmax)
     if not tmax > 0:
         raise CircuitError.at(None, f"the largest transient step must be positive, not {tmax:g} s")
     signals = SourceSignals.from_sources(model.sources, tstep=tstep, tstop=tstop)
@@ -228,7 +233,7 @@ def _stepped(desc, signals, x0, grid, *, tmax, consistent, rtol) -> list[np.ndar
     candidate = permuted(forward, reduced.E, reduced.A)
     if candidate.half <= pencil.half:
         order, pencil = forward, candidate
-    times, reported = stops(grid, signals.corners(grid[-1]))
+    times = corner_stops(grid, signals.corners(grid[-1]))
     kinds = np.array([0 if reduced.names[i].lower().startswith("v(") else 1 for i in order])
     B = sp.csr_array(reduced.B[order])
     Y = radau(
@@ -238,9 +243,9 @@ def _stepped(desc, signals, x0, grid, *, tmax, consistent, rtol) -> list[np.ndar
         signals,
         x0[order],
         times,
-        reported,
+        grid,
         kinds=kinds,
-        reference=_reference(pencil, B, signals, times, kinds, desc.sources),
+        reference=_reference(pencil, B, signals, np.union1d(times, grid), kinds, desc.sources),
         tmax=tmax,
         consistent=consistent,
         rtol=rtol,

@@ -485,10 +485,10 @@ def test_no_stepped_state_holds_a_subnormal_float(monkeypatch):
     step = implicit._Rules.step
 
     def recording(self, p, *args):
-        new, estimate = step(self, p, *args)
+        new, *rest = step(self, p, *args)
         for v in (new.x, new.g):
             subnormal.append(int(np.count_nonzero((v != 0) & (np.abs(v) < np.finfo(float).tiny))))
-        return new, estimate
+        return new, *rest
 
     monkeypatch.setattr(implicit._Rules, "step", recording)
     transient(_ladder_descriptor(), tstep=1e-7, tstop=2e-5)
