@@ -117,7 +117,7 @@ _RESULTS = np.array(
 _STAGES = np.array([[v[0].real, 2 * v[1].real, -2 * v[1].imag] for v in _T])
 #: the embedded error is O(h^_ORDER)
 _ORDER = 4
-#: step lengths are tmax / _QUANTUM^k, shortened to fit a whole number of steps in a stretch
+#: step lengths are tmax / _QUANTUM^k, but for the last one or two before a stop (see _fitted)
 _QUANTUM = 2.0**0.25
 #: a step shorter than this fraction of its stretch means the step has collapsed
 _SMALLEST = 2.0**-40
@@ -221,7 +221,7 @@ class _Rules:
         return x
 
     def step(self, p: _Point, h: float, inputs: np.ndarray):
-        """One step and its local error estimate in charge units.
+        """One step, its local error estimate in charge units and its stage increments X_i - x (rows).
 
         ``inputs`` holds u at t and at t + c_i h, one column each. The stage
         right-hand sides are F_i = A x + B u_i = g + B (u_i - u(t)); the
