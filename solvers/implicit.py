@@ -125,9 +125,6 @@ _SMALLEST = 2.0**-40
 _SAFETY = 0.9
 #: the most a step length may shrink after a rejection and grow after an acceptance
 _SHRINK, _GROW = 0.2, 2.0
-#: where a factorization costs many solves (SuperLU's, not a narrow band's), a step length grows
-#: only when it can grow by at least this factor
-_GROW_AT = 1.5
 #: after an input jump, the backward Euler step is this fraction of the wanted step
 _RESTART = 1 / 64
 #: past an input corner (a jump in slope), the wanted step shrinks by this factor: the error estimate,
@@ -335,18 +332,14 @@ def _quantized(h: float, longest: float) -> float:
     return longest * _QUANTUM**-k
 
 
-def _resized(h: float, h_wanted: float, ratio: float, longest: float, *, grow_at: float) -> float:
+def _resized(h: float, h_wanted: float, ratio: float, longest: float) -> float:
     """The step length wanted after a step of length h (at most h_wanted) and error ratio ``ratio``.
 
-    A step shortened to end on a stop, and accurate enough, leaves h_wanted as it was;
-    so does one that could grow by less than ``grow_at``: every new length costs two
-    factorizations.
+    A step shortened to end on a stop, and accurate enough, leaves h_wanted as it was.
     """
     factor = min(_GROW, max(_SHRINK, _SAFETY * max(ratio, 1e-12) ** (-1 / _ORDER)))
     proposal = _quantized(h * factor, longest)
-    if factor < 1.0:
-        return proposal
-    return proposal if proposal >= grow_at * h_wanted else h_wanted
+    return proposal if factor < 1.0 else max(h_wanted, proposal)
 
 
 def radau(
@@ -406,7 +399,6 @@ def radau(
     for k in range(column):
         Y[:, k] = read.at(point.x, point.xdot, u_grid[:, k])
     longest = min(tmax, times[-1] - times[0])
-    grow_at = 1.0 if rules.factors.band is not None else _GROW_AT
     h_wanted = _quantized(longest / 8, longest)
 
     starts, ends, _, _ = signals.hermite(times[:-1], times[1:])  # the inputs' limits inside each stretch
@@ -441,7 +433,7 @@ def radau(
                 tolerance.cover(point.active)
                 continue
             if ratio is not None:
-                h_wanted = _resized(h, h_wanted, ratio, longest, grow_at=grow_at)
+                h_wanted = _resized(h, h_wanted, ratio, longest)
                 if ratio > 1.0:
                     continue
             end = b if last else t + h
