@@ -31,6 +31,7 @@ from .condense import Reduced, condense
 from .factor import NARROW, sparse_lu
 from .frontal import eliminate
 from .ordering import Ordered, lapack_band, permuted, toward
+from .projection_sweep import projected_sweep
 from .singular import singular_error, undetermined
 
 __all__ = ["ac"]
@@ -43,6 +44,10 @@ _FRONTAL = 8
 _THREADS = 4
 #: complex entries of one batch of dense matrices
 _BATCH = 4_000_000
+#: wide sparse systems at this many frequencies or more take the projection sweep
+_SWEEP_POINTS = 12
+#: the sweep factors at most one point in this many before the rest are factored each
+_SHIFT_SHARE = 4
 
 
 def ac(desc, freqs) -> tuple[np.ndarray, dict[str, np.ndarray]]:
@@ -101,6 +106,8 @@ def _response(reduced: Reduced, order: np.ndarray, rhs: np.ndarray, s: np.ndarra
         return C @ X + (F @ X) * s
     width = max(pencil.half + 1, wanted)
     if width > _FRONTAL:
+        if pencil.half > NARROW and s.size >= _SWEEP_POINTS:
+            return _swept(reduced, order, pencil, rhs, s, C, F)
         X = _pivoted(reduced, order, pencil, rhs, s, np.arange(s.size))
         return C @ X + (F @ X) * s
     segments = segments_for(n, s.size)
@@ -115,6 +122,24 @@ def _response(reduced: Reduced, order: np.ndarray, rhs: np.ndarray, s: np.ndarra
     if redo.size:
         X = _pivoted(reduced, order, pencil, rhs, s, redo)
         Y[:, redo] = C @ X + (F @ X) * s[redo]
+    return Y
+
+
+def _swept(reduced: Reduced, order, pencil: Ordered, rhs, s, C, F) -> np.ndarray:
+    """The outputs by the projection sweep, and by a sparse LU at the points it leaves."""
+
+    def factor(sk: complex):
+        M = sp.csc_array(sk * pencil.E - pencil.A)
+        try:
+            return sparse_lu(M).solve
+        except RuntimeError:
+            raise _singular(reduced, order, M) from None
+
+    sweep = projected_sweep(pencil.E, pencil.A, rhs, s, C, F, factor=factor, budget=max(3, s.size // _SHIFT_SHARE))
+    Y = sweep.Y
+    if sweep.pending.size:
+        X = _pivoted(reduced, order, pencil, rhs, s, sweep.pending)
+        Y[:, sweep.pending] = C @ X + (F @ X) * s[sweep.pending]
     return Y
 
 
