@@ -65,6 +65,8 @@ _MIN_STEPS, _MAX_STEPS = 2, 12
 _MOMENTS = 2
 #: the projection's backward error at which the greedy growth of the basis stops
 _BACKWARD = 1e-11
+#: the most outputs whose adjoint solutions join the basis
+_ADJOINTS = 8
 #: complex entries of n x points blocks held at once
 _BLOCK = 1_000_000
 #: the most threads factoring shifts at once (SuperLU releases the GIL while it factors)
@@ -184,7 +186,9 @@ def _add_shifts(indices, s, rhs, basis: ProjectionBasis, solvers, Y, C, F, facto
             x = -solve(basis.E @ x)
             grown |= basis.add(x)
         # the outputs' adjoint solutions: with them in V, an output's Galerkin error is
-        # the product of the primal and adjoint errors
+        # the product of the primal and adjoint errors (for a few outputs; many would swell V)
+        if C.shape[0] > _ADJOINTS:
+            continue
         adjoint = (C + s[k] * F).conj().toarray().T if sp.issparse(C) else (C + s[k] * F).conj().T
         for column in solve(np.asfortranarray(adjoint.astype(complex)), trans="H").T:
             grown |= basis.add(column)
