@@ -11,10 +11,13 @@ SPICE does. The work is arranged so that each frequency costs little:
 3. small systems are solved densely, all frequencies in one batched call;
    narrow bands by elimination vectorized over all frequencies that stops
    at the outputs (``netc.solvers.frontal``; a chain toward one output, segment
-   by segment: ``netc.solvers.chain``); anything else, and any frequency where
-   that unpivoted elimination lost accuracy, by a pivoting banded or sparse
-   LU per frequency (the sparse ones on as many threads as there are
-   cores, up to four).
+   by segment: ``netc.solvers.chain``); wide sparse systems at many
+   frequencies by a projection sweep on a few factorizations, every point's
+   error checked (``netc.solvers.projection_sweep``); anything else, the
+   points that sweep leaves, and any frequency where the unpivoted
+   elimination lost accuracy, by a pivoting banded or sparse LU per
+   frequency (the sparse ones on as many threads as there are cores, up to
+   four).
 """
 
 from __future__ import annotations

@@ -10,7 +10,10 @@ projection). At each point the small Galerkin system
     V^H (s E - A) V y = V^H b,    x ~ V y,
 
 is solved, and the result is checked and improved with the factors of the
-nearest shift s_k: from the residual r = b - (s E - A) V y, the correction
+nearest shift s_k. V holds each shift's solution, its first derivative and,
+for a few outputs, the outputs' adjoint solutions M(s_k)^-H (C + s_k F)^H, so
+that an output's Galerkin error is the product of the primal and adjoint
+errors. From the residual r = b - (s E - A) V y, the correction
 e solves M(s) e = r, and since M(s) = M(s_k) + (s - s_k) E it is the fixed
 point of the stationary iteration
 
@@ -19,10 +22,10 @@ point of the stationary iteration
 which contracts by about |s - s_k| / |s_k - pole| per step. A point is
 accepted only when the iteration is seen to contract (each step's change at
 most ``_CONTRACTION`` of the one before) and the error left in each output,
-bounded by the geometric series of the last change, is at most ``_TOL`` of
-that output's own magnitude (or of a floor ``_FLOOR`` below the output's
-peak over the band, for the points so deep in a stop band that their value
-is not meaningful to that relative precision, and never below the rounding
+estimated by the geometric series of the last change, is at most ``_TOL`` of
+that output's own magnitude (for points more than 160 dB below the
+output's peak over the band, whose value means little to that relative
+precision, of ``_FLOOR`` times the peak instead; and never below the rounding
 of the output map itself). A point that fails becomes a new shift (solved
 exactly, and its solutions join the basis). The shifts start at the ends
 and middle of the band (log scale) and grow greedily where the projection's
@@ -123,6 +126,8 @@ def projected_sweep(
     Sweep
     """
     s = np.asarray(s, dtype=complex)
+    if not np.any(rhs):  # no excitation: x = 0 wherever M(s) is regular, and the caller's LU checks that
+        return Sweep(np.full((C.shape[0], s.size), np.nan, dtype=complex), np.arange(s.size), np.zeros(0, np.int64))
     E, A = sp.csr_array(E), sp.csr_array(A)
     basis = ProjectionBasis(E, A, rhs)
     solvers: dict[int, Callable] = {}
