@@ -49,8 +49,12 @@ _THREADS = 4
 _BATCH = 4_000_000
 #: wide sparse systems at this many frequencies or more take the projection sweep
 _SWEEP_POINTS = 12
+#: and of this many unknowns or more (smaller ones factor faster than a large basis projects)
+_SWEEP_SIZE = 2000
 #: the sweep factors at most one point in this many before the rest are factored each
 _SHIFT_SHARE = 4
+#: and at most this many in all (past them the basis grows too large to pay)
+_MAX_SHIFTS = 48
 
 
 def ac(desc, freqs) -> tuple[np.ndarray, dict[str, np.ndarray]]:
@@ -109,7 +113,7 @@ def _response(reduced: Reduced, order: np.ndarray, rhs: np.ndarray, s: np.ndarra
         return C @ X + (F @ X) * s
     width = max(pencil.half + 1, wanted)
     if width > _FRONTAL:
-        if pencil.half > NARROW and s.size >= _SWEEP_POINTS:
+        if pencil.half > NARROW and s.size >= _SWEEP_POINTS and n >= _SWEEP_SIZE:
             return _swept(reduced, order, pencil, rhs, s, C, F)
         X = _pivoted(reduced, order, pencil, rhs, s, np.arange(s.size))
         return C @ X + (F @ X) * s
@@ -138,7 +142,9 @@ def _swept(reduced: Reduced, order, pencil: Ordered, rhs, s, C, F) -> np.ndarray
         except RuntimeError:
             raise _singular(reduced, order, M) from None
 
-    sweep = projected_sweep(pencil.E, pencil.A, rhs, s, C, F, factor=factor, budget=max(3, s.size // _SHIFT_SHARE))
+    sweep = projected_sweep(
+        pencil.E, pencil.A, rhs, s, C, F, factor=factor, budget=max(3, min(s.size // _SHIFT_SHARE, _MAX_SHIFTS))
+    )
     Y = sweep.Y
     if sweep.pending.size:
         X = _pivoted(reduced, order, pencil, rhs, s, sweep.pending)

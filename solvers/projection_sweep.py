@@ -27,7 +27,8 @@ that output's own magnitude (for points more than 160 dB below the
 output's peak over the band, whose value means little to that relative
 precision, of ``_FLOOR`` times the peak instead; and never below the rounding
 of the output map itself). A point that fails becomes a new shift (solved
-exactly, and its solutions join the basis). The shifts start at the ends
+exactly, and its solutions join the basis), a few at a time, for at most
+``_ROUNDS`` rounds of checks. The shifts start at the ends
 and middle of the band (log scale) and grow greedily where the projection's
 backward error is largest; when they would exceed a share of the points,
 the sweep stops and reports the points left, for the caller's direct solve.
@@ -68,6 +69,10 @@ _MIN_STEPS, _MAX_STEPS = 2, 12
 _MOMENTS = 2
 #: the projection's backward error at which the greedy growth of the basis stops
 _BACKWARD = 1e-11
+#: rounds of checking the points, each adding shifts where they fail worst, before the rest are left
+_ROUNDS = 4
+#: the largest basis grown (the projected solves cost O(k^3) a point)
+_MAX_BASIS = 160
 #: the most outputs whose adjoint solutions join the basis
 _ADJOINTS = 8
 #: complex entries of n x points blocks held at once
@@ -139,22 +144,22 @@ def projected_sweep(
         worst, error = _largest_backward_errors(basis, s, left, _threads(budget - len(solvers)))
         if error <= _BACKWARD:
             break
-        if len(solvers) >= budget:  # the basis is still poor: corrections would not converge
+        if len(solvers) >= budget or basis.size >= _MAX_BASIS:  # still poor: corrections would not converge
             return Sweep(Y, left, np.array(sorted(solvers), dtype=np.int64))
         grown = _add_shifts(worst, s, rhs, basis, solvers, Y, C, F, factor)
         left = np.setdiff1d(left, worst)
         if not grown:  # the basis holds all it can: only the corrections can do more
             break
     peak = _peak(basis, s, left, Y, C, F)
-    while left.size:
+    for _ in range(_ROUNDS):
         accepted, values, badness = _verified(basis, s, left, solvers, C, F, peak)
         Y[:, left[accepted]] = values[:, accepted]
         left, badness = left[~accepted], badness[~accepted]
         if not left.size or len(solvers) >= budget:
             break
-        worst = left[int(np.argmax(badness))]
-        _add_shifts([worst], s, rhs, basis, solvers, Y, C, F, factor)
-        left = left[left != worst]
+        worst = [left[i] for i in _peaks(badness, _threads(budget - len(solvers)))]
+        _add_shifts(worst, s, rhs, basis, solvers, Y, C, F, factor)
+        left = np.setdiff1d(left, worst)
     return Sweep(Y, left, np.array(sorted(solvers), dtype=np.int64))
 
 
@@ -225,10 +230,15 @@ def _largest_backward_errors(basis: ProjectionBasis, s, left, count: int) -> tup
     so that shifts factored together fall in different parts of the band.
     """
     errors = basis.backward_errors(s[left], basis.coefficients(s[left]))
-    padded = np.concatenate([[-np.inf], errors, [-np.inf]])
-    peaks = np.flatnonzero((padded[1:-1] >= padded[:-2]) & (padded[1:-1] >= padded[2:]))
-    peaks = peaks[np.argsort(-errors[peaks], kind="stable")][: max(1, count)]
+    peaks = _peaks(errors, count)
     return [int(left[i]) for i in peaks], float(errors[peaks[0]])
+
+
+def _peaks(values: np.ndarray, count: int) -> np.ndarray:
+    """The indices of up to ``count`` local maxima of ``values`` (in their order), largest first."""
+    padded = np.concatenate([[-np.inf], values, [-np.inf]])
+    peaks = np.flatnonzero((padded[1:-1] >= padded[:-2]) & (padded[1:-1] >= padded[2:]))
+    return peaks[np.argsort(-values[peaks], kind="stable")][: max(1, count)]
 
 
 def _threads(wanted: int) -> int:

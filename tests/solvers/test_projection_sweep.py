@@ -43,6 +43,12 @@ def direct(desc, freqs) -> dict[str, np.ndarray]:
     return {name: Y[i] for i, name in enumerate(desc.outputs)}
 
 
+@pytest.fixture(autouse=True)
+def small_systems_too(monkeypatch):
+    """The sweep serves systems of 2000 unknowns or more; these tests hold it to its answers on smaller ones."""
+    monkeypatch.setattr(_ac_module, "_SWEEP_SIZE", 80)
+
+
 @pytest.fixture
 def sweeps(monkeypatch):
     """The ``Sweep`` results of every projection sweep run while the test runs."""
@@ -75,6 +81,19 @@ def test_a_mesh_is_solved_from_few_factorizations_to_the_direct_solution(sweeps)
     _compare(rc_mesh(14, source="DC 0 AC 1"), ["v(x13_13)"], freqs)
     assert len(sweeps) == 1 and sweeps[0].pending.size == 0
     assert sweeps[0].shifts.size <= freqs.size // 4
+
+
+def test_a_50_by_50_mesh_takes_the_sweep_by_default(sweeps, monkeypatch):
+    monkeypatch.setattr(_ac_module, "_SWEEP_SIZE", 2000)
+    freqs = sweep_frequencies("dec", 10, 1e3, 1e8)
+    _compare(rc_mesh(50, source="DC 0 AC 1"), ["v(x49_49)"], freqs)
+    assert len(sweeps) == 1 and sweeps[0].shifts.size <= freqs.size // 4
+
+
+def test_a_small_system_is_factored_per_frequency(sweeps, monkeypatch):
+    monkeypatch.setattr(_ac_module, "_SWEEP_SIZE", 2000)
+    _compare(rc_mesh(14, source="DC 0 AC 1"), ["v(x13_13)"], sweep_frequencies("dec", 20, 1e3, 1e9))
+    assert not sweeps
 
 
 def test_a_random_rlc_network_with_controlled_sources(sweeps):
@@ -182,7 +201,9 @@ def test_a_mesh_agrees_with_ngspice(sweeps):
     assert sweeps
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture]
+)
 @given(
     seed=st.integers(0, 2**31 - 1),
     nodes=st.integers(90, 180),
