@@ -22,9 +22,6 @@ SPICE does. The work is arranged so that each frequency costs little:
 
 from __future__ import annotations
 
-import os
-from concurrent.futures import ThreadPoolExecutor
-
 import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import lapack
@@ -36,6 +33,7 @@ from .frontal import eliminate
 from .ordering import Ordered, lapack_band, permuted, toward
 from .projection_sweep import projected_sweep
 from .singular import singular_error, undetermined
+from .threads import threaded_map
 
 __all__ = ["ac"]
 
@@ -43,8 +41,6 @@ __all__ = ["ac"]
 _DENSE = 80
 #: the widest window the vectorized elimination takes
 _FRONTAL = 8
-#: the most threads factoring frequencies at once (SuperLU releases the GIL while it factors)
-_THREADS = 4
 #: complex entries of one batch of dense matrices
 _BATCH = 4_000_000
 #: wide sparse systems at this many frequencies or more take the projection sweep
@@ -190,13 +186,7 @@ def _pivoted(reduced: Reduced, order, pencil: Ordered, rhs, s, which) -> np.ndar
         except RuntimeError:
             raise _singular(reduced, order, M) from None
 
-    threads = min(_THREADS, os.cpu_count() or 1, len(which))
-    if threads > 1:
-        with ThreadPoolExecutor(threads) as pool:
-            columns = list(pool.map(solution, s[which]))
-    else:
-        columns = [solution(sk) for sk in s[which]]
-    for column, x in enumerate(columns):
+    for column, x in enumerate(threaded_map(solution, s[which])):
         X[:, column] = x
     return X
 

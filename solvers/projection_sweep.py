@@ -45,15 +45,14 @@ reduced-basis approximations", J. Sci. Comput. 17, 2002.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
 
 from .projection_basis import ProjectionBasis
+from .threads import thread_count, threaded_map
 
 __all__ = ["Sweep", "projected_sweep"]
 
@@ -77,8 +76,6 @@ _MAX_BASIS = 160
 _ADJOINTS = 8
 #: complex entries of n x points blocks held at once
 _BLOCK = 1_000_000
-#: the most threads factoring shifts at once (SuperLU releases the GIL while it factors)
-_THREADS = 4
 
 
 @dataclass
@@ -141,7 +138,7 @@ def projected_sweep(
     left = np.setdiff1d(np.arange(s.size), list(solvers))
     # greedy growth: the point whose projection has the largest backward error becomes a shift
     while left.size:
-        worst, error = _largest_backward_errors(basis, s, left, _threads(budget - len(solvers)))
+        worst, error = _largest_backward_errors(basis, s, left, thread_count(budget - len(solvers)))
         if error <= _BACKWARD:
             break
         if len(solvers) >= budget or basis.size >= _MAX_BASIS:  # still poor: corrections would not converge
@@ -157,7 +154,7 @@ def projected_sweep(
         left, badness = left[~accepted], badness[~accepted]
         if not left.size or len(solvers) >= budget:
             break
-        worst = [left[i] for i in _peaks(badness, _threads(budget - len(solvers)))]
+        worst = [left[i] for i in _peaks(badness, thread_count(budget - len(solvers)))]
         _add_shifts(worst, s, rhs, basis, solvers, Y, C, F, factor)
         left = np.setdiff1d(left, worst)
     return Sweep(Y, left, np.array(sorted(solvers), dtype=np.int64))
@@ -180,12 +177,7 @@ def _add_shifts(indices, s, rhs, basis: ProjectionBasis, solvers, Y, C, F, facto
     Returns whether V grew.
     """
     indices = [int(k) for k in indices if int(k) not in solvers]
-    threads = _threads(len(indices))
-    if threads > 1:
-        with ThreadPoolExecutor(threads) as pool:
-            solves = list(pool.map(factor, s[indices]))
-    else:
-        solves = [factor(sk) for sk in s[indices]]
+    solves = threaded_map(factor, s[indices])
     grown = False
     for k, solve in zip(indices, solves):
         solvers[k] = solve
@@ -239,10 +231,6 @@ def _peaks(values: np.ndarray, count: int) -> np.ndarray:
     padded = np.concatenate([[-np.inf], values, [-np.inf]])
     peaks = np.flatnonzero((padded[1:-1] >= padded[:-2]) & (padded[1:-1] >= padded[2:]))
     return peaks[np.argsort(-values[peaks], kind="stable")][: max(1, count)]
-
-
-def _threads(wanted: int) -> int:
-    return max(1, min(_THREADS, os.cpu_count() or 1, wanted))
 
 
 def _nearest(s: np.ndarray, shifts: np.ndarray) -> np.ndarray:
