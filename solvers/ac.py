@@ -33,7 +33,7 @@ from .frontal import eliminate
 from .ordering import Ordered, lapack_band, permuted, toward
 from .projection_sweep import projected_sweep
 from .singular import singular_error, undetermined
-from .threads import threaded_map
+from .threads import one_blas_thread, threaded_map
 
 __all__ = ["ac"]
 
@@ -94,7 +94,8 @@ def ac(desc, freqs) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     if targets.size and freqs.size:
         order = toward(targets, reduced.E, reduced.A)
         rhs = (reduced.B @ U)[order] if U.size else np.zeros(order.size, dtype=complex)
-        Y += _response(reduced, order, rhs.astype(complex), s, targets.size)
+        with one_blas_thread():
+            Y += _response(reduced, order, rhs.astype(complex), s, targets.size)
     return freqs, {name: Y[i].copy() for i, name in enumerate(desc.outputs)}
 
 

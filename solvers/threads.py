@@ -1,11 +1,13 @@
-"""Independent sparse factorizations on a few threads at once, each with one BLAS thread.
+"""Independent sparse factorizations on a few threads at once, and BLAS held to one thread.
 
 SuperLU releases the GIL while it factors, so factoring the matrices of
 several frequencies on threads uses every core. BLAS's own threads inside
 each factorization would then multiply the threads past the cores; on a busy
 machine that made factorizations about twenty times slower. While the
 threads run, BLAS is held to one thread each (threadpoolctl) and restored
-afterwards, whatever the caller's setting.
+afterwards, whatever the caller's setting. The same holds for the many
+products of a tall basis with a vector in the AC projection sweep: on two
+busy cores a threaded BLAS made them ten times slower than one thread.
 """
 
 from __future__ import annotations
@@ -17,13 +19,18 @@ from typing import TypeVar
 
 from threadpoolctl import threadpool_limits
 
-__all__ = ["thread_count", "threaded_map"]
+__all__ = ["one_blas_thread", "thread_count", "threaded_map"]
 
 #: the most threads factoring at once
 MOST = 4
 
 T = TypeVar("T")
 R = TypeVar("R")
+
+
+def one_blas_thread():
+    """A context in which BLAS uses one thread (the caller's setting comes back on exit)."""
+    return threadpool_limits(limits=1, user_api="blas")
 
 
 def thread_count(wanted: int) -> int:
@@ -44,5 +51,5 @@ def threaded_map(function: Callable[[T], R], items: Sequence[T]) -> list[R]:
     threads = thread_count(len(items))
     if threads == 1:
         return [function(item) for item in items]
-    with threadpool_limits(limits=1, user_api="blas"), ThreadPoolExecutor(threads) as pool:
+    with one_blas_thread(), ThreadPoolExecutor(threads) as pool:
         return list(pool.map(function, items))
