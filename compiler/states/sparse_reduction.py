@@ -19,7 +19,7 @@ from netc.compiler.mna.descriptor import Descriptor
 from netc.compiler.mna.unknowns import Unknowns
 from netc.netlist.circuit import Circuit
 
-from .btf import clean
+from .btf import StructurallySingular, clean
 from .candidates import Candidates
 from .derivatives import ShiftedModel
 from .relations import topological_relations
@@ -30,6 +30,10 @@ __all__ = ["SparseRealization", "reduce_sparse"]
 #: a u' term below this fraction of its output's u term over the circuit's rate is rounding noise
 #: (the rule ``netc.compiler.states.derivatives`` applies to the dense reduction's terms)
 _DERIVATIVE_RTOL = 1e-9
+
+#: a u' term that moves by as much as itself when every charge of the equations moves by this fraction
+#: of itself (64 eps, the rounding ``btf.clean`` allows a sum) is rounding, however large next to its scale
+_JITTER = 2.0**-46
 
 
 @dataclass(frozen=True, eq=False)
@@ -66,7 +70,10 @@ def reduce_sparse(
     (A, B0, B1), (A_bound, B0_bound, B1_bound) = solved.blocks(solved.W[kept]), solved.blocks(solved.W_bound[kept])
     (Cr, D0, D1), (C_bound, D0_bound, _) = solved.blocks(solved.Y), solved.blocks(solved.Y_bound)
     shift = B1 if _any(B1) else None
-    D1 = clean(D1, (D0_bound + C_bound @ B1_bound) / _rate(A), rtol=_DERIVATIVE_RTOL) if _any(D1) else D1
+    if _any(D1):
+        D1 = clean(D1, (D0_bound + C_bound @ B1_bound) / _rate(A), rtol=_DERIVATIVE_RTOL)
+    if _any(D1):
+        D1 = _significant(D1, _jittered_derivatives(circuit, descriptor, candidates, keep, Kc, Jc, dense=dense))
     if shift is not None:
         B = clean(B0 + A @ B1, B0_bound + A_bound @ B1_bound)
         D0 = clean(D0 + Cr @ B1, D0_bound + C_bound @ B1_bound)
@@ -92,6 +99,32 @@ def _rate(A) -> float:
     else:
         largest = np.abs(np.asarray(A) * np.asarray(A).T).max(initial=0.0)
     return float(np.sqrt(largest)) if largest > 0 else 1.0
+
+
+def _jittered_derivatives(circuit, descriptor, candidates, keep, Kc, Jc, *, dense: bool):
+    """The outputs' u' terms solved with jittered charges (``state_solve.jittered``), or None
+    where that solve finds a block singular (the terms are then judged by their scale alone)."""
+    try:
+        solved = solve_state_equations(circuit, descriptor, candidates, keep, Kc, (Jc,), dense=dense, jitter=_JITTER)
+    except StructurallySingular:
+        return None
+    return solved.blocks(solved.Y)[2]
+
+
+def _significant(value, jittered):
+    """The entries of ``value`` that its solve with jittered equations (``state_solve.jittered``)
+    reproduces to half of themselves, the others zero (dense or sparse); all of them without one."""
+    if jittered is None:
+        return value
+    if not sp.issparse(value):
+        value = np.array(value, dtype=float)
+        value[np.abs(np.asarray(jittered) - value) > 0.5 * np.abs(value)] = 0.0
+        return value
+    value = sp.csr_array(value)
+    moved = (abs(sp.csr_array(jittered) - value) - 0.5 * abs(value)) > 0
+    significant = sp.csr_array(value - value.multiply(moved))
+    significant.eliminate_zeros()
+    return significant
 
 
 def _any(matrix) -> bool:

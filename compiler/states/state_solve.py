@@ -40,7 +40,7 @@ from .btf import clean, solve_block_triangular
 from .candidates import Candidates
 from .scaling import equilibrate_matrix, scale
 
-__all__ = ["Solved", "solve_state_equations"]
+__all__ = ["Solved", "jittered", "solve_state_equations"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -78,6 +78,26 @@ def _capacitor_currents(descriptor: Descriptor, circuit: Circuit, candidates: Ca
     return csr(vals, rows, cols, (len(descriptor.outputs), len(candidates)))
 
 
+def jittered(matrix, fraction: float):
+    """``matrix`` (dense or sparse) with each entry a times (1 +- fraction), the signs a fixed pseudo-random pattern.
+
+    The charges of the state equations are sums of element values, each known to rounding only (a
+    picofarad added to a microfarad around a loop keeps a few of its digits), and some results are
+    exactly zero only through identities between such sums (a floating capacitor network holds no
+    net charge): in floating point they come out as that rounding times the system's condition,
+    which no bound of the back-substitution sees. Solved again with each sum moved by a fraction a
+    little above the rounding, such a result moves by more than itself; one the circuit determines
+    does not.
+    """
+    signs = lambda count: np.where(np.random.default_rng(0).random(count) < 0.5, -fraction, fraction)  # noqa: E731
+    if sp.issparse(matrix):
+        matrix = sp.csr_array(matrix, copy=True)
+        matrix.data = matrix.data * (1.0 + signs(matrix.data.size))
+        return matrix
+    matrix = np.asarray(matrix)
+    return matrix * (1.0 + signs(matrix.size).reshape(matrix.shape))
+
+
 def _dense_block(rows: list[list[np.ndarray]]) -> np.ndarray:
     """np.block for one level of nesting, without its checks (a quarter of the cost)."""
     return np.concatenate([np.concatenate(row, axis=1) for row in rows])
@@ -92,11 +112,17 @@ def solve_state_equations(
     J,
     *,
     dense: bool,
+    jitter: float = 0.0,
 ) -> Solved:
     """x, w and y for the states ``keep`` (a mask over the candidates) and the relations
     q = K z + sum_k J[k] u^(k) (K: (q, states), J[k]: (q, inputs), dense or sparse; the states' own
     rows are not used). ``dense`` solves with numpy arrays (small systems, where scipy.sparse costs
     more than it saves), else with sparse matrices.
+
+    ``jitter`` > 0 solves instead a system whose charges (the capacitances summed around the loops,
+    the inductances across the cutsets, in the coupling and the input-derivative columns) are each
+    perturbed by that fraction of themselves: a result that moves by as much as itself is not
+    determined by the circuit at working precision (``jittered``).
 
     Raises
     ------
@@ -127,10 +153,13 @@ def solve_state_equations(
     J = [only_eliminated(Jk) for Jk in J]
     charge = P.T @ M  # (N, q): the MNA rows' dynamic part is charge @ w
     coupling = clean(charge @ T, abs(charge) @ abs(T))
+    charged = [charge @ Jk for Jk in J]
+    if jitter:
+        coupling, charged = jittered(coupling, jitter), [jittered(c, jitter) for c in charged]
     system = block([[A_mna, -coupling], [P[kept], zeros((ns, ns))]])
     rhs = block(
         [
-            [zeros((N, ns)), -B, *(charge @ Jk for Jk in J)],
+            [zeros((N, ns)), -B, *charged],
             [eye(ns), zeros((ns, m)), *later(ns)],
         ]
     )

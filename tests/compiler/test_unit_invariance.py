@@ -125,6 +125,50 @@ K3 L6 L3 0.62
 """)
 _AT_DC = [(0.0, 0.0)] * 3
 
+#: the random profile's circuit (seed 2307215606) whose i(V2) had a V1' term of about 1e-16 k (exactly zero:
+#: nodes 1, 3 and 4 carry a floating network of C2, C3 and C4, 1.74 uF beside 4 pF, which holds no net
+#: charge) at k = 10 and none at k = 1: the rounding of C2 + C4 breaks that identity, and the solve's
+#: condition carries it above the threshold of the output's scale in some units and not in others
+FLOATING_CAPACITOR_NETWORK = _from_cards("""
+R1 1 0 2020.0
+R2 1 3 1850000.0
+R3 4 0 6.39
+R4 3 2 221.0
+V1 2 0 DC 0.0 AC 1.0
+C1 2 0 8.89e-06
+C2 3 4 4.31e-12
+C3 4 1 3.52e-12
+C4 1 3 1.74e-06
+L1 4 n1 1.65e-09
+L2 n1 2 2.01e-08
+L3 n2 0 6.68e-05
+R5 4 n3 3120.0
+L4 n2 n3 8.88e-08
+R6 4 n4 421.0
+L5 n2 n4 0.271
+I1 2 n5 DC 0.000267
+L6 n5 4 3.31e-06
+V2 1 2 DC -0.499
+R7 1 n6 17200.0
+L7 n6 0 3.43e-09
+VS1 1 n7 DC 0.0
+R8 n7 0 139.0
+H1 n8 1 VS1 2190.0
+R9 3 n8 2500.0
+L8 1 3 1.57e-06
+R10 2 n9 5.48
+C5 n9 4 1.96e-08
+F1 1 4 V1 0.732
+G1 0 4 4 0 -2.59e-05
+R11 3 2 1620.0
+E1 n10 0 4 2 0.834
+R12 4 n10 1840000.0
+I2 2 1 DC 0.000155
+K1 L8 L2 0.612
+K2 L6 L5 0.676
+K3 L4 L3 -0.419
+""")
+
 
 def scaled(circuit, k: float, powers: dict[str, int]) -> str:
     """The circuit's netlist with each element's value times k to the power its kind has in ``powers``."""
@@ -191,6 +235,7 @@ def test_impedance_scaling_scales_each_transfer_function_as_predicted(circuit, k
 
 @given(circuit=EVERYTHING, k=SCALES, draws=POINTS)
 @example(circuit=SENSE_THROUGH_A_CAPACITOR, k=float(np.sqrt(10.0)), draws=_AT_DC)
+@example(circuit=FLOATING_CAPACITOR_NETWORK, k=10.0, draws=_AT_DC)
 def test_time_scaling_evaluates_each_transfer_function_at_k_s(circuit, k, draws):
     count = sum(1 for p in circuit.parts if p.kind in "VI")
     _check_scaled(circuit, k, draws, factors=np.ones((len(circuit.signals), count)), s_scale=k)
