@@ -241,3 +241,34 @@ def test_an_inductor_held_only_by_petaohm_resistors_stays_a_state():
     poles = np.sort(np.linalg.eigvals(dense(model.A)).real)
     assert poles[0] == pytest.approx(-r / 0.00206, rel=2 * stamped)
     assert poles[1] == pytest.approx(-1 / (8910.0 * 3.49e-8), rel=1e-12)
+
+
+#: found by the random profile (test_resistors_twelve_decades_from_the_others_keep_their_effect): one resistor at
+#: 1e-10 ohm beside ohms to kilohms sends each circuit to the dense reduction, whose decisions are taken against
+#: norms that such a conductance dominates
+DENSE_AT_TWELVE_DECADES = {
+    # R4 (1.2e-10 ohm) across C1: a pole near -1.4e17 beside -1.4e5; "v(1) depends on dV1/dt, dV2/dt, dI1/dt"
+    "derivatives": "R1 0 4 101.0\nR2 4 3 57800.0\nR3 2 0 61700.0\nR4 1 3 1.2e-10\nV1 4 0 DC 0.0 AC 1.0\n"
+    "L1 3 0 8.29e-05\nG1 3 2 1 3 2.16e-05\nC1 3 1 5.79e-08\nV2 2 3 DC -0.828\nI1 2 0 DC -0.000262\n"
+    "E1 n1 4 3 2 -0.232\nR5 0 n1 22900.0\nR6 2 3 463.0",
+    # R6 (4.63e-10 ohm) across V2: C1's row of T in the zeta coordinates is 1.4e-9 of its equilibrated P row,
+    # below select_states' 1e-8, though T is well conditioned once its rows are scaled: "2 modes but 1 state"
+    "states": "R1 0 4 101.0\nR2 4 3 57800.0\nR3 2 0 61700.0\nR4 1 3 120.0\nV1 4 0 DC 0.0 AC 1.0\n"
+    "L1 3 0 8.29e-05\nG1 3 2 1 3 2.16e-05\nC1 3 1 5.79e-08\nV2 2 3 DC -0.828\nI1 2 0 DC -0.000262\n"
+    "E1 n1 4 3 2 -0.232\nR5 0 n1 22900.0\nR6 2 3 4.63e-10",
+    # R6 (1.52e-10 ohm) from node 3 to E1's output: the algebraic rows' smallest singular value is 3e-11 of the
+    # largest (the supernode's KCL, where the 6.6e9 S entries cancel exactly): "the algebraic equations are dependent"
+    "algebraic": "R1 4 0 17100.0\nR2 4 2 1990.0\nR3 2 1 24400.0\nR4 3 1 3200.0\nV1 4 0 DC 0.0 AC 1.0\n"
+    "L1 1 4 0.000914\nI1 4 3 DC 0.000132\nR5 4 3 163.0\nE1 n1 1 1 0 -0.367\nR6 3 n1 1.52e-10\n"
+    "G1 3 2 4 3 3.57e-05\nC1 1 3 1.89e-08\nV2 4 2 DC -0.801\nI2 0 4 DC -0.000285",
+}
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="the dense reduction's rank, state-selection and derivative decisions are relative to norms a 1e10 S "
+    "conductance dominates (issue 16, item 10; not fixed yet)",
+)
+@pytest.mark.parametrize("which", sorted(DENSE_AT_TWELVE_DECADES))
+def test_one_resistor_twelve_decades_below_the_others_in_the_dense_reduction(which):
+    check_model(_from_cards(DENSE_AT_TWELVE_DECADES[which]), [(0.0, 0.0), (0.5, 1.0), (1.0, -1.2)])
