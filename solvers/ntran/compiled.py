@@ -138,7 +138,7 @@ class CompiledNewton:
                                        tolerance)  # fmt: skip
             x = new
             if converged:
-                kernels.extend_into(outs)
+                kernels.extend_groups(outs)
                 return self._point(x, outs, iteration)
         return Failure(f"no convergence in {limit} iterations", self._limited(outs), step, limit)
 

@@ -28,7 +28,7 @@ from netc.compiler.nonlinear.groups import incidence
 from netc.compiler.nonlinear.pattern import Pattern
 from netc.netlist.kinds import KIND_NAMED
 
-__all__ = ["Dynamics", "MEYER", "extend_charges"]
+__all__ = ["Dynamics", "MEYER", "extend_charges", "extend_into", "integrate_meyer_into"]
 
 #: device kind -> its charge branches integrated from capacitances (Meyer's), not charges
 MEYER = {"mosfet": (0, 1, 2)}
@@ -190,35 +190,48 @@ class Dynamics:
         return total
 
 
-@kernel
 def _integrate_meyer(charge, capacitance, q0, c0, v, v0, meyer):
-    """Copies of ``charge`` and ``capacitance`` where, on the Meyer branches, the capacitance is the mean of both
-    points' and the charge ``q0`` plus that mean times the controls' change since ``v0``."""
-    charge, capacitance = charge.copy(), capacitance.copy()
+    """Copies of ``charge`` and ``capacitance`` integrated on the Meyer branches (`integrate_meyer_into`)."""
+    q, cap = np.empty_like(charge), np.empty_like(capacitance)
+    integrate_meyer_into(q, cap, charge, capacitance, q0, c0, v, v0, meyer)
+    return q, cap
+
+
+@kernel
+def integrate_meyer_into(q, cap, charge, capacitance, q0, c0, v, v0, meyer):
+    """``q`` and ``cap``: ``charge`` and ``capacitance``, except that on the Meyer branches the capacitance is
+    the mean of both points' and the charge ``q0`` plus that mean times the controls' change since ``v0``."""
     count, charges, controls = capacitance.shape
     for n in range(count):
-        for q in range(charges):
-            if not meyer[q]:
-                continue
-            change = 0.0
-            for k in range(controls):
-                mean = 0.5 * (capacitance[n, q, k] + c0[n, q, k])
-                capacitance[n, q, k] = mean
-                change += mean * (v[n, k] - v0[n, k])
-            charge[n, q] = q0[n, q] + change
-    return charge, capacitance
+        for b in range(charges):
+            if meyer[b]:
+                change = 0.0
+                for k in range(controls):
+                    mean = 0.5 * (capacitance[n, b, k] + c0[n, b, k])
+                    cap[n, b, k] = mean
+                    change += mean * (v[n, k] - v0[n, k])
+                q[n, b] = q0[n, b] + change
+            else:
+                for k in range(controls):
+                    cap[n, b, k] = capacitance[n, b, k]
+                q[n, b] = charge[n, b]
 
 
-@kernel
 def extend_charges(charge, capacitance, v, at):
     """The charges ``charge`` at the controls ``v`` extended by their linearization to the controls ``at``:
     ``charge + capacitance @ (at - v)`` per instance."""
     extended = charge.copy()
+    extend_into(extended, capacitance, v, at)
+    return extended
+
+
+@kernel
+def extend_into(charge, capacitance, v, at):
+    """``charge += capacitance @ (at - v)`` per instance, in place."""
     count, charges, controls = capacitance.shape
     for n in range(count):
-        for q in range(charges):
+        for b in range(charges):
             total = 0.0
             for k in range(controls):
-                total += capacitance[n, q, k] * (at[n, k] - v[n, k])
-            extended[n, q] += total
-    return extended
+                total += capacitance[n, b, k] * (at[n, k] - v[n, k])
+            charge[n, b] += total

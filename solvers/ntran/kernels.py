@@ -49,8 +49,10 @@ from netc.compiler.nonlinear.kernels import settled, small_step, stamp_transient
 from netc.solvers.newton.linear import SOLVED, dense_solve
 from netc.solvers.newton.refactor import factor_solve
 
+from .dynamics import extend_into, integrate_meyer_into
+
 __all__ = ["DIODE", "BJT", "MOSFET", "JFET", "KINDS", "NOT_CONVERGED", "REFACTOR_FAILED", "load", "settle", "newton",
-           "controls_into", "extend_into"]  # fmt: skip
+           "controls_into", "extend_groups"]  # fmt: skip
 
 DIODE, BJT, MOSFET, JFET = 0, 1, 2, 3
 #: element kind -> its code in a group tuple
@@ -108,23 +110,7 @@ def _evaluate(group, work, out, gmin):
 def _charges(group, start, out):
     """``out``'s ``q`` and ``cap``: the evaluation's charges, with the Meyer branches integrated from ``start``
     (the mean of both points' capacitances times the controls' change, ``netc.solvers.ntran.dynamics``)."""
-    meyer = group[9]
-    v0, q0, c0 = start[0], start[1], start[2]
-    v, charge, capacitance, q, cap = out[0], out[5], out[6], out[9], out[10]
-    count, charges, controls = capacitance.shape
-    for n in range(count):
-        for b in range(charges):
-            if meyer[b]:
-                change = 0.0
-                for k in range(controls):
-                    mean = 0.5 * (capacitance[n, b, k] + c0[n, b, k])
-                    cap[n, b, k] = mean
-                    change += mean * (v[n, k] - v0[n, k])
-                q[n, b] = q0[n, b] + change
-            else:
-                for k in range(controls):
-                    cap[n, b, k] = capacitance[n, b, k]
-                q[n, b] = charge[n, b]
+    integrate_meyer_into(out[9], out[10], out[5], out[6], start[1], start[2], out[0], start[0], group[9])
 
 
 @kernel
@@ -170,17 +156,10 @@ def settle(groups, works, outs, new, x, tested, reltol, abstol, tolerance):
 
 
 @kernel
-def extend_into(outs):
+def extend_groups(outs):
     """Every group's charges ``q`` extended by their linearization from ``v`` to ``at``, in place."""
     for g in range(len(outs)):
-        v, at, q, cap = outs[g][0], outs[g][8], outs[g][9], outs[g][10]
-        count, charges, controls = cap.shape
-        for n in range(count):
-            for b in range(charges):
-                total = 0.0
-                for k in range(controls):
-                    total += cap[n, b, k] * (at[n, k] - v[n, k])
-                q[n, b] += total
+        extend_into(outs[g][9], outs[g][10], outs[g][0], outs[g][8])
 
 
 @kernel
@@ -217,6 +196,6 @@ def newton(groups, starts, works, outs, base_data, base_rhs, lu, refactored, den
         converged = settle(groups, works, outs, new, x, iteration > 1 and not limited, reltol, abstol, tolerance)
         x = new
         if converged:
-            extend_into(outs)
+            extend_groups(outs)
             return x, iteration, SOLVED, step
     return x, limit, NOT_CONVERGED, step
