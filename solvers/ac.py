@@ -132,13 +132,7 @@ def _response(reduced: Reduced, order: np.ndarray, rhs: np.ndarray, s: np.ndarra
 def _swept(reduced: Reduced, order, pencil: Ordered, rhs, s, C, F) -> np.ndarray:
     """The outputs by the projection sweep, and by a sparse LU at the points it leaves."""
 
-    def factor(sk: complex):
-        M = sp.csc_array(sk * pencil.E - pencil.A)
-        try:
-            return sparse_lu(M).solve
-        except RuntimeError:
-            raise _singular(reduced, order, M) from None
-
+    factor = _factor(reduced, order, pencil)
     sweep = projected_sweep(
         pencil.E, pencil.A, rhs, s, C, F, factor=factor, budget=max(3, min(s.size // _SHIFT_SHARE, _MAX_SHIFTS))
     )
@@ -180,16 +174,23 @@ def _pivoted(reduced: Reduced, order, pencil: Ordered, rhs, s, which) -> np.ndar
             X[:, column] = x
         return X
 
-    def solution(sk: complex) -> np.ndarray:
-        M = sp.csc_array(sk * E - A)
+    factor = _factor(reduced, order, pencil)
+    for column, x in enumerate(threaded_map(lambda sk: factor(sk)(rhs), s[which])):
+        X[:, column] = x
+    return X
+
+
+def _factor(reduced: Reduced, order, pencil: Ordered):
+    """A function s -> the solve b -> (s E - A)^-1 b by SuperLU; a singular matrix names what it leaves undetermined."""
+
+    def factor(sk: complex):
+        M = sp.csc_array(sk * pencil.E - pencil.A)
         try:
-            return sparse_lu(M).solve(rhs)
+            return sparse_lu(M).solve
         except RuntimeError:
             raise _singular(reduced, order, M) from None
 
-    for column, x in enumerate(threaded_map(solution, s[which])):
-        X[:, column] = x
-    return X
+    return factor
 
 
 def _singular(reduced: Reduced, order, matrix):
