@@ -44,6 +44,8 @@ from netc.netlist.diagnostics import CircuitError
 from netc.solvers.timegrid import output_grid
 from netc.solvers.waveforms import SourceSignals
 
+from .compiled import CompiledNewton
+from .compiled_steps import integrate_compiled
 from .dynamics import Dynamics
 from .options import TranOptions, tran_options_of
 from .output import Sampler
@@ -88,10 +90,16 @@ def transient(circuit: Circuit, *, tstep: float, tstop: float, tstart: float = 0
 
 
 def simulate(circuit: Circuit, *, grid: np.ndarray, tstep: float, tstop: float, tmax: float, uic: bool,
-             outputs: Sequence[str] | None = None, compiled: bool = True,
+             outputs: Sequence[str] | None = None, compiled: bool = True, compiled_steps: bool | None = None,
              ) -> tuple[np.ndarray, dict[str, np.ndarray], Trajectory]:  # fmt: skip
-    """`transient` on a given grid, with the `Trajectory` of accepted points (for tests and benchmarks);
-    ``compiled=False`` runs Newton's iterations in Python (`netc.solvers.ntran.stepping.integrate`)."""
+    """`transient` on a given grid, with the `Trajectory` of accepted points (for tests and benchmarks).
+
+    ``compiled=False`` runs Newton's iterations and the step control in Python
+    (`netc.solvers.ntran.stepping.integrate`); with the compiled iterations,
+    ``compiled_steps=False`` runs the step control alone in Python (else it is
+    compiled, `netc.solvers.ntran.compiled_steps`, where the iterations are).
+    All give the same steps, to rounding.
+    """
     system = build_system(circuit)
     options = tran_options_of(circuit)
     dynamics = Dynamics(system)
@@ -99,8 +107,12 @@ def simulate(circuit: Circuit, *, grid: np.ndarray, tstep: float, tstop: float, 
     signals = SourceSignals.from_sources(sources, tstep=tstep, tstop=tstop)
     sampler = Sampler(system, grid, outputs)
     start = initial_point(dynamics, signals.values(np.zeros(1))[:, 0], uic=uic)
-    trajectory = integrate(dynamics, signals, start, tstop=tstop, tmax=tmax, tstep=tstep, options=options,
-                           on_step=sampler, compiled=compiled)  # fmt: skip
+    if compiled and compiled_steps is not False and CompiledNewton.applies(dynamics):
+        trajectory = integrate_compiled(dynamics, signals, start, tstop=tstop, tmax=tmax, tstep=tstep,
+                                        options=options, on_step=sampler)  # fmt: skip
+    else:
+        trajectory = integrate(dynamics, signals, start, tstop=tstop, tmax=tmax, tstep=tstep, options=options,
+                               on_step=sampler, compiled=compiled)  # fmt: skip
     if grid[0] == 0.0:
         sampler.x[0] = start.x
     return grid, sampler.responses(signals), trajectory

@@ -20,7 +20,7 @@ import numpy as np
 
 from netc.compiler.devices.compiled import kernel
 
-__all__ = ["coefficients", "history", "truncation_step"]
+__all__ = ["coefficients", "history", "truncation_step", "error_constant"]
 
 #: the error constants of ngspice's CKTterr, by method, at orders 1 and 2
 _ERROR = {"trap": (0.5, 1.0 / 12.0), "gear": (0.5, 2.0 / 9.0)}
@@ -38,6 +38,11 @@ def coefficients(method: str, order: int, steps: tuple[float, ...]) -> tuple[flo
         return 2.0 / h, np.array([-2.0 / h, 0.0, -1.0])
     rho = h / steps[1]
     return (1 + 2 * rho) / (h * (1 + rho)), np.array([-(1 + rho) / h, rho * rho / (h * (1 + rho)), 0.0])
+
+
+def error_constant(method: str, order: int) -> float:
+    """The error constant of ngspice's truncation test for ``method`` at ``order`` (1 or 2)."""
+    return _ERROR[method][order - 1]
 
 
 @kernel
@@ -64,7 +69,7 @@ def truncation_step(
     steps : the step sizes between those points, newest first (order + 1 of them)
     """
     return _truncation_step(tuple(charges[: order + 2]), currents[0], currents[1], tuple(steps[: order + 1]),
-                            _ERROR[method][order - 1], reltol, abstol, chgtol, trtol)  # fmt: skip
+                            error_constant(method, order), reltol, abstol, chgtol, trtol)  # fmt: skip
 
 
 @kernel

@@ -44,13 +44,15 @@ class Sampler:
         self.x = np.zeros((len(grid), system.size))
         self.slope = np.zeros((len(grid), system.size))
         self.next = 0
+        self._due = float(grid[0]) if len(grid) else np.inf  # the next grid time still to sample
 
     def __call__(self, trajectory: Trajectory) -> None:
         times, states = trajectory.times, trajectory.states
-        t1 = times[-1]
-        stop = int(np.searchsorted(self.grid, t1 * (1 + 1e-12) + 1e-300, side="right"))
-        if stop <= self.next:
+        reach = times[-1] * (1 + 1e-12) + 1e-300  # the grid times up to here are sampled now
+        if reach < self._due:
             return
+        stop = int(np.searchsorted(self.grid, reach, side="right"))
+        self._due = float(self.grid[stop]) if stop < len(self.grid) else np.inf
         at = self.grid[self.next : stop]
         quadratic = trajectory.orders[-1] == 2 and len(times) >= 3 and not trajectory.corners[-2]
         if quadratic:

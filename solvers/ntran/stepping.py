@@ -33,7 +33,7 @@ from .formulas import coefficients, history, truncation_step
 from .options import TranOptions
 from .point import Failure, Point, solve_point
 
-__all__ = ["Trajectory", "integrate", "MAX_STEPS"]
+__all__ = ["Trajectory", "integrate", "stuck", "MAX_STEPS"]
 
 #: step attempts (accepted and rejected) any run may make before it stops with an error
 MAX_STEPS = 5_000_000
@@ -101,7 +101,7 @@ def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: 
             trajectory.failed += 1
             delta, order = h / 8, 1
             if delta < delmin:
-                raise _stuck(system, t + h, delmin, found)
+                raise stuck(system, t + h, delmin, found)
             continue
         q = found.states()
         i = alpha * q + past
@@ -147,7 +147,7 @@ def _settled_history(trajectory: Trajectory) -> bool:
     return len(trajectory.corners) >= 4 and not any(trajectory.corners[-3:])
 
 
-def _stuck(system, t: float, delmin: float, failure: Failure) -> CircuitError:
+def stuck(system, t: float, delmin: float, failure: Failure) -> CircuitError:
     """The error of a time point Newton's method cannot solve at the smallest step."""
     parts = [f"the transient does not converge at t = {t:.6g} s: the step fell below {delmin:.3g} s"]
     if failure.step is not None and failure.step.size:
