@@ -5,6 +5,7 @@ Prints times and the agreement; asserts nothing. Run:
     python bench/bench_ntran.py            # a 50-stage CMOS inverter chain and a 100-stage diode-RC ladder
     python bench/bench_ntran.py --quick    # 10 and 20 stages
     python bench/bench_ntran.py --python   # and the Newton iterations in Python, in the same run
+    python bench/bench_ntran.py --python-steps   # and the step control in Python (the Newton compiled)
 
 Target (issue 18): each no slower than ngspice, aiming for twice as fast.
 netc's time is in-process (``netc.parse`` and ``netc.transient``'s `simulate` after the
@@ -65,10 +66,12 @@ def diode_ladder(stages: int) -> tuple[str, str, str]:
     return "\n".join(cards) + "\n", ".tran 10u 3m", f"v(n{stages})"
 
 
-def netc_seconds(text: str, tran: str, signal: str, *, repeat: int, compiled: bool = True):
+def netc_seconds(text: str, tran: str, signal: str, *, repeat: int, compiled: bool = True,
+                 compiled_steps: bool = True):  # fmt: skip
     """Median seconds of netc.parse + the transient after a first run, the last run's response, and the
     first run's seconds (in a fresh process: loading the compiled kernels); ``compiled=False`` times the
-    Newton iterations in Python (`netc.solvers.ntran.point.solve_point`) instead."""
+    Newton iterations in Python (`netc.solvers.ntran.point.solve_point`) instead, ``compiled_steps=False``
+    the step control in Python (`netc.solvers.ntran.stepping`)."""
     from netc.solvers.ntran import simulate
     from netc.solvers.timegrid import output_grid
 
@@ -78,7 +81,7 @@ def netc_seconds(text: str, tran: str, signal: str, *, repeat: int, compiled: bo
         start = time.perf_counter()
         _, response, _ = simulate(netc.parse(text + tran + "\n"), grid=output_grid(step, stop, 0.0), tstep=step,
                                   tstop=stop, tmax=min(step, stop / 50), uic=False, outputs=[signal],
-                                  compiled=compiled)  # fmt: skip
+                                  compiled=compiled, compiled_steps=compiled_steps)  # fmt: skip
         seconds.append(time.perf_counter() - start)
     return statistics.median(seconds[1:]), response[signal], seconds[0]
 
@@ -110,6 +113,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="10 inverters and 20 ladder stages")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--python", action="store_true", help="also time the Newton iterations in Python")
+    parser.add_argument("--python-steps", action="store_true", help="also time the step control in Python")
     args = parser.parse_args()
     cases = [inverter_chain(10 if args.quick else 50), diode_ladder(20 if args.quick else 100)]
     print(f"{'circuit':40s} {'netc [s]':>9s} {'ngspice [s]':>12s} {'ratio':>7s} {'max diff / FS':>14s}"
@@ -133,6 +137,9 @@ def main() -> None:
         if args.python:
             slow, _, _ = netc_seconds(text, tran, signal, repeat=args.repeat, compiled=False)
             print(f"{'  the same, Newton in Python':40s} {slow:9.3f} {theirs:12.3f} {slow / theirs:7.1f}")
+        if args.python_steps:
+            slow, _, _ = netc_seconds(text, tran, signal, repeat=args.repeat, compiled_steps=False)
+            print(f"{'  the same, step control in Python':40s} {slow:9.3f} {theirs:12.3f} {slow / theirs:7.1f}")
 
 
 if __name__ == "__main__":

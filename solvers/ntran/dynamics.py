@@ -70,6 +70,7 @@ class Dynamics:
                 stamp.extend(STAMPS[cls.kind](index.of(cls), index))
         import scipy.sparse as sp
 
+        n = system.size
         if stamp.C:
             r = np.concatenate([t[0] for t in stamp.C])
             c = np.concatenate([t[1] for t in stamp.C])
@@ -79,9 +80,9 @@ class Dynamics:
         else:
             r = c = np.zeros(0, dtype=np.int64)
             v = np.zeros(0)
-        n = system.size
         self.capacitance = sp.csr_matrix((v, (r, c)), shape=(n, n))
-        self.rows = np.unique(r[v != 0]) if len(r) else np.zeros(0, dtype=np.int64)
+        self.rows = (np.unique(r[v != 0]) if len(r) else np.zeros(0)).astype(np.int64)
+        self._excitation = np.ascontiguousarray(system.excitation, dtype=float)
         states = self.capacitance[self.rows].tocoo()  # linear states x unknowns, row by row
         self._linear_states = (states.row.astype(np.int64), states.col.astype(np.int64), states.data, len(self.rows))
         base = system.pattern
@@ -121,7 +122,7 @@ class Dynamics:
     def linear_charges(self, x: np.ndarray) -> np.ndarray:
         """The linear charges and fluxes ``(C x)[rows]``."""
         rows, cols, values, count = self._linear_states
-        return np.bincount(rows, weights=values * x[cols], minlength=count)
+        return _linear_charges(rows, cols, values, count, np.ascontiguousarray(x, dtype=float))
 
     def device_charges(self, evaluations: list[Evaluation], controls: list[np.ndarray], previous) -> list:
         """Per group, the (N, Q) charges and (N, Q, K) capacitances at the controls ``controls``.
@@ -144,9 +145,8 @@ class Dynamics:
         """What one time point's Newton systems share: the linear part's matrix with ``alpha`` times the
         linear charges' (``G + alpha C`` on `pattern`), and the sources ``b u`` less the linear charges'
         history currents (the first part of ``history``)."""
-        rhs = self.system.excitation @ u
-        rhs[self.rows] -= history[0]
-        return self._linear_data + alpha * self._c_data, rhs
+        return _base(self._linear_data, self._c_data, float(alpha), self._excitation,
+                     np.ascontiguousarray(u, dtype=float), self.rows, np.ascontiguousarray(history[0], dtype=float))  # fmt: skip
 
     def newton(self, base: tuple[np.ndarray, np.ndarray], evaluations, behaviours, charges, controls,
                history: list[np.ndarray], alpha: float, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
@@ -188,6 +188,32 @@ class Dynamics:
             valid = dev.nodes >= 0
             total += np.bincount(dev.nodes[valid], weights=node[valid], minlength=n)
         return total
+
+
+@kernel
+def _linear_charges(rows, cols, values, count, x):
+    """``(C x)[rows]`` from C's entries on those rows, summed row by row in the entries' order."""
+    out = np.zeros(count)
+    for k in range(rows.shape[0]):
+        out[rows[k]] += values[k] * x[cols[k]]
+    return out
+
+
+@kernel
+def _base(linear_data, c_data, alpha, excitation, u, rows, history):
+    """`Dynamics.base`: ``linear_data + alpha c_data``, and ``excitation u`` less ``history`` on ``rows``."""
+    data = np.empty_like(linear_data)
+    for k in range(data.shape[0]):
+        data[k] = linear_data[k] + alpha * c_data[k]
+    rhs = np.empty(excitation.shape[0])
+    for r in range(excitation.shape[0]):
+        total = 0.0
+        for j in range(excitation.shape[1]):
+            total += excitation[r, j] * u[j]
+        rhs[r] = total
+    for k in range(rows.shape[0]):
+        rhs[rows[k]] -= history[k]
+    return data, rhs
 
 
 def _integrate_meyer(charge, capacitance, q0, c0, v, v0, meyer):
