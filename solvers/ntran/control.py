@@ -88,8 +88,11 @@ def judge(charges, currents, steps, q, past, alpha, h, order, factor, reltol, ab
         charge[k] = q[k]
         current[k] = alpha * q[k] + past[k]
     steps[0] = h
-    return _truncation_step(charges[: order + 2], currents[0], currents[1], steps[: order + 1], factor, reltol,
-                            abstol, chgtol, trtol)  # fmt: skip
+    if order == 1:
+        return _truncation_step((charges[0], charges[1], charges[2]), current, currents[1], (h, steps[1]), factor,
+                                reltol, abstol, chgtol, trtol)  # fmt: skip
+    return _truncation_step((charges[0], charges[1], charges[2], charges[3]), current, currents[1],
+                            (h, steps[1], steps[2]), factor, reltol, abstol, chgtol, trtol)  # fmt: skip
 
 
 @kernel
@@ -104,5 +107,5 @@ def accept(charges, currents, steps, raise_test, factor, reltol, abstol, chgtol,
         steps[r] = steps[r - 1]
     if not raise_test:
         return np.nan
-    return _truncation_step(charges[1:5], currents[1], currents[2], steps[1:4], factor, reltol, abstol, chgtol,
-                            trtol)  # fmt: skip
+    return _truncation_step((charges[1], charges[2], charges[3], charges[4]), currents[1], currents[2],
+                            (steps[1], steps[2], steps[3]), factor, reltol, abstol, chgtol, trtol)  # fmt: skip
