@@ -75,33 +75,43 @@ def truncation_step(
 @kernel
 def _truncation_step(charges, current, last_current, steps, factor, reltol, abstol, chgtol, trtol):
     """`truncation_step`, ``factor`` the formula's error constant: per charge, its divided difference
-    over the last points, ngspice's tolerance and the step they allow; the smallest (NaN if any is NaN)."""
+    over the last points, ngspice's tolerance and the step they allow; the smallest (NaN if any is NaN).
+
+    The divided differences are taken a level at a time over every charge (the spans between the points
+    are the same for all), so that the divisions of many charges run side by side.
+    """
     order = len(steps) - 1
+    count = charges[0].shape[0]
     delta = steps[0]
-    diff = np.empty(order + 2)
+    diff = np.empty((order + 2, count))
+    for i in range(order + 2):
+        diff[i, :] = charges[i]
     spans = np.empty(order + 1)
-    allowed = np.inf
-    for s in range(charges[0].shape[0]):
-        for i in range(order + 2):
-            diff[i] = charges[i][s]
-        for i in range(order + 1):
-            spans[i] = steps[i]
-        j = order
-        while True:
-            for i in range(j + 1):
-                diff[i] = (diff[i] - diff[i + 1]) / spans[i]
-            j -= 1
-            if j < 0:
-                break
-            for i in range(j + 1):
-                spans[i] = spans[i + 1] + steps[i]
+    for i in range(order + 1):
+        spans[i] = steps[i]
+    j = order
+    while True:
+        for i in range(j + 1):
+            span, upper, lower = spans[i], diff[i], diff[i + 1]
+            for s in range(count):
+                upper[s] = (upper[s] - lower[s]) / span
+        j -= 1
+        if j < 0:
+            break
+        for i in range(j + 1):
+            spans[i] = spans[i + 1] + steps[i]
+    newest, last, first = charges[0], charges[1], diff[0]
+    limits = np.empty(count)
+    for s in range(count):
         by_current = abstol + reltol * max(abs(current[s]), abs(last_current[s]))
-        by_charge = reltol * max(max(abs(charges[0][s]), abs(charges[1][s])), chgtol) / delta
-        error = factor * abs(diff[0])
+        by_charge = reltol * max(max(abs(newest[s]), abs(last[s])), chgtol) / delta
+        error = factor * abs(first[s])
+        limits[s] = trtol * max(by_current, by_charge) / (error if error > abstol else abstol)
+    allowed = np.inf
+    for s in range(count):
+        error = factor * abs(first[s])
         if error != error or current[s] != current[s] or last_current[s] != last_current[s]:
             return np.nan  # as numpy's minimum over the bounds would
-        limit = trtol * max(by_current, by_charge) / (error if error > abstol else abstol)
-        if order == 2:
-            limit = np.sqrt(limit)
+        limit = np.sqrt(limits[s]) if order == 2 else limits[s]
         allowed = min(allowed, limit)
     return allowed
