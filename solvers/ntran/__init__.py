@@ -20,8 +20,10 @@ in the fixed pivot order SuperLU finds for its first matrix
 (`netc.solvers.newton.refactor`), so a large linear part costs what its
 sparse factors cost. A time point's whole Newton run, devices, stamps,
 solves and convergence test, is one compiled call
-(`netc.solvers.ntran.compiled`); a circuit with behavioural sources runs
-the same iterations in Python (`netc.solvers.ntran.point`).
+(`netc.solvers.ntran.compiled`), and the step control around it three
+more (`netc.solvers.ntran.compiled_steps`, `netc.solvers.ntran.control`);
+a circuit with behavioural sources runs the same iterations and steps in
+Python (`netc.solvers.ntran.point`, `netc.solvers.ntran.stepping`).
 
 `netc.solvers.ntran.linearized` runs the small-signal model at the
 operating point beside it (``netc tran --linearized``).

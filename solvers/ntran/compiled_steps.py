@@ -44,7 +44,8 @@ def integrate_compiled(dynamics: Dynamics, signals, start: Point, *, tstop: floa
     trajectory = Trajectory([0.0], [start.x], [1], [True])
     past_of = History.start(start.states(), tmax)
     charges, currents, steps = past_of.charges, past_of.currents, past_of.steps
-    ends = np.cumsum([0] + dynamics.sizes)
+    ends = np.cumsum([0] + dynamics.sizes).tolist()
+    parts = list(zip(ends[:-1], ends[1:]))  # each part's states in the vector of all
     gear, raise_factor = METHODS[options.method] == 1, error_constant(options.method, 2)
     factors = {order: error_constant(options.method, order) for order in (1, 2)}
     can_raise = options.maxord >= 2
@@ -63,7 +64,7 @@ def integrate_compiled(dynamics: Dynamics, signals, start: Point, *, tstop: floa
         past, guess = np.empty(charges.shape[1]), np.empty(point.x.shape[0])
         predict = len(trajectory.times) > 1 and not trajectory.corners[-1]
         alpha = prepare(charges, currents, steps, past, guess, point.x, x_before, predict, gear, order, h)
-        history = [past[a:b] for a, b in zip(ends[:-1], ends[1:])]
+        history = [past[a:b] for a, b in parts]
         found = solve(point, guess, t=t + h, u=signals.at(t + h), alpha=alpha, history=history, limit=options.itl4)
         trajectory.iterations += found.iterations
         if isinstance(found, Failure):
