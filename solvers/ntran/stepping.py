@@ -58,7 +58,11 @@ def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: 
 
     With ``compiled`` (the default) each time point's Newton iteration runs in
     compiled code where it can (`netc.solvers.ntran.compiled`), else in
-    Python (`netc.solvers.ntran.point.solve_point`): the same numbers.
+    Python (`netc.solvers.ntran.point.solve_point`): the same numbers. This
+    loop is the reference of `netc.solvers.ntran.compiled_steps`, which takes
+    the same steps with the step control compiled and which `simulate` runs
+    where the Newton iteration is compiled; this one serves the circuits with
+    behavioural sources and ``compiled=False``.
     """
     system = dynamics.system
     nl = system.options
