@@ -20,7 +20,7 @@ import numpy as np
 
 from netc.compiler.devices.compiled import kernel
 
-__all__ = ["coefficients", "history", "truncation_step"]
+__all__ = ["coefficients", "history", "truncation_step", "error_constant"]
 
 #: the error constants of ngspice's CKTterr, by method, at orders 1 and 2
 _ERROR = {"trap": (0.5, 1.0 / 12.0), "gear": (0.5, 2.0 / 9.0)}
@@ -38,6 +38,11 @@ def coefficients(method: str, order: int, steps: tuple[float, ...]) -> tuple[flo
         return 2.0 / h, np.array([-2.0 / h, 0.0, -1.0])
     rho = h / steps[1]
     return (1 + 2 * rho) / (h * (1 + rho)), np.array([-(1 + rho) / h, rho * rho / (h * (1 + rho)), 0.0])
+
+
+def error_constant(method: str, order: int) -> float:
+    """The error constant of ngspice's truncation test for ``method`` at ``order`` (1 or 2)."""
+    return _ERROR[method][order - 1]
 
 
 @kernel
@@ -64,39 +69,49 @@ def truncation_step(
     steps : the step sizes between those points, newest first (order + 1 of them)
     """
     return _truncation_step(tuple(charges[: order + 2]), currents[0], currents[1], tuple(steps[: order + 1]),
-                            _ERROR[method][order - 1], reltol, abstol, chgtol, trtol)  # fmt: skip
+                            error_constant(method, order), reltol, abstol, chgtol, trtol)  # fmt: skip
 
 
 @kernel
 def _truncation_step(charges, current, last_current, steps, factor, reltol, abstol, chgtol, trtol):
     """`truncation_step`, ``factor`` the formula's error constant: per charge, its divided difference
-    over the last points, ngspice's tolerance and the step they allow; the smallest (NaN if any is NaN)."""
+    over the last points, ngspice's tolerance and the step they allow; the smallest (NaN if any is NaN).
+
+    The divided differences are taken a level at a time over every charge (the spans between the points
+    are the same for all), so that the divisions of many charges run side by side.
+    """
     order = len(steps) - 1
+    count = charges[0].shape[0]
     delta = steps[0]
-    diff = np.empty(order + 2)
+    diff = np.empty((order + 2, count))
+    for i in range(order + 2):
+        diff[i, :] = charges[i]
     spans = np.empty(order + 1)
-    allowed = np.inf
-    for s in range(charges[0].shape[0]):
-        for i in range(order + 2):
-            diff[i] = charges[i][s]
-        for i in range(order + 1):
-            spans[i] = steps[i]
-        j = order
-        while True:
-            for i in range(j + 1):
-                diff[i] = (diff[i] - diff[i + 1]) / spans[i]
-            j -= 1
-            if j < 0:
-                break
-            for i in range(j + 1):
-                spans[i] = spans[i + 1] + steps[i]
+    for i in range(order + 1):
+        spans[i] = steps[i]
+    j = order
+    while True:
+        for i in range(j + 1):
+            span, upper, lower = spans[i], diff[i], diff[i + 1]
+            for s in range(count):
+                upper[s] = (upper[s] - lower[s]) / span
+        j -= 1
+        if j < 0:
+            break
+        for i in range(j + 1):
+            spans[i] = spans[i + 1] + steps[i]
+    newest, last, first = charges[0], charges[1], diff[0]
+    limits = np.empty(count)
+    for s in range(count):
         by_current = abstol + reltol * max(abs(current[s]), abs(last_current[s]))
-        by_charge = reltol * max(max(abs(charges[0][s]), abs(charges[1][s])), chgtol) / delta
-        error = factor * abs(diff[0])
+        by_charge = reltol * max(max(abs(newest[s]), abs(last[s])), chgtol) / delta
+        error = factor * abs(first[s])
+        limits[s] = trtol * max(by_current, by_charge) / (error if error > abstol else abstol)
+    allowed = np.inf
+    for s in range(count):
+        error = factor * abs(first[s])
         if error != error or current[s] != current[s] or last_current[s] != last_current[s]:
             return np.nan  # as numpy's minimum over the bounds would
-        limit = trtol * max(by_current, by_charge) / (error if error > abstol else abstol)
-        if order == 2:
-            limit = np.sqrt(limit)
+        limit = np.sqrt(limits[s]) if order == 2 else limits[s]
         allowed = min(allowed, limit)
     return allowed
