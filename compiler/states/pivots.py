@@ -19,9 +19,12 @@ else left. The decision depends on no diagonal scaling of the block.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from dataclasses import dataclass
+
 import numpy as np
 
-__all__ = ["regular_by_elimination"]
+__all__ = ["Echelon", "echelon", "regular_by_elimination"]
 
 
 def regular_by_elimination(block: np.ndarray, *, noise: float = 2.0**-46) -> bool:
@@ -43,3 +46,58 @@ def regular_by_elimination(block: np.ndarray, *, noise: float = 2.0**-46) -> boo
         rest, rest_bound = values[k + 1 :, k + 1 :], bound[k + 1 :, k + 1 :]
         rest[np.abs(rest) <= noise * rest_bound] = 0.0
     return True
+
+
+@dataclass(frozen=True, eq=False)
+class Echelon:
+    """Row echelon form T M = R of a matrix by elimination that tracks cancellation.
+
+    The first ``rank`` rows of R are the pivot rows, row k with its pivot in column ``cols[k]``
+    (R[:rank, cols] is upper triangular); the other rows are exactly zero: every entry left in
+    them was cancellation noise. T is invertible (a row permutation and unit lower triangular
+    combinations), and ``T_bound``, ``R_bound`` bound the magnitudes of the terms each entry was
+    made of.
+    """
+
+    rank: int
+    cols: np.ndarray
+    T: np.ndarray
+    T_bound: np.ndarray
+    R: np.ndarray
+    R_bound: np.ndarray
+
+
+def echelon(
+    matrix: np.ndarray, bound: np.ndarray, *, groups: Sequence[np.ndarray] | None = None, noise: float = 2.0**-46
+) -> Echelon:
+    """The row echelon form of ``matrix`` (entries bounded by ``bound``), by elimination with complete pivoting.
+
+    ``groups`` (column indices) orders the pivot search: every pivot the first group's columns
+    offer is taken before the second group is searched, and so on (the default: one group of all
+    columns), so the rank found in the first group's columns is theirs alone. An entry at or below
+    ``noise`` of its bound is what exact cancellation leaves, and is set to zero.
+    """
+    m, n = matrix.shape
+    work = np.hstack([np.array(matrix, dtype=float), np.eye(m)])
+    work_bound = np.hstack([np.abs(bound).astype(float), np.eye(m)])
+    work[np.abs(work) <= noise * work_bound] = 0.0
+    cols: list[int] = []
+    for group in [np.arange(n)] if groups is None else groups:
+        group = np.asarray(group, dtype=int)
+        while len(cols) < m and group.size:
+            k = len(cols)
+            candidates = np.abs(work[k:, group])
+            if not candidates.any():
+                break
+            i, j = np.unravel_index(int(np.argmax(candidates)), candidates.shape)
+            pivot, col = k + int(i), int(group[j])
+            work[[k, pivot]], work_bound[[k, pivot]] = work[[pivot, k]], work_bound[[pivot, k]]
+            factors = work[k + 1 :, col] / work[k, col]
+            work[k + 1 :] -= np.outer(factors, work[k])
+            work_bound[k + 1 :] += np.outer(np.abs(factors), work_bound[k])
+            work[k + 1 :, col] = 0.0
+            rest, rest_bound = work[k + 1 :], work_bound[k + 1 :]
+            rest[np.abs(rest) <= noise * rest_bound] = 0.0
+            cols.append(col)
+    rank = len(cols)
+    return Echelon(rank, np.array(cols, dtype=int), work[:, n:], work_bound[:, n:], work[:, :n], work_bound[:, :n])

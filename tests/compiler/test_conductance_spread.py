@@ -264,11 +264,8 @@ DENSE_AT_TWELVE_DECADES = {
 }
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the dense reduction's rank, state-selection and derivative decisions are relative to norms a 1e10 S "
-    "conductance dominates (issue 16, item 10; not fixed yet)",
-)
 @pytest.mark.parametrize("which", sorted(DENSE_AT_TWELVE_DECADES))
 def test_one_resistor_twelve_decades_below_the_others_in_the_dense_reduction(which):
+    # regression: an SVD compressed E's zero rows and ranked the algebraic rows against norms the 1e10 S
+    # conductance dominates; the exact elimination (``states.pencil``) keeps every mode
     check_model(_from_cards(DENSE_AT_TWELVE_DECADES[which]), [(0.0, 0.0), (0.5, 1.0), (1.0, -1.2)])

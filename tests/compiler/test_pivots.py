@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from netc.compiler.states.btf import StructurallySingular, _equilibrate_blocks, solve_block_triangular
-from netc.compiler.states.pivots import regular_by_elimination
+from netc.compiler.states.pivots import echelon, regular_by_elimination
 
 
 def _floating_pair(g_small: float, g: float) -> np.ndarray:
@@ -40,3 +40,37 @@ def test_a_block_singular_to_rounding_is_still_refused_by_the_solve():
     assert not regular_by_elimination(K)
     with pytest.raises(StructurallySingular):
         solve_block_triangular(K, np.eye(3))
+
+
+def test_the_echelon_of_a_floating_capacitor_sums_its_two_node_rows_exactly():
+    # rows: KCL of a and b (a capacitor C between them, nothing else on E), a source branch; columns v(a), v(b), i
+    C = 1e-12 / 3
+    E = np.array([[C, -C, 0.0], [-C, C, 0.0], [0.0, 0.0, 0.0]])
+    result = echelon(E, np.abs(E))
+    assert result.rank == 1 and result.cols.tolist() == [0]
+    assert not result.R[1:].any()  # exactly zero, not rounding
+    # closed form: the algebraic rows are KCL(a) + KCL(b) (the pair's cutset) and the source's, untouched
+    assert sorted(map(tuple, np.abs(result.T[1:]).tolist())) == [(0.0, 0.0, 1.0), (1.0, 1.0, 0.0)]
+
+
+def test_the_echelon_keeps_what_a_pair_joined_by_1e10_siemens_leaves_in_its_sum():
+    # regression (the dense reduction's SVD): the KCL of two nodes joined by 1e10 S, each with a few mS to
+    # ground, has singular values 1e-13 apart, below any normwise rank tolerance, yet it is regular
+    g, s0, s1 = 1e10, 2.16e-3, 1.73e-5
+    M = np.array([[g + s0, -g], [-g, g + s1]])
+    assert np.linalg.svd(M, compute_uv=False)[1] < 1e-12 * g
+    result = echelon(M, np.abs(M))
+    assert result.rank == 2
+    # closed form: the second pivot is det / (g + s0) = (g (s0 + s1) + s0 s1) / (g + s0), the pair's conductance
+    # to ground; the stamped g + s0 holds s0 only to eps g, so that is all the second pivot can keep
+    second = (g * (s0 + s1) + s0 * s1) / (g + s0)
+    assert abs(result.R[1, 1]) == pytest.approx(second, abs=4 * np.spacing(g))
+    assert not result.R[1, 0]
+
+
+def test_a_coupling_of_one_is_rank_one_and_a_coupling_just_below_is_not():
+    L1, L2 = 1e-3, 4.7e-9
+    for k, rank in ((1.0, 1), (1 - 1e-9, 2)):
+        M = k * np.sqrt(L1 * L2)
+        E = np.array([[L1, M], [M, L2]])
+        assert echelon(E, np.abs(E)).rank == rank, k

@@ -90,17 +90,7 @@ def test_the_dense_residual_is_accurate_to_its_own_rounding_where_the_solution_s
 
 @pytest.mark.parametrize(
     "method",
-    [
-        "sparse",
-        pytest.param(
-            "dense",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="the dense reduction's pencil is still equilibrated by largest entries only: at 1e-12 it "
-                "judges the equations dependent or finds one state of two (balancing it refuses ddd__topamp.sp)",
-            ),
-        ),
-    ],
+    ["sparse", "dense"],
 )
 @pytest.mark.parametrize("which", range(len(UNITS_AT_TWELVE_DECADES)))
 def test_every_admittance_times_1e_12_changes_the_model_as_the_units_do(which, method):
