@@ -19,8 +19,10 @@ import dataclasses
 import numpy as np
 import pytest
 import scipy.linalg as la
+import scipy.sparse as sp
 from hypothesis import example, given
 from hypothesis import strategies as st
+from scipy.sparse.csgraph import maximum_bipartite_matching
 
 import netc
 from tests.compiler.test_properties import (
@@ -71,8 +73,23 @@ def mna_solve(descriptor, s: complex) -> tuple[np.ndarray, np.ndarray]:
     (a plain solve leaves 1e-17 where a response is exactly zero, which the fine floor would see), and
     each entry's Skeel magnitude."""
     E, A, B, C, F, D = (dense(getattr(descriptor, k)) for k in "EABCFD")
-    exact = (C + s * F) @ _refined_solve(s * E - A, B.astype(complex)) + D
-    return exact, descriptor_response(descriptor, s)[1]
+    M = s * E - A
+    X = np.where(structurally_reached(M, B), _refined_solve(M, B.astype(complex)), 0.0)
+    return (C + s * F) @ X + D, descriptor_response(descriptor, s)[1]
+
+
+def structurally_reached(M: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """Where M^-1 B can be nonzero: x_j moves with input k only when the equation that fixes x_j (its row
+    in a perfect matching of M's pattern) holds input k or an unknown that moves with it. Elsewhere the
+    solution is exactly zero for every value of the entries (a block of the block triangular form
+    that the input does not feed), though a pivoted solve mixes the blocks and leaves rounding there."""
+    matched = maximum_bipartite_matching(sp.csr_array(M != 0), perm_type="row")  # matched[j]: the row fixing x_j
+    reached = B[matched] != 0
+    while True:
+        grown = reached | ((M[matched] != 0).astype(int) @ reached.astype(int) > 0)
+        if np.array_equal(grown, reached):
+            return reached
+        reached = grown
 
 
 def check_model(circuit: RandomCircuit, draws) -> None:
@@ -179,8 +196,33 @@ G1 1 2 1 3 6.01e-05
 ]
 
 
+#: found by the random profile (seed 3471264012), R4 moved to 1.08e-9 ohm: nodes 1 and 2 (R2, R5, L1, G1) meet the
+#: rest of the circuit only through the current source I1, so the AC input leaves v(1) and v(2) exactly zero, where
+#: the pivoted reference solve, mixing the blocks, left 1e-17 (2.5e-6 of the outputs' floor)
+ISLAND_BEHIND_A_CURRENT_SOURCE = _from_cards(
+    """
+R1 3 0 156.0
+R2 0 1 293.0
+R3 4 3 8060.0
+R4 2 1 1080.0
+V1 4 0 DC 0.0 AC 1.0
+R5 0 2 3920.0
+E1 n1 0 1 4 -0.888
+R6 4 n1 5200.0
+L1 2 0 0.000288
+R7 4 n2 15300.0
+C1 n2 0 7.47e-09
+G1 1 2 1 0 -6.07e-05
+I1 2 4 DC -0.000215
+V2 4 3 DC 0.56
+"""
+)
+
+
 @given(circuit=RLC, sign=st.sampled_from([-1, 1]), moved=st.lists(st.booleans(), min_size=40, max_size=40),
        draws=POINTS)  # fmt: skip
+@example(circuit=ISLAND_BEHIND_A_CURRENT_SOURCE, sign=1, moved=[False] * 3 + [True] + [False] * 36,
+         draws=[(0.0, 0.0), (0.0, 0.0), (1.0, 0.0)])  # fmt: skip
 def test_resistors_twelve_decades_from_the_others_keep_their_effect(circuit, sign, moved, draws):
     check_model(with_conductances(circuit, [SPREAD ** (sign * m) for m in moved]), draws)
 
