@@ -35,7 +35,7 @@ from netc.netlist.diagnostics import CircuitError
 from .btf import StructurallySingular, clean, solve_block_triangular
 from .pivots import echelon
 
-__all__ = ["reduce_pencil"]
+__all__ = ["no_unique_solution", "reduce_pencil"]
 
 #: an entry at or below this fraction of the terms it was made of is cancellation: one rounded factor
 #: leaves about eps of them where exact arithmetic gives zero. Any more is the stamped equations' own
@@ -45,7 +45,8 @@ __all__ = ["reduce_pencil"]
 NOISE = 2.0**-51
 
 
-def _singular(message: str) -> CircuitError:
+def no_unique_solution(message: str) -> CircuitError:
+    """The error of equations that fix no unique solution, ``message`` saying how."""
     return CircuitError.at(
         None,
         f"the circuit equations have no unique solution ({message})",
@@ -181,7 +182,7 @@ def _solution_set(G2: _Tracked, H2: list[_Tracked], *, kernel: np.ndarray) -> tu
     others = np.setdiff1d(np.arange(n), kernel)
     pivots = echelon(G2.value, G2.bound, groups=[kernel, others], noise=NOISE)
     if pivots.rank < r:
-        raise _singular("the algebraic equations are dependent")
+        raise no_unique_solution("the algebraic equations are dependent")
     fixed = pivots.cols
     free = np.setdiff1d(np.arange(n), fixed)
     solved = _solve(G2[:, fixed], _stack_columns(G2[:, free], *H2))

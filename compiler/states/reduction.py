@@ -32,9 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as la
 
-from netc.netlist.diagnostics import CircuitError
-
-from .pencil import reduce_pencil
+from .pencil import no_unique_solution, reduce_pencil
 from .scaling import equilibrate
 
 __all__ = ["DenseReduction", "Realization", "reduce_dense", "select_states", "trim_orders"]
@@ -61,15 +59,6 @@ class Realization:
     K: np.ndarray
     J: tuple[np.ndarray, ...]
     margin: float = 0.0
-
-
-def _singular(message: str) -> CircuitError:
-    return CircuitError.at(
-        None,
-        f"the circuit equations have no unique solution ({message})",
-        "look for controlled sources whose gains cancel a loop exactly, or parts "
-        "of the circuit fixed only through op-amp inputs",
-    )
 
 
 def select_states(T: np.ndarray, scale: np.ndarray, eligible: np.ndarray, *, rtol: float) -> tuple[int, ...]:
@@ -171,7 +160,9 @@ def reduce_dense(E, A, B, P, *, eligible=None, select_rtol: float = 1e-8) -> Den
     eligible = np.ones(len(P), bool) if eligible is None else np.asarray(eligible, bool)
     selected = select_states(T, np.linalg.norm(Ps, axis=1), eligible, rtol=select_rtol)
     if len(selected) != n:
-        raise _singular(f"{n} independent dynamic modes but {len(selected)} independent capacitor/inductor states")
+        raise no_unique_solution(
+            f"{n} independent dynamic modes but {len(selected)} independent capacitor/inductor states"
+        )
     Ts = T[list(selected)]
     Tinv = la.inv(Ts) if n else np.zeros((0, 0))
     Z = [_combine((Ps[list(selected)], Xk)) for Xk in X]  # z = Ts zeta + sum Z_k u^(k)
