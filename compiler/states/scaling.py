@@ -13,9 +13,10 @@ meet: a KCL row that holds a voltage source's incidence (1) beside
 conductances of 1e-16 S (every admittance written 1e12 times smaller) keeps
 them at 1e-16, and the voltage source's current column, all +-1, never moves;
 the geometric balance scales that current down and those rows up.
-``equilibrate`` (the dense pencil's) still takes largest-entry passes only: the
-dense reduction's rank decisions are tuned to them (a balanced pencil refuses
-the corpus deck ddd__topamp.sp as needing second input derivatives).
+``equilibrate`` (the dense pencil's) takes largest-entry passes only: the dense
+reduction's rank decisions do not depend on any scaling
+(``netc.compiler.states.pencil``), and its state selection weighs the
+candidates' rows of P in the scaled unknowns.
 """
 
 from __future__ import annotations
