@@ -144,13 +144,15 @@ class NonlinearSystem:
         return Pattern(self.size, np.concatenate(rows), np.concatenate(cols))
 
     @cached_property
-    def _linear(self) -> np.ndarray:
+    def linear_data(self) -> np.ndarray:
+        """The linear part G's data on `pattern` (every Newton matrix starts from it)."""
         data = np.zeros(self.pattern.count)
         self.pattern.add(data, self.pattern.slots(self.conductance[0], self.conductance[1]), self.conductance[2])
         return data
 
     @cached_property
-    def _group_slots(self) -> list[np.ndarray]:
+    def group_slots(self) -> list[np.ndarray]:
+        """Per device group, the (N, R, R) slot of each pair of an instance's node roles (-1 at ground)."""
         found = []
         for group in self.groups:
             roles = group.nodes.shape[1]
@@ -165,7 +167,7 @@ class NonlinearSystem:
                 for s in self.behavioural]  # fmt: skip
 
     @cached_property
-    def _diagonal_slots(self) -> np.ndarray:
+    def diagonal_slots(self) -> np.ndarray:
         """The slots of the node rows' diagonal (where GMIN stepping adds its conductance)."""
         diagonal = np.flatnonzero(self.voltages)
         return self.pattern.slots(diagonal, diagonal)
@@ -194,15 +196,15 @@ class NonlinearSystem:
             ngspice's ``diagGmin``: a conductance from every node to ground (GMIN stepping).
         """
         pattern = self.pattern
-        data = self._linear.copy()
+        data = self.linear_data.copy()
         rhs = self.sources(factor)
-        for group, slots, evaluation, v in zip(self.groups, self._group_slots, evaluations, controls):
+        for group, slots, evaluation, v in zip(self.groups, self.group_slots, evaluations, controls):
             group.stamp(data, rhs, slots, evaluation, v)
         for source, slots, (value, gradient) in zip(self.behavioural, self._behavioural_slots, behaviours):
             pattern.add(data, slots, np.outer(source.signs, gradient))
             rhs[source.rows] -= source.signs * (value - gradient @ x[source.controls])
         if diagonal:
-            pattern.add(data, self._diagonal_slots, np.full(len(self._diagonal_slots), diagonal))
+            pattern.add(data, self.diagonal_slots, np.full(len(self.diagonal_slots), diagonal))
         return data, rhs
 
     def evaluations(self, x: np.ndarray, *, gmin: float | None = None):

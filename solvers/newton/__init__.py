@@ -2,7 +2,8 @@
 
 `operating_point` takes a `netc.compiler.nonlinear.NonlinearSystem` and runs
 ngspice's search (`netc.solvers.newton.homotopy`: Newton-Raphson with each
-device's step limiting, `netc.solvers.newton.iteration`; then dynamic GMIN
+device's step limiting, `netc.solvers.newton.iteration`, run in compiled code by
+`netc.solvers.newton.compiled` where there is no behavioural source; then dynamic GMIN
 stepping; then source stepping), with ngspice's tolerances, iteration limits
 and schedules. Where that converges, to SPICE's test of ``reltol`` (1e-3 by
 default), a few plain Newton iterations on the exact equations (no limiting,
@@ -41,8 +42,11 @@ _POLISH = 8  # plain Newton iterations after SPICE's convergence, at most
 _BALANCE = 1e-6  # each equation's accepted imbalance, relative to its terms
 
 
-def operating_point(system: NonlinearSystem) -> BiasPoint:
+def operating_point(system: NonlinearSystem, *, compiled: bool = True) -> BiasPoint:
     """The operating point of ``system`` as a `BiasPoint` (signal -> value, and a report per device).
+
+    ``compiled`` False runs the Python iteration where the compiled one
+    would run (`netc.solvers.newton.compiled`): the same answer, slower.
 
     Raises
     ------
@@ -64,7 +68,7 @@ def operating_point(system: NonlinearSystem) -> BiasPoint:
     if refused is not None:
         raise refused
     solver = LinearSolver(system.pattern)
-    found = search(system, solver=solver)
+    found = search(system, solver=solver, compiled=compiled)
     if found.converged:
         last = found.attempts[-1].last
         x, balanced, at = _polish(system, found.state.x, solver, last.balance if last is not None else None)

@@ -15,15 +15,19 @@ is reproducible and bounded in time.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from netc.compiler.nonlinear.system import NonlinearSystem
 
-from .iteration import INITFLOAT, INITJCT, Outcome, State, iterate
+from .compiled import newton_iteration
+from .iteration import INITFLOAT, INITJCT, Outcome, State
 from .linear import LinearSolver
 
 __all__ = ["Attempt", "Search", "search"]
 
+#: one Newton run: ``run(state, mode=, limit=, factor=, diagonal=, gmin=)`` -> `Outcome` (`newton_iteration`)
+Run = Callable[..., Outcome]
 _GMIN_START = 1e-2  # ngspice's OldGmin: the dynamic stepping starts at 1e-2 / gminfactor
 _GMIN_FACTOR = 10.0  # ngspice's CKTgminFactor
 _FACTOR_FLOOR = 1.00005  # the gmin schedules give up when their factor is this close to 1
@@ -56,42 +60,47 @@ class Search:
         return sum(a.iterations for a in self.attempts)
 
 
-def search(system: NonlinearSystem, *, solver: LinearSolver) -> Search:
-    """Run ngspice's strategies in order until one converges (see the module docstring)."""
+def search(system: NonlinearSystem, *, solver: LinearSolver, compiled: bool = True) -> Search:
+    """Run ngspice's strategies in order until one converges (see the module docstring).
+
+    Each run is `netc.solvers.newton.compiled.newton_iteration`'s: compiled
+    where it can be (and ``compiled``), else the Python iteration.
+    """
     options = system.options
+    run = newton_iteration(system, solver, compiled=compiled)
     state = State.zero(system)
-    outcome = iterate(system, state, mode=INITJCT, limit=options.itl1, solver=solver)
+    outcome = run(state, mode=INITJCT, limit=options.itl1)
     count = f"{outcome.iterations} iteration{'s' if outcome.iterations != 1 else ''}"
     found = Search(state, [Attempt("Newton", outcome.converged, count, outcome.iterations, outcome)])
     if outcome.converged:
         return found
     if options.gminsteps >= 1:
         method = _dynamic_gmin if options.gminsteps == 1 else _spice3_gmin
-        attempt, state = method(system, state, outcome.mode, solver)
+        attempt, state = method(system, state, outcome.mode, run)
         found.attempts.append(attempt)
         found.state = state
         if attempt.converged:
             return found
         if options.gminsteps == 1:
-            attempt, state = _true_gmin(system, solver)
+            attempt, state = _true_gmin(system, run)
             found.attempts.append(attempt)
             found.state = state
             if attempt.converged:
                 return found
     if options.srcsteps >= 1:
         method = _gillespie_source if options.srcsteps == 1 else _spice3_source
-        attempt, state = method(system, solver)
+        attempt, state = method(system, run)
         found.attempts.append(attempt)
         found.state = state
     return found
 
 
-def _dynamic_gmin(system: NonlinearSystem, _: State, __: str, solver: LinearSolver) -> tuple[Attempt, State]:
+def _dynamic_gmin(system: NonlinearSystem, _: State, __: str, run: Run) -> tuple[Attempt, State]:
     """ngspice's ``dynamic_gmin``: a diagonal conductance from 1e-3 S to GMIN, faster where the levels converge fast."""
-    return _gillespie_gmin(system, solver, name="dynamic gmin stepping", junctions=False)
+    return _gillespie_gmin(system, run, name="dynamic gmin stepping", junctions=False)
 
 
-def _true_gmin(system: NonlinearSystem, solver: LinearSolver) -> tuple[Attempt, State]:
+def _true_gmin(system: NonlinearSystem, run: Run) -> tuple[Attempt, State]:
     """ngspice's ``new_gmin`` ("true gmin stepping"): the same schedule on the devices' own GMIN.
 
     The conductance across every junction (and a BJT's or JFET's other
@@ -99,10 +108,10 @@ def _true_gmin(system: NonlinearSystem, solver: LinearSolver) -> tuple[Attempt, 
     nodes to ground: each level is a circuit of the same devices made leakier,
     so the iterates follow the devices' own curves down to the answer.
     """
-    return _gillespie_gmin(system, solver, name="true gmin stepping", junctions=True)
+    return _gillespie_gmin(system, run, name="true gmin stepping", junctions=True)
 
 
-def _gillespie_gmin(system: NonlinearSystem, solver: LinearSolver, *, name: str, junctions: bool):
+def _gillespie_gmin(system: NonlinearSystem, run: Run, *, name: str, junctions: bool):
     """Gillespie's adaptive gmin schedule, on the node diagonal or (``junctions``) on the devices' GMIN.
 
     From 1e-2 / 10 down to GMIN: after a level converges in at most a quarter
@@ -118,7 +127,7 @@ def _gillespie_gmin(system: NonlinearSystem, solver: LinearSolver, *, name: str,
     saved, iterations, success, last = state.copy(), 0, False, None
     while True:
         stepped = {"gmin": level} if junctions else {"diagonal": level}
-        last = iterate(system, state, mode=mode, limit=options.itl2, solver=solver, **stepped)
+        last = run(state, mode=mode, limit=options.itl2, **stepped)
         iterations += last.iterations
         mode = last.mode
         if last.converged:
@@ -143,39 +152,39 @@ def _gillespie_gmin(system: NonlinearSystem, solver: LinearSolver, *, name: str,
             level = old / factor
             state = saved.copy()
     reached = f"gmin {level:.3g} S" if not success else f"gmin {target:.3g} S"
-    final = iterate(system, state, mode=mode, limit=options.itl1, solver=solver)
+    final = run(state, mode=mode, limit=options.itl1)
     iterations += final.iterations
     return Attempt(name, final.converged, reached, iterations, final), state
 
 
-def _spice3_gmin(system: NonlinearSystem, state: State, mode: str, solver: LinearSolver) -> tuple[Attempt, State]:
+def _spice3_gmin(system: NonlinearSystem, state: State, mode: str, run: Run) -> tuple[Attempt, State]:
     """SPICE3's gmin stepping: ``gminsteps`` decades down to GMIN, from where plain Newton stopped."""
     options = system.options
     diagonal = options.gmin * _GMIN_FACTOR**options.gminsteps
     mode, iterations, reached = INITJCT, 0, ""
     for _ in range(options.gminsteps + 1):
-        last = iterate(system, state, mode=mode, limit=options.itl2, solver=solver, diagonal=diagonal)
+        last = run(state, mode=mode, limit=options.itl2, diagonal=diagonal)
         iterations += last.iterations
         if not last.converged:
             reached = f"gmin {diagonal:.3g} S"
             break
         diagonal /= _GMIN_FACTOR
         mode = INITFLOAT
-    final = iterate(system, state, mode=mode, limit=options.itl1, solver=solver)
+    final = run(state, mode=mode, limit=options.itl1)
     iterations += final.iterations
     return Attempt("gmin stepping", final.converged, reached or f"gmin {options.gmin:.3g} S", iterations, final), state
 
 
-def _gillespie_source(system: NonlinearSystem, solver: LinearSolver) -> tuple[Attempt, State]:
+def _gillespie_source(system: NonlinearSystem, run: Run) -> tuple[Attempt, State]:
     """ngspice's ``gillespie_src``: the sources ramped from 0 in steps that grow while they converge fast."""
     options = system.options
     state, mode = State.zero(system), INITJCT
-    last = iterate(system, state, mode=mode, limit=options.itl2, solver=solver, factor=0.0)
+    last = run(state, mode=mode, limit=options.itl2, factor=0.0)
     iterations, mode = last.iterations, last.mode
     if not last.converged:  # GMIN steps at zero supply: 1e10 GMIN down to GMIN
         diagonal = options.gmin * 1e10
         for _ in range(11):
-            last = iterate(system, state, mode=mode, limit=options.itl2, solver=solver, factor=0.0, diagonal=diagonal)
+            last = run(state, mode=mode, limit=options.itl2, factor=0.0, diagonal=diagonal)
             iterations += last.iterations
             mode = last.mode
             if not last.converged:
@@ -186,7 +195,7 @@ def _gillespie_source(system: NonlinearSystem, solver: LinearSolver) -> tuple[At
     if last.converged:
         saved, factor = state.copy(), step
         while True:
-            last = iterate(system, state, mode=mode, limit=options.itl2, solver=solver, factor=factor)
+            last = run(state, mode=mode, limit=options.itl2, factor=factor)
             iterations += last.iterations
             mode = INITFLOAT
             if last.converged:
@@ -209,14 +218,14 @@ def _gillespie_source(system: NonlinearSystem, solver: LinearSolver) -> tuple[At
     return Attempt("source stepping", success, reached, iterations, last), state
 
 
-def _spice3_source(system: NonlinearSystem, solver: LinearSolver) -> tuple[Attempt, State]:
+def _spice3_source(system: NonlinearSystem, run: Run) -> tuple[Attempt, State]:
     """SPICE3's source stepping: ``srcsteps`` equal steps of every source from 0."""
     options = system.options
     state, mode, iterations, reached = State.zero(system), INITJCT, 0, 1.0
     last = None
     for k in range(options.srcsteps + 1):
         factor = k / options.srcsteps
-        last = iterate(system, state, mode=mode, limit=options.itl2, solver=solver, factor=factor)
+        last = run(state, mode=mode, limit=options.itl2, factor=factor)
         iterations += last.iterations
         mode = INITFLOAT
         if not last.converged:

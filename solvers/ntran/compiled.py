@@ -18,8 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from netc.compiler.devices import bjt, diode, jfet, mos1
-from netc.compiler.devices.evaluation import Evaluation
+from netc.solvers.newton.compiled import evaluation, group_tuple, outputs
 from netc.solvers.newton.linear import PROBLEMS, SOLVED, LinearSolver, Singular
 from netc.solvers.newton.refactor import Refactor
 
@@ -29,25 +28,6 @@ from .point import Failure, Point
 
 __all__ = ["CompiledNewton"]
 
-#: element kind -> the number of ``.op`` vectors its kernel writes
-_VECTOR_COUNT = {"diode": 0, "bjt": len(bjt._VECTORS), "mosfet": len(mos1._VECTORS), "jfet": len(jfet.VECTORS)}
-
-
-def _diode_evaluation(current, conductance, small_signal, charge, capacitance, vectors) -> Evaluation:
-    return diode._evaluation(current[:, 0], conductance[:, 0, 0], charge[:, 0], capacitance[:, 0, 0])
-
-
-def _jfet_evaluation(current, conductance, small_signal, charge, capacitance, vectors) -> Evaluation:
-    return jfet._evaluation(current, conductance, charge, capacitance, vectors)
-
-
-def _six(module):
-    return lambda *outputs: module._evaluation(outputs)
-
-
-#: element kind -> the `Evaluation` of its kernel's outputs, as its module's ``evaluate`` returns it
-_EVALUATION = {"diode": _diode_evaluation, "bjt": _six(bjt), "mosfet": _six(mos1), "jfet": _jfet_evaluation}
-
 
 class CompiledNewton:
     """The compiled Newton iteration of one circuit's time points (the groups' arrays gathered once)."""
@@ -55,7 +35,7 @@ class CompiledNewton:
     def __init__(self, dynamics: Dynamics, solver: LinearSolver):
         self.dynamics, self.solver = dynamics, solver
         system = dynamics.system
-        self._groups = tuple(_group_tuple(group, slots, charges.meyer)
+        self._groups = tuple(group_tuple(group, slots, charges.meyer)
                              for group, slots, charges in zip(system.groups, dynamics.group_slots,
                                                               dynamics.charge_groups))  # fmt: skip
         self._order: Refactor | bool | None = None  # found at the first time point; False: dense, or SuperLU failed
@@ -109,7 +89,7 @@ class CompiledNewton:
             starts.append((v0, charge, c0, np.ascontiguousarray(history[k + 1]).reshape(charge.shape)))
             von = evaluation.vectors["von"].copy() if group.kind == "mosfet" else np.zeros(len(group))
             works.append((v0.copy(), von))
-            outs.append(_outputs(group))
+            outs.append(outputs(group))
         return tuple(starts), tuple(works), tuple(outs)
 
     def _first_order(self, start, history, base_data, base_rhs, x, alpha) -> Refactor | None:
@@ -144,35 +124,10 @@ class CompiledNewton:
 
     def _point(self, x: np.ndarray, outs, iterations: int) -> Point:
         system = self.dynamics.system
-        evaluations = [_EVALUATION[group.kind](*out[2:8]) for group, out in zip(system.groups, outs)]
+        evaluations = [evaluation(group, out) for group, out in zip(system.groups, outs)]
         return Point(x, [out[8] for out in outs], evaluations, [(out[9], out[10]) for out in outs],
                      self.dynamics.linear_charges(x), iterations)  # fmt: skip
 
     def _limited(self, outs) -> list[str]:
         """The devices whose step the last evaluation limited."""
         return [group.names[i] for group, out in zip(self.dynamics.system.groups, outs) for i in np.flatnonzero(out[1])]
-
-
-def _group_tuple(group, slots: np.ndarray, meyer: np.ndarray) -> tuple:
-    """A group's static arrays as `netc.solvers.ntran.kernels` reads them (its ``group`` tuple)."""
-    table = group.parameters.packed if group.kind == "mosfet" else group.parameters.table
-    plus, minus = group.control_pair
-    von_row = mos1._VECTORS.index("von") if group.kind == "mosfet" else -1
-    contiguous = np.ascontiguousarray
-    return (
-        kernels.KINDS[group.kind], contiguous(table, dtype=float), contiguous(group.nodes, dtype=np.int64),
-        contiguous(plus, dtype=np.int64), contiguous(minus, dtype=np.int64),
-        contiguous(group.current_ends, dtype=np.int64), contiguous(group.control_ends, dtype=np.int64),
-        contiguous(group.charge_ends, dtype=np.int64), contiguous(slots, dtype=np.int64),
-        contiguous(meyer, dtype=np.bool_), von_row, np.zeros((len(group), len(group.topology.currents))),
-        np.zeros(len(group), dtype=np.bool_),
-    )  # fmt: skip
-
-
-def _outputs(group) -> tuple:
-    """Fresh arrays for a time point's evaluation of ``group`` (its ``out`` tuple)."""
-    n, topology = len(group), group.topology
-    b, q, k = len(topology.currents), len(topology.charges), len(topology.controls)
-    return (np.empty((n, k)), np.empty(n, dtype=np.bool_), np.empty((n, b)), np.empty((n, b, k)),
-            np.empty((n, b, k)), np.empty((n, q)), np.empty((n, q, k)), np.empty((_VECTOR_COUNT[group.kind], n)),
-            np.empty((n, k)), np.empty((n, q)), np.empty((n, q, k)))  # fmt: skip

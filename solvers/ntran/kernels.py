@@ -9,31 +9,14 @@ per array passed. Here the whole iteration is compiled: `load` evaluates
 and stamps every group, `settle` makes the convergence test, and
 `newton` runs the iterations, the solve included (in a fixed pivot
 order, `netc.solvers.newton.refactor`), in one call per time point.
-The device equations are the device modules' own kernels, called from here.
+The device dispatch and the control voltages are the operating point's
+(`netc.solvers.newton.kernels`), and so are the ``group``, ``work`` and
+``out`` tuples that describe every group; a time point adds one:
 
-Every group is described by the same tuples, so that numba types the
-groups of any circuit as one homogeneous tuple it can index in a loop:
-
-``group``
-    ``(kind, table, nodes, plus, minus, current_ends, control_ends,
-    charge_ends, slots, meyer, von_row, zero_currents, tested)``: the kind's
-    code (`DIODE`...), its parameter table, the (N, R) unknown of each node
-    role, the control branches' ends as two vectors, the (2, B), (2, K), (2, Q)
-    node roles at each branch's ends, the (N, R, R) Jacobian slots, which
-    charge branches are Meyer's, the row of ``von`` in its vectors (-1
-    for none) and two constant arrays: (N, B) zeros and (N,) False.
 ``start``
     ``(v0, q0, c0, history)``: the controls, charges and device
     capacitances at the last accepted point (the Meyer branches are
     integrated from them) and the integration formula's history term (N, Q).
-``work``
-    ``(last_v, last_von)``: the controls and ``von`` of the last evaluation,
-    which the limiting steps from (updated by `settle`).
-``out``
-    ``(v, limited, current, conductance, small_signal, charge, capacitance,
-    vectors, at, q, cap)``: the last evaluation (at the limited controls
-    ``v``), the controls ``at`` of the iterate, and the charges ``q`` and
-    capacitances ``cap`` the iteration stamped (Meyer's integrated ones).
 
 The arithmetic is the Python iteration's, operation for operation, so both
 give the same numbers to the last bit.
@@ -43,67 +26,19 @@ from __future__ import annotations
 
 import numpy as np
 
-from netc.compiler.devices import bjt, diode, jfet, mos1
 from netc.compiler.devices.compiled import kernel
 from netc.compiler.nonlinear.kernels import settled, small_step, stamp_transient
+from netc.solvers.newton import kernels
+from netc.solvers.newton.kernels import controls_into, limit_and_evaluate
 from netc.solvers.newton.linear import SOLVED, dense_solve
 from netc.solvers.newton.refactor import factor_solve
 
 from .dynamics import extend_into, integrate_meyer_into
 
-__all__ = ["DIODE", "BJT", "MOSFET", "JFET", "KINDS", "NOT_CONVERGED", "REFACTOR_FAILED", "load", "settle", "newton",
-           "controls_into", "extend_groups"]  # fmt: skip
+__all__ = ["NOT_CONVERGED", "REFACTOR_FAILED", "load", "settle", "newton", "controls_into", "extend_groups"]
 
-DIODE, BJT, MOSFET, JFET = 0, 1, 2, 3
-#: element kind -> its code in a group tuple
-KINDS = {"diode": DIODE, "bjt": BJT, "mosfet": MOSFET, "jfet": JFET}
 #: `newton`'s outcomes besides `dense_solve`'s: the iterations ran out, a sparse refactorization failed
-NOT_CONVERGED, REFACTOR_FAILED = -1, -2
-
-_diode = diode._limit_and_evaluate
-_bjt = bjt._limit_and_evaluate
-_mos1 = mos1._limit_and_evaluate
-_jfet = jfet._limit_and_evaluate
-
-
-@kernel
-def control_voltages_into(at, x, nodes, plus, minus):
-    """``at[n, k] = x[nodes[n, plus[k]]] - x[nodes[n, minus[k]]]``, ground (-1) at 0 V, in place."""
-    for n in range(nodes.shape[0]):
-        for k in range(plus.shape[0]):
-            a, b = nodes[n, plus[k]], nodes[n, minus[k]]
-            at[n, k] = (x[a] if a >= 0 else 0.0) - (x[b] if b >= 0 else 0.0)
-
-
-@kernel
-def controls_into(groups, outs, x):
-    """Every group's ``at``: its controls at the unknowns ``x``."""
-    for g in range(len(groups)):
-        control_voltages_into(outs[g][8], x, groups[g][2], groups[g][3], groups[g][4])
-
-
-@kernel
-def _evaluate(group, work, out, gmin):
-    """Limit the step from ``work``'s controls to ``out``'s ``at`` and evaluate the group there (its kind's kernel)."""
-    kind, table = group[0], group[1]
-    last_v, last_von = work
-    v, limited, current, conductance, small_signal, charge, capacitance, vectors, at = out[:9]
-    if kind == DIODE:
-        _diode(table, at[:, 0], last_v[:, 0], gmin, v[:, 0], limited, current[:, 0], conductance[:, 0, 0],
-               charge[:, 0], capacitance[:, 0, 0])  # fmt: skip
-    elif kind == BJT:
-        v[:] = at
-        current[:] = 0.0  # the BJT's kernel writes only the entries that can be non-zero
-        conductance[:] = 0.0
-        small_signal[:] = 0.0
-        charge[:] = 0.0
-        capacitance[:] = 0.0
-        _bjt(table, v, last_v, gmin, limited, current, conductance, small_signal, charge, capacitance, vectors)
-    elif kind == MOSFET:
-        _mos1(table, at, last_v, last_von, gmin, v, limited, current, conductance, small_signal, charge,
-              capacitance, vectors)  # fmt: skip
-    else:
-        _jfet(at, last_v, table, gmin, v, limited, current, conductance, charge, capacitance, vectors)
+NOT_CONVERGED, REFACTOR_FAILED = kernels.NOT_CONVERGED, kernels.REFACTOR_FAILED
 
 
 @kernel
@@ -121,7 +56,7 @@ def load(groups, starts, works, outs, base_data, base_rhs, gmin, alpha):
     limited = False
     for g in range(len(groups)):
         group, out = groups[g], outs[g]
-        _evaluate(group, works[g], out, gmin)
+        limit_and_evaluate(group, works[g], out, gmin)
         _charges(group, starts[g], out)
         nodes, slots = group[2], group[8]
         v, flags, current, conductance = out[0], out[1], out[2], out[3]

@@ -202,6 +202,8 @@ def test_a_first_matrix_superlu_cannot_order_is_ordered_once(monkeypatch):
     monkeypatch.setattr(Refactor, "ordered", classmethod(lambda cls, pattern, data: calls.append(1)))
     text = _ladder(80)
     (python, _), (compiled, _) = _runs(text, tstep=10e-6, tstop=0.2e-3)
-    assert len(calls) == 1  # then every point is solved around SuperLU, as the Python iteration does
+    # once by the compiled transient, then every point is solved around SuperLU, as the Python iteration does;
+    # and once by each run's operating point (`netc.solvers.newton.compiled`, which then iterates around SuperLU)
+    assert len(calls) == 3
     for signal, y in python.items():
         assert np.array_equal(compiled[signal], y)
