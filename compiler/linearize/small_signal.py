@@ -81,13 +81,16 @@ def small_signal_circuit(system: NonlinearSystem, x: np.ndarray, *, evaluations=
     circuit = system.circuit
     build = _Builder(system)
     evaluations = system.evaluations(x) if evaluations is None else evaluations
-    devices = {name: (group, k, evaluation) for group, evaluation in zip(system.groups, evaluations)
-               for k, name in enumerate(group.names)}  # fmt: skip
+    devices = {}
+    for group, evaluation in zip(system.groups, evaluations):
+        controls = group.topology.controls
+        splits = [_split_of(controls, branch) for branch in group.topology.charges]
+        devices.update({name: (group, k, evaluation, splits) for k, name in enumerate(group.names)})
     behavioural = {source.name: source for source in system.behavioural}
     for element in circuit.elements:  # in netlist order, so that the states are
         if element.name in devices:
-            group, k, evaluation = devices[element.name]
-            _device(build, group, k, element.name, evaluation, element.span)
+            group, k, evaluation, splits = devices[element.name]
+            _device(build, group, k, element.name, evaluation, splits, element.span)
         elif element.name in behavioural:
             _behavioural(build, behavioural[element.name], x)
         elif not KIND_NAMED[element.kind].nonlinear:
@@ -122,8 +125,9 @@ def _deviation(element: el.Element, system: NonlinearSystem, x: np.ndarray) -> e
     return dataclasses.replace(element, ic=ic - float(x[system.unknowns.index(f"i({element.name})")]))
 
 
-def _device(build: _Builder, group, k: int, name: str, evaluation, span) -> None:
-    """One device's series resistances, conductances, capacitances and transcapacitances."""
+def _device(build: _Builder, group, k: int, name: str, evaluation, splits, span) -> None:
+    """One device's series resistances, conductances, capacitances and transcapacitances (``splits``: its
+    kind's `_split_of` of each charge branch)."""
     topology = group.topology
     roles = topology.nodes
     node = {role: build.node(int(i)) for role, i in zip(roles, group.nodes[k])}
@@ -133,19 +137,18 @@ def _device(build: _Builder, group, k: int, name: str, evaluation, span) -> None
         g = float(getattr(group.parameters, attribute)[k])
         if g != 0.0 and node[terminal] != node[inner]:
             build.add(el.Resistor(f"{name}.{_SERIES_NAMES[terminal]}", node[terminal], node[inner], 1.0 / g, span=span))
-    small = evaluation.small_signal[k]
+    small = evaluation.small_signal[k].tolist()  # Python floats: indexed one by one below
     for b, branch in enumerate(topology.currents):
         for c, control in enumerate(topology.controls):
             build.vccs(f"{name}.g_{branch.name}_{control.name}", node[branch.plus], node[branch.minus],
-                       node[control.plus], node[control.minus], small[b, c], span)  # fmt: skip
+                       node[control.plus], node[control.minus], small[b][c], span)  # fmt: skip
     states = topology.state_names(name)
-    split = [
-        _own_capacitance(evaluation.capacitance[k, q], topology.controls, b) for q, b in enumerate(topology.charges)
-    ]
+    capacitance = evaluation.capacitance[k]
+    split = [_own_capacitance(capacitance[q], plan) for q, plan in enumerate(splits)]
+    scales = np.abs(capacitance).max(axis=1).tolist()  # each charge's largest capacitance
     couplings = []  # (charge, control, value): the transcapacitances
     for q, (_, rest) in enumerate(split):
-        scale = float(np.max(np.abs(evaluation.capacitance[k, q]), initial=0.0))
-        couplings += [(q, c, rest[c]) for c in range(len(rest)) if abs(rest[c]) > _NEGLIGIBLE * scale]
+        couplings += [(q, c, value) for c, value in enumerate(rest.tolist()) if abs(value) > _NEGLIGIBLE * scales[q]]
     senses = {}  # charge -> the sensing element of its capacitor's current, when a transcapacitance reads it
     for _, c, _ in couplings:
         found = _charge_of(topology.charges, topology.controls[c], [own for own, _ in split])
@@ -184,29 +187,47 @@ def _charge_of(charges, control, own) -> tuple[int, float] | None:
     return None
 
 
-def _own_capacitance(row: np.ndarray, controls, branch) -> tuple[float, np.ndarray]:
+def _own_capacitance(row: np.ndarray, split: tuple) -> tuple[float, np.ndarray]:
     """A charge's capacitance on its own branch, and its other derivatives by control branch (transcapacitances).
 
-    ``row`` is dq/d(control voltages) of the charge on ``branch``. Where the
+    ``row`` is dq/d(control voltages) of the charge on a branch, ``split``
+    its `_split_of`. Where the
     branch is one of the controls, its entry is the capacitor; otherwise, where
     the charge's derivative by node voltage lies along the branch (a Meyer
     gate-drain charge, controlled by v_gs - v_ds), its ratio is; else every
     derivative is a transcapacitance.
     """
-    for k, control in enumerate(controls):
-        if (control.plus, control.minus) in ((branch.plus, branch.minus), (branch.minus, branch.plus)):
-            sign = 1.0 if control.plus == branch.plus else -1.0
-            rest = row.copy()
-            rest[k] = 0.0
-            return sign * float(row[k]), rest
-    roles = sorted({role for c in (*controls, branch) for role in (c.plus, c.minus)})
-    incidence = lambda b: np.array([float(r == b.plus) - float(r == b.minus) for r in roles])
-    by_node = row @ np.array([incidence(c) for c in controls])
-    own = incidence(branch)
-    value = float(by_node @ own / (own @ own))
-    if np.allclose(by_node, value * own, rtol=0.0, atol=1e-12 * float(np.max(np.abs(row), initial=0.0))):
+    control, sign, by_nodes, own, norm = split
+    if control >= 0:
+        rest = row.copy()
+        rest[control] = 0.0
+        return sign * float(row[control]), rest
+    by_node = row @ by_nodes
+    value = float(by_node @ own / norm)
+    tolerance = 1e-12 * float(np.abs(row).max())
+    if np.isfinite(by_node).all():
+        along = bool((np.abs(by_node - value * own) <= tolerance).all())
+    else:
+        along = bool(np.allclose(by_node, value * own, rtol=0.0, atol=tolerance))
+    if along:
         return value, np.zeros_like(row)
     return 0.0, row
+
+
+def _split_of(controls, branch) -> tuple[int, float, np.ndarray | None, np.ndarray | None, float]:
+    """How `_own_capacitance` splits the charge on ``branch`` of a topology with ``controls`` .
+
+    ``(control, sign, by_nodes, own, norm)``: the control that is the branch
+    and the sign of its voltage in it; or -1 and the (K, roles) incidence of
+    the controls, the branch's own incidence and its squared length.
+    """
+    for k, control in enumerate(controls):
+        if (control.plus, control.minus) in ((branch.plus, branch.minus), (branch.minus, branch.plus)):
+            return k, (1.0 if control.plus == branch.plus else -1.0), None, None, 1.0
+    roles = sorted({role for c in (*controls, branch) for role in (c.plus, c.minus)})
+    incidence = lambda b: np.array([float(r == b.plus) - float(r == b.minus) for r in roles])  # noqa: E731
+    own = incidence(branch)
+    return -1, 1.0, np.array([incidence(c) for c in controls]), own, float(own @ own)
 
 
 def _behavioural(build: _Builder, source, x: np.ndarray) -> None:

@@ -28,7 +28,8 @@ def structurally_singular(system: NonlinearSystem) -> CircuitError | None:
     from scipy.sparse.csgraph import structural_rank
 
     pattern = system.pattern
-    ones = sp.csc_matrix((np.ones(pattern.count), pattern.rows, pattern.indptr), shape=(pattern.size,) * 2)
+    # the pattern's CSC arrays read as CSR are its transpose, of the same structural rank, with no conversion
+    ones = sp.csr_matrix((np.ones(pattern.count), pattern.rows, pattern.indptr), shape=(pattern.size,) * 2)
     if not pattern.size or structural_rank(ones) == pattern.size:
         return None
     try:
