@@ -5,9 +5,11 @@ Python over the compiled pieces; `CompiledIteration` makes the same
 iterations with the same arithmetic in `netc.solvers.newton.kernels`, one
 compiled call per run of ngspice's ``NIiter`` (GMIN stepping's and source
 stepping's levels included), back in Python only to test an iterate's
-balance (`netc.solvers.newton.balance`) once SPICE's tests pass. A dense
-system is solved by the same Gaussian elimination, so both give the same
-`Outcome` and iterates to the last bit. A sparse one is factored in the
+balance (`netc.solvers.newton.balance`) at the circuit itself once SPICE's
+tests pass; a homotopy level's balance is tested in compiled code too, its
+sums in another order (so equal to rounding). A dense system is solved by
+the same Gaussian elimination, so both give the same `Outcome` and iterates
+to the last bit. A sparse one is factored in the
 fixed pivot order SuperLU finds for the first Newton matrix
 (`netc.solvers.newton.refactor`, as ngspice refactors), which differs from
 SuperLU's own factors by rounding; a run whose matrix that order cannot
@@ -114,6 +116,10 @@ class CompiledIteration:
         self._nodesets = _nodeset_arrays(system)
         options = system.options
         self._tolerance = np.where(system.voltages, options.vntol, options.abstol)
+        self._floor = np.where(system.voltages, options.abstol, options.vntol)  # `balance.measure`'s
+        self._scratch = tuple(outputs(group) for group in system.groups)  # the evaluations of balance tests
+        self._linear = tuple(np.ascontiguousarray(part) for part in system.conductance)
+        self._slots = (system.pattern.rows, system.pattern.cols)
         self._order: Refactor | bool | None = None  # a sparse system's pivot order; False: dense, or SuperLU failed
         empty = np.zeros(0, dtype=np.int64)
         self._no_order = (empty, empty, empty, empty, empty, empty, np.zeros(0), np.zeros(0))
@@ -148,12 +154,14 @@ class CompiledIteration:
             )  # fmt: skip
             if outcome != kernels.CANDIDATE:
                 break
-            ratio, balance = imbalance(system, new, relative=options.reltol, factor=factor, diagonal=diagonal,
-                                       gmin=gmin)  # fmt: skip
+            exact = factor == 1 and not diagonal and gmin == options.gmin
+            if exact:  # the `Balance` goes on to the polish
+                ratio, balance = imbalance(system, new, relative=options.reltol, gmin=gmin)
+            else:
+                ratio, balance = self.imbalance(new, factor=factor, diagonal=diagonal, gmin=gmin), None
             if ratio <= 1.0:
                 self._store(state, new, outs)
-                exact = factor == 1 and not diagonal and gmin == options.gmin
-                return Outcome(True, iterations, INITFLOAT, balance=balance if exact else None)
+                return Outcome(True, iterations, INITFLOAT, balance=balance)
             x, fresh = new, False
         if outcome == kernels.REFACTOR_FAILED:
             return iterate(system, state, mode=mode, limit=limit, solver=self.solver, factor=factor,
@@ -162,6 +170,17 @@ class CompiledIteration:
         if outcome == kernels.NOT_CONVERGED:
             return Outcome(False, iterations, _NAMES[code], "", self._limited(outs), new - x)
         return Outcome(False, iterations, _NAMES[code], PROBLEMS[outcome])
+
+    def imbalance(self, x: np.ndarray, *, factor: float = 1.0, diagonal: float = 0.0,
+                  gmin: float | None = None) -> float:  # fmt: skip
+        """`imbalance`'s ratio at ``x`` (relative to ``reltol``), in compiled code: the same, but for the
+        rounding of its sums, made in another order."""
+        system = self.system
+        gmin = float(system.options.gmin if gmin is None else gmin)
+        x = np.ascontiguousarray(x, dtype=float)
+        return kernels.dc_imbalance(self._groups, self._scratch, system.linear_data, system.sources(factor), gmin,
+                                    float(diagonal), self._diagonal_slots, x, self._slots, self._linear,
+                                    system.voltages, system.options.reltol, self._floor)  # fmt: skip
 
     def _works(self, state: State) -> tuple:
         """Every group's ``work`` tuple from ``state``'s last evaluation (zeros before the first)."""

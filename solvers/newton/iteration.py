@@ -25,6 +25,12 @@ ngspice's ``DEVconvTest`` makes, here at the new iterate). netc adds one
 test: every equation balances at the new iterate to ``reltol`` of its terms
 (`netc.solvers.newton.balance`), so that an iterate that barely moved
 because a slope was infinite there (``sqrt`` at 0) is not taken for the answer.
+
+This is the iteration in Python, which runs for a circuit with behavioural
+sources (their programs are Python); every other circuit runs its compiled
+twin, `netc.solvers.newton.compiled.CompiledIteration`, the same iterations
+with the same arithmetic (`netc.solvers.newton.compiled.newton_iteration`
+chooses).
 """
 
 from __future__ import annotations

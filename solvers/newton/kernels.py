@@ -38,6 +38,8 @@ groups of any circuit as one homogeneous tuple it can index in a loop:
 
 from __future__ import annotations
 
+import numpy as np
+
 from netc.compiler.devices import bjt, diode, jfet, mos1
 from netc.compiler.devices.compiled import kernel
 from netc.compiler.nonlinear.kernels import settled, small_step, stamp
@@ -45,7 +47,7 @@ from netc.solvers.newton.linear import SOLVED, dense_solve
 from netc.solvers.newton.refactor import factor_solve
 
 __all__ = ["DIODE", "BJT", "MOSFET", "JFET", "KINDS", "NOT_CONVERGED", "REFACTOR_FAILED", "CANDIDATE",
-           "controls_into", "limit_and_evaluate", "dc_load", "dc_newton"]  # fmt: skip
+           "controls_into", "limit_and_evaluate", "dc_load", "dc_newton", "dc_imbalance"]  # fmt: skip
 
 DIODE, BJT, MOSFET, JFET = 0, 1, 2, 3
 #: element kind -> its code in a group tuple
@@ -249,3 +251,58 @@ def dc_newton(groups, works, outs, base_data, base_rhs, lu, dense, scratch, plac
                 mode = INITFLOAT
             extra_pass = nodesets[0].shape[0] > 0
         x = new
+
+
+@kernel
+def dc_imbalance(groups, outs, base_data, base_rhs, gmin, diagonal, diagonal_slots, x, pattern, linear, voltages,
+                 relative, floor):  # fmt: skip
+    """`netc.solvers.newton.balance.imbalance` at ``x``: the largest row imbalance in units of what is accepted.
+
+    Every group evaluated at the exact controls of ``x`` (into ``outs``,
+    scratch), F(x) assembled as `netc.compiler.nonlinear.NonlinearSystem.balance`
+    assembles it (``base_rhs`` is the sources' b u, ``diagonal`` GMIN
+    stepping's), and each row's imbalance divided by ``relative`` times the
+    sum of the magnitudes of its terms plus ``floor``; infinite where any is
+    not finite. ``pattern`` is the slots' ``(rows, cols)``, ``linear`` the
+    linear part's ``(rows, cols, values)`` triplets.
+    """
+    controls_into(groups, outs, x)
+    data, rhs = base_data.copy(), base_rhs.copy()
+    size = x.shape[0]
+    scale = np.zeros(size)
+    rows, cols, values = linear
+    for i in range(rows.shape[0]):
+        scale[rows[i]] += abs(values[i] * x[cols[i]])
+    for r in range(size):
+        scale[r] += abs(base_rhs[r]) + (abs(diagonal * x[r]) if voltages[r] else 0.0)
+    for g in range(len(groups)):
+        group, out = groups[g], outs[g]
+        nodes, ends, current = group[2], group[5], out[2]
+        out[0][:] = out[8]
+        evaluate(group, out, gmin)
+        stamp(data, rhs, group[8], nodes, out[3], current, out[0], ends, group[6], 1.0, group[11])
+        for n in range(nodes.shape[0]):
+            for role in range(nodes.shape[1]):
+                if nodes[n, role] < 0:
+                    continue
+                into = 0.0  # the current into the device at this role
+                for b in range(ends.shape[1]):
+                    if ends[0, b] == role:
+                        into += current[n, b]
+                    elif ends[1, b] == role:
+                        into -= current[n, b]
+                scale[nodes[n, role]] += abs(into)
+    if diagonal != 0.0:
+        for s in diagonal_slots:
+            data[s] += diagonal
+    residual = -rhs
+    slot_rows, slot_cols = pattern
+    for s in range(data.shape[0]):
+        residual[slot_rows[s]] += data[s] * x[slot_cols[s]]
+    worst = 0.0
+    for r in range(size):
+        ratio = abs(residual[r]) / (relative * scale[r] + floor[r])
+        if not np.isfinite(ratio):
+            return np.inf
+        worst = max(worst, ratio)
+    return worst

@@ -14,7 +14,7 @@ import pytest
 
 import netc
 from netc.compiler.nonlinear import build_system
-from netc.solvers.newton import operating_point
+from netc.solvers.newton import imbalance, operating_point
 from netc.solvers.newton.compiled import CompiledIteration, newton_iteration
 from netc.solvers.newton.linear import LinearSolver
 
@@ -150,3 +150,17 @@ def test_the_compiled_iteration_runs_where_there_is_no_behavioural_source():
     assert isinstance(newton_iteration(plain, LinearSolver(plain.pattern)), CompiledIteration)
     assert not isinstance(newton_iteration(behavioural, LinearSolver(behavioural.pattern)), CompiledIteration)
     assert not isinstance(newton_iteration(plain, LinearSolver(plain.pattern), compiled=False), CompiledIteration)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_homotopy_levels_balance_is_measured_alike(seed):
+    system = build_system(netc.parse(random_circuit(seed)))
+    compiled = CompiledIteration(system, LinearSolver(system.pattern))
+    x = operating_point(system).unknowns
+    rng = np.random.default_rng(seed)
+    for factor, diagonal, gmin in [(1.0, 0.0, None), (0.3, 0.0, None), (1.0, 1e-4, None), (1.0, 0.0, 1e-5)]:
+        near = x * (1 + 1e-3 * rng.standard_normal(x.size))
+        python, _ = imbalance(system, near, relative=system.options.reltol, factor=factor, diagonal=diagonal,
+                              gmin=gmin)  # fmt: skip
+        ours = compiled.imbalance(near, factor=factor, diagonal=diagonal, gmin=gmin)
+        assert ours == pytest.approx(python, rel=1e-12)
