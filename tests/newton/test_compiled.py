@@ -31,6 +31,8 @@ MODELS = """
 """
 STEPPING = ["", ".options itl1=3", ".options itl1=3 gminsteps=4", ".options itl1=3 gminsteps=0",
             ".options itl1=3 gminsteps=0 srcsteps=5"]  # fmt: skip
+#: too few iterations for the dynamic stepping (true gmin stepping), or for every strategy (the error)
+STARVED = [".options itl1=3 itl2=4", ".options itl1=2 itl2=5 srcsteps=0"]
 
 
 def random_circuit(seed: int) -> str:
@@ -81,18 +83,20 @@ def assert_same(text: str) -> None:
         assert compiled[name] == pytest.approx(python[name], rel=1e-12, abs=1e-15), name
 
 
-@pytest.mark.parametrize("options", STEPPING)
+@pytest.mark.parametrize("options", STEPPING + STARVED)
 @pytest.mark.parametrize("seed", range(12))
 def test_random_device_circuits_have_the_same_operating_point(seed, options):
     assert_same(random_circuit(seed) + options + "\n")
 
 
-def test_some_random_circuits_need_the_homotopies():
-    strategies = set()
-    for seed in range(12):
-        _, (python, _) = both(random_circuit(seed) + ".options itl1=3\n")
-        strategies.add(python if isinstance(python, str) else python.strategy)
-    assert {"dynamic gmin stepping"} <= strategies
+def test_the_random_circuits_take_every_strategy_and_fail_too():
+    found = set()
+    for seed in range(4):
+        for options in STEPPING + STARVED:
+            _, (python, _) = both(random_circuit(seed) + options + "\n")
+            found.add("error" if isinstance(python, str) else python.strategy)
+    assert found == {"Newton", "dynamic gmin stepping", "true gmin stepping", "gmin stepping", "source stepping",
+                     "error"}  # fmt: skip
 
 
 @pytest.mark.parametrize("options", STEPPING)
