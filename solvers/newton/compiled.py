@@ -6,8 +6,8 @@ iterations with the same arithmetic in `netc.solvers.newton.kernels`, one
 compiled call per run of ngspice's ``NIiter`` (GMIN stepping's and source
 stepping's levels included), back in Python only to test an iterate's
 balance (`netc.solvers.newton.balance`) at the circuit itself once SPICE's
-tests pass; a homotopy level's balance is tested in compiled code too, its
-sums in another order (so equal to rounding). A dense system is solved by
+tests pass; a homotopy level's balance is tested in the same compiled call,
+its sums in another order (so equal to rounding). A dense system is solved by
 the same Gaussian elimination, so both give the same `Outcome` and iterates
 to the last bit. A sparse one is factored in the
 fixed pivot order SuperLU finds for the first Newton matrix
@@ -116,10 +116,10 @@ class CompiledIteration:
         self._nodesets = _nodeset_arrays(system)
         options = system.options
         self._tolerance = np.where(system.voltages, options.vntol, options.abstol)
-        self._floor = np.where(system.voltages, options.abstol, options.vntol)  # `balance.measure`'s
-        self._scratch = tuple(outputs(group) for group in system.groups)  # the evaluations of balance tests
-        self._linear = tuple(np.ascontiguousarray(part) for part in system.conductance)
-        self._slots = (system.pattern.rows, system.pattern.cols)
+        floor = np.where(system.voltages, options.abstol, options.vntol)  # `balance.measure`'s
+        scratch = tuple(outputs(group) for group in system.groups)  # the evaluations of balance tests
+        linear = tuple(np.ascontiguousarray(part) for part in system.conductance)
+        self._balance = (scratch, (system.pattern.rows, system.pattern.cols), linear, system.voltages, floor)
         self._order: Refactor | bool | None = None  # a sparse system's pivot order; False: dense, or SuperLU failed
         empty = np.zeros(0, dtype=np.int64)
         self._no_order = (empty, empty, empty, empty, empty, empty, np.zeros(0), np.zeros(0))
@@ -146,19 +146,20 @@ class CompiledIteration:
                            diagonal=diagonal, gmin=gmin)  # fmt: skip
         lu = self._order.arrays if self._order else self._no_order
         x, code, extra_pass, iterations = np.ascontiguousarray(state.x, dtype=float), _MODES[mode], False, 0
+        exact = factor == 1 and not diagonal and gmin == options.gmin  # the circuit's own equations
         while True:
             x, new, iterations, code, extra_pass, outcome = kernels.dc_newton(
                 self._groups, works, outs, base_data, base_rhs, lu, dense, self.solver.scratch,
                 self.solver.places, x, gmin, float(diagonal), self._diagonal_slots, self._nodesets, float(factor),
                 options.reltol, options.abstol, self._tolerance, code, fresh, extra_pass, iterations, int(limit),
+                exact, self._balance,
             )  # fmt: skip
+            if outcome == kernels.SOLVED:  # a homotopy level's answer, its balance tested in the kernel
+                self._store(state, new, outs)
+                return Outcome(True, iterations, INITFLOAT)
             if outcome != kernels.CANDIDATE:
                 break
-            exact = factor == 1 and not diagonal and gmin == options.gmin
-            if exact:  # the `Balance` goes on to the polish
-                ratio, balance = imbalance(system, new, relative=options.reltol, gmin=gmin)
-            else:
-                ratio, balance = self.imbalance(new, factor=factor, diagonal=diagonal, gmin=gmin), None
+            ratio, balance = imbalance(system, new, relative=options.reltol, gmin=gmin)  # the polish reuses it
             if ratio <= 1.0:
                 self._store(state, new, outs)
                 return Outcome(True, iterations, INITFLOAT, balance=balance)
@@ -178,9 +179,10 @@ class CompiledIteration:
         system = self.system
         gmin = float(system.options.gmin if gmin is None else gmin)
         x = np.ascontiguousarray(x, dtype=float)
-        return kernels.dc_imbalance(self._groups, self._scratch, system.linear_data, system.sources(factor), gmin,
-                                    float(diagonal), self._diagonal_slots, x, self._slots, self._linear,
-                                    system.voltages, system.options.reltol, self._floor)  # fmt: skip
+        scratch, pattern, linear, voltages, floor = self._balance
+        return kernels.dc_imbalance(self._groups, scratch, system.linear_data, system.sources(factor), gmin,
+                                    float(diagonal), self._diagonal_slots, x, pattern, linear, voltages,
+                                    system.options.reltol, floor)  # fmt: skip
 
     def _works(self, state: State) -> tuple:
         """Every group's ``work`` tuple from ``state``'s last evaluation (zeros before the first)."""

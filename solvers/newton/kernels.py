@@ -195,8 +195,8 @@ def _hold_nodesets(data, rhs, nodeset_rows, nodeset_zeros, nodeset_diagonal, nod
 @kernel
 def dc_newton(groups, works, outs, base_data, base_rhs, lu, dense, scratch, places, x, gmin, diagonal,
               diagonal_slots, nodesets, factor, reltol, abstol, tolerance, mode, fresh, extra_pass, iterations,
-              limit):  # fmt: skip
-    """`netc.solvers.newton.iteration.iterate`'s iterations from ``x`` until one needs Python.
+              limit, exact, balance):  # fmt: skip
+    """`netc.solvers.newton.iteration.iterate`'s iterations from ``x``, until converged or until one needs Python.
 
     ``mode`` is the first iteration's, ``fresh`` whether no device has been
     evaluated yet (its first guess then), ``extra_pass`` and ``iterations``
@@ -204,12 +204,16 @@ def dc_newton(groups, works, outs, base_data, base_rhs, lu, dense, scratch, plac
     ``(rows, zeros, diagonal, holds, values)``, held in INITJCT and
     INITFIX. The solve is `netc.solvers.newton.linear.dense_solve` for a
     ``dense`` system, else `netc.solvers.newton.refactor.factor_solve` in
-    the fixed order ``lu``.
+    the fixed order ``lu``. An iterate that passes ngspice's tests in
+    INITFLOAT has its balance tested here (`dc_imbalance`, ``balance`` its
+    ``(outs, pattern, linear, voltages, floor)``) unless the equations are
+    the circuit's own (``exact``), whose test the caller makes.
 
     Returns ``(x, new, iterations, mode, extra_pass, outcome)``: the iterate
-    and the one after it, and `CANDIDATE` when ``new`` passed ngspice's tests
-    in INITFLOAT (the caller tests its balance), `NOT_CONVERGED` past
-    ``limit`` iterations, `REFACTOR_FAILED`, or the dense solve's outcome.
+    and the one after it, and `SOLVED` when ``new`` is the answer,
+    `CANDIDATE` when it passed ngspice's tests on the ``exact`` equations,
+    `NOT_CONVERGED` past ``limit`` iterations, `REFACTOR_FAILED`, or the
+    dense solve's outcome.
     """
     controls_into(groups, outs, x)
     new = x
@@ -242,8 +246,14 @@ def dc_newton(groups, works, outs, base_data, base_rhs, lu, dense, scratch, plac
         if mode == INITFLOAT:
             if extra_pass:
                 converged, extra_pass = False, False
-            if converged:
+            if converged and exact:
                 return x, new, iterations, mode, extra_pass, CANDIDATE
+            if converged:
+                scratch_outs, pattern, linear, voltages, floor = balance
+                ratio = dc_imbalance(groups, scratch_outs, base_data, base_rhs, gmin, diagonal, diagonal_slots, new,
+                                     pattern, linear, voltages, reltol, floor)  # fmt: skip
+                if ratio <= 1.0:
+                    return x, new, iterations, mode, extra_pass, SOLVED
         elif mode == INITJCT:
             mode = INITFIX
         elif mode == INITFIX:
