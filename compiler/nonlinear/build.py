@@ -9,6 +9,8 @@ unknowns, in netlist order, and the series resistances their conductances.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from netc.compiler.mna.stamps import STAMPS, Stamp
@@ -106,19 +108,17 @@ def build_system(circuit: Circuit, *, options: Options | None = None) -> Nonline
 
 
 def _check_resistors(circuit: Circuit) -> None:
-    problems = [
-        error(
-            e.span,
-            f"{e.name} has zero resistance",
-            f"use a 0 V voltage source for a short: V{e.name} {e.n_pos} {e.n_neg} 0",
-        )
-        for e in circuit.elements
-        if isinstance(e, Resistor) and e.resistance == 0
-    ]
-    problems += [error(e.span, f"{e.name} has a non-finite value") for e in circuit.elements
-                 if e.value is not None and not np.isfinite(e.value)]  # fmt: skip
-    if problems:
-        raise CircuitError(*problems)
+    """Refuse a zero resistance and a non-finite value (every one named), in one pass over the elements."""
+    shorts, infinite = [], []
+    for e in circuit.elements:
+        if isinstance(e, Resistor) and e.resistance == 0:
+            shorts.append(error(e.span, f"{e.name} has zero resistance",
+                                f"use a 0 V voltage source for a short: V{e.name} {e.n_pos} {e.n_neg} 0"))  # fmt: skip
+        value = e.value
+        if value is not None and not (math.isfinite(value) if type(value) is float else np.isfinite(value)):
+            infinite.append(error(e.span, f"{e.name} has a non-finite value"))
+    if shorts or infinite:
+        raise CircuitError(*shorts, *infinite)
 
 
 def _triplets(entries) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
