@@ -60,7 +60,7 @@ def ode(circuit, input: str | None = None, output: str | None = None, *, rtol: f
     >>> [np.round(v, 12).tolist() for v in (e.q, e.p, e.y0)]
     [[1.0, 3.0, 2.0], [1.0, 0.0], [0.0, -2.0]]
     """
-    from netc.compiler import circuit_ode
+    from netc.compiler.circuit_ode import circuit_ode
 
     from .api import with_pade
 

@@ -23,18 +23,27 @@ latex      state equations and matrices                   latex
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Callable
 
 from .jsontext import json_text
-from .latex import model_latex
-from .mat import model_mat
-from .matlab import descriptor_matlab, model_matlab
-from .modelica import model_modelica
-from .npz import model_npz
-from .numbers import check_dense_text
-from .spice import circuit_spice
 
 __all__ = ["EXPORTERS", "DESCRIPTOR_EXPORTERS", "export", "export_descriptor", "json_text"]
+
+
+def _deferred(module: str, name: str) -> Callable:
+    """The function ``name`` of the exporter ``module``, imported when it is first called.
+
+    Most commands write JSON or text: the other formats' modules (and their
+    numpy and scipy imports) are not loaded until one of them is asked for.
+    """
+
+    def exporter(item):
+        return getattr(importlib.import_module(f"{__name__}.{module}"), name)(item)
+
+    exporter.__name__ = exporter.__qualname__ = name
+    exporter.__doc__ = f"``{module}.{name}``, imported on first use."
+    return exporter
 
 
 def _json(model) -> str:
@@ -44,6 +53,8 @@ def _json(model) -> str:
 def _spice(model) -> str:
     if model.circuit is None:
         raise ValueError("this model was not compiled from a circuit, so it has no netlist to write")
+    from .spice import circuit_spice
+
     return circuit_spice(model.circuit)
 
 
@@ -54,11 +65,11 @@ def _descriptor_json(descriptor) -> str:
 #: format name -> (exporter of a StateSpace, writes bytes)
 EXPORTERS: dict[str, tuple[Callable, bool]] = {
     "json": (_json, False),
-    "npz": (model_npz, True),
-    "mat": (model_mat, True),
-    "matlab": (model_matlab, False),
-    "modelica": (model_modelica, False),
-    "latex": (model_latex, False),
+    "npz": (_deferred("npz", "model_npz"), True),
+    "mat": (_deferred("mat", "model_mat"), True),
+    "matlab": (_deferred("matlab", "model_matlab"), False),
+    "modelica": (_deferred("modelica", "model_modelica"), False),
+    "latex": (_deferred("latex", "model_latex"), False),
     "spice": (_spice, False),
 }
 
@@ -69,7 +80,7 @@ DENSE_TEXT = frozenset({"json", "modelica"})
 #: format name -> (exporter of a Descriptor, writes bytes)
 DESCRIPTOR_EXPORTERS: dict[str, tuple[Callable, bool]] = {
     "json": (_descriptor_json, False),
-    "matlab": (descriptor_matlab, False),
+    "matlab": (_deferred("matlab", "descriptor_matlab"), False),
 }
 
 
@@ -77,6 +88,8 @@ def export(model, fmt: str):
     """``model`` (a ``StateSpace``) in format ``fmt``: a str, or bytes for binary formats."""
     function, _ = EXPORTERS[fmt]
     if fmt in DENSE_TEXT:
+        from .numbers import check_dense_text
+
         check_dense_text(model, fmt)
     return function(model)
 

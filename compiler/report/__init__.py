@@ -16,14 +16,12 @@ module         what it writes
 ``kalman``     hidden modes and the Kalman decomposition (``netc realize``)
 ``discrete``   H(z), difference equations, sampled models (``netc discretize``)
 =============  ==============================================================
+
+Each name is imported from its module on first use, so a command loads only the
+renderers it prints with.
 """
 
-from .discrete import difference_equation, discrete_model_text, discrete_transfer_text
-from .kalman import hidden_mode_text, kalman_text
-from .model import SHOWN_STATES, descriptor_text, matrix_text, model_text
-from .ode import ode_text
-from .terms import DIGITS, LATEX, TEXT, complex_number, factor, factors, number, polynomial, signed_sum
-from .transfer import fraction_text, natural_modes, transfer_text
+from netc.netlist.lazy import lazy_attributes
 
 __all__ = [
     "DIGITS",
@@ -49,3 +47,30 @@ __all__ = [
     "discrete_transfer_text",
     "discrete_model_text",
 ]
+
+_LAZY = {
+    "difference_equation": ("netc.compiler.report.discrete", "difference_equation"),
+    "discrete_model_text": ("netc.compiler.report.discrete", "discrete_model_text"),
+    "discrete_transfer_text": ("netc.compiler.report.discrete", "discrete_transfer_text"),
+    "hidden_mode_text": ("netc.compiler.report.kalman", "hidden_mode_text"),
+    "kalman_text": ("netc.compiler.report.kalman", "kalman_text"),
+    "SHOWN_STATES": ("netc.compiler.report.model", "SHOWN_STATES"),
+    "descriptor_text": ("netc.compiler.report.model", "descriptor_text"),
+    "matrix_text": ("netc.compiler.report.model", "matrix_text"),
+    "model_text": ("netc.compiler.report.model", "model_text"),
+    "ode_text": ("netc.compiler.report.ode", "ode_text"),
+    "DIGITS": ("netc.compiler.report.terms", "DIGITS"),
+    "LATEX": ("netc.compiler.report.terms", "LATEX"),
+    "TEXT": ("netc.compiler.report.terms", "TEXT"),
+    "complex_number": ("netc.compiler.report.terms", "complex_number"),
+    "factor": ("netc.compiler.report.terms", "factor"),
+    "factors": ("netc.compiler.report.terms", "factors"),
+    "number": ("netc.compiler.report.terms", "number"),
+    "polynomial": ("netc.compiler.report.terms", "polynomial"),
+    "signed_sum": ("netc.compiler.report.terms", "signed_sum"),
+    "fraction_text": ("netc.compiler.report.transfer", "fraction_text"),
+    "natural_modes": ("netc.compiler.report.transfer", "natural_modes"),
+    "transfer_text": ("netc.compiler.report.transfer", "transfer_text"),
+}
+
+__getattr__ = lazy_attributes("netc.compiler.report", _LAZY)

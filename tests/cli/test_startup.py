@@ -1,0 +1,78 @@
+"""Start-up: a command imports what it needs, so a small circuit's answer is not spent loading libraries.
+
+Each check runs a fresh interpreter (``python -m netc ...`` through
+``runpy``, as a user does) and reads ``sys.modules`` after the command has
+finished: SymPy, numba and matplotlib cost a few hundred milliseconds each
+and only ``--symbolic``, circuits with semiconductor devices and ``--plot``
+need them.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import pkgutil
+import subprocess
+import sys
+
+import pytest
+
+RC = "rc low-pass\nV1 1 0 DC 1 AC 1\nR1 1 2 1k\nC1 2 0 1u\n.end\n"
+HEAVY = ("sympy", "numba", "matplotlib")
+
+#: prints the heavy modules and the netc modules given in argv[1] (comma separated) that a command imported
+PROBE = """\
+import contextlib, io, json, runpy, sys
+watched = sys.argv[1].split(",")
+sys.argv = ["netc", *sys.argv[2:]]
+with contextlib.redirect_stdout(io.StringIO()):
+    try:
+        runpy.run_module("netc", run_name="__main__")
+    except SystemExit as exit:
+        status = exit.code
+print(json.dumps({"status": status, "loaded": sorted(m for m in watched if m in sys.modules)}))
+"""
+
+
+def imported(tmp_path, verb: str, *options: str, watched=HEAVY) -> dict:
+    """Run ``python -m netc VERB rc.cir OPTIONS`` (the RC low-pass) in a fresh process: its status and the
+    ``watched`` modules it loaded."""
+    deck = tmp_path / "rc.cir"
+    deck.write_text(RC)
+    command = [sys.executable, "-c", PROBE, ",".join(watched), verb, str(deck), *options]
+    result = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout.splitlines()[-1])
+
+
+def test_import_netc_loads_no_sympy_numba_or_matplotlib():
+    code = f"import sys, netc\nprint(sorted(m for m in {HEAVY!r} if m in sys.modules))"
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert result.stdout.strip() == "[]"
+
+
+@pytest.mark.parametrize("command", [["tf"], ["compile"], ["op"], ["ac", "--sweep", "dec 5 1 1e4"]])
+def test_a_linear_circuit_s_command_loads_no_sympy_numba_or_matplotlib(tmp_path, command):
+    assert imported(tmp_path, *command) == {"status": 0, "loaded": []}
+
+
+def test_tf_loads_neither_the_other_exporters_nor_the_other_reports(tmp_path):
+    """A transfer function is printed by the transfer report: the model, ODE and discrete renderers and the
+    file exporters (npz, mat, matlab, modelica, latex) stay unloaded."""
+    others = [f"netc.compiler.exporters.{name}" for name in ("npz", "mat", "matlab", "modelica", "latex")]
+    others += [f"netc.compiler.report.{name}" for name in ("discrete", "kalman", "ode")]
+    assert imported(tmp_path, "tf", watched=others) == {"status": 0, "loaded": []}
+
+
+@pytest.mark.parametrize("package", ["netc", "netc.compiler", "netc.compiler.report", "netc.compiler.exporters"])
+def test_no_name_imported_on_first_use_is_also_a_submodule(package):
+    """Importing a submodule binds its name on the package, so a lazy attribute of that name would change meaning."""
+    module = importlib.import_module(package)
+    submodules = {info.name for info in pkgutil.iter_modules(module.__path__)}
+    assert not submodules & set(getattr(module, "_LAZY", {}))
+
+
+def test_symbolic_loads_sympy_and_nothing_else_heavy(tmp_path):
+    """The probe itself can fail: ``--symbolic`` does load SymPy (and only it of the three)."""
+    pytest.importorskip("sympy")
+    assert imported(tmp_path, "tf", "--symbolic") == {"status": 0, "loaded": ["sympy"]}
