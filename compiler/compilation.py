@@ -17,12 +17,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
 
-from netc.compiler.linearize import Linearization
-from netc.compiler.linearize.affine import absolute_state, split_drift, teixeira_zak
 from netc.compiler.lti.model import StateSpace
 from netc.compiler.lti.signals import NamedSignals
 from netc.compiler.mna.outputs import resolve_outputs
@@ -35,6 +34,9 @@ from netc.netlist.resistors import for_ac
 from netc.netlist.signals import Signal
 
 from .compile import SPARSE_STATES, ReducedCircuit, reduce_circuit
+
+if TYPE_CHECKING:  # a linear circuit's compilation does not load the linearizer
+    from netc.compiler.linearize import Linearization
 
 __all__ = ["Compilation", "CircuitModel", "compile_circuit", "compile_model"]
 
@@ -347,6 +349,8 @@ def _reject_derivative_outputs(reduced: ReducedCircuit) -> None:
 
 def at_state(model: CircuitModel, linearization) -> CircuitModel:
     """The Taylor model at a non-equilibrium point without its drift inputs, with its affine term and Teixeira-Zak A."""
+    from netc.compiler.linearize.affine import absolute_state, split_drift, teixeira_zak
+
     model, affine = split_drift(model)
     A, B = (np.asarray(M) for M in model.dense()[:2])
     x0 = absolute_state(model, linearization.operating_point)
