@@ -77,6 +77,8 @@ def _write(value, level: int, emit) -> None:
 
 def _plain(value) -> str:
     """A scalar or an array of scalars on one line; NaN and infinities as null."""
+    if isinstance(value, float) and math.isfinite(value):  # the encoder's own spelling, without its call
+        return float.__repr__(value)
     try:
         return _ENCODER.encode(value)
     except ValueError:  # a NaN or an infinity

@@ -31,3 +31,11 @@ def test_float32_is_written_as_python_writes_it_and_2d_arrays_nest():
     text = json_text({"m": np.array([[1.0, 2.0], [3.0, float("nan")]])})
     assert json.loads(text) == {"m": [[1.0, 2.0], [3.0, None]]}
     assert text == json_text({"m": [[1.0, 2.0], [3.0, float("nan")]]})
+
+
+def test_scalar_floats_are_written_as_json_dumps_writes_them():
+    """A mapping of many scalars (an operating point's device vectors) takes a fast path: same text as json's."""
+    document = {f"v{k}": value for k, value in enumerate(VALUES + [np.float64(0.1), 7, True, None, "s"])}
+    expected = json.dumps({key: float(v) if isinstance(v, float) else v for key, v in document.items()}, indent=2)
+    assert json_text(document) == expected + "\n"
+    assert json.loads(json_text({"x": float("nan"), "y": -float("inf")})) == {"x": None, "y": None}
