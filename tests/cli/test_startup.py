@@ -56,11 +56,12 @@ def test_a_linear_circuit_s_command_loads_no_sympy_numba_or_matplotlib(tmp_path,
     assert imported(tmp_path, *command) == {"status": 0, "loaded": []}
 
 
-def test_tf_loads_neither_the_other_exporters_nor_the_other_reports(tmp_path):
-    """A transfer function is printed by the transfer report: the model, ODE and discrete renderers and the
-    file exporters (npz, mat, matlab, modelica, latex) stay unloaded."""
+def test_tf_loads_neither_the_other_exporters_nor_the_other_reports_nor_the_linearizer(tmp_path):
+    """A transfer function is printed by the transfer report: the model, ODE and discrete renderers, the
+    file exporters (npz, mat, matlab, modelica, latex) and, for a linear circuit, the linearizer stay unloaded."""
     others = [f"netc.compiler.exporters.{name}" for name in ("npz", "mat", "matlab", "modelica", "latex")]
     others += [f"netc.compiler.report.{name}" for name in ("discrete", "kalman", "ode")]
+    others += ["netc.compiler.linearize"]
     assert imported(tmp_path, "tf", watched=others) == {"status": 0, "loaded": []}
 
 
