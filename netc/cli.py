@@ -9,7 +9,8 @@ codes of DESIGN.md (0 done, 1 netlist or circuit rejected, 2 misuse; see
 `netc.console`, which the commands import instead of this module). A reader
 that stops reading early (``netc ... | head``) is not an error: the rest of
 the output is dropped and the status stays. Heavy imports (numpy, scipy)
-happen inside ``run``, so ``--help`` stays fast. ``netc`` and ``python -m
+happen inside ``run``, so ``--help`` stays fast, and a run imports and
+builds only its own command's parser (`build_parser`). ``netc`` and ``python -m
 netc`` both call `main`.
 """
 
@@ -61,8 +62,9 @@ exit status: 0 done, 1 the netlist or circuit was rejected, 2 command-line misus
 """
 
 
-def _available_commands():
-    for name, module in COMMANDS.items():
+def _available_commands(names):
+    for name in names:
+        module = COMMANDS[name]
         try:
             yield name, importlib.import_module(f"netc.commands.{module}")
         except ModuleNotFoundError as exc:
@@ -70,7 +72,14 @@ def _available_commands():
                 raise
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(*, command: str | None = None) -> argparse.ArgumentParser:
+    """The ``netc`` parser; with ``command``, only that command's (the only command module imported).
+
+    A run of one command needs only its own sub-parser: importing the other
+    command modules and building their options would be start-up spent on
+    nothing. ``--help``, an unknown command and a missing one get the parser
+    of every command, so that their messages list them all.
+    """
     from . import __version__
 
     parser = argparse.ArgumentParser(
@@ -83,7 +92,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"netc {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    for name, module in _available_commands():
+    for name, module in _available_commands(COMMANDS if command is None else [command]):
         command = sub.add_parser(
             name,
             help=module.SUMMARY,
@@ -113,7 +122,8 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _main(argv: list[str] | None) -> int:
-    parser = build_parser()
+    given = sys.argv[1:] if argv is None else argv
+    parser = build_parser(command=given[0] if given and given[0] in COMMANDS else None)
     args, unknown = parser.parse_known_args(argv)
     if unknown:  # said by the command's own parser, with its usage line, like every other misuse of it
         args._parser.error(f"unrecognized arguments: {' '.join(unknown)}")

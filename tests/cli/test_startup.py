@@ -65,6 +65,14 @@ def test_tf_loads_neither_the_other_exporters_nor_the_other_reports_nor_the_line
     assert imported(tmp_path, "tf", watched=others) == {"status": 0, "loaded": []}
 
 
+def test_a_command_imports_its_own_command_module_only(tmp_path):
+    """The parser of one run is that command's: the other sixteen modules in netc.commands stay unloaded."""
+    from netc.cli import COMMANDS
+
+    modules = [f"netc.commands.{module}" for module in COMMANDS.values()]
+    assert imported(tmp_path, "tf", watched=modules) == {"status": 0, "loaded": ["netc.commands.tf"]}
+
+
 @pytest.mark.parametrize("package", ["netc", "netc.compiler", "netc.compiler.report", "netc.compiler.exporters"])
 def test_no_name_imported_on_first_use_is_also_a_submodule(package):
     """Importing a submodule binds its name on the package, so a lazy attribute of that name would change meaning."""
