@@ -1,0 +1,175 @@
+"""Whole-process times of small commands, where start-up is most of the answer: netc beside ngspice.
+
+Prints, for each command, the median wall time and the median CPU time
+(user + system, the figure a busy machine disturbs least) of ``--repeat``
+fresh processes, ngspice's ``-b`` run of the same deck where ngspice answers
+the same question (``.op``, ``.ac``), their ratios (netc / ngspice), and the load average;
+asserts nothing. Run:
+
+    python bench/bench_startup.py             # every case, median of 5
+    python bench/bench_startup.py --quick     # the bank has 100 transistors, median of 3
+    python bench/bench_startup.py --only tf   # the cases whose label contains "tf"
+    python bench/bench_startup.py --bytecode  # with netc's compiled bytecode kept, as a regular install has
+
+Where ``PYTHONDONTWRITEBYTECODE`` is set and netc is installed editable, no
+``.pyc`` of netc's own modules exists and every process compiles them from
+source; ``--bytecode`` unsets it and keeps the bytecode in a temporary
+``PYTHONPYCACHEPREFIX`` (written by one untimed run of each command, so the
+source tree stays clean), which is what ``pip install`` (it compiles) gives.
+
+Targets: issue 20, a course circuit's ``--symbolic`` answer in 100 ms and a
+10-section RC ladder's in 1 s, whole process; issue 17, the operating point
+of 1000 transistors no slower than ngspice's; issue 22, start-up a small
+part of a 50 x 50 RC mesh's AC run. ``python -c pass`` and ``import netc``
+are the floor every command stands on. The decks are written to a temporary
+folder; none is kept.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from bench.bench_op import transistor_bank  # noqa: E402
+from bench.ladders import rc_ladder  # noqa: E402
+from bench.shapes import rc_mesh  # noqa: E402
+from tests.support import ngspice  # noqa: E402
+
+RC = "rc low-pass\nV1 1 0 DC 1 AC 1\nR1 1 2 1k\nC1 2 0 1u\n"
+COURSE_TRANSISTOR = ROOT / "samples" / "nonlinear" / "ce_amplifier.cir"
+
+
+@dataclass(frozen=True)
+class Case:
+    """One command: its label, the deck it reads (a name in the decks folder) and netc's arguments after it."""
+
+    label: str
+    deck: str
+    arguments: tuple[str, ...] = ()
+    ngspice_deck: str | None = None  # the deck ngspice runs for the same answer; None where it has none
+
+
+def decks(folder: Path, *, bank: int) -> None:
+    """Write every deck the cases read into ``folder``; the ``*.sp`` ones carry the analysis ngspice runs."""
+    files = {
+        "rc.cir": RC + ".end\n",
+        "rc_op.sp": RC + ".op\n.end\n",
+        "rc_ac.sp": RC + ".ac dec 10 1 1e6\n.end\n",
+        "ce.cir": COURSE_TRANSISTOR.read_text(),  # carries its .op card
+        "ladder10.cir": rc_ladder(10),
+        "bank.cir": transistor_bank(bank),
+        "mesh.cir": rc_mesh(50, source="DC 0 AC 1", analyses=[".ac dec 20 1e3 1e8"]),
+    }
+    for name, text in files.items():
+        (folder / name).write_text(text)
+
+
+def cases() -> list[Case]:
+    """The commands timed, in the order printed."""
+    return [
+        Case("python -c pass", ""),
+        Case("import netc", ""),
+        Case("netc --help", ""),
+        Case("tf rc", "rc.cir"),
+        Case("compile rc", "rc.cir"),
+        Case("op rc", "rc.cir", ngspice_deck="rc_op.sp"),
+        Case("ac rc", "rc.cir", ("--sweep", "dec 10 1 1e6"), ngspice_deck="rc_ac.sp"),
+        Case("tf rc --symbolic", "rc.cir", ("--symbolic",)),
+        Case("tf ladder10 --symbolic", "ladder10.cir", ("--symbolic", "--output", "v(n10)")),
+        Case("tf ce_amplifier", "ce.cir", ("--output", "v(out)")),
+        Case("op ce_amplifier", "ce.cir", ngspice_deck="ce.cir"),
+        Case("op bank", "bank.cir", ngspice_deck="bank.cir"),
+        Case("ac mesh 50x50", "mesh.cir", ("--output", "v(x49_49)"), ngspice_deck="mesh.cir"),
+    ]
+
+
+def command(case: Case, folder: Path) -> list[str]:
+    """The process a case runs."""
+    if case.label == "python -c pass":
+        return [sys.executable, "-c", "pass"]
+    if case.label == "import netc":
+        return [sys.executable, "-c", "import netc"]
+    if case.label == "netc --help":
+        return [sys.executable, "-m", "netc", "--help"]
+    verb = case.label.split()[0]
+    return [sys.executable, "-m", "netc", verb, str(folder / case.deck), *case.arguments]
+
+
+def timed(argv: list[str], *, repeat: int, cwd: Path, env=None, warm: bool = False) -> tuple[float, float]:
+    """Median wall time and median CPU time (user + system of the child) [s] of ``repeat`` fresh runs.
+
+    ``warm``: one untimed run first (it writes the bytecode the timed runs read).
+    """
+    if warm:
+        subprocess.run(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=cwd, env=env, check=True)
+    walls, cpus = [], []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        child = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, cwd=cwd, env=env)
+        _, status, usage = os.wait4(child.pid, 0)
+        walls.append(time.perf_counter() - start)
+        cpus.append(usage.ru_utime + usage.ru_stime)
+        if os.waitstatus_to_exitcode(status) != 0:
+            raise RuntimeError(f"{' '.join(argv)} failed: {child.stderr.read().decode()[-2000:]}")
+        child.stderr.close()
+    return statistics.median(walls), statistics.median(cpus)
+
+
+def ngspice_timed(deck: Path, *, repeat: int) -> tuple[float, float]:
+    """``timed`` for ``ngspice -b`` on ``deck`` (no ``~/.spiceinit``: HOME is the decks folder)."""
+    if not ngspice.available():
+        return float("nan"), float("nan")
+    argv = ["ngspice", "-b", "-r", str(deck.with_suffix(".raw")), str(deck)]
+    return timed(argv, repeat=repeat, cwd=deck.parent, env={**os.environ, "HOME": str(deck.parent)})
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="a bank of 100 transistors, median of 3")
+    parser.add_argument("--repeat", type=int, default=None, help="runs per command (default 5, --quick 3)")
+    parser.add_argument("--only", default="", help="only the cases whose label contains this text")
+    parser.add_argument("--bytecode", action="store_true", help="keep compiled bytecode (in a temporary folder)")
+    args = parser.parse_args()
+    repeat = args.repeat or (3 if args.quick else 5)
+    print(f"whole process, median of {repeat}; load {os.getloadavg()[0]:.1f} (2 cores)")
+    unwritten = os.environ.get("PYTHONDONTWRITEBYTECODE") and not args.bytecode
+    print(
+        "bytecode: "
+        + ("not written (PYTHONDONTWRITEBYTECODE), netc's modules compile in every run" if unwritten else "kept")
+    )
+    print(
+        f"{'case':26s} {'netc wall':>10s} {'cpu':>8s} {'ngspice wall':>13s} {'cpu':>8s} {'ratio wall':>11s} {'cpu':>7s}"
+    )
+    with tempfile.TemporaryDirectory() as name:
+        folder = Path(name)
+        decks(folder, bank=100 if args.quick else 1000)
+        env = None
+        if args.bytecode:
+            env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+            env["PYTHONPYCACHEPREFIX"] = str(folder / "pycache")
+        for case in cases():
+            if args.only not in case.label:
+                continue
+            wall, cpu = timed(command(case, folder), repeat=repeat, cwd=ROOT, env=env, warm=args.bytecode)
+            line = f"{case.label:26s} {wall:9.3f}s {cpu:7.3f}s"
+            if case.ngspice_deck:
+                reference, reference_cpu = ngspice_timed(folder / case.ngspice_deck, repeat=repeat)
+                line += (
+                    f" {reference:12.3f}s {reference_cpu:7.3f}s {wall / reference:10.2f}x {cpu / reference_cpu:6.2f}x"
+                )
+            print(line, flush=True)
+    print(f"load {os.getloadavg()[0]:.1f} at the end")
+
+
+if __name__ == "__main__":
+    main()
