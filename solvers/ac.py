@@ -181,16 +181,47 @@ def _pivoted(reduced: Reduced, order, pencil: Ordered, rhs, s, which) -> np.ndar
 
 
 def _factor(reduced: Reduced, order, pencil: Ordered):
-    """A function s -> the solve b -> (s E - A)^-1 b by SuperLU; a singular matrix names what it leaves undetermined."""
+    """A function s -> the solve b -> (s E - A)^-1 b by SuperLU; a singular matrix names what it leaves undetermined.
+
+    The fill-reducing order depends on the pattern alone, the same at every
+    frequency: it is found once (``_fill_order``) and each matrix is
+    factored in it, so that no factorization orders the matrix again (that
+    took about half of each one's time).
+    """
+    place = _fill_order(pencil.E, pencil.A)
+    E, A = _in_order(pencil.E, place), _in_order(pencil.A, place)
 
     def factor(sk: complex):
-        M = sp.csc_array(sk * pencil.E - pencil.A)
         try:
-            return sparse_lu(M).solve
+            solve = sparse_lu(sp.csc_array(sk * E - A, dtype=complex), ordered=True).solve
         except RuntimeError:
-            raise _singular(reduced, order, M) from None
+            raise _singular(reduced, order, sk * pencil.E - pencil.A) from None
+
+        def solved(b: np.ndarray, trans: str = "N") -> np.ndarray:
+            x = np.empty(b.shape, dtype=complex)
+            x[place] = solve(np.asfortranarray(b[place], dtype=complex), trans=trans)
+            return x
+
+        return solved
 
     return factor
+
+
+def _fill_order(E, A) -> np.ndarray:
+    """The unknowns in SuperLU's fill-reducing order for the pattern of s E - A at every s != 0.
+
+    The order depends on the pattern alone; it is taken from a factorization
+    of a matrix of that pattern that is diagonally dominant, so that it exists
+    even where the pencil is singular.
+    """
+    pattern = sp.csc_array(abs(sp.csr_array(E)) + abs(sp.csr_array(A)))
+    dominant = pattern + sp.diags_array(abs(pattern).sum(axis=0) + abs(pattern).sum(axis=1) + 1.0)
+    # SuperLU's perm_c sends unknown i to place perm_c[i]; the unknowns by place:
+    return np.argsort(sparse_lu(sp.csc_array(dominant)).perm_c)
+
+
+def _in_order(M, place: np.ndarray) -> sp.csc_array:
+    return sp.csc_array(sp.csr_array(M)[place][:, place])
 
 
 def _singular(reduced: Reduced, order, matrix):

@@ -22,13 +22,14 @@ NARROW = 8
 _DIAGONAL_PIVOT = 0.1
 
 
-def sparse_lu(M):
+def sparse_lu(M, *, ordered: bool = False):
     """SuperLU's factors of a square sparse M, ordered by minimum degree on the pattern of M + M^T.
 
     MNA matrices are structurally symmetric but for controlled sources, so
     the symmetric ordering with diagonal pivots preferred (threshold partial
     pivoting) keeps the fill near that of a symmetric factorization, much
-    below a column ordering's.
+    below a column ordering's. ``ordered``: M is already in a fill-reducing
+    order (one found once for many matrices of one pattern), kept as it is.
 
     Raises
     ------
@@ -37,7 +38,7 @@ def sparse_lu(M):
     """
     return spla.splu(
         sp.csc_array(M),
-        permc_spec="MMD_AT_PLUS_A",
+        permc_spec="NATURAL" if ordered else "MMD_AT_PLUS_A",
         diag_pivot_thresh=_DIAGONAL_PIVOT,
         options={"SymmetricMode": True},
     )

@@ -148,3 +148,26 @@ def test_the_segmented_chain_flags_a_pivot_that_vanishes_inside_a_segment():
     s = np.array([0.5, 1 / np.sqrt(2), 2.0]) + 0j
     _, suspect = last_unknown(Banded(E, A, 1), np.eye(n)[0].astype(complex), s, segments=4)
     assert suspect.tolist() == [False, True, False]
+
+
+def test_the_factors_in_the_order_found_once_solve_both_ways_like_a_dense_solve():
+    """Each frequency's SuperLU factors, in the fill order found once for the pattern: M X = R and M^H X = R."""
+    import netc
+    from bench.shapes import random_network
+    from netc.compiler import build_descriptor
+    from netc.solvers.ac import _factor
+    from netc.solvers.condense import condense
+    from netc.solvers.ordering import permuted, toward
+
+    desc = build_descriptor(netc.parse(random_network(60, source="DC 0 AC 1", seed=2)), outputs=["v(k59)"])
+    reduced = condense(desc)
+    order = toward(np.array([reduced.names.index("v(k59)")]), reduced.E, reduced.A)
+    pencil = permuted(order, reduced.E, reduced.A)
+    factor = _factor(reduced, order, pencil)
+    R = np.random.default_rng(1).standard_normal((order.size, 3)) + 1j
+    for s in [0.0, 2j * np.pi * 1e6, 2j * np.pi * 3e9]:
+        M = (s * pencil.E - pencil.A).toarray()
+        solve = factor(s)
+        np.testing.assert_allclose(solve(R), np.linalg.solve(M, R), rtol=1e-10, atol=0)
+        np.testing.assert_allclose(solve(R, trans="H"), np.linalg.solve(M.conj().T, R), rtol=1e-10, atol=0)
+        np.testing.assert_allclose(solve(R[:, 0]), np.linalg.solve(M, R[:, 0]), rtol=1e-10, atol=0)
