@@ -9,6 +9,7 @@ relative, within 240 dB of the peak) and against a tight ngspice run
     python bench/bench_shapes.py                  # the sizes of issue 22
     python bench/bench_shapes.py --quick          # about ten times smaller
     python bench/bench_shapes.py --only mesh --repeat 1
+    python bench/bench_shapes.py --only AC --in-process   # the AC solve alone against a per-frequency LU
 
 The shapes: an RLC line matched at both ends whose wave reaches the far end
 at a tenth of the run (``bench.shapes.busy_line``), square RC meshes driven
@@ -26,6 +27,7 @@ wall time).
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import statistics
 import subprocess
@@ -236,6 +238,45 @@ def accuracy(case: Case) -> None:
           flush=True)  # fmt: skip
 
 
+def in_process(case: Case, n: int) -> None:
+    """netc's AC solve of the compiled descriptor against its own per-frequency LU, in this process.
+
+    Both solve the same descriptor at the same frequencies with
+    ``netc.solvers.ac``; the reference with the projection sweep switched
+    off, so that every frequency of a wide sparse system takes its own
+    pivoting LU (SuperLU, on the threads ``ac`` uses). Narrow systems take the
+    same path both times. Prints both times, their ratio and the largest
+    relative difference (floored at 160 dB below the peak, as the sweep's
+    tolerance is).
+    """
+    import netc
+    from netc.compiler import build_descriptor
+    from netc.solvers import sweep_frequencies
+
+    solver = importlib.import_module("netc.solvers.ac")
+    output = _output(case, n)
+    desc = build_descriptor(netc.parse(case.build(n, [])), outputs=[output])
+    freqs = sweep_frequencies(*case.analysis[1:])
+    before = os.getloadavg()[0]
+    start = time.perf_counter()
+    ours = solver.ac(desc, freqs)[1][output]
+    seconds = time.perf_counter() - start
+    sweep_points = solver._SWEEP_POINTS
+    solver._SWEEP_POINTS = sys.maxsize  # the sweep off: a LU per frequency
+    try:
+        start = time.perf_counter()
+        reference = solver.ac(desc, freqs)[1][output]
+        direct = time.perf_counter() - start
+    finally:
+        solver._SWEEP_POINTS = sweep_points
+    size = np.abs(reference)
+    scale = np.maximum(size, 1e-8 * size.max())
+    error = float(np.max(np.abs(ours - reference) / scale))
+    print(f"  {case.name:22s} {n:6d}  netc.solvers.ac {seconds:7.2f}s  LU per frequency {direct:7.2f}s  "
+          f"ratio {direct / seconds:5.1f}x  largest relative difference {error:.1e}  load {before:.1f}-"
+          f"{os.getloadavg()[0]:.1f}", flush=True)  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="circuits about ten times smaller")
@@ -243,8 +284,17 @@ def main() -> None:
     parser.add_argument("--only", default="", help="run only the cases whose name contains this (case-insensitive)")
     parser.add_argument("--timeout", type=float, default=1800.0, help="seconds before a run is stopped")
     parser.add_argument("--no-accuracy", action="store_true", help="skip the accuracy checks")
+    parser.add_argument(
+        "--in-process", action="store_true", help="time only the AC solves, in process, against a LU per frequency"
+    )
     args = parser.parse_args()
     chosen = [c for c in cases(args.quick) if args.only.lower() in c.name.lower()]
+    if args.in_process:
+        print("AC solve in process (descriptor compiled; ratio = LU per frequency / netc)")
+        for case in chosen:
+            if case.analysis[0] == "ac":
+                in_process(case, case.quick if args.quick else case.size)
+        return
     print(f"{os.cpu_count()} CPUs; whole process, median of {args.repeat} [range]; ratio = ngspice / netc")
     with tempfile.TemporaryDirectory(prefix="netc-shapes-") as folder:
         for case in chosen:
