@@ -21,12 +21,17 @@ point of the stationary iteration
 
 which contracts by about |s - s_k| / |s_k - pole| per step. A point is
 accepted only when the iteration is seen to contract (each step's change at
-most ``_CONTRACTION`` of the one before) and the error left in each output,
-estimated by the geometric series of the last change, is at most ``_TOL`` of
-that output's own magnitude (for points more than 160 dB below the
+most ``_CONTRACTION`` of the one before) and the error left in each output
+is at most ``_TOL`` of that output's own magnitude (for points more than 160 dB below the
 output's peak over the band, whose value means little to that relative
 precision, of ``_FLOOR`` times the peak instead; and never below the rounding
-of the output map itself). A point that fails becomes a new shift (solved
+of the output map itself). That error is estimated twice and the larger
+taken: by the geometric series of the output's last changes, and by the
+dual-weighted residual w^H rho, the outputs' adjoint solution w times the
+residual rho = -(s - s_k) E (last change) that the steps leave, with w the
+adjoint at the shift (in hand there), enlarged by 1 / (1 - contraction) for
+the distance to s. The second sees errors the first misses when an output is
+many decades below the state it is read from. A point that fails becomes a new shift (solved
 exactly, and its solutions join the basis), a few at a time, for at most
 ``_ROUNDS`` rounds of checks. The shifts start at the ends
 and middle of the band (log scale) and grow greedily where the projection's
@@ -132,7 +137,7 @@ def projected_sweep(
         return Sweep(np.full((C.shape[0], s.size), np.nan, dtype=complex), np.arange(s.size), np.zeros(0, np.int64))
     E, A = sp.csr_array(E), sp.csr_array(A)
     basis = ProjectionBasis(E, A, rhs)
-    solvers: dict[int, Callable] = {}
+    solvers: dict[int, _Shift] = {}
     Y = np.full((C.shape[0], s.size), np.nan, dtype=complex)
     _add_shifts(_initial(s), s, rhs, basis, solvers, Y, C, F, factor)
     left = np.setdiff1d(np.arange(s.size), list(solvers))
@@ -171,6 +176,20 @@ def _initial(s: np.ndarray) -> list[int]:
     return list(dict.fromkeys([*ends, middle]))
 
 
+@dataclass(frozen=True)
+class _Shift:
+    """A factored shift s_k: its solve, and w_k^H E for the outputs' adjoint solutions w_k there (None: too many).
+
+    With the adjoint solution w of M(s)^H w = (C + sF)^H, the output error
+    of a corrected solution whose residual is rho is w^H rho; the correction
+    steps leave rho = -(s - s_k) E (their last change), so w_k^H E weighs
+    that change into the outputs (``_judged``).
+    """
+
+    solve: Callable
+    weights: np.ndarray | None
+
+
 def _add_shifts(indices, s, rhs, basis: ProjectionBasis, solvers, Y, C, F, factor) -> bool:
     """Factor M(s_k) at each new shift, solve exactly there, and add the solution and its derivatives to V.
 
@@ -180,7 +199,7 @@ def _add_shifts(indices, s, rhs, basis: ProjectionBasis, solvers, Y, C, F, facto
     solves = threaded_map(factor, s[indices])
     grown = False
     for k, solve in zip(indices, solves):
-        solvers[k] = solve
+        solvers[k] = _Shift(solve, None)
         x = solve(rhs)
         Y[:, k] = C @ x + s[k] * (F @ x)
         grown |= basis.add(x)
@@ -192,7 +211,9 @@ def _add_shifts(indices, s, rhs, basis: ProjectionBasis, solvers, Y, C, F, facto
         if C.shape[0] > _ADJOINTS:
             continue
         adjoint = (C + s[k] * F).conj().toarray().T if sp.issparse(C) else (C + s[k] * F).conj().T
-        for column in solve(np.asfortranarray(adjoint.astype(complex)), trans="H").T:
+        adjoints = solve(np.asfortranarray(adjoint.astype(complex)), trans="H")
+        solvers[k] = _Shift(solve, np.asarray(basis.E.T @ adjoints.conj()).T)
+        for column in adjoints.T:
             grown |= basis.add(column)
     return grown
 
@@ -266,7 +287,7 @@ def _verified(basis: ProjectionBasis, s, left, solvers, C, F, peak):
     return badness <= 1.0, values, badness
 
 
-def _corrected(basis: ProjectionBasis, V, sj, coefficients, solve, shift, C, F, peak):
+def _corrected(basis: ProjectionBasis, V, sj, coefficients, factored: _Shift, shift, C, F, peak):
     """The outputs of V y + e after the correction steps with the factors of ``shift``, and their badness.
 
     Each point takes at least ``_MIN_STEPS`` steps and at most ``_MAX_STEPS``,
@@ -275,6 +296,7 @@ def _corrected(basis: ProjectionBasis, V, sj, coefficients, solve, shift, C, F, 
     (estimated output error / tolerance); a point is accepted when it is at
     most 1.
     """
+    solve = factored.solve
     X = V @ coefficients.T
     residual = basis.rhs[:, None] - (basis.E @ X) * sj + basis.A @ X
     start = solve(np.asfortranarray(residual))
@@ -293,8 +315,9 @@ def _corrected(basis: ProjectionBasis, V, sj, coefficients, solve, shift, C, F, 
         correction[:, a] = following
         if step < _MIN_STEPS:
             continue
+        dual = None if factored.weights is None else np.abs(sj[a] - shift) * np.abs(factored.weights @ change[:, a])
         values[:, a], badness[a] = _judged(
-            X[:, a] + following, change[:, a], previous_change, sj[a], contraction[a], C, F, peak
+            X[:, a] + following, change[:, a], previous_change, sj[a], contraction[a], C, F, peak, dual
         )
         active = a[(badness[a] > 1) & (contraction[a] <= _CONTRACTION)]
         if not active.size:
@@ -302,14 +325,22 @@ def _corrected(basis: ProjectionBasis, V, sj, coefficients, solve, shift, C, F, 
     return values, badness
 
 
-def _judged(X, change, previous_change, sj, contraction, C, F, peak):
-    """The outputs of the corrected solutions X and their badness (see ``_corrected``)."""
+def _judged(X, change, previous_change, sj, contraction, C, F, peak, dual):
+    """The outputs of the corrected solutions X and their badness (see ``_corrected``).
+
+    Two estimates of the error left in each output, the larger taken: the
+    geometric series of the output's last changes, and the dual-weighted
+    residual ``dual`` (|w_k^H rho|, outputs x points; None without adjoints),
+    enlarged by 1 / (1 - q) since w_k is the adjoint at the shift, not at s.
+    """
     values = C @ X + (F @ X) * sj
     # the error left is the sum of the changes still to come: at most q / (1 - q) of the last one
     q = np.minimum(contraction, 0.99)
     last = np.abs(C @ change + (F @ change) * sj)
     before = np.abs(C @ previous_change + (F @ previous_change) * sj)
     error = (q / (1 - q)) * np.maximum(last, q * before)
+    if dual is not None:
+        error = np.maximum(error, dual / (1 - q))
     rounding = 4 * np.finfo(float).eps * (abs(C) @ np.abs(X) + (abs(F) @ np.abs(X)) * np.abs(sj))
     allowed = np.maximum(_TOL * np.maximum(np.abs(values), _FLOOR * peak[:, None]), rounding)
     relative = np.max(error / _positive(allowed), axis=0) if values.shape[0] else np.zeros(sj.size)

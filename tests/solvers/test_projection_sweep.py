@@ -90,6 +90,27 @@ def test_a_50_by_50_mesh_takes_the_sweep_by_default(sweeps, monkeypatch):
     assert len(sweeps) == 1 and sweeps[0].shifts.size <= freqs.size // 4
 
 
+def test_accepted_points_of_a_50_by_50_mesh_keep_1e_10_of_the_output_against_a_lu_per_frequency(sweeps, monkeypatch):
+    """The promise itself: 1e-10 of each output (of 1e-8 of its peak below that), not the tests' 1e-8.
+
+    Past 50 MHz the far corner is 1e-14 to 1e-17 of its peak; judged by the
+    series of its changes alone, a point there was accepted 3.7 times past
+    the promise. The dual-weighted residual (the adjoint at the shift times
+    the correction's residual) estimates that error too.
+    """
+    monkeypatch.setattr(_ac_module, "_SWEEP_SIZE", 2000)
+    desc = build_descriptor(netc.parse(rc_mesh(50, source="DC 0 AC 1")), outputs=["v(x49_49)"])
+    freqs = sweep_frequencies("dec", 20, 1e3, 1e8)
+    ours = ac(desc, freqs)[1]["v(x49_49)"]
+    assert len(sweeps) == 1 and sweeps[0].pending.size < freqs.size // 2
+    monkeypatch.setattr(_ac_module, "_SWEEP_POINTS", 10**9)  # the reference: a pivoting LU per frequency
+    reference = ac(desc, freqs)[1]["v(x49_49)"]
+    assert len(sweeps) == 1
+    size = np.abs(reference)
+    error = np.abs(ours - reference) / np.maximum(size, 1e-8 * size.max())
+    assert error.max() <= 1e-10, (float(error.max()), freqs[int(np.argmax(error))])
+
+
 def test_a_small_system_is_factored_per_frequency(sweeps, monkeypatch):
     monkeypatch.setattr(_ac_module, "_SWEEP_SIZE", 2000)
     _compare(rc_mesh(14, source="DC 0 AC 1"), ["v(x13_13)"], sweep_frequencies("dec", 20, 1e3, 1e9))
