@@ -29,8 +29,8 @@ import math
 import re
 import sys
 
+from .card import Card
 from .kinds import KINDS
-from .preprocess import Card
 from .records import (
     AC_SWEEPS,
     ANALYSIS_WORDS,

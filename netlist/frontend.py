@@ -17,6 +17,7 @@ from collections.abc import Mapping
 
 from .assemble import assemble_directives
 from .behavioural import BEHAVIOURAL_CLASSES, bind_controls
+from .bulk import PlainBlock
 from .circuit import Circuit, SourceFile, text_sha256
 from .collector import collector_paused
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
@@ -47,8 +48,15 @@ def _stop_on_errors(diagnostics: list[Diagnostic], cls: type[NetlistError] = Net
 
 
 def _records(cards, diagnostics: list[Diagnostic], limits: Limits) -> list:
-    """The record of every card: `fast_elements` where it answers, the grammar elsewhere."""
-    records = fast_elements(cards)
+    """The record of every card: `fast_elements` where it answers, the grammar elsewhere.
+
+    A `PlainBlock` (`netc.netlist.bulk`) is its own record: the records of its cards, in one.
+    """
+    if PlainBlock in map(type, cards):
+        read = iter(fast_elements([card for card in cards if type(card) is not PlainBlock]))
+        records = [card if type(card) is PlainBlock else next(read) for card in cards]
+    else:
+        records = fast_elements(cards)
     failures = 0
     limited = False
     for index in [k for k, record in enumerate(records) if record is None]:
@@ -66,13 +74,26 @@ def _records(cards, diagnostics: list[Diagnostic], limits: Limits) -> list:
                                                        "fix these first")) from None  # fmt: skip
     _stop_on_errors(diagnostics, LimitError if limited else NetlistError)
     records = [record for record in records if record is not None]
-    if len(records) > limits.max_elements:
-        elements = [k for k, record in enumerate(records) if type(record) is ElementCard]
-        if len(elements) > limits.max_elements:
-            extra = records[elements[limits.max_elements]]
+    if len(records) > limits.max_elements or PlainBlock in map(type, records):
+        extra = _element(records, limits.max_elements)
+        if extra is not None:
             raise LimitError(*diagnostics, error(extra.span, f"the netlist has more than {limits.max_elements} elements",
                                                  "raise Limits.max_elements if the circuit is really this large"))  # fmt: skip
     return records
+
+
+def _element(records: list, number: int) -> ElementCard | None:
+    """The record of element ``number`` (0-based) of ``records``, counting a block's cards; None when there are fewer."""
+    for record in records:
+        if type(record) is ElementCard:
+            if number == 0:
+                return record
+            number -= 1
+        elif type(record) is PlainBlock:
+            if number < len(record):
+                return record.rows.record(record.start + number)
+            number -= len(record)
+    return None
 
 
 def parse(text: str, filename: str = "<string>", *, limits: Limits = Limits(),
@@ -132,7 +153,7 @@ def read_records(text: str, filename: str, diagnostics: list[Diagnostic], *, lim
         raise LimitError(error(Span(filename, 1, 1), f"the netlist is larger than {limits.max_file_bytes} bytes",
                                "raise Limits.max_file_bytes if it really is this large"))  # fmt: skip
     read.append(SourceFile(filename, text_sha256(text)))
-    title, cards = split_cards(text, filename, diagnostics, limits=limits)
+    title, cards = split_cards(text, filename, diagnostics, limits=limits, blocks=True)
     if reads_as_card(title):
         diagnostics.append(warning(Span(filename, 1, 1), f"the first line is the title, so {title[:40]!r} is not read as a card",
                                    "SPICE always takes the first line as the title; add a title line above it"))  # fmt: skip

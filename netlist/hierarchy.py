@@ -16,6 +16,7 @@ from __future__ import annotations
 from collections import Counter
 from dataclasses import dataclass, field
 
+from .bulk import PlainBlock
 from .conditionals import Conditional
 from .diagnostics import Diagnostic, Span, error, warning
 from .records import (
@@ -52,7 +53,8 @@ class Definition:
         an instance may set any of them, as in ngspice 39 (which moves a subcircuit's ``.param``
         cards onto its ``.subckt`` line): its value wins over the ``.param``, which wins over the default
     defaults : the ``.subckt`` line's parameter names (a ``.param`` may redefine them without a warning)
-    body : element and ``X`` cards in order, and `Conditional` blocks of them
+    body : element and ``X`` cards in order, and `Conditional` blocks of them (and, at the top
+        level, `netc.netlist.bulk.PlainBlock` runs of plain cards)
     children : the definitions nested here, by lower-case name
     models : the ``.model`` cards of this level, by lower-case name
     """
@@ -166,6 +168,11 @@ def build_hierarchy(records: list[Record], diagnostics: list[Diagnostic]):
         level, blocks = stack[-1], opened[-1]
         if type(record) is ElementCard:  # the common case first
             (blocks[-1].branches[-1][1] if blocks else level.body).append(record)
+        elif type(record) is PlainBlock:  # the top level's own cards stay one block; elsewhere, its cards
+            if blocks or len(stack) > 1:
+                (blocks[-1].branches[-1][1] if blocks else level.body).extend(record.records())
+            else:
+                level.body.append(record)
         elif isinstance(record, ConditionCard):
             _condition(record, blocks, level.body, directives, diagnostics)
         elif isinstance(record, ParamCard):

@@ -210,8 +210,8 @@ def expand_includes(
         When includes nest deeper than ``limits.max_include_depth``, or
         include more files or more text than the limits allow.
     """
-    if not any(card.text[0] == "." and _word(card) in _SPLICED for card in cards):
-        return cards
+    if not any(type(card) is Card and card.text[0] == "." and _word(card) in _SPLICED for card in cards):
+        return cards  # (a file with an include holds no `netc.netlist.bulk.PlainBlock`)
     out: list[Card] = []
     root = os.path.realpath(file) if not file.startswith("<") else file
     expander = _Expander(diagnostics, limits, sandbox, parse, size, [] if files is None else files)

@@ -11,52 +11,18 @@ any character of the card text maps back to its file position.
 from __future__ import annotations
 
 import re
-from bisect import bisect_right
-from typing import NamedTuple
+from collections.abc import Iterator
+from itertools import repeat
 
+from . import bulk
+from .bulk import STRUCTURE_WORDS, PlainBlock, PlainLines, dissolved, plain_lines
+from .card import Card
 from .diagnostics import Diagnostic, LimitError, Span, error, warning
 from .limits import Limits
 
 __all__ = ["Card", "split_cards"]
 
 _DOLLAR_COMMENT = re.compile(r"(?:^|(?<=\s))\$")
-
-
-class Card(NamedTuple):
-    """One logical card: its text (continuations joined by one space) and its source map.
-
-    A named tuple, without a ``__dict__``: a big netlist makes a million of
-    these. (The garbage collector still tracks each: CPython stops tracking
-    only exact tuples of untracked items, never a subclass.)
-
-    Attributes
-    ----------
-    text : the card, comments and ``+`` markers removed, without surrounding spaces
-    file, line, column : where the card's first character is (1-based)
-    pieces : for joined cards, ``(offset, line, column)`` of each continuation's
-        first character, where offset counts from the start of ``text``
-    """
-
-    text: str
-    file: str
-    line: int
-    column: int
-    pieces: tuple = ()
-
-    @property
-    def span(self) -> Span:
-        return Span(self.file, self.line, self.column)
-
-    def span_at(self, offset: int) -> Span:
-        """The source position of character ``offset`` of the text (the end of the card when past it)."""
-        if self.pieces and offset >= self.pieces[0][0]:
-            index = bisect_right([p[0] for p in self.pieces], offset) - 1
-            start, line, column = self.pieces[index]
-            return Span(self.file, line, column + offset - start)
-        return Span(self.file, self.line, self.column + offset)
-
-    def __repr__(self) -> str:
-        return f"Card({self.text!r} at {self.span})"
 
 
 def _strip_comment(line: str) -> str:
@@ -89,7 +55,8 @@ def split_cards(
     *,
     limits: Limits = Limits(),
     has_title: bool = True,
-) -> tuple[str | None, list[Card]]:
+    blocks: bool = False,
+) -> tuple[str | None, list]:
     """Split netlist ``text`` into its title and its cards.
 
     Parameters
@@ -100,10 +67,14 @@ def split_cards(
     limits : ``max_line_length`` and ``max_card_length`` apply
     has_title : True for the netlist itself, whose first line is the title;
         False for included files
+    blocks : True to read the runs of plain lines of a big file a block at a
+        time (`netc.netlist.bulk`): each run is one `PlainBlock` among the
+        cards, unless the file has subcircuits, conditionals or includes
 
     Returns
     -------
-    (title, cards) ; the title is None when ``has_title`` is False.
+    (title, cards) ; the title is None when ``has_title`` is False; the cards
+        are `Card` and, with ``blocks``, `PlainBlock` items.
 
     Raises
     ------
@@ -123,10 +94,17 @@ def split_cards(
             )
         title = _clean(lines[0]).strip()
         start = 1
-    cards: list[Card] = []
+    cards: list = []
     append, new = cards.append, tuple.__new__  # a Card made by tuple.__new__: one Python-level call fewer a card
     control: Span | None = None
-    for number in range(start, len(lines)):
+    plain = _plain_lines(text, lines, file, start, max_line) if blocks else None
+    runs = _runs(plain, start, len(lines))
+    structured = False
+    for number, block in runs:
+        if block is not None:
+            if control is None:
+                append(block)
+            continue
         line = lines[number]
         if len(line) > max_line:
             raise LimitError(
@@ -163,6 +141,7 @@ def split_cards(
             if word == ".end":
                 _after_end(lines, number + 1, file, diagnostics)
                 break
+            structured = structured or word in STRUCTURE_WORDS
         elif control is not None:
             continue
         elif first == "+":
@@ -170,6 +149,8 @@ def split_cards(
                 diagnostics.append(error(Span(file, number + 1, column), "continuation line '+' with no card to continue",
                                          "the first line is the title: cards start on the second line"))  # fmt: skip
                 continue
+            if type(cards[-1]) is PlainBlock:  # the block's last card goes on here: it is no plain card
+                cards[-1:] = cards[-1].without_last()
             cards[-1] = _continue(cards[-1], stripped, number + 1, column)
             if len(cards[-1].text) > limits.max_card_length:
                 message = f"{cards[-1].text.split(None, 1)[0][:40]}: the card with its '+' continuations is longer than {limits.max_card_length} characters"
@@ -182,7 +163,7 @@ def split_cards(
     if control is not None:  # ngspice 39 reads the script to the end of the file ("Missing .endc statement!")
         diagnostics.append(warning(control, ".control has no .endc: every line after it was skipped, as ngspice "
                                    "skips them", "add .endc where the ngspice script ends"))  # fmt: skip
-    return title, cards
+    return title, dissolved(cards) if structured and plain is not None else cards
 
 
 def _too_long(limit: int, what: str, fix: str) -> tuple[str, str]:
@@ -211,3 +192,22 @@ def _after_end(lines: list[str], number: int, file: str, diagnostics: list[Diagn
                 "ngspice 39 would go on reading it; move it above .end or delete it",
             ))  # fmt: skip
             return
+
+
+def _plain_lines(text: str, lines: list[str], file: str, start: int, max_line: int) -> PlainLines | None:
+    """`netc.netlist.bulk.plain_lines` of a file long enough to gain from it, else None."""
+    if len(lines) < bulk.MIN_LINES:  # (read when called, so that a test can lower it)
+        return None
+    return plain_lines("\n".join(lines), lines, file, first=start, max_line=max_line)
+
+
+def _runs(plain: PlainLines | None, start: int, stop: int) -> Iterator[tuple[int, PlainBlock | None]]:
+    """Lines ``start`` to ``stop`` as (number, None) for those read one by one, and each run of consecutive
+    rows of ``plain`` as (its first line, its `PlainBlock`) in its place."""
+    number = start
+    for block in [] if plain is None else plain.blocks():
+        first = plain.index[block.start]
+        yield from zip(range(number, first), repeat(None))
+        yield first, block
+        number = first + len(block)
+    yield from zip(range(number, stop), repeat(None))

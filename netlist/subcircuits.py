@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+from .bulk import PlainBlock, block_elements, element_counter
 from .conditionals import Conditional, every_item, taken
 from .devices import BEHAVIOURAL_KINDS, DEVICE_KINDS, build_behavioural, build_device
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
@@ -133,11 +134,13 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
 
     def walk(items: list, level: Definition, chain: list, total: _Size) -> _Size:
         """``total`` grown by ``items`` of ``level``: a `Conditional` block by its largest branch."""
-        calls = [(k, item) for k, item in enumerate(items) if type(item) is not ElementCard or item.kind == "subckt"]
-        plain = 0  # element cards (all but the calls) counted so far
-        for done, (k, card) in enumerate(calls):
-            total = total._replace(elements=total.elements + k - done - plain)
-            plain = k - done
+        calls = [(k, item) for k, item in enumerate(items) if type(item) is Conditional or type(item) is ElementCard
+                 and item.kind == "subckt"]  # fmt: skip
+        count = element_counter(items)
+        after = 0  # the index after the last call counted
+        for k, card in calls:
+            total = total._replace(elements=total.elements + count(after, k))
+            after = k + 1
             if type(card) is Conditional:
                 grown = [walk(branch, level, chain, total) for _, branch in card.branches]
                 total = _Size(*(max(values) for values in zip(*grown)))
@@ -167,7 +170,7 @@ def check_hierarchy(top: Definition, diagnostics: list[Diagnostic], *, limits: L
             total = _Size(total.elements + inner.elements, total.instances + inner.instances,
                           total.params + inner.params, max(total.depth, inner.depth + 1))  # fmt: skip
             check(card, total, inner)
-        return total._replace(elements=total.elements + len(items) - len(calls) - plain)
+        return total._replace(elements=total.elements + count(after, len(items)))
 
     total = visit(top, [])
     return targets, total.elements
@@ -396,6 +399,9 @@ class _Flattener:
         if Conditional in map(type, body):  # (a C-level scan: big flat bodies have none)
             body = list(taken(body, self.decider(scope, prefix)))
         for card in body:
+            if type(card) is PlainBlock:
+                self.block(card)
+                continue
             kind, name, nodes, fields, refs, where = card
             cls = classes[kind]
             if local is None and not refs and len(fields) == 1:
@@ -435,6 +441,10 @@ class _Flattener:
             pins = {pin.lower(): outer(node) for pin, node in zip(target.pins, card.nodes)}
             self.expand(target, inner, f"{name}.", self._local(pins, f"{name}."))
             del self.path[id(target)]
+
+    def block(self, block: PlainBlock) -> None:
+        """The elements of a block of the top level's plain cards: what the common top-level card above builds."""
+        self.elements += block_elements(block, self.spelled, self.canon)
 
     def _local(self, pins: dict[str, str], prefix: str):
         global_nodes = self.global_nodes

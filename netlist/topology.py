@@ -19,6 +19,7 @@ from __future__ import annotations
 from collections import Counter
 from operator import itemgetter
 
+from .branch_columns import branch_columns
 from .circuit import GROUND, Circuit
 from .diagnostics import Diagnostic, Span, error, warning
 from .elements import VCCS, Element, OpAmp, VoltageSource
@@ -28,6 +29,8 @@ from .semiconductors import Mosfet
 __all__ = ["build_graph", "check_topology", "dc_floating_nodes", "branches"]
 
 _SHOWN_NODES = 8
+#: circuits of this many elements or more are checked with numpy where they can be (`_check_columns`)
+_COLUMNS_FROM = 5000
 #: loops named one by one; the rest are counted
 _MAX_LOOPS = 100
 #: class -> role, for the kinds that are always one branch n+ -> n- of one role (the quick case of `_items`)
@@ -222,6 +225,10 @@ def check_topology(circuit: Circuit) -> list[Diagnostic]:
                 Span(circuit.file, 1, 1), "the netlist has no elements", "the first line is the title; cards follow it"
             )
         ]
+    if len(elements) >= _COLUMNS_FROM:
+        found = _check_columns(circuit)
+        if found is not None:
+            return found
     items = _items(elements)
     if not any(a == GROUND or b == GROUND for _, a, b, _ in items):
         return [
@@ -238,6 +245,60 @@ def check_topology(circuit: Circuit) -> list[Diagnostic]:
     if len(joined.parent) - joins > 1:
         _cut_off(circuit, items, joined, others, diagnostics)
     diagnostics.extend(_dangling(elements, items))
+    return diagnostics
+
+
+def _check_columns(circuit: Circuit) -> list[Diagnostic] | None:
+    """`check_topology` of a big circuit of single-branch elements, with numpy; None for any other circuit.
+
+    The same checks on node numbers: ground, voltage-defined loops (on
+    those branches alone), connectedness (connected components of the
+    conducting branches) and connection counts; a circuit with a part cut
+    off gets None, so that `check_topology` names the part.
+    """
+    import numpy as np
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    elements = circuit.elements
+    number = dict(zip(circuit.nodes, range(1, len(circuit.nodes) + 1)))
+    number.setdefault(GROUND, 0)
+    if len(number) != len(circuit.nodes) + 1 or number[GROUND] != 0:
+        return None
+    index, pos, neg, roles = branch_columns(elements, _SINGLE_BRANCH)
+    try:
+        a = np.fromiter(map(number.__getitem__, pos), np.int64, len(pos))
+        b = np.fromiter(map(number.__getitem__, neg), np.int64, len(neg))
+    except KeyError:  # a node the circuit does not list
+        return None
+    codes = {role: k for k, role in enumerate(sorted(set(roles)))}
+    role = np.fromiter(map(codes.__getitem__, roles), np.int64, len(roles))
+    if not (a == 0).any() and not (b == 0).any():
+        return [
+            error(elements[0].span, "no element connects to ground (node 0)", "SPICE circuits need a node 0 (or gnd)")
+        ]
+    diagnostics: list[Diagnostic] = []
+    voltage = np.flatnonzero(np.isin(role, [codes[r] for r in VOLTAGE_DEFINED if r in codes])).tolist()
+    _voltage_loops(elements, [(index[k], pos[k], neg[k], roles[k]) for k in voltage], diagnostics)
+    size = len(number)
+    touched = np.zeros(size, bool)
+    touched[a], touched[b] = True, True
+    conducting = np.isin(role, [codes[r] for r in CONDUCTING if r in codes])
+    edges = coo_matrix((np.ones(int(conducting.sum())), (a[conducting], b[conducting])), shape=(size, size))
+    _, labels = connected_components(edges, directed=False)
+    if len(np.unique(labels[touched])) > 1:
+        return None
+    counts = np.bincount(a, minlength=size) + np.bincount(b, minlength=size)
+    lonely = (counts == 1) & (np.arange(size) != 0)
+    if "passive" in codes:
+        for k in np.flatnonzero((role == codes["passive"]) & (lonely[a] | lonely[b])).tolist():
+            element = elements[index[k]]
+            for node, at in ((pos[k], a[k]), (neg[k], b[k])):
+                if lonely[at]:
+                    diagnostics.append(warning(element.span, f"node {node!r} has only one connection ({element.name})",
+                                               "a dangling node carries no current; check the node names"))  # fmt: skip
+    shorted = [(index[k], pos[k], neg[k], roles[k]) for k in np.flatnonzero(a == b).tolist()]
+    diagnostics.extend(_shorted(elements, shorted))
     return diagnostics
 
 
@@ -356,7 +417,12 @@ def _dangling(elements, items) -> list[Diagnostic]:
                 element = elements[index]
                 found.append(warning(element.span, f"node {node!r} has only one connection ({element.name})",
                                      "a dangling node carries no current; check the node names"))  # fmt: skip
-    shorted = [item for item in items if item[1] == item[2]]
+    return found + _shorted(elements, [item for item in items if item[1] == item[2]])
+
+
+def _shorted(elements, shorted) -> list[Diagnostic]:
+    """Warnings for the elements whose branches ``shorted`` (items of `_items`) have both ends on one node."""
+    found = []
     devices = Counter(index for index, *_ in shorted)
     for index, a, _, role in shorted:
         element = elements[index]
