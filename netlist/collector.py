@@ -9,6 +9,14 @@ of reading a flat netlist of 10^5 cards and finds nothing to free. Holding it
 off while the netlist is read, and letting it run again afterwards, costs
 nothing in memory: whatever the reading leaves as garbage is collected as
 soon as the collector runs again.
+
+A big read leaves millions of young objects (the elements and their
+spans), which the collector, left to itself, would walk three times as they
+age from its youngest generation to its oldest, the first time at the next
+allocation. One full collection on the way out walks them once and puts
+them in the oldest generation, the way a full collection walks the
+heap when that much has been allocated; a small read leaves the collector
+to its own schedule.
 """
 
 from __future__ import annotations
@@ -17,7 +25,10 @@ import gc
 from collections.abc import Iterator
 from contextlib import contextmanager
 
-__all__ = ["collector_paused"]
+__all__ = ["collector_paused", "YOUNG"]
+
+#: a read that leaves more young objects than this ends with one full collection
+YOUNG = 200_000
 
 
 @contextmanager
@@ -45,3 +56,5 @@ def collector_paused() -> Iterator[None]:
     finally:
         if enabled:
             gc.enable()
+            if gc.get_count()[0] > YOUNG:  # a big read: walk its objects once, not once per generation
+                gc.collect()

@@ -37,3 +37,15 @@ def test_nested_pauses_restore_the_outer_state():
             assert not gc.isenabled()
         assert not gc.isenabled()  # the inner block found it off and leaves it off
     assert gc.isenabled()
+
+
+def test_a_big_read_ends_with_one_full_collection_and_a_small_one_does_not():
+    before = gc.get_stats()[2]["collections"]
+    with collector_paused():
+        kept = [[k] for k in range(300_000)]  # young, tracked objects (the elements of a big read)
+    assert gc.get_stats()[2]["collections"] == before + 1
+    assert gc.get_count()[0] < 1000  # walked and promoted: nothing young is left to walk again
+    with collector_paused():
+        small = [[k] for k in range(100)]
+    assert gc.get_stats()[2]["collections"] == before + 1
+    assert len(kept) + len(small) == 300_100
