@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from itertools import compress, repeat
 from os import PathLike
 
 from netc.netlist.circuit import AcSweep, Circuit
@@ -363,7 +364,8 @@ def ac(
                 None, "the netlist has no .ac line", 'give the frequencies, e.g. --sweep "dec 20 1 1e6"'
             )
         freqs = sweep_frequencies(*(sweep or (card.variation, card.points, card.fstart, card.fstop)))
-    sources = [e for e in circuit.elements if isinstance(e, (el.VoltageSource, el.CurrentSource))]
+    kinds = (el.VoltageSource, el.CurrentSource)  # (a C-level scan: a big circuit has few sources)
+    sources = list(compress(circuit.elements, map(isinstance, circuit.elements, repeat(kinds))))
     if sources and not any(e.ac_magnitude for e in sources):
         message, hint = no_ac_values(sources)
         from .warning import issue

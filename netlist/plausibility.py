@@ -23,6 +23,8 @@ non-physical, and even a resistive load gives its model a growing mode.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from itertools import repeat
+from operator import attrgetter, call, ge
 
 import numpy as np
 
@@ -34,6 +36,17 @@ __all__ = ["negative_value_warnings", "coupling_warnings"]
 
 #: element class -> (what its value is, unit, what a negative value does), for the kinds warned about
 _PASSIVE = {kind.cls: (kind.value, kind.unit, kind.negative) for kind in KINDS if kind.negative}
+
+#: element class -> the getter of its value, for the kinds warned about
+_VALUE_OF = {cls: attrgetter(value) for cls, (value, _, _) in _PASSIVE.items()}
+
+
+def _no_value(element: Element) -> float:
+    """What `negative_value_warnings` reads of an element it does not judge: no negative value."""
+    return 0.0
+
+
+_NO_VALUE = _no_value
 
 #: eigenvalues of N down to this times its size are rounding of a singular (perfect) coupling
 _RTOL = 1e-13
@@ -48,6 +61,9 @@ def negative_value_warnings(elements: list[Element]) -> list[Diagnostic]:
     >>> [d.message for d in negative_value_warnings([Resistor("R1", "1", "0", -50.0)])]
     ['R1: negative resistance (-50 ohm); accepted, as SPICE accepts it, but it supplies power instead of dissipating it']
     """
+    values = map(call, map(_VALUE_OF.get, map(type, elements), repeat(_NO_VALUE)), elements)
+    if all(map(ge, values, repeat(0.0))):  # (a C-level scan first: most circuits have no negative value)
+        return []
     found: list[Diagnostic] = []
     seen = set()
     for element in elements:

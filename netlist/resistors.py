@@ -31,6 +31,8 @@ temperature but not the noise's, as in ngspice.
 from __future__ import annotations
 
 import dataclasses
+from itertools import repeat
+from operator import is_
 from typing import NamedTuple
 
 from .diagnostics import Diagnostic, NetlistError, Span, warning
@@ -133,7 +135,7 @@ def for_ac(circuit):
     elements = circuit.elements
     if not any(hasattr(cls, "ac_resistance") for cls in set(map(type, elements))):  # (elements are slotted)
         return circuit
-    if not any(getattr(e, "ac_resistance", None) is not None for e in elements):
+    if all(map(is_, map(getattr, elements, repeat("ac_resistance"), repeat(None)), repeat(None))):  # (C-level)
         return circuit
     swapped = tuple(
         dataclasses.replace(e, resistance=e.ac_resistance, ac_resistance=None)

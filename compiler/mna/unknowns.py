@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from itertools import chain
 from operator import attrgetter
 
 import numpy as np
@@ -108,9 +109,8 @@ class Unknowns:
         than the rest of the assembly.
         """
         groups = [self._positions[kind] for kind in kinds if kind in self._positions]
-        positions = groups[0] if len(groups) == 1 else sorted(p for group in groups for p in group)
-        elements = self.circuit.elements
-        return [elements[p] for p in positions]
+        positions = groups[0] if len(groups) == 1 else sorted(chain.from_iterable(groups))
+        return list(map(self.circuit.elements.__getitem__, positions))
 
     @property
     def size(self) -> int:
