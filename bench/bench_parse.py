@@ -11,6 +11,10 @@ time, the child's CPU time and its peak resident memory are printed (medians
 of the repeats), with the machine's load average, since other work on the
 machine inflates wall time.
 
+With ``--per-card`` the same reading is timed again with the block reading
+of `netc.netlist.bulk` turned off (every card through the per-card path), in
+the same run, so that the two compare under the same load.
+
 Then, in this process, the cost per card of the two ways a card is read:
 `netc.netlist.fastpath` (plain cards) and the lark grammar with its Transformer
 (every other card); the grammar's cost per card is what would make a
@@ -89,6 +93,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[100_000, 1_000_000])
     parser.add_argument("--repeats", type=int, default=3, help="runs per measurement")
+    parser.add_argument("--per-card", action="store_true", help="also time netc.load with the block reading off")
     args = parser.parse_args()
     print(f"python {sys.version.split()[0]}, {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f}")
     with tempfile.TemporaryDirectory() as folder:
@@ -98,6 +103,11 @@ def main() -> None:
             load = timed_process([sys.executable, "-c", f"import netc; netc.load({path!r})"], args.repeats)
             check = timed_process([sys.executable, "-m", "netc", "check", path], args.repeats)
             megabytes = os.path.getsize(path) / 2**20
+            if args.per_card:
+                off = "import netc, netc.netlist.bulk as bulk; bulk.MIN_LINES = 2**62; "
+                cards = timed_process([sys.executable, "-c", f"{off}netc.load({path!r})"], args.repeats)
+                print(f"{size:>9} elements, per-card path: netc.load {cards[0]:6.2f} s wall, {cards[1]:6.2f} s CPU, "
+                      f"peak {cards[2]:5.0f} MiB", flush=True)  # fmt: skip
             print(f"{size:>9} elements ({megabytes:.1f} MB): netc.load {load[0]:6.2f} s wall, {load[1]:6.2f} s CPU, "
                   f"peak {load[2]:5.0f} MiB;  netc check {check[0]:6.2f} s wall, {check[1]:6.2f} s CPU, "
                   f"peak {check[2]:5.0f} MiB", flush=True)  # fmt: skip

@@ -180,8 +180,8 @@ def _candidates(text: str, first: int, max_line: int):
     length = ends - starts
     filled = length > 0
     at = np.minimum(starts, len(codes) - 1) if len(codes) else starts
-    odd = np.add.reduceat(other, at, dtype=np.int64) if len(codes) else np.zeros(len(starts), np.int64)
-    words = np.add.reduceat(begins, at, dtype=np.int64) if len(codes) else odd
+    odd = np.add.reduceat(other.view(np.uint8), at, dtype=np.int32) if len(codes) else np.zeros(len(starts), np.int64)
+    words = np.add.reduceat(begins.view(np.uint8), at, dtype=np.int32) if len(codes) else odd
     keep = filled & (odd == 0) & (words == 4) & (length <= max_line)
     keep[:first] = False
     del other, odd

@@ -83,7 +83,8 @@ def split_cards(
     """
     if text.startswith("\ufeff"):
         text = text[1:]
-    lines = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
+    text = text.replace("\r\n", "\n").replace("\r", "\n")
+    lines = text.split("\n")
     title = None
     start = 0
     max_line = limits.max_line_length
@@ -195,10 +196,10 @@ def _after_end(lines: list[str], number: int, file: str, diagnostics: list[Diagn
 
 
 def _plain_lines(text: str, lines: list[str], file: str, start: int, max_line: int) -> PlainLines | None:
-    """`netc.netlist.bulk.plain_lines` of a file long enough to gain from it, else None."""
+    """`netc.netlist.bulk.plain_lines` of a file (``text``, split into ``lines``) long enough to gain from it, else None."""
     if len(lines) < bulk.MIN_LINES:  # (read when called, so that a test can lower it)
         return None
-    return plain_lines("\n".join(lines), lines, file, first=start, max_line=max_line)
+    return plain_lines(text, lines, file, first=start, max_line=max_line)
 
 
 def _runs(plain: PlainLines | None, start: int, stop: int) -> Iterator[tuple[int, PlainBlock | None]]:
