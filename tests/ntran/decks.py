@@ -84,6 +84,19 @@ C3 o3 0 20e-15
 """,
         ["v(o1)", "v(o3)"],
     ),
+    "cmos_inverter_chain_ten": (
+        "ten CMOS inverters under a PULSE with 0.2 ns edges: each stage's delay adds to the last edge's timing\n"
+        "VDD vdd 0 3.3\nVIN n0 0 PULSE(0 3.3 1n 0.2n 0.2n 5n 10n)\n"
+        + "".join(
+            f"MN{k} n{k} n{k - 1} 0 0 nm W=2u L=1u\nMP{k} n{k} n{k - 1} vdd vdd pm W=5u L=1u\nC{k} n{k} 0 5e-15\n"
+            for k in range(1, 11)
+        )
+        + """.model nm nmos(level=1 vto=0.7 kp=110u gamma=0.4 lambda=0.04 tox=10n cgso=0.3n cgdo=0.3n cj=0.4m cjsw=0.2n)
+.model pm pmos(level=1 vto=-0.8 kp=40u gamma=0.5 lambda=0.05 tox=10n cgso=0.3n cgdo=0.3n cj=0.4m cjsw=0.2n)
+.tran 0.05n 20n
+""",
+        ["v(n5)", "v(n10)"],
+    ),
     "bsource_saturating_integrator": (
         """B-source: a tanh transconductor charging an RC, under a PULSE
 V1 in 0 PULSE(-1 1 0.1m 10u 10u 1m 2m)

@@ -23,6 +23,7 @@ CASES = [
     ("diode_clipper", "gear"),
     ("ce_amplifier", "trap"),
     ("cmos_inverter_chain", "gear"),
+    ("cmos_inverter_chain_ten", "trap"),
     ("bsource_saturating_integrator", "trap"),
     ("bsource_saturating_integrator", "gear"),
 ]
