@@ -6,13 +6,22 @@ Prints times and the agreement; asserts nothing. Run:
     python bench/bench_ntran.py --quick    # 10 and 20 stages
     python bench/bench_ntran.py --python   # and the Newton iterations in Python, in the same run
     python bench/bench_ntran.py --python-steps   # and the step control in Python (the Newton compiled)
+    python bench/bench_ntran.py --tight    # and netc at reltol 1e-6 against the tight reference
 
 Target (issue 18): each no slower than ngspice, aiming for twice as fast.
 netc's time is in-process (``netc.parse`` and ``netc.transient``'s `simulate` after the
 imports), ngspice's the whole process (``ngspice -b``, start-up included:
 a few milliseconds), medians of ``--repeat`` runs; both at ngspice's default
 tolerances and method (trap). The agreement is the largest difference of
-the last stage's voltage on the ``tstep`` grid, relative to its full scale.
+the last stage's voltage on the ``tstep`` grid, relative to its full scale
+(the tight run's range), against two references: ngspice at the same
+defaults, and a tight ngspice run (trap, reltol 1e-6, vntol 1e-9, a step
+bound of tstep / 100: `tests.support.ngspice.run_tran`), the one issue 18
+judges by; the third column is ngspice's own defaults against the tight
+run. At the defaults both simulators place the chain's steep edges some
+picoseconds late, a few tenths of the full scale on the last stage of a long
+chain, and about equally; ``--tight`` runs netc at reltol 1e-6 too, to show
+that its run converges to the tight reference.
 The first run of a process loads netc's compiled kernels from numba's
 cache (compiled once per installation, on the first run after a change:
 about a minute); the times are of the runs after it. Beside the times, the work each simulator did: time points (accepted and
@@ -42,6 +51,9 @@ import netc  # noqa: E402
 from netc.netlist.values import read_number  # noqa: E402
 from tests.support import ngspice  # noqa: E402
 
+#: the tight reference's and netc's tight run's tolerances (issue 18 judges against such a run)
+TIGHT = {"reltol": 1e-6, "abstol": 1e-12, "vntol": 1e-9}
+
 _MODELS = [
     ".model nch NMOS(LEVEL=1 VTO=0.7 KP=110u GAMMA=0.4 LAMBDA=0.04 TOX=10n CGSO=0.3n CGDO=0.3n CJ=0.4m CJSW=0.2n)",
     ".model pch PMOS(LEVEL=1 VTO=-0.8 KP=40u GAMMA=0.5 LAMBDA=0.05 TOX=10n CGSO=0.3n CGDO=0.3n CJ=0.4m CJSW=0.2n)",
@@ -67,11 +79,11 @@ def diode_ladder(stages: int) -> tuple[str, str, str]:
 
 
 def netc_seconds(text: str, tran: str, signal: str, *, repeat: int, compiled: bool = True,
-                 compiled_steps: bool = True):  # fmt: skip
+                 compiled_steps: bool = True, options: str = ""):  # fmt: skip
     """Median seconds of netc.parse + the transient after a first run, the last run's response, and the
     first run's seconds (in a fresh process: loading the compiled kernels); ``compiled=False`` times the
     Newton iterations in Python (`netc.solvers.ntran.point.solve_point`) instead, ``compiled_steps=False``
-    the step control in Python (`netc.solvers.ntran.stepping`)."""
+    the step control in Python (`netc.solvers.ntran.stepping`); ``options`` is an ``.options`` card added."""
     from netc.solvers.ntran import simulate
     from netc.solvers.timegrid import output_grid
 
@@ -79,8 +91,8 @@ def netc_seconds(text: str, tran: str, signal: str, *, repeat: int, compiled: bo
     seconds, response = [], None
     for _ in range(repeat + 1):
         start = time.perf_counter()
-        _, response, _ = simulate(netc.parse(text + tran + "\n"), grid=output_grid(step, stop, 0.0), tstep=step,
-                                  tstop=stop, tmax=min(step, stop / 50), uic=False, outputs=[signal],
+        _, response, _ = simulate(netc.parse(text + options + tran + "\n"), grid=output_grid(step, stop, 0.0),
+                                  tstep=step, tstop=stop, tmax=min(step, stop / 50), uic=False, outputs=[signal],
                                   compiled=compiled, compiled_steps=compiled_steps)  # fmt: skip
         seconds.append(time.perf_counter() - start)
     return statistics.median(seconds[1:]), response[signal], seconds[0]
@@ -114,9 +126,14 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--python", action="store_true", help="also time the Newton iterations in Python")
     parser.add_argument("--python-steps", action="store_true", help="also time the step control in Python")
+    parser.add_argument("--tight", action="store_true", help="also run netc at reltol 1e-6 (against the tight run)")
     args = parser.parse_args()
     cases = [inverter_chain(10 if args.quick else 50), diode_ladder(20 if args.quick else 100)]
-    print(f"{'circuit':40s} {'netc [s]':>9s} {'ngspice [s]':>12s} {'ratio':>7s} {'max diff / FS':>14s}"
+    print(
+        "max diff / FS: netc against ngspice at the defaults, netc against the tight run, ngspice's defaults"
+        " against the tight run"
+    )
+    print(f"{'circuit':40s} {'netc [s]':>9s} {'ngspice [s]':>12s} {'ratio':>7s} {'max diff / FS n-d n-t d-t':>26s}"
           f" {'points n/s':>11s} {'iterations n/s':>15s} {'us/iteration n/s':>17s} {'first run [s]':>14s}")  # fmt: skip
     for text, tran, signal in cases:
         ours, y, first = netc_seconds(text, tran, signal, repeat=args.repeat)
@@ -126,14 +143,23 @@ def main() -> None:
             path.write_text(text + ".end\n")
             theirs = ngspice.timed(path, [tran], repeat=args.repeat)
             their_points, their_iterations = ngspice_work(text, tran, Path(tmp))
-        _, reference = ngspice.run_tran(text, [signal], step, stop, reltol=1e-3, vntol=1e-6, method="trap",
-                                        tmax=min(step, stop / 50))  # fmt: skip
+        _, default = ngspice.run_tran(text, [signal], step, stop, reltol=1e-3, vntol=1e-6, method="trap",
+                                      tmax=min(step, stop / 50))  # fmt: skip
+        _, tight = ngspice.run_tran(text, [signal], step, stop, method="trap", tmax=step / 100, **TIGHT)
+        scale = np.ptp(tight[signal])
+        diffs = [float(np.max(np.abs(a - b)) / scale) for a, b in
+                 ((y, default[signal]), (y, tight[signal]), (default[signal], tight[signal]))]  # fmt: skip
         our_points, our_iterations = netc_work(text, tran)
-        diff = float(np.max(np.abs(y - reference[signal])) / np.ptp(reference[signal]))
         per = f"{1e6 * ours / max(our_iterations, 1):.0f}/{1e6 * theirs / max(their_iterations, 1):.0f}"
-        print(f"{text.splitlines()[0]:40s} {ours:9.3f} {theirs:12.3f} {ours / theirs:7.1f} {diff:14.2e}"
+        agreement = " ".join(f"{d:8.2e}" for d in diffs)
+        print(f"{text.splitlines()[0]:40s} {ours:9.3f} {theirs:12.3f} {ours / theirs:7.1f} {agreement:>26s}"
               f" {our_points:>5d}/{their_points:<5d} {our_iterations:>7d}/{their_iterations:<7d} {per:>17s}"
               f" {first:14.3f}")  # fmt: skip
+        if args.tight:
+            options = ".options " + " ".join(f"{name}={value:g}" for name, value in TIGHT.items()) + "\n"
+            slow, y_tight, _ = netc_seconds(text, tran, signal, repeat=1, options=options)
+            diff = float(np.max(np.abs(y_tight - tight[signal])) / scale)
+            print(f"{'  the same, netc at reltol 1e-6':40s} {slow:9.3f} {'':12s} {'':7s} {'':8s} {diff:8.2e}")
         if args.python:
             slow, _, _ = netc_seconds(text, tran, signal, repeat=args.repeat, compiled=False)
             print(f"{'  the same, Newton in Python':40s} {slow:9.3f} {theirs:12.3f} {slow / theirs:7.1f}")
