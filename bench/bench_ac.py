@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import statistics
 import subprocess
 import sys
@@ -45,28 +46,38 @@ def measured(command: list[str], *, repeat: int, timeout: float = float("inf"), 
     """Median wall time [s] of ``command`` run as a fresh process, and its largest peak RSS [MiB].
 
     A run past ``timeout`` [s] is killed and the result is (inf, peak so far).
+    The peak is read by ``/usr/bin/time`` where it exists: Linux counts in a
+    child's own maximum RSS the memory of the process it was forked from
+    (this benchmark's, with netc loaded), and ``time`` is a small parent.
     """
     times, peak = [], 0.0
-    for _ in range(repeat):
-        start = time.perf_counter()
-        child = subprocess.Popen(
-            command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL, **popen
+    with tempfile.TemporaryDirectory() as folder:
+        report = Path(folder) / "rss"
+        wrapped = (
+            ["/usr/bin/time", "-f", "%M", "-o", str(report), *command] if os.path.exists("/usr/bin/time") else command
         )
-        while True:  # wait4 gives the child's own peak RSS; polled, so that a timeout can stop it
-            pid, status, usage = os.wait4(child.pid, os.WNOHANG)
-            if pid:
-                break
-            if time.perf_counter() - start > timeout:
-                child.kill()
-                os.wait4(child.pid, 0)
-                child.returncode = -9
-                return float("inf"), peak
-            time.sleep(0.005)
-        times.append(time.perf_counter() - start)
-        child.returncode = os.waitstatus_to_exitcode(status)
-        if child.returncode != 0:
-            raise RuntimeError(f"{' '.join(command)} failed: {child.stderr.read().decode()[-2000:]}")
-        peak = max(peak, usage.ru_maxrss / 1024)
+        for _ in range(repeat):
+            start = time.perf_counter()
+            child = subprocess.Popen(
+                wrapped, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL,
+                start_new_session=True, **popen,
+            )  # fmt: skip
+            while True:  # polled, so that a timeout can stop it
+                pid, status, usage = os.wait4(child.pid, os.WNOHANG)
+                if pid:
+                    break
+                if time.perf_counter() - start > timeout:
+                    os.killpg(child.pid, signal.SIGKILL)  # time and the command it runs
+                    os.wait4(child.pid, 0)
+                    child.returncode = -9
+                    return float("inf"), peak
+                time.sleep(0.005)
+            times.append(time.perf_counter() - start)
+            child.returncode = os.waitstatus_to_exitcode(status)
+            if child.returncode != 0:
+                raise RuntimeError(f"{' '.join(command)} failed: {child.stderr.read().decode()[-2000:]}")
+            kilobytes = float(report.read_text().split()[-1]) if wrapped is not command else usage.ru_maxrss
+            peak = max(peak, kilobytes / 1024)
     return statistics.median(times), peak
 
 
