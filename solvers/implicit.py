@@ -72,7 +72,9 @@ from netc.netlist.diagnostics import CircuitError
 
 from .collocation import Reader, lagrange_weights, straight_weights
 from .factor import Factorizations
+from .observed import OutputErrors
 from .ordering import Ordered, driven
+from .tolerance import Tolerance, conductance
 from .underflow import NEGLIGIBLE, flushed
 from .waveforms import SourceSignals
 
@@ -130,8 +132,10 @@ _RESTART = 1 / 64
 #: past an input corner (a jump in slope), the wanted step shrinks by this factor: the error estimate,
 #: filtered through (E - gamma_0 h A)^-1, would pass a long first step that leaves the corner's modes unresolved
 _CORNER = 0.1
-#: an unknown's scale is at least this fraction of the largest of its kind
-_FULL_SCALE = 1e-2
+#: with the outputs' measure, the unknowns' own local errors may be this many times their tolerances
+_SAFEGUARD = 100.0
+#: the outputs' local errors add up over the steps a wave takes to cross: each is held to this share of rtol
+_OUTPUT_SHARE = 0.1
 #: the inputs' rows of B are kept as a dense array when at least this fraction of them is filled
 _DENSE_INPUTS = 0.25
 #: how many of the prefix's last unknowns every solve must leave negligible (else the step is redone)
@@ -237,13 +241,18 @@ class _Rules:
         estimate += (h * _GAMMA0) * p.g
         return _Point(self.flushed(change), self.flushed(self.charge(rate)), rate), estimate, _STAGES @ W
 
-    def error_ratio(self, estimate: np.ndarray, h: float, tolerance: _Tolerance) -> float:
+    def error_ratio(self, estimate: np.ndarray, h: float, tolerance: Tolerance, observed=None) -> float:
         """The error over its tolerance, filtered through (E - gamma_0 h A)^-1 (Hairer and Wanner).
 
-        With E diagonal the unfiltered estimate, weighed by E, bounds the filtered
-        one (|1 / (1 - gamma_0 h lambda)| <= 1 for a stable mode), so a step it accepts
-        needs no extra solve.
+        With ``observed`` (an ``OutputErrors``), the larger of the filtered error's
+        response at the outputs over theirs and its state ratio over _SAFEGUARD.
+        Without, the state ratio; with E diagonal the unfiltered estimate, weighed
+        by E, bounds the filtered one (|1 / (1 - gamma_0 h lambda)| <= 1 for a stable
+        mode), so a step it accepts needs no extra solve.
         """
+        if observed is not None:
+            filtered = self.solve(_GAMMA0 * h, estimate)
+            return max(observed.ratio(self.charge(filtered)), tolerance.ratio(filtered) / _SAFEGUARD)
         if self.diagonal is not None:
             screened = tolerance.ratio(estimate, weighted=True)
             if screened <= 1.0:
@@ -257,73 +266,6 @@ class _Rules:
 
     def flushed(self, v: np.ndarray) -> np.ndarray:
         return flushed(v, self.negligible)
-
-
-class _Tolerance:
-    """Per-unknown error tolerances: rtol times each unknown's scale (see the module docstring).
-
-    The floors of the two kinds are tied through ``conductance``, a typical
-    conductance of the circuit [S] (:func:`_conductance`): a current's floor
-    is at least the voltages' floor times it, and a voltage's at least the
-    currents' over it. Without that tie a kind whose DC reference is zero
-    (the branch currents of a circuit whose sources feed only capacitors and
-    controlled sources) would get no floor at all, and a current that starts
-    from zero would be held to 1e-300 A until the step collapsed. Tied
-    through the circuit's own conductance, the floors scale with its
-    impedance level, as every other scale here does.
-
-    ``weight``, when given, is the diagonal of E: :meth:`ratio` with ``weighted``
-    measures an error in charge units against the tolerances times |E|.
-    """
-
-    def __init__(
-        self, x0: np.ndarray, reference: np.ndarray, kinds: np.ndarray, rtol: float, *, conductance: float, weight=None
-    ):
-        self.rtol = rtol
-        self.conductance = conductance
-        self.scale = np.maximum(np.abs(x0), 1e-3 * np.abs(reference))
-        self.kinds = np.array([kinds == 0, kinds != 0], dtype=float)  # 1 where an unknown is of the kind
-        self.floor = _FULL_SCALE * (self.kinds * np.maximum(self.scale, np.abs(reference))).max(axis=1, initial=0.0)
-        self.weight = None if weight is None else np.abs(weight)
-        self.inverse, self.weighted = np.empty(x0.size), np.zeros(x0.size)
-        self.update(x0)
-
-    def update(self, x: np.ndarray) -> None:
-        """Take in x on a leading part of the unknowns (the scales of the others stay as they were)."""
-        m = x.size
-        scale = self.scale[:m]
-        np.maximum(scale, np.abs(x), out=scale)
-        np.maximum(self.floor, _FULL_SCALE * (self.kinds[:, :m] * scale).max(axis=1, initial=0.0), out=self.floor)
-        if self.conductance > 0:  # each kind's floor is at least the other's through the circuit's conductance
-            volts, amperes = self.floor
-            self.floor[:] = max(volts, amperes / self.conductance), max(amperes, volts * self.conductance)
-        self.cover(m)
-
-    def cover(self, m: int) -> None:
-        """Compute the tolerances of the first m unknowns from the scales as they are."""
-        tolerance = np.maximum(self.scale[:m], self.floor @ self.kinds[:, :m])
-        tolerance *= self.rtol
-        tolerance += 1e-300
-        np.divide(1.0, tolerance, out=self.inverse[:m])
-        if self.weight is not None:  # rows without charge have no charge error
-            weight = self.weight[:m]
-            np.divide(self.inverse[:m], weight, out=self.weighted[:m], where=weight > 0)
-
-    def ratio(self, error: np.ndarray, *, weighted: bool = False) -> float:
-        """The largest |error| over its tolerance (error on a leading part of the unknowns)."""
-        if error.size == 0:
-            return 0.0
-        return float(np.max(np.abs(error) * (self.weighted if weighted else self.inverse)[: error.size]))
-
-
-def _conductance(pencil: Ordered, kinds: np.ndarray) -> float:
-    """The median |A_ii| of the node rows that have one [S]: what a node typically conducts to the rest.
-
-    0 when no node row has a diagonal entry (the floors are then left untied).
-    """
-    diagonal = np.abs(pencil.A.diagonal())
-    nodes = diagonal[(kinds == 0) & (diagonal > 0)]
-    return float(np.median(nodes)) if nodes.size else 0.0
 
 
 def _quantized(h: float, longest: float) -> float:
@@ -390,15 +332,16 @@ def radau(
     rules = _Rules(pencil, B, NEGLIGIBLE * scale if scale > 0 else NEGLIGIBLE)
     u_end = signals.values(times[:1])[:, 0]
     point = _Point(rules.flushed(x), rules.flushed(pencil.A @ x + B @ u_end), np.zeros_like(x))
-    tolerance = _Tolerance(x, reference, kinds, rtol, conductance=_conductance(pencil, kinds), weight=rules.diagonal)
+    tolerance = Tolerance(x, reference, kinds, rtol, conductance=conductance(pencil, kinds), weight=rules.diagonal)
     point = point.prefix(rules.first_prefix(point))
+    longest = min(tmax, times[-1] - times[0])
+    observed = _observed(pencil, outputs, times[-1] - times[0], longest, rtol, tolerance, reference)
     restart = not consistent
     Y = np.empty((read.size, grid.size))
     u_grid = signals.values(grid)
     column = int(np.searchsorted(grid, times[0], side="right"))  # the output times at the start read x0
     for k in range(column):
         Y[:, k] = read.at(point.x, point.xdot, u_grid[:, k])
-    longest = min(tmax, times[-1] - times[0])
     h_wanted = _quantized(longest / 8, longest)
 
     starts, ends, _, _ = signals.hermite(times[:-1], times[1:])  # the inputs' limits inside each stretch
@@ -427,7 +370,7 @@ def radau(
             else:
                 stages = [inputs_at(t + c * h, last and k == _NODES.size - 1) for k, c in enumerate(_NODES)]
                 new, estimate, increments = rules.step(point, h, np.stack([inputs_at(t, False), *stages], axis=1))
-                ratio = rules.error_ratio(estimate, h, tolerance)
+                ratio = rules.error_ratio(estimate, h, tolerance, observed)
             if rules.spilled:  # the same step again, on a longer prefix
                 point = point.prefix(min(n, point.active + max(4 * _GUARD, point.active // 4)))
                 tolerance.cover(point.active)
@@ -443,16 +386,43 @@ def radau(
                 theta = np.clip((grid[column:passed] - t) / h, 0.0, 1.0)
                 weights = straight_weights(theta) if restart else lagrange_weights(_NODES, theta)
                 Y[:, column:passed] = read.along(point.x, increments, h, weights, u_grid[:, column:passed])
+                if observed is not None:
+                    observed.update(Y[:, column:passed])
                 column = passed
             point, restart = new, False
             if last:
                 break
             if reached:  # the scales follow the solution at the output times and the stops
-                tolerance.update(point.x)
+                _follow(tolerance, observed, point.x, outputs[0])
             t = end
-        tolerance.update(point.x)
+        _follow(tolerance, observed, point.x, outputs[0])
         u_end = p1
     return Y
+
+
+def _observed(pencil: Ordered, outputs, span: float, longest: float, rtol: float, tolerance: Tolerance, reference):
+    """The outputs' measure of local errors (``netc.solvers.observed``), or None where it does not apply.
+
+    It does not apply to outputs that read x' (F), nor where the band cannot be sampled.
+    """
+    C, F, _ = outputs
+    if F.nnz or not C.nnz:
+        return None
+    try:
+        observed = OutputErrors.build(
+            pencil, C, F, span=span, longest=longest, rtol=_OUTPUT_SHARE * rtol, floor=abs(C) @ np.abs(reference)
+        )
+    except ValueError:
+        return None
+    _follow(tolerance, observed, np.zeros(0), C)
+    return observed
+
+
+def _follow(tolerance: Tolerance, observed, x: np.ndarray, C: sp.csr_array) -> None:
+    """Update the unknowns' scales from x, and the outputs' floors: their unknowns at the kinds' floors."""
+    tolerance.update(x)
+    if observed is not None:
+        observed.raise_floor(abs(C) @ (tolerance.floor @ tolerance.kinds))
 
 
 def _fitted(remaining: float, wanted: float) -> tuple[float, bool]:

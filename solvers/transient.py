@@ -18,6 +18,7 @@ from .dc import dc_solve
 from .hold import HoldMatrices, propagate
 from .implicit import radau
 from .ordering import driven, outward, permuted, toward
+from .threads import one_blas_thread
 from .timegrid import corner_stops, output_grid, stops
 from .waveforms import SourceSignals
 
@@ -236,20 +237,21 @@ def _stepped(desc, signals, x0, grid, *, tmax, consistent, rtol) -> list[np.ndar
     times = corner_stops(grid, signals.corners(grid[-1]))
     kinds = np.array([0 if reduced.names[i].lower().startswith("v(") else 1 for i in order])
     B = sp.csr_array(reduced.B[order])
-    Y = radau(
-        pencil,
-        B,
-        (sp.csr_array(reduced.C[:, order]), sp.csr_array(reduced.F[:, order]), sp.csr_array(reduced.D)),
-        signals,
-        x0[order],
-        times,
-        grid,
-        kinds=kinds,
-        reference=_reference(pencil, B, signals, np.union1d(times, grid), kinds, desc.sources),
-        tmax=tmax,
-        consistent=consistent,
-        rtol=rtol,
-    )
+    with one_blas_thread():  # the steps' products are small: on a busy machine BLAS's threads only contend
+        Y = radau(
+            pencil,
+            B,
+            (sp.csr_array(reduced.C[:, order]), sp.csr_array(reduced.F[:, order]), sp.csr_array(reduced.D)),
+            signals,
+            x0[order],
+            times,
+            grid,
+            kinds=kinds,
+            reference=_reference(pencil, B, signals, np.union1d(times, grid), kinds, desc.sources),
+            tmax=tmax,
+            consistent=consistent,
+            rtol=rtol,
+        )
     return list(Y)
 
 
