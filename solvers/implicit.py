@@ -44,7 +44,24 @@ that damped stiff modes do not count. Each unknown's error must stay within
 of its kind (node voltages, branch currents) nor of its DC reference; the
 floors of the two kinds are tied through a typical conductance of the
 circuit, so that neither is ever zero while the other is not; the scales
-are updated at every output time and stop. The wanted step length is one
+are updated at every output time and stop (``netc.solvers.tolerance``).
+
+That state test is what the accuracy needs on a short line, where every
+unknown's error soon reaches the outputs; on a long lossy line it is not:
+the ringing near the cutoff that a fast edge or a SIN leaves in every
+section is attenuated far below the tolerance before the far end, yet
+resolving it there set the step. So a step is also accepted when its error
+passes the outputs' test (``netc.solvers.observed``): the filtered error's
+response at each output, over a band of frequencies, within _OUTPUT_SHARE
+rtol of that output's scale (the local errors of the steps a wave takes to
+cross add up at the output, hence the share), with every unknown's error
+still within its own scale (the safeguard: the L-stable step damps a mode
+it does not resolve and never amplifies it, so an unobserved ringing that
+is left unresolved stays bounded by what the circuit holds). A step passes
+when either test does: the state test alone held the outputs of short lines
+within the promise, the outputs' test those of long ones, and the two
+compose at worst as the sum of their errors. Outputs that read x' (F) keep
+the state test alone. The wanted step length is one
 of tmax / 2^(k/4), and steps keep it until the next stop (an input corner
 or the end) is less than two of them away, which one or two equal steps
 then reach: a handful of step lengths, and factorizations, serve a run.
@@ -132,10 +149,12 @@ _RESTART = 1 / 64
 #: past an input corner (a jump in slope), the wanted step shrinks by this factor: the error estimate,
 #: filtered through (E - gamma_0 h A)^-1, would pass a long first step that leaves the corner's modes unresolved
 _CORNER = 0.1
-#: with the outputs' measure, the unknowns' own local errors may be this many times their tolerances
-_SAFEGUARD = 100.0
+#: with the outputs' test, each unknown's local error must stay within this fraction of its scale
+_SAFEGUARD = 1.0
 #: the outputs' local errors add up over the steps a wave takes to cross: each is held to this share of rtol
 _OUTPUT_SHARE = 0.1
+#: an output's scale is at least this fraction of its DC value at the inputs' largest magnitudes
+_OUTPUT_FLOOR = 1e-2
 #: the inputs' rows of B are kept as a dense array when at least this fraction of them is filled
 _DENSE_INPUTS = 0.25
 #: how many of the prefix's last unknowns every solve must leave negligible (else the step is redone)
@@ -245,14 +264,16 @@ class _Rules:
         """The error over its tolerance, filtered through (E - gamma_0 h A)^-1 (Hairer and Wanner).
 
         With ``observed`` (an ``OutputErrors``), the larger of the filtered error's
-        response at the outputs over theirs and its state ratio over _SAFEGUARD.
+        response at the outputs over theirs, and its state ratio times rtol over _SAFEGUARD, where
+        that is smaller than the state ratio.
         Without, the state ratio; with E diagonal the unfiltered estimate, weighed
         by E, bounds the filtered one (|1 / (1 - gamma_0 h lambda)| <= 1 for a stable
         mode), so a step it accepts needs no extra solve.
         """
         if observed is not None:
             filtered = self.solve(_GAMMA0 * h, estimate)
-            return max(observed.ratio(self.charge(filtered)), tolerance.ratio(filtered) / _SAFEGUARD)
+            state = tolerance.ratio(filtered)
+            return min(state, max(observed.ratio(self.charge(filtered)), state * tolerance.rtol / _SAFEGUARD))
         if self.diagonal is not None:
             screened = tolerance.ratio(estimate, weighted=True)
             if screened <= 1.0:
@@ -410,7 +431,13 @@ def _observed(pencil: Ordered, outputs, span: float, longest: float, rtol: float
         return None
     try:
         observed = OutputErrors.build(
-            pencil, C, F, span=span, longest=longest, rtol=_OUTPUT_SHARE * rtol, floor=abs(C) @ np.abs(reference)
+            pencil,
+            C,
+            F,
+            span=span,
+            longest=longest,
+            rtol=_OUTPUT_SHARE * rtol,
+            floor=_OUTPUT_FLOOR * (abs(C) @ np.abs(reference)),
         )
     except ValueError:
         return None

@@ -52,7 +52,8 @@ def transient(
         descriptor (or a sparse state-space model) is integrated by the
         fifth-order Radau IIA with local error
         control (``netc.solvers.implicit``), its steps chosen by their
-        local error and read at the output times through their collocation
+        local error (in every unknown, or in its response at the outputs
+        where that passes) and read at the output times through their collocation
         polynomials: with the default ``rtol`` its error on RLC ladders
         (Q ~ 300), RC meshes and random RLC networks with controlled
         sources, under PULSE, SIN and PWL inputs and steps, stays within 2e-3

@@ -103,3 +103,70 @@ def test_the_steps_stop_at_corners_moved_onto_nearby_output_times_and_at_the_end
     grid = np.linspace(0.0, 1.0, 11)
     stops = corner_stops(grid, np.array([0.3 + 1e-12, 0.45, 1.0, 2.0]))
     np.testing.assert_array_equal(stops, [0.0, grid[3], 0.45, 1.0])
+
+
+def _counted_steps(monkeypatch) -> list:
+    steps = []
+    step = implicit._Rules.step
+
+    def counted(self, *args):
+        steps.append(1)
+        return step(self, *args)
+
+    monkeypatch.setattr(implicit._Rules, "step", counted)
+    return steps
+
+
+#: lossy lines whose ringing near the cutoff (10 MHz) is attenuated by e^-6.3 (2 Ohm a section against 63 Ohm,
+#: 200 sections) before the far end, where the output is: the 20 000-section line's regime, small
+LOSSY = [
+    ("PULSE", "DC 0 PULSE(0 1 0 2n 2n 3u 7u)"),
+    ("SIN", "DC 0 SIN(0 1 300k)"),
+    ("PWL", "DC 0 PWL(0 0 1n 1 4u 1 4.01u -0.5)"),
+]
+
+
+@pytest.mark.ngspice
+@pytest.mark.skipif(not ngspice.available(), reason="ngspice is not installed")
+@pytest.mark.parametrize("source", [s for _, s in LOSSY], ids=[name for name, _ in LOSSY])
+def test_a_busy_lossy_line_is_stepped_for_its_output_not_its_ringing_and_stays_within_2e_3(monkeypatch, source):
+    text, output, stop = busy_line(200, r=2.0, source=source), "v(n200)", 10 * line_delay(200)
+    _, reference = ngspice.run_tran(text, [output], stop / 1000, stop)
+    expected = reference[output]
+    steps = _counted_steps(monkeypatch)
+    ours = _stepped(text, output, stop / 1000, stop)[: expected.size]
+    assert np.abs(ours - expected).max() <= 2e-3 * np.abs(expected).max()
+    observed = len(steps)
+    monkeypatch.setattr(implicit, "_observed", lambda *args: None)  # every unknown held to its own tolerance
+    steps.clear()
+    _stepped(text, output, stop / 1000, stop)
+    assert observed < 0.8 * len(steps)
+
+
+#: a tank (Q = 100 at 50 MHz) rings at node a after a 1 ns edge; the output is a 1.6 MHz RC low-pass off it
+RINGING = """tank behind a low-pass
+V1 in 0 PULSE(0 1 0 1n 1n 1 2)
+R1 in a 50
+Lt a t 100n
+Rt t 0 0.314
+Ct a 0 101.3p
+R2 a out 1k
+C2 out 0 100p
+"""
+
+
+@pytest.mark.ngspice
+@pytest.mark.skipif(not ngspice.available(), reason="ngspice is not installed")
+def test_an_unobserved_ringing_mode_is_left_unresolved_and_resolved_once_it_is_an_output(monkeypatch):
+    tstep, tstop = 2e-9, 2e-6
+    _, reference = ngspice.run_tran(RINGING, ["v(out)", "v(a)"], tstep, tstop)
+    steps = _counted_steps(monkeypatch)
+    ours = _stepped(RINGING, "v(out)", tstep, tstop)[: reference["v(out)"].size]
+    assert np.abs(ours - reference["v(out)"]).max() <= 2e-3 * np.abs(reference["v(out)"]).max()
+    unobserved = len(steps)
+    steps.clear()
+    both = transient(build_descriptor(netc.parse(RINGING), outputs=["v(out)", "v(a)"]), tstep=tstep, tstop=tstop)[1]
+    for signal in ("v(out)", "v(a)"):
+        expected = reference[signal]
+        assert np.abs(both[signal][: expected.size] - expected).max() <= 2e-3 * np.abs(expected).max()
+    assert unobserved < len(steps) / 2
