@@ -1,7 +1,8 @@
 """Controllability and observability of a model: ranks, and the hidden modes with the states that carry them.
 
 Rank decisions come from the orthogonal staircase of ``netc.compiler.lti.minimal``
-on the model balanced by a diagonal similarity (powers of two), never from
+on the model balanced by a diagonal similarity (powers of two) of A with B
+and C together, the one ``StateSpace.minimal`` decides on, never from
 the rank of [B AB ... A^(n-1) B], whose columns lose small directions in
 floating point; that matrix is kept for display. The modes the input cannot
 reach are the eigenvalues of A on the complement of the controllable
@@ -108,6 +109,7 @@ class _Subspace:
     margin: tuple[float, float]
     basis: np.ndarray = field(repr=False)
     modes: tuple[HiddenMode, ...]
+    balanced: np.ndarray = field(repr=False)  # the basis in the coordinates of the balanced model
 
     @property
     def size(self) -> int:
@@ -137,6 +139,8 @@ class Controllability(_Subspace):
     margin : (smallest kept, largest dropped) singular value of the staircase
     basis : (n, rank) orthonormal basis of the controllable subspace
     modes : the uncontrollable modes, located (``HiddenMode``)
+    balanced : the basis in the coordinates of the model balanced with its B and C
+        (``netc.compiler.lti.minimal.balance``), where the Kalman decomposition compares subspaces
     matrix : [B AB ... A^(n-1) B], for display (its computed rank may disagree
         with ``rank`` when the model is badly scaled)
     """
@@ -232,10 +236,18 @@ def state_scales(model: StateSpace, scales) -> np.ndarray:
     return np.where(scales > 0, scales, 1.0)
 
 
-def _analyse(A, M, names, scales, rtol, side, cls):
-    """side "left": (A, B); side "right": M = C^T and the subspace of the dual (A^T, C^T)."""
-    G = A if side == "left" else A.T
-    Gb, Mb, _, s = _balance(G, M, np.zeros((0, A.shape[0])))
+def _analyse(A, B, C, names, scales, rtol, side, cls):
+    """side "left": the controllable subspace of (A, B); side "right": that of the dual (A^T, C^T).
+
+    Both sides are decided on the same balanced model, (A, B, C) balanced
+    together as ``StateSpace.minimal`` balances it: a balance of (A^T, C^T)
+    alone may shrink a state's row of C^T below the first block's threshold
+    when no column of B holds that state up (a state the output reads
+    directly, 1 beside 1e5, scaled by 2^-18), and a mode the output plainly
+    sees is then declared unobservable.
+    """
+    Ab, Bb, Cb, s = _balance(A, B, C)
+    G, M, Gb, Mb, to_original = (A, B, Ab, Bb, s) if side == "left" else (A.T, C.T, Ab.T, Cb.T, 1.0 / s)
     stair, reached = reachable(Gb, Mb, rtol=rtol)
     modes = tuple(
         HiddenMode(
@@ -247,7 +259,7 @@ def _analyse(A, M, names, scales, rtol, side, cls):
         )
         for value, k in grouped_modes(_hidden_values(Gb, reached))
     )
-    basis = la.orth(s[:, None] * reached) if reached.shape[1] else np.zeros((A.shape[0], 0))
+    basis = la.orth(to_original[:, None] * reached) if reached.shape[1] else np.zeros((A.shape[0], 0))
     return cls(
         A=G,
         M=M,
@@ -257,6 +269,7 @@ def _analyse(A, M, names, scales, rtol, side, cls):
         margin=(stair.smallest_kept, stair.largest_dropped),
         basis=basis,
         modes=modes,
+        balanced=reached,
     )
 
 
@@ -284,8 +297,8 @@ def controllability(model: StateSpace, *, rtol: float = 1e-10, scales=None) -> C
     >>> c.rank, [hidden_mode_text(m) for m in c.modes]
     (1, ['-2 (uncontrollable; carried by v_C1 67%, i_L1 33%)'])
     """
-    A, B, _, _ = _dense(model)
-    return _analyse(A, B, model.states, state_scales(model, scales), rtol, "left", Controllability)
+    A, B, C, _ = _dense(model)
+    return _analyse(A, B, C, model.states, state_scales(model, scales), rtol, "left", Controllability)
 
 
 def observability(model: StateSpace, *, rtol: float = 1e-10, scales=None) -> Observability:
@@ -301,5 +314,5 @@ def observability(model: StateSpace, *, rtol: float = 1e-10, scales=None) -> Obs
     >>> o.rank, o.matrix.tolist(), [hidden_mode_text(m) for m in o.modes]
     (1, [[-1.0, -1.0], [1.0, 1.0]], ['-1 (unobservable; carried by q1 50%, q2 50%)'])
     """
-    A, _, C, _ = _dense(model)
-    return _analyse(A, C.T, model.states, state_scales(model, scales), rtol, "right", Observability)
+    A, B, C, _ = _dense(model)
+    return _analyse(A, B, C, model.states, state_scales(model, scales), rtol, "right", Observability)

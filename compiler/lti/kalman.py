@@ -24,6 +24,7 @@ from .controllability import (
     Controllability,
     HiddenMode,
     Observability,
+    _complement,
     controllability,
     grouped_modes,
     observability,
@@ -34,12 +35,31 @@ from .model import StateSpace
 __all__ = ["KalmanDecomposition", "kalman", "hidden_modes", "minimal_model"]
 
 
-def _dimensions(n: int, nc: int, no: int, r: int) -> dict[str, int]:
+def _dimensions(ctrb: Controllability, obsv: Observability, order: int, rtol: float) -> dict[str, int]:
+    """The four parts' sizes from one set of rank decisions, each a size of its own block.
+
+    With Rc the controllable and N the unobservable subspace (both bases on
+    the same balanced model): the controllable-observable part is the
+    minimal realization's ``order`` (the observable part of Rc, found inside
+    Rc), the controllable-unobservable part the rest of Rc; the
+    uncontrollable-unobservable part is the rank of N projected on the
+    orthogonal complement of Rc (the directions of N outside Rc; sines of
+    principal angles counted above ``sqrt(rtol)``, the staircase's bound for
+    a clear decision), and the uncontrollable-observable part the rest of
+    that complement. No size is then negative and the four sum to n, whatever
+    the two staircases decided.
+    """
+    n, nc = ctrb.size, ctrb.rank
+    outside = _complement(ctrb.balanced)
+    unobservable = _complement(obsv.balanced)
+    both = 0
+    if outside.shape[1] and unobservable.shape[1]:
+        both = int(np.count_nonzero(la.svdvals(outside.T @ unobservable) > np.sqrt(rtol)))
     return {
-        "controllable_observable": r,
-        "controllable_unobservable": nc - r,
-        "uncontrollable_observable": no - r,
-        "uncontrollable_unobservable": n - nc - no + r,
+        "controllable_observable": order,
+        "controllable_unobservable": nc - order,
+        "uncontrollable_observable": n - nc - both,
+        "uncontrollable_unobservable": both,
     }
 
 
@@ -137,7 +157,8 @@ def kalman(model: StateSpace, *, rtol: float = 1e-10, scales=None) -> KalmanDeco
         ):
             if k > 0:
                 hidden.append(HiddenMode(value, k, uncontrollable, unobservable, located))
-    return KalmanDecomposition(ctrb, obsv, _dimensions(n, ctrb.rank, obsv.rank, Am.shape[0]), tuple(hidden), minimal)
+    dimensions = _dimensions(ctrb, obsv, Am.shape[0], rtol)
+    return KalmanDecomposition(ctrb, obsv, dimensions, tuple(hidden), minimal)
 
 
 def minimal_model(model: StateSpace, *, rtol: float = 1e-10) -> StateSpace:
