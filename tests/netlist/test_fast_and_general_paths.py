@@ -11,7 +11,7 @@ sources, floating parts).
 from __future__ import annotations
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
 from netc.netlist import frontend
@@ -22,13 +22,16 @@ VALUES = ["1", "1k", "2.2K", "10m", "10M", "1meg", "1f", "5p", "3u", "-2", "1e3"
 
 
 @st.composite
-def card(draw, index: int) -> str:
+def card(draw, index: int, *, clean: bool) -> str:
+    """A card of every element letter; ``clean``: none of the choices that make an error (a repeated name,
+    a controlling source that is not there, the ``10M`` trap)."""
     letter = draw(st.sampled_from("RrCcLlVvIiEeGgFfHh"))
-    name = f"{letter}{draw(st.sampled_from(['', 'x', 'X']))}{draw(st.sampled_from([index, index, index, 0]))}"
+    number = index if clean else draw(st.sampled_from([index, index, index, 0]))
+    name = f"{letter}{draw(st.sampled_from(['', 'x', 'X']))}{number}"
     nodes = [draw(st.sampled_from(NODES)) for _ in range(4 if letter in "EeGg" else 2)]
     if letter in "FfHh":
-        nodes.append(draw(st.sampled_from(["V0", "v1", "Vx2", "R3"])))
-    tail = draw(st.sampled_from(VALUES))
+        nodes.append(draw(st.sampled_from(["Vc", "vc", "VC"] if clean else ["V0", "v1", "Vx2", "R3"])))
+    tail = draw(st.sampled_from([value for value in VALUES if not clean or value != "10M"]))
     if letter in "VvIi":
         tail = draw(
             st.sampled_from([tail, f"DC {tail}", f"DC {tail} AC 1", f"AC 1 {tail}", f"{tail} PULSE(0 1 0 1u 1u 1 2)"])
@@ -38,11 +41,13 @@ def card(draw, index: int) -> str:
 
 @st.composite
 def deck(draw) -> str:
+    clean = bool(draw(st.integers(0, 4)))  # most decks: no card in error, every node tied to ground
     count = draw(st.integers(1, 14))
-    cards = [draw(card(k)) for k in range(count)]
-    if draw(st.integers(0, 4)):  # most decks: every node tied to ground, so that most read without an error
-        cards += [f"Rtie{k} {node} 0 1k" for k, node in enumerate(NODES[3:])]
-    cards += draw(st.sampled_from([[], [".ac dec 10 1 1k"], [".tran 1u 1m"], [".save v(a) i(V0)"]]))
+    cards = [draw(card(k, clean=clean)) for k in range(count)]
+    if clean:
+        cards += [f"Rtie{k} {node} 0 1k" for k, node in enumerate(NODES[3:])] + ["Vc a 0 DC 0"]
+    saves = [".save v(a) i(Vc)"] if clean else [".save v(a) i(V0)"]
+    cards += draw(st.sampled_from([[], [".ac dec 10 1 1k"], [".tran 1u 1m"], saves]))
     return "\n".join(["random deck", *cards, ".end", ""])
 
 
@@ -64,8 +69,19 @@ def test_a_deck_reads_the_same_through_the_fast_path_and_through_the_grammar(tex
     assert fast == general
 
 
-@pytest.mark.filterwarnings("ignore::hypothesis.errors.NonInteractiveExampleWarning")
 def test_the_random_decks_mostly_read_without_an_error():
-    """The property above compares circuits, not only errors, for most decks."""
-    texts = [deck().example() for _ in range(40)]
-    assert sum(not isinstance(_read(text), tuple) for text in texts) >= 10
+    """The property above compares circuits, not only errors, for most decks.
+
+    The same 40 decks under every hypothesis profile (derandomized), so the
+    count is a fact about the generator, not a draw.
+    """
+    read = []
+
+    @settings(max_examples=40, derandomize=True, database=None, deadline=None, phases=[Phase.generate])
+    @given(deck())
+    def collect(text):
+        read.append(not isinstance(_read(text), tuple))
+
+    collect()
+    assert len(read) == 40
+    assert sum(read) >= 20
