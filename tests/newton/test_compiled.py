@@ -18,7 +18,7 @@ from netc.solvers.newton import imbalance, operating_point
 from netc.solvers.newton.compiled import CompiledIteration, newton_iteration
 from netc.solvers.newton.linear import LinearSolver
 
-from ..nonlinear.decks import DECKS, chain
+from ..nonlinear.decks import DECKS, FLIPFLOP, chain
 
 MODELS = """
 .model dd D(IS=1e-14 RS=2 N=1.05)
@@ -114,22 +114,10 @@ def test_a_dense_system_takes_the_same_iterations():
     assert [compiled[n] for n in system.unknowns] == [python[n] for n in system.unknowns]
 
 
-FLIPFLOP = """bistable flip-flop
-VCC vcc 0 5
-RC1 vcc c1 1k
-RC2 vcc c2 1k
-R1 c1 b2 10k
-R2 c2 b1 10k
-Q1 c1 b1 0 qn {off}
-Q2 c2 b2 0 qn
-.model qn NPN(IS=1e-16 BF=100)
-"""
-
-
 @pytest.mark.parametrize("extra", ["", ".nodeset v(c1)=5", ".nodeset v(c2)=5 v(b1)=0.7"])
 @pytest.mark.parametrize("off", ["", "off"])
 def test_off_devices_and_nodesets_are_held_alike(off, extra):
-    assert_same(FLIPFLOP.format(off=off) + extra + "\n")
+    assert_same(FLIPFLOP.format(off1=off, off2="") + extra + "\n")
 
 
 def test_a_sparse_system_lands_on_the_same_point():

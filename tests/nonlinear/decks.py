@@ -93,3 +93,16 @@ def chain(stages: int) -> str:
                   f"Q{k} c{k} b{k} e{k} qn"]  # fmt: skip
     cards += [".model qn NPN(IS=1f BF=120 VAF=60 RB=50 RC=2 RE=0.5 CJE=2p CJC=1p)", ".op", ".end"]
     return "\n".join(cards) + "\n"
+
+
+#: two cross-coupled BJTs: two stable states and a metastable one; ``{off1}``/``{off2}`` mark Q1/Q2 OFF
+FLIPFLOP = """bistable flip-flop
+VCC vcc 0 5
+RC1 vcc c1 1k
+RC2 vcc c2 1k
+R1 c1 b2 10k
+R2 c2 b1 10k
+Q1 c1 b1 0 qn {off1}
+Q2 c2 b2 0 qn {off2}
+.model qn NPN(IS=1e-16 BF=100)
+"""

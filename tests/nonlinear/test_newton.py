@@ -9,7 +9,7 @@ import pytest
 import netc
 from tests.support import ngspice
 
-from .decks import DECKS
+from .decks import DECKS, FLIPFLOP
 from .harness import agree
 
 needs_ngspice = pytest.mark.skipif(not ngspice.available(), reason="ngspice is not installed")
@@ -35,18 +35,6 @@ def test_each_homotopy_reaches_plain_newtons_answer(name, options, strategy):
     assert (plain.strategy, stepped.strategy) == ("Newton", strategy)
     for key, value in plain.items():
         assert stepped[key] == pytest.approx(value, rel=1e-11, abs=1e-15), key
-
-
-FLIPFLOP = """bistable flip-flop
-VCC vcc 0 5
-RC1 vcc c1 1k
-RC2 vcc c2 1k
-R1 c1 b2 10k
-R2 c2 b1 10k
-Q1 c1 b1 0 qn {off1}
-Q2 c2 b2 0 qn {off2}
-.model qn NPN(IS=1e-16 BF=100)
-"""
 
 
 @needs_ngspice

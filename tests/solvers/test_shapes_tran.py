@@ -62,14 +62,7 @@ def test_a_cascade_past_a_pulse_corner_is_not_passed_in_one_long_step():
 def test_a_smooth_response_takes_fewer_steps_than_output_points_and_is_read_between_them(monkeypatch):
     # RC low-pass from a 5 us ramp to 1 V, RC = 1 ms, 2000 output points: past the ramp the closed form is
     # v(2) = 1 - (RC / tr) exp(-t / RC) (exp(tr / RC) - 1), and on it v(2) = (t - RC (1 - exp(-t / RC))) / tr
-    steps = []
-    step = implicit._Rules.step
-
-    def counted(self, *args):
-        steps.append(1)
-        return step(self, *args)
-
-    monkeypatch.setattr(implicit._Rules, "step", counted)
+    steps = _counted_steps(monkeypatch)
     text = "rc\nV1 1 0 PULSE(0 1 0 5u 5u 1 2)\nR1 1 2 1k\nC1 2 0 1u\n"
     time, response = transient(build_descriptor(netc.parse(text), outputs=["v(2)"]), tstep=5e-6, tstop=1e-2)
     tau, rise = 1e-3, 5e-6
