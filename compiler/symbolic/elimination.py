@@ -28,7 +28,9 @@ Management Science 3(3), 1957.
 from __future__ import annotations
 
 from collections.abc import Callable
+from math import lcm
 
+from .ring import Ring
 from .stamps import SparseRows
 
 __all__ = ["TooLarge", "Singular", "choose_pivot", "next_pivot", "clear_rows", "bareiss"]
@@ -82,23 +84,14 @@ def next_pivot(rows: SparseRows, active: set[int], front: set[int], columns, siz
     return pivot
 
 
-def clear_rows(rows: SparseRows, ring) -> tuple[SparseRows, dict[int, object]]:
+def clear_rows(rows: SparseRows, ring: Ring) -> tuple[SparseRows, dict[int, int]]:
     """The rows over ZZ (each multiplied by the lcm of its coefficients' denominators), and each row's factor."""
     cleared, factors = {}, {}
     for i, row in rows.items():
-        denominator = 1
-        for value in row.values():
-            for coefficient in value.values():
-                denominator = _lcm(denominator, int(coefficient.denominator))
+        denominator = lcm(1, *(int(c.q) for value in row.values() for c in value.to_dict().values()))
         factors[i] = denominator
-        cleared[i] = {j: (value * denominator).set_ring(ring) for j, value in row.items()}
+        cleared[i] = {j: ring(value * denominator) for j, value in row.items()}
     return cleared, factors
-
-
-def _lcm(a: int, b: int) -> int:
-    from math import gcd
-
-    return a // gcd(a, b) * b
 
 
 def _columns(rows: SparseRows) -> dict[int, set[int]]:
@@ -141,7 +134,7 @@ def bareiss(rows: SparseRows, size: int, one, *, budget: int = 200_000) -> dict[
         active.discard(r)
         if level[r] != step - 1:  # bring the stale pivot row to level step - 1
             below = pivots[level[r]]
-            pivot_row = {j: (v * previous).exquo(below) for j, v in pivot_row.items()}
+            pivot_row = {j: v * previous / below for j, v in pivot_row.items()}
         pivot = pivot_row.pop(c)
         pivots.append(pivot)
         for j in pivot_row:
@@ -160,7 +153,7 @@ def bareiss(rows: SparseRows, size: int, one, *, budget: int = 200_000) -> dict[
                 if other is not None:
                     value = value - factor * other
                 if value:
-                    value = value.exquo(below) if below != one else value
+                    value = value / below if below != one else value
                     if len(value) > budget:
                         raise TooLarge(f"an entry grew past {budget} terms")
                     updated[j] = value

@@ -19,7 +19,6 @@ B_1 u' is removed as the numeric model removes it, x~ = z - B_1 u.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -35,6 +34,7 @@ from netc.netlist.resistors import for_ac
 
 from .check import disagreement, element_values
 from .elimination import Singular
+from .ring import cleared, lcm
 from .stamps import SparseRows, add, symbolic_mna
 from .symbols import symbol_table
 from .transfer import BUDGET, SymbolicValue, solve
@@ -108,7 +108,7 @@ def _state_rows(circuit, table, mna, candidates, selected, relations, signals, o
     """
     N, q, m = mna.size, len(candidates), len(mna.index.inputs)
     ns, size = len(selected), N + q
-    lift = lambda poly: poly.set_ring(table.field)  # noqa: E731
+    lift = table.field
     rows: SparseRows = {i: dict(row) for i, row in mna.G.items()}
     for k, column in _moments(circuit, candidates, table).items():
         for i, v in column.items():
@@ -161,10 +161,10 @@ def _relation(entries: dict[int, tuple]):
     """(L, {column: P}) with entry = P / L: the entries (num, den) over their lcm L."""
     scale = None
     for _num, den in entries.values():
-        scale = den if scale is None else scale.lcm(den)
+        scale = den if scale is None else lcm(scale, den)
     if scale is None:
         return None
-    return scale, {column: num * scale.exquo(den) for column, (num, den) in entries.items()}
+    return scale, {column: num * (scale / den) for column, (num, den) in entries.items()}
 
 
 def _same(a, b) -> bool:
@@ -289,8 +289,8 @@ def symbolic_model(
 
 def _integral(value, table) -> tuple:
     """A QQ-ring polynomial as (num, den) over ZZ."""
-    denominator = math.lcm(1, *(int(c.denominator) for c in value.values()))
-    return (value * denominator).set_ring(table.ring), table.ring(denominator)
+    num, denominator = cleared(value, table.ring)
+    return num, table.ring(denominator)
 
 
 def _check(model: SymbolicModel, numeric, circuit, table) -> None:

@@ -21,6 +21,7 @@ import sympy
 
 from .elimination import Singular, next_pivot
 from .stamps import SparseRows
+from .symbols import poly_expression
 
 __all__ = ["PRIME", "shadow_point", "shadow", "nested_solve"]
 
@@ -61,13 +62,14 @@ def nested_solve(rows: SparseRows, size: int, table, *, seed: int = 20) -> dict[
     Singular
         When no pivot with a nonzero shadow is left.
     """
-    generators = table.field.symbols
+    generators = table.generators
     points = [[shadow_point(generators, seed + k)[g] for g in generators] for k in range(2)]
     meaning = table.meaning
     entries: SparseRows = {}
     for i, row in rows.items():
         entries[i] = {
-            j: (value.as_expr().xreplace(meaning), tuple(shadow(value, p) for p in points)) for j, value in row.items()
+            j: (poly_expression(value, generators).xreplace(meaning), tuple(shadow(value, p) for p in points))
+            for j, value in row.items()
         }
     for i in range(size):
         entries.setdefault(i, {})

@@ -16,10 +16,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy
-from sympy.polys.domains import ZZ
-from sympy.polys.rings import PolyRing
 
 from .polynomials import Terms, Variables
+from .ring import Ring, cancel, degree, integer_ring
 from .symbols import SymbolTable
 
 __all__ = ["Quotient", "Coefficients", "to_coefficients"]
@@ -67,17 +66,17 @@ class Coefficients:
     variables: Variables
 
 
-def _final_ring(table: SymbolTable) -> tuple[PolyRing, Variables, list[int]]:
+def _final_ring(table: SymbolTable) -> tuple[Ring, Variables, list[int]]:
     """The ring of the coefficients (the generators but s, conductances as resistances) and their meanings."""
-    generators = table.ring.symbols[1:]
+    generators = table.generators[1:]
     meanings = []
     for g in generators:
         meanings.append(table.conductances.get(g, table.meaning[g]))
     reversed_ = [k for k, g in enumerate(generators) if g in table.conductances]
-    return PolyRing([sympy.Dummy(f"v{k}") for k in range(len(generators))], ZZ), Variables(tuple(meanings)), reversed_
+    return integer_ring(len(generators)), Variables(tuple(meanings)), reversed_
 
 
-def _by_power(poly, degrees: dict[int, int], ring: PolyRing) -> dict[int, object]:
+def _by_power(poly, degrees: dict[int, int], ring: Ring) -> dict[int, object]:
     """s-power -> its coefficient in ``ring``, conductance exponents e turned into degrees[k] - e."""
     grouped: dict[int, dict] = {}
     for monomial, coefficient in poly.terms():
@@ -94,9 +93,9 @@ def _terms(poly, variables: Variables) -> Terms:
 
 def to_coefficients(num, den, table: SymbolTable) -> Coefficients:
     """N/D over the elimination's ring (ZZ[s, ...], D nonzero) as normalized coefficients in powers of s."""
-    num, den = num.cancel(den)
+    num, den = cancel(num, den)
     ring, variables, reversed_ = _final_ring(table)
-    degrees = {k: max(num.degree(k + 1), den.degree(k + 1), 0) for k in reversed_}
+    degrees = {k: max(degree(num, k + 1), degree(den, k + 1), 0) for k in reversed_}
     top, bottom = _by_power(num, degrees, ring), _by_power(den, degrees, ring)
     lowest = bottom[min(bottom)]
     size = sum(len(p) for p in top.values()) + sum(len(p) for p in bottom.values())
@@ -113,10 +112,8 @@ def to_coefficients(num, den, table: SymbolTable) -> Coefficients:
                 ((monomial, coefficient),) = lowest.terms()
                 out.append(_terms(p, variables).divided(monomial, int(coefficient)))
             elif size <= NORMALIZE_LIMIT:
-                a, b = p.cancel(lowest)
-                out.append(
-                    _terms(a, variables) if b == ring.one else Quotient(_terms(a, variables), _terms(b, variables))
-                )
+                a, b = cancel(p, lowest)
+                out.append(_terms(a, variables) if b.is_one() else Quotient(_terms(a, variables), _terms(b, variables)))
             else:
                 out.append(_terms(p, variables))
         return tuple(out)

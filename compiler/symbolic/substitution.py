@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .ring import degree
+
 __all__ = ["Substitution"]
 
 
@@ -49,7 +51,7 @@ class Substitution:
     def _cleared(self, poly) -> tuple:
         """(poly * prod d_i**k_i with the images put in, {i: k_i}), k_i the degree of poly in generator i."""
         ring = self.table.ring
-        degrees = {i: max(poly.degree(i), 0) for i in self.images}
+        degrees = {i: max(degree(poly, i), 0) for i in self.images}
         size = ring.ngens
         products: dict[tuple, list] = {}
         total: dict[tuple, int] = {}

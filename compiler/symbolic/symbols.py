@@ -16,19 +16,21 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from fractions import Fraction
 
 import sympy
-from sympy.polys.domains import QQ, ZZ
-from sympy.polys.rings import PolyRing
 
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError, suggestion
 
 from .parameters import NotSymbolic, independent, reached, spellings, value_expression
+from .ring import Ring, cleared, integer_ring, number, rational_ring
 from .substitution import Substitution
 
-__all__ = ["SYMBOLIC_KINDS", "SymbolTable", "exact", "symbol_table", "default_symbols", "ideal_opamps"]
+__all__ = [
+    "SYMBOLIC_KINDS", "SymbolTable", "exact", "symbol_table", "default_symbols", "ideal_opamps", "poly_expression",
+]  # fmt: skip
 
 #: element class -> the field a symbol stands for
 SYMBOLIC_KINDS: dict[type, str] = {
@@ -80,8 +82,9 @@ class SymbolTable:
 
     Attributes
     ----------
-    ring : the polynomial ring over ZZ, where the elimination runs
+    ring : the polynomial ring over ZZ, where the elimination runs (`ring.Ring`)
     field : the same ring over QQ, where values are built (rows are cleared of denominators later)
+    generators : the SymPy symbol of each generator of the rings, s first
     symbols : element name (lower case) -> its SymPy symbol, for the elements kept symbolic
     meaning : generator (SymPy symbol of the ring) -> the expression it stands for in the result
     conductances : the generators that are ``1/R`` (written back as ``R`` by reversing degrees)
@@ -91,8 +94,9 @@ class SymbolTable:
         elimination (`Substitution`; its table is the ring the results are written in), or None
     """
 
-    ring: PolyRing
-    field: PolyRing
+    ring: Ring
+    field: Ring
+    generators: tuple[sympy.Symbol, ...]
     symbols: dict[str, sympy.Symbol]
     meaning: dict[sympy.Symbol, sympy.Expr]
     conductances: dict[sympy.Symbol, sympy.Symbol]
@@ -291,8 +295,7 @@ def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> Symbol
             plan.append((key, "gen", g))
         else:
             plan.append((key, "number", exact(element.value)))
-    ring = PolyRing(generators, ZZ)
-    field = ring.clone(domain=QQ)
+    ring, field = integer_ring(len(generators)), rational_ring(len(generators))
     position = {g: i for i, g in enumerate(generators)}
     values: dict[str, object] = {}
     for key, how, what in plan:
@@ -302,9 +305,9 @@ def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> Symbol
             root, sign = what
             values[key] = sign * field.gens[position[root]] ** 2
         else:
-            values[key] = field(QQ(int(what.p), int(what.q)))
+            values[key] = field(Fraction(int(what.p), int(what.q)))
     numbers = {name: (symbol, circuit.parameters.values[name]) for name, symbol in parameters.items()}
-    table = SymbolTable(ring, field, symbols, meaning, conductances, values, numbers, tuple(order))
+    table = SymbolTable(ring, field, tuple(generators), symbols, meaning, conductances, values, numbers, tuple(order))
     if not substituted:
         return table
     return dataclasses.replace(table, substitution=_substitution(table, substituted, list(parameters.values())))
@@ -312,20 +315,22 @@ def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> Symbol
 
 def _substitution(table: SymbolTable, substituted: dict, parameters: list[sympy.Symbol]) -> Substitution:
     """The result ring (s, the generators not substituted, the parameters) and each substituted one's image."""
-    old = table.ring.symbols
+    old = table.generators
     kept = [g for g in old if g not in substituted]
-    ring = PolyRing([*kept, *parameters], ZZ)
-    field = ring.clone(domain=QQ)
+    generators = (*kept, *parameters)
+    ring, field = integer_ring(len(generators)), rational_ring(len(generators))
     meaning = {g: table.meaning[g] for g in kept} | {p: p for p in parameters}
     conductances = {g: r for g, r in table.conductances.items() if g in kept}
-    result = SymbolTable(ring, field, table.symbols, meaning, conductances, {}, table.parameters, table.order)
+    result = SymbolTable(
+        ring, field, generators, table.symbols, meaning, conductances, {}, table.parameters, table.order
+    )
     images = {}
     for i, g in enumerate(old):
         if g in substituted:
             top, bottom = sympy.fraction(sympy.cancel(substituted[g]))
-            a, n = field.from_expr(top).clear_denoms()
-            b, d = field.from_expr(bottom).clear_denoms()
-            images[i] = ((n * b).set_ring(ring), (d * a).set_ring(ring))
+            n, a = cleared(_polynomial(top, generators, field), ring)
+            d, b = cleared(_polynomial(bottom, generators, field), ring)
+            images[i] = (n * b, d * a)
     keep = {i: kept.index(g) for i, g in enumerate(old) if g not in substituted}
     return Substitution(result, keep, images)
 
@@ -350,3 +355,16 @@ def ideal_opamps(circuit: Circuit, names: Sequence[str] | None = None) -> Circui
         return circuit
     elements = tuple(dataclasses.replace(e, gain=None) if e.name.lower() in finite else e for e in circuit.elements)
     return dataclasses.replace(circuit, elements=elements)
+
+
+def _polynomial(expr: sympy.Expr, generators: Sequence[sympy.Symbol], field: Ring):
+    """A SymPy polynomial expression in ``generators`` as an element of ``field`` (QQ)."""
+    poly = sympy.Poly(expr, *generators)
+    return field.from_dict({m: Fraction(int(c.p), int(c.q)) for m, c in poly.terms()})
+
+
+def poly_expression(poly, generators: Sequence[sympy.Expr]) -> sympy.Expr:
+    """A polynomial of the rings as a SymPy expression, generator k standing for ``generators[k]``."""
+    return sympy.Add(
+        *(sympy.Rational(number(c)) * sympy.Mul(*(g**e for g, e in zip(generators, m) if e)) for m, c in poly.terms())
+    )

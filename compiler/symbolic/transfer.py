@@ -26,8 +26,9 @@ from .elimination import Singular, TooLarge, bareiss, clear_rows
 from .nested import nested_solve
 from .printing import expression_text
 from .rational import Coefficients, to_coefficients
+from .ring import cleared
 from .stamps import SparseRows, add, symbolic_mna
-from .symbols import SymbolTable, s, symbol_table
+from .symbols import SymbolTable, poly_expression, s, symbol_table
 
 __all__ = ["SymbolicValue", "SymbolicTransfer", "solve", "symbolic_transfer_functions", "symbolic_impedance", "BUDGET"]
 
@@ -82,11 +83,12 @@ class SymbolicValue:
     def solved(cls, kind: str, value, table: SymbolTable, direct=None) -> SymbolicValue:
         """The value of one entry `solve` gave (``direct``: a QQ-ring polynomial added to it)."""
         if kind == "nested":
-            extra = direct.as_expr().xreplace(table.meaning) if direct else 0
+            extra = poly_expression(direct, table.generators).xreplace(table.meaning) if direct else 0
             return cls(nested=value + extra)
         num, den = value
         if direct:
-            num = (num.set_ring(table.field) + direct * den.set_ring(table.field)).set_ring(table.ring)
+            num, scale = cleared(table.field(num) + direct * table.field(den), table.ring)
+            den = den * scale
         if table.substitution is not None:  # values written in parameters: put them in
             num, den = table.substitution.apply(num, den)
             table = table.substitution.table

@@ -4,7 +4,8 @@ Each check runs a fresh interpreter (``python -m netc ...`` through
 ``runpy``, as a user does) and reads ``sys.modules`` after the command has
 finished: SymPy, numba and matplotlib cost a few hundred milliseconds each
 and only ``--symbolic``, circuits with semiconductor devices and ``--plot``
-need them.
+need them; python-flint (the symbolic path's polynomials) is for
+``--symbolic`` alone too.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import sys
 import pytest
 
 RC = "rc low-pass\nV1 1 0 DC 1 AC 1\nR1 1 2 1k\nC1 2 0 1u\n.end\n"
-HEAVY = ("sympy", "numba", "matplotlib")
+HEAVY = ("sympy", "flint", "numba", "matplotlib")
 
 #: prints the heavy modules and the netc modules given in argv[1] (comma separated) that a command imported
 PROBE = """\
@@ -81,7 +82,9 @@ def test_no_name_imported_on_first_use_is_also_a_submodule(package):
     assert not submodules & set(getattr(module, "_LAZY", {}))
 
 
-def test_symbolic_loads_sympy_and_nothing_else_heavy(tmp_path):
-    """The probe itself can fail: ``--symbolic`` does load SymPy (and only it of the three)."""
+def test_symbolic_loads_flint_and_nothing_else_heavy(tmp_path):
+    """The probe itself can fail: ``--symbolic`` does load python-flint (and neither numba nor matplotlib)."""
     pytest.importorskip("sympy")
-    assert imported(tmp_path, "tf", "--symbolic") == {"status": 0, "loaded": ["sympy"]}
+    pytest.importorskip("flint")
+    loaded = imported(tmp_path, "tf", "--symbolic")
+    assert loaded["status"] == 0 and "flint" in loaded["loaded"] and not {"numba", "matplotlib"} & set(loaded["loaded"])
