@@ -11,13 +11,14 @@ from __future__ import annotations
 
 import random
 from collections.abc import Callable
+from fractions import Fraction
 
 import numpy as np
-import sympy
 
 from netc.netlist.diagnostics import CircuitError
 
-from .symbols import SymbolTable, exact
+from .meanings import Name, exact, named_values
+from .symbols import SymbolTable
 
 __all__ = ["element_values", "variable_values", "check_points", "agree", "disagreement"]
 
@@ -25,7 +26,7 @@ __all__ = ["element_values", "variable_values", "check_points", "agree", "disagr
 RTOL = 1e-6
 
 
-def element_values(table: SymbolTable, circuit) -> dict[sympy.Symbol, sympy.Rational]:
+def element_values(table: SymbolTable, circuit) -> dict[Name, Fraction]:
     """Each element and parameter symbol -> the element's or parameter's value in the circuit (exact)."""
     values = {symbol: exact(circuit.element(key).value) for key, symbol in table.symbols.items()}
     values.update({symbol: exact(value) for symbol, value in table.parameters.values()})
@@ -34,7 +35,8 @@ def element_values(table: SymbolTable, circuit) -> dict[sympy.Symbol, sympy.Rati
 
 def variable_values(meanings, values: dict, points: np.ndarray) -> np.ndarray:
     """(k, 1 + variables) complex: s at each point, then each variable's value (a meaning evaluated)."""
-    numbers = [complex(sympy.N(m.xreplace(values), 30)) for m in meanings]
+    values = named_values(values)
+    numbers = [m.value(values) for m in meanings]
     return np.column_stack([points] + [np.full(points.shape, v) for v in numbers])
 
 

@@ -27,9 +27,9 @@ from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError
 
 from .check import agree, element_values
+from .laplace import s, t
 from .model import symbolic_model
 from .printing import expression_text
-from .symbols import s, t
 from .transfer import symbolic_transfer_functions
 
 __all__ = ["ClosedForm", "closed_form", "inverse_laplace", "KINDS"]
@@ -196,7 +196,10 @@ def closed_form(
     transforms, parts, model = _laplace(circuit, outputs, kind, source, symbols)
     from .symbols import symbol_table
 
-    values = element_values(symbol_table(circuit, symbols), circuit)
+    values = {
+        k.sympy(): sympy.Rational(v.numerator, v.denominator)
+        for k, v in element_values(symbol_table(circuit, symbols), circuit).items()
+    }
     notes = []
     responses = {}
     for signal, Y in transforms.items():

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import sympy
 
-from .symbols import s
+from .laplace import s
 
 __all__ = ["Factor", "denominator_factors", "FACTOR_LIMIT"]
 

@@ -281,8 +281,8 @@ def symbolic_model(
     matrices = [_values(M, table) for M in (A, B0, C, D0)]
     shifted = _values(shift, table) if shift is not None else None
     names = table.names()
-    used = set().union(*(v.free_symbols() for M in matrices for row in M for v in row))
-    result = SymbolicModel(*matrices, shifted, numeric, tuple(n for n in names if any(x.name == n for x in used)))
+    used = set().union(*(v.symbol_names() for M in matrices for row in M for v in row))
+    result = SymbolicModel(*matrices, shifted, numeric, tuple(n for n in names if n in used))
     _check(result, numeric, circuit, table)
     return result
 

@@ -62,14 +62,12 @@ def nested_solve(rows: SparseRows, size: int, table, *, seed: int = 20) -> dict[
     Singular
         When no pivot with a nonzero shadow is left.
     """
-    generators = table.generators
+    generators = range(len(table.meanings))
     points = [[shadow_point(generators, seed + k)[g] for g in generators] for k in range(2)]
-    meaning = table.meaning
     entries: SparseRows = {}
     for i, row in rows.items():
         entries[i] = {
-            j: (poly_expression(value, generators).xreplace(meaning), tuple(shadow(value, p) for p in points))
-            for j, value in row.items()
+            j: (poly_expression(value, table), tuple(shadow(value, p) for p in points)) for j, value in row.items()
         }
     for i in range(size):
         entries.setdefault(i, {})

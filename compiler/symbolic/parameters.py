@@ -17,33 +17,43 @@ still be named by its own name, ``X1.R1``).
 from __future__ import annotations
 
 from collections.abc import Mapping
-
-import sympy
+from functools import cache
+from typing import TYPE_CHECKING
 
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import Span
 from netc.netlist.elements import Element
 from netc.netlist.expressions import CONSTANTS, Expression, evaluate
 
+if TYPE_CHECKING:
+    import sympy
+
 __all__ = ["NotSymbolic", "spellings", "reached", "independent", "value_expression"]
 
-#: ngspice function -> its SymPy counterpart, for the functions a symbol may pass through
-_FUNCTIONS = {
-    "sqrt": sympy.sqrt,
-    "exp": sympy.exp,
-    "log": sympy.log,
-    "ln": sympy.log,
-    "log10": lambda x: sympy.log(x, 10),
-    "sin": sympy.sin,
-    "cos": sympy.cos,
-    "tan": sympy.tan,
-    "atan": sympy.atan,
-    "sinh": sympy.sinh,
-    "cosh": sympy.cosh,
-    "tanh": sympy.tanh,
-    "abs": sympy.Abs,
-    "pow": lambda a, b: a**b,
-}
+
+@cache
+def _functions() -> dict:
+    """ngspice function -> its SymPy counterpart, for the functions a symbol may pass through."""
+    import sympy
+
+    return {
+        "sqrt": sympy.sqrt,
+        "exp": sympy.exp,
+        "log": sympy.log,
+        "ln": sympy.log,
+        "log10": lambda x: sympy.log(x, 10),
+        "sin": sympy.sin,
+        "cos": sympy.cos,
+        "tan": sympy.tan,
+        "atan": sympy.atan,
+        "sinh": sympy.sinh,
+        "cosh": sympy.cosh,
+        "tanh": sympy.tanh,
+        "abs": sympy.Abs,
+        "pow": lambda a, b: a**b,
+    }
+
+
 _ARITHMETIC = {
     "add": lambda a, b: a + b,
     "sub": lambda a, b: a - b,
@@ -128,6 +138,8 @@ def value_expression(circuit: Circuit, element: Element, chosen: Mapping[str, sy
     expression = circuit.parameters.elements.get(element.name.lower(), {}).get(element.value_field)
     if expression is None or not (reached(circuit, expression) & set(chosen)):
         return None
+    import sympy
+
     value = _Converter(circuit, chosen).convert(expression)
     numbers = {symbol: sympy.Rational(repr(circuit.parameters.values[name])) for name, symbol in chosen.items()}
     at = complex(value.xreplace(numbers).evalf(30))
@@ -151,6 +163,8 @@ class _Converter:
         return self._node(expression.tree, expression)
 
     def _name(self, name: str, offset: int, expression: Expression) -> sympy.Expr:
+        import sympy
+
         if name in self.chosen:
             return self.chosen[name]
         if name not in self.done:
@@ -166,6 +180,8 @@ class _Converter:
         return self.done[name]
 
     def _node(self, node: tuple, expression: Expression) -> sympy.Expr:
+        import sympy
+
         kind = node[0]
         if kind == "num":
             return sympy.Rational(repr(float(node[1])))
@@ -175,8 +191,8 @@ class _Converter:
             return -self._node(node[1], expression)
         if kind in _ARITHMETIC:
             return _ARITHMETIC[kind](self._node(node[1], expression), self._node(node[2], expression))
-        if kind == "call" and node[1] in _FUNCTIONS:
-            return _FUNCTIONS[node[1]](*(self._node(arg, expression) for arg in node[2]))
+        if kind == "call" and node[1] in _functions():
+            return _functions()[node[1]](*(self._node(arg, expression) for arg in node[2]))
         if not (_reached(self.parameters.definitions, _tree_names(node)) & set(self.chosen)):
             number = evaluate(Expression(expression.text, node, expression.locate), self.parameters.values.get)
             return sympy.Rational(repr(number))

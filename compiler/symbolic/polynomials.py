@@ -4,7 +4,7 @@ A symbolic transfer function's coefficients can have tens of thousands of
 terms; building SymPy expressions of that size (and printing them) costs
 seconds each. `Terms` keeps them as data, prints them in SymPy's own syntax,
 evaluates them at numbers with numpy, and builds the SymPy expression only
-when it is asked for. Exponents may be negative (after the denominator is
+when it is asked for (SymPy is imported then, not before). Exponents may be negative (after the denominator is
 normalized by a monomial), printed as a quotient.
 """
 
@@ -15,23 +15,15 @@ from fractions import Fraction
 from functools import cached_property
 
 import numpy as np
-import sympy
-
-from .printing import expression_text
 
 __all__ = ["Variables", "Terms"]
 
 
 @dataclass(frozen=True, eq=False)
 class Variables:
-    """The variables of a family of `Terms`: what each stands for (a symbol, or sqrt of one or of a number)."""
+    """The variables of a family of `Terms`: what each stands for (`meanings.Power` or `meanings.Written`)."""
 
-    meanings: tuple[sympy.Expr, ...]
-
-    @cached_property
-    def symbols(self) -> tuple[sympy.Symbol, ...]:
-        """The element symbols the variables are made of."""
-        return tuple(sorted(set().union(*(m.free_symbols for m in self.meanings)), key=lambda x: x.name))
+    meanings: tuple
 
     @cached_property
     def _powers(self) -> dict[tuple[int, int], str]:
@@ -40,7 +32,7 @@ class Variables:
     @cached_property
     def order(self) -> tuple[int, ...]:
         """The variables in the order their names sort, the order SymPy writes the factors of a product."""
-        names = [sorted(x.name for x in m.free_symbols) or [expression_text(m)] for m in self.meanings]
+        names = [sorted(m.names) or [m.text(1)] for m in self.meanings]
         return tuple(sorted(range(len(self.meanings)), key=lambda k: names[k]))
 
     def power_text(self, variable: int, exponent: int) -> str:
@@ -51,7 +43,7 @@ class Variables:
         return self._powers[key]
 
     def _power_text(self, variable: int, exponent: int) -> str:
-        text = expression_text(self.meanings[variable] ** exponent)
+        text = self.meanings[variable].text(exponent)
         if any(ch in text for ch in "+-/ ") and not text.startswith("sqrt("):
             return f"({text})"
         return text
@@ -120,9 +112,11 @@ class Terms:
         return monomials.real @ coefficients + 1j * (monomials.imag @ coefficients)
 
     @cached_property
-    def expr(self) -> sympy.Expr:
+    def expr(self):
         """The sum as a SymPy expression."""
-        meanings = self.variables.meanings
+        import sympy
+
+        meanings = [m.expr() for m in self.variables.meanings]
         return sympy.Add(
             *(
                 sympy.Rational(int(c.numerator), int(c.denominator))

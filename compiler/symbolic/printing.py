@@ -5,17 +5,19 @@
 (an attribute) would not come back as the element's symbol. Such names are
 written ``Symbol('E1')``, which every SymPy parser reads as that symbol;
 every other name is written as it is. The check reads the name's form and
-SymPy's namespace only: a netlist's names are never evaluated.
+SymPy's namespace only: a netlist's names are never evaluated. That
+namespace is ``from sympy import *``, SymPy's ``__all__``, read from its
+``__init__.py`` without importing SymPy (a few hundred milliseconds), so an
+expanded H(s) is written without it.
 """
 
 from __future__ import annotations
 
+import ast
+import importlib.util
 import keyword
 import re
 from functools import cache
-
-import sympy
-from sympy.printing.str import StrPrinter
 
 __all__ = ["symbol_text", "expression_text", "latex", "model_latex"]
 
@@ -24,9 +26,27 @@ _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
 @cache
 def _sympy_names() -> frozenset[str]:
-    namespace: dict = {}
-    exec("from sympy import *", namespace)  # noqa: S102 - a fixed import, what parse_expr's namespace holds
-    return frozenset(namespace)
+    """The names ``from sympy import *`` binds: the literal ``__all__`` of SymPy's ``__init__.py`` and its extensions."""
+    spec = importlib.util.find_spec("sympy")
+    if spec is None or spec.origin is None:
+        return frozenset()
+    with open(spec.origin, encoding="utf-8") as file:
+        tree = ast.parse(file.read())
+    names: set[str] = {"__builtins__"}  # exec puts it in the namespace too
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(getattr(target, "id", None) == "__all__" for target in node.targets):
+            names.update(ast.literal_eval(node.value))
+        elif isinstance(node, ast.AugAssign) and getattr(node.target, "id", None) == "__all__":
+            names.update(ast.literal_eval(node.value))
+        elif (
+            isinstance(node, ast.Expr)
+            and isinstance(node.value, ast.Call)
+            and isinstance(node.value.func, ast.Attribute)
+            and getattr(node.value.func.value, "id", None) == "__all__"
+            and node.value.func.attr == "extend"
+        ):
+            names.update(ast.literal_eval(node.value.args[0]))
+    return frozenset(names)
 
 
 @cache
@@ -37,27 +57,37 @@ def symbol_text(name: str) -> str:
     return f"Symbol({name!r})"
 
 
-class _Printer(StrPrinter):
-    """SymPy's str printer with element names written by `symbol_text`."""
+@cache
+def _printer_class():
+    from sympy.printing.str import StrPrinter
 
-    def _print_Symbol(self, expr) -> str:
-        return symbol_text(expr.name)
+    class Printer(StrPrinter):
+        """SymPy's str printer with element names written by `symbol_text`."""
 
-    _print_Dummy = _print_Symbol
+        def _print_Symbol(self, expr) -> str:
+            return symbol_text(expr.name)
+
+        _print_Dummy = _print_Symbol
+
+    return Printer
 
 
 def expression_text(expr) -> str:
-    """``expr`` as a string ``sympy.parse_expr`` reads back to an equal expression (symbols by name)."""
-    return _Printer({"order": None}).doprint(expr)
+    """``expr`` (a SymPy expression) as a string ``sympy.parse_expr`` reads back to an equal expression."""
+    return _printer_class()({"order": None}).doprint(expr)
 
 
 def latex(expr) -> str:
     """LaTeX of ``expr``, powers of s descending."""
+    import sympy
+
     return sympy.latex(expr)
 
 
 def model_latex(model) -> str:
     r"""A `SymbolicModel`'s matrices as LaTeX display math (``bmatrix``), one per line."""
+    import sympy
+
     lines = []
     for name, rows in model.matrices().items():
         body = r" \\ ".join(" & ".join(sympy.latex(v.expr) for v in row) for row in rows)

@@ -15,8 +15,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import sympy
-
 from .polynomials import Terms, Variables
 from .ring import Ring, cancel, degree, integer_ring
 from .symbols import SymbolTable
@@ -50,7 +48,7 @@ class Quotient:
         return self.top.evaluate(values) / self.bottom.evaluate(values)
 
     @property
-    def expr(self) -> sympy.Expr:
+    def expr(self):
         return self.top.expr / self.bottom.expr
 
     def monomial(self):
@@ -68,27 +66,25 @@ class Coefficients:
 
 def _final_ring(table: SymbolTable) -> tuple[Ring, Variables, list[int]]:
     """The ring of the coefficients (the generators but s, conductances as resistances) and their meanings."""
-    generators = table.generators[1:]
-    meanings = []
-    for g in generators:
-        meanings.append(table.conductances.get(g, table.meaning[g]))
-    reversed_ = [k for k, g in enumerate(generators) if g in table.conductances]
-    return integer_ring(len(generators)), Variables(tuple(meanings)), reversed_
+    count = len(table.meanings) - 1
+    meanings = tuple(table.conductances.get(k, table.meanings[k]) for k in range(1, count + 1))
+    reversed_ = [k - 1 for k in table.conductances]
+    return integer_ring(count), Variables(meanings), reversed_
 
 
-def _by_power(poly, degrees: dict[int, int], ring: Ring) -> dict[int, object]:
-    """s-power -> its coefficient in ``ring``, conductance exponents e turned into degrees[k] - e."""
+def _by_power(poly, degrees: dict[int, int]) -> dict[int, dict[tuple[int, ...], int]]:
+    """s-power -> its coefficient's terms (exponents -> integer), conductance exponents e turned into degrees[k] - e."""
     grouped: dict[int, dict] = {}
     for monomial, coefficient in poly.terms():
-        rest = list(monomial[1:])
+        rest = [int(e) for e in monomial[1:]]
         for k, d in degrees.items():
             rest[k] = d - rest[k]
-        grouped.setdefault(monomial[0], {})[tuple(rest)] = coefficient
-    return {k: ring.from_dict(terms) for k, terms in grouped.items()}
+        grouped.setdefault(int(monomial[0]), {})[tuple(rest)] = int(coefficient)
+    return grouped
 
 
 def _terms(poly, variables: Variables) -> Terms:
-    return Terms(variables, {m: int(c) for m, c in poly.terms()})
+    return Terms(variables, {tuple(int(e) for e in m): int(c) for m, c in poly.terms()})
 
 
 def to_coefficients(num, den, table: SymbolTable) -> Coefficients:
@@ -96,26 +92,27 @@ def to_coefficients(num, den, table: SymbolTable) -> Coefficients:
     num, den = cancel(num, den)
     ring, variables, reversed_ = _final_ring(table)
     degrees = {k: max(degree(num, k + 1), degree(den, k + 1), 0) for k in reversed_}
-    top, bottom = _by_power(num, degrees, ring), _by_power(den, degrees, ring)
-    lowest = bottom[min(bottom)]
+    top, bottom = _by_power(num, degrees), _by_power(den, degrees)
+    lowest_terms = bottom[min(bottom)]
     size = sum(len(p) for p in top.values()) + sum(len(p) for p in bottom.values())
-    single = len(lowest) == 1
+    single = len(lowest_terms) == 1
+    lowest = ring.from_dict(lowest_terms) if not single and size <= NORMALIZE_LIMIT else None
 
-    def normalized(parts: dict[int, object]) -> tuple:
+    def normalized(parts: dict[int, dict]) -> tuple:
         degree = max(parts, default=-1)
         out = []
         for k in range(degree + 1):
-            p = parts.get(k, ring.zero)
+            p = parts.get(k, {})
             if not p:
                 out.append(Terms(variables, {}))
             elif single:
-                ((monomial, coefficient),) = lowest.terms()
-                out.append(_terms(p, variables).divided(monomial, int(coefficient)))
-            elif size <= NORMALIZE_LIMIT:
-                a, b = cancel(p, lowest)
+                ((monomial, coefficient),) = lowest_terms.items()
+                out.append(Terms(variables, p).divided(monomial, coefficient))
+            elif lowest is not None:
+                a, b = cancel(ring.from_dict(p), lowest)
                 out.append(_terms(a, variables) if b.is_one() else Quotient(_terms(a, variables), _terms(b, variables)))
             else:
-                out.append(_terms(p, variables))
+                out.append(Terms(variables, p))
         return tuple(out)
 
     return Coefficients(normalized(top), normalized(bottom), variables)

@@ -98,7 +98,7 @@ def rational_ring(count: int) -> Ring:
 
 def degree(poly, k: int) -> int:
     """The degree of ``poly`` in generator ``k``, -1 for the zero polynomial."""
-    return -1 if poly.is_zero() else poly.degrees()[k]
+    return -1 if poly.is_zero() else int(poly.degrees()[k])
 
 
 def terms(poly) -> list[tuple[tuple[int, ...], object]]:

@@ -8,7 +8,9 @@ symbolic value as itself, and numeric values as exact rationals read from
 their shortest decimal form (``1e-06`` is 1/1000000, not the nearest binary
 fraction). The ring is ``ZZ[s, generators]`` after each row is cleared of
 denominators (``netc.compiler.symbolic.elimination``), so the elimination is
-fraction-free.
+fraction-free. What each generator means is a `meanings.Power` of a symbol
+(SymPy is not loaded for it) or, for a value written through functions of
+parameters, a `meanings.Written` SymPy expression.
 """
 
 from __future__ import annotations
@@ -18,12 +20,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-import sympy
-
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError, suggestion
 
+from .meanings import Name, Power, Written, exact
 from .parameters import NotSymbolic, independent, reached, spellings, value_expression
 from .ring import Ring, cleared, integer_ring, number, rational_ring
 from .substitution import Substitution
@@ -45,15 +46,6 @@ SYMBOLIC_KINDS: dict[type, str] = {
     el.OpAmp: "gain",
 }
 
-#: the Laplace variable and time, shared by every symbolic result
-s = sympy.Symbol("s")
-t = sympy.Symbol("t", nonnegative=True)
-
-
-def exact(value: float) -> sympy.Rational:
-    """The rational a float reads as in its shortest decimal form (``0.001`` is 1/1000)."""
-    return sympy.Rational(repr(float(value)))
-
 
 def _degenerate(element: el.Element) -> bool:
     """A value whose symbol would describe another circuit: zero (an open or a short), or perfect coupling."""
@@ -69,11 +61,9 @@ def default_symbols(circuit: Circuit) -> tuple[str, ...]:
     return tuple(e.name for e in circuit.elements if _can_be_symbol(e))
 
 
-def _element_symbol(element: el.Element) -> sympy.Symbol:
+def _element_symbol(element: el.Element) -> Name:
     """The symbol of an element's value: positive for R, L and C, real for couplings and gains."""
-    if isinstance(element, (el.Resistor, el.Capacitor, el.Inductor)) and element.value > 0:
-        return sympy.Symbol(element.name, positive=True)
-    return sympy.Symbol(element.name, real=True)
+    return Name(element.name, isinstance(element, (el.Resistor, el.Capacitor, el.Inductor)) and element.value > 0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,10 +74,10 @@ class SymbolTable:
     ----------
     ring : the polynomial ring over ZZ, where the elimination runs (`ring.Ring`)
     field : the same ring over QQ, where values are built (rows are cleared of denominators later)
-    generators : the SymPy symbol of each generator of the rings, s first
-    symbols : element name (lower case) -> its SymPy symbol, for the elements kept symbolic
-    meaning : generator (SymPy symbol of the ring) -> the expression it stands for in the result
-    conductances : the generators that are ``1/R`` (written back as ``R`` by reversing degrees)
+    meanings : what each generator stands for (`meanings.Power` or `meanings.Written`), None for s (the first)
+    symbols : element name (lower case) -> its symbol (`meanings.Name`), for the elements kept symbolic
+    conductances : generator position -> the meaning of its resistance, for the generators that are
+        ``1/R`` (written back as ``R`` by reversing degrees)
     parameters : parameter name (lower case) -> (its symbol, its value), for the parameters kept symbolic
     order : the names of the symbols, in the order the netlist first uses them
     substitution : the generators that are rational functions of the parameters, put in after the
@@ -96,12 +86,11 @@ class SymbolTable:
 
     ring: Ring
     field: Ring
-    generators: tuple[sympy.Symbol, ...]
-    symbols: dict[str, sympy.Symbol]
-    meaning: dict[sympy.Symbol, sympy.Expr]
-    conductances: dict[sympy.Symbol, sympy.Symbol]
+    meanings: tuple
+    symbols: dict[str, Name]
+    conductances: dict[int, object]
     _values: dict[str, object]
-    parameters: dict[str, tuple[sympy.Symbol, float]] = field(default_factory=dict)
+    parameters: dict[str, tuple[Name, float]] = field(default_factory=dict)
     order: tuple[str, ...] = ()
     substitution: Substitution | None = None
 
@@ -126,11 +115,9 @@ class SymbolTable:
         return self.order
 
 
-def _parameter_symbol(circuit: Circuit, name: str, spelling: dict[str, str]) -> sympy.Symbol:
+def _parameter_symbol(circuit: Circuit, name: str, spelling: dict[str, str]) -> Name:
     """The symbol of parameter ``name``: positive when its value is, real otherwise."""
-    value = circuit.parameters.values[name]
-    written = spelling.get(name, name)
-    return sympy.Symbol(written, positive=True) if value > 0 else sympy.Symbol(written, real=True)
+    return Name(spelling.get(name, name), circuit.parameters.values[name] > 0)
 
 
 def _parameters_used(circuit: Circuit) -> set[str]:
@@ -202,8 +189,8 @@ def _requested(circuit: Circuit, names: Sequence[str] | None) -> tuple[dict[str,
     return chosen, parameters
 
 
-def _parameter_values(circuit: Circuit, chosen: dict[str, el.Element], parameters: dict[str, sympy.Symbol], *,
-                      explicit: bool) -> dict[str, sympy.Expr]:  # fmt: skip
+def _parameter_values(circuit: Circuit, chosen: dict[str, el.Element], parameters: dict, *,
+                      explicit: bool) -> dict:  # fmt: skip
     """Element name (lower case) -> its value as an expression of ``parameters``, for the values that read them.
 
     An element kept as its own symbol keeps it; by default, a value the
@@ -239,20 +226,26 @@ def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> Symbol
     chosen, parameter_names = _requested(circuit, names)
     spelling = spellings(circuit)
     parameters = {name: _parameter_symbol(circuit, name, spelling) for name in parameter_names}
-    expressions = _parameter_values(circuit, chosen, parameters, explicit=names is not None)
+    symbols_of_parameters = {name: p.sympy() for name, p in parameters.items()}
+    expressions = (
+        _parameter_values(circuit, chosen, symbols_of_parameters, explicit=names is not None) if parameters else {}
+    )
     coupled = {
         name.lower()
         for k in circuit.elements
         if isinstance(k, el.MutualInductance)
         for name in (k.inductor1, k.inductor2)
     }
-    generators: list[sympy.Symbol] = [s]
-    meaning: dict[sympy.Symbol, sympy.Expr] = {s: s}
-    conductances: dict[sympy.Symbol, sympy.Symbol] = {}
-    symbols: dict[str, sympy.Symbol] = {}
-    substituted: dict[sympy.Symbol, sympy.Expr] = {}  # generator -> the rational function of parameters it is
+    meanings: list = [None]  # s
+    conductances: dict[int, object] = {}
+    symbols: dict[str, Name] = {}
+    substituted: dict[int, object] = {}  # generator position -> the rational function of parameters it is
     order: list[str] = []
     plan: list[tuple[str, str, object]] = []  # (key, how, what): how is "gen" (a generator) or "number"
+
+    def rational(written) -> bool:
+        return written is not None and written.is_rational_function(*symbols_of_parameters.values())
+
     for element in circuit.elements:
         key = element.name.lower()
         if type(element) not in SYMBOLIC_KINDS or element.value is None:
@@ -262,77 +255,114 @@ def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> Symbol
         if written is not None:
             symbols_read = sorted(written.free_symbols, key=lambda x: x.name)
             order.extend(x.name for x in symbols_read if x.name not in order)
-            value_of = written
+            value_of = Written(written)
         elif symbolic:
             symbols[key] = _element_symbol(element)
             order.append(symbols[key].name)
-            value_of = symbols[key]
+            value_of = Power(symbols[key])
         if isinstance(element, el.Resistor):
             if symbolic:
-                g = sympy.Dummy(f"g_{element.name}")
-                generators.append(g)
-                meaning[g] = 1 / value_of
-                if written is not None and written.is_rational_function(*parameters.values()):
-                    substituted[g] = 1 / written
+                meanings.append(_inverse(value_of))
+                if rational(written):
+                    substituted[len(meanings) - 1] = 1 / written
                 else:
-                    conductances[g] = value_of
-                plan.append((key, "gen", g))
+                    conductances[len(meanings) - 1] = value_of
+                plan.append((key, "gen", len(meanings) - 1))
             else:
                 plan.append((key, "number", 1 / exact(element.resistance)))
         elif isinstance(element, el.Inductor) and key in coupled:
-            root = sympy.Dummy(f"l_{element.name}")
-            generators.append(root)
-            meaning[root] = sympy.sqrt(value_of) if symbolic else sympy.sqrt(exact(abs(element.inductance)))
-            plan.append(("sqrt:" + key, "gen", root))
+            meanings.append(_root(value_of) if symbolic else _number_root(exact(abs(element.inductance))))
+            plan.append(("sqrt:" + key, "gen", len(meanings) - 1))
             sign = 1 if symbolic or element.inductance > 0 else -1
-            plan.append((key, "square", (root, sign)))
+            plan.append((key, "square", (len(meanings) - 1, sign)))
         elif symbolic:
-            g = symbols[key] if written is None else sympy.Dummy(f"v_{element.name}")
-            generators.append(g)
-            meaning[g] = value_of
-            if written is not None and written.is_rational_function(*parameters.values()):
-                substituted[g] = written
-            plan.append((key, "gen", g))
+            meanings.append(value_of)
+            if rational(written):
+                substituted[len(meanings) - 1] = written
+            plan.append((key, "gen", len(meanings) - 1))
         else:
             plan.append((key, "number", exact(element.value)))
-    ring, field = integer_ring(len(generators)), rational_ring(len(generators))
-    position = {g: i for i, g in enumerate(generators)}
+    ring, field = integer_ring(len(meanings)), rational_ring(len(meanings))
     values: dict[str, object] = {}
     for key, how, what in plan:
         if how == "gen":
-            values[key] = field.gens[position[what]]
+            values[key] = field.gens[what]
         elif how == "square":
             root, sign = what
-            values[key] = sign * field.gens[position[root]] ** 2
+            values[key] = sign * field.gens[root] ** 2
         else:
-            values[key] = field(Fraction(int(what.p), int(what.q)))
+            values[key] = field(what)
     numbers = {name: (symbol, circuit.parameters.values[name]) for name, symbol in parameters.items()}
-    table = SymbolTable(ring, field, tuple(generators), symbols, meaning, conductances, values, numbers, tuple(order))
+    table = SymbolTable(ring, field, tuple(meanings), symbols, conductances, values, numbers, tuple(order))
     if not substituted:
         return table
-    return dataclasses.replace(table, substitution=_substitution(table, substituted, list(parameters.values())))
+    substitution = _substitution(table, substituted, list(parameters.values()))
+    return dataclasses.replace(table, substitution=substitution)
 
 
-def _substitution(table: SymbolTable, substituted: dict, parameters: list[sympy.Symbol]) -> Substitution:
+def _inverse(meaning):
+    """1/meaning."""
+    if isinstance(meaning, Power):
+        return Power(meaning.symbol, -meaning.exponent)
+    return Written(1 / meaning.expression)
+
+
+def _root(meaning):
+    """sqrt(meaning)."""
+    if isinstance(meaning, Power):
+        return Power(meaning.symbol, meaning.exponent / 2)
+    import sympy
+
+    return Written(sympy.sqrt(meaning.expression))
+
+
+def _number_root(value: Fraction) -> Written:
+    """The square root of a positive rational, as SymPy writes it (``sqrt(10)/100``)."""
+    import sympy
+
+    return Written(sympy.sqrt(sympy.Rational(value.numerator, value.denominator)))
+
+
+def _substitution(table: SymbolTable, substituted: dict[int, object], parameters: list[Name]) -> Substitution:
     """The result ring (s, the generators not substituted, the parameters) and each substituted one's image."""
-    old = table.generators
-    kept = [g for g in old if g not in substituted]
-    generators = (*kept, *parameters)
-    ring, field = integer_ring(len(generators)), rational_ring(len(generators))
-    meaning = {g: table.meaning[g] for g in kept} | {p: p for p in parameters}
-    conductances = {g: r for g, r in table.conductances.items() if g in kept}
-    result = SymbolTable(
-        ring, field, generators, table.symbols, meaning, conductances, {}, table.parameters, table.order
-    )
+    import sympy
+
+    kept = [k for k in range(len(table.meanings)) if k not in substituted]
+    meanings = (*(table.meanings[k] for k in kept), *(Power(p) for p in parameters))
+    ring, field = integer_ring(len(meanings)), rational_ring(len(meanings))
+    conductances = {kept.index(k): r for k, r in table.conductances.items() if k in kept}
+    result = SymbolTable(ring, field, meanings, table.symbols, conductances, {}, table.parameters, table.order)
+    symbols = [p.sympy() for p in parameters]
     images = {}
-    for i, g in enumerate(old):
-        if g in substituted:
-            top, bottom = sympy.fraction(sympy.cancel(substituted[g]))
-            n, a = cleared(_polynomial(top, generators, field), ring)
-            d, b = cleared(_polynomial(bottom, generators, field), ring)
-            images[i] = (n * b, d * a)
-    keep = {i: kept.index(g) for i, g in enumerate(old) if g not in substituted}
+    for i, expression in substituted.items():
+        top, bottom = sympy.fraction(sympy.cancel(expression))
+        n, a = cleared(_polynomial(top, symbols, field, len(kept)), ring)
+        d, b = cleared(_polynomial(bottom, symbols, field, len(kept)), ring)
+        images[i] = (n * b, d * a)
+    keep = {k: j for j, k in enumerate(kept)}
     return Substitution(result, keep, images)
+
+
+def _polynomial(expr, symbols: Sequence, field: Ring, offset: int):
+    """A SymPy polynomial in the parameter ``symbols`` as an element of ``field``, whose generators from
+    ``offset`` on are those parameters."""
+    import sympy
+
+    poly = sympy.Poly(expr, *symbols)
+    zeros = (0,) * offset
+    return field.from_dict({zeros + m: Fraction(int(c.p), int(c.q)) for m, c in poly.terms()})
+
+
+def poly_expression(poly, table: SymbolTable):
+    """A polynomial of ``table``'s rings as a SymPy expression in s and the element and parameter symbols."""
+    import sympy
+
+    from .laplace import s
+
+    generators = [s, *(m.expr() for m in table.meanings[1:])]
+    return sympy.Add(
+        *(sympy.Rational(number(c)) * sympy.Mul(*(g**e for g, e in zip(generators, m) if e)) for m, c in poly.terms())
+    )
 
 
 def ideal_opamps(circuit: Circuit, names: Sequence[str] | None = None) -> Circuit:
@@ -355,16 +385,3 @@ def ideal_opamps(circuit: Circuit, names: Sequence[str] | None = None) -> Circui
         return circuit
     elements = tuple(dataclasses.replace(e, gain=None) if e.name.lower() in finite else e for e in circuit.elements)
     return dataclasses.replace(circuit, elements=elements)
-
-
-def _polynomial(expr: sympy.Expr, generators: Sequence[sympy.Symbol], field: Ring):
-    """A SymPy polynomial expression in ``generators`` as an element of ``field`` (QQ)."""
-    poly = sympy.Poly(expr, *generators)
-    return field.from_dict({m: Fraction(int(c.p), int(c.q)) for m, c in poly.terms()})
-
-
-def poly_expression(poly, generators: Sequence[sympy.Expr]) -> sympy.Expr:
-    """A polynomial of the rings as a SymPy expression, generator k standing for ``generators[k]``."""
-    return sympy.Add(
-        *(sympy.Rational(number(c)) * sympy.Mul(*(g**e for g, e in zip(generators, m) if e)) for m, c in poly.terms())
-    )

@@ -14,7 +14,6 @@ from collections.abc import Sequence
 from functools import cached_property
 
 import numpy as np
-import sympy
 
 from netc.compiler.functions import _node, transfer_functions, transfer_impedance
 from netc.compiler.mna.outputs import resolve_outputs
@@ -23,12 +22,12 @@ from netc.netlist.diagnostics import CircuitError
 
 from .check import check_points, disagreement, element_values, first_mismatch, variable_values
 from .elimination import Singular, TooLarge, bareiss, clear_rows
-from .nested import nested_solve
+from .meanings import named_values
 from .printing import expression_text
 from .rational import Coefficients, to_coefficients
 from .ring import cleared
 from .stamps import SparseRows, add, symbolic_mna
-from .symbols import SymbolTable, poly_expression, s, symbol_table
+from .symbols import SymbolTable, poly_expression, symbol_table
 
 __all__ = ["SymbolicValue", "SymbolicTransfer", "solve", "symbolic_transfer_functions", "symbolic_impedance", "BUDGET"]
 
@@ -76,14 +75,14 @@ class SymbolicValue:
     nested : the value as an unexpanded expression, None for the expanded form
     """
 
-    def __init__(self, *, coefficients: Coefficients | None = None, nested: sympy.Expr | None = None):
+    def __init__(self, *, coefficients: Coefficients | None = None, nested=None):
         self.coefficients, self.nested = coefficients, nested
 
     @classmethod
     def solved(cls, kind: str, value, table: SymbolTable, direct=None) -> SymbolicValue:
         """The value of one entry `solve` gave (``direct``: a QQ-ring polynomial added to it)."""
         if kind == "nested":
-            extra = poly_expression(direct, table.generators).xreplace(table.meaning) if direct else 0
+            extra = poly_expression(direct, table) if direct else 0
             return cls(nested=value + extra)
         num, den = value
         if direct:
@@ -94,17 +93,25 @@ class SymbolicValue:
             table = table.substitution.table
         return cls(coefficients=to_coefficients(num, den, table))
 
-    def free_symbols(self) -> set[sympy.Symbol]:
-        """The element symbols the value contains."""
+    def symbol_names(self) -> set[str]:
+        """The names of the element and parameter symbols the value contains."""
         if self.nested is not None:
-            return self.nested.free_symbols - {s}
+            return {x.name for x in self.nested.free_symbols} - {"s"}
         variables = self.coefficients.variables
         used = set()
         for part in (*self.coefficients.num, *self.coefficients.den):
             for term in [part.top, part.bottom] if hasattr(part, "top") else [part]:
                 for monomial in term.terms:
                     used.update(k for k, e in enumerate(monomial) if e)
-        return set().union(*(variables.meanings[k].free_symbols for k in used))
+        return set().union(*(variables.meanings[k].names for k in used))
+
+    def free_symbols(self) -> set:
+        """The SymPy symbols of the element and parameter symbols the value contains."""
+        from .laplace import s
+
+        if self.nested is not None:
+            return self.nested.free_symbols - {s}
+        return self.expr.free_symbols - {s}
 
     @property
     def is_nested(self) -> bool:
@@ -126,18 +133,22 @@ class SymbolicValue:
         return f"{wrap(num)}/{wrap(den)}"
 
     @cached_property
-    def num(self) -> list[sympy.Expr]:
+    def num(self) -> list:
         """Numerator coefficients in descending powers of s (empty for the nested form)."""
         return [] if self.coefficients is None else [c.expr for c in reversed(self.coefficients.num)]
 
     @cached_property
-    def den(self) -> list[sympy.Expr]:
+    def den(self) -> list:
         """Denominator coefficients in descending powers of s (empty for the nested form)."""
         return [] if self.coefficients is None else [c.expr for c in reversed(self.coefficients.den)]
 
     @cached_property
-    def expr(self) -> sympy.Expr:
+    def expr(self):
         """The value as a SymPy expression."""
+        import sympy
+
+        from .laplace import s
+
         if self.nested is not None:
             return self.nested
         polynomial = lambda cs: sympy.Add(*(c * s**k for k, c in enumerate(reversed(cs))))  # noqa: E731
@@ -146,8 +157,16 @@ class SymbolicValue:
     def evaluate(self, values: dict, points: np.ndarray) -> np.ndarray:
         """The value at the complex ``points`` (of s) with the symbols set to ``values`` (symbol -> number)."""
         points = np.asarray(points, dtype=complex)
+        values = named_values(values)
         if self.nested is not None:
-            f = sympy.lambdify([s], self.nested.xreplace({k: sympy.Float(v, 30) for k, v in values.items()}), "mpmath")
+            import sympy
+
+            from .laplace import s
+
+            at = {
+                x: sympy.Float(sympy.sympify(values[x.name]), 30) for x in self.nested.free_symbols if x.name in values
+            }
+            f = sympy.lambdify([s], self.nested.xreplace(at), "mpmath")
             return np.array([complex(f(complex(p))) for p in points])
         at = variable_values(self.coefficients.variables.meanings, values, points)
         powers = lambda cs: sum(c.evaluate(at[:, 1:]) * points**k for k, c in enumerate(cs) if c)  # noqa: E731
@@ -171,7 +190,7 @@ class SymbolicTransfer(SymbolicValue):
         super().__init__(coefficients=value.coefficients, nested=value.nested)
         self.input, self.output, self.symbol = input, output, symbol
         order = {name: k for k, name in enumerate(symbols)}
-        used = {x.name for x in self.free_symbols()}
+        used = self.symbol_names()
         self.symbols = tuple(sorted(used, key=lambda name: order.get(name, len(order))))
 
     def to_json(self) -> dict:
@@ -186,6 +205,8 @@ def solve(rows: SparseRows, size: int, table: SymbolTable, *, budget: int):
         results = bareiss(cleared, size, table.ring.one, budget=budget)
         return {key: ("expanded", (num, den * factors[key[0]])) for key, (num, den) in results.items()}
     except TooLarge:
+        from .nested import nested_solve  # SymPy's expressions: loaded only past the budget
+
         return {key: ("nested", value) for key, value in nested_solve(rows, size, table).items()}
 
 
