@@ -1,4 +1,4 @@
-"""``.param`` parameters as symbols: element values written as expressions of them, turned into SymPy.
+"""``.param`` parameters as symbols: element values written as expressions of them, as quotients or in SymPy.
 
 ``R1 1 2 {R}`` and ``C1 2 0 {tau/R}`` keep the trees of their values
 (``netc.netlist.parameter_trees``); with ``R`` and ``tau`` symbols, R1's
@@ -7,7 +7,10 @@ value is ``R`` and C1's ``tau/R``. A parameter defined from others
 symbols may be any parameters the values reach. The other names become
 exact numbers: a number as its shortest decimal (``1u`` is 1/1000000), a
 parameter or constant as its value. A part the symbols cannot enter (a
-condition, ``floor``, ``min``...) is `NotSymbolic`, at its position.
+condition, ``floor``, ``min``...) is `NotSymbolic`, at its position. A
+value that is a quotient of polynomials in the parameters (the four
+operations and integer powers) is read as a `quotients.Quotient`, without
+SymPy; one through ``sqrt()``, ``exp()``... or ``pi`` only in SymPy.
 
 Only the top level's cards keep their trees, so only their values follow
 the parameters; a value inside a subcircuit stays a number (its element can
@@ -17,23 +20,29 @@ still be named by its own name, ``X1.R1``).
 from __future__ import annotations
 
 from collections.abc import Mapping
+from fractions import Fraction
 from functools import cache
-from typing import TYPE_CHECKING
 
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import Span
 from netc.netlist.elements import Element
 from netc.netlist.expressions import CONSTANTS, Expression, evaluate
 
-if TYPE_CHECKING:
-    import sympy
+from .meanings import Name
+from .quotients import NotRational, Quotient
 
-__all__ = ["NotSymbolic", "spellings", "reached", "independent", "value_expression"]
+__all__ = ["NotSymbolic", "NotRational", "FUNCTIONS", "spellings", "reached", "independent", "value_expression"]
+
+
+#: the ngspice functions a symbol may pass through
+FUNCTIONS = frozenset(
+    ("sqrt", "exp", "log", "ln", "log10", "sin", "cos", "tan", "atan", "sinh", "cosh", "tanh", "abs", "pow")
+)
 
 
 @cache
 def _functions() -> dict:
-    """ngspice function -> its SymPy counterpart, for the functions a symbol may pass through."""
+    """ngspice function -> its SymPy counterpart, for the `FUNCTIONS`."""
     import sympy
 
     return {
@@ -122,27 +131,28 @@ def independent(circuit: Circuit, names: set[str]) -> set[str]:
     }
 
 
-def value_expression(circuit: Circuit, element: Element, chosen: Mapping[str, sympy.Symbol]) -> sympy.Expr | None:
+def value_expression(circuit: Circuit, element: Element, chosen: Mapping[str, Name], *, rational: bool = False):
     """The value of ``element`` as an expression of the ``chosen`` parameters (lower case -> symbol).
 
     None when the element's value is a number on its card or reads none of
     them. The expression, evaluated at the parameters' values, is the
     element's value (a card that scales its value, ``m=`` or ``tc1=``, keeps
-    it a number).
+    it a number). ``rational``: as a `Quotient` in the chosen parameters, in
+    their order (no SymPy), else as a SymPy expression.
 
     Raises
     ------
     NotSymbolic
         At the part of the value (or of a definition it reads) the symbols cannot enter.
+    NotRational
+        With ``rational``, for a value SymPy can write but no quotient of polynomials is.
     """
     expression = circuit.parameters.elements.get(element.name.lower(), {}).get(element.value_field)
     if expression is None or not (reached(circuit, expression) & set(chosen)):
         return None
-    import sympy
-
-    value = _Converter(circuit, chosen).convert(expression)
-    numbers = {symbol: sympy.Rational(repr(circuit.parameters.values[name])) for name, symbol in chosen.items()}
-    at = complex(value.xreplace(numbers).evalf(30))
+    algebra = _Rational(chosen) if rational else _SymPy(chosen)
+    value = _Converter(circuit, algebra).convert(expression)
+    at = algebra.at(value, {name: Fraction(repr(circuit.parameters.values[name])) for name in chosen})
     if abs(at - element.value) > 1e-9 * abs(element.value):
         raise NotSymbolic(
             element.span,
@@ -151,20 +161,68 @@ def value_expression(circuit: Circuit, element: Element, chosen: Mapping[str, sy
     return value
 
 
-class _Converter:
-    """Trees to SymPy, each parameter's definition converted once."""
+class _SymPy:
+    """Values as SymPy expressions: the parameters as SymPy symbols, functions and constants exact."""
 
-    def __init__(self, circuit: Circuit, chosen: Mapping[str, sympy.Symbol]):
-        self.parameters = circuit.parameters
-        self.chosen = chosen
-        self.done: dict[str, sympy.Expr] = {}
+    def __init__(self, chosen: Mapping[str, Name]):
+        self.chosen = {name: symbol.sympy() for name, symbol in chosen.items()}
 
-    def convert(self, expression: Expression) -> sympy.Expr:
-        return self._node(expression.tree, expression)
-
-    def _name(self, name: str, offset: int, expression: Expression) -> sympy.Expr:
+    def number(self, value: Fraction):
         import sympy
 
+        return sympy.Rational(value.numerator, value.denominator)
+
+    def constant(self, name: str):
+        import sympy
+
+        return sympy.pi if name == "pi" else sympy.E
+
+    def call(self, name: str, arguments: list):
+        return _functions()[name](*arguments)
+
+    def at(self, value, numbers: Mapping[str, Fraction]) -> complex:
+        import sympy
+
+        at = {self.chosen[name]: sympy.Rational(v.numerator, v.denominator) for name, v in numbers.items()}
+        return complex(value.xreplace(at).evalf(30))
+
+
+class _Rational:
+    """Values as `Quotient` of polynomials in the parameters (python-flint): no function, no constant."""
+
+    def __init__(self, chosen: Mapping[str, Name]):
+        symbols = tuple(chosen.values())
+        self.symbols = symbols
+        self.chosen = {name: Quotient.generator(k, symbols) for k, name in enumerate(chosen)}
+
+    def number(self, value: Fraction) -> Quotient:
+        return Quotient.constant(value, self.symbols)
+
+    def constant(self, name: str):
+        raise NotRational(f"the constant {name}")
+
+    def call(self, name: str, arguments: list) -> Quotient:
+        if name == "pow":
+            return arguments[0] ** arguments[1]
+        raise NotRational(f"the function {name}()")
+
+    def at(self, value: Quotient, numbers: Mapping[str, Fraction]) -> complex:
+        return complex(value.at([numbers[name] for name in self.chosen]))
+
+
+class _Converter:
+    """Trees to values of an algebra (`_SymPy` or `_Rational`), each parameter's definition converted once."""
+
+    def __init__(self, circuit: Circuit, algebra):
+        self.parameters = circuit.parameters
+        self.algebra = algebra
+        self.chosen = algebra.chosen
+        self.done: dict[str, object] = {}
+
+    def convert(self, expression: Expression):
+        return self._node(expression.tree, expression)
+
+    def _name(self, name: str, offset: int, expression: Expression):
         if name in self.chosen:
             return self.chosen[name]
         if name not in self.done:
@@ -172,30 +230,28 @@ class _Converter:
             if isinstance(definition, Expression):
                 self.done[name] = self.convert(definition)
             elif definition is not None:
-                self.done[name] = sympy.Rational(repr(float(definition)))
+                self.done[name] = self.algebra.number(Fraction(repr(float(definition))))
             elif name in CONSTANTS:
-                self.done[name] = sympy.pi if name == "pi" else sympy.E
+                self.done[name] = self.algebra.constant(name)
             else:
                 raise NotSymbolic(expression.locate(offset), f"{name!r} is no top-level parameter")
         return self.done[name]
 
-    def _node(self, node: tuple, expression: Expression) -> sympy.Expr:
-        import sympy
-
+    def _node(self, node: tuple, expression: Expression):
         kind = node[0]
         if kind == "num":
-            return sympy.Rational(repr(float(node[1])))
+            return self.algebra.number(Fraction(repr(float(node[1]))))
         if kind == "name":
             return self._name(node[1], node[2], expression)
         if kind == "neg":
             return -self._node(node[1], expression)
         if kind in _ARITHMETIC:
             return _ARITHMETIC[kind](self._node(node[1], expression), self._node(node[2], expression))
-        if kind == "call" and node[1] in _functions():
-            return _functions()[node[1]](*(self._node(arg, expression) for arg in node[2]))
+        if kind == "call" and node[1] in FUNCTIONS:
+            return self.algebra.call(node[1], [self._node(arg, expression) for arg in node[2]])
         if not (_reached(self.parameters.definitions, _tree_names(node)) & set(self.chosen)):
             number = evaluate(Expression(expression.text, node, expression.locate), self.parameters.values.get)
-            return sympy.Rational(repr(number))
+            return self.algebra.number(Fraction(repr(number)))
         offset = node[3] if kind == "call" else node[-1] if isinstance(node[-1], int) else 0
         what = f"{node[1]}()" if kind == "call" else "a condition" if kind in ("ternary", "not") else "a comparison"
         raise NotSymbolic(

@@ -79,16 +79,15 @@ class Terms:
         )
 
     def text(self) -> str:
-        """The sum in SymPy's syntax, terms in a fixed order (higher total degree first)."""
+        """The sum in SymPy's syntax, terms in a fixed order (higher total degree first, see `_sorted`)."""
         if not self.terms:
             return "0"
         parts = []
         order, power = self.variables.order, self.variables.power_text
-        rank = {variable: k for k, variable in enumerate(order)}
-        key = lambda item: (-sum(item[0]), sorted((rank[i], -e) for i, e in enumerate(item[0]) if e))  # noqa: E731
-        for monomial, coefficient in sorted(self.terms.items(), key=key):
-            upper = [power(i, monomial[i]) for i in order if monomial[i] > 0]
-            lower = [power(i, -monomial[i]) for i in order if monomial[i] < 0]
+        for monomial, coefficient in self._sorted():
+            ranked = [(i, monomial[i]) for i in order if monomial[i]]
+            upper = [power(i, e) for i, e in ranked if e > 0]
+            lower = [power(i, -e) for i, e in ranked if e < 0]
             sign = "-" if coefficient < 0 else "+"
             number = Fraction(abs(coefficient))
             top = ([str(number.numerator)] if number.numerator != 1 or not upper else []) + upper
@@ -99,6 +98,25 @@ class Terms:
             parts.append((sign, body))
         text = ("-" if parts[0][0] == "-" else "") + parts[0][1]
         return text + "".join(f" {sign} {body}" for sign, body in parts[1:])
+
+    def _sorted(self) -> list[tuple[tuple[int, ...], int | Fraction]]:
+        """The terms by descending total degree, then by the list of (rank, -exponent) of their variables.
+
+        The variables in rank order (``Variables.order``) compare as SymPy's
+        sorted factor lists do: a variable present with exponent e counts -e; one
+        absent counts after every exponent while a later variable is present (that
+        list goes on with a higher rank) and before all of them when none is (that
+        list has ended, and a shorter list comes first). numpy sorts the codes.
+        """
+        items = list(self.terms.items())
+        order = list(self.variables.order)
+        exponents = np.array([m for m, _ in items], dtype=np.int64).reshape(len(items), -1)[:, order]
+        present = exponents != 0
+        later = np.flip(np.cumsum(np.flip(present, axis=1), axis=1), axis=1) - present > 0
+        big = int(np.abs(exponents).max(initial=0)) + 1
+        codes = np.where(present, -exponents, np.where(later, big, -big))
+        keys = [codes[:, k] for k in range(codes.shape[1] - 1, -1, -1)] + [-exponents.sum(axis=1)]
+        return [items[k] for k in np.lexsort(keys)]
 
     def evaluate(self, values: np.ndarray) -> np.ndarray:
         """The sum at points: ``values`` (k, variables) complex -> (k,) complex."""

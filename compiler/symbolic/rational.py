@@ -15,6 +15,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from .polynomials import Terms, Variables
 from .ring import Ring, cancel, degree, integer_ring
 from .symbols import SymbolTable
@@ -75,11 +77,14 @@ def _final_ring(table: SymbolTable) -> tuple[Ring, Variables, list[int]]:
 def _by_power(poly, degrees: dict[int, int]) -> dict[int, dict[tuple[int, ...], int]]:
     """s-power -> its coefficient's terms (exponents -> integer), conductance exponents e turned into degrees[k] - e."""
     grouped: dict[int, dict] = {}
-    for monomial, coefficient in poly.terms():
-        rest = [int(e) for e in monomial[1:]]
-        for k, d in degrees.items():
-            rest[k] = d - rest[k]
-        grouped.setdefault(int(monomial[0]), {})[tuple(rest)] = int(coefficient)
+    if poly.is_zero():
+        return grouped
+    monomials = np.array(poly.monoms(), dtype=np.int64).reshape(len(poly), -1)
+    rest = monomials[:, 1:]
+    for k, d in degrees.items():
+        rest[:, k] = d - rest[:, k]
+    for power, exponents, coefficient in zip(monomials[:, 0].tolist(), map(tuple, rest.tolist()), poly.coeffs()):
+        grouped.setdefault(power, {})[exponents] = int(coefficient)
     return grouped
 
 

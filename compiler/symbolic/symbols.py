@@ -25,7 +25,8 @@ from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError, suggestion
 
 from .meanings import Name, Power, Written, exact
-from .parameters import NotSymbolic, independent, reached, spellings, value_expression
+from .parameters import NotRational, NotSymbolic, independent, reached, spellings, value_expression
+from .quotients import Quotient
 from .ring import Ring, cleared, integer_ring, number, rational_ring
 from .substitution import Substitution
 
@@ -189,12 +190,13 @@ def _requested(circuit: Circuit, names: Sequence[str] | None) -> tuple[dict[str,
     return chosen, parameters
 
 
-def _parameter_values(circuit: Circuit, chosen: dict[str, el.Element], parameters: dict, *,
-                      explicit: bool) -> dict:  # fmt: skip
+def _parameter_values(circuit: Circuit, chosen: dict[str, el.Element], parameters: dict[str, Name], *,
+                      explicit: bool, rational: bool) -> dict:  # fmt: skip
     """Element name (lower case) -> its value as an expression of ``parameters``, for the values that read them.
 
     An element kept as its own symbol keeps it; by default, a value the
     parameters cannot enter keeps its element's symbol (named, it is an error).
+    ``rational``: every value as a `Quotient` (`NotRational` when one is none), else in SymPy.
     """
     found = {}
     for element in circuit.elements:
@@ -202,7 +204,7 @@ def _parameter_values(circuit: Circuit, chosen: dict[str, el.Element], parameter
         if not _can_be_symbol(element) or (explicit and key in chosen):
             continue
         try:
-            value = value_expression(circuit, element, parameters)
+            value = value_expression(circuit, element, parameters, rational=rational)
         except NotSymbolic as exc:
             if explicit:
                 raise CircuitError.at(
@@ -226,10 +228,7 @@ def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> Symbol
     chosen, parameter_names = _requested(circuit, names)
     spelling = spellings(circuit)
     parameters = {name: _parameter_symbol(circuit, name, spelling) for name in parameter_names}
-    symbols_of_parameters = {name: p.sympy() for name, p in parameters.items()}
-    expressions = (
-        _parameter_values(circuit, chosen, symbols_of_parameters, explicit=names is not None) if parameters else {}
-    )
+    expressions = _written_values(circuit, chosen, parameters, explicit=names is not None) if parameters else {}
     coupled = {
         name.lower()
         for k in circuit.elements
@@ -244,7 +243,9 @@ def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> Symbol
     plan: list[tuple[str, str, object]] = []  # (key, how, what): how is "gen" (a generator) or "number"
 
     def rational(written) -> bool:
-        return written is not None and written.is_rational_function(*symbols_of_parameters.values())
+        if written is None or isinstance(written, Quotient):
+            return written is not None
+        return written.is_rational_function(*(p.sympy() for p in parameters.values()))
 
     for element in circuit.elements:
         key = element.name.lower()
@@ -253,9 +254,8 @@ def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> Symbol
         written = expressions.get(key)
         symbolic = key in chosen or written is not None
         if written is not None:
-            symbols_read = sorted(written.free_symbols, key=lambda x: x.name)
-            order.extend(x.name for x in symbols_read if x.name not in order)
-            value_of = Written(written)
+            value_of = written if isinstance(written, Quotient) else Written(written)
+            order.extend(name for name in sorted(value_of.names) if name not in order)
         elif symbolic:
             symbols[key] = _element_symbol(element)
             order.append(symbols[key].name)
@@ -300,10 +300,21 @@ def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> Symbol
     return dataclasses.replace(table, substitution=substitution)
 
 
+def _written_values(circuit: Circuit, chosen: dict[str, el.Element], parameters: dict[str, Name], *,
+                    explicit: bool) -> dict:  # fmt: skip
+    """`_parameter_values` as quotients when every value is one (no SymPy), else as SymPy expressions."""
+    try:
+        return _parameter_values(circuit, chosen, parameters, explicit=explicit, rational=True)
+    except NotRational:
+        return _parameter_values(circuit, chosen, parameters, explicit=explicit, rational=False)
+
+
 def _inverse(meaning):
     """1/meaning."""
     if isinstance(meaning, Power):
         return Power(meaning.symbol, -meaning.exponent)
+    if isinstance(meaning, Quotient):
+        return 1 / meaning
     return Written(1 / meaning.expression)
 
 
@@ -313,7 +324,7 @@ def _root(meaning):
         return Power(meaning.symbol, meaning.exponent / 2)
     import sympy
 
-    return Written(sympy.sqrt(meaning.expression))
+    return Written(sympy.sqrt(meaning.expr()))
 
 
 def _number_root(value: Fraction) -> Written:
@@ -325,32 +336,38 @@ def _number_root(value: Fraction) -> Written:
 
 def _substitution(table: SymbolTable, substituted: dict[int, object], parameters: list[Name]) -> Substitution:
     """The result ring (s, the generators not substituted, the parameters) and each substituted one's image."""
-    import sympy
-
     kept = [k for k in range(len(table.meanings)) if k not in substituted]
     meanings = (*(table.meanings[k] for k in kept), *(Power(p) for p in parameters))
     ring, field = integer_ring(len(meanings)), rational_ring(len(meanings))
     conductances = {kept.index(k): r for k, r in table.conductances.items() if k in kept}
     result = SymbolTable(ring, field, meanings, table.symbols, conductances, {}, table.parameters, table.order)
-    symbols = [p.sympy() for p in parameters]
     images = {}
     for i, expression in substituted.items():
-        top, bottom = sympy.fraction(sympy.cancel(expression))
-        n, a = cleared(_polynomial(top, symbols, field, len(kept)), ring)
-        d, b = cleared(_polynomial(bottom, symbols, field, len(kept)), ring)
+        top, bottom = _fraction(expression, parameters, field, len(kept))
+        n, a = cleared(top, ring)
+        d, b = cleared(bottom, ring)
         images[i] = (n * b, d * a)
     keep = {k: j for j, k in enumerate(kept)}
     return Substitution(result, keep, images)
 
 
-def _polynomial(expr, symbols: Sequence, field: Ring, offset: int):
-    """A SymPy polynomial in the parameter ``symbols`` as an element of ``field``, whose generators from
-    ``offset`` on are those parameters."""
+def _fraction(value, parameters: list[Name], field: Ring, offset: int) -> tuple:
+    """A rational function of the ``parameters`` (a `Quotient` or a SymPy expression) as (top, bottom) in
+    ``field``, whose generators from ``offset`` on are those parameters."""
+    zeros = (0,) * offset
+    if isinstance(value, Quotient):
+        return tuple(
+            field.from_dict({zeros + tuple(int(e) for e in m): number(c) for m, c in poly.terms()})
+            for poly in (value.num, value.den)
+        )
     import sympy
 
-    poly = sympy.Poly(expr, *symbols)
-    zeros = (0,) * offset
-    return field.from_dict({zeros + m: Fraction(int(c.p), int(c.q)) for m, c in poly.terms()})
+    symbols = [p.sympy() for p in parameters]
+    parts = sympy.fraction(sympy.cancel(value))
+    return tuple(
+        field.from_dict({zeros + m: Fraction(int(c.p), int(c.q)) for m, c in sympy.Poly(part, *symbols).terms()})
+        for part in parts
+    )
 
 
 def poly_expression(poly, table: SymbolTable):
