@@ -7,8 +7,11 @@ C=1u``, not ``R1`` and ``C1``); ``--symbolic R1 C1`` (or ``R,tau``) keeps only
 those elements and parameters symbols. Each command
 adds the symbolic result to its usual output: JSON keys (``"expression"``
 and ``"symbols"`` per function, the matrices as strings, ``"closed_form"``)
-and text lines after the numeric report. SymPy is imported only when an
-option is given (``pip install 'netc[symbolic]'``).
+and text lines after the numeric report. The options need python-flint and
+SymPy (``pip install 'netc[symbolic]'``); an expanded H(s) is built and
+written on python-flint alone, and SymPy is imported only for what is
+written with it (LaTeX, the factors' tau, omega_n, zeta and Q, the state
+space, the nested form, closed forms).
 """
 
 from __future__ import annotations
@@ -49,19 +52,21 @@ def symbols_of(args):
     return names or None
 
 
-def _require_sympy() -> None:
+def _require_symbolic() -> None:
+    """A usage error when python-flint or SymPy is not installed (looked up, not imported)."""
+    from importlib.util import find_spec
+
     from netc.console import UsageError
 
-    try:
-        import sympy  # noqa: F401
-    except ModuleNotFoundError:
-        raise UsageError("--symbolic and --closed-form need SymPy: pip install 'netc[symbolic]'") from None
+    missing = [name for module, name in (("flint", "python-flint"), ("sympy", "SymPy")) if find_spec(module) is None]
+    if missing:
+        raise UsageError(f"--symbolic and --closed-form need {' and '.join(missing)}: pip install 'netc[symbolic]'")
 
 
 def prepare(args, circuit):
     """The circuit the command works on: with --ideal-limit, every finite op-amp made ideal."""
     if getattr(args, "symbolic", None) is not None or getattr(args, "closed_form", False):
-        _require_sympy()
+        _require_symbolic()
     if getattr(args, "ideal_limit", False):
         from netc.symbolic_api import ideal_limit
 
