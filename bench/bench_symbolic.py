@@ -4,17 +4,22 @@
 
 Each circuit is solved all-symbolic (every R and C a symbol). "process" is a
 fresh interpreter that imports netc (or lcapy), reads the netlist and prints
-H(s); "in-process" is the call alone, after the imports, best of ``--repeat``.
+H(s); "call" is the call alone, after the imports, best of ``--repeat``.
 lcapy is skipped when it is not installed, and a run past ``--lcapy-timeout``
-is reported as such. Each circuit's target (issue 20: a 10-section ladder's
-process in 1 s, 20 sections in 10 s, a course circuit's call in 100 ms) is
-printed beside its time, with the process's CPU time (user + system), which
-a busy machine inflates less than the wall-clock time.
+is reported as such. The ratios are lcapy's time over netc's, for the
+process and for the call. Each circuit's targets (issue 20: a 10-section
+ladder's process in 1 s, 20 sections in 10 s, a course circuit's call in
+100 ms, and at least 10x lcapy's speed on every circuit both can do) are
+printed beside its times, with the process's CPU time (user + system), which
+a busy machine inflates less than the wall-clock time, the heavy modules the
+netc process loaded, and the machine's load average.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import resource
 import subprocess
 import sys
@@ -86,10 +91,14 @@ TARGETS = {
     **{name: ("call", 0.1) for name in ("RC .param", "series RLC", "Sallen-Key")},
 }
 
+#: the least lcapy-over-netc ratio issue 20 asks for, process and call alike
+RATIO_TARGET = 10.0
+
 NETC_PROCESS = """
-import sys, netc
+import json, sys, netc
 (h,) = netc.symbolic_transfer_functions(netc.load(sys.argv[1]))
-print(len(h.expression))
+heavy = ("sympy", "scipy", "flint", "numba", "matplotlib")
+print(json.dumps({"length": len(h.expression), "loaded": [m for m in heavy if m in sys.modules]}))
 """
 
 LCAPY_PROCESS = """
@@ -102,26 +111,38 @@ print(len(str(h)))
 """
 
 
-def _process(code: str, *args: str, timeout: float) -> tuple[float | None, float]:
-    """(wall-clock seconds or None past ``timeout``, CPU seconds) of a fresh interpreter running ``code``."""
+def _process(code: str, *args: str, timeout: float) -> tuple[float | None, float, str]:
+    """(wall-clock seconds or None past ``timeout``, CPU seconds, last line printed) of a fresh interpreter
+    running ``code``."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     try:
-        subprocess.run([sys.executable, "-c", code, *args], check=True, capture_output=True, timeout=timeout)
+        done = subprocess.run(
+            [sys.executable, "-c", code, *args], check=True, capture_output=True, text=True, timeout=timeout
+        )
     except subprocess.TimeoutExpired:
-        return None, float("nan")
+        return None, float("nan"), ""
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return wall, after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+    lines = done.stdout.splitlines()
+    return wall, after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime, lines[-1] if lines else ""
 
 
-def _target(name: str, process: float | None, call: float) -> str:
-    if name not in TARGETS:
-        return ""
-    kind, limit = TARGETS[name]
-    took = process if kind == "process" else call
-    verdict = "met" if took is not None and took <= limit else "missed"
-    return f"{kind} <= {limit:g} s: {verdict}"
+def _target(name: str, process: float | None, call: float, ratios: tuple[float | None, float | None]) -> str:
+    """The issue's targets for this circuit and whether each is met."""
+    marks = []
+    if name in TARGETS:
+        kind, limit = TARGETS[name]
+        took = process if kind == "process" else call
+        marks.append(f"{kind} <= {limit:g} s: {'met' if took is not None and took <= limit else 'MISSED'}")
+    for what, ratio in zip(("process", "call"), ratios):
+        if ratio is not None:
+            marks.append(f"{what} >= {RATIO_TARGET:g}x: {'met' if ratio >= RATIO_TARGET else 'MISSED'}")
+    return "; ".join(marks)
+
+
+def _ratio(lcapy: float | None, netc: float | None) -> float | None:
+    return None if lcapy is None or not netc else lcapy / netc
 
 
 def _best(function, repeat: int) -> float:
@@ -148,31 +169,34 @@ def main() -> None:
         import lcapy
     except ImportError:
         lcapy = None
+    print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())} (1, 5, 15 min), {os.cpu_count()} cores")
     print(
         f"{'circuit':<14} {'netc process':>13} {'(cpu)':>8} {'netc call':>11} {'lcapy process':>14} "
-        f"{'lcapy call':>12} {'ratio':>8}  target"
+        f"{'lcapy call':>12} {'ratio p':>8} {'ratio c':>8}  {'netc loaded':<18} targets"
     )
     with tempfile.TemporaryDirectory() as folder:
         for name, (text, source, node, drawing) in CIRCUITS.items():
             deck = Path(folder) / "deck.cir"
             deck.write_text(text)
-            netc_process, netc_cpu = _process(NETC_PROCESS, str(deck), timeout=600)
+            netc_process, netc_cpu, printed = _process(NETC_PROCESS, str(deck), timeout=600)
+            loaded = ",".join(json.loads(printed)["loaded"]) if printed else "?"
             circuit = netc.parse(text)
             netc_call = _best(lambda: netc.symbolic_transfer_functions(circuit)[0].expression, args.repeat)  # noqa: B023
             lcapy_process = lcapy_call = None
             if lcapy is not None and drawing is not None:
                 sketch = Path(folder) / "lcapy.net"
                 sketch.write_text(drawing)
-                lcapy_process, _ = _process(LCAPY_PROCESS, str(sketch), source, node, timeout=args.lcapy_timeout)
+                lcapy_process, _, _ = _process(LCAPY_PROCESS, str(sketch), source, node, timeout=args.lcapy_timeout)
                 if lcapy_process is not None:
                     lcapy_call = _best(lambda: str(lcapy.Circuit(drawing).transfer(source, 0, node, 0)), 1)  # noqa: B023
-            ratio = "" if lcapy_process is None else f"{lcapy_process / netc_process:7.1f}x"
-            timed_out = lcapy is not None and lcapy_process is None
+            ratios = (_ratio(lcapy_process, netc_process), _ratio(lcapy_call, netc_call))
+            timed_out = lcapy is not None and drawing is not None and lcapy_process is None
+            shown = [f"{r:7.1f}x" if r is not None else ("timeout" if timed_out else "") for r in ratios]
             print(
                 f"{name:<14} {_fmt(netc_process, 600):>13} {netc_cpu:7.2f}s {netc_call:10.3f}s "
                 f"{(_fmt(lcapy_process, args.lcapy_timeout) if lcapy is not None else 'absent'):>14} "
-                f"{'' if lcapy_call is None else f'{lcapy_call:10.3f}s':>12} {ratio or ('timeout' if timed_out else ''):>8}"
-                f"  {_target(name, netc_process, netc_call)}",
+                f"{'' if lcapy_call is None else f'{lcapy_call:10.3f}s':>12} {shown[0]:>8} {shown[1]:>8}  "
+                f"{loaded:<18} {_target(name, netc_process, netc_call, ratios)}",
                 flush=True,
             )
 

@@ -9,7 +9,9 @@ and ``C``, not ``R1`` and ``C1`` (``symbols=`` lists the elements and
 parameters to keep; every other value is an exact number). ``ideal_limit=True`` takes every finite op-amp gain to
 infinity first (the op-amp becomes the nullor it tends to). Every result is
 checked against the numeric model of the same circuit before it is
-returned. SymPy is imported only when one of these functions runs.
+returned. python-flint is imported when one of these functions runs; SymPy only
+when SymPy objects are asked for (``.expr``, ``.num``, ``.den``), or by the
+results that are SymPy throughout (state space, ODE, closed forms).
 """
 
 from __future__ import annotations

@@ -1,8 +1,10 @@
-"""Symbolic answers: H(s), Z(s), A, B, C, D and time responses in the element symbols (needs SymPy).
+"""Symbolic answers: H(s), Z(s), A, B, C, D and time responses in the element symbols (python-flint, SymPy).
 
 The symbolic MNA (``stamps``) has the numeric one's unknowns and signs, with
 polynomial entries over ``ZZ[s, symbols]`` (``symbols``: a resistor enters as
-its conductance, a coupled inductor as the square of its root). Exact
+its conductance, a coupled inductor as the square of its root; ``meanings``:
+what each generator stands for; ``quotients``: ``.param`` values), on
+FLINT's multivariate polynomials (``ring``). Exact
 fraction-free elimination (``elimination``) gives every transfer function
 and every state-space entry; past a size budget the same elimination runs
 on unexpanded expressions (``nested``). Results are cancelled, written back
@@ -12,5 +14,10 @@ circuit's values before it is returned (``check``). The state equations use
 the numeric model's states and eliminations (``model``); ``factors`` gives
 tau, omega_n, zeta and Q, ``closed_form`` the responses in time.
 
-Nothing outside this package imports SymPy: the numeric path never loads it.
+Nothing outside this package imports SymPy or python-flint: the numeric
+path never loads them. Inside, an expanded H(s) is built, checked and
+written on python-flint alone; SymPy is imported where SymPy objects are
+asked for (``.expr``, LaTeX, ``factors``, ``nested``, ``model``, ``ode``,
+``closed_form``, and ``.param`` values through functions, ``parameters``),
+its symbols s and t in ``laplace``.
 """

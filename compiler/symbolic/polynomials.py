@@ -10,6 +10,7 @@ normalized by a monomial), printed as a quotient.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import cached_property
@@ -62,6 +63,18 @@ class Terms:
     def __len__(self) -> int:
         return len(self.terms)
 
+    @cached_property
+    def exponents(self) -> np.ndarray:
+        """(terms, variables) integer array of the monomials, in the order of ``terms``."""
+        width = len(self.variables.meanings)
+        flat = itertools.chain.from_iterable(self.terms)
+        return np.fromiter(flat, dtype=np.int64, count=len(self.terms) * width).reshape(len(self.terms), width)
+
+    @cached_property
+    def used(self) -> frozenset[int]:
+        """The variables some term has a nonzero exponent of."""
+        return frozenset(np.flatnonzero(np.any(self.exponents != 0, axis=0)).tolist())
+
     def monomial(self) -> tuple[tuple[int, ...], Fraction] | None:
         """(exponents, coefficient) when the sum is one term, else None."""
         if len(self.terms) != 1:
@@ -89,9 +102,12 @@ class Terms:
             upper = [power(i, e) for i, e in ranked if e > 0]
             lower = [power(i, -e) for i, e in ranked if e < 0]
             sign = "-" if coefficient < 0 else "+"
-            number = Fraction(abs(coefficient))
-            top = ([str(number.numerator)] if number.numerator != 1 or not upper else []) + upper
-            bottom = ([str(number.denominator)] if number.denominator != 1 else []) + lower
+            if isinstance(coefficient, int):
+                numerator, denominator = abs(coefficient), 1
+            else:
+                numerator, denominator = abs(coefficient.numerator), coefficient.denominator
+            top = ([str(numerator)] if numerator != 1 or not upper else []) + upper
+            bottom = ([str(denominator)] if denominator != 1 else []) + lower
             body = "*".join(top)
             if bottom:
                 body += "/" + (bottom[0] if len(bottom) == 1 else "(" + "*".join(bottom) + ")")
@@ -110,19 +126,19 @@ class Terms:
         """
         items = list(self.terms.items())
         order = list(self.variables.order)
-        exponents = np.array([m for m, _ in items], dtype=np.int64).reshape(len(items), -1)[:, order]
+        exponents = self.exponents[:, order]
         present = exponents != 0
         later = np.flip(np.cumsum(np.flip(present, axis=1), axis=1), axis=1) - present > 0
         big = int(np.abs(exponents).max(initial=0)) + 1
         codes = np.where(present, -exponents, np.where(later, big, -big))
         keys = [codes[:, k] for k in range(codes.shape[1] - 1, -1, -1)] + [-exponents.sum(axis=1)]
-        return [items[k] for k in np.lexsort(keys)]
+        return [items[k] for k in np.lexsort(keys).tolist()]
 
     def evaluate(self, values: np.ndarray) -> np.ndarray:
         """The sum at points: ``values`` (k, variables) complex -> (k,) complex."""
         if not self.terms:
             return np.zeros(values.shape[0], dtype=complex)
-        exponents = np.array(list(self.terms), dtype=float).reshape(len(self.terms), -1)
+        exponents = self.exponents.astype(float)
         coefficients = np.array([float(c) for c in self.terms.values()])
         logs = np.log(np.asarray(values, dtype=complex))  # variables are nonzero at a check point
         # each monomial's log at each point; real and imaginary parts apart, as numpy's mixed-type matmul is slow

@@ -13,6 +13,7 @@ large for that to read better (then N/D stays as it is).
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,7 +80,9 @@ def _by_power(poly, degrees: dict[int, int]) -> dict[int, dict[tuple[int, ...], 
     grouped: dict[int, dict] = {}
     if poly.is_zero():
         return grouped
-    monomials = np.array(poly.monoms(), dtype=np.int64).reshape(len(poly), -1)
+    width = poly.context().nvars()
+    flat = itertools.chain.from_iterable(poly.monoms())
+    monomials = np.fromiter(flat, dtype=np.int64, count=len(poly) * width).reshape(len(poly), width)
     rest = monomials[:, 1:]
     for k, d in degrees.items():
         rest[:, k] = d - rest[:, k]

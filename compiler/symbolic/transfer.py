@@ -101,8 +101,7 @@ class SymbolicValue:
         used = set()
         for part in (*self.coefficients.num, *self.coefficients.den):
             for term in [part.top, part.bottom] if hasattr(part, "top") else [part]:
-                for monomial in term.terms:
-                    used.update(k for k, e in enumerate(monomial) if e)
+                used |= term.used
         return set().union(*(variables.meanings[k].names for k in used))
 
     def free_symbols(self) -> set:
