@@ -4,34 +4,27 @@ A symbolic transfer function's coefficients can have tens of thousands of
 terms; building SymPy expressions of that size (and printing them) costs
 seconds each. `Terms` keeps them as data, prints them in SymPy's own syntax,
 evaluates them at numbers with numpy, and builds the SymPy expression only
-when it is asked for. Exponents may be negative (after the denominator is
+when it is asked for (SymPy is imported then, not before). Exponents may be negative (after the denominator is
 normalized by a monomial), printed as a quotient.
 """
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import cached_property
 
 import numpy as np
-import sympy
-
-from .printing import expression_text
 
 __all__ = ["Variables", "Terms"]
 
 
 @dataclass(frozen=True, eq=False)
 class Variables:
-    """The variables of a family of `Terms`: what each stands for (a symbol, or sqrt of one or of a number)."""
+    """The variables of a family of `Terms`: what each stands for (`meanings.Power` or `meanings.Written`)."""
 
-    meanings: tuple[sympy.Expr, ...]
-
-    @cached_property
-    def symbols(self) -> tuple[sympy.Symbol, ...]:
-        """The element symbols the variables are made of."""
-        return tuple(sorted(set().union(*(m.free_symbols for m in self.meanings)), key=lambda x: x.name))
+    meanings: tuple
 
     @cached_property
     def _powers(self) -> dict[tuple[int, int], str]:
@@ -40,7 +33,7 @@ class Variables:
     @cached_property
     def order(self) -> tuple[int, ...]:
         """The variables in the order their names sort, the order SymPy writes the factors of a product."""
-        names = [sorted(x.name for x in m.free_symbols) or [expression_text(m)] for m in self.meanings]
+        names = [sorted(m.names) or [m.text(1)] for m in self.meanings]
         return tuple(sorted(range(len(self.meanings)), key=lambda k: names[k]))
 
     def power_text(self, variable: int, exponent: int) -> str:
@@ -51,7 +44,7 @@ class Variables:
         return self._powers[key]
 
     def _power_text(self, variable: int, exponent: int) -> str:
-        text = expression_text(self.meanings[variable] ** exponent)
+        text = self.meanings[variable].text(exponent)
         if any(ch in text for ch in "+-/ ") and not text.startswith("sqrt("):
             return f"({text})"
         return text
@@ -70,6 +63,18 @@ class Terms:
     def __len__(self) -> int:
         return len(self.terms)
 
+    @cached_property
+    def exponents(self) -> np.ndarray:
+        """(terms, variables) integer array of the monomials, in the order of ``terms``."""
+        width = len(self.variables.meanings)
+        flat = itertools.chain.from_iterable(self.terms)
+        return np.fromiter(flat, dtype=np.int64, count=len(self.terms) * width).reshape(len(self.terms), width)
+
+    @cached_property
+    def used(self) -> frozenset[int]:
+        """The variables some term has a nonzero exponent of."""
+        return frozenset(np.flatnonzero(np.any(self.exponents != 0, axis=0)).tolist())
+
     def monomial(self) -> tuple[tuple[int, ...], Fraction] | None:
         """(exponents, coefficient) when the sum is one term, else None."""
         if len(self.terms) != 1:
@@ -87,20 +92,22 @@ class Terms:
         )
 
     def text(self) -> str:
-        """The sum in SymPy's syntax, terms in a fixed order (higher total degree first)."""
+        """The sum in SymPy's syntax, terms in a fixed order (higher total degree first, see `_sorted`)."""
         if not self.terms:
             return "0"
         parts = []
         order, power = self.variables.order, self.variables.power_text
-        rank = {variable: k for k, variable in enumerate(order)}
-        key = lambda item: (-sum(item[0]), sorted((rank[i], -e) for i, e in enumerate(item[0]) if e))  # noqa: E731
-        for monomial, coefficient in sorted(self.terms.items(), key=key):
-            upper = [power(i, monomial[i]) for i in order if monomial[i] > 0]
-            lower = [power(i, -monomial[i]) for i in order if monomial[i] < 0]
+        for monomial, coefficient in self._sorted():
+            ranked = [(i, monomial[i]) for i in order if monomial[i]]
+            upper = [power(i, e) for i, e in ranked if e > 0]
+            lower = [power(i, -e) for i, e in ranked if e < 0]
             sign = "-" if coefficient < 0 else "+"
-            number = Fraction(abs(coefficient))
-            top = ([str(number.numerator)] if number.numerator != 1 or not upper else []) + upper
-            bottom = ([str(number.denominator)] if number.denominator != 1 else []) + lower
+            if isinstance(coefficient, int):
+                numerator, denominator = abs(coefficient), 1
+            else:
+                numerator, denominator = abs(coefficient.numerator), coefficient.denominator
+            top = ([str(numerator)] if numerator != 1 or not upper else []) + upper
+            bottom = ([str(denominator)] if denominator != 1 else []) + lower
             body = "*".join(top)
             if bottom:
                 body += "/" + (bottom[0] if len(bottom) == 1 else "(" + "*".join(bottom) + ")")
@@ -108,11 +115,30 @@ class Terms:
         text = ("-" if parts[0][0] == "-" else "") + parts[0][1]
         return text + "".join(f" {sign} {body}" for sign, body in parts[1:])
 
+    def _sorted(self) -> list[tuple[tuple[int, ...], int | Fraction]]:
+        """The terms by descending total degree, then by the list of (rank, -exponent) of their variables.
+
+        The variables in rank order (``Variables.order``) compare as SymPy's
+        sorted factor lists do: a variable present with exponent e counts -e; one
+        absent counts after every exponent while a later variable is present (that
+        list goes on with a higher rank) and before all of them when none is (that
+        list has ended, and a shorter list comes first). numpy sorts the codes.
+        """
+        items = list(self.terms.items())
+        order = list(self.variables.order)
+        exponents = self.exponents[:, order]
+        present = exponents != 0
+        later = np.flip(np.cumsum(np.flip(present, axis=1), axis=1), axis=1) - present > 0
+        big = int(np.abs(exponents).max(initial=0)) + 1
+        codes = np.where(present, -exponents, np.where(later, big, -big))
+        keys = [codes[:, k] for k in range(codes.shape[1] - 1, -1, -1)] + [-exponents.sum(axis=1)]
+        return [items[k] for k in np.lexsort(keys).tolist()]
+
     def evaluate(self, values: np.ndarray) -> np.ndarray:
         """The sum at points: ``values`` (k, variables) complex -> (k,) complex."""
         if not self.terms:
             return np.zeros(values.shape[0], dtype=complex)
-        exponents = np.array(list(self.terms), dtype=float).reshape(len(self.terms), -1)
+        exponents = self.exponents.astype(float)
         coefficients = np.array([float(c) for c in self.terms.values()])
         logs = np.log(np.asarray(values, dtype=complex))  # variables are nonzero at a check point
         # each monomial's log at each point; real and imaginary parts apart, as numpy's mixed-type matmul is slow
@@ -120,9 +146,11 @@ class Terms:
         return monomials.real @ coefficients + 1j * (monomials.imag @ coefficients)
 
     @cached_property
-    def expr(self) -> sympy.Expr:
+    def expr(self):
         """The sum as a SymPy expression."""
-        meanings = self.variables.meanings
+        import sympy
+
+        meanings = [m.expr() for m in self.variables.meanings]
         return sympy.Add(
             *(
                 sympy.Rational(int(c.numerator), int(c.denominator))

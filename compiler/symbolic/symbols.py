@@ -8,7 +8,9 @@ symbolic value as itself, and numeric values as exact rationals read from
 their shortest decimal form (``1e-06`` is 1/1000000, not the nearest binary
 fraction). The ring is ``ZZ[s, generators]`` after each row is cleared of
 denominators (``netc.compiler.symbolic.elimination``), so the elimination is
-fraction-free.
+fraction-free. What each generator means is a `meanings.Power` of a symbol
+(SymPy is not loaded for it) or, for a value written through functions of
+parameters, a `meanings.Written` SymPy expression.
 """
 
 from __future__ import annotations
@@ -16,19 +18,21 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-
-import sympy
-from sympy.polys.domains import QQ, ZZ
-from sympy.polys.rings import PolyRing
+from fractions import Fraction
 
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError, suggestion
 
-from .parameters import NotSymbolic, independent, reached, spellings, value_expression
+from .meanings import Name, Power, Written, exact
+from .parameters import NotRational, NotSymbolic, independent, reached, spellings, value_expression
+from .quotients import Quotient
+from .ring import Ring, cleared, integer_ring, number, rational_ring
 from .substitution import Substitution
 
-__all__ = ["SYMBOLIC_KINDS", "SymbolTable", "exact", "symbol_table", "default_symbols", "ideal_opamps"]
+__all__ = [
+    "SYMBOLIC_KINDS", "SymbolTable", "exact", "symbol_table", "default_symbols", "ideal_opamps", "poly_expression",
+]  # fmt: skip
 
 #: element class -> the field a symbol stands for
 SYMBOLIC_KINDS: dict[type, str] = {
@@ -42,15 +46,6 @@ SYMBOLIC_KINDS: dict[type, str] = {
     el.CCVS: "transresistance",
     el.OpAmp: "gain",
 }
-
-#: the Laplace variable and time, shared by every symbolic result
-s = sympy.Symbol("s")
-t = sympy.Symbol("t", nonnegative=True)
-
-
-def exact(value: float) -> sympy.Rational:
-    """The rational a float reads as in its shortest decimal form (``0.001`` is 1/1000)."""
-    return sympy.Rational(repr(float(value)))
 
 
 def _degenerate(element: el.Element) -> bool:
@@ -67,11 +62,9 @@ def default_symbols(circuit: Circuit) -> tuple[str, ...]:
     return tuple(e.name for e in circuit.elements if _can_be_symbol(e))
 
 
-def _element_symbol(element: el.Element) -> sympy.Symbol:
+def _element_symbol(element: el.Element) -> Name:
     """The symbol of an element's value: positive for R, L and C, real for couplings and gains."""
-    if isinstance(element, (el.Resistor, el.Capacitor, el.Inductor)) and element.value > 0:
-        return sympy.Symbol(element.name, positive=True)
-    return sympy.Symbol(element.name, real=True)
+    return Name(element.name, isinstance(element, (el.Resistor, el.Capacitor, el.Inductor)) and element.value > 0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,24 +73,25 @@ class SymbolTable:
 
     Attributes
     ----------
-    ring : the polynomial ring over ZZ, where the elimination runs
+    ring : the polynomial ring over ZZ, where the elimination runs (`ring.Ring`)
     field : the same ring over QQ, where values are built (rows are cleared of denominators later)
-    symbols : element name (lower case) -> its SymPy symbol, for the elements kept symbolic
-    meaning : generator (SymPy symbol of the ring) -> the expression it stands for in the result
-    conductances : the generators that are ``1/R`` (written back as ``R`` by reversing degrees)
+    meanings : what each generator stands for (`meanings.Power` or `meanings.Written`), None for s (the first)
+    symbols : element name (lower case) -> its symbol (`meanings.Name`), for the elements kept symbolic
+    conductances : generator position -> the meaning of its resistance, for the generators that are
+        ``1/R`` (written back as ``R`` by reversing degrees)
     parameters : parameter name (lower case) -> (its symbol, its value), for the parameters kept symbolic
     order : the names of the symbols, in the order the netlist first uses them
     substitution : the generators that are rational functions of the parameters, put in after the
         elimination (`Substitution`; its table is the ring the results are written in), or None
     """
 
-    ring: PolyRing
-    field: PolyRing
-    symbols: dict[str, sympy.Symbol]
-    meaning: dict[sympy.Symbol, sympy.Expr]
-    conductances: dict[sympy.Symbol, sympy.Symbol]
+    ring: Ring
+    field: Ring
+    meanings: tuple
+    symbols: dict[str, Name]
+    conductances: dict[int, object]
     _values: dict[str, object]
-    parameters: dict[str, tuple[sympy.Symbol, float]] = field(default_factory=dict)
+    parameters: dict[str, tuple[Name, float]] = field(default_factory=dict)
     order: tuple[str, ...] = ()
     substitution: Substitution | None = None
 
@@ -122,11 +116,9 @@ class SymbolTable:
         return self.order
 
 
-def _parameter_symbol(circuit: Circuit, name: str, spelling: dict[str, str]) -> sympy.Symbol:
+def _parameter_symbol(circuit: Circuit, name: str, spelling: dict[str, str]) -> Name:
     """The symbol of parameter ``name``: positive when its value is, real otherwise."""
-    value = circuit.parameters.values[name]
-    written = spelling.get(name, name)
-    return sympy.Symbol(written, positive=True) if value > 0 else sympy.Symbol(written, real=True)
+    return Name(spelling.get(name, name), circuit.parameters.values[name] > 0)
 
 
 def _parameters_used(circuit: Circuit) -> set[str]:
@@ -198,12 +190,13 @@ def _requested(circuit: Circuit, names: Sequence[str] | None) -> tuple[dict[str,
     return chosen, parameters
 
 
-def _parameter_values(circuit: Circuit, chosen: dict[str, el.Element], parameters: dict[str, sympy.Symbol], *,
-                      explicit: bool) -> dict[str, sympy.Expr]:  # fmt: skip
+def _parameter_values(circuit: Circuit, chosen: dict[str, el.Element], parameters: dict[str, Name], *,
+                      explicit: bool, rational: bool) -> dict:  # fmt: skip
     """Element name (lower case) -> its value as an expression of ``parameters``, for the values that read them.
 
     An element kept as its own symbol keeps it; by default, a value the
     parameters cannot enter keeps its element's symbol (named, it is an error).
+    ``rational``: every value as a `Quotient` (`NotRational` when one is none), else in SymPy.
     """
     found = {}
     for element in circuit.elements:
@@ -211,7 +204,7 @@ def _parameter_values(circuit: Circuit, chosen: dict[str, el.Element], parameter
         if not _can_be_symbol(element) or (explicit and key in chosen):
             continue
         try:
-            value = value_expression(circuit, element, parameters)
+            value = value_expression(circuit, element, parameters, rational=rational)
         except NotSymbolic as exc:
             if explicit:
                 raise CircuitError.at(
@@ -235,20 +228,25 @@ def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> Symbol
     chosen, parameter_names = _requested(circuit, names)
     spelling = spellings(circuit)
     parameters = {name: _parameter_symbol(circuit, name, spelling) for name in parameter_names}
-    expressions = _parameter_values(circuit, chosen, parameters, explicit=names is not None)
+    expressions = _written_values(circuit, chosen, parameters, explicit=names is not None) if parameters else {}
     coupled = {
         name.lower()
         for k in circuit.elements
         if isinstance(k, el.MutualInductance)
         for name in (k.inductor1, k.inductor2)
     }
-    generators: list[sympy.Symbol] = [s]
-    meaning: dict[sympy.Symbol, sympy.Expr] = {s: s}
-    conductances: dict[sympy.Symbol, sympy.Symbol] = {}
-    symbols: dict[str, sympy.Symbol] = {}
-    substituted: dict[sympy.Symbol, sympy.Expr] = {}  # generator -> the rational function of parameters it is
+    meanings: list = [None]  # s
+    conductances: dict[int, object] = {}
+    symbols: dict[str, Name] = {}
+    substituted: dict[int, object] = {}  # generator position -> the rational function of parameters it is
     order: list[str] = []
     plan: list[tuple[str, str, object]] = []  # (key, how, what): how is "gen" (a generator) or "number"
+
+    def rational(written) -> bool:
+        if written is None or isinstance(written, Quotient):
+            return written is not None
+        return written.is_rational_function(*(p.sympy() for p in parameters.values()))
+
     for element in circuit.elements:
         key = element.name.lower()
         if type(element) not in SYMBOLIC_KINDS or element.value is None:
@@ -256,78 +254,132 @@ def symbol_table(circuit: Circuit, names: Sequence[str] | None = None) -> Symbol
         written = expressions.get(key)
         symbolic = key in chosen or written is not None
         if written is not None:
-            symbols_read = sorted(written.free_symbols, key=lambda x: x.name)
-            order.extend(x.name for x in symbols_read if x.name not in order)
-            value_of = written
+            value_of = written if isinstance(written, Quotient) else Written(written)
+            order.extend(name for name in sorted(value_of.names) if name not in order)
         elif symbolic:
             symbols[key] = _element_symbol(element)
             order.append(symbols[key].name)
-            value_of = symbols[key]
+            value_of = Power(symbols[key])
         if isinstance(element, el.Resistor):
             if symbolic:
-                g = sympy.Dummy(f"g_{element.name}")
-                generators.append(g)
-                meaning[g] = 1 / value_of
-                if written is not None and written.is_rational_function(*parameters.values()):
-                    substituted[g] = 1 / written
+                meanings.append(_inverse(value_of))
+                if rational(written):
+                    substituted[len(meanings) - 1] = 1 / written
                 else:
-                    conductances[g] = value_of
-                plan.append((key, "gen", g))
+                    conductances[len(meanings) - 1] = value_of
+                plan.append((key, "gen", len(meanings) - 1))
             else:
                 plan.append((key, "number", 1 / exact(element.resistance)))
         elif isinstance(element, el.Inductor) and key in coupled:
-            root = sympy.Dummy(f"l_{element.name}")
-            generators.append(root)
-            meaning[root] = sympy.sqrt(value_of) if symbolic else sympy.sqrt(exact(abs(element.inductance)))
-            plan.append(("sqrt:" + key, "gen", root))
+            meanings.append(_root(value_of) if symbolic else _number_root(exact(abs(element.inductance))))
+            plan.append(("sqrt:" + key, "gen", len(meanings) - 1))
             sign = 1 if symbolic or element.inductance > 0 else -1
-            plan.append((key, "square", (root, sign)))
+            plan.append((key, "square", (len(meanings) - 1, sign)))
         elif symbolic:
-            g = symbols[key] if written is None else sympy.Dummy(f"v_{element.name}")
-            generators.append(g)
-            meaning[g] = value_of
-            if written is not None and written.is_rational_function(*parameters.values()):
-                substituted[g] = written
-            plan.append((key, "gen", g))
+            meanings.append(value_of)
+            if rational(written):
+                substituted[len(meanings) - 1] = written
+            plan.append((key, "gen", len(meanings) - 1))
         else:
             plan.append((key, "number", exact(element.value)))
-    ring = PolyRing(generators, ZZ)
-    field = ring.clone(domain=QQ)
-    position = {g: i for i, g in enumerate(generators)}
+    ring, field = integer_ring(len(meanings)), rational_ring(len(meanings))
     values: dict[str, object] = {}
     for key, how, what in plan:
         if how == "gen":
-            values[key] = field.gens[position[what]]
+            values[key] = field.gens[what]
         elif how == "square":
             root, sign = what
-            values[key] = sign * field.gens[position[root]] ** 2
+            values[key] = sign * field.gens[root] ** 2
         else:
-            values[key] = field(QQ(int(what.p), int(what.q)))
+            values[key] = field(what)
     numbers = {name: (symbol, circuit.parameters.values[name]) for name, symbol in parameters.items()}
-    table = SymbolTable(ring, field, symbols, meaning, conductances, values, numbers, tuple(order))
+    table = SymbolTable(ring, field, tuple(meanings), symbols, conductances, values, numbers, tuple(order))
     if not substituted:
         return table
-    return dataclasses.replace(table, substitution=_substitution(table, substituted, list(parameters.values())))
+    substitution = _substitution(table, substituted, list(parameters.values()))
+    return dataclasses.replace(table, substitution=substitution)
 
 
-def _substitution(table: SymbolTable, substituted: dict, parameters: list[sympy.Symbol]) -> Substitution:
+def _written_values(circuit: Circuit, chosen: dict[str, el.Element], parameters: dict[str, Name], *,
+                    explicit: bool) -> dict:  # fmt: skip
+    """`_parameter_values` as quotients when every value is one (no SymPy), else as SymPy expressions."""
+    try:
+        return _parameter_values(circuit, chosen, parameters, explicit=explicit, rational=True)
+    except NotRational:
+        return _parameter_values(circuit, chosen, parameters, explicit=explicit, rational=False)
+
+
+def _inverse(meaning):
+    """1/meaning."""
+    if isinstance(meaning, Power):
+        return Power(meaning.symbol, -meaning.exponent)
+    if isinstance(meaning, Quotient):
+        return 1 / meaning
+    return Written(1 / meaning.expression)
+
+
+def _root(meaning):
+    """sqrt(meaning)."""
+    if isinstance(meaning, Power):
+        return Power(meaning.symbol, meaning.exponent / 2)
+    import sympy
+
+    return Written(sympy.sqrt(meaning.expr()))
+
+
+def _number_root(value: Fraction) -> Written:
+    """The square root of a positive rational, as SymPy writes it (``sqrt(10)/100``)."""
+    import sympy
+
+    return Written(sympy.sqrt(sympy.Rational(value.numerator, value.denominator)))
+
+
+def _substitution(table: SymbolTable, substituted: dict[int, object], parameters: list[Name]) -> Substitution:
     """The result ring (s, the generators not substituted, the parameters) and each substituted one's image."""
-    old = table.ring.symbols
-    kept = [g for g in old if g not in substituted]
-    ring = PolyRing([*kept, *parameters], ZZ)
-    field = ring.clone(domain=QQ)
-    meaning = {g: table.meaning[g] for g in kept} | {p: p for p in parameters}
-    conductances = {g: r for g, r in table.conductances.items() if g in kept}
-    result = SymbolTable(ring, field, table.symbols, meaning, conductances, {}, table.parameters, table.order)
+    kept = [k for k in range(len(table.meanings)) if k not in substituted]
+    meanings = (*(table.meanings[k] for k in kept), *(Power(p) for p in parameters))
+    ring, field = integer_ring(len(meanings)), rational_ring(len(meanings))
+    conductances = {kept.index(k): r for k, r in table.conductances.items() if k in kept}
+    result = SymbolTable(ring, field, meanings, table.symbols, conductances, {}, table.parameters, table.order)
     images = {}
-    for i, g in enumerate(old):
-        if g in substituted:
-            top, bottom = sympy.fraction(sympy.cancel(substituted[g]))
-            a, n = field.from_expr(top).clear_denoms()
-            b, d = field.from_expr(bottom).clear_denoms()
-            images[i] = ((n * b).set_ring(ring), (d * a).set_ring(ring))
-    keep = {i: kept.index(g) for i, g in enumerate(old) if g not in substituted}
+    for i, expression in substituted.items():
+        top, bottom = _fraction(expression, parameters, field, len(kept))
+        n, a = cleared(top, ring)
+        d, b = cleared(bottom, ring)
+        images[i] = (n * b, d * a)
+    keep = {k: j for j, k in enumerate(kept)}
     return Substitution(result, keep, images)
+
+
+def _fraction(value, parameters: list[Name], field: Ring, offset: int) -> tuple:
+    """A rational function of the ``parameters`` (a `Quotient` or a SymPy expression) as (top, bottom) in
+    ``field``, whose generators from ``offset`` on are those parameters."""
+    zeros = (0,) * offset
+    if isinstance(value, Quotient):
+        return tuple(
+            field.from_dict({zeros + tuple(int(e) for e in m): number(c) for m, c in poly.terms()})
+            for poly in (value.num, value.den)
+        )
+    import sympy
+
+    symbols = [p.sympy() for p in parameters]
+    parts = sympy.fraction(sympy.cancel(value))
+    return tuple(
+        field.from_dict({zeros + m: Fraction(int(c.p), int(c.q)) for m, c in sympy.Poly(part, *symbols).terms()})
+        for part in parts
+    )
+
+
+def poly_expression(poly, table: SymbolTable):
+    """A polynomial of ``table``'s rings as a SymPy expression in s and the element and parameter symbols."""
+    import sympy
+
+    from .laplace import s
+
+    generators = [s, *(m.expr() for m in table.meanings[1:])]
+    return sympy.Add(
+        *(sympy.Rational(number(c)) * sympy.Mul(*(g**e for g, e in zip(generators, m) if e)) for m, c in poly.terms())
+    )
 
 
 def ideal_opamps(circuit: Circuit, names: Sequence[str] | None = None) -> Circuit:
