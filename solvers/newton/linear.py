@@ -34,6 +34,8 @@ import numpy as np
 from netc.compiler.devices.compiled import kernel
 from netc.compiler.nonlinear.pattern import Pattern
 
+from .refactor import Refactor, factor_solve
+
 __all__ = ["LinearSolver", "Singular", "dense_solve", "SOLVED", "PROBLEMS"]
 
 _PIVREL = 1e-3  # ngspice's relative pivot threshold
@@ -54,16 +56,44 @@ class Singular(ArithmeticError):
 class LinearSolver:
     """Solves ``A x = b`` for matrices given as data on one `Pattern`."""
 
-    def __init__(self, pattern: Pattern):
+    def __init__(self, pattern: Pattern, *, fixed_order: bool = False):
         self.pattern = pattern
         self._order: _Order | None = None
         n = pattern.size if pattern.dense else 0
         self.places = pattern.rows * n + pattern.cols  # row-major positions of the slots in the dense matrix
         self.scratch = np.zeros(n * n)  # the dense matrix `dense_solve` writes and factors in place
+        # a dense pattern's fixed pivot order: None until the first matrix, False where dense elimination is cheaper
+        self._fixed: Refactor | bool | None = None if fixed_order and pattern.dense else False
+
+    def fixed_order(self, data: np.ndarray) -> Refactor | None:
+        """The fixed pivot order a dense pattern's matrices are refactored in, or None to eliminate them dense.
+
+        With ``fixed_order``, the order SuperLU finds for the first matrix
+        (``data``, `Refactor.ordered`) where a refactorization in it costs
+        less than dense elimination (`Refactor.beats_dense`: a banded chain
+        of stages, not a matrix that fills in); found once, kept for every
+        later matrix. A transient's Newton matrices, thousands on one
+        pattern, are solved so, by the compiled iteration and the Python
+        one alike (`netc.solvers.ntran`).
+        """
+        if self._fixed is None:
+            order = Refactor.ordered(self.pattern, data)
+            self._fixed = order if order is not None and order.beats_dense() else False
+        return self._fixed or None
 
     def solve(self, data: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-        """The solution of the matrix with ``data`` on the pattern times x = ``rhs``."""
+        """The solution of the matrix with ``data`` on the pattern times x = ``rhs``.
+
+        A dense pattern's matrix is factored in its `fixed_order` where it
+        has one, and by dense elimination where that order cannot pivot it
+        (or without one), as `netc.solvers.ntran.kernels.newton` solves.
+        """
         if self.pattern.dense:
+            order = self.fixed_order(data) if self._fixed is not False else None
+            if order is not None:
+                x, solved = factor_solve(order.arrays, data, rhs)
+                if solved:
+                    return x
             x, outcome = dense_solve(self.scratch, self.places, data, rhs)
             if outcome != SOLVED:
                 raise Singular(PROBLEMS[outcome])

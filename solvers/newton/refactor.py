@@ -80,6 +80,28 @@ class Refactor:
         """The number of entries of L and U."""
         return len(self.arrays[2])
 
+    def beats_dense(self) -> bool:
+        """Whether `factor_solve` in this order costs less than `netc.solvers.newton.linear.dense_solve`.
+
+        Both costs are counted in the inner loops' operations, from the
+        factors' pattern: a refactorization scatters, gathers and solves on
+        every entry of L and U and, for each entry (i, k) of L, subtracts
+        row k of U right of its diagonal; dense elimination searches every
+        column for its pivot and substitutes back on the full triangle
+        (n^2 together) and, for each non-zero multiplier (taken as the
+        entries of L), updates the n - k - 1 entries of its row right of
+        column k. A banded or tree-like circuit (a chain of stages) refactors
+        in a few times its entries, far below n^2; a matrix that fills in
+        (a node touching every stage) stays dense.
+        """
+        positions, indptr, cols, diagonal = self.arrays[:4]
+        n = self.size
+        rows = np.repeat(np.arange(n), np.diff(indptr))
+        pivots = cols[np.arange(cols.size) < diagonal[rows]]  # the column k of each entry of L
+        refactor = 3 * cols.size + int(np.sum(indptr[pivots + 1] - diagonal[pivots] - 1))
+        dense = n * n + int(np.sum(n - pivots - 1))
+        return refactor < dense
+
 
 @kernel
 def _symbolic(n, indptr, cols):

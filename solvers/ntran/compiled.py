@@ -55,10 +55,10 @@ class CompiledNewton:
         base_data, base_rhs = dynamics.base(alpha, u, history)
         x = np.ascontiguousarray(guess, dtype=float)
         dense = dynamics.pattern.dense
-        if self._order is None:  # a sparse system's pivot order, from its first matrix
-            self._order = (
-                not dense and self._first_order(start, history, base_data, base_rhs, x, float(alpha))
-            ) or False
+        if self._order is None:  # the pivot order, from the first matrix: the solver's for a dense system
+            data = self._first_matrix(start, history, base_data, base_rhs, x, float(alpha))
+            order = self.solver.fixed_order(data) if dense else Refactor.ordered(dynamics.pattern, data)
+            self._order = order or False
         lu, refactored = (self._order.arrays, True) if self._order else (self._no_order, False)
         gmin, reltol, abstol, tolerance = float(options.gmin), options.reltol, options.abstol, dynamics.tolerance
         if refactored or dense:
@@ -92,13 +92,13 @@ class CompiledNewton:
             outs.append(outputs(group))
         return tuple(starts), tuple(works), tuple(outs)
 
-    def _first_order(self, start, history, base_data, base_rhs, x, alpha) -> Refactor | None:
-        """The fixed pivot order SuperLU finds for the first Newton matrix of the run."""
+    def _first_matrix(self, start, history, base_data, base_rhs, x, alpha) -> np.ndarray:
+        """The data of the run's first Newton matrix (its pivot order is found from it)."""
         starts, works, outs = self._state(start, history)
         kernels.controls_into(self._groups, outs, x)
         data, _, _ = kernels.load(self._groups, starts, works, outs, base_data, base_rhs,
                                   float(self.dynamics.system.options.gmin), alpha)  # fmt: skip
-        return Refactor.ordered(self.dynamics.pattern, data)
+        return data
 
     def _sparse(self, state, base_data, base_rhs, x, alpha, limit) -> Point | Failure:
         """The iterations around SuperLU: one compiled `load` and one `settle` each."""

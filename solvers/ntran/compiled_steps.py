@@ -38,7 +38,7 @@ def integrate_compiled(dynamics: Dynamics, signals, start: Point, *, tstop: floa
     system = dynamics.system
     nl = system.options
     reltol, abstol, chgtol, trtol = nl.reltol, nl.abstol, options.chgtol, options.trtol
-    solve = CompiledNewton(dynamics, LinearSolver(dynamics.pattern)).solve
+    solve = CompiledNewton(dynamics, LinearSolver(dynamics.pattern, fixed_order=True)).solve
     breaks = list(signals.corners(tstop)) + [tstop]
     delmin = 1e-11 * tmax
     trajectory = Trajectory([0.0], [start.x], [1], [True])

@@ -66,7 +66,7 @@ def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: 
     """
     system = dynamics.system
     nl = system.options
-    solver = LinearSolver(dynamics.pattern)
+    solver = LinearSolver(dynamics.pattern, fixed_order=True)
     if compiled and CompiledNewton.applies(dynamics):
         solve = CompiledNewton(dynamics, solver).solve
     else:
