@@ -13,17 +13,19 @@ the outputs on the ``tstep`` grid (`netc.solvers.ntran.output`).
 
 The Jacobian's pattern is fixed when the system is built: the linear part
 and its charges are summed once per time point, each Newton iteration only
-adds the device stamps to them, a small system is solved dense
-(`netc.solvers.newton.linear`) and a circuit past
-`netc.compiler.nonlinear.pattern.DENSE_SIZE` unknowns is factored sparse,
-in the fixed pivot order SuperLU finds for its first matrix
+adds the device stamps to them, and every matrix is factored in the fixed
+pivot order SuperLU finds for the run's first one
 (`netc.solvers.newton.refactor`), so a large linear part costs what its
-sparse factors cost. A time point's whole Newton run, devices, stamps,
-solves and convergence test, is one compiled call
-(`netc.solvers.ntran.compiled`), and the step control around it three
-more (`netc.solvers.ntran.compiled_steps`, `netc.solvers.ntran.control`);
-a circuit with behavioural sources runs the same iterations and steps in
-Python (`netc.solvers.ntran.point`, `netc.solvers.ntran.stepping`).
+sparse factors cost; a system of up to
+`netc.compiler.nonlinear.pattern.DENSE_SIZE` unknowns whose factors would
+cost more than dense elimination (they fill in) is eliminated dense
+(`netc.solvers.newton.linear`). A time point's whole Newton run, devices,
+stamps, solves and convergence test, is one compiled call
+(`netc.solvers.ntran.compiled`), and the whole time loop around it, from
+the second attempt to ``tstop``, one more (`netc.solvers.ntran.run`,
+`netc.solvers.ntran.compiled_steps`); a circuit with behavioural sources
+runs the same iterations and steps in Python (`netc.solvers.ntran.point`,
+`netc.solvers.ntran.stepping`).
 
 `netc.solvers.ntran.linearized` runs the small-signal model at the
 operating point beside it (``netc tran --linearized``).

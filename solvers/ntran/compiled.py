@@ -4,7 +4,9 @@
 Python over the compiled pieces; `CompiledNewton.solve` makes the same
 iterations with the same arithmetic in `netc.solvers.ntran.kernels`, one
 compiled call per time point. A dense system is solved by the same
-Gaussian elimination, so both give the same `Point` or `Failure` to the
+solve (the solver's fixed order where it beats dense elimination,
+`netc.solvers.newton.linear.LinearSolver.fixed_order`, else Gaussian
+elimination), so both give the same `Point` or `Failure` to the
 last bit. A sparse one is factored in the fixed pivot order SuperLU finds
 for the run's first matrix (`netc.solvers.newton.refactor`, as ngspice
 refactors), which differs from SuperLU's own factors by rounding; a matrix

@@ -6,7 +6,32 @@ Each entry is ``name -> (netlist, signals)``; the netlist carries its own
 
 from __future__ import annotations
 
-__all__ = ["DECKS", "OSCILLATORS"]
+__all__ = ["DECKS", "OSCILLATORS", "inverter_chain", "diode_ladder"]
+
+_CMOS_MODELS = (
+    ".model nch NMOS(LEVEL=1 VTO=0.7 KP=110u GAMMA=0.4 LAMBDA=0.04 TOX=10n CGSO=0.3n CGDO=0.3n CJ=0.4m CJSW=0.2n)\n"
+    ".model pch PMOS(LEVEL=1 VTO=-0.8 KP=40u GAMMA=0.5 LAMBDA=0.05 TOX=10n CGSO=0.3n CGDO=0.3n CJ=0.4m CJSW=0.2n)\n"
+)
+
+
+def inverter_chain(stages: int) -> tuple[str, str, str]:
+    """``stages`` CMOS inverters in a chain under one PULSE (issue 18's benchmark): (netlist, .tran line, last node)."""
+    cards = [f"A chain of {stages} CMOS inverters", "VDD vdd 0 3.3", "VIN n0 0 PULSE(0 3.3 1n 0.2n 0.2n 5n 10n)"]
+    for k in range(1, stages + 1):
+        cards += [f"MN{k} n{k} n{k - 1} 0 0 nch W=2u L=1u", f"MP{k} n{k} n{k - 1} vdd vdd pch W=5u L=1u",
+                  f"C{k} n{k} 0 5e-15"]  # fmt: skip
+    return "\n".join(cards) + "\n" + _CMOS_MODELS, ".tran 0.05n 30n", f"v(n{stages})"
+
+
+def diode_ladder(stages: int) -> tuple[str, str, str]:
+    """``stages`` sections of series R, shunt C and a shunt diode to ground under a SIN (issue 18's benchmark):
+    (netlist, .tran line, last node)."""
+    cards = [f"A {stages}-stage diode-RC ladder", "V1 n0 0 SIN(0 5 1k)"]
+    for k in range(1, stages + 1):
+        cards += [f"R{k} n{k - 1} n{k} 100", f"C{k} n{k} 0 100n", f"D{k} n{k} 0 dm"]
+    cards.append(".model dm D(IS=1e-14 N=1.5 RS=1 CJO=5p)")
+    return "\n".join(cards) + "\n", ".tran 10u 3m", f"v(n{stages})"
+
 
 DECKS = {
     "half_wave_rectifier": (
@@ -111,6 +136,9 @@ R2 y 0 1k
         ["v(x)", "v(y)"],
     ),
 }
+for _name, (_text, _tran, _last) in (("cmos_inverter_chain_fifty", inverter_chain(50)),
+                                     ("diode_rc_ladder_hundred", diode_ladder(100))):  # fmt: skip
+    DECKS[_name] = (f"{_text}{_tran}\n", [_last])
 
 #: name -> (netlist, the signal whose period is measured, its crossing level, when the oscillation has settled [s],
 #: the signals whose amplitude is measured)

@@ -24,6 +24,7 @@ CASES = [
     ("ce_amplifier", "trap"),
     ("cmos_inverter_chain", "gear"),
     ("cmos_inverter_chain_ten", "trap"),
+    ("diode_rc_ladder_hundred", "trap"),  # issue 18's benchmark, sparse (202 unknowns)
     ("bsource_saturating_integrator", "trap"),
     ("bsource_saturating_integrator", "gear"),
 ]
