@@ -68,6 +68,8 @@ def stamp(data, rhs, slots, nodes, derivative, value, v, rows, columns, scale, e
             for k in range(controls):
                 g = derivative[n, b, k]
                 constant -= g * v[n, k]
+                if g == 0.0:  # adding zeros leaves the entries as they are (a device's are half zeros)
+                    continue
                 g *= scale
                 cp, cm = columns[0, k], columns[1, k]
                 _add(data, slots[n, p, cp], g)
