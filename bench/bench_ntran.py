@@ -7,6 +7,7 @@ Prints times and the agreement; asserts nothing. Run:
     python bench/bench_ntran.py --python   # and the Newton iterations in Python, in the same run
     python bench/bench_ntran.py --python-steps   # and the step control in Python (the Newton compiled)
     python bench/bench_ntran.py --tight    # and netc at reltol 1e-6 against the tight reference
+    python bench/bench_ntran.py --cpu      # and CPU seconds of both (steadier on a loaded machine)
 
 Target (issue 18): each no slower than ngspice, aiming for twice as fast.
 netc's time is in-process (``netc.parse`` and ``netc.transient``'s `simulate` after the
@@ -24,7 +25,11 @@ chain, and about equally; ``--tight`` runs netc at reltol 1e-6 too, to show
 that its run converges to the tight reference.
 The first run of a process loads netc's compiled kernels from numba's
 cache (compiled once per installation, on the first run after a change:
-about a minute); the times are of the runs after it. Beside the times, the work each simulator did: time points (accepted and
+about a minute); the times are of the runs after it. The machine's load
+(``os.getloadavg``, as ``uptime`` prints it) is printed before and after; on
+a loaded machine the CPU seconds (``--cpu``: netc's ``time.process_time``,
+ngspice's ``RUSAGE_CHILDREN``, medians of ``--repeat`` runs) are the steadier
+comparison. Beside the times, the work each simulator did: time points (accepted and
 rejected) and Newton iterations, ngspice's from its ``rusage`` accounting,
 and each one's time per iteration [µs]: the integrators' step control and
 Newton's method do the same amount of work, so the ratio is the cost of one
@@ -34,7 +39,9 @@ iteration.
 from __future__ import annotations
 
 import argparse
+import os
 import re
+import resource
 import statistics
 import subprocess
 import sys
@@ -76,6 +83,34 @@ def netc_seconds(text: str, tran: str, signal: str, *, repeat: int, compiled: bo
     return statistics.median(seconds[1:]), response[signal], seconds[0]
 
 
+def cpu_seconds(text: str, tran: str, signal: str, *, repeat: int) -> tuple[float, float]:
+    """Median CPU seconds of netc (parse and transient, in process) and of ``ngspice -b`` (its whole
+    process, writing a rawfile as `ngspice.timed` has it) on the deck."""
+    from netc.solvers.ntran import simulate
+    from netc.solvers.timegrid import output_grid
+
+    step, stop = (read_number(word).value for word in tran.split()[1:3])
+    ours, theirs = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "deck.cir"
+        path.write_text(text + tran + "\n.end\n")
+        for _ in range(repeat):
+            start = time.process_time()
+            simulate(netc.parse(text + tran + "\n"), grid=output_grid(step, stop, 0.0), tstep=step, tstop=stop,
+                     tmax=min(step, stop / 50), uic=False, outputs=[signal])  # fmt: skip
+            ours.append(time.process_time() - start)
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            subprocess.run(["ngspice", "-b", "-r", str(Path(tmp) / "out.raw"), str(path)], capture_output=True,
+                           timeout=600, check=True)  # fmt: skip
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            theirs.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return statistics.median(ours), statistics.median(theirs)
+
+
+def _load() -> str:
+    return "load average " + " ".join(f"{value:.2f}" for value in os.getloadavg())
+
+
 def netc_work(text: str, tran: str) -> tuple[int, int]:
     """netc's time points (accepted and rejected, Newton failures among them) and Newton iterations."""
     from netc.solvers.ntran import simulate
@@ -105,7 +140,9 @@ def main() -> None:
     parser.add_argument("--python", action="store_true", help="also time the Newton iterations in Python")
     parser.add_argument("--python-steps", action="store_true", help="also time the step control in Python")
     parser.add_argument("--tight", action="store_true", help="also run netc at reltol 1e-6 (against the tight run)")
+    parser.add_argument("--cpu", action="store_true", help="also compare CPU seconds (steadier under load)")
     args = parser.parse_args()
+    print(_load())
     cases = [inverter_chain(10 if args.quick else 50), diode_ladder(20 if args.quick else 100)]
     print(
         "max diff / FS: netc against ngspice at the defaults, netc against the tight run, ngspice's defaults"
@@ -133,6 +170,9 @@ def main() -> None:
         print(f"{text.splitlines()[0]:40s} {ours:9.3f} {theirs:12.3f} {ours / theirs:7.1f} {agreement:>26s}"
               f" {our_points:>5d}/{their_points:<5d} {our_iterations:>7d}/{their_iterations:<7d} {per:>17s}"
               f" {first:14.3f}")  # fmt: skip
+        if args.cpu:
+            our_cpu, their_cpu = cpu_seconds(text, tran, signal, repeat=args.repeat)
+            print(f"{'  CPU seconds':40s} {our_cpu:9.3f} {their_cpu:12.3f} {our_cpu / their_cpu:7.1f}")
         if args.tight:
             options = ".options " + " ".join(f"{name}={value:g}" for name, value in TIGHT.items()) + "\n"
             slow, y_tight, _ = netc_seconds(text, tran, signal, repeat=1, options=options)
@@ -148,3 +188,4 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+    print(_load())

@@ -119,6 +119,15 @@ class Dynamics:
         options = self.system.options
         return np.where(self.system.voltages, options.vntol, options.abstol)
 
+    @property
+    def linear_arrays(self) -> tuple:
+        """What `base` and `linear_charges` compute from, as the compiled time loop reads it
+        (`netc.solvers.ntran.run`): ``(linear_data, c_data, excitation, rows, state rows, state cols,
+        state values, count)``."""
+        rows, cols, values, count = self._linear_states
+        return (self._linear_data, self._c_data, self._excitation, self.rows, rows, cols,
+                np.ascontiguousarray(values, dtype=float), count)  # fmt: skip
+
     def linear_charges(self, x: np.ndarray) -> np.ndarray:
         """The linear charges and fluxes ``(C x)[rows]``."""
         rows, cols, values, count = self._linear_states

@@ -257,10 +257,7 @@ class Runner:
         self._starts = tuple((np.empty_like(out[8]), np.empty_like(out[9]), np.empty_like(out[6]),
                               np.empty_like(out[9])) for out in outs)  # fmt: skip
         self._works = tuple((np.empty_like(out[8]), np.empty(len(group))) for out, group in zip(outs, system.groups))
-        rows, cols, values, count = dynamics._linear_states
-        contiguous = np.ascontiguousarray
-        self._linear = (dynamics._linear_data, dynamics._c_data, dynamics._excitation, dynamics.rows,
-                        rows, cols, contiguous(values, dtype=float), count)  # fmt: skip
+        self._linear = dynamics.linear_arrays
         self._table = table.arrays
         factor = {order: error_constant(options.method, order) for order in (1, 2)}
         self._numbers = (float(nl.gmin), nl.reltol, nl.abstol, options.chgtol, options.trtol, float(tstop),
