@@ -13,7 +13,8 @@ SPICE does. The work is arranged so that each frequency costs little:
    at the outputs (``netc.solvers.frontal``; a chain toward one output, segment
    by segment: ``netc.solvers.chain``); wide sparse systems at many
    frequencies by a projection sweep on a few factorizations, every point's
-   error checked (``netc.solvers.projection_sweep``); anything else, the
+   error checked (``netc.solvers.projection_sweep``), where a factorization
+   costs enough more than a solve for it to pay (``_sweep_pays``); anything else, the
    points that sweep leaves, and any frequency where the unpivoted
    elimination lost accuracy, by a pivoting banded or sparse LU per
    frequency (the sparse ones on as many threads as there are cores, up to
@@ -21,6 +22,8 @@ SPICE does. The work is arranged so that each frequency costs little:
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
@@ -47,6 +50,8 @@ _BATCH = 4_000_000
 _SWEEP_POINTS = 12
 #: and of this many unknowns or more (smaller ones factor faster than a large basis projects)
 _SWEEP_SIZE = 2000
+#: and whose factorization costs at least this many of its solves (multiply-adds of the fill pattern)
+_SWEEP_FACTOR_COST = 11.0
 #: the sweep factors at most one point in this many before the rest are factored each
 _SHIFT_SHARE = 4
 #: and at most this many in all (past them the basis grows too large to pay)
@@ -111,8 +116,13 @@ def _response(reduced: Reduced, order: np.ndarray, rhs: np.ndarray, s: np.ndarra
     width = max(pencil.half + 1, wanted)
     if width > _FRONTAL:
         if pencil.half > NARROW and s.size >= _SWEEP_POINTS and n >= _SWEEP_SIZE:
-            return _swept(reduced, order, pencil, rhs, s, C, F)
-        X = _pivoted(reduced, order, pencil, rhs, s, np.arange(s.size))
+            fill = _fill_order(pencil.E, pencil.A)
+            factor = _factor(reduced, order, pencil, fill=fill)
+            if _sweep_pays(fill):
+                return _swept(reduced, order, pencil, rhs, s, C, F, factor)
+            X = _pivoted(reduced, order, pencil, rhs, s, np.arange(s.size), factor=factor)
+        else:
+            X = _pivoted(reduced, order, pencil, rhs, s, np.arange(s.size))
         return C @ X + (F @ X) * s
     segments = segments_for(n, s.size)
     if pencil.half == 1 and wanted == 1 and segments >= 4:
@@ -129,16 +139,30 @@ def _response(reduced: Reduced, order: np.ndarray, rhs: np.ndarray, s: np.ndarra
     return Y
 
 
-def _swept(reduced: Reduced, order, pencil: Ordered, rhs, s, C, F) -> np.ndarray:
-    """The outputs by the projection sweep, and by a sparse LU at the points it leaves."""
+def _sweep_pays(fill: _Fill) -> bool:
+    """Whether a projection sweep can beat a LU per frequency on a pencil whose fill is ``fill``.
 
-    factor = _factor(reduced, order, pencil)
+    Every point the sweep does not factor still takes its correction steps
+    (at least two solves with a shift's factors, each a few sparse products
+    besides) and its projection: a sweep saves time only where a
+    factorization costs many solves, as on a mesh, whose separators make
+    dense blocks in the factors. A network whose factors stay as sparse as
+    a path's (random links of short reach) factors in the time of a few
+    solves, and its sweep, whose basis also grows slowly, is no faster than
+    factoring every point. The cost is the structure's (``_Fill.cost``), the
+    same on every machine and at every frequency.
+    """
+    return fill.cost >= _SWEEP_FACTOR_COST
+
+
+def _swept(reduced: Reduced, order, pencil: Ordered, rhs, s, C, F, factor) -> np.ndarray:
+    """The outputs by the projection sweep, and by a sparse LU at the points it leaves."""
     sweep = projected_sweep(
         pencil.E, pencil.A, rhs, s, C, F, factor=factor, budget=max(3, min(s.size // _SHIFT_SHARE, _MAX_SHIFTS))
     )
     Y = sweep.Y
     if sweep.pending.size:
-        X = _pivoted(reduced, order, pencil, rhs, s, sweep.pending)
+        X = _pivoted(reduced, order, pencil, rhs, s, sweep.pending, factor=factor)
         Y[:, sweep.pending] = C @ X + (F @ X) * s[sweep.pending]
     return Y
 
@@ -159,8 +183,11 @@ def _dense(reduced: Reduced, order: np.ndarray, pencil: Ordered, rhs: np.ndarray
     return X
 
 
-def _pivoted(reduced: Reduced, order, pencil: Ordered, rhs, s, which) -> np.ndarray:
-    """Full solutions at the frequencies ``s[which]`` by a pivoting LU per frequency."""
+def _pivoted(reduced: Reduced, order, pencil: Ordered, rhs, s, which, *, factor=None) -> np.ndarray:
+    """Full solutions at the frequencies ``s[which]`` by a pivoting LU per frequency.
+
+    ``factor``: the pencil's ``_factor`` when the caller has it already (its fill order is found once).
+    """
     X = np.empty((order.size, len(which)), dtype=complex)
     E, A = pencil.E, pencil.A
     if pencil.half <= NARROW:
@@ -174,21 +201,21 @@ def _pivoted(reduced: Reduced, order, pencil: Ordered, rhs, s, which) -> np.ndar
             X[:, column] = x
         return X
 
-    factor = _factor(reduced, order, pencil)
+    factor = factor or _factor(reduced, order, pencil)
     for column, x in enumerate(threaded_map(lambda sk: factor(sk)(rhs), s[which])):
         X[:, column] = x
     return X
 
 
-def _factor(reduced: Reduced, order, pencil: Ordered):
+def _factor(reduced: Reduced, order, pencil: Ordered, *, fill: _Fill | None = None):
     """A function s -> the solve b -> (s E - A)^-1 b by SuperLU; a singular matrix names what it leaves undetermined.
 
     The fill-reducing order depends on the pattern alone, the same at every
     frequency: it is found once (``_fill_order``) and each matrix is
     factored in it, so that no factorization orders the matrix again (that
-    took about half of each one's time).
+    took about half of each one's time). ``fill``: that order, when the caller has found it.
     """
-    place = _fill_order(pencil.E, pencil.A)
+    place = (fill or _fill_order(pencil.E, pencil.A)).place
     E, A = _in_order(pencil.E, place), _in_order(pencil.A, place)
 
     def factor(sk: complex):
@@ -207,17 +234,38 @@ def _factor(reduced: Reduced, order, pencil: Ordered):
     return factor
 
 
-def _fill_order(E, A) -> np.ndarray:
-    """The unknowns in SuperLU's fill-reducing order for the pattern of s E - A at every s != 0.
+class _Fill(NamedTuple):
+    """The fill-reducing order of a pencil's pattern, and what its factors cost.
+
+    Attributes
+    ----------
+    place : the unknowns in the order (``place[k]`` is the unknown at place k)
+    cost : multiply-adds of a factorization over those of a solve with its factors
+        (sum over the pivots of the products of their column's and row's
+        entries in L and U, over nnz(L) + nnz(U))
+    """
+
+    place: np.ndarray
+    cost: float
+
+
+def _fill_order(E, A) -> _Fill:
+    """The unknowns in SuperLU's fill-reducing order for the pattern of s E - A at every s != 0, and its cost.
 
     The order depends on the pattern alone; it is taken from a factorization
     of a matrix of that pattern that is diagonally dominant, so that it exists
-    even where the pencil is singular.
+    even where the pencil is singular, and whose factors (no pivot is
+    exchanged) have the fill of the pattern in that order.
     """
     pattern = sp.csc_array(abs(sp.csr_array(E)) + abs(sp.csr_array(A)))
     dominant = pattern + sp.diags_array(abs(pattern).sum(axis=0) + abs(pattern).sum(axis=1) + 1.0)
+    lu = sparse_lu(sp.csc_array(dominant))
+    L, U = sp.csc_array(lu.L), sp.csc_array(lu.U)
+    below = np.diff(L.indptr) - 1  # L's unit diagonal is stored
+    across = np.bincount(U.indices, minlength=U.shape[0])  # each row of U, its pivot included
+    cost = float(below @ across) / max(L.nnz + U.nnz, 1)
     # SuperLU's perm_c sends unknown i to place perm_c[i]; the unknowns by place:
-    return np.argsort(sparse_lu(sp.csc_array(dominant)).perm_c)
+    return _Fill(np.argsort(lu.perm_c), cost)
 
 
 def _in_order(M, place: np.ndarray) -> sp.csc_array:

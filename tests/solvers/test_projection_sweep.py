@@ -27,6 +27,8 @@ from netc.solvers.ac import ac
 from tests.support import ngspice
 
 _ac_module = __import__("netc.solvers.ac", fromlist=["ac"])
+#: the factorization cost (in solves) from which ``ac`` takes the sweep
+_SWEEP_FACTOR_COST = _ac_module._SWEEP_FACTOR_COST
 
 
 def direct(desc, freqs) -> dict[str, np.ndarray]:
@@ -45,8 +47,10 @@ def direct(desc, freqs) -> dict[str, np.ndarray]:
 
 @pytest.fixture(autouse=True)
 def small_systems_too(monkeypatch):
-    """The sweep serves systems of 2000 unknowns or more; these tests hold it to its answers on smaller ones."""
+    """The sweep serves systems of 2000 unknowns or more whose factorizations cost many solves (meshes, not
+    sparse random networks); these tests hold it to its answers on the others too."""
     monkeypatch.setattr(_ac_module, "_SWEEP_SIZE", 80)
+    monkeypatch.setattr(_ac_module, "_SWEEP_FACTOR_COST", 0.0)
 
 
 @pytest.fixture
@@ -85,6 +89,7 @@ def test_a_mesh_is_solved_from_few_factorizations_to_the_direct_solution(sweeps)
 
 def test_a_50_by_50_mesh_takes_the_sweep_by_default(sweeps, monkeypatch):
     monkeypatch.setattr(_ac_module, "_SWEEP_SIZE", 2000)
+    monkeypatch.setattr(_ac_module, "_SWEEP_FACTOR_COST", _SWEEP_FACTOR_COST)
     freqs = sweep_frequencies("dec", 10, 1e3, 1e8)
     _compare(rc_mesh(50, source="DC 0 AC 1"), ["v(x49_49)"], freqs)
     assert len(sweeps) == 1 and sweeps[0].shifts.size <= freqs.size // 4
@@ -109,6 +114,41 @@ def test_accepted_points_of_a_50_by_50_mesh_keep_1e_10_of_the_output_against_a_l
     size = np.abs(reference)
     error = np.abs(ours - reference) / np.maximum(size, 1e-8 * size.max())
     assert error.max() <= 1e-10, (float(error.max()), freqs[int(np.argmax(error))])
+
+
+def test_a_large_random_network_is_factored_per_frequency_by_default(sweeps, monkeypatch):
+    """2200 unknowns and 41 points, enough for a sweep by size, but its factors cost about 8 solves: LU per point."""
+    monkeypatch.setattr(_ac_module, "_SWEEP_SIZE", 2000)
+    monkeypatch.setattr(_ac_module, "_SWEEP_FACTOR_COST", _SWEEP_FACTOR_COST)
+    desc = build_descriptor(netc.parse(random_network(1100, source="DC 0 AC 1", seed=6)), outputs=["v(k1099)"])
+    assert desc.size >= 2000
+    freqs = sweep_frequencies("dec", 10, 1e6, 1e10)
+    ours = ac(desc, freqs)[1]["v(k1099)"]
+    assert not sweeps
+    reference = direct(desc, freqs)["v(k1099)"]
+    np.testing.assert_allclose(ours, reference, rtol=1e-10, atol=1e-10 * np.abs(reference).max())
+
+
+def _fill_cost(pattern: np.ndarray) -> float:
+    from netc.solvers.ordering import permuted
+
+    pencil = permuted(np.arange(pattern.shape[0]), sp.csr_array(pattern), sp.csr_array(pattern))
+    return _ac_module._fill_order(pencil.E, pencil.A).cost
+
+
+def test_the_factorization_cost_of_a_path_and_of_a_dense_pattern():
+    """Multiply-adds of a factorization over those of a solve, against closed forms.
+
+    A path of n unknowns factors without fill in any minimum-degree order:
+    each of n - 1 pivots has one entry below it and two in its row of U
+    (itself and one), and L and U hold 2n - 1 entries each: (n - 1)/(2n - 1).
+    A dense n x n pattern: the k-th pivot has n - 1 - k entries below it and
+    n - k in its row, sum (n - 1) n (n + 1) / 3, over n (n + 1): (n - 1)/3.
+    """
+    n = 40
+    path = np.eye(n) + np.eye(n, k=1) + np.eye(n, k=-1)
+    assert _fill_cost(path) == pytest.approx((n - 1) / (2 * n - 1), rel=1e-12)
+    assert _fill_cost(np.ones((n, n))) == pytest.approx((n - 1) / 3, rel=1e-12)
 
 
 def test_a_small_system_is_factored_per_frequency(sweeps, monkeypatch):
