@@ -296,6 +296,8 @@ def main() -> None:
                 in_process(case, case.quick if args.quick else case.size)
         return
     print(f"{os.cpu_count()} CPUs; whole process, median of {args.repeat} [range]; ratio = ngspice / netc")
+    if os.environ.get("PYTHONDONTWRITEBYTECODE"):  # an installed netc has its bytecode; a run here may not
+        print("PYTHONDONTWRITEBYTECODE is set: without cached bytecode every netc run compiles its own modules")
     with tempfile.TemporaryDirectory(prefix="netc-shapes-") as folder:
         for case in chosen:
             speed(case, case.quick if args.quick else case.size, Path(folder), args)
