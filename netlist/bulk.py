@@ -15,7 +15,9 @@ that names a keyword (``opamp``...) stays an ordinary line.
 `netc.netlist.preprocess.split_cards` puts each run of consecutive plain
 lines into the card list as one `PlainBlock`, and reads every other line as
 before; `netc.netlist.frontend` keeps a block as the record of its cards,
-and `netc.netlist.subcircuits` builds its elements in one loop. A block
+`netc.netlist.subcircuits` adds its node words in one loop, and
+`netc.netlist.element_store.Elements` keeps it as columns until its elements
+are asked for, then builds them in one loop. A block
 gives exactly the cards and records the per-card path gives for its lines
 (`PlainBlock.cards`, `PlainBlock.records`), which is what a deck with
 subcircuits, conditionals or includes gets instead (`dissolved`), and what
@@ -28,7 +30,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import MISSING, fields
 from itertools import accumulate, chain, compress, repeat
-from operator import add, itemgetter
+from operator import add, is_not, itemgetter
 from typing import NamedTuple
 
 from .card import Card
@@ -46,7 +48,8 @@ __all__ = [
     "plain_lines",
     "dissolved",
     "STRUCTURE_WORDS",
-    "block_elements",
+    "block_nodes",
+    "block_objects",
     "element_counter",
 ]
 
@@ -205,22 +208,28 @@ def plain_lines(text: str, lines: list[str], file: str, *, first: int, max_line:
         return None
     index, columns = index.tolist(), columns.tolist()
     picked = [lines[k] for k in index]
-    words = " ".join(picked).split()
+    joined = " ".join(picked)
+    words = joined.split()
     names, n_pos, n_neg, written = words[0::4], words[1::4], words[2::4], words[3::4]
     del words
     readings = {word: _reading(word) for word in dict.fromkeys(written)}
     values = list(map(readings.__getitem__, written))
-    good = [value is not None for value in values]
-    for row in [k for k, word in enumerate(written) if readings[word] is _TRAP]:  # m or f: trap for one kind
-        good[row], values[row] = _checked(written[row], names[row][0])
-    joined = "\n".join(picked).lower()
+    good = None  # (every row, unless a value or a keyword says otherwise)
+    if None in readings.values():
+        good = list(map(is_not, values, repeat(None)))
+    if _TRAP in readings.values():  # m or f: trap for one kind
+        good = list(map(is_not, values, repeat(None))) if good is None else good
+        for row in [k for k, word in enumerate(written) if readings[word] is _TRAP]:
+            good[row], values[row] = _checked(written[row], names[row][0])
+    joined = joined.lower()
     if "params:" in joined or any(keyword in joined for keyword in _KEYWORDS):
+        good = [True] * len(values) if good is None else good
         for row, line in enumerate(picked):
             low = line.lower()
             if "params:" in low or not _KEYWORDS.isdisjoint(low.split()):
                 good[row] = False
     del picked, joined
-    if not all(good):
+    if good is not None and not all(good):
         index, columns, names, n_pos, n_neg, values = (list(compress(column, good)) for column in
                                                        (index, columns, names, n_pos, n_neg, values))  # fmt: skip
     return PlainLines(file, lines, index, columns, names, n_pos, n_neg, values) if index else None
@@ -255,22 +264,27 @@ def element_counter(items: list):
     return lambda a, b: b - a + extra[b] - extra[a]
 
 
-def block_elements(block: PlainBlock, spelling: dict[str, str], canon) -> list[Element]:
-    """The elements of ``block``'s cards, in order.
+def block_nodes(block: PlainBlock, spelling: dict[str, str], canon) -> None:
+    """Add the node words of ``block``'s cards to ``spelling``, in the order the per-card loop meets them.
 
     ``spelling`` maps each node word met so far to the circuit's spelling,
-    and ``canon(word)`` adds a word to it (`netc.netlist.subcircuits`): the
-    new words are added in the order the per-card loop meets them, so that
-    the circuit's nodes come in the same order. The elements are what
-    `netc.netlist.elements.two_terminal_builder` builds for each card,
-    built a column at a time: the objects of one kind made together, then
-    each field set by one C-level ``map`` over all of them.
+    and ``canon(word)`` adds a word to it (`netc.netlist.subcircuits`), so
+    that the circuit's nodes come in the same order as card by card.
     """
     rows, start, stop = block.rows, block.start, block.stop
     met = dict.fromkeys(chain.from_iterable(zip(rows.n_pos[start:stop], rows.n_neg[start:stop])))
     for node in [node for node in met if node not in spelling]:
         canon(node)
-    del met
+
+
+def block_objects(block: PlainBlock, spelling: dict[str, str]) -> list[Element]:
+    """The elements of ``block``'s cards, in order; ``spelling`` holds their node words (`block_nodes`).
+
+    The elements are what `netc.netlist.elements.two_terminal_builder`
+    builds for each card, built a column at a time: the objects of one kind
+    made together, then each field set by one C-level ``map`` over all of them.
+    """
+    rows, start, stop = block.rows, block.start, block.stop
     names = rows.names[start:stop]
     letters = list(map(itemgetter(0), names))
     kinds = set(letters)

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cached_property
 from operator import attrgetter
 
 from .diagnostics import Diagnostic, Span
+from .element_store import Elements, classes_of
 from .elements import Element
 from .kinds import KIND_NAMED
 from .models import Model
@@ -25,6 +26,8 @@ __all__ = [
     "SourceFile",
     "text_sha256",
     "Circuit",
+    "stored_elements",
+    "replaced",
 ]
 
 GROUND = "0"
@@ -119,6 +122,36 @@ class SourceFile:
     section: str | None = None
 
 
+class _ElementsField:
+    """``Circuit.elements``: kept as given, read as the elements.
+
+    A circuit read from columns is given an `Elements`
+    (`netc.netlist.element_store`), whose objects are made on the first read
+    of ``circuit.elements``; `stored_elements` is what was given, for the
+    front end's checks, which read the columns.
+    """
+
+    def __get__(self, circuit, owner=None):
+        if circuit is None:
+            raise AttributeError("elements")  # (so that the dataclass sees a field without a default)
+        stored = circuit.__dict__["_elements"]
+        return stored.materialized() if type(stored) is Elements else stored
+
+    def __set__(self, circuit, value) -> None:
+        circuit.__dict__["_elements"] = value
+
+
+def stored_elements(circuit: Circuit):
+    """The elements ``circuit`` was given: a tuple, or an `Elements` whose objects may not be made yet."""
+    return circuit.__dict__["_elements"]
+
+
+def replaced(circuit: Circuit, **changes) -> Circuit:
+    """``dataclasses.replace(circuit, **changes)`` that leaves its elements as they are stored (not made)."""
+    values = {f.name: getattr(circuit, f.name) for f in fields(circuit) if f.name != "elements"}
+    return Circuit(elements=changes.pop("elements", stored_elements(circuit)), **{**values, **changes})
+
+
 @dataclass(frozen=True)
 class Circuit:
     """A flattened netlist, ready to compile.
@@ -141,7 +174,7 @@ class Circuit:
     """
 
     title: str
-    elements: tuple[Element, ...]
+    elements: tuple[Element, ...] = _ElementsField()  # type: ignore[assignment]
     nodes: tuple[str, ...]
     analyses: tuple[Analysis, ...] = ()
     outputs: tuple[Signal, ...] = ()
@@ -170,7 +203,7 @@ class Circuit:
     @cached_property
     def nonlinear(self) -> bool:
         """Whether the circuit has a device or a behavioural source: its operating point needs Newton's method."""
-        return any(KIND_NAMED[cls.kind].nonlinear for cls in set(map(type, self.elements)))  # (kind is per class)
+        return any(KIND_NAMED[cls.kind].nonlinear for cls in classes_of(stored_elements(self)))  # (kind is per class)
 
     def element(self, name: str) -> Element:
         """The element called ``name`` (any case); KeyError when there is none."""

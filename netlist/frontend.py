@@ -11,16 +11,16 @@ warnings so far) in one `NetlistError`.
 
 from __future__ import annotations
 
-import dataclasses
 import os
 from collections.abc import Mapping
 
 from .assemble import assemble_directives
 from .behavioural import BEHAVIOURAL_CLASSES, bind_controls
 from .bulk import PlainBlock
-from .circuit import Circuit, SourceFile, text_sha256
+from .circuit import Circuit, SourceFile, replaced, text_sha256
 from .collector import collector_paused
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
+from .element_store import Elements, classes_of
 from .fastpath import fast_elements
 from .files import FileProblem, read_text
 from .functions import monte_carlo_functions
@@ -197,7 +197,7 @@ def build_circuit(title: str, records: list, filename: str, diagnostics: list[Di
     diagnostics.extend(scope.take_notes())
     _stop_on_errors(diagnostics)
     elements = check_references(elements, diagnostics)
-    if not BEHAVIOURAL_CLASSES.isdisjoint(map(type, elements)):  # (a C-level scan: most circuits have none)
+    if not BEHAVIOURAL_CLASSES.isdisjoint(classes_of(elements)):  # (a C-level scan: most circuits have none)
         elements = bind_controls(elements, spelling, _branch_names(elements), diagnostics)
     try:
         elements = expand_macromodels(elements, spelling)
@@ -211,7 +211,7 @@ def build_circuit(title: str, records: list, filename: str, diagnostics: list[Di
     nodes = tuple(spelled for spelled in spelling.values() if spelled != "0")
     circuit = Circuit(
         title=fields.pop("title") or title or "",
-        elements=tuple(elements),
+        elements=elements if type(elements) is Elements else tuple(elements),  # (a store's objects made when asked)
         nodes=nodes,
         instances=tuple(instances),
         models=tuple(models),
@@ -223,7 +223,7 @@ def build_circuit(title: str, records: list, filename: str, diagnostics: list[Di
     diagnostics.extend(check_topology(circuit))
     diagnostics.extend(ignored_ic_warnings(circuit))
     _stop_on_errors(diagnostics)
-    return dataclasses.replace(circuit, diagnostics=tuple(diagnostics)) if diagnostics else circuit
+    return replaced(circuit, diagnostics=tuple(diagnostics)) if diagnostics else circuit
 
 
 def _branch_names(elements) -> set[str]:

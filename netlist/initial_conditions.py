@@ -10,8 +10,9 @@ discharge curve sees zeros; each such element gets a warning at its card.
 
 from __future__ import annotations
 
-from .circuit import Circuit, Transient
+from .circuit import Circuit, Transient, stored_elements
 from .diagnostics import Diagnostic, warning
+from .element_store import Elements
 from .elements import Capacitor, Inductor
 
 __all__ = ["ignored_ic_warnings"]
@@ -28,7 +29,10 @@ def ignored_ic_warnings(circuit: Circuit) -> list[Diagnostic]:
     where = f" (line {tran.span.line})" if tran.span is not None else ""
     found: list[Diagnostic] = []
     seen = set()
-    for element in circuit.elements:
+    elements = stored_elements(circuit)
+    if type(elements) is Elements:
+        elements = elements.objects  # (a block's plain C and L cards have no IC=: leave their objects unmade)
+    for element in elements:
         if not isinstance(element, Capacitor | Inductor) or element.ic is None:
             continue
         if element.span is not None and element.span in seen:

@@ -32,6 +32,7 @@ from __future__ import annotations
 import math
 
 from .diagnostics import NetlistError
+from .element_store import classes_of
 from .elements import CCCS, VCCS, VCVS, Capacitor, Element, Gyrator, IdealTransformer, OpAmp, Resistor
 from .laplace import LaplaceCurrent, LaplaceVoltage, expand_laplace
 
@@ -51,7 +52,7 @@ def expand_macromodels(elements: list[Element], spelling: dict[str, str]) -> lis
         given without a finite gain A0; at a transformer's or gyrator's card
         when its value is zero or not finite.
     """
-    if _MAYBE_EXPANDED.isdisjoint(map(type, elements)) or not any(_expanded(e) for e in elements):
+    if _MAYBE_EXPANDED.isdisjoint(classes_of(elements)) or not any(_expanded(e) for e in elements):
         return elements
     expanded: list[Element] = []
     for element in elements:

@@ -29,6 +29,7 @@ from operator import attrgetter, call, ge
 import numpy as np
 
 from .diagnostics import Diagnostic, warning
+from .element_store import Elements, classes_of
 from .elements import Element, Inductor, MutualInductance
 from .kinds import KINDS
 
@@ -61,6 +62,8 @@ def negative_value_warnings(elements: list[Element]) -> list[Diagnostic]:
     >>> [d.message for d in negative_value_warnings([Resistor("R1", "1", "0", -50.0)])]
     ['R1: negative resistance (-50 ohm); accepted, as SPICE accepts it, but it supplies power instead of dissipating it']
     """
+    if type(elements) is Elements and min(elements.block_values(), default=0.0) >= 0:
+        elements = elements.objects  # (the blocks' cards have nothing to warn about: leave their objects unmade)
     values = map(call, map(_VALUE_OF.get, map(type, elements), repeat(_NO_VALUE)), elements)
     if all(map(ge, values, repeat(0.0))):  # (a C-level scan first: most circuits have no negative value)
         return []
@@ -90,7 +93,7 @@ def coupling_warnings(elements: Sequence[Element]) -> list[Diagnostic]:
     >>> print(coupling_warnings(coils)[0].message.split(";")[0])
     K1: the inductance matrix of L1, L2 is not positive definite (|K1| = 1.01 > 1)
     """
-    if MutualInductance not in set(map(type, elements)):  # (MutualInductance has no subclasses)
+    if MutualInductance not in classes_of(elements):  # (MutualInductance has no subclasses)
         return []
     coils = {e.name.lower(): e for e in elements if isinstance(e, Inductor)}
     cards = [

@@ -11,6 +11,7 @@ import dataclasses
 from operator import attrgetter
 
 from .diagnostics import Diagnostic, error
+from .element_store import Elements, classes_of
 from .elements import Element, MutualInductance
 from .kinds import KIND_NAMED, KINDS
 
@@ -41,6 +42,10 @@ def check_references(elements: list[Element], diagnostics: list[Diagnostic]) -> 
     two different inductors. Coupling factors are judged with the coils they
     couple (`netc.netlist.plausibility.coupling_warnings`).
     """
+    if type(elements) is Elements:
+        names = list(map(str.lower, elements.names()))
+        if len(set(names)) == len(names) and _REFERRING.isdisjoint(elements.classes()):
+            return elements  # (the common big circuit: nothing to report or rewrite, its blocks' objects unmade)
     names = list(map(str.lower, map(attrgetter("name"), elements)))
     by_name: dict[str, Element] = dict(zip(reversed(names), reversed(elements)))  # the first of a name wins
     seen: set = set()
@@ -51,7 +56,7 @@ def check_references(elements: list[Element], diagnostics: list[Diagnostic]) -> 
                 _report(diagnostics, seen, element, f"{element.name}: the name is already used (at {first.span})",
                         "element names must be unique, in any case")  # fmt: skip
     result = elements
-    referring = [] if _REFERRING.isdisjoint(map(type, elements)) else elements  # (a C-level scan first)
+    referring = [] if _REFERRING.isdisjoint(classes_of(elements)) else elements  # (a C-level scan first)
     for index in [k for k, element in enumerate(referring) if type(element) in _REFERRING]:
         element = elements[index]
         refs = KIND_NAMED[element.kind].refs

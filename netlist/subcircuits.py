@@ -16,10 +16,11 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from .bulk import PlainBlock, block_elements, element_counter
+from .bulk import PlainBlock, block_nodes, element_counter
 from .conditionals import Conditional, every_item, taken
 from .devices import BEHAVIOURAL_KINDS, DEVICE_KINDS, build_behavioural, build_device
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
+from .element_store import Elements
 from .elements import Element, Resistor, SubcircuitCall, two_terminal_builder
 from .expressions import Expression
 from .hierarchy import GROUND_NAMES, Definition
@@ -203,6 +204,7 @@ class _Flattener:
         self.spelling: dict[str, str] = {}
         self.spelled: dict[str, str] = {}
         self.elements: list[Element] = []
+        self.blocks: list[tuple[int, PlainBlock]] = []  # each block of plain cards, after how many of ``elements``
         self.instances: list[str] = []
         self.failed: set = set()
         self.warned: set = set()
@@ -443,8 +445,10 @@ class _Flattener:
             del self.path[id(target)]
 
     def block(self, block: PlainBlock) -> None:
-        """The elements of a block of the top level's plain cards: what the common top-level card above builds."""
-        self.elements += block_elements(block, self.spelled, self.canon)
+        """A block of the top level's plain cards: its nodes spelled now, its elements (what the common top-level
+        card above builds) kept as columns in their place (`netc.netlist.element_store.Elements`)."""
+        block_nodes(block, self.spelled, self.canon)
+        self.blocks.append((len(self.elements), block))
 
     def _local(self, pins: dict[str, str], prefix: str):
         global_nodes = self.global_nodes
@@ -471,7 +475,7 @@ def flatten(top: Definition, targets: dict[int, Definition], global_nodes: froze
     Returns
     -------
     (elements, spelling, instances, scope, models, trees) : the elements in netlist
-        order; the nodes in order of first appearance, lower-case name -> the
+        order (an `Elements` when the top level has blocks of plain cards, else a list); the nodes in order of first appearance, lower-case name -> the
         circuit's spelling (the first one met, ``0`` for ground); the
         hierarchical instance names; the top-level parameter scope; and the
         ``.model`` cards the devices use, evaluated (`netc.netlist.models`),
@@ -488,4 +492,7 @@ def flatten(top: Definition, targets: dict[int, Definition], global_nodes: froze
     flattener.expand(top, scope, "", None)
     trees = ParameterTrees.of(top.params, scope.values, flattener.value_trees)
     models = list(flattener.models.values())
-    return flattener.elements, flattener.spelling, flattener.instances, scope, models, trees
+    elements = (
+        Elements(flattener.elements, flattener.blocks, flattener.spelled) if flattener.blocks else flattener.elements
+    )
+    return elements, flattener.spelling, flattener.instances, scope, models, trees

@@ -17,11 +17,13 @@ Electronic Circuits*, Prentice-Hall, 1975, ch. 2 and 4.
 from __future__ import annotations
 
 from collections import Counter
+from functools import partial
 from operator import itemgetter
 
 from .branch_columns import branch_columns
-from .circuit import GROUND, Circuit
+from .circuit import GROUND, Circuit, stored_elements
 from .diagnostics import Diagnostic, Span, error, warning
+from .element_store import Elements
 from .elements import VCCS, Element, OpAmp, VoltageSource
 from .kinds import CONDUCTING, KIND_NAMED, KINDS, VOLTAGE_DEFINED
 from .semiconductors import Mosfet
@@ -218,7 +220,7 @@ def check_topology(circuit: Circuit) -> list[Diagnostic]:
     shorted onto itself); no cutset of current-defined branches; nodes with a
     single connection (a warning).
     """
-    elements = circuit.elements
+    elements = stored_elements(circuit)  # (a big circuit's blocks of plain cards are checked as columns)
     if not elements:
         return [
             error(
@@ -260,12 +262,13 @@ def _check_columns(circuit: Circuit) -> list[Diagnostic] | None:
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
-    elements = circuit.elements
+    elements = stored_elements(circuit)
     number = dict(zip(circuit.nodes, range(1, len(circuit.nodes) + 1)))
     number.setdefault(GROUND, 0)
     if len(number) != len(circuit.nodes) + 1 or number[GROUND] != 0:
         return None
-    index, pos, neg, roles = branch_columns(elements, _SINGLE_BRANCH)
+    columns = elements.branch_columns if type(elements) is Elements else partial(branch_columns, elements)
+    index, pos, neg, roles = columns(_SINGLE_BRANCH)
     try:
         a = np.fromiter(map(number.__getitem__, pos), np.int64, len(pos))
         b = np.fromiter(map(number.__getitem__, neg), np.int64, len(neg))

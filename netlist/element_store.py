@@ -1,0 +1,179 @@
+"""`Elements`: a circuit's elements in netlist order, its runs of plain cards kept as columns until asked for.
+
+A big flat netlist is mostly plain R, C, L, V and I cards, which
+`netc.netlist.bulk` reads as columns (a `PlainBlock` of rows). Making an
+`Element` object and a `Span` of each row is most of what reading such a
+netlist would cost, and what the front end checks after flattening needs
+only the columns: the names (unique?), the classes present (anything to
+expand or bind?), the values (negative?), the nodes (the topology). So a
+flattened circuit with blocks keeps them as columns in an `Elements`, among
+the elements made one by one, and answers those questions from the columns
+(`names`, `classes`, `objects`, `block_values`, `branch_columns`).
+
+The first iteration or index makes every element, in netlist order: the
+objects the block reading always made (`netc.netlist.bulk.block_objects`),
+made once and kept, so that every reader sees the same objects.
+`netc.netlist.circuit.Circuit.elements` is that tuple: a circuit read from
+columns is the circuit the card-by-card reading gives, element for element.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Sequence
+from itertools import repeat
+from operator import itemgetter
+
+from .branch_columns import branch_columns
+from .bulk import BULK_KINDS, PlainBlock, block_objects
+from .collector import collector_paused
+from .elements import Element
+from .kinds import KIND_NAMED
+from .records import ELEMENT_KINDS
+
+__all__ = ["Elements", "classes_of"]
+
+
+def _plain_role(kind: str) -> str:
+    """The role of the one branch n+ -> n- of a plain card of ``kind``: every field but its value at its default."""
+    cls = ELEMENT_KINDS[kind]
+    ((pos, neg, role),) = KIND_NAMED[kind].branches_of(cls("x", "a", "b", **{cls.value_field: 1.0}))
+    assert (pos, neg) == ("a", "b")
+    return role
+
+
+#: first letter of a plain card -> the role of its element's branch
+_BLOCK_ROLES = {letter: _plain_role(kind) for letter, kind in BULK_KINDS.items()}
+
+
+class Elements(Sequence):
+    """The elements of a flattened circuit: objects, and blocks of plain cards as columns in their places.
+
+    Parameters
+    ----------
+    objects : the elements made one by one, in netlist order
+    blocks : each block with the number of ``objects`` that come before it, in order
+    spelling : node word as written -> the circuit's spelling; holds every node word of the blocks
+    """
+
+    __slots__ = ("_objects", "_blocks", "_spelling", "_made", "_lock", "_classes")
+
+    def __init__(self, objects: list[Element], blocks: list[tuple[int, PlainBlock]], spelling: dict[str, str]):
+        self._objects, self._blocks, self._spelling = objects, blocks, spelling
+        self._made: tuple[Element, ...] | None = None
+        self._classes: set[type] | None = None
+        self._lock = threading.Lock()
+
+    def materialized(self) -> tuple[Element, ...]:
+        """Every element, in netlist order, as objects: made on the first call, the same tuple after it."""
+        with self._lock:
+            if self._made is None:
+                made: list[Element] = []
+                done = 0
+                with collector_paused():  # (many objects and no cycles: `netc.netlist.collector`)
+                    for at, block in self._blocks:
+                        made += self._objects[done:at]
+                        made += block_objects(block, self._spelling)
+                        done = at
+                    made += self._objects[done:]
+                self._made = tuple(made)
+                self._objects, self._blocks, self._spelling = self._made, [], {}
+            return self._made
+
+    def __len__(self) -> int:
+        return len(self._objects) + sum(len(block) for _, block in self._blocks)
+
+    def __getitem__(self, index):
+        if self._made is None and type(index) is int and index >= 0:  # (an element made one by one is at hand)
+            for offset, part in self._segments():
+                if index < offset + len(part):
+                    if type(part) is not PlainBlock:
+                        return part[index - offset]
+                    break
+        return self.materialized()[index]
+
+    def __iter__(self):
+        return iter(self.materialized())
+
+    def __reduce__(self):
+        return tuple, (self.materialized(),)  # (pickled and copied as the elements themselves)
+
+    def __repr__(self) -> str:
+        return f"Elements({len(self)} elements, {sum(len(block) for _, block in self._blocks)} of them in columns)"
+
+    @property
+    def objects(self) -> list[Element]:
+        """The elements made one by one (every element once the blocks are made): all but the blocks' plain cards."""
+        return list(self._objects)
+
+    def _segments(self):
+        """(the index of its first element, the objects or the block) for each run, in order."""
+        done = offset = 0
+        for at, block in self._blocks:
+            if at > done:
+                yield offset, self._objects[done:at]
+                offset += at - done
+            yield offset, block
+            offset += len(block)
+            done = at
+        if len(self._objects) > done:
+            yield offset, self._objects[done:]
+
+    def names(self) -> list[str]:
+        """Every element's name, in netlist order."""
+        found: list[str] = []
+        for _, part in self._segments():
+            if type(part) is PlainBlock:
+                found += part.rows.names[part.start : part.stop]
+            else:
+                found += [element.name for element in part]
+        return found
+
+    def classes(self) -> set[type]:
+        """The classes of the elements (a new set each call)."""
+        if self._classes is None:
+            found = set(map(type, self._objects))
+            for _, block in self._blocks:
+                letters = set(map(itemgetter(0), block.rows.names[block.start : block.stop]))
+                found.update(ELEMENT_KINDS[BULK_KINDS[letter]] for letter in letters)
+            self._classes = found
+        return set(self._classes)
+
+    def block_values(self) -> list[float]:
+        """The values of the blocks' plain cards (each card's one number: resistance, capacitance... or DC value)."""
+        found: list[float] = []
+        for _, block in self._blocks:
+            found += block.rows.values[block.start : block.stop]
+        return found
+
+    def branch_columns(self, single: dict[type, str]) -> tuple[list[int], list[str], list[str], list[str]]:
+        """`netc.netlist.branch_columns.branch_columns` of the elements, the blocks' read from their columns."""
+        index: list[int] = []
+        pos: list[str] = []
+        neg: list[str] = []
+        roles: list = []
+        spelling = self._spelling
+        for offset, part in self._segments():
+            if type(part) is not PlainBlock:
+                columns = branch_columns(part, single)
+                index += [offset + k for k in columns[0]]
+                pos += columns[1]
+                neg += columns[2]
+                roles += columns[3]
+                continue
+            rows, start, stop = part.rows, part.start, part.stop
+            index += range(offset, offset + len(part))
+            pos += map(spelling.__getitem__, rows.n_pos[start:stop])
+            neg += map(spelling.__getitem__, rows.n_neg[start:stop])
+            role = _BLOCK_ROLES
+            letters = list(map(itemgetter(0), rows.names[start:stop]))
+            if len(set(letters)) == 1:
+                roles += repeat(role[letters[0]], len(letters))
+            else:
+                roles += map(role.__getitem__, letters)
+        return index, pos, neg, roles
+
+
+def classes_of(elements) -> set[type]:
+    """The classes of ``elements`` (a sequence of elements, or an `Elements` without making its objects)."""
+    return elements.classes() if type(elements) is Elements else set(map(type, elements))
