@@ -227,7 +227,7 @@ def check_topology(circuit: Circuit) -> list[Diagnostic]:
                 Span(circuit.file, 1, 1), "the netlist has no elements", "the first line is the title; cards follow it"
             )
         ]
-    if len(elements) >= _COLUMNS_FROM:
+    if len(elements) >= _COLUMNS_FROM or type(elements) is Elements:  # (a store's columns: its objects unmade)
         found = _check_columns(circuit)
         if found is not None:
             return found
