@@ -264,17 +264,26 @@ def element_counter(items: list):
     return lambda a, b: b - a + extra[b] - extra[a]
 
 
-def block_nodes(block: PlainBlock, spelling: dict[str, str], canon) -> None:
-    """Add the node words of ``block``'s cards to ``spelling``, in the order the per-card loop meets them.
+def block_nodes(block: PlainBlock, spelled: dict[str, str], spelling: dict[str, str], ground: frozenset[str]) -> None:
+    """Add the node words of ``block``'s cards to the flattener's spellings, in the order the per-card loop meets them.
 
-    ``spelling`` maps each node word met so far to the circuit's spelling,
-    and ``canon(word)`` adds a word to it (`netc.netlist.subcircuits`), so
-    that the circuit's nodes come in the same order as card by card.
+    ``spelled`` maps each node word met so far to the circuit's spelling of
+    it, ``spelling`` each lower-case name to that spelling: the first word
+    met of the name, ``0`` for the names in ``ground``. This is the
+    flattener's ``canon`` of each new word (`netc.netlist.subcircuits`), in
+    one loop, so that the circuit's nodes come in the same order.
     """
     rows, start, stop = block.rows, block.start, block.stop
     met = dict.fromkeys(chain.from_iterable(zip(rows.n_pos[start:stop], rows.n_neg[start:stop])))
-    for node in [node for node in met if node not in spelling]:
-        canon(node)
+    for word in spelled.keys() & met.keys():
+        del met[word]
+    find = spelling.get
+    for word in met:
+        key = word.lower()
+        found = find(key)
+        if found is None:
+            found = spelling[key] = "0" if key in ground else word
+        spelled[word] = found
 
 
 def block_objects(block: PlainBlock, spelling: dict[str, str]) -> list[Element]:

@@ -20,6 +20,7 @@ columns is the circuit the card-by-card reading gives, element for element.
 from __future__ import annotations
 
 import threading
+from bisect import bisect_right
 from collections.abc import Sequence
 from itertools import repeat
 from operator import itemgetter
@@ -146,32 +147,80 @@ class Elements(Sequence):
             found += block.rows.values[block.start : block.stop]
         return found
 
-    def branch_columns(self, single: dict[type, str]) -> tuple[list[int], list[str], list[str], list[str]]:
-        """`netc.netlist.branch_columns.branch_columns` of the elements, the blocks' read from their columns."""
+    def numbered_branches(self, number: dict[str, int], single: dict[type, str]):
+        """Every branch as `netc.netlist.branch_columns.branch_columns` gives it, with the numbers of its nodes.
+
+        Returns
+        -------
+        (index, pos, neg, roles, a, b) : ``pos`` and ``neg`` give each node in
+            the circuit's spelling when read (a block's are looked up then: a
+            message reads a few); ``a`` and ``b`` are ``number`` of them, as
+            int64 arrays, read from the blocks' words by C-level maps
+
+        Raises
+        ------
+        KeyError
+            When ``number`` lacks a node.
+        """
+        import numpy as np
+
+        spelled = self._spelling
+        number_of_word = dict(zip(spelled, map(number.__getitem__, spelled.values()))) if self._blocks else {}
         index: list[int] = []
-        pos: list[str] = []
-        neg: list[str] = []
         roles: list = []
-        spelling = self._spelling
+        pos = _Spelled(spelled)
+        neg = _Spelled(spelled)
+        ends: tuple[list, list] = ([], [])
         for offset, part in self._segments():
-            if type(part) is not PlainBlock:
-                columns = branch_columns(part, single)
-                index += [offset + k for k in columns[0]]
-                pos += columns[1]
-                neg += columns[2]
-                roles += columns[3]
-                continue
-            rows, start, stop = part.rows, part.start, part.stop
-            index += range(offset, offset + len(part))
-            pos += map(spelling.__getitem__, rows.n_pos[start:stop])
-            neg += map(spelling.__getitem__, rows.n_neg[start:stop])
-            role = _BLOCK_ROLES
-            letters = list(map(itemgetter(0), rows.names[start:stop]))
-            if len(set(letters)) == 1:
-                roles += repeat(role[letters[0]], len(letters))
+            if type(part) is PlainBlock:
+                rows, start, stop = part.rows, part.start, part.stop
+                heads, tails = rows.n_pos[start:stop], rows.n_neg[start:stop]
+                numbers, letters = number_of_word, list(map(itemgetter(0), rows.names[start:stop]))
+                pos.add(heads, words=True)
+                neg.add(tails, words=True)
+                index += range(offset, offset + len(part))
+                if len(set(letters)) == 1:
+                    roles += repeat(_BLOCK_ROLES[letters[0]], len(letters))
+                else:
+                    roles += map(_BLOCK_ROLES.__getitem__, letters)
             else:
-                roles += map(role.__getitem__, letters)
-        return index, pos, neg, roles
+                columns = branch_columns(part, single)
+                heads, tails, numbers = columns[1], columns[2], number
+                pos.add(heads, words=False)
+                neg.add(tails, words=False)
+                index += [offset + k for k in columns[0]]
+                roles += columns[3]
+            for found, nodes in zip(ends, (heads, tails)):
+                found.append(np.fromiter(map(numbers.__getitem__, nodes), np.int64, len(nodes)))
+        a, b = (np.concatenate(found) if found else np.zeros(0, np.int64) for found in ends)
+        return index, pos, neg, roles, a, b
+
+
+class _Spelled:
+    """Node names by branch: the blocks' words looked up in ``spelled`` when read, the others as they are."""
+
+    __slots__ = ("names", "spelled", "starts", "stops")
+
+    def __init__(self, spelled: dict[str, str]):
+        self.names: list[str] = []
+        self.spelled = spelled
+        self.starts: list[int] = []
+        self.stops: list[int] = []
+
+    def add(self, names: list[str], *, words: bool) -> None:
+        """Append the nodes of some branches: ``words`` as written in a block, else in the circuit's spelling."""
+        if words:
+            self.starts.append(len(self.names))
+            self.stops.append(len(self.names) + len(names))
+        self.names += names
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    def __getitem__(self, k: int) -> str:
+        name = self.names[k]
+        run = bisect_right(self.starts, k) - 1
+        return self.spelled[name] if run >= 0 and k < self.stops[run] else name
 
 
 def classes_of(elements) -> set[type]:

@@ -43,8 +43,8 @@ def check_references(elements: list[Element], diagnostics: list[Diagnostic]) -> 
     couple (`netc.netlist.plausibility.coupling_warnings`).
     """
     if type(elements) is Elements:
-        names = list(map(str.lower, elements.names()))
-        if len(set(names)) == len(names) and _REFERRING.isdisjoint(elements.classes()):
+        names = elements.names()
+        if len(set(map(str.lower, names))) == len(names) and _REFERRING.isdisjoint(elements.classes()):
             return elements  # (the common big circuit: nothing to report or rewrite, its blocks' objects unmade)
     names = list(map(str.lower, map(attrgetter("name"), elements)))
     by_name: dict[str, Element] = dict(zip(reversed(names), reversed(elements)))  # the first of a name wins

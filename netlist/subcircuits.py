@@ -447,7 +447,7 @@ class _Flattener:
     def block(self, block: PlainBlock) -> None:
         """A block of the top level's plain cards: its nodes spelled now, its elements (what the common top-level
         card above builds) kept as columns in their place (`netc.netlist.element_store.Elements`)."""
-        block_nodes(block, self.spelled, self.canon)
+        block_nodes(block, self.spelled, self.spelling, GROUND_NAMES)
         self.blocks.append((len(self.elements), block))
 
     def _local(self, pins: dict[str, str], prefix: str):

@@ -17,7 +17,6 @@ Electronic Circuits*, Prentice-Hall, 1975, ch. 2 and 4.
 from __future__ import annotations
 
 from collections import Counter
-from functools import partial
 from operator import itemgetter
 
 from .branch_columns import branch_columns
@@ -267,11 +266,13 @@ def _check_columns(circuit: Circuit) -> list[Diagnostic] | None:
     number.setdefault(GROUND, 0)
     if len(number) != len(circuit.nodes) + 1 or number[GROUND] != 0:
         return None
-    columns = elements.branch_columns if type(elements) is Elements else partial(branch_columns, elements)
-    index, pos, neg, roles = columns(_SINGLE_BRANCH)
     try:
-        a = np.fromiter(map(number.__getitem__, pos), np.int64, len(pos))
-        b = np.fromiter(map(number.__getitem__, neg), np.int64, len(neg))
+        if type(elements) is Elements:  # (its blocks' nodes numbered from their words, none made)
+            index, pos, neg, roles, a, b = elements.numbered_branches(number, _SINGLE_BRANCH)
+        else:
+            index, pos, neg, roles = branch_columns(elements, _SINGLE_BRANCH)
+            a = np.fromiter(map(number.__getitem__, pos), np.int64, len(pos))
+            b = np.fromiter(map(number.__getitem__, neg), np.int64, len(neg))
     except KeyError:  # a node the circuit does not list
         return None
     codes = {role: k for k, role in enumerate(sorted(set(roles)))}
