@@ -9,7 +9,10 @@ fresh process, the way a user meets it:
 ``python -c "import netc; netc.load(PATH)"`` and ``netc check PATH``. Wall
 time, the child's CPU time and its peak resident memory are printed (medians
 of the repeats), with the machine's load average, since other work on the
-machine inflates wall time.
+machine inflates wall time. A big deck's plain cards stay columns until the
+circuit's elements are read (`netc.netlist.element_store`), so ``netc.load``
+is also timed with ``circuit.elements`` read after it: the read plus the
+making of every element object, what a compile pays first.
 
 With ``--per-card`` the same reading is timed again with the block reading
 of `netc.netlist.bulk` turned off (every card through the per-card path), in
@@ -101,6 +104,7 @@ def main() -> None:
             path = os.path.join(folder, f"ladder_{size}.cir")
             write_ladder(path, size)
             load = timed_process([sys.executable, "-c", f"import netc; netc.load({path!r})"], args.repeats)
+            made = timed_process([sys.executable, "-c", f"import netc; netc.load({path!r}).elements"], args.repeats)
             check = timed_process([sys.executable, "-m", "netc", "check", path], args.repeats)
             megabytes = os.path.getsize(path) / 2**20
             if args.per_card:
@@ -111,6 +115,8 @@ def main() -> None:
             print(f"{size:>9} elements ({megabytes:.1f} MB): netc.load {load[0]:6.2f} s wall, {load[1]:6.2f} s CPU, "
                   f"peak {load[2]:5.0f} MiB;  netc check {check[0]:6.2f} s wall, {check[1]:6.2f} s CPU, "
                   f"peak {check[2]:5.0f} MiB", flush=True)  # fmt: skip
+            print(f"{'':>9} then circuit.elements read: {made[0]:6.2f} s wall, {made[1]:6.2f} s CPU, peak {made[2]:5.0f} MiB",
+                  flush=True)  # fmt: skip
     fast, slow = per_card_costs()
     print(f"per card: fast path {fast:.1f} us, grammar + Transformer {slow:.1f} us (x{slow / fast:.0f});"
           f" 10^5 cards through the grammar alone would take {slow * 1e5 / 1e6:.1f} s")  # fmt: skip

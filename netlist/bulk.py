@@ -29,15 +29,18 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import MISSING, fields
-from itertools import accumulate, chain, compress, repeat
-from operator import add, is_not, itemgetter
-from typing import NamedTuple
+from itertools import accumulate, chain, compress, count, repeat
+from operator import is_not, itemgetter
+from typing import TYPE_CHECKING, NamedTuple
 
 from .card import Card
 from .diagnostics import Span
 from .elements import Element
 from .fastpath import _KINDS, _NUMBER, _value
 from .records import ELEMENT_KINDS, ElementCard
+
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = [
     "MIN_LINES",
@@ -48,6 +51,7 @@ __all__ = [
     "plain_lines",
     "dissolved",
     "STRUCTURE_WORDS",
+    "BlockNodes",
     "block_nodes",
     "block_objects",
     "element_counter",
@@ -76,16 +80,16 @@ class PlainLines(NamedTuple):
     ----------
     file : the file's name, for positions
     lines : every line of the file (so that a row can become its `Card` again)
-    index : each row's line, 0-based
-    columns : each row's first character, 1-based
+    index : each row's line, 0-based (an int64 array: no Python int a row until its elements are made)
+    columns : each row's first character, 1-based (the same)
     names, n_pos, n_neg : the words, as written
     values : the values, read
     """
 
     file: str
     lines: list[str]
-    index: list[int]
-    columns: list[int]
+    index: np.ndarray
+    columns: np.ndarray
     names: list[str]
     n_pos: list[str]
     n_neg: list[str]
@@ -95,19 +99,19 @@ class PlainLines(NamedTuple):
         """The runs of rows on consecutive lines, in order."""
         import numpy as np
 
-        breaks = (np.flatnonzero(np.diff(np.asarray(self.index)) != 1) + 1).tolist()
+        breaks = (np.flatnonzero(np.diff(self.index) != 1) + 1).tolist()
         return [PlainBlock(self, a, b) for a, b in zip([0, *breaks], [*breaks, len(self.index)])]
 
     def card(self, row: int) -> Card:
         """Row ``row`` as the per-card path's `Card`."""
-        number = self.index[row]
-        return Card(self.lines[number].strip(), self.file, number + 1, self.columns[row])
+        number = int(self.index[row])
+        return Card(self.lines[number].strip(), self.file, number + 1, int(self.columns[row]))
 
     def record(self, row: int) -> ElementCard:
         """Row ``row`` as the record `netc.netlist.fastpath.fast_elements` gives its card."""
         name = self.names[row]
         _, _, kind, field, _, _, _ = _KINDS[name[0]]
-        where = (self.file, self.index[row] + 1, self.columns[row])
+        where = (self.file, int(self.index[row]) + 1, int(self.columns[row]))
         return ElementCard(kind, name, (self.n_pos[row], self.n_neg[row]), ((field, self.values[row]),), (), where)
 
 
@@ -120,7 +124,8 @@ class PlainBlock:
         self.rows, self.start, self.stop = rows, start, stop
 
     def __repr__(self) -> str:
-        return f"PlainBlock(lines {self.rows.index[self.start] + 1} to {self.rows.index[self.stop - 1] + 1} of {self.rows.file})"
+        first, last = self.rows.index[[self.start, self.stop - 1]].tolist()
+        return f"PlainBlock(lines {first + 1} to {last + 1} of {self.rows.file})"
 
     def __len__(self) -> int:
         return self.stop - self.start
@@ -206,8 +211,7 @@ def plain_lines(text: str, lines: list[str], file: str, *, first: int, max_line:
     index, columns = _candidates(text, first, max_line)
     if not len(index):
         return None
-    index, columns = index.tolist(), columns.tolist()
-    picked = [lines[k] for k in index]
+    picked = list(map(lines.__getitem__, index.tolist()))
     joined = " ".join(picked)
     words = joined.split()
     names, n_pos, n_neg, written = words[0::4], words[1::4], words[2::4], words[3::4]
@@ -230,9 +234,9 @@ def plain_lines(text: str, lines: list[str], file: str, *, first: int, max_line:
                 good[row] = False
     del picked, joined
     if good is not None and not all(good):
-        index, columns, names, n_pos, n_neg, values = (list(compress(column, good)) for column in
-                                                       (index, columns, names, n_pos, n_neg, values))  # fmt: skip
-    return PlainLines(file, lines, index, columns, names, n_pos, n_neg, values) if index else None
+        names, n_pos, n_neg, values = (list(compress(column, good)) for column in (names, n_pos, n_neg, values))
+        index, columns = index[good], columns[good]
+    return PlainLines(file, lines, index, columns, names, n_pos, n_neg, values) if len(index) else None
 
 
 #: a word whose reading depends on the kind: a scale factor that is a trap for some quantity
@@ -264,26 +268,49 @@ def element_counter(items: list):
     return lambda a, b: b - a + extra[b] - extra[a]
 
 
-def block_nodes(block: PlainBlock, spelled: dict[str, str], spelling: dict[str, str], ground: frozenset[str]) -> None:
+class BlockNodes(NamedTuple):
+    """The nodes of a block's cards: each distinct word, in order of first appearance, and which one each end is.
+
+    ``codes[2k]`` and ``codes[2k + 1]`` are the positions in ``words`` of the
+    n+ and n- words of the block's row k (an int64 array).
+    """
+
+    words: list[str]
+    codes: np.ndarray
+
+
+def block_nodes(block: PlainBlock, spelled: dict[str, str], spelling: dict[str, str],
+                ground: frozenset[str]) -> BlockNodes:  # fmt: skip
     """Add the node words of ``block``'s cards to the flattener's spellings, in the order the per-card loop meets them.
 
     ``spelled`` maps each node word met so far to the circuit's spelling of
     it, ``spelling`` each lower-case name to that spelling: the first word
     met of the name, ``0`` for the names in ``ground``. This is the
     flattener's ``canon`` of each new word (`netc.netlist.subcircuits`), in
-    one loop, so that the circuit's nodes come in the same order.
+    one loop, so that the circuit's nodes come in the same order. The
+    returned `BlockNodes` say which word each end of each card is, found in
+    the same pass over the words, so that the topology numbers the nodes
+    of the block without reading a word again
+    (`netc.netlist.element_store.Elements.numbered_branches`).
     """
+    import numpy as np
+
     rows, start, stop = block.rows, block.start, block.stop
-    met = dict.fromkeys(chain.from_iterable(zip(rows.n_pos[start:stop], rows.n_neg[start:stop])))
-    for word in spelled.keys() & met.keys():
-        del met[word]
+    first: dict[str, int] = {}  # word -> where in the run of ends it first comes
+    ends = chain.from_iterable(zip(rows.n_pos[start:stop], rows.n_neg[start:stop]))
+    at = np.fromiter(map(first.setdefault, ends, count()), np.int64, 2 * (stop - start))
+    rank = np.zeros(len(at), np.int64)
+    rank[np.fromiter(first.values(), np.int64, len(first))] = np.arange(len(first))
     find = spelling.get
-    for word in met:
+    for word in first:
+        if word in spelled:
+            continue
         key = word.lower()
         found = find(key)
         if found is None:
             found = spelling[key] = "0" if key in ground else word
         spelled[word] = found
+    return BlockNodes(list(first), rank[at])
 
 
 def block_objects(block: PlainBlock, spelling: dict[str, str]) -> list[Element]:
@@ -317,8 +344,8 @@ def _elements(letter: str, rows: PlainLines, picked: list[int], spelling: dict[s
     column = lambda values: map(values.__getitem__, picked)  # noqa: E731 - the column's values at the rows
     spans = list(map(object.__new__, repeat(Span, count)))
     _consume(map(Span.file.__set__, spans, repeat(rows.file, count)))
-    _consume(map(Span.line.__set__, spans, map(add, column(rows.index), repeat(1))))
-    _consume(map(Span.column.__set__, spans, column(rows.columns)))
+    _consume(map(Span.line.__set__, spans, (rows.index[picked] + 1).tolist()))
+    _consume(map(Span.column.__set__, spans, rows.columns[picked].tolist()))
     made = list(map(object.__new__, repeat(cls, count)))
     given = {"name": column(rows.names), "n_pos": map(spelling.__getitem__, column(rows.n_pos)),
              "n_neg": map(spelling.__getitem__, column(rows.n_neg)), cls.value_field: column(rows.values),

@@ -26,7 +26,7 @@ from itertools import repeat
 from operator import itemgetter
 
 from .branch_columns import branch_columns
-from .bulk import BULK_KINDS, PlainBlock, block_objects
+from .bulk import BULK_KINDS, BlockNodes, PlainBlock, block_objects
 from .collector import collector_paused
 from .elements import Element
 from .kinds import KIND_NAMED
@@ -55,12 +55,14 @@ class Elements(Sequence):
     objects : the elements made one by one, in netlist order
     blocks : each block with the number of ``objects`` that come before it, in order
     spelling : node word as written -> the circuit's spelling; holds every node word of the blocks
+    nodes : the nodes of each block (`netc.netlist.bulk.block_nodes`), in the order of ``blocks``
     """
 
-    __slots__ = ("_objects", "_blocks", "_spelling", "_made", "_lock", "_classes")
+    __slots__ = ("_objects", "_blocks", "_spelling", "_nodes", "_made", "_lock", "_classes")
 
-    def __init__(self, objects: list[Element], blocks: list[tuple[int, PlainBlock]], spelling: dict[str, str]):
-        self._objects, self._blocks, self._spelling = objects, blocks, spelling
+    def __init__(self, objects: list[Element], blocks: list[tuple[int, PlainBlock]], spelling: dict[str, str],
+                 nodes: list[BlockNodes]):  # fmt: skip
+        self._objects, self._blocks, self._spelling, self._nodes = objects, blocks, spelling, nodes
         self._made: tuple[Element, ...] | None = None
         self._classes: set[type] | None = None
         self._lock = threading.Lock()
@@ -78,7 +80,7 @@ class Elements(Sequence):
                         done = at
                     made += self._objects[done:]
                 self._made = tuple(made)
-                self._objects, self._blocks, self._spelling = self._made, [], {}
+                self._objects, self._blocks, self._spelling, self._nodes = self._made, [], {}, []
             return self._made
 
     def __len__(self) -> int:
@@ -155,7 +157,7 @@ class Elements(Sequence):
         (index, pos, neg, roles, a, b) : ``pos`` and ``neg`` give each node in
             the circuit's spelling when read (a block's are looked up then: a
             message reads a few); ``a`` and ``b`` are ``number`` of them, as
-            int64 arrays, read from the blocks' words by C-level maps
+            int64 arrays (a block's from its `netc.netlist.bulk.BlockNodes`)
 
         Raises
         ------
@@ -165,7 +167,7 @@ class Elements(Sequence):
         import numpy as np
 
         spelled = self._spelling
-        number_of_word = dict(zip(spelled, map(number.__getitem__, spelled.values()))) if self._blocks else {}
+        nodes_of_blocks = iter(self._nodes)
         index: list[int] = []
         roles: list = []
         pos = _Spelled(spelled)
@@ -174,10 +176,13 @@ class Elements(Sequence):
         for offset, part in self._segments():
             if type(part) is PlainBlock:
                 rows, start, stop = part.rows, part.start, part.stop
-                heads, tails = rows.n_pos[start:stop], rows.n_neg[start:stop]
-                numbers, letters = number_of_word, list(map(itemgetter(0), rows.names[start:stop]))
-                pos.add(heads, words=True)
-                neg.add(tails, words=True)
+                pos.add(rows.n_pos[start:stop], words=True)
+                neg.add(rows.n_neg[start:stop], words=True)
+                words, codes = next(nodes_of_blocks)
+                numbers = np.fromiter(map(number.__getitem__, map(spelled.__getitem__, words)), np.int64, len(words))
+                ends[0].append(numbers[codes[0::2]])
+                ends[1].append(numbers[codes[1::2]])
+                letters = list(map(itemgetter(0), rows.names[start:stop]))
                 index += range(offset, offset + len(part))
                 if len(set(letters)) == 1:
                     roles += repeat(_BLOCK_ROLES[letters[0]], len(letters))
@@ -185,13 +190,12 @@ class Elements(Sequence):
                     roles += map(_BLOCK_ROLES.__getitem__, letters)
             else:
                 columns = branch_columns(part, single)
-                heads, tails, numbers = columns[1], columns[2], number
-                pos.add(heads, words=False)
-                neg.add(tails, words=False)
+                pos.add(columns[1], words=False)
+                neg.add(columns[2], words=False)
                 index += [offset + k for k in columns[0]]
                 roles += columns[3]
-            for found, nodes in zip(ends, (heads, tails)):
-                found.append(np.fromiter(map(numbers.__getitem__, nodes), np.int64, len(nodes)))
+                for found, nodes in zip(ends, columns[1:3]):
+                    found.append(np.fromiter(map(number.__getitem__, nodes), np.int64, len(nodes)))
         a, b = (np.concatenate(found) if found else np.zeros(0, np.int64) for found in ends)
         return index, pos, neg, roles, a, b
 

@@ -207,7 +207,7 @@ def _runs(plain: PlainLines | None, start: int, stop: int) -> Iterator[tuple[int
     rows of ``plain`` as (its first line, its `PlainBlock`) in its place."""
     number = start
     for block in [] if plain is None else plain.blocks():
-        first = plain.index[block.start]
+        first = int(plain.index[block.start])
         yield from zip(range(number, first), repeat(None))
         yield first, block
         number = first + len(block)
