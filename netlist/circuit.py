@@ -134,16 +134,16 @@ class _ElementsField:
     def __get__(self, circuit, owner=None):
         if circuit is None:
             raise AttributeError("elements")  # (so that the dataclass sees a field without a default)
-        stored = circuit.__dict__["_elements"]
+        stored = circuit.__dict__["elements"]
         return stored.materialized() if type(stored) is Elements else stored
 
     def __set__(self, circuit, value) -> None:
-        circuit.__dict__["_elements"] = value
+        circuit.__dict__["elements"] = value  # (under the field's own name: this class's descriptor is read first)
 
 
 def stored_elements(circuit: Circuit):
     """The elements ``circuit`` was given: a tuple, or an `Elements` whose objects may not be made yet."""
-    return circuit.__dict__["_elements"]
+    return circuit.__dict__["elements"]
 
 
 def replaced(circuit: Circuit, **changes) -> Circuit:
