@@ -20,8 +20,9 @@ from collections import Counter
 from operator import itemgetter
 
 from .branch_columns import branch_columns
-from .circuit import GROUND, Circuit
+from .circuit import GROUND, Circuit, stored_elements
 from .diagnostics import Diagnostic, Span, error, warning
+from .element_store import Elements
 from .elements import VCCS, Element, OpAmp, VoltageSource
 from .kinds import CONDUCTING, KIND_NAMED, KINDS, VOLTAGE_DEFINED
 from .semiconductors import Mosfet
@@ -218,14 +219,14 @@ def check_topology(circuit: Circuit) -> list[Diagnostic]:
     shorted onto itself); no cutset of current-defined branches; nodes with a
     single connection (a warning).
     """
-    elements = circuit.elements
+    elements = stored_elements(circuit)  # (a big circuit's blocks of plain cards are checked as columns)
     if not elements:
         return [
             error(
                 Span(circuit.file, 1, 1), "the netlist has no elements", "the first line is the title; cards follow it"
             )
         ]
-    if len(elements) >= _COLUMNS_FROM:
+    if len(elements) >= _COLUMNS_FROM or type(elements) is Elements:  # (a store's columns: its objects unmade)
         found = _check_columns(circuit)
         if found is not None:
             return found
@@ -260,15 +261,18 @@ def _check_columns(circuit: Circuit) -> list[Diagnostic] | None:
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
-    elements = circuit.elements
+    elements = stored_elements(circuit)
     number = dict(zip(circuit.nodes, range(1, len(circuit.nodes) + 1)))
     number.setdefault(GROUND, 0)
     if len(number) != len(circuit.nodes) + 1 or number[GROUND] != 0:
         return None
-    index, pos, neg, roles = branch_columns(elements, _SINGLE_BRANCH)
     try:
-        a = np.fromiter(map(number.__getitem__, pos), np.int64, len(pos))
-        b = np.fromiter(map(number.__getitem__, neg), np.int64, len(neg))
+        if type(elements) is Elements:  # (its blocks' nodes numbered from their words, none made)
+            index, pos, neg, roles, a, b = elements.numbered_branches(number, _SINGLE_BRANCH)
+        else:
+            index, pos, neg, roles = branch_columns(elements, _SINGLE_BRANCH)
+            a = np.fromiter(map(number.__getitem__, pos), np.int64, len(pos))
+            b = np.fromiter(map(number.__getitem__, neg), np.int64, len(neg))
     except KeyError:  # a node the circuit does not list
         return None
     codes = {role: k for k, role in enumerate(sorted(set(roles)))}
