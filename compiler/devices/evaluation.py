@@ -15,7 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Branch", "Topology", "Evaluation", "Vectors", "terminal_currents", "node_matrix"]
+__all__ = ["Branch", "Topology", "Evaluation", "Vectors", "Transconductance", "jacobian_terms", "terminal_currents",
+           "node_matrix"]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -131,6 +132,43 @@ class Vectors(Mapping):
 
     def __len__(self) -> int:
         return len(self._names)
+
+
+@dataclass(frozen=True, eq=False)
+class Transconductance:
+    """One term of a kind's small-signal stamp: a current ``value * v(control)`` on ``branch``, for N instances.
+
+    ``branch`` and ``control`` join node roles of the kind's topology but
+    need not be its branches: a FET's channel conductance is the term whose
+    control is the channel itself. A kind whose currents ngspice stamps in
+    other terms than the topology's controls (gm controlled by v_gs and gds
+    across the channel, where the controls are v_gs and v_gd) gives its
+    stamp in ngspice's terms, so that each matrix entry is the sum ngspice
+    makes and not the difference of two larger numbers: ``(gm + gds) -
+    gds`` loses ``gm`` beside a large ``gds``.
+
+    Attributes
+    ----------
+    branch : Branch
+        The current flows from ``branch.plus`` through the device to ``branch.minus``.
+    control : Branch
+    value : ndarray, shape (N,)
+        [S]; zero where the term is absent.
+    """
+
+    branch: Branch
+    control: Branch
+    value: np.ndarray
+
+
+def jacobian_terms(topology: Topology, jacobian: np.ndarray) -> tuple[Transconductance, ...]:
+    """The stamp of a (N, B, K) branch Jacobian as it stands: one term per current branch and control, where not zero."""
+    return tuple(
+        Transconductance(branch, control, jacobian[:, b, c])
+        for b, branch in enumerate(topology.currents)
+        for c, control in enumerate(topology.controls)
+        if jacobian[:, b, c].any()
+    )
 
 
 def terminal_currents(topology: Topology, current: np.ndarray) -> np.ndarray:

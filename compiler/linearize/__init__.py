@@ -25,7 +25,11 @@ What becomes what
   operating point names (``Q1#c``).
 - Each device's small-signal conductances (``Evaluation.small_signal``: the
   exact Jacobian, with ngspice's ``.ac`` conventions) become one VCCS per
-  current branch and control branch, ``Q1.g_ce_be``.
+  term of its stamp in the terms ngspice loads
+  (`netc.compiler.devices.stamps`), named by current branch and control
+  branch: ``Q1.g_ce_be`` (gm), ``J1.g_ds_gs`` (gm), ``J1.g_ds_ds`` (gds, the
+  channel's own voltage its control), ``M1.g_ds_gd`` (-gm of a reversed
+  MOSFET, controlled from the drain side).
 - Each charge branch with a capacitance becomes a capacitor named after the
   branch, so that its state is ``v_D1``, ``v_Q1.be``, ``v_M1.gs``...
   (`netc.compiler.devices.Topology.state_names`). A transcapacitance, a

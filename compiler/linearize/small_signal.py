@@ -81,16 +81,19 @@ def small_signal_circuit(system: NonlinearSystem, x: np.ndarray, *, evaluations=
     circuit = system.circuit
     build = _Builder(system)
     evaluations = system.evaluations(x) if evaluations is None else evaluations
+    from netc.compiler.devices.stamps import small_signal_terms  # loaded with the system, so free here
+
     devices = {}
     for group, evaluation in zip(system.groups, evaluations):
         controls = group.topology.controls
         splits = [_split_of(controls, branch) for branch in group.topology.charges]
-        devices.update({name: (group, k, evaluation, splits) for k, name in enumerate(group.names)})
+        terms = [(t.branch, t.control, t.value.tolist()) for t in small_signal_terms(group.kind, evaluation)]
+        devices.update({name: (group, k, evaluation, terms, splits) for k, name in enumerate(group.names)})
     behavioural = {source.name: source for source in system.behavioural}
     for element in circuit.elements:  # in netlist order, so that the states are
         if element.name in devices:
-            group, k, evaluation, splits = devices[element.name]
-            _device(build, group, k, element.name, evaluation, splits, element.span)
+            group, k, evaluation, terms, splits = devices[element.name]
+            _device(build, group, k, element.name, evaluation, terms, splits, element.span)
         elif element.name in behavioural:
             _behavioural(build, behavioural[element.name], x)
         elif not KIND_NAMED[element.kind].nonlinear:
@@ -125,9 +128,13 @@ def _deviation(element: el.Element, system: NonlinearSystem, x: np.ndarray) -> e
     return dataclasses.replace(element, ic=ic - float(x[system.unknowns.index(f"i({element.name})")]))
 
 
-def _device(build: _Builder, group, k: int, name: str, evaluation, splits, span) -> None:
-    """One device's series resistances, conductances, capacitances and transcapacitances (``splits``: its
-    kind's `_split_of` of each charge branch)."""
+def _device(build: _Builder, group, k: int, name: str, evaluation, terms, splits, span) -> None:
+    """One device's series resistances, conductances, capacitances and transcapacitances.
+
+    ``terms``: its kind's small-signal stamp as (branch, control, values by
+    instance), `netc.compiler.devices.stamps`'s; ``splits``: its kind's
+    `_split_of` of each charge branch.
+    """
     topology = group.topology
     roles = topology.nodes
     node = {role: build.node(int(i)) for role, i in zip(roles, group.nodes[k])}
@@ -137,11 +144,9 @@ def _device(build: _Builder, group, k: int, name: str, evaluation, splits, span)
         g = float(getattr(group.parameters, attribute)[k])
         if g != 0.0 and node[terminal] != node[inner]:
             build.add(el.Resistor(f"{name}.{_SERIES_NAMES[terminal]}", node[terminal], node[inner], 1.0 / g, span=span))
-    small = evaluation.small_signal[k].tolist()  # Python floats: indexed one by one below
-    for b, branch in enumerate(topology.currents):
-        for c, control in enumerate(topology.controls):
-            build.vccs(f"{name}.g_{branch.name}_{control.name}", node[branch.plus], node[branch.minus],
-                       node[control.plus], node[control.minus], small[b][c], span)  # fmt: skip
+    for branch, control, values in terms:
+        build.vccs(f"{name}.g_{branch.name}_{control.name}", node[branch.plus], node[branch.minus],
+                   node[control.plus], node[control.minus], values[k], span)  # fmt: skip
     states = topology.state_names(name)
     capacitance = evaluation.capacitance[k]
     split = [_own_capacitance(capacitance[q], plan) for q, plan in enumerate(splits)]

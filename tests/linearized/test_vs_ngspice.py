@@ -85,9 +85,19 @@ WIDE_SCALES = (
 )
 
 
+#: the random profile's seed 3231541948: drain and source on one node through RD and RS, v_ds some 1e-12 V, so
+#: the channel's gm (1e-15 S) sits beside its gds (2e-3 S) and v(n2) hears the gate only through gm and the 1e-12 S
+#: of gmin; stamped as (gm + gds) v_gs - gds v_gd, gm lost 1.7e-19 S and v(n2) 1.7e-7
+TIED_CHANNEL = (
+    "random network\nRG0 n1 0 1k\nRG1 n2 0 1k\nV0 s0 0 -9 AC 1\nRS0 s0 n1 10k\nJ0 n2 n1 n2 mnjf0\n"
+    ".model mnjf0 NJF(VTO=-2 BETA=1e-3 LAMBDA=0 RD=1 RS=1)\n"
+)
+
+
 @settings(suppress_health_check=[HealthCheck.too_slow])
 @given(driven_deck())
 @example((WIDE_SCALES, ["v(n1)", "v(n2)"]))
+@example((TIED_CHANNEL, ["v(n1)", "v(n2)"]))
 def test_random_networks_agree_with_ngspices_ac(deck):
     text, outputs = deck
     try:
@@ -111,4 +121,32 @@ def test_a_gmin_beside_a_one_ohm_collector_resistance_survives_the_reduction():
         ".model md1 D(IS=1e-16 RS=0 N=1)\n"
     )
     errors = compare_ac(text, ["v(n1)", "v(n3)"], FREQS[::5])
+    assert errors["ac"] <= BOUND and errors["model"] <= BOUND, errors
+
+
+#: conductance spreads where the controls' Jacobian form cancels: a JFET's channel with v_ds near zero (gm 1e-15 S
+#: beside gds 2e-3 S) either way round and of either polarity, a reversed saturated MOSFET (gds 1e-7 of gm) with a
+#: PMOS load, a saturated BJT; netc must stamp gm, gds, gmbs, go as ngspice does (`netc.compiler.devices.stamps`)
+SPREADS = {
+    "jfet, v_ds of +1e-12 V": ("RG0 n1 0 1k\nRG1 n2 0 1k\nV0 s0 0 -9 AC 1\nRS0 s0 n1 10k\nJ0 n2 n1 n2 mj\n"
+                               ".model mj NJF(VTO=-2 BETA=1e-3 RD=1 RS=2)\n", ["v(n1)", "v(n2)"]),
+    "jfet, v_ds of -1e-12 V": ("RG0 n1 0 1k\nRG1 n2 0 1k\nV0 s0 0 -9 AC 1\nRS0 s0 n1 10k\nJ0 n2 n1 n2 mj\n"
+                               ".model mj NJF(VTO=-2 BETA=1e-3 RD=2 RS=1 CGS=1p CGD=1p)\n", ["v(n1)", "v(n2)"]),
+    "p-channel jfet, reversed": ("RG0 n1 0 1k\nRG1 n2 0 1k\nV0 s0 0 9 AC 1\nRS0 s0 n1 10k\nJ0 n2 n1 n2 mj\n"
+                                 ".model mj PJF(VTO=-2 BETA=1e-3 RD=2 RS=1)\n", ["v(n1)", "v(n2)"]),
+    "reversed mosfet, pmos load": (
+        "VDD 5 0 5\nVG g 0 1.2 AC 1\nM1 3 g 2 b mn W=10u L=1u\nVB b 0 -1\nR3 3 0 1k\nC3 2 0 1p\n"
+        "M2 2 p 5 5 mp W=10u L=1u\nVP p 0 3.9\n.model mn NMOS(LEVEL=1 VTO=0.5 KP=100u LAMBDA=1e-6 GAMMA=0.5)\n"
+        ".model mp PMOS(LEVEL=1 VTO=-0.5 KP=100u LAMBDA=1e-6)\n",
+        ["v(2)", "v(3)"],
+    ),
+    "saturated bjt": ("RG0 n1 0 1k\nRG1 n2 0 1k\nV0 s0 0 9 AC 1\nRS0 s0 n1 10k\nQ0 n2 n1 n2 mq\n"
+                      ".model mq NPN(IS=1e-16 BF=100 VAF=20 RC=1 RE=2 CJE=1p CJC=1p)\n", ["v(n1)", "v(n2)"]),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("name", sorted(SPREADS))
+def test_extreme_conductance_spreads_agree_with_ngspices_ac(name):
+    text, outputs = SPREADS[name]
+    errors = compare_ac(f"* {name}\n{text}", outputs, FREQS[::5])
     assert errors["ac"] <= BOUND and errors["model"] <= BOUND, errors
