@@ -40,6 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as la
 
+from .balancing import balance_scale
 from .subspace_refinement import refined_basis
 
 __all__ = [
@@ -166,32 +167,17 @@ def balance(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> tuple[np.ndarray, np
 
 
 def _balance(A, B, C):
-    """(S^-1 A S, S^-1 B, C S, diag S) with S a diagonal of powers of two.
+    """(S^-1 A S, S^-1 B, C S, diag S) with S a diagonal of powers of two (`netc.compiler.lti.balancing`).
 
     S balances A together with B and C: a model whose entries span decades (a
     chain of transconductance stages: 1e7 in A, 1e32 in B and C) then has each
     state's row and column of one size, so rank decisions are made at each
-    state's own scale. Each column of B and each row of C enters the balance
-    scaled to ||A||, so the units of the inputs and the outputs (a factor
-    on a column of B or a row of C) change neither S nor any decision made
-    after it. Powers of two change no digit, and H(s) stays as it is.
+    state's own scale. S moves with any diagonal scaling of the states, and
+    the units of the inputs and the outputs (a factor on a column of B or a
+    row of C) do not change it, so no decision made after it depends on
+    either. Powers of two change no digit, and H(s) stays as it is.
     """
-    n = A.shape[0]
-    if n == 0:
-        return A, B, C, np.ones(0)
-    size_a = float(np.linalg.norm(A))
-    if np.isfinite(size_a) and np.all(np.isfinite(B)) and np.all(np.isfinite(C)):
-        size_a = size_a if size_a > 0 else 1.0
-        columns, rows = np.linalg.norm(B, axis=0), np.linalg.norm(C, axis=1)
-        size = n + max(B.shape[1], C.shape[0])  # square: [[A, B], [C, 0]] padded with zeros
-        augmented = np.zeros((size, size))
-        augmented[:n, :n] = A
-        augmented[:n, n : n + B.shape[1]] = B * (size_a / np.where(columns > 0, columns, 1.0))[None, :]
-        augmented[n : n + C.shape[0], :n] = C * (size_a / np.where(rows > 0, rows, 1.0))[:, None]
-    else:
-        augmented = A
-    _, (scale, _) = la.matrix_balance(augmented, permute=False, separate=True)
-    scale = scale[:n]
+    scale = balance_scale(A, B, C)
     return A * (1.0 / scale)[:, None] * scale[None, :], B / scale[:, None], C * scale[None, :], scale
 
 

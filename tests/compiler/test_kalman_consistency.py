@@ -4,12 +4,12 @@ import numpy as np
 import pytest
 import scipy.linalg as la
 import sympy
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 import netc
 from netc.compiler.lti.kalman import kalman
-from netc.compiler.lti.minimal import balance
+from netc.compiler.lti.minimal import _balance, balance
 from netc.compiler.lti.model import StateSpace
 from netc.netlist.diagnostics import NetcError
 from tests.support.circuits import generate
@@ -175,14 +175,20 @@ def test_pbh_bounds_the_controllable_and_observable_sizes_on_random_circuits(see
     assert sizes["controllable_observable"] <= min(k.controllability.rank, k.observability.rank)
 
 
-# Up to 1e+-2 no size changes (300 circuits, 3 scalings each). At 1e+-3, 3 of 300 circuits change
-# (a decoupled state whose row of B or column of C the balance does not bring back to scale), and
-# more at 1e+-6: the balance of [[A, B], [C, 0]] does not undo every diagonal scaling.
+# A diagonal scaling of the states must change no size. LAPACK's balance alone left 3 of 300 circuits
+# changed at 1e+-3 (the examples below: a state coupled by a small entry stayed where its units put it,
+# and a direction of B or C fell under its threshold); the balance of `netc.compiler.lti.balancing`,
+# the minimizer of the balanced model's norm, moves with the scaling. Measured with 3 scalings of each of
+# 300 circuits: none changes at 1e+-3; at 1e+-6, 14 of 900 still do (52 with LAPACK's balance alone), a
+# state decoupled in A whose column of B and row of C are each its own, which the balance leaves free.
 
 
 @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.integers(0, 400), st.lists(st.floats(-2, 2), min_size=8, max_size=8))
-def test_a_diagonal_state_scaling_up_to_1e2_changes_no_size(seed, exponents):
+@given(st.integers(0, 400), st.lists(st.floats(-3, 3), min_size=8, max_size=8))
+@example(40, [-1.83, 2.83, 1.03])
+@example(119, [-0.96, -2.92, 2.59])
+@example(197, [-0.84, 2.33, 2.23, -0.7, -2.43])
+def test_a_diagonal_state_scaling_up_to_1e3_changes_no_size(seed, exponents):
     model = compiled(seed)
     assume(model is not None and model.shape[0] >= 2)
     A, B, C, D = (np.asarray(M, dtype=float) for M in model.dense())
@@ -190,3 +196,14 @@ def test_a_diagonal_state_scaling_up_to_1e2_changes_no_size(seed, exponents):
     s = 10.0 ** np.resize(exponents, n)
     scaled = state_space(A * (1 / s)[:, None] * s[None, :], B / s[:, None], C * s[None, :], D)
     assert assert_consistent(scaled) == assert_consistent(model)
+
+
+def test_the_balance_moves_with_a_diagonal_scaling():
+    # seed 40 at the first example's scaling: LAPACK's balance put the states 2^-4, 2^-10 and 2^-5.5 apart
+    model = compiled(40)
+    A, B, C, _ = (np.asarray(M, dtype=float) for M in model.dense())
+    s = 2.0 ** np.array([-6.0, 9.0, 3.0])  # powers of two: the scaled model is exact
+    ours = _balance(A, B, C)[3]
+    theirs = _balance(A * (1 / s)[:, None] * s[None, :], B / s[:, None], C * s[None, :])[3]
+    ratio = np.log2(theirs * s / ours)
+    assert np.max(np.abs(ratio - ratio[0])) <= 1.0  # the same balanced model, to the rounding to powers of two
