@@ -15,11 +15,16 @@ falls under a threshold it cleared before.
 `balance_scale` finds instead the minimizer of the balanced model's
 Frobenius norm, ``f(x) = sum a_ij^2 e^(2 (x_j - x_i)) + sum b_ik^2 e^(-2 x_i)
 + sum c_ji^2 e^(2 x_i)`` over the log scales ``x``, a convex function whose
-minimizer moves exactly with a diagonal scaling (Newton's method, started
-from ``gebal``'s answer). Each column of B and each row of C enters at the
-size ``sqrt(sum |a_ij a_ji|)``, which no similarity by a diagonal changes,
-after the current scaling (repeated until it no longer moves): the units of
-the inputs and the outputs then change nothing either. The scale is
+minimizer moves exactly with a diagonal scaling (Newton's method, Jacobi
+scaled, its line search stretched where f is exponential; started from
+``gebal``'s answer). f is minimized first with B and C as they are, then
+with each column of B and each row of C at the size
+``sqrt(sum |a_ij a_ji|)``, which no similarity by a diagonal changes, in
+the current scaling (repeated until it no longer moves): the units of the
+inputs and the outputs then change nothing either. The first stage fixes
+what the second leaves free, a state decoupled in A whose column of B and
+row of C are its own (normalized, their terms no longer depend on its
+scale), at a point that also moves with the scaling. The scale is
 rounded to powers of two, which change no digit of the model. Where f has
 no minimizer (a state coupled one way only, which f would scale away
 until the staircase no longer sees the coupling: `_has_minimizer`, or
@@ -40,8 +45,8 @@ _NEWTON_STATES = 400
 _OUTER, _INNER = 6, 40
 #: Newton stops when no log scale moves more than this (a factor of 1.001)
 _STEP = 1e-3
-#: the largest log scale change of one Newton step (a factor e^4)
-_MAX_STEP = 4.0
+#: the largest log scale change of one Newton step (a factor e^4), and how far a line search may stretch it
+_MAX_STEP, _EXPAND = 4.0, 256.0
 
 
 def balance_scale(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.ndarray:
@@ -60,9 +65,11 @@ def balance_scale(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.ndarray:
         return start
     size = float(np.sqrt(np.sum(np.abs(A * A.T))))
     size = size if size > 0 else 1.0
-    x = np.log(start)
     off = A * A
     np.fill_diagonal(off, 0.0)
+    x = _minimize(off, np.sum(B * B, axis=1), np.sum(C * C, axis=0), np.log(start))
+    if x is None:
+        return start
     for _ in range(_OUTER):
         before = x.copy()
         into, out = _io_weights(B, C, x, size)
@@ -143,7 +150,9 @@ def _minimize(off, into, out, x) -> np.ndarray | None:
         hessian = 4.0 * (np.diag(rows + columns) - W - W.T)
         if not np.all(np.isfinite(hessian)):
             return None
-        step = -la.lstsq(hessian, gradient, cond=1e-14)[0]
+        # Jacobi-scaled: the terms span decades, and so do the Hessian's rows
+        d = np.sqrt(np.maximum(np.diag(hessian), 1e-300))
+        step = -la.lstsq(hessian / d[:, None] / d[None, :], gradient / d, cond=1e-14)[0] / d
         largest = float(np.max(np.abs(step)))
         if not np.isfinite(largest):
             return None
@@ -158,7 +167,12 @@ def _minimize(off, into, out, x) -> np.ndarray | None:
             t *= 0.5
         else:
             return x  # no descent left: the minimizer, to rounding
+        while t < _EXPAND:  # far out f is exponential, where Newton's step is a constant 1/2: on while f falls
+            W3, b3, c3, f3 = parts(x + 2.0 * t * step)
+            if not f3 < f2:
+                break
+            t, trial, W2, b2, c2, f2 = 2.0 * t, x + 2.0 * t * step, W3, b3, c3, f3
         x, W, b, c, f = trial, W2, b2, c2, f2
-        if t * largest < _STEP:
+        if t * float(np.max(np.abs(step))) < _STEP:
             return x
     return None

@@ -87,7 +87,9 @@ def test_the_tolerance_and_the_margin_are_reported():
     c = controllability(netc.compile(netc.load(SAMPLES / "s1_ex1_11_rrlc_cancellation.cir")), rtol=1e-9)
     assert c.rtol == 1e-9 and 0 < c.tolerance < 1e-8
     kept, dropped = c.margin
-    assert kept > 1 and dropped < 1e-14  # the decision was clear by 14 orders of magnitude
+    # the decision was clear by 14 orders of magnitude (each value is in the balanced model's units, whose
+    # overall scale the balance chooses; their ratio is the model's)
+    assert dropped < 1e-14 * kept
 
 
 # --- a balanced bridge: its capacitor is uncontrollable; unobservable from the source current ---

@@ -179,16 +179,15 @@ def test_pbh_bounds_the_controllable_and_observable_sizes_on_random_circuits(see
 # changed at 1e+-3 (the examples below: a state coupled by a small entry stayed where its units put it,
 # and a direction of B or C fell under its threshold); the balance of `netc.compiler.lti.balancing`,
 # the minimizer of the balanced model's norm, moves with the scaling. Measured with 3 scalings of each of
-# 300 circuits: none changes at 1e+-3; at 1e+-6, 14 of 900 still do (52 with LAPACK's balance alone), a
-# state decoupled in A whose column of B and row of C are each its own, which the balance leaves free.
+# 300 circuits: none changes at 1e+-3 or at 1e+-6 (52 of 900 with LAPACK's balance alone at 1e+-6).
 
 
 @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.integers(0, 400), st.lists(st.floats(-3, 3), min_size=8, max_size=8))
+@given(st.integers(0, 400), st.lists(st.floats(-6, 6), min_size=8, max_size=8))
 @example(40, [-1.83, 2.83, 1.03])
 @example(119, [-0.96, -2.92, 2.59])
 @example(197, [-0.84, 2.33, 2.23, -0.7, -2.43])
-def test_a_diagonal_state_scaling_up_to_1e3_changes_no_size(seed, exponents):
+def test_a_diagonal_state_scaling_up_to_1e6_changes_no_size(seed, exponents):
     model = compiled(seed)
     assume(model is not None and model.shape[0] >= 2)
     A, B, C, D = (np.asarray(M, dtype=float) for M in model.dense())
