@@ -40,8 +40,8 @@ from scipy.sparse.csgraph import connected_components
 
 __all__ = ["balance_scale"]
 
-#: above this many states the dense Newton solve costs more than it saves: ``gebal`` alone
-_NEWTON_STATES = 400
+#: above this many states ``gebal`` alone: each Newton step is a dense solve (some 0.3 s for 200 states)
+_NEWTON_STATES = 100
 _OUTER, _INNER = 6, 40
 #: Newton stops when no log scale moves more than this (a factor of 1.001)
 _STEP = 1e-3
@@ -152,7 +152,9 @@ def _minimize(off, into, out, x) -> np.ndarray | None:
             return None
         # Jacobi-scaled: the terms span decades, and so do the Hessian's rows
         d = np.sqrt(np.maximum(np.diag(hessian), 1e-300))
-        step = -la.lstsq(hessian / d[:, None] / d[None, :], gradient / d, cond=1e-14)[0] / d
+        step = -_solve(hessian / d[:, None] / d[None, :], gradient / d) / d
+        if not -float(gradient @ step) > 1e-12 * f:  # Newton's decrement: f is at its minimum to rounding
+            return x
         largest = float(np.max(np.abs(step)))
         if not np.isfinite(largest):
             return None
@@ -176,3 +178,13 @@ def _minimize(off, into, out, x) -> np.ndarray | None:
         if t * float(np.max(np.abs(step))) < _STEP:
             return x
     return None
+
+
+def _solve(matrix: np.ndarray, right: np.ndarray) -> np.ndarray:
+    """``matrix^-1 right`` for the Jacobi-scaled Hessian (unit diagonal, positive semidefinite), with a ridge of
+    1e-12 (a part of the graph no io term anchors is singular; Newton's decrement then stops it)."""
+    ridged = matrix + 1e-12 * np.eye(matrix.shape[0])
+    try:
+        return np.linalg.solve(ridged, right)
+    except np.linalg.LinAlgError:
+        return la.lstsq(matrix, right, cond=1e-14)[0]
