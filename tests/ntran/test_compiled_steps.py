@@ -11,7 +11,6 @@ error; one with a behavioural source runs the Python loop.
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -23,6 +22,8 @@ from netc.solvers.ntran import simulate
 from netc.solvers.timegrid import output_grid
 from tests.nonlinear.harness import random_deck
 
+from .loops import assert_same_steps, loop_runs
+
 _TOLERANCE = 1e-12  # of full scale: the issue's bound
 
 #: the first source's waveform, by kind, from its DC value ``{v}``
@@ -31,27 +32,6 @@ _WAVES = {
     "sin": "SIN(0 {v} 400k 0.2u 1e5)",
     "pwl": "PWL(0 0 0.3u {v} 1.1u {v} 1.2u 0 2u -{v} 3.5u 0)",
 }
-
-
-def _runs(text: str, *, tstep: float, tstop: float):
-    """``(responses, trajectory)`` of the Python and the compiled step loops, both with the compiled Newton."""
-    runs = []
-    for compiled_steps in (False, True):
-        _, responses, trajectory = simulate(netc.parse(text), grid=output_grid(tstep, tstop, 0.0), tstep=tstep,
-                                            tstop=tstop, tmax=min(tstep, tstop / 50), uic=False,
-                                            compiled_steps=compiled_steps)  # fmt: skip
-        runs.append((responses, trajectory))
-    return runs
-
-
-def _assert_same(text: str, *, tstep: float, tstop: float) -> None:
-    (python, slow), (compiled, fast) = _runs(text, tstep=tstep, tstop=tstop)
-    assert fast.times == slow.times and all(np.array_equal(a, b) for a, b in zip(fast.states, slow.states))
-    assert (fast.orders, fast.corners) == (slow.orders, slow.corners)
-    assert (fast.rejected, fast.failed, fast.iterations) == (slow.rejected, slow.failed, slow.iterations)
-    for signal, y in python.items():
-        scale = max(np.ptp(y), np.max(np.abs(y)), 1e-12)
-        assert np.max(np.abs(compiled[signal] - y)) <= _TOLERANCE * scale, signal
 
 
 def _transient_deck(deck: str, wave: str, capacitance: str) -> str:
@@ -70,10 +50,10 @@ def _transient_deck(deck: str, wave: str, capacitance: str) -> str:
 def test_random_device_networks_take_the_same_steps_in_both_loops(deck, wave, capacitance):
     text = _transient_deck(deck, wave, capacitance)
     try:
-        _assert_same(text, tstep=0.05e-6, tstop=5e-6)
+        assert_same_steps(text, tolerance=_TOLERANCE, tstep=0.05e-6, tstop=5e-6)
     except CircuitError as problem:  # a network neither loop can integrate: both must say so alike
         with pytest.raises(CircuitError) as again:
-            _runs(text, tstep=0.05e-6, tstop=5e-6)
+            loop_runs(text, tstep=0.05e-6, tstop=5e-6)
         assert str(again.value) == str(problem)
 
 
@@ -82,9 +62,9 @@ def test_the_second_order_under_gear_and_a_maxord_of_one_take_the_same_steps():
     models = ".model dm D(IS=1e-14 N=1.2 RS=2 CJO=2p TT=5n)\n"
     for options in (".options method=gear\n", ".options maxord=1\n", ""):
         text = base + options + models
-        (_, slow), (_, fast) = _runs(text, tstep=20e-9, tstop=3e-6)
+        (_, slow), (_, fast) = loop_runs(text, tstep=20e-9, tstop=3e-6)
         assert max(slow.orders) == (1 if "maxord" in options else 2)  # the order rose where it may
-        _assert_same(text, tstep=20e-9, tstop=3e-6)
+        assert_same_steps(text, tolerance=_TOLERANCE, tstep=20e-9, tstop=3e-6)
 
 
 def test_a_circuit_with_a_behavioural_source_runs_the_python_loop(monkeypatch):

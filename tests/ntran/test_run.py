@@ -26,6 +26,7 @@ from netc.solvers.timegrid import output_grid
 from netc.solvers.waveforms import Constant, ExpWave, PulseWave, PwlWave, SineWave, SourceSignals
 
 from .decks import diode_ladder, inverter_chain
+from .loops import assert_same_steps, loop_runs
 
 _WAVES = [
     Constant(1.5),
@@ -61,26 +62,6 @@ def test_a_wave_the_table_does_not_know_keeps_the_python_loop():
     assert SourceTable.of(SourceSignals([Constant(1.0), Ramp()])) is None
 
 
-def _runs(text: str, *, tstep: float, tstop: float):
-    """``(responses, trajectory)`` of the Python loop and of the compiled one."""
-    found = []
-    for compiled in (False, True):
-        _, responses, trajectory = simulate(netc.parse(text), grid=output_grid(tstep, tstop, 0.0), tstep=tstep,
-                                            tstop=tstop, tmax=min(tstep, tstop / 50), uic=False,
-                                            compiled_steps=compiled)  # fmt: skip
-        found.append((responses, trajectory))
-    return found
-
-
-def _assert_same(text: str, *, tstep: float, tstop: float) -> None:
-    (python, slow), (compiled, fast) = _runs(text, tstep=tstep, tstop=tstop)
-    assert fast.times == slow.times and all(np.array_equal(a, b) for a, b in zip(fast.states, slow.states))
-    assert (fast.orders, fast.corners) == (slow.orders, slow.corners)
-    assert (fast.rejected, fast.failed, fast.iterations) == (slow.rejected, slow.failed, slow.iterations)
-    for signal, y in python.items():
-        assert np.array_equal(compiled[signal], y), signal
-
-
 @pytest.fixture
 def calls(monkeypatch):
     """The `advance` calls a run makes."""
@@ -97,7 +78,7 @@ def calls(monkeypatch):
 )
 def test_the_compiled_loop_takes_the_python_loops_steps(calls, deck, tstep, tstop):
     text, _, last = deck
-    _assert_same(text + f".tran {tstep} {tstop}\n", tstep=tstep, tstop=tstop)
+    assert_same_steps(text + f".tran {tstep} {tstop}\n", tstep=tstep, tstop=tstop)
     assert len(calls) == 1  # after the first attempt (which finds the pivot order), every attempt in one call
 
 
@@ -113,9 +94,9 @@ def test_a_sparse_order_that_cannot_pivot_sends_each_point_to_python(calls, monk
         return cls(pattern, first, first)
 
     monkeypatch.setattr(Refactor, "ordered", classmethod(unpivotable))
-    (_, slow), _ = _runs(text, tstep=10e-6, tstop=0.2e-3)
+    (_, slow), _ = loop_runs(text, tstep=10e-6, tstop=0.2e-3)
     calls.clear()
-    _assert_same(text, tstep=10e-6, tstop=0.2e-3)
+    assert_same_steps(text, tstep=10e-6, tstop=0.2e-3)
     assert len(calls) >= len(slow.times) - 1
 
 
