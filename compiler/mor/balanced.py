@@ -110,6 +110,12 @@ def balance(
 ) -> BalancedTruncation:
     """The balancing of a stable ``system`` (inputs and outputs scaled as given) by the square-root method.
 
+    The Gramians are solved with A balanced (LAPACK's ``gebal``, a diagonal
+    similarity): the Lyapunov solver's roundoff is relative to the norm of A,
+    which states in different units (a capacitor's volts beside an inductor's
+    amperes) can inflate by decades, until the smallest Hankel singular
+    values, and so the error bound, lose digits.
+
     Raises
     ------
     Unstable
@@ -127,10 +133,13 @@ def balance(
     if worst.real >= -1e-12 * np.abs(poles).max():
         raise Unstable(complex(worst))
     Bs, Cs = B / s[None, :], C / r[:, None]
-    P = la.solve_continuous_lyapunov(A, -Bs @ Bs.T)
-    Q = la.solve_continuous_lyapunov(A.T, -Cs.T @ Cs)
+    _, (scale, _) = la.matrix_balance(A, permute=False, separate=True)  # A~ = S^-1 A S, B~ = S^-1 B, C~ = C S
+    As, Bs, Cs = A * (scale[None, :] / scale[:, None]), Bs / scale[:, None], Cs * scale[None, :]
+    P = la.solve_continuous_lyapunov(As, -Bs @ Bs.T)
+    Q = la.solve_continuous_lyapunov(As.T, -Cs.T @ Cs)
     Lp, Lq = _factor(P), _factor(Q)
     if min(Lp.shape[1], Lq.shape[1]) == 0:  # nothing reaches the outputs
         return BalancedTruncation(system, np.zeros(0), np.zeros((n, 0)), np.zeros((n, 0)), s, r)
     U, hankel, Vt = np.linalg.svd(Lq.T @ Lp, full_matrices=False)
-    return BalancedTruncation(system, hankel, Lq @ U, Lp @ Vt.T, s, r)
+    # back to the states' own units: W^T A~ T = (S^-1 W)^T A (S T)
+    return BalancedTruncation(system, hankel, (Lq @ U) / scale[:, None], (Lp @ Vt.T) * scale[:, None], s, r)

@@ -19,7 +19,7 @@ from netc.compiler.mor.balanced import pair_scales
 from netc.compiler.mor.response import frequency_response
 from tests.mor.netlists import rc_ladder
 from tests.support import dense_mna
-from tests.support.circuits import circuits
+from tests.support.circuits import Part, circuits
 
 #: the bound is attained (truncating one state of a circuit without inductors misses by exactly 2 sigma_n at DC),
 #: so only the roundoff of the Lyapunov solves is allowed
@@ -43,6 +43,40 @@ def test_the_error_is_within_twice_the_discarded_hankel_singular_values(circuit,
     bound = reduction.error_bound
     assert np.abs(full - reduced).max() <= bound * (1 + ROUNDOFF) + 1e-12 * np.abs(full).max()
     assert reduction.accuracy.absolute <= bound * (1 + ROUNDOFF) + 1e-12 * np.abs(full).max()
+
+
+#: found by the random profile: its states' units spread the Gramians' entries over eight decades, so that
+#: Lyapunov solves in those units put 1e-4 of roundoff into sigma_3 = 1.9775977e-6 (40-digit Kronecker solve)
+SPREAD_UNITS = (
+    Part("R1", "R", ("4", "0"), 6310.0),
+    Part("R2", "R", ("6", "0"), 366.0),
+    Part("R3", "R", ("3", "6"), 668.0),
+    Part("R4", "R", ("5", "0"), 4860.0),
+    Part("R5", "R", ("3", "1"), 1990.0),
+    Part("R6", "R", ("0", "2"), 1860.0),
+    Part("V1", "V", ("5", "0"), 0.0, ac=1.0),
+    Part("C1", "C", ("2", "1"), 3.41e-08),
+    Part("G1", "G", ("4", "6"), 6.1e-05, ("6", "5")),
+    Part("E1", "E", ("n1", "3"), 0.184, ("6", "0")),
+    Part("R7", "R", ("2", "n1"), 45000.0),
+    Part("L1", "L", ("4", "3"), 0.000858),
+    Part("V2", "V", ("3", "5"), 0.634),
+    Part("L2", "L", ("3", "6"), 0.000206),
+    Part("R8", "R", ("6", "2"), 30800.0),
+    Part("K1", "K", (), -0.654, ("L1", "L2")),
+)
+
+
+def test_the_bound_holds_where_it_is_attained_on_a_model_whose_states_units_spread_widely():
+    circuit = netc.parse("\n".join(["spread units", *(part.card for part in SPREAD_UNITS), ".end"]))
+    reduction = netc.reduce(circuit, order=2, method="balanced", inputs=["V1"], outputs=["v(n1)"])
+    assert reduction.hankel[2] == pytest.approx(1.97759772192e-6, rel=1e-8)
+    A, B, C, D = reduction.model.dense()
+    # all three poles are real and the truncation misses by 2 sigma_3 at DC: H(0) - Hr(0) against the bound
+    full = dense_mna.ac_response(SPREAD_UNITS, np.array([0.0]), ["v(n1)"])["v(n1)"][0]
+    reduced = (D - C @ np.linalg.solve(A, B))[0, 0]
+    assert abs(full - reduced) == pytest.approx(reduction.error_bound, rel=1e-7)
+    assert abs(full - reduced) <= reduction.error_bound * (1 + ROUNDOFF)
 
 
 def test_the_hankel_singular_values_are_those_of_the_compiled_model_and_the_truncation_is_balanced():
