@@ -50,8 +50,24 @@ def _nearest(roots: np.ndarray, target: complex) -> complex:
     return roots[np.argmin(np.abs(roots - target))]
 
 
+def _central(circuit, s, kind: str, name: str, root: complex, h: float) -> complex:
+    """dr/dx of the root nearest ``root`` by a central difference of relative step h in element ``name``."""
+    moved = []
+    for factor in (1 + h, 1 - h):
+        [tf] = netc.transfer_functions(_perturbed(circuit, name, factor), inputs=[s.input], outputs=[s.output])
+        moved.append(_nearest(getattr(tf, kind), root))
+    return (moved[0] - moved[1]) / (2 * h * s.values[name])
+
+
 def _check_by_finite_differences(circuit, sensitivities, kind: str, *, step: float = 1e-5) -> int:
-    """(x/r)(dr/dx) of every root against central differences of netc's own roots; returns how many were checked."""
+    """(x/r)(dr/dx) of every root against central differences of netc's own roots; returns how many were checked.
+
+    Where the central difference at ``step`` misses, the one at ``step / 2``
+    joins it in a Richardson extrapolation (error O(step^4)): a complex pair
+    near the parameter value where it meets the real axis moves as a square
+    root of the distance, and a central difference's O(step^2) error there
+    exceeds the tolerance.
+    """
     checked = 0
     for s in sensitivities:
         for root in getattr(s, kind):
@@ -59,15 +75,11 @@ def _check_by_finite_differences(circuit, sensitivities, kind: str, *, step: flo
             if any(abs(o - root.root) < 1e-3 * abs(root.root) for o in others) or root.root == 0:
                 continue  # a (nearly) repeated root has no derivative
             for name, d in root.d.items():
-                x = s.values[name]
-                moved = []
-                for factor in (1 + step, 1 - step):
-                    [h] = netc.transfer_functions(
-                        _perturbed(circuit, name, factor), inputs=[s.input], outputs=[s.output]
-                    )
-                    moved.append(_nearest(getattr(h, kind), root.root))
-                finite = (moved[0] - moved[1]) / (2 * step * x)
                 assert d is not None
+                x = s.values[name]
+                finite = _central(circuit, s, kind, name, root.root, step)
+                if abs((d - finite) * x / root.root) > 1e-5:
+                    finite = (4 * _central(circuit, s, kind, name, root.root, step / 2) - finite) / 3
                 assert abs((d - finite) * x / root.root) <= 1e-5, (kind, root.root, name, d, finite)
                 checked += 1
     return checked
@@ -92,6 +104,19 @@ def test_zero_sensitivities_equal_finite_differences_on_random_circuits(random):
     assume(any(len(s.zeros) for s in sensitivities))
     _check_by_finite_differences(circuit, sensitivities, "zeros")
     _check_by_finite_differences(circuit, sensitivities, "poles")
+
+
+def test_a_pair_near_where_it_meets_the_real_axis_moves_as_finite_differences_say():
+    # found by the random profile: poles -14788 -+ 666j, whose (R5/p) dp/dR5 of about 20 a plain central
+    # difference misses by 2e-4; the pair meets the real axis some 0.1 ohm away from R5 = 111
+    text = (
+        "pair\nR1 2 0 1080\nR2 2 1 6690\nV1 1 0 DC 0 AC 1\nR3 1 2 69800\nR4 1 n1 40400\nV2 n1 0 DC -0.914\n"
+        "L1 2 0 0.00939\nC1 2 1 4.86e-07\nG1 0 2 2 0 -0.000113\nE1 n2 1 0 2 0.462\nR5 2 n2 111\n"
+    )
+    circuit = netc.parse(text)
+    sensitivities = netc.pole_sensitivity(circuit, inputs=["V1"], outputs=["v(n2)"])
+    assert any(abs(p.root.imag) > 0 for s in sensitivities for p in s.poles)
+    assert _check_by_finite_differences(circuit, sensitivities, "poles") > 0
 
 
 def test_mutual_inductance_and_its_inductors_move_the_poles_as_finite_differences_say():
