@@ -36,7 +36,9 @@ the model with a node for each input and each output, and a linear term on
 those nodes. The first stage fixes what the second leaves free, a state
 decoupled in A whose column of B and row of C are its own (normalized,
 their terms no longer depend on its scale), at a point that also moves
-with the scaling.
+with the scaling; and in its balance, the residues of rounding (an entry
+exact arithmetic makes zero, at the rounding of its row or column) are
+left out of the second (`_without_residues`).
 
 Each is minimized by Newton's method on the graph: the Hessian of such a
 sum of exponentials is a weighted graph Laplacian (with the fixed inputs
@@ -74,6 +76,8 @@ _MAX_STEP, _EXPAND = 4.0, 256.0
 _LARGEST = 700.0
 #: up to this many free nodes (or a Hessian this dense) the Newton step is a dense solve
 _DENSE_NODES, _DENSE_FILL = 160, 0.25
+#: an entry this many rounding units of its row or its column, or fewer, is a residue (`_without_residues`)
+_RESIDUE = 100.0
 #: on the unit diagonal of the scaled Hessian (see `_laplacian`)
 _RIDGE = 1e-12
 
@@ -116,7 +120,11 @@ def balance_scale(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.ndarray:
     if x is None:
         return start
     x = x[:n]
-    second = _second_stage(A, B, C, part)
+    A, B, C = _without_residues(A, B, C, x)
+    first = _first_stage(A, B, C)
+    pattern = first.pattern()
+    parts, part = connected_components(pattern, directed=True, connection="weak")
+    second = _second_stage(A, B, C, part) if _has_minimizer(pattern, parts) else None
     if second is not None:
         u = _minimize(second, _start_of_second(second, x), _free(_parts(second), held=[]))
         if u is not None:  # None: no minimizer of g (see the module docstring), the first stage's scale stands
@@ -170,6 +178,31 @@ def _off_diagonal(A) -> tuple[np.ndarray, np.ndarray]:
 def _log_square(values) -> np.ndarray:
     """log(v^2) of nonzero entries, without squaring (1e200^2 overflows, its log does not)."""
     return 2.0 * np.log(np.abs(values))
+
+
+def _without_residues(A, B, C, x) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(A, B, C) without the off-diagonal entries at the rounding of their row or column, balanced by ``x``.
+
+    An entry that exact arithmetic makes zero comes out of the reduction
+    as a residue of the others' rounding (1e-17 beside 1, 1e-13 beside
+    1e3). The second stage must carry each input's and output's share of
+    the flow along the couplings there are, and through such a residue
+    only at scales 2^40 apart. Entry, row and column are measured in the
+    first stage's balance, so the choice moves with any scaling of the
+    states.
+    """
+    s = np.exp(x)
+    Ab, Bb, Cb = A * (1 / s)[:, None] * s[None, :], B / s[:, None], C * s[None, :]
+    rows = np.sqrt(np.sum(Ab * Ab, axis=1) + np.sum(Bb * Bb, axis=1))
+    columns = np.sqrt(np.sum(Ab * Ab, axis=0) + np.sum(Cb * Cb, axis=0))
+    inputs, outputs = np.linalg.norm(Bb, axis=0), np.linalg.norm(Cb, axis=1)
+    residue = _RESIDUE * np.finfo(float).eps
+    kept = np.abs(Ab) > residue * np.maximum(rows[:, None], columns[None, :])
+    np.fill_diagonal(kept, True)  # the diagonal is no coupling: it stays for ``size``
+    A = np.where(kept, A, 0.0)
+    B = np.where(np.abs(Bb) > residue * np.maximum(rows[:, None], inputs[None, :]), B, 0.0)
+    C = np.where(np.abs(Cb) > residue * np.maximum(outputs[:, None], columns[None, :]), C, 0.0)
+    return A, B, C
 
 
 def _first_stage(A, B, C) -> _Graph:

@@ -139,3 +139,25 @@ def test_an_input_of_one_state_beside_a_shared_input_keeps_that_state_reached():
     Am, Bm, Cm, _ = (np.asarray(M, dtype=float) for M in minimal.dense())
     dc = -Cm @ np.linalg.solve(Am, Bm)
     assert dc[1, 0] == pytest.approx(4524.887 * -1.32e4 / 5.973e7, rel=1e-12)
+
+
+def test_rounding_residues_are_no_couplings_the_second_stage_must_carry_flow_through():
+    # the random profile's seed 61406 (4 nodes): x1 reads only output 2 and x2 only input 2, but the reduction
+    # leaves residues where exact arithmetic gives zero (C[0, 0] = 2.6e-17 beside 972, B[1, 2] = 1.1e-13 beside
+    # 1240, a_12 = -1.7e-10 and a_21 = 7.1e-15 beside 1e4 and 2.6e5). Counted as couplings, the shares of the
+    # flow asked input 3 for more than x1 can give, the rest through b_23 = 1.1e-13: x2 was scaled by 2^-42 and
+    # the minimal realization kept none of the two states. H(s) = C (sI - A)^-1 B + D at one frequency, directly.
+    from tests.support.circuits import generate
+
+    model = netc.compile(netc.parse(generate(61406, n_nodes=4, kinds=("R", "C", "L", "V", "I")).text))
+    A, B, C, D = (np.asarray(M, dtype=float) for M in model.dense())
+    assert model.shape[0] == 2
+    scale = balance_scale(A, B, C)
+    assert np.ptp(np.log2(scale)) <= 12  # the first stage's balance: x2 within 2^12 of x1
+    minimal = model.minimal()
+    assert minimal.shape[0] == 2
+    s = 2e5j
+    Am, Bm, Cm, Dm = (np.asarray(M, dtype=float) for M in minimal.dense())
+    full = C @ np.linalg.solve(s * np.eye(2) - A, B) + D
+    ours = Cm @ np.linalg.solve(s * np.eye(2) - Am, Bm) + Dm
+    assert np.allclose(ours, full, rtol=1e-12, atol=1e-12 * np.abs(full).max())
