@@ -78,7 +78,7 @@ _LARGEST = 700.0
 _DENSE_NODES, _DENSE_FILL = 160, 0.25
 #: an entry this many rounding units of its row or its column, or fewer, is a residue (`_without_residues`)
 _RESIDUE = 100.0
-#: on the unit diagonal of the scaled Hessian (see `_laplacian`)
+#: on the unit diagonal of the scaled Hessian (see `_Laplacian`)
 _RIDGE = 1e-12
 
 
@@ -120,10 +120,11 @@ def balance_scale(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.ndarray:
     if x is None:
         return start
     x = x[:n]
-    A, B, C = _without_residues(A, B, C, x)
-    first = _first_stage(A, B, C)
-    pattern = first.pattern()
-    parts, part = connected_components(pattern, directed=True, connection="weak")
+    kept = _without_residues(A, B, C, x)
+    if any(np.count_nonzero(M) < np.count_nonzero(K) for M, K in zip(kept, (A, B, C))):
+        A, B, C = kept
+        pattern = _first_stage(A, B, C).pattern()
+        parts, part = connected_components(pattern, directed=True, connection="weak")
     second = _second_stage(A, B, C, part) if _has_minimizer(pattern, parts) else None
     if second is not None:
         u = _minimize(second, _start_of_second(second, x), _free(_parts(second), held=[]))
@@ -340,6 +341,7 @@ def _minimize(graph: _Graph, u: np.ndarray, free: np.ndarray) -> np.ndarray | No
     index = np.flatnonzero(free)
     if index.size == 0:
         return u
+    hessian = _Laplacian(graph, index)
     for _ in range(_INNER):
         out, into = np.bincount(tail, e, graph.nodes), np.bincount(head, e, graph.nodes)
         gradient = (2.0 * (into - out) + linear)[index]
@@ -349,7 +351,7 @@ def _minimize(graph: _Graph, u: np.ndarray, free: np.ndarray) -> np.ndarray | No
             return None
         # Jacobi-scaled: the terms span decades, and so do the Hessian's rows
         d = np.sqrt(diagonal)
-        step = -_solve(_laplacian(graph, e, index, d), gradient / d) / d
+        step = -_solve(hessian.scaled(e, d), gradient / d) / d
         if not -float(gradient @ step) > 1e-12 * mass:  # Newton's decrement: f is at its minimum to rounding
             return u
         largest = float(np.max(np.abs(step)))
@@ -378,28 +380,42 @@ def _minimize(graph: _Graph, u: np.ndarray, free: np.ndarray) -> np.ndarray | No
     return None
 
 
-def _laplacian(graph: _Graph, e: np.ndarray, index: np.ndarray, d: np.ndarray):
-    """The Hessian on the free nodes ``index``, Jacobi-scaled by ``d``: unit diagonal, minus 4 e / (d_t d_h) off it.
+class _Laplacian:
+    """The Hessian on the free nodes ``index``, Jacobi-scaled: unit diagonal, minus 4 e / (d_t d_h) off it.
 
-    Dense when small or dense, else sparse (CSC). A ridge of ``_RIDGE`` on
-    the diagonal keeps it regular where terms underflow and leave a part of
-    the graph no held node anchors (Newton's decrement then stops it).
+    Dense when small or dense, else sparse (CSC); the positions of its
+    entries are found once for all of Newton's steps. A ridge of
+    ``_RIDGE`` on the diagonal keeps it regular where terms underflow and
+    leave a part of the graph no held node anchors (Newton's decrement
+    then stops it).
     """
-    size = index.size
-    position = np.full(graph.nodes, -1)
-    position[index] = np.arange(size)
-    t, h = position[graph.tail], position[graph.head]
-    keep = (t >= 0) & (h >= 0)
-    t, h = t[keep], h[keep]
-    w = -4.0 * e[keep] / (d[t] * d[h])
-    if size <= _DENSE_NODES or t.size > _DENSE_FILL * size * size:
-        flat = np.bincount(np.concatenate([t * size + h, h * size + t]), np.concatenate([w, w]), size * size)
-        matrix = flat.astype(float).reshape(size, size)  # float: a bincount of no edges counts integers
-        matrix[np.diag_indices(size)] += 1.0 + _RIDGE
-        return matrix
-    rows, columns = np.concatenate([t, h, np.arange(size)]), np.concatenate([h, t, np.arange(size)])
-    values = np.concatenate([w, w, np.full(size, 1.0 + _RIDGE)])
-    return sp.csc_matrix((values, (rows, columns)), shape=(size, size))
+
+    def __init__(self, graph: _Graph, index: np.ndarray):
+        size = index.size
+        position = np.full(graph.nodes, -1)
+        position[index] = np.arange(size)
+        t, h = position[graph.tail], position[graph.head]
+        self.keep = (t >= 0) & (h >= 0)
+        self.t, self.h, self.size = t[self.keep], h[self.keep], size
+        self.dense = size <= _DENSE_NODES or self.t.size > _DENSE_FILL * size * size
+        if self.dense:
+            self.flat = np.concatenate([self.t * size + self.h, self.h * size + self.t])
+        else:
+            diagonal = np.arange(size)
+            self.rows = np.concatenate([self.t, self.h, diagonal])
+            self.columns = np.concatenate([self.h, self.t, diagonal])
+
+    def scaled(self, e: np.ndarray, d: np.ndarray):
+        """The matrix at the terms ``e``, scaled by ``d`` (the square roots of its diagonal)."""
+        size = self.size
+        w = -4.0 * e[self.keep] / (d[self.t] * d[self.h])
+        if self.dense:
+            flat = np.bincount(self.flat, np.concatenate([w, w]), size * size)
+            matrix = flat.astype(float).reshape(size, size)  # float: a bincount of no edges counts integers
+            matrix[np.diag_indices(size)] += 1.0 + _RIDGE
+            return matrix
+        values = np.concatenate([w, w, np.full(size, 1.0 + _RIDGE)])
+        return sp.csc_matrix((values, (self.rows, self.columns)), shape=(size, size))
 
 
 def _solve(matrix, right: np.ndarray) -> np.ndarray:
