@@ -13,6 +13,7 @@ import netc
 from netc.compiler.lti.balancing import balance_scale
 from netc.compiler.lti.kalman import kalman
 from netc.compiler.lti.model import StateSpace
+from tests.support.circuits import generate
 
 
 def ladder(sections: int) -> str:
@@ -147,8 +148,6 @@ def test_rounding_residues_are_no_couplings_the_second_stage_must_carry_flow_thr
     # 1240, a_12 = -1.7e-10 and a_21 = 7.1e-15 beside 1e4 and 2.6e5). Counted as couplings, the shares of the
     # flow asked input 3 for more than x1 can give, the rest through b_23 = 1.1e-13: x2 was scaled by 2^-42 and
     # the minimal realization kept none of the two states. H(s) = C (sI - A)^-1 B + D at one frequency, directly.
-    from tests.support.circuits import generate
-
     model = netc.compile(netc.parse(generate(61406, n_nodes=4, kinds=("R", "C", "L", "V", "I")).text))
     A, B, C, D = (np.asarray(M, dtype=float) for M in model.dense())
     assert model.shape[0] == 2
