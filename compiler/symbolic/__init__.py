@@ -12,12 +12,14 @@ in R, L and C, collected in powers of s and normalized to time-constant form
 (``rational``), and every one is checked against the numeric model at the
 circuit's values before it is returned (``check``). The state equations use
 the numeric model's states and eliminations (``model``); ``factors`` gives
-tau, omega_n, zeta and Q, ``closed_form`` the responses in time.
+tau, omega_n, zeta and Q (written as SymPy writes them by ``products``),
+``closed_form`` the responses in time.
 
 Nothing outside this package imports SymPy or python-flint: the numeric
-path never loads them. Inside, an expanded H(s) is built, checked and
-written on python-flint alone; SymPy is imported where SymPy objects are
-asked for (``.expr``, LaTeX, ``factors``, ``nested``, ``model``, ``ode``,
-``closed_form``, and ``.param`` values through functions, ``parameters``),
+path never loads them. Inside, an expanded H(s) and its factors' tau,
+omega_n, zeta and Q are built, checked and written on python-flint alone;
+SymPy is imported where SymPy objects are asked for (``.expr``, LaTeX,
+``nested``, ``model``, ``ode``, ``closed_form``, ``.param`` values through
+functions, ``parameters``, and the few factors ``products`` does not write),
 its symbols s and t in ``laplace``.
 """

@@ -91,13 +91,14 @@ class Terms:
             {tuple(a - b for a, b in zip(m, exponents)): c / coefficient for m, c in self.terms.items()},
         )
 
-    def text(self) -> str:
-        """The sum in SymPy's syntax, terms in a fixed order (higher total degree first, see `_sorted`)."""
+    def text(self, *, lex: bool = False) -> str:
+        """The sum in SymPy's syntax, terms in a fixed order: higher total degree first (see `_sorted`), or with
+        ``lex`` in the order SymPy's ``str`` writes them (`lex_sorted`)."""
         if not self.terms:
             return "0"
         parts = []
         order, power = self.variables.order, self.variables.power_text
-        for monomial, coefficient in self._sorted():
+        for monomial, coefficient in self.lex_sorted() if lex else self._sorted():
             ranked = [(i, monomial[i]) for i in order if monomial[i]]
             upper = [power(i, e) for i, e in ranked if e > 0]
             lower = [power(i, -e) for i, e in ranked if e < 0]
@@ -133,6 +134,12 @@ class Terms:
         codes = np.where(present, -exponents, np.where(later, big, -big))
         keys = [codes[:, k] for k in range(codes.shape[1] - 1, -1, -1)] + [-exponents.sum(axis=1)]
         return [items[k] for k in np.lexsort(keys).tolist()]
+
+    def lex_sorted(self) -> list[tuple[tuple[int, ...], int | Fraction]]:
+        """The terms as SymPy orders a sum's terms: exponents over the variables by name, lexicographically,
+        highest first (``Expr.as_ordered_terms``)."""
+        order = self.variables.order
+        return sorted(self.terms.items(), key=lambda item: tuple(item[0][i] for i in order), reverse=True)
 
     def evaluate(self, values: np.ndarray) -> np.ndarray:
         """The sum at points: ``values`` (k, variables) complex -> (k,) complex."""

@@ -8,10 +8,10 @@ those elements and parameters symbols. Each command
 adds the symbolic result to its usual output: JSON keys (``"expression"``
 and ``"symbols"`` per function, the matrices as strings, ``"closed_form"``)
 and text lines after the numeric report. The options need python-flint and
-SymPy (``pip install 'netc[symbolic]'``); an expanded H(s) is built and
-written on python-flint alone, and SymPy is imported only for what is
-written with it (LaTeX, the factors' tau, omega_n, zeta and Q, the state
-space, the nested form, closed forms).
+SymPy (``pip install 'netc[symbolic]'``); an expanded H(s) and its
+factors' tau, omega_n, zeta and Q are built and written on python-flint
+alone, and SymPy is imported only for what is written with it (LaTeX, the
+state space, the nested form, closed forms).
 """
 
 from __future__ import annotations
@@ -82,25 +82,23 @@ def _factors(h) -> list:
 
 def transfer_extras(h) -> dict:
     """The JSON keys a symbolic function adds: expression, symbols, latex and the factors' tau, omega_n, zeta, Q."""
-    from netc.compiler.symbolic.printing import expression_text, latex
+    from netc.compiler.symbolic.printing import latex
 
     data = h.to_json()
     if not h.is_nested and len(h.expression) < 20000:
         data["latex"] = latex(h.expr)
-    data["factors"] = [f.to_json(expression_text) for f in _factors(h)]
+    data["factors"] = [f.to_json() for f in _factors(h)]
     return data
 
 
 def transfer_lines(h) -> str:
     """The text lines of a symbolic function: H(s) in letters, then each factor's parameters."""
-    from netc.compiler.symbolic.printing import expression_text
-
     lines = [f"{h.symbol}(s) = {h.expression}" + ("   (nested form)" if h.is_nested else "")]
     names = {"tau": "tau", "integrator": "1/(s tau): tau", "omega_n": "omega_n", "zeta": "zeta", "Q": "Q"}
     for factor in _factors(h):
-        parameters = ", ".join(f"{names[k]} = {expression_text(v)}" for k, v in factor.parameters.items())
+        parameters = ", ".join(f"{names[k]} = {v}" for k, v in factor.texts.items())
         power = f"^{factor.multiplicity}" if factor.multiplicity > 1 else ""
-        lines.append(f"  ({expression_text(factor.factor)}){power}" + (f": {parameters}" if parameters else ""))
+        lines.append(f"  ({factor.text}){power}" + (f": {parameters}" if parameters else ""))
     return "\n".join(lines) + "\n"
 
 
