@@ -34,13 +34,18 @@ with contextlib.redirect_stdout(io.StringIO()):
 print(json.dumps({"status": status, "loaded": sorted(m for m in watched if m in sys.modules)}))
 """
 
+#: the same, and the report's lines in "report"
+REPORTING_PROBE = PROBE.replace(
+    "with contextlib.redirect_stdout(io.StringIO()):", "out = io.StringIO()\nwith contextlib.redirect_stdout(out):"
+).replace('"loaded": sorted', '"report": out.getvalue().splitlines(), "loaded": sorted')
 
-def imported(tmp_path, verb: str, *options: str, watched=HEAVY) -> dict:
+
+def imported(tmp_path, verb: str, *options: str, watched=HEAVY, probe: str = PROBE) -> dict:
     """Run ``python -m netc VERB rc.cir OPTIONS`` (the RC low-pass) in a fresh process: its status and the
-    ``watched`` modules it loaded."""
+    ``watched`` modules it loaded (and its report, with ``REPORTING_PROBE``)."""
     deck = tmp_path / "rc.cir"
     deck.write_text(RC)
-    command = [sys.executable, "-c", PROBE, ",".join(watched), verb, str(deck), *options]
+    command = [sys.executable, "-c", probe, ",".join(watched), verb, str(deck), *options]
     result = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path, timeout=120)
     assert result.returncode == 0, result.stderr
     return json.loads(result.stdout.splitlines()[-1])
@@ -88,3 +93,14 @@ def test_symbolic_loads_flint_and_nothing_else_heavy(tmp_path):
     pytest.importorskip("flint")
     loaded = imported(tmp_path, "tf", "--symbolic")
     assert loaded["status"] == 0 and "flint" in loaded["loaded"] and not {"numba", "matplotlib"} & set(loaded["loaded"])
+
+
+@pytest.mark.parametrize("command", [["tf"], ["impedance", "2"]], ids=["tf", "impedance"])
+def test_symbolic_text_reports_load_no_sympy(tmp_path, command):
+    """H(s) or Z(s) in letters with its factor's tau is built and written on python-flint alone (JSON adds
+    "latex", SymPy's LaTeX, and loads SymPy for it)."""
+    pytest.importorskip("sympy")
+    pytest.importorskip("flint")
+    found = imported(tmp_path, *command, "--symbolic", probe=REPORTING_PROBE)
+    assert found["status"] == 0 and found["loaded"] == ["flint"]
+    assert "  (C1*R1*s + 1): tau = C1*R1" in found["report"]  # the factor line is in the report
