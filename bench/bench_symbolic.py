@@ -4,7 +4,9 @@
 
 Each circuit is solved all-symbolic (every R and C a symbol). "process" is a
 fresh interpreter that imports netc (or lcapy), reads the netlist and prints
-H(s); "call" is the call alone, after the imports, best of ``--repeat``.
+H(s); "call" is the call alone, after the imports, best of ``--repeat``;
+"tf text" is a fresh ``netc tf DECK --symbolic`` (the numeric report, then
+H(s) in letters with tau, omega_n, zeta and Q), with the modules it loaded.
 lcapy is skipped when it is not installed, and a run past ``--lcapy-timeout``
 is reported as such. The ratios are lcapy's time over netc's, for the
 process and for the call. Each circuit's targets (issue 20: a 10-section
@@ -101,6 +103,19 @@ heavy = ("sympy", "scipy", "flint", "numba", "matplotlib")
 print(json.dumps({"length": len(h.expression), "loaded": [m for m in heavy if m in sys.modules]}))
 """
 
+#: ``netc tf DECK --symbolic`` (the text report: numeric H(s), then H(s) in letters with its factors) in-process
+CLI_PROCESS = """
+import contextlib, io, json, runpy, sys
+sys.argv = ["netc", "tf", sys.argv[1], "--symbolic"]
+with contextlib.redirect_stdout(io.StringIO()):
+    try:
+        runpy.run_module("netc", run_name="__main__")
+    except SystemExit:
+        pass
+heavy = ("sympy", "scipy", "flint", "numba", "matplotlib")
+print(json.dumps({"loaded": [m for m in heavy if m in sys.modules]}))
+"""
+
 LCAPY_PROCESS = """
 import sys
 from lcapy import Circuit
@@ -172,7 +187,8 @@ def main() -> None:
     print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())} (1, 5, 15 min), {os.cpu_count()} cores")
     print(
         f"{'circuit':<14} {'netc process':>13} {'(cpu)':>8} {'netc call':>11} {'lcapy process':>14} "
-        f"{'lcapy call':>12} {'ratio p':>8} {'ratio c':>8}  {'netc loaded':<18} targets"
+        f"{'lcapy call':>12} {'ratio p':>8} {'ratio c':>8}  {'netc loaded':<18} {'tf text':>9}  "
+        f"{'tf loaded':<18} targets"
     )
     with tempfile.TemporaryDirectory() as folder:
         for name, (text, source, node, drawing) in CIRCUITS.items():
@@ -180,6 +196,8 @@ def main() -> None:
             deck.write_text(text)
             netc_process, netc_cpu, printed = _process(NETC_PROCESS, str(deck), timeout=600)
             loaded = ",".join(json.loads(printed)["loaded"]) if printed else "?"
+            cli_process, _, printed = _process(CLI_PROCESS, str(deck), timeout=600)
+            cli_loaded = ",".join(json.loads(printed)["loaded"]) if printed else "?"
             circuit = netc.parse(text)
             netc_call = _best(lambda: netc.symbolic_transfer_functions(circuit)[0].expression, args.repeat)  # noqa: B023
             lcapy_process = lcapy_call = None
@@ -196,7 +214,8 @@ def main() -> None:
                 f"{name:<14} {_fmt(netc_process, 600):>13} {netc_cpu:7.2f}s {netc_call:10.3f}s "
                 f"{(_fmt(lcapy_process, args.lcapy_timeout) if lcapy is not None else 'absent'):>14} "
                 f"{'' if lcapy_call is None else f'{lcapy_call:10.3f}s':>12} {shown[0]:>8} {shown[1]:>8}  "
-                f"{loaded:<18} {_target(name, netc_process, netc_call, ratios)}",
+                f"{loaded:<18} {_fmt(cli_process, 600):>9}  {cli_loaded:<18} "
+                f"{_target(name, netc_process, netc_call, ratios)}",
                 flush=True,
             )
 
