@@ -91,6 +91,7 @@ from .collocation import Reader, lagrange_weights, straight_weights
 from .factor import Factorizations
 from .observed import OutputErrors
 from .ordering import Ordered, driven
+from .steady import SteadySines
 from .tolerance import Tolerance, conductance
 from .underflow import NEGLIGIBLE, flushed
 from .waveforms import SourceSignals
@@ -319,6 +320,7 @@ def radau(
     tmax: float,
     consistent: bool,
     rtol: float,
+    steady: SteadySines | None = None,
 ) -> np.ndarray:
     """Outputs y = C x + F x' + D u at the times of ``grid``, one column each.
 
@@ -340,6 +342,9 @@ def radau(
     tmax : largest step [s]
     consistent : whether x0 satisfies the algebraic equations at times[0]
     rtol : local error tolerance, relative to each unknown's scale
+    steady : the steady states of SIN inputs' sinusoids (``netc.solvers.steady``), each split off at the
+        first output time where every unknown has reached half its steady amplitude: the steps then
+        follow z = x - x_p, and the outputs and the scales add x_p back
 
     Raises
     ------
@@ -364,6 +369,11 @@ def radau(
     for k in range(column):
         Y[:, k] = read.at(point.x, point.xdot, u_grid[:, k])
     h_wanted = _quantized(longest / 8, longest)
+    on = np.zeros(0 if steady is None else steady.starts.size, dtype=bool)  # the sinusoids split off so far
+    peak = np.zeros(n)  # the largest |x| of each unknown at the output times
+
+    def whole(x: np.ndarray, t: float) -> np.ndarray:  # x = z + x_p, which the scales follow
+        return x + steady.state(on, t, x.size) if on.any() else x
 
     starts, ends, _, _ = signals.hermite(times[:-1], times[1:])  # the inputs' limits inside each stretch
     jump = 1e-12 * np.abs(np.concatenate([starts, ends], axis=1)).max(axis=1, initial=0.0)  # smaller is no jump
@@ -376,8 +386,9 @@ def radau(
         elif i:  # a corner: the first step past it is short, and the steps grow from there
             h_wanted = _quantized(_CORNER * h_wanted, longest)
 
-        def inputs_at(t: float, at_end: bool, *, a=a, b=b, p0=p0, p1=p1) -> np.ndarray:
-            return p1 if at_end else signals.inside(t, a, b, p0, p1)
+        def inputs_at(t: float, at_end: bool, *, a=a, b=b, p0=p0, p1=p1, on=on) -> np.ndarray:
+            u = p1 if at_end else signals.inside(t, a, b, p0, p1)
+            return u - steady.inputs(on, t, u.size) if on.any() else u  # less the sinusoids split off
 
         t = a
         while True:
@@ -407,6 +418,8 @@ def radau(
                 theta = np.clip((grid[column:passed] - t) / h, 0.0, 1.0)
                 weights = straight_weights(theta) if restart else lagrange_weights(_NODES, theta)
                 Y[:, column:passed] = read.along(point.x, increments, h, weights, u_grid[:, column:passed])
+                if on.any():
+                    Y[:, column:passed] += steady.outputs(on, grid[column:passed])
                 if observed is not None:
                     observed.update(Y[:, column:passed])
                 column = passed
@@ -414,9 +427,18 @@ def radau(
             if last:
                 break
             if reached:  # the scales follow the solution at the output times and the stops
-                _follow(tolerance, observed, point.x, outputs[0])
+                x = whole(point.x, end)
+                _follow(tolerance, observed, x, outputs[0])
+                np.maximum(peak[: x.size], np.abs(x), out=peak[: x.size])
+                if steady is not None and np.any(starting := steady.ready(on, peak, end, rules.negligible)):
+                    point = point.prefix(n)  # split them off: z = x - x_p, g = A z + B u less what they were
+                    tolerance.cover(n)
+                    on |= starting
+                    shift = steady.state(starting, end, n)
+                    share = pencil.A @ shift + B @ steady.inputs(starting, end, signals.size)
+                    point = _Point(rules.flushed(point.x - shift), rules.flushed(point.g - share), point.xdot)
             t = end
-        _follow(tolerance, observed, point.x, outputs[0])
+        _follow(tolerance, observed, whole(point.x, b), outputs[0])
         u_end = p1
     return Y
 

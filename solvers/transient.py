@@ -18,6 +18,7 @@ from .dc import dc_solve
 from .hold import HoldMatrices, propagate
 from .implicit import radau
 from .ordering import driven, outward, permuted, toward
+from .steady import SteadySines
 from .threads import one_blas_thread
 from .timegrid import corner_stops, output_grid, stops
 from .waveforms import SourceSignals
@@ -238,20 +239,24 @@ def _stepped(desc, signals, x0, grid, *, tmax, consistent, rtol) -> list[np.ndar
     times = corner_stops(grid, signals.corners(grid[-1]))
     kinds = np.array([0 if reduced.names[i].lower().startswith("v(") else 1 for i in order])
     B = sp.csr_array(reduced.B[order])
+    outputs = (sp.csr_array(reduced.C[:, order]), sp.csr_array(reduced.F[:, order]), sp.csr_array(reduced.D))
+    reference = _reference(pencil, B, signals, np.union1d(times, grid), kinds, desc.sources)
     with one_blas_thread():  # the steps' products are small: on a busy machine BLAS's threads only contend
+        steady = SteadySines.split(pencil, B, outputs, signals, scale=np.abs(reference).max(initial=0.0))
         Y = radau(
             pencil,
             B,
-            (sp.csr_array(reduced.C[:, order]), sp.csr_array(reduced.F[:, order]), sp.csr_array(reduced.D)),
+            outputs,
             signals,
             x0[order],
             times,
             grid,
             kinds=kinds,
-            reference=_reference(pencil, B, signals, np.union1d(times, grid), kinds, desc.sources),
+            reference=reference,
             tmax=tmax,
             consistent=consistent,
             rtol=rtol,
+            steady=steady,
         )
     return list(Y)
 
@@ -265,7 +270,7 @@ def _reference(pencil, B, signals: SourceSignals, times: np.ndarray, kinds: np.n
     reference = np.zeros(pencil.size)
     if not signals.size:
         return reference
-    largest = np.abs(signals.values(times)).max(axis=1)
+    largest = signals.peaks(times)
     voltage = np.array([isinstance(source, VoltageSource) for source in sources], dtype=bool)
     reference[kinds == 0] = largest[voltage].max(initial=0.0)
     reference[kinds == 1] = largest[~voltage].max(initial=0.0)

@@ -354,6 +354,15 @@ class SourceSignals:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         return np.array([w.values(t) for w in self.waves]).reshape(self.size, t.size)
 
+    def peaks(self, t) -> np.ndarray:
+        """The largest |u| of each input at the times ``t``, and at least |vo| + |va| for a SIN input,
+        whose samples may all fall near its zeros (a grid of half its period)."""
+        peaks = np.abs(self.values(t)).max(axis=1, initial=0.0)
+        for k, wave in enumerate(self.waves):
+            if isinstance(wave, SineWave):
+                peaks[k] = max(peaks[k], abs(wave.vo) + abs(wave.va))
+        return peaks
+
     def at(self, t: float) -> np.ndarray:
         """Every input at the one time ``t``: ``values([t])[:, 0]`` at a fraction of its cost (a transient's
         time loop asks for one time at a time)."""
