@@ -15,7 +15,7 @@ The shapes: an RLC line matched at both ends whose wave reaches the far end
 at a tenth of the run (``bench.shapes.busy_line``), square RC meshes driven
 at a corner, Sallen-Key cascades (``bench.ladders``) and sparse random RLC
 networks with controlled sources. The sources differ from case to case
-(PULSE, SIN, PWL, a step at t = 0). Both programs read the same netlist file,
+(PULSE, SIN, PWL, a step at t = 0); the line runs under the first three. Both programs read the same netlist file,
 which holds the analysis line and a ``.save`` of the output; ngspice runs
 with its default options. Targets (issue 22): each ratio >= 10, the
 1000-stage cascade's transient >= 60. The machine's other work slows both
@@ -96,6 +96,8 @@ def cases(quick: bool) -> list[Case]:
     return [
         Case("line AC", _line("DC 0 AC 1"), "v(n{n})", ("ac", "dec", 200, 1e3, 1e8), 20_000, 2_000, 200),
         Case("line tran PULSE", _line("DC 0 PULSE(0 1 0 20n 20n 1 2)"), "v(n{n})", ("line",), 20_000, 2_000, 100),
+        Case("line tran SIN", _line("DC 0 SIN(0 1 200k)"), "v(n{n})", ("line",), 20_000, 2_000, 100),
+        Case("line tran PWL", _line("DC 0 PWL(0 0 20n 1 1u 1 1.02u -0.5)"), "v(n{n})", ("line",), 20_000, 2_000, 100),
         Case("mesh AC", _mesh("DC 0 AC 1"), "v(x{last}_{last})", ("ac", "dec", 20, 1e3, 1e8), 100, 30, 10),
         Case("mesh AC", _mesh("DC 0 AC 1"), "v(x{last}_{last})", ("ac", "dec", 20, 1e3, 1e8), 50, 20, 10),
         Case(
