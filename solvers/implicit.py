@@ -70,6 +70,12 @@ the step's collocation polynomial (``netc.solvers.collocation``), as
 accurate as the error estimate the steps are chosen by, so a smooth
 response takes the steps its accuracy needs, not one per output point.
 
+With ``steady`` (``netc.solvers.steady``), the sinusoids of SIN inputs are
+split off at the first output time where every unknown has reached half
+its steady amplitude: from there the steps integrate z = x - x_p with the
+inputs less those sinusoids, and x_p, exact, is added back to the outputs
+and to the unknowns the scales follow.
+
 References
 ----------
 E. Hairer, G. Wanner, "Solving Ordinary Differential Equations II: Stiff

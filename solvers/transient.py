@@ -61,7 +61,10 @@ def transient(
         of full scale of a tight ngspice run (``tests/solvers/test_transient.py``,
         ``tests/solvers/test_shapes_tran.py``). A lightly damped response
         accumulates the steps' phase errors, which the default ``rtol`` is
-        chosen to keep there.
+        chosen to keep there. A SIN input's sinusoid is split off once the
+        response has reached every unknown: its steady state is solved
+        exactly, and the steps follow only the rest, which on a damped
+        circuit dies out (``netc.solvers.steady``).
     tstep, tstop, tstart : the output grid [s] (see ``netc.solvers.timegrid.output_grid``:
         tstart, tstart + tstep, ..., and tstop); the integration starts at t = 0
     tmax : largest internal step of the Radau IIA [s]; default
