@@ -83,6 +83,7 @@ _DRAIN_JUNCTION, _SOURCE_JUNCTION, _OVERLAP = 16, 21, 26
 #: the ``.op`` vectors, in the order of the rows the kernel writes them to
 _VECTORS = ("id", "is", "ib", "ibd", "ibs", "gm", "gds", "gmbs", "gmb", "gbd", "gbs", "cgs", "cgd", "cgb", "cbd",
             "cbs", "vgs", "vds", "vbs", "von", "vdsat")  # fmt: skip
+_VON = _VECTORS.index("von")
 
 
 @dataclass(frozen=True, eq=False)
@@ -255,7 +256,7 @@ def evaluate(d: Mos1s, v: np.ndarray, *, gmin: float = 1e-12) -> Evaluation:
     """
     table = d.packed
     outputs = _outputs(len(table))
-    _evaluations(table, _per_instance(v, (len(table), 3)), float(gmin), *outputs)
+    _evaluations(table, _per_instance(v, (len(table), 3)), float(gmin), *outputs, True)
     return _evaluation(outputs)
 
 
@@ -266,7 +267,7 @@ def limit_and_evaluate(d: Mos1s, v_new: np.ndarray, v_old: np.ndarray, *, von: n
     n = len(table)
     v, limited, outputs = np.empty((n, 3)), np.empty(n, dtype=np.bool_), _outputs(n)
     _limit_and_evaluate(table, _per_instance(v_new, (n, 3)), _per_instance(v_old, (n, 3)), _per_instance(von, (n,)),
-                        float(gmin), v, limited, *outputs)  # fmt: skip
+                        float(gmin), v, limited, *outputs, True)  # fmt: skip
     return v, limited, _evaluation(outputs)
 
 
@@ -399,8 +400,9 @@ def _conductances(jacobian, forward, gm, gds, body, gbd, gbs):
 
 
 @kernel
-def _evaluations(table, v, gmin, current, conductance, small_signal, charge, capacitance, vectors):
-    """Every instance's currents, charges, Jacobians and ``.op`` vectors, written into the given arrays."""
+def _evaluations(table, v, gmin, current, conductance, small_signal, charge, capacitance, vectors, full):
+    """Every instance's currents, charges, Jacobians and ``.op`` vectors, written into the given arrays;
+    without ``full``, of ``small_signal`` and the vectors only ``von`` (all a transient's Newton iteration reads)."""
     for k in range(table.shape[0]):
         p = table[k]
         t = p[_POLARITY]
@@ -429,7 +431,6 @@ def _evaluations(table, v, gmin, current, conductance, small_signal, charge, cap
         mode = 1.0 if forward else -1.0
         current[k, 0], current[k, 1], current[k, 2] = t * mode * cdrain, t * cbd, t * cbs
         _conductances(conductance[k], forward, gm, gds, body, gbd, gbs)
-        _conductances(small_signal[k], forward, gm, gds, gmbs, gbd, gbs)
         charge[k, 0], charge[k, 1], charge[k, 2] = t * (capgs * vgs), t * (capgd * vgd), t * (capgb * vgb)
         charge[k, 3], charge[k, 4] = t * qbd, t * qbs
         capacitance[k, :, :] = 0.0
@@ -438,6 +439,10 @@ def _evaluations(table, v, gmin, current, conductance, small_signal, charge, cap
         capacitance[k, 2, GS], capacitance[k, 2, BS] = capgb, -capgb
         capacitance[k, 3, BS], capacitance[k, 3, DS] = capbd, -capbd
         capacitance[k, 4, BS] = capbs
+        vectors[_VON, k] = t * von
+        if not full:
+            continue
+        _conductances(small_signal[k], forward, gm, gds, gmbs, gbd, gbs)
         cd = mode * cdrain - cbd
         for row, value in enumerate(
             (cd, -cd - (cbd + cbs), cbd + cbs, cbd, cbs, gm, gds, gmbs, gmbs, gbd, gbs, capgs, capgd, capgb, capbd,
@@ -480,9 +485,9 @@ def _limits(table, v_new, v_old, von, v, limited):
 
 @kernel
 def _limit_and_evaluate(table, v_new, v_old, von, gmin, v, limited, current, conductance, small_signal, charge,
-                        capacitance, vectors):  # fmt: skip
+                        capacitance, vectors, full):  # fmt: skip
     _limits(table, v_new, v_old, von, v, limited)
-    _evaluations(table, v, gmin, current, conductance, small_signal, charge, capacitance, vectors)
+    _evaluations(table, v, gmin, current, conductance, small_signal, charge, capacitance, vectors, full)
 
 
 def initial(d: Mos1s) -> np.ndarray:

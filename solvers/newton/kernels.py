@@ -89,7 +89,8 @@ def _clear_bjt(out):
 
 @kernel
 def limit_and_evaluate(group, work, out, gmin):
-    """Limit the step from ``work``'s controls to ``out``'s ``at`` and evaluate the group there (its kind's kernel)."""
+    """Limit the step from ``work``'s controls to ``out``'s ``at`` and evaluate the group there (its kind's kernel),
+    for a transient's Newton iteration: a MOSFET's ``small_signal`` and ``.op`` vectors but ``von`` are not written."""
     kind, table = group[0], group[1]
     last_v, last_von = work
     v, limited, current, conductance, small_signal, charge, capacitance, vectors, at = out[:9]
@@ -103,7 +104,7 @@ def limit_and_evaluate(group, work, out, gmin):
                                 capacitance, vectors)  # fmt: skip
     elif kind == MOSFET:
         mos1._limit_and_evaluate(table, at, last_v, last_von, gmin, v, limited, current, conductance, small_signal,
-                                 charge, capacitance, vectors)  # fmt: skip
+                                 charge, capacitance, vectors, False)  # fmt: skip
     else:
         jfet._limit_and_evaluate(at, last_v, table, gmin, v, limited, current, conductance, charge, capacitance,
                                  vectors)  # fmt: skip
@@ -138,7 +139,7 @@ def evaluate(group, out, gmin):
         _clear_bjt(out)
         bjt._evaluate_all(table, v, gmin, current, conductance, small_signal, charge, capacitance, vectors)
     elif kind == MOSFET:
-        mos1._evaluations(table, v, gmin, current, conductance, small_signal, charge, capacitance, vectors)
+        mos1._evaluations(table, v, gmin, current, conductance, small_signal, charge, capacitance, vectors, True)
     else:
         jfet._evaluations(v, table, gmin, current, conductance, charge, capacitance, vectors)
 

@@ -125,6 +125,8 @@ class CompiledNewton:
         return Failure(f"no convergence in {limit} iterations", self._limited(outs), step, limit)
 
     def _point(self, x: np.ndarray, outs, iterations: int) -> Point:
+        """The `Point` at ``x`` on ``outs``' arrays (of a MOSFET's ``.op`` vectors only ``von`` is written:
+        `netc.solvers.newton.kernels.limit_and_evaluate`)."""
         system = self.dynamics.system
         evaluations = [evaluation(group, out) for group, out in zip(system.groups, outs)]
         return Point(x, [out[8] for out in outs], evaluations, [(out[9], out[10]) for out in outs],

@@ -18,8 +18,10 @@ it again.
 
 The devices' state between time points lives in two sets of the kernels'
 ``out`` tuples (`netc.solvers.newton.compiled.outputs`): ``trial``, the
-candidate point's Newton run, and ``kept``, the last accepted point's,
-copied from ``trial`` on acceptance; ``starts`` and ``works`` are filled
+candidate point's Newton run, and ``kept``, the last accepted point's:
+on acceptance the two swap roles (the candidate's arrays become the kept
+ones, and the old kept ones the next candidate's, which its Newton run
+writes before it reads them); ``starts`` and ``works`` are filled
 from ``kept`` before each run, as `netc.solvers.ntran.compiled.CompiledNewton`
 fills them from its `Point`.
 """
@@ -68,24 +70,6 @@ def _fill_starts(groups, starts, works, kept, past, ends):
         work[0][:] = out[8]
         if groups[g][10] >= 0:
             work[1][:] = out[7][groups[g][10]]
-
-
-@kernel
-def _keep(trial, kept):
-    """The trial point's arrays copied into the kept point's."""
-    for g in range(len(trial)):
-        source, target = trial[g], kept[g]
-        target[0][:] = source[0]
-        target[1][:] = source[1]
-        target[2][:] = source[2]
-        target[3][:] = source[3]
-        target[4][:] = source[4]
-        target[5][:] = source[5]
-        target[6][:] = source[6]
-        target[7][:] = source[7]
-        target[8][:] = source[8]
-        target[9][:] = source[9]
-        target[10][:] = source[10]
 
 
 @kernel
@@ -156,8 +140,9 @@ def advance(groups, starts, works, trial, kept, linear, table, lu, refactored, d
 
     Returns
     -------
-    ``(outcome, position, x_last, x_before, tail, counts, next row, due)``, ``counts`` the attempts made and
-    the rejected, failed and Newton iterations among them.
+    ``(outcome, position, x_last, x_before, tail, counts, next row, due, (trial, kept))``, ``counts`` the
+    attempts made and the rejected, failed and Newton iterations among them, and the last two the groups'
+    arrays in their roles at the end (each acceptance swaps them).
     """
     gmin, reltol, abstol, chgtol, trtol, tstop, tmax, delmin, factor1, factor2, raise_factor = numbers
     itl4, gear, can_raise = flags
@@ -213,7 +198,7 @@ def advance(groups, starts, works, trial, kept, linear, table, lu, refactored, d
             continue
         t = breaks[b] if corner else t + h
         x_before, x_last = x_last, x
-        _keep(trial, kept)
+        trial, kept = kept, trial
         if count == times.shape[0]:
             times, states, orders, corners = (_grown(times, count), _grown(states, count), _grown(orders, count),
                                               _grown(corners, count))  # fmt: skip
@@ -233,7 +218,7 @@ def advance(groups, starts, works, trial, kept, linear, table, lu, refactored, d
         elif raise_test and raised > 1.05 * h:
             order, delta = 2, raised if raised < 2 * h else 2 * h
     return (outcome, (t, delta, order, b), x_last, x_before, (times, states, orders, corners, count),
-            (made, rejected, failed, iterations), next_row, due)  # fmt: skip
+            (made, rejected, failed, iterations), next_row, due, (trial, kept))  # fmt: skip
 
 
 class Runner:
@@ -295,7 +280,7 @@ class Runner:
                                                                     np.zeros((0, self.size)), 0, np.inf)  # fmt: skip
         lu, refactored = (newton._order.arrays, True) if newton._order else (newton._no_order, False)
         solver = newton.solver
-        outcome, position, x_last, x_before, tail, counts, next_row, due = advance(
+        outcome, position, x_last, x_before, tail, counts, next_row, due, (self._trial, self.kept) = advance(
             newton._groups, self._starts, self._works, self._trial, self.kept, self._linear, self._table, lu,
             refactored, newton.dynamics.pattern.dense, solver.scratch, solver.places, newton.dynamics.tolerance,
             self._numbers, self._flags, history, breaks, (float(t), float(delta), int(order), int(b)),
