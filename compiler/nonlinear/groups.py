@@ -120,8 +120,8 @@ class DeviceGroup:
         there, the equivalent currents (the exact currents at ``v`` less the
         Jacobian times ``v``) into ``rhs`` as currents leaving their nodes.
         """
-        kernels.stamp(data, rhs, slots, self.nodes, evaluation.conductance, evaluation.current, v,
-                      self.current_ends, self.control_ends, 1.0, self._zero_currents)  # fmt: skip
+        kernels.stamp(data, rhs, kernels.targets(slots, self.current_ends, self.control_ends), self.nodes,
+                      evaluation.conductance, evaluation.current, v, self.current_ends, 1.0, self._zero_currents)  # fmt: skip
 
     def stamp_charges(self, data: np.ndarray, rhs: np.ndarray, slots: np.ndarray, charge: np.ndarray,
                       capacitance: np.ndarray, v: np.ndarray, *, alpha: float, history: np.ndarray) -> None:  # fmt: skip
@@ -131,16 +131,18 @@ class DeviceGroup:
         derivatives at ``v``, ``history`` the (N, Q) history term of the
         integration formula (`netc.solvers.ntran.formulas`).
         """
-        kernels.stamp(data, rhs, slots, self.nodes, capacitance, charge, v, self.charge_ends, self.control_ends,
-                      alpha, history)  # fmt: skip
+        kernels.stamp(data, rhs, kernels.targets(slots, self.charge_ends, self.control_ends), self.nodes,
+                      capacitance, charge, v, self.charge_ends, alpha, history)  # fmt: skip
 
     def stamp_transient(self, data: np.ndarray, rhs: np.ndarray, slots: np.ndarray, evaluation: Evaluation,
                         charges: tuple[np.ndarray, np.ndarray], v: np.ndarray, *, alpha: float,
                         history: np.ndarray) -> None:  # fmt: skip
         """`stamp` and `stamp_charges` (``charges`` is ``(charge, capacitance)``) in one compiled call."""
-        kernels.stamp_transient(data, rhs, slots, self.nodes, evaluation.conductance, evaluation.current, v,
-                                self.current_ends, self.control_ends, self._zero_currents, charges[1], charges[0],
-                                self.charge_ends, alpha, history)  # fmt: skip
+        kernels.stamp_transient(data, rhs, self.nodes, evaluation.conductance, evaluation.current, v,
+                                kernels.targets(slots, self.current_ends, self.control_ends), self.current_ends,
+                                self._zero_currents, charges[1], charges[0],
+                                kernels.targets(slots, self.charge_ends, self.control_ends), self.charge_ends, alpha,
+                                history)  # fmt: skip
 
     def settled(self, evaluation: Evaluation, v: np.ndarray, at: np.ndarray, *, reltol: float, abstol: float,
                 skip: np.ndarray | None = None) -> bool:  # fmt: skip
@@ -162,8 +164,9 @@ class DeviceGroup:
         blocks, rhs = np.zeros((count, roles, roles)), np.zeros((count, roles))
         local = np.arange(count * roles).reshape(count, roles)
         slots = np.arange(count * roles * roles).reshape(count, roles, roles)
-        kernels.stamp(blocks.ravel(), rhs.ravel(), slots, local, evaluation.conductance, evaluation.current, v,
-                      self.current_ends, self.control_ends, 1.0, self._zero_currents)  # fmt: skip
+        kernels.stamp(blocks.ravel(), rhs.ravel(), kernels.targets(slots, self.current_ends, self.control_ends),
+                      local, evaluation.conductance, evaluation.current, v, self.current_ends, 1.0,
+                      self._zero_currents)  # fmt: skip
         return blocks, -rhs
 
     def currents(self, evaluation: Evaluation) -> np.ndarray:

@@ -13,7 +13,9 @@ control voltages (``conductance`` or ``capacitance``, (N, B, K)) puts
 ``+g`` at (plus of branch, plus of control), ``-g`` at (plus, minus) and
 (minus, plus), ``+g`` at (minus, minus): the node stamp
 ``incidence(branches) @ g @ incidence(controls).T`` without the zeros.
-Ground (node or slot -1) is skipped. The arithmetic is IEEE's: a runaway
+Ground (node or slot -1) is skipped. Those four slots of every entry are
+found once per circuit (`targets`), so that the stamp of each Newton
+iteration only scatters. The arithmetic is IEEE's: a runaway
 junction's infinite conductance gives an infinite or NaN stamp, which the
 linear solve refuses.
 """
@@ -24,7 +26,7 @@ import numpy as np
 
 from netc.compiler.devices.compiled import kernel
 
-__all__ = ["control_voltages", "stamp", "stamp_transient", "settled", "small_step"]
+__all__ = ["control_voltages", "targets", "stamp", "stamp_transient", "settled", "small_step"]
 
 
 @kernel
@@ -40,7 +42,27 @@ def control_voltages(x, nodes, plus, minus):
 
 
 @kernel
-def stamp(data, rhs, slots, nodes, derivative, value, v, rows, columns, scale, extra):
+def targets(slots, ends, columns):
+    """Where `stamp` adds each entry (n, b, k) of a group's derivatives: (N, B, K, 4) slots, -1 at ground.
+
+    The slots of (plus of branch, plus of control), (plus, minus), (minus,
+    plus) and (minus, minus), from the (N, R, R) ``slots`` of each pair of node
+    roles, the (2, B) roles at the branches' ends and the (2, K) at the controls'.
+    """
+    count, branches, controls = slots.shape[0], ends.shape[1], columns.shape[1]
+    out = np.empty((count, branches, controls, 4), dtype=np.int64)
+    for n in range(count):
+        for b in range(branches):
+            p, m = ends[0, b], ends[1, b]
+            for k in range(controls):
+                cp, cm = columns[0, k], columns[1, k]
+                out[n, b, k, 0], out[n, b, k, 1] = slots[n, p, cp], slots[n, p, cm]
+                out[n, b, k, 2], out[n, b, k, 3] = slots[n, m, cp], slots[n, m, cm]
+    return out
+
+
+@kernel
+def stamp(data, rhs, targets, nodes, derivative, value, v, rows, scale, extra):
     """Add one group's linearized branch quantities into a Newton system's ``data`` and ``rhs``, in place.
 
     The branches carry ``scale * (value + derivative @ (vc - v)) + extra``
@@ -52,18 +74,16 @@ def stamp(data, rhs, slots, nodes, derivative, value, v, rows, columns, scale, e
     Parameters
     ----------
     data, rhs : the matrix's data on its pattern and the right-hand side (added to)
-    slots : (N, R, R) int, the slot of each pair of node roles (-1: ground)
+    targets : (N, B, K, 4) int, the slots of each entry of ``derivative`` (`targets`)
     nodes : (N, R) int, the unknown of each node role (-1: ground)
     derivative : (N, B, K), value : (N, B), v : (N, K) the controls they were evaluated at
     rows : (2, B) int, the node roles at each branch's plus and minus ends
-    columns : (2, K) int, the node roles at each control's plus and minus ends
     scale : float
     extra : (N, B)
     """
     count, branches, controls = derivative.shape
     for n in range(count):
         for b in range(branches):
-            p, m = rows[0, b], rows[1, b]
             constant = value[n, b]
             for k in range(controls):
                 g = derivative[n, b, k]
@@ -71,23 +91,23 @@ def stamp(data, rhs, slots, nodes, derivative, value, v, rows, columns, scale, e
                 if g == 0.0:  # adding zeros leaves the entries as they are (a device's are half zeros)
                     continue
                 g *= scale
-                cp, cm = columns[0, k], columns[1, k]
-                _add(data, slots[n, p, cp], g)
-                _add(data, slots[n, p, cm], -g)
-                _add(data, slots[n, m, cp], -g)
-                _add(data, slots[n, m, cm], g)
+                at = targets[n, b, k]
+                _add(data, at[0], g)
+                _add(data, at[1], -g)
+                _add(data, at[2], -g)
+                _add(data, at[3], g)
             constant = scale * constant + extra[n, b]
-            _add(rhs, nodes[n, p], -constant)
-            _add(rhs, nodes[n, m], constant)
+            _add(rhs, nodes[n, rows[0, b]], -constant)
+            _add(rhs, nodes[n, rows[1, b]], constant)
 
 
 @kernel
-def stamp_transient(data, rhs, slots, nodes, conductance, current, v, current_ends, columns, extra, capacitance,
-                    charge, charge_ends, alpha, history):  # fmt: skip
+def stamp_transient(data, rhs, nodes, conductance, current, v, current_targets, current_ends, extra, capacitance,
+                    charge, charge_targets, charge_ends, alpha, history):  # fmt: skip
     """`stamp` of a group's currents (scale 1, ``extra`` added) and of its charges' currents
     (``alpha`` times the charge, ``history`` added) in one call: a transient's Newton iteration."""
-    stamp(data, rhs, slots, nodes, conductance, current, v, current_ends, columns, 1.0, extra)
-    stamp(data, rhs, slots, nodes, capacitance, charge, v, charge_ends, columns, alpha, history)
+    stamp(data, rhs, current_targets, nodes, conductance, current, v, current_ends, 1.0, extra)
+    stamp(data, rhs, charge_targets, nodes, capacitance, charge, v, charge_ends, alpha, history)
 
 
 @kernel

@@ -32,6 +32,7 @@ import numpy as np
 
 from netc.compiler.devices import bjt, diode, jfet, mos1
 from netc.compiler.devices.evaluation import Evaluation
+from netc.compiler.nonlinear.kernels import targets
 from netc.compiler.nonlinear.system import NonlinearSystem
 
 from . import kernels
@@ -85,14 +86,14 @@ def group_tuple(group, slots: np.ndarray, meyer: np.ndarray) -> tuple:
     plus, minus = group.control_pair
     von_row = mos1._VECTORS.index("von") if group.kind == "mosfet" else -1
     contiguous = np.ascontiguousarray
+    slots = contiguous(slots, dtype=np.int64)
+    ends = [contiguous(e, dtype=np.int64) for e in (group.current_ends, group.control_ends, group.charge_ends)]
     return (
         kernels.KINDS[group.kind], contiguous(table, dtype=float), contiguous(group.nodes, dtype=np.int64),
-        contiguous(plus, dtype=np.int64), contiguous(minus, dtype=np.int64),
-        contiguous(group.current_ends, dtype=np.int64), contiguous(group.control_ends, dtype=np.int64),
-        contiguous(group.charge_ends, dtype=np.int64), contiguous(slots, dtype=np.int64),
+        contiguous(plus, dtype=np.int64), contiguous(minus, dtype=np.int64), *ends, slots,
         contiguous(meyer, dtype=np.bool_), von_row, np.zeros((len(group), len(group.topology.currents))),
         np.zeros(len(group), dtype=np.bool_), contiguous(group.first_guess, dtype=float),
-        contiguous(group.off, dtype=np.bool_),
+        contiguous(group.off, dtype=np.bool_), targets(slots, ends[0], ends[1]), targets(slots, ends[2], ends[1]),
     )  # fmt: skip
 
 

@@ -19,13 +19,14 @@ groups of any circuit as one homogeneous tuple it can index in a loop:
 ``group``
     ``(kind, table, nodes, plus, minus, current_ends, control_ends,
     charge_ends, slots, meyer, von_row, zero_currents, tested, first_guess,
-    off)``: the kind's code (`DIODE`...), its parameter table, the (N, R)
+    off, current_targets, charge_targets)``: the kind's code (`DIODE`...), its parameter table, the (N, R)
     unknown of each node role, the control branches' ends as two vectors,
     the (2, B), (2, K), (2, Q) node roles at each branch's ends, the
     (N, R, R) Jacobian slots, which charge branches are Meyer's, the row of
     ``von`` in its vectors (-1 for none), two constant arrays ((N, B) zeros
-    and (N,) False), ngspice's first guess of the (N, K) controls and which
-    instances are OFF.
+    and (N,) False), ngspice's first guess of the (N, K) controls, which
+    instances are OFF, and where the stamps of the currents' and the charges'
+    derivatives go (`netc.compiler.nonlinear.kernels.targets`).
 ``work``
     ``(last_v, last_von)``: the controls and ``von`` of the last evaluation,
     which the limiting steps from.
@@ -171,7 +172,7 @@ def dc_load(groups, works, outs, base_data, base_rhs, gmin, first, held, diagona
                         v[n, :] = 0.0
                         flags[n] = False
         evaluate(group, out, gmin)
-        stamp(data, rhs, group[8], group[2], out[3], out[2], v, group[5], group[6], 1.0, group[11])
+        stamp(data, rhs, group[15], group[2], out[3], out[2], v, group[5], 1.0, group[11])
         for n in range(flags.shape[0]):
             limited = limited or flags[n]
         work[0][:] = v
@@ -291,7 +292,7 @@ def dc_imbalance(groups, outs, base_data, base_rhs, gmin, diagonal, diagonal_slo
         nodes, ends, current = group[2], group[5], out[2]
         out[0][:] = out[8]
         evaluate(group, out, gmin)
-        stamp(data, rhs, group[8], nodes, out[3], current, out[0], ends, group[6], 1.0, group[11])
+        stamp(data, rhs, group[15], nodes, out[3], current, out[0], ends, 1.0, group[11])
         for n in range(nodes.shape[0]):
             for role in range(nodes.shape[1]):
                 if nodes[n, role] < 0:

@@ -58,10 +58,9 @@ def load(groups, starts, works, outs, base_data, base_rhs, gmin, alpha):
         group, out = groups[g], outs[g]
         limit_and_evaluate(group, works[g], out, gmin)
         _charges(group, starts[g], out)
-        nodes, slots = group[2], group[8]
         v, flags, current, conductance = out[0], out[1], out[2], out[3]
-        stamp_transient(data, rhs, slots, nodes, conductance, current, v, group[5], group[6], group[11], out[10],
-                        out[9], group[7], alpha, starts[g][3])  # fmt: skip
+        stamp_transient(data, rhs, group[2], conductance, current, v, group[15], group[5], group[11], out[10], out[9],
+                        group[16], group[7], alpha, starts[g][3])  # fmt: skip
         for n in range(flags.shape[0]):
             limited = limited or flags[n]
     return data, rhs, limited
