@@ -19,13 +19,14 @@ groups of any circuit as one homogeneous tuple it can index in a loop:
 ``group``
     ``(kind, table, nodes, plus, minus, current_ends, control_ends,
     charge_ends, slots, meyer, von_row, zero_currents, tested, first_guess,
-    off)``: the kind's code (`DIODE`...), its parameter table, the (N, R)
+    off, current_targets, charge_targets)``: the kind's code (`DIODE`...), its parameter table, the (N, R)
     unknown of each node role, the control branches' ends as two vectors,
     the (2, B), (2, K), (2, Q) node roles at each branch's ends, the
     (N, R, R) Jacobian slots, which charge branches are Meyer's, the row of
     ``von`` in its vectors (-1 for none), two constant arrays ((N, B) zeros
-    and (N,) False), ngspice's first guess of the (N, K) controls and which
-    instances are OFF.
+    and (N,) False), ngspice's first guess of the (N, K) controls, which
+    instances are OFF, and where the stamps of the currents' and the charges'
+    derivatives go (`netc.compiler.nonlinear.kernels.targets`).
 ``work``
     ``(last_v, last_von)``: the controls and ``von`` of the last evaluation,
     which the limiting steps from.
@@ -89,7 +90,8 @@ def _clear_bjt(out):
 
 @kernel
 def limit_and_evaluate(group, work, out, gmin):
-    """Limit the step from ``work``'s controls to ``out``'s ``at`` and evaluate the group there (its kind's kernel)."""
+    """Limit the step from ``work``'s controls to ``out``'s ``at`` and evaluate the group there (its kind's kernel),
+    for a transient's Newton iteration: a MOSFET's ``small_signal`` and ``.op`` vectors but ``von`` are not written."""
     kind, table = group[0], group[1]
     last_v, last_von = work
     v, limited, current, conductance, small_signal, charge, capacitance, vectors, at = out[:9]
@@ -103,7 +105,7 @@ def limit_and_evaluate(group, work, out, gmin):
                                 capacitance, vectors)  # fmt: skip
     elif kind == MOSFET:
         mos1._limit_and_evaluate(table, at, last_v, last_von, gmin, v, limited, current, conductance, small_signal,
-                                 charge, capacitance, vectors)  # fmt: skip
+                                 charge, capacitance, vectors, False)  # fmt: skip
     else:
         jfet._limit_and_evaluate(at, last_v, table, gmin, v, limited, current, conductance, charge, capacitance,
                                  vectors)  # fmt: skip
@@ -138,7 +140,7 @@ def evaluate(group, out, gmin):
         _clear_bjt(out)
         bjt._evaluate_all(table, v, gmin, current, conductance, small_signal, charge, capacitance, vectors)
     elif kind == MOSFET:
-        mos1._evaluations(table, v, gmin, current, conductance, small_signal, charge, capacitance, vectors)
+        mos1._evaluations(table, v, gmin, current, conductance, small_signal, charge, capacitance, vectors, True)
     else:
         jfet._evaluations(v, table, gmin, current, conductance, charge, capacitance, vectors)
 
@@ -170,7 +172,7 @@ def dc_load(groups, works, outs, base_data, base_rhs, gmin, first, held, diagona
                         v[n, :] = 0.0
                         flags[n] = False
         evaluate(group, out, gmin)
-        stamp(data, rhs, group[8], group[2], out[3], out[2], v, group[5], group[6], 1.0, group[11])
+        stamp(data, rhs, group[15], group[2], out[3], out[2], v, group[5], 1.0, group[11])
         for n in range(flags.shape[0]):
             limited = limited or flags[n]
         work[0][:] = v
@@ -290,7 +292,7 @@ def dc_imbalance(groups, outs, base_data, base_rhs, gmin, diagonal, diagonal_slo
         nodes, ends, current = group[2], group[5], out[2]
         out[0][:] = out[8]
         evaluate(group, out, gmin)
-        stamp(data, rhs, group[8], nodes, out[3], current, out[0], ends, group[6], 1.0, group[11])
+        stamp(data, rhs, group[15], nodes, out[3], current, out[0], ends, 1.0, group[11])
         for n in range(nodes.shape[0]):
             for role in range(nodes.shape[1]):
                 if nodes[n, role] < 0:
