@@ -337,7 +337,7 @@ def _evaluate_one(p, v, gmin, current, conductance, small_signal, charge, capaci
         jacobian[0, BE], jacobian[0, BC] = m * (gm + go), -m * (go + gmu)
         jacobian[1, BE], jacobian[1, BC] = m * gpi, m * gmu
         jacobian[2, BB] = m * gx
-        jacobian[sub - 1, sub] = m * gdsub
+    conductance[sub - 1, sub] = m * gdsub  # (ngspice's .ac leaves it out: bjtacld.c stamps only the capacitance)
     conductance[2, BE], conductance[2, BC] = m * vbb * dgx_dve * t, m * vbb * dgx_dvc * t
     charge[0], charge[1], charge[2] = t * m * qbe, t * m * qbc, t * m * qbx
     charge[sub - 1] = -ttype * m * qsub

@@ -88,7 +88,8 @@ class Evaluation:
     small_signal : ndarray, shape (N, B, K)
         The conductances ngspice's ``.ac`` uses: ``conductance`` itself, except
         where ngspice linearises a bias-dependent element as a plain
-        conductance (the BJT's base resistance).
+        conductance (the BJT's base resistance) or leaves one out (the BJT's
+        substrate diode).
     vectors : mapping of str to ndarray
         ngspice 39's ``.op`` device vectors by their lower-case names (``"id"``,
         ``"gm"``, ...), each of shape (N,), with ngspice's own sign conventions.

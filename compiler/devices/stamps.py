@@ -68,17 +68,17 @@ def _mos1(evaluation: Evaluation) -> tuple[Transconductance, ...]:
 
 
 def _bjt(evaluation: Evaluation) -> tuple[Transconductance, ...]:
-    """The collector current ``gm v_be + go v_ce - gmu v_bc``, the base current ``gpi v_be + gmu v_bc``, the base
-    resistance's gx and the substrate diode (``bjtload.c``).
+    """The collector current ``gm v_be + go v_ce - gmu v_bc``, the base current ``gpi v_be + gmu v_bc`` and the base
+    resistance's gx (``bjtacld.c``): not the substrate diode's conductance (GMIN at least), which ngspice's
+    ``.ac`` leaves out.
 
     In the controls (v_be, v_bc) the collector's row is ``(gm + go, -(go +
     gmu))``, whose sum at the base loses gm - gmu beside a large go (a
     saturated transistor).
     """
     vectors = evaluation.vectors
-    collector, base, base_resistance, substrate_c, substrate_b = bjt.TOPOLOGY.currents
+    collector, base, base_resistance = bjt.TOPOLOGY.currents[:3]
     be, bc = bjt.TOPOLOGY.controls[:2]
-    small = evaluation.small_signal  # the substrate diode sits on cs (vertical) or bs (lateral)
     return (
         Transconductance(collector, be, vectors["gm"]),
         Transconductance(collector, collector, vectors["go"]),
@@ -86,8 +86,6 @@ def _bjt(evaluation: Evaluation) -> tuple[Transconductance, ...]:
         Transconductance(base, be, vectors["gpi"]),
         Transconductance(base, bc, vectors["gmu"]),
         Transconductance(base_resistance, base_resistance, vectors["gx"]),
-        Transconductance(substrate_c, substrate_c, small[:, 3, bjt.CS]),
-        Transconductance(substrate_b, substrate_b, small[:, 4, bjt.BS]),
     )
 
 

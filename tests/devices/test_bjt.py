@@ -167,13 +167,16 @@ def test_the_irb_slope_series_meets_its_closed_form():
     np.testing.assert_allclose([gummel_poon._dh_dz(zk, tk) for zk, tk in zip(z, t)], closed, rtol=1e-9)
 
 
-def test_small_signal_drops_only_the_base_resistance_partials():
+def test_small_signal_drops_only_the_base_resistance_partials_and_the_substrate_diode():
+    # ngspice's bjtacld.c stamps gx as a plain conductance and the substrate junction's capacitance alone
     card, _ = _card("2n2222-like")
     v = _points_inside(bjt.build([card] * 1000), 1000, seed=3)
     ev = bjt.evaluate(bjt.build([card] * len(v)), v)
     difference = ev.conductance - ev.small_signal
     assert np.abs(difference[:, 2, bjt.BE]).max() > 0 and np.abs(difference[:, 2, bjt.BC]).max() > 0
-    difference[:, 2, bjt.BE] = difference[:, 2, bjt.BC] = 0
+    assert (difference[:, 3, bjt.CS] >= 1e-12).all()  # a vertical device's substrate diode: GMIN at least
+    assert not ev.small_signal[:, 3:].any()
+    difference[:, 2, bjt.BE] = difference[:, 2, bjt.BC] = difference[:, 3, bjt.CS] = 0
     assert not difference.any()
 
 

@@ -124,6 +124,18 @@ def test_a_gmin_beside_a_one_ohm_collector_resistance_survives_the_reduction():
     assert errors["ac"] <= BOUND and errors["model"] <= BOUND, errors
 
 
+def test_a_node_reached_only_through_gmin_hears_no_substrate_diode_at_ac():
+    # the random profile (seed 2924259941): both junctions of the lateral PNP reverse biased, n3 hears n1 only
+    # through the two junctions' GMIN; ngspice's .ac leaves out the substrate diode's GMIN at the base
+    # (bjtacld.c stamps only its capacitance), which netc had stamped: v(n3) 1e-7 (= GMIN x RG2) off
+    text = (
+        "random network\nRG0 n1 0 1k\nRG1 n2 0 1k\nRG2 n3 0 100k\nV0 s0 0 -9 AC 1\nRS0 s0 n1 100\n"
+        "Q0 n1 n3 n1 mpnp0\n.model mpnp0 PNP(IS=1e-16 BF=20 VAF=20 RB=50 RC=0 RE=0)\n"
+    )
+    errors = compare_ac(text, ["v(n1)", "v(n3)"], FREQS[::5])
+    assert errors["ac"] <= 1e-12 and errors["model"] <= 1e-12, errors
+
+
 #: conductance spreads where the controls' Jacobian form cancels: a JFET's channel with v_ds near zero (gm 1e-15 S
 #: beside gds 2e-3 S) either way round and of either polarity, a reversed saturated MOSFET (gds 1e-7 of gm) with a
 #: PMOS load, a saturated BJT; netc must stamp gm, gds, gmbs, go as ngspice does (`netc.compiler.devices.stamps`)
