@@ -435,14 +435,15 @@ def radau(
             if reached:  # the scales follow the solution at the output times and the stops
                 x = whole(point.x, end)
                 _follow(tolerance, observed, x, outputs[0])
-                np.maximum(peak[: x.size], np.abs(x), out=peak[: x.size])
-                if steady is not None and np.any(starting := steady.ready(on, peak, end, rules.negligible)):
-                    point = point.prefix(n)  # split them off: z = x - x_p, g = A z + B u less what they were
-                    tolerance.cover(n)
-                    on |= starting
-                    shift = steady.state(starting, end, n)
-                    share = pencil.A @ shift + B @ steady.inputs(starting, end, signals.size)
-                    point = _Point(rules.flushed(point.x - shift), rules.flushed(point.g - share), point.xdot)
+                if steady is not None and not on.all():  # the peaks decide when a sinusoid is split off
+                    np.maximum(peak[: x.size], np.abs(x), out=peak[: x.size])
+                    if np.any(starting := steady.ready(on, peak, end, rules.negligible)):
+                        point = point.prefix(n)  # split them off: z = x - x_p, g = A z + B u less what they were
+                        tolerance.cover(n)
+                        on |= starting
+                        shift = steady.state(starting, end, n)
+                        share = pencil.A @ shift + B @ steady.inputs(starting, end, signals.size)
+                        point = _Point(rules.flushed(point.x - shift), rules.flushed(point.g - share), point.xdot)
             t = end
         _follow(tolerance, observed, whole(point.x, b), outputs[0])
         u_end = p1
