@@ -40,70 +40,41 @@ with the scaling; and in its balance, the residues of rounding (an entry
 exact arithmetic makes zero, at the rounding of its row or column) are
 left out of the second (`_without_residues`).
 
-Each is minimized by Newton's method on the graph: the Hessian of such a
-sum of exponentials is a weighted graph Laplacian (with the fixed inputs
-and outputs of the first stage on its diagonal), as sparse as A, solved
-densely when small and by a sparse LU otherwise, with one node held in each
-part the graph leaves free to shift. Each step is Jacobi scaled, its line
-search stretched where f is exponential, and the first stage starts from
+Each is minimized by Newton's method on the graph
+(`netc.compiler.lti.exponential_graph`; the Hessian of such a sum of
+exponentials is a weighted graph Laplacian, with the fixed inputs and
+outputs of the first stage on its diagonal); the first stage starts from
 ``gebal``'s answer. The scale is rounded to powers of two, which change no
-digit of the model. Where f has no minimizer (a state coupled one way
-only, which f would scale away until the staircase no longer sees the
-coupling: `_has_minimizer`, or Newton's method does not settle),
+digit of the model. A state coupled one way only (driven and not seen, or
+seen and not driven) leaves f without a minimizer: f would scale the
+coupling away until the staircase no longer sees it. Each strongly
+connected part of the graph is then balanced on its own, and the parts are
+shifted against each other so that each one-way coupling sits between
+their levels (`_placed`). Where Newton's method does not settle,
 ``gebal``'s scale stands; where the second stage does not settle, the
 first stage's does.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
-from scipy.sparse.linalg import spsolve
+
+from .exponential_graph import DENSE_NODES, Graph, free, minimize, part_labels, solve
 
 __all__ = ["balance_scale"]
 
-#: the most Newton steps of one stage
-_INNER = 60
-#: Newton stops when no log scale moves more than this (a factor of 1.001)
-_STEP = 1e-3
-#: the largest log scale change of one Newton step (a factor e^4), and how far a line search may stretch it
-_MAX_STEP, _EXPAND = 4.0, 256.0
-#: the largest exponent of a term: e^700 is finite, and a sum of such terms that is not sends Newton away
-_LARGEST = 700.0
-#: up to this many free nodes (or a Hessian this dense) the Newton step is a dense solve
-_DENSE_NODES, _DENSE_FILL = 160, 0.25
 #: an entry this many rounding units of its row or its column, or fewer, is a residue (`_without_residues`)
 _RESIDUE = 100.0
-#: on the unit diagonal of the scaled Hessian (see `_Laplacian`)
-_RIDGE = 1e-12
-
-
-@dataclass(frozen=True)
-class _Graph:
-    """f as a sum of ``exp(logweight + 2 (u[head] - u[tail]))`` over edges, plus ``linear @ u``, on ``nodes`` nodes."""
-
-    nodes: int
-    tail: np.ndarray
-    head: np.ndarray
-    logweight: np.ndarray
-    linear: np.ndarray
-
-    def pattern(self) -> sp.csr_matrix:
-        """The adjacency of the edges tail -> head (duplicates kept: only the pattern counts)."""
-        order = np.argsort(self.tail, kind="stable")
-        indptr = np.concatenate([[0], np.cumsum(np.bincount(self.tail, minlength=self.nodes))])
-        return sp.csr_matrix((np.ones(order.size), self.head[order], indptr), shape=(self.nodes, self.nodes))
 
 
 def balance_scale(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.ndarray:
     """The diagonal S (powers of two, shape (n,)) of the balanced model (S^-1 A S, S^-1 B, C S).
 
-    Non-finite entries, or no minimizer of f: ``gebal``'s scale of
-    [[A, B], [C, 0]] (see the module docstring).
+    Non-finite entries, or a stage that does not settle: ``gebal``'s
+    scale of [[A, B], [C, 0]] (see the module docstring).
     """
     n = A.shape[0]
     if n == 0:
@@ -112,13 +83,29 @@ def balance_scale(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.ndarray:
     if not (np.all(np.isfinite(A)) and np.all(np.isfinite(B)) and np.all(np.isfinite(C))):
         return start
     first = _first_stage(A, B, C)
+    strong = connected_components(first.pattern(), directed=True, connection="strong")[1]
+    one_way = strong[first.tail] != strong[first.head]
+    if not np.any(one_way):
+        x = _two_stages(A, B, C, np.log(start))
+    else:  # each strongly connected part balanced on its own, then the parts placed against each other
+        x = _two_stages(*_within(A, B, C, strong), np.log(start))
+        x = None if x is None else _placed(first, np.diagonal(A), np.append(x, 0.0), strong, one_way)
+    if x is None:
+        return start
+    return np.exp2(np.round(x / np.log(2.0)))
+
+
+def _two_stages(A, B, C, start: np.ndarray) -> np.ndarray | None:
+    """The log scales of the two stages (the module docstring) from ``start``, or None where f has no minimizer."""
+    n = A.shape[0]
+    first = _first_stage(A, B, C)
     pattern = first.pattern()
     parts, part = connected_components(pattern, directed=True, connection="weak")
     if not _has_minimizer(pattern, parts):
-        return start
-    x = _minimize(first, np.append(np.log(start), 0.0), _free(part, held=[n]))
+        return None
+    x = minimize(first, np.append(start, 0.0), free(part, held=[n]))
     if x is None:
-        return start
+        return None
     x = x[:n]
     kept = _without_residues(A, B, C, x)
     if any(np.count_nonzero(M) < np.count_nonzero(K) for M, K in zip(kept, (A, B, C))):
@@ -127,15 +114,87 @@ def balance_scale(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.ndarray:
         parts, part = connected_components(pattern, directed=True, connection="weak")
     second = _second_stage(A, B, C, part) if _has_minimizer(pattern, parts) else None
     if second is not None:
-        u = _minimize(second, _start_of_second(second, x), _free(_parts(second), held=[]))
+        u = minimize(second, _start_of_second(second, x), free(part_labels(second), held=[]))
         if u is not None:  # None: no minimizer of g (see the module docstring), the first stage's scale stands
             x = u[:n]
-    return np.exp2(np.round(x / np.log(2.0)))
+    return x
 
 
-def _parts(graph: _Graph) -> np.ndarray:
-    """The label of each node's weakly connected part."""
-    return connected_components(graph.pattern(), directed=True, connection="weak")[1]
+def _within(A, B, C, strong: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(A, B, C) without the couplings between different strongly connected parts (``strong``: f's graph)."""
+    n = A.shape[0]
+    state = strong[:n]
+    io = strong[n]
+    A = np.where(state[:, None] == state[None, :], A, 0.0)
+    B = np.where((state == io)[:, None], B, 0.0)
+    C = np.where((state == io)[None, :], C, 0.0)
+    return A, B, C
+
+
+def _placed(graph: Graph, diagonal: np.ndarray, x: np.ndarray, strong: np.ndarray, one_way: np.ndarray):
+    """The log scales ``x`` (node n, the inputs and outputs, at 0) with each strongly connected part shifted.
+
+    A part coupled to another one way only has no place that f prefers
+    (it would scale the coupling away). The shifts make each one-way
+    coupling's log square, in the least-squares sense, the level of what
+    it joins: a coupling in A the mean of its two parts' levels (the log
+    of the mean square of a part's balanced entries of A, its couplings
+    within and its diagonal), a row of B or a column of C that of the rows
+    of B or the columns of C of the part of node n, so that a state driven
+    and not seen is driven at the size the seen ones are. Neither scaled
+    away nor over the others, at levels and couplings that move with any
+    scaling of the states, and with a common scaling of the inputs or of
+    the outputs. The part of node n stays, and one part of each weakly
+    connected piece without it.
+    """
+    n = diagonal.size
+    tail, head = graph.tail, graph.head
+    parts = int(strong.max()) + 1
+    term = graph.logweight + 2.0 * (x[head] - x[tail])
+    inner = ~one_way & (tail < n) & (head < n)
+    level = _log_mean(
+        np.concatenate([term[inner], 2.0 * np.log(np.abs(diagonal[diagonal != 0]))]),
+        np.concatenate([strong[tail[inner]], strong[:n][diagonal != 0]]),
+        parts,
+    )
+    level[~np.isfinite(level)] = np.mean(level[np.isfinite(level)]) if np.any(np.isfinite(level)) else 0.0
+    rows, columns = (head == n) & ~one_way, (tail == n) & ~one_way  # B's and C's couplings of node n's part
+    of_b, of_c = (_log_mean(term[k], np.zeros(np.count_nonzero(k), int), 1)[0] for k in (rows, columns))
+    t, h = strong[tail[one_way]], strong[head[one_way]]
+    target = 0.5 * (level[t] + level[h])
+    into, out = head[one_way] == n, tail[one_way] == n
+    target[into] = of_b if np.isfinite(of_b) else level[t[into]]
+    target[out] = of_c if np.isfinite(of_c) else level[h[out]]
+    residual = term[one_way] - target  # the coupling's log square is residual + 2 (o_h - o_t)
+    held = np.zeros(parts, bool)
+    held[strong[n]] = True
+    piece = connected_components(graph.pattern(), directed=True, connection="weak")[1]
+    _, first = np.unique(piece, return_index=True)  # the nodes are numbered states first, then node n
+    held[strong[first[piece[first] != piece[n]]]] = True
+    free = np.flatnonzero(~held)
+    if free.size == 0:
+        return x[:n]
+    edges = np.arange(t.size)
+    incidence = sp.csr_matrix(
+        (
+            np.concatenate([np.full(t.size, 2.0), np.full(t.size, -2.0)]),
+            (np.concatenate([edges, edges]), np.concatenate([h, t])),
+        ),
+        shape=(t.size, parts),
+    )[:, free]
+    normal = (incidence.T @ incidence).tocsc()
+    shift = np.zeros(parts)
+    shift[free] = solve(normal.toarray() if free.size <= DENSE_NODES else normal, -(incidence.T @ residual))
+    return (x + shift[strong])[:n]
+
+
+def _log_mean(logs: np.ndarray, owner: np.ndarray, size: int) -> np.ndarray:
+    """The log of the mean of ``exp(logs)`` over each owner (0 to size - 1), without overflow; nan where none."""
+    top = np.full(size, -np.inf)
+    np.maximum.at(top, owner, logs)
+    count = np.bincount(owner, minlength=size)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return top + np.log(np.bincount(owner, np.exp(logs - top[owner]), size) / count)
 
 
 def _has_minimizer(pattern: sp.csr_matrix, parts: int) -> bool:
@@ -206,13 +265,13 @@ def _without_residues(A, B, C, x) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return A, B, C
 
 
-def _first_stage(A, B, C) -> _Graph:
+def _first_stage(A, B, C) -> Graph:
     """f with B and C as they are: the states, and node n for the inputs and outputs (held at scale 1)."""
     n = A.shape[0]
     tail, head = _off_diagonal(A)
     into, out = np.sum(B * B, axis=1), np.sum(C * C, axis=0)
     rows, columns = np.flatnonzero(into), np.flatnonzero(out)
-    return _Graph(
+    return Graph(
         n + 1,
         np.concatenate([tail, rows, np.full(columns.size, n)]),
         np.concatenate([head, np.full(rows.size, n), columns]),
@@ -221,7 +280,7 @@ def _first_stage(A, B, C) -> _Graph:
     )
 
 
-def _second_stage(A, B, C, part: np.ndarray) -> _Graph | None:
+def _second_stage(A, B, C, part: np.ndarray) -> Graph | None:
     """g (the module docstring): the states, a node per nonzero column of B, then per nonzero row of C.
 
     Each input k is an edge l -> k for each b_lk != 0 and the linear term
@@ -254,7 +313,7 @@ def _second_stage(A, B, C, part: np.ndarray) -> _Graph | None:
     linear = np.zeros(nodes)
     linear[n:] = 2.0 * (size / n) ** 2 * shares
     linear[n : n + m] *= -1.0
-    return _Graph(nodes, tails, heads, logweight, linear)
+    return Graph(nodes, tails, heads, logweight, linear)
 
 
 def _io_shares(n: int, tails: np.ndarray, heads: np.ndarray, part: np.ndarray) -> np.ndarray | None:
@@ -276,8 +335,8 @@ def _io_shares(n: int, tails: np.ndarray, heads: np.ndarray, part: np.ndarray) -
     if inputs.size == 1 and np.unique(tails[tails >= n]).size == 1:
         return np.ones(2)  # one input and one output: all the flow goes through both
     joined = np.minimum(np.arange(max(tails.max(initial=0), heads.max(initial=0)) + 1), n)
-    unit = _Graph(n + 1, joined[tails], joined[heads], np.zeros(tails.size), np.zeros(n + 1))
-    u = _minimize(unit, np.zeros(n + 1), _free(part, held=[n]))
+    unit = Graph(n + 1, joined[tails], joined[heads], np.zeros(tails.size), np.zeros(n + 1))
+    u = minimize(unit, np.zeros(n + 1), free(part, held=[n]))
     if u is None:
         return None
     flow = np.exp(2.0 * (u[unit.head] - u[unit.tail]))
@@ -287,7 +346,7 @@ def _io_shares(n: int, tails: np.ndarray, heads: np.ndarray, part: np.ndarray) -
     return (into + out) / (total if total > 0 else 1.0)
 
 
-def _start_of_second(graph: _Graph, x) -> np.ndarray:
+def _start_of_second(graph: Graph, x) -> np.ndarray:
     """The states at ``x``, each input and output node at g's minimizer given them.
 
     An input node y (edges l -> y, linear term -2 r^2) is at its minimum
@@ -305,127 +364,3 @@ def _start_of_second(graph: _Graph, x) -> np.ndarray:
     sign = np.where(graph.linear[n:] < 0, 1.0, -1.0)
     u[n:] = 0.5 * sign * (r2 - reach[n:])
     return u
-
-
-def _free(part: np.ndarray, *, held: list[int]) -> np.ndarray:
-    """Which nodes Newton moves: all but ``held`` and one node of each connected part (``part``) without them.
-
-    f does not change when a part of its graph that no held node anchors
-    shifts as a whole, so its Hessian is singular there: one node of each
-    such part (its first, a state) keeps its value, and the Laplacian left
-    is positive definite.
-    """
-    free = np.ones(part.size, bool)
-    free[held] = False
-    anchored = np.zeros(int(part.max()) + 1, bool)
-    anchored[part[held]] = True
-    _, first = np.unique(part, return_index=True)  # the states are the first nodes
-    free[first[~anchored[part[first]]]] = False
-    return free
-
-
-def _minimize(graph: _Graph, u: np.ndarray, free: np.ndarray) -> np.ndarray | None:
-    """Newton's method with backtracking on the graph's function, from ``u``, moving the ``free`` nodes.
-
-    None when it does not settle: f has no minimizer where a state is
-    coupled one way only (x_2 driven by x_1 and nothing back, no output),
-    and decreases as that coupling is scaled to zero.
-    """
-    tail, head, linear = graph.tail, graph.head, graph.linear
-
-    def terms(u):
-        e = np.exp(np.minimum(graph.logweight + 2.0 * (u[head] - u[tail]), _LARGEST))
-        return e, float(e.sum() + linear @ u)
-
-    e, f = terms(u)
-    index = np.flatnonzero(free)
-    if index.size == 0:
-        return u
-    hessian = _Laplacian(graph, index)
-    for _ in range(_INNER):
-        out, into = np.bincount(tail, e, graph.nodes), np.bincount(head, e, graph.nodes)
-        gradient = (2.0 * (into - out) + linear)[index]
-        diagonal = 4.0 * (out + into)[index]
-        mass = float(e.sum())
-        if not (np.isfinite(mass) and np.all(diagonal > 0)):
-            return None
-        # Jacobi-scaled: the terms span decades, and so do the Hessian's rows
-        d = np.sqrt(diagonal)
-        step = -_solve(hessian.scaled(e, d), gradient / d) / d
-        if not -float(gradient @ step) > 1e-12 * mass:  # Newton's decrement: f is at its minimum to rounding
-            return u
-        largest = float(np.max(np.abs(step)))
-        if not np.isfinite(largest):
-            return None
-        if largest > _MAX_STEP:
-            step *= _MAX_STEP / largest
-        direction = np.zeros(graph.nodes)
-        direction[index] = step
-        t = 1.0
-        while t > 1e-6:
-            e2, f2 = terms(u + t * direction)
-            if f2 <= f:
-                break
-            t *= 0.5
-        else:
-            return u  # no descent left: the minimizer, to rounding
-        while t < _EXPAND:  # far out f is exponential, where Newton's step is a constant 1/2: on while f falls
-            e3, f3 = terms(u + 2.0 * t * direction)
-            if not f3 < f2:
-                break
-            t, e2, f2 = 2.0 * t, e3, f3
-        u, e, f = u + t * direction, e2, f2
-        if t * float(np.max(np.abs(step))) < _STEP:
-            return u
-    return None
-
-
-class _Laplacian:
-    """The Hessian on the free nodes ``index``, Jacobi-scaled: unit diagonal, minus 4 e / (d_t d_h) off it.
-
-    Dense when small or dense, else sparse (CSC); the positions of its
-    entries are found once for all of Newton's steps. A ridge of
-    ``_RIDGE`` on the diagonal keeps it regular where terms underflow and
-    leave a part of the graph no held node anchors (Newton's decrement
-    then stops it).
-    """
-
-    def __init__(self, graph: _Graph, index: np.ndarray):
-        size = index.size
-        position = np.full(graph.nodes, -1)
-        position[index] = np.arange(size)
-        t, h = position[graph.tail], position[graph.head]
-        self.keep = (t >= 0) & (h >= 0)
-        self.t, self.h, self.size = t[self.keep], h[self.keep], size
-        self.dense = size <= _DENSE_NODES or self.t.size > _DENSE_FILL * size * size
-        if self.dense:
-            self.flat = np.concatenate([self.t * size + self.h, self.h * size + self.t])
-        else:
-            diagonal = np.arange(size)
-            self.rows = np.concatenate([self.t, self.h, diagonal])
-            self.columns = np.concatenate([self.h, self.t, diagonal])
-
-    def scaled(self, e: np.ndarray, d: np.ndarray):
-        """The matrix at the terms ``e``, scaled by ``d`` (the square roots of its diagonal)."""
-        size = self.size
-        w = -4.0 * e[self.keep] / (d[self.t] * d[self.h])
-        if self.dense:
-            flat = np.bincount(self.flat, np.concatenate([w, w]), size * size)
-            matrix = flat.astype(float).reshape(size, size)  # float: a bincount of no edges counts integers
-            matrix[np.diag_indices(size)] += 1.0 + _RIDGE
-            return matrix
-        values = np.concatenate([w, w, np.full(size, 1.0 + _RIDGE)])
-        return sp.csc_matrix((values, (self.rows, self.columns)), shape=(size, size))
-
-
-def _solve(matrix, right: np.ndarray) -> np.ndarray:
-    """``matrix^-1 right`` for the scaled Laplacian (symmetric positive definite): dense or sparse LU."""
-    if isinstance(matrix, np.ndarray):
-        try:
-            return np.linalg.solve(matrix, right)
-        except np.linalg.LinAlgError:
-            return la.lstsq(matrix, right, cond=1e-14)[0]
-    solution = spsolve(matrix, right)
-    if not np.all(np.isfinite(solution)):
-        return la.lstsq(matrix.toarray(), right, cond=1e-14)[0]
-    return solution

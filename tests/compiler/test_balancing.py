@@ -160,3 +160,41 @@ def test_rounding_residues_are_no_couplings_the_second_stage_must_carry_flow_thr
     full = C @ np.linalg.solve(s * np.eye(2) - A, B) + D
     ours = Cm @ np.linalg.solve(s * np.eye(2) - Am, Bm) + Dm
     assert np.allclose(ours, full, rtol=1e-12, atol=1e-12 * np.abs(full).max())
+
+
+def buffered_cascade(stages: int, *, read: int, undriven: bool) -> str:
+    """RC-RL sections each buffered by a VCVS, read after section ``read`` (the sections after it driven and not
+    seen); with ``undriven``, one more section without a source, seen through its buffer (seen and not driven)."""
+    cards, previous = ["buffered cascade", "V1 in 0 AC 1"], "in"
+    for k in range(stages):
+        cards += [f"R{k} {previous} a{k} {1000 * (k + 1)}", f"C{k} a{k} 0 {1e-9 * (k + 2)}"]
+        cards += [f"L{k} a{k} b{k} {1e-3 * (k + 1)}", f"RB{k} b{k} 0 50", f"E{k} o{k} 0 b{k} 0 {2 + k}"]
+        previous = f"o{k}"
+    outputs = [f"v(o{read})"]
+    if undriven:
+        cards += ["RZ z 0 3.3k", "CZ z 0 47n", "LZ z 0 10m", "EZ oz 0 z 0 5"]
+        outputs.append("v(oz)")
+    return "\n".join(cards + [".print ac " + " ".join(outputs), ""])
+
+
+@pytest.mark.parametrize("undriven", [False, True])
+def test_a_cascade_coupled_one_way_keeps_its_balance_and_its_kalman_sizes(undriven):
+    # The sections after the one read are driven and not seen, and with ``undriven`` a section is seen and
+    # not driven: couplings on no cycle of f's graph, so f has no minimizer. The balance was LAPACK's alone
+    # there, which stops where its start puts it: scaled by 10^+-6, the states came back up to 2^83 away
+    # from the balance of the cascade itself, and the staircase found a different number of hidden modes.
+    model = netc.compile(netc.parse(buffered_cascade(6, read=2, undriven=undriven)))
+    n = model.shape[0]
+    assert n == 12 + (2 if undriven else 0)
+    expected = {
+        "controllable_observable": 6,
+        "controllable_unobservable": 6,
+        "uncontrollable_observable": 2 if undriven else 0,
+        "uncontrollable_unobservable": 0,
+    }
+    assert kalman(model).dimensions == expected
+    rng = np.random.default_rng(12 + undriven)
+    for _ in range(3):
+        s = 10.0 ** rng.uniform(-6, 6, n)
+        assert_moves_with(model, s)
+        assert kalman(scaled(model, s)).dimensions == expected
