@@ -143,15 +143,17 @@ def _nodes(nodes: list[str], singular: str, plural: str) -> str:
 def _voltage_loops(elements, items, diagnostics: list[Diagnostic]) -> None:
     """An error for each loop of voltage-defined branches; past `_MAX_LOOPS` one more error counts the rest.
 
-    (Naming a loop walks the graph of the branches met so far, so
-    thousands of parallel sources would cost quadratic time.)
+    Elements are looked up only to be named (a big circuit's store makes
+    its objects on the first lookup). (Naming a loop walks the graph of the
+    branches met so far, so thousands of parallel sources would cost
+    quadratic time.)
     """
     sets, added, loops, last = _Sets(), [], 0, None
     for index, a, b, role in items:
         if role not in VOLTAGE_DEFINED:
             continue
-        element = elements[index]
         if a == b:
+            element = elements[index]
             if role == "nullator":
                 diagnostics.append(error(element.span, f"{element.name}: both inputs of the ideal op-amp are node {a!r}, so its output is undefined",
                                          "connect in+ and in- to different nodes"))  # fmt: skip
@@ -161,36 +163,39 @@ def _voltage_loops(elements, items, diagnostics: list[Diagnostic]) -> None:
             continue
         if not sets.union(a, b):
             loops += 1
-            last = element
+            last = index
             if loops > _MAX_LOOPS:
                 continue
-            order = {id(e): k for k, (e, _, _, _) in enumerate(added)}
-            loop = sorted(_loop(added, a, b), key=lambda member: order[id(member[0])]) + [(element, role)]
-            labels = [_label(e, r) for e, r in loop]
-            if all(isinstance(e, VoltageSource) for e, _ in loop):
+            order = {k: at for at, (k, _, _, _) in enumerate(added)}
+            loop = sorted(_loop(added, a, b), key=lambda member: order[member[0]]) + [(index, role)]
+            members = [(elements[k], r) for k, r in loop]
+            labels = [_label(e, r) for e, r in members]
+            if all(isinstance(e, VoltageSource) for e, _ in members):
                 message = f"{_names(labels)} form a loop of voltage sources; remove one or add a series resistance"
             else:
                 message = (f"{_names(labels)} form a loop of branches that each fix a voltage (sources, controlled-source "
                            "outputs, ideal op-amp inputs); remove one or add a series resistance")  # fmt: skip
-            diagnostics.append(error(element.span, message))
-        added.append((element, a, b, role))
+            diagnostics.append(error(elements[index].span, message))
+        added.append((index, a, b, role))
     if loops > _MAX_LOOPS:
-        diagnostics.append(error(last.span, f"... and {loops - _MAX_LOOPS} more loops of voltage-defined branches, "
-                                 f"the last closed by {last.name}", "fix the loops above first"))  # fmt: skip
+        closing = elements[last]
+        diagnostics.append(error(closing.span, f"... and {loops - _MAX_LOOPS} more loops of voltage-defined branches, "
+                                 f"the last closed by {closing.name}", "fix the loops above first"))  # fmt: skip
 
 
-def _loop(added, a: str, b: str) -> list[tuple[Element, str]]:
-    """The voltage-defined branches on a path from a to b (networkx, on the small voltage graph)."""
+def _loop(added, a: str, b: str) -> list[tuple[int, str]]:
+    """The voltage-defined branches on a path from a to b, as ``(index of the element, role)`` (networkx, on the
+    small voltage graph)."""
     import networkx as nx
 
     graph = nx.MultiGraph()
-    for element, x, y, role in added:
-        graph.add_edge(x, y, key=element.name, element=element, role=role)
+    for index, x, y, role in added:
+        graph.add_edge(x, y, key=index, index=index, role=role)
     path = nx.shortest_path(graph, a, b)
     found = []
     for u, v in zip(path, path[1:]):
         data = next(iter(graph[u][v].values()))
-        found.append((data["element"], data["role"]))
+        found.append((data["index"], data["role"]))
     return found
 
 

@@ -68,3 +68,23 @@ def test_a_big_ladder_is_checked_with_numpy_and_its_dangling_end_found():
     circuit = netc.parse("ladder\n" + "\n".join(cards[:-1]) + "\nR5999 n5999 0 1k\nRx n3 dangling 1\n")
     assert topology._check_columns(circuit) is not None  # (not the per-item way)
     assert [w.message for w in circuit.warnings] == ["node 'dangling' has only one connection (Rx)"]
+
+
+def test_a_big_circuit_without_faults_is_checked_without_making_its_elements(monkeypatch):
+    """The check reads a store's columns; its element objects are made only to be named in a message."""
+    from netc.netlist.element_store import Elements
+
+    made = []
+    materialized = Elements.materialized
+    monkeypatch.setattr(Elements, "materialized", lambda self: made.append(1) or materialized(self))
+    cards = ["V1 n0 0 1"] + [f"R{k} n{k} n{k + 1} 1k" for k in range(6000)] + ["R6000 n6000 0 1k"]
+    circuit = netc.parse("ladder\n" + "\n".join(cards) + "\n")
+    assert not circuit.diagnostics and made == []
+    assert len(circuit.elements) == 6002 and made == [1]
+
+
+def test_a_loop_of_sources_in_a_big_circuit_is_named_from_the_columns():
+    cards = ["V1 n0 0 1"] + [f"R{k} n{k} n{k + 1} 1k" for k in range(6000)] + ["V2 0 n0 2", "V3 n6000 0 1"]
+    said = _said("ladder\n" + "\n".join(cards) + "\n")
+    assert said == ["deck.cir:6003:1: error: V1 and V2 form a loop of voltage sources; remove one or add a series "
+                    "resistance (None)"]  # fmt: skip
