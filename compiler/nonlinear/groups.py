@@ -23,7 +23,7 @@ from netc.compiler.devices import Evaluation, Topology, bjt, diode, jfet, mos1
 
 from . import kernels
 
-__all__ = ["DeviceGroup", "DEVICE_MODULES", "SERIES", "incidence"]
+__all__ = ["DeviceGroup", "Places", "DEVICE_MODULES", "SERIES", "incidence"]
 
 #: element kind (`netc.netlist.kinds`) -> the module of its physics
 DEVICE_MODULES: dict[str, ModuleType] = {"diode": diode, "bjt": bjt, "mosfet": mos1, "jfet": jfet}
@@ -110,20 +110,26 @@ class DeviceGroup:
         """Currents, charges and derivatives at the control voltages ``v``."""
         return self.module.evaluate(self.parameters, v, gmin=gmin)
 
-    def stamp(
-        self, data: np.ndarray, rhs: np.ndarray, slots: np.ndarray, evaluation: Evaluation, v: np.ndarray
-    ) -> None:
+    def places(self, pattern) -> Places:
+        """Where this group's stamps go in a Newton system of the `netc.compiler.nonlinear.pattern.Pattern`
+        ``pattern``: computed once per system, read by every iteration's stamps."""
+        roles = self.nodes.shape[1]
+        return Places(
+            self, pattern.slots(self.nodes[:, :, None].repeat(roles, 2), self.nodes[:, None, :].repeat(roles, 1))
+        )
+
+    def stamp(self, data: np.ndarray, rhs: np.ndarray, places: Places, evaluation: Evaluation, v: np.ndarray) -> None:
         """Add the companion model at the controls ``v`` into a Newton system ``A x = rhs``, in place.
 
-        ``data`` is A's data on its pattern and ``slots`` (N, R, R) the slot of
-        each pair of an instance's nodes (-1 at ground): the Jacobian blocks go
-        there, the equivalent currents (the exact currents at ``v`` less the
-        Jacobian times ``v``) into ``rhs`` as currents leaving their nodes.
+        ``data`` is A's data on its pattern and ``places`` this group's `places`
+        in it: the Jacobian blocks go there, the equivalent currents (the exact
+        currents at ``v`` less the Jacobian times ``v``) into ``rhs`` as currents
+        leaving their nodes.
         """
-        kernels.stamp(data, rhs, kernels.targets(slots, self.current_ends, self.control_ends), self.nodes,
-                      evaluation.conductance, evaluation.current, v, self.current_ends, 1.0, self._zero_currents)  # fmt: skip
+        kernels.stamp(data, rhs, places.currents, self.nodes, evaluation.conductance, evaluation.current, v,
+                      self.current_ends, 1.0, self._zero_currents)  # fmt: skip
 
-    def stamp_charges(self, data: np.ndarray, rhs: np.ndarray, slots: np.ndarray, charge: np.ndarray,
+    def stamp_charges(self, data: np.ndarray, rhs: np.ndarray, places: Places, charge: np.ndarray,
                       capacitance: np.ndarray, v: np.ndarray, *, alpha: float, history: np.ndarray) -> None:  # fmt: skip
         """Add the currents of the charges, ``alpha q + history`` linearized at the controls ``v``, as `stamp`.
 
@@ -131,18 +137,16 @@ class DeviceGroup:
         derivatives at ``v``, ``history`` the (N, Q) history term of the
         integration formula (`netc.solvers.ntran.formulas`).
         """
-        kernels.stamp(data, rhs, kernels.targets(slots, self.charge_ends, self.control_ends), self.nodes,
-                      capacitance, charge, v, self.charge_ends, alpha, history)  # fmt: skip
+        kernels.stamp(data, rhs, places.charges, self.nodes, capacitance, charge, v, self.charge_ends, alpha,
+                      history)  # fmt: skip
 
-    def stamp_transient(self, data: np.ndarray, rhs: np.ndarray, slots: np.ndarray, evaluation: Evaluation,
+    def stamp_transient(self, data: np.ndarray, rhs: np.ndarray, places: Places, evaluation: Evaluation,
                         charges: tuple[np.ndarray, np.ndarray], v: np.ndarray, *, alpha: float,
                         history: np.ndarray) -> None:  # fmt: skip
         """`stamp` and `stamp_charges` (``charges`` is ``(charge, capacitance)``) in one compiled call."""
-        kernels.stamp_transient(data, rhs, self.nodes, evaluation.conductance, evaluation.current, v,
-                                kernels.targets(slots, self.current_ends, self.control_ends), self.current_ends,
-                                self._zero_currents, charges[1], charges[0],
-                                kernels.targets(slots, self.charge_ends, self.control_ends), self.charge_ends, alpha,
-                                history)  # fmt: skip
+        kernels.stamp_transient(data, rhs, self.nodes, evaluation.conductance, evaluation.current, v, places.currents,
+                                self.current_ends, self._zero_currents, charges[1], charges[0], places.charges,
+                                self.charge_ends, alpha, history)  # fmt: skip
 
     def settled(self, evaluation: Evaluation, v: np.ndarray, at: np.ndarray, *, reltol: float, abstol: float,
                 skip: np.ndarray | None = None) -> bool:  # fmt: skip
@@ -163,10 +167,9 @@ class DeviceGroup:
         count, roles = self.nodes.shape
         blocks, rhs = np.zeros((count, roles, roles)), np.zeros((count, roles))
         local = np.arange(count * roles).reshape(count, roles)
-        slots = np.arange(count * roles * roles).reshape(count, roles, roles)
-        kernels.stamp(blocks.ravel(), rhs.ravel(), kernels.targets(slots, self.current_ends, self.control_ends),
-                      local, evaluation.conductance, evaluation.current, v, self.current_ends, 1.0,
-                      self._zero_currents)  # fmt: skip
+        places = Places(self, np.arange(count * roles * roles).reshape(count, roles, roles))
+        kernels.stamp(blocks.ravel(), rhs.ravel(), places.currents, local, evaluation.conductance, evaluation.current,
+                      v, self.current_ends, 1.0, self._zero_currents)  # fmt: skip
         return blocks, -rhs
 
     def currents(self, evaluation: Evaluation) -> np.ndarray:
@@ -207,3 +210,31 @@ class DeviceGroup:
     def _branches(self) -> np.ndarray:
         """Node roles x current branches: +1 where a branch's current enters the device, -1 where it leaves."""
         return incidence(self.topology, self.topology.currents)
+
+
+class Places:
+    """Where one group's stamps go in one Newton system's pattern (`DeviceGroup.places`).
+
+    Attributes
+    ----------
+    slots : ndarray of int, shape (N, R, R)
+        The slot of each pair of an instance's node roles; -1 where either is ground.
+    currents : ndarray of int, shape (N, B, K, 4)
+        The slots of each current branch's derivative by each control
+        (`netc.compiler.nonlinear.kernels.targets`), where `DeviceGroup.stamp` adds them.
+    charges : ndarray of int, shape (N, Q, K, 4)
+        The same for the charge branches (made on first use: only a transient stamps charges).
+    """
+
+    __slots__ = ("slots", "currents", "_group", "_charges")
+
+    def __init__(self, group: DeviceGroup, slots: np.ndarray):
+        self.slots = np.ascontiguousarray(slots, dtype=np.int64)
+        self.currents = kernels.targets(self.slots, group.current_ends, group.control_ends)
+        self._group, self._charges = group, None
+
+    @property
+    def charges(self) -> np.ndarray:
+        if self._charges is None:
+            self._charges = kernels.targets(self.slots, self._group.charge_ends, self._group.control_ends)
+        return self._charges

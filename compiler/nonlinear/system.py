@@ -25,7 +25,7 @@ from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import Diagnostic
 
 from .behaviour import Program, compile_expression
-from .groups import DeviceGroup
+from .groups import DeviceGroup, Places
 from .options import Options
 from .pattern import Pattern
 
@@ -151,15 +151,14 @@ class NonlinearSystem:
         return data
 
     @cached_property
+    def group_places(self) -> list[Places]:
+        """Per device group, where its stamps go in `pattern` (`DeviceGroup.places`)."""
+        return [group.places(self.pattern) for group in self.groups]
+
+    @property
     def group_slots(self) -> list[np.ndarray]:
         """Per device group, the (N, R, R) slot of each pair of an instance's node roles (-1 at ground)."""
-        found = []
-        for group in self.groups:
-            roles = group.nodes.shape[1]
-            found.append(
-                self.pattern.slots(group.nodes[:, :, None].repeat(roles, 2), group.nodes[:, None, :].repeat(roles, 1))
-            )
-        return found
+        return [places.slots for places in self.group_places]
 
     @cached_property
     def _behavioural_slots(self) -> list[np.ndarray]:
@@ -198,8 +197,8 @@ class NonlinearSystem:
         pattern = self.pattern
         data = self.linear_data.copy()
         rhs = self.sources(factor)
-        for group, slots, evaluation, v in zip(self.groups, self.group_slots, evaluations, controls):
-            group.stamp(data, rhs, slots, evaluation, v)
+        for group, places, evaluation, v in zip(self.groups, self.group_places, evaluations, controls):
+            group.stamp(data, rhs, places, evaluation, v)
         for source, slots, (value, gradient) in zip(self.behavioural, self._behavioural_slots, behaviours):
             pattern.add(data, slots, np.outer(source.signs, gradient))
             rhs[source.rows] -= source.signs * (value - gradient @ x[source.controls])

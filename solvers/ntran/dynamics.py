@@ -55,6 +55,8 @@ class Dynamics:
         Where each slot of ``system.pattern`` sits in ``pattern``.
     rows : ndarray of int
         The rows with a linear charge or flux (one linear state each).
+    group_places : list of netc.compiler.nonlinear.groups.Places
+        Per device group, where its stamps go in `pattern` (`netc.compiler.nonlinear.groups.DeviceGroup.places`).
     group_slots : list of ndarray of int
         Per device group, the (N, R, R) slot in `pattern` of each pair of an instance's nodes (-1: ground).
     charge_groups : list
@@ -98,15 +100,13 @@ class Dynamics:
                                        source.controls[None, :].repeat(len(source.rows), 0)).ravel()  # fmt: skip
             self._behaviour_places.append((slots[slots >= 0], slots >= 0))  # the slots off ground, and which
         self.charge_groups = []
-        self.group_slots = []  # per group, the (N, R, R) slot of each pair of an instance's nodes (-1: ground)
         for group in system.groups:
             topology = group.topology
             meyer = np.zeros(len(topology.charges), dtype=bool)
             meyer[list(MEYER.get(group.kind, ()))] = True
             self.charge_groups.append(_GroupCharges(incidence(topology, topology.charges), meyer, bool(meyer.any())))
-            roles = group.nodes.shape[1]
-            self.group_slots.append(self.pattern.slots(group.nodes[:, :, None].repeat(roles, 2),
-                                                        group.nodes[:, None, :].repeat(roles, 1)))  # fmt: skip
+        self.group_places = [group.places(self.pattern) for group in system.groups]
+        self.group_slots = [places.slots for places in self.group_places]
 
     @property
     def sizes(self) -> list[int]:
@@ -175,11 +175,11 @@ class Dynamics:
         x : the iterate the behavioural sources were evaluated at
         """
         data, rhs = base[0].copy(), base[1].copy()
-        for group, slots, evaluation, (charge, capacitance), v, past in zip(
-            self.system.groups, self.group_slots, evaluations, charges, controls, history[1:]
+        for group, places, evaluation, (charge, capacitance), v, past in zip(
+            self.system.groups, self.group_places, evaluations, charges, controls, history[1:]
         ):
             # the devices' own currents, and the charges' current alpha (q(v) + Cap (vc(x) - v)) + history
-            group.stamp_transient(data, rhs, slots, evaluation, (charge, capacitance), v, alpha=alpha,
+            group.stamp_transient(data, rhs, places, evaluation, (charge, capacitance), v, alpha=alpha,
                                   history=past.reshape(charge.shape))  # fmt: skip
         for source, (slots, kept), (value, gradient) in zip(self.system.behavioural, self._behaviour_places,
                                                               behaviours):  # fmt: skip

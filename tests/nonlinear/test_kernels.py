@@ -53,12 +53,14 @@ def test_the_stamps_add_the_companion_and_the_charges_currents_at_the_slots_of_t
     for group in system.groups:
         roles = group.nodes.shape[1]
         slots = pattern.slots(group.nodes[:, :, None].repeat(roles, 2), group.nodes[:, None, :].repeat(roles, 1))
+        places = group.places(pattern)
+        np.testing.assert_array_equal(places.slots, slots)
         v = _random_controls(group, rng)
         evaluation = group.evaluate(v, 1e-12)
         history = rng.standard_normal(evaluation.charge.shape) * 1e-3
         data, rhs = np.zeros(pattern.count), np.zeros(system.size)
-        group.stamp(data, rhs, slots, evaluation, v)
-        group.stamp_charges(data, rhs, slots, evaluation.charge, evaluation.capacitance, v, alpha=alpha,
+        group.stamp(data, rhs, places, evaluation, v)
+        group.stamp_charges(data, rhs, places, evaluation.charge, evaluation.capacitance, v, alpha=alpha,
                             history=history)  # fmt: skip
         # the definition: node blocks G + alpha Cap, node currents of i - G v and of alpha (q - Cap v) + history
         topology = group.topology
@@ -84,15 +86,17 @@ def test_the_transient_stamp_is_the_companion_stamp_and_the_charges_stamp_in_one
     for group in system.groups:
         roles = group.nodes.shape[1]
         slots = pattern.slots(group.nodes[:, :, None].repeat(roles, 2), group.nodes[:, None, :].repeat(roles, 1))
+        places = group.places(pattern)
+        np.testing.assert_array_equal(places.slots, slots)
         v = _random_controls(group, rng)
         evaluation = group.evaluate(v, 1e-12)
         history = rng.standard_normal(evaluation.charge.shape) * 1e-3
         start = rng.standard_normal(pattern.count), rng.standard_normal(system.size)
         separate = start[0].copy(), start[1].copy()
-        group.stamp(*separate, slots, evaluation, v)
-        group.stamp_charges(*separate, slots, evaluation.charge, evaluation.capacitance, v, alpha=3e9, history=history)
+        group.stamp(*separate, places, evaluation, v)
+        group.stamp_charges(*separate, places, evaluation.charge, evaluation.capacitance, v, alpha=3e9, history=history)
         fused = start[0].copy(), start[1].copy()
-        group.stamp_transient(*fused, slots, evaluation, (evaluation.charge, evaluation.capacitance), v, alpha=3e9,
+        group.stamp_transient(*fused, places, evaluation, (evaluation.charge, evaluation.capacitance), v, alpha=3e9,
                               history=history)  # fmt: skip
         np.testing.assert_array_equal(fused[0], separate[0], err_msg=group.kind)
         np.testing.assert_array_equal(fused[1], separate[1], err_msg=group.kind)

@@ -145,3 +145,17 @@ def test_a_runaway_junction_linearizes_to_non_finite_values_quietly(system):
         warnings.simplefilter("error")
         blocks, currents = group.companion(group.evaluate(v, 1e-12), v)
     assert not np.all(np.isfinite(blocks)) or not np.all(np.isfinite(currents))
+
+
+def test_the_stamp_targets_are_computed_once_per_system_not_at_every_newton_iteration(monkeypatch):
+    # a behavioural source keeps the Newton iteration in Python (`NonlinearSystem.linearized` each iteration)
+    from netc.compiler.nonlinear import kernels
+    from netc.solvers.newton import operating_point
+
+    made = []
+    targets = kernels.targets
+    monkeypatch.setattr(kernels, "targets", lambda *arrays: made.append(1) or targets(*arrays))
+    system = build_system(netc.parse(EVERYTHING))
+    result = operating_point(system)
+    assert result.iterations > len(system.groups)  # (so once per iteration would show)
+    assert len(made) == len(system.groups)  # the current branches' places, once per group; no charges at DC
