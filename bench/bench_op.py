@@ -2,8 +2,8 @@
 
 Prints times, the agreement and the load average; asserts nothing. Run:
 
-    python bench/bench_op.py             # the course samples, and a bank of 1000 transistors
-    python bench/bench_op.py --quick     # a bank of 100 transistors
+    python bench/bench_op.py             # the course samples, and banks of 1000 BJTs and of 1000 MOSFETs
+    python bench/bench_op.py --quick     # banks of 100 transistors
     python bench/bench_op.py --chain 300 # also a chain of 300 DC-coupled stages (true gmin stepping)
     python bench/bench_op.py --phases    # also what netc's whole process on the bank is made of
 
@@ -12,14 +12,20 @@ Targets (issue 17): a course transistor circuit's operating point in at most
 imports; minimum, median and maximum of ``--repeat`` runs), and the
 operating point of a circuit with 1000 transistors no slower than ngspice's
 ``.op``, whole process (start-up, parsing, solving, output), median of
-``--repeat`` runs (`transistor_bank`). Before timing, netc's answer on the
-bank is compared with ngspice's.
+``--repeat`` runs (`transistor_bank`, `mosfet_bank`). Before timing,
+netc's answer on each bank is compared with ngspice's.
+
+netc's processes run as an installed netc does: with its modules' bytecode
+written and read (``PYTHONDONTWRITEBYTECODE`` is dropped from their
+environment, and one run before the timed ones writes it), and numba's
+kernels from their cache (a first run compiles them, about a minute).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -30,7 +36,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from bench.bench_ac import load, netc_run, ngspice_run  # noqa: E402
+from bench.bench_ac import load, measured, ngspice_run  # noqa: E402
 from tests.nonlinear.decks import chain  # noqa: E402
 from tests.support import ngspice  # noqa: E402
 
@@ -59,6 +65,36 @@ def transistor_bank(count: int) -> str:
             cards.append(f"RX{k} c{k - 1} c{k} 100k")
     cards += [".model qn NPN(IS=1f BF=120 VAF=60 RB=50 RC=2 RE=0.5 CJE=2p CJC=1p)", ".op", ".end"]
     return "\n".join(cards) + "\n"
+
+
+def mosfet_bank(count: int) -> str:
+    """``count`` NMOS common-source stages (level 1), each gate biased by its own divider, on one 12 V supply
+    behind 10 ohm, neighbouring drains tied by 100 kohm: `transistor_bank` with MOSFETs."""
+    cards = [f"A bank of {count} common-source stages on one supply", "VDD vin 0 12", "RS vin vdd 10"]
+    for k in range(1, count + 1):
+        cards += [
+            f"RG1{k} vdd g{k} 300k",
+            f"RG2{k} g{k} 0 100k",
+            f"RD{k} vdd d{k} 10k",
+            f"RSS{k} s{k} 0 1k",
+            f"M{k} d{k} g{k} s{k} 0 nm W=20u L=2u",
+        ]
+        if k > 1:
+            cards.append(f"RX{k} d{k - 1} d{k} 100k")
+    cards += [".model nm NMOS(LEVEL=1 VTO=0.8 KP=50u LAMBDA=0.02 GAMMA=0.4 PHI=0.65 RD=5 RS=5 CBD=5f CBS=5f)",
+              ".op", ".end"]  # fmt: skip
+    return "\n".join(cards) + "\n"
+
+
+#: the environment of a timed netc process: an installed netc's, whose bytecode is written once and read after
+_INSTALLED = {key: value for key, value in os.environ.items() if key != "PYTHONDONTWRITEBYTECODE"}
+
+
+def netc_op(path: Path, *, repeat: int) -> tuple[float, float]:
+    """The median wall seconds and peak MiB of ``netc op PATH`` in fresh processes, after one untimed run."""
+    command = [sys.executable, "-m", "netc", "op", str(path)]
+    subprocess.run(command, capture_output=True, check=True, cwd=ROOT, env=_INSTALLED)
+    return measured(command, repeat=repeat, cwd=ROOT, env=_INSTALLED)
 
 
 def in_process(text: str, *, repeat: int) -> tuple[float, float, float]:
@@ -107,7 +143,7 @@ print(json.dumps([(name, after - before) for (_, before), (name, after) in zip(m
 def phases(path: Path) -> list[tuple[str, float]]:
     """The processor seconds of each step of ``netc op`` on ``path`` in a fresh process (`_PHASES`)."""
     found = subprocess.run([sys.executable, "-c", _PHASES, str(path)], capture_output=True, text=True, check=True,
-                           cwd=ROOT)  # fmt: skip
+                           cwd=ROOT, env=_INSTALLED)  # fmt: skip
     return json.loads(found.stdout.splitlines()[-1])
 
 
@@ -131,12 +167,33 @@ def agreement(text: str) -> float:
     return max(abs(ours[key] - float(theirs[key])) for key in nodes)
 
 
+def _time_bank(name: str, text: str, *, repeat: int, steps: bool) -> None:
+    """Print netc's agreement with ngspice on a bank, both whole-process times and, with ``steps``, netc's phases."""
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "bank.cir"
+        path.write_text(text)
+        if ngspice.available():
+            print(f"{name}: largest node difference from ngspice {agreement(text):.2e} V")
+        netc_time, netc_peak = netc_op(path, repeat=repeat)
+        spice_time, spice_peak = ngspice_run(path, repeat=repeat)
+        found = phases(path) if steps else []
+    print(f"{name}, whole process, median of {repeat}, load {load()}")
+    print(f"  netc op      {netc_time:7.3f} s  {netc_peak:6.0f} MiB")
+    print(f"  ngspice .op  {spice_time:7.3f} s  {spice_peak:6.0f} MiB")
+    print(f"  ngspice / netc = {spice_time / netc_time:.2f}")
+    if found:
+        print(f"netc op on the {name}, step by step in a fresh process (processor time), load {load()}")
+        print(f"  {'python -c pass (the interpreter, wall)':66s} {1e3 * startup(repeat=repeat):7.1f} ms")
+        for step, seconds in found:
+            print(f"  {step:66s} {1e3 * seconds:7.1f} ms")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="a bank of 100 transistors")
+    parser.add_argument("--quick", action="store_true", help="banks of 100 transistors")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--chain", type=int, default=0, help="also time a chain of this many stages (one run each)")
-    parser.add_argument("--phases", action="store_true", help="also what netc's whole process on the bank is made of")
+    parser.add_argument("--phases", action="store_true", help="also what netc's whole process on each bank is made of")
     args = parser.parse_args()
     print(f"in-process operating point (min / median / max of {max(args.repeat, 20)}), load {load()}")
     for name in COURSE:
@@ -144,29 +201,13 @@ def main() -> None:
         low, middle, high = in_process(text, repeat=max(args.repeat, 20))
         print(f"  {name:24s} {1e3 * low:7.2f} / {1e3 * middle:7.2f} / {1e3 * high:7.2f} ms")
     count = 100 if args.quick else 1000
-    text = transistor_bank(count)
-    with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder) / "bank.cir"
-        path.write_text(text)
-        if ngspice.available():
-            print(f"bank of {count} transistors: largest node difference from ngspice {agreement(text):.2e} V")
-        netc_time, netc_peak = netc_run(["op", str(path)], repeat=args.repeat)
-        spice_time, spice_peak = ngspice_run(path, repeat=args.repeat)
-        steps = phases(path) if args.phases else []
-    print(f"whole process, median of {args.repeat}, load {load()}")
-    print(f"  netc op      {netc_time:7.3f} s  {netc_peak:6.0f} MiB")
-    print(f"  ngspice .op  {spice_time:7.3f} s  {spice_peak:6.0f} MiB")
-    print(f"  ngspice / netc = {spice_time / netc_time:.2f}")
-    if steps:
-        print(f"netc op on the bank, step by step in a fresh process (processor time), load {load()}")
-        print(f"  {'python -c pass (the interpreter, wall)':66s} {1e3 * startup(repeat=args.repeat):7.1f} ms")
-        for name, seconds in steps:
-            print(f"  {name:66s} {1e3 * seconds:7.1f} ms")
+    for kind, bank in (("BJTs", transistor_bank), ("MOSFETs", mosfet_bank)):
+        _time_bank(f"bank of {count} {kind}", bank(count), repeat=args.repeat, steps=args.phases)
     if args.chain:
         with tempfile.TemporaryDirectory() as folder:
             path = Path(folder) / "chain.cir"
             path.write_text(chain(args.chain))
-            netc_time, _ = netc_run(["op", str(path)], repeat=1)
+            netc_time, _ = netc_op(path, repeat=1)
             spice_time, _ = ngspice_run(path, repeat=1)
         print(f"chain of {args.chain} stages, whole process, load {load()}")
         print(
