@@ -4,7 +4,7 @@ Prints, for every case, the wall and CPU times of both programs (whole
 process, median of ``--repeat`` runs), their ratios and the load average;
 then the accuracy of each shape on a smaller instance against ngspice (AC,
 relative, within 240 dB of the peak) and against a tight ngspice run
-(transient, as a fraction of full scale). Asserts nothing. Run:
+(transient, at several outputs, each as a fraction of its own full scale). Asserts nothing. Run:
 
     python bench/bench_shapes.py                  # the sizes of issue 22
     python bench/bench_shapes.py --quick          # about ten times smaller
@@ -60,6 +60,15 @@ class Case:
     size: int
     quick: int
     small: int  # the size the accuracy is measured on
+
+    @property
+    def probes(self) -> tuple[str, ...]:
+        """The outputs the transient accuracy is measured at: the case's output, and the first and middle
+        instances of its node name (templates on {n}, {last} and {half}), each against its own full scale."""
+        stem = self.output.split("{")[0]
+        if "_" in self.output:  # a mesh corner: the driven corner and the middle of the grid
+            return ("v(x0_0)", "v(x{half}_{half})", self.output)
+        return (f"{stem}0)", f"{stem}{{half}})", self.output)
 
 
 def _line(source: str):
@@ -142,8 +151,8 @@ def cases(quick: bool) -> list[Case]:
     ]
 
 
-def _output(case: Case, n: int) -> str:
-    return case.output.format(n=n, last=n - 1)
+def _output(case: Case, n: int, template: str | None = None) -> str:
+    return (case.output if template is None else template).format(n=n, last=n - 1, half=n // 2)
 
 
 def measured(command: list[str], *, repeat: int, timeout: float, **popen) -> tuple[list[float], list[float]]:
@@ -227,17 +236,21 @@ def accuracy(case: Case) -> None:
     from netc.solvers import transient
 
     tstep, tstop = analysis[1:]
-    _, reference = ngspice.run_tran(text, [output], tstep, tstop, tmax=tstep / 1000)
-    model = netc.compile(netc.parse(text), outputs=[output]) if "Sallen" in case.name else None
+    probes = list(dict.fromkeys(_output(case, n, probe) for probe in case.probes))
+    _, reference = ngspice.run_tran(text, probes, tstep, tstop, tmax=tstep / 1000)
+    model = netc.compile(netc.parse(text), outputs=probes) if "Sallen" in case.name else None
     if model is None:
         from netc.compiler import build_descriptor
 
-        model = build_descriptor(netc.parse(text), outputs=[output])
+        model = build_descriptor(netc.parse(text), outputs=probes)
     _, ours = transient(model, tstep=tstep, tstop=tstop)
-    expected = reference[output]
-    error = np.abs(ours[output][: expected.size] - expected).max() / np.abs(expected).max()
-    print(f"  {case.name:22s} {n:6d}  largest difference from a tight ngspice run {error:.1e} of full scale",
-          flush=True)  # fmt: skip
+    errors = []
+    for probe in probes:  # each output against its own full scale, max |v| over the run
+        expected = reference[probe]
+        full = np.abs(expected).max()
+        errors.append(f"{probe} {np.abs(ours[probe][: expected.size] - expected).max() / full:.1e} (of {full:.1e})")
+    print(f"  {case.name:22s} {n:6d}  largest difference from a tight ngspice run, of each output's full scale: "
+          f"{', '.join(errors)}", flush=True)  # fmt: skip
 
 
 def in_process(case: Case, n: int) -> None:

@@ -163,3 +163,21 @@ def test_an_unobserved_ringing_mode_leaves_the_output_within_2e_3_and_is_resolve
         expected = reference[signal]
         assert np.abs(both[signal][: expected.size] - expected).max() <= 2e-3 * np.abs(expected).max()
     assert unobserved <= len(steps)  # another output can only hold the steps to more
+
+
+#: lossy lines (5 Ohm a section against 31.6 Ohm, 200 sections) whose far end reaches 4e-5 (SIN) and 2e-5 (a 20 ns
+#: pulse) of the source: outputs far below the circuit's largest voltage, held to their own full scale
+ATTENUATED = [("SIN", "DC 0 SIN(0 1 3meg)"), ("PULSE", "DC 0 PULSE(0 1 0 5n 5n 20n 1)")]
+
+
+@pytest.mark.ngspice
+@pytest.mark.skipif(not ngspice.available(), reason="ngspice is not installed")
+@pytest.mark.parametrize("source", [s for _, s in ATTENUATED], ids=[name for name, _ in ATTENUATED])
+def test_a_far_end_at_1e_5_of_the_source_is_within_2e_3_of_its_own_full_scale(source):
+    text, outputs, stop = busy_line(200, r=5.0, source=source), ["v(n0)", "v(n100)", "v(n200)"], 10 * line_delay(200)
+    _, reference = ngspice.run_tran(text, outputs, stop / 1000, stop)
+    ours = transient(build_descriptor(netc.parse(text), outputs=outputs), tstep=stop / 1000, tstop=stop)[1]
+    assert np.abs(reference["v(n200)"]).max() < 1e-4  # V, of the 1 V source
+    for signal in outputs:
+        expected = reference[signal]
+        assert np.abs(ours[signal][: expected.size] - expected).max() <= 2e-3 * np.abs(expected).max()
