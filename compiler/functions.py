@@ -14,10 +14,12 @@ from netc.compiler.lti.siso import model_transfer_functions, siso_transfer
 from netc.compiler.lti.transfer import TransferFunction, TransferFunctions
 from netc.netlist import elements as el
 from netc.netlist.circuit import GROUND, Circuit
-from netc.netlist.diagnostics import CircuitError, suggestion
+from netc.netlist.diagnostics import CircuitError
 from netc.netlist.signals import Signal
 
 from .compilation import CircuitModel, Compilation, compile_circuit
+from .probes import node_of as _node
+from .probes import probe_name, voltage, zeroed
 
 __all__ = [
     "transfer_functions",
@@ -228,41 +230,6 @@ def ac_response_functions(subject, outputs: Sequence[str | Signal] | None = None
 def _circuit(subject) -> Circuit:
     """The circuit of a circuit, a compilation or a circuit's model."""
     return subject.circuit if isinstance(subject, (Compilation, CircuitModel)) else subject
-
-
-def _node(circuit: Circuit, name: str) -> str:
-    try:
-        return circuit.node(name)
-    except KeyError:
-        raise CircuitError.at(None, f"there is no node {name!r}", suggestion(name, circuit.nodes)) from None
-
-
-def probe_name(circuit: Circuit, base: str, taken: Sequence[str] = ()) -> str:
-    """``base``, with ``_`` appended until no element of ``circuit`` (nor a name in ``taken``) has it."""
-    name, used = base, {t.lower() for t in taken}
-    while circuit.has_element(name) or name.lower() in used:
-        name += "_"
-    return name
-
-
-def zeroed(circuit: Circuit, *probes: el.Element) -> Circuit:
-    """``circuit`` with every independent source zeroed (V short, I open, an RF port its z0) and ``probes`` added.
-
-    The probes are test sources (or shorts) at a port; the result has no
-    ``.print`` outputs of its own, so its compilation reports what is asked.
-    """
-    quiet = tuple(
-        dataclasses.replace(e, dc=0.0, ac_magnitude=0.0, waveform=None)
-        if isinstance(e, (el.VoltageSource, el.CurrentSource))
-        else e
-        for e in circuit.elements
-    )
-    return dataclasses.replace(circuit, elements=quiet + tuple(probes), outputs=())
-
-
-def voltage(a: str, b: str) -> str:
-    """The signal v(a,b), written v(a) when b is ground."""
-    return f"v({a})" if b == GROUND else f"v({a},{b})"
 
 
 def transfer_impedance(subject, port_in: tuple[str, str], port_out: tuple[str, str]) -> TransferFunction:

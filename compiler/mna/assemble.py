@@ -1,12 +1,19 @@
-"""Assemble the sparse MNA descriptor of a circuit from the element stamps."""
+"""Assemble the MNA descriptor of a circuit from the element stamps: sparse, or dense for a direct solve.
+
+``assemble_mna`` gives the sparse ``Descriptor`` the compiler reduces;
+``dense_mna`` adds the same stamps into numpy arrays (``DenseMNA``), for a
+caller that solves a small circuit's equations directly at a few points and
+should not load SciPy for it.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from operator import attrgetter
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
 
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
@@ -16,10 +23,13 @@ from netc.netlist.signals import Signal
 from .descriptor import Descriptor
 from .outputs import output_matrices, resolve_outputs
 from .stamps import STAMPS, Stamp, stamp_all
-from .triplets import csr
+from .triplets import csr, dense
 from .unknowns import Unknowns
 
-__all__ = ["build_descriptor", "assemble_mna", "assemble"]
+if TYPE_CHECKING:
+    import scipy.sparse as sp
+
+__all__ = ["build_descriptor", "assemble_mna", "assemble", "DenseMNA", "dense_mna"]
 
 
 def _check_values(index: Unknowns) -> None:
@@ -62,15 +72,16 @@ def _check_values(index: Unknowns) -> None:
         raise CircuitError(*problems)
 
 
-def assemble(triplets: list, shape: tuple[int, int]) -> sp.csr_array:
-    """Sum COO triplets into a CSR array, dropping ground rows and columns (index < 0)."""
+def assemble(triplets: list, shape: tuple[int, int], *, build: Callable = csr) -> sp.csr_array:
+    """Sum COO triplets into a CSR array (or what ``build`` makes, ``dense``), dropping ground rows and columns
+    (index < 0)."""
     if not triplets:
-        return csr([], [], [], shape)
+        return build([], [], [], shape)
     rows = np.concatenate([t[0] for t in triplets])
     cols = np.concatenate([t[1] for t in triplets])
     vals = np.concatenate([t[2] for t in triplets])
     keep = (rows >= 0) & (cols >= 0)
-    return csr(vals[keep], rows[keep], cols[keep], shape)
+    return build(vals[keep], rows[keep], cols[keep], shape)
 
 
 def build_descriptor(circuit: Circuit, outputs: Sequence[str | Signal] | None = None) -> Descriptor:
@@ -99,16 +110,11 @@ def assemble_mna(
     circuit: Circuit, outputs: Sequence[str | Signal] | None, *, stamps: Mapping[str, Callable] = STAMPS
 ) -> tuple[Descriptor, Unknowns]:
     """The descriptor of ``circuit`` and the numbering of its unknowns, each kind stamped by ``stamps``."""
-    index = Unknowns(circuit)
-    _check_values(index)
-    signals = resolve_outputs(circuit, outputs)
-    stamp: Stamp = stamp_all(index, stamps=stamps)
-    n, m = index.size, len(index.sources)
-    C, F, D = output_matrices(signals, index)
+    index, signals, (E, A, B, C, F, D) = _matrices(circuit, outputs, stamps=stamps, build=csr)
     descriptor = Descriptor(
-        E=assemble(stamp.C, (n, n)),
-        A=-assemble(stamp.G, (n, n)),
-        B=assemble(stamp.b, (n, m)),
+        E=E,
+        A=A,
+        B=B,
         C=C,
         F=F,
         D=D,
@@ -119,3 +125,51 @@ def assemble_mna(
         title=circuit.title,
     )
     return descriptor, index
+
+
+def _matrices(circuit: Circuit, outputs, *, stamps: Mapping[str, Callable], build: Callable):
+    """(index, signals, (E, A, B, C, F, D)) of ``circuit``, each matrix made by ``build`` from the stamps."""
+    index = Unknowns(circuit)
+    _check_values(index)
+    signals = resolve_outputs(circuit, outputs)
+    stamp: Stamp = stamp_all(index, stamps=stamps)
+    n, m = index.size, len(index.sources)
+    C, F, D = output_matrices(signals, index, build=build)
+    E, G, B = (
+        assemble(t, shape, build=build) for t, shape in ((stamp.C, (n, n)), (stamp.G, (n, n)), (stamp.b, (n, m)))
+    )
+    return index, signals, (E, -G, B, C, F, D)
+
+
+@dataclass(frozen=True, eq=False)
+class DenseMNA:
+    """The descriptor  E x' = A x + B u,  y = C x + F x' + D u  as dense float arrays (see ``Descriptor``).
+
+    Attributes
+    ----------
+    E, A, B, C, F, D : numpy arrays, the ``Descriptor``'s matrices
+    index : the numbering of the unknowns and inputs
+    signals : the outputs, the rows of C, F and D
+    """
+
+    E: np.ndarray
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    F: np.ndarray
+    D: np.ndarray
+    index: Unknowns
+    signals: tuple[Signal, ...]
+
+    def unknowns(self, s: complex, columns: Sequence[int]) -> np.ndarray:
+        """(unknowns, columns) complex: x per unit input u_j at the complex frequency ``s``, the solution of
+        (s E - A) X = B[:, columns] (numpy's LU; ``numpy.linalg.LinAlgError`` when s E - A is singular)."""
+        return np.linalg.solve(s * self.E - self.A, self.B[:, list(columns)].astype(complex))
+
+
+def dense_mna(
+    circuit: Circuit, outputs: Sequence[str | Signal] | None, *, stamps: Mapping[str, Callable] = STAMPS
+) -> DenseMNA:
+    """The descriptor of ``circuit`` as dense arrays, from the stamps ``assemble_mna`` adds (same checks, same errors)."""
+    index, signals, matrices = _matrices(circuit, outputs, stamps=stamps, build=dense)
+    return DenseMNA(*matrices, index=index, signals=signals)

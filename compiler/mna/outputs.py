@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
-import scipy.sparse as sp
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 from netc.netlist import elements as el
 from netc.netlist.circuit import GROUND, Circuit
@@ -13,6 +12,9 @@ from netc.netlist.signals import Signal, parse_signal
 
 from .triplets import csr
 from .unknowns import GROUND_INDEX, Unknowns
+
+if TYPE_CHECKING:
+    import scipy.sparse as sp
 
 __all__ = ["resolve_outputs", "all_signals", "output_matrices"]
 
@@ -116,8 +118,10 @@ def _row(signal: Signal, index: Unknowns) -> tuple[list, list, list]:
     return c, f, d
 
 
-def output_matrices(signals: Sequence[Signal], index: Unknowns) -> tuple[sp.csr_array, sp.csr_array, sp.csr_array]:
-    """The sparse (C, F, D) of ``signals``: y = C x + F x' + D u."""
+def output_matrices(
+    signals: Sequence[Signal], index: Unknowns, *, build: Callable = csr
+) -> tuple[sp.csr_array, sp.csr_array, sp.csr_array]:
+    """The sparse (C, F, D) of ``signals``: y = C x + F x' + D u (``build``: ``triplets.dense`` for arrays)."""
     triplets = {"C": ([], [], []), "F": ([], [], []), "D": ([], [], [])}
     for row, signal in enumerate(signals):
         for key, entries in zip("CFD", _row(signal, index)):
@@ -128,4 +132,4 @@ def output_matrices(signals: Sequence[Signal], index: Unknowns) -> tuple[sp.csr_
                 vals.append(value)
     p, n, m = len(signals), index.size, len(index.sources)
     shapes = {"C": (p, n), "F": (p, n), "D": (p, m)}
-    return tuple(csr(triplets[k][2], triplets[k][0], triplets[k][1], shapes[k]) for k in "CFD")
+    return tuple(build(triplets[k][2], triplets[k][0], triplets[k][1], shapes[k]) for k in "CFD")

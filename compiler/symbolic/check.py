@@ -5,6 +5,12 @@ circuit's values (and, for functions of s, at several random complex s
 around the circuit's own rates) and agrees with what the numeric compiler
 gives for the same circuit. A disagreement is a `CircuitError` naming the
 result and the point, never an answer.
+
+A function of s is compared with a direct solve of the numeric MNA
+equations at each point (``mna_reference``): the numeric stamps
+(``netc.compiler.mna``), assembled once as dense arrays, and numpy's LU,
+independent of the symbolic stamps and elimination it checks, and without
+SciPy.
 """
 
 from __future__ import annotations
@@ -15,12 +21,13 @@ from fractions import Fraction
 
 import numpy as np
 
+from netc.compiler.mna.assemble import DenseMNA
 from netc.netlist.diagnostics import CircuitError
 
 from .meanings import Name, exact, named_values
 from .symbols import SymbolTable
 
-__all__ = ["element_values", "variable_values", "check_points", "agree", "disagreement"]
+__all__ = ["element_values", "variable_values", "check_points", "agree", "disagreement", "mna_reference"]
 
 #: how far (relative) a symbolic result evaluated in floating point may be from the numeric one
 RTOL = 1e-6
@@ -72,12 +79,38 @@ def disagreement(what: str, where: str, symbolic, numeric) -> CircuitError:
 
 
 def first_mismatch(
-    evaluate: Callable[[np.ndarray], np.ndarray], reference: Callable[[np.ndarray], np.ndarray], points: np.ndarray
+    evaluate: Callable[[np.ndarray], np.ndarray],
+    reference: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+    points: np.ndarray,
 ):
-    """The first (point, symbolic, numeric) where ``evaluate`` and ``reference`` disagree, or None."""
-    got, expected = evaluate(points), reference(points)
-    scale = float(np.max(np.abs(expected), initial=0.0))
+    """The first (point, symbolic, numeric) where ``evaluate`` and ``reference`` disagree, or None.
+
+    ``reference`` gives the numeric values and the size of what each was summed from (its rounding errors
+    scale with that, so a value that is exactly zero is matched by a numeric one that is zero to roundoff).
+    """
+    got, (expected, sizes) = evaluate(points), reference(points)
+    scale = max(float(np.max(np.abs(expected), initial=0.0)), float(np.max(sizes, initial=0.0)))
     for p, a, b in zip(points, got, expected):
         if not agree(a, b, scale=1e-9 * scale):
             return p, a, b
     return None
+
+
+def mna_reference(mna: DenseMNA, output: int, column: int) -> Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]:
+    """The numeric value of output ``output`` per unit input ``column`` at complex points, each point one direct
+    solve of the dense MNA equations (infinite where s E - A is singular, which a symbolic value then fails),
+    with its size: the output row's magnitude times the largest unknown, plus the direct term."""
+
+    def at(s: complex) -> tuple[complex, float]:
+        row, direct = mna.C[output] + s * mna.F[output], mna.D[output, column]
+        try:
+            x = mna.unknowns(s, [column])[:, 0]
+        except np.linalg.LinAlgError:
+            return complex(np.inf, np.inf), 0.0
+        return complex(row @ x + direct), float(np.abs(row).sum() * np.abs(x).max(initial=0.0) + abs(direct))
+
+    def reference(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        values, sizes = zip(*(at(complex(s)) for s in points)) if len(points) else ((), ())
+        return np.array(values, dtype=complex), np.array(sizes, dtype=float)
+
+    return reference

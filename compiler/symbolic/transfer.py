@@ -4,23 +4,32 @@ H = c (G + s C)^-1 b + d for every (input, output) pair comes from one
 elimination of the bordered MNA matrix (``elimination``); when the expanded
 polynomials would pass ``budget`` terms, from the nested elimination
 instead (``nested``). Each result is evaluated at the circuit's values and
-random complex s and compared with ``netc.compiler.transfer_functions`` (or
-``impedance``) before it is returned (``check``).
+random complex s around its own poles and zeros, and compared with a direct
+solve of the numeric MNA equations there (``check``), before it is returned.
+
+A circuit the symbolic path cannot answer is first given to the numeric
+compiler (``netc.compiler.transfer_functions``, ``transfer_impedance``), so
+a circuit it refuses gets its error, as when it ran first; a circuit both
+accept never loads it (nor SciPy).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from functools import cached_property
 
 import numpy as np
 
-from netc.compiler.functions import _node, transfer_functions, transfer_impedance
-from netc.compiler.mna.outputs import resolve_outputs
+from netc.compiler.lti.signals import NamedSignals
+from netc.compiler.mna.assemble import dense_mna
+from netc.compiler.probes import node_of, probe_name, voltage, zeroed
+from netc.netlist import elements as el
 from netc.netlist.circuit import GROUND, Circuit
 from netc.netlist.diagnostics import CircuitError
+from netc.netlist.resistors import for_ac
 
-from .check import check_points, disagreement, element_values, first_mismatch, variable_values
+from .check import check_points, disagreement, element_values, first_mismatch, mna_reference, variable_values
 from .elimination import Singular, TooLarge, bareiss, clear_rows
 from .meanings import named_values
 from .printing import expression_text
@@ -171,6 +180,17 @@ class SymbolicValue:
         powers = lambda cs: sum(c.evaluate(at[:, 1:]) * points**k for k, c in enumerate(cs) if c)  # noqa: E731
         return powers(self.coefficients.num) / powers(self.coefficients.den)
 
+    def roots(self, values: dict) -> np.ndarray:
+        """The poles and zeros at ``values`` (the expanded form's; empty for the nested form)."""
+        if self.coefficients is None:
+            return np.zeros(0, complex)
+        at = variable_values(self.coefficients.variables.meanings, named_values(values), np.zeros(1))[:, 1:]
+        found = []
+        for part in (self.coefficients.num, self.coefficients.den):
+            numbers = [complex(c.evaluate(at)[0]) if c else 0j for c in reversed(part)]
+            found.append(np.roots(numbers) if len(numbers) > 1 and any(numbers) else np.zeros(0, complex))
+        return np.concatenate(found)
+
     def __repr__(self) -> str:
         return f"<{type(self).__name__} {self.expression[:60]}>"
 
@@ -243,14 +263,49 @@ def _functions(table, mna, columns: list[tuple], outputs: list[tuple], *, budget
     return functions
 
 
-def _check(functions, numeric, circuit, table) -> None:
+class _CircuitSignals(NamedSignals):
+    """The inputs of a circuit, looked up (and refused) in the words the numeric compiler uses."""
+
+    nouns = {"input": "independent source", "output": "output signal", "state": "state"}
+    owner = "the circuit"
+
+    def __init__(self, inputs: tuple[str, ...]):
+        self.inputs = inputs
+
+
+@contextmanager
+def _numeric_errors_first(numeric: Callable[[], object]) -> Iterator[None]:
+    """When the symbolic path fails, ``numeric()`` runs first: a circuit the numeric compiler refuses gets its
+    error (as when it ran before the symbolic path), any other the symbolic path's own."""
+    try:
+        yield
+    except Exception:
+        numeric()
+        raise
+
+
+def _check(functions, references, circuit, table, rates: Callable[[int], np.ndarray]) -> None:
+    """Each function against its reference at points around its poles and zeros (``rates(k)`` for the nested
+    form, which has none of its own)."""
     values = element_values(table, circuit)
-    for h, reference in zip(functions, numeric):
-        points = check_points(np.concatenate([reference.poles, reference.zeros]))
+    for k, (h, reference) in enumerate(zip(functions, references)):
+        points = check_points(rates(k) if h.is_nested else h.roots(values))
         found = first_mismatch(lambda p: h.evaluate(values, p), reference, points)  # noqa: B023
         if found is not None:
             point, got, expected = found
             raise disagreement(f"{h.symbol}(s) of {h.output}/{h.input}", f" at s = {complex(point):.6g}", got, expected)
+
+
+def _numeric_rates(functions: Callable[[], list]) -> Callable[[int], np.ndarray]:
+    """The poles and zeros of the numeric compiler's k-th function, computed once when first asked."""
+    cache = []
+
+    def rates(k: int) -> np.ndarray:
+        if not cache:
+            cache.extend(functions())
+        return np.concatenate([cache[k].poles, cache[k].zeros])
+
+    return rates
 
 
 def symbolic_transfer_functions(
@@ -277,15 +332,25 @@ def symbolic_transfer_functions(
         As ``transfer_functions`` does, for a name that cannot be a symbol, or when
         the symbolic result disagrees with the numeric one (a bug, reported as such).
     """
-    numeric = transfer_functions(circuit, inputs=inputs, outputs=outputs)
-    table = symbol_table(circuit, symbols)
-    mna = symbolic_mna(circuit, table)
-    inputs_ = mna.index.inputs
-    chosen = [inputs_.index(name) for name in numeric.inputs]  # the numeric call checked the names
-    columns = [(inputs_[j], {i: row[j] for i, row in mna.b.items() if j in row}, j) for j in chosen]
-    outputs_ = [(str(signal), *mna.output(signal)) for signal in resolve_outputs(circuit, outputs)]
-    functions = _functions(table, mna, columns, outputs_, budget=budget)
-    _check(functions, numeric, circuit, table)
+
+    def numeric():
+        from netc.compiler.functions import transfer_functions
+
+        return transfer_functions(circuit, inputs=inputs, outputs=outputs)
+
+    with _numeric_errors_first(numeric):
+        reference = dense_mna(for_ac(circuit), outputs)
+        if not reference.index.inputs:
+            numeric()  # its refusal: no independent sources, no transfer functions
+        signals = _CircuitSignals(reference.index.inputs)
+        chosen = range(len(signals.inputs)) if inputs is None else [signals.pick("input", name) for name in inputs]
+        table = symbol_table(circuit, symbols)
+        mna = symbolic_mna(circuit, table)
+        columns = [(signals.inputs[j], {i: row[j] for i, row in mna.b.items() if j in row}, j) for j in chosen]
+        outputs_ = [(str(signal), *mna.output(signal)) for signal in reference.signals]
+        functions = _functions(table, mna, columns, outputs_, budget=budget)
+    references = [mna_reference(reference, i, j) for j in chosen for i in range(len(outputs_))]
+    _check(functions, references, circuit, table, _numeric_rates(numeric))
     return functions
 
 
@@ -297,19 +362,30 @@ def symbolic_impedance(
 
     The test current enters at ``node`` and leaves at ``node2``, as in ``netc.compiler.impedance``.
     """
-    a, b = _node(circuit, node), _node(circuit, node2)
-    c, d = (a, b) if sense is None else tuple(_node(circuit, n) for n in sense)
-    reference = transfer_impedance(circuit, (a, b), (c, d))
-    table = symbol_table(circuit, symbols)
-    mna = symbolic_mna(circuit, table)
-    column, out = {}, {}
-    for rows, (p, m) in ((column, (a, b)), (out, (c, d))):
-        for n, sign in ((p, 1), (m, -1)):
-            if n != GROUND:
-                j = mna.index.node(n)
-                rows[j] = rows.get(j, 0) + table.field(sign)
-    columns = [(reference.input, {i: v for i, v in column.items() if v}, None)]
-    (z,) = _functions(table, mna, columns, [(reference.output, {j: v for j, v in out.items() if v}, {}, {})],
-                      budget=budget, symbol="Z")  # fmt: skip
-    _check([z], [reference], circuit, table)
+    a, b = node_of(circuit, node), node_of(circuit, node2)
+    c, d = (a, b) if sense is None else tuple(node_of(circuit, n) for n in sense)
+
+    def numeric():
+        from netc.compiler.functions import transfer_impedance
+
+        return [transfer_impedance(circuit, (a, b), (c, d))]
+
+    with _numeric_errors_first(numeric):
+        if a == b:
+            numeric()  # its refusal: a port of one node
+        name = probe_name(circuit, "Itest")
+        probed = dense_mna(for_ac(zeroed(circuit, el.CurrentSource(name, b, a, ac_magnitude=1.0))), [voltage(c, d)])
+        table = symbol_table(circuit, symbols)
+        mna = symbolic_mna(circuit, table)
+        column, out = {}, {}
+        for rows, (p, m) in ((column, (a, b)), (out, (c, d))):
+            for n, sign in ((p, 1), (m, -1)):
+                if n != GROUND:
+                    j = mna.index.node(n)
+                    rows[j] = rows.get(j, 0) + table.field(sign)
+        columns = [(f"I({a},{b})", {i: v for i, v in column.items() if v}, None)]
+        (z,) = _functions(table, mna, columns, [(f"V({c},{d})", {j: v for j, v in out.items() if v}, {}, {})],
+                          budget=budget, symbol="Z")  # fmt: skip
+    reference = mna_reference(probed, 0, probed.index.inputs.index(name))
+    _check([z], [reference], circuit, table, _numeric_rates(numeric))
     return z
