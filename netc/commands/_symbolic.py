@@ -82,11 +82,11 @@ def _factors(h) -> list:
 
 def transfer_extras(h) -> dict:
     """The JSON keys a symbolic function adds: expression, symbols, latex and the factors' tau, omega_n, zeta, Q."""
-    from netc.compiler.symbolic.printing import latex
+    from netc.compiler.symbolic.printing import transfer_latex
 
     data = h.to_json()
     if not h.is_nested and len(h.expression) < 20000:
-        data["latex"] = latex(h.expr)
+        data["latex"] = transfer_latex(h)
     data["factors"] = [f.to_json() for f in _factors(h)]
     return data
 
