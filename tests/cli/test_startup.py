@@ -97,10 +97,70 @@ def test_symbolic_loads_flint_and_nothing_else_heavy(tmp_path):
 
 @pytest.mark.parametrize("command", [["tf"], ["impedance", "2"]], ids=["tf", "impedance"])
 def test_symbolic_text_reports_load_no_sympy(tmp_path, command):
-    """H(s) or Z(s) in letters with its factor's tau is built and written on python-flint alone (JSON adds
-    "latex", SymPy's LaTeX, and loads SymPy for it)."""
+    """H(s) or Z(s) in letters with its factor's tau is built and written on python-flint alone."""
     pytest.importorskip("sympy")
     pytest.importorskip("flint")
     found = imported(tmp_path, *command, "--symbolic", probe=REPORTING_PROBE)
     assert found["status"] == 0 and found["loaded"] == ["flint"]
     assert "  (C1*R1*s + 1): tau = C1*R1" in found["report"]  # the factor line is in the report
+
+
+def _ladder(sections: int) -> str:
+    cards = "".join(f"R{k} n{k - 1} n{k} 1k\nC{k} n{k} 0 1u\n" for k in range(1, sections + 1))
+    return f"rc ladder\nV1 n0 0 AC 1\n{cards}.print ac v(n{sections})\n.end\n"
+
+
+#: each deck's node for ``impedance`` and its netlist
+SYMBOLIC_DECKS = {"rc": ("2", RC), "ladder10": ("n1", _ladder(10))}
+
+#: a symbolic H(s) and Z(s) through the API, with the JSON keys ``--format json`` adds (the "latex" key among them)
+API_PROBE = """\
+import json, sys, netc
+from netc.commands._symbolic import transfer_extras
+circuit = netc.load(sys.argv[1])
+h = netc.symbolic_transfer_functions(circuit)[-1]  # the last output: v(2), v(n10)
+z = netc.symbolic_impedance(circuit, sys.argv[2])
+keys = sorted(set(transfer_extras(h)) & set(transfer_extras(z)))
+print(json.dumps({"keys": keys, "loaded": [m for m in ("scipy", "sympy") if m in sys.modules]}))
+"""
+
+
+@pytest.mark.parametrize("deck", SYMBOLIC_DECKS)
+def test_a_symbolic_answer_and_its_json_keys_load_neither_scipy_nor_sympy(tmp_path, deck):
+    """The self-check solves the numeric MNA with numpy, the LaTeX of an expanded H(s) is written on python-flint:
+    H(s) and Z(s) of an RC circuit and of a 10-section ladder, in a fresh process, load neither SciPy nor SymPy."""
+    pytest.importorskip("sympy")
+    pytest.importorskip("flint")
+    node, text = SYMBOLIC_DECKS[deck]
+    path = tmp_path / f"{deck}.cir"
+    path.write_text(text)
+    result = subprocess.run([sys.executable, "-c", API_PROBE, str(path), node], capture_output=True, text=True,
+                            cwd=tmp_path, timeout=120, check=True)  # fmt: skip
+    found = json.loads(result.stdout.splitlines()[-1])
+    assert found["loaded"] == [] and {"expression", "symbols", "factors"} <= set(found["keys"])
+    assert ("latex" in found["keys"]) is (deck == "rc")  # the ladder's letters are past the length LaTeX is written to
+
+
+@pytest.mark.parametrize("deck", SYMBOLIC_DECKS)
+@pytest.mark.parametrize("command", ["tf", "impedance"])
+def test_symbolic_json_reports_load_no_sympy(tmp_path, deck, command):
+    """``--format json`` adds "latex" without SymPy; the numeric report beside the letters is the numeric
+    compiler's, which loads SciPy (and only it)."""
+    pytest.importorskip("sympy")
+    pytest.importorskip("flint")
+    node, text = SYMBOLIC_DECKS[deck]
+    path = tmp_path / f"{deck}.cir"
+    path.write_text(text)
+    arguments = [command, str(path), *([node] if command == "impedance" else []), "--symbolic", "--format", "json"]
+    command_line = [sys.executable, "-c", REPORTING_PROBE, "sympy,flint,numba,matplotlib", *arguments]
+    result = subprocess.run(command_line, capture_output=True, text=True, cwd=tmp_path, timeout=120, check=True)
+    found = json.loads(result.stdout.splitlines()[-1])
+    assert found["status"] == 0 and found["loaded"] == ["flint"]
+    data = json.loads("\n".join(found["report"]))
+    entry = data["transfer_functions"][-1] if command == "tf" else data
+    assert entry["expression"] and (("latex" in entry) is (deck == "rc"))
+
+
+@pytest.mark.parametrize("command", [["tf", "--format", "json"], ["impedance", "2", "--format", "json"]])
+def test_the_numeric_reports_load_neither_flint_nor_sympy(tmp_path, command):
+    assert imported(tmp_path, *command, watched=("sympy", "flint")) == {"status": 0, "loaded": []}
