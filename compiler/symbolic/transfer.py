@@ -308,6 +308,12 @@ def _numeric_rates(functions: Callable[[], list]) -> Callable[[int], np.ndarray]
     return rates
 
 
+def _linear(subject) -> Circuit:
+    """The circuit of ``subject``: a circuit, or the small-signal circuit of a compilation (``netc.located``
+    gives one for a circuit with devices: their linear equivalents at the operating point are elements)."""
+    return subject if isinstance(subject, Circuit) else subject.circuit
+
+
 def symbolic_transfer_functions(
     circuit: Circuit,
     inputs: Sequence[str] | None = None,
@@ -320,7 +326,7 @@ def symbolic_transfer_functions(
 
     Parameters
     ----------
-    circuit : a flattened circuit
+    circuit : a flattened circuit (or a compilation: its small-signal circuit)
     inputs, outputs : as ``netc.compiler.transfer_functions``
     symbols : the element names kept symbolic (default: every R, L, C, K, controlled-source
         gain and finite op-amp gain); the other values stay exact numbers
@@ -332,6 +338,7 @@ def symbolic_transfer_functions(
         As ``transfer_functions`` does, for a name that cannot be a symbol, or when
         the symbolic result disagrees with the numeric one (a bug, reported as such).
     """
+    circuit = _linear(circuit)
 
     def numeric():
         from netc.compiler.functions import transfer_functions
@@ -362,6 +369,7 @@ def symbolic_impedance(
 
     The test current enters at ``node`` and leaves at ``node2``, as in ``netc.compiler.impedance``.
     """
+    circuit = _linear(circuit)
     a, b = node_of(circuit, node), node_of(circuit, node2)
     c, d = (a, b) if sense is None else tuple(node_of(circuit, n) for n in sense)
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -117,3 +118,25 @@ def test_a_ladder_too_large_to_expand_comes_in_nested_form():
     (h,) = netc.symbolic_transfer_functions(netc.parse(text), outputs=[f"v(n{n})"])
     assert h.is_nested and len(h.symbols) == 2 * n
     sympy.parse_expr(h.expression)  # readable back, and checked against the numeric model when built
+
+
+DIODE = "diode divider\nV1 1 0 DC 1 AC 1\nR1 1 2 1k\nD1 2 0 dmod\n.model dmod d is=1e-14\n.print ac v(2)\n.end\n"
+
+
+def test_a_circuit_with_a_device_is_answered_on_its_small_signal_circuit(tmp_path, capsys):
+    """A diode enters as its small-signal conductance at the operating point (a symbol of its own), as every
+    linear command takes it; this was an internal error (a compilation handed to the symbolic path)."""
+    deck = tmp_path / "diode.cir"
+    deck.write_text(DIODE)
+    status, out, _ = run(capsys, "tf", deck, "--symbolic")
+    assert status == 0 and "H(s) = 1/(Symbol('D1.g_d_d')*R1 + 1)" in out
+    status, out, _ = run(capsys, "impedance", deck, "2", "--symbolic", "--format", "json")
+    assert status == 0 and json.loads(out)["expression"] == "R1/(Symbol('D1.g_d_d')*R1 + 1)"
+    # the operating point by hand: (1 - v)/R1 = Is (exp(v/Vt) - 1), Vt = k T/q at 27 C; g_d = Is/Vt exp(v/Vt)
+    vt, v = 1.380649e-23 * 300.15 / 1.602176634e-19, 0.6
+    for _ in range(100):
+        f, df = (1 - v) / 1e3 - 1e-14 * (math.exp(v / vt) - 1), -1e-3 - 1e-14 / vt * math.exp(v / vt)
+        v -= f / df
+    (h,) = netc.symbolic_transfer_functions(netc.load(deck))
+    got = h.evaluate({"R1": 1e3, "D1.g_d_d": 1e-14 / vt * math.exp(v / vt)}, [2j])[0]
+    assert got == pytest.approx(1 / (1e-14 / vt * math.exp(v / vt) * 1e3 + 1), rel=1e-6)
