@@ -8,10 +8,11 @@ those elements and parameters symbols. Each command
 adds the symbolic result to its usual output: JSON keys (``"expression"``
 and ``"symbols"`` per function, the matrices as strings, ``"closed_form"``)
 and text lines after the numeric report. The options need python-flint and
-SymPy (``pip install 'netc[symbolic]'``); an expanded H(s) and its
-factors' tau, omega_n, zeta and Q are built and written on python-flint
-alone, and SymPy is imported only for what is written with it (LaTeX, the
-state space, the nested form, closed forms).
+SymPy (``pip install 'netc[symbolic]'``); an expanded H(s), its LaTeX in
+the common shapes and its factors' tau, omega_n, zeta and Q are built and
+written on python-flint alone, and SymPy is imported only for what is
+written with it (other LaTeX, the state space, the nested form, closed
+forms).
 """
 
 from __future__ import annotations
