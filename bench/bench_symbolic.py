@@ -9,7 +9,7 @@ H(s); "call" is the call alone, after the imports, best of ``--repeat``;
 H(s) in letters with tau, omega_n, zeta and Q), with the modules it loaded.
 lcapy is skipped when it is not installed, and a run past ``--lcapy-timeout``
 is reported as such. The ratios are lcapy's time over netc's, for the
-process and for the call. Each circuit's targets (issue 20: a 10-section
+process (wall clock and CPU) and for the call. Each circuit's targets (issue 20: a 10-section
 ladder's process in 1 s, 20 sections in 10 s, a course circuit's call in
 100 ms, and at least 10x lcapy's speed on every circuit both can do) are
 printed beside its times, with the process's CPU time (user + system), which
@@ -187,7 +187,7 @@ def main() -> None:
     print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())} (1, 5, 15 min), {os.cpu_count()} cores")
     print(
         f"{'circuit':<14} {'netc process':>13} {'(cpu)':>8} {'netc call':>11} {'lcapy process':>14} "
-        f"{'lcapy call':>12} {'ratio p':>8} {'ratio c':>8}  {'netc loaded':<18} {'tf text':>9}  "
+        f"{'(cpu)':>8} {'lcapy call':>12} {'ratio p':>8} {'cpu':>8} {'ratio c':>8}  {'netc loaded':<18} {'tf text':>9}  "
         f"{'tf loaded':<18} targets"
     )
     with tempfile.TemporaryDirectory() as folder:
@@ -201,19 +201,26 @@ def main() -> None:
             circuit = netc.parse(text)
             netc_call = _best(lambda: netc.symbolic_transfer_functions(circuit)[0].expression, args.repeat)  # noqa: B023
             lcapy_process = lcapy_call = None
+            lcapy_cpu = float("nan")
             if lcapy is not None and drawing is not None:
                 sketch = Path(folder) / "lcapy.net"
                 sketch.write_text(drawing)
-                lcapy_process, _, _ = _process(LCAPY_PROCESS, str(sketch), source, node, timeout=args.lcapy_timeout)
+                lcapy_process, lcapy_cpu, _ = _process(
+                    LCAPY_PROCESS, str(sketch), source, node, timeout=args.lcapy_timeout
+                )
                 if lcapy_process is not None:
                     lcapy_call = _best(lambda: str(lcapy.Circuit(drawing).transfer(source, 0, node, 0)), 1)  # noqa: B023
             ratios = (_ratio(lcapy_process, netc_process), _ratio(lcapy_call, netc_call))
             timed_out = lcapy is not None and drawing is not None and lcapy_process is None
-            shown = [f"{r:7.1f}x" if r is not None else ("timeout" if timed_out else "") for r in ratios]
+            cpu_ratio = lcapy_cpu / netc_cpu if lcapy_process is not None and netc_cpu else None
+            shown = [
+                f"{r:7.1f}x" if r is not None else ("timeout" if timed_out else "")
+                for r in (*ratios[:1], cpu_ratio, *ratios[1:])
+            ]
             print(
                 f"{name:<14} {_fmt(netc_process, 600):>13} {netc_cpu:7.2f}s {netc_call:10.3f}s "
-                f"{(_fmt(lcapy_process, args.lcapy_timeout) if lcapy is not None else 'absent'):>14} "
-                f"{'' if lcapy_call is None else f'{lcapy_call:10.3f}s':>12} {shown[0]:>8} {shown[1]:>8}  "
+                f"{(_fmt(lcapy_process, args.lcapy_timeout) if lcapy is not None else 'absent'):>14} {lcapy_cpu:7.2f}s "
+                f"{'' if lcapy_call is None else f'{lcapy_call:10.3f}s':>12} {shown[0]:>8} {shown[1]:>8} {shown[2]:>8}  "
                 f"{loaded:<18} {_fmt(cli_process, 600):>9}  {cli_loaded:<18} "
                 f"{_target(name, netc_process, netc_call, ratios)}",
                 flush=True,
