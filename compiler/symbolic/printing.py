@@ -19,7 +19,7 @@ import keyword
 import re
 from functools import cache
 
-__all__ = ["symbol_text", "expression_text", "latex", "transfer_latex", "model_latex"]
+__all__ = ["symbol_text", "expression_text", "latex", "model_latex"]
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
@@ -82,18 +82,6 @@ def latex(expr) -> str:
     import sympy
 
     return sympy.latex(expr)
-
-
-def transfer_latex(value) -> str:
-    """LaTeX of a `SymbolicValue`, as ``latex(value.expr)`` gives it: written from the expanded coefficients
-    for the shapes ``tex`` knows, by SymPy for the others (and for the nested form)."""
-    if value.coefficients is not None:
-        from .tex import rational_latex
-
-        written = rational_latex(value.coefficients)
-        if written is not None:
-            return written
-    return latex(value.expr)
 
 
 def model_latex(model) -> str:

@@ -12,7 +12,7 @@ for the shapes it knows: integer coefficients, each symbol to an integer
 power (a negative one written as a fraction, ``\\frac{L_{1} s}{R_{1}}``),
 names SymPy's LaTeX printer writes with subscripts but no Greek letters or
 accents, a denominator that is 1 or a sum. For any other
-shape it answers None, and SymPy writes it (``printing.transfer_latex``).
+shape it answers None, and SymPy writes it (``transfer_latex``).
 """
 
 from __future__ import annotations
@@ -26,8 +26,9 @@ from fractions import Fraction
 from functools import cache
 
 from .meanings import Power
+from .printing import latex
 
-__all__ = ["rational_latex", "symbol_latex"]
+__all__ = ["transfer_latex", "rational_latex", "symbol_latex"]
 
 _NAME_WITH_DIGITS = re.compile(r"^([^\W\d_]+)(\d+)$", re.UNICODE)
 
@@ -213,3 +214,13 @@ def rational_latex(coefficients) -> str | None:
     (top,) = num  # one term over D: SymPy's numerator is its positive factors, its denominator the rest and D
     sign = "- " if top.coefficient < 0 else ""
     return sign + _product(_Term(abs(top.coefficient), top.factors, top.bracket), _sum(den))
+
+
+def transfer_latex(value) -> str:
+    """LaTeX of a `SymbolicValue`, as ``sympy.latex(value.expr)`` gives it: written from the expanded
+    coefficients for the shapes this module knows, by SymPy for the others (and for the nested form)."""
+    if value.coefficients is not None:
+        written = rational_latex(value.coefficients)
+        if written is not None:
+            return written
+    return latex(value.expr)

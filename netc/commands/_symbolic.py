@@ -83,7 +83,7 @@ def _factors(h) -> list:
 
 def transfer_extras(h) -> dict:
     """The JSON keys a symbolic function adds: expression, symbols, latex and the factors' tau, omega_n, zeta, Q."""
-    from netc.compiler.symbolic.printing import transfer_latex
+    from netc.compiler.symbolic.tex import transfer_latex
 
     data = h.to_json()
     if not h.is_nested and len(h.expression) < 20000:

@@ -12,8 +12,7 @@ import pytest
 from hypothesis import given, settings
 
 import netc
-from netc.compiler.symbolic.printing import transfer_latex
-from netc.compiler.symbolic.tex import rational_latex, symbol_latex
+from netc.compiler.symbolic.tex import rational_latex, symbol_latex, transfer_latex
 from tests.support.circuits import circuits
 
 sympy = pytest.importorskip("sympy")
