@@ -8,10 +8,11 @@ those elements and parameters symbols. Each command
 adds the symbolic result to its usual output: JSON keys (``"expression"``
 and ``"symbols"`` per function, the matrices as strings, ``"closed_form"``)
 and text lines after the numeric report. The options need python-flint and
-SymPy (``pip install 'netc[symbolic]'``); an expanded H(s) and its
-factors' tau, omega_n, zeta and Q are built and written on python-flint
-alone, and SymPy is imported only for what is written with it (LaTeX, the
-state space, the nested form, closed forms).
+SymPy (``pip install 'netc[symbolic]'``); an expanded H(s), its LaTeX in
+the common shapes and its factors' tau, omega_n, zeta and Q are built and
+written on python-flint alone, and SymPy is imported only for what is
+written with it (other LaTeX, the state space, the nested form, closed
+forms).
 """
 
 from __future__ import annotations
@@ -82,11 +83,11 @@ def _factors(h) -> list:
 
 def transfer_extras(h) -> dict:
     """The JSON keys a symbolic function adds: expression, symbols, latex and the factors' tau, omega_n, zeta, Q."""
-    from netc.compiler.symbolic.printing import latex
+    from netc.compiler.symbolic.tex import transfer_latex
 
     data = h.to_json()
     if not h.is_nested and len(h.expression) < 20000:
-        data["latex"] = latex(h.expr)
+        data["latex"] = transfer_latex(h)
     data["factors"] = [f.to_json() for f in _factors(h)]
     return data
 
