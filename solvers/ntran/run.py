@@ -21,9 +21,11 @@ The devices' state between time points lives in two sets of the kernels'
 candidate point's Newton run, and ``kept``, the last accepted point's:
 on acceptance the two swap roles (the candidate's arrays become the kept
 ones, and the old kept ones the next candidate's, which its Newton run
-writes before it reads them); ``starts`` and ``works`` are filled
-from ``kept`` before each run, as `netc.solvers.ntran.compiled.CompiledNewton`
-fills them from its `Point`.
+writes before it reads them). Each group's ``start`` holds the kept
+arrays themselves (the controls, charges and capacitances a candidate
+integrates from), so there are two sets of ``starts`` that swap with them;
+only their history term and the ``works`` are filled before each run, as
+`netc.solvers.ntran.compiled.CompiledNewton` fills them from its `Point`.
 """
 
 from __future__ import annotations
@@ -55,14 +57,11 @@ _REFACTOR_FAILED = -2  # `netc.solvers.newton.kernels.REFACTOR_FAILED`
 
 @kernel
 def _fill_starts(groups, starts, works, kept, past, ends):
-    """Each group's ``start`` (controls, charges and capacitances at the kept point, its part of ``past``)
-    and ``work`` (the kept controls and ``von``), as `CompiledNewton` fills them from a `Point`."""
+    """Each group's ``start`` history (its part of ``past``) and ``work`` (the kept controls and ``von``), as
+    `CompiledNewton` fills them from a `Point`; the rest of ``start`` is the kept arrays themselves."""
     for g in range(len(groups)):
-        start, work, out = starts[g], works[g], kept[g]
-        start[0][:] = out[8]
-        start[1][:] = out[9]
-        start[2][:] = out[6]
-        history = start[3]
+        work, out = works[g], kept[g]
+        history = starts[g][3]
         a = ends[g + 1]
         for n in range(history.shape[0]):
             for b in range(history.shape[1]):
@@ -116,13 +115,14 @@ def _sample(grid, xs, slopes, next_row, due, times, states, orders, corners, cou
 
 
 @kernel
-def advance(groups, starts, works, trial, kept, linear, table, lu, refactored, dense, scratch, places, tolerance,
+def advance(groups, starts, spare, works, trial, kept, linear, table, lu, refactored, dense, scratch, places, tolerance,
             numbers, flags, history, breaks, position, x_last, x_before, tail, sampler, attempts):  # fmt: skip
     """`integrate_compiled`'s attempts from its state, until ``tstop`` (`DONE`) or one needs Python (`TO_PYTHON`).
 
     Parameters
     ----------
-    groups, starts, works, trial, kept : the device groups' tuples (`netc.solvers.ntran.kernels`; see above)
+    groups, works, trial, kept : the device groups' tuples (`netc.solvers.ntran.kernels`; see above)
+    starts, spare : the groups' ``start`` tuples on ``kept``'s arrays and on ``trial``'s (see above)
     linear : ``(linear_data, c_data, excitation, rows, state rows, state cols, state values, count)`` of
         `netc.solvers.ntran.dynamics.Dynamics`
     table : the sources (`netc.solvers.ntran.sources.SourceTable.arrays`)
@@ -140,9 +140,9 @@ def advance(groups, starts, works, trial, kept, linear, table, lu, refactored, d
 
     Returns
     -------
-    ``(outcome, position, x_last, x_before, tail, counts, next row, due, (trial, kept))``, ``counts`` the
-    attempts made and the rejected, failed and Newton iterations among them, and the last two the groups'
-    arrays in their roles at the end (each acceptance swaps them).
+    ``(outcome, position, x_last, x_before, tail, counts, next row, due, (trial, kept, starts, spare))``,
+    ``counts`` the attempts made and the rejected, failed and Newton iterations among them, and the last
+    the groups' arrays in their roles at the end (each acceptance swaps them).
     """
     gmin, reltol, abstol, chgtol, trtol, tstop, tmax, delmin, factor1, factor2, raise_factor = numbers
     itl4, gear, can_raise = flags
@@ -199,6 +199,7 @@ def advance(groups, starts, works, trial, kept, linear, table, lu, refactored, d
         t = breaks[b] if corner else t + h
         x_before, x_last = x_last, x
         trial, kept = kept, trial
+        starts, spare = spare, starts
         if count == times.shape[0]:
             times, states, orders, corners = (_grown(times, count), _grown(states, count), _grown(orders, count),
                                               _grown(corners, count))  # fmt: skip
@@ -218,7 +219,7 @@ def advance(groups, starts, works, trial, kept, linear, table, lu, refactored, d
         elif raise_test and raised > 1.05 * h:
             order, delta = 2, raised if raised < 2 * h else 2 * h
     return (outcome, (t, delta, order, b), x_last, x_before, (times, states, orders, corners, count),
-            (made, rejected, failed, iterations), next_row, due, (trial, kept))  # fmt: skip
+            (made, rejected, failed, iterations), next_row, due, (trial, kept, starts, spare))  # fmt: skip
 
 
 class Runner:
@@ -239,8 +240,9 @@ class Runner:
         self.newton, self.sampler, self.size = newton, sampler, system.size
         outs = tuple(outputs(group) for group in system.groups)
         self._trial, self.kept = outs, tuple(outputs(group) for group in system.groups)
-        self._starts = tuple((np.empty_like(out[8]), np.empty_like(out[9]), np.empty_like(out[6]),
-                              np.empty_like(out[9])) for out in outs)  # fmt: skip
+        histories = tuple(np.empty_like(out[9]) for out in outs)  # both sets' ``start`` share the history
+        self._starts, self._spare = (tuple((out[8], out[9], out[6], past) for out, past in zip(kept, histories))
+                                     for kept in (self.kept, self._trial))  # fmt: skip
         self._works = tuple((np.empty_like(out[8]), np.empty(len(group))) for out, group in zip(outs, system.groups))
         self._linear = dynamics.linear_arrays
         self._table = table.arrays
@@ -280,13 +282,14 @@ class Runner:
                                                                     np.zeros((0, self.size)), 0, np.inf)  # fmt: skip
         lu, refactored = (newton._order.arrays, True) if newton._order else (newton._no_order, False)
         solver = newton.solver
-        outcome, position, x_last, x_before, tail, counts, next_row, due, (self._trial, self.kept) = advance(
-            newton._groups, self._starts, self._works, self._trial, self.kept, self._linear, self._table, lu,
-            refactored, newton.dynamics.pattern.dense, solver.scratch, solver.places, newton.dynamics.tolerance,
+        outcome, position, x_last, x_before, tail, counts, next_row, due, roles = advance(
+            newton._groups, self._starts, self._spare, self._works, self._trial, self.kept, self._linear, self._table,
+            lu, refactored, newton.dynamics.pattern.dense, solver.scratch, solver.places, newton.dynamics.tolerance,
             self._numbers, self._flags, history, breaks, (float(t), float(delta), int(order), int(b)),
             np.ascontiguousarray(point.x, dtype=float), np.ascontiguousarray(x_before, dtype=float),
             (times, states, orders, corners, count), sampler, int(attempts),
         )  # fmt: skip
+        self._trial, self.kept, self._starts, self._spare = roles
         times, states, orders, corners, total = tail
         trajectory.times.extend(times[count:total].tolist())
         trajectory.states.extend(states[count:total])
