@@ -78,28 +78,28 @@ def _truncation_step(charges, current, last_current, steps, factor, reltol, abst
     over the last points, ngspice's tolerance and the step they allow; the smallest (NaN if any is NaN).
 
     The divided differences are taken a level at a time over every charge (the spans between the points
-    are the same for all), so that the divisions of many charges run side by side.
+    are the same for all), so that the divisions of many charges run side by side; the first level is
+    taken from the charges themselves. The second order's square root is taken of the smallest bound
+    alone: the square root is monotonic and correctly rounded, so that is the smallest of the roots.
     """
     order = len(steps) - 1
     count = charges[0].shape[0]
     delta = steps[0]
-    diff = np.empty((order + 2, count))
-    for i in range(order + 2):
-        diff[i, :] = charges[i]
+    diff = np.empty((order + 1, count))
+    for i in range(order + 1):
+        span, upper, lower, into = steps[i], charges[i], charges[i + 1], diff[i]
+        for s in range(count):
+            into[s] = (upper[s] - lower[s]) / span
     spans = np.empty(order + 1)
     for i in range(order + 1):
         spans[i] = steps[i]
-    j = order
-    while True:
+    for j in range(order - 1, -1, -1):
+        for i in range(j + 1):
+            spans[i] = spans[i + 1] + steps[i]
         for i in range(j + 1):
             span, upper, lower = spans[i], diff[i], diff[i + 1]
             for s in range(count):
                 upper[s] = (upper[s] - lower[s]) / span
-        j -= 1
-        if j < 0:
-            break
-        for i in range(j + 1):
-            spans[i] = spans[i + 1] + steps[i]
     newest, last, first = charges[0], charges[1], diff[0]
     limits = np.empty(count)
     for s in range(count):
@@ -112,6 +112,5 @@ def _truncation_step(charges, current, last_current, steps, factor, reltol, abst
         error = factor * abs(first[s])
         if error != error or current[s] != current[s] or last_current[s] != last_current[s]:
             return np.nan  # as numpy's minimum over the bounds would
-        limit = np.sqrt(limits[s]) if order == 2 else limits[s]
-        allowed = min(allowed, limit)
-    return allowed
+        allowed = min(allowed, limits[s])
+    return np.sqrt(allowed) if order == 2 else allowed
