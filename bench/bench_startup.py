@@ -65,6 +65,7 @@ def decks(folder: Path, *, bank: int) -> None:
         "rc.cir": RC + ".end\n",
         "rc_op.sp": RC + ".op\n.end\n",
         "rc_ac.sp": RC + ".ac dec 10 1 1e6\n.end\n",
+        "rc_tran.sp": RC + ".tran 10u 5m\n.end\n",
         "ce.cir": COURSE_TRANSISTOR.read_text(),  # carries its .op card
         "ladder10.cir": rc_ladder(10),
         "bank.cir": transistor_bank(bank),
@@ -80,10 +81,13 @@ def cases() -> list[Case]:
         Case("python -c pass", ""),
         Case("import netc", ""),
         Case("netc --help", ""),
+        Case("netc --version", ""),
+        Case("check rc", "rc.cir"),
         Case("tf rc", "rc.cir"),
         Case("compile rc", "rc.cir"),
         Case("op rc", "rc.cir", ngspice_deck="rc_op.sp"),
         Case("ac rc", "rc.cir", ("--sweep", "dec 10 1 1e6"), ngspice_deck="rc_ac.sp"),
+        Case("tran rc", "rc.cir", ("--tstep", "10u", "--tstop", "5m"), ngspice_deck="rc_tran.sp"),
         Case("tf rc --symbolic", "rc.cir", ("--symbolic",)),
         Case("tf ladder10 --symbolic", "ladder10.cir", ("--symbolic", "--output", "v(n10)")),
         Case("tf ce_amplifier", "ce.cir", ("--output", "v(out)")),
@@ -99,8 +103,8 @@ def command(case: Case, folder: Path) -> list[str]:
         return [sys.executable, "-c", "pass"]
     if case.label == "import netc":
         return [sys.executable, "-c", "import netc"]
-    if case.label == "netc --help":
-        return [sys.executable, "-m", "netc", "--help"]
+    if case.label.startswith("netc --"):
+        return [sys.executable, "-m", "netc", case.label.split()[1]]
     verb = case.label.split()[0]
     return [sys.executable, "-m", "netc", verb, str(folder / case.deck), *case.arguments]
 
