@@ -34,16 +34,6 @@ Examples
 [('V1', ('in', '0'), 10.0), ('R1', ('in', 'out'), 1000.0), ('R2', ('out', '0'), 1000.0)]
 """
 
-from .circuit import (
-    GROUND,
-    AcSweep,
-    Analysis,
-    Circuit,
-    DcSweep,
-    InitialCondition,
-    OperatingPoint,
-    Transient,
-)
 from .diagnostics import (
     CircuitError,
     Diagnostic,
@@ -54,7 +44,6 @@ from .diagnostics import (
 )
 from .lazy import lazy_attributes
 from .limits import Limits
-from .signals import Signal, parse_signal
 
 __all__ = [
     "parse",
@@ -80,7 +69,18 @@ __all__ = [
     "parse_signal",
 ]
 
+#: imported on first use: the circuit's classes import every element kind, and a diagnostic needs none of them
 _LAZY = {
+    "GROUND": ("netc.netlist.circuit", "GROUND"),
+    "AcSweep": ("netc.netlist.circuit", "AcSweep"),
+    "Analysis": ("netc.netlist.circuit", "Analysis"),
+    "Circuit": ("netc.netlist.circuit", "Circuit"),
+    "DcSweep": ("netc.netlist.circuit", "DcSweep"),
+    "InitialCondition": ("netc.netlist.circuit", "InitialCondition"),
+    "OperatingPoint": ("netc.netlist.circuit", "OperatingPoint"),
+    "Transient": ("netc.netlist.circuit", "Transient"),
+    "Signal": ("netc.netlist.signals", "Signal"),
+    "parse_signal": ("netc.netlist.signals", "parse_signal"),
     "parse": ("netc.netlist.frontend", "parse"),
     "load": ("netc.netlist.frontend", "load"),
     "build_graph": ("netc.netlist.topology", "build_graph"),

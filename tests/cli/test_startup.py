@@ -104,3 +104,46 @@ def test_symbolic_text_reports_load_no_sympy(tmp_path, command):
     found = imported(tmp_path, *command, "--symbolic", probe=REPORTING_PROBE)
     assert found["status"] == 0 and found["loaded"] == ["flint"]
     assert "  (C1*R1*s + 1): tau = C1*R1" in found["report"]  # the factor line is in the report
+
+
+#: what ``import netc`` may load of netc.netlist: the diagnostics and limits its public exceptions and options are
+LIGHT_NETLIST = ["netc.netlist", "netc.netlist.diagnostics", "netc.netlist.lazy", "netc.netlist.limits"]
+
+
+def _loaded_after(code: str) -> dict:
+    """Run ``code`` in a fresh interpreter: the numeric libraries, lark and netc.netlist modules it loaded."""
+    probe = (
+        f"{code}\nimport json, sys\n"
+        "print(json.dumps({'libraries': sorted(m for m in ('numpy', 'scipy', 'lark', 'networkx') if m in sys.modules),"
+        " 'netlist': sorted(m for m in sys.modules if m.startswith('netc.netlist'))}))"
+    )
+    result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120, check=True)
+    return json.loads(result.stdout.splitlines()[-1])
+
+
+def test_import_netc_reads_no_netlist_module_and_no_numeric_library():
+    """The public names are imported on first use: ``import netc`` costs its exceptions and nothing else."""
+    assert _loaded_after("import netc") == {"libraries": [], "netlist": LIGHT_NETLIST}
+
+
+def test_the_first_use_of_a_public_name_imports_it():
+    found = _loaded_after("import netc\nassert netc.parse('t\\nR1 1 0 1\\n').elements[0].name == 'R1'")
+    assert "scipy" not in found["libraries"] and "netc.netlist.circuit" in found["netlist"]
+    found = _loaded_after("import netc\nassert callable(netc.realize_api.ode) and netc.StateSpace.__name__")
+    assert "scipy" in found["libraries"]
+
+
+@pytest.mark.parametrize("option", ["--help", "--version"])
+def test_help_and_version_read_no_netlist_module(option):
+    code = (
+        f"import contextlib, io, runpy, sys\nsys.argv = ['netc', {option!r}]\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    try:\n        runpy.run_module('netc', run_name='__main__')\n    except SystemExit:\n        pass"
+    )
+    assert _loaded_after(code) == {"libraries": [], "netlist": LIGHT_NETLIST}
+
+
+def test_check_loads_no_scipy(tmp_path):
+    """``check`` reads and reports the netlist: numpy (the plausibility checks) but neither scipy nor networkx."""
+    found = imported(tmp_path, "check", watched=["numpy", "scipy", "networkx"])
+    assert found == {"status": 0, "loaded": ["numpy"]}
