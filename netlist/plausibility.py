@@ -26,8 +26,6 @@ from collections.abc import Sequence
 from itertools import repeat
 from operator import attrgetter, call, ge
 
-import numpy as np
-
 from .diagnostics import Diagnostic, warning
 from .element_store import Elements, classes_of
 from .elements import Element, Inductor, MutualInductance
@@ -137,7 +135,12 @@ def _groups(cards: list[MutualInductance]) -> list[list[MutualInductance]]:
 
 def _smallest_eigenvalue(group: list[MutualInductance], inductors: list[Inductor]) -> float:
     """The smallest eigenvalue of N: the signs of the inductances on the diagonal, the summed coupling
-    factors off it (a coil of zero inductance has no energy and drops out)."""
+    factors off it (a coil of zero inductance has no energy and drops out).
+
+    numpy is imported here, for coupled coils only: reading a netlist (``netc check``) needs it nowhere else.
+    """
+    import numpy as np
+
     place = {e.name.lower(): i for i, e in enumerate(inductors)}
     matrix = np.diag(np.sign([e.inductance for e in inductors]))
     for k in group:

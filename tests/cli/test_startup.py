@@ -143,7 +143,20 @@ def test_help_and_version_read_no_netlist_module(option):
     assert _loaded_after(code) == {"libraries": [], "netlist": LIGHT_NETLIST}
 
 
-def test_check_loads_no_scipy(tmp_path):
-    """``check`` reads and reports the netlist: numpy (the plausibility checks) but neither scipy nor networkx."""
-    found = imported(tmp_path, "check", watched=["numpy", "scipy", "networkx"])
-    assert found == {"status": 0, "loaded": ["numpy"]}
+def test_check_loads_neither_numpy_nor_scipy(tmp_path):
+    """``check`` reads and reports the netlist, which needs no numeric library (numpy is imported for coupled
+    coils' energy test only, and by the JSON writer)."""
+    watched = ["numpy", "scipy", "networkx"]
+    assert imported(tmp_path, "check", watched=watched) == {"status": 0, "loaded": []}
+    assert imported(tmp_path, "check", "--format", "json", watched=watched) == {"status": 0, "loaded": ["numpy"]}
+
+
+def test_check_of_coupled_coils_still_tests_their_energy(tmp_path):
+    """The lazily imported numpy still runs: three coils coupled by k = -0.9 pairwise store negative energy."""
+    deck = tmp_path / "coils.cir"
+    deck.write_text("coils\nI1 0 1 1\nL1 1 0 1m\nL2 2 0 1m\nL3 3 0 1m\nR2 2 0 1\nR3 3 0 1\n"
+                    "K12 L1 L2 -0.9\nK13 L1 L3 -0.9\nK23 L2 L3 -0.9\n.end\n")  # fmt: skip
+    result = subprocess.run(
+        [sys.executable, "-m", "netc", "check", str(deck)], capture_output=True, text=True, timeout=120
+    )
+    assert result.returncode == 0 and "not positive" in result.stderr, result.stderr
