@@ -340,7 +340,6 @@ def ac(
     import numpy as np
 
     from netc.compiler import build_descriptor
-    from netc.compiler.functions import no_ac_values
     from netc.compiler.mna.delays import assemble_delayed, has_lines
     from netc.netlist import elements as el
     from netc.netlist.resistors import for_ac
@@ -367,8 +366,11 @@ def ac(
     kinds = (el.VoltageSource, el.CurrentSource)  # (a C-level scan: a big circuit has few sources)
     sources = list(compress(circuit.elements, map(isinstance, circuit.elements, repeat(kinds))))
     if sources and not any(e.ac_magnitude for e in sources):
-        message, hint = no_ac_values(sources)
+        from netc.compiler.functions import no_ac_values  # (which imports the whole model compiler)
+
         from .warning import issue
+
+        message, hint = no_ac_values(sources)
 
         issue([warning(sources[0].span, message, hint)])
     from netc.vector_forms import with_forms

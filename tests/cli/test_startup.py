@@ -160,3 +160,16 @@ def test_check_of_coupled_coils_still_tests_their_energy(tmp_path):
         [sys.executable, "-m", "netc", "check", str(deck)], capture_output=True, text=True, timeout=120
     )
     assert result.returncode == 0 and "not positive" in result.stderr, result.stderr
+
+
+def test_ac_loads_no_model_compiler(tmp_path):
+    """An AC sweep solves the MNA equations frequency by frequency: the state-space compiler (state
+    selection, minimality, transfer functions) stays unloaded, unless the no-AC-value warning needs its words."""
+    compiler = ["netc.compiler.compilation", "netc.compiler.functions", "netc.compiler.lti.model"]
+    compiler += ["netc.compiler.states.reduction"]
+    assert imported(tmp_path, "ac", "--sweep", "dec 5 1 1e4", watched=compiler) == {"status": 0, "loaded": []}
+    quiet = tmp_path / "quiet.cir"
+    quiet.write_text(RC.replace(" AC 1", ""))
+    command = [sys.executable, "-m", "netc", "ac", str(quiet), "--sweep", "dec 1 1 10"]
+    result = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0 and "no source has an AC value (V1)" in result.stderr, result.stderr
