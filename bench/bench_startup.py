@@ -20,8 +20,12 @@ source tree stays clean), which is what ``pip install`` (it compiles) gives.
 Targets: issue 20, a course circuit's ``--symbolic`` answer in 100 ms and a
 10-section RC ladder's in 1 s, whole process; issue 17, the operating point
 of 1000 transistors no slower than ngspice's; issue 22, start-up a small
-part of a 50 x 50 RC mesh's AC run. ``python -c pass`` and ``import netc``
-are the floor every command stands on. The decks are written to a temporary
+part of a 50 x 50 RC mesh's AC run. The first cases are the floor the
+commands stand on, each including the one before: the interpreter and its
+site, numpy, scipy's modules that the numeric commands import (SciPy 1.17's
+``scipy._lib._array_api`` imports numpy's lazy submodules, f2py and testing
+among them, so scipy costs more than its own modules), ``import netc`` and
+reading a netlist (``netc.load``). The decks are written to a temporary
 folder; none is kept.
 """
 
@@ -46,6 +50,12 @@ from bench.shapes import rc_mesh  # noqa: E402
 from tests.support import ngspice  # noqa: E402
 
 RC = "rc low-pass\nV1 1 0 DC 1 AC 1\nR1 1 2 1k\nC1 2 0 1u\n"
+#: the floor's imports: the scipy modules are those every numeric command imports (MNA assembly, solvers)
+FLOOR = {
+    "import numpy": "import numpy",
+    "import scipy": "import numpy, scipy.sparse, scipy.linalg, scipy.sparse.linalg, scipy.sparse.csgraph",
+    "import netc": "import netc",
+}
 COURSE_TRANSISTOR = ROOT / "samples" / "nonlinear" / "ce_amplifier.cir"
 
 
@@ -79,7 +89,10 @@ def cases() -> list[Case]:
     """The commands timed, in the order printed."""
     return [
         Case("python -c pass", ""),
+        Case("import numpy", ""),
+        Case("import scipy", ""),
         Case("import netc", ""),
+        Case("netc.load rc", "rc.cir"),
         Case("netc --help", ""),
         Case("netc --version", ""),
         Case("check rc", "rc.cir"),
@@ -101,8 +114,10 @@ def command(case: Case, folder: Path) -> list[str]:
     """The process a case runs."""
     if case.label == "python -c pass":
         return [sys.executable, "-c", "pass"]
-    if case.label == "import netc":
-        return [sys.executable, "-c", "import netc"]
+    if case.label in FLOOR:
+        return [sys.executable, "-c", FLOOR[case.label]]
+    if case.label == "netc.load rc":
+        return [sys.executable, "-c", f"import netc; netc.load({str(folder / case.deck)!r})"]
     if case.label.startswith("netc --"):
         return [sys.executable, "-m", "netc", case.label.split()[1]]
     verb = case.label.split()[0]
