@@ -160,3 +160,8 @@ def __getattr__(name: str):
     if name in _SUBMODULES:
         return importlib.import_module(f"netc.{name}")
     return _public(name)
+
+
+def __dir__() -> list[str]:
+    """The names imported on first use too, so that ``dir(netc)`` and an interpreter's completion list them."""
+    return sorted(set(globals()) | set(__all__) | _SUBMODULES)

@@ -126,6 +126,12 @@ def test_import_netc_reads_no_netlist_module_and_no_numeric_library():
     assert _loaded_after("import netc") == {"libraries": [], "netlist": LIGHT_NETLIST}
 
 
+def test_dir_lists_the_names_imported_on_first_use():
+    import netc
+
+    assert set(netc.__all__) <= set(dir(netc)) and {"api", "realize_api", "__version__"} <= set(dir(netc))
+
+
 def test_the_first_use_of_a_public_name_imports_it():
     found = _loaded_after("import netc\nassert netc.parse('t\\nR1 1 0 1\\n').elements[0].name == 'R1'")
     assert "scipy" not in found["libraries"] and "netc.netlist.circuit" in found["netlist"]
