@@ -164,3 +164,78 @@ def test_symbolic_json_reports_load_no_sympy(tmp_path, deck, command):
 @pytest.mark.parametrize("command", [["tf", "--format", "json"], ["impedance", "2", "--format", "json"]])
 def test_the_numeric_reports_load_neither_flint_nor_sympy(tmp_path, command):
     assert imported(tmp_path, *command, watched=("sympy", "flint")) == {"status": 0, "loaded": []}
+
+
+#: what ``import netc`` may load of netc.netlist: the diagnostics and limits its public exceptions and options are
+LIGHT_NETLIST = ["netc.netlist", "netc.netlist.diagnostics", "netc.netlist.lazy", "netc.netlist.limits"]
+
+
+def _loaded_after(code: str) -> dict:
+    """Run ``code`` in a fresh interpreter: the numeric libraries, lark and netc.netlist modules it loaded."""
+    probe = (
+        f"{code}\nimport json, sys\n"
+        "print(json.dumps({'libraries': sorted(m for m in ('numpy', 'scipy', 'lark', 'networkx') if m in sys.modules),"
+        " 'netlist': sorted(m for m in sys.modules if m.startswith('netc.netlist'))}))"
+    )
+    result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120, check=True)
+    return json.loads(result.stdout.splitlines()[-1])
+
+
+def test_import_netc_reads_no_netlist_module_and_no_numeric_library():
+    """The public names are imported on first use: ``import netc`` costs its exceptions and nothing else."""
+    assert _loaded_after("import netc") == {"libraries": [], "netlist": LIGHT_NETLIST}
+
+
+def test_dir_lists_the_names_imported_on_first_use():
+    import netc
+
+    assert set(netc.__all__) <= set(dir(netc)) and {"api", "realize_api", "__version__"} <= set(dir(netc))
+
+
+def test_the_first_use_of_a_public_name_imports_it():
+    found = _loaded_after("import netc\nassert netc.parse('t\\nR1 1 0 1\\n').elements[0].name == 'R1'")
+    assert "scipy" not in found["libraries"] and "netc.netlist.circuit" in found["netlist"]
+    found = _loaded_after("import netc\nassert callable(netc.realize_api.ode) and netc.StateSpace.__name__")
+    assert "scipy" in found["libraries"]
+
+
+@pytest.mark.parametrize("option", ["--help", "--version"])
+def test_help_and_version_read_no_netlist_module(option):
+    code = (
+        f"import contextlib, io, runpy, sys\nsys.argv = ['netc', {option!r}]\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    try:\n        runpy.run_module('netc', run_name='__main__')\n    except SystemExit:\n        pass"
+    )
+    assert _loaded_after(code) == {"libraries": [], "netlist": LIGHT_NETLIST}
+
+
+def test_check_loads_neither_numpy_nor_scipy(tmp_path):
+    """``check`` reads and reports the netlist, which needs no numeric library (numpy is imported for coupled
+    coils' energy test only, and by the JSON writer)."""
+    watched = ["numpy", "scipy", "networkx"]
+    assert imported(tmp_path, "check", watched=watched) == {"status": 0, "loaded": []}
+    assert imported(tmp_path, "check", "--format", "json", watched=watched) == {"status": 0, "loaded": ["numpy"]}
+
+
+def test_check_of_coupled_coils_still_tests_their_energy(tmp_path):
+    """The lazily imported numpy still runs: three coils coupled by k = -0.9 pairwise store negative energy."""
+    deck = tmp_path / "coils.cir"
+    deck.write_text("coils\nI1 0 1 1\nL1 1 0 1m\nL2 2 0 1m\nL3 3 0 1m\nR2 2 0 1\nR3 3 0 1\n"
+                    "K12 L1 L2 -0.9\nK13 L1 L3 -0.9\nK23 L2 L3 -0.9\n.end\n")  # fmt: skip
+    result = subprocess.run(
+        [sys.executable, "-m", "netc", "check", str(deck)], capture_output=True, text=True, timeout=120
+    )
+    assert result.returncode == 0 and "not positive" in result.stderr, result.stderr
+
+
+def test_ac_loads_no_model_compiler(tmp_path):
+    """An AC sweep solves the MNA equations frequency by frequency: the state-space compiler (state
+    selection, minimality, transfer functions) stays unloaded, unless the no-AC-value warning needs its words."""
+    compiler = ["netc.compiler.compilation", "netc.compiler.functions", "netc.compiler.lti.model"]
+    compiler += ["netc.compiler.states.reduction"]
+    assert imported(tmp_path, "ac", "--sweep", "dec 5 1 1e4", watched=compiler) == {"status": 0, "loaded": []}
+    quiet = tmp_path / "quiet.cir"
+    quiet.write_text(RC.replace(" AC 1", ""))
+    command = [sys.executable, "-m", "netc", "ac", str(quiet), "--sweep", "dec 1 1 10"]
+    result = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0 and "no source has an AC value (V1)" in result.stderr, result.stderr
