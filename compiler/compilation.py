@@ -23,7 +23,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from netc.compiler.lti.model import StateSpace
-from netc.compiler.lti.signals import NamedSignals
+from netc.compiler.lti.signals import CIRCUIT_NOUNS, NamedSignals
 from netc.compiler.mna.outputs import resolve_outputs
 from netc.compiler.report.terms import signed_sum
 from netc.compiler.states.explain import explain_eliminations
@@ -39,9 +39,6 @@ if TYPE_CHECKING:  # a linear circuit's compilation does not load the linearizer
     from netc.compiler.linearize import Linearization
 
 __all__ = ["Compilation", "CircuitModel", "compile_circuit", "compile_model"]
-
-#: how errors about a circuit's signals call them
-_CIRCUIT_NOUNS = {"input": "independent source", "output": "output signal", "state": "state"}
 
 
 def _storage(matrix, states: int):
@@ -90,7 +87,7 @@ class Compilation(NamedSignals):
     True
     """
 
-    nouns = _CIRCUIT_NOUNS
+    nouns = CIRCUIT_NOUNS
     owner = "the circuit"
 
     def __init__(
@@ -219,7 +216,7 @@ class CircuitModel(StateSpace):
     ``sources`` (the independent sources behind this model's inputs).
     """
 
-    nouns = _CIRCUIT_NOUNS
+    nouns = CIRCUIT_NOUNS
     owner = "the circuit"
 
     def __init__(

@@ -12,11 +12,15 @@ from __future__ import annotations
 
 from netc.netlist.diagnostics import CircuitError, suggestion
 
-__all__ = ["NamedSignals"]
+__all__ = ["CIRCUIT_NOUNS", "NamedSignals"]
 
 
 def _article(noun: str) -> str:
     return "an" if noun[:1] in "aeiou" else "a"
+
+
+#: how errors about a circuit's signals call them (the systems compiled from a circuit)
+CIRCUIT_NOUNS = {"input": "independent source", "output": "output signal", "state": "state"}
 
 
 class NamedSignals:

@@ -21,7 +21,7 @@ from functools import cached_property
 
 import numpy as np
 
-from netc.compiler.lti.signals import NamedSignals
+from netc.compiler.lti.signals import CIRCUIT_NOUNS, NamedSignals
 from netc.compiler.mna.assemble import dense_mna
 from netc.compiler.probes import node_of, probe_name, voltage, zeroed
 from netc.netlist import elements as el
@@ -266,7 +266,7 @@ def _functions(table, mna, columns: list[tuple], outputs: list[tuple], *, budget
 class _CircuitSignals(NamedSignals):
     """The inputs of a circuit, looked up (and refused) in the words the numeric compiler uses."""
 
-    nouns = {"input": "independent source", "output": "output signal", "state": "state"}
+    nouns = CIRCUIT_NOUNS
     owner = "the circuit"
 
     def __init__(self, inputs: tuple[str, ...]):
