@@ -19,34 +19,52 @@ import keyword
 import re
 from functools import cache
 
-__all__ = ["symbol_text", "expression_text", "latex", "model_latex"]
+__all__ = ["symbol_text", "expression_text", "latex", "model_latex", "sympy_literals"]
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+
+
+def sympy_literals(path: str, names: tuple[str, ...]) -> set | None:
+    """The literal values SymPy's source file ``path`` (relative to its package) binds to ``names``, read, not
+    imported: the items of each ``name = ...``, ``name += ...`` and ``name.extend(...)`` of a literal list,
+    tuple, set (``set([...])`` too) or dict (its keys). None when SymPy or the file cannot be read."""
+    spec = importlib.util.find_spec("sympy")
+    if spec is None or not spec.submodule_search_locations:
+        return None
+    found: set = set()
+    try:
+        with open(f"{spec.submodule_search_locations[0]}/{path}", encoding="utf-8") as file:
+            tree = ast.parse(file.read())
+        for node in tree.body:
+            value = None
+            if isinstance(node, ast.Assign) and any(getattr(target, "id", None) in names for target in node.targets):
+                value = node.value
+            elif isinstance(node, (ast.AugAssign, ast.AnnAssign)) and getattr(node.target, "id", None) in names:
+                value = node.value
+            elif (
+                isinstance(node, ast.Expr)
+                and isinstance(node.value, ast.Call)
+                and isinstance(node.value.func, ast.Attribute)
+                and getattr(node.value.func.value, "id", None) in names
+                and node.value.func.attr == "extend"
+            ):
+                value = node.value.args[0]
+            if isinstance(value, ast.Dict):
+                found.update(ast.literal_eval(key) for key in value.keys)
+            elif isinstance(value, ast.Call) and value.args:  # set([...])
+                found.update(ast.literal_eval(value.args[0]))
+            elif value is not None:
+                found.update(ast.literal_eval(value))
+    except (OSError, SyntaxError, ValueError, TypeError):
+        return None
+    return found
 
 
 @cache
 def _sympy_names() -> frozenset[str]:
     """The names ``from sympy import *`` binds: the literal ``__all__`` of SymPy's ``__init__.py`` and its extensions."""
-    spec = importlib.util.find_spec("sympy")
-    if spec is None or spec.origin is None:
-        return frozenset()
-    with open(spec.origin, encoding="utf-8") as file:
-        tree = ast.parse(file.read())
-    names: set[str] = {"__builtins__"}  # exec puts it in the namespace too
-    for node in tree.body:
-        if isinstance(node, ast.Assign) and any(getattr(target, "id", None) == "__all__" for target in node.targets):
-            names.update(ast.literal_eval(node.value))
-        elif isinstance(node, ast.AugAssign) and getattr(node.target, "id", None) == "__all__":
-            names.update(ast.literal_eval(node.value))
-        elif (
-            isinstance(node, ast.Expr)
-            and isinstance(node.value, ast.Call)
-            and isinstance(node.value.func, ast.Attribute)
-            and getattr(node.value.func.value, "id", None) == "__all__"
-            and node.value.func.attr == "extend"
-        ):
-            names.update(ast.literal_eval(node.value.args[0]))
-    return frozenset(names)
+    names = sympy_literals("__init__.py", ("__all__",))
+    return frozenset() if names is None else frozenset(names | {"__builtins__"})  # exec puts it in the namespace too
 
 
 @cache

@@ -17,8 +17,6 @@ shape it answers None, and SymPy writes it (``transfer_latex``).
 
 from __future__ import annotations
 
-import ast
-import importlib.util
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -26,7 +24,7 @@ from fractions import Fraction
 from functools import cache
 
 from .meanings import Power
-from .printing import latex
+from .printing import latex, sympy_literals
 
 __all__ = ["transfer_latex", "rational_latex", "symbol_latex"]
 
@@ -36,35 +34,12 @@ _NAME_WITH_DIGITS = re.compile(r"^([^\W\d_]+)(\d+)$", re.UNICODE)
 @cache
 def _special_words() -> frozenset[str] | None:
     """What SymPy's LaTeX printer writes as a Greek letter, a symbol or an accent: the literal tables of its
-    ``printing/latex.py`` and ``core/alphabets.py`` (read, not imported); None when they cannot be read."""
-    spec = importlib.util.find_spec("sympy")
-    if spec is None or not spec.submodule_search_locations:
+    ``printing/latex.py`` and ``core/alphabets.py``; None when they cannot be read."""
+    printer = sympy_literals("printing/latex.py", ("tex_greek_dictionary", "other_symbols", "modifier_dict"))
+    greek = sympy_literals("core/alphabets.py", ("greeks",))
+    if printer is None or greek is None or not printer | greek:
         return None
-    root = spec.submodule_search_locations[0]
-    words: set[str] = set()
-    try:
-        for path, wanted in (
-            (f"{root}/printing/latex.py", ("tex_greek_dictionary", "other_symbols", "modifier_dict")),
-            (f"{root}/core/alphabets.py", ("greeks",)),
-        ):
-            with open(path, encoding="utf-8") as file:
-                tree = ast.parse(file.read())
-            for node in tree.body:
-                if isinstance(node, ast.Assign) and len(node.targets) == 1:
-                    target = node.targets[0]
-                else:
-                    target = node.target if isinstance(node, ast.AnnAssign) and node.value is not None else None
-                if getattr(target, "id", None) in wanted:
-                    value = node.value
-                    if isinstance(value, ast.Dict):
-                        words.update(ast.literal_eval(key) for key in value.keys)
-                    elif isinstance(value, ast.Call) and value.args:  # set([...])
-                        words.update(ast.literal_eval(value.args[0]))
-                    else:
-                        words.update(ast.literal_eval(value))
-    except (OSError, SyntaxError, ValueError, TypeError):
-        return None
-    return frozenset(word.lower() for word in words) if words else None
+    return frozenset(word.lower() for word in printer | greek)
 
 
 @cache
