@@ -44,6 +44,17 @@ COURSE = ["diode_bias", "ce_amplifier", "differential_pair", "mos_common_source"
           "jfet_source_follower", "tank_level"]  # fmt: skip
 
 
+def _bank(title: str, supply: str, stage, tie: str, model: str, count: int) -> str:
+    """``count`` stages from ``stage(k)`` on one 12 V ``supply`` behind 10 ohm, neighbouring ``tie`` nodes
+    joined by 100 kohm, with ``model`` and ``.op``."""
+    cards = [f"A bank of {count} {title} stages on one supply", f"{supply.upper()} vin 0 12", f"RS vin {supply} 10"]
+    for k in range(1, count + 1):
+        cards += stage(k)
+        if k > 1:
+            cards.append(f"RX{k} {tie}{k - 1} {tie}{k} 100k")
+    return "\n".join([*cards, model, ".op", ".end"]) + "\n"
+
+
 def transistor_bank(count: int) -> str:
     """``count`` NPN common-emitter stages, each biased by its own divider, fed by one 12 V supply behind 10 ohm.
 
@@ -52,38 +63,22 @@ def transistor_bank(count: int) -> str:
     Jacobian is not block diagonal; each stage's gain stays moderate, so
     plain Newton converges, as in ngspice.
     """
-    cards = [f"A bank of {count} common-emitter stages on one supply", "VCC vin 0 12", "RS vin vcc 10"]
-    for k in range(1, count + 1):
-        cards += [
-            f"RB1{k} vcc b{k} 47k",
-            f"RB2{k} b{k} 0 10k",
-            f"RC{k} vcc c{k} 4.7k",
-            f"RE{k} e{k} 0 1k",
-            f"Q{k} c{k} b{k} e{k} qn",
-        ]
-        if k > 1:
-            cards.append(f"RX{k} c{k - 1} c{k} 100k")
-    cards += [".model qn NPN(IS=1f BF=120 VAF=60 RB=50 RC=2 RE=0.5 CJE=2p CJC=1p)", ".op", ".end"]
-    return "\n".join(cards) + "\n"
+    stage = lambda k: [  # noqa: E731
+        f"RB1{k} vcc b{k} 47k", f"RB2{k} b{k} 0 10k", f"RC{k} vcc c{k} 4.7k", f"RE{k} e{k} 0 1k", f"Q{k} c{k} b{k} e{k} qn"
+    ]  # fmt: skip
+    model = ".model qn NPN(IS=1f BF=120 VAF=60 RB=50 RC=2 RE=0.5 CJE=2p CJC=1p)"
+    return _bank("common-emitter", "vcc", stage, "c", model, count)
 
 
 def mosfet_bank(count: int) -> str:
     """``count`` NMOS common-source stages (level 1), each gate biased by its own divider, on one 12 V supply
     behind 10 ohm, neighbouring drains tied by 100 kohm: `transistor_bank` with MOSFETs."""
-    cards = [f"A bank of {count} common-source stages on one supply", "VDD vin 0 12", "RS vin vdd 10"]
-    for k in range(1, count + 1):
-        cards += [
-            f"RG1{k} vdd g{k} 300k",
-            f"RG2{k} g{k} 0 100k",
-            f"RD{k} vdd d{k} 10k",
-            f"RSS{k} s{k} 0 1k",
-            f"M{k} d{k} g{k} s{k} 0 nm W=20u L=2u",
-        ]
-        if k > 1:
-            cards.append(f"RX{k} d{k - 1} d{k} 100k")
-    cards += [".model nm NMOS(LEVEL=1 VTO=0.8 KP=50u LAMBDA=0.02 GAMMA=0.4 PHI=0.65 RD=5 RS=5 CBD=5f CBS=5f)",
-              ".op", ".end"]  # fmt: skip
-    return "\n".join(cards) + "\n"
+    stage = lambda k: [  # noqa: E731
+        f"RG1{k} vdd g{k} 300k", f"RG2{k} g{k} 0 100k", f"RD{k} vdd d{k} 10k", f"RSS{k} s{k} 0 1k",
+        f"M{k} d{k} g{k} s{k} 0 nm W=20u L=2u",
+    ]  # fmt: skip
+    model = ".model nm NMOS(LEVEL=1 VTO=0.8 KP=50u LAMBDA=0.02 GAMMA=0.4 PHI=0.65 RD=5 RS=5 CBD=5f CBS=5f)"
+    return _bank("common-source", "vdd", stage, "d", model, count)
 
 
 #: the environment of a timed netc process: an installed netc's, whose bytecode is written once and read after
