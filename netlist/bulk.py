@@ -29,7 +29,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import MISSING, fields
-from itertools import accumulate, chain, compress, count, repeat
+from itertools import accumulate, chain, compress, count, groupby, repeat
 from operator import is_not, itemgetter
 from typing import TYPE_CHECKING, NamedTuple
 
@@ -313,24 +313,30 @@ def block_nodes(block: PlainBlock, spelled: dict[str, str], spelling: dict[str, 
     return BlockNodes(list(first), rank[at])
 
 
-def block_objects(block: PlainBlock, spelling: dict[str, str]) -> list[Element]:
-    """The elements of ``block``'s cards, in order; ``spelling`` holds their node words (`block_nodes`).
+def block_objects(blocks: list[PlainBlock], spelling: dict[str, str]) -> list[Element]:
+    """The elements of the cards of ``blocks``, in order; ``spelling`` holds their node words (`block_nodes`).
 
     The elements are what `netc.netlist.elements.two_terminal_builder`
     builds for each card, built a column at a time: the objects of one kind
-    made together, then each field set by one C-level ``map`` over all of them.
+    made together, across all the blocks of one file (a netlist whose plain
+    cards alternate with devices has a short block between each two), then
+    each field set by one C-level ``map`` over all of them.
     """
-    rows, start, stop = block.rows, block.start, block.stop
-    names = rows.names[start:stop]
-    letters = list(map(itemgetter(0), names))
-    kinds = set(letters)
-    if len(kinds) == 1:
-        return _elements(letters[0], rows, list(range(start, stop)), spelling)
-    built: list = [None] * len(names)
-    for letter in kinds:
-        picked = [k for k, found in enumerate(letters) if found == letter]
-        made = _elements(letter, rows, [start + k for k in picked], spelling)
-        deque(map(built.__setitem__, picked, made), 0)
+    built: list[Element] = []
+    for _, run in groupby(blocks, key=lambda block: id(block.rows)):
+        run = list(run)
+        rows = run[0].rows
+        picked = list(chain.from_iterable(range(block.start, block.stop) for block in run))
+        letters = list(map(itemgetter(0), map(rows.names.__getitem__, picked)))
+        kinds = set(letters)
+        if len(kinds) == 1:
+            built += _elements(letters[0], rows, picked, spelling)
+            continue
+        made: list = [None] * len(picked)
+        for letter in kinds:
+            at = [k for k, found in enumerate(letters) if found == letter]
+            deque(map(made.__setitem__, at, _elements(letter, rows, list(map(picked.__getitem__, at)), spelling)), 0)
+        built += made
     return built
 
 

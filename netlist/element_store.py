@@ -20,9 +20,8 @@ columns is the circuit the card-by-card reading gives, element for element.
 from __future__ import annotations
 
 import threading
-from bisect import bisect_right
 from collections.abc import Sequence
-from itertools import repeat
+from itertools import chain
 from operator import itemgetter
 
 from .branch_columns import branch_columns
@@ -72,12 +71,13 @@ class Elements(Sequence):
         with self._lock:
             if self._made is None:
                 made: list[Element] = []
-                done = 0
+                done = taken = 0
                 with collector_paused():  # (many objects and no cycles: `netc.netlist.collector`)
+                    rows = block_objects([block for _, block in self._blocks], self._spelling)
                     for at, block in self._blocks:
                         made += self._objects[done:at]
-                        made += block_objects(block, self._spelling)
-                        done = at
+                        made += rows[taken : taken + len(block)]
+                        done, taken = at, taken + len(block)
                     made += self._objects[done:]
                 self._made = tuple(made)
                 self._objects, self._blocks, self._spelling, self._nodes = self._made, [], {}, []
@@ -152,12 +152,16 @@ class Elements(Sequence):
     def numbered_branches(self, number: dict[str, int], single: dict[type, str]):
         """Every branch as `netc.netlist.branch_columns.branch_columns` gives it, with the numbers of its nodes.
 
+        The objects' branches are read in one pass and the blocks' in
+        another (their nodes numbered from their `netc.netlist.bulk.BlockNodes`,
+        each distinct word once), then merged into netlist order: a netlist
+        whose plain cards alternate with devices has as many runs as devices.
+
         Returns
         -------
-        (index, pos, neg, roles, a, b) : ``pos`` and ``neg`` give each node in
-            the circuit's spelling when read (a block's are looked up then: a
-            message reads a few); ``a`` and ``b`` are ``number`` of them, as
-            int64 arrays (a block's from its `netc.netlist.bulk.BlockNodes`)
+        (index, pos, neg, roles, a, b) : lists of the element indices, the
+            nodes in the circuit's spelling and the roles, and ``number`` of
+            the nodes as int64 arrays
 
         Raises
         ------
@@ -166,65 +170,32 @@ class Elements(Sequence):
         """
         import numpy as np
 
-        spelled = self._spelling
-        nodes_of_blocks = iter(self._nodes)
-        index: list[int] = []
-        roles: list = []
-        pos = _Spelled(spelled)
-        neg = _Spelled(spelled)
-        ends: tuple[list, list] = ([], [])
-        for offset, part in self._segments():
-            if type(part) is PlainBlock:
-                rows, start, stop = part.rows, part.start, part.stop
-                pos.add(rows.n_pos[start:stop], words=True)
-                neg.add(rows.n_neg[start:stop], words=True)
-                words, codes = next(nodes_of_blocks)
-                numbers = np.fromiter(map(number.__getitem__, map(spelled.__getitem__, words)), np.int64, len(words))
-                ends[0].append(numbers[codes[0::2]])
-                ends[1].append(numbers[codes[1::2]])
-                letters = list(map(itemgetter(0), rows.names[start:stop]))
-                index += range(offset, offset + len(part))
-                if len(set(letters)) == 1:
-                    roles += repeat(_BLOCK_ROLES[letters[0]], len(letters))
-                else:
-                    roles += map(_BLOCK_ROLES.__getitem__, letters)
-            else:
-                columns = branch_columns(part, single)
-                pos.add(columns[1], words=False)
-                neg.add(columns[2], words=False)
-                index += [offset + k for k in columns[0]]
-                roles += columns[3]
-                for found, nodes in zip(ends, columns[1:3]):
-                    found.append(np.fromiter(map(number.__getitem__, nodes), np.int64, len(nodes)))
-        a, b = (np.concatenate(found) if found else np.zeros(0, np.int64) for found in ends)
-        return index, pos, neg, roles, a, b
+        index, pos, neg, roles = branch_columns(self._objects, single)  # (index: among the objects)
+        a, b = (np.fromiter(map(number.__getitem__, nodes), np.int64, len(nodes)) for nodes in (pos, neg))
+        if not self._blocks:
+            return index, pos, neg, roles, a, b
+        spelled, blocks = self._spelling, [block for _, block in self._blocks]
+        sizes = np.fromiter(map(len, blocks), np.int64, len(blocks))
+        before = np.concatenate(([0], np.cumsum(sizes)))  # the blocks' cards before each block
+        at = np.fromiter(map(itemgetter(0), self._blocks), np.int64, len(blocks))
+        shift = before[np.searchsorted(at, np.arange(len(self._objects)), side="right")]
+        place = np.concatenate((np.repeat(at, sizes) + np.arange(before[-1]), (np.asarray(index, np.int64) +
+                                shift[index]) if index else np.zeros(0, np.int64)))  # fmt: skip
+        words = list(chain.from_iterable(map(itemgetter(0), self._nodes)))
+        numbers = np.fromiter(map(number.__getitem__, map(spelled.__getitem__, words)), np.int64, len(words))
+        counts = np.fromiter((len(nodes.words) for nodes in self._nodes), np.int64, len(blocks))
+        offsets = np.repeat(np.cumsum(counts) - counts, 2 * sizes)  # (each block's words come after the blocks' before)
+        codes = np.concatenate([nodes.codes for nodes in self._nodes]) + offsets
 
+        def column(name: str):
+            return chain.from_iterable(getattr(block.rows, name)[block.start : block.stop] for block in blocks)
 
-class _Spelled:
-    """Node names by branch: the blocks' words looked up in ``spelled`` when read, the others as they are."""
-
-    __slots__ = ("names", "spelled", "starts", "stops")
-
-    def __init__(self, spelled: dict[str, str]):
-        self.names: list[str] = []
-        self.spelled = spelled
-        self.starts: list[int] = []
-        self.stops: list[int] = []
-
-    def add(self, names: list[str], *, words: bool) -> None:
-        """Append the nodes of some branches: ``words`` as written in a block, else in the circuit's spelling."""
-        if words:
-            self.starts.append(len(self.names))
-            self.stops.append(len(self.names) + len(names))
-        self.names += names
-
-    def __len__(self) -> int:
-        return len(self.names)
-
-    def __getitem__(self, k: int) -> str:
-        name = self.names[k]
-        run = bisect_right(self.starts, k) - 1
-        return self.spelled[name] if run >= 0 and k < self.stops[run] else name
+        order = np.argsort(place, kind="stable")
+        merged = order.tolist()
+        pos, neg = ([*map(spelled.__getitem__, column(end)), *nodes] for end, nodes in (("n_pos", pos), ("n_neg", neg)))
+        roles = [*map(_BLOCK_ROLES.__getitem__, map(itemgetter(0), column("names"))), *roles]
+        a, b = (np.concatenate((numbers[codes[end::2]], nodes))[order] for end, nodes in ((0, a), (1, b)))
+        return place[order].tolist(), *(list(map(whole.__getitem__, merged)) for whole in (pos, neg, roles)), a, b
 
 
 def classes_of(elements) -> set[type]:
