@@ -9,10 +9,13 @@ Prints times, the agreement and the load average; asserts nothing. Run:
 
 Targets (issue 17): a course transistor circuit's operating point in at most
 20 ms in-process (``netc.parse`` and ``netc.operating_point`` after the
-imports; minimum, median and maximum of ``--repeat`` runs), and the
-operating point of a circuit with 1000 transistors no slower than ngspice's
-``.op``, whole process (start-up, parsing, solving, output), median of
-``--repeat`` runs (`transistor_bank`, `mosfet_bank`). Before timing,
+imports; minimum, median and maximum of ``--repeat`` runs; with the
+linearized model, `bench.bench_linearize`), and the operating point of a
+circuit with 1000 transistors no slower than ngspice's ``.op``
+(`transistor_bank`, `mosfet_bank`): netc's parse, build and operating point
+in-process (median of at least 9 runs, after the imports and one warm-up)
+against ngspice's whole process, and both whole processes (start-up,
+parsing, solving, output; median of ``--repeat`` runs). Before timing,
 netc's answer on each bank is compared with ngspice's.
 
 netc's processes run as an installed netc does: with its modules' bytecode
@@ -176,6 +179,9 @@ def _time_bank(name: str, text: str, *, repeat: int, steps: bool) -> None:
     print(f"  netc op      {netc_time:7.3f} s  {netc_peak:6.0f} MiB")
     print(f"  ngspice .op  {spice_time:7.3f} s  {spice_peak:6.0f} MiB")
     print(f"  ngspice / netc = {spice_time / netc_time:.2f}")
+    _, inside, _ = in_process(text, repeat=max(repeat, 9))
+    print(f"  netc parse + build + op in-process {inside:7.3f} s (median of {max(repeat, 9)}); "
+          f"ngspice .op whole process / netc in-process = {spice_time / inside:.2f}")
     if found:
         print(f"netc op on the {name}, step by step in a fresh process (processor time), load {load()}")
         print(f"  {'python -c pass (the interpreter, wall)':66s} {1e3 * startup(repeat=repeat):7.1f} ms")
