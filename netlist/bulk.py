@@ -29,7 +29,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import MISSING, fields
-from itertools import accumulate, chain, compress, count, groupby, repeat
+from itertools import accumulate, chain, compress, groupby, repeat
 from operator import is_not, itemgetter
 from typing import TYPE_CHECKING, NamedTuple
 
@@ -51,7 +51,6 @@ __all__ = [
     "plain_lines",
     "dissolved",
     "STRUCTURE_WORDS",
-    "BlockNodes",
     "block_nodes",
     "block_objects",
     "element_counter",
@@ -268,41 +267,19 @@ def element_counter(items: list):
     return lambda a, b: b - a + extra[b] - extra[a]
 
 
-class BlockNodes(NamedTuple):
-    """The nodes of a block's cards: each distinct word, in order of first appearance, and which one each end is.
-
-    ``codes[2k]`` and ``codes[2k + 1]`` are the positions in ``words`` of the
-    n+ and n- words of the block's row k (an int64 array).
-    """
-
-    words: list[str]
-    codes: np.ndarray
-
-
-def block_nodes(block: PlainBlock, spelled: dict[str, str], spelling: dict[str, str],
-                ground: frozenset[str]) -> BlockNodes:  # fmt: skip
+def block_nodes(block: PlainBlock, spelled: dict[str, str], spelling: dict[str, str], ground: frozenset[str]) -> None:
     """Add the node words of ``block``'s cards to the flattener's spellings, in the order the per-card loop meets them.
 
     ``spelled`` maps each node word met so far to the circuit's spelling of
     it, ``spelling`` each lower-case name to that spelling: the first word
     met of the name, ``0`` for the names in ``ground``. This is the
     flattener's ``canon`` of each new word (`netc.netlist.subcircuits`), in
-    one loop, so that the circuit's nodes come in the same order. The
-    returned `BlockNodes` say which word each end of each card is, found in
-    the same pass over the words, so that the topology numbers the nodes
-    of the block without reading a word again
-    (`netc.netlist.element_store.Elements.numbered_branches`).
+    one loop over the block's distinct words, so that the circuit's nodes
+    come in the same order.
     """
-    import numpy as np
-
     rows, start, stop = block.rows, block.start, block.stop
-    first: dict[str, int] = {}  # word -> where in the run of ends it first comes
-    ends = chain.from_iterable(zip(rows.n_pos[start:stop], rows.n_neg[start:stop]))
-    at = np.fromiter(map(first.setdefault, ends, count()), np.int64, 2 * (stop - start))
-    rank = np.zeros(len(at), np.int64)
-    rank[np.fromiter(first.values(), np.int64, len(first))] = np.arange(len(first))
     find = spelling.get
-    for word in first:
+    for word in dict.fromkeys(chain.from_iterable(zip(rows.n_pos[start:stop], rows.n_neg[start:stop]))):
         if word in spelled:
             continue
         key = word.lower()
@@ -310,7 +287,6 @@ def block_nodes(block: PlainBlock, spelled: dict[str, str], spelling: dict[str, 
         if found is None:
             found = spelling[key] = "0" if key in ground else word
         spelled[word] = found
-    return BlockNodes(list(first), rank[at])
 
 
 def block_objects(blocks: list[PlainBlock], spelling: dict[str, str]) -> list[Element]:

@@ -25,7 +25,7 @@ from itertools import chain
 from operator import itemgetter
 
 from .branch_columns import branch_columns
-from .bulk import BULK_KINDS, BlockNodes, PlainBlock, block_objects
+from .bulk import BULK_KINDS, PlainBlock, block_objects
 from .collector import collector_paused
 from .elements import Element
 from .kinds import KIND_NAMED
@@ -54,14 +54,12 @@ class Elements(Sequence):
     objects : the elements made one by one, in netlist order
     blocks : each block with the number of ``objects`` that come before it, in order
     spelling : node word as written -> the circuit's spelling; holds every node word of the blocks
-    nodes : the nodes of each block (`netc.netlist.bulk.block_nodes`), in the order of ``blocks``
     """
 
-    __slots__ = ("_objects", "_blocks", "_spelling", "_nodes", "_made", "_lock", "_classes")
+    __slots__ = ("_objects", "_blocks", "_spelling", "_made", "_lock", "_classes")
 
-    def __init__(self, objects: list[Element], blocks: list[tuple[int, PlainBlock]], spelling: dict[str, str],
-                 nodes: list[BlockNodes]):  # fmt: skip
-        self._objects, self._blocks, self._spelling, self._nodes = objects, blocks, spelling, nodes
+    def __init__(self, objects: list[Element], blocks: list[tuple[int, PlainBlock]], spelling: dict[str, str]):
+        self._objects, self._blocks, self._spelling = objects, blocks, spelling
         self._made: tuple[Element, ...] | None = None
         self._classes: set[type] | None = None
         self._lock = threading.Lock()
@@ -80,7 +78,7 @@ class Elements(Sequence):
                         done, taken = at, taken + len(block)
                     made += self._objects[done:]
                 self._made = tuple(made)
-                self._objects, self._blocks, self._spelling, self._nodes = self._made, [], {}, []
+                self._objects, self._blocks, self._spelling = self._made, [], {}
             return self._made
 
     def __len__(self) -> int:
@@ -153,9 +151,8 @@ class Elements(Sequence):
         """Every branch as `netc.netlist.branch_columns.branch_columns` gives it, with the numbers of its nodes.
 
         The objects' branches are read in one pass and the blocks' in
-        another (their nodes numbered from their `netc.netlist.bulk.BlockNodes`,
-        each distinct word once), then merged into netlist order: a netlist
-        whose plain cards alternate with devices has as many runs as devices.
+        another, then merged into netlist order: a netlist whose plain cards
+        alternate with devices has as many blocks as devices.
 
         Returns
         -------
@@ -181,20 +178,17 @@ class Elements(Sequence):
         shift = before[np.searchsorted(at, np.arange(len(self._objects)), side="right")]
         place = np.concatenate((np.repeat(at, sizes) + np.arange(before[-1]), (np.asarray(index, np.int64) +
                                 shift[index]) if index else np.zeros(0, np.int64)))  # fmt: skip
-        words = list(chain.from_iterable(map(itemgetter(0), self._nodes)))
-        numbers = np.fromiter(map(number.__getitem__, map(spelled.__getitem__, words)), np.int64, len(words))
-        counts = np.fromiter((len(nodes.words) for nodes in self._nodes), np.int64, len(blocks))
-        offsets = np.repeat(np.cumsum(counts) - counts, 2 * sizes)  # (each block's words come after the blocks' before)
-        codes = np.concatenate([nodes.codes for nodes in self._nodes]) + offsets
 
         def column(name: str):
             return chain.from_iterable(getattr(block.rows, name)[block.start : block.stop] for block in blocks)
 
         order = np.argsort(place, kind="stable")
         merged = order.tolist()
-        pos, neg = ([*map(spelled.__getitem__, column(end)), *nodes] for end, nodes in (("n_pos", pos), ("n_neg", neg)))
+        spelt = [list(map(spelled.__getitem__, column(end))) for end in ("n_pos", "n_neg")]
+        a, b = (np.concatenate((np.fromiter(map(number.__getitem__, nodes), np.int64, len(nodes)), whole))[order]
+                for nodes, whole in zip(spelt, (a, b)))  # fmt: skip
+        pos, neg = ([*nodes, *whole] for nodes, whole in zip(spelt, (pos, neg)))
         roles = [*map(_BLOCK_ROLES.__getitem__, map(itemgetter(0), column("names"))), *roles]
-        a, b = (np.concatenate((numbers[codes[end::2]], nodes))[order] for end, nodes in ((0, a), (1, b)))
         return place[order].tolist(), *(list(map(whole.__getitem__, merged)) for whole in (pos, neg, roles)), a, b
 
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from .bulk import BlockNodes, PlainBlock, block_nodes, element_counter
+from .bulk import PlainBlock, block_nodes, element_counter
 from .conditionals import Conditional, every_item, taken
 from .devices import BEHAVIOURAL_KINDS, DEVICE_KINDS, build_behavioural, build_device
 from .diagnostics import Diagnostic, LimitError, NetlistError, Span, error, warning
@@ -205,7 +205,6 @@ class _Flattener:
         self.spelled: dict[str, str] = {}
         self.elements: list[Element] = []
         self.blocks: list[tuple[int, PlainBlock]] = []  # each block of plain cards, after how many of ``elements``
-        self.block_nodes: list[BlockNodes] = []  # the nodes of each block
         self.instances: list[str] = []
         self.failed: set = set()
         self.warned: set = set()
@@ -448,7 +447,7 @@ class _Flattener:
     def block(self, block: PlainBlock) -> None:
         """A block of the top level's plain cards: its nodes spelled now, its elements (what the common top-level
         card above builds) kept as columns in their place (`netc.netlist.element_store.Elements`)."""
-        self.block_nodes.append(block_nodes(block, self.spelled, self.spelling, GROUND_NAMES))
+        block_nodes(block, self.spelled, self.spelling, GROUND_NAMES)
         self.blocks.append((len(self.elements), block))
 
     def _local(self, pins: dict[str, str], prefix: str):
@@ -495,5 +494,5 @@ def flatten(top: Definition, targets: dict[int, Definition], global_nodes: froze
     models = list(flattener.models.values())
     elements = flattener.elements
     if flattener.blocks:
-        elements = Elements(elements, flattener.blocks, flattener.spelled, flattener.block_nodes)
+        elements = Elements(elements, flattener.blocks, flattener.spelled)
     return elements, flattener.spelling, flattener.instances, scope, models, trees
