@@ -295,7 +295,8 @@ def _check_columns(circuit: Circuit) -> list[Diagnostic] | None:
     conducting = np.isin(role, [codes[r] for r in CONDUCTING if r in codes])
     edges = coo_matrix((np.ones(int(conducting.sum())), (a[conducting], b[conducting])), shape=(size, size))
     _, labels = connected_components(edges, directed=False)
-    if len(np.unique(labels[touched])) > 1:
+    labels = labels[touched]
+    if labels.size and (labels != labels[0]).any():  # (more than one component: a part cut off)
         return None
     counts = np.bincount(a, minlength=size) + np.bincount(b, minlength=size)
     lonely = (counts == 1) & (np.arange(size) != 0)

@@ -33,7 +33,8 @@ class Pattern:
     def __init__(self, size: int, rows: np.ndarray, cols: np.ndarray):
         rows, cols = np.asarray(rows, dtype=np.int64).ravel(), np.asarray(cols, dtype=np.int64).ravel()
         keep = (rows >= 0) & (cols >= 0)
-        keys = np.unique(cols[keep] * size + rows[keep])
+        keys = np.sort(cols[keep] * size + rows[keep])
+        keys = keys[np.concatenate(([True], keys[1:] != keys[:-1]))]  # (np.unique's hashing is many times slower)
         self.size = size
         self.keys = keys  # col * n + row of each slot, sorted: the CSC order
         self.rows = keys % size
