@@ -10,6 +10,7 @@ unknowns, in netlist order, and the series resistances their conductances.
 from __future__ import annotations
 
 import math
+from operator import attrgetter
 
 import numpy as np
 
@@ -56,12 +57,12 @@ def build_system(circuit: Circuit, *, options: Options | None = None) -> Nonline
     """
     options = options_of(circuit) if options is None else options
     index = Unknowns(circuit, nonlinear=True)
-    _check_resistors(circuit)
+    _check_resistors(circuit, index)
     stamp = Stamp()
     for cls in index.kinds:
         if not KIND_NAMED[cls.kind].nonlinear:
             stamp.extend(STAMPS[cls.kind](index.of(cls), index))
-    devices = [e for e in circuit.elements if isinstance(e, (Diode, Bjt, Mosfet, Jfet))]
+    devices = index.of(Diode, Bjt, Mosfet, Jfet)
     parameters, diagnostics = resolve_models(circuit, devices, options)
     model_of = {id(device): model for device, model in zip(devices, parameters)}
     built = {}
@@ -107,8 +108,14 @@ def build_system(circuit: Circuit, *, options: Options | None = None) -> Nonline
     )
 
 
-def _check_resistors(circuit: Circuit) -> None:
-    """Refuse a zero resistance and a non-finite value (every one named), in one pass over the elements."""
+def _check_resistors(circuit: Circuit, index: Unknowns) -> None:
+    """Refuse a zero resistance and a non-finite value (every one named, in netlist order).
+
+    Each class's values are tested at once (`_clean`); only a circuit that
+    fails takes the pass over the elements that names them.
+    """
+    if all(_clean(cls, index.of(cls)) for cls in index.kinds if cls.value_field is not None):
+        return
     shorts, infinite = [], []
     for e in circuit.elements:
         if isinstance(e, Resistor) and e.resistance == 0:
@@ -119,6 +126,15 @@ def _check_resistors(circuit: Circuit) -> None:
             infinite.append(error(e.span, f"{e.name} has a non-finite value"))
     if shorts or infinite:
         raise CircuitError(*shorts, *infinite)
+
+
+def _clean(cls: type, members: list) -> bool:
+    """Whether every value of ``members`` (all of class ``cls``) is a finite float, and a resistor's not zero."""
+    try:
+        values = np.fromiter(map(attrgetter(cls.value_field), members), float, len(members))
+    except (TypeError, ValueError):  # a value that is not a float (None...): the pass over the elements decides
+        return False
+    return bool(np.isfinite(values).all()) and (cls is not Resistor or bool(values.all()))
 
 
 def _triplets(entries) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -175,8 +191,9 @@ def _internal_nodes(devices, built, first: int) -> dict[str, int]:
     for kind, (members, params) in built.items():
         present = params.internal
         roles = [role for role in DEVICE_MODULES[kind].TOPOLOGY.nodes if role.startswith("#")]
-        for k, device in enumerate(members):
-            masks[id(device)] = [role for role in roles if present[role][k]]
+        columns = [np.broadcast_to(np.asarray(present[role], dtype=bool), len(members)).tolist() for role in roles]
+        for device, flags in zip(members, zip(*columns)):
+            masks[id(device)] = [role for role, flag in zip(roles, flags) if flag]
     internal = {}
     for device in devices:
         for role in masks[id(device)]:
@@ -185,16 +202,18 @@ def _internal_nodes(devices, built, first: int) -> dict[str, int]:
 
 
 def _node_indices(kind: str, members, params, index: Unknowns, internal: dict[str, int]) -> np.ndarray:
+    """Each instance's unknown at each node role of its topology: a terminal's node, an internal node's own
+    unknown, or, where a device has no such internal node, the terminal's."""
     roles = DEVICE_MODULES[kind].TOPOLOGY.nodes
-    terminals = TERMINALS[kind]
+    terminal = {role: list(map(index.node, map(attrgetter(attribute), members)))
+                for role, attribute in zip(roles, TERMINALS[kind])}  # fmt: skip
     nodes = np.empty((len(members), len(roles)), dtype=np.int64)
-    for k, device in enumerate(members):
-        terminal = {role: index.node(getattr(device, attribute)) for role, attribute in zip(roles, terminals)}
-        for j, role in enumerate(roles):
-            if role.startswith("#"):
-                nodes[k, j] = internal.get(f"{device.name}{role}", terminal[role[1:]])
-            else:
-                nodes[k, j] = terminal[role]
+    names = [device.name for device in members]
+    for j, role in enumerate(roles):
+        if role.startswith("#"):
+            nodes[:, j] = [internal.get(f"{name}{role}", at) for name, at in zip(names, terminal[role[1:]])]
+        else:
+            nodes[:, j] = terminal[role]
     return nodes
 
 
