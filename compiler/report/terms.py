@@ -49,6 +49,8 @@ __all__ = [
 
 #: the significant digits of every number a report shows
 DIGITS = 10
+#: `number`'s format specification, built once (a report may write tens of thousands of numbers)
+_FORMAT = f".{DIGITS}g"
 
 
 def number(x: float) -> str:
@@ -57,7 +59,7 @@ def number(x: float) -> str:
     >>> number(2 ** 0.5), number(-0.0), number(1e-6), number(50000000.00000017)
     ('1.414213562', '0', '1e-06', '50000000')
     """
-    text = f"{x:.{DIGITS}g}"
+    text = format(x, _FORMAT)
     return "0" if text in ("-0", "0") else text
 
 
