@@ -223,16 +223,24 @@ def _device(card: Card) -> ElementCard | None:
     """The record of a device card of clean words (see the module docstring), or None."""
     text = card.text
     kind, count = _DEVICES[text[0].upper()]
-    if any(char in text for char in "(),{}'\"") or not _plain(text):
+    if not _BRACKETS.isdisjoint(text) or not _plain(text):
         return None
-    words = [(match[0], match.start()) for match in _WORD.finditer(text)]
-    if len(words) < count + 2 or any("=" in word for word, _ in words[: count + 1]):
+    words = text.split()  # (spaces only: `_other` sent a card with other white space to the grammar)
+    if len(words) < count + 2:
         return None
+    at = 0
+    for word in words[: count + 1]:  # each word's place: the next place it is found
+        at = text.find(word, at) + len(word)
+    if "=" in text[:at]:
+        return None
+    named = _PARAMS[kind.name]
     positional, params, off = [], [], False
-    for word, at in words[count + 1 :]:
+    for word in words[count + 1 :]:
+        start = at = text.find(word, at)
+        at += len(word)
         if "=" in word:
             key, _, written = word.partition("=")
-            param = next((p for p in kind.params if p.name == key.lower()), None)
+            param = named.get(key.lower())
             if param is None or param.name == "off" or param.ignored or param.count != (1, 1) or not written:
                 return None
             value = _word_value(written, param.quantity)
@@ -249,12 +257,18 @@ def _device(card: Card) -> ElementCard | None:
                 value = _word_value(word, "ratio")
                 if value is None:
                     return None
-            positional.append(Positional((word, value, card.span_at(at))))
+            positional.append(Positional((word, value, card.span_at(start))))
     if not positional:  # no model name: the grammar's error says so
         return None
     fields = (("positional", tuple(positional)), *((("off", True),) if off else ()), *params)
-    nodes = tuple(sys.intern(word) for word, _ in words[1 : count + 1])
-    return ElementCard(kind.name, words[0][0], nodes, fields, (), card[1:4])
+    nodes = tuple(map(sys.intern, words[1 : count + 1]))
+    return ElementCard(kind.name, words[0], nodes, fields, (), card[1:4])
+
+
+#: the characters that make a device card the grammar's
+_BRACKETS = frozenset("(),{}'\"")
+#: each device kind's parameters by name (the first of a name, as a search of ``kind.params`` finds it)
+_PARAMS = {kind.name: {p.name: p for p in reversed(kind.params)} for kind, _ in _DEVICES.values()}
 
 
 #: the device model types (``NPN``...), upper case
