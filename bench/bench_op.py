@@ -180,8 +180,10 @@ def _time_bank(name: str, text: str, *, repeat: int, steps: bool) -> None:
     print(f"  ngspice .op  {spice_time:7.3f} s  {spice_peak:6.0f} MiB")
     print(f"  ngspice / netc = {spice_time / netc_time:.2f}")
     _, inside, _ = in_process(text, repeat=max(repeat, 9))
-    print(f"  netc parse + build + op in-process {inside:7.3f} s (median of {max(repeat, 9)}); "
-          f"ngspice .op whole process / netc in-process = {spice_time / inside:.2f}")
+    print(
+        f"  netc parse + build + op in-process {inside:7.3f} s (median of {max(repeat, 9)}); "
+        f"ngspice .op whole process / netc in-process = {spice_time / inside:.2f}"
+    )
     if found:
         print(f"netc op on the {name}, step by step in a fresh process (processor time), load {load()}")
         print(f"  {'python -c pass (the interpreter, wall)':66s} {1e3 * startup(repeat=repeat):7.1f} ms")
