@@ -49,7 +49,9 @@ def test_the_packed_sources_take_the_waves_values_to_the_last_bit():
     for t in times:
         values_into(table.arrays, float(t), u)
         assert np.array_equal(u, signals.at(float(t))), t
-        assert np.array_equal(u, signals.values([t])[:, 0]), t
+        # the vectorized `values` may take numpy's SIMD sin and exp, which differ from libm's by an ulp of
+        # the waves' terms (a few volts): 1e-14 V is some ten of those
+        np.testing.assert_allclose(u, signals.values([t])[:, 0], rtol=0, atol=1e-14, err_msg=t)
 
 
 def test_a_wave_the_table_does_not_know_keeps_the_python_loop():
