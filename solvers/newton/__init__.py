@@ -36,7 +36,7 @@ from .failure import not_converged, structurally_singular
 from .homotopy import search
 from .linear import LinearSolver, Singular
 
-__all__ = ["operating_point", "BiasPoint", "DeviceBias", "imbalance"]
+__all__ = ["operating_point", "operating_unknowns", "BiasPoint", "DeviceBias", "imbalance"]
 
 _POLISH = 8  # plain Newton iterations after SPICE's convergence, at most
 _BALANCE = 1e-6  # each equation's accepted imbalance, relative to its terms
@@ -64,6 +64,21 @@ def operating_point(system: NonlinearSystem, *, compiled: bool = True) -> BiasPo
     >>> round(op["v(2)"], 6), op.devices[0].region
     (0.692888, 'forward')
     """
+    x, at, found = _solve(system, compiled)
+    return bias_point(system, x, at.evaluations, strategy=found.attempts[-1].name, iterations=found.iterations)
+
+
+def operating_unknowns(system: NonlinearSystem, *, compiled: bool = True) -> np.ndarray:
+    """The unknowns at `operating_point`'s answer, without its report (a transient starts from them alone).
+
+    The same search, polish and balance test, and the same `CircuitError`
+    where they fail; only the signals and device reports are not built.
+    """
+    return _solve(system, compiled)[0]
+
+
+def _solve(system: NonlinearSystem, compiled: bool):
+    """The search and the polish: the unknowns, their `Balance` and the `Search`; raises where they fail."""
     refused = structurally_singular(system)
     if refused is not None:
         raise refused
@@ -73,7 +88,7 @@ def operating_point(system: NonlinearSystem, *, compiled: bool = True) -> BiasPo
         last = found.attempts[-1].last
         x, balanced, at = _polish(system, found.state.x, solver, last.balance if last is not None else None)
         if balanced <= 1.0:
-            return bias_point(system, x, at.evaluations, strategy=found.attempts[-1].name, iterations=found.iterations)
+            return x, at, found
         found.attempts[-1].converged = False
         found.attempts[-1].reached += ", but the currents do not balance there"
     raise not_converged(system, found)

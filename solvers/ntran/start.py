@@ -18,7 +18,7 @@ import numpy as np
 
 from netc.compiler.nonlinear import NonlinearSystem
 from netc.netlist import elements as el
-from netc.solvers.newton import operating_point
+from netc.solvers.newton import operating_unknowns
 
 from .dynamics import Dynamics
 from .point import Point
@@ -45,8 +45,7 @@ def initial_point(dynamics: Dynamics, u0: np.ndarray, *, uic: bool) -> Point:
         point = _point_at(system, dynamics, x)
         _capacitor_ics(system, dynamics, point, node)
         return point
-    op = operating_point(_held_system(system, u0, held))
-    return _point_at(system, dynamics, op.unknowns)
+    return _point_at(system, dynamics, operating_unknowns(_held_system(system, u0, held)))
 
 
 def _held_system(system: NonlinearSystem, u0: np.ndarray, held: dict[int, float]) -> NonlinearSystem:
