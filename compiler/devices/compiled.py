@@ -20,13 +20,21 @@ The settings:
 
 ``fastmath`` is off: the results must be ngspice's to the last digits the
 tests ask for, and reassociation would change them.
+
+`inlined` is `kernel` with ``inline="always"``, for the small functions that
+take a device group's tuples of arrays (`netc.solvers.newton.kernels`): a
+call passes every array of its tuples by value (a MOSFET group's are some
+thirty arrays), which cost a microsecond a Newton iteration; inlined into its
+caller at numba's level, it passes nothing. The arithmetic is the same.
 """
 
 from __future__ import annotations
 
 import numba
 
-__all__ = ["kernel"]
+__all__ = ["kernel", "inlined"]
 
 #: the decorator of every compiled device function
 kernel = numba.njit(cache=True, error_model="numpy", nogil=True)
+#: `kernel`, inlined into its callers (for the functions that take the groups' tuples)
+inlined = numba.njit(cache=True, error_model="numpy", nogil=True, inline="always")

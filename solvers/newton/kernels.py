@@ -42,7 +42,7 @@ from __future__ import annotations
 import numpy as np
 
 from netc.compiler.devices import bjt, diode, jfet, mos1
-from netc.compiler.devices.compiled import kernel
+from netc.compiler.devices.compiled import inlined, kernel
 from netc.compiler.nonlinear.kernels import settled, small_step, stamp
 from netc.solvers.newton.linear import SOLVED, dense_solve
 from netc.solvers.newton.refactor import factor_solve
@@ -71,14 +71,14 @@ def control_voltages_into(at, x, nodes, plus, minus):
             at[n, k] = (x[a] if a >= 0 else 0.0) - (x[b] if b >= 0 else 0.0)
 
 
-@kernel
+@inlined
 def controls_into(groups, outs, x):
     """Every group's ``at``: its controls at the unknowns ``x``."""
     for g in range(len(groups)):
         control_voltages_into(outs[g][8], x, groups[g][2], groups[g][3], groups[g][4])
 
 
-@kernel
+@inlined
 def _clear_bjt(out):
     """Zero a BJT evaluation's arrays: its kernel writes only the entries that can be non-zero."""
     out[2][:] = 0.0
@@ -88,7 +88,7 @@ def _clear_bjt(out):
     out[6][:] = 0.0
 
 
-@kernel
+@inlined
 def limit_and_evaluate(group, work, out, gmin):
     """Limit the step from ``work``'s controls to ``out``'s ``at`` and evaluate the group there (its kind's kernel),
     for a transient's Newton iteration: a MOSFET's ``small_signal`` and ``.op`` vectors but ``von`` are not written."""
@@ -111,7 +111,7 @@ def limit_and_evaluate(group, work, out, gmin):
                                  vectors)  # fmt: skip
 
 
-@kernel
+@inlined
 def limit(group, work, out):
     """``out``'s ``v`` and ``limited``: the step from ``work``'s controls to ``out``'s ``at``, limited."""
     kind, table = group[0], group[1]
@@ -128,7 +128,7 @@ def limit(group, work, out):
         jfet._limits(at, last_v, table, v, limited)
 
 
-@kernel
+@inlined
 def evaluate(group, out, gmin):
     """``out``'s evaluation at its controls ``v`` (its kind's kernel)."""
     kind, table = group[0], group[1]
@@ -145,7 +145,7 @@ def evaluate(group, out, gmin):
         jfet._evaluations(v, table, gmin, current, conductance, charge, capacitance, vectors)
 
 
-@kernel
+@inlined
 def dc_load(groups, works, outs, base_data, base_rhs, gmin, first, held, diagonal, diagonal_slots):
     """One operating-point Newton system (`netc.solvers.newton.iteration`'s ``_load``): ``(data, rhs, limited)``.
 

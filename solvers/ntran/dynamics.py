@@ -236,20 +236,28 @@ def _integrate_meyer(charge, capacitance, q0, c0, v, v0, meyer):
 def integrate_meyer_into(q, cap, charge, capacitance, q0, c0, v, v0, meyer):
     """``q`` and ``cap``: ``charge`` and ``capacitance``, except that on the Meyer branches the capacitance is
     the mean of both points' and the charge ``q0`` plus that mean times the controls' change since ``v0``."""
+    _copy(q, charge)  # every branch copied first (all of a diode's), then the Meyer branches written over
+    _copy(cap, capacitance)
     count, charges, controls = capacitance.shape
-    for n in range(count):
-        for b in range(charges):
-            if meyer[b]:
-                change = 0.0
-                for k in range(controls):
-                    mean = 0.5 * (capacitance[n, b, k] + c0[n, b, k])
-                    cap[n, b, k] = mean
-                    change += mean * (v[n, k] - v0[n, k])
-                q[n, b] = q0[n, b] + change
-            else:
-                for k in range(controls):
-                    cap[n, b, k] = capacitance[n, b, k]
-                q[n, b] = charge[n, b]
+    for b in range(charges):
+        if not meyer[b]:
+            continue
+        for n in range(count):
+            change = 0.0
+            for k in range(controls):
+                mean = 0.5 * (capacitance[n, b, k] + c0[n, b, k])
+                cap[n, b, k] = mean
+                change += mean * (v[n, k] - v0[n, k])
+            q[n, b] = q0[n, b] + change
+
+
+@kernel
+def _copy(into, values):
+    """``into[...] = values`` for two C-ordered arrays of one shape, as one flat loop (numba's slice
+    assignment of an N-d array costs several times as much)."""
+    flat, source = into.reshape(into.size), values.reshape(values.size)
+    for i in range(flat.shape[0]):
+        flat[i] = source[i]
 
 
 def extend_charges(charge, capacitance, v, at):

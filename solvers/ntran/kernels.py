@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from netc.compiler.devices.compiled import kernel
+from netc.compiler.devices.compiled import inlined, kernel
 from netc.compiler.nonlinear.kernels import settled, small_step, stamp_transient
 from netc.solvers.newton import kernels
 from netc.solvers.newton.kernels import controls_into, limit_and_evaluate
@@ -41,14 +41,14 @@ __all__ = ["NOT_CONVERGED", "REFACTOR_FAILED", "load", "settle", "newton", "cont
 NOT_CONVERGED, REFACTOR_FAILED = kernels.NOT_CONVERGED, kernels.REFACTOR_FAILED
 
 
-@kernel
+@inlined
 def _charges(group, start, out):
     """``out``'s ``q`` and ``cap``: the evaluation's charges, with the Meyer branches integrated from ``start``
     (the mean of both points' capacitances times the controls' change, ``netc.solvers.ntran.dynamics``)."""
     integrate_meyer_into(out[9], out[10], out[5], out[6], start[1], start[2], out[0], start[0], group[9])
 
 
-@kernel
+@inlined
 def load(groups, starts, works, outs, base_data, base_rhs, gmin, alpha):
     """One Newton system: every group limited and evaluated at its ``at``, its currents and charges stamped
     into copies of ``base_data`` and ``base_rhs``; ``(data, rhs, whether any device limited its step)``."""
@@ -66,7 +66,7 @@ def load(groups, starts, works, outs, base_data, base_rhs, gmin, alpha):
     return data, rhs, limited
 
 
-@kernel
+@inlined
 def settle(groups, works, outs, new, x, tested, reltol, abstol, tolerance):
     """The convergence test of the iterate ``new`` after ``x``, ngspice's: ``tested`` (past the first iteration,
     no device limited), every unknown's step small, every device's currents predicted to ``reltol``.
@@ -89,7 +89,7 @@ def settle(groups, works, outs, new, x, tested, reltol, abstol, tolerance):
     return converged
 
 
-@kernel
+@inlined
 def extend_groups(outs):
     """Every group's charges ``q`` extended by their linearization from ``v`` to ``at``, in place."""
     for g in range(len(outs)):
