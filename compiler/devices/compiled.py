@@ -24,7 +24,8 @@ tests ask for, and reassociation would change them.
 `inlined` is `kernel` with ``inline="always"``, for the small functions that
 take a device group's tuples of arrays (`netc.solvers.newton.kernels`): a
 call passes every array of its tuples by value (a MOSFET group's are some
-thirty arrays), which cost a microsecond a Newton iteration; inlined into its
+thirty arrays), which cost 0.5 to 2.6 µs a Newton iteration on the bench's
+circuits (`bench/bench_ntran.py`); inlined into its
 caller at numba's level, it passes nothing. The arithmetic is the same.
 """
 
