@@ -9,28 +9,40 @@ import scipy.linalg as la
 
 from .minimal import balance, minimal_realization
 from .transfer import TransferFunction, TransferFunctions
-from .zeros import improper_zeros
+from .zeros import improper_zeros, origin_zeros
 
 __all__ = ["siso_transfer", "evaluate", "model_transfer_functions"]
 
 
 def evaluate(A, b, c, d: Sequence[float], s: complex) -> complex:
     """c (sI - A)^-1 b + d[0] + d[1] s + ... at one complex s."""
-    return _response(A, b, c, d, s)[0]
+    value = complex(sum(dk * s**k for k, dk in enumerate(d)))
+    if A.shape[0]:
+        value += complex(c @ np.linalg.solve(s * np.eye(A.shape[0]) - A, b.astype(complex)))
+    return value
 
 
 def _response(A, b, c, d: Sequence[float], s: complex) -> tuple[complex, float]:
     """H(s) as `evaluate` gives it, and the size its rounding is relative to.
 
-    That size is |c| |x| with x = (sI - A)^-1 b, plus |c| times the largest |x|:
-    the solve leaves rounding of the largest entry of x in every entry, so an
-    entry that is zero by structure reads as noise of that size, and c reads it.
+    That size is the first-order bound on the rounding of c M^-1 b + d with
+    M = sI - A: |y|^T (|M| |x| + |b|) + |d(s)| for x = M^-1 b and y = M^-T c,
+    the error the solve's backward error (|dM| <= eps |M|) leaves in H. It is
+    of the entries' own scales: an entry that is zero by structure reads as
+    noise of the size that bound gives, and a small response of a graded
+    model (1 ohm || 1 H behind 1 ohm || 1 nH: 7e-10 at s = j) is not taken
+    for noise, as a bound of |c| times the largest |x| took it (2e4).
     """
-    value, size = complex(sum(dk * s**k for k, dk in enumerate(d))), 0.0
+    polynomial = [dk * s**k for k, dk in enumerate(d)]
+    value, size = complex(sum(polynomial)), float(sum(abs(term) for term in polynomial))
     if A.shape[0]:
-        x = np.linalg.solve(s * np.eye(A.shape[0]) - A, b.astype(complex))
-        magnitude = np.abs(x)
-        value, size = value + complex(c @ x), float(np.abs(c) @ magnitude + np.abs(c).sum() * magnitude.max())
+        M = s * np.eye(A.shape[0]) - A
+        factors = la.lu_factor(M, check_finite=False)
+        if np.any(np.diag(factors[0]) == 0):
+            raise np.linalg.LinAlgError("s is an eigenvalue of A")
+        x = la.lu_solve(factors, b.astype(complex), check_finite=False)
+        y = la.lu_solve(factors, c.astype(complex), trans=1, check_finite=False)
+        value, size = value + complex(c @ x), size + float(np.abs(y) @ (np.abs(M) @ np.abs(x) + np.abs(b)))
     return value, size
 
 
@@ -99,25 +111,52 @@ def _near_on_axis(pole: complex) -> list[complex]:
     return points + [1j * abs(pole.imag)] if pole.imag != 0 else points
 
 
-def _removes_only_hidden_modes(A, b, c, d, Am, bm, cm, kept: np.ndarray, modes, rtol: float) -> bool:
-    """Whether the minimal realization (Am, bm, cm), of poles ``kept``, answers as (A, b, c) where each removed mode acts.
+def _whole_modes(A, modes) -> np.ndarray:
+    """The eigenvalues of the whole model: ``modes`` when given for this A, else computed."""
+    return np.asarray(modes, dtype=complex) if modes is not None and len(modes) == A.shape[0] else la.eigvals(A)
+
+
+def _matches(kept: np.ndarray, whole: np.ndarray, rtol: float = 1e-3) -> np.ndarray:
+    """For each pole of the minimal realization, the index of its mode in the whole model (-1: none within ``rtol``).
+
+    Both are eigenvalues of the same system, but the minimal realization's are
+    of a matrix mixed by orthogonal transformations, where a multiple pole splits
+    by e^(1/m) of its size: four R || L stages have -1e6 (x4) exactly on the
+    diagonal of their A, and the third stage's minimal realization read it as
+    -1000003.6 +- 6.3j and -999992.8. Pairs are taken nearest first and each
+    mode once, so a multiple pole is matched as often as it is kept; a simple
+    pole is accurate in both and finds itself.
+    """
+    match = np.full(kept.size, -1)
+    if not kept.size or not whole.size:
+        return match
+    distance = np.abs(kept[:, None] - whole[None, :])
+    free = np.ones(whole.size, bool)
+    for flat in np.argsort(distance, axis=None, kind="stable"):
+        i, j = divmod(int(flat), whole.size)
+        if match[i] < 0 and free[j] and distance[i, j] <= rtol * abs(kept[i]):
+            match[i], free[j] = j, False
+    return match
+
+
+def _removes_only_hidden_modes(A, b, c, d, Am, bm, cm, removed: np.ndarray, rtol: float) -> bool:
+    """Whether the minimal realization (Am, bm, cm) answers as (A, b, c) where each ``removed`` mode acts.
 
     On a badly scaled A (time constants decades apart) the staircase can
-    take a slow mode that is weakly but truly coupled for rounding noise;
-    H is then compared at j|p| (and j|Im p|) of every removed mode p.
+    take a slow mode that is weakly but truly coupled for rounding noise, or
+    one of a multiple pole (R || L stages of 1 ohm || 1 H around one of
+    1 ohm || 100 nH: -1 twice, one kept); H is then compared at j|p| (and
+    j|Im p|) of every removed mode p.
     """
-    full = np.asarray(modes, dtype=complex) if modes is not None and len(modes) == A.shape[0] else la.eigvals(A)
-    for pole in full:
-        if kept.size and np.min(np.abs(kept - pole)) <= 1e-6 * abs(pole):
-            continue
+    for pole in removed:
         for s in _near_on_axis(pole):
             try:
                 want, size = _response(A, b, c, d, s)
                 got = evaluate(Am, bm, cm, d, s)
             except np.linalg.LinAlgError:
                 continue
-            # rounding of c x is about 1e-16 |c| |x|: an exactly zero response stays zero
-            if abs(got - want) > rtol * abs(want) + 1e-12 * size:
+            # 50 roundings of the (pessimistic) first-order bound: an exactly zero response stays zero
+            if abs(got - want) > rtol * abs(want) + 1e-14 * size:
                 return False
     return True
 
@@ -188,8 +227,12 @@ def siso_transfer(
     bm, cm = np.ravel(bm), np.ravel(cm)
     poles = None
     if Am.shape[0] < A.shape[0]:
-        poles = la.eigvals(Am) if Am.size else np.zeros(0, complex)
-        if not _removes_only_hidden_modes(A, b, c, d, Am, bm, cm, poles, modes, cancel_rtol):
+        poles, whole = la.eigvals(Am) if Am.size else np.zeros(0, complex), _whole_modes(A, modes)
+        match = _matches(poles, whole)
+        removed = np.delete(whole, match[match >= 0])
+        if _removes_only_hidden_modes(A, b, c, d, Am, bm, cm, removed, cancel_rtol):
+            poles = np.where(match >= 0, whole[match], poles)
+        else:
             poles = None  # a removed mode was weak but real: the residues decide
     if poles is None:  # minimal already (keep the exact matrices), or kept whole
         Am, bm, cm = A, b, c
@@ -205,7 +248,7 @@ def siso_transfer(
         (w for w in (1.37 * probe, 2.91 * probe, 0.53 * probe) if abs(evaluate(Am, bm, cm, d, -w)) > 1e-6 * reference),
         1.37 * probe,
     )
-    zeros = improper_zeros(Am, bm, cm, d, shift=shift, rtol=rtol)
+    zeros = origin_zeros(Am, bm, cm, d, improper_zeros(Am, bm, cm, d, shift=shift, rtol=rtol))
     zeros, poles = _cancel(Am, bm, cm, d, zeros, poles, scale, cancel_rtol)
     zeros[np.abs(zeros) <= 1e-14 * scale] = 0.0  # a zero at the origin, up to rounding
     poles[np.abs(poles) <= 1e-14 * scale] = 0.0

@@ -23,7 +23,9 @@ from collections.abc import Sequence
 import numpy as np
 import scipy.linalg as la
 
-__all__ = ["siso_zeros", "improper_zeros"]
+__all__ = ["siso_zeros", "improper_zeros", "origin_zeros"]
+
+_EPS = float(np.finfo(float).eps)
 
 
 def _householder_to_last(c: np.ndarray) -> np.ndarray | None:
@@ -88,3 +90,46 @@ def improper_zeros(
     bG[-1] = 1.0
     cG = np.concatenate([np.ravel(c), np.asarray(d[:K], float) - d[K] * alpha])
     return siso_zeros(AG, bG, cG, d[K], rtol=rtol)
+
+
+def origin_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequence[float], zeros: np.ndarray) -> np.ndarray:
+    """``zeros`` of c (sI - A)^-1 b + d[0] + d[1] s + ... with those at the origin made exact.
+
+    A zero at the origin is the one rounding moves farthest from where it is:
+    an error of e (relative) in A splits a k-fold zero at 0 into a ring of
+    radius e^(1/k) times A's scale, and H(0) becomes the product of the ring
+    (ngspice's pz2 chain, R || L stages of 1e6: a triple zero at 0 read as
+    zeros at 6 and -3 +- 5.2j, and H(0) = 218 for 0). The multiplicity k is
+    read from the Taylor coefficients of H at 0 instead, which need no
+    eigenvalues: H(0) = d[0] - c A^-1 b and then, while it is zero, those of
+    H(s)/s = c (sI - A)^-1 A^-1 b + d[1] + d[2] s + .... A coefficient is
+    zero when it is within four times the first-order bound of its rounding
+    (|dA| <= eps |A| in each solve, carried through |A^-1|): a bound of the
+    entries' own scales, which graded models need (genuine coefficients
+    there can be 1e-17 of |c| |x|, and rounding 2e-7 of it after a few solves
+    by an A whose poles are decades apart). The k zeros nearest
+    the origin are the ring: they become 0. A singular A has none.
+    """
+    b, d = np.asarray(b, float).ravel(), [float(x) for x in d] or [0.0]
+    n = A.shape[0]
+    if n == 0 or not zeros.size:
+        return zeros
+    factors = la.lu_factor(A, check_finite=False)
+    if np.any(np.diag(factors[0]) == 0):
+        return zeros
+    k, magnitude_c, error, inverse = 0, np.abs(c), np.zeros(n), None
+    while k < zeros.size:
+        x = la.lu_solve(factors, b, check_finite=False)
+        response, size = abs(d[0] - c @ x), abs(d[0]) + magnitude_c @ np.abs(x)
+        if response > 1e-3 * (size + magnitude_c.sum() * np.abs(x).max()):
+            break  # a coefficient of the size of its terms: no inverse needed to tell
+        inverse = np.abs(la.inv(A)) if inverse is None else inverse
+        error = inverse @ (error + _EPS * (np.abs(A) @ np.abs(x)))
+        if not response <= 4.0 * (magnitude_c @ error + _EPS * size):
+            break
+        k += 1
+        scale = max([np.abs(x).max(), *(abs(v) for v in d[1:])])  # a factor moves no zero
+        b, error, d = x / scale, error / scale, [v / scale for v in d[1:]] or [0.0]
+    zeros = zeros.copy()
+    zeros[np.argsort(np.abs(zeros), kind="stable")[:k]] = 0.0
+    return zeros
