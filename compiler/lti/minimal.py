@@ -41,6 +41,7 @@ import numpy as np
 import scipy.linalg as la
 
 from .balancing import balance_scale
+from .hidden_modes import drops_only_hidden_modes, matches
 from .subspace_refinement import refined_basis
 
 __all__ = [
@@ -51,6 +52,7 @@ __all__ = [
     "observable_basis",
     "minimal_realization",
     "minimal_projection",
+    "checked_projection",
     "balance",
 ]
 
@@ -267,3 +269,26 @@ def minimal_projection(A, B, C, *, rtol: float = 1e-10):
     (V and W are orthonormal up to the diagonal balancing of A).
     """
     return _minimal(A, B, C, rtol)
+
+
+def checked_projection(A, B, C, D, *, rtol: float = 1e-10):
+    """`minimal_projection` whose dropped modes are checked to be hidden, its tolerance tightened until they are.
+
+    On a model whose time constants span decades a truly coupled slow mode
+    can fall below ``rtol`` of ||A|| (`netc.compiler.lti.hidden_modes`); the
+    staircase is then run again at 1e-13 and 1e-16. Returns None when the
+    model is minimal, or when a dropped mode still acts at 1e-16 (no
+    reduction can be trusted then, and the model stays whole).
+    """
+    n = A.shape[0]
+    whole = la.eigvals(A) if n else np.zeros(0, complex)
+    balanced = _balance(A, B, C)[:3]  # the same H, its solves accurate where A's entries span decades
+    for tolerance in dict.fromkeys((rtol, min(rtol, 1e-13), 1e-16)):
+        projection = minimal_projection(A, B, C, rtol=tolerance)
+        Am = projection[0]
+        if Am.shape[0] == n:
+            return None
+        match = matches(la.eigvals(Am) if Am.size else np.zeros(0, complex), whole)
+        if drops_only_hidden_modes(*balanced, [D], *projection[:3], np.delete(whole, match[match >= 0]), 1e-9):
+            return projection
+    return None

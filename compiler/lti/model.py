@@ -16,7 +16,7 @@ import scipy.sparse as sp
 
 from netc.compiler.report.terms import signed_sum
 
-from .minimal import minimal_projection
+from .minimal import checked_projection
 from .signals import NamedSignals
 
 __all__ = ["Elimination", "StateSpace"]
@@ -208,7 +208,9 @@ class StateSpace(NamedSignals):
         """The controllable and observable part (Kalman decomposition), with the same transfer matrix.
 
         A model that is already minimal comes back unchanged (its states keep
-        their physical meaning). Otherwise the r minimal states are ``q1 ... qr``,
+        their physical meaning), and so does one whose dropped modes would change
+        its transfer matrix at every tolerance tried (``checked_projection``).
+        Otherwise the r minimal states are ``q1 ... qr``,
         q = W^T x for the model's state x (``definitions`` spell each out), found by
         two orthogonal staircases on the balanced model (``netc.compiler.lti.minimal``);
         ``x0`` and ``input_shift`` are the model's projected the same way, so the
@@ -225,10 +227,11 @@ class StateSpace(NamedSignals):
         """
         A, B, C, D = self.dense()
         n = A.shape[0]
-        Am, Bm, Cm, _, W = minimal_projection(A, B, C, rtol=rtol)
-        r = Am.shape[0]
-        if r == n:
+        projection = checked_projection(A, B, C, D, rtol=rtol)
+        if projection is None:
             return self
+        Am, Bm, Cm, _, W = projection
+        r = Am.shape[0]
         states = [f"q{k + 1}" for k in range(r)]
         hidden = n - r
         return StateSpace(

@@ -7,6 +7,7 @@ from collections.abc import Sequence
 import numpy as np
 import scipy.linalg as la
 
+from .hidden_modes import drops_only_hidden_modes, matches, near_on_axis
 from .minimal import balance, minimal_realization
 from .transfer import TransferFunction, TransferFunctions
 from .zeros import improper_zeros, origin_zeros
@@ -20,30 +21,6 @@ def evaluate(A, b, c, d: Sequence[float], s: complex) -> complex:
     if A.shape[0]:
         value += complex(c @ np.linalg.solve(s * np.eye(A.shape[0]) - A, b.astype(complex)))
     return value
-
-
-def _response(A, b, c, d: Sequence[float], s: complex) -> tuple[complex, float]:
-    """H(s) as `evaluate` gives it, and the size its rounding is relative to.
-
-    That size is the first-order bound on the rounding of c M^-1 b + d with
-    M = sI - A: |y|^T (|M| |x| + |b|) + |d(s)| for x = M^-1 b and y = M^-T c,
-    the error the solve's backward error (|dM| <= eps |M|) leaves in H. It is
-    of the entries' own scales: an entry that is zero by structure reads as
-    noise of the size that bound gives, and a small response of a graded
-    model (1 ohm || 1 H behind 1 ohm || 1 nH: 7e-10 at s = j) is not taken
-    for noise, as a bound of |c| times the largest |x| took it (2e4).
-    """
-    polynomial = [dk * s**k for k, dk in enumerate(d)]
-    value, size = complex(sum(polynomial)), float(sum(abs(term) for term in polynomial))
-    if A.shape[0]:
-        M = s * np.eye(A.shape[0]) - A
-        factors = la.lu_factor(M, check_finite=False)
-        if np.any(np.diag(factors[0]) == 0):
-            raise np.linalg.LinAlgError("s is an eigenvalue of A")
-        x = la.lu_solve(factors, b.astype(complex), check_finite=False)
-        y = la.lu_solve(factors, c.astype(complex), trans=1, check_finite=False)
-        value, size = value + complex(c @ x), size + float(np.abs(y) @ (np.abs(M) @ np.abs(x) + np.abs(b)))
-    return value, size
 
 
 def _probe_points(scale: float) -> list[complex]:
@@ -78,7 +55,7 @@ def _gain_point(A, b, c, d, roots: np.ndarray, probe: float) -> tuple[complex, c
 
 
 def _mode_weight(A, b, c, d, pole: complex, v: np.ndarray, w: np.ndarray) -> float:
-    """How much of H the mode ``pole`` carries: |r / (s - p)| / |H(s)|, its worst on the jw axis near it (`_near_on_axis`).
+    """How much of H the mode ``pole`` carries: |r / (s - p)| / |H(s)|, its worst on the jw axis near it (`near_on_axis`).
 
     ``r`` is its residue from its right and left eigenvectors ``v`` and ``w``;
     a defective or nearly defective mode (no reliable residue) and an undamped
@@ -91,7 +68,7 @@ def _mode_weight(A, b, c, d, pole: complex, v: np.ndarray, w: np.ndarray) -> flo
     if residue == 0:
         return 0.0
     weights = []
-    for s in _near_on_axis(pole):
+    for s in near_on_axis(pole):
         try:
             value = abs(evaluate(A, b, c, d, s))
         except np.linalg.LinAlgError:  # s is another (undamped) mode of A
@@ -100,65 +77,9 @@ def _mode_weight(A, b, c, d, pole: complex, v: np.ndarray, w: np.ndarray) -> flo
     return max(weights, default=np.inf)
 
 
-def _near_on_axis(pole: complex) -> list[complex]:
-    """Where on the jw axis a mode acts most: j|p|, and its resonance j|Im p| for a complex pole.
-
-    None for an undamped mode (on the axis itself), which acts without bound at s = p.
-    """
-    if pole.real == 0:
-        return []
-    points = [1j * abs(pole)]
-    return points + [1j * abs(pole.imag)] if pole.imag != 0 else points
-
-
 def _whole_modes(A, modes) -> np.ndarray:
     """The eigenvalues of the whole model: ``modes`` when given for this A, else computed."""
     return np.asarray(modes, dtype=complex) if modes is not None and len(modes) == A.shape[0] else la.eigvals(A)
-
-
-def _matches(kept: np.ndarray, whole: np.ndarray, rtol: float = 1e-3) -> np.ndarray:
-    """For each pole of the minimal realization, the index of its mode in the whole model (-1: none within ``rtol``).
-
-    Both are eigenvalues of the same system, but the minimal realization's are
-    of a matrix mixed by orthogonal transformations, where a multiple pole splits
-    by e^(1/m) of its size: four R || L stages have -1e6 (x4) exactly on the
-    diagonal of their A, and the third stage's minimal realization read it as
-    -1000003.6 +- 6.3j and -999992.8. Pairs are taken nearest first and each
-    mode once, so a multiple pole is matched as often as it is kept; a simple
-    pole is accurate in both and finds itself.
-    """
-    match = np.full(kept.size, -1)
-    if not kept.size or not whole.size:
-        return match
-    distance = np.abs(kept[:, None] - whole[None, :])
-    free = np.ones(whole.size, bool)
-    for flat in np.argsort(distance, axis=None, kind="stable"):
-        i, j = divmod(int(flat), whole.size)
-        if match[i] < 0 and free[j] and distance[i, j] <= rtol * abs(kept[i]):
-            match[i], free[j] = j, False
-    return match
-
-
-def _removes_only_hidden_modes(A, b, c, d, Am, bm, cm, removed: np.ndarray, rtol: float) -> bool:
-    """Whether the minimal realization (Am, bm, cm) answers as (A, b, c) where each ``removed`` mode acts.
-
-    On a badly scaled A (time constants decades apart) the staircase can
-    take a slow mode that is weakly but truly coupled for rounding noise, or
-    one of a multiple pole (R || L stages of 1 ohm || 1 H around one of
-    1 ohm || 100 nH: -1 twice, one kept); H is then compared at j|p| (and
-    j|Im p|) of every removed mode p.
-    """
-    for pole in removed:
-        for s in _near_on_axis(pole):
-            try:
-                want, size = _response(A, b, c, d, s)
-                got = evaluate(Am, bm, cm, d, s)
-            except np.linalg.LinAlgError:
-                continue
-            # 50 roundings of the (pessimistic) first-order bound: an exactly zero response stays zero
-            if abs(got - want) > rtol * abs(want) + 1e-14 * size:
-                return False
-    return True
 
 
 def _cancel(
@@ -228,9 +149,12 @@ def siso_transfer(
     poles = None
     if Am.shape[0] < A.shape[0]:
         poles, whole = la.eigvals(Am) if Am.size else np.zeros(0, complex), _whole_modes(A, modes)
-        match = _matches(poles, whole)
+        match = matches(poles, whole)
         removed = np.delete(whole, match[match >= 0])
-        if _removes_only_hidden_modes(A, b, c, d, Am, bm, cm, removed, cancel_rtol):
+        feedthrough = [np.array([[dk]]) for dk in d]
+        if drops_only_hidden_modes(
+            A, b[:, None], c[None, :], feedthrough, Am, bm[:, None], cm[None, :], removed, cancel_rtol
+        ):
             poles = np.where(match >= 0, whole[match], poles)
         else:
             poles = None  # a removed mode was weak but real: the residues decide

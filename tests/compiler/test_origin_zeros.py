@@ -60,9 +60,12 @@ FOUND = [
 
 
 def _check(resistances: list[float], inductances: list[float]) -> None:
-    """v(n)/I1 has n zeros at 0, the poles -R/L, and answers as its closed form from far below them to above."""
+    """v(n)/I1 has n zeros at 0, the poles -R/L, and answers as its closed form from far below them to above;
+    the model of v(n) is minimal (n states)."""
     n = len(resistances)
-    (h,) = netc.transfer_functions(netc.parse(_chain(resistances, inductances)), outputs=[f"v({n})"])
+    circuit = netc.parse(_chain(resistances, inductances))
+    (h,) = netc.transfer_functions(circuit, outputs=[f"v({n})"])
+    assert netc.compile(circuit, outputs=[f"v({n})"]).minimal().shape[0] == n
     poles = sorted(-r / inductance for r, inductance in zip(resistances, inductances))
     assert h.zeros.tolist() == [0] * n
     assert np.allclose(sorted(h.poles.real), poles, rtol=1e-9, atol=0) and not np.any(h.poles.imag)

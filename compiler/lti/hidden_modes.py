@@ -1,0 +1,126 @@
+"""Whether a reduced realization dropped only hidden modes: its transfer matrix held against the model's where each acts.
+
+A staircase decides ranks against a tolerance relative to ||A||. On a model
+whose time constants span decades, a slow mode's direction can be 1e-14 of
+||A|| and yet truly coupled (1 ohm || 1 H behind 1 ohm || 100 nH), or one of
+a multiple pole can go with its twin kept. So the decision is checked where
+it matters: at j|p| (and j|Im p|) of every dropped mode p, the reduced
+transfer matrix must equal the model's within the componentwise first-order
+bound of the model's own rounding there (`response`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as la
+
+__all__ = ["near_on_axis", "matches", "response", "drops_only_hidden_modes"]
+
+#: a reduced response may differ from the model's by this many roundings of its bound
+ROUNDINGS = 50 * float(np.finfo(float).eps)
+
+
+def near_on_axis(pole: complex) -> list[complex]:
+    """Where on the jw axis a mode acts most: j|p|, and its resonance j|Im p| for a complex pole.
+
+    None for an undamped mode (on the axis itself), which acts without bound at s = p.
+    """
+    if pole.real == 0:
+        return []
+    points = [1j * abs(pole)]
+    return points + [1j * abs(pole.imag)] if pole.imag != 0 else points
+
+
+def matches(kept: np.ndarray, whole: np.ndarray, rtol: float = 1e-3) -> np.ndarray:
+    """For each pole of a reduced realization, the index of its mode in the whole model (-1: none within ``rtol``).
+
+    Both are eigenvalues of the same system, but the reduced realization's are
+    of a matrix mixed by orthogonal transformations, where a multiple pole splits
+    by e^(1/m) of its size: four R || L stages have -1e6 (x4) exactly on the
+    diagonal of their A, and the third stage's minimal realization read it as
+    -1000003.6 +- 6.3j and -999992.8. Pairs are taken nearest first and each
+    mode once, so a multiple pole is matched as often as it is kept; a simple
+    pole is accurate in both and finds itself.
+    """
+    match = np.full(kept.size, -1)
+    if not kept.size or not whole.size:
+        return match
+    distance = np.abs(kept[:, None] - whole[None, :])
+    free = np.ones(whole.size, bool)
+    for flat in np.argsort(distance, axis=None, kind="stable"):
+        i, j = divmod(int(flat), whole.size)
+        if match[i] < 0 and free[j] and distance[i, j] <= rtol * abs(kept[i]):
+            match[i], free[j] = j, False
+    return match
+
+
+def _feedthrough(D, s: complex) -> tuple[np.ndarray, np.ndarray]:
+    """D(s) = D[0] + D[1] s + ... and the sum of its terms' magnitudes."""
+    terms = [np.asarray(Dk, dtype=complex) * s**k for k, Dk in enumerate(D)]
+    return sum(terms), sum(np.abs(term) for term in terms)
+
+
+def response(A, B, C, D, s: complex) -> tuple[np.ndarray, np.ndarray]:
+    """C (sI - A)^-1 B + D(s) (p, m) and, entry by entry, the first-order bound its rounding is relative to.
+
+    ``D`` holds the coefficient matrices of D(s) = D[0] + D[1] s + ....
+    For M = sI - A factored as P M = L U, X = M^-1 B and Y = M^-T C^T the
+    bound is |Y|^T (P^T |L| |U| |X| + |B|) + |D(s)|: what the backward error of
+    Gaussian elimination (|dM| <= eps P^T |L| |U|, growth included) leaves in
+    each entry, at the entries' own scales. An entry that is
+    zero by structure reads as noise of that size; a small response of a
+    graded model (7e-10 at s = j behind a 1 nH stage) is not taken for noise,
+    as |C| times the largest |X| took it (2e4).
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        When s is an eigenvalue of A.
+    """
+    D, magnitude = _feedthrough(D, s)
+    if not A.shape[0]:
+        return D, magnitude
+    M = s * np.eye(A.shape[0]) - A
+    factors = la.lu_factor(M, check_finite=False)
+    if np.any(np.diag(factors[0]) == 0):
+        raise np.linalg.LinAlgError("s is an eigenvalue of A")
+    X = la.lu_solve(factors, B.astype(complex), check_finite=False)
+    Y = la.lu_solve(factors, C.T.astype(complex), trans=1, check_finite=False)
+    lu, pivots = factors
+    order = np.arange(A.shape[0])
+    for i, p in enumerate(pivots):  # LAPACK's row interchanges, in turn, as one permutation: P M = M[order]
+        order[i], order[p] = order[p], order[i]
+    backward = np.empty_like(X, dtype=float)
+    backward[order] = np.abs(np.tril(lu, -1) + np.eye(A.shape[0])) @ (np.abs(np.triu(lu)) @ np.abs(X))
+    return C @ X + D, np.abs(Y).T @ (backward + np.abs(B)) + magnitude
+
+
+def _points(removed: np.ndarray) -> list[complex]:
+    """The points where the removed modes act, one for modes within 1 % of each other."""
+    points: list[complex] = []
+    for pole in removed:
+        for s in near_on_axis(complex(pole)):
+            if all(abs(s - t) > 1e-2 * abs(s) for t in points):
+                points.append(s)
+    return points
+
+
+def drops_only_hidden_modes(A, B, C, D, Am, Bm, Cm, removed: np.ndarray, rtol: float) -> bool:
+    """Whether (Am, Bm, Cm, D) answers as (A, B, C, D) where each ``removed`` mode of A acts.
+
+    ``D`` holds the coefficient matrices of D(s), as `response` takes them.
+    Equal means within ``rtol`` of the model's response, or within
+    ``ROUNDINGS`` of its rounding bound (`response`): an exactly zero response
+    stays zero.
+    """
+    for s in _points(removed):
+        try:
+            want, bound = response(A, B, C, D, s)
+            got = _feedthrough(D, s)[0]
+            if Am.size:
+                got = got + Cm @ np.linalg.solve(s * np.eye(Am.shape[0]) - Am, Bm.astype(complex))
+        except np.linalg.LinAlgError:
+            continue
+        if np.any(np.abs(got - want) > rtol * np.abs(want) + ROUNDINGS * bound):
+            return False
+    return True
