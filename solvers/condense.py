@@ -80,9 +80,9 @@ def condense(desc) -> Reduced:
     mask = np.ones(n, dtype=bool)
     mask[eliminated] = False
     r = np.flatnonzero(mask)
-    A_rc, A_cr = A[r][:, eliminated], A[eliminated][:, r]
-    W = (inverse @ A_cr).tocsr()  # x_c = -(W x_r + V u)
-    V = (inverse @ B[eliminated]).tocsr()
+    A_rc, A_cr, A_cc = A[r][:, eliminated], A[eliminated][:, r], A[eliminated][:, eliminated]
+    W = _refined(inverse, A_cc, A_cr)  # x_c = -(W x_r + V u)
+    V = _refined(inverse, A_cc, B[eliminated])
     C_c = C[:, eliminated]
     return Reduced(
         E=E[r][:, r].tocsr(),
@@ -94,6 +94,19 @@ def condense(desc) -> Reduced:
         kept=r,
         names=tuple(desc.unknowns[i] for i in r),
     )
+
+
+def _refined(inverse: sp.csr_array, A_cc: sp.csr_array, R: sp.csr_array) -> sp.csr_array:
+    """A_cc^-1 R from the inverse, with one step of iterative refinement.
+
+    The inverse's product leaves rounding of a block's largest terms in each
+    entry; a node that the block holds 1e-9 below its neighbours (a JFET's
+    gate, reached through the 1e-12 S of gmin beside a 1e-3 S gm) then read
+    4e-7 off. One step on the residual R - A_cc X makes each entry as exact
+    as its own equation allows.
+    """
+    X = inverse @ R
+    return (X + inverse @ (R - A_cc @ X)).tocsr()
 
 
 def _eliminable(A: sp.csr_array, algebraic: np.ndarray) -> tuple[np.ndarray, sp.csr_array]:

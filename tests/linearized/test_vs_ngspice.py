@@ -94,8 +94,18 @@ TIED_CHANNEL = (
 )
 
 
+#: the random profile's seed 1552254493: a JFET's gate held at 1e-9 of its drain by gmin beside 1 kohm; the
+#: gate's column has gm (1.000000005e-3) just above its own 1.0000000024e-3, so the eliminated block's inverse
+#: read v(n1) through the drain's equation, 4.5e-7 off, until the elimination was refined
+GATE_BY_GMIN = (
+    "random network\nRG0 n1 0 1k\nRG1 n2 0 1k\nRG2 n3 0 1k\nV0 s0 0 3 AC 1\nRS0 s0 n2 100\n"
+    "J0 n2 n1 0 mnjf0\n.model mnjf0 NJF(VTO=-0.5 BETA=1e-3 LAMBDA=0 RD=0 RS=0)\n"
+)
+
+
 @settings(suppress_health_check=[HealthCheck.too_slow])
 @given(driven_deck())
+@example((GATE_BY_GMIN, ["v(n1)", "v(n2)", "v(n3)"]))
 @example((WIDE_SCALES, ["v(n1)", "v(n2)"]))
 @example((TIED_CHANNEL, ["v(n1)", "v(n2)"]))
 def test_random_networks_agree_with_ngspices_ac(deck):
