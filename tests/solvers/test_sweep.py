@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from netc.netlist.diagnostics import CircuitError
@@ -99,8 +99,23 @@ def test_dec_sweeps_take_whole_steps_of_at_most_one_points_th_of_a_decade(points
         assert freqs[1] / freqs[0] >= 10.0 ** (1.0 / points) * (1 - 1e-12)
 
 
+def _added(fstart: float, delta: float, steps: int) -> float:
+    """fstart plus ``steps`` additions of delta, one at a time, as ngspice's acan.c adds them."""
+    f = fstart
+    for _ in range(steps):
+        f += delta
+    return f
+
+
 @given(st.integers(3, 200), st.floats(0, 1e6), st.floats(1e-3, 1e6))
+# random profile: at 2^19 Hz the step of 1e-5 Hz is 9e4 roundings of the frequency, and the 197
+# additions drift 1.3e-3 of a step past fstop; ngspice 39 then gives 197 points too, the same last bit
+@example(198, 524288.0, 0.001953125)
 def test_lin_sweeps_have_the_requested_number_of_points(points, fstart, span):
-    freqs = sweep_frequencies("lin", points, fstart, fstart + span)
-    assert freqs.size == points
-    np.testing.assert_allclose(freqs[-1], fstart + span, rtol=1e-9)
+    """All of them, unless the additions' rounding carries the last past fstop by more than 1e-3 of a step."""
+    fstop = fstart + span
+    freqs = sweep_frequencies("lin", points, fstart, fstop)
+    delta = (fstop - fstart) / (points - 1)
+    drifted = _added(fstart, delta, points - 1) > fstop + 1e-3 * delta
+    assert freqs.size == points - drifted
+    np.testing.assert_allclose(freqs[-1], fstop, rtol=1e-9)
