@@ -4,7 +4,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import example, given
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
 
 import netc
@@ -357,11 +357,20 @@ def test_similarity_recovers_a_random_transform(seed, n, m, p):
 
 @given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 5))
 def test_similarity_of_an_uncontrollable_observable_model_uses_observability(seed, n):
-    # the observable form of N/D with a common factor is observable but not controllable
+    """The observable form of N/D with a common factor is observable but not controllable.
+
+    The other roots are kept 5 % apart, from each other and from N's: the random profile's seed
+    61736050 drew poles -1.254, -1.227, -1.216 and a zero at -1.209, a near cancellation inside
+    a cluster where the companion form's rank (4 or 5) is rounding, not a property of the model.
+    """
     rng = np.random.default_rng(seed)
     common = -rng.uniform(0.5, 3.0)
-    den = np.poly(np.concatenate([[common], -rng.uniform(0.5, 3.0, n - 1)]))
-    num = np.polymul([1, -common], rng.normal(size=n - 1))
+    poles = np.concatenate([[common], -rng.uniform(0.5, 3.0, n - 1)])
+    rest = rng.normal(size=n - 1)
+    roots = np.concatenate([poles, np.roots(rest)])
+    assume(all(abs(x - y) > 0.05 * abs(x) for i, x in enumerate(roots) for y in roots[i + 1 :]))
+    den = np.poly(poles)
+    num = np.polymul([1, -common], rest)
     a = observable_form(num, den)
     T = np.eye(n) + 0.3 * rng.normal(size=(n, n))
     A, B, C, D = matrices(a)
