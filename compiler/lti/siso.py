@@ -7,31 +7,20 @@ from collections.abc import Sequence
 import numpy as np
 import scipy.linalg as la
 
+from .hidden_modes import drops_only_hidden_modes, matches, near_on_axis
 from .minimal import balance, minimal_realization
 from .transfer import TransferFunction, TransferFunctions
-from .zeros import improper_zeros
+from .zeros import improper_zeros, origin_zeros
 
 __all__ = ["siso_transfer", "evaluate", "model_transfer_functions"]
 
 
 def evaluate(A, b, c, d: Sequence[float], s: complex) -> complex:
     """c (sI - A)^-1 b + d[0] + d[1] s + ... at one complex s."""
-    return _response(A, b, c, d, s)[0]
-
-
-def _response(A, b, c, d: Sequence[float], s: complex) -> tuple[complex, float]:
-    """H(s) as `evaluate` gives it, and the size its rounding is relative to.
-
-    That size is |c| |x| with x = (sI - A)^-1 b, plus |c| times the largest |x|:
-    the solve leaves rounding of the largest entry of x in every entry, so an
-    entry that is zero by structure reads as noise of that size, and c reads it.
-    """
-    value, size = complex(sum(dk * s**k for k, dk in enumerate(d))), 0.0
+    value = complex(sum(dk * s**k for k, dk in enumerate(d)))
     if A.shape[0]:
-        x = np.linalg.solve(s * np.eye(A.shape[0]) - A, b.astype(complex))
-        magnitude = np.abs(x)
-        value, size = value + complex(c @ x), float(np.abs(c) @ magnitude + np.abs(c).sum() * magnitude.max())
-    return value, size
+        value += complex(c @ np.linalg.solve(s * np.eye(A.shape[0]) - A, b.astype(complex)))
+    return value
 
 
 def _probe_points(scale: float) -> list[complex]:
@@ -66,7 +55,7 @@ def _gain_point(A, b, c, d, roots: np.ndarray, probe: float) -> tuple[complex, c
 
 
 def _mode_weight(A, b, c, d, pole: complex, v: np.ndarray, w: np.ndarray) -> float:
-    """How much of H the mode ``pole`` carries: |r / (s - p)| / |H(s)|, its worst on the jw axis near it (`_near_on_axis`).
+    """How much of H the mode ``pole`` carries: |r / (s - p)| / |H(s)|, its worst on the jw axis near it (`near_on_axis`).
 
     ``r`` is its residue from its right and left eigenvectors ``v`` and ``w``;
     a defective or nearly defective mode (no reliable residue) and an undamped
@@ -79,7 +68,7 @@ def _mode_weight(A, b, c, d, pole: complex, v: np.ndarray, w: np.ndarray) -> flo
     if residue == 0:
         return 0.0
     weights = []
-    for s in _near_on_axis(pole):
+    for s in near_on_axis(pole):
         try:
             value = abs(evaluate(A, b, c, d, s))
         except np.linalg.LinAlgError:  # s is another (undamped) mode of A
@@ -88,38 +77,9 @@ def _mode_weight(A, b, c, d, pole: complex, v: np.ndarray, w: np.ndarray) -> flo
     return max(weights, default=np.inf)
 
 
-def _near_on_axis(pole: complex) -> list[complex]:
-    """Where on the jw axis a mode acts most: j|p|, and its resonance j|Im p| for a complex pole.
-
-    None for an undamped mode (on the axis itself), which acts without bound at s = p.
-    """
-    if pole.real == 0:
-        return []
-    points = [1j * abs(pole)]
-    return points + [1j * abs(pole.imag)] if pole.imag != 0 else points
-
-
-def _removes_only_hidden_modes(A, b, c, d, Am, bm, cm, kept: np.ndarray, modes, rtol: float) -> bool:
-    """Whether the minimal realization (Am, bm, cm), of poles ``kept``, answers as (A, b, c) where each removed mode acts.
-
-    On a badly scaled A (time constants decades apart) the staircase can
-    take a slow mode that is weakly but truly coupled for rounding noise;
-    H is then compared at j|p| (and j|Im p|) of every removed mode p.
-    """
-    full = np.asarray(modes, dtype=complex) if modes is not None and len(modes) == A.shape[0] else la.eigvals(A)
-    for pole in full:
-        if kept.size and np.min(np.abs(kept - pole)) <= 1e-6 * abs(pole):
-            continue
-        for s in _near_on_axis(pole):
-            try:
-                want, size = _response(A, b, c, d, s)
-                got = evaluate(Am, bm, cm, d, s)
-            except np.linalg.LinAlgError:
-                continue
-            # rounding of c x is about 1e-16 |c| |x|: an exactly zero response stays zero
-            if abs(got - want) > rtol * abs(want) + 1e-12 * size:
-                return False
-    return True
+def _whole_modes(A, modes) -> np.ndarray:
+    """The eigenvalues of the whole model: ``modes`` when given for this A, else computed."""
+    return np.asarray(modes, dtype=complex) if modes is not None and len(modes) == A.shape[0] else la.eigvals(A)
 
 
 def _cancel(
@@ -188,8 +148,15 @@ def siso_transfer(
     bm, cm = np.ravel(bm), np.ravel(cm)
     poles = None
     if Am.shape[0] < A.shape[0]:
-        poles = la.eigvals(Am) if Am.size else np.zeros(0, complex)
-        if not _removes_only_hidden_modes(A, b, c, d, Am, bm, cm, poles, modes, cancel_rtol):
+        poles, whole = la.eigvals(Am) if Am.size else np.zeros(0, complex), _whole_modes(A, modes)
+        match = matches(poles, whole)
+        removed = np.delete(whole, match[match >= 0])
+        feedthrough = [np.array([[dk]]) for dk in d]
+        if drops_only_hidden_modes(
+            A, b[:, None], c[None, :], feedthrough, Am, bm[:, None], cm[None, :], removed, cancel_rtol
+        ):
+            poles = np.where(match >= 0, whole[match], poles)
+        else:
             poles = None  # a removed mode was weak but real: the residues decide
     if poles is None:  # minimal already (keep the exact matrices), or kept whole
         Am, bm, cm = A, b, c
@@ -205,7 +172,7 @@ def siso_transfer(
         (w for w in (1.37 * probe, 2.91 * probe, 0.53 * probe) if abs(evaluate(Am, bm, cm, d, -w)) > 1e-6 * reference),
         1.37 * probe,
     )
-    zeros = improper_zeros(Am, bm, cm, d, shift=shift, rtol=rtol)
+    zeros = origin_zeros(Am, bm, cm, d, improper_zeros(Am, bm, cm, d, shift=shift, rtol=rtol))
     zeros, poles = _cancel(Am, bm, cm, d, zeros, poles, scale, cancel_rtol)
     zeros[np.abs(zeros) <= 1e-14 * scale] = 0.0  # a zero at the origin, up to rounding
     poles[np.abs(poles) <= 1e-14 * scale] = 0.0
