@@ -142,8 +142,6 @@ class CompiledIteration:
         if self._order is None:
             self._order = (not dense and self._first_order(works, state.x, base_data, base_rhs, mode, fresh,
                                                            gmin, diagonal)) or False  # fmt: skip
-            if self._order:
-                self.solver.adopt(self._order)
         if not dense and not self._order:
             return iterate(system, state, mode=mode, limit=limit, solver=self.solver, factor=factor,
                            diagonal=diagonal, gmin=gmin)  # fmt: skip

@@ -65,13 +65,6 @@ class LinearSolver:
         # a dense pattern's fixed pivot order: None until the first matrix, False where dense elimination is cheaper
         self._fixed: Refactor | bool | None = None if fixed_order and pattern.dense else False
 
-    def adopt(self, order: Refactor) -> None:
-        """Factor this pattern's matrices in the column order SuperLU found for one of them elsewhere (the
-        compiled iteration's `Refactor.ordered`), unless an order is found already: the ordering, most of a
-        factorization's time, is not done again (the polish after a compiled search solves so)."""
-        if self._order is None and not self.pattern.dense:
-            self._order = _Order(self.pattern, order.perm_c)
-
     def fixed_order(self, data: np.ndarray) -> Refactor | None:
         """The fixed pivot order a dense pattern's matrices are refactored in, or None to eliminate them dense.
 

@@ -58,7 +58,6 @@ class Refactor:
         keys = np.arange(n).repeat(np.diff(lu_indptr)) * n + lu_cols  # row-major keys of the factors' entries
         positions[:] = np.searchsorted(keys, rows * n + cols)
         self.size = n
-        self.perm_c = perm_c  # (a column order other solves of the pattern can adopt: `LinearSolver.adopt`)
         self.arrays = (positions, lu_indptr, lu_cols, diagonal, perm_r, perm_c, np.zeros(len(lu_cols)), np.zeros(n))
 
     @classmethod
