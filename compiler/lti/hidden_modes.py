@@ -14,10 +14,14 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as la
 
+from .rounding import EPS, elimination_term
+
 __all__ = ["near_on_axis", "matches", "response", "drops_only_hidden_modes"]
 
 #: a reduced response may differ from the model's by this many roundings of its bound
-ROUNDINGS = 50 * float(np.finfo(float).eps)
+ROUNDINGS = 50 * EPS
+#: or by this fraction of the spread of its terms (`response`), whichever is smaller
+SPREAD = 1e-12
 
 
 def near_on_axis(pole: complex) -> list[complex]:
@@ -60,8 +64,8 @@ def _feedthrough(D, s: complex) -> tuple[np.ndarray, np.ndarray]:
     return sum(terms), sum(np.abs(term) for term in terms)
 
 
-def response(A, B, C, D, s: complex) -> tuple[np.ndarray, np.ndarray]:
-    """C (sI - A)^-1 B + D(s) (p, m) and, entry by entry, the first-order bound its rounding is relative to.
+def response(A, B, C, D, s: complex) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """C (sI - A)^-1 B + D(s) (p, m) and, entry by entry, two sizes its rounding is relative to.
 
     ``D`` holds the coefficient matrices of D(s) = D[0] + D[1] s + ....
     For M = sI - A factored as P M = L U, X = M^-1 B and Y = M^-T C^T the
@@ -70,7 +74,11 @@ def response(A, B, C, D, s: complex) -> tuple[np.ndarray, np.ndarray]:
     each entry, at the entries' own scales. An entry that is
     zero by structure reads as noise of that size; a small response of a
     graded model (7e-10 at s = j behind a 1 nH stage) is not taken for noise,
-    as |C| times the largest |X| took it (2e4).
+    as the second size, |C| |X| + |C| times the largest |X| (2e4), took it.
+    Neither always holds the rounding tight: the bound grows with the
+    factors where a pivot is 1e13 times the slow modes' entries (a 2.2 nH coil
+    beside 10 uF: 1e10 times |H|), and the second size with a graded X, so
+    `drops_only_hidden_modes` takes the smaller.
 
     Raises
     ------
@@ -79,20 +87,16 @@ def response(A, B, C, D, s: complex) -> tuple[np.ndarray, np.ndarray]:
     """
     D, magnitude = _feedthrough(D, s)
     if not A.shape[0]:
-        return D, magnitude
+        return D, magnitude, magnitude
     M = s * np.eye(A.shape[0]) - A
     factors = la.lu_factor(M, check_finite=False)
     if np.any(np.diag(factors[0]) == 0):
         raise np.linalg.LinAlgError("s is an eigenvalue of A")
     X = la.lu_solve(factors, B.astype(complex), check_finite=False)
     Y = la.lu_solve(factors, C.T.astype(complex), trans=1, check_finite=False)
-    lu, pivots = factors
-    order = np.arange(A.shape[0])
-    for i, p in enumerate(pivots):  # LAPACK's row interchanges, in turn, as one permutation: P M = M[order]
-        order[i], order[p] = order[p], order[i]
-    backward = np.empty_like(X, dtype=float)
-    backward[order] = np.abs(np.tril(lu, -1) + np.eye(A.shape[0])) @ (np.abs(np.triu(lu)) @ np.abs(X))
-    return C @ X + D, np.abs(Y).T @ (backward + np.abs(B)) + magnitude
+    X_size = np.abs(X)
+    spread = np.abs(C) @ X_size + np.abs(C).sum(axis=1)[:, None] * X_size.max(axis=0)[None, :] + magnitude
+    return C @ X + D, np.abs(Y).T @ (elimination_term(factors, X) + np.abs(B)) + magnitude, spread
 
 
 def _points(removed: np.ndarray) -> list[complex]:
@@ -109,18 +113,18 @@ def drops_only_hidden_modes(A, B, C, D, Am, Bm, Cm, removed: np.ndarray, rtol: f
     """Whether (Am, Bm, Cm, D) answers as (A, B, C, D) where each ``removed`` mode of A acts.
 
     ``D`` holds the coefficient matrices of D(s), as `response` takes them.
-    Equal means within ``rtol`` of the model's response, or within
-    ``ROUNDINGS`` of its rounding bound (`response`): an exactly zero response
-    stays zero.
+    Equal means within ``rtol`` of the model's response, or within the
+    smaller of ``ROUNDINGS`` of its rounding bound and ``SPREAD`` of its terms'
+    spread (`response`): an exactly zero response stays zero.
     """
     for s in _points(removed):
         try:
-            want, bound = response(A, B, C, D, s)
+            want, bound, spread = response(A, B, C, D, s)
             got = _feedthrough(D, s)[0]
             if Am.size:
                 got = got + Cm @ np.linalg.solve(s * np.eye(Am.shape[0]) - Am, Bm.astype(complex))
         except np.linalg.LinAlgError:
             continue
-        if np.any(np.abs(got - want) > rtol * np.abs(want) + ROUNDINGS * bound):
+        if np.any(np.abs(got - want) > rtol * np.abs(want) + np.minimum(ROUNDINGS * bound, SPREAD * spread)):
             return False
     return True

@@ -280,14 +280,15 @@ def checked_projection(A, B, C, D, *, rtol: float = 1e-10):
     model is minimal, or when a dropped mode still acts at 1e-16 (no
     reduction can be trusted then, and the model stays whole).
     """
-    n = A.shape[0]
-    whole = la.eigvals(A) if n else np.zeros(0, complex)
-    balanced = _balance(A, B, C)[:3]  # the same H, its solves accurate where A's entries span decades
+    n, whole, balanced = A.shape[0], None, None
     for tolerance in dict.fromkeys((rtol, min(rtol, 1e-13), 1e-16)):
         projection = minimal_projection(A, B, C, rtol=tolerance)
         Am = projection[0]
         if Am.shape[0] == n:
             return None
+        if whole is None:  # computed once a reduction is found: a minimal model costs only its staircases
+            whole = la.eigvals(A)
+            balanced = _balance(A, B, C)[:3]  # the same H, its solves accurate where A's entries span decades
         match = matches(la.eigvals(Am) if Am.size else np.zeros(0, complex), whole)
         if drops_only_hidden_modes(*balanced, [D], *projection[:3], np.delete(whole, match[match >= 0]), 1e-9):
             return projection

@@ -172,7 +172,9 @@ def siso_transfer(
         (w for w in (1.37 * probe, 2.91 * probe, 0.53 * probe) if abs(evaluate(Am, bm, cm, d, -w)) > 1e-6 * reference),
         1.37 * probe,
     )
-    zeros = origin_zeros(Am, bm, cm, d, improper_zeros(Am, bm, cm, d, shift=shift, rtol=rtol))
+    zeros = improper_zeros(Am, bm, cm, d, shift=shift, rtol=rtol)
+    if not np.any(np.abs(poles) <= 1e-14 * scale):  # a pole at the origin: A is singular, H(0) has no Taylor series
+        zeros = origin_zeros(Am, bm, cm, d, zeros)
     zeros, poles = _cancel(Am, bm, cm, d, zeros, poles, scale, cancel_rtol)
     zeros[np.abs(zeros) <= 1e-14 * scale] = 0.0  # a zero at the origin, up to rounding
     poles[np.abs(poles) <= 1e-14 * scale] = 0.0

@@ -23,9 +23,9 @@ from collections.abc import Sequence
 import numpy as np
 import scipy.linalg as la
 
-__all__ = ["siso_zeros", "improper_zeros", "origin_zeros"]
+from .rounding import EPS, elimination_term
 
-_EPS = float(np.finfo(float).eps)
+__all__ = ["siso_zeros", "improper_zeros", "origin_zeros"]
 
 
 def _householder_to_last(c: np.ndarray) -> np.ndarray | None:
@@ -104,11 +104,14 @@ def origin_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequence[float]
     eigenvalues: H(0) = d[0] - c A^-1 b and then, while it is zero, those of
     H(s)/s = c (sI - A)^-1 A^-1 b + d[1] + d[2] s + .... A coefficient is
     zero when it is within four times the first-order bound of its rounding
-    (|dA| <= eps |A| in each solve, carried through |A^-1|): a bound of the
+    (each solve's backward error, `rounding.elimination_term`, carried
+    through |A^-1|): a bound of the
     entries' own scales, which graded models need (genuine coefficients
     there can be 1e-17 of |c| |x|, and rounding 2e-7 of it after a few solves
     by an A whose poles are decades apart). The k zeros nearest
-    the origin are the ring: they become 0. A singular A has none.
+    the origin are the ring: they become 0, a conjugate pair together. The
+    caller knows A has no eigenvalue at the origin (a pole there cancels nothing
+    here: an inductor loop's A is singular with pivots of 3e-8, not 0).
     """
     b, d = np.asarray(b, float).ravel(), [float(x) for x in d] or [0.0]
     n = A.shape[0]
@@ -124,12 +127,16 @@ def origin_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequence[float]
         if response > 1e-3 * (size + magnitude_c.sum() * np.abs(x).max()):
             break  # a coefficient of the size of its terms: no inverse needed to tell
         inverse = np.abs(la.inv(A)) if inverse is None else inverse
-        error = inverse @ (error + _EPS * (np.abs(A) @ np.abs(x)))
-        if not response <= 4.0 * (magnitude_c @ error + _EPS * size):
+        error = inverse @ (error + EPS * elimination_term(factors, x))
+        if not response <= 4.0 * (magnitude_c @ error + EPS * size):
             break
         k += 1
         scale = max([np.abs(x).max(), *(abs(v) for v in d[1:])])  # a factor moves no zero
         b, error, d = x / scale, error / scale, [v / scale for v in d[1:]] or [0.0]
+    nearest = np.argsort(np.abs(zeros), kind="stable")
+    last = zeros[nearest[k - 1]] if k else 0.0
+    if 0 < k < zeros.size and last.imag != 0 and abs(zeros[nearest[k]] - np.conj(last)) <= 1e-12 * abs(last):
+        k += 1  # a ring's pair goes together: H stays real
     zeros = zeros.copy()
-    zeros[np.argsort(np.abs(zeros), kind="stable")[:k]] = 0.0
+    zeros[nearest[:k]] = 0.0
     return zeros
