@@ -381,12 +381,11 @@ def radau(
     def whole(x: np.ndarray, t: float) -> np.ndarray:  # x = z + x_p, which the scales follow
         return x + steady.state(on, t, x.size) if on.any() else x
 
-    starts, ends, _, _ = signals.hermite(times[:-1], times[1:])  # the inputs' limits inside each stretch
-    jump = 1e-12 * np.abs(np.concatenate([starts, ends], axis=1)).max(axis=1, initial=0.0)  # smaller is no jump
+    starts, ends, jumps = signals.stretches(times)  # the inputs' limits inside each stretch, and its jumps
     for i in range(times.size - 1):
         a, b = times[i], times[i + 1]
         p0, p1 = starts[:, i], ends[:, i]
-        if signals.size and np.any(np.abs(p0 - u_end) > jump):
+        if jumps[i]:
             point = _Point(point.x, point.g + (B @ (p0 - u_end))[: point.active], point.xdot)  # u jumps at a
             restart = True
         elif i:  # a corner: the first step past it is short, and the steps grow from there

@@ -25,6 +25,8 @@ __all__ = ["Constant", "PulseWave", "SineWave", "ExpWave", "PwlWave", "resolve",
 
 #: more repetitions of a PULSE or PWL before tstop than any transient run can resolve
 _MAX_PERIODS = 5_000_000
+#: a time t read off the waveforms' own arithmetic may be off by this fraction of |t| (a few roundings)
+_TIMING = 16 * np.finfo(float).eps
 
 
 def _given(value: float | None, default: float) -> float:
@@ -417,6 +419,28 @@ class SourceSignals:
                 m0[k] = width * wave.slopes(a, middle)
                 m1[k] = width * wave.slopes(b, middle)
         return p0, p1, m0, m1
+
+    def stretches(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The inputs' limits inside each stretch between consecutive ``times``, and where they jump.
+
+        Returns ``(starts, ends, jumps)``: the limits of u at a+ and b- of each
+        stretch, (inputs, stretches), and per stretch whether some input's
+        start differs from its limit just before (from u(times[0]) for the
+        first) by more than the limits' rounding. That rounding is 1e-12 of
+        the input's largest limit and, since the limits are read at times
+        that carry their own rounding (a PULSE's period wrapped off a late t,
+        a corner summed from several times), the slopes on either side times
+        _TIMING |t|: on a 2 ns edge at 49 us that alone is 2e-12 of the
+        amplitude, which a test of 1e-12 took for a jump.
+        """
+        times = np.asarray(times, dtype=float)
+        starts, ends, rises, falls = self.hermite(times[:-1], times[1:])
+        before = np.concatenate([self.values(times[:1]), ends[:, :-1]], axis=1)
+        slopes = np.maximum(np.abs(rises), np.abs(falls)) / np.diff(times)
+        slopes = slopes + np.concatenate([np.zeros((self.size, 1)), slopes[:, :-1]], axis=1)
+        noise = 1e-12 * np.abs(np.concatenate([starts, ends], axis=1)).max(axis=1, initial=0.0)
+        noise = noise[:, None] + _TIMING * np.abs(times[:-1]) * slopes
+        return starts, ends, np.any(np.abs(starts - before) > noise, axis=0)
 
     def substeps(self, a: np.ndarray, b: np.ndarray, *, rtol: float) -> np.ndarray:
         """How many equal pieces each interval [a, b] needs for a cubic Hermite

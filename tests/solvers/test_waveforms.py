@@ -127,3 +127,16 @@ def test_the_value_at_one_time_is_the_vectorised_value(waveform):
     signals = SourceSignals([w, wave(Sine(0, 1, 1e3))])
     np.testing.assert_array_equal(signals.at(2.5e-4), signals.values(np.array([2.5e-4]))[:, 0])
     assert signals.at(2.5e-4)[1] == pytest.approx(math.sin(2 * math.pi * 0.25))
+
+
+def test_a_late_corner_of_a_pulse_train_is_no_jump_but_a_period_cutting_a_pulse_short_is_one():
+    # a 2 ns edge at 49 us: the limits read off the wrapped time differ by 2e-12 of the amplitude (rounding)
+    train = SourceSignals([wave(Pulse(0, 1, 0, 2e-9, 2e-9, 3e-6, 7e-6), tstep=6e-8, tstop=6.4e-5)])
+    times = np.unique(np.concatenate([[0.0], train.corners(6.4e-5), [6.4e-5]]))
+    starts, ends, jumps = train.stretches(times)
+    assert not jumps.any()
+    np.testing.assert_allclose(starts[0, 1:], ends[0, :-1], atol=1e-10)
+    cut = SourceSignals([wave(Pulse(0, 1, 0, 2e-9, 2e-9, 3e-6, 3.002e-6), tstep=6e-8, tstop=6.4e-5)])
+    times = np.unique(np.concatenate([[0.0], cut.corners(6.4e-5), [6.4e-5]]))
+    _, _, jumps = cut.stretches(times)
+    np.testing.assert_allclose(times[1:-1][jumps[1:]], 3.002e-6 * np.arange(1, 22), rtol=1e-12)
