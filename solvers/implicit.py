@@ -10,8 +10,13 @@ inverse diagonalized, a^-1 = T diag(lambda) T^-1 (one real eigenvalue and a
 complex pair), they split into one real solve with E - (h / lambda_1) A and
 one complex solve with E - (h / lambda_2) A, each factored once for every
 step of that length. g = E x' = A x + B u is carried between steps, so a
-step needs no product with A. After an input jump the first step is
-backward Euler. It replaced ESDIRK4(3)6L[2]SA (fourth order, five real
+step needs no product with A. After an input jump (and from an
+inconsistent start) the first step is backward Euler, which makes the
+algebraic unknowns consistent: two steps of half its length, whose
+difference from one whole step is its error, under the same tests as the
+Radau steps' (an unchecked restart of 1/64 of the wanted step was 2.7e-2 of
+a busy line's driven end off after each jump of a PULSE cut short by its
+period). It replaced ESDIRK4(3)6L[2]SA (fourth order, five real
 solves a step), which took 3172 steps (15 862 solves) where it takes 3472
 (6946, half of them complex) on a 20 000-section RLC ladder over a
 millisecond, with a quarter to a third of the error at a ten times looser
@@ -61,10 +66,11 @@ is left unresolved stays bounded by what the circuit holds). A step passes
 when either test does: the state test alone held the outputs of short lines
 within the promise, the outputs' test those of long ones, and the two
 compose at worst as the sum of their errors. Outputs that read x' (F) keep
-the state test alone. The wanted step length is one
-of tmax / 2^(k/4), and steps keep it until the next stop (an input corner
-or the end) is less than two of them away, which one or two equal steps
-then reach: a handful of step lengths, and factorizations, serve a run.
+the state test alone. The wanted step length is one of tmax / 2^(k/4)
+(``netc.solvers.step_lengths``), and steps keep it until the next stop (an
+input corner or the end) is less than two of them away, which one or two
+equal steps then reach: a handful of step lengths, and factorizations,
+serve a run.
 The steps do not stop at the output times: the outputs there are read from
 the step's collocation polynomial (``netc.solvers.collocation``), as
 accurate as the error estimate the steps are chosen by, so a smooth
@@ -98,6 +104,7 @@ from .factor import Factorizations
 from .observed import OutputErrors
 from .ordering import Ordered, driven
 from .steady import SteadySines
+from .step_lengths import SAFETY, SHRINK, fitted, quantized, resized
 from .tolerance import Tolerance, conductance
 from .underflow import NEGLIGIBLE, flushed
 from .waveforms import SourceSignals
@@ -143,15 +150,9 @@ _RESULTS = np.array(
 _STAGES = np.array([[v[0].real, 2 * v[1].real, -2 * v[1].imag] for v in _T])
 #: the embedded error is O(h^_ORDER)
 _ORDER = 4
-#: step lengths are tmax / _QUANTUM^k, but for the last one or two before a stop (see _fitted)
-_QUANTUM = 2.0**0.25
 #: a step shorter than this fraction of its stretch means the step has collapsed
 _SMALLEST = 2.0**-40
-#: the error estimate may be this fraction of the tolerance after a step is resized
-_SAFETY = 0.9
-#: the most a step length may shrink after a rejection and grow after an acceptance
-_SHRINK, _GROW = 0.2, 2.0
-#: after an input jump, the backward Euler step is this fraction of the wanted step
+#: after an input jump, the backward Euler restart first tries this fraction of the wanted step
 _RESTART = 1 / 64
 #: past an input corner (a jump in slope), the wanted step shrinks by this factor: the error estimate,
 #: filtered through (E - gamma_0 h A)^-1, would pass a long first step that leaves the corner's modes unresolved
@@ -277,39 +278,34 @@ class _Rules:
         by E, bounds the filtered one (|1 / (1 - gamma_0 h lambda)| <= 1 for a stable
         mode), so a step it accepts needs no extra solve.
         """
-        if observed is not None:
-            filtered = self.solve(_GAMMA0 * h, estimate)
-            state = tolerance.ratio(filtered)
-            return min(state, max(observed.ratio(self.charge(filtered)), state * tolerance.rtol / _SAFEGUARD))
-        if self.diagonal is not None:
+        if observed is None and self.diagonal is not None:
             screened = tolerance.ratio(estimate, weighted=True)
             if screened <= 1.0:
                 return screened
-        return tolerance.ratio(self.solve(_GAMMA0 * h, estimate))
+        return self.judged(self.solve(_GAMMA0 * h, estimate), tolerance, observed)
 
-    def euler(self, p: _Point, h: float, u_new: np.ndarray) -> _Point:
+    def judged(self, error: np.ndarray, tolerance: Tolerance, observed=None) -> float:
+        """An error in the unknowns over its tolerance: the state test, or with ``observed`` either test."""
+        state = tolerance.ratio(error)
+        if observed is None:
+            return state
+        return min(state, max(observed.ratio(self.charge(error)), state * tolerance.rtol / _SAFEGUARD))
+
+    def euler(self, p: _Point, h: float, u_half: np.ndarray, u_new: np.ndarray) -> tuple[_Point, np.ndarray]:
+        """The restart after an input jump: backward Euler as two steps of h / 2, and their error, the
+        difference from one step of h (first order: the halves' error is that difference) filtered through
+        (E - h A)^-1 E as the Radau steps' is, so that the stiff modes the step damps do not count."""
+        halves = self._euler(self._euler(p, h / 2, u_half), h / 2, u_new)
+        error = halves.x - self._euler(p, h, u_new).x
+        return halves, self.solve(h, self.charge(error))
+
+    def _euler(self, p: _Point, h: float, u_new: np.ndarray) -> _Point:
         x = self.solve(h, self.inject(self.charge(p.x), h, u_new))
         xdot = (x - p.x) / h
         return _Point(self.flushed(x), self.flushed(self.charge(xdot)), xdot)
 
     def flushed(self, v: np.ndarray) -> np.ndarray:
         return flushed(v, self.negligible)
-
-
-def _quantized(h: float, longest: float) -> float:
-    """The longest of the lengths longest / _QUANTUM^k (k >= 0) that is at most h."""
-    k = max(0, math.ceil(math.log(longest / h, _QUANTUM) - 1e-9))
-    return longest * _QUANTUM**-k
-
-
-def _resized(h: float, h_wanted: float, ratio: float, longest: float) -> float:
-    """The step length wanted after a step of length h (at most h_wanted) and error ratio ``ratio``.
-
-    A step shortened to end on a stop, and accurate enough, leaves h_wanted as it was.
-    """
-    factor = min(_GROW, max(_SHRINK, _SAFETY * max(ratio, 1e-12) ** (-1 / _ORDER)))
-    proposal = _quantized(h * factor, longest)
-    return proposal if factor < 1.0 else max(h_wanted, proposal)
 
 
 def radau(
@@ -368,13 +364,13 @@ def radau(
     point = point.prefix(rules.first_prefix(point))
     longest = min(tmax, times[-1] - times[0])
     observed = _observed(pencil, outputs, times[-1] - times[0], longest, rtol, tolerance, reference)
-    restart = not consistent
+    restart = 0.0 if consistent else _RESTART  # the restart's length, a share of h_wanted (0: none)
     Y = np.empty((read.size, grid.size))
     u_grid = signals.values(grid)
     column = int(np.searchsorted(grid, times[0], side="right"))  # the output times at the start read x0
     for k in range(column):
         Y[:, k] = read.at(point.x, point.xdot, u_grid[:, k])
-    h_wanted = _quantized(longest / 8, longest)
+    h_wanted = quantized(longest / 8, longest)
     on = np.zeros(0 if steady is None else steady.starts.size, dtype=bool)  # the sinusoids split off so far
     peak = np.zeros(n)  # the largest |x| of each unknown at the output times
 
@@ -387,9 +383,9 @@ def radau(
         p0, p1 = starts[:, i], ends[:, i]
         if jumps[i]:
             point = _Point(point.x, point.g + (B @ (p0 - u_end))[: point.active], point.xdot)  # u jumps at a
-            restart = True
+            restart = _RESTART
         elif i:  # a corner: the first step past it is short, and the steps grow from there
-            h_wanted = _quantized(_CORNER * h_wanted, longest)
+            h_wanted = quantized(_CORNER * h_wanted, longest)
 
         def inputs_at(t: float, at_end: bool, *, a=a, b=b, p0=p0, p1=p1, on=on) -> np.ndarray:
             u = p1 if at_end else signals.inside(t, a, b, p0, p1)
@@ -397,12 +393,13 @@ def radau(
 
         t = a
         while True:
-            h, last = _fitted(b - t, h_wanted * (_RESTART if restart else 1.0))
+            h, last = fitted(b - t, h_wanted * (restart or 1.0))
             if h < _SMALLEST * (b - a):
                 raise CircuitError.at(None, f"the transient step fell below {h:.3g} s at t = {t:.6g} s")
             rules.spilled = False
             if restart:
-                new, ratio = rules.euler(point, h, inputs_at(t + h, last)), None
+                new, error = rules.euler(point, h, inputs_at(t + h / 2, False), inputs_at(t + h, last))
+                ratio = rules.judged(error, tolerance, observed)
                 increments = (new.x - point.x)[None, :]
             else:
                 stages = [inputs_at(t + c * h, last and k == _NODES.size - 1) for k, c in enumerate(_NODES)]
@@ -412,8 +409,11 @@ def radau(
                 point = point.prefix(min(n, point.active + max(4 * _GUARD, point.active // 4)))
                 tolerance.cover(point.active)
                 continue
-            if ratio is not None:
-                h_wanted = _resized(h, h_wanted, ratio, longest)
+            if restart and ratio > 1.0:  # a shorter restart; the Radau steps' length stays
+                restart *= max(SHRINK, SAFETY * ratio**-0.5)
+                continue
+            if not restart:
+                h_wanted = resized(h, h_wanted, ratio, longest, _ORDER)
                 if ratio > 1.0:
                     continue
             end = b if last else t + h
@@ -428,7 +428,7 @@ def radau(
                 if observed is not None:
                     observed.update(Y[:, column:passed])
                 column = passed
-            point, restart = new, False
+            point, restart = new, 0.0
             if last:
                 break
             if reached:  # the scales follow the solution at the output times and the stops
@@ -478,17 +478,3 @@ def _follow(tolerance: Tolerance, observed, x: np.ndarray, C: sp.csr_array) -> N
     tolerance.update(x)
     if observed is not None:
         observed.raise_floor(abs(C) @ (tolerance.floor @ tolerance.kinds))
-
-
-def _fitted(remaining: float, wanted: float) -> tuple[float, bool]:
-    """The next step's length toward a stop ``remaining`` ahead, and whether it reaches the stop.
-
-    Steps keep the wanted length (one of a few, each factored once) until the
-    stop is less than two of them away; the rest is then split into one or
-    two equal steps.
-    """
-    if remaining <= wanted * (1 + 1e-9):
-        return remaining, True
-    if remaining < 2 * wanted:
-        return remaining / 2, False
-    return wanted, False

@@ -36,7 +36,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-__all__ = ["line_transfer", "pulse_transform", "sine_transform", "line_response"]
+__all__ = ["line_transfer", "pulse_source", "pwl_source", "sine_source", "line_response"]
 
 #: a T: the Fourier series' aliasing error is e^(-2 a T) of the response's largest value
 _DAMPING = 12.0
@@ -74,38 +74,66 @@ def line_transfer(
     return np.array([alpha * np.exp(-k * log_lambda) + beta * np.exp(-(sections - k) * log_lambda) for k in nodes])
 
 
-def pulse_transform(v2: float, tr: float, pw: float, tf: float, per: float, count: int) -> Callable:
-    """U(s) of PULSE(0 v2 0 tr tf pw per) repeated ``count`` times: ramps of slope +-v2/tr, v2/tf from each
-    period's corners, sum_i (slope change)_i e^(-s t_i) / s^2, the periods summed as a geometric series."""
+def pulse_source(v2: float, tr: float, pw: float, tf: float, per: float, count: int) -> tuple[Callable, Callable]:
+    """U(s) and u(t) of PULSE(0 v2 0 tr tf pw per) repeated ``count`` times, the periods summed as a geometric series.
+
+    One period is ramps from its corners, sum_i (slope change)_i e^(-s t_i) / s^2; where the period cuts
+    the pulse short (per < tr + pw + tf, as ngspice reads it) u jumps back to 0 at per, and the value and
+    slope it had there are taken away (the corners at per and past it dropped).
+    """
+    corners = [
+        (t, d) for t, d in [(0, v2 / tr), (tr, -v2 / tr), (tr + pw, -v2 / tf), (tr + pw + tf, v2 / tf)] if t < per
+    ]
+    slope = sum(d for _, d in corners)
+    value = sum(d * (per - t) for t, d in corners)  # u(per-), 0 unless the period cuts the pulse short
 
     def transform(s: np.ndarray) -> np.ndarray:
-        shape = v2 * (1 - np.exp(-s * tr)) / tr - v2 * (np.exp(-s * (tr + pw)) - np.exp(-s * (tr + pw + tf))) / tf
+        shape = sum(d * np.exp(-s * t) for t, d in corners) / s**2 - (value / s + slope / s**2) * np.exp(-s * per)
         periods = (1 - np.exp(-s * per * count)) / (1 - np.exp(-s * per))
-        return shape * periods / s**2
+        return shape * periods
 
-    return transform
+    def signal(t: np.ndarray) -> np.ndarray:
+        within = np.mod(t, per)
+        ramps = sum(d * np.maximum(within - t0, 0.0) for t0, d in corners)
+        return np.where(t < per * count, ramps, 0.0)
+
+    return transform, signal
 
 
-def sine_transform(va: float, freq: float) -> Callable:
-    """U(s) of SIN(0 va freq): va w / (s^2 + w^2)."""
+def pwl_source(times: Sequence[float], values: Sequence[float]) -> tuple[Callable, Callable]:
+    """U(s) and u(t) of PWL(t0 v0 t1 v1 ...) from t0 = 0, the last value held: sum_i (slope change)_i e^(-s t_i) / s^2
+    (and v0 / s)."""
+    times, values = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
+    slopes = np.concatenate([[0.0], np.diff(values) / np.diff(times), [0.0]])
+    changes = np.diff(slopes)  # at each of times
+
+    def transform(s: np.ndarray) -> np.ndarray:
+        return values[0] / s + sum(d * np.exp(-s * t) for t, d in zip(times, changes)) / s**2
+
+    return transform, lambda t: np.interp(t, times, values)
+
+
+def sine_source(va: float, freq: float) -> tuple[Callable, Callable]:
+    """U(s) and u(t) of SIN(0 va freq): va w / (s^2 + w^2) and va sin(w t)."""
     w = 2 * np.pi * freq
 
     def transform(s: np.ndarray) -> np.ndarray:
         return va * w / (s * s + w * w)
 
-    return transform
+    return transform, lambda t: va * np.sin(w * t)
 
 
-def line_response(transfer: Callable, at_infinity: np.ndarray, transform: Callable, signal: Callable,
+def line_response(transfer: Callable, at_infinity: np.ndarray, source: tuple[Callable, Callable],
                   dt: float, points: int, *, span: float, top: float) -> np.ndarray:  # fmt: skip
     """Each output of H U at t_j = j dt, j < points: (outputs, points).
 
     ``transfer(s)`` gives H at each s (outputs, len(s)), ``at_infinity`` its
-    limits (outputs,), ``transform(s)`` U, ``signal(t)`` u(t) itself. The
+    limits (outputs,), ``source`` U(s) and u(t) (``pulse_source``, ``sine_source``). The
     series has the period 2T, T = ``span`` (at least the last time: the
     error's growth e^(a t) is e^(a t_last) at the end, e^3 at T = 4 t_last);
     it is summed up to the angular frequency ``top`` [rad/s].
     """
+    transform, signal = source
     half_period = dt * max(points, int(np.ceil(span / dt)))  # T, a whole number of output steps
     fold = int(round(2 * half_period / dt))  # e^(i k pi t_j / T) = e^(2 pi i k j / fold)
     a = _DAMPING / half_period
