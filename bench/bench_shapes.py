@@ -4,12 +4,17 @@ Prints, for every case, the wall and CPU times of both programs (whole
 process, median of ``--repeat`` runs), their ratios and the load average;
 then the accuracy of each shape on a smaller instance against ngspice (AC,
 relative, within 240 dB of the peak) and against a tight ngspice run
-(transient, at several outputs, each as a fraction of its own full scale). Asserts nothing. Run:
+(transient, at several outputs, each as a fraction of its own full scale), and
+for the busy lines against their exact response too (``tests.support.uniform_line``:
+the chain matrix in s and a Fourier-series inverse Laplace transform, summed to
+200 MHz, which leaves about 2e-5 of the driven end's full scale of its own error
+there and 1e-7 past it). Asserts nothing. Run:
 
     python bench/bench_shapes.py                  # the sizes of issue 22
     python bench/bench_shapes.py --quick          # about ten times smaller
     python bench/bench_shapes.py --only mesh --repeat 1
     python bench/bench_shapes.py --only AC --in-process   # the AC solve alone against a per-frequency LU
+    python bench/bench_shapes.py --exact --only line      # the busy lines at full size against their exact response
 
 The shapes: an RLC line matched at both ends whose wave reaches the far end
 at a tenth of the run (``bench.shapes.busy_line``), square RC meshes driven
@@ -44,7 +49,7 @@ sys.path.insert(0, str(ROOT))
 
 from bench.ladders import sallen_key_cascade  # noqa: E402
 from bench.shapes import busy_line, line_delay, random_network, rc_mesh  # noqa: E402
-from tests.support import ngspice  # noqa: E402
+from tests.support import ngspice, uniform_line  # noqa: E402
 
 
 @dataclass(frozen=True)
@@ -60,6 +65,7 @@ class Case:
     size: int
     quick: int
     small: int  # the size the accuracy is measured on
+    exact: object = None  # for a busy line: () -> (U(s), u(t)) of its source, for its exact response
 
     @property
     def probes(self) -> tuple[str, ...]:
@@ -104,9 +110,36 @@ def cases(quick: bool) -> list[Case]:
     """Every case; sizes and output names depend on the size, so outputs are templates on {n} and {last}."""
     return [
         Case("line AC", _line("DC 0 AC 1"), "v(n{n})", ("ac", "dec", 200, 1e3, 1e8), 20_000, 2_000, 200),
-        Case("line tran PULSE", _line("DC 0 PULSE(0 1 0 20n 20n 1 2)"), "v(n{n})", ("line",), 20_000, 2_000, 100),
-        Case("line tran SIN", _line("DC 0 SIN(0 1 200k)"), "v(n{n})", ("line",), 20_000, 2_000, 100),
-        Case("line tran PWL", _line("DC 0 PWL(0 0 20n 1 1u 1 1.02u -0.5)"), "v(n{n})", ("line",), 20_000, 2_000, 100),
+        Case(
+            "line tran PULSE",
+            _line("DC 0 PULSE(0 1 0 20n 20n 1 2)"),
+            "v(n{n})",
+            ("line",),
+            20_000,
+            2_000,
+            100,
+            lambda: uniform_line.pulse_source(1.0, 20e-9, 1.0, 20e-9, 2.0, 1),
+        ),
+        Case(
+            "line tran SIN",
+            _line("DC 0 SIN(0 1 200k)"),
+            "v(n{n})",
+            ("line",),
+            20_000,
+            2_000,
+            100,
+            lambda: uniform_line.sine_source(1.0, 200e3),
+        ),
+        Case(
+            "line tran PWL",
+            _line("DC 0 PWL(0 0 20n 1 1u 1 1.02u -0.5)"),
+            "v(n{n})",
+            ("line",),
+            20_000,
+            2_000,
+            100,
+            lambda: uniform_line.pwl_source([0, 20e-9, 1e-6, 1.02e-6], [0, 1, 1, -0.5]),
+        ),
         Case("mesh AC", _mesh("DC 0 AC 1"), "v(x{last}_{last})", ("ac", "dec", 20, 1e3, 1e8), 100, 30, 10),
         Case("mesh AC", _mesh("DC 0 AC 1"), "v(x{last}_{last})", ("ac", "dec", 20, 1e3, 1e8), 50, 20, 10),
         Case(
@@ -251,6 +284,47 @@ def accuracy(case: Case) -> None:
         errors.append(f"{probe} {np.abs(ours[probe][: expected.size] - expected).max() / full:.1e} (of {full:.1e})")
     print(f"  {case.name:22s} {n:6d}  largest difference from a tight ngspice run, of each output's full scale: "
           f"{', '.join(errors)}", flush=True)  # fmt: skip
+    if case.exact is not None:
+        against = _exact_errors(case, n, probes, ours, analysis, ngspice=reference)
+        print(f"  {case.name:22s} {n:6d}  against the exact response: {against}", flush=True)
+
+
+def _exact_errors(case: Case, n: int, probes: list[str], ours: dict, analysis: tuple, **others) -> str:
+    """Each probe's largest difference from the line's exact response, of that response's full scale: netc's
+    and, named in ``others``, other runs' (dicts over the same probes and grid)."""
+    tstep, tstop = analysis[1:]
+    nodes = [int(probe[3:-1]) for probe in probes]  # v(nK)
+
+    def transfer(s):
+        z0 = float(f"{(1e-6 / 1e-9) ** 0.5:.6g}")  # busy_line's defaults, as its cards write them
+        return uniform_line.line_transfer(s, n, nodes, r=0.05, l=1e-6, c=1e-9, rs=z0, rload=z0)
+
+    points = ours[probes[0]].size
+    at_infinity = np.array([1.0 if k == 0 else 0.0 for k in nodes])  # n0's only path onward is an inductor
+    exact = uniform_line.line_response(transfer, at_infinity, case.exact(), tstep, points, span=4 * tstop,
+                                       top=2 * np.pi * 2e8)  # fmt: skip
+    runs = {"netc": ours, **others}
+    return "; ".join(
+        f"{name} " + ", ".join(f"{p} {np.abs(run[p][:points] - exact[i][: run[p].size]).max() / np.abs(exact[i]).max():.1e}"
+                               for i, p in enumerate(probes))
+        for name, run in runs.items()
+    )  # fmt: skip
+
+
+def exact_accuracy(case: Case, n: int) -> None:
+    """netc's transient of a busy line at size n against the line's exact response (``tests.support.uniform_line``)."""
+    import netc
+    from netc.compiler import build_descriptor
+    from netc.solvers import transient
+
+    analysis = _analysis(case, n)
+    probes = list(dict.fromkeys(_output(case, n, probe) for probe in case.probes))
+    model = build_descriptor(netc.parse(case.build(n, [])), outputs=probes)
+    before, start = os.getloadavg()[0], time.process_time()
+    _, ours = transient(model, tstep=analysis[1], tstop=analysis[2])
+    seconds = time.process_time() - start
+    print(f"  {case.name:22s} {n:6d}  netc ({seconds:.1f} s CPU, load {before:.1f}) against the exact response, "
+          f"of each output's full scale: {_exact_errors(case, n, probes, ours, analysis)}", flush=True)  # fmt: skip
 
 
 def in_process(case: Case, n: int) -> None:
@@ -300,10 +374,19 @@ def main() -> None:
     parser.add_argument("--timeout", type=float, default=1800.0, help="seconds before a run is stopped")
     parser.add_argument("--no-accuracy", action="store_true", help="skip the accuracy checks")
     parser.add_argument(
+        "--exact", action="store_true", help="only the busy lines' transients at full size against their exact response"
+    )
+    parser.add_argument(
         "--in-process", action="store_true", help="time only the AC solves, in process, against a LU per frequency"
     )
     args = parser.parse_args()
     chosen = [c for c in cases(args.quick) if args.only.lower() in c.name.lower()]
+    if args.exact:
+        print("Busy lines against their exact response (chain matrix, Fourier-series inverse Laplace)")
+        for case in chosen:
+            if case.exact is not None:
+                exact_accuracy(case, case.quick if args.quick else case.size)
+        return
     if args.in_process:
         print("AC solve in process (descriptor compiled; ratio = LU per frequency / netc)")
         for case in chosen:
