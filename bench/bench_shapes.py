@@ -23,7 +23,9 @@ networks with controlled sources. The sources differ from case to case
 (PULSE, SIN, PWL, a step at t = 0); the line runs under the first three. Both programs read the same netlist file,
 which holds the analysis line and a ``.save`` of the output; ngspice runs
 with its default options. Targets (issue 22): each ratio >= 10, the
-1000-stage cascade's transient >= 60. The machine's other work slows both
+1000-stage cascade's transient >= 60, measured once (``--only "Sallen-Key tran SIN"
+--repeat 1 --timeout 900 --no-accuracy``, load 2.3-4.0): netc 2.2 s, ngspice
+stopped unfinished at the 900 s timeout (11 min of CPU), so above 400 times. The machine's other work slows both
 programs, not always alike: the CPU-time ratio is printed beside the wall
 one (netc may use more than one core for AC, so its CPU time can exceed its
 wall time).
