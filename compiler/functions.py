@@ -12,6 +12,7 @@ import scipy.sparse as sp
 from netc.compiler.lti.model import StateSpace
 from netc.compiler.lti.siso import model_transfer_functions, siso_transfer
 from netc.compiler.lti.transfer import TransferFunction, TransferFunctions
+from netc.compiler.mna.origin import origin_zero_counts
 from netc.netlist import elements as el
 from netc.netlist.circuit import GROUND, Circuit
 from netc.netlist.diagnostics import CircuitError
@@ -82,8 +83,17 @@ def transfer_functions(
     held = compile_circuit(subject, outputs)
     model = _dense_reduction(held, max_states)
     columns = range(len(held.inputs)) if inputs is None else [held.pick("input", name) for name in inputs]
+    origins = _origin_counts(held, model)
     functions = [
-        _pair(model, model.B[:, j], model.C[i], [Dk[i, j] for Dk in model.D], held.inputs[j], held.outputs[i])
+        _pair(
+            model,
+            model.B[:, j],
+            model.C[i],
+            [Dk[i, j] for Dk in model.D],
+            held.inputs[j],
+            held.outputs[i],
+            origin=None if origins is None else int(origins[i, j]),
+        )  # fmt: skip
         for j in columns
         for i in range(len(held.outputs))
     ]
@@ -124,8 +134,16 @@ def _dense_reduction(held: Compilation, max_states: int) -> _Dense:
     return _Dense(A, dense(model.B), dense(model.C), tuple(dense(d) for d in model.D), modes)
 
 
-def _pair(model: _Dense, b, c, d, input: str, output: str) -> TransferFunction:
-    return siso_transfer(model.A, b, c, d, input=input, output=output, modes=model.modes)
+def _pair(model: _Dense, b, c, d, input: str, output: str, *, origin: int | None = None) -> TransferFunction:
+    return siso_transfer(model.A, b, c, d, input=input, output=output, modes=model.modes, origin=origin)
+
+
+def _origin_counts(held: Compilation, model: _Dense) -> np.ndarray | None:
+    """Each (output, input) function's zeros at s = 0, from the circuit's MNA equations (None: A is singular)."""
+    descriptor = held.descriptor
+    if tuple(descriptor.outputs) != tuple(held.outputs) or tuple(descriptor.inputs) != tuple(held.inputs):
+        return None
+    return origin_zero_counts(descriptor, limit=model.A.shape[0] + len(model.D))
 
 
 def combined_function(

@@ -122,6 +122,7 @@ def siso_transfer(
     rtol: float = 1e-10,
     hidden_rtol: float = 1e-13,
     cancel_rtol: float = 1e-9,
+    origin: int | None = None,
 ) -> TransferFunction:
     """H(s) = c (sI - A)^-1 b + d[0] + d[1] s + ..., exact and minimal.
 
@@ -134,6 +135,8 @@ def siso_transfer(
     hidden_rtol : rank tolerance of the minimal realization: only modes the input
         reaches or the output sees at rounding level are removed there; a mode that
         is weakly but truly coupled stays, so H keeps its accuracy
+    origin : how many zeros H has at s = 0, where the circuit's equations tell
+        (`netc.compiler.mna.origin`); else the model's Taylor series at 0 tells
     cancel_rtol : a pole and the zero next to it cancel when removing the pole's mode
         changes H by at most this much (relative, on the jw axis); exactly hidden modes
         were already removed by the minimal realization
@@ -174,7 +177,7 @@ def siso_transfer(
     )
     zeros = improper_zeros(Am, bm, cm, d, shift=shift, rtol=rtol)
     if not np.any(np.abs(poles) <= 1e-14 * scale):  # a pole at the origin: A is singular, H(0) has no Taylor series
-        zeros = origin_zeros(Am, bm, cm, d, zeros)
+        zeros = origin_zeros(Am, bm, cm, d, zeros, count=origin)
     zeros, poles = _cancel(Am, bm, cm, d, zeros, poles, scale, cancel_rtol)
     zeros[np.abs(zeros) <= 1e-14 * scale] = 0.0  # a zero at the origin, up to rounding
     poles[np.abs(poles) <= 1e-14 * scale] = 0.0

@@ -92,7 +92,9 @@ def improper_zeros(
     return siso_zeros(AG, bG, cG, d[K], rtol=rtol)
 
 
-def origin_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequence[float], zeros: np.ndarray) -> np.ndarray:
+def origin_zeros(
+    A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequence[float], zeros: np.ndarray, *, count: int | None = None
+) -> np.ndarray:
     """``zeros`` of c (sI - A)^-1 b + d[0] + d[1] s + ... with those at the origin made exact.
 
     A zero at the origin is the one rounding moves farthest from where it is:
@@ -109,7 +111,9 @@ def origin_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequence[float]
     entries' own scales, which graded models need (genuine coefficients
     there can be 1e-17 of |c| |x|, and rounding 2e-7 of it after a few solves
     by an A whose poles are decades apart). The k zeros nearest
-    the origin are the ring: they become 0, a conjugate pair together. The
+    the origin are the ring: they become 0, a conjugate pair together. A
+    ``count`` known from elsewhere (the circuit's own equations,
+    `netc.compiler.mna.origin`) is taken instead of the model's. The
     caller knows A has no eigenvalue at the origin (a pole there cancels nothing
     here: an inductor loop's A is singular with pivots of 3e-8, not 0).
     """
@@ -121,7 +125,7 @@ def origin_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequence[float]
     if np.any(np.diag(factors[0]) == 0):
         return zeros
     k, magnitude_c, error, inverse = 0, np.abs(c), np.zeros(n), None
-    while k < zeros.size:
+    while count is None and k < zeros.size:
         x = la.lu_solve(factors, b, check_finite=False)
         response, size = abs(d[0] - c @ x), abs(d[0]) + magnitude_c @ np.abs(x)
         if response > 1e-3 * (size + magnitude_c.sum() * np.abs(x).max()):
@@ -133,6 +137,7 @@ def origin_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequence[float]
         k += 1
         scale = max([np.abs(x).max(), *(abs(v) for v in d[1:])])  # a factor moves no zero
         b, error, d = x / scale, error / scale, [v / scale for v in d[1:]] or [0.0]
+    k = k if count is None else min(count, zeros.size)
     nearest = np.argsort(np.abs(zeros), kind="stable")
     last = zeros[nearest[k - 1]] if k else 0.0
     if 0 < k < zeros.size and last.imag != 0 and abs(zeros[nearest[k]] - np.conj(last)) <= 1e-12 * abs(last):

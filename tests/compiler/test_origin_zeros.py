@@ -15,6 +15,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import netc
+from tests.compiler.test_properties import descriptor_response
 
 
 def _chain(resistances: list[float], inductances: list[float]) -> str:
@@ -94,3 +95,48 @@ def test_a_chain_of_any_magnitudes_keeps_its_zeros_at_the_origin(stages, tau, ma
     resistances = [mantissa * 10.0**e for e, _ in stages]
     inductances = [r * 10.0 ** (tau + offset) for r, (_, offset) in zip(resistances, stages)]
     _check(resistances, inductances)
+
+
+#: (netlist, output, tolerance) an independent review's random circuits found, each once wrong in `netc tf`
+REVIEWED = {
+    # an inductor loop (V1, L1, L2): a pole at the origin, so no zero is counted there (they all were)
+    "inductor loop": (
+        "t\nV1 1 0 AC 1\nL1 1 2 2.2n\nL2 2 0 10u\nR1 2 3 2.2k\nR2 3 0 1\nR3 3 4 220k\nC1 4 0 470n\n.end\n",
+        "v(3)",
+        2e-5,
+    ),  # fmt: skip  (a zero and a pole 1.5e-5 apart at -9.67)
+    # 2.2 nH beside 10 uF: the hidden-mode check's bound was 1e10 |H|, and a real mode went as hidden
+    "graded gm chain": (
+        "t\nI1 1 0 AC 1\nR1 1 0 100k\nL1 1 0 2.2n\nG2 2 0 1 0 1\nR2 2 0 47k\nC2 2 0 10u\n"
+        "G3 3 0 2 0 1m\nR3 3 0 1\nL3 3 0 0.22\n.end\n",
+        "v(2)",
+        1e-9,
+    ),  # fmt: skip
+    # 22 ohm || 10 nH driving 4.7 Mohm || 1 uH: the model's A lost the double zero (+1457 for 0)
+    "model loses its zero": (
+        "t\nI1 1 0 AC 1\nR1 1 0 22\nL1 1 0 1e-08\nG2 2 0 1 0 1\nR2 2 0 4.7e+06\nL2 2 0 1e-06\n"
+        "G3 3 0 2 0 1\nR3 3 0 1e+06\nC3 3 0 0.0022\n.end\n",
+        "v(2)",
+        1e-9,
+    ),  # fmt: skip
+    # an L-C ladder from 22 ohm to 470 kohm: six zeros at 0 where there are two
+    "ladder": (
+        "t\nV1 1 0 AC 1\nRs1 1 2 1\nRp1 2 0 22\nLs2 2 3 4.7\nLp2 3 0 4.7\nLs3 3 4 2.2\nLp3 4 0 4.7e-05\n"
+        "Ls4 4 5 0.047\nCp4 5 0 2.2e-07\nLs5 5 6 0.0047\nCp5 6 0 1e-08\nRend 6 0 470000\n.end\n",
+        "v(3)",
+        1e-9,
+    ),  # fmt: skip
+}
+
+
+@pytest.mark.filterwarnings("ignore::scipy.linalg.LinAlgWarning")
+@pytest.mark.parametrize("name", sorted(REVIEWED))
+def test_reviewed_circuits_answer_as_their_mna_equations(name):
+    """H(jw) of the ZPK result against the dense MNA solve from 1e-3 to 1e15 rad/s, relative at each point."""
+    text, output, tolerance = REVIEWED[name]
+    circuit = netc.parse(text)
+    (h,) = netc.transfer_functions(circuit, outputs=[output])
+    descriptor = netc.descriptor(circuit, outputs=[output])
+    for w in np.logspace(-3, 15, 10):
+        want = descriptor_response(descriptor, 1j * w, refined=True)[0][0, 0]
+        assert abs(h(1j * w) - want) <= tolerance * abs(want), (w, h(1j * w), want)
