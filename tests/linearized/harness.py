@@ -23,6 +23,9 @@ __all__ = ["TIGHT", "tight", "compare_ac", "model_response", "ac_inputs"]
 
 TIGHT = ".options reltol=1e-9 vntol=1e-12 abstol=1e-15"
 
+#: an output whose peak is below this fraction of the largest output's is judged with the unresolved ones
+FAINT = 1e-6
+
 
 #: the outputs a "cannot resolve the DC gain" warning names (``v(n5) from V0 (...)``)
 _UNRESOLVED = re.compile(r"(?:DC gain of |; )(\S+) from ")
@@ -80,7 +83,12 @@ def compare_ac(text: str, outputs, freqs, *, unresolved_apart: bool = False) -> 
 
     With ``unresolved_apart``, the outputs whose DC gain the compiled model says it cannot resolve
     (its "cannot resolve the DC gain of ..." warning) are judged apart, as ``"unresolved"``: the
-    model's rounding is that warning's whole point, and `netc ac` keeps their zeros exactly.
+    model's rounding is that warning's whole point, and `netc ac` keeps their zeros exactly. So are
+    the outputs whose peak is below ``FAINT`` of the largest output's: the model's C x takes them
+    from states of the others' size, whose rounding is then 1e-7 of theirs (a collector that
+    reverse-biased junctions hold 1e-9 below the emitter: 3e-7 of its peak between the model's
+    double-precision and 40-digit solves, the random profile's seed 682809834); `netc ac` solves
+    the circuit itself and is held to the bound on them too.
     """
     freqs = np.asarray(freqs, dtype=float)
     _, theirs = run_ac(tight(text), outputs, list(freqs))
@@ -91,6 +99,9 @@ def compare_ac(text: str, outputs, freqs, *, unresolved_apart: bool = False) -> 
         model = model_response(netc.compile(circuit, outputs=outputs), freqs)
     named = [_UNRESOLVED.findall(str(w.message)) for w in caught if "cannot resolve the DC gain" in str(w.message)]
     unresolved = {name for names in named for name in names} if unresolved_apart else set()
+    if unresolved_apart:  # a signal a million times below the largest throughout: the model's rounding of its kin
+        peaks = {s: float(np.max(np.abs(theirs[s]))) for s in outputs}
+        unresolved |= {s for s in outputs if peaks[s] < FAINT * max(peaks.values())}
     errors = {s: _worst(model[s], theirs[s]) for s in outputs}
     found = {
         "ac": max(_worst(ours[s], theirs[s]) for s in outputs),
