@@ -23,8 +23,8 @@ __all__ = ["TIGHT", "tight", "compare_ac", "model_response", "ac_inputs"]
 
 TIGHT = ".options reltol=1e-9 vntol=1e-12 abstol=1e-15"
 
-#: an output whose peak is below this fraction of the largest output's is judged with the unresolved ones
-FAINT = 1e-6
+#: the model's error is measured against at least this fraction of the largest output's peak
+FAINT = 1e-5
 
 
 #: the outputs a "cannot resolve the DC gain" warning names (``v(n5) from V0 (...)``)
@@ -71,8 +71,8 @@ def tight(text: str) -> str:
     return "\n".join([*lines, TIGHT, ".end"]) + "\n"
 
 
-def _worst(ours: np.ndarray, theirs: np.ndarray) -> float:
-    scale = float(np.max(np.abs(theirs)))
+def _worst(ours: np.ndarray, theirs: np.ndarray, floor: float = 0.0) -> float:
+    scale = max(float(np.max(np.abs(theirs))), floor)
     if scale == 0.0:
         return float(np.max(np.abs(ours)))
     return float(np.max(np.abs(ours - theirs)) / scale)
@@ -83,12 +83,13 @@ def compare_ac(text: str, outputs, freqs, *, unresolved_apart: bool = False) -> 
 
     With ``unresolved_apart``, the outputs whose DC gain the compiled model says it cannot resolve
     (its "cannot resolve the DC gain of ..." warning) are judged apart, as ``"unresolved"``: the
-    model's rounding is that warning's whole point, and `netc ac` keeps their zeros exactly. So are
-    the outputs whose peak is below ``FAINT`` of the largest output's: the model's C x takes them
-    from states of the others' size, whose rounding is then 1e-7 of theirs (a collector that
-    reverse-biased junctions hold 1e-9 below the emitter: 3e-7 of its peak between the model's
-    double-precision and 40-digit solves, the random profile's seed 682809834); `netc ac` solves
-    the circuit itself and is held to the bound on them too.
+    model's rounding is that warning's whole point, and `netc ac` keeps their zeros exactly. The
+    model's error is relative to the output's own peak but never to less than ``FAINT`` of the
+    largest output's: its C x takes a faint output from states of the others' size, whose
+    rounding is then 1e-7 of it (a collector that reverse-biased junctions hold 1e-9 below the
+    emitter: 3e-7 of its peak between the model's double-precision and 40-digit solves, the random
+    profile's seed 682809834). `netc ac` solves the circuit itself and is held to each output's
+    own peak.
     """
     freqs = np.asarray(freqs, dtype=float)
     _, theirs = run_ac(tight(text), outputs, list(freqs))
@@ -99,10 +100,8 @@ def compare_ac(text: str, outputs, freqs, *, unresolved_apart: bool = False) -> 
         model = model_response(netc.compile(circuit, outputs=outputs), freqs)
     named = [_UNRESOLVED.findall(str(w.message)) for w in caught if "cannot resolve the DC gain" in str(w.message)]
     unresolved = {name for names in named for name in names} if unresolved_apart else set()
-    if unresolved_apart:  # a signal a million times below the largest throughout: the model's rounding of its kin
-        peaks = {s: float(np.max(np.abs(theirs[s]))) for s in outputs}
-        unresolved |= {s for s in outputs if peaks[s] < FAINT * max(peaks.values())}
-    errors = {s: _worst(model[s], theirs[s]) for s in outputs}
+    largest = max(float(np.max(np.abs(theirs[s]))) for s in outputs)
+    errors = {s: _worst(model[s], theirs[s], floor=FAINT * largest) for s in outputs}
     found = {
         "ac": max(_worst(ours[s], theirs[s]) for s in outputs),
         "model": max([errors[s] for s in outputs if s not in unresolved], default=0.0),

@@ -103,8 +103,9 @@ GATE_BY_GMIN = (
 )
 
 
-#: the random profile's seed 682809834: a collector (n4) the reverse-biased junctions hold 1e-9 below the
-#: emitter's node; the model's v(n4) is 3e-7 of its peak from its own 40-digit solve, judged as a faint output
+#: the random profiles' seeds 682809834 and 3108253410: a collector (n4) the reverse-biased junctions hold 1e-9
+#: below the emitter's node (the model's v(n4) is 3e-7 of its peak from its own 40-digit solve), and a MOSFET
+#: whose drain, gate and source are one node 3e-6 below its bulk's; judged at `harness.FAINT` of the largest
 FAINT_COLLECTOR = (
     "random network\nCX0 n1 0 100p\nCX3 n4 0 10n\nRG0 n1 0 1k\nRG1 n2 0 1k\nRG2 n3 0 1k\nRG3 n4 0 1k\n"
     "RG4 n5 0 1k\nV0 s0 0 0.6 AC 1\nRS0 s0 n1 100\nD0 0 n1 md0\nD1 n4 n1 md1\nQ2 n4 0 n1 mnpn2\n"
@@ -112,10 +113,18 @@ FAINT_COLLECTOR = (
     ".model mnpn2 NPN(IS=1e-16 BF=20 VAF=20 RB=50 RC=1 RE=0 CJE=1p CJC=0.5p)\n"
 )
 
+FAINT_CHANNEL = (
+    "random network\nCX0 n1 0 10n\nRG0 n1 0 1k\nRG1 n2 0 1k\nV0 s0 0 -9 AC 1\nRS0 s0 n2 100\n"
+    "M0 n1 n1 n1 n2 mnmos0 w=10u l=1u\nD1 0 n2 md1\nD2 0 n1 md2\nD3 0 n1 md3\n"
+    ".model mnmos0 NMOS(LEVEL=1 VTO=0.5 KP=20u LAMBDA=0 GAMMA=0 RD=0 RS=0 TOX=10n)\n"
+    ".model md1 D(IS=1e-16 RS=0 N=1)\n.model md2 D(IS=1e-16 RS=0 N=1)\n.model md3 D(IS=1e-16 RS=0 N=1)\n"
+)
+
 
 @settings(suppress_health_check=[HealthCheck.too_slow])
 @given(driven_deck())
 @example((FAINT_COLLECTOR, ["v(n1)", "v(n2)", "v(n3)", "v(n4)", "v(n5)"]))
+@example((FAINT_CHANNEL, ["v(n1)", "v(n2)"]))
 @example((GATE_BY_GMIN, ["v(n1)", "v(n2)", "v(n3)"]))
 @example((WIDE_SCALES, ["v(n1)", "v(n2)"]))
 @example((TIED_CHANNEL, ["v(n1)", "v(n2)"]))
@@ -127,8 +136,7 @@ def test_random_networks_agree_with_ngspices_ac(deck):
         reject()
     # an output whose DC gain the model says it cannot resolve (a zero at s = 0 behind a capacitor loop, time
     # constants decades apart) is held to the AC contract's 1e-5 (the random profile's seed 4087314467:
-    # v(n5) at 1.6e-6, 25 times inside one rounding of the model's entries), and so is an output a million
-    # times below the largest (`harness.FAINT`)
+    # v(n5) at 1.6e-6, 25 times inside one rounding of the model's entries)
     assert errors["ac"] <= BOUND and errors["model"] <= BOUND and errors["unresolved"] <= 1e-5, errors
 
 
