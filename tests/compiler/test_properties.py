@@ -575,6 +575,41 @@ def test_dense_and_sparse_reductions_give_the_same_model(circuit, draws):
     )
 
 
+#: BUGS.md #11 (the random profile's seed 3108253410): a capacitor loop (C2, C3, C4) beside an inductor cutset
+#: (L1, L2) and a capacitor across V1; the sparse and the default reductions find 5 states, the dense one refuses
+DENSE_REFUSES = """random linear circuit for netc tests
+R1 0 4 943.0
+R2 0 1 5270.0
+R3 1 3 115.0
+R4 2 1 970.0
+V1 3 0 DC 0.0 AC 1.0
+C1 3 0 1.59e-07
+C2 2 1 1.37e-09
+C3 1 4 5.58e-07
+C4 4 2 1.15e-08
+L1 0 n1 0.00029
+L2 n1 2 0.00174
+R5 1 2 25100.0
+R6 4 n2 4210.0
+C5 n2 1 6.07e-08
+R7 1 2 10700.0
+I1 1 0 DC 0.000247
+L3 3 1 0.000979
+R8 4 n3 26000.0
+V2 n3 2 DC 0.77
+.end
+"""
+
+
+@pytest.mark.xfail(strict=True, reason="BUGS.md #11")
+def test_the_dense_reduction_finds_the_states_the_sparse_one_finds():
+    ckt = netc.parse(DENSE_REFUSES)
+    signals = [f"v({n})" for n in ("1", "2", "3", "4", "n1", "n2", "n3")]
+    sparse_model = reduce_circuit(ckt, signals, method="sparse")
+    assert sparse_model.states == ("v_C2", "v_C3", "i_L1", "v_C5", "i_L3")
+    assert reduce_circuit(ckt, signals, method="dense").states == sparse_model.states
+
+
 #: drawn by the random profile: A[0, 2] and A[0, 3] (+-1.7e7) nearly cancel, and relations fed to the exact solve
 #: straight from the dense reduction (within 3e-12 of their size) left A[0, 3] 3e-9 of max |A| off (BUGS.md #10)
 CANCELLING_ENTRIES = """random linear circuit for netc tests
