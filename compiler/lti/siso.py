@@ -79,7 +79,9 @@ def _mode_weight(A, b, c, d, pole: complex, v: np.ndarray, w: np.ndarray) -> flo
 
 def _whole_modes(A, modes) -> np.ndarray:
     """The eigenvalues of the whole model: ``modes`` when given for this A, else computed."""
-    return np.asarray(modes, dtype=complex) if modes is not None and len(modes) == A.shape[0] else la.eigvals(A)
+    if modes is not None and len(modes) == A.shape[0]:
+        return np.asarray(modes, dtype=complex)
+    return la.eigvals(A) if A.size else np.zeros(0, complex)
 
 
 def _cancel(
@@ -135,11 +137,11 @@ def siso_transfer(
     hidden_rtol : rank tolerance of the minimal realization: only modes the input
         reaches or the output sees at rounding level are removed there; a mode that
         is weakly but truly coupled stays, so H keeps its accuracy
-    origin : how many zeros H has at s = 0, where the circuit's equations tell
-        (`netc.compiler.mna.origin`); else the model's Taylor series at 0 tells
     cancel_rtol : a pole and the zero next to it cancel when removing the pole's mode
         changes H by at most this much (relative, on the jw axis); exactly hidden modes
         were already removed by the minimal realization
+    origin : how many zeros H has at s = 0, where the circuit's equations tell
+        (`netc.compiler.mna.origin`); else the model's Taylor series at 0 tells
     """
     A, b, c = np.asarray(A, float), np.asarray(b, float).ravel(), np.asarray(c, float).ravel()
     A, b, c = balance(A, b[:, None], c[None, :])  # exact: H is unchanged, each state at its own scale
@@ -149,9 +151,9 @@ def siso_transfer(
         d.pop()
     Am, bm, cm = minimal_realization(A, b[:, None], c[None, :], rtol=hidden_rtol, balanced=True)
     bm, cm = np.ravel(bm), np.ravel(cm)
-    poles = None
+    poles, whole = None, _whole_modes(A, modes)
     if Am.shape[0] < A.shape[0]:
-        poles, whole = la.eigvals(Am) if Am.size else np.zeros(0, complex), _whole_modes(A, modes)
+        poles = la.eigvals(Am) if Am.size else np.zeros(0, complex)
         match = matches(poles, whole)
         removed = np.delete(whole, match[match >= 0])
         feedthrough = [np.array([[dk]]) for dk in d]
@@ -162,10 +164,7 @@ def siso_transfer(
         else:
             poles = None  # a removed mode was weak but real: the residues decide
     if poles is None:  # minimal already (keep the exact matrices), or kept whole
-        Am, bm, cm = A, b, c
-        poles = (
-            np.asarray(modes, dtype=complex) if modes is not None else la.eigvals(A) if A.size else np.zeros(0, complex)
-        )
+        Am, bm, cm, poles = A, b, c, whole
     scale = max(np.abs(poles).max(initial=0.0), np.linalg.norm(A) if A.size else 0.0, 1e-300)
     if not poles.size and not any(d):
         return TransferFunction([], [], 0.0, input=input, output=output, modes=modes)
