@@ -117,15 +117,27 @@ def origin_zeros(
     caller knows A has no eigenvalue at the origin (a pole there cancels nothing
     here: an inductor loop's A is singular with pivots of 3e-8, not 0).
     """
-    b, d = np.asarray(b, float).ravel(), [float(x) for x in d] or [0.0]
-    n = A.shape[0]
-    if n == 0 or not zeros.size:
+    if A.shape[0] == 0 or not zeros.size:
         return zeros
+    k = min(_vanishing_coefficients(A, b, c, d, zeros.size) if count is None else count, zeros.size)
+    nearest = np.argsort(np.abs(zeros), kind="stable")
+    last = zeros[nearest[k - 1]] if k else 0.0
+    if 0 < k < zeros.size and last.imag != 0 and abs(zeros[nearest[k]] - np.conj(last)) <= 1e-12 * abs(last):
+        k += 1  # a ring's pair goes together: H stays real
+    zeros = zeros.copy()
+    zeros[nearest[:k]] = 0.0
+    return zeros
+
+
+def _vanishing_coefficients(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequence[float], limit: int) -> int:
+    """How many of the Taylor coefficients of c (sI - A)^-1 b + d(s) at 0 vanish, from the first, at most ``limit``
+    (`origin_zeros` says how each is judged); none when a pivot of A is exactly zero."""
+    b, d = np.asarray(b, float).ravel(), [float(x) for x in d] or [0.0]
     factors = la.lu_factor(A, check_finite=False)
     if np.any(np.diag(factors[0]) == 0):
-        return zeros
-    k, magnitude_c, error, inverse = 0, np.abs(c), np.zeros(n), None
-    while count is None and k < zeros.size:
+        return 0
+    k, magnitude_c, error, inverse = 0, np.abs(c), np.zeros(A.shape[0]), None
+    while k < limit:
         x = la.lu_solve(factors, b, check_finite=False)
         response, size = abs(d[0] - c @ x), abs(d[0]) + magnitude_c @ np.abs(x)
         if response > 1e-3 * (size + magnitude_c.sum() * np.abs(x).max()):
@@ -137,11 +149,4 @@ def origin_zeros(
         k += 1
         scale = max([np.abs(x).max(), *(abs(v) for v in d[1:])])  # a factor moves no zero
         b, error, d = x / scale, error / scale, [v / scale for v in d[1:]] or [0.0]
-    k = k if count is None else min(count, zeros.size)
-    nearest = np.argsort(np.abs(zeros), kind="stable")
-    last = zeros[nearest[k - 1]] if k else 0.0
-    if 0 < k < zeros.size and last.imag != 0 and abs(zeros[nearest[k]] - np.conj(last)) <= 1e-12 * abs(last):
-        k += 1  # a ring's pair goes together: H stays real
-    zeros = zeros.copy()
-    zeros[nearest[:k]] = 0.0
-    return zeros
+    return k
