@@ -83,7 +83,7 @@ def transfer_functions(
     held = compile_circuit(subject, outputs)
     model = _dense_reduction(held, max_states)
     columns = range(len(held.inputs)) if inputs is None else [held.pick("input", name) for name in inputs]
-    origins = _origin_counts(held, model)
+    origins = _origin_counts(held, model, columns)
     functions = [
         _pair(
             model,
@@ -93,7 +93,7 @@ def transfer_functions(
             held.inputs[j],
             held.outputs[i],
             origin=None if origins is None else int(origins[i, j]),
-        )  # fmt: skip
+        )
         for j in columns
         for i in range(len(held.outputs))
     ]
@@ -138,12 +138,13 @@ def _pair(model: _Dense, b, c, d, input: str, output: str, *, origin: int | None
     return siso_transfer(model.A, b, c, d, input=input, output=output, modes=model.modes, origin=origin)
 
 
-def _origin_counts(held: Compilation, model: _Dense) -> np.ndarray | None:
-    """Each (output, input) function's zeros at s = 0, from the circuit's MNA equations (None: A is singular)."""
+def _origin_counts(held: Compilation, model: _Dense, columns) -> np.ndarray | None:
+    """Each (output, input) function's zeros at s = 0, for the inputs in ``columns``, from the circuit's MNA
+    equations (None: A is singular)."""
     descriptor = held.descriptor
     if tuple(descriptor.outputs) != tuple(held.outputs) or tuple(descriptor.inputs) != tuple(held.inputs):
         return None
-    return origin_zero_counts(descriptor, limit=model.A.shape[0] + len(model.D))
+    return origin_zero_counts(descriptor, limit=model.A.shape[0] + len(model.D), inputs=columns)
 
 
 def combined_function(

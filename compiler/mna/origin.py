@@ -27,9 +27,10 @@ __all__ = ["RTOL", "origin_zero_counts"]
 RTOL = 1e-13
 
 
-def origin_zero_counts(descriptor, limit: int) -> np.ndarray | None:
+def origin_zero_counts(descriptor, limit: int, inputs=None) -> np.ndarray | None:
     """(outputs, inputs) counts of each transfer function's zeros at s = 0, at most ``limit`` each.
 
+    ``inputs`` are the columns counted (default all); the others' counts stay 0.
     None when A is singular (a pole at the origin, or a node only capacitors
     hold at DC): the series at 0 does not exist.
     """
@@ -42,16 +43,17 @@ def origin_zero_counts(descriptor, limit: int) -> np.ndarray | None:
         return None
     E, C, F = (sp.csr_array(getattr(descriptor, k), dtype=float) for k in "ECF")
     B, D = sp.csc_array(descriptor.B, dtype=float).toarray(), sp.csr_array(descriptor.D, dtype=float).toarray()
+    magnitude_c, magnitude_f = np.abs(C), np.abs(F)
     counts = np.zeros(D.shape, dtype=int)
-    for j in range(B.shape[1]):
+    for j in range(B.shape[1]) if inputs is None else inputs:
         x_prev, x = None, lu.solve(B[:, j])
         alive = np.ones(D.shape[0], bool)  # outputs whose coefficients so far all vanish
         for k in range(limit + 1):
             if not np.all(np.isfinite(x)):
                 return None
-            h, size = -(C @ x), np.abs(C) @ np.abs(x)
+            h, size = -(C @ x), magnitude_c @ np.abs(x)
             if x_prev is not None:
-                h, size = h - F @ x_prev, size + np.abs(F) @ np.abs(x_prev)
+                h, size = h - F @ x_prev, size + magnitude_f @ np.abs(x_prev)
             if k == 0:
                 h, size = h + D[:, j], size + np.abs(D[:, j])
             alive &= np.abs(h) <= RTOL * size
