@@ -126,7 +126,7 @@ def reduce_pencil(E, A, B):
     X = [_zeros(size, B.shape[1])]
     H = [_Tracked.exact(B)]
     while E.shape[0]:
-        rows = echelon(E.value, E.bound, noise=NOISE)
+        rows = echelon(E.value, E.bound, noise=NOISE, grows=True)
         rank, n = rows.rank, E.shape[1]
         if rank == n:
             break

@@ -15,6 +15,18 @@ apart: an entry below ``noise`` times its bound is what exact cancellation
 leaves (``netc.compiler.states.btf.clean`` uses the same rule), and set to
 zero; a block is singular when a column of a Schur complement has nothing
 else left. The decision depends on no diagonal scaling of the block.
+
+Each elimination step rounds every entry it updates again (the factor, the
+product, the difference: up to three unit roundoffs u of the entry's bound),
+so what cancellation leaves after k steps can reach ``noise + 3 k u`` of the
+bound (the gamma_k growth of Gaussian elimination's backward error).
+``echelon(..., grows=True)`` takes that as the threshold of step k: for a
+matrix whose exact rank is lower than its rounded entries show (the
+capacitance matrix of a node set joined only by capacitors: the stamped
+sum of each node's capacitances is rounded, so the set's KCL rows add up
+to a few u of their size, not to zero; seven steps left 6.4 u of the bound
+and counted a mode too many). Without it the threshold stays ``noise``,
+for rows whose small remainders are the stamped equations' own values.
 """
 
 from __future__ import annotations
@@ -25,6 +37,9 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["Echelon", "echelon", "regular_by_elimination"]
+
+#: the unit roundoff of double precision
+_U = 2.0**-53
 
 
 def regular_by_elimination(block: np.ndarray, *, noise: float = 2.0**-46) -> bool:
@@ -68,14 +83,20 @@ class Echelon:
 
 
 def echelon(
-    matrix: np.ndarray, bound: np.ndarray, *, groups: Sequence[np.ndarray] | None = None, noise: float = 2.0**-46
+    matrix: np.ndarray,
+    bound: np.ndarray,
+    *,
+    groups: Sequence[np.ndarray] | None = None,
+    noise: float = 2.0**-46,
+    grows: bool = False,
 ) -> Echelon:
     """The row echelon form of ``matrix`` (entries bounded by ``bound``), by elimination with complete pivoting.
 
     ``groups`` (column indices) orders the pivot search: every pivot the first group's columns
     offer is taken before the second group is searched, and so on (the default: one group of all
     columns), so the rank found in the first group's columns is theirs alone. An entry at or below
-    ``noise`` of its bound is what exact cancellation leaves, and is set to zero.
+    ``noise`` of its bound is what exact cancellation leaves, and is set to zero; with ``grows``,
+    ``noise`` plus 3 u a step (the module's docstring says when).
     """
     m, n = matrix.shape
     work = np.hstack([np.array(matrix, dtype=float), np.eye(m)])
@@ -97,7 +118,7 @@ def echelon(
             work_bound[k + 1 :] += np.outer(np.abs(factors), work_bound[k])
             work[k + 1 :, col] = 0.0
             rest, rest_bound = work[k + 1 :], work_bound[k + 1 :]
-            rest[np.abs(rest) <= noise * rest_bound] = 0.0
+            rest[np.abs(rest) <= (noise + 3 * (k + 1) * _U if grows else noise) * rest_bound] = 0.0
             cols.append(col)
     rank = len(cols)
     return Echelon(rank, np.array(cols, dtype=int), work[:, n:], work_bound[:, n:], work[:, :n], work_bound[:, :n])

@@ -601,7 +601,6 @@ V2 n3 2 DC 0.77
 """
 
 
-@pytest.mark.xfail(strict=True, reason="BUGS.md #11")
 def test_the_dense_reduction_finds_the_states_the_sparse_one_finds():
     ckt = netc.parse(DENSE_REFUSES)
     signals = [f"v({n})" for n in ("1", "2", "3", "4", "n1", "n2", "n3")]
