@@ -55,17 +55,27 @@ def op_json(values: Mapping[str, float]) -> dict:
     return {name: float(value) for name, value in values.items()}
 
 
-def ac_json(freqs, responses: Mapping) -> dict:
-    """``{"freq": [...], "outputs": {SIG: {"re": [...], "im": [...]}}}``; frequencies in Hz."""
+def _values(values, arrays: bool):
+    """A response's values as a list, or (``arrays``) as a float64 array for ``json_text`` to write at C speed."""
+    import numpy as np
+
+    values = np.ascontiguousarray(values, dtype=float)
+    return values if arrays else values.tolist()
+
+
+def ac_json(freqs, responses: Mapping, *, arrays: bool = False) -> dict:
+    """``{"freq": [...], "outputs": {SIG: {"re": [...], "im": [...]}}}``; frequencies in Hz. With ``arrays``,
+    the lists are numpy arrays, which the command line's writer encodes by orjson."""
     return {
-        "freq": [float(f) for f in freqs],
-        "outputs": {s: {"re": y.real.tolist(), "im": y.imag.tolist()} for s, y in responses.items()},
+        "freq": _values(freqs, arrays),
+        "outputs": {s: {"re": _values(y.real, arrays), "im": _values(y.imag, arrays)} for s, y in responses.items()},
     }
 
 
-def tran_json(time, responses: Mapping, delta: Mapping | None = None) -> dict:
-    """``{"time": [...], "outputs": {SIG: [...]}}`` (plus ``"delta"``: impulse weights, when there are any)."""
-    data = {"time": [float(t) for t in time], "outputs": {s: y.tolist() for s, y in responses.items()}}
+def tran_json(time, responses: Mapping, delta: Mapping | None = None, *, arrays: bool = False) -> dict:
+    """``{"time": [...], "outputs": {SIG: [...]}}`` (plus ``"delta"``: impulse weights, when there are any);
+    ``arrays`` as `ac_json`'s."""
+    data = {"time": _values(time, arrays), "outputs": {s: _values(y, arrays) for s, y in responses.items()}}
     if delta is not None:
         data["delta"] = dict(delta)
     return data

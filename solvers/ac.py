@@ -33,7 +33,7 @@ from .chain import last_unknown, segments_for
 from .condense import Reduced, condense
 from .factor import NARROW, sparse_lu
 from .frontal import eliminate
-from .ordering import Ordered, lapack_band, permuted, toward
+from .ordering import Ordered, lapack_band, narrowest, permuted, toward
 from .projection_sweep import projected_sweep
 from .singular import singular_error, undetermined
 from .threads import one_blas_thread, threaded_map
@@ -98,6 +98,8 @@ def ac(desc, freqs) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     targets = np.unique(np.concatenate([sp.csr_array(reduced.C).indices, sp.csr_array(reduced.F).indices]))
     if targets.size and freqs.size:
         order = toward(targets, reduced.E, reduced.A)
+        if targets.size > _FRONTAL:  # every unknown is solved for (`_response`): only the band matters
+            order = narrowest(order, reduced.E, reduced.A)
         rhs = (reduced.B @ U)[order] if U.size else np.zeros(order.size, dtype=complex)
         with one_blas_thread():
             Y += _response(reduced, order, rhs.astype(complex), s, targets.size)

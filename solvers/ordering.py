@@ -4,7 +4,12 @@ The ordering is Cuthill–McKee by breadth-first levels grown from a set of
 target unknowns (the outputs), then reversed: the targets come last, every
 unknown sits near the unknowns it couples to, and a chain of sections (a
 ladder) becomes a tridiagonal matrix. Unknowns not connected to the
-targets cannot influence them and are left out.
+targets cannot influence them and are left out. With many targets (every
+node voltage of a deck that names no outputs) the targets all start at
+level 0 and the unknowns they do not include (branch currents) end up far
+from their nodes: `narrowest` then takes reverse Cuthill–McKee from a
+peripheral unknown where its band is narrower (2000 line sections, all
+4002 node voltages: a band of 2 instead of thousands).
 
 References
 ----------
@@ -18,9 +23,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.csgraph import breadth_first_order
+from scipy.sparse.csgraph import breadth_first_order, reverse_cuthill_mckee
 
-__all__ = ["Banded", "Ordered", "toward", "outward", "driven", "permuted", "lapack_band"]
+__all__ = ["Banded", "Ordered", "toward", "narrowest", "outward", "driven", "permuted", "lapack_band"]
 
 
 def _pattern(*matrices) -> sp.csr_array:
@@ -47,6 +52,22 @@ def toward(targets: np.ndarray, *matrices) -> np.ndarray:
         Indices into the unknowns: breadth-first from the targets, reversed.
     """
     return _breadth_first(_pattern(*matrices), targets)[::-1]
+
+
+def narrowest(order: np.ndarray, *matrices) -> np.ndarray:
+    """``order``'s unknowns rearranged by reverse Cuthill–McKee when that makes the band narrower, else ``order``.
+
+    For solves that want every unknown of ``order``, where it does not matter which come last.
+    """
+    pattern = sp.csr_array(_pattern(*matrices)[order][:, order])
+    rcm = reverse_cuthill_mckee(pattern, symmetric_mode=True)
+    return order[rcm] if _half(sp.csr_array(pattern[rcm][:, rcm])) < _half(pattern) else order
+
+
+def _half(pattern: sp.csr_array) -> int:
+    """The half-bandwidth of ``pattern``."""
+    m = pattern.tocoo()
+    return int(np.abs(m.col - m.row).max()) if m.nnz else 0
 
 
 def _breadth_first(pattern: sp.csr_array, starts: np.ndarray) -> np.ndarray:

@@ -7,7 +7,7 @@ import scipy.sparse as sp
 
 from netc.netlist.diagnostics import CircuitError, Span, error
 
-__all__ = ["exact", "dense", "DENSE_TEXT_LIMIT", "check_dense_text"]
+__all__ = ["exact", "exact_all", "dense", "DENSE_TEXT_LIMIT", "check_dense_text"]
 
 #: the most numbers a dense text export (json, latex, modelica) writes: about 200 MB of text
 DENSE_TEXT_LIMIT = 10_000_000
@@ -20,6 +20,15 @@ def exact(value: float) -> str:
     ``float``) gets back the same float64.
     """
     return repr(float(value) + 0.0)
+
+
+def exact_all(values) -> list[str]:
+    """`exact` of every entry of the 1-D ``values``, at the speed of one ``repr`` a number.
+
+    >>> exact_all(np.array([-0.0, 1e-6, 2.5]))
+    ['0.0', '1e-06', '2.5']
+    """
+    return list(map(float.__repr__, (np.asarray(values, dtype=float).reshape(-1) + 0.0).tolist()))
 
 
 def dense(matrix) -> np.ndarray:

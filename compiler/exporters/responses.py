@@ -8,7 +8,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from .numbers import exact
+from .numbers import exact_all
 
 __all__ = ["responses_csv", "COMPLEX_FORMS"]
 
@@ -75,7 +75,7 @@ def responses_csv(x, responses: Mapping[str, np.ndarray], x_name: str, *, comple
             header.append(signal)
             columns.append(values.astype(float))
     stream = io.StringIO()
-    writer = csv.writer(stream, lineterminator="\n")
-    writer.writerow(header)
-    writer.writerows([exact(v) for v in row] for row in zip(*columns))
+    csv.writer(stream, lineterminator="\n").writerow(header)
+    rows = zip(*(exact_all(column) for column in columns))  # numbers need no quoting
+    stream.write("".join(",".join(row) + "\n" for row in rows))
     return stream.getvalue()

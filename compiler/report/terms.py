@@ -38,6 +38,7 @@ __all__ = [
     "TEXT",
     "LATEX",
     "number",
+    "numbers",
     "complex_number",
     "signed_sum",
     "polynomial",
@@ -61,6 +62,16 @@ def number(x: float) -> str:
     """
     text = format(x, _FORMAT)
     return "0" if text in ("-0", "0") else text
+
+
+def numbers(values) -> list[str]:
+    """`number` of every entry of the 1-D ``values``, at list speed (a table of a million numbers).
+
+    >>> numbers(np.array([2 ** 0.5, -0.0, 1e-6]))
+    ['1.414213562', '0', '1e-06']
+    """
+    spelled = map(("{:" + _FORMAT + "}").format, np.asarray(values, dtype=float).reshape(-1).tolist())
+    return ["0" if text == "-0" else text for text in spelled]
 
 
 def complex_number(z: complex, *, conjugates: bool = False) -> str:

@@ -79,7 +79,7 @@ def run(args, out) -> int:
     import numpy as np
 
     import netc
-    from netc.compiler.report import number
+    from netc.compiler.report import numbers
     from netc.console import UsageError
     from netc.results import ac_json, linearized_json, linearized_text, metrics_json
 
@@ -100,7 +100,7 @@ def run(args, out) -> int:
         plot(bode, freqs, responses, args.plot, title=circuit.title, asymptotes=asymptotes or None)
     fmt = output_format(args)
     if fmt == "json":
-        data = linearized_json(ac_json(freqs, responses), circuit)
+        data = linearized_json(ac_json(freqs, responses, arrays=True), circuit)
         if metrics is not None:
             data["metrics"] = metrics_json(metrics)
         write_json(data, out)
@@ -112,26 +112,19 @@ def run(args, out) -> int:
         out.write(responses_csv(shown, {s: np.asarray(y, dtype=complex) for s, y in responses.items()}, "freq"))
         return 0
     if fmt == "text":
-        formed = {s for s in responses if s[1:2] != "("}  # vector forms (vdb(out), vp(out)...): real, shown as they are
-        labels = {s: (s,) if s in formed else (f"|{s}| [dB]", f"arg {s} [deg]") for s in responses}
-        header = ["freq [Hz]"] + [label for s in responses for label in labels[s]]
-        phases = {
-            s: np.degrees(np.unwrap(np.angle(np.asarray(y, dtype=complex))))
-            for s, y in responses.items()
-            if s not in formed
-        }
-        rows = []
-        for k, f in enumerate(freqs):
-            row = [number(f)]
-            for s, y in responses.items():
-                if s in formed:
-                    row.append(number(y[k].real))
-                    continue
-                magnitude = abs(y[k])
-                row.append(number(20 * np.log10(magnitude)) if magnitude > 0 else "-inf")
-                row.append(number(phases[s][k]))
-            rows.append(row)
-        out.write(linearized_text(circuit) + table(header, rows))
+        columns = [numbers(freqs)]
+        header = ["freq [Hz]"]
+        for s, y in responses.items():
+            if s[1:2] != "(":  # a vector form (vdb(out), vp(out)...): real, shown as it is
+                header.append(s)
+                columns.append(numbers(np.real(y)))
+                continue
+            y = np.asarray(y, dtype=complex)
+            with np.errstate(divide="ignore"):
+                magnitude = 20 * np.log10(np.abs(y))  # 0 reads -inf
+            header += [f"|{s}| [dB]", f"arg {s} [deg]"]
+            columns += [numbers(magnitude), numbers(np.degrees(np.unwrap(np.angle(y))))]
+        out.write(linearized_text(circuit) + column_table(header, columns))
     if metrics is not None:
         from netc.compiler.report.course import frequency_metrics_text
 
@@ -140,8 +133,12 @@ def run(args, out) -> int:
 
 
 def table(header, rows) -> str:
-    """Right-aligned columns under their headers."""
-    widths = [max(len(h), *(len(r[i]) for r in rows)) if rows else len(h) for i, h in enumerate(header)]
-    lines = ["  ".join(h.rjust(w) for h, w in zip(header, widths))]
-    lines += ["  ".join(c.rjust(w) for c, w in zip(row, widths)) for row in rows]
-    return "\n".join(lines) + "\n"
+    """Right-aligned columns under their headers, given as rows of strings."""
+    return column_table(header, [list(column) for column in zip(*rows)] if rows else [[] for _ in header])
+
+
+def column_table(header, columns) -> str:
+    """Right-aligned columns under their headers, given as columns of strings (one format call a row)."""
+    widths = [max(len(h), max(map(len, column), default=0)) for h, column in zip(header, columns)]
+    line = "  ".join(f"{{:>{w}}}" for w in widths).format
+    return "\n".join([line(*header), *map(line, *columns)]) + "\n"

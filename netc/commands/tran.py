@@ -96,11 +96,11 @@ def read_time(option: str, text: str | None) -> float | None:
 @stepped
 def run(args, out) -> int:
     import netc
-    from netc.compiler.report import number
+    from netc.compiler.report import number, numbers
     from netc.console import UsageError
     from netc.results import metrics_json, tran_json
 
-    from .ac import table
+    from .ac import column_table
 
     if args.metrics and not args.step:
         raise UsageError("--metrics are those of a unit step response: give --step SRC too")
@@ -136,7 +136,7 @@ def run(args, out) -> int:
     closed = closed_form_of(args, circuit) if args.closed_form else None
     fmt = output_format(args)
     if fmt == "json":
-        data = tran_json(time, responses, delta)
+        data = tran_json(time, responses, delta, arrays=True)
         if linearized is not None:
             data["linearized"] = {"note": LINEARIZED_NOTE, "outputs": {s: y.tolist() for s, y in linearized.items()}}
         if closed is not None:
@@ -154,8 +154,7 @@ def run(args, out) -> int:
         columns = beside(responses, linearized)
         units = {s: "V" if s.lower().startswith("v(") else "A" for s in columns}
         header = ["time [s]"] + [f"{s} [{units[s]}]" for s in columns]
-        rows = [[number(t)] + [number(y[k]) for y in columns.values()] for k, t in enumerate(time)]
-        out.write(table(header, rows))
+        out.write(column_table(header, [numbers(time)] + [numbers(y) for y in columns.values()]))
         if linearized is not None:
             out.write(f"linearized: {LINEARIZED_NOTE}\n")
     if metrics is not None:

@@ -65,6 +65,29 @@ def test_the_tridiagonal_path_for_one_far_output_agrees_with_a_direct_solve():
     np.testing.assert_allclose(y["v(n2000)"], reference, rtol=1e-8, atol=1e-12 * np.abs(reference).max())
 
 
+def test_every_node_of_a_ladder_agrees_with_a_direct_solve_and_is_solved_in_a_narrow_band():
+    # a deck that names no outputs asks for every node voltage: the targets all start Cuthill-McKee's levels,
+    # so the inductor currents landed thousands of places from their nodes (SuperLU per point, 3 s for this
+    # ladder's 2000 sections) where reverse Cuthill-McKee keeps a band of a few unknowns
+    from netc.solvers.condense import condense
+    from netc.solvers.ordering import narrowest, permuted, toward
+
+    sections = 300
+    desc = rlc_ladder(sections).descriptor([f"v(n{k})" for k in range(sections + 1)] + ["v(in)", "i(L7)"])
+    freqs = sweep_frequencies("dec", 5, 1e3, 1e8)
+    _, y = ac(desc, freqs)
+    reference = direct(desc, freqs)
+    for row, name in enumerate(desc.outputs):
+        np.testing.assert_allclose(y[name], reference[row], rtol=1e-8, atol=1e-12 * np.abs(reference[row]).max())
+    reduced = condense(desc)
+    targets = np.unique(reduced.C.indices)
+    wide = toward(targets, reduced.E, reduced.A)
+    assert permuted(wide, reduced.E, reduced.A).half > sections
+    narrow = narrowest(wide, reduced.E, reduced.A)
+    assert sorted(narrow) == sorted(wide)
+    assert permuted(narrow, reduced.E, reduced.A).half <= 3
+
+
 def test_a_node_fed_only_by_a_current_source_is_named():
     net = Network().V("V1", "1", "0", ac=1.0).R("1", "0", 1.0).I("I1", "0", "2", ac=1.0).I("I2", "2", "0")
     with pytest.raises(CircuitError) as caught:
