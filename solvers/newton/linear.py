@@ -4,9 +4,18 @@ Up to `netc.compiler.nonlinear.pattern.DENSE_SIZE` unknowns a dense solve
 is fastest and needs no sparse machinery, and a Newton run does thousands
 of them, so its fixed costs count: one compiled call scatters the pattern's
 data into a matrix kept between solves, checks it is finite and solves by
-Gaussian elimination with partial pivoting (LAPACK ``dgesv``'s algorithm
-and pivot choice: the first entry of largest magnitude in its column),
-skipping the zero multipliers a circuit's sparse rows give. On circuit
+Gaussian elimination with threshold pivoting, ngspice's rule: a column's
+pivot is its own diagonal entry (the original row of its unknown, where
+that row is not yet a pivot) while that entry is at least PIVREL (1e-3)
+times the largest of the column, else the first entry of largest
+magnitude, skipping the zero multipliers a circuit's sparse rows give.
+Partial pivoting (LAPACK's choice) is not used: a chain of gain stages
+gives a bidiagonal Jacobian whose subdiagonal (each stage's gain) exceeds
+its diagonal, and partial pivoting, taking every subdiagonal, multiplies the
+last pivot by the inverse of the whole chain's gain (3.8 ** -50 on a
+50-stage CMOS chain at a GMIN step of 1e-4 S): it rounds to zero and the
+matrix is taken for singular, where the diagonal pivots are the diagonal
+itself and forward substitution solves it to rounding. On circuit
 matrices of up to DENSE_SIZE unknowns that takes half to a third of
 ``dgesv``'s time, calls included. Beyond, SuperLU factors the
 matrix in the minimum-degree order of A + A^T (MNA matrices are nearly
@@ -145,7 +154,8 @@ class _Order:
 @kernel
 def dense_solve(matrix, places, data, rhs):
     """x with A x = ``rhs``, A the n x n matrix holding ``data`` at the row-major ``places`` (written into
-    the scratch ``matrix``), by Gaussian elimination with partial pivoting; and the outcome (`SOLVED`...)."""
+    the scratch ``matrix``), by Gaussian elimination with ngspice's threshold pivoting (the module docstring);
+    and the outcome (`SOLVED`...)."""
     n = rhs.shape[0]
     x = rhs.copy()
     for i in range(n):
@@ -157,6 +167,8 @@ def dense_solve(matrix, places, data, rhs):
             return x, _NOT_FINITE
         matrix[places[slot]] = data[slot]
     a = matrix.reshape(n, n)
+    origin = np.arange(n)  # the original row now at each place
+    place = np.arange(n)  # the place of each original row
     for k in range(n):
         pivot, largest = k, abs(a[k, k])
         for i in range(k + 1, n):
@@ -164,10 +176,15 @@ def dense_solve(matrix, places, data, rhs):
                 pivot, largest = i, abs(a[i, k])
         if largest == 0.0:
             return x, _SINGULAR
+        own = place[k]  # the original diagonal, kept while within PIVREL of the column's largest
+        if own >= k and abs(a[own, k]) >= _PIVREL * largest:
+            pivot = own
         if pivot != k:
             for j in range(k, n):
                 a[k, j], a[pivot, j] = a[pivot, j], a[k, j]
             x[k], x[pivot] = x[pivot], x[k]
+            origin[k], origin[pivot] = origin[pivot], origin[k]
+            place[origin[k]], place[origin[pivot]] = k, pivot
         for i in range(k + 1, n):
             factor = a[i, k] / a[k, k]
             if factor != 0.0:

@@ -126,7 +126,7 @@ def _ladder_pattern(n: int, rng) -> Pattern:
 
 
 @pytest.mark.parametrize("n", [1, 2, 7, 40, 150])
-def test_the_dense_solve_is_lapacks_on_random_circuit_like_matrices(n):
+def test_the_dense_solve_is_backward_stable_on_random_circuit_like_matrices(n):
     rng = np.random.default_rng(n)
     pattern = _ladder_pattern(n, rng)
     assert pattern.dense
@@ -138,7 +138,7 @@ def test_the_dense_solve_is_lapacks_on_random_circuit_like_matrices(n):
         rhs = rng.standard_normal(n)
         matrix = pattern.matrix(data)
         x = solver.solve(data, rhs)
-        # backward stable, as Gaussian elimination with partial pivoting is; and LAPACK's answer when well posed
+        # backward stable, as threshold pivoting at 1e-3 is on these; and LAPACK's answer when well posed
         assert np.abs(matrix @ x - rhs).max() <= 1e-12 * (np.abs(matrix) @ np.abs(x) + np.abs(rhs)).max()
         if spread == 0:
             assert np.allclose(x, np.linalg.solve(matrix, rhs), rtol=1e-12, atol=1e-14)
