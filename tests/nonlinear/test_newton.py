@@ -11,6 +11,7 @@ from tests.support import ngspice
 
 from .decks import DECKS, FLIPFLOP
 from .harness import agree
+from .reference import TIGHT, NgspiceFailed, operating_point
 
 needs_ngspice = pytest.mark.skipif(not ngspice.available(), reason="ngspice is not installed")
 
@@ -79,6 +80,11 @@ def test_a_schmitt_trigger_with_an_off_transistor_lands_where_ngspice_does(vin):
     agree(SCHMITT.format(vin=vin))
 
 
+_CMOS = (".model nch NMOS(LEVEL=1 VTO=0.7 KP=110u GAMMA=0.4 LAMBDA=0.04 PHI=0.7)\n"
+         ".model pch PMOS(LEVEL=1 VTO=-0.8 KP=40u GAMMA=0.5 LAMBDA=0.05 PHI=0.75)")  # fmt: skip
+_BIPOLAR = ".model qn NPN(IS=1e-16 BF=200 VAF=100)\n.model qp PNP(IS=1e-16 BF=100 VAF=50)"
+#: circuits hard to converge: latches at their metastable points, diode chains, high-gain feedback, several
+#: operating points; each converges to ngspice 39's answer (`agree`) in bounded time
 HARD = {
     "cmos latch at its metastable point": "VDD vdd 0 3.3\nM1 q qb 0 0 nm w=2u l=1u\nM2 q qb vdd vdd pm w=6u l=1u\n"
     "M3 qb q 0 0 nm w=2u l=1u\nM4 qb q vdd vdd pm w=6u l=1u\n"
@@ -98,13 +104,69 @@ HARD = {
     + "R1 n20 0 1meg\n.model nm NMOS(LEVEL=1 VTO=1 KP=50u GAMMA=1)",
     "a kilovolt across a diode": "V1 1 0 1000\nR1 1 2 0.1\nD1 2 0 dd\n.model dd D(IS=1e-18)",
     "negative resistance": "V1 1 0 0.3\nR1 1 2 100\nB1 2 0 I=1e-3*(5*v(2) - 30*v(2)**2 + 40*v(2)**3)",
+    # symmetric: Newton from the symmetric first guess stays on the metastable point, as ngspice's does
+    "bjt latch at its metastable point": FLIPFLOP.format(off1="", off2="").split("\n", 1)[1],
+    "bjt latch with a 0.1 % mismatch": "VCC vcc 0 5\nRC1 vcc c1 1k\nRC2 vcc c2 1.001k\nR1 c1 b2 10k\nR2 c2 b1 10k\n"
+    "Q1 c1 b1 0 qn\nQ2 c2 b2 0 qn\n.model qn NPN(IS=1e-16 BF=100 VAF=80 RB=50)",
+    "sram cell held at its metastable point by its access transistors": "VDD vdd 0 1.8\nVWL wl 0 1.8\n"
+    "VBL bl 0 0.9\nVBLB blb 0 0.9\nM1 q qb 0 0 nm w=1u l=0.5u\nM2 q qb vdd vdd pm w=1u l=0.5u\n"
+    "M3 qb q 0 0 nm w=1u l=0.5u\nM4 qb q vdd vdd pm w=1u l=0.5u\nM5 bl wl q 0 nm w=0.5u l=0.5u\n"
+    "M6 blb wl qb 0 nm w=0.5u l=0.5u\n.model nm NMOS(LEVEL=1 VTO=0.5 KP=120u LAMBDA=0.05 GAMMA=0.4 PHI=0.7)\n"
+    ".model pm PMOS(LEVEL=1 VTO=-0.5 KP=40u LAMBDA=0.06 GAMMA=0.4 PHI=0.7)",
+    "ring of three inverters, whose only operating point is metastable": "VDD vdd 0 3.3\n"
+    + "".join(
+        f"MN{k} {o} {i} 0 0 nch W=2u L=1u\nMP{k} {o} {i} vdd vdd pch W=5u L=1u\n"
+        for k, (i, o) in enumerate([("c", "a"), ("a", "b"), ("b", "c")], 1)
+    )
+    + _CMOS,
+    # a chain of gain stages, whose Jacobian is a near-singular bidiagonal one (`netc.solvers.newton.linear`)
+    "fifty-stage inverter chain": "VDD vdd 0 3.3\nVIN n0 0 0\n"
+    + "".join(
+        f"MN{k} n{k} n{k - 1} 0 0 nch W=2u L=1u\nMP{k} n{k} n{k - 1} vdd vdd pch W=5u L=1u\n" for k in range(1, 51)
+    )
+    + _CMOS,
+    "thirty diodes across a stiff source": "V1 1 0 30\nR1 1 2 1m\n"
+    + "".join(f"D{k} {k + 1} {k + 2 if k < 30 else 0} dd\n" for k in range(1, 31))
+    + ".model dd D(IS=1e-14)",
+    "five hundred diodes straight across 400 V": "V1 1 0 400\n"
+    + "".join(f"D{k} {k} {k + 1 if k < 500 else 0} dd\n" for k in range(1, 501))
+    + ".model dd D(IS=1e-14 RS=0.1 N=1.2)",
+    "bjt op-amp in unity feedback": "VCC vcc 0 15\nVEE vee 0 -15\nVIN inp 0 1.234\nQ1 c1 out e qn\n"
+    "Q2 c2 inp e qn\nIT e vee 100u\nQ3 c1 c1 vcc qp\nQ4 c2 c1 vcc qp\nQ5 o2 c2 vcc qp\nQ6 o2 b6 vee qn\n"
+    "Q7 b6 b6 vee qn\nRB b6 0 150k\nQ8 vcc o2 out qn\nRE out vee 5k\n" + _BIPOLAR,
+    # ngspice 39 needs dynamic gmin stepping here (241 iterations); netc's plain Newton converges
+    "cmos op-amp in unity feedback": "VDD vdd 0 2.5\nVSS vss 0 -2.5\nVIN inp 0 0.3\n"
+    "M1 d1 out s vss nch w=20u l=1u\nM2 d2 inp s vss nch w=20u l=1u\nM3 d1 d1 vdd vdd pch w=10u l=1u\n"
+    "M4 d2 d1 vdd vdd pch w=10u l=1u\nM5 s nb vss vss nch w=10u l=1u\nM8 nb nb vss vss nch w=10u l=1u\n"
+    "IB vdd nb 20u\nM6 out d2 vdd vdd pch w=60u l=1u\nM7 out nb vss vss nch w=30u l=1u\n" + _CMOS,
+    # plain Newton fails in both; dynamic gmin stepping converges
+    "high-gain amplifier in unity feedback with a clamp diode": "VCC vcc 0 12\nVEE vee 0 -12\n"
+    "VIN inp 0 -0.7\nQ1 c1 out e qn\nQ2 c2 inp e qn\nIT e vee 20u\nQ3 c1 c1 vcc qp\nQ4 c2 c1 vcc qp\n"
+    "Q5 o2 c2 vcc qp\nI5 o2 vee 100u\nQ6 vcc o2 out qn\nI6 out vee 1m\nD1 out clamp dd\nVCL clamp 0 5\n"
+    ".model qn NPN(IS=1e-16 BF=400 VAF=200)\n.model qp PNP(IS=1e-16 BF=200 VAF=150)\n.model dd D(IS=1e-14)",
+    # two stable states and zero current (b = 0) a third operating point; both land on the reference
+    "bandgap reference with a zero-current solution": "VCC vcc 0 5\nQ1 c1 b e1 qn 8\nQ2 c2 b e2 qn\n"
+    "R2 e1 e2 1k\nR1 e2 0 6k\nRC1 vcc c1 10k\nRC2 vcc c2 10k\nE1 out 0 c1 c2 1000\nRO out b 100\n"
+    "RB1 b out 1meg\nRB2 b 0 10meg\n" + _BIPOLAR,
+    **{
+        f"bjt schmitt trigger at {vin} V": f"VCC vcc 0 5\nVIN in 0 {vin}\nRS in b1 1k\nQ1 c1 b1 e qn\n"
+        "Q2 c2 b2 e qn\nRC1 vcc c1 2k\nRC2 vcc c2 1k\nR1 c1 b2 4k\nR2 b2 0 6k\nRE e 0 200\n"
+        ".model qn NPN(IS=1e-16 BF=100 VAF=80)"
+        for vin in (1.0, 1.6, 2.2)  # 2.2 V: plain Newton fails in both, dynamic gmin stepping converges
+    },
 }
 
 
 @needs_ngspice
 @pytest.mark.parametrize("name", sorted(HARD))
 def test_hard_circuits_converge_to_ngspices_answer(name):
-    agree(f"{name}\n{HARD[name]}\n")
+    ours = agree(f"{name}\n{HARD[name]}\n")
+    start = time.perf_counter()  # again, the kernels compiled: bounded whatever the strategy
+    solve(f"{name}\n{HARD[name]}\n")
+    assert time.perf_counter() - start < 5.0
+    if "metastable" in name:  # the latch's halves equal, the ring's three nodes equal
+        values = [ours[f"v({node})"] for node in ("c1", "c2", "q", "qb", "a", "b", "c") if f"v({node})" in ours]
+        assert max(values) - min(values) < 1e-9
 
 
 def test_a_tank_without_a_nodeset_is_not_taken_at_ngspices_false_start():
@@ -128,6 +190,25 @@ def test_a_circuit_without_an_operating_point_fails_with_what_was_tried_in_bound
     assert "dynamic gmin stepping (" in diagnostic.message and "source stepping (" in diagnostic.message
     assert "true gmin stepping (" in diagnostic.message
     assert "v(1)" in diagnostic.hint and "B1" in diagnostic.hint
+    assert seconds < 60
+
+
+#: devices only: the diode and the negative conductance sink at most 0.54 mA (at v = 0.56 V), I1 draws 1 mA
+DIODE_WITHOUT_SOLUTION = "no solution\nI1 1 0 1m\nD1 1 0 dd\nG1 1 0 1 0 -1m\n.model dd D(IS=1e-14)\n"
+
+
+@needs_ngspice
+def test_a_device_circuit_without_an_operating_point_fails_in_both_and_names_the_diode():
+    with pytest.raises(NgspiceFailed):
+        operating_point(DIODE_WITHOUT_SOLUTION, [], options=TIGHT)
+    start = time.perf_counter()
+    with pytest.raises(netc.CircuitError) as caught:
+        solve(DIODE_WITHOUT_SOLUTION)
+    seconds = time.perf_counter() - start
+    [diagnostic, *_] = caught.value.diagnostics
+    assert (diagnostic.span.line, diagnostic.span.column) == (3, 1)  # at D1
+    assert "tried Newton (" in diagnostic.message and "source stepping (" in diagnostic.message
+    assert "v(1)" in diagnostic.hint and "D1" in diagnostic.hint
     assert seconds < 60
 
 
