@@ -125,6 +125,18 @@ HARD = {
         f"MN{k} n{k} n{k - 1} 0 0 nch W=2u L=1u\nMP{k} n{k} n{k - 1} vdd vdd pch W=5u L=1u\n" for k in range(1, 51)
     )
     + _CMOS,
+    # the input at the switching point: plain Newton's second step overflows (a gain of 3.8 per stage), and
+    # dynamic gmin stepping stalls at 2.3e-5 S in both; ngspice's plain Newton from there converges, netc's
+    # does not and true gmin stepping does
+    "two hundred inverters, the input at the switching point": "VDD vdd 0 3.3\nVIN n0 0 1.5\n"
+    + "".join(
+        f"MN{k} n{k} n{k - 1} 0 0 nch W=2u L=1u\nMP{k} n{k} n{k - 1} vdd vdd pch W=5u L=1u\n" for k in range(1, 201)
+    )
+    + _CMOS,
+    "open-loop cmos comparator, 10 uV apart": "VDD vdd 0 2.5\nVSS vss 0 -2.5\nVP inp 0 0.10001\nVN inn 0 0.1\n"
+    "M1 d1 inn s vss nch w=20u l=1u\nM2 d2 inp s vss nch w=20u l=1u\nM3 d1 d1 vdd vdd pch w=10u l=1u\n"
+    "M4 d2 d1 vdd vdd pch w=10u l=1u\nM5 s nb vss vss nch w=10u l=1u\nM8 nb nb vss vss nch w=10u l=1u\n"
+    "IB vdd nb 20u\nM6 out d2 vdd vdd pch w=60u l=1u\nM7 out nb vss vss nch w=30u l=1u\n" + _CMOS,
     "thirty diodes across a stiff source": "V1 1 0 30\nR1 1 2 1m\n"
     + "".join(f"D{k} {k + 1} {k + 2 if k < 30 else 0} dd\n" for k in range(1, 31))
     + ".model dd D(IS=1e-14)",
