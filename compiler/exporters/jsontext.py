@@ -25,7 +25,7 @@ import math
 import numpy as np
 import orjson
 
-__all__ = ["json_text"]
+__all__ = ["json_text", "write_json_text"]
 
 _ENCODER = json.JSONEncoder(allow_nan=False)
 _NESTED = (dict, list, tuple)
@@ -45,9 +45,15 @@ def json_text(value) -> str:
     }
     """
     parts: list[str] = []
-    _write(value, 0, parts.append)
-    parts.append("\n")
+    write_json_text(value, parts.append)
     return "".join(parts)
+
+
+def write_json_text(value, write) -> None:
+    """`json_text` of ``value``, handed piece by piece to ``write`` (a stream's ``write``): a response of
+    tens of millions of numbers is never held as one string."""
+    _write(value, 0, write)
+    write("\n")
 
 
 def _write(value, level: int, emit) -> None:

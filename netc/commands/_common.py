@@ -143,6 +143,6 @@ def load_deck(args, **options):
 
 def write_json(data, out) -> None:
     """Write ``data`` as indented, strict JSON followed by a newline (``netc.compiler.exporters.json_text``)."""
-    from netc.compiler.exporters.jsontext import json_text
+    from netc.compiler.exporters.jsontext import write_json_text
 
-    out.write(json_text(data))
+    write_json_text(data, out.write)
