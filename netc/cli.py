@@ -25,6 +25,7 @@ import sys
 import traceback
 import warnings
 
+from . import unused_numpy
 from .console import DONE, INTERRUPTED, MISUSE, REJECTED, UsageError, print_argument_error, print_diagnostics
 
 __all__ = ["main", "build_parser", "COMMANDS"]
@@ -107,6 +108,7 @@ def build_parser(*, command: str | None = None) -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
+    unused_numpy.defer()  # before SciPy is imported: numpy's submodules it only looks at are not run
     # netc's dense algebra is small or banded: on a busy machine BLAS threads only contend
     # with each other (an eigenvalue problem of size 500 ran 20 times slower). A user's setting wins.
     for variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
