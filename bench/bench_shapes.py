@@ -268,7 +268,7 @@ def accuracy(case: Case) -> None:
         error = float(np.max(np.abs(ours - reference[output])[shown] / size[shown]))
         print(f"  {case.name:22s} {n:6d}  largest relative difference from ngspice {error:.1e}", flush=True)
         return
-    from netc.solvers import transient
+    from netc.solvers.transient import transient
 
     tstep, tstop = analysis[1:]
     probes = list(dict.fromkeys(_output(case, n, probe) for probe in case.probes))
@@ -317,7 +317,7 @@ def exact_accuracy(case: Case, n: int) -> None:
     """netc's transient of a busy line at size n against the line's exact response (``tests.support.uniform_line``)."""
     import netc
     from netc.compiler import build_descriptor
-    from netc.solvers import transient
+    from netc.solvers.transient import transient
 
     analysis = _analysis(case, n)
     probes = list(dict.fromkeys(_output(case, n, probe) for probe in case.probes))

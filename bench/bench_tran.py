@@ -63,7 +63,7 @@ def speed(name: str, text: str, output: str, tran: tuple[float, float], repeat: 
 
 def accuracy(name: str, model, text: str, output: str, tran: tuple[float, float]) -> None:
     """Max |netc - tight ngspice| over full scale, on ngspice's grid."""
-    from netc.solvers import transient
+    from netc.solvers.transient import transient
 
     tstep, tstop = tran
     time, reference = ngspice.run_tran(text, [output], tstep, tstop, tmax=tstep / 1000)

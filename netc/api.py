@@ -343,8 +343,8 @@ def ac(
     from netc.compiler.mna.delays import assemble_delayed, has_lines
     from netc.netlist import elements as el
     from netc.netlist.resistors import for_ac
-    from netc.solvers import ac as _ac
     from netc.solvers import sweep_frequencies
+    from netc.solvers.ac import ac as _ac
     from netc.solvers.delayed_ac import delayed_ac
 
     from .arguments import ArgumentError

@@ -42,7 +42,7 @@ def transient(
     operating point driven by the sources' deviations from their DC values,
     the operating point added back (`netc.solvers.ntran.linearized`).
     """
-    from netc.solvers import transient as _transient
+    from netc.solvers.transient import transient as _transient
 
     held = getattr(subject, "linearization", None)
     if held is not None:  # the non-linear circuit itself, not its small-signal model

@@ -15,20 +15,29 @@ Conventions, stated once for the package:
   parameters take ngspice's defaults (``netc.solvers.waveforms``); transient
   output is on the grid tstart, tstart + tstep, ..., with tstop appended
   when the grid does not land on it (``netc.solvers.timegrid``).
+
+The names below are imported on first use, as ``netc.compiler``'s are: a
+command that needs one solver (the Newton iteration of ``netc op``) does not
+import the AC and transient machinery with its scipy modules by importing
+the package. A name imported on first use cannot be a submodule's name
+(importing the submodule would replace it): the AC sweep and the transient
+are ``netc.solvers.ac.ac`` and ``netc.solvers.transient.transient``.
 """
 
-from .ac import ac
-from .dc import operating_point
-from .responses import decompose, impulse_response, step_response
-from .sweep import sweep_frequencies
-from .transient import transient
+from netc.netlist.lazy import lazy_attributes
 
-__all__ = [
-    "sweep_frequencies",
-    "operating_point",
-    "ac",
-    "transient",
-    "step_response",
-    "impulse_response",
-    "decompose",
-]
+__all__ = ["sweep_frequencies", "operating_point", "step_response", "impulse_response", "decompose"]
+
+_LAZY = {
+    "sweep_frequencies": ("netc.solvers.sweep", "sweep_frequencies"),
+    "operating_point": ("netc.solvers.dc", "operating_point"),
+    "step_response": ("netc.solvers.responses", "step_response"),
+    "impulse_response": ("netc.solvers.responses", "impulse_response"),
+    "decompose": ("netc.solvers.responses", "decompose"),
+}
+
+__getattr__ = lazy_attributes("netc.solvers", _LAZY)
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

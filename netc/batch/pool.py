@@ -12,7 +12,15 @@ from .tasks import Outcome, Task
 
 __all__ = ["LocalPool"]
 
-_PIPELINE = ("netc", "netc.api", "netc.results", "netc.netlist.frontend", "netc.compiler", "netc.solvers")
+_PIPELINE = (
+    "netc",
+    "netc.api",
+    "netc.results",
+    "netc.netlist.frontend",
+    "netc.compiler",
+    "netc.solvers.ac",
+    "netc.solvers.transient",
+)
 _READY = "ready"
 
 

@@ -117,7 +117,9 @@ def test_a_command_imports_its_own_command_module_only(tmp_path):
     assert imported(tmp_path, "tf", watched=modules) == {"status": 0, "loaded": ["netc.commands.tf"]}
 
 
-@pytest.mark.parametrize("package", ["netc", "netc.compiler", "netc.compiler.report", "netc.compiler.exporters"])
+@pytest.mark.parametrize(
+    "package", ["netc", "netc.compiler", "netc.compiler.report", "netc.compiler.exporters", "netc.solvers"]
+)
 def test_no_name_imported_on_first_use_is_also_a_submodule(package):
     """Importing a submodule binds its name on the package, so a lazy attribute of that name would change meaning."""
     module = importlib.import_module(package)

@@ -6,7 +6,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from netc.netlist.diagnostics import CircuitError
-from netc.solvers import ac, sweep_frequencies
+from netc.solvers import sweep_frequencies
+from netc.solvers.ac import ac
 from tests.solvers.handmade import Network, rlc_ladder
 
 

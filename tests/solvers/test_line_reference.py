@@ -14,7 +14,7 @@ import scipy.signal
 import netc
 from bench.shapes import busy_line, line_delay
 from netc.compiler import build_descriptor
-from netc.solvers import transient
+from netc.solvers.transient import transient
 from tests.support.uniform_line import line_response, line_transfer, pulse_source, sine_source
 
 Z0 = float(f"{(1e-6 / 1e-9) ** 0.5:.6g}")  # busy_line's source and load, as its cards write them

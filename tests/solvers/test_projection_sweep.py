@@ -21,12 +21,12 @@ import netc
 from bench.shapes import random_network, rc_mesh
 from netc.compiler import build_descriptor
 from netc.netlist.diagnostics import CircuitError
+from netc.solvers import ac as _ac_module
 from netc.solvers import projection_sweep as projection
 from netc.solvers import sweep_frequencies
 from netc.solvers.ac import ac
 from tests.support import ngspice
 
-_ac_module = __import__("netc.solvers.ac", fromlist=["ac"])
 #: the factorization cost (in solves) from which ``ac`` takes the sweep
 _SWEEP_FACTOR_COST = _ac_module._SWEEP_FACTOR_COST
 

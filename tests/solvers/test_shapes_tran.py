@@ -15,9 +15,10 @@ import netc
 from bench.ladders import sallen_key_cascade
 from bench.shapes import busy_line, line_delay, random_network, rc_mesh
 from netc.compiler import build_descriptor
-from netc.solvers import implicit, transient
+from netc.solvers import implicit
 from netc.solvers.collocation import lagrange_weights
 from netc.solvers.timegrid import corner_stops
+from netc.solvers.transient import transient
 from tests.support import ngspice
 
 #: (name, netlist text, output, tstep, tstop): the shapes of bench/bench_shapes.py, smaller

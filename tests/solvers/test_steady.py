@@ -16,9 +16,10 @@ import scipy.sparse as sp
 import netc
 from bench.shapes import busy_line, line_delay
 from netc.compiler import build_descriptor
-from netc.solvers import implicit, transient
+from netc.solvers import implicit
 from netc.solvers.ordering import permuted
 from netc.solvers.steady import SteadySines
+from netc.solvers.transient import transient
 from netc.solvers.waveforms import SourceSignals
 from tests.support import ngspice
 
