@@ -10,6 +10,7 @@ asserts nothing. Run:
     python bench/bench_startup.py --quick     # the bank has 100 transistors, median of 3
     python bench/bench_startup.py --only tf   # the cases whose label contains "tf"
     python bench/bench_startup.py --bytecode  # with netc's compiled bytecode kept, as a regular install has
+    python bench/bench_startup.py --numba     # also numba's share of a non-linear op: import, target, kernels
 
 Where ``PYTHONDONTWRITEBYTECODE`` is set and netc is installed editable, no
 ``.pyc`` of netc's own modules exists and every process compiles them from
@@ -20,7 +21,11 @@ source tree stays clean), which is what ``pip install`` (it compiles) gives.
 Targets: issue 20, a course circuit's ``--symbolic`` answer in 100 ms and a
 10-section RC ladder's in 1 s, whole process; issue 17, the operating point
 of 1000 transistors no slower than ngspice's; issue 22, start-up a small
-part of a 50 x 50 RC mesh's AC run. The first cases are the floor the
+part of a 50 x 50 RC mesh's AC run. The command classes are a linear
+circuit's ``compile``, ``tf``, ``op``, ``ac`` and ``tran`` (the RC low-pass:
+numpy and SciPy, never numba) and a non-linear one's ``op`` and ``tran`` (a
+course transistor amplifier, the bank, a half-wave rectifier: numba and its
+cached kernels too). The first cases are the floor the
 commands stand on, each including the one before: the interpreter and its
 site, numpy, scipy's modules that the numeric commands import (SciPy 1.17's
 ``scipy._lib._array_api`` imports numpy's lazy submodules, f2py and testing
@@ -32,6 +37,7 @@ folder; none is kept.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import statistics
 import subprocess
@@ -57,6 +63,7 @@ FLOOR = {
     "import netc": "import netc",
 }
 COURSE_TRANSISTOR = ROOT / "samples" / "nonlinear" / "ce_amplifier.cir"
+COURSE_RECTIFIER = ROOT / "samples" / "nonlinear" / "rectifier_smoothing.cir"
 
 
 @dataclass(frozen=True)
@@ -77,6 +84,7 @@ def decks(folder: Path, *, bank: int) -> None:
         "rc_ac.sp": RC + ".ac dec 10 1 1e6\n.end\n",
         "rc_tran.sp": RC + ".tran 10u 5m\n.end\n",
         "ce.cir": COURSE_TRANSISTOR.read_text(),  # carries its .op card
+        "rectifier.cir": COURSE_RECTIFIER.read_text(),  # carries its .tran card
         "ladder10.cir": rc_ladder(10),
         "bank.cir": transistor_bank(bank),
         "mesh.cir": rc_mesh(50, source="DC 0 AC 1", analyses=[".ac dec 20 1e3 1e8"]),
@@ -106,6 +114,7 @@ def cases() -> list[Case]:
         Case("tf ce_amplifier", "ce.cir", ("--output", "v(out)")),
         Case("op ce_amplifier", "ce.cir", ngspice_deck="ce.cir"),
         Case("op bank", "bank.cir", ngspice_deck="bank.cir"),
+        Case("tran rectifier", "rectifier.cir", ngspice_deck="rectifier.cir"),
         Case("ac mesh 50x50", "mesh.cir", ("--output", "v(x49_49)"), ngspice_deck="mesh.cir"),
     ]
 
@@ -152,12 +161,64 @@ def ngspice_timed(deck: Path, *, repeat: int) -> tuple[float, float]:
     return timed(argv, repeat=repeat, cwd=deck.parent, env={**os.environ, "HOME": str(deck.parent)})
 
 
+#: a fresh process's share of numba in ``netc op FILE`` (processor seconds): its import, the one-time
+#: initialisation of its CPU target (numba's lowering registries, SciPy's BLAS), and each kernel loaded from
+#: its cache; the loads are timed by wrapping numba's cache loader, the rest by the process's clock
+_NUMBA = """
+import json, runpy, sys, time
+clock = time.process_time
+start = clock()
+import netc.cli, numpy, scipy.sparse, scipy.sparse.linalg
+imported = clock()
+import numba
+from numba.core import caching
+from numba.core.registry import cpu_target
+numba_imported = clock()
+loads, load_overload = [], caching.Cache.load_overload
+def timed_load(cache, signature, context):
+    before = clock()
+    context.refresh()  # the target's one-time initialisation happens in the first refresh
+    refreshed = clock()
+    found = load_overload(cache, signature, context)
+    loads.append((cache._name.split(" ")[1], refreshed - before, clock() - refreshed))
+    return found
+caching.Cache.load_overload = timed_load
+sys.argv = ["netc", "op", sys.argv[1]]
+try:
+    runpy.run_module("netc", run_name="__main__")
+except SystemExit:
+    pass
+total = clock() - start
+print(json.dumps({"netc, numpy, scipy": imported - start, "import numba": numba_imported - imported,
+                  "loads": loads, "total": total}))
+"""
+
+
+def numba_share(deck: Path) -> None:
+    """Print what numba costs ``netc op deck`` in a fresh process (`_NUMBA`)."""
+    found = subprocess.run([sys.executable, "-c", _NUMBA, str(deck)], capture_output=True, text=True, check=True,
+                           cwd=ROOT)  # fmt: skip
+    share = json.loads(found.stdout.splitlines()[-1])
+    target = sum(refresh for _, refresh, _ in share["loads"])
+    kernels = sum(load for _, _, load in share["loads"])
+    print(f"numba in netc op {deck.name}, one fresh process, processor time, load {os.getloadavg()[0]:.1f}")
+    print(f"  {'the whole process after the interpreter':44s} {1e3 * share['total']:7.1f} ms")
+    print(f"  {'import netc.cli, numpy, scipy.sparse':44s} {1e3 * share['netc, numpy, scipy']:7.1f} ms")
+    print(f"  {'import numba':44s} {1e3 * share['import numba']:7.1f} ms")
+    print(f"  {'numba CPU target initialisation (once)':44s} {1e3 * target:7.1f} ms")
+    label = f"{len(share['loads'])} kernels loaded from the cache"
+    print(f"  {label:44s} {1e3 * kernels:7.1f} ms")
+    for name, _, seconds in share["loads"]:
+        print(f"    {name:40s} {1e3 * seconds:7.1f} ms")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="a bank of 100 transistors, median of 3")
     parser.add_argument("--repeat", type=int, default=None, help="runs per command (default 5, --quick 3)")
     parser.add_argument("--only", default="", help="only the cases whose label contains this text")
     parser.add_argument("--bytecode", action="store_true", help="keep compiled bytecode (in a temporary folder)")
+    parser.add_argument("--numba", action="store_true", help="also numba's share of the bank's op, step by step")
     args = parser.parse_args()
     repeat = args.repeat or (3 if args.quick else 5)
     print(f"whole process, median of {repeat}; load {os.getloadavg()[0]:.1f} (2 cores)")
@@ -187,6 +248,8 @@ def main() -> None:
                     f" {reference:12.3f}s {reference_cpu:7.3f}s {wall / reference:10.2f}x {cpu / reference_cpu:6.2f}x"
                 )
             print(line, flush=True)
+        if args.numba:
+            numba_share(folder / "bank.cir")
     print(f"load {os.getloadavg()[0]:.1f} at the end")
 
 
