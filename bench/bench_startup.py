@@ -161,18 +161,15 @@ def ngspice_timed(deck: Path, *, repeat: int) -> tuple[float, float]:
     return timed(argv, repeat=repeat, cwd=deck.parent, env={**os.environ, "HOME": str(deck.parent)})
 
 
-#: a fresh process's share of numba in ``netc op FILE`` (processor seconds): its import, the one-time
-#: initialisation of its CPU target (numba's lowering registries, SciPy's BLAS), and each kernel loaded from
-#: its cache; the loads are timed by wrapping numba's cache loader, the rest by the process's clock
+#: a fresh process's share of numba in ``netc op FILE`` (processor seconds): its import (first, so that it is
+#: numba's own), the one-time initialisation of its CPU target (numba's lowering registries, SciPy's BLAS)
+#: and each kernel loaded from its cache; the loads are timed by wrapping numba's cache loader
 _NUMBA = """
 import json, runpy, sys, time
 clock = time.process_time
 start = clock()
-import netc.cli, numpy, scipy.sparse, scipy.sparse.linalg
-imported = clock()
 import numba
 from numba.core import caching
-from numba.core.registry import cpu_target
 numba_imported = clock()
 loads, load_overload = [], caching.Cache.load_overload
 def timed_load(cache, signature, context):
@@ -188,9 +185,7 @@ try:
     runpy.run_module("netc", run_name="__main__")
 except SystemExit:
     pass
-total = clock() - start
-print(json.dumps({"netc, numpy, scipy": imported - start, "import numba": numba_imported - imported,
-                  "loads": loads, "total": total}))
+print(json.dumps({"import numba": numba_imported - start, "loads": loads, "total": clock() - start}))
 """
 
 
@@ -202,14 +197,15 @@ def numba_share(deck: Path) -> None:
     target = sum(refresh for _, refresh, _ in share["loads"])
     kernels = sum(load for _, _, load in share["loads"])
     print(f"numba in netc op {deck.name}, one fresh process, processor time, load {os.getloadavg()[0]:.1f}")
+    rest = share["total"] - share["import numba"] - target - kernels
     print(f"  {'the whole process after the interpreter':44s} {1e3 * share['total']:7.1f} ms")
-    print(f"  {'import netc.cli, numpy, scipy.sparse':44s} {1e3 * share['netc, numpy, scipy']:7.1f} ms")
-    print(f"  {'import numba':44s} {1e3 * share['import numba']:7.1f} ms")
+    print(f"  {'import numba (and numpy, which it imports)':44s} {1e3 * share['import numba']:7.1f} ms")
     print(f"  {'numba CPU target initialisation (once)':44s} {1e3 * target:7.1f} ms")
     label = f"{len(share['loads'])} kernels loaded from the cache"
     print(f"  {label:44s} {1e3 * kernels:7.1f} ms")
     for name, _, seconds in share["loads"]:
         print(f"    {name:40s} {1e3 * seconds:7.1f} ms")
+    print(f"  {'the rest: netc, numpy, scipy, the work':44s} {1e3 * rest:7.1f} ms")
 
 
 def main() -> None:
