@@ -115,7 +115,8 @@ marks, clock = [], time.process_time
 def mark(name):
     marks.append((name, clock()))
 mark("start")
-import netc, netc.cli
+import netc, netc.cli, netc.unused_numpy
+netc.unused_numpy.defer()  # as netc.cli.main does before its command imports numpy and SciPy
 mark("import netc and its command line")
 import scipy.sparse, scipy.sparse.linalg
 mark("import scipy.sparse")
