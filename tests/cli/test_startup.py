@@ -72,12 +72,12 @@ def test_a_linear_circuit_s_command_loads_no_sympy_numba_or_matplotlib(tmp_path,
 
 
 #: modules of numpy's submodules that SciPy's array-API layer asks numpy for and a linear command never uses
-UNUSED_NUMPY = ["numpy.f2py.f2py2e", "numpy.testing._private.utils", "numpy.polynomial.polynomial", "numpy.strings"]
+UNUSED_NUMPY = ["numpy.f2py.f2py2e", "numpy.testing._private.utils", "numpy.char", "numpy.strings"]
 
 
 @pytest.mark.parametrize("command", LINEAR_COMMANDS, ids=lambda command: command[0])
 def test_a_linear_command_runs_none_of_numpy_s_unused_submodules(tmp_path, command):
-    """SciPy asks numpy for f2py, testing, polynomial...; the command line's deferral (`netc.unused_numpy`)
+    """SciPy asks numpy for f2py, testing, char...; the command line's deferral (`netc.unused_numpy`)
     hands them out unrun."""
     watched = [*UNUSED_NUMPY, "scipy.sparse"]
     probe = PROBE.replace(
@@ -88,12 +88,12 @@ def test_a_linear_command_runs_none_of_numpy_s_unused_submodules(tmp_path, comma
 
 
 def test_a_deferred_numpy_submodule_runs_on_first_use():
-    """After the deferral, numpy.testing, numpy.ma and numpy.polynomial are whole modules at their first use."""
+    """After the deferral, numpy.testing, numpy.char and numpy.f2py are whole modules at their first use."""
     code = (
         "import netc.unused_numpy, sys\nnetc.unused_numpy.defer()\nimport numpy as np, scipy.sparse\n"
         "assert type(sys.modules['numpy.testing']).__name__ == '_LazyModule'\n"
         "np.testing.assert_allclose(np.polynomial.polynomial.polyval(2.0, [1, 2, 3]), 17.0)\n"
-        "assert np.ma.masked_array([1, 2], mask=[0, 1]).sum() == 1 and 'numpy.testing._private.utils' in sys.modules\n"
+        "assert np.char.upper('ab') == 'AB' and 'numpy.testing._private.utils' in sys.modules\n"
         "from numpy.f2py import crackfortran\nprint(crackfortran.__name__)"
     )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
