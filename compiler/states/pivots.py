@@ -18,15 +18,18 @@ else left. The decision depends on no diagonal scaling of the block.
 
 Each elimination step rounds every entry it updates again (the factor, the
 product, the difference: up to three unit roundoffs u of the entry's bound),
-so what cancellation leaves after k steps can reach ``noise + 3 k u`` of the
-bound (the gamma_k growth of Gaussian elimination's backward error).
-``echelon(..., grows=True)`` takes that as the threshold of step k: for a
-matrix whose exact rank is lower than its rounded entries show (the
-capacitance matrix of a node set joined only by capacitors: the stamped
-sum of each node's capacitances is rounded, so the set's KCL rows add up
-to a few u of their size, not to zero; seven steps left 6.4 u of the bound
-and counted a mode too many). Without it the threshold stays ``noise``,
-for rows whose small remainders are the stamped equations' own values.
+on top of what the pivot row and the factor already carry. So what
+cancellation leaves in an entry can reach ``noise + 3 d u`` of its bound,
+d the depth of the updates it depends on (Gaussian elimination's gamma_k
+growth, counted per entry: a block that no earlier step touched keeps
+d = 0, however many steps ran elsewhere). ``echelon(..., grows=True)`` takes
+that as each entry's threshold: for a matrix whose exact rank is lower than
+its rounded entries show (the capacitance matrix of a node set joined only
+by capacitors: the stamped sum of each node's capacitances is rounded, so
+the set's KCL rows add up to a few u of their size, not to zero; seven steps
+left 6.4 u of the bound and counted a mode too many). Without it the
+threshold stays ``noise``, for rows whose small remainders are the stamped
+equations' own values.
 """
 
 from __future__ import annotations
@@ -96,12 +99,13 @@ def echelon(
     offer is taken before the second group is searched, and so on (the default: one group of all
     columns), so the rank found in the first group's columns is theirs alone. An entry at or below
     ``noise`` of its bound is what exact cancellation leaves, and is set to zero; with ``grows``,
-    ``noise`` plus 3 u a step (the module's docstring says when).
+    ``noise`` plus 3 u for each level of updates the entry depends on (the module's docstring says when).
     """
     m, n = matrix.shape
     work = np.hstack([np.array(matrix, dtype=float), np.eye(m)])
     work_bound = np.hstack([np.abs(bound).astype(float), np.eye(m)])
     work[np.abs(work) <= noise * work_bound] = 0.0
+    depth = np.zeros(work.shape)  # the levels of rounded updates each entry depends on
     cols: list[int] = []
     for group in [np.arange(n)] if groups is None else groups:
         group = np.asarray(group, dtype=int)
@@ -112,13 +116,20 @@ def echelon(
                 break
             i, j = np.unravel_index(int(np.argmax(candidates)), candidates.shape)
             pivot, col = k + int(i), int(group[j])
-            work[[k, pivot]], work_bound[[k, pivot]] = work[[pivot, k]], work_bound[[pivot, k]]
+            for array in (work, work_bound, depth):
+                array[[k, pivot]] = array[[pivot, k]]
             factors = work[k + 1 :, col] / work[k, col]
             work[k + 1 :] -= np.outer(factors, work[k])
             work_bound[k + 1 :] += np.outer(np.abs(factors), work_bound[k])
             work[k + 1 :, col] = 0.0
             rest, rest_bound = work[k + 1 :], work_bound[k + 1 :]
-            rest[np.abs(rest) <= (noise + 3 * (k + 1) * _U if grows else noise) * rest_bound] = 0.0
+            if grows:
+                updated = np.outer(factors != 0, work[k] != 0)
+                inherited = np.maximum(depth[k][None, :], np.maximum(depth[k + 1 :, col], depth[k, col])[:, None])
+                depth[k + 1 :] = np.where(updated, np.maximum(depth[k + 1 :], inherited) + 1, depth[k + 1 :])
+                rest[np.abs(rest) <= (noise + 3 * _U * depth[k + 1 :]) * rest_bound] = 0.0
+            else:
+                rest[np.abs(rest) <= noise * rest_bound] = 0.0
             cols.append(col)
     rank = len(cols)
     return Echelon(rank, np.array(cols, dtype=int), work[:, n:], work_bound[:, n:], work[:, :n], work_bound[:, :n])

@@ -15,7 +15,14 @@ its diagonal, and partial pivoting, taking every subdiagonal, multiplies the
 last pivot by the inverse of the whole chain's gain (3.8 ** -50 on a
 50-stage CMOS chain at a GMIN step of 1e-4 S): it rounds to zero and the
 matrix is taken for singular, where the diagonal pivots are the diagonal
-itself and forward substitution solves it to rounding. On circuit
+itself and forward substitution solves it to rounding. The threshold rule
+has its own weakness, which ngspice's Markowitz ordering hides: the same
+gain stages closed into a ring keep every diagonal pivot, and the column
+that closes the loop fills with the product of the gains (3.8 ** 50 on 50
+stages, a matrix of condition 1.7 solved to a residual of 6e9). So the
+solve watches the factors' growth, max |U| over max |A| (the multipliers
+stay within 1 / PIVREL), and where it passes 1e4 eliminates again with
+partial pivoting, whose growth is the textbook's. On circuit
 matrices of up to DENSE_SIZE unknowns that takes half to a third of
 ``dgesv``'s time, calls included. Beyond, SuperLU factors the
 matrix in the minimum-degree order of A + A^T (MNA matrices are nearly
@@ -48,6 +55,8 @@ from .refactor import Refactor, factor_solve
 __all__ = ["LinearSolver", "Singular", "dense_solve", "SOLVED", "PROBLEMS"]
 
 _PIVREL = 1e-3  # ngspice's relative pivot threshold
+#: the growth max |U| / max |A| of the threshold-pivoted factors beyond which the dense solve pivots partially
+_GROWTH = 1e4
 _SPARSE = {"diag_pivot_thresh": _PIVREL, "relax": 1, "panel_size": 1}  # SuperLU's options for circuit matrices
 SOLVED, _NOT_FINITE, _SINGULAR, _NO_SOLUTION = 0, 1, 2, 3  # the dense solve's outcomes
 #: the message of each dense outcome but `SOLVED`
@@ -154,43 +163,25 @@ class _Order:
 @kernel
 def dense_solve(matrix, places, data, rhs):
     """x with A x = ``rhs``, A the n x n matrix holding ``data`` at the row-major ``places`` (written into
-    the scratch ``matrix``), by Gaussian elimination with ngspice's threshold pivoting (the module docstring);
-    and the outcome (`SOLVED`...)."""
+    the scratch ``matrix``), by Gaussian elimination with ngspice's threshold pivoting, or partial pivoting
+    where that lets the factors grow (the module docstring); and the outcome (`SOLVED`...)."""
     n = rhs.shape[0]
     x = rhs.copy()
     for i in range(n):
         if not np.isfinite(x[i]):
             return x, _NOT_FINITE
-    matrix[:] = 0.0
     for slot in range(places.shape[0]):
         if not np.isfinite(data[slot]):
             return x, _NOT_FINITE
-        matrix[places[slot]] = data[slot]
     a = matrix.reshape(n, n)
-    origin = np.arange(n)  # the original row now at each place
-    place = np.arange(n)  # the place of each original row
-    for k in range(n):
-        pivot, largest = k, abs(a[k, k])
-        for i in range(k + 1, n):
-            if abs(a[i, k]) > largest:
-                pivot, largest = i, abs(a[i, k])
-        if largest == 0.0:
-            return x, _SINGULAR
-        own = place[k]  # the original diagonal, kept while within PIVREL of the column's largest
-        if own >= k and abs(a[own, k]) >= _PIVREL * largest:
-            pivot = own
-        if pivot != k:
-            for j in range(k, n):
-                a[k, j], a[pivot, j] = a[pivot, j], a[k, j]
-            x[k], x[pivot] = x[pivot], x[k]
-            origin[k], origin[pivot] = origin[pivot], origin[k]
-            place[origin[k]], place[origin[pivot]] = k, pivot
-        for i in range(k + 1, n):
-            factor = a[i, k] / a[k, k]
-            if factor != 0.0:
-                for j in range(k + 1, n):
-                    a[i, j] -= factor * a[k, j]
-                x[i] -= factor * x[k]
+    _scatter(matrix, places, data)
+    growth = _eliminate(a, x, True)
+    if growth > _GROWTH:
+        _scatter(matrix, places, data)
+        x[:] = rhs
+        growth = _eliminate(a, x, False)
+    if growth < 0.0:
+        return x, _SINGULAR
     for k in range(n - 1, -1, -1):
         total = x[k]
         for j in range(k + 1, n):
@@ -200,3 +191,51 @@ def dense_solve(matrix, places, data, rhs):
         if not np.isfinite(x[i]):
             return x, _NO_SOLUTION
     return x, SOLVED
+
+
+@kernel
+def _scatter(matrix, places, data):
+    """The matrix of the pattern's ``data`` at the row-major ``places`` of the zeroed scratch ``matrix``."""
+    matrix[:] = 0.0
+    for slot in range(places.shape[0]):
+        matrix[places[slot]] = data[slot]
+
+
+@kernel
+def _eliminate(a, x, threshold):
+    """Reduce ``a`` in place to U (its upper triangle) and ``x`` to L^-1 x, pivoting by ngspice's
+    threshold rule (``threshold``) or partially; the growth max |U| / max |A|, or -1 for a column
+    found zero (the matrix is singular)."""
+    n = x.shape[0]
+    scale = 0.0
+    for i in range(n):
+        for j in range(n):
+            scale = max(scale, abs(a[i, j]))
+    origin = np.arange(n)  # the original row now at each place
+    place = np.arange(n)  # the place of each original row
+    largest_u = 0.0
+    for k in range(n):
+        pivot, largest = k, abs(a[k, k])
+        for i in range(k + 1, n):
+            if abs(a[i, k]) > largest:
+                pivot, largest = i, abs(a[i, k])
+        if largest == 0.0:
+            return -1.0
+        own = place[k]  # the original diagonal, kept while within PIVREL of the column's largest
+        if threshold and own >= k and abs(a[own, k]) >= _PIVREL * largest:
+            pivot = own
+        if pivot != k:
+            for j in range(k, n):
+                a[k, j], a[pivot, j] = a[pivot, j], a[k, j]
+            x[k], x[pivot] = x[pivot], x[k]
+            origin[k], origin[pivot] = origin[pivot], origin[k]
+            place[origin[k]], place[origin[pivot]] = k, pivot
+        for j in range(k, n):
+            largest_u = max(largest_u, abs(a[k, j]))
+        for i in range(k + 1, n):
+            factor = a[i, k] / a[k, k]
+            if factor != 0.0:
+                for j in range(k + 1, n):
+                    a[i, j] -= factor * a[k, j]
+                x[i] -= factor * x[k]
+    return largest_u / scale if scale > 0.0 else 0.0

@@ -609,6 +609,43 @@ def test_the_dense_reduction_finds_the_states_the_sparse_one_finds():
     assert reduce_circuit(ckt, signals, method="dense").states == sparse_model.states
 
 
+def _ladder_beside_a_coupled_pair(sections: int) -> str:
+    ladder = "".join(f"R{k} {k} {k + 1} 1k\nC{k} {k + 1} 0 1u\n" for k in range(1, sections + 1))
+    return f"ladder + coupled pair\nV1 1 0 AC 1\n{ladder}RA 1 a 10\nLA a 0 1n\nLB b 0 1n\nRB b 0 10\nKAB LA LB 0.99999999999999\n"
+
+
+@pytest.mark.parametrize("sections", [5, 30, 120])
+def test_a_nearly_perfect_coupling_keeps_its_leakage_mode_however_long_the_ladder_beside_it(sections):
+    # review finding: a cancellation threshold grown by the step count (not by the updates an entry depends on)
+    # judged the pair's 2 x 2 inductance block differently once 30 unrelated sections had been eliminated first,
+    # and dropped the leakage mode -(RA + RB) / (L (1 - K^2)) = -1.0e24
+    model = reduce_circuit(netc.parse(_ladder_beside_a_coupled_pair(sections)), ["v(a)"], method="dense")
+    assert len(model.states) == sections + 2
+    leakage = 20.0 / (1e-9 * (1 - 0.99999999999999**2))
+    assert np.min(np.linalg.eigvals(np.asarray(model.realization.A)).real) == pytest.approx(-leakage, rel=1e-2)
+
+
+#: review finding: the KCL rows of nodes 2..5, joined only by a loop of capacitors over seven decades, are left
+#: at 31 u of their bound after three steps, above what `pivots.echelon` takes for cancellation (BUGS.md #11)
+CAPACITOR_LOOP_OVER_DECADES = """four capacitors in a loop, 1e-8 .. 1e-15 F
+V1 1 0 AC 1
+R1 1 2 1k
+C2 2 3 1e-8
+C3 3 4 1e-9
+C4 4 5 1e-10
+R9 5 0 1k
+Cz 5 2 1e-15
+"""
+
+
+@pytest.mark.xfail(strict=True, reason="BUGS.md #11: the rank of a capacitor loop over decades")
+def test_a_capacitor_loop_over_seven_decades_has_the_states_the_sparse_reduction_finds():
+    ckt = netc.parse(CAPACITOR_LOOP_OVER_DECADES)
+    sparse_model = reduce_circuit(ckt, ["v(5)"], method="sparse")
+    assert len(sparse_model.states) == 3
+    assert reduce_circuit(ckt, ["v(5)"], method="dense").states == sparse_model.states
+
+
 #: drawn by the random profile: A[0, 2] and A[0, 3] (+-1.7e7) nearly cancel, and relations fed to the exact solve
 #: straight from the dense reduction (within 3e-12 of their size) left A[0, 3] 3e-9 of max |A| off (BUGS.md #10)
 CANCELLING_ENTRIES = """random linear circuit for netc tests

@@ -144,6 +144,23 @@ def test_the_dense_solve_is_backward_stable_on_random_circuit_like_matrices(n):
             assert np.allclose(x, np.linalg.solve(matrix, rhs), rtol=1e-12, atol=1e-14)
 
 
+@pytest.mark.parametrize(("stages", "gain"), [(50, 3.8), (20, 100.0), (9, 999.0)])
+def test_the_dense_solve_of_a_ring_of_gain_stages_is_backward_stable(stages, gain):
+    # every diagonal passes ngspice's threshold (1e-3 of its column), and keeping them fills the loop's column
+    # with gain ** stages (a residual of 6e9 on 50 stages at condition 1.7): the solve pivots partially instead
+    n = stages
+    rows = np.concatenate([np.arange(n), np.arange(1, n), [0]])
+    cols = np.concatenate([np.arange(n), np.arange(n - 1), [n - 1]])
+    pattern = Pattern(n, rows, cols)
+    solver = LinearSolver(pattern)
+    data = np.where(pattern.rows == pattern.cols, 1e-4, -gain * 1e-4)  # the pattern's slots are in its own order
+    rhs = np.random.default_rng(n).standard_normal(n) * 1e-4
+    matrix = pattern.matrix(data)
+    x = solver.solve(data, rhs)
+    assert np.abs(matrix @ x - rhs).max() <= 1e-12 * (np.abs(matrix) @ np.abs(x) + np.abs(rhs)).max()
+    assert np.allclose(x, np.linalg.solve(matrix, rhs), rtol=1e-12, atol=1e-14 * np.abs(x).max())
+
+
 def test_the_dense_solve_refuses_a_singular_or_non_finite_matrix():
     pattern = Pattern(3, np.array([0, 1, 2, 0, 1]), np.array([0, 1, 2, 1, 0]))
     solver = LinearSolver(pattern)

@@ -160,6 +160,11 @@ HARD = {
     "bandgap reference with a zero-current solution": "VCC vcc 0 5\nQ1 c1 b e1 qn 8\nQ2 c2 b e2 qn\n"
     "R2 e1 e2 1k\nR1 e2 0 6k\nRC1 vcc c1 10k\nRC2 vcc c2 10k\nE1 out 0 c1 c2 1000\nRO out b 100\n"
     "RB1 b out 1meg\nRB2 b 0 10meg\n" + _BIPOLAR,
+    # a ring of gain stages (condition 1.07) keeps every diagonal pivot under the threshold rule, and the column
+    # that closes the loop grows as 30 ** 12: the dense solve must fall back to partial pivoting (review finding)
+    "ring of twelve transconductance stages": "I1 0 a0 DC 1m\n"
+    + "".join(f"R{k} a{k} 0 10k\nG{k} a{k} 0 a{(k - 1) % 12} 0 3m\n" for k in range(12))
+    + "V9 d9 0 DC 0.5\nD9 d9 0 dm\n.model dm D(IS=1e-14)",
     **{
         f"bjt schmitt trigger at {vin} V": f"VCC vcc 0 5\nVIN in 0 {vin}\nRS in b1 1k\nQ1 c1 b1 e qn\n"
         "Q2 c2 b2 e qn\nRC1 vcc c1 2k\nRC2 vcc c2 1k\nR1 c1 b2 4k\nR2 b2 0 6k\nRE e 0 200\n"
