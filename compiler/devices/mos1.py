@@ -433,12 +433,12 @@ def _evaluations(table, v, gmin, current, conductance, small_signal, charge, cap
         _conductances(conductance[k], forward, gm, gds, body, gbd, gbs)
         charge[k, 0], charge[k, 1], charge[k, 2] = t * (capgs * vgs), t * (capgd * vgd), t * (capgb * vgb)
         charge[k, 3], charge[k, 4] = t * qbd, t * qbs
-        capacitance[k, :, :] = 0.0
-        capacitance[k, 0, GS] = capgs
-        capacitance[k, 1, GS], capacitance[k, 1, DS] = capgd, -capgd
-        capacitance[k, 2, GS], capacitance[k, 2, BS] = capgb, -capgb
-        capacitance[k, 3, BS], capacitance[k, 3, DS] = capbd, -capbd
-        capacitance[k, 4, BS] = capbs
+        c = capacitance[k]  # every entry written, the zeros too (numba's slice assignment costs several times more)
+        c[0, GS], c[0, DS], c[0, BS] = capgs, 0.0, 0.0
+        c[1, GS], c[1, DS], c[1, BS] = capgd, -capgd, 0.0
+        c[2, GS], c[2, DS], c[2, BS] = capgb, 0.0, -capgb
+        c[3, GS], c[3, DS], c[3, BS] = 0.0, -capbd, capbd
+        c[4, GS], c[4, DS], c[4, BS] = 0.0, 0.0, capbs
         vectors[_VON, k] = t * von
         if not full:
             continue

@@ -12,7 +12,8 @@ permutations Pr and Pc with ``Pr A Pc = L U``; the pattern of L and U of
 each later matrix is factored and solved on it by one compiled call
 (`factor_solve`): per row, the row scattered into a dense work vector, the
 earlier rows subtracted in ascending order (only the entries of the
-pattern), the row gathered back. The work is the factors' entries, not
+pattern), the forward substitution's row made with the same multipliers,
+the row gathered back. The work is the factors' entries, not
 n^3 / 3: a circuit whose dense matrix fills completely (a supply node
 touching every stage) costs what its sparse factors cost.
 
@@ -173,17 +174,23 @@ def factor_solve(arrays, data, rhs):
     lu[:] = 0.0
     for slot in range(positions.shape[0]):
         lu[positions[slot]] = data[slot]
+    z = np.empty(n)
+    for i in range(n):
+        z[perm_r[i]] = rhs[i]
     for i in range(n):
         start, end, d = indptr[i], indptr[i + 1], diagonal[i]
         for p in range(start, end):
             work[cols[p]] = lu[p]
+        total = z[i]  # the forward substitution's row i, made with the multipliers as they are found
         for p in range(start, d):
             k = cols[p]
             factor = work[k] / lu[diagonal[k]]
             work[k] = factor
+            total -= factor * z[k]
             if factor != 0.0:
                 for q in range(diagonal[k] + 1, indptr[k + 1]):
                     work[cols[q]] -= factor * lu[q]
+        z[i] = total
         largest = 0.0
         for p in range(start, end):
             lu[p] = work[cols[p]]
@@ -193,14 +200,6 @@ def factor_solve(arrays, data, rhs):
         pivot = lu[d]
         if not (np.isfinite(pivot) and abs(pivot) > _PIVREL * largest and pivot != 0.0):
             return rhs.copy(), False
-    z = np.empty(n)
-    for i in range(n):
-        z[perm_r[i]] = rhs[i]
-    for i in range(n):
-        total = z[i]
-        for p in range(indptr[i], diagonal[i]):
-            total -= lu[p] * z[cols[p]]
-        z[i] = total
     for i in range(n - 1, -1, -1):
         total = z[i]
         for p in range(diagonal[i] + 1, indptr[i + 1]):
