@@ -43,14 +43,14 @@ def control_voltages(x, nodes, plus, minus):
 
 @kernel
 def targets(slots, ends, columns):
-    """Where `stamp` adds each entry (n, b, k) of a group's derivatives: (N, B, K, 4) slots, -1 at ground.
+    """Where `stamp` adds each entry (n, b, k) of a group's derivatives: (N, B, K, 4) int32 slots, -1 at ground.
 
     The slots of (plus of branch, plus of control), (plus, minus), (minus,
     plus) and (minus, minus), from the (N, R, R) ``slots`` of each pair of node
     roles, the (2, B) roles at the branches' ends and the (2, K) at the controls'.
     """
     count, branches, controls = slots.shape[0], ends.shape[1], columns.shape[1]
-    out = np.empty((count, branches, controls, 4), dtype=np.int64)
+    out = np.empty((count, branches, controls, 4), dtype=np.int32)  # half int64's cache: every iteration reads them
     for n in range(count):
         for b in range(branches):
             p, m = ends[0, b], ends[1, b]

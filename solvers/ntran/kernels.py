@@ -83,7 +83,10 @@ def settle(groups, works, outs, new, x, tested, reltol, abstol, tolerance):
     for g in range(len(groups)):
         last_v, last_von = works[g]
         out, von_row = outs[g], groups[g][10]
-        last_v[:] = out[0]
+        v = out[0]
+        for n in range(v.shape[0]):  # element by element: numba's 2-D slice assignment costs several times more
+            for k in range(v.shape[1]):
+                last_v[n, k] = v[n, k]
         if von_row >= 0:
             last_von[:] = out[7][von_row]
     return converged
@@ -112,8 +115,7 @@ def newton(groups, starts, works, outs, base_data, base_rhs, lu, refactored, den
     to ``x``), `NOT_CONVERGED` after ``limit`` iterations, `REFACTOR_FAILED`,
     or the dense solve's outcome when it failed; and the last step (empty before one).
     """
-    x = guess.copy()
-    step = np.empty(0)
+    x = before = guess.copy()  # the iterate and the one before it (the last step is their difference)
     controls_into(groups, outs, x)
     for iteration in range(1, limit + 1):
         data, rhs, limited = load(groups, starts, works, outs, base_data, base_rhs, gmin, alpha)
@@ -122,14 +124,19 @@ def newton(groups, starts, works, outs, base_data, base_rhs, lu, refactored, den
             new, solved = factor_solve(lu, data, rhs)
         if not solved:
             if not dense:
-                return x, iteration, REFACTOR_FAILED, step
+                return x, iteration, REFACTOR_FAILED, _step(x, before, iteration)
             new, outcome = dense_solve(scratch, places, data, rhs)
             if outcome != SOLVED:
-                return x, iteration, outcome, step
-        step = new - x
+                return x, iteration, outcome, _step(x, before, iteration)
         converged = settle(groups, works, outs, new, x, iteration > 1 and not limited, reltol, abstol, tolerance)
-        x = new
+        x, before = new, x
         if converged:
             extend_groups(outs)
-            return x, iteration, SOLVED, step
-    return x, limit, NOT_CONVERGED, step
+            return x, iteration, SOLVED, x - before
+    return x, limit, NOT_CONVERGED, x - before
+
+
+@inlined
+def _step(x, before, iteration):
+    """The last step of `newton` stopped before its solve in ``iteration``: ``x - before``, empty before one."""
+    return x - before if iteration > 1 else np.empty(0)

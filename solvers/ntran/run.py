@@ -66,7 +66,10 @@ def _fill_starts(groups, starts, works, kept, past, ends):
         for n in range(history.shape[0]):
             for b in range(history.shape[1]):
                 history[n, b] = past[a + n * history.shape[1] + b]
-        work[0][:] = out[8]
+        last, at = work[0], out[8]
+        for n in range(at.shape[0]):  # element by element: numba's 2-D slice assignment costs several times more
+            for k in range(at.shape[1]):
+                last[n, k] = at[n, k]
         if groups[g][10] >= 0:
             work[1][:] = out[7][groups[g][10]]
 
