@@ -8,6 +8,7 @@ Prints times and the agreement; asserts nothing. Run:
     python bench/bench_ntran.py --python-steps   # and the step control in Python (the Newton compiled)
     python bench/bench_ntran.py --tight    # and netc at reltol 1e-6 against the tight reference
     python bench/bench_ntran.py --cpu      # and CPU seconds of both (steadier on a loaded machine)
+    python bench/bench_ntran.py --more     # and a BJT amplifier driven into clipping (another shape)
 
 Target (issue 18): each no slower than ngspice, aiming for twice as fast.
 netc's time is in-process (``netc.parse`` and ``netc.transient``'s `simulate` after the
@@ -56,7 +57,7 @@ sys.path.insert(0, str(ROOT))
 
 import netc  # noqa: E402
 from netc.netlist.values import read_number  # noqa: E402
-from tests.ntran.decks import diode_ladder, inverter_chain  # noqa: E402
+from tests.ntran.decks import DECKS, diode_ladder, inverter_chain  # noqa: E402
 from tests.support import ngspice  # noqa: E402
 
 #: the tight reference's and netc's tight run's tolerances (issue 18 judges against such a run)
@@ -133,6 +134,14 @@ def ngspice_work(text: str, tran: str, folder: Path) -> tuple[int, int]:
     return tuple(int(m.group(1)) if m else -1 for m in found)
 
 
+def _deck(name: str) -> tuple[str, str, str]:
+    """A deck of `tests.ntran.decks.DECKS` as the bench's cases are: (netlist, its .tran line, its first signal)."""
+    text, signals = DECKS[name]
+    lines = text.splitlines()
+    tran = next(line for line in lines if line.lower().startswith(".tran"))
+    return "\n".join(line for line in lines if line != tran) + "\n", tran, signals[0]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="10 inverters and 20 ladder stages")
@@ -141,9 +150,12 @@ def main() -> None:
     parser.add_argument("--python-steps", action="store_true", help="also time the step control in Python")
     parser.add_argument("--tight", action="store_true", help="also run netc at reltol 1e-6 (against the tight run)")
     parser.add_argument("--cpu", action="store_true", help="also compare CPU seconds (steadier under load)")
+    parser.add_argument("--more", action="store_true", help="also a BJT amplifier driven into clipping")
     args = parser.parse_args()
     print(_load())
     cases = [inverter_chain(10 if args.quick else 50), diode_ladder(20 if args.quick else 100)]
+    if args.more:
+        cases.append(_deck("ce_amplifier"))
     print(
         "max diff / FS: netc against ngspice at the defaults, netc against the tight run, ngspice's defaults"
         " against the tight run"
