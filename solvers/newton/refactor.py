@@ -13,7 +13,9 @@ each later matrix is factored and solved on it by one compiled call
 (`factor_solve`): per row, the row scattered into a dense work vector, the
 earlier rows subtracted in ascending order (only the entries of the
 pattern), the forward substitution's row made with the same multipliers,
-the row gathered back. The work is the factors' entries, not
+the row gathered back; a row with nothing to eliminate (a leaf of the
+elimination tree: half the rows of a ladder whose every stage has an
+internal node) is left where it is. The work is the factors' entries, not
 n^3 / 3: a circuit whose dense matrix fills completely (a supply node
 touching every stage) costs what its sparse factors cost.
 
@@ -179,24 +181,28 @@ def factor_solve(arrays, data, rhs):
         z[perm_r[i]] = rhs[i]
     for i in range(n):
         start, end, d = indptr[i], indptr[i + 1], diagonal[i]
-        for p in range(start, end):
-            work[cols[p]] = lu[p]
-        total = z[i]  # the forward substitution's row i, made with the multipliers as they are found
-        for p in range(start, d):
-            k = cols[p]
-            factor = work[k] / lu[diagonal[k]]
-            work[k] = factor
-            total -= factor * z[k]
-            if factor != 0.0:
-                for q in range(diagonal[k] + 1, indptr[k + 1]):
-                    work[cols[q]] -= factor * lu[q]
-        z[i] = total
         largest = 0.0
-        for p in range(start, end):
-            lu[p] = work[cols[p]]
-            work[cols[p]] = 0.0
-            if p > d:
+        if start == d:  # nothing to eliminate (a leaf of the elimination tree): the row is its own U
+            for p in range(d + 1, end):
                 largest = max(largest, abs(lu[p]))
+        else:
+            for p in range(start, end):
+                work[cols[p]] = lu[p]
+            total = z[i]  # the forward substitution's row i, made with the multipliers as they are found
+            for p in range(start, d):
+                k = cols[p]
+                factor = work[k] / lu[diagonal[k]]
+                work[k] = factor
+                total -= factor * z[k]
+                if factor != 0.0:
+                    for q in range(diagonal[k] + 1, indptr[k + 1]):
+                        work[cols[q]] -= factor * lu[q]
+            z[i] = total
+            for p in range(start, end):
+                lu[p] = work[cols[p]]
+                work[cols[p]] = 0.0
+                if p > d:
+                    largest = max(largest, abs(lu[p]))
         pivot = lu[d]
         if not (np.isfinite(pivot) and abs(pivot) > _PIVREL * largest and pivot != 0.0):
             return rhs.copy(), False
