@@ -11,6 +11,10 @@ Prints times and the agreement; asserts nothing. Run:
     python bench/bench_ntran.py --more     # and a BJT amplifier driven into clipping (another shape)
 
 Target (issue 18): each no slower than ngspice, aiming for twice as fast.
+Measured (``--repeat 5 --cpu --more``, load 1.8): CPU seconds 0.062 against
+0.050 (the chain), 0.021 against 0.018 (the ladder), 0.009 against 0.011 (the
+amplifier); wall seconds, ngspice's start-up included, 0.068 against 0.106 and
+0.020 against 0.034: the target reached in wall time, not in CPU time.
 netc's time is in-process (``netc.parse`` and ``netc.transient``'s `simulate` after the
 imports), ngspice's the whole process (``ngspice -b``, start-up included:
 a few milliseconds), medians of ``--repeat`` runs; both at ngspice's default
