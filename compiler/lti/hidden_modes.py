@@ -109,22 +109,52 @@ def _points(removed: np.ndarray) -> list[complex]:
     return points
 
 
-def drops_only_hidden_modes(A, B, C, D, Am, Bm, Cm, removed: np.ndarray, rtol: float) -> bool:
+def drops_only_hidden_modes(A, B, C, D, Am, Bm, Cm, removed: np.ndarray, rtol: float, *, source=None) -> bool:
     """Whether (Am, Bm, Cm, D) answers as (A, B, C, D) where each ``removed`` mode of A acts.
 
     ``D`` holds the coefficient matrices of D(s), as `response` takes them.
     Equal means within ``rtol`` of the model's response, or within the
     smaller of ``ROUNDINGS`` of its rounding bound and ``SPREAD`` of its terms'
-    spread (`response`): an exactly zero response stays zero.
+    spread (`response`). An entry that is zero by structure (its bound is
+    0: no path from the input to the output) must stay zero to ``ROUNDINGS``
+    of the reduction's own rounding (`_reduction_rounding`; ``source``: the
+    (A, B, C) the reduction was computed from, the given model by default):
+    the orthogonal steps that made the reduced model mix the inputs, and an
+    input the kept states cannot see reads 7e-17 through them. Elsewhere the
+    reduction's normwise rounding is no test: on a graded model it exceeds
+    the weak but real responses the check is for.
     """
+    source = (A, B, C) if source is None else source
     for s in _points(removed):
         try:
             want, bound, spread = response(A, B, C, D, s)
             got = _feedthrough(D, s)[0]
+            reduction = np.zeros(got.shape)
             if Am.size:
-                got = got + Cm @ np.linalg.solve(s * np.eye(Am.shape[0]) - Am, Bm.astype(complex))
+                M = s * np.eye(Am.shape[0]) - Am
+                got = got + Cm @ np.linalg.solve(M, Bm.astype(complex))
+                reduction = _reduction_rounding(source, M, Bm, Cm)
         except np.linalg.LinAlgError:
             continue
-        if np.any(np.abs(got - want) > rtol * np.abs(want) + np.minimum(ROUNDINGS * bound, SPREAD * spread)):
+        allowed = rtol * np.abs(want) + np.minimum(ROUNDINGS * bound, SPREAD * spread)
+        allowed = np.where(bound == 0, ROUNDINGS * reduction, allowed)  # zero by structure: no path from u_j to y_i
+        if np.any(np.abs(got - want) > allowed):
             return False
     return True
+
+
+def _reduction_rounding(source, M, Bm, Cm) -> np.ndarray:
+    """The first-order size (p, m) of Cm M^-1 Bm's change under the orthogonal reduction's rounding.
+
+    An orthogonal reduction of (A, B, C) is exact for data perturbed by
+    about eps ||A||, eps ||B[:, j]|| in column j and eps ||C[i]|| in row i
+    (its backward error, normwise); entry (i, j) of the reduced response
+    then moves by up to ||C[i]|| ||X[:, j]|| + ||Y[:, i]|| ||B[:, j]|| +
+    ||Y[:, i]|| ||A|| ||X[:, j]|| times eps, X = M^-1 Bm, Y = M^-T Cm^T.
+    """
+    A, B, C = (np.asarray(a, dtype=float) for a in source)
+    X = np.linalg.solve(M, Bm.astype(complex))
+    Y = np.linalg.solve(M.T, Cm.T.astype(complex))
+    x, y = np.linalg.norm(X, axis=0), np.linalg.norm(Y, axis=0)
+    b, c = np.linalg.norm(B, axis=0), np.linalg.norm(C, axis=1)
+    return np.outer(c, x) + np.outer(y, b) + np.linalg.norm(A, 2) * np.outer(y, x)

@@ -290,6 +290,7 @@ def checked_projection(A, B, C, D, *, rtol: float = 1e-10):
             whole = la.eigvals(A)
             balanced = _balance(A, B, C)[:3]  # the same H, its solves accurate where A's entries span decades
         match = matches(la.eigvals(Am) if Am.size else np.zeros(0, complex), whole)
-        if drops_only_hidden_modes(*balanced, [D], *projection[:3], np.delete(whole, match[match >= 0]), 1e-9):
+        removed = np.delete(whole, match[match >= 0])
+        if drops_only_hidden_modes(*balanced, [D], *projection[:3], removed, 1e-9, source=(A, B, C)):
             return projection
     return None

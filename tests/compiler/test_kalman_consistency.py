@@ -137,6 +137,10 @@ def exact_sizes(A, B, C) -> dict[str, int]:
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(integer_models())
+# the random profile (seed 2150300839): u1 reaches only the unobservable states, so its response is zero by
+# structure, and the minimal realization's orthogonal steps leave it at 7e-17; the check took that for a mode
+# that acts and kept the model whole (a controllable-unobservable part of size -1)
+@example((np.array([[-1, 0, 0], [0, -2, 0], [0, -1, -3]]), np.array([[0, 1], [1, 0], [-1, 0]]), np.array([[1, 0, 0]])))
 def test_the_four_sizes_are_the_exact_ranks_of_an_integer_model(abc):
     A, B, C = abc
     model = state_space(A, B, C)

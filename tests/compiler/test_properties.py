@@ -646,6 +646,45 @@ def test_a_capacitor_loop_over_seven_decades_has_the_states_the_sparse_reduction
     assert reduce_circuit(ckt, ["v(5)"], method="dense").states == sparse_model.states
 
 
+#: the random profile (seed 2150300839, test_transfer_functions_equal_the_mna_solve): i(VS1)/V1 at s = 4.972e5 is
+#: 2.7e-9 of its scale off the MNA solve, where 1e-9 is asked (BUGS.md #12)
+TRANSFER_DRIFT = """random linear circuit for netc tests
+R1 2 0 1910.0
+R2 1 2 2640.0
+R3 3 2 2510.0
+V1 1 0 DC 0.0 AC 1.0
+C1 0 2 1.2e-08
+L1 2 3 1.96e-05
+VS1 2 n1 DC 0.0
+C2 n1 3 6.19e-08
+H1 n2 2 VS1 -2380.0
+R4 3 n2 10600.0
+G1 2 0 3 1 -0.000109
+R5 2 n3 120.0
+V2 n3 0 DC 0.817
+F1 3 1 V2 -0.392
+E1 n4 0 1 0 0.662
+R6 2 n4 9690.0
+R7 2 3 69100.0
+R8 0 n5 1180.0
+L2 n5 1 0.000688
+I1 0 1 DC -0.000303
+K1 L1 L2 -0.732
+"""
+
+
+@pytest.mark.xfail(strict=True, reason="BUGS.md #12: a transfer function 2.7e-9 of its scale off")
+def test_the_transfer_function_beside_coupled_coils_and_current_controlled_sources_equals_the_mna_solve():
+    ckt = netc.parse(TRANSFER_DRIFT)
+    (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=["i(VS1)"])
+    model = netc.compile(ckt, outputs=["i(VS1)"])
+    j = model.inputs.index("V1")
+    for s in (4.972e5, 1e5j, 1e6j):
+        value, magnitude = descriptor_response(model.descriptor, s)
+        scale = max(abs(value[0, j]), magnitude[0, j])
+        assert abs(complex(h(s)) - value[0, j]) <= 1e-9 * scale, s
+
+
 #: drawn by the random profile: A[0, 2] and A[0, 3] (+-1.7e7) nearly cancel, and relations fed to the exact solve
 #: straight from the dense reduction (within 3e-12 of their size) left A[0, 3] 3e-9 of max |A| off (BUGS.md #10)
 CANCELLING_ENTRIES = """random linear circuit for netc tests

@@ -140,6 +140,22 @@ def test_random_networks_agree_with_ngspices_ac(deck):
     assert errors["ac"] <= BOUND and errors["model"] <= BOUND and errors["unresolved"] <= 1e-5, errors
 
 
+#: the random profile (seed 2150300839): a diode-connected MOSFET and a JFET; `netc ac` agrees with ngspice to
+#: 6.6e-13, the compiled model to 2.0e-7 only (BUGS.md #13 of tests/compiler)
+MODEL_DRIFT = (
+    "random network\nCX2 n3 0 10n\nRG0 n1 0 4.7k\nRG1 n2 0 22k\nRG2 n3 0 22k\nRX0 n1 n2 220\nRX1 n1 n2 220\n"
+    "V0 s0 0 -9 AC 1\nRS0 s0 n1 10k\nM0 n1 n3 n1 n1 mnmos0 w=10u l=1u\nJ1 n2 0 n2 mnjf1\n"
+    ".model mnmos0 NMOS(LEVEL=1 VTO=1 KP=20u LAMBDA=0 GAMMA=0 RD=1 RS=1 TOX=10n)\n"
+    ".model mnjf1 NJF(VTO=-0.5 BETA=1e-4 LAMBDA=0 RD=0 RS=0)\n"
+)
+
+
+@pytest.mark.xfail(strict=True, reason="BUGS.md #13 (tests/compiler): the linearized model 2e-7 off")
+def test_the_linearized_model_of_a_diode_connected_mosfet_beside_a_jfet_agrees_with_ngspices_ac():
+    errors = compare_ac(MODEL_DRIFT, ["v(n1)", "v(n2)", "v(n3)"], FREQS[::5], unresolved_apart=True)
+    assert errors["ac"] <= BOUND and errors["model"] <= BOUND, errors
+
+
 def test_a_gmin_beside_a_one_ohm_collector_resistance_survives_the_reduction():
     # regression: the block triangular solve cleaned entries below 1e-12 of their bound, and v(n3) lost half its
     # low-frequency real part (3.02e-11 -> 1.51e-11). The random profile's second example (seed 3745501000): the
