@@ -65,7 +65,7 @@ def narrowest(order: np.ndarray, *matrices) -> np.ndarray:
 
 
 def _half(pattern: sp.csr_array) -> int:
-    """The half-bandwidth of ``pattern``."""
+    """The half-bandwidth of ``pattern`` (a sparse matrix's: the largest |column - row| of its entries)."""
     m = pattern.tocoo()
     return int(np.abs(m.col - m.row).max()) if m.nnz else 0
 
@@ -158,9 +158,4 @@ def permuted(order: np.ndarray, E, A) -> Ordered:
     """E and A restricted to and permuted by ``order``, with their half-bandwidth."""
     E = sp.csr_array(sp.csr_array(E)[order][:, order])
     A = sp.csr_array(sp.csr_array(A)[order][:, order])
-    half = 0
-    for m in (E, A):
-        m = m.tocoo()
-        if m.nnz:
-            half = max(half, int(np.abs(m.col - m.row).max()))
-    return Ordered(E, A, half)
+    return Ordered(E, A, max(_half(E), _half(A)))

@@ -129,22 +129,25 @@ def drops_only_hidden_modes(A, B, C, D, Am, Bm, Cm, removed: np.ndarray, rtol: f
         try:
             want, bound, spread = response(A, B, C, D, s)
             got = _feedthrough(D, s)[0]
+            structural = bound == 0  # zero by structure: no path from u_j to y_i
             reduction = np.zeros(got.shape)
             if Am.size:
                 M = s * np.eye(Am.shape[0]) - Am
-                got = got + Cm @ np.linalg.solve(M, Bm.astype(complex))
-                reduction = _reduction_rounding(source, M, Bm, Cm)
+                X = np.linalg.solve(M, Bm.astype(complex))
+                got = got + Cm @ X
+                if structural.any():
+                    reduction = _reduction_rounding(source, M, X, Cm)
         except np.linalg.LinAlgError:
             continue
         allowed = rtol * np.abs(want) + np.minimum(ROUNDINGS * bound, SPREAD * spread)
-        allowed = np.where(bound == 0, ROUNDINGS * reduction, allowed)  # zero by structure: no path from u_j to y_i
+        allowed = np.where(structural, ROUNDINGS * reduction, allowed)
         if np.any(np.abs(got - want) > allowed):
             return False
     return True
 
 
-def _reduction_rounding(source, M, Bm, Cm) -> np.ndarray:
-    """The first-order size (p, m) of Cm M^-1 Bm's change under the orthogonal reduction's rounding.
+def _reduction_rounding(source, M, X, Cm) -> np.ndarray:
+    """The first-order size (p, m) of Cm X's change under the orthogonal reduction's rounding, X = M^-1 Bm.
 
     An orthogonal reduction of (A, B, C) is exact for data perturbed by
     about eps ||A||, eps ||B[:, j]|| in column j and eps ||C[i]|| in row i
@@ -153,7 +156,6 @@ def _reduction_rounding(source, M, Bm, Cm) -> np.ndarray:
     ||Y[:, i]|| ||A|| ||X[:, j]|| times eps, X = M^-1 Bm, Y = M^-T Cm^T.
     """
     A, B, C = (np.asarray(a, dtype=float) for a in source)
-    X = np.linalg.solve(M, Bm.astype(complex))
     Y = np.linalg.solve(M.T, Cm.T.astype(complex))
     x, y = np.linalg.norm(X, axis=0), np.linalg.norm(Y, axis=0)
     b, c = np.linalg.norm(B, axis=0), np.linalg.norm(C, axis=1)
