@@ -153,6 +153,11 @@ class Product:
         sign = "-" if self.coefficient < 0 else ""
         c = abs(self.coefficient)
         alone = len(ordered) == 1 and c == 1
+        if alone and sign == "" and ordered[0][1] < 0 and ordered[0][1] not in (-1, Fraction(-1, 2)):
+            base, exponent = ordered[0]  # a power alone: SymPy writes C1**(-2), not 1/C1**2
+            return f"{_power_text(base, Fraction(1), alone=False)}**({exponent.numerator}" + (
+                f"/{exponent.denominator})" if exponent.denominator != 1 else ")"
+            )
         upper = ([str(c.numerator)] if c.numerator != 1 else []) + [
             _power_text(b, e, alone=alone) for b, e in ordered if e > 0
         ]

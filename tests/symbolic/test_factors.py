@@ -15,7 +15,7 @@ from fractions import Fraction
 from pathlib import Path
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 import netc
@@ -187,6 +187,12 @@ def _sympy_sum(terms: Terms):
     st.lists(st.tuples(st.sampled_from(NAMES), exponents), max_size=4),
     st.lists(st.tuples(sums, exponents), max_size=2),
 )
+@example(Fraction(1), [(NAMES[0], Fraction(-2))], [])  # a power alone: C1**(-2) (random profile)
+@example(Fraction(1), [(NAMES[0], Fraction(-3, 2))], [])
+@example(Fraction(1), [(NAMES[0], Fraction(-1, 2))], [])  # but 1/sqrt(C1)
+@example(
+    Fraction(1), [], [(Terms(VARIABLES, {(1, 0, 0, 0, 0, 0): 1, (0, 1, 0, 0, 0, 0): 2}), Fraction(-2))]
+)  # (C1 + 2*L2)**(-2)
 def test_a_product_is_written_as_sympy_writes_it(c, symbol_powers, sum_powers):
     product = Product.of(c, [*symbol_powers, *((Product.polynomial(t).powers[0][0], e) for t, e in sum_powers)])
     power = lambda base, e: base ** sympy.Rational(e.numerator, e.denominator)  # noqa: E731
