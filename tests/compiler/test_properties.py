@@ -499,15 +499,24 @@ def modal_residues(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple[np.ndar
 
 
 def mode_weights(model, i: int, j: int, w: np.ndarray, residues: np.ndarray) -> np.ndarray:
-    """What each mode carries of H_ij: |r / (s - p)| / |H(s)| at its worst of s = j|p| and, for a complex pole, j|Im p|."""
+    """What each mode carries of H_ij: |r / (s - p)| / |H(s)| at its worst of s = j|p| and, for a complex pole, j|Im p|.
+
+    A mode whose term is within 1000 eps of |c| |(sI - A)^-1| |b|, the size of the terms H(s) sums, carries
+    nothing the doubles can tell from rounding, and where that size is 0, H is zero by structure: weight 0
+    (an input that reaches C1 and L2's resonance not at all left residues of 1e-9, terms of 1e-13, where
+    (sI - A)^-1 has exact zeros between them: `UNREACHED_RESONANCE`)."""
     weights = np.zeros(w.size)
+    A, b, c = dense(model.A), dense(model.B)[:, j], dense(model.C)[i]
     for k, (pole, residue) in enumerate(zip(w, residues)):
         if residue != 0 and pole.real == 0:  # undamped: unbounded near s = p
             weights[k] = np.inf
         points = [1j * abs(pole)] + ([1j * abs(pole.imag)] if pole.imag != 0 else [])
         for s in points if residue != 0 and pole.real != 0 else ():
-            value = abs(state_space_response(model, s)[i, j])
-            weights[k] = max(weights[k], abs(residue / (s - pole)) / value if value > 0 else np.inf)
+            value, term = abs(state_space_response(model, s)[i, j]), abs(residue / (s - pole))
+            size = np.abs(c) @ np.abs(la.inv(s * np.eye(A.shape[0]) - A)) @ np.abs(b)
+            if term <= 1000 * np.finfo(float).eps * size or size == 0:  # (size 0: H is zero by structure)
+                continue
+            weights[k] = max(weights[k], term / value if value > 0 else np.inf)
     return weights
 
 
@@ -516,12 +525,46 @@ def test_transfer_functions_are_monic_and_minimal(circuit):
     """Every mode that carries more than 1e-7 of H where it acts (on the jw axis near it) is a pole, and
     every pole is a mode that carries more than 1e-12: nothing significant lost, nothing negligible kept
     (between the two, the 1e-9 agreement with the MNA equations that other tests check decides)."""
-    ckt = netc.parse(circuit.text)
-    signals = [f"v({n})" for n in circuit.nodes]
+    _assert_monic_and_minimal(netc.parse(circuit.text), [f"v({n})" for n in circuit.nodes], circuit.input)
+
+
+#: V1 reaches neither C1 nor L2 (v(2)/V1 is exactly 0), whose resonance the eigenvectors' rounding gave residues of
+#: 1e-9 at an exactly zero response: taken for a mode that acts (random profile, seed 3764924994)
+UNREACHED_RESONANCE = """unreached resonance
+R1 0 1 2100.0
+R2 1 3 27800.0
+R3 2 0 2720.0
+V1 1 0 DC 0.0 AC 1.0
+E1 n1 1 2 3 0.499
+R4 0 n1 15600.0
+C1 2 0 1.16e-07
+VS1 0 n2 DC 0.0
+L1 n2 3 1.41e-05
+F1 3 0 VS1 0.474
+H1 n3 3 V1 1560.0
+R5 1 n3 4170.0
+I1 0 2 DC 0.000241
+L2 2 0 0.000509
+G1 1 3 2 3 3.86e-05
+R6 0 3 3410.0
+R7 3 n4 3540.0
+L3 n4 0 0.000192
+R8 1 n5 1050.0
+V2 n5 3 DC -0.277
+K1 L3 L1 0.791
+.end
+"""
+
+
+def test_a_transfer_that_is_exactly_zero_has_no_poles_and_no_mode_that_acts():
+    _assert_monic_and_minimal(netc.parse(UNREACHED_RESONANCE), ["v(1)", "v(2)", "v(3)"], "V1")
+
+
+def _assert_monic_and_minimal(ckt, signals: list[str], source: str) -> None:
     model = netc.compile(ckt, outputs=signals)
-    j = model.inputs.index(circuit.input)
+    j = model.inputs.index(source)
     A = dense(model.A)
-    for i, h in enumerate(netc.transfer_functions(ckt, inputs=[circuit.input], outputs=signals)):
+    for i, h in enumerate(netc.transfer_functions(ckt, inputs=[source], outputs=signals)):
         assert h.den[0] == 1.0
         modes = modal_residues(A, dense(model.B)[:, j], dense(model.C)[i])
         if modes is None:
