@@ -128,28 +128,63 @@ def test_scales_fit_the_peaks_of_every_pair():
 
 
 def _descriptor_response(circuit, inputs, outputs, w):
-    """H(jw) by dense solves of the MNA descriptor: (C + s F)(s E - A)^-1 B + D, columns for ``inputs``."""
+    """H(jw) by dense solves of the MNA descriptor, (C + s F)(s E - A)^-1 B + D with columns for ``inputs``,
+    and the solves' rounding bound 16 eps |C + s F| |M^-1| (|M| |X| + |B|), M = s E - A (Skeel's): an output
+    that is zero by structure reads the rounding of unknowns it does not see."""
     d = netc.descriptor(circuit, outputs=outputs)
     columns = [d.inputs.index(name) for name in inputs]
     E, A, B, C, F, D = (m.toarray() for m in (d.E, d.A, d.B, d.C, d.F, d.D))
     B, D = B[:, columns], D[:, columns]
-    return np.array([(C + 1j * x * F) @ np.linalg.solve(1j * x * E - A, B) + D for x in w])
+    responses, floors = [], []
+    for x in w:
+        M, output = 1j * x * E - A, C + 1j * x * F
+        X = np.linalg.solve(M, B)
+        responses.append(output @ X + D)
+        floors.append(np.abs(output) @ np.abs(np.linalg.inv(M)) @ (np.abs(M) @ np.abs(X) + np.abs(B)))
+    return np.array(responses), 16 * np.finfo(float).eps * np.array(floors)
 
 
 @settings(max_examples=20)
 @given(circuit=circuits(min_nodes=3, max_nodes=6, kinds=("R", "C", "L", "V", "I")), drop=st.integers(1, 3))
 def test_each_pair_of_a_model_with_several_inputs_and_outputs_is_within_its_bound(circuit, drop):
-    ckt = netc.parse(circuit.text)
     outputs = [f"v({circuit.nodes[0]})", f"v({circuit.nodes[-1]})", "i(R1)"]
-    reduction = netc.reduce(ckt, order=max(1, circuit.expected_order - drop), method="balanced", outputs=outputs)
+    _assert_pairs_within_bounds(circuit.text, outputs, max(1, circuit.expected_order - drop), circuit.time_scale)
+
+
+#: v(2)/I1 is 0 by structure (I1, L1 and C1 in a loop between 2 and 3); the reference's dense solve read 1.9e-13
+#: there beside v(3)/I1 of 116, which is no output (random profile, seed 3764924994)
+CIRCULATING = """circulating current
+R1 0 2 550.0
+R2 3 2 116.0
+R3 0 1 17800.0
+V1 1 0 DC 0.0 AC 1.0
+R4 0 n1 64700.0
+V2 n1 1 DC -0.52
+I1 2 3 DC 0.000129
+L1 3 2 0.000114
+C1 3 2 6.59e-09
+R5 0 2 17600.0
+.end
+"""
+
+
+def test_a_pair_zero_by_structure_is_judged_on_the_references_rounding():
+    _assert_pairs_within_bounds(CIRCULATING, ["v(2)", "v(n1)", "i(R1)"], 1, 1 / 1.15e6)
+
+
+def _assert_pairs_within_bounds(text: str, outputs: list[str], order: int, time_scale: float) -> None:
+    ckt = netc.parse(text)
+    reduction = netc.reduce(ckt, order=order, method="balanced", outputs=outputs)
     inputs = reduction.model.inputs
     assert len(inputs) >= 2
-    w = np.concatenate([[0.0], np.geomspace(1e-4, 1e4, 300) / circuit.time_scale])
-    full = _descriptor_response(ckt, inputs, outputs, w)
+    w = np.concatenate([[0.0], np.geomspace(1e-4, 1e4, 300) / time_scale])
+    full, rounding = _descriptor_response(ckt, inputs, outputs, w)
     A, B, C, D = reduction.model.dense()
     difference = np.abs(full - frequency_response(A, B, C, D, 1j * w)).max(axis=0)
     bounds = np.array([[e.bound for e in reduction.accuracy.pairs if e.input == u] for u in inputs]).T
-    # a pair with no transfer (peak 0) is judged on the rounding of the largest pair, 1e-13 of it: 4e-14
-    # against 27.8 came out of the random profile (seed 3621782634)
-    assert np.all(difference <= bounds * (1 + ROUNDOFF) + 1e-9 * np.abs(full).max(axis=0) + 1e-13 * np.abs(full).max())
+    # a pair with no transfer (peak 0) is judged on the rounding of the largest pair, 1e-13 of it (4e-14 against
+    # 27.8, random profile seed 3621782634), and on the reference's own: v(2)/I1 is 0 by structure and read
+    # 1.9e-13 beside v(3)/I1 of 116, which is no output (seed 3764924994)
+    allowed = bounds * (1 + ROUNDOFF) + 1e-9 * np.abs(full).max(axis=0) + 1e-13 * np.abs(full).max()
+    assert np.all(difference <= allowed + rounding.max(axis=0))
     assert reduction.error <= reduction.error_bound_relative * (1 + ROUNDOFF) + 1e-9
