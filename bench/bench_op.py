@@ -12,11 +12,16 @@ Targets (issue 17): a course transistor circuit's operating point in at most
 imports; minimum, median and maximum of ``--repeat`` runs; with the
 linearized model, `bench.bench_linearize`), and the operating point of a
 circuit with 1000 transistors no slower than ngspice's ``.op``
-(`transistor_bank`, `mosfet_bank`): netc's parse, build and operating point
-in-process (median of at least 9 runs, after the imports and one warm-up)
-against ngspice's whole process, and both whole processes (start-up,
-parsing, solving, output; median of ``--repeat`` runs). Before timing,
-netc's answer on each bank is compared with ngspice's.
+(`transistor_bank`, `mosfet_bank`). That is compared twice, like with
+like. In-process: netc's processor time (user + system, median of at least
+9 runs after the imports and one warm-up) for the parse and for the build
+and operating point, against what ngspice 39 itself reports with
+``.options acct`` (its user processor time, ``getrusage``: the netlist's
+loading, expansion and parsing, and the "Total analysis time" of the
+``.op``; median of ``--repeat`` runs). Whole process: both programs'
+wall time from start to exit (start-up, parsing, solving, output; median
+of ``--repeat`` runs). Before timing, netc's answer on each bank is
+compared with ngspice's.
 
 netc's processes run as an installed netc does: with its modules' bytecode
 written and read (``PYTHONDONTWRITEBYTECODE`` is dropped from their
@@ -29,6 +34,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -108,6 +114,43 @@ def in_process(text: str, *, repeat: int) -> tuple[float, float, float]:
     return min(times), statistics.median(times), max(times)
 
 
+def in_process_cpu(text: str, *, repeat: int) -> tuple[float, float]:
+    """Median processor seconds of ``netc.parse(text)`` and of ``netc.operating_point`` on its circuit
+    (the build and the operating point), after one warm-up."""
+    import netc
+
+    netc.operating_point(netc.parse(text))
+    parse, solve = [], []
+    for _ in range(repeat):
+        start = time.process_time()
+        circuit = netc.parse(text)
+        parsed = time.process_time()
+        netc.operating_point(circuit)
+        parse.append(parsed - start)
+        solve.append(time.process_time() - parsed)
+    return statistics.median(parse), statistics.median(solve)
+
+
+#: ngspice's ``.options acct`` lines: the netlist's reading, and the analysis (user processor seconds)
+_ACCOUNTS = {"read": ("Netlist loading time", "Subckt and Param expansion time", "Netlist parsing time"),
+             "analysis": ("Total analysis time (seconds)",)}  # fmt: skip
+
+
+def ngspice_accounts(path: Path, *, repeat: int) -> dict[str, float]:
+    """What ngspice reports it spent on the deck at ``path`` with ``.options acct``: the median seconds of its
+    netlist's reading (``read``: loading, expansion, parsing) and of its analysis (``analysis``)."""
+    deck = path.with_name("acct.cir")
+    deck.write_text(path.read_text().replace("\n.op\n", "\n.options acct\n.op\n"))
+    found: dict[str, list[float]] = {key: [] for key in _ACCOUNTS}
+    for _ in range(repeat):
+        printed = subprocess.run(["ngspice", "-b", str(deck)], capture_output=True, text=True, check=True,
+                                 cwd=path.parent, env={**os.environ, "HOME": str(path.parent)}).stdout  # fmt: skip
+        for key, labels in _ACCOUNTS.items():
+            found[key].append(sum(float(re.search(rf"^{re.escape(label)} = (\S+)", printed, re.M)[1])
+                                  for label in labels))  # fmt: skip
+    return {key: statistics.median(values) for key, values in found.items()}
+
+
 #: a fresh process's steps of ``netc op FILE``, each timed (processor seconds): what the whole process is made of
 _PHASES = """
 import json, sys, time
@@ -167,7 +210,8 @@ def agreement(text: str) -> float:
 
 
 def _time_bank(name: str, text: str, *, repeat: int, steps: bool) -> None:
-    """Print netc's agreement with ngspice on a bank, both whole-process times and, with ``steps``, netc's phases."""
+    """Print netc's agreement with ngspice on a bank, both programs' own times in-process and whole, and,
+    with ``steps``, netc's phases."""
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "bank.cir"
         path.write_text(text)
@@ -175,16 +219,22 @@ def _time_bank(name: str, text: str, *, repeat: int, steps: bool) -> None:
             print(f"{name}: largest node difference from ngspice {agreement(text):.2e} V")
         netc_time, netc_peak = netc_op(path, repeat=repeat)
         spice_time, spice_peak = ngspice_run(path, repeat=repeat)
+        nan = float("nan")
+        accounts = ngspice_accounts(path, repeat=repeat) if ngspice.available() else {"read": nan, "analysis": nan}
         found = phases(path) if steps else []
-    print(f"{name}, whole process, median of {repeat}, load {load()}")
+    runs = max(repeat, 9)
+    parse, solve = in_process_cpu(text, repeat=runs)
+    print(f"{name}, in-process, processor time (netc median of {runs}, ngspice's .options acct median of {repeat}), "
+          f"load {load()}")  # fmt: skip
+    spice_read, spice_op = accounts["read"], accounts["analysis"]
+    for label, ours, theirs in (("parse / read the netlist", parse, spice_read), ("build + op / .op analysis", solve,
+                                spice_op), ("together", parse + solve, spice_read + spice_op)):  # fmt: skip
+        print(f"  {label:26s} netc {1e3 * ours:7.1f} ms  ngspice {1e3 * theirs:7.1f} ms  "
+              f"ngspice / netc = {theirs / ours:.2f}")  # fmt: skip
+    print(f"{name}, whole process (wall), median of {repeat}, load {load()}")
     print(f"  netc op      {netc_time:7.3f} s  {netc_peak:6.0f} MiB")
     print(f"  ngspice .op  {spice_time:7.3f} s  {spice_peak:6.0f} MiB")
     print(f"  ngspice / netc = {spice_time / netc_time:.2f}")
-    _, inside, _ = in_process(text, repeat=max(repeat, 9))
-    print(
-        f"  netc parse + build + op in-process {inside:7.3f} s (median of {max(repeat, 9)}); "
-        f"ngspice .op whole process / netc in-process = {spice_time / inside:.2f}"
-    )
     if found:
         print(f"netc op on the {name}, step by step in a fresh process (processor time), load {load()}")
         print(f"  {'python -c pass (the interpreter, wall)':66s} {1e3 * startup(repeat=repeat):7.1f} ms")
