@@ -140,8 +140,8 @@ class CompiledIteration:
         works, outs = self._works(state), tuple(outputs(group) for group in system.groups)
         fresh = state.controls[0] is None
         if self._order is None:
-            self._order = (not dense and self._first_order(works, state.x, base_data, base_rhs, mode, fresh,
-                                                           gmin, diagonal)) or False  # fmt: skip
+            self._order = (not dense and self._first_order(state, base_data, base_rhs, mode, fresh, gmin,
+                                                           diagonal)) or False  # fmt: skip
         if not dense and not self._order:
             return iterate(system, state, mode=mode, limit=limit, solver=self.solver, factor=factor,
                            diagonal=diagonal, gmin=gmin)  # fmt: skip
@@ -203,15 +203,23 @@ class CompiledIteration:
         for k, (group, out) in enumerate(zip(self.system.groups, outs)):
             state.controls[k], state.evaluations[k] = out[0], evaluation(group, out)
 
-    def _first_order(self, works, x, base_data, base_rhs, mode, fresh, gmin, diagonal) -> Refactor | None:
-        """The fixed pivot order SuperLU finds for the first Newton matrix of this run."""
-        scratch_works = tuple((w[0].copy(), w[1].copy()) for w in works)
+    def _first_order(self, state, base_data, base_rhs, mode, fresh, gmin, diagonal) -> Refactor | None:
+        """The fixed pivot order SuperLU finds for the first Newton matrix of this run.
+
+        `kernels.dc_newton` without an order loads that matrix and returns
+        it, from copies of the run's ``work`` and fresh outputs (the run
+        itself then starts from ``state`` untouched): the same kernel as the
+        iterations', so no other is loaded.
+        """
+        x = np.ascontiguousarray(state.x, dtype=float)
         outs = tuple(outputs(group) for group in self.system.groups)
-        kernels.controls_into(self._groups, outs, np.ascontiguousarray(x, dtype=float))
-        first = mode == INITJCT or fresh
-        data, _, _ = kernels.dc_load(self._groups, scratch_works, outs, base_data, base_rhs, gmin, first,
-                                     mode == INITFIX, float(diagonal), self._diagonal_slots)  # fmt: skip
-        return Refactor.ordered(self.system.pattern, data)
+        _, data, _, _, _, outcome = kernels.dc_newton(
+            self._groups, self._works(state), outs, base_data, base_rhs, self._no_order, False, self.solver.scratch,
+            self.solver.places, x, gmin, float(diagonal), self._diagonal_slots, self._nodesets, 1.0,
+            self.system.options.reltol, self.system.options.abstol, self._tolerance, _MODES[mode], fresh, False, 0,
+            1, False, self._balance,
+        )  # fmt: skip
+        return Refactor.ordered(self.system.pattern, data) if outcome == kernels.FIRST_MATRIX else None
 
     def _limited(self, outs) -> list[str]:
         """The devices whose step the last load limited."""

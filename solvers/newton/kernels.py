@@ -48,14 +48,16 @@ from netc.solvers.newton.linear import SOLVED, dense_solve
 from netc.solvers.newton.refactor import factor_solve
 
 __all__ = ["DIODE", "BJT", "MOSFET", "JFET", "KINDS", "NOT_CONVERGED", "REFACTOR_FAILED", "CANDIDATE",
+           "FIRST_MATRIX",
            "controls_into", "limit_and_evaluate", "dc_load", "dc_newton", "dc_imbalance"]  # fmt: skip
 
 DIODE, BJT, MOSFET, JFET = 0, 1, 2, 3
 #: element kind -> its code in a group tuple
 KINDS = {"diode": DIODE, "bjt": BJT, "mosfet": MOSFET, "jfet": JFET}
 #: outcomes besides `dense_solve`'s: the iterations ran out, a sparse refactorization failed,
-#: an operating point's iterate passed ngspice's tests (its caller tests the balance)
-NOT_CONVERGED, REFACTOR_FAILED, CANDIDATE = -1, -2, -3
+#: an operating point's iterate passed ngspice's tests (its caller tests the balance),
+#: a sparse system has no pivot order yet (its caller orders the first matrix, returned in place of the iterate)
+NOT_CONVERGED, REFACTOR_FAILED, CANDIDATE, FIRST_MATRIX = -1, -2, -3, -4
 #: `dc_newton`'s modes, ngspice's (`netc.solvers.newton.iteration`)
 INITJCT, INITFIX, INITFLOAT = 0, 1, 2
 #: ngspice's conductance that holds a ``.nodeset`` node in a row with branch currents
@@ -206,13 +208,15 @@ def dc_newton(groups, works, outs, base_data, base_rhs, lu, dense, scratch, plac
     ``(rows, zeros, diagonal, holds, values)``, held in INITJCT and
     INITFIX. The solve is `netc.solvers.newton.linear.dense_solve` for a
     ``dense`` system, else `netc.solvers.newton.refactor.factor_solve` in
-    the fixed order ``lu``. An iterate that passes ngspice's tests in
+    the fixed order ``lu``; a sparse system with an empty ``lu`` (no order
+    yet) returns its first Newton matrix, before the ``.nodeset`` holds, for
+    its caller to order (so that no other kernel is loaded to build it). An iterate that passes ngspice's tests in
     INITFLOAT has its balance tested here (`dc_imbalance`, ``balance`` its
     ``(outs, pattern, linear, voltages, floor)``) unless the equations are
     the circuit's own (``exact``), whose test the caller makes.
 
     Returns ``(x, new, iterations, mode, extra_pass, outcome)``: the iterate
-    and the one after it, and `SOLVED` when ``new`` is the answer,
+    and the one after it (the matrix's data with `FIRST_MATRIX`), and `SOLVED` when ``new`` is the answer,
     `CANDIDATE` when it passed ngspice's tests on the ``exact`` equations,
     `NOT_CONVERGED` past ``limit`` iterations, `REFACTOR_FAILED`, or the
     dense solve's outcome.
@@ -223,6 +227,8 @@ def dc_newton(groups, works, outs, base_data, base_rhs, lu, dense, scratch, plac
         first = mode == INITJCT or (fresh and iterations == 0)
         data, rhs, limited = dc_load(groups, works, outs, base_data, base_rhs, gmin, first, mode == INITFIX,
                                      diagonal, diagonal_slots)  # fmt: skip
+        if not dense and lu[0].shape[0] == 0:
+            return x, data, iterations, mode, extra_pass, FIRST_MATRIX
         if nodesets[0].shape[0] and mode != INITFLOAT:
             _hold_nodesets(data, rhs, nodesets[0], nodesets[1], nodesets[2], nodesets[3], nodesets[4], factor)
         iterations += 1
