@@ -101,6 +101,8 @@ def _polish(system: NonlinearSystem, x: np.ndarray, solver: LinearSolver, found:
     stops when a step is below 1e-6 of the unknowns' scale (voltages and
     currents apart: the next would be near 1e-12, Newton converging
     quadratically), or no longer shrinks: the rounding floor is reached.
+    Each step is solved in the compiled iteration's pivot order where it
+    found one (`LinearSolver.solve_in_order`).
     """
     try:
         found = system.balance(x) if found is None else found
@@ -113,7 +115,7 @@ def _polish(system: NonlinearSystem, x: np.ndarray, solver: LinearSolver, found:
     previous = np.inf
     for _ in range(_POLISH):
         try:
-            step = solver.solve(found.data, -found.residual)
+            step = solver.solve_in_order(found.data, -found.residual)
             x = x + step
             found = system.balance(x)
         except (Singular, ArithmeticError, ValueError):

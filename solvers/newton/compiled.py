@@ -142,6 +142,7 @@ class CompiledIteration:
         if self._order is None:
             self._order = (not dense and self._first_order(state, base_data, base_rhs, mode, fresh, gmin,
                                                            diagonal)) or False  # fmt: skip
+            self.solver.sparse_order = self._order or None  # the polish refactors in it too
         if not dense and not self._order:
             return iterate(system, state, mode=mode, limit=limit, solver=self.solver, factor=factor,
                            diagonal=diagonal, gmin=gmin)  # fmt: skip

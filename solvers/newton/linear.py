@@ -82,6 +82,8 @@ class LinearSolver:
         self.scratch = np.zeros(n * n)  # the dense matrix `dense_solve` writes and factors in place
         # a dense pattern's fixed pivot order: None until the first matrix, False where dense elimination is cheaper
         self._fixed: Refactor | bool | None = None if fixed_order and pattern.dense else False
+        #: a sparse pattern's fixed pivot order where the compiled Newton iteration found one (it sets it)
+        self.sparse_order: Refactor | None = None
 
     def fixed_order(self, data: np.ndarray) -> Refactor | None:
         """The fixed pivot order a dense pattern's matrices are refactored in, or None to eliminate them dense.
@@ -125,6 +127,15 @@ class LinearSolver:
         if not np.all(np.isfinite(x)):
             raise Singular(PROBLEMS[_NO_SOLUTION])
         return x
+
+    def solve_in_order(self, data: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+        """`solve`, refactored in `sparse_order` where there is one and it pivots the matrix: the operating
+        point's polish, whose few matrices SuperLU would order afresh at several times the cost."""
+        if self.sparse_order is not None:
+            x, solved = factor_solve(self.sparse_order.arrays, data, rhs)
+            if solved:
+                return x
+        return self.solve(data, rhs)
 
     def _sparse(self, data: np.ndarray, rhs: np.ndarray) -> np.ndarray:
         import scipy.sparse.linalg as spla
