@@ -41,24 +41,19 @@ def control_voltages(x, nodes, plus, minus):
     return out
 
 
-@kernel
 def targets(slots, ends, columns):
     """Where `stamp` adds each entry (n, b, k) of a group's derivatives: (N, B, K, 4) int32 slots, -1 at ground.
 
     The slots of (plus of branch, plus of control), (plus, minus), (minus,
     plus) and (minus, minus), from the (N, R, R) ``slots`` of each pair of node
     roles, the (2, B) roles at the branches' ends and the (2, K) at the controls'.
+    Found once per group, so numpy's indexing (no kernel to load) is enough.
     """
-    count, branches, controls = slots.shape[0], ends.shape[1], columns.shape[1]
-    out = np.empty((count, branches, controls, 4), dtype=np.int32)  # half int64's cache: every iteration reads them
-    for n in range(count):
-        for b in range(branches):
-            p, m = ends[0, b], ends[1, b]
-            for k in range(controls):
-                cp, cm = columns[0, k], columns[1, k]
-                out[n, b, k, 0], out[n, b, k, 1] = slots[n, p, cp], slots[n, p, cm]
-                out[n, b, k, 2], out[n, b, k, 3] = slots[n, m, cp], slots[n, m, cm]
-    return out
+    plus, minus = ends[0][:, None], ends[1][:, None]
+    column_plus, column_minus = columns[0][None, :], columns[1][None, :]
+    pairs = [slots[:, plus, column_plus], slots[:, plus, column_minus], slots[:, minus, column_plus],
+             slots[:, minus, column_minus]]  # fmt: skip
+    return np.stack(pairs, axis=-1).astype(np.int32, order="C")  # half int64's cache: every iteration reads them
 
 
 @kernel
