@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -12,7 +12,7 @@ from .grid import FrequencyGrid, frequency_grid
 from .pencil import ShiftedPencil
 from .projection import DenseStateSpace
 from .reference import FullResponse, full_response
-from .response import frequency_response, modes
+from .response import frequency_response, modes, pairs_reached
 from .system import MnaSystem
 
 __all__ = ["Measure", "measure_on_grid", "smallest_order"]
@@ -40,10 +40,13 @@ class Measure:
 def measure_on_grid(
     system: MnaSystem, model: DenseStateSpace, *, band: tuple[float, float] | None, dc: ShiftedPencil | None
 ) -> Measure:
-    """The grid sized by the poles of ``model`` (a model close to the full one), and the full response on it."""
+    """The grid sized by the poles of ``model`` (a model close to the full one), and the full response on it,
+    zero in the pairs ``model``'s structure does not connect (`pairs_reached`: there it is rounding)."""
     poles, residues = modes(model.A, model.B, model.C)
     grid = frequency_grid(poles, residues, band=band, dc=dc is not None)
-    return Measure(system, grid, full_response(system, grid.omega, dc=dc))
+    full = full_response(system, grid.omega, dc=dc)
+    reached = pairs_reached(model.A, model.B, model.C, model.D)
+    return Measure(system, grid, replace(full, H=np.where(reached[None], full.H, 0)))
 
 
 def smallest_order(error_of: Callable[[int], float], high: int, tol: float) -> int:

@@ -172,6 +172,48 @@ def test_a_pair_zero_by_structure_is_judged_on_the_references_rounding():
     _assert_pairs_within_bounds(CIRCULATING, ["v(2)", "v(n1)", "i(R1)"], 1, 1 / 1.15e6)
 
 
+#: I1 and I2 run between nodes 6 and 1 of a part joined to the rest only through node 6 and V3's node 3: their
+#: current returns where it left, and reaches only C3, which no output sees (the pairs' full responses are
+#: rounding, 1e-11). Counted as responses, they were scaled up 2.5e8 times, P spanned 1e26, and the balancing
+#: kept 3 of the 5 Hankel singular values: the order-4 model was off by 0.49 against a bound of 0 (random
+#: profile, seed 3200972087).
+RETURNING_CURRENT = """returning current
+R1 0 6 13600.0
+R2 4 0 2690.0
+R3 6 5 1270.0
+R4 6 1 1250.0
+R5 3 6 431.0
+R6 4 2 106.0
+V1 4 0 DC 0.0 AC 1.0
+R7 2 6 782.0
+C1 3 2 5.65e-08
+C2 4 6 1.88e-09
+C3 1 5 1.96e-07
+R8 3 5 69500.0
+L1 2 4 0.00209
+L2 0 6 0.000427
+R9 3 1 9120.0
+I1 6 1 DC 0.000164
+R10 6 n1 12300.0
+V2 n1 4 DC -0.443
+V3 3 6 DC 0.862
+I2 1 6 DC -0.000299
+.end
+"""
+
+
+def test_inputs_that_reach_no_output_do_not_cost_the_balancing_its_small_hankel_values():
+    outputs = ["v(6)", "v(n1)", "i(R1)"]
+    _assert_pairs_within_bounds(RETURNING_CURRENT, outputs, 4, 1 / 2174.0)
+    reduction = netc.reduce(netc.parse(RETURNING_CURRENT), order=4, method="balanced", outputs=outputs)
+    # in 50-digit arithmetic (Lyapunov equations by their Kronecker form, mpmath) with the same scales
+    np.testing.assert_allclose(
+        reduction.hankel[:4], [2.3149103845, 0.8127692002, 0.5532842374, 0.0103435591], rtol=1e-8
+    )
+    pairs = {(e.input, e.output): e for e in reduction.accuracy.pairs}
+    assert pairs["I1", "v(6)"].peak == 0 and pairs["I2", "i(R1)"].peak == 0  # rounding, not a response
+
+
 def _assert_pairs_within_bounds(text: str, outputs: list[str], order: int, time_scale: float) -> None:
     ckt = netc.parse(text)
     reduction = netc.reduce(ckt, order=order, method="balanced", outputs=outputs)
