@@ -143,10 +143,13 @@ class DeviceGroup:
     def stamp_transient(self, data: np.ndarray, rhs: np.ndarray, places: Places, evaluation: Evaluation,
                         charges: tuple[np.ndarray, np.ndarray], v: np.ndarray, *, alpha: float,
                         history: np.ndarray) -> None:  # fmt: skip
-        """`stamp` and `stamp_charges` (``charges`` is ``(charge, capacitance)``) in one compiled call."""
+        """`stamp` and `stamp_charges` (``charges`` is ``(charge, capacitance)``) in one compiled call (a charge on
+        a current's node roles stamped with it: the same sums, in another order)."""
+        capacitance = charges[1]
         kernels.stamp_transient(data, rhs, self.nodes, evaluation.conductance, evaluation.current, v, places.currents,
-                                self.current_ends, self._zero_currents, charges[1], charges[0], places.charges,
-                                self.charge_ends, alpha, history)  # fmt: skip
+                                self.current_ends, self._zero_currents, capacitance, charges[0], places.charges,
+                                self.charge_ends, alpha, history, self.charge_partners,
+                                *evaluation.conductance.shape[1:], capacitance.shape[1])  # fmt: skip
 
     def settled(self, evaluation: Evaluation, v: np.ndarray, at: np.ndarray, *, reltol: float, abstol: float,
                 skip: np.ndarray | None = None) -> bool:  # fmt: skip
@@ -196,6 +199,11 @@ class DeviceGroup:
     def charge_ends(self) -> np.ndarray:
         """(2, Q): the node roles at each charge branch's ends."""
         return _ends(self.topology, self.topology.charges)
+
+    @cached_property
+    def charge_partners(self) -> np.ndarray:
+        """(B,): the charge branch on each current branch's node roles, -1 for none (`kernels.charge_partners`)."""
+        return kernels.charge_partners(self.current_ends, self.charge_ends)
 
     @cached_property
     def _zero_currents(self) -> np.ndarray:

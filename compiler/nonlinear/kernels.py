@@ -24,9 +24,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from netc.compiler.devices.compiled import kernel
+from netc.compiler.devices.compiled import inlined, kernel
 
-__all__ = ["control_voltages", "targets", "stamp", "stamp_transient", "settled", "small_step"]
+__all__ = ["control_voltages", "targets", "stamp", "stamp_transient", "charge_partners", "settled", "small_step"]
 
 
 @kernel
@@ -101,13 +101,83 @@ def stamp(data, rhs, targets, nodes, derivative, value, v, rows, scale, extra):
             _add(rhs, nodes[n, rows[1, b]], constant)
 
 
-@kernel
+@inlined
 def stamp_transient(data, rhs, nodes, conductance, current, v, current_targets, current_ends, extra, capacitance,
-                    charge, charge_targets, charge_ends, alpha, history):  # fmt: skip
-    """`stamp` of a group's currents (scale 1, ``extra`` added) and of its charges' currents
-    (``alpha`` times the charge, ``history`` added) in one call: a transient's Newton iteration."""
-    stamp(data, rhs, current_targets, nodes, conductance, current, v, current_ends, 1.0, extra)
-    stamp(data, rhs, charge_targets, nodes, capacitance, charge, v, charge_ends, alpha, history)
+                    charge, charge_targets, charge_ends, alpha, history, partners, branches, controls, charges):  # fmt: skip
+    """`stamp` of a group's currents (scale 1, ``extra`` added) and of its charges' currents (``alpha`` times
+    the charge, ``history`` added) in one pass: a transient's Newton iteration.
+
+    A charge on the same two node roles as a current (a junction's
+    depletion charge beside its current: ``partners[b]``, the charge branch
+    of current branch ``b``, -1 for none) is stamped with it, ``g + alpha c``
+    once into the four slots instead of each into them, which saves a
+    diode half its scatters and a MOSFET a quarter. ``branches``,
+    ``controls`` and ``charges`` are the derivatives' shape (B, K, Q): a
+    caller that passes its kind's constants (`netc.solvers.ntran.kernels`)
+    has the loops unrolled, a fifth of the stamp's time.
+    """
+    for n in range(nodes.shape[0]):
+        for b in range(branches):
+            q = partners[b]
+            constant = current[n, b]
+            held = charge[n, q] if q >= 0 else 0.0
+            for k in range(controls):
+                g = conductance[n, b, k]
+                constant -= g * v[n, k]
+                if q >= 0:
+                    c = capacitance[n, q, k]
+                    held -= c * v[n, k]
+                    g += alpha * c
+                if g == 0.0:  # adding zeros leaves the entries as they are (a device's are half zeros)
+                    continue
+                _scatter(data, current_targets[n, b, k], g)
+            constant += extra[n, b]
+            if q >= 0:
+                constant += alpha * held + history[n, q]
+            _add(rhs, nodes[n, current_ends[0, b]], -constant)
+            _add(rhs, nodes[n, current_ends[1, b]], constant)
+        for b in range(charges):
+            if _partnered(partners, b, branches):
+                continue
+            constant = charge[n, b]
+            for k in range(controls):
+                g = capacitance[n, b, k]
+                constant -= g * v[n, k]
+                if g == 0.0:
+                    continue
+                _scatter(data, charge_targets[n, b, k], alpha * g)
+            constant = alpha * constant + history[n, b]
+            _add(rhs, nodes[n, charge_ends[0, b]], -constant)
+            _add(rhs, nodes[n, charge_ends[1, b]], constant)
+
+
+def charge_partners(current_ends: np.ndarray, charge_ends: np.ndarray) -> np.ndarray:
+    """(B,) int: for each current branch, the charge branch with the same (2,) node roles at its ends (-1: none),
+    which `stamp_transient` stamps with it."""
+    found = np.full(current_ends.shape[1], -1, dtype=np.int64)
+    for b in range(current_ends.shape[1]):
+        same = np.flatnonzero((charge_ends[0] == current_ends[0, b]) & (charge_ends[1] == current_ends[1, b]))
+        if same.size:
+            found[b] = same[0]
+    return found
+
+
+@inlined
+def _partnered(partners, q, branches):
+    """Whether the charge branch ``q`` is some current branch's partner (stamped with it)."""
+    for b in range(branches):
+        if partners[b] == q:
+            return True
+    return False
+
+
+@inlined
+def _scatter(data, at, g):
+    """``+g`` at (plus, plus) and (minus, minus) of a derivative's four slots ``at``, ``-g`` at the others."""
+    _add(data, at[0], g)
+    _add(data, at[1], -g)
+    _add(data, at[2], -g)
+    _add(data, at[3], g)
 
 
 @kernel

@@ -37,7 +37,7 @@ class CompiledNewton:
     def __init__(self, dynamics: Dynamics, solver: LinearSolver):
         self.dynamics, self.solver = dynamics, solver
         system = dynamics.system
-        self._groups = tuple(group_tuple(group, slots, charges.meyer)
+        self._groups = tuple(group_tuple(group, slots, charges.meyer) + (group.charge_partners,)
                              for group, slots, charges in zip(system.groups, dynamics.group_slots,
                                                               dynamics.charge_groups))  # fmt: skip
         self._order: Refactor | bool | None = None  # found at the first time point; False: dense, or SuperLU failed

@@ -20,7 +20,7 @@ from functools import cached_property
 import numpy as np
 
 from netc.compiler.devices import Evaluation
-from netc.compiler.devices.compiled import kernel
+from netc.compiler.devices.compiled import inlined, kernel
 from netc.compiler.mna.stamps import STAMPS, Stamp
 from netc.compiler.mna.unknowns import Unknowns
 from netc.compiler.nonlinear import NonlinearSystem
@@ -228,36 +228,31 @@ def _base(linear_data, c_data, alpha, excitation, u, rows, history):
 def _integrate_meyer(charge, capacitance, q0, c0, v, v0, meyer):
     """Copies of ``charge`` and ``capacitance`` integrated on the Meyer branches (`integrate_meyer_into`)."""
     q, cap = np.empty_like(charge), np.empty_like(capacitance)
-    integrate_meyer_into(q, cap, charge, capacitance, q0, c0, v, v0, meyer)
+    integrate_meyer_into(q, cap, charge, capacitance, q0, c0, v, v0, meyer, *capacitance.shape[1:])
     return q, cap
 
 
-@kernel
-def integrate_meyer_into(q, cap, charge, capacitance, q0, c0, v, v0, meyer):
+@inlined
+def integrate_meyer_into(q, cap, charge, capacitance, q0, c0, v, v0, meyer, charges, controls):
     """``q`` and ``cap``: ``charge`` and ``capacitance``, except that on the Meyer branches the capacitance is
-    the mean of both points' and the charge ``q0`` plus that mean times the controls' change since ``v0``."""
-    _copy(q, charge)  # every branch copied first (all of a diode's), then the Meyer branches written over
-    _copy(cap, capacitance)
-    count, charges, controls = capacitance.shape
-    for b in range(charges):
-        if not meyer[b]:
-            continue
-        for n in range(count):
+    the mean of both points' and the charge ``q0`` plus that mean times the controls' change since ``v0``.
+
+    ``charges`` and ``controls`` are the (Q, K) of ``capacitance``'s (N, Q, K): the compiled Newton
+    iteration passes its kind's constants, which unrolls the loops (`netc.solvers.ntran.kernels`).
+    """
+    for n in range(capacitance.shape[0]):
+        for b in range(charges):
+            if not meyer[b]:
+                q[n, b] = charge[n, b]
+                for k in range(controls):
+                    cap[n, b, k] = capacitance[n, b, k]
+                continue
             change = 0.0
             for k in range(controls):
                 mean = 0.5 * (capacitance[n, b, k] + c0[n, b, k])
                 cap[n, b, k] = mean
                 change += mean * (v[n, k] - v0[n, k])
             q[n, b] = q0[n, b] + change
-
-
-@kernel
-def _copy(into, values):
-    """``into[...] = values`` for two C-ordered arrays of one shape, as one flat loop (numba's slice
-    assignment of an N-d array costs several times as much)."""
-    flat, source = into.reshape(into.size), values.reshape(values.size)
-    for i in range(flat.shape[0]):
-        flat[i] = source[i]
 
 
 def extend_charges(charge, capacitance, v, at):

@@ -11,12 +11,17 @@ and stamps every group, `settle` makes the convergence test, and
 order, `netc.solvers.newton.refactor`), in one call per time point.
 The device dispatch and the control voltages are the operating point's
 (`netc.solvers.newton.kernels`), and so are the ``group``, ``work`` and
-``out`` tuples that describe every group; a time point adds one:
+``out`` tuples that describe every group; a transient's ``group`` ends with
+the charge branch on each current branch's node roles
+(`netc.compiler.nonlinear.kernels.charge_partners`), and a time point adds:
 
 ``start``
     ``(v0, q0, c0, history)``: the controls, charges and device
     capacitances at the last accepted point (the Meyer branches are
     integrated from them) and the integration formula's history term (N, Q).
+
+The stamp is called with each kind's shape as constants, so that the
+compiled loops over a device's few branches and controls are unrolled.
 
 The arithmetic is the Python iteration's, operation for operation, so both
 give the same numbers to the last bit.
@@ -26,6 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from netc.compiler.devices import bjt, diode, jfet, mos1
 from netc.compiler.devices.compiled import inlined, kernel
 from netc.compiler.nonlinear.kernels import settled, small_step, stamp_transient
 from netc.solvers.newton import kernels
@@ -39,13 +45,11 @@ __all__ = ["NOT_CONVERGED", "REFACTOR_FAILED", "load", "settle", "newton", "cont
 
 #: `newton`'s outcomes besides `dense_solve`'s: the iterations ran out, a sparse refactorization failed
 NOT_CONVERGED, REFACTOR_FAILED = kernels.NOT_CONVERGED, kernels.REFACTOR_FAILED
-
-
-@inlined
-def _charges(group, start, out):
-    """``out``'s ``q`` and ``cap``: the evaluation's charges, with the Meyer branches integrated from ``start``
-    (the mean of both points' capacitances times the controls' change, ``netc.solvers.ntran.dynamics``)."""
-    integrate_meyer_into(out[9], out[10], out[5], out[6], start[1], start[2], out[0], start[0], group[9])
+#: each kind's (B, K, Q): its current branches, controls and charge branches, constants of the compiled code
+_DIODE, _BJT, _MOSFET, _JFET = (
+    (len(module.TOPOLOGY.currents), len(module.TOPOLOGY.controls), len(module.TOPOLOGY.charges))
+    for module in (diode, bjt, mos1, jfet)
+)
 
 
 @inlined
@@ -57,13 +61,29 @@ def load(groups, starts, works, outs, base_data, base_rhs, gmin, alpha):
     for g in range(len(groups)):
         group, out = groups[g], outs[g]
         limit_and_evaluate(group, works[g], out, gmin)
-        _charges(group, starts[g], out)
-        v, flags, current, conductance = out[0], out[1], out[2], out[3]
-        stamp_transient(data, rhs, group[2], conductance, current, v, group[15], group[5], group[11], out[10], out[9],
-                        group[16], group[7], alpha, starts[g][3])  # fmt: skip
+        kind, flags = group[0], out[1]
+        if kind == kernels.DIODE:
+            _charges_and_stamp(data, rhs, group, starts[g], out, alpha, _DIODE[0], _DIODE[1], _DIODE[2])
+        elif kind == kernels.BJT:
+            _charges_and_stamp(data, rhs, group, starts[g], out, alpha, _BJT[0], _BJT[1], _BJT[2])
+        elif kind == kernels.MOSFET:
+            _charges_and_stamp(data, rhs, group, starts[g], out, alpha, _MOSFET[0], _MOSFET[1], _MOSFET[2])
+        else:
+            _charges_and_stamp(data, rhs, group, starts[g], out, alpha, _JFET[0], _JFET[1], _JFET[2])
         for n in range(flags.shape[0]):
             limited = limited or flags[n]
     return data, rhs, limited
+
+
+@inlined
+def _charges_and_stamp(data, rhs, group, start, out, alpha, branches, controls, charges):
+    """One group's charges ``q`` and ``cap`` (the evaluation's, the Meyer branches integrated from ``start``:
+    `netc.solvers.ntran.dynamics.integrate_meyer_into`) and its stamp
+    (`netc.compiler.nonlinear.kernels.stamp_transient`), its kind's (B, K, Q) given as constants."""
+    v, q, cap = out[0], out[9], out[10]
+    integrate_meyer_into(q, cap, out[5], out[6], start[1], start[2], v, start[0], group[9], charges, controls)
+    stamp_transient(data, rhs, group[2], out[3], out[2], v, group[15], group[5], group[11], cap, q, group[16],
+                    group[7], alpha, start[3], group[17], branches, controls, charges)  # fmt: skip
 
 
 @inlined

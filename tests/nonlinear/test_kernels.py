@@ -80,7 +80,8 @@ def test_the_stamps_add_the_companion_and_the_charges_currents_at_the_slots_of_t
 
 
 def test_the_transient_stamp_is_the_companion_stamp_and_the_charges_stamp_in_one_call(system):
-    # one compiled call per group per Newton iteration of a transient, the same additions in the same order
+    # one compiled call per group per Newton iteration of a transient: the same sums, a charge on a current's
+    # node roles added with it (another order, so equal to rounding)
     rng = np.random.default_rng(5)
     pattern = system.pattern
     for group in system.groups:
@@ -98,8 +99,10 @@ def test_the_transient_stamp_is_the_companion_stamp_and_the_charges_stamp_in_one
         fused = start[0].copy(), start[1].copy()
         group.stamp_transient(*fused, places, evaluation, (evaluation.charge, evaluation.capacitance), v, alpha=3e9,
                               history=history)  # fmt: skip
-        np.testing.assert_array_equal(fused[0], separate[0], err_msg=group.kind)
-        np.testing.assert_array_equal(fused[1], separate[1], err_msg=group.kind)
+        for ours, theirs in zip(fused, separate):
+            np.testing.assert_allclose(
+                ours, theirs, rtol=1e-13, atol=1e-13 * np.max(np.abs(theirs)), err_msg=group.kind
+            )
         assert not np.array_equal(fused[1], start[1])  # it stamped something
 
 
@@ -230,3 +233,10 @@ def test_limiting_and_evaluating_in_one_call_is_limit_then_evaluate(system):
         assert dict(evaluation.vectors).keys() == dict(expected.vectors).keys()
         for key, value in expected.vectors.items():
             np.testing.assert_array_equal(evaluation.vectors[key], value, err_msg=f"{group.kind} {key}")
+
+
+def test_a_charge_on_a_currents_node_roles_is_its_partner(system):
+    # a MOSFET's bulk junction charges sit on its junction currents' ends, its gate charges on no current's
+    kinds = {group.kind: group.charge_partners.tolist() for group in system.groups}
+    assert kinds["mosfet"] == [-1, 3, 4]
+    assert kinds["diode"] == [0]
