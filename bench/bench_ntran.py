@@ -11,10 +11,17 @@ Prints times and the agreement; asserts nothing. Run:
     python bench/bench_ntran.py --more     # and a BJT amplifier driven into clipping (another shape)
 
 Target (issue 18): each no slower than ngspice, aiming for twice as fast.
-Measured (``--repeat 5 --cpu --more``, load 1.8): CPU seconds 0.062 against
-0.050 (the chain), 0.021 against 0.018 (the ladder), 0.009 against 0.011 (the
-amplifier); wall seconds, ngspice's start-up included, 0.068 against 0.106 and
-0.020 against 0.034: the target reached in wall time, not in CPU time.
+Measured (``--repeat 7 --cpu --more``, load 2.5, four jobs on two cores): CPU
+seconds 0.058 against 0.051 (the chain), 0.021 against 0.018 (the ladder), 0.009
+against 0.008 (the amplifier), 1.1 times ngspice's each; wall seconds,
+ngspice's start-up included, 0.101 against 0.104 and 0.035 against 0.037: the
+target reached in wall time, not in CPU time.
+The line "ngspice its own analysis time" sets netc's in-process wall time
+beside the "Total analysis time" ngspice's ``rusage all`` prints (its
+operating point and transient, without its parse and start-up; netc's
+includes its parse): a wall clock, as loaded as the machine, and coarse on
+the short runs (the amplifier's reads 0.001 s to 0.009 s from one run to
+the next), so a guide, not a measurement.
 netc's time is in-process (``netc.parse`` and ``netc.transient``'s `simulate` after the
 imports), ngspice's the whole process (``ngspice -b``, start-up included:
 a few milliseconds), medians of ``--repeat`` runs; both at ngspice's default
@@ -129,13 +136,19 @@ def netc_work(text: str, tran: str) -> tuple[int, int]:
     return points, trajectory.iterations
 
 
-def ngspice_work(text: str, tran: str, folder: Path) -> tuple[int, int]:
-    """ngspice's transient time points and iterations (``rusage all`` after the run)."""
+def ngspice_work(text: str, tran: str, folder: Path, *, repeat: int) -> tuple[int, int, float]:
+    """ngspice's transient time points and iterations, and the median of ``repeat`` runs' own analysis time
+    [s] (the operating point and the transient, in process: ``rusage all`` after the run)."""
     path = folder / "acct.cir"
     path.write_text(text + tran + "\n.control\nrun\nrusage all\n.endc\n.end\n")
-    log = subprocess.run(["ngspice", "-b", str(path)], capture_output=True, text=True, timeout=600).stdout
+    seconds = []
+    for _ in range(repeat):
+        log = subprocess.run(["ngspice", "-b", str(path)], capture_output=True, text=True, timeout=600).stdout
+        found = re.search(r"Total analysis time \(seconds\)\s*=\s*([0-9.eE+-]+)", log)
+        seconds.append(float(found.group(1)) if found else np.nan)
     found = [re.search(rf"{label}\s*=\s*(\d+)", log) for label in ("Transient timepoints", "Transient iterations")]
-    return tuple(int(m.group(1)) if m else -1 for m in found)
+    points, iterations = (int(m.group(1)) if m else -1 for m in found)
+    return points, iterations, statistics.median(seconds)
 
 
 def _deck(name: str) -> tuple[str, str, str]:
@@ -173,7 +186,7 @@ def main() -> None:
             path = Path(tmp) / "deck.cir"
             path.write_text(text + ".end\n")
             theirs = ngspice.timed(path, [tran], repeat=args.repeat)
-            their_points, their_iterations = ngspice_work(text, tran, Path(tmp))
+            their_points, their_iterations, analysis = ngspice_work(text, tran, Path(tmp), repeat=args.repeat)
         _, default = ngspice.run_tran(text, [signal], step, stop, reltol=1e-3, vntol=1e-6, method="trap",
                                       tmax=min(step, stop / 50))  # fmt: skip
         _, tight = ngspice.run_tran(text, [signal], step, stop, method="trap", tmax=step / 100, **TIGHT)
@@ -186,9 +199,11 @@ def main() -> None:
         print(f"{text.splitlines()[0]:40s} {ours:9.3f} {theirs:12.3f} {ours / theirs:7.1f} {agreement:>26s}"
               f" {our_points:>5d}/{their_points:<5d} {our_iterations:>7d}/{their_iterations:<7d} {per:>17s}"
               f" {first:14.3f}")  # fmt: skip
+        print(f"{'  ngspice its own analysis time':40s} {ours:9.3f} {analysis:12.3f} {ours / analysis:7.1f}")
         if args.cpu:
             our_cpu, their_cpu = cpu_seconds(text, tran, signal, repeat=args.repeat)
             print(f"{'  CPU seconds':40s} {our_cpu:9.3f} {their_cpu:12.3f} {our_cpu / their_cpu:7.1f}")
+
         if args.tight:
             options = ".options " + " ".join(f"{name}={value:g}" for name, value in TIGHT.items()) + "\n"
             slow, y_tight, _ = netc_seconds(text, tran, signal, repeat=1, options=options)
