@@ -20,7 +20,7 @@ from netc.compiler.states.btf import StructurallySingular
 from netc.compiler.states.candidates import Candidates, find_candidates
 from netc.compiler.states.conditioning import check_finite, condition_warnings, degeneracy_warnings, zero_value_warnings
 from netc.compiler.states.derivatives import ShiftedModel, remove_input_derivatives
-from netc.compiler.states.normal_tree import topological_states
+from netc.compiler.states.normal_tree import dynamic_rank, topological_states
 from netc.compiler.states.reduction import Realization, reduce_dense
 from netc.compiler.states.refinement import refine
 from netc.compiler.states.relations import Unsupported
@@ -136,7 +136,7 @@ def _reduce(circuit, descriptor, index, candidates, keep, *, method: str, dense_
         for m in (descriptor.E, descriptor.A, descriptor.B, candidates.P, descriptor.C, descriptor.F, descriptor.D)
     ]
     check_finite("circuit equations", *dense)
-    reduction = reduce_dense(*dense[:4], eligible=keep)
+    reduction = reduce_dense(*dense[:4], eligible=keep, rank=dynamic_rank(candidates, index))
     realization = refine(circuit, descriptor, candidates, reduction, functools.partial(_rate, descriptor))
     realization = realization or reduction.realization(*dense[4:])
     rate = _rate(descriptor, realization.A)

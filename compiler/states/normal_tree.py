@@ -29,7 +29,7 @@ from netc.netlist.kinds import CURRENT_DEFINED, KIND_NAMED, KIND_OF_CLASS, KINDS
 
 from .candidates import Candidates
 
-__all__ = ["voltage_branches", "current_branches", "topological_states"]
+__all__ = ["voltage_branches", "current_branches", "topological_states", "dynamic_rank"]
 
 
 def _label(element: el.Element, branch: Branch) -> str:
@@ -130,3 +130,34 @@ def topological_states(candidates: Candidates, index: Unknowns) -> np.ndarray:
     keep[caps] = [voltage.join(a[i], b[i]) for i in caps.tolist()]
     keep[coils] = [not merged.join(a[i], b[i]) for i in coils.tolist()]
     return keep
+
+
+def dynamic_rank(candidates: Candidates, index: Unknowns) -> int | None:
+    """The rank of the MNA pencil's E = P^T M P as the topology fixes it exactly, or None where the values do.
+
+    For capacitances of one sign the capacitor block's rank is that of the capacitors' incidence
+    matrix: the capacitors that join two components of a forest grown over capacitors alone (a
+    loop of capacitors over seven decades closes with rank one short, however its stamped sums
+    round). An inductor's own block has rank 1; a coupled pair's 2 x 2 block is singular exactly
+    when |k| = 1 with inductances of one sign (M = k sqrt|L1 L2|). Other values decide the rank
+    themselves: capacitances of both signs (a loop whose sum is zero), a group of three or more
+    coupled coils (k = -1/2 around a ring of three is singular), two couplings of one pair.
+    """
+    capacitors = [e for e in candidates.elements if KIND_OF_CLASS[type(e)].tree == "C"]
+    if len({np.sign(e.value) for e in capacitors}) > 1:
+        return None
+    none = np.zeros(0, dtype=np.int64)
+    forest = _Forest(index.node_count + 1, none, none)
+    a, b = _ends(index, index.nodes(capacitors, "n_pos"), index.nodes(capacitors, "n_neg"))
+    rank = sum(forest.join(i, j) for i, j in zip(a.tolist(), b.tolist()))
+    coils = {e.name.lower(): e for e in candidates.elements if KIND_OF_CLASS[type(e)].tree != "C"}
+    position = {name: c for c, name in enumerate(coils)}
+    pairs = [(k, coils[k.inductor1.lower()], coils[k.inductor2.lower()]) for k in index.of(el.MutualInductance)
+             if k.coupling != 0 and k.inductor1.lower() in coils and k.inductor2.lower() in coils]  # fmt: skip
+    groups = _Forest(len(coils), none, none)
+    for _, l1, l2 in pairs:
+        groups.join(position[l1.name.lower()], position[l2.name.lower()])
+    if len({groups.find(position[l1.name.lower()]) for _, l1, _ in pairs}) < len(pairs):
+        return None  # a group of more than two coils, or a pair coupled twice
+    perfect = sum(abs(k.coupling) == 1 and l1.value * l2.value > 0 for k, l1, l2 in pairs)
+    return rank + len(coils) - perfect

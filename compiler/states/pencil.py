@@ -109,8 +109,12 @@ def _pad(terms: list[_Tracked], count: int) -> list[_Tracked]:
     return terms + [_zeros(*terms[0].shape)] * (count - len(terms))
 
 
-def reduce_pencil(E, A, B):
+def reduce_pencil(E, A, B, *, rank: int | None = None):
     """Restrict  E x' = A x + B u  to the coordinates zeta of its finite dynamics.
+
+    ``rank``, when the topology knows it (``netc.compiler.states.normal_tree.dynamic_rank``), is E's:
+    the first step takes that many pivots and no threshold decides it. The later steps' E (the
+    dynamic rows on the algebraic equations' solution set) have the ranks the algebra gives.
 
     Returns ``(V, X, Az, Bz)`` with  x = V zeta + sum_k X[k] u^(k) and
     zeta' = Az zeta + sum_k Bz[k] u^(k) (arrays).
@@ -126,7 +130,10 @@ def reduce_pencil(E, A, B):
     X = [_zeros(size, B.shape[1])]
     H = [_Tracked.exact(B)]
     while E.shape[0]:
-        rows = echelon(E.value, E.bound, noise=NOISE, grows=True)
+        if rank is None:
+            rows = echelon(E.value, E.bound, noise=NOISE, grows=True)
+        else:
+            rows, rank = echelon(E.value, E.bound, noise=NOISE, rank=rank), None
         rank, n = rows.rank, E.shape[1]
         if rank == n:
             break

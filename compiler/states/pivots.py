@@ -29,7 +29,10 @@ by capacitors: the stamped sum of each node's capacitances is rounded, so
 the set's KCL rows add up to a few u of their size, not to zero; seven steps
 left 6.4 u of the bound and counted a mode too many). Without it the
 threshold stays ``noise``, for rows whose small remainders are the stamped
-equations' own values.
+equations' own values. Where the rank is known beforehand (the topology
+fixes the circuit's E: ``rank``), no threshold decides it: a loop of
+capacitors over seven decades leaves 31 u of its bound, more than any such
+bound tracks.
 """
 
 from __future__ import annotations
@@ -92,6 +95,7 @@ def echelon(
     groups: Sequence[np.ndarray] | None = None,
     noise: float = 2.0**-46,
     grows: bool = False,
+    rank: int | None = None,
 ) -> Echelon:
     """The row echelon form of ``matrix`` (entries bounded by ``bound``), by elimination with complete pivoting.
 
@@ -100,6 +104,8 @@ def echelon(
     columns), so the rank found in the first group's columns is theirs alone. An entry at or below
     ``noise`` of its bound is what exact cancellation leaves, and is set to zero; with ``grows``,
     ``noise`` plus 3 u for each level of updates the entry depends on (the module's docstring says when).
+    A known ``rank`` (the topology's, ``netc.compiler.states.normal_tree.dynamic_rank``) ends the
+    elimination after that many pivots: what is left is zero, however its rounded sums came out.
     """
     m, n = matrix.shape
     work = np.hstack([np.array(matrix, dtype=float), np.eye(m)])
@@ -107,9 +113,10 @@ def echelon(
     work[np.abs(work) <= noise * work_bound] = 0.0
     depth = np.zeros(work.shape)  # the levels of rounded updates each entry depends on
     cols: list[int] = []
+    most = m if rank is None else min(m, rank)
     for group in [np.arange(n)] if groups is None else groups:
         group = np.asarray(group, dtype=int)
-        while len(cols) < m and group.size:
+        while len(cols) < most and group.size:
             k = len(cols)
             candidates = np.abs(work[k:, group])
             if not candidates.any():
@@ -132,4 +139,5 @@ def echelon(
                 rest[np.abs(rest) <= noise * rest_bound] = 0.0
             cols.append(col)
     rank = len(cols)
+    work[rank:, :n] = 0.0
     return Echelon(rank, np.array(cols, dtype=int), work[:, n:], work_bound[:, n:], work[:, :n], work_bound[:, :n])

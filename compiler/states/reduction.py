@@ -141,20 +141,21 @@ class DenseReduction:
         return Realization(self.selected, Ar, trim_orders(B_out), Cr, trim_orders(D_out), self.K, self.J, self.margin)
 
 
-def reduce_dense(E, A, B, P, *, eligible=None, select_rtol: float = 1e-8) -> DenseReduction:
+def reduce_dense(E, A, B, P, *, eligible=None, rank: int | None = None, select_rtol: float = 1e-8) -> DenseReduction:
     """The states and the relations of the candidates q = P x of a descriptor  E x' = A x + B u.
 
     Parameters
     ----------
     E, A : (N, N) arrays;  B : (N, m);  P : (q, N) candidates
     eligible : (q,) bool, the candidates topology allows as states (default all)
+    rank : E's rank where the topology fixes it (``netc.compiler.states.normal_tree.dynamic_rank``)
     select_rtol : how independent a candidate must be to become a state
     """
     E, A, B, P = (np.asarray(M, dtype=float) for M in (E, A, B, P))
     rows, cols = equilibrate(E, A)
     Es, As, Bs = E * rows[:, None] * cols, A * rows[:, None] * cols, B * rows[:, None]
     Ps = P * cols
-    V, X, Az, Bz = reduce_pencil(Es, As, Bs)
+    V, X, Az, Bz = reduce_pencil(Es, As, Bs, rank=rank)
     n = Az.shape[0]
     T = Ps @ V
     eligible = np.ones(len(P), bool) if eligible is None else np.asarray(eligible, bool)

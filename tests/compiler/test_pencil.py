@@ -6,6 +6,9 @@ import scipy.linalg as la
 
 import netc
 from netc.compiler.compile import reduce_circuit
+from netc.compiler.mna.assemble import assemble_mna
+from netc.compiler.states.candidates import find_candidates
+from netc.compiler.states.normal_tree import dynamic_rank
 from netc.compiler.states.pencil import reduce_pencil
 
 #: a floating capacitor with 2^-33 ohm across it (8.6e9 S), kilohms elsewhere, and an inductor to ground: the
@@ -63,3 +66,28 @@ def test_dependent_algebraic_equations_are_refused():
     A = np.array([[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
     with pytest.raises(netc.NetcError, match="dependent"):
         reduce_pencil(E, A, np.eye(3))
+
+
+_RANKED = {
+    "a loop of capacitors": ("V1 1 0 AC 1\nR1 1 2 1k\nC1 2 3 2\nC2 3 4 3\nC3 4 2 5\nR2 4 0 1k\n", 2),
+    "capacitors in parallel and to ground": ("V1 1 0 AC 1\nR1 1 2 1k\nC1 2 0 2\nC2 2 0 3\nC3 2 3 1\nR2 3 0 1\n", 2),
+    "a perfectly coupled pair": ("V1 1 0 AC 1\nR1 1 2 1\nL1 2 0 2\nL2 3 0 8\nR2 3 0 1\nK1 L1 L2 -1\n", 1),
+    "a loosely coupled pair": ("V1 1 0 AC 1\nR1 1 2 1\nL1 2 0 2\nL2 3 0 8\nR2 3 0 1\nK1 L1 L2 0.5\n", 2),
+    "capacitors of both signs": ("V1 1 0 AC 1\nR1 1 2 1\nC1 2 3 2\nC2 3 0 -2\nR2 3 0 1\n", None),
+    "three coupled coils": (
+        "V1 1 0 AC 1\nR1 1 2 1\nL1 2 0 1\nL2 3 0 1\nL3 4 0 1\nR2 3 4 1\nR3 4 0 1\n"
+        "K1 L1 L2 -0.5\nK2 L2 L3 -0.5\nK3 L1 L3 -0.5\n",
+        None,
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(_RANKED))
+def test_the_rank_of_E_the_topology_fixes_is_the_rank_of_E(name):
+    # values of a few digits: E's rank is unambiguous in floating point, and the topology's must match it
+    text, expected = _RANKED[name]
+    descriptor, index = assemble_mna(netc.parse(f"{name}\n{text}"), None)
+    rank = dynamic_rank(find_candidates(index, descriptor.E), index)
+    assert rank == expected
+    if rank is not None:
+        assert rank == np.linalg.matrix_rank(descriptor.E.toarray())

@@ -626,7 +626,8 @@ def test_a_nearly_perfect_coupling_keeps_its_leakage_mode_however_long_the_ladde
 
 
 #: review finding: the KCL rows of nodes 2..5, joined only by a loop of capacitors over seven decades, are left
-#: at 31 u of their bound after three steps, above what `pivots.echelon` takes for cancellation (BUGS.md #11)
+#: at 31 u of their bound after three steps, above what `pivots.echelon` took for cancellation; E's rank is now
+#: the capacitor graph's (BUGS.md #11)
 CAPACITOR_LOOP_OVER_DECADES = """four capacitors in a loop, 1e-8 .. 1e-15 F
 V1 1 0 AC 1
 R1 1 2 1k
@@ -638,7 +639,6 @@ Cz 5 2 1e-15
 """
 
 
-@pytest.mark.xfail(strict=True, reason="BUGS.md #11: the rank of a capacitor loop over decades")
 def test_a_capacitor_loop_over_seven_decades_has_the_states_the_sparse_reduction_finds():
     ckt = netc.parse(CAPACITOR_LOOP_OVER_DECADES)
     sparse_model = reduce_circuit(ckt, ["v(5)"], method="sparse")
