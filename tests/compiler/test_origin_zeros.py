@@ -15,7 +15,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import netc
-from tests.compiler.test_properties import descriptor_response
+from netc.compiler.mna.origin import origin_zero_counts
+from tests.compiler.test_properties import TRANSFER_DRIFT, descriptor_response
 
 
 def _chain(resistances: list[float], inductances: list[float]) -> str:
@@ -140,3 +141,14 @@ def test_reviewed_circuits_answer_as_their_mna_equations(name):
     for w in np.logspace(-3, 15, 10):
         want = descriptor_response(descriptor, 1j * w, refined=True)[0][0, 0]
         assert abs(h(1j * w) - want) <= tolerance * abs(want), (w, h(1j * w), want)
+
+
+def test_a_coefficient_the_solves_leave_at_rounding_is_a_zero_at_the_origin():
+    # BUGS.md #12: i(VS1) is C2's current and L1 shorts C2's ends at DC, so H has a double zero at 0 (a 40-digit
+    # solve of the descriptor: H(s) = 4.2343e-15 s^2 near 0); the LU solve left h_1 at 3.1e-28, a single term
+    # as large as itself, and one zero at the origin was counted, the second read off the model at -0.0205
+    model = netc.compile(netc.parse(TRANSFER_DRIFT), outputs=["i(VS1)"])
+    j = model.inputs.index("V1")
+    assert origin_zero_counts(model.descriptor, limit=6, inputs=[j])[0, j] == 2
+    (h,) = netc.transfer_functions(model, inputs=["V1"])
+    assert np.sum(h.zeros == 0) == 2

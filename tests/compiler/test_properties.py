@@ -673,7 +673,6 @@ K1 L1 L2 -0.732
 """
 
 
-@pytest.mark.xfail(strict=True, reason="BUGS.md #12: a transfer function 2.7e-9 of its scale off")
 def test_the_transfer_function_beside_coupled_coils_and_current_controlled_sources_equals_the_mna_solve():
     ckt = netc.parse(TRANSFER_DRIFT)
     (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=["i(VS1)"])
