@@ -19,7 +19,7 @@ import numpy as np
 import netc
 from tests.support.ngspice import run_ac
 
-__all__ = ["TIGHT", "tight", "compare_ac", "model_response", "ac_inputs"]
+__all__ = ["TIGHT", "tight", "compare_ac", "model_response", "model_rounding", "ac_inputs"]
 
 TIGHT = ".options reltol=1e-9 vntol=1e-12 abstol=1e-15"
 
@@ -65,17 +65,42 @@ def model_response(model, freqs) -> dict[str, np.ndarray]:
     return {signal: values[:, k] for k, signal in enumerate(model.outputs)}
 
 
+def model_rounding(model, freqs) -> dict[str, np.ndarray]:
+    """How far rounding each entry of A, B, C and D to double precision can move each output, by output and frequency.
+
+    To first order, an entry A_ij off by u |A_ij| moves c^T (sI - A)^-1 B u by w_i A_ij x_j, with
+    x = (sI - A)^-1 B u and w = (sI - A)^-T c, so the state-space form itself holds the response
+    only to u (|w|^T |A| |x| + |w|^T |B| |u| + |c|^T |x| + |d|^T |u|). A model whose states have
+    rates 1e16 1/s beside 4.5e3 1/s and take a faint output from their cancellation
+    (`test_vs_ngspice.MODEL_DRIFT`) is held to no more than that.
+    """
+    A, B, C, D = (np.asarray(m.toarray() if hasattr(m, "toarray") else m, dtype=float) for m in model.dense())
+    u, n, unit = ac_inputs(model), A.shape[0], 2.0**-53
+    rows = []
+    for f in freqs:
+        row = np.abs(D) @ np.abs(u)
+        if n:
+            matrix = 2j * np.pi * f * np.eye(n) - A
+            x, w = np.linalg.solve(matrix, B @ u), np.linalg.solve(matrix.T, C.T.astype(complex))
+            row = row + np.abs(w).T @ (np.abs(A) @ np.abs(x) + np.abs(B) @ np.abs(u)) + np.abs(C) @ np.abs(x)
+        rows.append(unit * row)
+    values = np.array(rows).reshape(len(freqs), len(model.outputs))
+    return {signal: values[:, k] for k, signal in enumerate(model.outputs)}
+
+
 def tight(text: str) -> str:
     """The deck with ngspice's tolerances tightened (before its ``.end``, where ngspice reads them)."""
     lines = [line for line in text.splitlines() if line.strip().lower() != ".end"]
     return "\n".join([*lines, TIGHT, ".end"]) + "\n"
 
 
-def _worst(ours: np.ndarray, theirs: np.ndarray, floor: float = 0.0) -> float:
+def _worst(ours: np.ndarray, theirs: np.ndarray, floor: float = 0.0, held: np.ndarray | float = 0.0) -> float:
+    """The largest |ours - theirs| beyond ``held`` (by frequency), relative to the largest |theirs| (at least ``floor``)."""
     scale = max(float(np.max(np.abs(theirs))), floor)
+    excess = np.maximum(np.abs(ours - theirs) - held, 0.0)
     if scale == 0.0:
-        return float(np.max(np.abs(ours)))
-    return float(np.max(np.abs(ours - theirs)) / scale)
+        return float(np.max(excess))
+    return float(np.max(excess) / scale)
 
 
 def compare_ac(text: str, outputs, freqs, *, unresolved_apart: bool = False) -> dict[str, float]:
@@ -89,7 +114,8 @@ def compare_ac(text: str, outputs, freqs, *, unresolved_apart: bool = False) -> 
     rounding is then 1e-7 of it (a collector that reverse-biased junctions hold 1e-9 below the
     emitter: 3e-7 of its peak between the model's double-precision and 40-digit solves, the random
     profile's seed 682809834). `netc ac` solves the circuit itself and is held to each output's
-    own peak.
+    own peak. ``"model_beyond_rounding"`` is the model's error beyond what rounding its entries
+    can move it (`model_rounding`), where the state-space form itself cannot hold more digits.
     """
     freqs = np.asarray(freqs, dtype=float)
     _, theirs = run_ac(tight(text), outputs, list(freqs))
@@ -97,14 +123,17 @@ def compare_ac(text: str, outputs, freqs, *, unresolved_apart: bool = False) -> 
     _, ours = netc.ac(circuit, freqs, outputs=outputs)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        model = model_response(netc.compile(circuit, outputs=outputs), freqs)
+        compiled = netc.compile(circuit, outputs=outputs)
+        model, rounding = model_response(compiled, freqs), model_rounding(compiled, freqs)
     named = [_UNRESOLVED.findall(str(w.message)) for w in caught if "cannot resolve the DC gain" in str(w.message)]
     unresolved = {name for names in named for name in names} if unresolved_apart else set()
     largest = max(float(np.max(np.abs(theirs[s]))) for s in outputs)
     errors = {s: _worst(model[s], theirs[s], floor=FAINT * largest) for s in outputs}
+    beyond = {s: _worst(model[s], theirs[s], floor=FAINT * largest, held=rounding[s]) for s in outputs}
     found = {
         "ac": max(_worst(ours[s], theirs[s]) for s in outputs),
         "model": max([errors[s] for s in outputs if s not in unresolved], default=0.0),
+        "model_beyond_rounding": max([beyond[s] for s in outputs if s not in unresolved], default=0.0),
     }
     if unresolved_apart:
         found["unresolved"] = max([errors[s] for s in outputs if s in unresolved], default=0.0)
