@@ -141,7 +141,8 @@ def dynamic_rank(candidates: Candidates, index: Unknowns) -> int | None:
     round). An inductor's own block has rank 1; a coupled pair's 2 x 2 block is singular exactly
     when |k| = 1 with inductances of one sign (M = k sqrt|L1 L2|). Other values decide the rank
     themselves: capacitances of both signs (a loop whose sum is zero), a group of three or more
-    coupled coils (k = -1/2 around a ring of three is singular), two couplings of one pair.
+    coupled coils (k = -1/2 around a ring of three is singular), two couplings of one pair or a
+    coil coupled to itself.
     """
     capacitors = [e for e in candidates.elements if KIND_OF_CLASS[type(e)].tree == "C"]
     if len({np.sign(e.value) for e in capacitors}) > 1:
@@ -155,9 +156,9 @@ def dynamic_rank(candidates: Candidates, index: Unknowns) -> int | None:
     pairs = [(k, coils[k.inductor1.lower()], coils[k.inductor2.lower()]) for k in index.of(el.MutualInductance)
              if k.coupling != 0 and k.inductor1.lower() in coils and k.inductor2.lower() in coils]  # fmt: skip
     groups = _Forest(len(coils), none, none)
-    for _, l1, l2 in pairs:
-        groups.join(position[l1.name.lower()], position[l2.name.lower()])
+    if not all(groups.join(position[l1.name.lower()], position[l2.name.lower()]) for _, l1, l2 in pairs):
+        return None  # a coil coupled to itself, or a pair coupled twice (a loop of couplings)
     if len({groups.find(position[l1.name.lower()]) for _, l1, _ in pairs}) < len(pairs):
-        return None  # a group of more than two coils, or a pair coupled twice
+        return None  # a group of more than two coils
     perfect = sum(abs(k.coupling) == 1 and l1.value * l2.value > 0 for k, l1, l2 in pairs)
     return rank + len(coils) - perfect
