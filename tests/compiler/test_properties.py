@@ -684,6 +684,50 @@ def test_the_transfer_function_beside_coupled_coils_and_current_controlled_sourc
         assert abs(complex(h(s)) - value[0, j]) <= 1e-9 * scale, s
 
 
+#: the random profile (seed 33, test_transfer_functions_equal_the_mna_solve): i(V1)/V1 has a zero at -34.672 beside
+#: a pole at -34.805 and zeros and poles near -2.4e9 and -5.2e9; at s = 34.8 it is 1.0e-9 of its scale off (BUGS.md #14)
+NEAR_CANCELLATION = """random linear circuit for netc tests
+R1 0 1 3840.0
+V1 1 0 DC 0.0 AC 1.0
+R2 1 n1 34700.0
+C1 n1 0 8.28e-07
+VS1 1 n2 DC 0.0
+R3 n2 0 5800.0
+H1 n3 1 VS1 1730.0
+R4 0 n3 997.0
+E1 n4 0 1 0 -0.159
+R5 1 n4 401.0
+R6 0 n5 96700.0
+L1 n5 1 3.47e-05
+R7 0 n6 466.0
+V2 n6 1 DC 0.695
+R8 0 1 7180.0
+I1 0 1 DC 6.48e-05
+VS2 0 n7 DC 0.0
+R9 n7 1 2330.0
+F1 0 1 VS2 0.322
+G1 0 1 1 0 -3.08e-05
+R10 1 n8 56200.0
+L2 n8 0 1.44e-05
+K1 L1 L2 0.345
+.end
+"""
+
+
+@pytest.mark.xfail(
+    strict=True, reason="BUGS.md #14: a transfer function 1e-9 of its scale off beside a near cancellation"
+)
+def test_the_transfer_function_of_a_nearly_cancelled_pole_equals_the_mna_solve():
+    ckt = netc.parse(NEAR_CANCELLATION)
+    (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=["i(V1)"])
+    model = netc.compile(ckt, outputs=["i(V1)"])
+    j = model.inputs.index("V1")
+    for s in (34.8, 30j, 1e9j):
+        value, magnitude = descriptor_response(model.descriptor, s)
+        scale = max(abs(value[0, j]), magnitude[0, j])
+        assert abs(complex(h(s)) - value[0, j]) <= 1e-9 * scale, s
+
+
 #: drawn by the random profile: A[0, 2] and A[0, 3] (+-1.7e7) nearly cancel, and relations fed to the exact solve
 #: straight from the dense reduction (within 3e-12 of their size) left A[0, 3] 3e-9 of max |A| off (BUGS.md #10)
 CANCELLING_ENTRIES = """random linear circuit for netc tests
