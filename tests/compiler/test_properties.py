@@ -669,7 +669,8 @@ def test_a_nearly_perfect_coupling_keeps_its_leakage_mode_however_long_the_ladde
 
 
 #: review finding: the KCL rows of nodes 2..5, joined only by a loop of capacitors over seven decades, are left
-#: at 31 u of their bound after three steps, above what `pivots.echelon` takes for cancellation (BUGS.md #11)
+#: at 31 u of their bound after three steps, above what `pivots.echelon` took for cancellation; E's rank is now
+#: the capacitor graph's (BUGS.md #11)
 CAPACITOR_LOOP_OVER_DECADES = """four capacitors in a loop, 1e-8 .. 1e-15 F
 V1 1 0 AC 1
 R1 1 2 1k
@@ -681,7 +682,6 @@ Cz 5 2 1e-15
 """
 
 
-@pytest.mark.xfail(strict=True, reason="BUGS.md #11: the rank of a capacitor loop over decades")
 def test_a_capacitor_loop_over_seven_decades_has_the_states_the_sparse_reduction_finds():
     ckt = netc.parse(CAPACITOR_LOOP_OVER_DECADES)
     sparse_model = reduce_circuit(ckt, ["v(5)"], method="sparse")
@@ -716,13 +716,56 @@ K1 L1 L2 -0.732
 """
 
 
-@pytest.mark.xfail(strict=True, reason="BUGS.md #12: a transfer function 2.7e-9 of its scale off")
 def test_the_transfer_function_beside_coupled_coils_and_current_controlled_sources_equals_the_mna_solve():
     ckt = netc.parse(TRANSFER_DRIFT)
     (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=["i(VS1)"])
     model = netc.compile(ckt, outputs=["i(VS1)"])
     j = model.inputs.index("V1")
     for s in (4.972e5, 1e5j, 1e6j):
+        value, magnitude = descriptor_response(model.descriptor, s)
+        scale = max(abs(value[0, j]), magnitude[0, j])
+        assert abs(complex(h(s)) - value[0, j]) <= 1e-9 * scale, s
+
+
+#: the random profile (seed 33, test_transfer_functions_equal_the_mna_solve): i(V1)/V1 has a zero at -34.672 beside
+#: a pole at -34.805 and zeros and poles near -2.4e9 and -5.2e9; at s = 34.8 it is 1.0e-9 of its scale off (BUGS.md #14)
+NEAR_CANCELLATION = """random linear circuit for netc tests
+R1 0 1 3840.0
+V1 1 0 DC 0.0 AC 1.0
+R2 1 n1 34700.0
+C1 n1 0 8.28e-07
+VS1 1 n2 DC 0.0
+R3 n2 0 5800.0
+H1 n3 1 VS1 1730.0
+R4 0 n3 997.0
+E1 n4 0 1 0 -0.159
+R5 1 n4 401.0
+R6 0 n5 96700.0
+L1 n5 1 3.47e-05
+R7 0 n6 466.0
+V2 n6 1 DC 0.695
+R8 0 1 7180.0
+I1 0 1 DC 6.48e-05
+VS2 0 n7 DC 0.0
+R9 n7 1 2330.0
+F1 0 1 VS2 0.322
+G1 0 1 1 0 -3.08e-05
+R10 1 n8 56200.0
+L2 n8 0 1.44e-05
+K1 L1 L2 0.345
+.end
+"""
+
+
+@pytest.mark.xfail(
+    strict=True, reason="BUGS.md #14: a transfer function 1e-9 of its scale off beside a near cancellation"
+)
+def test_the_transfer_function_of_a_nearly_cancelled_pole_equals_the_mna_solve():
+    ckt = netc.parse(NEAR_CANCELLATION)
+    (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=["i(V1)"])
+    model = netc.compile(ckt, outputs=["i(V1)"])
+    j = model.inputs.index("V1")
+    for s in (34.8, 30j, 1e9j):
         value, magnitude = descriptor_response(model.descriptor, s)
         scale = max(abs(value[0, j]), magnitude[0, j])
         assert abs(complex(h(s)) - value[0, j]) <= 1e-9 * scale, s
