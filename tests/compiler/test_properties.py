@@ -31,6 +31,7 @@ import re
 from collections.abc import Sequence
 from types import SimpleNamespace
 
+import mpmath
 import numpy as np
 import pytest
 import scipy.linalg as la
@@ -257,16 +258,26 @@ def _equilibrated_solve(M: np.ndarray, B: np.ndarray) -> np.ndarray:
     return cols[:, None] * la.solve(Ms * cols[None, :], B * rows[:, None])
 
 
+def _response_in_40_digits(E, A, B, C, F, D, s: complex) -> np.ndarray:
+    """|(C + s F)(s E - A)^-1 B + D| solved in 40-digit arithmetic: far above the poles a solve in doubles
+    loses the digits of a response that falls like 1/s (BUGS.md #15: i(C5) of a capacitor loop read as
+    growing, at 1e-9 of the inputs' scale)."""
+    with mpmath.workdps(40):
+        M, output = mpmath.matrix((s * E - A).tolist()), mpmath.matrix((C + s * F).tolist())
+        columns = []
+        for j in range(B.shape[1]):
+            Y = output * mpmath.lu_solve(M, mpmath.matrix(B[:, j].tolist()))
+            columns.append([float(abs(Y[i] + D[i, j])) for i in range(C.shape[0])])
+        return np.array(columns).T.reshape(C.shape[0], B.shape[1])
+
+
 def growth(descriptor, poles) -> tuple[set[str], set[str]]:
     """(improper, unclear) outputs: a response to some input that grows like s from 100 to 1000 times
     the fastest natural frequency needs that input's derivative; one that neither grows nor stays
     bounded clearly is left undecided."""
     E, A, B, C, F, D = (dense(getattr(descriptor, k)) for k in "EABCFD")
-    top = (np.abs(poles).max() if poles.size else 1e3) * 1e2 * np.exp(0.7j)  # higher, the solve loses digits
-    size = []
-    for s in (top, 10 * top):
-        X = _equilibrated_solve(s * E - A, B.astype(complex))
-        size.append(np.abs((C + s * F) @ X + D))
+    top = (np.abs(poles).max() if poles.size else 1e3) * 1e2 * np.exp(0.7j)
+    size = [_response_in_40_digits(E, A, B, C, F, D, s) for s in (top, 10 * top)]
     ratio = size[1] / np.maximum(size[0], 1e-300)
     relevant = size[1] > 1e-12 * size[1].max(axis=0, initial=0)[None, :]
     improper = relevant & (ratio > 8)
