@@ -10,7 +10,7 @@ import scipy.linalg as la
 from .hidden_modes import drops_only_hidden_modes, matches, near_on_axis
 from .minimal import balance, minimal_realization
 from .transfer import TransferFunction, TransferFunctions
-from .zeros import improper_zeros, origin_zeros
+from .zeros import improper_zeros, origin_zeros, polished_zeros
 
 __all__ = ["siso_transfer", "evaluate", "model_transfer_functions"]
 
@@ -177,6 +177,7 @@ def siso_transfer(
     zeros = improper_zeros(Am, bm, cm, d, shift=shift, rtol=rtol)
     if not np.any(np.abs(poles) <= 1e-14 * scale):  # a pole at the origin: A is singular, H(0) has no Taylor series
         zeros = origin_zeros(Am, bm, cm, d, zeros, count=origin)
+    zeros = polished_zeros(Am, bm, cm, d, zeros)
     zeros, poles = _cancel(Am, bm, cm, d, zeros, poles, scale, cancel_rtol)
     zeros[np.abs(zeros) <= 1e-14 * scale] = 0.0  # a zero at the origin, up to rounding
     poles[np.abs(poles) <= 1e-14 * scale] = 0.0

@@ -25,7 +25,10 @@ import scipy.linalg as la
 
 from .rounding import EPS, elimination_term
 
-__all__ = ["siso_zeros", "improper_zeros", "origin_zeros"]
+#: at most this many multiply-adds for the polishing solves of one transfer function (n^3 / 3 a solve)
+_POLISH_WORK = 3e9
+
+__all__ = ["siso_zeros", "improper_zeros", "origin_zeros", "polished_zeros"]
 
 
 def _householder_to_last(c: np.ndarray) -> np.ndarray | None:
@@ -150,3 +153,65 @@ def _vanishing_coefficients(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequ
         scale = max([np.abs(x).max(), *(abs(v) for v in d[1:])])  # a factor moves no zero
         b, error, d = x / scale, error / scale, [v / scale for v in d[1:]] or [0.0]
     return k
+
+
+def polished_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequence[float], zeros: np.ndarray) -> np.ndarray:
+    """``zeros`` of H(s) = c (sI - A)^-1 b + d[0] + d[1] s + ... with the small simple ones refined by Newton steps
+    on H itself, solved with A as it is.
+
+    The deflation's orthogonal steps mix states of every scale, so a zero comes out with an absolute error
+    of about eps |A|: beside zeros at -5e9, one at -34.67 was 1.3e-8 of itself off and H 6e-9 off next to
+    it. A solve with (zI - A), each state at its own scale, holds H's digits where it crosses zero, and two
+    or three steps z - H(z) / H'(z) bring the zero to them. A step is kept only while it shrinks |H| and
+    moves the zero by less than 1e-3 of itself (a polish, not a search); multiple zeros (a cluster, which
+    Newton's method cannot refine) and zeros at 0 stay as they are. Complex zeros are refined in the upper
+    half-plane and paired with their conjugates. The smallest zeros, whose relative error is the largest,
+    go first, within ``_POLISH_WORK``.
+    """
+    zeros = np.array(zeros, dtype=complex)
+    n = A.shape[0]
+    if n == 0 or zeros.size == 0:
+        return zeros
+    scale = np.linalg.norm(A, 1)
+    size = np.abs(zeros)
+    close = np.abs(zeros[:, None] - zeros[None, :]) <= 1e-5 * np.maximum(size[:, None], size[None, :])
+    simple = close.sum(axis=1) == 1
+    candidates = np.flatnonzero(simple & (size > 0) & (zeros.imag >= 0) & (EPS * scale > 1e-13 * size))
+    budget = int(_POLISH_WORK // (6 * (n + 1) ** 3 / 3))
+    for k in candidates[np.argsort(size[candidates])][:budget]:
+        z = _newton_polish(A, b, c, d, zeros[k])
+        if zeros[k].imag == 0:
+            zeros[k] = z.real
+        else:
+            partner = np.argmin(np.abs(zeros - np.conj(zeros[k])))
+            zeros[k], zeros[partner] = z, np.conj(z)
+    return zeros
+
+
+def _newton_polish(A, b, c, d: Sequence[float], z: complex, *, steps: int = 3) -> complex:
+    n = A.shape[0]
+    real = z.imag == 0
+
+    def value_and_slope(s):
+        R = s * np.eye(n) - A
+        x = np.linalg.solve(R, b.astype(complex))
+        value = c @ x + sum(dk * s**k for k, dk in enumerate(d))
+        slope = -(c @ np.linalg.solve(R, x)) + sum(k * dk * s ** (k - 1) for k, dk in enumerate(d) if k)
+        return complex(value), complex(slope)
+
+    try:
+        value, slope = value_and_slope(z)
+        for _ in range(steps):
+            if slope == 0 or not np.isfinite(value):
+                break
+            step = value / slope
+            candidate = z - (step.real if real else step)
+            if not abs(z - candidate) < 1e-3 * abs(z):
+                break
+            new_value, new_slope = value_and_slope(candidate)
+            if not abs(new_value) < abs(value):
+                break
+            z, value, slope = candidate, new_value, new_slope
+    except np.linalg.LinAlgError:  # exactly on a pole: leave the zero as it was
+        pass
+    return complex(z)

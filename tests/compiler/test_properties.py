@@ -739,7 +739,8 @@ def test_the_transfer_function_beside_coupled_coils_and_current_controlled_sourc
 
 
 #: the random profile (seed 33, test_transfer_functions_equal_the_mna_solve): i(V1)/V1 has a zero at -34.672 beside
-#: a pole at -34.805 and zeros and poles near -2.4e9 and -5.2e9; at s = 34.8 it is 1.0e-9 of its scale off (BUGS.md #14)
+#: a pole at -34.805 and zeros and poles near -2.4e9 and -5.2e9; at s = 34.8 it was 1.0e-9 of its scale off, its small
+#: zero 1.3e-8 of itself off after the deflation (BUGS.md #14)
 NEAR_CANCELLATION = """random linear circuit for netc tests
 R1 0 1 3840.0
 V1 1 0 DC 0.0 AC 1.0
@@ -768,9 +769,6 @@ K1 L1 L2 0.345
 """
 
 
-@pytest.mark.xfail(
-    strict=True, reason="BUGS.md #14: a transfer function 1e-9 of its scale off beside a near cancellation"
-)
 def test_the_transfer_function_of_a_nearly_cancelled_pole_equals_the_mna_solve():
     ckt = netc.parse(NEAR_CANCELLATION)
     (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=["i(V1)"])
