@@ -19,6 +19,7 @@ with a pivoting factorization.
 from __future__ import annotations
 
 import math
+from operator import getitem
 
 import numpy as np
 
@@ -131,16 +132,20 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
     runs (`_runs`); after each, its pivots are watched in one vectorized
     pass and theta and z are rescaled together (their ratios stay exact).
     Rows alike (the same diagonal entries and row sizes: the sections of a
-    uniform ladder) share their d_k and row sizes. Returns the final 2 x 2
-    window, its right-hand side and the suspect frequencies.
+    uniform ladder) share their d_k and row sizes. A run whose c_k = l_k
+    u_(k-1) are numbers, none 0, and whose right-hand side is zero takes two
+    vector operations a row instead of three (`_ratios`). Returns the final
+    2 x 2 window, its right-hand side and the suspect frequencies.
     """
     n, F = band.size, s.size
     (sub_E, diag_E, sup_E), (sub_A, diag_A, sup_A) = band.E, band.A
     sizes = np.stack([np.abs(band.E).sum(axis=0), np.abs(band.A).sum(axis=0)])
-    seen: dict[tuple, int] = {}  # (d_k's E and A, the row's sizes) -> its kind
-    kind = np.array([seen.setdefault(key, len(seen)) for key in zip(diag_E.tolist(), diag_A.tolist(), *sizes.tolist())])
-    kinds = np.array(list(seen)).T
-    shared = len(seen) <= _SHARED
+    # a row's kind: its d_k's E and A and its sizes, compared as bytes (one sort, not a dictionary look-up a row)
+    keys = np.ascontiguousarray(np.stack([diag_E, diag_A, *sizes], axis=1))
+    as_bytes = keys.view(np.dtype((np.void, keys.itemsize * 4))).ravel()
+    _, first, kind = np.unique(as_bytes, return_index=True, return_inverse=True)
+    kinds = keys[first].T
+    shared = first.size <= _SHARED
     if shared:
         d_all, limit_all = _entries(kinds[0], kinds[1], s), _limits(kinds[2], kinds[3], s, cancellation)
     real = not (sub_E[1:].any() or sup_E[:-1].any())
@@ -154,13 +159,15 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
     t = list(theta)  # its rows as views: a list index is cheaper than theta[j]
     if shared:
         d_rows = list(d_all)
+        signed = (d_rows, list(-d_all))  # d_j / r for r = 1 and r = -1
     for k0, k1 in _runs(sizes, s, 1, n - 1):
         rows = np.arange(k0, k1)
         if shared:
             which = kind[rows].tolist()
             limit = limit_all[kind[rows - 1]]
         else:
-            d_rows, which = list(_entries(diag_E[rows], diag_A[rows], s)), range(rows.size)
+            d_run = _entries(diag_E[rows], diag_A[rows], s)
+            d_rows, which = list(d_run), range(rows.size)
             limit = _limits(sizes[0][rows - 1], sizes[1][rows - 1], s, cancellation)
         if real:  # l_k u_(k-1) and -l_k are numbers
             lu, minus_l = (sub_A[rows] * sup_A[rows - 1]).tolist(), sub_A[rows].tolist()
@@ -169,23 +176,43 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
             lu, minus_l = low * _entries(sup_E[rows - 1], sup_A[rows - 1], s), -low
         gain = math.prod(minus_l) if real and not any(terms[k0:k1]) else 0.0
         once = 1e-250 < abs(gain) < 1e250  # z's factors -l_k are numbers: their product, applied once
-        for j, k in enumerate(rows.tolist()):
-            new = t[j + 2]
-            multiply(d_rows[which[j]], t[j + 1], out=new)
-            multiply(t[j], lu[j], out=product)
-            subtract(new, product, out=new)
-            if not once:
-                z *= minus_l[j]
-                if terms[k] != 0:
-                    z += terms[k] * t[j + 1]
         m = rows.size
+        r = _ratios(lu) if once else None
+        if r is None:
+            for j, k in enumerate(rows.tolist()):
+                new = t[j + 2]
+                multiply(d_rows[which[j]], t[j + 1], out=new)
+                multiply(t[j], lu[j], out=product)
+                subtract(new, product, out=new)
+                if not once:
+                    z *= minus_l[j]
+                    if terms[k] != 0:
+                        z += terms[k] * t[j + 1]
+        else:  # phi_(j+2) = (d_j / r_(j+2)) phi_(j+1) - phi_j, where theta_i = G_i phi_i
+            ratios = r[2:]
+            if shared and (np.abs(ratios) == 1.0).all():
+                e_rows = list(map(getitem, map(signed.__getitem__, (ratios < 0).tolist()), which))
+            else:
+                e_rows = list((d_all[which] if shared else d_run) / ratios[:, None])
+            for j in range(m):
+                new = t[j + 2]
+                multiply(e_rows[j], t[j + 1], out=new)
+                subtract(new, t[j], out=new)
         largest = _moduli(theta[: m + 2])
+        if r is not None and (np.abs(r[1 : m + 1]) != 1.0).any():  # |p_i| = |r_(i+1)| |phi_(i+1)| / |phi_i|
+            largest[1 : m + 1] *= np.abs(r[1 : m + 1])[:, None]
         # pivots k0-1 .. k1-2 (p_k = theta_k / theta_(k-1)) against cancellation times their row sizes
         limit *= largest[:m]
         suspect |= (largest[1 : m + 1] <= limit).any(axis=0)
-        suspect |= ~(largest[m + 1] > _TINY)
-        theta[:2] = theta[m : m + 2] / largest[m + 1]
-        z *= (gain if once else 1.0) / largest[m + 1]
+        last = largest[m + 1]
+        suspect |= ~(last > _TINY)
+        if r is None:
+            theta[:2] = theta[m : m + 2] / last
+            z *= (gain if once else 1.0) / last
+        else:  # theta_m = G_m phi_m and theta_(m+1) = G_(m+1) phi_(m+1), both over G_(m+1) |phi_(m+1)|
+            theta[0] = theta[m] / (r[m + 1] * last)
+            theta[1] = theta[m + 1] / last
+            z *= gain / (math.prod(r) * last)
     window = np.empty((2, 2, F), dtype=complex)
     with np.errstate(divide="ignore", invalid="ignore"):
         window[0, 0] = theta[1] / theta[0]
@@ -195,6 +222,30 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
     _coefficient(diag_E[n - 1], diag_A[n - 1], s, window[1, 1])
     R = np.array([y, np.full(F, rhs[n - 1])])
     return window, R, suspect
+
+
+def _ratios(lu: list[float]) -> np.ndarray | None:
+    """r_i = G_i / G_(i-1), i = 0 .. m+1, that scale a run's continuants to theta_i = G_i phi_i; None out of range.
+
+    With G_0 = G_1 = 1 and G_(j+2) = c_j G_j (c_j = l u, a number), the
+    recurrence theta_(j+2) = d_j theta_(j+1) - c_j theta_j reads
+    phi_(j+2) = (d_j / r_(j+2)) phi_(j+1) - phi_j: one product and one
+    difference a row. r_1 = 1 and r_(j+2) = c_j / r_(j+1); on an MNA chain
+    the c_j are mostly -1 (incidence entries), so the r_i are +-1 and the
+    d_j / r_i are the shared d_j or their negatives. None when a c_j is 0
+    (the chain is cut there) or a G_i leaves [1e-100, 1e100], where phi
+    could overflow or underflow before theta would.
+    """
+    r = [1.0, 1.0]  # r_0 (unused) and r_1
+    G = 1.0
+    for c in lu:
+        if c == 0.0:
+            return None
+        r.append(c / r[-1])
+        G *= r[-1]
+        if not 1e-100 < abs(G) < 1e100:
+            return None
+    return np.array(r)
 
 
 def _runs(sizes: np.ndarray, s: np.ndarray, start: int, stop: int):

@@ -144,6 +144,26 @@ def test_the_chain_with_every_row_different_and_e_off_diagonal_agrees_with_a_den
     assert not suspect.any()
 
 
+@pytest.mark.parametrize("n", [3, 65, 200, 700])
+def test_the_chain_with_real_couplings_of_every_size_agrees_with_a_dense_solve(n):
+    """Couplings l u that are numbers other than -1 and a source at the first row only: the scaled two-step
+    recurrence (`frontal._ratios`), over shared kinds (n <= 256) and per-row ones, with |r| != 1."""
+    from netc.solvers.frontal import eliminate
+
+    rng = np.random.default_rng(n)
+    band = _tridiagonal(n, rng)
+    band.E[0], band.E[2] = 0.0, 0.0  # real off-diagonal entries: l_k u_(k-1) are numbers
+    if n <= 256:  # two kinds of rows, as in a ladder, with couplings of many sizes
+        band.E[1], band.A[1] = np.where(np.arange(n) % 2, 1.0, 0.5), np.where(np.arange(n) % 2, 6.0, 7.0)
+    band.A[0, 1:] *= rng.uniform(0.1, 3.0, n - 1)
+    rhs = np.zeros(n, dtype=complex)
+    rhs[0] = 1.0 - 2.0j
+    s = 2j * np.pi * np.logspace(-1, 2, 7)
+    x, suspect = eliminate(band, rhs, s, width=2)
+    np.testing.assert_allclose(x, _dense_solve(band, rhs, s), rtol=1e-10)
+    assert not suspect.any()
+
+
 def test_the_chain_flags_a_frequency_whose_pivot_vanishes():
     from netc.solvers.frontal import eliminate
     from netc.solvers.ordering import Banded
