@@ -25,7 +25,11 @@ which holds the analysis line and a ``.save`` of the output; ngspice runs
 with its default options. Targets (issue 22): each ratio >= 10, the
 1000-stage cascade's transient >= 60, measured once (``--only "Sallen-Key tran SIN"
 --repeat 1 --timeout 900 --no-accuracy``, load 2.3-4.0): netc 2.2 s, ngspice
-stopped unfinished at the 900 s timeout (11 min of CPU), so above 400 times. The machine's other work slows both
+stopped unfinished at the 900 s timeout (11 min of CPU), so above 400 times. The line AC (20 000 sections, 1001
+frequencies), measured once (``--only AC --repeat 1 --no-accuracy``, load 1.8): netc 0.73 s, ngspice 5.09 s, 7.0
+times (CPU 6.2), below the target: about 0.35 s of netc's time is imports, 0.3 s reading and assembling (the
+elements are made as objects for the compiler) and 0.2 s the chain's elimination (``netc.solvers.frontal``), half
+of that its pivot check. The machine's other work slows both
 programs, not always alike: the CPU-time ratio is printed beside the wall
 one (netc may use more than one core for AC, so its CPU time can exceed its
 wall time).
