@@ -727,17 +727,6 @@ K1 L1 L2 -0.732
 """
 
 
-def test_the_transfer_function_beside_coupled_coils_and_current_controlled_sources_equals_the_mna_solve():
-    ckt = netc.parse(TRANSFER_DRIFT)
-    (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=["i(VS1)"])
-    model = netc.compile(ckt, outputs=["i(VS1)"])
-    j = model.inputs.index("V1")
-    for s in (4.972e5, 1e5j, 1e6j):
-        value, magnitude = descriptor_response(model.descriptor, s)
-        scale = max(abs(value[0, j]), magnitude[0, j])
-        assert abs(complex(h(s)) - value[0, j]) <= 1e-9 * scale, s
-
-
 #: the random profile (seed 33, test_transfer_functions_equal_the_mna_solve): i(V1)/V1 has a zero at -34.672 beside
 #: a pole at -34.805 and zeros and poles near -2.4e9 and -5.2e9; at s = 34.8 it was 1.0e-9 of its scale off, its small
 #: zero 1.3e-8 of itself off after the deflation (BUGS.md #14)
@@ -769,12 +758,21 @@ K1 L1 L2 0.345
 """
 
 
-def test_the_transfer_function_of_a_nearly_cancelled_pole_equals_the_mna_solve():
-    ckt = netc.parse(NEAR_CANCELLATION)
-    (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=["i(V1)"])
-    model = netc.compile(ckt, outputs=["i(V1)"])
+@pytest.mark.parametrize(
+    "text, output, points",
+    [
+        pytest.param(
+            TRANSFER_DRIFT, "i(VS1)", (4.972e5, 1e5j, 1e6j), id="coupled-coils-and-current-controlled-sources"
+        ),
+        pytest.param(NEAR_CANCELLATION, "i(V1)", (34.8, 30j, 1e9j), id="nearly-cancelled-pole"),
+    ],
+)
+def test_a_transfer_function_the_random_profile_drew_equals_the_mna_solve(text, output, points):
+    ckt = netc.parse(text)
+    (h,) = netc.transfer_functions(ckt, inputs=["V1"], outputs=[output])
+    model = netc.compile(ckt, outputs=[output])
     j = model.inputs.index("V1")
-    for s in (34.8, 30j, 1e9j):
+    for s in points:
         value, magnitude = descriptor_response(model.descriptor, s)
         scale = max(abs(value[0, j]), magnitude[0, j])
         assert abs(complex(h(s)) - value[0, j]) <= 1e-9 * scale, s
