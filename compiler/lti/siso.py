@@ -177,8 +177,8 @@ def siso_transfer(
     zeros = improper_zeros(Am, bm, cm, d, shift=shift, rtol=rtol)
     if not np.any(np.abs(poles) <= 1e-14 * scale):  # a pole at the origin: A is singular, H(0) has no Taylor series
         zeros = origin_zeros(Am, bm, cm, d, zeros, count=origin)
-    zeros = polished_zeros(Am, bm, cm, d, zeros)
     zeros, poles = _cancel(Am, bm, cm, d, zeros, poles, scale, cancel_rtol)
+    zeros = polished_zeros(Am, bm, cm, d, zeros)
     zeros[np.abs(zeros) <= 1e-14 * scale] = 0.0  # a zero at the origin, up to rounding
     poles[np.abs(poles) <= 1e-14 * scale] = 0.0
     s, value = _gain_point(A, b, c, d, np.concatenate([zeros, poles]), probe)

@@ -25,8 +25,8 @@ import scipy.linalg as la
 
 from .rounding import EPS, elimination_term
 
-#: at most this many multiply-adds for the polishing solves of one transfer function (n^3 / 3 a solve)
-_POLISH_WORK = 3e9
+#: about this many multiply-adds for polishing one transfer function's zeros (and at least 4 zeros polished)
+_POLISH_WORK = 3e7
 
 __all__ = ["siso_zeros", "improper_zeros", "origin_zeros", "polished_zeros"]
 
@@ -162,11 +162,13 @@ def polished_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequence[floa
     The deflation's orthogonal steps mix states of every scale, so a zero comes out with an absolute error
     of about eps |A|: beside zeros at -5e9, one at -34.67 was 1.3e-8 of itself off and H 6e-9 off next to
     it. A solve with (zI - A), each state at its own scale, holds H's digits where it crosses zero, and two
-    or three steps z - H(z) / H'(z) bring the zero to them. A step is kept only while it shrinks |H| and
-    moves the zero by less than 1e-3 of itself (a polish, not a search); multiple zeros (a cluster, which
-    Newton's method cannot refine) and zeros at 0 stay as they are. Complex zeros are refined in the upper
-    half-plane and paired with their conjugates. The smallest zeros, whose relative error is the largest,
-    go first, within ``_POLISH_WORK``.
+    or three steps z - H(z) / H'(z) bring the zero to them. Only zeros whose expected error, eps |A| / |z|,
+    exceeds 1e-11 of themselves are refined, the smallest first, within ``_POLISH_WORK``; multiple zeros (a
+    cluster, which Newton's method cannot refine) and zeros at 0 stay as they are. A step is kept only
+    while it shrinks |H|, and the polished zero only where H vanishes there (1e-6 of |H| at 1e-3 of the
+    zero's size on either side): a polish, not a search for a zero elsewhere. Complex zeros are refined in the
+    upper half-plane and paired with their conjugates. Call it after pole-zero cancellation: a zero left
+    beside its own mode is no zero of H.
     """
     zeros = np.array(zeros, dtype=complex)
     n = A.shape[0]
@@ -176,10 +178,12 @@ def polished_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequence[floa
     size = np.abs(zeros)
     close = np.abs(zeros[:, None] - zeros[None, :]) <= 1e-5 * np.maximum(size[:, None], size[None, :])
     simple = close.sum(axis=1) == 1
-    candidates = np.flatnonzero(simple & (size > 0) & (zeros.imag >= 0) & (EPS * scale > 1e-13 * size))
-    budget = int(_POLISH_WORK // (6 * (n + 1) ** 3 / 3))
+    candidates = np.flatnonzero(simple & (size > 0) & (zeros.imag >= 0) & (EPS * scale > 1e-11 * size))
+    budget = max(4, int(_POLISH_WORK // (24 * (n + 1) ** 3)))  # (about eight complex factorizations a zero)
     for k in candidates[np.argsort(size[candidates])][:budget]:
         z = _newton_polish(A, b, c, d, zeros[k])
+        if z is None:
+            continue
         if zeros[k].imag == 0:
             zeros[k] = z.real
         else:
@@ -188,30 +192,36 @@ def polished_zeros(A: np.ndarray, b: np.ndarray, c: np.ndarray, d: Sequence[floa
     return zeros
 
 
-def _newton_polish(A, b, c, d: Sequence[float], z: complex, *, steps: int = 3) -> complex:
+def _newton_polish(A, b, c, d: Sequence[float], z: complex, *, steps: int = 3) -> complex | None:
+    """The zero near ``z`` by Newton steps on H, or None where H does not vanish near ``z``."""
     n = A.shape[0]
     real = z.imag == 0
 
     def value_and_slope(s):
-        R = s * np.eye(n) - A
-        x = np.linalg.solve(R, b.astype(complex))
+        factors = la.lu_factor(s * np.eye(n) - A, check_finite=False)
+        x = la.lu_solve(factors, b.astype(complex), check_finite=False)
         value = c @ x + sum(dk * s**k for k, dk in enumerate(d))
-        slope = -(c @ np.linalg.solve(R, x)) + sum(k * dk * s ** (k - 1) for k, dk in enumerate(d) if k)
+        slope = -(c @ la.lu_solve(factors, x, check_finite=False)) + sum(
+            k * dk * s ** (k - 1) for k, dk in enumerate(d) if k
+        )
         return complex(value), complex(slope)
 
-    try:
-        value, slope = value_and_slope(z)
-        for _ in range(steps):
-            if slope == 0 or not np.isfinite(value):
-                break
-            step = value / slope
-            candidate = z - (step.real if real else step)
-            if not abs(z - candidate) < 1e-3 * abs(z):
-                break
-            new_value, new_slope = value_and_slope(candidate)
-            if not abs(new_value) < abs(value):
-                break
-            z, value, slope = candidate, new_value, new_slope
-    except np.linalg.LinAlgError:  # exactly on a pole: leave the zero as it was
-        pass
-    return complex(z)
+    with np.errstate(all="ignore"):
+        try:
+            start = z
+            value, slope = value_and_slope(z)
+            for _ in range(steps):
+                if slope == 0 or not np.isfinite(value):
+                    break
+                step = value / slope
+                candidate = z - (step.real if real else step)
+                if not abs(z - candidate) < 1e-3 * abs(z):
+                    break
+                new_value, new_slope = value_and_slope(candidate)
+                if not abs(new_value) < abs(value):
+                    break
+                z, value, slope = candidate, new_value, new_slope
+            around = max(abs(value_and_slope(start + 1e-3 * abs(start) * w)[0]) for w in (1, -1))
+        except (np.linalg.LinAlgError, ValueError):  # exactly on a pole: leave the zero as it was
+            return None
+    return complex(z) if np.isfinite(around) and abs(value) <= 1e-6 * around else None
