@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from itertools import compress, repeat
 from os import PathLike
 
 from netc.netlist.circuit import AcSweep, Circuit
@@ -342,6 +341,8 @@ def ac(
     from netc.compiler import build_descriptor
     from netc.compiler.mna.delays import assemble_delayed, has_lines
     from netc.netlist import elements as el
+    from netc.netlist.circuit import stored_elements
+    from netc.netlist.element_store import positions_of, selected
     from netc.netlist.resistors import for_ac
     from netc.solvers import sweep_frequencies
     from netc.solvers.ac import ac as _ac
@@ -363,8 +364,9 @@ def ac(
                 None, "the netlist has no .ac line", 'give the frequencies, e.g. --sweep "dec 20 1 1e6"'
             )
         freqs = sweep_frequencies(*(sweep or (card.variation, card.points, card.fstart, card.fstop)))
-    kinds = (el.VoltageSource, el.CurrentSource)  # (a C-level scan: a big circuit has few sources)
-    sources = list(compress(circuit.elements, map(isinstance, circuit.elements, repeat(kinds))))
+    stored = stored_elements(circuit)  # (a big circuit has few sources: made, not its columns of plain cards)
+    found = positions_of(stored)
+    sources = list(selected(stored, sorted(found.get(el.VoltageSource, []) + found.get(el.CurrentSource, []))))
     if sources and not any(e.ac_magnitude for e in sources):
         from netc.compiler.functions import no_ac_values  # (which imports the whole model compiler)
 

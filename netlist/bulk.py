@@ -53,6 +53,7 @@ __all__ = [
     "STRUCTURE_WORDS",
     "block_nodes",
     "block_objects",
+    "row_objects",
     "element_counter",
 ]
 
@@ -301,19 +302,21 @@ def block_objects(blocks: list[PlainBlock], spelling: dict[str, str]) -> list[El
     built: list[Element] = []
     for _, run in groupby(blocks, key=lambda block: id(block.rows)):
         run = list(run)
-        rows = run[0].rows
-        picked = list(chain.from_iterable(range(block.start, block.stop) for block in run))
-        letters = list(map(itemgetter(0), map(rows.names.__getitem__, picked)))
-        kinds = set(letters)
-        if len(kinds) == 1:
-            built += _elements(letters[0], rows, picked, spelling)
-            continue
-        made: list = [None] * len(picked)
-        for letter in kinds:
-            at = [k for k, found in enumerate(letters) if found == letter]
-            deque(map(made.__setitem__, at, _elements(letter, rows, list(map(picked.__getitem__, at)), spelling)), 0)
-        built += made
+        built += row_objects(run[0].rows, list(chain.from_iterable(range(b.start, b.stop) for b in run)), spelling)
     return built
+
+
+def row_objects(rows: PlainLines, picked: list[int], spelling: dict[str, str]) -> list[Element]:
+    """The elements of rows ``picked`` of ``rows``, in that order (`block_objects` for some rows of one file)."""
+    letters = list(map(itemgetter(0), map(rows.names.__getitem__, picked)))
+    kinds = set(letters)
+    if len(kinds) == 1:
+        return _elements(letters[0], rows, picked, spelling)
+    made: list = [None] * len(picked)
+    for letter in kinds:
+        at = [k for k, found in enumerate(letters) if found == letter]
+        deque(map(made.__setitem__, at, _elements(letter, rows, list(map(picked.__getitem__, at)), spelling)), 0)
+    return made
 
 
 def _consume(iterator) -> None:

@@ -5,7 +5,8 @@ from __future__ import annotations
 import hashlib
 from dataclasses import dataclass, field, fields
 from functools import cached_property
-from operator import attrgetter
+from itertools import repeat
+from operator import attrgetter, is_
 
 from .diagnostics import Diagnostic, Span
 from .element_store import Elements, classes_of
@@ -204,6 +205,18 @@ class Circuit:
     def nonlinear(self) -> bool:
         """Whether the circuit has a device or a behavioural source: its operating point needs Newton's method."""
         return any(KIND_NAMED[cls.kind].nonlinear for cls in classes_of(stored_elements(self)))  # (kind is per class)
+
+    @cached_property
+    def ac_resistances(self) -> bool:
+        """Whether a resistor has an ``ac=`` resistance of its own (`netc.netlist.resistors.for_ac`).
+
+        Read from the elements made one by one: a plain card kept as a column has none.
+        """
+        stored = stored_elements(self)
+        elements = stored.objects if type(stored) is Elements else stored
+        if not any(hasattr(cls, "ac_resistance") for cls in set(map(type, elements))):  # (elements are slotted)
+            return False
+        return not all(map(is_, map(getattr, elements, repeat("ac_resistance"), repeat(None)), repeat(None)))
 
     def element(self, name: str) -> Element:
         """The element called ``name`` (any case); KeyError when there is none."""

@@ -15,23 +15,31 @@ objects the block reading always made (`netc.netlist.bulk.block_objects`),
 made once and kept, so that every reader sees the same objects.
 `netc.netlist.circuit.Circuit.elements` is that tuple: a circuit read from
 columns is the circuit the card-by-card reading gives, element for element.
+
+The MNA assembly needs the elements grouped by class (`positions_of`) and,
+of each group, a few fields as columns: names, nodes, values. `selected`
+gives a group as a `Selection`, whose `Selection.column` reads a field from
+the block's columns (a field no card sets is its default) and which makes
+objects only for the rows it is iterated over: the sources, which are few.
+Those objects are kept, and are the ones the first full iteration gives.
 """
 
 from __future__ import annotations
 
 import threading
 from collections.abc import Sequence
+from dataclasses import MISSING, fields
 from itertools import chain
-from operator import itemgetter
+from operator import attrgetter, itemgetter
 
 from .branch_columns import branch_columns
-from .bulk import BULK_KINDS, PlainBlock, block_objects
+from .bulk import BULK_KINDS, PlainBlock, block_objects, row_objects
 from .collector import collector_paused
 from .elements import Element
 from .kinds import KIND_NAMED
 from .records import ELEMENT_KINDS
 
-__all__ = ["Elements", "classes_of"]
+__all__ = ["Elements", "Selection", "classes_of", "positions_of", "selected", "column"]
 
 
 def _plain_role(kind: str) -> str:
@@ -44,6 +52,20 @@ def _plain_role(kind: str) -> str:
 
 #: first letter of a plain card -> the role of its element's branch
 _BLOCK_ROLES = {letter: _plain_role(kind) for letter, kind in BULK_KINDS.items()}
+#: first letter of a plain card -> its element's class
+_BLOCK_CLASSES = {letter: ELEMENT_KINDS[kind] for letter, kind in BULK_KINDS.items()}
+#: what a field of a plain card's element holds: its value, or a field's default (a card sets no other)
+_VALUE = object()
+
+
+def _reading(letter: str, attribute: str):
+    """`_VALUE` when ``attribute`` of a plain card's element is its value, its default when the card leaves it,
+    None when it is no field of the class (a property: read from the objects)."""
+    cls = _BLOCK_CLASSES[letter]
+    if attribute in (cls.value_field, "value"):
+        return _VALUE
+    found = {f.name: f.default for f in fields(cls)}.get(attribute, MISSING)
+    return None if found is MISSING else (found,)
 
 
 class Elements(Sequence):
@@ -56,11 +78,12 @@ class Elements(Sequence):
     spelling : node word as written -> the circuit's spelling; holds every node word of the blocks
     """
 
-    __slots__ = ("_objects", "_blocks", "_spelling", "_made", "_lock", "_classes")
+    __slots__ = ("_objects", "_blocks", "_spelling", "_made", "_lock", "_classes", "_rows")
 
     def __init__(self, objects: list[Element], blocks: list[tuple[int, PlainBlock]], spelling: dict[str, str]):
         self._objects, self._blocks, self._spelling = objects, blocks, spelling
         self._made: tuple[Element, ...] | None = None
+        self._rows: dict[int, Element] = {}  # position -> the object made for a block's row (`at`)
         self._classes: set[type] | None = None
         self._lock = threading.Lock()
 
@@ -77,8 +100,10 @@ class Elements(Sequence):
                         made += rows[taken : taken + len(block)]
                         done, taken = at, taken + len(block)
                     made += self._objects[done:]
+                for position, element in self._rows.items():  # (the objects `at` gave stay the ones read)
+                    made[position] = element
                 self._made = tuple(made)
-                self._objects, self._blocks, self._spelling = self._made, [], {}
+                self._objects, self._blocks, self._spelling, self._rows = self._made, [], {}, {}
             return self._made
 
     def __len__(self) -> int:
@@ -88,9 +113,7 @@ class Elements(Sequence):
         if self._made is None and type(index) is int and index >= 0:  # (an element made one by one is at hand)
             for offset, part in self._segments():
                 if index < offset + len(part):
-                    if type(part) is not PlainBlock:
-                        return part[index - offset]
-                    break
+                    return part[index - offset] if type(part) is not PlainBlock else self.at([index])[0]
         return self.materialized()[index]
 
     def __iter__(self):
@@ -147,6 +170,82 @@ class Elements(Sequence):
             found += block.rows.values[block.start : block.stop]
         return found
 
+    def types(self) -> list[type]:
+        """Each element's class, in netlist order."""
+        found: list[type] = []
+        for _, part in self._segments():
+            if type(part) is PlainBlock:
+                found += map(_BLOCK_CLASSES.__getitem__, map(itemgetter(0), part.rows.names[part.start : part.stop]))
+            else:
+                found += map(type, part)
+        return found
+
+    def _runs(self, positions: list[int]):
+        """(the objects or the block, the indices in it) for each run of ``positions`` (ascending) in one part."""
+        import numpy as np
+
+        if not positions:
+            return
+        parts = list(self._segments())
+        starts = np.fromiter(map(itemgetter(0), parts), np.int64, len(parts))
+        at = np.asarray(positions, np.int64)
+        part = np.searchsorted(starts, at, side="right") - 1
+        cuts = [0, *(np.flatnonzero(np.diff(part)) + 1).tolist(), len(at)]
+        for a, b in zip(cuts, cuts[1:]):
+            offset, found = parts[int(part[a])]
+            local = (at[a:b] - offset).tolist()
+            yield found, local if type(found) is not PlainBlock else [found.start + k for k in local]
+
+    def at(self, positions: list[int]) -> list[Element]:
+        """The elements at ``positions`` (ascending) as objects, made for those rows only (and kept)."""
+        with self._lock:
+            if self._made is not None:
+                return list(map(self._made.__getitem__, positions))
+            made = self._rows
+            found: list[Element] = []
+            done = 0
+            for part, local in self._runs(positions):
+                where, done = positions[done : done + len(local)], done + len(local)
+                if type(part) is not PlainBlock:
+                    found += map(part.__getitem__, local)
+                    continue
+                missing = [k for k, position in enumerate(where) if position not in made]
+                if missing:
+                    rows = row_objects(part.rows, list(map(local.__getitem__, missing)), self._spelling)
+                    made.update(zip(map(where.__getitem__, missing), rows))
+                found += map(made.__getitem__, where)
+            return found
+
+    def column(self, positions: list[int], attribute: str) -> list:
+        """``attribute`` of each element at ``positions`` (ascending), read from the columns where it is a block's."""
+        with self._lock:
+            found = self._column(positions, attribute)
+        return list(map(attrgetter(attribute), self.at(positions))) if found is None else found
+
+    def _column(self, positions: list[int], attribute: str) -> list | None:
+        """`column`, or None when ``attribute`` is a property of a block's elements (read from the objects)."""
+        if self._made is not None:
+            return list(map(attrgetter(attribute), map(self._made.__getitem__, positions)))
+        found: list = []
+        for part, local in self._runs(positions):
+            if type(part) is not PlainBlock:
+                found += map(attrgetter(attribute), map(part.__getitem__, local))
+            elif attribute in ("n_pos", "n_neg"):
+                found += map(self._spelling.__getitem__, map(getattr(part.rows, attribute).__getitem__, local))
+            elif attribute == "name":
+                found += map(part.rows.names.__getitem__, local)
+            else:
+                letters = list(map(itemgetter(0), map(part.rows.names.__getitem__, local)))
+                readings = {letter: _reading(letter, attribute) for letter in set(letters)}
+                if None in readings.values():  # (a property of the objects)
+                    return None
+                if all(reading is _VALUE for reading in readings.values()):
+                    found += map(part.rows.values.__getitem__, local)
+                else:
+                    values, taken = part.rows.values, [readings[letter] for letter in letters]
+                    found += [values[k] if r is _VALUE else r[0] for k, r in zip(local, taken)]
+        return found
+
     def numbered_branches(self, number: dict[str, int], single: dict[type, str]):
         """Every branch as `netc.netlist.branch_columns.branch_columns` gives it, with the numbers of its nodes.
 
@@ -192,6 +291,64 @@ class Elements(Sequence):
         return place[order].tolist(), *(list(map(whole.__getitem__, merged)) for whole in (pos, neg, roles)), a, b
 
 
+class Selection(Sequence):
+    """The elements of an `Elements` at some positions (ascending), fields read as columns, objects made if iterated."""
+
+    __slots__ = ("_store", "_positions")
+
+    def __init__(self, store: Elements, positions: list[int]):
+        self._store, self._positions = store, positions
+
+    def __len__(self) -> int:
+        return len(self._positions)
+
+    def __getitem__(self, index):
+        if type(index) is slice:
+            return self._store.at(self._positions[index])
+        return self._store.at([self._positions[index]])[0]
+
+    def __iter__(self):
+        return iter(self._store.at(self._positions))
+
+    def column(self, attribute: str) -> list:
+        """``attribute`` of each element, in order (`Elements.column`)."""
+        return self._store.column(self._positions, attribute)
+
+
 def classes_of(elements) -> set[type]:
     """The classes of ``elements`` (a sequence of elements, or an `Elements` without making its objects)."""
     return elements.classes() if type(elements) is Elements else set(map(type, elements))
+
+
+def positions_of(elements) -> dict[type, list[int]]:
+    """Each element class (in the order the classes first appear) -> the positions of its elements in ``elements``.
+
+    ``elements`` is a sequence of elements or an `Elements` (whose objects
+    it does not make). The classes are numbered once, and each class's
+    positions found with numpy, rather than a look-up and an append per element.
+    """
+    import numpy as np
+
+    types = elements.types() if type(elements) is Elements else list(map(type, elements))
+    classes = dict.fromkeys(types)
+    if len(classes) <= 1:
+        return {cls: list(range(len(types))) for cls in classes}
+    number = {cls: k for k, cls in enumerate(classes)}
+    codes = np.fromiter(map(number.__getitem__, types), dtype=np.intp, count=len(types))
+    return {cls: np.flatnonzero(codes == k).tolist() for cls, k in number.items()}
+
+
+def selected(elements, positions: list[int]) -> Sequence[Element]:
+    """The elements at ``positions`` (ascending): a list, or a `Selection` of an `Elements` with blocks."""
+    if type(elements) is Elements:
+        if elements._blocks:
+            return Selection(elements, positions)
+        elements = elements._objects  # (every element an object: the blocks' made, or none)
+    return list(map(elements.__getitem__, positions))
+
+
+def column(elements: Sequence[Element], attribute: str) -> list:
+    """``attribute`` of each of ``elements`` (a `Selection` reads it from the columns)."""
+    if type(elements) is Selection:
+        return elements.column(attribute)
+    return list(map(attrgetter(attribute), elements))

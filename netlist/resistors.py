@@ -31,8 +31,6 @@ temperature but not the noise's, as in ngspice.
 from __future__ import annotations
 
 import dataclasses
-from itertools import repeat
-from operator import is_
 from typing import NamedTuple
 
 from .diagnostics import Diagnostic, NetlistError, Span, warning
@@ -132,11 +130,9 @@ def for_ac(circuit):
 
     The same circuit when no resistor has one of its own.
     """
+    if not circuit.ac_resistances:
+        return circuit
     elements = circuit.elements
-    if not any(hasattr(cls, "ac_resistance") for cls in set(map(type, elements))):  # (elements are slotted)
-        return circuit
-    if all(map(is_, map(getattr, elements, repeat("ac_resistance"), repeat(None)), repeat(None))):  # (C-level)
-        return circuit
     swapped = tuple(
         dataclasses.replace(e, resistance=e.ac_resistance, ac_resistance=None)
         if getattr(e, "ac_resistance", None) is not None
@@ -152,7 +148,7 @@ def for_dc(circuit):
     The same circuit when no resistor has an ``ac=`` resistance of its own;
     a model compiled from the result uses R where `for_ac` would use ac=.
     """
-    if not any(getattr(e, "ac_resistance", None) is not None for e in circuit.elements):
+    if not circuit.ac_resistances:
         return circuit
     dropped = tuple(
         dataclasses.replace(e, ac_resistance=None) if getattr(e, "ac_resistance", None) is not None else e

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from operator import attrgetter
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -18,6 +17,7 @@ import numpy as np
 from netc.netlist import elements as el
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError, error
+from netc.netlist.element_store import column
 from netc.netlist.signals import Signal
 
 from .descriptor import Descriptor
@@ -46,7 +46,7 @@ def _check_values(index: Unknowns) -> None:
     for kind in index.kinds:
         if kind.value_field is not None:
             # None (an ideal op-amp's gain) reads as nan, and the scan below lets it pass
-            values = np.array(list(map(attrgetter(kind.value_field), index.of(kind))), dtype=float)
+            values = np.array(column(index.of(kind), kind.value_field), dtype=float)
             if kind is el.Resistor:
                 suspect = suspect or not values.all() or not (np.isfinite(values) | (values == np.inf)).all()
             else:

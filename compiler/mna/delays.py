@@ -20,7 +20,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 import scipy.sparse as sp
 
-from netc.netlist.circuit import Circuit
+from netc.netlist.circuit import Circuit, stored_elements
+from netc.netlist.element_store import classes_of
 from netc.netlist.lines import TransmissionLine
 from netc.netlist.signals import Signal
 
@@ -71,7 +72,7 @@ class Delayed:
 
 def has_lines(circuit: Circuit) -> bool:
     """Whether ``circuit`` holds a transmission line."""
-    return TransmissionLine in map(type, circuit.elements)  # (a C-level scan)
+    return TransmissionLine in classes_of(stored_elements(circuit))  # (plain cards kept as columns are no lines)
 
 
 def _line_rows(elements: Sequence[TransmissionLine], index: Unknowns):

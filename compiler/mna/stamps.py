@@ -17,11 +17,11 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from operator import attrgetter
 
 import numpy as np
 
 from netc.netlist import elements as el
+from netc.netlist.element_store import column
 
 from .unknowns import Unknowns
 
@@ -67,7 +67,7 @@ class Stamp:
 
 
 def _values(elements: Sequence[el.Element], attribute: str) -> np.ndarray:
-    return np.fromiter(map(attrgetter(attribute), elements), dtype=float, count=len(elements))
+    return np.fromiter(column(elements, attribute), dtype=float, count=len(elements))
 
 
 def resistors(elements: Sequence[el.Resistor], index: Unknowns) -> Stamp:

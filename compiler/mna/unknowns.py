@@ -4,13 +4,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from itertools import chain
-from operator import attrgetter
 
 import numpy as np
 
 from netc.netlist import elements as el
-from netc.netlist.circuit import GROUND, Circuit
+from netc.netlist.circuit import GROUND, Circuit, stored_elements
 from netc.netlist.diagnostics import CircuitError, error
+from netc.netlist.element_store import column, positions_of, selected
 from netc.netlist.kinds import KIND_NAMED, KINDS
 from netc.netlist.lines import TransmissionLine
 
@@ -38,28 +38,13 @@ def refuse_nonlinear(circuit: Circuit, positions: dict[type, list[int]]) -> None
     for cls, found in positions.items():
         kind = KIND_NAMED[cls.kind]
         if kind.nonlinear:
-            element = circuit.elements[found[0]]
+            element = stored_elements(circuit)[found[0]]
             problems.append(error(element.span, f"{element.name}: {kind.plural} are non-linear, and this analysis "
                                   "needs the circuit's own non-linear equations, which netc does not solve here yet",
                                   "netc op finds the operating point; compile, tf, impedance, ac, ode, realize, "
                                   "discretize and batch work on the small-signal model at it"))  # fmt: skip
     if problems:
         raise CircuitError(*problems)
-
-
-def _positions(elements: Sequence[el.Element]) -> dict[type, list[int]]:
-    """Each element class (in the order the classes first appear) -> the positions of its elements in ``elements``.
-
-    The classes are numbered once, and each class's positions found with
-    numpy, rather than a dictionary look-up and an append per element.
-    """
-    types = list(map(type, elements))
-    classes = dict.fromkeys(types)
-    if len(classes) <= 1:
-        return {cls: list(range(len(types))) for cls in classes}
-    number = {cls: k for k, cls in enumerate(classes)}
-    codes = np.fromiter(map(number.__getitem__, types), dtype=np.intp, count=len(types))
-    return {cls: np.flatnonzero(codes == k).tolist() for cls, k in number.items()}
 
 
 class Unknowns:
@@ -79,15 +64,15 @@ class Unknowns:
 
     def __init__(self, circuit: Circuit, *, nonlinear: bool = False):
         self.circuit = circuit
-        self._positions = _positions(circuit.elements)  # element class -> positions in the netlist
+        self._elements = stored_elements(circuit)  # (a big netlist's plain cards as columns: `selected`)
+        self._positions = positions_of(self._elements)  # element class -> positions in the netlist
         if not nonlinear:
             refuse_nonlinear(circuit, self._positions)
         n = len(circuit.nodes)
         self._node = dict(zip(map(str.lower, circuit.nodes), range(n)))
         self._node.update(zip(circuit.nodes, range(n)))  # the circuit's own spelling
         self._node.update({GROUND: GROUND_INDEX, "gnd": GROUND_INDEX, "GND": GROUND_INDEX})
-        branch_elements = self.of(*BRANCH_KINDS)
-        branch_names = [e.name for e in branch_elements]
+        branch_names = column(self.of(*BRANCH_KINDS), "name")
         branch_names += [f"{e.name}.2" for e in self.of(TransmissionLine)]  # a line's port-2 current
         self._branch = {name.lower(): n + j for j, name in enumerate(branch_names)}
         self.sources: tuple[el.IndependentSource, ...] = tuple(self.of(*INPUT_KINDS))
@@ -101,16 +86,18 @@ class Unknowns:
         """The element classes of the circuit, in the order they first appear."""
         return tuple(self._positions)
 
-    def of(self, *kinds: type) -> list[el.Element]:
+    def of(self, *kinds: type) -> Sequence[el.Element]:
         """The circuit's elements of the given (concrete) classes, in netlist order.
 
         Found from one pass over the netlist, grouped by class: for a large
         circuit a scan with ``isinstance`` per element and per question costs more
-        than the rest of the assembly.
+        than the rest of the assembly. Plain cards kept as columns come as a
+        `netc.netlist.element_store.Selection`, whose fields `column` reads
+        without making their objects.
         """
         groups = [self._positions[kind] for kind in kinds if kind in self._positions]
         positions = groups[0] if len(groups) == 1 else sorted(chain.from_iterable(groups))
-        return list(map(self.circuit.elements.__getitem__, positions))
+        return selected(self._elements, positions)
 
     @property
     def size(self) -> int:
@@ -141,7 +128,7 @@ class Unknowns:
 
     def nodes(self, elements: Sequence[el.Element], attribute: str) -> np.ndarray:
         """Indices of the node each element names in ``attribute`` (e.g. ``"n_pos"``)."""
-        return self.node_array(list(map(attrgetter(attribute), elements)))
+        return self.node_array(column(elements, attribute))
 
     def node_array(self, names: Sequence[str]) -> np.ndarray:
         """Indices of the named nodes (GROUND_INDEX for ground)."""
@@ -152,9 +139,11 @@ class Unknowns:
             return np.fromiter(map(lookup.__getitem__, map(str.lower, names)), dtype=np.int64, count=len(names))
 
     def branches(self, elements: Sequence[el.Element]) -> np.ndarray:
-        lookup = self._branch
-        return np.fromiter((lookup[e.name.lower()] for e in elements), dtype=np.int64, count=len(elements))
+        """Indices of the elements' current unknowns."""
+        names = column(elements, "name")
+        return np.fromiter(map(self._branch.__getitem__, map(str.lower, names)), dtype=np.int64, count=len(names))
 
     def inputs_of(self, elements: Sequence[el.Element]) -> np.ndarray:
-        lookup = self._input
-        return np.fromiter((lookup[e.name.lower()] for e in elements), dtype=np.int64, count=len(elements))
+        """Columns of the sources in B."""
+        names = column(elements, "name")
+        return np.fromiter(map(self._input.__getitem__, map(str.lower, names)), dtype=np.int64, count=len(names))

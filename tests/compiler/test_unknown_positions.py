@@ -3,7 +3,7 @@
 from hypothesis import given
 from hypothesis import strategies as st
 
-from netc.compiler.mna.unknowns import _positions
+from netc.netlist.element_store import positions_of as _positions
 from netc.netlist.elements import Capacitor, Inductor, Resistor, VoltageSource
 
 _MAKERS = (
