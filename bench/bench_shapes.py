@@ -27,9 +27,10 @@ with its default options. Targets (issue 22): each ratio >= 10, the
 --repeat 1 --timeout 900 --no-accuracy``, load 2.3-4.0): netc 2.2 s, ngspice
 stopped unfinished at the 900 s timeout (11 min of CPU), so above 400 times. The line AC (20 000 sections, 1001
 frequencies), measured once (``--only AC --repeat 1 --no-accuracy``, load 1.8): netc 0.73 s, ngspice 5.09 s, 7.0
-times (CPU 6.2), below the target: about 0.35 s of netc's time is imports, 0.3 s reading and assembling (the
-elements are made as objects for the compiler) and 0.2 s the chain's elimination (``netc.solvers.frontal``), half
-of that its pivot check. The machine's other work slows both
+times (CPU 6.2), below the target: about 0.35 s of netc's time is imports, 0.3 s reading and assembling and 0.2 s
+the chain's elimination (``netc.solvers.frontal``), half of that its pivot check. Since the assembly reads the plain
+cards as columns (no element objects made), load + ``netc.ac`` in one process takes 0.55-0.61 s of CPU where it took
+0.68-0.73 s (median of 5, load 2.7); whole process (``--repeat 5``) 0.88 s, ngspice 5.36 s, 6.1 times, at load 2.5. The machine's other work slows both
 programs, not always alike: the CPU-time ratio is printed beside the wall
 one (netc may use more than one core for AC, so its CPU time can exceed its
 wall time).
