@@ -199,11 +199,12 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
                 multiply(e_rows[j], t[j + 1], out=new)
                 subtract(new, t[j], out=new)
         largest = _moduli(theta[: m + 2])
-        if r is not None and (np.abs(r[1 : m + 1]) != 1.0).any():  # |p_i| = |r_(i+1)| |phi_(i+1)| / |phi_i|
-            largest[1 : m + 1] *= np.abs(r[1 : m + 1])[:, None]
+        top = largest[1 : m + 1]  # |p_i| = |r_(i+1)| |phi_(i+1)| / |phi_i|: the numerator scaled, not the denominator
+        if r is not None and (np.abs(r[1 : m + 1]) != 1.0).any():
+            top = top * np.abs(r[1 : m + 1])[:, None]
         # pivots k0-1 .. k1-2 (p_k = theta_k / theta_(k-1)) against cancellation times their row sizes
         limit *= largest[:m]
-        suspect |= (largest[1 : m + 1] <= limit).any(axis=0)
+        suspect |= (top <= limit).any(axis=0)
         last = largest[m + 1]
         suspect |= ~(last > _TINY)
         if r is None:

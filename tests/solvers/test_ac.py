@@ -164,6 +164,30 @@ def test_the_chain_with_real_couplings_of_every_size_agrees_with_a_dense_solve(n
     assert not suspect.any()
 
 
+@pytest.mark.parametrize("seed", range(12))
+def test_the_chain_flags_a_vanishing_pivot_and_no_regular_one_with_couplings_over_six_decades(seed):
+    """Couplings l_k u_(k-1) of 1e-3 to 1e3 and both signs (|r| != 1 in `frontal._ratios`): pivot i is made to
+    vanish at s0 exactly; s0 is flagged and a regular s beside it is not (the review found the rescaled
+    recurrence comparing |p_i| with |r_(i-1)| too, which flagged regular frequencies of 168 of 300 chains)."""
+    from netc.solvers.frontal import eliminate
+    from netc.solvers.ordering import Banded
+
+    rng = np.random.default_rng(seed)
+    n, s0 = int(rng.integers(8, 60)), float(rng.uniform(0.5, 5))
+    i = int(rng.integers(3, n - 3))
+    E, A = np.zeros((3, n)), np.zeros((3, n))
+    E[1], A[1] = rng.uniform(0.5, 2, n), rng.uniform(-3, 3, n)
+    A[0, 1:] = 10.0 ** rng.uniform(-3, 3, n - 1) * rng.choice([-1, 1], n - 1)
+    A[2, :-1] = rng.uniform(0.5, 2, n - 1) * rng.choice([-1, 1], n - 1)
+    pivot = s0 * E[1, 0] - A[1, 0]  # the pivots of M = s E - A, whose off-diagonals are -A
+    for k in range(1, i):
+        pivot = (s0 * E[1, k] - A[1, k]) - A[2, k - 1] * A[0, k] / pivot
+    E[1, i], A[1, i] = 0.0, -A[2, i - 1] * A[0, i] / pivot
+    s = np.array([s0, 1.37 * s0 + 0.2]) + 0j
+    _, suspect = eliminate(Banded(E, A, 1), np.eye(n)[0].astype(complex), s, width=2)
+    assert suspect.tolist() == [True, False]
+
+
 def test_the_chain_flags_a_frequency_whose_pivot_vanishes():
     from netc.solvers.frontal import eliminate
     from netc.solvers.ordering import Banded
