@@ -7,8 +7,6 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as la
 
-from netc.compiler.states.scaling import pow2
-
 from .projection import DenseStateSpace
 
 __all__ = ["BalancedTruncation", "balance", "pair_scales", "Unstable", "BALANCED_LIMIT"]
@@ -17,8 +15,6 @@ __all__ = ["BalancedTruncation", "balance", "pair_scales", "Unstable", "BALANCED
 BALANCED_LIMIT = 500
 #: Hankel singular values below this fraction of the largest are numerically zero
 _NEGLIGIBLE = 1e-14
-#: at most this many Gramian solves, each after scaling the states so that the Gramians' diagonals meet
-_GRAMIAN_PASSES = 4
 
 
 class Unstable(ValueError):
@@ -27,34 +23,6 @@ class Unstable(ValueError):
     def __init__(self, pole: complex):
         super().__init__(f"the model has a pole at {pole:.6g} rad/s, not in the open left half-plane")
         self.pole = pole
-
-
-def _gramians(A: np.ndarray, B: np.ndarray, C: np.ndarray, scale: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The reachability and observability Gramians of (S^-1 A S, S^-1 B, C S), S = diag(``scale``)."""
-    As, Bs, Cs = A * (scale[None, :] / scale[:, None]), B / scale[:, None], C * scale[None, :]
-    return la.solve_continuous_lyapunov(As, -Bs @ Bs.T), la.solve_continuous_lyapunov(As.T, -Cs.T @ Cs)
-
-
-def _meeting(P: np.ndarray, Q: np.ndarray) -> np.ndarray:
-    """The powers of two s nearest (p_ii / q_ii)^(1/4): scaling state i by s_i divides p_ii by s_i^2 and
-    multiplies q_ii by it, so that the two diagonals meet at sqrt(p_ii q_ii); a state only one Gramian sees
-    (the other's row is zero) is scaled to the largest such meeting point instead.
-
-    A state that one input reaches strongly and the outputs see faintly (a current source scaled up by
-    1e8 because its pairs respond little) has p_ii decades above the other eigenvalues of P, whose
-    eigen-decomposition then keeps none of them beyond eps p_ii; met, the diagonals span only the
-    Hankel singular values' own range."""
-    p, q = np.diag(P), np.diag(Q)
-    both = (p > 0) & (q > 0)
-    met = np.sqrt(np.where(both, p * q, 0.0))
-    target = met.max(initial=0.0) or 1.0  # where only one Gramian sees a state, its entry is brought there
-    step = np.ones(p.size)
-    step[both] = np.sqrt(np.sqrt(p[both] / q[both]))
-    alone = (p > 0) & ~both
-    step[alone] = np.sqrt(p[alone] / target)
-    alone = (q > 0) & ~both
-    step[alone] = np.sqrt(target / q[alone])
-    return 1.0 / pow2(step)
 
 
 def _factor(gramian: np.ndarray) -> np.ndarray:
@@ -146,10 +114,7 @@ def balance(
     similarity): the Lyapunov solver's roundoff is relative to the norm of A,
     which states in different units (a capacitor's volts beside an inductor's
     amperes) can inflate by decades, until the smallest Hankel singular
-    values, and so the error bound, lose digits. Then the states are scaled
-    (by powers of two) until the two Gramians' diagonals meet (`_meeting`),
-    solving again each time, so that neither Gramian spans more decades than
-    the Hankel singular values do.
+    values, and so the error bound, lose digits.
 
     Raises
     ------
@@ -167,16 +132,11 @@ def balance(
     worst = poles[np.argmax(poles.real)]
     if worst.real >= -1e-12 * np.abs(poles).max():
         raise Unstable(complex(worst))
-    _, (scale, _) = la.matrix_balance(A, permute=False, separate=True)  # A~ = S^-1 A S, B~ = S^-1 B, C~ = C S
     Bs, Cs = B / s[None, :], C / r[:, None]
-    for _ in range(_GRAMIAN_PASSES):
-        P, Q = _gramians(A, Bs, Cs, scale)
-        step = _meeting(P, Q)
-        if np.all((step >= 0.25) & (step <= 4.0)):
-            break
-        scale = scale * step
-    else:
-        P, Q = _gramians(A, Bs, Cs, scale)
+    _, (scale, _) = la.matrix_balance(A, permute=False, separate=True)  # A~ = S^-1 A S, B~ = S^-1 B, C~ = C S
+    As, Bs, Cs = A * (scale[None, :] / scale[:, None]), Bs / scale[:, None], Cs * scale[None, :]
+    P = la.solve_continuous_lyapunov(As, -Bs @ Bs.T)
+    Q = la.solve_continuous_lyapunov(As.T, -Cs.T @ Cs)
     Lp, Lq = _factor(P), _factor(Q)
     if min(Lp.shape[1], Lq.shape[1]) == 0:  # nothing reaches the outputs
         return BalancedTruncation(system, np.zeros(0), np.zeros((n, 0)), np.zeros((n, 0)), s, r)

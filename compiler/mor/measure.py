@@ -38,15 +38,27 @@ class Measure:
 
 
 def measure_on_grid(
-    system: MnaSystem, model: DenseStateSpace, *, band: tuple[float, float] | None, dc: ShiftedPencil | None
+    system: MnaSystem,
+    model: DenseStateSpace,
+    *,
+    band: tuple[float, float] | None,
+    dc: ShiftedPencil | None,
+    exact: bool = False,
 ) -> Measure:
-    """The grid sized by the poles of ``model`` (a model close to the full one), and the full response on it,
-    zero in the pairs ``model``'s structure does not connect (`pairs_reached`: there it is rounding)."""
+    """The grid sized by the poles of ``model`` (a model close to the full one), and the full response on it.
+
+    With ``exact`` (``model`` is the compiled model itself, whose exact zeros are the circuit's), the full
+    response is zero in the pairs ``model``'s structure does not connect (`pairs_reached`): there it is the
+    solves' rounding, which no reduction should be measured against or scaled by. A projected model's
+    zeros say nothing of the circuit's, and hide nothing.
+    """
     poles, residues = modes(model.A, model.B, model.C)
     grid = frequency_grid(poles, residues, band=band, dc=dc is not None)
     full = full_response(system, grid.omega, dc=dc)
-    reached = pairs_reached(model.A, model.B, model.C, model.D)
-    return Measure(system, grid, replace(full, H=np.where(reached[None], full.H, 0)))
+    if exact:
+        reached = pairs_reached(model.A, model.B, model.C, model.D)
+        full = replace(full, H=np.where(reached[None], full.H, 0))
+    return Measure(system, grid, full)
 
 
 def smallest_order(error_of: Callable[[int], float], high: int, tol: float) -> int:

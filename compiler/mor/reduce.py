@@ -236,7 +236,7 @@ def _reduce_balanced(circuit, system, request, dc, reason: str) -> Reduction:
     A, B, C, D = compiled.dense()
     columns = [compiled.inputs.index(name) for name in system.inputs]
     inner = DenseStateSpace(A, B[:, columns], C, D[:, columns])
-    measure = measure_on_grid(system, inner, band=request.band, dc=dc)
+    measure = measure_on_grid(system, inner, band=request.band, dc=dc, exact=True)
     return _balance(
         circuit,
         system,
