@@ -513,8 +513,8 @@ def mode_weights(model, i: int, j: int, w: np.ndarray, residues: np.ndarray) -> 
     """What each mode carries of H_ij: |r / (s - p)| / |H(s)| at its worst of s = j|p| and, for a complex pole, j|Im p|.
 
     A mode whose term is within 1000 eps of |c| |(sI - A)^-1| |b|, the size of the terms H(s) sums, carries
-    nothing the doubles can tell from rounding, and where that size is 0, H is zero by structure: weight 0
-    (an input that reaches C1 and L2's resonance not at all left residues of 1e-9, terms of 1e-13, where
+    nothing the doubles can tell from rounding, and where that size is 0, H is zero by structure: weight nan
+    (unless the other point weighs it), neither a pole H must have nor one it must not (an input that reaches C1 and L2's resonance not at all left residues of 1e-9, terms of 1e-13, where
     (sI - A)^-1 has exact zeros between them: `UNREACHED_RESONANCE`)."""
     weights = np.zeros(w.size)
     A, b, c = dense(model.A), dense(model.B)[:, j], dense(model.C)[i]
@@ -526,8 +526,10 @@ def mode_weights(model, i: int, j: int, w: np.ndarray, residues: np.ndarray) -> 
             value, term = abs(state_space_response(model, s)[i, j]), abs(residue / (s - pole))
             size = np.abs(c) @ np.abs(la.inv(s * np.eye(A.shape[0]) - A)) @ np.abs(b)
             if term <= 1000 * np.finfo(float).eps * size or size == 0:  # (size 0: H is zero by structure)
+                weights[k] = np.nan if weights[k] == 0 else weights[k]
                 continue
-            weights[k] = max(weights[k], term / value if value > 0 else np.inf)
+            known = 0.0 if np.isnan(weights[k]) else weights[k]
+            weights[k] = max(known, term / value if value > 0 else np.inf)
     return weights
 
 
@@ -567,8 +569,41 @@ K1 L3 L1 0.791
 """
 
 
-def test_a_transfer_that_is_exactly_zero_has_no_poles_and_no_mode_that_acts():
-    _assert_monic_and_minimal(netc.parse(UNREACHED_RESONANCE), ["v(1)", "v(2)", "v(3)"], "V1")
+#: a pole at -38.1019154 beside a zero at -38.1019150 (1e-8 apart): its term is rounding beside the terms H sums,
+#: so the pole may stay or go; a test that weighed it 0 required it gone (random profile, seed 2782007943)
+POLE_BESIDE_ITS_ZERO = """pole beside its zero
+R1 3 0 401.0
+R2 0 2 899.0
+R3 1 3 62000.0
+V1 2 0 DC 0.0 AC 1.0
+V2 3 1 DC 0.285
+R4 2 n1 17900.0
+L1 n1 0 0.000368
+E1 n2 1 1 0 0.765
+R5 3 n2 3240.0
+VS1 0 n3 DC 0.0
+C1 n3 1 6.91e-08
+F1 1 2 VS1 0.703
+R6 0 n4 46700.0
+C2 n4 1 5.62e-07
+L2 3 0 1.36e-05
+VS2 1 n5 DC 0.0
+R7 n5 0 47500.0
+H1 n6 2 VS2 -604.0
+R8 3 n6 519.0
+G1 3 1 1 3 -1.62e-05
+R9 3 2 7740.0
+I1 0 3 DC -0.000221
+K1 L1 L2 0.681
+.end
+"""
+
+
+@pytest.mark.parametrize(
+    "text", [UNREACHED_RESONANCE, POLE_BESIDE_ITS_ZERO], ids=["exactly-zero", "pole-beside-its-zero"]
+)
+def test_a_mode_at_rounding_is_neither_a_pole_lost_nor_one_kept_wrongly(text):
+    _assert_monic_and_minimal(netc.parse(text), ["v(1)", "v(2)", "v(3)"], "V1")
 
 
 def _assert_monic_and_minimal(ckt, signals: list[str], source: str) -> None:
@@ -582,7 +617,7 @@ def _assert_monic_and_minimal(ckt, signals: list[str], source: str) -> None:
             continue
         w, residues = modes
         weights = mode_weights(model, i, j, w, residues)
-        strong, present = w[weights > 1e-7], w[weights > 1e-12]
+        strong, present = w[weights > 1e-7], w[(weights > 1e-12) | np.isnan(weights)]
         for pole in strong:
             assert h.poles.size and np.min(np.abs(h.poles - pole)) <= 1e-6 * abs(pole), (h.output, pole, h.poles)
         for pole in h.poles:

@@ -32,17 +32,22 @@ def test_the_error_is_within_twice_the_discarded_hankel_singular_values(circuit,
     output = f"v({circuit.nodes[-1]})"
     n = circuit.expected_order
     order = max(1, n - drop)
-    reduction = netc.reduce(
-        netc.parse(circuit.text), order=order, method="balanced", inputs=[circuit.input], outputs=[output]
-    )
+    ckt = netc.parse(circuit.text)
+    reduction = netc.reduce(ckt, order=order, method="balanced", inputs=[circuit.input], outputs=[output])
     assert reduction.method == "balanced" and reduction.model.shape[0] <= order
     w = np.concatenate([[0.0], np.geomspace(1e-4, 1e4, 600) / circuit.time_scale])
     full = dense_mna.ac_response(circuit.parts, w / (2 * np.pi), [output])[output]
     A, B, C, D = reduction.model.dense()
     reduced = frequency_response(A, B, C, D, 1j * w)[:, 0, 0]
     bound = reduction.error_bound
-    assert np.abs(full - reduced).max() <= bound * (1 + ROUNDOFF) + 1e-12 * np.abs(full).max()
-    assert reduction.accuracy.absolute <= bound * (1 + ROUNDOFF) + 1e-12 * np.abs(full).max()
+    # and the solves' own rounding, 1000 eps of the largest node voltage: an output zero by structure read
+    # 5.9e-20 in the reference, an exact reduction's error 2.9e-12 of a faint output's peak was the
+    # balanced coordinates' rounding (random profile, seed 2782007943)
+    nodes = dense_mna.ac_response(circuit.parts, w / (2 * np.pi), [f"v({node})" for node in circuit.nodes])
+    rounding = 1000 * np.finfo(float).eps * max(np.abs(values).max() for values in nodes.values())
+    allowed = bound * (1 + ROUNDOFF) + 1e-12 * np.abs(full).max() + rounding
+    assert np.abs(full - reduced).max() <= allowed
+    assert reduction.accuracy.absolute <= allowed
 
 
 #: found by the random profile: its states' units spread the Gramians' entries over eight decades, so that
