@@ -50,6 +50,44 @@ def test_the_error_is_within_twice_the_discarded_hankel_singular_values(circuit,
     assert reduction.accuracy.absolute <= allowed
 
 
+#: 4 states and 3 Hankel singular values: the Gramians' eigen-decomposition drops a direction whose eigenvalue
+#: came out at or below zero, so the full-rank model (bound 0) is 3.4e-9 off (BUGS.md #17; random profile, seed
+#: 3226921706)
+LOST_DIRECTION = """lost direction
+R1 0 5 1440.0
+R2 5 6 38000.0
+R3 3 6 6890.0
+R4 4 0 6810.0
+R5 1 3 96400.0
+R6 2 1 1530.0
+V1 2 0 DC 0.0 AC 1.0
+C1 3 1 9.08e-07
+V2 4 2 DC -0.342
+R7 6 1 37800.0
+L1 6 2 8.03e-05
+R8 0 5 4140.0
+R9 6 n1 2760.0
+V3 n1 0 DC -0.927
+E1 n2 5 3 2 0.274
+R10 0 n2 646.0
+L2 1 4 0.00023
+V4 5 4 DC -0.579
+R11 1 n3 42300.0
+L3 n3 4 9.48e-05
+G1 3 2 4 0 -9.33e-05
+K1 L2 L1 0.664
+.end
+"""
+
+
+@pytest.mark.xfail(
+    strict=True, reason="BUGS.md #17: a Gramian direction dropped, the full-rank model off its bound of 0"
+)
+def test_the_model_of_full_balanced_rank_is_within_its_bound():
+    reduction = netc.reduce(netc.parse(LOST_DIRECTION), order=4, method="balanced", inputs=["V1"], outputs=["v(n3)"])
+    assert reduction.accuracy.absolute <= reduction.error_bound + 1e-12 * max(e.peak for e in reduction.accuracy.pairs)
+
+
 #: found by the random profile: its states' units spread the Gramians' entries over eight decades, so that
 #: Lyapunov solves in those units put 1e-4 of roundoff into sigma_3 = 1.9775977e-6 (40-digit Kronecker solve)
 SPREAD_UNITS = (
