@@ -473,10 +473,10 @@ def test_transfer_functions_do_not_depend_on_the_order_of_the_netlist(circuit, d
     second = netc.transfer_functions(
         netc.parse(permuted_netlist(circuit.text, seed)), inputs=[circuit.input], outputs=signals
     )
-    model = netc.compile(netc.parse(circuit.text), outputs=signals)
-    j = model.inputs.index(circuit.input)
+    descriptor = netc.descriptor(netc.parse(circuit.text), outputs=signals)  # (an output may be improper)
+    j = descriptor.inputs.index(circuit.input)
     for s in sample_points(circuit.poles, draws):
-        _, magnitude = descriptor_response(model.descriptor, s)
+        _, magnitude = descriptor_response(descriptor, s)
         reference = mna_response(circuit.parts, s, signals)
         scale = response_scale(reference, magnitude[:, j], signals)
         assert_responses_close(
