@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -23,6 +23,7 @@ from .passivity import passivity
 from .pencil import factor
 from .prima import Prima
 from .projection import DenseStateSpace, NotStateSpace
+from .response import pairs_reached
 from .result import Reduction
 from .system import MnaSystem, mna_system
 
@@ -194,23 +195,26 @@ def _balance(
     full_states: int | None = None,
     intermediate: int | None = None,
     diagnostics=(),
+    structural: bool = False,
 ) -> Reduction:
     """Balanced truncation of ``inner`` (the compiled model, or a PRIMA model) to the order asked or needed.
 
     With several inputs or outputs, each is scaled by its share of the peaks
     (``balanced.pair_scales``), so that a pair measured in ohms does not
     outweigh one in volts per volt. ``inner_exact`` says ``inner`` is the
-    full model's equal.
+    full model's equal; ``structural`` that its exact zeros are the circuit's
+    (`_cut_by_structure`).
     """
     output_scale = input_scale = None
     if len(system.inputs) * len(system.outputs) > 1:
         output_scale, input_scale = pair_scales(measure.peaks)
     truncation = balance(inner, input_scale=input_scale, output_scale=output_scale)
+    cut = _cut_by_structure(inner) if structural else lambda model: model
     if request.order is not None:
         order = min(request.order, truncation.rank)
     else:
-        order = smallest_order(lambda q: measure(truncation.model(q)).relative, truncation.rank, request.tol)
-    model = truncation.model(order)
+        order = smallest_order(lambda q: measure(cut(truncation.model(q))).relative, truncation.rank, request.tol)
+    model = cut(truncation.model(order))
     return _finish(
         circuit,
         system,
@@ -227,6 +231,24 @@ def _balance(
         intermediate=intermediate,
         diagnostics=diagnostics,
     )
+
+
+def _cut_by_structure(inner: DenseStateSpace):
+    """What makes a reduced model keep ``inner``'s dead inputs and outputs dead: B's column of an input that
+    reaches no output through the states is zero, and so is C's row of an output no input reaches
+    (`pairs_reached` on ``inner`` without its feedthrough). Balanced coordinates mix every state, and
+    would leave such a pair 1e-12 of the others' response instead of its exact 0."""
+    reached = pairs_reached(inner.A, inner.B, inner.C, np.zeros_like(inner.D))
+    dead_inputs, dead_outputs = ~reached.any(axis=0), ~reached.any(axis=1)
+
+    def cut(model: DenseStateSpace) -> DenseStateSpace:
+        if not (dead_inputs.any() or dead_outputs.any()):
+            return model
+        B, C = model.B.copy(), model.C.copy()
+        B[:, dead_inputs], C[dead_outputs] = 0.0, 0.0
+        return replace(model, B=B, C=C)
+
+    return cut
 
 
 def _reduce_balanced(circuit, system, request, dc, reason: str) -> Reduction:
@@ -246,6 +268,7 @@ def _reduce_balanced(circuit, system, request, dc, reason: str) -> Reduction:
         method="balanced",
         reason=reason,
         full_states=compiled.shape[0],
+        structural=True,
         diagnostics=compiled.diagnostics,
     )
 

@@ -15,6 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import netc
+from netc.compiler.lti.rounding import elimination_term
 from netc.compiler.mor.balanced import pair_scales
 from netc.compiler.mor.response import frequency_response
 from tests.mor.netlists import rc_ladder
@@ -172,8 +173,9 @@ def test_scales_fit_the_peaks_of_every_pair():
 
 def _descriptor_response(circuit, inputs, outputs, w):
     """H(jw) by dense solves of the MNA descriptor, (C + s F)(s E - A)^-1 B + D with columns for ``inputs``,
-    and the solves' rounding bound 16 eps |C + s F| |M^-1| (|M| |X| + |B|), M = s E - A (Skeel's): an output
-    that is zero by structure reads the rounding of unknowns it does not see."""
+    and the solves' first-order rounding bound n eps |C + s F| |M^-1| (P^T |L| |U| |X| + |B|), M = s E - A
+    (`rounding.elimination_term`: with the factors' growth, which |M| would understate): an output that is
+    zero by structure reads the rounding of unknowns it does not see."""
     d = netc.descriptor(circuit, outputs=outputs)
     columns = [d.inputs.index(name) for name in inputs]
     E, A, B, C, F, D = (m.toarray() for m in (d.E, d.A, d.B, d.C, d.F, d.D))
@@ -181,10 +183,11 @@ def _descriptor_response(circuit, inputs, outputs, w):
     responses, floors = [], []
     for x in w:
         M, output = 1j * x * E - A, C + 1j * x * F
-        X = np.linalg.solve(M, B)
+        factors = la.lu_factor(M)
+        X = la.lu_solve(factors, B.astype(complex))
         responses.append(output @ X + D)
-        floors.append(np.abs(output) @ np.abs(np.linalg.inv(M)) @ (np.abs(M) @ np.abs(X) + np.abs(B)))
-    return np.array(responses), 16 * np.finfo(float).eps * np.array(floors)
+        floors.append(np.abs(output) @ np.abs(np.linalg.inv(M)) @ (elimination_term(factors, X) + np.abs(B)))
+    return np.array(responses), M.shape[0] * np.finfo(float).eps * np.array(floors)
 
 
 @settings(max_examples=20)
