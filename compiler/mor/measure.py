@@ -12,7 +12,7 @@ from .grid import FrequencyGrid, frequency_grid
 from .pencil import ShiftedPencil
 from .projection import DenseStateSpace
 from .reference import FullResponse, full_response
-from .response import frequency_response, modes, pairs_reached
+from .response import frequency_response, modes
 from .system import MnaSystem
 
 __all__ = ["Measure", "measure_on_grid", "smallest_order"]
@@ -43,21 +43,20 @@ def measure_on_grid(
     *,
     band: tuple[float, float] | None,
     dc: ShiftedPencil | None,
-    exact: bool = False,
+    reached: np.ndarray | None = None,
 ) -> Measure:
     """The grid sized by the poles of ``model`` (a model close to the full one), and the full response on it.
 
-    With ``exact`` (``model`` is the compiled model itself, whose exact zeros are the circuit's), the full
-    response is zero in the pairs ``model``'s structure does not connect (`pairs_reached`): there it is the
-    solves' rounding, which no reduction should be measured against or scaled by. A projected model's
-    zeros say nothing of the circuit's, and hide nothing.
+    ``reached`` (outputs, inputs), given where ``model`` is the compiled model itself, whose exact zeros are
+    the circuit's: the pairs its states connect (`response.pairs_reached`). The full response is zero in the
+    pairs neither they nor the feedthrough connect: there it is the solves' rounding, which no reduction
+    should be measured against or scaled by. A projected model's zeros say nothing of the circuit's.
     """
     poles, residues = modes(model.A, model.B, model.C)
     grid = frequency_grid(poles, residues, band=band, dc=dc is not None)
     full = full_response(system, grid.omega, dc=dc)
-    if exact:
-        reached = pairs_reached(model.A, model.B, model.C, model.D)
-        full = replace(full, H=np.where(reached[None], full.H, 0))
+    if reached is not None:
+        full = replace(full, H=np.where((reached | (model.D != 0))[None], full.H, 0))
     return Measure(system, grid, full)
 
 

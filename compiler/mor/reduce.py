@@ -195,21 +195,21 @@ def _balance(
     full_states: int | None = None,
     intermediate: int | None = None,
     diagnostics=(),
-    structural: bool = False,
+    reached: np.ndarray | None = None,
 ) -> Reduction:
     """Balanced truncation of ``inner`` (the compiled model, or a PRIMA model) to the order asked or needed.
 
     With several inputs or outputs, each is scaled by its share of the peaks
     (``balanced.pair_scales``), so that a pair measured in ohms does not
     outweigh one in volts per volt. ``inner_exact`` says ``inner`` is the
-    full model's equal; ``structural`` that its exact zeros are the circuit's
-    (`_cut_by_structure`).
+    full model's equal; ``reached``, where its exact zeros are the circuit's,
+    the pairs its states connect (`_cut_by_structure`).
     """
     output_scale = input_scale = None
     if len(system.inputs) * len(system.outputs) > 1:
         output_scale, input_scale = pair_scales(measure.peaks)
     truncation = balance(inner, input_scale=input_scale, output_scale=output_scale)
-    cut = _cut_by_structure(inner) if structural else lambda model: model
+    cut = (lambda model: model) if reached is None else _cut_by_structure(reached)
     if request.order is not None:
         order = min(request.order, truncation.rank)
     else:
@@ -233,12 +233,11 @@ def _balance(
     )
 
 
-def _cut_by_structure(inner: DenseStateSpace):
-    """What makes a reduced model keep ``inner``'s dead inputs and outputs dead: B's column of an input that
-    reaches no output through the states is zero, and so is C's row of an output no input reaches
-    (`pairs_reached` on ``inner`` without its feedthrough). Balanced coordinates mix every state, and
-    would leave such a pair 1e-12 of the others' response instead of its exact 0."""
-    reached = pairs_reached(inner.A, inner.B, inner.C, np.zeros_like(inner.D))
+def _cut_by_structure(reached: np.ndarray):
+    """What makes a reduced model keep dead inputs and outputs dead, ``reached`` the pairs the full model's
+    states connect (`pairs_reached`): B's column of an input that reaches no output through the states is
+    zero, and so is C's row of an output no input reaches. Balanced coordinates mix every state, and would
+    leave such a pair 1e-12 of the others' response instead of its exact 0."""
     dead_inputs, dead_outputs = ~reached.any(axis=0), ~reached.any(axis=1)
 
     def cut(model: DenseStateSpace) -> DenseStateSpace:
@@ -258,7 +257,8 @@ def _reduce_balanced(circuit, system, request, dc, reason: str) -> Reduction:
     A, B, C, D = compiled.dense()
     columns = [compiled.inputs.index(name) for name in system.inputs]
     inner = DenseStateSpace(A, B[:, columns], C, D[:, columns])
-    measure = measure_on_grid(system, inner, band=request.band, dc=dc, exact=True)
+    reached = pairs_reached(inner.A, inner.B, inner.C)
+    measure = measure_on_grid(system, inner, band=request.band, dc=dc, reached=reached)
     return _balance(
         circuit,
         system,
@@ -268,7 +268,7 @@ def _reduce_balanced(circuit, system, request, dc, reason: str) -> Reduction:
         method="balanced",
         reason=reason,
         full_states=compiled.shape[0],
-        structural=True,
+        reached=reached,
         diagnostics=compiled.diagnostics,
     )
 

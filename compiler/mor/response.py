@@ -100,14 +100,14 @@ def dominant_pole(poles: np.ndarray, residues: np.ndarray) -> complex | None:
     return complex(poles[np.argmax(residues / damping)])
 
 
-def pairs_reached(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray) -> np.ndarray:
-    """(outputs, inputs): whether the pair can respond at all, by the model's structure: D_ij is not zero, or
-    a state input j reaches (through B, then the nonzeros of A) is one output i sees.
+def pairs_reached(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.ndarray:
+    """(outputs, inputs): whether the pair can respond through the states, by the model's structure: a state
+    input j reaches (through B, then the nonzeros of A) is one output i sees.
 
     A compiled model keeps exact zeros where the circuit's equations cancel (a current source whose
     current returns into the node it leaves, through a voltage source, reaches nothing outside); the
-    full response of such a pair is the rounding of its solves, which no reduction should be measured
-    against or scaled by.
+    full response of such a pair (with no feedthrough either) is the rounding of its solves, which no
+    reduction should be measured against or scaled by.
     """
     reached = B != 0
     step = (A != 0).astype(np.int64)
@@ -116,4 +116,4 @@ def pairs_reached(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray) ->
         if np.array_equal(grown, reached):
             break
         reached = grown
-    return ((np.abs(C) > 0).astype(np.int64) @ reached.astype(np.int64) > 0) | (D != 0)
+    return (np.abs(C) > 0).astype(np.int64) @ reached.astype(np.int64) > 0
