@@ -62,11 +62,12 @@ _UNITS = {
     "time": ("s", "sec", "second", "seconds"),
     "frequency": ("hz",),
     "ratio": ("v/v", "a/a"),
+    "length": ("m", "meter", "meters", "metre", "metres"),
 }
 _UNIT_NAMES = {
     "resistance": "a resistance", "capacitance": "a capacitance", "inductance": "an inductance",
     "voltage": "a voltage", "current": "a current", "conductance": "a transconductance",
-    "time": "a time", "frequency": "a frequency", "ratio": "a gain",
+    "time": "a time", "frequency": "a frequency", "ratio": "a gain", "length": "a length",
 }  # fmt: skip
 _ALL_UNITS = {unit for units in _UNITS.values() for unit in units}
 
@@ -185,7 +186,8 @@ def value_warnings(number: Number, text: str, quantity: str | None) -> list[tupl
     number : the number as read
     text : the word it was read from
     quantity : what the value is ("resistance", "capacitance", "inductance",
-        "voltage", "current", "conductance", "time", "frequency", "ratio"),
+        "voltage", "current", "conductance", "time", "frequency", "ratio",
+        "length"),
         or None when mixed (waveform parameters): only the traps that need
         no context are checked then
     """

@@ -207,3 +207,19 @@ def test_a_signed_word_is_an_error_at_the_value():
 def test_values_are_finite_floats():
     for text, _ in NGSPICE_CARD_VALUES:
         assert math.isfinite(read_number(text).value)
+
+
+def test_lengths_in_meters_read_as_ngspice_without_a_warning():
+    text = "t\nV1 a 0 5\nR1 a b 1k\nM1 b a 0 0 NMQ W=10um L=1u\n.model NMQ NMOS(VTO=0.7 KP=1e-4)\n"
+    element = netc.parse(text).element("M1")
+    assert (element.width, element.length) == (pytest.approx(1e-5), pytest.approx(1e-6))
+    assert _warnings(text) == []
+
+
+def test_every_quantity_a_card_names_has_its_unit_words():
+    from netc.netlist.kinds import KINDS
+    from netc.netlist.values import value_warnings
+
+    quantities = {value.quantity for kind in KINDS for value in (*kind.fields, *kind.params)} - {None}
+    for quantity in quantities:
+        assert value_warnings(read_number("1x"), "1x", quantity), quantity
