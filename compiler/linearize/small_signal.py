@@ -151,9 +151,12 @@ def _device(build: _Builder, group, k: int, name: str, evaluation, terms, splits
     capacitance = evaluation.capacitance[k]
     split = [_own_capacitance(capacitance[q], plan) for q, plan in enumerate(splits)]
     scales = np.abs(capacitance).max(axis=1).tolist()  # each charge's largest capacitance
-    couplings = []  # (charge, control, value): the transcapacitances
+    couplings = []  # (charge, control, value): the transcapacitances, but none across a shorted branch or control
+    live = [node[b.plus] != node[b.minus] for b in topology.controls]
     for q, (_, rest) in enumerate(split):
-        couplings += [(q, c, value) for c, value in enumerate(rest.tolist()) if abs(value) > _NEGLIGIBLE * scales[q]]
+        if node[topology.charges[q].plus] != node[topology.charges[q].minus]:
+            couplings += [(q, c, value) for c, value in enumerate(rest.tolist())
+                          if live[c] and abs(value) > _NEGLIGIBLE * scales[q]]  # fmt: skip
     senses = {}  # charge -> the sensing element of its capacitor's current, when a transcapacitance reads it
     for _, c, _ in couplings:
         found = _charge_of(topology.charges, topology.controls[c], [own for own, _ in split])
