@@ -6,9 +6,10 @@ to ``k`` is the junction exponential with SPICE's reverse tail, or the
 breakdown exponential below ``-BV``, divided by ``1 + sqrt(|i| / IK)`` where a
 knee current is given (ngspice's high injection: IKF in forward bias, IKR below
 ``-3 N kT/q``), plus ngspice's GMIN in parallel; the charge is the
-FC-linearised depletion charge plus ``TT`` times the diffusion current. AREA
-scales IS, CJO, IKF, IKR and 1/RS; M (parallel devices) scales those and
-IBV. (ngspice 39 multiplies a diode's area by M again at each new analysis
+FC-linearised depletion charge plus ``TT`` times the diffusion current. With
+ISR given, forward bias adds ngspice's recombination current (emission
+coefficient NR, a generation factor of VJ and M). AREA scales IS, ISR, CJO,
+IKF, IKR and 1/RS; M (parallel devices) scales those and IBV. (ngspice 39 multiplies a diode's area by M again at each new analysis
 of the same circuit; netc's values are those of the first.)
 """
 
@@ -98,16 +99,8 @@ TABLE = ParameterTable(
         Parameter("BV", 0.0, "V", "reverse breakdown voltage (no breakdown when not given)"),
         Parameter("IBV", 1e-3, "A", "current at the breakdown voltage", ("IB",)),
         Parameter("TCV", 0.0, "V/K", "BV temperature coefficient", support=S.TEMPERATURE),
-        Parameter(
-            "ISR",
-            1e-14,
-            "A",
-            "recombination saturation current",
-            support=S.UNSUPPORTED,
-            inert=0.0,
-            note="recombination current",
-        ),
-        Parameter("NR", 1.0, "", "recombination emission coefficient", support=S.IGNORED, note="used only with ISR"),
+        Parameter("ISR", 1e-14, "A", "recombination saturation current (none when not given)"),
+        Parameter("NR", 1.0, "", "recombination emission coefficient"),
         *(
             Parameter(name, 1e99, unit, meaning, support=S.IGNORED, note=_SOA)
             for name, unit, meaning in (
@@ -174,9 +167,10 @@ def derive(values: dict[str, float], given: frozenset[str], polarity: int, *, tn
 
 #: the columns of `Diodes.table`: its fields, the depletion tuple spelt out
 _COLUMNS = ("saturation", "vte", "vte_breakdown", "breakdown", "vcrit", "capacitance", "potential", "grading",
-            "depcap", "f1", "f2", "f3", "transit_time", "knee_forward", "knee_reverse")  # fmt: skip
+            "depcap", "f1", "f2", "f3", "transit_time", "knee_forward", "knee_reverse", "recombination",
+            "vte_recombination")  # fmt: skip
 _DEPLETION = ("depcap", "f1", "f2", "f3")
-_IS, _VTE, _VTB, _BV, _VCRIT, _CJ, _VJ, _M, _DEPCAP, _F1, _F2, _F3, _TT, _IKF, _IKR = range(len(_COLUMNS))
+_IS, _VTE, _VTB, _BV, _VCRIT, _CJ, _VJ, _M, _DEPCAP, _F1, _F2, _F3, _TT, _IKF, _IKR, _ISR, _VTR = range(len(_COLUMNS))
 
 
 @dataclass(frozen=True, eq=False)
@@ -200,6 +194,8 @@ class Diodes:
     series_conductance: np.ndarray  #: 1/RS times area and M, 0 without RS [S]
     knee_forward: np.ndarray  #: IKF times area and M, 0 without it [A]
     knee_reverse: np.ndarray  #: IKR times area and M, 0 without it [A]
+    recombination: np.ndarray  #: ISR at temperature, times area and M, 0 without ISR [A]
+    vte_recombination: np.ndarray  #: NR kT/q [V]
 
     @cached_property
     def table(self) -> np.ndarray:
@@ -264,6 +260,12 @@ def build(models: Sequence[ModelParameters], *, area=None, m=1.0, reltol: float 
         series_conductance=conductance,
         knee_forward=np.maximum(p["IKF"], 0.0) * area * m,
         knee_reverse=np.maximum(p["IKR"], 0.0) * area * m,
+        recombination=np.where(
+            p.given("ISR"),
+            m * area * saturation_current_at(p["ISR"], p["NR"], p["EG"], p["XTI"], tnom=tnom, temp=temp),
+            0.0,
+        ),
+        vte_recombination=p["NR"] * vt,
     )
 
 
@@ -349,12 +351,16 @@ def _evaluate_one(p, vd, gmin):
     currents above 1e-18 A, IKR below it on currents under -1e-18 A (breakdown
     included), whose exact derivative is ``g (1 + s/2) / (1 + s)^2`` with
     ``s = sqrt(i / IK)``; GMIN in parallel; the depletion charge plus TT times
-    the current.
+    the current. With ISR, the forward region adds the recombination current
+    (`_recombination`) before the knee.
     """
     current, conductance = exponential(vd, p[_IS], p[_VTE])
     if vd < -p[_BV]:
         evrev = math.exp(-(p[_BV] + vd) / p[_VTB])
         current, conductance = -p[_IS] * evrev, p[_IS] * evrev / p[_VTB]
+    if vd >= -3 * p[_VTE] and p[_ISR] > 0:
+        recombination, g_recombination = _recombination(vd, p[_ISR], p[_VTR], p[_VJ], p[_M])
+        current, conductance = current + recombination, conductance + g_recombination
     if vd >= -3 * p[_VTE]:
         knee, rolled = p[_IKF], current > _KNEE_FLOOR
     else:
@@ -365,6 +371,27 @@ def _evaluate_one(p, vd, gmin):
     charge, capacitance = depletion(vd, p[_CJ], p[_VJ], p[_M], p[_DEPCAP], p[_F1], p[_F2], p[_F3])
     total, gd = current + gmin * vd, conductance + gmin
     return total, gd, charge + p[_TT] * total, capacitance + p[_TT] * gd
+
+
+@kernel
+def _recombination(vd, saturation, vte, potential, grading):
+    """ngspice 39's recombination current ``ISR (exp(vd / (NR vt)) - 1) f`` in forward bias, with its conductance.
+
+    The generation factor ``f = ((1 - vd/VJ)^2 + 0.005)^(M/2)`` makes it fall
+    off where the depletion region narrows. The conductance is ngspice's, not
+    the current's derivative: ngspice multiplies the factor's derivative by the
+    current after the factor (so by ``f`` twice) and leaves out its ``1/VJ``.
+    netc takes it as it is, for Newton and for the small-signal model alike, so
+    that ``gd``, ``cd`` and every ``.ac`` response are ngspice's (the operating
+    point, where the current alone decides, is exact either way).
+    """
+    rising = math.exp(vd / vte)
+    across = 1 - vd / potential
+    t1 = across * across + 0.005
+    factor = t1 ** (grading / 2)
+    current = saturation * (rising - 1) * factor
+    conductance = saturation * rising / vte * factor - current * grading * across * t1 ** (grading / 2 - 1)
+    return current, conductance
 
 
 @kernel

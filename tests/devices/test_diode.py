@@ -41,6 +41,29 @@ CARDS = {
         27.0,
     ),
     "forward knee": ({"IS": 1e-12, "IKF": 1e-3, "TT": 1e-9, "CJO": 1e-12, "N": 1.2}, {}, 50.0),
+    "recombination": (
+        {
+            "IS": 2.5e-9,
+            "N": 1.8,
+            "ISR": 1.5e-9,
+            "NR": 2.0,
+            "RS": 0.55,
+            "CJO": 4e-12,
+            "M": 0.33,
+            "VJ": 0.5,
+            "IKF": 0.04,
+            "TT": 1.1e-8,
+            "BV": 100,
+            "IBV": 1e-4,
+        },
+        {},
+        27.0,
+    ),  # fmt: skip
+    "recombination hot": (
+        {"IS": 1e-14, "ISR": 2e-12, "NR": 1.7, "M": 0.5, "VJ": 0.8, "CJO": 2e-12, "TT": 2e-9, "EG": 1.2, "XTI": 2.0},
+        {"area": 2.0, "m": 3.0},
+        70.0,
+    ),
 }
 
 
@@ -104,7 +127,10 @@ def test_series_resistance_is_rs_over_area_and_m():
 
 @pytest.mark.parametrize("name", CARDS)
 def test_conductance_and_capacitance_are_the_derivatives(name):
-    card, instance, _ = _build(name)
+    # with ISR, ngspice's conductance is not its current's derivative but where M = 0 (`diode._recombination`);
+    # test_diode_vectors_match_ngspice holds it to ngspice's at any M
+    model, instance, temp = CARDS[name]
+    card = resolve_model("D", {**model, "M": 0.0} if "ISR" in model else model, temp=temp)
     volts = _voltages(CARDS[name][0])
     devices = diode.build([card] * len(volts), **instance)
     edges = np.concatenate([[-devices.breakdown[0], -3 * devices.vte[0], devices.depletion[0][0]]])

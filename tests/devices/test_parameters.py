@@ -43,8 +43,8 @@ def test_an_ignored_parameter_warns_and_an_unsupported_one_is_an_error():
 
 
 def test_an_unsupported_parameter_at_its_inert_value_is_accepted():
-    assert resolve_model("D", {"JTUN": 0.0, "JSW": 0, "ISR": 0.0}).issues == ()
-    assert _issues(resolve_model("D", {"ISR": 1e-14})) == {("ISR", "error")}  # ngspice adds it once given
+    assert resolve_model("D", {"JTUN": 0.0, "JSW": 0}).issues == ()
+    assert _issues(resolve_model("D", {"JTUN": 1e-14})) == {("JTUN", "error")}
 
 
 def test_temperature_coefficients_matter_only_away_from_tnom():
