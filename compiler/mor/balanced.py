@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as la
 
+from .gramians import gramian_factors
 from .projection import DenseStateSpace
 
 __all__ = ["BalancedTruncation", "balance", "pair_scales", "Unstable", "BALANCED_LIMIT"]
@@ -23,13 +24,6 @@ class Unstable(ValueError):
     def __init__(self, pole: complex):
         super().__init__(f"the model has a pole at {pole:.6g} rad/s, not in the open left half-plane")
         self.pole = pole
-
-
-def _factor(gramian: np.ndarray) -> np.ndarray:
-    """L with L L^T = the symmetric positive semidefinite part of ``gramian`` (eigenvalues below 0 dropped)."""
-    values, vectors = np.linalg.eigh(0.5 * (gramian + gramian.T))
-    keep = values > 0
-    return vectors[:, keep] * np.sqrt(values[keep])
 
 
 @dataclass(frozen=True, eq=False)
@@ -70,8 +64,8 @@ class BalancedTruncation:
         return int(np.count_nonzero(self.hankel > _NEGLIGIBLE * top)) if top > 0 else 0
 
     def bound(self, order: int) -> float:
-        """2 x the sum of the Hankel singular values beyond ``order``."""
-        return float(2.0 * self.hankel[order:].sum())
+        """2 x the sum of the Hankel singular values beyond ``order`` (beyond ``rank``, where ``model`` stops)."""
+        return float(2.0 * self.hankel[min(order, self.rank) :].sum())
 
     def pair_bounds(self, order: int) -> np.ndarray:
         """(p, m): the bound on max |H_ij(jw) - Hr_ij(jw)| of each pair, in its own units."""
@@ -110,11 +104,17 @@ def balance(
 ) -> BalancedTruncation:
     """The balancing of a stable ``system`` (inputs and outputs scaled as given) by the square-root method.
 
-    The Gramians are solved with A balanced (LAPACK's ``gebal``, a diagonal
-    similarity): the Lyapunov solver's roundoff is relative to the norm of A,
-    which states in different units (a capacitor's volts beside an inductor's
-    amperes) can inflate by decades, until the smallest Hankel singular
-    values, and so the error bound, lose digits.
+    The Gramians' Cholesky factors come from Hammarling's method
+    (`gramians.gramian_factors`), never from the Gramians themselves: a
+    factor read off a solved Gramian is accurate only to sqrt(eps) of its
+    largest direction, and a direction whose eigenvalue is below eps of the
+    largest comes out at or below zero, its Hankel singular value lost to the
+    model and to the error bound (BUGS.md #17). They are solved
+    with A balanced (LAPACK's ``gebal``, a diagonal similarity): the solver's
+    roundoff is relative to the norm of A, which states in different units
+    (a capacitor's volts beside an inductor's amperes) can inflate by
+    decades, until the smallest Hankel singular values, and so the error
+    bound, lose digits.
 
     Raises
     ------
@@ -135,11 +135,7 @@ def balance(
     Bs, Cs = B / s[None, :], C / r[:, None]
     _, (scale, _) = la.matrix_balance(A, permute=False, separate=True)  # A~ = S^-1 A S, B~ = S^-1 B, C~ = C S
     As, Bs, Cs = A * (scale[None, :] / scale[:, None]), Bs / scale[:, None], Cs * scale[None, :]
-    P = la.solve_continuous_lyapunov(As, -Bs @ Bs.T)
-    Q = la.solve_continuous_lyapunov(As.T, -Cs.T @ Cs)
-    Lp, Lq = _factor(P), _factor(Q)
-    if min(Lp.shape[1], Lq.shape[1]) == 0:  # nothing reaches the outputs
-        return BalancedTruncation(system, np.zeros(0), np.zeros((n, 0)), np.zeros((n, 0)), s, r)
+    Lp, Lq = gramian_factors(As, Bs, Cs)
     U, hankel, Vt = np.linalg.svd(Lq.T @ Lp, full_matrices=False)
     # back to the states' own units: W^T A~ T = (S^-1 W)^T A (S T)
     return BalancedTruncation(system, hankel, (Lq @ U) / scale[:, None], (Lp @ Vt.T) * scale[:, None], s, r)
