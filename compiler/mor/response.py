@@ -16,16 +16,24 @@ def _modal(A, B, C, s) -> np.ndarray | None:
     """Sum over the modes, C x_i (y_i^H B) / (s - p_i); None when the eigenvectors are ill-conditioned.
 
     A mode with no residue adds nothing, even at its own pole (a hidden mode
-    on the grid is no peak).
+    on the grid is no peak): on a point of ``s``, a mode whose residue is at
+    most 1e-14 of the largest is left out. Elsewhere a mode is judged by its
+    largest term on ``s``, |residue| / |s - p|, against the largest of the
+    others': its residue alone would hide a slow mode beside fast ones (a
+    residue 1.5e-17 of the largest, at -171 rad/s beside -4.6e8, is 8e-13 of
+    the response at DC).
     """
     poles, X = np.linalg.eig(A)
     if np.linalg.cond(X) > _MODAL_CONDITION:
         return None
     left, right = C @ X, np.linalg.solve(X, B)
     strength = np.abs(left).max(axis=0, initial=0.0) * np.abs(right).max(axis=1, initial=0.0)
-    hidden = strength <= 1e-14 * strength.max(initial=0.0)
     with np.errstate(divide="ignore", invalid="ignore"):
         weights = 1.0 / (s[:, None] - poles[None, :])
+        term = strength * np.abs(weights).max(axis=0)  # not finite on the grid
+    on_grid = ~np.all(np.isfinite(weights), axis=0)
+    faint = term <= 1e-14 * term[~on_grid].max(initial=0.0)
+    hidden = np.where(on_grid, strength <= 1e-14 * strength.max(initial=0.0), faint)
     weights[:, hidden] = 0.0
     return np.einsum("pn,kn,nm->kpm", left, weights, right)
 
