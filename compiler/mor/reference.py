@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg as la
 import scipy.sparse.linalg as spla
 
 from .banded import banded_pencil
@@ -47,15 +49,22 @@ def _outputs(system: MnaSystem, s: complex, X: np.ndarray) -> np.ndarray:
 
 
 def _dense(system: MnaSystem, s: np.ndarray) -> np.ndarray:
+    """H at each of ``s`` by a dense LU with a step of refinement (`_refined`): without it, coupled coils'
+    matrix at 5.2 GHz (condition number 4e11) read an output 1.2e-9 of its scale off its 40-digit value."""
     E, A = system.E.toarray(), system.A.toarray()
     H = np.empty((s.size, *system.D.shape), dtype=complex)
     C, F = system.C.toarray(), system.F.toarray()
     for k, point in enumerate(s):
-        try:
-            X = np.linalg.solve(point * E - A, system.B)
-            H[k] = C @ X + point * (F @ X) + system.D
-        except np.linalg.LinAlgError:  # a pole on the grid
-            H[k] = np.inf
+        M = point * E - A
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", la.LinAlgWarning)
+            try:
+                factors = la.lu_factor(M, check_finite=False)
+            except (la.LinAlgWarning, np.linalg.LinAlgError):  # a pole on the grid
+                H[k] = np.inf
+                continue
+        X = _refined(system, point, lambda rhs, f=factors: la.lu_solve(f, rhs, check_finite=False))
+        H[k] = C @ X + point * (F @ X) + system.D
     return H
 
 
@@ -140,7 +149,7 @@ def _shifted(system: MnaSystem, omega: np.ndarray, H: np.ndarray) -> tuple[float
 def full_response(system: MnaSystem, omega: np.ndarray, *, dc: ShiftedPencil | None = None) -> FullResponse:
     """The full model's response at ``s = j omega`` [rad/s].
 
-    Small systems are solved densely; narrow bands (a ladder, once in
+    Small systems are solved densely, narrow bands (a ladder, once in
     Cuthill-McKee order) by LAPACK's banded LU, and mid-sized systems by a
     sparse LU, at each frequency, each with a step of iterative refinement.
     Large ones by shifted block GMRES: one real-shift LU of ``sigma E - A``

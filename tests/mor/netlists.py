@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["rc_ladder", "rc_mesh", "rlc_line", "ladder_response"]
+__all__ = ["rc_ladder", "rc_mesh", "rlc_line", "ladder_response", "LOST_DIRECTION"]
 
 
 def rc_ladder(sections: int, *, r: float = 1e3, c: float = 1e-9, source: str = "V1 n0 0 AC 1") -> str:
@@ -60,3 +60,32 @@ def rlc_line(sections: int, *, r: float = 0.1, l: float = 1e-6, c: float = 1e-9,
         cards += [f"L{k} n{k} m{k} {l:g}", f"R{k} m{k} n{k + 1} {r:g}", f"C{k} n{k + 1} 0 {c:g}"]
     cards.append(f"Rload n{sections} 0 {load:g}")
     return "\n".join([f"RLC line of {sections} sections", *cards, f".save v(n{sections})", ".end", ""])
+
+
+#: 4 states (coupled coils, E and G sources) with poles from -171 to -4.6e8 rad/s and Hankel singular values down to
+#: 3.9e-11 of the largest from V1 to v(n3) (BUGS.md #17)
+LOST_DIRECTION = """lost direction
+R1 0 5 1440.0
+R2 5 6 38000.0
+R3 3 6 6890.0
+R4 4 0 6810.0
+R5 1 3 96400.0
+R6 2 1 1530.0
+V1 2 0 DC 0.0 AC 1.0
+C1 3 1 9.08e-07
+V2 4 2 DC -0.342
+R7 6 1 37800.0
+L1 6 2 8.03e-05
+R8 0 5 4140.0
+R9 6 n1 2760.0
+V3 n1 0 DC -0.927
+E1 n2 5 3 2 0.274
+R10 0 n2 646.0
+L2 1 4 0.00023
+V4 5 4 DC -0.579
+R11 1 n3 42300.0
+L3 n3 4 9.48e-05
+G1 3 2 4 0 -9.33e-05
+K1 L2 L1 0.664
+.end
+"""

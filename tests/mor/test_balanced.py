@@ -16,9 +16,10 @@ from hypothesis import strategies as st
 
 import netc
 from netc.compiler.lti.rounding import elimination_term
-from netc.compiler.mor.balanced import pair_scales
+from netc.compiler.mor.balanced import balance, pair_scales
+from netc.compiler.mor.projection import DenseStateSpace
 from netc.compiler.mor.response import frequency_response
-from tests.mor.netlists import rc_ladder
+from tests.mor.netlists import LOST_DIRECTION, rc_ladder
 from tests.support import dense_mna
 from tests.support.circuits import Part, circuits
 
@@ -51,42 +52,50 @@ def test_the_error_is_within_twice_the_discarded_hankel_singular_values(circuit,
     assert reduction.accuracy.absolute <= allowed
 
 
-#: 4 states and 3 Hankel singular values: the Gramians' eigen-decomposition drops a direction whose eigenvalue
-#: came out at or below zero, so the full-rank model (bound 0) is 3.4e-9 off (BUGS.md #17; random profile, seed
-#: 3226921706)
-LOST_DIRECTION = """lost direction
-R1 0 5 1440.0
-R2 5 6 38000.0
-R3 3 6 6890.0
-R4 4 0 6810.0
-R5 1 3 96400.0
-R6 2 1 1530.0
-V1 2 0 DC 0.0 AC 1.0
-C1 3 1 9.08e-07
-V2 4 2 DC -0.342
-R7 6 1 37800.0
-L1 6 2 8.03e-05
-R8 0 5 4140.0
-R9 6 n1 2760.0
-V3 n1 0 DC -0.927
-E1 n2 5 3 2 0.274
-R10 0 n2 646.0
-L2 1 4 0.00023
-V4 5 4 DC -0.579
-R11 1 n3 42300.0
-L3 n3 4 9.48e-05
-G1 3 2 4 0 -9.33e-05
-K1 L2 L1 0.664
+def test_the_model_of_full_balanced_rank_is_within_its_bound():
+    # LOST_DIRECTION has 4 Hankel singular values, the last 3.9e-11 of the first: the Gramians' eigen-decomposition
+    # dropped that direction, the grid's reference (dense solves without refinement) read v(n3) 3.4e-9 off at 5.2
+    # GHz, and the modal response hid the slow mode that carries it (BUGS.md #17; random profile, seed 3226921706)
+    reduction = netc.reduce(netc.parse(LOST_DIRECTION), order=4, method="balanced", inputs=["V1"], outputs=["v(n3)"])
+    # in 50-digit arithmetic (Lyapunov equations by their Kronecker form, mpmath) on the compiled model: the
+    # factors keep the smallest value to about 2e-11 of the largest (it varies so with A's diagonal scaling)
+    expected = [1.03785835011451e-2, 1.31088000703269e-3, 2.51155826776234e-4, 3.99968635833534e-13]
+    assert reduction.hankel.size == 4 and reduction.model.shape[0] == 4
+    np.testing.assert_allclose(reduction.hankel[:3], expected[:3], rtol=1e-9)
+    assert abs(reduction.hankel[3] - expected[3]) <= 1e-10 * expected[0]
+    assert reduction.accuracy.absolute <= reduction.error_bound + 1e-14 * max(e.peak for e in reduction.accuracy.pairs)
+
+
+#: 4 states with poles -1.5e8 to -2973 rad/s, from V1, V2 and I1 to v(6), v(n1) and i(R1): sigma_4 is 3.0e-9 of sigma_1,
+#: its Gramian directions below eps of their largest; eigh of the solved Gramians lost it, and the order-4 model
+#: was 3.5e-6 off v(n1)/I1 against a bound of 0 (BUGS.md #17; random profile, seed 614219126)
+FAINT_DIRECTION = """faint direction
+R1 6 0 1850.0
+R2 4 6 3650.0
+R3 0 5 322.0
+R4 3 4 961.0
+R5 6 2 101.0
+R6 1 6 115.0
+V1 6 0 DC 0.0 AC 1.0
+L1 4 5 1.01e-05
+L2 2 4 1.53e-05
+C1 0 3 2.67e-07
+V2 6 1 DC -0.835
+I1 1 4 DC -0.000168
+R7 3 n1 20800.0
+C2 n1 0 1.29e-08
+R8 0 3 54400.0
 .end
 """
 
 
-@pytest.mark.xfail(
-    strict=True, reason="BUGS.md #17: a Gramian direction dropped, the full-rank model off its bound of 0"
-)
-def test_the_model_of_full_balanced_rank_is_within_its_bound():
-    reduction = netc.reduce(netc.parse(LOST_DIRECTION), order=4, method="balanced", inputs=["V1"], outputs=["v(n3)"])
-    assert reduction.accuracy.absolute <= reduction.error_bound + 1e-12 * max(e.peak for e in reduction.accuracy.pairs)
+def test_hankel_singular_values_far_below_the_largest_keep_their_digits():
+    outputs = ["v(6)", "v(n1)", "i(R1)"]
+    A, B, C, D = netc.compile(netc.parse(FAINT_DIRECTION), outputs=outputs).dense()
+    # in 50-digit arithmetic (Kronecker form, mpmath), unscaled
+    expected = [44.2855658797445, 7.33840829679968, 1.71080760815101e-6, 1.3228068608697e-7]
+    np.testing.assert_allclose(balance(DenseStateSpace(A, B, C, D)).hankel, expected, rtol=1e-9)
+    _assert_pairs_within_bounds(FAINT_DIRECTION, outputs, 4, 1 / 2973.0)
 
 
 #: found by the random profile: its states' units spread the Gramians' entries over eight decades, so that

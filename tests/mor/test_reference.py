@@ -9,7 +9,7 @@ import netc
 from netc.compiler.mor import reference
 from netc.compiler.mor.reference import full_response
 from netc.compiler.mor.system import mna_system
-from tests.mor.netlists import ladder_response, rc_ladder, rc_mesh, rlc_line
+from tests.mor.netlists import LOST_DIRECTION, ladder_response, rc_ladder, rc_mesh, rlc_line
 
 
 def _system(text: str):
@@ -80,3 +80,21 @@ def test_refinement_recovers_the_far_end_of_a_long_ladder():
     found = full_response(system, 2 * np.pi * f)
     assert "banded" in found.method
     np.testing.assert_allclose(found.H[:, 0, 0], ladder_response(10_000, f), rtol=0, atol=1e-12)
+
+
+def test_the_dense_solves_are_refined_where_the_matrix_is_ill_conditioned():
+    # at 5.19 GHz LOST_DIRECTION's s E - A has a condition number of 4e11: an unrefined LU read v(n3) 1.2e-9 off
+    import mpmath as mp
+
+    circuit = netc.parse(LOST_DIRECTION)
+    descriptor = netc.descriptor(circuit, outputs=["v(n3)"])
+    system = mna_system(circuit, descriptor)
+    assert system.size <= reference.DENSE_UNKNOWNS
+    omega = 2 * np.pi * np.array([1e8, 5.19e9, 1e11])
+    H = full_response(system, omega).H
+    mp.mp.dps = 40
+    E, A, C, F = (x.toarray() for x in (system.E, system.A, system.C, system.F))
+    for w, h in zip(omega, H, strict=True):
+        x = mp.inverse(mp.matrix((1j * w * E - A).tolist())) * mp.matrix(system.B.tolist())
+        exact = np.array((mp.matrix((C + 1j * w * F).tolist()) * x).tolist(), dtype=complex) + system.D
+        np.testing.assert_allclose(h, exact, rtol=0, atol=1e-15)
