@@ -2,12 +2,13 @@
 
 The responses compared against the bound come from the textbook dense MNA
 (:mod:`tests.support.dense_mna`) on a grid of the test's own, finer than the
-reduction's; the Hankel singular values from sqrt(eig(P Q)) with P and Q
-solved here by scipy.
+reduction's; the Hankel singular values from 50-digit solutions of the
+Lyapunov equations (mpmath).
 """
 
 from __future__ import annotations
 
+import mpmath as mp
 import numpy as np
 import pytest
 import scipy.linalg as la
@@ -132,16 +133,30 @@ def test_the_bound_holds_where_it_is_attained_on_a_model_whose_states_units_spre
     assert abs(full - reduced) <= reduction.error_bound * (1 + ROUNDOFF)
 
 
+def _hankel_in_50_digits(A, B, C) -> np.ndarray:
+    """The Hankel singular values of a diagonalizable (A, B, C) in 50-digit arithmetic (mpmath), in modal form:
+    with A = V diag(l) V^-1, b = V^-1 B and c = C V, P = V X V^H and Q = V^-H Y V^-1 for X_ij = -(b b^H)_ij /
+    (l_i + conj l_j) and Y_ij = -(c^H c)_ij / (conj l_i + l_j), so that sigma^2 = eig(P Q) = eig(X Y)."""
+    mp.mp.dps = 50
+    poles, V = mp.eig(mp.matrix(A.tolist()))
+    b, c = mp.inverse(V) * mp.matrix(B.tolist()), mp.matrix(C.tolist()) * V
+    n = len(poles)
+    X, Y = mp.matrix(n, n), mp.matrix(n, n)
+    for i in range(n):
+        for j in range(n):
+            X[i, j] = -mp.fsum(b[i, k] * mp.conj(b[j, k]) for k in range(b.cols)) / (poles[i] + mp.conj(poles[j]))
+            Y[i, j] = -mp.fsum(mp.conj(c[k, i]) * c[k, j] for k in range(c.rows)) / (mp.conj(poles[i]) + poles[j])
+    squares = mp.eig(X * Y, left=False, right=False)
+    return np.array(sorted((float(mp.sqrt(abs(mp.re(e)))) for e in squares), reverse=True))
+
+
 def test_the_hankel_singular_values_are_those_of_the_compiled_model_and_the_truncation_is_balanced():
     circuit = netc.parse(rc_ladder(12))
     reduction = netc.reduce(circuit, order=4, method="balanced")
     A, B, C, _ = netc.compile(circuit, outputs=["v(n12)"]).dense()
-    P = la.solve_continuous_lyapunov(A, -B @ B.T)
-    Q = la.solve_continuous_lyapunov(A.T, -C.T @ C)
-    expected = np.sort(np.sqrt(np.abs(np.linalg.eigvals(P @ Q))))[::-1]
-    # eig(P Q) loses the values below ~1e-7 of the largest to roundoff: compare those above 1e-4 of it
-    leading = expected > 1e-4 * expected[0]
-    np.testing.assert_allclose(reduction.hankel[leading], expected[leading], rtol=1e-6)
+    # all twelve, down to 1.5e-13 of the largest, each to 1e-6 of itself (6.3e-8 at worst; the eigen-decomposition
+    # of solved Gramians had those below 1e-8 of the largest 2e-4 to 0.7 of themselves off)
+    np.testing.assert_allclose(reduction.hankel, _hankel_in_50_digits(A, B, C), rtol=1e-6)
     assert reduction.error_bound == pytest.approx(2 * reduction.hankel[4:].sum(), rel=1e-12)
     assert reduction.full_states == 12
     # a truncated balanced model is balanced: both of its Gramians are diag(sigma_1 .. sigma_4)
