@@ -76,9 +76,11 @@ def remove_input_derivatives(realization: Realization, rate: float, *, rtol: flo
         scale are rounding noise and are set to zero
     """
     A, C = realization.A, realization.C
-    n = A.shape[0]
-    B_scale = np.abs(realization.B[0]).max(initial=0.0) + (np.abs(A).max(initial=0.0) if n else 0.0)
-    B_terms = _clean(list(realization.B), np.full(realization.B[0].shape, max(B_scale, 1e-300)), rate, rtol=rtol)
+    # each state's equation at its own size: the rounding of a row comes from that row's terms, and a slow
+    # state's derivative terms judged by the fastest row's were zeroed (BUGS.md #16: 2e-5 of an output's scale)
+    B_scale = np.abs(realization.B[0]).max(axis=1, initial=0.0) + np.abs(A).max(axis=1, initial=0.0)
+    B_scale = np.broadcast_to(np.maximum(B_scale, 1e-300)[:, None], realization.B[0].shape)
+    B_terms = _clean(list(realization.B), B_scale, rate, rtol=rtol)
     order = max(len(B_terms), len(realization.D))
     B_terms = _pad(B_terms, order)
     shifts = [np.zeros_like(B_terms[0]) for _ in range(order + 1)]  # shifts[k] = G_k, G_0 unused
