@@ -40,6 +40,11 @@ __all__ = ["operating_point", "operating_unknowns", "BiasPoint", "DeviceBias", "
 
 _POLISH = 8  # plain Newton iterations after SPICE's convergence, at most
 _BALANCE = 1e-6  # each equation's accepted imbalance, relative to its terms
+#: from this many unknowns a dense system's Newton matrices are refactored in a fixed order where it beats dense
+#: elimination (`LinearSolver.fixed_order`): finding the order costs about 0.25 ms, what a few dozen iterations
+#: save on a chain of 50 stages (54 unknowns: 3 against 30 us a solve), and more than a small circuit's whole
+#: operating point (10 unknowns: 0.2 ms, its solves a microsecond each)
+_FIXED_ORDER_SIZE = 32
 
 
 def operating_point(system: NonlinearSystem, *, compiled: bool = True) -> BiasPoint:
@@ -82,7 +87,7 @@ def _solve(system: NonlinearSystem, compiled: bool):
     refused = structurally_singular(system)
     if refused is not None:
         raise refused
-    solver = LinearSolver(system.pattern)
+    solver = LinearSolver(system.pattern, fixed_order=system.size >= _FIXED_ORDER_SIZE)
     found = search(system, solver=solver, compiled=compiled)
     if found.converged:
         last = found.attempts[-1].last

@@ -8,8 +8,9 @@ stepping's levels included), back in Python only to test an iterate's
 balance (`netc.solvers.newton.balance`) at the circuit itself once SPICE's
 tests pass; a homotopy level's balance is tested in the same compiled call,
 its sums in another order (so equal to rounding). A dense system is solved by
-the same Gaussian elimination, so both give the same `Outcome` and iterates
-to the last bit. A sparse one is factored in the
+the same solves (the solver's fixed order where it beats dense
+elimination, else Gaussian elimination: `LinearSolver.solve`), so both
+give the same `Outcome` and iterates to the last bit. A sparse one is factored in the
 fixed pivot order SuperLU finds for the first Newton matrix
 (`netc.solvers.newton.refactor`, as ngspice refactors), which differs from
 SuperLU's own factors by rounding; a run whose matrix that order cannot
@@ -121,7 +122,7 @@ class CompiledIteration:
         scratch = tuple(outputs(group) for group in system.groups)  # the evaluations of balance tests
         linear = tuple(np.ascontiguousarray(part) for part in system.conductance)
         self._balance = (scratch, (system.pattern.rows, system.pattern.cols), linear, system.voltages, floor)
-        self._order: Refactor | bool | None = None  # a sparse system's pivot order; False: dense, or SuperLU failed
+        self._order: Refactor | bool | None = None  # the fixed pivot order; False: none (dense elimination, SuperLU)
         empty = np.zeros(0, dtype=np.int64)
         self._no_order = (empty, empty, empty, empty, empty, empty, np.zeros(0), np.zeros(0))
 
@@ -140,9 +141,9 @@ class CompiledIteration:
         works, outs = self._works(state), tuple(outputs(group) for group in system.groups)
         fresh = state.controls[0] is None
         if self._order is None:
-            self._order = (not dense and self._first_order(state, base_data, base_rhs, mode, fresh, gmin,
-                                                           diagonal)) or False  # fmt: skip
-            self.solver.sparse_order = self._order or None  # the polish refactors in it too
+            self._order = self._first_order(state, base_data, base_rhs, mode, fresh, gmin, diagonal) or False
+            if not dense:
+                self.solver.sparse_order = self._order or None  # the polish refactors in it too
         if not dense and not self._order:
             return iterate(system, state, mode=mode, limit=limit, solver=self.solver, factor=factor,
                            diagonal=diagonal, gmin=gmin)  # fmt: skip
@@ -205,13 +206,18 @@ class CompiledIteration:
             state.controls[k], state.evaluations[k] = out[0], evaluation(group, out)
 
     def _first_order(self, state, base_data, base_rhs, mode, fresh, gmin, diagonal) -> Refactor | None:
-        """The fixed pivot order SuperLU finds for the first Newton matrix of this run.
+        """The fixed pivot order SuperLU finds for the first Newton matrix of this run: a sparse system's,
+        and a dense one's where the solver has one and it beats dense elimination
+        (`LinearSolver.fixed_order`, which `iterate`'s solves use alike).
 
         `kernels.dc_newton` without an order loads that matrix and returns
         it, from copies of the run's ``work`` and fresh outputs (the run
         itself then starts from ``state`` untouched): the same kernel as the
         iterations', so no other is loaded.
         """
+        dense = self.system.pattern.dense
+        if dense and not self.solver.fixes_order:
+            return None
         x = np.ascontiguousarray(state.x, dtype=float)
         outs = tuple(outputs(group) for group in self.system.groups)
         _, data, _, _, _, outcome = kernels.dc_newton(
@@ -220,7 +226,9 @@ class CompiledIteration:
             self.system.options.reltol, self.system.options.abstol, self._tolerance, _MODES[mode], fresh, False, 0,
             1, False, self._balance,
         )  # fmt: skip
-        return Refactor.ordered(self.system.pattern, data) if outcome == kernels.FIRST_MATRIX else None
+        if outcome != kernels.FIRST_MATRIX:
+            return None
+        return self.solver.fixed_order(data) if dense else Refactor.ordered(self.system.pattern, data)
 
     def _limited(self, outs) -> list[str]:
         """The devices whose step the last load limited."""

@@ -206,11 +206,12 @@ def dc_newton(groups, works, outs, base_data, base_rhs, lu, dense, scratch, plac
     evaluated yet (its first guess then), ``extra_pass`` and ``iterations``
     the run's so far (it resumes after a `CANDIDATE`). ``nodesets`` is
     ``(rows, zeros, diagonal, holds, values)``, held in INITJCT and
-    INITFIX. The solve is `netc.solvers.newton.linear.dense_solve` for a
-    ``dense`` system, else `netc.solvers.newton.refactor.factor_solve` in
-    the fixed order ``lu``; a sparse system with an empty ``lu`` (no order
-    yet) returns its first Newton matrix, before the ``.nodeset`` holds, for
-    its caller to order (so that no other kernel is loaded to build it). An iterate that passes ngspice's tests in
+    INITFIX. The solve is `netc.solvers.newton.refactor.factor_solve` in the
+    fixed order ``lu``, and for a ``dense`` system without one (or where it
+    cannot pivot) `netc.solvers.newton.linear.dense_solve`; a sparse system
+    with an empty ``lu`` (no order yet) returns its first Newton matrix, the
+    ``.nodeset`` holds in it, for its caller to order (so that no other
+    kernel is loaded to build it). An iterate that passes ngspice's tests in
     INITFLOAT has its balance tested here (`dc_imbalance`, ``balance`` its
     ``(outs, pattern, linear, voltages, floor)``) unless the equations are
     the circuit's own (``exact``), whose test the caller makes.
@@ -227,16 +228,19 @@ def dc_newton(groups, works, outs, base_data, base_rhs, lu, dense, scratch, plac
         first = mode == INITJCT or (fresh and iterations == 0)
         data, rhs, limited = dc_load(groups, works, outs, base_data, base_rhs, gmin, first, mode == INITFIX,
                                      diagonal, diagonal_slots)  # fmt: skip
-        if not dense and lu[0].shape[0] == 0:
-            return x, data, iterations, mode, extra_pass, FIRST_MATRIX
         if nodesets[0].shape[0] and mode != INITFLOAT:
             _hold_nodesets(data, rhs, nodesets[0], nodesets[1], nodesets[2], nodesets[3], nodesets[4], factor)
+        if not dense and lu[0].shape[0] == 0:
+            return x, data, iterations, mode, extra_pass, FIRST_MATRIX
         iterations += 1
         solved = False
         if dense:
-            new, outcome = dense_solve(scratch, places, data, rhs)
-            if outcome != SOLVED:
-                return x, new, iterations, mode, extra_pass, outcome
+            if lu[0].shape[0]:  # the fixed order, where it beats dense elimination
+                new, solved = factor_solve(lu, data, rhs)
+            if not solved:
+                new, outcome = dense_solve(scratch, places, data, rhs)
+                if outcome != SOLVED:
+                    return x, new, iterations, mode, extra_pass, outcome
         else:
             new, solved = factor_solve(lu, data, rhs)
             if not solved:

@@ -93,13 +93,19 @@ class LinearSolver:
         less than dense elimination (`Refactor.beats_dense`: a banded chain
         of stages, not a matrix that fills in); found once, kept for every
         later matrix. A transient's Newton matrices, thousands on one
-        pattern, are solved so, by the compiled iteration and the Python
-        one alike (`netc.solvers.ntran`).
+        pattern, are solved so, and the operating point's, by the compiled
+        iterations and the Python ones alike (`netc.solvers.ntran`,
+        `netc.solvers.newton`).
         """
         if self._fixed is None:
             order = Refactor.ordered(self.pattern, data)
             self._fixed = order if order is not None and order.beats_dense() else False
         return self._fixed or None
+
+    @property
+    def fixes_order(self) -> bool:
+        """Whether a dense pattern's matrices may be refactored in a `fixed_order` (not yet refused)."""
+        return self._fixed is not False
 
     def solve(self, data: np.ndarray, rhs: np.ndarray) -> np.ndarray:
         """The solution of the matrix with ``data`` on the pattern times x = ``rhs``.
@@ -244,6 +250,8 @@ def _eliminate(a, x, threshold):
         for j in range(k, n):
             largest_u = max(largest_u, abs(a[k, j]))
         for i in range(k + 1, n):
+            if a[i, k] == 0.0:  # no multiplier to make (a circuit's rows are sparse): skip its division too
+                continue
             factor = a[i, k] / a[k, k]
             if factor != 0.0:
                 for j in range(k + 1, n):
