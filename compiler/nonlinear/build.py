@@ -81,6 +81,7 @@ def build_system(circuit: Circuit, *, options: Options | None = None) -> Nonline
         _series(stamp, kind, params, nodes)
     behavioural = _behavioural(circuit, index, stamp)
     rows, cols, values = _triplets(stamp.G)
+    capacitance = _triplets(stamp.C)
     excitation = np.zeros((size, len(index.sources)))
     for r, c, v in stamp.b:
         keep = r >= 0
@@ -100,6 +101,8 @@ def build_system(circuit: Circuit, *, options: Options | None = None) -> Nonline
         u=np.array([s.dc for s in index.sources], dtype=float),
         conductance=(rows, cols, values),
         excitation=excitation,
+        capacitance=capacitance,
+        index=index,
         groups=tuple(groups),
         behavioural=tuple(behavioural),
         nodesets=nodesets,

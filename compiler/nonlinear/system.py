@@ -15,12 +15,13 @@ system Newton's method solves (`NonlinearSystem.linearized`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
 
+from netc.compiler.mna.unknowns import Unknowns
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import Diagnostic
 
@@ -99,6 +100,12 @@ class NonlinearSystem:
         The linear part G as (rows, cols, values) triplets (ground dropped).
     excitation : ndarray, shape (size, len(inputs))
         b: ``G x = b u`` for the linear circuit.
+    capacitance : tuple of ndarray
+        The linear part's C (capacitors' and inductors' stamps) as (rows, cols, values) triplets (ground
+        dropped): what a transient integrates (`netc.solvers.ntran.dynamics`), stamped once with G.
+    index : Unknowns
+        The linear MNA's numbering of the circuit: its unknowns are the first ``index.size``, its
+        sources ``inputs`` (a transient's sources and outputs are read from it).
     groups : tuple of DeviceGroup
         Per device kind present: diodes, BJTs, MOSFETs, JFETs.
     behavioural : tuple of BehaviouralSource
@@ -118,6 +125,8 @@ class NonlinearSystem:
     u: np.ndarray
     conductance: tuple[np.ndarray, np.ndarray, np.ndarray]
     excitation: np.ndarray
+    capacitance: tuple[np.ndarray, np.ndarray, np.ndarray]
+    index: Unknowns
     groups: tuple[DeviceGroup, ...]
     behavioural: tuple[BehaviouralSource, ...]
     nodesets: dict[int, float]
@@ -170,6 +179,15 @@ class NonlinearSystem:
         """The slots of the node rows' diagonal (where GMIN stepping adds its conductance)."""
         diagonal = np.flatnonzero(self.voltages)
         return self.pattern.slots(diagonal, diagonal)
+
+    def with_inputs(self, u: np.ndarray) -> NonlinearSystem:
+        """This system with the independent sources at ``u``; what does not depend on them (the pattern, the
+        linear part's data, the places of the stamps), once built, is shared, not built again."""
+        moved = replace(self, u=np.asarray(u, dtype=float))
+        for name in _STRUCTURE:
+            if name in self.__dict__:
+                moved.__dict__[name] = self.__dict__[name]
+        return moved
 
     def sources(self, factor: float = 1.0) -> np.ndarray:
         """b u with every independent source scaled by ``factor`` (ngspice's source stepping)."""
@@ -254,3 +272,7 @@ class NonlinearSystem:
     def charges(self, x: np.ndarray) -> list[np.ndarray]:
         """Per group, the (N, Q) charge on each charge branch at ``x`` [C]."""
         return [ev.charge for ev in self.evaluations(x)]
+
+
+#: `NonlinearSystem`'s cached structure, the same at any source values (`NonlinearSystem.with_inputs`)
+_STRUCTURE = ("pattern", "linear_data", "group_places", "_behavioural_slots", "diagonal_slots")

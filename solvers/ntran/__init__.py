@@ -38,10 +38,10 @@ ngspice 39, ``src/spicelib/analysis/dctran.c``, ``cktterr.c``, ``src/maths/ni/ni
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import NamedTuple
 
 import numpy as np
 
-from netc.compiler.mna.unknowns import Unknowns
 from netc.compiler.nonlinear import build_system
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError
@@ -53,10 +53,11 @@ from .compiled_steps import integrate_compiled
 from .dynamics import Dynamics
 from .options import TranOptions, tran_options_of
 from .output import Sampler
+from .point import Point
 from .start import initial_point
 from .stepping import Trajectory, integrate
 
-__all__ = ["transient", "simulate", "TranOptions", "Trajectory"]
+__all__ = ["transient", "simulate", "begin", "integrate_from", "Begun", "TranOptions", "Trajectory"]
 
 
 def transient(circuit: Circuit, *, tstep: float, tstop: float, tstart: float = 0.0, tmax: float | None = None,
@@ -93,10 +94,50 @@ def transient(circuit: Circuit, *, tstep: float, tstop: float, tstart: float = 0
     return time, responses
 
 
+class Begun(NamedTuple):
+    """What a run integrates from (`begin`): the system's charges, the tran options, the sources' waves, the
+    sampler of the outputs, and the initial point."""
+
+    dynamics: Dynamics
+    options: TranOptions
+    signals: SourceSignals
+    sampler: Sampler
+    point: Point
+
+
+def begin(circuit: Circuit, *, grid: np.ndarray, tstep: float, tstop: float, uic: bool,
+          outputs: Sequence[str] | None = None) -> Begun:  # fmt: skip
+    """`simulate`'s set-up and initial point: the system built once, and the operating point at t = 0 (or
+    ``uic``'s state)."""
+    system = build_system(circuit)
+    options = tran_options_of(circuit)
+    dynamics = Dynamics(system)
+    signals = SourceSignals.from_sources(system.index.sources, tstep=tstep, tstop=tstop)
+    sampler = Sampler(system, grid, outputs)
+    point = initial_point(dynamics, signals.values(np.zeros(1))[:, 0], uic=uic)
+    return Begun(dynamics, options, signals, sampler, point)
+
+
+def integrate_from(begun: Begun, *, tstep: float, tstop: float, tmax: float, compiled: bool = True,
+        compiled_steps: bool | None = None) -> tuple[np.ndarray, dict[str, np.ndarray], Trajectory]:  # fmt: skip
+    """`simulate`'s time loop from its `begin`: the grid, the responses on it, and the `Trajectory`."""
+    dynamics, options, signals, sampler, point = begun
+    if compiled and compiled_steps is not False and CompiledNewton.applies(dynamics):
+        trajectory = integrate_compiled(dynamics, signals, point, tstop=tstop, tmax=tmax, tstep=tstep,
+                                        options=options, on_step=sampler)  # fmt: skip
+    else:
+        trajectory = integrate(dynamics, signals, point, tstop=tstop, tmax=tmax, tstep=tstep, options=options,
+                               on_step=sampler, compiled=compiled)  # fmt: skip
+    if sampler.grid[0] == 0.0:
+        sampler.x[0] = point.x
+    return sampler.grid, sampler.responses(signals), trajectory
+
+
 def simulate(circuit: Circuit, *, grid: np.ndarray, tstep: float, tstop: float, tmax: float, uic: bool,
              outputs: Sequence[str] | None = None, compiled: bool = True, compiled_steps: bool | None = None,
              ) -> tuple[np.ndarray, dict[str, np.ndarray], Trajectory]:  # fmt: skip
-    """`transient` on a given grid, with the `Trajectory` of accepted points (for tests and benchmarks).
+    """`transient` on a given grid, with the `Trajectory` of accepted points (for tests and benchmarks):
+    `begin`, then `integrate_from`.
 
     ``compiled=False`` runs Newton's iterations and the step control in Python
     (`netc.solvers.ntran.stepping.integrate`); with the compiled iterations,
@@ -104,19 +145,5 @@ def simulate(circuit: Circuit, *, grid: np.ndarray, tstep: float, tstop: float, 
     compiled, `netc.solvers.ntran.compiled_steps`, where the iterations are).
     All give the same steps, to rounding.
     """
-    system = build_system(circuit)
-    options = tran_options_of(circuit)
-    dynamics = Dynamics(system)
-    sources = Unknowns(circuit, nonlinear=True).sources
-    signals = SourceSignals.from_sources(sources, tstep=tstep, tstop=tstop)
-    sampler = Sampler(system, grid, outputs)
-    start = initial_point(dynamics, signals.values(np.zeros(1))[:, 0], uic=uic)
-    if compiled and compiled_steps is not False and CompiledNewton.applies(dynamics):
-        trajectory = integrate_compiled(dynamics, signals, start, tstop=tstop, tmax=tmax, tstep=tstep,
-                                        options=options, on_step=sampler)  # fmt: skip
-    else:
-        trajectory = integrate(dynamics, signals, start, tstop=tstop, tmax=tmax, tstep=tstep, options=options,
-                               on_step=sampler, compiled=compiled)  # fmt: skip
-    if grid[0] == 0.0:
-        sampler.x[0] = start.x
-    return grid, sampler.responses(signals), trajectory
+    begun = begin(circuit, grid=grid, tstep=tstep, tstop=tstop, uic=uic, outputs=outputs)
+    return integrate_from(begun, tstep=tstep, tstop=tstop, tmax=tmax, compiled=compiled, compiled_steps=compiled_steps)

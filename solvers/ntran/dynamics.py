@@ -21,12 +21,9 @@ import numpy as np
 
 from netc.compiler.devices import Evaluation
 from netc.compiler.devices.compiled import inlined, kernel
-from netc.compiler.mna.stamps import STAMPS, Stamp
-from netc.compiler.mna.unknowns import Unknowns
 from netc.compiler.nonlinear import NonlinearSystem
 from netc.compiler.nonlinear.groups import incidence
 from netc.compiler.nonlinear.pattern import Pattern
-from netc.netlist.kinds import KIND_NAMED
 
 __all__ = ["Dynamics", "MEYER", "extend_charges", "extend_into", "integrate_meyer_into"]
 
@@ -65,33 +62,16 @@ class Dynamics:
 
     def __init__(self, system: NonlinearSystem):
         self.system = system
-        index = Unknowns(system.circuit, nonlinear=True)
-        stamp = Stamp()
-        for cls in index.kinds:
-            if not KIND_NAMED[cls.kind].nonlinear:
-                stamp.extend(STAMPS[cls.kind](index.of(cls), index))
-        import scipy.sparse as sp
-
         n = system.size
-        if stamp.C:
-            r = np.concatenate([t[0] for t in stamp.C])
-            c = np.concatenate([t[1] for t in stamp.C])
-            v = np.concatenate([t[2] for t in stamp.C]).astype(float)
-            keep = (r >= 0) & (c >= 0)
-            r, c, v = r[keep], c[keep], v[keep]
-        else:
-            r = c = np.zeros(0, dtype=np.int64)
-            v = np.zeros(0)
-        self.capacitance = sp.csr_matrix((v, (r, c)), shape=(n, n))
-        self.rows = (np.unique(r[v != 0]) if len(r) else np.zeros(0)).astype(np.int64)
+        r, c, v = system.capacitance
+        self.rows = np.unique(r[v != 0]).astype(np.int64)
         self._excitation = np.ascontiguousarray(system.excitation, dtype=float)
-        states = self.capacitance[self.rows].tocoo()  # linear states x unknowns, row by row
-        self._linear_states = (states.row.astype(np.int64), states.col.astype(np.int64), states.data, len(self.rows))
+        self._linear_states = (*_row_entries(r, c, v, self.rows, n), len(self.rows))
         base = system.pattern
         self.pattern = Pattern(n, np.concatenate([base.rows, r]), np.concatenate([base.cols, c]))
         self.static_slots = self.pattern.slots(base.rows, base.cols)
         self._linear_data = np.zeros(self.pattern.count)
-        self._linear_data[self.static_slots] = system.linearized([], [], [], x=np.zeros(n))[0]
+        self._linear_data[self.static_slots] = system.linear_data
         self._c_data = np.zeros(self.pattern.count)
         self.pattern.add(self._c_data, self.pattern.slots(r, c), v)
         self._behaviour_places = []
@@ -197,6 +177,19 @@ class Dynamics:
             valid = dev.nodes >= 0
             total += np.bincount(dev.nodes[valid], weights=node[valid], minlength=n)
         return total
+
+
+def _row_entries(r, c, v, rows, n):
+    """The entries of the n x n triplets ``(r, c, v)`` on ``rows`` (ascending), repeats summed, row by row and
+    each row's columns ascending: ``(state, col, value)``, ``state`` the entry's row's place in ``rows``."""
+    on = np.isin(r, rows)
+    keys = r[on] * n + c[on]
+    order = np.argsort(keys, kind="stable")
+    keys, values = keys[order], v[on][order]
+    first = np.flatnonzero(np.concatenate(([True], keys[1:] != keys[:-1]))) if len(keys) else np.zeros(0, np.int64)
+    summed = np.add.reduceat(values, first) if len(first) else np.zeros(0)
+    keys = keys[first]
+    return np.searchsorted(rows, keys // n).astype(np.int64), (keys % n).astype(np.int64), summed.astype(float)
 
 
 @kernel

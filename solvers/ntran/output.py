@@ -12,11 +12,9 @@ unknowns (`netc.compiler.mna.outputs`), ``x'`` the polynomial's slope and
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 
 from netc.compiler.devices.compiled import kernel
 from netc.compiler.mna.outputs import output_matrices, resolve_outputs
-from netc.compiler.mna.unknowns import Unknowns
 from netc.compiler.nonlinear import NonlinearSystem
 from netc.netlist.behavioural import BehaviouralVoltage
 from netc.netlist.diagnostics import CircuitError
@@ -33,13 +31,11 @@ class Sampler:
     def __init__(self, system: NonlinearSystem, grid: np.ndarray, outputs):
         circuit = system.circuit
         self.signals = resolve_outputs(circuit, outputs)
-        index = Unknowns(circuit, nonlinear=True)
         _refuse_device_currents(circuit, self.signals)
-        c, f, d = output_matrices(self.signals, index)
-        pad = system.size - index.size
-        self.c = sp.hstack([c, sp.csr_matrix((c.shape[0], pad))]).tocsr()
-        self.f = sp.hstack([f, sp.csr_matrix((f.shape[0], pad))]).tocsr()
-        self.d = d
+        c, f, d = output_matrices(self.signals, system.index)
+        c.resize((c.shape[0], system.size))  # the internal nodes' columns, after the MNA's: zero
+        f.resize((f.shape[0], system.size))
+        self.c, self.f, self.d = c, f, d
         self.grid = grid
         self.x = np.zeros((len(grid), system.size))
         self.slope = np.zeros((len(grid), system.size))

@@ -51,7 +51,7 @@ def initial_point(dynamics: Dynamics, u0: np.ndarray, *, uic: bool) -> Point:
 def _held_system(system: NonlinearSystem, u0: np.ndarray, held: dict[int, float]) -> NonlinearSystem:
     """The system at the sources' t = 0 values, each held node tied by 1e10 S to its voltage."""
     if not held:
-        return replace(system, u=np.asarray(u0, dtype=float))
+        return system.with_inputs(u0)
     rows = np.array(sorted(held), dtype=np.int64)
     rows_, cols_, values_ = system.conductance
     conductance = (np.concatenate([rows_, rows]), np.concatenate([cols_, rows]),
