@@ -53,8 +53,13 @@ accounting, and each one's time loop per iteration [us] (the step control
 and Newton's method do the same work, so the ratio is the cost of one
 iteration).
 
-Measured (``--repeat 9 --more --cpu``, load 2.5 to 4, four agents on two
-cores): see docs/design.md, "Speed".
+Measured (``--repeat 7 --more --cpu``, load 4.7 to 6, four agents on two
+cores), processor time of the set-up, operating point and time loop, netc
+against ngspice: 89 against 55 ms (the chain), 27 against 12.5 (the
+ladder), 9.3 against 2.5 (the amplifier): the target is not reached. Whole
+process, netc's start-up (numpy, SciPy, numba, the kernels from their
+cache: about 1.5 s of processor time) makes it 30 to 100 times slower.
+See docs/design.md for where the time goes.
 """
 
 from __future__ import annotations
