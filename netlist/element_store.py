@@ -22,6 +22,9 @@ gives a group as a `Selection`, whose `Selection.column` reads a field from
 the block's columns (a field no card sets is its default) and which makes
 objects only for the rows it is iterated over: the sources, which are few.
 Those objects are kept, and are the ones the first full iteration gives.
+The blocks' nodes are numbered once, each node word looked up once, for
+the topology check and the assembly alike (`Elements.numbered_branches`,
+`Selection.node_numbers`).
 """
 
 from __future__ import annotations
@@ -78,13 +81,14 @@ class Elements(Sequence):
     spelling : node word as written -> the circuit's spelling; holds every node word of the blocks
     """
 
-    __slots__ = ("_objects", "_blocks", "_spelling", "_made", "_lock", "_classes", "_rows")
+    __slots__ = ("_objects", "_blocks", "_spelling", "_made", "_lock", "_classes", "_rows", "_numbers")
 
     def __init__(self, objects: list[Element], blocks: list[tuple[int, PlainBlock]], spelling: dict[str, str]):
         self._objects, self._blocks, self._spelling = objects, blocks, spelling
         self._made: tuple[Element, ...] | None = None
         self._rows: dict[int, Element] = {}  # position -> the object made for a block's row (`at`)
         self._classes: set[type] | None = None
+        self._numbers: tuple | None = None  # (nodes, ground, node -> index, id(block) -> its ends' indices)
         self._lock = threading.Lock()
 
     def materialized(self) -> tuple[Element, ...]:
@@ -246,49 +250,103 @@ class Elements(Sequence):
                     found += [values[k] if r is _VALUE else r[0] for k, r in zip(local, taken)]
         return found
 
-    def numbered_branches(self, number: dict[str, int], single: dict[type, str]):
-        """Every branch as `netc.netlist.branch_columns.branch_columns` gives it, with the numbers of its nodes.
+    def _numbering(self, nodes: tuple[str, ...], ground: str) -> tuple[dict[str, int], dict[int, tuple]]:
+        """Node spelling -> its index in ``nodes`` (``ground`` -1), and each block's n_pos and n_neg as those indices.
 
-        The objects' branches are read in one pass and the blocks' in
-        another, then merged into netlist order: a netlist whose plain cards
-        alternate with devices has as many blocks as devices.
-
-        Returns
-        -------
-        (index, pos, neg, roles, a, b) : lists of the element indices, the
-            nodes in the circuit's spelling and the roles, and ``number`` of
-            the nodes as int64 arrays
+        Made once for a node tuple (call with the lock held): the topology
+        check and the MNA assembly both number the blocks' nodes, and each
+        node word is looked up once, not once a question.
 
         Raises
         ------
         KeyError
-            When ``number`` lacks a node.
+            When a node is not in ``nodes``.
+        """
+        import numpy as np
+
+        found = self._numbers
+        if found is not None and found[0] is nodes and found[1] == ground:
+            return found[2], found[3]
+        index = dict(zip(nodes, range(len(nodes))))
+        index[ground] = -1
+        word = dict(zip(self._spelling, map(index.__getitem__, self._spelling.values())))
+        ends = {
+            id(block): tuple(
+                np.fromiter(
+                    map(word.__getitem__, getattr(block.rows, end)[block.start : block.stop]), np.int64, len(block)
+                )
+                for end in ("n_pos", "n_neg")
+            )  # fmt: skip
+            for _, block in self._blocks
+        }
+        self._numbers = (nodes, ground, index, ends)
+        return index, ends
+
+    def node_numbers(self, positions: list[int], end: str, nodes: tuple[str, ...], ground: str):
+        """The index in ``nodes`` (``ground``: -1) of node ``end`` (``"n_pos"`` or ``"n_neg"``) of each element at
+        ``positions`` (ascending), as an int64 array; a block's rows read from `_numbering`.
+
+        Raises
+        ------
+        KeyError
+            When a node is not in ``nodes``.
+        """
+        import numpy as np
+
+        with self._lock:
+            index, ends = self._numbering(nodes, ground)
+            if self._made is not None:
+                names = map(attrgetter(end), map(self._made.__getitem__, positions))
+                return np.fromiter(map(index.__getitem__, names), np.int64, len(positions))
+            which = ("n_pos", "n_neg").index(end)
+            parts = [np.zeros(0, np.int64)]
+            for part, local in self._runs(positions):
+                if type(part) is PlainBlock:
+                    parts.append(ends[id(part)][which][np.asarray(local, np.int64) - part.start])
+                else:
+                    names = map(attrgetter(end), map(part.__getitem__, local))
+                    parts.append(np.fromiter(map(index.__getitem__, names), np.int64, len(local)))
+            return np.concatenate(parts)
+
+    def numbered_branches(self, nodes: tuple[str, ...], ground: str, single: dict[type, str]):
+        """Every branch as `netc.netlist.branch_columns.branch_columns` gives it, its nodes as indices in ``nodes``.
+
+        The objects' branches are read in one pass and the blocks' in
+        another, then merged into netlist order: a netlist whose plain cards
+        alternate with devices has as many blocks as devices. The blocks'
+        nodes come from `_numbering`, which the MNA assembly reads too.
+
+        Returns
+        -------
+        (index, roles, a, b) : lists of the element indices and the roles,
+            and the indices of the nodes in ``nodes`` (``ground``: -1) as int64 arrays
+
+        Raises
+        ------
+        KeyError
+            When a node is not in ``nodes``.
         """
         import numpy as np
 
         index, pos, neg, roles = branch_columns(self._objects, single)  # (index: among the objects)
+        with self._lock:
+            number, ends = self._numbering(nodes, ground)
         a, b = (np.fromiter(map(number.__getitem__, nodes), np.int64, len(nodes)) for nodes in (pos, neg))
         if not self._blocks:
-            return index, pos, neg, roles, a, b
-        spelled, blocks = self._spelling, [block for _, block in self._blocks]
+            return index, roles, a, b
+        blocks = [block for _, block in self._blocks]
         sizes = np.fromiter(map(len, blocks), np.int64, len(blocks))
         before = np.concatenate(([0], np.cumsum(sizes)))  # the blocks' cards before each block
         at = np.fromiter(map(itemgetter(0), self._blocks), np.int64, len(blocks))
         shift = before[np.searchsorted(at, np.arange(len(self._objects)), side="right")]
         place = np.concatenate((np.repeat(at, sizes) + np.arange(before[-1]), (np.asarray(index, np.int64) +
                                 shift[index]) if index else np.zeros(0, np.int64)))  # fmt: skip
-
-        def column(name: str):
-            return chain.from_iterable(getattr(block.rows, name)[block.start : block.stop] for block in blocks)
-
         order = np.argsort(place, kind="stable")
-        merged = order.tolist()
-        spelt = [list(map(spelled.__getitem__, column(end))) for end in ("n_pos", "n_neg")]
-        a, b = (np.concatenate((np.fromiter(map(number.__getitem__, nodes), np.int64, len(nodes)), whole))[order]
-                for nodes, whole in zip(spelt, (a, b)))  # fmt: skip
-        pos, neg = ([*nodes, *whole] for nodes, whole in zip(spelt, (pos, neg)))
-        roles = [*map(_BLOCK_ROLES.__getitem__, map(itemgetter(0), column("names"))), *roles]
-        return place[order].tolist(), *(list(map(whole.__getitem__, merged)) for whole in (pos, neg, roles)), a, b
+        a, b = (np.concatenate([*(ends[id(block)][end] for block in blocks), whole])[order]
+                for end, whole in ((0, a), (1, b)))  # fmt: skip
+        names = chain.from_iterable(block.rows.names[block.start : block.stop] for block in blocks)
+        roles = [*map(_BLOCK_ROLES.__getitem__, map(itemgetter(0), names)), *roles]
+        return place[order].tolist(), list(map(roles.__getitem__, order.tolist())), a, b
 
 
 class Selection(Sequence):
@@ -313,6 +371,10 @@ class Selection(Sequence):
     def column(self, attribute: str) -> list:
         """``attribute`` of each element, in order (`Elements.column`)."""
         return self._store.column(self._positions, attribute)
+
+    def node_numbers(self, end: str, nodes: tuple[str, ...], ground: str):
+        """The index in ``nodes`` of node ``end`` (``"n_pos"`` or ``"n_neg"``) of each element (`Elements.node_numbers`)."""
+        return self._store.node_numbers(self._positions, end, nodes, ground)
 
 
 def classes_of(elements) -> set[type]:

@@ -267,13 +267,16 @@ def _check_columns(circuit: Circuit) -> list[Diagnostic] | None:
     from scipy.sparse.csgraph import connected_components
 
     elements = stored_elements(circuit)
-    number = dict(zip(circuit.nodes, range(1, len(circuit.nodes) + 1)))
-    number.setdefault(GROUND, 0)
-    if len(number) != len(circuit.nodes) + 1 or number[GROUND] != 0:
+    nodes = circuit.nodes
+    names = (GROUND, *nodes)  # node number -> name
+    number = dict(zip(names, range(len(names))))
+    if len(number) != len(names):
         return None
     try:
-        if type(elements) is Elements:  # (its blocks' nodes numbered from their words, none made)
-            index, pos, neg, roles, a, b = elements.numbered_branches(number, _SINGLE_BRANCH)
+        if type(elements) is Elements:  # (its blocks' nodes numbered from their words, none made; ground -1)
+            index, roles, a, b = elements.numbered_branches(nodes, GROUND, _SINGLE_BRANCH)
+            a += 1
+            b += 1
         else:
             index, pos, neg, roles = branch_columns(elements, _SINGLE_BRANCH)
             a = np.fromiter(map(number.__getitem__, pos), np.int64, len(pos))
@@ -288,7 +291,7 @@ def _check_columns(circuit: Circuit) -> list[Diagnostic] | None:
         ]
     diagnostics: list[Diagnostic] = []
     voltage = np.flatnonzero(np.isin(role, [codes[r] for r in VOLTAGE_DEFINED if r in codes])).tolist()
-    _voltage_loops(elements, [(index[k], pos[k], neg[k], roles[k]) for k in voltage], diagnostics)
+    _voltage_loops(elements, [(index[k], names[a[k]], names[b[k]], roles[k]) for k in voltage], diagnostics)
     size = len(number)
     touched = np.zeros(size, bool)
     touched[a], touched[b] = True, True
@@ -303,11 +306,11 @@ def _check_columns(circuit: Circuit) -> list[Diagnostic] | None:
     if "passive" in codes:
         for k in np.flatnonzero((role == codes["passive"]) & (lonely[a] | lonely[b])).tolist():
             element = elements[index[k]]
-            for node, at in ((pos[k], a[k]), (neg[k], b[k])):
+            for at in (a[k], b[k]):
                 if lonely[at]:
-                    diagnostics.append(warning(element.span, f"node {node!r} has only one connection ({element.name})",
+                    diagnostics.append(warning(element.span, f"node {names[at]!r} has only one connection ({element.name})",
                                                "a dangling node carries no current; check the node names"))  # fmt: skip
-    shorted = [(index[k], pos[k], neg[k], roles[k]) for k in np.flatnonzero(a == b).tolist()]
+    shorted = [(index[k], names[a[k]], names[b[k]], roles[k]) for k in np.flatnonzero(a == b).tolist()]
     diagnostics.extend(_shorted(elements, shorted))
     return diagnostics
 

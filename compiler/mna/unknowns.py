@@ -10,7 +10,7 @@ import numpy as np
 from netc.netlist import elements as el
 from netc.netlist.circuit import GROUND, Circuit, stored_elements
 from netc.netlist.diagnostics import CircuitError, error
-from netc.netlist.element_store import column, positions_of, selected
+from netc.netlist.element_store import Selection, column, positions_of, selected
 from netc.netlist.kinds import KIND_NAMED, KINDS
 from netc.netlist.lines import TransmissionLine
 
@@ -127,7 +127,16 @@ class Unknowns:
         return self._input[name.lower()]
 
     def nodes(self, elements: Sequence[el.Element], attribute: str) -> np.ndarray:
-        """Indices of the node each element names in ``attribute`` (e.g. ``"n_pos"``)."""
+        """Indices of the node each element names in ``attribute`` (e.g. ``"n_pos"``).
+
+        Plain cards kept as columns have their nodes numbered once, for the
+        topology check and here alike (`netc.netlist.element_store.Elements.node_numbers`).
+        """
+        if type(elements) is Selection and attribute in ("n_pos", "n_neg"):
+            try:
+                return elements.node_numbers(attribute, self.circuit.nodes, GROUND)
+            except KeyError:  # (a node not in the circuit's spelling: looked up by name below)
+                pass
         return self.node_array(column(elements, attribute))
 
     def node_array(self, names: Sequence[str]) -> np.ndarray:
