@@ -130,7 +130,9 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
     and the eliminated right-hand side is y_k = z_k / theta_(k-1), where
     z_0 = b_0 and z_k = b_k theta_(k-1) - l_k z_(k-1). The rows are run in
     runs (`_runs`); after each, its pivots are watched in one vectorized
-    pass and theta and z are rescaled together (their ratios stay exact).
+    pass (|p_k| = |theta_k| / |theta_(k-1)|, exact moduli: numpy's complex
+    modulus takes one pass where max(|re|, |im|) takes three, into arrays
+    made once) and theta and z are rescaled together (their ratios stay exact).
     Rows alike (the same diagonal entries and row sizes: the sections of a
     uniform ladder) share their d_k and row sizes. A run whose c_k = l_k
     u_(k-1) are numbers, none 0, and whose right-hand side is zero takes two
@@ -155,6 +157,7 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
     terms = rhs.tolist()
     suspect = np.zeros(F, dtype=bool)
     product = np.empty(F, dtype=complex)
+    moduli, below = np.empty((_RUN + 1, F)), np.empty((_RUN, F), dtype=bool)  # the pivot check's, a run's worth
     multiply, subtract = np.multiply, np.subtract
     t = list(theta)  # its rows as views: a list index is cheaper than theta[j]
     if shared:
@@ -198,14 +201,14 @@ def _chain(band: Banded, rhs: np.ndarray, s: np.ndarray, cancellation: float):
                 new = t[j + 2]
                 multiply(e_rows[j], t[j + 1], out=new)
                 subtract(new, t[j], out=new)
-        largest = _moduli(theta[: m + 2])
+        largest = np.abs(theta[: m + 1], out=moduli[: m + 1])
         top = largest[1 : m + 1]  # |p_i| = |r_(i+1)| |phi_(i+1)| / |phi_i|: the numerator scaled, not the denominator
         if r is not None and (np.abs(r[1 : m + 1]) != 1.0).any():
             top = top * np.abs(r[1 : m + 1])[:, None]
         # pivots k0-1 .. k1-2 (p_k = theta_k / theta_(k-1)) against cancellation times their row sizes
-        limit *= largest[:m]
-        suspect |= (top <= limit).any(axis=0)
-        last = largest[m + 1]
+        np.multiply(limit, largest[:m], out=limit)
+        suspect |= np.less_equal(top, limit, out=below[:m]).any(axis=0)
+        last = _moduli(theta[m + 1])
         suspect |= ~(last > _TINY)
         if r is None:
             theta[:2] = theta[m : m + 2] / last
