@@ -19,6 +19,7 @@ from hypothesis import strategies as st
 
 import netc
 from netc.netlist import bulk, topology
+from netc.netlist.branch_columns import branch_columns
 from netc.netlist.circuit import stored_elements
 from netc.netlist.diagnostics import NetlistError, Span
 from netc.netlist.element_store import Elements
@@ -148,3 +149,34 @@ def test_a_big_deck_of_columns_is_solved_as_its_cards_are():
         same, answer = netc.ac(circuit)
     assert np.array_equal(same, freqs) and answer.keys() == reference.keys() and len(reference) == 1201
     assert all(np.array_equal(answer[signal], reference[signal]) for signal in reference)
+
+
+def test_the_blocks_node_numbers_are_the_numbers_of_their_node_names():
+    """`Elements.node_numbers` (what the assembly reads) and the topology check's numbers agree with a name look-up,
+    for blocks between elements made one by one, node words in any case and ground spelled gnd."""
+    from netc.compiler.mna.unknowns import Unknowns
+    from netc.netlist.element_store import Selection, positions_of, selected
+
+    cards = ["V1 n0 0 DC 0 AC 1"]
+    for k in range(600):
+        cards += [f"R{k} N{k} n{k + 1} 1k", f"C{k} n{k + 1} {'gnd' if k % 3 else '0'} 1n"]
+        if k % 200 == 100:
+            cards += [f"E{k} x{k} 0 n{k} 0 2", f"R{k}x x{k} 0 1k"]
+    with _reading(blocks=True):
+        circuit = parse("\n".join(["ladder", *cards, ".op", ""]), "deck.cir")
+    stored = stored_elements(circuit)
+    assert type(stored) is Elements
+    index = Unknowns(circuit)
+    for cls, positions in positions_of(stored).items():
+        chosen = selected(stored, positions)
+        for end in ("n_pos", "n_neg"):
+            names = [getattr(element, end) for element in stored.at(positions)]
+            expected = index.node_array(names)
+            if type(chosen) is Selection:
+                assert np.array_equal(chosen.node_numbers(end, circuit.nodes, "0"), expected), (cls, end)
+            assert np.array_equal(index.nodes(chosen, end), expected), (cls, end)
+    single = topology._SINGLE_BRANCH
+    element_index, roles, a, b = stored.numbered_branches(circuit.nodes, "0", single)
+    named = (*circuit.nodes, "0")  # (index -1: ground)
+    expected = branch_columns(list(stored), single)  # (every element made)
+    assert (element_index, [named[i] for i in a], [named[j] for j in b], roles) == tuple(expected)
