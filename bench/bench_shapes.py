@@ -30,7 +30,13 @@ frequencies), measured once (``--only AC --repeat 1 --no-accuracy``, load 1.8): 
 times (CPU 6.2), below the target: about 0.35 s of netc's time is imports, 0.3 s reading and assembling and 0.2 s
 the chain's elimination (``netc.solvers.frontal``), half of that its pivot check. Since the assembly reads the plain
 cards as columns (no element objects made), load + ``netc.ac`` in one process takes 0.55-0.61 s of CPU where it took
-0.68-0.73 s (median of 5, load 2.7); whole process (``--repeat 5``) 0.88 s, ngspice 5.36 s, 6.1 times, at load 2.5. The machine's other work slows both
+0.68-0.73 s (median of 5, load 2.7); whole process (``--repeat 5``) 0.88 s, ngspice 5.36 s, 6.1 times, at load 2.5. Since the blocks'
+node words are numbered once for the topology check and the assembly, load 0.19 -> 0.14-0.15 s and
+descriptor 0.17 -> 0.10-0.11 s of CPU in one process; ``--only AC --repeat 3 --no-accuracy`` at load 4.9-7.1
+(the machine shared by four benchmarking agents): netc 1.64 s, ngspice 32.8 s, whole-process CPU ratio 8.8
+(the wall ratio, 20, counts ngspice's long run starved by the load more than netc's short one). The rest
+of netc's CPU there: about 0.5 s of imports, of which numpy, scipy.sparse and SciPy's csgraph (which pulls
+scipy.linalg in) about 0.35 s, all needed by the chain's path, and 0.25 s the AC solve. The machine's other work slows both
 programs, not always alike: the CPU-time ratio is printed beside the wall
 one (netc may use more than one core for AC, so its CPU time can exceed its
 wall time).
