@@ -36,7 +36,11 @@ descriptor 0.17 -> 0.10-0.11 s of CPU in one process; ``--only AC --repeat 3 --n
 (the machine shared by four benchmarking agents): netc 1.64 s, ngspice 32.8 s, whole-process CPU ratio 8.8
 (the wall ratio, 20, counts ngspice's long run starved by the load more than netc's short one). The rest
 of netc's CPU there: about 0.5 s of imports, of which numpy, scipy.sparse and SciPy's csgraph (which pulls
-scipy.linalg in) about 0.35 s, all needed by the chain's path, and 0.25 s the AC solve. The machine's other work slows both
+scipy.linalg in) about 0.35 s, all needed by the chain's path, and 0.25 s the AC solve. The rest of the AC set
+in the same conditions (load 3.5-9.7): mesh 100 netc 14.6 s, ngspice 472 s (32 times, CPU 25); mesh 50 netc
+3.9 s, ngspice 11.1 s (2.9, CPU 2.7); network netc 7.9 s, ngspice 20.6 s (2.6, CPU 2.7), both below the
+target and unchanged by the numbering (netc's output and CPU time the same before and after); the cascade
+netc about 1.35 s, ngspice's first run stopped unfinished after 12 min (6 min of CPU). The machine's other work slows both
 programs, not always alike: the CPU-time ratio is printed beside the wall
 one (netc may use more than one core for AC, so its CPU time can exceed its
 wall time).
