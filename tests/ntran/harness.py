@@ -6,7 +6,9 @@ points interpolated linearly onto the grid: `tests.support.ngspice.run_tran`,
 within 4e-5 of full scale of a run ten times finer), netc with its default
 bound (min(tstep, span / 50)), so that netc's own step control is what is
 tested. The error is the largest difference over the grid, relative to the
-signal's full scale (its range in the reference run).
+signal's full scale (its range in the reference run). Under ``uic`` ngspice
+writes no point at t = 0 (its first is its first step), so t = 0 is left
+out there: netc's t = 0 is checked against closed forms instead.
 """
 
 from __future__ import annotations
@@ -31,9 +33,12 @@ def errors(text: str, signals, *, method: str) -> dict[str, float]:
         circuit = netc.parse(f"{text}{TIGHT} method={method}\n")
     card = circuit.analysis(Transient)
     time, ours = netc.transient(circuit, outputs=signals)
-    grid, theirs = run_tran(text, signals, card.tstep, card.tstop, reltol=1e-6, method=method, tmax=card.tstep / 100)
+    grid, theirs = run_tran(text, signals, card.tstep, card.tstop, reltol=1e-6, method=method, tmax=card.tstep / 100,
+                            uic=card.uic)  # fmt: skip
     assert np.allclose(time, grid, rtol=0, atol=1e-12 * card.tstop)
-    return {s: float(np.max(np.abs(ours[s] - theirs[s])) / max(np.ptp(theirs[s]), 1e-12)) for s in signals}
+    after = slice(1 if card.uic else 0, None)
+    return {s: float(np.max(np.abs(ours[s][after] - theirs[s][after])) / max(np.ptp(theirs[s][after]), 1e-12))
+            for s in signals}  # fmt: skip
 
 
 def period(time: np.ndarray, y: np.ndarray, *, level: float) -> float:
