@@ -135,6 +135,31 @@ R2 y 0 1k
 """,
         ["v(x)", "v(y)"],
     ),
+    # uic with a state that forward-biases a junction: the start is the circuit held at that state
+    "diode_discharge_uic": (
+        """a 1 uF capacitor charged to 1 V (IC=, uic) discharging through a diode (560 A at the start) and 1 kohm
+C1 x 0 1u IC=1
+R1 x 0 1k
+D1 x 0 DD
+.model DD D(IS=1e-14)
+.tran 0.1m 2m uic
+""",
+        ["v(x)"],
+    ),
+    "pmos_stage_uic": (
+        """a PMOS whose gate is at 0 holds its drain at the supply from .ic under uic, then turns off at 1 ns
+* (the supply node is 0 in uic's unknowns: the drain-bulk junction is 3 V forward if the first step starts there)
+VDD vdd 0 3
+VG g 0 PULSE(0 3 1n 0.1n 0.1n 10n 20n)
+MP1 n2 g vdd vdd PM W=4u L=1u
+C2 n2 0 50e-15
+R2 n2 0 20k
+.ic v(n2)=3
+.model PM PMOS(LEVEL=1 VTO=-0.5 KP=40u)
+.tran 0.01n 5n uic
+""",
+        ["v(n2)"],
+    ),
 }
 for _name, (_text, _tran, _last) in (("cmos_inverter_chain_fifty", inverter_chain(50)),
                                      ("diode_rc_ladder_hundred", diode_ladder(100))):  # fmt: skip

@@ -37,7 +37,8 @@ def test_charge_is_conserved_on_a_capacitive_loop():
     text = f"loop\nC1 a 0 1u IC=5\nD1 a b dm\nC2 b 0 2u IC=0\n{DIODE}"
     time, y, trajectory = _run(text, tstep=1e-6, tstop=2e-4, uic=True, outputs=["v(a)", "v(b)"])
     total = 1e-6 * y["v(a)"] + 2e-6 * y["v(b)"]
-    # t = 0 reports the unknowns, zero under uic (ngspice's too): C1's IC= is in its charge only
+    # t = 0 is the circuit held at the state by 1e10 S ties, which D1 at 5 V forward (1e70 A) overpowers; the
+    # charges are the state's all the same
     assert np.max(np.abs(total[1:] - 5e-6)) <= 1e-12 * 5e-6 * len(trajectory.times)
     assert y["v(a)"][-1] - y["v(b)"][-1] < 0.7  # the diode stops conducting near its knee
 
@@ -45,10 +46,29 @@ def test_charge_is_conserved_on_a_capacitive_loop():
 def test_uic_starts_from_ic_and_capacitor_ic():
     text = f"uic\nR1 a 0 1k\nC1 a 0 1u IC=3\nD1 a 0 dm\nC2 b 0 1u\nR2 b 0 1k\n.ic v(b)=2\n{DIODE}"
     time, y, _ = _run(text, tstep=1e-5, tstop=1e-4, uic=True, outputs=["v(a)", "v(b)"])
-    assert y["v(b)"][0] == 2.0
+    assert y["v(b)"][0] == pytest.approx(2.0, abs=1e-12)  # held by 1e10 S against R2's 2 mA
     # C2 = 1 uF discharges through 1 kohm: 2 exp(-t / 1 ms)
     assert y["v(b)"][-1] == pytest.approx(2 * np.exp(-0.1), rel=1e-3)
     assert 0.55 < y["v(a)"][1] < 3.0  # C1 starts from its IC=, the diode pulls it down fast
+
+
+def test_uic_t0_is_the_capacitor_ic_through_a_behavioural_source():
+    """C1 (IC=1) discharges through a B source of 1 mS: t = 0 shows the IC=, then exp(-t / 1 ms) (F6)."""
+    text = f"bdis\nC1 x 0 1u IC=1\nB1 x 0 I=v(x)*1m\n{TIGHT}"
+    time, y, _ = _run(text, tstep=1e-4, tstop=2e-3, uic=True, outputs=["v(x)"])
+    assert y["v(x)"][0] == pytest.approx(1.0, abs=1e-12)  # 1 mA against the 1e10 S tie
+    assert np.max(np.abs(y["v(x)"] - np.exp(-time / 1e-3))) <= 5e-6
+
+
+def test_uic_starts_a_forward_biased_junction_where_the_state_puts_it():
+    """C1 charged to 1 V (IC=) across a diode: t = 0 is 1 V (560 A against the 1e10 S tie), and the first step
+    converges (Newton from uic's zeros climbed the junction one limited step at a time and gave up, F7); a
+    supply node shows its source's voltage at t = 0, not uic's zero."""
+    text = "ddis\nVS s 0 2\nRS s 0 1k\nC1 x 0 1u IC=1\nR1 x 0 1k\nD1 x 0 dd\n.model dd d(is=1e-14)\n"
+    time, y, trajectory = _run(text, tstep=1e-4, tstop=2e-3, uic=True, outputs=["v(x)", "v(s)"])
+    assert y["v(x)"][0] == pytest.approx(1.0, abs=1e-7)
+    assert y["v(s)"][0] == 2.0
+    assert 0.55 < y["v(x)"][1] < 0.62  # down to the diode's knee (ngspice 39: 0.5836 at 0.1 ms)
 
 
 def test_ic_is_held_for_the_operating_point_then_released():

@@ -27,6 +27,8 @@ CASES = [
     ("diode_rc_ladder_hundred", "trap"),  # issue 18's benchmark, sparse (202 unknowns)
     ("bsource_saturating_integrator", "trap"),
     ("bsource_saturating_integrator", "gear"),
+    ("diode_discharge_uic", "trap"),
+    ("pmos_stage_uic", "gear"),
 ]
 
 
