@@ -25,7 +25,8 @@ polarity; ``vbe``, ``vbc`` are normalised to NPN (``type * v``); ``gm``,
 ``gpi``, ``gmu``, ``go``, ``gx``, ``cpi``, ``cmu``, ``cbx``, ``csub``, ``cexbc`` (the B-E
 transcapacitance dqbe/dvbc, which ngspice files under that name at
 ``.op``) and the charges ``qbe``, ``qbc``, ``qbx``, ``qsub`` are normalised; all
-include M.
+include M. The report's others (``gdsub``, ``p``) and those left out (``is``, ``geqcb``...), with why:
+`netc.compiler.devices.op_vectors`.
 
 Scaling is ngspice 39's, quirks included: AREA scales IS, ISE, 1/IKF, 1/IKR,
 ITF, CJE and the resistances; AREAB (default AREA) scales ISC and CJC, and

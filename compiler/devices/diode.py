@@ -11,6 +11,8 @@ ISR given, forward bias adds ngspice's recombination current (emission
 coefficient NR, a generation factor of VJ and M). AREA scales IS, ISR, CJO,
 IKF, IKR and 1/RS; M (parallel devices) scales those and IBV. (ngspice 39 multiplies a diode's area by M again at each new analysis
 of the same circuit; netc's values are those of the first.)
+``.op`` vectors: ``id``, ``gd``, ``cd`` (`evaluate`); the report's others (``vd``, ``charge``, ``p``) and
+those left out (``capcur``), with why: `netc.compiler.devices.op_vectors`.
 """
 
 from __future__ import annotations

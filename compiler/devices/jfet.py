@@ -10,7 +10,8 @@ vds < 0 the channel runs with source and drain exchanged.
 
 ``.op`` vectors, as ngspice 39 reports them, in n-type terms and times M:
 ``id`` (channel current minus the gate-drain diode's), ``gm``, ``gds``, ``ggs``,
-``ggd``, ``ig``, ``igd``, ``vgs``, ``vgd``.
+``ggd``, ``ig``, ``igd``, ``vgs``, ``vgd``. The report's others (``is``, ``p``) and those left out (``qgs``,
+``qgd``: capacitances at an operating point in ngspice 39), with why: `netc.compiler.devices.op_vectors`.
 
 The equations are written once, for one instance, as compiled scalar
 kernels (`netc.compiler.devices.compiled`) that `evaluate` and `limit` loop

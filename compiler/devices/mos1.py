@@ -22,7 +22,8 @@ charges are true charges.
 (channel current minus the bulk-drain diode's), ``gm``, ``gds``, ``gmbs``
 (also ``gmb``), ``cgs``, ``cgd``, ``cgb`` (overlap included), ``cbd``, ``cbs``,
 ``gbd``, ``gbs``, ``ibd``, ``ibs``, ``vgs``, ``vds``, ``vbs``; ``von`` and ``vdsat``
-with the polarity's sign.
+with the polarity's sign. The report's others (``vbd``, the charges, ``rd``, ``p``...) and those left out, with
+why: `netc.compiler.devices.op_vectors`.
 
 The equations are compiled scalar kernels for one instance
 (`netc.compiler.devices.compiled`): `channel`, `bulk_diode`, `bulk_charge`,

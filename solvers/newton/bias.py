@@ -5,10 +5,12 @@ voltage ``v(n)``, the current ``i(X)`` of every two-terminal element (a
 diode's too; at DC a capacitor's is 0), the voltage of every internal node
 of a series resistance ``v(Q1#b)`` (netc's names, `netc.compiler.devices`;
 ngspice calls it ``q1#base``), then ngspice 39's ``.op`` device vectors, in
-lower case with the device's flattened name, as DESIGN.md fixes them:
+lower case with the device's flattened name: first those DESIGN.md fixes,
 ``@d1[id] @d1[gd] @d1[cd]``; ``@q1[ic] @q1[ib] @q1[gm] @q1[gpi] @q1[gmu]
 @q1[go] @q1[cpi] @q1[cmu]``; ``@m1[id] @m1[gm] @m1[gds] @m1[gmbs] @m1[cgs]
-@m1[cgd]``; ``@j1[id] @j1[gm] @j1[gds]``; a device inside subcircuit
+@m1[cgd]``; ``@j1[id] @j1[gm] @j1[gds]``, then every other vector of the
+device ngspice gives (``@m1[vdsat]``, ``@q1[vbe]``, ``@d1[p]``...,
+`netc.compiler.devices.op_vectors`); a device inside subcircuit
 instances is named as ngspice names it, its letter, then its path:
 ``@q.x1.q1[ic]`` for netc's ``X1.Q1``.
 Its ``devices`` attribute holds a `DeviceBias` per device, in netlist
@@ -23,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from netc.compiler.devices.op_vectors import op_vectors
 from netc.compiler.nonlinear.groups import SERIES
 from netc.compiler.nonlinear.system import NonlinearSystem
 from netc.netlist import elements as el
@@ -31,7 +34,7 @@ from netc.netlist.semiconductors import Diode
 
 __all__ = ["BiasPoint", "DeviceBias", "VECTORS", "bias_point", "vector_prefix"]
 
-#: device kind -> the ngspice vectors reported, as DESIGN.md fixes them
+#: device kind -> the ngspice vectors DESIGN.md fixes: the first of a device's keys, and its text report
 VECTORS = {
     "diode": ("id", "gd", "cd"),
     "bjt": ("ic", "ib", "gm", "gpi", "gmu", "go", "cpi", "cmu"),
@@ -58,7 +61,7 @@ class DeviceBias:
     currents : dict
         Terminal name -> the current into the device there [A].
     vectors : dict
-        ngspice's ``.op`` vectors of the device (all of them, not only the reported ones).
+        ngspice's ``.op`` vectors of the device (all of them, not only the reported ones), name -> value.
     """
 
     name: str
@@ -103,10 +106,14 @@ def bias_point(
     extended = np.append(x, 0.0)
     for group, evaluation in zip(system.groups, evaluations):
         terminals = _terminal_currents(group, group.currents(evaluation), extended)
-        vectors = {key: np.asarray(value, dtype=float).tolist() for key, value in evaluation.vectors.items()}
-        controls = group.voltages(x)[:, 0].tolist()  # a diode's voltage; the others' regions come from vectors
-        for k, name in enumerate(group.names):
-            vector = {key: value[k] for key, value in vectors.items()}
+        voltages = group.voltages(x)
+        found = op_vectors(group.kind, group.parameters, evaluation, voltages, extended[group.nodes])
+        fixed = VECTORS[group.kind]
+        names = (*fixed, *(key for key in found if key not in fixed))  # DESIGN.md's first
+        rows = zip(*(np.asarray(found[key], dtype=float).tolist() for key in names))  # one tuple per instance
+        controls = voltages[:, 0].tolist()  # a diode's voltage; the others' regions come from vectors
+        for k, (name, row) in enumerate(zip(group.names, rows)):
+            vector = dict(zip(names, row))
             reports[name] = (group, k, vector, terminals[k], _region(group, k, vector, controls[k]))
             if group.kind == "diode":
                 device_current[name] = terminals[k]["anode"]
@@ -128,8 +135,7 @@ def bias_point(
             continue
         group, k, vectors, terminals, region = reports[element.name]
         prefix = vector_prefix(element.name)
-        for key in VECTORS[group.kind]:
-            values[f"{prefix}[{key}]"] = vectors[key]
+        values.update(zip([f"{prefix}[{key}]" for key in vectors], vectors.values()))
         devices.append(DeviceBias(element.name, group.kind, element.model, region, terminals, vectors))
     values.devices = tuple(devices)
     values.diagnostics = system.diagnostics

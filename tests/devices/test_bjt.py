@@ -9,6 +9,7 @@ import pytest
 from netc.compiler.devices import bjt, gummel_poon
 from netc.compiler.devices.evaluation import node_matrix
 from netc.compiler.devices.models import resolve_model
+from netc.compiler.devices.op_vectors import op_vectors
 from tests.devices import newton
 from tests.devices.numeric import compare, jacobian_column
 from tests.devices.reference import run_points
@@ -85,6 +86,8 @@ def _card(name):
 
 VECTORS = ["vbe", "vbc", "ic", "ib", "ie", "gm", "gpi", "gmu", "go", "gx", "cpi", "cmu", "cbx", "csub", "cexbc"]
 CHARGES = ["qbe", "qbc", "qbx", "qsub"]
+#: the vectors only the operating point's report has (`netc.compiler.devices.op_vectors`)
+REPORT = ["gdsub", "p"]
 
 
 @pytest.mark.ngspice
@@ -98,9 +101,12 @@ def test_bjt_vectors_match_ngspice(name, worst):
     element = "q{n} {c} {b} {e} {s} qm " + " ".join(f"{k}={v!r}" for k, v in instance.items())
     options = TIGHT + (f" temp={temp!r}" if temp != 27.0 else "")
     models = [f".model qm {kind} " + " ".join(f"{k}={v!r}" for k, v in model.items())]
-    ref = run_points(element, ["c", "b", "e", "s"], points, VECTORS + CHARGES, models=models, options=options)
+    ref = run_points(element, ["c", "b", "e", "s"], points, VECTORS + CHARGES + REPORT, models=models, options=options)
     q = bjt.build([card] * len(points), **instance)
-    ev = bjt.evaluate(q, _controls(q, points, ref))
+    controls = _controls(q, points, ref)
+    ev = bjt.evaluate(q, controls)
+    nodes = np.column_stack([points, np.full((len(points), 3), np.nan)])  # the internal nodes: not ngspice's to read
+    report = op_vectors("bjt", q, ev, controls, nodes)
     for vector in ["ic", "ib", "ie"]:
         compare(worst, ("Q", name, vector), ev.vectors[vector], ref[vector], rtol=1e-9, atol=1e-15)
     for vector in ["gm", "gpi", "gmu", "go", "gx"]:
@@ -109,6 +115,8 @@ def test_bjt_vectors_match_ngspice(name, worst):
         compare(worst, ("Q", name, vector), ev.vectors[vector], ref[vector], rtol=1e-6, atol=1e-21)
     for vector in CHARGES:
         compare(worst, ("Q", name, vector), ev.vectors[vector], ref[vector], rtol=1e-6, atol=1e-24)
+    compare(worst, ("Q", name, "gdsub"), report["gdsub"], ref["gdsub"], rtol=1e-6, atol=1e-16)
+    compare(worst, ("Q", name, "p"), report["p"], ref["p"], rtol=1e-9, atol=1e-15)
 
 
 def _controls(q: bjt.Bjts, points: np.ndarray, ref: dict) -> np.ndarray:

@@ -7,6 +7,7 @@ import pytest
 
 from netc.compiler.devices import diode
 from netc.compiler.devices.models import resolve_model
+from netc.compiler.devices.op_vectors import op_vectors
 from tests.devices.numeric import compare, derivative
 from tests.devices.reference import run_points
 from tests.devices.test_junction import _pnjlim
@@ -87,7 +88,9 @@ def _deck(name, volts):
     options = f"temp={temp!r}" if temp != 27.0 else ""
     element = "d{n} {a} 0 dm " + " ".join(f"{k}={v!r}" for k, v in instance.items())
     card = ".model dm d " + " ".join(f"{k}={v!r}" for k, v in model.items())
-    return run_points(element, ["a"], volts[:, None], ["vd", "id", "gd", "cd"], models=[card], options=options)
+    return run_points(
+        element, ["a"], volts[:, None], ["vd", "id", "gd", "cd", "charge", "p"], models=[card], options=options
+    )
 
 
 @pytest.mark.ngspice
@@ -102,6 +105,14 @@ def test_diode_vectors_match_ngspice(name, worst):
     compare(worst, ("D", name, "id"), ev.vectors["id"], ref["id"], rtol=1e-9, atol=1e-15)
     compare(worst, ("D", name, "gd"), ev.vectors["gd"], ref["gd"], rtol=1e-6, atol=1e-16)
     compare(worst, ("D", name, "cd"), ev.vectors["cd"], ref["cd"], rtol=1e-6, atol=1e-21)
+    # only the operating point's report has these (`netc.compiler.devices.op_vectors`): the cathode is ground
+    nodes = np.column_stack([volts, np.zeros(len(volts)), np.full(len(volts), np.nan)])
+    report = op_vectors("diode", devices, ev, ref["vd"][:, None], nodes)
+    np.testing.assert_array_equal(report["vd"], ref["vd"])
+    compare(worst, ("D", name, "charge"), report["charge"], ref["charge"], rtol=1e-6, atol=1e-24)
+    finite = np.isfinite(ref["p"])  # without RS ngspice 39's p is id vd + id^2 / 0
+    assert finite.all() == (devices.series_conductance != 0).all()
+    compare(worst, ("D", name, "p"), report["p"][finite], ref["p"][finite], rtol=1e-9, atol=1e-15)
     np.testing.assert_array_equal(ev.current[:, 0], ev.vectors["id"])
 
 

@@ -8,6 +8,7 @@ import pytest
 
 from netc.compiler.devices import jfet
 from netc.compiler.devices.models import resolve_model
+from netc.compiler.devices.op_vectors import op_vectors
 from tests.devices import newton
 from tests.devices.numeric import compare, jacobian_column
 from tests.devices.reference import run_points
@@ -62,16 +63,21 @@ def test_jfet_vectors_match_ngspice(name, worst):
     element = "j{n} {d} {g} {s} jm " + " ".join(f"{k}={v!r}" for k, v in instance.items())
     options = TIGHT + (f" temp={temp!r}" if temp != 27.0 else "")
     models = [f".model jm {kind} " + " ".join(f"{k}={v!r}" for k, v in model.items())]
-    vectors = ["vgs", "vgd", "id", "gm", "gds", "ggs", "ggd", "ig", "igd", "qgs", "qgd"]
+    vectors = ["vgs", "vgd", "id", "gm", "gds", "ggs", "ggd", "ig", "igd", "qgs", "qgd", "is", "p"]
     ref = run_points(element, ["d", "g", "s"], points, vectors, models=models, options=options)
     j = jfet.build([card] * len(points), **instance)
     t = j.polarity
-    ev = jfet.evaluate(j, np.column_stack([t * ref["vgs"], t * ref["vgd"]]))
+    controls = np.column_stack([t * ref["vgs"], t * ref["vgd"]])
+    ev = jfet.evaluate(j, controls)
+    nodes = np.column_stack([points, np.full((len(points), 2), np.nan)])  # the internal nodes: not ngspice's to read
+    report = op_vectors("jfet", j, ev, controls, nodes)
     assert (ref["vgs"] < ref["vgd"]).sum() > 50  # vds < 0: the reversed mode is exercised
     for vector in ["id", "ig", "igd"]:
         compare(worst, ("J", name, vector), ev.vectors[vector], ref[vector], rtol=1e-9, atol=1e-15)
     for vector in ["gm", "gds", "ggs", "ggd"]:
         compare(worst, ("J", name, vector), ev.vectors[vector], ref[vector], rtol=1e-6, atol=1e-16)
+    for vector in ["is", "p"]:  # only the operating point's report has these (`netc.compiler.devices.op_vectors`)
+        compare(worst, ("J", name, vector), report[vector], ref[vector], rtol=1e-9, atol=1e-15)
     # at .op ngspice files the gate capacitances in its charge slots, qgs and qgd
     compare(worst, ("J", name, "cgs"), ev.capacitance[:, 0, jfet.GS], ref["qgs"], rtol=1e-6, atol=1e-21)
     compare(worst, ("J", name, "cgd"), ev.capacitance[:, 1, jfet.GD], ref["qgd"], rtol=1e-6, atol=1e-21)

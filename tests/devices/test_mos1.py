@@ -9,6 +9,7 @@ import pytest
 from netc.compiler.devices import mos1
 from netc.compiler.devices.models import resolve_model
 from netc.compiler.devices.mos1_parameters import oxide_capacitance
+from netc.compiler.devices.op_vectors import op_vectors
 from tests.devices import newton
 from tests.devices.numeric import compare, jacobian_column
 from tests.devices.reference import parse_showmod, run_points
@@ -66,6 +67,9 @@ CARDS = {
 }
 VECTORS = ["vgs", "vds", "vbs", "id", "gm", "gds", "gmbs", "cgs", "cgd", "cgb", "cbd", "cbs", "gbd", "gbs"]
 VECTORS += ["ibd", "ibs", "von", "vdsat"]
+#: the vectors only the operating point's report has (`netc.compiler.devices.op_vectors`)
+REPORT = ["is", "ib", "ig", "vbd", "qgs", "qgd", "qgb", "qbd", "qbs", "rd", "rs", "drainconductance"]
+REPORT += ["sourceconductance", "cbd0", "cbdsw0", "cbs0", "cbssw0", "drainvcrit", "sourcevcrit", "p"]
 
 
 def _card(name):
@@ -108,10 +112,13 @@ def test_mosfet_vectors_match_ngspice(name, worst):
     element = "m{n} {d} {g} {s} {b} mm " + " ".join(f"{INSTANCE[k]}={v!r}" for k, v in instance.items())
     options = TIGHT + (f" temp={temp!r}" if temp != 27.0 else "")
     models = [f".model mm {kind} " + " ".join(f"{k}={v!r}" for k, v in model.items())]
-    ref = run_points(element, ["d", "g", "s", "b"], points, VECTORS, models=models, options=options)
+    ref = run_points(element, ["d", "g", "s", "b"], points, VECTORS + REPORT, models=models, options=options)
     d = mos1.build([card] * len(points), **instance)
     t = d.polarity
-    ev = mos1.evaluate(d, np.column_stack([t * ref["vgs"], t * ref["vds"], t * ref["vbs"]]))
+    controls = np.column_stack([t * ref["vgs"], t * ref["vds"], t * ref["vbs"]])
+    ev = mos1.evaluate(d, controls)
+    nodes = np.column_stack([points, np.full((len(points), 2), np.nan)])  # the internal nodes: not ngspice's to read
+    report = op_vectors("mosfet", d, ev, controls, nodes)
     assert (ref["vds"] < 0).sum() > 50  # the reversed mode is exercised
     for vector in ["id", "ibd", "ibs"]:
         compare(worst, ("M", name, vector), ev.vectors[vector], ref[vector], rtol=1e-9, atol=1e-15)
@@ -121,6 +128,13 @@ def test_mosfet_vectors_match_ngspice(name, worst):
         compare(worst, ("M", name, vector), ev.vectors[vector], ref[vector], rtol=1e-6, atol=1e-21)
     for vector in ["von", "vdsat"]:
         compare(worst, ("M", name, vector), ev.vectors[vector], ref[vector], rtol=1e-9, atol=1e-15)
+    for vector in ["is", "ib", "ig", "vbd", "p", "drainvcrit", "sourcevcrit"]:
+        compare(worst, ("M", name, vector), report[vector], ref[vector], rtol=1e-9, atol=1e-15)
+    for vector in ["qgs", "qgd", "qgb", "qbd", "qbs", "cbd0", "cbdsw0", "cbs0", "cbssw0"]:
+        compare(worst, ("M", name, vector), report[vector], ref[vector], rtol=1e-6, atol=1e-24)
+    for vector in ["rd", "rs", "drainconductance", "sourceconductance"]:
+        compare(worst, ("M", name, vector), report[vector], ref[vector], rtol=1e-12, atol=1e-300)
+    assert list(report)[: len(ev.vectors)] == list(ev.vectors)  # the kernel's own, unchanged, first
 
 
 @pytest.mark.ngspice

@@ -20,6 +20,8 @@ from .reference import TIGHT, NgspiceFailed, operating_point
 __all__ = ["agree", "ngspice_vector", "random_deck", "MODELS"]
 
 _MEDIUM = ".options reltol=1e-6 vntol=1e-9 abstol=1e-13"
+#: a device vector's absolute floor by its name's first letter: currents, conductances, voltages, power; else 1e-18
+_FLOORS = {"i": 1e-15, "g": 1e-15, "v": 1e-12, "p": 1e-14}
 
 
 def ngspice_vector(key: str) -> str:
@@ -43,8 +45,10 @@ def agree(text: str, *, voltage: float = 1e-6, vector: float = 1e-5) -> dict:
         if key.startswith("@"):
             # a device current near zero is settled to the tight run's abstol (1e-15 A), no closer, and a
             # conductance to 1e-15 S (a thousandth of gmin): a MOSFET with drain, source and bulk tied reads
-            # id 0 in ngspice and 2.7e-18 A in netc, a JFET gm -1.8e-18 S against 0 (random profile)
-            floor = 1e-15 if key.split("[")[1][:1] in ("i", "g") else 1e-18
+            # id 0 in ngspice and 2.7e-18 A in netc, a JFET gm -1.8e-18 S against 0 (random profile); a device's
+            # voltage to ngspice's vntol (1e-12 V: a MOSFET's vgs of -1.8e-15 V against 0, gate and source tied
+            # through resistors), and a power to a current's floor at 10 V
+            floor = _FLOORS.get(key.split("[")[1][:1], 1e-18)
             bound = vector * widen * abs(reference) + floor
         elif key.startswith("v("):
             bound = widen * (voltage * abs(reference) + 1e-9)
