@@ -11,6 +11,8 @@ devices for hypothesis.
 
 from __future__ import annotations
 
+import math
+
 from hypothesis import strategies as st
 
 import netc
@@ -40,8 +42,8 @@ def agree(text: str, *, voltage: float = 1e-6, vector: float = 1e-5) -> dict:
     compared = 0
     for key, value in ours.items():
         reference = theirs.get(ngspice_vector(key))
-        if reference is None:
-            continue
+        if reference is None or (key.endswith("[p]") and key[1] == "d" and not math.isfinite(reference)):
+            continue  # ngspice 39's power of a diode without RS divides by its zero conductance
         if key.startswith("@"):
             # a device current near zero is settled to the tight run's abstol (1e-15 A), no closer, and a
             # conductance to 1e-15 S (a thousandth of gmin): a MOSFET with drain, source and bulk tied reads
