@@ -19,7 +19,8 @@ from hypothesis import HealthCheck, example, given, reject, settings
 from hypothesis import strategies as st
 
 import netc
-from tests.nonlinear.harness import random_deck
+from netc.compiler.devices.temperature import thermal_voltage
+from tests.nonlinear.harness import random_deck, stale_mosfets
 from tests.support import ngspice
 
 from .decks import DECKS
@@ -138,7 +139,10 @@ def test_random_networks_agree_with_ngspices_ac(deck):
     # constants decades apart) is held to the AC contract's 1e-5 (the random profile's seed 4087314467:
     # v(n5) at 1.6e-6, 25 times inside one rounding of the model's entries); the model is held to BOUND beyond
     # what rounding its entries can move it (`harness.model_rounding`: MODEL_DRIFT below)
-    assert errors["ac"] <= BOUND and errors["model_beyond_rounding"] <= BOUND and errors["unresolved"] <= 1e-5, errors
+    agree = errors["ac"] <= BOUND and errors["model_beyond_rounding"] <= BOUND and errors["unresolved"] <= 1e-5
+    if not agree and stale_mosfets(text):
+        reject()  # ngspice's operating point is not a solution of its own equations (`stale_mosfets`)
+    assert agree, errors
 
 
 #: the random profile (seed 2150300839): a diode-connected MOSFET and a JFET; `netc ac` agrees with ngspice to
@@ -225,3 +229,25 @@ def test_extreme_conductance_spreads_agree_with_ngspices_ac(name):
     text, outputs = SPREADS[name]
     errors = compare_ac(f"* {name}\n{text}", outputs, FREQS[::5])
     assert errors["ac"] <= BOUND and errors["model"] <= BOUND, errors
+
+
+#: the random profile (seed 1731134184): an NMOS off (gate 8.6 V below its source) whose bulk-drain junction is
+#: 0.58 V forward; ngspice 39 keeps the vds of an early iteration (`stale_mosfets`) and leaves the junction out
+STALE_VDS = (
+    "random network\nRG0 n1 0 1k\nRG1 n2 0 1k\nRX0 n1 n2 220\nRX1 n1 n2 220\nRX2 n1 n2 220\nV0 s0 0 12 AC 1\n"
+    "RS0 s0 n1 100\nV1 s1 0 -9\nRS1 s1 n1 1k\nM0 n2 0 n1 n1 mnmos0 w=10u l=1u\n"
+    ".model mnmos0 NMOS(LEVEL=1 VTO=0.5 KP=20u LAMBDA=0 GAMMA=0 RD=0 RS=0 TOX=10n)\n"
+)
+
+
+@pytest.mark.ngspice
+@pytest.mark.skipif(not ngspice.available(), reason="ngspice is not installed")
+def test_a_forward_junction_ngspice_leaves_stale_is_solved_by_kirchhoffs_law():
+    assert stale_mosfets(STALE_VDS) == ["M0"]
+    point = netc.operating_point(netc.parse(STALE_VDS))
+    v1, v2 = point["v(n1)"], point["v(n2)"]
+    vt = thermal_voltage(300.15)  # ngspice's constants
+    junction = 1e-14 * np.expm1((v1 - v2) / vt) + 1e-12 * (v1 - v2)  # IS's default, and ngspice's GMIN beside it
+    # node n2: its resistors' currents out equal the bulk-drain junction's in (the channel is off)
+    assert v2 / 1e3 + 3 * (v2 - v1) / 220 == pytest.approx(junction, rel=1e-9)
+    assert junction > 1e-5

@@ -13,13 +13,14 @@ from __future__ import annotations
 
 import math
 
+from hypothesis import reject
 from hypothesis import strategies as st
 
 import netc
 
 from .reference import TIGHT, NgspiceFailed, operating_point
 
-__all__ = ["agree", "ngspice_vector", "random_deck", "MODELS"]
+__all__ = ["agree", "ngspice_vector", "random_deck", "stale_mosfets", "MODELS"]
 
 _MEDIUM = ".options reltol=1e-6 vntol=1e-9 abstol=1e-13"
 #: a device vector's absolute floor by its name's first letter: currents, conductances, voltages, power; else 1e-18
@@ -56,10 +57,43 @@ def agree(text: str, *, voltage: float = 1e-6, vector: float = 1e-5) -> dict:
             bound = widen * (voltage * abs(reference) + 1e-9)
         else:
             bound = widen * (voltage * abs(reference) + 1e-12)
-        assert abs(value - reference) <= bound, f"{key}: netc {value!r}, ngspice {reference!r}\n{text}"
+        if not abs(value - reference) <= bound:
+            if stale_mosfets(text, theirs):
+                reject()  # ngspice's answer is not a solution of its own equations: nothing to compare with
+            raise AssertionError(f"{key}: netc {value!r}, ngspice {reference!r}\n{text}")
         compared += 1
     assert compared >= sum(1 for k in ours if k.startswith("v(") and "#" not in k), f"too few signals compared\n{text}"
     return ours
+
+
+def stale_mosfets(text: str, theirs: dict[str, float] | None = None) -> list[str]:
+    """The MOSFETs of ``text`` whose drain-source voltage in ngspice's own state is not its node voltages'.
+
+    ngspice 39 does not count an iteration its ``limvds`` limited as unconverged, so a MOSFET that is
+    off (the gate volts below both ends) can keep the vds of an early iteration when every node has
+    settled: drain, source and bulk at 7.997, 8.584 and 8.584 V, and ngspice's ``@m0[vds]`` 2 V, with its
+    bulk-drain junction's 6e-5 A left out (the random profile, seeds 1731134184, 2032058267 and 3).
+    Such an answer is not a solution of ngspice's equations, and no comparison with it can hold.
+    ``theirs`` is ngspice's operating point with the MOSFETs' ``vds`` (run here when not given).
+    """
+    circuit = netc.parse(text)
+    fets = [e for e in circuit.elements if getattr(e, "kind", "") == "mosfet" and "." not in e.name]
+    wanted = [f"@{e.name.lower()}[vds]" for e in fets]
+    if theirs is None or any(name not in theirs for name in wanted):
+        try:
+            theirs = operating_point(text, wanted, options=TIGHT)
+        except NgspiceFailed:
+            return []
+
+    def voltage(node: str) -> float:
+        return 0.0 if node.lower() in ("0", "gnd") else theirs[f"v({node.lower()})"]
+
+    stale = []
+    for fet, name in zip(fets, wanted):
+        across = voltage(fet.drain) - voltage(fet.source)
+        if abs(abs(theirs[name]) - abs(across)) > 1e-6 * (1 + abs(across)):
+            stale.append(fet.name)
+    return stale
 
 
 #: model cards the random decks draw from: every kind, both polarities, series resistances and capacitances
