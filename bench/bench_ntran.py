@@ -37,17 +37,19 @@ and numba's kernels from their cache (compiled once per installation,
 about a minute; loading them is most of netc's whole process). With
 ``--cpu``, netc's whole process's processor time too.
 
-Both run at ngspice's default tolerances and method (trap). The agreement
-is the largest difference of the last stage's voltage on the ``tstep``
-grid, relative to its full scale (the tight run's range), against two
-references: ngspice at the same defaults (n-d), and a tight ngspice run
+Both run at netc's default step control (ngspice's tolerances and method,
+trap, but trtol 0.1 where ngspice's default is 7: ngspice's decks get
+``.options trtol=0.1``), so that they do the same work. The agreement is
+the largest difference of the last stage's voltage on the ``tstep`` grid,
+relative to its full scale (the tight run's range), against two
+references: ngspice at the same settings (n-s), and a tight ngspice run
 (n-t: trap, reltol 1e-6, vntol 1e-9, a step bound of tstep / 100,
-`tests.support.ngspice.run_tran`), the one issue 18 judges by; d-t is
-ngspice's own defaults against the tight run. At the defaults both
-simulators place the chain's steep edges some picoseconds late, a few
-tenths of the full scale on the last stage of a long chain, about
-equally; ``--tight`` runs netc at reltol 1e-6 too, to show that its run
-converges to the tight reference. Beside them, the work each did: time
+`tests.support.ngspice.run_tran`), the one issue 18 judges by; s-t is
+ngspice at the same settings against the tight run, d-t ngspice at its own
+defaults (trtol 7). At trtol 7 both simulators place a long chain's steep
+edges some picoseconds late, most of the full scale on its last stage;
+``--tight`` runs netc at reltol 1e-6 too, to show that its run converges
+to the tight reference. Beside them, the work each did: time
 points (accepted and rejected) and Newton iterations, ngspice's from its
 accounting, and each one's time loop per iteration [us] (the step control
 and Newton's method do the same work, so the ratio is the cost of one
@@ -83,6 +85,7 @@ sys.path.insert(0, str(ROOT))
 import netc  # noqa: E402
 from bench.bench_ac import load, measured  # noqa: E402
 from netc.netlist.values import read_number  # noqa: E402
+from netc.solvers.ntran.options import TranOptions  # noqa: E402
 from tests.ntran.decks import DECKS, diode_ladder, inverter_chain  # noqa: E402
 from tests.support import ngspice  # noqa: E402
 
@@ -210,17 +213,21 @@ def _row(label: str, ours: float, theirs: float, unit: float = 1e3) -> str:
 def compare(text: str, tran: str, signal: str, args) -> None:
     """Print one circuit's agreement, work, in-process and whole-process times (and the optional runs)."""
     step, stop, tmax = _grid(tran)
+    alike = text + f".options trtol={TranOptions().trtol:g}\n"  # ngspice at netc's step control
     ours = in_process(text, tran, signal, repeat=args.repeat)
     with tempfile.TemporaryDirectory() as folder:
-        theirs = ngspice_accounts(text, tran, Path(folder), repeat=args.repeat)
-        whole = whole_processes(text, tran, signal, Path(folder), repeat=args.repeat, cpu=args.cpu)
-    _, default = ngspice.run_tran(text, [signal], step, stop, reltol=1e-3, vntol=1e-6, method="trap", tmax=tmax)
+        theirs = ngspice_accounts(alike, tran, Path(folder), repeat=args.repeat)
+        whole = whole_processes(alike, tran, signal, Path(folder), repeat=args.repeat, cpu=args.cpu)
+    spice = {"reltol": 1e-3, "vntol": 1e-6, "method": "trap", "tmax": tmax}
+    _, same = ngspice.run_tran(alike, [signal], step, stop, **spice)
+    _, default = ngspice.run_tran(text, [signal], step, stop, **spice)
     _, tight = ngspice.run_tran(text, [signal], step, stop, method="trap", tmax=step / 100, **TIGHT)
     scale = np.ptp(tight[signal])
     diffs = [float(np.max(np.abs(a - b)) / scale) for a, b in
-             ((ours["y"], default[signal]), (ours["y"], tight[signal]), (default[signal], tight[signal]))]  # fmt: skip
+             ((ours["y"], same[signal]), (ours["y"], tight[signal]), (same[signal], tight[signal]),
+              (default[signal], tight[signal]))]  # fmt: skip
     print(f"{text.splitlines()[0]}  (load {load()})")
-    print(f"  max diff / FS: n-d {diffs[0]:.2e}  n-t {diffs[1]:.2e}  d-t {diffs[2]:.2e};  time points netc "
+    print(f"  max diff / FS: n-s {diffs[0]:.2e}  n-t {diffs[1]:.2e}  s-t {diffs[2]:.2e}  d-t {diffs[3]:.2e};  time points netc "
           f"{ours['points']} ngspice {theirs['points']:.0f};  iterations netc {ours['iterations']} ngspice "
           f"{theirs['iterations']:.0f};  netc's first run {ours['first']:.3f} s")  # fmt: skip
     print(f"  in-process, wall [ms] (netc's perf_counter, ngspice's .options acct, medians of {args.repeat})")
