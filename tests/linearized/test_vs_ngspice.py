@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 
 import netc
 from netc.compiler.devices.temperature import thermal_voltage
-from tests.nonlinear.harness import random_deck, stale_mosfets
+from tests.nonlinear.harness import random_deck, unsolved_by_ngspice
 from tests.support import ngspice
 
 from .decks import DECKS
@@ -140,8 +140,8 @@ def test_random_networks_agree_with_ngspices_ac(deck):
     # v(n5) at 1.6e-6, 25 times inside one rounding of the model's entries); the model is held to BOUND beyond
     # what rounding its entries can move it (`harness.model_rounding`: MODEL_DRIFT below)
     agree = errors["ac"] <= BOUND and errors["model_beyond_rounding"] <= BOUND and errors["unresolved"] <= 1e-5
-    if not agree and stale_mosfets(text):
-        reject()  # ngspice's operating point is not a solution of its own equations (`stale_mosfets`)
+    if not agree and unsolved_by_ngspice(text):
+        reject()  # ngspice's operating point is not a solution of the circuit's equations
     assert agree, errors
 
 
@@ -232,7 +232,7 @@ def test_extreme_conductance_spreads_agree_with_ngspices_ac(name):
 
 
 #: the random profile (seed 1731134184): an NMOS off (gate 8.6 V below its source) whose bulk-drain junction is
-#: 0.58 V forward; ngspice 39 keeps the vds of an early iteration (`stale_mosfets`) and leaves the junction out
+#: 0.58 V forward; ngspice 39 keeps the vds of an early iteration and leaves the junction out (`unsolved_by_ngspice`)
 STALE_VDS = (
     "random network\nRG0 n1 0 1k\nRG1 n2 0 1k\nRX0 n1 n2 220\nRX1 n1 n2 220\nRX2 n1 n2 220\nV0 s0 0 12 AC 1\n"
     "RS0 s0 n1 100\nV1 s1 0 -9\nRS1 s1 n1 1k\nM0 n2 0 n1 n1 mnmos0 w=10u l=1u\n"
@@ -243,7 +243,10 @@ STALE_VDS = (
 @pytest.mark.ngspice
 @pytest.mark.skipif(not ngspice.available(), reason="ngspice is not installed")
 def test_a_forward_junction_ngspice_leaves_stale_is_solved_by_kirchhoffs_law():
-    assert stale_mosfets(STALE_VDS) == ["M0"]
+    assert unsolved_by_ngspice(STALE_VDS)
+    # the same junction 0.5 V forward, the channel off: ngspice leaves it out with VTO = 5 V, not with 0.5 V
+    deck = "junction\nV1 n1 0 1.2\nR1 n1 n2 10k\nR2 n2 0 14k\nM0 n2 0 n1 n1 mn w=10u l=1u\n.model mn NMOS(VTO={})\n"
+    assert unsolved_by_ngspice(deck.format(5)) and not unsolved_by_ngspice(deck.format(0.5))
     point = netc.operating_point(netc.parse(STALE_VDS))
     v1, v2 = point["v(n1)"], point["v(n2)"]
     vt = thermal_voltage(300.15)  # ngspice's constants

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from hypothesis import reject
 from hypothesis import strategies as st
 
@@ -20,7 +21,7 @@ import netc
 
 from .reference import TIGHT, NgspiceFailed, operating_point
 
-__all__ = ["agree", "ngspice_vector", "random_deck", "stale_mosfets", "MODELS"]
+__all__ = ["agree", "ngspice_vector", "random_deck", "unsolved_by_ngspice", "MODELS"]
 
 _MEDIUM = ".options reltol=1e-6 vntol=1e-9 abstol=1e-13"
 #: a device vector's absolute floor by its name's first letter: currents, conductances, voltages, power; else 1e-18
@@ -58,7 +59,7 @@ def agree(text: str, *, voltage: float = 1e-6, vector: float = 1e-5) -> dict:
         else:
             bound = widen * (voltage * abs(reference) + 1e-12)
         if not abs(value - reference) <= bound:
-            if stale_mosfets(text, theirs):
+            if unsolved_by_ngspice(text, theirs):
                 reject()  # ngspice's answer is not a solution of its own equations: nothing to compare with
             raise AssertionError(f"{key}: netc {value!r}, ngspice {reference!r}\n{text}")
         compared += 1
@@ -66,34 +67,32 @@ def agree(text: str, *, voltage: float = 1e-6, vector: float = 1e-5) -> dict:
     return ours
 
 
-def stale_mosfets(text: str, theirs: dict[str, float] | None = None) -> list[str]:
-    """The MOSFETs of ``text`` whose drain-source voltage in ngspice's own state is not its node voltages'.
+def unsolved_by_ngspice(text: str, theirs: dict[str, float] | None = None) -> bool:
+    """Whether ngspice's operating point of ``text`` fails Kirchhoff's laws by more than its tolerances.
 
-    ngspice 39 does not count an iteration its ``limvds`` limited as unconverged, so a MOSFET that is
-    off (the gate volts below both ends) can keep the vds of an early iteration when every node has
-    settled: drain, source and bulk at 7.997, 8.584 and 8.584 V, and ngspice's ``@m0[vds]`` 2 V, with its
-    bulk-drain junction's 6e-5 A left out (the random profile, seeds 1731134184, 2032058267 and 3).
-    Such an answer is not a solution of ngspice's equations, and no comparison with it can hold.
-    ``theirs`` is ngspice's operating point with the MOSFETs' ``vds`` (run here when not given).
+    The imbalance is the circuit's equations (`netc.compiler.nonlinear.build_system`: its elements' and
+    devices' currents, each device's held to ngspice's at fixed biases in tests/devices) at ngspice's
+    unknowns, against 1e-6 of the currents meeting there plus 1e-12 A. ngspice 39 leaves some answers
+    unsolved: an NMOS with VTO = 5 V, off, keeps its bulk-drain junction's current out of the node
+    equations while its ``@m0[ibd]`` reports it (2.5e-6 A at 0.5 V; not so with VTO = 0.5 V); a
+    MOSFET keeps the vds of an early iteration, as ``limvds`` does not count as unconverged (random
+    profile, seeds 1731134184, 2032058267 and 3). No comparison with such an answer can hold.
+    ``theirs`` is ngspice's operating point (run here when not given); False where one of netc's
+    unknowns is not in it (an internal node named otherwise).
     """
-    circuit = netc.parse(text)
-    fets = [e for e in circuit.elements if getattr(e, "kind", "") == "mosfet" and "." not in e.name]
-    wanted = [f"@{e.name.lower()}[vds]" for e in fets]
-    if theirs is None or any(name not in theirs for name in wanted):
+    from netc.compiler.nonlinear import build_system
+
+    system = build_system(netc.parse(text))
+    if theirs is None:
         try:
-            theirs = operating_point(text, wanted, options=TIGHT)
+            theirs = operating_point(text, options=TIGHT)
         except NgspiceFailed:
-            return []
-
-    def voltage(node: str) -> float:
-        return 0.0 if node.lower() in ("0", "gnd") else theirs[f"v({node.lower()})"]
-
-    stale = []
-    for fet, name in zip(fets, wanted):
-        across = voltage(fet.drain) - voltage(fet.source)
-        if abs(abs(theirs[name]) - abs(across)) > 1e-6 * (1 + abs(across)):
-            stale.append(fet.name)
-    return stale
+            return False
+    names = [name.lower() for name in system.unknowns]
+    if any(name not in theirs for name in names):
+        return False
+    found = system.balance(np.array([theirs[name] for name in names]))
+    return bool(np.any(np.abs(found.residual) > 1e-6 * found.scale + 1e-12))
 
 
 #: model cards the random decks draw from: every kind, both polarities, series resistances and capacitances
