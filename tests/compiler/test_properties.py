@@ -479,9 +479,10 @@ def test_transfer_functions_do_not_depend_on_the_order_of_the_netlist(circuit, d
         _, magnitude = descriptor_response(descriptor, s)
         reference = mna_response(circuit.parts, s, signals)
         scale = response_scale(reference, magnitude[:, j], signals)
-        assert_responses_close(
-            _transfer_values(second, s), _transfer_values(first, s), scale, signals, what="reordered netlist"
-        )
+        # each order against the MNA solve, not one against the other: two answers within RTOL of it may be
+        # 2 RTOL apart (the random profile, seed 1731134184: 1.9e-9, each within 1e-9)
+        for found, what in ((first, "netlist"), (second, "reordered netlist")):
+            assert_responses_close(_transfer_values(found, s), reference, scale, signals, what=what)
     for a, b in zip(first, second):
         assert a.poles.size == b.poles.size and a.zeros.size == b.zeros.size, (a, b)
 
