@@ -77,8 +77,9 @@ def unsolved_by_ngspice(text: str, theirs: dict[str, float] | None = None) -> bo
     equations while its ``@m0[ibd]`` reports it (2.5e-6 A at 0.5 V; not so with VTO = 0.5 V); a
     MOSFET keeps the vds of an early iteration, as ``limvds`` does not count as unconverged (random
     profile, seeds 1731134184, 2032058267 and 3). No comparison with such an answer can hold.
-    ``theirs`` is ngspice's operating point (run here when not given); False where one of netc's
-    unknowns is not in it (an internal node named otherwise).
+    ``theirs`` is ngspice's operating point (run here when not given), False where one of netc's
+    unknowns is not in it; the devices' internal nodes, which ngspice does not write, are solved for
+    with its terminals held at its voltages.
     """
     from netc.compiler.nonlinear import build_system
 
@@ -89,10 +90,24 @@ def unsolved_by_ngspice(text: str, theirs: dict[str, float] | None = None) -> bo
         except NgspiceFailed:
             return False
     names = [name.lower() for name in system.unknowns]
-    if any(name not in theirs for name in names):
+    inner = np.array(["#" in name for name in names])  # devices' internal nodes, which ngspice does not write
+    if any(name not in theirs for name, hidden in zip(names, inner) if not hidden):
         return False
-    found = system.balance(np.array([theirs[name] for name in names]))
-    return bool(np.any(np.abs(found.residual) > 1e-6 * found.scale + 1e-12))
+    x = np.array([0.0 if hidden else theirs[name] for name, hidden in zip(names, inner)])
+    if inner.any():  # the internal nodes where ngspice's terminals put them: Newton on their rows alone
+        from netc.solvers.newton import operating_unknowns
+
+        x[inner] = operating_unknowns(system)[inner]
+        for _ in range(50):
+            residual, data = system.residual_and_jacobian(x)
+            jacobian = system.pattern.matrix(data)
+            jacobian = jacobian.toarray() if hasattr(jacobian, "toarray") else np.asarray(jacobian)
+            step = np.linalg.solve(jacobian[np.ix_(inner, inner)], -residual[inner])
+            x[inner] += step
+            if np.max(np.abs(step)) <= 1e-15 * (1 + np.max(np.abs(x[inner]))):
+                break
+    found = system.balance(x)
+    return bool(np.any(np.abs(found.residual[~inner]) > 1e-6 * found.scale[~inner] + 1e-12))
 
 
 #: model cards the random decks draw from: every kind, both polarities, series resistances and capacitances
