@@ -76,7 +76,9 @@ def unsolved_by_ngspice(text: str, theirs: dict[str, float] | None = None) -> bo
     unsolved: an NMOS with VTO = 5 V, off, keeps its bulk-drain junction's current out of the node
     equations while its ``@m0[ibd]`` reports it (2.5e-6 A at 0.5 V; not so with VTO = 0.5 V); a
     MOSFET keeps the vds of an early iteration, as ``limvds`` does not count as unconverged (random
-    profile, seeds 1731134184, 2032058267 and 3). No comparison with such an answer can hold.
+    profile, seeds 1731134184, 2032058267, 3 and 1331203470: with drain, source and bulk on one node
+    ngspice's vds is 2 V and its ``@m0[id]`` 2e-12 A, where Kirchhoff's law cannot tell). No
+    comparison with such an answer can hold.
     ``theirs`` is ngspice's operating point (run here when not given), False where one of netc's
     unknowns is not in it; the devices' internal nodes, which ngspice does not write, are solved for
     with its terminals held at its voltages.
@@ -107,7 +109,29 @@ def unsolved_by_ngspice(text: str, theirs: dict[str, float] | None = None) -> bo
             if np.max(np.abs(step)) <= 1e-15 * (1 + np.max(np.abs(x[inner]))):
                 break
     found = system.balance(x)
-    return bool(np.any(np.abs(found.residual[~inner]) > 1e-6 * found.scale[~inner] + 1e-12))
+    if np.any(np.abs(found.residual[~inner]) > 1e-6 * found.scale[~inner] + 1e-12):
+        return True
+    return bool(_stale_vds(netc.parse(text), names, x, theirs))
+
+
+def _stale_vds(circuit, names: list[str], x: np.ndarray, theirs: dict[str, float]) -> list[str]:
+    """The MOSFETs whose ``@m[vds]`` in ngspice's answer is not the voltage between their drain and source."""
+    at = dict(zip(names, x.tolist()))
+
+    def voltage(node: str) -> float:
+        return 0.0 if node.lower() in ("0", "gnd") else at[f"v({node.lower()})"]
+
+    stale = []
+    for fet in (e for e in circuit.elements if getattr(e, "kind", "") == "mosfet"):
+        key = f"@{fet.name.lower()}[vds]"
+        if key not in theirs:
+            continue
+        drain = f"{fet.name}#d" if f"v({fet.name.lower()}#d)" in at else fet.drain
+        source = f"{fet.name}#s" if f"v({fet.name.lower()}#s)" in at else fet.source
+        across = voltage(drain) - voltage(source)
+        if abs(abs(theirs[key]) - abs(across)) > 1e-6 * (1 + abs(across)):
+            stale.append(fet.name)
+    return stale
 
 
 #: model cards the random decks draw from: every kind, both polarities, series resistances and capacitances
