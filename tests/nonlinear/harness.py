@@ -68,31 +68,41 @@ def agree(text: str, *, voltage: float = 1e-6, vector: float = 1e-5) -> dict:
 
 
 def unsolved_by_ngspice(text: str, theirs: dict[str, float] | None = None) -> bool:
-    """Whether ngspice's operating point of ``text`` fails Kirchhoff's laws by more than its tolerances.
+    """Whether ngspice's operating point of ``text`` is no solution of ngspice's own equations, by ngspice's
+    own evidence, so that a fault of netc's device models cannot pass for one of ngspice's.
 
-    The imbalance is the circuit's equations (`netc.compiler.nonlinear.build_system`: its elements' and
-    devices' currents, each device's held to ngspice's at fixed biases in tests/devices) at ngspice's
-    unknowns, against 1e-6 of the currents meeting there plus 1e-12 A. ngspice 39 leaves some answers
-    unsolved: an NMOS with VTO = 5 V, off, keeps its bulk-drain junction's current out of the node
-    equations while its ``@m0[ibd]`` reports it (2.5e-6 A at 0.5 V; not so with VTO = 0.5 V); a
-    MOSFET keeps the vds of an early iteration, as ``limvds`` does not count as unconverged (random
-    profile, seeds 1731134184, 2032058267, 3 and 1331203470: with drain, source and bulk on one node
-    ngspice's vds is 2 V and its ``@m0[id]`` 2e-12 A, where Kirchhoff's law cannot tell). No
-    comparison with such an answer can hold.
-    ``theirs`` is ngspice's operating point (run here when not given), False where one of netc's
-    unknowns is not in it; the devices' internal nodes, which ngspice does not write, are solved for
-    with its terminals held at its voltages.
+    Two faults of ngspice 39 are recognised (the random profile, seeds 1731134184, 2032058267, 3 and
+    1331203470):
+
+    - a MOSFET whose ``@m[vds]`` is not the voltage between its drain and source (``limvds`` does not
+      count as unconverged: with drain, source and bulk on one node ngspice's vds is 2 V and its
+      ``@m0[id]`` 2e-12 A);
+    - nodes whose imbalance at ngspice's answer is, each to 1e-6, a bulk junction current ngspice
+      reports for a MOSFET there (``@m[ibd]`` at its drain and bulk, ``@m[ibs]`` at its source and
+      bulk), a current its node equations left out (an NMOS off with VTO = 5 V, its bulk-drain
+      junction 0.5 V forward: v(n2) = 0.7000000029 V as if there were none, ``@m0[ibd]`` 2.5e-6 A).
+
+    The imbalance is the circuit's equations (`netc.compiler.nonlinear.build_system`) at ngspice's
+    unknowns, the devices' internal nodes (which ngspice does not write) solved for with its
+    terminals held; a node counts as imbalanced beyond 1e-6 of the currents meeting there plus
+    1e-12 A, and every such node must be explained. ``theirs`` is ngspice's operating point with the
+    MOSFETs' ``vds``, ``ibd`` and ``ibs`` (run here when not given).
     """
     from netc.compiler.nonlinear import build_system
 
-    system = build_system(netc.parse(text))
-    if theirs is None:
+    circuit = netc.parse(text)
+    fets = [e for e in circuit.elements if getattr(e, "kind", "") == "mosfet" and "." not in e.name]
+    wanted = [f"@{e.name.lower()}[{v}]" for e in fets for v in ("vds", "ibd", "ibs")]
+    if not fets:
+        return False
+    if theirs is None or any(name not in theirs for name in wanted):
         try:
-            theirs = operating_point(text, options=TIGHT)
+            theirs = operating_point(text, wanted, options=TIGHT)
         except NgspiceFailed:
             return False
+    system = build_system(circuit)
     names = [name.lower() for name in system.unknowns]
-    inner = np.array(["#" in name for name in names])  # devices' internal nodes, which ngspice does not write
+    inner = np.array(["#" in name for name in names])
     if any(name not in theirs for name, hidden in zip(names, inner) if not hidden):
         return False
     x = np.array([0.0 if hidden else theirs[name] for name, hidden in zip(names, inner)])
@@ -108,10 +118,18 @@ def unsolved_by_ngspice(text: str, theirs: dict[str, float] | None = None) -> bo
             x[inner] += step
             if np.max(np.abs(step)) <= 1e-15 * (1 + np.max(np.abs(x[inner]))):
                 break
-    found = system.balance(x)
-    if np.any(np.abs(found.residual[~inner]) > 1e-6 * found.scale[~inner] + 1e-12):
+    if _stale_vds(circuit, names, x, theirs):
         return True
-    return bool(_stale_vds(netc.parse(text), names, x, theirs))
+    found = system.balance(x)
+    reported = {}  # node -> the bulk junction currents ngspice reports there
+    for fet in fets:
+        ibd, ibs = theirs[f"@{fet.name.lower()}[ibd]"], theirs[f"@{fet.name.lower()}[ibs]"]
+        for node, currents in ((fet.drain, (ibd,)), (fet.source, (ibs,)), (fet.bulk, (ibd, ibs, ibd + ibs))):
+            reported.setdefault(f"v({node.lower()})", []).extend(currents)
+    bad = [k for k in np.flatnonzero(~inner) if abs(found.residual[k]) > 1e-6 * found.scale[k] + 1e-12]
+    explained = lambda k: any(abs(abs(found.residual[k]) - abs(j)) <= 1e-6 * abs(j) + 1e-15
+                              for j in reported.get(names[k], ()))  # fmt: skip
+    return bool(bad) and all(explained(k) for k in bad)
 
 
 def _stale_vds(circuit, names: list[str], x: np.ndarray, theirs: dict[str, float]) -> list[str]:
