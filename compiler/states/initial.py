@@ -18,15 +18,17 @@ __all__ = ["initial_conditions", "initial_state"]
 
 def initial_conditions(circuit: Circuit, candidates: Candidates) -> dict[int, float]:
     """Candidate index -> its initial value: the element's ``IC=``, else for a
-    capacitor the difference of its nodes' ``.ic`` voltages (ground is 0)."""
-    node_ic = {GROUND: 0.0}
-    node_ic.update({ic.node.lower(): ic.voltage for ic in circuit.initial_conditions})
+    capacitor with a ``.ic`` node the difference of its nodes' ``.ic`` voltages,
+    a node without one at 0 V as under ngspice's ``uic`` (whose unknowns are
+    zero but for the ``.ic`` nodes): ``.ic v(x)=2`` charges ``C1 x y`` to 2 V."""
+    node_ic = {ic.node.lower(): ic.voltage for ic in circuit.initial_conditions}
+    node_ic.pop(GROUND, None)
     values = {}
     for i, e in enumerate(candidates.elements):
         if e.ic is not None:
             values[i] = e.ic
-        elif isinstance(e, el.Capacitor) and e.n_pos.lower() in node_ic and e.n_neg.lower() in node_ic:
-            values[i] = node_ic[e.n_pos.lower()] - node_ic[e.n_neg.lower()]
+        elif isinstance(e, el.Capacitor) and (e.n_pos.lower() in node_ic or e.n_neg.lower() in node_ic):
+            values[i] = node_ic.get(e.n_pos.lower(), 0.0) - node_ic.get(e.n_neg.lower(), 0.0)
     return values
 
 

@@ -515,3 +515,13 @@ def test_stops_put_corners_near_grid_points_on_them():
     times, reported = stops(grid, np.array([0.5, 1.0 + 1e-12, 1.5, 3.0]))
     np.testing.assert_array_equal(times, [0.0, 0.5, 1.0, 1.5, 2.0])
     np.testing.assert_array_equal(times[reported], grid)
+
+
+def test_uic_charges_a_capacitor_from_the_ic_of_one_of_its_nodes():
+    # ngspice's uic: the unknowns are zero but the .ic nodes, so .ic v(x)=2 puts 2 V on C1 from x to y; at 0+ it
+    # drives R1 and R2 in series (x = 1, y = -1), decaying with (R1 + R2) C = 2 ms (the review of this stop:
+    # netc held x = y = 0, as it took a capacitor's voltage from .ic only where both its nodes had one)
+    text = "ic on one node\nR1 0 x 1k\nC1 x y 1u\nR2 y 0 1k\n.ic v(x)=2\n.tran 10u 3m uic\n"
+    t, y = netc.transient(netc.parse(text), outputs=["v(x)", "v(y)"])
+    np.testing.assert_allclose(y["v(x)"], np.exp(-t / 2e-3), rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(y["v(y)"], -np.exp(-t / 2e-3), rtol=1e-6, atol=1e-9)
