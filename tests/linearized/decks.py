@@ -87,4 +87,12 @@ DECKS: dict[str, tuple[str, list[str]]] = {
         "G1 4 0 poly(1) 2 0 0 1m 0.5m\nR4 4 0 2k\n",
         ["v(4)"],
     ),
+    # with base and collector one node, VAF makes the transit charge depend on v_bc, whose capacitor is shorted
+    # away: the transcapacitance is nothing (it read that capacitor's current and ended in KeyError 'q1.bc#i');
+    # the PNP mirror (Q2 diode-connected, Q3 its output) has the same
+    "diode-connected transistors with VAF, CJC and TF": (
+        "I1 0 c DC 1m AC 1\nQ1 c c 0 QN\nV2 vp 0 DC 5 AC 0.1\nR2 m 0 4.7k\nQ2 m m vp QP\nQ3 o m vp QP\nR3 o 0 2.2k\n"
+        ".model QN NPN(IS=1e-15 VAF=50 CJC=1p TF=1n)\n.model QP PNP(IS=2e-15 BF=80 VAF=30 CJC=2p CJE=3p TF=0.5n)\n",
+        ["v(c)", "v(o)"],
+    ),
 }

@@ -189,20 +189,6 @@ def test_a_node_reached_only_through_gmin_hears_no_substrate_diode_at_ac():
     assert errors["ac"] <= 1e-12 and errors["model"] <= 1e-12, errors
 
 
-def test_a_transcapacitance_across_a_shorted_junction_is_left_out():
-    # regression (this stop's verification): with base and collector one node, VAF makes the transit charge
-    # depend on v_bc, whose capacitor is shorted away; the transcapacitance read that capacitor's current and
-    # ended in an internal error (KeyError 'q1.bc#i'). d v_bc/dt is 0 there, so the term is nothing. A PNP mirror
-    # (Q2 diode-connected, Q3 its output) has the same
-    text = (
-        "diode-connected transistors\nI1 0 c DC 1m AC 1\nQ1 c c 0 QN\nV2 vp 0 DC 5 AC 0.1\nR2 m 0 4.7k\n"
-        "Q2 m m vp QP\nQ3 o m vp QP\nR3 o 0 2.2k\n"
-        ".model QN NPN(IS=1e-15 VAF=50 CJC=1p TF=1n)\n.model QP PNP(IS=2e-15 BF=80 VAF=30 CJC=2p CJE=3p TF=0.5n)\n"
-    )
-    errors = compare_ac(text, ["v(c)", "v(o)"], FREQS[::5])
-    assert errors["ac"] <= BOUND and errors["model"] <= BOUND, errors
-
-
 #: conductance spreads where the controls' Jacobian form cancels: a JFET's channel with v_ds near zero (gm 1e-15 S
 #: beside gds 2e-3 S) either way round and of either polarity, a reversed saturated MOSFET (gds 1e-7 of gm) with a
 #: PMOS load, a saturated BJT; netc must stamp gm, gds, gmbs, go as ngspice does (`netc.compiler.devices.stamps`)
