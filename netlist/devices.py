@@ -20,6 +20,7 @@ from .expressions import Expression
 from .functions import CONSTANTS
 from .hierarchy import GROUND_NAMES
 from .kinds import KIND_NAMED
+from .models import Model
 from .params import Scope
 from .records import ElementCard
 
@@ -30,8 +31,12 @@ DEVICE_KINDS = frozenset(kind.name for kind in KIND_NAMED.values() if kind.model
 #: the kinds of behavioural sources
 BEHAVIOURAL_KINDS = frozenset({"bvoltage", "bcurrent"})
 
-#: name -> (the circuit's name of the model, its type), or None when the card sees no such model
-FindModel = Callable[[str], "tuple[str, str] | None"]
+#: name -> the `Model` (named as the circuit names it), or None when the card sees no such model
+FindModel = Callable[[str], "Model | None"]
+#: a MOSFET's instance parameters that ngspice 39 takes from its ``.model`` card where the instance gives
+#: none (``.model nm NMOS(W=20u L=2u AS=3p)``; not M), by the card's word
+_MOSFET_DEFAULTS = {"w": "width", "l": "length", "ad": "area_drain", "as": "area_source", "pd": "perimeter_drain",
+                    "ps": "perimeter_source", "nrd": "squares_drain", "nrs": "squares_source"}  # fmt: skip
 
 
 def build_device(card: ElementCard, scope: Scope, prefix: str, node: Callable[[str], str], find_model: FindModel):
@@ -60,11 +65,16 @@ def build_device(card: ElementCard, scope: Scope, prefix: str, node: Callable[[s
     if found is None:
         raise NetlistError.at(first[2], f"{what}no model named {first[0]!r}",
                               f"define it with .model {first[0]} {' or '.join(kind.models)}(...)")  # fmt: skip
-    model, model_type = found
+    model, model_type = found.name, found.type
     if model_type not in kind.models:
         raise NetlistError.at(first[2], f"{what}model {first[0]!r} is a {model_type} model; {kind.letter} cards take "
                               f"{' or '.join(kind.models)} models")  # fmt: skip
     values = {key: _evaluate(value, scope, what) for key, value in fields.items()}
+    if card.kind == "mosfet":
+        given = {name.lower(): value for name, value in found.values().items()}
+        for word, attribute in _MOSFET_DEFAULTS.items():
+            if attribute not in values and isinstance(given.get(word), float):
+                values[attribute] = given[word]
     if words:
         text, value, where = words.pop(0)
         if value is None or "area" not in {f.attribute for f in kind.fields}:

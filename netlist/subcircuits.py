@@ -289,8 +289,9 @@ class _Flattener:
                 )
         return PiecewiseLinear(times, tuple(args[1::2]), named.get("r"), named.get("td", 0.0))
 
-    def model(self, level: Definition, name: str) -> tuple[str, str] | None:
-        """The circuit's name and the type of model ``name`` as ``level`` sees it, evaluated on first use; None if none."""
+    def model(self, level: Definition, name: str) -> Model | None:
+        """The `Model` ``name`` as ``level`` sees it (named as the circuit names it), evaluated on first use;
+        None if none."""
         found = level.find_model(name)
         if found is None:
             return None
@@ -299,7 +300,7 @@ class _Flattener:
         circuit_name = prefix + card.name
         if circuit_name.lower() not in self.models:
             self.models[circuit_name.lower()] = evaluate_model(card, circuit_name, scope)
-        return circuit_name, card.type
+        return self.models[circuit_name.lower()]
 
     def special(self, card: ElementCard, scope: Scope, prefix: str, local, level: Definition) -> None:
         """A device or behavioural card (`netc.netlist.devices`)."""

@@ -14,7 +14,20 @@ from .parameters import Issue, Parameter, ParameterTable
 from .parameters import Support as S
 from .temperature import CHARGE, EPS0, silicon_gap, thermal_voltage
 
-__all__ = ["TABLE", "derive", "oxide_capacitance"]
+__all__ = ["INSTANCE_DEFAULTS", "TABLE", "derive", "oxide_capacitance"]
+
+#: instance parameters ngspice 39 takes from the card where an instance gives none (`netc.netlist.devices`
+#: applies them; its ``showmod`` does not print them): name -> (default, unit, meaning)
+INSTANCE_DEFAULTS = {
+    "W": (1e-4, "m", "channel width"),
+    "L": (1e-4, "m", "channel length"),
+    "AD": (0.0, "m²", "drain area"),
+    "AS": (0.0, "m²", "source area"),
+    "PD": (0.0, "m", "drain perimeter"),
+    "PS": (0.0, "m", "source perimeter"),
+    "NRD": (1.0, "", "drain squares"),
+    "NRS": (1.0, "", "source squares"),
+}
 
 TABLE = ParameterTable(
     "M",
@@ -50,6 +63,10 @@ TABLE = ParameterTable(
         Parameter("TNOM", 27.0, "°C", "parameter measurement temperature"),
         Parameter("KF", 0.0, "", "flicker noise coefficient", support=S.IGNORED, note="noise only"),
         Parameter("AF", 1.0, "", "flicker noise exponent", support=S.IGNORED, note="noise only"),
+        *(
+            Parameter(name, default, unit, f"the instances' {meaning} where they give none")
+            for name, (default, unit, meaning) in INSTANCE_DEFAULTS.items()
+        ),
     ),
 )
 

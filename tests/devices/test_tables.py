@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from netc.compiler.devices.models import MODEL_TYPES, resolve_model
+from netc.compiler.devices.mos1_parameters import INSTANCE_DEFAULTS
 from tests.devices.reference import parse_showmod, unrecognized
 from tests.support import ngspice
 
@@ -52,7 +53,8 @@ def test_every_default_is_what_showmod_prints(model_type):
             continue
         assert float(printed) == pytest.approx(resolved[parameter.name], rel=1e-5), parameter.name
         compared += 1
-    assert compared >= 0.8 * len(table.parameters)
+    on_cards = [p for p in table.parameters if not (model_type in ("NMOS", "PMOS") and p.name in INSTANCE_DEFAULTS)]
+    assert compared >= 0.8 * len(on_cards)
 
 
 def _is_number(text: str) -> bool:

@@ -48,3 +48,14 @@ def test_vectors_of_devices_in_subcircuits_carry_ngspices_names():
     ours = agree(deck)
     assert "@q.x1.q1[ic]" in ours and "@q.x3.x9.q1[gm]" in ours
     assert [d.name for d in ours.devices][:2] == ["X1.Q1", "X2.Q1"]
+
+
+def test_instance_parameters_on_a_mosfets_model_card_apply_where_the_instance_gives_none():
+    # ngspice 39 takes W, L, AD, AS, PD, PS, NRD and NRS from the .model card (not M); netc ignored them with a
+    # warning and its drain current was 10 times off (found by this stop's vec17)
+    text = ("card defaults\nV1 d 0 2\nM1 d d 0 0 NM\nM2 d d 0 0 NM W=5u\nR1 d s 1k\nM3 s d 0 0 NM M=2\n"
+            ".model NM NMOS(LEVEL=1 VTO=0.5 KP=40u W=20u L=2u AD=3p AS=2p PD=5u PS=4u NRD=2 NRS=3 RSH=10 "
+            "CJ=1e-4 CJSW=1e-10)\n")  # fmt: skip
+    ours = agree(text)
+    assert ours["@m1[id]"] > 3 * ours["@m2[id]"]  # W = 20u from the card against the instance's 5u
+    assert not [w for w in netc.parse(text).warnings if "ignored" in w.message]
