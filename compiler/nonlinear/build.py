@@ -133,8 +133,11 @@ def _check_resistors(circuit: Circuit, index: Unknowns) -> None:
 
 def _clean(cls: type, members: list) -> bool:
     """Whether every value of ``members`` (all of class ``cls``) is a finite float, and a resistor's not zero."""
-    try:
-        values = np.fromiter(map(attrgetter(cls.value_field), members), float, len(members))
+    try:  # a selection of the reader's columns gives its values without making the elements
+        found = (
+            members.column(cls.value_field) if hasattr(members, "column") else map(attrgetter(cls.value_field), members)
+        )
+        values = np.fromiter(found, float, len(members))
     except (TypeError, ValueError):  # a value that is not a float (None...): the pass over the elements decides
         return False
     return bool(np.isfinite(values).all()) and (cls is not Resistor or bool(values.all()))
