@@ -19,6 +19,7 @@ from netc.compiler.mna.unknowns import Unknowns
 from netc.netlist.behavioural import BehaviouralCurrent, BehaviouralVoltage
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError, error
+from netc.netlist.element_store import column
 from netc.netlist.elements import Resistor
 from netc.netlist.kinds import KIND_NAMED
 from netc.netlist.semiconductors import Bjt, Diode, Jfet, Mosfet
@@ -134,10 +135,7 @@ def _check_resistors(circuit: Circuit, index: Unknowns) -> None:
 def _clean(cls: type, members: list) -> bool:
     """Whether every value of ``members`` (all of class ``cls``) is a finite float, and a resistor's not zero."""
     try:  # a selection of the reader's columns gives its values without making the elements
-        found = (
-            members.column(cls.value_field) if hasattr(members, "column") else map(attrgetter(cls.value_field), members)
-        )
-        values = np.fromiter(found, float, len(members))
+        values = np.fromiter(column(members, cls.value_field), float, len(members))
     except (TypeError, ValueError):  # a value that is not a float (None...): the pass over the elements decides
         return False
     return bool(np.isfinite(values).all()) and (cls is not Resistor or bool(values.all()))
