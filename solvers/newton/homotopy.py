@@ -68,7 +68,7 @@ def search(system: NonlinearSystem, *, solver: LinearSolver, compiled: bool = Tr
     """
     options = system.options
     run = newton_iteration(system, solver, compiled=compiled)
-    state = State.zero(system)
+    state = State.first(system)
     outcome = run(state, mode=INITJCT, limit=options.itl1)
     count = f"{outcome.iterations} iteration{'s' if outcome.iterations != 1 else ''}"
     found = Search(state, [Attempt("Newton", outcome.converged, count, outcome.iterations, outcome)])

@@ -63,8 +63,26 @@ class State:
 
     @classmethod
     def zero(cls, system: NonlinearSystem) -> State:
-        """ngspice's start: every unknown and every stored junction voltage at zero."""
+        """Every unknown and every stored junction voltage at zero: where GMIN and source stepping start."""
         return cls(np.zeros(system.size), [None] * len(system.groups), [None] * len(system.groups))
+
+    @classmethod
+    def first(cls, system: NonlinearSystem) -> State:
+        """ngspice's first iterate (``CKTic``): zero, but each ``.nodeset`` and ``.ic`` node at its voltage.
+
+        The junctions take ngspice's first guesses whatever the iterate, so
+        the values reach the first iteration through the linear elements and
+        behavioural sources: a bistable circuit starts on the side its
+        ``.ic`` names (an ``.ic`` overrides a ``.nodeset`` of the same node).
+        """
+        state = cls.zero(system)
+        for row, voltage in system.nodesets.items():
+            state.x[row] = voltage
+        node = {name.lower(): k for k, name in enumerate(system.circuit.nodes)}
+        for ic in system.circuit.initial_conditions:
+            if ic.node.lower() in node:
+                state.x[node[ic.node.lower()]] = ic.voltage
+        return state
 
     def copy(self) -> State:
         return State(self.x.copy(), [None if c is None else c.copy() for c in self.controls], list(self.evaluations))

@@ -54,6 +54,25 @@ def test_a_nodeset_picks_the_state_as_in_ngspice(node):
     assert ours[f"v({node})"] > 4
 
 
+#: a comparator with positive feedback: three operating points, v(n) = -2.5, 0 (unstable) and 2.5 V
+COMPARATOR = """bistable comparator
+VIN in 0 0
+B1 out 0 V = 5*tanh(3*(v(n)-v(in)))
+R1 out n 10k
+R2 n 0 10k
+C1 n 0 1n
+"""
+
+
+@needs_ngspice
+@pytest.mark.parametrize("start", [-1.0, 1.0])
+def test_an_ic_is_where_the_operating_points_newton_starts_as_in_ngspice(start):
+    """ngspice's ``CKTic`` puts every ``.ic`` (and ``.nodeset``) node's voltage in the first iterate; from
+    zero, Newton would stop at the unstable middle point at once."""
+    ours = agree(COMPARATOR + f".ic v(n)={start}\n")
+    assert ours["v(n)"] == pytest.approx(2.5 * start, rel=1e-5)
+
+
 SCHMITT = """ecl schmitt trigger at vin = {vin}
 vin 1 0 {vin}
 vee 8 0 -5
@@ -178,9 +197,9 @@ HARD = {
 @pytest.mark.parametrize("name", sorted(HARD))
 def test_hard_circuits_converge_to_ngspices_answer(name):
     ours = agree(f"{name}\n{HARD[name]}\n")
-    start = time.perf_counter()  # again, the kernels compiled: bounded whatever the strategy
+    start = time.process_time()  # again, the kernels compiled: bounded whatever the strategy
     solve(f"{name}\n{HARD[name]}\n")
-    assert time.perf_counter() - start < 5.0
+    assert time.process_time() - start < 5.0
     if "metastable" in name:  # the latch's halves equal, the ring's three nodes equal
         values = [ours[f"v({node})"] for node in ("c1", "c2", "q", "qb", "a", "b", "c") if f"v({node})" in ours]
         assert max(values) - min(values) < 1e-9
@@ -197,10 +216,10 @@ NO_SOLUTION = "no solution\nR1 1 0 1k\nB1 0 1 I=1m + 1m*v(1)*v(1)\n"  # 1/1k v +
 
 
 def test_a_circuit_without_an_operating_point_fails_with_what_was_tried_in_bounded_time():
-    start = time.perf_counter()
+    start = time.process_time()
     with pytest.raises(netc.CircuitError) as caught:
         solve(NO_SOLUTION)
-    seconds = time.perf_counter() - start
+    seconds = time.process_time() - start
     [diagnostic, *_] = caught.value.diagnostics
     assert (diagnostic.span.line, diagnostic.span.column) == (3, 1)  # at B1, the device that did not settle
     assert diagnostic.message.startswith("the DC operating point did not converge: tried Newton (")
@@ -218,10 +237,10 @@ DIODE_WITHOUT_SOLUTION = "no solution\nI1 1 0 1m\nD1 1 0 dd\nG1 1 0 1 0 -1m\n.mo
 def test_a_device_circuit_without_an_operating_point_fails_in_both_and_names_the_diode():
     with pytest.raises(NgspiceFailed):
         operating_point(DIODE_WITHOUT_SOLUTION, [], options=TIGHT)
-    start = time.perf_counter()
+    start = time.process_time()
     with pytest.raises(netc.CircuitError) as caught:
         solve(DIODE_WITHOUT_SOLUTION)
-    seconds = time.perf_counter() - start
+    seconds = time.process_time() - start
     [diagnostic, *_] = caught.value.diagnostics
     assert (diagnostic.span.line, diagnostic.span.column) == (3, 1)  # at D1
     assert "tried Newton (" in diagnostic.message and "source stepping (" in diagnostic.message
