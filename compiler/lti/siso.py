@@ -165,7 +165,10 @@ def siso_transfer(
             poles = None  # a removed mode was weak but real: the residues decide
     if poles is None:  # minimal already (keep the exact matrices), or kept whole
         Am, bm, cm, poles = A, b, c, whole
-    scale = max(np.abs(poles).max(initial=0.0), np.linalg.norm(A) if A.size else 0.0, 1e-300)
+    # the size an eigenvalue's rounding is measured against: A's norm once LAPACK's balancing has scaled it, which
+    # no choice of units moves (the balancing above can leave a state that feeds nothing at 1e20 beside poles of 1e3)
+    spread = np.linalg.norm(la.matrix_balance(A, permute=False)[0]) if A.size else 0.0
+    scale = max(np.abs(poles).max(initial=0.0), spread, 1e-300)
     if not poles.size and not any(d):
         return TransferFunction([], [], 0.0, input=input, output=output, modes=modes)
     probe = scale if poles.size else 1.0

@@ -18,6 +18,7 @@ multivariable systems", Automatica 18(4), 1982.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
@@ -206,7 +207,8 @@ def _newton_polish(A, b, c, d: Sequence[float], z: complex, *, steps: int = 3) -
         )
         return complex(value), complex(slope)
 
-    with np.errstate(all="ignore"):
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", la.LinAlgWarning)  # exactly on a pole: the values are not finite, see below
         try:
             start = z
             value, slope = value_and_slope(z)

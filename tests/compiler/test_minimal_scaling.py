@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.linalg as la
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -86,3 +87,46 @@ def test_the_minimal_order_and_response_do_not_depend_on_units(name, data, input
 @pytest.mark.filterwarnings("ignore::scipy.linalg.LinAlgWarning")
 def test_the_gm_chain_with_inputs_and_outputs_in_tiny_units_keeps_its_digits():
     _check("gm-chain", [-15, -2, -15, 12, 15], inputs=-13, outputs=-12)
+
+
+#: a random circuit (found by an independent verification): poles from -2.6e3 to -1.2e10, and a state (C3's)
+#: that nothing reads, driven through a rounding-size entry of B, which the balancing scales to 1e20
+SPREAD = """random linear circuit seed 16
+Rt1 n1 0 384.118189
+Rt2 n2 n1 3.66811508
+Rt3 n3 n1 5358.63567
+Rt4 n4 n1 1.34874553
+Rt5 n5 n1 133136.516
+Rt6 n6 n5 1.84427337
+G1 n1 n3 n4 n1 -0.00207241
+R1 n1 n5 234.133676
+C1 n1 n4 6.25274015e-11
+G2 n5 n6 n2 n6 -8.38895e-05
+E1 x1 0 n1 n5 -2.28365
+Re1 x1 n4 2.87828023
+C2 n3 n1 1.10625773e-08
+L1 n2 x2 0.589511235
+Rl1 x2 n5 2955.38585
+C3 0 n6 5.9111296e-07
+Vin1 x3 0 DC 0 AC 1.05677 -159.132
+Rin1 x3 n4 3111.48062
+Vin2 x4 0 DC 0 AC 1.44739 53.6533
+Rin2 x4 n1 53507.5458
+Iin1 n5 0 DC 0 AC 0.000605378 176.113
+"""
+
+
+def test_slow_poles_beside_a_fast_one_are_kept_whatever_the_balance_makes_of_a_state_nothing_reads():
+    """The poles of v(n4)/Iin1 were -1.2e10 and 0 (x3): a pole counted as zero below 1e-14 of the balanced A's
+    norm, which the unread state had made 4e20. Now H is the descriptor's and its poles are the pencil's."""
+    circuit = netc.parse(SPREAD)
+    [tf] = netc.transfer_functions(circuit, inputs=["Iin1"], outputs=["v(n4)"])
+    descriptor = netc.compile(circuit, inputs=["Iin1"], outputs=["v(n4)"]).descriptor
+    pencil = la.eigvals(dense(descriptor.A), dense(descriptor.E))
+    finite = pencil[np.isfinite(pencil)]
+    assert len(tf.poles) >= 3
+    for pole in tf.poles:
+        assert np.min(np.abs(finite - pole)) <= 1e-8 * abs(pole), pole
+    for w in (1e2, 3e3, 1e5, 1e8, 1e11):
+        expected = descriptor_response(descriptor, 1j * w)[0][0, descriptor.inputs.index("Iin1")]
+        assert abs(tf(1j * w) - expected) <= 1e-8 * abs(expected), w
