@@ -81,14 +81,15 @@ class Elements(Sequence):
     spelling : node word as written -> the circuit's spelling; holds every node word of the blocks
     """
 
-    __slots__ = ("_objects", "_blocks", "_spelling", "_made", "_lock", "_classes", "_rows", "_numbers")
+    __slots__ = ("_objects", "_blocks", "_spelling", "_made", "_lock", "_classes", "_rows", "_numbers", "_layout")
 
     def __init__(self, objects: list[Element], blocks: list[tuple[int, PlainBlock]], spelling: dict[str, str]):
         self._objects, self._blocks, self._spelling = objects, blocks, spelling
         self._made: tuple[Element, ...] | None = None
         self._rows: dict[int, Element] = {}  # position -> the object made for a block's row (`at`)
         self._classes: set[type] | None = None
-        self._numbers: tuple | None = None  # (nodes, ground, node -> index, id(block) -> its ends' indices)
+        self._numbers: tuple | None = None  # (nodes, ground, node -> index, id(block) -> its ends, `_row_ends`)
+        self._layout: tuple | None = None  # (object index, rows table, row) of every position (`_where`)
         self._lock = threading.Lock()
 
     def materialized(self) -> tuple[Element, ...]:
@@ -108,6 +109,7 @@ class Elements(Sequence):
                     made[position] = element
                 self._made = tuple(made)
                 self._objects, self._blocks, self._spelling, self._rows = self._made, [], {}, {}
+                self._layout = None
             return self._made
 
     def __len__(self) -> int:
@@ -184,21 +186,44 @@ class Elements(Sequence):
                 found += map(type, part)
         return found
 
-    def _runs(self, positions: list[int]):
-        """(the objects or the block, the indices in it) for each run of ``positions`` (ascending) in one part."""
+    def _where(self, positions: list[int]):
+        """Where the elements at ``positions`` are: the objects' and, per table of rows, the block rows'.
+
+        Returns ``(objects, tables, row)``: ``objects`` the places k in
+        ``positions`` that hold an object and those objects; ``tables`` one
+        (rows, places, rows' indices) per table of rows the blocks read,
+        the places that hold one of its rows; ``row`` maps a place to its
+        row. A netlist whose plain cards alternate with devices has as many
+        blocks as devices, so each question is answered by class of place in
+        a few vectorized steps, not run by run (call with the lock held).
+        """
         import numpy as np
 
-        if not positions:
-            return
-        parts = list(self._segments())
-        starts = np.fromiter(map(itemgetter(0), parts), np.int64, len(parts))
+        if self._layout is None:
+            count = len(self)
+            obj, table, row = np.full(count, -1, np.int64), np.full(count, -1, np.int64), np.zeros(count, np.int64)
+            tables: dict[int, tuple[int, object]] = {}
+            taken = 0
+            for offset, part in self._segments():
+                stop = offset + len(part)
+                if type(part) is PlainBlock:
+                    table[offset:stop] = tables.setdefault(id(part.rows), (len(tables), part.rows))[0]
+                    row[offset:stop] = np.arange(part.start, part.stop)
+                else:
+                    obj[offset:stop] = np.arange(taken, taken + len(part))
+                    taken += len(part)
+            self._layout = (obj, table, row, [rows for _, rows in tables.values()])
+        obj, table, row, tables = self._layout
         at = np.asarray(positions, np.int64)
-        part = np.searchsorted(starts, at, side="right") - 1
-        cuts = [0, *(np.flatnonzero(np.diff(part)) + 1).tolist(), len(at)]
-        for a, b in zip(cuts, cuts[1:]):
-            offset, found = parts[int(part[a])]
-            local = (at[a:b] - offset).tolist()
-            yield found, local if type(found) is not PlainBlock else [found.start + k for k in local]
+        kinds, which = obj[at], table[at]
+        places = np.flatnonzero(kinds >= 0)
+        objects = (places.tolist(), list(map(self._objects.__getitem__, kinds[places].tolist())))
+        blocks = []
+        for t, rows in enumerate(tables):
+            held = np.flatnonzero(which == t)
+            if held.size:
+                blocks.append((rows, held.tolist(), row[at[held]].tolist()))
+        return objects, blocks
 
     def at(self, positions: list[int]) -> list[Element]:
         """The elements at ``positions`` (ascending) as objects, made for those rows only (and kept)."""
@@ -206,18 +231,18 @@ class Elements(Sequence):
             if self._made is not None:
                 return list(map(self._made.__getitem__, positions))
             made = self._rows
-            found: list[Element] = []
-            done = 0
-            for part, local in self._runs(positions):
-                where, done = positions[done : done + len(local)], done + len(local)
-                if type(part) is not PlainBlock:
-                    found += map(part.__getitem__, local)
-                    continue
+            found: list = [None] * len(positions)
+            (places, objects), blocks = self._where(positions)
+            for k, element in zip(places, objects):
+                found[k] = element
+            for rows, places, local in blocks:
+                where = list(map(positions.__getitem__, places))
                 missing = [k for k, position in enumerate(where) if position not in made]
                 if missing:
-                    rows = row_objects(part.rows, list(map(local.__getitem__, missing)), self._spelling)
-                    made.update(zip(map(where.__getitem__, missing), rows))
-                found += map(made.__getitem__, where)
+                    made.update(zip(map(where.__getitem__, missing),
+                                    row_objects(rows, list(map(local.__getitem__, missing)), self._spelling)))  # fmt: skip
+                for k, position in zip(places, where):
+                    found[k] = made[position]
             return found
 
     def column(self, positions: list[int], attribute: str) -> list:
@@ -230,24 +255,27 @@ class Elements(Sequence):
         """`column`, or None when ``attribute`` is a property of a block's elements (read from the objects)."""
         if self._made is not None:
             return list(map(attrgetter(attribute), map(self._made.__getitem__, positions)))
-        found: list = []
-        for part, local in self._runs(positions):
-            if type(part) is not PlainBlock:
-                found += map(attrgetter(attribute), map(part.__getitem__, local))
-            elif attribute in ("n_pos", "n_neg"):
-                found += map(self._spelling.__getitem__, map(getattr(part.rows, attribute).__getitem__, local))
+        found: list = [None] * len(positions)
+        (places, objects), blocks = self._where(positions)
+        for k, value in zip(places, map(attrgetter(attribute), objects)):
+            found[k] = value
+        for rows, places, local in blocks:
+            if attribute in ("n_pos", "n_neg"):
+                values = map(self._spelling.__getitem__, map(getattr(rows, attribute).__getitem__, local))
             elif attribute == "name":
-                found += map(part.rows.names.__getitem__, local)
+                values = map(rows.names.__getitem__, local)
             else:
-                letters = list(map(itemgetter(0), map(part.rows.names.__getitem__, local)))
+                letters = list(map(itemgetter(0), map(rows.names.__getitem__, local)))
                 readings = {letter: _reading(letter, attribute) for letter in set(letters)}
                 if None in readings.values():  # (a property of the objects)
                     return None
                 if all(reading is _VALUE for reading in readings.values()):
-                    found += map(part.rows.values.__getitem__, local)
+                    values = map(rows.values.__getitem__, local)
                 else:
-                    values, taken = part.rows.values, [readings[letter] for letter in letters]
-                    found += [values[k] if r is _VALUE else r[0] for k, r in zip(local, taken)]
+                    taken = [readings[letter] for letter in letters]
+                    values = [rows.values[k] if r is _VALUE else r[0] for k, r in zip(local, taken)]
+            for k, value in zip(places, values):
+                found[k] = value
         return found
 
     def _numbering(self, nodes: tuple[str, ...], ground: str) -> tuple[dict[str, int], dict[int, tuple]]:
@@ -279,7 +307,7 @@ class Elements(Sequence):
             )  # fmt: skip
             for _, block in self._blocks
         }
-        self._numbers = (nodes, ground, index, ends)
+        self._numbers = (nodes, ground, index, ends, {})
         return index, ends
 
     def node_numbers(self, positions: list[int], end: str, nodes: tuple[str, ...], ground: str):
@@ -299,14 +327,26 @@ class Elements(Sequence):
                 names = map(attrgetter(end), map(self._made.__getitem__, positions))
                 return np.fromiter(map(index.__getitem__, names), np.int64, len(positions))
             which = ("n_pos", "n_neg").index(end)
-            parts = [np.zeros(0, np.int64)]
-            for part, local in self._runs(positions):
-                if type(part) is PlainBlock:
-                    parts.append(ends[id(part)][which][np.asarray(local, np.int64) - part.start])
-                else:
-                    names = map(attrgetter(end), map(part.__getitem__, local))
-                    parts.append(np.fromiter(map(index.__getitem__, names), np.int64, len(local)))
-            return np.concatenate(parts)
+            found = np.empty(len(positions), np.int64)
+            (places, objects), blocks = self._where(positions)
+            found[places] = np.fromiter(map(index.__getitem__, map(attrgetter(end), objects)), np.int64, len(places))
+            for rows, places, local in blocks:
+                found[places] = self._row_ends(rows)[which][local]
+            return found
+
+    def _row_ends(self, rows) -> tuple:
+        """The blocks' ends of `_numbering` as two arrays over table ``rows`` (-2 where no block reads), made once."""
+        import numpy as np
+
+        ends, made = self._numbers[3], self._numbers[4]
+        if id(rows) not in made:
+            count = len(rows.names)
+            found = made[id(rows)] = (np.full(count, -2, np.int64), np.full(count, -2, np.int64))
+            for _, block in self._blocks:
+                if block.rows is rows:
+                    for whole, part in zip(found, ends[id(block)]):
+                        whole[block.start : block.stop] = part
+        return made[id(rows)]
 
     def numbered_branches(self, nodes: tuple[str, ...], ground: str, single: dict[type, str]):
         """Every branch as `netc.netlist.branch_columns.branch_columns` gives it, its nodes as indices in ``nodes``.

@@ -30,6 +30,8 @@ from netc.compiler.nonlinear.groups import SERIES
 from netc.compiler.nonlinear.system import NonlinearSystem
 from netc.netlist import elements as el
 from netc.netlist.behavioural import BehaviouralCurrent
+from netc.netlist.circuit import stored_elements
+from netc.netlist.element_store import Elements, column, positions_of, selected
 from netc.netlist.semiconductors import Diode
 
 __all__ = ["BiasPoint", "DeviceBias", "VECTORS", "bias_point", "vector_prefix"]
@@ -103,6 +105,7 @@ def bias_point(
     voltage = lambda name: solution[grounded[name.lower()]]
     device_current = {}
     reports = {}
+    suffixes = {}  # device kind -> "[key]" of each of its vectors, in order
     extended = np.append(x, 0.0)
     for group, evaluation in zip(system.groups, evaluations):
         terminals = _terminal_currents(group, group.currents(evaluation), extended)
@@ -110,6 +113,7 @@ def bias_point(
         found = op_vectors(group.kind, group.parameters, evaluation, voltages, extended[group.nodes])
         fixed = VECTORS[group.kind]
         names = (*fixed, *(key for key in found if key not in fixed))  # DESIGN.md's first
+        suffixes[group.kind] = [f"[{key}]" for key in names]
         rows = zip(*(np.asarray(found[key], dtype=float).tolist() for key in names))  # one tuple per instance
         controls = voltages[:, 0].tolist()  # a diode's voltage; the others' regions come from vectors
         for k, (name, row) in enumerate(zip(group.names, rows)):
@@ -123,19 +127,30 @@ def bias_point(
     values = BiasPoint()
     for n in circuit.nodes:
         values[f"v({n})"] = solution[node[n.lower()]]
-    for element in circuit.elements:
-        current = _current(element, solution, index, voltage, device_current, behavioural)
-        if current is not None:
-            values[f"i({element.name})"] = current
+    stored = stored_elements(circuit)
+    names = stored.names() if type(stored) is Elements else [element.name for element in stored]
+    currents: dict[int, float] = {}  # position -> i(element), for the elements that have one
+    for cls, positions in positions_of(stored).items():
+        chosen = selected(stored, positions)
+        if cls is el.Resistor:  # most elements are: one vectorized pass over their columns
+            a, b = (np.fromiter((grounded[n.lower()] for n in column(chosen, end)), np.int64, len(positions))
+                    for end in ("n_pos", "n_neg"))  # fmt: skip
+            drop = (extended[a] - extended[b]) / np.asarray(column(chosen, "resistance"), dtype=float)
+            currents.update(zip(positions, drop.tolist()))
+            continue
+        for position, element in zip(positions, chosen):
+            current = _current(element, solution, index, voltage, device_current, behavioural)
+            if current is not None:
+                currents[position] = current
+    for position in sorted(currents):
+        values[f"i({names[position]})"] = currents[position]
     for name in system.internal:
         values[f"v({name})"] = solution[index[f"v({name})"]]
     devices = []
-    for element in circuit.elements:
-        if element.name not in reports:
-            continue
+    for element in selected(stored, [p for p, name in enumerate(names) if name in reports]):
         group, k, vectors, terminals, region = reports[element.name]
         prefix = vector_prefix(element.name)
-        values.update(zip([f"{prefix}[{key}]" for key in vectors], vectors.values()))
+        values.update(zip(map(prefix.__add__, suffixes[group.kind]), vectors.values()))
         devices.append(DeviceBias(element.name, group.kind, element.model, region, terminals, vectors))
     values.devices = tuple(devices)
     values.diagnostics = system.diagnostics

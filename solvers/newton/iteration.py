@@ -78,8 +78,9 @@ class State:
         state = cls.zero(system)
         for row, voltage in system.nodesets.items():
             state.x[row] = voltage
-        node = {name.lower(): k for k, name in enumerate(system.circuit.nodes)}
-        for ic in system.circuit.initial_conditions:
+        ics = system.circuit.initial_conditions
+        node = {name.lower(): k for k, name in enumerate(system.circuit.nodes)} if ics else {}
+        for ic in ics:
             if ic.node.lower() in node:
                 state.x[node[ic.node.lower()]] = ic.voltage
         return state
