@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 from netc.netlist.circuit import Circuit
 
-from .located import located
+from .located import circuit_of, located
 
 __all__ = ["reduce"]
 
@@ -26,7 +26,8 @@ def reduce(
 
     Parameters
     ----------
-    circuit : a flattened circuit (``netc.load``)
+    circuit : a flattened circuit (``netc.load``); one with devices or behavioural sources is reduced as its
+        small-signal circuit at the DC operating point (`netc.linearize`), as ``compile`` takes it
     order : the number of states of the reduced model
     tol : the largest error allowed, relative to each input/output pair's peak |H| on the grid
     method : ``"prima"`` (passive for RLC circuits), ``"balanced"`` (with an
@@ -79,4 +80,7 @@ def reduce(
     """
     from netc.compiler.mor import reduce_order
 
-    return reduce_order(circuit, order=order, tol=tol, method=method, band=band, inputs=inputs, outputs=outputs)
+    held = getattr(circuit, "linearization", None)  # `located` gives a non-linear circuit's small-signal compilation
+    circuit = circuit_of(circuit)
+    found = reduce_order(circuit, order=order, tol=tol, method=method, band=band, inputs=inputs, outputs=outputs)
+    return found if held is None else found.linearized(held)

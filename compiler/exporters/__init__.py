@@ -5,8 +5,7 @@ the function takes a ``StateSpace`` and returns text (``binary`` False) or
 bytes. ``DESCRIPTOR_EXPORTERS`` does the same for the MNA ``Descriptor``
 (``--form descriptor``). Each exporter imports its optional dependency inside
 the function and maps names a target refuses at the boundary
-(``netc.compiler.exporters.names``). Formats that are not a model's:
-``spice.circuit_spice(circuit)``, the flattened netlist, and
+(``netc.compiler.exporters.names``). A format that is not a model's:
 ``responses.responses_csv(x, responses, x_name)``, AC and transient responses.
 
 =========  =============================================  =======
@@ -18,6 +17,8 @@ mat        MATLAB/Octave struct (scipy.io)                mat
 matlab     ``.m`` script: ``ss(...)`` / ``dss(...)``      matlab
 modelica   ``Modelica.Blocks.Continuous.StateSpace``      modelica
 latex      state equations and matrices                   latex
+spice      the flattened netlist; a reduced model: a      spice, macromodel
+           ``.subckt`` of its state equations
 =========  =============================================  =======
 """
 
@@ -51,8 +52,12 @@ def _json(model) -> str:
 
 
 def _spice(model) -> str:
-    if model.circuit is None:
-        raise ValueError("this model was not compiled from a circuit, so it has no netlist to write")
+    """A circuit's model as its flattened netlist; a model without one (a reduced model) as a subcircuit of its
+    state equations (``macromodel.model_spice``)."""
+    if getattr(model, "circuit", None) is None:
+        from .macromodel import model_spice
+
+        return model_spice(model)
     from .spice import circuit_spice
 
     return circuit_spice(model.circuit)

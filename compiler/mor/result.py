@@ -42,6 +42,8 @@ class Reduction:
     exact : True when the reduced model reproduces the full one (the Krylov space is
         exhausted, or no Hankel singular value was discarded)
     diagnostics : warnings about the circuit's compilation and the reduction (a tolerance not met)
+    operating_point : a non-linear circuit's DC operating point (signal -> value), whose small-signal
+        circuit was reduced; else None
     """
 
     model: StateSpace
@@ -59,6 +61,17 @@ class Reduction:
     intermediate: int | None = None
     exact: bool = False
     diagnostics: tuple = ()
+    operating_point: dict | None = None
+
+    def linearized(self, held) -> Reduction:
+        """This reduction as that of the non-linear circuit ``held`` linearizes (a `Linearization` at its DC
+        operating point): the model carries compile's note, the JSON the operating point."""
+        from dataclasses import replace
+
+        from netc.compiler.linearize.linearization import NOTE
+
+        self.model.notes = (NOTE, *self.model.notes)
+        return replace(self, operating_point=dict(held.operating_point))
 
     @property
     def order(self) -> int:
@@ -111,4 +124,7 @@ class Reduction:
             data["expansion_points"] = [[complex(p).real, complex(p).imag] for p in self.expansion_points]
         if self.intermediate is not None:
             data["intermediate_order"] = self.intermediate
+        if self.operating_point is not None:  # compile's keys for a small-signal model
+            data["operating_point"] = {k: float(v) for k, v in self.operating_point.items()}
+            data["at"] = "op"
         return data

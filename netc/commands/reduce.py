@@ -18,7 +18,7 @@ EXAMPLES = [
 ]
 
 #: the --format choices: text, then the formats the reduced model is exported in
-FORMATS = ("text", "json", "npz", "mat", "matlab", "modelica", "latex")
+FORMATS = ("text", "json", "npz", "mat", "matlab", "modelica", "latex", "spice")
 
 
 def add_arguments(parser) -> None:
@@ -55,7 +55,8 @@ def add_arguments(parser) -> None:
         "--format",
         choices=FORMATS,
         default="text",
-        help="text (the default), json (compile's keys plus error and method), npz, mat, matlab, modelica, latex",
+        help="text (the default), json (compile's keys plus error and method), npz, mat, matlab, modelica, latex, "
+        "spice (a .subckt of the reduced state equations)",
     )
     parser.add_argument(
         "-o", dest="path", metavar="FILE", help="write to FILE (needed for binary formats on a terminal)"

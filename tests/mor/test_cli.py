@@ -14,6 +14,7 @@ from netc.commands.reduce import FORMATS
 from netc.compiler.report import LATEX
 from tests.cli.running import run
 from tests.mor.netlists import ladder_response, rc_ladder, rlc_line
+from tests.support import ngspice
 
 ROOT = Path(__file__).resolve().parents[2]
 RC_CR = ROOT / "samples" / "s0_ex6_3c_rc_cr_ladder.cir"
@@ -74,7 +75,7 @@ def test_text_says_the_method_the_error_and_passivity(capsys, ladder):
     assert "d/dt z1 =" in out
 
 
-@pytest.mark.parametrize("fmt", [f for f in FORMATS if f not in ("text", "json")])
+@pytest.mark.parametrize("fmt", [f for f in FORMATS if f not in ("text", "json", "spice")])
 def test_every_export_format_carries_the_reduced_model(capsys, ladder, tmp_path, fmt):
     target = tmp_path / f"reduced.{fmt}"
     status, out, err = run(capsys, "reduce", ladder, "--order", "3", "--format", fmt, "-o", target)
@@ -93,6 +94,41 @@ def test_every_export_format_carries_the_reduced_model(capsys, ladder, tmp_path,
         assert "z3" in text and "n400" in text
         written = LATEX.number if fmt == "latex" else lambda v: repr(float(v))
         assert all(written(v) in text for v in np.concatenate([m.ravel() for m in model.dense()]))
+
+
+#: the reduced subcircuit driven by each input at unit AC in turn, every output saved
+def _driving(subcircuit: str, inputs: int, outputs: int, driven: int) -> str:
+    pins = " ".join([f"u{k + 1}" for k in range(inputs)] + [f"y{j + 1}" for j in range(outputs)])
+    sources = [f"V{k + 1} u{k + 1} 0 DC 0 AC {1 if k == driven else 0}" for k in range(inputs)]
+    return "\n".join(["reduced model in a circuit", subcircuit, *sources, f"X1 {pins} reduced", ".end", ""])
+
+
+@pytest.mark.parametrize("reader", ["netc", "ngspice"])
+def test_the_spice_export_is_a_subcircuit_whose_ac_response_is_the_reduced_models(capsys, tmp_path, reader):
+    """The reduced model has no elements, so ``spice`` writes its state equations as a subcircuit of 1 F
+    integrators and controlled sources; read back in a circuit it gives H_r(jw) = C (jwI - A)^-1 B + D."""
+    deck = tmp_path / "two.cir"
+    deck.write_text(rlc_line(6).replace(".end", "I2 n3 0 DC 0 AC 1\n.end"))
+    status, out, err = run(capsys, "reduce", deck, "--order", "4", "--format", "spice", "--output", "v(n6)",
+                           "--output", "i(V1)")  # fmt: skip
+    assert status == 0, err
+    model = netc.reduce(netc.load(deck), order=4, outputs=["v(n6)", "i(V1)"]).model
+    A, B, C, D = model.dense()
+    freqs = np.logspace(3, 9, 13)
+    if reader == "ngspice" and not ngspice.available():
+        pytest.skip("ngspice is not installed")
+    for driven in range(B.shape[1]):
+        text = _driving(out, B.shape[1], C.shape[0], driven)
+        signals = [f"v(y{j + 1})" for j in range(C.shape[0])]
+        if reader == "netc":
+            _, found = netc.ac(netc.parse(text), freqs, outputs=signals)
+            responses = {signal: np.asarray(found[signal]) for signal in signals}
+        else:
+            _, responses = ngspice.run_ac(text, signals, freqs)
+        for w, f in zip(2j * np.pi * freqs, range(freqs.size)):
+            expected = C @ np.linalg.solve(w * np.eye(A.shape[0]) - A, B[:, driven]) + D[:, driven]
+            got = np.array([responses[signal][f] for signal in signals])
+            assert np.allclose(got, expected, rtol=1e-9, atol=1e-12 * np.abs(expected).max()), (reader, driven)
 
 
 @pytest.mark.parametrize(
@@ -173,3 +209,22 @@ def test_a_tolerance_out_of_reach_is_a_warning_and_says_so_in_json(capsys, tmp_p
     data = json.loads(out)
     assert status == 0 and data["tol_met"] is False and data["error"] > 1e-9
     assert f"{path}:1:1: warning: the tolerance 1e-09 was not met" in err
+
+
+DIODE = "diode and capacitor\nV1 a 0 DC 1 AC 1\nR1 a b 1k\nD1 b 0 dd\nC1 b 0 1n\n.model dd D(IS=1e-14 CJO=2p)\n.end\n"
+
+
+def test_a_non_linear_circuit_is_reduced_as_its_small_signal_model_at_the_operating_point(capsys, tmp_path):
+    """As compile takes it: the JSON carries the operating point, and the model compile's response."""
+    deck = tmp_path / "diode.cir"
+    deck.write_text(DIODE)
+    data = _json(capsys, deck, "--order", "1", "--output", "v(b)")
+    bias = netc.operating_point(netc.load(deck))
+    assert data["at"] == "op" and data["operating_point"]["v(b)"] == pytest.approx(bias["v(b)"], rel=1e-12)
+    assert any("linearized at the DC operating point" in note for note in data["notes"])
+    full = netc.compile(netc.load(deck), outputs=["v(b)"])
+    A, B, C, D = (np.array(data[k]) for k in "ABCD")
+    for w in (1e3, 1e6, 1e9):
+        reduced = C @ np.linalg.solve(1j * w * np.eye(A.shape[0]) - A, B) + D
+        exact = full.C @ np.linalg.solve(1j * w * np.eye(full.A.shape[0]) - full.A, full.B) + full.D
+        assert reduced == pytest.approx(exact, rel=1e-9)
