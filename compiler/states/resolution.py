@@ -12,7 +12,10 @@ which, with time constants spread over eight decades, can exceed the
 output's response near the slowest natural frequency by far: the exactly
 rounded model itself is that far off, and no reduction can do better. The
 warning names each such output, the floor, what the MNA equations give, and
-``netc ac``, which solves the circuit itself.
+``netc ac``, which solves the circuit itself. A second warning names the
+outputs whose DC gain is resolved, but to fewer than six digits (the floor
+above a millionth of the gain): the uA741's v(3), 6.1e-6 +- 4.6e-11 from its
+input, is off by 1.8e-6 of itself in the model where `netc ac` is exact.
 """
 
 from __future__ import annotations
@@ -81,11 +84,13 @@ def _one_percent_frequency(A, B, C, D, floor: np.ndarray, top: float, *, steps: 
 def resolution_warnings(
     descriptor: Descriptor, model: ShiftedModel, *, significant: float = 1e-6, limit: int = 300
 ) -> tuple[Diagnostic, ...]:
-    """One warning naming the outputs whose DC gain the model cannot resolve (it is below 100 times
-    the rounding floor) where that floor is ``significant``: above that fraction of the output's
-    response at the slowest natural frequency, so that the model is off by 1 % somewhere within
-    about four decades below it. Models with more than ``limit`` states, or a pole at 0, are not
-    examined (their eigenvalues would cost more than the reduction)."""
+    """The warnings naming the outputs whose DC gain the model holds no better than ``significant`` of its
+    response, each with the bound printed after ``+-``: those it cannot resolve (the gain is below 100
+    times the rounding floor, and that floor is above ``significant`` of the output's response at the
+    slowest natural frequency, so that the model is off by 1 % somewhere within about four decades
+    below it), and those it resolves to fewer digits (the floor is above ``significant`` of the gain and
+    of that response). Models with more than ``limit`` states, or a pole at 0, are not examined (their
+    eigenvalues would cost more than the reduction)."""
     n = model.A.shape[0]
     if not 0 < n <= limit or model.B.shape[1] == 0 or model.C.shape[0] == 0:
         return ()
@@ -101,22 +106,43 @@ def resolution_warnings(
             slow = np.abs(C @ np.linalg.solve(s * np.eye(n) - A, B) + D)
         except np.linalg.LinAlgError:  # singular to working precision: the same as a pole at 0
             return ()
-        weak = np.isfinite(floor) & (np.abs(gain) < 100 * floor) & (floor > significant * slow)
-        if not weak.any():
-            return ()
-        worst = np.argsort(-(floor / np.maximum(slow, 1e-300))[weak], kind="stable")
-        rows, cols = (index[worst] for index in np.nonzero(weak))
-        shown = np.zeros_like(weak)
-        shown[rows[:4], cols[:4]] = True
-        edge = _one_percent_frequency(A, B, C, D, np.where(shown, floor, 0.0), modes.min())
+        uncertain = np.isfinite(floor) & (floor > significant * slow)
+        weak = uncertain & (np.abs(gain) < 100 * floor)
+        coarse = uncertain & ~weak & (floor > significant * np.abs(gain))
     circuit = _circuit_dc(descriptor)
-    pairs = []
-    for i, j in zip(rows[:4], cols[:4]):
-        exact = f", the MNA equations' {circuit[i, j]:.2g}" if circuit is not None else ""
-        pairs.append(
-            f"{descriptor.outputs[i]} from {descriptor.inputs[j]} (the model's {gain[i, j]:.2g} +- {floor[i, j]:.1g}"
-            f"{exact}; off by more than 1 % below about {edge[i, j] / (2 * np.pi):.2g} Hz)"
-        )
+    return _unresolved(descriptor, (A, B, C, D), gain, floor, slow, weak, circuit, modes.min()) + _coarse(
+        descriptor, gain, floor, coarse, circuit
+    )
+
+
+def _worst_pairs(floor: np.ndarray, scale: np.ndarray, chosen: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The (output, input) indices of the ``chosen`` gains, the largest floor beside ``scale`` first."""
+    worst = np.argsort(-(floor / np.maximum(scale, 1e-300))[chosen], kind="stable")
+    return tuple(index[worst] for index in np.nonzero(chosen))
+
+
+def _pair(descriptor: Descriptor, gain, floor, circuit, i: int, j: int) -> str:
+    """``v(13) from VIN1 (the model's G +- F, the MNA equations' G0`` (the text the corpus check reads)."""
+    exact = f", the MNA equations' {circuit[i, j]:.2g}" if circuit is not None else ""
+    return (
+        f"{descriptor.outputs[i]} from {descriptor.inputs[j]} (the model's {gain[i, j]:.2g} +- {floor[i, j]:.1g}{exact}"
+    )
+
+
+def _unresolved(descriptor, model, gain, floor, slow, weak, circuit, slowest: float) -> tuple[Diagnostic, ...]:
+    """The warning naming the DC gains below 100 times their rounding floor (at most four, the worst first)."""
+    if not weak.any():
+        return ()
+    rows, cols = _worst_pairs(floor, slow, weak)
+    shown = np.zeros_like(weak)
+    shown[rows[:4], cols[:4]] = True
+    with np.errstate(all="ignore"):
+        edge = _one_percent_frequency(*model, np.where(shown, floor, 0.0), slowest)
+    pairs = [
+        f"{_pair(descriptor, gain, floor, circuit, i, j)}; off by more than 1 % below about "
+        f"{edge[i, j] / (2 * np.pi):.2g} Hz)"
+        for i, j in zip(rows[:4], cols[:4])
+    ]
     more = f"; and {rows.size - 4} more" if rows.size > 4 else ""
     return (
         warning(
@@ -125,5 +151,22 @@ def resolution_warnings(
             "moves that gain by the amount after +-, and capacitor-voltage states in double precision hold "
             "an exact zero at s = 0 no better when time constants are many decades apart",
             "`netc ac` solves the circuit itself and keeps such zeros exactly; the other outputs are unaffected",
+        ),
+    )
+
+
+def _coarse(descriptor, gain, floor, coarse, circuit) -> tuple[Diagnostic, ...]:
+    """The warning naming the DC gains resolved to fewer than six digits (at most four, the worst first)."""
+    if not coarse.any():
+        return ()
+    rows, cols = _worst_pairs(floor, np.abs(gain), coarse)
+    pairs = [f"{_pair(descriptor, gain, floor, circuit, i, j)})" for i, j in zip(rows[:4], cols[:4])]
+    more = f"; and {rows.size - 4} more" if rows.size > 4 else ""
+    return (
+        warning(
+            None,
+            f"the state-space model holds the DC gain of {'; '.join(pairs)}{more} to fewer than six digits: "
+            "rounding its entries once moves that gain by the amount after +-, beyond a millionth of it",
+            "`netc ac` solves the circuit itself to full precision; the other outputs are unaffected",
         ),
     )

@@ -78,6 +78,28 @@ def test_an_exact_zero_at_dc_is_as_exact_as_the_doubles_of_the_model_allow_and_r
     assert "`netc ac`" in warning.hint
 
 
+#: AMPLIFIER with z also tied to c2 by 10 Tohm: v(z)/V1 is 6.4e-5 at DC, held by the model to 6e-10 (9e-6 of it)
+FAINT_PATH = AMPLIFIER.replace("Rz z 0 1k", "Rz z 0 1k\nRzc c2 z 10T")
+
+
+def test_a_dc_gain_resolved_to_fewer_than_six_digits_is_reported_with_its_bound():
+    # the uA741's v(3): 6.1e-6 +- 4.6e-11 from its input, off by 1.8e-6 of itself in the model, unreported
+    model = netc.compile(netc.parse(FAINT_PATH), outputs=["v(z)", "v(o)"])
+    gain, floor = dc_floor(model.A, model.B, model.C, model.D)
+    assert 100 * floor[0, 0] < abs(gain[0, 0]) < 1e6 * floor[0, 0]  # resolved, to fewer than six digits
+    descriptor = model.descriptor
+    circuit = (descriptor.C @ np.linalg.solve(descriptor.A.toarray(), -descriptor.B.toarray()))[0, 0]
+    assert abs(_exact_dc(model.A, model.B, model.C, model.D) - circuit) <= floor[0, 0]  # within what it prints
+    (warning,) = [d for d in model.diagnostics if "DC gain" in d.message]
+    assert warning.severity == "warning"
+    assert "holds the DC gain of v(z) from V1 (the model's 6.4e-05 +- 6e-10, the MNA equations' 6.4e-05)" in (
+        warning.message
+    )
+    assert "fewer than six digits" in warning.message and "v(o)" not in warning.message
+    closer = netc.compile(netc.parse(FAINT_PATH.replace("10T", "100G")), outputs=["v(z)", "v(o)"])
+    assert not [d for d in closer.diagnostics if "DC gain" in d.message]  # 6.4e-3 +- 6e-10: seven digits
+
+
 def test_the_model_is_within_its_floor_of_the_circuit_at_low_frequencies():
     # the model's doubles evaluated exactly (an evaluation in doubles adds an error of the same size)
     model = netc.compile(netc.parse(AMPLIFIER), outputs=["v(z)"])

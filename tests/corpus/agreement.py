@@ -17,6 +17,14 @@ thousand times below SPICE's own ``abstol``) do not count: where no current
 flows at DC anywhere in a deck, every current is rounding, and its kind has
 no peak to measure it against.
 
+An output whose DC gain the compiled model says it cannot resolve, or holds to
+fewer than six digits (compile's "cannot resolve the DC gain of ..." and
+"holds the DC gain of ..." warnings, which print the first-order bound of
+its entries' rounding after ``+-``), is held to that printed bound:
+the model's error at DC and in AC counts only beyond ``sum_j |u_j| bound_j``
+(:func:`printed_dc_bounds`). Only what the warning prints counts, so a
+model cannot agree by a bound its user was not told.
+
 The model's responses are computed here, not by netc's solvers:
 ``C (jωI - A)^-1 B u + D u`` by an LU factorization (with partial pivoting;
 sparse when A is) at each frequency, and the DC gain ``D u - C A^-1 B u``.
@@ -30,6 +38,7 @@ keeps it.
 from __future__ import annotations
 
 import math
+import re
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -48,6 +57,7 @@ __all__ = [
     "response_error",
     "model_response",
     "model_dc",
+    "printed_dc_bounds",
     "sample",
 ]
 
@@ -91,32 +101,61 @@ def _worst(errors: Mapping[str, np.ndarray], freqs: np.ndarray | None) -> Worst 
     return Worst(float(values[index]), signal, None if freqs is None else float(freqs[index]), compared)
 
 
-def _error(got: np.ndarray, want: np.ndarray, peak: float) -> np.ndarray:
+def _error(got: np.ndarray, want: np.ndarray, peak: float, held: float = 0.0) -> np.ndarray:
     scale = np.maximum(np.abs(want), FLOOR * peak)
-    difference = np.maximum(np.abs(got - want) - ATOL, 0.0)
+    difference = np.maximum(np.abs(got - want) - ATOL - held, 0.0)
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(scale > 0, difference / scale, np.where(difference == 0, 0.0, math.inf))
 
 
-def op_error(got: Mapping[str, float], want: Mapping[str, float]) -> Worst | None:
-    """The worst error over the signals both have (see the module's docstring)."""
-    common = [s for s in want if s in got]
+def op_error(
+    got: Mapping[str, float], want: Mapping[str, float], held: Mapping[str, float] | None = None
+) -> Worst | None:
+    """The worst error over the signals both have (see the module's docstring), each beyond its ``held`` amount."""
+    common, held = [s for s in want if s in got], held or {}
     peaks = {k: max((abs(want[s]) for s in want if _kind(s) == k), default=0.0) for k in "vi"}
-    errors = {s: _error(np.array([got[s]]), np.array([want[s]]), peaks[_kind(s)]) for s in common}
+    errors = {s: _error(np.array([got[s]]), np.array([want[s]]), peaks[_kind(s)], held.get(s, 0.0)) for s in common}
     return _worst(errors, None)
 
 
-def response_error(got: Mapping[str, np.ndarray], want: Mapping[str, np.ndarray], freqs: np.ndarray) -> Worst | None:
-    """The worst error over the signals both have and the frequencies where ``got`` is finite."""
-    common = [s for s in want if s in got]
+def response_error(
+    got: Mapping[str, np.ndarray],
+    want: Mapping[str, np.ndarray],
+    freqs: np.ndarray,
+    held: Mapping[str, float] | None = None,
+) -> Worst | None:
+    """The worst error over the signals both have and the frequencies where ``got`` is finite, each beyond its
+    ``held`` amount."""
+    common, held = [s for s in want if s in got], held or {}
     own = {s: float(np.max(np.abs(want[s]), initial=0.0)) for s in want}
     kind_peak = {k: max((own[s] for s in own if _kind(s) == k), default=0.0) for k in "vi"}
     errors = {}
     for s in common:
         peak = max(own[s], FLOOR * kind_peak[_kind(s)])
         values = np.asarray(got[s])
-        errors[s] = np.where(np.isfinite(values), _error(values, want[s], peak), np.nan)
+        errors[s] = np.where(np.isfinite(values), _error(values, want[s], peak, held.get(s, 0.0)), np.nan)
     return _worst(errors, freqs)
+
+
+#: the warnings of compile that print DC gains with their rounding bounds
+_WARNINGS = ("the state-space model cannot resolve the DC gain of", "the state-space model holds the DC gain of")
+
+#: one output x input of compile's "cannot resolve the DC gain of" warning: ``v(13) from VIN1 (the model's G +- F``
+_PRINTED_BOUND = re.compile(r"(?:DC gain of |; )(\S+) from (\S+) \(the model's \S+ \+- ([0-9.]+(?:e[+-]?[0-9]+)?)")
+
+
+def printed_dc_bounds(model, u: np.ndarray) -> dict[str, float]:
+    """For each output the model's "cannot resolve the DC gain" warning names, the bound it prints for the
+    DC gain from each input, summed over the inputs' magnitudes ``|u_j|`` (only what is printed counts)."""
+    position = {name.lower(): j for j, name in enumerate(model.inputs)}
+    bounds: dict[str, float] = {}
+    for diagnostic in model.diagnostics:
+        if not diagnostic.message.startswith(_WARNINGS):
+            continue
+        for output, source, bound in _PRINTED_BOUND.findall(diagnostic.message):
+            amount = abs(complex(u[position[source.lower()]])) * float(bound)
+            bounds[output.lower()] = bounds.get(output.lower(), 0.0) + amount
+    return bounds
 
 
 def sample(count: int, points: int = MODEL_POINTS) -> np.ndarray:

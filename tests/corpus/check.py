@@ -24,7 +24,10 @@ What is compared, for a deck that netc loads:
   and its DC gain ``D u - C A^-1 B u`` against ngspice's operating point,
   except where a resistor has an AC resistance (``ac=``) of its own: the model
   is small-signal and uses it, as ngspice's AC does, while the operating
-  point uses R, so that model is held against the AC only.
+  point uses R, so that model is held against the AC only. An output whose DC
+  gain compile's warning says the model cannot resolve is held to the bound
+  that warning prints (:func:`~.agreement.printed_dc_bounds`), and the report
+  says so in its notes.
 
 A deck with no AC source (ngspice's AC is zero throughout and no netc source
 has an AC value) has no AC to compare: only its op and its model's DC gain are.
@@ -174,19 +177,32 @@ def _model_errors(run: NetcRun, reference: Reference, driven: bool, notes: list[
         freqs = reference.freqs[chosen]
         response = agreement.model_response(model, phasors, freqs)
         want = {s: v[chosen] for s, v in reference.ac.items()}
-        errors["model"] = agreement.response_error(response, want, freqs)
+        held = agreement.printed_dc_bounds(model, phasors)
+        errors["model"] = agreement.response_error(response, want, freqs, held)
+        notes.extend(_held_notes(held, "AC"))
         if len(chosen) < len(reference.freqs):
             notes.append(f"model checked at {len(chosen)} of the {len(reference.freqs)} frequencies")
     if any(getattr(e, "ac_resistance", None) is not None for e in run.circuit.elements):
         notes.append("a resistor has ac=: the small-signal model is held against the AC, not the operating point")
     elif reference.op and reference.op_failure is None:
+        u = _dc_inputs(run)
         try:
-            dc = agreement.model_dc(model, _dc_inputs(run))
+            dc = agreement.model_dc(model, u)
         except np.linalg.LinAlgError:
             notes.append("the model's A is singular: no DC gain to compare")
         else:
-            errors["model dc"] = agreement.op_error(dc, reference.op)
+            held = agreement.printed_dc_bounds(model, u)
+            errors["model dc"] = agreement.op_error(dc, reference.op, held)
+            notes.extend(_held_notes(held, "DC"))
     return errors
+
+
+def _held_notes(held: dict[str, float], what: str) -> list[str]:
+    """What the report says of the outputs held to the DC bound compile's warning prints."""
+    if not held:
+        return []
+    shown = ", ".join(f"{signal} +- {amount:.1g}" for signal, amount in held.items())
+    return [f"model ({what}) held to the DC rounding bound its warning prints: {shown}"]
 
 
 def _dc_inputs(run: NetcRun) -> np.ndarray:

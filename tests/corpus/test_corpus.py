@@ -21,11 +21,7 @@ from .table import details, line
 
 #: decks that break the contract today, each with the fault in netc that breaks it (being fixed
 #: elsewhere). They are xfail(strict=False): delete a deck's line when the fix for it lands.
-#: v(13) is a capacitor voltage reached only through Cmu22: its row of A holds entries to 1.5e9 against a
-#: diagonal of -1.3e7, so one rounding of A moves its DC gain by 1.3e-11 where |v(13)| is 4e-10 at 3 Hz. No
-#: double-precision (A, B, C, D) with capacitor voltages as states holds it to 1e-6; node charges would.
-_UA741 = "uA741: v(13)'s DC zero is lost in the rounding of A (model error 4e-4 below 10 Hz; see the comment)"
-KNOWN_FAULTS = {"ddd__u741m2.sp": _UA741, "ddd__ua741.sp": _UA741}
+KNOWN_FAULTS: dict[str, str] = {}
 
 pytestmark = [pytest.mark.corpus, pytest.mark.ngspice]
 

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
+import netc
 from tests.support import ngspice
 
 from . import agreement, check, parallel
@@ -84,6 +85,28 @@ def test_a_signal_a_million_times_below_its_kin_is_measured_against_their_peak()
     worst = agreement.response_error(got, want, freqs)
     # the peak of v(2) counts as 1e-6 * 1e6 = 1, so its floor is 1e-6
     assert worst.signal == "v(2)" and worst.error == pytest.approx((1e-9 - 1e-15) / 1e-6, rel=1e-9)
+
+
+def test_an_error_within_the_amount_held_counts_only_beyond_it():
+    freqs, want = np.array([1.0, 2.0]), {"v(1)": np.array([1.0, 1.0]), "v(2)": np.array([1e-9, 1e-9])}
+    got = {"v(1)": np.array([1.0, 1.0]), "v(2)": np.array([1e-9 + 3e-11, 1e-9 - 5e-11])}
+    held = {"v(2)": 4e-11}
+    worst = agreement.response_error(got, want, freqs, held)
+    assert worst.signal == "v(2)" and worst.freq == 2.0
+    assert worst.error == pytest.approx((5e-11 - 4e-11 - 1e-15) / 1e-9, rel=1e-6)  # beyond the 4e-11 held
+    assert agreement.op_error({"v(2)": 1e-9 + 3e-11}, {"v(1)": 1.0, "v(2)": 1e-9}, held).error == 0.0
+
+
+def test_the_amounts_held_are_the_bounds_compiles_warnings_print_and_no_others():
+    from tests.compiler.test_resolution import AMPLIFIER, FAINT_PATH
+
+    faint = netc.compile(netc.parse(FAINT_PATH), outputs=["v(z)", "v(o)"])  # "holds the DC gain of v(z) ..."
+    assert agreement.printed_dc_bounds(faint, np.array([2.0])) == {"v(z)": pytest.approx(2 * 6e-10)}
+    zero = netc.compile(netc.parse(AMPLIFIER), outputs=["v(z)", "v(o)"])  # "cannot resolve the DC gain of v(z) ..."
+    (warning,) = [d for d in zero.diagnostics if "DC gain" in d.message]
+    printed = float(re.search(r"v\(z\) from V1 \(the model's \S+ \+- ([0-9.e+-]+?),", warning.message)[1])
+    assert agreement.printed_dc_bounds(zero, np.array([1j])) == {"v(z)": printed}
+    assert agreement.printed_dc_bounds(netc.compile(netc.parse(RC)), np.array([1.0])) == {}  # no such warning
 
 
 def test_non_finite_model_values_are_left_out_of_the_comparison():
