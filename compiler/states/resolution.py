@@ -11,6 +11,17 @@ rounding each entry once moves the DC gain by up to
 which, with time constants spread over eight decades, can exceed the
 output's response near the slowest natural frequency by far: the exactly
 rounded model itself is that far off, and no reduction can do better. The
+floor is a property of the states, not of their scaling: which capacitor of
+each loop is eliminated decides it. In the uA741 (v(13) behind Cmu22) the
+tree the contract fixes (the first in the netlist stays a state) reaches
+node 8, at 2e-3 V per volt of input, through node 22, at 981 V, and the
+floor is 3e-11 against a v(13) of 1.3e-10 at 1 Hz; the best of 400 random
+trees has 1.1e-15. No rule of the tree alone was found to be better
+everywhere: the smallest DC voltages first fixes the uA741 but eliminates a
+coupling capacitor, which carries the whole input at DC, beside a gate's fF
+ones (tests/linearized's Meyer common-source stage: its pole at -8.33 1/s
+1.4e-4 of itself off); the largest capacitances first would keep that one (a
+state today) but leaves the uA741's v(13) 7.5e-4 off. The
 warning names each such output, the floor, what the MNA equations give, and
 ``netc ac``, which solves the circuit itself. A second warning names the
 outputs whose DC gain is resolved, but to fewer than six digits (the floor
