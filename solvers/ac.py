@@ -52,6 +52,10 @@ _SWEEP_POINTS = 12
 _SWEEP_SIZE = 2000
 #: and whose factorization costs at least this many of its solves (multiply-adds of the fill pattern)
 _SWEEP_FACTOR_COST = 11.0
+#: the largest error of an unrefined solution's output, relative to it, at which `_patterned` keeps the point
+_REFINED = 1e-8
+#: and the rounding of the output map it is floored at, in units of |C| |x| + |s F| |x|
+_ROUNDING = 64 * np.finfo(float).eps
 #: the sweep factors at most one point in this many before the rest are factored each
 _SHIFT_SHARE = 4
 #: and at most this many in all (past them the basis grows too large to pay)
@@ -122,7 +126,7 @@ def _response(reduced: Reduced, order: np.ndarray, rhs: np.ndarray, s: np.ndarra
             factor = _factor(reduced, order, pencil, fill=fill)
             if _sweep_pays(fill):
                 return _swept(reduced, order, pencil, rhs, s, C, F, factor)
-            X = _pivoted(reduced, order, pencil, rhs, s, np.arange(s.size), factor=factor)
+            return _patterned(reduced, order, pencil, rhs, s, C, F, fill, factor)
         else:
             X = _pivoted(reduced, order, pencil, rhs, s, np.arange(s.size))
         return C @ X + (F @ X) * s
@@ -166,6 +170,28 @@ def _swept(reduced: Reduced, order, pencil: Ordered, rhs, s, C, F, factor) -> np
     if sweep.pending.size:
         X = _pivoted(reduced, order, pencil, rhs, s, sweep.pending, factor=factor)
         Y[:, sweep.pending] = C @ X + (F @ X) * s[sweep.pending]
+    return Y
+
+
+def _patterned(reduced: Reduced, order, pencil: Ordered, rhs, s, C, F, fill: _Fill, factor) -> np.ndarray:
+    """The outputs by the LU of every frequency on the fill pattern found once (``netc.solvers.pattern_lu``).
+
+    That LU exchanges no pivots; a frequency is kept only where no pivot
+    lost its row's digits and the refinement's step in each output (the
+    error of the unrefined solution) is within ``_REFINED`` of the output,
+    or of the rounding of the output map; the others, by a pivoting LU.
+    """
+    from .pattern_lu import solve, symbolic  # numba's import, paid only by the systems that take this path
+
+    solved = solve(symbolic(pencil.E, pencil.A, fill.place), s, rhs)
+    Y = C @ solved.X + (F @ solved.X) * s
+    step = C @ solved.correction + (F @ solved.correction) * s
+    rounding = _ROUNDING * (abs(C) @ abs(solved.X) + (abs(F) @ abs(solved.X)) * abs(s))
+    trusted = ~solved.lost & np.all(abs(step) <= _REFINED * abs(Y) + rounding, axis=0)
+    redo = np.flatnonzero(~trusted)
+    if redo.size:
+        X = _pivoted(reduced, order, pencil, rhs, s, redo, factor=factor)
+        Y[:, redo] = C @ X + (F @ X) * s[redo]
     return Y
 
 
