@@ -37,8 +37,10 @@ __all__ = ["Pattern", "symbolic", "solve"]
 #: the kernels' compilation: the device kernels' settings (``netc.compiler.devices.compiled``), without
 #: importing that package, whose every device module would load with it
 kernel = numba.njit(cache=True, error_model="numpy", nogil=True)
-#: complex entries of the factors of one block of frequencies (the block's memory is 16 bytes each)
-_BLOCK_ENTRIES = 1 << 21
+#: the most frequencies factored in one pass (the innermost loops run over them)
+_CHUNK = 32
+#: and the most complex entries of their factors (16 bytes each), held in one buffer per thread
+_CHUNK_ENTRIES = 1 << 22
 
 
 class Pattern:
@@ -50,6 +52,8 @@ class Pattern:
     indptr, indices : the rows of L + U (CSR, columns sorted), in the order
     diagonal : the position of each row's pivot in ``indices``
     nnz : entries of L + U
+    e, a : E's and A's entries in the order: rows, columns, positions in ``indices``, values
+    rows_E, rows_A : the sums of |E| and |A| along each row, in the order
     """
 
     def __init__(self, E, A, place: np.ndarray):
@@ -67,17 +71,17 @@ class Pattern:
             start.indptr.astype(np.int64), start.indices.astype(np.int64), n
         )
         self.nnz = int(self.indptr[-1])
-        self.e_at, self.e_values = self._positions(inverse[E.row], inverse[E.col]), E.data.astype(float)
-        self.a_at, self.a_values = self._positions(inverse[A.row], inverse[A.col]), A.data.astype(float)
+        self.e = self._entries(inverse[E.row], inverse[E.col], E.data)
+        self.a = self._entries(inverse[A.row], inverse[A.col], A.data)
         self.rows_E = np.bincount(inverse[E.row], weights=np.abs(E.data), minlength=n)
         self.rows_A = np.bincount(inverse[A.row], weights=np.abs(A.data), minlength=n)
 
-    def _positions(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
-        """Where entries (rows, cols) of the ordered matrix sit in ``indices``."""
+    def _entries(self, rows: np.ndarray, cols: np.ndarray, values: np.ndarray) -> tuple:
+        """Entries (rows, cols, values) of the ordered E or A, with where each sits in ``indices``."""
         n = self.place.size
         row_of = np.repeat(np.arange(n), np.diff(self.indptr))
-        keys = row_of * n + self.indices
-        return np.searchsorted(keys, rows * n + cols).astype(np.int64)
+        at = np.searchsorted(row_of * n + self.indices, rows * n + cols)
+        return rows.astype(np.int64), cols.astype(np.int64), at.astype(np.int64), values.astype(float)
 
 
 def symbolic(E, A, place: np.ndarray) -> Pattern:
@@ -101,29 +105,31 @@ class Solved(NamedTuple):
 
 
 def solve(pattern: Pattern, s: np.ndarray, b: np.ndarray, *, cancellation: float = 1e-8) -> Solved:
-    """(s E - A) x = b at every s by the pattern's LU, blocks of frequencies on threads (see the module docstring)."""
+    """(s E - A) x = b at every s by the pattern's LU (see the module docstring).
+
+    The frequencies are split in as many runs as there are threads (``netc.solvers.threads``);
+    each thread factors its run a chunk at a time in one buffer.
+    """
     n, count = pattern.place.size, s.size
-    per_block = max(1, min(-(-count // thread_count(count)), _BLOCK_ENTRIES // max(pattern.nnz, 1)))
-    blocks = [slice(k, min(k + per_block, count)) for k in range(0, count, per_block)]
+    chunk = max(1, min(_CHUNK, _CHUNK_ENTRIES // max(pattern.nnz, 1)))
+    runs = [run for run in np.array_split(np.arange(count), thread_count(-(-count // chunk))) if run.size]
     ordered_b = np.ascontiguousarray(np.asarray(b, dtype=complex)[pattern.place])
     p = pattern
 
-    def block(where: slice):
-        sk = np.ascontiguousarray(s[where], dtype=complex)
-        x = np.empty((n, sk.size), dtype=complex)
-        dx = np.empty((n, sk.size), dtype=complex)
+    def solved(run: np.ndarray):
+        sk = np.ascontiguousarray(s[run], dtype=complex)
+        x, dx = np.empty((n, sk.size), dtype=complex), np.empty((n, sk.size), dtype=complex)
         worst = np.empty(sk.size)
-        _factor_solve(p.indptr, p.indices, p.diagonal, p.e_at, p.e_values, p.a_at, p.a_values, p.rows_E,
-                      p.rows_A, sk, ordered_b, x, dx, worst)  # fmt: skip
+        _solve_run(p.indptr, p.indices, p.diagonal, p.e, p.a, p.rows_E, p.rows_A, sk, ordered_b, chunk, x, dx, worst)
         return x, dx, worst
 
     X = np.empty((n, count), dtype=complex)
     correction = np.empty((n, count), dtype=complex)
     lost = np.empty(count, dtype=bool)
-    for where, (x, dx, worst) in zip(blocks, threaded_map(block, blocks)):
-        X[pattern.place, where] = x
-        correction[pattern.place, where] = dx
-        lost[where] = ~(worst >= cancellation)
+    for run, (x, dx, worst) in zip(runs, threaded_map(solved, runs)):
+        X[np.ix_(pattern.place, run)] = x
+        correction[np.ix_(pattern.place, run)] = dx
+        lost[run] = ~(worst >= cancellation)
     return Solved(X, correction, lost)
 
 
@@ -186,26 +192,62 @@ def _fill(indptr, indices, n):
 
 
 @kernel
-def _factor_solve(indptr, indices, diagonal, e_at, e_values, a_at, a_values, rows_E, rows_A, s, b, x, dx, worst):
-    """Factor s_f E - A for every s_f of the block over the fixed pattern, solve for b and refine once.
+def _solve_run(indptr, indices, diagonal, e, a, rows_E, rows_A, s, b, chunk, x, dx, worst):
+    """Solve (s_f E - A) x = b for every s_f of a run, ``chunk`` frequencies at a time, and refine once.
 
     Writes the solutions ``x``, the refinement's steps ``dx`` and, in
     ``worst``, each frequency's smallest |pivot| over the size of its row.
     """
     n = diagonal.size
-    m = s.size
-    values = np.zeros((indices.size, m), dtype=np.complex128)
-    for t in range(e_at.size):
-        for f in range(m):
-            values[e_at[t], f] += s[f] * e_values[t]
-    for t in range(a_at.size):
-        for f in range(m):
-            values[a_at[t], f] -= a_values[t]
-    original = values.copy()
-    inverse = np.empty((n, m), dtype=np.complex128)  # the pivots' reciprocals
+    values = np.empty((indices.size, chunk), dtype=np.complex128)
+    inverse = np.empty((n, chunk), dtype=np.complex128)  # the pivots' reciprocals
     where = np.empty(n, dtype=np.int64)
-    worst[:] = np.inf
-    for i in range(n):
+    y = np.empty((n, chunk), dtype=np.complex128)
+    r = np.empty((n, chunk), dtype=np.complex128)
+    for start in range(0, s.size, chunk):
+        m = min(chunk, s.size - start)
+        sk = s[start : start + m]
+        values[:, :m] = 0.0
+        for t in range(e[2].size):
+            for f in range(m):
+                values[e[2][t], f] += sk[f] * e[3][t]
+        for t in range(a[2].size):
+            for f in range(m):
+                values[a[2][t], f] -= a[3][t]
+        _eliminate(indptr, indices, diagonal, values, inverse, where, m)
+        for f in range(m):
+            worst[start + f] = np.inf
+        for i in range(n):
+            for f in range(m):
+                pivot = values[diagonal[i], f]
+                ratio = max(abs(pivot.real), abs(pivot.imag)) / (abs(sk[f]) * rows_E[i] + rows_A[i])
+                if not ratio >= worst[start + f]:
+                    worst[start + f] = ratio
+            for f in range(m):
+                y[i, f] = b[i]
+        _substitute(indptr, indices, diagonal, values, inverse, y, m)
+        for i in range(n):  # the residual b - (s E - A) y
+            for f in range(m):
+                r[i, f] = b[i]
+        for t in range(e[0].size):
+            i, j, v = e[0][t], e[1][t], e[3][t]
+            for f in range(m):
+                r[i, f] -= sk[f] * v * y[j, f]
+        for t in range(a[0].size):
+            i, j, v = a[0][t], a[1][t], a[3][t]
+            for f in range(m):
+                r[i, f] += v * y[j, f]
+        _substitute(indptr, indices, diagonal, values, inverse, r, m)
+        for i in range(n):
+            for f in range(m):
+                x[i, start + f] = y[i, f] + r[i, f]
+                dx[i, start + f] = r[i, f]
+
+
+@kernel
+def _eliminate(indptr, indices, diagonal, values, inverse, where, m):
+    """L + U of the first m columns of ``values`` in place, row by row, and the pivots' reciprocals."""
+    for i in range(diagonal.size):
         for p in range(indptr[i], indptr[i + 1]):
             where[indices[p]] = p
         for p in range(indptr[i], diagonal[i]):
@@ -220,44 +262,23 @@ def _factor_solve(indptr, indices, diagonal, e_at, e_values, a_at, a_values, row
         for f in range(m):
             pivot = values[d, f]
             size = max(abs(pivot.real), abs(pivot.imag))
-            ratio = size / (abs(s[f]) * rows_E[i] + rows_A[i])
-            if not ratio >= worst[f]:
-                worst[f] = ratio
             re, im = pivot.real / size, pivot.imag / size  # 1 / pivot without complex division's raise at 0
             scale = 1.0 / ((re * re + im * im) * size)
             inverse[i, f] = complex(re * scale, -im * scale)
-    for f in range(m):
-        for i in range(n):
-            x[i, f] = b[i]
-    _substitute(indptr, indices, diagonal, values, inverse, x)
-    for f in range(m):  # the residual b - M x, into dx
-        for i in range(n):
-            dx[i, f] = b[i]
-    for i in range(n):
-        for p in range(indptr[i], indptr[i + 1]):
-            j = indices[p]
-            for f in range(m):
-                dx[i, f] -= original[p, f] * x[j, f]
-    _substitute(indptr, indices, diagonal, values, inverse, dx)
-    for i in range(n):
-        for f in range(m):
-            x[i, f] += dx[i, f]
 
 
 @kernel
-def _substitute(indptr, indices, diagonal, values, inverse, y):
-    """y <- U^-1 L^-1 y, column by column of frequencies, with L unit lower and U upper in ``values``
+def _substitute(indptr, indices, diagonal, values, inverse, y, m):
+    """y <- U^-1 L^-1 y in the first m columns, with L unit lower and U upper in ``values``
     (the pivots' reciprocals in ``inverse``)."""
     n = diagonal.size
-    m = y.shape[1]
     for i in range(n):
         for p in range(indptr[i], diagonal[i]):
             k = indices[p]
             for f in range(m):
                 y[i, f] -= values[p, f] * y[k, f]
     for i in range(n - 1, -1, -1):
-        d = diagonal[i]
-        for p in range(d + 1, indptr[i + 1]):
+        for p in range(diagonal[i] + 1, indptr[i + 1]):
             j = indices[p]
             for f in range(m):
                 y[i, f] -= values[p, f] * y[j, f]
