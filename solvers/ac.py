@@ -14,8 +14,11 @@ SPICE does. The work is arranged so that each frequency costs little:
    by segment: ``netc.solvers.chain``); wide sparse systems at many
    frequencies by a projection sweep on a few factorizations, every point's
    error checked (``netc.solvers.projection_sweep``), where a factorization
-   costs enough more than a solve for it to pay (``_sweep_pays``); anything else, the
-   points that sweep leaves, and any frequency where the unpivoted
+   costs enough more than a solve for it to pay (``_sweep_pays``); the others,
+   when their factorizations add up to enough work, by a LU of every point on
+   the fill pattern found once, compiled and vectorized over the frequencies,
+   every point checked (``netc.solvers.pattern_lu``, ``_patterned``); anything else, the
+   points that sweep or that check leaves, and any frequency where an unpivoted
    elimination lost accuracy, by a pivoting banded or sparse LU per
    frequency (the sparse ones on as many threads as there are cores, up to
    four).
@@ -52,6 +55,10 @@ _SWEEP_POINTS = 12
 _SWEEP_SIZE = 2000
 #: and whose factorization costs at least this many of its solves (multiply-adds of the fill pattern)
 _SWEEP_FACTOR_COST = 11.0
+#: the multiply-adds of all points' factorizations from which `_patterned` takes them: its compiled passes
+#: cost about 3 ns a multiply-add, SuperLU 25 to 50 (network 5000: 1.9 M a point; load 10), and numba's
+#: import and first kernel call about 0.55 s of CPU (that path alone loads numba), saved past some 2e7
+_PATTERN_WORK = 3e7
 #: the largest error of an unrefined solution's output, relative to it, at which `_patterned` keeps the point
 _REFINED = 1e-8
 #: and the rounding of the output map it is floored at, in units of |C| |x| + |s F| |x|
@@ -126,7 +133,9 @@ def _response(reduced: Reduced, order: np.ndarray, rhs: np.ndarray, s: np.ndarra
             factor = _factor(reduced, order, pencil, fill=fill)
             if _sweep_pays(fill):
                 return _swept(reduced, order, pencil, rhs, s, C, F, factor)
-            return _patterned(reduced, order, pencil, rhs, s, C, F, fill, factor)
+            if fill.products * s.size >= _PATTERN_WORK:
+                return _patterned(reduced, order, pencil, rhs, s, C, F, fill, factor)
+            X = _pivoted(reduced, order, pencil, rhs, s, np.arange(s.size), factor=factor)
         else:
             X = _pivoted(reduced, order, pencil, rhs, s, np.arange(s.size))
         return C @ X + (F @ X) * s
@@ -268,12 +277,13 @@ class _Fill(NamedTuple):
     Attributes
     ----------
     place : the unknowns in the order (``place[k]`` is the unknown at place k)
-    cost : multiply-adds of a factorization over those of a solve with its factors
-        (sum over the pivots of the products of their column's and row's
-        entries in L and U, over nnz(L) + nnz(U))
+    products : multiply-adds of a factorization (sum over the pivots of the products of their
+        column's and row's entries in L and U)
+    cost : ``products`` over nnz(L) + nnz(U), the multiply-adds of a solve with the factors
     """
 
     place: np.ndarray
+    products: float
     cost: float
 
 
@@ -291,9 +301,9 @@ def _fill_order(E, A) -> _Fill:
     L, U = sp.csc_array(lu.L), sp.csc_array(lu.U)
     below = np.diff(L.indptr) - 1  # L's unit diagonal is stored
     across = np.bincount(U.indices, minlength=U.shape[0])  # each row of U, its pivot included
-    cost = float(below @ across) / max(L.nnz + U.nnz, 1)
+    products = float(below @ across)
     # SuperLU's perm_c sends unknown i to place perm_c[i]; the unknowns by place:
-    return _Fill(np.argsort(lu.perm_c), cost)
+    return _Fill(np.argsort(lu.perm_c), products, products / max(L.nnz + U.nnz, 1))
 
 
 def _in_order(M, place: np.ndarray) -> sp.csc_array:

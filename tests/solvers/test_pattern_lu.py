@@ -79,8 +79,10 @@ def test_a_vanishing_pivot_is_reported_and_the_others_are_not():
 )
 def test_ac_on_the_pattern_agrees_with_superlu_per_frequency(text, output, sweep, monkeypatch):
     """``ac`` takes the pattern's LU for wide sparse systems whose factors are cheap against a projection
-    sweep (here every such one), and each point agrees with a pivoting LU of the uncondensed equations."""
+    sweep (here every such one, at any amount of work), and each point agrees with a pivoting LU of the
+    uncondensed equations."""
     monkeypatch.setattr(_ac_module, "_SWEEP_FACTOR_COST", np.inf)
+    monkeypatch.setattr(_ac_module, "_PATTERN_WORK", 0.0)
     taken = []
     original = _ac_module._patterned
     monkeypatch.setattr(_ac_module, "_patterned", lambda *a: taken.append(1) or original(*a))
@@ -99,6 +101,7 @@ def test_ac_on_the_pattern_agrees_with_superlu_per_frequency(text, output, sweep
 def test_points_the_check_does_not_trust_are_solved_by_a_pivoting_lu(monkeypatch):
     """With no point trusted, every one goes to SuperLU, and the answer is the same."""
     monkeypatch.setattr(_ac_module, "_SWEEP_FACTOR_COST", np.inf)
+    monkeypatch.setattr(_ac_module, "_PATTERN_WORK", 0.0)
     desc = build_descriptor(netc.parse(random_network(1100, source="DC 0 AC 1", seed=4)), outputs=["v(k1099)"])
     freqs = sweep_frequencies("dec", 5, 1e6, 1e10)
     trusted = _ac_module.ac(desc, freqs)[1]["v(k1099)"]
@@ -110,3 +113,17 @@ def test_points_the_check_does_not_trust_are_solved_by_a_pivoting_lu(monkeypatch
     pivoted = _ac_module.ac(desc, freqs)[1]["v(k1099)"]
     assert redone == [freqs.size]
     np.testing.assert_allclose(pivoted, trusted, rtol=1e-11, atol=0)
+
+
+def test_little_work_stays_with_superlu_and_much_takes_the_pattern(monkeypatch):
+    """The pattern's LU loads numba (about half a second): 2300 unknowns at 13 points stay with SuperLU per
+    point, the same at 193 points (their factorizations' multiply-adds past ``_PATTERN_WORK``) take it."""
+    taken = []
+    original = _ac_module._patterned
+    monkeypatch.setattr(_ac_module, "_patterned", lambda *a: taken.append(a[4].size) or original(*a))
+    desc = build_descriptor(netc.parse(random_network(1100, source="DC 0 AC 1", seed=5)), outputs=["v(k1099)"])
+    few = _ac_module.ac(desc, sweep_frequencies("lin", 13, 1e6, 1e10))[1]["v(k1099)"]
+    assert not taken
+    many = _ac_module.ac(desc, sweep_frequencies("lin", 193, 1e6, 1e10))[1]["v(k1099)"]
+    assert taken == [193]
+    np.testing.assert_allclose(many[::16], few, rtol=1e-11, atol=0)
