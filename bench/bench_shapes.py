@@ -40,7 +40,18 @@ scipy.linalg in) about 0.35 s, all needed by the chain's path, and 0.25 s the AC
 in the same conditions (load 3.5-9.7): mesh 100 netc 14.6 s, ngspice 472 s (32 times, CPU 25); mesh 50 netc
 3.9 s, ngspice 11.1 s (2.9, CPU 2.7); network netc 7.9 s, ngspice 20.6 s (2.6, CPU 2.7), both below the
 target and unchanged by the numbering (netc's output and CPU time the same before and after); the cascade
-netc about 1.35 s, ngspice's first run stopped unfinished after 12 min (6 min of CPU). The machine's other work slows both
+netc about 1.35 s, ngspice's first run stopped unfinished after 12 min (6 min of CPU). Since a wide sparse system
+whose factors are cheap (the network) is factored on one fill pattern found once, all points in compiled passes
+(``netc.solvers.pattern_lu``), ``--only AC --repeat 3`` at load 7-12.6 (the cascade's ngspice stopped after 6.5 min):
+line netc 4.79 s, ngspice 34.3 s (7.2, CPU 5.8); mesh 100 11.2 s, ngspice 300 s (27, CPU 31); mesh 50 2.78 s,
+ngspice 4.67 s (1.7, CPU 1.9), the meshes on the projection sweep as before; and ``--only "network AC" --repeat 3``
+at load 7.0: netc 6.83 s, ngspice 20.9 s (3.1, CPU 3.1; it was 2.4, CPU 2.1, at load 1.5), within 5e-14 of ngspice
+at 100 nodes (and 1.1e-13 at 2000 to 10 000 nodes, in a scratch comparison). Neither reaches 10 whole process: in
+one process at load ~9, the network's 2.1-2.2 s of CPU are numpy and scipy 0.3 s, netc's modules 0.08, reading
+0.32-0.33, the descriptor 0.07 and AC 1.3-1.4 (numba's import and first kernel call about 0.55, the pattern's LU of
+the 81 points 0.53-0.58, the condensation, orderings and output map the rest); mesh 50's 0.73-0.76 s: imports
+0.38, reading 0.03, the AC sweep 0.31-0.33, where ten times ngspice's 1.6 s at load 1.8 leaves 0.16 s, less than
+the imports alone. The machine's other work slows both
 programs, not always alike: the CPU-time ratio is printed beside the wall
 one (netc may use more than one core for AC, so its CPU time can exceed its
 wall time).
