@@ -9,17 +9,18 @@ factored by one pass of row-by-row Gaussian elimination over that fixed
 pattern, the innermost loop running over the frequencies of the block
 (`solve`). Per frequency that is the arithmetic of the factorization alone,
 without SuperLU's per-matrix work of ordering, symbolic analysis and
-supernode bookkeeping, which on the circuits of ``bench/bench_shapes.py``
-(a mesh, a random network: factors of a few hundred thousand entries) took
-most of each factorization's time.
+supernode bookkeeping: on the random network of ``bench/bench_shapes.py``
+(5000 nodes, factors of 206 000 entries, 1.9 M multiply-adds) SuperLU took
+25 to 50 ns a multiply-add, these passes about 3 (one process, load ~10).
 
-The pivots are not exchanged (the fill pattern is fixed), which is stable
-for the matrices of RLC networks (sums of a positive real and an imaginary
-part); for anything else, each frequency's pivots are watched: one that
-lost more than ``cancellation`` of its row's size flags the frequency, and
-every solution is refined once with the same factors, its correction
-returned, so that the caller can check each output's error and solve the
-frequencies it does not trust with a pivoting LU.
+The pivots are not exchanged (the fill pattern is fixed). That is stable
+where the matrix's real part is definite (an RC network's conductances
+beside j w C), not in general, so each frequency's pivots are watched: one
+that lost more than ``cancellation`` of its row's size flags the
+frequency, and every solution is refined once with the same factors, its
+correction returned, so that the caller can check each output's error and
+solve the frequencies it does not trust with a pivoting LU
+(``netc.solvers.ac._patterned``).
 """
 
 from __future__ import annotations
