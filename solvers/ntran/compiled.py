@@ -57,10 +57,8 @@ class CompiledNewton:
         base_data, base_rhs = dynamics.base(alpha, u, history)
         x = np.ascontiguousarray(guess, dtype=float)
         dense = dynamics.pattern.dense
-        if self._order is None:  # the pivot order, from the first matrix: the solver's for a dense system
-            data = self._first_matrix(start, history, base_data, base_rhs, x, float(alpha))
-            order = self.solver.fixed_order(data) if dense else Refactor.ordered(dynamics.pattern, data)
-            self._order = order or False
+        if self._order is None:
+            self.order_from(self._first_matrix(start, history, base_data, base_rhs, x, float(alpha)))
         lu, refactored = (self._order.arrays, True) if self._order else (self._no_order, False)
         gmin, reltol, abstol, tolerance = float(options.gmin), options.reltol, options.abstol, dynamics.tolerance
         if refactored or dense:
@@ -79,6 +77,15 @@ class CompiledNewton:
                 return Failure(reason, self._limited(state[2]), step, iterations)
             x = np.ascontiguousarray(guess, dtype=float)
         return self._sparse(self._state(start, history), base_data, base_rhs, x, float(alpha), int(limit))
+
+    def order_from(self, data: np.ndarray) -> None:
+        """Fix the pivot order of every later solve from the data of the run's first Newton matrix: the
+        solver's for a dense system (none where dense elimination is cheaper), SuperLU's for a sparse one
+        (none where SuperLU fails)."""
+        dynamics = self.dynamics
+        dense = dynamics.pattern.dense
+        order = self.solver.fixed_order(data) if dense else Refactor.ordered(dynamics.pattern, data)
+        self._order = order or False
 
     def _state(self, start: Point, history: list[np.ndarray]) -> tuple[tuple, tuple, tuple]:
         """The kernels' ``start``, ``work`` and ``out`` tuples of every group at a time point from ``start``."""

@@ -7,11 +7,13 @@ see there), with the same arithmetic to the last bit. Its attempts are made
 by one compiled call, `netc.solvers.ntran.run.advance`, from the second
 attempt to ``tstop``: the sources' values, the predictor, Newton's method
 with the devices' limiting, the truncation test, the acceptance and the
-sampling onto the output grid, all in numba. The Python loop here makes the
-first attempt (whose first Newton matrix gives the pivot order) and every
-attempt `advance` hands back (a sparse point its fixed order cannot factor,
-which SuperLU solves; a step below the smallest, whose error Python words),
-then calls it again; each of its attempts is three compiled calls on fixed
+sampling onto the output grid, all in numba; its first call also loads the
+first Newton matrix, whose pivot order is found in Python, so a run loads
+`advance` alone of the transient's compiled entry points. The Python loop here
+makes every attempt `advance` hands back (a sparse point its fixed order cannot
+factor, which SuperLU solves; a step below the smallest, whose error Python
+words), and all of them where there is no `Runner` (see `Runner.of`), then
+calls it again; each of its attempts is three compiled calls on fixed
 arrays (`netc.solvers.ntran.control`) and one compiled Newton run
 (`netc.solvers.ntran.compiled.CompiledNewton.solve`). It serves the
 circuits `CompiledNewton.applies` to; a circuit with behavioural sources,

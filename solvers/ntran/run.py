@@ -40,17 +40,17 @@ from .compiled import CompiledNewton
 from .control import METHODS, accept, judge, prepare
 from .dynamics import _base, _linear_charges
 from .formulas import error_constant
-from .kernels import newton
+from .kernels import controls_into, load, newton
 from .options import TranOptions
 from .output import Sampler, _line, _parabola
 from .point import Point
 from .sources import SourceTable, values_into
 from .stepping import Trajectory
 
-__all__ = ["advance", "Runner", "DONE", "TO_PYTHON"]
+__all__ = ["advance", "Runner", "DONE", "TO_PYTHON", "FIRST_MATRIX"]
 
-#: `advance`'s outcomes: the run reached tstop; the next attempt is Python's
-DONE, TO_PYTHON = 0, 1
+#: `advance`'s outcomes: the run reached tstop; the next attempt is Python's; the first Newton matrix is returned
+DONE, TO_PYTHON, FIRST_MATRIX = 0, 1, 2
 _SOLVED = 0  # `netc.solvers.newton.linear.SOLVED`
 _REFACTOR_FAILED = -2  # `netc.solvers.newton.kernels.REFACTOR_FAILED`
 
@@ -132,7 +132,8 @@ def advance(groups, starts, spare, works, trial, kept, linear, table, lu, refact
     lu, refactored, dense, scratch, places : the linear solve's (`kernels.newton`)
     tolerance : each unknown's absolute tolerance
     numbers : ``(gmin, reltol, abstol, chgtol, trtol, tstop, tmax, delmin, factor1, factor2, raise_factor)``
-    flags : ``(itl4, gear, can_raise)``
+    flags : ``(itl4, gear, can_raise, first)``; with ``first`` no attempt is made: the next attempt's first
+        Newton matrix is loaded and returned (`FIRST_MATRIX`), for its pivot order
     history : ``(charges, currents, steps)`` of `control.History`, updated in place
     breaks : the breakpoints, tstop last
     position : ``(t, delta, order, next break)``, the loop's state
@@ -143,12 +144,13 @@ def advance(groups, starts, spare, works, trial, kept, linear, table, lu, refact
 
     Returns
     -------
-    ``(outcome, position, x_last, x_before, tail, counts, next row, due, (trial, kept, starts, spare))``,
-    ``counts`` the attempts made and the rejected, failed and Newton iterations among them, and the last
-    the groups' arrays in their roles at the end (each acceptance swaps them).
+    ``(outcome, position, x_last, x_before, tail, counts, next row, due, (trial, kept, starts, spare), matrix)``,
+    ``counts`` the attempts made and the rejected, failed and Newton iterations among them, then the groups'
+    arrays in their roles at the end (each acceptance swaps them) and the first matrix's data (with
+    ``first``; else empty).
     """
     gmin, reltol, abstol, chgtol, trtol, tstop, tmax, delmin, factor1, factor2, raise_factor = numbers
-    itl4, gear, can_raise = flags
+    itl4, gear, can_raise, first = flags
     charges, currents, steps = history
     t, delta, order, b = position
     times, states, orders, corners, count = tail
@@ -160,7 +162,7 @@ def advance(groups, starts, spare, works, trial, kept, linear, table, lu, refact
     q, past, guess = np.empty(charges.shape[1]), np.empty(charges.shape[1]), np.empty(x_last.shape[0])
     u = np.empty(table[0].shape[0])
     rejected = failed = iterations = made = 0
-    outcome = TO_PYTHON
+    outcome, matrix = TO_PYTHON, np.empty(0)
     while made < attempts:
         if t >= tstop * (1 - 1e-12):
             outcome = DONE
@@ -178,6 +180,11 @@ def advance(groups, starts, spare, works, trial, kept, linear, table, lu, refact
         _fill_starts(groups, starts, works, kept, past, ends)
         for g in range(len(trial)):
             trial[g][1][:] = False
+        if first:  # as `CompiledNewton`'s first matrix: the devices at the guess, on fresh outputs
+            controls_into(groups, trial, guess)
+            matrix, _, _ = load(groups, starts, works, trial, base_data, base_rhs, gmin, alpha)
+            outcome = FIRST_MATRIX
+            break
         x, used, solved, _ = newton(groups, starts, works, trial, base_data, base_rhs, lu, refactored, dense,
                                     scratch, places, guess, gmin, alpha, reltol, abstol, tolerance, itl4)  # fmt: skip
         if solved == _REFACTOR_FAILED:
@@ -222,7 +229,7 @@ def advance(groups, starts, spare, works, trial, kept, linear, table, lu, refact
         elif raise_test and raised > 1.05 * h:
             order, delta = 2, raised if raised < 2 * h else 2 * h
     return (outcome, (t, delta, order, b), x_last, x_before, (times, states, orders, corners, count),
-            (made, rejected, failed, iterations), next_row, due, (trial, kept, starts, spare))  # fmt: skip
+            (made, rejected, failed, iterations), next_row, due, (trial, kept, starts, spare), matrix)  # fmt: skip
 
 
 class Runner:
@@ -231,8 +238,10 @@ class Runner:
     Built by `of` where `advance` can make the attempts: every source's wave
     is one `SourceTable` packs, and the accepted points are reported to
     nothing or to a `netc.solvers.ntran.output.Sampler` (which `advance`
-    writes into); it `applies` once the compiled Newton iteration has found
-    its solve (after the first matrix) and that solve is compiled too (a
+    writes into); it `applies` until the run's first Newton matrix is
+    loaded (by `advance` itself, so that a run of a few hundred steps loads
+    no other compiled entry point from numba's cache: its first call finds
+    the pivot order) and after where that matrix's solve is compiled too (a
     dense system, or a sparse one with its fixed pivot order).
     """
 
@@ -252,7 +261,7 @@ class Runner:
         factor = {order: error_constant(options.method, order) for order in (1, 2)}
         self._numbers = (float(nl.gmin), nl.reltol, nl.abstol, options.chgtol, options.trtol, float(tstop),
                          float(tmax), 1e-11 * tmax, factor[1], factor[2], factor[2])  # fmt: skip
-        self._flags = (int(options.itl4), METHODS[options.method] == 1, options.maxord >= 2)
+        self._flags = (int(options.itl4), METHODS[options.method] == 1, options.maxord >= 2, False)
 
     @classmethod
     def of(cls, newton: CompiledNewton, signals, options: TranOptions, *, tstop: float, tmax: float,
@@ -264,14 +273,16 @@ class Runner:
         return cls(newton, table, options, tstop=tstop, tmax=tmax, sampler=on_step)
 
     def applies(self) -> bool:
-        """Whether the Newton iteration's solve is found and compiled (see the class docstring)."""
+        """Whether the Newton iteration's solve is still to be found, or found and compiled (see the class
+        docstring)."""
         order = self.newton._order
-        return order is not None and bool(order or self.newton.dynamics.pattern.dense)
+        return order is None or bool(order or self.newton.dynamics.pattern.dense)
 
     def __call__(self, *, t: float, delta: float, order: int, b: int, point: Point, x_before: np.ndarray,
                  history: tuple, breaks: np.ndarray, trajectory: Trajectory, attempts: int) -> tuple:  # fmt: skip
         """`advance` from the loop's state: ``(outcome, t, delta, order, b, point, x_before, attempts made)``,
-        the trajectory and ``history`` extended in place, and the sampler's grid sampled."""
+        the trajectory and ``history`` extended in place, and the sampler's grid sampled; at the first call,
+        first the pivot order from the first Newton matrix, and no attempt where its solve is Python's."""
         newton = self.newton
         self._keep(point)
         count = len(trajectory.times)
@@ -283,15 +294,24 @@ class Runner:
         s = self.sampler
         sampler = (s.grid, s.x, s.slope, s.next, s._due) if s else (np.zeros(0), np.zeros((0, self.size)),
                                                                     np.zeros((0, self.size)), 0, np.inf)  # fmt: skip
-        lu, refactored = (newton._order.arrays, True) if newton._order else (newton._no_order, False)
         solver = newton.solver
-        outcome, position, x_last, x_before, tail, counts, next_row, due, roles = advance(
-            newton._groups, self._starts, self._spare, self._works, self._trial, self.kept, self._linear, self._table,
-            lu, refactored, newton.dynamics.pattern.dense, solver.scratch, solver.places, newton.dynamics.tolerance,
-            self._numbers, self._flags, history, breaks, (float(t), float(delta), int(order), int(b)),
-            np.ascontiguousarray(point.x, dtype=float), np.ascontiguousarray(x_before, dtype=float),
-            (times, states, orders, corners, count), sampler, int(attempts),
-        )  # fmt: skip
+
+        def run(first: bool) -> tuple:
+            lu, refactored = (newton._order.arrays, True) if newton._order else (newton._no_order, False)
+            return advance(
+                newton._groups, self._starts, self._spare, self._works, self._trial, self.kept, self._linear,
+                self._table, lu, refactored, newton.dynamics.pattern.dense, solver.scratch, solver.places,
+                newton.dynamics.tolerance, self._numbers, (*self._flags[:3], first), history, breaks,
+                (float(t), float(delta), int(order), int(b)), np.ascontiguousarray(point.x, dtype=float),
+                np.ascontiguousarray(x_before, dtype=float), (times, states, orders, corners, count), sampler,
+                int(attempts),
+            )  # fmt: skip
+
+        if newton._order is None:
+            newton.order_from(run(True)[-1])
+            if not self.applies():  # a sparse system SuperLU could not order: the attempts are Python's
+                return TO_PYTHON, float(t), float(delta), int(order), int(b), point, x_before, 0
+        outcome, position, x_last, x_before, tail, counts, next_row, due, roles, _ = run(False)
         self._trial, self.kept, self._starts, self._spare = roles
         times, states, orders, corners, total = tail
         trajectory.times.extend(times[count:total].tolist())

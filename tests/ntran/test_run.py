@@ -66,10 +66,10 @@ def test_a_wave_the_table_does_not_know_keeps_the_python_loop():
 
 @pytest.fixture
 def calls(monkeypatch):
-    """The `advance` calls a run makes."""
+    """The `advance` calls a run makes, each as its ``first`` flag (True: the call that loads the first matrix)."""
     made = []
     advance = run.advance
-    monkeypatch.setattr(run, "advance", lambda *a: made.append(1) or advance(*a))
+    monkeypatch.setattr(run, "advance", lambda *a: made.append(a[15][3]) or advance(*a))
     return made
 
 
@@ -81,7 +81,7 @@ def calls(monkeypatch):
 def test_the_compiled_loop_takes_the_python_loops_steps(calls, deck, tstep, tstop):
     text, _, last = deck
     assert_same_steps(text + f".tran {tstep} {tstop}\n", tstep=tstep, tstop=tstop)
-    assert len(calls) == 1  # after the first attempt (which finds the pivot order), every attempt in one call
+    assert calls == [True, False]  # the first matrix (for the pivot order), then every attempt in one call
 
 
 def test_a_sparse_order_that_cannot_pivot_sends_each_point_to_python(calls, monkeypatch):
