@@ -89,9 +89,12 @@ class DeviceGroup:
         return len(self.names)
 
     def voltages(self, x: np.ndarray) -> np.ndarray:
-        """The (N, K) control voltages at the unknowns ``x`` (ground at 0)."""
+        """The (N, K) control voltages at the unknowns ``x`` (ground at 0): `kernels.control_voltages`'
+        differences in numpy (ground's -1 reads the 0 appended), since Python asks for them once per test of
+        an iterate, where the kernel would be one more compiled entry point to load from numba's cache."""
         plus, minus = self.control_pair
-        return kernels.control_voltages(x, self.nodes, plus, minus)
+        grounded = np.append(np.asarray(x, dtype=float), 0.0)
+        return grounded[self.nodes[:, plus]] - grounded[self.nodes[:, minus]]
 
     def limit(self, new: np.ndarray, old: np.ndarray, previous: Evaluation | None) -> tuple[np.ndarray, np.ndarray]:
         """ngspice's step limiting from the controls ``old`` (the last ones evaluated) to ``new``."""

@@ -109,9 +109,12 @@ class Dynamics:
                 np.ascontiguousarray(values, dtype=float), count)  # fmt: skip
 
     def linear_charges(self, x: np.ndarray) -> np.ndarray:
-        """The linear charges and fluxes ``(C x)[rows]``."""
+        """The linear charges and fluxes ``(C x)[rows]``: `_linear_charges`' sums in numpy (``bincount`` adds in
+        the entries' order too, so to the last bit), since a point's Python calls it once while its kernel,
+        called from Python, would be one more compiled entry point to load from numba's cache."""
         rows, cols, values, count = self._linear_states
-        return _linear_charges(rows, cols, values, count, np.ascontiguousarray(x, dtype=float))
+        sums = np.bincount(rows, weights=values * np.asarray(x, dtype=float)[cols], minlength=count)
+        return sums.astype(float, copy=False)  # without entries bincount's zeros are integers
 
     def device_charges(self, evaluations: list[Evaluation], controls: list[np.ndarray], previous) -> list:
         """Per group, the (N, Q) charges and (N, Q, K) capacitances at the controls ``controls``.
