@@ -42,8 +42,6 @@ def transient(
     operating point driven by the sources' deviations from their DC values,
     the operating point added back (`netc.solvers.ntran.linearized`).
     """
-    from netc.solvers.transient import transient as _transient
-
     held = getattr(subject, "linearization", None)
     if held is not None:  # the non-linear circuit itself, not its small-signal model
         subject = held.source
@@ -63,6 +61,7 @@ def transient(
 
         return _nonlinear(circuit_of(subject), outputs=outputs, **grid)
     from netc.compiler.mna.delays import has_lines
+    from netc.solvers.transient import transient as _transient
     from netc.vector_forms import with_forms
 
     runs = []
