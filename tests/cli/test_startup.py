@@ -279,3 +279,56 @@ def test_ac_loads_no_model_compiler(tmp_path):
     command = [sys.executable, "-m", "netc", "ac", str(quiet), "--sweep", "dec 1 1 10"]
     result = subprocess.run(command, capture_output=True, text=True, timeout=120)
     assert result.returncode == 0 and "no source has an AC value (V1)" in result.stderr, result.stderr
+
+
+#: a diode rectifier: a circuit with devices, whose ``op`` and ``tran`` load numba and its cached kernels
+RECTIFIER = (
+    "rectifier\nV1 1 0 SIN(0 5 1k)\nR1 1 2 100\nD1 2 3 dmod\nC1 3 0 10u\nR2 3 0 1k\n"
+    ".model dmod d(is=1e-14 cjo=2p)\n.end\n"
+)
+
+#: prints the compiled entry points a command called from Python (numba's dispatcher compiles or loads one
+#: from its cache at its first call from Python; the functions it calls come inside its own library)
+ENTRY_PROBE = """\
+import contextlib, io, json, runpy, sys
+from numba.core.dispatcher import Dispatcher
+called, compile_for_args = [], Dispatcher._compile_for_args
+def recorded(self, *args, **kws):
+    called.append(f"{self.py_func.__module__}.{self.py_func.__name__}")
+    return compile_for_args(self, *args, **kws)
+Dispatcher._compile_for_args = recorded
+sys.argv = ["netc", *sys.argv[1:]]
+with contextlib.redirect_stdout(io.StringIO()):
+    try:
+        runpy.run_module("netc", run_name="__main__")
+    except SystemExit:
+        pass
+print(json.dumps({"called": sorted(set(called)), "loaded": sorted(m for m in sys.modules if m.startswith("netc."))}))
+"""
+
+
+def _entry_points(tmp_path, *arguments: str) -> dict:
+    deck = tmp_path / "rectifier.cir"
+    deck.write_text(RECTIFIER)
+    command = [sys.executable, "-c", ENTRY_PROBE, arguments[0], str(deck), *arguments[1:]]
+    result = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path, timeout=900)
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout.splitlines()[-1])
+
+
+def test_a_non_linear_transient_calls_one_compiled_entry_point_of_its_own_and_no_linear_transient(tmp_path):
+    """Each compiled function Python calls is a library of its own to load from numba's cache: the transient's
+    step control, Newton iterations and first matrix are all `advance`'s (the operating point's own entry points
+    aside), and the linear transient (`netc.solvers.transient`) stays unloaded."""
+    found = _entry_points(tmp_path, "tran", "--tstep", "20u", "--tstop", "2m")
+    transient = [name for name in found["called"] if name.startswith("netc.solvers.ntran.")]
+    assert transient == ["netc.solvers.ntran.run.advance"], found["called"]
+    assert "netc.solvers.transient" not in found["loaded"]
+    assert "netc.compiler.nonlinear.kernels.control_voltages" not in found["called"]
+
+
+def test_a_non_linear_operating_point_loads_no_transient(tmp_path):
+    found = _entry_points(tmp_path, "op")
+    assert not {"netc.solvers.ntran", "netc.solvers.transient"} & set(found["loaded"])
+    assert "netc.solvers.newton.kernels.dc_newton" in found["called"]
+    assert "netc.compiler.nonlinear.kernels.control_voltages" not in found["called"]
