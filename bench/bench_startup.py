@@ -24,14 +24,26 @@ of 1000 transistors no slower than ngspice's; issue 22, start-up a small
 part of a 50 x 50 RC mesh's AC run. The command classes are a linear
 circuit's ``compile``, ``tf``, ``op``, ``ac`` and ``tran`` (the RC low-pass:
 numpy and SciPy, never numba) and a non-linear one's ``op`` and ``tran`` (a
-course transistor amplifier, the bank, a half-wave rectifier: numba and its
-cached kernels too). The first cases are the floor the
+course transistor amplifier, the bank, a half-wave rectifier, and issue
+18's 100-stage diode-RC ladder, `tests.ntran.decks.diode_ladder`: numba and
+its cached kernels too). The first cases are the floor the
 commands stand on, each including the one before: the interpreter and its
 site, numpy, scipy's modules that the numeric commands import (SciPy 1.17's
 ``scipy._lib._array_api`` imports numpy's lazy submodules, f2py and testing
 among them, so scipy costs more than its own modules), ``import netc`` and
 reading a netlist (``netc.load``). The decks are written to a temporary
 folder; none is kept.
+
+Measured (``--repeat 3 --numba``, load 6.7 to 11, so high: ratios more than
+times), processor time of netc against ngspice: the RC low-pass's ``op``,
+``ac`` and ``tran`` 0.43 to 0.50 s against 0.01 (the interpreter, numpy and
+the modules of SciPy it imports are 0.47 s of it); the course amplifier's ``op`` 1.17 s against 0.009, the
+bank's 1.57 against 0.13, the rectifier's ``tran`` 1.72 against 0.012, the
+ladder's ``op`` 1.34 and ``tran`` 1.51 against 0.010 and 0.021; the bank's
+``op`` loads 5 kernels (93 ms), numba's import and target 0.66 s. In
+alternated A/B runs the transient's start-up change (one entry point,
+`advance`) took 0.14 to 0.17 s of processor time off a ``tran``
+(docs/design.md, "Start-up").
 """
 
 from __future__ import annotations
@@ -53,6 +65,7 @@ sys.path.insert(0, str(ROOT))
 from bench.bench_op import transistor_bank  # noqa: E402
 from bench.ladders import rc_ladder  # noqa: E402
 from bench.shapes import rc_mesh  # noqa: E402
+from tests.ntran.decks import diode_ladder  # noqa: E402
 from tests.support import ngspice  # noqa: E402
 
 RC = "rc low-pass\nV1 1 0 DC 1 AC 1\nR1 1 2 1k\nC1 2 0 1u\n"
@@ -88,9 +101,16 @@ def decks(folder: Path, *, bank: int) -> None:
         "ladder10.cir": rc_ladder(10),
         "bank.cir": transistor_bank(bank),
         "mesh.cir": rc_mesh(50, source="DC 0 AC 1", analyses=[".ac dec 20 1e3 1e8"]),
+        "ladder100.cir": _with_card(*diode_ladder(100)[:2]),
+        "ladder100_op.sp": _with_card(diode_ladder(100)[0], ".op"),
     }
     for name, text in files.items():
         (folder / name).write_text(text)
+
+
+def _with_card(netlist: str, card: str) -> str:
+    """``netlist`` with its analysis ``card`` and an ``.end``."""
+    return f"{netlist.rstrip()}\n{card}\n.end\n"
 
 
 def cases() -> list[Case]:
@@ -115,6 +135,13 @@ def cases() -> list[Case]:
         Case("op ce_amplifier", "ce.cir", ngspice_deck="ce.cir"),
         Case("op bank", "bank.cir", ngspice_deck="bank.cir"),
         Case("tran rectifier", "rectifier.cir", ngspice_deck="rectifier.cir"),
+        Case("op diode ladder100", "ladder100.cir", ngspice_deck="ladder100_op.sp"),
+        Case(
+            "tran diode ladder100",
+            "ladder100.cir",
+            ("--output", "v(n100)", "--format", "csv"),
+            ngspice_deck="ladder100.cir",
+        ),  # fmt: skip
         Case("ac mesh 50x50", "mesh.cir", ("--output", "v(x49_49)"), ngspice_deck="mesh.cir"),
     ]
 
