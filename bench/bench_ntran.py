@@ -61,7 +61,15 @@ against ngspice: 89 against 55 ms (the chain), 27 against 12.5 (the
 ladder), 9.3 against 2.5 (the amplifier): the target is not reached. Whole
 process, netc's start-up (numpy, SciPy, numba, the kernels from their
 cache: about 1.5 s of processor time) makes it 30 to 100 times slower.
-See docs/design.md for where the time goes.
+With the transient's first Newton matrix loaded by `advance` (one compiled
+entry point of the transient's own loaded from numba's cache instead of
+seven to ten) and no linear transient imported, ``--repeat 3 --cpu`` at
+load 6.7 gave whole-process processor times of 1.69 s against ngspice's
+0.34 (the chain) and 1.56 s against 0.030 (the ladder); in process, after
+the interpreter, the change took the ladder's process from 1.15 to 0.99 s
+and the chain's from 1.55 to 1.41 s of processor time (medians of 5 runs
+alternated with the commit before, load 7). See docs/design.md for where
+the time goes.
 """
 
 from __future__ import annotations
