@@ -62,7 +62,7 @@ def integrate_compiled(dynamics: Dynamics, signals, start: Point, *, tstop: floa
     can_raise = options.maxord >= 2
     point, t, order = start, 0.0, 1
     x_before = start.x
-    delta = min(min(tstop / 100, tstep) / 10, tmax, 0.1 * breaks[0])
+    delta = min(min(tstop / 100, tstep) / 10, tmax, 0.1 * breaks[0]) / 10  # ngspice's, cut for the first step
     attempts, returned = 0, False  # attempts made; whether `advance` just returned an attempt to Python
     while attempts < MAX_STEPS:
         if runner is not None and not returned and runner.applies():
@@ -100,7 +100,8 @@ def integrate_compiled(dynamics: Dynamics, signals, start: Point, *, tstop: floa
             continue
         allowed = judge(charges, currents, steps, found.states(), past, alpha, h, order, factors[order], reltol,
                         abstol, chgtol, trtol)  # fmt: skip
-        if allowed < 0.9 * h and h > delmin * 10:
+        first = len(trajectory.times) == 1  # no truncation test on the first step, as `stepping`'s
+        if allowed < 0.9 * h and h > delmin * 10 and not first:
             trajectory.rejected += 1
             delta = h / 8 if h / 8 > allowed else allowed  # max(allowed, h / 8), as `stepping`'s
             continue
@@ -114,7 +115,7 @@ def integrate_compiled(dynamics: Dynamics, signals, start: Point, *, tstop: floa
         raised = accept(charges, currents, steps, raise_test, raise_factor, reltol, abstol, chgtol, trtol)
         if on_step is not None:
             on_step(trajectory)
-        delta = allowed if allowed < 2 * h else 2 * h  # min(2 h, allowed), as `stepping`'s
+        delta = h if first else allowed if allowed < 2 * h else 2 * h  # as `stepping`'s
         if corner:
             order = 1
             gap = breaks[b + 1] - breaks[b] if b + 1 < len(breaks) else tstop - t

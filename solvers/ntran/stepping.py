@@ -4,7 +4,13 @@ From the initial point the loop takes steps of the integration formula
 (`netc.solvers.ntran.formulas`), solving each time point by Newton's method
 (`netc.solvers.ntran.point`). A step is accepted when ngspice's truncation
 test on every charge and flux allows at least 0.9 of it, and the next one
-is what the test allows, at most twice as long and at most ``tmax``. A
+is what the test allows, at most twice as long and at most ``tmax``. As
+ngspice's ``DCtran``, the first step (``min(tstop/100, tstep)/100``, at
+most a hundredth of the first breakpoint's time) is not tested and
+the second is as long: its truncation estimate would see the start's
+inconsistency (a ``uic`` state that the circuit moves at once, a supply
+``uic`` starts at zero behind a junction's charge) as a jump of the charges
+and cut the step down to where Newton's method stalls in rounding. A
 step whose Newton iteration does not converge in ITL4 iterations is cut
 to an eighth and retried at the first order; the order rises to 2 after two first-order steps
 past the start or a breakpoint, where the second order's truncation test
@@ -81,7 +87,7 @@ def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: 
     ends = np.cumsum([0] + dynamics.sizes)
     parts = [slice(a, b) for a, b in zip(ends[:-1], ends[1:])]  # each part's states in the vector of all
     point, t, order = start, 0.0, 1
-    delta = min(min(tstop / 100, tstep) / 10, tmax, 0.1 * breaks[0])
+    delta = min(min(tstop / 100, tstep) / 10, tmax, 0.1 * breaks[0]) / 10  # ngspice's, cut for the first step
     for _ in range(MAX_STEPS):
         if t >= tstop * (1 - 1e-12):
             return trajectory
@@ -113,7 +119,8 @@ def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: 
             [q] + charges[: order + 1], (i, currents[0]), (h, *steps)[: order + 1], method=options.method,
             order=order, reltol=nl.reltol, abstol=nl.abstol, chgtol=options.chgtol, trtol=options.trtol,
         )  # fmt: skip
-        if allowed < 0.9 * h and h > delmin * 10:
+        first = len(trajectory.times) == 1  # no truncation test on the first step, as ngspice's
+        if allowed < 0.9 * h and h > delmin * 10 and not first:
             trajectory.rejected += 1
             delta = max(allowed, h / 8)
             continue
@@ -128,7 +135,7 @@ def integrate(dynamics: Dynamics, signals, start: Point, *, tstop: float, tmax: 
         trajectory.corners.append(corner)
         if on_step is not None:
             on_step(trajectory)
-        delta = min(2 * h, allowed)
+        delta = h if first else min(2 * h, allowed)
         if corner:
             order = 1
             gap = breaks[1] - breaks[0] if len(breaks) > 1 else tstop - t

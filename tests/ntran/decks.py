@@ -186,4 +186,28 @@ C1 n 0 100n
         3e-3,
         ["v(n)", "v(out)"],
     ),
+    "ring_junction_uic": (
+        """three-stage CMOS ring with junction and Meyer capacitances but no overlap ones, kicked by .ic under uic
+* issue 18's fault: the first step's truncation test saw the jump of the state uic gives (v(vdd) = 0 there,
+* 3 V at the first step) and cut the step to 1e-22 s, where Newton's method stalled in rounding
+VDD vdd 0 3
+MP1 n2 n1 vdd vdd PM W=4u L=1u AD=4p AS=4p PD=10u PS=10u
+MN1 n2 n1 0 0 NM W=2u L=1u AD=2p AS=2p PD=6u PS=6u
+MP2 n3 n2 vdd vdd PM W=4u L=1u AD=4p AS=4p PD=10u PS=10u
+MN2 n3 n2 0 0 NM W=2u L=1u AD=2p AS=2p PD=6u PS=6u
+MP3 n1 n3 vdd vdd PM W=4u L=1u AD=4p AS=4p PD=10u PS=10u
+MN3 n1 n3 0 0 NM W=2u L=1u AD=2p AS=2p PD=6u PS=6u
+C1 n1 0 50e-15
+C2 n2 0 50e-15
+C3 n3 0 50e-15
+.ic v(n1)=0 v(n2)=3 v(n3)=0
+.model NM NMOS(LEVEL=1 VTO=0.5 KP=100u LAMBDA=0.05 CJ=0.4m MJ=0.5 CJSW=0.3n MJSW=0.3 TOX=10n)
+.model PM PMOS(LEVEL=1 VTO=-0.5 KP=40u LAMBDA=0.05 CJ=0.4m MJ=0.5 CJSW=0.3n MJSW=0.3 TOX=10n)
+.tran 0.01n 12n uic
+""",
+        "v(n1)",
+        1.5,
+        3e-9,
+        ["v(n1)", "v(n2)"],
+    ),
 }

@@ -47,7 +47,7 @@ def test_oscillator_period_and_amplitude_agree_with_ngspice(name):
     card = circuit.analysis(Transient)
     time, ours = netc.transient(circuit, outputs=swinging)
     grid, theirs = ngspice.run_tran(text, swinging, card.tstep, card.tstop, reltol=1e-6, method="trap",
-                                    tmax=card.tstep / 100)  # fmt: skip
+                                    tmax=card.tstep / 100, uic=card.uic)  # fmt: skip
     late = time > settled
     assert period(time[late], ours[signal][late], level=level) == pytest.approx(
         period(grid[late], theirs[signal][late], level=level), rel=1e-3
