@@ -20,12 +20,30 @@ source holds) rather than the zeros ngspice's first Newton iteration
 starts from, and the first step's Newton iteration starts from a point
 where every device already carries its current: a junction a capacitor's
 ``IC=`` biases forward is not climbed to from zero one limited step at a
-time (where ngspice climbs it within its first step, netc gave up). Where
-the state contradicts the circuit the charges stay the state's, and the
-first step moves them as ngspice's does: a capacitor's ``IC=`` across an
-ideal source (the source wins at t = 0), a supply that ``uic`` starts at
-zero behind a device's junction capacitance, a device that draws more
-current than the ties hold (a diode 5 V forward). A MOSFET's Meyer gate
+time (where ngspice climbs it within its first step, netc gave up).
+
+A tie gives way where the circuit itself fixes what it would hold, since
+a tie against an ideal constraint shows its 1e10 S times the mismatch in
+the outputs (a current source into an inductor that uic starts at 0 A:
+v = 1e7 V at t = 0; a capacitor's ``IC=2`` across a 1 V source: 1e10 A
+through it). The rule is topological, so it depends on no tolerance: an
+inductor is not held when no path of elements that can carry any current
+(all but current sources and the held inductors) joins its nodes, since a
+cut of current sources and held inductors then fixes its current by
+Kirchhoff's current law (it is the operating point's short, carrying the
+current the circuit gives); a voltage tie (an ``.ic`` node, then each
+capacitor in turn) is not held when voltage sources, inductors not held
+and the ties kept before it already join its nodes. So the source wins at
+t = 0, as physics and ngspice's first step say (ngspice's is 1 V for the
+capacitor across 1 V, 1 mA through the inductor with its L di/dt spike on
+that step alone). The same rule drops an ``.ic`` on a node a source holds
+in the operating point without ``uic``.
+
+Where the state contradicts the circuit the charges stay the state's, and
+the first step moves them as ngspice's does: a capacitor's ``IC=`` across
+an ideal source, a supply that ``uic`` starts at zero behind a device's
+junction capacitance, a device that draws more current than the ties
+hold (a diode 5 V forward). A MOSFET's Meyer gate
 charges, integrated from point to point, start at t = 0's point, not at
 the ``uic`` unknowns as ngspice's do.
 """
@@ -38,6 +56,7 @@ import numpy as np
 
 from netc.compiler.nonlinear import NonlinearSystem
 from netc.netlist import elements as el
+from netc.netlist.behavioural import BehaviouralCurrent, BehaviouralVoltage
 from netc.solvers.newton import operating_unknowns
 
 from .dynamics import Dynamics
@@ -46,6 +65,10 @@ from .point import Point
 __all__ = ["initial_point"]
 
 _HOLD = 1e10  # ngspice's conductance holding an .ic node during the transient's operating point
+
+#: the elements that fix the voltage across their two nodes, and those that fix the current through them
+_FIXES_VOLTAGE = (el.VoltageSource, el.VCVS, el.CCVS, BehaviouralVoltage)
+_FIXES_CURRENT = (el.CurrentSource, el.VCCS, el.CCCS, BehaviouralCurrent)
 
 
 def initial_point(dynamics: Dynamics, u0: np.ndarray, *, uic: bool) -> Point:
@@ -57,6 +80,7 @@ def initial_point(dynamics: Dynamics, u0: np.ndarray, *, uic: bool) -> Point:
     if uic:
         return _uic_point(dynamics, u0, held, node)
     ties = [(k, -1, voltage, f".ic {system.unknowns[k]}") for k, voltage in held.items()]
+    ties = _free(system.circuit, node, [], ties)[1]
     return _point_at(system, dynamics, operating_unknowns(_held_system(system, u0, ties)))
 
 
@@ -65,7 +89,7 @@ def _uic_point(dynamics: Dynamics, u0: np.ndarray, held: dict[int, float], node:
     ``.ic`` nodes held at the given state, whose charges and fluxes the point keeps."""
     system = dynamics.system
     state = np.zeros(system.size)  # uic's unknowns: the .ic voltages and the inductors' currents, else zero
-    ties = []
+    fluxes, ties = [], []
     for k, voltage in held.items():
         state[k] = voltage
         ties.append((k, -1, voltage, f".ic {system.unknowns[k]}"))
@@ -74,18 +98,75 @@ def _uic_point(dynamics: Dynamics, u0: np.ndarray, held: dict[int, float], node:
         if isinstance(element, el.Inductor):
             row = name[f"i({element.name.lower()})"]
             state[row] = element.ic or 0.0
-            ties.append((row, -1, state[row], f"uic {element.name}"))
+            fluxes.append((element, (row, -1, state[row], f"uic {element.name}")))
     for element in system.circuit.elements:
         if isinstance(element, el.Capacitor):
             a, b = node.get(element.n_pos.lower(), -1), node.get(element.n_neg.lower(), -1)
             ties.append((a, b, _across(state, a, b) if element.ic is None else element.ic, f"uic {element.name}"))
-    point = _point_at(system, dynamics, operating_unknowns(_held_system(system, u0, ties)))
+    fluxes, ties = _free(system.circuit, node, fluxes, ties)
+    point = _point_at(system, dynamics, operating_unknowns(_held_system(system, u0, fluxes + ties)))
     given = _point_at(system, dynamics, state)
     point.charges = [(np.where(group.meyer, charge, q), capacitance)
                      for group, (charge, capacitance), (q, _) in zip(dynamics.charge_groups, point.charges, given.charges)]  # fmt: skip
     point.linear = given.linear
     _capacitor_ics(system, dynamics, point.linear, state, node)
     return point
+
+
+def _free(circuit, node: dict[str, int], fluxes: list, ties: list) -> tuple[list, list]:
+    """The ties the circuit leaves free: ``fluxes`` (``(inductor, tie)``) less each whose current Kirchhoff's
+    current law fixes, and ``ties`` (voltage ties ``(plus, minus, value, name)``, in order) less each across
+    a voltage the circuit already fixes (see the module docstring).
+
+    An inductor's current is fixed when no path of elements that can carry any current (everything but
+    current sources and the held inductors) joins its nodes: a cut of current sources and held inductors
+    then holds it. A voltage is fixed when a path of voltage sources, inductors that are not held (a short
+    in the operating point's system) and earlier voltage ties joins its nodes (ground is -1).
+    """
+    inductors = {id(inductor) for inductor, _ in fluxes}
+    carries = _Joined()
+    for element in circuit.elements:
+        if not isinstance(element, _FIXES_CURRENT) and id(element) not in inductors:
+            carries.join(*(node.get(n.lower(), -1) for n in element.nodes))
+    for a, b, _, _ in ties:  # a voltage tie carries any current too
+        carries.join(a, b)
+    held, shorts = [], []
+    for inductor, tie in fluxes:
+        a, b = node.get(inductor.n_pos.lower(), -1), node.get(inductor.n_neg.lower(), -1)
+        (held if carries.same(a, b) else shorts).append((tie, a, b))
+    fixed = _Joined()
+    for element in circuit.elements:
+        if isinstance(element, _FIXES_VOLTAGE):
+            fixed.join(node.get(element.n_pos.lower(), -1), node.get(element.n_neg.lower(), -1))
+    for _, a, b in shorts:
+        fixed.join(a, b)
+    free = []
+    for tie in ties:
+        if not fixed.same(tie[0], tie[1]):
+            fixed.join(tie[0], tie[1])
+            free.append(tie)
+    return [tie for tie, _, _ in held], free
+
+
+class _Joined:
+    """Which nodes a set of branches joins (a union-find over node indices, ground -1)."""
+
+    def __init__(self) -> None:
+        self._parent: dict[int, int] = {}
+
+    def _root(self, k: int) -> int:
+        while self._parent.get(k, k) != k:
+            k = self._parent[k]
+        return k
+
+    def join(self, *nodes: int) -> None:
+        """Join every one of ``nodes`` to the first."""
+        for k in nodes[1:]:
+            self._parent[self._root(k)] = self._root(nodes[0])
+
+    def same(self, a: int, b: int) -> bool:
+        """Whether ``a`` and ``b`` are joined."""
+        return self._root(a) == self._root(b)
 
 
 def _held_system(system: NonlinearSystem, u0: np.ndarray, ties: list[tuple[int, int, float, str]]) -> NonlinearSystem:

@@ -146,6 +146,31 @@ D1 x 0 DD
 """,
         ["v(x)"],
     ),
+    # uic with a state the circuit contradicts: the source wins at t = 0, the state's charges move at the first step
+    "current_source_into_inductor_uic": (
+        """I1 drives L1 (0 A in uic's state) into R1 || D1 || C1: i(L1) is 1 mA from t = 0+, C1 charges from 0
+I1 0 a 1m
+L1 a b 1m
+R1 b 0 1k
+D1 b 0 DD
+C1 b 0 1n
+.model DD D(IS=1e-14)
+.tran 0.1u 5u uic
+""",
+        ["v(a)", "v(b)"],
+    ),
+    "capacitor_ic_across_source_uic": (
+        """C1's IC=2 across V1 = 1 V (the source wins), R1 and D1 || C2 charging from 0 behind it
+V1 a 0 1
+C1 a 0 1u IC=2
+R1 a b 1k
+D1 b 0 DD
+C2 b 0 1n
+.model DD D(IS=1e-14)
+.tran 0.1u 5u uic
+""",
+        ["v(b)", "i(V1)"],
+    ),
     "pmos_stage_uic": (
         """a PMOS whose gate is at 0 holds its drain at the supply from .ic under uic, then turns off at 1 ns
 * (the supply node is 0 in uic's unknowns: the drain-bulk junction is 3 V forward if the first step starts there)

@@ -71,6 +71,31 @@ def test_uic_starts_a_forward_biased_junction_where_the_state_puts_it():
     assert 0.55 < y["v(x)"][1] < 0.62  # down to the diode's knee (ngspice 39: 0.5836 at 0.1 ms)
 
 
+def test_uic_t0_lets_the_source_win_over_an_inductor_its_current_source_drives():
+    """I1 drives L1 (no IC=, so 0 A in uic's state) in series with R1 || D1: Kirchhoff's current law fixes
+    i(L1) at 1 mA at once, so t = 0 shows 1 mA and v(a) = v(b) at the operating point of R1 || D1 under 1 mA
+    (the tie holding i(L1) at 0 against the source showed v(a) = 1e7 V); then ngspice's run (v(a) = v(b)
+    after its first step's L di/dt)."""
+    text = "lsrc\nI1 0 a 1m\nL1 a b 1m\nR1 b 0 1k\nD1 b 0 dd\n.model dd d(is=1e-14)\n"
+    time, y, _ = _run(text, tstep=1e-6, tstop=2e-5, uic=True, outputs=["v(a)", "v(b)", "i(L1)"])
+    knee = netc.operating_point(netc.parse("knee\nI1 0 b 1m\nR1 b 0 1k\nD1 b 0 dd\n.model dd d(is=1e-14)\n"))["v(b)"]
+    assert y["i(L1)"][0] == pytest.approx(1e-3, rel=1e-9)
+    assert y["v(a)"][0] == pytest.approx(knee, abs=1e-9) and y["v(b)"][0] == pytest.approx(knee, abs=1e-9)
+    assert np.max(np.abs(y["v(a)"] - knee)) <= 1e-6
+
+
+def test_uic_t0_lets_a_voltage_source_win_over_a_capacitor_ic_across_it():
+    """C1's IC=2 across V1 = 1 V: the source wins (as in ngspice, whose first step is 1 V), and i(V1) at t = 0
+    is the current R1 and D1 draw, not the 1e10 S tie's 1e10 A against the source."""
+    text = "csrc\nV1 a 0 1\nC1 a 0 1u IC=2\nR1 a b 1k\nD1 b 0 dd\n.model dd d(is=1e-14)\n"
+    time, y, _ = _run(text, tstep=1e-6, tstop=2e-5, uic=True, outputs=["v(a)", "v(b)", "i(V1)"])
+    free = netc.operating_point(netc.parse(text.replace("C1 a 0 1u IC=2\n", "")))
+    assert y["v(a)"][0] == 1.0
+    assert y["i(V1)"][0] == pytest.approx(free["i(V1)"], rel=1e-9)
+    assert y["v(b)"][0] == pytest.approx(free["v(b)"], abs=1e-9)
+    assert np.max(np.abs(y["i(V1)"][1:] - free["i(V1)"])) <= 1e-9
+
+
 def test_ic_is_held_for_the_operating_point_then_released():
     """Without uic, .ic holds v(2) at 0.2 V in the operating point; then C1 charges towards the diode's drop."""
     text = f"held\nV1 1 0 5\nR1 1 2 1k\nD1 2 0 dm\nC1 2 0 1u\n.ic v(2)=0.2\n{DIODE}{TIGHT}"

@@ -29,6 +29,8 @@ CASES = [
     ("bsource_saturating_integrator", "gear"),
     ("diode_discharge_uic", "trap"),
     ("pmos_stage_uic", "gear"),
+    ("current_source_into_inductor_uic", "trap"),
+    ("capacitor_ic_across_source_uic", "gear"),
 ]
 
 
