@@ -38,9 +38,13 @@ def agree(text: str, *, voltage: float = 1e-6, vector: float = 1e-5) -> dict:
     ours = netc.operating_point(netc.parse(text))
     vectors = [ngspice_vector(k) for k in ours if k.startswith("@")]
     try:
-        theirs, widen = operating_point(text, vectors, options=TIGHT), 1.0
+        theirs, widen, reltol = operating_point(text, vectors, options=TIGHT), 1.0, 1e-9
     except NgspiceFailed:
-        theirs, widen = operating_point(text, vectors, options=_MEDIUM), 10.0
+        theirs, widen, reltol = operating_point(text, vectors, options=_MEDIUM), 10.0, 1e-6
+    # ngspice stops where each node voltage moves less than reltol of itself: a device's voltage, the difference
+    # of two nodes (an internal drain and source beside RD and RS, -9 V each and equal by symmetry), is settled
+    # to twice that of the largest (ngspice's vds -4.6e-12 V where netc's is exactly 0; random profile)
+    settled = 2 * reltol * max((abs(v) for k, v in ours.items() if k.startswith("v(")), default=0.0)
     compared = 0
     for key, value in ours.items():
         reference = theirs.get(ngspice_vector(key))
@@ -52,7 +56,8 @@ def agree(text: str, *, voltage: float = 1e-6, vector: float = 1e-5) -> dict:
             # id 0 in ngspice and 2.7e-18 A in netc, a JFET gm -1.8e-18 S against 0 (random profile); a device's
             # voltage to ngspice's vntol (1e-12 V: a MOSFET's vgs of -1.8e-15 V against 0, gate and source tied
             # through resistors), and a power to a current's floor at 10 V
-            floor = _FLOORS.get(key.split("[")[1][:1], 1e-18)
+            kind = key.split("[")[1][:1]
+            floor = _FLOORS.get(kind, 1e-18) + (settled if kind == "v" else 0.0)
             bound = vector * widen * abs(reference) + floor
         elif key.startswith("v("):
             bound = widen * (voltage * abs(reference) + 1e-9)
