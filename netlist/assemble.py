@@ -13,7 +13,7 @@ from functools import cached_property
 from .analysis_cards import AnalysisCard, assemble_analysis
 from .circuit import AcSweep, DcSweep, InitialCondition, OperatingPoint, Transient
 from .conditionals import taken
-from .diagnostics import Diagnostic, LimitError, NetlistError, warning
+from .diagnostics import Diagnostic, LimitError, NetlistError, Span, warning
 from .elements import Element
 from .kinds import KIND_NAMED
 from .limits import Limits
@@ -52,6 +52,7 @@ class _Assembler:
         self.initial: list[InitialCondition] = []
         self.nodesets: list[InitialCondition] = []
         self.options: list[tuple[str, object]] = []
+        self.option_spans: dict[str, Span] = {}  # option name -> where it was last set
         self.steps: list[StepCard] = []
         self.measures: list[MeasureCard] = []
 
@@ -215,6 +216,7 @@ class _Assembler:
         elif isinstance(record, OptionsCard):
             self.options.extend((name, self.value(value, ".options: ") if not isinstance(value, (str, bool)) else value)
                                 for name, value, _ in record.options)  # fmt: skip
+            self.option_spans.update((name, span) for name, _, span in record.options)
         elif isinstance(record, MeasureCard):
             self.measures.append(record)
         elif isinstance(record, StepCard):
@@ -256,6 +258,7 @@ def assemble_directives(directives: list, elements: list[Element], spelling: dic
         "initial_conditions": tuple(assembler.initial),
         "nodesets": tuple(assembler.nodesets),
         "options": tuple(assembler.options),
+        "option_spans": tuple(assembler.option_spans.items()),
         "steps": tuple(assembler.steps),
         "measures": tuple(assembler.measures),
     }

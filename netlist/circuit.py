@@ -162,7 +162,8 @@ class Circuit:
     the spelling it first had (names compare case-insensitively);
     ``models`` the ``.model`` cards the devices use, evaluated, in order of
     first use (`model` finds one by name); ``nodesets`` the ``.nodeset``
-    guesses of the operating point;
+    guesses of the operating point; ``options`` the ``.options`` settings
+    in order (name, value), ``option_spans`` where each name was last set;
     ``diagnostics`` holds the warnings the front end gave; ``files`` every
     file it read, in the order read, the netlist first (each once per
     section), which decide the circuit with the options it was read with;
@@ -183,6 +184,7 @@ class Circuit:
     nodesets: tuple[InitialCondition, ...] = ()
     models: tuple[Model, ...] = ()
     options: tuple[tuple[str, object], ...] = ()
+    option_spans: tuple[tuple[str, Span], ...] = field(default=(), compare=False, repr=False)
     instances: tuple[str, ...] = ()
     steps: tuple = ()
     measures: tuple = ()

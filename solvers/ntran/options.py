@@ -52,19 +52,24 @@ def tran_options_of(circuit: Circuit) -> TranOptions:
         For a method netc does not offer or a value it cannot use.
     """
     given = {}
+    where = dict(circuit.option_spans)  # (None, so FILE:1:1, for options given outside the netlist)
     for name, value in circuit.options:
         if name == "method":
             text = str(value).lower()
             if text not in ("trap", "trapezoidal", "gear"):
-                raise CircuitError.at(None, f".options method={value}: netc offers method=trap and method=gear")
+                raise CircuitError.at(
+                    where.get(name), f".options method={value}: netc offers method=trap and method=gear"
+                )
             given["method"] = "gear" if text == "gear" else "trap"
         elif name in ("trtol", "chgtol") and not isinstance(value, (str, bool)):
             if not float(value) > 0:
-                raise CircuitError.at(None, f".options {name}={value:g}: it must be positive")
+                raise CircuitError.at(where.get(name), f".options {name}={value:g}: it must be positive")
             given[name] = float(value)
         elif name in ("itl4", "maxord") and not isinstance(value, (str, bool)):
             if value != int(value) or value < 1:
-                raise CircuitError.at(None, f".options {name}={value:g}: expected a whole number of at least 1")
+                raise CircuitError.at(
+                    where.get(name), f".options {name}={value:g}: expected a whole number of at least 1"
+                )
             given[name] = int(value)
     if given.get("maxord", 2) > 2:
         given["maxord"] = 2  # ngspice's Gear goes to 6; netc's formulas stop at the second order

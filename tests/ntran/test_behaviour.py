@@ -120,9 +120,11 @@ def test_a_step_that_cannot_converge_is_an_error_naming_the_time_and_unknowns():
     assert "does not converge at t = " in message and "v(2)" in message and "hint" in message.lower()
 
 
-def test_an_unknown_method_is_refused():
-    with pytest.raises(CircuitError, match="method=trap and method=gear"):
+def test_an_unknown_method_is_refused_at_its_card():
+    with pytest.raises(CircuitError, match="method=trap and method=gear") as caught:
         netc.transient(netc.parse(f"m\nV1 1 0 1\nR1 1 2 1k\nD1 2 0 dm\n.options method=euler\n.tran 1u 1m\n{DIODE}"))
+    span = caught.value.diagnostics[0].span
+    assert (span.line, span.column) == (5, 10)  # the option itself, not the netlist's first line
 
 
 def test_a_device_current_output_is_refused_by_name():
