@@ -202,8 +202,8 @@ def advance(groups, starts, spare, works, trial, kept, linear, table, lu, refact
         _states_into(q, linear, trial, x, ends)
         allowed = judge(charges, currents, steps, q, past, alpha, h, order, factor1 if order == 1 else factor2,
                         reltol, abstol, chgtol, trtol)  # fmt: skip
-        first = count == 1  # no truncation test on the first step, as `stepping`'s
-        if allowed < 0.9 * h and h > delmin * 10 and not first:
+        opening = count == 1  # no truncation test on the run's first step, as `stepping`'s
+        if allowed < 0.9 * h and h > delmin * 10 and not opening:
             rejected += 1
             delta = h / 8 if h / 8 > allowed else allowed
             continue
@@ -220,7 +220,7 @@ def advance(groups, starts, spare, works, trial, kept, linear, table, lu, refact
         raise_test = not corner and order == 1 and can_raise and settled
         raised = accept(charges, currents, steps, raise_test, raise_factor, reltol, abstol, chgtol, trtol)
         next_row, due = _sample(grid, xs, slopes, next_row, due, times, states, orders, corners, count)
-        delta = h if first else allowed if allowed < 2 * h else 2 * h
+        delta = h if opening else allowed if allowed < 2 * h else 2 * h
         if corner:
             order = 1
             gap = breaks[b + 1] - breaks[b] if b + 1 < breaks.shape[0] else tstop - t
