@@ -397,6 +397,8 @@ def compile_model(subject, outputs: Sequence[str | Signal] | None = None, *, met
             "x~ = x - input_shift u, to remove the input derivative from x' = A x + B u + B1 u'; "
             "a transient starts from x~(0) = x0 - input_shift u(0)"
         )
+    if reduced.note is not None:
+        notes.append(reduced.note)
     if held.linearization is not None:
         notes.append(held.linearization.note)
     ac_resistors = [e.name for e in held.circuit.elements if getattr(e, "ac_resistance", None) is not None]

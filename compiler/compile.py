@@ -7,6 +7,7 @@ and builds the model from it.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -20,11 +21,11 @@ from netc.compiler.states.btf import StructurallySingular
 from netc.compiler.states.candidates import Candidates, find_candidates
 from netc.compiler.states.conditioning import check_finite, condition_warnings, degeneracy_warnings, zero_value_warnings
 from netc.compiler.states.derivatives import ShiftedModel, remove_input_derivatives
-from netc.compiler.states.normal_tree import dynamic_rank, topological_states
+from netc.compiler.states.normal_tree import dc_spread, dynamic_rank, topological_states
 from netc.compiler.states.reduction import Realization, reduce_dense
 from netc.compiler.states.refinement import refine
 from netc.compiler.states.relations import Unsupported
-from netc.compiler.states.resolution import resolution_warnings
+from netc.compiler.states.resolution import Resolution, resolution, resolution_warnings
 from netc.compiler.states.sparse_reduction import SparseRealization, reduce_sparse
 from netc.netlist.circuit import Circuit
 from netc.netlist.diagnostics import CircuitError
@@ -36,6 +37,10 @@ __all__ = ["reduce_circuit", "ReducedCircuit", "is_small", "DENSE_LIMIT", "SPARS
 DENSE_LIMIT = 2000
 #: states beyond which the model's matrices stay sparse
 SPARSE_STATES = 1000
+#: the rounding floor of a DC gain, beside it, above which compile tries another tree (six digits)
+SIGNIFICANT = 1e-6
+#: how many times smaller the other tree's worst floor must be for its states to be taken (a digit)
+GAIN = 10.0
 
 
 def is_small(circuit: Circuit, *, limit: int = DENSE_LIMIT) -> bool:
@@ -48,13 +53,17 @@ def is_small(circuit: Circuit, *, limit: int = DENSE_LIMIT) -> bool:
 @dataclass(frozen=True, eq=False)
 class ReducedCircuit:
     """Everything the reduction learned: the descriptor, the candidates, the
-    realization with input derivatives, and the model after the change of state."""
+    realization with input derivatives, the model after the change of state,
+    its warnings, how well it holds its DC gains (None where not examined), and
+    the note saying why its states are not the netlist-order tree's, if so."""
 
     descriptor: Descriptor
     candidates: Candidates
     realization: Realization | SparseRealization
     shifted: ShiftedModel
     diagnostics: tuple = ()
+    resolved: Resolution | None = None
+    note: str | None = None
 
     @property
     def states(self) -> tuple[str, ...]:
@@ -91,18 +100,57 @@ def reduce_circuit(
 
 
 def _reduce_circuit(circuit: Circuit, outputs, *, method: str, dense_limit: int) -> ReducedCircuit:
+    """The reduction to the states of the netlist-order tree; where those hold some DC gain to fewer than
+    six digits (``Resolution.worst`` above ``SIGNIFICANT``), the reduction to the tree of the smallest DC
+    voltages instead if its worst DC gain has a digit more (``_better``). Measured, not assumed: neither tree
+    holds every circuit best (``netc.compiler.states.resolution``)."""
     descriptor, index = assemble_mna(circuit, outputs)
     candidates = find_candidates(index, descriptor.E)
-    keep = topological_states(candidates, index)
+    reduce = functools.partial(_reduce, circuit, descriptor, index, candidates, method=method, dense_limit=dense_limit)
+    first = topological_states(candidates, index)
     try:
         with np.errstate(over="raise", invalid="raise", divide="raise"):
-            return _reduce(circuit, descriptor, index, candidates, keep, method=method, dense_limit=dense_limit)
-    except (FloatingPointError, ArithmeticError, np.linalg.LinAlgError, ValueError) as exc:
+            reduced = reduce(first)
+    except _INTRACTABLE as exc:
         raise CircuitError.at(
             None,
             f"the circuit equations are numerically intractable ({exc}): {_extremes(circuit)}",
             "rescale the circuit (for example ohms to kilohms, farads to microfarads) or use less extreme values",
         ) from None
+    if reduced.resolved is None or reduced.resolved.worst <= SIGNIFICANT:
+        return reduced
+    spread = dc_spread(descriptor, candidates, index)
+    keep = None if spread is None else topological_states(candidates, index, spread)
+    if keep is None or np.array_equal(keep, first):
+        return reduced
+    try:
+        with np.errstate(over="raise", invalid="raise", divide="raise"):
+            return _better(reduced, reduce(keep))
+    except (*_INTRACTABLE, CircuitError):  # the netlist-order model stands
+        return reduced
+
+
+#: what a reduction raises on equations it cannot handle in double precision
+_INTRACTABLE = (FloatingPointError, ArithmeticError, np.linalg.LinAlgError, ValueError)
+
+
+def _better(first: ReducedCircuit, other: ReducedCircuit) -> ReducedCircuit:
+    """Of the netlist-order tree's model and the minimum spanning tree's (``dc_spread``), the other one where
+    its worst DC gain has a digit more (``GAIN``), with a note saying why; the first otherwise (floors that
+    differ by less move with the circuit's units, and so would the states)."""
+    if other.resolved is None or other.resolved.worst * GAIN > first.resolved.worst:
+        return first
+    states, usual = set(other.states), set(first.states)
+    i, j = np.unravel_index(np.argmax(first.resolved.relative), first.resolved.relative.shape)
+    note = (
+        f"{', '.join(n for n in other.states if n not in usual)} are states instead of "
+        f"{', '.join(n for n in first.states if n not in states)} (the netlist's first in their capacitor loops): "
+        f"those would hold the DC gain of {first.descriptor.outputs[i]} from {first.descriptor.inputs[j]} to "
+        f"{first.resolved.worst:.0e} of its size, these to {other.resolved.relative[i, j]:.0e} (every DC gain to "
+        f"{other.resolved.worst:.0e}); the tree of the smallest DC voltages per unit input reaches no node "
+        "as the small difference of large state voltages"
+    )
+    return dataclasses.replace(other, note=note)
 
 
 def _extremes(circuit: Circuit) -> str:
@@ -116,14 +164,18 @@ def _extremes(circuit: Circuit) -> str:
 
 
 def _reduce(circuit, descriptor, index, candidates, keep, *, method: str, dense_limit: int) -> ReducedCircuit:
+    """The reduction to the states ``keep`` allows (the normal tree's), with its warnings."""
     if method != "dense":
         try:
             realization, shifted = reduce_sparse(circuit, descriptor, index, candidates, keep)
             check_finite("state-space model", shifted.A, shifted.B, shifted.C, *shifted.D)
             if shifted.A.shape[0] <= SPARSE_STATES:
                 shifted = _dense_model(shifted)
-            warnings = zero_value_warnings(candidates) + resolution_warnings(descriptor, shifted)
-            return ReducedCircuit(descriptor, candidates, realization, shifted, warnings)
+            resolved = resolution(shifted)
+            warnings = zero_value_warnings(candidates) + resolution_warnings(
+                descriptor, resolved, significant=SIGNIFICANT
+            )
+            return ReducedCircuit(descriptor, candidates, realization, shifted, warnings, resolved)
         except (Unsupported, StructurallySingular) as exc:
             if method == "sparse" or descriptor.size > dense_limit:
                 raise CircuitError.at(
@@ -142,13 +194,14 @@ def _reduce(circuit, descriptor, index, candidates, keep, *, method: str, dense_
     rate = _rate(descriptor, realization.A)
     shifted = remove_input_derivatives(realization, rate)
     check_finite("state-space model", shifted.A, shifted.B, shifted.C, *shifted.D)
+    resolved = resolution(shifted)
     warnings = (
         zero_value_warnings(candidates)
         + degeneracy_warnings(realization.margin)
         + condition_warnings(circuit, descriptor, rate)
-        + resolution_warnings(descriptor, shifted)
+        + resolution_warnings(descriptor, resolved, significant=SIGNIFICANT)
     )
-    return ReducedCircuit(descriptor, candidates, realization, shifted, warnings)
+    return ReducedCircuit(descriptor, candidates, realization, shifted, warnings, resolved)
 
 
 def _dense_model(model: ShiftedModel) -> ShiftedModel:

@@ -1,7 +1,13 @@
 """Which capacitors and inductors topology allows as states: Bryant's normal tree, by union-find.
 
 The normal tree takes voltage-defined branches first, then capacitors in
-netlist order; a capacitor that closes a loop of those is not a state. Dually,
+netlist order; a capacitor that closes a loop of those is not a state. Given
+each capacitor's DC voltage per unit input (`dc_spread`) it takes the smallest
+first instead: a minimum spanning tree of those voltages, whose path to each
+node has no branch voltage larger than some path of the circuit needs (the
+minimax property), so that no node voltage is the small difference of large
+state voltages. Compile grows that tree only where the netlist-order one
+loses DC digits to rounding (`netc.compiler.compile`). Dually,
 with every branch but inductors and current-defined ones contracted, an
 inductor that the tree needs (inductors are tried latest first, so the first
 in the netlist stays a link) lies in a cutset of inductors and current
@@ -20,8 +26,11 @@ analysis", Proc. IEEE 53(7), 1965.
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 from scipy.sparse.csgraph import connected_components
 
+from netc.compiler.mna.descriptor import Descriptor
 from netc.compiler.mna.triplets import csr
 from netc.compiler.mna.unknowns import Unknowns
 from netc.netlist import elements as el
@@ -29,7 +38,7 @@ from netc.netlist.kinds import CURRENT_DEFINED, KIND_NAMED, KIND_OF_CLASS, KINDS
 
 from .candidates import Candidates
 
-__all__ = ["voltage_branches", "current_branches", "topological_states", "dynamic_rank"]
+__all__ = ["voltage_branches", "current_branches", "dc_spread", "topological_states", "dynamic_rank"]
 
 
 def _label(element: el.Element, branch: Branch) -> str:
@@ -114,8 +123,30 @@ def _contracted(index: Unknowns) -> tuple[np.ndarray, np.ndarray]:
     return _ends(index, np.concatenate(plus), np.concatenate(minus))
 
 
-def topological_states(candidates: Candidates, index: Unknowns) -> np.ndarray:
-    """(q,) bool: the candidates the normal tree keeps as states."""
+def dc_spread(descriptor: Descriptor, candidates: Candidates, index: Unknowns) -> np.ndarray | None:
+    """(q,) each candidate's DC voltage from each input, as a fraction of the largest node voltage that input
+    makes, the largest over the inputs (unchanged when impedances or time constants are scaled); None where
+    the DC equations are singular (a node reached through capacitors only) or there is no input."""
+    if descriptor.B.shape[1] == 0 or len(candidates) == 0:
+        return None
+    try:
+        with np.errstate(all="ignore"):
+            solution = spla.splu(sp.csc_array(descriptor.A)).solve(-descriptor.B.toarray())
+    except RuntimeError:  # exactly singular
+        return None
+    nodes = np.vstack([solution[: index.node_count], np.zeros((1, solution.shape[1]))])  # ground last
+    if not np.all(np.isfinite(nodes)):
+        return None
+    largest = np.abs(nodes).max(axis=0)
+    nodes = nodes[:, largest > 0] / largest[largest > 0]
+    a, b = _ends(index, index.nodes(candidates.elements, "n_pos"), index.nodes(candidates.elements, "n_neg"))
+    # to nine digits: spreads equal but for rounding (zero, or parallel paths) keep netlist order
+    return np.round(np.abs(nodes[a] - nodes[b]).max(axis=1, initial=0.0), 9)
+
+
+def topological_states(candidates: Candidates, index: Unknowns, spread: np.ndarray | None = None) -> np.ndarray:
+    """(q,) bool: the candidates the normal tree keeps as states, capacitors taken in ascending ``spread``
+    (`dc_spread`) where it is given, in netlist order otherwise."""
     size = index.node_count + 1
     fixed = [(a, b) for e in index.of(*_VOLTAGE_KINDS) for _, a, b in voltage_branches(e)]
     voltage = _Forest(
@@ -126,6 +157,8 @@ def topological_states(candidates: Candidates, index: Unknowns) -> np.ndarray:
                                             index.nodes(candidates.elements, "n_neg")))  # fmt: skip
     is_capacitor = np.fromiter((KIND_OF_CLASS[type(e)].tree == "C" for e in candidates.elements), bool, len(candidates))
     caps, coils = np.flatnonzero(is_capacitor), np.flatnonzero(~is_capacitor)[::-1]
+    if spread is not None:
+        caps = caps[np.argsort(spread[caps], kind="stable")]
     keep = np.ones(len(candidates), dtype=bool)
     keep[caps] = [voltage.join(a[i], b[i]) for i in caps.tolist()]
     keep[coils] = [not merged.join(a[i], b[i]) for i in coils.tolist()]

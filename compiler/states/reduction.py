@@ -7,9 +7,10 @@ rows of E by exact elimination, solves them, and restricts the unknowns to
 their solution set, step by step; input derivatives that the algebraic rows
 bring in are kept exactly as coefficients of u, u', u'', ... Once E is square and invertible
 the remaining coordinates zeta obey an ODE; the physical states are then
-picked greedily, in netlist order, from the candidates that are
-independent over zeta (Bryant's normal-tree order: the element that comes
-first stays a state), and every candidate is written in them. The state
+picked greedily from the candidates that are independent over zeta, those
+the normal tree keeps first (``normal_tree.topological_states``: the element
+that comes first stays a state, but where compile grows another tree), the
+rest in netlist order, and every candidate is written in them. The state
 equations follow exactly from these states and relations
 (``netc.compiler.states.refinement``); rewritten from zeta (``DenseReduction.realization``)
 they are accurate in norm only, the change of coordinates not being orthogonal.

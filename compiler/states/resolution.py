@@ -20,8 +20,11 @@ trees has 1.1e-15. No rule of the tree alone was found to be better
 everywhere: the smallest DC voltages first fixes the uA741 but eliminates a
 coupling capacitor, which carries the whole input at DC, beside a gate's fF
 ones (tests/linearized's Meyer common-source stage: its pole at -8.33 1/s
-1.4e-4 of itself off); the largest capacitances first would keep that one (a
-state today) but leaves the uA741's v(13) 7.5e-4 off. The
+1.4e-4 of itself off); the largest capacitances first would keep that one
+but leaves the uA741's v(13) 7.5e-4 off. So compile measures: it grows the
+other tree only where this module's ``Resolution`` of the netlist-order model
+says some DC gain has fewer than six digits, and keeps the model whose worst
+gain has more (`netc.compiler.compile`). Where neither holds it, the
 warning names each such output, the floor, what the MNA equations give, and
 ``netc ac``, which solves the circuit itself. A second warning names the
 outputs whose DC gain is resolved, but to fewer than six digits (the floor
@@ -30,6 +33,8 @@ input, is off by 1.8e-6 of itself in the model where `netc ac` is exact.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as la
@@ -41,7 +46,7 @@ from netc.netlist.diagnostics import Diagnostic, warning
 
 from .derivatives import ShiftedModel
 
-__all__ = ["dc_floor", "resolution_warnings"]
+__all__ = ["dc_floor", "Resolution", "resolution", "resolution_warnings"]
 
 
 def _refined_solve(M: np.ndarray, B: np.ndarray, *, steps: int = 2) -> np.ndarray:
@@ -92,36 +97,72 @@ def _one_percent_frequency(A, B, C, D, floor: np.ndarray, top: float, *, steps: 
     return np.exp(high)
 
 
+@dataclass(frozen=True, eq=False)
+class Resolution:
+    """How well a model's doubles hold its DC gains (outputs x inputs): the gain, its rounding floor
+    (`dc_floor`), the response at the slowest natural frequency, and that frequency [rad/s]."""
+
+    model: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+    gain: np.ndarray
+    floor: np.ndarray
+    slow: np.ndarray
+    slowest: float
+
+    @property
+    def relative(self) -> np.ndarray:
+        """Each DC gain's floor beside the gain or, where that is smaller, the response at the slowest
+        natural frequency: above a millionth, the gain has fewer than six digits (`resolution_warnings`)."""
+        with np.errstate(all="ignore"):
+            return np.where(
+                np.isfinite(self.floor) & (self.floor > 0), self.floor / np.maximum(np.abs(self.gain), self.slow), 0.0
+            )
+
+    @property
+    def worst(self) -> float:
+        """The largest ``relative``: the digits of the DC gain the model holds worst."""
+        return float(self.relative.max(initial=0.0))
+
+
+def resolution(model: ShiftedModel, *, limit: int = 300) -> Resolution | None:
+    """The ``Resolution`` of ``model``'s DC gains; None for models with more than ``limit`` states, no
+    input or output, or a pole at 0 (their eigenvalues would cost more than the reduction; they have no
+    DC gain to speak of)."""
+    n = model.A.shape[0]
+    if not 0 < n <= limit or model.B.shape[1] == 0 or model.C.shape[0] == 0:
+        return None
+    A = model.A.toarray() if sp.issparse(model.A) else np.asarray(model.A)
+    B, C, D = (m.toarray() if sp.issparse(m) else np.asarray(m) for m in (model.B, model.C, model.D[0]))
+    with np.errstate(all="ignore"):
+        modes = np.abs(la.eigvals(A))
+        if modes.min() <= 1e-12 * modes.max():  # a pole at s = 0
+            return None
+        try:
+            gain, floor = dc_floor(A, B, C, D)
+            s = modes.min() * np.exp(0.25j * np.pi)  # at the slowest natural frequency, off the axes
+            slow = np.abs(C @ np.linalg.solve(s * np.eye(n) - A, B) + D)
+        except np.linalg.LinAlgError:  # singular to working precision: the same as a pole at 0
+            return None
+    return Resolution((A, B, C, D), gain, floor, slow, float(modes.min()))
+
+
 def resolution_warnings(
-    descriptor: Descriptor, model: ShiftedModel, *, significant: float = 1e-6, limit: int = 300
+    descriptor: Descriptor, resolved: Resolution | None, *, significant: float = 1e-6
 ) -> tuple[Diagnostic, ...]:
     """The warnings naming the outputs whose DC gain the model holds no better than ``significant`` of its
     response, each with the bound printed after ``+-``: those it cannot resolve (the gain is below 100
     times the rounding floor, and that floor is above ``significant`` of the output's response at the
     slowest natural frequency, so that the model is off by 1 % somewhere within about four decades
     below it), and those it resolves to fewer digits (the floor is above ``significant`` of the gain and
-    of that response). Models with more than ``limit`` states, or a pole at 0, are not examined (their
-    eigenvalues would cost more than the reduction)."""
-    n = model.A.shape[0]
-    if not 0 < n <= limit or model.B.shape[1] == 0 or model.C.shape[0] == 0:
+    of that response); none where ``resolved`` is None (`resolution`)."""
+    if resolved is None:
         return ()
-    A = model.A.toarray() if sp.issparse(model.A) else np.asarray(model.A)
-    B, C, D = (m.toarray() if sp.issparse(m) else np.asarray(m) for m in (model.B, model.C, model.D[0]))
+    gain, floor, slow = resolved.gain, resolved.floor, resolved.slow
     with np.errstate(all="ignore"):
-        modes = np.abs(la.eigvals(A))
-        if modes.min() <= 1e-12 * modes.max():  # a pole at s = 0: no DC gain to speak of
-            return ()
-        try:
-            gain, floor = dc_floor(A, B, C, D)
-            s = modes.min() * np.exp(0.25j * np.pi)  # at the slowest natural frequency, off the axes
-            slow = np.abs(C @ np.linalg.solve(s * np.eye(n) - A, B) + D)
-        except np.linalg.LinAlgError:  # singular to working precision: the same as a pole at 0
-            return ()
         uncertain = np.isfinite(floor) & (floor > significant * slow)
         weak = uncertain & (np.abs(gain) < 100 * floor)
         coarse = uncertain & ~weak & (floor > significant * np.abs(gain))
     circuit = _circuit_dc(descriptor)
-    return _unresolved(descriptor, (A, B, C, D), gain, floor, slow, weak, circuit, modes.min()) + _coarse(
+    return _unresolved(descriptor, resolved.model, gain, floor, slow, weak, circuit, resolved.slowest) + _coarse(
         descriptor, gain, floor, coarse, circuit
     )
 
