@@ -102,7 +102,7 @@ def reduce_circuit(
 def _reduce_circuit(circuit: Circuit, outputs, *, method: str, dense_limit: int) -> ReducedCircuit:
     """The reduction to the states of the netlist-order tree; where those hold some DC gain to fewer than
     six digits (``Resolution.worst`` above ``SIGNIFICANT``), the reduction to the tree of the smallest DC
-    voltages instead if its worst DC gain has a digit more (``_better``). Measured, not assumed: neither tree
+    voltages instead if that holds every DC gain to six digits (``_better``). Measured, not assumed: neither tree
     holds every circuit best (``netc.compiler.states.resolution``)."""
     descriptor, index = assemble_mna(circuit, outputs)
     candidates = find_candidates(index, descriptor.E)
@@ -136,9 +136,10 @@ _INTRACTABLE = (FloatingPointError, ArithmeticError, np.linalg.LinAlgError, Valu
 
 def _better(first: ReducedCircuit, other: ReducedCircuit) -> ReducedCircuit:
     """Of the netlist-order tree's model and the minimum spanning tree's (``dc_spread``), the other one where
-    its worst DC gain has a digit more (``GAIN``), with a note saying why; the first otherwise (floors that
-    differ by less move with the circuit's units, and so would the states)."""
-    if other.resolved is None or other.resolved.worst * GAIN > first.resolved.worst:
+    it holds every DC gain to six digits (``SIGNIFICANT``) and its worst has a digit more (``GAIN``), with a
+    note saying why; the first otherwise. Floors near rounding-size responses, or within a few times of each
+    other, move with the circuit's units, and the states would with them."""
+    if other.resolved is None or other.resolved.worst > min(SIGNIFICANT, first.resolved.worst / GAIN):
         return first
     states, usual = set(other.states), set(first.states)
     i, j = np.unravel_index(np.argmax(first.resolved.relative), first.resolved.relative.shape)

@@ -112,7 +112,7 @@ def test_an_exact_zero_at_dc_is_as_exact_as_the_doubles_of_the_model_allow_and_r
     model = netc.compile(netc.parse(WIDER, filename="amp.cir"), outputs=["v(z)", "v(o)"])
     modes = np.abs(np.linalg.eigvals(model.A))
     assert modes.max() / modes.min() > 1e10  # eleven decades
-    assert model.states == ("v_Cpi1", "v_Cc1a", "v_Cpi3", "v_Co1", "v_Cz1")  # 8 eliminated in loops, some via V1
+    assert model.states == ("v_Cpi1", "v_Cmu1", "v_Ccomp", "v_Cpi3", "v_Cz")  # no tree holds it: netlist order
     gain, floor = dc_floor(model.A, model.B, model.C, model.D)
     assert abs(_exact_dc(model.A, model.B, model.C, model.D)) <= floor[0, 0]
     rng = np.random.default_rng(16)
@@ -126,26 +126,30 @@ def test_an_exact_zero_at_dc_is_as_exact_as_the_doubles_of_the_model_allow_and_r
     (warning,) = [d for d in model.diagnostics if "cannot resolve" in d.message]
     assert warning.severity == "warning"
     assert "the DC gain of v(z) from V1 (" in warning.message and "the MNA equations' 0;" in warning.message
-    assert "v(o)" not in warning.message  # its DC gain, 6e5, is resolved (to 6e-6: the next test)
+    assert "v(o)" not in warning.message  # its DC gain, 6e5, is resolved
     assert "`netc ac`" in warning.hint
 
 
+#: WIDER with z also tied to c2 by 10 Tohm: v(z)/V1 is 6.4e-5 at DC, held by the model to 6e-10 (9e-6 of it)
+FAINT_WIDER = WIDER.replace("Rz z 0 1k", "Rz z 0 1k\nRzc c2 z 10T")
+
+
 def test_a_dc_gain_resolved_to_fewer_than_six_digits_is_reported_with_its_bound():
-    # the uA741's v(3) (in the netlist-order tree): 6.1e-6 +- 4.6e-11 from its input, 1.8e-6 off, unreported
-    model = netc.compile(netc.parse(WIDER), outputs=["v(z)", "v(o)"])
+    # the uA741's v(3): 6.1e-6 +- 4.6e-11 from its input, off by 1.8e-6 of itself in the model, unreported
+    model = netc.compile(netc.parse(FAINT_WIDER), outputs=["v(z)", "v(o)"])
     gain, floor = dc_floor(model.A, model.B, model.C, model.D)
-    assert 100 * floor[1, 0] < abs(gain[1, 0]) < 1e6 * floor[1, 0]  # resolved, to fewer than six digits
+    assert 100 * floor[0, 0] < abs(gain[0, 0]) < 1e6 * floor[0, 0]  # resolved, to fewer than six digits
     descriptor = model.descriptor
-    circuit = (descriptor.C @ np.linalg.solve(descriptor.A.toarray(), -descriptor.B.toarray()))[1, 0]
-    assert abs(_exact_dc(model.A, model.B, model.C[1:], model.D[1:]) - circuit) <= floor[1, 0]  # within its bound
-    (warning,) = [d for d in model.diagnostics if "fewer than six digits" in d.message]
+    circuit = (descriptor.C @ np.linalg.solve(descriptor.A.toarray(), -descriptor.B.toarray()))[0, 0]
+    assert abs(_exact_dc(model.A, model.B, model.C, model.D) - circuit) <= floor[0, 0]  # within what it prints
+    (warning,) = [d for d in model.diagnostics if "DC gain" in d.message]
     assert warning.severity == "warning"
-    assert "holds the DC gain of v(o) from V1 (the model's 6.1e+05 +- 4, the MNA equations' 6.1e+05)" in (
+    assert "holds the DC gain of v(z) from V1 (the model's 6.4e-05 +- 6e-10, the MNA equations' 6.4e-05)" in (
         warning.message
     )
-    assert "v(z)" not in warning.message  # not resolved at all: the other warning
-    closer = netc.compile(netc.parse(AMPLIFIER), outputs=["v(z)", "v(o)"])
-    assert not [d for d in closer.diagnostics if "DC gain" in d.message]  # 6.1e5 +- 0.04: seven digits
+    assert "fewer than six digits" in warning.message and "v(o)" not in warning.message
+    closer = netc.compile(netc.parse(FAINT_WIDER.replace("10T", "100G")), outputs=["v(z)", "v(o)"])
+    assert not [d for d in closer.diagnostics if "DC gain" in d.message]  # 6.4e-3 +- 6e-10: seven digits
 
 
 def test_the_model_is_within_its_floor_of_the_circuit_at_low_frequencies():

@@ -98,21 +98,15 @@ def test_an_error_within_the_amount_held_counts_only_beyond_it():
 
 
 def test_the_amounts_held_are_the_bounds_compiles_warnings_print_and_no_others():
-    from tests.compiler.test_resolution import AMPLIFIER, WIDER
+    from tests.compiler.test_resolution import FAINT_WIDER, WIDER
 
-    model = netc.compile(netc.parse(WIDER), outputs=["v(z)", "v(o)"])  # v(z) unresolved, v(o) to 6e-6 of itself
-    printed = {
-        output: float(re.search(rf"{re.escape(output)} from V1 \(the model's \S+ \+- ([0-9.e+-]+?)[,;)]", d.message)[1])
-        for d in model.diagnostics
-        for output in ("v(z)", "v(o)")
-        if f"DC gain of {output}" in d.message
-    }
-    assert set(printed) == {"v(z)", "v(o)"}
-    held = agreement.printed_dc_bounds(model, np.array([2j]))
-    assert held == {output: pytest.approx(2 * bound) for output, bound in printed.items()}
-    resolved = netc.compile(netc.parse(AMPLIFIER), outputs=["v(z)", "v(o)"])  # no such warning
-    assert agreement.printed_dc_bounds(resolved, np.array([1.0])) == {}
-    assert agreement.printed_dc_bounds(netc.compile(netc.parse(RC)), np.array([1.0])) == {}
+    faint = netc.compile(netc.parse(FAINT_WIDER), outputs=["v(z)", "v(o)"])  # "holds the DC gain of v(z) ..."
+    assert agreement.printed_dc_bounds(faint, np.array([2.0])) == {"v(z)": pytest.approx(2 * 6e-10)}
+    zero = netc.compile(netc.parse(WIDER), outputs=["v(z)", "v(o)"])  # "cannot resolve the DC gain of v(z) ..."
+    (warning,) = [d for d in zero.diagnostics if "DC gain" in d.message]
+    printed = float(re.search(r"v\(z\) from V1 \(the model's \S+ \+- ([0-9.e+-]+?),", warning.message)[1])
+    assert agreement.printed_dc_bounds(zero, np.array([1j])) == {"v(z)": printed}
+    assert agreement.printed_dc_bounds(netc.compile(netc.parse(RC)), np.array([1.0])) == {}  # no such warning
 
 
 def test_non_finite_model_values_are_left_out_of_the_comparison():
