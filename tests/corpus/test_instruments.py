@@ -98,11 +98,11 @@ def test_an_error_within_the_amount_held_counts_only_beyond_it():
 
 
 def test_the_amounts_held_are_the_bounds_compiles_warnings_print_and_no_others():
-    from tests.compiler.test_resolution import AMPLIFIER, FAINT_PATH
+    from tests.compiler.test_resolution import FAINT_WIDER, WIDER
 
-    faint = netc.compile(netc.parse(FAINT_PATH), outputs=["v(z)", "v(o)"])  # "holds the DC gain of v(z) ..."
+    faint = netc.compile(netc.parse(FAINT_WIDER), outputs=["v(z)", "v(o)"])  # "holds the DC gain of v(z) ..."
     assert agreement.printed_dc_bounds(faint, np.array([2.0])) == {"v(z)": pytest.approx(2 * 6e-10)}
-    zero = netc.compile(netc.parse(AMPLIFIER), outputs=["v(z)", "v(o)"])  # "cannot resolve the DC gain of v(z) ..."
+    zero = netc.compile(netc.parse(WIDER), outputs=["v(z)", "v(o)"])  # "cannot resolve the DC gain of v(z) ..."
     (warning,) = [d for d in zero.diagnostics if "DC gain" in d.message]
     printed = float(re.search(r"v\(z\) from V1 \(the model's \S+ \+- ([0-9.e+-]+?),", warning.message)[1])
     assert agreement.printed_dc_bounds(zero, np.array([1j])) == {"v(z)": printed}
