@@ -19,13 +19,15 @@ SAMPLES = Path(__file__).resolve().parents[2] / "samples" / "nonlinear"
 VT = 1.38064852e-23 * 300.15 / 1.6021766208e-19
 
 
-def test_lotka_volterra_linearized_at_the_origin_is_two_exponentials():
-    """At (0, 0) the Jacobian is diag(-a, c) = diag(-1, 1): from (0.1, 1), pred = 0.1 e^-t and prey = e^t."""
+def test_lotka_volterra_linearized_at_the_centre_is_the_harmonic_oscillator():
+    """The operating point is the centre (1, 1), where ngspice's .op lands too: its Newton starts from the
+    ``.ic`` state (0.1, 1). There the Jacobian is [[0, b c/d], [-d a/b, 0]] = [[0, 1], [-1, 0]]: from the
+    deviation (-0.9, 0), pred = 1 - 0.9 cos t and prey = 1 + 0.9 sin t."""
     time, y, lin = netc.transient(netc.load(SAMPLES / "lotka_volterra_orbits.cir"), tstop=3.0, linearized=True)
     assert list(lin) == list(y) == ["v(pred)", "v(prey)"]
-    assert np.allclose(lin["v(pred)"], 0.1 * np.exp(-time), rtol=1e-7, atol=0)
-    assert np.allclose(lin["v(prey)"], np.exp(time), rtol=1e-7, atol=0)
-    assert y["v(prey)"][-1] < 0.5 * lin["v(prey)"][-1]  # the circuit itself turns back: the predators grow
+    assert np.allclose(lin["v(pred)"], 1 - 0.9 * np.cos(time), rtol=1e-7, atol=1e-12)
+    assert np.allclose(lin["v(prey)"], 1 + 0.9 * np.sin(time), rtol=1e-7, atol=1e-12)
+    assert np.max(np.abs(y["v(pred)"] - lin["v(pred)"])) > 0.5  # the orbit from (0.1, 1) is far from an ellipse
 
 
 def test_pendulum_linearized_is_the_damped_oscillator():
