@@ -4,7 +4,7 @@ The matrices s E - A of an AC sweep share one sparsity pattern, so
 everything a sparse LU does besides arithmetic (ordering, finding the fill,
 walking the structure) can be done once: the unknowns are put in a
 fill-reducing order, the pattern of L + U in that order is found by a
-symbolic elimination (`symbolic`), and each block of frequencies is then
+symbolic elimination (`symbolic`, `netc.solvers.fill`), and each block of frequencies is then
 factored by one pass of row-by-row Gaussian elimination over that fixed
 pattern, the innermost loop running over the frequencies of the block
 (`solve`). Per frequency that is the arithmetic of the factorization alone,
@@ -31,6 +31,7 @@ import numba
 import numpy as np
 import scipy.sparse as sp
 
+from .fill import fill_pattern
 from .threads import thread_count, threaded_map
 
 __all__ = ["Pattern", "symbolic", "solve"]
@@ -68,8 +69,8 @@ class Pattern:
         start.sum_duplicates()
         start.sort_indices()
         self.place = place
-        self.indptr, self.indices, self.diagonal = _fill(
-            start.indptr.astype(np.int64), start.indices.astype(np.int64), n
+        self.indptr, self.indices, self.diagonal = fill_pattern(
+            n, start.indptr.astype(np.int64), start.indices.astype(np.int64)
         )
         self.nnz = int(self.indptr[-1])
         self.e = self._entries(inverse[E.row], inverse[E.col], E.data)
@@ -132,64 +133,6 @@ def solve(pattern: Pattern, s: np.ndarray, b: np.ndarray, *, cancellation: float
         correction[np.ix_(pattern.place, run)] = dx
         lost[run] = ~(worst >= cancellation)
     return Solved(X, correction, lost)
-
-
-@kernel
-def _fill(indptr, indices, n):
-    """The rows of L + U of a matrix with rows (indptr, indices) eliminated in its order, and their pivots.
-
-    Row i's pattern is its own, merged with row k's entries right of k for
-    every k < i in it, smallest k first (the rows are kept as sorted linked
-    lists while they are merged).
-    """
-    out_ptr = np.zeros(n + 1, dtype=np.int64)
-    out = np.empty(max(2 * indices.size, 16), dtype=np.int64)
-    diagonal = np.empty(n, dtype=np.int64)
-    following = np.full(n + 1, -1, dtype=np.int64)  # the linked list of row i; n is its head
-    member = np.full(n, -1, dtype=np.int64)  # member[j] == i: j is in row i
-    for i in range(n):
-        head = n
-        following[head] = -1
-        last = head
-        for p in range(indptr[i], indptr[i + 1]):  # sorted already
-            j = indices[p]
-            following[last] = j
-            following[j] = -1
-            last = j
-            member[j] = i
-        k = following[head]
-        while k != -1 and k < i:
-            at = k
-            for q in range(diagonal[k] + 1, out_ptr[k + 1]):
-                j = out[q]
-                if member[j] == i:
-                    continue
-                while following[at] != -1 and following[at] < j:
-                    at = following[at]
-                following[j] = following[at]
-                following[at] = j
-                member[j] = i
-                at = j
-            k = following[k]
-        size = 0
-        k = following[head]
-        while k != -1:
-            size += 1
-            k = following[k]
-        if out_ptr[i] + size > out.size:
-            grown = np.empty(max(2 * out.size, out_ptr[i] + size), dtype=np.int64)
-            grown[: out_ptr[i]] = out[: out_ptr[i]]
-            out = grown
-        q = out_ptr[i]
-        k = following[head]
-        while k != -1:
-            out[q] = k
-            if k == i:
-                diagonal[i] = q
-            q += 1
-            k = following[k]
-        out_ptr[i + 1] = q
-    return out_ptr, out[: out_ptr[n]].copy(), diagonal
 
 
 @kernel

@@ -8,7 +8,7 @@ order without searching for pivots, re-ordering only when a pivot fails.
 (`netc.solvers.newton.linear`'s options: minimum degree on A + A^T,
 threshold pivoting at ngspice's PIVREL), which gives the row and column
 permutations Pr and Pc with ``Pr A Pc = L U``; the pattern of L and U of
-``Pr A Pc`` eliminated without pivoting is found once (`_symbolic`), and
+``Pr A Pc`` eliminated without pivoting is found once (`netc.solvers.fill.fill_pattern`), and
 each later matrix is factored and solved on it by one compiled call
 (`factor_solve`): per row, the row scattered into a dense work vector, the
 earlier rows subtracted in ascending order (only the entries of the
@@ -31,6 +31,7 @@ import numpy as np
 
 from netc.compiler.devices.compiled import kernel
 from netc.compiler.nonlinear.pattern import Pattern
+from netc.solvers.fill import fill_pattern
 
 __all__ = ["Refactor", "factor_solve"]
 
@@ -57,7 +58,7 @@ class Refactor:
         places = rows * n + cols  # row-major keys of the slots in Pr A Pc
         order = np.argsort(places, kind="stable")
         indptr = np.searchsorted(rows[order], np.arange(n + 1)).astype(np.int64)
-        lu_indptr, lu_cols, diagonal = _symbolic(n, indptr, np.ascontiguousarray(cols[order]))
+        lu_indptr, lu_cols, diagonal = fill_pattern(n, indptr, np.ascontiguousarray(cols[order]))
         positions = np.empty(pattern.count, dtype=np.int64)
         keys = np.arange(n).repeat(np.diff(lu_indptr)) * n + lu_cols  # row-major keys of the factors' entries
         positions[order] = np.searchsorted(keys, places[order])  # the keys sought in order: a fifth of the time
@@ -105,67 +106,6 @@ class Refactor:
         refactor = 3 * cols.size + int(np.sum(indptr[pivots + 1] - diagonal[pivots] - 1))
         dense = n * n + int(np.sum(n - pivots - 1))
         return refactor < dense
-
-
-@kernel
-def _symbolic(n, indptr, cols):
-    """The pattern of L + U of the n x n matrix with rows ``cols[indptr[i]:indptr[i + 1]]`` (ascending),
-    eliminated in its own order: ``(indptr, cols, diagonal)``, each row's columns ascending.
-
-    Row i's pattern is its own columns, the diagonal, and the columns right of k
-    of every row k < i in it, taken in ascending k (a sorted linked list merged forward).
-    """
-    after = np.full(n + 1, -1, dtype=np.int64)  # the linked list of a row's columns; its head is n
-    mark = np.full(n, -1, dtype=np.int64)
-    out_indptr = np.zeros(n + 1, dtype=np.int64)
-    out_cols = np.empty(2 * indptr[n] + n, dtype=np.int64)
-    count = 0
-    diagonal = np.zeros(n, dtype=np.int64)
-    for i in range(n):
-        head = n
-        after[head] = -1
-        tail = head
-        inserted = False
-        for p in range(indptr[i], indptr[i + 1]):
-            c = cols[p]
-            if not inserted and c >= i:
-                if c != i:
-                    after[tail], after[i], tail = i, -1, i
-                    mark[i] = i
-                inserted = True
-            if mark[c] != i:
-                after[tail], after[c], tail = c, -1, c
-                mark[c] = i
-        if not inserted:
-            after[tail], after[i], tail = i, -1, i
-            mark[i] = i
-        k = after[head]
-        while k != -1 and k < i:
-            place = k  # merge row k's columns right of k, ascending, after k
-            for q in range(diagonal[k] + 1, out_indptr[k + 1]):
-                j = out_cols[q]
-                if mark[j] == i:
-                    continue
-                while after[place] != -1 and after[place] < j:
-                    place = after[place]
-                after[j] = after[place]
-                after[place] = j
-                mark[j] = i
-                place = j
-            k = after[k]
-        k = after[head]
-        while k != -1:
-            if count == out_cols.shape[0]:
-                grown = np.empty(2 * count, dtype=np.int64)
-                grown[:count] = out_cols
-                out_cols = grown
-            if k == i:
-                diagonal[i] = count
-            out_cols[count] = k
-            count += 1
-            k = after[k]
-        out_indptr[i + 1] = count
-    return out_indptr, out_cols[:count].copy(), diagonal
 
 
 @kernel

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from netc.compiler.nonlinear.pattern import Pattern
-from netc.solvers.newton.refactor import Refactor, _symbolic, factor_solve
+from netc.solvers.fill import fill_pattern
+from netc.solvers.newton.refactor import Refactor, factor_solve
 
 
 def _circuit_pattern(n: int, rng) -> Pattern:
@@ -46,7 +47,7 @@ def test_the_symbolic_pattern_is_the_fill_of_elimination_without_pivoting():
     np.fill_diagonal(dense, True)
     indptr = np.concatenate([[0], np.cumsum(dense.sum(axis=1))]).astype(np.int64)
     cols = np.concatenate([np.flatnonzero(row) for row in dense]).astype(np.int64)
-    lu_indptr, lu_cols, diagonal = _symbolic(n, indptr, cols)
+    lu_indptr, lu_cols, diagonal = fill_pattern(n, indptr, cols)
     filled = dense.copy()  # the closed form: eliminating k fills (i, j) where (i, k) and (k, j) are filled, i, j > k
     for k in range(n):
         below, right = np.flatnonzero(filled[k + 1 :, k]) + k + 1, np.flatnonzero(filled[k, k + 1 :]) + k + 1
