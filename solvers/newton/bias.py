@@ -105,7 +105,7 @@ def bias_point(
     voltage = lambda name: solution[grounded[name.lower()]]
     device_current = {}
     reports = {}
-    suffixes = {}  # device kind -> "[key]" of each of its vectors, in order
+    suffixes = {}  # id(group) -> "[key]" of each of its vectors, in order (groups of one kind may differ)
     extended = np.append(x, 0.0)
     for group, evaluation in zip(system.groups, evaluations):
         terminals = _terminal_currents(group, group.currents(evaluation), extended)
@@ -113,7 +113,7 @@ def bias_point(
         found = op_vectors(group.kind, group.parameters, evaluation, voltages, extended[group.nodes])
         fixed = VECTORS[group.kind]
         names = (*fixed, *(key for key in found if key not in fixed))  # DESIGN.md's first
-        suffixes[group.kind] = [f"[{key}]" for key in names]
+        suffixes[id(group)] = [f"[{key}]" for key in names]
         rows = zip(*(np.asarray(found[key], dtype=float).tolist() for key in names))  # one tuple per instance
         controls = voltages[:, 0].tolist()  # a diode's voltage; the others' regions come from vectors
         for k, (name, row) in enumerate(zip(group.names, rows)):
@@ -150,7 +150,7 @@ def bias_point(
     for element in selected(stored, [p for p, name in enumerate(names) if name in reports]):
         group, k, vectors, terminals, region = reports[element.name]
         prefix = vector_prefix(element.name)
-        values.update(zip(map(prefix.__add__, suffixes[group.kind]), vectors.values()))
+        values.update(zip(map(prefix.__add__, suffixes[id(group)]), vectors.values()))
         devices.append(DeviceBias(element.name, group.kind, element.model, region, terminals, vectors))
     values.devices = tuple(devices)
     values.diagnostics = system.diagnostics
