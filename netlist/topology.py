@@ -27,7 +27,7 @@ from .elements import VCCS, Element, OpAmp, VoltageSource
 from .kinds import CONDUCTING, KIND_NAMED, KINDS, VOLTAGE_DEFINED
 from .semiconductors import Mosfet
 
-__all__ = ["build_graph", "check_topology", "dc_floating_nodes", "branches"]
+__all__ = ["build_graph", "check_topology", "dc_floating_nodes", "branches", "NodeSets"]
 
 _SHOWN_NODES = 8
 #: circuits of this many elements or more are checked with numpy where they can be (`_check_columns`)
@@ -76,8 +76,8 @@ def build_graph(circuit: Circuit):
     return graph
 
 
-class _Sets:
-    """Union-find over node names."""
+class NodeSets:
+    """Union-find over nodes: names here, any hashable key (a node index, ground -1) for other callers."""
 
     __slots__ = ("parent",)
 
@@ -148,7 +148,7 @@ def _voltage_loops(elements, items, diagnostics: list[Diagnostic]) -> None:
     branches met so far, so thousands of parallel sources would cost
     quadratic time.)
     """
-    sets, added, loops, last = _Sets(), [], 0, None
+    sets, added, loops, last = NodeSets(), [], 0, None
     for index, a, b, role in items:
         if role not in VOLTAGE_DEFINED:
             continue
@@ -242,7 +242,7 @@ def check_topology(circuit: Circuit) -> list[Diagnostic]:
         ]
     diagnostics: list[Diagnostic] = []
     _voltage_loops(elements, items, diagnostics)
-    joined = _Sets()
+    joined = NodeSets()
     joins = joined.union_all([(a, b) for _, a, b, role in items if role in CONDUCTING])
     others = [item for item in items if item[3] not in CONDUCTING]
     for _, a, b, _ in others:
@@ -315,9 +315,9 @@ def _check_columns(circuit: Circuit) -> list[Diagnostic] | None:
     return diagnostics
 
 
-def _cut_off(circuit: Circuit, items, joined: _Sets, others, diagnostics: list[Diagnostic]) -> None:
+def _cut_off(circuit: Circuit, items, joined: NodeSets, others, diagnostics: list[Diagnostic]) -> None:
     """Report the node groups that only current-defined branches reach, and the parts cut off from ground."""
-    whole = _Sets(joined.parent)
+    whole = NodeSets(joined.parent)
     for _, a, b, _ in others:
         whole.union(a, b)
     ground, ground_group = whole.find(GROUND), joined.find(GROUND)
@@ -352,7 +352,9 @@ def _cut_off(circuit: Circuit, items, joined: _Sets, others, diagnostics: list[D
                                  "connect this part of the circuit to node 0"))  # fmt: skip
 
 
-def _defined_by_transconductance(elements, joined: _Sets, ground_group: str, groups: dict[str, list[str]]) -> set[str]:
+def _defined_by_transconductance(
+    elements, joined: NodeSets, ground_group: str, groups: dict[str, list[str]]
+) -> set[str]:
     """The cut-off node groups whose voltages VCCSs still define, as the roots of `joined`.
 
     A group that only current-defined branches reach has one unknown more
@@ -402,7 +404,7 @@ def _defined_by_transconductance(elements, joined: _Sets, ground_group: str, gro
     return {root for root in roots if ("level", root) in matching}
 
 
-def _crossed(joined: _Sets, a: str, b: str, pool: str) -> set[str]:
+def _crossed(joined: NodeSets, a: str, b: str, pool: str) -> set[str]:
     """The groups a branch a-b brings in: each cut-off group whose boundary it
     crosses (a level cancels when both ends are in its group), and the
     grounded group ``pool`` when an end is one of its nodes other than ground.
@@ -464,7 +466,7 @@ def dc_floating_nodes(circuit: Circuit) -> list[list[str]]:
     """
     pairs = [(a, b) for element in circuit.elements if KIND_NAMED[element.kind].tree != "C"
              for a, b, role in branches(element) if role in CONDUCTING]  # fmt: skip
-    sets = _Sets()
+    sets = NodeSets()
     joins = sets.union_all(pairs)
     if len(sets.parent) - joins == 1 and len(sets.parent) == len(circuit.nodes) + 1:
         return []  # one set holding every node and ground

@@ -57,6 +57,7 @@ import numpy as np
 from netc.compiler.nonlinear import NonlinearSystem
 from netc.netlist import elements as el
 from netc.netlist.behavioural import BehaviouralCurrent, BehaviouralVoltage
+from netc.netlist.topology import NodeSets
 from netc.solvers.newton import operating_unknowns
 
 from .dynamics import Dynamics
@@ -124,49 +125,26 @@ def _free(circuit, node: dict[str, int], fluxes: list, ties: list) -> tuple[list
     in the operating point's system) and earlier voltage ties joins its nodes (ground is -1).
     """
     inductors = {id(inductor) for inductor, _ in fluxes}
-    carries = _Joined()
+    carries = NodeSets()
     for element in circuit.elements:
         if not isinstance(element, _FIXES_CURRENT) and id(element) not in inductors:
-            carries.join(*(node.get(n.lower(), -1) for n in element.nodes))
+            first, *rest = (node.get(n.lower(), -1) for n in element.nodes)
+            for other in rest:
+                carries.union(first, other)
     for a, b, _, _ in ties:  # a voltage tie carries any current too
-        carries.join(a, b)
+        carries.union(a, b)
     held, shorts = [], []
     for inductor, tie in fluxes:
         a, b = node.get(inductor.n_pos.lower(), -1), node.get(inductor.n_neg.lower(), -1)
-        (held if carries.same(a, b) else shorts).append((tie, a, b))
-    fixed = _Joined()
+        (held if carries.find(a) == carries.find(b) else shorts).append((tie, a, b))
+    fixed = NodeSets()
     for element in circuit.elements:
         if isinstance(element, _FIXES_VOLTAGE):
-            fixed.join(node.get(element.n_pos.lower(), -1), node.get(element.n_neg.lower(), -1))
+            fixed.union(node.get(element.n_pos.lower(), -1), node.get(element.n_neg.lower(), -1))
     for _, a, b in shorts:
-        fixed.join(a, b)
-    free = []
-    for tie in ties:
-        if not fixed.same(tie[0], tie[1]):
-            fixed.join(tie[0], tie[1])
-            free.append(tie)
+        fixed.union(a, b)
+    free = [tie for tie in ties if fixed.union(tie[0], tie[1])]  # (False: the circuit fixed it already)
     return [tie for tie, _, _ in held], free
-
-
-class _Joined:
-    """Which nodes a set of branches joins (a union-find over node indices, ground -1)."""
-
-    def __init__(self) -> None:
-        self._parent: dict[int, int] = {}
-
-    def _root(self, k: int) -> int:
-        while self._parent.get(k, k) != k:
-            k = self._parent[k]
-        return k
-
-    def join(self, *nodes: int) -> None:
-        """Join every one of ``nodes`` to the first."""
-        for k in nodes[1:]:
-            self._parent[self._root(k)] = self._root(nodes[0])
-
-    def same(self, a: int, b: int) -> bool:
-        """Whether ``a`` and ``b`` are joined."""
-        return self._root(a) == self._root(b)
 
 
 def _held_system(system: NonlinearSystem, u0: np.ndarray, ties: list[tuple[int, int, float, str]]) -> NonlinearSystem:
